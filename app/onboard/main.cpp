@@ -1,0 +1,97 @@
+// apscr-onboard: the robot's process. With --sim it runs the controller against the built-in
+// plant simulator and serves the link to the station.
+#include "apscr/core/version.hpp"
+#include "apscr/link/robot_link.hpp"
+#include "onboard_loop.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+namespace {
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{
+      "apscr-onboard: the APSCR robot controller and its link to the station.\n\n"
+      "Examples:\n"
+      "  apscr-onboard --sim                     simulated plant, default loopback link\n"
+      "  apscr-onboard --sim --time-scale 10     plant time runs 10x faster\n"
+      "  apscr-onboard --sim --cut-pitch-m 2 --speed-mps 0.5 --domain 7\n",
+      "apscr-onboard"};
+  cli.add_flag_callback(
+      "--version",
+      [] {
+        std::cout << "apscr-onboard " << apscr::core::kVersion << "\n";
+        throw CLI::Success();
+      },
+      "print the version and exit");
+  bool sim = false;
+  apscr::link::LinkConfig link_config;
+  apscr::app::OnboardOptions options;
+  double duration_s = 0.0;
+  cli.add_flag("--sim", sim, "run against the built-in plant simulator");
+  cli.add_option("--domain", link_config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
+  cli.add_option("--partition", link_config.partition, "DDS partition")->capture_default_str();
+  cli.add_option(
+      "--dds-config", link_config.dds_config,
+      "Cyclone DDS configuration file (default: $CYCLONEDDS_URI, else resources/dds/loopback.xml)");
+  cli.add_option("--speed-mps", options.traverse.speed_mps, "travel speed along the fence")
+      ->check(CLI::Range(0.01, 0.6))
+      ->capture_default_str();
+  cli.add_option("--cut-pitch-m", options.traverse.cut_pitch_m,
+                 "distance between cutting positions")
+      ->check(CLI::Range(0.1, 60.0))
+      ->capture_default_str();
+  cli.add_option("--start-x-m", options.start_x_m, "start position along the fence")
+      ->capture_default_str();
+  cli.add_option("--time-scale", options.time_scale, "plant seconds per real second")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  cli.add_option("--duration", duration_s,
+                 "stop after this many real seconds (0: run until stopped)")
+      ->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(cli, argc, argv);
+
+  if (!sim) {
+    std::fprintf(stderr, "apscr-onboard: this build drives only the simulated plant; pass --sim\n");
+    return 2;
+  }
+  if (link_config.identity.empty()) link_config.identity = apscr::link::defaultIdentity("robot");
+
+  try {
+    const apscr::link::ResolvedDdsConfig dds = apscr::link::resolveDdsConfig(link_config);
+    apscr::link::RobotLink link(link_config);
+    apscr::core::ManualClock plant_clock;
+    apscr::app::OnboardLoop loop(options, link, plant_clock);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    std::fprintf(
+        stderr,
+        "apscr-onboard %s: simulated plant; DDS domain %d, partition '%s', config %s (%s); "
+        "tick %lld ms\n",
+        apscr::core::kVersion, link_config.domain_id, link_config.partition.c_str(),
+        dds.value.c_str(), dds.source.c_str(), static_cast<long long>(options.tick.count()));
+
+    const auto start = std::chrono::steady_clock::now();
+    auto next = start;
+    while (!g_stop.load()) {
+      loop.tick();
+      next += options.tick;
+      if (duration_s > 0.0 && std::chrono::duration<double>(next - start).count() >= duration_s)
+        break;
+      std::this_thread::sleep_until(next);
+    }
+    std::fprintf(stderr, "apscr-onboard: stopped\n");
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
+    return 1;
+  }
+}

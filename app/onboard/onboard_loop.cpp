@@ -1,0 +1,58 @@
+#include "onboard_loop.hpp"
+
+#include "apscr/core/plant_layout.hpp"
+
+#include <cstdio>
+
+namespace apscr::app {
+
+OnboardLoop::OnboardLoop(const OnboardOptions& options, link::RobotLink& link,
+                         core::ManualClock& plant_clock)
+    : options_(options),
+      link_(link),
+      clock_(plant_clock),
+      plant_(core::defaultPlantLayout(), sim::FencePlantOptions{}, options.start_x_m,
+             plant_clock.now()),
+      procedure_(options.traverse, options.start_x_m) {}
+
+void OnboardLoop::tick() {
+  const core::SteadyTime now = clock_.now();
+  const std::int64_t now_ns = core::toNanoseconds(now);
+
+  // Read.
+  for (const auto& command : link_.takeCommands()) {
+    const core::CommandAck ack = procedure_.handle(command, now);
+    if (const core::Status s = link_.sendAck(ack); !s.ok()) {
+      std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
+    }
+  }
+  if (!link_.takeStationHeartbeats().empty()) last_station_heartbeat_ = now;
+  const bool connected =
+      last_station_heartbeat_ && now - *last_station_heartbeat_ < options_.station_timeout;
+  if (connected != station_connected_) {
+    station_connected_ = connected;
+    std::fprintf(stderr, "apscr-onboard: station link %s\n", connected ? "up" : "down");
+  }
+
+  // Update.
+  const core::Stamped<double> x = plant_.position();
+  plant_.commandSpeed(x.valid ? procedure_.update(x.value, now) : 0.0);
+
+  // Write.
+  core::Pose2WithCovariance pose;
+  pose.pose = plant_.truePose();
+  pose.covariance.diagonal() << 1e-6, 1e-6, 1e-6;  // ground truth of the simulator
+  (void)link_.publishPose(pose, now_ns);
+  if (ticks_ % static_cast<std::uint64_t>(options_.heartbeat_every_ticks) == 0) {
+    (void)link_.publishHeartbeat(now_ns);
+  }
+  ++ticks_;
+
+  const auto plant_step =
+      std::chrono::duration_cast<core::Duration>(std::chrono::duration<double, std::nano>(
+          static_cast<double>(core::Duration(options_.tick).count()) * options_.time_scale));
+  clock_.advance(plant_step);
+  plant_.step(clock_.now());
+}
+
+}  // namespace apscr::app

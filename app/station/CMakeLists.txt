@@ -1,0 +1,14 @@
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets)
+find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
+
+# The station's window as a library, so GUI tests drive the very window operators use.
+add_library(apscr_station_app STATIC main_window.cpp main_window.hpp)
+apscr_target(apscr_station_app)
+set_target_properties(apscr_station_app PROPERTIES AUTOMOC ON)
+target_include_directories(apscr_station_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(apscr_station_app PUBLIC apscr::widgets apscr::robot_link Qt5::Widgets)
+
+add_executable(apscr-station main.cpp)
+apscr_target(apscr-station)
+target_link_libraries(apscr-station PRIVATE apscr_station_app CLI11::CLI11 ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS apscr-station MODULES ${VTK_LIBRARIES})

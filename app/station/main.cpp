@@ -1,0 +1,65 @@
+// apscr-station: the operator's desktop station.
+#include "apscr/core/version.hpp"
+#include "apscr/link/link_config.hpp"
+#include "main_window.hpp"
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <CLI/CLI.hpp>
+#include <QApplication>
+#include <QSurfaceFormat>
+#include <QTimer>
+
+#include <cstdio>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App cli{
+      "apscr-station: the APSCR operator station.\n\n"
+      "Examples:\n"
+      "  apscr-station                       join the robot on the default loopback link\n"
+      "  apscr-station --domain 7            join the robot of DDS domain 7\n"
+      "  apscr-station --screenshot s.png --quit-after 8\n",
+      "apscr-station"};
+  cli.add_flag_callback(
+      "--version",
+      [] {
+        std::cout << "apscr-station " << apscr::core::kVersion << "\n";
+        throw CLI::Success();
+      },
+      "print the version and exit");
+  apscr::link::LinkConfig config;
+  double quit_after_s = 0.0;
+  std::string screenshot;
+  cli.add_option("--domain", config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
+  cli.add_option("--partition", config.partition, "DDS partition")->capture_default_str();
+  cli.add_option(
+      "--dds-config", config.dds_config,
+      "Cyclone DDS configuration file (default: $CYCLONEDDS_URI, else resources/dds/loopback.xml)");
+  cli.add_option("--quit-after", quit_after_s, "quit after this many seconds (0: run until closed)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--screenshot", screenshot,
+                 "save a PNG of the window just before --quit-after ends");
+  CLI11_PARSE(cli, argc, argv);
+  if (config.identity.empty()) config.identity = apscr::link::defaultIdentity("station");
+
+  // VTK's widget needs its surface format before the QApplication exists.
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  try {
+    apscr::app::MainWindow window(config);
+    window.resize(1280, 720);
+    window.show();
+    if (quit_after_s > 0.0) {
+      QTimer::singleShot(static_cast<int>(quit_after_s * 1000.0), &window, [&] {
+        if (!screenshot.empty() && !window.grab().save(QString::fromStdString(screenshot))) {
+          std::fprintf(stderr, "apscr-station: cannot write %s\n", screenshot.c_str());
+        }
+        app.quit();
+      });
+    }
+    return QApplication::exec();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "apscr-station: %s\n", e.what());
+    return 2;
+  }
+}

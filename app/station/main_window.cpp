@@ -1,0 +1,136 @@
+#include "main_window.hpp"
+
+#include "apscr/link/station_link.hpp"
+#include "apscr/widgets/map_view.hpp"
+
+#include <QFont>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QStatusBar>
+#include <QTimer>
+#include <QVBoxLayout>
+
+#include <cstdio>
+
+namespace apscr::app {
+namespace {
+constexpr int kRefreshPeriodMs = 33;  // ~30 Hz: coalesced widget updates and one render
+
+QString linkStyle(widgets::model::LinkState state) {
+  switch (state) {
+    case widgets::model::LinkState::Up: return "background:#1f7a3a; color:white;";
+    case widgets::model::LinkState::Stale: return "background:#b07d00; color:white;";
+    case widgets::model::LinkState::Waiting: return "background:#3b4a6b; color:white;";
+    case widgets::model::LinkState::Down: return "background:#a11d1d; color:white;";
+  }
+  return {};
+}
+}  // namespace
+
+MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
+    : QMainWindow(parent),
+      layout_(core::defaultPlantLayout()),
+      link_(std::make_unique<link::StationLink>(config)),
+      started_(link::StationLink::systemClock().now()) {
+  setWindowTitle("APSCR station");
+  auto* central = new QWidget(this);
+  auto* root = new QVBoxLayout(central);
+
+  link_label_ = new QLabel(central);
+  QFont big = link_label_->font();
+  big.setPointSize(big.pointSize() + 5);
+  big.setBold(true);
+  link_label_->setFont(big);
+  link_label_->setMargin(8);
+  root->addWidget(link_label_);
+
+  map_ = new widgets::MapView(layout_, central);
+  map_->setMinimumSize(640, 240);
+  root->addWidget(map_, 2);
+
+  auto* side = new QHBoxLayout();
+  auto* robot_box = new QGroupBox("Robot", central);
+  auto* robot_layout = new QVBoxLayout(robot_box);
+  pose_label_ = new QLabel("Pose: no data yet", robot_box);
+  pose_label_->setFont(big);
+  robot_layout->addWidget(pose_label_);
+  side->addWidget(robot_box, 1);
+
+  auto* cmd_box = new QGroupBox("Operator", central);
+  auto* cmd_layout = new QVBoxLayout(cmd_box);
+  moving_forward_ = new QPushButton("Moving Forward", cmd_box);
+  moving_forward_->setMinimumHeight(72);  // large enough for a gloved hand
+  moving_forward_->setFont(big);
+  moving_forward_->setToolTip(
+      "Drive on to the next cutting position (the robot must be waiting at one)");
+  cmd_layout->addWidget(moving_forward_);
+  command_label_ = new QLabel(cmd_box);
+  command_label_->setWordWrap(true);
+  cmd_layout->addWidget(command_label_);
+  side->addWidget(cmd_box, 1);
+  root->addLayout(side, 1);
+  setCentralWidget(central);
+  statusBar()->showMessage(QString("DDS domain %1, partition '%2', station %3")
+                               .arg(config.domain_id)
+                               .arg(QString::fromStdString(config.partition))
+                               .arg(QString::fromStdString(link_->identity())));
+
+  connect(moving_forward_, &QPushButton::clicked, this, &MainWindow::onMovingForwardClicked);
+  refresh_timer_ = new QTimer(this);
+  connect(refresh_timer_, &QTimer::timeout, this, &MainWindow::onRefresh);
+  refresh_timer_->start(kRefreshPeriodMs);
+  command_label_->setText(QString::fromStdString(tracker_.latestText()));
+  onRefresh();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::onMovingForwardClicked() {
+  const core::SteadyTime now = link::StationLink::systemClock().now();
+  tracker_.onSent(link_->sendCommand(core::CommandKind::MovingForward), now);
+  command_label_->setText(QString::fromStdString(tracker_.latestText()));
+}
+
+void MainWindow::onRefresh() {
+  ++refreshes_;
+  const core::SteadyTime now = link::StationLink::systemClock().now();
+
+  const auto heartbeat = link_->lastRobotHeartbeat();
+  health_ = widgets::model::evaluateLinkHealth(
+      now, started_,
+      heartbeat ? std::optional<core::SteadyTime>(heartbeat->received) : std::nullopt);
+  showLinkHealth();
+
+  if (const auto pose = link_->latestPose()) {
+    const bool live = now - pose->received < std::chrono::milliseconds(300);
+    map_->setRobotPose(pose->pose.pose, live);
+    pose_label_->setText(QString("x %1 m   y %2 m   yaw %3°%4")
+                             .arg(pose->pose.pose.x_m, 0, 'f', 3)
+                             .arg(pose->pose.pose.y_m, 0, 'f', 3)
+                             .arg(core::radToDeg(pose->pose.pose.yaw_rad), 0, 'f', 1)
+                             .arg(live ? "" : "   (stale)"));
+    pose_label_->setEnabled(live);
+  }
+
+  bool changed = false;
+  for (const auto& ack : link_->takeAcks()) changed |= tracker_.onAck(ack, now);
+  const auto* latest = tracker_.latest();
+  const bool was_pending =
+      latest != nullptr && latest->state == widgets::model::CommandState::Pending;
+  tracker_.expire(now);
+  changed |= was_pending && latest->state != widgets::model::CommandState::Pending;
+  if (changed) command_label_->setText(QString::fromStdString(tracker_.latestText()));
+
+  const bool link_up = health_.state == widgets::model::LinkState::Up;
+  moving_forward_->setEnabled(link_up);
+  map_->render();
+}
+
+void MainWindow::showLinkHealth() {
+  link_label_->setText(QString::fromStdString(health_.text));
+  link_label_->setStyleSheet(linkStyle(health_.state));
+}
+
+}  // namespace apscr::app

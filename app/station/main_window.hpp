@@ -1,0 +1,64 @@
+#pragma once
+
+#include "apscr/core/plant_layout.hpp"
+#include "apscr/link/link_config.hpp"
+#include "apscr/widgets/model/command_tracker.hpp"
+#include "apscr/widgets/model/link_health.hpp"
+
+#include <QMainWindow>
+
+#include <memory>
+
+class QLabel;
+class QPushButton;
+class QTimer;
+
+namespace apscr::link {
+class StationLink;
+}
+namespace apscr::widgets {
+class MapView;
+}
+
+namespace apscr::app {
+
+/// The station's main window and its bridge to the link: one QTimer (about 30 Hz) pulls what
+/// the link thread has received, updates the models and the widgets, and renders once.
+/// Nothing here is touched from the link's thread.
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  /// Throws link::LinkError when the link cannot be set up.
+  explicit MainWindow(const link::LinkConfig& config, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  // What the operator sees, for GUI tests.
+  [[nodiscard]] const widgets::model::LinkHealthView& linkHealth() const { return health_; }
+  [[nodiscard]] const widgets::model::CommandTracker& commands() const { return tracker_; }
+  [[nodiscard]] QPushButton* movingForwardButton() const { return moving_forward_; }
+  [[nodiscard]] QLabel* linkLabel() const { return link_label_; }
+  [[nodiscard]] QLabel* poseLabel() const { return pose_label_; }
+  [[nodiscard]] widgets::MapView* mapView() const { return map_; }
+  [[nodiscard]] std::uint64_t refreshCount() const { return refreshes_; }
+
+ private:
+  void onRefresh();
+  void onMovingForwardClicked();
+  void showLinkHealth();
+
+  core::PlantLayout layout_;
+  std::unique_ptr<link::StationLink> link_;
+  core::SteadyTime started_;
+  widgets::model::LinkHealthView health_;
+  widgets::model::CommandTracker tracker_;
+  widgets::MapView* map_ = nullptr;
+  QLabel* link_label_ = nullptr;
+  QLabel* pose_label_ = nullptr;
+  QLabel* command_label_ = nullptr;
+  QPushButton* moving_forward_ = nullptr;
+  QTimer* refresh_timer_ = nullptr;
+  std::uint64_t refreshes_ = 0;
+};
+
+}  // namespace apscr::app

@@ -1,0 +1,28 @@
+# apscr_target(<target>): the one place that applies the project's language level,
+# warnings and sanitizers to a target of ours (never to imported or generated code).
+include_guard(GLOBAL)
+
+option(APSCR_WERROR "Treat warnings as errors" OFF)
+set(APSCR_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
+
+function(apscr_target target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
+  target_compile_options(${target} PRIVATE
+    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast>
+    $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${APSCR_WERROR}>>:-Werror>)
+  if(APSCR_SANITIZE)
+    string(REPLACE ";" "," _san "${APSCR_SANITIZE}")
+    target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    target_link_options(${target} PUBLIC -fsanitize=${_san})
+  endif()
+endfunction()
+
+# apscr_library(<name> SOURCES ... ): apscr_<name> with alias apscr::<name>, public include/ dir.
+function(apscr_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+  add_library(apscr_${name} ${ARG_SOURCES})
+  add_library(apscr::${name} ALIAS apscr_${name})
+  target_include_directories(apscr_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  apscr_target(apscr_${name})
+endfunction()

@@ -1,0 +1,44 @@
+# Fails when a source file breaks the dependency direction of the house style.
+# Usage: cmake -DROOT=<tree> -P check_dependency_rules.cmake
+#   <Q...>, <vtk...>, QVTK...   only in widgets/ (not widgets/model/) and app/
+#   <dds/...>, apscr_link.h     only in robot_link/src/
+#   <opencv2/...>               never in core/ or behaviors/
+if(NOT ROOT)
+  message(FATAL_ERROR "pass -DROOT=<source tree>")
+endif()
+
+set(violations "")
+function(check_dir dir regex what)
+  file(GLOB_RECURSE files LIST_DIRECTORIES false
+       "${ROOT}/${dir}/*.hpp" "${ROOT}/${dir}/*.h" "${ROOT}/${dir}/*.cpp" "${ROOT}/${dir}/*.cc")
+  foreach(f IN LISTS files)
+    file(STRINGS "${f}" hits REGEX "${regex}")
+    foreach(h IN LISTS hits)
+      file(RELATIVE_PATH rel "${ROOT}" "${f}")
+      string(STRIP "${h}" h)
+      list(APPEND violations "${rel}: ${what}: ${h}")
+    endforeach()
+  endforeach()
+  set(violations "${violations}" PARENT_SCOPE)
+endfunction()
+
+set(qt_vtk "^[ \t]*#[ \t]*include[ \t]*[<\"](Q[A-Za-z]|vtk|QVTK)")
+set(dds "^[ \t]*#[ \t]*include[ \t]*[<\"](dds/|apscr_link\\.h)")
+set(opencv "^[ \t]*#[ \t]*include[ \t]*[<\"]opencv2/")
+
+foreach(d core localization behaviors sim robot_link widgets/model)
+  check_dir(${d} "${qt_vtk}" "Qt or VTK below widgets/")
+endforeach()
+foreach(d core localization behaviors sim robot_link/include widgets app)
+  check_dir(${d} "${dds}" "DDS outside robot_link/src")
+endforeach()
+check_dir(robot_link/include "dds_entity_t|dds_return_t" "DDS type in a public robot_link header")
+foreach(d core behaviors)
+  check_dir(${d} "${opencv}" "OpenCV in core/ or behaviors/")
+endforeach()
+
+if(violations)
+  list(JOIN violations "\n  " text)
+  message(FATAL_ERROR "dependency rules broken (see shared/style.md):\n  ${text}")
+endif()
+message(STATUS "dependency rules hold in ${ROOT}")

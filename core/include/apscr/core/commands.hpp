@@ -1,0 +1,49 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace apscr::core {
+
+/// What an operator can ask the robot to do. The list grows with the procedure; every
+/// kind has a stable wire value (see robot_link/README.md).
+enum class CommandKind : std::uint8_t {
+  MovingForward = 0,  ///< drive on to the next cutting position (the source's "Moving Forward")
+  ConfirmPreheat = 1,
+  Pause = 2,
+  Resume = 3,
+  Abort = 4,
+  Reset = 5,
+};
+inline constexpr int kCommandKindCount = 6;
+
+/// Human-readable name, as the station shows it and `apscr send` takes it.
+[[nodiscard]] std::string_view commandKindName(CommandKind kind);
+/// Parses a name such as "moving-forward"; nullopt for an unknown name.
+[[nodiscard]] std::optional<CommandKind> parseCommandKind(std::string_view name);
+
+/// One operator command as the robot receives it.
+struct OperatorCommand {
+  std::string command_id;  ///< unique per command: sender + sequence number
+  std::string sender;      ///< the station's identity
+  std::uint32_t seq = 0;   ///< per sender, increasing
+  CommandKind kind = CommandKind::MovingForward;
+  std::int64_t sent_ns = 0;  ///< the sender's clock; informative only, never used for timeouts
+};
+
+enum class AckResult : std::uint8_t { Accepted = 0, Rejected = 1, Done = 2 };
+[[nodiscard]] std::string_view ackResultName(AckResult result);
+
+/// The robot's answer to one command.
+struct CommandAck {
+  std::string command_id;
+  std::string sender;
+  std::uint32_t seq = 0;
+  AckResult result = AckResult::Rejected;
+  std::string reason;  ///< why it was rejected, or what was done; empty only for a plain accept
+  std::int64_t robot_ns = 0;  ///< the robot's clock when it answered
+};
+
+}  // namespace apscr::core

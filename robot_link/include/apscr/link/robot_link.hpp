@@ -1,0 +1,43 @@
+#pragma once
+
+#include "apscr/core/commands.hpp"
+#include "apscr/core/pose2.hpp"
+#include "apscr/core/status.hpp"
+#include "apscr/link/link_config.hpp"
+#include "apscr/link/samples.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace apscr::link {
+
+/// The robot's end of the link. Owned and called by the onboard loop thread only; every call
+/// is non-blocking so the loop keeps its rate.
+class RobotLink {
+ public:
+  /// Joins the link; throws LinkError when DDS cannot start.
+  explicit RobotLink(const LinkConfig& config);
+  ~RobotLink();
+  RobotLink(const RobotLink&) = delete;
+  RobotLink& operator=(const RobotLink&) = delete;
+
+  [[nodiscard]] core::Status publishPose(const core::Pose2WithCovariance& pose,
+                                         std::int64_t robot_ns);
+  [[nodiscard]] core::Status publishHeartbeat(std::int64_t robot_ns);
+  [[nodiscard]] core::Status sendAck(const core::CommandAck& ack);
+
+  /// Commands received since the last call, in arrival order; malformed ones are dropped
+  /// and counted.
+  [[nodiscard]] std::vector<core::OperatorCommand> takeCommands();
+  /// Station heartbeats received since the last call.
+  [[nodiscard]] std::vector<HeartbeatSample> takeStationHeartbeats();
+
+  [[nodiscard]] LinkCounters counters() const;
+  [[nodiscard]] const std::string& identity() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace apscr::link

@@ -1,0 +1,35 @@
+#pragma once
+
+#include "apscr/core/pose2.hpp"
+#include "apscr/core/time.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace apscr::link {
+
+/// A pose as received, with the robot's stamp and the receiver's arrival time.
+struct PoseSample {
+  core::Pose2WithCovariance pose;
+  std::int64_t robot_ns = 0;    ///< robot clock when measured
+  core::SteadyTime received{};  ///< receiver's clock on arrival
+};
+
+/// A heartbeat as received.
+struct HeartbeatSample {
+  std::string sender;
+  std::uint32_t seq = 0;
+  std::int64_t sender_ns = 0;
+  core::SteadyTime received{};
+};
+
+/// Counters of what a link endpoint has seen, for health displays and tests.
+struct LinkCounters {
+  std::uint64_t poses = 0;
+  std::uint64_t heartbeats = 0;
+  std::uint64_t acks = 0;
+  std::uint64_t commands = 0;
+  std::uint64_t dropped_bad = 0;  ///< samples refused by the field checks, never acted on
+};
+
+}  // namespace apscr::link

@@ -1,0 +1,54 @@
+#pragma once
+
+#include "apscr/core/commands.hpp"
+#include "apscr/core/time.hpp"
+#include "apscr/link/link_config.hpp"
+#include "apscr/link/samples.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace apscr::link {
+
+/// A station's (or a tool's) end of the link. A link thread of its own receives samples into
+/// a mailbox, sends queued commands and the station's heartbeat; every public call returns at
+/// once and may be made from any thread (the GUI thread polls it from a timer).
+class StationLink {
+ public:
+  /// Joins the link; throws LinkError when DDS cannot start. `clock` stamps arrivals and
+  /// paces the heartbeat; it must outlive the link.
+  explicit StationLink(const LinkConfig& config, const core::Clock& clock = systemClock());
+  ~StationLink();
+  StationLink(const StationLink&) = delete;
+  StationLink& operator=(const StationLink&) = delete;
+
+  /// Queues a command for sending and returns it as it will be sent (its id and sequence
+  /// number). Never blocks.
+  core::OperatorCommand sendCommand(core::CommandKind kind);
+
+  [[nodiscard]] std::optional<PoseSample> latestPose() const;
+  /// Every pose received since the last call (the oldest dropped past a bound).
+  [[nodiscard]] std::vector<PoseSample> takePoses();
+  /// Acknowledgements received since the last call.
+  [[nodiscard]] std::vector<core::CommandAck> takeAcks();
+  /// The newest heartbeat of the robot; nullopt when none has arrived yet.
+  [[nodiscard]] std::optional<HeartbeatSample> lastRobotHeartbeat() const;
+  [[nodiscard]] LinkCounters counters() const;
+  [[nodiscard]] const std::string& identity() const;
+
+  /// A number that grows with every sample received.
+  [[nodiscard]] std::uint64_t updateCount() const;
+  /// Waits until updateCount() exceeds `seen` or the timeout passes; true when it did.
+  [[nodiscard]] bool waitForUpdate(std::uint64_t seen, std::chrono::milliseconds timeout) const;
+
+  static const core::Clock& systemClock();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace apscr::link

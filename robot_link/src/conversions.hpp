@@ -1,0 +1,24 @@
+#pragma once
+// Private to robot_link: wire <-> core conversions, with the field checks of received data.
+
+#include "apscr/core/commands.hpp"
+#include "apscr/core/pose2.hpp"
+#include "apscr_link.h"
+
+#include <optional>
+
+namespace apscr::link::detail {
+
+[[nodiscard]] apscr_msg_RobotPose toWire(const core::Pose2WithCovariance& pose,
+                                         std::int64_t robot_ns);
+/// nullopt when a field is not finite.
+[[nodiscard]] std::optional<core::Pose2WithCovariance> fromWire(const apscr_msg_RobotPose& msg);
+
+[[nodiscard]] apscr_msg_OperatorCommand toWire(const core::OperatorCommand& command);
+/// nullopt for an unterminated string, an empty id or an unknown kind.
+[[nodiscard]] std::optional<core::OperatorCommand> fromWire(const apscr_msg_OperatorCommand& msg);
+
+[[nodiscard]] apscr_msg_CommandAck toWire(const core::CommandAck& ack);
+[[nodiscard]] std::optional<core::CommandAck> fromWire(const apscr_msg_CommandAck& msg);
+
+}  // namespace apscr::link::detail

@@ -1,0 +1,198 @@
+#include "dds_participant.hpp"
+
+#include "apscr/core/resources.hpp"
+#include "apscr_link.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <mutex>
+
+namespace apscr::link {
+
+ResolvedDdsConfig resolveDdsConfig(const LinkConfig& config) {
+  if (!config.dds_config.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(config.dds_config, ec)) {
+      throw LinkError("--dds-config " + config.dds_config.string() + ": no such file");
+    }
+    return {"--dds-config", std::filesystem::absolute(config.dds_config).string()};
+  }
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') {
+    return {"CYCLONEDDS_URI", uri};
+  }
+  const std::filesystem::path p = core::findResource("dds/loopback.xml");
+  if (p.empty()) {
+    throw LinkError(
+        "the default DDS configuration resources/dds/loopback.xml was not found; "
+        "set APSCR_RESOURCE_DIR or pass --dds-config");
+  }
+  return {"default", std::filesystem::absolute(p).string()};
+}
+
+std::string defaultIdentity(const std::string& prefix) {
+  char host[64] = {};
+  if (gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
+  return prefix + "-" + host + "-" + std::to_string(getpid());
+}
+
+namespace detail {
+
+core::Status fromDds(dds_return_t rc, std::string_view what) {
+  if (rc >= 0) return {};
+  core::ErrorCode code = core::ErrorCode::Internal;
+  if (rc == DDS_RETCODE_TIMEOUT) code = core::ErrorCode::Timeout;
+  if (rc == DDS_RETCODE_BAD_PARAMETER) code = core::ErrorCode::InvalidArgument;
+  if (rc == DDS_RETCODE_OUT_OF_RESOURCES) code = core::ErrorCode::Unavailable;
+  return {code, std::string(what) + ": " + dds_strretcode(rc)};
+}
+
+dds_entity_t checkEntity(dds_entity_t entity, std::string_view what) {
+  if (entity < 0) throw LinkError(fromDds(entity, what).message());
+  return entity;
+}
+
+namespace {
+
+// Explicitly created domains, shared by every participant of this process on that domain id.
+struct DomainRegistry {
+  std::mutex mutex;
+  std::map<int, std::pair<dds_entity_t, int>> domains;  // id -> (domain entity, users)
+};
+DomainRegistry& registry() {
+  static DomainRegistry r;
+  return r;
+}
+
+struct QosDeleter {
+  void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
+};
+using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
+
+struct TopicSpec {
+  const char* name;
+  const dds_topic_descriptor_t* descriptor;
+};
+
+TopicSpec topicSpec(Topic topic) {
+  switch (topic) {
+    case Topic::Pose: return {"apscr_pose", &apscr_msg_RobotPose_desc};
+    case Topic::RobotHeartbeat: return {"apscr_robot_heartbeat", &apscr_msg_Heartbeat_desc};
+    case Topic::StationHeartbeat: return {"apscr_station_heartbeat", &apscr_msg_Heartbeat_desc};
+    case Topic::Command: return {"apscr_command", &apscr_msg_OperatorCommand_desc};
+    case Topic::CommandAck: return {"apscr_command_ack", &apscr_msg_CommandAck_desc};
+  }
+  return {"", nullptr};
+}
+
+// QoS of each topic; robot_link/README.md explains each choice.
+QosPtr topicQos(Topic topic) {
+  QosPtr q(dds_create_qos());
+  dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+  switch (topic) {
+    case Topic::Pose:
+      // Only the newest pose matters; a lost one is replaced 20 ms later.
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Topic::RobotHeartbeat:
+    case Topic::StationHeartbeat:
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Topic::Command:
+    case Topic::CommandAck:
+      // Every command and every answer must arrive; volatile so that a robot that starts
+      // late never executes a command sent before it was there.
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 32);
+      break;
+  }
+  return q;
+}
+
+}  // namespace
+
+Participant::Participant(const LinkConfig& config)
+    : domain_id_(config.domain_id),
+      identity_(config.identity.empty() ? defaultIdentity("apscr") : config.identity) {
+  if (config.domain_id < 0 || config.domain_id > 230) {
+    throw LinkError("DDS domain id " + std::to_string(config.domain_id) +
+                    " is out of range 0..230");
+  }
+  const ResolvedDdsConfig resolved = resolveDdsConfig(config);
+  if (resolved.source != "CYCLONEDDS_URI") {
+    // An explicit domain with our configuration; with CYCLONEDDS_URI the participant's
+    // implicit domain reads the environment as Cyclone always does.
+    DomainRegistry& reg = registry();
+    std::lock_guard lock(reg.mutex);
+    auto it = reg.domains.find(domain_id_);
+    if (it == reg.domains.end()) {
+      const std::string uri = "file://" + resolved.value;
+      const dds_entity_t domain =
+          dds_create_domain(static_cast<dds_domainid_t>(domain_id_), uri.c_str());
+      checkEntity(domain,
+                  "creating DDS domain " + std::to_string(domain_id_) + " from " + resolved.value);
+      it = reg.domains.emplace(domain_id_, std::make_pair(domain, 0)).first;
+    }
+    ++it->second.second;
+    owns_domain_ = true;
+  }
+  try {
+    participant_ = checkEntity(
+        dds_create_participant(static_cast<dds_domainid_t>(domain_id_), nullptr, nullptr),
+        "creating DDS participant");
+    QosPtr q(dds_create_qos());
+    dds_qset_partition1(q.get(), config.partition.c_str());
+    publisher_ =
+        checkEntity(dds_create_publisher(participant_, q.get(), nullptr), "creating publisher");
+    subscriber_ =
+        checkEntity(dds_create_subscriber(participant_, q.get(), nullptr), "creating subscriber");
+  } catch (...) {
+    release();
+    throw;
+  }
+}
+
+Participant::~Participant() { release(); }
+
+void Participant::release() {
+  if (participant_ > 0) {
+    dds_delete(participant_);
+    participant_ = 0;
+  }
+  if (owns_domain_) {
+    DomainRegistry& reg = registry();
+    std::lock_guard lock(reg.mutex);
+    auto it = reg.domains.find(domain_id_);
+    if (it != reg.domains.end() && --it->second.second == 0) {
+      dds_delete(it->second.first);
+      reg.domains.erase(it);
+    }
+    owns_domain_ = false;
+  }
+}
+
+dds_entity_t Participant::topicEntity(Topic topic) {
+  const TopicSpec spec = topicSpec(topic);
+  // Creating a topic that already exists in this participant returns the same topic.
+  return checkEntity(dds_create_topic(participant_, spec.descriptor, spec.name, nullptr, nullptr),
+                     std::string("creating topic ") + spec.name);
+}
+
+dds_entity_t Participant::makeWriter(Topic topic) {
+  const QosPtr q = topicQos(topic);
+  return checkEntity(dds_create_writer(publisher_, topicEntity(topic), q.get(), nullptr),
+                     std::string("creating writer for ") + topicSpec(topic).name);
+}
+
+dds_entity_t Participant::makeReader(Topic topic) {
+  const QosPtr q = topicQos(topic);
+  return checkEntity(dds_create_reader(subscriber_, topicEntity(topic), q.get(), nullptr),
+                     std::string("creating reader for ") + topicSpec(topic).name);
+}
+
+}  // namespace detail
+}  // namespace apscr::link

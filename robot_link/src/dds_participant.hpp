@@ -1,0 +1,68 @@
+#pragma once
+// Private to robot_link: the only place (with its .cpp files) that sees Cyclone DDS.
+
+#include "apscr/core/status.hpp"
+#include "apscr/link/link_config.hpp"
+
+#include <dds/dds.h>
+
+#include <string>
+#include <string_view>
+
+namespace apscr::link::detail {
+
+/// The one conversion from a DDS return code to a Status.
+[[nodiscard]] core::Status fromDds(dds_return_t rc, std::string_view what);
+/// Throws LinkError when `entity` is a DDS error code; returns it otherwise.
+dds_entity_t checkEntity(dds_entity_t entity, std::string_view what);
+
+/// The topics of the link; their names and QoS live in dds_participant.cpp and in
+/// robot_link/README.md.
+enum class Topic { Pose, RobotHeartbeat, StationHeartbeat, Command, CommandAck };
+
+/// Owns a domain participant with a publisher and a subscriber in the configured partition.
+/// Deleting it deletes every reader, writer and topic made from it.
+class Participant {
+ public:
+  explicit Participant(const LinkConfig& config);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  [[nodiscard]] dds_entity_t participant() const { return participant_; }
+  dds_entity_t makeWriter(Topic topic);
+  dds_entity_t makeReader(Topic topic);
+  [[nodiscard]] const std::string& identity() const { return identity_; }
+
+ private:
+  dds_entity_t topicEntity(Topic topic);
+  void release();
+
+  int domain_id_;
+  bool owns_domain_ = false;
+  dds_entity_t participant_ = 0;
+  dds_entity_t publisher_ = 0;
+  dds_entity_t subscriber_ = 0;
+  std::string identity_;
+};
+
+/// Copies a string into a bounded IDL string field, cutting it to fit.
+template <std::size_t N>
+void copyBounded(char (&dst)[N], std::string_view src) {
+  const std::size_t n = src.size() < N - 1 ? src.size() : N - 1;
+  src.copy(dst, n);
+  dst[n] = '\0';
+}
+/// Reads a bounded IDL string field; nullopt-like empty view when it is not terminated.
+template <std::size_t N>
+[[nodiscard]] bool boundedToString(const char (&src)[N], std::string& out) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (src[i] == '\0') {
+      out.assign(src, i);
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace apscr::link::detail

@@ -1,0 +1,85 @@
+#include "apscr/link/robot_link.hpp"
+
+#include "conversions.hpp"
+#include "dds_participant.hpp"
+#include "take.hpp"
+
+namespace apscr::link {
+
+struct RobotLink::Impl {
+  explicit Impl(const LinkConfig& config) : participant(config) {
+    pose_writer = participant.makeWriter(detail::Topic::Pose);
+    heartbeat_writer = participant.makeWriter(detail::Topic::RobotHeartbeat);
+    ack_writer = participant.makeWriter(detail::Topic::CommandAck);
+    command_reader = participant.makeReader(detail::Topic::Command);
+    station_heartbeat_reader = participant.makeReader(detail::Topic::StationHeartbeat);
+  }
+  detail::Participant participant;
+  dds_entity_t pose_writer = 0;
+  dds_entity_t heartbeat_writer = 0;
+  dds_entity_t ack_writer = 0;
+  dds_entity_t command_reader = 0;
+  dds_entity_t station_heartbeat_reader = 0;
+  std::uint32_t heartbeat_seq = 0;
+  LinkCounters counters;
+};
+
+RobotLink::RobotLink(const LinkConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+RobotLink::~RobotLink() = default;
+
+core::Status RobotLink::publishPose(const core::Pose2WithCovariance& pose, std::int64_t robot_ns) {
+  const apscr_msg_RobotPose msg = detail::toWire(pose, robot_ns);
+  return detail::fromDds(dds_write(impl_->pose_writer, &msg), "writing pose");
+}
+
+core::Status RobotLink::publishHeartbeat(std::int64_t robot_ns) {
+  apscr_msg_Heartbeat msg{};
+  detail::copyBounded(msg.sender, impl_->participant.identity());
+  msg.role = apscr_msg_ROLE_ROBOT;
+  msg.seq = ++impl_->heartbeat_seq;
+  msg.stamp_ns = robot_ns;
+  return detail::fromDds(dds_write(impl_->heartbeat_writer, &msg), "writing heartbeat");
+}
+
+core::Status RobotLink::sendAck(const core::CommandAck& ack) {
+  const apscr_msg_CommandAck msg = detail::toWire(ack);
+  return detail::fromDds(dds_write(impl_->ack_writer, &msg), "writing command acknowledgement");
+}
+
+std::vector<core::OperatorCommand> RobotLink::takeCommands() {
+  std::vector<core::OperatorCommand> out;
+  dds_return_t n = 0;
+  do {
+    n = detail::takeEach<apscr_msg_OperatorCommand>(impl_->command_reader, [&](const auto& msg) {
+      if (auto command = detail::fromWire(msg)) {
+        out.push_back(std::move(*command));
+        ++impl_->counters.commands;
+      } else {
+        ++impl_->counters.dropped_bad;
+      }
+    });
+  } while (n == 32);
+  return out;
+}
+
+std::vector<HeartbeatSample> RobotLink::takeStationHeartbeats() {
+  std::vector<HeartbeatSample> out;
+  (void)detail::takeEach<apscr_msg_Heartbeat>(
+      impl_->station_heartbeat_reader, [&](const auto& msg) {
+        HeartbeatSample hb;
+        if (!detail::boundedToString(msg.sender, hb.sender) || msg.role != apscr_msg_ROLE_STATION) {
+          ++impl_->counters.dropped_bad;
+          return;
+        }
+        hb.seq = msg.seq;
+        hb.sender_ns = msg.stamp_ns;
+        out.push_back(std::move(hb));
+        ++impl_->counters.heartbeats;
+      });
+  return out;
+}
+
+LinkCounters RobotLink::counters() const { return impl_->counters; }
+const std::string& RobotLink::identity() const { return impl_->participant.identity(); }
+
+}  // namespace apscr::link

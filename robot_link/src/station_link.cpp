@@ -1,0 +1,227 @@
+#include "apscr/link/station_link.hpp"
+
+#include "conversions.hpp"
+#include "dds_participant.hpp"
+#include "take.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+namespace apscr::link {
+namespace {
+constexpr auto kHeartbeatPeriod = std::chrono::milliseconds(100);
+constexpr std::size_t kMaxQueuedPoses = 512;
+constexpr std::size_t kMaxQueuedAcks = 256;
+}  // namespace
+
+struct StationLink::Impl {
+  Impl(const LinkConfig& config, const core::Clock& clk) : clock(clk), participant(config) {
+    pose_reader = participant.makeReader(detail::Topic::Pose);
+    ack_reader = participant.makeReader(detail::Topic::CommandAck);
+    heartbeat_reader = participant.makeReader(detail::Topic::RobotHeartbeat);
+    command_writer = participant.makeWriter(detail::Topic::Command);
+    heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
+    const dds_entity_t pp = participant.participant();
+    waitset = detail::checkEntity(dds_create_waitset(pp), "creating waitset");
+    wake = detail::checkEntity(dds_create_guardcondition(pp), "creating guard condition");
+    for (const dds_entity_t reader : {pose_reader, ack_reader, heartbeat_reader}) {
+      const dds_entity_t rc = detail::checkEntity(dds_create_readcondition(reader, DDS_ANY_STATE),
+                                                  "creating read condition");
+      detail::checkEntity(dds_waitset_attach(waitset, rc, reader), "attaching read condition");
+    }
+    detail::checkEntity(dds_waitset_attach(waitset, wake, 0), "attaching guard condition");
+    thread = std::thread([this] { run(); });
+  }
+
+  ~Impl() {
+    stop.store(true);
+    (void)dds_set_guardcondition(wake, true);
+    if (thread.joinable()) thread.join();
+  }
+
+  // The link thread: waits on the waitset, drains the readers into the mailbox, sends queued
+  // commands, and publishes the heartbeat on time.
+  void run() {
+    auto next_heartbeat = clock.now();
+    while (!stop.load()) {
+      const auto now = clock.now();
+      if (now >= next_heartbeat) {
+        publishHeartbeat(now);
+        next_heartbeat = now + kHeartbeatPeriod;
+      }
+      flushCommands();
+      const auto wait = std::clamp<std::chrono::nanoseconds>(
+          next_heartbeat - clock.now(), std::chrono::milliseconds(1), kHeartbeatPeriod);
+      std::array<dds_attach_t, 4> triggered{};
+      (void)dds_waitset_wait(waitset, triggered.data(), triggered.size(), wait.count());
+      (void)dds_take_guardcondition(wake, nullptr);
+      drain();
+    }
+  }
+
+  void publishHeartbeat(core::SteadyTime now) {
+    apscr_msg_Heartbeat msg{};
+    detail::copyBounded(msg.sender, participant.identity());
+    msg.role = apscr_msg_ROLE_STATION;
+    msg.seq = ++heartbeat_seq;
+    msg.stamp_ns = core::toNanoseconds(now);
+    (void)dds_write(heartbeat_writer, &msg);
+  }
+
+  void flushCommands() {
+    std::deque<core::OperatorCommand> to_send;
+    {
+      std::lock_guard lock(mutex);
+      to_send.swap(outbox);
+    }
+    for (const auto& command : to_send) {
+      const apscr_msg_OperatorCommand msg = detail::toWire(command);
+      (void)dds_write(command_writer, &msg);
+    }
+  }
+
+  void drain() {
+    std::uint64_t received = 0;
+    std::unique_lock lock(mutex);
+    (void)detail::takeEach<apscr_msg_RobotPose>(pose_reader, [&](const apscr_msg_RobotPose& msg) {
+      auto pose = detail::fromWire(msg);
+      if (!pose) {
+        ++counters.dropped_bad;
+        return;
+      }
+      PoseSample sample{*pose, msg.stamp_ns, clock.now()};
+      latest_pose = sample;
+      poses.push_back(sample);
+      if (poses.size() > kMaxQueuedPoses) poses.pop_front();
+      ++counters.poses;
+      ++received;
+    });
+    (void)detail::takeEach<apscr_msg_CommandAck>(ack_reader, [&](const apscr_msg_CommandAck& msg) {
+      auto ack = detail::fromWire(msg);
+      if (!ack) {
+        ++counters.dropped_bad;
+        return;
+      }
+      if (ack->sender != participant.identity()) return;  // another station's command
+      acks.push_back(std::move(*ack));
+      if (acks.size() > kMaxQueuedAcks) acks.pop_front();
+      ++counters.acks;
+      ++received;
+    });
+    (void)detail::takeEach<apscr_msg_Heartbeat>(
+        heartbeat_reader, [&](const apscr_msg_Heartbeat& msg) {
+          HeartbeatSample hb;
+          if (!detail::boundedToString(msg.sender, hb.sender) || msg.role != apscr_msg_ROLE_ROBOT) {
+            ++counters.dropped_bad;
+            return;
+          }
+          hb.seq = msg.seq;
+          hb.sender_ns = msg.stamp_ns;
+          hb.received = clock.now();
+          robot_heartbeat = hb;
+          ++counters.heartbeats;
+          ++received;
+        });
+    if (received > 0) {
+      update_count += received;
+      lock.unlock();
+      updated.notify_all();
+    }
+  }
+
+  const core::Clock& clock;
+  detail::Participant participant;
+  dds_entity_t pose_reader = 0;
+  dds_entity_t ack_reader = 0;
+  dds_entity_t heartbeat_reader = 0;
+  dds_entity_t command_writer = 0;
+  dds_entity_t heartbeat_writer = 0;
+  dds_entity_t waitset = 0;
+  dds_entity_t wake = 0;
+  std::uint32_t heartbeat_seq = 0;  // link thread only
+
+  mutable std::mutex mutex;  // guards everything below
+  mutable std::condition_variable updated;
+  std::uint32_t command_seq = 0;
+  std::deque<core::OperatorCommand> outbox;
+  std::optional<PoseSample> latest_pose;
+  std::deque<PoseSample> poses;
+  std::deque<core::CommandAck> acks;
+  std::optional<HeartbeatSample> robot_heartbeat;
+  LinkCounters counters;
+  std::uint64_t update_count = 0;
+
+  std::atomic<bool> stop{false};
+  std::thread thread;  // last: started after everything above exists
+};
+
+StationLink::StationLink(const LinkConfig& config, const core::Clock& clock)
+    : impl_(std::make_unique<Impl>(config, clock)) {}
+StationLink::~StationLink() = default;
+
+const core::Clock& StationLink::systemClock() {
+  static const core::SystemClock clock;
+  return clock;
+}
+
+core::OperatorCommand StationLink::sendCommand(core::CommandKind kind) {
+  core::OperatorCommand command;
+  {
+    std::lock_guard lock(impl_->mutex);
+    command.seq = ++impl_->command_seq;
+    command.sender = impl_->participant.identity();
+    command.command_id = command.sender + "#" + std::to_string(command.seq);
+    command.kind = kind;
+    command.sent_ns = core::toNanoseconds(impl_->clock.now());
+    impl_->outbox.push_back(command);
+  }
+  (void)dds_set_guardcondition(impl_->wake, true);
+  return command;
+}
+
+std::optional<PoseSample> StationLink::latestPose() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->latest_pose;
+}
+
+std::vector<PoseSample> StationLink::takePoses() {
+  std::lock_guard lock(impl_->mutex);
+  std::vector<PoseSample> out(impl_->poses.begin(), impl_->poses.end());
+  impl_->poses.clear();
+  return out;
+}
+
+std::vector<core::CommandAck> StationLink::takeAcks() {
+  std::lock_guard lock(impl_->mutex);
+  std::vector<core::CommandAck> out(impl_->acks.begin(), impl_->acks.end());
+  impl_->acks.clear();
+  return out;
+}
+
+std::optional<HeartbeatSample> StationLink::lastRobotHeartbeat() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->robot_heartbeat;
+}
+
+LinkCounters StationLink::counters() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->counters;
+}
+
+const std::string& StationLink::identity() const { return impl_->participant.identity(); }
+
+std::uint64_t StationLink::updateCount() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->update_count;
+}
+
+bool StationLink::waitForUpdate(std::uint64_t seen, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(impl_->mutex);
+  return impl_->updated.wait_for(lock, timeout, [&] { return impl_->update_count > seen; });
+}
+
+}  // namespace apscr::link

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Sets up, builds and runs the APSCR demo: the simulated robot (apscr-onboard --sim) and the
+# operator station window, on the loopback DDS link. Closing the window ends both.
+# Usage: scripts/demo.sh [station options...]   e.g. scripts/demo.sh --quit-after 20
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/bootstrap.sh
+cmake --preset default
+cmake --build --preset default -j "$(nproc)"
+bin=build/default/bin
+
+"$bin/apscr-onboard" --sim &
+onboard=$!
+trap 'kill "$onboard" 2>/dev/null || true; wait "$onboard" 2>/dev/null || true' EXIT
+if [ -n "${DISPLAY:-}" ]; then
+  "$bin/apscr-station" "$@"
+else
+  echo "demo: no DISPLAY; running the station under Xvfb (pass --screenshot FILE --quit-after N to see it)"
+  xvfb-run -a -s "-screen 0 1280x800x24" "$bin/apscr-station" "$@"
+fi

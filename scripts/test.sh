@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Sets up, builds and runs every test of APSCR on Debian 12:
+#   1. installs the Debian packages (scripts/bootstrap.sh; asks for sudo when not root),
+#   2. builds the full project with warnings as errors and runs all tests (GUI tests under
+#      Xvfb when there is no display),
+#   3. builds the onboard libraries with address and undefined-behaviour sanitizers and runs
+#      their unit and integration tests.
+# Usage: scripts/test.sh [--quick]   (--quick: skip the sanitizer build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+start=$(date +%s)
+scripts/bootstrap.sh
+
+jobs=$(nproc)
+echo "== build (preset ci: onboard + station, -Werror)"
+cmake --preset ci
+cmake --build --preset ci -j "$jobs"
+echo "== tests (preset ci)"
+ctest --preset ci -j "$jobs" --timeout 180
+
+if [ "${1:-}" != "--quick" ]; then
+  echo "== build (preset asan: onboard libraries, address + undefined sanitizers)"
+  cmake --preset asan
+  cmake --build --preset asan -j "$jobs"
+  echo "== tests (preset asan: unit and integration)"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build/asan -L 'unit|integration' -j "$jobs" --output-on-failure --timeout 180
+fi
+echo "== all tests passed in $(( $(date +%s) - start )) s"

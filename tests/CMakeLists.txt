@@ -1,0 +1,68 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(apscr_test_support STATIC common/test_support.cpp)
+apscr_target(apscr_test_support)
+target_include_directories(apscr_test_support PUBLIC common)
+target_link_libraries(apscr_test_support PUBLIC apscr::robot_link GTest::gtest)
+
+# apscr_test(<name> LABEL <label> SOURCES ... LIBS ...): a GoogleTest program, each case its
+# own ctest test, with the label given.
+function(apscr_test name)
+  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  apscr_target(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} apscr_test_support GTest::gtest GTest::gtest_main)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 60)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
+                       DISCOVERY_TIMEOUT 30)
+endfunction()
+
+apscr_test(core_test LABEL unit SOURCES core/core_test.cpp LIBS apscr::core)
+apscr_test(behaviors_test LABEL unit SOURCES behaviors/fence_traverse_test.cpp LIBS apscr::behaviors)
+apscr_test(sim_test LABEL unit SOURCES sim/fence_plant_test.cpp LIBS apscr::sim)
+apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.cpp LIBS apscr::localization)
+apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp LIBS apscr::widgets_model)
+apscr_test(link_test LABEL integration SOURCES link/link_test.cpp LIBS apscr::robot_link)
+apscr_test(onboard_process_test LABEL integration SOURCES integration/onboard_process_test.cpp
+           LIBS apscr::robot_link)
+target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+add_dependencies(onboard_process_test apscr-onboard)
+
+# The dependency direction, checked on the tree, and the checker checked on a broken tree.
+add_test(NAME dependency_rules
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_dependency_rules.cmake)
+add_test(NAME dependency_rules_reject_forbidden_includes
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/rules/fixture_bad
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_dependency_rules.cmake)
+set_tests_properties(dependency_rules dependency_rules_reject_forbidden_includes PROPERTIES LABELS unit)
+set_tests_properties(dependency_rules_reject_forbidden_includes PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_behavior.hpp: Qt or VTK below widgets/.*bad_core.cpp: DDS outside robot_link/src.*bad_core.cpp: OpenCV in core/ or behaviors/")
+
+if(APSCR_BUILD_STATION)
+  # GUI tests need an X display: run them under xvfb-run when there is none.
+  find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
+  find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
+  add_executable(station_gui_test gui/station_gui_test.cpp)
+  apscr_target(station_gui_test)
+  target_link_libraries(station_gui_test PRIVATE apscr_station_app apscr_test_support Qt5::Test
+                        GTest::gtest ${VTK_LIBRARIES})
+  vtk_module_autoinit(TARGETS station_gui_test MODULES ${VTK_LIBRARIES})
+  target_compile_definitions(station_gui_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+  add_dependencies(station_gui_test apscr-onboard)
+  foreach(case StationGui.ShowsTheLinkDownWithoutARobotAndStaysResponsive
+               StationWithRobot.MapFollowsTheRobotAndMovingForwardIsAcknowledged)
+    add_test(NAME ${case} COMMAND ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
+             $<TARGET_FILE:station_gui_test> --gtest_filter=${case})
+    set_tests_properties(${case} PROPERTIES LABELS gui TIMEOUT 120)
+  endforeach()
+endif()
+
+# House formatting (.clang-format) of every C++ file in the repository.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+  set_tests_properties(clang_format PROPERTIES LABELS unit)
+endif()

@@ -1,0 +1,73 @@
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <functional>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace apscr::test {
+
+ChildProcess::ChildProcess(const std::string& program, const std::vector<std::string>& args) {
+  std::vector<std::string> all{program};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  if (posix_spawn(&pid_, program.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+    throw std::runtime_error("cannot start " + program);
+  }
+}
+
+ChildProcess::~ChildProcess() { (void)stop(); }
+
+bool ChildProcess::running() {
+  if (pid_ <= 0) return false;
+  int status = 0;
+  const pid_t r = waitpid(pid_, &status, WNOHANG);
+  if (r == pid_) {
+    status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    pid_ = -1;
+    return false;
+  }
+  return true;
+}
+
+int ChildProcess::stop(std::chrono::milliseconds timeout) {
+  if (!running()) return status_;
+  kill(pid_, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (!running()) return status_;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  kill(pid_, SIGKILL);
+  waitpid(pid_, nullptr, 0);
+  pid_ = -1;
+  status_ = -1;
+  return -1;
+}
+
+link::LinkConfig isolatedLinkConfig(const std::string& identity) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string name = info != nullptr
+                               ? std::string(info->test_suite_name()) + "." + info->name()
+                               : std::string("none");
+  link::LinkConfig config;
+  config.domain_id = 10 + static_cast<int>(std::hash<std::string>{}(name) % 200);
+  config.partition = "test-" + std::to_string(getpid());
+  config.identity = identity;
+  return config;
+}
+
+std::vector<std::string> linkArgs(const link::LinkConfig& config) {
+  return {"--domain", std::to_string(config.domain_id), "--partition", config.partition};
+}
+
+}  // namespace apscr::test

@@ -1,0 +1,84 @@
+#include "apscr/core/commands.hpp"
+#include "apscr/core/pose2.hpp"
+#include "apscr/core/status.hpp"
+#include "apscr/core/time.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+namespace apscr::core {
+namespace {
+
+TEST(Pose2, WrapAngleStaysInHalfOpenInterval) {
+  constexpr double pi = std::numbers::pi;
+  EXPECT_DOUBLE_EQ(wrapAngleRad(pi), pi);
+  EXPECT_DOUBLE_EQ(wrapAngleRad(-pi), pi);  // -180 deg is printed as +180
+  EXPECT_NEAR(wrapAngleRad(3.0 * pi / 2.0), -pi / 2.0, 1e-12);
+  EXPECT_NEAR(wrapAngleRad(-5.0 * pi / 2.0), -pi / 2.0, 1e-12);
+  EXPECT_NEAR(wrapAngleRad(0.25), 0.25, 1e-15);
+}
+
+TEST(Pose2, ComposeAppliesRotationThenTranslation) {
+  const Pose2 a{1.0, 2.0, std::numbers::pi / 2.0};
+  const Pose2 b{3.0, 0.0, std::numbers::pi / 2.0};
+  const Pose2 c = a.compose(b);
+  EXPECT_NEAR(c.x_m, 1.0, 1e-12);
+  EXPECT_NEAR(c.y_m, 5.0, 1e-12);
+  EXPECT_NEAR(c.yaw_rad, std::numbers::pi, 1e-12);
+  const Eigen::Vector2d p = a.transformPoint({0.0, 1.0});
+  EXPECT_NEAR(p.x(), 0.0, 1e-12);
+  EXPECT_NEAR(p.y(), 2.0, 1e-12);
+}
+
+TEST(Pose2, NonFiniteIsDetected) {
+  EXPECT_TRUE((Pose2{1, 2, 3}).isFinite());
+  EXPECT_FALSE((Pose2{1, std::numeric_limits<double>::quiet_NaN(), 3}).isFinite());
+  EXPECT_FALSE((Pose2{std::numeric_limits<double>::infinity(), 0, 0}).isFinite());
+}
+
+TEST(Status, CarriesCodeAndMessage) {
+  const Status ok;
+  EXPECT_TRUE(ok.ok());
+  const Status bad(ErrorCode::Refused, "nope");
+  EXPECT_FALSE(bad.ok());
+  EXPECT_EQ(bad.code(), ErrorCode::Refused);
+  EXPECT_EQ(bad.message(), "nope");
+}
+
+TEST(Expected, HoldsValueOrError) {
+  Expected<int> v = 42;
+  ASSERT_TRUE(v.ok());
+  EXPECT_EQ(*v, 42);
+  EXPECT_TRUE(v.status().ok());
+  Expected<int> e = Status(ErrorCode::NotFound, "missing");
+  EXPECT_FALSE(e.ok());
+  EXPECT_EQ(e.status().code(), ErrorCode::NotFound);
+  EXPECT_EQ(e.status().message(), "missing");
+}
+
+TEST(ManualClock, MovesOnlyWhenAdvanced) {
+  ManualClock clock;
+  const SteadyTime t0 = clock.now();
+  EXPECT_EQ(clock.now(), t0);
+  clock.advance(std::chrono::milliseconds(20));
+  EXPECT_EQ(clock.now() - t0, std::chrono::milliseconds(20));
+  clock.set(fromNanoseconds(5'000'000'000));
+  EXPECT_EQ(toNanoseconds(clock.now()), 5'000'000'000);
+  EXPECT_DOUBLE_EQ(toSeconds(std::chrono::milliseconds(1500)), 1.5);
+}
+
+TEST(Commands, EveryKindHasANameThatParsesBack) {
+  for (int i = 0; i < kCommandKindCount; ++i) {
+    const auto kind = static_cast<CommandKind>(i);
+    const auto name = commandKindName(kind);
+    EXPECT_NE(name, "unknown");
+    ASSERT_TRUE(parseCommandKind(name).has_value()) << name;
+    EXPECT_EQ(*parseCommandKind(name), kind);
+  }
+  EXPECT_FALSE(parseCommandKind("fly").has_value());
+  EXPECT_EQ(commandKindName(static_cast<CommandKind>(200)), "unknown");
+}
+
+}  // namespace
+}  // namespace apscr::core

@@ -1,0 +1,23 @@
+# widgets/model: Qt-free view models, built (and tested) in every preset.
+apscr_library(widgets_model SOURCES
+  model/src/command_tracker.cpp
+  model/src/link_health.cpp
+  model/src/plant_scene.cpp)
+target_include_directories(apscr_widgets_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/model/include)
+target_link_libraries(apscr_widgets_model PUBLIC apscr::core)
+
+if(NOT APSCR_BUILD_STATION)
+  return()
+endif()
+
+# The only folders that find Qt and VTK are this one and app/station.
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets)
+find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCore CommonCore
+             InteractionStyle)
+
+apscr_library(widgets SOURCES
+  include/apscr/widgets/map_view.hpp
+  src/map_view.cpp)
+set_target_properties(apscr_widgets PROPERTIES AUTOMOC ON)
+target_link_libraries(apscr_widgets PUBLIC apscr::widgets_model Qt5::Widgets PRIVATE ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS apscr_widgets MODULES ${VTK_LIBRARIES})

@@ -1,0 +1,40 @@
+#pragma once
+
+#include "apscr/core/plant_layout.hpp"
+#include "apscr/core/pose2.hpp"
+
+#include <QWidget>
+
+#include <memory>
+
+namespace apscr::widgets {
+
+/// The plant map: conveyor, guide fence and strip seen from above, with the robot. A thin
+/// VTK shell over widgets/model/plant_scene; VTK stays inside the .cpp.
+class MapView : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit MapView(const core::PlantLayout& layout, QWidget* parent = nullptr);
+  ~MapView() override;
+
+  /// Moves the robot; `live` false draws it greyed (stale data). Does not render: call
+  /// render() once per coalesced update.
+  void setRobotPose(const core::Pose2& pose, bool live);
+  /// Renders the scene if anything changed since the last render.
+  void render();
+
+  /// The pose the robot is drawn at (for tests through the widget, not the link).
+  [[nodiscard]] core::Pose2 drawnRobotPose() const;
+  /// How many frames were rendered (for tests: updates are coalesced).
+  [[nodiscard]] int renderCount() const;
+
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace apscr::widgets
