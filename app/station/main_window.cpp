@@ -48,7 +48,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
 
   map_ = new widgets::MapView(layout_, central);
   map_->setMinimumSize(640, 240);
-  root->addWidget(map_, 2);
+  root->addWidget(map_, 4);
 
   auto* side = new QHBoxLayout();
   auto* robot_box = new QGroupBox("Robot", central);
@@ -56,6 +56,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   pose_label_ = new QLabel("Pose: no data yet", robot_box);
   pose_label_->setFont(big);
   robot_layout->addWidget(pose_label_);
+  robot_layout->addStretch(1);
   side->addWidget(robot_box, 1);
 
   auto* cmd_box = new QGroupBox("Operator", central);
@@ -69,6 +70,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   command_label_ = new QLabel(cmd_box);
   command_label_->setWordWrap(true);
   cmd_layout->addWidget(command_label_);
+  cmd_layout->addStretch(1);
   side->addWidget(cmd_box, 1);
   root->addLayout(side, 1);
   setCentralWidget(central);
