@@ -5,9 +5,14 @@ apscr_target(apscr-onboard)
 target_include_directories(apscr-onboard PRIVATE onboard)
 target_link_libraries(apscr-onboard PRIVATE apscr::behaviors apscr::sim apscr::robot_link CLI11::CLI11)
 
-add_executable(apscr cli/main.cpp)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+add_executable(apscr cli/main.cpp cli/localize_command.cpp)
 apscr_target(apscr)
-target_link_libraries(apscr PRIVATE apscr::core CLI11::CLI11)
+target_include_directories(apscr PRIVATE cli)
+target_include_directories(apscr SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(apscr PRIVATE apscr::localization CLI11::CLI11 nlohmann_json::nlohmann_json
+                      ${OpenCV_LIBS})
 
 if(APSCR_BUILD_STATION)
   add_subdirectory(station)

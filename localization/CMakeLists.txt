@@ -1,5 +1,10 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d imgproc)
+find_package(yaml-cpp REQUIRED)
 
-apscr_library(localization SOURCES src/camera_model.cpp)
-target_link_libraries(apscr_localization PUBLIC apscr::core PRIVATE ${OpenCV_LIBS})
+apscr_library(localization SOURCES
+  src/camera_model.cpp
+  src/ir_detector.cpp
+  src/landmark_map.cpp
+  src/pose_solver.cpp)
+target_link_libraries(apscr_localization PUBLIC apscr::core PRIVATE ${OpenCV_LIBS} yaml-cpp)
 target_include_directories(apscr_localization SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

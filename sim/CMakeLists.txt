@@ -1,2 +1,5 @@
-apscr_library(sim SOURCES src/fence_plant.cpp)
-target_link_libraries(apscr_sim PUBLIC apscr::behaviors apscr::localization)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+
+apscr_library(sim SOURCES src/fence_plant.cpp src/ir_camera_renderer.cpp)
+target_link_libraries(apscr_sim PUBLIC apscr::behaviors apscr::localization ${OpenCV_LIBS})
+target_include_directories(apscr_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

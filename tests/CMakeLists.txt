@@ -66,3 +66,6 @@ if(CLANG_FORMAT)
   add_test(NAME clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
   set_tests_properties(clang_format PROPERTIES LABELS unit)
 endif()
+
+apscr_test(ir_localization_test LABEL unit SOURCES localization/ir_localization_test.cpp
+           LIBS apscr::localization apscr::sim)

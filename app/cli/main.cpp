@@ -1,5 +1,6 @@
 // apscr: the command line for localization, calibration, recording and inspection.
 #include "apscr/core/version.hpp"
+#include "commands.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -9,8 +10,9 @@ int main(int argc, char** argv) {
   CLI::App cli{
       "apscr: command-line tools of the APSCR gas-cutting robot.\n\n"
       "Examples:\n"
-      "  apscr --version\n"
-      "  apscr --help\n",
+      "  apscr localize --camera camera.yml --map map.yaml --camera-z 1.2 frame.png\n"
+      "  apscr localize --help\n"
+      "  apscr --version\n",
       "apscr"};
   cli.add_flag_callback(
       "--version",
@@ -20,9 +22,14 @@ int main(int argc, char** argv) {
       },
       "print the version and exit");
   cli.require_subcommand(0, 1);
-  CLI11_PARSE(cli, argc, argv);
-  if (cli.get_subcommands().empty()) {
-    std::cout << cli.help();
+  int exit_code = apscr::cli::kExitOk;
+  apscr::cli::addLocalizeCommand(cli, exit_code);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = cli.exit(e);
+    return code == 0 ? 0 : apscr::cli::kExitBadInput;  // usage errors exit 2
   }
-  return 0;
+  if (cli.get_subcommands().empty()) std::cout << cli.help();
+  return exit_code;
 }

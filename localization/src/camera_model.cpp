@@ -1,7 +1,8 @@
 #include "apscr/localization/camera_model.hpp"
 
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/persistence.hpp>
+#include <opencv2/core.hpp>
+
+#include <Eigen/LU>
 
 #include <cmath>
 #include <vector>
@@ -21,16 +22,30 @@ std::optional<Eigen::Vector2d> CameraModel::project(const Eigen::Vector3d& p_cam
 }
 
 Eigen::Vector2d CameraModel::undistortToNormalized(const Eigen::Vector2d& pixel) const {
-  const cv::Matx33d k(fx, 0, cx, 0, fy, cy, 0, 0, 1);
-  const cv::Matx<double, 1, 5> d(distortion[0], distortion[1], distortion[2], distortion[3],
-                                 distortion[4]);
-  std::vector<cv::Point2d> in{{pixel.x(), pixel.y()}};
-  std::vector<cv::Point2d> out;
-  // Iterate to convergence rather than OpenCV's default 5 iterations: strong distortion
-  // near the border needs more.
-  cv::undistortPoints(in, out, k, d, cv::noArray(), cv::noArray(),
-                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
-  return {out[0].x, out[0].y};
+  // Newton's method on the distortion function, started at the distorted point: converges
+  // in a few steps even near the border of a wide-angle lens.
+  const Eigen::Vector2d target{(pixel.x() - cx) / fx, (pixel.y() - cy) / fy};
+  const auto [k1, k2, p1, p2, k3] = distortion;
+  Eigen::Vector2d n = target;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    const double x = n.x();
+    const double y = n.y();
+    const double r2 = x * x + y * y;
+    const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const double dradial = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);
+    const Eigen::Vector2d f{x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x) - target.x(),
+                            y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y - target.y()};
+    if (f.squaredNorm() < 1e-30) break;
+    Eigen::Matrix2d j;
+    j(0, 0) = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x;
+    j(0, 1) = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y;
+    j(1, 0) = j(0, 1);
+    j(1, 1) = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x;
+    const double det = j.determinant();
+    if (std::abs(det) < 1e-12) break;  // outside the lens model's invertible region
+    n -= j.inverse() * f;
+  }
+  return n;
 }
 
 std::string CameraModel::validate() const {

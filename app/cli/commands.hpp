@@ -1,0 +1,14 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace apscr::cli {
+
+/// Exit status of a subcommand: 0 success, 2 bad input (the reason went to stderr).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+
+/// Registers `apscr localize`; `exit_code` receives its status when it runs.
+void addLocalizeCommand(CLI::App& app, int& exit_code);
+
+}  // namespace apscr::cli

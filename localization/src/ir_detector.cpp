@@ -1,0 +1,408 @@
+#include "apscr/localization/ir_detector.hpp"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace apscr::localization {
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+// The brightest pixel of every other row (a mark is at least two rows tall): a vectorised
+// pass over half the frame.
+int framePeak(const GrayImageView& image) {
+  std::uint8_t peak = 0;
+  for (int y = 0; y < image.height; y += 2) {
+    const std::uint8_t* row = image.row(y);
+    int x = 0;
+#if defined(__SSE2__)
+    __m128i acc = _mm_setzero_si128();
+    for (; x + 16 <= image.width; x += 16) {
+      acc = _mm_max_epu8(acc, _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x)));
+    }
+    alignas(16) std::uint8_t lanes[16];
+    _mm_store_si128(reinterpret_cast<__m128i*>(lanes), acc);
+    for (const std::uint8_t v : lanes) peak = std::max(peak, v);
+#endif
+    for (; x < image.width; ++x) peak = std::max(peak, row[x]);
+  }
+  return peak;
+}
+
+// Index of the first pixel at or after `x` that is >= threshold, or `width`.
+int nextBright(const std::uint8_t* row, int x, int width, std::uint8_t threshold) {
+#if defined(__SSE2__)
+  // 16 pixels at a time: max(v, t) == v exactly where v >= t.
+  const __m128i t = _mm_set1_epi8(static_cast<char>(threshold));
+  for (; x + 16 <= width; x += 16) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
+    const int mask = _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(v, t), v));
+    if (mask != 0) return x + __builtin_ctz(static_cast<unsigned>(mask));
+  }
+#endif
+  for (; x < width; ++x) {
+    if (row[x] >= threshold) return x;
+  }
+  return width;
+}
+
+struct Triple {
+  int b, c, a;
+  double leg;
+};
+
+}  // namespace
+
+IrLandmarkDetector::IrLandmarkDetector(const CameraModel& camera, IrDetectorOptions options)
+    : camera_(camera), options_(options) {}
+
+int IrLandmarkDetector::find(int i) {
+  while (runs_[static_cast<std::size_t>(i)].parent != i) {
+    auto& r = runs_[static_cast<std::size_t>(i)];
+    r.parent = runs_[static_cast<std::size_t>(r.parent)].parent;  // path halving
+    i = r.parent;
+  }
+  return i;
+}
+
+// Step 1. The threshold: fixed, or adapted to the frame from its background and its peak.
+void IrLandmarkDetector::chooseThreshold(const GrayImageView& image, IrDetectorResult& out) const {
+  if (options_.threshold_mode == IrDetectorOptions::Threshold::Fixed) {
+    out.threshold = std::clamp(options_.fixed_threshold, 1, 255);
+    out.background = 0;
+    return;
+  }
+  std::array<int, 256> histogram{};
+  int samples = 0;
+  const int step = std::max(1, options_.auto_sample_step);
+  for (int y = step / 2; y < image.height; y += step) {
+    const std::uint8_t* row = image.row(y);
+    for (int x = step / 2; x < image.width; x += step) {
+      ++histogram[row[x]];
+      ++samples;
+    }
+  }
+  int background = 0;
+  for (int acc = 0; background < 255; ++background) {
+    acc += histogram[static_cast<std::size_t>(background)];
+    if (2 * acc >= samples) break;
+  }
+  const int peak = framePeak(image);
+  out.background = background;
+  if (peak - background < options_.min_contrast) {
+    out.threshold = 256;  // nothing is bright enough to be a mark
+    return;
+  }
+  out.threshold = std::clamp(
+      background + static_cast<int>(std::lround(options_.auto_fraction * (peak - background))), 1,
+      255);
+}
+
+// Step 2. Bright runs, row by row; the dark majority of the frame is skipped 16 pixels at a time.
+void IrLandmarkDetector::extractRuns(const GrayImageView& image, int threshold) {
+  runs_.clear();
+  row_start_.assign(static_cast<std::size_t>(image.height) + 1, 0);
+  if (threshold > 255) return;
+  const auto t = static_cast<std::uint8_t>(threshold);
+  for (int y = 0; y < image.height; ++y) {
+    row_start_[static_cast<std::size_t>(y)] = static_cast<int>(runs_.size());
+    const std::uint8_t* row = image.row(y);
+    int x = nextBright(row, 0, image.width, t);
+    while (x < image.width) {
+      int end = x + 1;
+      while (end < image.width && row[end] >= t) ++end;
+      runs_.push_back({y, x, end, static_cast<int>(runs_.size())});
+      x = nextBright(row, end, image.width, t);
+    }
+  }
+  row_start_[static_cast<std::size_t>(image.height)] = static_cast<int>(runs_.size());
+}
+
+// Step 3. Runs that touch (8-connectivity) across adjacent rows join one region; each
+// region's pixel count, intensity-weighted centroid, second moments and box are summed.
+void IrLandmarkDetector::labelRuns(const GrayImageView& image, int background) {
+  for (int y = 1; y < image.height; ++y) {
+    int p = row_start_[static_cast<std::size_t>(y - 1)];
+    const int p_end = row_start_[static_cast<std::size_t>(y)];
+    const int c_end = row_start_[static_cast<std::size_t>(y + 1)];
+    for (int c = p_end; c < c_end; ++c) {
+      const Run& cur = runs_[static_cast<std::size_t>(c)];
+      while (p < p_end && runs_[static_cast<std::size_t>(p)].x1 < cur.x0) ++p;
+      for (int q = p; q < p_end && runs_[static_cast<std::size_t>(q)].x0 <= cur.x1; ++q) {
+        const int ra = find(c);
+        const int rb = find(q);
+        if (ra != rb) runs_[static_cast<std::size_t>(std::max(ra, rb))].parent = std::min(ra, rb);
+      }
+    }
+  }
+  regions_.clear();
+  region_of_root_.assign(runs_.size(), -1);
+  for (int i = 0; i < static_cast<int>(runs_.size()); ++i) {
+    const int root = find(i);
+    int& region_index = region_of_root_[static_cast<std::size_t>(root)];
+    const Run& run = runs_[static_cast<std::size_t>(i)];
+    if (region_index < 0) {
+      region_index = static_cast<int>(regions_.size());
+      Region fresh;
+      fresh.min_x = run.x0;
+      fresh.max_x = run.x1 - 1;
+      fresh.min_y = fresh.max_y = run.y;
+      regions_.push_back(fresh);
+    }
+    Region& r = regions_[static_cast<std::size_t>(region_index)];
+    const std::uint8_t* row = image.row(run.y);
+    const double y = run.y;
+    for (int x = run.x0; x < run.x1; ++x) {
+      const double w = std::max(1, row[x] - background);
+      r.weight += w;
+      r.wx += w * x;
+      r.wy += w * y;
+    }
+    // Unweighted sums of the run in closed form.
+    const double n = run.x1 - run.x0;
+    const double sx = 0.5 * n * (run.x0 + run.x1 - 1);
+    const double a = run.x0;
+    const double b = run.x1 - 1;
+    const double sxx = (b * (b + 1) * (2 * b + 1) - (a - 1) * a * (2 * a - 1)) / 6.0;
+    r.n += n;
+    r.sx += sx;
+    r.sy += n * y;
+    r.sxx += sxx;
+    r.syy += n * y * y;
+    r.sxy += sx * y;
+    r.min_x = std::min(r.min_x, run.x0);
+    r.max_x = std::max(r.max_x, run.x1 - 1);
+    r.max_y = std::max(r.max_y, run.y);
+  }
+}
+
+// Step 4. Mark candidates: regions of a plausible pixel count whose pixels are clustered like
+// a disc (elongation of the second moments, fill of the box); undistorted centroids.
+void IrLandmarkDetector::keepCandidates(const GrayImageView& image, IrDetectorResult& out) {
+  out.regions = static_cast<int>(regions_.size());
+  const int m = options_.border_margin_px;
+  for (const Region& r : regions_) {
+    if (r.n < options_.min_mark_pixels || r.n > options_.max_mark_pixels) continue;
+    const double box = static_cast<double>(r.max_x - r.min_x + 1) * (r.max_y - r.min_y + 1);
+    if (r.n / box < options_.min_fill) continue;
+    const double mx = r.sx / r.n;
+    const double my = r.sy / r.n;
+    const double cxx = r.sxx / r.n - mx * mx + 1.0 / 12.0;  // + pixel's own extent
+    const double cyy = r.syy / r.n - my * my + 1.0 / 12.0;
+    const double cxy = r.sxy / r.n - mx * my;
+    const double tr = 0.5 * (cxx + cyy);
+    const double d = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
+    const double elongation = std::sqrt((tr + d) / std::max(1e-9, tr - d));
+    if (elongation > options_.max_elongation) continue;
+    MarkBlob blob;
+    blob.centroid_px = {r.wx / r.weight, r.wy / r.weight};
+    blob.normalized = camera_.undistortToNormalized(blob.centroid_px);
+    blob.pixels = static_cast<int>(r.n);
+    blob.elongation = elongation;
+    blob.min_x = r.min_x;
+    blob.min_y = r.min_y;
+    blob.max_x = r.max_x;
+    blob.max_y = r.max_y;
+    blob.touches_border =
+        r.min_x < m || r.min_y < m || r.max_x >= image.width - m || r.max_y >= image.height - m;
+    out.candidates.push_back(blob);
+  }
+}
+
+// Steps 5-8. Right-angle, equal-leg triples (the source's Eq. 29) on undistorted positions,
+// B/C/A by handedness, a lattice check of every other candidate on the plate, and the ID bits.
+void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorResult& out) {
+  const auto t_start = SteadyClock::now();
+  const auto& cand = out.candidates;
+  const int n = static_cast<int>(cand.size());
+  // Undistorted, pinhole-equivalent pixel positions: here the plate is affine.
+  std::vector<Eigen::Vector2d> p(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const auto& nn = cand[static_cast<std::size_t>(i)].normalized;
+    p[static_cast<std::size_t>(i)] = {camera_.fx * nn.x() + camera_.cx,
+                                      camera_.fy * nn.y() + camera_.cy};
+  }
+  std::vector<Triple> triples;
+  std::vector<int> near;
+  const double min2 = options_.min_leg_px * options_.min_leg_px;
+  const double max2 = options_.max_leg_px * options_.max_leg_px;
+  for (int b = 0; b < n; ++b) {
+    near.clear();
+    for (int k = 0; k < n; ++k) {
+      const double d2 =
+          (p[static_cast<std::size_t>(k)] - p[static_cast<std::size_t>(b)]).squaredNorm();
+      if (k != b && d2 >= min2 && d2 <= max2) near.push_back(k);
+    }
+    const Eigen::Vector2d pb = p[static_cast<std::size_t>(b)];
+    for (const int c : near) {
+      const Eigen::Vector2d vc = p[static_cast<std::size_t>(c)] - pb;
+      const double lc = vc.norm();
+      for (const int a : near) {
+        if (a == c) continue;
+        const Eigen::Vector2d va = p[static_cast<std::size_t>(a)] - pb;
+        // Step 6. Handedness: seen from below, A lies counter-clockwise of C about B in the
+        // camera's (x right, y down) image as in the world's (x, y).
+        if (vc.x() * va.y() - vc.y() * va.x() <= 0.0) continue;
+        const double la = va.norm();
+        if (std::abs(lc - la) > options_.max_leg_mismatch * std::max(lc, la)) continue;
+        if (std::abs(vc.dot(va)) > options_.max_abs_cos * lc * la) continue;
+        triples.push_back({b, c, a, 0.5 * (lc + la)});
+      }
+    }
+  }
+  // The largest triple on a plate is its position marks; ID marks only form smaller ones.
+  std::sort(triples.begin(), triples.end(),
+            [](const Triple& x, const Triple& y) { return x.leg > y.leg; });
+  const auto t_triples = SteadyClock::now();
+  out.times.triples = t_triples - t_start;
+
+  struct Plate {
+    Eigen::Vector2d origin;
+    Eigen::Matrix2d to_lattice;
+  };
+  std::vector<Plate> plates;
+  std::vector<char> used(static_cast<std::size_t>(n), 0);
+  const auto onPlate = [](const Plate& plate, const Eigen::Vector2d& q) {
+    const Eigen::Vector2d st = plate.to_lattice * (q - plate.origin);
+    return st.x() > -0.5 && st.y() > -0.5 && st.x() < 4.5 && st.y() < 4.5;
+  };
+  for (const Triple& t : triples) {
+    if (used[static_cast<std::size_t>(t.b)] || used[static_cast<std::size_t>(t.c)] ||
+        used[static_cast<std::size_t>(t.a)]) {
+      continue;
+    }
+    const Eigen::Vector2d pb = p[static_cast<std::size_t>(t.b)];
+    if (std::any_of(plates.begin(), plates.end(),
+                    [&](const Plate& pl) { return onPlate(pl, pb); })) {
+      continue;
+    }
+    // The three position marks are discs of one size.
+    const auto [smallest, largest] = std::minmax({cand[static_cast<std::size_t>(t.b)].pixels,
+                                                  cand[static_cast<std::size_t>(t.c)].pixels,
+                                                  cand[static_cast<std::size_t>(t.a)].pixels});
+    if (largest > options_.max_position_size_ratio * smallest) continue;
+    // A leg is 4 pitches, a position disc 0.45 pitch across: lamps and glints are far too big.
+    const double diameter_px = 2.0 * std::sqrt(smallest / std::numbers::pi);
+    if (t.leg < options_.min_leg_to_diameter * diameter_px ||
+        t.leg > options_.max_leg_to_diameter * diameter_px) {
+      continue;
+    }
+    Eigen::Matrix2d basis;
+    basis.col(0) = (p[static_cast<std::size_t>(t.c)] - pb) / 4.0;
+    basis.col(1) = (p[static_cast<std::size_t>(t.a)] - pb) / 4.0;
+    const Plate plate{pb, basis.inverse()};
+
+    // Step 7. Every other candidate on the plate must sit on an ID lattice point.
+    std::array<int, 9> id_mark;
+    id_mark.fill(-1);
+    bool consistent = true;
+    for (int q = 0; q < n && consistent; ++q) {
+      if (q == t.b || q == t.c || q == t.a) continue;
+      const Eigen::Vector2d st = plate.to_lattice * (p[static_cast<std::size_t>(q)] - pb);
+      if (!(st.x() > -0.5 && st.y() > -0.5 && st.x() < 4.5 && st.y() < 4.5)) continue;
+      const int i = static_cast<int>(std::lround(st.x()));
+      const int j = static_cast<int>(std::lround(st.y()));
+      if ((st - Eigen::Vector2d(i, j)).norm() > options_.lattice_tolerance || i < 1 || i > 3 ||
+          j < 1 || j > 3) {
+        consistent = false;
+        break;
+      }
+      int& slot = id_mark[static_cast<std::size_t>(3 * (j - 1) + (i - 1))];
+      if (slot >= 0) consistent = false;
+      slot = q;
+    }
+    int max_id_pixels = 0;
+    for (const int q : id_mark) {
+      if (q >= 0) max_id_pixels = std::max(max_id_pixels, cand[static_cast<std::size_t>(q)].pixels);
+    }
+    const int min_position_pixels = std::min({cand[static_cast<std::size_t>(t.b)].pixels,
+                                              cand[static_cast<std::size_t>(t.c)].pixels,
+                                              cand[static_cast<std::size_t>(t.a)].pixels});
+    if (consistent && max_id_pixels > 0 &&
+        min_position_pixels < options_.min_position_to_id_area * max_id_pixels) {
+      consistent = false;
+    }
+    if (!consistent) {
+      ++out.inconsistent;
+      continue;
+    }
+    // From here on the plate is real: smaller triples on it are its own ID marks.
+    plates.push_back(plate);
+    // A landmark the border cuts could hide ID marks: every lattice point must be in view.
+    const double radius_px =
+        std::sqrt(min_position_pixels / std::numbers::pi) + options_.border_margin_px;
+    bool complete = true;
+    for (int j = 0; j <= 4 && complete; ++j) {
+      for (int i = 0; i <= 4 && complete; ++i) {
+        const Eigen::Vector2d ideal = pb + basis * Eigen::Vector2d(i, j);
+        const auto px = camera_.project(
+            {(ideal.x() - camera_.cx) / camera_.fx, (ideal.y() - camera_.cy) / camera_.fy, 1.0});
+        complete = px && px->x() >= radius_px && px->y() >= radius_px &&
+                   px->x() <= image.width - 1 - radius_px &&
+                   px->y() <= image.height - 1 - radius_px;
+      }
+    }
+    for (const int q : {t.b, t.c, t.a})
+      complete = complete && !cand[static_cast<std::size_t>(q)].touches_border;
+    for (const int q : id_mark)
+      complete = complete && (q < 0 || !cand[static_cast<std::size_t>(q)].touches_border);
+    if (!complete) {
+      ++out.cut_by_border;
+      continue;
+    }
+    // Step 8. The ID and the marks, with their sub-pixel centroids.
+    IrDetection det;
+    det.leg_normalized = t.leg / std::sqrt(camera_.fx * camera_.fy);
+    const std::array<std::pair<int, Eigen::Vector2i>, 3> position{
+        {{t.b, {0, 0}}, {t.c, {4, 0}}, {t.a, {0, 4}}}};
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto& blob = cand[static_cast<std::size_t>(position[k].first)];
+      det.position_px[k] = blob.centroid_px;
+      det.marks.push_back(
+          {position[k].second.x(), position[k].second.y(), blob.centroid_px, blob.normalized});
+      used[static_cast<std::size_t>(position[k].first)] = 1;
+    }
+    for (int bit = 0; bit < 9; ++bit) {
+      const int q = id_mark[static_cast<std::size_t>(bit)];
+      if (q < 0) continue;
+      det.id |= 1 << bit;
+      const auto& blob = cand[static_cast<std::size_t>(q)];
+      det.marks.push_back({bit % 3 + 1, bit / 3 + 1, blob.centroid_px, blob.normalized});
+      used[static_cast<std::size_t>(q)] = 1;
+    }
+    out.landmarks.push_back(std::move(det));
+  }
+  out.times.decode = SteadyClock::now() - t_triples;
+}
+
+void IrLandmarkDetector::detect(const GrayImageView& image, IrDetectorResult& out) {
+  out.landmarks.clear();
+  out.candidates.clear();
+  out.regions = 0;
+  out.cut_by_border = 0;
+  out.inconsistent = 0;
+  out.times = {};
+  const auto t0 = SteadyClock::now();
+  chooseThreshold(image, out);
+  const auto t1 = SteadyClock::now();
+  extractRuns(image, out.threshold);
+  const auto t2 = SteadyClock::now();
+  labelRuns(image, out.background);
+  const auto t3 = SteadyClock::now();
+  keepCandidates(image, out);
+  const auto t4 = SteadyClock::now();
+  out.times.threshold = t1 - t0;
+  out.times.runs = t2 - t1;
+  out.times.labeling = t3 - t2;
+  out.times.candidates = t4 - t3;
+  findLandmarks(image, out);
+}
+
+}  // namespace apscr::localization

@@ -1,0 +1,210 @@
+#include "apscr/localization/pose_solver.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include <cmath>
+#include <cstdio>
+
+namespace apscr::localization {
+namespace {
+
+Eigen::Matrix3d tiltRotation(const Attitude& a) {
+  return (Eigen::AngleAxisd(a.pitch_rad, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(a.roll_rad, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// Predicted normalised ray of world point `world` for robot pose (x, y, yaw).
+std::optional<Eigen::Vector2d> predict(const Eigen::Vector3d& world, const Eigen::Vector3d& params,
+                                       const Eigen::Matrix3d& tilt_t, double camera_z_m) {
+  const double c = std::cos(params.z());
+  const double s = std::sin(params.z());
+  const Eigen::Vector3d d = world - Eigen::Vector3d(params.x(), params.y(), 0.0);
+  const Eigen::Vector3d q{c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z()};  // Rz(yaw)^T d
+  const Eigen::Vector3d p = tilt_t * q - Eigen::Vector3d(0.0, 0.0, camera_z_m);
+  if (p.z() <= 1e-6) return std::nullopt;
+  return Eigen::Vector2d{p.x() / p.z(), p.y() / p.z()};
+}
+
+// Residuals in pixels (normalised error times the focal length).
+bool residuals(const std::vector<Correspondence>& points, const Eigen::Vector3d& params,
+               const Eigen::Matrix3d& tilt_t, double camera_z_m, double f, Eigen::VectorXd& r) {
+  r.resize(static_cast<Eigen::Index>(2 * points.size()));
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto pred = predict(points[k].world, params, tilt_t, camera_z_m);
+    if (!pred) return false;
+    r.segment<2>(static_cast<Eigen::Index>(2 * k)) = f * (*pred - points[k].normalized);
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<LeastSquaresPose> solvePoseLeastSquares(const std::vector<Correspondence>& points,
+                                                      const CameraModel& camera,
+                                                      const Attitude& attitude,
+                                                      const core::Pose2& initial,
+                                                      const PoseSolverOptions& options) {
+  if (points.size() < 2) return std::nullopt;
+  const Eigen::Matrix3d tilt_t = tiltRotation(attitude).transpose();
+  const double f = std::sqrt(camera.fx * camera.fy);
+  Eigen::Vector3d params{initial.x_m, initial.y_m, initial.yaw_rad};
+  Eigen::VectorXd r;
+  Eigen::VectorXd r_plus;
+  Eigen::VectorXd r_minus;
+  Eigen::MatrixXd jac(static_cast<Eigen::Index>(2 * points.size()), 3);
+  const std::array<double, 3> step{1e-6, 1e-6, 1e-7};
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    if (!residuals(points, params, tilt_t, options.camera_z_m, f, r)) return std::nullopt;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d plus = params;
+      Eigen::Vector3d minus = params;
+      plus[k] += step[static_cast<std::size_t>(k)];
+      minus[k] -= step[static_cast<std::size_t>(k)];
+      if (!residuals(points, plus, tilt_t, options.camera_z_m, f, r_plus) ||
+          !residuals(points, minus, tilt_t, options.camera_z_m, f, r_minus)) {
+        return std::nullopt;
+      }
+      jac.col(k) = (r_plus - r_minus) / (2.0 * step[static_cast<std::size_t>(k)]);
+    }
+    const Eigen::Matrix3d jtj = jac.transpose() * jac;
+    const Eigen::Vector3d delta = jtj.ldlt().solve(-jac.transpose() * r);
+    if (!delta.allFinite()) return std::nullopt;
+    params += delta;
+    if (delta.head<2>().norm() < 1e-9 && std::abs(delta.z()) < 1e-10) break;
+  }
+  if (!residuals(points, params, tilt_t, options.camera_z_m, f, r)) return std::nullopt;
+  const Eigen::Matrix3d jtj = jac.transpose() * jac;
+  if (std::abs(jtj.determinant()) < 1e-30) return std::nullopt;
+  const auto m = static_cast<double>(r.size());
+  const double rms = std::sqrt(r.squaredNorm() / m);
+  const double dof = std::max(1.0, m - 3.0);
+  const double sigma = std::max(options.pixel_sigma, std::sqrt(r.squaredNorm() / dof));
+  LeastSquaresPose out;
+  out.pose = {params.x(), params.y(), core::wrapAngleRad(params.z())};
+  out.covariance = sigma * sigma * jtj.inverse();
+  out.covariance = 0.5 * (out.covariance + out.covariance.transpose()).eval();
+  out.rms_px = rms;
+  return out;
+}
+
+core::Pose2 centroidAzimuthPose(const std::array<Correspondence, 3>& marks,
+                                const Attitude& attitude, double camera_z_m) {
+  const Eigen::Matrix3d tilt = tiltRotation(attitude);
+  // Rays in the level (yaw-only) frame of the camera.
+  std::array<Eigen::Vector3d, 3> level;
+  for (std::size_t k = 0; k < 3; ++k) {
+    level[k] = tilt * Eigen::Vector3d(marks[k].normalized.x(), marks[k].normalized.y(), 1.0);
+  }
+  const Eigen::Vector3d g_world = (marks[0].world + marks[1].world + marks[2].world) / 3.0;
+  // Each mark's horizontal offset from the camera, at the mark's height above the camera.
+  Eigen::Vector2d g_cam = Eigen::Vector2d::Zero();
+  std::array<Eigen::Vector2d, 3> offsets;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double depth = marks[k].world.z() - camera_z_m;
+    offsets[k] = level[k].head<2>() / level[k].z() * depth;
+    g_cam += offsets[k] / 3.0;
+  }
+  const Eigen::Vector2d dir_world =
+      (marks[2].world - marks[0].world + marks[1].world - marks[0].world).head<2>();
+  const Eigen::Vector2d dir_cam = offsets[2] - offsets[0] + offsets[1] - offsets[0];
+  const double yaw =
+      std::atan2(dir_world.y(), dir_world.x()) - std::atan2(dir_cam.y(), dir_cam.x());
+  const double c = std::cos(yaw);
+  const double s = std::sin(yaw);
+  // The camera centre sits above O shifted by the tilt; O = G - Rz(yaw) g_cam - (tilt shift).
+  const Eigen::Vector3d centre_shift = tilt * Eigen::Vector3d(0.0, 0.0, camera_z_m);
+  const Eigen::Vector2d o =
+      g_world.head<2>() -
+      Eigen::Vector2d(c * g_cam.x() - s * g_cam.y(), s * g_cam.x() + c * g_cam.y()) -
+      Eigen::Vector2d(c * centre_shift.x() - s * centre_shift.y(),
+                      s * centre_shift.x() + c * centre_shift.y());
+  return {o.x(), o.y(), core::wrapAngleRad(yaw)};
+}
+
+LocalizationResult localizeIr(const IrDetectorResult& detections, const LandmarkMap& map,
+                              const CameraModel& camera, const Attitude& attitude,
+                              const PoseSolverOptions& options) {
+  LocalizationResult result;
+  for (const auto& det : detections.landmarks) {
+    LandmarkReport rep;
+    rep.family = LandmarkFamily::Ir3x3;
+    rep.id = det.id;
+    rep.marks_px.assign(det.position_px.begin(), det.position_px.end());
+    rep.in_map = map.find(LandmarkFamily::Ir3x3, det.id) != nullptr;
+    if (!rep.in_map) rep.note = "not in the map";
+    result.landmarks.push_back(std::move(rep));
+  }
+  const double tilt = std::hypot(attitude.roll_rad, attitude.pitch_rad);
+  if (tilt > options.max_tilt_rad) {
+    char buf[128];
+    std::snprintf(buf, sizeof(buf), "tilt %.2f deg exceeds the limit of %.2f deg",
+                  tilt * 180.0 / M_PI, options.max_tilt_rad * 180.0 / M_PI);
+    result.error = buf;
+    for (auto& rep : result.landmarks) {
+      if (rep.in_map) rep.note = "frame refused: tilt";
+    }
+    return result;
+  }
+  std::vector<Correspondence> points;
+  std::optional<core::Pose2> initial;
+  for (std::size_t k = 0; k < detections.landmarks.size(); ++k) {
+    const IrDetection& det = detections.landmarks[k];
+    LandmarkReport& rep = result.landmarks[k];
+    const MapLandmark* l = map.find(LandmarkFamily::Ir3x3, det.id);
+    if (l == nullptr) continue;
+    // The plate's size in the image must match the map: a triple of ID marks (or another
+    // plate's) is half as large or less.
+    const double depth = l->centre_w.z() - options.camera_z_m;
+    if (depth <= 0.0) {
+      rep.note = "landmark is not above the camera";
+      continue;
+    }
+    const double expected_leg = 4.0 * l->size_m / depth;
+    if (std::abs(det.leg_normalized / expected_leg - 1.0) > options.max_scale_mismatch) {
+      char buf[128];
+      std::snprintf(buf, sizeof(buf), "size in the image %.0f%% of what the map predicts",
+                    100.0 * det.leg_normalized / expected_leg);
+      rep.note = buf;
+      continue;
+    }
+    std::array<Correspondence, 3> position;
+    for (const auto& mark : det.marks) {
+      const Correspondence corr{l->ir3x3Point(mark.i, mark.j), mark.normalized};
+      points.push_back(corr);
+      if (mark.j == 0 && mark.i == 0) position[0] = corr;
+      if (mark.j == 0 && mark.i == 4) position[1] = corr;
+      if (mark.j == 4 && mark.i == 0) position[2] = corr;
+    }
+    if (!initial) initial = centroidAzimuthPose(position, attitude, options.camera_z_m);
+    rep.used = true;
+  }
+  if (!initial) {
+    result.error =
+        detections.landmarks.empty() ? "no landmark in view" : "no mapped landmark in view";
+    return result;
+  }
+  result.centroid_azimuth = *initial;
+  const auto solved = solvePoseLeastSquares(points, camera, attitude, *initial, options);
+  if (!solved) {
+    result.error = "the pose solver did not converge";
+    return result;
+  }
+  if (solved->rms_px > options.max_rms_px) {
+    char buf[128];
+    std::snprintf(buf, sizeof(buf), "reprojection RMS %.2f px exceeds %.2f px", solved->rms_px,
+                  options.max_rms_px);
+    result.error = buf;
+    return result;
+  }
+  result.ok = true;
+  result.pose.pose = solved->pose;
+  result.pose.covariance = solved->covariance;
+  result.rms_px = solved->rms_px;
+  result.marks_used = static_cast<int>(points.size());
+  return result;
+}
+
+}  // namespace apscr::localization

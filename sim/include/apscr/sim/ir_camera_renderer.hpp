@@ -1,0 +1,62 @@
+#pragma once
+
+#include "apscr/core/pose2.hpp"
+#include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/landmark_map.hpp"
+#include "apscr/localization/pose_solver.hpp"
+
+#include <opencv2/core/mat.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace apscr::sim {
+
+/// What the upward infrared camera's image looks like, beyond the geometry.
+struct IrRenderOptions {
+  double mark_level = 235.0;      ///< grey level of a retro-reflective disc at the image centre
+  double background = 18.0;       ///< ambient infrared on the dark plate and ceiling
+  double vignetting = 0.30;       ///< mark brightness falls by this fraction at the image corner
+  double ambient_gradient = 8.0;  ///< background rises by this much across the image (uneven light)
+  double blur_sigma_px = 0.7;     ///< optical blur (0: none)
+  double noise_sigma = 2.5;       ///< sensor noise, grey levels
+  int supersample = 4;            ///< anti-aliasing: samples per pixel side
+  int lamps = 0;                  ///< bright distractors: round lamps, larger than any mark
+  int glints = 0;                 ///< bright distractors: elongated glints off steel
+  bool distractors_off_plates = true;  ///< never place a distractor over a landmark's plate
+  std::uint64_t seed = 1;              ///< noise and distractor placement
+};
+
+/// The standard frame of the accuracy targets: these options, unchanged.
+[[nodiscard]] inline IrRenderOptions standardIrRenderOptions() { return {}; }
+
+/// Renders what the robot's upward IR camera sees of the ir3x3 landmarks of a map, through the
+/// same camera model (distortion included) the detector uses. Keeps a per-pixel ray table of
+/// the camera; one instance per thread.
+class IrCameraRenderer {
+ public:
+  IrCameraRenderer(const localization::CameraModel& camera, localization::LandmarkMap map);
+
+  /// An 8-bit frame for the robot at `pose` with `attitude`, camera `camera_z_m` above O.
+  [[nodiscard]] cv::Mat render(const core::Pose2& pose, const localization::Attitude& attitude,
+                               double camera_z_m, const IrRenderOptions& options) const;
+
+  /// Where the camera sees a world point, or nothing when it is behind or outside the image.
+  [[nodiscard]] std::optional<Eigen::Vector2d> projectWorld(const Eigen::Vector3d& world,
+                                                            const core::Pose2& pose,
+                                                            const localization::Attitude& attitude,
+                                                            double camera_z_m) const;
+
+  /// Replaces the map (the camera's ray table is kept).
+  void setMap(localization::LandmarkMap map) { map_ = std::move(map); }
+
+  [[nodiscard]] const localization::CameraModel& camera() const { return camera_; }
+  [[nodiscard]] const localization::LandmarkMap& map() const { return map_; }
+
+ private:
+  localization::CameraModel camera_;
+  localization::LandmarkMap map_;
+  std::vector<Eigen::Vector2f> rays_;  // normalised ray of each pixel corner grid (w+1)x(h+1)
+};
+
+}  // namespace apscr::sim

@@ -1,0 +1,208 @@
+#include "apscr/sim/ir_camera_renderer.hpp"
+
+#include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace apscr::sim {
+namespace {
+
+Eigen::Matrix3d robotRotation(const core::Pose2& pose, const localization::Attitude& a) {
+  return (Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(a.pitch_rad, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(a.roll_rad, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+}  // namespace
+
+IrCameraRenderer::IrCameraRenderer(const localization::CameraModel& camera,
+                                   localization::LandmarkMap map)
+    : camera_(camera), map_(std::move(map)) {
+  // Rays of the pixel-corner grid: corner (u, v) is at pixel position (u - 0.5, v - 0.5).
+  const int w = camera_.width_px + 1;
+  const int h = camera_.height_px + 1;
+  rays_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      rays_[static_cast<std::size_t>(v) * static_cast<std::size_t>(w) +
+            static_cast<std::size_t>(u)] =
+          camera_.undistortToNormalized({u - 0.5, v - 0.5}).cast<float>();
+    }
+  }
+}
+
+std::optional<Eigen::Vector2d> IrCameraRenderer::projectWorld(
+    const Eigen::Vector3d& world, const core::Pose2& pose, const localization::Attitude& attitude,
+    double camera_z_m) const {
+  const Eigen::Matrix3d r = robotRotation(pose, attitude);
+  const Eigen::Vector3d centre =
+      Eigen::Vector3d(pose.x_m, pose.y_m, 0.0) + r * Eigen::Vector3d(0, 0, camera_z_m);
+  return camera_.project(r.transpose() * (world - centre));
+}
+
+cv::Mat IrCameraRenderer::render(const core::Pose2& pose, const localization::Attitude& attitude,
+                                 double camera_z_m, const IrRenderOptions& options) const {
+  const int width = camera_.width_px;
+  const int height = camera_.height_px;
+  cv::Mat coverage(height, width, CV_32F, cv::Scalar(0.0f));
+  const Eigen::Matrix3d r = robotRotation(pose, attitude);
+  const Eigen::Vector3d centre =
+      Eigen::Vector3d(pose.x_m, pose.y_m, 0.0) + r * Eigen::Vector3d(0, 0, camera_z_m);
+  const int ss = std::max(1, options.supersample);
+  const int grid_w = width + 1;
+  std::vector<cv::Rect> plates_px;  // where distractors may not go
+
+  for (const auto& l : map_.landmarks()) {
+    if (l.family != localization::LandmarkFamily::Ir3x3) continue;
+    if (l.centre_w.z() <= centre.z()) continue;
+    // The plate's box in the image, from its corners (and a margin for the discs).
+    int x0 = width, y0 = height, x1 = -1, y1 = -1;
+    bool any = false;
+    for (const double i : {-0.6, 4.6}) {
+      for (const double j : {-0.6, 4.6}) {
+        const Eigen::Vector3d corner =
+            l.centre_w + Eigen::AngleAxisd(l.yaw_rad, Eigen::Vector3d::UnitZ()) *
+                             Eigen::Vector3d((i - 2.0) * l.size_m, (j - 2.0) * l.size_m, 0.0);
+        const auto px = camera_.project(r.transpose() * (corner - centre));
+        if (!px) continue;
+        any = true;
+        x0 = std::min(x0, static_cast<int>(std::floor(px->x())) - 2);
+        y0 = std::min(y0, static_cast<int>(std::floor(px->y())) - 2);
+        x1 = std::max(x1, static_cast<int>(std::ceil(px->x())) + 2);
+        y1 = std::max(y1, static_cast<int>(std::ceil(px->y())) + 2);
+      }
+    }
+    if (!any) continue;
+    x0 = std::max(x0, 0);
+    y0 = std::max(y0, 0);
+    x1 = std::min(x1, width - 1);
+    y1 = std::min(y1, height - 1);
+    if (x0 > x1 || y0 > y1) continue;
+    plates_px.emplace_back(cv::Point(x0 - 8, y0 - 8), cv::Point(x1 + 9, y1 + 9));
+
+    // Which lattice points hold a disc, and its radius in lattice units.
+    std::array<double, 25> radius{};
+    radius[0] = radius[4] = radius[20] = 0.225;  // B (0,0), C (4,0), A (0,4)
+    for (int bit = 0; bit < 9; ++bit) {
+      if ((l.id >> bit) & 1)
+        radius[static_cast<std::size_t>((bit / 3 + 1) * 5 + bit % 3 + 1)] = 0.15;
+    }
+    const double c = std::cos(l.yaw_rad);
+    const double s = std::sin(l.yaw_rad);
+    // Lattice coordinates where the ray of normalised position n meets the plate.
+    const auto lattice = [&](const Eigen::Vector2f& n, double& li, double& lj) {
+      const Eigen::Vector3d d = r * Eigen::Vector3d(n.x(), n.y(), 1.0);
+      if (d.z() <= 1e-9) return false;
+      const double t = (l.centre_w.z() - centre.z()) / d.z();
+      const Eigen::Vector3d p = centre + t * d - l.centre_w;
+      li = (c * p.x() + s * p.y()) / l.size_m + 2.0;
+      lj = (-s * p.x() + c * p.y()) / l.size_m + 2.0;
+      return true;
+    };
+    for (int v = y0; v <= y1; ++v) {
+      float* out = coverage.ptr<float>(v);
+      for (int u = x0; u <= x1; ++u) {
+        // Bilinear interpolation of the plate position between the pixel's four corner rays.
+        std::array<double, 4> ci{}, cj{};
+        const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(grid_w) +
+                                 static_cast<std::size_t>(u);
+        if (!lattice(rays_[base], ci[0], cj[0]) || !lattice(rays_[base + 1], ci[1], cj[1]) ||
+            !lattice(rays_[base + static_cast<std::size_t>(grid_w)], ci[2], cj[2]) ||
+            !lattice(rays_[base + static_cast<std::size_t>(grid_w) + 1], ci[3], cj[3])) {
+          continue;
+        }
+        const double mid_i = 0.25 * (ci[0] + ci[1] + ci[2] + ci[3]);
+        const double mid_j = 0.25 * (cj[0] + cj[1] + cj[2] + cj[3]);
+        const int ni = static_cast<int>(std::lround(mid_i));
+        const int nj = static_cast<int>(std::lround(mid_j));
+        if (ni < 0 || ni > 4 || nj < 0 || nj > 4) continue;
+        const double rad = radius[static_cast<std::size_t>(nj * 5 + ni)];
+        if (rad <= 0.0) continue;
+        const double dist = std::hypot(mid_i - ni, mid_j - nj);
+        const double pixel_size =
+            std::hypot(ci[1] - ci[0], cj[1] - cj[0]) + std::hypot(ci[2] - ci[0], cj[2] - cj[0]);
+        if (dist > rad + pixel_size) continue;  // far from the disc's edge: dark
+        int hits = 0;
+        for (int sy = 0; sy < ss; ++sy) {
+          const double fy = (sy + 0.5) / ss;
+          for (int sx = 0; sx < ss; ++sx) {
+            const double fx = (sx + 0.5) / ss;
+            const double si =
+                (1 - fy) * ((1 - fx) * ci[0] + fx * ci[1]) + fy * ((1 - fx) * ci[2] + fx * ci[3]);
+            const double sj =
+                (1 - fy) * ((1 - fx) * cj[0] + fx * cj[1]) + fy * ((1 - fx) * cj[2] + fx * cj[3]);
+            if ((si - ni) * (si - ni) + (sj - nj) * (sj - nj) <= rad * rad) ++hits;
+          }
+        }
+        out[u] = std::max(out[u], static_cast<float>(hits) / static_cast<float>(ss * ss));
+      }
+    }
+  }
+
+  // Distractors: lamps (round, larger than any mark) and glints (long thin streaks), placed
+  // off the landmarks' plates unless asked otherwise (a lamp in front of a plate hides it).
+  cv::RNG rng(options.seed);
+  const auto clear = [&](const cv::Rect& box) {
+    if (!options.distractors_off_plates) return true;
+    return std::none_of(plates_px.begin(), plates_px.end(),
+                        [&](const cv::Rect& p) { return (p & box).area() > 0; });
+  };
+  constexpr int kPlacementTries = 50;
+  for (int k = 0; k < options.lamps; ++k) {
+    for (int attempt = 0; attempt < kPlacementTries; ++attempt) {
+      const cv::Point centre_px(rng.uniform(0, width), rng.uniform(0, height));
+      const int radius_px = rng.uniform(std::max(8, width / 40), std::max(9, width / 15));
+      const cv::Rect box(centre_px.x - radius_px - 3, centre_px.y - radius_px - 3,
+                         2 * radius_px + 7, 2 * radius_px + 7);
+      if (!clear(box)) continue;
+      cv::circle(coverage, centre_px, radius_px, cv::Scalar(1.2), cv::FILLED, cv::LINE_AA);
+      break;
+    }
+  }
+  for (int k = 0; k < options.glints; ++k) {
+    for (int attempt = 0; attempt < kPlacementTries; ++attempt) {
+      const cv::Point a(rng.uniform(0, width), rng.uniform(0, height));
+      const double angle = rng.uniform(0.0, CV_PI);
+      const double length = rng.uniform(width / 20.0, width / 6.0);
+      const cv::Point b(a.x + static_cast<int>(length * std::cos(angle)),
+                        a.y + static_cast<int>(length * std::sin(angle)));
+      const cv::Rect box = cv::Rect(a, b) + cv::Size(1, 1);
+      if (!clear(cv::Rect(box.x - 4, box.y - 4, box.width + 8, box.height + 8))) continue;
+      cv::line(coverage, a, b, cv::Scalar(1.0), 2, cv::LINE_AA);
+      break;
+    }
+  }
+
+  // Light: vignetting of the reflected projector light, uneven ambient infrared, then the
+  // optics' blur and the sensor's noise.
+  cv::Mat image(height, width, CV_32F);
+  const double half_diag2 =
+      0.25 * (static_cast<double>(width) * width + static_cast<double>(height) * height);
+  for (int v = 0; v < height; ++v) {
+    const float* cov = coverage.ptr<float>(v);
+    float* out = image.ptr<float>(v);
+    for (int u = 0; u < width; ++u) {
+      const double du = u - camera_.cx;
+      const double dv = v - camera_.cy;
+      const double fall =
+          1.0 - options.vignetting * std::min(1.0, (du * du + dv * dv) / half_diag2);
+      const double ambient = options.background + options.ambient_gradient * u / width;
+      out[u] = static_cast<float>(ambient + cov[u] * (options.mark_level * fall - ambient));
+    }
+  }
+  if (options.blur_sigma_px > 0.0)
+    cv::GaussianBlur(image, image, cv::Size(0, 0), options.blur_sigma_px);
+  if (options.noise_sigma > 0.0) {
+    cv::Mat noise(height, width, CV_32F);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, options.noise_sigma);
+    image += noise;
+  }
+  cv::Mat out;
+  image.convertTo(out, CV_8U);  // rounds and saturates to 0..255
+  return out;
+}
+
+}  // namespace apscr::sim
