@@ -69,3 +69,10 @@ endif()
 
 apscr_test(ir_localization_test LABEL unit SOURCES localization/ir_localization_test.cpp
            LIBS apscr::localization apscr::sim)
+apscr_test(landmark_map_test LABEL unit SOURCES localization/landmark_map_test.cpp LIBS apscr::localization)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+apscr_test(localize_cli_test LABEL integration SOURCES localization/localize_cli_test.cpp
+           LIBS apscr::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_compile_definitions(localize_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
+add_dependencies(localize_cli_test apscr)
