@@ -1,1 +1,14 @@
+find_package(apriltag REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 
+add_executable(ir_localization_bench ir_localization_bench.cpp)
+apscr_target(ir_localization_bench)
+target_include_directories(ir_localization_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/localization)
+target_link_libraries(ir_localization_bench PRIVATE apscr::sim apriltag::apriltag ${OpenCV_LIBS})
+
+if(APSCR_BUILD_TESTS)
+  # The benchmark must keep running; its figures are read by people, not asserted here.
+  add_test(NAME ir_localization_bench_runs COMMAND ir_localization_bench --quick)
+  set_tests_properties(ir_localization_bench_runs PROPERTIES LABELS bench TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "\"bench\":\"ir3x3_speed\",\"frame\":\"1280x960\",\"ok\":true")
+endif()

@@ -3,6 +3,7 @@
 include_guard(GLOBAL)
 
 option(APSCR_WERROR "Treat warnings as errors" OFF)
+option(APSCR_FUZZ "Instrument our targets for libFuzzer (clang) and build tests/fuzz" OFF)
 set(APSCR_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
 
 function(apscr_target target)
@@ -11,6 +12,9 @@ function(apscr_target target)
   target_compile_options(${target} PRIVATE
     $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast>
     $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${APSCR_WERROR}>>:-Werror>)
+  if(APSCR_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
   if(APSCR_SANITIZE)
     string(REPLACE ";" "," _san "${APSCR_SANITIZE}")
     target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -4,8 +4,9 @@
 #   2. builds the full project with warnings as errors and runs all tests (GUI tests under
 #      Xvfb when there is no display),
 #   3. builds the onboard libraries with address and undefined-behaviour sanitizers and runs
-#      their unit and integration tests.
-# Usage: scripts/test.sh [--quick]   (--quick: skip the sanitizer build)
+#      their unit and integration tests,
+#   4. builds the libFuzzer targets (clang) and runs each for a bounded time.
+# Usage: scripts/test.sh [--quick]   (--quick: skip the sanitizer and fuzz builds)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
@@ -25,5 +26,9 @@ if [ "${1:-}" != "--quick" ]; then
   echo "== tests (preset asan: unit and integration)"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build/asan -L 'unit|integration' -j "$jobs" --output-on-failure --timeout 180
+  echo "== fuzz (preset fuzz: clang, libFuzzer, address + undefined; each target for a bounded time)"
+  cmake --preset fuzz
+  cmake --build --preset fuzz -j "$jobs"
+  ctest --preset fuzz -j "$jobs" --timeout 180
 fi
 echo "== all tests passed in $(( $(date +%s) - start )) s"

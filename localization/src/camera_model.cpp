@@ -1,10 +1,13 @@
 #include "apscr/localization/camera_model.hpp"
 
+#include <yaml-cpp/yaml.h>
 #include <opencv2/core.hpp>
 
 #include <Eigen/LU>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 namespace apscr::localization {
@@ -62,54 +65,91 @@ std::string CameraModel::validate() const {
 
 namespace {
 
-int readPositiveInt(const cv::FileNode& root, const char* key, const std::string& origin) {
-  const cv::FileNode node = root[key];
-  if (node.empty()) throw CameraFileError(origin + ": missing key '" + key + "'");
-  if (!node.isInt()) throw CameraFileError(origin + ": '" + key + "' must be an integer");
-  const int value = static_cast<int>(node);
+// The camera file is read with yaml-cpp rather than cv::FileStorage: OpenCV 4.6's parser
+// loops forever, aborts or allocates gigabytes on some corrupt files (found by fuzz_camera).
+// The form is the one cv::FileStorage writes: a "%YAML:1.0" line, then plain YAML with
+// !!opencv-matrix maps of rows, cols, dt and data.
+
+int readPositiveInt(const YAML::Node& root, const char* key, const std::string& origin) {
+  const YAML::Node node = root[key];
+  if (!node) throw CameraFileError(origin + ": missing key '" + key + "'");
+  int value = 0;
+  try {
+    if (!node.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
+    value = node.as<int>();
+  } catch (const YAML::Exception&) {
+    throw CameraFileError(origin + ": '" + key + "' must be an integer");
+  }
   if (value <= 0) throw CameraFileError(origin + ": '" + key + "' must be positive");
   return value;
 }
 
-cv::Mat readMatrix(const cv::FileNode& root, const char* key, const std::string& origin) {
-  const cv::FileNode node = root[key];
-  if (node.empty()) throw CameraFileError(origin + ": missing key '" + key + "'");
-  if (!node.isMap() || node["rows"].empty() || node["data"].empty()) {
-    throw CameraFileError(origin + ": '" + key + "' must be an opencv-matrix");
+// A matrix's elements, row-major, after checking its declared shape.
+std::vector<double> readMatrix(const YAML::Node& root, const char* key, const std::string& origin,
+                               int& rows, int& cols) {
+  constexpr int kMaxDim = 16;
+  const YAML::Node node = root[key];
+  if (!node) throw CameraFileError(origin + ": missing key '" + key + "'");
+  const std::string where = origin + ": '" + key + "'";
+  if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"]) {
+    throw CameraFileError(where + " must be an opencv-matrix (rows, cols, dt, data)");
   }
-  cv::Mat m;
   try {
-    node >> m;
-  } catch (const cv::Exception& e) {
-    throw CameraFileError(origin + ": '" + key + "' is not a readable matrix: " + e.what());
+    rows = node["rows"].as<int>();
+    cols = node["cols"].as<int>();
+  } catch (const YAML::Exception&) {
+    throw CameraFileError(where + " has a malformed shape: rows and cols must be integers");
   }
-  if (m.empty()) throw CameraFileError(origin + ": '" + key + "' is empty");
-  m.convertTo(m, CV_64F);
-  for (int i = 0; i < m.rows * m.cols; ++i) {
-    if (!std::isfinite(m.at<double>(i))) {
-      throw CameraFileError(origin + ": '" + key + "' element " + std::to_string(i) +
-                            " is not finite");
+  const YAML::Node data = node["data"];
+  if (rows < 1 || cols < 1 || rows > kMaxDim || cols > kMaxDim || !data.IsSequence() ||
+      data.size() != static_cast<std::size_t>(rows * cols)) {
+    throw CameraFileError(where + " has a malformed shape or data");
+  }
+  std::vector<double> values;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    double v = 0.0;
+    try {
+      v = data[i].as<double>();
+    } catch (const YAML::Exception&) {
+      throw CameraFileError(where + " element " + std::to_string(i) + " is not a number");
     }
+    if (!std::isfinite(v)) {
+      throw CameraFileError(where + " element " + std::to_string(i) + " is not finite");
+    }
+    values.push_back(v);
   }
-  return m;
+  return values;
 }
 
-CameraModel readFromStorage(cv::FileStorage& fs, const std::string& origin) {
-  const cv::FileNode root = fs.root();
+CameraModel parseText(std::string text, const std::string& origin) {
+  if (text.rfind("%YAML:", 0) == 0) {
+    // OpenCV's header is not a YAML directive; the document starts after it.
+    const auto eol = text.find('\n');
+    text.erase(0, eol == std::string::npos ? text.size() : eol + 1);
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw CameraFileError(origin + ": not an OpenCV YAML file: " + e.what());
+  }
+  if (!root.IsMap()) throw CameraFileError(origin + ": the top level is not a mapping of keys");
   CameraModel cam;
   cam.width_px = readPositiveInt(root, "image_width", origin);
   cam.height_px = readPositiveInt(root, "image_height", origin);
-  const cv::Mat k = readMatrix(root, "camera_matrix", origin);
-  if (k.rows != 3 || k.cols != 3) throw CameraFileError(origin + ": 'camera_matrix' must be 3 x 3");
-  cam.fx = k.at<double>(0, 0);
-  cam.fy = k.at<double>(1, 1);
-  cam.cx = k.at<double>(0, 2);
-  cam.cy = k.at<double>(1, 2);
-  const cv::Mat d = readMatrix(root, "distortion_coefficients", origin);
-  if (d.rows * d.cols != 5 || (d.rows != 1 && d.cols != 1)) {
+  int rows = 0;
+  int cols = 0;
+  const std::vector<double> k = readMatrix(root, "camera_matrix", origin, rows, cols);
+  if (rows != 3 || cols != 3) throw CameraFileError(origin + ": 'camera_matrix' must be 3 x 3");
+  cam.fx = k[0];
+  cam.cx = k[2];
+  cam.fy = k[4];
+  cam.cy = k[5];
+  const std::vector<double> d = readMatrix(root, "distortion_coefficients", origin, rows, cols);
+  if (rows * cols != 5 || (rows != 1 && cols != 1)) {
     throw CameraFileError(origin + ": 'distortion_coefficients' must be 5 x 1 or 1 x 5");
   }
-  for (int i = 0; i < 5; ++i) cam.distortion[static_cast<std::size_t>(i)] = d.at<double>(i);
+  for (std::size_t i = 0; i < 5; ++i) cam.distortion[i] = d[i];
   if (const std::string why = cam.validate(); !why.empty()) {
     throw CameraFileError(origin + ": " + why);
   }
@@ -119,16 +159,7 @@ CameraModel readFromStorage(cv::FileStorage& fs, const std::string& origin) {
 }  // namespace
 
 CameraModel parseCameraYaml(const std::string& text, const std::string& origin) {
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(text,
-                 cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML)) {
-      throw CameraFileError(origin + ": not an OpenCV YAML file");
-    }
-  } catch (const cv::Exception& e) {
-    throw CameraFileError(origin + ": not an OpenCV YAML file: " + e.msg);
-  }
-  return readFromStorage(fs, origin);
+  return parseText(text, origin);
 }
 
 CameraModel readCameraFile(const std::filesystem::path& path) {
@@ -137,13 +168,11 @@ CameraModel readCameraFile(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw CameraFileError(origin + ": no such file");
   }
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(origin, cv::FileStorage::READ)) throw CameraFileError(origin + ": cannot be read");
-  } catch (const cv::Exception& e) {
-    throw CameraFileError(origin + ": not an OpenCV YAML file: " + e.msg);
-  }
-  return readFromStorage(fs, origin);
+  std::ifstream in(path);
+  if (!in) throw CameraFileError(origin + ": cannot be read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseText(ss.str(), origin);
 }
 
 void writeCameraFile(const std::filesystem::path& path, const CameraModel& camera) {

@@ -222,6 +222,11 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
   const auto t_start = SteadyClock::now();
   const auto& cand = out.candidates;
   const int n = static_cast<int>(cand.size());
+  if (n > options_.max_candidates) {
+    out.overloaded = true;
+    out.times.triples = SteadyClock::now() - t_start;
+    return;
+  }
   // Undistorted, pinhole-equivalent pixel positions: here the plate is affine.
   std::vector<Eigen::Vector2d> p(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -255,6 +260,11 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
         if (std::abs(vc.dot(va)) > options_.max_abs_cos * lc * la) continue;
         triples.push_back({b, c, a, 0.5 * (lc + la)});
       }
+    }
+    if (static_cast<int>(triples.size()) > options_.max_triples) {
+      out.overloaded = true;
+      out.times.triples = SteadyClock::now() - t_start;
+      return;
     }
   }
   // The largest triple on a plate is its position marks; ID marks only form smaller ones.
@@ -388,6 +398,7 @@ void IrLandmarkDetector::detect(const GrayImageView& image, IrDetectorResult& ou
   out.regions = 0;
   out.cut_by_border = 0;
   out.inconsistent = 0;
+  out.overloaded = false;
   out.times = {};
   const auto t0 = SteadyClock::now();
   chooseThreshold(image, out);

@@ -184,6 +184,10 @@ LocalizationResult localizeIr(const IrDetectorResult& detections, const Landmark
   if (!initial) {
     result.error =
         detections.landmarks.empty() ? "no landmark in view" : "no mapped landmark in view";
+    if (detections.overloaded) {
+      result.error = "too many bright regions (" + std::to_string(detections.candidates.size()) +
+                     " candidates): glare or lamps; the frame was not searched";
+    }
     return result;
   }
   result.centroid_azimuth = *initial;

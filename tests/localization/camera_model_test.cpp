@@ -94,6 +94,15 @@ TEST(CameraFile, RefusedFilesNameTheKey) {
       {"inf distortion", cameraYaml(good_k, "[ 0., .Inf, 0., 0., 0. ]"),
        "'distortion_coefficients'"},
       {"not yaml", "this is not: [ a camera", "inline"},
+      // Found by fuzz_camera: a declared shape of gigabytes made OpenCV allocate it.
+      {"huge shape",
+       "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n"
+       "   rows: 100000000\n   cols: 3\n   dt: d\n   data: [ 1., 2. ]\n",
+       "malformed shape"},
+      // Found by fuzz_camera: a top-level sequence made OpenCV assert (std::terminate).
+      {"top-level sequence", "%YAML:1.0\n- 1\n- 2\n", "not a mapping"},
+      {"top-level sequence with matrix", std::string("%YAML:1.0\n-m-0.1, 0.01, 0., ") + "0 0. ]\n",
+       "inline"},
   };
   for (const auto& c : cases) {
     try {
@@ -113,6 +122,27 @@ TEST(CameraFile, MissingFileIsNamed) {
   } catch (const CameraFileError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/cam.yml"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace apscr::localization
+
+namespace apscr::localization {
+namespace {
+
+// OpenCV's own calibration result for its sample images (Debian's opencv-doc, installed by
+// scripts/bootstrap.sh): the reader takes the file cv::FileStorage wrote.
+TEST(CameraFile, ReadsOpenCvsSampleCalibration) {
+  const std::filesystem::path sample =
+      "/usr/share/doc/opencv-doc/examples/data/left_intrinsics.yml";
+  if (!std::filesystem::exists(sample)) GTEST_SKIP() << "opencv-doc is not installed";
+  const CameraModel c = readCameraFile(sample);
+  EXPECT_EQ(c.width_px, 640);
+  EXPECT_EQ(c.height_px, 480);
+  EXPECT_NEAR(c.fx, 535.9157, 1e-3);
+  EXPECT_NEAR(c.cx, 342.2832, 1e-3);
+  EXPECT_NEAR(c.cy, 235.5708, 1e-3);
+  EXPECT_LT(c.distortion[0], 0.0);
 }
 
 }  // namespace

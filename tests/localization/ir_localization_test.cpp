@@ -96,11 +96,13 @@ TEST(IrDetectorStages, ThresholdCandidatesAndSubPixelCentroids) {
 
 TEST(IrLocalization, DecodesAll512Ids) {
   sim::IrRenderOptions render = sim::standardIrRenderOptions();
-  sim::IrCameraRenderer renderer(testCamera(0.5), LandmarkMap{});
+  // A small frame (320x240) with the landmark near: marks as large in pixels as at VGA and
+  // 4.5 m, at a quarter of the rendering cost (this test also runs under the sanitizers).
+  sim::IrCameraRenderer renderer(testCamera(0.25), LandmarkMap{});
   int wrong = 0;
   int missed = 0;
   for (int id = 0; id < 512; ++id) {
-    renderer.setMap(LandmarkMap({irLandmark(id, 0.0, 0.0, 4.2, 0.3 * id)}));
+    renderer.setMap(LandmarkMap({irLandmark(id, 0.0, 0.0, kCameraZ + 2.2, 0.3 * id)}));
     render.seed = static_cast<std::uint64_t>(id) + 1;
     const Frame f = detectAndLocalize(renderer, {0.05, -0.03, 0.0}, {}, render);
     if (f.detections.landmarks.size() != 1) {
@@ -164,7 +166,9 @@ TEST(IrLocalization, TiltGivenByTheInclinometerIsCorrected) {
   PoseSolverOptions so;
   so.camera_z_m = kCameraZ;
   const LocalizationResult level = localizeIr(f.detections, map, renderer.camera(), {}, so);
-  if (level.ok) EXPECT_GT(positionError(level, truth), 0.05);
+  if (level.ok) {
+    EXPECT_GT(positionError(level, truth), 0.05);
+  }
 }
 
 TEST(IrLocalization, TiltBeyondTheLimitIsRefused) {
@@ -186,7 +190,9 @@ TEST(IrLocalization, LandmarkCutByTheBorderGivesNoWrongPose) {
     const core::Pose2 truth{5.0 - 2.2 - 0.006 * k, 2.0, 0.0};
     const Frame f = detectAndLocalize(renderer, truth);
     for (const auto& d : f.detections.landmarks) EXPECT_EQ(d.id, lm.id) << "step " << k;
-    if (f.result.ok) EXPECT_LT(positionError(f.result, truth), 0.008) << "step " << k;
+    if (f.result.ok) {
+      EXPECT_LT(positionError(f.result, truth), 0.008) << "step " << k;
+    }
     cut_reported += f.detections.cut_by_border;
   }
   EXPECT_GT(cut_reported, 0) << "the sweep never cut the landmark: move it";

@@ -40,6 +40,10 @@ struct IrDetectorOptions {
   double lattice_tolerance = 0.22;  ///< Step 7: distance to a lattice point, lattice units
   /// Step 7: a position mark may not be smaller than this fraction of the largest ID mark.
   double min_position_to_id_area = 0.9;
+  /// Bounds on the work of one frame (glare can make thousands of bright specks): beyond
+  /// these the frame is reported overloaded and no landmark is searched.
+  int max_candidates = 200;
+  int max_triples = 4000;
   int border_margin_px = 2;  ///< a mark closer than this to the border is cut by it
 };
 
@@ -85,11 +89,12 @@ struct IrStageTimes {
 struct IrDetectorResult {
   std::vector<IrDetection> landmarks;
   std::vector<MarkBlob> candidates;
-  int threshold = 0;      ///< the threshold used on this frame
-  int background = 0;     ///< Auto: the background level found
-  int regions = 0;        ///< bright regions labelled
-  int cut_by_border = 0;  ///< landmarks found but left out because the border cuts them
-  int inconsistent = 0;   ///< triples refused by the lattice check
+  int threshold = 0;        ///< the threshold used on this frame
+  int background = 0;       ///< Auto: the background level found
+  int regions = 0;          ///< bright regions labelled
+  int cut_by_border = 0;    ///< landmarks found but left out because the border cuts them
+  int inconsistent = 0;     ///< triples refused by the lattice check
+  bool overloaded = false;  ///< too many candidates or triples: the frame was not searched
   IrStageTimes times;
 };
 

@@ -1,0 +1,255 @@
+// Accuracy and speed of the ir3x3 localization, with its peers measured in the same run:
+// AprilTag 3 (tag36h11, decimation 2), OpenCV's connectedComponentsWithStats on the same
+// binary frame, and reading the frame from memory.
+//
+// Usage: ir_localization_bench [--frames N] [--quick]
+#include "apscr/localization/ir_detector.hpp"
+#include "apscr/localization/pose_solver.hpp"
+#include "apscr/sim/ir_camera_renderer.hpp"
+#include "ir_fixtures.hpp"
+
+extern "C" {  // libapriltag's common/ headers lack C++ guards
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+}
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace apscr;
+using Clock = std::chrono::steady_clock;
+constexpr double kCameraZ = 1.2;
+
+localization::GrayImageView view(const cv::Mat& m) {
+  return {m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)};
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(
+      std::clamp(q * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)));
+  return v[i];
+}
+
+struct Condition {
+  const char* name;
+  double min_distance_m, max_distance_m;
+  double max_tilt_deg;
+  sim::IrRenderOptions render;
+  bool mapped = true;  ///< false: the map lacks the landmark in view (no pose may come out)
+};
+
+// Robot poses drawn at random under one landmark: accuracy of the least-squares pose and the
+// source's centroid-and-azimuth pose.
+void accuracy(const Condition& c, int frames, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const localization::CameraModel camera = test::testCamera(1.0);
+  sim::IrCameraRenderer renderer(camera, localization::LandmarkMap{});
+  localization::IrLandmarkDetector detector(camera);
+  localization::IrDetectorResult det;
+  std::vector<double> pos_mm, yaw_deg, src_pos_mm;
+  int detected = 0, wrong_id = 0, in_view = 0, false_pose = 0;
+  for (int k = 0; k < frames; ++k) {
+    const int id = static_cast<int>(rng() % 512);
+    const double distance = c.min_distance_m + (c.max_distance_m - c.min_distance_m) * uni(rng);
+    const localization::MapLandmark lm =
+        test::irLandmark(id, 20.0, 3.0, kCameraZ + distance, (uni(rng) - 0.5) * 2.0 * M_PI);
+    renderer.setMap(localization::LandmarkMap({lm}));
+    // The landmark anywhere in the central part of the view.
+    const double reach = 0.25 * distance;
+    const core::Pose2 truth{20.0 + (uni(rng) - 0.5) * reach, 3.0 + (uni(rng) - 0.5) * reach,
+                            (uni(rng) - 0.5) * 2.0 * M_PI};
+    const double tilt = core::degToRad(c.max_tilt_deg) * uni(rng);
+    const double dir = 2.0 * M_PI * uni(rng);
+    const localization::Attitude attitude{tilt * std::cos(dir), tilt * std::sin(dir)};
+    sim::IrRenderOptions render = c.render;
+    render.seed = seed * 100003u + static_cast<std::uint64_t>(k);
+    const cv::Mat image = renderer.render(truth, attitude, kCameraZ, render);
+    ++in_view;
+    detector.detect(view(image), det);
+    localization::PoseSolverOptions so;
+    so.camera_z_m = kCameraZ;
+    localization::LandmarkMap other;
+    if (!c.mapped)
+      other = localization::LandmarkMap(
+          {test::irLandmark((id + 1) % 512, 20.0, 3.0, lm.centre_w.z(), lm.yaw_rad)});
+    const auto result =
+        localization::localizeIr(det, c.mapped ? renderer.map() : other, camera, attitude, so);
+    bool found = false;
+    for (const auto& d : det.landmarks) {
+      if (d.id == id)
+        found = true;
+      else
+        ++wrong_id;
+    }
+    if (found) ++detected;
+    if (!result.ok) continue;
+    const double e = std::hypot(result.pose.pose.x_m - truth.x_m, result.pose.pose.y_m - truth.y_m);
+    if (!found || !c.mapped) ++false_pose;
+    pos_mm.push_back(1e3 * e);
+    yaw_deg.push_back(
+        std::abs(core::radToDeg(core::wrapAngleRad(result.pose.pose.yaw_rad - truth.yaw_rad))));
+    src_pos_mm.push_back(1e3 * std::hypot(result.centroid_azimuth.x_m - truth.x_m,
+                                          result.centroid_azimuth.y_m - truth.y_m));
+  }
+  std::printf(
+      "{\"bench\":\"ir3x3_accuracy\",\"condition\":\"%s\",\"frames\":%d,\"detection_rate\":%.4f,"
+      "\"wrong_ids\":%d,\"poses\":%zu,\"false_poses\":%d,"
+      "\"position_mm\":{\"median\":%.3f,\"p95\":%.3f,\"max\":%.3f},"
+      "\"heading_deg\":{\"median\":%.4f,\"p95\":%.4f,\"max\":%.4f},"
+      "\"source_method_position_mm\":{\"median\":%.2f,\"max\":%.2f}}\n",
+      c.name, frames, static_cast<double>(detected) / in_view, wrong_id, pos_mm.size(), false_pose,
+      quantile(pos_mm, 0.5), quantile(pos_mm, 0.95), quantile(pos_mm, 1.0), quantile(yaw_deg, 0.5),
+      quantile(yaw_deg, 0.95), quantile(yaw_deg, 1.0), quantile(src_pos_mm, 0.5),
+      quantile(src_pos_mm, 1.0));
+}
+
+// Median time of `fn` over `reps` runs, microseconds.
+template <typename F>
+double medianMicros(int reps, F&& fn) {
+  std::vector<double> t;
+  t.reserve(static_cast<std::size_t>(reps));
+  for (int i = 0; i < reps; ++i) {
+    const auto a = Clock::now();
+    fn();
+    t.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+  }
+  return quantile(t, 0.5);
+}
+
+volatile std::uint64_t g_sink = 0;
+
+void speed(double scale, int reps) {
+  const localization::CameraModel camera = test::testCamera(scale);
+  const localization::LandmarkMap map({test::irLandmark(337, 20.0, 3.0, kCameraZ + 4.5, 0.5)});
+  const sim::IrCameraRenderer renderer(camera, map);
+  const core::Pose2 pose{20.05, 2.97, 0.2};
+  const cv::Mat image = renderer.render(pose, {}, kCameraZ, sim::standardIrRenderOptions());
+  localization::IrLandmarkDetector detector(camera);
+  localization::IrDetectorResult det;
+  localization::PoseSolverOptions so;
+  so.camera_z_m = kCameraZ;
+  bool ok = true;
+  localization::IrStageTimes stages{};
+  const double ours = medianMicros(reps, [&] {
+    detector.detect(view(image), det);
+    const auto r = localization::localizeIr(det, map, camera, {}, so);
+    ok = ok && r.ok;
+    stages = det.times;
+  });
+  // Reading the frame from memory: sum of every byte, 8 at a time.
+  const double read = medianMicros(reps, [&] {
+    std::uint64_t acc = 0;
+    for (int y = 0; y < image.rows; ++y) {
+      const std::uint8_t* row = image.ptr<std::uint8_t>(y);
+      for (int x = 0; x + 8 <= image.cols; x += 8) {
+        std::uint64_t w;
+        std::memcpy(&w, row + x, 8);
+        acc += w;
+      }
+    }
+    g_sink = g_sink + acc;
+  });
+  // OpenCV's labeling (BBDT) of the same binary frame.
+  cv::Mat binary;
+  cv::threshold(image, binary, det.threshold - 1, 255, cv::THRESH_BINARY);
+  cv::Mat labels, stats, centroids;
+  const double ccl = medianMicros(reps, [&] {
+    g_sink = g_sink + static_cast<std::uint64_t>(cv::connectedComponentsWithStats(
+                          binary, labels, stats, centroids, 8, CV_32S));
+  });
+  // AprilTag 3 on a frame of the same size holding one tag36h11.
+  apriltag_family_t* family = tag36h11_create();
+  apriltag_detector_t* td = apriltag_detector_create();
+  apriltag_detector_add_family(td, family);
+  td->quad_decimate = 2.0f;
+  td->nthreads = 1;
+  image_u8_t* tag = apriltag_to_image(family, 7);
+  cv::Mat tag_frame(image.rows, image.cols, CV_8U, cv::Scalar(200));
+  const int cell = image.cols / 40;
+  for (int y = 0; y < tag->height; ++y) {
+    for (int x = 0; x < tag->width; ++x) {
+      cv::rectangle(tag_frame,
+                    cv::Rect(image.cols / 3 + x * cell, image.rows / 3 + y * cell, cell, cell),
+                    cv::Scalar(tag->buf[y * tag->stride + x]), cv::FILLED);
+    }
+  }
+  image_u8_t at_image{tag_frame.cols, tag_frame.rows, static_cast<int32_t>(tag_frame.step),
+                      tag_frame.data};
+  int tags_found = 0;
+  const double atag = medianMicros(std::max(5, reps / 20), [&] {
+    zarray_t* found = apriltag_detector_detect(td, &at_image);
+    tags_found = zarray_size(found);
+    apriltag_detections_destroy(found);
+  });
+  // image_u8_destroy is not exported by Debian's libapriltag; the image is two callocs.
+  std::free(tag->buf);
+  std::free(tag);
+  apriltag_detector_destroy(td);
+  tag36h11_destroy(family);
+
+  std::printf(
+      "{\"bench\":\"ir3x3_speed\",\"frame\":\"%dx%d\",\"ok\":%s,\"ours_us\":%.1f,"
+      "\"stages_us\":{\"threshold\":%.1f,\"runs\":%.1f,\"labeling\":%.1f,\"candidates\":%.1f,"
+      "\"triples\":%.1f,\"decode\":%.1f},"
+      "\"read_frame_us\":%.1f,\"ours_over_read\":%.1f,"
+      "\"opencv_ccl_us\":%.1f,\"opencv_ccl_over_ours\":%.1f,"
+      "\"apriltag_us\":%.1f,\"apriltag_tags\":%d,\"apriltag_over_ours\":%.1f}\n",
+      image.cols, image.rows, ok ? "true" : "false", ours, stages.threshold.count() / 1e3,
+      stages.runs.count() / 1e3, stages.labeling.count() / 1e3, stages.candidates.count() / 1e3,
+      stages.triples.count() / 1e3, stages.decode.count() / 1e3, read, ours / read, ccl, ccl / ours,
+      atag, tags_found, atag / ours);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 300;
+  bool quick = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--frames" && i + 1 < argc) {
+      frames = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--quick") {
+      quick = true;
+    } else {
+      std::fprintf(stderr,
+                   "usage: ir_localization_bench [--frames N] [--quick]\n"
+                   "  prints one JSON line per measurement (accuracy sweeps, then speed)\n");
+      return a == "--help" ? 0 : 2;
+    }
+  }
+  if (quick) frames = std::min(frames, 30);
+  sim::IrRenderOptions standard = sim::standardIrRenderOptions();
+  sim::IrRenderOptions distractors = standard;
+  distractors.lamps = 3;
+  distractors.glints = 4;
+  sim::IrRenderOptions rough = standard;
+  rough.noise_sigma = 6.0;
+  rough.blur_sigma_px = 1.3;
+  const std::vector<Condition> conditions = {
+      {"standard_4-5m", 4.0, 5.0, 0.0, standard},
+      {"distractors_4-5m", 4.0, 5.0, 0.0, distractors},
+      {"noise_blur_4-5m", 4.0, 5.0, 0.0, rough},
+      {"tilt_5deg_given_4-5m", 4.0, 5.0, 5.0, standard},
+      {"standard_3-6m", 3.0, 6.0, 0.0, standard},
+      {"unmapped_landmark_with_distractors", 3.0, 6.0, 0.0, distractors, false},
+  };
+  std::uint32_t seed = 1;
+  for (const auto& c : conditions) accuracy(c, frames, seed++);
+  speed(0.5, quick ? 50 : 500);
+  speed(1.0, quick ? 50 : 300);
+  return 0;
+}
