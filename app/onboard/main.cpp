@@ -1,16 +1,19 @@
 // apscr-onboard: the robot's process. With --sim it runs the controller against the built-in
 // plant simulator and serves the link to the station.
+#include "apscr/core/resources.hpp"
 #include "apscr/core/version.hpp"
 #include "apscr/link/robot_link.hpp"
 #include "onboard_loop.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <thread>
+#include <vector>
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -36,6 +39,8 @@ int main(int argc, char** argv) {
   apscr::link::LinkConfig link_config;
   apscr::app::OnboardOptions options;
   double duration_s = 0.0;
+  std::string camera_file = apscr::core::findResource("cameras/ir_upward.yml").string();
+  std::string landmark_file = apscr::core::findResource("maps/plant_landmarks.yaml").string();
   cli.add_flag("--sim", sim, "run against the built-in plant simulator");
   cli.add_option("--domain", link_config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
   cli.add_option("--partition", link_config.partition, "DDS partition")->capture_default_str();
@@ -57,6 +62,18 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", duration_s,
                  "stop after this many real seconds (0: run until stopped)")
       ->check(CLI::NonNegativeNumber);
+  cli.add_option("--camera", camera_file, "upward IR camera file (OpenCV YAML)")
+      ->capture_default_str();
+  cli.add_option("--landmarks", landmark_file, "ceiling landmark map (YAML)")
+      ->capture_default_str();
+  cli.add_option("--camera-z", options.camera_z_m,
+                 "camera optical centre above the robot origin, metres")
+      ->check(CLI::Range(0.0, 5.0))
+      ->capture_default_str();
+  cli.add_option("--camera-every", options.camera_every_ticks,
+                 "render and localize a camera frame every N ticks (0: no camera)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
 
   if (!sim) {
@@ -67,6 +84,8 @@ int main(int argc, char** argv) {
 
   try {
     const apscr::link::ResolvedDdsConfig dds = apscr::link::resolveDdsConfig(link_config);
+    options.camera = apscr::localization::readCameraFile(camera_file);
+    options.landmarks = apscr::localization::readLandmarkMap(landmark_file);
     apscr::link::RobotLink link(link_config);
     apscr::core::ManualClock plant_clock;
     apscr::app::OnboardLoop loop(options, link, plant_clock);
@@ -81,15 +100,35 @@ int main(int argc, char** argv) {
 
     const auto start = std::chrono::steady_clock::now();
     auto next = start;
+    std::vector<double> work_ms;  // how long each tick's work took, for the exit summary
+    std::uint64_t overruns = 0;
     while (!g_stop.load()) {
+      const auto t0 = std::chrono::steady_clock::now();
       loop.tick();
+      const auto t1 = std::chrono::steady_clock::now();
+      if (work_ms.size() < 1'000'000)
+        work_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       next += options.tick;
+      if (t1 > next) ++overruns;
       if (duration_s > 0.0 && std::chrono::duration<double>(next - start).count() >= duration_s)
         break;
       std::this_thread::sleep_until(next);
     }
-    std::fprintf(stderr, "apscr-onboard: stopped\n");
+    std::sort(work_ms.begin(), work_ms.end());
+    const double median = work_ms.empty() ? 0.0 : work_ms[work_ms.size() / 2];
+    const double worst = work_ms.empty() ? 0.0 : work_ms.back();
+    std::fprintf(stderr,
+                 "apscr-onboard: stopped after %zu ticks; tick work median %.2f ms, max %.2f ms; "
+                 "%llu overruns of the %lld ms period\n",
+                 work_ms.size(), median, worst, static_cast<unsigned long long>(overruns),
+                 static_cast<long long>(options.tick.count()));
     return 0;
+  } catch (const apscr::localization::CameraFileError& e) {
+    std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
+    return 2;
+  } catch (const apscr::localization::MapFileError& e) {
+    std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
     return 1;

@@ -13,7 +13,9 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, link::RobotLink& link,
       clock_(plant_clock),
       plant_(core::defaultPlantLayout(), sim::FencePlantOptions{}, options.start_x_m,
              plant_clock.now()),
-      procedure_(options.traverse, options.start_x_m) {}
+      procedure_(options.traverse, options.start_x_m),
+      ir_camera_(options.camera, options.landmarks),
+      detector_(options.camera) {}
 
 void OnboardLoop::tick() {
   const core::SteadyTime now = clock_.now();
@@ -43,6 +45,21 @@ void OnboardLoop::tick() {
   pose.pose = plant_.truePose();
   pose.covariance.diagonal() << 1e-6, 1e-6, 1e-6;  // ground truth of the simulator
   (void)link_.publishPose(pose, now_ns);
+  if (options_.camera_every_ticks > 0 &&
+      ticks_ % static_cast<std::uint64_t>(options_.camera_every_ticks) == 0) {
+    // The simulated camera frame at this tick's true pose; the robot stands level.
+    sim::IrRenderOptions render = sim::standardIrRenderOptions();
+    render.seed = ticks_ + 1;
+    const cv::Mat frame = ir_camera_.render(pose.pose, {}, options_.camera_z_m, render);
+    detector_.detect({frame.data, frame.cols, frame.rows, static_cast<std::ptrdiff_t>(frame.step)},
+                     detections_);
+    localization::PoseSolverOptions solver;
+    solver.camera_z_m = options_.camera_z_m;
+    const localization::LocalizationResult result =
+        localization::localizeIr(detections_, ir_camera_.map(), ir_camera_.camera(), {}, solver);
+    last_fix_ = localization::makeFix(detections_, result, now_ns);
+    (void)link_.publishFix(last_fix_);
+  }
   if (ticks_ % static_cast<std::uint64_t>(options_.heartbeat_every_ticks) == 0) {
     (void)link_.publishHeartbeat(now_ns);
   }

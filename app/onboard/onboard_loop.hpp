@@ -3,7 +3,10 @@
 #include "apscr/behaviors/fence_traverse.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/link/robot_link.hpp"
+#include "apscr/localization/ir_detector.hpp"
+#include "apscr/localization/pose_solver.hpp"
 #include "apscr/sim/fence_plant.hpp"
+#include "apscr/sim/ir_camera_renderer.hpp"
 
 #include <chrono>
 #include <optional>
@@ -17,6 +20,12 @@ struct OnboardOptions {
   double time_scale = 1.0;                         ///< plant seconds per real second
   double start_x_m = 0.0;
   behaviors::FenceTraverseOptions traverse;
+  /// The simulated upward IR camera: a frame every this many ticks (10 Hz), rendered at the
+  /// true pose, run through the detector and the pose solver, and published as a fix.
+  int camera_every_ticks = 5;
+  double camera_z_m = 1.2;
+  localization::CameraModel camera;
+  localization::LandmarkMap landmarks;
 };
 
 /// One controller tick of the walking skeleton: read (commands, heartbeats) -> update
@@ -30,6 +39,7 @@ class OnboardLoop {
 
   [[nodiscard]] const behaviors::FenceTraverse& procedure() const { return procedure_; }
   [[nodiscard]] bool stationConnected() const { return station_connected_; }
+  [[nodiscard]] const core::LocalizationFix& lastFix() const { return last_fix_; }
 
  private:
   OnboardOptions options_;
@@ -37,6 +47,10 @@ class OnboardLoop {
   core::ManualClock& clock_;
   sim::FencePlant plant_;
   behaviors::FenceTraverse procedure_;
+  sim::IrCameraRenderer ir_camera_;
+  localization::IrLandmarkDetector detector_;
+  localization::IrDetectorResult detections_;
+  core::LocalizationFix last_fix_;
   std::uint64_t ticks_ = 0;
   std::optional<core::SteadyTime> last_station_heartbeat_;
   bool station_connected_ = false;

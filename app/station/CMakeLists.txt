@@ -6,7 +6,8 @@ add_library(apscr_station_app STATIC main_window.cpp main_window.hpp)
 apscr_target(apscr_station_app)
 set_target_properties(apscr_station_app PROPERTIES AUTOMOC ON)
 target_include_directories(apscr_station_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(apscr_station_app PUBLIC apscr::widgets apscr::robot_link Qt5::Widgets)
+target_link_libraries(apscr_station_app PUBLIC apscr::widgets apscr::robot_link Qt5::Widgets
+                      PRIVATE apscr::localization)
 
 add_executable(apscr-station main.cpp)
 apscr_target(apscr-station)

@@ -1,6 +1,8 @@
 #include "main_window.hpp"
 
+#include "apscr/core/resources.hpp"
 #include "apscr/link/station_link.hpp"
+#include "apscr/localization/landmark_map.hpp"
 #include "apscr/widgets/map_view.hpp"
 
 #include <QFont>
@@ -9,10 +11,13 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QStatusBar>
+#include <QStringList>
 #include <QTimer>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 namespace apscr::app {
 namespace {
@@ -56,6 +61,9 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   pose_label_ = new QLabel("Pose: no data yet", robot_box);
   pose_label_->setFont(big);
   robot_layout->addWidget(pose_label_);
+  fix_label_ = new QLabel("Landmark fix: none yet", robot_box);
+  fix_label_->setWordWrap(true);
+  robot_layout->addWidget(fix_label_);
   robot_layout->addStretch(1);
   side->addWidget(robot_box, 1);
 
@@ -78,6 +86,23 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
                                .arg(config.domain_id)
                                .arg(QString::fromStdString(config.partition))
                                .arg(QString::fromStdString(link_->identity())));
+
+  // The ceiling landmarks, from the default map until the link carries the static configuration.
+  const std::filesystem::path landmarks_file = core::findResource("maps/plant_landmarks.yaml");
+  if (!landmarks_file.empty()) {
+    try {
+      const localization::LandmarkMap landmarks = localization::readLandmarkMap(landmarks_file);
+      std::vector<core::Pose2> centres;
+      double side_m = 0.0;
+      for (const auto& l : landmarks.landmarks()) {
+        centres.push_back({l.centre_w.x(), l.centre_w.y(), l.yaw_rad});
+        side_m = std::max(side_m, 5.0 * l.size_m);
+      }
+      map_->setLandmarks(centres, side_m);
+    } catch (const localization::MapFileError& e) {
+      statusBar()->showMessage(QString("Landmark map not shown: %1").arg(e.what()));
+    }
+  }
 
   connect(moving_forward_, &QPushButton::clicked, this, &MainWindow::onMovingForwardClicked);
   refresh_timer_ = new QTimer(this);
@@ -114,6 +139,28 @@ void MainWindow::onRefresh() {
                              .arg(core::radToDeg(pose->pose.pose.yaw_rad), 0, 'f', 1)
                              .arg(live ? "" : "   (stale)"));
     pose_label_->setEnabled(live);
+  }
+
+  if (const auto fix = link_->latestFix()) {
+    const bool live = now - fix->second < std::chrono::milliseconds(500);
+    if (fix->first.robot_ns != shown_fix_ns_ || !live) {
+      shown_fix_ns_ = fix->first.robot_ns;
+      QStringList ids;
+      for (const auto& l : fix->first.landmarks) ids << QString::number(l.id) + (l.used ? "" : "?");
+      double detector_us = 0.0;
+      for (const double us : fix->first.stage_us) detector_us += us;
+      const QString age = live ? "" : "   (stale)";
+      fix_label_->setText(fix->first.ok
+                              ? QString("Landmark fix: ids %1   rms %2 px   detector %3 ms%4")
+                                    .arg(ids.join(", "))
+                                    .arg(fix->first.rms_px, 0, 'f', 2)
+                                    .arg(detector_us / 1000.0, 0, 'f', 2)
+                                    .arg(age)
+                              : QString("No landmark fix: %1%2")
+                                    .arg(QString::fromStdString(fix->first.error))
+                                    .arg(age));
+      fix_label_->setEnabled(live);
+    }
   }
 
   bool changed = false;

@@ -39,6 +39,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QPushButton* movingForwardButton() const { return moving_forward_; }
   [[nodiscard]] QLabel* linkLabel() const { return link_label_; }
   [[nodiscard]] QLabel* poseLabel() const { return pose_label_; }
+  [[nodiscard]] QLabel* fixLabel() const { return fix_label_; }
   [[nodiscard]] widgets::MapView* mapView() const { return map_; }
   [[nodiscard]] std::uint64_t refreshCount() const { return refreshes_; }
 
@@ -55,6 +56,8 @@ class MainWindow : public QMainWindow {
   widgets::MapView* map_ = nullptr;
   QLabel* link_label_ = nullptr;
   QLabel* pose_label_ = nullptr;
+  QLabel* fix_label_ = nullptr;
+  std::int64_t shown_fix_ns_ = -1;
   QLabel* command_label_ = nullptr;
   QPushButton* moving_forward_ = nullptr;
   QTimer* refresh_timer_ = nullptr;

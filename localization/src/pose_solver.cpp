@@ -211,4 +211,30 @@ LocalizationResult localizeIr(const IrDetectorResult& detections, const Landmark
   return result;
 }
 
+core::LocalizationFix makeFix(const IrDetectorResult& detections, const LocalizationResult& result,
+                              std::int64_t robot_ns) {
+  core::LocalizationFix fix;
+  fix.robot_ns = robot_ns;
+  fix.ok = result.ok;
+  fix.pose = result.pose;
+  fix.rms_px = result.rms_px;
+  fix.error = result.error;
+  for (const auto& rep : result.landmarks) {
+    if (fix.landmarks.size() == core::LocalizationFix::kMaxLandmarks) break;
+    core::SeenLandmark seen;
+    seen.id = rep.id;
+    seen.circle_family = rep.family == LandmarkFamily::Circle4x4;
+    seen.used = rep.used;
+    for (std::size_t k = 0; k < 3 && k < rep.marks_px.size(); ++k)
+      seen.marks_px[k] = rep.marks_px[k];
+    fix.landmarks.push_back(seen);
+  }
+  const auto us = [](std::chrono::nanoseconds d) { return static_cast<double>(d.count()) / 1e3; };
+  const IrStageTimes& t = detections.times;
+  fix.stage_us = {us(t.threshold),  us(t.runs),    us(t.labeling),
+                  us(t.candidates), us(t.triples), us(t.decode)};
+  fix.threshold = detections.threshold;
+  return fix;
+}
+
 }  // namespace apscr::localization

@@ -2,6 +2,7 @@
 // Private to robot_link: wire <-> core conversions, with the field checks of received data.
 
 #include "apscr/core/commands.hpp"
+#include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
 #include "apscr_link.h"
 
@@ -20,5 +21,9 @@ namespace apscr::link::detail {
 
 [[nodiscard]] apscr_msg_CommandAck toWire(const core::CommandAck& ack);
 [[nodiscard]] std::optional<core::CommandAck> fromWire(const apscr_msg_CommandAck& msg);
+
+[[nodiscard]] apscr_msg_LandmarkFix toWire(const core::LocalizationFix& fix);
+/// nullopt for non-finite numbers, a count above the array, or an unterminated error string.
+[[nodiscard]] std::optional<core::LocalizationFix> fromWire(const apscr_msg_LandmarkFix& msg);
 
 }  // namespace apscr::link::detail

@@ -79,6 +79,7 @@ struct TopicSpec {
 TopicSpec topicSpec(Topic topic) {
   switch (topic) {
     case Topic::Pose: return {"apscr_pose", &apscr_msg_RobotPose_desc};
+    case Topic::LandmarkFix: return {"apscr_landmark_fix", &apscr_msg_LandmarkFix_desc};
     case Topic::RobotHeartbeat: return {"apscr_robot_heartbeat", &apscr_msg_Heartbeat_desc};
     case Topic::StationHeartbeat: return {"apscr_station_heartbeat", &apscr_msg_Heartbeat_desc};
     case Topic::Command: return {"apscr_command", &apscr_msg_OperatorCommand_desc};
@@ -97,6 +98,7 @@ QosPtr topicQos(Topic topic) {
       dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
       dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
       break;
+    case Topic::LandmarkFix:  // 10 Hz; the newest fix is the one that matters
     case Topic::RobotHeartbeat:
     case Topic::StationHeartbeat:
       dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);

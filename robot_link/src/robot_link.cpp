@@ -9,6 +9,7 @@ namespace apscr::link {
 struct RobotLink::Impl {
   explicit Impl(const LinkConfig& config) : participant(config) {
     pose_writer = participant.makeWriter(detail::Topic::Pose);
+    fix_writer = participant.makeWriter(detail::Topic::LandmarkFix);
     heartbeat_writer = participant.makeWriter(detail::Topic::RobotHeartbeat);
     ack_writer = participant.makeWriter(detail::Topic::CommandAck);
     command_reader = participant.makeReader(detail::Topic::Command);
@@ -16,6 +17,7 @@ struct RobotLink::Impl {
   }
   detail::Participant participant;
   dds_entity_t pose_writer = 0;
+  dds_entity_t fix_writer = 0;
   dds_entity_t heartbeat_writer = 0;
   dds_entity_t ack_writer = 0;
   dds_entity_t command_reader = 0;
@@ -30,6 +32,11 @@ RobotLink::~RobotLink() = default;
 core::Status RobotLink::publishPose(const core::Pose2WithCovariance& pose, std::int64_t robot_ns) {
   const apscr_msg_RobotPose msg = detail::toWire(pose, robot_ns);
   return detail::fromDds(dds_write(impl_->pose_writer, &msg), "writing pose");
+}
+
+core::Status RobotLink::publishFix(const core::LocalizationFix& fix) {
+  const apscr_msg_LandmarkFix msg = detail::toWire(fix);
+  return detail::fromDds(dds_write(impl_->fix_writer, &msg), "writing landmark fix");
 }
 
 core::Status RobotLink::publishHeartbeat(std::int64_t robot_ns) {

@@ -21,6 +21,7 @@ constexpr std::size_t kMaxQueuedAcks = 256;
 struct StationLink::Impl {
   Impl(const LinkConfig& config, const core::Clock& clk) : clock(clk), participant(config) {
     pose_reader = participant.makeReader(detail::Topic::Pose);
+    fix_reader = participant.makeReader(detail::Topic::LandmarkFix);
     ack_reader = participant.makeReader(detail::Topic::CommandAck);
     heartbeat_reader = participant.makeReader(detail::Topic::RobotHeartbeat);
     command_writer = participant.makeWriter(detail::Topic::Command);
@@ -28,7 +29,7 @@ struct StationLink::Impl {
     const dds_entity_t pp = participant.participant();
     waitset = detail::checkEntity(dds_create_waitset(pp), "creating waitset");
     wake = detail::checkEntity(dds_create_guardcondition(pp), "creating guard condition");
-    for (const dds_entity_t reader : {pose_reader, ack_reader, heartbeat_reader}) {
+    for (const dds_entity_t reader : {pose_reader, fix_reader, ack_reader, heartbeat_reader}) {
       const dds_entity_t rc = detail::checkEntity(dds_create_readcondition(reader, DDS_ANY_STATE),
                                                   "creating read condition");
       detail::checkEntity(dds_waitset_attach(waitset, rc, reader), "attaching read condition");
@@ -56,7 +57,7 @@ struct StationLink::Impl {
       flushCommands();
       const auto wait = std::clamp<std::chrono::nanoseconds>(
           next_heartbeat - clock.now(), std::chrono::milliseconds(1), kHeartbeatPeriod);
-      std::array<dds_attach_t, 4> triggered{};
+      std::array<dds_attach_t, 5> triggered{};
       (void)dds_waitset_wait(waitset, triggered.data(), triggered.size(), wait.count());
       (void)dds_take_guardcondition(wake, nullptr);
       drain();
@@ -100,6 +101,17 @@ struct StationLink::Impl {
       ++counters.poses;
       ++received;
     });
+    (void)detail::takeEach<apscr_msg_LandmarkFix, 4>(
+        fix_reader, [&](const apscr_msg_LandmarkFix& msg) {
+          auto fix = detail::fromWire(msg);
+          if (!fix) {
+            ++counters.dropped_bad;
+            return;
+          }
+          latest_fix = std::make_pair(std::move(*fix), clock.now());
+          ++counters.fixes;
+          ++received;
+        });
     (void)detail::takeEach<apscr_msg_CommandAck>(ack_reader, [&](const apscr_msg_CommandAck& msg) {
       auto ack = detail::fromWire(msg);
       if (!ack) {
@@ -136,6 +148,7 @@ struct StationLink::Impl {
   const core::Clock& clock;
   detail::Participant participant;
   dds_entity_t pose_reader = 0;
+  dds_entity_t fix_reader = 0;
   dds_entity_t ack_reader = 0;
   dds_entity_t heartbeat_reader = 0;
   dds_entity_t command_writer = 0;
@@ -149,6 +162,7 @@ struct StationLink::Impl {
   std::uint32_t command_seq = 0;
   std::deque<core::OperatorCommand> outbox;
   std::optional<PoseSample> latest_pose;
+  std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latest_fix;
   std::deque<PoseSample> poses;
   std::deque<core::CommandAck> acks;
   std::optional<HeartbeatSample> robot_heartbeat;
@@ -186,6 +200,11 @@ core::OperatorCommand StationLink::sendCommand(core::CommandKind kind) {
 std::optional<PoseSample> StationLink::latestPose() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->latest_pose;
+}
+
+std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> StationLink::latestFix() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->latest_fix;
 }
 
 std::vector<PoseSample> StationLink::takePoses() {

@@ -76,6 +76,10 @@ TEST_F(StationWithRobot, MapFollowsTheRobotAndMovingForwardIsAcknowledged) {
   EXPECT_NEAR(map->drawnRobotPose().y_m, core::defaultPlantLayout().robot_lane_y_m, 1e-9);
   EXPECT_TRUE(window_->poseLabel()->text().contains("x "))
       << window_->poseLabel()->text().toStdString();
+  // The onboard camera's landmark fixes are shown.
+  EXPECT_TRUE(
+      waitFor([&] { return window_->fixLabel()->text().startsWith("Landmark fix: ids"); }, 3000))
+      << window_->fixLabel()->text().toStdString();
   // Coalesced: at most one render per refresh tick (~30 Hz), not one per 50 Hz pose.
   const int renders = map->renderCount() - renders0;
   EXPECT_GT(renders, 5);

@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <thread>
 
 namespace apscr {
@@ -110,6 +113,48 @@ TEST_F(OnboardProcess, MovingForwardIsAcceptedAtACuttingPosition) {
   // And it drives on.
   std::this_thread::sleep_for(milliseconds(500));
   EXPECT_GT(station_->latestPose()->pose.pose.x_m, last_x + 0.05);
+}
+
+// The simulated upward camera -> detector -> pose solver, inside the onboard process: fixes
+// arrive at about 10 Hz and agree with the plant's pose of the same instant.
+TEST_F(OnboardProcess, PublishesLandmarkFixesThatAgreeWithThePose) {
+  start({"--speed-mps", "0.5"});
+  std::map<std::int64_t, core::Pose2> poses;
+  std::vector<core::LocalizationFix> fixes;
+  std::int64_t last_fix_ns = -1;
+  const auto deadline = Clock::now() + milliseconds(3000);
+  while (Clock::now() < deadline) {
+    (void)station_->waitForUpdate(station_->updateCount(), milliseconds(20));
+    for (const auto& p : station_->takePoses()) poses[p.robot_ns] = p.pose.pose;
+    if (const auto fix = station_->latestFix(); fix && fix->first.robot_ns != last_fix_ns) {
+      last_fix_ns = fix->first.robot_ns;
+      fixes.push_back(fix->first);
+    }
+  }
+  ASSERT_GE(fixes.size(), 20u) << "about 10 Hz for 3 s";
+  int compared = 0;
+  for (const auto& fix : fixes) {
+    ASSERT_TRUE(fix.ok) << fix.error;  // landmarks every 2.5 m: one is always in view
+    EXPECT_GE(fix.landmarks.size(), 1u);
+    for (const auto& l : fix.landmarks) EXPECT_TRUE(l.used) << "id " << l.id;
+    EXPECT_GT(fix.stage_us[1], 0.0);  // the runs stage was timed
+    const auto it = poses.find(fix.robot_ns);
+    if (it == poses.end()) continue;  // that pose sample was lost (best effort)
+    ++compared;
+    EXPECT_NEAR(fix.pose.pose.x_m, it->second.x_m, 0.005);
+    EXPECT_NEAR(fix.pose.pose.y_m, it->second.y_m, 0.005);
+    EXPECT_NEAR(fix.pose.pose.yaw_rad, it->second.yaw_rad, core::degToRad(0.1));
+  }
+  EXPECT_GE(compared, 10);
+}
+
+TEST(OnboardCli, RefusedLandmarkMapExits2) {
+  const auto bad = std::filesystem::path(testing::TempDir()) / "onboard_bad_map.yaml";
+  std::ofstream(bad) << "landmarks:\n  - {id: 1, family: ir3x3}\n";
+  test::ChildProcess p(APSCR_ONBOARD_EXE, {"--sim", "--landmarks", bad.string()});
+  const auto deadline = Clock::now() + milliseconds(5000);
+  while (p.running() && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(10));
+  EXPECT_EQ(p.stop(), 2);
 }
 
 TEST(OnboardCli, RefusesToRunWithoutSim) {

@@ -55,6 +55,7 @@ struct MapView::Impl {
   vtkNew<vtkRenderer> renderer;
   vtkSmartPointer<vtkActor> robot;
   vtkSmartPointer<vtkActor> heading;
+  vtkSmartPointer<vtkActor> landmarks;
   core::Pose2 drawn_pose;
   bool dirty = true;
   bool live = false;
@@ -104,6 +105,32 @@ MapView::MapView(const core::PlantLayout& layout, QWidget* parent)
 }
 
 MapView::~MapView() = default;
+
+void MapView::setLandmarks(const std::vector<core::Pose2>& centres, double side_m) {
+  if (impl_->landmarks) impl_->renderer->RemoveActor(impl_->landmarks);
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> cells;
+  const double h = 0.5 * side_m;
+  for (const auto& c : centres) {
+    cells->InsertNextCell(4);
+    for (const Eigen::Vector2d corner : {Eigen::Vector2d(-h, -h), Eigen::Vector2d(h, -h),
+                                         Eigen::Vector2d(h, h), Eigen::Vector2d(-h, h)}) {
+      const Eigen::Vector2d p = c.transformPoint(corner);
+      cells->InsertCellPoint(points->InsertNextPoint(p.x(), p.y(), 0.08));
+    }
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetPolys(cells);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  impl_->landmarks = vtkSmartPointer<vtkActor>::New();
+  impl_->landmarks->SetMapper(mapper);
+  impl_->landmarks->GetProperty()->SetColor(0.55, 0.85, 1.0);
+  impl_->landmarks->GetProperty()->SetOpacity(0.8);
+  impl_->renderer->AddActor(impl_->landmarks);
+  impl_->dirty = true;
+}
 
 void MapView::setRobotPose(const core::Pose2& pose, bool live) {
   impl_->drawn_pose = pose;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
 #include "apscr/localization/camera_model.hpp"
 #include "apscr/localization/ir_detector.hpp"
@@ -77,5 +78,10 @@ struct LeastSquaresPose {
                                             const LandmarkMap& map, const CameraModel& camera,
                                             const Attitude& attitude,
                                             const PoseSolverOptions& options);
+
+/// The summary of one frame that the link carries (the first kMaxLandmarks landmarks).
+[[nodiscard]] core::LocalizationFix makeFix(const IrDetectorResult& detections,
+                                            const LocalizationResult& result,
+                                            std::int64_t robot_ns);
 
 }  // namespace apscr::localization

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "apscr/core/commands.hpp"
+#include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/link/link_config.hpp"
@@ -24,6 +25,8 @@ class RobotLink {
   [[nodiscard]] core::Status publishPose(const core::Pose2WithCovariance& pose,
                                          std::int64_t robot_ns);
   [[nodiscard]] core::Status publishHeartbeat(std::int64_t robot_ns);
+  /// The result of one camera frame's localization (at most kMaxLandmarks landmarks go out).
+  [[nodiscard]] core::Status publishFix(const core::LocalizationFix& fix);
   [[nodiscard]] core::Status sendAck(const core::CommandAck& ack);
 
   /// Commands received since the last call, in arrival order; malformed ones are dropped

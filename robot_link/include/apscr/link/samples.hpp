@@ -26,6 +26,7 @@ struct HeartbeatSample {
 /// Counters of what a link endpoint has seen, for health displays and tests.
 struct LinkCounters {
   std::uint64_t poses = 0;
+  std::uint64_t fixes = 0;
   std::uint64_t heartbeats = 0;
   std::uint64_t acks = 0;
   std::uint64_t commands = 0;

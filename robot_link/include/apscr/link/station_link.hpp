@@ -1,6 +1,7 @@
 #pragma once
 
 #include "apscr/core/commands.hpp"
+#include "apscr/core/localization_fix.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
@@ -32,6 +33,8 @@ class StationLink {
   [[nodiscard]] std::optional<PoseSample> latestPose() const;
   /// Every pose received since the last call (the oldest dropped past a bound).
   [[nodiscard]] std::vector<PoseSample> takePoses();
+  /// The newest landmark fix with its arrival time on this station's clock.
+  [[nodiscard]] std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latestFix() const;
   /// Acknowledgements received since the last call.
   [[nodiscard]] std::vector<core::CommandAck> takeAcks();
   /// The newest heartbeat of the robot; nullopt when none has arrived yet.

@@ -6,6 +6,7 @@
 #include <QWidget>
 
 #include <memory>
+#include <vector>
 
 namespace apscr::widgets {
 
@@ -17,6 +18,9 @@ class MapView : public QWidget {
  public:
   explicit MapView(const core::PlantLayout& layout, QWidget* parent = nullptr);
   ~MapView() override;
+
+  /// Draws the ceiling landmarks' plates (centre, yaw, side), seen from above.
+  void setLandmarks(const std::vector<core::Pose2>& centres, double side_m);
 
   /// Moves the robot; `live` false draws it greyed (stale data). Does not render: call
   /// render() once per coalesced update.
