@@ -3,6 +3,7 @@ find_package(yaml-cpp REQUIRED)
 
 apscr_library(localization SOURCES
   src/camera_model.cpp
+  src/circle_detector.cpp
   src/ir_detector.cpp
   src/landmark_map.cpp
   src/pose_solver.cpp)

@@ -81,3 +81,5 @@ apscr_test(localize_cli_test LABEL integration SOURCES localization/localize_cli
            LIBS apscr::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_compile_definitions(localize_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
 add_dependencies(localize_cli_test apscr)
+apscr_test(circle_localization_test LABEL unit SOURCES localization/circle_localization_test.cpp
+           LIBS apscr::localization apscr::sim)

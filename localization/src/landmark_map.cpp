@@ -19,13 +19,15 @@ std::optional<LandmarkFamily> parseFamily(std::string_view name) {
   return std::nullopt;
 }
 
-Eigen::Vector3d MapLandmark::ir3x3Point(int i, int j) const {
+Eigen::Vector3d MapLandmark::platePoint(double u, double v) const {
   const double c = std::cos(yaw_rad);
   const double s = std::sin(yaw_rad);
-  const double dx = (i - 2) * size_m;
-  const double dy = (j - 2) * size_m;
+  const double dx = (u - 2.0) * plateUnit();
+  const double dy = (v - 2.0) * plateUnit();
   return centre_w + Eigen::Vector3d{c * dx - s * dy, s * dx + c * dy, 0.0};
 }
+
+Eigen::Vector3d MapLandmark::ir3x3Point(int i, int j) const { return platePoint(i, j); }
 
 LandmarkMap::LandmarkMap(std::vector<MapLandmark> landmarks) : landmarks_(std::move(landmarks)) {
   std::set<std::pair<int, int>> seen;

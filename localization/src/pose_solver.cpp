@@ -124,16 +124,66 @@ core::Pose2 centroidAzimuthPose(const std::array<Correspondence, 3>& marks,
   return {o.x(), o.y(), core::wrapAngleRad(yaw)};
 }
 
-LocalizationResult localizeIr(const IrDetectorResult& detections, const LandmarkMap& map,
-                              const CameraModel& camera, const Attitude& attitude,
-                              const PoseSolverOptions& options) {
+std::vector<LandmarkObservation> observationsOf(const IrDetectorResult& detections) {
+  std::vector<LandmarkObservation> out;
+  for (const IrDetection& det : detections.landmarks) {
+    LandmarkObservation o;
+    o.family = LandmarkFamily::Ir3x3;
+    o.id = det.id;
+    o.leg_normalized = det.leg_normalized;
+    o.marks_px.assign(det.position_px.begin(), det.position_px.end());
+    for (const auto& mark : det.marks)
+      o.points.push_back(
+          {static_cast<double>(mark.i), static_cast<double>(mark.j), mark.normalized});
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+std::vector<LandmarkObservation> observationsOf(const CircleDetectorResult& detections) {
+  std::vector<LandmarkObservation> out;
+  for (const CircleDetection& det : detections.markers) {
+    LandmarkObservation o;
+    o.family = LandmarkFamily::Circle4x4;
+    o.id = det.id;
+    o.leg_normalized = det.side_normalized;
+    o.marks_px.assign(det.discs_px.begin(), det.discs_px.end());
+    // Corners (0,0), (4,0), (0,4) first, then (4,4).
+    o.points = {{0.0, 0.0, det.corners_normalized[0]},
+                {4.0, 0.0, det.corners_normalized[1]},
+                {0.0, 4.0, det.corners_normalized[3]},
+                {4.0, 4.0, det.corners_normalized[2]}};
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+core::Pose2 pixelSizePose(const CircleDetection& marker, const MapLandmark& landmark,
+                          const CameraModel& camera) {
+  const Eigen::Vector2d centre_px = 0.25 * (marker.corners_px[0] + marker.corners_px[1] +
+                                            marker.corners_px[2] + marker.corners_px[3]);
+  const double metres_per_px = landmark.size_m / marker.side_px;  // rp of Eq. (2)
+  // Offset of the image centre from the marker centre, in metres along the camera's axes.
+  const Eigen::Vector2d offset =
+      (Eigen::Vector2d(camera.cx, camera.cy) - centre_px) * metres_per_px;
+  const Eigen::Vector2d x_axis_img = marker.corners_px[1] - marker.corners_px[0];
+  const double yaw = landmark.yaw_rad - std::atan2(x_axis_img.y(), x_axis_img.x());
+  const double c = std::cos(yaw);
+  const double s = std::sin(yaw);
+  return {landmark.centre_w.x() + c * offset.x() - s * offset.y(),
+          landmark.centre_w.y() + s * offset.x() + c * offset.y(), core::wrapAngleRad(yaw)};
+}
+
+LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& seen,
+                                     const LandmarkMap& map, const CameraModel& camera,
+                                     const Attitude& attitude, const PoseSolverOptions& options) {
   LocalizationResult result;
-  for (const auto& det : detections.landmarks) {
+  for (const auto& o : seen) {
     LandmarkReport rep;
-    rep.family = LandmarkFamily::Ir3x3;
-    rep.id = det.id;
-    rep.marks_px.assign(det.position_px.begin(), det.position_px.end());
-    rep.in_map = map.find(LandmarkFamily::Ir3x3, det.id) != nullptr;
+    rep.family = o.family;
+    rep.id = o.id;
+    rep.marks_px = o.marks_px;
+    rep.in_map = map.find(o.family, o.id) != nullptr;
     if (!rep.in_map) rep.note = "not in the map";
     result.landmarks.push_back(std::move(rep));
   }
@@ -150,11 +200,11 @@ LocalizationResult localizeIr(const IrDetectorResult& detections, const Landmark
   }
   std::vector<Correspondence> points;
   std::optional<core::Pose2> initial;
-  for (std::size_t k = 0; k < detections.landmarks.size(); ++k) {
-    const IrDetection& det = detections.landmarks[k];
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    const LandmarkObservation& o = seen[k];
     LandmarkReport& rep = result.landmarks[k];
-    const MapLandmark* l = map.find(LandmarkFamily::Ir3x3, det.id);
-    if (l == nullptr) continue;
+    const MapLandmark* l = map.find(o.family, o.id);
+    if (l == nullptr || o.points.size() < 3) continue;
     // The plate's size in the image must match the map: a triple of ID marks (or another
     // plate's) is half as large or less.
     const double depth = l->centre_w.z() - options.camera_z_m;
@@ -162,32 +212,26 @@ LocalizationResult localizeIr(const IrDetectorResult& detections, const Landmark
       rep.note = "landmark is not above the camera";
       continue;
     }
-    const double expected_leg = 4.0 * l->size_m / depth;
-    if (std::abs(det.leg_normalized / expected_leg - 1.0) > options.max_scale_mismatch) {
+    const double expected_leg = 4.0 * l->plateUnit() / depth;
+    if (std::abs(o.leg_normalized / expected_leg - 1.0) > options.max_scale_mismatch) {
       char buf[128];
       std::snprintf(buf, sizeof(buf), "size in the image %.0f%% of what the map predicts",
-                    100.0 * det.leg_normalized / expected_leg);
+                    100.0 * o.leg_normalized / expected_leg);
       rep.note = buf;
       continue;
     }
-    std::array<Correspondence, 3> position;
-    for (const auto& mark : det.marks) {
-      const Correspondence corr{l->ir3x3Point(mark.i, mark.j), mark.normalized};
-      points.push_back(corr);
-      if (mark.j == 0 && mark.i == 0) position[0] = corr;
-      if (mark.j == 0 && mark.i == 4) position[1] = corr;
-      if (mark.j == 4 && mark.i == 0) position[2] = corr;
+    for (const auto& p : o.points) points.push_back({l->platePoint(p.u, p.v), p.normalized});
+    if (!initial) {
+      const std::array<Correspondence, 3> start{
+          Correspondence{l->platePoint(o.points[0].u, o.points[0].v), o.points[0].normalized},
+          Correspondence{l->platePoint(o.points[1].u, o.points[1].v), o.points[1].normalized},
+          Correspondence{l->platePoint(o.points[2].u, o.points[2].v), o.points[2].normalized}};
+      initial = centroidAzimuthPose(start, attitude, options.camera_z_m);
     }
-    if (!initial) initial = centroidAzimuthPose(position, attitude, options.camera_z_m);
     rep.used = true;
   }
   if (!initial) {
-    result.error =
-        detections.landmarks.empty() ? "no landmark in view" : "no mapped landmark in view";
-    if (detections.overloaded) {
-      result.error = "too many bright regions (" + std::to_string(detections.candidates.size()) +
-                     " candidates): glare or lamps; the frame was not searched";
-    }
+    result.error = seen.empty() ? "no landmark in view" : "no mapped landmark in view";
     return result;
   }
   result.centroid_azimuth = *initial;
@@ -208,6 +252,18 @@ LocalizationResult localizeIr(const IrDetectorResult& detections, const Landmark
   result.pose.covariance = solved->covariance;
   result.rms_px = solved->rms_px;
   result.marks_used = static_cast<int>(points.size());
+  return result;
+}
+
+LocalizationResult localizeIr(const IrDetectorResult& detections, const LandmarkMap& map,
+                              const CameraModel& camera, const Attitude& attitude,
+                              const PoseSolverOptions& options) {
+  LocalizationResult result =
+      localizeLandmarks(observationsOf(detections), map, camera, attitude, options);
+  if (!result.ok && detections.overloaded && detections.landmarks.empty()) {
+    result.error = "too many bright regions (" + std::to_string(detections.candidates.size()) +
+                   " candidates): glare or lamps; the frame was not searched";
+  }
   return result;
 }
 

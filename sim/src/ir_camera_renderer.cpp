@@ -1,5 +1,7 @@
 #include "apscr/sim/ir_camera_renderer.hpp"
 
+#include "apscr/localization/circle_detector.hpp"
+
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
@@ -55,17 +57,70 @@ cv::Mat IrCameraRenderer::render(const core::Pose2& pose, const localization::At
   const int grid_w = width + 1;
   std::vector<cv::Rect> plates_px;  // where distractors may not go
 
+  const bool white_ceiling = options.scene == CameraScene::WhiteCeiling;
   for (const auto& l : map_.landmarks()) {
-    if (l.family != localization::LandmarkFamily::Ir3x3) continue;
+    const bool circle = l.family == localization::LandmarkFamily::Circle4x4;
+    if (circle != white_ceiling) continue;  // each camera sees its own family
     if (l.centre_w.z() <= centre.z()) continue;
-    // The plate's box in the image, from its corners (and a margin for the discs).
+    // Plate coordinates: ir3x3 lattice units (pitch) from B; circle4x4 cells (side / 4) from
+    // the square's corner (0, 0). `marked` is 1 on a bright IR disc, or on the black square
+    // outside its white discs.
+    const double unit_m = circle ? l.size_m / 4.0 : l.size_m;
+    const double lo = circle ? -0.4 : -0.6;
+    const double hi = circle ? 4.4 : 4.6;
+    std::array<double, 25> ir_radius{};
+    ir_radius[0] = ir_radius[4] = ir_radius[20] = 0.225;  // B (0,0), C (4,0), A (0,4)
+    for (int bit = 0; bit < 9; ++bit) {
+      if ((l.id >> bit) & 1)
+        ir_radius[static_cast<std::size_t>((bit / 3 + 1) * 5 + bit % 3 + 1)] = 0.15;
+    }
+    std::array<bool, 16> disc{};
+    if (circle) {
+      const auto cells = localization::circle4x4Cells(l.id);
+      for (std::size_t k = 0; k < 16; ++k) disc[k] = cells[k];
+    }
+    // Value at one sample and the distance to the nearest boundary there (plate units).
+    const auto sample = [&](double u, double v, double& edge) -> bool {
+      if (!circle) {
+        const int ni = static_cast<int>(std::lround(u));
+        const int nj = static_cast<int>(std::lround(v));
+        if (ni < 0 || ni > 4 || nj < 0 || nj > 4) {
+          edge = 0.25;
+          return false;
+        }
+        const double rad = ir_radius[static_cast<std::size_t>(nj * 5 + ni)];
+        const double dist = std::hypot(u - ni, v - nj);
+        edge = rad > 0.0 ? std::abs(dist - rad)
+                         : 0.5 - std::max(std::abs(u - ni), std::abs(v - nj)) + 0.2;
+        return dist <= rad;
+      }
+      const double square_edge =
+          std::min({std::abs(u), std::abs(v), std::abs(4.0 - u), std::abs(4.0 - v)});
+      if (u < 0.0 || v < 0.0 || u > 4.0 || v > 4.0) {
+        edge = square_edge;
+        return false;
+      }
+      const int ci = std::clamp(static_cast<int>(u), 0, 3);
+      const int cj = std::clamp(static_cast<int>(v), 0, 3);
+      const double dist = std::hypot(u - (ci + 0.5), v - (cj + 0.5));
+      constexpr double kDiscRadius = 0.3;  // disc diameter 0.6 cell (the contract)
+      const bool has_disc = disc[static_cast<std::size_t>(cj * 4 + ci)];
+      edge = std::min(square_edge, has_disc ? std::abs(dist - kDiscRadius) : 0.5);
+      return !(has_disc && dist <= kDiscRadius);
+    };
+    const double c = std::cos(l.yaw_rad);
+    const double s = std::sin(l.yaw_rad);
+    const Eigen::Vector3d origin_w =
+        l.centre_w + Eigen::Vector3d(c * (-2.0 * unit_m) - s * (-2.0 * unit_m),
+                                     s * (-2.0 * unit_m) + c * (-2.0 * unit_m), 0.0);
+    // The plate's box in the image, from its corners.
     int x0 = width, y0 = height, x1 = -1, y1 = -1;
     bool any = false;
-    for (const double i : {-0.6, 4.6}) {
-      for (const double j : {-0.6, 4.6}) {
+    for (const double i : {lo, hi}) {
+      for (const double j : {lo, hi}) {
         const Eigen::Vector3d corner =
-            l.centre_w + Eigen::AngleAxisd(l.yaw_rad, Eigen::Vector3d::UnitZ()) *
-                             Eigen::Vector3d((i - 2.0) * l.size_m, (j - 2.0) * l.size_m, 0.0);
+            origin_w +
+            Eigen::Vector3d(c * i * unit_m - s * j * unit_m, s * i * unit_m + c * j * unit_m, 0.0);
         const auto px = camera_.project(r.transpose() * (corner - centre));
         if (!px) continue;
         any = true;
@@ -83,23 +138,14 @@ cv::Mat IrCameraRenderer::render(const core::Pose2& pose, const localization::At
     if (x0 > x1 || y0 > y1) continue;
     plates_px.emplace_back(cv::Point(x0 - 8, y0 - 8), cv::Point(x1 + 9, y1 + 9));
 
-    // Which lattice points hold a disc, and its radius in lattice units.
-    std::array<double, 25> radius{};
-    radius[0] = radius[4] = radius[20] = 0.225;  // B (0,0), C (4,0), A (0,4)
-    for (int bit = 0; bit < 9; ++bit) {
-      if ((l.id >> bit) & 1)
-        radius[static_cast<std::size_t>((bit / 3 + 1) * 5 + bit % 3 + 1)] = 0.15;
-    }
-    const double c = std::cos(l.yaw_rad);
-    const double s = std::sin(l.yaw_rad);
-    // Lattice coordinates where the ray of normalised position n meets the plate.
-    const auto lattice = [&](const Eigen::Vector2f& n, double& li, double& lj) {
+    // Plate coordinates where the ray of normalised position n meets the plate.
+    const auto plate = [&](const Eigen::Vector2f& n, double& pu, double& pv) {
       const Eigen::Vector3d d = r * Eigen::Vector3d(n.x(), n.y(), 1.0);
       if (d.z() <= 1e-9) return false;
       const double t = (l.centre_w.z() - centre.z()) / d.z();
-      const Eigen::Vector3d p = centre + t * d - l.centre_w;
-      li = (c * p.x() + s * p.y()) / l.size_m + 2.0;
-      lj = (-s * p.x() + c * p.y()) / l.size_m + 2.0;
+      const Eigen::Vector3d p = centre + t * d - origin_w;
+      pu = (c * p.x() + s * p.y()) / unit_m;
+      pv = (-s * p.x() + c * p.y()) / unit_m;
       return true;
     };
     for (int v = y0; v <= y1; ++v) {
@@ -109,35 +155,37 @@ cv::Mat IrCameraRenderer::render(const core::Pose2& pose, const localization::At
         std::array<double, 4> ci{}, cj{};
         const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(grid_w) +
                                  static_cast<std::size_t>(u);
-        if (!lattice(rays_[base], ci[0], cj[0]) || !lattice(rays_[base + 1], ci[1], cj[1]) ||
-            !lattice(rays_[base + static_cast<std::size_t>(grid_w)], ci[2], cj[2]) ||
-            !lattice(rays_[base + static_cast<std::size_t>(grid_w) + 1], ci[3], cj[3])) {
+        if (!plate(rays_[base], ci[0], cj[0]) || !plate(rays_[base + 1], ci[1], cj[1]) ||
+            !plate(rays_[base + static_cast<std::size_t>(grid_w)], ci[2], cj[2]) ||
+            !plate(rays_[base + static_cast<std::size_t>(grid_w) + 1], ci[3], cj[3])) {
           continue;
         }
         const double mid_i = 0.25 * (ci[0] + ci[1] + ci[2] + ci[3]);
         const double mid_j = 0.25 * (cj[0] + cj[1] + cj[2] + cj[3]);
-        const int ni = static_cast<int>(std::lround(mid_i));
-        const int nj = static_cast<int>(std::lround(mid_j));
-        if (ni < 0 || ni > 4 || nj < 0 || nj > 4) continue;
-        const double rad = radius[static_cast<std::size_t>(nj * 5 + ni)];
-        if (rad <= 0.0) continue;
-        const double dist = std::hypot(mid_i - ni, mid_j - nj);
         const double pixel_size =
             std::hypot(ci[1] - ci[0], cj[1] - cj[0]) + std::hypot(ci[2] - ci[0], cj[2] - cj[0]);
-        if (dist > rad + pixel_size) continue;  // far from the disc's edge: dark
-        int hits = 0;
-        for (int sy = 0; sy < ss; ++sy) {
-          const double fy = (sy + 0.5) / ss;
-          for (int sx = 0; sx < ss; ++sx) {
-            const double fx = (sx + 0.5) / ss;
-            const double si =
-                (1 - fy) * ((1 - fx) * ci[0] + fx * ci[1]) + fy * ((1 - fx) * ci[2] + fx * ci[3]);
-            const double sj =
-                (1 - fy) * ((1 - fx) * cj[0] + fx * cj[1]) + fy * ((1 - fx) * cj[2] + fx * cj[3]);
-            if ((si - ni) * (si - ni) + (sj - nj) * (sj - nj) <= rad * rad) ++hits;
+        double edge = 0.0;
+        const bool mid_marked = sample(mid_i, mid_j, edge);
+        float value = mid_marked ? 1.0f : 0.0f;
+        if (edge <= pixel_size) {  // a boundary crosses the pixel: anti-alias it
+          int hits = 0;
+          // An n-rooks pattern: ss * ss distinct offsets along each axis, so an edge along a
+          // row or column is not quantised to 1 / ss of a pixel.
+          for (int sy = 0; sy < ss; ++sy) {
+            for (int sx = 0; sx < ss; ++sx) {
+              const double fx = (sx + (sy + 0.5) / ss) / ss;
+              const double fy = (sy + (sx + 0.5) / ss) / ss;
+              const double si =
+                  (1 - fy) * ((1 - fx) * ci[0] + fx * ci[1]) + fy * ((1 - fx) * ci[2] + fx * ci[3]);
+              const double sj =
+                  (1 - fy) * ((1 - fx) * cj[0] + fx * cj[1]) + fy * ((1 - fx) * cj[2] + fx * cj[3]);
+              double unused = 0.0;
+              if (sample(si, sj, unused)) ++hits;
+            }
           }
+          value = static_cast<float>(hits) / static_cast<float>(ss * ss);
         }
-        out[u] = std::max(out[u], static_cast<float>(hits) / static_cast<float>(ss * ss));
+        out[u] = std::max(out[u], value);
       }
     }
   }
@@ -176,11 +224,15 @@ cv::Mat IrCameraRenderer::render(const core::Pose2& pose, const localization::At
     }
   }
 
-  // Light: vignetting of the reflected projector light, uneven ambient infrared, then the
-  // optics' blur and the sensor's noise.
+  // Light. IR: the projector's light reflected by the discs falls off towards the corners
+  // (vignetting) over uneven ambient infrared. White ceiling: the hall's light on the ceiling,
+  // with vignetting, a gradient, and a partial shadow across part of the view; the markers'
+  // black squares reflect little of it. Then the optics' blur and the sensor's noise.
   cv::Mat image(height, width, CV_32F);
   const double half_diag2 =
       0.25 * (static_cast<double>(width) * width + static_cast<double>(height) * height);
+  const double sc = std::cos(options.shadow_angle_rad);
+  const double sn = std::sin(options.shadow_angle_rad);
   for (int v = 0; v < height; ++v) {
     const float* cov = coverage.ptr<float>(v);
     float* out = image.ptr<float>(v);
@@ -190,7 +242,15 @@ cv::Mat IrCameraRenderer::render(const core::Pose2& pose, const localization::At
       const double fall =
           1.0 - options.vignetting * std::min(1.0, (du * du + dv * dv) / half_diag2);
       const double ambient = options.background + options.ambient_gradient * u / width;
-      out[u] = static_cast<float>(ambient + cov[u] * (options.mark_level * fall - ambient));
+      if (white_ceiling) {
+        const bool shaded =
+            options.shadow_depth > 0.0 && (du * sc + dv * sn) > options.shadow_offset_px;
+        const double light = (options.ceiling_level * fall + options.ambient_gradient * u / width) *
+                             (shaded ? 1.0 - options.shadow_depth : 1.0);
+        out[u] = static_cast<float>(light * (1.0 - cov[u] * (1.0 - options.black_reflectance)));
+      } else {
+        out[u] = static_cast<float>(ambient + cov[u] * (options.mark_level * fall - ambient));
+      }
     }
   }
   if (options.blur_sigma_px > 0.0)

@@ -114,7 +114,7 @@ void MapView::setLandmarks(const std::vector<core::Pose2>& centres, double side_
   for (const auto& c : centres) {
     cells->InsertNextCell(4);
     for (const Eigen::Vector2d& corner : {Eigen::Vector2d(-h, -h), Eigen::Vector2d(h, -h),
-                                         Eigen::Vector2d(h, h), Eigen::Vector2d(-h, h)}) {
+                                          Eigen::Vector2d(h, h), Eigen::Vector2d(-h, h)}) {
       const Eigen::Vector2d p = c.transformPoint(corner);
       cells->InsertCellPoint(points->InsertNextPoint(p.x(), p.y(), 0.08));
     }

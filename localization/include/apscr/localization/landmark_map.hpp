@@ -31,6 +31,13 @@ struct MapLandmark {
 
   /// ir3x3 lattice point (i, j), i, j in 0..4, in the world frame.
   [[nodiscard]] Eigen::Vector3d ir3x3Point(int i, int j) const;
+  /// The length of one plate unit: ir3x3 the lattice pitch, circle4x4 a cell (side / 4).
+  [[nodiscard]] double plateUnit() const {
+    return family == LandmarkFamily::Ir3x3 ? size_m : size_m / 4.0;
+  }
+  /// A point of the plate in plate units from its corner (0, 0) (ir3x3: lattice point B;
+  /// circle4x4: the square's corner next to cell (0, 0)); (2, 2) is the centre.
+  [[nodiscard]] Eigen::Vector3d platePoint(double u, double v) const;
 };
 
 class LandmarkMap {

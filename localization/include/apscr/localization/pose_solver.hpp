@@ -3,6 +3,7 @@
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
 #include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/circle_detector.hpp"
 #include "apscr/localization/ir_detector.hpp"
 #include "apscr/localization/landmark_map.hpp"
 
@@ -72,6 +73,37 @@ struct LeastSquaresPose {
 /// (B->A + B->C), corrected for the attitude. `marks` are B, C, A.
 [[nodiscard]] core::Pose2 centroidAzimuthPose(const std::array<Correspondence, 3>& marks,
                                               const Attitude& attitude, double camera_z_m);
+
+/// One landmark as a detector saw it, in a family-neutral form for the solver.
+struct LandmarkObservation {
+  LandmarkFamily family = LandmarkFamily::Ir3x3;
+  int id = 0;
+  struct Point {
+    double u = 0.0;  ///< plate coordinates (MapLandmark::platePoint)
+    double v = 0.0;
+    Eigen::Vector2d normalized;
+  };
+  std::vector<Point> points;    ///< the first three are plate (0,0), (4,0), (0,4)
+  double leg_normalized = 0.0;  ///< image length of 4 plate units, normalised (size check)
+  std::vector<Eigen::Vector2d> marks_px;  ///< reported: B, C, A or the three corner discs
+};
+[[nodiscard]] std::vector<LandmarkObservation> observationsOf(const IrDetectorResult& detections);
+[[nodiscard]] std::vector<LandmarkObservation> observationsOf(
+    const CircleDetectorResult& detections);
+
+/// Localization from every landmark seen, of any family, solved jointly: map look-up, checks,
+/// the source's start and the least-squares pose.
+[[nodiscard]] LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& seen,
+                                                   const LandmarkMap& map,
+                                                   const CameraModel& camera,
+                                                   const Attitude& attitude,
+                                                   const PoseSolverOptions& options);
+
+/// The source's pixel-size method for circle4x4 (001_ebc308bbc40e22a7.txt Eqs. 1-3): metres per
+/// pixel from the marker's side in the image, the image centre's offset from the marker's
+/// centre scaled by it, rotated by the marker's orientation. No distortion or tilt model.
+[[nodiscard]] core::Pose2 pixelSizePose(const CircleDetection& marker, const MapLandmark& landmark,
+                                        const CameraModel& camera);
 
 /// The full ir3x3 localization of one frame's detections: map look-up, checks, both solvers.
 [[nodiscard]] LocalizationResult localizeIr(const IrDetectorResult& detections,

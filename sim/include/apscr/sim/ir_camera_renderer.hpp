@@ -12,8 +12,14 @@
 
 namespace apscr::sim {
 
-/// What the upward infrared camera's image looks like, beyond the geometry.
+/// Which upward camera is simulated: the infrared camera under its projector (ir3x3 discs
+/// bright on dark) or an ordinary camera under the hall's light (circle4x4 black squares on a
+/// white ceiling). Each sees only its own landmark family.
+enum class CameraScene { Infrared, WhiteCeiling };
+
+/// What the upward camera's image looks like, beyond the geometry.
 struct IrRenderOptions {
+  CameraScene scene = CameraScene::Infrared;
   double mark_level = 235.0;      ///< grey level of a retro-reflective disc at the image centre
   double background = 18.0;       ///< ambient infrared on the dark plate and ceiling
   double vignetting = 0.30;       ///< mark brightness falls by this fraction at the image corner
@@ -21,14 +27,27 @@ struct IrRenderOptions {
   double blur_sigma_px = 0.7;     ///< optical blur (0: none)
   double noise_sigma = 2.5;       ///< sensor noise, grey levels
   int supersample = 4;            ///< anti-aliasing: samples per pixel side
-  int lamps = 0;                  ///< bright distractors: round lamps, larger than any mark
-  int glints = 0;                 ///< bright distractors: elongated glints off steel
+  double ceiling_level = 215.0;   ///< WhiteCeiling: the lit ceiling at the image centre
+  double black_reflectance = 0.12;     ///< WhiteCeiling: a black square's share of the light
+  double shadow_depth = 0.0;           ///< WhiteCeiling: light lost in the shadowed part (0: none)
+  double shadow_angle_rad = 0.6;       ///< WhiteCeiling: direction of the shadow's edge normal
+  double shadow_offset_px = 0.0;       ///< WhiteCeiling: the edge's distance from the centre
+  int lamps = 0;                       ///< bright distractors: round lamps, larger than any mark
+  int glints = 0;                      ///< bright distractors: elongated glints off steel
   bool distractors_off_plates = true;  ///< never place a distractor over a landmark's plate
   std::uint64_t seed = 1;              ///< noise and distractor placement
 };
 
 /// The standard frame of the accuracy targets: these options, unchanged.
 [[nodiscard]] inline IrRenderOptions standardIrRenderOptions() { return {}; }
+/// The standard white-ceiling frame of the circle4x4 targets.
+[[nodiscard]] inline IrRenderOptions standardCeilingRenderOptions() {
+  IrRenderOptions o;
+  o.scene = CameraScene::WhiteCeiling;
+  o.vignetting = 0.35;
+  o.ambient_gradient = 10.0;
+  return o;
+}
 
 /// Renders what the robot's upward IR camera sees of the ir3x3 landmarks of a map, through the
 /// same camera model (distortion included) the detector uses. Keeps a per-pixel ray table of

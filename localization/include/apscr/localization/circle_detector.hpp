@@ -1,0 +1,88 @@
+#pragma once
+
+#include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/gray_image.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <chrono>
+#include <vector>
+
+namespace apscr::localization {
+
+/// Which of the 16 cells of a circle4x4 marker hold a disc, cell (i, j) at index 4 * j + i:
+/// (0,0), (3,0), (0,3) always, (3,3) never, the other 12 from the ID's bits (contract).
+[[nodiscard]] std::array<bool, 16> circle4x4Cells(int id);
+/// The ID of a cell pattern, or -1 when the orientation corners are not as the contract says.
+[[nodiscard]] int circle4x4Decode(const std::array<bool, 16>& cells);
+
+/// Tuning of the circle4x4 detector. Every constant the detector uses is here.
+struct CircleDetectorOptions {
+  int white_window_px = 0;     ///< Step 2: window of the local white level; 0: a sixth of the width
+  double dark_fraction = 0.5;  ///< Step 2: darker than this fraction of the local white is marker
+  int erode_px = 1;            ///< Step 4: erosion radius that removes specks
+  int min_area_px = 120;       ///< Step 4: smallest dark component kept
+  double min_fill = 0.25;      ///< Step 4: component pixels / box area
+  double max_aspect = 3.0;     ///< Step 4: box aspect ratio
+  double edge_magnitude = 30;  ///< Step 3: Sobel magnitude of an edge pixel
+  double hough_votes_fraction = 0.35;  ///< Step 5: votes needed, fraction of the box's side
+  double merge_rho_px = 4.0;           ///< Step 5: Hough lines this close are one line
+  double merge_theta_deg = 6.0;
+  double max_right_angle_error_deg = 12.0;  ///< Step 6: pairs parallel, pairs at 90 deg
+  int subpix_window_px = 3;                 ///< Step 7: cornerSubPix half window
+  double edge_search_px = 2.0;    ///< Step 7: edge refinement searches this far along the normal
+  double edge_end_margin = 0.12;  ///< Step 7: fraction of a side left out at each corner
+  double min_disc_to_black_ratio = 2.0;  ///< Step 8: a disc is this much brighter than black
+  double min_disc_contrast = 15.0;       ///< Step 8: and brighter by at least this much
+  int border_margin_px = 3;              ///< a corner closer to the border: the marker is cut
+};
+
+/// One decoded marker.
+struct CircleDetection {
+  int id = 0;
+  /// The square's corners, image pixels, in the marker's frame: corner at cell-corner (0,0),
+  /// (4,0), (4,4), (0,4).
+  std::array<Eigen::Vector2d, 4> corners_px;
+  std::array<Eigen::Vector2d, 4> corners_normalized;  ///< undistorted
+  std::array<Eigen::Vector2d, 4> corners_subpix_px;   ///< after cornerSubPix alone (Step 7a)
+  /// Centres of the orientation discs (0,0), (3,0), (0,3), image pixels.
+  std::array<Eigen::Vector2d, 3> discs_px;
+  double side_normalized = 0.0;  ///< mean side length, normalised image units
+  double side_px = 0.0;
+};
+
+struct CircleStageTimes {
+  std::chrono::nanoseconds binarize{0};    ///< Step 2
+  std::chrono::nanoseconds morphology{0};  ///< Step 4: erosion and labeling
+  std::chrono::nanoseconds edges{0};       ///< Step 3: Sobel in each candidate's box
+  std::chrono::nanoseconds hough{0};       ///< Steps 5-6: lines, merging, 0/90 test, corners
+  std::chrono::nanoseconds subpixel{0};    ///< Step 7: corners to sub-pixel precision
+  std::chrono::nanoseconds decode{0};      ///< Step 8: orientation and ID bits
+  [[nodiscard]] std::chrono::nanoseconds total() const {
+    return binarize + morphology + edges + hough + subpixel + decode;
+  }
+};
+
+struct CircleDetectorResult {
+  std::vector<CircleDetection> markers;
+  int candidates = 0;      ///< dark components kept after Step 4
+  int rejected_lines = 0;  ///< candidates whose lines were not two pairs at 0/90 deg
+  int rejected_code = 0;   ///< squares whose orientation discs were not as the contract says
+  int cut_by_border = 0;
+  CircleStageTimes times;
+};
+
+/// The detector of the circle4x4 ceiling marker (001_ebc308bbc40e22a7.txt section II-B).
+class CircleMarkerDetector {
+ public:
+  CircleMarkerDetector(const CameraModel& camera, CircleDetectorOptions options = {});
+  void detect(const GrayImageView& image, CircleDetectorResult& out) const;
+  [[nodiscard]] const CircleDetectorOptions& options() const { return options_; }
+
+ private:
+  CameraModel camera_;
+  CircleDetectorOptions options_;
+};
+
+}  // namespace apscr::localization
