@@ -1,5 +1,5 @@
 find_package(apriltag REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc aruco)
 
 add_executable(ir_localization_bench ir_localization_bench.cpp)
 apscr_target(ir_localization_bench)

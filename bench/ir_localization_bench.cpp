@@ -1,8 +1,10 @@
-// Accuracy and speed of the ir3x3 localization, with its peers measured in the same run:
-// AprilTag 3 (tag36h11, decimation 2), OpenCV's connectedComponentsWithStats on the same
-// binary frame, and reading the frame from memory.
+// Accuracy and speed of the ceiling-landmark localization, with its peers measured in the same
+// run. ir3x3: AprilTag 3 (tag36h11, decimation 2), OpenCV's connectedComponentsWithStats on the
+// same binary frame, and reading the frame from memory. circle4x4: OpenCV's ArUco (4x4
+// dictionary), with and without its sub-pixel corner refinement.
 //
 // Usage: ir_localization_bench [--frames N] [--quick]
+#include "apscr/localization/circle_detector.hpp"
 #include "apscr/localization/ir_detector.hpp"
 #include "apscr/localization/pose_solver.hpp"
 #include "apscr/sim/ir_camera_renderer.hpp"
@@ -12,6 +14,7 @@ extern "C" {  // libapriltag's common/ headers lack C++ guards
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 }
+#include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -44,6 +47,7 @@ double quantile(std::vector<double> v, double q) {
 
 struct Condition {
   const char* name;
+  localization::LandmarkFamily family = localization::LandmarkFamily::Ir3x3;
   double min_distance_m, max_distance_m;
   double max_tilt_deg;
   sim::IrRenderOptions render;
@@ -59,13 +63,20 @@ void accuracy(const Condition& c, int frames, std::uint32_t seed) {
   sim::IrCameraRenderer renderer(camera, localization::LandmarkMap{});
   localization::IrLandmarkDetector detector(camera);
   localization::IrDetectorResult det;
+  localization::CircleMarkerDetector circle_detector(camera);
+  localization::CircleDetectorResult circle_det;
   std::vector<double> pos_mm, yaw_deg, src_pos_mm;
   int detected = 0, wrong_id = 0, in_view = 0, false_pose = 0;
   for (int k = 0; k < frames; ++k) {
-    const int id = static_cast<int>(rng() % 512);
+    const bool circle = c.family == localization::LandmarkFamily::Circle4x4;
+    const int id = static_cast<int>(rng() % (circle ? 4096 : 512));
     const double distance = c.min_distance_m + (c.max_distance_m - c.min_distance_m) * uni(rng);
-    const localization::MapLandmark lm =
+    localization::MapLandmark lm =
         test::irLandmark(id, 20.0, 3.0, kCameraZ + distance, (uni(rng) - 0.5) * 2.0 * M_PI);
+    if (circle) {
+      lm.family = localization::LandmarkFamily::Circle4x4;
+      lm.size_m = 0.30;
+    }
     renderer.setMap(localization::LandmarkMap({lm}));
     // The landmark anywhere in the central part of the view.
     const double reach = 0.25 * distance;
@@ -78,21 +89,28 @@ void accuracy(const Condition& c, int frames, std::uint32_t seed) {
     render.seed = seed * 100003u + static_cast<std::uint64_t>(k);
     const cv::Mat image = renderer.render(truth, attitude, kCameraZ, render);
     ++in_view;
-    detector.detect(view(image), det);
+    std::vector<localization::LandmarkObservation> seen;
+    if (circle) {
+      circle_detector.detect(view(image), circle_det);
+      seen = localization::observationsOf(circle_det);
+    } else {
+      detector.detect(view(image), det);
+      seen = localization::observationsOf(det);
+    }
     localization::PoseSolverOptions so;
     so.camera_z_m = kCameraZ;
-    localization::LandmarkMap other;
-    if (!c.mapped)
-      other = localization::LandmarkMap(
-          {test::irLandmark((id + 1) % 512, 20.0, 3.0, lm.centre_w.z(), lm.yaw_rad)});
-    const auto result =
-        localization::localizeIr(det, c.mapped ? renderer.map() : other, camera, attitude, so);
+    localization::MapLandmark other_lm = lm;  // the same landmark under another ID
+    other_lm.id = (id + 1) % (circle ? 4096 : 512);
+    const localization::LandmarkMap other({other_lm});
+    const auto result = localization::localizeLandmarks(seen, c.mapped ? renderer.map() : other,
+                                                        camera, attitude, so);
     bool found = false;
-    for (const auto& d : det.landmarks) {
-      if (d.id == id)
+    for (const auto& d : seen) {
+      if (d.id == id) {
         found = true;
-      else
+      } else {
         ++wrong_id;
+      }
     }
     if (found) ++detected;
     if (!result.ok) continue;
@@ -105,12 +123,13 @@ void accuracy(const Condition& c, int frames, std::uint32_t seed) {
                                           result.centroid_azimuth.y_m - truth.y_m));
   }
   std::printf(
-      "{\"bench\":\"ir3x3_accuracy\",\"condition\":\"%s\",\"frames\":%d,\"detection_rate\":%.4f,"
+      "{\"bench\":\"%s_accuracy\",\"condition\":\"%s\",\"frames\":%d,\"detection_rate\":%.4f,"
       "\"wrong_ids\":%d,\"poses\":%zu,\"false_poses\":%d,"
       "\"position_mm\":{\"median\":%.3f,\"p95\":%.3f,\"max\":%.3f},"
       "\"heading_deg\":{\"median\":%.4f,\"p95\":%.4f,\"max\":%.4f},"
       "\"source_method_position_mm\":{\"median\":%.2f,\"max\":%.2f}}\n",
-      c.name, frames, static_cast<double>(detected) / in_view, wrong_id, pos_mm.size(), false_pose,
+      std::string(localization::familyName(c.family)).c_str(), c.name, frames,
+      static_cast<double>(detected) / in_view, wrong_id, pos_mm.size(), false_pose,
       quantile(pos_mm, 0.5), quantile(pos_mm, 0.95), quantile(pos_mm, 1.0), quantile(yaw_deg, 0.5),
       quantile(yaw_deg, 0.95), quantile(yaw_deg, 1.0), quantile(src_pos_mm, 0.5),
       quantile(src_pos_mm, 1.0));
@@ -213,6 +232,98 @@ void speed(double scale, int reps) {
       atag, tags_found, atag / ours);
 }
 
+// circle4x4 at one frame size against OpenCV's ArUco (4x4 dictionary, one marker in a frame of
+// the same size) and AprilTag 3 on the same frame; and the corner accuracy on rendered markers.
+void circleSpeed(double scale, int reps) {
+  const localization::CameraModel camera = test::testCamera(scale);
+  localization::MapLandmark m = test::irLandmark(1234, 20.0, 3.0, kCameraZ + 4.5, 0.5);
+  m.family = localization::LandmarkFamily::Circle4x4;
+  m.size_m = 0.30;
+  const localization::LandmarkMap map({m});
+  const sim::IrCameraRenderer renderer(camera, map);
+  const core::Pose2 pose{20.05, 2.97, 0.2};
+  const cv::Mat image = renderer.render(pose, {}, kCameraZ, sim::standardCeilingRenderOptions());
+  localization::CircleMarkerDetector detector(camera);
+  localization::CircleDetectorResult det;
+  localization::PoseSolverOptions so;
+  so.camera_z_m = kCameraZ;
+  bool ok = true;
+  const double ours = medianMicros(reps, [&] {
+    detector.detect(view(image), det);
+    const auto r =
+        localization::localizeLandmarks(localization::observationsOf(det), map, camera, {}, so);
+    ok = ok && r.ok;
+  });
+  // ArUco: a 4x4 marker of about the same size in the image, on a white frame.
+  const cv::Ptr<cv::aruco::Dictionary> dict =
+      cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
+  cv::Mat marker;
+  const int side = static_cast<int>(det.markers.empty() ? 60 : det.markers[0].side_px);
+  cv::aruco::drawMarker(dict, 7, std::max(24, side), marker, 1);
+  cv::Mat aruco_frame(image.rows, image.cols, CV_8U, cv::Scalar(215));
+  marker.copyTo(aruco_frame(cv::Rect(image.cols / 3, image.rows / 3, marker.cols, marker.rows)));
+  cv::GaussianBlur(aruco_frame, aruco_frame, cv::Size(0, 0), 0.7);
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  const cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
+  const double aruco = medianMicros(std::max(5, reps / 5), [&] {
+    cv::aruco::detectMarkers(aruco_frame, dict, corners, ids, params);
+  });
+  const std::size_t aruco_found = ids.size();
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  const double aruco_subpix = medianMicros(std::max(5, reps / 5), [&] {
+    cv::aruco::detectMarkers(aruco_frame, dict, corners, ids, params);
+  });
+  std::printf(
+      "{\"bench\":\"circle4x4_speed\",\"frame\":\"%dx%d\",\"ok\":%s,\"ours_us\":%.1f,"
+      "\"stages_us\":{\"binarize\":%.1f,\"morphology\":%.1f,\"edges\":%.1f,\"hough\":%.1f,"
+      "\"subpixel\":%.1f,\"decode\":%.1f},"
+      "\"aruco_us\":%.1f,\"aruco_found\":%zu,\"aruco_over_ours\":%.2f,"
+      "\"aruco_subpix_us\":%.1f,\"aruco_subpix_over_ours\":%.2f}\n",
+      image.cols, image.rows, ok ? "true" : "false", ours, det.times.binarize.count() / 1e3,
+      det.times.morphology.count() / 1e3, det.times.edges.count() / 1e3,
+      det.times.hough.count() / 1e3, det.times.subpixel.count() / 1e3,
+      det.times.decode.count() / 1e3, aruco, aruco_found, aruco / ours, aruco_subpix,
+      aruco_subpix / ours);
+}
+
+void circleCorners(int frames) {
+  const localization::CameraModel camera = test::testCamera(1.0);
+  sim::IrCameraRenderer renderer(camera, localization::LandmarkMap{});
+  localization::CircleMarkerDetector detector(camera);
+  localization::CircleDetectorResult det;
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  std::vector<double> ours, subpix;
+  for (int k = 0; k < frames; ++k) {
+    localization::MapLandmark m =
+        test::irLandmark(static_cast<int>(rng() % 4096), 20.0, 3.0, kCameraZ + 4.0 + uni(rng),
+                         2.0 * M_PI * uni(rng));
+    m.family = localization::LandmarkFamily::Circle4x4;
+    m.size_m = 0.30;
+    renderer.setMap(localization::LandmarkMap({m}));
+    const core::Pose2 pose{20.0 + (uni(rng) - 0.5), 3.0 + (uni(rng) - 0.5), 2.0 * M_PI * uni(rng)};
+    sim::IrRenderOptions render = sim::standardCeilingRenderOptions();
+    render.seed = static_cast<std::uint64_t>(k) + 7;
+    detector.detect(view(renderer.render(pose, {}, kCameraZ, render)), det);
+    if (det.markers.size() != 1) continue;
+    const std::array<Eigen::Vector2d, 4> cells{Eigen::Vector2d(0, 0), Eigen::Vector2d(4, 0),
+                                               Eigen::Vector2d(4, 4), Eigen::Vector2d(0, 4)};
+    for (std::size_t q = 0; q < 4; ++q) {
+      const auto truth =
+          renderer.projectWorld(m.platePoint(cells[q].x(), cells[q].y()), pose, {}, kCameraZ);
+      if (!truth) continue;
+      ours.push_back((*truth - det.markers[0].corners_px[q]).norm());
+      subpix.push_back((*truth - det.markers[0].corners_subpix_px[q]).norm());
+    }
+  }
+  std::printf(
+      "{\"bench\":\"circle4x4_corners\",\"corners\":%zu,\"error_px\":{\"median\":%.4f,\"p95\":%.4f,"
+      "\"max\":%.4f},\"cornersubpix_only_px\":{\"median\":%.4f,\"p95\":%.4f}}\n",
+      ours.size(), quantile(ours, 0.5), quantile(ours, 0.95), quantile(ours, 1.0),
+      quantile(subpix, 0.5), quantile(subpix, 0.95));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -239,17 +350,37 @@ int main(int argc, char** argv) {
   sim::IrRenderOptions rough = standard;
   rough.noise_sigma = 6.0;
   rough.blur_sigma_px = 1.3;
+  const auto ir = localization::LandmarkFamily::Ir3x3;
   const std::vector<Condition> conditions = {
-      {"standard_4-5m", 4.0, 5.0, 0.0, standard},
-      {"distractors_4-5m", 4.0, 5.0, 0.0, distractors},
-      {"noise_blur_4-5m", 4.0, 5.0, 0.0, rough},
-      {"tilt_5deg_given_4-5m", 4.0, 5.0, 5.0, standard},
-      {"standard_3-6m", 3.0, 6.0, 0.0, standard},
-      {"unmapped_landmark_with_distractors", 3.0, 6.0, 0.0, distractors, false},
+      {"standard_4-5m", ir, 4.0, 5.0, 0.0, standard},
+      {"distractors_4-5m", ir, 4.0, 5.0, 0.0, distractors},
+      {"noise_blur_4-5m", ir, 4.0, 5.0, 0.0, rough},
+      {"tilt_5deg_given_4-5m", ir, 4.0, 5.0, 5.0, standard},
+      {"standard_3-6m", ir, 3.0, 6.0, 0.0, standard},
+      {"unmapped_landmark_with_distractors", ir, 3.0, 6.0, 0.0, distractors, false},
+  };
+  sim::IrRenderOptions ceiling = sim::standardCeilingRenderOptions();
+  sim::IrRenderOptions ceiling_rough = ceiling;
+  ceiling_rough.noise_sigma = 6.0;
+  ceiling_rough.blur_sigma_px = 1.3;
+  sim::IrRenderOptions ceiling_shadow = ceiling;
+  ceiling_shadow.shadow_depth = 0.45;
+  const auto circle = localization::LandmarkFamily::Circle4x4;
+  const std::vector<Condition> circle_conditions = {
+      {"standard_4-5m", circle, 4.0, 5.0, 0.0, ceiling},
+      {"noise_blur_4-5m", circle, 4.0, 5.0, 0.0, ceiling_rough},
+      {"shadow_4-5m", circle, 4.0, 5.0, 0.0, ceiling_shadow},
+      {"tilt_5deg_given_4-5m", circle, 4.0, 5.0, 5.0, ceiling},
+      {"standard_3-6m", circle, 3.0, 6.0, 0.0, ceiling},
+      {"unmapped_marker", circle, 3.0, 6.0, 0.0, ceiling, false},
   };
   std::uint32_t seed = 1;
   for (const auto& c : conditions) accuracy(c, frames, seed++);
+  for (const auto& c : circle_conditions) accuracy(c, frames, seed++);
+  circleCorners(quick ? 10 : 100);
   speed(0.5, quick ? 50 : 500);
   speed(1.0, quick ? 50 : 300);
+  circleSpeed(0.5, quick ? 20 : 200);
+  circleSpeed(1.0, quick ? 20 : 100);
   return 0;
 }

@@ -1,6 +1,7 @@
 // apscr localize: poses from ceiling-landmark images, as shared/spec/localization-contract.md says.
 #include "apscr/core/pose2.hpp"
 #include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/circle_detector.hpp"
 #include "apscr/localization/ir_detector.hpp"
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/localization/pose_solver.hpp"
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -37,8 +39,18 @@ int runLocalize(const LocalizeArgs& args) {
     std::cerr << "apscr localize: " << e.what() << "\n";
     return kExitBadInput;
   }
-  localization::IrLandmarkDetector detector(camera);
-  localization::IrDetectorResult detections;
+  // Each family present in the map has its detector run on every image; all landmarks seen
+  // are solved together.
+  const auto has = [&](localization::LandmarkFamily f) {
+    return std::any_of(map.landmarks().begin(), map.landmarks().end(),
+                       [&](const localization::MapLandmark& l) { return l.family == f; });
+  };
+  const bool want_ir = has(localization::LandmarkFamily::Ir3x3);
+  const bool want_circle = has(localization::LandmarkFamily::Circle4x4);
+  localization::IrLandmarkDetector ir_detector(camera);
+  localization::CircleMarkerDetector circle_detector(camera);
+  localization::IrDetectorResult ir_detections;
+  localization::CircleDetectorResult circle_detections;
   localization::PoseSolverOptions options;
   options.camera_z_m = args.camera_z_m;
   const localization::Attitude attitude{core::degToRad(args.roll_deg),
@@ -62,10 +74,20 @@ int runLocalize(const LocalizeArgs& args) {
       std::cout << line.dump() << "\n";
       continue;
     }
-    detector.detect({image.data, image.cols, image.rows, static_cast<std::ptrdiff_t>(image.step)},
-                    detections);
+    const localization::GrayImageView frame{image.data, image.cols, image.rows,
+                                            static_cast<std::ptrdiff_t>(image.step)};
+    std::vector<localization::LandmarkObservation> seen;
+    if (want_ir) {
+      ir_detector.detect(frame, ir_detections);
+      seen = localization::observationsOf(ir_detections);
+    }
+    if (want_circle) {
+      circle_detector.detect(frame, circle_detections);
+      const auto circles = localization::observationsOf(circle_detections);
+      seen.insert(seen.end(), circles.begin(), circles.end());
+    }
     const localization::LocalizationResult result =
-        localization::localizeIr(detections, map, camera, attitude, options);
+        localization::localizeLandmarks(seen, map, camera, attitude, options);
     line["ok"] = result.ok;
     if (result.ok) {
       line["x"] = result.pose.pose.x_m;

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
   apscr::app::OnboardOptions options;
   double duration_s = 0.0;
   std::string camera_file = apscr::core::findResource("cameras/ir_upward.yml").string();
-  std::string landmark_file = apscr::core::findResource("maps/plant_landmarks.yaml").string();
+  std::string landmark_file;
+  std::string ceiling = "ir";
   cli.add_flag("--sim", sim, "run against the built-in plant simulator");
   cli.add_option("--domain", link_config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
   cli.add_option("--partition", link_config.partition, "DDS partition")->capture_default_str();
@@ -64,8 +65,14 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   cli.add_option("--camera", camera_file, "upward IR camera file (OpenCV YAML)")
       ->capture_default_str();
-  cli.add_option("--landmarks", landmark_file, "ceiling landmark map (YAML)")
+  cli.add_option("--ceiling", ceiling,
+                 "what the simulated upward camera sees: 'ir' (ir3x3 landmarks, IR camera) or "
+                 "'circle' (circle4x4 markers on a white ceiling)")
+      ->check(CLI::IsMember({"ir", "circle"}))
       ->capture_default_str();
+  cli.add_option("--landmarks", landmark_file,
+                 "ceiling landmark map (YAML); default resources/maps/plant_landmarks.yaml, or "
+                 "plant_circle_markers.yaml with --ceiling circle");
   cli.add_option("--camera-z", options.camera_z_m,
                  "camera optical centre above the robot origin, metres")
       ->check(CLI::Range(0.0, 5.0))
@@ -85,6 +92,13 @@ int main(int argc, char** argv) {
   try {
     const apscr::link::ResolvedDdsConfig dds = apscr::link::resolveDdsConfig(link_config);
     options.camera = apscr::localization::readCameraFile(camera_file);
+    options.circle_markers = ceiling == "circle";
+    if (landmark_file.empty()) {
+      landmark_file =
+          apscr::core::findResource(options.circle_markers ? "maps/plant_circle_markers.yaml"
+                                                           : "maps/plant_landmarks.yaml")
+              .string();
+    }
     options.landmarks = apscr::localization::readLandmarkMap(landmark_file);
     apscr::link::RobotLink link(link_config);
     apscr::core::ManualClock plant_clock;

@@ -15,7 +15,8 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, link::RobotLink& link,
              plant_clock.now()),
       procedure_(options.traverse, options.start_x_m),
       ir_camera_(options.camera, options.landmarks),
-      detector_(options.camera) {}
+      detector_(options.camera),
+      circle_detector_(options.camera) {}
 
 void OnboardLoop::tick() {
   const core::SteadyTime now = clock_.now();
@@ -48,16 +49,26 @@ void OnboardLoop::tick() {
   if (options_.camera_every_ticks > 0 &&
       ticks_ % static_cast<std::uint64_t>(options_.camera_every_ticks) == 0) {
     // The simulated camera frame at this tick's true pose; the robot stands level.
-    sim::IrRenderOptions render = sim::standardIrRenderOptions();
+    sim::IrRenderOptions render = options_.circle_markers ? sim::standardCeilingRenderOptions()
+                                                          : sim::standardIrRenderOptions();
     render.seed = ticks_ + 1;
     const cv::Mat frame = ir_camera_.render(pose.pose, {}, options_.camera_z_m, render);
-    detector_.detect({frame.data, frame.cols, frame.rows, static_cast<std::ptrdiff_t>(frame.step)},
-                     detections_);
+    const localization::GrayImageView view{frame.data, frame.cols, frame.rows,
+                                           static_cast<std::ptrdiff_t>(frame.step)};
     localization::PoseSolverOptions solver;
     solver.camera_z_m = options_.camera_z_m;
-    const localization::LocalizationResult result =
-        localization::localizeIr(detections_, ir_camera_.map(), ir_camera_.camera(), {}, solver);
-    last_fix_ = localization::makeFix(detections_, result, now_ns);
+    if (options_.circle_markers) {
+      circle_detector_.detect(view, circle_detections_);
+      const auto result =
+          localization::localizeLandmarks(localization::observationsOf(circle_detections_),
+                                          ir_camera_.map(), ir_camera_.camera(), {}, solver);
+      last_fix_ = localization::makeFix(circle_detections_, result, now_ns);
+    } else {
+      detector_.detect(view, detections_);
+      const auto result =
+          localization::localizeIr(detections_, ir_camera_.map(), ir_camera_.camera(), {}, solver);
+      last_fix_ = localization::makeFix(detections_, result, now_ns);
+    }
     (void)link_.publishFix(last_fix_);
   }
   if (ticks_ % static_cast<std::uint64_t>(options_.heartbeat_every_ticks) == 0) {

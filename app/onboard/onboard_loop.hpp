@@ -3,6 +3,7 @@
 #include "apscr/behaviors/fence_traverse.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/link/robot_link.hpp"
+#include "apscr/localization/circle_detector.hpp"
 #include "apscr/localization/ir_detector.hpp"
 #include "apscr/localization/pose_solver.hpp"
 #include "apscr/sim/fence_plant.hpp"
@@ -23,6 +24,9 @@ struct OnboardOptions {
   /// The simulated upward IR camera: a frame every this many ticks (10 Hz), rendered at the
   /// true pose, run through the detector and the pose solver, and published as a fix.
   int camera_every_ticks = 5;
+  /// Which ceiling the simulated camera looks at: ir3x3 landmarks under the IR projector, or
+  /// circle4x4 markers on a white ceiling.
+  bool circle_markers = false;
   double camera_z_m = 1.2;
   localization::CameraModel camera;
   localization::LandmarkMap landmarks;
@@ -50,6 +54,8 @@ class OnboardLoop {
   sim::IrCameraRenderer ir_camera_;
   localization::IrLandmarkDetector detector_;
   localization::IrDetectorResult detections_;
+  localization::CircleMarkerDetector circle_detector_;
+  localization::CircleDetectorResult circle_detections_;
   core::LocalizationFix last_fix_;
   std::uint64_t ticks_ = 0;
   std::optional<core::SteadyTime> last_station_heartbeat_;

@@ -425,11 +425,53 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
       det.corners_px[q] = toPixel(det.corners_normalized[q]);
       det.corners_subpix_px[q] = c_px[(q + rotation) % 4];
     }
+    // Step 8b. Every disc's centre, measured: the brightness-weighted centroid over the black
+    // around it, in a window of the cell's size at the predicted centre. They add points spread
+    // over the square to its four corners.
+    const auto cells = circle4x4Cells(decoded);
+    const double window_px = 0.42 * side_px / 4.0;
+    const auto predictedCentre = [&](double cu, double cv_) {
+      const cv::Vec3d w = best_h * cv::Vec3d(cu, cv_, 1.0);
+      return toPixel({w[0] / w[2], w[1] / w[2]});
+    };
+    for (int index = 0; index < 16; ++index) {
+      if (!cells[static_cast<std::size_t>(index)]) continue;
+      const double cu = index % 4 + 0.5;
+      const double cv_ = index / 4 + 0.5;
+      const Eigen::Vector2d predicted = predictedCentre(cu, cv_);
+      const int x0 = static_cast<int>(std::floor(predicted.x() - window_px));
+      const int x1 = static_cast<int>(std::ceil(predicted.x() + window_px));
+      const int y0 = static_cast<int>(std::floor(predicted.y() - window_px));
+      const int y1 = static_cast<int>(std::ceil(predicted.y() + window_px));
+      if (x0 < 0 || y0 < 0 || x1 >= image.width || y1 >= image.height) continue;
+      double black = 255.0;  // the darkest of the window's top and bottom rows
+      for (int x = x0; x <= x1; ++x) {
+        black = std::min({black, static_cast<double>(gray.at<std::uint8_t>(y0, x)),
+                          static_cast<double>(gray.at<std::uint8_t>(y1, x))});
+      }
+      double sw = 0.0, sx = 0.0, sy = 0.0;
+      for (int y = y0; y <= y1; ++y) {
+        const auto* row = gray.ptr<std::uint8_t>(y);
+        for (int x = x0; x <= x1; ++x) {
+          if (std::hypot(x - predicted.x(), y - predicted.y()) > window_px) continue;
+          const double wgt = std::max(0.0, row[x] - black - 0.5 * options_.min_disc_contrast);
+          sw += wgt;
+          sx += wgt * x;
+          sy += wgt * y;
+        }
+      }
+      if (sw <= 0.0) continue;
+      const Eigen::Vector2d centroid(sx / sw, sy / sw);
+      if ((centroid - predicted).norm() > 0.5 * window_px) continue;  // not this disc
+      det.discs.push_back({cu, cv_, centroid, camera_.undistortToNormalized(centroid)});
+    }
     const std::array<Eigen::Vector2d, 3> disc_cells{
         Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(3.5, 0.5), Eigen::Vector2d(0.5, 3.5)};
     for (std::size_t q = 0; q < 3; ++q) {
-      const cv::Vec3d w = best_h * cv::Vec3d(disc_cells[q].x(), disc_cells[q].y(), 1.0);
-      det.discs_px[q] = toPixel({w[0] / w[2], w[1] / w[2]});
+      det.discs_px[q] = predictedCentre(disc_cells[q].x(), disc_cells[q].y());
+      for (const auto& d : det.discs) {
+        if (d.u == disc_cells[q].x() && d.v == disc_cells[q].y()) det.discs_px[q] = d.pixel;
+      }
     }
     det.side_px = side_px;
     det.side_normalized = 0.25 * ((cn[1] - cn[0]).norm() + (cn[2] - cn[1]).norm() +

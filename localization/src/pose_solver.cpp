@@ -148,11 +148,12 @@ std::vector<LandmarkObservation> observationsOf(const CircleDetectorResult& dete
     o.id = det.id;
     o.leg_normalized = det.side_normalized;
     o.marks_px.assign(det.discs_px.begin(), det.discs_px.end());
-    // Corners (0,0), (4,0), (0,4) first, then (4,4).
+    // Corners (0,0), (4,0), (0,4) first, then (4,4), then every disc's measured centre.
     o.points = {{0.0, 0.0, det.corners_normalized[0]},
                 {4.0, 0.0, det.corners_normalized[1]},
                 {0.0, 4.0, det.corners_normalized[3]},
                 {4.0, 4.0, det.corners_normalized[2]}};
+    for (const auto& disc : det.discs) o.points.push_back({disc.u, disc.v, disc.normalized});
     out.push_back(std::move(o));
   }
   return out;
@@ -267,8 +268,8 @@ LocalizationResult localizeIr(const IrDetectorResult& detections, const Landmark
   return result;
 }
 
-core::LocalizationFix makeFix(const IrDetectorResult& detections, const LocalizationResult& result,
-                              std::int64_t robot_ns) {
+namespace {
+core::LocalizationFix fixOf(const LocalizationResult& result, std::int64_t robot_ns) {
   core::LocalizationFix fix;
   fix.robot_ns = robot_ns;
   fix.ok = result.ok;
@@ -285,11 +286,28 @@ core::LocalizationFix makeFix(const IrDetectorResult& detections, const Localiza
       seen.marks_px[k] = rep.marks_px[k];
     fix.landmarks.push_back(seen);
   }
-  const auto us = [](std::chrono::nanoseconds d) { return static_cast<double>(d.count()) / 1e3; };
+  return fix;
+}
+double micros(std::chrono::nanoseconds d) { return static_cast<double>(d.count()) / 1e3; }
+}  // namespace
+
+core::LocalizationFix makeFix(const IrDetectorResult& detections, const LocalizationResult& result,
+                              std::int64_t robot_ns) {
+  core::LocalizationFix fix = fixOf(result, robot_ns);
   const IrStageTimes& t = detections.times;
-  fix.stage_us = {us(t.threshold),  us(t.runs),    us(t.labeling),
-                  us(t.candidates), us(t.triples), us(t.decode)};
+  fix.stage_us = {micros(t.threshold),  micros(t.runs),    micros(t.labeling),
+                  micros(t.candidates), micros(t.triples), micros(t.decode)};
   fix.threshold = detections.threshold;
+  return fix;
+}
+
+core::LocalizationFix makeFix(const CircleDetectorResult& detections,
+                              const LocalizationResult& result, std::int64_t robot_ns) {
+  core::LocalizationFix fix = fixOf(result, robot_ns);
+  fix.circle_family = true;
+  const CircleStageTimes& t = detections.times;
+  fix.stage_us = {micros(t.binarize), micros(t.morphology), micros(t.edges),
+                  micros(t.hough),    micros(t.subpixel),   micros(t.decode)};
   return fix;
 }
 

@@ -105,6 +105,7 @@ apscr_msg_LandmarkFix toWire(const core::LocalizationFix& fix) {
       msg.landmarks[k].marks_px[2 * m + 1] = static_cast<float>(l.marks_px[m].y());
     }
   }
+  msg.circle_family = fix.circle_family;
   for (std::size_t k = 0; k < 6; ++k) msg.stage_us[k] = fix.stage_us[k];
   msg.threshold = static_cast<std::int16_t>(fix.threshold);
   copyBounded(msg.error, fix.error);
@@ -143,6 +144,7 @@ std::optional<core::LocalizationFix> fromWire(const apscr_msg_LandmarkFix& msg) 
     fix.stage_us[k] = msg.stage_us[k];
   }
   fix.threshold = msg.threshold;
+  fix.circle_family = msg.circle_family;
   if (!boundedToString(msg.error, fix.error)) return std::nullopt;
   return fix;
 }

@@ -1,5 +1,6 @@
 // apscr-onboard --sim as a real process; this test is the station, in another process,
 // over loopback DDS.
+#include "apscr/core/plant_layout.hpp"
 #include "apscr/link/station_link.hpp"
 #include "test_support.hpp"
 
@@ -146,6 +147,22 @@ TEST_F(OnboardProcess, PublishesLandmarkFixesThatAgreeWithThePose) {
     EXPECT_NEAR(fix.pose.pose.yaw_rad, it->second.yaw_rad, core::degToRad(0.1));
   }
   EXPECT_GE(compared, 10);
+}
+
+TEST_F(OnboardProcess, CircleMarkerCeilingGivesFixesToo) {
+  start({"--speed-mps", "0.5", "--ceiling", "circle"});
+  const auto deadline = Clock::now() + milliseconds(5000);
+  std::optional<core::LocalizationFix> fix;
+  while (Clock::now() < deadline && !(fix && fix->ok)) {
+    (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
+    if (const auto f = station_->latestFix()) fix = f->first;
+  }
+  ASSERT_TRUE(fix.has_value());
+  ASSERT_TRUE(fix->ok) << fix->error;
+  EXPECT_TRUE(fix->circle_family);
+  ASSERT_FALSE(fix->landmarks.empty());
+  EXPECT_TRUE(fix->landmarks[0].circle_family);
+  EXPECT_NEAR(fix->pose.pose.y_m, core::defaultPlantLayout().robot_lane_y_m, 0.005);
 }
 
 TEST(OnboardCli, RefusedLandmarkMapExits2) {

@@ -150,7 +150,14 @@ TEST(CircleLocalization, SeveralMarkersAreSolvedJointly) {
   const Frame f = run(renderer, truth);
   ASSERT_EQ(f.detections.markers.size(), 3u);
   ASSERT_TRUE(f.result.ok) << f.result.error;
-  EXPECT_EQ(f.result.marks_used, 12);  // four corners of each
+  int expected_points = 0;  // four corners and every disc found, of each marker
+  for (const auto& m : f.detections.markers) {
+    expected_points += 4 + static_cast<int>(m.discs.size());
+    const auto cells = circle4x4Cells(m.id);
+    EXPECT_EQ(m.discs.size(),
+              static_cast<std::size_t>(std::count(cells.begin(), cells.end(), true)));
+  }
+  EXPECT_EQ(f.result.marks_used, expected_points);
   for (const auto& rep : f.result.landmarks) EXPECT_TRUE(rep.used) << rep.id << ": " << rep.note;
   EXPECT_LT(positionError(f.result, truth), 0.004);
 }
@@ -242,7 +249,8 @@ TEST(CircleLocalization, MixedFamilyMapIsSolvedJointly) {
   ASSERT_EQ(r.landmarks.size(), 2u);
   EXPECT_TRUE(r.landmarks[0].used);
   EXPECT_TRUE(r.landmarks[1].used);
-  EXPECT_EQ(r.marks_used, static_cast<int>(ir_det.landmarks[0].marks.size()) + 4);
+  EXPECT_EQ(r.marks_used, static_cast<int>(ir_det.landmarks[0].marks.size()) + 4 +
+                              static_cast<int>(circle_det.markers[0].discs.size()));
   EXPECT_LT(positionError(r, truth), 0.004);
   // The circle marker's ID 42 must not be taken for the IR landmark 42, or the reverse.
   const LandmarkMap ir_only({test::irLandmark(42, 8.0, 1.0, 5.6, 0.5)});

@@ -146,6 +146,40 @@ TEST_F(LocalizeCli, RefusedMapOrCameraExits2WithTheReason) {
   EXPECT_NE(run.stderr_text.find("image_height"), std::string::npos) << run.stderr_text;
 }
 
+TEST_F(LocalizeCli, MixedFamilyMapReadsCircleMarkers) {
+  const localization::CameraModel camera = test::testCamera(0.5);
+  localization::MapLandmark circle;
+  circle.id = 3003;
+  circle.family = localization::LandmarkFamily::Circle4x4;
+  circle.centre_w = {12.0, 3.5, 5.2};
+  circle.yaw_rad = 0.3;
+  circle.size_m = 0.3;
+  // The same map holds the IR landmark 17 and the circle marker 3003.
+  const localization::LandmarkMap map(
+      {test::irLandmark(17, 12.0, 3.5, 5.2, core::degToRad(90.0)), circle});
+  localization::writeLandmarkMap(dir_ / "mixed.yaml", map);
+  sim::IrCameraRenderer renderer(camera, map);
+  cv::imwrite((dir_ / "ceiling.png").string(),
+              renderer.render(truth_, {}, 1.2, sim::standardCeilingRenderOptions()));
+  cv::imwrite((dir_ / "ir.png").string(),
+              renderer.render(truth_, {}, 1.2, sim::standardIrRenderOptions()));
+  const ProcessRun run = runApscr(
+      "--camera " + (dir_ / "camera.yml").string() + " --map " + (dir_ / "mixed.yaml").string() +
+          " --camera-z 1.2 " + (dir_ / "ceiling.png").string() + " " + (dir_ / "ir.png").string(),
+      dir_);
+  EXPECT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_EQ(run.lines.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_TRUE(run.lines[k]["ok"].get<bool>()) << run.lines[k].dump();
+    EXPECT_NEAR(run.lines[k]["x"].get<double>(), truth_.x_m, 0.01);
+    ASSERT_EQ(run.lines[k]["landmarks"].size(), 1u);
+  }
+  EXPECT_EQ(run.lines[0]["landmarks"][0]["family"], "circle4x4");
+  EXPECT_EQ(run.lines[0]["landmarks"][0]["id"], 3003);
+  EXPECT_EQ(run.lines[0]["landmarks"][0]["marks_px"].size(), 3u);
+  EXPECT_EQ(run.lines[1]["landmarks"][0]["family"], "ir3x3");
+}
+
 TEST_F(LocalizeCli, BadArgumentsExit2) {
   EXPECT_EQ(runApscr("localize --camera x.yml", dir_).status, 2);
   EXPECT_EQ(runApscr(files() + "--camera-z high " + (dir_ / "landmark.png").string(), dir_).status,

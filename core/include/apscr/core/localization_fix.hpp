@@ -28,7 +28,9 @@ struct LocalizationFix {
   double rms_px = 0.0;
   std::string error;  ///< why there is no pose, when !ok
   std::vector<SeenLandmark> landmarks;
-  /// Detector stages, microseconds: threshold, runs, labeling, candidates, triples, decode.
+  bool circle_family = false;  ///< which detector made it (the stage names follow)
+  /// Detector stages, microseconds, in order. ir3x3: threshold, runs, labeling, candidates,
+  /// triples, decode; circle4x4: binarize, morphology, edges, hough, subpixel, decode.
   std::array<double, 6> stage_us{};
   int threshold = 0;
 

@@ -47,7 +47,16 @@ struct CircleDetection {
   std::array<Eigen::Vector2d, 4> corners_normalized;  ///< undistorted
   std::array<Eigen::Vector2d, 4> corners_subpix_px;   ///< after cornerSubPix alone (Step 7a)
   /// Centres of the orientation discs (0,0), (3,0), (0,3), image pixels.
-  std::array<Eigen::Vector2d, 3> discs_px;
+  std::array<Eigen::Vector2d, 3> discs_px{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                                          Eigen::Vector2d::Zero()};
+  /// Every disc found, with its cell centre in plate units (i + 0.5, j + 0.5).
+  struct Disc {
+    double u = 0.0;
+    double v = 0.0;
+    Eigen::Vector2d pixel;
+    Eigen::Vector2d normalized;
+  };
+  std::vector<Disc> discs;
   double side_normalized = 0.0;  ///< mean side length, normalised image units
   double side_px = 0.0;
 };

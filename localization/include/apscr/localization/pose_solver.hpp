@@ -115,5 +115,8 @@ struct LandmarkObservation {
 [[nodiscard]] core::LocalizationFix makeFix(const IrDetectorResult& detections,
                                             const LocalizationResult& result,
                                             std::int64_t robot_ns);
+[[nodiscard]] core::LocalizationFix makeFix(const CircleDetectorResult& detections,
+                                            const LocalizationResult& result,
+                                            std::int64_t robot_ns);
 
 }  // namespace apscr::localization
