@@ -150,6 +150,38 @@ double medianMicros(int reps, F&& fn) {
 
 volatile std::uint64_t g_sink = 0;
 
+// AprilTag 3 (tag36h11, decimation 2, one thread) on a frame of the given size holding one tag:
+// median microseconds per frame, and how many tags it found.
+double aprilTagMicros(int rows, int cols, int reps, int& tags_found) {
+  apriltag_family_t* family = tag36h11_create();
+  apriltag_detector_t* td = apriltag_detector_create();
+  apriltag_detector_add_family(td, family);
+  td->quad_decimate = 2.0f;
+  td->nthreads = 1;
+  image_u8_t* tag = apriltag_to_image(family, 7);
+  cv::Mat tag_frame(rows, cols, CV_8U, cv::Scalar(200));
+  const int cell = cols / 40;
+  for (int y = 0; y < tag->height; ++y) {
+    for (int x = 0; x < tag->width; ++x) {
+      cv::rectangle(tag_frame, cv::Rect(cols / 3 + x * cell, rows / 3 + y * cell, cell, cell),
+                    cv::Scalar(tag->buf[y * tag->stride + x]), cv::FILLED);
+    }
+  }
+  image_u8_t at_image{tag_frame.cols, tag_frame.rows, static_cast<int32_t>(tag_frame.step),
+                      tag_frame.data};
+  const double us = medianMicros(reps, [&] {
+    zarray_t* found = apriltag_detector_detect(td, &at_image);
+    tags_found = zarray_size(found);
+    apriltag_detections_destroy(found);
+  });
+  // image_u8_destroy is not exported by Debian's libapriltag; the image is two callocs.
+  std::free(tag->buf);
+  std::free(tag);
+  apriltag_detector_destroy(td);
+  tag36h11_destroy(family);
+  return us;
+}
+
 void speed(double scale, int reps) {
   const localization::CameraModel camera = test::testCamera(scale);
   const localization::LandmarkMap map({test::irLandmark(337, 20.0, 3.0, kCameraZ + 4.5, 0.5)});
@@ -189,36 +221,8 @@ void speed(double scale, int reps) {
     g_sink = g_sink + static_cast<std::uint64_t>(cv::connectedComponentsWithStats(
                           binary, labels, stats, centroids, 8, CV_32S));
   });
-  // AprilTag 3 on a frame of the same size holding one tag36h11.
-  apriltag_family_t* family = tag36h11_create();
-  apriltag_detector_t* td = apriltag_detector_create();
-  apriltag_detector_add_family(td, family);
-  td->quad_decimate = 2.0f;
-  td->nthreads = 1;
-  image_u8_t* tag = apriltag_to_image(family, 7);
-  cv::Mat tag_frame(image.rows, image.cols, CV_8U, cv::Scalar(200));
-  const int cell = image.cols / 40;
-  for (int y = 0; y < tag->height; ++y) {
-    for (int x = 0; x < tag->width; ++x) {
-      cv::rectangle(tag_frame,
-                    cv::Rect(image.cols / 3 + x * cell, image.rows / 3 + y * cell, cell, cell),
-                    cv::Scalar(tag->buf[y * tag->stride + x]), cv::FILLED);
-    }
-  }
-  image_u8_t at_image{tag_frame.cols, tag_frame.rows, static_cast<int32_t>(tag_frame.step),
-                      tag_frame.data};
   int tags_found = 0;
-  const double atag = medianMicros(std::max(5, reps / 20), [&] {
-    zarray_t* found = apriltag_detector_detect(td, &at_image);
-    tags_found = zarray_size(found);
-    apriltag_detections_destroy(found);
-  });
-  // image_u8_destroy is not exported by Debian's libapriltag; the image is two callocs.
-  std::free(tag->buf);
-  std::free(tag);
-  apriltag_detector_destroy(td);
-  tag36h11_destroy(family);
-
+  const double atag = aprilTagMicros(image.rows, image.cols, std::max(5, reps / 20), tags_found);
   std::printf(
       "{\"bench\":\"ir3x3_speed\",\"frame\":\"%dx%d\",\"ok\":%s,\"ours_us\":%.1f,"
       "\"stages_us\":{\"threshold\":%.1f,\"runs\":%.1f,\"labeling\":%.1f,\"candidates\":%.1f,"
@@ -274,17 +278,20 @@ void circleSpeed(double scale, int reps) {
   const double aruco_subpix = medianMicros(std::max(5, reps / 5), [&] {
     cv::aruco::detectMarkers(aruco_frame, dict, corners, ids, params);
   });
+  int tags_found = 0;
+  const double atag = aprilTagMicros(image.rows, image.cols, std::max(5, reps / 5), tags_found);
   std::printf(
       "{\"bench\":\"circle4x4_speed\",\"frame\":\"%dx%d\",\"ok\":%s,\"ours_us\":%.1f,"
       "\"stages_us\":{\"binarize\":%.1f,\"morphology\":%.1f,\"edges\":%.1f,\"hough\":%.1f,"
       "\"subpixel\":%.1f,\"decode\":%.1f},"
       "\"aruco_us\":%.1f,\"aruco_found\":%zu,\"aruco_over_ours\":%.2f,"
-      "\"aruco_subpix_us\":%.1f,\"aruco_subpix_over_ours\":%.2f}\n",
+      "\"aruco_subpix_us\":%.1f,\"aruco_subpix_over_ours\":%.2f,"
+      "\"apriltag_us\":%.1f,\"apriltag_tags\":%d,\"apriltag_over_ours\":%.2f}\n",
       image.cols, image.rows, ok ? "true" : "false", ours, det.times.binarize.count() / 1e3,
       det.times.morphology.count() / 1e3, det.times.edges.count() / 1e3,
       det.times.hough.count() / 1e3, det.times.subpixel.count() / 1e3,
       det.times.decode.count() / 1e3, aruco, aruco_found, aruco / ours, aruco_subpix,
-      aruco_subpix / ours);
+      aruco_subpix / ours, atag, tags_found, atag / ours);
 }
 
 void circleCorners(int frames) {

@@ -125,30 +125,43 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
   // uneven light and shadow edges; a marker pixel reflects less than a fraction of it.
   const int window =
       options_.white_window_px > 0 ? options_.white_window_px : std::max(16, image.width / 6);
-  cv::Mat small, white_small, white;
+  cv::Mat small, white_small;
   cv::resize(gray, small, cv::Size(), 0.25, 0.25, cv::INTER_AREA);
   const int kw = std::max(3, (window / 4) | 1);
   cv::dilate(small, white_small, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(kw, kw)));
-  cv::resize(white_small, white, gray.size(), 0.0, 0.0, cv::INTER_LINEAR);
-  cv::Mat limit;
-  white.convertTo(limit, CV_8U, options_.dark_fraction);
+  cv::Mat limit_small, limit;
+  white_small.convertTo(limit_small, CV_8U, options_.dark_fraction);
+  cv::resize(limit_small, limit, gray.size(), 0.0, 0.0, cv::INTER_LINEAR);
   cv::Mat dark;
   cv::compare(gray, limit, dark, cv::CMP_LT);
   const auto t1 = SteadyClock::now();
-  // Step 4. Erosion removes specks; labeling keeps large dark components.
+  // Step 4. Erosion removes specks; labeling keeps large dark components. Both run on a
+  // half-size copy of the mask (a marker is tens of pixels across); each candidate's own mask
+  // is taken at full size below.
   const int r = options_.erode_px;
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * r + 1, 2 * r + 1));
-  cv::Mat eroded, labels, stats, centroids;
-  cv::erode(dark, eroded, kernel);
+  cv::Mat dark_half, eroded, labels, stats, centroids;
+  cv::resize(dark, dark_half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  cv::threshold(dark_half, dark_half, 127, 255, cv::THRESH_BINARY);
+  // At half size a speck of erode_px is already gone or half as large: erode by half.
+  const int half_r = r / 2;
+  if (half_r > 0) {
+    cv::erode(dark_half, eroded,
+              cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * half_r + 1, 2 * half_r + 1)));
+  } else {
+    eroded = dark_half;
+  }
   const int n = cv::connectedComponentsWithStats(eroded, labels, stats, centroids, 8, CV_32S);
   const auto t2 = SteadyClock::now();
   out.times.binarize = t1 - t0;
   out.times.morphology = t2 - t1;
 
   for (int k = 1; k < n; ++k) {
-    const int area = stats.at<int>(k, cv::CC_STAT_AREA);
-    const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
-                       stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+    const int area = 4 * stats.at<int>(k, cv::CC_STAT_AREA);  // in full-size pixels
+    const cv::Rect half_box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+                            stats.at<int>(k, cv::CC_STAT_WIDTH),
+                            stats.at<int>(k, cv::CC_STAT_HEIGHT));
+    const cv::Rect box(2 * half_box.x, 2 * half_box.y, 2 * half_box.width, 2 * half_box.height);
     if (area < options_.min_area_px) continue;
     if (static_cast<double>(area) / box.area() < options_.min_fill) continue;
     const double aspect = static_cast<double>(std::max(box.width, box.height)) /
@@ -164,11 +177,21 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
     }
     const auto s0 = SteadyClock::now();
     // Step 3. Sobel edges on the candidate's outer boundary only (its discs' edges are inside).
-    const int pad = 4 + r;
-    const cv::Rect roi = (box + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) &
-                         cv::Rect(0, 0, image.width, image.height);
-    cv::Mat mask = labels(roi) == k;
-    cv::dilate(mask, mask, kernel);
+    // The candidate's box, aligned to the half-size grid, and its full-size mask: the dark
+    // pixels of its own (upscaled) component.
+    const int half_pad = (5 + r) / 2;
+    const cv::Rect half_roi =
+        (half_box + cv::Size(2 * half_pad, 2 * half_pad) - cv::Point(half_pad, half_pad)) &
+        cv::Rect(0, 0, labels.cols, labels.rows);
+    const cv::Rect roi =
+        cv::Rect(2 * half_roi.x, 2 * half_roi.y, 2 * half_roi.width, 2 * half_roi.height) &
+        cv::Rect(0, 0, image.width, image.height);
+    cv::Mat own_half = labels(half_roi) == k;
+    cv::dilate(own_half, own_half, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+    cv::Mat own;
+    cv::resize(own_half, own, cv::Size(2 * half_roi.width, 2 * half_roi.height), 0.0, 0.0,
+               cv::INTER_NEAREST);
+    cv::Mat mask = dark(roi) & own(cv::Rect(0, 0, roi.width, roi.height));
     std::vector<std::vector<cv::Point>> contours;
     cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     if (contours.empty()) continue;
