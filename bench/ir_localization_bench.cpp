@@ -33,10 +33,6 @@ using namespace apscr;
 using Clock = std::chrono::steady_clock;
 constexpr double kCameraZ = 1.2;
 
-localization::GrayImageView view(const cv::Mat& m) {
-  return {m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)};
-}
-
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -91,10 +87,10 @@ void accuracy(const Condition& c, int frames, std::uint32_t seed) {
     ++in_view;
     std::vector<localization::LandmarkObservation> seen;
     if (circle) {
-      circle_detector.detect(view(image), circle_det);
+      circle_detector.detect(sim::grayView(image), circle_det);
       seen = localization::observationsOf(circle_det);
     } else {
-      detector.detect(view(image), det);
+      detector.detect(sim::grayView(image), det);
       seen = localization::observationsOf(det);
     }
     localization::PoseSolverOptions so;
@@ -195,7 +191,7 @@ void speed(double scale, int reps) {
   bool ok = true;
   localization::IrStageTimes stages{};
   const double ours = medianMicros(reps, [&] {
-    detector.detect(view(image), det);
+    detector.detect(sim::grayView(image), det);
     const auto r = localization::localizeIr(det, map, camera, {}, so);
     ok = ok && r.ok;
     stages = det.times;
@@ -253,7 +249,7 @@ void circleSpeed(double scale, int reps) {
   so.camera_z_m = kCameraZ;
   bool ok = true;
   const double ours = medianMicros(reps, [&] {
-    detector.detect(view(image), det);
+    detector.detect(sim::grayView(image), det);
     const auto r =
         localization::localizeLandmarks(localization::observationsOf(det), map, camera, {}, so);
     ok = ok && r.ok;
@@ -312,7 +308,7 @@ void circleCorners(int frames) {
     const core::Pose2 pose{20.0 + (uni(rng) - 0.5), 3.0 + (uni(rng) - 0.5), 2.0 * M_PI * uni(rng)};
     sim::IrRenderOptions render = sim::standardCeilingRenderOptions();
     render.seed = static_cast<std::uint64_t>(k) + 7;
-    detector.detect(view(renderer.render(pose, {}, kCameraZ, render)), det);
+    detector.detect(sim::grayView(renderer.render(pose, {}, kCameraZ, render)), det);
     if (det.markers.size() != 1) continue;
     const std::array<Eigen::Vector2d, 4> cells{Eigen::Vector2d(0, 0), Eigen::Vector2d(4, 0),
                                                Eigen::Vector2d(4, 4), Eigen::Vector2d(0, 4)};

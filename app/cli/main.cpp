@@ -1,6 +1,7 @@
 // apscr: the command line for localization, calibration, recording and inspection.
 #include "apscr/core/version.hpp"
 #include "commands.hpp"
+#include "version_flag.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -14,13 +15,7 @@ int main(int argc, char** argv) {
       "  apscr localize --help\n"
       "  apscr --version\n",
       "apscr"};
-  cli.add_flag_callback(
-      "--version",
-      [] {
-        std::cout << "apscr " << apscr::core::kVersion << "\n";
-        throw CLI::Success();
-      },
-      "print the version and exit");
+  apscr::app::addVersionFlag(cli, "apscr");
   cli.require_subcommand(0, 1);
   int exit_code = apscr::cli::kExitOk;
   apscr::cli::addLocalizeCommand(cli, exit_code);

@@ -4,6 +4,7 @@
 #include "apscr/core/version.hpp"
 #include "apscr/link/robot_link.hpp"
 #include "onboard_loop.hpp"
+#include "version_flag.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -28,13 +29,7 @@ int main(int argc, char** argv) {
       "  apscr-onboard --sim --time-scale 10     plant time runs 10x faster\n"
       "  apscr-onboard --sim --cut-pitch-m 2 --speed-mps 0.5 --domain 7\n",
       "apscr-onboard"};
-  cli.add_flag_callback(
-      "--version",
-      [] {
-        std::cout << "apscr-onboard " << apscr::core::kVersion << "\n";
-        throw CLI::Success();
-      },
-      "print the version and exit");
+  apscr::app::addVersionFlag(cli, "apscr-onboard");
   bool sim = false;
   apscr::link::LinkConfig link_config;
   apscr::app::OnboardOptions options;

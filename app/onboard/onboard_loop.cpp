@@ -53,8 +53,7 @@ void OnboardLoop::tick() {
                                                           : sim::standardIrRenderOptions();
     render.seed = ticks_ + 1;
     const cv::Mat frame = ir_camera_.render(pose.pose, {}, options_.camera_z_m, render);
-    const localization::GrayImageView view{frame.data, frame.cols, frame.rows,
-                                           static_cast<std::ptrdiff_t>(frame.step)};
+    const localization::GrayImageView view = sim::grayView(frame);
     localization::PoseSolverOptions solver;
     solver.camera_z_m = options_.camera_z_m;
     if (options_.circle_markers) {

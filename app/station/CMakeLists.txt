@@ -11,5 +11,6 @@ target_link_libraries(apscr_station_app PUBLIC apscr::widgets apscr::robot_link 
 
 add_executable(apscr-station main.cpp)
 apscr_target(apscr-station)
+target_include_directories(apscr-station PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_link_libraries(apscr-station PRIVATE apscr_station_app CLI11::CLI11 ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS apscr-station MODULES ${VTK_LIBRARIES})

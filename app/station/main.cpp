@@ -2,6 +2,7 @@
 #include "apscr/core/version.hpp"
 #include "apscr/link/link_config.hpp"
 #include "main_window.hpp"
+#include "version_flag.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <CLI/CLI.hpp>
@@ -20,13 +21,7 @@ int main(int argc, char** argv) {
       "  apscr-station --domain 7            join the robot of DDS domain 7\n"
       "  apscr-station --screenshot s.png --quit-after 8\n",
       "apscr-station"};
-  cli.add_flag_callback(
-      "--version",
-      [] {
-        std::cout << "apscr-station " << apscr::core::kVersion << "\n";
-        throw CLI::Success();
-      },
-      "print the version and exit");
+  apscr::app::addVersionFlag(cli, "apscr-station");
   apscr::link::LinkConfig config;
   double quit_after_s = 0.0;
   std::string screenshot;

@@ -27,10 +27,6 @@ MapLandmark circleMarker(int id, double x, double y, double z, double yaw_rad,
   return l;
 }
 
-GrayImageView view(const cv::Mat& m) {
-  return {m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)};
-}
-
 struct Frame {
   cv::Mat image;
   CircleDetectorResult detections;
@@ -43,7 +39,7 @@ Frame run(const sim::IrCameraRenderer& renderer, const core::Pose2& pose,
   Frame f;
   f.image = renderer.render(pose, attitude, kCameraZ, render);
   CircleMarkerDetector detector(renderer.camera());
-  detector.detect(view(f.image), f.detections);
+  detector.detect(sim::grayView(f.image), f.detections);
   PoseSolverOptions so;
   so.camera_z_m = kCameraZ;
   f.result = localizeLandmarks(observationsOf(f.detections), renderer.map(), renderer.camera(),
@@ -234,9 +230,9 @@ TEST(CircleLocalization, MixedFamilyMapIsSolvedJointly) {
   const cv::Mat ir = renderer.render(truth, {}, kCameraZ, sim::standardIrRenderOptions());
   const cv::Mat white = renderer.render(truth, {}, kCameraZ, sim::standardCeilingRenderOptions());
   IrDetectorResult ir_det;
-  IrLandmarkDetector(renderer.camera()).detect(view(ir), ir_det);
+  IrLandmarkDetector(renderer.camera()).detect(sim::grayView(ir), ir_det);
   CircleDetectorResult circle_det;
-  CircleMarkerDetector(renderer.camera()).detect(view(white), circle_det);
+  CircleMarkerDetector(renderer.camera()).detect(sim::grayView(white), circle_det);
   ASSERT_EQ(ir_det.landmarks.size(), 1u);  // each camera sees only its own family
   ASSERT_EQ(circle_det.markers.size(), 1u);
   std::vector<LandmarkObservation> seen = observationsOf(ir_det);

@@ -16,10 +16,6 @@ using test::testCamera;
 
 constexpr double kCameraZ = 1.2;
 
-GrayImageView view(const cv::Mat& m) {
-  return {m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)};
-}
-
 struct Frame {
   cv::Mat image;
   IrDetectorResult detections;
@@ -33,7 +29,7 @@ Frame detectAndLocalize(const sim::IrCameraRenderer& renderer, const core::Pose2
   Frame f;
   f.image = renderer.render(pose, attitude, kCameraZ, render);
   IrLandmarkDetector detector(renderer.camera(), detector_options);
-  detector.detect(view(f.image), f.detections);
+  detector.detect(sim::grayView(f.image), f.detections);
   PoseSolverOptions so;
   so.camera_z_m = kCameraZ;
   f.result = localizeIr(f.detections, renderer.map(), renderer.camera(), attitude, so);
@@ -217,7 +213,7 @@ TEST(IrLocalization, UnmappedIdIsReportedAndNotUsed) {
       renderer.render({5.0, 2.0, 0.0}, {}, kCameraZ, sim::standardIrRenderOptions());
   IrLandmarkDetector detector(renderer.camera());
   IrDetectorResult det;
-  detector.detect(view(image), det);
+  detector.detect(sim::grayView(image), det);
   PoseSolverOptions so;
   so.camera_z_m = kCameraZ;
   const LandmarkMap other({irLandmark(124, 5.0, 2.0, 5.0, 0.0)});
@@ -237,7 +233,7 @@ TEST(IrLocalization, AMapLandmarkOfTheWrongSizeIsNotUsed) {
       renderer.render({5.0, 2.0, 0.0}, {}, kCameraZ, sim::standardIrRenderOptions());
   IrLandmarkDetector detector(renderer.camera());
   IrDetectorResult det;
-  detector.detect(view(image), det);
+  detector.detect(sim::grayView(image), det);
   PoseSolverOptions so;
   so.camera_z_m = kCameraZ;
   const LandmarkMap wrong_pitch({irLandmark(5, 5.0, 2.0, 5.0, 0.0, 0.2)});

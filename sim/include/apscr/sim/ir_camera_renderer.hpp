@@ -2,6 +2,7 @@
 
 #include "apscr/core/pose2.hpp"
 #include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/gray_image.hpp"
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/localization/pose_solver.hpp"
 
@@ -47,6 +48,11 @@ struct IrRenderOptions {
   o.vignetting = 0.35;
   o.ambient_gradient = 10.0;
   return o;
+}
+
+/// A detector's view of an 8-bit OpenCV image (no copy; the image must outlive the view).
+[[nodiscard]] inline localization::GrayImageView grayView(const cv::Mat& image) {
+  return {image.data, image.cols, image.rows, static_cast<std::ptrdiff_t>(image.step)};
 }
 
 /// Renders what the robot's upward IR camera sees of the ir3x3 landmarks of a map, through the
