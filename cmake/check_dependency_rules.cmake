@@ -1,5 +1,7 @@
 # Fails when a source file breaks the dependency direction of the house style.
-# Usage: cmake -DROOT=<tree> -P check_dependency_rules.cmake
+# Usage: cmake -DROOT=<tree> [-DSUFFIX=.fixture] -P check_dependency_rules.cmake
+#   SUFFIX is appended to the source extensions (the checker's own test tree uses it, so that
+#   its deliberately broken files are no source file of the project).
 #   <Q...>, <vtk...>, QVTK...   only in widgets/ (not widgets/model/) and app/
 #   <dds/...>, apscr_link.h     only in robot_link/src/
 #   <opencv2/...>               never in core/ or behaviors/
@@ -10,7 +12,8 @@ endif()
 set(violations "")
 function(check_dir dir regex what)
   file(GLOB_RECURSE files LIST_DIRECTORIES false
-       "${ROOT}/${dir}/*.hpp" "${ROOT}/${dir}/*.h" "${ROOT}/${dir}/*.cpp" "${ROOT}/${dir}/*.cc")
+       "${ROOT}/${dir}/*.hpp${SUFFIX}" "${ROOT}/${dir}/*.h${SUFFIX}" "${ROOT}/${dir}/*.cpp${SUFFIX}"
+       "${ROOT}/${dir}/*.cc${SUFFIX}")
   foreach(f IN LISTS files)
     file(STRINGS "${f}" hits REGEX "${regex}")
     foreach(h IN LISTS hits)

@@ -40,11 +40,11 @@ add_dependencies(onboard_process_test apscr-onboard)
 add_test(NAME dependency_rules
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_dependency_rules.cmake)
 add_test(NAME dependency_rules_reject_forbidden_includes
-         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/rules/fixture_bad
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/rules/fixture_bad -DSUFFIX=.fixture
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_dependency_rules.cmake)
 set_tests_properties(dependency_rules dependency_rules_reject_forbidden_includes PROPERTIES LABELS unit)
 set_tests_properties(dependency_rules_reject_forbidden_includes PROPERTIES
-  PASS_REGULAR_EXPRESSION "bad_behavior.hpp: Qt or VTK below widgets/.*bad_core.cpp: DDS outside robot_link/src.*bad_core.cpp: OpenCV in core/ or behaviors/")
+  PASS_REGULAR_EXPRESSION "bad_behavior.hpp.fixture: Qt or VTK below widgets/.*bad_core.cpp.fixture: DDS outside robot_link/src.*bad_core.cpp.fixture: OpenCV in core/ or behaviors/")
 
 if(APSCR_BUILD_STATION)
   # GUI tests need an X display: run them under xvfb-run when there is none.
