@@ -350,9 +350,13 @@ int main(int argc, char** argv) {
   sim::IrRenderOptions distractors = standard;
   distractors.lamps = 3;
   distractors.glints = 4;
-  sim::IrRenderOptions rough = standard;
-  rough.noise_sigma = 6.0;
-  rough.blur_sigma_px = 1.3;
+  // The stronger noise and blur of the "hard" conditions, for either scene.
+  const auto roughened = [](sim::IrRenderOptions o) {
+    o.noise_sigma = 6.0;
+    o.blur_sigma_px = 1.3;
+    return o;
+  };
+  const sim::IrRenderOptions rough = roughened(standard);
   const auto ir = localization::LandmarkFamily::Ir3x3;
   const std::vector<Condition> conditions = {
       {"standard_4-5m", ir, 4.0, 5.0, 0.0, standard},
@@ -363,9 +367,7 @@ int main(int argc, char** argv) {
       {"unmapped_landmark_with_distractors", ir, 3.0, 6.0, 0.0, distractors, false},
   };
   sim::IrRenderOptions ceiling = sim::standardCeilingRenderOptions();
-  sim::IrRenderOptions ceiling_rough = ceiling;
-  ceiling_rough.noise_sigma = 6.0;
-  ceiling_rough.blur_sigma_px = 1.3;
+  const sim::IrRenderOptions ceiling_rough = roughened(ceiling);
   sim::IrRenderOptions ceiling_shadow = ceiling;
   ceiling_shadow.shadow_depth = 0.45;
   const auto circle = localization::LandmarkFamily::Circle4x4;

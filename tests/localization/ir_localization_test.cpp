@@ -206,14 +206,18 @@ TEST(IrLocalization, NoLandmarkGivesNoPoseAndSaysWhy) {
   EXPECT_TRUE(f.detections.landmarks.empty());
 }
 
+// The detections of one standard, level frame (for tests that then solve against other maps).
+IrDetectorResult detectLevelFrame(const sim::IrCameraRenderer& renderer, const core::Pose2& pose) {
+  const cv::Mat image = renderer.render(pose, {}, kCameraZ, sim::standardIrRenderOptions());
+  IrDetectorResult det;
+  IrLandmarkDetector(renderer.camera()).detect(sim::grayView(image), det);
+  return det;
+}
+
 TEST(IrLocalization, UnmappedIdIsReportedAndNotUsed) {
   const sim::IrCameraRenderer renderer(testCamera(),
                                        LandmarkMap({irLandmark(123, 5.0, 2.0, 5.0, 0.0)}));
-  const cv::Mat image =
-      renderer.render({5.0, 2.0, 0.0}, {}, kCameraZ, sim::standardIrRenderOptions());
-  IrLandmarkDetector detector(renderer.camera());
-  IrDetectorResult det;
-  detector.detect(sim::grayView(image), det);
+  const IrDetectorResult det = detectLevelFrame(renderer, {5.0, 2.0, 0.0});
   PoseSolverOptions so;
   so.camera_z_m = kCameraZ;
   const LandmarkMap other({irLandmark(124, 5.0, 2.0, 5.0, 0.0)});
@@ -229,11 +233,7 @@ TEST(IrLocalization, UnmappedIdIsReportedAndNotUsed) {
 TEST(IrLocalization, AMapLandmarkOfTheWrongSizeIsNotUsed) {
   const sim::IrCameraRenderer renderer(testCamera(),
                                        LandmarkMap({irLandmark(5, 5.0, 2.0, 5.0, 0.0)}));
-  const cv::Mat image =
-      renderer.render({5.0, 2.0, 0.0}, {}, kCameraZ, sim::standardIrRenderOptions());
-  IrLandmarkDetector detector(renderer.camera());
-  IrDetectorResult det;
-  detector.detect(sim::grayView(image), det);
+  const IrDetectorResult det = detectLevelFrame(renderer, {5.0, 2.0, 0.0});
   PoseSolverOptions so;
   so.camera_z_m = kCameraZ;
   const LandmarkMap wrong_pitch({irLandmark(5, 5.0, 2.0, 5.0, 0.0, 0.2)});
