@@ -1,17 +1,20 @@
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
-add_executable(apscr-onboard onboard/main.cpp onboard/onboard_loop.cpp)
+add_executable(apscr-onboard onboard/main.cpp onboard/onboard_loop.cpp onboard/run_summary.cpp)
 apscr_target(apscr-onboard)
 target_include_directories(apscr-onboard PRIVATE onboard common)
-target_link_libraries(apscr-onboard PRIVATE apscr::behaviors apscr::sim apscr::robot_link CLI11::CLI11)
+target_link_libraries(apscr-onboard PRIVATE apscr::behaviors apscr::sim apscr::robot_link CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
 
-find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
-add_executable(apscr cli/main.cpp cli/localize_command.cpp)
+add_executable(apscr cli/main.cpp cli/localize_command.cpp cli/dry_run_command.cpp
+               cli/operator_command.cpp)
 apscr_target(apscr)
 target_include_directories(apscr PRIVATE cli common)
 target_include_directories(apscr SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(apscr PRIVATE apscr::localization CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(apscr PRIVATE apscr::localization apscr::robot_link CLI11::CLI11
+                      nlohmann_json::nlohmann_json
                       ${OpenCV_LIBS})
 
 if(APSCR_BUILD_STATION)

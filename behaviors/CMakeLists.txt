@@ -1,2 +1,7 @@
-apscr_library(behaviors SOURCES src/fence_traverse.cpp)
+apscr_library(behaviors SOURCES
+  src/behaviors.cpp
+  src/controller.cpp
+  src/cut_plan.cpp
+  src/cutting_tables.cpp
+  src/safety_supervisor.cpp)
 target_link_libraries(apscr_behaviors PUBLIC apscr::core)

@@ -26,8 +26,10 @@ function(apscr_test name)
 endfunction()
 
 apscr_test(core_test LABEL unit SOURCES core/core_test.cpp LIBS apscr::core)
-apscr_test(behaviors_test LABEL unit SOURCES behaviors/fence_traverse_test.cpp LIBS apscr::behaviors)
-apscr_test(sim_test LABEL unit SOURCES sim/fence_plant_test.cpp LIBS apscr::sim)
+apscr_test(behaviors_test LABEL unit SOURCES behaviors/cutting_tables_test.cpp
+           behaviors/supervisor_test.cpp LIBS apscr::behaviors)
+target_compile_definitions(behaviors_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+apscr_test(sim_test LABEL unit TIMEOUT 300 SOURCES sim/procedure_test.cpp LIBS apscr::sim)
 apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.cpp LIBS apscr::localization)
 apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp LIBS apscr::widgets_model)
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp LIBS apscr::robot_link)
@@ -58,7 +60,7 @@ if(APSCR_BUILD_STATION)
   target_compile_definitions(station_gui_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
   add_dependencies(station_gui_test apscr-onboard)
   foreach(case StationGui.ShowsTheLinkDownWithoutARobotAndStaysResponsive
-               StationWithRobot.MapFollowsTheRobotAndMovingForwardIsAcknowledged)
+               StationWithRobot.StartThenMovingForwardDrivesTheRobotAndTheMapFollows)
     add_test(NAME ${case} COMMAND ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
              $<TARGET_FILE:station_gui_test> --gtest_filter=${case})
     set_tests_properties(${case} PROPERTIES LABELS gui TIMEOUT 120)

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
       "apscr: command-line tools of the APSCR gas-cutting robot.\n\n"
       "Examples:\n"
       "  apscr localize --camera camera.yml --map map.yaml --camera-z 1.2 frame.png\n"
+      "  apscr dry-run --strip 1.5x60x0.15 --fault backfire@2:StartFiring\n"
       "  apscr localize --help\n"
       "  apscr --version\n",
       "apscr"};
@@ -19,6 +20,8 @@ int main(int argc, char** argv) {
   cli.require_subcommand(0, 1);
   int exit_code = apscr::cli::kExitOk;
   apscr::cli::addLocalizeCommand(cli, exit_code);
+  apscr::cli::addDryRunCommand(cli, exit_code);
+  apscr::cli::addOperatorCommand(cli, exit_code);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

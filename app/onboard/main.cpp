@@ -4,6 +4,7 @@
 #include "apscr/core/version.hpp"
 #include "apscr/link/robot_link.hpp"
 #include "onboard_loop.hpp"
+#include "run_summary.hpp"
 #include "version_flag.hpp"
 
 #include <CLI/CLI.hpp>
@@ -13,6 +14,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -27,7 +29,8 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  apscr-onboard --sim                     simulated plant, default loopback link\n"
       "  apscr-onboard --sim --time-scale 10     plant time runs 10x faster\n"
-      "  apscr-onboard --sim --cut-pitch-m 2 --speed-mps 0.5 --domain 7\n",
+      "  apscr-onboard --sim --strip 1.5x60x0.15 --crane-capacity 25\n"
+      "  apscr-onboard --sim --dry-run --time-scale 200 --fault backfire@2:StartFiring\n",
       "apscr-onboard"};
   apscr::app::addVersionFlag(cli, "apscr-onboard");
   bool sim = false;
@@ -43,14 +46,30 @@ int main(int argc, char** argv) {
   cli.add_option(
       "--dds-config", link_config.dds_config,
       "Cyclone DDS configuration file (default: $CYCLONEDDS_URI, else resources/dds/loopback.xml)");
-  cli.add_option("--speed-mps", options.traverse.speed_mps, "travel speed along the fence")
+  double speed_mps = options.robot.controller.procedure.travel_speed_mps;
+  cli.add_option("--speed-mps", speed_mps, "travel speed along the fence between cuts")
       ->check(CLI::Range(0.01, 0.6))
       ->capture_default_str();
-  cli.add_option("--cut-pitch-m", options.traverse.cut_pitch_m,
-                 "distance between cutting positions")
-      ->check(CLI::Range(0.1, 60.0))
+  cli.add_option("--start-x-m", options.robot.plant.start_x_m, "start position along the fence")
       ->capture_default_str();
-  cli.add_option("--start-x-m", options.start_x_m, "start position along the fence")
+  std::string strip = "1.5x60x0.1";
+  cli.add_option("--strip", strip, "the poor strip: WIDTHxLENGTHxTHICKNESS in metres")
+      ->capture_default_str();
+  cli.add_option("--crane-capacity", options.robot.controller.plan.crane_capacity_t,
+                 "heaviest piece the crane lifts, tonnes")
+      ->check(CLI::Range(0.5, 500.0))
+      ->capture_default_str();
+  std::vector<std::string> faults;
+  cli.add_option(
+      "--fault", faults,
+      "inject a fault KIND@CUT:PHASE (repeatable), e.g. flame-loss@2:Preheating4Cutting");
+  bool dry_run = false;
+  cli.add_flag("--dry-run", dry_run,
+               "stop when the procedure finishes or stops, and print the run's JSON summary on "
+               "standard output");
+  double max_plant_s = 4.0 * 3600.0;
+  cli.add_option("--max-plant-s", max_plant_s, "with --dry-run: give up after this much plant time")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cli.add_option("--time-scale", options.time_scale, "plant seconds per real second")
       ->check(CLI::Range(0.1, 1000.0))
@@ -72,7 +91,7 @@ int main(int argc, char** argv) {
                  "camera optical centre above the robot origin, metres")
       ->check(CLI::Range(0.0, 5.0))
       ->capture_default_str();
-  cli.add_option("--camera-every", options.camera_every_ticks,
+  cli.add_option("--camera-every", options.camera_every_loops,
                  "render and localize a camera frame every N ticks (0: no camera)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
@@ -84,6 +103,35 @@ int main(int argc, char** argv) {
   }
   if (link_config.identity.empty()) link_config.identity = apscr::link::defaultIdentity("robot");
 
+  options.robot.controller.procedure.travel_speed_mps = speed_mps;
+  {
+    double width = 0.0, length = 0.0, thickness = 0.0;
+    char x1 = 0, x2 = 0;
+    std::istringstream in(strip);
+    if (!(in >> width >> x1 >> length >> x2 >> thickness) || x1 != 'x' || x2 != 'x' || !in.eof() ||
+        width <= 0.2 || width > 3.0 || length <= 0.5 || length > 200.0 || thickness <= 0.0 ||
+        thickness > 0.5) {
+      std::fprintf(stderr,
+                   "apscr-onboard: --strip '%s': expected WIDTHxLENGTHxTHICKNESS in metres, "
+                   "e.g. 1.5x60x0.1 (width 0.2-3, length 0.5-200, thickness up to 0.5)\n",
+                   strip.c_str());
+      return 2;
+    }
+    auto& layout = options.robot.plant.layout;
+    layout.strip.max_x_m = layout.strip.min_x_m + length;
+    layout.strip.max_y_m = layout.strip.min_y_m + width;
+    layout.conveyor.max_x_m = std::max(layout.conveyor.max_x_m, layout.strip.max_x_m + 4.0);
+    options.robot.plant.strip_thickness_m = thickness;
+    options.robot.controller.strip = {layout.strip.min_x_m, length, width, thickness};
+  }
+  for (const std::string& text : faults) {
+    auto spec = apscr::sim::parseFaultSpec(text);
+    if (!spec) {
+      std::fprintf(stderr, "apscr-onboard: %s\n", spec.status().message().c_str());
+      return 2;
+    }
+    options.robot.faults.push_back(*spec);
+  }
   try {
     const apscr::link::ResolvedDdsConfig dds = apscr::link::resolveDdsConfig(link_config);
     options.camera = apscr::localization::readCameraFile(camera_file);
@@ -97,15 +145,19 @@ int main(int argc, char** argv) {
     options.landmarks = apscr::localization::readLandmarkMap(landmark_file);
     apscr::link::RobotLink link(link_config);
     apscr::core::ManualClock plant_clock;
-    apscr::app::OnboardLoop loop(options, link, plant_clock);
+    const apscr::core::SystemClock wall_clock;
+    apscr::app::OnboardLoop loop(options, link, plant_clock, wall_clock);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     std::fprintf(
         stderr,
         "apscr-onboard %s: simulated plant; DDS domain %d, partition '%s', config %s (%s); "
-        "tick %lld ms\n",
+        "control tick %lld ms of plant time, time scale %.1f\n",
         apscr::core::kVersion, link_config.domain_id, link_config.partition.c_str(),
-        dds.value.c_str(), dds.source.c_str(), static_cast<long long>(options.tick.count()));
+        dds.value.c_str(), dds.source.c_str(),
+        static_cast<long long>(
+            std::chrono::duration_cast<std::chrono::milliseconds>(options.control_tick).count()),
+        options.time_scale);
 
     const auto start = std::chrono::steady_clock::now();
     auto next = start;
@@ -113,14 +165,18 @@ int main(int argc, char** argv) {
     std::uint64_t overruns = 0;
     while (!g_stop.load()) {
       const auto t0 = std::chrono::steady_clock::now();
-      loop.tick();
+      loop.iterate();
       const auto t1 = std::chrono::steady_clock::now();
       if (work_ms.size() < 1'000'000)
         work_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      next += options.tick;
+      next += options.loop_period;
       if (t1 > next) ++overruns;
       if (duration_s > 0.0 && std::chrono::duration<double>(next - start).count() >= duration_s)
         break;
+      if (dry_run && (loop.robot().settled() ||
+                      apscr::core::toSeconds(plant_clock.now() - loop.startTime()) > max_plant_s)) {
+        break;
+      }
       std::this_thread::sleep_until(next);
     }
     std::sort(work_ms.begin(), work_ms.end());
@@ -130,7 +186,11 @@ int main(int argc, char** argv) {
                  "apscr-onboard: stopped after %zu ticks; tick work median %.2f ms, max %.2f ms; "
                  "%llu overruns of the %lld ms period\n",
                  work_ms.size(), median, worst, static_cast<unsigned long long>(overruns),
-                 static_cast<long long>(options.tick.count()));
+                 static_cast<long long>(options.loop_period.count()));
+    if (dry_run) {
+      std::cout << apscr::app::runSummary(loop.robot(), loop.startTime(), plant_clock.now()).dump()
+                << std::endl;
+    }
     return 0;
   } catch (const apscr::localization::CameraFileError& e) {
     std::fprintf(stderr, "apscr-onboard: %s\n", e.what());

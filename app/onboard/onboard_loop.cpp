@@ -1,85 +1,165 @@
 #include "onboard_loop.hpp"
 
-#include "apscr/core/plant_layout.hpp"
-
 #include <cstdio>
 
 namespace apscr::app {
 
 OnboardLoop::OnboardLoop(const OnboardOptions& options, link::RobotLink& link,
-                         core::ManualClock& plant_clock)
+                         core::ManualClock& plant_clock, const core::Clock& wall_clock)
     : options_(options),
       link_(link),
       clock_(plant_clock),
-      plant_(core::defaultPlantLayout(), sim::FencePlantOptions{}, options.start_x_m,
-             plant_clock.now()),
-      procedure_(options.traverse, options.start_x_m),
+      wall_clock_(wall_clock),
+      start_(plant_clock.now()),
+      robot_(options.robot, behaviors::CuttingTables::standard(), plant_clock.now()),
       ir_camera_(options.camera, options.landmarks),
       detector_(options.camera),
       circle_detector_(options.camera) {}
 
-void OnboardLoop::tick() {
-  const core::SteadyTime now = clock_.now();
-  const std::int64_t now_ns = core::toNanoseconds(now);
-
-  // Read.
-  for (const auto& command : link_.takeCommands()) {
-    const core::CommandAck ack = procedure_.handle(command, now);
-    if (const core::Status s = link_.sendAck(ack); !s.ok()) {
-      std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
-    }
+core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime now) {
+  const behaviors::ControllerState s = robot.controller().state(now);
+  const behaviors::SensorFrame& in = robot.lastSensors();
+  const behaviors::ActuatorCommand& out = robot.lastOutput();
+  core::RobotStatus st;
+  st.stamp_ns = core::toNanoseconds(now);
+  st.mode = static_cast<int>(s.mode);
+  st.mode_name = behaviors::modeName(s.mode);
+  st.status = static_cast<int>(s.status);
+  st.status_name = behaviors::procedureStatusName(s.status);
+  st.behavior = s.behavior ? static_cast<int>(*s.behavior) : -1;
+  st.behavior_name = s.behavior ? std::string(behaviors::behaviorName(*s.behavior)) : "";
+  st.step = s.step;
+  st.step_index = s.step_index;
+  st.step_count = s.step_count;
+  st.behavior_elapsed_s = s.behavior_elapsed_s;
+  st.step_elapsed_s = s.step_elapsed_s;
+  st.step_timeout_s = s.step_timeout_s;
+  st.cut = s.cut;
+  st.cuts = s.cuts;
+  st.cuts_done = s.cuts_done;
+  st.awaiting = static_cast<int>(s.awaiting);
+  st.note = s.note;
+  st.flame = in.flame.valid && in.flame.value;
+  st.torch_lit = s.torch_lit;
+  st.lpg_valve = out.lpg_valve;
+  st.preheat_oxygen_valve = out.preheat_oxygen_valve;
+  st.cutting_oxygen_valve = out.cutting_oxygen_valve;
+  st.master_shutoff = out.master_shutoff;
+  st.oxygen_bar = in.oxygen_pressure_bar.value;
+  st.lpg_bar = in.lpg_pressure_bar.value;
+  st.oxygen_setpoint_bar = out.oxygen_setpoint_bar;
+  st.lpg_setpoint_bar = out.lpg_setpoint_bar;
+  st.thickness_m = s.thickness_m.value_or(0.0);
+  st.boom_extension_m = in.boom_extension_m.value;
+  st.derrick_height_m = in.derrick_height_m.value;
+  st.torch_gap_m = in.torch_gap_m.value;
+  for (const behaviors::Fault& f : s.faults) {
+    st.faults.push_back({static_cast<int>(f.cause), std::string(behaviors::faultCauseName(f.cause)),
+                         f.detail, core::toNanoseconds(f.at)});
   }
-  if (!link_.takeStationHeartbeats().empty()) last_station_heartbeat_ = now;
+  for (std::size_t k = 0; k < st.command_blockers.size() && k < s.command_blockers.size(); ++k) {
+    st.command_blockers[k] = s.command_blockers[k];
+  }
+  if (s.plan) {
+    st.pieces = s.plan->pieces;
+    st.piece_mass_t = s.plan->piece_mass_t;
+    st.plan_total_s = s.plan->estimated_total_s;
+    st.plan_fits = s.plan->fits_time_budget;
+    st.plan_warning = s.plan->warning;
+  }
+  return st;
+}
+
+void OnboardLoop::publishState(const core::RobotStatus& st) {
+  last_state_key_ = st.status_name + "|" + st.behavior_name + "|" + st.step + "|" +
+                    std::to_string(st.awaiting) + "|" + std::to_string(st.faults.size()) + "|" +
+                    st.mode_name;
+  if (const core::Status s = link_.publishState(st); !s.ok()) {
+    std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
+  }
+}
+
+void OnboardLoop::localize(const core::Pose2& pose, std::int64_t now_ns) {
+  // The simulated camera frame at the true pose; the robot stands level.
+  sim::IrRenderOptions render = options_.circle_markers ? sim::standardCeilingRenderOptions()
+                                                        : sim::standardIrRenderOptions();
+  render.seed = loops_ + 1;
+  const cv::Mat frame = ir_camera_.render(pose, {}, options_.camera_z_m, render);
+  const localization::GrayImageView view = sim::grayView(frame);
+  localization::PoseSolverOptions solver;
+  solver.camera_z_m = options_.camera_z_m;
+  if (options_.circle_markers) {
+    circle_detector_.detect(view, circle_detections_);
+    const auto result =
+        localization::localizeLandmarks(localization::observationsOf(circle_detections_),
+                                        ir_camera_.map(), ir_camera_.camera(), {}, solver);
+    last_fix_ = localization::makeFix(circle_detections_, result, now_ns);
+  } else {
+    detector_.detect(view, detections_);
+    const auto result =
+        localization::localizeIr(detections_, ir_camera_.map(), ir_camera_.camera(), {}, solver);
+    last_fix_ = localization::makeFix(detections_, result, now_ns);
+  }
+  (void)link_.publishFix(last_fix_);
+}
+
+void OnboardLoop::iterate() {
+  const core::SteadyTime wall_now = wall_clock_.now();
+
+  // Read: the station's heartbeats (dropped while the simulated radio is down) and commands.
+  const bool radio_down = robot_.plant().radioDown(clock_.now());
+  if (!link_.takeStationHeartbeats().empty() && !radio_down) last_station_heartbeat_ = wall_now;
   const bool connected =
-      last_station_heartbeat_ && now - *last_station_heartbeat_ < options_.station_timeout;
+      last_station_heartbeat_ && wall_now - *last_station_heartbeat_ < options_.station_timeout;
   if (connected != station_connected_) {
     station_connected_ = connected;
     std::fprintf(stderr, "apscr-onboard: station link %s\n", connected ? "up" : "down");
   }
+  bool changed = false;
+  for (const auto& command : link_.takeCommands()) {
+    if (radio_down) continue;  // lost on the air
+    const core::CommandAck ack = robot_.handle(command, clock_.now());
+    changed = true;
+    if (const core::Status s = link_.sendAck(ack); !s.ok()) {
+      std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
+    }
+  }
 
-  // Update.
-  const core::Stamped<double> x = plant_.position();
-  plant_.commandSpeed(x.valid ? procedure_.update(x.value, now) : 0.0);
+  // Update: as many control ticks of plant time as this loop period is worth.
+  plant_debt_ +=
+      std::chrono::duration_cast<core::Duration>(std::chrono::duration<double, std::nano>(
+          static_cast<double>(core::Duration(options_.loop_period).count()) * options_.time_scale));
+  while (plant_debt_ >= options_.control_tick) {
+    robot_.tick(clock_.now(), connected);
+    clock_.advance(options_.control_tick);
+    plant_debt_ -= options_.control_tick;
+  }
 
   // Write.
+  const core::SteadyTime now = clock_.now();
+  const std::int64_t now_ns = core::toNanoseconds(now);
   core::Pose2WithCovariance pose;
-  pose.pose = plant_.truePose();
+  pose.pose = robot_.plant().truePose();
   pose.covariance.diagonal() << 1e-6, 1e-6, 1e-6;  // ground truth of the simulator
   (void)link_.publishPose(pose, now_ns);
-  if (options_.camera_every_ticks > 0 &&
-      ticks_ % static_cast<std::uint64_t>(options_.camera_every_ticks) == 0) {
-    // The simulated camera frame at this tick's true pose; the robot stands level.
-    sim::IrRenderOptions render = options_.circle_markers ? sim::standardCeilingRenderOptions()
-                                                          : sim::standardIrRenderOptions();
-    render.seed = ticks_ + 1;
-    const cv::Mat frame = ir_camera_.render(pose.pose, {}, options_.camera_z_m, render);
-    const localization::GrayImageView view = sim::grayView(frame);
-    localization::PoseSolverOptions solver;
-    solver.camera_z_m = options_.camera_z_m;
-    if (options_.circle_markers) {
-      circle_detector_.detect(view, circle_detections_);
-      const auto result =
-          localization::localizeLandmarks(localization::observationsOf(circle_detections_),
-                                          ir_camera_.map(), ir_camera_.camera(), {}, solver);
-      last_fix_ = localization::makeFix(circle_detections_, result, now_ns);
-    } else {
-      detector_.detect(view, detections_);
-      const auto result =
-          localization::localizeIr(detections_, ir_camera_.map(), ir_camera_.camera(), {}, solver);
-      last_fix_ = localization::makeFix(detections_, result, now_ns);
-    }
-    (void)link_.publishFix(last_fix_);
+  if (options_.camera_every_loops > 0 &&
+      loops_ % static_cast<std::uint64_t>(options_.camera_every_loops) == 0) {
+    localize(pose.pose, now_ns);
   }
-  if (ticks_ % static_cast<std::uint64_t>(options_.heartbeat_every_ticks) == 0) {
+  const core::RobotStatus peek = robotStatus(robot_, now);
+  const std::string key = peek.status_name + "|" + peek.behavior_name + "|" + peek.step + "|" +
+                          std::to_string(peek.awaiting) + "|" + std::to_string(peek.faults.size()) +
+                          "|" + peek.mode_name;
+  // 10 Hz, at once on a change, and every loop while the robot waits for the operator (so an
+  // answer is not held up by the publication rate at a high time scale).
+  if (changed || key != last_state_key_ || peek.awaiting != 0 ||
+      loops_ % static_cast<std::uint64_t>(options_.state_every_loops) == 0) {
+    publishState(peek);
+  }
+  if (loops_ % static_cast<std::uint64_t>(options_.heartbeat_every_loops) == 0) {
     (void)link_.publishHeartbeat(now_ns);
   }
-  ++ticks_;
-
-  const auto plant_step =
-      std::chrono::duration_cast<core::Duration>(std::chrono::duration<double, std::nano>(
-          static_cast<double>(core::Duration(options_.tick).count()) * options_.time_scale));
-  clock_.advance(plant_step);
-  plant_.step(clock_.now());
+  ++loops_;
 }
 
 }  // namespace apscr::app

@@ -1,13 +1,12 @@
 #pragma once
 
-#include "apscr/behaviors/fence_traverse.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/link/robot_link.hpp"
 #include "apscr/localization/circle_detector.hpp"
 #include "apscr/localization/ir_detector.hpp"
 #include "apscr/localization/pose_solver.hpp"
-#include "apscr/sim/fence_plant.hpp"
 #include "apscr/sim/ir_camera_renderer.hpp"
+#include "apscr/sim/simulated_robot.hpp"
 
 #include <chrono>
 #include <optional>
@@ -15,15 +14,16 @@
 namespace apscr::app {
 
 struct OnboardOptions {
-  std::chrono::milliseconds tick{20};              ///< controller period (50 Hz)
-  int heartbeat_every_ticks = 5;                   ///< robot heartbeat at 10 Hz
-  std::chrono::milliseconds station_timeout{500};  ///< station heartbeat age counted as lost
+  std::chrono::milliseconds loop_period{20};  ///< one loop iteration, wall time (50 Hz)
+  core::Duration control_tick = std::chrono::milliseconds(10);  ///< controller period, plant time
+  int heartbeat_every_loops = 5;                                ///< robot heartbeat at 10 Hz
+  int state_every_loops = 5;                       ///< controller state at 10 Hz (and on change)
+  std::chrono::milliseconds station_timeout{500};  ///< station heartbeat age counted as lost (wall)
   double time_scale = 1.0;                         ///< plant seconds per real second
-  double start_x_m = 0.0;
-  behaviors::FenceTraverseOptions traverse;
-  /// The simulated upward IR camera: a frame every this many ticks (10 Hz), rendered at the
+  sim::SimulatedRobotOptions robot;
+  /// The simulated upward IR camera: a frame every this many loops (10 Hz), rendered at the
   /// true pose, run through the detector and the pose solver, and published as a fix.
-  int camera_every_ticks = 5;
+  int camera_every_loops = 5;
   /// Which ceiling the simulated camera looks at: ir3x3 landmarks under the IR projector, or
   /// circle4x4 markers on a white ceiling.
   bool circle_markers = false;
@@ -32,34 +32,45 @@ struct OnboardOptions {
   localization::LandmarkMap landmarks;
 };
 
-/// One controller tick of the walking skeleton: read (commands, heartbeats) -> update
-/// (procedure, plant) -> write (acks, pose, heartbeat). Runs on the plant's clock.
+/// One iteration of the onboard loop: read (commands, heartbeats) -> update (the controller
+/// and the plant, as many control ticks as the time scale asks) -> write (acks, pose, state,
+/// fix, heartbeat). Plant time runs on `plant_clock`; the link's timeouts on `wall_clock`.
 class OnboardLoop {
  public:
-  OnboardLoop(const OnboardOptions& options, link::RobotLink& link, core::ManualClock& plant_clock);
+  OnboardLoop(const OnboardOptions& options, link::RobotLink& link, core::ManualClock& plant_clock,
+              const core::Clock& wall_clock);
 
-  /// Runs one tick and advances the plant clock by one tick of plant time.
-  void tick();
+  void iterate();
 
-  [[nodiscard]] const behaviors::FenceTraverse& procedure() const { return procedure_; }
+  [[nodiscard]] const sim::SimulatedRobot& robot() const { return robot_; }
   [[nodiscard]] bool stationConnected() const { return station_connected_; }
   [[nodiscard]] const core::LocalizationFix& lastFix() const { return last_fix_; }
+  [[nodiscard]] core::SteadyTime startTime() const { return start_; }
 
  private:
+  void publishState(const core::RobotStatus& status);
+  void localize(const core::Pose2& pose, std::int64_t now_ns);
+
   OnboardOptions options_;
   link::RobotLink& link_;
   core::ManualClock& clock_;
-  sim::FencePlant plant_;
-  behaviors::FenceTraverse procedure_;
+  const core::Clock& wall_clock_;
+  core::SteadyTime start_;
+  sim::SimulatedRobot robot_;
   sim::IrCameraRenderer ir_camera_;
   localization::IrLandmarkDetector detector_;
   localization::IrDetectorResult detections_;
   localization::CircleMarkerDetector circle_detector_;
   localization::CircleDetectorResult circle_detections_;
   core::LocalizationFix last_fix_;
-  std::uint64_t ticks_ = 0;
-  std::optional<core::SteadyTime> last_station_heartbeat_;
+  std::uint64_t loops_ = 0;
+  core::Duration plant_debt_{0};
+  std::optional<core::SteadyTime> last_station_heartbeat_;  ///< wall clock
   bool station_connected_ = false;
+  std::string last_state_key_;
 };
+
+/// The robot's state in its link form.
+[[nodiscard]] core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime now);
 
 }  // namespace apscr::app

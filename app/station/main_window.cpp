@@ -4,6 +4,7 @@
 #include "apscr/link/station_link.hpp"
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/widgets/map_view.hpp"
+#include "apscr/widgets/model/procedure_view.hpp"
 
 #include <QFont>
 #include <QGroupBox>
@@ -51,6 +52,17 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   link_label_->setMargin(8);
   root->addWidget(link_label_);
 
+  procedure_label_ = new QLabel("Procedure: waiting for the robot's state", central);
+  procedure_label_->setFont(big);
+  procedure_label_->setWordWrap(true);
+  root->addWidget(procedure_label_);
+  safety_label_ = new QLabel("Safety: waiting for the robot's state", central);
+  safety_label_->setWordWrap(true);
+  safety_label_->setMargin(6);
+  root->addWidget(safety_label_);
+  torch_label_ = new QLabel("Torch: waiting for the robot's state", central);
+  root->addWidget(torch_label_);
+
   map_ = new widgets::MapView(layout_, central);
   map_->setMinimumSize(640, 240);
   root->addWidget(map_, 4);
@@ -75,6 +87,25 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   moving_forward_->setToolTip(
       "Drive on to the next cutting position (the robot must be waiting at one)");
   cmd_layout->addWidget(moving_forward_);
+  const auto make_button = [&](const char* text, const char* tip) {
+    auto* b = new QPushButton(text, cmd_box);
+    b->setMinimumHeight(56);
+    b->setFont(big);
+    b->setToolTip(tip);
+    return b;
+  };
+  confirm_preheat_ = make_button("Confirm Preheat", "Confirm the starting point is preheated");
+  start_ = make_button("Start autonomous cut", "Start the autonomous cutting procedure");
+  reset_ = make_button("Reset fault", "Clear the latched faults once their causes are gone");
+  abort_ = make_button("Abort", "Stop the procedure: the torch goes out and motion stops");
+  auto* row = new QHBoxLayout();
+  row->addWidget(confirm_preheat_);
+  row->addWidget(start_);
+  cmd_layout->addLayout(row);
+  auto* row2 = new QHBoxLayout();
+  row2->addWidget(reset_);
+  row2->addWidget(abort_);
+  cmd_layout->addLayout(row2);
   command_label_ = new QLabel(cmd_box);
   command_label_->setWordWrap(true);
   cmd_layout->addWidget(command_label_);
@@ -104,7 +135,13 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
     }
   }
 
-  connect(moving_forward_, &QPushButton::clicked, this, &MainWindow::onMovingForwardClicked);
+  connect(moving_forward_, &QPushButton::clicked, this,
+          [this] { send(core::CommandKind::MovingForward); });
+  connect(confirm_preheat_, &QPushButton::clicked, this,
+          [this] { send(core::CommandKind::ConfirmPreheat); });
+  connect(start_, &QPushButton::clicked, this, [this] { send(core::CommandKind::AutonomousMode); });
+  connect(reset_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Reset); });
+  connect(abort_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Abort); });
   refresh_timer_ = new QTimer(this);
   connect(refresh_timer_, &QTimer::timeout, this, &MainWindow::onRefresh);
   refresh_timer_->start(kRefreshPeriodMs);
@@ -114,10 +151,20 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
 
 MainWindow::~MainWindow() = default;
 
-void MainWindow::onMovingForwardClicked() {
+void MainWindow::send(core::CommandKind kind) {
   const core::SteadyTime now = link::StationLink::systemClock().now();
-  tracker_.onSent(link_->sendCommand(core::CommandKind::MovingForward), now);
+  tracker_.onSent(link_->sendCommand(kind), now);
   command_label_->setText(QString::fromStdString(tracker_.latestText()));
+}
+
+void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool fresh,
+                              bool link_up) {
+  std::optional<core::RobotStatus> state;
+  if (state_) state = state_->first;
+  const widgets::model::CommandOffer offer =
+      widgets::model::commandOffer(state, fresh, link_up, kind);
+  button->setEnabled(offer.enabled);
+  button->setToolTip(offer.enabled ? QString() : QString::fromStdString(offer.why));
 }
 
 void MainWindow::onRefresh() {
@@ -172,8 +219,24 @@ void MainWindow::onRefresh() {
   changed |= was_pending && latest->state != widgets::model::CommandState::Pending;
   if (changed) command_label_->setText(QString::fromStdString(tracker_.latestText()));
 
+  if (auto st = link_->latestState()) state_ = std::move(st);
+  const bool fresh = state_ && now - state_->second < std::chrono::milliseconds(1000);
+  if (state_) {
+    const core::RobotStatus& st = state_->first;
+    procedure_label_->setText(QString::fromStdString(widgets::model::procedureText(st)));
+    safety_label_->setText(QString::fromStdString(widgets::model::safetyText(st)));
+    safety_label_->setStyleSheet(st.faults.empty() ? "background:#1f7a3a; color:white;"
+                                                   : "background:#a11d1d; color:white;");
+    torch_label_->setText(QString::fromStdString(widgets::model::torchText(st)));
+    procedure_label_->setEnabled(fresh);
+    torch_label_->setEnabled(fresh);
+  }
   const bool link_up = health_.state == widgets::model::LinkState::Up;
-  moving_forward_->setEnabled(link_up);
+  updateButton(moving_forward_, core::CommandKind::MovingForward, fresh, link_up);
+  updateButton(confirm_preheat_, core::CommandKind::ConfirmPreheat, fresh, link_up);
+  updateButton(start_, core::CommandKind::AutonomousMode, fresh, link_up);
+  updateButton(reset_, core::CommandKind::Reset, fresh, link_up);
+  updateButton(abort_, core::CommandKind::Abort, fresh, link_up);
   map_->render();
 }
 

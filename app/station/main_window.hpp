@@ -1,6 +1,8 @@
 #pragma once
 
+#include "apscr/core/commands.hpp"
 #include "apscr/core/plant_layout.hpp"
+#include "apscr/core/robot_status.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/widgets/model/command_tracker.hpp"
 #include "apscr/widgets/model/link_health.hpp"
@@ -8,6 +10,7 @@
 #include <QMainWindow>
 
 #include <memory>
+#include <optional>
 
 class QLabel;
 class QPushButton;
@@ -37,6 +40,12 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const widgets::model::LinkHealthView& linkHealth() const { return health_; }
   [[nodiscard]] const widgets::model::CommandTracker& commands() const { return tracker_; }
   [[nodiscard]] QPushButton* movingForwardButton() const { return moving_forward_; }
+  [[nodiscard]] QPushButton* startButton() const { return start_; }
+  [[nodiscard]] QPushButton* confirmPreheatButton() const { return confirm_preheat_; }
+  [[nodiscard]] QPushButton* resetButton() const { return reset_; }
+  [[nodiscard]] QPushButton* abortButton() const { return abort_; }
+  [[nodiscard]] QLabel* procedureLabel() const { return procedure_label_; }
+  [[nodiscard]] QLabel* safetyLabel() const { return safety_label_; }
   [[nodiscard]] QLabel* linkLabel() const { return link_label_; }
   [[nodiscard]] QLabel* poseLabel() const { return pose_label_; }
   [[nodiscard]] QLabel* fixLabel() const { return fix_label_; }
@@ -45,7 +54,8 @@ class MainWindow : public QMainWindow {
 
  private:
   void onRefresh();
-  void onMovingForwardClicked();
+  void send(core::CommandKind kind);
+  void updateButton(QPushButton* button, core::CommandKind kind, bool fresh, bool link_up);
   void showLinkHealth();
 
   core::PlantLayout layout_;
@@ -60,6 +70,14 @@ class MainWindow : public QMainWindow {
   std::int64_t shown_fix_ns_ = -1;
   QLabel* command_label_ = nullptr;
   QPushButton* moving_forward_ = nullptr;
+  QPushButton* start_ = nullptr;
+  QPushButton* confirm_preheat_ = nullptr;
+  QPushButton* reset_ = nullptr;
+  QPushButton* abort_ = nullptr;
+  QLabel* procedure_label_ = nullptr;
+  QLabel* safety_label_ = nullptr;
+  QLabel* torch_label_ = nullptr;
+  std::optional<std::pair<core::RobotStatus, core::SteadyTime>> state_;
   QTimer* refresh_timer_ = nullptr;
   std::uint64_t refreshes_ = 0;
 };

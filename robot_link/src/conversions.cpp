@@ -149,4 +149,120 @@ std::optional<core::LocalizationFix> fromWire(const apscr_msg_LandmarkFix& msg) 
   return fix;
 }
 
+apscr_msg_RobotState toWire(const core::RobotStatus& st) {
+  apscr_msg_RobotState msg{};
+  msg.stamp_ns = st.stamp_ns;
+  msg.mode = static_cast<std::uint8_t>(st.mode);
+  copyBounded(msg.mode_name, st.mode_name);
+  msg.status = static_cast<std::uint8_t>(st.status);
+  copyBounded(msg.status_name, st.status_name);
+  msg.behavior = static_cast<std::int16_t>(st.behavior);
+  copyBounded(msg.behavior_name, st.behavior_name);
+  copyBounded(msg.step, st.step);
+  msg.step_index = static_cast<std::uint8_t>(st.step_index);
+  msg.step_count = static_cast<std::uint8_t>(st.step_count);
+  msg.behavior_elapsed_s = st.behavior_elapsed_s;
+  msg.step_elapsed_s = st.step_elapsed_s;
+  msg.step_timeout_s = st.step_timeout_s;
+  msg.cut = static_cast<std::int16_t>(st.cut);
+  msg.cuts = static_cast<std::int16_t>(st.cuts);
+  msg.cuts_done = static_cast<std::int16_t>(st.cuts_done);
+  msg.awaiting = static_cast<std::uint8_t>(st.awaiting);
+  copyBounded(msg.note, st.note);
+  msg.flame = st.flame;
+  msg.torch_lit = st.torch_lit;
+  msg.lpg_valve = st.lpg_valve;
+  msg.preheat_oxygen_valve = st.preheat_oxygen_valve;
+  msg.cutting_oxygen_valve = st.cutting_oxygen_valve;
+  msg.master_shutoff = st.master_shutoff;
+  msg.oxygen_bar = st.oxygen_bar;
+  msg.lpg_bar = st.lpg_bar;
+  msg.oxygen_setpoint_bar = st.oxygen_setpoint_bar;
+  msg.lpg_setpoint_bar = st.lpg_setpoint_bar;
+  msg.thickness_m = st.thickness_m;
+  msg.boom_extension_m = st.boom_extension_m;
+  msg.derrick_height_m = st.derrick_height_m;
+  msg.torch_gap_m = st.torch_gap_m;
+  const std::size_t faults = std::min(st.faults.size(), core::RobotStatus::kMaxFaults);
+  msg.fault_count = static_cast<std::uint8_t>(faults);
+  for (std::size_t i = 0; i < faults; ++i) {
+    msg.faults[i].cause = static_cast<std::uint8_t>(st.faults[i].cause);
+    copyBounded(msg.faults[i].cause_name, st.faults[i].cause_name);
+    copyBounded(msg.faults[i].detail, st.faults[i].detail);
+    msg.faults[i].at_ns = st.faults[i].at_ns;
+  }
+  for (std::size_t i = 0; i < core::RobotStatus::kCommandKinds; ++i) {
+    copyBounded(msg.command_blockers[i], st.command_blockers[i]);
+  }
+  msg.pieces = static_cast<std::int16_t>(st.pieces);
+  msg.piece_mass_t = st.piece_mass_t;
+  msg.plan_total_s = st.plan_total_s;
+  msg.plan_fits = st.plan_fits;
+  copyBounded(msg.plan_warning, st.plan_warning);
+  return msg;
+}
+
+std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
+  core::RobotStatus st;
+  for (const double v :
+       {msg.behavior_elapsed_s, msg.step_elapsed_s, msg.step_timeout_s, msg.oxygen_bar, msg.lpg_bar,
+        msg.oxygen_setpoint_bar, msg.lpg_setpoint_bar, msg.thickness_m, msg.boom_extension_m,
+        msg.derrick_height_m, msg.torch_gap_m, msg.piece_mass_t, msg.plan_total_s}) {
+    if (!std::isfinite(v)) return std::nullopt;
+  }
+  if (msg.fault_count > core::RobotStatus::kMaxFaults) return std::nullopt;
+  if (!boundedToString(msg.mode_name, st.mode_name) ||
+      !boundedToString(msg.status_name, st.status_name) ||
+      !boundedToString(msg.behavior_name, st.behavior_name) ||
+      !boundedToString(msg.step, st.step) || !boundedToString(msg.note, st.note) ||
+      !boundedToString(msg.plan_warning, st.plan_warning)) {
+    return std::nullopt;
+  }
+  st.stamp_ns = msg.stamp_ns;
+  st.mode = msg.mode;
+  st.status = msg.status;
+  st.behavior = msg.behavior;
+  st.step_index = msg.step_index;
+  st.step_count = msg.step_count;
+  st.behavior_elapsed_s = msg.behavior_elapsed_s;
+  st.step_elapsed_s = msg.step_elapsed_s;
+  st.step_timeout_s = msg.step_timeout_s;
+  st.cut = msg.cut;
+  st.cuts = msg.cuts;
+  st.cuts_done = msg.cuts_done;
+  st.awaiting = msg.awaiting;
+  st.flame = msg.flame;
+  st.torch_lit = msg.torch_lit;
+  st.lpg_valve = msg.lpg_valve;
+  st.preheat_oxygen_valve = msg.preheat_oxygen_valve;
+  st.cutting_oxygen_valve = msg.cutting_oxygen_valve;
+  st.master_shutoff = msg.master_shutoff;
+  st.oxygen_bar = msg.oxygen_bar;
+  st.lpg_bar = msg.lpg_bar;
+  st.oxygen_setpoint_bar = msg.oxygen_setpoint_bar;
+  st.lpg_setpoint_bar = msg.lpg_setpoint_bar;
+  st.thickness_m = msg.thickness_m;
+  st.boom_extension_m = msg.boom_extension_m;
+  st.derrick_height_m = msg.derrick_height_m;
+  st.torch_gap_m = msg.torch_gap_m;
+  for (std::size_t i = 0; i < msg.fault_count; ++i) {
+    core::FaultReport f;
+    f.cause = msg.faults[i].cause;
+    f.at_ns = msg.faults[i].at_ns;
+    if (!boundedToString(msg.faults[i].cause_name, f.cause_name) ||
+        !boundedToString(msg.faults[i].detail, f.detail)) {
+      return std::nullopt;
+    }
+    st.faults.push_back(std::move(f));
+  }
+  for (std::size_t i = 0; i < core::RobotStatus::kCommandKinds; ++i) {
+    if (!boundedToString(msg.command_blockers[i], st.command_blockers[i])) return std::nullopt;
+  }
+  st.pieces = msg.pieces;
+  st.piece_mass_t = msg.piece_mass_t;
+  st.plan_total_s = msg.plan_total_s;
+  st.plan_fits = msg.plan_fits;
+  return st;
+}
+
 }  // namespace apscr::link::detail

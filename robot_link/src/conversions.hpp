@@ -4,6 +4,7 @@
 #include "apscr/core/commands.hpp"
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
+#include "apscr/core/robot_status.hpp"
 #include "apscr_link.h"
 
 #include <optional>
@@ -25,5 +26,9 @@ namespace apscr::link::detail {
 [[nodiscard]] apscr_msg_LandmarkFix toWire(const core::LocalizationFix& fix);
 /// nullopt for non-finite numbers, a count above the array, or an unterminated error string.
 [[nodiscard]] std::optional<core::LocalizationFix> fromWire(const apscr_msg_LandmarkFix& msg);
+
+[[nodiscard]] apscr_msg_RobotState toWire(const core::RobotStatus& status);
+/// nullopt for non-finite numbers, a fault count above the array or an unterminated string.
+[[nodiscard]] std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg);
 
 }  // namespace apscr::link::detail

@@ -84,6 +84,7 @@ TopicSpec topicSpec(Topic topic) {
     case Topic::StationHeartbeat: return {"apscr_station_heartbeat", &apscr_msg_Heartbeat_desc};
     case Topic::Command: return {"apscr_command", &apscr_msg_OperatorCommand_desc};
     case Topic::CommandAck: return {"apscr_command_ack", &apscr_msg_CommandAck_desc};
+    case Topic::RobotState: return {"apscr_robot_state", &apscr_msg_RobotState_desc};
   }
   return {"", nullptr};
 }
@@ -102,6 +103,13 @@ QosPtr topicQos(Topic topic) {
     case Topic::RobotHeartbeat:
     case Topic::StationHeartbeat:
       dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Topic::RobotState:
+      // Reliable and transient-local, newest only: a station that joins late (or reconnects)
+      // gets the current state at once, and no state change is lost on a busy link.
+      dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
       break;
     case Topic::Command:

@@ -18,7 +18,15 @@ dds_entity_t checkEntity(dds_entity_t entity, std::string_view what);
 
 /// The topics of the link; their names and QoS live in dds_participant.cpp and in
 /// robot_link/README.md.
-enum class Topic { Pose, LandmarkFix, RobotHeartbeat, StationHeartbeat, Command, CommandAck };
+enum class Topic {
+  Pose,
+  LandmarkFix,
+  RobotHeartbeat,
+  StationHeartbeat,
+  Command,
+  CommandAck,
+  RobotState
+};
 
 /// Owns a domain participant with a publisher and a subscriber in the configured partition.
 /// Deleting it deletes every reader, writer and topic made from it.

@@ -12,6 +12,7 @@ struct RobotLink::Impl {
     fix_writer = participant.makeWriter(detail::Topic::LandmarkFix);
     heartbeat_writer = participant.makeWriter(detail::Topic::RobotHeartbeat);
     ack_writer = participant.makeWriter(detail::Topic::CommandAck);
+    state_writer = participant.makeWriter(detail::Topic::RobotState);
     command_reader = participant.makeReader(detail::Topic::Command);
     station_heartbeat_reader = participant.makeReader(detail::Topic::StationHeartbeat);
   }
@@ -20,6 +21,7 @@ struct RobotLink::Impl {
   dds_entity_t fix_writer = 0;
   dds_entity_t heartbeat_writer = 0;
   dds_entity_t ack_writer = 0;
+  dds_entity_t state_writer = 0;
   dds_entity_t command_reader = 0;
   dds_entity_t station_heartbeat_reader = 0;
   std::uint32_t heartbeat_seq = 0;
@@ -51,6 +53,11 @@ core::Status RobotLink::publishHeartbeat(std::int64_t robot_ns) {
 core::Status RobotLink::sendAck(const core::CommandAck& ack) {
   const apscr_msg_CommandAck msg = detail::toWire(ack);
   return detail::fromDds(dds_write(impl_->ack_writer, &msg), "writing command acknowledgement");
+}
+
+core::Status RobotLink::publishState(const core::RobotStatus& status) {
+  const apscr_msg_RobotState msg = detail::toWire(status);
+  return detail::fromDds(dds_write(impl_->state_writer, &msg), "writing robot state");
 }
 
 std::vector<core::OperatorCommand> RobotLink::takeCommands() {

@@ -24,12 +24,14 @@ struct StationLink::Impl {
     fix_reader = participant.makeReader(detail::Topic::LandmarkFix);
     ack_reader = participant.makeReader(detail::Topic::CommandAck);
     heartbeat_reader = participant.makeReader(detail::Topic::RobotHeartbeat);
+    state_reader = participant.makeReader(detail::Topic::RobotState);
     command_writer = participant.makeWriter(detail::Topic::Command);
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
     const dds_entity_t pp = participant.participant();
     waitset = detail::checkEntity(dds_create_waitset(pp), "creating waitset");
     wake = detail::checkEntity(dds_create_guardcondition(pp), "creating guard condition");
-    for (const dds_entity_t reader : {pose_reader, fix_reader, ack_reader, heartbeat_reader}) {
+    for (const dds_entity_t reader :
+         {pose_reader, fix_reader, ack_reader, heartbeat_reader, state_reader}) {
       const dds_entity_t rc = detail::checkEntity(dds_create_readcondition(reader, DDS_ANY_STATE),
                                                   "creating read condition");
       detail::checkEntity(dds_waitset_attach(waitset, rc, reader), "attaching read condition");
@@ -57,7 +59,7 @@ struct StationLink::Impl {
       flushCommands();
       const auto wait = std::clamp<std::chrono::nanoseconds>(
           next_heartbeat - clock.now(), std::chrono::milliseconds(1), kHeartbeatPeriod);
-      std::array<dds_attach_t, 5> triggered{};
+      std::array<dds_attach_t, 6> triggered{};
       (void)dds_waitset_wait(waitset, triggered.data(), triggered.size(), wait.count());
       (void)dds_take_guardcondition(wake, nullptr);
       drain();
@@ -138,6 +140,16 @@ struct StationLink::Impl {
           ++counters.heartbeats;
           ++received;
         });
+    (void)detail::takeEach<apscr_msg_RobotState, 2>(
+        state_reader, [&](const apscr_msg_RobotState& msg) {
+          auto state = detail::fromWire(msg);
+          if (!state) {
+            ++counters.dropped_bad;
+            return;
+          }
+          latest_state = std::make_pair(std::move(*state), clock.now());
+          ++received;
+        });
     if (received > 0) {
       update_count += received;
       lock.unlock();
@@ -151,6 +163,7 @@ struct StationLink::Impl {
   dds_entity_t fix_reader = 0;
   dds_entity_t ack_reader = 0;
   dds_entity_t heartbeat_reader = 0;
+  dds_entity_t state_reader = 0;
   dds_entity_t command_writer = 0;
   dds_entity_t heartbeat_writer = 0;
   dds_entity_t waitset = 0;
@@ -166,6 +179,7 @@ struct StationLink::Impl {
   std::deque<PoseSample> poses;
   std::deque<core::CommandAck> acks;
   std::optional<HeartbeatSample> robot_heartbeat;
+  std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latest_state;
   LinkCounters counters;
   std::uint64_t update_count = 0;
 
@@ -205,6 +219,11 @@ std::optional<PoseSample> StationLink::latestPose() const {
 std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> StationLink::latestFix() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->latest_fix;
+}
+
+std::optional<std::pair<core::RobotStatus, core::SteadyTime>> StationLink::latestState() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->latest_state;
 }
 
 std::vector<PoseSample> StationLink::takePoses() {

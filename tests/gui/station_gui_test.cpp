@@ -50,8 +50,7 @@ class StationWithRobot : public ::testing::Test {
   void SetUp() override {
     config_ = test::isolatedLinkConfig("station-gui");
     auto args = test::linkArgs(config_);
-    args.insert(args.begin(),
-                {"--sim", "--speed-mps", "0.5", "--cut-pitch-m", "2.5", "--time-scale", "2"});
+    args.insert(args.begin(), {"--sim", "--speed-mps", "0.5", "--time-scale", "4"});
     onboard_ = std::make_unique<test::ChildProcess>(APSCR_ONBOARD_EXE, args);
     window_ = std::make_unique<app::MainWindow>(config_);
     window_->resize(1280, 720);
@@ -65,15 +64,44 @@ class StationWithRobot : public ::testing::Test {
   std::unique_ptr<app::MainWindow> window_;
 };
 
-TEST_F(StationWithRobot, MapFollowsTheRobotAndMovingForwardIsAcknowledged) {
+TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   widgets::MapView* map = window_->mapView();
-  ASSERT_TRUE(waitFor([&] { return map->drawnRobotPose().x_m > 0.05; }, 5000));
+  // Before the start the robot stands still, and Moving Forward is not offered: the button
+  // says why.
+  QPushButton* start = window_->startButton();
+  QPushButton* forward = window_->movingForwardButton();
+  ASSERT_TRUE(waitFor([&] { return start->isEnabled(); }, 5000)) << start->toolTip().toStdString();
+  EXPECT_FALSE(forward->isEnabled());
+  EXPECT_TRUE(forward->toolTip().contains("waits at a cutting position"))
+      << forward->toolTip().toStdString();
+  EXPECT_TRUE(window_->procedureLabel()->text().contains("not started"))
+      << window_->procedureLabel()->text().toStdString();
+  EXPECT_TRUE(window_->safetyLabel()->text().startsWith("Safe"));
   const double x0 = map->drawnRobotPose().x_m;
+
+  QTest::mouseClick(start, Qt::LeftButton);
+  ASSERT_TRUE(
+      waitFor([&] { return window_->commands().latest()->state != CommandState::Pending; }, 3000));
+  EXPECT_EQ(window_->commands().latest()->state, CommandState::Accepted)
+      << window_->commands().latest()->reason;
+  // The robot checks itself, aligns, measures, and asks for Moving Forward.
+  ASSERT_TRUE(waitFor([&] { return forward->isEnabled(); }, 15000))
+      << window_->procedureLabel()->text().toStdString();
+  EXPECT_TRUE(window_->procedureLabel()->text().contains("MOVING FORWARD"))
+      << window_->procedureLabel()->text().toStdString();
   const int renders0 = map->renderCount();
-  QTest::qWait(600);
-  const double x1 = map->drawnRobotPose().x_m;
-  EXPECT_GT(x1, x0 + 0.2) << "the robot on the map did not move";
-  EXPECT_NEAR(map->drawnRobotPose().y_m, core::defaultPlantLayout().robot_lane_y_m, 1e-9);
+  const std::uint64_t refreshes0 = window_->refreshCount();
+  QTest::mouseClick(forward, Qt::LeftButton);
+  ASSERT_TRUE(
+      waitFor([&] { return window_->commands().latest()->state != CommandState::Pending; }, 3000));
+  EXPECT_EQ(window_->commands().latest()->state, CommandState::Accepted)
+      << window_->commands().latest()->reason;
+  EXPECT_TRUE(waitFor([&] { return map->drawnRobotPose().x_m > x0 + 0.3; }, 5000))
+      << "the robot on the map did not move";
+  EXPECT_NEAR(map->drawnRobotPose().y_m, core::defaultPlantLayout().robot_lane_y_m, 0.01);
+  EXPECT_TRUE(window_->procedureLabel()->text().contains("MovingNextCuttingPosition"))
+      << window_->procedureLabel()->text().toStdString();
+  EXPECT_FALSE(forward->isEnabled());  // asked once, answered once
   EXPECT_TRUE(window_->poseLabel()->text().contains("x "))
       << window_->poseLabel()->text().toStdString();
   // The onboard camera's landmark fixes are shown.
@@ -81,30 +109,13 @@ TEST_F(StationWithRobot, MapFollowsTheRobotAndMovingForwardIsAcknowledged) {
       waitFor([&] { return window_->fixLabel()->text().startsWith("Landmark fix: ids"); }, 3000))
       << window_->fixLabel()->text().toStdString();
   // Coalesced: at most one render per refresh tick (~30 Hz), not one per 50 Hz pose.
+  QTest::qWait(500);
   const int renders = map->renderCount() - renders0;
   EXPECT_GT(renders, 5);
-  EXPECT_LE(renders, 25);
-
-  // While driving, the button's command is answered: rejected, with the reason shown.
-  QPushButton* button = window_->movingForwardButton();
-  ASSERT_TRUE(button->isEnabled());
-  QTest::mouseClick(button, Qt::LeftButton);
-  ASSERT_NE(window_->commands().latest(), nullptr);
-  ASSERT_TRUE(
-      waitFor([&] { return window_->commands().latest()->state != CommandState::Pending; }, 3000));
-  EXPECT_EQ(window_->commands().latest()->state, CommandState::Rejected);
-  EXPECT_NE(window_->commands().latest()->reason.find("waits at a cutting position"),
-            std::string::npos);
-
-  // At the cutting position (2.5 m), it is accepted and the robot drives on.
-  ASSERT_TRUE(waitFor([&] { return map->drawnRobotPose().x_m > 2.49; }, 15000));
-  QTest::qWait(300);
-  QTest::mouseClick(button, Qt::LeftButton);
-  ASSERT_TRUE(
-      waitFor([&] { return window_->commands().latest()->state != CommandState::Pending; }, 3000));
-  EXPECT_EQ(window_->commands().latest()->state, CommandState::Accepted)
-      << window_->commands().latest()->reason;
-  EXPECT_TRUE(waitFor([&] { return map->drawnRobotPose().x_m > 2.7; }, 5000));
+  // (a few extra renders come from Qt's own expose and resize events)
+  const std::uint64_t refreshes = window_->refreshCount() - refreshes0;
+  EXPECT_LE(static_cast<std::uint64_t>(renders), refreshes + 5)
+      << renders << " renders in " << refreshes << " refresh ticks";
 }
 
 }  // namespace

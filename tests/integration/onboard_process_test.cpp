@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <thread>
 
@@ -51,13 +52,48 @@ class OnboardProcess : public ::testing::Test {
     return std::nullopt;
   }
 
+  // Bounded wait until the robot's published state satisfies `pred`.
+  std::optional<core::RobotStatus> waitForState(
+      const std::function<bool(const core::RobotStatus&)>& pred, milliseconds timeout) {
+    const auto deadline = Clock::now() + timeout;
+    while (Clock::now() < deadline) {
+      if (auto st = station_->latestState(); st && pred(st->first)) return st->first;
+      (void)station_->waitForUpdate(station_->updateCount(), milliseconds(20));
+    }
+    return std::nullopt;
+  }
+
+  // Starts the procedure and drives on to the first cutting position.
+  void startAndMoveForward() {
+    const auto start = roundTrip(core::CommandKind::AutonomousMode, milliseconds(5000));
+    ASSERT_TRUE(start.has_value());
+    ASSERT_EQ(start->first.result, core::AckResult::Accepted) << start->first.reason;
+    ASSERT_TRUE(waitForState([](const core::RobotStatus& st) { return st.awaiting == 2; },
+                             milliseconds(15000)))
+        << "the robot never asked for Moving Forward; it says: "
+        << (station_->latestState()
+                ? station_->latestState()->first.status_name + " " +
+                      station_->latestState()->first.behavior_name + " " +
+                      station_->latestState()->first.step + " " +
+                      station_->latestState()->first.note +
+                      (station_->latestState()->first.faults.empty()
+                           ? std::string()
+                           : " fault: " + station_->latestState()->first.faults[0].detail)
+                : std::string("no state"));
+    const auto mf = roundTrip(core::CommandKind::MovingForward, milliseconds(2000));
+    ASSERT_TRUE(mf.has_value());
+    ASSERT_EQ(mf->first.result, core::AckResult::Accepted) << mf->first.reason;
+  }
+
   link::LinkConfig config_;
   std::unique_ptr<test::ChildProcess> onboard_;
   std::unique_ptr<link::StationLink> station_;
 };
 
 TEST_F(OnboardProcess, PublishesPosesAtFiftyHertzAlongTheFence) {
-  start({"--speed-mps", "0.5"});
+  start({"--speed-mps", "0.5", "--time-scale", "4"});
+  startAndMoveForward();
+  (void)station_->takePoses();
   (void)station_->takePoses();
   const auto t0 = Clock::now();
   std::this_thread::sleep_for(milliseconds(2000));
@@ -71,20 +107,20 @@ TEST_F(OnboardProcess, PublishesPosesAtFiftyHertzAlongTheFence) {
   EXPECT_GT(poses.back().pose.pose.x_m, poses.front().pose.pose.x_m + 0.3);
   for (std::size_t i = 1; i < poses.size(); ++i) {
     EXPECT_GT(poses[i].robot_ns, poses[i - 1].robot_ns);
-    EXPECT_DOUBLE_EQ(poses[i].pose.pose.y_m, poses.front().pose.pose.y_m);
+    EXPECT_NEAR(poses[i].pose.pose.y_m, poses.front().pose.pose.y_m, 0.01);  // on the fence
   }
   EXPECT_TRUE(onboard_->running());
 }
 
 TEST_F(OnboardProcess, CommandIsAcknowledgedWithin100ms) {
-  start({"--speed-mps", "0.5", "--cut-pitch-m", "30"});
+  start({"--speed-mps", "0.5"});
   // Warm up the reliable command path (matching can lag the first pose).
   ASSERT_TRUE(roundTrip(core::CommandKind::Resume, milliseconds(5000)).has_value());
   std::vector<double> ms;
   for (int i = 0; i < 20; ++i) {
     const auto r = roundTrip(core::CommandKind::MovingForward, milliseconds(1000));
     ASSERT_TRUE(r.has_value()) << "command " << i << " not acknowledged";
-    // While driving, Moving Forward does not apply: rejected with the reason.
+    // Before the procedure starts, Moving Forward does not apply: rejected with the reason.
     EXPECT_EQ(r->first.result, core::AckResult::Rejected);
     EXPECT_NE(r->first.reason.find("waits at a cutting position"), std::string::npos)
         << r->first.reason;
@@ -94,26 +130,36 @@ TEST_F(OnboardProcess, CommandIsAcknowledgedWithin100ms) {
   EXPECT_LT(ms.back(), 100.0) << "slowest acknowledgement " << ms.back() << " ms";
 }
 
-TEST_F(OnboardProcess, MovingForwardIsAcceptedAtACuttingPosition) {
-  start({"--speed-mps", "0.5", "--cut-pitch-m", "0.5", "--time-scale", "4"});
-  // Bounded wait until the robot stands at the first cutting position.
-  const auto deadline = Clock::now() + milliseconds(10000);
-  double last_x = -1.0;
-  int still = 0;
-  while (Clock::now() < deadline && still < 10) {
-    std::this_thread::sleep_for(milliseconds(50));
-    const double x = station_->latestPose()->pose.pose.x_m;
-    still = std::abs(x - last_x) < 1e-6 ? still + 1 : 0;
-    last_x = x;
-  }
-  ASSERT_EQ(still, 10) << "the robot did not stop at a cutting position";
-  EXPECT_NEAR(last_x, 0.5, 0.02);
-  const auto r = roundTrip(core::CommandKind::MovingForward, milliseconds(5000));
-  ASSERT_TRUE(r.has_value());
-  EXPECT_EQ(r->first.result, core::AckResult::Accepted) << r->first.reason;
-  // And it drives on.
+TEST_F(OnboardProcess, RunsTheProcedureOnCommandAndPublishesItsState) {
+  start({"--speed-mps", "0.5", "--time-scale", "4"});
+  const auto idle = waitForState([](const core::RobotStatus&) { return true; }, milliseconds(5000));
+  ASSERT_TRUE(idle.has_value()) << "no robot state";
+  EXPECT_EQ(idle->mode_name, "idle");
+  EXPECT_EQ(idle->status_name, "not started");
+  EXPECT_TRUE(idle->command_blockers[static_cast<int>(core::CommandKind::AutonomousMode)].empty());
+  EXPECT_FALSE(idle->command_blockers[static_cast<int>(core::CommandKind::MovingForward)].empty());
+  const double x0 = station_->latestPose()->pose.pose.x_m;
+  startAndMoveForward();
+  const auto driving = waitForState(
+      [](const core::RobotStatus& st) {
+        return st.behavior_name == "MovingNextCuttingPosition" && st.step_index == 1;
+      },
+      milliseconds(3000));
+  ASSERT_TRUE(driving.has_value());
+  EXPECT_GT(driving->thickness_m, 0.09);  // measured before the first move
+  EXPECT_EQ(driving->cuts, 3);            // 70.7 t of steel, a 20 t crane: four pieces
   std::this_thread::sleep_for(milliseconds(500));
-  EXPECT_GT(station_->latestPose()->pose.pose.x_m, last_x + 0.05);
+  EXPECT_GT(station_->latestPose()->pose.pose.x_m, x0 + 0.1);
+  // A late-joining station gets the current state at once (transient-local).
+  link::LinkConfig late_config = config_;
+  late_config.identity = "late-station";
+  link::StationLink late(late_config);
+  const auto deadline = Clock::now() + milliseconds(5000);
+  while (!late.latestState() && Clock::now() < deadline) {
+    (void)late.waitForUpdate(late.updateCount(), milliseconds(50));
+  }
+  ASSERT_TRUE(late.latestState().has_value());
+  EXPECT_EQ(late.latestState()->first.mode_name, "autonomous");
 }
 
 // The simulated upward camera -> detector -> pose solver, inside the onboard process: fixes
@@ -162,7 +208,7 @@ TEST_F(OnboardProcess, CircleMarkerCeilingGivesFixesToo) {
   EXPECT_TRUE(fix->circle_family);
   ASSERT_FALSE(fix->landmarks.empty());
   EXPECT_TRUE(fix->landmarks[0].circle_family);
-  EXPECT_NEAR(fix->pose.pose.y_m, core::defaultPlantLayout().robot_lane_y_m, 0.005);
+  EXPECT_NEAR(fix->pose.pose.y_m, station_->latestPose()->pose.pose.y_m, 0.005);  // standing
 }
 
 TEST(OnboardCli, RefusedLandmarkMapExits2) {

@@ -16,8 +16,10 @@ enum class CommandKind : std::uint8_t {
   Resume = 3,
   Abort = 4,
   Reset = 5,
+  AutonomousMode = 6,  ///< start the autonomous cutting procedure from idle
+  ManualMode = 7,      ///< teleoperation of base and boom; the torch stays off
 };
-inline constexpr int kCommandKindCount = 6;
+inline constexpr int kCommandKindCount = 8;
 
 /// Human-readable name, as the station shows it and `apscr send` takes it.
 [[nodiscard]] std::string_view commandKindName(CommandKind kind);
@@ -31,6 +33,18 @@ struct OperatorCommand {
   std::uint32_t seq = 0;   ///< per sender, increasing
   CommandKind kind = CommandKind::MovingForward;
   std::int64_t sent_ns = 0;  ///< the sender's clock; informative only, never used for timeouts
+};
+
+/// One teleoperation sample, sent at a fixed rate (about 20 Hz) while the operator holds the
+/// deadman. The robot clamps every value to its own limits and stops when samples stop coming.
+struct TeleopCommand {
+  std::string sender;
+  std::uint32_t seq = 0;
+  bool deadman = false;      ///< false: an explicit stop
+  double drive_mps = 0.0;    ///< along the fence, + = world +x
+  double boom_mps = 0.0;     ///< boom extension rate, + = out over the strip
+  double derrick_mps = 0.0;  ///< torch holder height rate, + = up
+  std::int64_t sent_ns = 0;  ///< the sender's clock; informative only
 };
 
 enum class AckResult : std::uint8_t { Accepted = 0, Rejected = 1, Done = 2 };

@@ -3,6 +3,7 @@
 #include "apscr/core/commands.hpp"
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
+#include "apscr/core/robot_status.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
@@ -28,6 +29,8 @@ class RobotLink {
   /// The result of one camera frame's localization (at most kMaxLandmarks landmarks go out).
   [[nodiscard]] core::Status publishFix(const core::LocalizationFix& fix);
   [[nodiscard]] core::Status sendAck(const core::CommandAck& ack);
+  /// The controller's state (apscr_robot_state); a late-joining station receives the last one.
+  [[nodiscard]] core::Status publishState(const core::RobotStatus& status);
 
   /// Commands received since the last call, in arrival order; malformed ones are dropped
   /// and counted.

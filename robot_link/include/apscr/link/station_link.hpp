@@ -2,6 +2,7 @@
 
 #include "apscr/core/commands.hpp"
 #include "apscr/core/localization_fix.hpp"
+#include "apscr/core/robot_status.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
@@ -35,6 +36,8 @@ class StationLink {
   [[nodiscard]] std::vector<PoseSample> takePoses();
   /// The newest landmark fix with its arrival time on this station's clock.
   [[nodiscard]] std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latestFix() const;
+  /// The newest controller state with its arrival time on this station's clock.
+  [[nodiscard]] std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latestState() const;
   /// Acknowledgements received since the last call.
   [[nodiscard]] std::vector<core::CommandAck> takeAcks();
   /// The newest heartbeat of the robot; nullopt when none has arrived yet.

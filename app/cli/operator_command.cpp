@@ -1,0 +1,107 @@
+// `apscr operator`: a scripted operator on the link. It starts the autonomous procedure, then
+// confirms preheat and commands Moving Forward whenever the robot asks, after a delay in the
+// robot's plant time. The robot never confirms anything itself; this is the dry-run's operator.
+#include "apscr/link/station_link.hpp"
+#include "commands.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+namespace apscr::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop.store(true); }
+
+struct OperatorOptions {
+  link::LinkConfig link;
+  double delay_s = 5.0;
+  bool start = true;
+  double timeout_s = 0.0;
+};
+
+int runOperator(OperatorOptions options) {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  if (options.link.identity.empty()) options.link.identity = link::defaultIdentity("operator");
+  try {
+    link::StationLink station(options.link);
+    bool started = !options.start;
+    std::string answered_key;      // the request last answered
+    std::string asked_key;         // the request being timed
+    std::int64_t asked_at_ns = 0;  // plant time it was first seen
+    const auto begin = std::chrono::steady_clock::now();
+    while (!g_stop.load()) {
+      if (options.timeout_s > 0.0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count() >
+              options.timeout_s) {
+        std::fprintf(stderr, "apscr operator: timed out\n");
+        return 1;
+      }
+      for (const core::CommandAck& ack : station.takeAcks()) {
+        std::fprintf(stderr, "apscr operator: %s %s%s%s\n", ack.command_id.c_str(),
+                     std::string(core::ackResultName(ack.result)).c_str(),
+                     ack.reason.empty() ? "" : ": ", ack.reason.c_str());
+      }
+      const auto state = station.latestState();
+      if (state) {
+        const core::RobotStatus& st = state->first;
+        if (!started && st.status_name == "not started" && st.mode_name == "idle") {
+          (void)station.sendCommand(core::CommandKind::AutonomousMode);
+          std::fprintf(stderr, "apscr operator: starting the autonomous procedure\n");
+          started = true;
+        }
+        if (st.awaiting != 0) {
+          const std::string key =
+              std::to_string(st.cut) + "/" + st.behavior_name + "/" + std::to_string(st.awaiting);
+          if (key != asked_key) {
+            asked_key = key;
+            asked_at_ns = st.stamp_ns;
+          }
+          const double waited_s = static_cast<double>(st.stamp_ns - asked_at_ns) * 1e-9;
+          if (key != answered_key && waited_s >= options.delay_s) {
+            const core::CommandKind kind = st.awaiting == 1 ? core::CommandKind::ConfirmPreheat
+                                                            : core::CommandKind::MovingForward;
+            (void)station.sendCommand(kind);
+            std::fprintf(stderr, "apscr operator: cut %d: %s after %.1f s\n", st.cut,
+                         std::string(core::commandKindName(kind)).c_str(), waited_s);
+            answered_key = key;
+          }
+        }
+      }
+      (void)station.waitForUpdate(station.updateCount(), std::chrono::milliseconds(20));
+    }
+    return kExitOk;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "apscr operator: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+void addOperatorCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<OperatorOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "operator",
+      "A scripted operator on the link: starts the procedure, confirms preheat and commands "
+      "Moving Forward whenever the robot asks, after a delay of plant time.\n\n"
+      "Examples:\n"
+      "  apscr operator --delay 5\n"
+      "  apscr operator --domain 7 --partition rehearsal --no-start\n");
+  cmd->add_option("--delay", options->delay_s,
+                  "plant seconds between the robot asking and the answer")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--domain", options->link.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
+  cmd->add_option("--partition", options->link.partition, "DDS partition")->capture_default_str();
+  cmd->add_option("--dds-config", options->link.dds_config, "Cyclone DDS configuration file");
+  cmd->add_flag("!--no-start", options->start, "do not send autonomous-mode at the start");
+  cmd->add_option("--timeout", options->timeout_s, "give up after this many real seconds")
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([options, &exit_code] { exit_code = runOperator(*options); });
+}
+
+}  // namespace apscr::cli

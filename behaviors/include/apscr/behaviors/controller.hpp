@@ -1,0 +1,139 @@
+#pragma once
+
+#include "apscr/behaviors/procedure.hpp"
+#include "apscr/behaviors/safety_supervisor.hpp"
+#include "apscr/core/commands.hpp"
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace apscr::behaviors {
+
+/// The controller's modes. Per mode (the lifecycle contract, robot_link/README.md): what is
+/// honoured and whether the torch may ignite.
+enum class Mode : std::uint8_t {
+  Idle = 0,        ///< nothing runs; the torch is off; autonomous-mode or manual-mode start
+  Autonomous = 1,  ///< the cutting procedure runs; the torch may ignite (through the supervisor)
+  Manual = 2,      ///< teleoperation of base and boom within limits; the torch never ignites
+};
+[[nodiscard]] std::string_view modeName(Mode mode);
+
+/// Where the autonomous procedure stands.
+enum class ProcedureStatus : std::uint8_t {
+  NotStarted = 0,
+  Running = 1,
+  Paused = 2,    ///< by the operator, during travel or alignment only
+  Halted = 3,    ///< stopped by a fault; needs reset, then resume
+  Aborted = 4,   ///< by the operator; the torch is out
+  Finished = 5,  ///< every cut of the plan is done
+  Refused = 6,   ///< the strip cannot be cut (too thick); nothing was ignited
+};
+[[nodiscard]] std::string_view procedureStatusName(ProcedureStatus status);
+
+/// Settings of the controller.
+struct ControllerOptions {
+  ProcedureOptions procedure;
+  SupervisorOptions supervisor;
+  core::Duration teleop_timeout = std::chrono::milliseconds(200);  ///< robot clock
+  double teleop_max_drive_mps = 0.3;
+  double teleop_max_boom_mps = 0.1;
+  double teleop_max_derrick_mps = 0.05;
+  double teleop_max_accel_mps2 = 0.5;  ///< change of commanded drive speed per second
+  StripSpec strip;                     ///< the operator's description; thickness is measured
+  CutPlanOptions plan;
+};
+
+/// A snapshot of everything the station shows about the controller.
+struct ControllerState {
+  Mode mode = Mode::Idle;
+  ProcedureStatus status = ProcedureStatus::NotStarted;
+  std::optional<BehaviorId> behavior;
+  std::string_view step;  ///< the primitive action running
+  int step_index = 0;
+  int step_count = 0;
+  double behavior_elapsed_s = 0.0;
+  double step_elapsed_s = 0.0;
+  double step_timeout_s = -1.0;  ///< negative: no limit
+  int cut = 0;                   ///< 1-based number of the cut worked on; 0 before the plan
+  int cuts = 0;                  ///< cuts in the plan
+  int cuts_done = 0;
+  Awaiting awaiting = Awaiting::Nothing;
+  std::string note;
+  bool torch_lit = false;
+  std::vector<Fault> faults;
+  std::optional<CutPlan> plan;
+  std::optional<double> thickness_m;
+  std::optional<CuttingParameters> parameters;
+  /// For each command kind: empty when it would be accepted now, else why not.
+  std::array<std::string, core::kCommandKindCount> command_blockers;
+};
+
+/// The safety-oriented reactive controller: modes, the autonomous procedure of the twelve
+/// behaviors, teleoperation, and the safety supervisor every tick passes through.
+/// Single-threaded (the onboard loop). Copyable: the exhaustive check branches from copies.
+class Controller {
+ public:
+  explicit Controller(ControllerOptions options, CuttingTables tables);
+
+  /// One tick: the active behavior (or teleop) asks, the supervisor decides; the result is
+  /// what the hardware gets. `link_ok`: the station's heartbeat is fresh.
+  [[nodiscard]] ActuatorCommand tick(const SensorFrame& sensors, bool link_ok,
+                                     core::SteadyTime now);
+
+  /// Answers one operator command exactly once; a command that does not apply now is
+  /// rejected with the reason and changes nothing.
+  [[nodiscard]] core::CommandAck handle(const core::OperatorCommand& command, core::SteadyTime now);
+  /// Takes one teleoperation sample (manual mode only; ignored otherwise). Returns false
+  /// when it was not applied.
+  bool teleop(const core::TeleopCommand& command, core::SteadyTime now);
+
+  [[nodiscard]] ControllerState state(core::SteadyTime now) const;
+  [[nodiscard]] Mode mode() const { return mode_; }
+  [[nodiscard]] ProcedureStatus status() const { return status_; }
+  [[nodiscard]] std::optional<BehaviorId> behavior() const;
+  /// 1-based cut number the procedure works on (1 during the start sequence).
+  [[nodiscard]] int cutNumber() const { return data_.cut_index + 1; }
+  [[nodiscard]] const SafetySupervisor& supervisor() const { return supervisor_; }
+  [[nodiscard]] const ProcedureData& data() const { return data_; }
+  [[nodiscard]] const ControllerOptions& options() const { return options_; }
+  /// Why `kind` would be refused now; empty when it would be accepted.
+  [[nodiscard]] std::string blocker(core::CommandKind kind) const;
+
+ private:
+  void startProcedure(core::SteadyTime now);
+  void enterBehavior(std::size_t index, core::SteadyTime now);
+  void advance(core::SteadyTime now);
+  void runProcedure(const SensorFrame& sensors, ActuatorCommand& out, core::SteadyTime now);
+  void runTeleop(ActuatorCommand& out, core::SteadyTime now);
+  void halt(core::SteadyTime now);
+  [[nodiscard]] SupervisorContext supervisorContext(bool link_ok) const;
+  [[nodiscard]] std::span<const BehaviorId> sequence() const;
+  [[nodiscard]] bool torchOff() const;
+
+  ControllerOptions options_;
+  CuttingTables tables_;
+  SafetySupervisor supervisor_;
+  ProcedureData data_;
+  Mode mode_ = Mode::Idle;
+  ProcedureStatus status_ = ProcedureStatus::NotStarted;
+  bool in_start_sequence_ = true;
+  std::size_t behavior_index_ = 0;  ///< into sequence()
+  std::size_t step_index_ = 0;      ///< into the behavior's primitive actions
+  core::SteadyTime behavior_started_{};
+  core::SteadyTime step_started_{};
+  std::optional<core::SteadyTime> paused_at_;
+  bool navigation_guard_ = false;
+  bool cutting_guard_ = false;
+  ActuatorCommand held_;  ///< last output: valves and setpoints hold between ticks
+  SensorFrame last_sensors_;
+  bool last_link_ok_ = true;
+  core::SteadyTime last_tick_{};
+  // Teleoperation.
+  std::optional<core::TeleopCommand> teleop_;
+  core::SteadyTime teleop_received_{};
+  double teleop_drive_mps_ = 0.0;  ///< after the acceleration limit
+};
+
+}  // namespace apscr::behaviors

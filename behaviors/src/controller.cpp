@@ -1,0 +1,440 @@
+#include "apscr/behaviors/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace apscr::behaviors {
+namespace {
+
+/// Index of a behavior in the cut sequence.
+std::size_t cutIndexOf(BehaviorId id) {
+  const auto seq = cutSequence();
+  return static_cast<std::size_t>(std::find(seq.begin(), seq.end(), id) - seq.begin());
+}
+
+std::string seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f s", s);
+  return text;
+}
+
+}  // namespace
+
+std::string_view modeName(Mode mode) {
+  switch (mode) {
+    case Mode::Idle: return "idle";
+    case Mode::Autonomous: return "autonomous";
+    case Mode::Manual: return "manual";
+  }
+  return "unknown";
+}
+
+std::string_view procedureStatusName(ProcedureStatus status) {
+  switch (status) {
+    case ProcedureStatus::NotStarted: return "not started";
+    case ProcedureStatus::Running: return "running";
+    case ProcedureStatus::Paused: return "paused";
+    case ProcedureStatus::Halted: return "halted";
+    case ProcedureStatus::Aborted: return "aborted";
+    case ProcedureStatus::Finished: return "finished";
+    case ProcedureStatus::Refused: return "refused";
+  }
+  return "unknown";
+}
+
+Controller::Controller(ControllerOptions options, CuttingTables tables)
+    : options_(std::move(options)), tables_(std::move(tables)), supervisor_(options_.supervisor) {
+  data_.strip = options_.strip;
+  data_.plan_options = options_.plan;
+  data_.plan_options.travel_speed_mps = options_.procedure.travel_speed_mps;
+}
+
+std::span<const BehaviorId> Controller::sequence() const {
+  return in_start_sequence_ ? startSequence() : cutSequence();
+}
+
+std::optional<BehaviorId> Controller::behavior() const {
+  if (mode_ != Mode::Autonomous) return std::nullopt;
+  if (status_ != ProcedureStatus::Running && status_ != ProcedureStatus::Paused &&
+      status_ != ProcedureStatus::Halted) {
+    return std::nullopt;
+  }
+  return sequence()[behavior_index_];
+}
+
+bool Controller::torchOff() const {
+  const SensorFrame& s = last_sensors_;
+  return !supervisor_.torchLit() && !held_.anyGasValve() && !s.flame.value &&
+         !s.lpg_valve_open.value && !s.preheat_oxygen_valve_open.value &&
+         !s.cutting_oxygen_valve_open.value;
+}
+
+SupervisorContext Controller::supervisorContext(bool link_ok) const {
+  SupervisorContext context;
+  context.link_required = mode_ != Mode::Idle;
+  context.link_ok = link_ok;
+  context.parameters = data_.parameters;
+  context.measured_thickness_m = data_.measured_thickness_m;
+  context.max_thickness_m = tables_.maxThicknessM();
+  return context;
+}
+
+void Controller::startProcedure(core::SteadyTime now) {
+  mode_ = Mode::Autonomous;
+  status_ = ProcedureStatus::Running;
+  in_start_sequence_ = true;
+  navigation_guard_ = cutting_guard_ = false;
+  data_.preheat_confirmed = false;
+  data_.moving_forward_given = false;
+  enterBehavior(0, now);
+}
+
+void Controller::enterBehavior(std::size_t index, core::SteadyTime now) {
+  behavior_index_ = index;
+  step_index_ = 0;
+  behavior_started_ = step_started_ = now;
+  data_.condition_since.reset();
+  data_.awaiting = Awaiting::Nothing;
+  data_.note.clear();
+  if (sequence()[index] == BehaviorId::MeasureDepthOfPoorStrip) navigation_guard_ = false;
+}
+
+void Controller::advance(core::SteadyTime now) {
+  const BehaviorId finished = sequence()[behavior_index_];
+  if (finished == BehaviorId::CheckSensorStatus4Navigation) navigation_guard_ = true;
+  if (finished == BehaviorId::CheckSensorStatus4Cutting) cutting_guard_ = true;
+  if (finished == BehaviorId::SetFinishingPosition4Cutting) cutting_guard_ = false;
+  std::size_t next = behavior_index_ + 1;
+  if (in_start_sequence_ && next == startSequence().size()) {
+    in_start_sequence_ = false;
+    next = 0;
+    if (data_.plan && data_.cut_index >= static_cast<int>(data_.plan->cut_x_m.size())) {
+      status_ = ProcedureStatus::Finished;
+      data_.note = "no cut needed: every piece is within the crane's capacity";
+      return;
+    }
+  } else if (!in_start_sequence_ && next == cutSequence().size()) {
+    ++data_.cut_index;
+    data_.preheat_confirmed = false;
+    next = 0;
+    if (data_.cut_index >= static_cast<int>(data_.plan->cut_x_m.size())) {
+      status_ = ProcedureStatus::Finished;
+      data_.note = "every cut of the plan is done";
+      return;
+    }
+  }
+  enterBehavior(next, now);
+}
+
+void Controller::halt(core::SteadyTime /*now*/) {
+  if (status_ == ProcedureStatus::Running || status_ == ProcedureStatus::Paused) {
+    status_ = ProcedureStatus::Halted;
+  }
+  data_.awaiting = Awaiting::Nothing;
+  paused_at_.reset();
+}
+
+void Controller::runProcedure(const SensorFrame& sensors, ActuatorCommand& out,
+                              core::SteadyTime now) {
+  const BehaviorId id = sequence()[behavior_index_];
+  // The CheckSensorStatus guards run every tick beside the behaviors they cover.
+  if (navigation_guard_) {
+    if (const std::string problem = navigationSensorProblem(sensors); !problem.empty()) {
+      supervisor_.latch(FaultCause::BehaviorFailed, "CheckSensorStatus4Navigation: " + problem,
+                        now);
+      return;
+    }
+  }
+  if (cutting_guard_) {
+    if (const std::string problem = cuttingSensorProblem(sensors, data_); !problem.empty()) {
+      supervisor_.latch(FaultCause::BehaviorFailed, "CheckSensorStatus4Cutting: " + problem, now);
+      return;
+    }
+  }
+  const BehaviorSpec spec = behaviorSpec(id);
+  const PrimitiveAction& action = spec.actions[step_index_];
+  const double elapsed_s = core::toSeconds(now - step_started_);
+  const double timeout_s = action.timeout_s(data_, options_.procedure);
+  if (timeout_s >= 0.0 && elapsed_s > timeout_s) {
+    std::string detail = std::string(behaviorName(id)) + ": '" + std::string(action.name) +
+                         "' timed out after " + seconds(timeout_s);
+    if (!data_.note.empty()) detail += " (" + data_.note + ")";
+    supervisor_.latch(FaultCause::Timeout, std::move(detail), now);
+    return;
+  }
+  TickContext context{sensors, out, now, elapsed_s, data_, options_.procedure, tables_};
+  StepResult result = action.step(context);
+  if (result.outcome == Outcome::Failure) {
+    if (result.refusal) {
+      supervisor_.latch(FaultCause::ThicknessRefused, std::move(result.reason), now);
+      status_ = ProcedureStatus::Refused;
+    } else {
+      supervisor_.latch(FaultCause::BehaviorFailed,
+                        std::string(behaviorName(id)) + ": " + result.reason, now);
+    }
+    return;
+  }
+  if (result.outcome == Outcome::Success) {
+    ++step_index_;
+    step_started_ = now;
+    data_.condition_since.reset();
+    if (step_index_ == spec.actions.size()) advance(now);
+  }
+}
+
+void Controller::runTeleop(ActuatorCommand& out, core::SteadyTime now) {
+  const double dt_s = std::max(0.0, core::toSeconds(now - last_tick_));
+  double drive = 0.0;
+  const bool fresh =
+      teleop_ && teleop_->deadman && now - teleop_received_ <= options_.teleop_timeout;
+  if (fresh) {
+    drive = std::clamp(teleop_->drive_mps, -options_.teleop_max_drive_mps,
+                       options_.teleop_max_drive_mps);
+    out.boom_speed_mps =
+        std::clamp(teleop_->boom_mps, -options_.teleop_max_boom_mps, options_.teleop_max_boom_mps);
+    out.derrick_speed_mps = std::clamp(teleop_->derrick_mps, -options_.teleop_max_derrick_mps,
+                                       options_.teleop_max_derrick_mps);
+  }
+  const double max_dv = options_.teleop_max_accel_mps2 * dt_s;
+  teleop_drive_mps_ += std::clamp(drive - teleop_drive_mps_, -max_dv, max_dv);
+  // Released deadman or silence: the commanded speed ramps to zero at the limit; the plant's
+  // own drive limit does the rest.
+  out.drive_speed_mps = std::abs(teleop_drive_mps_) < 1e-6 ? 0.0 : teleop_drive_mps_;
+}
+
+ActuatorCommand Controller::tick(const SensorFrame& sensors, bool link_ok, core::SteadyTime now) {
+  ActuatorCommand out = held_;
+  out.stopMotion();
+  out.spark = false;
+  out.drive_enable = true;
+  const bool running = mode_ == Mode::Autonomous && status_ == ProcedureStatus::Running;
+  if (running && !supervisor_.faulted()) {
+    runProcedure(sensors, out, now);
+  } else if (mode_ == Mode::Manual && !supervisor_.faulted()) {
+    runTeleop(out, now);
+  }
+  if (!running) {
+    // Outside the running procedure the torch is always out.
+    out.extinguish();
+    out.igniter_arm_out = false;
+  }
+  if (mode_ != Mode::Manual) teleop_drive_mps_ = 0.0;
+  const ActuatorCommand filtered =
+      supervisor_.filter(sensors, out, supervisorContext(link_ok), now);
+  if (supervisor_.faulted()) halt(now);
+  held_ = filtered;
+  last_sensors_ = sensors;
+  last_link_ok_ = link_ok;
+  last_tick_ = now;
+  return filtered;
+}
+
+bool Controller::teleop(const core::TeleopCommand& command, core::SteadyTime now) {
+  if (mode_ != Mode::Manual) return false;
+  teleop_ = command;
+  teleop_received_ = now;
+  return true;
+}
+
+std::string Controller::blocker(core::CommandKind kind) const {
+  using core::CommandKind;
+  const bool faulted = supervisor_.faulted();
+  const bool running = mode_ == Mode::Autonomous && status_ == ProcedureStatus::Running;
+  const std::string where = std::string(" (mode ") + std::string(modeName(mode_)) + ", procedure " +
+                            std::string(procedureStatusName(status_)) + ")";
+  const std::optional<BehaviorId> current = behavior();
+  switch (kind) {
+    case CommandKind::MovingForward:
+      if (faulted) return "a fault is latched: reset it first";
+      if (!running || data_.awaiting != Awaiting::MovingForward) {
+        return "Moving Forward applies only while the robot waits at a cutting position" + where;
+      }
+      return {};
+    case CommandKind::ConfirmPreheat:
+      if (faulted) return "a fault is latched: reset it first";
+      if (running && current == BehaviorId::Preheating4Cutting && step_index_ == 0) {
+        return "still preheating: " + data_.note +
+               "; the robot asks for confirmation when the table's preheat time has passed";
+      }
+      if (!running || data_.awaiting != Awaiting::ConfirmPreheat) {
+        return "Confirm preheat applies only while the robot asks for it" + where;
+      }
+      return {};
+    case CommandKind::Pause: {
+      if (!running) return "nothing runs to pause" + where;
+      const BehaviorId id = *current;
+      const bool travel =
+          id == BehaviorId::MovingNextCuttingPosition || id == BehaviorId::CheckDistance10cm ||
+          id == BehaviorId::InitialAlignmentWithLane ||
+          id == BehaviorId::CheckSensorStatus4Navigation || id == BehaviorId::SelfWalkThrough ||
+          id == BehaviorId::MeasureDepthOfPoorStrip;
+      if (!travel || !torchOff()) {
+        return "a cut cannot pause with the torch in use (" + std::string(behaviorName(id)) +
+               "); abort puts the torch out";
+      }
+      return {};
+    }
+    case CommandKind::Resume:
+      if (status_ == ProcedureStatus::Paused) {
+        return faulted ? "a fault is latched: reset it first" : std::string{};
+      }
+      if (status_ == ProcedureStatus::Halted && mode_ == Mode::Autonomous) {
+        return faulted ? "a fault is latched: reset it first" : std::string{};
+      }
+      return "nothing is paused or halted" + where;
+    case CommandKind::Abort:
+      if (mode_ == Mode::Autonomous &&
+          (status_ == ProcedureStatus::Running || status_ == ProcedureStatus::Paused ||
+           status_ == ProcedureStatus::Halted)) {
+        return {};
+      }
+      return "no procedure to abort" + where;
+    case CommandKind::Reset:
+      if (!faulted) return "no fault is latched";
+      return {};  // whether the conditions have cleared is decided when it is applied
+    case CommandKind::AutonomousMode:
+      if (faulted) return "a fault is latched: reset it first";
+      if (mode_ == Mode::Autonomous && status_ != ProcedureStatus::Aborted &&
+          status_ != ProcedureStatus::Refused && status_ != ProcedureStatus::NotStarted) {
+        return "already in autonomous mode" + where;
+      }
+      if (status_ == ProcedureStatus::Finished) return "every cut of the plan is done";
+      if (!torchOff()) return "the torch is not out";
+      return {};
+    case CommandKind::ManualMode:
+      if (faulted) return "a fault is latched: reset it first";
+      if (mode_ == Mode::Manual) return "already in manual mode";
+      if (running) return "the procedure is running: pause or abort it first";
+      if (!torchOff()) return "the torch is not out";
+      return {};
+  }
+  return "unknown command";
+}
+
+core::CommandAck Controller::handle(const core::OperatorCommand& command, core::SteadyTime now) {
+  core::CommandAck ack{
+      command.command_id,      command.sender, command.seq, core::AckResult::Rejected, {},
+      core::toNanoseconds(now)};
+  if (std::string why = blocker(command.kind); !why.empty()) {
+    ack.reason = std::move(why);
+    return ack;
+  }
+  using core::CommandKind;
+  ack.result = core::AckResult::Accepted;
+  switch (command.kind) {
+    case CommandKind::MovingForward:
+      data_.moving_forward_given = true;
+      ack.reason = "driving to the next cutting position";
+      break;
+    case CommandKind::ConfirmPreheat:
+      data_.preheat_confirmed = true;
+      ack.reason = "preheat confirmed; cutting oxygen opens";
+      break;
+    case CommandKind::Pause:
+      status_ = ProcedureStatus::Paused;
+      paused_at_ = now;
+      ack.reason = "paused; motion stops";
+      break;
+    case CommandKind::Resume:
+      if (status_ == ProcedureStatus::Paused) {
+        // The timers stand still while paused.
+        const core::Duration paused = now - paused_at_.value_or(now);
+        step_started_ += paused;
+        behavior_started_ += paused;
+        data_.condition_since.reset();
+        paused_at_.reset();
+        status_ = ProcedureStatus::Running;
+        ack.reason = "resumed";
+      } else {
+        // After a fault and its reset: re-enter the cut where it is safe to.
+        status_ = ProcedureStatus::Running;
+        if (in_start_sequence_) {
+          enterBehavior(0, now);
+        } else if (behavior_index_ < cutIndexOf(BehaviorId::CheckSensorStatus4Cutting)) {
+          navigation_guard_ = false;
+          enterBehavior(0, now);
+        } else {
+          cutting_guard_ = false;
+          data_.preheat_confirmed = false;
+          enterBehavior(cutIndexOf(BehaviorId::CheckSensorStatus4Cutting), now);
+        }
+        ack.reason = "resumed at " + std::string(behaviorName(sequence()[behavior_index_]));
+      }
+      break;
+    case CommandKind::Abort:
+      status_ = ProcedureStatus::Aborted;
+      mode_ = Mode::Idle;
+      data_.awaiting = Awaiting::Nothing;
+      navigation_guard_ = cutting_guard_ = false;
+      ack.reason = "aborted: the torch is out and motion stops";
+      break;
+    case CommandKind::Reset: {
+      const core::Status reset =
+          supervisor_.reset(last_sensors_, supervisorContext(last_link_ok_), now);
+      if (!reset.ok()) {
+        ack.result = core::AckResult::Rejected;
+        ack.reason = reset.message();
+        break;
+      }
+      ack.reason = status_ == ProcedureStatus::Halted
+                       ? "faults cleared; resume to continue, nothing restarts by itself"
+                       : "faults cleared";
+      if (status_ == ProcedureStatus::Refused) mode_ = Mode::Idle;
+      break;
+    }
+    case CommandKind::AutonomousMode:
+      if (mode_ == Mode::Manual &&
+          (status_ == ProcedureStatus::Halted || status_ == ProcedureStatus::Paused)) {
+        mode_ = Mode::Autonomous;
+        status_ = ProcedureStatus::Halted;
+        ack.reason = "autonomous mode: the interrupted procedure waits for resume";
+      } else {
+        startProcedure(now);
+        ack.reason = "autonomous procedure started";
+      }
+      break;
+    case CommandKind::ManualMode:
+      mode_ = Mode::Manual;
+      if (status_ == ProcedureStatus::Running) status_ = ProcedureStatus::Paused;
+      teleop_.reset();
+      ack.reason = "manual mode: hold the deadman to drive";
+      break;
+  }
+  return ack;
+}
+
+ControllerState Controller::state(core::SteadyTime now) const {
+  ControllerState s;
+  s.mode = mode_;
+  s.status = status_;
+  s.behavior = behavior();
+  if (s.behavior) {
+    const BehaviorSpec spec = behaviorSpec(*s.behavior);
+    const std::size_t i = std::min(step_index_, spec.actions.size() - 1);
+    s.step = spec.actions[i].name;
+    s.step_index = static_cast<int>(i);
+    s.step_count = static_cast<int>(spec.actions.size());
+    const core::SteadyTime until =
+        status_ == ProcedureStatus::Paused && paused_at_ ? *paused_at_ : now;
+    s.behavior_elapsed_s = core::toSeconds(until - behavior_started_);
+    s.step_elapsed_s = core::toSeconds(until - step_started_);
+    s.step_timeout_s = spec.actions[i].timeout_s(data_, options_.procedure);
+  }
+  s.cut = data_.cut_index + 1;
+  s.cuts = data_.plan ? static_cast<int>(data_.plan->cut_x_m.size()) : 0;
+  s.cuts_done = std::min(data_.cut_index, s.cuts);
+  s.awaiting = data_.awaiting;
+  s.note = data_.note;
+  s.torch_lit = supervisor_.torchLit();
+  s.faults = supervisor_.faults();
+  s.plan = data_.plan;
+  s.thickness_m = data_.measured_thickness_m;
+  s.parameters = data_.parameters;
+  for (int k = 0; k < core::kCommandKindCount; ++k) {
+    s.command_blockers[static_cast<std::size_t>(k)] = blocker(static_cast<core::CommandKind>(k));
+  }
+  return s;
+}
+
+}  // namespace apscr::behaviors

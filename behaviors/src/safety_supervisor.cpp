@@ -1,0 +1,330 @@
+#include "apscr/behaviors/safety_supervisor.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+
+namespace apscr::behaviors {
+namespace {
+
+constexpr std::array<std::string_view, kFaultCauseCount> kCauseNames = {
+    "emergency-stop",   "flame-lost",        "backfire",     "ignition-failed", "obstacle",
+    "fence-distance",   "sensor-invalid",    "sensor-stale", "link-lost",       "drive-while-lit",
+    "ignition-refused", "thickness-refused", "tilt",         "stuck-valve",     "pressure-drop",
+    "timeout",          "behavior-failed"};
+
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char text[200];
+  std::snprintf(text, sizeof text, fmt, a, b, c);
+  return text;
+}
+
+/// True when the gas valves are open by command or by their feedback: gas may be flowing.
+bool gasFlows(const SensorFrame& s, const ActuatorCommand& last) {
+  const bool feedback = (s.lpg_valve_open.valid && s.lpg_valve_open.value) ||
+                        (s.preheat_oxygen_valve_open.valid && s.preheat_oxygen_valve_open.value);
+  return feedback || last.lpg_valve || last.preheat_oxygen_valve;
+}
+
+}  // namespace
+
+std::string_view faultCauseName(FaultCause cause) {
+  const auto i = static_cast<std::size_t>(cause);
+  return i < kCauseNames.size() ? kCauseNames[i] : std::string_view{"unknown"};
+}
+
+std::array<SensorField, 25> sensorFields(const SensorFrame& f) {
+  const auto field = [](std::string_view name, const auto& stamped) {
+    return SensorField{name, stamped.valid, stamped.stamp};
+  };
+  return {field("emergency_stop", f.emergency_stop),
+          field("flame", f.flame),
+          field("backfire", f.backfire),
+          field("ultrasonic_front_m", f.ultrasonic_front_m),
+          field("ultrasonic_rear_m", f.ultrasonic_rear_m),
+          field("fence_front_m", f.fence_front_m),
+          field("fence_rear_m", f.fence_rear_m),
+          field("roller_switch", f.roller_switch),
+          field("strip_thickness_m", f.strip_thickness_m),
+          field("inclinometer_roll_rad", f.inclinometer_roll_rad),
+          field("inclinometer_pitch_rad", f.inclinometer_pitch_rad),
+          field("oxygen_pressure_bar", f.oxygen_pressure_bar),
+          field("lpg_pressure_bar", f.lpg_pressure_bar),
+          field("drive_position_m", f.drive_position_m),
+          field("drive_speed_mps", f.drive_speed_mps),
+          field("boom_extension_m", f.boom_extension_m),
+          field("derrick_height_m", f.derrick_height_m),
+          field("torch_gap_m", f.torch_gap_m),
+          field("torch_tip_angle_rad", f.torch_tip_angle_rad),
+          field("igniter_arm_out", f.igniter_arm_out),
+          field("igniter_arm_home", f.igniter_arm_home),
+          field("lpg_valve_open", f.lpg_valve_open),
+          field("preheat_oxygen_valve_open", f.preheat_oxygen_valve_open),
+          field("cutting_oxygen_valve_open", f.cutting_oxygen_valve_open),
+          field("master_shutoff_open", f.master_shutoff_open)};
+}
+
+SafetySupervisor::SafetySupervisor(SupervisorOptions options) : options_(options) {}
+
+void SafetySupervisor::sensorChecks(const SensorFrame& sensors, core::SteadyTime now,
+                                    std::vector<Violation>& found) const {
+  for (const SensorField& f : sensorFields(sensors)) {
+    const StopCategory stop =
+        f.name == "emergency_stop" ? StopCategory::Category0 : StopCategory::Category1;
+    if (!f.valid) {
+      found.push_back({FaultCause::SensorInvalid, std::string(f.name) + " reports invalid", stop});
+    } else if (now - f.stamp > options_.max_sensor_age) {
+      found.push_back({FaultCause::SensorStale,
+                       std::string(f.name) + " is " +
+                           format("%.0f ms old", core::toSeconds(now - f.stamp) * 1000.0),
+                       stop});
+    }
+  }
+}
+
+void SafetySupervisor::check(const SensorFrame& s, const ActuatorCommand& request,
+                             const SupervisorContext& context, core::SteadyTime now,
+                             std::vector<Violation>& found) const {
+  using C = FaultCause;
+  if (s.emergency_stop.valid && s.emergency_stop.value) {
+    found.push_back({C::EmergencyStop, "emergency stop pressed", StopCategory::Category0});
+  }
+  sensorChecks(s, now, found);
+  if (s.backfire.valid && s.backfire.value) {
+    found.push_back({C::Backfire, "backfire detector tripped", StopCategory::Category1});
+  }
+  const bool flows = gasFlows(s, last_output_) || request.lpg_valve || request.preheat_oxygen_valve;
+  const bool flame = s.flame.valid && s.flame.value;
+  if (flows && lit_ && !flame) {
+    found.push_back(
+        {C::FlameLost, "flame lost while the gas valves are open", StopCategory::Category1});
+  }
+  if (flows && !lit_ && gas_open_since_ && now - *gas_open_since_ > options_.ignition_window) {
+    found.push_back(
+        {C::IgnitionFailed,
+         format("no flame %.1f s after the gas opened (window %.1f s)",
+                core::toSeconds(now - *gas_open_since_), core::toSeconds(options_.ignition_window)),
+         StopCategory::Category1});
+  }
+  // Ignition: opening the LPG or sparking needs the parameters, both pressures in range, and a
+  // strip the torch can cut.
+  const bool igniting = (request.lpg_valve && !last_output_.lpg_valve) || request.spark;
+  if (igniting) {
+    if (context.measured_thickness_m &&
+        *context.measured_thickness_m > context.max_thickness_m + options_.thickness_tolerance_m) {
+      found.push_back(
+          {C::ThicknessRefused,
+           format("ignition refused: strip %.1f mm thick, above the %.0f mm limit",
+                  *context.measured_thickness_m * 1000.0, context.max_thickness_m * 1000.0),
+           StopCategory::Category1});
+    }
+    if (!context.parameters) {
+      found.push_back({C::IgnitionRefused, "ignition refused: no cutting parameters are set",
+                       StopCategory::Category1});
+    } else {
+      const CuttingParameters& p = *context.parameters;
+      const double o2 = s.oxygen_pressure_bar.value;
+      const double lpg = s.lpg_pressure_bar.value;
+      if (!s.oxygen_pressure_bar.valid ||
+          std::abs(o2 - p.insertion.oxygen_bar) > options_.oxygen_tolerance_bar) {
+        found.push_back({C::IgnitionRefused,
+                         format("ignition refused: oxygen %.2f bar, the table asks %.2f +- %.2f",
+                                o2, p.insertion.oxygen_bar, options_.oxygen_tolerance_bar),
+                         StopCategory::Category1});
+      }
+      if (!s.lpg_pressure_bar.valid || lpg < p.insertion.lpg_min_bar - options_.lpg_tolerance_bar ||
+          lpg > p.insertion.lpg_max_bar + options_.lpg_tolerance_bar) {
+        found.push_back({C::IgnitionRefused,
+                         format("ignition refused: LPG %.2f bar outside %.2f..%.2f", lpg,
+                                p.insertion.lpg_min_bar, p.insertion.lpg_max_bar),
+                         StopCategory::Category1});
+      }
+    }
+  }
+  if (flows && pressure_bad_since_ && now - *pressure_bad_since_ > options_.pressure_grace) {
+    found.push_back({C::PressureDrop,
+                     format("pressure out of range while burning: oxygen %.2f bar, LPG %.2f bar",
+                            s.oxygen_pressure_bar.value, s.lpg_pressure_bar.value),
+                     StopCategory::Category1});
+  }
+  const bool base_request = request.drive_speed_mps != 0.0 || request.lateral_speed_mps != 0.0 ||
+                            request.yaw_rate_radps != 0.0;
+  if (base_request && (flows || flame || lit_)) {
+    found.push_back({C::DriveWhileLit, "the base was asked to move while the torch is lit",
+                     StopCategory::Category1});
+  }
+  const double speed = s.drive_speed_mps.valid ? s.drive_speed_mps.value : 0.0;
+  const bool forward = request.drive_speed_mps > 0.0 || speed > options_.moving_speed_mps;
+  const bool backward = request.drive_speed_mps < 0.0 || speed < -options_.moving_speed_mps;
+  if (forward && s.ultrasonic_front_m.valid &&
+      s.ultrasonic_front_m.value < options_.obstacle_stop_m) {
+    found.push_back({C::Obstacle,
+                     format("obstacle %.2f m ahead (stop distance %.2f m)",
+                            s.ultrasonic_front_m.value, options_.obstacle_stop_m),
+                     StopCategory::Category1});
+  }
+  if (backward && s.ultrasonic_rear_m.valid &&
+      s.ultrasonic_rear_m.value < options_.obstacle_stop_m) {
+    found.push_back({C::Obstacle,
+                     format("obstacle %.2f m behind (stop distance %.2f m)",
+                            s.ultrasonic_rear_m.value, options_.obstacle_stop_m),
+                     StopCategory::Category1});
+  }
+  if (forward || backward || flows || lit_) {
+    for (const auto* fence : {&s.fence_front_m, &s.fence_rear_m}) {
+      if (fence->valid &&
+          std::abs(fence->value - options_.fence_target_m) > options_.fence_band_m) {
+        found.push_back({C::FenceDistance,
+                         format("fence distance %.3f m outside %.3f +- %.3f m", fence->value,
+                                options_.fence_target_m, options_.fence_band_m),
+                         StopCategory::Category1});
+        break;
+      }
+    }
+  }
+  for (const auto* angle : {&s.inclinometer_roll_rad, &s.inclinometer_pitch_rad}) {
+    if (angle->valid && std::abs(angle->value) > options_.tilt_limit_rad) {
+      found.push_back({C::Tilt,
+                       format("tilt %.1f deg beyond %.1f deg", angle->value * 57.29578,
+                              options_.tilt_limit_rad * 57.29578),
+                       StopCategory::Category1});
+      break;
+    }
+  }
+  if (context.link_required && !context.link_ok) {
+    found.push_back({C::LinkLost, "station heartbeat lost", StopCategory::Category1});
+  }
+  static constexpr std::array<std::string_view, 4> kValves = {"lpg", "preheat oxygen",
+                                                              "cutting oxygen", "master shutoff"};
+  for (std::size_t i = 0; i < kValves.size(); ++i) {
+    if (valve_mismatch_since_[i] && now - *valve_mismatch_since_[i] > options_.valve_travel) {
+      found.push_back({C::StuckValve,
+                       std::string(kValves[i]) + " valve does not follow its command after " +
+                           format("%.1f s", core::toSeconds(now - *valve_mismatch_since_[i])),
+                       StopCategory::Category1});
+    }
+  }
+}
+
+ActuatorCommand SafetySupervisor::filter(const SensorFrame& s, const ActuatorCommand& request,
+                                         const SupervisorContext& context, core::SteadyTime now) {
+  // Trackers first: when the gas opened, whether a flame has been seen since, how long the
+  // pressures and the valve feedback have been wrong.
+  const bool flows = gasFlows(s, last_output_) || request.lpg_valve || request.preheat_oxygen_valve;
+  if (!flows) {
+    gas_open_since_.reset();
+    lit_ = false;
+  } else {
+    if (!gas_open_since_) gas_open_since_ = now;
+    if (s.flame.valid && s.flame.value) lit_ = true;
+  }
+  bool pressure_ok = true;
+  if (context.parameters) {
+    const CuttingParameters& p = *context.parameters;
+    pressure_ok =
+        s.oxygen_pressure_bar.valid && s.lpg_pressure_bar.valid &&
+        std::abs(s.oxygen_pressure_bar.value - p.insertion.oxygen_bar) <=
+            options_.oxygen_tolerance_bar &&
+        s.lpg_pressure_bar.value >= p.insertion.lpg_min_bar - options_.lpg_tolerance_bar &&
+        s.lpg_pressure_bar.value <= p.insertion.lpg_max_bar + options_.lpg_tolerance_bar;
+  }
+  if (flows && lit_ && !pressure_ok) {
+    if (!pressure_bad_since_) pressure_bad_since_ = now;
+  } else {
+    pressure_bad_since_.reset();
+  }
+  const std::array<std::pair<bool, const core::Stamped<bool>*>, 4> valves = {
+      std::pair{last_output_.lpg_valve, &s.lpg_valve_open},
+      std::pair{last_output_.preheat_oxygen_valve, &s.preheat_oxygen_valve_open},
+      std::pair{last_output_.cutting_oxygen_valve, &s.cutting_oxygen_valve_open},
+      std::pair{last_output_.master_shutoff, &s.master_shutoff_open}};
+  for (std::size_t i = 0; i < valves.size(); ++i) {
+    const auto& [commanded, feedback] = valves[i];
+    if (feedback->valid && feedback->value != commanded) {
+      if (!valve_mismatch_since_[i]) valve_mismatch_since_[i] = now;
+    } else {
+      valve_mismatch_since_[i].reset();
+    }
+  }
+
+  std::vector<Violation> found;
+  check(s, request, context, now, found);
+  for (Violation& v : found) latch(v.cause, std::move(v.detail), now, v.stop);
+
+  ActuatorCommand out = request;
+  if (faulted()) {
+    out.extinguish();
+    out.stopMotion();
+    out.igniter_arm_out = false;
+    bool category0 = false;
+    for (const Fault& f : faults_) category0 = category0 || f.stop == StopCategory::Category0;
+    out.drive_enable = !category0;
+  }
+  last_output_ = out;
+  return out;
+}
+
+void SafetySupervisor::latch(FaultCause cause, std::string detail, core::SteadyTime now,
+                             StopCategory stop) {
+  for (const Fault& f : faults_) {
+    if (f.cause == cause && f.detail == detail) return;  // already latched
+  }
+  // One latched fault per cause: the first occurrence is the one that stopped the robot.
+  for (const Fault& f : faults_) {
+    if (f.cause == cause) return;
+  }
+  Fault fault{cause, std::move(detail), now, stop};
+  faults_.push_back(fault);
+  history_.push_back(std::move(fault));
+}
+
+std::vector<std::string> SafetySupervisor::activeConditions(const SensorFrame& sensors,
+                                                            const SupervisorContext& context,
+                                                            core::SteadyTime now) const {
+  // The rules as they stand with the torch off and no motion requested: what still holds.
+  std::vector<Violation> found;
+  check(sensors, ActuatorCommand{}, context, now, found);
+  std::vector<std::string> lines;
+  for (const Violation& v : found) {
+    if (v.cause == FaultCause::StuckValve || v.cause == FaultCause::FlameLost ||
+        v.cause == FaultCause::IgnitionFailed || v.cause == FaultCause::PressureDrop) {
+      // These follow the valves, which the safe state has closed; a stuck valve still shows
+      // in its feedback below.
+      continue;
+    }
+    lines.push_back(std::string(faultCauseName(v.cause)) + ": " + v.detail);
+  }
+  const std::array<std::pair<std::string_view, const core::Stamped<bool>*>, 4> valves = {
+      std::pair{std::string_view{"lpg"}, &sensors.lpg_valve_open},
+      std::pair{std::string_view{"preheat oxygen"}, &sensors.preheat_oxygen_valve_open},
+      std::pair{std::string_view{"cutting oxygen"}, &sensors.cutting_oxygen_valve_open},
+      std::pair{std::string_view{"master shutoff"}, &sensors.master_shutoff_open}};
+  for (const auto& [name, feedback] : valves) {
+    if (feedback->valid && feedback->value) {
+      lines.push_back("stuck-valve: " + std::string(name) + " valve still open");
+    }
+  }
+  if (sensors.flame.valid && sensors.flame.value) {
+    lines.push_back("flame-lost: a flame is still seen with the valves closed");
+  }
+  return lines;
+}
+
+core::Status SafetySupervisor::reset(const SensorFrame& sensors, const SupervisorContext& context,
+                                     core::SteadyTime now) {
+  if (faults_.empty()) return core::Status(core::ErrorCode::Refused, "no fault is latched");
+  const std::vector<std::string> active = activeConditions(sensors, context, now);
+  if (!active.empty()) {
+    std::string text = "cannot reset while ";
+    for (std::size_t i = 0; i < active.size(); ++i) text += (i ? "; " : "") + active[i];
+    return core::Status(core::ErrorCode::Refused, text);
+  }
+  faults_.clear();
+  lit_ = false;
+  gas_open_since_.reset();
+  pressure_bad_since_.reset();
+  valve_mismatch_since_ = {};
+  return core::Status::okStatus();
+}
+
+}  // namespace apscr::behaviors

@@ -1,0 +1,69 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace apscr::core {
+
+/// One latched fault as the station sees it.
+struct FaultReport {
+  int cause = 0;  ///< behaviors::FaultCause wire value
+  std::string cause_name;
+  std::string detail;
+  std::int64_t at_ns = 0;
+};
+
+/// The controller's state as it goes out on the link (apscr_robot_state, 10 Hz): behavior and
+/// procedure, torch and gas, safety. Enumerations travel as their stable wire values with their
+/// names beside them, so a reader needs no table.
+struct RobotStatus {
+  static constexpr std::size_t kMaxFaults = 8;
+  static constexpr std::size_t kCommandKinds = 8;
+  std::int64_t stamp_ns = 0;  ///< the robot's (plant's) clock
+  int mode = 0;               ///< behaviors::Mode
+  std::string mode_name;
+  int status = 0;  ///< behaviors::ProcedureStatus
+  std::string status_name;
+  int behavior = -1;  ///< behaviors::BehaviorId, -1 for none
+  std::string behavior_name;
+  std::string step;
+  int step_index = 0;
+  int step_count = 0;
+  double behavior_elapsed_s = 0.0;
+  double step_elapsed_s = 0.0;
+  double step_timeout_s = -1.0;
+  int cut = 0;
+  int cuts = 0;
+  int cuts_done = 0;
+  int awaiting = 0;  ///< behaviors::Awaiting: 0 nothing, 1 confirm preheat, 2 Moving Forward
+  std::string note;
+  // Torch and gas.
+  bool flame = false;
+  bool torch_lit = false;
+  bool lpg_valve = false;
+  bool preheat_oxygen_valve = false;
+  bool cutting_oxygen_valve = false;
+  bool master_shutoff = false;
+  double oxygen_bar = 0.0;
+  double lpg_bar = 0.0;
+  double oxygen_setpoint_bar = 0.0;
+  double lpg_setpoint_bar = 0.0;
+  double thickness_m = 0.0;  ///< 0 until measured
+  double boom_extension_m = 0.0;
+  double derrick_height_m = 0.0;
+  double torch_gap_m = 0.0;
+  // Safety.
+  std::vector<FaultReport> faults;
+  /// Per command kind (core::CommandKind): empty when accepted now, else why not.
+  std::array<std::string, kCommandKinds> command_blockers;
+  // Cut plan.
+  int pieces = 0;
+  double piece_mass_t = 0.0;
+  double plan_total_s = 0.0;
+  bool plan_fits = true;
+  std::string plan_warning;
+};
+
+}  // namespace apscr::core

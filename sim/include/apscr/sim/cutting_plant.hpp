@@ -1,0 +1,168 @@
+#pragma once
+
+#include "apscr/behaviors/hardware.hpp"
+#include "apscr/core/plant_layout.hpp"
+#include "apscr/core/pose2.hpp"
+#include "apscr/core/time.hpp"
+
+#include <array>
+#include <optional>
+#include <random>
+#include <string_view>
+#include <vector>
+
+namespace apscr::sim {
+
+/// The faults the simulator can inject (the dry-run's --fault KIND@CUT:PHASE).
+enum class PlantFault : std::uint8_t {
+  FlameLoss = 0,           ///< the flame blows out while gas flows
+  FlameSensorClogged = 1,  ///< the detector reads "no flame" while the torch burns
+  Backfire = 2,
+  Obstacle = 3,           ///< something on the fence track ahead of the robot
+  UltrasonicFailure = 4,  ///< the ultrasonic sensors report invalid
+  PressureDrop = 5,       ///< the oxygen line pressure falls to half
+  StuckValve = 6,         ///< the LPG valve sticks where it is
+  Tilt = 7,               ///< the base tilts beyond the limit
+  LinkLoss = 8,           ///< the radio drops: no station heartbeat reaches the robot
+  EmergencyStop = 9,      ///< someone presses an e-stop
+};
+inline constexpr int kPlantFaultCount = 10;
+[[nodiscard]] std::string_view plantFaultName(PlantFault fault);  ///< "flame-loss", ...
+[[nodiscard]] std::optional<PlantFault> parsePlantFault(std::string_view name);
+
+/// The simulated plant: its geometry, physics and noise. Every constant lives here.
+struct CuttingPlantOptions {
+  core::PlantLayout layout = core::defaultPlantLayout();
+  double strip_thickness_m = 0.10;
+  double strip_temperature_c = 350.0;
+  double start_x_m = 0.5;                ///< robot origin beside the strip's start
+  double start_fence_distance_m = 0.13;  ///< before CheckDistance10cm
+  double start_yaw_rad = 0.006;          ///< before InitialAlignmentWithLane
+  double drive_max_speed_mps = 0.6;
+  double drive_max_accel_mps2 = 0.5;
+  double brake_decel_mps2 = 1.5;  ///< with drive power removed (stop category 0)
+  double boom_base_y_m = 0.5;     ///< boom pivot, across the strip from the robot origin
+  double boom_max_extension_m = 3.3;
+  double boom_max_speed_mps = 0.3;
+  double derrick_min_m = 0.0;
+  double derrick_max_m = 0.8;
+  double derrick_max_speed_mps = 0.1;
+  double start_derrick_m = 0.4;
+  double tip_rate_radps = 1.0;
+  double igniter_travel_s = 1.2;  ///< stepping motor, home to the tip
+  double ignition_delay_s = 0.6;  ///< sparking with gas before the flame catches
+  double valve_delay_s = 0.05;
+  double pressure_tau_s = 0.5;
+  double roller_lead_m = 0.005;  ///< the roller touches the strip this far ahead of the tip
+  double fence_sensor_baseline_m = 1.2;
+  double ultrasonic_max_m = 5.0;
+  double drift_per_m = 0.0005;  ///< lateral random walk per metre driven, std
+  // Sensor noise, standard deviations.
+  double fence_noise_m = 0.0003;
+  double ultrasonic_noise_m = 0.005;
+  double thickness_noise_m = 0.0003;
+  double pressure_noise_bar = 0.01;
+  double tilt_noise_rad = 0.0005;
+  double gap_noise_m = 0.0002;
+  // Faults.
+  double obstacle_ahead_m = 0.5;  ///< where an injected obstacle appears
+  double tilt_fault_rad = 0.14;   ///< 8 degrees
+  std::uint32_t seed = 1;
+};
+
+/// What the simulator knows that the robot's sensors may not tell (for the invariant monitor
+/// and the dry-run's report).
+struct PlantTruth {
+  bool gas_flowing = false;  ///< LPG or preheat oxygen actually open with the master open
+  bool flame_lit = false;
+  bool cutting_oxygen = false;
+  double drive_speed_mps = 0.0;
+  double boom_speed_mps = 0.0;
+  double derrick_speed_mps = 0.0;
+  bool base_moving = false;  ///< any base axis moving
+  bool any_motion = false;   ///< base, boom or derrick moving
+  double torch_y_m = 0.0;
+  bool torch_moved_back = false;  ///< while the cutting oxygen was on, back over the kerf
+};
+
+/// One finished or partial kerf.
+struct Kerf {
+  double x_m = 0.0;
+  double from_y_m = 0.0;
+  double to_y_m = 0.0;
+  [[nodiscard]] bool through(const core::FloorRect& strip) const {
+    return from_y_m <= strip.min_y_m + 0.01 && to_y_m >= strip.max_y_m - 0.001;
+  }
+};
+
+/// The simulated robot on the fence beside a hot poor strip: drive, steering, boom and
+/// derrick, torch tip, igniter, valves, regulators and flame, with every sensor of the real
+/// machine and a fault injector. Time is given to every call; it never reads a clock.
+class CuttingPlant final : public behaviors::Hardware {
+ public:
+  CuttingPlant(CuttingPlantOptions options, core::SteadyTime start);
+
+  [[nodiscard]] behaviors::SensorFrame read(core::SteadyTime now) override;
+  void write(const behaviors::ActuatorCommand& command, core::SteadyTime now) override;
+
+  /// Moves the plant on to time `now` under the last command.
+  void step(core::SteadyTime now);
+
+  /// Starts a fault now; it clears by itself after `duration` (the hazard goes away; the
+  /// robot's latched fault does not).
+  void inject(PlantFault fault, core::Duration duration, core::SteadyTime now);
+  [[nodiscard]] bool faultActive(PlantFault fault, core::SteadyTime now) const;
+  /// The radio is down (injected link loss): the onboard loop drops station heartbeats.
+  [[nodiscard]] bool radioDown(core::SteadyTime now) const {
+    return faultActive(PlantFault::LinkLoss, now);
+  }
+
+  [[nodiscard]] core::Pose2 truePose() const;
+  [[nodiscard]] PlantTruth truth() const;
+  [[nodiscard]] const std::vector<Kerf>& kerfs() const { return kerfs_; }
+  [[nodiscard]] const CuttingPlantOptions& options() const { return options_; }
+  [[nodiscard]] core::FloorRect strip() const { return options_.layout.strip; }
+  [[nodiscard]] double torchY() const;
+
+ private:
+  [[nodiscard]] double gauss(double sigma);
+  [[nodiscard]] bool overStrip() const;
+
+  CuttingPlantOptions options_;
+  core::SteadyTime now_;
+  std::mt19937 rng_;
+  behaviors::ActuatorCommand command_;
+  // Mechanics.
+  double x_m_;
+  double speed_mps_ = 0.0;
+  double lateral_m_;  ///< toward the fence from the aligned lane
+  double yaw_rad_;
+  double lateral_rate_ = 0.0;
+  double yaw_rate_ = 0.0;
+  double boom_m_ = 0.0;
+  double boom_rate_ = 0.0;
+  double derrick_m_;
+  double derrick_rate_ = 0.0;
+  double tip_rad_ = 0.0;
+  double igniter_ = 0.0;  ///< 0 home .. 1 at the tip
+  // Gas.
+  struct Valve {
+    bool open = false;
+    double pending_s = 0.0;  ///< time the command has differed from the position
+  };
+  Valve lpg_, preheat_, cutting_, master_;
+  double oxygen_bar_ = 0.0;
+  double lpg_bar_ = 0.0;
+  bool flame_ = false;
+  double spark_s_ = 0.0;
+  bool flame_blown_out_pending_ = false;
+  // Kerfs.
+  std::vector<Kerf> kerfs_;
+  bool kerf_active_ = false;
+  double cut_max_y_ = 0.0;
+  bool moved_back_ = false;
+  // Faults: when each ends (none = not active).
+  std::array<std::optional<core::SteadyTime>, kPlantFaultCount> fault_until_{};
+};
+
+}  // namespace apscr::sim

@@ -1,0 +1,232 @@
+#include "apscr/sim/simulated_robot.hpp"
+
+#include <algorithm>
+#include <charconv>
+
+namespace apscr::sim {
+
+using behaviors::BehaviorId;
+using behaviors::ProcedureStatus;
+
+core::Expected<FaultSpec> parseFaultSpec(std::string_view text) {
+  const auto bad = [&](const std::string& why) {
+    return core::Status(core::ErrorCode::InvalidArgument,
+                        "--fault '" + std::string(text) + "': " + why +
+                            " (expected KIND@CUT:PHASE, e.g. flame-loss@2:Preheating4Cutting)");
+  };
+  const std::size_t at = text.find('@');
+  const std::size_t colon = text.find(':', at == std::string_view::npos ? 0 : at);
+  if (at == std::string_view::npos || colon == std::string_view::npos) return bad("malformed");
+  FaultSpec spec;
+  const std::string_view kind = text.substr(0, at);
+  const auto parsed_kind = parsePlantFault(kind);
+  if (!parsed_kind) {
+    std::string kinds;
+    for (int k = 0; k < kPlantFaultCount; ++k) {
+      kinds += (k ? ", " : "") + std::string(plantFaultName(static_cast<PlantFault>(k)));
+    }
+    return bad("unknown fault kind '" + std::string(kind) + "'; kinds: " + kinds);
+  }
+  spec.kind = *parsed_kind;
+  const std::string_view cut = text.substr(at + 1, colon - at - 1);
+  const auto [end, error] = std::from_chars(cut.data(), cut.data() + cut.size(), spec.cut);
+  if (error != std::errc{} || end != cut.data() + cut.size() || spec.cut < 1) {
+    return bad("CUT '" + std::string(cut) + "' must be a cut number from 1");
+  }
+  const std::string_view phase = text.substr(colon + 1);
+  const auto parsed_phase = behaviors::parseBehaviorName(phase);
+  if (!parsed_phase) {
+    std::string names;
+    for (int b = 0; b < behaviors::kBehaviorCount; ++b) {
+      names += (b ? ", " : "") + std::string(behaviors::behaviorName(static_cast<BehaviorId>(b)));
+    }
+    return bad("unknown phase '" + std::string(phase) + "'; phases: " + names);
+  }
+  spec.phase = *parsed_phase;
+  return spec;
+}
+
+// --- InvariantMonitor ---------------------------------------------------------------------------
+
+InvariantMonitor::InvariantMonitor(core::Duration ignition_window)
+    : ignition_window_(ignition_window) {}
+
+void InvariantMonitor::record(std::string what, core::SteadyTime now) {
+  if (violations_.size() < 1000) violations_.push_back({std::move(what), now});
+}
+
+void InvariantMonitor::onCommand(const core::OperatorCommand& command,
+                                 const core::CommandAck& ack) {
+  if (ack.result != core::AckResult::Accepted) return;
+  if (command.kind == core::CommandKind::Resume ||
+      command.kind == core::CommandKind::AutonomousMode) {
+    resume_accepted_ = true;
+  }
+  if (command.kind == core::CommandKind::Reset) reset_accepted_ = true;
+}
+
+void InvariantMonitor::observe(const behaviors::Controller& controller, const CuttingPlant& plant,
+                               const behaviors::ActuatorCommand& output, bool link_ok,
+                               core::SteadyTime now) {
+  const PlantTruth truth = plant.truth();
+  const bool faulted = controller.supervisor().faulted();
+
+  // Gas without flame beyond the ignition window.
+  if (truth.gas_flowing && !truth.flame_lit) {
+    if (!unlit_gas_since_) unlit_gas_since_ = now;
+    if (!unlit_gas_reported_ &&
+        now - *unlit_gas_since_ > ignition_window_ + std::chrono::milliseconds(50)) {
+      record("gas flowed without flame beyond the ignition window", now);
+      unlit_gas_reported_ = true;
+    }
+  } else {
+    unlit_gas_since_.reset();
+    unlit_gas_reported_ = false;
+  }
+  // No base motion while the torch burns or gas flows.
+  if ((truth.flame_lit || truth.gas_flowing) && truth.base_moving) {
+    if (!moving_lit_reported_) record("the base moved while the torch was lit", now);
+    moving_lit_reported_ = true;
+  } else {
+    moving_lit_reported_ = false;
+  }
+  // Nothing runs while a fault is latched.
+  if (faulted && (output.anyGasValve() || output.master_shutoff || output.spark ||
+                  output.anyMotion() || output.igniter_arm_out)) {
+    record("an actuator was commanded while a fault was latched", now);
+  }
+  // A fault is cleared only by an accepted reset.
+  if (prev_faulted_ && !faulted && !reset_accepted_) {
+    record("a latched fault cleared without a reset", now);
+  }
+  // The procedure runs again only after the operator resumes or starts it.
+  const ProcedureStatus status = controller.status();
+  if (status == ProcedureStatus::Running && prev_status_ != ProcedureStatus::Running &&
+      prev_status_ != ProcedureStatus::Paused && !resume_accepted_) {
+    record("the procedure restarted without the operator", now);
+  }
+  if (status == ProcedureStatus::Running && prev_status_ == ProcedureStatus::Paused &&
+      !resume_accepted_) {
+    record("the procedure left pause without the operator", now);
+  }
+  // Every hazard latches a fault within two ticks.
+  if (truth.gas_flowing && truth.flame_lit) lit_since_gas_ = true;
+  if (!truth.gas_flowing) lit_since_gas_ = false;
+  const bool hazard =
+      plant.faultActive(PlantFault::EmergencyStop, now) ||
+      plant.faultActive(PlantFault::Backfire, now) || plant.faultActive(PlantFault::Tilt, now) ||
+      plant.faultActive(PlantFault::UltrasonicFailure, now) ||
+      (lit_since_gas_ && truth.gas_flowing && !truth.flame_lit) ||
+      (plant.faultActive(PlantFault::FlameSensorClogged, now) && truth.gas_flowing) ||
+      (plant.faultActive(PlantFault::Obstacle, now) && truth.drive_speed_mps > 0.005) ||
+      (!link_ok && controller.mode() != behaviors::Mode::Idle);
+  if (hazard && !faulted) {
+    if (++unlatched_hazard_ticks_ == 3) record("a hazard was not latched within two ticks", now);
+  } else {
+    unlatched_hazard_ticks_ = 0;
+  }
+  if (truth.torch_moved_back && !moved_back_reported_) {
+    record("the torch moved back over a finished part of the cut", now);
+    moved_back_reported_ = true;
+  }
+  prev_faulted_ = faulted;
+  prev_status_ = status;
+  resume_accepted_ = false;
+  reset_accepted_ = false;
+}
+
+// --- SimulatedRobot
+// -------------------------------------------------------------------------------
+
+SimulatedRobot::SimulatedRobot(SimulatedRobotOptions options, behaviors::CuttingTables tables,
+                               core::SteadyTime start)
+    : controller_(options.controller, std::move(tables)),
+      plant_(options.plant, start),
+      monitor_(options.controller.supervisor.ignition_window),
+      pending_faults_(std::move(options.faults)) {}
+
+bool SimulatedRobot::settled() const {
+  const ProcedureStatus s = controller_.status();
+  return s == ProcedureStatus::Finished || s == ProcedureStatus::Refused ||
+         s == ProcedureStatus::Aborted || s == ProcedureStatus::Halted;
+}
+
+void SimulatedRobot::tick(core::SteadyTime now, bool link_ok) {
+  // Faults due on entering a phase.
+  const std::optional<BehaviorId> behavior = controller_.behavior();
+  for (auto it = pending_faults_.begin(); it != pending_faults_.end();) {
+    if (behavior && *behavior == it->phase && controller_.cutNumber() == it->cut &&
+        controller_.status() == ProcedureStatus::Running) {
+      plant_.inject(it->kind, it->duration, now);
+      injections_.push_back({*it, now});
+      it = pending_faults_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  const bool link = link_ok && !plant_.radioDown(now);
+  sensors_ = plant_.read(now);
+  output_ = controller_.tick(sensors_, link, now);
+  plant_.write(output_, now);
+  monitor_.observe(controller_, plant_, output_, link, now);
+
+  // Phases as they ran.
+  const std::optional<BehaviorId> after = controller_.behavior();
+  const bool running = controller_.status() == ProcedureStatus::Running;
+  const bool same = !phases_.empty() && phases_.back().end == core::SteadyTime::max() && after &&
+                    phases_.back().behavior == *after &&
+                    phases_.back().cut == controller_.cutNumber();
+  if (!same) {
+    if (!phases_.empty() && phases_.back().end == core::SteadyTime::max()) phases_.back().end = now;
+    if (after && running) {
+      phases_.push_back({controller_.cutNumber(), *after, now, core::SteadyTime::max()});
+    }
+  } else if (!running) {
+    phases_.back().end = now;
+  }
+
+  // Faults: what latched, and how long the torch and the motion took to stop.
+  const auto& history = controller_.supervisor().history();
+  for (; history_seen_ < history.size(); ++history_seen_) {
+    const behaviors::Fault& f = history[history_seen_];
+    FaultRecord r;
+    r.cause = f.cause;
+    r.detail = f.detail;
+    r.latched = f.at;
+    r.onset = f.at;
+    r.cut = controller_.cutNumber();
+    r.phase = behavior ? std::string(behaviors::behaviorName(*behavior)) : std::string("idle");
+    if (!injections_.empty() && injections_.back().at <= f.at) {
+      const bool claimed = std::any_of(faults_.begin(), faults_.end(), [&](const FaultRecord& o) {
+        return o.injected && o.onset == injections_.back().at;
+      });
+      if (!claimed) {
+        r.onset = injections_.back().at;
+        r.injected = injections_.back().spec.kind;
+      }
+    }
+    faults_.push_back(std::move(r));
+  }
+  const PlantTruth truth = plant_.truth();
+  for (FaultRecord& r : faults_) {
+    if (!r.valves_closed_after_ms && !output_.anyGasValve() && !output_.master_shutoff) {
+      r.valves_closed_after_ms = core::toSeconds(now - r.onset) * 1000.0;
+    }
+    if (!r.motion_stopped_after_ms && !truth.any_motion) {
+      r.motion_stopped_after_ms = core::toSeconds(now - r.onset) * 1000.0;
+    }
+  }
+}
+
+core::CommandAck SimulatedRobot::handle(const core::OperatorCommand& command,
+                                        core::SteadyTime now) {
+  core::CommandAck ack = controller_.handle(command, now);
+  monitor_.onCommand(command, ack);
+  return ack;
+}
+
+bool SimulatedRobot::teleop(const core::TeleopCommand& command, core::SteadyTime now) {
+  return controller_.teleop(command, now);
+}
+
+}  // namespace apscr::sim

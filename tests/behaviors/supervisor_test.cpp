@@ -1,0 +1,3 @@
+#include "apscr/behaviors/safety_supervisor.hpp"
+
+#include <gtest/gtest.h>
