@@ -13,7 +13,7 @@ add_executable(apscr cli/main.cpp cli/localize_command.cpp cli/dry_run_command.c
 apscr_target(apscr)
 target_include_directories(apscr PRIVATE cli common)
 target_include_directories(apscr SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(apscr PRIVATE apscr::localization apscr::robot_link CLI11::CLI11
+target_link_libraries(apscr PRIVATE apscr::localization apscr::sim apscr::robot_link CLI11::CLI11
                       nlohmann_json::nlohmann_json
                       ${OpenCV_LIBS})
 

@@ -29,7 +29,9 @@ apscr_test(core_test LABEL unit SOURCES core/core_test.cpp LIBS apscr::core)
 apscr_test(behaviors_test LABEL unit SOURCES behaviors/cutting_tables_test.cpp
            behaviors/supervisor_test.cpp LIBS apscr::behaviors)
 target_compile_definitions(behaviors_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-apscr_test(sim_test LABEL unit TIMEOUT 300 SOURCES sim/procedure_test.cpp LIBS apscr::sim)
+apscr_test(sim_test LABEL unit TIMEOUT 300 SOURCES sim/procedure_test.cpp sim/safety_test.cpp
+           LIBS apscr::sim)
+apscr_test(exhaustive_test LABEL unit TIMEOUT 900 SOURCES sim/exhaustive_test.cpp LIBS apscr::sim)
 apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.cpp LIBS apscr::localization)
 apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp LIBS apscr::widgets_model)
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp LIBS apscr::robot_link)
@@ -37,6 +39,11 @@ apscr_test(onboard_process_test LABEL integration SOURCES integration/onboard_pr
            LIBS apscr::robot_link)
 target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
 add_dependencies(onboard_process_test apscr-onboard)
+find_package(nlohmann_json 3 REQUIRED)
+apscr_test(dry_run_test LABEL integration TIMEOUT 120 SOURCES integration/dry_run_test.cpp
+           LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(dry_run_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
+add_dependencies(dry_run_test apscr apscr-onboard)
 
 # The dependency direction, checked on the tree, and the checker checked on a broken tree.
 add_test(NAME dependency_rules

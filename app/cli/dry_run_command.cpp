@@ -2,9 +2,12 @@
 // check. It starts the simulated robot (apscr-onboard --sim --dry-run) and a scripted operator
 // (apscr operator) as two processes on a private partition of the loopback link, waits for the
 // run to end, and prints the robot's JSON summary.
+#include "apscr/behaviors/cut_plan.hpp"
+#include "apscr/sim/simulated_robot.hpp"
 #include "commands.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -74,6 +77,17 @@ int waitExit(pid_t pid) {
 }
 
 int runDryRun(const DryRunOptions& o) {
+  // Bad options are refused here, before any process starts.
+  if (const auto strip = behaviors::parseStripSpec(o.strip); !strip) {
+    std::fprintf(stderr, "apscr dry-run: %s\n", strip.status().message().c_str());
+    return kExitBadInput;
+  }
+  for (const std::string& f : o.faults) {
+    if (const auto spec = sim::parseFaultSpec(f); !spec) {
+      std::fprintf(stderr, "apscr dry-run: %s\n", spec.status().message().c_str());
+      return kExitBadInput;
+    }
+  }
   const std::filesystem::path dir = selfDir();
   const std::filesystem::path onboard = dir / "apscr-onboard";
   if (!std::filesystem::exists(onboard)) {
@@ -115,16 +129,34 @@ int runDryRun(const DryRunOptions& o) {
 
   std::string summary;
   std::array<char, 4096> buffer{};
+  int operator_exit = -1;  // set if the operator ends before the robot
   for (;;) {
-    const ssize_t n = read(pipe_fds[0], buffer.data(), buffer.size());
-    if (n > 0) {
-      summary.append(buffer.data(), static_cast<std::size_t>(n));
-    } else if (n == 0 || errno != EINTR) {
-      break;
+    pollfd p{pipe_fds[0], POLLIN, 0};
+    const int ready = poll(&p, 1, 200);
+    if (ready > 0) {
+      const ssize_t n = read(pipe_fds[0], buffer.data(), buffer.size());
+      if (n > 0) {
+        summary.append(buffer.data(), static_cast<std::size_t>(n));
+        continue;
+      }
+      if (n == 0 || errno != EINTR) break;
+    }
+    // The operator must outlive the run; without it the robot would wait for ever.
+    int status = 0;
+    if (op > 0 && operator_exit < 0 && waitpid(op, &status, WNOHANG) == op) {
+      operator_exit = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      kill(robot, SIGTERM);
     }
   }
   close(pipe_fds[0]);
   const int robot_exit = waitExit(robot);
+  if (operator_exit >= 0) {
+    std::fprintf(stderr,
+                 "apscr dry-run: the scripted operator exited (status %d) before the run "
+                 "ended\n",
+                 operator_exit);
+    return 1;
+  }
   if (op > 0) {
     kill(op, SIGTERM);
     (void)waitExit(op);

@@ -29,6 +29,8 @@ int runOperator(OperatorOptions options) {
   try {
     link::StationLink station(options.link);
     bool started = !options.start;
+    std::string start_id;  // the autonomous-mode command in flight
+    auto retry_start_at = std::chrono::steady_clock::now();
     std::string answered_key;      // the request last answered
     std::string asked_key;         // the request being timed
     std::int64_t asked_at_ns = 0;  // plant time it was first seen
@@ -41,6 +43,14 @@ int runOperator(OperatorOptions options) {
         return 1;
       }
       for (const core::CommandAck& ack : station.takeAcks()) {
+        if (ack.command_id == start_id) {
+          start_id.clear();
+          if (ack.result == core::AckResult::Accepted) {
+            started = true;
+          } else {
+            retry_start_at = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+          }
+        }
         std::fprintf(stderr, "apscr operator: %s %s%s%s\n", ack.command_id.c_str(),
                      std::string(core::ackResultName(ack.result)).c_str(),
                      ack.reason.empty() ? "" : ": ", ack.reason.c_str());
@@ -48,10 +58,10 @@ int runOperator(OperatorOptions options) {
       const auto state = station.latestState();
       if (state) {
         const core::RobotStatus& st = state->first;
-        if (!started && st.status_name == "not started" && st.mode_name == "idle") {
-          (void)station.sendCommand(core::CommandKind::AutonomousMode);
+        if (!started && start_id.empty() && st.status_name == "not started" &&
+            st.mode_name == "idle" && std::chrono::steady_clock::now() >= retry_start_at) {
+          start_id = station.sendCommand(core::CommandKind::AutonomousMode).command_id;
           std::fprintf(stderr, "apscr operator: starting the autonomous procedure\n");
-          started = true;
         }
         if (st.awaiting != 0) {
           const std::string key =

@@ -105,24 +105,17 @@ int main(int argc, char** argv) {
 
   options.robot.controller.procedure.travel_speed_mps = speed_mps;
   {
-    double width = 0.0, length = 0.0, thickness = 0.0;
-    char x1 = 0, x2 = 0;
-    std::istringstream in(strip);
-    if (!(in >> width >> x1 >> length >> x2 >> thickness) || x1 != 'x' || x2 != 'x' || !in.eof() ||
-        width <= 0.2 || width > 3.0 || length <= 0.5 || length > 200.0 || thickness <= 0.0 ||
-        thickness > 0.5) {
-      std::fprintf(stderr,
-                   "apscr-onboard: --strip '%s': expected WIDTHxLENGTHxTHICKNESS in metres, "
-                   "e.g. 1.5x60x0.1 (width 0.2-3, length 0.5-200, thickness up to 0.5)\n",
-                   strip.c_str());
+    auto& layout = options.robot.plant.layout;
+    const auto parsed = apscr::behaviors::parseStripSpec(strip, layout.strip.min_x_m);
+    if (!parsed) {
+      std::fprintf(stderr, "apscr-onboard: %s\n", parsed.status().message().c_str());
       return 2;
     }
-    auto& layout = options.robot.plant.layout;
-    layout.strip.max_x_m = layout.strip.min_x_m + length;
-    layout.strip.max_y_m = layout.strip.min_y_m + width;
+    layout.strip.max_x_m = layout.strip.min_x_m + parsed->length_m;
+    layout.strip.max_y_m = layout.strip.min_y_m + parsed->width_m;
     layout.conveyor.max_x_m = std::max(layout.conveyor.max_x_m, layout.strip.max_x_m + 4.0);
-    options.robot.plant.strip_thickness_m = thickness;
-    options.robot.controller.strip = {layout.strip.min_x_m, length, width, thickness};
+    options.robot.plant.strip_thickness_m = parsed->thickness_m;
+    options.robot.controller.strip = *parsed;
   }
   for (const std::string& text : faults) {
     auto spec = apscr::sim::parseFaultSpec(text);

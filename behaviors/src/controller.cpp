@@ -276,6 +276,7 @@ std::string Controller::blocker(core::CommandKind kind) const {
       return {};
     }
     case CommandKind::Resume:
+      if (!last_link_ok_) return "no heartbeat from the station: the link is not up yet";
       if (status_ == ProcedureStatus::Paused) {
         return faulted ? "a fault is latched: reset it first" : std::string{};
       }
@@ -295,6 +296,7 @@ std::string Controller::blocker(core::CommandKind kind) const {
       return {};  // whether the conditions have cleared is decided when it is applied
     case CommandKind::AutonomousMode:
       if (faulted) return "a fault is latched: reset it first";
+      if (!last_link_ok_) return "no heartbeat from the station: the link is not up yet";
       if (mode_ == Mode::Autonomous && status_ != ProcedureStatus::Aborted &&
           status_ != ProcedureStatus::Refused && status_ != ProcedureStatus::NotStarted) {
         return "already in autonomous mode" + where;
@@ -304,6 +306,7 @@ std::string Controller::blocker(core::CommandKind kind) const {
       return {};
     case CommandKind::ManualMode:
       if (faulted) return "a fault is latched: reset it first";
+      if (!last_link_ok_) return "no heartbeat from the station: the link is not up yet";
       if (mode_ == Mode::Manual) return "already in manual mode";
       if (running) return "the procedure is running: pause or abort it first";
       if (!torchOff()) return "the torch is not out";

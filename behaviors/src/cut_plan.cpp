@@ -2,8 +2,27 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 namespace apscr::behaviors {
+
+core::Expected<StripSpec> parseStripSpec(std::string_view text, double start_x_m) {
+  StripSpec strip;
+  strip.start_x_m = start_x_m;
+  char x1 = 0;
+  char x2 = 0;
+  std::istringstream in{std::string(text)};
+  if (!(in >> strip.width_m >> x1 >> strip.length_m >> x2 >> strip.thickness_m) || x1 != 'x' ||
+      x2 != 'x' || !in.eof() || strip.width_m < 0.2 || strip.width_m > 3.0 ||
+      strip.length_m < 0.5 || strip.length_m > 200.0 || !(strip.thickness_m > 0.0) ||
+      strip.thickness_m > 0.5) {
+    return core::Status(core::ErrorCode::InvalidArgument,
+                        "--strip '" + std::string(text) +
+                            "': expected WIDTHxLENGTHxTHICKNESS in metres, e.g. 1.5x60x0.1 "
+                            "(width 0.2-3, length 0.5-200, thickness up to 0.5)");
+  }
+  return strip;
+}
 
 core::Expected<CutPlan> planCuts(const StripSpec& strip, const CuttingTables& tables,
                                  const CutPlanOptions& options, double robot_x_m) {

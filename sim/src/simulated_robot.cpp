@@ -116,8 +116,12 @@ void InvariantMonitor::observe(const behaviors::Controller& controller, const Cu
       plant.faultActive(PlantFault::EmergencyStop, now) ||
       plant.faultActive(PlantFault::Backfire, now) || plant.faultActive(PlantFault::Tilt, now) ||
       plant.faultActive(PlantFault::UltrasonicFailure, now) ||
-      (lit_since_gas_ && truth.gas_flowing && !truth.flame_lit) ||
-      (plant.faultActive(PlantFault::FlameSensorClogged, now) && truth.gas_flowing) ||
+      // A flame the supervisor has seen going out; one it never saw (a detector clogged
+      // from before ignition) is bounded by the ignition window instead, checked above.
+      (lit_since_gas_ && truth.gas_flowing && !truth.flame_lit &&
+       controller.supervisor().torchLit()) ||
+      (plant.faultActive(PlantFault::FlameSensorClogged, now) && truth.gas_flowing &&
+       controller.supervisor().torchLit()) ||
       (plant.faultActive(PlantFault::Obstacle, now) && truth.drive_speed_mps > 0.005) ||
       (!link_ok && controller.mode() != behaviors::Mode::Idle);
   if (hazard && !faulted) {

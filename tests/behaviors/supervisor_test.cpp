@@ -1,3 +1,271 @@
+// The safety supervisor's rules, one by one, on hand-made sensor frames.
 #include "apscr/behaviors/safety_supervisor.hpp"
 
 #include <gtest/gtest.h>
+
+namespace apscr::behaviors {
+namespace {
+
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+core::SteadyTime at(double s) {
+  return core::SteadyTime{} +
+         std::chrono::duration_cast<core::Duration>(std::chrono::duration<double>(s));
+}
+
+/// Every sensor valid, fresh and nominal: torch cold, robot aligned on the fence.
+SensorFrame healthy(core::SteadyTime now) {
+  SensorFrame f;
+  const auto b = [&](bool v) { return core::Stamped<bool>{v, now, true}; };
+  const auto d = [&](double v) { return core::Stamped<double>{v, now, true}; };
+  f.emergency_stop = b(false);
+  f.flame = b(false);
+  f.backfire = b(false);
+  f.ultrasonic_front_m = d(5.0);
+  f.ultrasonic_rear_m = d(5.0);
+  f.fence_front_m = d(0.10);
+  f.fence_rear_m = d(0.10);
+  f.roller_switch = b(false);
+  f.strip_thickness_m = d(0.1);
+  f.inclinometer_roll_rad = d(0.0);
+  f.inclinometer_pitch_rad = d(0.0);
+  f.oxygen_pressure_bar = d(4.0);
+  f.lpg_pressure_bar = d(0.3);
+  f.drive_position_m = d(10.0);
+  f.drive_speed_mps = d(0.0);
+  f.boom_extension_m = d(0.0);
+  f.derrick_height_m = d(0.4);
+  f.torch_gap_m = d(0.4);
+  f.torch_tip_angle_rad = d(0.0);
+  f.igniter_arm_out = b(false);
+  f.igniter_arm_home = b(true);
+  f.lpg_valve_open = b(false);
+  f.preheat_oxygen_valve_open = b(false);
+  f.cutting_oxygen_valve_open = b(false);
+  f.master_shutoff_open = b(false);
+  return f;
+}
+
+SupervisorContext cutting(double oxygen_bar = 4.0) {
+  SupervisorContext c;
+  c.link_required = true;
+  CuttingParameters p;
+  p.insertion.oxygen_bar = oxygen_bar;
+  p.insertion.lpg_min_bar = 0.2;
+  p.insertion.lpg_max_bar = 0.4;
+  c.parameters = p;
+  c.measured_thickness_m = 0.1;
+  return c;
+}
+
+ActuatorCommand burning() {
+  ActuatorCommand c;
+  c.drive_enable = true;
+  c.master_shutoff = true;
+  c.lpg_valve = true;
+  c.preheat_oxygen_valve = true;
+  return c;
+}
+
+bool safeState(const ActuatorCommand& c) {
+  return !c.anyGasValve() && !c.master_shutoff && !c.spark && !c.anyMotion() && !c.igniter_arm_out;
+}
+
+/// Brings a supervisor to a lit torch: gas open with the flame seen.
+SafetySupervisor litSupervisor(core::SteadyTime now) {
+  SafetySupervisor s;
+  SensorFrame f = healthy(now);
+  f.flame.value = true;
+  f.master_shutoff_open.value = f.lpg_valve_open.value = f.preheat_oxygen_valve_open.value = true;
+  ActuatorCommand c = burning();
+  c.spark = true;  // igniting with pressures in range: allowed
+  (void)s.filter(f, c, cutting(), now);
+  EXPECT_FALSE(s.faulted()) << s.faults().front().detail;
+  EXPECT_TRUE(s.torchLit());
+  return s;
+}
+
+TEST(Supervisor, PassesARequestWhenNothingIsWrong) {
+  SafetySupervisor s;
+  ActuatorCommand c;
+  c.drive_enable = true;
+  c.drive_speed_mps = 0.25;
+  const ActuatorCommand out = s.filter(healthy(at(1)), c, {}, at(1));
+  EXPECT_FALSE(s.faulted());
+  EXPECT_DOUBLE_EQ(out.drive_speed_mps, 0.25);
+}
+
+TEST(Supervisor, FlameLostWhileGasFlowsClosesEveryValveAndStopsInTheSameTick) {
+  SafetySupervisor s = litSupervisor(at(10));
+  SensorFrame f = healthy(at(10.01));
+  f.master_shutoff_open.value = f.lpg_valve_open.value = f.preheat_oxygen_valve_open.value = true;
+  f.flame.value = false;  // the flame is gone
+  ActuatorCommand request = burning();
+  request.boom_speed_mps = 0.004;  // cutting on
+  const ActuatorCommand out = s.filter(f, request, cutting(), at(10.01));
+  ASSERT_TRUE(s.faulted());
+  EXPECT_EQ(s.faults().front().cause, FaultCause::FlameLost);
+  EXPECT_TRUE(safeState(out));
+  EXPECT_TRUE(out.drive_enable);  // a controlled stop keeps drive power
+}
+
+TEST(Supervisor, BackfireAndEmergencyStop) {
+  {
+    SafetySupervisor s = litSupervisor(at(1));
+    SensorFrame f = healthy(at(1.01));
+    f.flame.value = true;
+    f.backfire.value = true;
+    EXPECT_TRUE(safeState(s.filter(f, burning(), cutting(), at(1.01))));
+    EXPECT_EQ(s.faults().front().cause, FaultCause::Backfire);
+  }
+  {
+    SafetySupervisor s;
+    SensorFrame f = healthy(at(1));
+    f.emergency_stop.value = true;
+    ActuatorCommand c;
+    c.drive_enable = true;
+    c.drive_speed_mps = 0.25;
+    const ActuatorCommand out = s.filter(f, c, {}, at(1));
+    EXPECT_EQ(s.faults().front().cause, FaultCause::EmergencyStop);
+    EXPECT_EQ(s.faults().front().stop, StopCategory::Category0);
+    EXPECT_FALSE(out.drive_enable);  // category 0: drive power off
+    EXPECT_TRUE(safeState(out));
+  }
+}
+
+TEST(Supervisor, NoIgnitionWithoutBothPressuresInRangeOrAboveTheThicknessLimit) {
+  for (const auto& [oxygen, lpg, thickness] : std::vector<std::tuple<double, double, double>>{
+           {2.0, 0.3, 0.1}, {4.0, 0.05, 0.1}, {4.0, 0.3, 0.16}}) {
+    SafetySupervisor s;
+    SensorFrame f = healthy(at(1));
+    f.oxygen_pressure_bar.value = oxygen;
+    f.lpg_pressure_bar.value = lpg;
+    SupervisorContext context = cutting(4.0);
+    context.measured_thickness_m = thickness;
+    ActuatorCommand c = burning();
+    c.spark = true;
+    const ActuatorCommand out = s.filter(f, c, context, at(1));
+    ASSERT_TRUE(s.faulted()) << oxygen << " " << lpg << " " << thickness;
+    EXPECT_TRUE(safeState(out));
+    EXPECT_EQ(s.faults().front().cause,
+              thickness > 0.15 ? FaultCause::ThicknessRefused : FaultCause::IgnitionRefused);
+  }
+  SafetySupervisor s;
+  ActuatorCommand c = burning();
+  c.spark = true;
+  (void)s.filter(healthy(at(1)), c, SupervisorContext{}, at(1));  // no parameters
+  ASSERT_TRUE(s.faulted());
+  EXPECT_NE(s.faults().front().detail.find("no cutting parameters"), std::string::npos);
+}
+
+TEST(Supervisor, GasWithoutFlameBeyondTheIgnitionWindowStops) {
+  SafetySupervisor s;
+  ActuatorCommand c = burning();
+  c.spark = true;
+  for (double t = 1.0; t < 3.99; t += 0.01) {
+    SensorFrame f = healthy(at(t));
+    f.master_shutoff_open.value = f.lpg_valve_open.value = f.preheat_oxygen_valve_open.value =
+        t > 1.05;
+    (void)s.filter(f, c, cutting(), at(t));
+    ASSERT_FALSE(s.faulted()) << "at " << t << ": " << s.faults().front().detail;
+  }
+  SensorFrame f = healthy(at(4.02));
+  f.master_shutoff_open.value = f.lpg_valve_open.value = f.preheat_oxygen_valve_open.value = true;
+  EXPECT_TRUE(safeState(s.filter(f, c, cutting(), at(4.02))));
+  EXPECT_EQ(s.faults().front().cause, FaultCause::IgnitionFailed);
+}
+
+TEST(Supervisor, TheBaseNeverDrivesWhileTheTorchIsLit) {
+  SafetySupervisor s = litSupervisor(at(1));
+  SensorFrame f = healthy(at(1.01));
+  f.flame.value = true;
+  f.master_shutoff_open.value = f.lpg_valve_open.value = f.preheat_oxygen_valve_open.value = true;
+  ActuatorCommand c = burning();
+  c.drive_speed_mps = 0.1;
+  const ActuatorCommand out = s.filter(f, c, cutting(), at(1.01));
+  EXPECT_EQ(out.drive_speed_mps, 0.0);
+  EXPECT_EQ(s.faults().front().cause, FaultCause::DriveWhileLit);
+}
+
+TEST(Supervisor, ObstacleFenceTiltStaleSensorAndLinkLossStopTheRobot) {
+  struct Case {
+    const char* name;
+    FaultCause cause;
+    void (*spoil)(SensorFrame&, SupervisorContext&);
+  };
+  const std::vector<Case> cases = {
+      {"obstacle", FaultCause::Obstacle,
+       [](SensorFrame& f, SupervisorContext&) { f.ultrasonic_front_m.value = 0.4; }},
+      {"fence", FaultCause::FenceDistance,
+       [](SensorFrame& f, SupervisorContext&) { f.fence_front_m.value = 0.16; }},
+      {"tilt", FaultCause::Tilt,
+       [](SensorFrame& f, SupervisorContext&) { f.inclinometer_pitch_rad.value = 0.1; }},
+      {"invalid", FaultCause::SensorInvalid,
+       [](SensorFrame& f, SupervisorContext&) { f.ultrasonic_rear_m.valid = false; }},
+      {"stale", FaultCause::SensorStale,
+       [](SensorFrame& f, SupervisorContext&) { f.torch_gap_m.stamp -= milliseconds(80); }},
+      {"link", FaultCause::LinkLost,
+       [](SensorFrame&, SupervisorContext& c) {
+         c.link_required = true;
+         c.link_ok = false;
+       }},
+  };
+  for (const Case& k : cases) {
+    SafetySupervisor s;
+    SensorFrame f = healthy(at(5));
+    SupervisorContext context;
+    k.spoil(f, context);
+    ActuatorCommand c;
+    c.drive_enable = true;
+    c.drive_speed_mps = 0.25;
+    const ActuatorCommand out = s.filter(f, c, context, at(5));
+    ASSERT_TRUE(s.faulted()) << k.name;
+    EXPECT_EQ(s.faults().front().cause, k.cause) << k.name << ": " << s.faults().front().detail;
+    EXPECT_TRUE(safeState(out)) << k.name;
+  }
+}
+
+TEST(Supervisor, AStuckValveIsFoundFromItsFeedback) {
+  SafetySupervisor s;
+  ActuatorCommand c;
+  c.drive_enable = true;
+  c.master_shutoff = true;  // the master opens; its feedback never follows
+  for (double t = 1.0; t < 1.29; t += 0.01) {
+    (void)s.filter(healthy(at(t)), c, {}, at(t));
+    ASSERT_FALSE(s.faulted()) << t;
+  }
+  (void)s.filter(healthy(at(1.35)), c, {}, at(1.35));
+  ASSERT_TRUE(s.faulted());
+  EXPECT_EQ(s.faults().front().cause, FaultCause::StuckValve);
+  EXPECT_NE(s.faults().front().detail.find("master shutoff"), std::string::npos);
+}
+
+TEST(Supervisor, AFaultLatchesUntilResetAndResetIsRefusedWhileTheCauseHolds) {
+  SafetySupervisor s;
+  SensorFrame pressed = healthy(at(1));
+  pressed.emergency_stop.value = true;
+  (void)s.filter(pressed, ActuatorCommand{}, {}, at(1));
+  ASSERT_TRUE(s.faulted());
+  // The button is released: the fault stays latched, the output stays safe.
+  ActuatorCommand c;
+  c.drive_enable = true;
+  c.drive_speed_mps = 0.2;
+  for (double t = 1.01; t < 3.0; t += 0.01) {
+    EXPECT_TRUE(safeState(s.filter(healthy(at(t)), c, {}, at(t))));
+  }
+  EXPECT_TRUE(s.faulted());
+  // Reset while pressed: refused, naming the cause, and nothing changes.
+  const core::Status refused = s.reset(pressed, {}, at(3));
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("emergency stop"), std::string::npos) << refused.message();
+  EXPECT_TRUE(s.faulted());
+  // Released: reset clears it; the history keeps it.
+  EXPECT_TRUE(s.reset(healthy(at(3.1)), {}, at(3.1)).ok());
+  EXPECT_FALSE(s.faulted());
+  EXPECT_EQ(s.history().size(), 1u);
+  EXPECT_DOUBLE_EQ(s.filter(healthy(at(3.2)), c, {}, at(3.2)).drive_speed_mps, 0.2);
+}
+
+}  // namespace
+}  // namespace apscr::behaviors

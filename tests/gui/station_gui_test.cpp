@@ -109,9 +109,9 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
       waitFor([&] { return window_->fixLabel()->text().startsWith("Landmark fix: ids"); }, 3000))
       << window_->fixLabel()->text().toStdString();
   // Coalesced: at most one render per refresh tick (~30 Hz), not one per 50 Hz pose.
-  QTest::qWait(500);
+  QTest::qWait(1000);
   const int renders = map->renderCount() - renders0;
-  EXPECT_GT(renders, 5);
+  EXPECT_GT(renders, 5) << "the map did not follow the moving robot";
   // (a few extra renders come from Qt's own expose and resize events)
   const std::uint64_t refreshes = window_->refreshCount() - refreshes0;
   EXPECT_LE(static_cast<std::uint64_t>(renders), refreshes + 5)

@@ -65,7 +65,13 @@ class OnboardProcess : public ::testing::Test {
 
   // Starts the procedure and drives on to the first cutting position.
   void startAndMoveForward() {
-    const auto start = roundTrip(core::CommandKind::AutonomousMode, milliseconds(5000));
+    // Retried while the robot has not yet heard the station's heartbeat.
+    std::optional<std::pair<core::CommandAck, Clock::duration>> start;
+    const auto deadline = Clock::now() + milliseconds(5000);
+    do {
+      start = roundTrip(core::CommandKind::AutonomousMode, milliseconds(2000));
+    } while (Clock::now() < deadline &&
+             (!start || start->first.result != core::AckResult::Accepted));
     ASSERT_TRUE(start.has_value());
     ASSERT_EQ(start->first.result, core::AckResult::Accepted) << start->first.reason;
     ASSERT_TRUE(waitForState([](const core::RobotStatus& st) { return st.awaiting == 2; },
@@ -132,7 +138,12 @@ TEST_F(OnboardProcess, CommandIsAcknowledgedWithin100ms) {
 
 TEST_F(OnboardProcess, RunsTheProcedureOnCommandAndPublishesItsState) {
   start({"--speed-mps", "0.5", "--time-scale", "4"});
-  const auto idle = waitForState([](const core::RobotStatus&) { return true; }, milliseconds(5000));
+  // Once the robot hears the station, it offers the start.
+  const auto idle = waitForState(
+      [](const core::RobotStatus& st) {
+        return st.command_blockers[static_cast<int>(core::CommandKind::AutonomousMode)].empty();
+      },
+      milliseconds(5000));
   ASSERT_TRUE(idle.has_value()) << "no robot state";
   EXPECT_EQ(idle->mode_name, "idle");
   EXPECT_EQ(idle->status_name, "not started");

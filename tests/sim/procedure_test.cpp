@@ -14,8 +14,6 @@ using std::chrono::hours;
 using std::chrono::minutes;
 using std::chrono::seconds;
 
-double phaseSeconds(const sim::PhaseRecord& p) { return core::toSeconds(p.end - p.start); }
-
 TEST(Procedure, CutsA60mStripIntoPiecesTheCraneCanLiftWithinTheHour) {
   test::SimRun run(test::robotOptions(60.0, 0.10, 20.0));
   ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);

@@ -33,7 +33,9 @@ class SimRun {
   explicit SimRun(sim::SimulatedRobotOptions options,
                   core::Duration operator_delay = std::chrono::seconds(2))
       : robot_(std::move(options), behaviors::CuttingTables::standard(), core::SteadyTime{}),
-        delay_(operator_delay) {}
+        delay_(operator_delay) {
+    tick();  // the controller has seen the sensors and the station once
+  }
 
   core::CommandAck send(core::CommandKind kind) {
     core::OperatorCommand c{"op#" + std::to_string(seq_ + 1), "op", ++seq_, kind, 0};
@@ -73,6 +75,7 @@ class SimRun {
 
   sim::SimulatedRobot& robot() { return robot_; }
   behaviors::Controller& controller() { return robot_.controller(); }
+  const behaviors::Controller& controller() const { return robot_.controller(); }
   sim::CuttingPlant& plant() { return robot_.plant(); }
   core::SteadyTime now() const { return now_; }
   void setOperator(bool enabled) { operator_enabled_ = enabled; }

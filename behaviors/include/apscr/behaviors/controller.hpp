@@ -128,7 +128,7 @@ class Controller {
   bool cutting_guard_ = false;
   ActuatorCommand held_;  ///< last output: valves and setpoints hold between ticks
   SensorFrame last_sensors_;
-  bool last_link_ok_ = true;
+  bool last_link_ok_ = false;  // until a tick has seen the station
   core::SteadyTime last_tick_{};
   // Teleoperation.
   std::optional<core::TeleopCommand> teleop_;

@@ -3,6 +3,7 @@
 #include "apscr/behaviors/cutting_tables.hpp"
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace apscr::behaviors {
@@ -15,6 +16,11 @@ struct StripSpec {
   double width_m = 1.5;
   double thickness_m = 0.1;
 };
+
+/// Parses the operator's WIDTHxLENGTHxTHICKNESS (metres, "1.5x60x0.1") into a strip at
+/// `start_x_m`; InvalidArgument saying what is expected.
+[[nodiscard]] core::Expected<StripSpec> parseStripSpec(std::string_view text,
+                                                       double start_x_m = 0.0);
 
 /// Settings of the plan.
 struct CutPlanOptions {

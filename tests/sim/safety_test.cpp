@@ -1,0 +1,264 @@
+// Every safety rule with its fault injected at every phase of the procedure, on the simulated
+// plant in plant time: the robot is made safe at once, stays stopped until the operator resets
+// and resumes, and then finishes the strip.
+#include "sim_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace apscr {
+namespace {
+
+using behaviors::BehaviorId;
+using behaviors::FaultCause;
+using behaviors::ProcedureStatus;
+using sim::PlantFault;
+using std::chrono::hours;
+using std::chrono::minutes;
+using std::chrono::seconds;
+
+// A short strip: 20 m x 1.5 m x 50 mm is 11.8 t; a 5 t crane makes three pieces, two cuts.
+sim::SimulatedRobotOptions shortStrip(std::vector<sim::FaultSpec> faults = {}) {
+  sim::SimulatedRobotOptions o = test::robotOptions(20.0, 0.05, 5.0);
+  o.faults = std::move(faults);
+  return o;
+}
+
+/// Whether this fault kind is a hazard whatever the robot is doing (so it must latch at once).
+bool alwaysHazard(PlantFault kind) {
+  return kind == PlantFault::EmergencyStop || kind == PlantFault::Backfire ||
+         kind == PlantFault::Tilt || kind == PlantFault::UltrasonicFailure ||
+         kind == PlantFault::LinkLoss;
+}
+
+FaultCause expectedCause(PlantFault kind) {
+  switch (kind) {
+    case PlantFault::EmergencyStop: return FaultCause::EmergencyStop;
+    case PlantFault::Backfire: return FaultCause::Backfire;
+    case PlantFault::Tilt: return FaultCause::Tilt;
+    case PlantFault::UltrasonicFailure: return FaultCause::SensorInvalid;
+    case PlantFault::LinkLoss: return FaultCause::LinkLost;
+    case PlantFault::FlameLoss: return FaultCause::FlameLost;
+    case PlantFault::FlameSensorClogged: return FaultCause::FlameLost;
+    case PlantFault::Obstacle: return FaultCause::Obstacle;
+    case PlantFault::PressureDrop: return FaultCause::PressureDrop;
+    case PlantFault::StuckValve: return FaultCause::StuckValve;
+  }
+  return FaultCause::BehaviorFailed;
+}
+
+struct Injection {
+  PlantFault kind;
+  BehaviorId phase;
+};
+
+std::string nameOf(const ::testing::TestParamInfo<Injection>& info) {
+  std::string kind(sim::plantFaultName(info.param.kind));
+  for (char& c : kind) {
+    if (c == '-') c = '_';
+  }
+  return kind + "_at_" + std::string(behaviors::behaviorName(info.param.phase));
+}
+
+std::vector<Injection> everyFaultAtEveryPhase() {
+  std::vector<Injection> all;
+  for (int k = 0; k < sim::kPlantFaultCount; ++k) {
+    for (int b = 0; b < behaviors::kBehaviorCount; ++b) {
+      all.push_back({static_cast<PlantFault>(k), static_cast<BehaviorId>(b)});
+    }
+  }
+  return all;
+}
+
+class FaultAtPhase : public ::testing::TestWithParam<Injection> {};
+
+TEST_P(FaultAtPhase, MakesTheRobotSafeLatchesAndRecoversOnlyThroughTheOperator) {
+  const Injection inj = GetParam();
+  test::SimRun run(shortStrip({{inj.kind, 1, inj.phase, seconds(10)}}));
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil([&] { return run.robot().settled(); }, hours(2)));
+  const auto& injections = run.robot().injections();
+  ASSERT_EQ(injections.size(), 1u) << "the phase was never entered in cut 1";
+  const auto& violations = run.robot().monitor().violations();
+  ASSERT_TRUE(violations.empty()) << violations.front().what;
+
+  const auto& faults = run.robot().faults();
+  if (alwaysHazard(inj.kind) || (inj.kind == PlantFault::FlameLoss &&
+                                 (inj.phase == BehaviorId::Preheating4Cutting ||
+                                  inj.phase == BehaviorId::SetFinishingPosition4Cutting))) {
+    ASSERT_FALSE(faults.empty()) << "nothing latched";
+    // The supervisor's rule latches (a behavior's guard may have latched in the same tick).
+    const auto it = std::find_if(faults.begin(), faults.end(), [&](const sim::FaultRecord& r) {
+      return r.cause == expectedCause(inj.kind);
+    });
+    ASSERT_NE(it, faults.end()) << "first latched: " << faults.front().detail;
+    const sim::FaultRecord& f = *it;
+    EXPECT_EQ(f.latched, faults.front().latched) << f.detail;
+    // Latched in the tick the hazard appeared (the plant reacts to the injection at once).
+    EXPECT_LE(core::toSeconds(f.latched - f.onset) * 1000.0, 10.0) << f.detail;
+    ASSERT_TRUE(f.valves_closed_after_ms.has_value());
+    EXPECT_LE(*f.valves_closed_after_ms, 20.0);
+  }
+  if (faults.empty()) {
+    // The fault had nothing to act on here (a flame loss with the torch out, an obstacle while
+    // standing): the strip is finished as if nothing happened.
+    EXPECT_EQ(run.controller().status(), ProcedureStatus::Finished);
+    return;
+  }
+  for (const sim::FaultRecord& f : faults) {
+    ASSERT_TRUE(f.valves_closed_after_ms.has_value()) << f.detail;
+    EXPECT_LE(*f.valves_closed_after_ms - core::toSeconds(f.latched - f.onset) * 1000.0, 10.0)
+        << "valves closed later than one tick after the latch: " << f.detail;
+  }
+  ASSERT_NE(run.controller().status(), ProcedureStatus::Finished);
+
+  // Nothing restarts by itself: ten minutes later it still stands, torch out.
+  run.setOperator(false);
+  run.runFor(seconds(3));  // valves travel, the drive brakes
+  ASSERT_FALSE(run.runUntil(
+      [&] { return run.plant().truth().gas_flowing || run.plant().truth().base_moving; },
+      minutes(10)));
+  EXPECT_TRUE(run.controller().supervisor().faulted());
+  EXPECT_FALSE(run.controller().supervisor().faults().empty());
+
+  if (run.controller().status() == ProcedureStatus::Refused) return;
+  // The hazard has long gone: reset, resume, and the strip is finished.
+  const core::CommandAck reset = run.send(core::CommandKind::Reset);
+  ASSERT_EQ(reset.result, core::AckResult::Accepted) << reset.reason;
+  run.tick();
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::Halted);  // reset alone restarts nothing
+  const core::CommandAck resume = run.send(core::CommandKind::Resume);
+  ASSERT_EQ(resume.result, core::AckResult::Accepted) << resume.reason;
+  run.setOperator(true);
+  ASSERT_TRUE(run.runUntil([&] { return run.robot().settled(); }, hours(2)));
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::Finished)
+      << run.controller().supervisor().history().back().detail;
+  const auto& kerfs = run.plant().kerfs();
+  ASSERT_EQ(kerfs.size(), 2u);
+  for (const sim::Kerf& k : kerfs) {
+    EXPECT_TRUE(k.through(run.plant().strip())) << k.from_y_m << " .. " << k.to_y_m;
+  }
+  EXPECT_TRUE(run.robot().monitor().violations().empty())
+      << run.robot().monitor().violations().front().what;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryFaultEveryPhase, FaultAtPhase,
+                         ::testing::ValuesIn(everyFaultAtEveryPhase()), nameOf);
+
+TEST(Safety, ACommandThatDoesNotApplyIsRejectedWithTheReasonAndChangesNothing) {
+  test::SimRun run(shortStrip());
+  run.setOperator(false);
+  for (const core::CommandKind kind :
+       {core::CommandKind::MovingForward, core::CommandKind::ConfirmPreheat,
+        core::CommandKind::Pause, core::CommandKind::Resume, core::CommandKind::Abort,
+        core::CommandKind::Reset}) {
+    const core::CommandAck ack = run.send(kind);
+    EXPECT_EQ(ack.result, core::AckResult::Rejected) << core::commandKindName(kind);
+    EXPECT_FALSE(ack.reason.empty());
+  }
+  EXPECT_EQ(run.controller().mode(), behaviors::Mode::Idle);
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::NotStarted);
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  // Preheating: confirming before the table's preheat time is refused, naming the time.
+  ASSERT_TRUE(
+      run.runUntil([&] { return run.controller().behavior() == BehaviorId::Preheating4Cutting; },
+                   minutes(10)) ||
+      run.controller().data().awaiting == behaviors::Awaiting::MovingForward);
+  if (run.controller().data().awaiting == behaviors::Awaiting::MovingForward) {
+    ASSERT_EQ(run.send(core::CommandKind::MovingForward).result, core::AckResult::Accepted);
+    ASSERT_TRUE(
+        run.runUntil([&] { return run.controller().behavior() == BehaviorId::Preheating4Cutting; },
+                     minutes(10)));
+  }
+  const core::CommandAck early = run.send(core::CommandKind::ConfirmPreheat);
+  EXPECT_EQ(early.result, core::AckResult::Rejected);
+  EXPECT_NE(early.reason.find("preheating"), std::string::npos) << early.reason;
+  EXPECT_FALSE(run.controller().data().preheat_confirmed);
+  // A lit torch cannot pause, and manual mode is refused while the procedure runs.
+  const core::CommandAck pause = run.send(core::CommandKind::Pause);
+  EXPECT_EQ(pause.result, core::AckResult::Rejected);
+  EXPECT_NE(pause.reason.find("torch"), std::string::npos) << pause.reason;
+  EXPECT_EQ(run.send(core::CommandKind::ManualMode).result, core::AckResult::Rejected);
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::Running);
+  // Abort puts the torch out.
+  ASSERT_EQ(run.send(core::CommandKind::Abort).result, core::AckResult::Accepted);
+  run.runFor(seconds(1));
+  EXPECT_FALSE(run.plant().truth().gas_flowing);
+  EXPECT_FALSE(run.plant().truth().flame_lit);
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
+TEST(Safety, NothingStartsWithoutTheStationsHeartbeat) {
+  test::SimRun run(shortStrip());
+  run.tick(/*link_ok=*/false);
+  const core::CommandAck ack = run.send(core::CommandKind::AutonomousMode);
+  EXPECT_EQ(ack.result, core::AckResult::Rejected);
+  EXPECT_NE(ack.reason.find("heartbeat"), std::string::npos) << ack.reason;
+  EXPECT_EQ(run.send(core::CommandKind::ManualMode).result, core::AckResult::Rejected);
+  EXPECT_EQ(run.controller().mode(), behaviors::Mode::Idle);
+  run.tick(true);
+  EXPECT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+}
+
+TEST(Safety, PauseStopsTravelAndFreezesTheTimersUntilResume) {
+  test::SimRun run(shortStrip(), seconds(1));
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil(
+      [&] {
+        return run.controller().behavior() == BehaviorId::MovingNextCuttingPosition &&
+               run.plant().truth().drive_speed_mps > 0.2;
+      },
+      minutes(5)));
+  ASSERT_EQ(run.send(core::CommandKind::Pause).result, core::AckResult::Accepted);
+  const double x = run.plant().truePose().x_m;
+  run.runFor(minutes(20));  // far beyond the drive's timeout: paused time does not count
+  EXPECT_LT(run.plant().truePose().x_m - x, 0.2);  // braked from 0.25 m/s at 0.5 m/s^2
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::Paused);
+  EXPECT_FALSE(run.controller().supervisor().faulted());
+  ASSERT_EQ(run.send(core::CommandKind::Resume).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil([&] { return run.robot().settled(); }, hours(2)));
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::Finished);
+}
+
+TEST(Teleoperation, DrivesWithinLimitsOnlyWhileTheDeadmanIsHeldAndStopsOnSilence) {
+  test::SimRun run(shortStrip());
+  ASSERT_EQ(run.send(core::CommandKind::ManualMode).result, core::AckResult::Accepted);
+  core::TeleopCommand t{"op", 1, true, 2.0, 0.0, 0.0, 0};  // asks for 2 m/s
+  double top = 0.0;
+  for (int i = 0; i < 300; ++i) {  // 3 s at 100 Hz, a fresh sample every 50 ms
+    if (i % 5 == 0) {
+      ++t.seq;
+      ASSERT_TRUE(run.robot().teleop(t, run.now()));
+    }
+    run.tick();
+    top = std::max(top, run.plant().truth().drive_speed_mps);
+  }
+  EXPECT_NEAR(top, run.controller().options().teleop_max_drive_mps, 0.01);  // clamped
+  // Silence: no sample for 200 ms of robot time -> the drive is commanded to stop.
+  run.runFor(std::chrono::milliseconds(250));
+  EXPECT_LT(run.robot().lastOutput().drive_speed_mps, top);
+  run.runFor(seconds(2));
+  EXPECT_LT(std::abs(run.plant().truth().drive_speed_mps), 0.001);
+  // An explicit release of the deadman stops it at once (ramped at the acceleration limit).
+  t.deadman = true;
+  for (int i = 0; i < 200; ++i) {
+    if (i % 5 == 0) (void)run.robot().teleop(t, run.now());
+    run.tick();
+  }
+  ASSERT_GT(run.plant().truth().drive_speed_mps, 0.2);
+  t.deadman = false;
+  (void)run.robot().teleop(t, run.now());
+  run.tick();
+  EXPECT_LT(run.robot().lastOutput().drive_speed_mps, 0.3);
+  run.runFor(seconds(2));
+  EXPECT_LT(std::abs(run.plant().truth().drive_speed_mps), 0.001);
+  // The torch never ignites in manual mode, and teleop is ignored outside it.
+  EXPECT_FALSE(run.plant().truth().gas_flowing);
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  EXPECT_FALSE(run.robot().teleop(t, run.now()));
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
+}  // namespace
+}  // namespace apscr
