@@ -2,6 +2,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d imgproc)
 find_package(yaml-cpp REQUIRED)
 
 apscr_library(localization SOURCES
+  src/calibration.cpp
   src/camera_model.cpp
   src/circle_detector.cpp
   src/ir_detector.cpp

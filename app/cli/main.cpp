@@ -13,12 +13,14 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  apscr localize --camera camera.yml --map map.yaml --camera-z 1.2 frame.png\n"
       "  apscr dry-run --strip 1.5x60x0.15 --fault backfire@2:StartFiring\n"
+      "  apscr calibrate --target chessboard:9x6:0.025 -o camera.yml images/\n"
       "  apscr localize --help\n"
       "  apscr --version\n",
       "apscr"};
   apscr::app::addVersionFlag(cli, "apscr");
   cli.require_subcommand(0, 1);
   int exit_code = apscr::cli::kExitOk;
+  apscr::cli::addCalibrateCommand(cli, exit_code);
   apscr::cli::addLocalizeCommand(cli, exit_code);
   apscr::cli::addDryRunCommand(cli, exit_code);
   apscr::cli::addOperatorCommand(cli, exit_code);
