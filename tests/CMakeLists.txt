@@ -29,7 +29,8 @@ apscr_test(core_test LABEL unit SOURCES core/core_test.cpp LIBS apscr::core)
 apscr_test(behaviors_test LABEL unit SOURCES behaviors/cutting_tables_test.cpp
            behaviors/supervisor_test.cpp LIBS apscr::behaviors)
 target_compile_definitions(behaviors_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-apscr_test(sim_test LABEL unit TIMEOUT 300 SOURCES sim/procedure_test.cpp sim/safety_test.cpp
+apscr_test(sim_test LABEL unit TIMEOUT 300 SOURCES sim/plant_test.cpp sim/procedure_test.cpp
+           sim/safety_test.cpp
            LIBS apscr::sim)
 apscr_test(exhaustive_test LABEL unit TIMEOUT 900 SOURCES sim/exhaustive_test.cpp LIBS apscr::sim)
 apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.cpp LIBS apscr::localization)

@@ -53,6 +53,11 @@ core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime
   st.boom_extension_m = in.boom_extension_m.value;
   st.derrick_height_m = in.derrick_height_m.value;
   st.torch_gap_m = in.torch_gap_m.value;
+  std::string bad;
+  for (const behaviors::SensorField& f : behaviors::sensorFields(in)) {
+    if (!f.valid) bad += (bad.empty() ? "" : ", ") + std::string(f.name) + " invalid";
+  }
+  st.sensor_health = bad.empty() ? "all 25 sensors valid" : bad;
   for (const behaviors::Fault& f : s.faults) {
     st.faults.push_back({static_cast<int>(f.cause), std::string(behaviors::faultCauseName(f.cause)),
                          f.detail, core::toNanoseconds(f.at)});

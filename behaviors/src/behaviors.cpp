@@ -288,9 +288,10 @@ StepResult checkCuttingSensors(TickContext& c) {
 
 StepResult lowerHolderBesideStrip(TickContext& c) {
   if (c.data.cut_started) return StepResult::success();  // resuming: the torch is on the kerf
-  return moveBoomAndDerrick(c, c.in.boom_extension_m.value,
-                            thickness(c) - c.options.holder_below_top_m,
-                            c.options.boom_travel_speed_mps)
+  return moveBoomAndDerrick(
+             c, c.in.boom_extension_m.value,
+             std::max(c.options.derrick_min_m, thickness(c) - c.options.holder_below_top_m),
+             c.options.boom_travel_speed_mps)
              ? StepResult::success()
              : StepResult::running();
 }

@@ -183,6 +183,7 @@ apscr_msg_RobotState toWire(const core::RobotStatus& st) {
   msg.boom_extension_m = st.boom_extension_m;
   msg.derrick_height_m = st.derrick_height_m;
   msg.torch_gap_m = st.torch_gap_m;
+  copyBounded(msg.sensor_health, st.sensor_health);
   const std::size_t faults = std::min(st.faults.size(), core::RobotStatus::kMaxFaults);
   msg.fault_count = static_cast<std::uint8_t>(faults);
   for (std::size_t i = 0; i < faults; ++i) {
@@ -215,7 +216,8 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
       !boundedToString(msg.status_name, st.status_name) ||
       !boundedToString(msg.behavior_name, st.behavior_name) ||
       !boundedToString(msg.step, st.step) || !boundedToString(msg.note, st.note) ||
-      !boundedToString(msg.plan_warning, st.plan_warning)) {
+      !boundedToString(msg.plan_warning, st.plan_warning) ||
+      !boundedToString(msg.sensor_health, st.sensor_health)) {
     return std::nullopt;
   }
   st.stamp_ns = msg.stamp_ns;

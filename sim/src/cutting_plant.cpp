@@ -55,7 +55,22 @@ bool CuttingPlant::faultActive(PlantFault fault, core::SteadyTime now) const {
 
 void CuttingPlant::inject(PlantFault fault, core::Duration duration, core::SteadyTime now) {
   fault_until_[static_cast<std::size_t>(fault)] = now + duration;
-  if (fault == PlantFault::FlameLoss) flame_blown_out_pending_ = true;
+  if (fault == PlantFault::FlameLoss) {
+    // Blown out at this instant; gas keeps flowing until the valves close.
+    flame_ = false;
+    spark_s_ = 0.0;
+  }
+}
+
+double CuttingPlant::preheatNeededS() const {
+  const double hot =
+      std::clamp(1.0 - 0.3 * (options_.strip_temperature_c - 20.0) / 500.0, 0.4, 1.0);
+  return options_.preheat_s_per_mm * options_.strip_thickness_m * 1000.0 * hot;
+}
+
+double CuttingPlant::maxCutSpeedMps() const {
+  const double t_mm = options_.strip_thickness_m * 1000.0;
+  return options_.max_cut_speed_a / (1.0 + t_mm / options_.max_cut_speed_b) / 60000.0;
 }
 
 double CuttingPlant::torchY() const {
@@ -215,24 +230,28 @@ void CuttingPlant::step(core::SteadyTime now) {
     spark_s_ = c.spark && igniter_ >= 1.0 ? spark_s_ + dt : 0.0;
     if (spark_s_ >= options_.ignition_delay_s) flame_ = true;
   }
-  if (flame_blown_out_pending_) {
-    flame_ = false;
-    spark_s_ = 0.0;
-    flame_blown_out_pending_ = false;
-  }
 
-  // The kerf: cutting oxygen on a lit, preheated torch over the strip.
-  const bool cutting_now = flame_ && master_.open && cutting_.open && overStrip();
+  // Preheat: the lit torch standing over one spot of the strip, cutting oxygen off.
   const double ty = torchY();
+  if (flame_ && !cutting_.open && overStrip() && std::abs(ty - preheat_y_) < 0.005) {
+    preheat_s_ += dt;
+  } else if (!cutting_.open) {
+    preheat_s_ = 0.0;
+    preheat_y_ = ty;
+  }
+  // The kerf: cutting oxygen on a lit torch over the strip.
+  const bool cutting_now = flame_ && master_.open && cutting_.open && overStrip();
   if (cutting_now) {
     if (!kerf_active_) {
       // A new kerf, or the continuation of the one at this x.
       const auto it = std::find_if(kerfs_.begin(), kerfs_.end(),
                                    [&](const Kerf& k) { return std::abs(k.x_m - x_m_) < 0.01; });
+      const bool pierced = preheat_s_ >= preheatNeededS();
       if (it == kerfs_.end()) {
-        kerfs_.push_back({x_m_, ty, ty});
+        kerfs_.push_back({x_m_, ty, ty, pierced, false});
         cut_max_y_ = ty;
       } else {
+        it->pierced = it->pierced && pierced;
         std::rotate(it, it + 1, kerfs_.end());  // the active kerf goes last
         cut_max_y_ = kerfs_.back().to_y_m;
         if (ty < cut_max_y_ - 0.005) moved_back_ = true;
@@ -240,6 +259,7 @@ void CuttingPlant::step(core::SteadyTime now) {
     }
     Kerf& k = kerfs_.back();
     if (ty < cut_max_y_ - 0.005) moved_back_ = true;
+    if (boom_rate_ > maxCutSpeedMps()) k.lost = true;
     cut_max_y_ = std::max(cut_max_y_, ty);
     k.from_y_m = std::min(k.from_y_m, ty);
     k.to_y_m = std::max(k.to_y_m, ty);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 namespace apscr {
 namespace {
@@ -56,6 +57,62 @@ TEST(Procedure, RefusesAStripThickerThan150mmBeforeIgnition) {
   EXPECT_NE(fault.detail.find("160."), std::string::npos) << fault.detail;
   EXPECT_NE(fault.detail.find("150 mm"), std::string::npos) << fault.detail;
   EXPECT_FALSE(ever_lit);
+}
+
+class ProcedureAtThickness : public ::testing::TestWithParam<double> {};
+
+TEST_P(ProcedureAtThickness, EveryCutTakesAtMost15MinutesAndTheStripFitsTheHour) {
+  const double thickness_m = GetParam();
+  test::SimRun run(test::robotOptions(60.0, thickness_m, 20.0 * thickness_m / 0.15));
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil([&] { return run.robot().settled(); }, hours(3)));
+  ASSERT_EQ(run.controller().status(), ProcedureStatus::Finished);
+  const auto& plan = *run.controller().data().plan;
+  ASSERT_GE(plan.cut_x_m.size(), 4u);  // the crane scales with the steel: six pieces
+  EXPECT_LE(plan.piece_mass_t, 20.0 * thickness_m / 0.15 + 1e-9);
+  // Per cut: from leaving the previous position to the torch out at the far edge.
+  std::map<int, std::pair<double, double>> cut_span;
+  for (const sim::PhaseRecord& p : run.robot().phases()) {
+    if (p.behavior == BehaviorId::SelfWalkThrough) continue;
+    auto [it, fresh] = cut_span.try_emplace(p.cut, core::toSeconds(p.start - core::SteadyTime{}),
+                                            core::toSeconds(p.end - core::SteadyTime{}));
+    if (!fresh) it->second.second = core::toSeconds(p.end - core::SteadyTime{});
+  }
+  ASSERT_EQ(cut_span.size(), plan.cut_x_m.size());
+  for (const auto& [cut, span] : cut_span) {
+    EXPECT_LE(span.second - span.first, 15.0 * 60.0) << "cut " << cut << " at " << thickness_m;
+  }
+  EXPECT_TRUE(plan.fits_time_budget);
+  EXPECT_LE(core::toSeconds(run.now() - core::SteadyTime{}), 3600.0);
+  for (const sim::Kerf& k : run.plant().kerfs()) EXPECT_TRUE(k.through(run.plant().strip()));
+  EXPECT_FALSE(run.plant().truth().torch_moved_back);
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(Thicknesses, ProcedureAtThickness,
+                         ::testing::Values(0.01, 0.03, 0.06, 0.1, 0.125, 0.15));
+
+TEST(Procedure, SaysBeforeTheFirstCutWhenTheStripCannotBeFinishedWithinTheHour) {
+  // 150 mm with a 10 t crane: 106 t of steel, eleven pieces, ten cuts of about ten minutes.
+  test::SimRun run(test::robotOptions(60.0, 0.15, 10.0));
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil([&] { return run.controller().data().plan.has_value(); }, minutes(5)));
+  EXPECT_FALSE(run.plant().truth().gas_flowing);  // before any ignition
+  EXPECT_TRUE(run.plant().kerfs().empty());
+  const auto& plan = *run.controller().data().plan;
+  EXPECT_EQ(plan.pieces, 11);
+  EXPECT_FALSE(plan.fits_time_budget);
+  EXPECT_NE(plan.warning.find("60 min budget"), std::string::npos) << plan.warning;
+  EXPECT_NE(run.controller().state(run.now()).plan->warning, "");
+}
+
+TEST(Procedure, AStripWithinTheCranesCapacityNeedsNoCut) {
+  test::SimRun run(test::robotOptions(20.0, 0.02, 20.0));  // 4.7 t
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil([&] { return run.robot().settled(); }, minutes(10)));
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::Finished);
+  EXPECT_TRUE(run.plant().kerfs().empty());
+  EXPECT_FALSE(run.plant().truth().gas_flowing);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
 
 namespace apscr {
 namespace {
@@ -258,6 +259,81 @@ TEST(Teleoperation, DrivesWithinLimitsOnlyWhileTheDeadmanIsHeldAndStopsOnSilence
   ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
   EXPECT_FALSE(run.robot().teleop(t, run.now()));
   EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
+TEST(Behaviors, APrimitiveActionThatCannotFinishFailsWithItsReasonAndLeavesTheTorchOut) {
+  struct Case {
+    const char* name;
+    sim::SimulatedRobotOptions options;
+    std::vector<sim::FaultSpec> faults;
+    bool confirm;
+    FaultCause cause;
+    const char* says;
+  };
+  sim::SimulatedRobotOptions far = shortStrip();
+  far.plant.layout.strip.min_y_m = 4.5;  // beyond the 3.8 m reach
+  far.plant.layout.strip.max_y_m = 6.0;
+  std::vector<Case> cases = {
+      {"no edge in reach",
+       far,
+       {},
+       true,
+       FaultCause::BehaviorFailed,
+       "SetStartingPosition4Cutting: no strip edge within the boom's reach"},
+      {"regulator never settles",
+       shortStrip(),
+       {{PlantFault::PressureDrop, 1, BehaviorId::SettingCuttingParameter, hours(1)}},
+       true,
+       FaultCause::Timeout,
+       "'wait for both pressures in range' timed out after 20.0 s"},
+      {"preheat never confirmed",
+       shortStrip(),
+       {},
+       false,
+       FaultCause::Timeout,
+       "'wait for the operator to confirm preheat' timed out after 300.0 s"},
+  };
+  for (Case& k : cases) {
+    k.options.faults = k.faults;
+    test::SimRun run(k.options);
+    ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+    bool confirmed_never = true;
+    ASSERT_TRUE(run.runUntil(
+        [&] {
+          if (!k.confirm &&
+              run.controller().data().awaiting == behaviors::Awaiting::ConfirmPreheat) {
+            run.setOperator(false);
+          }
+          confirmed_never = confirmed_never && !run.controller().data().preheat_confirmed;
+          return run.robot().settled();
+        },
+        hours(1)))
+        << k.name;
+    ASSERT_FALSE(run.robot().faults().empty()) << k.name;
+    EXPECT_EQ(run.robot().faults().front().cause, k.cause) << k.name;
+    EXPECT_NE(run.robot().faults().front().detail.find(k.says), std::string::npos)
+        << k.name << ": " << run.robot().faults().front().detail;
+    run.runFor(seconds(1));
+    EXPECT_FALSE(run.plant().truth().gas_flowing) << k.name;
+    EXPECT_FALSE(run.plant().truth().flame_lit) << k.name;
+    EXPECT_TRUE(run.robot().monitor().violations().empty()) << k.name;
+  }
+}
+
+TEST(Behaviors, EveryBehaviorRunsInTheProcedureInTheSourcesOrder) {
+  test::SimRun run(shortStrip());
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil([&] { return run.robot().settled(); }, hours(1)));
+  std::vector<BehaviorId> cut1;
+  for (const sim::PhaseRecord& p : run.robot().phases()) {
+    if (p.cut == 1) cut1.push_back(p.behavior);
+  }
+  std::vector<BehaviorId> expected(behaviors::startSequence().begin(),
+                                   behaviors::startSequence().end());
+  expected.insert(expected.end(), behaviors::cutSequence().begin(), behaviors::cutSequence().end());
+  EXPECT_EQ(cut1, expected);
+  std::set<BehaviorId> seen(cut1.begin(), cut1.end());
+  EXPECT_EQ(seen.size(), static_cast<std::size_t>(behaviors::kBehaviorCount));
 }
 
 }  // namespace

@@ -39,7 +39,7 @@ std::string procedureText(const core::RobotStatus& s) {
 }
 
 std::string safetyText(const core::RobotStatus& s) {
-  if (s.faults.empty()) return "Safe: no fault latched";
+  if (s.faults.empty()) return "Safe: no fault latched; " + s.sensor_health;
   std::string text = "FAULT";
   for (const core::FaultReport& f : s.faults) text += "  |  " + f.cause_name + ": " + f.detail;
   return text + "  (reset when the cause is gone)";

@@ -56,8 +56,10 @@ struct ProcedureOptions {
   double derrick_speed_mps = 0.05;
   double position_gain_per_s = 2.0;  ///< boom and derrick position loops
   double travel_height_m = 0.40;     ///< torch holder height for travel and parking
-  double holder_below_top_m = 0.02;  ///< holder height under the strip top to feel its edge
-  double torch_gap_m = 0.008;        ///< torch tip to strip surface while preheating/cutting
+  double holder_below_top_m = 0.02;
+  double derrick_min_m = 0.0;  ///< the holder's lowest height (on the conveyor rollers)  ///<
+                               ///< holder height under the strip top to feel its edge
+  double torch_gap_m = 0.008;  ///< torch tip to strip surface while preheating/cutting
   double gap_tolerance_m = 0.002;
   double max_boom_extension_m = 3.3;  ///< with the base offset: the 3.8 m reach
   double thickness_sample_s = 1.0;    ///< MeasureDepthOfPoorStrip averages this long

@@ -55,6 +55,7 @@ struct RobotStatus {
   double derrick_height_m = 0.0;
   double torch_gap_m = 0.0;
   // Safety.
+  std::string sensor_health;  ///< "all 25 sensors valid", or which are invalid or stale
   std::vector<FaultReport> faults;
   /// Per command kind (core::CommandKind): empty when accepted now, else why not.
   std::array<std::string, kCommandKinds> command_blockers;

@@ -51,6 +51,12 @@ struct CuttingPlantOptions {
   double tip_rate_radps = 1.0;
   double igniter_travel_s = 1.2;  ///< stepping motor, home to the tip
   double ignition_delay_s = 0.6;  ///< sparking with gas before the flame catches
+  /// The torch model: seconds of preheat the starting point needs per millimetre of
+  /// thickness at 20 C (hotter steel needs less), and the fastest travel that still cuts
+  /// through, in mm/min at a thickness t mm: max_cut_speed_a / (1 + t / max_cut_speed_b).
+  double preheat_s_per_mm = 0.6;
+  double max_cut_speed_a = 900.0;
+  double max_cut_speed_b = 60.0;
   double valve_delay_s = 0.05;
   double pressure_tau_s = 0.5;
   double roller_lead_m = 0.005;  ///< the roller touches the strip this far ahead of the tip
@@ -90,8 +96,10 @@ struct Kerf {
   double x_m = 0.0;
   double from_y_m = 0.0;
   double to_y_m = 0.0;
+  bool pierced = true;  ///< the start was preheated enough when the cutting oxygen came on
+  bool lost = false;    ///< the torch travelled faster than the steel cuts at some point
   [[nodiscard]] bool through(const core::FloorRect& strip) const {
-    return from_y_m <= strip.min_y_m + 0.01 && to_y_m >= strip.max_y_m - 0.001;
+    return pierced && !lost && from_y_m <= strip.min_y_m + 0.01 && to_y_m >= strip.max_y_m - 0.001;
   }
 };
 
@@ -123,6 +131,11 @@ class CuttingPlant final : public behaviors::Hardware {
   [[nodiscard]] const CuttingPlantOptions& options() const { return options_; }
   [[nodiscard]] core::FloorRect strip() const { return options_.layout.strip; }
   [[nodiscard]] double torchY() const;
+  /// The torch model at this strip: preheat needed, seconds; fastest cutting travel, m/s.
+  [[nodiscard]] double preheatNeededS() const;
+  [[nodiscard]] double maxCutSpeedMps() const;
+  /// Seconds the lit torch has stood over the current starting point.
+  [[nodiscard]] double preheatedS() const { return preheat_s_; }
 
  private:
   [[nodiscard]] double gauss(double sigma);
@@ -155,12 +168,14 @@ class CuttingPlant final : public behaviors::Hardware {
   double lpg_bar_ = 0.0;
   bool flame_ = false;
   double spark_s_ = 0.0;
-  bool flame_blown_out_pending_ = false;
+
   // Kerfs.
   std::vector<Kerf> kerfs_;
   bool kerf_active_ = false;
   double cut_max_y_ = 0.0;
   bool moved_back_ = false;
+  double preheat_s_ = 0.0;
+  double preheat_y_ = 0.0;
   // Faults: when each ends (none = not active).
   std::array<std::optional<core::SteadyTime>, kPlantFaultCount> fault_until_{};
 };
