@@ -7,6 +7,8 @@ apscr_library(localization SOURCES
   src/circle_detector.cpp
   src/ir_detector.cpp
   src/landmark_map.cpp
+  src/landmark_observer.cpp
+  src/mount_alignment.cpp
   src/pose_solver.cpp)
 target_link_libraries(apscr_localization PUBLIC apscr::core PRIVATE ${OpenCV_LIBS} yaml-cpp)
 target_include_directories(apscr_localization SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

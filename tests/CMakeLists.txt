@@ -89,11 +89,12 @@ find_package(nlohmann_json 3 REQUIRED)
 set(APSCR_OPENCV_SAMPLES_DIR "/usr/share/doc/opencv-doc/examples/data" CACHE PATH
     "OpenCV's sample images (Debian's opencv-doc), for the calibration's real-image test")
 apscr_test(calibration_test LABEL unit TIMEOUT 120 SOURCES localization/calibration_test.cpp
+           localization/mount_alignment_test.cpp
            LIBS apscr::localization apscr::sim ${OpenCV_LIBS})
 target_compile_definitions(calibration_test PRIVATE
                            APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}")
 apscr_test(calibrate_cli_test LABEL integration SOURCES localization/calibrate_cli_test.cpp
-           LIBS nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+           LIBS apscr::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_compile_definitions(calibrate_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
                            APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}"
                            APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

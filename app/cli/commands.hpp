@@ -10,6 +10,8 @@ inline constexpr int kExitBadInput = 2;
 
 /// Registers `apscr localize`; `exit_code` receives its status when it runs.
 void addLocalizeCommand(CLI::App& app, int& exit_code);
+/// Registers `apscr align-inclinometer`.
+void addAlignCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr calibrate`.
 void addCalibrateCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr operator` (a scripted operator on the link).

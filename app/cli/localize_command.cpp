@@ -4,6 +4,7 @@
 #include "apscr/localization/circle_detector.hpp"
 #include "apscr/localization/ir_detector.hpp"
 #include "apscr/localization/landmark_map.hpp"
+#include "apscr/localization/landmark_observer.hpp"
 #include "apscr/localization/pose_solver.hpp"
 #include "commands.hpp"
 
@@ -41,16 +42,7 @@ int runLocalize(const LocalizeArgs& args) {
   }
   // Each family present in the map has its detector run on every image; all landmarks seen
   // are solved together.
-  const auto has = [&](localization::LandmarkFamily f) {
-    return std::any_of(map.landmarks().begin(), map.landmarks().end(),
-                       [&](const localization::MapLandmark& l) { return l.family == f; });
-  };
-  const bool want_ir = has(localization::LandmarkFamily::Ir3x3);
-  const bool want_circle = has(localization::LandmarkFamily::Circle4x4);
-  localization::IrLandmarkDetector ir_detector(camera);
-  localization::CircleMarkerDetector circle_detector(camera);
-  localization::IrDetectorResult ir_detections;
-  localization::CircleDetectorResult circle_detections;
+  localization::LandmarkObserver observer(camera, map);
   localization::PoseSolverOptions options;
   options.camera_z_m = args.camera_z_m;
   const localization::Attitude attitude{core::degToRad(args.roll_deg),
@@ -76,16 +68,7 @@ int runLocalize(const LocalizeArgs& args) {
     }
     const localization::GrayImageView frame{image.data, image.cols, image.rows,
                                             static_cast<std::ptrdiff_t>(image.step)};
-    std::vector<localization::LandmarkObservation> seen;
-    if (want_ir) {
-      ir_detector.detect(frame, ir_detections);
-      seen = localization::observationsOf(ir_detections);
-    }
-    if (want_circle) {
-      circle_detector.detect(frame, circle_detections);
-      const auto circles = localization::observationsOf(circle_detections);
-      seen.insert(seen.end(), circles.begin(), circles.end());
-    }
+    const std::vector<localization::LandmarkObservation> seen = observer.observe(frame);
     const localization::LocalizationResult result =
         localization::localizeLandmarks(seen, map, camera, attitude, options);
     line["ok"] = result.ok;

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   apscr::app::addVersionFlag(cli, "apscr");
   cli.require_subcommand(0, 1);
   int exit_code = apscr::cli::kExitOk;
+  apscr::cli::addAlignCommand(cli, exit_code);
   apscr::cli::addCalibrateCommand(cli, exit_code);
   apscr::cli::addLocalizeCommand(cli, exit_code);
   apscr::cli::addDryRunCommand(cli, exit_code);

@@ -84,6 +84,23 @@ int readPositiveInt(const YAML::Node& root, const char* key, const std::string& 
   return value;
 }
 
+// An optional angle in degrees (at most 10), returned in radians; 0 when absent.
+double readOptionalDegrees(const YAML::Node& root, const char* key, const std::string& origin) {
+  const YAML::Node node = root[key];
+  if (!node) return 0.0;
+  double deg = 0.0;
+  try {
+    if (!node.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
+    deg = node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw CameraFileError(origin + ": '" + key + "' must be a number of degrees");
+  }
+  if (!std::isfinite(deg) || std::abs(deg) > 10.0) {
+    throw CameraFileError(origin + ": '" + key + "' must be within +-10 degrees");
+  }
+  return deg * M_PI / 180.0;
+}
+
 // A matrix's elements, row-major, after checking its declared shape.
 std::vector<double> readMatrix(const YAML::Node& root, const char* key, const std::string& origin,
                                int& rows, int& cols) {
@@ -150,6 +167,10 @@ CameraModel parseText(std::string text, const std::string& origin) {
     throw CameraFileError(origin + ": 'distortion_coefficients' must be 5 x 1 or 1 x 5");
   }
   for (std::size_t i = 0; i < 5; ++i) cam.distortion[i] = d[i];
+  cam.inclinometer_offset_roll_rad =
+      readOptionalDegrees(root, "inclinometer_offset_roll_deg", origin);
+  cam.inclinometer_offset_pitch_rad =
+      readOptionalDegrees(root, "inclinometer_offset_pitch_deg", origin);
   if (const std::string why = cam.validate(); !why.empty()) {
     throw CameraFileError(origin + ": " + why);
   }
@@ -185,6 +206,10 @@ void writeCameraFile(const std::filesystem::path& path, const CameraModel& camer
   cv::Mat d(5, 1, CV_64F);
   for (int i = 0; i < 5; ++i) d.at<double>(i) = camera.distortion[static_cast<std::size_t>(i)];
   fs << "distortion_coefficients" << d;
+  if (camera.inclinometer_offset_roll_rad != 0.0 || camera.inclinometer_offset_pitch_rad != 0.0) {
+    fs << "inclinometer_offset_roll_deg" << camera.inclinometer_offset_roll_rad * 180.0 / M_PI;
+    fs << "inclinometer_offset_pitch_deg" << camera.inclinometer_offset_pitch_rad * 180.0 / M_PI;
+  }
 }
 
 }  // namespace apscr::localization

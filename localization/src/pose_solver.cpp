@@ -177,7 +177,12 @@ core::Pose2 pixelSizePose(const CircleDetection& marker, const MapLandmark& land
 
 LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& seen,
                                      const LandmarkMap& map, const CameraModel& camera,
-                                     const Attitude& attitude, const PoseSolverOptions& options) {
+                                     const Attitude& inclinometer,
+                                     const PoseSolverOptions& options) {
+  // The camera's own tilt against the inclinometer (align-inclinometer) adds to every reading;
+  // for these small angles the rotations compose as a sum to first order.
+  const Attitude attitude{inclinometer.roll_rad + camera.inclinometer_offset_roll_rad,
+                          inclinometer.pitch_rad + camera.inclinometer_offset_pitch_rad};
   LocalizationResult result;
   for (const auto& o : seen) {
     LandmarkReport rep;

@@ -1,5 +1,10 @@
 // apscr calibrate as a process: OpenCV's sample images in, a report and a camera file out,
 // which apscr localize then reads; bad input exits 2 naming what is wrong.
+#include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/landmark_map.hpp"
+#include "apscr/sim/ir_camera_renderer.hpp"
+#include "ir_fixtures.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -115,6 +120,46 @@ TEST_F(CalibrateCli, BadInputExits2NamingIt) {
   const Result missing = run("calibrate --target chessboard:9x6:0.025 /no/such/folder", dir_);
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.err.find("/no/such/folder"), std::string::npos);
+}
+
+TEST_F(CalibrateCli, AlignInclinometerMeasuresTheCameraTiltAndStoresItInTheCameraFile) {
+  const localization::LandmarkMap map({test::irLandmark(7, 10.0, 3.0, 6.0, 0.3)});
+  const localization::CameraModel camera = test::testCamera(0.5);
+  const sim::IrCameraRenderer renderer(camera, map);
+  const double deg = M_PI / 180.0;
+  const localization::Attitude mount{-0.5 * deg, 0.3 * deg};
+  std::string frames;
+  for (int k = 0; k < 8; ++k) {
+    sim::IrRenderOptions options = sim::standardIrRenderOptions();
+    options.seed = static_cast<std::uint64_t>(k + 1);
+    const fs::path f = dir_ / ("turn" + std::to_string(k) + ".png");
+    cv::imwrite(f.string(),
+                renderer.render({10.0, 3.0, (-180.0 + 45.0 * k) * deg}, mount, 1.2, options));
+    frames += " " + f.string();
+  }
+  localization::writeCameraFile(dir_ / "camera.yml", camera);
+  {
+    std::ofstream m(dir_ / "map.yaml");
+    m << "landmarks:\n  - id: 7\n    family: ir3x3\n    x: 10.0\n    y: 3.0\n    z: 6.0\n"
+         "    yaw_deg: 17.188733853924695\n    pitch: 0.10\n";
+  }
+  const Result r = run("align-inclinometer --camera " + (dir_ / "camera.yml").string() + " --map " +
+                           (dir_ / "map.yaml").string() + " --camera-z 1.2 -o " +
+                           (dir_ / "aligned.yml").string() + frames,
+                       dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto line = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(line["roll_deg"].get<double>(), -0.5, 0.03);
+  EXPECT_NEAR(line["pitch_deg"].get<double>(), 0.3, 0.03);
+  const localization::CameraModel aligned = localization::readCameraFile(dir_ / "aligned.yml");
+  EXPECT_NEAR(aligned.inclinometer_offset_roll_rad, mount.roll_rad, 0.03 * deg);
+  EXPECT_DOUBLE_EQ(aligned.fx, camera.fx);  // everything else kept
+  const Result narrow = run("align-inclinometer --camera " + (dir_ / "camera.yml").string() +
+                                " --map " + (dir_ / "map.yaml").string() + " --camera-z 1.2 " +
+                                (dir_ / "turn0.png").string() + " " + (dir_ / "turn1.png").string(),
+                            dir_);
+  EXPECT_EQ(narrow.status, 2);
+  EXPECT_NE(narrow.err.find("fewer than 4 frames"), std::string::npos) << narrow.err;
 }
 
 }  // namespace

@@ -26,6 +26,11 @@ struct CameraModel {
   double cx = 0.0;
   double cy = 0.0;
   std::array<double, 5> distortion{};  ///< k1, k2, p1, p2, k3
+  /// The fixed roll and pitch of the camera against the inclinometer's level, radians: the
+  /// pose solver adds them to every inclinometer reading (`apscr align-inclinometer` measures
+  /// them; in the file as inclinometer_offset_roll_deg / _pitch_deg, 0 when absent).
+  double inclinometer_offset_roll_rad = 0.0;
+  double inclinometer_offset_pitch_rad = 0.0;
 
   /// Image position of a point given in the camera frame (Z forward, metres); nullopt
   /// behind the camera.
