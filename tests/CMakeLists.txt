@@ -37,8 +37,9 @@ apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.c
 apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp LIBS apscr::widgets_model)
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp LIBS apscr::robot_link)
 apscr_test(onboard_process_test LABEL integration SOURCES integration/onboard_process_test.cpp
-           LIBS apscr::robot_link)
-target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+           LIBS apscr::robot_link apscr::localization)
+target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                           APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(onboard_process_test apscr-onboard)
 find_package(nlohmann_json 3 REQUIRED)
 apscr_test(dry_run_test LABEL integration TIMEOUT 120 SOURCES integration/dry_run_test.cpp

@@ -13,14 +13,26 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
 
 namespace {
 std::atomic<bool> g_stop{false};
+std::atomic<bool> g_reload{false};
 void onSignal(int) { g_stop.store(true); }
+void onHangup(int) { g_reload.store(true); }
+
+/// The camera file's modification time, or nullopt when it cannot be read.
+std::optional<std::filesystem::file_time_type> modified(const std::string& path) {
+  std::error_code ec;
+  const auto t = std::filesystem::last_write_time(path, ec);
+  if (ec) return std::nullopt;
+  return t;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,7 +89,11 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", duration_s,
                  "stop after this many real seconds (0: run until stopped)")
       ->check(CLI::NonNegativeNumber);
-  cli.add_option("--camera", camera_file, "upward IR camera file (OpenCV YAML)")
+  std::string true_camera_file;
+  cli.add_option("--sim-lens", true_camera_file,
+                 "camera file of the simulated lens (default: the same as --camera)");
+  cli.add_option("--camera", camera_file,
+                 "upward IR camera file (OpenCV YAML); re-read when it changes or on SIGHUP")
       ->capture_default_str();
   cli.add_option("--ceiling", ceiling,
                  "what the simulated upward camera sees: 'ir' (ir3x3 landmarks, IR camera) or "
@@ -128,6 +144,9 @@ int main(int argc, char** argv) {
   try {
     const apscr::link::ResolvedDdsConfig dds = apscr::link::resolveDdsConfig(link_config);
     options.camera = apscr::localization::readCameraFile(camera_file);
+    options.true_camera = true_camera_file.empty()
+                              ? options.camera
+                              : apscr::localization::readCameraFile(true_camera_file);
     options.circle_markers = ceiling == "circle";
     if (landmark_file.empty()) {
       landmark_file =
@@ -140,6 +159,7 @@ int main(int argc, char** argv) {
     apscr::core::ManualClock plant_clock;
     const apscr::core::SystemClock wall_clock;
     apscr::app::OnboardLoop loop(options, link, plant_clock, wall_clock);
+    std::signal(SIGHUP, onHangup);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     std::fprintf(
@@ -156,8 +176,26 @@ int main(int argc, char** argv) {
     auto next = start;
     std::vector<double> work_ms;  // how long each tick's work took, for the exit summary
     std::uint64_t overruns = 0;
+    auto camera_stamp = modified(camera_file);
+    auto next_camera_check = start;
     while (!g_stop.load()) {
       const auto t0 = std::chrono::steady_clock::now();
+      // A new camera file (a calibration saved, an alignment stored) is taken without a
+      // restart; one that does not read is reported and the old one kept.
+      const bool forced = g_reload.exchange(false);
+      if (forced || t0 >= next_camera_check) {
+        next_camera_check = t0 + std::chrono::seconds(1);
+        const auto stamp = modified(camera_file);
+        if (stamp && (forced || stamp != camera_stamp)) {
+          camera_stamp = stamp;
+          try {
+            loop.setCamera(apscr::localization::readCameraFile(camera_file));
+            std::fprintf(stderr, "apscr-onboard: camera file %s reloaded\n", camera_file.c_str());
+          } catch (const apscr::localization::CameraFileError& e) {
+            std::fprintf(stderr, "apscr-onboard: %s; keeping the camera in use\n", e.what());
+          }
+        }
+      }
       loop.iterate();
       const auto t1 = std::chrono::steady_clock::now();
       if (work_ms.size() < 1'000'000)

@@ -1,5 +1,7 @@
 #include "onboard_loop.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <cstdio>
 
 namespace apscr::app {
@@ -12,9 +14,17 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, link::RobotLink& link,
       wall_clock_(wall_clock),
       start_(plant_clock.now()),
       robot_(options.robot, behaviors::CuttingTables::standard(), plant_clock.now()),
-      ir_camera_(options.camera, options.landmarks),
+      ir_camera_(options.true_camera.width_px > 0 ? options.true_camera : options.camera,
+                 options.landmarks),
       detector_(options.camera),
-      circle_detector_(options.camera) {}
+      circle_detector_(options.camera),
+      camera_(options.camera) {}
+
+void OnboardLoop::setCamera(const localization::CameraModel& camera) {
+  camera_ = camera;
+  detector_ = localization::IrLandmarkDetector(camera);
+  circle_detector_ = localization::CircleMarkerDetector(camera);
+}
 
 core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime now) {
   const behaviors::ControllerState s = robot.controller().state(now);
@@ -91,18 +101,24 @@ void OnboardLoop::localize(const core::Pose2& pose, std::int64_t now_ns) {
   render.seed = loops_ + 1;
   const cv::Mat frame = ir_camera_.render(pose, {}, options_.camera_z_m, render);
   const localization::GrayImageView view = sim::grayView(frame);
+  {
+    // For the station: downscaled to fit the link's 320 x 240.
+    const int down = std::max((frame.cols + 319) / 320, (frame.rows + 239) / 240);
+    cv::Mat small;
+    cv::resize(frame, small, cv::Size(frame.cols / down, frame.rows / down), 0, 0, cv::INTER_AREA);
+    (void)link_.publishFrame(small.data, small.cols, small.rows, down, now_ns);
+  }
   localization::PoseSolverOptions solver;
   solver.camera_z_m = options_.camera_z_m;
   if (options_.circle_markers) {
     circle_detector_.detect(view, circle_detections_);
-    const auto result =
-        localization::localizeLandmarks(localization::observationsOf(circle_detections_),
-                                        ir_camera_.map(), ir_camera_.camera(), {}, solver);
+    const auto result = localization::localizeLandmarks(
+        localization::observationsOf(circle_detections_), ir_camera_.map(), camera_, {}, solver);
     last_fix_ = localization::makeFix(circle_detections_, result, now_ns);
   } else {
     detector_.detect(view, detections_);
     const auto result =
-        localization::localizeIr(detections_, ir_camera_.map(), ir_camera_.camera(), {}, solver);
+        localization::localizeIr(detections_, ir_camera_.map(), camera_, {}, solver);
     last_fix_ = localization::makeFix(detections_, result, now_ns);
   }
   (void)link_.publishFix(last_fix_);

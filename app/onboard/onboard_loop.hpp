@@ -28,6 +28,9 @@ struct OnboardOptions {
   /// circle4x4 markers on a white ceiling.
   bool circle_markers = false;
   double camera_z_m = 1.2;
+  /// The camera as the plant's renderer has it (the simulated lens) and as the robot believes it
+  /// (its camera file, which may be reloaded while running).
+  localization::CameraModel true_camera;
   localization::CameraModel camera;
   localization::LandmarkMap landmarks;
 };
@@ -46,6 +49,9 @@ class OnboardLoop {
   [[nodiscard]] bool stationConnected() const { return station_connected_; }
   [[nodiscard]] const core::LocalizationFix& lastFix() const { return last_fix_; }
   [[nodiscard]] core::SteadyTime startTime() const { return start_; }
+  /// Uses another camera file from the next frame on (the robot's belief; the simulated lens
+  /// stays as it is). Called from the loop's thread.
+  void setCamera(const localization::CameraModel& camera);
 
  private:
   void publishState(const core::RobotStatus& status);
@@ -62,6 +68,7 @@ class OnboardLoop {
   localization::IrDetectorResult detections_;
   localization::CircleMarkerDetector circle_detector_;
   localization::CircleDetectorResult circle_detections_;
+  localization::CameraModel camera_;  ///< what the detector and the solver use
   core::LocalizationFix last_fix_;
   std::uint64_t loops_ = 0;
   core::Duration plant_debt_{0};

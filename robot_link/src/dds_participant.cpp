@@ -85,6 +85,7 @@ TopicSpec topicSpec(Topic topic) {
     case Topic::Command: return {"apscr_command", &apscr_msg_OperatorCommand_desc};
     case Topic::CommandAck: return {"apscr_command_ack", &apscr_msg_CommandAck_desc};
     case Topic::RobotState: return {"apscr_robot_state", &apscr_msg_RobotState_desc};
+    case Topic::CameraFrame: return {"apscr_camera_frame", &apscr_msg_CameraFrame_desc};
   }
   return {"", nullptr};
 }
@@ -99,6 +100,7 @@ QosPtr topicQos(Topic topic) {
       dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
       dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
       break;
+    case Topic::CameraFrame:  // 10 Hz of 75 kB: never queued, never able to delay a command
     case Topic::LandmarkFix:  // 10 Hz; the newest fix is the one that matters
     case Topic::RobotHeartbeat:
     case Topic::StationHeartbeat:

@@ -25,7 +25,8 @@ enum class Topic {
   StationHeartbeat,
   Command,
   CommandAck,
-  RobotState
+  RobotState,
+  CameraFrame
 };
 
 /// Owns a domain participant with a publisher and a subscriber in the configured partition.

@@ -13,6 +13,7 @@ struct RobotLink::Impl {
     heartbeat_writer = participant.makeWriter(detail::Topic::RobotHeartbeat);
     ack_writer = participant.makeWriter(detail::Topic::CommandAck);
     state_writer = participant.makeWriter(detail::Topic::RobotState);
+    frame_writer = participant.makeWriter(detail::Topic::CameraFrame);
     command_reader = participant.makeReader(detail::Topic::Command);
     station_heartbeat_reader = participant.makeReader(detail::Topic::StationHeartbeat);
   }
@@ -22,6 +23,8 @@ struct RobotLink::Impl {
   dds_entity_t heartbeat_writer = 0;
   dds_entity_t ack_writer = 0;
   dds_entity_t state_writer = 0;
+  dds_entity_t frame_writer = 0;
+  std::unique_ptr<apscr_msg_CameraFrame> frame = std::make_unique<apscr_msg_CameraFrame>();
   dds_entity_t command_reader = 0;
   dds_entity_t station_heartbeat_reader = 0;
   std::uint32_t heartbeat_seq = 0;
@@ -58,6 +61,22 @@ core::Status RobotLink::sendAck(const core::CommandAck& ack) {
 core::Status RobotLink::publishState(const core::RobotStatus& status) {
   const apscr_msg_RobotState msg = detail::toWire(status);
   return detail::fromDds(dds_write(impl_->state_writer, &msg), "writing robot state");
+}
+
+core::Status RobotLink::publishFrame(const std::uint8_t* pixels, int width, int height,
+                                     int downscale, std::int64_t robot_ns) {
+  if (width <= 0 || height <= 0 || width > 320 || height > 240 || downscale < 1 ||
+      downscale > 255) {
+    return core::Status(core::ErrorCode::InvalidArgument,
+                        "a camera frame for the link is at most 320 x 240");
+  }
+  apscr_msg_CameraFrame& msg = *impl_->frame;
+  msg.stamp_ns = robot_ns;
+  msg.width = static_cast<std::uint16_t>(width);
+  msg.height = static_cast<std::uint16_t>(height);
+  msg.downscale = static_cast<std::uint8_t>(downscale);
+  std::copy(pixels, pixels + static_cast<std::ptrdiff_t>(width) * height, msg.pixels);
+  return detail::fromDds(dds_write(impl_->frame_writer, &msg), "writing camera frame");
 }
 
 std::vector<core::OperatorCommand> RobotLink::takeCommands() {

@@ -25,13 +25,14 @@ struct StationLink::Impl {
     ack_reader = participant.makeReader(detail::Topic::CommandAck);
     heartbeat_reader = participant.makeReader(detail::Topic::RobotHeartbeat);
     state_reader = participant.makeReader(detail::Topic::RobotState);
+    frame_reader = participant.makeReader(detail::Topic::CameraFrame);
     command_writer = participant.makeWriter(detail::Topic::Command);
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
     const dds_entity_t pp = participant.participant();
     waitset = detail::checkEntity(dds_create_waitset(pp), "creating waitset");
     wake = detail::checkEntity(dds_create_guardcondition(pp), "creating guard condition");
     for (const dds_entity_t reader :
-         {pose_reader, fix_reader, ack_reader, heartbeat_reader, state_reader}) {
+         {pose_reader, fix_reader, ack_reader, heartbeat_reader, state_reader, frame_reader}) {
       const dds_entity_t rc = detail::checkEntity(dds_create_readcondition(reader, DDS_ANY_STATE),
                                                   "creating read condition");
       detail::checkEntity(dds_waitset_attach(waitset, rc, reader), "attaching read condition");
@@ -59,7 +60,7 @@ struct StationLink::Impl {
       flushCommands();
       const auto wait = std::clamp<std::chrono::nanoseconds>(
           next_heartbeat - clock.now(), std::chrono::milliseconds(1), kHeartbeatPeriod);
-      std::array<dds_attach_t, 6> triggered{};
+      std::array<dds_attach_t, 7> triggered{};
       (void)dds_waitset_wait(waitset, triggered.data(), triggered.size(), wait.count());
       (void)dds_take_guardcondition(wake, nullptr);
       drain();
@@ -150,6 +151,32 @@ struct StationLink::Impl {
           latest_state = std::make_pair(std::move(*state), clock.now());
           ++received;
         });
+    {
+      // One frame at a time, off the stack (75 kB).
+      static thread_local std::unique_ptr<apscr_msg_CameraFrame> buffer =
+          std::make_unique<apscr_msg_CameraFrame>();
+      void* ptr = buffer.get();
+      dds_sample_info_t info{};
+      while (dds_take(frame_reader, &ptr, &info, 1, 1) == 1) {
+        if (!info.valid_data) continue;
+        const apscr_msg_CameraFrame& msg = *buffer;
+        if (msg.width == 0 || msg.height == 0 ||
+            static_cast<std::size_t>(msg.width) * msg.height > sizeof(msg.pixels) ||
+            msg.downscale == 0) {
+          ++counters.dropped_bad;
+          continue;
+        }
+        FrameSample f;
+        f.robot_ns = msg.stamp_ns;
+        f.width = msg.width;
+        f.height = msg.height;
+        f.downscale = msg.downscale;
+        f.pixels.assign(msg.pixels, msg.pixels + static_cast<std::size_t>(msg.width) * msg.height);
+        f.received = clock.now();
+        latest_frame = std::move(f);
+        ++received;
+      }
+    }
     if (received > 0) {
       update_count += received;
       lock.unlock();
@@ -164,6 +191,7 @@ struct StationLink::Impl {
   dds_entity_t ack_reader = 0;
   dds_entity_t heartbeat_reader = 0;
   dds_entity_t state_reader = 0;
+  dds_entity_t frame_reader = 0;
   dds_entity_t command_writer = 0;
   dds_entity_t heartbeat_writer = 0;
   dds_entity_t waitset = 0;
@@ -180,6 +208,7 @@ struct StationLink::Impl {
   std::deque<core::CommandAck> acks;
   std::optional<HeartbeatSample> robot_heartbeat;
   std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latest_state;
+  std::optional<FrameSample> latest_frame;
   LinkCounters counters;
   std::uint64_t update_count = 0;
 
@@ -224,6 +253,11 @@ std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> StationLink::l
 std::optional<std::pair<core::RobotStatus, core::SteadyTime>> StationLink::latestState() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->latest_state;
+}
+
+std::optional<FrameSample> StationLink::latestFrame() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->latest_frame;
 }
 
 std::vector<PoseSample> StationLink::takePoses() {

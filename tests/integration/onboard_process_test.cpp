@@ -2,11 +2,13 @@
 // over loopback DDS.
 #include "apscr/core/plant_layout.hpp"
 #include "apscr/link/station_link.hpp"
+#include "apscr/localization/camera_model.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -220,6 +222,67 @@ TEST_F(OnboardProcess, CircleMarkerCeilingGivesFixesToo) {
   ASSERT_FALSE(fix->landmarks.empty());
   EXPECT_TRUE(fix->landmarks[0].circle_family);
   EXPECT_NEAR(fix->pose.pose.y_m, station_->latestPose()->pose.pose.y_m, 0.005);  // standing
+}
+
+// A new camera file is taken while the robot runs: with a wrong principal point the fixes are off;
+// once the right file is written over it, they agree with the pose again, without a restart.
+TEST_F(OnboardProcess, ReloadsItsCameraFileWithoutARestart) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("apscr-reload-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path right =
+      std::string(APSCR_SOURCE_DIR) + "/resources/cameras/ir_upward.yml";
+  localization::CameraModel wrong = localization::readCameraFile(right);
+  wrong.cx += 12.0;  // a principal point 12 px off: about 10 cm on the floor at 4.8 m
+  const std::filesystem::path camera = dir / "camera.yml";
+  localization::writeCameraFile(camera, wrong);
+  start({"--sim-lens", right.string(), "--camera", camera.string(), "--start-x-m", "3.2"});
+  // The wrong camera shows as a position error of the fixes.
+  const auto fixError = [&](milliseconds within) -> double {
+    const auto deadline = Clock::now() + within;
+    while (Clock::now() < deadline) {
+      (void)station_->waitForUpdate(station_->updateCount(), milliseconds(20));
+      const auto fix = station_->latestFix();
+      const auto pose = station_->latestPose();
+      if (fix && fix->first.ok && pose) {
+        return std::hypot(fix->first.pose.pose.x_m - pose->pose.pose.x_m,
+                          fix->first.pose.pose.y_m - pose->pose.pose.y_m);
+      }
+    }
+    return -1.0;
+  };
+  const double before = fixError(milliseconds(5000));
+  ASSERT_GE(before, 0.0) << "no landmark fix";
+  EXPECT_GT(before, 0.01);
+  std::filesystem::copy_file(right, dir / "new.yml");
+  std::filesystem::rename(dir / "new.yml", camera);  // atomic: never half a file
+  double after = before;
+  const auto deadline = Clock::now() + milliseconds(5000);
+  while (Clock::now() < deadline && after > 0.005) {
+    std::this_thread::sleep_for(milliseconds(200));
+    after = fixError(milliseconds(500));
+  }
+  EXPECT_LT(after, 0.005) << "still " << after << " m off after the new camera file";
+  EXPECT_TRUE(onboard_->running());
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(OnboardProcess, PublishesDownscaledCameraFramesForTheStation) {
+  start({});
+  const auto deadline = Clock::now() + milliseconds(3000);
+  while (!station_->latestFrame() && Clock::now() < deadline) {
+    (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
+  }
+  const auto frame = station_->latestFrame();
+  ASSERT_TRUE(frame.has_value()) << "no camera frame within 3 s";
+  EXPECT_EQ(frame->width, 320);  // the 640 x 480 camera, halved
+  EXPECT_EQ(frame->height, 240);
+  EXPECT_EQ(frame->downscale, 2);
+  ASSERT_EQ(frame->pixels.size(), 320u * 240u);
+  // The ceiling's landmarks are in it: bright discs on the dark ceiling.
+  const auto brightest = *std::max_element(frame->pixels.begin(), frame->pixels.end());
+  const auto darkest = *std::min_element(frame->pixels.begin(), frame->pixels.end());
+  EXPECT_GT(brightest - darkest, 100);
 }
 
 TEST(OnboardCli, RefusedLandmarkMapExits2) {

@@ -31,6 +31,9 @@ class RobotLink {
   [[nodiscard]] core::Status sendAck(const core::CommandAck& ack);
   /// The controller's state (apscr_robot_state); a late-joining station receives the last one.
   [[nodiscard]] core::Status publishState(const core::RobotStatus& status);
+  /// A camera frame (8-bit mono, row-major); at most 320 x 240 after `downscale`.
+  [[nodiscard]] core::Status publishFrame(const std::uint8_t* pixels, int width, int height,
+                                          int downscale, std::int64_t robot_ns);
 
   /// Commands received since the last call, in arrival order; malformed ones are dropped
   /// and counted.

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace apscr::link {
 
@@ -20,6 +21,16 @@ struct HeartbeatSample {
   std::string sender;
   std::uint32_t seq = 0;
   std::int64_t sender_ns = 0;
+  core::SteadyTime received{};
+};
+
+/// A camera frame as the link carries it: 8-bit mono, row-major, width x height.
+struct FrameSample {
+  std::int64_t robot_ns = 0;
+  int width = 0;
+  int height = 0;
+  int downscale = 1;  ///< camera pixels per frame pixel
+  std::vector<std::uint8_t> pixels;
   core::SteadyTime received{};
 };
 

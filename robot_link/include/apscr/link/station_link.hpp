@@ -38,6 +38,8 @@ class StationLink {
   [[nodiscard]] std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latestFix() const;
   /// The newest controller state with its arrival time on this station's clock.
   [[nodiscard]] std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latestState() const;
+  /// The newest camera frame.
+  [[nodiscard]] std::optional<FrameSample> latestFrame() const;
   /// Acknowledgements received since the last call.
   [[nodiscard]] std::vector<core::CommandAck> takeAcks();
   /// The newest heartbeat of the robot; nullopt when none has arrived yet.
