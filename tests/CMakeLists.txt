@@ -4,6 +4,8 @@ if(APSCR_FUZZ)
 endif()
 
 find_package(GTest REQUIRED)
+set(APSCR_OPENCV_SAMPLES_DIR "/usr/share/doc/opencv-doc/examples/data" CACHE PATH
+    "OpenCV's sample images (Debian's opencv-doc), for the calibration's real-image test")
 include(GoogleTest)
 
 add_library(apscr_test_support STATIC common/test_support.cpp)
@@ -66,10 +68,13 @@ if(APSCR_BUILD_STATION)
   target_link_libraries(station_gui_test PRIVATE apscr_station_app apscr_test_support Qt5::Test
                         GTest::gtest ${VTK_LIBRARIES})
   vtk_module_autoinit(TARGETS station_gui_test MODULES ${VTK_LIBRARIES})
-  target_compile_definitions(station_gui_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+  target_compile_definitions(station_gui_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                             APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}")
+  target_link_libraries(station_gui_test PRIVATE apscr::localization)
   add_dependencies(station_gui_test apscr-onboard)
   foreach(case StationGui.ShowsTheLinkDownWithoutARobotAndStaysResponsive
-               StationWithRobot.StartThenMovingForwardDrivesTheRobotAndTheMapFollows)
+               StationWithRobot.StartThenMovingForwardDrivesTheRobotAndTheMapFollows
+               StationCalibration.CalibratesFromAFolderWithoutFreezingAndSavesTheCameraFile)
     add_test(NAME ${case} COMMAND ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
              $<TARGET_FILE:station_gui_test> --gtest_filter=${case})
     set_tests_properties(${case} PROPERTIES LABELS gui TIMEOUT 120)
@@ -87,8 +92,6 @@ apscr_test(ir_localization_test LABEL unit SOURCES localization/ir_localization_
            LIBS apscr::localization apscr::sim)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
-set(APSCR_OPENCV_SAMPLES_DIR "/usr/share/doc/opencv-doc/examples/data" CACHE PATH
-    "OpenCV's sample images (Debian's opencv-doc), for the calibration's real-image test")
 apscr_test(calibration_test LABEL unit TIMEOUT 120 SOURCES localization/calibration_test.cpp
            localization/mount_alignment_test.cpp
            LIBS apscr::localization apscr::sim ${OpenCV_LIBS})

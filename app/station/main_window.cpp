@@ -1,5 +1,7 @@
 #include "main_window.hpp"
 
+#include "calibration_window.hpp"
+
 #include "apscr/core/resources.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/localization/landmark_map.hpp"
@@ -76,6 +78,12 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   fix_label_ = new QLabel("Landmark fix: none yet", robot_box);
   fix_label_->setWordWrap(true);
   robot_layout->addWidget(fix_label_);
+  auto* calibration = new QPushButton("Camera calibration...", robot_box);
+  connect(calibration, &QPushButton::clicked, this, [this] {
+    calibrationWindow()->show();
+    calibrationWindow()->raise();
+  });
+  robot_layout->addWidget(calibration);
   robot_layout->addStretch(1);
   side->addWidget(robot_box, 1);
 
@@ -149,7 +157,15 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   onRefresh();
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() { delete calibration_; }
+
+CalibrationWindow* MainWindow::calibrationWindow() {
+  if (calibration_ == nullptr) {
+    calibration_ = new CalibrationWindow(link_.get());
+    calibration_->resize(1100, 720);
+  }
+  return calibration_;
+}
 
 void MainWindow::send(core::CommandKind kind) {
   const core::SteadyTime now = link::StationLink::systemClock().now();

@@ -19,6 +19,9 @@ class QTimer;
 namespace apscr::link {
 class StationLink;
 }
+namespace apscr::app {
+class CalibrationWindow;
+}
 namespace apscr::widgets {
 class MapView;
 }
@@ -46,6 +49,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QPushButton* abortButton() const { return abort_; }
   [[nodiscard]] QLabel* procedureLabel() const { return procedure_label_; }
   [[nodiscard]] QLabel* safetyLabel() const { return safety_label_; }
+  /// The camera calibration view (created on first use).
+  CalibrationWindow* calibrationWindow();
   [[nodiscard]] QLabel* linkLabel() const { return link_label_; }
   [[nodiscard]] QLabel* poseLabel() const { return pose_label_; }
   [[nodiscard]] QLabel* fixLabel() const { return fix_label_; }
@@ -77,6 +82,7 @@ class MainWindow : public QMainWindow {
   QLabel* procedure_label_ = nullptr;
   QLabel* safety_label_ = nullptr;
   QLabel* torch_label_ = nullptr;
+  CalibrationWindow* calibration_ = nullptr;
   std::optional<std::pair<core::RobotStatus, core::SteadyTime>> state_;
   QTimer* refresh_timer_ = nullptr;
   std::uint64_t refreshes_ = 0;

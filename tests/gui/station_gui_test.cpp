@@ -1,18 +1,23 @@
 // The station's real window under a real X server (Xvfb in CI), against a real apscr-onboard
 // process over loopback DDS.
 #include "apscr/link/link_config.hpp"
+#include "apscr/localization/camera_model.hpp"
 #include "apscr/widgets/map_view.hpp"
+#include "calibration_window.hpp"
 #include "main_window.hpp"
 #include "test_support.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <gtest/gtest.h>
+
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QLabel>
+#include <QListWidget>
 #include <QPushButton>
 #include <QSurfaceFormat>
 #include <QTest>
+#include <filesystem>
 
 namespace apscr {
 namespace {
@@ -116,6 +121,48 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   const std::uint64_t refreshes = window_->refreshCount() - refreshes0;
   EXPECT_LE(static_cast<std::uint64_t>(renders), refreshes + 5)
       << renders << " renders in " << refreshes << " refresh ticks";
+}
+
+// The calibration view on OpenCV's sample images: detection and calibration on the worker while
+// the window keeps refreshing, the result shown, the camera file saved and readable.
+TEST(StationCalibration, CalibratesFromAFolderWithoutFreezingAndSavesTheCameraFile) {
+  const std::filesystem::path samples = APSCR_OPENCV_SAMPLES_DIR;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("apscr-calib-gui-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir / "images");
+  for (int i = 1; i <= 14; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "left%02d.jpg", i);
+    if (std::filesystem::exists(samples / name)) {
+      std::filesystem::copy_file(samples / name, dir / "images" / name);
+    }
+  }
+  app::CalibrationWindow window(nullptr);
+  window.resize(1100, 720);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  const std::uint64_t ticks0 = window.ticks();
+  window.loadFolder(QString::fromStdString((dir / "images").string()));
+  EXPECT_TRUE(window.busy());
+  ASSERT_TRUE(waitFor([&] { return !window.busy(); }, 30000));
+  EXPECT_GT(window.ticks() - ticks0, 5u) << "the window stopped refreshing while detecting";
+  ASSERT_EQ(window.viewCount(), 13);
+  EXPECT_EQ(window.viewList()->count(), 13);
+  window.startCalibration();
+  ASSERT_TRUE(waitFor([&] { return !window.busy(); }, 30000));
+  ASSERT_TRUE(window.result().has_value()) << window.statusLabel()->text().toStdString();
+  EXPECT_LT(window.result()->rms_px, 0.5);
+  EXPECT_NEAR(window.result()->camera.fx, 535.9, 5.4);
+  EXPECT_TRUE(window.statusLabel()->text().contains("RMS reprojection error"))
+      << window.statusLabel()->text().toStdString();
+  EXPECT_TRUE(window.viewList()->item(1)->text().contains("dropped"))  // left02
+      << window.viewList()->item(1)->text().toStdString();
+  const std::filesystem::path out = dir / "camera.yml";
+  ASSERT_TRUE(window.saveTo(QString::fromStdString(out.string())));
+  const localization::CameraModel saved = localization::readCameraFile(out);
+  EXPECT_DOUBLE_EQ(saved.fx, window.result()->camera.fx);
+  window.grab().save(QString::fromStdString((dir / "window.png").string()));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
