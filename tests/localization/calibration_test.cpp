@@ -274,5 +274,27 @@ TEST(Calibration, TheCameraFileIsReadBackByTheCameraReader) {
   fs::remove(file);
 }
 
+TEST(Calibration, SymmetricAndAsymmetricCircleGridsAreFoundInOrder) {
+  const CameraModel truth = trueCamera();
+  for (const char* text : {"circles:7x6:0.03", "acircles:4x11:0.02"}) {
+    const auto target = parseTargetSpec(text);
+    ASSERT_TRUE(target.ok()) << text;
+    const sim::TargetRenderer renderer(truth, *target, 2);
+    const auto model = targetPoints(*target);
+    for (const auto& p : {std::array<double, 6>{0.6, 0, 0, 0, 0, 0},
+                          std::array<double, 6>{0.6, 25, -15, 10, 0.1, 0.05}}) {
+      const Eigen::Isometry3d pose = renderer.lookAt(p[0], p[1], p[2], p[3], p[4], p[5]);
+      const TargetDetection d = detectTarget(viewOf(renderer.render(pose)), *target);
+      ASSERT_TRUE(d.found) << text << ": " << d.why_not;
+      ASSERT_EQ(d.points_px.size(), model.size());
+      for (std::size_t i = 0; i < model.size(); ++i) {
+        const auto projected = truth.project(pose * model[i]);
+        ASSERT_TRUE(projected.has_value());
+        EXPECT_LT((*projected - d.points_px[i]).norm(), 1.0) << text << " point " << i;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace apscr::localization
