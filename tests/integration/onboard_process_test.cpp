@@ -99,7 +99,8 @@ class OnboardProcess : public ::testing::Test {
 };
 
 TEST_F(OnboardProcess, PublishesPosesAtFiftyHertzAlongTheFence) {
-  start({"--speed-mps", "0.5", "--time-scale", "4"});
+  // No camera: the rate of the pose stream alone (sanitizer builds render slowly).
+  start({"--speed-mps", "0.5", "--time-scale", "4", "--camera-every", "0"});
   startAndMoveForward();
   (void)station_->takePoses();
   (void)station_->takePoses();
