@@ -48,6 +48,17 @@ std::vector<std::array<double, 6>> poses() {
           {0.65, -25, -10, -15, 0.0, -0.25}};
 }
 
+/// The target rendered through the true camera at every pose of poses(), detected.
+std::vector<CalibrationView> renderedViews(const TargetSpec& target, int samples) {
+  const sim::TargetRenderer renderer(trueCamera(), target, samples);
+  std::vector<CalibrationView> views;
+  for (const auto& p : poses()) {
+    const cv::Mat image = renderer.render(renderer.lookAt(p[0], p[1], p[2], p[3], p[4], p[5]));
+    views.push_back({"view" + std::to_string(views.size()), detectTarget(viewOf(image), target)});
+  }
+  return views;
+}
+
 TEST(TargetSpec, ParsesEveryKindAndRefusesBadOnesWithTheReason) {
   const auto c = parseTargetSpec("chessboard:9x6:0.025");
   ASSERT_TRUE(c.ok());
@@ -126,13 +137,8 @@ TEST(Calibration, OpenCvSampleChessboardsMatchTheReferenceWithin1Percent) {
 TEST(Calibration, RenderedChessboardsGiveBackTheTrueCamera) {
   const CameraModel truth = trueCamera();
   const auto target = parseTargetSpec("chessboard:9x6:0.03");
-  const sim::TargetRenderer renderer(truth, *target, 3);
-  std::vector<CalibrationView> views;
-  for (const auto& p : poses()) {
-    const cv::Mat image = renderer.render(renderer.lookAt(p[0], p[1], p[2], p[3], p[4], p[5]));
-    views.push_back({"view" + std::to_string(views.size()), detectTarget(viewOf(image), *target)});
-    ASSERT_TRUE(views.back().detection.found) << views.back().name;
-  }
+  const std::vector<CalibrationView> views = renderedViews(*target, 3);
+  for (const auto& v : views) ASSERT_TRUE(v.detection.found) << v.name;
   const auto result = calibrate(views, *target, truth.width_px, truth.height_px);
   ASSERT_TRUE(result.ok()) << result.status().message();
   const CameraModel& c = result->camera;
@@ -205,12 +211,7 @@ TEST(Calibration, TheInfraredDotPlateIsFoundOrderedAndCalibrates) {
 TEST(Calibration, AViewFarWorseThanTheRestIsDroppedAndTheCalibrationRerun) {
   const CameraModel truth = trueCamera();
   const auto target = parseTargetSpec("chessboard:9x6:0.03");
-  const sim::TargetRenderer renderer(truth, *target, 2);
-  std::vector<CalibrationView> views;
-  for (const auto& p : poses()) {
-    const cv::Mat image = renderer.render(renderer.lookAt(p[0], p[1], p[2], p[3], p[4], p[5]));
-    views.push_back({"view" + std::to_string(views.size()), detectTarget(viewOf(image), *target)});
-  }
+  std::vector<CalibrationView> views = renderedViews(*target, 2);
   // One view's corners are off by a few pixels (a board that bent, a frame that smeared).
   for (std::size_t i = 0; i < views[4].detection.points_px.size(); ++i) {
     views[4].detection.points_px[i] += Eigen::Vector2d(i % 2 ? 3.0 : -3.0, i % 3 ? 2.0 : -2.0);
@@ -250,12 +251,7 @@ TEST(Calibration, FewViewsOrNarrowCoverageAreReported) {
 TEST(Calibration, TheCameraFileIsReadBackByTheCameraReader) {
   const CameraModel truth = trueCamera();
   const auto target = parseTargetSpec("chessboard:9x6:0.03");
-  const sim::TargetRenderer renderer(truth, *target, 2);
-  std::vector<CalibrationView> views;
-  for (const auto& p : poses()) {
-    const cv::Mat image = renderer.render(renderer.lookAt(p[0], p[1], p[2], p[3], p[4], p[5]));
-    views.push_back({"view", detectTarget(viewOf(image), *target)});
-  }
+  const std::vector<CalibrationView> views = renderedViews(*target, 2);
   const auto result = calibrate(views, *target, truth.width_px, truth.height_px);
   ASSERT_TRUE(result.ok());
   const fs::path file =
