@@ -81,6 +81,11 @@ core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime
     if (!f.valid) bad += (bad.empty() ? "" : ", ") + std::string(f.name) + " invalid";
   }
   st.sensor_health = bad.empty() ? "all 25 sensors valid" : bad;
+  st.control_holder = s.control_holder;
+  st.deadman_held = s.deadman_held;
+  st.teleop_ignored = static_cast<std::uint32_t>(s.teleop_ignored);
+  st.drive_command_mps = out.drive_speed_mps;
+  st.drive_speed_mps = in.drive_speed_mps.value;
   for (const behaviors::Fault& f : s.faults) {
     st.faults.push_back({static_cast<int>(f.cause), std::string(behaviors::faultCauseName(f.cause)),
                          f.detail, core::toNanoseconds(f.at)});
@@ -98,10 +103,18 @@ core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime
   return st;
 }
 
+namespace {
+// What makes a state worth publishing at once rather than at the next 10 Hz slot.
+std::string stateKey(const core::RobotStatus& st) {
+  return st.status_name + "|" + st.behavior_name + "|" + st.step + "|" +
+         std::to_string(st.awaiting) + "|" + std::to_string(st.faults.size()) + "|" + st.mode_name +
+         "|" + st.control_holder + "|" + (st.deadman_held ? "held" : "free") + "|" +
+         (st.drive_command_mps == 0.0 ? "still" : "moving");
+}
+}  // namespace
+
 void OnboardLoop::publishState(const core::RobotStatus& st) {
-  last_state_key_ = st.status_name + "|" + st.behavior_name + "|" + st.step + "|" +
-                    std::to_string(st.awaiting) + "|" + std::to_string(st.faults.size()) + "|" +
-                    st.mode_name;
+  last_state_key_ = stateKey(st);
   if (const core::Status s = link_.publishState(st); !s.ok()) {
     std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
   }
@@ -146,6 +159,13 @@ void OnboardLoop::iterate() {
     }
   }
 
+  // Teleoperation: stamped with the robot's clock on arrival (the silence timeout runs from
+  // it); the controller obeys only the station holding control.
+  for (const core::TeleopCommand& t : link_.takeTeleop()) {
+    if (radio_down) continue;
+    (void)robot_.teleop(t, clock_.now());
+  }
+
   // Update: as many control ticks of plant time as this loop period is worth.
   plant_debt_ +=
       std::chrono::duration_cast<core::Duration>(std::chrono::duration<double, std::nano>(
@@ -183,9 +203,7 @@ void OnboardLoop::iterate() {
   // The fused pose, with how the localization is doing.
   (void)link_.publishPose(fused, now_ns, localization_.health());
   const core::RobotStatus peek = robotStatus(robot_, now);
-  const std::string key = peek.status_name + "|" + peek.behavior_name + "|" + peek.step + "|" +
-                          std::to_string(peek.awaiting) + "|" + std::to_string(peek.faults.size()) +
-                          "|" + peek.mode_name;
+  const std::string key = stateKey(peek);
   // 10 Hz, at once on a change, and every loop while the robot waits for the operator (so an
   // answer is not held up by the publication rate at a high time scale).
   if (changed || key != last_state_key_ || peek.awaiting != 0 ||

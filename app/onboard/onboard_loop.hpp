@@ -17,9 +17,11 @@ struct OnboardOptions {
   std::chrono::milliseconds loop_period{20};  ///< one loop iteration, wall time (50 Hz)
   core::Duration control_tick = std::chrono::milliseconds(10);  ///< controller period, plant time
   int heartbeat_every_loops = 5;                                ///< robot heartbeat at 10 Hz
-  int state_every_loops = 5;                       ///< controller state at 10 Hz (and on change)
-  std::chrono::milliseconds station_timeout{500};  ///< station heartbeat age counted as lost (wall)
-  double time_scale = 1.0;                         ///< plant seconds per real second
+  int state_every_loops = 5;  ///< controller state at 10 Hz (and on change)
+                              /// Station heartbeat age counted as lost (wall); heartbeats come at
+                              /// 20 Hz, so six in a row.
+  std::chrono::milliseconds station_timeout{300};
+  double time_scale = 1.0;  ///< plant seconds per real second
   sim::SimulatedRobotOptions robot;
   /// The simulated upward IR camera: a frame every this many loops (10 Hz), rendered at the
   /// true pose, run through the detector and the pose solver, and published as a fix.

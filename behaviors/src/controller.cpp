@@ -186,9 +186,12 @@ void Controller::runProcedure(const SensorFrame& sensors, ActuatorCommand& out,
 void Controller::runTeleop(ActuatorCommand& out, core::SteadyTime now) {
   const double dt_s = std::max(0.0, core::toSeconds(now - last_tick_));
   double drive = 0.0;
-  const bool fresh =
-      teleop_ && teleop_->deadman && now - teleop_received_ <= options_.teleop_timeout;
-  if (fresh) {
+  const bool fresh = deadmanHeld(now);
+  if (!fresh) {
+    // Released deadman, silence or no holder: the drive is commanded to stop at once (the
+    // drive brakes at its own limit); the acceleration limit applies only while driving.
+    teleop_drive_mps_ = 0.0;
+  } else {
     drive = std::clamp(teleop_->drive_mps, -options_.teleop_max_drive_mps,
                        options_.teleop_max_drive_mps);
     out.boom_speed_mps =
@@ -219,7 +222,7 @@ ActuatorCommand Controller::tick(const SensorFrame& sensors, bool link_ok, core:
     out.extinguish();
     out.igniter_arm_out = false;
   }
-  if (mode_ != Mode::Manual) teleop_drive_mps_ = 0.0;
+  if (mode_ != Mode::Manual && !control_holder_.empty()) dropControl();
   const ActuatorCommand filtered =
       supervisor_.filter(sensors, out, supervisorContext(link_ok), now);
   if (supervisor_.faulted()) halt(now);
@@ -231,10 +234,38 @@ ActuatorCommand Controller::tick(const SensorFrame& sensors, bool link_ok, core:
 }
 
 bool Controller::teleop(const core::TeleopCommand& command, core::SteadyTime now) {
-  if (mode_ != Mode::Manual) return false;
+  const bool obeyed = mode_ == Mode::Manual && !control_holder_.empty() &&
+                      command.sender == control_holder_ &&
+                      (!teleop_ || teleop_->sender != command.sender || command.seq > teleop_->seq);
+  if (!obeyed) {
+    ++teleop_ignored_;
+    return false;
+  }
   teleop_ = command;
   teleop_received_ = now;
   return true;
+}
+
+bool Controller::deadmanHeld(core::SteadyTime now) const {
+  return mode_ == Mode::Manual && teleop_ && teleop_->deadman &&
+         teleop_->sender == control_holder_ && now - teleop_received_ <= options_.teleop_timeout;
+}
+
+void Controller::dropControl() {
+  control_holder_.clear();
+  teleop_.reset();
+  teleop_drive_mps_ = 0.0;
+}
+
+std::string Controller::blocker(core::CommandKind kind, const std::string& sender) const {
+  if (std::string why = blocker(kind); !why.empty()) return why;
+  if (kind == core::CommandKind::TakeControl && sender == control_holder_) {
+    return sender + " already holds control";
+  }
+  if (kind == core::CommandKind::ReleaseControl && sender != control_holder_) {
+    return "only " + control_holder_ + ", which holds control, may release it";
+  }
+  return {};
 }
 
 std::string Controller::blocker(core::CommandKind kind) const {
@@ -290,6 +321,7 @@ std::string Controller::blocker(core::CommandKind kind) const {
            status_ == ProcedureStatus::Halted)) {
         return {};
       }
+      if (mode_ == Mode::Manual) return {};  // ends manual mode
       return "no procedure to abort" + where;
     case CommandKind::Reset:
       if (!faulted) return "no fault is latched";
@@ -304,10 +336,24 @@ std::string Controller::blocker(core::CommandKind kind) const {
       if (status_ == ProcedureStatus::Finished) return "every cut of the plan is done";
       if (!torchOff()) return "the torch is not out";
       return {};
+    case CommandKind::TakeControl:
+      if (mode_ != Mode::Manual) return "control is taken in manual mode only" + where;
+      if (!control_holder_.empty() && deadmanHeld(last_tick_)) {
+        return control_holder_ + " is driving (deadman held): it must let go first";
+      }
+      return {};
+    case CommandKind::ReleaseControl:
+      if (mode_ != Mode::Manual) return "control is released in manual mode only" + where;
+      if (control_holder_.empty()) return "no station holds control";
+      return {};
     case CommandKind::ManualMode:
       if (faulted) return "a fault is latched: reset it first";
       if (!last_link_ok_) return "no heartbeat from the station: the link is not up yet";
-      if (mode_ == Mode::Manual) return "already in manual mode";
+      if (mode_ == Mode::Manual) {
+        return "already in manual mode (" +
+               (control_holder_.empty() ? std::string("nobody") : control_holder_) +
+               " holds control; take-control hands it over)";
+      }
       if (running) return "the procedure is running: pause or abort it first";
       if (!torchOff()) return "the torch is not out";
       return {};
@@ -335,7 +381,7 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
     if (last_seq_.size() >= kMaxSenders) last_seq_.erase(last_seq_.begin());
     last_seq_.emplace_back(command.sender, command.seq);
   }
-  if (std::string why = blocker(command.kind); !why.empty()) {
+  if (std::string why = blocker(command.kind, command.sender); !why.empty()) {
     ack.reason = std::move(why);
     return ack;
   }
@@ -382,6 +428,13 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
       }
       break;
     case CommandKind::Abort:
+      if (mode_ == Mode::Manual && status_ != ProcedureStatus::Paused &&
+          status_ != ProcedureStatus::Halted) {
+        mode_ = Mode::Idle;
+        dropControl();
+        ack.reason = "manual mode ended: motion stops";
+        break;
+      }
       status_ = ProcedureStatus::Aborted;
       mode_ = Mode::Idle;
       data_.awaiting = Awaiting::Nothing;
@@ -416,8 +469,20 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
     case CommandKind::ManualMode:
       mode_ = Mode::Manual;
       if (status_ == ProcedureStatus::Running) status_ = ProcedureStatus::Paused;
-      teleop_.reset();
-      ack.reason = "manual mode: hold the deadman to drive";
+      dropControl();
+      control_holder_ = command.sender;
+      ack.reason = "manual mode: " + command.sender + " holds control; hold the deadman to drive";
+      break;
+    case CommandKind::TakeControl: {
+      const std::string from = control_holder_.empty() ? "nobody" : control_holder_;
+      dropControl();
+      control_holder_ = command.sender;
+      ack.reason = "control handed over from " + from + " to " + command.sender;
+      break;
+    }
+    case CommandKind::ReleaseControl:
+      dropControl();
+      ack.reason = "control released; motion stops until a station takes control";
       break;
   }
   return ack;
@@ -453,6 +518,9 @@ ControllerState Controller::state(core::SteadyTime now) const {
   for (int k = 0; k < core::kCommandKindCount; ++k) {
     s.command_blockers[static_cast<std::size_t>(k)] = blocker(static_cast<core::CommandKind>(k));
   }
+  s.control_holder = control_holder_;
+  s.deadman_held = deadmanHeld(now);
+  s.teleop_ignored = teleop_ignored_;
   return s;
 }
 

@@ -5,8 +5,8 @@
 namespace apscr::core {
 namespace {
 constexpr std::array<std::string_view, kCommandKindCount> kCommandNames = {
-    "moving-forward", "confirm-preheat", "pause",           "resume",
-    "abort",          "reset",           "autonomous-mode", "manual-mode"};
+    "moving-forward", "confirm-preheat", "pause",       "resume",       "abort",
+    "reset",          "autonomous-mode", "manual-mode", "take-control", "release-control"};
 }  // namespace
 
 std::string_view commandKindName(CommandKind kind) {

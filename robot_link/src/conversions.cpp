@@ -85,6 +85,35 @@ std::optional<core::OperatorCommand> fromWire(const apscr_msg_OperatorCommand& m
   return out;
 }
 
+apscr_msg_TeleopCommand toWire(const core::TeleopCommand& command) {
+  apscr_msg_TeleopCommand msg{};
+  copyBounded(msg.sender, command.sender);
+  msg.seq = command.seq;
+  msg.deadman = command.deadman;
+  msg.drive_mps = command.drive_mps;
+  msg.boom_mps = command.boom_mps;
+  msg.derrick_mps = command.derrick_mps;
+  msg.sent_ns = command.sent_ns;
+  return msg;
+}
+
+std::optional<core::TeleopCommand> fromWire(const apscr_msg_TeleopCommand& msg) {
+  core::TeleopCommand out;
+  if (!boundedToString(msg.sender, out.sender) || out.sender.empty()) return std::nullopt;
+  for (const double v : {msg.drive_mps, msg.boom_mps, msg.derrick_mps}) {
+    // The robot clamps to its own limits; a rate beyond any drive's is not a request, it is
+    // a corrupt sample.
+    if (!std::isfinite(v) || std::abs(v) > kMaxTeleopRate) return std::nullopt;
+  }
+  out.seq = msg.seq;
+  out.deadman = msg.deadman;
+  out.drive_mps = msg.drive_mps;
+  out.boom_mps = msg.boom_mps;
+  out.derrick_mps = msg.derrick_mps;
+  out.sent_ns = msg.sent_ns;
+  return out;
+}
+
 apscr_msg_CommandAck toWire(const core::CommandAck& ack) {
   apscr_msg_CommandAck msg{};
   copyBounded(msg.command_id, ack.command_id);
@@ -223,6 +252,11 @@ apscr_msg_RobotState toWire(const core::RobotStatus& st) {
   for (std::size_t i = 0; i < core::RobotStatus::kCommandKinds; ++i) {
     copyBounded(msg.command_blockers[i], st.command_blockers[i]);
   }
+  copyBounded(msg.control_holder, st.control_holder);
+  msg.deadman_held = st.deadman_held;
+  msg.drive_command_mps = st.drive_command_mps;
+  msg.drive_speed_mps = st.drive_speed_mps;
+  msg.teleop_ignored = st.teleop_ignored;
   msg.pieces = static_cast<std::int16_t>(st.pieces);
   msg.piece_mass_t = st.piece_mass_t;
   msg.plan_total_s = st.plan_total_s;
@@ -236,7 +270,8 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   for (const double v :
        {msg.behavior_elapsed_s, msg.step_elapsed_s, msg.step_timeout_s, msg.oxygen_bar, msg.lpg_bar,
         msg.oxygen_setpoint_bar, msg.lpg_setpoint_bar, msg.thickness_m, msg.boom_extension_m,
-        msg.derrick_height_m, msg.torch_gap_m, msg.piece_mass_t, msg.plan_total_s}) {
+        msg.derrick_height_m, msg.torch_gap_m, msg.piece_mass_t, msg.plan_total_s,
+        msg.drive_command_mps, msg.drive_speed_mps}) {
     if (!std::isfinite(v)) return std::nullopt;
   }
   if (msg.fault_count > core::RobotStatus::kMaxFaults) return std::nullopt;
@@ -288,6 +323,11 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   for (std::size_t i = 0; i < core::RobotStatus::kCommandKinds; ++i) {
     if (!boundedToString(msg.command_blockers[i], st.command_blockers[i])) return std::nullopt;
   }
+  if (!boundedToString(msg.control_holder, st.control_holder)) return std::nullopt;
+  st.deadman_held = msg.deadman_held;
+  st.drive_command_mps = msg.drive_command_mps;
+  st.drive_speed_mps = msg.drive_speed_mps;
+  st.teleop_ignored = msg.teleop_ignored;
   st.pieces = msg.pieces;
   st.piece_mass_t = msg.piece_mass_t;
   st.plan_total_s = msg.plan_total_s;

@@ -24,6 +24,13 @@ namespace apscr::link::detail {
 /// nullopt for an unterminated string, an empty id or an unknown kind.
 [[nodiscard]] std::optional<core::OperatorCommand> fromWire(const apscr_msg_OperatorCommand& msg);
 
+/// Teleoperation rates above this (m/s) are refused as corrupt, not clamped.
+inline constexpr double kMaxTeleopRate = 10.0;
+[[nodiscard]] apscr_msg_TeleopCommand toWire(const core::TeleopCommand& command);
+/// nullopt for an empty or unterminated sender, or a rate that is not finite or above
+/// kMaxTeleopRate.
+[[nodiscard]] std::optional<core::TeleopCommand> fromWire(const apscr_msg_TeleopCommand& msg);
+
 [[nodiscard]] apscr_msg_CommandAck toWire(const core::CommandAck& ack);
 [[nodiscard]] std::optional<core::CommandAck> fromWire(const apscr_msg_CommandAck& msg);
 

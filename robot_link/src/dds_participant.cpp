@@ -86,6 +86,9 @@ TopicSpec topicSpec(Topic topic) {
     case Topic::CommandAck: return {"apscr_command_ack", &apscr_msg_CommandAck_desc};
     case Topic::RobotState: return {"apscr_robot_state", &apscr_msg_RobotState_desc};
     case Topic::CameraFrame: return {"apscr_camera_frame", &apscr_msg_CameraFrame_desc};
+    case Topic::Teleop: return {"apscr_teleop", &apscr_msg_TeleopCommand_desc};
+    case Topic::Ping: return {"apscr_ping", &apscr_msg_LinkPing_desc};
+    case Topic::Pong: return {"apscr_pong", &apscr_msg_LinkPing_desc};
   }
   return {"", nullptr};
 }
@@ -113,6 +116,18 @@ QosPtr topicQos(Topic topic) {
       dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
       dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Topic::Teleop:
+      // Newest only, but reliable: the explicit stop on release must arrive (a lost drive
+      // sample is superseded 50 ms later; silence stops the robot on its own clock anyway).
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(50));
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Topic::Ping:
+    case Topic::Pong:
+      // Reliable like ddsperf's ping-pong, so the two round trips compare like for like.
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 16);
       break;
     case Topic::Command:
     case Topic::CommandAck:
@@ -200,9 +215,9 @@ dds_entity_t Participant::makeWriter(Topic topic) {
                      std::string("creating writer for ") + topicSpec(topic).name);
 }
 
-dds_entity_t Participant::makeReader(Topic topic) {
+dds_entity_t Participant::makeReader(Topic topic, const dds_listener_t* listener) {
   const QosPtr q = topicQos(topic);
-  return checkEntity(dds_create_reader(subscriber_, topicEntity(topic), q.get(), nullptr),
+  return checkEntity(dds_create_reader(subscriber_, topicEntity(topic), q.get(), listener),
                      std::string("creating reader for ") + topicSpec(topic).name);
 }
 

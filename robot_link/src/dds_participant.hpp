@@ -26,7 +26,10 @@ enum class Topic {
   Command,
   CommandAck,
   RobotState,
-  CameraFrame
+  CameraFrame,
+  Teleop,
+  Ping,
+  Pong
 };
 
 /// Owns a domain participant with a publisher and a subscriber in the configured partition.
@@ -40,7 +43,8 @@ class Participant {
 
   [[nodiscard]] dds_entity_t participant() const { return participant_; }
   dds_entity_t makeWriter(Topic topic);
-  dds_entity_t makeReader(Topic topic);
+  /// A reader; `listener` (may be null) is called on DDS's own thread.
+  dds_entity_t makeReader(Topic topic, const dds_listener_t* listener = nullptr);
   [[nodiscard]] const std::string& identity() const { return identity_; }
 
  private:

@@ -4,6 +4,8 @@
 #include "dds_participant.hpp"
 #include "take.hpp"
 
+#include <atomic>
+
 namespace apscr::link {
 
 struct RobotLink::Impl {
@@ -16,7 +18,29 @@ struct RobotLink::Impl {
     frame_writer = participant.makeWriter(detail::Topic::CameraFrame);
     command_reader = participant.makeReader(detail::Topic::Command);
     station_heartbeat_reader = participant.makeReader(detail::Topic::StationHeartbeat);
+    teleop_reader = participant.makeReader(detail::Topic::Teleop);
+    pong_writer = participant.makeWriter(detail::Topic::Pong);
+    dds_listener_t* listener = dds_create_listener(this);
+    dds_lset_data_available(listener, &Impl::onPing);
+    ping_reader = participant.makeReader(detail::Topic::Ping, listener);
+    dds_delete_listener(listener);
   }
+  ~Impl() {
+    // No answer may run while the members it uses go away.
+    (void)dds_set_listener(ping_reader, nullptr);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  // DDS's thread: a ping is answered the moment it arrives (same sender, seq and stamp).
+  static void onPing(dds_entity_t reader, void* arg) {
+    auto* self = static_cast<Impl*>(arg);
+    (void)detail::takeEach<apscr_msg_LinkPing, 16>(reader, [&](const apscr_msg_LinkPing& msg) {
+      (void)dds_write(self->pong_writer, &msg);
+      self->pings.fetch_add(1, std::memory_order_relaxed);
+    });
+  }
+
   detail::Participant participant;
   dds_entity_t pose_writer = 0;
   dds_entity_t fix_writer = 0;
@@ -27,6 +51,10 @@ struct RobotLink::Impl {
   std::unique_ptr<apscr_msg_CameraFrame> frame = std::make_unique<apscr_msg_CameraFrame>();
   dds_entity_t command_reader = 0;
   dds_entity_t station_heartbeat_reader = 0;
+  dds_entity_t teleop_reader = 0;
+  dds_entity_t ping_reader = 0;
+  dds_entity_t pong_writer = 0;
+  std::atomic<std::uint64_t> pings{0};
   std::uint32_t heartbeat_seq = 0;
   LinkCounters counters;
 };
@@ -96,6 +124,22 @@ std::vector<core::OperatorCommand> RobotLink::takeCommands() {
   return out;
 }
 
+std::vector<core::TeleopCommand> RobotLink::takeTeleop() {
+  std::vector<core::TeleopCommand> out;
+  dds_return_t n = 0;
+  do {
+    n = detail::takeEach<apscr_msg_TeleopCommand>(impl_->teleop_reader, [&](const auto& msg) {
+      if (auto command = detail::fromWire(msg)) {
+        out.push_back(std::move(*command));
+        ++impl_->counters.teleop;
+      } else {
+        ++impl_->counters.dropped_bad;
+      }
+    });
+  } while (n == 32);
+  return out;
+}
+
 std::vector<HeartbeatSample> RobotLink::takeStationHeartbeats() {
   std::vector<HeartbeatSample> out;
   (void)detail::takeEach<apscr_msg_Heartbeat>(
@@ -113,7 +157,11 @@ std::vector<HeartbeatSample> RobotLink::takeStationHeartbeats() {
   return out;
 }
 
-LinkCounters RobotLink::counters() const { return impl_->counters; }
+LinkCounters RobotLink::counters() const {
+  LinkCounters c = impl_->counters;
+  c.pings = impl_->pings.load(std::memory_order_relaxed);
+  return c;
+}
 const std::string& RobotLink::identity() const { return impl_->participant.identity(); }
 
 }  // namespace apscr::link

@@ -13,7 +13,8 @@
 
 namespace apscr::link {
 namespace {
-constexpr auto kHeartbeatPeriod = std::chrono::milliseconds(100);
+constexpr auto kHeartbeatPeriod = std::chrono::milliseconds(50);
+constexpr auto kTeleopPeriod = std::chrono::milliseconds(50);
 constexpr std::size_t kMaxQueuedPoses = 512;
 constexpr std::size_t kMaxQueuedAcks = 256;
 }  // namespace
@@ -28,7 +29,15 @@ struct StationLink::Impl {
     frame_reader = participant.makeReader(detail::Topic::CameraFrame);
     command_writer = participant.makeWriter(detail::Topic::Command);
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
+    teleop_writer = participant.makeWriter(detail::Topic::Teleop);
+    ping_writer = participant.makeWriter(detail::Topic::Ping);
+    pong_reader = participant.makeReader(detail::Topic::Pong);
     const dds_entity_t pp = participant.participant();
+    ping_waitset = detail::checkEntity(dds_create_waitset(pp), "creating ping waitset");
+    const dds_entity_t pong_rc = detail::checkEntity(
+        dds_create_readcondition(pong_reader, DDS_ANY_STATE), "creating read condition");
+    detail::checkEntity(dds_waitset_attach(ping_waitset, pong_rc, pong_reader),
+                        "attaching read condition");
     waitset = detail::checkEntity(dds_create_waitset(pp), "creating waitset");
     wake = detail::checkEntity(dds_create_guardcondition(pp), "creating guard condition");
     for (const dds_entity_t reader :
@@ -51,6 +60,8 @@ struct StationLink::Impl {
   // commands, and publishes the heartbeat on time.
   void run() {
     auto next_heartbeat = clock.now();
+    auto next_teleop = clock.now();
+    bool was_held = false;
     while (!stop.load()) {
       const auto now = clock.now();
       if (now >= next_heartbeat) {
@@ -58,8 +69,20 @@ struct StationLink::Impl {
         next_heartbeat = now + kHeartbeatPeriod;
       }
       flushCommands();
+      const TeleopInput input = [&] {
+        std::lock_guard lock(mutex);
+        return teleop_input;
+      }();
+      if (input.deadman && (!was_held || now >= next_teleop)) {
+        publishTeleop(input, now);
+        next_teleop = now + kTeleopPeriod;
+      } else if (!input.deadman && was_held) {
+        publishTeleop(TeleopInput{}, now);  // the explicit stop
+      }
+      was_held = input.deadman;
+      const auto due = input.deadman ? std::min(next_heartbeat, next_teleop) : next_heartbeat;
       const auto wait = std::clamp<std::chrono::nanoseconds>(
-          next_heartbeat - clock.now(), std::chrono::milliseconds(1), kHeartbeatPeriod);
+          due - clock.now(), std::chrono::milliseconds(1), kHeartbeatPeriod);
       std::array<dds_attach_t, 7> triggered{};
       (void)dds_waitset_wait(waitset, triggered.data(), triggered.size(), wait.count());
       (void)dds_take_guardcondition(wake, nullptr);
@@ -74,6 +97,19 @@ struct StationLink::Impl {
     msg.seq = ++heartbeat_seq;
     msg.stamp_ns = core::toNanoseconds(now);
     (void)dds_write(heartbeat_writer, &msg);
+  }
+
+  void publishTeleop(const TeleopInput& input, core::SteadyTime now) {
+    core::TeleopCommand command;
+    command.sender = participant.identity();
+    command.seq = ++teleop_seq;
+    command.deadman = input.deadman;
+    command.drive_mps = input.drive_mps;
+    command.boom_mps = input.boom_mps;
+    command.derrick_mps = input.derrick_mps;
+    command.sent_ns = core::toNanoseconds(now);
+    const apscr_msg_TeleopCommand msg = detail::toWire(command);
+    (void)dds_write(teleop_writer, &msg);
   }
 
   void flushCommands() {
@@ -195,14 +231,22 @@ struct StationLink::Impl {
   dds_entity_t frame_reader = 0;
   dds_entity_t command_writer = 0;
   dds_entity_t heartbeat_writer = 0;
+  dds_entity_t teleop_writer = 0;
+  dds_entity_t ping_writer = 0;
+  dds_entity_t pong_reader = 0;
   dds_entity_t waitset = 0;
   dds_entity_t wake = 0;
+  dds_entity_t ping_waitset = 0;
   std::uint32_t heartbeat_seq = 0;  // link thread only
+  std::uint32_t teleop_seq = 0;     // link thread only
+  std::mutex ping_mutex;            // one ping at a time; guards ping_seq
+  std::uint32_t ping_seq = 0;
 
   mutable std::mutex mutex;  // guards everything below
   mutable std::condition_variable updated;
   std::uint32_t command_seq = 0;
   std::deque<core::OperatorCommand> outbox;
+  TeleopInput teleop_input;
   std::optional<PoseSample> latest_pose;
   std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latest_fix;
   std::deque<PoseSample> poses;
@@ -239,6 +283,56 @@ core::OperatorCommand StationLink::sendCommand(core::CommandKind kind) {
   }
   (void)dds_set_guardcondition(impl_->wake, true);
   return command;
+}
+
+void StationLink::setTeleop(const TeleopInput& input) {
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->teleop_input = input;
+  }
+  (void)dds_set_guardcondition(impl_->wake, true);
+}
+
+TeleopInput StationLink::teleop() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->teleop_input;
+}
+
+std::optional<std::chrono::nanoseconds> StationLink::ping(std::chrono::milliseconds timeout) {
+  std::lock_guard ping_lock(impl_->ping_mutex);
+  apscr_msg_LinkPing msg{};
+  detail::copyBounded(msg.sender, impl_->participant.identity());
+  msg.seq = ++impl_->ping_seq;
+  // The round trip is measured on the system's steady clock: a ping is about the network,
+  // not plant time.
+  const auto start = std::chrono::steady_clock::now();
+  msg.sent_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(start.time_since_epoch()).count();
+  {
+    std::lock_guard lock(impl_->mutex);
+    ++impl_->counters.pings;
+  }
+  if (dds_write(impl_->ping_writer, &msg) < 0) return std::nullopt;
+  const auto deadline = start + timeout;
+  for (;;) {
+    bool answered = false;
+    (void)detail::takeEach<apscr_msg_LinkPing, 16>(
+        impl_->pong_reader, [&](const apscr_msg_LinkPing& pong) {
+          // Pongs to other stations' pings, and late answers to our earlier ones, are not ours.
+          std::string sender;
+          if (pong.seq == msg.seq && detail::boundedToString(pong.sender, sender) &&
+              sender == impl_->participant.identity()) {
+            answered = true;
+          }
+        });
+    const auto now = std::chrono::steady_clock::now();
+    if (answered) return now - start;
+    if (now >= deadline) return std::nullopt;
+    std::array<dds_attach_t, 1> triggered{};
+    (void)dds_waitset_wait(
+        impl_->ping_waitset, triggered.data(), triggered.size(),
+        std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now).count());
+  }
 }
 
 std::optional<PoseSample> StationLink::latestPose() const {

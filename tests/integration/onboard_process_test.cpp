@@ -176,6 +176,100 @@ TEST_F(OnboardProcess, RunsTheProcedureOnCommandAndPublishesItsState) {
   EXPECT_EQ(late.latestState()->first.mode_name, "autonomous");
 }
 
+// Teleoperation between processes: the station that switched to manual mode drives while it
+// holds the deadman; letting go, going silent, or the link going away each stop the drive.
+TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLettingGoStopsIt) {
+  start({"--camera-every", "0", "--forward-camera-every", "0"});
+  link::LinkConfig observer_config = config_;
+  observer_config.identity = "observer-station";
+  auto observer = std::make_unique<link::StationLink>(observer_config);
+  std::optional<std::pair<core::CommandAck, Clock::duration>> manual;
+  const auto deadline = Clock::now() + milliseconds(5000);
+  do {
+    manual = roundTrip(core::CommandKind::ManualMode, milliseconds(2000));
+  } while (Clock::now() < deadline &&
+           (!manual || manual->first.result != core::AckResult::Accepted));
+  ASSERT_TRUE(manual.has_value());
+  ASSERT_EQ(manual->first.result, core::AckResult::Accepted) << manual->first.reason;
+  const std::string me = station_->identity();
+  ASSERT_TRUE(
+      waitForState([&](const auto& st) { return st.control_holder == me; }, milliseconds(3000)));
+  const auto drive = [&](double mps) {
+    station_->setTeleop({true, mps, 0.0, 0.0});
+    return waitForState(
+        [](const auto& st) { return st.deadman_held && st.drive_command_mps > 0.05; },
+        milliseconds(5000));
+  };
+  const auto stoppedWithin = [&](link::StationLink& watcher, milliseconds timeout) {
+    const auto until = Clock::now() + timeout;
+    while (Clock::now() < until) {
+      if (auto st = watcher.latestState();
+          st && st->first.drive_command_mps == 0.0 && !st->first.deadman_held) {
+        return true;
+      }
+      (void)watcher.waitForUpdate(watcher.updateCount(), milliseconds(5));
+    }
+    return false;
+  };
+  // Held: the robot moves along the fence, within its own speed limit.
+  const double x0 = station_->latestPose()->pose.pose.x_m;
+  const auto moving = drive(2.0);
+  ASSERT_TRUE(moving.has_value()) << "the drive never moved under teleoperation";
+  std::this_thread::sleep_for(milliseconds(800));
+  EXPECT_GT(station_->latestPose()->pose.pose.x_m, x0 + 0.05);
+  EXPECT_LE(station_->latestState()->first.drive_command_mps, 0.3 + 1e-9);  // clamped
+  // Let go: an explicit stop.
+  station_->setTeleop({});
+  EXPECT_TRUE(stoppedWithin(*station_, milliseconds(2000)));
+  // Silence: the driving station goes away while the observer keeps the link up.
+  ASSERT_TRUE(drive(0.2).has_value());
+  station_.reset();
+  EXPECT_TRUE(stoppedWithin(*observer, milliseconds(2000)));
+  ASSERT_TRUE(observer->latestState().has_value());
+  EXPECT_TRUE(observer->latestState()->first.faults.empty()) << "the observer kept the link up";
+  EXPECT_EQ(observer->latestState()->first.control_holder, me);
+  // The observer takes control explicitly (nobody is driving) and drives.
+  const core::OperatorCommand take = observer->sendCommand(core::CommandKind::TakeControl);
+  std::optional<core::CommandAck> taken;
+  const auto take_deadline = Clock::now() + milliseconds(3000);
+  while (!taken && Clock::now() < take_deadline) {
+    for (const auto& ack : observer->takeAcks()) {
+      if (ack.command_id == take.command_id) taken = ack;
+    }
+    (void)observer->waitForUpdate(observer->updateCount(), milliseconds(5));
+  }
+  ASSERT_TRUE(taken.has_value());
+  ASSERT_EQ(taken->result, core::AckResult::Accepted) << taken->reason;
+  observer->setTeleop({true, -0.2, 0.0, 0.0});
+  const auto observed_moving = [&] {
+    const auto until = Clock::now() + milliseconds(5000);
+    while (Clock::now() < until) {
+      if (auto st = observer->latestState(); st && st->first.drive_command_mps < -0.05) return true;
+      (void)observer->waitForUpdate(observer->updateCount(), milliseconds(5));
+    }
+    return false;
+  }();
+  ASSERT_TRUE(observed_moving);
+  // Link loss: no station at all. A station that joins later finds the drive stopped, the
+  // link-lost fault latched, and the torch out.
+  observer.reset();
+  std::this_thread::sleep_for(milliseconds(1000));
+  link::LinkConfig late_config = config_;
+  late_config.identity = "late-station";
+  link::StationLink late(late_config);
+  const auto late_deadline = Clock::now() + milliseconds(5000);
+  while (!late.latestState() && Clock::now() < late_deadline) {
+    (void)late.waitForUpdate(late.updateCount(), milliseconds(50));
+  }
+  ASSERT_TRUE(late.latestState().has_value());
+  const core::RobotStatus after = late.latestState()->first;
+  EXPECT_EQ(after.drive_command_mps, 0.0);
+  EXPECT_FALSE(after.torch_lit);
+  ASSERT_FALSE(after.faults.empty());
+  EXPECT_EQ(after.faults[0].cause_name, "link-lost");
+  EXPECT_TRUE(onboard_->running());
+}
+
 // The simulated upward camera -> detector -> pose solver, inside the onboard process: fixes
 // arrive at about 10 Hz and agree with the plant's pose of the same instant.
 TEST_F(OnboardProcess, PublishesLandmarkFixesThatAgreeWithTheFusedPose) {

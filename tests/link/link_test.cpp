@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <thread>
 
 namespace apscr::link {
 namespace {
@@ -105,6 +106,81 @@ TEST(Link, StationHeartbeatsReachTheRobot) {
   }
   ASSERT_FALSE(seen.empty());
   EXPECT_EQ(seen[0].sender, "station-hb");
+}
+
+TEST(Link, TeleopGoesOutAt20HzWhileTheDeadmanIsHeldAndEndsWithAnExplicitStop) {
+  const LinkConfig config = test::isolatedLinkConfig("robot");
+  RobotLink robot(config);
+  LinkConfig sc = config;
+  sc.identity = "station-teleop";
+  StationLink station(sc);
+  // Nothing goes out before the deadman is held.
+  std::this_thread::sleep_for(milliseconds(300));
+  EXPECT_TRUE(robot.takeTeleop().empty());
+  station.setTeleop({true, 0.2, -0.05, 0.01});
+  std::vector<core::TeleopCommand> seen;
+  const auto deadline = Clock::now() + milliseconds(10000);
+  while (seen.empty() && Clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(10));
+    seen = robot.takeTeleop();
+  }
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.back().sender, "station-teleop");
+  EXPECT_TRUE(seen.back().deadman);
+  EXPECT_DOUBLE_EQ(seen.back().drive_mps, 0.2);
+  EXPECT_DOUBLE_EQ(seen.back().boom_mps, -0.05);
+  // Held for a second: about 20 samples, each numbered above the last.
+  std::vector<core::TeleopCommand> held;
+  const auto second = Clock::now() + milliseconds(1000);
+  while (Clock::now() < second) {
+    std::this_thread::sleep_for(milliseconds(5));
+    for (auto& t : robot.takeTeleop()) held.push_back(std::move(t));
+  }
+  EXPECT_GE(held.size(), 14U);  // 20 Hz, with slack for a loaded machine
+  EXPECT_LE(held.size(), 22U);
+  for (std::size_t i = 1; i < held.size(); ++i) EXPECT_GT(held[i].seq, held[i - 1].seq);
+  // Let go: one explicit stop arrives, then silence.
+  station.setTeleop({});
+  std::vector<core::TeleopCommand> after;
+  const auto end = Clock::now() + milliseconds(500);
+  while (Clock::now() < end) {
+    std::this_thread::sleep_for(milliseconds(5));
+    for (auto& t : robot.takeTeleop()) after.push_back(std::move(t));
+  }
+  ASSERT_FALSE(after.empty());
+  EXPECT_FALSE(after.back().deadman);
+  EXPECT_EQ(after.back().drive_mps, 0.0);
+  EXPECT_LE(after.size(), 2U);  // at most one drive sample in flight, then the stop
+  EXPECT_GE(robot.counters().teleop, held.size());
+}
+
+TEST(Link, PingIsAnsweredByTheRobotsLinkLayerWithoutItsLoop) {
+  const LinkConfig config = test::isolatedLinkConfig("robot");
+  RobotLink robot(config);  // nobody calls it: the answer comes from DDS's thread
+  LinkConfig a = config;
+  a.identity = "station-ping-a";
+  LinkConfig b = config;
+  b.identity = "station-ping-b";
+  StationLink station_a(a);
+  StationLink station_b(b);
+  // Until discovery has matched, pings are lost (answered nullopt), never hang.
+  std::optional<std::chrono::nanoseconds> rtt;
+  const auto deadline = Clock::now() + milliseconds(10000);
+  while (!rtt && Clock::now() < deadline) rtt = station_a.ping(milliseconds(100));
+  ASSERT_TRUE(rtt.has_value());
+  EXPECT_GT(rtt->count(), 0);
+  EXPECT_LT(*rtt, milliseconds(100));
+  // Both stations ping at once; each takes only the answers to its own pings.
+  int answered_b = 0;
+  std::thread other([&] {
+    for (int i = 0; i < 50; ++i) answered_b += station_b.ping(milliseconds(500)).has_value();
+  });
+  int answered_a = 0;
+  for (int i = 0; i < 50; ++i) answered_a += station_a.ping(milliseconds(500)).has_value();
+  other.join();
+  EXPECT_EQ(answered_a, 50);
+  EXPECT_GE(answered_b, 40);  // b's first pings may precede its discovery
+  EXPECT_GE(robot.counters().pings, 90U);
 }
 
 TEST(Link, OtherPartitionIsNotSeen) {

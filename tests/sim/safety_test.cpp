@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <random>
 #include <set>
 
 namespace apscr {
@@ -276,17 +278,21 @@ TEST(Teleoperation, DrivesWithinLimitsOnlyWhileTheDeadmanIsHeldAndStopsOnSilence
   EXPECT_LT(run.robot().lastOutput().drive_speed_mps, top);
   run.runFor(seconds(2));
   EXPECT_LT(std::abs(run.plant().truth().drive_speed_mps), 0.001);
-  // An explicit release of the deadman stops it at once (ramped at the acceleration limit).
+  // An explicit release of the deadman: the drive is commanded to stop at the next tick.
   t.deadman = true;
   for (int i = 0; i < 200; ++i) {
-    if (i % 5 == 0) (void)run.robot().teleop(t, run.now());
+    if (i % 5 == 0) {
+      ++t.seq;
+      (void)run.robot().teleop(t, run.now());
+    }
     run.tick();
   }
   ASSERT_GT(run.plant().truth().drive_speed_mps, 0.2);
   t.deadman = false;
-  (void)run.robot().teleop(t, run.now());
+  ++t.seq;
+  ASSERT_TRUE(run.robot().teleop(t, run.now()));
   run.tick();
-  EXPECT_LT(run.robot().lastOutput().drive_speed_mps, 0.3);
+  EXPECT_EQ(run.robot().lastOutput().drive_speed_mps, 0.0);
   run.runFor(seconds(2));
   EXPECT_LT(std::abs(run.plant().truth().drive_speed_mps), 0.001);
   // The torch never ignites in manual mode, and teleop is ignored outside it.
@@ -294,6 +300,148 @@ TEST(Teleoperation, DrivesWithinLimitsOnlyWhileTheDeadmanIsHeldAndStopsOnSilence
   ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
   EXPECT_FALSE(run.robot().teleop(t, run.now()));
   EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
+core::CommandAck sendAs(test::SimRun& run, const std::string& sender, std::uint32_t seq,
+                        core::CommandKind kind) {
+  return run.robot().handle({sender + "#" + std::to_string(seq), sender, seq, kind, 0}, run.now());
+}
+
+TEST(Teleoperation, OneStationHoldsControlAndHandsItOverOnlyExplicitly) {
+  test::SimRun run(shortStrip());
+  ASSERT_EQ(run.send(core::CommandKind::ManualMode).result, core::AckResult::Accepted);
+  EXPECT_EQ(run.controller().controlHolder(), "op");
+  core::TeleopCommand mine{"op", 1, true, 0.2, 0.0, 0.0, 0};
+  core::TeleopCommand theirs{"other", 1, true, -0.2, 0.0, 0.0, 0};
+  // Another station's samples are not obeyed while op holds control.
+  for (int i = 0; i < 50; ++i) {
+    if (i % 5 == 0) {
+      ++mine.seq;
+      ++theirs.seq;
+      EXPECT_TRUE(run.robot().teleop(mine, run.now()));
+      EXPECT_FALSE(run.robot().teleop(theirs, run.now()));
+    }
+    run.tick();
+  }
+  EXPECT_GT(run.robot().lastOutput().drive_speed_mps, 0.0);
+  EXPECT_EQ(run.controller().state(run.now()).teleop_ignored, 10U);
+  // An older sample of the holder's (reordered on the way) is not obeyed either.
+  core::TeleopCommand stale = mine;
+  stale.seq = 1;
+  EXPECT_FALSE(run.robot().teleop(stale, run.now()));
+  // No taking control from a station that is driving.
+  const core::CommandAck refused = sendAs(run, "other", 1, core::CommandKind::TakeControl);
+  EXPECT_EQ(refused.result, core::AckResult::Rejected);
+  EXPECT_NE(refused.reason.find("deadman held"), std::string::npos) << refused.reason;
+  EXPECT_EQ(run.controller().controlHolder(), "op");
+  EXPECT_EQ(sendAs(run, "other", 2, core::CommandKind::ReleaseControl).result,
+            core::AckResult::Rejected);
+  // op lets go; other takes control explicitly, and from then on only other is obeyed.
+  mine.deadman = false;
+  ++mine.seq;
+  ASSERT_TRUE(run.robot().teleop(mine, run.now()));
+  run.tick();
+  EXPECT_EQ(run.robot().lastOutput().drive_speed_mps, 0.0);
+  const core::CommandAck taken = sendAs(run, "other", 3, core::CommandKind::TakeControl);
+  ASSERT_EQ(taken.result, core::AckResult::Accepted) << taken.reason;
+  EXPECT_NE(taken.reason.find("from op to other"), std::string::npos) << taken.reason;
+  EXPECT_EQ(run.controller().controlHolder(), "other");
+  mine.deadman = true;
+  for (int i = 0; i < 50; ++i) {
+    if (i % 5 == 0) {
+      ++mine.seq;
+      ++theirs.seq;
+      EXPECT_FALSE(run.robot().teleop(mine, run.now()));
+      EXPECT_TRUE(run.robot().teleop(theirs, run.now()));
+    }
+    run.tick();
+  }
+  EXPECT_LT(run.robot().lastOutput().drive_speed_mps, 0.0);  // other's direction
+  // The holder releases: motion stops and nobody's samples are obeyed until one takes control.
+  ASSERT_EQ(sendAs(run, "other", 4, core::CommandKind::ReleaseControl).result,
+            core::AckResult::Accepted);
+  EXPECT_EQ(run.controller().controlHolder(), "");
+  ++theirs.seq;
+  EXPECT_FALSE(run.robot().teleop(theirs, run.now()));
+  run.tick();
+  EXPECT_EQ(run.robot().lastOutput().drive_speed_mps, 0.0);
+  EXPECT_NE(run.controller().blocker(core::CommandKind::ReleaseControl), "");
+  // Leaving manual mode ends control.
+  ASSERT_EQ(sendAs(run, "third", 1, core::CommandKind::TakeControl).result,
+            core::AckResult::Accepted);
+  const core::CommandAck ended = run.send(core::CommandKind::Abort);
+  ASSERT_EQ(ended.result, core::AckResult::Accepted) << ended.reason;
+  EXPECT_EQ(run.controller().mode(), behaviors::Mode::Idle);
+  EXPECT_EQ(run.controller().controlHolder(), "");
+  EXPECT_NE(run.controller().blocker(core::CommandKind::TakeControl), "");
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
+// Fault injection: drive by hand with jittered samples, then release the deadman or go
+// silent at a random moment; the drive command must be zero within 250 ms of robot time in
+// every trial, and never drop while fresh samples keep coming.
+TEST(Teleoperation, ReleaseOrSilenceStopsTheDriveWithin250msInEveryTrial) {
+  test::SimRun run(shortStrip());
+  ASSERT_EQ(run.send(core::CommandKind::ManualMode).result, core::AckResult::Accepted);
+  std::mt19937 rng(20261215);
+  std::uniform_int_distribution<int> hold_ms(300, 1500);
+  std::uniform_int_distribution<int> gap_ms(30, 70);  // about 20 Hz with jitter
+  core::TeleopCommand t{"op", 0, true, 0.0, 0.0, 0.0, 0};
+  constexpr int kTrials = 400;
+  core::Duration worst_release{0};
+  core::Duration worst_silence{0};
+  int releases = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    t.deadman = true;
+    t.drive_mps = trial % 2 == 0 ? 0.3 : -0.3;  // back and forth along the fence
+    const core::SteadyTime hold_end = run.now() + std::chrono::milliseconds(hold_ms(rng));
+    core::SteadyTime next_sample = run.now();
+    core::SteadyTime last_sample = run.now();
+    bool moving = false;
+    while (run.now() < hold_end) {
+      if (run.now() >= next_sample) {
+        ++t.seq;
+        ASSERT_TRUE(run.robot().teleop(t, run.now()));
+        last_sample = run.now();
+        next_sample = run.now() + std::chrono::milliseconds(gap_ms(rng));
+      }
+      run.tick();
+      const double drive = run.robot().lastOutput().drive_speed_mps;
+      if (moving) {
+        ASSERT_NE(drive, 0.0) << "trial " << trial << ": stopped while the deadman was held";
+      }
+      moving = moving || drive != 0.0;
+    }
+    ASSERT_TRUE(moving) << "trial " << trial;
+    const bool release = rng() % 2 == 0;
+    core::SteadyTime fault_at = last_sample;
+    if (release) {
+      ++releases;
+      t.deadman = false;
+      ++t.seq;
+      ASSERT_TRUE(run.robot().teleop(t, run.now()));
+      fault_at = run.now();
+    }
+    core::Duration stopped_after{0};
+    while (run.robot().lastOutput().drive_speed_mps != 0.0) {
+      run.tick();
+      stopped_after = run.now() - fault_at;
+      ASSERT_LE(stopped_after, std::chrono::milliseconds(250))
+          << "trial " << trial << (release ? " (release)" : " (silence)");
+    }
+    (release ? worst_release : worst_silence) =
+        std::max(release ? worst_release : worst_silence, stopped_after);
+    run.runFor(std::chrono::milliseconds(800));  // the plant brakes before the next trial
+  }
+  std::printf(
+      "teleop fault injection: %d trials (%d releases, %d silences); worst release %.0f ms,"
+      " worst silence %.0f ms (limit 250 ms)\n",
+      kTrials, releases, kTrials - releases, core::toSeconds(worst_release) * 1000.0,
+      core::toSeconds(worst_silence) * 1000.0);
+  EXPECT_GT(releases, kTrials / 4);
+  EXPECT_LT(releases, kTrials * 3 / 4);
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+  EXPECT_TRUE(run.controller().supervisor().faults().empty());
 }
 
 TEST(Behaviors, APrimitiveActionThatCannotFinishFailsWithItsReasonAndLeavesTheTorchOut) {

@@ -68,6 +68,10 @@ struct ControllerState {
   std::optional<CuttingParameters> parameters;
   /// For each command kind: empty when it would be accepted now, else why not.
   std::array<std::string, core::kCommandKindCount> command_blockers;
+  /// Manual mode: the station whose teleoperation is obeyed (empty: none, after a release).
+  std::string control_holder;
+  bool deadman_held = false;         ///< a fresh teleoperation sample with the deadman held
+  std::uint64_t teleop_ignored = 0;  ///< samples not obeyed: not the holder, stale, wrong mode
 };
 
 /// The safety-oriented reactive controller: modes, the autonomous procedure of the twelve
@@ -85,9 +89,13 @@ class Controller {
   /// Answers one operator command exactly once; a command that does not apply now is
   /// rejected with the reason and changes nothing.
   [[nodiscard]] core::CommandAck handle(const core::OperatorCommand& command, core::SteadyTime now);
-  /// Takes one teleoperation sample (manual mode only; ignored otherwise). Returns false
-  /// when it was not applied.
+  /// Takes one teleoperation sample: obeyed only in manual mode, from the station holding
+  /// control, and newer than the last one it sent. Returns false (and counts it) otherwise.
+  /// `now` is the robot's clock at arrival: the silence timeout runs from it, never from the
+  /// sender's stamp.
   bool teleop(const core::TeleopCommand& command, core::SteadyTime now);
+  /// The station whose teleoperation is obeyed; empty outside manual mode or after a release.
+  [[nodiscard]] const std::string& controlHolder() const { return control_holder_; }
 
   [[nodiscard]] ControllerState state(core::SteadyTime now) const;
   [[nodiscard]] Mode mode() const { return mode_; }
@@ -100,6 +108,8 @@ class Controller {
   [[nodiscard]] const ControllerOptions& options() const { return options_; }
   /// Why `kind` would be refused now; empty when it would be accepted.
   [[nodiscard]] std::string blocker(core::CommandKind kind) const;
+  /// The same for one sender (take-control and release-control depend on who asks).
+  [[nodiscard]] std::string blocker(core::CommandKind kind, const std::string& sender) const;
 
  private:
   void startProcedure(core::SteadyTime now);
@@ -138,6 +148,10 @@ class Controller {
   std::optional<core::TeleopCommand> teleop_;
   core::SteadyTime teleop_received_{};
   double teleop_drive_mps_ = 0.0;  ///< after the acceleration limit
+  std::string control_holder_;
+  std::uint64_t teleop_ignored_ = 0;
+  [[nodiscard]] bool deadmanHeld(core::SteadyTime now) const;
+  void dropControl();
 };
 
 }  // namespace apscr::behaviors

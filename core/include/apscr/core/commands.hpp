@@ -17,9 +17,11 @@ enum class CommandKind : std::uint8_t {
   Abort = 4,
   Reset = 5,
   AutonomousMode = 6,  ///< start the autonomous cutting procedure from idle
-  ManualMode = 7,      ///< teleoperation of base and boom; the torch stays off
+  ManualMode = 7,      ///< teleoperation of base and boom; the sender holds control
+  TakeControl = 8,     ///< manual mode: this station takes control from the holder (hand-over)
+  ReleaseControl = 9,  ///< manual mode: the holder gives control up; motion stops
 };
-inline constexpr int kCommandKindCount = 8;
+inline constexpr int kCommandKindCount = 10;
 
 /// Human-readable name, as the station shows it and `apscr send` takes it.
 [[nodiscard]] std::string_view commandKindName(CommandKind kind);

@@ -20,7 +20,7 @@ struct FaultReport {
 /// names beside them, so a reader needs no table.
 struct RobotStatus {
   static constexpr std::size_t kMaxFaults = 8;
-  static constexpr std::size_t kCommandKinds = 8;
+  static constexpr std::size_t kCommandKinds = 10;
   std::int64_t stamp_ns = 0;  ///< the robot's (plant's) clock
   int mode = 0;               ///< behaviors::Mode
   std::string mode_name;
@@ -59,6 +59,12 @@ struct RobotStatus {
   std::vector<FaultReport> faults;
   /// Per command kind (core::CommandKind): empty when accepted now, else why not.
   std::array<std::string, kCommandKinds> command_blockers;
+  // Teleoperation.
+  std::string control_holder;  ///< manual mode: the station obeyed; empty: none
+  bool deadman_held = false;
+  double drive_command_mps = 0.0;  ///< commanded now, after the supervisor
+  double drive_speed_mps = 0.0;    ///< measured
+  std::uint32_t teleop_ignored = 0;
   // Cut plan.
   int pieces = 0;
   double piece_mass_t = 0.0;

@@ -14,7 +14,8 @@
 namespace apscr::link {
 
 /// The robot's end of the link. Owned and called by the onboard loop thread only; every call
-/// is non-blocking so the loop keeps its rate.
+/// is non-blocking so the loop keeps its rate. Link pings (apscr ping) are answered on DDS's
+/// own thread the moment they arrive, without the loop.
 class RobotLink {
  public:
   /// Joins the link; throws LinkError when DDS cannot start.
@@ -40,6 +41,9 @@ class RobotLink {
   /// Commands received since the last call, in arrival order; malformed ones are dropped
   /// and counted.
   [[nodiscard]] std::vector<core::OperatorCommand> takeCommands();
+  /// Teleoperation samples received since the last call, in arrival order; malformed ones
+  /// (non-finite or absurd rates, no sender) are dropped and counted.
+  [[nodiscard]] std::vector<core::TeleopCommand> takeTeleop();
   /// Station heartbeats received since the last call.
   [[nodiscard]] std::vector<HeartbeatSample> takeStationHeartbeats();
 

@@ -36,6 +36,14 @@ struct FrameSample {
   core::SteadyTime received{};
 };
 
+/// What the operator's teleoperation controls ask for now (the station's side).
+struct TeleopInput {
+  bool deadman = false;  ///< held: samples go out at 20 Hz; let go: one explicit stop
+  double drive_mps = 0.0;
+  double boom_mps = 0.0;
+  double derrick_mps = 0.0;
+};
+
 /// Counters of what a link endpoint has seen, for health displays and tests.
 struct LinkCounters {
   std::uint64_t poses = 0;
@@ -43,6 +51,8 @@ struct LinkCounters {
   std::uint64_t heartbeats = 0;
   std::uint64_t acks = 0;
   std::uint64_t commands = 0;
+  std::uint64_t teleop = 0;       ///< teleoperation samples received
+  std::uint64_t pings = 0;        ///< link pings answered (robot) or sent (station)
   std::uint64_t dropped_bad = 0;  ///< samples refused by the field checks, never acted on
 };
 

@@ -31,6 +31,17 @@ class StationLink {
   /// number). Never blocks.
   core::OperatorCommand sendCommand(core::CommandKind kind);
 
+  /// What the teleoperation controls ask for now. While the deadman is held the link thread
+  /// sends a sample every 50 ms (20 Hz); when it is let go, one explicit stop goes out at once.
+  /// Never blocks.
+  void setTeleop(const TeleopInput& input);
+  [[nodiscard]] TeleopInput teleop() const;
+
+  /// One round trip to the robot's link layer (apscr_ping -> apscr_pong): nullopt when no
+  /// answer came within `timeout`. Blocks the caller (never call it from a GUI thread);
+  /// pings from several threads are serialised.
+  [[nodiscard]] std::optional<std::chrono::nanoseconds> ping(std::chrono::milliseconds timeout);
+
   [[nodiscard]] std::optional<PoseSample> latestPose() const;
   /// Every pose received since the last call (the oldest dropped past a bound).
   [[nodiscard]] std::vector<PoseSample> takePoses();
