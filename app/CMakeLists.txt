@@ -12,7 +12,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 add_executable(apscr cli/main.cpp cli/align_command.cpp cli/calibrate_command.cpp cli/localize_command.cpp
                cli/odometry_command.cpp
                cli/dry_run_command.cpp
-               cli/operator_command.cpp)
+               cli/operator_command.cpp
+               cli/link_commands.cpp)
 apscr_target(apscr)
 target_include_directories(apscr PRIVATE cli common)
 target_include_directories(apscr SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

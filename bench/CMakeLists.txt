@@ -25,3 +25,17 @@ if(APSCR_BUILD_TESTS)
   set_tests_properties(rgbd_odometry_bench_runs PROPERTIES LABELS bench TIMEOUT 300
     PASS_REGULAR_EXPRESSION "\"bench\":\"rgbd_odometry_summary\"")
 endif()
+
+# The link's round trips between processes against ddsperf's ping-pong, in the same run.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(link_bench link_bench.cpp)
+apscr_target(link_bench)
+target_compile_definitions(link_bench PRIVATE
+  APSCR_LOOPBACK_CONFIG="${PROJECT_SOURCE_DIR}/resources/dds/loopback.xml")
+target_link_libraries(link_bench PRIVATE apscr::robot_link nlohmann_json::nlohmann_json)
+add_dependencies(link_bench apscr-onboard)
+if(APSCR_BUILD_TESTS)
+  add_test(NAME link_bench_runs COMMAND link_bench --quick)
+  set_tests_properties(link_bench_runs PROPERTIES LABELS bench TIMEOUT 180
+    PASS_REGULAR_EXPRESSION "\"bench\":\"link_summary\"")
+endif()

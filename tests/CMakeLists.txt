@@ -59,6 +59,11 @@ apscr_test(dry_run_test LABEL integration TIMEOUT 120 SOURCES integration/dry_ru
            LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(dry_run_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
 add_dependencies(dry_run_test apscr apscr-onboard)
+apscr_test(link_cli_test LABEL integration TIMEOUT 120 SOURCES integration/link_cli_test.cpp
+           LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(link_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                           APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+add_dependencies(link_cli_test apscr apscr-onboard)
 
 # The dependency direction, checked on the tree, and the checker checked on a broken tree.
 add_test(NAME dependency_rules

@@ -20,6 +20,10 @@ void addOperatorCommand(CLI::App& app, int& exit_code);
 void addOdometryCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr evaluate` (ATE and RPE against ground truth).
 void addEvaluateCommand(CLI::App& app, int& exit_code);
+/// Registers `apscr ping` (round trips to the robot's link layer).
+void addPingCommand(CLI::App& app, int& exit_code);
+/// Registers `apscr send` (one operator command and its acknowledgement).
+void addSendCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr dry-run`.
 void addDryRunCommand(CLI::App& app, int& exit_code);
 

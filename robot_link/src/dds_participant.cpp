@@ -125,9 +125,10 @@ QosPtr topicQos(Topic topic) {
       break;
     case Topic::Ping:
     case Topic::Pong:
-      // Reliable like ddsperf's ping-pong, so the two round trips compare like for like.
+      // Reliable keep-last-1 like ddsperf's ping-pong, so the two round trips compare like
+      // for like.
       dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 16);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
       break;
     case Topic::Command:
     case Topic::CommandAck:

@@ -31,13 +31,15 @@ struct StationLink::Impl {
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
     teleop_writer = participant.makeWriter(detail::Topic::Teleop);
     ping_writer = participant.makeWriter(detail::Topic::Ping);
-    pong_reader = participant.makeReader(detail::Topic::Pong);
+    {
+      // Pongs are taken and timed on DDS's receive thread the moment they arrive (as ddsperf
+      // times its pongs), so a round trip does not include waking the caller.
+      dds_listener_t* listener = dds_create_listener(this);
+      dds_lset_data_available(listener, &Impl::onPong);
+      pong_reader = participant.makeReader(detail::Topic::Pong, listener);
+      dds_delete_listener(listener);
+    }
     const dds_entity_t pp = participant.participant();
-    ping_waitset = detail::checkEntity(dds_create_waitset(pp), "creating ping waitset");
-    const dds_entity_t pong_rc = detail::checkEntity(
-        dds_create_readcondition(pong_reader, DDS_ANY_STATE), "creating read condition");
-    detail::checkEntity(dds_waitset_attach(ping_waitset, pong_rc, pong_reader),
-                        "attaching read condition");
     waitset = detail::checkEntity(dds_create_waitset(pp), "creating waitset");
     wake = detail::checkEntity(dds_create_guardcondition(pp), "creating guard condition");
     for (const dds_entity_t reader :
@@ -50,7 +52,30 @@ struct StationLink::Impl {
     thread = std::thread([this] { run(); });
   }
 
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  static void onPong(dds_entity_t reader, void* arg) {
+    auto* self = static_cast<Impl*>(arg);
+    const auto arrived = std::chrono::steady_clock::now();
+    bool ours = false;
+    (void)detail::takeEach<apscr_msg_LinkPing, 16>(reader, [&](const apscr_msg_LinkPing& pong) {
+      // Pongs to other stations' pings are not ours.
+      std::string sender;
+      if (!detail::boundedToString(pong.sender, sender) || sender != self->participant.identity()) {
+        return;
+      }
+      std::lock_guard lock(self->pong_mutex);
+      self->pong_seq = pong.seq;
+      self->pong_seq_atomic.store(pong.seq, std::memory_order_release);
+      self->pong_arrived = arrived;
+      ours = true;
+    });
+    if (ours) self->pong_cv.notify_all();
+  }
+
   ~Impl() {
+    (void)dds_set_listener(pong_reader, nullptr);
     stop.store(true);
     (void)dds_set_guardcondition(wake, true);
     if (thread.joinable()) thread.join();
@@ -236,11 +261,16 @@ struct StationLink::Impl {
   dds_entity_t pong_reader = 0;
   dds_entity_t waitset = 0;
   dds_entity_t wake = 0;
-  dds_entity_t ping_waitset = 0;
+
   std::uint32_t heartbeat_seq = 0;  // link thread only
   std::uint32_t teleop_seq = 0;     // link thread only
   std::mutex ping_mutex;            // one ping at a time; guards ping_seq
   std::uint32_t ping_seq = 0;
+  std::mutex pong_mutex;  // guards the newest pong of ours
+  std::condition_variable pong_cv;
+  std::uint32_t pong_seq = 0;
+  std::atomic<std::uint32_t> pong_seq_atomic{0};
+  std::chrono::steady_clock::time_point pong_arrived{};
 
   mutable std::mutex mutex;  // guards everything below
   mutable std::condition_variable updated;
@@ -313,26 +343,38 @@ std::optional<std::chrono::nanoseconds> StationLink::ping(std::chrono::milliseco
     ++impl_->counters.pings;
   }
   if (dds_write(impl_->ping_writer, &msg) < 0) return std::nullopt;
-  const auto deadline = start + timeout;
-  for (;;) {
-    bool answered = false;
-    (void)detail::takeEach<apscr_msg_LinkPing, 16>(
-        impl_->pong_reader, [&](const apscr_msg_LinkPing& pong) {
-          // Pongs to other stations' pings, and late answers to our earlier ones, are not ours.
-          std::string sender;
-          if (pong.seq == msg.seq && detail::boundedToString(pong.sender, sender) &&
-              sender == impl_->participant.identity()) {
-            answered = true;
-          }
-        });
-    const auto now = std::chrono::steady_clock::now();
-    if (answered) return now - start;
-    if (now >= deadline) return std::nullopt;
-    std::array<dds_attach_t, 1> triggered{};
-    (void)dds_waitset_wait(
-        impl_->ping_waitset, triggered.data(), triggered.size(),
-        std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now).count());
+  // Polled for up to a millisecond before blocking: a round trip of tens of microseconds
+  // would otherwise include the idle CPU's wake-up (ddsperf sends its next ping from the
+  // receive thread and so never sleeps in between). The answer is timed on arrival either way.
+  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(1)) {
+    if (impl_->pong_seq_atomic.load(std::memory_order_acquire) == msg.seq) break;
   }
+  std::unique_lock lock(impl_->pong_mutex);
+  // A late answer to an earlier ping carries an older seq and does not count.
+  if (!impl_->pong_cv.wait_until(lock, start + timeout,
+                                 [&] { return impl_->pong_seq == msg.seq; })) {
+    return std::nullopt;
+  }
+  return impl_->pong_arrived - start;
+}
+
+namespace {
+bool writerMatched(dds_entity_t writer) {
+  dds_publication_matched_status_t st{};
+  return dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK && st.current_count > 0;
+}
+bool readerMatched(dds_entity_t reader) {
+  dds_subscription_matched_status_t st{};
+  return dds_get_subscription_matched_status(reader, &st) == DDS_RETCODE_OK && st.current_count > 0;
+}
+}  // namespace
+
+bool StationLink::commandsMatched() const {
+  return writerMatched(impl_->command_writer) && readerMatched(impl_->ack_reader);
+}
+
+bool StationLink::pingMatched() const {
+  return writerMatched(impl_->ping_writer) && readerMatched(impl_->pong_reader);
 }
 
 std::optional<PoseSample> StationLink::latestPose() const {

@@ -42,6 +42,12 @@ class StationLink {
   /// pings from several threads are serialised.
   [[nodiscard]] std::optional<std::chrono::nanoseconds> ping(std::chrono::milliseconds timeout);
 
+  /// Whether discovery has matched the robot both ways for commands (our writer to its reader,
+  /// its acknowledgement writer to our reader) and for pings. A reliable command written
+  /// before the match is lost, so tools wait for this before they send.
+  [[nodiscard]] bool commandsMatched() const;
+  [[nodiscard]] bool pingMatched() const;
+
   [[nodiscard]] std::optional<PoseSample> latestPose() const;
   /// Every pose received since the last call (the oldest dropped past a bound).
   [[nodiscard]] std::vector<PoseSample> takePoses();

@@ -1,0 +1,243 @@
+// `apscr ping` and `apscr send`: the link seen from a tool, like ping(8) and a one-shot client.
+#include "apscr/link/station_link.hpp"
+#include "commands.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+namespace apscr::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop.store(true); }
+
+struct LinkToolOptions {
+  link::LinkConfig link;
+  double wait_s = 10.0;  ///< for discovery to match the robot
+};
+
+void addLinkOptions(CLI::App* cmd, LinkToolOptions& options) {
+  cmd->add_option("--domain", options.link.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
+  cmd->add_option("--partition", options.link.partition, "DDS partition")->capture_default_str();
+  cmd->add_option("--dds-config", options.link.dds_config, "Cyclone DDS configuration file");
+  cmd->add_option("--wait", options.wait_s, "seconds to wait for the robot to be discovered")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+// Waits until `matched()` holds; false (with a message) when the wait runs out or on Ctrl-C.
+template <typename F>
+bool waitForRobot(const char* tool, double wait_s, F&& matched) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(wait_s));
+  while (!matched()) {
+    if (g_stop.load()) return false;
+    if (Clock::now() >= deadline) {
+      std::fprintf(stderr,
+                   "%s: no robot on the link after %.1f s (is apscr-onboard running with the same "
+                   "--domain and --partition?)\n",
+                   tool, wait_s);
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+double percentile(std::vector<double> sorted, double q) {
+  if (sorted.empty()) return 0.0;
+  const auto i = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5);
+  return sorted[std::min(i, sorted.size() - 1)];
+}
+
+struct PingOptions {
+  LinkToolOptions common;
+  int count = 10;
+  double interval_s = 0.1;
+  double timeout_s = 1.0;
+  bool json = false;
+  bool quiet = false;
+};
+
+int runPing(PingOptions o) {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("ping");
+  try {
+    link::StationLink station(o.common.link);
+    if (!waitForRobot("apscr ping", o.common.wait_s, [&] { return station.pingMatched(); })) {
+      return 1;
+    }
+    const auto timeout = std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000.0));
+    const auto interval =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.interval_s));
+    if (!o.json && !o.quiet) {
+      std::printf("PING the robot's link (domain %d, partition '%s')\n", o.common.link.domain_id,
+                  o.common.link.partition.c_str());
+    }
+    std::vector<double> rtt_us;
+    int sent = 0;
+    auto next = Clock::now();
+    while (!g_stop.load() && (o.count == 0 || sent < o.count)) {
+      const auto rtt = station.ping(timeout);
+      ++sent;
+      if (rtt) {
+        const double us = std::chrono::duration<double, std::micro>(*rtt).count();
+        rtt_us.push_back(us);
+        if (o.json) {
+          std::cout << nlohmann::json{{"seq", sent}, {"rtt_us", us}}.dump() << "\n";
+        } else if (!o.quiet) {
+          std::printf("reply from the robot: seq=%d time=%.1f us\n", sent, us);
+        }
+      } else if (o.json) {
+        std::cout << nlohmann::json{{"seq", sent}, {"lost", true}}.dump() << "\n";
+      } else if (!o.quiet) {
+        std::printf("no reply: seq=%d (timeout %.0f ms)\n", sent, o.timeout_s * 1000.0);
+      }
+      std::fflush(stdout);
+      next += interval;
+      std::this_thread::sleep_until(next);
+    }
+    std::vector<double> sorted = rtt_us;
+    std::sort(sorted.begin(), sorted.end());
+    const int lost = sent - static_cast<int>(rtt_us.size());
+    nlohmann::json summary{{"count", sent},
+                           {"lost", lost},
+                           {"median_us", percentile(sorted, 0.5)},
+                           {"p99_us", percentile(sorted, 0.99)},
+                           {"max_us", sorted.empty() ? 0.0 : sorted.back()},
+                           {"min_us", sorted.empty() ? 0.0 : sorted.front()}};
+    if (!o.json && !o.quiet) {
+      std::printf("--- %d pings, %d lost; round trip median %.1f us, p99 %.1f us, max %.1f us\n",
+                  sent, lost, percentile(sorted, 0.5), percentile(sorted, 0.99),
+                  sorted.empty() ? 0.0 : sorted.back());
+    }
+    std::cout << summary.dump() << std::endl;
+    return rtt_us.empty() ? 1 : kExitOk;
+  } catch (const link::LinkError& e) {
+    std::fprintf(stderr, "apscr ping: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+struct SendOptions {
+  LinkToolOptions common;
+  std::string kind;
+  double timeout_s = 5.0;
+};
+
+int runSend(SendOptions o) {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  const std::optional<core::CommandKind> kind = core::parseCommandKind(o.kind);
+  if (!kind) {
+    std::string names;
+    for (int k = 0; k < core::kCommandKindCount; ++k) {
+      names +=
+          (k ? ", " : "") + std::string(core::commandKindName(static_cast<core::CommandKind>(k)));
+    }
+    std::fprintf(stderr, "apscr send: unknown command '%s' (one of: %s)\n", o.kind.c_str(),
+                 names.c_str());
+    return kExitBadInput;
+  }
+  if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("send");
+  try {
+    link::StationLink station(o.common.link);
+    // The robot refuses commands from a station it has not heard: wait for the match both
+    // ways, then for the robot's state (it has our heartbeat by then, sent at 20 Hz).
+    if (!waitForRobot("apscr send", o.common.wait_s, [&] {
+          return station.commandsMatched() && station.latestState().has_value();
+        })) {
+      return 1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    const auto sent_at = Clock::now();
+    const core::OperatorCommand command = station.sendCommand(*kind);
+    const auto deadline = sent_at + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(o.timeout_s));
+    while (!g_stop.load() && Clock::now() < deadline) {
+      for (const core::CommandAck& ack : station.takeAcks()) {
+        if (ack.command_id != command.command_id) continue;
+        const double ms = std::chrono::duration<double, std::milli>(Clock::now() - sent_at).count();
+        std::cout << nlohmann::json{{"command_id", ack.command_id},
+                                    {"command", o.kind},
+                                    {"result", std::string(core::ackResultName(ack.result))},
+                                    {"reason", ack.reason},
+                                    {"round_trip_ms", ms}}
+                         .dump()
+                  << std::endl;
+        return ack.result == core::AckResult::Rejected ? 1 : kExitOk;
+      }
+      (void)station.waitForUpdate(station.updateCount(), std::chrono::milliseconds(5));
+    }
+    std::fprintf(stderr,
+                 "apscr send: no answer to %s within %.1f s; it may or may not have been executed "
+                 "(the robot's state says)\n",
+                 command.command_id.c_str(), o.timeout_s);
+    return 3;
+  } catch (const link::LinkError& e) {
+    std::fprintf(stderr, "apscr send: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+void addPingCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<PingOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "ping",
+      "Round trips to the robot's link layer, which answers each ping the moment it arrives.\n"
+      "Ends with a JSON line: count, lost, median_us, p99_us, max_us, min_us. Exit 1 when no\n"
+      "ping was answered.\n\n"
+      "Examples:\n"
+      "  apscr ping\n"
+      "  apscr ping --count 1000 --interval 0.001 --quiet\n"
+      "  apscr ping --count 0 --domain 7 --partition rehearsal    (until Ctrl-C)\n"
+      "  apscr ping --json | jq .rtt_us\n");
+  cmd->add_option("-c,--count", options->count, "pings to send (0: until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("-i,--interval", options->interval_s, "seconds between pings")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
+  cmd->add_option("--timeout", options->timeout_s, "seconds to wait for each answer")
+      ->check(CLI::Range(0.001, 60.0))
+      ->capture_default_str();
+  cmd->add_flag("--json", options->json, "one JSON line per ping");
+  cmd->add_flag("-q,--quiet", options->quiet, "only the summary line");
+  addLinkOptions(cmd, options->common);
+  cmd->callback([options, &exit_code] { exit_code = runPing(*options); });
+}
+
+void addSendCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<SendOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "send",
+      "Sends one operator command to the robot and prints its acknowledgement as a JSON line\n"
+      "(command_id, command, result, reason, round_trip_ms). Exit 0 accepted or done, 1\n"
+      "rejected or no robot, 2 bad input, 3 no answer.\n\n"
+      "Commands: moving-forward, confirm-preheat, pause, resume, abort, reset, autonomous-mode,\n"
+      "manual-mode, take-control, release-control.\n\n"
+      "Examples:\n"
+      "  apscr send pause\n"
+      "  apscr send reset --domain 7 --partition rehearsal\n"
+      "  apscr send autonomous-mode --timeout 2\n");
+  cmd->add_option("command", options->kind, "the command")->required();
+  cmd->add_option("--timeout", options->timeout_s, "seconds to wait for the answer")
+      ->check(CLI::Range(0.01, 600.0))
+      ->capture_default_str();
+  addLinkOptions(cmd, options->common);
+  cmd->callback([options, &exit_code] { exit_code = runSend(*options); });
+}
+
+}  // namespace apscr::cli

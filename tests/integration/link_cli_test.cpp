@@ -1,0 +1,118 @@
+// apscr ping and apscr send against apscr-onboard --sim, as real processes on a loopback link.
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace apscr {
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::vector<std::string> lines;
+  std::string stderr_text;
+};
+
+CliRun cli(const std::string& args) {
+  const std::filesystem::path err = std::filesystem::temp_directory_path() /
+                                    ("apscr-link-cli-" + std::to_string(getpid()) + ".txt");
+  const std::string command = std::string(APSCR_CLI_EXE) + " " + args + " 2>" + err.string();
+  CliRun run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::string text;
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) text += buf;
+  const int raw = pclose(pipe);
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) run.lines.push_back(line);
+  std::ifstream e(err);
+  run.stderr_text.assign(std::istreambuf_iterator<char>(e), {});
+  std::filesystem::remove(err);
+  return run;
+}
+
+class LinkCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config_ = test::isolatedLinkConfig("unused");
+    auto args = test::linkArgs(config_);
+    args.insert(args.begin(), "--sim");
+    for (const char* a : {"--camera-every", "0", "--forward-camera-every", "0"}) {
+      args.emplace_back(a);
+    }
+    onboard_ = std::make_unique<test::ChildProcess>(APSCR_ONBOARD_EXE, args);
+    link_ = " --domain " + std::to_string(config_.domain_id) + " --partition " + config_.partition;
+  }
+  link::LinkConfig config_;
+  std::unique_ptr<test::ChildProcess> onboard_;
+  std::string link_;
+};
+
+TEST_F(LinkCli, PingPrintsEachRoundTripAndEndsWithTheSummaryLine) {
+  const CliRun run = cli("ping --count 20 --interval 0.01 --json" + link_);
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_EQ(run.lines.size(), 21U) << run.stderr_text;
+  for (int i = 0; i < 20; ++i) {
+    const auto j = nlohmann::json::parse(run.lines[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(j["seq"], i + 1);
+    ASSERT_TRUE(j.contains("rtt_us")) << j.dump();
+    EXPECT_GT(j["rtt_us"].get<double>(), 0.0);
+  }
+  const auto s = nlohmann::json::parse(run.lines.back());
+  EXPECT_EQ(s["count"], 20);
+  EXPECT_EQ(s["lost"], 0);
+  EXPECT_GT(s["median_us"].get<double>(), 0.0);
+  EXPECT_LE(s["median_us"].get<double>(), s["p99_us"].get<double>());
+  EXPECT_LE(s["p99_us"].get<double>(), s["max_us"].get<double>());
+  EXPECT_LT(s["median_us"].get<double>(), 100000.0);
+}
+
+TEST_F(LinkCli, PingWithoutARobotSaysSoAndFails) {
+  const CliRun run = cli("ping --count 3 --wait 0.5 --domain " + std::to_string(config_.domain_id) +
+                         " --partition nobody-here");
+  EXPECT_EQ(run.status, 1);
+  EXPECT_NE(run.stderr_text.find("no robot on the link"), std::string::npos) << run.stderr_text;
+}
+
+TEST_F(LinkCli, SendPrintsTheAcknowledgementWithTheReason) {
+  const CliRun refused = cli("send pause" + link_);
+  ASSERT_EQ(refused.lines.size(), 1U) << refused.stderr_text;
+  const auto r = nlohmann::json::parse(refused.lines[0]);
+  EXPECT_EQ(refused.status, 1);
+  EXPECT_EQ(r["command"], "pause");
+  EXPECT_EQ(r["result"], "rejected");
+  EXPECT_NE(r["reason"].get<std::string>().find("nothing runs to pause"), std::string::npos);
+  const CliRun manual = cli("send manual-mode" + link_);
+  ASSERT_EQ(manual.lines.size(), 1U) << manual.stderr_text;
+  const auto m = nlohmann::json::parse(manual.lines[0]);
+  EXPECT_EQ(manual.status, 0);
+  EXPECT_EQ(m["result"], "accepted");
+  EXPECT_NE(m["reason"].get<std::string>().find("holds control"), std::string::npos);
+  // A second station cannot switch again; it is told who holds control and how to take it.
+  const CliRun again = cli("send manual-mode" + link_);
+  ASSERT_EQ(again.lines.size(), 1U) << again.stderr_text;
+  EXPECT_NE(nlohmann::json::parse(again.lines[0])["reason"].get<std::string>().find("take-control"),
+            std::string::npos);
+}
+
+TEST_F(LinkCli, SendRefusesAnUnknownCommandNamingTheKnownOnes) {
+  const CliRun run = cli("send fly" + link_);
+  EXPECT_EQ(run.status, 2);
+  EXPECT_TRUE(run.lines.empty());
+  EXPECT_NE(run.stderr_text.find("unknown command 'fly'"), std::string::npos) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find("release-control"), std::string::npos) << run.stderr_text;
+}
+
+}  // namespace
+}  // namespace apscr
