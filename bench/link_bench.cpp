@@ -4,6 +4,7 @@
 //   2. StationLink::ping to a real apscr-onboard --sim (its link layer answers on DDS's thread),
 //      back to back, without and with the camera stream (10 Hz frames of 75 kB).
 //   3. Operator command to acknowledgement through the onboard loop, without and with video.
+//   4. Emergency stop from the station's call to the supervisor's latch (1000 trials).
 // JSON lines, then a summary line with the ratios. Usage: link_bench [--quick]
 #include "apscr/link/station_link.hpp"
 
@@ -201,6 +202,37 @@ Stats commands(apscr::link::StationLink& station, int n) {
   return stats(std::move(us), lost);
 }
 
+// Emergency stop from the station's call to the robot's answer that its supervisor latched the
+// stop (the answer is sent after the stop reached the plant), then a reset; at random phases
+// of the onboard loop.
+Stats emergencyStops(apscr::link::StationLink& station, int n) {
+  std::vector<double> us;
+  std::size_t lost = 0;
+  const auto await = [&](const apscr::core::OperatorCommand& command) {
+    const auto until = Clock::now() + milliseconds(1000);
+    while (Clock::now() < until) {
+      for (const auto& ack : station.takeAcks()) {
+        if (ack.command_id == command.command_id) return ack.result;
+      }
+      (void)station.waitForUpdate(station.updateCount(), milliseconds(1));
+    }
+    return apscr::core::AckResult::Rejected;
+  };
+  for (int i = 0; i < n; ++i) {
+    (void)station.takeAcks();
+    const auto sent_at = Clock::now();
+    const auto stop = station.sendCommand(apscr::core::CommandKind::EmergencyStop);
+    if (await(stop) == apscr::core::AckResult::Accepted) {
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent_at).count());
+    } else {
+      ++lost;
+    }
+    (void)await(station.sendCommand(apscr::core::CommandKind::Reset));
+    std::this_thread::sleep_for(std::chrono::microseconds(300 + (i * 7919) % 5000));
+  }
+  return stats(std::move(us), lost);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -223,13 +255,16 @@ int main(int argc, char** argv) {
 
   Stats quiet_ping;
   Stats quiet_cmd;
+  Stats estop;
   {
     Robot r = startRobot(onboard, base_domain + 1, false);
     quiet_ping = pings(*r.station, n_pings);
     quiet_cmd = commands(*r.station, n_commands);
+    estop = emergencyStops(*r.station, 1000);
   }
   print("link_ping", quiet_ping);
   print("command_ack", quiet_cmd);
+  print("emergency_stop", estop);
   Stats video_ping;
   Stats video_cmd;
   std::uint64_t frames = 0;
@@ -254,6 +289,9 @@ int main(int argc, char** argv) {
                               {"command_p99_ms", quiet_cmd.p99_us / 1000.0},
                               {"command_p99_with_video_ms", video_cmd.p99_us / 1000.0},
                               {"video_flowing", frames > 0},
+                              {"emergency_stop_p99_ms", estop.p99_us / 1000.0},
+                              {"emergency_stop_target_ms", 10.0},
+                              {"emergency_stops", estop.count},
                               {"lost",
                                quiet_ping.lost + video_ping.lost + quiet_cmd.lost + video_cmd.lost}}
                    .dump()

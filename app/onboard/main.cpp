@@ -213,7 +213,11 @@ int main(int argc, char** argv) {
                       apscr::core::toSeconds(plant_clock.now() - loop.startTime()) > max_plant_s)) {
         break;
       }
-      std::this_thread::sleep_until(next);
+      // Until the next iteration, commands are answered as they arrive.
+      for (auto now = std::chrono::steady_clock::now(); now < next;
+           now = std::chrono::steady_clock::now()) {
+        if (link.waitForCommands(next - now)) loop.answerCommandsNow();
+      }
     }
     std::sort(work_ms.begin(), work_ms.end());
     const double median = work_ms.empty() ? 0.0 : work_ms[work_ms.size() / 2];

@@ -132,18 +132,8 @@ void OnboardLoop::takeCameraResults() {
   }
 }
 
-void OnboardLoop::iterate() {
-  const core::SteadyTime wall_now = wall_clock_.now();
-
-  // Read: the station's heartbeats (dropped while the simulated radio is down) and commands.
+bool OnboardLoop::answerCommands() {
   const bool radio_down = robot_.plant().radioDown(clock_.now());
-  if (!link_.takeStationHeartbeats().empty() && !radio_down) last_station_heartbeat_ = wall_now;
-  const bool connected =
-      last_station_heartbeat_ && wall_now - *last_station_heartbeat_ < options_.station_timeout;
-  if (connected != station_connected_) {
-    station_connected_ = connected;
-    std::fprintf(stderr, "apscr-onboard: station link %s\n", connected ? "up" : "down");
-  }
   bool changed = false;
   for (const auto& command : link_.takeCommands()) {
     if (radio_down) continue;  // lost on the air
@@ -158,6 +148,26 @@ void OnboardLoop::iterate() {
       std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
     }
   }
+  return changed;
+}
+
+void OnboardLoop::answerCommandsNow() {
+  if (answerCommands()) publishState(robotStatus(robot_, clock_.now()));
+}
+
+void OnboardLoop::iterate() {
+  const core::SteadyTime wall_now = wall_clock_.now();
+
+  // Read: the station's heartbeats (dropped while the simulated radio is down) and commands.
+  const bool radio_down = robot_.plant().radioDown(clock_.now());
+  if (!link_.takeStationHeartbeats().empty() && !radio_down) last_station_heartbeat_ = wall_now;
+  const bool connected =
+      last_station_heartbeat_ && wall_now - *last_station_heartbeat_ < options_.station_timeout;
+  if (connected != station_connected_) {
+    station_connected_ = connected;
+    std::fprintf(stderr, "apscr-onboard: station link %s\n", connected ? "up" : "down");
+  }
+  const bool changed = answerCommands();
 
   // Teleoperation: stamped with the robot's clock on arrival (the silence timeout runs from
   // it); the controller obeys only the station holding control.

@@ -51,6 +51,9 @@ class OnboardLoop {
               const core::Clock& wall_clock);
 
   void iterate();
+  /// Between iterations: answers the commands that have arrived (an emergency stop reaches the
+  /// plant at once) and publishes the state they changed. The plant does not advance.
+  void answerCommandsNow();
 
   [[nodiscard]] const sim::SimulatedRobot& robot() const { return robot_; }
   [[nodiscard]] bool stationConnected() const { return station_connected_; }
@@ -63,6 +66,8 @@ class OnboardLoop {
 
  private:
   void publishState(const core::RobotStatus& status);
+  /// Reads, handles and acknowledges the commands received; true when any was answered.
+  bool answerCommands();
   /// The cameras' results finished since the last loop: fixes and frames published, both into
   /// the localization at their capture stamps.
   void takeCameraResults();

@@ -336,6 +336,7 @@ std::string Controller::blocker(core::CommandKind kind) const {
       if (status_ == ProcedureStatus::Finished) return "every cut of the plan is done";
       if (!torchOff()) return "the torch is not out";
       return {};
+    case CommandKind::EmergencyStop: return {};
     case CommandKind::TakeControl:
       if (mode_ != Mode::Manual) return "control is taken in manual mode only" + where;
       if (!control_holder_.empty() && deadmanHeld(last_tick_)) {
@@ -369,14 +370,17 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
   // sequence number and neither executed nor answered again.
   auto seen = std::find_if(last_seq_.begin(), last_seq_.end(),
                            [&](const auto& entry) { return entry.first == command.sender; });
-  if (seen != last_seq_.end() && command.seq <= seen->second) {
+  // An emergency stop is never taken for a replay: stopping twice is harmless, ignoring one
+  // (a station restarted under the same identity, numbering from 1 again) is not.
+  const bool estop = command.kind == core::CommandKind::EmergencyStop;
+  if (!estop && seen != last_seq_.end() && command.seq <= seen->second) {
     ack.duplicate = true;
     ack.reason = "duplicate of a command already answered (" + command.sender + " seq " +
                  std::to_string(command.seq) + ", last " + std::to_string(seen->second) + ")";
     return ack;
   }
   if (seen != last_seq_.end()) {
-    seen->second = command.seq;
+    seen->second = std::max(seen->second, command.seq);
   } else {
     if (last_seq_.size() >= kMaxSenders) last_seq_.erase(last_seq_.begin());
     last_seq_.emplace_back(command.sender, command.seq);
@@ -484,6 +488,25 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
       dropControl();
       ack.reason = "control released; motion stops until a station takes control";
       break;
+    case CommandKind::EmergencyStop: {
+      const bool already =
+          std::any_of(supervisor_.faults().begin(), supervisor_.faults().end(),
+                      [](const Fault& f) { return f.cause == FaultCause::EmergencyStop; });
+      if (!already) {
+        supervisor_.latch(FaultCause::EmergencyStop, "emergency stop from " + command.sender, now,
+                          StopCategory::Category0);
+      }
+      halt(now);
+      dropControl();
+      // What the hardware holds until the next tick: nothing moves, no gas, no spark.
+      held_.stopMotion();
+      held_.extinguish();
+      held_.spark = false;
+      ack.reason = already ? "emergency stop already latched"
+                           : "emergency stop latched: motion "
+                             "stopped, gas shut; reset clears it";
+      break;
+    }
   }
   return ack;
 }

@@ -5,8 +5,9 @@
 namespace apscr::core {
 namespace {
 constexpr std::array<std::string_view, kCommandKindCount> kCommandNames = {
-    "moving-forward", "confirm-preheat", "pause",       "resume",       "abort",
-    "reset",          "autonomous-mode", "manual-mode", "take-control", "release-control"};
+    "moving-forward", "confirm-preheat", "pause",           "resume",
+    "abort",          "reset",           "autonomous-mode", "manual-mode",
+    "take-control",   "release-control", "emergency-stop"};
 }  // namespace
 
 std::string_view commandKindName(CommandKind kind) {

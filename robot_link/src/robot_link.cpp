@@ -4,6 +4,8 @@
 #include "dds_participant.hpp"
 #include "take.hpp"
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 
 namespace apscr::link {
@@ -17,6 +19,12 @@ struct RobotLink::Impl {
     state_writer = participant.makeWriter(detail::Topic::RobotState);
     frame_writer = participant.makeWriter(detail::Topic::CameraFrame);
     command_reader = participant.makeReader(detail::Topic::Command);
+    command_waitset =
+        detail::checkEntity(dds_create_waitset(participant.participant()), "creating waitset");
+    const dds_entity_t rc = detail::checkEntity(
+        dds_create_readcondition(command_reader, DDS_ANY_STATE), "creating read condition");
+    detail::checkEntity(dds_waitset_attach(command_waitset, rc, command_reader),
+                        "attaching read condition");
     station_heartbeat_reader = participant.makeReader(detail::Topic::StationHeartbeat);
     teleop_reader = participant.makeReader(detail::Topic::Teleop);
     pong_writer = participant.makeWriter(detail::Topic::Pong);
@@ -52,6 +60,7 @@ struct RobotLink::Impl {
   dds_entity_t command_reader = 0;
   dds_entity_t station_heartbeat_reader = 0;
   dds_entity_t teleop_reader = 0;
+  dds_entity_t command_waitset = 0;
   dds_entity_t ping_reader = 0;
   dds_entity_t pong_writer = 0;
   std::atomic<std::uint64_t> pings{0};
@@ -122,6 +131,14 @@ std::vector<core::OperatorCommand> RobotLink::takeCommands() {
     });
   } while (n == 32);
   return out;
+}
+
+bool RobotLink::waitForCommands(std::chrono::nanoseconds timeout) {
+  std::array<dds_attach_t, 1> triggered{};
+  const dds_return_t n =
+      dds_waitset_wait(impl_->command_waitset, triggered.data(), triggered.size(),
+                       std::max<std::int64_t>(0, timeout.count()));
+  return n > 0;
 }
 
 std::vector<core::TeleopCommand> RobotLink::takeTeleop() {

@@ -169,6 +169,7 @@ void SimulatedRobot::tick(core::SteadyTime now, bool link_ok) {
     }
   }
   const bool link = link_ok && !plant_.radioDown(now);
+  last_link_ = link;
   sensors_ = plant_.read(now);
   output_ = controller_.tick(sensors_, link, now);
   plant_.write(output_, now);
@@ -226,6 +227,11 @@ core::CommandAck SimulatedRobot::handle(const core::OperatorCommand& command,
                                         core::SteadyTime now) {
   core::CommandAck ack = controller_.handle(command, now);
   monitor_.onCommand(command, ack);
+  if (command.kind == core::CommandKind::EmergencyStop && !ack.duplicate) {
+    // The stop reaches the hardware at once, not at the next tick: one supervised pass now.
+    output_ = controller_.tick(sensors_, last_link_, now);
+    plant_.write(output_, now);
+  }
   return ack;
 }
 

@@ -1,4 +1,5 @@
 // apscr ping and apscr send against apscr-onboard --sim, as real processes on a loopback link.
+#include "apscr/link/station_link.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -86,6 +87,11 @@ TEST_F(LinkCli, PingWithoutARobotSaysSoAndFails) {
 }
 
 TEST_F(LinkCli, SendPrintsTheAcknowledgementWithTheReason) {
+  // A station watching keeps the link up between the tools (each tool is a station only while
+  // it runs; alone, the robot in manual mode would latch link-lost when one exits).
+  link::LinkConfig watcher_config = config_;
+  watcher_config.identity = "watching-station";
+  link::StationLink watcher(watcher_config);
   const CliRun refused = cli("send pause" + link_);
   ASSERT_EQ(refused.lines.size(), 1U) << refused.stderr_text;
   const auto r = nlohmann::json::parse(refused.lines[0]);

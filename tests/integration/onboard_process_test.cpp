@@ -176,6 +176,33 @@ TEST_F(OnboardProcess, RunsTheProcedureOnCommandAndPublishesItsState) {
   EXPECT_EQ(late.latestState()->first.mode_name, "autonomous");
 }
 
+// The emergency stop is answered as it arrives (not at the next loop iteration) and latches.
+TEST_F(OnboardProcess, EmergencyStopLatchesAtOnceAndOnlyAResetClearsIt) {
+  start({"--speed-mps", "0.5", "--camera-every", "0", "--forward-camera-every", "0"});
+  startAndMoveForward();
+  ASSERT_TRUE(
+      waitForState([](const auto& st) { return st.drive_command_mps > 0.05; }, milliseconds(5000)));
+  const auto stop = roundTrip(core::CommandKind::EmergencyStop, milliseconds(2000));
+  ASSERT_TRUE(stop.has_value());
+  EXPECT_EQ(stop->first.result, core::AckResult::Accepted) << stop->first.reason;
+  EXPECT_NE(stop->first.reason.find("latched"), std::string::npos) << stop->first.reason;
+  const auto stopped = waitForState(
+      [](const auto& st) {
+        return !st.faults.empty() && st.faults[0].cause_name == "emergency-stop" &&
+               st.drive_command_mps == 0.0;
+      },
+      milliseconds(2000));
+  ASSERT_TRUE(stopped.has_value());
+  EXPECT_EQ(stopped->status_name, "halted");
+  std::this_thread::sleep_for(milliseconds(500));  // nothing restarts by itself
+  EXPECT_EQ(station_->latestState()->first.drive_command_mps, 0.0);
+  EXPECT_FALSE(station_->latestState()->first.faults.empty());
+  const auto reset = roundTrip(core::CommandKind::Reset, milliseconds(2000));
+  ASSERT_TRUE(reset.has_value());
+  EXPECT_EQ(reset->first.result, core::AckResult::Accepted) << reset->first.reason;
+  EXPECT_TRUE(waitForState([](const auto& st) { return st.faults.empty(); }, milliseconds(2000)));
+}
+
 // Teleoperation between processes: the station that switched to manual mode drives while it
 // holds the deadman; letting go, going silent, or the link going away each stop the drive.
 TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLettingGoStopsIt) {

@@ -444,6 +444,44 @@ TEST(Teleoperation, ReleaseOrSilenceStopsTheDriveWithin250msInEveryTrial) {
   EXPECT_TRUE(run.controller().supervisor().faults().empty());
 }
 
+TEST(Safety, AnEmergencyStopCommandShutsTheGasAndStopsTheDriveTheMomentItArrives) {
+  test::SimRun run(shortStrip());
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil([&] { return run.plant().truth().flame_lit; }, minutes(30)));
+  // Between ticks: the answer and the plant's valves change at the same instant.
+  const core::CommandAck ack = sendAs(run, "panel", 1, core::CommandKind::EmergencyStop);
+  EXPECT_EQ(ack.result, core::AckResult::Accepted);
+  const behaviors::ActuatorCommand& out = run.robot().lastOutput();  // what the plant was told
+  EXPECT_FALSE(out.lpg_valve);
+  EXPECT_FALSE(out.preheat_oxygen_valve);
+  EXPECT_FALSE(out.cutting_oxygen_valve);
+  EXPECT_FALSE(out.drive_enable);  // stop category 0: drive power off
+  EXPECT_FALSE(out.anyMotion());
+  // The valves close within their stroke time.
+  EXPECT_TRUE(run.runUntil([&] { return !run.plant().truth().gas_flowing; },
+                           std::chrono::milliseconds(500)));
+  ASSERT_EQ(run.controller().supervisor().faults().size(), 1U);
+  EXPECT_EQ(run.controller().supervisor().faults()[0].cause, FaultCause::EmergencyStop);
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::Halted);
+  // A repeat with the same number is still obeyed (and answered): an emergency stop is never
+  // dropped as a replay.
+  const core::CommandAck again = sendAs(run, "panel", 1, core::CommandKind::EmergencyStop);
+  EXPECT_FALSE(again.duplicate);
+  EXPECT_EQ(again.result, core::AckResult::Accepted);
+  EXPECT_NE(again.reason.find("already latched"), std::string::npos);
+  // It latches: nothing restarts, until a reset and a resume.
+  run.runFor(seconds(30));
+  EXPECT_FALSE(run.plant().truth().gas_flowing);
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::Halted);
+  ASSERT_EQ(run.send(core::CommandKind::Reset).result, core::AckResult::Accepted);
+  EXPECT_TRUE(run.controller().supervisor().faults().empty());
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::Halted);
+  ASSERT_EQ(run.send(core::CommandKind::Resume).result, core::AckResult::Accepted);
+  EXPECT_TRUE(run.runUntil([&] { return run.controller().status() == ProcedureStatus::Finished; },
+                           hours(2)));
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
 TEST(Behaviors, APrimitiveActionThatCannotFinishFailsWithItsReasonAndLeavesTheTorchOut) {
   struct Case {
     const char* name;

@@ -20,8 +20,11 @@ enum class CommandKind : std::uint8_t {
   ManualMode = 7,      ///< teleoperation of base and boom; the sender holds control
   TakeControl = 8,     ///< manual mode: this station takes control from the holder (hand-over)
   ReleaseControl = 9,  ///< manual mode: the holder gives control up; motion stops
+  /// Always accepted, whoever sends it and however often: latches an emergency-stop fault
+  /// (stop category 0) the moment it arrives; reset clears it.
+  EmergencyStop = 10,
 };
-inline constexpr int kCommandKindCount = 10;
+inline constexpr int kCommandKindCount = 11;
 
 /// Human-readable name, as the station shows it and `apscr send` takes it.
 [[nodiscard]] std::string_view commandKindName(CommandKind kind);

@@ -20,7 +20,7 @@ struct FaultReport {
 /// names beside them, so a reader needs no table.
 struct RobotStatus {
   static constexpr std::size_t kMaxFaults = 8;
-  static constexpr std::size_t kCommandKinds = 10;
+  static constexpr std::size_t kCommandKinds = 11;
   std::int64_t stamp_ns = 0;  ///< the robot's (plant's) clock
   int mode = 0;               ///< behaviors::Mode
   std::string mode_name;

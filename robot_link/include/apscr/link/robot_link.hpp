@@ -8,6 +8,7 @@
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
 
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -41,6 +42,10 @@ class RobotLink {
   /// Commands received since the last call, in arrival order; malformed ones are dropped
   /// and counted.
   [[nodiscard]] std::vector<core::OperatorCommand> takeCommands();
+  /// Waits up to `timeout` for an operator command to arrive; true when one is waiting (for
+  /// takeCommands). The onboard loop sleeps in it between iterations, so a command is answered
+  /// when it arrives, not at the next iteration.
+  [[nodiscard]] bool waitForCommands(std::chrono::nanoseconds timeout);
   /// Teleoperation samples received since the last call, in arrival order; malformed ones
   /// (non-finite or absurd rates, no sender) are dropped and counted.
   [[nodiscard]] std::vector<core::TeleopCommand> takeTeleop();

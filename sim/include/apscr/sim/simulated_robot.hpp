@@ -101,6 +101,8 @@ class SimulatedRobot {
   /// One controller tick at `now`: inject due faults, read every sensor, run the controller
   /// and its supervisor, write the result to the plant, check the invariants.
   void tick(core::SteadyTime now, bool link_ok = true);
+  /// Answers one operator command; an emergency stop is also applied to the plant at once
+  /// (one supervised pass at `now`), not at the next tick.
   core::CommandAck handle(const core::OperatorCommand& command, core::SteadyTime now);
   bool teleop(const core::TeleopCommand& command, core::SteadyTime now);
 
@@ -128,6 +130,7 @@ class SimulatedRobot {
   std::size_t history_seen_ = 0;
   behaviors::ActuatorCommand output_;
   behaviors::SensorFrame sensors_;
+  bool last_link_ = true;
 };
 
 }  // namespace apscr::sim
