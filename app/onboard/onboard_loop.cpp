@@ -161,11 +161,27 @@ void OnboardLoop::iterate() {
   // Read: the station's heartbeats (dropped while the simulated radio is down) and commands.
   const bool radio_down = robot_.plant().radioDown(clock_.now());
   if (!link_.takeStationHeartbeats().empty() && !radio_down) last_station_heartbeat_ = wall_now;
-  const bool connected =
+  // Link supervision: the newest heartbeat's age on this clock, and DDS's own view: a missed
+  // deadline (some station's beats stopped without it leaving) or no station alive (leases
+  // ran out). Any one of them is the supervisor's link-lost input.
+  const link::LinkSupervision dds = link_.supervision();
+  const bool deadline_missed = dds.deadlines_missed != deadlines_missed_seen_;
+  deadlines_missed_seen_ = dds.deadlines_missed;
+  const bool fresh =
       last_station_heartbeat_ && wall_now - *last_station_heartbeat_ < options_.station_timeout;
+  const bool connected = fresh && !deadline_missed && dds.stations_alive > 0 && !radio_down;
   if (connected != station_connected_) {
     station_connected_ = connected;
-    std::fprintf(stderr, "apscr-onboard: station link %s\n", connected ? "up" : "down");
+    std::string why;
+    if (!connected) {
+      why = radio_down ? " (radio down)"
+            : !fresh
+                ? " (no heartbeat for " + std::to_string(options_.station_timeout.count()) + " ms)"
+            : deadline_missed ? " (a station's heartbeat deadline was missed)"
+                              : " (no station alive: all left, or their leases ran out)";
+    }
+    std::fprintf(stderr, "apscr-onboard: station link %s%s\n", connected ? "up" : "down",
+                 why.c_str());
   }
   const bool changed = answerCommands();
 

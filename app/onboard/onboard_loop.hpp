@@ -20,7 +20,7 @@ struct OnboardOptions {
   int state_every_loops = 5;  ///< controller state at 10 Hz (and on change)
                               /// Station heartbeat age counted as lost (wall); heartbeats come at
                               /// 20 Hz, so six in a row.
-  std::chrono::milliseconds station_timeout{300};
+  std::chrono::milliseconds station_timeout{350};
   double time_scale = 1.0;  ///< plant seconds per real second
   sim::SimulatedRobotOptions robot;
   /// The simulated upward IR camera: a frame every this many loops (10 Hz), rendered at the
@@ -86,6 +86,7 @@ class OnboardLoop {
   core::Duration plant_debt_{0};
   std::optional<core::SteadyTime> last_station_heartbeat_;  ///< wall clock
   bool station_connected_ = false;
+  std::uint64_t deadlines_missed_seen_ = 0;
   std::string last_state_key_;
 };
 

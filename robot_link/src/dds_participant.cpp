@@ -105,10 +105,22 @@ QosPtr topicQos(Topic topic) {
       break;
     case Topic::CameraFrame:  // 10 Hz of 75 kB: never queued, never able to delay a command
     case Topic::LandmarkFix:  // 10 Hz; the newest fix is the one that matters
-    case Topic::RobotHeartbeat:
-    case Topic::StationHeartbeat:
       dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
       dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Topic::RobotHeartbeat:  // 10 Hz
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_deadline(q.get(), DDS_MSECS(kRobotHeartbeatDeadlineMs));
+      dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(kRobotHeartbeatLeaseMs));
+      break;
+    case Topic::StationHeartbeat:  // 20 Hz, per station (keyed by sender)
+      // Either trips the robot's link-lost input: a deadline miss (a station's beats stopped
+      // without it leaving) or no station alive (its lease ran out: killed, or cut off).
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_deadline(q.get(), DDS_MSECS(kStationHeartbeatDeadlineMs));
+      dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(kStationHeartbeatLeaseMs));
       break;
     case Topic::RobotState:
       // Reliable and transient-local, newest only: a station that joins late (or reconnects)

@@ -11,6 +11,13 @@
 
 namespace apscr::link::detail {
 
+/// Link supervision QoS (robot_link/README.md): the deadline is shorter than the lease, as
+/// Cyclone's deadline does not fire reliably when they are equal.
+inline constexpr int kStationHeartbeatDeadlineMs = 300;  ///< beats every 50 ms
+inline constexpr int kStationHeartbeatLeaseMs = 450;
+inline constexpr int kRobotHeartbeatDeadlineMs = 350;  ///< beats every 100 ms
+inline constexpr int kRobotHeartbeatLeaseMs = 500;
+
 /// The one conversion from a DDS return code to a Status.
 [[nodiscard]] core::Status fromDds(dds_return_t rc, std::string_view what);
 /// Throws LinkError when `entity` is a DDS error code; returns it otherwise.

@@ -64,6 +64,7 @@ struct RobotLink::Impl {
   dds_entity_t ping_reader = 0;
   dds_entity_t pong_writer = 0;
   std::atomic<std::uint64_t> pings{0};
+  LinkSupervision supervision;
   std::uint32_t heartbeat_seq = 0;
   LinkCounters counters;
 };
@@ -172,6 +173,22 @@ std::vector<HeartbeatSample> RobotLink::takeStationHeartbeats() {
         ++impl_->counters.heartbeats;
       });
   return out;
+}
+
+LinkSupervision RobotLink::supervision() {
+  dds_requested_deadline_missed_status_t deadline{};
+  if (dds_get_requested_deadline_missed_status(impl_->station_heartbeat_reader, &deadline) ==
+      DDS_RETCODE_OK) {
+    impl_->supervision.deadlines_missed += deadline.total_count_change;
+  }
+  dds_liveliness_changed_status_t live{};
+  if (dds_get_liveliness_changed_status(impl_->station_heartbeat_reader, &live) == DDS_RETCODE_OK) {
+    impl_->supervision.stations_alive = static_cast<std::uint32_t>(live.alive_count);
+    if (live.not_alive_count_change > 0) {
+      impl_->supervision.liveliness_lost += static_cast<std::uint64_t>(live.not_alive_count_change);
+    }
+  }
+  return impl_->supervision;
 }
 
 LinkCounters RobotLink::counters() const {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <thread>
 
@@ -181,6 +183,46 @@ TEST(Link, PingIsAnsweredByTheRobotsLinkLayerWithoutItsLoop) {
   EXPECT_EQ(answered_a, 50);
   EXPECT_GE(answered_b, 40);  // b's first pings may precede its discovery
   EXPECT_GE(robot.counters().pings, 90U);
+}
+
+// Link supervision by DDS: a station whose beats stop without it leaving (here: frozen with
+// SIGSTOP) trips the heartbeat deadline, then its lease runs out; it comes back when thawed.
+TEST(Link, AFrozenStationTripsTheDeadlineThenItsLeaseAndComesBack) {
+  const LinkConfig config = test::isolatedLinkConfig("robot");
+  RobotLink robot(config);
+  std::vector<std::string> args{"ping", "--count", "0", "--interval", "0.5"};
+  for (auto& a : test::linkArgs(config)) args.push_back(a);
+  test::ChildProcess station(APSCR_CLI_EXE, args);
+  const auto waitFor = [&](auto&& pred, milliseconds timeout) {
+    const auto until = Clock::now() + timeout;
+    while (Clock::now() < until) {
+      (void)robot.takeStationHeartbeats();
+      if (pred(robot.supervision())) return true;
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    return false;
+  };
+  ASSERT_TRUE(
+      waitFor([](const LinkSupervision& s) { return s.stations_alive == 1; }, milliseconds(10000)));
+  std::this_thread::sleep_for(milliseconds(500));
+  const LinkSupervision before = robot.supervision();
+  EXPECT_EQ(before.deadlines_missed, 0U) << "a live station's 20 Hz beats missed the deadline";
+  ASSERT_EQ(::kill(station.pid(), SIGSTOP), 0);
+  const auto frozen_at = Clock::now();
+  EXPECT_TRUE(waitFor([&](const LinkSupervision& s) { return s.deadlines_missed > 0; },
+                      milliseconds(3000)));
+  const auto deadline_after = Clock::now() - frozen_at;
+  EXPECT_TRUE(
+      waitFor([&](const LinkSupervision& s) { return s.stations_alive == 0; }, milliseconds(3000)));
+  const auto lease_after = Clock::now() - frozen_at;
+  EXPECT_GT(robot.supervision().liveliness_lost, 0U);
+  EXPECT_LT(deadline_after, lease_after);  // the deadline is the shorter of the two
+  ASSERT_EQ(::kill(station.pid(), SIGCONT), 0);
+  EXPECT_TRUE(
+      waitFor([](const LinkSupervision& s) { return s.stations_alive == 1; }, milliseconds(5000)));
+  std::printf("frozen station: deadline missed after %.0f ms, lease lost after %.0f ms\n",
+              std::chrono::duration<double, std::milli>(deadline_after).count(),
+              std::chrono::duration<double, std::milli>(lease_after).count());
 }
 
 TEST(Link, OtherPartitionIsNotSeen) {

@@ -52,6 +52,8 @@ class RobotLink {
   /// Station heartbeats received since the last call.
   [[nodiscard]] std::vector<HeartbeatSample> takeStationHeartbeats();
 
+  /// DDS's deadline and liveliness status of the stations' heartbeats (non-blocking).
+  [[nodiscard]] LinkSupervision supervision();
   [[nodiscard]] LinkCounters counters() const;
   [[nodiscard]] const std::string& identity() const;
 

@@ -44,6 +44,13 @@ struct TeleopInput {
   double derrick_mps = 0.0;
 };
 
+/// What DDS says of the stations' heartbeat stream (the robot's link supervision).
+struct LinkSupervision {
+  std::uint32_t stations_alive = 0;    ///< heartbeat writers whose lease holds
+  std::uint64_t deadlines_missed = 0;  ///< total: a station's beats stopped, it did not leave
+  std::uint64_t liveliness_lost = 0;   ///< total: a station's lease ran out
+};
+
 /// Counters of what a link endpoint has seen, for health displays and tests.
 struct LinkCounters {
   std::uint64_t poses = 0;
