@@ -4,7 +4,8 @@ apscr_library(widgets_model SOURCES
   model/src/link_health.cpp
   model/src/localization_view.cpp
   model/src/plant_scene.cpp
-  model/src/procedure_view.cpp)
+  model/src/procedure_view.cpp
+  model/src/teleop_view.cpp)
 target_include_directories(apscr_widgets_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/model/include)
 target_link_libraries(apscr_widgets_model PUBLIC apscr::core)
 

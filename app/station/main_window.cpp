@@ -8,6 +8,12 @@
 #include "apscr/widgets/map_view.hpp"
 #include "apscr/widgets/model/localization_view.hpp"
 #include "apscr/widgets/model/procedure_view.hpp"
+#include "apscr/widgets/model/teleop_view.hpp"
+
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QKeyEvent>
+#include <QShortcut>
 
 #include <QFont>
 #include <QGroupBox>
@@ -53,7 +59,19 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   big.setBold(true);
   link_label_->setFont(big);
   link_label_->setMargin(8);
-  root->addWidget(link_label_);
+  // The emergency stop: on top of every screen, always enabled, and bound to Esc whatever has
+  // focus (an application shortcut).
+  estop_ = new QPushButton("EMERGENCY STOP  [Esc]", central);
+  estop_->setMinimumHeight(64);
+  estop_->setFont(big);
+  estop_->setStyleSheet(
+      "QPushButton { background:#c40000; color:white; border:3px solid #5a0000; padding:6px 24px; }"
+      "QPushButton:pressed { background:#7a0000; }");
+  estop_->setToolTip("Stops motion and shuts the gas at once; latched until Reset fault");
+  auto* top = new QHBoxLayout();
+  top->addWidget(link_label_, 1);
+  top->addWidget(estop_);
+  root->addLayout(top);
 
   procedure_label_ = new QLabel("Procedure: waiting for the robot's state", central);
   procedure_label_->setFont(big);
@@ -123,6 +141,40 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   cmd_layout->addWidget(command_label_);
   cmd_layout->addStretch(1);
   side->addWidget(cmd_box, 1);
+
+  // Manual drive: the mode, control and its hand-over, and a hold-to-drive pad (the deadman).
+  auto* drive_box = new QGroupBox("Manual drive", central);
+  auto* drive_layout = new QVBoxLayout(drive_box);
+  manual_mode_ = make_button("Manual mode", "Teleoperation of the base; the torch stays off");
+  take_control_ = make_button("Take control", "Take control from the station holding it");
+  release_control_ = make_button("Release control", "Give control up; motion stops");
+  auto* mode_row = new QHBoxLayout();
+  mode_row->addWidget(manual_mode_);
+  mode_row->addWidget(take_control_);
+  mode_row->addWidget(release_control_);
+  drive_layout->addLayout(mode_row);
+  control_label_ = new QLabel("Control: waiting for the robot's state", drive_box);
+  control_label_->setWordWrap(true);
+  drive_layout->addWidget(control_label_);
+  drive_back_ = make_button("◀ Back  [←]", "Hold to drive back along the fence");
+  drive_forward_ = make_button("Forward ▶  [→]", "Hold to drive forward along the fence");
+  for (QPushButton* b : {drive_back_, drive_forward_}) b->setMinimumHeight(80);
+  auto* pad = new QHBoxLayout();
+  pad->addWidget(drive_back_);
+  pad->addWidget(drive_forward_);
+  drive_layout->addLayout(pad);
+  auto* speed_row = new QHBoxLayout();
+  speed_row->addWidget(new QLabel("Speed", drive_box));
+  drive_speed_ = new QDoubleSpinBox(drive_box);
+  drive_speed_->setRange(0.02, 0.3);  // the robot's own limit is 0.3 m/s
+  drive_speed_->setSingleStep(0.02);
+  drive_speed_->setValue(0.1);
+  drive_speed_->setSuffix(" m/s");
+  speed_row->addWidget(drive_speed_);
+  speed_row->addStretch(1);
+  drive_layout->addLayout(speed_row);
+  drive_layout->addStretch(1);
+  side->addWidget(drive_box, 1);
   root->addLayout(side, 1);
   setCentralWidget(central);
   statusBar()->showMessage(QString("DDS domain %1, partition '%2', station %3")
@@ -154,6 +206,25 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   connect(start_, &QPushButton::clicked, this, [this] { send(core::CommandKind::AutonomousMode); });
   connect(reset_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Reset); });
   connect(abort_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Abort); });
+  connect(estop_, &QPushButton::clicked, this, [this] { send(core::CommandKind::EmergencyStop); });
+  auto* estop_key = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+  estop_key->setContext(Qt::ApplicationShortcut);
+  connect(estop_key, &QShortcut::activated, this,
+          [this] { send(core::CommandKind::EmergencyStop); });
+  connect(manual_mode_, &QPushButton::clicked, this,
+          [this] { send(core::CommandKind::ManualMode); });
+  connect(take_control_, &QPushButton::clicked, this,
+          [this] { send(core::CommandKind::TakeControl); });
+  connect(release_control_, &QPushButton::clicked, this,
+          [this] { send(core::CommandKind::ReleaseControl); });
+  connect(drive_forward_, &QPushButton::pressed, this, [this] { holdDirection(1); });
+  connect(drive_back_, &QPushButton::pressed, this, [this] { holdDirection(-1); });
+  for (QPushButton* b : {drive_forward_, drive_back_}) {
+    connect(b, &QPushButton::released, this, [this] { holdDirection(0); });
+  }
+  connect(drive_speed_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+          [this] { applyTeleop(); });
+  qApp->installEventFilter(this);
   refresh_timer_ = new QTimer(this);
   connect(refresh_timer_, &QTimer::timeout, this, &MainWindow::onRefresh);
   refresh_timer_->start(kRefreshPeriodMs);
@@ -161,7 +232,44 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   onRefresh();
 }
 
-MainWindow::~MainWindow() { delete calibration_; }
+MainWindow::~MainWindow() {
+  qApp->removeEventFilter(this);
+  link_->setTeleop({});  // the explicit stop goes out before the link closes
+  delete calibration_;
+}
+
+void MainWindow::holdDirection(int direction) {
+  held_direction_ = pad_enabled_ ? direction : 0;
+  applyTeleop();
+}
+
+void MainWindow::applyTeleop() {
+  if (held_direction_ == 0 || !pad_enabled_) {
+    held_direction_ = 0;
+    if (link_->teleop().deadman) link_->setTeleop({});  // let go: one explicit stop
+    return;
+  }
+  link_->setTeleop(
+      {true, widgets::model::padDriveMps(held_direction_, drive_speed_->value()), 0.0, 0.0});
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+  const QEvent::Type type = event->type();
+  if (type == QEvent::KeyPress || type == QEvent::KeyRelease) {
+    const auto* key = static_cast<QKeyEvent*>(event);
+    const bool arrow = key->key() == Qt::Key_Left || key->key() == Qt::Key_Right;
+    if (arrow && pad_enabled_) {
+      if (!key->isAutoRepeat()) {
+        holdDirection(type == QEvent::KeyRelease ? 0 : key->key() == Qt::Key_Right ? 1 : -1);
+      }
+      return true;  // the arrows drive here; they do not also move a focused widget
+    }
+  } else if (type == QEvent::ApplicationDeactivate ||
+             (watched == this && type == QEvent::WindowDeactivate)) {
+    holdDirection(0);  // the window lost focus: a held key's release would never come
+  }
+  return QMainWindow::eventFilter(watched, event);
+}
 
 CalibrationWindow* MainWindow::calibrationWindow() {
   if (calibration_ == nullptr) {
@@ -262,6 +370,25 @@ void MainWindow::onRefresh() {
   updateButton(start_, core::CommandKind::AutonomousMode, fresh, link_up);
   updateButton(reset_, core::CommandKind::Reset, fresh, link_up);
   updateButton(abort_, core::CommandKind::Abort, fresh, link_up);
+  updateButton(manual_mode_, core::CommandKind::ManualMode, fresh, link_up);
+  updateButton(take_control_, core::CommandKind::TakeControl, fresh, link_up);
+  updateButton(release_control_, core::CommandKind::ReleaseControl, fresh, link_up);
+  std::optional<core::RobotStatus> st;
+  if (state_) st = state_->first;
+  const widgets::model::TeleopView teleop =
+      widgets::model::teleopView(st, fresh, link_up, link_->identity());
+  control_label_->setText(QString::fromStdString(teleop.control_text));
+  pad_enabled_ = teleop.pad_enabled;
+  drive_forward_->setEnabled(pad_enabled_);
+  drive_back_->setEnabled(pad_enabled_);
+  if (teleop.this_station_holds) {
+    take_control_->setEnabled(false);
+    take_control_->setToolTip("this station holds control");
+  } else {
+    release_control_->setEnabled(false);
+    release_control_->setToolTip("only the station holding control may release it");
+  }
+  if (!pad_enabled_ && held_direction_ != 0) holdDirection(0);  // control lost: let go
   map_->render();
 }
 

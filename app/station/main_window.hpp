@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 
+class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
 class QTimer;
@@ -47,6 +48,20 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QPushButton* confirmPreheatButton() const { return confirm_preheat_; }
   [[nodiscard]] QPushButton* resetButton() const { return reset_; }
   [[nodiscard]] QPushButton* abortButton() const { return abort_; }
+  [[nodiscard]] QPushButton* emergencyStopButton() const { return estop_; }
+  [[nodiscard]] QPushButton* manualModeButton() const { return manual_mode_; }
+  [[nodiscard]] QPushButton* takeControlButton() const { return take_control_; }
+  [[nodiscard]] QPushButton* releaseControlButton() const { return release_control_; }
+  [[nodiscard]] QPushButton* driveForwardButton() const { return drive_forward_; }
+  [[nodiscard]] QPushButton* driveBackButton() const { return drive_back_; }
+  [[nodiscard]] QDoubleSpinBox* driveSpeedBox() const { return drive_speed_; }
+  [[nodiscard]] QLabel* controlLabel() const { return control_label_; }
+  /// The robot's newest state as received (nullopt before the first).
+  [[nodiscard]] std::optional<core::RobotStatus> robotState() const {
+    return state_ ? std::optional<core::RobotStatus>(state_->first) : std::nullopt;
+  }
+  /// The drive direction held on the pad or the arrow keys (-1, 0, +1).
+  [[nodiscard]] int heldDirection() const { return held_direction_; }
   [[nodiscard]] QLabel* procedureLabel() const { return procedure_label_; }
   [[nodiscard]] QLabel* safetyLabel() const { return safety_label_; }
   /// The camera calibration view (created on first use).
@@ -58,8 +73,16 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] widgets::MapView* mapView() const { return map_; }
   [[nodiscard]] std::uint64_t refreshCount() const { return refreshes_; }
 
+ protected:
+  /// The arrow keys drive while held (whatever widget has focus); losing the window's focus
+  /// lets go of the deadman.
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
  private:
   void onRefresh();
+  /// The deadman: held while a direction is held, and only while this station may drive.
+  void holdDirection(int direction);
+  void applyTeleop();
   void send(core::CommandKind kind);
   void updateButton(QPushButton* button, core::CommandKind kind, bool fresh, bool link_up);
   void showLinkHealth();
@@ -81,6 +104,16 @@ class MainWindow : public QMainWindow {
   QPushButton* confirm_preheat_ = nullptr;
   QPushButton* reset_ = nullptr;
   QPushButton* abort_ = nullptr;
+  QPushButton* estop_ = nullptr;
+  QPushButton* manual_mode_ = nullptr;
+  QPushButton* take_control_ = nullptr;
+  QPushButton* release_control_ = nullptr;
+  QPushButton* drive_forward_ = nullptr;
+  QPushButton* drive_back_ = nullptr;
+  QDoubleSpinBox* drive_speed_ = nullptr;
+  QLabel* control_label_ = nullptr;
+  int held_direction_ = 0;
+  bool pad_enabled_ = false;
   QLabel* procedure_label_ = nullptr;
   QLabel* safety_label_ = nullptr;
   QLabel* torch_label_ = nullptr;

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QLabel>
 #include <QListWidget>
@@ -130,6 +131,75 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   const std::uint64_t refreshes = window_->refreshCount() - refreshes0;
   EXPECT_LE(static_cast<std::uint64_t>(renders), refreshes + 5)
       << renders << " renders in " << refreshes << " refresh ticks";
+}
+
+// Manual drive at the real time scale (teleoperation times out on the robot's clock): the pad
+// drives only while held, Esc stops everything from whatever widget has focus.
+TEST(StationManualDrive, ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget) {
+  const link::LinkConfig config = test::isolatedLinkConfig("station-manual");
+  auto args = test::linkArgs(config);
+  args.insert(args.begin(), {"--sim", "--camera-every", "0", "--forward-camera-every", "0"});
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  app::MainWindow window(config);
+  window.resize(1280, 800);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  window.activateWindow();  // keys and shortcuts go to the active window
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+  ASSERT_TRUE(waitFor([&] { return window.linkHealth().state == LinkState::Up; }, 15000));
+  QPushButton* manual = window.manualModeButton();
+  QPushButton* forward = window.driveForwardButton();
+  ASSERT_TRUE(waitFor([&] { return manual->isEnabled(); }, 5000))
+      << manual->toolTip().toStdString();
+  EXPECT_FALSE(forward->isEnabled());  // not in manual mode yet
+  QTest::mouseClick(manual, Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return forward->isEnabled(); }, 5000))
+      << window.controlLabel()->text().toStdString();
+  EXPECT_TRUE(window.controlLabel()->text().startsWith("Control: this station"))
+      << window.controlLabel()->text().toStdString();
+  EXPECT_FALSE(window.takeControlButton()->isEnabled());  // it holds control already
+  const auto driving = [&] {
+    const auto st = window.robotState();
+    return st && st->deadman_held && st->drive_command_mps > 0.05;
+  };
+  const auto still = [&] {
+    const auto st = window.robotState();
+    return st && !st->deadman_held && st->drive_command_mps == 0.0;
+  };
+  // The on-screen pad: pressed = deadman held, released = the explicit stop.
+  QTest::mousePress(forward, Qt::LeftButton);
+  EXPECT_TRUE(waitFor(driving, 3000)) << window.controlLabel()->text().toStdString();
+  EXPECT_EQ(window.heldDirection(), 1);
+  QTest::mouseRelease(forward, Qt::LeftButton);
+  EXPECT_TRUE(waitFor(still, 3000));
+  EXPECT_EQ(window.heldDirection(), 0);
+  // The arrow keys do the same whatever has focus (here the speed box, which they would
+  // otherwise change).
+  window.driveSpeedBox()->setFocus();
+  const double speed = window.driveSpeedBox()->value();
+  QTest::keyPress(window.driveSpeedBox(), Qt::Key_Right);
+  EXPECT_TRUE(waitFor(driving, 3000));
+  QTest::keyRelease(window.driveSpeedBox(), Qt::Key_Right);
+  EXPECT_TRUE(waitFor(still, 3000));
+  EXPECT_DOUBLE_EQ(window.driveSpeedBox()->value(), speed);
+  // Esc from the speed box: the emergency stop, accepted and latched.
+  QTest::mousePress(forward, Qt::LeftButton);
+  ASSERT_TRUE(waitFor(driving, 3000));
+  QTest::keyClick(window.driveSpeedBox(), Qt::Key_Escape);
+  ASSERT_NE(window.commands().latest(), nullptr);
+  EXPECT_EQ(window.commands().latest()->command.kind, core::CommandKind::EmergencyStop);
+  ASSERT_TRUE(
+      waitFor([&] { return window.commands().latest()->state != CommandState::Pending; }, 3000));
+  EXPECT_EQ(window.commands().latest()->state, CommandState::Accepted)
+      << window.commands().latest()->reason;
+  EXPECT_TRUE(
+      waitFor([&] { return window.safetyLabel()->text().contains("emergency-stop"); }, 3000))
+      << window.safetyLabel()->text().toStdString();
+  // The fault takes the pad away and lets go of the deadman, though the button is still down.
+  EXPECT_TRUE(waitFor([&] { return !forward->isEnabled(); }, 3000));
+  EXPECT_TRUE(waitFor(still, 3000));
+  QTest::mouseRelease(forward, Qt::LeftButton);
+  EXPECT_TRUE(window.emergencyStopButton()->isEnabled());
 }
 
 // The calibration view on OpenCV's sample images: detection and calibration on the worker while
