@@ -9,3 +9,15 @@ apscr_library(robot_link SOURCES
   src/robot_link.cpp
   src/station_link.cpp)
 target_link_libraries(apscr_robot_link PUBLIC apscr::core PRIVATE apscr_link_idl CycloneDDS::ddsc Threads::Threads)
+
+if(APSCR_BUILD_TESTS AND NOT APSCR_FUZZ)
+  # The wire checks need the wire types, which only this folder sees.
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(link_wire_test src/conversions_test.cpp)
+  apscr_target(link_wire_test)
+  target_link_libraries(link_wire_test PRIVATE apscr::robot_link apscr_link_idl CycloneDDS::ddsc
+                        GTest::gtest GTest::gtest_main)
+  target_include_directories(link_wire_test PRIVATE src)
+  gtest_discover_tests(link_wire_test PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 30)
+endif()

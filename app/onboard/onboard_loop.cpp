@@ -39,6 +39,12 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, link::RobotLink& link,
 
 void OnboardLoop::setCamera(const localization::CameraModel& camera) { cameras_.setCamera(camera); }
 
+static_assert(core::RobotStatus::kModes == 3 && core::RobotStatus::kStatuses == 7 &&
+                  core::RobotStatus::kAwaiting == 3 &&
+                  core::RobotStatus::kBehaviors == behaviors::kBehaviorCount &&
+                  core::RobotStatus::kFaultCauses == behaviors::kFaultCauseCount,
+              "the link's enumeration bounds must follow behaviors/");
+
 core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime now) {
   const behaviors::ControllerState s = robot.controller().state(now);
   const behaviors::SensorFrame& in = robot.lastSensors();

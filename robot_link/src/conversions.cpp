@@ -275,6 +275,15 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
     if (!std::isfinite(v)) return std::nullopt;
   }
   if (msg.fault_count > core::RobotStatus::kMaxFaults) return std::nullopt;
+  // Unknown enumeration values are refused, never shown or acted on.
+  if (msg.mode >= core::RobotStatus::kModes || msg.status >= core::RobotStatus::kStatuses ||
+      msg.awaiting >= core::RobotStatus::kAwaiting || msg.behavior < -1 ||
+      msg.behavior >= core::RobotStatus::kBehaviors) {
+    return std::nullopt;
+  }
+  for (std::size_t i = 0; i < msg.fault_count; ++i) {
+    if (msg.faults[i].cause >= core::RobotStatus::kFaultCauses) return std::nullopt;
+  }
   if (!boundedToString(msg.mode_name, st.mode_name) ||
       !boundedToString(msg.status_name, st.status_name) ||
       !boundedToString(msg.behavior_name, st.behavior_name) ||

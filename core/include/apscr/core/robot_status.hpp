@@ -21,6 +21,13 @@ struct FaultReport {
 struct RobotStatus {
   static constexpr std::size_t kMaxFaults = 8;
   static constexpr std::size_t kCommandKinds = 11;
+  // How many values each enumeration has (the link refuses any other; app/onboard checks these
+  // against behaviors/ at compile time).
+  static constexpr int kModes = 3;
+  static constexpr int kStatuses = 7;
+  static constexpr int kAwaiting = 3;
+  static constexpr int kBehaviors = 12;
+  static constexpr int kFaultCauses = 17;
   std::int64_t stamp_ns = 0;  ///< the robot's (plant's) clock
   int mode = 0;               ///< behaviors::Mode
   std::string mode_name;

@@ -1,0 +1,173 @@
+// Every field received is checked: the wire conversions refuse non-finite numbers, unknown
+// enumeration values, counts beyond their arrays and unterminated strings (a received sample
+// that fails is dropped and counted by RobotLink / StationLink, never acted on). Lives beside
+// the conversions because it needs the wire types.
+#include "conversions.hpp"
+
+#include "dds_participant.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace apscr::link::detail {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+template <std::size_t N>
+void unterminate(char (&field)[N]) {
+  std::memset(field, 'x', N);
+}
+
+TEST(WireChecks, PoseRoundTripsAndRefusesNonFiniteFields) {
+  core::Pose2WithCovariance pose;
+  pose.pose = {12.5, -0.55, 0.01};
+  pose.covariance = Eigen::Matrix3d::Identity() * 1e-4;
+  core::LocalizationHealth health;
+  health.localized = true;
+  health.since_fix_s = 0.2;
+  const apscr_msg_RobotPose msg = toWire(pose, health, 42);
+  ASSERT_TRUE(fromWire(msg).has_value());
+  EXPECT_DOUBLE_EQ(fromWire(msg)->pose.x_m, 12.5);
+  ASSERT_TRUE(healthFromWire(msg.health).has_value());
+  apscr_msg_RobotPose bad = msg;
+  bad.yaw_rad = kNaN;
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  bad.covariance[4] = kInf;
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  bad.health.since_fix_s = kNaN;
+  EXPECT_FALSE(healthFromWire(bad.health).has_value());
+  bad.health.since_fix_s = -5.0;  // only -1 (no fix yet) may be negative
+  EXPECT_FALSE(healthFromWire(bad.health).has_value());
+  bad.health.since_fix_s = 1.0;
+  bad.health.vo_inliers = -3;
+  EXPECT_FALSE(healthFromWire(bad.health).has_value());
+}
+
+TEST(WireChecks, CommandsRefuseUnknownKindsEmptyAndUnterminatedIdentities) {
+  const core::OperatorCommand command{"st#3", "st", 3, core::CommandKind::EmergencyStop, 7};
+  const apscr_msg_OperatorCommand msg = toWire(command);
+  ASSERT_TRUE(fromWire(msg).has_value());
+  EXPECT_EQ(fromWire(msg)->kind, core::CommandKind::EmergencyStop);
+  EXPECT_EQ(fromWire(msg)->sender, "st");
+  apscr_msg_OperatorCommand bad = msg;
+  bad.kind = static_cast<apscr_msg_CommandKind>(core::kCommandKindCount);
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  bad.kind = static_cast<apscr_msg_CommandKind>(-1);
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  unterminate(bad.sender);
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  bad.command_id[0] = '\0';
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  bad.sender[0] = '\0';
+  EXPECT_FALSE(fromWire(bad).has_value());
+}
+
+TEST(WireChecks, AcknowledgementsRefuseUnknownResults) {
+  const core::CommandAck ack{"st#3", "st", 3, core::AckResult::Done, "done", 9};
+  const apscr_msg_CommandAck msg = toWire(ack);
+  ASSERT_TRUE(fromWire(msg).has_value());
+  EXPECT_EQ(fromWire(msg)->reason, "done");
+  apscr_msg_CommandAck bad = msg;
+  bad.result = static_cast<apscr_msg_AckResult>(3);
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  unterminate(bad.reason);
+  EXPECT_FALSE(fromWire(bad).has_value());
+}
+
+TEST(WireChecks, TeleopRefusesNonFiniteOrAbsurdRatesAndAnonymousSenders) {
+  core::TeleopCommand t;
+  t.sender = "st";
+  t.seq = 5;
+  t.deadman = true;
+  t.drive_mps = 0.2;
+  t.boom_mps = -0.05;
+  const apscr_msg_TeleopCommand msg = toWire(t);
+  ASSERT_TRUE(fromWire(msg).has_value());
+  EXPECT_DOUBLE_EQ(fromWire(msg)->boom_mps, -0.05);
+  // A large but finite request is the robot's to clamp; beyond any drive's rate it is corrupt.
+  apscr_msg_TeleopCommand fast = msg;
+  fast.drive_mps = 5.0;
+  EXPECT_TRUE(fromWire(fast).has_value());
+  for (const double v : {kNaN, kInf, -kInf, kMaxTeleopRate * 1.01}) {
+    apscr_msg_TeleopCommand bad = msg;
+    bad.drive_mps = v;
+    EXPECT_FALSE(fromWire(bad).has_value()) << v;
+    bad = msg;
+    bad.derrick_mps = v;
+    EXPECT_FALSE(fromWire(bad).has_value()) << v;
+  }
+  apscr_msg_TeleopCommand bad = msg;
+  bad.sender[0] = '\0';
+  EXPECT_FALSE(fromWire(bad).has_value());
+  unterminate(bad.sender);
+  EXPECT_FALSE(fromWire(bad).has_value());
+}
+
+TEST(WireChecks, LandmarkFixRefusesOversizeCountsAndNonFiniteNumbers) {
+  core::LocalizationFix fix;
+  fix.ok = true;
+  fix.pose.pose = {3.0, 0.5, 0.1};
+  fix.rms_px = 0.4;
+  fix.landmarks.resize(2);
+  const apscr_msg_LandmarkFix msg = toWire(fix);
+  ASSERT_TRUE(fromWire(msg).has_value());
+  EXPECT_EQ(fromWire(msg)->landmarks.size(), 2U);
+  apscr_msg_LandmarkFix bad = msg;
+  bad.landmark_count = 9;  // the array holds 8
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  bad.rms_px = kNaN;
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  unterminate(bad.error);
+  EXPECT_FALSE(fromWire(bad).has_value());
+}
+
+TEST(WireChecks, RobotStateRefusesUnknownEnumerationsOversizeFaultsAndNonFiniteNumbers) {
+  core::RobotStatus st;
+  st.mode = 2;
+  st.mode_name = "manual";
+  st.status = 3;
+  st.behavior = 11;
+  st.awaiting = 2;
+  st.control_holder = "st";
+  st.drive_command_mps = 0.1;
+  st.faults.push_back({16, "behavior-failed", "edge not found", 5});
+  const apscr_msg_RobotState msg = toWire(st);
+  ASSERT_TRUE(fromWire(msg).has_value());
+  EXPECT_EQ(fromWire(msg)->control_holder, "st");
+  EXPECT_EQ(fromWire(msg)->faults.size(), 1U);
+  const auto refused = [&](auto&& spoil) {
+    auto bad = std::make_unique<apscr_msg_RobotState>(msg);
+    spoil(*bad);
+    return !fromWire(*bad).has_value();
+  };
+  EXPECT_TRUE(refused([](auto& m) { m.mode = core::RobotStatus::kModes; }));
+  EXPECT_TRUE(refused([](auto& m) { m.status = core::RobotStatus::kStatuses; }));
+  EXPECT_TRUE(refused([](auto& m) { m.awaiting = core::RobotStatus::kAwaiting; }));
+  EXPECT_TRUE(refused([](auto& m) { m.behavior = core::RobotStatus::kBehaviors; }));
+  EXPECT_TRUE(refused([](auto& m) { m.behavior = -2; }));
+  EXPECT_TRUE(refused([](auto& m) { m.faults[0].cause = core::RobotStatus::kFaultCauses; }));
+  EXPECT_TRUE(refused([](auto& m) { m.fault_count = 9; }));
+  EXPECT_TRUE(refused([](auto& m) { m.oxygen_bar = kNaN; }));
+  EXPECT_TRUE(refused([](auto& m) { m.drive_command_mps = kInf; }));
+  EXPECT_TRUE(refused([](auto& m) { unterminate(m.control_holder); }));
+  EXPECT_TRUE(refused([](auto& m) { unterminate(m.command_blockers[10]); }));
+  EXPECT_TRUE(refused([](auto& m) { unterminate(m.faults[0].detail); }));
+  EXPECT_FALSE(refused([](auto& m) { m.behavior = -1; }));  // no behavior is a valid state
+}
+
+}  // namespace
+}  // namespace apscr::link::detail
