@@ -17,6 +17,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)
 
+if(APSCR_BUILD_TESTS)
+  enable_testing()  # before the folders: robot_link/ registers its wire test
+endif()
 add_subdirectory(core)
 add_subdirectory(localization)
 add_subdirectory(behaviors)
