@@ -1,14 +1,17 @@
 # The only folder that finds Cyclone DDS: its imported targets are invisible elsewhere.
 find_package(CycloneDDS REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 idlc_generate(TARGET apscr_link_idl FILES idl/apscr_link.idl WARNINGS no-implicit-extensibility)
 
 apscr_library(robot_link SOURCES
   src/conversions.cpp
   src/dds_participant.cpp
+  src/link_monitor.cpp
   src/robot_link.cpp
   src/station_link.cpp)
-target_link_libraries(apscr_robot_link PUBLIC apscr::core PRIVATE apscr_link_idl CycloneDDS::ddsc Threads::Threads)
+target_link_libraries(apscr_robot_link PUBLIC apscr::core PRIVATE apscr_link_idl CycloneDDS::ddsc Threads::Threads
+                      nlohmann_json::nlohmann_json)
 
 if(APSCR_BUILD_TESTS AND NOT APSCR_FUZZ)
   # The wire checks need the wire types, which only this folder sees.

@@ -20,6 +20,9 @@ void addOperatorCommand(CLI::App& app, int& exit_code);
 void addOdometryCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr evaluate` (ATE and RPE against ground truth).
 void addEvaluateCommand(CLI::App& app, int& exit_code);
+/// Registers `apscr topics` (the link's topics with their rates) and `apscr echo TOPIC`.
+void addTopicsCommand(CLI::App& app, int& exit_code);
+void addEchoCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr ping` (round trips to the robot's link layer).
 void addPingCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr send` (one operator command and its acknowledgement).

@@ -1,4 +1,5 @@
 // `apscr ping` and `apscr send`: the link seen from a tool, like ping(8) and a one-shot client.
+#include "apscr/link/link_monitor.hpp"
 #include "apscr/link/station_link.hpp"
 #include "commands.hpp"
 
@@ -11,6 +12,8 @@
 #include <cstdio>
 #include <iostream>
 #include <thread>
+
+#include <unistd.h>
 
 namespace apscr::cli {
 namespace {
@@ -190,7 +193,138 @@ int runSend(SendOptions o) {
   }
 }
 
+struct TopicsOptions {
+  LinkToolOptions common;
+  double duration_s = 2.0;
+  bool json = false;
+};
+
+// Listens for `duration_s`, printing a progress line on a terminal.
+void listen(link::LinkMonitor& monitor, double duration_s, std::vector<std::string>* json) {
+  const bool tty = isatty(STDERR_FILENO) == 1;
+  const auto start = Clock::now();
+  const auto end = start + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(duration_s));
+  auto next_progress = start;
+  while (!g_stop.load() && Clock::now() < end) {
+    (void)monitor.wait(50);
+    monitor.poll(json);
+    if (tty && Clock::now() >= next_progress) {
+      const double t = std::chrono::duration<double>(Clock::now() - start).count();
+      std::fprintf(stderr, "\rlistening %.1f / %.1f s", t, duration_s);
+      next_progress += std::chrono::milliseconds(200);
+    }
+  }
+  if (tty) std::fprintf(stderr, "\r%40s\r", "");
+}
+
+int runTopics(TopicsOptions o) {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  try {
+    link::LinkMonitor monitor(o.common.link);
+    const auto start = Clock::now();
+    listen(monitor, o.duration_s, nullptr);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    for (const link::TopicInfo& t : monitor.topics()) {
+      const double rate = elapsed > 0.0 ? static_cast<double>(t.samples) / elapsed : 0.0;
+      if (o.json) {
+        std::cout << nlohmann::json{{"topic", t.name},
+                                    {"type", t.type},
+                                    {"publishers", t.publishers},
+                                    {"samples", t.samples},
+                                    {"rate_hz", rate},
+                                    {"dropped_bad", t.dropped_bad}}
+                         .dump()
+                  << "\n";
+      } else {
+        std::printf("%-24s %-28s %2u publisher%s %8.1f Hz%s\n", t.name.c_str(), t.type.c_str(),
+                    t.publishers, t.publishers == 1 ? " " : "s", rate,
+                    t.dropped_bad ? ("  (" + std::to_string(t.dropped_bad) + " bad)").c_str() : "");
+      }
+    }
+    std::cout.flush();
+    return kExitOk;
+  } catch (const link::LinkError& e) {
+    std::fprintf(stderr, "apscr topics: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+struct EchoOptions {
+  LinkToolOptions common;
+  std::string topic;
+  int count = 0;
+  double duration_s = 0.0;
+};
+
+int runEcho(EchoOptions o) {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  try {
+    link::LinkMonitor monitor(o.common.link, {o.topic});
+    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(o.duration_s));
+    int printed = 0;
+    std::vector<std::string> lines;
+    while (!g_stop.load() && (o.count == 0 || printed < o.count) &&
+           (o.duration_s <= 0.0 || Clock::now() < end)) {
+      (void)monitor.wait(100);
+      lines.clear();
+      monitor.poll(&lines);
+      for (const std::string& line : lines) {
+        std::cout << line << "\n";
+        if (++printed == o.count) break;
+      }
+      std::cout.flush();
+    }
+    return printed > 0 || o.count == 0 ? kExitOk : 1;
+  } catch (const link::LinkError& e) {
+    std::fprintf(stderr, "apscr echo: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
 }  // namespace
+
+void addTopicsCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<TopicsOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "topics",
+      "Lists the link's topics with their types, the publishers discovery matched and the rate\n"
+      "seen while listening (like `ros2 topic list -v`). Sends nothing.\n\n"
+      "Examples:\n"
+      "  apscr topics\n"
+      "  apscr topics --duration 5 --json\n");
+  cmd->add_option("--duration", options->duration_s, "seconds to listen")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  cmd->add_flag("--json", options->json, "one JSON line per topic");
+  addLinkOptions(cmd, options->common);
+  cmd->callback([options, &exit_code] { exit_code = runTopics(*options); });
+}
+
+void addEchoCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<EchoOptions>();
+  std::string names;
+  for (const std::string& n : link::LinkMonitor::topicNames()) names += "  " + n + "\n";
+  CLI::App* cmd = app.add_subcommand(
+      "echo",
+      "Prints a topic's samples as JSON lines as they arrive (like `ros2 topic echo`); camera\n"
+      "frames are summarised (size and mean level), not dumped. Sends nothing.\n\nTopics:\n" +
+          names +
+          "\nExamples:\n"
+          "  apscr echo apscr_robot_state --count 1 | jq .faults\n"
+          "  apscr echo apscr_pose --duration 10 > poses.jsonl\n"
+          "  apscr echo apscr_command_ack\n");
+  cmd->add_option("topic", options->topic, "the topic")->required();
+  cmd->add_option("-n,--count", options->count, "stop after this many samples (0: no limit)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--duration", options->duration_s, "stop after this many seconds (0: Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  addLinkOptions(cmd, options->common);
+  cmd->callback([options, &exit_code] { exit_code = runEcho(*options); });
+}
 
 void addPingCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<PingOptions>();

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
       "  apscr calibrate --target chessboard:9x6:0.025 -o camera.yml images/\n"
       "  apscr odometry --tum rgbd_dataset_freiburg1_rpy -o trajectory.txt\n"
       "  apscr evaluate rgbd_dataset_freiburg1_rpy/groundtruth.txt trajectory.txt\n"
+      "  apscr topics\n"
+      "  apscr echo apscr_robot_state --count 1\n"
       "  apscr ping --count 100\n"
       "  apscr send pause\n"
       "  apscr localize --help\n"
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
   apscr::cli::addEvaluateCommand(cli, exit_code);
   apscr::cli::addDryRunCommand(cli, exit_code);
   apscr::cli::addOperatorCommand(cli, exit_code);
+  apscr::cli::addTopicsCommand(cli, exit_code);
+  apscr::cli::addEchoCommand(cli, exit_code);
   apscr::cli::addPingCommand(cli, exit_code);
   apscr::cli::addSendCommand(cli, exit_code);
   try {

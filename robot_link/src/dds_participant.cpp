@@ -155,6 +155,9 @@ QosPtr topicQos(Topic topic) {
 
 }  // namespace
 
+const char* topicName(Topic topic) { return topicSpec(topic).name; }
+const char* topicTypeName(Topic topic) { return topicSpec(topic).descriptor->m_typename; }
+
 Participant::Participant(const LinkConfig& config)
     : domain_id_(config.domain_id),
       identity_(config.identity.empty() ? defaultIdentity("apscr") : config.identity) {

@@ -39,6 +39,15 @@ enum class Topic {
   Pong
 };
 
+/// Every topic, in the contract's order (robot_link/README.md).
+inline constexpr Topic kAllTopics[] = {
+    Topic::Pose,           Topic::LandmarkFix,      Topic::CameraFrame, Topic::RobotState,
+    Topic::RobotHeartbeat, Topic::StationHeartbeat, Topic::Teleop,      Topic::Ping,
+    Topic::Pong,           Topic::Command,          Topic::CommandAck};
+/// The topic's DDS name ("apscr_pose") and IDL type name ("apscr::msg::RobotPose").
+[[nodiscard]] const char* topicName(Topic topic);
+[[nodiscard]] const char* topicTypeName(Topic topic);
+
 /// Owns a domain participant with a publisher and a subscriber in the configured partition.
 /// Deleting it deletes every reader, writer and topic made from it.
 class Participant {

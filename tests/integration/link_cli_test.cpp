@@ -7,9 +7,11 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -110,6 +112,52 @@ TEST_F(LinkCli, SendPrintsTheAcknowledgementWithTheReason) {
   ASSERT_EQ(again.lines.size(), 1U) << again.stderr_text;
   EXPECT_NE(nlohmann::json::parse(again.lines[0])["reason"].get<std::string>().find("take-control"),
             std::string::npos);
+}
+
+TEST_F(LinkCli, TopicsListsEveryTopicWithItsTypePublishersAndRate) {
+  const CliRun run = cli("topics --duration 2 --json" + link_);
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_EQ(run.lines.size(), 11U);
+  std::map<std::string, nlohmann::json> by_name;
+  for (const std::string& line : run.lines) {
+    const auto j = nlohmann::json::parse(line);
+    by_name[j["topic"].get<std::string>()] = j;
+  }
+  ASSERT_TRUE(by_name.count("apscr_pose"));
+  EXPECT_EQ(by_name["apscr_pose"]["type"], "apscr::msg::RobotPose");
+  EXPECT_EQ(by_name["apscr_pose"]["publishers"], 1);
+  EXPECT_GT(by_name["apscr_pose"]["rate_hz"].get<double>(), 30.0);  // 50 Hz
+  EXPECT_LT(by_name["apscr_pose"]["rate_hz"].get<double>(), 60.0);
+  EXPECT_EQ(by_name["apscr_robot_heartbeat"]["publishers"], 1);
+  EXPECT_EQ(by_name["apscr_command"]["publishers"], 0);  // no station on this link
+  EXPECT_EQ(by_name["apscr_pose"]["dropped_bad"], 0);
+}
+
+TEST_F(LinkCli, EchoPrintsSamplesAsJsonLinesAndNeverPosesAsAStation) {
+  const CliRun poses = cli("echo apscr_pose --count 3" + link_);
+  ASSERT_EQ(poses.status, 0) << poses.stderr_text;
+  ASSERT_EQ(poses.lines.size(), 3U);
+  std::int64_t last = -1;
+  for (const std::string& line : poses.lines) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["topic"], "apscr_pose");
+    EXPECT_TRUE(std::isfinite(j["x_m"].get<double>()));
+    EXPECT_EQ(j["covariance"].size(), 9U);
+    EXPECT_GT(j["stamp_ns"].get<std::int64_t>(), last);
+    last = j["stamp_ns"].get<std::int64_t>();
+  }
+  // The monitor sends no heartbeat: the robot still waits for a station.
+  const CliRun state = cli("echo apscr_robot_state --count 1" + link_);
+  ASSERT_EQ(state.lines.size(), 1U) << state.stderr_text;
+  const auto st = nlohmann::json::parse(state.lines[0]);
+  EXPECT_EQ(st["mode"], "idle");
+  EXPECT_NE(st["command_blockers"]["autonomous-mode"].get<std::string>().find("no heartbeat"),
+            std::string::npos)
+      << st.dump();
+  const CliRun unknown = cli("echo apscr_nothing" + link_);
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.stderr_text.find("unknown topic 'apscr_nothing'"), std::string::npos);
+  EXPECT_NE(unknown.stderr_text.find("apscr_robot_state"), std::string::npos);
 }
 
 TEST_F(LinkCli, SendRefusesAnUnknownCommandNamingTheKnownOnes) {

@@ -1,0 +1,290 @@
+#include "apscr/link/link_monitor.hpp"
+
+#include "conversions.hpp"
+#include "dds_participant.hpp"
+#include "take.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <functional>
+
+namespace apscr::link {
+namespace {
+
+using nlohmann::json;
+
+json poseJson(const core::Pose2WithCovariance& p) {
+  json cov = json::array();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) cov.push_back(p.covariance(r, c));
+  }
+  return {
+      {"x_m", p.pose.x_m}, {"y_m", p.pose.y_m}, {"yaw_rad", p.pose.yaw_rad}, {"covariance", cov}};
+}
+
+json stateJson(const core::RobotStatus& st) {
+  json faults = json::array();
+  for (const auto& f : st.faults) {
+    faults.push_back({{"cause", f.cause_name}, {"detail", f.detail}, {"at_ns", f.at_ns}});
+  }
+  json blockers = json::object();
+  for (int k = 0; k < core::kCommandKindCount; ++k) {
+    blockers[std::string(core::commandKindName(static_cast<core::CommandKind>(k)))] =
+        st.command_blockers[static_cast<std::size_t>(k)];
+  }
+  return {{"stamp_ns", st.stamp_ns},
+          {"mode", st.mode_name},
+          {"status", st.status_name},
+          {"behavior", st.behavior_name},
+          {"step", st.step},
+          {"step_index", st.step_index},
+          {"step_count", st.step_count},
+          {"behavior_elapsed_s", st.behavior_elapsed_s},
+          {"step_elapsed_s", st.step_elapsed_s},
+          {"step_timeout_s", st.step_timeout_s},
+          {"cut", st.cut},
+          {"cuts", st.cuts},
+          {"cuts_done", st.cuts_done},
+          {"awaiting", st.awaiting},
+          {"note", st.note},
+          {"flame", st.flame},
+          {"torch_lit", st.torch_lit},
+          {"lpg_valve", st.lpg_valve},
+          {"preheat_oxygen_valve", st.preheat_oxygen_valve},
+          {"cutting_oxygen_valve", st.cutting_oxygen_valve},
+          {"oxygen_bar", st.oxygen_bar},
+          {"lpg_bar", st.lpg_bar},
+          {"oxygen_setpoint_bar", st.oxygen_setpoint_bar},
+          {"lpg_setpoint_bar", st.lpg_setpoint_bar},
+          {"thickness_m", st.thickness_m},
+          {"torch_gap_m", st.torch_gap_m},
+          {"sensor_health", st.sensor_health},
+          {"faults", faults},
+          {"command_blockers", blockers},
+          {"control_holder", st.control_holder},
+          {"deadman_held", st.deadman_held},
+          {"drive_command_mps", st.drive_command_mps},
+          {"drive_speed_mps", st.drive_speed_mps},
+          {"pieces", st.pieces},
+          {"plan_total_s", st.plan_total_s},
+          {"plan_fits", st.plan_fits}};
+}
+
+}  // namespace
+
+struct LinkMonitor::Impl {
+  struct Channel {
+    detail::Topic topic;
+    dds_entity_t reader = 0;
+    std::uint64_t samples = 0;
+    std::uint64_t bad = 0;
+  };
+
+  Impl(const LinkConfig& config, const std::vector<std::string>& names) : participant(config) {
+    for (const detail::Topic t : detail::kAllTopics) {
+      const bool wanted = names.empty() || std::find(names.begin(), names.end(),
+                                                     detail::topicName(t)) != names.end();
+      if (wanted) channels.push_back({t, participant.makeReader(t)});
+    }
+    for (const std::string& n : names) {
+      const bool known = std::any_of(std::begin(detail::kAllTopics), std::end(detail::kAllTopics),
+                                     [&](detail::Topic t) { return n == detail::topicName(t); });
+      if (!known) {
+        std::string all;
+        for (const detail::Topic t : detail::kAllTopics) {
+          all += (all.empty() ? "" : ", ") + std::string(detail::topicName(t));
+        }
+        throw LinkError("unknown topic '" + n + "' (the link's topics: " + all + ")");
+      }
+    }
+    waitset =
+        detail::checkEntity(dds_create_waitset(participant.participant()), "creating waitset");
+    for (const Channel& c : channels) {
+      const dds_entity_t rc = detail::checkEntity(dds_create_readcondition(c.reader, DDS_ANY_STATE),
+                                                  "creating read condition");
+      detail::checkEntity(dds_waitset_attach(waitset, rc, c.reader), "attaching read condition");
+    }
+  }
+
+  // Takes every sample of one channel; `emit` gets the JSON of each valid one.
+  void take(Channel& c, const std::function<void(json)>& emit) {
+    const auto out = [&](json j) {
+      ++c.samples;
+      j["topic"] = detail::topicName(c.topic);
+      if (emit) emit(std::move(j));
+    };
+    const auto refuse = [&] { ++c.bad; };
+    dds_return_t n = 0;
+    switch (c.topic) {
+      case detail::Topic::Pose:
+        n = detail::takeEach<apscr_msg_RobotPose>(c.reader, [&](const auto& m) {
+          auto p = detail::fromWire(m);
+          auto h = detail::healthFromWire(m.health);
+          if (!p || !h) return refuse();
+          json j = poseJson(*p);
+          j["stamp_ns"] = m.stamp_ns;
+          j["health"] = {{"localized", h->localized},
+                         {"since_fix_s", h->since_fix_s},
+                         {"fixes_applied", h->fixes_applied},
+                         {"fixes_rejected", h->fixes_rejected},
+                         {"visual_odometry", h->visual_odometry},
+                         {"vo_frames", h->vo_frames},
+                         {"vo_failures", h->vo_failures}};
+          out(std::move(j));
+        });
+        break;
+      case detail::Topic::LandmarkFix:
+        n = detail::takeEach<apscr_msg_LandmarkFix, 4>(c.reader, [&](const auto& m) {
+          auto f = detail::fromWire(m);
+          if (!f) return refuse();
+          json ids = json::array();
+          for (const auto& l : f->landmarks) ids.push_back({{"id", l.id}, {"used", l.used}});
+          json j = {{"stamp_ns", f->robot_ns}, {"ok", f->ok},      {"rms_px", f->rms_px},
+                    {"error", f->error},       {"landmarks", ids}, {"stage_us", f->stage_us}};
+          if (f->ok) j["pose"] = poseJson(f->pose);
+          out(std::move(j));
+        });
+        break;
+      case detail::Topic::CameraFrame: {
+        // One at a time, off the stack (75 kB); the pixels are summarised, not printed.
+        auto buffer = std::make_unique<apscr_msg_CameraFrame>();
+        void* ptr = buffer.get();
+        dds_sample_info_t info{};
+        while (dds_take(c.reader, &ptr, &info, 1, 1) == 1) {
+          if (!info.valid_data) continue;
+          const apscr_msg_CameraFrame& m = *buffer;
+          const std::size_t px = static_cast<std::size_t>(m.width) * m.height;
+          if (m.width == 0 || m.height == 0 || px > sizeof(m.pixels) || m.downscale == 0) {
+            refuse();
+            continue;
+          }
+          double sum = 0.0;
+          for (std::size_t i = 0; i < px; ++i) sum += m.pixels[i];
+          out({{"stamp_ns", m.stamp_ns},
+               {"width", m.width},
+               {"height", m.height},
+               {"downscale", m.downscale},
+               {"mean_level", sum / static_cast<double>(px)}});
+        }
+        break;
+      }
+      case detail::Topic::RobotState:
+        n = detail::takeEach<apscr_msg_RobotState, 2>(c.reader, [&](const auto& m) {
+          auto st = detail::fromWire(m);
+          if (!st) return refuse();
+          out(stateJson(*st));
+        });
+        break;
+      case detail::Topic::RobotHeartbeat:
+      case detail::Topic::StationHeartbeat:
+        n = detail::takeEach<apscr_msg_Heartbeat>(c.reader, [&](const auto& m) {
+          std::string sender;
+          if (!detail::boundedToString(m.sender, sender)) return refuse();
+          out({{"sender", sender},
+               {"role", m.role == apscr_msg_ROLE_ROBOT ? "robot" : "station"},
+               {"seq", m.seq},
+               {"stamp_ns", m.stamp_ns}});
+        });
+        break;
+      case detail::Topic::Teleop:
+        n = detail::takeEach<apscr_msg_TeleopCommand>(c.reader, [&](const auto& m) {
+          auto t = detail::fromWire(m);
+          if (!t) return refuse();
+          out({{"sender", t->sender},
+               {"seq", t->seq},
+               {"deadman", t->deadman},
+               {"drive_mps", t->drive_mps},
+               {"boom_mps", t->boom_mps},
+               {"derrick_mps", t->derrick_mps},
+               {"sent_ns", t->sent_ns}});
+        });
+        break;
+      case detail::Topic::Ping:
+      case detail::Topic::Pong:
+        n = detail::takeEach<apscr_msg_LinkPing>(c.reader, [&](const auto& m) {
+          std::string sender;
+          if (!detail::boundedToString(m.sender, sender)) return refuse();
+          out({{"sender", sender}, {"seq", m.seq}, {"sent_ns", m.sent_ns}});
+        });
+        break;
+      case detail::Topic::Command:
+        n = detail::takeEach<apscr_msg_OperatorCommand>(c.reader, [&](const auto& m) {
+          auto k = detail::fromWire(m);
+          if (!k) return refuse();
+          out({{"command_id", k->command_id},
+               {"sender", k->sender},
+               {"seq", k->seq},
+               {"command", std::string(core::commandKindName(k->kind))},
+               {"sent_ns", k->sent_ns}});
+        });
+        break;
+      case detail::Topic::CommandAck:
+        n = detail::takeEach<apscr_msg_CommandAck>(c.reader, [&](const auto& m) {
+          auto a = detail::fromWire(m);
+          if (!a) return refuse();
+          out({{"command_id", a->command_id},
+               {"sender", a->sender},
+               {"seq", a->seq},
+               {"result", std::string(core::ackResultName(a->result))},
+               {"reason", a->reason},
+               {"robot_ns", a->robot_ns}});
+        });
+        break;
+    }
+    (void)n;
+  }
+
+  detail::Participant participant;
+  std::vector<Channel> channels;
+  dds_entity_t waitset = 0;
+};
+
+LinkMonitor::LinkMonitor(const LinkConfig& config, const std::vector<std::string>& topics)
+    : impl_(std::make_unique<Impl>(config, topics)) {}
+LinkMonitor::~LinkMonitor() = default;
+
+std::vector<std::string> LinkMonitor::topicNames() {
+  std::vector<std::string> out;
+  for (const detail::Topic t : detail::kAllTopics) out.emplace_back(detail::topicName(t));
+  return out;
+}
+
+void LinkMonitor::poll(std::vector<std::string>* json_lines) {
+  for (Impl::Channel& c : impl_->channels) {
+    // Drained until empty: a take returns at most a batch.
+    for (std::uint64_t before = ~0ULL; before != c.samples + c.bad;) {
+      before = c.samples + c.bad;
+      std::function<void(nlohmann::json)> emit;
+      if (json_lines != nullptr) {
+        emit = [&](nlohmann::json j) { json_lines->push_back(j.dump()); };
+      }
+      impl_->take(c, emit);
+    }
+  }
+}
+
+bool LinkMonitor::wait(int timeout_ms) {
+  std::vector<dds_attach_t> triggered(impl_->channels.size() + 1);
+  return dds_waitset_wait(impl_->waitset, triggered.data(), triggered.size(),
+                          DDS_MSECS(timeout_ms)) > 0;
+}
+
+std::vector<TopicInfo> LinkMonitor::topics() const {
+  std::vector<TopicInfo> out;
+  for (const Impl::Channel& c : impl_->channels) {
+    TopicInfo info;
+    info.name = detail::topicName(c.topic);
+    info.type = detail::topicTypeName(c.topic);
+    info.samples = c.samples;
+    info.dropped_bad = c.bad;
+    dds_subscription_matched_status_t st{};
+    if (dds_get_subscription_matched_status(c.reader, &st) == DDS_RETCODE_OK) {
+      info.publishers = st.current_count;
+    }
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+}  // namespace apscr::link
