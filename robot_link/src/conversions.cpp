@@ -77,7 +77,7 @@ std::optional<core::OperatorCommand> fromWire(const apscr_msg_OperatorCommand& m
   if (!boundedToString(msg.command_id, out.command_id) || out.command_id.empty())
     return std::nullopt;
   if (!boundedToString(msg.sender, out.sender) || out.sender.empty()) return std::nullopt;
-  const auto kind = static_cast<int>(msg.kind);
+  const std::int64_t kind = rawEnum(msg.kind);
   if (kind < 0 || kind >= core::kCommandKindCount) return std::nullopt;
   out.kind = static_cast<core::CommandKind>(kind);
   out.seq = msg.seq;
@@ -131,7 +131,7 @@ std::optional<core::CommandAck> fromWire(const apscr_msg_CommandAck& msg) {
     return std::nullopt;
   if (!boundedToString(msg.sender, out.sender)) return std::nullopt;
   if (!boundedToString(msg.reason, out.reason)) return std::nullopt;
-  const auto result = static_cast<int>(msg.result);
+  const std::int64_t result = rawEnum(msg.result);
   if (result < 0 || result > static_cast<int>(core::AckResult::Done)) return std::nullopt;
   out.result = static_cast<core::AckResult>(result);
   out.seq = msg.seq;

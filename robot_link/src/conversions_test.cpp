@@ -18,6 +18,12 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Writes a raw value into an enumeration field, as a sample off the wire may carry it.
+template <typename E>
+void setRaw(E& field, std::int32_t value) {
+  std::memcpy(&field, &value, sizeof value);
+}
+
 template <std::size_t N>
 void unterminate(char (&field)[N]) {
   std::memset(field, 'x', N);
@@ -57,10 +63,10 @@ TEST(WireChecks, CommandsRefuseUnknownKindsEmptyAndUnterminatedIdentities) {
   EXPECT_EQ(fromWire(msg)->kind, core::CommandKind::EmergencyStop);
   EXPECT_EQ(fromWire(msg)->sender, "st");
   apscr_msg_OperatorCommand bad = msg;
-  bad.kind = static_cast<apscr_msg_CommandKind>(core::kCommandKindCount);
+  setRaw(bad.kind, core::kCommandKindCount);
   EXPECT_FALSE(fromWire(bad).has_value());
   bad = msg;
-  bad.kind = static_cast<apscr_msg_CommandKind>(-1);
+  setRaw(bad.kind, -1);
   EXPECT_FALSE(fromWire(bad).has_value());
   bad = msg;
   unterminate(bad.sender);
@@ -79,7 +85,7 @@ TEST(WireChecks, AcknowledgementsRefuseUnknownResults) {
   ASSERT_TRUE(fromWire(msg).has_value());
   EXPECT_EQ(fromWire(msg)->reason, "done");
   apscr_msg_CommandAck bad = msg;
-  bad.result = static_cast<apscr_msg_AckResult>(3);
+  setRaw(bad.result, 3);
   EXPECT_FALSE(fromWire(bad).has_value());
   bad = msg;
   unterminate(bad.reason);

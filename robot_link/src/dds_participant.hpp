@@ -6,8 +6,11 @@
 
 #include <dds/dds.h>
 
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace apscr::link::detail {
 
@@ -74,6 +77,16 @@ class Participant {
   dds_entity_t subscriber_ = 0;
   std::string identity_;
 };
+
+/// A received enumeration's value as the bytes carried it: reading an out-of-range value
+/// through the enum type itself is undefined behaviour, and a sample off the wire may hold any.
+template <typename E>
+[[nodiscard]] std::int64_t rawEnum(const E& field) {
+  static_assert(std::is_enum_v<E> && sizeof(E) == sizeof(std::int32_t));
+  std::int32_t raw = 0;
+  std::memcpy(&raw, &field, sizeof raw);
+  return raw;
+}
 
 /// Copies a string into a bounded IDL string field, cutting it to fit.
 template <std::size_t N>

@@ -182,7 +182,9 @@ struct LinkMonitor::Impl {
           std::string sender;
           if (!detail::boundedToString(m.sender, sender)) return refuse();
           out({{"sender", sender},
-               {"role", m.role == apscr_msg_ROLE_ROBOT ? "robot" : "station"},
+               {"role", detail::rawEnum(m.role) == apscr_msg_ROLE_ROBOT     ? "robot"
+                        : detail::rawEnum(m.role) == apscr_msg_ROLE_STATION ? "station"
+                                                                            : "unknown"},
                {"seq", m.seq},
                {"stamp_ns", m.stamp_ns}});
         });

@@ -163,7 +163,8 @@ std::vector<HeartbeatSample> RobotLink::takeStationHeartbeats() {
   (void)detail::takeEach<apscr_msg_Heartbeat>(
       impl_->station_heartbeat_reader, [&](const auto& msg) {
         HeartbeatSample hb;
-        if (!detail::boundedToString(msg.sender, hb.sender) || msg.role != apscr_msg_ROLE_STATION) {
+        if (!detail::boundedToString(msg.sender, hb.sender) ||
+            detail::rawEnum(msg.role) != apscr_msg_ROLE_STATION) {
           ++impl_->counters.dropped_bad;
           return;
         }

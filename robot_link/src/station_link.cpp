@@ -192,7 +192,8 @@ struct StationLink::Impl {
     (void)detail::takeEach<apscr_msg_Heartbeat>(
         heartbeat_reader, [&](const apscr_msg_Heartbeat& msg) {
           HeartbeatSample hb;
-          if (!detail::boundedToString(msg.sender, hb.sender) || msg.role != apscr_msg_ROLE_ROBOT) {
+          if (!detail::boundedToString(msg.sender, hb.sender) ||
+              detail::rawEnum(msg.role) != apscr_msg_ROLE_ROBOT) {
             ++counters.dropped_bad;
             return;
           }
