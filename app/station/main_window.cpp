@@ -69,7 +69,11 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
       "QPushButton:pressed { background:#7a0000; }");
   estop_->setToolTip("Stops motion and shuts the gas at once; latched until Reset fault");
   auto* top = new QHBoxLayout();
-  top->addWidget(link_label_, 1);
+  auto* link_column = new QVBoxLayout();
+  link_column->addWidget(link_label_);
+  streams_label_ = new QLabel("Streams: none yet", central);
+  link_column->addWidget(streams_label_);
+  top->addLayout(link_column, 1);
   top->addWidget(estop_);
   root->addLayout(top);
 
@@ -363,6 +367,26 @@ void MainWindow::onRefresh() {
     torch_label_->setText(QString::fromStdString(widgets::model::torchText(st)));
     procedure_label_->setEnabled(fresh);
     torch_label_->setEnabled(fresh);
+  }
+  {
+    // Every stream's age on this station's clock; a stale one is said, and its panel greyed.
+    using std::chrono::milliseconds;
+    const auto pose = link_->latestPose();
+    const auto frame = link_->lastFrameArrival();
+    const auto fix = link_->latestFix();
+    const auto opt = [](bool has, core::SteadyTime t) {
+      return has ? std::optional<core::SteadyTime>(t) : std::nullopt;
+    };
+    bool stale = false;
+    const std::string ages = widgets::model::streamAgesText(
+        now,
+        {{"pose", opt(pose.has_value(), pose ? pose->received : now), milliseconds(300)},
+         {"state", opt(state_.has_value(), state_ ? state_->second : now), milliseconds(1000)},
+         {"fix", opt(fix.has_value(), fix ? fix->second : now), milliseconds(500)},
+         {"camera", frame, milliseconds(500)}},
+        &stale);
+    streams_label_->setText(QString::fromStdString("Streams: " + ages));
+    streams_label_->setStyleSheet(stale ? "color: #b35900; font-weight: bold;" : "");
   }
   const bool link_up = health_.state == widgets::model::LinkState::Up;
   updateButton(moving_forward_, core::CommandKind::MovingForward, fresh, link_up);

@@ -67,6 +67,8 @@ class MainWindow : public QMainWindow {
   /// The camera calibration view (created on first use).
   CalibrationWindow* calibrationWindow();
   [[nodiscard]] QLabel* linkLabel() const { return link_label_; }
+  /// Every stream's age ("pose 0.02 s · camera 0.08 s · ..."), amber when one is stale.
+  [[nodiscard]] QLabel* streamsLabel() const { return streams_label_; }
   [[nodiscard]] QLabel* poseLabel() const { return pose_label_; }
   [[nodiscard]] QLabel* localizationLabel() const { return localization_label_; }
   [[nodiscard]] QLabel* fixLabel() const { return fix_label_; }
@@ -94,6 +96,7 @@ class MainWindow : public QMainWindow {
   widgets::model::CommandTracker tracker_;
   widgets::MapView* map_ = nullptr;
   QLabel* link_label_ = nullptr;
+  QLabel* streams_label_ = nullptr;
   QLabel* pose_label_ = nullptr;
   QLabel* localization_label_ = nullptr;  ///< covariance, fix age, rejected fixes, forward camera
   QLabel* fix_label_ = nullptr;

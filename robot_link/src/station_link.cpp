@@ -398,6 +398,12 @@ std::optional<FrameSample> StationLink::latestFrame() const {
   return impl_->latest_frame;
 }
 
+std::optional<core::SteadyTime> StationLink::lastFrameArrival() const {
+  std::lock_guard lock(impl_->mutex);
+  if (!impl_->latest_frame) return std::nullopt;
+  return impl_->latest_frame->received;
+}
+
 std::vector<PoseSample> StationLink::takePoses() {
   std::lock_guard lock(impl_->mutex);
   std::vector<PoseSample> out(impl_->poses.begin(), impl_->poses.end());

@@ -45,6 +45,8 @@ TEST(StationGui, ShowsTheLinkDownWithoutARobotAndStaysResponsive) {
   EXPECT_TRUE(window.linkLabel()->text().startsWith("Link down"))
       << window.linkLabel()->text().toStdString();
   EXPECT_FALSE(window.movingForwardButton()->isEnabled());
+  EXPECT_TRUE(window.streamsLabel()->text().contains("pose none yet"))
+      << window.streamsLabel()->text().toStdString();
   // The refresh timer keeps running: the window is not blocked waiting for the robot (a
   // blocked window would not refresh at all; a loaded machine only refreshes more slowly).
   const auto before = window.refreshCount();
@@ -119,6 +121,14 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   const QString line = window_->localizationLabel()->text();
   EXPECT_TRUE(line.contains("forward camera tracking") || line.contains("forward camera lost"))
       << line.toStdString();
+  // Every stream's age is shown once it has arrived.
+  EXPECT_TRUE(waitFor(
+      [&] {
+        const QString t = window_->streamsLabel()->text();
+        return !t.contains("none yet") && t.contains("pose ") && t.contains("camera ");
+      },
+      3000))
+      << window_->streamsLabel()->text().toStdString();
   // The onboard camera's landmark fixes are shown.
   EXPECT_TRUE(
       waitFor([&] { return window_->fixLabel()->text().startsWith("Landmark fix: ids"); }, 3000))
@@ -200,6 +210,12 @@ TEST(StationManualDrive, ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget) {
   EXPECT_TRUE(waitFor(still, 3000));
   QTest::mouseRelease(forward, Qt::LeftButton);
   EXPECT_TRUE(window.emergencyStopButton()->isEnabled());
+  // The robot goes away: its streams are said to be stale, the pose is greyed, not shown live.
+  (void)onboard.stop();
+  EXPECT_TRUE(waitFor([&] { return window.streamsLabel()->text().contains("pose STALE"); }, 3000))
+      << window.streamsLabel()->text().toStdString();
+  EXPECT_FALSE(window.poseLabel()->isEnabled());
+  EXPECT_TRUE(window.poseLabel()->text().contains("(stale)"));
 }
 
 // The calibration view on OpenCV's sample images: detection and calibration on the worker while

@@ -93,3 +93,27 @@ TEST(PlantScene, RobotShapeFollowsThePose) {
 
 }  // namespace
 }  // namespace apscr::widgets::model
+
+namespace apscr::widgets::model {
+namespace {
+
+TEST(StreamAges, EveryStreamsAgeAndTheStaleOnesAreSaid) {
+  using std::chrono::milliseconds;
+  const core::SteadyTime now = core::fromNanoseconds(10'000'000'000);
+  bool stale = true;
+  const std::string fresh = streamAgesText(now,
+                                           {{"pose", now - milliseconds(20), milliseconds(300)},
+                                            {"fix", std::nullopt, milliseconds(500)}},
+                                           &stale);
+  EXPECT_EQ(fresh, "pose 0.02 s \u00b7 fix none yet");
+  EXPECT_FALSE(stale);  // a stream that never came is not stale, it is missing
+  const std::string old = streamAgesText(now,
+                                         {{"pose", now - milliseconds(20), milliseconds(300)},
+                                          {"state", now - milliseconds(1400), milliseconds(1000)}},
+                                         &stale);
+  EXPECT_EQ(old, "pose 0.02 s \u00b7 state STALE 1.40 s");
+  EXPECT_TRUE(stale);
+}
+
+}  // namespace
+}  // namespace apscr::widgets::model

@@ -47,4 +47,28 @@ LinkHealthView evaluateLinkHealth(core::SteadyTime now, core::SteadyTime started
   return view;
 }
 
+std::string streamAgesText(core::SteadyTime now, const std::vector<StreamAge>& streams,
+                           bool* stale) {
+  std::string out;
+  bool any_stale = false;
+  for (const StreamAge& s : streams) {
+    if (!out.empty()) out += " \u00b7 ";
+    out += s.name;
+    if (!s.received) {
+      out += " none yet";
+      continue;
+    }
+    const core::Duration age = now - *s.received;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, " %.2f s", core::toSeconds(age));
+    if (age > s.stale_after) {
+      any_stale = true;
+      out += " STALE";
+    }
+    out += buf;
+  }
+  if (stale != nullptr) *stale = any_stale;
+  return out;
+}
+
 }  // namespace apscr::widgets::model

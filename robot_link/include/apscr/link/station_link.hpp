@@ -57,6 +57,8 @@ class StationLink {
   [[nodiscard]] std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latestState() const;
   /// The newest camera frame.
   [[nodiscard]] std::optional<FrameSample> latestFrame() const;
+  /// When the newest camera frame arrived (without copying its pixels).
+  [[nodiscard]] std::optional<core::SteadyTime> lastFrameArrival() const;
   /// Acknowledgements received since the last call.
   [[nodiscard]] std::vector<core::CommandAck> takeAcks();
   /// The newest heartbeat of the robot; nullopt when none has arrived yet.

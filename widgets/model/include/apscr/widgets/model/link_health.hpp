@@ -5,6 +5,7 @@
 #include <chrono>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace apscr::widgets::model {
 
@@ -32,5 +33,18 @@ struct LinkHealthView {
 [[nodiscard]] LinkHealthView evaluateLinkHealth(core::SteadyTime now, core::SteadyTime started,
                                                 std::optional<core::SteadyTime> last_heartbeat,
                                                 const LinkHealthOptions& options = {});
+
+/// The age of one stream the station receives, and whether it is stale.
+struct StreamAge {
+  const char* name;                          ///< "pose", "camera", "state", "fix"
+  std::optional<core::SteadyTime> received;  ///< newest arrival; nullopt: none yet
+  core::Duration stale_after;                ///< older than this is shown as stale
+};
+
+/// One line with every stream's age, e.g. "pose 0.02 s · camera 0.08 s · state STALE 1.4 s ·
+/// fix none yet"; `stale` is set when any stream that has arrived is stale.
+[[nodiscard]] std::string streamAgesText(core::SteadyTime now,
+                                         const std::vector<StreamAge>& streams,
+                                         bool* stale = nullptr);
 
 }  // namespace apscr::widgets::model
