@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <utility>
 
 namespace apscr::link {
 
@@ -118,20 +119,30 @@ core::Status RobotLink::publishFrame(const std::uint8_t* pixels, int width, int 
   return detail::fromDds(dds_write(impl_->frame_writer, &msg), "writing camera frame");
 }
 
-std::vector<core::OperatorCommand> RobotLink::takeCommands() {
-  std::vector<core::OperatorCommand> out;
+namespace {
+// Takes every waiting sample of `reader`, converted and checked: valid ones are returned and
+// counted in `taken`, the rest are dropped and counted in `dropped`.
+template <typename Msg>
+auto takeChecked(dds_entity_t reader, std::uint64_t& taken, std::uint64_t& dropped) {
+  std::vector<typename decltype(detail::fromWire(std::declval<const Msg&>()))::value_type> out;
   dds_return_t n = 0;
   do {
-    n = detail::takeEach<apscr_msg_OperatorCommand>(impl_->command_reader, [&](const auto& msg) {
-      if (auto command = detail::fromWire(msg)) {
-        out.push_back(std::move(*command));
-        ++impl_->counters.commands;
+    n = detail::takeEach<Msg>(reader, [&](const Msg& msg) {
+      if (auto value = detail::fromWire(msg)) {
+        out.push_back(std::move(*value));
+        ++taken;
       } else {
-        ++impl_->counters.dropped_bad;
+        ++dropped;
       }
     });
   } while (n == 32);
   return out;
+}
+}  // namespace
+
+std::vector<core::OperatorCommand> RobotLink::takeCommands() {
+  return takeChecked<apscr_msg_OperatorCommand>(impl_->command_reader, impl_->counters.commands,
+                                                impl_->counters.dropped_bad);
 }
 
 bool RobotLink::waitForCommands(std::chrono::nanoseconds timeout) {
@@ -143,19 +154,8 @@ bool RobotLink::waitForCommands(std::chrono::nanoseconds timeout) {
 }
 
 std::vector<core::TeleopCommand> RobotLink::takeTeleop() {
-  std::vector<core::TeleopCommand> out;
-  dds_return_t n = 0;
-  do {
-    n = detail::takeEach<apscr_msg_TeleopCommand>(impl_->teleop_reader, [&](const auto& msg) {
-      if (auto command = detail::fromWire(msg)) {
-        out.push_back(std::move(*command));
-        ++impl_->counters.teleop;
-      } else {
-        ++impl_->counters.dropped_bad;
-      }
-    });
-  } while (n == 32);
-  return out;
+  return takeChecked<apscr_msg_TeleopCommand>(impl_->teleop_reader, impl_->counters.teleop,
+                                              impl_->counters.dropped_bad);
 }
 
 std::vector<HeartbeatSample> RobotLink::takeStationHeartbeats() {
