@@ -96,7 +96,9 @@ if(APSCR_BUILD_STATION)
                StationCalibration.CalibratesFromAFolderWithoutFreezingAndSavesTheCameraFile)
     add_test(NAME ${case} COMMAND ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
              $<TARGET_FILE:station_gui_test> --gtest_filter=${case})
-    set_tests_properties(${case} PROPERTIES LABELS gui TIMEOUT 120)
+    # A name the binary does not have would otherwise run nothing and pass.
+    set_tests_properties(${case} PROPERTIES LABELS gui TIMEOUT 120
+                         FAIL_REGULAR_EXPRESSION "Running 0 tests from 0 test suites")
   endforeach()
 endif()
 
