@@ -24,6 +24,7 @@ add_subdirectory(core)
 add_subdirectory(localization)
 add_subdirectory(behaviors)
 add_subdirectory(sim)
+add_subdirectory(recording)
 add_subdirectory(robot_link)
 add_subdirectory(widgets)  # its Qt/VTK part only when APSCR_BUILD_STATION
 add_subdirectory(app)

@@ -1,0 +1,10 @@
+# MCAP files (https://mcap.dev/spec): written and read here, with no DDS, so the station's
+# review, the tools and the fuzzer read recordings without joining the link.
+find_package(zstd REQUIRED)
+find_package(ZLIB REQUIRED)  # crc32: the CRC-32 the MCAP specification names
+
+apscr_library(recording SOURCES
+  src/mcap_writer.cpp
+  src/mcap_reader.cpp
+  src/mcap_recover.cpp)
+target_link_libraries(apscr_recording PUBLIC apscr::core PRIVATE zstd::libzstd_shared ZLIB::ZLIB)

@@ -1,0 +1,381 @@
+// The MCAP writer and reader on files of known content: round trips, seeking, and every kind
+// of damage a killed recorder or a bad disk leaves.
+
+#include "apscr/recording/mcap_reader.hpp"
+#include "apscr/recording/mcap_writer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+
+namespace apscr::recording {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr TimeNs kT0 = 1'765'000'000'000'000'000ull;  // a plausible epoch time
+constexpr TimeNs kMs = 1'000'000;
+
+struct Sent {
+  std::uint16_t channel;
+  std::uint32_t sequence;
+  TimeNs log_time;
+  std::vector<std::uint8_t> data;
+};
+
+fs::path tempFile(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return fs::temp_directory_path() / ("apscr_mcap_" + std::string(info->name()) + "_" +
+                                      std::to_string(::getpid()) + "_" + name);
+}
+
+std::vector<std::uint8_t> readBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Writes three channels for `seconds` of log time (messages every 10, 25 and 100 ms) and
+/// returns what it wrote.
+std::vector<Sent> writeSample(const fs::path& path, double seconds, WriterOptions options = {}) {
+  auto w = McapWriter::create(path.string(), options);
+  EXPECT_TRUE(w.ok()) << w.status().message();
+  McapWriter& writer = **w;
+  const auto s1 = writer.addSchema("apscr::msg::A", "omgidl",
+                                   "module apscr { module msg { struct A { long x; }; }; };");
+  const auto s2 = writer.addSchema("apscr::msg::B", "omgidl",
+                                   "module apscr { module msg { struct B { octet y[100]; }; }; };");
+  EXPECT_TRUE(s1.ok() && s2.ok());
+  const std::uint16_t c0 = *writer.addChannel(*s1, "fast", "cdr", {{"qos", "reliable"}});
+  const std::uint16_t c1 = *writer.addChannel(*s2, "mid", "cdr");
+  const std::uint16_t c2 = *writer.addChannel(*s1, "slow", "cdr");
+  EXPECT_TRUE(writer.addMetadata("session", {{"robot", "apscr-1"}, {"station", "test"}}).ok());
+  std::vector<Sent> sent;
+  std::mt19937 rng(7);
+  const auto total_ms = static_cast<int>(seconds * 1000);
+  std::uint32_t seq[3] = {0, 0, 0};
+  for (int ms = 0; ms < total_ms; ++ms) {
+    for (int k = 0; k < 3; ++k) {
+      const int period = k == 0 ? 10 : k == 1 ? 25 : 100;
+      if (ms % period != 0) continue;
+      const std::uint16_t ch = k == 0 ? c0 : k == 1 ? c1 : c2;
+      Sent s{ch, seq[k]++, kT0 + static_cast<TimeNs>(ms) * kMs, {}};
+      s.data.resize(k == 1 ? 104 : 8);
+      for (auto& b : s.data) b = static_cast<std::uint8_t>(rng() % 16);  // compressible
+      EXPECT_TRUE(writer.write(s.channel, s.sequence, s.log_time, s.log_time - 3, s.data).ok());
+      sent.push_back(std::move(s));
+    }
+  }
+  EXPECT_TRUE(writer.close().ok());
+  return sent;
+}
+
+std::vector<Sent> readBack(const McapReader& r, TimeNs from = 0, TimeNs to = ~TimeNs{0},
+                           std::vector<Damage>* damage = nullptr) {
+  std::vector<Sent> got;
+  const core::Status s = r.readMessages(
+      from, to,
+      [&](const Channel& c, const MessageView& m) {
+        EXPECT_EQ(c.id, m.channel_id);
+        got.push_back({m.channel_id, m.sequence, m.log_time, {m.data.begin(), m.data.end()}});
+        return true;
+      },
+      damage);
+  EXPECT_TRUE(s.ok()) << s.message();
+  return got;
+}
+
+bool sameMessage(const Sent& a, const Sent& b) {
+  return a.channel == b.channel && a.sequence == b.sequence && a.log_time == b.log_time &&
+         a.data == b.data;
+}
+
+/// The sent messages in the order a reader hands them out: by log time, stable.
+std::vector<Sent> inLogOrder(std::vector<Sent> v) {
+  std::stable_sort(v.begin(), v.end(),
+                   [](const Sent& a, const Sent& b) { return a.log_time < b.log_time; });
+  return v;
+}
+
+TEST(Mcap, RoundTripKeepsEveryMessageSchemaChannelAndMetadata) {
+  const fs::path path = tempFile("rt.mcap");
+  const auto sent = inLogOrder(writeSample(path, 5.0));
+  auto r = McapReader::open(path.string());
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const FileSummary& s = r->summary();
+  EXPECT_TRUE(s.indexed);
+  EXPECT_TRUE(s.damage.empty());
+  EXPECT_EQ(s.statistics.message_count, sent.size());
+  EXPECT_EQ(s.statistics.channel_count, 3u);
+  EXPECT_EQ(s.statistics.schema_count, 2u);
+  EXPECT_EQ(s.statistics.channel_message_counts.at(0), 500u);
+  EXPECT_EQ(s.statistics.channel_message_counts.at(1), 200u);
+  EXPECT_EQ(s.statistics.channel_message_counts.at(2), 50u);
+  EXPECT_EQ(s.statistics.message_start_time, kT0);
+  EXPECT_EQ(s.statistics.message_end_time, kT0 + 4990 * kMs);
+  // A chunk at most every 500 ms of log time.
+  EXPECT_GE(s.chunks.size(), 10u);
+  EXPECT_EQ(s.statistics.chunk_count, s.chunks.size());
+  ASSERT_EQ(s.channels.size(), 3u);
+  EXPECT_EQ(s.channels.at(0).topic, "fast");
+  EXPECT_EQ(s.channels.at(0).metadata.at("qos"), "reliable");
+  EXPECT_EQ(s.schemas.at(s.channels.at(1).schema_id).name, "apscr::msg::B");
+  ASSERT_EQ(s.metadata.size(), 1u);
+  EXPECT_EQ(s.metadata[0].values.at("robot"), "apscr-1");
+  const auto got = readBack(*r);
+  ASSERT_EQ(got.size(), sent.size());
+  for (std::size_t i = 0; i < got.size(); ++i) ASSERT_TRUE(sameMessage(got[i], sent[i])) << i;
+
+  // A scan of the same file finds the same and verifies the data section's CRC.
+  auto scanned = McapReader::open(path.string(), OpenMode::Scan);
+  ASSERT_TRUE(scanned.ok());
+  EXPECT_FALSE(scanned->summary().indexed);
+  EXPECT_TRUE(scanned->summary().data_section_verified);
+  EXPECT_TRUE(scanned->summary().damage.empty()) << scanned->summary().damage[0].what;
+  EXPECT_EQ(scanned->summary().statistics.message_count, sent.size());
+  EXPECT_EQ(scanned->summary().chunks.size(), s.chunks.size());
+  fs::remove(path);
+}
+
+TEST(Mcap, UncompressedChunksReadTheSame) {
+  const fs::path path = tempFile("raw.mcap");
+  WriterOptions o;
+  o.zstd_level = 0;
+  const auto sent = inLogOrder(writeSample(path, 1.0, o));
+  auto r = McapReader::open(path.string());
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->summary().chunks.at(0).compression, "");
+  const auto got = readBack(*r);
+  ASSERT_EQ(got.size(), sent.size());
+  EXPECT_TRUE(sameMessage(got.back(), sent.back()));
+  fs::remove(path);
+}
+
+TEST(Mcap, ASeekReturnsExactlyTheMessagesOfTheRange) {
+  const fs::path path = tempFile("seek.mcap");
+  const auto sent = inLogOrder(writeSample(path, 5.0));
+  auto r = McapReader::open(path.string());
+  ASSERT_TRUE(r.ok());
+  for (const auto& [from_ms, to_ms] : {std::pair{0, 0}, {1234, 2345}, {4990, 6000}, {2500, 2500}}) {
+    const TimeNs from = kT0 + static_cast<TimeNs>(from_ms) * kMs;
+    const TimeNs to = kT0 + static_cast<TimeNs>(to_ms) * kMs;
+    std::vector<Sent> want;
+    for (const Sent& s : sent) {
+      if (s.log_time >= from && s.log_time <= to) want.push_back(s);
+    }
+    const auto got = readBack(*r, from, to);
+    ASSERT_EQ(got.size(), want.size()) << from_ms << ".." << to_ms;
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_TRUE(sameMessage(got[i], want[i]));
+  }
+  // Stopping early stops.
+  int n = 0;
+  ASSERT_TRUE(r->readAll([&](const Channel&, const MessageView&) { return ++n < 7; }).ok());
+  EXPECT_EQ(n, 7);
+  fs::remove(path);
+}
+
+TEST(Mcap, ATruncatedFileIsReadUpToTheCutAtEveryLength) {
+  const fs::path path = tempFile("cut.mcap");
+  const auto sent = inLogOrder(writeSample(path, 3.0));
+  const auto bytes = readBytes(path);
+  auto full = McapReader::open(path.string());
+  ASSERT_TRUE(full.ok());
+  const auto chunks = full->summary().chunks;
+  // Cuts: everywhere near each chunk's start and end, and a stride through the whole file.
+  std::vector<std::size_t> cuts;
+  for (std::size_t c = 8; c < bytes.size(); c += 97) cuts.push_back(c);
+  for (const ChunkInfo& c : chunks) {
+    for (int d = -10; d <= 10; ++d) {
+      cuts.push_back(static_cast<std::size_t>(static_cast<std::int64_t>(c.offset) + d));
+      cuts.push_back(static_cast<std::size_t>(static_cast<std::int64_t>(c.offset + c.length) + d));
+    }
+  }
+  for (const std::size_t cut : cuts) {
+    if (cut < 8 || cut >= bytes.size()) continue;
+    std::vector<std::uint8_t> prefix(bytes.begin(),
+                                     bytes.begin() + static_cast<std::ptrdiff_t>(cut));
+    auto r = McapReader::fromBytes(prefix);
+    ASSERT_TRUE(r.ok()) << "cut at " << cut << ": " << r.status().message();
+    const FileSummary& s = r->summary();
+    // Everything before the footer's end is data; a cut inside the summary loses no message.
+    ASSERT_FALSE(s.damage.empty()) << "cut at " << cut;
+    std::size_t whole_chunks_messages = 0;
+    // Messages of every chunk wholly before the cut are there, and only real ones, in order.
+    TimeNs covered_until = 0;
+    bool any = false;
+    for (const ChunkInfo& c : chunks) {
+      if (c.offset + c.length <= cut) {
+        covered_until = c.message_end_time;
+        any = true;
+      }
+    }
+    for (const Sent& m : sent) {
+      if (any && m.log_time <= covered_until) ++whole_chunks_messages;
+    }
+    const auto got = readBack(*r);
+    ASSERT_EQ(got.size(), whole_chunks_messages) << "cut at " << cut;
+    for (std::size_t i = 0; i < got.size(); ++i) ASSERT_TRUE(sameMessage(got[i], sent[i])) << cut;
+    EXPECT_EQ(s.statistics.message_count, got.size());
+    if (cut >= chunks.front().offset) {
+      EXPECT_EQ(s.channels.size(), 3u)
+          << "channels are written before any chunk (cut " << cut << ")";
+    }
+  }
+  fs::remove(path);
+}
+
+TEST(Mcap, ACorruptChunkIsLeftOutAndReportedWhileTheOthersAreRead) {
+  const fs::path path = tempFile("flip.mcap");
+  const auto sent = inLogOrder(writeSample(path, 3.0));
+  auto full = McapReader::open(path.string());
+  ASSERT_TRUE(full.ok());
+  const auto chunks = full->summary().chunks;
+  ASSERT_GE(chunks.size(), 4u);
+  const ChunkInfo bad = chunks[2];
+  auto bytes = readBytes(path);
+  bytes[bad.offset + bad.length - 5] ^= 0x5A;  // inside the compressed records
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
+  }
+  std::size_t expected = 0;
+  for (const Sent& m : sent) {
+    if (m.log_time < bad.message_start_time || m.log_time > bad.message_end_time) ++expected;
+  }
+  for (const OpenMode mode : {OpenMode::Auto, OpenMode::Scan}) {
+    auto r = McapReader::open(path.string(), mode);
+    ASSERT_TRUE(r.ok());
+    std::vector<Damage> damage;
+    const auto got = readBack(*r, 0, ~TimeNs{0}, &damage);
+    EXPECT_EQ(got.size(), expected);
+    if (mode == OpenMode::Auto) {
+      ASSERT_EQ(damage.size(), 1u);
+      EXPECT_EQ(damage[0].offset, bad.offset);
+    } else {
+      // The scan found it (and the data section CRC no longer matches).
+      ASSERT_GE(r->summary().damage.size(), 2u);
+      EXPECT_EQ(r->summary().damage[0].offset, bad.offset);
+      EXPECT_NE(r->summary().damage[0].what.find("damaged Chunk"), std::string::npos)
+          << r->summary().damage[0].what;
+      EXPECT_NE(r->summary().damage.back().what.find("data section CRC"), std::string::npos);
+      EXPECT_FALSE(r->summary().data_section_verified);
+    }
+  }
+  // recover writes the intact messages into a valid, indexed file.
+  const fs::path out = tempFile("flip_recovered.mcap");
+  RecoverReport report;
+  ASSERT_TRUE(recover(path.string(), out.string(), &report).ok());
+  EXPECT_EQ(report.messages, expected);
+  EXPECT_FALSE(report.damage.empty());
+  auto rec = McapReader::open(out.string(), OpenMode::Scan);
+  ASSERT_TRUE(rec.ok());
+  EXPECT_TRUE(rec->summary().damage.empty());
+  EXPECT_TRUE(rec->summary().data_section_verified);
+  auto rec_indexed = McapReader::open(out.string());
+  ASSERT_TRUE(rec_indexed.ok());
+  EXPECT_TRUE(rec_indexed->summary().indexed);
+  EXPECT_EQ(rec_indexed->summary().statistics.message_count, expected);
+  EXPECT_EQ(rec_indexed->summary().metadata.size(), 1u);
+  fs::remove(path);
+  fs::remove(out);
+}
+
+TEST(Mcap, ABadSummaryCrcFallsBackToAScanThatReadsEverything) {
+  const fs::path path = tempFile("sum.mcap");
+  const auto sent = writeSample(path, 2.0);
+  auto bytes = readBytes(path);
+  auto good = McapReader::open(path.string());
+  ASSERT_TRUE(good.ok());
+  bytes[bytes.size() - 8 - 29 - 20] ^= 1;  // a byte of the summary offsets
+  auto r = McapReader::fromBytes(bytes);
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r->summary().indexed);
+  ASSERT_FALSE(r->summary().damage.empty());
+  EXPECT_NE(r->summary().damage[0].what.find("summary CRC"), std::string::npos)
+      << r->summary().damage[0].what;
+  EXPECT_EQ(readBack(*r).size(), sent.size());
+  fs::remove(path);
+}
+
+TEST(Mcap, InputThatIsNotMcapIsRefusedWithTheReason) {
+  std::vector<std::uint8_t> junk = {'P', 'K', 3, 4, 0, 0, 0, 0, 0, 0};
+  auto r = McapReader::fromBytes(junk, OpenMode::Auto, "junk.zip");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("junk.zip is not an MCAP file"), std::string::npos);
+  EXPECT_FALSE(McapReader::fromBytes({}).ok());
+  auto missing = McapReader::open("/nonexistent/x.mcap");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.status().message().find("/nonexistent/x.mcap"), std::string::npos);
+}
+
+TEST(Mcap, AHugeLengthFieldIsReportedNotAllocated) {
+  const fs::path path = tempFile("huge.mcap");
+  (void)writeSample(path, 1.0);
+  auto bytes = readBytes(path);
+  auto good = McapReader::open(path.string());
+  ASSERT_TRUE(good.ok());
+  const ChunkInfo c = good->summary().chunks.at(1);
+  // The chunk's record length: 0xFFFF... claims more than the file.
+  for (int i = 0; i < 8; ++i) bytes[c.offset + 1 + static_cast<std::size_t>(i)] = 0xFF;
+  auto r = McapReader::fromBytes(bytes, OpenMode::Scan);
+  ASSERT_TRUE(r.ok());
+  ASSERT_FALSE(r->summary().damage.empty());
+  EXPECT_EQ(r->summary().damage[0].offset, c.offset);
+  EXPECT_NE(r->summary().damage[0].what.find("claims"), std::string::npos);
+  EXPECT_EQ(r->summary().chunks.size(), 1u);  // the first chunk is intact
+  EXPECT_EQ(r->summary().intact_bytes, c.offset);
+  // The uncompressed size of a chunk claiming gigabytes is refused the same way.
+  auto bytes2 = readBytes(path);
+  const std::size_t usize_at = c.offset + 9 + 16;
+  for (int i = 0; i < 8; ++i) bytes2[usize_at + static_cast<std::size_t>(i)] = i == 4 ? 0x10 : 0;
+  auto r2 = McapReader::fromBytes(bytes2, OpenMode::Scan);
+  ASSERT_TRUE(r2.ok());
+  ASSERT_FALSE(r2->summary().damage.empty());
+  EXPECT_NE(r2->summary().damage[0].what.find("more than this reader accepts"), std::string::npos)
+      << r2->summary().damage[0].what;
+  fs::remove(path);
+}
+
+TEST(Mcap, AnOpenFileHoldsEveryChunkClosedByTime) {
+  const fs::path path = tempFile("open.mcap");
+  auto w = McapWriter::create(path.string());
+  ASSERT_TRUE(w.ok());
+  McapWriter& writer = **w;
+  const auto ch = *writer.addChannel(0, "t", "cdr");
+  const std::vector<std::uint8_t> data = {1, 2, 3};
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(writer
+                    .write(ch, static_cast<std::uint32_t>(i),
+                           kT0 + static_cast<TimeNs>(i) * 10 * kMs, 0, data)
+                    .ok());
+  }
+  // Nothing is on disk yet but the header and the channel; after the chunk's time is up it is.
+  auto before = McapReader::fromBytes(readBytes(path));
+  ASSERT_TRUE(before.ok());
+  EXPECT_EQ(before->summary().statistics.message_count, 0u);
+  ASSERT_TRUE(writer.closeChunkIfOlder(kT0 + 400 * kMs).ok());  // younger than 500 ms: kept
+  EXPECT_EQ(McapReader::fromBytes(readBytes(path))->summary().statistics.message_count, 0u);
+  ASSERT_TRUE(writer.closeChunkIfOlder(kT0 + 500 * kMs).ok());
+  auto after = McapReader::fromBytes(readBytes(path));
+  ASSERT_TRUE(after.ok());
+  EXPECT_EQ(after->summary().statistics.message_count, 20u);
+  EXPECT_FALSE(after->summary().indexed);
+  // Refused calls change nothing.
+  EXPECT_FALSE(writer.write(7, 0, kT0, 0, data).ok());
+  EXPECT_FALSE(writer.addChannel(9, "bad", "cdr").ok());
+  EXPECT_EQ(writer.messageCount(), 20u);
+  ASSERT_TRUE(writer.close().ok());
+  EXPECT_FALSE(writer.write(ch, 0, kT0, 0, data).ok());
+  auto done = McapReader::open(path.string());
+  ASSERT_TRUE(done.ok());
+  EXPECT_TRUE(done->summary().indexed);
+  EXPECT_EQ(done->summary().channels.size(), 1u);
+  fs::remove(path);
+}
+
+}  // namespace
+}  // namespace apscr::recording
