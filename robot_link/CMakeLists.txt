@@ -3,14 +3,20 @@ find_package(CycloneDDS REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 idlc_generate(TARGET apscr_link_idl FILES idl/apscr_link.idl WARNINGS no-implicit-extensibility)
+# The IDL's text, compiled in: the schema of every recorded channel.
+file(READ idl/apscr_link.idl APSCR_LINK_IDL_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS idl/apscr_link.idl)
+configure_file(src/idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp @ONLY)
 
 apscr_library(robot_link SOURCES
   src/conversions.cpp
   src/dds_participant.cpp
   src/link_monitor.cpp
   src/robot_link.cpp
+  src/session_recorder.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp
   src/station_link.cpp)
-target_link_libraries(apscr_robot_link PUBLIC apscr::core PRIVATE apscr_link_idl CycloneDDS::ddsc Threads::Threads
+target_link_libraries(apscr_robot_link PUBLIC apscr::core apscr::recording PRIVATE apscr_link_idl CycloneDDS::ddsc Threads::Threads
                       nlohmann_json::nlohmann_json)
 
 if(APSCR_BUILD_TESTS AND NOT APSCR_FUZZ)

@@ -67,6 +67,16 @@ apscr_test(link_cli_test LABEL integration TIMEOUT 120 SOURCES integration/link_
 target_compile_definitions(link_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
                            APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
 add_dependencies(link_cli_test apscr apscr-onboard)
+# The MCAP project's own reader checks our files: Node and tests/outside/node_modules, both
+# installed by scripts/bootstrap.sh.
+find_program(APSCR_NODE_EXE node REQUIRED)
+apscr_test(record_test LABEL integration TIMEOUT 180 SOURCES integration/record_test.cpp
+           LIBS apscr::robot_link apscr::recording nlohmann_json::nlohmann_json)
+target_compile_definitions(record_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                           APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                           APSCR_NODE_EXE="${APSCR_NODE_EXE}"
+                           APSCR_OUTSIDE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/outside")
+add_dependencies(record_test apscr apscr-onboard)
 
 # The dependency direction, checked on the tree, and the checker checked on a broken tree.
 add_test(NAME dependency_rules

@@ -27,6 +27,10 @@ void addEchoCommand(CLI::App& app, int& exit_code);
 void addPingCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr send` (one operator command and its acknowledgement).
 void addSendCommand(CLI::App& app, int& exit_code);
+/// Registers `apscr record`, `apscr info` and `apscr recover` (MCAP sessions).
+void addRecordCommand(CLI::App& app, int& exit_code);
+void addInfoCommand(CLI::App& app, int& exit_code);
+void addRecoverCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr dry-run`.
 void addDryRunCommand(CLI::App& app, int& exit_code);
 

@@ -2,6 +2,7 @@
 #include "apscr/link/link_monitor.hpp"
 #include "apscr/link/station_link.hpp"
 #include "commands.hpp"
+#include "link_options.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -19,23 +20,6 @@ namespace apscr::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::atomic<bool> g_stop{false};
-void onSignal(int) { g_stop.store(true); }
-
-struct LinkToolOptions {
-  link::LinkConfig link;
-  double wait_s = 10.0;  ///< for discovery to match the robot
-};
-
-void addLinkOptions(CLI::App* cmd, LinkToolOptions& options) {
-  cmd->add_option("--domain", options.link.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
-  cmd->add_option("--partition", options.link.partition, "DDS partition")->capture_default_str();
-  cmd->add_option("--dds-config", options.link.dds_config, "Cyclone DDS configuration file");
-  cmd->add_option("--wait", options.wait_s, "seconds to wait for the robot to be discovered")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-}
 
 // Waits until `matched()` holds; false (with a message) when the wait runs out or on Ctrl-C.
 template <typename F>

@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   apscr::cli::addEchoCommand(cli, exit_code);
   apscr::cli::addPingCommand(cli, exit_code);
   apscr::cli::addSendCommand(cli, exit_code);
+  apscr::cli::addRecordCommand(cli, exit_code);
+  apscr::cli::addInfoCommand(cli, exit_code);
+  apscr::cli::addRecoverCommand(cli, exit_code);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -237,5 +237,13 @@ dds_entity_t Participant::makeReader(Topic topic, const dds_listener_t* listener
                      std::string("creating reader for ") + topicSpec(topic).name);
 }
 
+dds_entity_t Participant::makeRecorderReader(Topic topic) {
+  const QosPtr q = topicQos(topic);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 64);
+  dds_qset_deadline(q.get(), DDS_INFINITY);
+  return checkEntity(dds_create_reader(subscriber_, topicEntity(topic), q.get(), nullptr),
+                     std::string("creating recorder reader for ") + topicSpec(topic).name);
+}
+
 }  // namespace detail
 }  // namespace apscr::link

@@ -6,7 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -68,6 +73,28 @@ link::LinkConfig isolatedLinkConfig(const std::string& identity) {
 
 std::vector<std::string> linkArgs(const link::LinkConfig& config) {
   return {"--domain", std::to_string(config.domain_id), "--partition", config.partition};
+}
+
+CommandRun runCommand(const std::string& command_line) {
+  static int counter = 0;
+  const std::filesystem::path err =
+      std::filesystem::temp_directory_path() /
+      ("apscr-test-stderr-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".txt");
+  const std::string command = command_line + " 2>" + err.string();
+  CommandRun run;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::string text;
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) text += buf;
+  const int raw = pclose(pipe);
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) run.lines.push_back(line);
+  std::ifstream e(err);
+  run.stderr_text.assign(std::istreambuf_iterator<char>(e), {});
+  std::filesystem::remove(err);
+  return run;
 }
 
 }  // namespace apscr::test

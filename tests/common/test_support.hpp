@@ -29,6 +29,15 @@ class ChildProcess {
   int status_ = -1;
 };
 
+/// What a shell command printed and how it ended.
+struct CommandRun {
+  int status = -1;                 ///< exit status; -1 when it did not exit normally
+  std::vector<std::string> lines;  ///< standard output, by line
+  std::string stderr_text;
+};
+/// Runs `command_line` through the shell and waits for it.
+[[nodiscard]] CommandRun runCommand(const std::string& command_line);
+
 /// A LinkConfig of this test alone: a DDS domain derived from the running test's name and a
 /// partition unique to this process, on the project's loopback configuration.
 [[nodiscard]] link::LinkConfig isolatedLinkConfig(const std::string& identity);

@@ -19,30 +19,10 @@
 namespace apscr {
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::vector<std::string> lines;
-  std::string stderr_text;
-};
+using CliRun = test::CommandRun;
 
 CliRun cli(const std::string& args) {
-  const std::filesystem::path err = std::filesystem::temp_directory_path() /
-                                    ("apscr-link-cli-" + std::to_string(getpid()) + ".txt");
-  const std::string command = std::string(APSCR_CLI_EXE) + " " + args + " 2>" + err.string();
-  CliRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::string text;
-  char buf[4096];
-  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) text += buf;
-  const int raw = pclose(pipe);
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) run.lines.push_back(line);
-  std::ifstream e(err);
-  run.stderr_text.assign(std::istreambuf_iterator<char>(e), {});
-  std::filesystem::remove(err);
-  return run;
+  return test::runCommand(std::string(APSCR_CLI_EXE) + " " + args);
 }
 
 class LinkCli : public ::testing::Test {

@@ -1,0 +1,69 @@
+#pragma once
+
+#include "apscr/core/status.hpp"
+#include "apscr/link/link_config.hpp"
+#include "apscr/recording/mcap_types.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace apscr::link {
+
+struct RecorderOptions {
+  /// The file to write. With splitting on, the files are numbered: "run.mcap" becomes
+  /// "run_000.mcap", "run_001.mcap", ... each a complete file with every schema and channel.
+  std::string path;
+  std::chrono::seconds split_after{0};  ///< start a new file after this long; 0: never
+  std::uint64_t split_bytes = 0;        ///< start a new file past this size; 0: never
+  /// Metadata records written into every file ("session": robot, station, version, ...;
+  /// "plant", "landmark_map": the configuration files' text).
+  std::vector<recording::Metadata> metadata;
+  int zstd_level = 3;
+  /// Log time (ns since the Unix epoch); the system clock when empty.
+  std::function<recording::TimeNs()> clock;
+};
+
+/// What a recorder has written so far.
+struct RecorderStats {
+  std::uint64_t messages = 0;
+  std::uint64_t bytes = 0;  ///< over every file, including what is not flushed yet
+  std::map<std::string, std::uint64_t> per_topic;
+  std::vector<std::string> files;  ///< finished and current
+  std::string error;               ///< why recording stopped early; empty while it works
+};
+
+/// Records every topic of the link as the bytes DDS carried (CDR), each channel with the
+/// topic's OMG IDL schema, into MCAP files (recording::McapWriter). Passive: it sends
+/// nothing, not even a heartbeat. One thread of its own waits on the readers and writes;
+/// a chunk goes to disk at least every half second, so a recorder killed at any moment loses
+/// less than a second. The public functions may be called from any one thread.
+class SessionRecorder {
+ public:
+  /// Joins the link; throws LinkError when DDS cannot start.
+  SessionRecorder(const LinkConfig& config, RecorderOptions options);
+  /// Stops and closes the file.
+  ~SessionRecorder();
+  SessionRecorder(const SessionRecorder&) = delete;
+  SessionRecorder& operator=(const SessionRecorder&) = delete;
+
+  /// Creates the (first) file and starts recording; an error when the file cannot be made.
+  [[nodiscard]] core::Status start();
+  /// Stops recording and finishes the file (summary and footer); safe to call twice.
+  [[nodiscard]] core::Status stop();
+  [[nodiscard]] bool recording() const;
+  [[nodiscard]] RecorderStats stats() const;
+
+  /// The topics' OMG IDL (robot_link/idl/apscr_link.idl), the schema of every channel.
+  [[nodiscard]] static const std::string& idlText();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace apscr::link

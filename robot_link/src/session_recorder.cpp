@@ -1,0 +1,241 @@
+#include "apscr/link/session_recorder.hpp"
+
+#include "apscr/core/version.hpp"
+#include "apscr/recording/mcap_writer.hpp"
+#include "dds_participant.hpp"
+
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include <atomic>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+namespace apscr::link {
+
+using core::ErrorCode;
+using core::Status;
+
+namespace {
+
+recording::TimeNs systemNowNs() {
+  return static_cast<recording::TimeNs>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                            std::chrono::system_clock::now().time_since_epoch())
+                                            .count());
+}
+
+std::string numberedPath(const std::string& path, int index) {
+  const std::filesystem::path p(path);
+  char suffix[16];
+  std::snprintf(suffix, sizeof suffix, "_%03d", index);
+  const std::string ext = p.has_extension() ? p.extension().string() : ".mcap";
+  return (p.parent_path() / (p.stem().string() + suffix + ext)).string();
+}
+
+}  // namespace
+
+struct SessionRecorder::Impl {
+  struct Reader {
+    detail::Topic topic;
+    dds_entity_t reader = 0;
+    std::uint16_t channel = 0;
+    std::uint32_t sequence = 0;
+  };
+
+  RecorderOptions options;
+  detail::Participant participant;
+  std::vector<Reader> readers;
+  dds_entity_t waitset = 0;
+  dds_entity_t wake = 0;  // guard condition: stop()
+
+  mutable std::mutex mutex;  // guards writer, stats and file_index against stats()/stop()
+  std::unique_ptr<recording::McapWriter> writer;
+  RecorderStats stats;
+  std::uint64_t closed_bytes = 0;  // in finished files
+  int file_index = 0;
+  recording::TimeNs file_started = 0;
+
+  std::thread thread;
+  std::atomic<bool> running{false};
+
+  Impl(const LinkConfig& config, RecorderOptions o) : options(std::move(o)), participant(config) {
+    if (!options.clock) options.clock = systemNowNs;
+    for (const detail::Topic t : detail::kAllTopics) {
+      readers.push_back({t, participant.makeRecorderReader(t)});
+    }
+    waitset =
+        detail::checkEntity(dds_create_waitset(participant.participant()), "creating waitset");
+    for (const Reader& r : readers) {
+      const dds_entity_t rc = detail::checkEntity(dds_create_readcondition(r.reader, DDS_ANY_STATE),
+                                                  "creating read condition");
+      detail::checkEntity(dds_waitset_attach(waitset, rc, r.reader), "attaching read condition");
+    }
+    wake = detail::checkEntity(dds_create_guardcondition(participant.participant()),
+                               "creating guard condition");
+    detail::checkEntity(dds_waitset_attach(waitset, wake, 0), "attaching guard condition");
+  }
+
+  [[nodiscard]] std::string currentPath() const {
+    const bool split = options.split_after.count() > 0 || options.split_bytes > 0;
+    return split ? numberedPath(options.path, file_index) : options.path;
+  }
+
+  // Opens the next file with every schema, channel and metadata record. Caller holds mutex.
+  Status openFile() {
+    recording::WriterOptions w;
+    w.library = std::string("apscr ") + core::kVersion;
+    w.zstd_level = options.zstd_level;
+    auto made = recording::McapWriter::create(currentPath(), w);
+    if (!made) return made.status();
+    std::map<std::string, std::uint16_t> schema_ids;
+    for (Reader& r : readers) {
+      const std::string type = detail::topicTypeName(r.topic);
+      auto it = schema_ids.find(type);
+      if (it == schema_ids.end()) {
+        auto id = (*made)->addSchema(type, "omgidl", idlText());
+        if (!id) return id.status();
+        it = schema_ids.emplace(type, *id).first;
+      }
+      auto ch =
+          (*made)->addChannel(it->second, detail::topicName(r.topic), "cdr", {{"dds_type", type}});
+      if (!ch) return ch.status();
+      r.channel = *ch;
+    }
+    for (const recording::Metadata& m : options.metadata) {
+      if (Status s = (*made)->addMetadata(m.name, m.values); !s.ok()) return s;
+    }
+    writer = std::move(*made);
+    file_started = options.clock();
+    stats.files.push_back(writer->path());
+    return {};
+  }
+
+  // Caller holds mutex.
+  Status closeFile() {
+    if (!writer) return {};
+    Status s = writer->close();
+    closed_bytes += writer->bytesWritten();
+    writer.reset();
+    return s;
+  }
+
+  // Caller holds mutex.
+  Status maybeSplit(recording::TimeNs now) {
+    const bool by_time =
+        options.split_after.count() > 0 &&
+        now - file_started >=
+            static_cast<recording::TimeNs>(std::chrono::nanoseconds(options.split_after).count());
+    const bool by_size = options.split_bytes > 0 && writer->bytesWritten() >= options.split_bytes;
+    if (!by_time && !by_size) return {};
+    if (Status s = closeFile(); !s.ok()) return s;
+    ++file_index;
+    return openFile();
+  }
+
+  // Takes every sample of one reader into the file. Caller holds mutex.
+  Status drain(Reader& r, std::vector<std::uint8_t>& buf) {
+    constexpr std::uint32_t kBatch = 16;
+    ddsi_serdata* samples[kBatch];
+    dds_sample_info_t infos[kBatch];
+    while (true) {
+      const dds_return_t n = dds_takecdr(r.reader, samples, kBatch, infos, DDS_ANY_STATE);
+      if (n < 0)
+        return detail::fromDds(n, std::string("taking from ") + detail::topicName(r.topic));
+      if (n == 0) return {};
+      const recording::TimeNs now = options.clock();
+      Status failed;
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (infos[i].valid_data && failed.ok()) {
+          const std::uint32_t size = ddsi_serdata_size(samples[i]);
+          buf.resize(size);
+          ddsi_serdata_to_ser(samples[i], 0, size, buf.data());
+          const auto publish = infos[i].source_timestamp > 0
+                                   ? static_cast<recording::TimeNs>(infos[i].source_timestamp)
+                                   : now;
+          failed = writer->write(r.channel, r.sequence++, now, publish, buf);
+          if (failed.ok()) {
+            ++stats.messages;
+            ++stats.per_topic[detail::topicName(r.topic)];
+          }
+        }
+        ddsi_serdata_unref(samples[i]);
+      }
+      if (!failed.ok()) return failed;
+      if (static_cast<std::uint32_t>(n) < kBatch) return {};
+    }
+  }
+
+  void run() {
+    std::vector<dds_attach_t> triggered(readers.size() + 1);
+    std::vector<std::uint8_t> buf;
+    while (running.load()) {
+      // Wakes at least every 100 ms, so the open chunk is written within its half second.
+      (void)dds_waitset_wait(waitset, triggered.data(), triggered.size(), DDS_MSECS(100));
+      std::lock_guard lock(mutex);
+      if (!writer) break;
+      Status s;
+      for (Reader& r : readers) {
+        s = drain(r, buf);
+        if (!s.ok()) break;
+      }
+      const recording::TimeNs now = options.clock();
+      if (s.ok()) s = writer->closeChunkIfOlder(now);
+      if (s.ok()) s = maybeSplit(now);
+      if (!s.ok()) {
+        stats.error = s.message();
+        (void)closeFile();
+        running.store(false);
+        break;
+      }
+    }
+  }
+};
+
+SessionRecorder::SessionRecorder(const LinkConfig& config, RecorderOptions options)
+    : impl_(std::make_unique<Impl>(config, std::move(options))) {}
+
+SessionRecorder::~SessionRecorder() { (void)stop(); }
+
+Status SessionRecorder::start() {
+  if (impl_->running.load()) return Status(ErrorCode::Refused, "the recorder is already recording");
+  if (impl_->options.path.empty())
+    return Status(ErrorCode::InvalidArgument, "recorder: no output file given");
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->stats.error.clear();
+    if (Status s = impl_->openFile(); !s.ok()) return s;
+  }
+  impl_->running.store(true);
+  impl_->thread = std::thread([this] { impl_->run(); });
+  return {};
+}
+
+Status SessionRecorder::stop() {
+  impl_->running.store(false);
+  (void)dds_set_guardcondition(impl_->wake, true);
+  if (impl_->thread.joinable()) impl_->thread.join();
+  (void)dds_set_guardcondition(impl_->wake, false);
+  std::lock_guard lock(impl_->mutex);
+  Status s;
+  if (impl_->writer) {
+    std::vector<std::uint8_t> buf;
+    for (Impl::Reader& r : impl_->readers) {
+      if (s.ok()) s = impl_->drain(r, buf);  // what arrived since the last pass
+    }
+    const Status closed = impl_->closeFile();
+    if (s.ok()) s = closed;
+  }
+  if (s.ok() && !impl_->stats.error.empty()) s = Status(ErrorCode::Internal, impl_->stats.error);
+  return s;
+}
+
+bool SessionRecorder::recording() const { return impl_->running.load(); }
+
+RecorderStats SessionRecorder::stats() const {
+  std::lock_guard lock(impl_->mutex);
+  RecorderStats s = impl_->stats;
+  s.bytes = impl_->closed_bytes + (impl_->writer ? impl_->writer->bytesWritten() : 0);
+  return s;
+}
+
+}  // namespace apscr::link

@@ -1,0 +1,219 @@
+// `apscr record`, `apscr info` and `apscr recover` against apscr-onboard --sim, as real
+// processes on a loopback link; the files checked by our reader and by the MCAP project's own.
+#include "apscr/link/station_link.hpp"
+#include "apscr/recording/mcap_reader.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+namespace apscr {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::uint64_t nowNs() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
+}
+
+class RecordCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config_ = test::isolatedLinkConfig("record-test-station");
+    auto args = test::linkArgs(config_);
+    args.insert(args.begin(), "--sim");
+    onboard_ = std::make_unique<test::ChildProcess>(APSCR_ONBOARD_EXE, args);
+    link_ = " --domain " + std::to_string(config_.domain_id) + " --partition " + config_.partition;
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("apscr_record_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  test::CommandRun cli(const std::string& args) const {
+    return test::runCommand(std::string(APSCR_CLI_EXE) + " " + args);
+  }
+
+  link::LinkConfig config_;
+  std::unique_ptr<test::ChildProcess> onboard_;
+  std::string link_;
+  fs::path dir_;
+};
+
+TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) {
+  link::StationLink station(config_);
+  const fs::path file = dir_ / "session.mcap";
+  test::CommandRun run;
+  std::thread recorder(
+      [&] { run = cli("record -o " + file.string() + " --duration 4 --json" + link_); });
+  // While it records: a ping and a command (answered), so that every direction is in the file.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto rtt = station.ping(std::chrono::milliseconds(2000));
+  const core::OperatorCommand sent = station.sendCommand(core::CommandKind::Pause);
+  recorder.join();
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_TRUE(rtt.has_value());
+  ASSERT_EQ(run.lines.size(), 1u);
+  const json result = json::parse(run.lines[0]);
+
+  auto reader = recording::McapReader::open(file.string(), recording::OpenMode::Scan);
+  ASSERT_TRUE(reader.ok()) << reader.status().message();
+  const recording::FileSummary& s = reader->summary();
+  EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
+  EXPECT_TRUE(s.data_section_verified);
+  EXPECT_EQ(s.channels.size(), 11u);
+  EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>());
+  std::map<std::string, std::uint64_t> counts;
+  for (const auto& [id, c] : s.channels) {
+    EXPECT_EQ(c.message_encoding, "cdr");
+    EXPECT_EQ(s.schemas.at(c.schema_id).encoding, "omgidl");
+    counts[c.topic] = s.statistics.channel_message_counts.count(id)
+                          ? s.statistics.channel_message_counts.at(id)
+                          : 0;
+  }
+  for (const char* topic :
+       {"apscr_pose", "apscr_robot_state", "apscr_camera_frame", "apscr_landmark_fix",
+        "apscr_robot_heartbeat", "apscr_station_heartbeat", "apscr_ping", "apscr_pong",
+        "apscr_command", "apscr_command_ack"}) {
+    EXPECT_GT(counts[topic], 0u) << topic;
+    EXPECT_EQ(result["topics"].value(topic, std::uint64_t{0}), counts[topic]) << topic;
+  }
+  // About 4 s of the pose at 50 Hz: the recorder kept up.
+  EXPECT_GT(counts["apscr_pose"], 150u);
+  std::vector<std::string> names;
+  for (const auto& m : s.metadata) names.push_back(m.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"session", "plant", "landmark_map"}));
+
+  // The MCAP project's TypeScript reader, indexed and streamed with every CRC checked, and
+  // Foxglove's OMG IDL decoder on every message.
+  const test::CommandRun node = test::runCommand(
+      std::string(APSCR_NODE_EXE) + " " + APSCR_OUTSIDE_DIR + "/mcap_check.cjs " + file.string());
+  ASSERT_EQ(node.lines.size(), 1u) << node.stderr_text;
+  const json outside = json::parse(node.lines[0]);
+  ASSERT_EQ(node.status, 0) << outside["errors"].dump() << node.stderr_text;
+  EXPECT_EQ(outside["statistics"]["message_count"].get<std::uint64_t>(),
+            s.statistics.message_count);
+  EXPECT_EQ(outside["stream_messages"].get<std::uint64_t>(), s.statistics.message_count);
+  EXPECT_EQ(outside["chunk_indexes"].get<std::size_t>(), reader->summary().chunks.size());
+  for (const auto& [topic, n] : counts) {
+    const json& ch = outside["channels"][topic];
+    EXPECT_EQ(ch["read"].get<std::uint64_t>(), n) << topic;
+    EXPECT_EQ(ch["decoded"].get<std::uint64_t>(), n) << topic;
+  }
+  // Decoded fields that a misaligned decoder would get wrong.
+  const json& ch = outside["channels"];
+  EXPECT_EQ(ch["apscr_robot_heartbeat"]["first"]["role"], 0);  // ROLE_ROBOT
+  EXPECT_EQ(ch["apscr_station_heartbeat"]["first"]["role"], 1);
+  EXPECT_EQ(ch["apscr_station_heartbeat"]["first"]["sender"], station.identity());
+  EXPECT_EQ(ch["apscr_command"]["first"]["command_id"], sent.command_id);
+  EXPECT_EQ(ch["apscr_command"]["first"]["kind"], static_cast<int>(core::CommandKind::Pause));
+  EXPECT_EQ(ch["apscr_command_ack"]["first"]["command_id"], sent.command_id);
+  EXPECT_EQ(ch["apscr_camera_frame"]["first"]["pixels"]["length"], 76800);
+  EXPECT_GT(ch["apscr_camera_frame"]["first"]["width"].get<int>(), 0);
+  EXPECT_FALSE(ch["apscr_robot_state"]["first"]["mode_name"].get<std::string>().empty());
+}
+
+TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderASecond) {
+  std::mt19937 rng(::testing::UnitTest::GetInstance()->random_seed());
+  std::uniform_int_distribution<int> after_ms(1200, 2600);
+  for (int trial = 0; trial < 6; ++trial) {
+    const fs::path file = dir_ / ("killed_" + std::to_string(trial) + ".mcap");
+    test::ChildProcess rec(APSCR_CLI_EXE,
+                           {"record", "-o", file.string(), "--domain",
+                            std::to_string(config_.domain_id), "--partition", config_.partition});
+    std::this_thread::sleep_for(std::chrono::milliseconds(after_ms(rng)));
+    ASSERT_EQ(::kill(rec.pid(), SIGKILL), 0);
+    const std::uint64_t killed_ns = nowNs();
+    (void)rec.stop();
+    auto reader = recording::McapReader::open(file.string());
+    ASSERT_TRUE(reader.ok()) << "trial " << trial << ": " << reader.status().message();
+    const recording::FileSummary& s = reader->summary();
+    EXPECT_FALSE(s.indexed);
+    ASSERT_FALSE(s.damage.empty());
+    EXPECT_EQ(s.channels.size(), 11u);
+    ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
+    const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
+    EXPECT_LT(lost_s, 1.0) << "trial " << trial;
+    std::uint64_t read = 0;
+    ASSERT_TRUE(reader
+                    ->readAll([&](const recording::Channel&, const recording::MessageView&) {
+                      ++read;
+                      return true;
+                    })
+                    .ok());
+    EXPECT_EQ(read, s.statistics.message_count);
+    if (trial == 0) {
+      // info says what is intact and exits 1; recover writes a valid file of it.
+      const test::CommandRun info = cli("info --json " + file.string());
+      EXPECT_EQ(info.status, 1) << info.stderr_text;
+      ASSERT_EQ(info.lines.size(), 1u);
+      const json j = json::parse(info.lines[0]);
+      EXPECT_FALSE(j["damage"].empty());
+      EXPECT_EQ(j["messages"].get<std::uint64_t>(), s.statistics.message_count);
+      const fs::path fixed = dir_ / "fixed.mcap";
+      const test::CommandRun rec_run =
+          cli("recover " + file.string() + " -o " + fixed.string() + " --json");
+      ASSERT_EQ(rec_run.status, 0) << rec_run.stderr_text;
+      EXPECT_EQ(json::parse(rec_run.lines.at(0))["messages"].get<std::uint64_t>(),
+                s.statistics.message_count);
+      const test::CommandRun fixed_info = cli("info --verify --json " + fixed.string());
+      EXPECT_EQ(fixed_info.status, 0) << fixed_info.lines.at(0);
+      EXPECT_TRUE(json::parse(fixed_info.lines.at(0))["indexed"].get<bool>());
+      const test::CommandRun node =
+          test::runCommand(std::string(APSCR_NODE_EXE) + " " + APSCR_OUTSIDE_DIR +
+                           "/mcap_check.cjs " + fixed.string());
+      EXPECT_EQ(node.status, 0) << (node.lines.empty() ? node.stderr_text : node.lines[0]);
+    }
+  }
+}
+
+TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
+  const fs::path file = dir_ / "shift.mcap";
+  const test::CommandRun run =
+      cli("record -o " + file.string() + " --duration 3.5 --split-duration 1 --json" + link_);
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  const json result = json::parse(run.lines.at(0));
+  const auto files = result["files"].get<std::vector<std::string>>();
+  ASSERT_GE(files.size(), 3u);
+  EXPECT_EQ(fs::path(files[0]).filename(), "shift_000.mcap");
+  EXPECT_EQ(fs::path(files[1]).filename(), "shift_001.mcap");
+  std::uint64_t total = 0;
+  for (const std::string& f : files) {
+    auto r = recording::McapReader::open(f);
+    ASSERT_TRUE(r.ok()) << f;
+    EXPECT_TRUE(r->summary().indexed) << f;
+    EXPECT_TRUE(r->summary().damage.empty()) << f;
+    EXPECT_EQ(r->summary().channels.size(), 11u) << f;
+    EXPECT_EQ(r->summary().metadata.size(), 3u) << f;
+    total += r->summary().statistics.message_count;
+  }
+  EXPECT_EQ(total, result["messages"].get<std::uint64_t>());
+}
+
+TEST_F(RecordCli, InfoRefusesAFileThatIsNotMcapAndNamesIt) {
+  const fs::path junk = dir_ / "notes.txt";
+  std::ofstream(junk) << "not a recording\n";
+  const test::CommandRun run = cli("info " + junk.string());
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.stderr_text.find(junk.string() + " is not an MCAP file"), std::string::npos)
+      << run.stderr_text;
+  const test::CommandRun rec =
+      cli("recover " + junk.string() + " -o " + (dir_ / "x.mcap").string());
+  EXPECT_EQ(rec.status, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "x.mcap"));
+}
+
+}  // namespace
+}  // namespace apscr
