@@ -15,6 +15,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth x11-utils imagemagick opencv-doc
+  nodejs  # runs the MCAP project's own reader on our recordings (tests/outside)
 )
 
 missing=()
@@ -24,7 +25,28 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# npm comes with some nodejs builds (NodeSource's) and is Debian's own package otherwise.
+if ! command -v npm >/dev/null 2>&1; then missing+=(npm); fi
+
+# The test-only npm packages (tests/outside/package-lock.json), installed once per lock file.
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+outside="$root/tests/outside"
+npm_stamp="$outside/node_modules/.apscr-lock"
+npm_current() { [ -f "$npm_stamp" ] && cmp -s "$npm_stamp" "$outside/package-lock.json"; }
+install_npm() {
+  if npm_current; then return; fi
+  echo "bootstrap: installing the test-only npm packages into tests/outside/node_modules"
+  (cd "$outside" && npm ci --no-audit --no-fund --ignore-scripts --loglevel=error)
+  cp "$outside/package-lock.json" "$npm_stamp"
+}
+
 if [ "${#missing[@]}" -eq 0 ]; then
+  if [ "${1:-}" = "--check" ]; then
+    if npm_current; then echo "bootstrap: all ${#packages[@]} packages are installed."; exit 0; fi
+    echo "bootstrap: missing: the npm packages of tests/outside"
+    exit 1
+  fi
+  install_npm
   echo "bootstrap: all ${#packages[@]} packages are installed; nothing to do."
   exit 0
 fi
@@ -39,4 +61,5 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_npm
 echo "bootstrap: done."

@@ -245,13 +245,40 @@ struct McapReader::Impl {
   void addSchema(const Schema& s) { summary.schemas.emplace(s.id, s); }
   void addChannel(const Channel& c) { summary.channels.emplace(c.id, c); }
 
+  /// A scan's tally per channel id; it becomes the statistics once every channel is known.
+  struct Tally {
+    std::uint64_t count = 0;
+    TimeNs first = 0;
+    TimeNs last = 0;
+  };
+  std::map<std::uint16_t, Tally> tally;
+
   void countMessage(const MessageView& m) {
+    Tally& t = tally[m.channel_id];
+    if (t.count == 0) t.first = t.last = m.log_time;
+    ++t.count;
+    t.first = std::min(t.first, m.log_time);
+    t.last = std::max(t.last, m.log_time);
+  }
+
+  /// The statistics from the tallies: messages on a channel the file never defines cannot be
+  /// read, so they are reported and not counted.
+  void finishStatistics() {
     Statistics& st = summary.statistics;
-    if (st.message_count == 0) st.message_start_time = st.message_end_time = m.log_time;
-    ++st.message_count;
-    st.message_start_time = std::min(st.message_start_time, m.log_time);
-    st.message_end_time = std::max(st.message_end_time, m.log_time);
-    ++st.channel_message_counts[m.channel_id];
+    st.message_count = 0;
+    st.channel_message_counts.clear();
+    for (const auto& [id, t] : tally) {
+      if (summary.channels.count(id) == 0) {
+        damage(0, std::to_string(t.count) + " message(s) on channel " + std::to_string(id) +
+                      ", which the file never defines (left out)");
+        continue;
+      }
+      if (st.message_count == 0) st.message_start_time = t.first, st.message_end_time = t.last;
+      st.message_count += t.count;
+      st.message_start_time = std::min(st.message_start_time, t.first);
+      st.message_end_time = std::max(st.message_end_time, t.last);
+      st.channel_message_counts[id] = t.count;
+    }
   }
 
   // ---- Indexed open: footer, summary, header, metadata. -------------------------------------
@@ -437,6 +464,7 @@ struct McapReader::Impl {
     summary.damage = std::move(kept_damage.damage);
     summary.file_size = size;
     loose.clear();
+    tally.clear();
     std::uint32_t crc = crc32Of(0, detail::kMagic, sizeof detail::kMagic);
     std::uint64_t at = sizeof detail::kMagic;
     std::vector<std::uint8_t> buf;
@@ -575,7 +603,7 @@ struct McapReader::Impl {
           info.compression = ch.compression;
           info.compressed_size = ch.compressed_size;
           info.uncompressed_size = ch.uncompressed_size;
-          Statistics before = summary.statistics;
+          const std::map<std::uint16_t, Tally> before = tally;
           const std::string why = walkRecords(
               records, [&](std::uint8_t rop, detail::Cursor& rc, std::uint64_t) -> std::string {
                 if (rop == detail::kSchema) {
@@ -594,7 +622,7 @@ struct McapReader::Impl {
                 return {};
               });
           if (!why.empty()) {
-            summary.statistics = before;
+            tally = before;
             damage(at, "damaged " + where + ": " + why + " (its messages are left out)");
             break;
           }
@@ -616,6 +644,7 @@ struct McapReader::Impl {
       }
       at += kRecordHead + len;
     }
+    finishStatistics();
     Statistics& st = summary.statistics;
     st.schema_count = static_cast<std::uint16_t>(summary.schemas.size());
     st.channel_count = static_cast<std::uint32_t>(summary.channels.size());
