@@ -39,3 +39,15 @@ if(APSCR_BUILD_TESTS)
   set_tests_properties(link_bench_runs PROPERTIES LABELS bench TIMEOUT 180
     PASS_REGULAR_EXPRESSION "\"bench\":\"link_summary\"")
 endif()
+
+# Recording: the recorder's cost against a plain reader, opening and seeking by the index
+# against a scan, and recorders killed at random moments.
+add_executable(record_bench record_bench.cpp)
+apscr_target(record_bench)
+target_link_libraries(record_bench PRIVATE apscr::recording nlohmann_json::nlohmann_json)
+add_dependencies(record_bench apscr apscr-onboard)
+if(APSCR_BUILD_TESTS)
+  add_test(NAME record_bench_runs COMMAND record_bench --quick)
+  set_tests_properties(record_bench_runs PROPERTIES LABELS bench TIMEOUT 240
+    PASS_REGULAR_EXPRESSION "\"bench\":\"record_summary\"")
+endif()
