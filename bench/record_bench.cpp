@@ -230,6 +230,7 @@ int main(int argc, char** argv) {
     std::mt19937 rng(1);
     std::uniform_int_distribution<int> after_ms(700, 2500);
     int readable = 0;
+    int empty = 0;
     double worst_lost_s = 0.0;
     for (int t = 0; t < trials; ++t) {
       const fs::path f = dir / ("killed_" + std::to_string(t) + ".mcap");
@@ -239,8 +240,10 @@ int main(int argc, char** argv) {
       const TimeNs killed = nowNs();
       (void)rec.wait();
       auto r = apscr::recording::McapReader::open(f.string());
+      if (r) ++readable;
+      // Killed before its first chunk was due: the file has its channels and no message yet.
+      if (r && r->summary().statistics.message_count == 0) ++empty;
       if (r && r->summary().statistics.message_count > 0) {
-        ++readable;
         worst_lost_s =
             std::max(worst_lost_s,
                      static_cast<double>(killed - r->summary().statistics.message_end_time) / 1e9);
@@ -250,10 +253,12 @@ int main(int argc, char** argv) {
     const json j = {{"bench", "record_killed"},
                     {"trials", trials},
                     {"readable", readable},
+                    {"killed_before_first_chunk", empty},
                     {"worst_lost_s", worst_lost_s}};
     std::cout << j.dump() << std::endl;
     summary["killed_readable"] = std::to_string(readable) + "/" + std::to_string(trials);
     summary["killed_worst_lost_s"] = worst_lost_s;
+    summary["killed_before_first_chunk"] = empty;
   }
   fs::remove_all(dir);
   std::cout << summary.dump() << std::endl;

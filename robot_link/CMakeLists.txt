@@ -13,6 +13,7 @@ apscr_library(robot_link SOURCES
   src/dds_participant.cpp
   src/link_monitor.cpp
   src/robot_link.cpp
+  src/session_player.cpp
   src/session_recorder.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp
   src/station_link.cpp)

@@ -31,6 +31,7 @@ void addSendCommand(CLI::App& app, int& exit_code);
 void addRecordCommand(CLI::App& app, int& exit_code);
 void addInfoCommand(CLI::App& app, int& exit_code);
 void addRecoverCommand(CLI::App& app, int& exit_code);
+void addReplayCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr dry-run`.
 void addDryRunCommand(CLI::App& app, int& exit_code);
 

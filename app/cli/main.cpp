@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   apscr::cli::addRecordCommand(cli, exit_code);
   apscr::cli::addInfoCommand(cli, exit_code);
   apscr::cli::addRecoverCommand(cli, exit_code);
+  apscr::cli::addReplayCommand(cli, exit_code);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

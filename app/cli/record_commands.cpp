@@ -2,6 +2,7 @@
 #include "apscr/core/plant_layout.hpp"
 #include "apscr/core/resources.hpp"
 #include "apscr/core/version.hpp"
+#include "apscr/link/session_player.hpp"
 #include "apscr/link/session_recorder.hpp"
 #include "apscr/recording/mcap_reader.hpp"
 #include "commands.hpp"
@@ -10,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <poll.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -340,7 +343,148 @@ int runRecover(const RecoverOptions& o) {
   return kExitOk;
 }
 
+// ---- replay ---------------------------------------------------------------------------------
+
+struct ReplayOptions {
+  LinkToolOptions common;
+  std::string file;
+  link::PlayerOptions player;
+  bool json = false;
+};
+
+/// Raw keys from a terminal on standard input for as long as it lives.
+class RawKeys {
+ public:
+  RawKeys() {
+    if (isatty(STDIN_FILENO) != 1 || tcgetattr(STDIN_FILENO, &saved_) != 0) return;
+    termios raw = saved_;
+    raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
+    raw.c_cc[VMIN] = 0;
+    raw.c_cc[VTIME] = 0;
+    active_ = tcsetattr(STDIN_FILENO, TCSANOW, &raw) == 0;
+  }
+  ~RawKeys() {
+    if (active_) tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
+  }
+  RawKeys(const RawKeys&) = delete;
+  RawKeys& operator=(const RawKeys&) = delete;
+  [[nodiscard]] bool active() const { return active_; }
+  /// The next key pressed within `timeout_ms`, or 0.
+  char next(int timeout_ms) const {
+    if (!active_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
+      return 0;
+    }
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    if (poll(&p, 1, timeout_ms) <= 0) return 0;
+    char c = 0;
+    return ::read(STDIN_FILENO, &c, 1) == 1 ? c : 0;
+  }
+
+ private:
+  termios saved_{};
+  bool active_ = false;
+};
+
+int runReplay(ReplayOptions o) {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("replay");
+  auto player = link::SessionPlayer::open(o.common.link, o.file, o.player);
+  if (!player) {
+    std::fprintf(stderr, "apscr replay: %s\n", player.status().message().c_str());
+    return kExitBadInput;
+  }
+  link::SessionPlayer& p = **player;
+  std::string withheld;
+  for (const std::string& t : p.withheldTopics()) withheld += " " + t;
+  if (!o.json) {
+    std::fprintf(stderr, "apscr replay: %s onto partition '%s' at %.2gx%s\n", o.file.c_str(),
+                 o.common.link.partition.c_str(), o.player.rate, o.player.loop ? ", looped" : "");
+    if (!withheld.empty())
+      std::fprintf(stderr, "  never replayed (station to robot):%s\n", withheld.c_str());
+  }
+  core::Status result;
+  std::thread runner([&] {
+    result = p.run(g_stop);
+    g_stop.store(true);
+  });
+  {
+    const RawKeys keys;
+    const bool tty = isatty(STDERR_FILENO) == 1;
+    if (keys.active() && tty)
+      std::fprintf(stderr, "  keys: space pause/resume, s step, + faster, - slower, q quit\n");
+    while (!g_stop.load()) {
+      const char k = keys.next(200);
+      const link::PlayerProgress pr = p.progress();
+      if (k == ' ') p.setPaused(!pr.paused);
+      if (k == 's') {
+        if (!pr.paused) p.setPaused(true);
+        p.step();
+      }
+      if (k == '+') p.setRate(pr.rate * 2.0);
+      if (k == '-') p.setRate(pr.rate / 2.0);
+      if (k == 'q') g_stop.store(true);
+      if (tty) {
+        const double at =
+            pr.position > pr.start ? static_cast<double>(pr.position - pr.start) / 1e9 : 0.0;
+        const double span = static_cast<double>(pr.end - pr.start) / 1e9;
+        app::showProgress(pr.paused ? "paused   " : "replaying", static_cast<std::size_t>(at * 10),
+                          static_cast<std::size_t>(span * 10) + 1,
+                          std::to_string(pr.published) + " messages, " +
+                              std::to_string(pr.rate).substr(0, 4) + "x");
+      }
+    }
+  }
+  runner.join();
+  const link::PlayerProgress pr = p.progress();
+  if (isatty(STDERR_FILENO) == 1) std::fprintf(stderr, "\n");
+  json j = {{"file", o.file},
+            {"published", pr.published},
+            {"topics", pr.per_topic},
+            {"withheld", p.withheldTopics()}};
+  if (!result.ok()) j["error"] = result.message();
+  if (o.json) {
+    std::cout << j.dump() << std::endl;
+  } else {
+    std::printf("replayed %llu messages\n", static_cast<unsigned long long>(pr.published));
+  }
+  if (!result.ok()) {
+    std::fprintf(stderr, "apscr replay: %s\n", result.message().c_str());
+    return kExitDamaged;
+  }
+  return kExitOk;
+}
+
 }  // namespace
+
+void addReplayCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<ReplayOptions>();
+  options->common.link.partition = "apscr-replay";
+  CLI::App* cmd = app.add_subcommand(
+      "replay",
+      "Publishes a recording back onto DDS with its original timing, so a station or a tool sees\n"
+      "the session as it was. Only what the robot sent is replayed (pose, fixes, camera, state,\n"
+      "heartbeats, acknowledgements): recorded commands and teleoperation never are. The default\n"
+      "partition is apscr-replay, away from a live robot's. Seeks by the file's index.\n"
+      "On a terminal: space pauses and resumes, s steps one message, + and - change the rate.\n\n"
+      "Examples:\n"
+      "  apscr replay cut.mcap\n"
+      "  apscr replay cut.mcap --rate 4 --start 120 --loop\n"
+      "  apscr-station --partition apscr-replay   # in another terminal: watch it\n");
+  cmd->add_option("file", options->file, "the MCAP file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--rate", options->player.rate, "speed: 2 plays twice as fast")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--start", options->player.start_s, "seconds from the recording's start")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--loop", options->player.loop, "start again at the end");
+  cmd->add_flag("--paused", options->player.start_paused, "start paused (space or s to go on)");
+  cmd->add_option("--topic", options->player.topics, "replay only this topic (repeatable)");
+  cmd->add_flag("--json", options->json, "print the result as one JSON line");
+  addLinkOptions(cmd, options->common);
+  cmd->callback([options, &exit_code] { exit_code = runReplay(*options); });
+}
 
 void addRecordCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<RecordOptions>();

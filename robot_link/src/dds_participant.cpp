@@ -157,6 +157,7 @@ QosPtr topicQos(Topic topic) {
 
 const char* topicName(Topic topic) { return topicSpec(topic).name; }
 const char* topicTypeName(Topic topic) { return topicSpec(topic).descriptor->m_typename; }
+const dds_topic_descriptor_t* topicDescriptor(Topic topic) { return topicSpec(topic).descriptor; }
 
 Participant::Participant(const LinkConfig& config)
     : domain_id_(config.domain_id),

@@ -50,6 +50,8 @@ inline constexpr Topic kAllTopics[] = {
 /// The topic's DDS name ("apscr_pose") and IDL type name ("apscr::msg::RobotPose").
 [[nodiscard]] const char* topicName(Topic topic);
 [[nodiscard]] const char* topicTypeName(Topic topic);
+/// The generated type of the topic's samples.
+[[nodiscard]] const dds_topic_descriptor_t* topicDescriptor(Topic topic);
 
 /// Owns a domain participant with a publisher and a subscriber in the configured partition.
 /// Deleting it deletes every reader, writer and topic made from it.

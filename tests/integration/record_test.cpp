@@ -1,5 +1,6 @@
 // `apscr record`, `apscr info` and `apscr recover` against apscr-onboard --sim, as real
 // processes on a loopback link; the files checked by our reader and by the MCAP project's own.
+#include "apscr/link/session_recorder.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/recording/mcap_reader.hpp"
 #include "test_support.hpp"
@@ -200,6 +201,110 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     total += r->summary().statistics.message_count;
   }
   EXPECT_EQ(total, result["messages"].get<std::uint64_t>());
+}
+
+std::vector<std::vector<std::uint8_t>> payloads(const recording::McapReader& r,
+                                                const std::string& topic,
+                                                recording::TimeNs from = 0) {
+  std::vector<std::vector<std::uint8_t>> out;
+  EXPECT_TRUE(r.readMessages(from, ~recording::TimeNs{0},
+                             [&](const recording::Channel& c, const recording::MessageView& m) {
+                               if (c.topic == topic) out.emplace_back(m.data.begin(), m.data.end());
+                               return true;
+                             })
+                  .ok());
+  return out;
+}
+
+TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheCommands) {
+  const fs::path original = dir_ / "original.mcap";
+  {
+    link::StationLink station(config_);
+    test::CommandRun run;
+    std::thread recorder(
+        [&] { run = cli("record -o " + original.string() + " --duration 3 --json" + link_); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    (void)station.sendCommand(core::CommandKind::Pause);
+    recorder.join();
+    ASSERT_EQ(run.status, 0) << run.stderr_text;
+  }
+  auto in = recording::McapReader::open(original.string());
+  ASSERT_TRUE(in.ok());
+  const auto& is = in->summary();
+  const double span_s =
+      static_cast<double>(is.statistics.message_end_time - is.statistics.message_start_time) / 1e9;
+
+  // The replay goes to a partition of its own, where a recorder in this process listens.
+  link::LinkConfig replay_link = config_;
+  replay_link.partition = config_.partition + "-replay";
+  replay_link.identity = "replay-listener";
+  const fs::path replayed = dir_ / "replayed.mcap";
+  link::RecorderOptions ro;
+  ro.path = replayed.string();
+  link::SessionRecorder listener(replay_link, ro);
+  ASSERT_TRUE(listener.start().ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto t0 = std::chrono::steady_clock::now();
+  const test::CommandRun run =
+      cli("replay " + original.string() + " --rate 2 --json --domain " +
+          std::to_string(replay_link.domain_id) + " --partition " + replay_link.partition);
+  const double took_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(listener.stop().ok());
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  const json result = json::parse(run.lines.at(0));
+  const auto withheld = result["withheld"].get<std::vector<std::string>>();
+  for (const char* t : {"apscr_command", "apscr_teleop", "apscr_station_heartbeat", "apscr_ping"}) {
+    EXPECT_NE(std::find(withheld.begin(), withheld.end(), t), withheld.end()) << t;
+  }
+  // Original timing at twice the speed: it cannot be done sooner than half the span.
+  EXPECT_GE(took_s, span_s / 2.0 * 0.9);
+
+  auto out = recording::McapReader::open(replayed.string());
+  ASSERT_TRUE(out.ok());
+  std::map<std::string, std::uint64_t> counts;
+  for (const auto& [id, c] : out->summary().channels) {
+    counts[c.topic] = out->summary().statistics.channel_message_counts.count(id)
+                          ? out->summary().statistics.channel_message_counts.at(id)
+                          : 0;
+  }
+  EXPECT_EQ(counts["apscr_command"], 0u);
+  EXPECT_EQ(counts["apscr_teleop"], 0u);
+  EXPECT_EQ(counts["apscr_station_heartbeat"], 0u);
+  // The robot's state and the acknowledgement (reliable) arrive byte for byte as recorded.
+  const auto state_in = payloads(*in, "apscr_robot_state");
+  const auto state_out = payloads(*out, "apscr_robot_state");
+  ASSERT_FALSE(state_in.empty());
+  EXPECT_EQ(state_out, state_in);
+  EXPECT_EQ(payloads(*out, "apscr_command_ack"), payloads(*in, "apscr_command_ack"));
+  EXPECT_EQ(result["topics"]["apscr_camera_frame"].get<std::uint64_t>(),
+            payloads(*in, "apscr_camera_frame").size());
+
+  // From an offset: only what was recorded after it.
+  const fs::path later = dir_ / "later.mcap";
+  ro.path = later.string();
+  link::SessionRecorder listener2(replay_link, ro);
+  ASSERT_TRUE(listener2.start().ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const test::CommandRun run2 =
+      cli("replay " + original.string() +
+          " --rate 10 --start 2 --topic apscr_robot_state --json --domain " +
+          std::to_string(replay_link.domain_id) + " --partition " + replay_link.partition);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(listener2.stop().ok());
+  ASSERT_EQ(run2.status, 0) << run2.stderr_text;
+  auto out2 = recording::McapReader::open(later.string());
+  ASSERT_TRUE(out2.ok());
+  EXPECT_EQ(
+      payloads(*out2, "apscr_robot_state"),
+      payloads(*in, "apscr_robot_state", is.statistics.message_start_time + 2'000'000'000ull));
+  EXPECT_TRUE(payloads(*out2, "apscr_pose").empty());
+  // A topic the file does not have is refused by name.
+  const test::CommandRun bad =
+      cli("replay " + original.string() + " --topic apscr_nothing" + link_);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.stderr_text.find("no topic 'apscr_nothing'"), std::string::npos) << bad.stderr_text;
 }
 
 TEST_F(RecordCli, InfoRefusesAFileThatIsNotMcapAndNamesIt) {

@@ -1,0 +1,309 @@
+#include "apscr/link/session_player.hpp"
+
+#include "apscr/recording/mcap_reader.hpp"
+#include "dds_participant.hpp"
+
+#include <dds/ddsi/ddsi_cdrstream.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <mutex>
+#include <thread>
+
+namespace apscr::link {
+
+using core::ErrorCode;
+using core::Status;
+using recording::TimeNs;
+
+namespace {
+
+/// Topics a replay may publish: what the robot sends. Never what a station sends.
+bool robotToStation(detail::Topic t) {
+  switch (t) {
+    case detail::Topic::Pose:
+    case detail::Topic::LandmarkFix:
+    case detail::Topic::CameraFrame:
+    case detail::Topic::RobotState:
+    case detail::Topic::RobotHeartbeat:
+    case detail::Topic::CommandAck:
+    case detail::Topic::Pong: return true;
+    case detail::Topic::StationHeartbeat:
+    case detail::Topic::Command:
+    case detail::Topic::Teleop:
+    case detail::Topic::Ping: return false;
+  }
+  return false;
+}
+
+}  // namespace
+
+struct SessionPlayer::Impl {
+  struct Out {
+    detail::Topic topic;
+    dds_entity_t writer = 0;
+    std::string name;
+  };
+
+  recording::McapReader reader;
+  PlayerOptions options;
+  detail::Participant participant;
+  std::map<std::uint16_t, Out> outs;  // by channel id
+  std::vector<std::string> played;
+  std::vector<std::string> withheld;
+
+  mutable std::mutex mutex;
+  std::condition_variable changed;
+  PlayerProgress state;
+  int steps = 0;  // messages to publish while paused
+
+  Impl(recording::McapReader r, PlayerOptions o, const LinkConfig& config)
+      : reader(std::move(r)), options(std::move(o)), participant(config) {}
+
+  /// Matched readers over every writer.
+  [[nodiscard]] std::uint32_t matchedReaders() const {
+    std::uint32_t n = 0;
+    for (const auto& [id, out] : outs) {
+      dds_publication_matched_status_t st{};
+      if (dds_get_publication_matched_status(out.writer, &st) == DDS_RETCODE_OK)
+        n += st.current_count;
+    }
+    return n;
+  }
+
+  /// Waits on the writers' publication-matched status (a waitset, no polling).
+  void waitForReaders(const std::atomic<bool>& stop) const {
+    using SteadyClock = std::chrono::steady_clock;
+    const dds_entity_t ws = dds_create_waitset(participant.participant());
+    if (ws < 0) return;
+    for (const auto& [id, out] : outs) {
+      (void)dds_set_status_mask(out.writer, DDS_PUBLICATION_MATCHED_STATUS);
+      (void)dds_waitset_attach(ws, out.writer, out.writer);
+    }
+    const auto deadline =
+        SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                 std::chrono::duration<double>(options.wait_for_readers_s));
+    std::uint32_t seen = matchedReaders();
+    auto settle = SteadyClock::now() + std::chrono::milliseconds(200);
+    std::vector<dds_attach_t> fired(outs.size());
+    while (!stop.load()) {
+      const auto now = SteadyClock::now();
+      if (now >= deadline || (seen > 0 && now >= settle)) break;
+      const auto until = seen > 0 ? std::min(deadline, settle) : deadline;
+      const auto wait =
+          std::min<SteadyClock::duration>(until - now, std::chrono::milliseconds(100));
+      (void)dds_waitset_wait(ws, fired.data(), fired.size(),
+                             std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count());
+      for (const auto& [id, out] : outs) {
+        std::uint32_t status = 0;
+        (void)dds_take_status(out.writer, &status, DDS_PUBLICATION_MATCHED_STATUS);
+      }
+      const std::uint32_t n = matchedReaders();
+      if (n != seen) {
+        seen = n;
+        settle = SteadyClock::now() + std::chrono::milliseconds(200);
+      }
+    }
+    (void)dds_delete(ws);
+  }
+
+  /// Decodes one CDR message with the topic's type and writes it; false when the bytes do
+  /// not decode as that type.
+  bool publish(const Out& out, const recording::MessageView& m,
+               std::vector<std::uint8_t>& scratch) {
+    if (m.data.size() < 4 || m.data.size() > 0x7fffffffu) return false;
+    const unsigned id = (unsigned{m.data[0]} << 8) | m.data[1];
+    if (id > 0x000b || (id >= 2 && id < 6)) return false;  // not a CDR / XCDR2 encapsulation
+    const bool little = (id & 1u) != 0;
+    const std::uint32_t xcdr = id < 2 ? 1 : 2;
+    const dds_topic_descriptor_t* desc = detail::topicDescriptor(out.topic);
+    scratch.assign(m.data.begin() + 4, m.data.end());
+    std::uint32_t off = 0;
+    const bool bswap = little != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN);
+    if (dds_stream_normalize_data(reinterpret_cast<char*>(scratch.data()), &off,
+                                  static_cast<std::uint32_t>(scratch.size()), bswap, xcdr,
+                                  desc->m_ops) == nullptr) {
+      return false;
+    }
+    std::vector<std::max_align_t> sample((desc->m_size + sizeof(std::max_align_t) - 1) /
+                                         sizeof(std::max_align_t));
+    std::memset(sample.data(), 0, desc->m_size);
+    dds_istream_t is{};
+    dds_istream_init(&is, static_cast<std::uint32_t>(scratch.size()), scratch.data(), xcdr);
+    (void)dds_stream_read(&is, reinterpret_cast<char*>(sample.data()), desc->m_ops);
+    const dds_return_t rc = dds_write(out.writer, sample.data());
+    dds_sample_free(sample.data(), desc, DDS_FREE_CONTENTS);
+    dds_istream_fini(&is);
+    return rc == DDS_RETCODE_OK;
+  }
+};
+
+SessionPlayer::SessionPlayer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SessionPlayer::~SessionPlayer() = default;
+
+core::Expected<std::unique_ptr<SessionPlayer>> SessionPlayer::open(const LinkConfig& config,
+                                                                   const std::string& path,
+                                                                   PlayerOptions options) {
+  if (!(options.rate > 0.0) || options.rate > 1000.0) {
+    return Status(ErrorCode::InvalidArgument,
+                  "replay: rate " + std::to_string(options.rate) + " is not in (0, 1000]");
+  }
+  if (options.start_s < 0.0)
+    return Status(ErrorCode::InvalidArgument, "replay: the start offset is negative");
+  auto reader = recording::McapReader::open(path);
+  if (!reader) return reader.status();
+  const recording::FileSummary& s = reader->summary();
+  if (s.statistics.message_count == 0)
+    return Status(ErrorCode::InvalidArgument, path + " holds no message to replay");
+  for (const std::string& t : options.topics) {
+    const bool known = std::any_of(s.channels.begin(), s.channels.end(),
+                                   [&](const auto& c) { return c.second.topic == t; });
+    if (!known)
+      return Status(ErrorCode::InvalidArgument, "replay: " + path + " has no topic '" + t + "'");
+  }
+  std::unique_ptr<Impl> impl;
+  try {
+    impl = std::make_unique<Impl>(std::move(*reader), options, config);
+  } catch (const LinkError& e) {
+    return Status(ErrorCode::Unavailable, e.what());
+  }
+  const recording::FileSummary& sum = impl->reader.summary();
+  for (const auto& [id, c] : sum.channels) {
+    const auto topic =
+        std::find_if(std::begin(detail::kAllTopics), std::end(detail::kAllTopics),
+                     [&](detail::Topic t) { return c.topic == detail::topicName(t); });
+    if (topic == std::end(detail::kAllTopics)) continue;  // not one of the link's topics
+    const bool wanted =
+        options.topics.empty() ||
+        std::find(options.topics.begin(), options.topics.end(), c.topic) != options.topics.end();
+    if (!robotToStation(*topic)) {
+      impl->withheld.push_back(c.topic);
+      continue;
+    }
+    if (!wanted) continue;
+    const auto schema = sum.schemas.find(c.schema_id);
+    if (c.message_encoding != "cdr" || schema == sum.schemas.end() ||
+        schema->second.name != detail::topicTypeName(*topic)) {
+      return Status(ErrorCode::InvalidArgument, "replay: channel " + c.topic + " of " + path +
+                                                    " is not CDR of " +
+                                                    detail::topicTypeName(*topic));
+    }
+    try {
+      impl->outs[id] = {*topic, impl->participant.makeWriter(*topic), c.topic};
+    } catch (const LinkError& e) {
+      return Status(ErrorCode::Unavailable, e.what());
+    }
+    impl->played.push_back(c.topic);
+  }
+  if (impl->outs.empty())
+    return Status(ErrorCode::InvalidArgument, path + " has no robot-to-station topic to replay");
+  impl->state.start = sum.statistics.message_start_time;
+  impl->state.end = sum.statistics.message_end_time;
+  impl->state.paused = options.start_paused;
+  impl->state.rate = options.rate;
+  return std::unique_ptr<SessionPlayer>(new SessionPlayer(std::move(impl)));
+}
+
+Status SessionPlayer::run(const std::atomic<bool>& stop) {
+  Impl& m = *impl_;
+  m.waitForReaders(stop);
+  const TimeNs from = m.state.start + static_cast<TimeNs>(m.options.start_s * 1e9);
+  std::vector<std::uint8_t> scratch;
+  std::uint64_t undecodable = 0;
+  do {
+    // Real time and log time of the last message: the next one waits for its log-time gap
+    // divided by the rate (re-based after a pause, a step or a rate change).
+    auto anchor_real = std::chrono::steady_clock::now();
+    TimeNs anchor_log = from;
+    Status read = m.reader.readMessages(
+        from, ~TimeNs{0}, [&](const recording::Channel& c, const recording::MessageView& msg) {
+          const auto out = m.outs.find(c.id);
+          if (out == m.outs.end()) return !stop.load();
+          {
+            std::unique_lock lock(m.mutex);
+            bool waited = false;
+            while (m.state.paused && m.steps == 0 && !stop.load()) {
+              m.changed.wait_for(lock, std::chrono::milliseconds(50));
+              waited = true;
+            }
+            if (stop.load()) return false;
+            const bool stepping = m.state.paused;
+            if (stepping) --m.steps;
+            if (waited || stepping) {
+              anchor_real = std::chrono::steady_clock::now();
+              anchor_log = msg.log_time;
+            }
+            const double rate = m.state.rate;
+            lock.unlock();
+            if (!stepping) {
+              const auto due =
+                  anchor_real +
+                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(static_cast<double>(msg.log_time - anchor_log) /
+                                                    1e9 / rate));
+              // Sleeps in short steps so that stop, pause and rate changes take effect at once.
+              while (!stop.load() && std::chrono::steady_clock::now() < due) {
+                std::unique_lock l(m.mutex);
+                if (m.state.paused || m.state.rate != rate) break;
+                m.changed.wait_until(l, std::min(due, std::chrono::steady_clock::now() +
+                                                          std::chrono::milliseconds(20)));
+              }
+              std::lock_guard l(m.mutex);
+              if (m.state.rate != rate) {
+                anchor_real = std::chrono::steady_clock::now();
+                anchor_log = msg.log_time;
+              }
+            }
+          }
+          if (stop.load()) return false;
+          if (m.publish(out->second, msg, scratch)) {
+            std::lock_guard lock(m.mutex);
+            m.state.position = msg.log_time;
+            ++m.state.published;
+            ++m.state.per_topic[out->second.name];
+          } else {
+            ++undecodable;
+          }
+          return true;
+        });
+    if (!read.ok()) return read;
+  } while (m.options.loop && !stop.load());
+  if (undecodable > 0) {
+    return Status(ErrorCode::InvalidArgument,
+                  std::to_string(undecodable) +
+                      " message(s) did not decode as their topic's type and were not published");
+  }
+  return {};
+}
+
+void SessionPlayer::setPaused(bool paused) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->state.paused = paused;
+  impl_->steps = 0;
+  impl_->changed.notify_all();
+}
+
+void SessionPlayer::step() {
+  std::lock_guard lock(impl_->mutex);
+  if (impl_->state.paused) ++impl_->steps;
+  impl_->changed.notify_all();
+}
+
+void SessionPlayer::setRate(double rate) {
+  if (!(rate > 0.0) || rate > 1000.0) return;
+  std::lock_guard lock(impl_->mutex);
+  impl_->state.rate = rate;
+  impl_->changed.notify_all();
+}
+
+PlayerProgress SessionPlayer::progress() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->state;
+}
+
+const std::vector<std::string>& SessionPlayer::playedTopics() const { return impl_->played; }
+const std::vector<std::string>& SessionPlayer::withheldTopics() const { return impl_->withheld; }
+
+}  // namespace apscr::link
