@@ -1,5 +1,6 @@
 # widgets/model: Qt-free view models, built (and tested) in every preset.
 apscr_library(widgets_model SOURCES
+  model/src/auto_record.cpp
   model/src/command_tracker.cpp
   model/src/link_health.cpp
   model/src/localization_view.cpp

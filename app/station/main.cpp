@@ -11,6 +11,8 @@
 #include <QTimer>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 int main(int argc, char** argv) {
@@ -19,29 +21,39 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  apscr-station                       join the robot on the default loopback link\n"
       "  apscr-station --domain 7            join the robot of DDS domain 7\n"
+      "  apscr-station --recordings /data/cuts   every autonomous cut recorded there\n"
       "  apscr-station --screenshot s.png --quit-after 8\n",
       "apscr-station"};
   apscr::app::addVersionFlag(cli, "apscr-station");
   apscr::link::LinkConfig config;
   double quit_after_s = 0.0;
+  apscr::app::StationOptions station;
+  if (const char* home = std::getenv("HOME")) {
+    station.recordings_dir = std::filesystem::path(home) / "apscr-recordings";
+  }
+  bool no_auto_record = false;
   std::string screenshot;
   cli.add_option("--domain", config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
   cli.add_option("--partition", config.partition, "DDS partition")->capture_default_str();
   cli.add_option(
       "--dds-config", config.dds_config,
       "Cyclone DDS configuration file (default: $CYCLONEDDS_URI, else resources/dds/loopback.xml)");
+  cli.add_option("--recordings", station.recordings_dir,
+                 "folder for recordings (default ~/apscr-recordings)");
+  cli.add_flag("--no-auto-record", no_auto_record, "do not record every autonomous cut by itself");
   cli.add_option("--quit-after", quit_after_s, "quit after this many seconds (0: run until closed)")
       ->check(CLI::NonNegativeNumber);
   cli.add_option("--screenshot", screenshot,
                  "save a PNG of the window just before --quit-after ends");
   CLI11_PARSE(cli, argc, argv);
   if (config.identity.empty()) config.identity = apscr::link::defaultIdentity("station");
+  station.auto_record = !no_auto_record && !station.recordings_dir.empty();
 
   // VTK's widget needs its surface format before the QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
   try {
-    apscr::app::MainWindow window(config);
+    apscr::app::MainWindow window(config, station);
     window.resize(1280, 720);
     window.show();
     if (quit_after_s > 0.0) {

@@ -3,6 +3,7 @@
 #include "calibration_window.hpp"
 
 #include "apscr/core/resources.hpp"
+#include "apscr/link/session_recorder.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/widgets/map_view.hpp"
@@ -11,6 +12,8 @@
 #include "apscr/widgets/model/teleop_view.hpp"
 
 #include <QApplication>
+#include <QCheckBox>
+#include <QDateTime>
 #include <QDoubleSpinBox>
 #include <QKeyEvent>
 #include <QShortcut>
@@ -44,9 +47,11 @@ QString linkStyle(widgets::model::LinkState state) {
 }
 }  // namespace
 
-MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
+MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, QWidget* parent)
     : QMainWindow(parent),
       layout_(core::defaultPlantLayout()),
+      config_(config),
+      options_(std::move(options)),
       link_(std::make_unique<link::StationLink>(config)),
       started_(link::StationLink::systemClock().now()) {
   setWindowTitle("APSCR station");
@@ -179,6 +184,27 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   drive_layout->addLayout(speed_row);
   drive_layout->addStretch(1);
   side->addWidget(drive_box, 1);
+
+  // Recording: by hand, and every autonomous cut by itself.
+  auto* rec_box = new QGroupBox("Recording", central);
+  auto* rec_layout = new QVBoxLayout(rec_box);
+  record_ = make_button("● Record", "Record every topic of the link into an MCAP file");
+  record_->setCheckable(true);
+  rec_layout->addWidget(record_);
+  auto_record_box_ = new QCheckBox("Record every autonomous cut", rec_box);
+  auto_record_box_->setChecked(options_.auto_record);
+  rec_layout->addWidget(auto_record_box_);
+  recording_label_ = new QLabel(rec_box);
+  recording_label_->setWordWrap(true);
+  rec_layout->addWidget(recording_label_);
+  rec_layout->addStretch(1);
+  if (options_.recordings_dir.empty()) {
+    record_->setEnabled(false);
+    auto_record_box_->setEnabled(false);
+    auto_record_box_->setChecked(false);
+    record_->setToolTip("No recordings folder: start the station with --recordings DIR");
+  }
+  side->addWidget(rec_box, 1);
   root->addLayout(side, 1);
   setCentralWidget(central);
   statusBar()->showMessage(QString("DDS domain %1, partition '%2', station %3")
@@ -228,6 +254,10 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
   }
   connect(drive_speed_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
           [this] { applyTeleop(); });
+  connect(record_, &QPushButton::clicked, this, [this](bool on) {
+    if (on && recorder_ == nullptr) startRecording(false);
+    if (!on && recorder_ != nullptr) stopRecording();
+  });
   qApp->installEventFilter(this);
   refresh_timer_ = new QTimer(this);
   connect(refresh_timer_, &QTimer::timeout, this, &MainWindow::onRefresh);
@@ -238,8 +268,74 @@ MainWindow::MainWindow(const link::LinkConfig& config, QWidget* parent)
 
 MainWindow::~MainWindow() {
   qApp->removeEventFilter(this);
-  link_->setTeleop({});  // the explicit stop goes out before the link closes
+  if (recorder_ != nullptr) stopRecording();  // the file gets its summary
+  link_->setTeleop({});                       // the explicit stop goes out before the link closes
   delete calibration_;
+}
+
+void MainWindow::startRecording(bool automatic) {
+  recording_error_.clear();
+  std::error_code ec;
+  std::filesystem::create_directories(options_.recordings_dir, ec);
+  const std::string stamp =
+      QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz").toStdString();
+  const std::filesystem::path file =
+      options_.recordings_dir / ((automatic ? "cut-" : "session-") + stamp + ".mcap");
+  link::RecorderOptions ro;
+  ro.path = file.string();
+  ro.metadata.push_back({"session",
+                         {{"station", link_->identity()},
+                          {"started_by", automatic ? "autonomous cut" : "operator"},
+                          {"dds_partition", config_.partition},
+                          {"dds_domain", std::to_string(config_.domain_id)}}});
+  try {
+    link::LinkConfig rc = config_;
+    rc.identity = link_->identity() + "-recorder";
+    auto recorder = std::make_unique<link::SessionRecorder>(rc, ro);
+    if (core::Status s = recorder->start(); !s.ok()) {
+      recording_error_ = s.message();
+    } else {
+      recorder_ = std::move(recorder);
+      recording_automatic_ = automatic;
+      recording_file_ = file.string();
+    }
+  } catch (const link::LinkError& e) {
+    recording_error_ = e.what();
+  }
+  showRecording();
+}
+
+void MainWindow::stopRecording() {
+  if (recorder_ == nullptr) return;
+  if (core::Status s = recorder_->stop(); !s.ok()) recording_error_ = s.message();
+  recorder_.reset();
+  recording_automatic_ = false;
+  showRecording();
+}
+
+void MainWindow::showRecording() {
+  record_->setChecked(recorder_ != nullptr);
+  record_->setText(recorder_ != nullptr ? "■ Stop recording" : "● Record");
+  QString text;
+  if (!recording_error_.empty()) {
+    text = QString("Recording failed: %1").arg(QString::fromStdString(recording_error_));
+    recording_label_->setStyleSheet("color: #a11d1d; font-weight: bold;");
+  } else if (recorder_ != nullptr) {
+    const link::RecorderStats st = recorder_->stats();
+    text =
+        QString("Recording %1%2: %3 messages, %4 MB")
+            .arg(QString::fromStdString(std::filesystem::path(recording_file_).filename().string()))
+            .arg(recording_automatic_ ? " (autonomous cut)" : "")
+            .arg(st.messages)
+            .arg(static_cast<double>(st.bytes) / 1e6, 0, 'f', 1);
+    recording_label_->setStyleSheet("color: #a11d1d;");
+  } else {
+    text = recording_file_.empty()
+               ? QString("Not recording")
+               : QString("Not recording; last: %1").arg(QString::fromStdString(recording_file_));
+    recording_label_->setStyleSheet("");
+  }
+  recording_label_->setText(text);
 }
 
 void MainWindow::holdDirection(int direction) {
@@ -413,6 +509,17 @@ void MainWindow::onRefresh() {
     release_control_->setToolTip("only the station holding control may release it");
   }
   if (!pad_enabled_ && held_direction_ != 0) holdDirection(0);  // control lost: let go
+
+  if (auto_record_box_->isChecked()) {
+    const std::optional<int> mode = fresh ? std::optional<int>(state_->first.mode) : std::nullopt;
+    switch (auto_record_.update(mode, recorder_ != nullptr, recording_automatic_, now)) {
+      case widgets::model::RecordAction::StartAutomatic: startRecording(true); break;
+      case widgets::model::RecordAction::StopAutomatic: stopRecording(); break;
+      case widgets::model::RecordAction::None: break;
+    }
+  }
+  if (recorder_ != nullptr && !recorder_->recording()) stopRecording();  // it failed: say why
+  if (refreshes_ % 10 == 0 || recorder_ == nullptr) showRecording();
   map_->render();
 }
 

@@ -4,22 +4,27 @@
 #include "apscr/core/plant_layout.hpp"
 #include "apscr/core/robot_status.hpp"
 #include "apscr/link/link_config.hpp"
+#include "apscr/widgets/model/auto_record.hpp"
 #include "apscr/widgets/model/command_tracker.hpp"
 #include "apscr/widgets/model/link_health.hpp"
 
 #include <QMainWindow>
 
+#include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
 
+class QCheckBox;
 class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
 class QTimer;
 
 namespace apscr::link {
+class SessionRecorder;
 class StationLink;
-}
+}  // namespace apscr::link
 namespace apscr::app {
 class CalibrationWindow;
 }
@@ -29,6 +34,15 @@ class MapView;
 
 namespace apscr::app {
 
+/// How the station records sessions.
+struct StationOptions {
+  /// Where recordings go; empty: recording is off (the record button says why).
+  std::filesystem::path recordings_dir;
+  /// Record every autonomous cut (a file per cut, from entering autonomous mode until five
+  /// seconds after leaving it).
+  bool auto_record = false;
+};
+
 /// The station's main window and its bridge to the link: one QTimer (about 30 Hz) pulls what
 /// the link thread has received, updates the models and the widgets, and renders once.
 /// Nothing here is touched from the link's thread.
@@ -37,7 +51,8 @@ class MainWindow : public QMainWindow {
 
  public:
   /// Throws link::LinkError when the link cannot be set up.
-  explicit MainWindow(const link::LinkConfig& config, QWidget* parent = nullptr);
+  explicit MainWindow(const link::LinkConfig& config, StationOptions options = {},
+                      QWidget* parent = nullptr);
   ~MainWindow() override;
 
   // What the operator sees, for GUI tests.
@@ -74,6 +89,12 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QLabel* fixLabel() const { return fix_label_; }
   [[nodiscard]] widgets::MapView* mapView() const { return map_; }
   [[nodiscard]] std::uint64_t refreshCount() const { return refreshes_; }
+  [[nodiscard]] QPushButton* recordButton() const { return record_; }
+  [[nodiscard]] QCheckBox* autoRecordBox() const { return auto_record_box_; }
+  [[nodiscard]] QLabel* recordingLabel() const { return recording_label_; }
+  /// The file being recorded, or the last one finished (empty before any).
+  [[nodiscard]] const std::string& recordingFile() const { return recording_file_; }
+  [[nodiscard]] bool isRecording() const { return recorder_ != nullptr; }
 
  protected:
   /// The arrow keys drive while held (whatever widget has focus); losing the window's focus
@@ -88,9 +109,22 @@ class MainWindow : public QMainWindow {
   void send(core::CommandKind kind);
   void updateButton(QPushButton* button, core::CommandKind kind, bool fresh, bool link_up);
   void showLinkHealth();
+  void startRecording(bool automatic);
+  void stopRecording();
+  void showRecording();
 
   core::PlantLayout layout_;
+  link::LinkConfig config_;
+  StationOptions options_;
   std::unique_ptr<link::StationLink> link_;
+  std::unique_ptr<link::SessionRecorder> recorder_;  ///< while recording
+  bool recording_automatic_ = false;
+  std::string recording_file_;
+  std::string recording_error_;
+  widgets::model::AutoRecord auto_record_;
+  QPushButton* record_ = nullptr;
+  QCheckBox* auto_record_box_ = nullptr;
+  QLabel* recording_label_ = nullptr;
   core::SteadyTime started_;
   widgets::model::LinkHealthView health_;
   widgets::model::CommandTracker tracker_;

@@ -2,6 +2,7 @@
 // process over loopback DDS.
 #include "apscr/link/link_config.hpp"
 #include "apscr/localization/camera_model.hpp"
+#include "apscr/recording/mcap_reader.hpp"
 #include "apscr/widgets/map_view.hpp"
 #include "calibration_window.hpp"
 #include "main_window.hpp"
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QLabel>
@@ -141,6 +143,64 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   const std::uint64_t refreshes = window_->refreshCount() - refreshes0;
   EXPECT_LE(static_cast<std::uint64_t>(renders), refreshes + 5)
       << renders << " renders in " << refreshes << " refresh ticks";
+}
+
+std::uint64_t stateMessages(const std::string& file) {
+  auto r = recording::McapReader::open(file);
+  EXPECT_TRUE(r.ok()) << file;
+  if (!r) return 0;
+  EXPECT_TRUE(r->summary().indexed) << file;
+  EXPECT_TRUE(r->summary().damage.empty()) << file;
+  for (const auto& [id, c] : r->summary().channels) {
+    if (c.topic == "apscr_robot_state") {
+      const auto& counts = r->summary().statistics.channel_message_counts;
+      return counts.count(id) ? counts.at(id) : 0;
+    }
+  }
+  return 0;
+}
+
+TEST(StationRecording, TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByItself) {
+  const link::LinkConfig config = test::isolatedLinkConfig("station-rec");
+  auto args = test::linkArgs(config);
+  args.insert(args.begin(), {"--sim", "--time-scale", "4"});
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("apscr_station_rec_" + std::to_string(getpid()));
+  app::MainWindow window(config, {dir, true});
+  window.resize(1280, 720);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(waitFor([&] { return window.startButton()->isEnabled(); }, 15000));
+  EXPECT_TRUE(window.autoRecordBox()->isChecked());
+  EXPECT_FALSE(window.isRecording());  // idle: nothing recorded by itself
+
+  // By hand.
+  QTest::mouseClick(window.recordButton(), Qt::LeftButton);
+  ASSERT_TRUE(window.isRecording()) << window.recordingLabel()->text().toStdString();
+  EXPECT_TRUE(window.recordingLabel()->text().startsWith("Recording session-"))
+      << window.recordingLabel()->text().toStdString();
+  QTest::qWait(1500);
+  QTest::mouseClick(window.recordButton(), Qt::LeftButton);
+  ASSERT_FALSE(window.isRecording());
+  const std::string by_hand = window.recordingFile();
+  EXPECT_GT(stateMessages(by_hand), 5u);
+  EXPECT_TRUE(window.recordingLabel()->text().contains("last:"));
+
+  // An autonomous cut: recorded from the start command until five seconds after it ends.
+  QTest::mouseClick(window.startButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return window.isRecording(); }, 5000));
+  EXPECT_NE(window.recordingFile().find("cut-"), std::string::npos) << window.recordingFile();
+  EXPECT_TRUE(window.recordingLabel()->text().contains("(autonomous cut)"));
+  QTest::qWait(1500);
+  QTest::mouseClick(window.abortButton(), Qt::LeftButton);
+  QTest::qWait(2000);
+  EXPECT_TRUE(window.isRecording()) << "stopped before the linger";
+  ASSERT_TRUE(waitFor([&] { return !window.isRecording(); }, 8000));
+  const std::string cut = window.recordingFile();
+  EXPECT_NE(cut, by_hand);
+  EXPECT_GT(stateMessages(cut), 10u);
+  std::filesystem::remove_all(dir);
 }
 
 // Manual drive at the real time scale (teleoperation times out on the robot's clock): the pad
