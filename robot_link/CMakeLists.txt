@@ -9,11 +9,13 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS idl/apscr_link.id
 configure_file(src/idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp @ONLY)
 
 apscr_library(robot_link SOURCES
+  src/cdr.cpp
   src/conversions.cpp
   src/dds_participant.cpp
   src/link_monitor.cpp
   src/robot_link.cpp
   src/session_player.cpp
+  src/session_review.cpp
   src/session_recorder.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp
   src/station_link.cpp)

@@ -6,7 +6,8 @@ apscr_library(widgets_model SOURCES
   model/src/localization_view.cpp
   model/src/plant_scene.cpp
   model/src/procedure_view.cpp
-  model/src/teleop_view.cpp)
+  model/src/teleop_view.cpp
+  model/src/timeline.cpp)
 target_include_directories(apscr_widgets_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/model/include)
 target_link_libraries(apscr_widgets_model PUBLIC apscr::core)
 
@@ -21,7 +22,9 @@ find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCo
 
 apscr_library(widgets SOURCES
   include/apscr/widgets/map_view.hpp
-  src/map_view.cpp)
+  include/apscr/widgets/timeline_widget.hpp
+  src/map_view.cpp
+  src/timeline_widget.cpp)
 set_target_properties(apscr_widgets PROPERTIES AUTOMOC ON)
 target_link_libraries(apscr_widgets PUBLIC apscr::widgets_model Qt5::Widgets PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS apscr_widgets MODULES ${VTK_LIBRARIES})

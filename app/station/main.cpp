@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       "  apscr-station                       join the robot on the default loopback link\n"
       "  apscr-station --domain 7            join the robot of DDS domain 7\n"
       "  apscr-station --recordings /data/cuts   every autonomous cut recorded there\n"
+      "  apscr-station --review ~/apscr-recordings/cut-20261215-101500-000.mcap\n"
       "  apscr-station --screenshot s.png --quit-after 8\n",
       "apscr-station"};
   apscr::app::addVersionFlag(cli, "apscr-station");
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
   cli.add_option("--recordings", station.recordings_dir,
                  "folder for recordings (default ~/apscr-recordings)");
   cli.add_flag("--no-auto-record", no_auto_record, "do not record every autonomous cut by itself");
+  cli.add_option("--review", station.review_file, "open this recording for review at start")
+      ->check(CLI::ExistingFile);
   cli.add_option("--quit-after", quit_after_s, "quit after this many seconds (0: run until closed)")
       ->check(CLI::NonNegativeNumber);
   cli.add_option("--screenshot", screenshot,

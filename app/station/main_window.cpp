@@ -4,18 +4,24 @@
 
 #include "apscr/core/resources.hpp"
 #include "apscr/link/session_recorder.hpp"
+#include "apscr/link/session_review.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/widgets/map_view.hpp"
 #include "apscr/widgets/model/localization_view.hpp"
 #include "apscr/widgets/model/procedure_view.hpp"
 #include "apscr/widgets/model/teleop_view.hpp"
+#include "apscr/widgets/timeline_widget.hpp"
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDateTime>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QKeyEvent>
+#include <QListWidget>
+#include <QMessageBox>
 #include <QShortcut>
 
 #include <QFont>
@@ -81,6 +87,48 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   top->addLayout(link_column, 1);
   top->addWidget(estop_);
   root->addLayout(top);
+
+  // The review bar: shown while a recording is open instead of the live robot.
+  review_bar_ = new QWidget(central);
+  auto* review_layout = new QVBoxLayout(review_bar_);
+  review_layout->setContentsMargins(0, 0, 0, 0);
+  auto* review_row = new QHBoxLayout();
+  review_play_ = new QPushButton("▶ Play", review_bar_);
+  auto* review_step = new QPushButton("Step", review_bar_);
+  review_step->setToolTip("Pause and go on by 0.1 s (one state message)");
+  auto* review_next = new QPushButton("Next event ▸", review_bar_);
+  review_next->setToolTip("Jump to the next fault, command, behavior or mode change");
+  review_speed_ = new QComboBox(review_bar_);
+  for (const double r : {0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0})
+    review_speed_->addItem(QString("%1x").arg(r), r);
+  review_speed_->setCurrentIndex(2);
+  auto* review_close = new QPushButton("Close review", review_bar_);
+  review_label_ = new QLabel(review_bar_);
+  review_row->addWidget(review_play_);
+  review_row->addWidget(review_step);
+  review_row->addWidget(review_next);
+  review_row->addWidget(review_speed_);
+  review_row->addWidget(review_label_, 1);
+  review_row->addWidget(review_close);
+  review_layout->addLayout(review_row);
+  timeline_ = new widgets::TimelineWidget(review_bar_);
+  review_layout->addWidget(timeline_);
+  review_events_ = new QListWidget(review_bar_);
+  review_events_->setMaximumHeight(110);
+  review_layout->addWidget(review_events_);
+  review_bar_->setVisible(false);
+  root->addWidget(review_bar_);
+  connect(review_play_, &QPushButton::clicked, this,
+          [this] { setReviewPlaying(!review_playing_); });
+  connect(review_step, &QPushButton::clicked, this, [this] { stepReview(); });
+  connect(review_next, &QPushButton::clicked, this, [this] { (void)nextReviewEvent(); });
+  connect(review_close, &QPushButton::clicked, this, [this] { closeReview(); });
+  connect(review_speed_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this](int i) { setReviewRate(review_speed_->itemData(i).toDouble()); });
+  connect(timeline_, &widgets::TimelineWidget::seekRequested, this,
+          [this](std::int64_t t) { seekReview(t); });
+  connect(review_events_, &QListWidget::itemClicked, this,
+          [this](QListWidgetItem* item) { seekReview(item->data(Qt::UserRole).toLongLong()); });
 
   procedure_label_ = new QLabel("Procedure: waiting for the robot's state", central);
   procedure_label_->setFont(big);
@@ -197,6 +245,17 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   recording_label_ = new QLabel(rec_box);
   recording_label_->setWordWrap(true);
   rec_layout->addWidget(recording_label_);
+  open_recording_ = new QPushButton("Open recording...", rec_box);
+  open_recording_->setToolTip("Review a recorded session: every panel shows it as it was");
+  rec_layout->addWidget(open_recording_);
+  connect(open_recording_, &QPushButton::clicked, this, [this] {
+    const QString file = QFileDialog::getOpenFileName(
+        this, "Open recording", QString::fromStdString(options_.recordings_dir.string()),
+        "MCAP recordings (*.mcap);;All files (*)");
+    if (!file.isEmpty() && !openReview(file.toStdString())) {
+      QMessageBox::warning(this, "Cannot review", QString::fromStdString(review_error_));
+    }
+  });
   rec_layout->addStretch(1);
   if (options_.recordings_dir.empty()) {
     record_->setEnabled(false);
@@ -263,11 +322,13 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   connect(refresh_timer_, &QTimer::timeout, this, &MainWindow::onRefresh);
   refresh_timer_->start(kRefreshPeriodMs);
   command_label_->setText(QString::fromStdString(tracker_.latestText()));
+  if (!options_.review_file.empty()) (void)openReview(options_.review_file);
   onRefresh();
 }
 
 MainWindow::~MainWindow() {
   qApp->removeEventFilter(this);
+  closeReview();
   if (recorder_ != nullptr) stopRecording();  // the file gets its summary
   link_->setTeleop({});                       // the explicit stop goes out before the link closes
   delete calibration_;
@@ -338,8 +399,109 @@ void MainWindow::showRecording() {
   recording_label_->setText(text);
 }
 
+bool MainWindow::openReview(const std::string& path) {
+  closeReview();
+  auto review = link::SessionReview::open(path);
+  if (!review) {
+    review_error_ = review.status().message();
+    statusBar()->showMessage(
+        QString("Cannot review: %1").arg(QString::fromStdString(review_error_)));
+    return false;
+  }
+  review_error_.clear();
+  review_ = std::move(*review);
+  review_snapshot_.reset();
+  snapshot_pos_ = -1;
+  review_pos_ = static_cast<std::int64_t>(review_->start());
+  review_playing_ = false;
+  review_events_shown_ = false;
+  review_progress_.store(0.0);
+  review_cancel_.store(false);
+  timeline_->setTimeline(widgets::model::Timeline(static_cast<std::int64_t>(review_->start()),
+                                                  static_cast<std::int64_t>(review_->end())));
+  review_events_->clear();
+  review_events_->addItem("reading the events...");
+  link::SessionReview* r = review_.get();
+  review_indexer_ = std::thread([this, r] {
+    (void)r->index([this](double f) { review_progress_.store(f); }, review_cancel_);
+  });
+  held_direction_ = 0;
+  applyTeleop();  // nothing drives while reviewing
+  review_bar_->setVisible(true);
+  state_.reset();
+  showReview();
+  return true;
+}
+
+void MainWindow::closeReview() {
+  if (review_ == nullptr) return;
+  review_cancel_.store(true);
+  if (review_indexer_.joinable()) review_indexer_.join();
+  review_.reset();
+  review_snapshot_.reset();
+  snapshot_pos_ = -1;
+  review_playing_ = false;
+  review_bar_->setVisible(false);
+  state_.reset();  // the reviewed state must never pass for the live robot's
+  shown_fix_ns_ = -1;
+}
+
+bool MainWindow::reviewIndexed() const {
+  return review_ != nullptr && review_->indexed() && review_events_shown_;
+}
+
+void MainWindow::seekReview(std::int64_t t) {
+  if (review_ == nullptr) return;
+  review_pos_ = std::clamp(t, static_cast<std::int64_t>(review_->start()),
+                           static_cast<std::int64_t>(review_->end()));
+  timeline_->setPosition(review_pos_);
+  onRefresh();
+}
+
+void MainWindow::setReviewPlaying(bool playing) {
+  if (review_ == nullptr) return;
+  if (playing && review_pos_ >= static_cast<std::int64_t>(review_->end())) {
+    review_pos_ = static_cast<std::int64_t>(review_->start());  // play again from the start
+  }
+  review_playing_ = playing;
+  review_tick_ = std::chrono::steady_clock::now();
+  showReview();
+}
+
+void MainWindow::setReviewRate(double rate) {
+  if (rate > 0.0) review_rate_ = rate;
+}
+
+bool MainWindow::nextReviewEvent() {
+  const auto next = timeline_->timeline().nextEvent(review_pos_);
+  if (!next) return false;
+  setReviewPlaying(false);
+  seekReview(next->at_ns);
+  return true;
+}
+
+void MainWindow::stepReview() {
+  setReviewPlaying(false);
+  seekReview(review_pos_ + 100'000'000);
+}
+
+void MainWindow::showReview() {
+  if (review_ == nullptr) return;
+  review_play_->setText(review_playing_ ? "❚❚ Pause" : "▶ Play");
+  const std::string name = std::filesystem::path(review_->path()).filename().string();
+  QString text = QString("Reviewing %1 · %2%3")
+                     .arg(QString::fromStdString(name))
+                     .arg(QString::fromStdString(timeline_->timeline().positionText(review_pos_)))
+                     .arg(review_playing_ ? "" : " · paused");
+  if (!review_->indexed()) {
+    text += QString(" · reading the events %1 %")
+                .arg(static_cast<int>(review_progress_.load() * 100.0));
+  }
+  review_label_->setText(text);
+}
+
 void MainWindow::holdDirection(int direction) {
-  held_direction_ = pad_enabled_ ? direction : 0;
+  held_direction_ = pad_enabled_ && review_ == nullptr ? direction : 0;
   applyTeleop();
 }
 
@@ -380,6 +542,8 @@ CalibrationWindow* MainWindow::calibrationWindow() {
 }
 
 void MainWindow::send(core::CommandKind kind) {
+  // While reviewing only the emergency stop goes out (to the live robot).
+  if (review_ != nullptr && kind != core::CommandKind::EmergencyStop) return;
   const core::SteadyTime now = link::StationLink::systemClock().now();
   tracker_.onSent(link_->sendCommand(kind), now);
   command_label_->setText(QString::fromStdString(tracker_.latestText()));
@@ -397,15 +561,73 @@ void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool 
 
 void MainWindow::onRefresh() {
   ++refreshes_;
-  const core::SteadyTime now = link::StationLink::systemClock().now();
+  const core::SteadyTime live_now = link::StationLink::systemClock().now();
 
+  // The live link's health: shown, and what the emergency stop and the commands rely on.
   const auto heartbeat = link_->lastRobotHeartbeat();
   health_ = widgets::model::evaluateLinkHealth(
-      now, started_,
+      live_now, started_,
       heartbeat ? std::optional<core::SteadyTime>(heartbeat->received) : std::nullopt);
   showLinkHealth();
+  const auto live_state = link_->latestState();
+  const bool live_fresh =
+      live_state && live_now - live_state->second < std::chrono::milliseconds(1000);
 
-  if (const auto pose = link_->latestPose()) {
+  // What the panels show: the live robot, or the recording at the timeline's position (its
+  // arrival times on the review clock, so every age is the recording's own).
+  core::SteadyTime now = live_now;
+  std::optional<link::PoseSample> pose;
+  std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> fix;
+  std::optional<core::SteadyTime> frame;
+  if (review_ != nullptr) {
+    if (review_playing_) {
+      const core::SteadyTime real = std::chrono::steady_clock::now();
+      review_pos_ = timeline_->timeline().advance(review_pos_, real - review_tick_, review_rate_);
+      review_tick_ = real;
+      if (review_pos_ >= static_cast<std::int64_t>(review_->end())) review_playing_ = false;
+    }
+    if (review_->indexed() && !review_events_shown_) {
+      std::vector<widgets::model::TimelineEvent> marks;
+      review_events_->clear();
+      for (const link::ReviewEvent& e : review_->events()) {
+        const auto kind = static_cast<widgets::model::MarkerKind>(static_cast<int>(e.kind));
+        marks.push_back({static_cast<std::int64_t>(e.at), kind, e.text});
+        auto* item = new QListWidgetItem(
+            QString("%1 s   %2")
+                .arg(static_cast<double>(e.at - review_->start()) / 1e9, 7, 'f', 1)
+                .arg(QString::fromStdString(e.text)),
+            review_events_);
+        item->setData(Qt::UserRole, QVariant::fromValue<qlonglong>(static_cast<qlonglong>(e.at)));
+        if (e.kind == link::ReviewEventKind::Fault) item->setForeground(QColor(170, 20, 20));
+      }
+      if (marks.empty())
+        review_events_->addItem("no fault, command, behavior or mode change in this recording");
+      widgets::model::Timeline t(static_cast<std::int64_t>(review_->start()),
+                                 static_cast<std::int64_t>(review_->end()), std::move(marks));
+      timeline_->setTimeline(std::move(t));
+      review_events_shown_ = true;
+    }
+    timeline_->setPosition(review_pos_);
+    if (review_snapshot_ == nullptr || snapshot_pos_ != review_pos_) {
+      review_snapshot_ = std::make_unique<link::ReviewSnapshot>(
+          review_->at(static_cast<recording::TimeNs>(review_pos_)));
+      snapshot_pos_ = review_pos_;
+    }
+    const link::ReviewSnapshot& snap = *review_snapshot_;
+    now = link::SessionReview::steadyOf(static_cast<recording::TimeNs>(review_pos_));
+    pose = snap.pose;
+    fix = snap.fix;
+    frame = snap.frame;
+    state_ = snap.state;
+    showReview();
+  } else {
+    pose = link_->latestPose();
+    fix = link_->latestFix();
+    frame = link_->lastFrameArrival();
+    if (live_state) state_ = live_state;
+  }
+
+  if (pose) {
     const bool live = now - pose->received < std::chrono::milliseconds(300);
     map_->setRobotPose(pose->pose.pose, live);
     pose_label_->setText(QString("x %1 m   y %2 m   yaw %3°%4")
@@ -421,7 +643,7 @@ void MainWindow::onRefresh() {
     localization_label_->setEnabled(live);
   }
 
-  if (const auto fix = link_->latestFix()) {
+  if (fix) {
     const bool live = now - fix->second < std::chrono::milliseconds(500);
     if (fix->first.robot_ns != shown_fix_ns_ || !live) {
       shown_fix_ns_ = fix->first.robot_ns;
@@ -444,15 +666,14 @@ void MainWindow::onRefresh() {
   }
 
   bool changed = false;
-  for (const auto& ack : link_->takeAcks()) changed |= tracker_.onAck(ack, now);
+  for (const auto& ack : link_->takeAcks()) changed |= tracker_.onAck(ack, live_now);
   const auto* latest = tracker_.latest();
   const bool was_pending =
       latest != nullptr && latest->state == widgets::model::CommandState::Pending;
-  tracker_.expire(now);
+  tracker_.expire(live_now);
   changed |= was_pending && latest->state != widgets::model::CommandState::Pending;
   if (changed) command_label_->setText(QString::fromStdString(tracker_.latestText()));
 
-  if (auto st = link_->latestState()) state_ = std::move(st);
   const bool fresh = state_ && now - state_->second < std::chrono::milliseconds(1000);
   if (state_) {
     const core::RobotStatus& st = state_->first;
@@ -465,11 +686,9 @@ void MainWindow::onRefresh() {
     torch_label_->setEnabled(fresh);
   }
   {
-    // Every stream's age on this station's clock; a stale one is said, and its panel greyed.
+    // Every stream's age on this station's clock (or the recording's); a stale one is said,
+    // and its panel greyed.
     using std::chrono::milliseconds;
-    const auto pose = link_->latestPose();
-    const auto frame = link_->lastFrameArrival();
-    const auto fix = link_->latestFix();
     const auto opt = [](bool has, core::SteadyTime t) {
       return has ? std::optional<core::SteadyTime>(t) : std::nullopt;
     };
@@ -481,7 +700,8 @@ void MainWindow::onRefresh() {
          {"fix", opt(fix.has_value(), fix ? fix->second : now), milliseconds(500)},
          {"camera", frame, milliseconds(500)}},
         &stale);
-    streams_label_->setText(QString::fromStdString("Streams: " + ages));
+    streams_label_->setText(
+        QString::fromStdString((review_ ? "Recorded streams: " : "Streams: ") + ages));
     streams_label_->setStyleSheet(stale ? "color: #b35900; font-weight: bold;" : "");
   }
   const bool link_up = health_.state == widgets::model::LinkState::Up;
@@ -498,7 +718,7 @@ void MainWindow::onRefresh() {
   const widgets::model::TeleopView teleop =
       widgets::model::teleopView(st, fresh, link_up, link_->identity());
   control_label_->setText(QString::fromStdString(teleop.control_text));
-  pad_enabled_ = teleop.pad_enabled;
+  pad_enabled_ = teleop.pad_enabled && review_ == nullptr;
   drive_forward_->setEnabled(pad_enabled_);
   drive_back_->setEnabled(pad_enabled_);
   if (teleop.this_station_holds) {
@@ -508,11 +728,23 @@ void MainWindow::onRefresh() {
     release_control_->setEnabled(false);
     release_control_->setToolTip("only the station holding control may release it");
   }
+  if (review_ != nullptr) {
+    // Reviewing: the buttons would command the live robot from a recording's state.
+    for (QPushButton* b : {moving_forward_, confirm_preheat_, start_, reset_, abort_, manual_mode_,
+                           take_control_, release_control_, drive_forward_, drive_back_}) {
+      b->setEnabled(false);
+      b->setToolTip(
+          "Reviewing a recording: close the review to command the robot "
+          "(the emergency stop still stops the live robot)");
+    }
+  }
   if (!pad_enabled_ && held_direction_ != 0) holdDirection(0);  // control lost: let go
 
   if (auto_record_box_->isChecked()) {
-    const std::optional<int> mode = fresh ? std::optional<int>(state_->first.mode) : std::nullopt;
-    switch (auto_record_.update(mode, recorder_ != nullptr, recording_automatic_, now)) {
+    // The live robot's mode, also while reviewing: a cut that starts is recorded all the same.
+    const std::optional<int> mode =
+        live_fresh ? std::optional<int>(live_state->first.mode) : std::nullopt;
+    switch (auto_record_.update(mode, recorder_ != nullptr, recording_automatic_, live_now)) {
       case widgets::model::RecordAction::StartAutomatic: startRecording(true); break;
       case widgets::model::RecordAction::StopAutomatic: stopRecording(); break;
       case widgets::model::RecordAction::None: break;

@@ -10,12 +10,17 @@
 
 #include <QMainWindow>
 
+#include <atomic>
+#include <thread>
+
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 
 class QCheckBox;
+class QComboBox;
+class QListWidget;
 class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
@@ -23,6 +28,8 @@ class QTimer;
 
 namespace apscr::link {
 class SessionRecorder;
+class SessionReview;
+struct ReviewSnapshot;
 class StationLink;
 }  // namespace apscr::link
 namespace apscr::app {
@@ -30,7 +37,8 @@ class CalibrationWindow;
 }
 namespace apscr::widgets {
 class MapView;
-}
+class TimelineWidget;
+}  // namespace apscr::widgets
 
 namespace apscr::app {
 
@@ -41,6 +49,8 @@ struct StationOptions {
   /// Record every autonomous cut (a file per cut, from entering autonomous mode until five
   /// seconds after leaving it).
   bool auto_record = false;
+  /// A recording to open for review at start; empty: none.
+  std::string review_file;
 };
 
 /// The station's main window and its bridge to the link: one QTimer (about 30 Hz) pulls what
@@ -96,6 +106,27 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const std::string& recordingFile() const { return recording_file_; }
   [[nodiscard]] bool isRecording() const { return recorder_ != nullptr; }
 
+  // Review of a recorded session: every panel shows the recording at the timeline's position;
+  // commands and driving are disabled (the emergency stop still goes to the live robot).
+  /// Opens `path` for review; false (the reason in the review label) when it cannot be read.
+  bool openReview(const std::string& path);
+  void closeReview();
+  [[nodiscard]] bool reviewing() const { return review_ != nullptr; }
+  /// The events have been read (markers and list filled).
+  [[nodiscard]] bool reviewIndexed() const;
+  [[nodiscard]] std::int64_t reviewPosition() const { return review_pos_; }
+  void seekReview(std::int64_t t);
+  void setReviewPlaying(bool playing);
+  void setReviewRate(double rate);
+  /// Jumps to the first event after the position; false when there is none.
+  bool nextReviewEvent();
+  void stepReview();
+  [[nodiscard]] widgets::TimelineWidget* reviewTimeline() const { return timeline_; }
+  [[nodiscard]] QListWidget* reviewEvents() const { return review_events_; }
+  [[nodiscard]] QLabel* reviewLabel() const { return review_label_; }
+  [[nodiscard]] QPushButton* reviewPlayButton() const { return review_play_; }
+  [[nodiscard]] QPushButton* openRecordingButton() const { return open_recording_; }
+
  protected:
   /// The arrow keys drive while held (whatever widget has focus); losing the window's focus
   /// lets go of the deadman.
@@ -112,6 +143,7 @@ class MainWindow : public QMainWindow {
   void startRecording(bool automatic);
   void stopRecording();
   void showRecording();
+  void showReview();
 
   core::PlantLayout layout_;
   link::LinkConfig config_;
@@ -125,6 +157,26 @@ class MainWindow : public QMainWindow {
   QPushButton* record_ = nullptr;
   QCheckBox* auto_record_box_ = nullptr;
   QLabel* recording_label_ = nullptr;
+  QPushButton* open_recording_ = nullptr;
+
+  std::unique_ptr<link::SessionReview> review_;
+  std::thread review_indexer_;  ///< reads the events in the background: the window never waits
+  std::atomic<double> review_progress_{0.0};
+  std::atomic<bool> review_cancel_{false};
+  bool review_events_shown_ = false;
+  std::int64_t review_pos_ = 0;
+  std::int64_t snapshot_pos_ = -1;                         ///< where review_snapshot_ was read
+  std::unique_ptr<link::ReviewSnapshot> review_snapshot_;  ///< read again only when it moved
+  bool review_playing_ = false;
+  double review_rate_ = 1.0;
+  core::SteadyTime review_tick_{};
+  std::string review_error_;
+  QWidget* review_bar_ = nullptr;
+  QLabel* review_label_ = nullptr;
+  QPushButton* review_play_ = nullptr;
+  QComboBox* review_speed_ = nullptr;
+  widgets::TimelineWidget* timeline_ = nullptr;
+  QListWidget* review_events_ = nullptr;
   core::SteadyTime started_;
   widgets::model::LinkHealthView health_;
   widgets::model::CommandTracker tracker_;

@@ -1,9 +1,8 @@
 #include "apscr/link/session_player.hpp"
 
 #include "apscr/recording/mcap_reader.hpp"
+#include "cdr.hpp"
 #include "dds_participant.hpp"
-
-#include <dds/ddsi/ddsi_cdrstream.h>
 
 #include <algorithm>
 #include <chrono>
@@ -113,30 +112,12 @@ struct SessionPlayer::Impl {
   /// not decode as that type.
   bool publish(const Out& out, const recording::MessageView& m,
                std::vector<std::uint8_t>& scratch) {
-    if (m.data.size() < 4 || m.data.size() > 0x7fffffffu) return false;
-    const unsigned id = (unsigned{m.data[0]} << 8) | m.data[1];
-    if (id > 0x000b || (id >= 2 && id < 6)) return false;  // not a CDR / XCDR2 encapsulation
-    const bool little = (id & 1u) != 0;
-    const std::uint32_t xcdr = id < 2 ? 1 : 2;
     const dds_topic_descriptor_t* desc = detail::topicDescriptor(out.topic);
-    scratch.assign(m.data.begin() + 4, m.data.end());
-    std::uint32_t off = 0;
-    const bool bswap = little != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN);
-    if (dds_stream_normalize_data(reinterpret_cast<char*>(scratch.data()), &off,
-                                  static_cast<std::uint32_t>(scratch.size()), bswap, xcdr,
-                                  desc->m_ops) == nullptr) {
-      return false;
-    }
     std::vector<std::max_align_t> sample((desc->m_size + sizeof(std::max_align_t) - 1) /
                                          sizeof(std::max_align_t));
     std::memset(sample.data(), 0, desc->m_size);
-    dds_istream_t is{};
-    dds_istream_init(&is, static_cast<std::uint32_t>(scratch.size()), scratch.data(), xcdr);
-    (void)dds_stream_read(&is, reinterpret_cast<char*>(sample.data()), desc->m_ops);
-    const dds_return_t rc = dds_write(out.writer, sample.data());
-    dds_sample_free(sample.data(), desc, DDS_FREE_CONTENTS);
-    dds_istream_fini(&is);
-    return rc == DDS_RETCODE_OK;
+    if (!detail::decodeCdr(desc, m.data, sample.data(), scratch)) return false;
+    return dds_write(out.writer, sample.data()) == DDS_RETCODE_OK;
   }
 };
 

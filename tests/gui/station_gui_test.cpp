@@ -1,9 +1,12 @@
 // The station's real window under a real X server (Xvfb in CI), against a real apscr-onboard
 // process over loopback DDS.
 #include "apscr/link/link_config.hpp"
+#include "apscr/link/session_recorder.hpp"
+#include "apscr/link/station_link.hpp"
 #include "apscr/localization/camera_model.hpp"
 #include "apscr/recording/mcap_reader.hpp"
 #include "apscr/widgets/map_view.hpp"
+#include "apscr/widgets/timeline_widget.hpp"
 #include "calibration_window.hpp"
 #include "main_window.hpp"
 #include "test_support.hpp"
@@ -167,7 +170,10 @@ TEST(StationRecording, TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByIt
   test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("apscr_station_rec_" + std::to_string(getpid()));
-  app::MainWindow window(config, {dir, true});
+  app::StationOptions options;
+  options.recordings_dir = dir;
+  options.auto_record = true;
+  app::MainWindow window(config, options);
   window.resize(1280, 720);
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
@@ -201,6 +207,112 @@ TEST(StationRecording, TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByIt
   EXPECT_NE(cut, by_hand);
   EXPECT_GT(stateMessages(cut), 10u);
   std::filesystem::remove_all(dir);
+}
+
+// Review: a session recorded from a real robot (a cut started, then an emergency stop), opened
+// in a station with no robot: the panels show it as it was, the timeline has its events.
+TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
+  const link::LinkConfig config = test::isolatedLinkConfig("station-review");
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("apscr_review_" + std::to_string(getpid()) + ".mcap");
+  {
+    auto args = test::linkArgs(config);
+    args.insert(args.begin(), {"--sim", "--time-scale", "4"});
+    test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+    link::RecorderOptions ro;
+    ro.path = file.string();
+    link::SessionRecorder recorder(config, ro);
+    ASSERT_TRUE(recorder.start().ok());
+    link::StationLink station(config);
+    ASSERT_TRUE(waitFor(
+        [&] { return station.commandsMatched() && station.latestState().has_value(); }, 15000));
+    QTest::qWait(500);
+    (void)station.sendCommand(core::CommandKind::AutonomousMode);
+    ASSERT_TRUE(waitFor(
+        [&] { return station.latestState() && station.latestState()->first.mode == 1; }, 5000));
+    QTest::qWait(2000);
+    (void)station.sendCommand(core::CommandKind::EmergencyStop);
+    ASSERT_TRUE(waitFor(
+        [&] { return station.latestState() && !station.latestState()->first.faults.empty(); },
+        5000));
+    QTest::qWait(1000);
+    ASSERT_TRUE(recorder.stop().ok());
+  }
+
+  // A station on a link of its own, with no robot.
+  const link::LinkConfig alone = test::isolatedLinkConfig("station-review-alone");
+  app::MainWindow window(alone);
+  window.resize(1280, 800);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  EXPECT_FALSE(window.openReview("/nonexistent/cut.mcap"));
+  EXPECT_FALSE(window.reviewing());
+  ASSERT_TRUE(window.openReview(file.string()));
+  ASSERT_TRUE(waitFor([&] { return window.reviewIndexed(); }, 10000))
+      << window.reviewLabel()->text().toStdString();
+  EXPECT_TRUE(window.reviewLabel()->text().startsWith("Reviewing apscr_review_"))
+      << window.reviewLabel()->text().toStdString();
+
+  // The events: the two commands, the mode change and the fault, on the timeline and listed.
+  const auto& events = window.reviewTimeline()->timeline().events();
+  const auto has = [&](widgets::model::MarkerKind kind, const std::string& text) {
+    return std::any_of(events.begin(), events.end(), [&](const auto& e) {
+      return e.kind == kind && e.text.find(text) != std::string::npos;
+    });
+  };
+  EXPECT_TRUE(has(widgets::model::MarkerKind::Command, "command: autonomous-mode"));
+  EXPECT_TRUE(has(widgets::model::MarkerKind::Command, "command: emergency-stop"));
+  EXPECT_TRUE(has(widgets::model::MarkerKind::Mode, "idle -> autonomous"));
+  EXPECT_TRUE(has(widgets::model::MarkerKind::Fault, "fault: emergency-stop"));
+  EXPECT_EQ(window.reviewEvents()->count(), static_cast<int>(events.size()));
+
+  // At the start of the recording: the robot idle, no fault; every command disabled, the
+  // emergency stop still enabled (it goes to the live link).
+  QTest::qWait(200);
+  EXPECT_TRUE(window.safetyLabel()->text().startsWith("Safe"))
+      << window.safetyLabel()->text().toStdString();
+  EXPECT_FALSE(window.startButton()->isEnabled());
+  EXPECT_TRUE(window.startButton()->toolTip().contains("Reviewing a recording"));
+  EXPECT_TRUE(window.emergencyStopButton()->isEnabled());
+  EXPECT_EQ(window.commands().latest(), nullptr);  // nothing was sent
+
+  // Next event, again and again, up to the fault: the safety panel shows it as it was.
+  int jumps = 0;
+  while (jumps < 50 && !window.safetyLabel()->text().startsWith("FAULT") &&
+         window.nextReviewEvent())
+    ++jumps;
+  EXPECT_TRUE(window.safetyLabel()->text().contains("emergency-stop"))
+      << window.safetyLabel()->text().toStdString();
+  EXPECT_TRUE(window.procedureLabel()->isEnabled());  // the reviewed state is fresh at its moment
+
+  // A click on the timeline seeks there: a tenth of the way along.
+  widgets::TimelineWidget* bar = window.reviewTimeline();
+  QTest::mouseClick(bar, Qt::LeftButton, {},
+                    QPoint(6 + (bar->width() - 12) / 10, bar->height() / 2));
+  const auto& tl = bar->timeline();
+  EXPECT_NEAR(tl.fractionOf(window.reviewPosition()), 0.1, 0.02);
+  QTest::qWait(100);
+  EXPECT_TRUE(window.safetyLabel()->text().startsWith("Safe")) << "before the stop, no fault";
+
+  // Play at 4x: the position moves on by itself, and pausing stops it.
+  window.setReviewRate(4.0);
+  const std::int64_t before = window.reviewPosition();
+  QTest::mouseClick(window.reviewPlayButton(), Qt::LeftButton);
+  QTest::qWait(500);
+  QTest::mouseClick(window.reviewPlayButton(), Qt::LeftButton);
+  const std::int64_t after = window.reviewPosition();
+  EXPECT_GT(after - before, 1'000'000'000)
+      << "4x for half a second is two seconds of the recording";
+  QTest::qWait(300);
+  EXPECT_EQ(window.reviewPosition(), after);
+
+  window.closeReview();
+  EXPECT_FALSE(window.reviewing());
+  QTest::qWait(200);
+  EXPECT_FALSE(window.startButton()->isEnabled());  // no robot on this link
+  EXPECT_FALSE(window.robotState().has_value())
+      << "the reviewed state must not stay as the live one";
+  std::filesystem::remove(file);
 }
 
 // Manual drive at the real time scale (teleoperation times out on the robot's clock): the pad

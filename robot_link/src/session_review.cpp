@@ -1,0 +1,258 @@
+#include "apscr/link/session_review.hpp"
+
+#include "apscr/recording/mcap_reader.hpp"
+#include "cdr.hpp"
+#include "conversions.hpp"
+#include "dds_participant.hpp"
+
+#include <algorithm>
+
+namespace apscr::link {
+
+using core::ErrorCode;
+using core::Status;
+using recording::TimeNs;
+
+namespace {
+
+constexpr TimeNs kLookBackNs = 2'000'000'000;  // every stream but the heartbeat beats faster
+constexpr TimeNs kPathStepNs = 200'000'000;
+
+std::optional<detail::Topic> topicOf(const std::string& name) {
+  for (const detail::Topic t : detail::kAllTopics) {
+    if (name == detail::topicName(t)) return t;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+struct SessionReview::Impl {
+  std::string path;
+  recording::McapReader reader;
+  std::atomic<bool> indexed{false};
+  mutable std::mutex mutex;  // guards what index() fills in
+  std::vector<ReviewEvent> events;
+  std::vector<std::pair<TimeNs, core::Pose2>> path_points;
+  std::vector<recording::Damage> damage;
+
+  Impl(std::string p, recording::McapReader r) : path(std::move(p)), reader(std::move(r)) {
+    damage = reader.summary().damage;
+  }
+
+  /// Decodes one message of a known topic into the snapshot; false when it does not decode.
+  static bool apply(detail::Topic topic, const recording::MessageView& m, ReviewSnapshot& s,
+                    std::vector<std::uint8_t>& scratch) {
+    const core::SteadyTime received = steadyOf(m.log_time);
+    const dds_topic_descriptor_t* desc = detail::topicDescriptor(topic);
+    switch (topic) {
+      case detail::Topic::Pose: {
+        apscr_msg_RobotPose msg{};
+        if (!detail::decodeCdrAs(desc, m.data, msg, scratch)) return false;
+        auto pose = detail::fromWire(msg);
+        auto health = detail::healthFromWire(msg.health);
+        if (!pose || !health) return false;
+        s.pose = PoseSample{*pose, msg.stamp_ns, received, *health};
+        return true;
+      }
+      case detail::Topic::LandmarkFix: {
+        apscr_msg_LandmarkFix msg{};
+        if (!detail::decodeCdrAs(desc, m.data, msg, scratch)) return false;
+        auto fix = detail::fromWire(msg);
+        if (!fix) return false;
+        s.fix = std::make_pair(std::move(*fix), received);
+        return true;
+      }
+      case detail::Topic::RobotState: {
+        apscr_msg_RobotState msg{};
+        if (!detail::decodeCdrAs(desc, m.data, msg, scratch)) return false;
+        auto st = detail::fromWire(msg);
+        if (!st) return false;
+        s.state = std::make_pair(std::move(*st), received);
+        return true;
+      }
+      case detail::Topic::CameraFrame:
+        s.frame = received;  // the panels show its age; the pixels are not decoded here
+        return true;
+      case detail::Topic::RobotHeartbeat: {
+        apscr_msg_Heartbeat msg{};
+        if (!detail::decodeCdrAs(desc, m.data, msg, scratch)) return false;
+        HeartbeatSample hb;
+        if (!detail::boundedToString(msg.sender, hb.sender)) return false;
+        hb.seq = msg.seq;
+        hb.sender_ns = msg.stamp_ns;
+        hb.received = received;
+        s.robot_heartbeat = hb;
+        return true;
+      }
+      default: return true;  // not shown from a snapshot
+    }
+  }
+};
+
+SessionReview::SessionReview(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SessionReview::~SessionReview() = default;
+
+core::Expected<std::unique_ptr<SessionReview>> SessionReview::open(const std::string& path) {
+  auto reader = recording::McapReader::open(path);
+  if (!reader) return reader.status();
+  const recording::FileSummary& s = reader->summary();
+  if (s.statistics.message_count == 0) {
+    return Status(ErrorCode::InvalidArgument,
+                  path + " holds no message to review" +
+                      (s.damage.empty() ? "" : " (" + s.damage.front().what + ")"));
+  }
+  const bool has_state = std::any_of(s.channels.begin(), s.channels.end(), [](const auto& c) {
+    return c.second.topic == "apscr_robot_state";
+  });
+  if (!has_state)
+    return Status(ErrorCode::InvalidArgument,
+                  path + " is not a recording of the robot link (no apscr_robot_state channel)");
+  return std::unique_ptr<SessionReview>(
+      new SessionReview(std::make_unique<Impl>(path, std::move(*reader))));
+}
+
+const std::string& SessionReview::path() const { return impl_->path; }
+TimeNs SessionReview::start() const {
+  return impl_->reader.summary().statistics.message_start_time;
+}
+TimeNs SessionReview::end() const { return impl_->reader.summary().statistics.message_end_time; }
+
+core::SteadyTime SessionReview::steadyOf(TimeNs t) {
+  return core::SteadyTime(std::chrono::duration_cast<core::SteadyTime::duration>(
+      std::chrono::nanoseconds(static_cast<std::int64_t>(t))));
+}
+
+ReviewSnapshot SessionReview::at(TimeNs t) const {
+  ReviewSnapshot s;
+  s.at = t;
+  const TimeNs from = t > kLookBackNs ? t - kLookBackNs : 0;
+  std::vector<std::uint8_t> scratch;
+  (void)impl_->reader.readMessages(
+      from, t, [&](const recording::Channel& c, const recording::MessageView& m) {
+        if (const auto topic = topicOf(c.topic)) (void)Impl::apply(*topic, m, s, scratch);
+        return true;
+      });
+  return s;
+}
+
+Status SessionReview::index(const std::function<void(double)>& progress,
+                            const std::atomic<bool>& cancel) {
+  const TimeNs t0 = start();
+  const double span = static_cast<double>(std::max<TimeNs>(end() - t0, 1));
+  std::vector<ReviewEvent> events;
+  std::vector<std::pair<TimeNs, core::Pose2>> path_points;
+  std::vector<recording::Damage> damage;
+  std::optional<core::RobotStatus> last;
+  std::vector<std::uint8_t> scratch;
+  TimeNs last_progress = 0;
+  TimeNs next_path = 0;
+  std::uint64_t undecodable = 0;
+  const Status read = impl_->reader.readAll(
+      [&](const recording::Channel& c, const recording::MessageView& m) {
+        if (cancel.load()) return false;
+        if (progress && m.log_time - last_progress > 500'000'000) {
+          last_progress = m.log_time;
+          progress(static_cast<double>(m.log_time - t0) / span);
+        }
+        const auto topic = topicOf(c.topic);
+        if (!topic) return true;
+        ReviewSnapshot s;
+        if (*topic == detail::Topic::Pose) {
+          if (m.log_time < next_path) return true;
+          if (Impl::apply(*topic, m, s, scratch)) {
+            path_points.emplace_back(m.log_time, s.pose->pose.pose);
+            next_path = m.log_time + kPathStepNs;
+          } else {
+            ++undecodable;
+          }
+        } else if (*topic == detail::Topic::RobotState) {
+          if (!Impl::apply(*topic, m, s, scratch)) {
+            ++undecodable;
+            return true;
+          }
+          const core::RobotStatus& st = s.state->first;
+          if (last && st.mode_name != last->mode_name) {
+            events.push_back({m.log_time, ReviewEventKind::Mode,
+                              "mode: " + last->mode_name + " -> " + st.mode_name});
+          }
+          if (!st.behavior_name.empty() && (!last || st.behavior_name != last->behavior_name)) {
+            events.push_back(
+                {m.log_time, ReviewEventKind::Behavior, "behavior: " + st.behavior_name});
+          }
+          for (const auto& f : st.faults) {
+            const bool known =
+                last && std::any_of(last->faults.begin(), last->faults.end(), [&](const auto& g) {
+                  return g.cause_name == f.cause_name && g.at_ns == f.at_ns;
+                });
+            if (!known) {
+              events.push_back(
+                  {m.log_time, ReviewEventKind::Fault,
+                   "fault: " + f.cause_name + (f.detail.empty() ? "" : " (" + f.detail + ")")});
+            }
+          }
+          last = st;
+        } else if (*topic == detail::Topic::Command) {
+          apscr_msg_OperatorCommand msg{};
+          const auto cmd =
+              detail::decodeCdrAs(detail::topicDescriptor(*topic), m.data, msg, scratch)
+                  ? detail::fromWire(msg)
+                  : std::nullopt;
+          if (!cmd) {
+            ++undecodable;
+            return true;
+          }
+          events.push_back({m.log_time, ReviewEventKind::Command,
+                            "command: " + std::string(core::commandKindName(cmd->kind)) + " from " +
+                                cmd->sender});
+        } else if (*topic == detail::Topic::CommandAck) {
+          apscr_msg_CommandAck msg{};
+          const auto ack =
+              detail::decodeCdrAs(detail::topicDescriptor(*topic), m.data, msg, scratch)
+                  ? detail::fromWire(msg)
+                  : std::nullopt;
+          if (ack && ack->result == core::AckResult::Rejected) {
+            events.push_back({m.log_time, ReviewEventKind::Command, "refused: " + ack->reason});
+          }
+        }
+        return true;
+      },
+      &damage);
+  if (!read.ok()) return read;
+  if (cancel.load())
+    return Status(ErrorCode::Refused, "indexing " + impl_->path + " was cancelled");
+  std::stable_sort(events.begin(), events.end(),
+                   [](const ReviewEvent& a, const ReviewEvent& b) { return a.at < b.at; });
+  if (undecodable > 0) {
+    damage.push_back({0, impl_->path + ": " + std::to_string(undecodable) +
+                             " message(s) did not decode as their topic's type (left out)"});
+  }
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->events = std::move(events);
+    impl_->path_points = std::move(path_points);
+    impl_->damage.insert(impl_->damage.end(), damage.begin(), damage.end());
+  }
+  impl_->indexed.store(true);
+  if (progress) progress(1.0);
+  return {};
+}
+
+bool SessionReview::indexed() const { return impl_->indexed.load(); }
+
+std::vector<ReviewEvent> SessionReview::events() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->events;
+}
+
+std::vector<std::pair<TimeNs, core::Pose2>> SessionReview::pathPoints() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->path_points;
+}
+
+std::vector<recording::Damage> SessionReview::damage() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->damage;
+}
+
+}  // namespace apscr::link
