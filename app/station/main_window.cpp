@@ -438,6 +438,9 @@ void MainWindow::closeReview() {
   review_cancel_.store(true);
   if (review_indexer_.joinable()) review_indexer_.join();
   review_.reset();
+  review_path_.clear();
+  shown_path_ = 0;
+  map_->setPath({});
   review_snapshot_.reset();
   snapshot_pos_ = -1;
   review_playing_ = false;
@@ -605,7 +608,22 @@ void MainWindow::onRefresh() {
       widgets::model::Timeline t(static_cast<std::int64_t>(review_->start()),
                                  static_cast<std::int64_t>(review_->end()), std::move(marks));
       timeline_->setTimeline(std::move(t));
+      review_path_ = review_->pathPoints();
+      shown_path_ = 0;
       review_events_shown_ = true;
+    }
+    // The path so far: it grows as the recording plays.
+    const auto upto = std::upper_bound(review_path_.begin(), review_path_.end(),
+                                       static_cast<std::uint64_t>(review_pos_),
+                                       [](std::uint64_t t, const auto& p) { return t < p.first; });
+    const auto n = static_cast<std::size_t>(upto - review_path_.begin());
+    if (n != shown_path_) {
+      std::vector<Eigen::Vector2d> points;
+      points.reserve(n);
+      for (auto it = review_path_.begin(); it != upto; ++it)
+        points.emplace_back(it->second.x_m, it->second.y_m);
+      map_->setPath(points);
+      shown_path_ = n;
     }
     timeline_->setPosition(review_pos_);
     if (review_snapshot_ == nullptr || snapshot_pos_ != review_pos_) {

@@ -2,6 +2,7 @@
 
 #include "apscr/core/commands.hpp"
 #include "apscr/core/plant_layout.hpp"
+#include "apscr/core/pose2.hpp"
 #include "apscr/core/robot_status.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/widgets/model/auto_record.hpp"
@@ -17,6 +18,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 class QCheckBox;
 class QComboBox;
@@ -164,6 +167,8 @@ class MainWindow : public QMainWindow {
   std::atomic<double> review_progress_{0.0};
   std::atomic<bool> review_cancel_{false};
   bool review_events_shown_ = false;
+  std::vector<std::pair<std::uint64_t, core::Pose2>> review_path_;  ///< log time, pose
+  std::size_t shown_path_ = 0;  ///< path points drawn (those up to the position)
   std::int64_t review_pos_ = 0;
   std::int64_t snapshot_pos_ = -1;                         ///< where review_snapshot_ was read
   std::unique_ptr<link::ReviewSnapshot> review_snapshot_;  ///< read again only when it moved

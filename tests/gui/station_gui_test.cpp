@@ -294,6 +294,14 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   QTest::qWait(100);
   EXPECT_TRUE(window.safetyLabel()->text().startsWith("Safe")) << "before the stop, no fault";
 
+  // The path on the map: the poses up to the position, so fewer than at the end.
+  const std::size_t path_early = window.mapView()->pathPointCount();
+  window.seekReview(static_cast<std::int64_t>(tl.end()));
+  EXPECT_GT(window.mapView()->pathPointCount(), path_early);
+  EXPECT_GT(window.mapView()->pathPointCount(), 10u);  // a point every 0.2 s
+  QTest::mouseClick(bar, Qt::LeftButton, {},
+                    QPoint(6 + (bar->width() - 12) / 10, bar->height() / 2));
+
   // Play at 4x: the position moves on by itself, and pausing stops it.
   window.setReviewRate(4.0);
   const std::int64_t before = window.reviewPosition();
@@ -308,6 +316,7 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
 
   window.closeReview();
   EXPECT_FALSE(window.reviewing());
+  EXPECT_EQ(window.mapView()->pathPointCount(), 0u);
   QTest::qWait(200);
   EXPECT_FALSE(window.startButton()->isEnabled());  // no robot on this link
   EXPECT_FALSE(window.robotState().has_value())

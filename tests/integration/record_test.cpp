@@ -1,6 +1,7 @@
 // `apscr record`, `apscr info` and `apscr recover` against apscr-onboard --sim, as real
 // processes on a loopback link; the files checked by our reader and by the MCAP project's own.
 #include "apscr/link/session_recorder.hpp"
+#include "apscr/link/session_review.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/recording/mcap_reader.hpp"
 #include "test_support.hpp"
@@ -300,6 +301,31 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
       payloads(*out2, "apscr_robot_state"),
       payloads(*in, "apscr_robot_state", is.statistics.message_start_time + 2'000'000'000ull));
   EXPECT_TRUE(payloads(*out2, "apscr_pose").empty());
+  // Review (no DDS): the recording's state at a moment, and its events.
+  auto review = link::SessionReview::open(original.string());
+  ASSERT_TRUE(review.ok()) << review.status().message();
+  const link::ReviewSnapshot none = (*review)->at((*review)->start() - 1);
+  EXPECT_FALSE(none.state.has_value());
+  const link::ReviewSnapshot last = (*review)->at((*review)->end());
+  ASSERT_TRUE(last.state.has_value());
+  ASSERT_TRUE(last.pose.has_value());
+  EXPECT_TRUE(last.frame.has_value());
+  EXPECT_EQ(last.state->first.mode_name, "idle");
+  // The newest state before the end: the robot publishes ten a second.
+  EXPECT_LE(last.state->second, link::SessionReview::steadyOf((*review)->end()));
+  EXPECT_GE(last.state->second, link::SessionReview::steadyOf((*review)->end() - 300'000'000));
+  std::atomic<bool> cancel{false};
+  double progress = 0.0;
+  ASSERT_TRUE((*review)->index([&](double f) { progress = f; }, cancel).ok());
+  EXPECT_DOUBLE_EQ(progress, 1.0);
+  const auto events = (*review)->events();
+  const bool paused = std::any_of(events.begin(), events.end(), [](const link::ReviewEvent& e) {
+    return e.kind == link::ReviewEventKind::Command && e.text.rfind("command: pause from ", 0) == 0;
+  });
+  EXPECT_TRUE(paused);
+  EXPECT_GT((*review)->pathPoints().size(), 5u);
+  EXPECT_FALSE(link::SessionReview::open((dir_ / "nothing.mcap").string()).ok());
+
   // A topic the file does not have is refused by name.
   const test::CommandRun bad =
       cli("replay " + original.string() + " --topic apscr_nothing" + link_);

@@ -56,6 +56,8 @@ struct MapView::Impl {
   vtkSmartPointer<vtkActor> robot;
   vtkSmartPointer<vtkActor> heading;
   vtkSmartPointer<vtkActor> landmarks;
+  vtkSmartPointer<vtkActor> path;
+  std::size_t path_points = 0;
   core::Pose2 drawn_pose;
   bool dirty = true;
   bool live = false;
@@ -131,6 +133,21 @@ void MapView::setLandmarks(const std::vector<core::Pose2>& centres, double side_
   impl_->renderer->AddActor(impl_->landmarks);
   impl_->dirty = true;
 }
+
+void MapView::setPath(const std::vector<Eigen::Vector2d>& points) {
+  if (impl_->path) impl_->renderer->RemoveActor(impl_->path);
+  impl_->path = nullptr;
+  impl_->path_points = points.size();
+  if (points.size() >= 2) {
+    const double path_rgb[3] = {0.40, 0.95, 0.55};
+    impl_->path = outlineActor(points, 0.04, false, path_rgb);
+    impl_->path->GetProperty()->SetLineWidth(2.0f);
+    impl_->renderer->AddActor(impl_->path);
+  }
+  impl_->dirty = true;
+}
+
+std::size_t MapView::pathPointCount() const { return impl_->path_points; }
 
 void MapView::setRobotPose(const core::Pose2& pose, bool live) {
   impl_->drawn_pose = pose;

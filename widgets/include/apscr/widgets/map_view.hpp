@@ -25,6 +25,10 @@ class MapView : public QWidget {
   /// Moves the robot; `live` false draws it greyed (stale data). Does not render: call
   /// render() once per coalesced update.
   void setRobotPose(const core::Pose2& pose, bool live);
+  /// Draws the robot's path (world metres, in time order) as a line; empty clears it.
+  void setPath(const std::vector<Eigen::Vector2d>& points);
+  /// How many points the drawn path has (for tests).
+  [[nodiscard]] std::size_t pathPointCount() const;
   /// Renders the scene if anything changed since the last render.
   void render();
 
