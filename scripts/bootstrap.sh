@@ -13,6 +13,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libzstd-dev libapriltag-dev
   cyclonedds-dev cyclonedds-tools
+  openssl  # scripts/make_pki.sh: the DDS Security CAs and certificates
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth x11-utils imagemagick opencv-doc
   nodejs  # runs the MCAP project's own reader on our recordings (tests/outside)

@@ -78,6 +78,12 @@ target_compile_definitions(record_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apsc
                            APSCR_NODE_EXE="${APSCR_NODE_EXE}"
                            APSCR_OUTSIDE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/outside")
 add_dependencies(record_test apscr apscr-onboard)
+apscr_test(security_test LABEL integration TIMEOUT 120 SOURCES integration/security_test.cpp
+           LIBS apscr::robot_link nlohmann_json::nlohmann_json)
+target_compile_definitions(security_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                           APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                           APSCR_MAKE_PKI="${PROJECT_SOURCE_DIR}/scripts/make_pki.sh")
+add_dependencies(security_test apscr apscr-onboard)
 
 # The dependency direction, checked on the tree, and the checker checked on a broken tree.
 add_test(NAME dependency_rules

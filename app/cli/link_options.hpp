@@ -2,6 +2,7 @@
 // What every command that joins the link shares: its options and Ctrl-C.
 
 #include "apscr/link/link_config.hpp"
+#include "security_options.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -25,6 +26,7 @@ inline void addLinkOptions(CLI::App* cmd, LinkToolOptions& options) {
   cmd->add_option("--wait", options.wait_s, "seconds to wait for the robot to be discovered")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app::addSecurityOptions(cmd, options.link);
 }
 
 }  // namespace apscr::cli

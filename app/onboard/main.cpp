@@ -5,6 +5,7 @@
 #include "apscr/link/robot_link.hpp"
 #include "onboard_loop.hpp"
 #include "run_summary.hpp"
+#include "security_options.hpp"
 #include "version_flag.hpp"
 
 #include <CLI/CLI.hpp>
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
   cli.add_flag("--sim", sim, "run against the built-in plant simulator");
   cli.add_option("--domain", link_config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
   cli.add_option("--partition", link_config.partition, "DDS partition")->capture_default_str();
+  apscr::app::addSecurityOptions(&cli, link_config);
   cli.add_option(
       "--dds-config", link_config.dds_config,
       "Cyclone DDS configuration file (default: $CYCLONEDDS_URI, else resources/dds/loopback.xml)");
@@ -169,10 +171,14 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, onSignal);
     std::fprintf(
         stderr,
-        "apscr-onboard %s: simulated plant; DDS domain %d, partition '%s', config %s (%s); "
+        "apscr-onboard %s: simulated plant; DDS domain %d, partition '%s', config %s (%s)%s; "
         "control tick %lld ms of plant time, time scale %.1f\n",
         apscr::core::kVersion, link_config.domain_id, link_config.partition.c_str(),
         dds.value.c_str(), dds.source.c_str(),
+        link_config.security.enabled()
+            ? (", DDS Security as " + link_config.security.identity_certificate.filename().string())
+                  .c_str()
+            : ", no DDS Security",
         static_cast<long long>(
             std::chrono::duration_cast<std::chrono::milliseconds>(options.control_tick).count()),
         options.time_scale);

@@ -2,6 +2,7 @@
 #include "apscr/core/version.hpp"
 #include "apscr/link/link_config.hpp"
 #include "main_window.hpp"
+#include "security_options.hpp"
 #include "version_flag.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   std::string screenshot;
   cli.add_option("--domain", config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
   cli.add_option("--partition", config.partition, "DDS partition")->capture_default_str();
+  apscr::app::addSecurityOptions(&cli, config);
   cli.add_option(
       "--dds-config", config.dds_config,
       "Cyclone DDS configuration file (default: $CYCLONEDDS_URI, else resources/dds/loopback.xml)");

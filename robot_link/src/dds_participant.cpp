@@ -6,9 +6,11 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <utility>
 
 namespace apscr::link {
 
@@ -30,6 +32,18 @@ ResolvedDdsConfig resolveDdsConfig(const LinkConfig& config) {
         "set APSCR_RESOURCE_DIR or pass --dds-config");
   }
   return {"default", std::filesystem::absolute(p).string()};
+}
+
+LinkSecurity securityFromDirectory(const std::filesystem::path& dir, const std::string& name) {
+  const std::filesystem::path d = std::filesystem::absolute(dir);
+  LinkSecurity s;
+  s.identity_ca = d / "identity_ca.pem";
+  s.identity_certificate = d / (name + "_cert.pem");
+  s.private_key = d / (name + "_key.pem");
+  s.permissions_ca = d / "permissions_ca.pem";
+  s.governance = d / "governance.p7s";
+  s.permissions = d / "permissions.p7s";
+  return s;
 }
 
 std::string defaultIdentity(const std::string& prefix) {
@@ -153,6 +167,39 @@ QosPtr topicQos(Topic topic) {
   return q;
 }
 
+// The participant's QoS: with security, the plugins and this participant's files as the
+// OMG properties (per participant, so each process or test may be a different identity).
+QosPtr participantQos(const LinkSecurity& sec) {
+  QosPtr q(dds_create_qos());
+  if (!sec.enabled()) return q;
+  const std::pair<const char*, const std::filesystem::path*> files[] = {
+      {"dds.sec.auth.identity_ca", &sec.identity_ca},
+      {"dds.sec.auth.identity_certificate", &sec.identity_certificate},
+      {"dds.sec.auth.private_key", &sec.private_key},
+      {"dds.sec.access.permissions_ca", &sec.permissions_ca},
+      {"dds.sec.access.governance", &sec.governance},
+      {"dds.sec.access.permissions", &sec.permissions}};
+  for (const auto& [name, path] : files) {
+    std::error_code ec;
+    if (path->empty() || !std::filesystem::is_regular_file(*path, ec)) {
+      throw LinkError(std::string("DDS Security: ") + name + ": no such file " + path->string() +
+                      " (scripts/make_pki.sh makes them)");
+    }
+    dds_qset_prop(q.get(), name, ("file:" + std::filesystem::absolute(*path).string()).c_str());
+  }
+  // Debian's Cyclone finds its plugins by these names (in /usr/lib/<arch>/libddsc0debian).
+  dds_qset_prop(q.get(), "dds.sec.auth.library.path", "dds_security_auth");
+  dds_qset_prop(q.get(), "dds.sec.auth.library.init", "init_authentication");
+  dds_qset_prop(q.get(), "dds.sec.auth.library.finalize", "finalize_authentication");
+  dds_qset_prop(q.get(), "dds.sec.crypto.library.path", "dds_security_crypto");
+  dds_qset_prop(q.get(), "dds.sec.crypto.library.init", "init_crypto");
+  dds_qset_prop(q.get(), "dds.sec.crypto.library.finalize", "finalize_crypto");
+  dds_qset_prop(q.get(), "dds.sec.access.library.path", "dds_security_ac");
+  dds_qset_prop(q.get(), "dds.sec.access.library.init", "init_access_control");
+  dds_qset_prop(q.get(), "dds.sec.access.library.finalize", "finalize_access_control");
+  return q;
+}
+
 }  // namespace
 
 const char* topicName(Topic topic) { return topicSpec(topic).name; }
@@ -185,9 +232,18 @@ Participant::Participant(const LinkConfig& config)
     owns_domain_ = true;
   }
   try {
-    participant_ = checkEntity(
-        dds_create_participant(static_cast<dds_domainid_t>(domain_id_), nullptr, nullptr),
-        "creating DDS participant");
+    const QosPtr pq = participantQos(config.security);
+    const dds_entity_t pp =
+        dds_create_participant(static_cast<dds_domainid_t>(domain_id_), pq.get(), nullptr);
+    if (pp < 0 && config.security.enabled()) {
+      throw LinkError(
+          "DDS Security refused participant '" +
+          config.security.identity_certificate.filename().string() + "' (" + dds_strretcode(pp) +
+          "): its certificate must be signed by the identity CA, its permissions and the "
+          "governance by the permissions CA, and the permissions must grant its subject "
+          "(Cyclone's log says which)");
+    }
+    participant_ = checkEntity(pp, "creating DDS participant");
     QosPtr q(dds_create_qos());
     dds_qset_partition1(q.get(), config.partition.c_str());
     publisher_ =
@@ -228,8 +284,14 @@ dds_entity_t Participant::topicEntity(Topic topic) {
 
 dds_entity_t Participant::makeWriter(Topic topic) {
   const QosPtr q = topicQos(topic);
-  return checkEntity(dds_create_writer(publisher_, topicEntity(topic), q.get(), nullptr),
-                     std::string("creating writer for ") + topicSpec(topic).name);
+  const dds_entity_t w = dds_create_writer(publisher_, topicEntity(topic), q.get(), nullptr);
+  if (w == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
+    throw LinkError(
+        std::string("DDS Security does not allow this participant to publish ") +
+        topicSpec(topic).name +
+        " (its permissions grant no publish rule for it: an observer may only subscribe)");
+  }
+  return checkEntity(w, std::string("creating writer for ") + topicSpec(topic).name);
 }
 
 dds_entity_t Participant::makeReader(Topic topic, const dds_listener_t* listener) {

@@ -12,6 +12,24 @@ class LinkError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// DDS Security (OMG DDS Security 1.1 through Cyclone's plugins): the files of one
+/// participant, all of them or none. scripts/make_pki.sh makes them; robot_link/README.md
+/// says what each role may do.
+struct LinkSecurity {
+  std::filesystem::path identity_ca;           ///< PEM: the CA that signs identities
+  std::filesystem::path identity_certificate;  ///< PEM: this participant's, signed by it
+  std::filesystem::path private_key;           ///< PEM: its key
+  std::filesystem::path permissions_ca;  ///< PEM: the CA that signs governance and permissions
+  std::filesystem::path governance;      ///< S/MIME signed by the permissions CA
+  std::filesystem::path permissions;     ///< S/MIME signed by the permissions CA
+  [[nodiscard]] bool enabled() const { return !identity_certificate.empty(); }
+};
+
+/// The files of participant `name` in a directory made by scripts/make_pki.sh (not checked
+/// here: joining the link says which one is missing or refused).
+[[nodiscard]] LinkSecurity securityFromDirectory(const std::filesystem::path& dir,
+                                                 const std::string& name);
+
 /// Where and as whom a process joins the robot link.
 struct LinkConfig {
   int domain_id = 0;                ///< DDS domain; tests give each test its own
@@ -19,7 +37,8 @@ struct LinkConfig {
   /// Cyclone DDS configuration file. Empty: $CYCLONEDDS_URI when set, otherwise the project's
   /// loopback configuration (resources/dds/loopback.xml).
   std::filesystem::path dds_config;
-  std::string identity;  ///< this participant's name on the link; empty: derived from host and pid
+  std::string identity;   ///< this participant's name on the link; empty: derived from host and pid
+  LinkSecurity security;  ///< off unless set: then no unauthenticated participant sees anything
 };
 
 /// How the configuration was resolved, for a program's startup message.
