@@ -15,6 +15,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -163,6 +164,26 @@ int main(int argc, char** argv) {
     }
     options.landmarks = apscr::localization::readLandmarkMap(landmark_file);
     apscr::link::RobotLink link(link_config);
+    {
+      // What the robot works with, for every station (durable: late joiners get it too).
+      const auto text = [](const std::string& path) {
+        std::ifstream in(path);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+      };
+      apscr::core::StaticConfig config;
+      config.robot = link.identity();
+      config.layout = options.robot.plant.layout;
+      config.landmark_map_file = landmark_file;
+      config.landmark_map_yaml = text(landmark_file);
+      config.camera_file = camera_file;
+      config.camera_yaml = text(camera_file);
+      if (const apscr::core::Status s = link.publishStaticConfig(config); !s.ok()) {
+        std::fprintf(stderr, "apscr-onboard: the stations get no static configuration: %s\n",
+                     s.message().c_str());
+      }
+    }
     apscr::core::ManualClock plant_clock;
     const apscr::core::SystemClock wall_clock;
     apscr::app::OnboardLoop loop(options, link, plant_clock, wall_clock);

@@ -639,6 +639,29 @@ void MainWindow::onRefresh() {
     state_ = snap.state;
     showReview();
   } else {
+    if (!robot_landmarks_) {
+      if (const auto config = link_->staticConfig()) {
+        // The robot's own landmark map replaces the station's default one.
+        robot_landmarks_ = true;
+        try {
+          const localization::LandmarkMap landmarks =
+              localization::parseLandmarkMap(config->landmark_map_yaml, config->landmark_map_file);
+          std::vector<core::Pose2> centres;
+          double side_m = 0.0;
+          for (const auto& l : landmarks.landmarks()) {
+            centres.push_back({l.centre_w.x(), l.centre_w.y(), l.yaw_rad});
+            side_m = std::max(side_m, 5.0 * l.size_m);
+          }
+          map_->setLandmarks(centres, side_m);
+          statusBar()->showMessage(QString("Landmarks from robot %1 (%2)")
+                                       .arg(QString::fromStdString(config->robot))
+                                       .arg(QString::fromStdString(config->landmark_map_file)));
+        } catch (const localization::MapFileError& e) {
+          statusBar()->showMessage(
+              QString("The robot's landmark map is not shown: %1").arg(e.what()));
+        }
+      }
+    }
     pose = link_->latestPose();
     fix = link_->latestFix();
     frame = link_->lastFrameArrival();

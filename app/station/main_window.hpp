@@ -102,6 +102,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QLabel* fixLabel() const { return fix_label_; }
   [[nodiscard]] widgets::MapView* mapView() const { return map_; }
   [[nodiscard]] std::uint64_t refreshCount() const { return refreshes_; }
+  /// The map's landmarks came from the robot's static configuration (not the station's file).
+  [[nodiscard]] bool landmarksFromRobot() const { return robot_landmarks_; }
   [[nodiscard]] QPushButton* recordButton() const { return record_; }
   [[nodiscard]] QCheckBox* autoRecordBox() const { return auto_record_box_; }
   [[nodiscard]] QLabel* recordingLabel() const { return recording_label_; }
@@ -192,6 +194,7 @@ class MainWindow : public QMainWindow {
   QLabel* localization_label_ = nullptr;  ///< covariance, fix age, rejected fixes, forward camera
   QLabel* fix_label_ = nullptr;
   std::int64_t shown_fix_ns_ = -1;
+  bool robot_landmarks_ = false;  ///< the map shows the robot's own landmark map
   QLabel* command_label_ = nullptr;
   QPushButton* moving_forward_ = nullptr;
   QPushButton* start_ = nullptr;

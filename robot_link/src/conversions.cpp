@@ -344,4 +344,80 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   return st;
 }
 
+namespace {
+
+void putRect(double (&dst)[4], const core::FloorRect& r) {
+  dst[0] = r.min_x_m;
+  dst[1] = r.min_y_m;
+  dst[2] = r.max_x_m;
+  dst[3] = r.max_y_m;
+}
+
+std::optional<core::FloorRect> getRect(const double (&src)[4]) {
+  for (const double v : src) {
+    if (!std::isfinite(v)) return std::nullopt;
+  }
+  if (!(src[2] > src[0]) || !(src[3] > src[1])) return std::nullopt;
+  return core::FloorRect{src[0], src[1], src[2], src[3]};
+}
+
+template <std::size_t N>
+bool fits(const char (&)[N], const std::string& s) {
+  return s.size() < N;
+}
+
+}  // namespace
+
+std::optional<apscr_msg_StaticConfig> toWire(const core::StaticConfig& c) {
+  apscr_msg_StaticConfig m{};
+  if (!fits(m.robot, c.robot) || !fits(m.landmark_map_file, c.landmark_map_file) ||
+      !fits(m.landmark_map_yaml, c.landmark_map_yaml) || !fits(m.camera_file, c.camera_file) ||
+      !fits(m.camera_yaml, c.camera_yaml)) {
+    return std::nullopt;
+  }
+  copyBounded(m.robot, c.robot);
+  m.stamp_ns = c.stamp_ns;
+  putRect(m.conveyor_m, c.layout.conveyor);
+  putRect(m.strip_m, c.layout.strip);
+  m.fence_y_m = c.layout.fence_y_m;
+  m.robot_lane_y_m = c.layout.robot_lane_y_m;
+  m.robot_length_m = c.layout.robot_length_m;
+  m.robot_width_m = c.layout.robot_width_m;
+  m.boom_reach_m = c.layout.boom_reach_m;
+  copyBounded(m.landmark_map_file, c.landmark_map_file);
+  copyBounded(m.landmark_map_yaml, c.landmark_map_yaml);
+  copyBounded(m.camera_file, c.camera_file);
+  copyBounded(m.camera_yaml, c.camera_yaml);
+  return m;
+}
+
+std::optional<core::StaticConfig> fromWire(const apscr_msg_StaticConfig& m) {
+  core::StaticConfig c;
+  const auto conveyor = getRect(m.conveyor_m);
+  const auto strip = getRect(m.strip_m);
+  if (!conveyor || !strip) return std::nullopt;
+  for (const double v : {m.fence_y_m, m.robot_lane_y_m}) {
+    if (!std::isfinite(v)) return std::nullopt;
+  }
+  for (const double v : {m.robot_length_m, m.robot_width_m, m.boom_reach_m}) {
+    if (!std::isfinite(v) || v <= 0.0) return std::nullopt;
+  }
+  c.stamp_ns = m.stamp_ns;
+  c.layout.conveyor = *conveyor;
+  c.layout.strip = *strip;
+  c.layout.fence_y_m = m.fence_y_m;
+  c.layout.robot_lane_y_m = m.robot_lane_y_m;
+  c.layout.robot_length_m = m.robot_length_m;
+  c.layout.robot_width_m = m.robot_width_m;
+  c.layout.boom_reach_m = m.boom_reach_m;
+  if (!boundedToString(m.robot, c.robot) ||
+      !boundedToString(m.landmark_map_file, c.landmark_map_file) ||
+      !boundedToString(m.landmark_map_yaml, c.landmark_map_yaml) ||
+      !boundedToString(m.camera_file, c.camera_file) ||
+      !boundedToString(m.camera_yaml, c.camera_yaml)) {
+    return std::nullopt;
+  }
+  return c;
+}
+
 }  // namespace apscr::link::detail

@@ -5,6 +5,7 @@
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
 #include "apscr/core/robot_status.hpp"
+#include "apscr/core/static_config.hpp"
 #include "apscr_link.h"
 
 #include <optional>
@@ -41,5 +42,10 @@ inline constexpr double kMaxTeleopRate = 10.0;
 [[nodiscard]] apscr_msg_RobotState toWire(const core::RobotStatus& status);
 /// nullopt for non-finite numbers, a fault count above the array or an unterminated string.
 [[nodiscard]] std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg);
+
+/// nullopt when a text or a file name is longer than the link carries (never cut silently).
+[[nodiscard]] std::optional<apscr_msg_StaticConfig> toWire(const core::StaticConfig& config);
+/// nullopt for a non-finite or non-positive size, or an unterminated string.
+[[nodiscard]] std::optional<core::StaticConfig> fromWire(const apscr_msg_StaticConfig& msg);
 
 }  // namespace apscr::link::detail

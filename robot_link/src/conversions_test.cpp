@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 
 namespace apscr::link::detail {
 namespace {
@@ -173,6 +174,35 @@ TEST(WireChecks, RobotStateRefusesUnknownEnumerationsOversizeFaultsAndNonFiniteN
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.command_blockers[10]); }));
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.faults[0].detail); }));
   EXPECT_FALSE(refused([](auto& m) { m.behavior = -1; }));  // no behavior is a valid state
+}
+
+TEST(WireChecks, StaticConfigRoundTripsAndRefusesBadSizesAndUnterminatedText) {
+  core::StaticConfig c;
+  c.robot = "robot-1";
+  c.landmark_map_file = "maps/plant_landmarks.yaml";
+  c.landmark_map_yaml = "landmarks: []\n";
+  const auto msg = toWire(c);
+  ASSERT_TRUE(msg.has_value());
+  const auto back = fromWire(*msg);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->robot, "robot-1");
+  EXPECT_EQ(back->layout.boom_reach_m, c.layout.boom_reach_m);
+  EXPECT_EQ(back->landmark_map_yaml, c.landmark_map_yaml);
+  const auto refused = [&](auto&& spoil) {
+    auto m = std::make_unique<apscr_msg_StaticConfig>(*msg);
+    spoil(*m);
+    return !fromWire(*m).has_value();
+  };
+  EXPECT_TRUE(refused([](auto& m) { m.conveyor_m[2] = kNaN; }));
+  EXPECT_TRUE(refused([](auto& m) { m.strip_m[3] = m.strip_m[1] - 1.0; }));  // inverted
+  EXPECT_TRUE(refused([](auto& m) { m.boom_reach_m = 0.0; }));
+  EXPECT_TRUE(refused([](auto& m) { m.fence_y_m = kInf; }));
+  EXPECT_TRUE(refused([](auto& m) { unterminate(m.landmark_map_yaml); }));
+  EXPECT_TRUE(refused([](auto& m) { unterminate(m.robot); }));
+  c.camera_yaml.assign(core::StaticConfig::kMaxTextBytes + 1, 'c');
+  EXPECT_FALSE(toWire(c).has_value());  // refused, not cut
+  c.camera_yaml.pop_back();
+  EXPECT_TRUE(toWire(c).has_value());
 }
 
 }  // namespace

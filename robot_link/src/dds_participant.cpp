@@ -103,6 +103,7 @@ TopicSpec topicSpec(Topic topic) {
     case Topic::Teleop: return {"apscr_teleop", &apscr_msg_TeleopCommand_desc};
     case Topic::Ping: return {"apscr_ping", &apscr_msg_LinkPing_desc};
     case Topic::Pong: return {"apscr_pong", &apscr_msg_LinkPing_desc};
+    case Topic::StaticConfig: return {"apscr_static_config", &apscr_msg_StaticConfig_desc};
   }
   return {"", nullptr};
 }
@@ -147,6 +148,12 @@ QosPtr topicQos(Topic topic) {
       // Newest only, but reliable: the explicit stop on release must arrive (a lost drive
       // sample is superseded 50 ms later; silence stops the robot on its own clock anyway).
       dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(50));
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Topic::StaticConfig:
+      // Written once; a station that joins an hour later must still get it.
+      dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
       break;
     case Topic::Ping:

@@ -39,14 +39,15 @@ enum class Topic {
   CameraFrame,
   Teleop,
   Ping,
-  Pong
+  Pong,
+  StaticConfig
 };
 
 /// Every topic, in the contract's order (robot_link/README.md).
 inline constexpr Topic kAllTopics[] = {
     Topic::Pose,           Topic::LandmarkFix,      Topic::CameraFrame, Topic::RobotState,
     Topic::RobotHeartbeat, Topic::StationHeartbeat, Topic::Teleop,      Topic::Ping,
-    Topic::Pong,           Topic::Command,          Topic::CommandAck};
+    Topic::Pong,           Topic::Command,          Topic::CommandAck,  Topic::StaticConfig};
 /// The topic's DDS name ("apscr_pose") and IDL type name ("apscr::msg::RobotPose").
 [[nodiscard]] const char* topicName(Topic topic);
 [[nodiscard]] const char* topicTypeName(Topic topic);

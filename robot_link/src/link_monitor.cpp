@@ -233,6 +233,27 @@ struct LinkMonitor::Impl {
                {"robot_ns", a->robot_ns}});
         });
         break;
+      case detail::Topic::StaticConfig:
+        // takeEach would put a batch of 33 kB samples on the stack: one at a time off it.
+        n = detail::takeEach<apscr_msg_StaticConfig, 1>(c.reader, [&](const auto& m) {
+          auto k = detail::fromWire(m);
+          if (!k) return refuse();
+          const auto rect = [](const core::FloorRect& r) {
+            return json::array({r.min_x_m, r.min_y_m, r.max_x_m, r.max_y_m});
+          };
+          out({{"robot", k->robot},
+               {"stamp_ns", k->stamp_ns},
+               {"conveyor_m", rect(k->layout.conveyor)},
+               {"strip_m", rect(k->layout.strip)},
+               {"fence_y_m", k->layout.fence_y_m},
+               {"robot_lane_y_m", k->layout.robot_lane_y_m},
+               {"boom_reach_m", k->layout.boom_reach_m},
+               {"landmark_map_file", k->landmark_map_file},
+               {"landmark_map_bytes", k->landmark_map_yaml.size()},
+               {"camera_file", k->camera_file},
+               {"camera_bytes", k->camera_yaml.size()}});
+        });
+        break;
     }
     (void)n;
   }

@@ -19,6 +19,7 @@ struct RobotLink::Impl {
     ack_writer = participant.makeWriter(detail::Topic::CommandAck);
     state_writer = participant.makeWriter(detail::Topic::RobotState);
     frame_writer = participant.makeWriter(detail::Topic::CameraFrame);
+    config_writer = participant.makeWriter(detail::Topic::StaticConfig);
     command_reader = participant.makeReader(detail::Topic::Command);
     command_waitset =
         detail::checkEntity(dds_create_waitset(participant.participant()), "creating waitset");
@@ -57,6 +58,7 @@ struct RobotLink::Impl {
   dds_entity_t ack_writer = 0;
   dds_entity_t state_writer = 0;
   dds_entity_t frame_writer = 0;
+  dds_entity_t config_writer = 0;
   std::unique_ptr<apscr_msg_CameraFrame> frame = std::make_unique<apscr_msg_CameraFrame>();
   dds_entity_t command_reader = 0;
   dds_entity_t station_heartbeat_reader = 0;
@@ -101,6 +103,23 @@ core::Status RobotLink::sendAck(const core::CommandAck& ack) {
 core::Status RobotLink::publishState(const core::RobotStatus& status) {
   const apscr_msg_RobotState msg = detail::toWire(status);
   return detail::fromDds(dds_write(impl_->state_writer, &msg), "writing robot state");
+}
+
+core::Status RobotLink::publishStaticConfig(const core::StaticConfig& config) {
+  const auto msg = detail::toWire(config);
+  if (!msg) {
+    return core::Status(
+        core::ErrorCode::InvalidArgument,
+        "the static configuration does not fit the link: the landmark map and the camera "
+        "file may have at most " +
+            std::to_string(core::StaticConfig::kMaxTextBytes) + " bytes each (" +
+            config.landmark_map_file + ": " + std::to_string(config.landmark_map_yaml.size()) +
+            ", " + config.camera_file + ": " + std::to_string(config.camera_yaml.size()) + ")");
+  }
+  // About 33 kB: on the heap, not the stack.
+  const auto boxed = std::make_unique<apscr_msg_StaticConfig>(*msg);
+  return detail::fromDds(dds_write(impl_->config_writer, boxed.get()),
+                         "writing the static configuration");
 }
 
 core::Status RobotLink::publishFrame(const std::uint8_t* pixels, int width, int height,

@@ -28,7 +28,8 @@ bool robotToStation(detail::Topic t) {
     case detail::Topic::RobotState:
     case detail::Topic::RobotHeartbeat:
     case detail::Topic::CommandAck:
-    case detail::Topic::Pong: return true;
+    case detail::Topic::Pong:
+    case detail::Topic::StaticConfig: return true;
     case detail::Topic::StationHeartbeat:
     case detail::Topic::Command:
     case detail::Topic::Teleop:

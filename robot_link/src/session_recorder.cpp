@@ -2,6 +2,8 @@
 
 #include "apscr/core/version.hpp"
 #include "apscr/recording/mcap_writer.hpp"
+#include "apscr_link.h"
+#include "cdr.hpp"
 #include "dds_participant.hpp"
 
 #include <dds/ddsi/ddsi_serdata.h>
@@ -54,6 +56,7 @@ struct SessionRecorder::Impl {
   std::uint64_t closed_bytes = 0;  // in finished files
   int file_index = 0;
   recording::TimeNs file_started = 0;
+  bool robot_named = false;  // this file has the "robot" metadata record
 
   std::thread thread;
   std::atomic<bool> running{false};
@@ -106,6 +109,7 @@ struct SessionRecorder::Impl {
     }
     writer = std::move(*made);
     file_started = options.clock();
+    robot_named = false;
     stats.files.push_back(writer->path());
     return {};
   }
@@ -132,6 +136,21 @@ struct SessionRecorder::Impl {
     return openFile();
   }
 
+  // The robot's identity, from its first heartbeat, as a metadata record of its own (the
+  // session record is written before any robot is heard). Caller holds mutex.
+  Status nameRobot(const std::vector<std::uint8_t>& cdr) {
+    apscr_msg_Heartbeat hb{};
+    std::vector<std::uint8_t> scratch;
+    std::string sender;
+    if (!detail::decodeCdrAs(detail::topicDescriptor(detail::Topic::RobotHeartbeat), cdr, hb,
+                             scratch) ||
+        !detail::boundedToString(hb.sender, sender)) {
+      return {};  // a heartbeat that does not decode names nobody; the next one may
+    }
+    robot_named = true;
+    return writer->addMetadata("robot", {{"identity", sender}});
+  }
+
   // Takes every sample of one reader into the file. Caller holds mutex.
   Status drain(Reader& r, std::vector<std::uint8_t>& buf) {
     constexpr std::uint32_t kBatch = 16;
@@ -153,6 +172,8 @@ struct SessionRecorder::Impl {
                                    ? static_cast<recording::TimeNs>(infos[i].source_timestamp)
                                    : now;
           failed = writer->write(r.channel, r.sequence++, now, publish, buf);
+          if (failed.ok() && !robot_named && r.topic == detail::Topic::RobotHeartbeat)
+            failed = nameRobot(buf);
           if (failed.ok()) {
             ++stats.messages;
             ++stats.per_topic[detail::topicName(r.topic)];

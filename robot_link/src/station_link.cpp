@@ -26,6 +26,7 @@ struct StationLink::Impl {
     ack_reader = participant.makeReader(detail::Topic::CommandAck);
     heartbeat_reader = participant.makeReader(detail::Topic::RobotHeartbeat);
     state_reader = participant.makeReader(detail::Topic::RobotState);
+    config_reader = participant.makeReader(detail::Topic::StaticConfig);
     frame_reader = participant.makeReader(detail::Topic::CameraFrame);
     command_writer = participant.makeWriter(detail::Topic::Command);
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
@@ -42,8 +43,8 @@ struct StationLink::Impl {
     const dds_entity_t pp = participant.participant();
     waitset = detail::checkEntity(dds_create_waitset(pp), "creating waitset");
     wake = detail::checkEntity(dds_create_guardcondition(pp), "creating guard condition");
-    for (const dds_entity_t reader :
-         {pose_reader, fix_reader, ack_reader, heartbeat_reader, state_reader, frame_reader}) {
+    for (const dds_entity_t reader : {pose_reader, fix_reader, ack_reader, heartbeat_reader,
+                                      state_reader, frame_reader, config_reader}) {
       const dds_entity_t rc = detail::checkEntity(dds_create_readcondition(reader, DDS_ANY_STATE),
                                                   "creating read condition");
       detail::checkEntity(dds_waitset_attach(waitset, rc, reader), "attaching read condition");
@@ -215,6 +216,23 @@ struct StationLink::Impl {
           ++received;
         });
     {
+      // Rare and about 33 kB: off the stack too.
+      static thread_local std::unique_ptr<apscr_msg_StaticConfig> config_buffer =
+          std::make_unique<apscr_msg_StaticConfig>();
+      void* ptr = config_buffer.get();
+      dds_sample_info_t info{};
+      while (dds_take(config_reader, &ptr, &info, 1, 1) == 1) {
+        if (!info.valid_data) continue;
+        auto config = detail::fromWire(*config_buffer);
+        if (!config) {
+          ++counters.dropped_bad;
+          continue;
+        }
+        static_config = std::move(*config);
+        ++received;
+      }
+    }
+    {
       // One frame at a time, off the stack (75 kB).
       static thread_local std::unique_ptr<apscr_msg_CameraFrame> buffer =
           std::make_unique<apscr_msg_CameraFrame>();
@@ -254,6 +272,7 @@ struct StationLink::Impl {
   dds_entity_t ack_reader = 0;
   dds_entity_t heartbeat_reader = 0;
   dds_entity_t state_reader = 0;
+  dds_entity_t config_reader = 0;
   dds_entity_t frame_reader = 0;
   dds_entity_t command_writer = 0;
   dds_entity_t heartbeat_writer = 0;
@@ -284,6 +303,7 @@ struct StationLink::Impl {
   std::deque<core::CommandAck> acks;
   std::optional<HeartbeatSample> robot_heartbeat;
   std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latest_state;
+  std::optional<core::StaticConfig> static_config;
   std::optional<FrameSample> latest_frame;
   LinkCounters counters;
   std::uint64_t update_count = 0;
@@ -391,6 +411,11 @@ std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> StationLink::l
 std::optional<std::pair<core::RobotStatus, core::SteadyTime>> StationLink::latestState() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->latest_state;
+}
+
+std::optional<core::StaticConfig> StationLink::staticConfig() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->static_config;
 }
 
 std::optional<FrameSample> StationLink::latestFrame() const {

@@ -91,6 +91,8 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   EXPECT_TRUE(window_->procedureLabel()->text().contains("not started"))
       << window_->procedureLabel()->text().toStdString();
   EXPECT_TRUE(window_->safetyLabel()->text().startsWith("Safe"));
+  // The robot's own landmark map (its durable static configuration) replaces the default.
+  EXPECT_TRUE(waitFor([&] { return window_->landmarksFromRobot(); }, 5000));
   const double x0 = map->drawnRobotPose().x_m;
 
   QTest::mouseClick(start, Qt::LeftButton);

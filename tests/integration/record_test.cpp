@@ -75,7 +75,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const recording::FileSummary& s = reader->summary();
   EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
   EXPECT_TRUE(s.data_section_verified);
-  EXPECT_EQ(s.channels.size(), 11u);
+  EXPECT_EQ(s.channels.size(), 12u);
   EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>());
   std::map<std::string, std::uint64_t> counts;
   for (const auto& [id, c] : s.channels) {
@@ -88,15 +88,21 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   for (const char* topic :
        {"apscr_pose", "apscr_robot_state", "apscr_camera_frame", "apscr_landmark_fix",
         "apscr_robot_heartbeat", "apscr_station_heartbeat", "apscr_ping", "apscr_pong",
-        "apscr_command", "apscr_command_ack"}) {
+        "apscr_command", "apscr_command_ack", "apscr_static_config"}) {
     EXPECT_GT(counts[topic], 0u) << topic;
     EXPECT_EQ(result["topics"].value(topic, std::uint64_t{0}), counts[topic]) << topic;
   }
   // About 4 s of the pose at 50 Hz: the recorder kept up.
   EXPECT_GT(counts["apscr_pose"], 150u);
   std::vector<std::string> names;
-  for (const auto& m : s.metadata) names.push_back(m.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"session", "plant", "landmark_map"}));
+  std::string robot;
+  for (const auto& m : s.metadata) {
+    names.push_back(m.name);
+    if (m.name == "robot") robot = m.values.at("identity");
+  }
+  // The session's records first; the robot's name once its first heartbeat was heard.
+  EXPECT_EQ(names, (std::vector<std::string>{"session", "plant", "landmark_map", "robot"}));
+  EXPECT_EQ(robot.rfind("robot-", 0), 0u) << robot;
 
   // The MCAP project's TypeScript reader, indexed and streamed with every CRC checked, and
   // Foxglove's OMG IDL decoder on every message.
@@ -125,6 +131,11 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   EXPECT_EQ(ch["apscr_camera_frame"]["first"]["pixels"]["length"], 76800);
   EXPECT_GT(ch["apscr_camera_frame"]["first"]["width"].get<int>(), 0);
   EXPECT_FALSE(ch["apscr_robot_state"]["first"]["mode_name"].get<std::string>().empty());
+  // The durable static configuration, published before the recorder started, is in the file.
+  EXPECT_EQ(ch["apscr_static_config"]["read"], 1);
+  EXPECT_NE(
+      ch["apscr_static_config"]["first"]["landmark_map_yaml"].get<std::string>().find("landmarks"),
+      std::string::npos);
 }
 
 TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderASecond) {
@@ -144,7 +155,7 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
     const recording::FileSummary& s = reader->summary();
     EXPECT_FALSE(s.indexed);
     ASSERT_FALSE(s.damage.empty());
-    EXPECT_EQ(s.channels.size(), 11u);
+    EXPECT_EQ(s.channels.size(), 12u);
     ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
     const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
     EXPECT_LT(lost_s, 1.0) << "trial " << trial;
@@ -197,8 +208,8 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
-    EXPECT_EQ(r->summary().channels.size(), 11u) << f;
-    EXPECT_EQ(r->summary().metadata.size(), 3u) << f;
+    EXPECT_EQ(r->summary().channels.size(), 12u) << f;
+    EXPECT_EQ(r->summary().metadata.size(), 4u) << f;  // session, plant, landmark map, robot
     total += r->summary().statistics.message_count;
   }
   EXPECT_EQ(total, result["messages"].get<std::uint64_t>());

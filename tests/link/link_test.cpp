@@ -48,6 +48,37 @@ TEST(Link, PosesAndHeartbeatsReachTheStation) {
   EXPECT_GT(station.counters().poses, 0u);
 }
 
+TEST(Link, AStationThatJoinsLaterStillGetsTheStaticConfiguration) {
+  const LinkConfig config = test::isolatedLinkConfig("robot-static");
+  RobotLink robot(config);
+  core::StaticConfig sent;
+  sent.robot = robot.identity();
+  sent.layout.strip.max_x_m = 42.0;
+  sent.landmark_map_file = "maps/bay2.yaml";
+  sent.landmark_map_yaml = std::string(9000, 'y');
+  sent.camera_file = "cameras/up.yml";
+  sent.camera_yaml = "fx: 500\n";
+  ASSERT_TRUE(robot.publishStaticConfig(sent).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Joins after it was written: durability (transient local) delivers it all the same.
+  LinkConfig sc = config;
+  sc.identity = "station-late";
+  StationLink station(sc);
+  ASSERT_TRUE(pumpUntil(robot, station, [&] { return station.staticConfig().has_value(); }));
+  const core::StaticConfig got = *station.staticConfig();
+  EXPECT_EQ(got.robot, "robot-static");
+  EXPECT_EQ(got.layout.strip.max_x_m, 42.0);
+  EXPECT_EQ(got.landmark_map_yaml, sent.landmark_map_yaml);
+  EXPECT_EQ(got.camera_file, "cameras/up.yml");
+  // Too long for the link: refused with the sizes, never cut.
+  core::StaticConfig big = sent;
+  big.landmark_map_yaml.assign(core::StaticConfig::kMaxTextBytes + 1, 'x');
+  const core::Status refused = robot.publishStaticConfig(big);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("maps/bay2.yaml: 16384"), std::string::npos)
+      << refused.message();
+}
+
 TEST(Link, CommandIsAnsweredOnlyToItsSender) {
   const LinkConfig config = test::isolatedLinkConfig("robot");
   RobotLink robot(config);

@@ -4,6 +4,7 @@
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
 #include "apscr/core/robot_status.hpp"
+#include "apscr/core/static_config.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
@@ -35,6 +36,10 @@ class RobotLink {
   [[nodiscard]] core::Status sendAck(const core::CommandAck& ack);
   /// The controller's state (apscr_robot_state); a late-joining station receives the last one.
   [[nodiscard]] core::Status publishState(const core::RobotStatus& status);
+  /// The plant, landmark map and camera the robot works with (apscr_static_config, durable:
+  /// a station that joins later receives it). Refused when a text is longer than the link
+  /// carries (core::StaticConfig::kMaxTextBytes).
+  [[nodiscard]] core::Status publishStaticConfig(const core::StaticConfig& config);
   /// A camera frame (8-bit mono, row-major); at most 320 x 240 after `downscale`.
   [[nodiscard]] core::Status publishFrame(const std::uint8_t* pixels, int width, int height,
                                           int downscale, std::int64_t robot_ns);

@@ -3,6 +3,7 @@
 #include "apscr/core/commands.hpp"
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/robot_status.hpp"
+#include "apscr/core/static_config.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
@@ -55,6 +56,8 @@ class StationLink {
   [[nodiscard]] std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latestFix() const;
   /// The newest controller state with its arrival time on this station's clock.
   [[nodiscard]] std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latestState() const;
+  /// The robot's static configuration (plant, landmark map, camera), once received.
+  [[nodiscard]] std::optional<core::StaticConfig> staticConfig() const;
   /// The newest camera frame.
   [[nodiscard]] std::optional<FrameSample> latestFrame() const;
   /// When the newest camera frame arrived (without copying its pixels).
