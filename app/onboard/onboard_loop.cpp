@@ -1,5 +1,7 @@
 #include "onboard_loop.hpp"
 
+#include "apscr/core/robot_events.hpp"
+
 #include <cmath>
 
 #include <cstdio>
@@ -121,6 +123,11 @@ std::string stateKey(const core::RobotStatus& st) {
 
 void OnboardLoop::publishState(const core::RobotStatus& st) {
   last_state_key_ = stateKey(st);
+  for (const core::RobotEvent& e :
+       core::stateEvents(last_published_ ? &*last_published_ : nullptr, st)) {
+    (void)link_.publishEvent(e.kind, e.text, e.stamp_ns);
+  }
+  last_published_ = st;
   if (const core::Status s = link_.publishState(st); !s.ok()) {
     std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
   }
@@ -153,6 +160,12 @@ bool OnboardLoop::answerCommands() {
     if (const core::Status s = link_.sendAck(ack); !s.ok()) {
       std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
     }
+    (void)link_.publishEvent(core::RobotEventKind::Command,
+                             "command: " + std::string(core::commandKindName(command.kind)) +
+                                 " from " + command.sender + ": " +
+                                 std::string(core::ackResultName(ack.result)) +
+                                 (ack.reason.empty() ? "" : " (" + ack.reason + ")"),
+                             ack.robot_ns);
   }
   return changed;
 }

@@ -88,6 +88,7 @@ class OnboardLoop {
   bool station_connected_ = false;
   std::uint64_t deadlines_missed_seen_ = 0;
   std::string last_state_key_;
+  std::optional<core::RobotStatus> last_published_;  ///< for the event log's state changes
 };
 
 /// The robot's state in its link form.

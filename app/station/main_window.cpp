@@ -143,7 +143,16 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
 
   map_ = new widgets::MapView(layout_, central);
   map_->setMinimumSize(640, 240);
-  root->addWidget(map_, 4);
+  auto* map_row = new QHBoxLayout();
+  map_row->addWidget(map_, 3);
+  auto* log_box = new QGroupBox("Event log", central);
+  auto* log_layout = new QVBoxLayout(log_box);
+  event_log_ = new QListWidget(log_box);
+  event_log_->setToolTip(
+      "The robot's events, newest first: faults, commands answered, behaviors, modes");
+  log_layout->addWidget(event_log_);
+  map_row->addWidget(log_box, 1);
+  root->addLayout(map_row, 4);
 
   auto* side = new QHBoxLayout();
   auto* robot_box = new QGroupBox("Robot", central);
@@ -704,6 +713,15 @@ void MainWindow::onRefresh() {
                                     .arg(age));
       fix_label_->setEnabled(live);
     }
+  }
+
+  for (const core::RobotEvent& e : link_->takeEvents()) {
+    auto* item = new QListWidgetItem(QString("%1 s  %2")
+                                         .arg(static_cast<double>(e.stamp_ns) / 1e9, 0, 'f', 1)
+                                         .arg(QString::fromStdString(e.text)));
+    if (e.kind == core::RobotEventKind::Fault) item->setForeground(QColor(170, 20, 20));
+    event_log_->insertItem(0, item);
+    while (event_log_->count() > 300) delete event_log_->takeItem(event_log_->count() - 1);
   }
 
   bool changed = false;

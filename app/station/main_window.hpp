@@ -128,6 +128,8 @@ class MainWindow : public QMainWindow {
   void stepReview();
   [[nodiscard]] widgets::TimelineWidget* reviewTimeline() const { return timeline_; }
   [[nodiscard]] QListWidget* reviewEvents() const { return review_events_; }
+  /// The live robot's event log, newest first.
+  [[nodiscard]] QListWidget* eventLog() const { return event_log_; }
   [[nodiscard]] QLabel* reviewLabel() const { return review_label_; }
   [[nodiscard]] QPushButton* reviewPlayButton() const { return review_play_; }
   [[nodiscard]] QPushButton* openRecordingButton() const { return open_recording_; }
@@ -184,6 +186,7 @@ class MainWindow : public QMainWindow {
   QComboBox* review_speed_ = nullptr;
   widgets::TimelineWidget* timeline_ = nullptr;
   QListWidget* review_events_ = nullptr;
+  QListWidget* event_log_ = nullptr;
   core::SteadyTime started_;
   widgets::model::LinkHealthView health_;
   widgets::model::CommandTracker tracker_;

@@ -420,4 +420,26 @@ std::optional<core::StaticConfig> fromWire(const apscr_msg_StaticConfig& m) {
   return c;
 }
 
+apscr_msg_RobotEvent toWire(const core::RobotEvent& e) {
+  apscr_msg_RobotEvent m{};
+  m.stamp_ns = e.stamp_ns;
+  m.seq = e.seq;
+  m.kind = static_cast<std::uint8_t>(e.kind);
+  copyBounded(m.kind_name, core::robotEventKindName(e.kind));
+  copyBounded(m.text, e.text);
+  return m;
+}
+
+std::optional<core::RobotEvent> fromWire(const apscr_msg_RobotEvent& m) {
+  if (m.kind >= core::kRobotEventKindCount) return std::nullopt;
+  core::RobotEvent e;
+  e.stamp_ns = m.stamp_ns;
+  e.seq = m.seq;
+  e.kind = static_cast<core::RobotEventKind>(m.kind);
+  std::string kind_name;
+  if (!boundedToString(m.kind_name, kind_name) || !boundedToString(m.text, e.text))
+    return std::nullopt;
+  return e;
+}
+
 }  // namespace apscr::link::detail

@@ -4,6 +4,7 @@
 #include "apscr/core/commands.hpp"
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
+#include "apscr/core/robot_events.hpp"
 #include "apscr/core/robot_status.hpp"
 #include "apscr/core/static_config.hpp"
 #include "apscr_link.h"
@@ -47,5 +48,9 @@ inline constexpr double kMaxTeleopRate = 10.0;
 [[nodiscard]] std::optional<apscr_msg_StaticConfig> toWire(const core::StaticConfig& config);
 /// nullopt for a non-finite or non-positive size, or an unterminated string.
 [[nodiscard]] std::optional<core::StaticConfig> fromWire(const apscr_msg_StaticConfig& msg);
+
+[[nodiscard]] apscr_msg_RobotEvent toWire(const core::RobotEvent& event);
+/// nullopt for an unknown kind or an unterminated string.
+[[nodiscard]] std::optional<core::RobotEvent> fromWire(const apscr_msg_RobotEvent& msg);
 
 }  // namespace apscr::link::detail

@@ -205,5 +205,18 @@ TEST(WireChecks, StaticConfigRoundTripsAndRefusesBadSizesAndUnterminatedText) {
   EXPECT_TRUE(toWire(c).has_value());
 }
 
+TEST(WireChecks, RobotEventsRefuseUnknownKindsAndUnterminatedText) {
+  apscr_msg_RobotEvent m = toWire({5, 2, core::RobotEventKind::Fault, "fault: tilt"});
+  const auto back = fromWire(m);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->text, "fault: tilt");
+  EXPECT_EQ(back->kind, core::RobotEventKind::Fault);
+  m.kind = core::kRobotEventKindCount;
+  EXPECT_FALSE(fromWire(m).has_value());
+  m.kind = 0;
+  unterminate(m.text);
+  EXPECT_FALSE(fromWire(m).has_value());
+}
+
 }  // namespace
 }  // namespace apscr::link::detail

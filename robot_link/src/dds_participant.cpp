@@ -104,6 +104,7 @@ TopicSpec topicSpec(Topic topic) {
     case Topic::Ping: return {"apscr_ping", &apscr_msg_LinkPing_desc};
     case Topic::Pong: return {"apscr_pong", &apscr_msg_LinkPing_desc};
     case Topic::StaticConfig: return {"apscr_static_config", &apscr_msg_StaticConfig_desc};
+    case Topic::RobotEvent: return {"apscr_robot_event", &apscr_msg_RobotEvent_desc};
   }
   return {"", nullptr};
 }
@@ -149,6 +150,16 @@ QosPtr topicQos(Topic topic) {
       // sample is superseded 50 ms later; silence stops the robot on its own clock anyway).
       dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(50));
       dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case Topic::RobotEvent:
+      // Every event must arrive, and a station that joins late gets the last hundred.
+      dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 100);
+      // What a writer keeps for late joiners is the durability service's history (depth 1 by
+      // default), not the history above.
+      dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, 100, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
       break;
     case Topic::StaticConfig:
       // Written once; a station that joins an hour later must still get it.

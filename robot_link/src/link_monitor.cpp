@@ -233,6 +233,16 @@ struct LinkMonitor::Impl {
                {"robot_ns", a->robot_ns}});
         });
         break;
+      case detail::Topic::RobotEvent:
+        n = detail::takeEach<apscr_msg_RobotEvent>(c.reader, [&](const auto& m) {
+          auto e = detail::fromWire(m);
+          if (!e) return refuse();
+          out({{"stamp_ns", e->stamp_ns},
+               {"seq", e->seq},
+               {"kind", std::string(core::robotEventKindName(e->kind))},
+               {"text", e->text}});
+        });
+        break;
       case detail::Topic::StaticConfig:
         // takeEach would put a batch of 33 kB samples on the stack: one at a time off it.
         n = detail::takeEach<apscr_msg_StaticConfig, 1>(c.reader, [&](const auto& m) {

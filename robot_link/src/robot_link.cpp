@@ -20,6 +20,7 @@ struct RobotLink::Impl {
     state_writer = participant.makeWriter(detail::Topic::RobotState);
     frame_writer = participant.makeWriter(detail::Topic::CameraFrame);
     config_writer = participant.makeWriter(detail::Topic::StaticConfig);
+    event_writer = participant.makeWriter(detail::Topic::RobotEvent);
     command_reader = participant.makeReader(detail::Topic::Command);
     command_waitset =
         detail::checkEntity(dds_create_waitset(participant.participant()), "creating waitset");
@@ -59,6 +60,8 @@ struct RobotLink::Impl {
   dds_entity_t state_writer = 0;
   dds_entity_t frame_writer = 0;
   dds_entity_t config_writer = 0;
+  dds_entity_t event_writer = 0;
+  std::uint32_t event_seq = 0;
   std::unique_ptr<apscr_msg_CameraFrame> frame = std::make_unique<apscr_msg_CameraFrame>();
   dds_entity_t command_reader = 0;
   dds_entity_t station_heartbeat_reader = 0;
@@ -120,6 +123,12 @@ core::Status RobotLink::publishStaticConfig(const core::StaticConfig& config) {
   const auto boxed = std::make_unique<apscr_msg_StaticConfig>(*msg);
   return detail::fromDds(dds_write(impl_->config_writer, boxed.get()),
                          "writing the static configuration");
+}
+
+core::Status RobotLink::publishEvent(core::RobotEventKind kind, const std::string& text,
+                                     std::int64_t robot_ns) {
+  const apscr_msg_RobotEvent msg = detail::toWire({robot_ns, ++impl_->event_seq, kind, text});
+  return detail::fromDds(dds_write(impl_->event_writer, &msg), "writing an event");
 }
 
 core::Status RobotLink::publishFrame(const std::uint8_t* pixels, int width, int height,

@@ -29,7 +29,8 @@ bool robotToStation(detail::Topic t) {
     case detail::Topic::RobotHeartbeat:
     case detail::Topic::CommandAck:
     case detail::Topic::Pong:
-    case detail::Topic::StaticConfig: return true;
+    case detail::Topic::StaticConfig:
+    case detail::Topic::RobotEvent: return true;
     case detail::Topic::StationHeartbeat:
     case detail::Topic::Command:
     case detail::Topic::Teleop:

@@ -1,5 +1,6 @@
 #include "apscr/link/session_review.hpp"
 
+#include "apscr/core/robot_events.hpp"
 #include "apscr/recording/mcap_reader.hpp"
 #include "cdr.hpp"
 #include "conversions.hpp"
@@ -15,6 +16,10 @@ using recording::TimeNs;
 
 namespace {
 
+static_assert(static_cast<int>(ReviewEventKind::Fault) ==
+                  static_cast<int>(core::RobotEventKind::Fault) &&
+              static_cast<int>(ReviewEventKind::Mode) ==
+                  static_cast<int>(core::RobotEventKind::Mode));
 constexpr TimeNs kLookBackNs = 2'000'000'000;  // every stream but the heartbeat beats faster
 constexpr TimeNs kPathStepNs = 200'000'000;
 
@@ -172,24 +177,9 @@ Status SessionReview::index(const std::function<void(double)>& progress,
             return true;
           }
           const core::RobotStatus& st = s.state->first;
-          if (last && st.mode_name != last->mode_name) {
-            events.push_back({m.log_time, ReviewEventKind::Mode,
-                              "mode: " + last->mode_name + " -> " + st.mode_name});
-          }
-          if (!st.behavior_name.empty() && (!last || st.behavior_name != last->behavior_name)) {
+          for (const core::RobotEvent& e : core::stateEvents(last ? &*last : nullptr, st)) {
             events.push_back(
-                {m.log_time, ReviewEventKind::Behavior, "behavior: " + st.behavior_name});
-          }
-          for (const auto& f : st.faults) {
-            const bool known =
-                last && std::any_of(last->faults.begin(), last->faults.end(), [&](const auto& g) {
-                  return g.cause_name == f.cause_name && g.at_ns == f.at_ns;
-                });
-            if (!known) {
-              events.push_back(
-                  {m.log_time, ReviewEventKind::Fault,
-                   "fault: " + f.cause_name + (f.detail.empty() ? "" : " (" + f.detail + ")")});
-            }
+                {m.log_time, static_cast<ReviewEventKind>(static_cast<int>(e.kind)), e.text});
           }
           last = st;
         } else if (*topic == detail::Topic::Command) {

@@ -27,6 +27,7 @@ struct StationLink::Impl {
     heartbeat_reader = participant.makeReader(detail::Topic::RobotHeartbeat);
     state_reader = participant.makeReader(detail::Topic::RobotState);
     config_reader = participant.makeReader(detail::Topic::StaticConfig);
+    event_reader = participant.makeReader(detail::Topic::RobotEvent);
     frame_reader = participant.makeReader(detail::Topic::CameraFrame);
     command_writer = participant.makeWriter(detail::Topic::Command);
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
@@ -44,7 +45,7 @@ struct StationLink::Impl {
     waitset = detail::checkEntity(dds_create_waitset(pp), "creating waitset");
     wake = detail::checkEntity(dds_create_guardcondition(pp), "creating guard condition");
     for (const dds_entity_t reader : {pose_reader, fix_reader, ack_reader, heartbeat_reader,
-                                      state_reader, frame_reader, config_reader}) {
+                                      state_reader, frame_reader, config_reader, event_reader}) {
       const dds_entity_t rc = detail::checkEntity(dds_create_readcondition(reader, DDS_ANY_STATE),
                                                   "creating read condition");
       detail::checkEntity(dds_waitset_attach(waitset, rc, reader), "attaching read condition");
@@ -215,6 +216,17 @@ struct StationLink::Impl {
           latest_state = std::make_pair(std::move(*state), clock.now());
           ++received;
         });
+    (void)detail::takeEach<apscr_msg_RobotEvent, 8>(event_reader,
+                                                    [&](const apscr_msg_RobotEvent& msg) {
+                                                      auto e = detail::fromWire(msg);
+                                                      if (!e) {
+                                                        ++counters.dropped_bad;
+                                                        return;
+                                                      }
+                                                      events.push_back(std::move(*e));
+                                                      if (events.size() > 200) events.pop_front();
+                                                      ++received;
+                                                    });
     {
       // Rare and about 33 kB: off the stack too.
       static thread_local std::unique_ptr<apscr_msg_StaticConfig> config_buffer =
@@ -273,6 +285,7 @@ struct StationLink::Impl {
   dds_entity_t heartbeat_reader = 0;
   dds_entity_t state_reader = 0;
   dds_entity_t config_reader = 0;
+  dds_entity_t event_reader = 0;
   dds_entity_t frame_reader = 0;
   dds_entity_t command_writer = 0;
   dds_entity_t heartbeat_writer = 0;
@@ -304,6 +317,7 @@ struct StationLink::Impl {
   std::optional<HeartbeatSample> robot_heartbeat;
   std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latest_state;
   std::optional<core::StaticConfig> static_config;
+  std::deque<core::RobotEvent> events;
   std::optional<FrameSample> latest_frame;
   LinkCounters counters;
   std::uint64_t update_count = 0;
@@ -411,6 +425,13 @@ std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> StationLink::l
 std::optional<std::pair<core::RobotStatus, core::SteadyTime>> StationLink::latestState() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->latest_state;
+}
+
+std::vector<core::RobotEvent> StationLink::takeEvents() {
+  std::lock_guard lock(impl_->mutex);
+  std::vector<core::RobotEvent> out(impl_->events.begin(), impl_->events.end());
+  impl_->events.clear();
+  return out;
 }
 
 std::optional<core::StaticConfig> StationLink::staticConfig() const {

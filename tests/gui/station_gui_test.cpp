@@ -100,6 +100,20 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
       waitFor([&] { return window_->commands().latest()->state != CommandState::Pending; }, 3000));
   EXPECT_EQ(window_->commands().latest()->state, CommandState::Accepted)
       << window_->commands().latest()->reason;
+  // The robot's event log says what it did with the command and what it does now.
+  const auto logged = [&](const QString& text) {
+    for (int i = 0; i < window_->eventLog()->count(); ++i) {
+      if (window_->eventLog()->item(i)->text().contains(text)) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(waitFor(
+      [&] {
+        return logged("command: autonomous-mode from station-gui") &&
+               logged("mode: idle -> autonomous");
+      },
+      3000));
+  EXPECT_TRUE(logged(": accepted"));
   // The robot checks itself, aligns, measures, and asks for Moving Forward.
   ASSERT_TRUE(waitFor([&] { return forward->isEnabled(); }, 15000))
       << window_->procedureLabel()->text().toStdString();

@@ -75,7 +75,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const recording::FileSummary& s = reader->summary();
   EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
   EXPECT_TRUE(s.data_section_verified);
-  EXPECT_EQ(s.channels.size(), 12u);
+  EXPECT_EQ(s.channels.size(), 13u);
   EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>());
   std::map<std::string, std::uint64_t> counts;
   for (const auto& [id, c] : s.channels) {
@@ -88,7 +88,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   for (const char* topic :
        {"apscr_pose", "apscr_robot_state", "apscr_camera_frame", "apscr_landmark_fix",
         "apscr_robot_heartbeat", "apscr_station_heartbeat", "apscr_ping", "apscr_pong",
-        "apscr_command", "apscr_command_ack", "apscr_static_config"}) {
+        "apscr_command", "apscr_command_ack", "apscr_static_config", "apscr_robot_event"}) {
     EXPECT_GT(counts[topic], 0u) << topic;
     EXPECT_EQ(result["topics"].value(topic, std::uint64_t{0}), counts[topic]) << topic;
   }
@@ -155,7 +155,7 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
     const recording::FileSummary& s = reader->summary();
     EXPECT_FALSE(s.indexed);
     ASSERT_FALSE(s.damage.empty());
-    EXPECT_EQ(s.channels.size(), 12u);
+    EXPECT_EQ(s.channels.size(), 13u);
     ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
     const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
     EXPECT_LT(lost_s, 1.0) << "trial " << trial;
@@ -208,7 +208,7 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
-    EXPECT_EQ(r->summary().channels.size(), 12u) << f;
+    EXPECT_EQ(r->summary().channels.size(), 13u) << f;
     EXPECT_EQ(r->summary().metadata.size(), 4u) << f;  // session, plant, landmark map, robot
     total += r->summary().statistics.message_count;
   }

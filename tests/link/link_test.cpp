@@ -79,6 +79,32 @@ TEST(Link, AStationThatJoinsLaterStillGetsTheStaticConfiguration) {
       << refused.message();
 }
 
+TEST(Link, TheEventLogReachesAStationThatJoinsLaterInOrder) {
+  const LinkConfig config = test::isolatedLinkConfig("robot-events");
+  RobotLink robot(config);
+  ASSERT_TRUE(robot.publishEvent(core::RobotEventKind::Mode, "mode: idle -> autonomous", 10).ok());
+  ASSERT_TRUE(robot.publishEvent(core::RobotEventKind::Fault, "fault: backfire", 20).ok());
+  ASSERT_TRUE(
+      robot.publishEvent(core::RobotEventKind::Command, "command: reset from s: accepted", 30)
+          .ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  LinkConfig sc = config;
+  sc.identity = "station-events";
+  StationLink station(sc);
+  std::vector<core::RobotEvent> got;
+  ASSERT_TRUE(pumpUntil(robot, station, [&] {
+    for (auto& e : station.takeEvents()) got.push_back(std::move(e));
+    return got.size() >= 3;
+  }));
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[0].seq, 1u);
+  EXPECT_EQ(got[1].kind, core::RobotEventKind::Fault);
+  EXPECT_EQ(got[1].text, "fault: backfire");
+  EXPECT_EQ(got[2].seq, 3u);
+  EXPECT_EQ(got[2].stamp_ns, 30);
+  EXPECT_TRUE(station.takeEvents().empty());  // taken once
+}
+
 TEST(Link, CommandIsAnsweredOnlyToItsSender) {
   const LinkConfig config = test::isolatedLinkConfig("robot");
   RobotLink robot(config);

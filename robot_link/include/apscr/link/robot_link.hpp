@@ -3,6 +3,7 @@
 #include "apscr/core/commands.hpp"
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
+#include "apscr/core/robot_events.hpp"
 #include "apscr/core/robot_status.hpp"
 #include "apscr/core/static_config.hpp"
 #include "apscr/core/status.hpp"
@@ -40,6 +41,10 @@ class RobotLink {
   /// a station that joins later receives it). Refused when a text is longer than the link
   /// carries (core::StaticConfig::kMaxTextBytes).
   [[nodiscard]] core::Status publishStaticConfig(const core::StaticConfig& config);
+  /// One entry of the event log (apscr_robot_event, durable: the last hundred reach a station
+  /// that joins later); numbered here, from 1. A text over 320 bytes is cut.
+  [[nodiscard]] core::Status publishEvent(core::RobotEventKind kind, const std::string& text,
+                                          std::int64_t robot_ns);
   /// A camera frame (8-bit mono, row-major); at most 320 x 240 after `downscale`.
   [[nodiscard]] core::Status publishFrame(const std::uint8_t* pixels, int width, int height,
                                           int downscale, std::int64_t robot_ns);

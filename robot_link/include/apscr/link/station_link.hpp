@@ -2,6 +2,7 @@
 
 #include "apscr/core/commands.hpp"
 #include "apscr/core/localization_fix.hpp"
+#include "apscr/core/robot_events.hpp"
 #include "apscr/core/robot_status.hpp"
 #include "apscr/core/static_config.hpp"
 #include "apscr/core/time.hpp"
@@ -56,6 +57,9 @@ class StationLink {
   [[nodiscard]] std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latestFix() const;
   /// The newest controller state with its arrival time on this station's clock.
   [[nodiscard]] std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latestState() const;
+  /// The robot's event log entries received since the last call, in order (at most the last
+  /// 200 are kept between calls).
+  [[nodiscard]] std::vector<core::RobotEvent> takeEvents();
   /// The robot's static configuration (plant, landmark map, camera), once received.
   [[nodiscard]] std::optional<core::StaticConfig> staticConfig() const;
   /// The newest camera frame.

@@ -1,0 +1,41 @@
+#include "apscr/core/robot_events.hpp"
+
+#include <algorithm>
+
+namespace apscr::core {
+
+std::string_view robotEventKindName(RobotEventKind kind) {
+  switch (kind) {
+    case RobotEventKind::Fault: return "fault";
+    case RobotEventKind::Command: return "command";
+    case RobotEventKind::Behavior: return "behavior";
+    case RobotEventKind::Mode: return "mode";
+  }
+  return "unknown";
+}
+
+std::vector<RobotEvent> stateEvents(const RobotStatus* prev, const RobotStatus& now) {
+  std::vector<RobotEvent> out;
+  const auto add = [&](RobotEventKind kind, std::string text) {
+    out.push_back({now.stamp_ns, 0, kind, std::move(text)});
+  };
+  if (prev != nullptr && now.mode_name != prev->mode_name) {
+    add(RobotEventKind::Mode, "mode: " + prev->mode_name + " -> " + now.mode_name);
+  }
+  if (!now.behavior_name.empty() && (prev == nullptr || now.behavior_name != prev->behavior_name)) {
+    add(RobotEventKind::Behavior, "behavior: " + now.behavior_name);
+  }
+  for (const FaultReport& f : now.faults) {
+    const bool known =
+        prev != nullptr &&
+        std::any_of(prev->faults.begin(), prev->faults.end(), [&](const FaultReport& g) {
+          return g.cause_name == f.cause_name && g.at_ns == f.at_ns;
+        });
+    if (!known)
+      add(RobotEventKind::Fault,
+          "fault: " + f.cause_name + (f.detail.empty() ? "" : " (" + f.detail + ")"));
+  }
+  return out;
+}
+
+}  // namespace apscr::core
