@@ -148,6 +148,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   auto* log_box = new QGroupBox("Event log", central);
   auto* log_layout = new QVBoxLayout(log_box);
   event_log_ = new QListWidget(log_box);
+  event_log_->setWordWrap(true);
   event_log_->setToolTip(
       "The robot's events, newest first: faults, commands answered, behaviors, modes");
   log_layout->addWidget(event_log_);
