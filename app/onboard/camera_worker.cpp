@@ -165,6 +165,28 @@ ForwardResult CameraWorker::forward(const Request& r) {
       forward_renderer_->render(r.pose, static_cast<std::uint64_t>(r.stamp_ns));
   const localization::OdometryStep step = odometry_->track(images.grayView(), images.depthView());
   out.inliers = step.inliers;
+  if (forward_frames_++ % kRgbdPreviewEvery == 0 && images.width >= 2 && images.height >= 2) {
+    RgbdPreview p;
+    p.width = images.width / 2;
+    p.height = images.height / 2;
+    p.metres_per_unit = images.metres_per_unit;
+    p.gray.resize(static_cast<std::size_t>(p.width) * p.height);
+    p.depth.resize(p.gray.size());
+    for (int y = 0; y < p.height; ++y) {
+      for (int x = 0; x < p.width; ++x) {
+        const auto at = [&](int dx, int dy) {
+          return static_cast<std::size_t>(2 * y + dy) * images.width +
+                 static_cast<std::size_t>(2 * x + dx);
+        };
+        const unsigned sum = images.gray[at(0, 0)] + images.gray[at(1, 0)] + images.gray[at(0, 1)] +
+                             images.gray[at(1, 1)];
+        const std::size_t i = static_cast<std::size_t>(y) * p.width + x;
+        p.gray[i] = static_cast<std::uint8_t>((sum + 2) / 4);
+        p.depth[i] = images.depth[at(0, 0)];
+      }
+    }
+    out.preview = std::move(p);
+  }
   out.restarted = !last_forward_.has_value();
   out.ok = step.ok;
   out.world_from_camera = step.world_from_camera;

@@ -31,13 +31,26 @@ struct CeilingResult {
 };
 
 /// What the forward camera's odometry made of one frame.
+/// A forward frame at half size for the station's RGB-D preview (apscr_rgbd_preview).
+struct RgbdPreview {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> gray;    ///< the mean of each 2 x 2 block
+  std::vector<std::uint16_t> depth;  ///< the block's top-left sample (0: no depth), never a mix
+  double metres_per_unit = 0.0;
+};
+
 struct ForwardResult {
   std::int64_t stamp_ns = 0;
   bool ok = false;
   bool restarted = false;  ///< the odometry started over with this frame (no motion measured)
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
   int inliers = 0;
+  std::optional<RgbdPreview> preview;  ///< on every kRgbdPreviewEvery-th frame
 };
+
+/// One forward frame in this many goes out as a preview (10 Hz frames: 2 Hz previews).
+inline constexpr int kRgbdPreviewEvery = 5;
 
 struct CameraWorkerOptions {
   bool circle_markers = false;
@@ -99,6 +112,7 @@ class CameraWorker {
   std::unique_ptr<sim::RgbdRenderer> forward_renderer_;
   std::unique_ptr<localization::RgbdOdometry> odometry_;
   std::optional<Eigen::Isometry3d> last_forward_;
+  std::uint64_t forward_frames_ = 0;  ///< worker thread only
 
   std::mutex mutex_;
   std::condition_variable wake_;

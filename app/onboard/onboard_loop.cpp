@@ -142,6 +142,11 @@ void OnboardLoop::takeCameraResults() {
   }
   for (const ForwardResult& r : cameras_.takeForward()) {
     localization_.onVisualOdometry(r.stamp_ns, r.ok, r.restarted, r.world_from_camera, r.inliers);
+    if (r.preview) {
+      const RgbdPreview& p = *r.preview;
+      (void)link_.publishRgbdPreview(p.gray.data(), p.depth.data(), p.width, p.height,
+                                     p.metres_per_unit, r.stamp_ns);
+    }
   }
 }
 

@@ -105,6 +105,7 @@ TopicSpec topicSpec(Topic topic) {
     case Topic::Pong: return {"apscr_pong", &apscr_msg_LinkPing_desc};
     case Topic::StaticConfig: return {"apscr_static_config", &apscr_msg_StaticConfig_desc};
     case Topic::RobotEvent: return {"apscr_robot_event", &apscr_msg_RobotEvent_desc};
+    case Topic::RgbdPreview: return {"apscr_rgbd_preview", &apscr_msg_RgbdPreview_desc};
   }
   return {"", nullptr};
 }
@@ -119,6 +120,7 @@ QosPtr topicQos(Topic topic) {
       dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
       dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
       break;
+    case Topic::RgbdPreview:  // 2 Hz of 58 kB: like the camera frames
     case Topic::CameraFrame:  // 10 Hz of 75 kB: never queued, never able to delay a command
     case Topic::LandmarkFix:  // 10 Hz; the newest fix is the one that matters
       dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);

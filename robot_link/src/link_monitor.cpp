@@ -233,6 +233,39 @@ struct LinkMonitor::Impl {
                {"robot_ns", a->robot_ns}});
         });
         break;
+      case detail::Topic::RgbdPreview: {
+        // Summarised like the camera frames: sizes, mean grey, how much has depth.
+        static thread_local std::unique_ptr<apscr_msg_RgbdPreview> buf =
+            std::make_unique<apscr_msg_RgbdPreview>();
+        void* ptr = buf.get();
+        dds_sample_info_t info{};
+        while ((n = dds_take(c.reader, &ptr, &info, 1, 1)) == 1) {
+          if (!info.valid_data) continue;
+          const std::size_t px = static_cast<std::size_t>(buf->width) * buf->height;
+          if (px == 0 || px > sizeof(buf->gray) || !std::isfinite(buf->metres_per_unit) ||
+              buf->metres_per_unit <= 0.0F) {
+            refuse();
+            continue;
+          }
+          double sum = 0.0;
+          std::size_t with_depth = 0;
+          double depth_sum_m = 0.0;
+          for (std::size_t i = 0; i < px; ++i) {
+            sum += buf->gray[i];
+            if (buf->depth[i] != 0) {
+              ++with_depth;
+              depth_sum_m += buf->depth[i] * static_cast<double>(buf->metres_per_unit);
+            }
+          }
+          out({{"stamp_ns", buf->stamp_ns},
+               {"width", buf->width},
+               {"height", buf->height},
+               {"mean_level", sum / static_cast<double>(px)},
+               {"depth_fraction", static_cast<double>(with_depth) / static_cast<double>(px)},
+               {"mean_depth_m", with_depth ? depth_sum_m / static_cast<double>(with_depth) : 0.0}});
+        }
+        break;
+      }
       case detail::Topic::RobotEvent:
         n = detail::takeEach<apscr_msg_RobotEvent>(c.reader, [&](const auto& m) {
           auto e = detail::fromWire(m);

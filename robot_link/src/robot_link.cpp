@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <utility>
 
 namespace apscr::link {
@@ -21,6 +22,7 @@ struct RobotLink::Impl {
     frame_writer = participant.makeWriter(detail::Topic::CameraFrame);
     config_writer = participant.makeWriter(detail::Topic::StaticConfig);
     event_writer = participant.makeWriter(detail::Topic::RobotEvent);
+    preview_writer = participant.makeWriter(detail::Topic::RgbdPreview);
     command_reader = participant.makeReader(detail::Topic::Command);
     command_waitset =
         detail::checkEntity(dds_create_waitset(participant.participant()), "creating waitset");
@@ -61,6 +63,8 @@ struct RobotLink::Impl {
   dds_entity_t frame_writer = 0;
   dds_entity_t config_writer = 0;
   dds_entity_t event_writer = 0;
+  dds_entity_t preview_writer = 0;
+  std::unique_ptr<apscr_msg_RgbdPreview> preview = std::make_unique<apscr_msg_RgbdPreview>();
   std::uint32_t event_seq = 0;
   std::unique_ptr<apscr_msg_CameraFrame> frame = std::make_unique<apscr_msg_CameraFrame>();
   dds_entity_t command_reader = 0;
@@ -129,6 +133,27 @@ core::Status RobotLink::publishEvent(core::RobotEventKind kind, const std::strin
                                      std::int64_t robot_ns) {
   const apscr_msg_RobotEvent msg = detail::toWire({robot_ns, ++impl_->event_seq, kind, text});
   return detail::fromDds(dds_write(impl_->event_writer, &msg), "writing an event");
+}
+
+core::Status RobotLink::publishRgbdPreview(const std::uint8_t* gray, const std::uint16_t* depth,
+                                           int width, int height, double metres_per_unit,
+                                           std::int64_t robot_ns) {
+  apscr_msg_RgbdPreview& msg = *impl_->preview;
+  if (width <= 0 || height <= 0 ||
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height) > sizeof(msg.gray) ||
+      !std::isfinite(metres_per_unit) || metres_per_unit <= 0.0) {
+    return core::Status(
+        core::ErrorCode::InvalidArgument,
+        "an RGB-D preview for the link is at most 19200 pixels with a positive depth unit");
+  }
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  msg.stamp_ns = robot_ns;
+  msg.width = static_cast<std::uint16_t>(width);
+  msg.height = static_cast<std::uint16_t>(height);
+  msg.metres_per_unit = static_cast<float>(metres_per_unit);
+  std::copy(gray, gray + n, msg.gray);
+  std::copy(depth, depth + n, msg.depth);
+  return detail::fromDds(dds_write(impl_->preview_writer, &msg), "writing the RGB-D preview");
 }
 
 core::Status RobotLink::publishFrame(const std::uint8_t* pixels, int width, int height,

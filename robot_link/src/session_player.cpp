@@ -30,7 +30,8 @@ bool robotToStation(detail::Topic t) {
     case detail::Topic::CommandAck:
     case detail::Topic::Pong:
     case detail::Topic::StaticConfig:
-    case detail::Topic::RobotEvent: return true;
+    case detail::Topic::RobotEvent:
+    case detail::Topic::RgbdPreview: return true;
     case detail::Topic::StationHeartbeat:
     case detail::Topic::Command:
     case detail::Topic::Teleop:

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -28,6 +29,7 @@ struct StationLink::Impl {
     state_reader = participant.makeReader(detail::Topic::RobotState);
     config_reader = participant.makeReader(detail::Topic::StaticConfig);
     event_reader = participant.makeReader(detail::Topic::RobotEvent);
+    preview_reader = participant.makeReader(detail::Topic::RgbdPreview);
     frame_reader = participant.makeReader(detail::Topic::CameraFrame);
     command_writer = participant.makeWriter(detail::Topic::Command);
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
@@ -44,8 +46,9 @@ struct StationLink::Impl {
     const dds_entity_t pp = participant.participant();
     waitset = detail::checkEntity(dds_create_waitset(pp), "creating waitset");
     wake = detail::checkEntity(dds_create_guardcondition(pp), "creating guard condition");
-    for (const dds_entity_t reader : {pose_reader, fix_reader, ack_reader, heartbeat_reader,
-                                      state_reader, frame_reader, config_reader, event_reader}) {
+    for (const dds_entity_t reader :
+         {pose_reader, fix_reader, ack_reader, heartbeat_reader, state_reader, frame_reader,
+          config_reader, event_reader, preview_reader}) {
       const dds_entity_t rc = detail::checkEntity(dds_create_readcondition(reader, DDS_ANY_STATE),
                                                   "creating read condition");
       detail::checkEntity(dds_waitset_attach(waitset, rc, reader), "attaching read condition");
@@ -228,6 +231,33 @@ struct StationLink::Impl {
                                                       ++received;
                                                     });
     {
+      // 58 kB: off the stack, one at a time.
+      static thread_local std::unique_ptr<apscr_msg_RgbdPreview> preview_buffer =
+          std::make_unique<apscr_msg_RgbdPreview>();
+      void* ptr = preview_buffer.get();
+      dds_sample_info_t info{};
+      while (dds_take(preview_reader, &ptr, &info, 1, 1) == 1) {
+        if (!info.valid_data) continue;
+        const apscr_msg_RgbdPreview& msg = *preview_buffer;
+        const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
+        if (n == 0 || n > sizeof(msg.gray) || !std::isfinite(msg.metres_per_unit) ||
+            msg.metres_per_unit <= 0.0F) {
+          ++counters.dropped_bad;
+          continue;
+        }
+        RgbdPreviewSample p;
+        p.robot_ns = msg.stamp_ns;
+        p.width = msg.width;
+        p.height = msg.height;
+        p.metres_per_unit = msg.metres_per_unit;
+        p.gray.assign(msg.gray, msg.gray + n);
+        p.depth.assign(msg.depth, msg.depth + n);
+        p.received = clock.now();
+        latest_preview = std::move(p);
+        ++received;
+      }
+    }
+    {
       // Rare and about 33 kB: off the stack too.
       static thread_local std::unique_ptr<apscr_msg_StaticConfig> config_buffer =
           std::make_unique<apscr_msg_StaticConfig>();
@@ -286,6 +316,7 @@ struct StationLink::Impl {
   dds_entity_t state_reader = 0;
   dds_entity_t config_reader = 0;
   dds_entity_t event_reader = 0;
+  dds_entity_t preview_reader = 0;
   dds_entity_t frame_reader = 0;
   dds_entity_t command_writer = 0;
   dds_entity_t heartbeat_writer = 0;
@@ -318,6 +349,7 @@ struct StationLink::Impl {
   std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latest_state;
   std::optional<core::StaticConfig> static_config;
   std::deque<core::RobotEvent> events;
+  std::optional<RgbdPreviewSample> latest_preview;
   std::optional<FrameSample> latest_frame;
   LinkCounters counters;
   std::uint64_t update_count = 0;
@@ -432,6 +464,11 @@ std::vector<core::RobotEvent> StationLink::takeEvents() {
   std::vector<core::RobotEvent> out(impl_->events.begin(), impl_->events.end());
   impl_->events.clear();
   return out;
+}
+
+std::optional<RgbdPreviewSample> StationLink::latestRgbdPreview() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->latest_preview;
 }
 
 std::optional<core::StaticConfig> StationLink::staticConfig() const {

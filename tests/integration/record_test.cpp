@@ -75,7 +75,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const recording::FileSummary& s = reader->summary();
   EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
   EXPECT_TRUE(s.data_section_verified);
-  EXPECT_EQ(s.channels.size(), 13u);
+  EXPECT_EQ(s.channels.size(), 14u);
   EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>());
   std::map<std::string, std::uint64_t> counts;
   for (const auto& [id, c] : s.channels) {
@@ -88,7 +88,8 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   for (const char* topic :
        {"apscr_pose", "apscr_robot_state", "apscr_camera_frame", "apscr_landmark_fix",
         "apscr_robot_heartbeat", "apscr_station_heartbeat", "apscr_ping", "apscr_pong",
-        "apscr_command", "apscr_command_ack", "apscr_static_config", "apscr_robot_event"}) {
+        "apscr_command", "apscr_command_ack", "apscr_static_config", "apscr_robot_event",
+        "apscr_rgbd_preview"}) {
     EXPECT_GT(counts[topic], 0u) << topic;
     EXPECT_EQ(result["topics"].value(topic, std::uint64_t{0}), counts[topic]) << topic;
   }
@@ -155,7 +156,7 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
     const recording::FileSummary& s = reader->summary();
     EXPECT_FALSE(s.indexed);
     ASSERT_FALSE(s.damage.empty());
-    EXPECT_EQ(s.channels.size(), 13u);
+    EXPECT_EQ(s.channels.size(), 14u);
     ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
     const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
     EXPECT_LT(lost_s, 1.0) << "trial " << trial;
@@ -208,7 +209,7 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
-    EXPECT_EQ(r->summary().channels.size(), 13u) << f;
+    EXPECT_EQ(r->summary().channels.size(), 14u) << f;
     EXPECT_EQ(r->summary().metadata.size(), 4u) << f;  // session, plant, landmark map, robot
     total += r->summary().statistics.message_count;
   }
@@ -342,6 +343,25 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
       cli("replay " + original.string() + " --topic apscr_nothing" + link_);
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.stderr_text.find("no topic 'apscr_nothing'"), std::string::npos) << bad.stderr_text;
+}
+
+TEST_F(RecordCli, TheForwardCameraPreviewComesAtHalfSizeWithDepth) {
+  const test::CommandRun run = cli("echo apscr_rgbd_preview -n 2 --duration 10" + link_);
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_EQ(run.lines.size(), 2u) << run.stderr_text;
+  const json a = json::parse(run.lines[0]);
+  const json b = json::parse(run.lines[1]);
+  EXPECT_EQ(a["width"], 160);  // the simulator's 320 x 240 forward camera, halved
+  EXPECT_EQ(a["height"], 120);
+  EXPECT_GT(a["depth_fraction"].get<double>(), 0.3);
+  EXPECT_GT(a["mean_depth_m"].get<double>(), 0.2);
+  EXPECT_LT(a["mean_depth_m"].get<double>(), 15.0);
+  EXPECT_GT(a["mean_level"].get<double>(), 5.0);
+  // Five processed forward frames apart (2 Hz of 10 Hz frames): 0.5 s of robot time, more when
+  // the worker had to skip a frame.
+  const std::int64_t apart = b["stamp_ns"].get<std::int64_t>() - a["stamp_ns"].get<std::int64_t>();
+  EXPECT_GE(apart, 500'000'000);
+  EXPECT_EQ(apart % 100'000'000, 0);
 }
 
 TEST_F(RecordCli, InfoRefusesAFileThatIsNotMcapAndNamesIt) {

@@ -45,6 +45,10 @@ class RobotLink {
   /// that joins later); numbered here, from 1. A text over 320 bytes is cut.
   [[nodiscard]] core::Status publishEvent(core::RobotEventKind kind, const std::string& text,
                                           std::int64_t robot_ns);
+  /// The forward RGB-D camera's preview (row-major grey and depth, at most 160 x 120).
+  [[nodiscard]] core::Status publishRgbdPreview(const std::uint8_t* gray,
+                                                const std::uint16_t* depth, int width, int height,
+                                                double metres_per_unit, std::int64_t robot_ns);
   /// A camera frame (8-bit mono, row-major); at most 320 x 240 after `downscale`.
   [[nodiscard]] core::Status publishFrame(const std::uint8_t* pixels, int width, int height,
                                           int downscale, std::int64_t robot_ns);

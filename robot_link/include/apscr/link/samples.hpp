@@ -26,6 +26,17 @@ struct HeartbeatSample {
   core::SteadyTime received{};
 };
 
+/// The forward RGB-D camera's preview as the link carries it: row-major, width x height.
+struct RgbdPreviewSample {
+  std::int64_t robot_ns = 0;
+  int width = 0;
+  int height = 0;
+  double metres_per_unit = 0.0;  ///< depth unit; a 0 sample has no depth
+  std::vector<std::uint8_t> gray;
+  std::vector<std::uint16_t> depth;
+  core::SteadyTime received{};
+};
+
 /// A camera frame as the link carries it: 8-bit mono, row-major, width x height.
 struct FrameSample {
   std::int64_t robot_ns = 0;

@@ -62,6 +62,8 @@ class StationLink {
   [[nodiscard]] std::vector<core::RobotEvent> takeEvents();
   /// The robot's static configuration (plant, landmark map, camera), once received.
   [[nodiscard]] std::optional<core::StaticConfig> staticConfig() const;
+  /// The newest preview of the forward RGB-D camera.
+  [[nodiscard]] std::optional<RgbdPreviewSample> latestRgbdPreview() const;
   /// The newest camera frame.
   [[nodiscard]] std::optional<FrameSample> latestFrame() const;
   /// When the newest camera frame arrived (without copying its pixels).
