@@ -357,7 +357,11 @@ TEST_F(OnboardProcess, PublishesTheFusedPoseWithItsLocalizationHealth) {
   EXPECT_LT(std::sqrt(pose->pose.covariance(1, 1)), 0.01);
   const auto fix = station_->latestFix();
   ASSERT_TRUE(fix.has_value());
-  EXPECT_NEAR(pose->pose.pose.x_m, fix->first.pose.pose.x_m, 0.05);  // up to 0.1 s of travel apart
+  // The fix may be older than the newest pose (fewer fixes under a sanitizer's load): at most
+  // the travel at 0.3 m/s between the two stamps apart, plus the fix's own error.
+  const double apart_s = std::abs(static_cast<double>(pose->robot_ns - fix->first.robot_ns)) / 1e9;
+  EXPECT_LE(std::abs(pose->pose.pose.x_m - fix->first.pose.pose.x_m), 0.3 * apart_s + 0.02)
+      << "pose and fix " << apart_s << " s apart";
   EXPECT_NEAR(pose->pose.pose.y_m, fix->first.pose.pose.y_m, 0.01);
 }
 
