@@ -285,14 +285,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   const std::filesystem::path landmarks_file = core::findResource("maps/plant_landmarks.yaml");
   if (!landmarks_file.empty()) {
     try {
-      const localization::LandmarkMap landmarks = localization::readLandmarkMap(landmarks_file);
-      std::vector<core::Pose2> centres;
-      double side_m = 0.0;
-      for (const auto& l : landmarks.landmarks()) {
-        centres.push_back({l.centre_w.x(), l.centre_w.y(), l.yaw_rad});
-        side_m = std::max(side_m, 5.0 * l.size_m);
-      }
-      map_->setLandmarks(centres, side_m);
+      showLandmarks(localization::readLandmarkMap(landmarks_file));
     } catch (const localization::MapFileError& e) {
       statusBar()->showMessage(QString("Landmark map not shown: %1").arg(e.what()));
     }
@@ -407,6 +400,16 @@ void MainWindow::showRecording() {
     recording_label_->setStyleSheet("");
   }
   recording_label_->setText(text);
+}
+
+void MainWindow::showLandmarks(const localization::LandmarkMap& landmarks) {
+  std::vector<core::Pose2> centres;
+  double side_m = 0.0;
+  for (const auto& l : landmarks.landmarks()) {
+    centres.push_back({l.centre_w.x(), l.centre_w.y(), l.yaw_rad});
+    side_m = std::max(side_m, 5.0 * l.size_m);  // the plate around the three dots
+  }
+  map_->setLandmarks(centres, side_m);
 }
 
 bool MainWindow::openReview(const std::string& path) {
@@ -654,15 +657,8 @@ void MainWindow::onRefresh() {
         // The robot's own landmark map replaces the station's default one.
         robot_landmarks_ = true;
         try {
-          const localization::LandmarkMap landmarks =
-              localization::parseLandmarkMap(config->landmark_map_yaml, config->landmark_map_file);
-          std::vector<core::Pose2> centres;
-          double side_m = 0.0;
-          for (const auto& l : landmarks.landmarks()) {
-            centres.push_back({l.centre_w.x(), l.centre_w.y(), l.yaw_rad});
-            side_m = std::max(side_m, 5.0 * l.size_m);
-          }
-          map_->setLandmarks(centres, side_m);
+          showLandmarks(
+              localization::parseLandmarkMap(config->landmark_map_yaml, config->landmark_map_file));
           statusBar()->showMessage(QString("Landmarks from robot %1 (%2)")
                                        .arg(QString::fromStdString(config->robot))
                                        .arg(QString::fromStdString(config->landmark_map_file)));

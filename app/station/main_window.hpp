@@ -38,6 +38,9 @@ class StationLink;
 namespace apscr::app {
 class CalibrationWindow;
 }
+namespace apscr::localization {
+class LandmarkMap;
+}
 namespace apscr::widgets {
 class MapView;
 class TimelineWidget;
@@ -151,6 +154,8 @@ class MainWindow : public QMainWindow {
   void stopRecording();
   void showRecording();
   void showReview();
+  /// Draws the map's landmark plates.
+  void showLandmarks(const localization::LandmarkMap& landmarks);
 
   core::PlantLayout layout_;
   link::LinkConfig config_;

@@ -1,6 +1,9 @@
 #pragma once
 // Little-endian encoding of MCAP's primitive fields, and a bounds-checked cursor to read them.
 
+#include <zlib.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -30,6 +33,17 @@ enum Opcode : std::uint8_t {
   kSummaryOffset = 0x0E,
   kDataEnd = 0x0F,
 };
+
+/// Continues a CRC-32 (zlib's, the one MCAP names) over `n` bytes, in pieces zlib's uInt takes.
+inline std::uint32_t crc32Update(std::uint32_t crc, const std::uint8_t* p, std::size_t n) {
+  while (n > 0) {
+    const auto piece = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
+    crc = static_cast<std::uint32_t>(::crc32(crc, p, piece));
+    p += piece;
+    n -= piece;
+  }
+  return crc;
+}
 
 /// Appends fields to a byte buffer.
 class Out {

@@ -5,7 +5,6 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <zlib.h>
 #include <zstd.h>
 
 #include <algorithm>
@@ -27,16 +26,6 @@ constexpr std::uint64_t kMaxChunkBytes = 256ull << 20;
 constexpr std::uint64_t kMaxRecordBytes = 64ull << 20;
 constexpr std::uint64_t kRecordHead = 9;  // opcode + u64 length
 constexpr std::uint64_t kFooterRecord = kRecordHead + 20;
-
-std::uint32_t crc32Of(std::uint32_t crc, const std::uint8_t* p, std::size_t n) {
-  while (n > 0) {
-    const auto piece = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
-    crc = static_cast<std::uint32_t>(::crc32(crc, p, piece));
-    p += piece;
-    n -= piece;
-  }
-  return crc;
-}
 
 const char* opcodeName(std::uint8_t op) {
   switch (op) {
@@ -198,7 +187,7 @@ std::string openChunk(const std::uint8_t* content, std::size_t n, ChunkHead& hea
     return "compression '" + head.compression + "' is not supported (only zstd or none)";
   }
   if (head.crc != 0) {
-    const std::uint32_t crc = crc32Of(0, records.data(), records.size());
+    const std::uint32_t crc = detail::crc32Update(0, records.data(), records.size());
     if (crc != head.crc)
       return "CRC mismatch: the records give " + std::to_string(crc) + ", the chunk says " +
              std::to_string(head.crc);
@@ -321,8 +310,8 @@ struct McapReader::Impl {
     std::vector<std::uint8_t> sum;
     if (!source->read(summary_start, footer_at - summary_start, sum)) return false;
     if (summary_crc != 0) {
-      std::uint32_t crc = crc32Of(0, sum.data(), sum.size());
-      crc = crc32Of(crc, tail.data(), kFooterRecord - 4);
+      std::uint32_t crc = detail::crc32Update(0, sum.data(), sum.size());
+      crc = detail::crc32Update(crc, tail.data(), kFooterRecord - 4);
       if (crc != summary_crc) {
         damage(summary_start, "summary CRC mismatch (" + std::to_string(crc) +
                                   ", the footer says " + std::to_string(summary_crc) +
@@ -465,7 +454,7 @@ struct McapReader::Impl {
     summary.file_size = size;
     loose.clear();
     tally.clear();
-    std::uint32_t crc = crc32Of(0, detail::kMagic, sizeof detail::kMagic);
+    std::uint32_t crc = detail::crc32Update(0, detail::kMagic, sizeof detail::kMagic);
     std::uint64_t at = sizeof detail::kMagic;
     std::vector<std::uint8_t> buf;
     std::vector<std::uint8_t> records;
@@ -512,11 +501,11 @@ struct McapReader::Impl {
         // Skipped unread: an attachment can be large and we do not show them.
         std::vector<std::uint8_t> piece;
         std::uint64_t done = 0;
-        crc = crc32Of(crc, buf.data(), buf.size());
+        crc = detail::crc32Update(crc, buf.data(), buf.size());
         while (done < len) {
           const std::uint64_t n = std::min<std::uint64_t>(len - done, 8u << 20);
           if (!source->read(at + kRecordHead + done, n, piece)) break;
-          crc = crc32Of(crc, piece.data(), piece.size());
+          crc = detail::crc32Update(crc, piece.data(), piece.size());
           done += n;
         }
         ++summary.statistics.attachment_count;
@@ -553,8 +542,8 @@ struct McapReader::Impl {
         summary.intact_bytes = size;
         break;  // a file without a Data End record
       }
-      crc = crc32Of(crc, buf.data(), buf.size());
-      crc = crc32Of(crc, content.data(), content.size());
+      crc = detail::crc32Update(crc, buf.data(), buf.size());
+      crc = detail::crc32Update(crc, content.data(), content.size());
       detail::Cursor c(content.data(), content.size());
       switch (op) {
         case detail::kHeader:

@@ -4,7 +4,6 @@
 
 #include <fcntl.h>
 #include <unistd.h>
-#include <zlib.h>
 #include <zstd.h>
 
 #include <algorithm>
@@ -17,21 +16,6 @@ namespace apscr::recording {
 using core::ErrorCode;
 using core::Expected;
 using core::Status;
-
-namespace {
-
-std::uint32_t crc32Update(std::uint32_t crc, const std::uint8_t* p, std::size_t n) {
-  // zlib's crc32 takes a uInt length: feed it in pieces.
-  while (n > 0) {
-    const auto piece = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
-    crc = static_cast<std::uint32_t>(::crc32(crc, p, piece));
-    p += piece;
-    n -= piece;
-  }
-  return crc;
-}
-
-}  // namespace
 
 struct McapWriter::Impl {
   struct IndexEntry {
@@ -69,7 +53,7 @@ struct McapWriter::Impl {
 
   Status writeBytes(const std::uint8_t* p, std::size_t n, bool in_data_section) {
     if (!failed.ok()) return failed;
-    if (in_data_section) data_crc = crc32Update(data_crc, p, n);
+    if (in_data_section) data_crc = detail::crc32Update(data_crc, p, n);
     std::size_t done = 0;
     while (done < n) {
       const ssize_t w = ::write(fd, p + done, n - done);
@@ -125,7 +109,7 @@ struct McapWriter::Impl {
     out.put(chunk_start);
     out.put(chunk_end);
     out.put(std::uint64_t{chunk.size()});
-    out.put(crc32Update(0, chunk.data(), chunk.size()));
+    out.put(detail::crc32Update(0, chunk.data(), chunk.size()));
     out.str(compression);
     out.put(std::uint64_t{payload_size});
     // The record's length covers the payload that follows the head.
@@ -261,7 +245,7 @@ struct McapWriter::Impl {
     sout.put(std::uint64_t{20});  // written now, not patched: the CRC covers it
     sout.put(summary_start);
     sout.put(summary_offset_start);
-    const std::uint32_t summary_crc = crc32Update(0, summary.data(), summary.size());
+    const std::uint32_t summary_crc = detail::crc32Update(0, summary.data(), summary.size());
     sout.put(summary_crc);
     sout.bytes(detail::kMagic, sizeof detail::kMagic);
     if (Status s = writeBytes(summary.data(), summary.size(), false); !s.ok()) return s;

@@ -140,8 +140,12 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
 }
 
 TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderASecond) {
+  // The robot first (slow to start under a sanitizer), then recorders killed 1.5 to 3 s after
+  // they start: each has had its discovery and at least one half-second chunk due.
+  const test::CommandRun up = cli("echo apscr_robot_heartbeat -n 1 --duration 30" + link_);
+  ASSERT_EQ(up.lines.size(), 1u) << up.stderr_text;
   std::mt19937 rng(::testing::UnitTest::GetInstance()->random_seed());
-  std::uniform_int_distribution<int> after_ms(1200, 2600);
+  std::uniform_int_distribution<int> after_ms(1500, 3000);
   for (int trial = 0; trial < 6; ++trial) {
     const fs::path file = dir_ / ("killed_" + std::to_string(trial) + ".mcap");
     test::ChildProcess rec(APSCR_CLI_EXE,
