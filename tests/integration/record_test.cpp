@@ -140,17 +140,28 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
 }
 
 TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderASecond) {
-  // The robot first (slow to start under a sanitizer), then recorders killed 1.5 to 3 s after
-  // they start: each has had its discovery and at least one half-second chunk due.
+  // The robot first (slow to start under a sanitizer), then recorders killed at a random moment
+  // up to 1.5 s after their first chunk is on disk (how long a recorder takes to start and
+  // discover the robot depends on the machine's load, not on the recorder).
   const test::CommandRun up = cli("echo apscr_robot_heartbeat -n 1 --duration 30" + link_);
   ASSERT_EQ(up.lines.size(), 1u) << up.stderr_text;
   std::mt19937 rng(::testing::UnitTest::GetInstance()->random_seed());
-  std::uniform_int_distribution<int> after_ms(1500, 3000);
+  std::uniform_int_distribution<int> after_ms(0, 1500);
+  const auto has_messages = [](const fs::path& file) {
+    std::error_code ec;
+    if (!fs::exists(file, ec)) return false;
+    auto r = recording::McapReader::open(file.string());
+    return r.ok() && r->summary().statistics.message_count > 0;
+  };
   for (int trial = 0; trial < 6; ++trial) {
     const fs::path file = dir_ / ("killed_" + std::to_string(trial) + ".mcap");
     test::ChildProcess rec(APSCR_CLI_EXE,
                            {"record", "-o", file.string(), "--domain",
                             std::to_string(config_.domain_id), "--partition", config_.partition});
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!has_messages(file) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_TRUE(has_messages(file)) << "trial " << trial << ": no chunk in 30 s";
     std::this_thread::sleep_for(std::chrono::milliseconds(after_ms(rng)));
     ASSERT_EQ(::kill(rec.pid(), SIGKILL), 0);
     const std::uint64_t killed_ns = nowNs();
