@@ -3,5 +3,6 @@ apscr_library(behaviors SOURCES
   src/controller.cpp
   src/cut_plan.cpp
   src/cutting_tables.cpp
-  src/safety_supervisor.cpp)
+  src/safety_supervisor.cpp
+  src/sensor_health.cpp)
 target_link_libraries(apscr_behaviors PUBLIC apscr::core)

@@ -37,6 +37,13 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, link::RobotLink& link,
         o.landmarks = options.landmarks;
         o.forward_camera = options.forward_camera_every_loops > 0;
         return o;
+      }()),
+      sensors_([&] {
+        behaviors::SensorHealthOptions o;
+        o.max_sensor_age = options.robot.controller.supervisor.max_sensor_age;
+        o.ceiling_camera = options.camera_every_loops > 0;
+        o.forward_camera = options.forward_camera_every_loops > 0;
+        return o;
       }()) {}
 
 void OnboardLoop::setCamera(const localization::CameraModel& camera) { cameras_.setCamera(camera); }
@@ -47,7 +54,8 @@ static_assert(core::RobotStatus::kModes == 3 && core::RobotStatus::kStatuses == 
                   core::RobotStatus::kFaultCauses == behaviors::kFaultCauseCount,
               "the link's enumeration bounds must follow behaviors/");
 
-core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime now) {
+core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime now,
+                              const std::string& sensor_summary) {
   const behaviors::ControllerState s = robot.controller().state(now);
   const behaviors::SensorFrame& in = robot.lastSensors();
   const behaviors::ActuatorCommand& out = robot.lastOutput();
@@ -84,11 +92,7 @@ core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime
   st.boom_extension_m = in.boom_extension_m.value;
   st.derrick_height_m = in.derrick_height_m.value;
   st.torch_gap_m = in.torch_gap_m.value;
-  std::string bad;
-  for (const behaviors::SensorField& f : behaviors::sensorFields(in)) {
-    if (!f.valid) bad += (bad.empty() ? "" : ", ") + std::string(f.name) + " invalid";
-  }
-  st.sensor_health = bad.empty() ? "all 25 sensors valid" : bad;
+  st.sensor_health = sensor_summary;
   st.control_holder = s.control_holder;
   st.deadman_held = s.deadman_held;
   st.teleop_ignored = static_cast<std::uint32_t>(s.teleop_ignored);
@@ -135,12 +139,14 @@ void OnboardLoop::publishState(const core::RobotStatus& st) {
 
 void OnboardLoop::takeCameraResults() {
   for (CeilingResult& r : cameras_.takeCeiling()) {
+    sensors_.cameraFrame(behaviors::Camera::Ceiling, core::fromNanoseconds(r.fix.robot_ns));
     (void)link_.publishFrame(r.pixels.data(), r.width, r.height, r.downscale, r.fix.robot_ns);
     last_fix_ = std::move(r.fix);
     (void)link_.publishFix(last_fix_);
     if (last_fix_.ok) (void)localization_.onFix(last_fix_);
   }
   for (const ForwardResult& r : cameras_.takeForward()) {
+    sensors_.cameraFrame(behaviors::Camera::Forward, core::fromNanoseconds(r.stamp_ns));
     localization_.onVisualOdometry(r.stamp_ns, r.ok, r.restarted, r.world_from_camera, r.inliers);
     if (r.preview) {
       const RgbdPreview& p = *r.preview;
@@ -176,7 +182,9 @@ bool OnboardLoop::answerCommands() {
 }
 
 void OnboardLoop::answerCommandsNow() {
-  if (answerCommands()) publishState(robotStatus(robot_, clock_.now()));
+  if (answerCommands()) {
+    publishState(robotStatus(robot_, clock_.now(), sensors_.health().summary()));
+  }
 }
 
 void OnboardLoop::iterate() {
@@ -252,7 +260,14 @@ void OnboardLoop::iterate() {
   if (every(options_.camera_every_loops, 0)) cameras_.requestCeiling(true_pose, now_ns, loops_ + 1);
   // The fused pose, with how the localization is doing.
   (void)link_.publishPose(fused, now_ns, localization_.health());
-  const core::RobotStatus peek = robotStatus(robot_, now);
+  // Every sensor, from the frame the controller last read: at once on a change, else 2 Hz.
+  if (sensors_.update(robot_.lastSensors(), now) ||
+      loops_ % static_cast<std::uint64_t>(options_.sensor_health_every_loops) == 0) {
+    if (const core::Status s = link_.publishSensorHealth(sensors_.health()); !s.ok()) {
+      std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
+    }
+  }
+  const core::RobotStatus peek = robotStatus(robot_, now, sensors_.health().summary());
   const std::string key = stateKey(peek);
   // 10 Hz, at once on a change, and every loop while the robot waits for the operator (so an
   // answer is not held up by the publication rate at a high time scale).

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "apscr/behaviors/sensor_health.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/link/robot_link.hpp"
 #include "apscr/localization/camera_model.hpp"
@@ -17,9 +18,10 @@ struct OnboardOptions {
   std::chrono::milliseconds loop_period{20};  ///< one loop iteration, wall time (50 Hz)
   core::Duration control_tick = std::chrono::milliseconds(10);  ///< controller period, plant time
   int heartbeat_every_loops = 5;                                ///< robot heartbeat at 10 Hz
-  int state_every_loops = 5;  ///< controller state at 10 Hz (and on change)
-                              /// Station heartbeat age counted as lost (wall); heartbeats come at
-                              /// 20 Hz, so six in a row.
+  int state_every_loops = 5;           ///< controller state at 10 Hz (and on change)
+  int sensor_health_every_loops = 25;  ///< sensor health at 2 Hz (and on change)
+                                       /// Station heartbeat age counted as lost (wall); heartbeats
+                                       /// come at 20 Hz, so six in a row.
   std::chrono::milliseconds station_timeout{350};
   double time_scale = 1.0;  ///< plant seconds per real second
   sim::SimulatedRobotOptions robot;
@@ -89,9 +91,11 @@ class OnboardLoop {
   std::uint64_t deadlines_missed_seen_ = 0;
   std::string last_state_key_;
   std::optional<core::RobotStatus> last_published_;  ///< for the event log's state changes
+  behaviors::SensorHealthMonitor sensors_;
 };
 
-/// The robot's state in its link form.
-[[nodiscard]] core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime now);
+/// The robot's state in its link form; `sensor_summary` is the sensor health's one line.
+[[nodiscard]] core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime now,
+                                            const std::string& sensor_summary);
 
 }  // namespace apscr::app

@@ -35,7 +35,7 @@ std::string_view faultCauseName(FaultCause cause) {
 
 std::array<SensorField, 25> sensorFields(const SensorFrame& f) {
   const auto field = [](std::string_view name, const auto& stamped) {
-    return SensorField{name, stamped.valid, stamped.stamp};
+    return SensorField{name, stamped.valid, stamped.stamp, static_cast<double>(stamped.value)};
   };
   return {field("emergency_stop", f.emergency_stop),
           field("flame", f.flame),

@@ -442,4 +442,43 @@ std::optional<core::RobotEvent> fromWire(const apscr_msg_RobotEvent& m) {
   return e;
 }
 
+std::optional<apscr_msg_SensorHealth> toWire(const core::SensorHealth& h) {
+  apscr_msg_SensorHealth m{};
+  if (h.sensors.size() > std::size(m.sensors)) return std::nullopt;
+  m.stamp_ns = h.stamp_ns;
+  m.sensor_count = static_cast<std::uint8_t>(h.sensors.size());
+  for (std::size_t i = 0; i < h.sensors.size(); ++i) {
+    const core::SensorStatus& s = h.sensors[i];
+    apscr_msg_SensorStatus& w = m.sensors[i];
+    copyBounded(w.name, s.name);
+    w.state = static_cast<std::uint8_t>(s.state);
+    w.value = s.value;
+    w.age_s = s.age_s;
+    w.limit_s = s.limit_s;
+    w.faults = s.faults;
+  }
+  return m;
+}
+
+std::optional<core::SensorHealth> fromWire(const apscr_msg_SensorHealth& m) {
+  if (m.sensor_count > std::size(m.sensors)) return std::nullopt;
+  core::SensorHealth h;
+  h.stamp_ns = m.stamp_ns;
+  h.sensors.resize(m.sensor_count);
+  for (std::size_t i = 0; i < h.sensors.size(); ++i) {
+    const apscr_msg_SensorStatus& w = m.sensors[i];
+    core::SensorStatus& s = h.sensors[i];
+    if (w.state >= core::kSensorStateCount || !std::isfinite(w.value) || !std::isfinite(w.age_s) ||
+        !std::isfinite(w.limit_s) || !boundedToString(w.name, s.name) || s.name.empty()) {
+      return std::nullopt;
+    }
+    s.state = static_cast<core::SensorState>(w.state);
+    s.value = w.value;
+    s.age_s = w.age_s;
+    s.limit_s = w.limit_s;
+    s.faults = w.faults;
+  }
+  return h;
+}
+
 }  // namespace apscr::link::detail

@@ -6,6 +6,7 @@
 #include "apscr/core/pose2.hpp"
 #include "apscr/core/robot_events.hpp"
 #include "apscr/core/robot_status.hpp"
+#include "apscr/core/sensor_health.hpp"
 #include "apscr/core/static_config.hpp"
 #include "apscr_link.h"
 
@@ -52,5 +53,11 @@ inline constexpr double kMaxTeleopRate = 10.0;
 [[nodiscard]] apscr_msg_RobotEvent toWire(const core::RobotEvent& event);
 /// nullopt for an unknown kind or an unterminated string.
 [[nodiscard]] std::optional<core::RobotEvent> fromWire(const apscr_msg_RobotEvent& msg);
+
+/// nullopt for more sensors than the message holds.
+[[nodiscard]] std::optional<apscr_msg_SensorHealth> toWire(const core::SensorHealth& health);
+/// nullopt for a count above the array, an unknown state, a non-finite number, an empty or
+/// unterminated name.
+[[nodiscard]] std::optional<core::SensorHealth> fromWire(const apscr_msg_SensorHealth& msg);
 
 }  // namespace apscr::link::detail

@@ -218,5 +218,42 @@ TEST(WireChecks, RobotEventsRefuseUnknownKindsAndUnterminatedText) {
   EXPECT_FALSE(fromWire(m).has_value());
 }
 
+TEST(WireChecks, SensorHealthRoundTripsAndRefusesOversizeCountsUnknownStatesAndBadNumbers) {
+  core::SensorHealth h;
+  h.stamp_ns = 42;
+  h.sensors = {{"torch_gap_m", core::SensorState::Stale, 0.01, 0.07, 0.05, 3},
+               {"ceiling_camera", core::SensorState::Ok, 9.5, 0.02, 1.0, 0}};
+  const auto wire = toWire(h);
+  ASSERT_TRUE(wire.has_value());
+  const auto back = fromWire(*wire);
+  ASSERT_TRUE(back.has_value());
+  ASSERT_EQ(back->sensors.size(), 2u);
+  EXPECT_EQ(back->stamp_ns, 42);
+  EXPECT_EQ(back->sensors[0].name, "torch_gap_m");
+  EXPECT_EQ(back->sensors[0].state, core::SensorState::Stale);
+  EXPECT_EQ(back->sensors[0].faults, 3u);
+  EXPECT_DOUBLE_EQ(back->sensors[1].value, 9.5);
+  EXPECT_DOUBLE_EQ(back->sensors[0].limit_s, 0.05);
+
+  apscr_msg_SensorHealth m = *wire;
+  m.sensor_count = 33;
+  EXPECT_FALSE(fromWire(m).has_value());
+  m = *wire;
+  m.sensors[1].state = core::kSensorStateCount;
+  EXPECT_FALSE(fromWire(m).has_value());
+  m = *wire;
+  m.sensors[0].age_s = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(fromWire(m).has_value());
+  m = *wire;
+  m.sensors[1].name[0] = '\0';
+  EXPECT_FALSE(fromWire(m).has_value());
+  m = *wire;
+  unterminate(m.sensors[0].name);
+  EXPECT_FALSE(fromWire(m).has_value());
+  // More sensors than the message holds: refused on the way out, never cut.
+  h.sensors.resize(core::kMaxSensors + 1, h.sensors[0]);
+  EXPECT_FALSE(toWire(h).has_value());
+}
+
 }  // namespace
 }  // namespace apscr::link::detail

@@ -106,6 +106,7 @@ TopicSpec topicSpec(Topic topic) {
     case Topic::StaticConfig: return {"apscr_static_config", &apscr_msg_StaticConfig_desc};
     case Topic::RobotEvent: return {"apscr_robot_event", &apscr_msg_RobotEvent_desc};
     case Topic::RgbdPreview: return {"apscr_rgbd_preview", &apscr_msg_RgbdPreview_desc};
+    case Topic::SensorHealth: return {"apscr_sensor_health", &apscr_msg_SensorHealth_desc};
   }
   return {"", nullptr};
 }
@@ -163,6 +164,9 @@ QosPtr topicQos(Topic topic) {
       dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, 100, DDS_LENGTH_UNLIMITED,
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
       break;
+    case Topic::SensorHealth:
+      // 2 Hz and at once on a change: no change may be lost, and a station that joins late
+      // gets the current health at once; the newest is all that matters.
     case Topic::StaticConfig:
       // Written once; a station that joins an hour later must still get it.
       dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);

@@ -42,7 +42,8 @@ enum class Topic {
   Pong,
   StaticConfig,
   RobotEvent,
-  RgbdPreview
+  RgbdPreview,
+  SensorHealth
 };
 
 /// Every topic, in the contract's order (robot_link/README.md).
@@ -50,7 +51,7 @@ inline constexpr Topic kAllTopics[] = {
     Topic::Pose,           Topic::LandmarkFix,      Topic::CameraFrame, Topic::RobotState,
     Topic::RobotHeartbeat, Topic::StationHeartbeat, Topic::Teleop,      Topic::Ping,
     Topic::Pong,           Topic::Command,          Topic::CommandAck,  Topic::StaticConfig,
-    Topic::RobotEvent,     Topic::RgbdPreview};
+    Topic::RobotEvent,     Topic::RgbdPreview,      Topic::SensorHealth};
 /// The topic's DDS name ("apscr_pose") and IDL type name ("apscr::msg::RobotPose").
 [[nodiscard]] const char* topicName(Topic topic);
 [[nodiscard]] const char* topicTypeName(Topic topic);

@@ -276,6 +276,25 @@ struct LinkMonitor::Impl {
                {"text", e->text}});
         });
         break;
+      case detail::Topic::SensorHealth:
+        n = detail::takeEach<apscr_msg_SensorHealth, 1>(c.reader, [&](const auto& m) {
+          auto h = detail::fromWire(m);
+          if (!h) return refuse();
+          json sensors = json::array();
+          for (const core::SensorStatus& s : h->sensors) {
+            sensors.push_back({{"name", s.name},
+                               {"state", std::string(core::sensorStateName(s.state))},
+                               {"value", s.value},
+                               {"age_s", s.age_s},
+                               {"limit_s", s.limit_s},
+                               {"faults", s.faults}});
+          }
+          out({{"stamp_ns", h->stamp_ns},
+               {"ok", h->okCount()},
+               {"summary", h->summary()},
+               {"sensors", std::move(sensors)}});
+        });
+        break;
       case detail::Topic::StaticConfig:
         // takeEach would put a batch of 33 kB samples on the stack: one at a time off it.
         n = detail::takeEach<apscr_msg_StaticConfig, 1>(c.reader, [&](const auto& m) {

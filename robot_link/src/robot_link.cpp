@@ -23,6 +23,7 @@ struct RobotLink::Impl {
     config_writer = participant.makeWriter(detail::Topic::StaticConfig);
     event_writer = participant.makeWriter(detail::Topic::RobotEvent);
     preview_writer = participant.makeWriter(detail::Topic::RgbdPreview);
+    health_writer = participant.makeWriter(detail::Topic::SensorHealth);
     command_reader = participant.makeReader(detail::Topic::Command);
     command_waitset =
         detail::checkEntity(dds_create_waitset(participant.participant()), "creating waitset");
@@ -64,6 +65,7 @@ struct RobotLink::Impl {
   dds_entity_t config_writer = 0;
   dds_entity_t event_writer = 0;
   dds_entity_t preview_writer = 0;
+  dds_entity_t health_writer = 0;
   std::unique_ptr<apscr_msg_RgbdPreview> preview = std::make_unique<apscr_msg_RgbdPreview>();
   std::uint32_t event_seq = 0;
   std::unique_ptr<apscr_msg_CameraFrame> frame = std::make_unique<apscr_msg_CameraFrame>();
@@ -110,6 +112,17 @@ core::Status RobotLink::sendAck(const core::CommandAck& ack) {
 core::Status RobotLink::publishState(const core::RobotStatus& status) {
   const apscr_msg_RobotState msg = detail::toWire(status);
   return detail::fromDds(dds_write(impl_->state_writer, &msg), "writing robot state");
+}
+
+core::Status RobotLink::publishSensorHealth(const core::SensorHealth& health) {
+  const auto msg = detail::toWire(health);
+  if (!msg) {
+    return core::Status(core::ErrorCode::InvalidArgument,
+                        "sensor health for the link holds at most " +
+                            std::to_string(core::kMaxSensors) + " sensors, not " +
+                            std::to_string(health.sensors.size()));
+  }
+  return detail::fromDds(dds_write(impl_->health_writer, &*msg), "writing sensor health");
 }
 
 core::Status RobotLink::publishStaticConfig(const core::StaticConfig& config) {

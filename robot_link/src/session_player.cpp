@@ -31,7 +31,8 @@ bool robotToStation(detail::Topic t) {
     case detail::Topic::Pong:
     case detail::Topic::StaticConfig:
     case detail::Topic::RobotEvent:
-    case detail::Topic::RgbdPreview: return true;
+    case detail::Topic::RgbdPreview:
+    case detail::Topic::SensorHealth: return true;
     case detail::Topic::StationHeartbeat:
     case detail::Topic::Command:
     case detail::Topic::Teleop:

@@ -30,6 +30,7 @@ struct StationLink::Impl {
     config_reader = participant.makeReader(detail::Topic::StaticConfig);
     event_reader = participant.makeReader(detail::Topic::RobotEvent);
     preview_reader = participant.makeReader(detail::Topic::RgbdPreview);
+    health_reader = participant.makeReader(detail::Topic::SensorHealth);
     frame_reader = participant.makeReader(detail::Topic::CameraFrame);
     command_writer = participant.makeWriter(detail::Topic::Command);
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
@@ -48,7 +49,7 @@ struct StationLink::Impl {
     wake = detail::checkEntity(dds_create_guardcondition(pp), "creating guard condition");
     for (const dds_entity_t reader :
          {pose_reader, fix_reader, ack_reader, heartbeat_reader, state_reader, frame_reader,
-          config_reader, event_reader, preview_reader}) {
+          config_reader, event_reader, preview_reader, health_reader}) {
       const dds_entity_t rc = detail::checkEntity(dds_create_readcondition(reader, DDS_ANY_STATE),
                                                   "creating read condition");
       detail::checkEntity(dds_waitset_attach(waitset, rc, reader), "attaching read condition");
@@ -219,6 +220,16 @@ struct StationLink::Impl {
           latest_state = std::make_pair(std::move(*state), clock.now());
           ++received;
         });
+    (void)detail::takeEach<apscr_msg_SensorHealth, 1>(
+        health_reader, [&](const apscr_msg_SensorHealth& msg) {
+          auto health = detail::fromWire(msg);
+          if (!health) {
+            ++counters.dropped_bad;
+            return;
+          }
+          latest_health = std::make_pair(std::move(*health), clock.now());
+          ++received;
+        });
     (void)detail::takeEach<apscr_msg_RobotEvent, 8>(event_reader,
                                                     [&](const apscr_msg_RobotEvent& msg) {
                                                       auto e = detail::fromWire(msg);
@@ -317,6 +328,7 @@ struct StationLink::Impl {
   dds_entity_t config_reader = 0;
   dds_entity_t event_reader = 0;
   dds_entity_t preview_reader = 0;
+  dds_entity_t health_reader = 0;
   dds_entity_t frame_reader = 0;
   dds_entity_t command_writer = 0;
   dds_entity_t heartbeat_writer = 0;
@@ -350,6 +362,7 @@ struct StationLink::Impl {
   std::optional<core::StaticConfig> static_config;
   std::deque<core::RobotEvent> events;
   std::optional<RgbdPreviewSample> latest_preview;
+  std::optional<std::pair<core::SensorHealth, core::SteadyTime>> latest_health;
   std::optional<FrameSample> latest_frame;
   LinkCounters counters;
   std::uint64_t update_count = 0;
@@ -457,6 +470,12 @@ std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> StationLink::l
 std::optional<std::pair<core::RobotStatus, core::SteadyTime>> StationLink::latestState() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->latest_state;
+}
+
+std::optional<std::pair<core::SensorHealth, core::SteadyTime>> StationLink::latestSensorHealth()
+    const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->latest_health;
 }
 
 std::vector<core::RobotEvent> StationLink::takeEvents() {

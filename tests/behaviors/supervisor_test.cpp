@@ -1,5 +1,6 @@
 // The safety supervisor's rules, one by one, on hand-made sensor frames.
 #include "apscr/behaviors/safety_supervisor.hpp"
+#include "apscr/behaviors/sensor_health.hpp"
 
 #include <gtest/gtest.h>
 
@@ -265,6 +266,101 @@ TEST(Supervisor, AFaultLatchesUntilResetAndResetIsRefusedWhileTheCauseHolds) {
   EXPECT_FALSE(s.faulted());
   EXPECT_EQ(s.history().size(), 1u);
   EXPECT_DOUBLE_EQ(s.filter(healthy(at(3.2)), c, {}, at(3.2)).drive_speed_mps, 0.2);
+}
+
+// --- Sensor health (apscr_sensor_health): what the station lists, from the same frames -------
+
+const core::SensorStatus& sensor(const SensorHealthMonitor& m, std::string_view name) {
+  for (const core::SensorStatus& s : m.health().sensors) {
+    if (s.name == name) return s;
+  }
+  ADD_FAILURE() << "no sensor " << name;
+  static const core::SensorStatus none;
+  return none;
+}
+
+TEST(SensorHealth, ListsEveryFieldAndBothCamerasWithNoDataBeforeTheFirstSample) {
+  SensorHealthMonitor m;
+  EXPECT_FALSE(m.update(SensorFrame{}, at(1)));  // nothing yet: every sensor starts as no data
+  ASSERT_EQ(m.health().sensors.size(), 27u);
+  EXPECT_EQ(m.health().sensors.front().name, "emergency_stop");
+  EXPECT_EQ(m.health().sensors[24].name, "master_shutoff_open");
+  EXPECT_EQ(m.health().sensors[25].name, "ceiling_camera");
+  EXPECT_EQ(m.health().sensors[26].name, "forward_camera");
+  for (const core::SensorStatus& s : m.health().sensors) {
+    EXPECT_EQ(s.state, core::SensorState::NoData) << s.name;
+    EXPECT_EQ(s.age_s, -1.0) << s.name;
+  }
+  EXPECT_EQ(m.health().okCount(), 0u);
+  // A robot without a forward camera does not list one.
+  SensorHealthOptions no_forward;
+  no_forward.forward_camera = false;
+  SensorHealthMonitor m2(no_forward);
+  m2.cameraFrame(Camera::Forward, at(0.9));  // ignored: not listed
+  m2.cameraFrame(Camera::Ceiling, at(0.95));
+  (void)m2.update(healthy(at(1)), at(1));
+  ASSERT_EQ(m2.health().sensors.size(), 26u);
+  EXPECT_EQ(m2.health().sensors.back().name, "ceiling_camera");
+  EXPECT_EQ(m2.health().summary(), "all 26 sensors ok");
+}
+
+TEST(SensorHealth, InvalidAndStaleAreToldApartCountedOnceEachAndSummarised) {
+  SensorHealthMonitor m;
+  m.cameraFrame(Camera::Ceiling, at(0.95));
+  m.cameraFrame(Camera::Forward, at(0.95));
+  EXPECT_TRUE(m.update(healthy(at(1)), at(1)));
+  EXPECT_EQ(m.health().okCount(), 27u);
+  EXPECT_EQ(m.health().summary(), "all 27 sensors ok");
+  EXPECT_DOUBLE_EQ(sensor(m, "torch_gap_m").value, 0.4);
+  EXPECT_DOUBLE_EQ(sensor(m, "igniter_arm_home").value, 1.0);
+
+  SensorFrame f = healthy(at(1.01));
+  f.torch_gap_m.valid = false;
+  EXPECT_TRUE(m.update(f, at(1.01)));
+  EXPECT_EQ(sensor(m, "torch_gap_m").state, core::SensorState::Invalid);
+  EXPECT_EQ(sensor(m, "torch_gap_m").faults, 1u);
+  EXPECT_FALSE(m.update(f, at(1.02)));  // still invalid: no change, not counted again
+  EXPECT_EQ(sensor(m, "torch_gap_m").faults, 1u);
+
+  // The thickness gauge's last sample is 60 ms old: over the supervisor's 50 ms.
+  f = healthy(at(1.03));
+  f.strip_thickness_m.stamp = at(0.97);
+  EXPECT_TRUE(m.update(f, at(1.03)));
+  EXPECT_EQ(sensor(m, "torch_gap_m").state, core::SensorState::Ok);
+  EXPECT_EQ(sensor(m, "strip_thickness_m").state, core::SensorState::Stale);
+  EXPECT_NEAR(sensor(m, "strip_thickness_m").age_s, 0.06, 1e-6);
+  EXPECT_EQ(sensor(m, "strip_thickness_m").faults, 1u);
+  EXPECT_EQ(m.health().okCount(), 26u);
+  EXPECT_EQ(m.health().summary(), "strip_thickness_m stale 0.1 s");
+  // Back to ok, then invalid again: a second fault.
+  EXPECT_TRUE(m.update(healthy(at(1.04)), at(1.04)));
+  f = healthy(at(1.05));
+  f.torch_gap_m.valid = false;
+  EXPECT_TRUE(m.update(f, at(1.05)));
+  EXPECT_EQ(sensor(m, "torch_gap_m").faults, 2u);
+  EXPECT_EQ(m.health().stamp_ns, core::toNanoseconds(at(1.05)));
+}
+
+TEST(SensorHealth, CamerasGiveTheirFrameRateAndGoStaleAfterASecondWithoutAFrame) {
+  SensorHealthMonitor m;
+  for (int k = 0; k <= 20; ++k) m.cameraFrame(Camera::Ceiling, at(1.0 + 0.1 * k));  // 10 Hz
+  for (int k = 0; k <= 6; ++k) m.cameraFrame(Camera::Forward, at(2.5 + k / 6.0));   // 6 Hz
+  m.cameraFrame(Camera::Ceiling, at(2.5));  // a late frame (older than the newest): not counted
+  EXPECT_TRUE(m.update(healthy(at(3.5)), at(3.5)));
+  EXPECT_NEAR(sensor(m, "ceiling_camera").value, 10.0, 1e-6);
+  EXPECT_NEAR(sensor(m, "forward_camera").value, 6.0, 1e-6);
+  EXPECT_EQ(sensor(m, "ceiling_camera").state, core::SensorState::Ok);
+  EXPECT_NEAR(sensor(m, "ceiling_camera").age_s, 0.5, 1e-6);
+  // No ceiling frame for 1.1 s: stale; the rate counts only the last two seconds' frames.
+  EXPECT_TRUE(m.update(healthy(at(4.1)), at(4.1)));
+  EXPECT_EQ(sensor(m, "ceiling_camera").state, core::SensorState::Stale);
+  EXPECT_EQ(sensor(m, "ceiling_camera").faults, 1u);
+  EXPECT_EQ(sensor(m, "forward_camera").state, core::SensorState::Ok);  // last frame at 3.5
+  EXPECT_NEAR(sensor(m, "ceiling_camera").value, 10.0, 1e-6);           // frames 2.1 .. 3.0
+  EXPECT_TRUE(m.update(healthy(at(6.0)), at(6.0)));
+  EXPECT_EQ(sensor(m, "ceiling_camera").value, 0.0);  // no frame in the window
+  EXPECT_EQ(sensor(m, "forward_camera").state, core::SensorState::Stale);
+  EXPECT_EQ(m.health().summary(), "ceiling_camera stale 3.0 s, forward_camera stale 2.5 s");
 }
 
 }  // namespace

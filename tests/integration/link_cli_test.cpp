@@ -97,7 +97,7 @@ TEST_F(LinkCli, SendPrintsTheAcknowledgementWithTheReason) {
 TEST_F(LinkCli, TopicsListsEveryTopicWithItsTypePublishersAndRate) {
   const CliRun run = cli("topics --duration 2 --json" + link_);
   ASSERT_EQ(run.status, 0) << run.stderr_text;
-  ASSERT_EQ(run.lines.size(), 14U);
+  ASSERT_EQ(run.lines.size(), 15U);
   std::map<std::string, nlohmann::json> by_name;
   for (const std::string& line : run.lines) {
     const auto j = nlohmann::json::parse(line);
@@ -138,6 +138,28 @@ TEST_F(LinkCli, EchoPrintsSamplesAsJsonLinesAndNeverPosesAsAStation) {
   EXPECT_EQ(unknown.status, 2);
   EXPECT_NE(unknown.stderr_text.find("unknown topic 'apscr_nothing'"), std::string::npos);
   EXPECT_NE(unknown.stderr_text.find("apscr_robot_state"), std::string::npos);
+}
+
+TEST_F(LinkCli, EchoOfSensorHealthListsEverySensorWithItsStateAgeAndLimit) {
+  // This robot has no camera running: the plant's 25 sensors, all valid and fresh.
+  const CliRun run = cli("echo apscr_sensor_health --count 1" + link_);
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_EQ(run.lines.size(), 1U);
+  const auto j = nlohmann::json::parse(run.lines[0]);
+  const auto& sensors = j["sensors"];
+  ASSERT_EQ(sensors.size(), 25U) << j.dump();
+  EXPECT_EQ(sensors[0]["name"], "emergency_stop");
+  EXPECT_EQ(sensors[24]["name"], "master_shutoff_open");
+  for (const auto& s : sensors) {
+    EXPECT_EQ(s["state"], "ok") << s.dump();
+    EXPECT_GE(s["age_s"].get<double>(), 0.0) << s.dump();
+    EXPECT_LE(s["age_s"].get<double>(), s["limit_s"].get<double>()) << s.dump();
+    EXPECT_EQ(s["limit_s"].get<double>(), 0.05);  // the supervisor's limit
+  }
+  EXPECT_EQ(j["ok"], 25);
+  EXPECT_EQ(j["summary"], "all 25 sensors ok");
+  EXPECT_EQ(sensors[16]["name"], "derrick_height_m");
+  EXPECT_NEAR(sensors[16]["value"].get<double>(), 0.4, 0.05);  // parked torch holder
 }
 
 TEST_F(LinkCli, SendRefusesAnUnknownCommandNamingTheKnownOnes) {

@@ -75,7 +75,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const recording::FileSummary& s = reader->summary();
   EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
   EXPECT_TRUE(s.data_section_verified);
-  EXPECT_EQ(s.channels.size(), 14u);
+  EXPECT_EQ(s.channels.size(), 15u);
   EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>());
   std::map<std::string, std::uint64_t> counts;
   for (const auto& [id, c] : s.channels) {
@@ -89,7 +89,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
        {"apscr_pose", "apscr_robot_state", "apscr_camera_frame", "apscr_landmark_fix",
         "apscr_robot_heartbeat", "apscr_station_heartbeat", "apscr_ping", "apscr_pong",
         "apscr_command", "apscr_command_ack", "apscr_static_config", "apscr_robot_event",
-        "apscr_rgbd_preview"}) {
+        "apscr_rgbd_preview", "apscr_sensor_health"}) {
     EXPECT_GT(counts[topic], 0u) << topic;
     EXPECT_EQ(result["topics"].value(topic, std::uint64_t{0}), counts[topic]) << topic;
   }
@@ -132,6 +132,12 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   EXPECT_EQ(ch["apscr_camera_frame"]["first"]["pixels"]["length"], 76800);
   EXPECT_GT(ch["apscr_camera_frame"]["first"]["width"].get<int>(), 0);
   EXPECT_FALSE(ch["apscr_robot_state"]["first"]["mode_name"].get<std::string>().empty());
+  // Sensor health: an array of structs after a count, in the robot's order.
+  const json& health = ch["apscr_sensor_health"]["first"];
+  EXPECT_EQ(health["sensor_count"], 27);
+  EXPECT_EQ(health["sensors"][0]["name"], "emergency_stop");
+  EXPECT_EQ(health["sensors"][26]["name"], "forward_camera");
+  EXPECT_DOUBLE_EQ(health["sensors"][0]["limit_s"].get<double>(), 0.05);
   // The durable static configuration, published before the recorder started, is in the file.
   EXPECT_EQ(ch["apscr_static_config"]["read"], 1);
   EXPECT_NE(
@@ -171,7 +177,7 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
     const recording::FileSummary& s = reader->summary();
     EXPECT_FALSE(s.indexed);
     ASSERT_FALSE(s.damage.empty());
-    EXPECT_EQ(s.channels.size(), 14u);
+    EXPECT_EQ(s.channels.size(), 15u);
     ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
     const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
     EXPECT_LT(lost_s, 1.0) << "trial " << trial;
@@ -224,7 +230,7 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
-    EXPECT_EQ(r->summary().channels.size(), 14u) << f;
+    EXPECT_EQ(r->summary().channels.size(), 15u) << f;
     EXPECT_EQ(r->summary().metadata.size(), 4u) << f;  // session, plant, landmark map, robot
     total += r->summary().statistics.message_count;
   }

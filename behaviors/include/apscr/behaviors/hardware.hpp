@@ -101,6 +101,7 @@ struct SensorField {
   std::string_view name;
   bool valid;
   core::SteadyTime stamp;
+  double value;  ///< booleans as 0 / 1
 };
 /// Every field of a frame with its name, validity and stamp, in declaration order.
 [[nodiscard]] std::array<SensorField, 25> sensorFields(const SensorFrame& frame);

@@ -5,6 +5,7 @@
 #include "apscr/core/pose2.hpp"
 #include "apscr/core/robot_events.hpp"
 #include "apscr/core/robot_status.hpp"
+#include "apscr/core/sensor_health.hpp"
 #include "apscr/core/static_config.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/link/link_config.hpp"
@@ -45,6 +46,9 @@ class RobotLink {
   /// that joins later); numbered here, from 1. A text over 320 bytes is cut.
   [[nodiscard]] core::Status publishEvent(core::RobotEventKind kind, const std::string& text,
                                           std::int64_t robot_ns);
+  /// Every sensor's state (apscr_sensor_health; a late-joining station receives the last one).
+  /// Refused with more than core::kMaxSensors sensors.
+  [[nodiscard]] core::Status publishSensorHealth(const core::SensorHealth& health);
   /// The forward RGB-D camera's preview (row-major grey and depth, at most 160 x 120).
   [[nodiscard]] core::Status publishRgbdPreview(const std::uint8_t* gray,
                                                 const std::uint16_t* depth, int width, int height,

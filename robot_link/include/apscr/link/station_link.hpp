@@ -4,6 +4,7 @@
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/robot_events.hpp"
 #include "apscr/core/robot_status.hpp"
+#include "apscr/core/sensor_health.hpp"
 #include "apscr/core/static_config.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/link/link_config.hpp"
@@ -62,6 +63,9 @@ class StationLink {
   [[nodiscard]] std::vector<core::RobotEvent> takeEvents();
   /// The robot's static configuration (plant, landmark map, camera), once received.
   [[nodiscard]] std::optional<core::StaticConfig> staticConfig() const;
+  /// Every sensor's state, newest, with when it arrived.
+  [[nodiscard]] std::optional<std::pair<core::SensorHealth, core::SteadyTime>> latestSensorHealth()
+      const;
   /// The newest preview of the forward RGB-D camera.
   [[nodiscard]] std::optional<RgbdPreviewSample> latestRgbdPreview() const;
   /// The newest camera frame.
