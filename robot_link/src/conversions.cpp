@@ -481,4 +481,36 @@ std::optional<core::SensorHealth> fromWire(const apscr_msg_SensorHealth& m) {
   return h;
 }
 
+std::optional<FrameSample> frameFromWire(const apscr_msg_CameraFrame& msg,
+                                         core::SteadyTime received) {
+  const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
+  if (n == 0 || n > sizeof(msg.pixels) || msg.downscale == 0) return std::nullopt;
+  FrameSample f;
+  f.robot_ns = msg.stamp_ns;
+  f.width = msg.width;
+  f.height = msg.height;
+  f.downscale = msg.downscale;
+  f.pixels.assign(msg.pixels, msg.pixels + n);
+  f.received = received;
+  return f;
+}
+
+std::optional<RgbdPreviewSample> previewFromWire(const apscr_msg_RgbdPreview& msg,
+                                                 core::SteadyTime received) {
+  const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
+  if (n == 0 || n > sizeof(msg.gray) || !std::isfinite(msg.metres_per_unit) ||
+      msg.metres_per_unit <= 0.0F) {
+    return std::nullopt;
+  }
+  RgbdPreviewSample p;
+  p.robot_ns = msg.stamp_ns;
+  p.width = msg.width;
+  p.height = msg.height;
+  p.metres_per_unit = msg.metres_per_unit;
+  p.gray.assign(msg.gray, msg.gray + n);
+  p.depth.assign(msg.depth, msg.depth + n);
+  p.received = received;
+  return p;
+}
+
 }  // namespace apscr::link::detail

@@ -8,6 +8,7 @@
 #include "apscr/core/robot_status.hpp"
 #include "apscr/core/sensor_health.hpp"
 #include "apscr/core/static_config.hpp"
+#include "apscr/link/samples.hpp"
 #include "apscr_link.h"
 
 #include <optional>
@@ -59,5 +60,13 @@ inline constexpr double kMaxTeleopRate = 10.0;
 /// nullopt for a count above the array, an unknown state, a non-finite number, an empty or
 /// unterminated name.
 [[nodiscard]] std::optional<core::SensorHealth> fromWire(const apscr_msg_SensorHealth& msg);
+
+/// nullopt for an empty frame, more pixels than the message holds, or a zero downscale.
+[[nodiscard]] std::optional<FrameSample> frameFromWire(const apscr_msg_CameraFrame& msg,
+                                                       core::SteadyTime received);
+/// nullopt for an empty preview, more pixels than the message holds, or a depth unit that is
+/// not a positive number.
+[[nodiscard]] std::optional<RgbdPreviewSample> previewFromWire(const apscr_msg_RgbdPreview& msg,
+                                                               core::SteadyTime received);
 
 }  // namespace apscr::link::detail

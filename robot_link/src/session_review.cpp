@@ -133,11 +133,50 @@ ReviewSnapshot SessionReview::at(TimeNs t) const {
   s.at = t;
   const TimeNs from = t > kLookBackNs ? t - kLookBackNs : 0;
   std::vector<std::uint8_t> scratch;
+  // The large ones (a frame is 76 kB): only the newest of each is decoded, after the read.
+  struct Newest {
+    std::vector<std::uint8_t> bytes;
+    TimeNs at = 0;
+    bool seen = false;
+  };
+  Newest frame, preview, health;
   (void)impl_->reader.readMessages(
       from, t, [&](const recording::Channel& c, const recording::MessageView& m) {
-        if (const auto topic = topicOf(c.topic)) (void)Impl::apply(*topic, m, s, scratch);
+        const auto topic = topicOf(c.topic);
+        if (!topic) return true;
+        Newest* keep = *topic == detail::Topic::CameraFrame    ? &frame
+                       : *topic == detail::Topic::RgbdPreview  ? &preview
+                       : *topic == detail::Topic::SensorHealth ? &health
+                                                               : nullptr;
+        if (keep != nullptr) {
+          keep->bytes.assign(m.data.begin(), m.data.end());
+          keep->at = m.log_time;
+          keep->seen = true;
+        }
+        (void)Impl::apply(*topic, m, s, scratch);
         return true;
       });
+  if (frame.seen) {
+    auto msg = std::make_unique<apscr_msg_CameraFrame>();
+    if (detail::decodeCdrAs(detail::topicDescriptor(detail::Topic::CameraFrame), frame.bytes, *msg,
+                            scratch)) {
+      s.frame_sample = detail::frameFromWire(*msg, steadyOf(frame.at));
+    }
+  }
+  if (preview.seen) {
+    auto msg = std::make_unique<apscr_msg_RgbdPreview>();
+    if (detail::decodeCdrAs(detail::topicDescriptor(detail::Topic::RgbdPreview), preview.bytes,
+                            *msg, scratch)) {
+      s.preview = detail::previewFromWire(*msg, steadyOf(preview.at));
+    }
+  }
+  if (health.seen) {
+    apscr_msg_SensorHealth msg{};
+    if (detail::decodeCdrAs(detail::topicDescriptor(detail::Topic::SensorHealth), health.bytes, msg,
+                            scratch)) {
+      if (auto h = detail::fromWire(msg)) s.sensor_health = std::make_pair(*h, steadyOf(health.at));
+    }
+  }
   return s;
 }
 

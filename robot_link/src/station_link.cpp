@@ -249,22 +249,12 @@ struct StationLink::Impl {
       dds_sample_info_t info{};
       while (dds_take(preview_reader, &ptr, &info, 1, 1) == 1) {
         if (!info.valid_data) continue;
-        const apscr_msg_RgbdPreview& msg = *preview_buffer;
-        const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
-        if (n == 0 || n > sizeof(msg.gray) || !std::isfinite(msg.metres_per_unit) ||
-            msg.metres_per_unit <= 0.0F) {
+        auto p = detail::previewFromWire(*preview_buffer, clock.now());
+        if (!p) {
           ++counters.dropped_bad;
           continue;
         }
-        RgbdPreviewSample p;
-        p.robot_ns = msg.stamp_ns;
-        p.width = msg.width;
-        p.height = msg.height;
-        p.metres_per_unit = msg.metres_per_unit;
-        p.gray.assign(msg.gray, msg.gray + n);
-        p.depth.assign(msg.depth, msg.depth + n);
-        p.received = clock.now();
-        latest_preview = std::move(p);
+        latest_preview = std::move(*p);
         ++received;
       }
     }
@@ -293,21 +283,12 @@ struct StationLink::Impl {
       dds_sample_info_t info{};
       while (dds_take(frame_reader, &ptr, &info, 1, 1) == 1) {
         if (!info.valid_data) continue;
-        const apscr_msg_CameraFrame& msg = *buffer;
-        if (msg.width == 0 || msg.height == 0 ||
-            static_cast<std::size_t>(msg.width) * msg.height > sizeof(msg.pixels) ||
-            msg.downscale == 0) {
+        auto f = detail::frameFromWire(*buffer, clock.now());
+        if (!f) {
           ++counters.dropped_bad;
           continue;
         }
-        FrameSample f;
-        f.robot_ns = msg.stamp_ns;
-        f.width = msg.width;
-        f.height = msg.height;
-        f.downscale = msg.downscale;
-        f.pixels.assign(msg.pixels, msg.pixels + static_cast<std::size_t>(msg.width) * msg.height);
-        f.received = clock.now();
-        latest_frame = std::move(f);
+        latest_frame = std::move(*f);
         ++received;
       }
     }

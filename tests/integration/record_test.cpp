@@ -343,6 +343,19 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
   ASSERT_TRUE(last.state.has_value());
   ASSERT_TRUE(last.pose.has_value());
   EXPECT_TRUE(last.frame.has_value());
+  // The newest frame, preview and sensor health decoded, as the camera and sensor panels take
+  // them live.
+  ASSERT_TRUE(last.frame_sample.has_value());
+  EXPECT_EQ(last.frame_sample->received, *last.frame);
+  EXPECT_EQ(last.frame_sample->pixels.size(),
+            static_cast<std::size_t>(last.frame_sample->width) * last.frame_sample->height);
+  EXPECT_GT(last.frame_sample->width, 0);
+  ASSERT_TRUE(last.preview.has_value());
+  EXPECT_EQ(last.preview->width, 160);
+  EXPECT_EQ(last.preview->depth.size(), 160u * 120u);
+  ASSERT_TRUE(last.sensor_health.has_value());
+  EXPECT_EQ(last.sensor_health->first.sensors.size(), 27u);
+  EXPECT_FALSE(none.frame_sample.has_value());
   EXPECT_EQ(last.state->first.mode_name, "idle");
   // The newest state before the end: the robot publishes ten a second.
   EXPECT_LE(last.state->second, link::SessionReview::steadyOf((*review)->end()));

@@ -4,6 +4,7 @@
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
 #include "apscr/core/robot_status.hpp"
+#include "apscr/core/sensor_health.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/link/samples.hpp"
 #include "apscr/recording/mcap_types.hpp"
@@ -38,6 +39,11 @@ struct ReviewSnapshot {
   std::optional<std::pair<core::RobotStatus, core::SteadyTime>> state;
   std::optional<core::SteadyTime> frame;
   std::optional<HeartbeatSample> robot_heartbeat;
+  /// The newest camera frame, forward-camera preview and sensor health, decoded (the frames
+  /// before them in the look-back are skipped, not decoded).
+  std::optional<FrameSample> frame_sample;
+  std::optional<RgbdPreviewSample> preview;
+  std::optional<std::pair<core::SensorHealth, core::SteadyTime>> sensor_health;
 };
 
 /// A recorded session opened for review: what the robot sent at any moment, found by the
