@@ -16,5 +16,5 @@ if [ -n "${DISPLAY:-}" ]; then
   "$bin/apscr-station" "$@"
 else
   echo "demo: no DISPLAY; running the station under Xvfb (pass --screenshot FILE --quit-after N to see it)"
-  xvfb-run -a -s "-screen 0 1280x800x24" "$bin/apscr-station" "$@"
+  xvfb-run -a -s "-screen 0 1600x1000x24" "$bin/apscr-station" "$@"
 fi

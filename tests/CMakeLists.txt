@@ -48,7 +48,7 @@ apscr_test(exhaustive_test LABEL unit TIMEOUT 900 SOURCES sim/exhaustive_test.cp
 apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.cpp LIBS apscr::localization)
 apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/procedure_view_test.cpp
            widgets/localization_view_test.cpp widgets/teleop_view_test.cpp widgets/auto_record_test.cpp
-           widgets/timeline_test.cpp
+           widgets/timeline_test.cpp widgets/camera_view_test.cpp
            LIBS apscr::widgets_model)
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp LIBS apscr::robot_link)
 target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
@@ -113,6 +113,8 @@ if(APSCR_BUILD_STATION)
                StationManualDrive.ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget
                StationRecording.TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByItself
                StationReview.ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut
+               StationCameraPanel.ShowsTheCeilingImageWithDetectionsTheRgbdPreviewAndEverySensor
+               StationLayout.ThePanelsComeBackAsTheOperatorLeftThemAndResetRestoresTheDefault
                StationCalibration.CalibratesFromAFolderWithoutFreezingAndSavesTheCameraFile)
     add_test(NAME ${case} COMMAND ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
              $<TARGET_FILE:station_gui_test> --gtest_filter=${case})

@@ -1,6 +1,7 @@
 # widgets/model: Qt-free view models, built (and tested) in every preset.
 apscr_library(widgets_model SOURCES
   model/src/auto_record.cpp
+  model/src/camera_view.cpp
   model/src/command_tracker.cpp
   model/src/link_health.cpp
   model/src/localization_view.cpp
@@ -21,8 +22,10 @@ find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCo
              InteractionStyle)
 
 apscr_library(widgets SOURCES
+  include/apscr/widgets/camera_view.hpp
   include/apscr/widgets/map_view.hpp
   include/apscr/widgets/timeline_widget.hpp
+  src/camera_view.cpp
   src/map_view.cpp
   src/timeline_widget.cpp)
 set_target_properties(apscr_widgets PROPERTIES AUTOMOC ON)

@@ -2,7 +2,8 @@ find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets)
 find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
 
 # The station's window as a library, so GUI tests drive the very window operators use.
-add_library(apscr_station_app STATIC calibration_window.cpp calibration_window.hpp main_window.cpp
+add_library(apscr_station_app STATIC calibration_window.cpp calibration_window.hpp
+            camera_panel.cpp camera_panel.hpp main_window.cpp
             main_window.hpp)
 apscr_target(apscr_station_app)
 set_target_properties(apscr_station_app PROPERTIES AUTOMOC ON)

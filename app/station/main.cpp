@@ -53,13 +53,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(cli, argc, argv);
   if (config.identity.empty()) config.identity = apscr::link::defaultIdentity("station");
   station.auto_record = !no_auto_record && !station.recordings_dir.empty();
+  station.keep_layout = true;
 
   // VTK's widget needs its surface format before the QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
   try {
     apscr::app::MainWindow window(config, station);
-    window.resize(1280, 720);
     window.show();
     if (quit_after_s > 0.0) {
       QTimer::singleShot(static_cast<int>(quit_after_s * 1000.0), &window, [&] {

@@ -1,6 +1,7 @@
 #include "main_window.hpp"
 
 #include "calibration_window.hpp"
+#include "camera_panel.hpp"
 
 #include "apscr/core/resources.hpp"
 #include "apscr/link/session_recorder.hpp"
@@ -17,11 +18,14 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDateTime>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QKeyEvent>
 #include <QListWidget>
+#include <QMenuBar>
 #include <QMessageBox>
+#include <QSettings>
 #include <QShortcut>
 
 #include <QFont>
@@ -83,6 +87,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   auto* link_column = new QVBoxLayout();
   link_column->addWidget(link_label_);
   streams_label_ = new QLabel("Streams: none yet", central);
+  streams_label_->setWordWrap(true);
   link_column->addWidget(streams_label_);
   top->addLayout(link_column, 1);
   top->addWidget(estop_);
@@ -139,6 +144,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   safety_label_->setMargin(6);
   root->addWidget(safety_label_);
   torch_label_ = new QLabel("Torch: waiting for the robot's state", central);
+  torch_label_->setWordWrap(true);
   root->addWidget(torch_label_);
 
   map_ = new widgets::MapView(layout_, central);
@@ -174,7 +180,6 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   });
   robot_layout->addWidget(calibration);
   robot_layout->addStretch(1);
-  side->addWidget(robot_box, 1);
 
   auto* cmd_box = new QGroupBox("Operator", central);
   auto* cmd_layout = new QVBoxLayout(cmd_box);
@@ -215,8 +220,8 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   manual_mode_ = make_button("Manual mode", "Teleoperation of the base; the torch stays off");
   take_control_ = make_button("Take control", "Take control from the station holding it");
   release_control_ = make_button("Release control", "Give control up; motion stops");
+  drive_layout->addWidget(manual_mode_);
   auto* mode_row = new QHBoxLayout();
-  mode_row->addWidget(manual_mode_);
   mode_row->addWidget(take_control_);
   mode_row->addWidget(release_control_);
   drive_layout->addLayout(mode_row);
@@ -273,9 +278,52 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     auto_record_box_->setChecked(false);
     record_->setToolTip("No recordings folder: start the station with --recordings DIR");
   }
-  side->addWidget(rec_box, 1);
   root->addLayout(side, 1);
   setCentralWidget(central);
+
+  // Dockable panels: beside the main screen by default; moved, floated or closed by the
+  // operator, and (keep_layout) back where they were at the next start.
+  camera_panel_ = new CameraPanel(this);
+  camera_panel_->setSaveFolder(QString::fromStdString(options_.recordings_dir.string()));
+  camera_dock_ = new QDockWidget("Camera", this);
+  camera_dock_->setObjectName("camera_dock");
+  camera_dock_->setWidget(camera_panel_);
+  addDockWidget(Qt::RightDockWidgetArea, camera_dock_);
+  sensors_panel_ = new SensorsPanel(this);
+  sensors_dock_ = new QDockWidget("Sensors", this);
+  sensors_dock_->setObjectName("sensors_dock");
+  sensors_dock_->setWidget(sensors_panel_);
+  addDockWidget(Qt::RightDockWidgetArea, sensors_dock_);
+  tabifyDockWidget(camera_dock_, sensors_dock_);
+  localization_dock_ = new QDockWidget("Localization", this);
+  localization_dock_->setObjectName("localization_dock");
+  robot_box->setTitle(QString());  // the dock has the title
+  localization_dock_->setWidget(robot_box);
+  addDockWidget(Qt::RightDockWidgetArea, localization_dock_);
+  tabifyDockWidget(sensors_dock_, localization_dock_);
+  recording_dock_ = new QDockWidget("Recording", this);
+  recording_dock_->setObjectName("recording_dock");
+  rec_box->setTitle(QString());
+  recording_dock_->setWidget(rec_box);
+  addDockWidget(Qt::RightDockWidgetArea, recording_dock_);
+  splitDockWidget(camera_dock_, recording_dock_, Qt::Vertical);
+  camera_dock_->raise();
+  QMenu* view_menu = menuBar()->addMenu("&View");
+  for (QDockWidget* d : {camera_dock_, sensors_dock_, localization_dock_, recording_dock_}) {
+    view_menu->addAction(d->toggleViewAction());
+  }
+  view_menu->addSeparator();
+  view_menu->addAction("Reset layout", this, [this] { resetLayout(); });
+  status_summary_ = new QLabel("waiting for the robot", this);
+  status_summary_->setMargin(2);
+  statusBar()->addPermanentWidget(status_summary_);
+  default_layout_ = saveState();
+  resize(1600, 900);
+  if (options_.keep_layout) {
+    QSettings settings("APSCR", "apscr-station");
+    restoreGeometry(settings.value("window/geometry").toByteArray());
+    restoreState(settings.value("window/layout").toByteArray());
+  }
   statusBar()->showMessage(QString("DDS domain %1, partition '%2', station %3")
                                .arg(config.domain_id)
                                .arg(QString::fromStdString(config.partition))
@@ -329,7 +377,20 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   onRefresh();
 }
 
+void MainWindow::resetLayout() {
+  restoreState(default_layout_);
+  for (QDockWidget* d : {camera_dock_, sensors_dock_, localization_dock_, recording_dock_}) {
+    d->show();
+  }
+  camera_dock_->raise();
+}
+
 MainWindow::~MainWindow() {
+  if (options_.keep_layout) {
+    QSettings settings("APSCR", "apscr-station");
+    settings.setValue("window/geometry", saveGeometry());
+    settings.setValue("window/layout", saveState());
+  }
   qApp->removeEventFilter(this);
   closeReview();
   if (recorder_ != nullptr) stopRecording();  // the file gets its summary
@@ -400,12 +461,28 @@ void MainWindow::showRecording() {
     recording_label_->setStyleSheet("");
   }
   recording_label_->setText(text);
+
+  // The status bar: mode, robot and recording, at a glance whichever panels are shown.
+  QStringList parts;
+  parts << (review_ != nullptr ? QString("REVIEW")
+            : state_           ? QString::fromStdString(state_->first.mode_name)
+                               : QString("no robot state"));
+  if (const auto hb = link_->lastRobotHeartbeat()) parts << QString::fromStdString(hb->sender);
+  parts << (recorder_ != nullptr
+                ? QString("● REC %1")
+                      .arg(QString::fromStdString(
+                          std::filesystem::path(recording_file_).filename().string()))
+                : QString("not recording"));
+  status_summary_->setText(parts.join("  ·  "));
+  status_summary_->setStyleSheet(recorder_ != nullptr ? "color:#a11d1d; font-weight:bold;" : "");
 }
 
 void MainWindow::showLandmarks(const localization::LandmarkMap& landmarks) {
   std::vector<core::Pose2> centres;
   double side_m = 0.0;
+  known_ids_.clear();
   for (const auto& l : landmarks.landmarks()) {
+    known_ids_.insert(l.id);
     centres.push_back({l.centre_w.x(), l.centre_w.y(), l.yaw_rad});
     side_m = std::max(side_m, 5.0 * l.size_m);  // the plate around the three dots
   }
@@ -595,6 +672,9 @@ void MainWindow::onRefresh() {
   std::optional<link::PoseSample> pose;
   std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> fix;
   std::optional<core::SteadyTime> frame;
+  std::optional<link::FrameSample> frame_sample;
+  std::optional<link::RgbdPreviewSample> preview;
+  std::optional<std::pair<core::SensorHealth, core::SteadyTime>> sensor_health;
   if (review_ != nullptr) {
     if (review_playing_) {
       const core::SteadyTime real = std::chrono::steady_clock::now();
@@ -649,6 +729,9 @@ void MainWindow::onRefresh() {
     pose = snap.pose;
     fix = snap.fix;
     frame = snap.frame;
+    frame_sample = snap.frame_sample;
+    preview = snap.preview;
+    sensor_health = snap.sensor_health;
     state_ = snap.state;
     showReview();
   } else {
@@ -671,6 +754,12 @@ void MainWindow::onRefresh() {
     pose = link_->latestPose();
     fix = link_->latestFix();
     frame = link_->lastFrameArrival();
+    // The pixels only when a newer frame arrived (75 kB each; the refresh runs at 30 Hz).
+    if (frame && (!live_frame_ || live_frame_->received != *frame))
+      live_frame_ = link_->latestFrame();
+    frame_sample = live_frame_;
+    preview = link_->latestRgbdPreview();
+    sensor_health = link_->latestSensorHealth();
     if (live_state) state_ = live_state;
   }
 
@@ -711,6 +800,9 @@ void MainWindow::onRefresh() {
       fix_label_->setEnabled(live);
     }
   }
+
+  camera_panel_->show(frame_sample, fix, preview, now, known_ids_);
+  sensors_panel_->show(sensor_health, now);
 
   for (const core::RobotEvent& e : link_->takeEvents()) {
     auto* item = new QListWidgetItem(QString("%1 s  %2")

@@ -5,6 +5,7 @@
 #include "apscr/core/pose2.hpp"
 #include "apscr/core/robot_status.hpp"
 #include "apscr/link/link_config.hpp"
+#include "apscr/link/samples.hpp"
 #include "apscr/widgets/model/auto_record.hpp"
 #include "apscr/widgets/model/command_tracker.hpp"
 #include "apscr/widgets/model/link_health.hpp"
@@ -17,11 +18,13 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
 class QCheckBox;
+class QDockWidget;
 class QComboBox;
 class QListWidget;
 class QDoubleSpinBox;
@@ -37,7 +40,9 @@ class StationLink;
 }  // namespace apscr::link
 namespace apscr::app {
 class CalibrationWindow;
-}
+class CameraPanel;
+class SensorsPanel;
+}  // namespace apscr::app
 namespace apscr::localization {
 class LandmarkMap;
 }
@@ -57,6 +62,9 @@ struct StationOptions {
   bool auto_record = false;
   /// A recording to open for review at start; empty: none.
   std::string review_file;
+  /// Restore the panels' layout of the last session at start and save it on close (the
+  /// user's settings); off in tests, which always start from the defaults.
+  bool keep_layout = false;
 };
 
 /// The station's main window and its bridge to the link: one QTimer (about 30 Hz) pulls what
@@ -104,6 +112,14 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QLabel* localizationLabel() const { return localization_label_; }
   [[nodiscard]] QLabel* fixLabel() const { return fix_label_; }
   [[nodiscard]] widgets::MapView* mapView() const { return map_; }
+  [[nodiscard]] CameraPanel* cameraPanel() const { return camera_panel_; }
+  [[nodiscard]] SensorsPanel* sensorsPanel() const { return sensors_panel_; }
+  [[nodiscard]] QDockWidget* cameraDock() const { return camera_dock_; }
+  [[nodiscard]] QDockWidget* sensorsDock() const { return sensors_dock_; }
+  /// The status bar's summary: mode, robot, recording ("autonomous · robot-x · ● REC cut-...").
+  [[nodiscard]] QLabel* statusSummary() const { return status_summary_; }
+  /// The dockable panels back where a first start puts them.
+  void resetLayout();
   [[nodiscard]] std::uint64_t refreshCount() const { return refreshes_; }
   /// The map's landmarks came from the robot's static configuration (not the station's file).
   [[nodiscard]] bool landmarksFromRobot() const { return robot_landmarks_; }
@@ -202,7 +218,17 @@ class MainWindow : public QMainWindow {
   QLabel* localization_label_ = nullptr;  ///< covariance, fix age, rejected fixes, forward camera
   QLabel* fix_label_ = nullptr;
   std::int64_t shown_fix_ns_ = -1;
-  bool robot_landmarks_ = false;  ///< the map shows the robot's own landmark map
+  CameraPanel* camera_panel_ = nullptr;
+  SensorsPanel* sensors_panel_ = nullptr;
+  QDockWidget* camera_dock_ = nullptr;
+  QDockWidget* sensors_dock_ = nullptr;
+  QDockWidget* localization_dock_ = nullptr;  ///< the robot's pose, localization and fix
+  QDockWidget* recording_dock_ = nullptr;
+  QLabel* status_summary_ = nullptr;
+  QByteArray default_layout_;  ///< the docks as first placed, for View > Reset layout
+  std::set<int> known_ids_;    ///< the landmark map's IDs (the camera panel's known / unknown)
+  std::optional<link::FrameSample> live_frame_;  ///< fetched only when a newer one arrived
+  bool robot_landmarks_ = false;                 ///< the map shows the robot's own landmark map
   QLabel* command_label_ = nullptr;
   QPushButton* moving_forward_ = nullptr;
   QPushButton* start_ = nullptr;

@@ -5,9 +5,11 @@
 #include "apscr/link/station_link.hpp"
 #include "apscr/localization/camera_model.hpp"
 #include "apscr/recording/mcap_reader.hpp"
+#include "apscr/widgets/camera_view.hpp"
 #include "apscr/widgets/map_view.hpp"
 #include "apscr/widgets/timeline_widget.hpp"
 #include "calibration_window.hpp"
+#include "camera_panel.hpp"
 #include "main_window.hpp"
 #include "test_support.hpp"
 
@@ -16,13 +18,17 @@
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QLabel>
 #include <QListWidget>
 #include <QPushButton>
+#include <QSettings>
 #include <QSurfaceFormat>
+#include <QTableWidget>
 #include <QTest>
+#include <QWheelEvent>
 #include <filesystem>
 
 namespace apscr {
@@ -202,6 +208,10 @@ TEST(StationRecording, TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByIt
   ASSERT_TRUE(window.isRecording()) << window.recordingLabel()->text().toStdString();
   EXPECT_TRUE(window.recordingLabel()->text().startsWith("Recording session-"))
       << window.recordingLabel()->text().toStdString();
+  EXPECT_TRUE(window.statusSummary()->text().contains("● REC session-"))
+      << window.statusSummary()->text().toStdString();
+  EXPECT_TRUE(window.statusSummary()->text().startsWith("idle  ·  robot-"))
+      << window.statusSummary()->text().toStdString();
   QTest::qWait(1500);
   QTest::mouseClick(window.recordButton(), Qt::LeftButton);
   ASSERT_FALSE(window.isRecording());
@@ -313,6 +323,10 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   // The path on the map: the poses up to the position, so fewer than at the end.
   const std::size_t path_early = window.mapView()->pathPointCount();
   window.seekReview(static_cast<std::int64_t>(tl.end()));
+  // The camera and sensor panels show the recording at the position.
+  QTest::qWait(100);
+  EXPECT_FALSE(window.cameraPanel()->view()->frame().isNull());
+  EXPECT_EQ(window.sensorsPanel()->table()->rowCount(), 27);
   EXPECT_GT(window.mapView()->pathPointCount(), path_early);
   EXPECT_GT(window.mapView()->pathPointCount(), 10u);  // a point every 0.2 s
   QTest::mouseClick(bar, Qt::LeftButton, {},
@@ -338,6 +352,126 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   EXPECT_FALSE(window.robotState().has_value())
       << "the reviewed state must not stay as the live one";
   std::filesystem::remove(file);
+}
+
+// The camera and sensor panels against a real robot: the ceiling image with its detections,
+// the inspector under the cursor, zoom, save frame, the RGB-D preview and every sensor.
+TEST(StationCameraPanel, ShowsTheCeilingImageWithDetectionsTheRgbdPreviewAndEverySensor) {
+  const link::LinkConfig config = test::isolatedLinkConfig("station-camera");
+  auto args = test::linkArgs(config);
+  args.insert(args.begin(), "--sim");
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  app::MainWindow window(config);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  app::CameraPanel* panel = window.cameraPanel();
+  widgets::CameraView* view = panel->view();
+  ASSERT_TRUE(window.cameraDock()->isVisible());
+  // The robot parked under its first landmarks: a frame with detections drawn over it.
+  ASSERT_TRUE(
+      waitFor([&] { return !view->frame().isNull() && !view->overlay().landmarks.empty(); }, 20000))
+      << panel->stagesLabel()->text().toStdString();
+  EXPECT_TRUE(waitFor([&] { return window.landmarksFromRobot(); }, 5000));
+  QTest::qWait(300);  // the overlay again, with the robot's own map
+  EXPECT_TRUE(panel->qualityLabel()->text().startsWith("IR quality: saturated"))
+      << panel->qualityLabel()->text().toStdString();
+  EXPECT_TRUE(panel->stagesLabel()->text().contains("Detector: threshold"))
+      << panel->stagesLabel()->text().toStdString();
+  EXPECT_TRUE(panel->stagesLabel()->text().startsWith("pose from"))
+      << panel->stagesLabel()->text().toStdString();
+
+  // The cursor on a landmark's first mark: the inspector names it, known and used.
+  const widgets::model::LandmarkOverlay l = view->overlay().landmarks.front();
+  const widgets::model::FramePoint w = view->view().toWidget(l.origin);
+  const QPointF cursor(w.u, w.v);
+  QMouseEvent move(QEvent::MouseMove, cursor, view->mapToGlobal(cursor.toPoint()), Qt::NoButton,
+                   Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(view, &move);
+  ASSERT_TRUE(waitFor([&] { return panel->inspectorLabel()->text().startsWith("ID "); }, 2000))
+      << panel->inspectorLabel()->text().toStdString();
+  EXPECT_TRUE(panel->inspectorLabel()->text().contains(QString::number(l.id)));
+  EXPECT_TRUE(l.known) << "the simulated ceiling holds the map's landmarks";
+
+  // The wheel zooms about the cursor.
+  const QPointF at(view->width() / 2.0, view->height() / 2.0);
+  QWheelEvent wheel(at, view->mapToGlobal(at.toPoint()), QPoint(), QPoint(0, 240), Qt::NoButton,
+                    Qt::NoModifier, Qt::NoScrollPhase, false);
+  QApplication::sendEvent(view, &wheel);
+  EXPECT_NEAR(view->view().zoom(), 1.5625, 1e-9);  // two steps of 1.25
+  view->resetView();
+  EXPECT_NEAR(view->view().zoom(), 1.0, 1e-9);
+
+  // Save frame: the grey frame and the frame with its detections drawn.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("apscr_frames_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const QString png = QString::fromStdString((dir / "frame.png").string());
+  ASSERT_TRUE(panel->saveFrame(png)) << panel->stagesLabel()->text().toStdString();
+  const QImage saved(png);
+  const QImage overlay(QString::fromStdString((dir / "frame-overlay.png").string()));
+  EXPECT_EQ(saved.size(), view->frame().size());
+  EXPECT_EQ(overlay.size(), view->frame().size() * 2);
+  EXPECT_NE(overlay.convertToFormat(QImage::Format_RGB32),
+            saved.scaled(saved.size() * 2).convertToFormat(QImage::Format_RGB32))
+      << "the overlay copy has the detections drawn";
+  EXPECT_FALSE(panel->saveFrame(QString::fromStdString("/nonexistent/dir/frame.png")));
+  std::filesystem::remove_all(dir);
+
+  // The forward RGB-D camera's preview: grey and depth side by side.
+  ASSERT_TRUE(
+      waitFor([&] { return !panel->previewLabel()->pixmap(Qt::ReturnByValue).isNull(); }, 5000));
+  EXPECT_TRUE(panel->previewCaption()->text().contains("160 x 120: depth on"))
+      << panel->previewCaption()->text().toStdString();
+
+  // Every sensor, the plant's 25 and both cameras.
+  window.sensorsDock()->raise();
+  app::SensorsPanel* sensors = window.sensorsPanel();
+  ASSERT_TRUE(waitFor([&] { return sensors->table()->rowCount() == 27; }, 5000));
+  EXPECT_TRUE(sensors->summaryLabel()->text().startsWith("Sensors: "))
+      << sensors->summaryLabel()->text().toStdString();
+  int ok = 0;
+  for (int r = 0; r < 27; ++r) ok += sensors->table()->item(r, 1)->text() == "ok" ? 1 : 0;
+  EXPECT_GE(ok, 25) << sensors->summaryLabel()->text().toStdString();
+
+  // The robot stops: the frame is greyed as stale, not shown as live.
+  (void)onboard.stop();
+  EXPECT_TRUE(waitFor([&] { return !panel->qualityLabel()->isEnabled(); }, 3000));
+}
+
+// The docked panels' layout is kept from one start to the next (the user's settings, here in a
+// folder of the test's own), and View > Reset layout brings the first-start one back.
+TEST(StationLayout, ThePanelsComeBackAsTheOperatorLeftThemAndResetRestoresTheDefault) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("apscr_layout_" + std::to_string(getpid()));
+  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope,
+                     QString::fromStdString(dir.string()));
+  const link::LinkConfig config = test::isolatedLinkConfig("station-layout");
+  app::StationOptions options;
+  options.keep_layout = true;
+  {
+    app::MainWindow window(config, options);
+    window.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+    EXPECT_TRUE(window.cameraDock()->isVisible());
+    window.cameraDock()->close();  // the operator closes the camera panel
+    EXPECT_FALSE(window.cameraDock()->isVisible());
+  }  // closed: the layout is saved
+  {
+    app::MainWindow window(config, options);
+    window.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+    EXPECT_FALSE(window.cameraDock()->isVisible()) << "the layout of the last session";
+    window.resetLayout();
+    EXPECT_TRUE(window.cameraDock()->isVisible());
+  }
+  // Without keep_layout (the tests' default) nothing is read: the defaults.
+  {
+    app::MainWindow window(config);
+    window.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+    EXPECT_TRUE(window.cameraDock()->isVisible());
+  }
+  std::filesystem::remove_all(dir);
 }
 
 // Manual drive at the real time scale (teleoperation times out on the robot's clock): the pad

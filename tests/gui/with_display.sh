@@ -4,4 +4,4 @@ set -euo pipefail
 if [ -n "${DISPLAY:-}" ] && xdpyinfo >/dev/null 2>&1; then
   exec "$@"
 fi
-exec xvfb-run -a -s "-screen 0 1280x800x24" "$@"
+exec xvfb-run -a -s "-screen 0 1600x1000x24" "$@"

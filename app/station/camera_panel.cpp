@@ -1,0 +1,270 @@
+#include "camera_panel.hpp"
+
+#include "apscr/widgets/camera_view.hpp"
+#include "apscr/widgets/model/camera_view.hpp"
+
+#include <QDateTime>
+#include <QDir>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPixmap>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <chrono>
+
+namespace apscr::app {
+namespace {
+using std::chrono::milliseconds;
+constexpr auto kFrameStale = milliseconds(500);     // 10 Hz frames
+constexpr auto kPreviewStale = milliseconds(1500);  // 2 Hz previews
+constexpr auto kHealthStale = milliseconds(2000);   // 2 Hz and on change
+constexpr double kPreviewNearM = 0.3;
+constexpr int kPreviewHeight = 180;
+constexpr double kPreviewFarM = 4.0;
+
+QString qualityStyle(widgets::model::IrQualityLevel level) {
+  switch (level) {
+    case widgets::model::IrQualityLevel::Good: return "background:#1f7a3a; color:white;";
+    case widgets::model::IrQualityLevel::Degraded: return "background:#b07d00; color:white;";
+    case widgets::model::IrQualityLevel::Poor: return "background:#a11d1d; color:white;";
+  }
+  return {};
+}
+
+QString ageText(core::Duration d) {
+  return QString("%1 s").arg(std::chrono::duration<double>(d).count(), 0, 'f', 1);
+}
+}  // namespace
+
+CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
+  auto* root = new QVBoxLayout(this);
+  root->setContentsMargins(4, 4, 4, 4);
+  quality_ = new QLabel("IR quality: no frame yet", this);
+  quality_->setWordWrap(true);
+  quality_->setMargin(4);
+  quality_->setToolTip(
+      "Saturation, background level and peak of the infrared image: hot steel and lamps "
+      "degrade detection");
+  root->addWidget(quality_);
+  view_ = new widgets::CameraView(this);
+  root->addWidget(view_, 1);
+  inspector_ = new QLabel("Point at a landmark to inspect it", this);
+  inspector_->setWordWrap(true);
+  root->addWidget(inspector_);
+  stages_ = new QLabel("Detector: no fix yet", this);
+  stages_->setWordWrap(true);
+  root->addWidget(stages_);
+  auto* row = new QHBoxLayout();
+  auto* fit = new QPushButton("Fit", this);
+  fit->setToolTip("The whole frame (or double-click the image)");
+  save_ = new QPushButton("Save frame...", this);
+  save_->setToolTip("Save the frame as PNG, and a copy with the detections drawn");
+  row->addWidget(fit);
+  row->addWidget(save_);
+  row->addStretch(1);
+  root->addLayout(row);
+  preview_caption_ = new QLabel("Forward RGB-D camera: no preview yet", this);
+  preview_caption_->setWordWrap(true);
+  root->addWidget(preview_caption_);
+  preview_ = new QLabel(this);
+  preview_->setFixedHeight(kPreviewHeight);
+  preview_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);  // never widens the dock
+  preview_->setAlignment(Qt::AlignCenter);
+  preview_->setToolTip("Left: grey levels; right: depth (warm near, cold far, black none)");
+  root->addWidget(preview_);
+
+  connect(fit, &QPushButton::clicked, this, [this] { view_->resetView(); });
+  connect(view_, &widgets::CameraView::hoverChanged, this, [this] { showInspector(); });
+  connect(save_, &QPushButton::clicked, this, [this] {
+    const QString name =
+        QString("frame-%1.png").arg(QDateTime::currentDateTime().toString("yyyyMMdd-hhmmss-zzz"));
+    const QString path = QFileDialog::getSaveFileName(
+        this, "Save camera frame", QDir(save_folder_).filePath(name), "PNG images (*.png)");
+    if (!path.isEmpty()) (void)saveFrame(path);
+  });
+}
+
+void CameraPanel::show(const std::optional<link::FrameSample>& frame,
+                       const std::optional<std::pair<core::LocalizationFix, core::SteadyTime>>& fix,
+                       const std::optional<link::RgbdPreviewSample>& preview, core::SteadyTime now,
+                       const std::set<int>& known_ids) {
+  const bool new_frame = frame && frame->robot_ns != frame_ns_;
+  const bool new_fix = fix && fix->first.robot_ns != fix_ns_;
+  if (frame && (new_frame || new_fix || known_ids.size() != known_count_)) {
+    frame_ns_ = frame->robot_ns;
+    known_count_ = known_ids.size();
+    if (fix) {
+      fix_ = fix->first;
+      fix_ns_ = fix->first.robot_ns;
+    }
+    QImage image(frame->width, frame->height, QImage::Format_Grayscale8);
+    for (int y = 0; y < frame->height; ++y) {
+      std::copy_n(frame->pixels.data() + static_cast<std::size_t>(y) * frame->width, frame->width,
+                  image.scanLine(y));
+    }
+    widgets::model::CameraOverlay overlay =
+        fix ? widgets::model::cameraOverlay(fix_, frame->downscale, frame->robot_ns,
+                                            [&](int id) { return known_ids.count(id) > 0; })
+            : widgets::model::CameraOverlay{};
+    const widgets::model::IrQuality q = widgets::model::irQuality(
+        frame->pixels.data(), frame->width, frame->height, fix ? &fix_ : nullptr);
+    quality_->setText(QString::fromStdString("IR quality: " + q.text +
+                                             (q.warning.empty() ? "" : "\n" + q.warning)));
+    quality_->setStyleSheet(qualityStyle(q.level));
+    stages_->setText(
+        fix ? QString::fromStdString(overlay.status +
+                                     (overlay.same_frame ? "" : " (newest fix, another frame)") +
+                                     "\nDetector: " + overlay.stages)
+            : QString("Detector: no fix yet"));
+    view_->setFrame(std::move(image), std::move(overlay));
+    showInspector();
+  }
+  if (!frame) {
+    view_->setStale("");
+  } else {
+    const auto age = now - frame->received;
+    view_->setStale(age > kFrameStale ? "camera frame " + ageText(age) + " old" : QString());
+    quality_->setEnabled(age <= kFrameStale);
+    stages_->setEnabled(age <= kFrameStale);
+  }
+
+  if (preview && preview->robot_ns != preview_ns_) {
+    preview_ns_ = preview->robot_ns;
+    const int w = preview->width;
+    const int h = preview->height;
+    QImage both(2 * w, h, QImage::Format_RGB32);
+    const std::vector<std::uint32_t> colours = widgets::model::depthColours(
+        preview->depth, preview->metres_per_unit, kPreviewNearM, kPreviewFarM);
+    std::size_t with_depth = 0;
+    double near = 1e9, far = 0.0;
+    for (int y = 0; y < h; ++y) {
+      auto* line = reinterpret_cast<QRgb*>(both.scanLine(y));
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        const int g = preview->gray[i];
+        line[x] = qRgb(g, g, g);
+        line[w + x] = 0xff000000u | colours[i];
+        if (preview->depth[i] != 0) {
+          ++with_depth;
+          const double m = preview->depth[i] * preview->metres_per_unit;
+          near = std::min(near, m);
+          far = std::max(far, m);
+        }
+      }
+    }
+    preview_->setPixmap(QPixmap::fromImage(
+        both.scaled(std::max(2 * w, preview_->width()), kPreviewHeight, Qt::KeepAspectRatio)));
+    preview_caption_->setText(
+        with_depth == 0
+            ? QString("Forward RGB-D camera %1 x %2: no depth").arg(w).arg(h)
+            : QString("Forward RGB-D camera %1 x %2: depth on %3 % of pixels, %4 to %5 m")
+                  .arg(w)
+                  .arg(h)
+                  .arg(100.0 * static_cast<double>(with_depth) / (static_cast<double>(w) * h), 0,
+                       'f', 0)
+                  .arg(near, 0, 'f', 2)
+                  .arg(far, 0, 'f', 2));
+  }
+  if (preview) {
+    const bool stale = now - preview->received > kPreviewStale;
+    preview_->setEnabled(!stale);
+    preview_caption_->setEnabled(!stale);
+    preview_caption_->setToolTip(stale ? "stale: the last preview is " +
+                                             ageText(now - preview->received) + " old"
+                                       : QString());
+  }
+}
+
+void CameraPanel::showInspector() {
+  const auto i = view_->hovered();
+  if (!i) {
+    inspector_->setText(view_->overlay().landmarks.empty() ? "No landmark detected in this frame"
+                                                           : "Point at a landmark to inspect it");
+    return;
+  }
+  inspector_->setText(
+      QString::fromStdString(widgets::model::inspectText(view_->overlay().landmarks[*i], fix_)));
+}
+
+bool CameraPanel::saveFrame(const QString& path) {
+  if (view_->frame().isNull()) {
+    stages_->setText("Nothing saved: no camera frame yet");
+    return false;
+  }
+  QString overlay_path = path;
+  if (overlay_path.endsWith(".png", Qt::CaseInsensitive)) overlay_path.chop(4);
+  overlay_path += "-overlay.png";
+  if (!view_->frame().save(path, "PNG") || !view_->renderWithOverlay().save(overlay_path, "PNG")) {
+    stages_->setText("Cannot write " + path + " (is the folder writable?)");
+    return false;
+  }
+  inspector_->setText("Saved " + path + " and " + overlay_path);
+  return true;
+}
+
+SensorsPanel::SensorsPanel(QWidget* parent) : QWidget(parent) {
+  auto* root = new QVBoxLayout(this);
+  root->setContentsMargins(4, 4, 4, 4);
+  summary_ = new QLabel("Sensors: waiting for the robot's sensor health", this);
+  summary_->setWordWrap(true);
+  summary_->setMargin(4);
+  root->addWidget(summary_);
+  table_ = new QTableWidget(0, 5, this);
+  table_->setHorizontalHeaderLabels({"Sensor", "State", "Reading", "Age", "Faults"});
+  table_->verticalHeader()->setVisible(false);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setSelectionMode(QAbstractItemView::NoSelection);
+  table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  table_->setToolTip("Faults: how often the sensor went invalid or stale since the robot started");
+  root->addWidget(table_, 1);
+}
+
+void SensorsPanel::show(
+    const std::optional<std::pair<core::SensorHealth, core::SteadyTime>>& health,
+    core::SteadyTime now) {
+  if (!health) return;
+  const bool stale = now - health->second > kHealthStale;
+  table_->setEnabled(!stale);
+  if (health->first.stamp_ns == shown_ns_ && !stale) return;
+  shown_ns_ = health->first.stamp_ns;
+  std::vector<widgets::model::SensorRow> rows = widgets::model::sensorRows(health->first);
+  // What is not ok first, then in the robot's order.
+  std::stable_partition(rows.begin(), rows.end(), [](const auto& r) { return r.bad; });
+  const std::size_t ok = health->first.okCount();
+  summary_->setText(
+      QString("Sensors: %1 of %2 ok%3%4")
+          .arg(ok)
+          .arg(health->first.sensors.size())
+          .arg(ok == health->first.sensors.size()
+                   ? QString()
+                   : " · " + QString::fromStdString(health->first.summary()))
+          .arg(stale ? "   (stale: " + ageText(now - health->second) + " old)" : QString()));
+  summary_->setStyleSheet(stale ? "color:gray;"
+                          : ok == health->first.sensors.size()
+                              ? "background:#1f7a3a; color:white;"
+                              : "background:#a11d1d; color:white;");
+  table_->setRowCount(static_cast<int>(rows.size()));
+  for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
+    const widgets::model::SensorRow& row = rows[static_cast<std::size_t>(r)];
+    const QStringList cells = {QString::fromStdString(row.name), QString::fromStdString(row.state),
+                               QString::fromStdString(row.value), QString::fromStdString(row.age),
+                               QString::number(row.faults)};
+    for (int c = 0; c < cells.size(); ++c) {
+      QTableWidgetItem* item = table_->item(r, c);
+      if (item == nullptr) {
+        item = new QTableWidgetItem();
+        table_->setItem(r, c, item);
+      }
+      item->setText(cells[c]);
+      item->setBackground(row.bad ? QColor(row.state == "stale" ? "#f3d27a" : "#f0a0a0")
+                                  : QBrush());
+    }
+  }
+}
+
+}  // namespace apscr::app
