@@ -49,6 +49,8 @@ apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.c
 apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/procedure_view_test.cpp
            widgets/localization_view_test.cpp widgets/teleop_view_test.cpp widgets/auto_record_test.cpp
            widgets/timeline_test.cpp widgets/camera_view_test.cpp
+           widgets/hold_to_confirm_test.cpp widgets/event_filter_test.cpp
+           widgets/time_series_test.cpp
            LIBS apscr::widgets_model)
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp LIBS apscr::robot_link)
 target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")

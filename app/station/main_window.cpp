@@ -2,13 +2,17 @@
 
 #include "calibration_window.hpp"
 #include "camera_panel.hpp"
+#include "plots_panel.hpp"
+#include "safety_panel.hpp"
 
 #include "apscr/core/resources.hpp"
 #include "apscr/link/session_recorder.hpp"
 #include "apscr/link/session_review.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/localization/landmark_map.hpp"
+#include "apscr/widgets/hold_button.hpp"
 #include "apscr/widgets/map_view.hpp"
+#include "apscr/widgets/model/event_filter.hpp"
 #include "apscr/widgets/model/localization_view.hpp"
 #include "apscr/widgets/model/procedure_view.hpp"
 #include "apscr/widgets/model/teleop_view.hpp"
@@ -18,10 +22,16 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDateTime>
+#include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QFile>
 #include <QFileDialog>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QKeyEvent>
+#include <QLineEdit>
 #include <QListWidget>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -153,12 +163,29 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   map_row->addWidget(map_, 3);
   auto* log_box = new QGroupBox("Event log", central);
   auto* log_layout = new QVBoxLayout(log_box);
+  auto* filter_row = new QHBoxLayout();
+  event_kind_ = new QComboBox(log_box);
+  event_kind_->addItem("All", -1);
+  for (int k = 0; k < core::kRobotEventKindCount; ++k) {
+    const auto kind = static_cast<core::RobotEventKind>(k);
+    event_kind_->addItem(QString::fromStdString(std::string(core::robotEventKindName(kind))) + "s",
+                         k);
+  }
+  event_text_ = new QLineEdit(log_box);
+  event_text_->setPlaceholderText("Filter...");
+  event_text_->setClearButtonEnabled(true);
+  filter_row->addWidget(event_kind_);
+  filter_row->addWidget(event_text_, 1);
+  log_layout->addLayout(filter_row);
   event_log_ = new QListWidget(log_box);
   event_log_->setWordWrap(true);
   event_log_->setToolTip(
       "The robot's events, newest first: faults, commands answered, behaviors, modes");
   log_layout->addWidget(event_log_);
   map_row->addWidget(log_box, 1);
+  connect(event_kind_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this] { filterEventLog(); });
+  connect(event_text_, &QLineEdit::textChanged, this, [this] { filterEventLog(); });
   root->addLayout(map_row, 4);
 
   auto* side = new QHBoxLayout();
@@ -196,7 +223,9 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     b->setToolTip(tip);
     return b;
   };
-  confirm_preheat_ = make_button("Confirm Preheat", "Confirm the starting point is preheated");
+  confirm_preheat_ = new widgets::HoldButton("Hold: Confirm Preheat [F2]", cmd_box);
+  confirm_preheat_->setMinimumHeight(56);
+  confirm_preheat_->setFont(big);
   start_ = make_button("Start autonomous cut", "Start the autonomous cutting procedure");
   reset_ = make_button("Reset fault", "Clear the latched faults once their causes are gone");
   abort_ = make_button("Abort", "Stop the procedure: the torch goes out and motion stops");
@@ -307,9 +336,22 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   recording_dock_->setWidget(rec_box);
   addDockWidget(Qt::RightDockWidgetArea, recording_dock_);
   splitDockWidget(camera_dock_, recording_dock_, Qt::Vertical);
+  plots_panel_ = new PlotsPanel(this);
+  plots_dock_ = new QDockWidget("Plots", this);
+  plots_dock_->setObjectName("plots_dock");
+  plots_dock_->setWidget(plots_panel_);
+  addDockWidget(Qt::RightDockWidgetArea, plots_dock_);
+  tabifyDockWidget(localization_dock_, plots_dock_);
+  safety_panel_ = new SafetyPanel(this);
+  safety_dock_ = new QDockWidget("Safety", this);
+  safety_dock_->setObjectName("safety_dock");
+  safety_dock_->setWidget(safety_panel_);
+  addDockWidget(Qt::RightDockWidgetArea, safety_dock_);
+  tabifyDockWidget(plots_dock_, safety_dock_);
   camera_dock_->raise();
   QMenu* view_menu = menuBar()->addMenu("&View");
-  for (QDockWidget* d : {camera_dock_, sensors_dock_, localization_dock_, recording_dock_}) {
+  for (QDockWidget* d : {camera_dock_, safety_dock_, sensors_dock_, localization_dock_,
+                         recording_dock_, plots_dock_}) {
     view_menu->addAction(d->toggleViewAction());
   }
   view_menu->addSeparator();
@@ -341,8 +383,10 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
 
   connect(moving_forward_, &QPushButton::clicked, this,
           [this] { send(core::CommandKind::MovingForward); });
-  connect(confirm_preheat_, &QPushButton::clicked, this,
-          [this] { send(core::CommandKind::ConfirmPreheat); });
+  // Confirm Preheat is held, not clicked: the model fires once the hold has lasted.
+  connect(confirm_preheat_, &QPushButton::pressed, this,
+          [this] { preheat_hold_.press(link::StationLink::systemClock().now()); });
+  connect(confirm_preheat_, &QPushButton::released, this, [this] { preheat_hold_.release(); });
   connect(start_, &QPushButton::clicked, this, [this] { send(core::CommandKind::AutonomousMode); });
   connect(reset_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Reset); });
   connect(abort_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Abort); });
@@ -379,7 +423,8 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
 
 void MainWindow::resetLayout() {
   restoreState(default_layout_);
-  for (QDockWidget* d : {camera_dock_, sensors_dock_, localization_dock_, recording_dock_}) {
+  for (QDockWidget* d : {camera_dock_, safety_dock_, sensors_dock_, localization_dock_,
+                         recording_dock_, plots_dock_}) {
     d->show();
   }
   camera_dock_->raise();
@@ -511,6 +556,7 @@ bool MainWindow::openReview(const std::string& path) {
                                                   static_cast<std::int64_t>(review_->end())));
   review_events_->clear();
   review_events_->addItem("reading the events...");
+  plots_panel_->clear();  // the recording's values once its events are read
   link::SessionReview* r = review_.get();
   review_indexer_ = std::thread([this, r] {
     (void)r->index([this](double f) { review_progress_.store(f); }, review_cancel_);
@@ -537,6 +583,7 @@ void MainWindow::closeReview() {
   review_bar_->setVisible(false);
   state_.reset();  // the reviewed state must never pass for the live robot's
   shown_fix_ns_ = -1;
+  plots_panel_->clear();  // the live plots start again
 }
 
 bool MainWindow::reviewIndexed() const {
@@ -613,6 +660,16 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   if (type == QEvent::KeyPress || type == QEvent::KeyRelease) {
     const auto* key = static_cast<QKeyEvent*>(event);
     const bool arrow = key->key() == Qt::Key_Left || key->key() == Qt::Key_Right;
+    if (key->key() == Qt::Key_F2) {
+      if (!key->isAutoRepeat()) {
+        if (type == QEvent::KeyPress) {
+          preheat_hold_.press(link::StationLink::systemClock().now());
+        } else {
+          preheat_hold_.release();
+        }
+      }
+      return true;
+    }
     if (arrow && pad_enabled_) {
       if (!key->isAutoRepeat()) {
         holdDirection(type == QEvent::KeyRelease ? 0 : key->key() == Qt::Key_Right ? 1 : -1);
@@ -622,6 +679,7 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   } else if (type == QEvent::ApplicationDeactivate ||
              (watched == this && type == QEvent::WindowDeactivate)) {
     holdDirection(0);  // the window lost focus: a held key's release would never come
+    preheat_hold_.release();
   }
   return QMainWindow::eventFilter(watched, event);
 }
@@ -634,12 +692,84 @@ CalibrationWindow* MainWindow::calibrationWindow() {
   return calibration_;
 }
 
-void MainWindow::send(core::CommandKind kind) {
+QPushButton* MainWindow::confirmPreheatButton() const { return confirm_preheat_; }
+
+widgets::model::EventFilter MainWindow::logFilter() const {
+  widgets::model::EventFilter f;
+  const int k = event_kind_->currentData().toInt();
+  if (k >= 0) f.kind = static_cast<core::RobotEventKind>(k);
+  f.text = event_text_->text().toStdString();
+  return f;
+}
+
+void MainWindow::filterEventLog() {
+  const widgets::model::EventFilter f = logFilter();
+  for (int i = 0; i < event_log_->count(); ++i) {
+    QListWidgetItem* item = event_log_->item(i);
+    const auto kind = static_cast<core::RobotEventKind>(item->data(Qt::UserRole).toInt());
+    // The text after the time stamp ("12.3 s  fault: ...").
+    const QString text = item->text().section("  ", 1);
+    item->setHidden(!widgets::model::eventMatches(f, kind, text.toStdString()));
+  }
+}
+
+std::string MainWindow::send(core::CommandKind kind) {
   // While reviewing only the emergency stop goes out (to the live robot).
-  if (review_ != nullptr && kind != core::CommandKind::EmergencyStop) return;
+  if (review_ != nullptr && kind != core::CommandKind::EmergencyStop) return {};
   const core::SteadyTime now = link::StationLink::systemClock().now();
-  tracker_.onSent(link_->sendCommand(kind), now);
+  const core::OperatorCommand sent = link_->sendCommand(kind);
+  tracker_.onSent(sent, now);
   command_label_->setText(QString::fromStdString(tracker_.latestText()));
+  return sent.command_id;
+}
+
+void MainWindow::confirmPreheat(core::SteadyTime now) {
+  const std::string id = send(core::CommandKind::ConfirmPreheat);
+  if (id.empty() || options_.recordings_dir.empty()) return;
+  // The record: who confirmed, when, the torch as the station saw it, and the camera frame.
+  const QString stamp = QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz");
+  const QDir dir(QString::fromStdString((options_.recordings_dir / "confirmations").string()));
+  if (!dir.mkpath(".")) {
+    statusBar()->showMessage("Confirmation not recorded: cannot create " + dir.path());
+    return;
+  }
+  const QString base = dir.filePath("preheat-" + stamp);
+  QJsonObject record{{"confirmation", "confirm-preheat"},
+                     {"command_id", QString::fromStdString(id)},
+                     {"operator", QString::fromStdString(link_->identity())},
+                     {"utc", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)},
+                     {"held_s", core::toSeconds(preheat_hold_.holdTime())}};
+  if (state_) {
+    const core::RobotStatus& st = state_->first;
+    record["robot_ns"] = static_cast<qint64>(st.stamp_ns);
+    record["state_age_s"] = core::toSeconds(now - state_->second);
+    record["cut"] = st.cut;
+    record["torch"] = QJsonObject{{"flame", st.flame},
+                                  {"lit", st.torch_lit},
+                                  {"lpg_valve", st.lpg_valve},
+                                  {"preheat_oxygen_valve", st.preheat_oxygen_valve},
+                                  {"cutting_oxygen_valve", st.cutting_oxygen_valve},
+                                  {"oxygen_bar", st.oxygen_bar},
+                                  {"oxygen_setpoint_bar", st.oxygen_setpoint_bar},
+                                  {"lpg_bar", st.lpg_bar},
+                                  {"lpg_setpoint_bar", st.lpg_setpoint_bar},
+                                  {"torch_gap_m", st.torch_gap_m},
+                                  {"thickness_m", st.thickness_m},
+                                  {"step", QString::fromStdString(st.step)},
+                                  {"step_elapsed_s", st.step_elapsed_s}};
+  }
+  if (live_frame_ && camera_panel_->saveFrame(base + ".png")) {
+    record["frame"] = QFileInfo(base + ".png").fileName();
+    record["frame_robot_ns"] = static_cast<qint64>(live_frame_->robot_ns);
+  }
+  QFile out(base + ".json");
+  if (!out.open(QIODevice::WriteOnly) || out.write(QJsonDocument(record).toJson()) < 0) {
+    statusBar()->showMessage("Confirmation not recorded: cannot write " + out.fileName());
+    return;
+  }
+  confirmation_record_ = out.fileName().toStdString();
+  statusBar()->showMessage("Preheat confirmed by " + QString::fromStdString(link_->identity()) +
+                           "; recorded in " + out.fileName());
 }
 
 void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool fresh,
@@ -702,6 +832,7 @@ void MainWindow::onRefresh() {
                                  static_cast<std::int64_t>(review_->end()), std::move(marks));
       timeline_->setTimeline(std::move(t));
       review_path_ = review_->pathPoints();
+      plots_panel_->setTrends(review_->trends());
       shown_path_ = 0;
       review_events_shown_ = true;
     }
@@ -801,6 +932,25 @@ void MainWindow::onRefresh() {
     }
   }
 
+  if (review_ != nullptr) {
+    plots_panel_->showUpTo(static_cast<double>(review_pos_) / 1e9);
+  } else {
+    // Live: each new sample once, on the station's clock.
+    const auto secs = [](core::SteadyTime t) { return core::toSeconds(t.time_since_epoch()); };
+    if (state_ && state_->second != plotted_state_) {
+      plotted_state_ = state_->second;
+      plots_panel_->addState(state_->first, secs(plotted_state_));
+    }
+    if (pose && pose->received != plotted_pose_) {
+      plotted_pose_ = pose->received;
+      plots_panel_->addPose(pose->pose, secs(plotted_pose_));
+    }
+    if (fix && fix->second != plotted_fix_) {
+      plotted_fix_ = fix->second;
+      plots_panel_->addFix(fix->first, secs(plotted_fix_));
+    }
+    plots_panel_->showUpTo(secs(live_now));
+  }
   camera_panel_->show(frame_sample, fix, preview, now, known_ids_);
   sensors_panel_->show(sensor_health, now);
 
@@ -809,6 +959,8 @@ void MainWindow::onRefresh() {
                                          .arg(static_cast<double>(e.stamp_ns) / 1e9, 0, 'f', 1)
                                          .arg(QString::fromStdString(e.text)));
     if (e.kind == core::RobotEventKind::Fault) item->setForeground(QColor(170, 20, 20));
+    item->setData(Qt::UserRole, static_cast<int>(e.kind));
+    item->setHidden(!widgets::model::eventMatches(logFilter(), e.kind, e.text));
     event_log_->insertItem(0, item);
     while (event_log_->count() > 300) delete event_log_->takeItem(event_log_->count() - 1);
   }
@@ -853,8 +1005,17 @@ void MainWindow::onRefresh() {
     streams_label_->setStyleSheet(stale ? "color: #b35900; font-weight: bold;" : "");
   }
   const bool link_up = health_.state == widgets::model::LinkState::Up;
+  {
+    std::optional<core::RobotStatus> shown;
+    if (state_) shown = state_->first;
+    safety_panel_->show(shown, fresh, link_up && review_ == nullptr);
+  }
   updateButton(moving_forward_, core::CommandKind::MovingForward, fresh, link_up);
   updateButton(confirm_preheat_, core::CommandKind::ConfirmPreheat, fresh, link_up);
+  // Offered only while the robot asks (and not while reviewing); held long enough, it goes.
+  preheat_hold_.setOffered(confirm_preheat_->isEnabled() && review_ == nullptr);
+  if (preheat_hold_.update(live_now)) confirmPreheat(live_now);
+  confirm_preheat_->setProgress(preheat_hold_.progress(live_now));
   updateButton(start_, core::CommandKind::AutonomousMode, fresh, link_up);
   updateButton(reset_, core::CommandKind::Reset, fresh, link_up);
   updateButton(abort_, core::CommandKind::Abort, fresh, link_up);
@@ -878,8 +1039,9 @@ void MainWindow::onRefresh() {
   }
   if (review_ != nullptr) {
     // Reviewing: the buttons would command the live robot from a recording's state.
-    for (QPushButton* b : {moving_forward_, confirm_preheat_, start_, reset_, abort_, manual_mode_,
-                           take_control_, release_control_, drive_forward_, drive_back_}) {
+    for (QPushButton* b :
+         {moving_forward_, static_cast<QPushButton*>(confirm_preheat_), start_, reset_, abort_,
+          manual_mode_, take_control_, release_control_, drive_forward_, drive_back_}) {
       b->setEnabled(false);
       b->setToolTip(
           "Reviewing a recording: close the review to command the robot "

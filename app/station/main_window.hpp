@@ -8,6 +8,7 @@
 #include "apscr/link/samples.hpp"
 #include "apscr/widgets/model/auto_record.hpp"
 #include "apscr/widgets/model/command_tracker.hpp"
+#include "apscr/widgets/model/hold_to_confirm.hpp"
 #include "apscr/widgets/model/link_health.hpp"
 
 #include <QMainWindow>
@@ -29,6 +30,7 @@ class QComboBox;
 class QListWidget;
 class QDoubleSpinBox;
 class QLabel;
+class QLineEdit;
 class QPushButton;
 class QTimer;
 
@@ -41,12 +43,18 @@ class StationLink;
 namespace apscr::app {
 class CalibrationWindow;
 class CameraPanel;
+class PlotsPanel;
+class SafetyPanel;
 class SensorsPanel;
 }  // namespace apscr::app
 namespace apscr::localization {
 class LandmarkMap;
 }
+namespace apscr::widgets::model {
+struct EventFilter;
+}
 namespace apscr::widgets {
+class HoldButton;
 class MapView;
 class TimelineWidget;
 }  // namespace apscr::widgets
@@ -84,7 +92,11 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const widgets::model::CommandTracker& commands() const { return tracker_; }
   [[nodiscard]] QPushButton* movingForwardButton() const { return moving_forward_; }
   [[nodiscard]] QPushButton* startButton() const { return start_; }
-  [[nodiscard]] QPushButton* confirmPreheatButton() const { return confirm_preheat_; }
+  /// Hold to confirm (about 2 s; F2 held does the same): a click does nothing.
+  [[nodiscard]] QPushButton* confirmPreheatButton() const;
+  [[nodiscard]] const widgets::model::HoldToConfirm& preheatHold() const { return preheat_hold_; }
+  /// The record of the last preheat confirmation (a JSON file beside the frame), empty before.
+  [[nodiscard]] const std::string& lastConfirmationRecord() const { return confirmation_record_; }
   [[nodiscard]] QPushButton* resetButton() const { return reset_; }
   [[nodiscard]] QPushButton* abortButton() const { return abort_; }
   [[nodiscard]] QPushButton* emergencyStopButton() const { return estop_; }
@@ -116,6 +128,10 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] SensorsPanel* sensorsPanel() const { return sensors_panel_; }
   [[nodiscard]] QDockWidget* cameraDock() const { return camera_dock_; }
   [[nodiscard]] QDockWidget* sensorsDock() const { return sensors_dock_; }
+  [[nodiscard]] PlotsPanel* plotsPanel() const { return plots_panel_; }
+  [[nodiscard]] SafetyPanel* safetyPanel() const { return safety_panel_; }
+  [[nodiscard]] QDockWidget* safetyDock() const { return safety_dock_; }
+  [[nodiscard]] QDockWidget* plotsDock() const { return plots_dock_; }
   /// The status bar's summary: mode, robot, recording ("autonomous · robot-x · ● REC cut-...").
   [[nodiscard]] QLabel* statusSummary() const { return status_summary_; }
   /// The dockable panels back where a first start puts them.
@@ -147,8 +163,10 @@ class MainWindow : public QMainWindow {
   void stepReview();
   [[nodiscard]] widgets::TimelineWidget* reviewTimeline() const { return timeline_; }
   [[nodiscard]] QListWidget* reviewEvents() const { return review_events_; }
-  /// The live robot's event log, newest first.
+  /// The live robot's event log, newest first; entries the filter leaves out are hidden.
   [[nodiscard]] QListWidget* eventLog() const { return event_log_; }
+  [[nodiscard]] QComboBox* eventKindFilter() const { return event_kind_; }
+  [[nodiscard]] QLineEdit* eventTextFilter() const { return event_text_; }
   [[nodiscard]] QLabel* reviewLabel() const { return review_label_; }
   [[nodiscard]] QPushButton* reviewPlayButton() const { return review_play_; }
   [[nodiscard]] QPushButton* openRecordingButton() const { return open_recording_; }
@@ -163,7 +181,11 @@ class MainWindow : public QMainWindow {
   /// The deadman: held while a direction is held, and only while this station may drive.
   void holdDirection(int direction);
   void applyTeleop();
-  void send(core::CommandKind kind);
+  /// Returns the command's id (empty when not sent: a review).
+  std::string send(core::CommandKind kind);
+  /// Sends Confirm Preheat and records who confirmed, on which camera frame, with which torch
+  /// state (in the recordings folder, when there is one).
+  void confirmPreheat(core::SteadyTime now);
   void updateButton(QPushButton* button, core::CommandKind kind, bool fresh, bool link_up);
   void showLinkHealth();
   void startRecording(bool automatic);
@@ -208,6 +230,10 @@ class MainWindow : public QMainWindow {
   widgets::TimelineWidget* timeline_ = nullptr;
   QListWidget* review_events_ = nullptr;
   QListWidget* event_log_ = nullptr;
+  QComboBox* event_kind_ = nullptr;
+  QLineEdit* event_text_ = nullptr;
+  [[nodiscard]] widgets::model::EventFilter logFilter() const;
+  void filterEventLog();
   core::SteadyTime started_;
   widgets::model::LinkHealthView health_;
   widgets::model::CommandTracker tracker_;
@@ -224,6 +250,14 @@ class MainWindow : public QMainWindow {
   QDockWidget* sensors_dock_ = nullptr;
   QDockWidget* localization_dock_ = nullptr;  ///< the robot's pose, localization and fix
   QDockWidget* recording_dock_ = nullptr;
+  PlotsPanel* plots_panel_ = nullptr;
+  SafetyPanel* safety_panel_ = nullptr;
+  QDockWidget* safety_dock_ = nullptr;
+  QDockWidget* plots_dock_ = nullptr;
+  // The newest sample of each kind already plotted (arrival times), live.
+  core::SteadyTime plotted_state_{};
+  core::SteadyTime plotted_pose_{};
+  core::SteadyTime plotted_fix_{};
   QLabel* status_summary_ = nullptr;
   QByteArray default_layout_;  ///< the docks as first placed, for View > Reset layout
   std::set<int> known_ids_;    ///< the landmark map's IDs (the camera panel's known / unknown)
@@ -232,7 +266,9 @@ class MainWindow : public QMainWindow {
   QLabel* command_label_ = nullptr;
   QPushButton* moving_forward_ = nullptr;
   QPushButton* start_ = nullptr;
-  QPushButton* confirm_preheat_ = nullptr;
+  widgets::HoldButton* confirm_preheat_ = nullptr;
+  widgets::model::HoldToConfirm preheat_hold_;
+  std::string confirmation_record_;
   QPushButton* reset_ = nullptr;
   QPushButton* abort_ = nullptr;
   QPushButton* estop_ = nullptr;

@@ -7,6 +7,7 @@
 #include "dds_participant.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace apscr::link {
 
@@ -39,6 +40,7 @@ struct SessionReview::Impl {
   mutable std::mutex mutex;  // guards what index() fills in
   std::vector<ReviewEvent> events;
   std::vector<std::pair<TimeNs, core::Pose2>> path_points;
+  std::vector<TrendSample> trends;
   std::vector<recording::Damage> damage;
 
   Impl(std::string p, recording::McapReader r) : path(std::move(p)), reader(std::move(r)) {
@@ -191,6 +193,9 @@ Status SessionReview::index(const std::function<void(double)>& progress,
   std::vector<std::uint8_t> scratch;
   TimeNs last_progress = 0;
   TimeNs next_path = 0;
+  std::vector<TrendSample> trends;
+  double sigma_m = -1.0;     // the newest pose's, for the trends
+  double fix_rms_px = -1.0;  // the newest fix's
   std::uint64_t undecodable = 0;
   const Status read = impl_->reader.readAll(
       [&](const recording::Channel& c, const recording::MessageView& m) {
@@ -202,9 +207,17 @@ Status SessionReview::index(const std::function<void(double)>& progress,
         const auto topic = topicOf(c.topic);
         if (!topic) return true;
         ReviewSnapshot s;
-        if (*topic == detail::Topic::Pose) {
+        if (*topic == detail::Topic::LandmarkFix) {
+          if (Impl::apply(*topic, m, s, scratch)) {
+            fix_rms_px = s.fix->first.ok ? s.fix->first.rms_px : -1.0;
+          } else {
+            ++undecodable;
+          }
+        } else if (*topic == detail::Topic::Pose) {
           if (m.log_time < next_path) return true;
           if (Impl::apply(*topic, m, s, scratch)) {
+            const Eigen::Matrix3d& cov = s.pose->pose.covariance;
+            sigma_m = std::sqrt(std::max(0.0, cov(0, 0) + cov(1, 1)));
             path_points.emplace_back(m.log_time, s.pose->pose.pose);
             next_path = m.log_time + kPathStepNs;
           } else {
@@ -216,6 +229,9 @@ Status SessionReview::index(const std::function<void(double)>& progress,
             return true;
           }
           const core::RobotStatus& st = s.state->first;
+          trends.push_back({m.log_time, st.torch_gap_m, st.drive_command_mps, st.drive_speed_mps,
+                            st.oxygen_bar, st.oxygen_setpoint_bar, st.lpg_bar, st.lpg_setpoint_bar,
+                            sigma_m, fix_rms_px});
           for (const core::RobotEvent& e : core::stateEvents(last ? &*last : nullptr, st)) {
             events.push_back(
                 {m.log_time, static_cast<ReviewEventKind>(static_cast<int>(e.kind)), e.text});
@@ -260,6 +276,9 @@ Status SessionReview::index(const std::function<void(double)>& progress,
     std::lock_guard lock(impl_->mutex);
     impl_->events = std::move(events);
     impl_->path_points = std::move(path_points);
+    std::stable_sort(trends.begin(), trends.end(),
+                     [](const TrendSample& a, const TrendSample& b) { return a.at < b.at; });
+    impl_->trends = std::move(trends);
     impl_->damage.insert(impl_->damage.end(), damage.begin(), damage.end());
   }
   impl_->indexed.store(true);
@@ -277,6 +296,11 @@ std::vector<ReviewEvent> SessionReview::events() const {
 std::vector<std::pair<TimeNs, core::Pose2>> SessionReview::pathPoints() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->path_points;
+}
+
+std::vector<TrendSample> SessionReview::trends() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->trends;
 }
 
 std::vector<recording::Damage> SessionReview::damage() const {

@@ -6,11 +6,15 @@
 #include "apscr/localization/camera_model.hpp"
 #include "apscr/recording/mcap_reader.hpp"
 #include "apscr/widgets/camera_view.hpp"
+#include "apscr/widgets/hold_button.hpp"
 #include "apscr/widgets/map_view.hpp"
+#include "apscr/widgets/plot_widget.hpp"
 #include "apscr/widgets/timeline_widget.hpp"
 #include "calibration_window.hpp"
 #include "camera_panel.hpp"
 #include "main_window.hpp"
+#include "plots_panel.hpp"
+#include "safety_panel.hpp"
 #include "test_support.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
@@ -18,10 +22,15 @@
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
+#include <QLineEdit>
 #include <QListWidget>
 #include <QPushButton>
 #include <QSettings>
@@ -49,9 +58,11 @@ bool waitFor(F&& done, int timeout_ms) {
 TEST(StationGui, ShowsTheLinkDownWithoutARobotAndStaysResponsive) {
   const link::LinkConfig config = test::isolatedLinkConfig("station-alone");
   app::MainWindow window(config);
+  // Just built (its first refresh ran in the constructor): waiting, not yet down. (After
+  // show() it may already be down: exposing a window under load can take longer than that.)
+  EXPECT_EQ(window.linkHealth().state, LinkState::Waiting);
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  EXPECT_EQ(window.linkHealth().state, LinkState::Waiting);
   EXPECT_TRUE(waitFor([&] { return window.linkHealth().state == LinkState::Down; }, 3000));
   EXPECT_TRUE(window.linkLabel()->text().startsWith("Link down"))
       << window.linkLabel()->text().toStdString();
@@ -72,14 +83,22 @@ class StationWithRobot : public ::testing::Test {
     auto args = test::linkArgs(config_);
     args.insert(args.begin(), {"--sim", "--speed-mps", "0.5", "--time-scale", "4"});
     onboard_ = std::make_unique<test::ChildProcess>(APSCR_ONBOARD_EXE, args);
-    window_ = std::make_unique<app::MainWindow>(config_);
+    app::StationOptions options;
+    options.recordings_dir = recordings_;
+    window_ = std::make_unique<app::MainWindow>(config_, options);
     window_->resize(1280, 720);
     window_->show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
     ASSERT_TRUE(waitFor([&] { return window_->linkHealth().state == LinkState::Up; }, 15000))
         << window_->linkLabel()->text().toStdString();
   }
+  void TearDown() override {
+    window_.reset();
+    std::filesystem::remove_all(recordings_);
+  }
   link::LinkConfig config_;
+  std::filesystem::path recordings_ =
+      std::filesystem::temp_directory_path() / ("apscr_gui_rec_" + std::to_string(getpid()));
   std::unique_ptr<test::ChildProcess> onboard_;
   std::unique_ptr<app::MainWindow> window_;
 };
@@ -120,11 +139,44 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
       },
       3000));
   EXPECT_TRUE(logged(": accepted"));
+  // The log's filter: the commands only, then a text nothing has; then everything again.
+  const auto shown = [&] {
+    QStringList out;
+    for (int i = 0; i < window_->eventLog()->count(); ++i) {
+      if (!window_->eventLog()->item(i)->isHidden()) out << window_->eventLog()->item(i)->text();
+    }
+    return out;
+  };
+  window_->eventKindFilter()->setCurrentIndex(2);  // All, faults, commands, ...
+  ASSERT_FALSE(shown().isEmpty());
+  for (const QString& t : shown()) EXPECT_TRUE(t.contains("command: ")) << t.toStdString();
+  EXPECT_LT(shown().size(), window_->eventLog()->count()) << "behaviors and modes left out";
+  window_->eventTextFilter()->setText("NO SUCH EVENT");
+  EXPECT_TRUE(shown().isEmpty());
+  window_->eventTextFilter()->clear();
+  window_->eventKindFilter()->setCurrentIndex(0);
+  EXPECT_EQ(shown().size(), window_->eventLog()->count());
   // The robot checks itself, aligns, measures, and asks for Moving Forward.
   ASSERT_TRUE(waitFor([&] { return forward->isEnabled(); }, 15000))
       << window_->procedureLabel()->text().toStdString();
   EXPECT_TRUE(window_->procedureLabel()->text().contains("MOVING FORWARD"))
       << window_->procedureLabel()->text().toStdString();
+  // The safety panel: every interlock clear, and Moving Forward accepted now while Confirm
+  // Preheat says why not.
+  app::SafetyPanel* safety = window_->safetyPanel();
+  ASSERT_EQ(safety->interlocks()->rowCount(), 17);
+  for (int r = 0; r < 17; ++r) EXPECT_EQ(safety->interlocks()->item(r, 1)->text(), "clear");
+  const auto command_row = [&](const QString& name) {
+    for (int r = 0; r < safety->commands()->rowCount(); ++r) {
+      if (safety->commands()->item(r, 0)->text() == name)
+        return safety->commands()->item(r, 1)->text();
+    }
+    return QString("no row");
+  };
+  EXPECT_EQ(command_row("moving-forward"), "accepted");
+  EXPECT_NE(command_row("confirm-preheat"), "accepted");
+  EXPECT_FALSE(command_row("confirm-preheat").isEmpty());
+  EXPECT_EQ(command_row("emergency-stop"), "accepted");
   const int renders0 = map->renderCount();
   const std::uint64_t refreshes0 = window_->refreshCount();
   QTest::mouseClick(forward, Qt::LeftButton);
@@ -135,6 +187,21 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   EXPECT_TRUE(waitFor([&] { return map->drawnRobotPose().x_m > x0 + 0.3; }, 5000))
       << "the robot on the map did not move";
   EXPECT_NEAR(map->drawnRobotPose().y_m, core::defaultPlantLayout().robot_lane_y_m, 0.01);
+  // The plots follow: the drive's measured speed reaches the commanded 0.5 m/s.
+  app::PlotsPanel* plots = window_->plotsPanel();
+  EXPECT_TRUE(waitFor(
+      [&] {
+        const auto r = plots->series(2).range(-1e18, 1e18);
+        return r && r->second > 0.4;
+      },
+      5000));
+  window_->plotsDock()->raise();
+  const std::uint64_t painted = plots->plots()[1]->paintCount();
+  EXPECT_TRUE(waitFor([&] { return plots->plots()[1]->paintCount() > painted + 3; }, 3000))
+      << "the speed plot is redrawn as the window moves";
+  EXPECT_TRUE(plots->plots()[1]->headline().startsWith("Speed   command "))
+      << plots->plots()[1]->headline().toStdString();
+  window_->cameraDock()->raise();
   EXPECT_TRUE(window_->procedureLabel()->text().contains("MovingNextCuttingPosition"))
       << window_->procedureLabel()->text().toStdString();
   EXPECT_FALSE(forward->isEnabled());  // asked once, answered once
@@ -168,6 +235,47 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   const std::uint64_t refreshes = window_->refreshCount() - refreshes0;
   EXPECT_LE(static_cast<std::uint64_t>(renders), refreshes + 5)
       << renders << " renders in " << refreshes << " refresh ticks";
+
+  // At the first cut the robot finds the edge, ignites, preheats and asks for Confirm Preheat.
+  auto* confirm = qobject_cast<widgets::HoldButton*>(window_->confirmPreheatButton());
+  ASSERT_NE(confirm, nullptr);
+  ASSERT_TRUE(waitFor([&] { return confirm->isEnabled(); }, 40000))
+      << window_->procedureLabel()->text().toStdString();
+  const std::string before = window_->commands().latest()->command.command_id;
+  // A click is not a confirmation, nor a press let go after half a second.
+  QTest::mouseClick(confirm, Qt::LeftButton);
+  QTest::mousePress(confirm, Qt::LeftButton);
+  QTest::qWait(500);
+  EXPECT_GT(confirm->progress(), 0.1) << "the bar fills while held";
+  QTest::mouseRelease(confirm, Qt::LeftButton);
+  QTest::qWait(300);
+  EXPECT_EQ(confirm->progress(), 0.0);
+  EXPECT_EQ(window_->commands().latest()->command.command_id, before);
+  // Held for two seconds, it confirms, once.
+  QTest::mousePress(confirm, Qt::LeftButton);
+  QTest::qWait(1200);
+  EXPECT_EQ(window_->commands().latest()->command.command_id, before) << "not before 2 s";
+  ASSERT_TRUE(
+      waitFor([&] { return window_->commands().latest()->command.command_id != before; }, 3000));
+  QTest::qWait(500);
+  QTest::mouseRelease(confirm, Qt::LeftButton);
+  const auto* sent = window_->commands().latest();
+  EXPECT_EQ(sent->command.kind, core::CommandKind::ConfirmPreheat);
+  ASSERT_TRUE(waitFor([&] { return sent->state != CommandState::Pending; }, 3000));
+  EXPECT_EQ(sent->state, CommandState::Accepted) << sent->reason;
+  // Recorded: the operator, the command, the torch as shown, and the camera frame.
+  const std::string record = window_->lastConfirmationRecord();
+  ASSERT_FALSE(record.empty());
+  QFile file(QString::fromStdString(record));
+  ASSERT_TRUE(file.open(QIODevice::ReadOnly));
+  const QJsonObject j = QJsonDocument::fromJson(file.readAll()).object();
+  EXPECT_EQ(j["operator"].toString().toStdString(), config_.identity);
+  EXPECT_EQ(j["command_id"].toString().toStdString(), sent->command.command_id);
+  EXPECT_TRUE(j["torch"].toObject()["flame"].toBool()) << "preheating: the torch is lit";
+  EXPECT_GT(j["torch"].toObject()["oxygen_bar"].toDouble(), 0.0);
+  const std::filesystem::path frame =
+      std::filesystem::path(record).parent_path() / j["frame"].toString().toStdString();
+  EXPECT_TRUE(std::filesystem::exists(frame)) << frame;
 }
 
 std::uint64_t stateMessages(const std::string& file) {
@@ -309,6 +417,16 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
     ++jumps;
   EXPECT_TRUE(window.safetyLabel()->text().contains("emergency-stop"))
       << window.safetyLabel()->text().toStdString();
+  QTest::qWait(100);
+  bool latched = false;
+  for (int r = 0; r < window.safetyPanel()->interlocks()->rowCount(); ++r) {
+    const auto* t = window.safetyPanel()->interlocks();
+    if (t->item(r, 0)->text() == "emergency-stop")
+      latched = t->item(r, 1)->text().startsWith("LATCHED at ");
+  }
+  EXPECT_TRUE(latched);
+  EXPECT_TRUE(window.safetyPanel()->summary()->text().startsWith("FAULT: 1 interlock latched"))
+      << window.safetyPanel()->summary()->text().toStdString();
   EXPECT_TRUE(window.procedureLabel()->isEnabled());  // the reviewed state is fresh at its moment
 
   // A click on the timeline seeks there: a tenth of the way along.
@@ -323,6 +441,11 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   // The path on the map: the poses up to the position, so fewer than at the end.
   const std::size_t path_early = window.mapView()->pathPointCount();
   window.seekReview(static_cast<std::int64_t>(tl.end()));
+  // The plots show the recording's values around the position.
+  EXPECT_GT(window.plotsPanel()->series(0).size(), 20u);
+  QTest::qWait(100);
+  EXPECT_NEAR(window.plotsPanel()->plots()[0]->windowEnd(),
+              static_cast<double>(window.reviewPosition()) / 1e9, 1e-6);
   // The camera and sensor panels show the recording at the position.
   QTest::qWait(100);
   EXPECT_FALSE(window.cameraPanel()->view()->frame().isNull());

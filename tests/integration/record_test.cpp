@@ -370,6 +370,14 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
   });
   EXPECT_TRUE(paused);
   EXPECT_GT((*review)->pathPoints().size(), 5u);
+  // The plotted values: one per state message (10 Hz), in time order, with the pose's sigma.
+  const auto trends = (*review)->trends();
+  EXPECT_GT(trends.size(), 20u);
+  EXPECT_TRUE(std::is_sorted(trends.begin(), trends.end(),
+                             [](const auto& a, const auto& b) { return a.at < b.at; }));
+  EXPECT_GE(trends.back().position_sigma_m, 0.0);
+  EXPECT_GT(trends.back().position_sigma_m, 0.0) << "a fused pose always has some uncertainty";
+  EXPECT_DOUBLE_EQ(trends.back().torch_gap_m, last.state->first.torch_gap_m);
   EXPECT_FALSE(link::SessionReview::open((dir_ / "nothing.mcap").string()).ok());
 
   // A topic the file does not have is refused by name.

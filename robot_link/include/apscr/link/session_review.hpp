@@ -46,6 +46,20 @@ struct ReviewSnapshot {
   std::optional<std::pair<core::SensorHealth, core::SteadyTime>> sensor_health;
 };
 
+/// What the station plots, one per state message (10 Hz), with the newest pose and fix then.
+struct TrendSample {
+  recording::TimeNs at = 0;  ///< log time
+  double torch_gap_m = 0.0;
+  double drive_command_mps = 0.0;
+  double drive_speed_mps = 0.0;
+  double oxygen_bar = 0.0;
+  double oxygen_setpoint_bar = 0.0;
+  double lpg_bar = 0.0;
+  double lpg_setpoint_bar = 0.0;
+  double position_sigma_m = -1.0;  ///< the newest pose's one-sigma position; -1 before one
+  double fix_rms_px = -1.0;        ///< the newest landmark fix's residual; -1 when it had none
+};
+
 /// A recorded session opened for review: what the robot sent at any moment, found by the
 /// file's index (no scan), and, once index() has read the file through, its events (faults,
 /// operator commands, behavior and mode changes) and the robot's path. No DDS: the bytes are
@@ -76,6 +90,8 @@ class SessionReview {
   /// After index(): the events in time order, and the robot's path (a pose every 0.2 s).
   [[nodiscard]] std::vector<ReviewEvent> events() const;
   [[nodiscard]] std::vector<std::pair<recording::TimeNs, core::Pose2>> pathPoints() const;
+  /// After index(): the plotted values, in time order.
+  [[nodiscard]] std::vector<TrendSample> trends() const;
   /// What the reader found damaged (the file's summary, then the messages read so far).
   [[nodiscard]] std::vector<recording::Damage> damage() const;
 

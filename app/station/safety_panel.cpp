@@ -1,0 +1,112 @@
+#include "safety_panel.hpp"
+
+#include "apscr/behaviors/safety_supervisor.hpp"
+#include "apscr/core/commands.hpp"
+#include "apscr/widgets/model/procedure_view.hpp"
+
+#include <QHeaderView>
+#include <QLabel>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+namespace apscr::app {
+namespace {
+QTableWidget* table(QWidget* parent, const QStringList& headers) {
+  auto* t = new QTableWidget(0, headers.size(), parent);
+  t->setHorizontalHeaderLabels(headers);
+  t->verticalHeader()->setVisible(false);
+  t->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  t->setSelectionMode(QAbstractItemView::NoSelection);
+  t->setWordWrap(true);
+  t->horizontalHeader()->setSectionResizeMode(headers.size() - 1, QHeaderView::Stretch);
+  return t;
+}
+
+void setRow(QTableWidget* t, int row, const QStringList& cells, const QColor& background) {
+  for (int c = 0; c < cells.size(); ++c) {
+    QTableWidgetItem* item = t->item(row, c);
+    if (item == nullptr) {
+      item = new QTableWidgetItem();
+      t->setItem(row, c, item);
+    }
+    item->setText(cells[c]);
+    item->setBackground(background.isValid() ? QBrush(background) : QBrush());
+  }
+}
+}  // namespace
+
+SafetyPanel::SafetyPanel(QWidget* parent) : QWidget(parent) {
+  auto* root = new QVBoxLayout(this);
+  root->setContentsMargins(4, 4, 4, 4);
+  summary_ = new QLabel("Safety: waiting for the robot's state", this);
+  summary_->setWordWrap(true);
+  summary_->setMargin(4);
+  root->addWidget(summary_);
+  root->addWidget(new QLabel("Interlocks (the safety supervisor's rules)", this));
+  interlocks_ = table(this, {"Interlock", "State"});
+  interlocks_->setRowCount(behaviors::kFaultCauseCount);
+  root->addWidget(interlocks_, 3);
+  root->addWidget(new QLabel("Commands: accepted now, or why not", this));
+  commands_ = table(this, {"Command", "Now"});
+  commands_->setRowCount(core::kCommandKindCount);
+  root->addWidget(commands_, 2);
+}
+
+void SafetyPanel::show(const std::optional<core::RobotStatus>& state, bool fresh, bool link_up) {
+  std::string key = std::string(fresh ? "f" : "s") + (link_up ? "u" : "d");
+  if (state) {
+    for (const core::FaultReport& f : state->faults) key += "|" + f.cause_name + f.detail;
+    for (const std::string& b : state->command_blockers) key += "|" + b;
+    key += "|" + std::to_string(state->mode);
+  }
+  if (key == shown_key_) return;
+  shown_key_ = key;
+  const QColor red(240, 160, 160), green(190, 235, 195), grey;
+
+  int latched = 0;
+  for (int i = 0; i < behaviors::kFaultCauseCount; ++i) {
+    const std::string name(behaviors::faultCauseName(static_cast<behaviors::FaultCause>(i)));
+    const core::FaultReport* f = nullptr;
+    if (state) {
+      for (const core::FaultReport& r : state->faults) {
+        if (r.cause == i) f = &r;
+      }
+    }
+    if (f != nullptr) ++latched;
+    setRow(interlocks_, i,
+           {QString::fromStdString(name),
+            f != nullptr ? QString("LATCHED at %1 s: %2")
+                               .arg(static_cast<double>(f->at_ns) / 1e9, 0, 'f', 1)
+                               .arg(QString::fromStdString(f->detail))
+            : state ? QString("clear")
+                    : QString("-")},
+           f != nullptr ? red : grey);
+  }
+  for (int k = 0; k < core::kCommandKindCount; ++k) {
+    const auto kind = static_cast<core::CommandKind>(k);
+    const widgets::model::CommandOffer offer =
+        widgets::model::commandOffer(state, fresh, link_up, kind);
+    // The emergency stop is never refused: whatever the state, it goes out.
+    const bool estop = kind == core::CommandKind::EmergencyStop;
+    setRow(commands_, k,
+           {QString::fromStdString(std::string(core::commandKindName(kind))),
+            estop || offer.enabled ? QString("accepted") : QString::fromStdString(offer.why)},
+           estop || offer.enabled ? green : grey);
+  }
+  commands_->resizeRowsToContents();
+  interlocks_->resizeRowsToContents();
+  if (!state) {
+    summary_->setText("Safety: waiting for the robot's state");
+    summary_->setStyleSheet("");
+  } else if (latched == 0) {
+    summary_->setText(QString("Safe: every interlock clear%1").arg(fresh ? "" : " (stale)"));
+    summary_->setStyleSheet(fresh ? "background:#1f7a3a; color:white;" : "color:gray;");
+  } else {
+    summary_->setText(QString("FAULT: %1 interlock%2 latched; Reset fault once the cause is gone")
+                          .arg(latched)
+                          .arg(latched == 1 ? "" : "s"));
+    summary_->setStyleSheet("background:#a11d1d; color:white;");
+  }
+}
+
+}  // namespace apscr::app
