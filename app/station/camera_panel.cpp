@@ -1,5 +1,7 @@
 #include "camera_panel.hpp"
 
+#include "panel_table.hpp"
+
 #include "apscr/widgets/camera_view.hpp"
 #include "apscr/widgets/model/camera_view.hpp"
 
@@ -44,9 +46,7 @@ QString ageText(core::Duration d) {
 CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
-  quality_ = new QLabel("IR quality: no frame yet", this);
-  quality_->setWordWrap(true);
-  quality_->setMargin(4);
+  quality_ = summaryLabel("IR quality: no frame yet", this);
   quality_->setToolTip(
       "Saturation, background level and peak of the infrared image: hot steel and lamps "
       "degrade detection");
@@ -210,16 +210,9 @@ bool CameraPanel::saveFrame(const QString& path) {
 SensorsPanel::SensorsPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
-  summary_ = new QLabel("Sensors: waiting for the robot's sensor health", this);
-  summary_->setWordWrap(true);
-  summary_->setMargin(4);
+  summary_ = app::summaryLabel("Sensors: waiting for the robot's sensor health", this);
   root->addWidget(summary_);
-  table_ = new QTableWidget(0, 5, this);
-  table_->setHorizontalHeaderLabels({"Sensor", "State", "Reading", "Age", "Faults"});
-  table_->verticalHeader()->setVisible(false);
-  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  table_->setSelectionMode(QAbstractItemView::NoSelection);
-  table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  table_ = readOnlyTable(this, {"Sensor", "State", "Reading", "Age", "Faults"}, 0);
   table_->setToolTip("Faults: how often the sensor went invalid or stale since the robot started");
   root->addWidget(table_, 1);
 }
@@ -254,16 +247,8 @@ void SensorsPanel::show(
     const QStringList cells = {QString::fromStdString(row.name), QString::fromStdString(row.state),
                                QString::fromStdString(row.value), QString::fromStdString(row.age),
                                QString::number(row.faults)};
-    for (int c = 0; c < cells.size(); ++c) {
-      QTableWidgetItem* item = table_->item(r, c);
-      if (item == nullptr) {
-        item = new QTableWidgetItem();
-        table_->setItem(r, c, item);
-      }
-      item->setText(cells[c]);
-      item->setBackground(row.bad ? QColor(row.state == "stale" ? "#f3d27a" : "#f0a0a0")
-                                  : QBrush());
-    }
+    setTableRow(table_, r, cells,
+                row.bad ? QColor(row.state == "stale" ? "#f3d27a" : "#f0a0a0") : QColor());
   }
 }
 

@@ -314,46 +314,30 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   // operator, and (keep_layout) back where they were at the next start.
   camera_panel_ = new CameraPanel(this);
   camera_panel_->setSaveFolder(QString::fromStdString(options_.recordings_dir.string()));
-  camera_dock_ = new QDockWidget("Camera", this);
-  camera_dock_->setObjectName("camera_dock");
-  camera_dock_->setWidget(camera_panel_);
-  addDockWidget(Qt::RightDockWidgetArea, camera_dock_);
   sensors_panel_ = new SensorsPanel(this);
-  sensors_dock_ = new QDockWidget("Sensors", this);
-  sensors_dock_->setObjectName("sensors_dock");
-  sensors_dock_->setWidget(sensors_panel_);
-  addDockWidget(Qt::RightDockWidgetArea, sensors_dock_);
-  tabifyDockWidget(camera_dock_, sensors_dock_);
-  localization_dock_ = new QDockWidget("Localization", this);
-  localization_dock_->setObjectName("localization_dock");
-  robot_box->setTitle(QString());  // the dock has the title
-  localization_dock_->setWidget(robot_box);
-  addDockWidget(Qt::RightDockWidgetArea, localization_dock_);
-  tabifyDockWidget(sensors_dock_, localization_dock_);
-  recording_dock_ = new QDockWidget("Recording", this);
-  recording_dock_->setObjectName("recording_dock");
-  rec_box->setTitle(QString());
-  recording_dock_->setWidget(rec_box);
-  addDockWidget(Qt::RightDockWidgetArea, recording_dock_);
-  splitDockWidget(camera_dock_, recording_dock_, Qt::Vertical);
   plots_panel_ = new PlotsPanel(this);
-  plots_dock_ = new QDockWidget("Plots", this);
-  plots_dock_->setObjectName("plots_dock");
-  plots_dock_->setWidget(plots_panel_);
-  addDockWidget(Qt::RightDockWidgetArea, plots_dock_);
-  tabifyDockWidget(localization_dock_, plots_dock_);
   safety_panel_ = new SafetyPanel(this);
-  safety_dock_ = new QDockWidget("Safety", this);
-  safety_dock_->setObjectName("safety_dock");
-  safety_dock_->setWidget(safety_panel_);
-  addDockWidget(Qt::RightDockWidgetArea, safety_dock_);
-  tabifyDockWidget(plots_dock_, safety_dock_);
+  robot_box->setTitle(QString());  // the docks have the titles
+  rec_box->setTitle(QString());
+  // Each panel a tab of the right-hand dock area, in this order.
+  const auto dock = [this](const char* title, const char* name, QWidget* panel) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(name);  // what the saved layout knows it by
+    d->setWidget(panel);
+    addDockWidget(Qt::RightDockWidgetArea, d);
+    if (!docks_.empty()) tabifyDockWidget(docks_.back(), d);
+    docks_.push_back(d);
+    return d;
+  };
+  camera_dock_ = dock("Camera", "camera_dock", camera_panel_);
+  safety_dock_ = dock("Safety", "safety_dock", safety_panel_);
+  sensors_dock_ = dock("Sensors", "sensors_dock", sensors_panel_);
+  localization_dock_ = dock("Localization", "localization_dock", robot_box);
+  plots_dock_ = dock("Plots", "plots_dock", plots_panel_);
+  recording_dock_ = dock("Recording", "recording_dock", rec_box);
   camera_dock_->raise();
   QMenu* view_menu = menuBar()->addMenu("&View");
-  for (QDockWidget* d : {camera_dock_, safety_dock_, sensors_dock_, localization_dock_,
-                         recording_dock_, plots_dock_}) {
-    view_menu->addAction(d->toggleViewAction());
-  }
+  for (QDockWidget* d : docks_) view_menu->addAction(d->toggleViewAction());
   view_menu->addSeparator();
   view_menu->addAction("Reset layout", this, [this] { resetLayout(); });
   status_summary_ = new QLabel("waiting for the robot", this);
@@ -423,10 +407,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
 
 void MainWindow::resetLayout() {
   restoreState(default_layout_);
-  for (QDockWidget* d : {camera_dock_, safety_dock_, sensors_dock_, localization_dock_,
-                         recording_dock_, plots_dock_}) {
-    d->show();
-  }
+  for (QDockWidget* d : docks_) d->show();
   camera_dock_->raise();
 }
 

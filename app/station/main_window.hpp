@@ -250,6 +250,7 @@ class MainWindow : public QMainWindow {
   QDockWidget* sensors_dock_ = nullptr;
   QDockWidget* localization_dock_ = nullptr;  ///< the robot's pose, localization and fix
   QDockWidget* recording_dock_ = nullptr;
+  std::vector<QDockWidget*> docks_;  ///< every panel's dock, in the tabs' order
   PlotsPanel* plots_panel_ = nullptr;
   SafetyPanel* safety_panel_ = nullptr;
   QDockWidget* safety_dock_ = nullptr;

@@ -45,18 +45,31 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
 }
 
 void PlotsPanel::addState(const core::RobotStatus& st, double t_s) {
-  (void)series_[Gap].append(t_s, st.torch_gap_m);
-  (void)series_[DriveCmd].append(t_s, st.drive_command_mps);
-  (void)series_[DriveSpeed].append(t_s, st.drive_speed_mps);
-  (void)series_[O2].append(t_s, st.oxygen_bar);
-  (void)series_[O2Set].append(t_s, st.oxygen_setpoint_bar);
-  (void)series_[Lpg].append(t_s, st.lpg_bar);
-  (void)series_[LpgSet].append(t_s, st.lpg_setpoint_bar);
+  link::TrendSample s;
+  s.torch_gap_m = st.torch_gap_m;
+  s.drive_command_mps = st.drive_command_mps;
+  s.drive_speed_mps = st.drive_speed_mps;
+  s.oxygen_bar = st.oxygen_bar;
+  s.oxygen_setpoint_bar = st.oxygen_setpoint_bar;
+  s.lpg_bar = st.lpg_bar;
+  s.lpg_setpoint_bar = st.lpg_setpoint_bar;
+  add(s, t_s);  // the pose and fix come on their own (sigma and rms left at -1: not added)
+}
+
+void PlotsPanel::add(const link::TrendSample& s, double t) {
+  (void)series_[Gap].append(t, s.torch_gap_m);
+  (void)series_[DriveCmd].append(t, s.drive_command_mps);
+  (void)series_[DriveSpeed].append(t, s.drive_speed_mps);
+  (void)series_[O2].append(t, s.oxygen_bar);
+  (void)series_[O2Set].append(t, s.oxygen_setpoint_bar);
+  (void)series_[Lpg].append(t, s.lpg_bar);
+  (void)series_[LpgSet].append(t, s.lpg_setpoint_bar);
+  if (s.position_sigma_m >= 0.0) (void)series_[Sigma].append(t, s.position_sigma_m);
+  if (s.fix_rms_px >= 0.0) (void)series_[FixRms].append(t, s.fix_rms_px);
 }
 
 void PlotsPanel::addPose(const core::Pose2WithCovariance& pose, double t_s) {
-  const double var = pose.covariance(0, 0) + pose.covariance(1, 1);
-  (void)series_[Sigma].append(t_s, std::sqrt(std::max(0.0, var)));
+  (void)series_[Sigma].append(t_s, pose.positionSigma());
 }
 
 void PlotsPanel::addFix(const core::LocalizationFix& fix, double t_s) {
@@ -65,18 +78,7 @@ void PlotsPanel::addFix(const core::LocalizationFix& fix, double t_s) {
 
 void PlotsPanel::setTrends(const std::vector<link::TrendSample>& trends) {
   clear();
-  for (const link::TrendSample& s : trends) {
-    const double t = static_cast<double>(s.at) / 1e9;
-    (void)series_[Gap].append(t, s.torch_gap_m);
-    (void)series_[DriveCmd].append(t, s.drive_command_mps);
-    (void)series_[DriveSpeed].append(t, s.drive_speed_mps);
-    (void)series_[O2].append(t, s.oxygen_bar);
-    (void)series_[O2Set].append(t, s.oxygen_setpoint_bar);
-    (void)series_[Lpg].append(t, s.lpg_bar);
-    (void)series_[LpgSet].append(t, s.lpg_setpoint_bar);
-    if (s.position_sigma_m >= 0.0) (void)series_[Sigma].append(t, s.position_sigma_m);
-    if (s.fix_rms_px >= 0.0) (void)series_[FixRms].append(t, s.fix_rms_px);
-  }
+  for (const link::TrendSample& s : trends) add(s, static_cast<double>(s.at) / 1e9);
 }
 
 void PlotsPanel::clear() {

@@ -45,6 +45,8 @@ class PlotsPanel : public QWidget {
   static constexpr std::size_t kSeries = 9;
 
  private:
+  void add(const link::TrendSample& sample, double t_s);
+
   std::array<widgets::model::TimeSeries, kSeries> series_;
   std::vector<widgets::PlotWidget*> plots_;
 };

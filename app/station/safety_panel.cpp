@@ -1,53 +1,28 @@
 #include "safety_panel.hpp"
 
+#include "panel_table.hpp"
+
 #include "apscr/behaviors/safety_supervisor.hpp"
 #include "apscr/core/commands.hpp"
 #include "apscr/widgets/model/procedure_view.hpp"
 
-#include <QHeaderView>
 #include <QLabel>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
 namespace apscr::app {
-namespace {
-QTableWidget* table(QWidget* parent, const QStringList& headers) {
-  auto* t = new QTableWidget(0, headers.size(), parent);
-  t->setHorizontalHeaderLabels(headers);
-  t->verticalHeader()->setVisible(false);
-  t->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  t->setSelectionMode(QAbstractItemView::NoSelection);
-  t->setWordWrap(true);
-  t->horizontalHeader()->setSectionResizeMode(headers.size() - 1, QHeaderView::Stretch);
-  return t;
-}
-
-void setRow(QTableWidget* t, int row, const QStringList& cells, const QColor& background) {
-  for (int c = 0; c < cells.size(); ++c) {
-    QTableWidgetItem* item = t->item(row, c);
-    if (item == nullptr) {
-      item = new QTableWidgetItem();
-      t->setItem(row, c, item);
-    }
-    item->setText(cells[c]);
-    item->setBackground(background.isValid() ? QBrush(background) : QBrush());
-  }
-}
-}  // namespace
 
 SafetyPanel::SafetyPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
-  summary_ = new QLabel("Safety: waiting for the robot's state", this);
-  summary_->setWordWrap(true);
-  summary_->setMargin(4);
+  summary_ = summaryLabel("Safety: waiting for the robot's state", this);
   root->addWidget(summary_);
   root->addWidget(new QLabel("Interlocks (the safety supervisor's rules)", this));
-  interlocks_ = table(this, {"Interlock", "State"});
+  interlocks_ = readOnlyTable(this, {"Interlock", "State"}, 1);
   interlocks_->setRowCount(behaviors::kFaultCauseCount);
   root->addWidget(interlocks_, 3);
   root->addWidget(new QLabel("Commands: accepted now, or why not", this));
-  commands_ = table(this, {"Command", "Now"});
+  commands_ = readOnlyTable(this, {"Command", "Now"}, 1);
   commands_->setRowCount(core::kCommandKindCount);
   root->addWidget(commands_, 2);
 }
@@ -73,14 +48,14 @@ void SafetyPanel::show(const std::optional<core::RobotStatus>& state, bool fresh
       }
     }
     if (f != nullptr) ++latched;
-    setRow(interlocks_, i,
-           {QString::fromStdString(name),
-            f != nullptr ? QString("LATCHED at %1 s: %2")
-                               .arg(static_cast<double>(f->at_ns) / 1e9, 0, 'f', 1)
-                               .arg(QString::fromStdString(f->detail))
-            : state ? QString("clear")
-                    : QString("-")},
-           f != nullptr ? red : grey);
+    setTableRow(interlocks_, i,
+                {QString::fromStdString(name),
+                 f != nullptr ? QString("LATCHED at %1 s: %2")
+                                    .arg(static_cast<double>(f->at_ns) / 1e9, 0, 'f', 1)
+                                    .arg(QString::fromStdString(f->detail))
+                 : state ? QString("clear")
+                         : QString("-")},
+                f != nullptr ? red : grey);
   }
   for (int k = 0; k < core::kCommandKindCount; ++k) {
     const auto kind = static_cast<core::CommandKind>(k);
@@ -88,10 +63,10 @@ void SafetyPanel::show(const std::optional<core::RobotStatus>& state, bool fresh
         widgets::model::commandOffer(state, fresh, link_up, kind);
     // The emergency stop is never refused: whatever the state, it goes out.
     const bool estop = kind == core::CommandKind::EmergencyStop;
-    setRow(commands_, k,
-           {QString::fromStdString(std::string(core::commandKindName(kind))),
-            estop || offer.enabled ? QString("accepted") : QString::fromStdString(offer.why)},
-           estop || offer.enabled ? green : grey);
+    setTableRow(commands_, k,
+                {QString::fromStdString(std::string(core::commandKindName(kind))),
+                 estop || offer.enabled ? QString("accepted") : QString::fromStdString(offer.why)},
+                estop || offer.enabled ? green : grey);
   }
   commands_->resizeRowsToContents();
   interlocks_->resizeRowsToContents();

@@ -216,8 +216,7 @@ Status SessionReview::index(const std::function<void(double)>& progress,
         } else if (*topic == detail::Topic::Pose) {
           if (m.log_time < next_path) return true;
           if (Impl::apply(*topic, m, s, scratch)) {
-            const Eigen::Matrix3d& cov = s.pose->pose.covariance;
-            sigma_m = std::sqrt(std::max(0.0, cov(0, 0) + cov(1, 1)));
+            sigma_m = s.pose->pose.positionSigma();
             path_points.emplace_back(m.log_time, s.pose->pose.pose);
             next_path = m.log_time + kPathStepNs;
           } else {

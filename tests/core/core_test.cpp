@@ -81,6 +81,20 @@ TEST(Commands, EveryKindHasANameThatParsesBack) {
 }
 
 }  // namespace
+TEST(Pose2WithCovariance, PositionSigmaIsTheLargerSemiAxisOfTheEllipse) {
+  core::Pose2WithCovariance p;
+  p.covariance(0, 0) = 4e-4;  // 2 cm along x
+  p.covariance(1, 1) = 1e-4;  // 1 cm along y
+  EXPECT_NEAR(p.positionSigma(), 0.02, 1e-12);
+  // Fully correlated 1 cm along each axis: 1.41 cm along the diagonal.
+  p.covariance(0, 0) = p.covariance(1, 1) = p.covariance(0, 1) = p.covariance(1, 0) = 1e-4;
+  EXPECT_NEAR(p.positionSigma(), std::sqrt(2e-4), 1e-12);
+  // Yaw alone does not count.
+  core::Pose2WithCovariance yaw;
+  yaw.covariance(2, 2) = 1.0;
+  EXPECT_EQ(yaw.positionSigma(), 0.0);
+}
+
 }  // namespace apscr::core
 
 TEST(Pose2, InverseAndBetweenUndoComposition) {

@@ -5,23 +5,12 @@
 #include <cstdio>
 
 namespace apscr::widgets::model {
-namespace {
-
-double positionSigma(const core::Pose2WithCovariance& pose) {
-  // The larger semi-axis of the position's one-sigma ellipse.
-  const double a = pose.covariance(0, 0);
-  const double b = pose.covariance(1, 1);
-  const double c = pose.covariance(0, 1);
-  const double largest = 0.5 * (a + b) + std::sqrt(0.25 * (a - b) * (a - b) + c * c);
-  return std::sqrt(std::max(0.0, largest));
-}
-
-}  // namespace
+namespace {}  // namespace
 
 bool localizationWarning(const core::Pose2WithCovariance& pose,
                          const core::LocalizationHealth& health, const LocalizationLimits& limits) {
   return !health.localized || health.since_fix_s > limits.warn_since_fix_s ||
-         positionSigma(pose) > limits.warn_sigma_m;
+         pose.positionSigma() > limits.warn_sigma_m;
 }
 
 std::string localizationText(const core::Pose2WithCovariance& pose,
@@ -29,7 +18,7 @@ std::string localizationText(const core::Pose2WithCovariance& pose,
                              const LocalizationLimits& limits) {
   char buf[256];
   std::string out;
-  const double sigma_m = positionSigma(pose);
+  const double sigma_m = pose.positionSigma();
   if (!health.localized) {
     out = "Not localized yet: no landmark fix, the start position only. ";
   } else if (health.since_fix_s > limits.warn_since_fix_s) {

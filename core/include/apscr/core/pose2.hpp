@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -50,6 +51,15 @@ struct Pose2 {
 struct Pose2WithCovariance {
   Pose2 pose;
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+
+  /// The position's one-sigma uncertainty: the larger semi-axis of its ellipse, metres.
+  [[nodiscard]] double positionSigma() const {
+    const double a = covariance(0, 0);
+    const double b = covariance(1, 1);
+    const double c = covariance(0, 1);
+    const double largest = 0.5 * (a + b) + std::sqrt(0.25 * (a - b) * (a - b) + c * c);
+    return std::sqrt(std::max(0.0, largest));
+  }
 };
 
 }  // namespace apscr::core
