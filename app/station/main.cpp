@@ -8,6 +8,8 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <CLI/CLI.hpp>
 #include <QApplication>
+#include <QPixmap>
+#include <QScreen>
 #include <QSurfaceFormat>
 #include <QTimer>
 
@@ -63,7 +65,10 @@ int main(int argc, char** argv) {
     window.show();
     if (quit_after_s > 0.0) {
       QTimer::singleShot(static_cast<int>(quit_after_s * 1000.0), &window, [&] {
-        if (!screenshot.empty() && !window.grab().save(QString::fromStdString(screenshot))) {
+        // From the X server, so the map's own (OpenGL) window is in the picture too.
+        QScreen* screen = window.screen();
+        const QPixmap shot = screen != nullptr ? screen->grabWindow(window.winId()) : window.grab();
+        if (!screenshot.empty() && !shot.save(QString::fromStdString(screenshot))) {
           std::fprintf(stderr, "apscr-station: cannot write %s\n", screenshot.c_str());
         }
         app.quit();

@@ -177,6 +177,10 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   EXPECT_NE(command_row("confirm-preheat"), "accepted");
   EXPECT_FALSE(command_row("confirm-preheat").isEmpty());
   EXPECT_EQ(command_row("emergency-stop"), "accepted");
+  // Standing still, the map is not drawn again: nothing on it changes by half a pixel.
+  const int still0 = map->renderCount();
+  QTest::qWait(1000);
+  EXPECT_LE(map->renderCount() - still0, 3) << "renders of an unchanged map in 1 s";
   const int renders0 = map->renderCount();
   const std::uint64_t refreshes0 = window_->refreshCount();
   QTest::mouseClick(forward, Qt::LeftButton);

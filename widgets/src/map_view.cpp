@@ -2,7 +2,10 @@
 
 #include "apscr/widgets/model/plant_scene.hpp"
 
-#include <QVTKOpenGLNativeWidget.h>
+#include <QVTKOpenGLStereoWidget.h>
+
+#include <algorithm>
+#include <cmath>
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
@@ -50,7 +53,8 @@ vtkSmartPointer<vtkActor> outlineActor(const std::vector<Eigen::Vector2d>& outli
 
 struct MapView::Impl {
   core::PlantLayout layout;
-  QVTKOpenGLNativeWidget* vtk_widget = nullptr;
+  QVTKOpenGLStereoWidget* vtk_widget = nullptr;  ///< a native child window: the rest of the
+                                                ///< station stays off OpenGL compositing
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   vtkNew<vtkRenderer> renderer;
   vtkSmartPointer<vtkActor> robot;
@@ -69,7 +73,7 @@ MapView::MapView(const core::PlantLayout& layout, QWidget* parent)
   impl_->layout = layout;
   auto* box = new QVBoxLayout(this);
   box->setContentsMargins(0, 0, 0, 0);
-  impl_->vtk_widget = new QVTKOpenGLNativeWidget(this);
+  impl_->vtk_widget = new QVTKOpenGLStereoWidget(this);
   impl_->vtk_widget->setRenderWindow(impl_->window);
   box->addWidget(impl_->vtk_widget);
   impl_->window->AddRenderer(impl_->renderer);
@@ -150,6 +154,17 @@ void MapView::setPath(const std::vector<Eigen::Vector2d>& points) {
 std::size_t MapView::pathPointCount() const { return impl_->path_points; }
 
 void MapView::setRobotPose(const core::Pose2& pose, bool live) {
+  // Drawn again only when the change shows: half a pixel, half a degree, or live / stale. A
+  // robot standing still (its fused pose jitters by micrometres) costs no render at all; on
+  // software OpenGL a render of the map is most of the station's work.
+  const double metres_per_pixel =
+      2.0 * impl_->renderer->GetActiveCamera()->GetParallelScale() / std::max(1, height());
+  const core::Pose2& was = impl_->drawn_pose;
+  const bool shows =
+      live != impl_->live ||
+      std::hypot(pose.x_m - was.x_m, pose.y_m - was.y_m) >= 0.5 * metres_per_pixel ||
+      std::abs(core::radToDeg(core::wrapAngleRad(pose.yaw_rad - was.yaw_rad))) >= 0.5;
+  if (!shows && impl_->renders > 0) return;
   impl_->drawn_pose = pose;
   impl_->live = live;
   const double yaw_deg = core::radToDeg(pose.yaw_rad);
