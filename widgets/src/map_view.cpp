@@ -4,8 +4,6 @@
 
 #include <QVTKOpenGLStereoWidget.h>
 
-#include <algorithm>
-#include <cmath>
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
@@ -20,6 +18,7 @@
 #include <QVBoxLayout>
 
 #include <algorithm>
+#include <cmath>
 
 namespace apscr::widgets {
 namespace {
@@ -54,7 +53,7 @@ vtkSmartPointer<vtkActor> outlineActor(const std::vector<Eigen::Vector2d>& outli
 struct MapView::Impl {
   core::PlantLayout layout;
   QVTKOpenGLStereoWidget* vtk_widget = nullptr;  ///< a native child window: the rest of the
-                                                ///< station stays off OpenGL compositing
+                                                 ///< station stays off OpenGL compositing
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   vtkNew<vtkRenderer> renderer;
   vtkSmartPointer<vtkActor> robot;
