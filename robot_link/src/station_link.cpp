@@ -158,6 +158,20 @@ struct StationLink::Impl {
   void drain() {
     std::uint64_t received = 0;
     std::unique_lock lock(mutex);
+    // A sample checked by its conversion and kept as the newest with its arrival time; a bad
+    // one is dropped and counted. `also` runs for each kept one.
+    const auto keepNewest = [&](auto& latest, std::uint64_t* also = nullptr) {
+      return [&latest, also, &received, this](const auto& msg) {
+        auto value = detail::fromWire(msg);
+        if (!value) {
+          ++counters.dropped_bad;
+          return;
+        }
+        latest = std::make_pair(std::move(*value), clock.now());
+        if (also != nullptr) ++*also;
+        ++received;
+      };
+    };
     (void)detail::takeEach<apscr_msg_RobotPose>(pose_reader, [&](const apscr_msg_RobotPose& msg) {
       auto pose = detail::fromWire(msg);
       auto health = detail::healthFromWire(msg.health);
@@ -172,17 +186,8 @@ struct StationLink::Impl {
       ++counters.poses;
       ++received;
     });
-    (void)detail::takeEach<apscr_msg_LandmarkFix, 4>(
-        fix_reader, [&](const apscr_msg_LandmarkFix& msg) {
-          auto fix = detail::fromWire(msg);
-          if (!fix) {
-            ++counters.dropped_bad;
-            return;
-          }
-          latest_fix = std::make_pair(std::move(*fix), clock.now());
-          ++counters.fixes;
-          ++received;
-        });
+    (void)detail::takeEach<apscr_msg_LandmarkFix, 4>(fix_reader,
+                                                     keepNewest(latest_fix, &counters.fixes));
     (void)detail::takeEach<apscr_msg_CommandAck>(ack_reader, [&](const apscr_msg_CommandAck& msg) {
       auto ack = detail::fromWire(msg);
       if (!ack) {
@@ -210,26 +215,8 @@ struct StationLink::Impl {
           ++counters.heartbeats;
           ++received;
         });
-    (void)detail::takeEach<apscr_msg_RobotState, 2>(
-        state_reader, [&](const apscr_msg_RobotState& msg) {
-          auto state = detail::fromWire(msg);
-          if (!state) {
-            ++counters.dropped_bad;
-            return;
-          }
-          latest_state = std::make_pair(std::move(*state), clock.now());
-          ++received;
-        });
-    (void)detail::takeEach<apscr_msg_SensorHealth, 1>(
-        health_reader, [&](const apscr_msg_SensorHealth& msg) {
-          auto health = detail::fromWire(msg);
-          if (!health) {
-            ++counters.dropped_bad;
-            return;
-          }
-          latest_health = std::make_pair(std::move(*health), clock.now());
-          ++received;
-        });
+    (void)detail::takeEach<apscr_msg_RobotState, 2>(state_reader, keepNewest(latest_state));
+    (void)detail::takeEach<apscr_msg_SensorHealth, 1>(health_reader, keepNewest(latest_health));
     (void)detail::takeEach<apscr_msg_RobotEvent, 8>(event_reader,
                                                     [&](const apscr_msg_RobotEvent& msg) {
                                                       auto e = detail::fromWire(msg);
