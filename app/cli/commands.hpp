@@ -27,6 +27,8 @@ void addEchoCommand(CLI::App& app, int& exit_code);
 void addPingCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr send` (one operator command and its acknowledgement).
 void addSendCommand(CLI::App& app, int& exit_code);
+/// Registers `apscr inject` (a plant fault in the simulator, and its acknowledgement).
+void addInjectCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr record`, `apscr info` and `apscr recover` (MCAP sessions).
 void addRecordCommand(CLI::App& app, int& exit_code);
 void addInfoCommand(CLI::App& app, int& exit_code);

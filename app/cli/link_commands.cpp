@@ -122,6 +122,33 @@ struct SendOptions {
   double timeout_s = 5.0;
 };
 
+// Waits for the answer to `command_id` and prints it as one JSON line (`fields` first); exit
+// 0 accepted or done, 1 rejected, 3 no answer within the timeout.
+int printAnswer(const char* tool, link::StationLink& station, const std::string& command_id,
+                Clock::time_point sent_at, double timeout_s, nlohmann::json fields) {
+  const auto deadline = sent_at + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(timeout_s));
+  while (!g_stop.load() && Clock::now() < deadline) {
+    for (const core::CommandAck& ack : station.takeAcks()) {
+      if (ack.command_id != command_id) continue;
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - sent_at).count();
+      nlohmann::json out{{"command_id", ack.command_id}};
+      out.update(fields);
+      out["result"] = std::string(core::ackResultName(ack.result));
+      out["reason"] = ack.reason;
+      out["round_trip_ms"] = ms;
+      std::cout << out.dump() << std::endl;
+      return ack.result == core::AckResult::Rejected ? 1 : kExitOk;
+    }
+    (void)station.waitForUpdate(station.updateCount(), std::chrono::milliseconds(5));
+  }
+  std::fprintf(stderr,
+               "%s: no answer to %s within %.1f s; it may or may not have been executed "
+               "(the robot's state says)\n",
+               tool, command_id.c_str(), timeout_s);
+  return 3;
+}
+
 int runSend(SendOptions o) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
@@ -149,30 +176,57 @@ int runSend(SendOptions o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(150));
     const auto sent_at = Clock::now();
     const core::OperatorCommand command = station.sendCommand(*kind);
-    const auto deadline = sent_at + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(o.timeout_s));
-    while (!g_stop.load() && Clock::now() < deadline) {
-      for (const core::CommandAck& ack : station.takeAcks()) {
-        if (ack.command_id != command.command_id) continue;
-        const double ms = std::chrono::duration<double, std::milli>(Clock::now() - sent_at).count();
-        std::cout << nlohmann::json{{"command_id", ack.command_id},
-                                    {"command", o.kind},
-                                    {"result", std::string(core::ackResultName(ack.result))},
-                                    {"reason", ack.reason},
-                                    {"round_trip_ms", ms}}
-                         .dump()
-                  << std::endl;
-        return ack.result == core::AckResult::Rejected ? 1 : kExitOk;
-      }
-      (void)station.waitForUpdate(station.updateCount(), std::chrono::milliseconds(5));
-    }
-    std::fprintf(stderr,
-                 "apscr send: no answer to %s within %.1f s; it may or may not have been executed "
-                 "(the robot's state says)\n",
-                 command.command_id.c_str(), o.timeout_s);
-    return 3;
+    return printAnswer("apscr send", station, command.command_id, sent_at, o.timeout_s,
+                       {{"command", o.kind}});
   } catch (const link::LinkError& e) {
     std::fprintf(stderr, "apscr send: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+struct InjectOptions {
+  LinkToolOptions common;
+  std::string fault;
+  double duration_s = 10.0;
+  double timeout_s = 5.0;
+};
+
+int runInject(InjectOptions o) {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("inject");
+  try {
+    link::StationLink station(o.common.link);
+    // The simulator says which faults it has in its static configuration; a real robot has
+    // none (and no reader of the requests).
+    if (!waitForRobot("apscr inject", o.common.wait_s, [&] {
+          return station.staticConfig().has_value() && station.latestState().has_value();
+        })) {
+      return 1;
+    }
+    const std::vector<std::string> faults = station.staticConfig()->sim_faults;
+    if (faults.empty()) {
+      std::fprintf(stderr, "apscr inject: the robot %s is not a simulator; nothing injected\n",
+                   station.staticConfig()->robot.c_str());
+      return 1;
+    }
+    if (std::find(faults.begin(), faults.end(), o.fault) == faults.end()) {
+      std::string names;
+      for (const std::string& f : faults) names += (names.empty() ? "" : ", ") + f;
+      std::fprintf(stderr, "apscr inject: unknown fault '%s' (the simulator has: %s)\n",
+                   o.fault.c_str(), names.c_str());
+      return kExitBadInput;
+    }
+    if (!waitForRobot("apscr inject", o.common.wait_s,
+                      [&] { return station.simFaultsMatched(); })) {
+      return 1;
+    }
+    const auto sent_at = Clock::now();
+    const core::SimFaultRequest request = station.injectSimFault(o.fault, o.duration_s);
+    return printAnswer("apscr inject", station, request.command_id, sent_at, o.timeout_s,
+                       {{"fault", o.fault}, {"duration_s", o.duration_s}});
+  } catch (const link::LinkError& e) {
+    std::fprintf(stderr, "apscr inject: %s\n", e.what());
     return kExitBadInput;
   }
 }
@@ -356,6 +410,32 @@ void addSendCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   addLinkOptions(cmd, options->common);
   cmd->callback([options, &exit_code] { exit_code = runSend(*options); });
+}
+
+void addInjectCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<InjectOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "inject",
+      "Asks the plant simulator (apscr-onboard --sim) to start one of its faults now, for a\n"
+      "while of plant time, and prints its answer as a JSON line (command_id, fault,\n"
+      "duration_s, result, reason, round_trip_ms). The hazard clears by itself; the fault the\n"
+      "robot latched stays until an operator resets it. Exit 0 injected, 1 rejected, no robot\n"
+      "or not a simulator, 2 bad input, 3 no answer.\n\n"
+      "Faults: flame-loss, flame-sensor-clogged, backfire, obstacle, ultrasonic-failure,\n"
+      "pressure-drop, stuck-valve, tilt, link-loss, estop.\n\n"
+      "Examples:\n"
+      "  apscr inject flame-loss\n"
+      "  apscr inject obstacle --duration 30\n"
+      "  apscr inject link-loss --duration 2 --domain 7 --partition rehearsal\n");
+  cmd->add_option("fault", options->fault, "the fault")->required();
+  cmd->add_option("--duration", options->duration_s, "seconds of plant time the hazard lasts")
+      ->check(CLI::Range(0.01, core::SimFaultRequest::kMaxDurationS))
+      ->capture_default_str();
+  cmd->add_option("--timeout", options->timeout_s, "seconds to wait for the answer")
+      ->check(CLI::Range(0.01, 600.0))
+      ->capture_default_str();
+  addLinkOptions(cmd, options->common);
+  cmd->callback([options, &exit_code] { exit_code = runInject(*options); });
 }
 
 }  // namespace apscr::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       "  apscr echo apscr_robot_state --count 1\n"
       "  apscr ping --count 100\n"
       "  apscr send pause\n"
+      "  apscr inject flame-loss --duration 10\n"
       "  apscr localize --help\n"
       "  apscr --version\n",
       "apscr"};
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   apscr::cli::addEchoCommand(cli, exit_code);
   apscr::cli::addPingCommand(cli, exit_code);
   apscr::cli::addSendCommand(cli, exit_code);
+  apscr::cli::addInjectCommand(cli, exit_code);
   apscr::cli::addRecordCommand(cli, exit_code);
   apscr::cli::addInfoCommand(cli, exit_code);
   apscr::cli::addRecoverCommand(cli, exit_code);

@@ -179,6 +179,10 @@ int main(int argc, char** argv) {
       config.landmark_map_yaml = text(landmark_file);
       config.camera_file = camera_file;
       config.camera_yaml = text(camera_file);
+      for (int k = 0; k < apscr::sim::kPlantFaultCount; ++k) {
+        config.sim_faults.emplace_back(
+            apscr::sim::plantFaultName(static_cast<apscr::sim::PlantFault>(k)));
+      }
       if (const apscr::core::Status s = link.publishStaticConfig(config); !s.ok()) {
         std::fprintf(stderr, "apscr-onboard: the stations get no static configuration: %s\n",
                      s.message().c_str());

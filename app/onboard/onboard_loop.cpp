@@ -178,6 +178,21 @@ bool OnboardLoop::answerCommands() {
                                  (ack.reason.empty() ? "" : " (" + ack.reason + ")"),
                              ack.robot_ns);
   }
+  for (const core::SimFaultRequest& request : link_.takeSimFaults()) {
+    if (radio_down) continue;
+    const core::CommandAck ack = robot_.inject(request, clock_.now());
+    if (ack.duplicate) continue;
+    changed = true;
+    if (const core::Status s = link_.sendAck(ack); !s.ok()) {
+      std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
+    }
+    (void)link_.publishEvent(
+        core::RobotEventKind::Simulator,
+        "simulator: " + core::simFaultText(request) + " from " + request.sender + ": " +
+            std::string(core::ackResultName(ack.result)) +
+            (ack.result == core::AckResult::Rejected ? " (" + ack.reason + ")" : ""),
+        ack.robot_ns);
+  }
   return changed;
 }
 

@@ -1,6 +1,7 @@
 #include "apscr/core/commands.hpp"
 
 #include <array>
+#include <cstdio>
 
 namespace apscr::core {
 namespace {
@@ -29,6 +30,12 @@ std::string_view ackResultName(AckResult result) {
     case AckResult::Done: return "done";
   }
   return "unknown";
+}
+
+std::string simFaultText(const SimFaultRequest& request) {
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%g", request.duration_s);
+  return request.fault + " for " + seconds + " s";
 }
 
 }  // namespace apscr::core

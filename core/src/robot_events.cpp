@@ -10,6 +10,7 @@ std::string_view robotEventKindName(RobotEventKind kind) {
     case RobotEventKind::Command: return "command";
     case RobotEventKind::Behavior: return "behavior";
     case RobotEventKind::Mode: return "mode";
+    case RobotEventKind::Simulator: return "simulator";
   }
   return "unknown";
 }

@@ -97,6 +97,33 @@ apscr_msg_TeleopCommand toWire(const core::TeleopCommand& command) {
   return msg;
 }
 
+apscr_msg_SimFault toWire(const core::SimFaultRequest& request) {
+  apscr_msg_SimFault msg{};
+  copyBounded(msg.command_id, request.command_id);
+  copyBounded(msg.sender, request.sender);
+  msg.seq = request.seq;
+  copyBounded(msg.fault, request.fault);
+  msg.duration_s = request.duration_s;
+  msg.sent_ns = request.sent_ns;
+  return msg;
+}
+
+std::optional<core::SimFaultRequest> fromWire(const apscr_msg_SimFault& msg) {
+  core::SimFaultRequest out;
+  if (!boundedToString(msg.command_id, out.command_id) || out.command_id.empty())
+    return std::nullopt;
+  if (!boundedToString(msg.sender, out.sender) || out.sender.empty()) return std::nullopt;
+  if (!boundedToString(msg.fault, out.fault) || out.fault.empty()) return std::nullopt;
+  if (!std::isfinite(msg.duration_s) || msg.duration_s <= 0.0 ||
+      msg.duration_s > core::SimFaultRequest::kMaxDurationS) {
+    return std::nullopt;
+  }
+  out.seq = msg.seq;
+  out.duration_s = msg.duration_s;
+  out.sent_ns = msg.sent_ns;
+  return out;
+}
+
 std::optional<core::TeleopCommand> fromWire(const apscr_msg_TeleopCommand& msg) {
   core::TeleopCommand out;
   if (!boundedToString(msg.sender, out.sender) || out.sender.empty()) return std::nullopt;
@@ -370,7 +397,13 @@ bool fits(const char (&)[N], const std::string& s) {
 
 std::optional<apscr_msg_StaticConfig> toWire(const core::StaticConfig& c) {
   apscr_msg_StaticConfig m{};
-  if (!fits(m.robot, c.robot) || !fits(m.landmark_map_file, c.landmark_map_file) ||
+  std::string faults;
+  for (const std::string& f : c.sim_faults) {
+    if (f.empty() || f.find(',') != std::string::npos) return std::nullopt;
+    faults += (faults.empty() ? "" : ",") + f;
+  }
+  if (!fits(m.sim_faults, faults) || !fits(m.robot, c.robot) ||
+      !fits(m.landmark_map_file, c.landmark_map_file) ||
       !fits(m.landmark_map_yaml, c.landmark_map_yaml) || !fits(m.camera_file, c.camera_file) ||
       !fits(m.camera_yaml, c.camera_yaml)) {
     return std::nullopt;
@@ -388,6 +421,7 @@ std::optional<apscr_msg_StaticConfig> toWire(const core::StaticConfig& c) {
   copyBounded(m.landmark_map_yaml, c.landmark_map_yaml);
   copyBounded(m.camera_file, c.camera_file);
   copyBounded(m.camera_yaml, c.camera_yaml);
+  copyBounded(m.sim_faults, faults);
   return m;
 }
 
@@ -416,6 +450,14 @@ std::optional<core::StaticConfig> fromWire(const apscr_msg_StaticConfig& m) {
       !boundedToString(m.camera_file, c.camera_file) ||
       !boundedToString(m.camera_yaml, c.camera_yaml)) {
     return std::nullopt;
+  }
+  std::string faults;
+  if (!boundedToString(m.sim_faults, faults)) return std::nullopt;
+  for (std::size_t start = 0; !faults.empty() && start <= faults.size();) {
+    const std::size_t comma = std::min(faults.find(',', start), faults.size());
+    if (comma == start) return std::nullopt;  // an empty name
+    c.sim_faults.push_back(faults.substr(start, comma - start));
+    start = comma + 1;
   }
   return c;
 }

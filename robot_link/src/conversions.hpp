@@ -35,6 +35,11 @@ inline constexpr double kMaxTeleopRate = 10.0;
 /// kMaxTeleopRate.
 [[nodiscard]] std::optional<core::TeleopCommand> fromWire(const apscr_msg_TeleopCommand& msg);
 
+[[nodiscard]] apscr_msg_SimFault toWire(const core::SimFaultRequest& request);
+/// nullopt for an empty or unterminated id, sender or fault name, or a duration that is not
+/// finite, not positive or above SimFaultRequest::kMaxDurationS.
+[[nodiscard]] std::optional<core::SimFaultRequest> fromWire(const apscr_msg_SimFault& msg);
+
 [[nodiscard]] apscr_msg_CommandAck toWire(const core::CommandAck& ack);
 [[nodiscard]] std::optional<core::CommandAck> fromWire(const apscr_msg_CommandAck& msg);
 
@@ -46,9 +51,11 @@ inline constexpr double kMaxTeleopRate = 10.0;
 /// nullopt for non-finite numbers, a fault count above the array or an unterminated string.
 [[nodiscard]] std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg);
 
-/// nullopt when a text or a file name is longer than the link carries (never cut silently).
+/// nullopt when a text or a file name is longer than the link carries (never cut silently), or
+/// a simulator fault's name is empty or holds a comma.
 [[nodiscard]] std::optional<apscr_msg_StaticConfig> toWire(const core::StaticConfig& config);
-/// nullopt for a non-finite or non-positive size, or an unterminated string.
+/// nullopt for a non-finite or non-positive size, an unterminated string, or an empty name in
+/// the simulator's fault list.
 [[nodiscard]] std::optional<core::StaticConfig> fromWire(const apscr_msg_StaticConfig& msg);
 
 [[nodiscard]] apscr_msg_RobotEvent toWire(const core::RobotEvent& event);

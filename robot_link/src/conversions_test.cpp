@@ -205,6 +205,61 @@ TEST(WireChecks, StaticConfigRoundTripsAndRefusesBadSizesAndUnterminatedText) {
   EXPECT_TRUE(toWire(c).has_value());
 }
 
+TEST(WireChecks, StaticConfigCarriesTheSimulatorsFaultListAndRefusesEmptyNames) {
+  core::StaticConfig c;
+  c.robot = "sim";
+  EXPECT_TRUE(fromWire(*toWire(c))->sim_faults.empty());  // a real robot: no simulator panel
+  c.sim_faults = {"flame-loss", "backfire", "link-loss"};
+  const auto msg = toWire(c);
+  ASSERT_TRUE(msg.has_value());
+  EXPECT_STREQ(msg->sim_faults, "flame-loss,backfire,link-loss");
+  EXPECT_EQ(fromWire(*msg)->sim_faults, c.sim_faults);
+  for (const char* bad : {"flame-loss,", ",backfire", "a,,b"}) {
+    auto m = std::make_unique<apscr_msg_StaticConfig>(*msg);
+    std::strcpy(m->sim_faults, bad);
+    EXPECT_FALSE(fromWire(*m).has_value()) << bad;
+  }
+  auto m = std::make_unique<apscr_msg_StaticConfig>(*msg);
+  unterminate(m->sim_faults);
+  EXPECT_FALSE(fromWire(*m).has_value());
+  c.sim_faults = {"flame,loss"};  // would read back as two
+  EXPECT_FALSE(toWire(c).has_value());
+  c.sim_faults = {""};
+  EXPECT_FALSE(toWire(c).has_value());
+}
+
+TEST(WireChecks, SimFaultRequestsRefuseBadDurationsAndEmptyOrUnterminatedNames) {
+  core::SimFaultRequest r;
+  r.command_id = "station#3";
+  r.sender = "station";
+  r.seq = 3;
+  r.fault = "flame-loss";
+  r.duration_s = 10.0;
+  const apscr_msg_SimFault msg = toWire(r);
+  const auto back = fromWire(msg);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->fault, "flame-loss");
+  EXPECT_EQ(back->command_id, "station#3");
+  EXPECT_DOUBLE_EQ(back->duration_s, 10.0);
+  for (const double d : {0.0, -1.0, kNaN, kInf, core::SimFaultRequest::kMaxDurationS + 1.0}) {
+    apscr_msg_SimFault bad = msg;
+    bad.duration_s = d;
+    EXPECT_FALSE(fromWire(bad).has_value()) << d;
+  }
+  apscr_msg_SimFault bad = msg;
+  bad.fault[0] = '\0';
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  unterminate(bad.fault);
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  bad.command_id[0] = '\0';
+  EXPECT_FALSE(fromWire(bad).has_value());
+  bad = msg;
+  unterminate(bad.sender);
+  EXPECT_FALSE(fromWire(bad).has_value());
+}
+
 TEST(WireChecks, RobotEventsRefuseUnknownKindsAndUnterminatedText) {
   apscr_msg_RobotEvent m = toWire({5, 2, core::RobotEventKind::Fault, "fault: tilt"});
   const auto back = fromWire(m);

@@ -107,6 +107,7 @@ TopicSpec topicSpec(Topic topic) {
     case Topic::RobotEvent: return {"apscr_robot_event", &apscr_msg_RobotEvent_desc};
     case Topic::RgbdPreview: return {"apscr_rgbd_preview", &apscr_msg_RgbdPreview_desc};
     case Topic::SensorHealth: return {"apscr_sensor_health", &apscr_msg_SensorHealth_desc};
+    case Topic::SimFault: return {"apscr_sim_fault", &apscr_msg_SimFault_desc};
   }
   return {"", nullptr};
 }
@@ -182,6 +183,7 @@ QosPtr topicQos(Topic topic) {
       break;
     case Topic::Command:
     case Topic::CommandAck:
+    case Topic::SimFault:
       // Every command and every answer must arrive; volatile so that a robot that starts
       // late never executes a command sent before it was there.
       dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));

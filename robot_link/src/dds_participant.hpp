@@ -43,15 +43,16 @@ enum class Topic {
   StaticConfig,
   RobotEvent,
   RgbdPreview,
-  SensorHealth
+  SensorHealth,
+  SimFault
 };
 
 /// Every topic, in the contract's order (robot_link/README.md).
 inline constexpr Topic kAllTopics[] = {
-    Topic::Pose,           Topic::LandmarkFix,      Topic::CameraFrame, Topic::RobotState,
-    Topic::RobotHeartbeat, Topic::StationHeartbeat, Topic::Teleop,      Topic::Ping,
-    Topic::Pong,           Topic::Command,          Topic::CommandAck,  Topic::StaticConfig,
-    Topic::RobotEvent,     Topic::RgbdPreview,      Topic::SensorHealth};
+    Topic::Pose,           Topic::LandmarkFix,      Topic::CameraFrame,  Topic::RobotState,
+    Topic::RobotHeartbeat, Topic::StationHeartbeat, Topic::Teleop,       Topic::Ping,
+    Topic::Pong,           Topic::Command,          Topic::CommandAck,   Topic::StaticConfig,
+    Topic::RobotEvent,     Topic::RgbdPreview,      Topic::SensorHealth, Topic::SimFault};
 /// The topic's DDS name ("apscr_pose") and IDL type name ("apscr::msg::RobotPose").
 [[nodiscard]] const char* topicName(Topic topic);
 [[nodiscard]] const char* topicTypeName(Topic topic);

@@ -313,7 +313,20 @@ struct LinkMonitor::Impl {
                {"landmark_map_file", k->landmark_map_file},
                {"landmark_map_bytes", k->landmark_map_yaml.size()},
                {"camera_file", k->camera_file},
-               {"camera_bytes", k->camera_yaml.size()}});
+               {"camera_bytes", k->camera_yaml.size()},
+               {"sim_faults", k->sim_faults}});
+        });
+        break;
+      case detail::Topic::SimFault:
+        n = detail::takeEach<apscr_msg_SimFault>(c.reader, [&](const auto& m) {
+          auto r = detail::fromWire(m);
+          if (!r) return refuse();
+          out({{"command_id", r->command_id},
+               {"sender", r->sender},
+               {"seq", r->seq},
+               {"fault", r->fault},
+               {"duration_s", r->duration_s},
+               {"sent_ns", r->sent_ns}});
         });
         break;
     }

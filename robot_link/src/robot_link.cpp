@@ -31,6 +31,11 @@ struct RobotLink::Impl {
         dds_create_readcondition(command_reader, DDS_ANY_STATE), "creating read condition");
     detail::checkEntity(dds_waitset_attach(command_waitset, rc, command_reader),
                         "attaching read condition");
+    sim_fault_reader = participant.makeReader(detail::Topic::SimFault);
+    const dds_entity_t sim_rc = detail::checkEntity(
+        dds_create_readcondition(sim_fault_reader, DDS_ANY_STATE), "creating read condition");
+    detail::checkEntity(dds_waitset_attach(command_waitset, sim_rc, sim_fault_reader),
+                        "attaching read condition");
     station_heartbeat_reader = participant.makeReader(detail::Topic::StationHeartbeat);
     teleop_reader = participant.makeReader(detail::Topic::Teleop);
     pong_writer = participant.makeWriter(detail::Topic::Pong);
@@ -70,6 +75,7 @@ struct RobotLink::Impl {
   std::uint32_t event_seq = 0;
   std::unique_ptr<apscr_msg_CameraFrame> frame = std::make_unique<apscr_msg_CameraFrame>();
   dds_entity_t command_reader = 0;
+  dds_entity_t sim_fault_reader = 0;
   dds_entity_t station_heartbeat_reader = 0;
   dds_entity_t teleop_reader = 0;
   dds_entity_t command_waitset = 0;
@@ -211,8 +217,13 @@ std::vector<core::OperatorCommand> RobotLink::takeCommands() {
                                                 impl_->counters.dropped_bad);
 }
 
+std::vector<core::SimFaultRequest> RobotLink::takeSimFaults() {
+  return takeChecked<apscr_msg_SimFault>(impl_->sim_fault_reader, impl_->counters.commands,
+                                         impl_->counters.dropped_bad);
+}
+
 bool RobotLink::waitForCommands(std::chrono::nanoseconds timeout) {
-  std::array<dds_attach_t, 1> triggered{};
+  std::array<dds_attach_t, 2> triggered{};
   const dds_return_t n =
       dds_waitset_wait(impl_->command_waitset, triggered.data(), triggered.size(),
                        std::max<std::int64_t>(0, timeout.count()));

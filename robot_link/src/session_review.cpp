@@ -20,7 +20,9 @@ namespace {
 static_assert(static_cast<int>(ReviewEventKind::Fault) ==
                   static_cast<int>(core::RobotEventKind::Fault) &&
               static_cast<int>(ReviewEventKind::Mode) ==
-                  static_cast<int>(core::RobotEventKind::Mode));
+                  static_cast<int>(core::RobotEventKind::Mode) &&
+              static_cast<int>(ReviewEventKind::Simulator) ==
+                  static_cast<int>(core::RobotEventKind::Simulator));
 constexpr TimeNs kLookBackNs = 2'000'000'000;  // every stream but the heartbeat beats faster
 constexpr TimeNs kPathStepNs = 200'000'000;
 
@@ -249,6 +251,18 @@ Status SessionReview::index(const std::function<void(double)>& progress,
           events.push_back({m.log_time, ReviewEventKind::Command,
                             "command: " + std::string(core::commandKindName(cmd->kind)) + " from " +
                                 cmd->sender});
+        } else if (*topic == detail::Topic::SimFault) {
+          apscr_msg_SimFault msg{};
+          const auto req =
+              detail::decodeCdrAs(detail::topicDescriptor(*topic), m.data, msg, scratch)
+                  ? detail::fromWire(msg)
+                  : std::nullopt;
+          if (!req) {
+            ++undecodable;
+            return true;
+          }
+          events.push_back({m.log_time, ReviewEventKind::Simulator,
+                            "simulator: " + core::simFaultText(*req) + " from " + req->sender});
         } else if (*topic == detail::Topic::CommandAck) {
           apscr_msg_CommandAck msg{};
           const auto ack =

@@ -33,6 +33,7 @@ struct StationLink::Impl {
     health_reader = participant.makeReader(detail::Topic::SensorHealth);
     frame_reader = participant.makeReader(detail::Topic::CameraFrame);
     command_writer = participant.makeWriter(detail::Topic::Command);
+    sim_fault_writer = participant.makeWriter(detail::Topic::SimFault);
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
     teleop_writer = participant.makeWriter(detail::Topic::Teleop);
     ping_writer = participant.makeWriter(detail::Topic::Ping);
@@ -145,13 +146,19 @@ struct StationLink::Impl {
 
   void flushCommands() {
     std::deque<core::OperatorCommand> to_send;
+    std::deque<core::SimFaultRequest> sim_to_send;
     {
       std::lock_guard lock(mutex);
       to_send.swap(outbox);
+      sim_to_send.swap(sim_outbox);
     }
     for (const auto& command : to_send) {
       const apscr_msg_OperatorCommand msg = detail::toWire(command);
       (void)dds_write(command_writer, &msg);
+    }
+    for (const auto& request : sim_to_send) {
+      const apscr_msg_SimFault msg = detail::toWire(request);
+      (void)dds_write(sim_fault_writer, &msg);
     }
   }
 
@@ -299,6 +306,7 @@ struct StationLink::Impl {
   dds_entity_t health_reader = 0;
   dds_entity_t frame_reader = 0;
   dds_entity_t command_writer = 0;
+  dds_entity_t sim_fault_writer = 0;
   dds_entity_t heartbeat_writer = 0;
   dds_entity_t teleop_writer = 0;
   dds_entity_t ping_writer = 0;
@@ -320,6 +328,7 @@ struct StationLink::Impl {
   mutable std::condition_variable updated;
   std::uint32_t command_seq = 0;
   std::deque<core::OperatorCommand> outbox;
+  std::deque<core::SimFaultRequest> sim_outbox;
   TeleopInput teleop_input;
   std::optional<PoseSample> latest_pose;
   std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latest_fix;
@@ -361,6 +370,22 @@ core::OperatorCommand StationLink::sendCommand(core::CommandKind kind) {
   }
   (void)dds_set_guardcondition(impl_->wake, true);
   return command;
+}
+
+core::SimFaultRequest StationLink::injectSimFault(const std::string& fault, double duration_s) {
+  core::SimFaultRequest request;
+  {
+    std::lock_guard lock(impl_->mutex);
+    request.seq = ++impl_->command_seq;
+    request.sender = impl_->participant.identity();
+    request.command_id = request.sender + "#" + std::to_string(request.seq);
+    request.fault = fault;
+    request.duration_s = duration_s;
+    request.sent_ns = core::toNanoseconds(impl_->clock.now());
+    impl_->sim_outbox.push_back(request);
+  }
+  (void)dds_set_guardcondition(impl_->wake, true);
+  return request;
 }
 
 void StationLink::setTeleop(const TeleopInput& input) {
@@ -419,6 +444,10 @@ bool readerMatched(dds_entity_t reader) {
 
 bool StationLink::commandsMatched() const {
   return writerMatched(impl_->command_writer) && readerMatched(impl_->ack_reader);
+}
+
+bool StationLink::simFaultsMatched() const {
+  return writerMatched(impl_->sim_fault_writer) && readerMatched(impl_->ack_reader);
 }
 
 bool StationLink::pingMatched() const {

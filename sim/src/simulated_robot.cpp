@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 
 namespace apscr::sim {
 
@@ -232,6 +233,50 @@ core::CommandAck SimulatedRobot::handle(const core::OperatorCommand& command,
     output_ = controller_.tick(sensors_, last_link_, now);
     plant_.write(output_, now);
   }
+  return ack;
+}
+
+core::CommandAck SimulatedRobot::inject(const core::SimFaultRequest& request,
+                                        core::SteadyTime now) {
+  core::CommandAck ack;
+  ack.command_id = request.command_id;
+  ack.sender = request.sender;
+  ack.seq = request.seq;
+  ack.robot_ns = core::toNanoseconds(now);
+  const auto last = last_request_seq_.find(request.sender);
+  if (last != last_request_seq_.end() && request.seq <= last->second) {
+    ack.duplicate = true;
+    ack.reason = "a repeated request (sequence " + std::to_string(request.seq) + ", last " +
+                 std::to_string(last->second) + ")";
+    return ack;
+  }
+  last_request_seq_[request.sender] = request.seq;
+  const std::optional<PlantFault> kind = parsePlantFault(request.fault);
+  if (!kind) {
+    std::string known;
+    for (int k = 0; k < kPlantFaultCount; ++k) {
+      known += (k ? ", " : "") + std::string(plantFaultName(static_cast<PlantFault>(k)));
+    }
+    ack.result = core::AckResult::Rejected;
+    ack.reason = "the simulator has no fault '" + request.fault + "' (it has " + known + ")";
+    return ack;
+  }
+  if (!std::isfinite(request.duration_s) || request.duration_s <= 0.0 ||
+      request.duration_s > core::SimFaultRequest::kMaxDurationS) {
+    ack.result = core::AckResult::Rejected;
+    ack.reason = "a fault lasts more than 0 and at most 3600 s";
+    return ack;
+  }
+  FaultSpec spec;
+  spec.kind = *kind;
+  spec.cut = controller_.cutNumber();
+  if (const auto behavior = controller_.state(now).behavior) spec.phase = *behavior;
+  spec.duration =
+      std::chrono::duration_cast<core::Duration>(std::chrono::duration<double>(request.duration_s));
+  plant_.inject(spec.kind, spec.duration, now);
+  injections_.push_back({spec, now});
+  ack.result = core::AckResult::Accepted;
+  ack.reason = core::simFaultText(request);
   return ack;
 }
 

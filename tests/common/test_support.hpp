@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace apscr::test {
@@ -44,5 +45,16 @@ struct CommandRun {
 
 /// The arguments that put a child process on the same link.
 [[nodiscard]] std::vector<std::string> linkArgs(const link::LinkConfig& config);
+
+/// Polls `condition` every 10 ms until it holds (true) or `timeout` passes (false).
+template <typename Condition>
+[[nodiscard]] bool waitFor(Condition&& condition, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
 
 }  // namespace apscr::test

@@ -97,7 +97,7 @@ TEST_F(LinkCli, SendPrintsTheAcknowledgementWithTheReason) {
 TEST_F(LinkCli, TopicsListsEveryTopicWithItsTypePublishersAndRate) {
   const CliRun run = cli("topics --duration 2 --json" + link_);
   ASSERT_EQ(run.status, 0) << run.stderr_text;
-  ASSERT_EQ(run.lines.size(), 15U);
+  ASSERT_EQ(run.lines.size(), 16U);
   std::map<std::string, nlohmann::json> by_name;
   for (const std::string& line : run.lines) {
     const auto j = nlohmann::json::parse(line);
@@ -168,6 +168,52 @@ TEST_F(LinkCli, SendRefusesAnUnknownCommandNamingTheKnownOnes) {
   EXPECT_TRUE(run.lines.empty());
   EXPECT_NE(run.stderr_text.find("unknown command 'fly'"), std::string::npos) << run.stderr_text;
   EXPECT_NE(run.stderr_text.find("release-control"), std::string::npos) << run.stderr_text;
+}
+
+TEST_F(LinkCli, InjectStartsASimulatorFaultThatLatchesUntilAReset) {
+  link::LinkConfig watcher_config = config_;
+  watcher_config.identity = "watching-station";
+  link::StationLink watcher(watcher_config);
+  const CliRun unknown = cli("inject meteor" + link_);
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.stderr_text.find("unknown fault 'meteor'"), std::string::npos)
+      << unknown.stderr_text;
+  EXPECT_NE(unknown.stderr_text.find("flame-loss"), std::string::npos) << unknown.stderr_text;
+
+  // Someone presses an e-stop for half a second of plant time: the robot latches it.
+  const CliRun run = cli("inject estop --duration 0.5" + link_);
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_EQ(run.lines.size(), 1U) << run.stderr_text;
+  const auto j = nlohmann::json::parse(run.lines[0]);
+  EXPECT_EQ(j["fault"], "estop");
+  EXPECT_EQ(j["result"], "accepted");
+  EXPECT_EQ(j["reason"], "estop for 0.5 s");
+  const auto latched = [&] {
+    const auto st = watcher.latestState();
+    return st && !st->first.faults.empty() && st->first.faults[0].cause_name == "emergency-stop";
+  };
+  ASSERT_TRUE(test::waitFor(latched, std::chrono::seconds(5)));
+  // The hazard is over by itself; the fault stays latched until an operator resets it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_TRUE(latched());
+  const CliRun reset = cli("send reset" + link_);
+  EXPECT_EQ(reset.status, 0) << reset.stderr_text << (reset.lines.empty() ? "" : reset.lines[0]);
+  ASSERT_TRUE(test::waitFor(
+      [&] {
+        const auto st = watcher.latestState();
+        return st && st->first.faults.empty();
+      },
+      std::chrono::seconds(5)));
+  // The event log says what the simulator did and for whom.
+  bool logged = false;
+  for (const core::RobotEvent& e : watcher.takeEvents()) {
+    if (e.kind == core::RobotEventKind::Simulator &&
+        e.text.find("simulator: estop for 0.5 s from inject-") == 0 &&
+        e.text.find("accepted") != std::string::npos) {
+      logged = true;
+    }
+  }
+  EXPECT_TRUE(logged);
 }
 
 }  // namespace

@@ -52,6 +52,22 @@ struct TeleopCommand {
   std::int64_t sent_ns = 0;  ///< the sender's clock; informative only
 };
 
+/// A request to the plant simulator (apscr-onboard --sim only): start one of its faults now,
+/// for a while of plant time. Answered like an operator command (a CommandAck under its id).
+struct SimFaultRequest {
+  std::string command_id;  ///< unique per request, from the same sequence as the commands
+  std::string sender;
+  std::uint32_t seq = 0;
+  std::string fault;        ///< "flame-loss", ... (the simulator's StaticConfig lists them)
+  double duration_s = 0.0;  ///< how long the hazard lasts; the latched fault stays
+  std::int64_t sent_ns = 0;
+  /// The longest a request may ask for, seconds.
+  static constexpr double kMaxDurationS = 3600.0;
+};
+
+/// "flame-loss for 10 s", as the event log and the station show a request.
+[[nodiscard]] std::string simFaultText(const SimFaultRequest& request);
+
 enum class AckResult : std::uint8_t { Accepted = 0, Rejected = 1, Done = 2 };
 [[nodiscard]] std::string_view ackResultName(AckResult result);
 

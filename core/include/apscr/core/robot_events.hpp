@@ -10,8 +10,14 @@
 namespace apscr::core {
 
 /// What an operator's event log lists (wire values are stable).
-enum class RobotEventKind : std::uint8_t { Fault = 0, Command = 1, Behavior = 2, Mode = 3 };
-inline constexpr int kRobotEventKindCount = 4;
+enum class RobotEventKind : std::uint8_t {
+  Fault = 0,
+  Command = 1,
+  Behavior = 2,
+  Mode = 3,
+  Simulator = 4,  ///< a fault the plant simulator injected on request
+};
+inline constexpr int kRobotEventKindCount = 5;
 [[nodiscard]] std::string_view robotEventKindName(RobotEventKind kind);
 
 /// One entry of the robot's event log (apscr_robot_event).

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace apscr::core {
 
@@ -21,6 +22,9 @@ struct StaticConfig {
   std::string landmark_map_yaml;  ///< its text
   std::string camera_file;
   std::string camera_yaml;
+  /// The faults the plant simulator injects on request (apscr_sim_fault), by name; empty for
+  /// a real robot (the station offers its simulator panel only when this is not empty).
+  std::vector<std::string> sim_faults;
 };
 
 }  // namespace apscr::core

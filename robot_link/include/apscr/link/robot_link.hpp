@@ -64,6 +64,9 @@ class RobotLink {
   /// takeCommands). The onboard loop sleeps in it between iterations, so a command is answered
   /// when it arrives, not at the next iteration.
   [[nodiscard]] bool waitForCommands(std::chrono::nanoseconds timeout);
+  /// Requests to the plant simulator received since the last call, in arrival order (also
+  /// wake waitForCommands); malformed ones are dropped and counted. Answered with sendAck.
+  [[nodiscard]] std::vector<core::SimFaultRequest> takeSimFaults();
   /// Teleoperation samples received since the last call, in arrival order; malformed ones
   /// (non-finite or absurd rates, no sender) are dropped and counted.
   [[nodiscard]] std::vector<core::TeleopCommand> takeTeleop();

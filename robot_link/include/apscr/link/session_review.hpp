@@ -20,7 +20,7 @@
 
 namespace apscr::link {
 
-enum class ReviewEventKind { Fault, Command, Behavior, Mode };
+enum class ReviewEventKind { Fault, Command, Behavior, Mode, Simulator };
 
 /// Something an operator reviewing a session jumps to.
 struct ReviewEvent {

@@ -34,6 +34,13 @@ class StationLink {
   /// number). Never blocks.
   core::OperatorCommand sendCommand(core::CommandKind kind);
 
+  /// Queues a request to the plant simulator (apscr_sim_fault): start `fault` now for
+  /// `duration_s` of plant time. Numbered from the commands' sequence, so its answer comes
+  /// through takeAcks() under the returned id. Never blocks.
+  core::SimFaultRequest injectSimFault(const std::string& fault, double duration_s);
+  /// Whether discovery has matched a simulator both ways for these requests.
+  [[nodiscard]] bool simFaultsMatched() const;
+
   /// What the teleoperation controls ask for now. While the deadman is held the link thread
   /// sends a sample every 50 ms (20 Hz); when it is let go, one explicit stop goes out at once.
   /// Never blocks.

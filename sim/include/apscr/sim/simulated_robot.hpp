@@ -4,6 +4,7 @@
 #include "apscr/core/status.hpp"
 #include "apscr/sim/cutting_plant.hpp"
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -105,6 +106,11 @@ class SimulatedRobot {
   /// (one supervised pass at `now`), not at the next tick.
   core::CommandAck handle(const core::OperatorCommand& command, core::SteadyTime now);
   bool teleop(const core::TeleopCommand& command, core::SteadyTime now);
+  /// Answers a station's request to start a plant fault now (apscr_sim_fault): accepted
+  /// ("flame-loss for 10 s") and injected at once, or rejected naming what is wrong (an
+  /// unknown fault, with the list). A request numbered not above the sender's last is a
+  /// duplicate: not injected, not answered again.
+  core::CommandAck inject(const core::SimFaultRequest& request, core::SteadyTime now);
 
   [[nodiscard]] behaviors::Controller& controller() { return controller_; }
   [[nodiscard]] const behaviors::Controller& controller() const { return controller_; }
@@ -131,6 +137,7 @@ class SimulatedRobot {
   behaviors::ActuatorCommand output_;
   behaviors::SensorFrame sensors_;
   bool last_link_ = true;
+  std::map<std::string, std::uint32_t> last_request_seq_;  ///< per sender, of inject()
 };
 
 }  // namespace apscr::sim
