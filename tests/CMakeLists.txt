@@ -50,7 +50,8 @@ apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/
            widgets/localization_view_test.cpp widgets/teleop_view_test.cpp widgets/auto_record_test.cpp
            widgets/timeline_test.cpp widgets/camera_view_test.cpp
            widgets/hold_to_confirm_test.cpp widgets/event_filter_test.cpp
-           widgets/time_series_test.cpp
+           widgets/time_series_test.cpp widgets/sim_control_test.cpp
+           widgets/torch_view_test.cpp
            LIBS apscr::widgets_model)
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp LIBS apscr::robot_link)
 target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
@@ -117,7 +118,8 @@ if(APSCR_BUILD_STATION)
                StationReview.ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut
                StationCameraPanel.ShowsTheCeilingImageWithDetectionsTheRgbdPreviewAndEverySensor
                StationLayout.ThePanelsComeBackAsTheOperatorLeftThemAndResetRestoresTheDefault
-               StationCalibration.CalibratesFromAFolderWithoutFreezingAndSavesTheCameraFile)
+               StationCalibration.CalibratesFromAFolderWithoutFreezingAndSavesTheCameraFile
+               StationCut.AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorResets)
     add_test(NAME ${case} COMMAND ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
              $<TARGET_FILE:station_gui_test> --gtest_filter=${case})
     # A name the binary does not have would otherwise run nothing and pass.

@@ -9,9 +9,11 @@ apscr_library(widgets_model SOURCES
   model/src/localization_view.cpp
   model/src/plant_scene.cpp
   model/src/procedure_view.cpp
+  model/src/sim_control.cpp
   model/src/teleop_view.cpp
   model/src/time_series.cpp
-  model/src/timeline.cpp)
+  model/src/timeline.cpp
+  model/src/torch_view.cpp)
 target_include_directories(apscr_widgets_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/model/include)
 target_link_libraries(apscr_widgets_model PUBLIC apscr::core)
 

@@ -4,6 +4,8 @@
 #include "camera_panel.hpp"
 #include "plots_panel.hpp"
 #include "safety_panel.hpp"
+#include "sim_panel.hpp"
+#include "torch_panel.hpp"
 
 #include "apscr/core/resources.hpp"
 #include "apscr/link/session_recorder.hpp"
@@ -229,11 +231,16 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   start_ = make_button("Start autonomous cut", "Start the autonomous cutting procedure");
   reset_ = make_button("Reset fault", "Clear the latched faults once their causes are gone");
   abort_ = make_button("Abort", "Stop the procedure: the torch goes out and motion stops");
+  pause_ = make_button("Pause", "Hold the procedure where it is; its timers stand still");
+  resume_ = make_button("Resume",
+                        "Go on after a pause, or re-enter the cut where it is safe after a reset");
   auto* row = new QHBoxLayout();
   row->addWidget(confirm_preheat_);
   row->addWidget(start_);
   cmd_layout->addLayout(row);
   auto* row2 = new QHBoxLayout();
+  row2->addWidget(pause_);
+  row2->addWidget(resume_);
   row2->addWidget(reset_);
   row2->addWidget(abort_);
   cmd_layout->addLayout(row2);
@@ -317,6 +324,8 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   sensors_panel_ = new SensorsPanel(this);
   plots_panel_ = new PlotsPanel(this);
   safety_panel_ = new SafetyPanel(this);
+  torch_panel_ = new TorchPanel(this);
+  sim_panel_ = new SimulatorPanel(this);
   robot_box->setTitle(QString());  // the docks have the titles
   rec_box->setTitle(QString());
   // Each panel a tab of the right-hand dock area, in this order.
@@ -330,14 +339,17 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     return d;
   };
   camera_dock_ = dock("Camera", "camera_dock", camera_panel_);
+  torch_dock_ = dock("Torch && gas", "torch_dock", torch_panel_);
   safety_dock_ = dock("Safety", "safety_dock", safety_panel_);
   sensors_dock_ = dock("Sensors", "sensors_dock", sensors_panel_);
   localization_dock_ = dock("Localization", "localization_dock", robot_box);
   plots_dock_ = dock("Plots", "plots_dock", plots_panel_);
   recording_dock_ = dock("Recording", "recording_dock", rec_box);
+  sim_dock_ = dock("Simulator", "simulator_dock", sim_panel_);
   camera_dock_->raise();
   QMenu* view_menu = menuBar()->addMenu("&View");
   for (QDockWidget* d : docks_) view_menu->addAction(d->toggleViewAction());
+  sim_dock_->toggleViewAction()->setVisible(false);  // until the robot says it is the simulator
   view_menu->addSeparator();
   view_menu->addAction("Reset layout", this, [this] { resetLayout(); });
   status_summary_ = new QLabel("waiting for the robot", this);
@@ -350,6 +362,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     restoreGeometry(settings.value("window/geometry").toByteArray());
     restoreState(settings.value("window/layout").toByteArray());
   }
+  sim_dock_->hide();
   statusBar()->showMessage(QString("DDS domain %1, partition '%2', station %3")
                                .arg(config.domain_id)
                                .arg(QString::fromStdString(config.partition))
@@ -374,6 +387,8 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   connect(start_, &QPushButton::clicked, this, [this] { send(core::CommandKind::AutonomousMode); });
   connect(reset_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Reset); });
   connect(abort_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Abort); });
+  connect(pause_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Pause); });
+  connect(resume_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Resume); });
   connect(estop_, &QPushButton::clicked, this, [this] { send(core::CommandKind::EmergencyStop); });
   auto* estop_key = new QShortcut(QKeySequence(Qt::Key_Escape), this);
   estop_key->setContext(Qt::ApplicationShortcut);
@@ -392,6 +407,12 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   }
   connect(drive_speed_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
           [this] { applyTeleop(); });
+  connect(sim_panel_, &SimulatorPanel::injectRequested, this,
+          [this](const QString& fault, double duration_s) {
+            if (review_ != nullptr) return;  // a review never reaches the robot
+            sim_tracker_.onSent(link_->injectSimFault(fault.toStdString(), duration_s),
+                                link::StationLink::systemClock().now());
+          });
   connect(record_, &QPushButton::clicked, this, [this](bool on) {
     if (on && recorder_ == nullptr) startRecording(false);
     if (!on && recorder_ != nullptr) stopRecording();
@@ -407,7 +428,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
 
 void MainWindow::resetLayout() {
   restoreState(default_layout_);
-  for (QDockWidget* d : docks_) d->show();
+  for (QDockWidget* d : docks_) d->setVisible(d != sim_dock_ || simulator_);
   camera_dock_->raise();
 }
 
@@ -861,6 +882,12 @@ void MainWindow::onRefresh() {
           statusBar()->showMessage(
               QString("The robot's landmark map is not shown: %1").arg(e.what()));
         }
+        if (!config->sim_faults.empty()) {
+          simulator_ = true;
+          sim_panel_->setFaults(config->sim_faults);
+          sim_dock_->toggleViewAction()->setVisible(true);
+          sim_dock_->show();
+        }
       }
     }
     pose = link_->latestPose();
@@ -947,7 +974,10 @@ void MainWindow::onRefresh() {
   }
 
   bool changed = false;
-  for (const auto& ack : link_->takeAcks()) changed |= tracker_.onAck(ack, live_now);
+  for (const auto& ack : link_->takeAcks()) {
+    if (!sim_tracker_.onAck(ack, live_now)) changed |= tracker_.onAck(ack, live_now);
+  }
+  (void)sim_tracker_.expire(live_now);
   const auto* latest = tracker_.latest();
   const bool was_pending =
       latest != nullptr && latest->state == widgets::model::CommandState::Pending;
@@ -990,6 +1020,11 @@ void MainWindow::onRefresh() {
     std::optional<core::RobotStatus> shown;
     if (state_) shown = state_->first;
     safety_panel_->show(shown, fresh, link_up && review_ == nullptr);
+    torch_panel_->show(shown, sensor_health ? &sensor_health->first : nullptr, fresh);
+  }
+  if (simulator_) {
+    sim_panel_->show(sim_tracker_, live_state ? live_state->first.stamp_ns : 0,
+                     link_up && review_ == nullptr);
   }
   updateButton(moving_forward_, core::CommandKind::MovingForward, fresh, link_up);
   updateButton(confirm_preheat_, core::CommandKind::ConfirmPreheat, fresh, link_up);
@@ -1000,6 +1035,8 @@ void MainWindow::onRefresh() {
   updateButton(start_, core::CommandKind::AutonomousMode, fresh, link_up);
   updateButton(reset_, core::CommandKind::Reset, fresh, link_up);
   updateButton(abort_, core::CommandKind::Abort, fresh, link_up);
+  updateButton(pause_, core::CommandKind::Pause, fresh, link_up);
+  updateButton(resume_, core::CommandKind::Resume, fresh, link_up);
   updateButton(manual_mode_, core::CommandKind::ManualMode, fresh, link_up);
   updateButton(take_control_, core::CommandKind::TakeControl, fresh, link_up);
   updateButton(release_control_, core::CommandKind::ReleaseControl, fresh, link_up);
@@ -1020,9 +1057,9 @@ void MainWindow::onRefresh() {
   }
   if (review_ != nullptr) {
     // Reviewing: the buttons would command the live robot from a recording's state.
-    for (QPushButton* b :
-         {moving_forward_, static_cast<QPushButton*>(confirm_preheat_), start_, reset_, abort_,
-          manual_mode_, take_control_, release_control_, drive_forward_, drive_back_}) {
+    for (QPushButton* b : {moving_forward_, static_cast<QPushButton*>(confirm_preheat_), start_,
+                           reset_, abort_, pause_, resume_, manual_mode_, take_control_,
+                           release_control_, drive_forward_, drive_back_}) {
       b->setEnabled(false);
       b->setToolTip(
           "Reviewing a recording: close the review to command the robot "

@@ -10,6 +10,7 @@
 #include "apscr/widgets/model/command_tracker.hpp"
 #include "apscr/widgets/model/hold_to_confirm.hpp"
 #include "apscr/widgets/model/link_health.hpp"
+#include "apscr/widgets/model/sim_control.hpp"
 
 #include <QMainWindow>
 
@@ -46,6 +47,8 @@ class CameraPanel;
 class PlotsPanel;
 class SafetyPanel;
 class SensorsPanel;
+class SimulatorPanel;
+class TorchPanel;
 }  // namespace apscr::app
 namespace apscr::localization {
 class LandmarkMap;
@@ -99,6 +102,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const std::string& lastConfirmationRecord() const { return confirmation_record_; }
   [[nodiscard]] QPushButton* resetButton() const { return reset_; }
   [[nodiscard]] QPushButton* abortButton() const { return abort_; }
+  [[nodiscard]] QPushButton* pauseButton() const { return pause_; }
+  [[nodiscard]] QPushButton* resumeButton() const { return resume_; }
   [[nodiscard]] QPushButton* emergencyStopButton() const { return estop_; }
   [[nodiscard]] QPushButton* manualModeButton() const { return manual_mode_; }
   [[nodiscard]] QPushButton* takeControlButton() const { return take_control_; }
@@ -132,6 +137,13 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] SafetyPanel* safetyPanel() const { return safety_panel_; }
   [[nodiscard]] QDockWidget* safetyDock() const { return safety_dock_; }
   [[nodiscard]] QDockWidget* plotsDock() const { return plots_dock_; }
+  [[nodiscard]] TorchPanel* torchPanel() const { return torch_panel_; }
+  [[nodiscard]] QDockWidget* torchDock() const { return torch_dock_; }
+  /// Fault injection: offered only when the robot's static configuration lists simulator
+  /// faults (apscr-onboard --sim); hidden, and absent from the View menu, otherwise.
+  [[nodiscard]] SimulatorPanel* simulatorPanel() const { return sim_panel_; }
+  [[nodiscard]] QDockWidget* simulatorDock() const { return sim_dock_; }
+  [[nodiscard]] const widgets::model::SimFaultTracker& simFaults() const { return sim_tracker_; }
   /// The status bar's summary: mode, robot, recording ("autonomous · robot-x · ● REC cut-...").
   [[nodiscard]] QLabel* statusSummary() const { return status_summary_; }
   /// The dockable panels back where a first start puts them.
@@ -255,6 +267,12 @@ class MainWindow : public QMainWindow {
   SafetyPanel* safety_panel_ = nullptr;
   QDockWidget* safety_dock_ = nullptr;
   QDockWidget* plots_dock_ = nullptr;
+  TorchPanel* torch_panel_ = nullptr;
+  QDockWidget* torch_dock_ = nullptr;
+  SimulatorPanel* sim_panel_ = nullptr;
+  QDockWidget* sim_dock_ = nullptr;
+  bool simulator_ = false;  ///< the robot said it is the plant simulator
+  widgets::model::SimFaultTracker sim_tracker_;
   // The newest sample of each kind already plotted (arrival times), live.
   core::SteadyTime plotted_state_{};
   core::SteadyTime plotted_pose_{};
@@ -272,6 +290,8 @@ class MainWindow : public QMainWindow {
   std::string confirmation_record_;
   QPushButton* reset_ = nullptr;
   QPushButton* abort_ = nullptr;
+  QPushButton* pause_ = nullptr;
+  QPushButton* resume_ = nullptr;
   QPushButton* estop_ = nullptr;
   QPushButton* manual_mode_ = nullptr;
   QPushButton* take_control_ = nullptr;

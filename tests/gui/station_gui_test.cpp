@@ -15,7 +15,9 @@
 #include "main_window.hpp"
 #include "plots_panel.hpp"
 #include "safety_panel.hpp"
+#include "sim_panel.hpp"
 #include "test_support.hpp"
+#include "torch_panel.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <gtest/gtest.h>
@@ -280,6 +282,136 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   const std::filesystem::path frame =
       std::filesystem::path(record).parent_path() / j["frame"].toString().toStdString();
   EXPECT_TRUE(std::filesystem::exists(frame)) << frame;
+}
+
+// Holds Confirm Preheat for its 2 s and waits for the robot's answer.
+void holdToConfirm(app::MainWindow& window) {
+  auto* confirm = window.confirmPreheatButton();
+  ASSERT_TRUE(waitFor([&] { return confirm->isEnabled(); }, 60000))
+      << window.procedureLabel()->text().toStdString();
+  const std::string before =
+      window.commands().latest() ? window.commands().latest()->command.command_id : "";
+  QTest::mousePress(confirm, Qt::LeftButton);
+  ASSERT_TRUE(waitFor(
+      [&] {
+        return window.commands().latest() &&
+               window.commands().latest()->command.command_id != before;
+      },
+      4000));
+  QTest::mouseRelease(confirm, Qt::LeftButton);
+  const auto* sent = window.commands().latest();
+  ASSERT_EQ(sent->command.kind, core::CommandKind::ConfirmPreheat);
+  ASSERT_TRUE(waitFor([&] { return sent->state != CommandState::Pending; }, 3000));
+  ASSERT_EQ(sent->state, CommandState::Accepted) << sent->reason;
+}
+
+// The torch panel's row `name`: its "Now" text.
+QString torchRow(app::MainWindow& window, const QString& name) {
+  QTableWidget* t = window.torchPanel()->table();
+  for (int r = 0; r < t->rowCount(); ++r) {
+    if (t->item(r, 0) != nullptr && t->item(r, 0)->text() == name) return t->item(r, 1)->text();
+  }
+  return "no row";
+}
+
+TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorResets) {
+  const link::LinkConfig config = test::isolatedLinkConfig("station-cut");
+  auto args = test::linkArgs(config);
+  // A thin strip and 8x plant time: a whole cut in well under a minute.
+  args.insert(args.begin(),
+              {"--sim", "--time-scale", "8", "--strip", "1.5x60x0.02", "--crane-capacity", "5",
+               "--camera-every", "0", "--forward-camera-every", "0"});
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  app::MainWindow window(config);
+  window.resize(1280, 720);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(waitFor([&] { return window.startButton()->isEnabled(); }, 15000));
+  // The robot is the simulator: its fault-injection panel is offered, with its faults.
+  ASSERT_TRUE(waitFor([&] { return window.simulatorDock()->isVisible(); }, 5000));
+  app::SimulatorPanel* sim = window.simulatorPanel();
+  ASSERT_GE(sim->faultBox()->findText("flame-loss"), 0);
+  EXPECT_GE(sim->faultBox()->findText("backfire"), 0);
+
+  QTest::mouseClick(window.startButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return window.movingForwardButton()->isEnabled(); }, 20000))
+      << window.procedureLabel()->text().toStdString();
+  QTest::mouseClick(window.movingForwardButton(), Qt::LeftButton);
+  holdToConfirm(window);
+  // Cutting: the torch panel shows the flame lit and the cutting oxygen open.
+  ASSERT_TRUE(waitFor(
+      [&] { return window.robotState() && window.robotState()->cutting_oxygen_valve; }, 30000))
+      << window.procedureLabel()->text().toStdString();
+  window.torchDock()->raise();
+  EXPECT_TRUE(waitFor([&] { return torchRow(window, "Cutting oxygen valve") == "open"; }, 2000));
+  EXPECT_EQ(torchRow(window, "Flame"), "lit");
+  EXPECT_TRUE(window.torchPanel()->summary()->text().startsWith("Thickness 20."))
+      << window.torchPanel()->summary()->text().toStdString();
+
+  // The flame blows out for 2 s of plant time.
+  window.simulatorDock()->raise();
+  sim->faultBox()->setCurrentIndex(sim->faultBox()->findText("flame-loss"));
+  sim->durationBox()->setValue(2.0);
+  ASSERT_TRUE(sim->injectButton()->isEnabled());
+  QTest::mouseClick(sim->injectButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return sim->answerLabel()->text().endsWith(": injected"); }, 3000))
+      << sim->answerLabel()->text().toStdString();
+  EXPECT_EQ(sim->answerLabel()->text(), "flame-loss for 2 s: injected");
+  // The supervisor latches it: gas shut, the safety panel says which interlock and why.
+  app::SafetyPanel* safety = window.safetyPanel();
+  const auto flame_interlock = [&] {
+    for (int r = 0; r < safety->interlocks()->rowCount(); ++r) {
+      if (safety->interlocks()->item(r, 0)->text() == "flame-lost")
+        return safety->interlocks()->item(r, 1)->text();
+    }
+    return QString("no row");
+  };
+  ASSERT_TRUE(waitFor([&] { return flame_interlock().startsWith("LATCHED"); }, 5000))
+      << flame_interlock().toStdString();
+  EXPECT_TRUE(safety->summary()->text().startsWith("FAULT"));
+  EXPECT_TRUE(waitFor([&] { return !window.robotState()->cutting_oxygen_valve; }, 2000));
+  EXPECT_TRUE(torchRow(window, "Flame").contains("flame loss latched"))
+      << torchRow(window, "Flame").toStdString();
+  EXPECT_FALSE(window.resumeButton()->isEnabled()) << "no resume while a fault is latched";
+  EXPECT_TRUE(window.resumeButton()->toolTip().contains("reset it first"))
+      << window.resumeButton()->toolTip().toStdString();
+  // Nothing clears by itself: a second later (8 s of plant time, the hazard long over) it is
+  // still latched.
+  QTest::qWait(1000);
+  EXPECT_TRUE(flame_interlock().startsWith("LATCHED"));
+  EXPECT_TRUE(sim->activeLabel()->text().startsWith("Running: none"))
+      << sim->activeLabel()->text().toStdString();
+
+  // The operator resets, then resumes: the robot re-enters the cut, lights again, and asks
+  // for the preheat to be confirmed again.
+  ASSERT_TRUE(window.resetButton()->isEnabled()) << window.resetButton()->toolTip().toStdString();
+  QTest::mouseClick(window.resetButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return flame_interlock() == "clear"; }, 3000))
+      << flame_interlock().toStdString() << " / " << window.commands().latestText();
+  ASSERT_TRUE(waitFor([&] { return window.resumeButton()->isEnabled(); }, 3000))
+      << window.resumeButton()->toolTip().toStdString();
+  QTest::mouseClick(window.resumeButton(), Qt::LeftButton);
+  ASSERT_TRUE(
+      waitFor([&] { return window.commands().latest()->state != CommandState::Pending; }, 3000));
+  EXPECT_EQ(window.commands().latest()->state, CommandState::Accepted)
+      << window.commands().latest()->reason;
+  holdToConfirm(window);
+  // The cut is finished this time, and the robot asks to move on to the next one.
+  ASSERT_TRUE(waitFor([&] { return window.robotState()->cuts_done >= 1; }, 60000))
+      << window.procedureLabel()->text().toStdString();
+  EXPECT_TRUE(waitFor([&] { return window.movingForwardButton()->isEnabled(); }, 30000))
+      << window.procedureLabel()->text().toStdString();
+  EXPECT_TRUE(window.robotState()->faults.empty());
+  // The event log holds the whole story.
+  const auto logged = [&](const QString& text) {
+    for (int i = 0; i < window.eventLog()->count(); ++i) {
+      if (window.eventLog()->item(i)->text().contains(text)) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(logged("simulator: flame-loss for 2 s from station-cut"));
+  EXPECT_TRUE(logged("fault: flame-lost"));
+  EXPECT_TRUE(logged("command: reset from station-cut: accepted"));
 }
 
 std::uint64_t stateMessages(const std::string& file) {

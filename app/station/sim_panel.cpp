@@ -1,0 +1,69 @@
+#include "sim_panel.hpp"
+
+#include "panel_table.hpp"
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+namespace apscr::app {
+
+SimulatorPanel::SimulatorPanel(QWidget* parent) : QWidget(parent) {
+  auto* root = new QVBoxLayout(this);
+  root->setContentsMargins(4, 4, 4, 4);
+  root->addWidget(summaryLabel(
+      "Plant simulator: start a fault now. The hazard clears by itself after its duration; "
+      "what the robot latched stays until Reset fault.",
+      this));
+  auto* form = new QFormLayout();
+  fault_ = new QComboBox(this);
+  fault_->setMinimumHeight(36);
+  form->addRow("Fault", fault_);
+  duration_ = new QDoubleSpinBox(this);
+  duration_->setRange(0.1, 3600.0);
+  duration_->setDecimals(1);
+  duration_->setValue(10.0);
+  duration_->setSuffix(" s");
+  duration_->setMinimumHeight(36);
+  form->addRow("Lasts", duration_);
+  root->addLayout(form);
+  inject_ = new QPushButton("Inject fault", this);
+  inject_->setMinimumHeight(48);
+  inject_->setStyleSheet("font-weight: bold;");
+  root->addWidget(inject_);
+  answer_ = summaryLabel("", this);
+  root->addWidget(answer_);
+  active_ = summaryLabel("Running: none", this);
+  root->addWidget(active_);
+  root->addStretch(1);
+  connect(inject_, &QPushButton::clicked, this,
+          [this] { emit injectRequested(fault_->currentText(), duration_->value()); });
+}
+
+void SimulatorPanel::setFaults(const std::vector<std::string>& faults) {
+  const QString was = fault_->currentText();
+  fault_->clear();
+  for (const std::string& f : faults) fault_->addItem(QString::fromStdString(f));
+  if (const int i = fault_->findText(was); i >= 0) fault_->setCurrentIndex(i);
+}
+
+void SimulatorPanel::show(const widgets::model::SimFaultTracker& tracker, std::int64_t robot_now_ns,
+                          bool enabled) {
+  inject_->setEnabled(enabled && fault_->count() > 0);
+  const QString answer = QString::fromStdString(tracker.latestText());
+  if (answer_->text() != answer) answer_->setText(answer);
+  QStringList running;
+  for (const widgets::model::ActiveSimFault& a : tracker.active(robot_now_ns)) {
+    running << QString("%1 (%2 s left)")
+                   .arg(QString::fromStdString(a.fault))
+                   .arg(a.remaining_s, 0, 'f', 0);
+  }
+  const QString text = "Running: " + (running.isEmpty() ? QString("none") : running.join(", "));
+  if (active_->text() != text) active_->setText(text);
+  active_->setStyleSheet(running.isEmpty() ? "" : "background:#b35900; color:white;");
+}
+
+}  // namespace apscr::app

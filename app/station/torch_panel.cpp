@@ -1,0 +1,82 @@
+#include "torch_panel.hpp"
+
+#include "panel_table.hpp"
+
+#include "apscr/behaviors/cutting_tables.hpp"
+#include "apscr/widgets/model/torch_view.hpp"
+
+#include <QLabel>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+namespace apscr::app {
+
+TorchPanel::TorchPanel(QWidget* parent)
+    : QWidget(parent),
+      tables_(std::make_unique<behaviors::CuttingTables>(behaviors::CuttingTables::standard())) {
+  auto* root = new QVBoxLayout(this);
+  root->setContentsMargins(4, 4, 4, 4);
+  summary_ = summaryLabel("Torch and gas: waiting for the robot's state", this);
+  root->addWidget(summary_);
+  table_ = readOnlyTable(this, {"", "Now", "Asked for"}, 1);
+  root->addWidget(table_, 1);
+}
+
+TorchPanel::~TorchPanel() = default;
+
+void TorchPanel::show(const std::optional<core::RobotStatus>& state,
+                      const core::SensorHealth* sensors, bool fresh) {
+  if (!state) return;
+  std::optional<widgets::model::TorchTarget> target;
+  if (state->thickness_m > 0.0) {
+    if (const auto p = tables_->lookup(state->thickness_m)) {
+      widgets::model::TorchTarget t;
+      t.oxygen_bar = p->insertion.oxygen_bar;
+      t.lpg_min_bar = p->insertion.lpg_min_bar;
+      t.lpg_max_bar = p->insertion.lpg_max_bar;
+      t.oxygen_flow_l_per_h = p->insertion.oxygen_flow_l_per_h;
+      t.tip = p->insertion.tip;
+      t.preheat_s = p->preheat_s;
+      t.cut_speed_mm_per_min = p->cut_speed_mps * 60000.0;
+      t.from_source = p->insertion.from_source;
+      target = t;
+    }
+  }
+  const std::vector<widgets::model::TorchRow> rows =
+      widgets::model::torchRows(*state, sensors, target);
+  std::string key = fresh ? "f" : "s";
+  for (const auto& r : rows)
+    key += "|" + r.value + r.target + std::to_string(static_cast<int>(r.level));
+  if (key == shown_key_) return;
+  shown_key_ = key;
+  table_->setRowCount(static_cast<int>(rows.size()));
+  const QColor amber(250, 215, 150), red(240, 160, 160), none;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    setTableRow(table_, static_cast<int>(i),
+                {QString::fromStdString(r.name), QString::fromStdString(r.value),
+                 QString::fromStdString(r.target)},
+                r.level == widgets::model::TorchLevel::Alarm  ? red
+                : r.level == widgets::model::TorchLevel::Warn ? amber
+                                                              : none);
+  }
+  table_->setEnabled(fresh);
+  const widgets::model::TorchLevel worst = widgets::model::worstLevel(rows);
+  QString text = QString("Thickness %1 mm").arg(state->thickness_m * 1000.0, 0, 'f', 1);
+  if (state->thickness_m <= 0.0)
+    text = "Thickness not measured yet";
+  else if (!target)
+    text += ": beyond the cutting tables";
+  else
+    text += QString(": insertion table tip %1").arg(target->tip);
+  if (!fresh) text += " (stale)";
+  summary_->setText(text);
+  summary_->setStyleSheet(
+      !fresh                                       ? "color:gray;"
+      : worst == widgets::model::TorchLevel::Alarm ? "background:#a11d1d; color:white;"
+      : worst == widgets::model::TorchLevel::Warn  ? "background:#b35900; color:white;"
+                                                   : "");
+  table_->resizeRowsToContents();
+}
+
+}  // namespace apscr::app
