@@ -51,7 +51,7 @@ apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/
            widgets/timeline_test.cpp widgets/camera_view_test.cpp
            widgets/hold_to_confirm_test.cpp widgets/event_filter_test.cpp
            widgets/time_series_test.cpp widgets/sim_control_test.cpp
-           widgets/torch_view_test.cpp
+           widgets/torch_view_test.cpp widgets/plant_scene_test.cpp
            LIBS apscr::widgets_model)
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp LIBS apscr::robot_link)
 target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")

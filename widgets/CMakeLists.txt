@@ -23,7 +23,7 @@ endif()
 
 # The only folders that find Qt and VTK are this one and app/station.
 find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets)
-find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCore CommonCore
+find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCore RenderingFreeType CommonCore
              InteractionStyle)
 
 apscr_library(widgets SOURCES

@@ -111,6 +111,7 @@ core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime
     st.plan_total_s = s.plan->estimated_total_s;
     st.plan_fits = s.plan->fits_time_budget;
     st.plan_warning = s.plan->warning;
+    st.cut_x_m = s.plan->cut_x_m;
   }
   return st;
 }

@@ -161,8 +161,23 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
 
   map_ = new widgets::MapView(layout_, central);
   map_->setMinimumSize(640, 240);
+  auto* map_column = new QVBoxLayout();
+  auto* view_row = new QHBoxLayout();
+  top_down_ = new QPushButton("Top-down", central);
+  follow_ = new QPushButton("Follow robot", central);
+  for (QPushButton* b : {top_down_, follow_}) {
+    b->setCheckable(true);
+    b->setMinimumHeight(36);
+    view_row->addWidget(b);
+  }
+  top_down_->setChecked(true);
+  map_inspector_ = new QLabel("Click a landmark on the map to inspect it", central);
+  map_inspector_->setWordWrap(true);
+  view_row->addWidget(map_inspector_, 1);
+  map_column->addLayout(view_row);
+  map_column->addWidget(map_, 1);
   auto* map_row = new QHBoxLayout();
-  map_row->addWidget(map_, 3);
+  map_row->addLayout(map_column, 3);
   auto* log_box = new QGroupBox("Event log", central);
   auto* log_layout = new QVBoxLayout(log_box);
   auto* filter_row = new QHBoxLayout();
@@ -413,6 +428,17 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
             sim_tracker_.onSent(link_->injectSimFault(fault.toStdString(), duration_s),
                                 link::StationLink::systemClock().now());
           });
+  const auto set_view = [this](widgets::MapViewMode mode) {
+    map_->setViewMode(mode);
+    top_down_->setChecked(mode == widgets::MapViewMode::TopDown);
+    follow_->setChecked(mode == widgets::MapViewMode::Follow);
+    map_->render();
+  };
+  connect(top_down_, &QPushButton::clicked, this,
+          [set_view] { set_view(widgets::MapViewMode::TopDown); });
+  connect(follow_, &QPushButton::clicked, this,
+          [set_view] { set_view(widgets::MapViewMode::Follow); });
+  connect(map_, &widgets::MapView::landmarkClicked, this, [this](int id) { inspectLandmark(id); });
   connect(record_, &QPushButton::clicked, this, [this](bool on) {
     if (on && recorder_ == nullptr) startRecording(false);
     if (!on && recorder_ != nullptr) stopRecording();
@@ -525,15 +551,38 @@ void MainWindow::showRecording() {
 }
 
 void MainWindow::showLandmarks(const localization::LandmarkMap& landmarks) {
-  std::vector<core::Pose2> centres;
-  double side_m = 0.0;
+  std::vector<widgets::MapLandmarkItem> items;
   known_ids_.clear();
+  landmark_info_.clear();
   for (const auto& l : landmarks.landmarks()) {
     known_ids_.insert(l.id);
-    centres.push_back({l.centre_w.x(), l.centre_w.y(), l.yaw_rad});
-    side_m = std::max(side_m, 5.0 * l.size_m);  // the plate around the three dots
+    // The plate around the dots: five lattice units (ir3x3) or the square (circle4x4).
+    const double side_m =
+        l.family == localization::LandmarkFamily::Ir3x3 ? 5.0 * l.size_m : l.size_m;
+    items.push_back({l.id, l.centre_w, l.yaw_rad, side_m});
+    landmark_info_[l.id] =
+        QString("Landmark %1 (%2): x %3 m  y %4 m  height %5 m  yaw %6°  plate %7 m")
+            .arg(l.id)
+            .arg(QString::fromStdString(std::string(localization::familyName(l.family))))
+            .arg(l.centre_w.x(), 0, 'f', 3)
+            .arg(l.centre_w.y(), 0, 'f', 3)
+            .arg(l.centre_w.z(), 0, 'f', 3)
+            .arg(core::radToDeg(l.yaw_rad), 0, 'f', 1)
+            .arg(side_m, 0, 'f', 2);
   }
-  map_->setLandmarks(centres, side_m);
+  map_->setLandmarks(items);
+}
+
+void MainWindow::inspectLandmark(int id) {
+  const auto it = landmark_info_.find(id);
+  QString text = it != landmark_info_.end() ? it->second : QString("Landmark %1").arg(id);
+  if (const auto fix = link_->latestFix()) {
+    for (const core::SeenLandmark& l : fix->first.landmarks) {
+      if (l.id == id)
+        text += l.used ? "; in the newest fix" : "; seen, not used, in the newest fix";
+    }
+  }
+  map_inspector_->setText(text);
 }
 
 bool MainWindow::openReview(const std::string& path) {
@@ -579,6 +628,7 @@ void MainWindow::closeReview() {
   review_path_.clear();
   shown_path_ = 0;
   map_->setPath({});
+  map_->clearFixMarks();
   review_snapshot_.reset();
   snapshot_pos_ = -1;
   review_playing_ = false;
@@ -905,6 +955,9 @@ void MainWindow::onRefresh() {
   if (pose) {
     const bool live = now - pose->received < std::chrono::milliseconds(300);
     map_->setRobotPose(pose->pose.pose, live);
+    if (review_ == nullptr) map_->appendPath({pose->pose.pose.x_m, pose->pose.pose.y_m});
+    map_->setRobotDetail(pose->pose.covariance, state_ ? state_->first.boom_extension_m : 0.0,
+                         state_ && state_->first.flame);
     pose_label_->setText(QString("x %1 m   y %2 m   yaw %3°%4")
                              .arg(pose->pose.pose.x_m, 0, 'f', 3)
                              .arg(pose->pose.pose.y_m, 0, 'f', 3)
@@ -922,6 +975,8 @@ void MainWindow::onRefresh() {
     const bool live = now - fix->second < std::chrono::milliseconds(500);
     if (fix->first.robot_ns != shown_fix_ns_ || !live) {
       shown_fix_ns_ = fix->first.robot_ns;
+      if (fix->first.ok && live)
+        map_->appendFixMark({fix->first.pose.pose.x_m, fix->first.pose.pose.y_m});
       QStringList ids;
       for (const auto& l : fix->first.landmarks) ids << QString::number(l.id) + (l.used ? "" : "?");
       double detector_us = 0.0;
@@ -988,6 +1043,7 @@ void MainWindow::onRefresh() {
   const bool fresh = state_ && now - state_->second < std::chrono::milliseconds(1000);
   if (state_) {
     const core::RobotStatus& st = state_->first;
+    map_->setCutPlan(st);
     procedure_label_->setText(QString::fromStdString(widgets::model::procedureText(st)));
     safety_label_->setText(QString::fromStdString(widgets::model::safetyText(st)));
     safety_label_->setStyleSheet(st.faults.empty() ? "background:#1f7a3a; color:white;"

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -129,6 +130,10 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QLabel* localizationLabel() const { return localization_label_; }
   [[nodiscard]] QLabel* fixLabel() const { return fix_label_; }
   [[nodiscard]] widgets::MapView* mapView() const { return map_; }
+  [[nodiscard]] QPushButton* topDownButton() const { return top_down_; }
+  [[nodiscard]] QPushButton* followButton() const { return follow_; }
+  /// What the map's landmark inspector says (after a click on a landmark).
+  [[nodiscard]] QLabel* mapInspector() const { return map_inspector_; }
   [[nodiscard]] CameraPanel* cameraPanel() const { return camera_panel_; }
   [[nodiscard]] SensorsPanel* sensorsPanel() const { return sensors_panel_; }
   [[nodiscard]] QDockWidget* cameraDock() const { return camera_dock_; }
@@ -206,6 +211,8 @@ class MainWindow : public QMainWindow {
   void showReview();
   /// Draws the map's landmark plates.
   void showLandmarks(const localization::LandmarkMap& landmarks);
+  /// Shows what is known of a landmark the operator clicked on the map.
+  void inspectLandmark(int id);
 
   core::PlantLayout layout_;
   link::LinkConfig config_;
@@ -250,6 +257,10 @@ class MainWindow : public QMainWindow {
   widgets::model::LinkHealthView health_;
   widgets::model::CommandTracker tracker_;
   widgets::MapView* map_ = nullptr;
+  QPushButton* top_down_ = nullptr;
+  QPushButton* follow_ = nullptr;
+  QLabel* map_inspector_ = nullptr;
+  std::map<int, QString> landmark_info_;  ///< each landmark's line for the inspector
   QLabel* link_label_ = nullptr;
   QLabel* streams_label_ = nullptr;
   QLabel* pose_label_ = nullptr;

@@ -289,6 +289,9 @@ apscr_msg_RobotState toWire(const core::RobotStatus& st) {
   msg.plan_total_s = st.plan_total_s;
   msg.plan_fits = st.plan_fits;
   copyBounded(msg.plan_warning, st.plan_warning);
+  msg.cut_x_count =
+      static_cast<std::uint8_t>(std::min(st.cut_x_m.size(), core::RobotStatus::kMaxCuts));
+  std::copy_n(st.cut_x_m.begin(), msg.cut_x_count, msg.cut_x_m);
   return msg;
 }
 
@@ -302,6 +305,10 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
     if (!std::isfinite(v)) return std::nullopt;
   }
   if (msg.fault_count > core::RobotStatus::kMaxFaults) return std::nullopt;
+  if (msg.cut_x_count > core::RobotStatus::kMaxCuts) return std::nullopt;
+  for (std::size_t i = 0; i < msg.cut_x_count; ++i) {
+    if (!std::isfinite(msg.cut_x_m[i])) return std::nullopt;
+  }
   // Unknown enumeration values are refused, never shown or acted on.
   if (msg.mode >= core::RobotStatus::kModes || msg.status >= core::RobotStatus::kStatuses ||
       msg.awaiting >= core::RobotStatus::kAwaiting || msg.behavior < -1 ||
@@ -368,6 +375,7 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   st.piece_mass_t = msg.piece_mass_t;
   st.plan_total_s = msg.plan_total_s;
   st.plan_fits = msg.plan_fits;
+  st.cut_x_m.assign(msg.cut_x_m, msg.cut_x_m + msg.cut_x_count);
   return st;
 }
 
@@ -417,6 +425,7 @@ std::optional<apscr_msg_StaticConfig> toWire(const core::StaticConfig& c) {
   m.robot_length_m = c.layout.robot_length_m;
   m.robot_width_m = c.layout.robot_width_m;
   m.boom_reach_m = c.layout.boom_reach_m;
+  m.boom_base_m = c.layout.boom_base_m;
   copyBounded(m.landmark_map_file, c.landmark_map_file);
   copyBounded(m.landmark_map_yaml, c.landmark_map_yaml);
   copyBounded(m.camera_file, c.camera_file);
@@ -430,7 +439,7 @@ std::optional<core::StaticConfig> fromWire(const apscr_msg_StaticConfig& m) {
   const auto conveyor = getRect(m.conveyor_m);
   const auto strip = getRect(m.strip_m);
   if (!conveyor || !strip) return std::nullopt;
-  for (const double v : {m.fence_y_m, m.robot_lane_y_m}) {
+  for (const double v : {m.fence_y_m, m.robot_lane_y_m, m.boom_base_m}) {
     if (!std::isfinite(v)) return std::nullopt;
   }
   for (const double v : {m.robot_length_m, m.robot_width_m, m.boom_reach_m}) {
@@ -444,6 +453,7 @@ std::optional<core::StaticConfig> fromWire(const apscr_msg_StaticConfig& m) {
   c.layout.robot_length_m = m.robot_length_m;
   c.layout.robot_width_m = m.robot_width_m;
   c.layout.boom_reach_m = m.boom_reach_m;
+  c.layout.boom_base_m = m.boom_base_m;
   if (!boundedToString(m.robot, c.robot) ||
       !boundedToString(m.landmark_map_file, c.landmark_map_file) ||
       !boundedToString(m.landmark_map_yaml, c.landmark_map_yaml) ||

@@ -152,9 +152,11 @@ TEST(WireChecks, RobotStateRefusesUnknownEnumerationsOversizeFaultsAndNonFiniteN
   st.control_holder = "st";
   st.drive_command_mps = 0.1;
   st.faults.push_back({16, "behavior-failed", "edge not found", 5});
+  st.cut_x_m = {12.0, 24.0, 36.0};
   const apscr_msg_RobotState msg = toWire(st);
   ASSERT_TRUE(fromWire(msg).has_value());
   EXPECT_EQ(fromWire(msg)->control_holder, "st");
+  EXPECT_EQ(fromWire(msg)->cut_x_m, st.cut_x_m);
   EXPECT_EQ(fromWire(msg)->faults.size(), 1U);
   const auto refused = [&](auto&& spoil) {
     auto bad = std::make_unique<apscr_msg_RobotState>(msg);
@@ -173,7 +175,10 @@ TEST(WireChecks, RobotStateRefusesUnknownEnumerationsOversizeFaultsAndNonFiniteN
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.control_holder); }));
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.command_blockers[10]); }));
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.faults[0].detail); }));
-  EXPECT_FALSE(refused([](auto& m) { m.behavior = -1; }));  // no behavior is a valid state
+  EXPECT_TRUE(refused([](auto& m) { m.cut_x_count = 33; }));
+  EXPECT_TRUE(refused([](auto& m) { m.cut_x_m[2] = kNaN; }));
+  EXPECT_FALSE(refused([](auto& m) { m.cut_x_m[3] = kNaN; }));  // beyond the count: unused
+  EXPECT_FALSE(refused([](auto& m) { m.behavior = -1; }));      // no behavior is a valid state
 }
 
 TEST(WireChecks, StaticConfigRoundTripsAndRefusesBadSizesAndUnterminatedText) {
@@ -197,6 +202,7 @@ TEST(WireChecks, StaticConfigRoundTripsAndRefusesBadSizesAndUnterminatedText) {
   EXPECT_TRUE(refused([](auto& m) { m.strip_m[3] = m.strip_m[1] - 1.0; }));  // inverted
   EXPECT_TRUE(refused([](auto& m) { m.boom_reach_m = 0.0; }));
   EXPECT_TRUE(refused([](auto& m) { m.fence_y_m = kInf; }));
+  EXPECT_TRUE(refused([](auto& m) { m.boom_base_m = kNaN; }));
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.landmark_map_yaml); }));
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.robot); }));
   c.camera_yaml.assign(core::StaticConfig::kMaxTextBytes + 1, 'c');

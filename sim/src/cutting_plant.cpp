@@ -74,7 +74,7 @@ double CuttingPlant::maxCutSpeedMps() const {
 }
 
 double CuttingPlant::torchY() const {
-  return options_.layout.robot_lane_y_m + lateral_m_ + options_.boom_base_y_m + boom_m_;
+  return options_.layout.robot_lane_y_m + lateral_m_ + options_.layout.boom_base_m + boom_m_;
 }
 
 bool CuttingPlant::overStrip() const {

@@ -1,9 +1,11 @@
 // The station's real window under a real X server (Xvfb in CI), against a real apscr-onboard
 // process over loopback DDS.
+#include "apscr/core/resources.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/session_recorder.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/landmark_map.hpp"
 #include "apscr/recording/mcap_reader.hpp"
 #include "apscr/widgets/camera_view.hpp"
 #include "apscr/widgets/hold_button.hpp"
@@ -20,6 +22,7 @@
 #include "torch_panel.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <QVTKOpenGLStereoWidget.h>
 #include <gtest/gtest.h>
 
 #include <QApplication>
@@ -40,6 +43,7 @@
 #include <QTableWidget>
 #include <QTest>
 #include <QWheelEvent>
+#include <QWindow>
 #include <filesystem>
 
 namespace apscr {
@@ -233,6 +237,48 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   EXPECT_TRUE(
       waitFor([&] { return window_->fixLabel()->text().startsWith("Landmark fix: ids"); }, 3000))
       << window_->fixLabel()->text().toStdString();
+  // The map: the path as driven (thinned), the fixes marked on it, the pose's ellipse.
+  EXPECT_TRUE(waitFor([&] { return map->fixMarkCount() > 0; }, 3000));
+  EXPECT_GT(map->pathPointCount(), 20u);
+  EXPECT_GT(map->drawnPathPointCount(), 1u);
+  EXPECT_LT(map->drawnPathPointCount(), map->pathPointCount()) << "thinned to half a pixel";
+  EXPECT_GT(map->drawnEllipseRadius(), 0.0);
+  EXPECT_LT(map->drawnEllipseRadius(), 0.5);
+  // A click on a landmark (on the map's own window, as the operator's) inspects it.
+  {
+    const localization::LandmarkMap landmarks =
+        localization::readLandmarkMap(core::findResource("maps/plant_landmarks.yaml"));
+    ASSERT_FALSE(landmarks.landmarks().empty());
+    const auto& l = landmarks.landmarks()[landmarks.landmarks().size() / 2];
+    map->render();
+    const QPoint d = map->displayPointOf(l.centre_w);
+    ASSERT_EQ(map->landmarkAt(d.x(), d.y()), std::optional<int>(l.id));
+    auto* vtk_widget = map->findChild<QVTKOpenGLStereoWidget*>();
+    ASSERT_NE(vtk_widget, nullptr);
+    QWindow* gl_window = vtk_widget->embeddedOpenGLWindow();
+    ASSERT_NE(gl_window, nullptr);
+    const QPoint qt(d.x(), gl_window->height() - 1 - d.y());
+    QTest::mousePress(gl_window, Qt::LeftButton, Qt::NoModifier, qt);
+    QTest::mouseRelease(gl_window, Qt::LeftButton, Qt::NoModifier, qt);
+    EXPECT_TRUE(waitFor(
+        [&] {
+          return window_->mapInspector()->text().startsWith(QString("Landmark %1 ").arg(l.id));
+        },
+        2000))
+        << window_->mapInspector()->text().toStdString();
+    EXPECT_TRUE(window_->mapInspector()->text().contains("height")) << "at its height in 3-D";
+  }
+  // The follow view follows the robot in perspective; top-down again.
+  {
+    const int before = map->renderCount();
+    QTest::mouseClick(window_->followButton(), Qt::LeftButton);
+    EXPECT_EQ(map->viewMode(), widgets::MapViewMode::Follow);
+    EXPECT_TRUE(window_->followButton()->isChecked());
+    EXPECT_FALSE(window_->topDownButton()->isChecked());
+    EXPECT_TRUE(waitFor([&] { return map->renderCount() > before + 3; }, 3000));
+    QTest::mouseClick(window_->topDownButton(), Qt::LeftButton);
+    EXPECT_EQ(map->viewMode(), widgets::MapViewMode::TopDown);
+  }
   // Coalesced: at most one render per refresh tick (~30 Hz), not one per 50 Hz pose.
   QTest::qWait(1000);
   const int renders = map->renderCount() - renders0;
@@ -347,6 +393,19 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
   EXPECT_EQ(torchRow(window, "Flame"), "lit");
   EXPECT_TRUE(window.torchPanel()->summary()->text().startsWith("Thickness 20."))
       << window.torchPanel()->summary()->text().toStdString();
+  // The map: the plan's cut lines (the first under way), piece numbers, the torch lit over
+  // the strip at the end of the boom.
+  widgets::MapView* map = window.mapView();
+  const auto st = *window.robotState();
+  ASSERT_GE(st.cut_x_m.size(), 2u);
+  EXPECT_TRUE(waitFor([&] { return map->cutLineCounts()[1] == 1; }, 2000));
+  EXPECT_EQ(map->cutLineCounts()[0], 0);
+  EXPECT_EQ(map->cutLineCounts()[2], static_cast<int>(st.cut_x_m.size()) - 1);
+  EXPECT_EQ(map->pieceLabelCount(), static_cast<int>(st.cut_x_m.size()) + 1);
+  EXPECT_TRUE(waitFor([&] { return map->drawnFlame(); }, 2000));
+  const core::FloorRect strip = core::defaultPlantLayout().strip;
+  EXPECT_GT(map->drawnTorch().y(), strip.min_y_m - 0.1);
+  EXPECT_NEAR(map->drawnTorch().x(), st.cut_x_m[0], 0.1);
 
   // The flame blows out for 2 s of plant time.
   window.simulatorDock()->raise();
@@ -402,6 +461,8 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
   EXPECT_TRUE(waitFor([&] { return window.movingForwardButton()->isEnabled(); }, 30000))
       << window.procedureLabel()->text().toStdString();
   EXPECT_TRUE(window.robotState()->faults.empty());
+  EXPECT_TRUE(waitFor([&] { return map->cutLineCounts()[0] == 1; }, 2000)) << "the first cut done";
+  EXPECT_FALSE(map->drawnFlame());
   // The event log holds the whole story.
   const auto logged = [&](const QString& text) {
     for (int i = 0; i < window.eventLog()->count(); ++i) {

@@ -1,5 +1,11 @@
 #include "apscr/widgets/model/plant_scene.hpp"
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 namespace apscr::widgets::model {
 namespace {
 Outline rectOutline(const core::FloorRect& r) {
@@ -27,6 +33,74 @@ RobotShape robotShape(const core::PlantLayout& layout, const core::Pose2& pose) 
                      pose.transformPoint({hl, hw}), pose.transformPoint({-hl, hw})};
   shape.heading_tip = pose.transformPoint({hl + 0.4, 0.0});
   return shape;
+}
+
+BoomShape boomShape(const core::PlantLayout& layout, const core::Pose2& pose, double extension_m) {
+  return {pose.transformPoint({0.0, layout.boom_base_m}),
+          pose.transformPoint({0.0, layout.boom_base_m + std::max(0.0, extension_m)})};
+}
+
+std::vector<CutLine> cutLines(const core::RobotStatus& state) {
+  std::vector<CutLine> out;
+  const auto done = static_cast<std::size_t>(std::max(0, state.cuts_done));
+  for (std::size_t i = 0; i < state.cut_x_m.size(); ++i) {
+    const CutState s = i < done    ? CutState::Done
+                       : i == done ? CutState::Current
+                                   : CutState::Planned;
+    out.push_back({state.cut_x_m[i], s, static_cast<int>(i) + 1});
+  }
+  return out;
+}
+
+std::vector<PieceLabel> pieceLabels(const core::FloorRect& strip, std::vector<double> cut_x_m) {
+  std::erase_if(cut_x_m, [&](double x) { return !(x > strip.min_x_m && x < strip.max_x_m); });
+  std::sort(cut_x_m.begin(), cut_x_m.end());
+  std::vector<PieceLabel> out;
+  double from = strip.min_x_m;
+  const double y = 0.5 * (strip.min_y_m + strip.max_y_m);
+  cut_x_m.push_back(strip.max_x_m);
+  for (const double to : cut_x_m) {
+    out.push_back({{0.5 * (from + to), y}, static_cast<int>(out.size()) + 1});
+    from = to;
+  }
+  return out;
+}
+
+Outline covarianceEllipse(const core::Pose2& pose, const Eigen::Matrix3d& covariance, double k,
+                          int segments) {
+  const Eigen::Matrix2d c = covariance.topLeftCorner<2, 2>();
+  if (!c.allFinite() || segments < 3) return {};
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(0.5 * (c + c.transpose()));
+  if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() < 0.0) return {};
+  const Eigen::Vector2d axes = eig.eigenvalues().cwiseSqrt() * k;
+  Outline out;
+  out.reserve(static_cast<std::size_t>(segments));
+  for (int i = 0; i < segments; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / segments;
+    const Eigen::Vector2d local(axes.x() * std::cos(a), axes.y() * std::sin(a));
+    out.push_back(Eigen::Vector2d(pose.x_m, pose.y_m) + eig.eigenvectors() * local);
+  }
+  return out;
+}
+
+bool PathThinning::add(const Eigen::Vector2d& point) {
+  all_.push_back(point);
+  if (!kept_.empty() && (point - kept_.back()).norm() < tolerance_m_) return false;
+  kept_.push_back(point);
+  return true;
+}
+
+void PathThinning::setTolerance(double tolerance_m) {
+  tolerance_m_ = tolerance_m;
+  kept_.clear();
+  for (const Eigen::Vector2d& p : all_) {
+    if (kept_.empty() || (p - kept_.back()).norm() >= tolerance_m_) kept_.push_back(p);
+  }
+}
+
+void PathThinning::clear() {
+  all_.clear();
+  kept_.clear();
 }
 
 }  // namespace apscr::widgets::model

@@ -24,6 +24,7 @@ struct PlantLayout {
   double robot_length_m = 1.6;
   double robot_width_m = 0.8;
   double boom_reach_m = 3.8;
+  double boom_base_m = 0.5;  ///< the boom's pivot from the robot origin, toward the strip
 };
 
 /// The layout the simulator and the station use unless given another.

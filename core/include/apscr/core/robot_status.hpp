@@ -78,6 +78,9 @@ struct RobotStatus {
   double plan_total_s = 0.0;
   bool plan_fits = true;
   std::string plan_warning;
+  /// World x of each planned cut, in driving order (at most kMaxCuts travel).
+  std::vector<double> cut_x_m;
+  static constexpr std::size_t kMaxCuts = 32;
 };
 
 }  // namespace apscr::core

@@ -41,7 +41,6 @@ struct CuttingPlantOptions {
   double drive_max_speed_mps = 0.6;
   double drive_max_accel_mps2 = 0.5;
   double brake_decel_mps2 = 1.5;  ///< with drive power removed (stop category 0)
-  double boom_base_y_m = 0.5;     ///< boom pivot, across the strip from the robot origin
   double boom_max_extension_m = 3.3;
   double boom_max_speed_mps = 0.3;
   double derrick_min_m = 0.0;
