@@ -1,3 +1,10 @@
+# The station's bench in a directory of its own: OpenCV's package below brings VTK's targets
+# into this one without the JsonCpp target they need.
+if(APSCR_BUILD_STATION)
+  add_subdirectory(station)
+endif()
+
+
 find_package(apriltag REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc aruco)
 

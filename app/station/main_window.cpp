@@ -37,6 +37,7 @@
 #include <QListWidget>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMouseEvent>
 #include <QSettings>
 #include <QShortcut>
 
@@ -404,7 +405,15 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   connect(abort_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Abort); });
   connect(pause_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Pause); });
   connect(resume_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Resume); });
-  connect(estop_, &QPushButton::clicked, this, [this] { send(core::CommandKind::EmergencyStop); });
+  // The emergency stop goes out on the mouse press, before the button even repaints
+  // (eventFilter); a click made otherwise (the keyboard's space) sends it here.
+  connect(estop_, &QPushButton::clicked, this, [this] {
+    if (estop_pressed_) {
+      estop_pressed_ = false;  // already sent on the press
+      return;
+    }
+    send(core::CommandKind::EmergencyStop);
+  });
   auto* estop_key = new QShortcut(QKeySequence(Qt::Key_Escape), this);
   estop_key->setContext(Qt::ApplicationShortcut);
   connect(estop_key, &QShortcut::activated, this,
@@ -709,6 +718,12 @@ void MainWindow::applyTeleop() {
 
 bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   const QEvent::Type type = event->type();
+  if (watched == estop_ && type == QEvent::MouseButtonPress &&
+      static_cast<QMouseEvent*>(event)->button() == Qt::LeftButton) {
+    send(core::CommandKind::EmergencyStop);
+    estop_pressed_ = true;
+    return false;  // the button still shows it is pressed
+  }
   if (type == QEvent::KeyPress || type == QEvent::KeyRelease) {
     const auto* key = static_cast<QKeyEvent*>(event);
     const bool arrow = key->key() == Qt::Key_Left || key->key() == Qt::Key_Right;

@@ -304,6 +304,7 @@ class MainWindow : public QMainWindow {
   QPushButton* pause_ = nullptr;
   QPushButton* resume_ = nullptr;
   QPushButton* estop_ = nullptr;
+  bool estop_pressed_ = false;  ///< sent on the mouse press: the click that follows is not sent
   QPushButton* manual_mode_ = nullptr;
   QPushButton* take_control_ = nullptr;
   QPushButton* release_control_ = nullptr;

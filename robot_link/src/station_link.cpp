@@ -117,7 +117,13 @@ struct StationLink::Impl {
           due - clock.now(), std::chrono::milliseconds(1), kHeartbeatPeriod);
       std::array<dds_attach_t, 7> triggered{};
       (void)dds_waitset_wait(waitset, triggered.data(), triggered.size(), wait.count());
-      (void)dds_take_guardcondition(wake, nullptr);
+      // Reset the wake-up (Cyclone refuses a null `triggered` and would leave it set: the
+      // thread would spin).
+      bool woken = false;
+      (void)dds_take_guardcondition(wake, &woken);
+      // A command that woke us goes out before the readers are drained (an emergency stop
+      // must not wait for a camera frame to be copied).
+      if (woken) flushCommands();
       drain();
     }
   }

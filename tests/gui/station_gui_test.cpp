@@ -240,8 +240,8 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   // The map: the path as driven (thinned), the fixes marked on it, the pose's ellipse.
   EXPECT_TRUE(waitFor([&] { return map->fixMarkCount() > 0; }, 3000));
   EXPECT_GT(map->pathPointCount(), 20u);
-  EXPECT_GT(map->drawnPathPointCount(), 1u);
-  EXPECT_LT(map->drawnPathPointCount(), map->pathPointCount()) << "thinned to half a pixel";
+  EXPECT_GT(map->drawnPathSegmentCount(), 1u);
+  EXPECT_LT(map->drawnPathSegmentCount(), map->pathPointCount()) << "thinned to half a pixel";
   EXPECT_GT(map->drawnEllipseRadius(), 0.0);
   EXPECT_LT(map->drawnEllipseRadius(), 0.5);
   // A click on a landmark (on the map's own window, as the operator's) inspects it.

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <thread>
 
 namespace apscr::link {
@@ -149,6 +150,30 @@ TEST(Link, CommandIsAnsweredOnlyToItsSender) {
   (void)pumpUntil(
       robot, station_b, [] { return false; }, milliseconds(200));
   EXPECT_TRUE(station_b.takeAcks().empty());
+}
+
+// The link thread sleeps between its heartbeats once a command has woken it: it once kept
+// its wake-up set (Cyclone refuses a null result pointer) and spun a core from the first
+// command on. Spinning costs a whole second of CPU in a second; sleeping, a few milliseconds.
+TEST(Link, TheStationsLinkThreadSleepsAgainAfterACommandWakesIt) {
+  const LinkConfig config = test::isolatedLinkConfig("idle-station");
+  StationLink station(config);
+  (void)station.sendCommand(core::CommandKind::Pause);
+  (void)station.sendCommand(core::CommandKind::Resume);
+  core::SimFaultRequest r = station.injectSimFault("flame-loss", 1.0);
+  EXPECT_FALSE(r.command_id.empty());
+  station.setTeleop({});
+  std::this_thread::sleep_for(milliseconds(200));
+  timespec a{};
+  timespec b{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &a);
+  const auto t0 = Clock::now();
+  std::this_thread::sleep_for(milliseconds(1000));
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &b);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double cpu =
+      static_cast<double>(b.tv_sec - a.tv_sec) + 1e-9 * static_cast<double>(b.tv_nsec - a.tv_nsec);
+  EXPECT_LT(cpu, 0.3 * wall) << "the process used " << cpu << " s of CPU in " << wall << " s";
 }
 
 TEST(Link, StationHeartbeatsReachTheRobot) {

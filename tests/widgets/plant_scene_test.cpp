@@ -85,13 +85,24 @@ TEST(PlantScene, TheCovarianceEllipseHasItsAxesAlongTheEigenvectorsAtKSigma) {
   EXPECT_TRUE(covarianceEllipse({}, c).empty());
 }
 
-TEST(PlantScene, AThinnedPathGrowsWithDistanceNotTimeAndStaysWithinItsTolerance) {
+// The distance from p to the nearest drawn segment.
+double distanceToDrawn(const PathThinning& path, const Eigen::Vector2d& p) {
+  double best = 1e9;
+  for (const auto& [a, b] : path.segments()) {
+    const double t =
+        std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0, 1.0);
+    best = std::min(best, (a + t * (b - a) - p).norm());
+  }
+  return best;
+}
+
+TEST(PlantScene, AThinnedPathGrowsWithGroundCoveredNotTimeAndStaysWithinItsTolerance) {
   PathThinning path(0.02);
   std::mt19937 rng(3);
   std::normal_distribution<double> jitter(0.0, 0.0005);
   // An hour at 50 Hz standing still, then 60 m along the fence at 0.5 m/s.
-  for (int i = 0; i < 180000; ++i) (void)path.add({jitter(rng), jitter(rng)});
-  EXPECT_LE(path.kept().size(), 2u) << "standing still does not grow the drawn path";
+  for (int i = 0; i < 180000; ++i) EXPECT_FALSE(path.add({jitter(rng), jitter(rng)}));
+  EXPECT_TRUE(path.segments().empty()) << "standing still draws nothing";
   std::vector<Eigen::Vector2d> driven;
   for (int i = 0; i <= 6000; ++i) {
     const Eigen::Vector2d p(0.01 * i, 0.05 * std::sin(0.01 * i) + jitter(rng));
@@ -99,26 +110,32 @@ TEST(PlantScene, AThinnedPathGrowsWithDistanceNotTimeAndStaysWithinItsTolerance)
     (void)path.add(p);
   }
   EXPECT_EQ(path.received(), 186001u);
-  EXPECT_GT(path.kept().size(), 2900u);
-  EXPECT_LT(path.kept().size(), 3100u);  // 60 m / 2 cm
-  // Every point received is within the tolerance of the drawn polyline's vertices' chain.
-  const auto distance = [&](const Eigen::Vector2d& p) {
-    double best = 1e9;
-    for (std::size_t i = 1; i < path.kept().size(); ++i) {
-      const Eigen::Vector2d a = path.kept()[i - 1], b = path.kept()[i];
-      const double t =
-          std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0, 1.0);
-      best = std::min(best, (a + t * (b - a) - p).norm());
-    }
-    return best;
-  };
-  for (std::size_t i = 0; i + 1 < driven.size(); i += 97) EXPECT_LT(distance(driven[i]), 0.02);
+  EXPECT_GT(path.segments().size(), 2700u);
+  EXPECT_LT(path.segments().size(), 3100u);  // 60 m / 2 cm
+  // Every point received lies within about the tolerance of what is drawn.
+  for (std::size_t i = 0; i + 1 < driven.size(); i += 97) {
+    EXPECT_LT(distanceToDrawn(path, driven[i]), 0.03) << i;
+  }
+  // Driving back over the same ground draws (almost) nothing new.
+  const std::size_t once = path.segments().size();
+  for (int lap = 0; lap < 5; ++lap) {
+    for (int i = 6000; i >= 0; --i) (void)path.add(driven[static_cast<std::size_t>(i)]);
+    for (int i = 0; i <= 6000; ++i) (void)path.add(driven[static_cast<std::size_t>(i)]);
+  }
+  EXPECT_LT(path.segments().size(), once + once / 10) << "ten laps over the same lane";
+  // Somewhere new is drawn.
+  for (int i = 0; i < 200; ++i) (void)path.add({60.0, 0.01 * i});
+  EXPECT_LT(distanceToDrawn(path, {60.0, 1.5}), 0.03);
   // Zoomed in: the same points thinned again to the finer tolerance.
   path.setTolerance(0.005);
-  EXPECT_GT(path.kept().size(), 5900u);
+  EXPECT_GT(path.segments().size(), 5500u);
+  for (std::size_t i = 0; i + 1 < driven.size(); i += 97) {
+    EXPECT_LT(distanceToDrawn(path, driven[i]), 0.0075) << i;
+  }
   path.clear();
-  EXPECT_TRUE(path.kept().empty());
-  EXPECT_TRUE(path.add({1.0, 1.0}));
+  EXPECT_TRUE(path.segments().empty());
+  EXPECT_FALSE(path.add({1.0, 1.0})) << "one point is no segment";
+  EXPECT_TRUE(path.add({1.1, 1.0}).has_value());
 }
 
 }  // namespace

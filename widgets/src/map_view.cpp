@@ -117,7 +117,7 @@ struct MapView::Impl {
   vtkNew<vtkCellArray> path_lines;
   vtkNew<vtkPolyData> path_poly;
   vtkSmartPointer<vtkActor> path_actor;
-  model::PathThinning fixes{0.05};
+  std::optional<Eigen::Vector2d> last_fix;  ///< fixes closer than 5 cm to it are not marked again
   vtkNew<vtkPoints> fix_points;
   vtkNew<vtkCellArray> fix_verts;
   vtkNew<vtkPolyData> fix_poly;
@@ -360,12 +360,12 @@ void MapView::setCutPlan(const core::RobotStatus& state) {
 
 void MapView::appendPath(const Eigen::Vector2d& point) {
   Impl& m = *impl_;
-  if (!m.path.add(point)) return;
-  const vtkIdType id = m.path_points->InsertNextPoint(point.x(), point.y(), kPathZ);
-  if (id > 0) {
-    const vtkIdType ids[2] = {id - 1, id};
-    m.path_lines->InsertNextCell(2, ids);
-  }
+  const auto segment = m.path.add(point);
+  if (!segment) return;
+  const vtkIdType ids[2] = {
+      m.path_points->InsertNextPoint(segment->first.x(), segment->first.y(), kPathZ),
+      m.path_points->InsertNextPoint(segment->second.x(), segment->second.y(), kPathZ)};
+  m.path_lines->InsertNextCell(2, ids);
   m.path_points->Modified();
   m.path_lines->Modified();
   m.path_poly->Modified();
@@ -376,13 +376,10 @@ void MapView::rebuildPath() {
   Impl& m = *impl_;
   m.path_points->Reset();
   m.path_lines->Reset();
-  const auto& kept = m.path.kept();
-  for (std::size_t i = 0; i < kept.size(); ++i) {
-    const vtkIdType id = m.path_points->InsertNextPoint(kept[i].x(), kept[i].y(), kPathZ);
-    if (i > 0) {
-      const vtkIdType ids[2] = {id - 1, id};
-      m.path_lines->InsertNextCell(2, ids);
-    }
+  for (const auto& [a, b] : m.path.segments()) {
+    const vtkIdType ids[2] = {m.path_points->InsertNextPoint(a.x(), a.y(), kPathZ),
+                              m.path_points->InsertNextPoint(b.x(), b.y(), kPathZ)};
+    m.path_lines->InsertNextCell(2, ids);
   }
   m.path_points->Modified();
   m.path_lines->Modified();
@@ -392,13 +389,14 @@ void MapView::rebuildPath() {
 
 void MapView::setPath(const std::vector<Eigen::Vector2d>& points) {
   impl_->path.clear();
-  for (const Eigen::Vector2d& p : points) (void)impl_->path.add(p);
+  for (const Eigen::Vector2d& p : points) (void)impl_->path.add(p);  // rebuilt below
   rebuildPath();
 }
 
 void MapView::appendFixMark(const Eigen::Vector2d& point) {
   Impl& m = *impl_;
-  if (!m.fixes.add(point)) return;
+  if (m.last_fix && (point - *m.last_fix).norm() < 0.05) return;
+  m.last_fix = point;
   const vtkIdType id = m.fix_points->InsertNextPoint(point.x(), point.y(), kPathZ + 0.01);
   m.fix_verts->InsertNextCell(1, &id);
   m.fix_points->Modified();
@@ -409,7 +407,7 @@ void MapView::appendFixMark(const Eigen::Vector2d& point) {
 
 void MapView::clearFixMarks() {
   Impl& m = *impl_;
-  m.fixes.clear();
+  m.last_fix.reset();
   m.fix_points->Reset();
   m.fix_verts->Reset();
   m.fix_poly->Modified();
@@ -494,8 +492,8 @@ void MapView::resizeEvent(QResizeEvent* event) {
 
 int MapView::renderCount() const { return impl_->renders; }
 std::size_t MapView::pathPointCount() const { return impl_->path.received(); }
-std::size_t MapView::drawnPathPointCount() const {
-  return static_cast<std::size_t>(impl_->path_points->GetNumberOfPoints());
+std::size_t MapView::drawnPathSegmentCount() const {
+  return static_cast<std::size_t>(impl_->path_lines->GetNumberOfCells());
 }
 std::size_t MapView::fixMarkCount() const {
   return static_cast<std::size_t>(impl_->fix_points->GetNumberOfPoints());

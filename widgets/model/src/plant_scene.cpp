@@ -83,24 +83,45 @@ Outline covarianceEllipse(const core::Pose2& pose, const Eigen::Matrix3d& covari
   return out;
 }
 
-bool PathThinning::add(const Eigen::Vector2d& point) {
+std::optional<PathSegment> PathThinning::take(const Eigen::Vector2d& p) {
+  if (last_ && (p - *last_).norm() < tolerance_m_) return std::nullopt;
+  const std::optional<Eigen::Vector2d> from = last_;
+  last_ = p;
+  if (!from) return std::nullopt;
+  // The two cells (tolerance-sized), in either order: the same ground gone over again.
+  const auto cell = [&](const Eigen::Vector2d& q) {
+    const auto ix = static_cast<std::int64_t>(std::floor(q.x() / tolerance_m_));
+    const auto iy = static_cast<std::int64_t>(std::floor(q.y() / tolerance_m_));
+    return (static_cast<std::uint64_t>(ix) & 0xFFFFFFFFu) << 32 |
+           (static_cast<std::uint64_t>(iy) & 0xFFFFFFFFu);
+  };
+  std::uint64_t a = cell(*from);
+  std::uint64_t b = cell(p);
+  if (a > b) std::swap(a, b);
+  const std::uint64_t key = a * 0x9E3779B97F4A7C15ULL ^ b;
+  if (a == b || !drawn_.insert(key).second) return std::nullopt;
+  segments_.emplace_back(*from, p);
+  return segments_.back();
+}
+
+std::optional<PathSegment> PathThinning::add(const Eigen::Vector2d& point) {
   all_.push_back(point);
-  if (!kept_.empty() && (point - kept_.back()).norm() < tolerance_m_) return false;
-  kept_.push_back(point);
-  return true;
+  return take(point);
 }
 
 void PathThinning::setTolerance(double tolerance_m) {
   tolerance_m_ = tolerance_m;
-  kept_.clear();
-  for (const Eigen::Vector2d& p : all_) {
-    if (kept_.empty() || (p - kept_.back()).norm() >= tolerance_m_) kept_.push_back(p);
-  }
+  last_.reset();
+  segments_.clear();
+  drawn_.clear();
+  for (const Eigen::Vector2d& p : all_) (void)take(p);
 }
 
 void PathThinning::clear() {
   all_.clear();
-  kept_.clear();
+  last_.reset();
+  segments_.clear();
+  drawn_.clear();
 }
 
 }  // namespace apscr::widgets::model

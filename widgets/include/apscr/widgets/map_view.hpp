@@ -73,9 +73,9 @@ class MapView : public QWidget {
   // For tests through the widget, not the link.
   [[nodiscard]] core::Pose2 drawnRobotPose() const;
   [[nodiscard]] int renderCount() const;
-  /// Path points received, and those drawn (thinned).
+  /// Path points received, and the segments drawn (thinned).
   [[nodiscard]] std::size_t pathPointCount() const;
-  [[nodiscard]] std::size_t drawnPathPointCount() const;
+  [[nodiscard]] std::size_t drawnPathSegmentCount() const;
   [[nodiscard]] std::size_t fixMarkCount() const;
   /// The cut lines drawn as done, current and planned; the piece numbers drawn.
   [[nodiscard]] std::array<int, 3> cutLineCounts() const;

@@ -9,6 +9,10 @@
 #include <cstddef>
 
 #include <array>
+#include <cstdint>
+#include <optional>
+#include <unordered_set>
+#include <utility>
 #include <vector>
 
 namespace apscr::widgets::model {
@@ -67,26 +71,35 @@ struct PieceLabel {
 [[nodiscard]] Outline covarianceEllipse(const core::Pose2& pose, const Eigen::Matrix3d& covariance,
                                         double k = 2.4477, int segments = 48);
 
-/// A path thinned as it grows: a point is kept when it is at least `tolerance` from the last
-/// kept one (radial distance), so what is drawn differs from the full path by less than the
-/// tolerance (half a pixel) while its size follows the length driven, not the time. Every
-/// point is kept as received, so a new tolerance (zoom) thins them again.
+/// One straight piece of a drawn path.
+using PathSegment = std::pair<Eigen::Vector2d, Eigen::Vector2d>;
+
+/// A path thinned as it grows, for drawing: a point is taken when it is at least `tolerance`
+/// from the last one taken (radial distance), and the segment to it is drawn only when no
+/// segment between the same two tolerance-sized cells is drawn yet (a robot driving up and
+/// down its fence lane retraces its path). What is drawn differs from the full path by about
+/// the tolerance (half a pixel), and its size follows the ground covered, not how long the
+/// session ran or how often the robot went over the same ground. Every point is kept as
+/// received, so a new tolerance (zoom) thins them again.
 class PathThinning {
  public:
   explicit PathThinning(double tolerance_m = 0.01) : tolerance_m_(tolerance_m) {}
-  /// Adds a point; true when it was kept (the drawn path grew by one point).
-  bool add(const Eigen::Vector2d& point);
+  /// Adds a point; the segment to draw when it adds one.
+  std::optional<PathSegment> add(const Eigen::Vector2d& point);
   /// Thins every point again for a new tolerance.
   void setTolerance(double tolerance_m);
   void clear();
   [[nodiscard]] double tolerance() const { return tolerance_m_; }
-  [[nodiscard]] const std::vector<Eigen::Vector2d>& kept() const { return kept_; }
+  [[nodiscard]] const std::vector<PathSegment>& segments() const { return segments_; }
   [[nodiscard]] std::size_t received() const { return all_.size(); }
 
  private:
+  std::optional<PathSegment> take(const Eigen::Vector2d& point);
   double tolerance_m_;
   std::vector<Eigen::Vector2d> all_;
-  std::vector<Eigen::Vector2d> kept_;
+  std::optional<Eigen::Vector2d> last_;  ///< the last point taken
+  std::vector<PathSegment> segments_;
+  std::unordered_set<std::uint64_t> drawn_;  ///< cell pairs with a segment
 };
 
 }  // namespace apscr::widgets::model

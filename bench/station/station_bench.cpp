@@ -1,0 +1,367 @@
+// The station's targets, measured in its real window (under Xvfb with software OpenGL when
+// there is no display), each against a named peer measured in the same run:
+//   1. The map with a one-million-point trajectory: frames per second of MapView (the path
+//      thinned to half a pixel as it grows) against a plain VTK polyline of every point, the
+//      same size of window, same scene size. Target: at least 30 fps.
+//   2. Emergency stop: from the click on the window's button to the command on the wire (a
+//      passive DDS reader in this process sees it), against StationLink::sendCommand called
+//      directly (no window) to the same reader. Target: under 5 ms.
+//   3. The station with the demo running (apscr-onboard --sim, camera and pose streams, the
+//      robot driving): its CPU (this process) and how often its panels refresh. Targets: under
+//      50 % of one core, every panel at least 20 times a second.
+// JSON lines, then a summary line. Usage: station_bench [--quick]
+#include "apscr/link/link_monitor.hpp"
+#include "apscr/link/station_link.hpp"
+#include "apscr/widgets/map_view.hpp"
+#include "main_window.hpp"
+
+#include <QVTKOpenGLStereoWidget.h>
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkRenderer.h>
+#include <nlohmann/json.hpp>
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QEventLoop>
+#include <QPushButton>
+#include <QSurfaceFormat>
+#include <QTest>
+#include <QTimer>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using apscr::core::Pose2;
+
+// A child process, stopped with SIGTERM (then SIGKILL) when it goes out of scope.
+class Child {
+ public:
+  explicit Child(std::vector<std::string> argv) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      std::freopen("/dev/null", "w", stdout);
+      std::freopen("/dev/null", "w", stderr);
+      std::vector<char*> args;
+      for (auto& a : argv) args.push_back(a.data());
+      args.push_back(nullptr);
+      execvp(args[0], args.data());
+      _exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    for (int i = 0; i < 300; ++i) {
+      if (waitpid(pid_, nullptr, WNOHANG) == pid_) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// Runs the application's own event loop for `ms` (as the station's exec() would).
+void processEvents(int ms) {
+  QEventLoop loop;
+  QTimer::singleShot(ms, &loop, &QEventLoop::quit);
+  loop.exec();
+}
+
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// A long session's path: passes back and forth along the 60 m fence with a wobble and the
+// localization's jitter, 50 Hz of poses.
+std::vector<Eigen::Vector2d> longPath(std::size_t n) {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(n);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> jitter(0.0, 0.002);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = 0.005 * static_cast<double>(i);  // metres driven (0.25 m/s at 50 Hz)
+    const double lap = std::fmod(s, 120.0);
+    const double x = lap < 60.0 ? lap : 120.0 - lap;
+    out.emplace_back(x + jitter(rng), -0.55 + 0.02 * std::sin(0.3 * s) + jitter(rng));
+  }
+  return out;
+}
+
+struct MapFigures {
+  double fps = 0.0;
+  double append_us_per_point = 0.0;
+  std::size_t drawn_segments = 0;
+};
+
+// Renders `frames` frames, the robot moved by a pixel each so every frame is really drawn.
+MapFigures benchMapView(const std::vector<Eigen::Vector2d>& path, int frames) {
+  apscr::widgets::MapView map(apscr::core::defaultPlantLayout());
+  map.resize(1280, 500);
+  map.show();
+  (void)QTest::qWaitForWindowExposed(&map);
+  processEvents(200);
+  map.render();
+  MapFigures f;
+  const auto t0 = Clock::now();
+  for (const Eigen::Vector2d& p : path) map.appendPath(p);
+  f.append_us_per_point =
+      std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / path.size();
+  map.render();
+  processEvents(100);
+  const auto t1 = Clock::now();
+  for (int i = 0; i < frames; ++i) {
+    map.setRobotPose({10.0 + 0.1 * i, -0.55, 0.0}, true);
+    map.render();
+  }
+  f.fps = frames / std::chrono::duration<double>(Clock::now() - t1).count();
+  f.drawn_segments = map.drawnPathSegmentCount();
+  return f;
+}
+
+// The peer: the same scene size and window, every point of the path in one VTK polyline.
+double benchPlainPolyline(const std::vector<Eigen::Vector2d>& path, int frames) {
+  QVTKOpenGLStereoWidget widget;
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  widget.setRenderWindow(window);
+  vtkNew<vtkRenderer> renderer;
+  window->AddRenderer(renderer);
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  lines->InsertNextCell(static_cast<vtkIdType>(path.size()));
+  for (const auto& p : path) lines->InsertCellPoint(points->InsertNextPoint(p.x(), p.y(), 0.04));
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetLines(lines);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  renderer->AddActor(actor);
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->ParallelProjectionOn();
+  camera->SetFocalPoint(31.0, 0.6, 0.0);
+  camera->SetPosition(31.0, 0.6, 100.0);
+  camera->SetParallelScale(27.0);
+  widget.resize(1280, 500);
+  widget.show();
+  (void)QTest::qWaitForWindowExposed(&widget);
+  processEvents(200);
+  window->Render();  // the first upload
+  const auto t0 = Clock::now();
+  for (int i = 0; i < frames; ++i) {
+    actor->SetPosition(0.01 * i, 0.0, 0.0);
+    window->Render();
+  }
+  return frames / std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct Latency {
+  double median_ms = 0.0;
+  double p99_ms = 0.0;
+  double max_ms = 0.0;
+  int lost = 0;
+};
+
+Latency summarise(std::vector<double> ms, int lost) {
+  Latency l;
+  l.lost = lost;
+  if (ms.empty()) return l;
+  std::sort(ms.begin(), ms.end());
+  l.median_ms = ms[ms.size() / 2];
+  l.p99_ms = ms[std::min(ms.size() - 1, static_cast<std::size_t>(0.99 * (ms.size() - 1) + 0.5))];
+  l.max_ms = ms.back();
+  return l;
+}
+
+// Times one emergency stop from `send` to its arrival at a passive reader.
+template <typename Send>
+void timeStop(apscr::link::LinkMonitor& monitor, std::vector<double>& ms, int& lost, Send&& send,
+              Clock::time_point* started = nullptr) {
+  monitor.poll();
+  const auto before = monitor.topics()[0].samples;
+  const auto t0 = Clock::now();
+  if (started != nullptr) *started = t0;
+  send();
+  while (Clock::now() - t0 < std::chrono::milliseconds(500)) {
+    if (monitor.wait(1)) monitor.poll();
+    if (monitor.topics()[0].samples > before) {
+      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      processEvents(20);
+      return;
+    }
+  }
+  ++lost;
+  processEvents(20);
+}
+
+void printLatency(const std::string& name, const Latency& l, int trials) {
+  std::cout << nlohmann::json{{"bench", name},      {"count", trials},
+                              {"lost", l.lost},     {"median_ms", l.median_ms},
+                              {"p99_ms", l.p99_ms}, {"max_ms", l.max_ms}}
+                   .dump()
+            << std::endl;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
+  QApplication app(argc, argv);
+  const std::filesystem::path exe = std::filesystem::canonical("/proc/self/exe");
+  const std::string onboard = (exe.parent_path() / "apscr-onboard").string();
+  const int domain = 190 + static_cast<int>(getpid() % 30);
+
+  // 1. The map with a million-point trajectory.
+  const std::vector<Eigen::Vector2d> path = longPath(1'000'000);
+  const int frames = quick ? 15 : 60;
+  const MapFigures ours = benchMapView(path, frames);
+  const double plain_fps = benchPlainPolyline(path, quick ? 5 : 20);
+  std::cout << nlohmann::json{{"bench", "map_million_points"},
+                              {"points", path.size()},
+                              {"drawn_segments", ours.drawn_segments},
+                              {"fps", ours.fps},
+                              {"append_us_per_point", ours.append_us_per_point},
+                              {"peer", "vtk_polyline_every_point"},
+                              {"peer_fps", plain_fps},
+                              {"ratio", ours.fps / plain_fps}}
+                   .dump()
+            << std::endl;
+
+  // 2 and 3: the station's window against a real simulated robot.
+  apscr::link::LinkConfig config;
+  config.domain_id = domain;
+  config.partition = "station-bench-" + std::to_string(getpid());
+  config.identity = "station-bench";
+  Child robot({onboard, "--sim", "--domain", std::to_string(domain), "--partition",
+               config.partition, "--speed-mps", "0.3"});
+  std::optional<apscr::link::LinkMonitor> wire;
+  double cpu_pct = 0.0;
+  double refresh_hz = 0.0;
+  Latency window_stop;
+  Latency direct_stop;
+  const int trials = quick ? 30 : 300;
+  {
+    apscr::app::MainWindow window(config);
+    window.resize(1600, 900);
+    window.show();
+    (void)QTest::qWaitForWindowExposed(&window);
+    QElapsedTimer wait;
+    wait.start();
+    while (wait.elapsed() < 20000 && !window.startButton()->isEnabled()) processEvents(50);
+    if (!window.startButton()->isEnabled()) {
+      std::fprintf(stderr, "station_bench: the robot did not come up\n");
+      return 1;
+    }
+    // Driving: start, and Moving Forward once the robot asks.
+    QTest::mouseClick(window.startButton(), Qt::LeftButton);
+    while (wait.elapsed() < 40000 && !window.movingForwardButton()->isEnabled()) processEvents(50);
+    QTest::mouseClick(window.movingForwardButton(), Qt::LeftButton);
+    processEvents(1000);
+    const double seconds = quick ? 5.0 : 20.0;
+    const double cpu0 = cpuSeconds();
+    const std::uint64_t refreshes0 = window.refreshCount();
+    const auto t0 = Clock::now();
+    processEvents(static_cast<int>(seconds * 1000));
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    cpu_pct = 100.0 * (cpuSeconds() - cpu0) / wall;
+    refresh_hz = static_cast<double>(window.refreshCount() - refreshes0) / wall;
+    std::cout << nlohmann::json{{"bench", "station_demo_load"},
+                                {"seconds", wall},
+                                {"cpu_percent_of_one_core", cpu_pct},
+                                {"panel_refresh_hz", refresh_hz},
+                                {"robot_moving", window.robotState() &&
+                                                     window.robotState()->drive_speed_mps > 0.05}}
+                     .dump()
+              << std::endl;
+
+    // The emergency stop clicked on the window, against the same command sent by a second
+    // station's direct call, alternately, under the same load (the window and the robot
+    // running). The reader that sees them on the wire joins only now: it is no part of the
+    // station's load.
+    apscr::link::LinkConfig direct_config = config;
+    direct_config.identity = "station-bench-direct";
+    apscr::link::StationLink direct(direct_config);
+    wire.emplace(config, std::vector<std::string>{"apscr_command"});
+    while (wait.elapsed() < 60000 &&
+           (wire->topics()[0].publishers < 2 || !direct.commandsMatched()))
+      processEvents(50);
+    processEvents(500);
+    std::vector<double> clicked;
+    std::vector<double> called;
+    int clicked_lost = 0;
+    int called_lost = 0;
+    std::vector<double> to_send;  // of the click's time: from the press to the link's call
+    for (int i = 0; i < trials; ++i) {
+      Clock::time_point pressed;
+      timeStop(
+          *wire, clicked, clicked_lost,
+          [&] { QTest::mouseClick(window.emergencyStopButton(), Qt::LeftButton); }, &pressed);
+      if (const auto* c = window.commands().latest()) {
+        to_send.push_back(std::chrono::duration<double, std::milli>(c->sent_at - pressed).count());
+      }
+      timeStop(*wire, called, called_lost,
+               [&] { (void)direct.sendCommand(apscr::core::CommandKind::EmergencyStop); });
+    }
+    window_stop = summarise(clicked, clicked_lost);
+    const Latency press = summarise(to_send, 0);
+    std::cout << nlohmann::json{{"bench", "estop_click_to_call"},
+                                {"median_ms", press.median_ms},
+                                {"p99_ms", press.p99_ms}}
+                     .dump()
+              << std::endl;
+    direct_stop = summarise(called, called_lost);
+  }
+  printLatency("estop_click_to_wire", window_stop, trials);
+  printLatency("estop_call_to_wire", direct_stop, trials);
+  std::cout << nlohmann::json{{"bench", "station_summary"},
+                              {"map_fps_million_points", ours.fps},
+                              {"map_fps_ratio_vs_plain_polyline", ours.fps / plain_fps},
+                              {"map_target_fps", 30},
+                              {"cpu_percent_of_one_core", cpu_pct},
+                              {"cpu_target_percent", 50},
+                              {"panel_refresh_hz", refresh_hz},
+                              {"panel_target_hz", 20},
+                              {"estop_click_to_wire_p99_ms", window_stop.p99_ms},
+                              {"estop_ratio_click_vs_call_median",
+                               direct_stop.median_ms > 0
+                                   ? window_stop.median_ms / direct_stop.median_ms
+                                   : 0.0},
+                              {"estop_target_ms", 5}}
+                   .dump()
+            << std::endl;
+  return 0;
+}
