@@ -73,6 +73,9 @@ core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime
   st.behavior_elapsed_s = s.behavior_elapsed_s;
   st.step_elapsed_s = s.step_elapsed_s;
   st.step_timeout_s = s.step_timeout_s;
+  st.start_sequence = s.start_sequence;
+  st.sequence_index = s.sequence_index;
+  st.procedure_elapsed_s = s.procedure_elapsed_s;
   st.cut = s.cut;
   st.cuts = s.cuts;
   st.cuts_done = s.cuts_done;

@@ -4,7 +4,7 @@ find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
 # The station's window as a library, so GUI tests drive the very window operators use.
 add_library(apscr_station_app STATIC calibration_window.cpp calibration_window.hpp
             camera_panel.cpp camera_panel.hpp main_window.cpp plots_panel.cpp plots_panel.hpp
-            panel_table.cpp panel_table.hpp safety_panel.cpp safety_panel.hpp sim_panel.cpp
+            panel_table.cpp panel_table.hpp safety_panel.cpp safety_panel.hpp procedure_panel.cpp procedure_panel.hpp sim_panel.cpp
             sim_panel.hpp torch_panel.cpp torch_panel.hpp main_window.hpp)
 apscr_target(apscr_station_app)
 set_target_properties(apscr_station_app PROPERTIES AUTOMOC ON)

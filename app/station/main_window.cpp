@@ -3,6 +3,7 @@
 #include "calibration_window.hpp"
 #include "camera_panel.hpp"
 #include "plots_panel.hpp"
+#include "procedure_panel.hpp"
 #include "safety_panel.hpp"
 #include "sim_panel.hpp"
 #include "torch_panel.hpp"
@@ -341,6 +342,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   plots_panel_ = new PlotsPanel(this);
   safety_panel_ = new SafetyPanel(this);
   torch_panel_ = new TorchPanel(this);
+  procedure_panel_ = new ProcedurePanel(this);
   sim_panel_ = new SimulatorPanel(this);
   robot_box->setTitle(QString());  // the docks have the titles
   rec_box->setTitle(QString());
@@ -355,6 +357,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     return d;
   };
   camera_dock_ = dock("Camera", "camera_dock", camera_panel_);
+  procedure_dock_ = dock("Procedure", "procedure_dock", procedure_panel_);
   torch_dock_ = dock("Torch && gas", "torch_dock", torch_panel_);
   safety_dock_ = dock("Safety", "safety_dock", safety_panel_);
   sensors_dock_ = dock("Sensors", "sensors_dock", sensors_panel_);
@@ -1092,6 +1095,7 @@ void MainWindow::onRefresh() {
     if (state_) shown = state_->first;
     safety_panel_->show(shown, fresh, link_up && review_ == nullptr);
     torch_panel_->show(shown, sensor_health ? &sensor_health->first : nullptr, fresh);
+    procedure_panel_->show(shown, fresh);
   }
   if (simulator_) {
     sim_panel_->show(sim_tracker_, live_state ? live_state->first.stamp_ns : 0,

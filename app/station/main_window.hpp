@@ -46,6 +46,7 @@ namespace apscr::app {
 class CalibrationWindow;
 class CameraPanel;
 class PlotsPanel;
+class ProcedurePanel;
 class SafetyPanel;
 class SensorsPanel;
 class SimulatorPanel;
@@ -143,6 +144,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QDockWidget* safetyDock() const { return safety_dock_; }
   [[nodiscard]] QDockWidget* plotsDock() const { return plots_dock_; }
   [[nodiscard]] TorchPanel* torchPanel() const { return torch_panel_; }
+  [[nodiscard]] ProcedurePanel* procedurePanel() const { return procedure_panel_; }
+  [[nodiscard]] QDockWidget* procedureDock() const { return procedure_dock_; }
   [[nodiscard]] QDockWidget* torchDock() const { return torch_dock_; }
   /// Fault injection: offered only when the robot's static configuration lists simulator
   /// faults (apscr-onboard --sim); hidden, and absent from the View menu, otherwise.
@@ -279,6 +282,8 @@ class MainWindow : public QMainWindow {
   QDockWidget* safety_dock_ = nullptr;
   QDockWidget* plots_dock_ = nullptr;
   TorchPanel* torch_panel_ = nullptr;
+  ProcedurePanel* procedure_panel_ = nullptr;
+  QDockWidget* procedure_dock_ = nullptr;
   QDockWidget* torch_dock_ = nullptr;
   SimulatorPanel* sim_panel_ = nullptr;
   QDockWidget* sim_dock_ = nullptr;

@@ -84,6 +84,7 @@ void Controller::startProcedure(core::SteadyTime now) {
   mode_ = Mode::Autonomous;
   status_ = ProcedureStatus::Running;
   in_start_sequence_ = true;
+  procedure_started_ = now;
   navigation_guard_ = cutting_guard_ = false;
   data_.preheat_confirmed = false;
   data_.moving_forward_given = false;
@@ -528,6 +529,9 @@ ControllerState Controller::state(core::SteadyTime now) const {
     s.step_elapsed_s = core::toSeconds(until - step_started_);
     s.step_timeout_s = spec.actions[i].timeout_s(data_, options_.procedure);
   }
+  s.start_sequence = in_start_sequence_;
+  s.sequence_index = static_cast<int>(behavior_index_);
+  if (procedure_started_) s.procedure_elapsed_s = core::toSeconds(now - *procedure_started_);
   s.cut = data_.cut_index + 1;
   s.cuts = data_.plan ? static_cast<int>(data_.plan->cut_x_m.size()) : 0;
   s.cuts_done = std::min(data_.cut_index, s.cuts);

@@ -292,6 +292,9 @@ apscr_msg_RobotState toWire(const core::RobotStatus& st) {
   msg.cut_x_count =
       static_cast<std::uint8_t>(std::min(st.cut_x_m.size(), core::RobotStatus::kMaxCuts));
   std::copy_n(st.cut_x_m.begin(), msg.cut_x_count, msg.cut_x_m);
+  msg.start_sequence = st.start_sequence;
+  msg.sequence_index = static_cast<std::uint8_t>(std::clamp(st.sequence_index, 0, 255));
+  msg.procedure_elapsed_s = st.procedure_elapsed_s;
   return msg;
 }
 
@@ -301,7 +304,7 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
        {msg.behavior_elapsed_s, msg.step_elapsed_s, msg.step_timeout_s, msg.oxygen_bar, msg.lpg_bar,
         msg.oxygen_setpoint_bar, msg.lpg_setpoint_bar, msg.thickness_m, msg.boom_extension_m,
         msg.derrick_height_m, msg.torch_gap_m, msg.piece_mass_t, msg.plan_total_s,
-        msg.drive_command_mps, msg.drive_speed_mps}) {
+        msg.drive_command_mps, msg.drive_speed_mps, msg.procedure_elapsed_s}) {
     if (!std::isfinite(v)) return std::nullopt;
   }
   if (msg.fault_count > core::RobotStatus::kMaxFaults) return std::nullopt;
@@ -376,6 +379,9 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   st.plan_total_s = msg.plan_total_s;
   st.plan_fits = msg.plan_fits;
   st.cut_x_m.assign(msg.cut_x_m, msg.cut_x_m + msg.cut_x_count);
+  st.start_sequence = msg.start_sequence;
+  st.sequence_index = msg.sequence_index;
+  st.procedure_elapsed_s = msg.procedure_elapsed_s;
   return st;
 }
 

@@ -176,6 +176,7 @@ TEST(WireChecks, RobotStateRefusesUnknownEnumerationsOversizeFaultsAndNonFiniteN
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.command_blockers[10]); }));
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.faults[0].detail); }));
   EXPECT_TRUE(refused([](auto& m) { m.cut_x_count = 33; }));
+  EXPECT_TRUE(refused([](auto& m) { m.procedure_elapsed_s = kNaN; }));
   EXPECT_TRUE(refused([](auto& m) { m.cut_x_m[2] = kNaN; }));
   EXPECT_FALSE(refused([](auto& m) { m.cut_x_m[3] = kNaN; }));  // beyond the count: unused
   EXPECT_FALSE(refused([](auto& m) { m.behavior = -1; }));      // no behavior is a valid state

@@ -16,6 +16,7 @@
 #include "camera_panel.hpp"
 #include "main_window.hpp"
 #include "plots_panel.hpp"
+#include "procedure_panel.hpp"
 #include "safety_panel.hpp"
 #include "sim_panel.hpp"
 #include "test_support.hpp"
@@ -37,6 +38,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
 #include <QSurfaceFormat>
@@ -393,6 +395,31 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
   EXPECT_EQ(torchRow(window, "Flame"), "lit");
   EXPECT_TRUE(window.torchPanel()->summary()->text().startsWith("Thickness 20."))
       << window.torchPanel()->summary()->text().toStdString();
+  // The procedure panel: the start sequence done, the cut's current behavior with its step,
+  // and the plan against the hour.
+  {
+    app::ProcedurePanel* procedure = window.procedurePanel();
+    window.procedureDock()->raise();
+    EXPECT_TRUE(waitFor(
+        [&] {
+          for (int r = 0; r < procedure->steps()->rowCount(); ++r) {
+            if (procedure->steps()->item(r, 1)->text() == "SetFinishingPosition4Cutting" &&
+                procedure->steps()->item(r, 2)->text().startsWith("step "))
+              return true;
+          }
+          return false;
+        },
+        3000));
+    EXPECT_EQ(procedure->steps()->item(0, 0)->text(), "Start");
+    EXPECT_EQ(procedure->steps()->item(0, 2)->text(), "done");
+    EXPECT_TRUE(procedure->plan()->text().startsWith("Cut 1 of "))
+        << procedure->plan()->text().toStdString();
+    EXPECT_TRUE(procedure->plan()->text().contains(" used of 1:00:00"))
+        << procedure->plan()->text().toStdString();
+    EXPECT_TRUE(
+        procedure->stepProgress()->format().startsWith("SetFinishingPosition4Cutting: step"))
+        << procedure->stepProgress()->format().toStdString();
+  }
   // The map: the plan's cut lines (the first under way), piece numbers, the torch lit over
   // the strip at the end of the boom.
   widgets::MapView* map = window.mapView();

@@ -60,5 +60,71 @@ TEST(SafetyText, ListsEveryLatchedFaultWithItsCause) {
   EXPECT_NE(text.find("link-lost"), std::string::npos) << text;
 }
 
+const std::vector<std::string> kStart = {"SelfWalkThrough", "CheckDistance10cm",
+                                         "InitialAlignmentWithLane", "MeasureDepthOfPoorStrip"};
+const std::vector<std::string> kCut = {"CheckSensorStatus4Navigation", "MovingNextCuttingPosition",
+                                       "CheckDistance10cm", "Preheating4Cutting"};
+
+TEST(ProcedureRows, TheStartSequenceIsDoneAndTheCutsCurrentBehaviorShowsItsStepAndTimer) {
+  core::RobotStatus s = waitingForMovingForward();
+  s.start_sequence = false;
+  s.sequence_index = 1;
+  s.procedure_elapsed_s = 90.0;
+  const auto rows = procedureRows(s, kStart, kCut);
+  ASSERT_EQ(rows.size(), 8u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(rows[i].state, StepState::Done) << i;
+  EXPECT_EQ(rows[4].state, StepState::Done);
+  EXPECT_EQ(rows[5].state, StepState::Current);
+  EXPECT_EQ(rows[5].sequence, "Cut 2");
+  EXPECT_EQ(rows[5].detail,
+            "step 1/2: wait for the operator's Moving Forward (12 s) - waits for Moving Forward");
+  EXPECT_EQ(rows[5].progress, -1.0) << "no timeout: no progress bar";
+  EXPECT_EQ(rows[6].state, StepState::Next);
+  // A step with a timeout fills its bar; a paused one says so.
+  s.step_timeout_s = 48.0;
+  s.status_name = "paused";
+  s.awaiting = 0;
+  const auto paused = procedureRows(s, kStart, kCut);
+  EXPECT_NEAR(paused[5].progress, 0.25, 1e-12);
+  EXPECT_NE(paused[5].detail.find("12 / 48 s) [paused]"), std::string::npos) << paused[5].detail;
+}
+
+TEST(ProcedureRows, NothingIsCurrentBeforeTheStartAndEverythingIsDoneAtTheEnd) {
+  core::RobotStatus s;
+  s.status_name = "not started";
+  for (const ProcedureRow& r : procedureRows(s, kStart, kCut)) EXPECT_EQ(r.state, StepState::Next);
+  s.status_name = "running";
+  s.procedure_elapsed_s = 1.0;
+  s.start_sequence = true;
+  s.sequence_index = 1;
+  s.behavior_name = "CheckDistance10cm";
+  const auto rows = procedureRows(s, kStart, kCut);
+  EXPECT_EQ(rows[1].state, StepState::Current);
+  EXPECT_EQ(rows[6].state, StepState::Next) << "the same behavior in the cut is not current";
+  s.status_name = "finished";
+  for (const ProcedureRow& r : procedureRows(s, kStart, kCut)) EXPECT_EQ(r.state, StepState::Done);
+}
+
+TEST(ProcedureRows, ThePlanIsShownAgainstTheHour) {
+  core::RobotStatus s;
+  EXPECT_EQ(planText(s), "No cut plan yet (the strip is measured first)");
+  s.cut = 2;
+  s.cuts = 5;
+  s.cuts_done = 1;
+  s.pieces = 6;
+  s.piece_mass_t = 18.25;
+  s.procedure_elapsed_s = 760.0;
+  s.plan_total_s = 2880.0;
+  EXPECT_EQ(planText(s),
+            "Cut 2 of 5, 1 done; 6 pieces of 18.2 t · 12:40 used of 1:00:00 · plan 48:00, fits");
+  s.procedure_elapsed_s = 3700.0;
+  s.plan_fits = false;
+  s.plan_warning = "9 cuts need 1:10:00";
+  const std::string late = planText(s);
+  EXPECT_NE(late.find("1:01:40 used of 1:00:00 (OVER THE HOUR)"), std::string::npos) << late;
+  EXPECT_NE(late.find("does not fit: 9 cuts need 1:10:00"), std::string::npos) << late;
+  EXPECT_EQ(clockText(59.6), "1:00");
+}
+
 }  // namespace
 }  // namespace apscr::widgets::model

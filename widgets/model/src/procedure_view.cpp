@@ -1,5 +1,6 @@
 #include "apscr/widgets/model/procedure_view.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace apscr::widgets::model {
@@ -55,6 +56,76 @@ std::string torchText(const core::RobotStatus& s) {
                 s.oxygen_bar, s.oxygen_setpoint_bar, s.lpg_bar, s.lpg_setpoint_bar,
                 s.thickness_m * 1000.0);
   return line;
+}
+
+std::vector<ProcedureRow> procedureRows(const core::RobotStatus& st,
+                                        const std::vector<std::string>& start,
+                                        const std::vector<std::string>& cut) {
+  std::vector<ProcedureRow> rows;
+  const bool finished = st.status_name == "finished";
+  const bool started = st.procedure_elapsed_s >= 0.0 && st.status_name != "not started";
+  const std::string cut_label = "Cut " + std::to_string(std::max(1, st.cut));
+  const auto add = [&](const std::vector<std::string>& names, const std::string& label,
+                       bool this_sequence, bool sequence_done) {
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      ProcedureRow r{label, names[i], StepState::Next, {}, -1.0};
+      const auto index = static_cast<std::size_t>(std::max(0, st.sequence_index));
+      if (finished || sequence_done || (this_sequence && i < index)) {
+        r.state = StepState::Done;
+      } else if (this_sequence && i == index && started && st.behavior_name == names[i]) {
+        r.state = StepState::Current;
+        char timer[64];
+        if (st.step_timeout_s > 0.0) {
+          std::snprintf(timer, sizeof timer, "%.0f / %.0f s", st.step_elapsed_s, st.step_timeout_s);
+          r.progress = std::clamp(st.step_elapsed_s / st.step_timeout_s, 0.0, 1.0);
+        } else {
+          std::snprintf(timer, sizeof timer, "%.0f s", st.step_elapsed_s);
+        }
+        r.detail = "step " + std::to_string(st.step_index + 1) + "/" +
+                   std::to_string(st.step_count) + ": " + st.step + " (" + timer + ")";
+        if (st.status_name != "running") r.detail += " [" + st.status_name + "]";
+        if (st.awaiting == 1) r.detail += " - waits for Confirm Preheat";
+        if (st.awaiting == 2) r.detail += " - waits for Moving Forward";
+      }
+      rows.push_back(std::move(r));
+    }
+  };
+  add(start, "Start", started && st.start_sequence, started && !st.start_sequence);
+  add(cut, cut_label, started && !st.start_sequence, false);
+  return rows;
+}
+
+std::string clockText(double seconds) {
+  const auto s = static_cast<long long>(std::max(0.0, seconds) + 0.5);
+  char text[32];
+  if (s >= 3600) {
+    std::snprintf(text, sizeof text, "%lld:%02lld:%02lld", s / 3600, (s / 60) % 60, s % 60);
+  } else {
+    std::snprintf(text, sizeof text, "%lld:%02lld", s / 60, s % 60);
+  }
+  return text;
+}
+
+std::string planText(const core::RobotStatus& st, double budget_s) {
+  std::string text;
+  if (st.cuts <= 0) {
+    text = "No cut plan yet (the strip is measured first)";
+  } else {
+    text = "Cut " + std::to_string(std::min(st.cut, st.cuts)) + " of " + std::to_string(st.cuts) +
+           ", " + std::to_string(st.cuts_done) + " done; " + std::to_string(st.pieces) + " pieces";
+    char mass[32];
+    std::snprintf(mass, sizeof mass, " of %.1f t", st.piece_mass_t);
+    text += mass;
+  }
+  if (st.procedure_elapsed_s >= 0.0) {
+    text += " · " + clockText(st.procedure_elapsed_s) + " used of " + clockText(budget_s);
+    if (st.procedure_elapsed_s > budget_s) text += " (OVER THE HOUR)";
+  }
+  if (st.cuts > 0) {
+    text += " · plan " + clockText(st.plan_total_s) +
+            (st.plan_fits ? ", fits" : ", does not fit: " + st.plan_warning);
+  }
+  return text;
 }
 
 }  // namespace apscr::widgets::model

@@ -56,8 +56,12 @@ struct ControllerState {
   double behavior_elapsed_s = 0.0;
   double step_elapsed_s = 0.0;
   double step_timeout_s = -1.0;  ///< negative: no limit
-  int cut = 0;                   ///< 1-based number of the cut worked on; 0 before the plan
-  int cuts = 0;                  ///< cuts in the plan
+  bool start_sequence = true;    ///< in the start sequence (else a cut's)
+  int sequence_index = 0;        ///< the behavior's place in its sequence
+  /// Since the autonomous procedure started (paused time included); negative before.
+  double procedure_elapsed_s = -1.0;
+  int cut = 0;   ///< 1-based number of the cut worked on; 0 before the plan
+  int cuts = 0;  ///< cuts in the plan
   int cuts_done = 0;
   Awaiting awaiting = Awaiting::Nothing;
   std::string note;
@@ -133,6 +137,7 @@ class Controller {
   Mode mode_ = Mode::Idle;
   ProcedureStatus status_ = ProcedureStatus::NotStarted;
   bool in_start_sequence_ = true;
+  std::optional<core::SteadyTime> procedure_started_;
   std::size_t behavior_index_ = 0;  ///< into sequence()
   std::size_t step_index_ = 0;      ///< into the behavior's primitive actions
   core::SteadyTime behavior_started_{};

@@ -80,6 +80,9 @@ struct RobotStatus {
   std::string plan_warning;
   /// World x of each planned cut, in driving order (at most kMaxCuts travel).
   std::vector<double> cut_x_m;
+  bool start_sequence = true;         ///< the behavior is in the start sequence (else a cut's)
+  int sequence_index = 0;             ///< the behavior's place in its sequence
+  double procedure_elapsed_s = -1.0;  ///< since the autonomous procedure started; -1 before
   static constexpr std::size_t kMaxCuts = 32;
 };
 

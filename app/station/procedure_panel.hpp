@@ -1,0 +1,39 @@
+#pragma once
+
+#include "apscr/core/robot_status.hpp"
+
+#include <QWidget>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+class QLabel;
+class QProgressBar;
+class QTableWidget;
+
+namespace apscr::app {
+
+/// The procedure panel: the behaviors of the start sequence and of the cut under way as the
+/// steps of the procedure (done, current with its step, timer and progress, next), and the
+/// cut plan against the hour (widgets/model/procedure_view).
+class ProcedurePanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit ProcedurePanel(QWidget* parent = nullptr);
+  void show(const std::optional<core::RobotStatus>& state, bool fresh);
+  [[nodiscard]] QTableWidget* steps() const { return steps_; }
+  [[nodiscard]] QLabel* plan() const { return plan_; }
+  [[nodiscard]] QProgressBar* stepProgress() const { return progress_; }
+
+ private:
+  std::vector<std::string> start_;
+  std::vector<std::string> cut_;
+  QLabel* plan_ = nullptr;
+  QTableWidget* steps_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  std::string shown_key_;
+};
+
+}  // namespace apscr::app
