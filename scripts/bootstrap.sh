@@ -9,6 +9,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config git clang clang-format libclang-rt-14-dev
   # libraries
   qtbase5-dev libqt5opengl5-dev libqt5svg5-dev qtbase5-dev-tools libqt5gamepad5-dev
+  libsdl2-dev  # the station's gamepad (SDL2 game controllers; its virtual one in tests)
   libvtk9-dev libvtk9-qt-dev
   libopencv-dev libopencv-contrib-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libzstd-dev libapriltag-dev

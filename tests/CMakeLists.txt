@@ -110,10 +110,13 @@ if(APSCR_BUILD_STATION)
   target_compile_definitions(station_gui_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
                              APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}")
   target_link_libraries(station_gui_test PRIVATE apscr::localization)
+  find_package(SDL2 REQUIRED)
+  target_link_libraries(station_gui_test PRIVATE SDL2::SDL2)  # a virtual gamepad
   add_dependencies(station_gui_test apscr-onboard)
   foreach(case StationGui.ShowsTheLinkDownWithoutARobotAndStaysResponsive
                StationWithRobot.StartThenMovingForwardDrivesTheRobotAndTheMapFollows
                StationManualDrive.ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget
+               StationManualDrive.AGamepadDrivesOnlyWhileItsDeadmanIsHeld
                StationRecording.TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByItself
                StationReview.ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut
                StationCameraPanel.ShowsTheCeilingImageWithDetectionsTheRgbdPreviewAndEverySensor

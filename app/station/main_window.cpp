@@ -2,6 +2,7 @@
 
 #include "calibration_window.hpp"
 #include "camera_panel.hpp"
+#include "gamepad.hpp"
 #include "plots_panel.hpp"
 #include "procedure_panel.hpp"
 #include "safety_panel.hpp"
@@ -281,6 +282,10 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   control_label_ = new QLabel("Control: waiting for the robot's state", drive_box);
   control_label_->setWordWrap(true);
   drive_layout->addWidget(control_label_);
+  gamepad_ = std::make_unique<Gamepad>();
+  gamepad_label_ = new QLabel("No gamepad connected", drive_box);
+  gamepad_label_->setWordWrap(true);
+  drive_layout->addWidget(gamepad_label_);
   drive_back_ = make_button("◀ Back  [←]", "Hold to drive back along the fence");
   drive_forward_ = make_button("Forward ▶  [→]", "Hold to drive forward along the fence");
   for (QPushButton* b : {drive_back_, drive_forward_}) b->setMinimumHeight(80);
@@ -1121,6 +1126,23 @@ void MainWindow::onRefresh() {
       widgets::model::teleopView(st, fresh, link_up, link_->identity());
   control_label_->setText(QString::fromStdString(teleop.control_text));
   pad_enabled_ = teleop.pad_enabled && review_ == nullptr;
+  {
+    // The gamepad drives like the pad, while its deadman is held and no pad direction is.
+    const widgets::model::GamepadTeleop pad =
+        widgets::model::gamepadTeleop(gamepad_->read(), drive_speed_->value());
+    const QString text =
+        QString::fromStdString(gamepad_->error().empty() ? pad.text : gamepad_->error());
+    if (gamepad_label_->text() != text) gamepad_label_->setText(text);
+    if (held_direction_ == 0) {
+      if (pad.deadman && pad_enabled_) {
+        link_->setTeleop({true, pad.drive_mps, pad.boom_mps, 0.0});
+        gamepad_driving_ = true;
+      } else if (gamepad_driving_) {
+        link_->setTeleop({});  // let go (or control lost): one explicit stop
+        gamepad_driving_ = false;
+      }
+    }
+  }
   drive_forward_->setEnabled(pad_enabled_);
   drive_back_->setEnabled(pad_enabled_);
   if (teleop.this_station_holds) {

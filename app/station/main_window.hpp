@@ -44,6 +44,7 @@ class StationLink;
 }  // namespace apscr::link
 namespace apscr::app {
 class CalibrationWindow;
+class Gamepad;
 class CameraPanel;
 class PlotsPanel;
 class ProcedurePanel;
@@ -114,6 +115,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QPushButton* driveBackButton() const { return drive_back_; }
   [[nodiscard]] QDoubleSpinBox* driveSpeedBox() const { return drive_speed_; }
   [[nodiscard]] QLabel* controlLabel() const { return control_label_; }
+  /// Which gamepad drives, and how (or that there is none).
+  [[nodiscard]] QLabel* gamepadLabel() const { return gamepad_label_; }
   /// The robot's newest state as received (nullopt before the first).
   [[nodiscard]] std::optional<core::RobotStatus> robotState() const {
     return state_ ? std::optional<core::RobotStatus>(state_->first) : std::nullopt;
@@ -317,6 +320,9 @@ class MainWindow : public QMainWindow {
   QPushButton* drive_back_ = nullptr;
   QDoubleSpinBox* drive_speed_ = nullptr;
   QLabel* control_label_ = nullptr;
+  std::unique_ptr<Gamepad> gamepad_;
+  QLabel* gamepad_label_ = nullptr;
+  bool gamepad_driving_ = false;  ///< the gamepad's deadman is held and it drives
   int held_direction_ = 0;
   bool pad_enabled_ = false;
   QLabel* procedure_label_ = nullptr;

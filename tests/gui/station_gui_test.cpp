@@ -24,6 +24,7 @@
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <QVTKOpenGLStereoWidget.h>
+#include <SDL.h>
 #include <gtest/gtest.h>
 
 #include <QApplication>
@@ -823,6 +824,66 @@ TEST(StationLayout, ThePanelsComeBackAsTheOperatorLeftThemAndResetRestoresTheDef
 
 // Manual drive at the real time scale (teleoperation times out on the robot's clock): the pad
 // drives only while held, Esc stops everything from whatever widget has focus.
+// A game controller (SDL2's virtual one: the same path as one plugged in) drives while its
+// deadman is held, and stops the moment it is let go.
+TEST(StationManualDrive, AGamepadDrivesOnlyWhileItsDeadmanIsHeld) {
+  const link::LinkConfig config = test::isolatedLinkConfig("station-gamepad");
+  auto args = test::linkArgs(config);
+  args.insert(args.begin(), {"--sim", "--camera-every", "0", "--forward-camera-every", "0"});
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  app::MainWindow window(config);
+  window.resize(1280, 800);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(waitFor([&] { return window.linkHealth().state == LinkState::Up; }, 15000));
+  EXPECT_TRUE(window.gamepadLabel()->text().startsWith("No gamepad"))
+      << window.gamepadLabel()->text().toStdString();
+  ASSERT_EQ(SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER), 0) << SDL_GetError();
+  SDL_VirtualJoystickDesc desc{};
+  desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
+  desc.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
+  desc.naxes = SDL_CONTROLLER_AXIS_MAX;
+  desc.nbuttons = SDL_CONTROLLER_BUTTON_MAX;
+  desc.name = "APSCR test pad";
+  const int index = SDL_JoystickAttachVirtualEx(&desc);
+  ASSERT_GE(index, 0) << SDL_GetError();
+  SDL_Joystick* pad = SDL_JoystickOpen(index);
+  ASSERT_NE(pad, nullptr) << SDL_GetError();
+  EXPECT_TRUE(
+      waitFor([&] { return window.gamepadLabel()->text().contains("APSCR test pad"); }, 3000))
+      << window.gamepadLabel()->text().toStdString();
+
+  QTest::mouseClick(window.manualModeButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return window.driveForwardButton()->isEnabled(); }, 5000))
+      << window.controlLabel()->text().toStdString();
+  const auto driving = [&] {
+    const auto st = window.robotState();
+    return st && st->deadman_held && st->drive_command_mps > 0.05;
+  };
+  const auto still = [&] {
+    const auto st = window.robotState();
+    return st && !st->deadman_held && st->drive_command_mps == 0.0;
+  };
+  // The stick pushed forward without the deadman: nothing.
+  SDL_JoystickSetVirtualAxis(pad, SDL_CONTROLLER_AXIS_LEFTY, -32767);
+  QTest::qWait(500);
+  EXPECT_TRUE(still());
+  // With R1 held it drives; let go, it stops.
+  SDL_JoystickSetVirtualButton(pad, SDL_CONTROLLER_BUTTON_RIGHTSHOULDER, 1);
+  EXPECT_TRUE(waitFor(driving, 3000));
+  SDL_JoystickSetVirtualButton(pad, SDL_CONTROLLER_BUTTON_RIGHTSHOULDER, 0);
+  EXPECT_TRUE(waitFor(still, 3000));
+  // Pulled out while held: the robot stops too.
+  SDL_JoystickSetVirtualButton(pad, SDL_CONTROLLER_BUTTON_RIGHTSHOULDER, 1);
+  ASSERT_TRUE(waitFor(driving, 3000));
+  SDL_JoystickClose(pad);
+  SDL_JoystickDetachVirtual(index);
+  EXPECT_TRUE(waitFor(still, 3000));
+  EXPECT_TRUE(
+      waitFor([&] { return window.gamepadLabel()->text().startsWith("No gamepad"); }, 3000));
+  SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
+}
+
 TEST(StationManualDrive, ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget) {
   const link::LinkConfig config = test::isolatedLinkConfig("station-manual");
   auto args = test::linkArgs(config);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace apscr::widgets::model {
 namespace {
 
@@ -52,6 +54,31 @@ TEST(TeleopView, PadDirectionGivesTheChosenSpeedWithinTheLimit) {
   EXPECT_DOUBLE_EQ(padDriveMps(0, 0.1), 0.0);
   EXPECT_DOUBLE_EQ(padDriveMps(1, 2.0), 0.3);
   EXPECT_DOUBLE_EQ(padDriveMps(-1, -1.0), 0.0);
+}
+
+TEST(GamepadTeleop, SticksDriveOnlyWithTheDeadmanHeldPastTheDeadZoneWithinTheLimits) {
+  GamepadReading pad;
+  EXPECT_EQ(gamepadTeleop(pad, 0.2).text, "No gamepad connected");
+  EXPECT_FALSE(gamepadTeleop(pad, 0.2).deadman);
+  pad.connected = true;
+  pad.name = "Virtual pad";
+  pad.drive_axis = 1.0;
+  const GamepadTeleop free = gamepadTeleop(pad, 0.2);
+  EXPECT_FALSE(free.deadman) << "the stick alone never drives";
+  EXPECT_EQ(free.drive_mps, 0.0);
+  EXPECT_NE(free.text.find("hold R1"), std::string::npos);
+  pad.deadman = true;
+  EXPECT_DOUBLE_EQ(gamepadTeleop(pad, 0.2).drive_mps, 0.2);
+  EXPECT_DOUBLE_EQ(gamepadTeleop(pad, 5.0).drive_mps, 0.3) << "the limit";
+  pad.drive_axis = -0.575;  // halfway past the dead zone, backward
+  EXPECT_NEAR(gamepadTeleop(pad, 0.2).drive_mps, -0.1, 1e-12);
+  pad.drive_axis = 0.1;  // a stick that does not centre exactly
+  EXPECT_EQ(gamepadTeleop(pad, 0.2).drive_mps, 0.0);
+  EXPECT_TRUE(gamepadTeleop(pad, 0.2).deadman) << "held still: the robot holds still";
+  pad.boom_axis = 1.0;
+  EXPECT_DOUBLE_EQ(gamepadTeleop(pad, 0.2).boom_mps, 0.1);
+  pad.drive_axis = std::nan("");
+  EXPECT_EQ(gamepadTeleop(pad, 0.2).drive_mps, 0.0);
 }
 
 }  // namespace

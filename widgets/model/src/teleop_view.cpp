@@ -1,6 +1,7 @@
 #include "apscr/widgets/model/teleop_view.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace apscr::widgets::model {
 
@@ -37,6 +38,27 @@ TeleopView teleopView(const std::optional<core::RobotStatus>& state, bool state_
 double padDriveMps(int direction, double speed_mps, double max_mps) {
   const double speed = std::clamp(speed_mps, 0.0, max_mps);
   return direction > 0 ? speed : direction < 0 ? -speed : 0.0;
+}
+
+GamepadTeleop gamepadTeleop(const GamepadReading& pad, double speed_mps, double max_mps,
+                            double boom_max_mps, double dead_zone) {
+  GamepadTeleop out;
+  if (!pad.connected) {
+    out.text = "No gamepad connected";
+    return out;
+  }
+  out.text = "Gamepad " + pad.name + ": hold R1 (deadman), left stick drives, right stick the boom";
+  if (!pad.deadman) return out;
+  const auto shaped = [&](double a) {
+    if (!std::isfinite(a)) return 0.0;
+    a = std::clamp(a, -1.0, 1.0);
+    if (std::abs(a) <= dead_zone) return 0.0;
+    return std::copysign((std::abs(a) - dead_zone) / (1.0 - dead_zone), a);
+  };
+  out.deadman = true;
+  out.drive_mps = shaped(pad.drive_axis) * std::clamp(speed_mps, 0.0, max_mps);
+  out.boom_mps = shaped(pad.boom_axis) * boom_max_mps;
+  return out;
 }
 
 }  // namespace apscr::widgets::model
