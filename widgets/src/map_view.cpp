@@ -176,7 +176,7 @@ MapView::MapView(const core::PlantLayout& layout, QWidget* parent)
   // The path and the fixes on it, appended in place.
   m.path_poly->SetPoints(m.path_points);
   m.path_poly->SetLines(m.path_lines);
-  m.path_actor = actorOf(m.path_poly, {0.40, 0.95, 0.55}, 2.0F);
+  m.path_actor = actorOf(m.path_poly, {0.40, 0.95, 0.55}, 1.0F);
   m.renderer->AddActor(m.path_actor);
   m.fix_poly->SetPoints(m.fix_points);
   m.fix_poly->SetVerts(m.fix_verts);
