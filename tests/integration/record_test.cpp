@@ -61,9 +61,15 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   std::thread recorder(
       [&] { run = cli("record -o " + file.string() + " --duration 4 --json" + link_); });
   // While it records: a ping and a command (answered), so that every direction is in the file.
+  // (A command is volatile: one written before the recorder matched is not recorded, so a few
+  // go, for a recorder slow to start under the sanitizers.)
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   const auto rtt = station.ping(std::chrono::milliseconds(2000));
-  const core::OperatorCommand sent = station.sendCommand(core::CommandKind::Pause);
+  std::vector<std::string> sent;
+  for (int i = 0; i < 3; ++i) {
+    sent.push_back(station.sendCommand(core::CommandKind::Pause).command_id);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
   recorder.join();
   ASSERT_EQ(run.status, 0) << run.stderr_text;
   ASSERT_TRUE(rtt.has_value());
@@ -126,9 +132,15 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   EXPECT_EQ(ch["apscr_robot_heartbeat"]["first"]["role"], 0);  // ROLE_ROBOT
   EXPECT_EQ(ch["apscr_station_heartbeat"]["first"]["role"], 1);
   EXPECT_EQ(ch["apscr_station_heartbeat"]["first"]["sender"], station.identity());
-  EXPECT_EQ(ch["apscr_command"]["first"]["command_id"], sent.command_id);
+  const auto one_of_ours = [&](const json& id) {
+    return id.is_string() &&
+           std::find(sent.begin(), sent.end(), id.get<std::string>()) != sent.end();
+  };
+  EXPECT_TRUE(one_of_ours(ch["apscr_command"]["first"]["command_id"]))
+      << ch["apscr_command"]["first"];
   EXPECT_EQ(ch["apscr_command"]["first"]["kind"], static_cast<int>(core::CommandKind::Pause));
-  EXPECT_EQ(ch["apscr_command_ack"]["first"]["command_id"], sent.command_id);
+  EXPECT_TRUE(one_of_ours(ch["apscr_command_ack"]["first"]["command_id"]))
+      << ch["apscr_command_ack"]["first"];
   EXPECT_EQ(ch["apscr_camera_frame"]["first"]["pixels"]["length"], 76800);
   EXPECT_GT(ch["apscr_camera_frame"]["first"]["width"].get<int>(), 0);
   EXPECT_FALSE(ch["apscr_robot_state"]["first"]["mode_name"].get<std::string>().empty());
@@ -256,9 +268,14 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
     link::StationLink station(config_);
     test::CommandRun run;
     std::thread recorder(
-        [&] { run = cli("record -o " + original.string() + " --duration 3 --json" + link_); });
-    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
-    (void)station.sendCommand(core::CommandKind::Pause);
+        [&] { run = cli("record -o " + original.string() + " --duration 4 --json" + link_); });
+    // A command is volatile: one written before the recorder has matched is not recorded. A
+    // recorder slow to start (under the sanitizers, with other tests running) still gets one
+    // of these.
+    for (int i = 0; i < 4; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(i == 0 ? 1200 : 600));
+      (void)station.sendCommand(core::CommandKind::Pause);
+    }
     recorder.join();
     ASSERT_EQ(run.status, 0) << run.stderr_text;
   }
