@@ -7,6 +7,7 @@
 //   4. Emergency stop from the station's call to the supervisor's latch (1000 trials).
 // JSON lines, then a summary line with the ratios. Usage: link_bench [--quick]
 #include "apscr/link/station_link.hpp"
+#include "bench_child.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -31,37 +32,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-// A child process, stopped with SIGTERM (then SIGKILL) when it goes out of scope.
-class Child {
- public:
-  explicit Child(std::vector<std::string> argv) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      std::freopen("/dev/null", "w", stdout);
-      std::freopen("/dev/null", "w", stderr);
-      std::vector<char*> args;
-      for (auto& a : argv) args.push_back(a.data());
-      args.push_back(nullptr);
-      execvp(args[0], args.data());
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ <= 0) return;
-    kill(pid_, SIGTERM);
-    for (int i = 0; i < 300; ++i) {
-      if (waitpid(pid_, nullptr, WNOHANG) == pid_) return;
-      std::this_thread::sleep_for(milliseconds(10));
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
- private:
-  pid_t pid_ = -1;
-};
+using apscr::bench::Child;
 
 struct Stats {
   std::size_t count = 0;

@@ -7,6 +7,7 @@
 // JSON lines, then a summary line. Usage: record_bench [--quick]
 #include "apscr/recording/mcap_reader.hpp"
 #include "apscr/recording/mcap_writer.hpp"
+#include "bench_child.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -42,44 +43,7 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// A child process with its output discarded; wait() gives its CPU time.
-class Child {
- public:
-  explicit Child(std::vector<std::string> argv) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      (void)std::freopen("/dev/null", "w", stdout);
-      (void)std::freopen("/dev/null", "w", stderr);
-      std::vector<char*> args;
-      for (auto& a : argv) args.push_back(a.data());
-      args.push_back(nullptr);
-      execv(args[0], args.data());
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ <= 0) return;
-    kill(pid_, SIGTERM);
-    waitpid(pid_, nullptr, 0);
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  /// Waits for the exit; CPU seconds (user + system) and whether it exited with 0.
-  std::pair<double, bool> wait() {
-    int status = 0;
-    rusage ru{};
-    wait4(pid_, &status, 0, &ru);
-    pid_ = -1;
-    const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-                       static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e6;
-    return {cpu, WIFEXITED(status) && WEXITSTATUS(status) == 0};
-  }
-  void killNow() { kill(pid_, SIGKILL); }
-  [[nodiscard]] pid_t pid() const { return pid_; }
-
- private:
-  pid_t pid_ = -1;
-};
+using apscr::bench::Child;
 
 std::vector<std::string> linkArgs(const std::string& partition) {
   return {"--domain", "7", "--partition", partition};

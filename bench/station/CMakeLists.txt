@@ -6,6 +6,7 @@ find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(station_bench station_bench.cpp)
 apscr_target(station_bench)
+target_include_directories(station_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(station_bench PRIVATE apscr_station_app Qt5::Test nlohmann_json::nlohmann_json
                       ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS station_bench MODULES ${VTK_LIBRARIES})

@@ -13,6 +13,7 @@
 #include "apscr/link/link_monitor.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/widgets/map_view.hpp"
+#include "bench_child.hpp"
 #include "main_window.hpp"
 
 #include <QVTKOpenGLStereoWidget.h>
@@ -58,37 +59,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using apscr::core::Pose2;
 
-// A child process, stopped with SIGTERM (then SIGKILL) when it goes out of scope.
-class Child {
- public:
-  explicit Child(std::vector<std::string> argv) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      std::freopen("/dev/null", "w", stdout);
-      std::freopen("/dev/null", "w", stderr);
-      std::vector<char*> args;
-      for (auto& a : argv) args.push_back(a.data());
-      args.push_back(nullptr);
-      execvp(args[0], args.data());
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ <= 0) return;
-    kill(pid_, SIGTERM);
-    for (int i = 0; i < 300; ++i) {
-      if (waitpid(pid_, nullptr, WNOHANG) == pid_) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
- private:
-  pid_t pid_ = -1;
-};
+using apscr::bench::Child;
 
 // Runs the application's own event loop for `ms` (as the station's exec() would).
 void processEvents(int ms) {
