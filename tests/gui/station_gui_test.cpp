@@ -822,15 +822,29 @@ TEST(StationLayout, ThePanelsComeBackAsTheOperatorLeftThemAndResetRestoresTheDef
   std::filesystem::remove_all(dir);
 }
 
-// Manual drive at the real time scale (teleoperation times out on the robot's clock): the pad
-// drives only while held, Esc stops everything from whatever widget has focus.
+// A robot for the manual-drive tests, without cameras (teleoperation runs at the real time
+// scale: it times out on the robot's clock).
+std::vector<std::string> manualDriveRobotArgs(const link::LinkConfig& config) {
+  auto args = test::linkArgs(config);
+  args.insert(args.begin(), {"--sim", "--camera-every", "0", "--forward-camera-every", "0"});
+  return args;
+}
+
+// The robot drives under this station's deadman, or stands with the deadman free.
+bool drivenByTheDeadman(const app::MainWindow& window) {
+  const auto st = window.robotState();
+  return st && st->deadman_held && st->drive_command_mps > 0.05;
+}
+bool standingFree(const app::MainWindow& window) {
+  const auto st = window.robotState();
+  return st && !st->deadman_held && st->drive_command_mps == 0.0;
+}
+
 // A game controller (SDL2's virtual one: the same path as one plugged in) drives while its
 // deadman is held, and stops the moment it is let go.
 TEST(StationManualDrive, AGamepadDrivesOnlyWhileItsDeadmanIsHeld) {
   const link::LinkConfig config = test::isolatedLinkConfig("station-gamepad");
-  auto args = test::linkArgs(config);
-  args.insert(args.begin(), {"--sim", "--camera-every", "0", "--forward-camera-every", "0"});
-  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, manualDriveRobotArgs(config));
   app::MainWindow window(config);
   window.resize(1280, 800);
   window.show();
@@ -856,14 +870,8 @@ TEST(StationManualDrive, AGamepadDrivesOnlyWhileItsDeadmanIsHeld) {
   QTest::mouseClick(window.manualModeButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return window.driveForwardButton()->isEnabled(); }, 5000))
       << window.controlLabel()->text().toStdString();
-  const auto driving = [&] {
-    const auto st = window.robotState();
-    return st && st->deadman_held && st->drive_command_mps > 0.05;
-  };
-  const auto still = [&] {
-    const auto st = window.robotState();
-    return st && !st->deadman_held && st->drive_command_mps == 0.0;
-  };
+  const auto driving = [&] { return drivenByTheDeadman(window); };
+  const auto still = [&] { return standingFree(window); };
   // The stick pushed forward without the deadman: nothing.
   SDL_JoystickSetVirtualAxis(pad, SDL_CONTROLLER_AXIS_LEFTY, -32767);
   QTest::qWait(500);
@@ -884,11 +892,11 @@ TEST(StationManualDrive, AGamepadDrivesOnlyWhileItsDeadmanIsHeld) {
   SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
 }
 
+// Manual drive at the real time scale (teleoperation times out on the robot's clock): the pad
+// drives only while held, Esc stops everything from whatever widget has focus.
 TEST(StationManualDrive, ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget) {
   const link::LinkConfig config = test::isolatedLinkConfig("station-manual");
-  auto args = test::linkArgs(config);
-  args.insert(args.begin(), {"--sim", "--camera-every", "0", "--forward-camera-every", "0"});
-  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, manualDriveRobotArgs(config));
   app::MainWindow window(config);
   window.resize(1280, 800);
   window.show();
@@ -907,14 +915,8 @@ TEST(StationManualDrive, ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget) {
   EXPECT_TRUE(window.controlLabel()->text().startsWith("Control: this station"))
       << window.controlLabel()->text().toStdString();
   EXPECT_FALSE(window.takeControlButton()->isEnabled());  // it holds control already
-  const auto driving = [&] {
-    const auto st = window.robotState();
-    return st && st->deadman_held && st->drive_command_mps > 0.05;
-  };
-  const auto still = [&] {
-    const auto st = window.robotState();
-    return st && !st->deadman_held && st->drive_command_mps == 0.0;
-  };
+  const auto driving = [&] { return drivenByTheDeadman(window); };
+  const auto still = [&] { return standingFree(window); };
   // The on-screen pad: pressed = deadman held, released = the explicit stop.
   QTest::mousePress(forward, Qt::LeftButton);
   EXPECT_TRUE(waitFor(driving, 3000)) << window.controlLabel()->text().toStdString();
