@@ -88,8 +88,8 @@ struct StationLink::Impl {
     if (thread.joinable()) thread.join();
   }
 
-  // The link thread: waits on the waitset, drains the readers into the mailbox, sends queued
-  // commands, and publishes the heartbeat on time.
+  // The link thread: waits on the waitset, drains the readers into the mailbox, and publishes
+  // the heartbeat and the teleoperation stream on time. Commands do not pass through it.
   void run() {
     auto next_heartbeat = clock.now();
     auto next_teleop = clock.now();
@@ -100,7 +100,6 @@ struct StationLink::Impl {
         publishHeartbeat(now);
         next_heartbeat = now + kHeartbeatPeriod;
       }
-      flushCommands();
       const TeleopInput input = [&] {
         std::lock_guard lock(mutex);
         return teleop_input;
@@ -121,9 +120,6 @@ struct StationLink::Impl {
       // thread would spin).
       bool woken = false;
       (void)dds_take_guardcondition(wake, &woken);
-      // A command that woke us goes out before the readers are drained (an emergency stop
-      // must not wait for a camera frame to be copied).
-      if (woken) flushCommands();
       drain();
     }
   }
@@ -148,24 +144,6 @@ struct StationLink::Impl {
     command.sent_ns = core::toNanoseconds(now);
     const apscr_msg_TeleopCommand msg = detail::toWire(command);
     (void)dds_write(teleop_writer, &msg);
-  }
-
-  void flushCommands() {
-    std::deque<core::OperatorCommand> to_send;
-    std::deque<core::SimFaultRequest> sim_to_send;
-    {
-      std::lock_guard lock(mutex);
-      to_send.swap(outbox);
-      sim_to_send.swap(sim_outbox);
-    }
-    for (const auto& command : to_send) {
-      const apscr_msg_OperatorCommand msg = detail::toWire(command);
-      (void)dds_write(command_writer, &msg);
-    }
-    for (const auto& request : sim_to_send) {
-      const apscr_msg_SimFault msg = detail::toWire(request);
-      (void)dds_write(sim_fault_writer, &msg);
-    }
   }
 
   void drain() {
@@ -330,11 +308,13 @@ struct StationLink::Impl {
   std::atomic<std::uint32_t> pong_seq_atomic{0};
   std::chrono::steady_clock::time_point pong_arrived{};
 
+  // One command or simulator request written at a time, in the order of its number (the
+  // robot drops a number it has already seen). Guards command_seq.
+  std::mutex send_mutex;
+  std::uint32_t command_seq = 0;
+
   mutable std::mutex mutex;  // guards everything below
   mutable std::condition_variable updated;
-  std::uint32_t command_seq = 0;
-  std::deque<core::OperatorCommand> outbox;
-  std::deque<core::SimFaultRequest> sim_outbox;
   TeleopInput teleop_input;
   std::optional<PoseSample> latest_pose;
   std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latest_fix;
@@ -364,33 +344,31 @@ const core::Clock& StationLink::systemClock() {
 }
 
 core::OperatorCommand StationLink::sendCommand(core::CommandKind kind) {
+  // Written here, on the caller's thread (Cyclone's writes are thread-safe): waking the link
+  // thread for it cost an emergency stop milliseconds whenever the two cores were busy.
+  std::lock_guard lock(impl_->send_mutex);
   core::OperatorCommand command;
-  {
-    std::lock_guard lock(impl_->mutex);
-    command.seq = ++impl_->command_seq;
-    command.sender = impl_->participant.identity();
-    command.command_id = command.sender + "#" + std::to_string(command.seq);
-    command.kind = kind;
-    command.sent_ns = core::toNanoseconds(impl_->clock.now());
-    impl_->outbox.push_back(command);
-  }
-  (void)dds_set_guardcondition(impl_->wake, true);
+  command.seq = ++impl_->command_seq;
+  command.sender = impl_->participant.identity();
+  command.command_id = command.sender + "#" + std::to_string(command.seq);
+  command.kind = kind;
+  command.sent_ns = core::toNanoseconds(impl_->clock.now());
+  const apscr_msg_OperatorCommand msg = detail::toWire(command);
+  (void)dds_write(impl_->command_writer, &msg);
   return command;
 }
 
 core::SimFaultRequest StationLink::injectSimFault(const std::string& fault, double duration_s) {
+  std::lock_guard lock(impl_->send_mutex);
   core::SimFaultRequest request;
-  {
-    std::lock_guard lock(impl_->mutex);
-    request.seq = ++impl_->command_seq;
-    request.sender = impl_->participant.identity();
-    request.command_id = request.sender + "#" + std::to_string(request.seq);
-    request.fault = fault;
-    request.duration_s = duration_s;
-    request.sent_ns = core::toNanoseconds(impl_->clock.now());
-    impl_->sim_outbox.push_back(request);
-  }
-  (void)dds_set_guardcondition(impl_->wake, true);
+  request.seq = ++impl_->command_seq;
+  request.sender = impl_->participant.identity();
+  request.command_id = request.sender + "#" + std::to_string(request.seq);
+  request.fault = fault;
+  request.duration_s = duration_s;
+  request.sent_ns = core::toNanoseconds(impl_->clock.now());
+  const apscr_msg_SimFault msg = detail::toWire(request);
+  (void)dds_write(impl_->sim_fault_writer, &msg);
   return request;
 }
 

@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <thread>
+#include <vector>
 
 namespace apscr::link {
 namespace {
@@ -174,6 +176,55 @@ TEST(Link, TheStationsLinkThreadSleepsAgainAfterACommandWakesIt) {
   const double cpu =
       static_cast<double>(b.tv_sec - a.tv_sec) + 1e-9 * static_cast<double>(b.tv_nsec - a.tv_nsec);
   EXPECT_LT(cpu, 0.3 * wall) << "the process used " << cpu << " s of CPU in " << wall << " s";
+}
+
+// Commands are written by the thread that sends them; sent from several threads at once they
+// still go out in the order of their numbers (the robot drops a number lower than one it has
+// seen, so a command overtaken by a later one would be lost).
+TEST(Link, CommandsSentFromSeveralThreadsAtOnceGoOutInTheOrderOfTheirNumbers) {
+  const LinkConfig config = test::isolatedLinkConfig("robot");
+  RobotLink robot(config);
+  LinkConfig sc = config;
+  sc.identity = "station-threads";
+  StationLink station(sc);
+  const auto deadline = Clock::now() + milliseconds(10000);
+  while (robot.takeCommands().empty() && Clock::now() < deadline) {
+    (void)station.sendCommand(core::CommandKind::Pause);
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_TRUE(station.commandsMatched());
+  constexpr int kThreads = 4;
+  constexpr int kEach = 200;
+  std::vector<std::thread> senders;
+  std::atomic<int> sent{0};
+  std::atomic<std::uint32_t> newest{0};
+  for (int t = 0; t < kThreads; ++t) {
+    senders.emplace_back([&] {
+      for (int i = 0; i < kEach; ++i) {
+        const std::uint32_t seq = station.sendCommand(core::CommandKind::Resume).seq;
+        std::uint32_t was = newest.load();
+        while (seq > was && !newest.compare_exchange_weak(was, seq)) {
+        }
+        ++sent;
+      }
+    });
+  }
+  std::vector<std::uint32_t> seqs;
+  const auto until = Clock::now() + milliseconds(10000);
+  while (Clock::now() < until) {
+    for (const core::OperatorCommand& c : robot.takeCommands()) {
+      if (c.kind == core::CommandKind::Resume) seqs.push_back(c.seq);
+    }
+    if (sent.load() == kThreads * kEach && !seqs.empty() && seqs.back() == newest.load()) {
+      break;
+    }
+    std::this_thread::sleep_for(milliseconds(1));
+  }
+  for (auto& s : senders) s.join();
+  ASSERT_FALSE(seqs.empty());
+  for (std::size_t i = 1; i < seqs.size(); ++i) {
+    ASSERT_LT(seqs[i - 1], seqs[i]) << "command " << i << " of " << seqs.size();
+  }
 }
 
 TEST(Link, StationHeartbeatsReachTheRobot) {

@@ -19,8 +19,9 @@
 namespace apscr::link {
 
 /// A station's (or a tool's) end of the link. A link thread of its own receives samples into
-/// a mailbox, sends queued commands and the station's heartbeat; every public call returns at
-/// once and may be made from any thread (the GUI thread polls it from a timer).
+/// a mailbox and sends the station's heartbeat and teleoperation stream; commands are written
+/// by the call that sends them. Every public call returns at once and may be made from any
+/// thread (the GUI thread polls it from a timer).
 class StationLink {
  public:
   /// Joins the link; throws LinkError when DDS cannot start. `clock` stamps arrivals and
@@ -30,13 +31,14 @@ class StationLink {
   StationLink(const StationLink&) = delete;
   StationLink& operator=(const StationLink&) = delete;
 
-  /// Queues a command for sending and returns it as it will be sent (its id and sequence
-  /// number). Never blocks.
+  /// Writes a command at once, on the calling thread, and returns it as sent (its id and
+  /// sequence number). A reliable keep-last write: it does not wait for the robot, and takes
+  /// tens of microseconds.
   core::OperatorCommand sendCommand(core::CommandKind kind);
 
-  /// Queues a request to the plant simulator (apscr_sim_fault): start `fault` now for
-  /// `duration_s` of plant time. Numbered from the commands' sequence, so its answer comes
-  /// through takeAcks() under the returned id. Never blocks.
+  /// Writes a request to the plant simulator (apscr_sim_fault) at once, as sendCommand does:
+  /// start `fault` now for `duration_s` of plant time. Numbered from the commands' sequence,
+  /// so its answer comes through takeAcks() under the returned id.
   core::SimFaultRequest injectSimFault(const std::string& fault, double duration_s);
   /// Whether discovery has matched a simulator both ways for these requests.
   [[nodiscard]] bool simFaultsMatched() const;
