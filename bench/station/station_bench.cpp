@@ -44,10 +44,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <optional>
 #include <random>
 #include <string>
@@ -98,8 +100,10 @@ struct MapFigures {
 };
 
 // Renders `frames` frames, the robot moved by a pixel each so every frame is really drawn.
-MapFigures benchMapView(const std::vector<Eigen::Vector2d>& path, int frames) {
+MapFigures benchMapView(const std::vector<Eigen::Vector2d>& path, int frames,
+                        apscr::widgets::MapViewMode mode) {
   apscr::widgets::MapView map(apscr::core::defaultPlantLayout());
+  map.setViewMode(mode);
   map.resize(1280, 500);
   map.show();
   (void)QTest::qWaitForWindowExposed(&map);
@@ -177,24 +181,72 @@ Latency summarise(std::vector<double> ms, int lost) {
   return l;
 }
 
-// Times one emergency stop from `send` to its arrival at a passive reader.
+// A passive reader of the commands on a thread of its own, which stamps each one's arrival:
+// the time is the wire's, not the GUI thread's (a click handler still running after its write
+// would otherwise be counted).
+class WireWatch {
+ public:
+  explicit WireWatch(const apscr::link::LinkConfig& config)
+      : monitor_(config, std::vector<std::string>{"apscr_command"}), thread_([this] { run(); }) {}
+  ~WireWatch() {
+    stop_.store(true);
+    thread_.join();
+  }
+  WireWatch(const WireWatch&) = delete;
+  WireWatch& operator=(const WireWatch&) = delete;
+
+  [[nodiscard]] std::uint32_t publishers() const { return publishers_.load(); }
+  [[nodiscard]] std::size_t count() const {
+    std::lock_guard lock(mutex_);
+    return arrivals_.size();
+  }
+  // The arrival of command number `n` (counted from 0), waited for until `deadline`.
+  std::optional<Clock::time_point> arrival(std::size_t n, Clock::time_point deadline) {
+    std::unique_lock lock(mutex_);
+    if (!arrived_.wait_until(lock, deadline, [&] { return arrivals_.size() > n; })) {
+      return std::nullopt;
+    }
+    return arrivals_[n];
+  }
+
+ private:
+  void run() {
+    while (!stop_.load()) {
+      (void)monitor_.wait(20);  // on a timeout too: the count of publishers changes unasked
+      const auto now = Clock::now();
+      monitor_.poll();
+      const auto topic = monitor_.topics()[0];
+      publishers_.store(topic.publishers);
+      {
+        std::lock_guard lock(mutex_);
+        while (arrivals_.size() < topic.samples) arrivals_.push_back(now);
+      }
+      arrived_.notify_all();
+    }
+  }
+
+  apscr::link::LinkMonitor monitor_;
+  mutable std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::vector<Clock::time_point> arrivals_;
+  std::atomic<std::uint32_t> publishers_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;  // last: started after everything above exists
+};
+
+// Times one emergency stop from `send` to its arrival at the watching reader.
 template <typename Send>
-void timeStop(apscr::link::LinkMonitor& monitor, std::vector<double>& ms, int& lost, Send&& send,
+void timeStop(WireWatch& wire, std::vector<double>& ms, int& lost, Send&& send,
               Clock::time_point* started = nullptr) {
-  monitor.poll();
-  const auto before = monitor.topics()[0].samples;
+  const std::size_t n = wire.count();
   const auto t0 = Clock::now();
   if (started != nullptr) *started = t0;
   send();
-  while (Clock::now() - t0 < std::chrono::milliseconds(500)) {
-    if (monitor.wait(1)) monitor.poll();
-    if (monitor.topics()[0].samples > before) {
-      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-      processEvents(20);
-      return;
-    }
+  if (const auto at = wire.arrival(n, t0 + std::chrono::milliseconds(500))) {
+    ms.push_back(std::chrono::duration<double, std::milli>(*at - t0).count());
+  } else {
+    ++lost;
   }
-  ++lost;
   processEvents(20);
 }
 
@@ -219,7 +271,8 @@ int main(int argc, char** argv) {
   // 1. The map with a million-point trajectory.
   const std::vector<Eigen::Vector2d> path = longPath(1'000'000);
   const int frames = quick ? 15 : 60;
-  const MapFigures ours = benchMapView(path, frames);
+  const MapFigures ours = benchMapView(path, frames, apscr::widgets::MapViewMode::TopDown);
+  const MapFigures follow = benchMapView(path, frames, apscr::widgets::MapViewMode::Follow);
   const double plain_fps = benchPlainPolyline(path, quick ? 5 : 20);
   std::cout << nlohmann::json{{"bench", "map_million_points"},
                               {"points", path.size()},
@@ -228,7 +281,9 @@ int main(int argc, char** argv) {
                               {"append_us_per_point", ours.append_us_per_point},
                               {"peer", "vtk_polyline_every_point"},
                               {"peer_fps", plain_fps},
-                              {"ratio", ours.fps / plain_fps}}
+                              {"ratio", ours.fps / plain_fps},
+                              {"follow_view_fps", follow.fps},
+                              {"follow_view_drawn_segments", follow.drawn_segments}}
                    .dump()
             << std::endl;
 
@@ -239,9 +294,10 @@ int main(int argc, char** argv) {
   config.identity = "station-bench";
   Child robot({onboard, "--sim", "--domain", std::to_string(domain), "--partition",
                config.partition, "--speed-mps", "0.3"});
-  std::optional<apscr::link::LinkMonitor> wire;
+  std::optional<WireWatch> wire;
   double cpu_pct = 0.0;
   double refresh_hz = 0.0;
+  double in_station_fps = 0.0;
   Latency window_stop;
   Latency direct_stop;
   const int trials = quick ? 30 : 300;
@@ -279,6 +335,30 @@ int main(int argc, char** argv) {
                      .dump()
               << std::endl;
 
+    // The station's own map with a million-point path, drawn as often as it can be while the
+    // demo runs on (the window's refresh, the robot and the simulator share the two cores):
+    // each turn handles the window's events, moves the robot two pixels and draws.
+    {
+      apscr::widgets::MapView* map = window.mapView();
+      for (const Eigen::Vector2d& p : path) map->appendPath(p);
+      processEvents(200);
+      const int renders0 = map->renderCount();
+      const auto t1 = Clock::now();
+      for (int i = 0; Clock::now() - t1 < std::chrono::seconds(quick ? 2 : 5); ++i) {
+        QCoreApplication::processEvents();
+        map->setRobotPose({i % 2 == 0 ? 20.0 : 20.1, -0.55, 0.0}, true);
+        map->render();
+      }
+      in_station_fps = (map->renderCount() - renders0) /
+                       std::chrono::duration<double>(Clock::now() - t1).count();
+      std::cout << nlohmann::json{{"bench", "map_million_points_in_station_under_demo"},
+                                  {"points", path.size()},
+                                  {"drawn_segments", map->drawnPathSegmentCount()},
+                                  {"fps", in_station_fps}}
+                       .dump()
+                << std::endl;
+    }
+
     // The emergency stop clicked on the window, against the same command sent by a second
     // station's direct call, alternately, under the same load (the window and the robot
     // running). The reader that sees them on the wire joins only now: it is no part of the
@@ -286,9 +366,8 @@ int main(int argc, char** argv) {
     apscr::link::LinkConfig direct_config = config;
     direct_config.identity = "station-bench-direct";
     apscr::link::StationLink direct(direct_config);
-    wire.emplace(config, std::vector<std::string>{"apscr_command"});
-    while (wait.elapsed() < 60000 &&
-           (wire->topics()[0].publishers < 2 || !direct.commandsMatched()))
+    wire.emplace(config);
+    while (wait.elapsed() < 60000 && (wire->publishers() < 2 || !direct.commandsMatched()))
       processEvents(50);
     processEvents(500);
     std::vector<double> clicked;
@@ -321,6 +400,8 @@ int main(int argc, char** argv) {
   std::cout << nlohmann::json{{"bench", "station_summary"},
                               {"map_fps_million_points", ours.fps},
                               {"map_fps_ratio_vs_plain_polyline", ours.fps / plain_fps},
+                              {"map_follow_view_fps", follow.fps},
+                              {"map_fps_in_station_under_demo", in_station_fps},
                               {"map_target_fps", 30},
                               {"cpu_percent_of_one_core", cpu_pct},
                               {"cpu_target_percent", 50},

@@ -32,6 +32,14 @@ namespace {
 
 using Rgb = std::array<double, 3>;
 constexpr double kPathZ = 0.04;
+// The follow view: its eye behind the robot and above the fence, looking along the fence and
+// across the strip (robot frame, metres).
+constexpr double kFollowEyeX = -6.0;
+constexpr double kFollowEyeY = -3.0;
+constexpr double kFollowEyeZ = 4.5;
+constexpr double kFollowLookX = 3.0;
+constexpr double kFollowLookY = 1.5;
+constexpr double kFollowViewAngleDeg = 50.0;
 
 vtkSmartPointer<vtkActor> actorOf(vtkPolyData* poly, const Rgb& rgb, float line_width = 3.0F) {
   vtkNew<vtkPolyDataMapper> mapper;
@@ -137,6 +145,13 @@ struct MapView::Impl {
 
   [[nodiscard]] double metresPerPixel(int height_px) const {
     return 2.0 * renderer->GetActiveCamera()->GetParallelScale() / std::max(1, height_px);
+  }
+  // The follow view's pixel where it looks (nearer, up to 1.4 times larger at the robot).
+  [[nodiscard]] static double followMetresPerPixel(int height_px) {
+    const double distance =
+        std::hypot(kFollowLookX - kFollowEyeX, kFollowLookY - kFollowEyeY, kFollowEyeZ);
+    return 2.0 * distance * std::tan(0.5 * core::degToRad(kFollowViewAngleDeg)) /
+           std::max(1, height_px);
   }
   void placeOnRobot(const core::Pose2& pose) {
     const double yaw_deg = core::radToDeg(pose.yaw_rad);
@@ -443,16 +458,19 @@ void MapView::render() {
   } else {
     // From behind the robot and above the fence, looking along the fence and across the strip.
     const core::Pose2& p = m.drawn_pose;
-    const Eigen::Vector2d eye = p.transformPoint({-6.0, -3.0});
-    const Eigen::Vector2d look = p.transformPoint({3.0, 1.5});
-    camera->SetPosition(eye.x(), eye.y(), 4.5);
+    const Eigen::Vector2d eye = p.transformPoint({kFollowEyeX, kFollowEyeY});
+    const Eigen::Vector2d look = p.transformPoint({kFollowLookX, kFollowLookY});
+    camera->SetPosition(eye.x(), eye.y(), kFollowEyeZ);
     camera->SetFocalPoint(look.x(), look.y(), 0.0);
     camera->SetViewUp(0.0, 0.0, 1.0);
-    camera->SetViewAngle(50.0);
+    camera->SetViewAngle(kFollowViewAngleDeg);
   }
   m.renderer->ResetCameraClippingRange();
-  // The path is thinned to half a pixel of the top-down view (a centimetre when following).
-  const double tolerance = m.mode == MapViewMode::TopDown ? 0.5 * m.metresPerPixel(height()) : 0.01;
+  // The path is thinned to half a pixel of the top-down view; when following, to a pixel
+  // where the view looks (two centimetres in a map 500 pixels high): a path drawn in
+  // perspective is mostly far away, and a centimetre there drew ten times the segments.
+  const double tolerance = m.mode == MapViewMode::TopDown ? 0.5 * m.metresPerPixel(height())
+                                                          : Impl::followMetresPerPixel(height());
   if (std::abs(tolerance - m.path.tolerance()) > 0.2 * m.path.tolerance()) {
     m.path.setTolerance(tolerance);
     rebuildPath();
