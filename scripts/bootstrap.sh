@@ -10,6 +10,7 @@ packages=(
   # libraries
   qtbase5-dev libqt5opengl5-dev libqt5svg5-dev qtbase5-dev-tools libqt5gamepad5-dev
   libsdl2-dev  # the station's gamepad (SDL2 game controllers; its virtual one in tests)
+  libx11-dev libxi-dev  # the station's emergency-stop watch (X Input raw events)
   libvtk9-dev libvtk9-qt-dev
   libopencv-dev libopencv-contrib-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libzstd-dev libapriltag-dev
@@ -17,6 +18,7 @@ packages=(
   openssl  # scripts/make_pki.sh: the DDS Security CAs and certificates
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth x11-utils imagemagick opencv-doc
+  libxtst-dev  # station_bench clicks the emergency stop through the X server (XTEST)
   nodejs  # runs the MCAP project's own reader on our recordings (tests/outside)
 )
 

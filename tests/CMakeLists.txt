@@ -104,8 +104,8 @@ if(APSCR_BUILD_STATION)
   find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
   add_executable(station_gui_test gui/station_gui_test.cpp)
   apscr_target(station_gui_test)
-  target_link_libraries(station_gui_test PRIVATE apscr_station_app apscr_test_support Qt5::Test
-                        GTest::gtest ${VTK_LIBRARIES})
+  target_link_libraries(station_gui_test PRIVATE apscr_station_app apscr_test_support apscr_x_input
+                        Qt5::Test GTest::gtest ${VTK_LIBRARIES})
   vtk_module_autoinit(TARGETS station_gui_test MODULES ${VTK_LIBRARIES})
   target_compile_definitions(station_gui_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
                              APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}")
@@ -117,6 +117,7 @@ if(APSCR_BUILD_STATION)
                StationWithRobot.StartThenMovingForwardDrivesTheRobotAndTheMapFollows
                StationManualDrive.ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget
                StationManualDrive.AGamepadDrivesOnlyWhileItsDeadmanIsHeld
+               StationEstop.AClickOrEscapeStopsAtOnceWhileTheWindowIsBusyAndOncePerPress
                StationRecording.TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByItself
                StationReview.ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut
                StationCameraPanel.ShowsTheCeilingImageWithDetectionsTheRgbdPreviewAndEverySensor

@@ -3,15 +3,30 @@ find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
 
 # The station's window as a library, so GUI tests drive the very window operators use.
 add_library(apscr_station_app STATIC calibration_window.cpp calibration_window.hpp gamepad.cpp gamepad.hpp
-            camera_panel.cpp camera_panel.hpp main_window.cpp plots_panel.cpp plots_panel.hpp
+            camera_panel.cpp camera_panel.hpp estop_watch.cpp estop_watch.hpp main_window.cpp plots_panel.cpp plots_panel.hpp
             panel_table.cpp panel_table.hpp safety_panel.cpp safety_panel.hpp procedure_panel.cpp procedure_panel.hpp sim_panel.cpp
             sim_panel.hpp torch_panel.cpp torch_panel.hpp main_window.hpp)
 apscr_target(apscr_station_app)
 set_target_properties(apscr_station_app PROPERTIES AUTOMOC ON)
 target_include_directories(apscr_station_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(SDL2 REQUIRED)
+# The emergency stop's own watch: X11 with the X Input extension (raw events).
+find_package(X11 REQUIRED)
+if(NOT X11_Xi_FOUND)
+  message(FATAL_ERROR "the station needs libXi (Debian: libxi-dev; scripts/bootstrap.sh installs it)")
+endif()
 target_link_libraries(apscr_station_app PUBLIC apscr::widgets apscr::robot_link Qt5::Widgets
-                      PRIVATE apscr::localization apscr::behaviors SDL2::SDL2)
+                      PRIVATE apscr::localization apscr::behaviors SDL2::SDL2 X11::X11 X11::Xi)
+
+# Clicks and keys through the X server's test extension, for the GUI tests and station_bench
+# (not part of the station).
+if(NOT X11_Xtst_FOUND)
+  message(FATAL_ERROR "the GUI tests need libXtst (Debian: libxtst-dev; scripts/bootstrap.sh installs it)")
+endif()
+add_library(apscr_x_input STATIC x_input.cpp x_input.hpp)
+apscr_target(apscr_x_input)
+target_include_directories(apscr_x_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(apscr_x_input PRIVATE X11::X11 X11::Xtst)
 
 add_executable(apscr-station main.cpp)
 apscr_target(apscr-station)

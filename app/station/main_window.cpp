@@ -2,6 +2,7 @@
 
 #include "calibration_window.hpp"
 #include "camera_panel.hpp"
+#include "estop_watch.hpp"
 #include "gamepad.hpp"
 #include "plots_panel.hpp"
 #include "procedure_panel.hpp"
@@ -41,7 +42,6 @@
 #include <QMessageBox>
 #include <QMouseEvent>
 #include <QSettings>
-#include <QShortcut>
 
 #include <QFont>
 #include <QGroupBox>
@@ -89,6 +89,9 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   big.setBold(true);
   link_label_->setFont(big);
   link_label_->setMargin(8);
+  // A long state ("Link down: no heartbeat from the robot since ...") wraps: it never widens
+  // the window past the screen or moves the e-stop from under the operator's hand.
+  link_label_->setWordWrap(true);
   // The emergency stop: on top of every screen, always enabled, and bound to Esc whatever has
   // focus (an application shortcut).
   estop_ = new QPushButton("EMERGENCY STOP  [Esc]", central);
@@ -105,7 +108,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   streams_label_->setWordWrap(true);
   link_column->addWidget(streams_label_);
   top->addLayout(link_column, 1);
-  top->addWidget(estop_);
+  top->addWidget(estop_, 0, Qt::AlignTop);  // stays put when the link line wraps
   root->addLayout(top);
 
   // The review bar: shown while a recording is open instead of the live robot.
@@ -422,10 +425,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     }
     send(core::CommandKind::EmergencyStop);
   });
-  auto* estop_key = new QShortcut(QKeySequence(Qt::Key_Escape), this);
-  estop_key->setContext(Qt::ApplicationShortcut);
-  connect(estop_key, &QShortcut::activated, this,
-          [this] { send(core::CommandKind::EmergencyStop); });
+  // Escape is the emergency stop whatever has the focus (eventFilter, on the application).
   connect(manual_mode_, &QPushButton::clicked, this,
           [this] { send(core::CommandKind::ManualMode); });
   connect(take_control_, &QPushButton::clicked, this,
@@ -461,6 +461,30 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     if (!on && recorder_ != nullptr) stopRecording();
   });
   qApp->installEventFilter(this);
+  // The e-stop button has an X window of its own, so the watch knows a press on it by the
+  // window under the pointer.
+  if (QGuiApplication::platformName() == "xcb") {
+    estop_->setAttribute(Qt::WA_DontCreateNativeAncestors);
+    estop_->setAttribute(Qt::WA_NativeWindow);
+    estop_watch_ = EstopWatch::start(
+        "",
+        [this] {
+          std::lock_guard lock(watch_mutex_);
+          const core::SteadyTime now = link::StationLink::systemClock().now();
+          watch_sent_.emplace_back(link_->sendCommand(core::CommandKind::EmergencyStop), now);
+          QMetaObject::invokeMethod(
+              this,
+              [this] {
+                std::lock_guard relock(watch_mutex_);
+                takeWatchedStopsLocked();
+              },
+              Qt::QueuedConnection);
+        },
+        estop_watch_why_);
+    aimEstopWatch();
+  } else {
+    estop_watch_why_ = "the display is " + QGuiApplication::platformName().toStdString();
+  }
   refresh_timer_ = new QTimer(this);
   connect(refresh_timer_, &QTimer::timeout, this, &MainWindow::onRefresh);
   refresh_timer_->start(kRefreshPeriodMs);
@@ -476,6 +500,7 @@ void MainWindow::resetLayout() {
 }
 
 MainWindow::~MainWindow() {
+  estop_watch_.reset();  // its thread sends on the link and posts to this window
   if (options_.keep_layout) {
     QSettings settings("APSCR", "apscr-station");
     settings.setValue("window/geometry", saveGeometry());
@@ -726,14 +751,21 @@ void MainWindow::applyTeleop() {
 
 bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   const QEvent::Type type = event->type();
-  if (watched == estop_ && type == QEvent::MouseButtonPress &&
+  // A second press soon after the first comes as a double click: a press all the same.
+  if (watched == estop_ &&
+      (type == QEvent::MouseButtonPress || type == QEvent::MouseButtonDblClick) &&
       static_cast<QMouseEvent*>(event)->button() == Qt::LeftButton) {
-    send(core::CommandKind::EmergencyStop);
+    sendEstopFor(static_cast<QMouseEvent*>(event)->timestamp());
     estop_pressed_ = true;
     return false;  // the button still shows it is pressed
   }
+  if ((watched == estop_ || watched == this) && type == QEvent::WinIdChange) aimEstopWatch();
   if (type == QEvent::KeyPress || type == QEvent::KeyRelease) {
     const auto* key = static_cast<QKeyEvent*>(event);
+    if (key->key() == Qt::Key_Escape) {
+      if (type == QEvent::KeyPress && !key->isAutoRepeat()) sendEstopFor(key->timestamp());
+      return true;
+    }
     const bool arrow = key->key() == Qt::Key_Left || key->key() == Qt::Key_Right;
     if (key->key() == Qt::Key_F2) {
       if (!key->isAutoRepeat()) {
@@ -786,6 +818,23 @@ void MainWindow::filterEventLog() {
     const QString text = item->text().section("  ", 1);
     item->setHidden(!widgets::model::eventMatches(f, kind, text.toStdString()));
   }
+}
+
+void MainWindow::sendEstopFor(unsigned long x_time) {
+  if (estop_watch_ == nullptr || estop_watch_->claim(x_time)) {
+    send(core::CommandKind::EmergencyStop);
+  }
+}
+
+void MainWindow::takeWatchedStopsLocked() {
+  if (watch_sent_.empty()) return;
+  for (const auto& [command, at] : watch_sent_) tracker_.onSent(command, at);
+  watch_sent_.clear();
+  command_label_->setText(QString::fromStdString(tracker_.latestText()));
+}
+
+void MainWindow::aimEstopWatch() {
+  if (estop_watch_ != nullptr) estop_watch_->setWindows(estop_->winId(), winId());
 }
 
 std::string MainWindow::send(core::CommandKind kind) {
@@ -1052,7 +1101,13 @@ void MainWindow::onRefresh() {
   }
 
   bool changed = false;
-  for (const auto& ack : link_->takeAcks()) {
+  std::vector<core::CommandAck> acks;
+  {
+    std::lock_guard lock(watch_mutex_);
+    takeWatchedStopsLocked();
+    acks = link_->takeAcks();
+  }
+  for (const auto& ack : acks) {
     if (!sim_tracker_.onAck(ack, live_now)) changed |= tracker_.onAck(ack, live_now);
   }
   (void)sim_tracker_.expire(live_now);

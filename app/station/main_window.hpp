@@ -15,6 +15,7 @@
 #include <QMainWindow>
 
 #include <atomic>
+#include <mutex>
 #include <thread>
 
 #include <filesystem>
@@ -66,6 +67,8 @@ class TimelineWidget;
 }  // namespace apscr::widgets
 
 namespace apscr::app {
+
+class EstopWatch;
 
 /// How the station records sessions.
 struct StationOptions {
@@ -160,6 +163,10 @@ class MainWindow : public QMainWindow {
   /// The dockable panels back where a first start puts them.
   void resetLayout();
   [[nodiscard]] std::uint64_t refreshCount() const { return refreshes_; }
+  /// The emergency stop's own watch (nullptr when the display is not X11; then
+  /// estopWatchMissing() says why, and the window alone sends the stop).
+  [[nodiscard]] EstopWatch* estopWatch() const { return estop_watch_.get(); }
+  [[nodiscard]] const std::string& estopWatchMissing() const { return estop_watch_why_; }
   /// The map's landmarks came from the robot's static configuration (not the station's file).
   [[nodiscard]] bool landmarksFromRobot() const { return robot_landmarks_; }
   [[nodiscard]] QPushButton* recordButton() const { return record_; }
@@ -206,6 +213,13 @@ class MainWindow : public QMainWindow {
   void applyTeleop();
   /// Returns the command's id (empty when not sent: a review).
   std::string send(core::CommandKind kind);
+  /// Sends the emergency stop for an input event of X time `x_time` (0: unknown), unless the
+  /// watch already did for the same press.
+  void sendEstopFor(unsigned long x_time);
+  /// The tracker learns of the stops the watch sent; with watch_mutex_ held.
+  void takeWatchedStopsLocked();
+  /// Points the watch at the e-stop button's and the window's current X windows.
+  void aimEstopWatch();
   /// Sends Confirm Preheat and records who confirmed, on which camera frame, with which torch
   /// state (in the recordings folder, when there is one).
   void confirmPreheat(core::SteadyTime now);
@@ -224,6 +238,14 @@ class MainWindow : public QMainWindow {
   link::LinkConfig config_;
   StationOptions options_;
   std::unique_ptr<link::StationLink> link_;
+  // The emergency stop watched on a thread of its own (X11; nullptr elsewhere). Destroyed
+  // before link_, which it sends on.
+  std::unique_ptr<EstopWatch> estop_watch_;
+  std::string estop_watch_why_;  ///< why there is none
+  // Stops the watch sent, for the command tracker; taken with the acks under the same lock,
+  // so an answer is never taken before its command is known.
+  std::mutex watch_mutex_;
+  std::vector<std::pair<core::OperatorCommand, core::SteadyTime>> watch_sent_;
   std::unique_ptr<link::SessionRecorder> recorder_;  ///< while recording
   bool recording_automatic_ = false;
   std::string recording_file_;

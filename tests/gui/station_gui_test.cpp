@@ -2,6 +2,7 @@
 // process over loopback DDS.
 #include "apscr/core/resources.hpp"
 #include "apscr/link/link_config.hpp"
+#include "apscr/link/robot_link.hpp"
 #include "apscr/link/session_recorder.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/localization/camera_model.hpp"
@@ -14,6 +15,7 @@
 #include "apscr/widgets/timeline_widget.hpp"
 #include "calibration_window.hpp"
 #include "camera_panel.hpp"
+#include "estop_watch.hpp"
 #include "main_window.hpp"
 #include "plots_panel.hpp"
 #include "procedure_panel.hpp"
@@ -21,6 +23,7 @@
 #include "sim_panel.hpp"
 #include "test_support.hpp"
 #include "torch_panel.hpp"
+#include "x_input.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <QVTKOpenGLStereoWidget.h>
@@ -47,7 +50,12 @@
 #include <QTest>
 #include <QWheelEvent>
 #include <QWindow>
+#include <algorithm>
+#include <atomic>
 #include <filesystem>
+#include <functional>
+#include <mutex>
+#include <thread>
 
 namespace apscr {
 namespace {
@@ -957,6 +965,133 @@ TEST(StationManualDrive, ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget) {
       << window.streamsLabel()->text().toStdString();
   EXPECT_FALSE(window.poseLabel()->isEnabled());
   EXPECT_TRUE(window.poseLabel()->text().contains("(stale)"));
+}
+
+// The emergency stop through the X server, as a real mouse and keyboard give it, while the
+// window's own thread is busy (a map render on software OpenGL holds it for 20 ms; here it
+// sleeps 1.5 s): the stop goes out from the station's watch at once, once per press; a press
+// elsewhere sends none.
+TEST(StationEstop, AClickOrEscapeStopsAtOnceWhileTheWindowIsBusyAndOncePerPress) {
+  const link::LinkConfig config = test::isolatedLinkConfig("station-estop");
+  link::RobotLink robot(config);
+  link::LinkConfig sc = config;
+  sc.identity = "station-estop-gui";
+  app::MainWindow window(sc);
+  window.resize(1280, 720);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  window.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
+  ASSERT_NE(window.estopWatch(), nullptr) << window.estopWatchMissing();
+  QPushButton* estop = window.emergencyStopButton();
+  const auto placeOf = [](const QWidget* w) {
+    const QPoint at = w->mapToGlobal(QPoint(0, 0));
+    return std::to_string(at.x()) + "," + std::to_string(at.y()) + " " +
+           std::to_string(w->width()) + "x" + std::to_string(w->height());
+  };
+  const std::string estop_at_show = placeOf(estop);
+  std::string why;
+  const auto x = testing::XInput::open("", why);
+  ASSERT_NE(x, nullptr) << why;
+
+  using Clock = std::chrono::steady_clock;
+  std::mutex mutex;
+  std::vector<std::pair<core::CommandKind, Clock::time_point>> got;  // guarded by mutex
+  std::atomic<bool> stop{false};
+  std::thread reader([&] {
+    while (!stop.load()) {
+      for (const core::OperatorCommand& c : robot.takeCommands()) {
+        std::lock_guard lock(mutex);
+        got.emplace_back(c.kind, Clock::now());
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  const auto received = [&] {
+    std::lock_guard lock(mutex);
+    return got;
+  };
+  const auto stops = [&] {
+    const auto all = received();
+    return std::count_if(all.begin(), all.end(),
+                         [](const auto& c) { return c.first == core::CommandKind::EmergencyStop; });
+  };
+  // The robot's reader matches the station's writer (volatile: a stop sent before is lost).
+  ASSERT_TRUE(waitFor(
+      [&] {
+        QTest::mouseClick(estop, Qt::LeftButton);
+        QTest::qWait(50);
+        return stops() > 0;
+      },
+      10000));
+  QTest::qWait(300);
+  // No heartbeat comes (this robot sends none): the link line's long "Link down" state wraps,
+  // it neither widens the window nor moves the e-stop.
+  ASSERT_TRUE(waitFor([&] { return window.linkLabel()->text().startsWith("Link down"); }, 5000));
+  QTest::qWait(200);
+  EXPECT_EQ(window.width(), 1280);
+  EXPECT_EQ(placeOf(estop), estop_at_show);
+  const auto pressAndBlock = [&](const std::function<void()>& press) {
+    const auto before = received().size();
+    press();
+    const auto t0 = Clock::now();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the window is busy
+    const auto all = received();
+    std::vector<std::pair<core::CommandKind, Clock::time_point>> during(
+        all.begin() + static_cast<std::ptrdiff_t>(before), all.end());
+    for (auto& c : during) c.second = Clock::time_point(c.second - t0);
+    return during;
+  };
+  const auto usesBefore = [&](const auto& during, std::chrono::milliseconds within) {
+    return during.size() == 1 && during[0].first == core::CommandKind::EmergencyStop &&
+           during[0].second.time_since_epoch() < within;
+  };
+
+  // A click on the button: on the wire within half a second though the window sleeps.
+  const QPoint on_button = estop->mapToGlobal(estop->rect().center());
+  x->moveTo(on_button.x(), on_button.y());
+  QTest::qWait(200);
+  const auto presses0 = window.estopWatch()->presses();
+  const long stops0 = stops();
+  const auto clicked = pressAndBlock([&] {
+    x->button(true);
+    x->button(false);
+  });
+  EXPECT_TRUE(usesBefore(clicked, std::chrono::milliseconds(500)))
+      << clicked.size() << " commands while the window slept";
+  EXPECT_EQ(window.estopWatch()->presses(), presses0 + 1);
+  // The window then handles the same press: it sends nothing more, and its command line
+  // shows the stop the watch sent.
+  QTest::qWait(1000);
+  EXPECT_EQ(stops(), stops0 + 1);
+  ASSERT_NE(window.commands().latest(), nullptr);
+  EXPECT_EQ(window.commands().latest()->command.kind, core::CommandKind::EmergencyStop);
+
+  // Escape while the window has the keyboard: the same.
+  const auto keyed = pressAndBlock([&] {
+    x->escape(true);
+    x->escape(false);
+  });
+  EXPECT_TRUE(usesBefore(keyed, std::chrono::milliseconds(500)))
+      << keyed.size() << " commands while the window slept";
+  QTest::qWait(1000);
+  EXPECT_EQ(stops(), stops0 + 2);
+
+  // A click elsewhere (the link line) while the window sleeps sends nothing, then or after.
+  QLabel* elsewhere_label = window.linkLabel();
+  const QPoint off_button = elsewhere_label->mapToGlobal(elsewhere_label->rect().center());
+  x->moveTo(off_button.x(), off_button.y());
+  QTest::qWait(200);
+  const auto elsewhere = pressAndBlock([&] {
+    x->button(true);
+    x->button(false);
+  });
+  EXPECT_TRUE(elsewhere.empty()) << elsewhere.size() << " commands while the window slept";
+  QTest::qWait(1000);
+  EXPECT_EQ(stops(), stops0 + 2);
+  EXPECT_EQ(window.estopWatch()->presses(), presses0 + 2);
+  stop.store(true);
+  reader.join();
 }
 
 // The calibration view on OpenCV's sample images: detection and calibration on the worker while
