@@ -51,13 +51,20 @@ struct EstopWatch::Impl {
   std::atomic<unsigned long> top_level{0};
   std::atomic<std::uint64_t> presses{0};
   std::atomic<unsigned long> claimed{0};
+  std::atomic<bool> keyboard_here{false};
+  // Whether the pointer is in the button's window, as its crossing events said (the watch's
+  // thread only): known, a press needs no round trip to the X server (which may be busy
+  // copying a frame); unknown (just selected, or a grab began there), it asks the server.
+  enum class Inside { Unknown, Yes, No };
+  Window selected = 0;  // the button window whose crossings are selected
+  Inside inside = Inside::Unknown;
   // The child of the root window the station's top-level window is in (its own, or the window
   // manager's frame around it), as last found for `frame_of`. The watch's thread only.
   Window frame_of = 0;
   Window frame = 0;
   Window button_of = 0;  // the button whose window's parent button_parent is
   Window button_parent = 0;
-  std::array<int, 2> stop_pipe{-1, -1};
+  std::array<int, 2> wake_pipe{-1, -1};  // 'w': the windows changed, 'q': stop
   std::thread thread;
 
   // The innermost window under the pointer.
@@ -95,10 +102,18 @@ struct EstopWatch::Impl {
     return false;
   }
 
+  // Whether a press now is on the button: from its crossing events when they tell.
+  bool pointerOnButton() {
+    if (inside != Inside::Unknown && selected == button.load()) return inside == Inside::Yes;
+    const bool on = queryPointerOnButton();
+    if (selected == button.load()) inside = on ? Inside::Yes : Inside::No;
+    return on;
+  }
+
   // Two round trips to the X server (each may wait behind a frame the server is copying): the
   // window under the pointer must be the station's (or the window manager's frame around it),
   // and in the button's parent window, the button's.
-  bool pointerOnButton() {
+  bool queryPointerOnButton() {
     const Window b = button.load();
     const Window top = top_level.load();
     if (b == 0 || top == 0) return false;
@@ -130,7 +145,12 @@ struct EstopWatch::Impl {
            child == b;
   }
 
-  bool keyboardOnStation() const {
+  // The station's window is active (as its thread last saw), or the server says the focus
+  // is in it (the station's thread lags behind when busy, and without a window manager the
+  // focus may follow the pointer without the station being told).
+  bool keyboardOnStation() const { return keyboard_here.load() || queryKeyboardOnStation(); }
+
+  bool queryKeyboardOnStation() const {
     const Window top = top_level.load();
     if (top == 0) return false;
     Window focus = 0;
@@ -140,9 +160,36 @@ struct EstopWatch::Impl {
     return focus != 0 && within(focus, top);
   }
 
+  // Selects the pointer's crossings of the button's window (its own, or a new one when Qt
+  // recreated it); a window already gone only costs an ignored error.
+  void followButton() {
+    const Window b = button.load();
+    if (b == selected) return;
+    std::array<unsigned char, XIMaskLen(XI_LASTEVENT)> bits{};
+    XIEventMask mask{XIAllMasterDevices, static_cast<int>(bits.size()), bits.data()};
+    if (selected != 0) XISelectEvents(display, selected, &mask, 1);  // no longer
+    XISetMask(bits.data(), XI_Enter);
+    XISetMask(bits.data(), XI_Leave);
+    if (b != 0) XISelectEvents(display, b, &mask, 1);
+    XFlush(display);
+    selected = b;
+    inside = Inside::Unknown;
+  }
+
+  void onCrossing(const XIEnterEvent& e) {
+    if (e.event != selected) return;
+    if (e.evtype == XI_Enter) {
+      inside = e.mode == XINotifyGrab ? Inside::Unknown : Inside::Yes;
+    } else if (e.detail != XINotifyInferior) {  // into a child is still inside
+      // A grab that begins there leaves the pointer where it is.
+      inside = e.mode == XINotifyGrab ? Inside::Unknown : Inside::No;
+    }
+  }
+
   void run() {
     Time last = 0;
-    std::array<pollfd, 2> fds{{{ConnectionNumber(display), POLLIN, 0}, {stop_pipe[0], POLLIN, 0}}};
+    followButton();
+    std::array<pollfd, 2> fds{{{ConnectionNumber(display), POLLIN, 0}, {wake_pipe[0], POLLIN, 0}}};
     for (;;) {
       while (XPending(display) > 0) {
         XEvent ev;
@@ -150,6 +197,11 @@ struct EstopWatch::Impl {
         XGenericEventCookie* cookie = &ev.xcookie;
         if (cookie->type != GenericEvent || cookie->extension != xi_opcode ||
             XGetEventData(display, cookie) == 0) {
+          continue;
+        }
+        if (cookie->evtype == XI_Enter || cookie->evtype == XI_Leave) {
+          onCrossing(*static_cast<const XIEnterEvent*>(cookie->data));
+          XFreeEventData(display, cookie);
           continue;
         }
         const auto* raw = static_cast<const XIRawEvent*>(cookie->data);
@@ -171,7 +223,14 @@ struct EstopWatch::Impl {
         }
       }
       if (poll(fds.data(), fds.size(), -1) < 0 && errno != EINTR) return;
-      if ((fds[1].revents & POLLIN) != 0) return;
+      if ((fds[1].revents & POLLIN) != 0) {
+        std::array<char, 16> bytes{};
+        const ssize_t n = read(wake_pipe[0], bytes.data(), bytes.size());
+        if (n <= 0 || std::find(bytes.begin(), bytes.begin() + n, 'q') != bytes.begin() + n) {
+          return;
+        }
+        followButton();
+      }
     }
   }
 };
@@ -196,7 +255,7 @@ std::unique_ptr<EstopWatch> EstopWatch::start(const std::string& display,
     why = "the X server has no X Input 2.2";
     return nullptr;
   }
-  if (pipe(impl->stop_pipe.data()) != 0) {
+  if (pipe(impl->wake_pipe.data()) != 0) {
     XCloseDisplay(d);
     why = "cannot create a pipe";
     return nullptr;
@@ -222,20 +281,24 @@ std::unique_ptr<EstopWatch> EstopWatch::start(const std::string& display,
 EstopWatch::EstopWatch(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 EstopWatch::~EstopWatch() {
-  const char byte = 0;
-  (void)!write(impl_->stop_pipe[1], &byte, 1);
+  const char byte = 'q';
+  (void)!write(impl_->wake_pipe[1], &byte, 1);
   impl_->thread.join();
-  close(impl_->stop_pipe[0]);
-  close(impl_->stop_pipe[1]);
+  close(impl_->wake_pipe[0]);
+  close(impl_->wake_pipe[1]);
   XCloseDisplay(impl_->display);
   std::lock_guard lock(quiet_mutex);
   std::erase(quiet_displays, impl_->display);
 }
 
 void EstopWatch::setWindows(unsigned long button, unsigned long top_level) {
-  impl_->button.store(button);
+  const bool moved = impl_->button.exchange(button) != button;
   impl_->top_level.store(top_level);
+  const char byte = 'w';
+  if (moved) (void)!write(impl_->wake_pipe[1], &byte, 1);
 }
+
+void EstopWatch::setKeyboardHere(bool here) { impl_->keyboard_here.store(here); }
 
 std::uint64_t EstopWatch::presses() const { return impl_->presses.load(); }
 

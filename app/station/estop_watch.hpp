@@ -5,7 +5,10 @@
 //
 // On X11 through the X Input extension's raw events (XI 2.2), which the X server sends
 // alongside the window's own events: the station still sees every press as before, and its
-// own handling stays as the fallback (another of its windows focused, or no X11).
+// own handling stays as the fallback (another of its windows focused, or no X11). Whether a
+// press is on the button is known from the pointer's crossings of the button's window (and
+// whether Escape is the station's, from the window's activation) without a round trip to
+// the X server, which may be busy copying a frame; when they do not tell, the server is asked.
 #pragma once
 
 #include <cstdint>
@@ -28,6 +31,9 @@ class EstopWatch {
   /// The X windows to watch (from the GUI thread, whenever they are created or change): the
   /// e-stop button's own native window, and the station's top-level window.
   void setWindows(unsigned long button, unsigned long top_level);
+  /// Whether the station's window is the active one (from the GUI thread, as it changes): an
+  /// Escape then needs no question to the X server. When false the watch asks the server.
+  void setKeyboardHere(bool here);
   /// The presses the watch has seen on the button or the key.
   [[nodiscard]] std::uint64_t presses() const;
   /// One stop per press: the watch and the window both see it, and whichever claims its X

@@ -760,6 +760,11 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
     return false;  // the button still shows it is pressed
   }
   if ((watched == estop_ || watched == this) && type == QEvent::WinIdChange) aimEstopWatch();
+  if (estop_watch_ != nullptr &&
+      ((watched == this && (type == QEvent::WindowActivate || type == QEvent::WindowDeactivate)) ||
+       type == QEvent::ApplicationDeactivate)) {
+    estop_watch_->setKeyboardHere(type == QEvent::WindowActivate);
+  }
   if (type == QEvent::KeyPress || type == QEvent::KeyRelease) {
     const auto* key = static_cast<QKeyEvent*>(event);
     if (key->key() == Qt::Key_Escape) {

@@ -8,7 +8,7 @@ add_executable(station_bench station_bench.cpp)
 apscr_target(station_bench)
 target_include_directories(station_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(station_bench PRIVATE apscr_station_app Qt5::Test nlohmann_json::nlohmann_json
-                      ${VTK_LIBRARIES})
+                      apscr_x_input ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS station_bench MODULES ${VTK_LIBRARIES})
 add_dependencies(station_bench apscr-onboard)
 if(APSCR_BUILD_TESTS)

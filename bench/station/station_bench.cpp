@@ -1,20 +1,28 @@
 // The station's targets, measured in its real window (under Xvfb with software OpenGL when
 // there is no display), each against a named peer measured in the same run:
 //   1. The map with a one-million-point trajectory: frames per second of MapView (the path
-//      thinned to half a pixel as it grows) against a plain VTK polyline of every point, the
-//      same size of window, same scene size. Target: at least 30 fps.
-//   2. Emergency stop: from the click on the window's button to the command on the wire (a
-//      passive DDS reader in this process sees it), against StationLink::sendCommand called
-//      directly (no window) to the same reader. Target: under 5 ms.
+//      thinned to half a pixel as it grows; in the follow view to a pixel where it looks)
+//      against a plain VTK polyline of every point, the same size of window, same scene size;
+//      and the station's own map drawn as often as it can be while the demo runs. Target: at
+//      least 30 fps.
+//   2. Emergency stop: from the left-button press on the window's button, and from Escape,
+//      both through the X server (XTEST: the path a real mouse's takes), to the command leaving
+//      the station (its send stamp) and to its arrival at a passive DDS reader of this process;
+//      against StationLink::sendCommand called directly (no window) to the same reader. The
+//      map is redrawn meanwhile as when following a driving robot. Target: under 5 ms.
 //   3. The station with the demo running (apscr-onboard --sim, camera and pose streams, the
 //      robot driving): its CPU (this process) and how often its panels refresh. Targets: under
 //      50 % of one core, every panel at least 20 times a second.
 // JSON lines, then a summary line. Usage: station_bench [--quick]
+// On a desktop it moves the pointer to the emergency stop and clicks it: leave the mouse alone
+// while it runs, or run it under xvfb-run.
 #include "apscr/link/link_monitor.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/widgets/map_view.hpp"
 #include "bench_child.hpp"
+#include "estop_watch.hpp"
 #include "main_window.hpp"
+#include "x_input.hpp"
 
 #include <QVTKOpenGLStereoWidget.h>
 #include <vtkActor.h>
@@ -184,6 +192,11 @@ Latency summarise(std::vector<double> ms, int lost) {
 // A passive reader of the commands on a thread of its own, which stamps each one's arrival:
 // the time is the wire's, not the GUI thread's (a click handler still running after its write
 // would otherwise be counted).
+struct Arrival {
+  Clock::time_point at;    // seen by the watching reader
+  Clock::time_point sent;  // stamped by the sender before its write
+};
+
 class WireWatch {
  public:
   explicit WireWatch(const apscr::link::LinkConfig& config)
@@ -201,12 +214,24 @@ class WireWatch {
     return arrivals_.size();
   }
   // The arrival of command number `n` (counted from 0), waited for until `deadline`.
-  std::optional<Clock::time_point> arrival(std::size_t n, Clock::time_point deadline) {
+  std::optional<Arrival> arrival(std::size_t n, Clock::time_point deadline) {
     std::unique_lock lock(mutex_);
     if (!arrived_.wait_until(lock, deadline, [&] { return arrivals_.size() > n; })) {
       return std::nullopt;
     }
     return arrivals_[n];
+  }
+  // The same while the GUI thread runs its event loop: the window must handle the input.
+  std::optional<Arrival> arrivalRunningEvents(std::size_t n, Clock::time_point deadline) {
+    QTimer timeout;  // wakes the loop at the deadline
+    timeout.setSingleShot(true);
+    timeout.start(static_cast<int>(
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count() +
+        1));
+    while (count() <= n && Clock::now() < deadline) {
+      QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents);
+    }
+    return arrival(n, Clock::now());
   }
 
  private:
@@ -214,46 +239,60 @@ class WireWatch {
     while (!stop_.load()) {
       (void)monitor_.wait(20);  // on a timeout too: the count of publishers changes unasked
       const auto now = Clock::now();
-      monitor_.poll();
-      const auto topic = monitor_.topics()[0];
-      publishers_.store(topic.publishers);
+      std::vector<std::string> json;
+      monitor_.poll(&json);
+      publishers_.store(monitor_.topics()[0].publishers);
+      const bool more = !json.empty();
       {
         std::lock_guard lock(mutex_);
-        while (arrivals_.size() < topic.samples) arrivals_.push_back(now);
+        for (const std::string& j : json) {
+          // When the sender stamped it, just before its write: the moment it left.
+          const auto sent = nlohmann::json::parse(j).value("sent_ns", std::int64_t{0});
+          arrivals_.push_back({now, Clock::time_point(std::chrono::nanoseconds(sent))});
+        }
       }
-      arrived_.notify_all();
+      if (more) {
+        arrived_.notify_all();
+        // Wakes the GUI thread when it waits in its event loop (arrivalRunningEvents).
+        QMetaObject::invokeMethod(
+            qApp, [] {}, Qt::QueuedConnection);
+      }
     }
   }
 
   apscr::link::LinkMonitor monitor_;
   mutable std::mutex mutex_;
   std::condition_variable arrived_;
-  std::vector<Clock::time_point> arrivals_;
+  std::vector<Arrival> arrivals_;
   std::atomic<std::uint32_t> publishers_{0};
   std::atomic<bool> stop_{false};
   std::thread thread_;  // last: started after everything above exists
 };
 
-// Times one emergency stop from `send` to its arrival at the watching reader.
+// Times one emergency stop from `send` to its arrival at the watching reader; with
+// `run_events`, the GUI thread runs its event loop meanwhile (input through the X server).
 template <typename Send>
-void timeStop(WireWatch& wire, std::vector<double>& ms, int& lost, Send&& send,
-              Clock::time_point* started = nullptr) {
+void timeStop(WireWatch& wire, std::vector<double>& ms, int& lost, bool run_events, Send&& send,
+              std::vector<double>* to_write = nullptr) {
   const std::size_t n = wire.count();
   const auto t0 = Clock::now();
-  if (started != nullptr) *started = t0;
   send();
-  if (const auto at = wire.arrival(n, t0 + std::chrono::milliseconds(500))) {
-    ms.push_back(std::chrono::duration<double, std::milli>(*at - t0).count());
+  const auto deadline = t0 + std::chrono::milliseconds(500);
+  if (const auto got =
+          run_events ? wire.arrivalRunningEvents(n, deadline) : wire.arrival(n, deadline)) {
+    ms.push_back(std::chrono::duration<double, std::milli>(got->at - t0).count());
+    if (to_write != nullptr) {
+      to_write->push_back(std::chrono::duration<double, std::milli>(got->sent - t0).count());
+    }
   } else {
     ++lost;
   }
-  processEvents(20);
 }
 
-void printLatency(const std::string& name, const Latency& l, int trials) {
-  std::cout << nlohmann::json{{"bench", name},      {"count", trials},
-                              {"lost", l.lost},     {"median_ms", l.median_ms},
-                              {"p99_ms", l.p99_ms}, {"max_ms", l.max_ms}}
+void printLatency(const std::string& name, const Latency& l, int trials, const std::string& input) {
+  std::cout << nlohmann::json{{"bench", name},     {"input", input},           {"count", trials},
+                              {"lost", l.lost},    {"median_ms", l.median_ms}, {"p99_ms", l.p99_ms},
+                              {"max_ms", l.max_ms}}
                    .dump()
             << std::endl;
 }
@@ -261,7 +300,27 @@ void printLatency(const std::string& name, const Latency& l, int trials) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  const std::string arg = argc > 1 ? argv[1] : "";
+  const bool help = arg == "--help" || arg == "-h";
+  if (help || argc > 2 || (!arg.empty() && arg != "--quick")) {
+    if (!help) {
+      std::cerr << "station_bench: unknown argument '" << (arg == "--quick" ? argv[2] : argv[1])
+                << "'\n";
+    }
+    (help ? std::cout : std::cerr)
+        << "station_bench: the station's targets in its real window, each against a peer\n"
+           "measured in the same run (map fps with a million-point path vs a plain VTK\n"
+           "polyline; e-stop click and Escape to the wire vs a direct call; CPU and panel\n"
+           "rates with the demo running). Prints JSON lines, then a summary line.\n"
+           "It clicks the e-stop through the X server: run it under Xvfb, or leave the mouse.\n"
+           "Usage: station_bench [--quick]\n"
+           "  --quick   fewer frames and presses (a minute instead of several)\n"
+           "Examples:\n"
+           "  xvfb-run -a -s \"-screen 0 1920x1080x24\" build/ci/bin/station_bench\n"
+           "  build/ci/bin/station_bench --quick | grep estop\n";
+    return help ? 0 : 2;
+  }
+  const bool quick = arg == "--quick";
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
   QApplication app(argc, argv);
   const std::filesystem::path exe = std::filesystem::canonical("/proc/self/exe");
@@ -299,7 +358,11 @@ int main(int argc, char** argv) {
   double refresh_hz = 0.0;
   double in_station_fps = 0.0;
   Latency window_stop;
+  Latency key_stop;
+  Latency click_write;  // the input to the station's write: the command leaving the station
+  Latency key_write;
   Latency direct_stop;
+  std::string input;
   const int trials = quick ? 30 : 300;
   {
     apscr::app::MainWindow window(config);
@@ -370,33 +433,79 @@ int main(int argc, char** argv) {
     while (wait.elapsed() < 60000 && (wire->publishers() < 2 || !direct.commandsMatched()))
       processEvents(50);
     processEvents(500);
+    // The window as while following a driving robot (the robot is stopped after the first
+    // emergency stop): its map redrawn at every refresh, so an input often comes in the
+    // middle of a render, as it would.
+    QTimer moving;
+    int step = 0;
+    QObject::connect(&moving, &QTimer::timeout, [&] {
+      window.mapView()->setRobotPose({++step % 2 == 0 ? 20.0 : 20.1, -0.55, 0.0}, true);
+    });
+    moving.start(30);
+    std::string why;
+    const std::unique_ptr<apscr::testing::XInput> x = apscr::testing::XInput::open("", why);
+    if (!x) std::fprintf(stderr, "station_bench: %s: the clicks go through QTest\n", why.c_str());
+    QPushButton* estop = window.emergencyStopButton();
     std::vector<double> clicked;
+    std::vector<double> keyed;
+    std::vector<double> clicked_write;  // from the input to the station's write
+    std::vector<double> keyed_write;
     std::vector<double> called;
     int clicked_lost = 0;
+    int keyed_lost = 0;
     int called_lost = 0;
-    std::vector<double> to_send;  // of the click's time: from the press to the link's call
+    const std::size_t wire_before = wire->count();
     for (int i = 0; i < trials; ++i) {
-      Clock::time_point pressed;
-      timeStop(
-          *wire, clicked, clicked_lost,
-          [&] { QTest::mouseClick(window.emergencyStopButton(), Qt::LeftButton); }, &pressed);
-      if (const auto* c = window.commands().latest()) {
-        to_send.push_back(std::chrono::duration<double, std::milli>(c->sent_at - pressed).count());
+      if (x) {
+        const QPoint at = estop->mapToGlobal(estop->rect().center());
+        x->moveTo(at.x(), at.y());
+        processEvents(10);
+        timeStop(
+            *wire, clicked, clicked_lost, true, [&] { x->button(true); }, &clicked_write);
+        x->button(false);
+        processEvents(10);
+        timeStop(
+            *wire, keyed, keyed_lost, true, [&] { x->escape(true); }, &keyed_write);
+        x->escape(false);
+      } else {
+        timeStop(
+            *wire, clicked, clicked_lost, false, [&] { QTest::mouseClick(estop, Qt::LeftButton); },
+            &clicked_write);
       }
-      timeStop(*wire, called, called_lost,
+      processEvents(10);
+      timeStop(*wire, called, called_lost, false,
                [&] { (void)direct.sendCommand(apscr::core::CommandKind::EmergencyStop); });
+      processEvents(10);
     }
-    window_stop = summarise(clicked, clicked_lost);
-    const Latency press = summarise(to_send, 0);
-    std::cout << nlohmann::json{{"bench", "estop_click_to_call"},
-                                {"median_ms", press.median_ms},
-                                {"p99_ms", press.p99_ms}}
+    moving.stop();
+    // Each press must send one stop, not one from the window and one from its watch.
+    processEvents(500);
+    const std::size_t expected = clicked.size() + keyed.size() + called.size();
+    std::cout << nlohmann::json{{"bench", "estop_one_command_per_press"},
+                                {"sent", expected},
+                                {"on_the_wire", wire->count() - wire_before},
+                                {"watch", window.estopWatch() != nullptr
+                                              ? "x-input"
+                                              : window.estopWatchMissing()},
+                                {"watch_presses", window.estopWatch() != nullptr
+                                                      ? window.estopWatch()->presses()
+                                                      : 0}}
                      .dump()
               << std::endl;
+    input = x ? "xtest" : "qtest";
+    window_stop = summarise(clicked, clicked_lost);
+    key_stop = summarise(keyed, keyed_lost);
+    click_write = summarise(clicked_write, 0);
+    key_write = summarise(keyed_write, 0);
     direct_stop = summarise(called, called_lost);
   }
-  printLatency("estop_click_to_wire", window_stop, trials);
-  printLatency("estop_call_to_wire", direct_stop, trials);
+  printLatency("estop_click_to_write", click_write, trials, input);
+  printLatency("estop_click_to_wire", window_stop, trials, input);
+  if (input == "xtest") {
+    printLatency("estop_escape_key_to_write", key_write, trials, input);
+    printLatency("estop_escape_key_to_wire", key_stop, trials, input);
+  }
+  printLatency("estop_call_to_wire", direct_stop, trials, "direct call");
   std::cout << nlohmann::json{{"bench", "station_summary"},
                               {"map_fps_million_points", ours.fps},
                               {"map_fps_ratio_vs_plain_polyline", ours.fps / plain_fps},
@@ -407,7 +516,9 @@ int main(int argc, char** argv) {
                               {"cpu_target_percent", 50},
                               {"panel_refresh_hz", refresh_hz},
                               {"panel_target_hz", 20},
+                              {"estop_click_to_write_p99_ms", click_write.p99_ms},
                               {"estop_click_to_wire_p99_ms", window_stop.p99_ms},
+                              {"estop_escape_key_to_wire_p99_ms", key_stop.p99_ms},
                               {"estop_ratio_click_vs_call_median",
                                direct_stop.median_ms > 0
                                    ? window_stop.median_ms / direct_stop.median_ms
