@@ -67,20 +67,35 @@ struct EstopWatch::Impl {
   std::array<int, 2> wake_pipe{-1, -1};  // 'w': the windows changed, 'q': stop
   std::thread thread;
 
+  // The child of `w` the pointer is in: 0 when it is in none, or `w` is gone.
+  Window pointerChild(Window w) const {
+    Window r = 0;
+    Window child = 0;
+    int rx = 0;
+    int ry = 0;
+    int wx = 0;
+    int wy = 0;
+    unsigned int mask = 0;
+    return XQueryPointer(display, w, &r, &child, &rx, &ry, &wx, &wy, &mask) != 0 ? child : 0;
+  }
+
+  // The parent of `w`: 0 for the root window, or when `w` is gone.
+  Window parentOf(Window w) const {
+    Window r = 0;
+    Window parent = 0;
+    Window* children = nullptr;
+    unsigned int n = 0;
+    if (XQueryTree(display, w, &r, &parent, &children, &n) == 0) return 0;
+    if (children != nullptr) XFree(children);
+    return w == r ? 0 : parent;
+  }
+
   // The innermost window under the pointer.
   Window underPointer() const {
     Window w = root;
     for (int depth = 0; depth < kMaxDepth; ++depth) {
-      Window r = 0;
-      Window child = 0;
-      int rx = 0;
-      int ry = 0;
-      int wx = 0;
-      int wy = 0;
-      unsigned int mask = 0;
-      if (XQueryPointer(display, w, &r, &child, &rx, &ry, &wx, &wy, &mask) == 0 || child == 0) {
-        break;
-      }
+      const Window child = pointerChild(w);
+      if (child == 0) break;
       w = child;
     }
     return w;
@@ -90,14 +105,7 @@ struct EstopWatch::Impl {
   bool within(Window w, Window top) const {
     for (int depth = 0; depth < kMaxDepth && w != 0; ++depth) {
       if (w == top) return true;
-      Window r = 0;
-      Window parent = 0;
-      Window* children = nullptr;
-      unsigned int n = 0;
-      if (XQueryTree(display, w, &r, &parent, &children, &n) == 0) return false;
-      if (children != nullptr) XFree(children);
-      if (w == r) return false;
-      w = parent;
+      w = parentOf(w);
     }
     return false;
   }
@@ -117,32 +125,20 @@ struct EstopWatch::Impl {
     const Window b = button.load();
     const Window top = top_level.load();
     if (b == 0 || top == 0) return false;
-    Window r = 0;
-    Window child = 0;
-    int rx = 0;
-    int ry = 0;
-    int wx = 0;
-    int wy = 0;
-    unsigned int mask = 0;
-    if (XQueryPointer(display, root, &r, &child, &rx, &ry, &wx, &wy, &mask) == 0 || child == 0) {
-      return false;
-    }
+    const Window child = pointerChild(root);
+    if (child == 0) return false;
     if (top != frame_of || child != frame) {
       if (!within(top, child)) return false;  // another window is on top there
       frame_of = top;
       frame = child;
     }
     if (b != button_of) {  // the window the button's is a child of, found once
-      Window* children = nullptr;
-      unsigned int n = 0;
-      Window p = 0;
-      if (XQueryTree(display, b, &r, &p, &children, &n) == 0) return false;
-      if (children != nullptr) XFree(children);
+      const Window p = parentOf(b);
+      if (p == 0) return false;
       button_of = b;
       button_parent = p;
     }
-    return XQueryPointer(display, button_parent, &r, &child, &rx, &ry, &wx, &wy, &mask) != 0 &&
-           child == b;
+    return pointerChild(button_parent) == b;
   }
 
   // The station's window is active (as its thread last saw), or the server says the focus
