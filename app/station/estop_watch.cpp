@@ -52,12 +52,13 @@ struct EstopWatch::Impl {
   std::atomic<std::uint64_t> presses{0};
   std::atomic<unsigned long> claimed{0};
   std::atomic<bool> keyboard_here{false};
-  // Whether the pointer is in the button's window, as its crossing events said (the watch's
-  // thread only): known, a press needs no round trip to the X server (which may be busy
-  // copying a frame); unknown (just selected, or a grab began there), it asks the server.
-  enum class Inside { Unknown, Yes, No };
+  // Whether the pointer went into the button's window, as its crossing events said (the
+  // watch's thread only): then a press needs no round trip to the X server (which may be busy
+  // copying a frame). Anything else is asked of the server: while a window (a menu of the
+  // station's, another program's) grabs the pointer, the button's window hears of no
+  // crossing, and the pointer may be on it all the same.
   Window selected = 0;  // the button window whose crossings are selected
-  Inside inside = Inside::Unknown;
+  bool entered = false;
   // The child of the root window the station's top-level window is in (its own, or the window
   // manager's frame around it), as last found for `frame_of`. The watch's thread only.
   Window frame_of = 0;
@@ -110,12 +111,10 @@ struct EstopWatch::Impl {
     return false;
   }
 
-  // Whether a press now is on the button: from its crossing events when they tell.
+  // Whether a press now is on the button: at once when the pointer went into it, else asked.
   bool pointerOnButton() {
-    if (inside != Inside::Unknown && selected == button.load()) return inside == Inside::Yes;
-    const bool on = queryPointerOnButton();
-    if (selected == button.load()) inside = on ? Inside::Yes : Inside::No;
-    return on;
+    if (entered && selected == button.load()) return true;
+    return queryPointerOnButton();
   }
 
   // Two round trips to the X server (each may wait behind a frame the server is copying): the
@@ -169,16 +168,15 @@ struct EstopWatch::Impl {
     if (b != 0) XISelectEvents(display, b, &mask, 1);
     XFlush(display);
     selected = b;
-    inside = Inside::Unknown;
+    entered = false;
   }
 
   void onCrossing(const XIEnterEvent& e) {
     if (e.event != selected) return;
     if (e.evtype == XI_Enter) {
-      inside = e.mode == XINotifyGrab ? Inside::Unknown : Inside::Yes;
+      entered = e.mode != XINotifyGrab;         // a grab's Enter: the pointer may be anywhere
     } else if (e.detail != XINotifyInferior) {  // into a child is still inside
-      // A grab that begins there leaves the pointer where it is.
-      inside = e.mode == XINotifyGrab ? Inside::Unknown : Inside::No;
+      entered = false;  // out, or a grab begins (from now on no crossing comes)
     }
   }
 

@@ -42,6 +42,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QMenu>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
@@ -1090,6 +1091,26 @@ TEST(StationEstop, AClickOrEscapeStopsAtOnceWhileTheWindowIsBusyAndOncePerPress)
   QTest::qWait(1000);
   EXPECT_EQ(stops(), stops0 + 2);
   EXPECT_EQ(window.estopWatch()->presses(), presses0 + 2);
+
+  // A menu open at the link line holds the pointer (a popup grabs it: the button's window
+  // hears of no crossing, and Qt's click would only close the menu): a click on the button
+  // stops all the same.
+  QMenu menu(&window);
+  menu.addAction("Nothing");
+  menu.popup(off_button);
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&menu));
+  QTest::qWait(300);
+  x->moveTo(on_button.x(), on_button.y());
+  QTest::qWait(200);
+  const auto in_menu = pressAndBlock([&] {
+    x->button(true);
+    x->button(false);
+  });
+  EXPECT_TRUE(usesBefore(in_menu, std::chrono::milliseconds(500)))
+      << in_menu.size() << " commands while the window slept";
+  QTest::qWait(1000);
+  EXPECT_EQ(stops(), stops0 + 3);
+  EXPECT_EQ(window.estopWatch()->presses(), presses0 + 3);
   stop.store(true);
   reader.join();
 }
