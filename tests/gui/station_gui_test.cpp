@@ -1048,16 +1048,20 @@ TEST(StationEstop, AClickOrEscapeStopsAtOnceWhileTheWindowIsBusyAndOncePerPress)
            during[0].second.time_since_epoch() < within;
   };
 
+  const auto clickWhileBusy = [&](QPoint at) {
+    x->moveTo(at.x(), at.y());
+    QTest::qWait(200);
+    return pressAndBlock([&] {
+      x->button(true);
+      x->button(false);
+    });
+  };
+
   // A click on the button: on the wire within half a second though the window sleeps.
   const QPoint on_button = estop->mapToGlobal(estop->rect().center());
-  x->moveTo(on_button.x(), on_button.y());
-  QTest::qWait(200);
   const auto presses0 = window.estopWatch()->presses();
   const long stops0 = stops();
-  const auto clicked = pressAndBlock([&] {
-    x->button(true);
-    x->button(false);
-  });
+  const auto clicked = clickWhileBusy(on_button);
   EXPECT_TRUE(usesBefore(clicked, std::chrono::milliseconds(500)))
       << clicked.size() << " commands while the window slept";
   EXPECT_EQ(window.estopWatch()->presses(), presses0 + 1);
@@ -1081,12 +1085,7 @@ TEST(StationEstop, AClickOrEscapeStopsAtOnceWhileTheWindowIsBusyAndOncePerPress)
   // A click elsewhere (the link line) while the window sleeps sends nothing, then or after.
   QLabel* elsewhere_label = window.linkLabel();
   const QPoint off_button = elsewhere_label->mapToGlobal(elsewhere_label->rect().center());
-  x->moveTo(off_button.x(), off_button.y());
-  QTest::qWait(200);
-  const auto elsewhere = pressAndBlock([&] {
-    x->button(true);
-    x->button(false);
-  });
+  const auto elsewhere = clickWhileBusy(off_button);
   EXPECT_TRUE(elsewhere.empty()) << elsewhere.size() << " commands while the window slept";
   QTest::qWait(1000);
   EXPECT_EQ(stops(), stops0 + 2);
@@ -1100,12 +1099,7 @@ TEST(StationEstop, AClickOrEscapeStopsAtOnceWhileTheWindowIsBusyAndOncePerPress)
   menu.popup(off_button);
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&menu));
   QTest::qWait(300);
-  x->moveTo(on_button.x(), on_button.y());
-  QTest::qWait(200);
-  const auto in_menu = pressAndBlock([&] {
-    x->button(true);
-    x->button(false);
-  });
+  const auto in_menu = clickWhileBusy(on_button);
   EXPECT_TRUE(usesBefore(in_menu, std::chrono::milliseconds(500)))
       << in_menu.size() << " commands while the window slept";
   QTest::qWait(1000);
