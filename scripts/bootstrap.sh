@@ -18,7 +18,7 @@ packages=(
   openssl  # scripts/make_pki.sh: the DDS Security CAs and certificates
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth x11-utils imagemagick opencv-doc
-  libxtst-dev  # station_bench clicks the emergency stop through the X server (XTEST)
+  libxtst-dev  # station_bench and the GUI tests click the e-stop through the X server (XTEST)
   nodejs  # runs the MCAP project's own reader on our recordings (tests/outside)
 )
 

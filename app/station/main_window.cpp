@@ -93,7 +93,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   // the window past the screen or moves the e-stop from under the operator's hand.
   link_label_->setWordWrap(true);
   // The emergency stop: on top of every screen, always enabled, and bound to Esc whatever has
-  // focus (an application shortcut).
+  // focus (the application's event filter; on X11 the watch sends both at once).
   estop_ = new QPushButton("EMERGENCY STOP  [Esc]", central);
   estop_->setMinimumHeight(64);
   estop_->setFont(big);
@@ -462,7 +462,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   });
   qApp->installEventFilter(this);
   // The e-stop button has an X window of its own, so the watch knows a press on it by the
-  // window under the pointer.
+  // pointer's crossings of that window.
   if (QGuiApplication::platformName() == "xcb") {
     estop_->setAttribute(Qt::WA_DontCreateNativeAncestors);
     estop_->setAttribute(Qt::WA_NativeWindow);

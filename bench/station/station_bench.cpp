@@ -314,7 +314,7 @@ int main(int argc, char** argv) {
            "rates with the demo running). Prints JSON lines, then a summary line.\n"
            "It clicks the e-stop through the X server: run it under Xvfb, or leave the mouse.\n"
            "Usage: station_bench [--quick]\n"
-           "  --quick   fewer frames and presses (a minute instead of several)\n"
+           "  --quick   fewer frames and presses (30 instead of 300: 20 s, not 70)\n"
            "Examples:\n"
            "  xvfb-run -a -s \"-screen 0 1920x1080x24\" build/ci/bin/station_bench\n"
            "  build/ci/bin/station_bench --quick | grep estop\n";
