@@ -4,7 +4,9 @@
 #   its deliberately broken files are no source file of the project).
 #   <Q...>, <vtk...>, QVTK...   only in widgets/ (not widgets/model/) and app/
 #   <dds/...>, apscr_link.h     only in robot_link/src/
-#   <opencv2/...>               never in core/ or behaviors/
+#   <opencv2/...>               never in core/, behaviors/ or hardware/
+#   <modbus/...>                only in hardware/src/ (the field bus behind its wall)
+#   apscr/sim/...               never in hardware/ (the robot's side knows no simulator)
 if(NOT ROOT)
   message(FATAL_ERROR "pass -DROOT=<source tree>")
 endif()
@@ -36,8 +38,16 @@ foreach(d core localization behaviors sim robot_link/include widgets app)
   check_dir(${d} "${dds}" "DDS outside robot_link/src")
 endforeach()
 check_dir(robot_link/include "dds_entity_t|dds_return_t" "DDS type in a public robot_link header")
-foreach(d core behaviors)
-  check_dir(${d} "${opencv}" "OpenCV in core/ or behaviors/")
+foreach(d core behaviors hardware)
+  check_dir(${d} "${opencv}" "OpenCV in core/, behaviors/ or hardware/")
+endforeach()
+set(modbus "^[ \t]*#[ \t]*include[ \t]*[<\"]modbus")
+foreach(d core localization behaviors sim robot_link widgets app hardware/include)
+  check_dir(${d} "${modbus}" "libmodbus outside hardware/src")
+endforeach()
+set(simulator "^[ \t]*#[ \t]*include[ \t]*[<\"]apscr/sim/")
+foreach(d core localization behaviors hardware robot_link)
+  check_dir(${d} "${simulator}" "the simulator included by the robot's side")
 endforeach()
 
 if(violations)

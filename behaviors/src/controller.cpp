@@ -128,6 +128,14 @@ void Controller::advance(core::SteadyTime now) {
   enterBehavior(next, now);
 }
 
+void Controller::latchFault(FaultCause cause, std::string detail, core::SteadyTime now) {
+  supervisor_.latch(cause, std::move(detail), now);
+  halt(now);
+  held_.extinguish();
+  held_.stopMotion();
+  held_.igniter_arm_out = false;
+}
+
 void Controller::halt(core::SteadyTime /*now*/) {
   if (status_ == ProcedureStatus::Running || status_ == ProcedureStatus::Paused) {
     status_ = ProcedureStatus::Halted;

@@ -153,9 +153,10 @@ behaviors::SensorFrame CuttingPlant::read(core::SteadyTime now) {
   return f;
 }
 
-void CuttingPlant::write(const behaviors::ActuatorCommand& command, core::SteadyTime now) {
+core::Status CuttingPlant::write(const behaviors::ActuatorCommand& command, core::SteadyTime now) {
   step(now);
   command_ = command;
+  return {};
 }
 
 void CuttingPlant::step(core::SteadyTime now) {

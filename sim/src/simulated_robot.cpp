@@ -173,7 +173,7 @@ void SimulatedRobot::tick(core::SteadyTime now, bool link_ok) {
   last_link_ = link;
   sensors_ = plant_.read(now);
   output_ = controller_.tick(sensors_, link, now);
-  plant_.write(output_, now);
+  (void)plant_.write(output_, now);  // the simulated plant takes every command
   monitor_.observe(controller_, plant_, output_, link, now);
 
   // Phases as they ran.
@@ -231,7 +231,7 @@ core::CommandAck SimulatedRobot::handle(const core::OperatorCommand& command,
   if (command.kind == core::CommandKind::EmergencyStop && !ack.duplicate) {
     // The stop reaches the hardware at once, not at the next tick: one supervised pass now.
     output_ = controller_.tick(sensors_, last_link_, now);
-    plant_.write(output_, now);
+    (void)plant_.write(output_, now);
   }
   return ack;
 }

@@ -13,7 +13,7 @@ class Plant : public ::testing::Test {
   /// Runs the plant under one command for `seconds` in 10 ms steps.
   void hold(const behaviors::ActuatorCommand& c, double seconds) {
     for (double t = 0; t < seconds; t += 0.01) {
-      plant_.write(c, now_);
+      ASSERT_TRUE(plant_.write(c, now_).ok());
       now_ += milliseconds(10);
       plant_.step(now_);
     }

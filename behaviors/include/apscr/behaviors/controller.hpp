@@ -98,6 +98,10 @@ class Controller {
   /// `now` is the robot's clock at arrival: the silence timeout runs from it, never from the
   /// sender's stamp.
   bool teleop(const core::TeleopCommand& command, core::SteadyTime now);
+  /// Latches a fault the onboard loop found outside the behaviors (the outputs did not reach
+  /// the hardware, the loop itself stalled) exactly as a supervisor rule would: the procedure
+  /// halts and every tick writes the safe state until a reset.
+  void latchFault(FaultCause cause, std::string detail, core::SteadyTime now);
   /// The station whose teleoperation is obeyed; empty outside manual mode or after a release.
   [[nodiscard]] const std::string& controlHolder() const { return control_holder_; }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "apscr/core/status.hpp"
 #include "apscr/core/time.hpp"
 
 #include <array>
@@ -86,14 +87,23 @@ struct ActuatorCommand {
 
 /// The robot's hardware, real or simulated: the onboard loop reads every sensor once per tick,
 /// runs the controller, and writes the supervisor's output back (ros2_control's read/update/
-/// write). Implementations never block.
+/// write). Implementations block at most for their bounded bus timeout.
 class Hardware {
  public:
   virtual ~Hardware() = default;
-  /// Samples every sensor as of `now`.
+  /// Samples every sensor as of `now`. A sensor the hardware could not read is marked invalid,
+  /// never left with an old value that looks fresh.
   [[nodiscard]] virtual SensorFrame read(core::SteadyTime now) = 0;
-  /// Applies one tick's command.
-  virtual void write(const ActuatorCommand& command, core::SteadyTime now) = 0;
+  /// Applies one tick's command. Not ok when the command did not reach the actuators (a bus
+  /// error) or was refused (a value not finite or out of the output's range: then the safe state
+  /// is written instead); the message names what and where.
+  [[nodiscard]] virtual core::Status write(const ActuatorCommand& command,
+                                           core::SteadyTime now) = 0;
+  /// Writes the safe state (every valve and the master closed, spark off, every axis stopped,
+  /// drive power off): on a fault of the loop, on a signal, on exit.
+  [[nodiscard]] virtual core::Status writeSafe(core::SteadyTime now) {
+    return write(ActuatorCommand{}, now);
+  }
 };
 
 /// A sensor field of SensorFrame, for reports ("ultrasonic_front_m invalid").

@@ -110,7 +110,8 @@ class CuttingPlant final : public behaviors::Hardware {
   CuttingPlant(CuttingPlantOptions options, core::SteadyTime start);
 
   [[nodiscard]] behaviors::SensorFrame read(core::SteadyTime now) override;
-  void write(const behaviors::ActuatorCommand& command, core::SteadyTime now) override;
+  [[nodiscard]] core::Status write(const behaviors::ActuatorCommand& command,
+                                   core::SteadyTime now) override;
 
   /// Moves the plant on to time `now` under the last command.
   void step(core::SteadyTime now);
