@@ -4,6 +4,7 @@ if(APSCR_FUZZ)
 endif()
 
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 set(APSCR_OPENCV_SAMPLES_DIR "/usr/share/doc/opencv-doc/examples/data" CACHE PATH
     "OpenCV's sample images (Debian's opencv-doc), for the calibration's real-image test")
 include(GoogleTest)
@@ -56,6 +57,13 @@ apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp LIBS apscr::robot_link)
 target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
 add_dependencies(link_test apscr)
+apscr_test(hardware_test LABEL unit SOURCES hardware/register_map_test.cpp LIBS apscr::hardware)
+apscr_test(io_board_test LABEL integration TIMEOUT 240 SOURCES integration/io_board_test.cpp
+           LIBS apscr::hardware apscr::robot_link nlohmann_json::nlohmann_json)
+target_compile_definitions(io_board_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                           APSCR_IO_SIM_EXE="$<TARGET_FILE:apscr-io-sim>"
+                           APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
+add_dependencies(io_board_test apscr-onboard apscr-io-sim apscr)
 apscr_test(onboard_process_test LABEL integration SOURCES integration/onboard_process_test.cpp
            LIBS apscr::robot_link apscr::localization)
 target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
@@ -96,7 +104,7 @@ add_test(NAME dependency_rules_reject_forbidden_includes
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_dependency_rules.cmake)
 set_tests_properties(dependency_rules dependency_rules_reject_forbidden_includes PROPERTIES LABELS unit)
 set_tests_properties(dependency_rules_reject_forbidden_includes PROPERTIES
-  PASS_REGULAR_EXPRESSION "bad_behavior.hpp.fixture: Qt or VTK below widgets/.*bad_core.cpp.fixture: DDS outside robot_link/src.*bad_core.cpp.fixture: OpenCV in core/ or behaviors/")
+  PASS_REGULAR_EXPRESSION "bad_behavior.hpp.fixture: Qt or VTK below widgets/.*bad_core.cpp.fixture: DDS outside robot_link/src.*bad_core.cpp.fixture: OpenCV in core/, behaviors/ or hardware/.*bad_hardware.hpp.fixture: libmodbus outside hardware/src.*bad_hardware.hpp.fixture: the simulator included by the robot's side")
 
 if(APSCR_BUILD_STATION)
   # GUI tests need an X display: run them under xvfb-run when there is none.

@@ -30,6 +30,27 @@ void LocalizationPipeline::onTick(const core::Pose2& before, const core::Pose2& 
   const Eigen::Vector3d e =
       inc.covariance.llt().matrixL() * Eigen::Vector3d(unit(rng_), unit(rng_), unit(rng_));
   inc.delta = {truth.x_m + e.x(), truth.y_m + e.y(), core::wrapAngleRad(truth.yaw_rad + e.z())};
+  onWheelIncrement(inc);
+}
+
+localization::OdometryIncrement LocalizationPipeline::encoderIncrement(double x0_m, double x1_m,
+                                                                       std::int64_t t0_ns,
+                                                                       std::int64_t t1_ns) const {
+  localization::OdometryIncrement inc;
+  inc.begin_ns = t0_ns;
+  inc.end_ns = t1_ns;
+  // The robot drives along the fence: the encoder's travel is the increment along its heading.
+  const double heading = filter_.pose().pose.yaw_rad;
+  const double along = (x1_m - x0_m) / std::max(0.5, std::cos(heading));
+  inc.delta = {along, 0.0, 0.0};
+  inc.covariance = options_.wheel_noise.covarianceOf(inc.delta);
+  return inc;
+}
+
+void LocalizationPipeline::onWheelIncrement(const localization::OdometryIncrement& inc) {
+  const std::int64_t t0_ns = inc.begin_ns;
+  const std::int64_t t1_ns = inc.end_ns;
+  if (t1_ns <= t0_ns || t0_ns < latest_ns_) return;
   wheels_.push_back(inc);
   latest_ns_ = t1_ns;
   // Without a forward camera, or when its results stopped coming, the wheels alone carry the

@@ -44,6 +44,13 @@ class LocalizationPipeline {
   /// One control tick of the plant, from `before` to `after` (true poses): the wheels' increment.
   void onTick(const core::Pose2& before, const core::Pose2& after, std::int64_t t0_ns,
               std::int64_t t1_ns);
+  /// The wheels' increment measured by the robot's own encoders (travel encoder and steering).
+  void onWheelIncrement(const localization::OdometryIncrement& increment);
+  /// The increment of a travel-encoder reading from `x0_m` to `x1_m` (world x along the
+  /// fence), with the wheels' noise model as its covariance.
+  [[nodiscard]] localization::OdometryIncrement encoderIncrement(double x0_m, double x1_m,
+                                                                 std::int64_t t0_ns,
+                                                                 std::int64_t t1_ns) const;
   /// The forward camera's odometry for the frame captured at `stamp_ns`: its camera pose in
   /// the odometry's frame, or !ok; `restarted` when the odometry started over with this frame.
   /// Its motion since the previous frame, fused with the wheels over the same interval,

@@ -1,7 +1,9 @@
-// apscr-onboard: the robot's process. With --sim it runs the controller against the built-in
-// plant simulator and serves the link to the station.
+// apscr-onboard: the robot's process. It runs the controller on the robot's I/O board over
+// Modbus (--hardware), or against the built-in plant simulator (--sim), and serves the link to
+// the station.
 #include "apscr/core/resources.hpp"
 #include "apscr/core/version.hpp"
+#include "apscr/hardware/modbus_hardware.hpp"
 #include "apscr/link/robot_link.hpp"
 #include "onboard_loop.hpp"
 #include "run_summary.hpp"
@@ -44,17 +46,39 @@ int main(int argc, char** argv) {
       "  apscr-onboard --sim                     simulated plant, default loopback link\n"
       "  apscr-onboard --sim --time-scale 10     plant time runs 10x faster\n"
       "  apscr-onboard --sim --strip 1.5x60x0.15 --crane-capacity 25\n"
-      "  apscr-onboard --sim --dry-run --time-scale 200 --fault backfire@2:StartFiring\n",
+      "  apscr-onboard --sim --dry-run --time-scale 200 --fault backfire@2:StartFiring\n"
+      "  apscr-onboard --hardware modbus-tcp:127.0.0.1:1502        the I/O board (or "
+      "apscr-io-sim)\n"
+      "  apscr-onboard --hardware modbus-rtu:/dev/ttyUSB0,460800,8N1,unit=1\n",
       "apscr-onboard"};
   apscr::app::addVersionFlag(cli, "apscr-onboard");
   bool sim = false;
+  std::string hardware_spec;
+  std::string register_map_file = apscr::core::findResource("hardware/io_board_v1.yaml").string();
+  int control_tick_ms = 10;
+  int max_stall_ms = 250;
   apscr::link::LinkConfig link_config;
   apscr::app::OnboardOptions options;
   double duration_s = 0.0;
   std::string camera_file = apscr::core::findResource("cameras/ir_upward.yml").string();
   std::string landmark_file;
   std::string ceiling = "ir";
-  cli.add_flag("--sim", sim, "run against the built-in plant simulator");
+  auto* sim_flag = cli.add_flag("--sim", sim, "run against the built-in plant simulator");
+  cli.add_option("--hardware", hardware_spec,
+                 "the robot's I/O board: modbus-tcp:HOST:PORT[,unit=N][,timeout_ms=N] or "
+                 "modbus-rtu:DEVICE[,BAUD][,8N1][,unit=N][,timeout_ms=N][,silence_ms=X]")
+      ->excludes(sim_flag);
+  cli.add_option("--register-map", register_map_file,
+                 "with --hardware: the board's register map (YAML, resources/hardware/)")
+      ->capture_default_str();
+  cli.add_option("--control-tick-ms", control_tick_ms,
+                 "with --hardware: the control tick, one read and one write of the board")
+      ->check(CLI::Range(2, 100))
+      ->capture_default_str();
+  cli.add_option("--max-stall-ms", max_stall_ms,
+                 "with --hardware: a loop gap longer than this latches a fault (0: off)")
+      ->check(CLI::Range(0, 5000))
+      ->capture_default_str();
   cli.add_option("--domain", link_config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
   cli.add_option("--partition", link_config.partition, "DDS partition")->capture_default_str();
   apscr::app::addSecurityOptions(&cli, link_config);
@@ -121,8 +145,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
 
-  if (!sim) {
-    std::fprintf(stderr, "apscr-onboard: this build drives only the simulated plant; pass --sim\n");
+  if (!sim && hardware_spec.empty()) {
+    std::fprintf(stderr,
+                 "apscr-onboard: say what to drive: --hardware modbus-tcp:HOST:PORT or "
+                 "modbus-rtu:DEVICE (the robot's I/O board), or --sim (the built-in plant "
+                 "simulator)\n");
+    return 2;
+  }
+  if (!sim && (dry_run || !faults.empty())) {
+    std::fprintf(stderr, "apscr-onboard: --dry-run and --fault need --sim (the built-in plant)\n");
     return 2;
   }
   if (link_config.identity.empty()) link_config.identity = apscr::link::defaultIdentity("robot");
@@ -163,6 +194,80 @@ int main(int argc, char** argv) {
               .string();
     }
     options.landmarks = apscr::localization::readLandmarkMap(landmark_file);
+
+    // What the loop drives: the I/O board over Modbus, or the built-in simulator.
+    apscr::core::ManualClock plant_clock;
+    std::unique_ptr<apscr::hardware::ModbusHardware> board;
+    std::unique_ptr<apscr::sim::SimulatedRobot> simulated;
+    std::unique_ptr<apscr::app::RobotSystem> robot;
+    const apscr::sim::CuttingPlant* plant = nullptr;
+    if (sim) {
+      simulated = std::make_unique<apscr::sim::SimulatedRobot>(
+          options.robot, apscr::behaviors::CuttingTables::standard(), plant_clock.now());
+      robot = std::make_unique<apscr::app::SimulatorRobot>(*simulated);
+      plant = &simulated->plant();
+    } else {
+      const auto endpoint = apscr::hardware::parseModbusEndpoint(hardware_spec);
+      if (!endpoint) {
+        std::fprintf(stderr, "apscr-onboard: %s\n", endpoint.status().message().c_str());
+        return 2;
+      }
+      apscr::hardware::RegisterMap map = apscr::hardware::readRegisterMap(register_map_file);
+      options.control_tick = std::chrono::milliseconds(control_tick_ms);
+      options.loop_period = std::chrono::milliseconds(control_tick_ms);
+      // Faster than real time only against a simulated board in lockstep (apscr-io-sim
+      // --lockstep-ms): there a stall is the rehearsal's, not the robot's.
+      if (options.time_scale == 1.0) options.max_stall = std::chrono::milliseconds(max_stall_ms);
+      // The link's rates stay as with the simulator's 20 ms loop.
+      const int per20 = std::max(1, 20 / control_tick_ms);
+      options.heartbeat_every_loops *= per20;
+      options.state_every_loops *= per20;
+      options.sensor_health_every_loops *= per20;
+      options.camera_every_loops = 0;  // no camera source on this robot yet
+      options.forward_camera_every_loops = 0;
+      if (endpoint->kind == apscr::hardware::ModbusEndpoint::Kind::Rtu) {
+        const apscr::hardware::BusBudget budget =
+            apscr::hardware::rtuTickBudget(map, endpoint->line, endpoint->turnaround);
+        const double allowed_s = 0.8 * control_tick_ms * 1e-3;
+        std::fprintf(stderr,
+                     "apscr-onboard: one tick needs %.2f ms on the line (%d transactions, %d "
+                     "bytes at %d baud, %.2f ms with the board's turnaround) of the %d ms tick\n",
+                     budget.bus_s * 1e3, budget.transactions, budget.bytes, endpoint->line.baud,
+                     budget.total_s * 1e3, control_tick_ms);
+        if (budget.total_s > allowed_s) {
+          std::fprintf(stderr,
+                       "apscr-onboard: refusing to start: the register map %s needs %.2f ms of "
+                       "bus time per tick at %d baud, more than %.2f ms (80 %% of the %d ms "
+                       "tick); use a faster line or a longer --control-tick-ms\n",
+                       register_map_file.c_str(), budget.total_s * 1e3, endpoint->line.baud,
+                       allowed_s * 1e3, control_tick_ms);
+          return 2;
+        }
+      }
+      auto opened = apscr::hardware::ModbusHardware::open(
+          *endpoint, std::move(map), [](const std::string& line) {
+            std::fprintf(stderr, "apscr-onboard: %s\n", line.c_str());
+          });
+      if (!opened) {
+        std::fprintf(stderr, "apscr-onboard: %s\n", opened.status().message().c_str());
+        return 1;
+      }
+      board = std::move(*opened);
+      robot = std::make_unique<apscr::app::HardwareRobot>(
+          options.robot.controller, apscr::behaviors::CuttingTables::standard(), *board);
+    }
+    // Whatever ends this process from here on, the outputs go safe on the way out.
+    struct SafeOnExit {
+      apscr::app::RobotSystem& robot;
+      apscr::core::ManualClock& clock;
+      ~SafeOnExit() {
+        if (const apscr::core::Status s = robot.writeSafe(clock.now()); !s.ok()) {
+          std::fprintf(stderr, "apscr-onboard: the safe state was not written on exit: %s\n",
+                       s.message().c_str());
+        }
+      }
+    } safe_on_exit{*robot, plant_clock};
+
     apscr::link::RobotLink link(link_config);
     {
       // What the robot works with, for every station (durable: late joiners get it too).
@@ -179,27 +284,23 @@ int main(int argc, char** argv) {
       config.landmark_map_yaml = text(landmark_file);
       config.camera_file = camera_file;
       config.camera_yaml = text(camera_file);
-      for (int k = 0; k < apscr::sim::kPlantFaultCount; ++k) {
-        config.sim_faults.emplace_back(
-            apscr::sim::plantFaultName(static_cast<apscr::sim::PlantFault>(k)));
-      }
+      config.sim_faults = robot->simFaults();
       if (const apscr::core::Status s = link.publishStaticConfig(config); !s.ok()) {
         std::fprintf(stderr, "apscr-onboard: the stations get no static configuration: %s\n",
                      s.message().c_str());
       }
     }
-    apscr::core::ManualClock plant_clock;
     const apscr::core::SystemClock wall_clock;
-    apscr::app::OnboardLoop loop(options, link, plant_clock, wall_clock);
+    apscr::app::OnboardLoop loop(options, *robot, link, plant_clock, wall_clock, plant);
     std::signal(SIGHUP, onHangup);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     std::fprintf(
         stderr,
-        "apscr-onboard %s: simulated plant; DDS domain %d, partition '%s', config %s (%s)%s; "
+        "apscr-onboard %s: %s; DDS domain %d, partition '%s', config %s (%s)%s; "
         "control tick %lld ms of plant time, time scale %.1f\n",
-        apscr::core::kVersion, link_config.domain_id, link_config.partition.c_str(),
-        dds.value.c_str(), dds.source.c_str(),
+        apscr::core::kVersion, board ? board->endpoint().describe().c_str() : "simulated plant",
+        link_config.domain_id, link_config.partition.c_str(), dds.value.c_str(), dds.source.c_str(),
         link_config.security.enabled()
             ? (", DDS Security as " + link_config.security.identity_certificate.filename().string())
                   .c_str()
@@ -258,8 +359,24 @@ int main(int argc, char** argv) {
                  "%llu overruns of the %lld ms period\n",
                  work_ms.size(), median, worst, static_cast<unsigned long long>(overruns),
                  static_cast<long long>(options.loop_period.count()));
-    if (dry_run) {
-      std::cout << apscr::app::runSummary(loop.robot(), loop.startTime(), plant_clock.now()).dump()
+    if (board) {
+      const apscr::hardware::BusStats& b = board->stats();
+      std::fprintf(stderr,
+                   "apscr-onboard: bus: %llu transactions, %llu failed (%llu timeouts, %llu CRC, "
+                   "%llu exceptions), %llu disconnects, %llu fault values, %llu out of range; "
+                   "%llu loop stalls\n",
+                   static_cast<unsigned long long>(b.transactions),
+                   static_cast<unsigned long long>(b.failed),
+                   static_cast<unsigned long long>(b.timeouts),
+                   static_cast<unsigned long long>(b.crc_errors),
+                   static_cast<unsigned long long>(b.exceptions),
+                   static_cast<unsigned long long>(b.disconnects),
+                   static_cast<unsigned long long>(b.fault_values),
+                   static_cast<unsigned long long>(b.out_of_range),
+                   static_cast<unsigned long long>(loop.stalls()));
+    }
+    if (dry_run && simulated) {
+      std::cout << apscr::app::runSummary(*simulated, loop.startTime(), plant_clock.now()).dump()
                 << std::endl;
     }
     return 0;
@@ -267,6 +384,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
     return 2;
   } catch (const apscr::localization::MapFileError& e) {
+    std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
+    return 2;
+  } catch (const apscr::hardware::RegisterMapError& e) {
     std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -8,24 +8,29 @@
 
 namespace apscr::app {
 
-OnboardLoop::OnboardLoop(const OnboardOptions& options, link::RobotLink& link,
-                         core::ManualClock& plant_clock, const core::Clock& wall_clock)
+OnboardLoop::OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link::RobotLink& link,
+                         core::ManualClock& plant_clock, const core::Clock& wall_clock,
+                         const sim::CuttingPlant* plant)
     : options_(options),
       link_(link),
       clock_(plant_clock),
       wall_clock_(wall_clock),
       start_(plant_clock.now()),
-      robot_(options.robot, behaviors::CuttingTables::standard(), plant_clock.now()),
+      robot_(robot),
+      plant_(plant),
       localization_(
           [&] {
-            // Parked at the start of the fence, known to a few centimetres until a fix.
+            // Parked at the start of the fence (the plant layout's start position), known to a
+            // few centimetres until a fix.
             LocalizationPipelineOptions o = options.localization;
-            o.start.pose = robot_.plant().truePose();
+            const auto& layout = options.robot.plant.layout;
+            o.start.pose = {options.robot.plant.start_x_m, layout.robot_lane_y_m, 0.0};
+            if (plant) o.start.pose = plant->truePose();
             o.start.covariance = Eigen::Vector3d(4e-4, 4e-4, 1e-4).asDiagonal();
             return o;
           }(),
           core::toNanoseconds(plant_clock.now()),
-          options.forward_camera_every_loops > 0
+          plant && options.forward_camera_every_loops > 0
               ? std::optional<Eigen::Isometry3d>(sim::RgbdMount{}.robotFromCamera())
               : std::nullopt),
       cameras_([&] {
@@ -35,14 +40,14 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, link::RobotLink& link,
         o.true_camera = options.true_camera;
         o.camera = options.camera;
         o.landmarks = options.landmarks;
-        o.forward_camera = options.forward_camera_every_loops > 0;
+        o.forward_camera = plant && options.forward_camera_every_loops > 0;
         return o;
       }()),
       sensors_([&] {
         behaviors::SensorHealthOptions o;
         o.max_sensor_age = options.robot.controller.supervisor.max_sensor_age;
-        o.ceiling_camera = options.camera_every_loops > 0;
-        o.forward_camera = options.forward_camera_every_loops > 0;
+        o.ceiling_camera = plant && options.camera_every_loops > 0;
+        o.forward_camera = plant && options.forward_camera_every_loops > 0;
         return o;
       }()) {}
 
@@ -54,7 +59,7 @@ static_assert(core::RobotStatus::kModes == 3 && core::RobotStatus::kStatuses == 
                   core::RobotStatus::kFaultCauses == behaviors::kFaultCauseCount,
               "the link's enumeration bounds must follow behaviors/");
 
-core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime now,
+core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
                               const std::string& sensor_summary) {
   const behaviors::ControllerState s = robot.controller().state(now);
   const behaviors::SensorFrame& in = robot.lastSensors();
@@ -161,7 +166,7 @@ void OnboardLoop::takeCameraResults() {
 }
 
 bool OnboardLoop::answerCommands() {
-  const bool radio_down = robot_.plant().radioDown(clock_.now());
+  const bool radio_down = robot_.radioDown(clock_.now());
   bool changed = false;
   for (const auto& command : link_.takeCommands()) {
     if (radio_down) continue;  // lost on the air
@@ -209,8 +214,31 @@ void OnboardLoop::answerCommandsNow() {
 void OnboardLoop::iterate() {
   const core::SteadyTime wall_now = wall_clock_.now();
 
+  // The robot's clock follows real time at time scale 1: a late loop shows as a gap.
+  std::chrono::nanoseconds elapsed = options_.loop_period;
+  if (options_.time_scale == 1.0 && last_iterate_wall_) {
+    elapsed = wall_now - *last_iterate_wall_;
+    if (options_.max_stall.count() > 0 && elapsed > options_.max_stall) {
+      ++stalls_;
+      robot_.latchFault(
+          behaviors::FaultCause::SensorStale,
+          "the control loop stalled for " +
+              std::to_string(
+                  std::chrono::duration_cast<std::chrono::milliseconds>(elapsed).count()) +
+              " ms (bound " + std::to_string(options_.max_stall.count()) + " ms)",
+          clock_.now());
+    }
+    if (elapsed > options_.max_catch_up) {
+      // The gap beyond what may be caught up is skipped: the clock jumps, the ticks are not
+      // replayed (the sensors read next are as old as the gap made them).
+      clock_.advance(elapsed - options_.max_catch_up);
+      elapsed = options_.max_catch_up;
+    }
+  }
+  last_iterate_wall_ = wall_now;
+
   // Read: the station's heartbeats (dropped while the simulated radio is down) and commands.
-  const bool radio_down = robot_.plant().radioDown(clock_.now());
+  const bool radio_down = robot_.radioDown(clock_.now());
   if (!link_.takeStationHeartbeats().empty() && !radio_down) last_station_heartbeat_ = wall_now;
   // Link supervision: the newest heartbeat's age on this clock, and DDS's own view: a missed
   // deadline (some station's beats stopped without it leaving) or no station alive (leases
@@ -246,37 +274,50 @@ void OnboardLoop::iterate() {
   // Update: as many control ticks of plant time as this loop period is worth.
   plant_debt_ +=
       std::chrono::duration_cast<core::Duration>(std::chrono::duration<double, std::nano>(
-          static_cast<double>(core::Duration(options_.loop_period).count()) * options_.time_scale));
+          static_cast<double>(core::Duration(elapsed).count()) * options_.time_scale));
   while (plant_debt_ >= options_.control_tick) {
-    const core::Pose2 before = robot_.plant().truePose();
     const std::int64_t t0_ns = core::toNanoseconds(clock_.now());
-    robot_.tick(clock_.now(), connected);
-    clock_.advance(options_.control_tick);
+    if (plant_) {
+      // The simulator's encoders.
+      const core::Pose2 before = plant_->truePose();
+      robot_.tick(clock_.now(), connected);
+      clock_.advance(options_.control_tick);
+      localization_.onTick(before, plant_->truePose(), t0_ns, core::toNanoseconds(clock_.now()));
+    } else {
+      // The robot's own travel encoder.
+      const core::Stamped<double> x0 = robot_.lastSensors().drive_position_m;
+      robot_.tick(clock_.now(), connected);
+      clock_.advance(options_.control_tick);
+      const core::Stamped<double> x1 = robot_.lastSensors().drive_position_m;
+      if (x0.valid && x1.valid) {
+        localization_.onWheelIncrement(localization_.encoderIncrement(
+            x0.value, x1.value, core::toNanoseconds(x0.stamp), core::toNanoseconds(x1.stamp)));
+      }
+    }
     plant_debt_ -= options_.control_tick;
-    localization_.onTick(before, robot_.plant().truePose(), t0_ns,
-                         core::toNanoseconds(clock_.now()));
   }
 
   // Write.
   const core::SteadyTime now = clock_.now();
   const std::int64_t now_ns = core::toNanoseconds(now);
-  const core::Pose2 true_pose = robot_.plant().truePose();
   const auto every = [&](int period, int phase) {
     return period > 0 && loops_ % static_cast<std::uint64_t>(period) ==
                              static_cast<std::uint64_t>(phase % period);
   };
   takeCameraResults();
   const core::Pose2WithCovariance fused = localization_.pose();
-  if (every(options_.forward_camera_every_loops, 2)) {
+  if (plant_ && every(options_.forward_camera_every_loops, 2)) {
     // Too far since the last frame to match (a high time scale): the odometry starts over.
     const core::Pose2 here = fused.pose;
     const bool restart =
         last_forward_request_ && std::hypot(here.x_m - last_forward_request_->x_m,
                                             here.y_m - last_forward_request_->y_m) > 0.2;
-    cameras_.requestForward(true_pose, now_ns, restart);
+    cameras_.requestForward(plant_->truePose(), now_ns, restart);
     last_forward_request_ = here;
   }
-  if (every(options_.camera_every_loops, 0)) cameras_.requestCeiling(true_pose, now_ns, loops_ + 1);
+  if (plant_ && every(options_.camera_every_loops, 0)) {
+    cameras_.requestCeiling(plant_->truePose(), now_ns, loops_ + 1);
+  }
   // The fused pose, with how the localization is doing.
   (void)link_.publishPose(fused, now_ns, localization_.health());
   // Every sensor, from the frame the controller last read: at once on a change, else 2 Hz.

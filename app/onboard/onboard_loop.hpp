@@ -8,6 +8,7 @@
 #include "apscr/sim/simulated_robot.hpp"
 #include "camera_worker.hpp"
 #include "localization_pipeline.hpp"
+#include "robot_system.hpp"
 
 #include <chrono>
 #include <optional>
@@ -24,6 +25,12 @@ struct OnboardOptions {
                                        /// come at 20 Hz, so six in a row.
   std::chrono::milliseconds station_timeout{350};
   double time_scale = 1.0;  ///< plant seconds per real second
+  /// At time scale 1 the robot's clock follows real time: a loop that comes late runs the ticks
+  /// it owes at once up to this much, and the rest of the gap is skipped, not replayed.
+  std::chrono::milliseconds max_catch_up{50};
+  /// A gap between loops longer than this (real time, at time scale 1) latches a fault: the
+  /// robot acted blind for that long. 0: off (the simulator, where the board is not real).
+  std::chrono::milliseconds max_stall{0};
   sim::SimulatedRobotOptions robot;
   /// The simulated upward IR camera: a frame every this many loops (10 Hz), rendered at the
   /// true pose, run through the detector and the pose solver, and published as a fix.
@@ -49,15 +56,20 @@ struct OnboardOptions {
 /// fix, heartbeat). Plant time runs on `plant_clock`; the link's timeouts on `wall_clock`.
 class OnboardLoop {
  public:
-  OnboardLoop(const OnboardOptions& options, link::RobotLink& link, core::ManualClock& plant_clock,
-              const core::Clock& wall_clock);
+  /// `plant`: the built-in simulator's plant, whose cameras the loop renders; null on a real
+  /// robot (no simulated camera: the wheels' encoder alone carries the localization).
+  OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link::RobotLink& link,
+              core::ManualClock& plant_clock, const core::Clock& wall_clock,
+              const sim::CuttingPlant* plant);
 
   void iterate();
   /// Between iterations: answers the commands that have arrived (an emergency stop reaches the
   /// plant at once) and publishes the state they changed. The plant does not advance.
   void answerCommandsNow();
 
-  [[nodiscard]] const sim::SimulatedRobot& robot() const { return robot_; }
+  [[nodiscard]] const RobotSystem& robot() const { return robot_; }
+  [[nodiscard]] RobotSystem& robot() { return robot_; }
+  [[nodiscard]] std::uint64_t stalls() const { return stalls_; }
   [[nodiscard]] bool stationConnected() const { return station_connected_; }
   [[nodiscard]] const core::LocalizationFix& lastFix() const { return last_fix_; }
   [[nodiscard]] const LocalizationPipeline& localization() const { return localization_; }
@@ -79,7 +91,10 @@ class OnboardLoop {
   core::ManualClock& clock_;
   const core::Clock& wall_clock_;
   core::SteadyTime start_;
-  sim::SimulatedRobot robot_;
+  RobotSystem& robot_;
+  const sim::CuttingPlant* plant_;
+  std::optional<core::SteadyTime> last_iterate_wall_;
+  std::uint64_t stalls_ = 0;
   LocalizationPipeline localization_;
   CameraWorker cameras_;  ///< renders, detects and runs the visual odometry off this thread
   core::LocalizationFix last_fix_;
@@ -95,7 +110,7 @@ class OnboardLoop {
 };
 
 /// The robot's state in its link form; `sensor_summary` is the sensor health's one line.
-[[nodiscard]] core::RobotStatus robotStatus(const sim::SimulatedRobot& robot, core::SteadyTime now,
+[[nodiscard]] core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
                                             const std::string& sensor_summary);
 
 }  // namespace apscr::app

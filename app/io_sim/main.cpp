@@ -1,0 +1,340 @@
+// apscr-io-sim: the robot's I/O board, simulated: serves the plant simulator as a Modbus device
+// (TCP on loopback, or RTU on a pseudo-terminal) with the board's own watchdog, and prints a
+// JSON line whenever an output it drives changes.
+#include "apscr/behaviors/cut_plan.hpp"
+#include "apscr/core/resources.hpp"
+#include "apscr/hardware/io_board.hpp"
+#include "apscr/hardware/register_map.hpp"
+#include "apscr/sim/cutting_plant.hpp"
+#include "version_flag.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop.store(true); }
+
+using apscr::core::SteadyTime;
+using apscr::hardware::BusFault;
+
+/// The six outputs that matter for the safe state, and whether the watchdog holds them.
+struct OutputState {
+  bool master_shutoff = false, lpg_valve = false, preheat_oxygen_valve = false,
+       cutting_oxygen_valve = false, spark = false, drive_enable = false, tripped = false;
+  bool operator==(const OutputState&) const = default;
+};
+
+OutputState outputState(const apscr::behaviors::ActuatorCommand& c, bool tripped) {
+  return {c.master_shutoff, c.lpg_valve, c.preheat_oxygen_valve, c.cutting_oxygen_valve, c.spark,
+          c.drive_enable,   tripped};
+}
+
+void printState(const OutputState& s, double t_s) {
+  const nlohmann::json line = {{"t_s", t_s},
+                               {"outputs",
+                                {{"master_shutoff", s.master_shutoff},
+                                 {"lpg_valve", s.lpg_valve},
+                                 {"preheat_oxygen_valve", s.preheat_oxygen_valve},
+                                 {"cutting_oxygen_valve", s.cutting_oxygen_valve},
+                                 {"spark", s.spark},
+                                 {"drive_enable", s.drive_enable}}},
+                               {"watchdog_tripped", s.tripped}};
+  std::cout << line.dump() << std::endl;  // a line at a time: a reader acts on it at once
+}
+
+bool loopbackHost(const std::string& host) {
+  return host == "localhost" || host.starts_with("127.");
+}
+
+/// A pseudo-terminal whose other side is linked at `path`; the board serves on the master.
+struct Pty {
+  int master = -1;
+  int slave = -1;
+  std::filesystem::path link;
+  ~Pty() {
+    std::error_code ec;
+    if (!link.empty()) std::filesystem::remove(link, ec);
+    if (slave >= 0) ::close(slave);
+    if (master >= 0) ::close(master);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{
+      "apscr-io-sim: the robot's I/O board, simulated. Serves the plant simulator as a Modbus\n"
+      "device with the board's watchdog (every output safe by itself when the robot stops\n"
+      "toggling it), and prints a JSON line on standard output whenever an output changes:\n"
+      "  {\"t_s\": ..., \"outputs\": {\"master_shutoff\": b, \"lpg_valve\": b, ...},\n"
+      "   \"watchdog_tripped\": b}\n\n"
+      "Commands on standard input, one a line:\n"
+      "  fault KIND SECONDS      a plant fault now (flame-loss, backfire, obstacle, ...)\n"
+      "  bus drop SECONDS        the board vanishes (connections closed, no answers)\n"
+      "  bus corrupt SECONDS     every answer is a damaged frame\n"
+      "  bus late MS SECONDS     every answer comes MS late\n"
+      "  bus ok                  the bus is healthy again\n"
+      "  quit\n\n"
+      "Examples:\n"
+      "  apscr-io-sim --tcp 127.0.0.1:1502\n"
+      "  apscr-onboard --hardware modbus-tcp:127.0.0.1:1502\n"
+      "  apscr-io-sim --rtu-pty /tmp/apscr-board --lockstep-ms 10\n"
+      "  apscr-onboard --hardware modbus-rtu:/tmp/apscr-board,460800,8N1,unit=1\n",
+      "apscr-io-sim"};
+  apscr::app::addVersionFlag(cli, "apscr-io-sim");
+  std::string tcp;
+  std::string rtu_pty;
+  std::string map_file = apscr::core::findResource("hardware/io_board_v1.yaml").string();
+  int unit = 1;
+  int lockstep_ms = 0;
+  double time_scale = 1.0;
+  std::string strip = "1.5x60x0.1";
+  apscr::sim::CuttingPlantOptions plant_options;
+  auto* where = cli.add_option_group("where", "where the board listens");
+  where->add_option("--tcp", tcp, "serve Modbus TCP on HOST:PORT (loopback only; port 0: any)");
+  where->add_option("--rtu-pty", rtu_pty,
+                    "create a pseudo-terminal, link it at PATH and serve Modbus RTU on it");
+  where->require_option(1);
+  cli.add_option("--register-map", map_file, "the board's register map (YAML)")
+      ->capture_default_str();
+  cli.add_option("--unit", unit, "the board's Modbus unit id")
+      ->check(CLI::Range(1, 247))
+      ->capture_default_str();
+  cli.add_option("--lockstep-ms", lockstep_ms,
+                 "advance the plant this many ms per watchdog toggle instead of in real time "
+                 "(0: real time); for rehearsals faster than real time")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cli.add_option("--time-scale", time_scale, "plant seconds per real second (real-time mode)")
+      ->check(CLI::Range(0.1, 100.0))
+      ->capture_default_str();
+  cli.add_option("--strip", strip, "the poor strip: WIDTHxLENGTHxTHICKNESS in metres")
+      ->capture_default_str();
+  cli.add_option("--start-x-m", plant_options.start_x_m, "start position along the fence")
+      ->capture_default_str();
+  cli.add_option("--seed", plant_options.seed, "the plant's noise seed")->capture_default_str();
+  CLI11_PARSE(cli, argc, argv);
+
+  try {
+    const auto parsed = apscr::behaviors::parseStripSpec(strip, plant_options.layout.strip.min_x_m);
+    if (!parsed) {
+      std::fprintf(stderr, "apscr-io-sim: %s\n", parsed.status().message().c_str());
+      return 2;
+    }
+    auto& layout = plant_options.layout;
+    layout.strip.max_x_m = layout.strip.min_x_m + parsed->length_m;
+    layout.strip.max_y_m = layout.strip.min_y_m + parsed->width_m;
+    layout.conveyor.max_x_m = std::max(layout.conveyor.max_x_m, layout.strip.max_x_m + 4.0);
+    plant_options.strip_thickness_m = parsed->thickness_m;
+
+    apscr::hardware::RegisterMap map = apscr::hardware::readRegisterMap(map_file);
+    const auto wall0 = std::chrono::steady_clock::now();
+    const SteadyTime plant0{};
+    SteadyTime plant_now = plant0;
+    apscr::sim::CuttingPlant plant(plant_options, plant_now);
+    apscr::hardware::IoBoard board(map, wall0);
+    double tip_rad = 0.0;
+    bool dirty = false;  // a write changed what the board drives
+
+    apscr::hardware::ModbusBoardServer::Hooks hooks;
+    hooks.before_read = [&] {
+      const apscr::behaviors::SensorFrame frame = plant.read(plant_now);
+      tip_rad = frame.torch_tip_angle_rad.value;
+      board.setInputs(frame);
+    };
+    hooks.after_write = [&](bool toggled) {
+      (void)plant.write(board.applied(tip_rad), plant_now);
+      if (lockstep_ms > 0 && toggled) plant_now += std::chrono::milliseconds(lockstep_ms);
+      dirty = true;
+    };
+
+    std::unique_ptr<apscr::hardware::ModbusBoardServer> server;
+    Pty pty;
+    if (!tcp.empty()) {
+      const std::size_t colon = tcp.rfind(':');
+      int port = -1;
+      if (colon != std::string::npos) {
+        try {
+          port = std::stoi(tcp.substr(colon + 1));
+        } catch (const std::exception&) {
+          port = -1;
+        }
+      }
+      if (colon == std::string::npos || port < 0 || port > 65535) {
+        std::fprintf(stderr, "apscr-io-sim: --tcp '%s': HOST:PORT expected\n", tcp.c_str());
+        return 2;
+      }
+      const std::string host = tcp.substr(0, colon);
+      if (!loopbackHost(host)) {
+        std::fprintf(stderr,
+                     "apscr-io-sim: --tcp '%s': the simulated board serves on loopback only "
+                     "(127.0.0.1)\n",
+                     tcp.c_str());
+        return 2;
+      }
+      auto made = apscr::hardware::ModbusBoardServer::tcp(board, host, port, unit, hooks);
+      if (!made) {
+        std::fprintf(stderr, "apscr-io-sim: %s\n", made.status().message().c_str());
+        return 1;
+      }
+      server = std::move(*made);
+      std::fprintf(stderr, "apscr-io-sim: serving Modbus TCP on %s:%d, unit %d, map %s\n",
+                   host.c_str(), server->port(), unit, map_file.c_str());
+    } else {
+      if (openpty(&pty.master, &pty.slave, nullptr, nullptr, nullptr) != 0) {
+        std::perror("apscr-io-sim: openpty");
+        return 1;
+      }
+      termios t{};
+      tcgetattr(pty.slave, &t);
+      cfmakeraw(&t);
+      tcsetattr(pty.slave, TCSANOW, &t);
+      const std::string name = ttyname(pty.slave);
+      std::error_code ec;
+      if (std::filesystem::is_symlink(rtu_pty, ec)) std::filesystem::remove(rtu_pty, ec);
+      std::filesystem::create_symlink(name, rtu_pty, ec);
+      if (ec) {
+        std::fprintf(stderr, "apscr-io-sim: --rtu-pty %s: %s\n", rtu_pty.c_str(),
+                     ec.message().c_str());
+        return 2;
+      }
+      pty.link = rtu_pty;
+      auto made = apscr::hardware::ModbusBoardServer::rtu(board, pty.master, unit, hooks);
+      if (!made) {
+        std::fprintf(stderr, "apscr-io-sim: %s\n", made.status().message().c_str());
+        return 1;
+      }
+      server = std::move(*made);
+      std::fprintf(stderr, "apscr-io-sim: serving Modbus RTU on %s (%s), unit %d, map %s\n",
+                   rtu_pty.c_str(), name.c_str(), unit, map_file.c_str());
+    }
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    std::signal(SIGPIPE, SIG_IGN);
+
+    std::optional<OutputState> printed;
+    // When a timed bus fault ends (max: none running).
+    auto bus_fault_until = std::chrono::steady_clock::time_point::max();
+    std::string input;
+    bool stdin_open = true;
+    while (!g_stop.load()) {
+      const auto wall = std::chrono::steady_clock::now();
+      if (lockstep_ms == 0) {
+        plant_now =
+            plant0 + std::chrono::duration_cast<apscr::core::Duration>((wall - wall0) * time_scale);
+      }
+      server->serve(std::chrono::milliseconds(2), wall);
+      const auto after = std::chrono::steady_clock::now();
+      const bool was_armed = board.armed();
+      board.poll(after);
+      if (was_armed != board.armed() || dirty || lockstep_ms == 0) {
+        // The watchdog or a write changed what is driven; in real time the plant moves on.
+        (void)plant.write(board.applied(tip_rad), plant_now);
+        dirty = false;
+      }
+      const OutputState state = outputState(board.applied(tip_rad), board.tripped());
+      if (!printed || *printed != state) {
+        printState(state, apscr::core::toSeconds(plant_now - plant0));
+        printed = state;
+      }
+      if (after >= bus_fault_until) {
+        server->setFault(BusFault::None);
+        bus_fault_until = std::chrono::steady_clock::time_point::max();
+        std::fprintf(stderr, "apscr-io-sim: the bus is healthy again\n");
+      }
+      // Commands on standard input.
+      pollfd p{STDIN_FILENO, POLLIN, 0};
+      if (stdin_open && ::poll(&p, 1, 0) > 0) {
+        char buffer[512];
+        const ssize_t n = ::read(STDIN_FILENO, buffer, sizeof(buffer));
+        if (n <= 0) {
+          stdin_open = false;  // no more commands; keep serving
+          continue;
+        }
+        input.append(buffer, static_cast<std::size_t>(n));
+        for (std::size_t nl; (nl = input.find('\n')) != std::string::npos;) {
+          std::istringstream line(input.substr(0, nl));
+          input.erase(0, nl + 1);
+          std::string verb;
+          line >> verb;
+          if (verb.empty()) continue;
+          if (verb == "quit") {
+            g_stop.store(true);
+          } else if (verb == "fault") {
+            std::string kind;
+            double seconds = 0.0;
+            line >> kind >> seconds;
+            const auto fault = apscr::sim::parsePlantFault(kind);
+            if (!fault || !(seconds > 0.0 && seconds <= 3600.0)) {
+              std::fprintf(stderr, "apscr-io-sim: 'fault %s %g': unknown fault or duration\n",
+                           kind.c_str(), seconds);
+              continue;
+            }
+            plant.inject(*fault,
+                         std::chrono::duration_cast<apscr::core::Duration>(
+                             std::chrono::duration<double>(seconds)),
+                         plant_now);
+            std::fprintf(stderr, "apscr-io-sim: %s for %g s at plant %.3f s\n", kind.c_str(),
+                         seconds, apscr::core::toSeconds(plant_now - plant0));
+          } else if (verb == "bus") {
+            std::string what;
+            line >> what;
+            double ms = 0.0;
+            double seconds = 0.0;
+            BusFault fault = BusFault::None;
+            if (what == "drop") {
+              fault = BusFault::Drop;
+            } else if (what == "corrupt") {
+              fault = BusFault::Corrupt;
+            } else if (what == "late") {
+              fault = BusFault::Late;
+              line >> ms;
+            } else if (what != "ok") {
+              std::fprintf(stderr, "apscr-io-sim: 'bus %s': drop, corrupt, late MS or ok\n",
+                           what.c_str());
+              continue;
+            }
+            line >> seconds;
+            server->setFault(fault, std::chrono::milliseconds(static_cast<int>(ms)));
+            bus_fault_until = std::chrono::steady_clock::time_point::max();
+            if (fault != BusFault::None && seconds > 0.0) {
+              bus_fault_until = after + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                            std::chrono::duration<double>(seconds));
+            }
+            std::fprintf(stderr, "apscr-io-sim: bus %s%s\n", what.c_str(),
+                         seconds > 0.0 ? (" for " + std::to_string(seconds) + " s").c_str() : "");
+          } else {
+            std::fprintf(stderr, "apscr-io-sim: unknown command '%s'\n", verb.c_str());
+          }
+        }
+      }
+    }
+    std::fprintf(stderr, "apscr-io-sim: stopped after %llu requests, %llu watchdog trips\n",
+                 static_cast<unsigned long long>(server->requests()),
+                 static_cast<unsigned long long>(board.trips()));
+    return 0;
+  } catch (const apscr::hardware::RegisterMapError& e) {
+    std::fprintf(stderr, "apscr-io-sim: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "apscr-io-sim: %s\n", e.what());
+    return 1;
+  }
+}
