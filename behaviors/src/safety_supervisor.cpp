@@ -73,6 +73,17 @@ void SafetySupervisor::sensorChecks(const SensorFrame& sensors, core::SteadyTime
         f.name == "emergency_stop" ? StopCategory::Category0 : StopCategory::Category1;
     if (!f.valid) {
       found.push_back({FaultCause::SensorInvalid, std::string(f.name) + " reports invalid", stop});
+    } else if (!std::isfinite(f.value)) {
+      // Every rule below is a comparison, and a comparison with NaN is false: a reading that is
+      // not a number would pass them all.
+      found.push_back({FaultCause::SensorInvalid,
+                       std::string(f.name) + " reads " + format("%g", f.value), stop});
+    } else if (f.stamp - now > options_.max_future_stamp) {
+      found.push_back({FaultCause::SensorInvalid,
+                       std::string(f.name) + " is stamped " +
+                           format("%.0f ms", core::toSeconds(f.stamp - now) * 1000.0) +
+                           " in the future",
+                       stop});
     } else if (now - f.stamp > options_.max_sensor_age) {
       found.push_back({FaultCause::SensorStale,
                        std::string(f.name) + " is " +
@@ -251,11 +262,32 @@ ActuatorCommand SafetySupervisor::filter(const SensorFrame& s, const ActuatorCom
   check(s, request, context, now, found);
   for (Violation& v : found) latch(v.cause, std::move(v.detail), now, v.stop);
 
+  // Every number that goes to the hardware is finite: a NaN rate or setpoint is a fault of the
+  // controller, and the safe state goes out instead.
+  for (const auto& [name, value] : {std::pair{"drive_speed_mps", request.drive_speed_mps},
+                                    std::pair{"lateral_speed_mps", request.lateral_speed_mps},
+                                    std::pair{"yaw_rate_radps", request.yaw_rate_radps},
+                                    std::pair{"boom_speed_mps", request.boom_speed_mps},
+                                    std::pair{"derrick_speed_mps", request.derrick_speed_mps},
+                                    std::pair{"torch_tip_angle_rad", request.torch_tip_angle_rad},
+                                    std::pair{"oxygen_setpoint_bar", request.oxygen_setpoint_bar},
+                                    std::pair{"lpg_setpoint_bar", request.lpg_setpoint_bar}}) {
+    if (!std::isfinite(value)) {
+      latch(FaultCause::BehaviorFailed,
+            std::string("output ") + name + " is " + format("%g", value) + ": not written", now);
+    }
+  }
+
   ActuatorCommand out = request;
   if (faulted()) {
     out.extinguish();
     out.stopMotion();
     out.igniter_arm_out = false;
+    // The tip turret holds where it was (a setpoint that is not a number holds the last one).
+    if (!std::isfinite(out.torch_tip_angle_rad))
+      out.torch_tip_angle_rad = last_output_.torch_tip_angle_rad;
+    if (!std::isfinite(out.oxygen_setpoint_bar)) out.oxygen_setpoint_bar = 0.0;
+    if (!std::isfinite(out.lpg_setpoint_bar)) out.lpg_setpoint_bar = 0.0;
     bool category0 = false;
     for (const Fault& f : faults_) category0 = category0 || f.stop == StopCategory::Category0;
     out.drive_enable = !category0;

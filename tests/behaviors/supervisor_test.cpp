@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 namespace apscr::behaviors {
 namespace {
 
@@ -95,6 +98,63 @@ TEST(Supervisor, PassesARequestWhenNothingIsWrong) {
   const ActuatorCommand out = s.filter(healthy(at(1)), c, {}, at(1));
   EXPECT_FALSE(s.faulted());
   EXPECT_DOUBLE_EQ(out.drive_speed_mps, 0.25);
+}
+
+TEST(Supervisor, ANumberThatIsNotFiniteOrAStampInTheFutureStopsInsteadOfPassingEveryRule) {
+  // A NaN ultrasonic range marked valid: every "closer than" comparison is false for it.
+  {
+    SafetySupervisor s;
+    SensorFrame f = healthy(at(1));
+    f.ultrasonic_front_m.value = std::nan("");
+    ActuatorCommand c;
+    c.drive_enable = true;
+    c.drive_speed_mps = 0.25;
+    const ActuatorCommand out = s.filter(f, c, {}, at(1));
+    ASSERT_TRUE(s.faulted());
+    EXPECT_EQ(s.faults()[0].cause, FaultCause::SensorInvalid);
+    EXPECT_NE(s.faults()[0].detail.find("ultrasonic_front_m reads nan"), std::string::npos);
+    EXPECT_DOUBLE_EQ(out.drive_speed_mps, 0.0);
+  }
+  // An infinite pressure: ignition refused by the latch, not allowed by a false comparison.
+  {
+    SafetySupervisor s;
+    SensorFrame f = healthy(at(1));
+    f.lpg_pressure_bar.value = std::numeric_limits<double>::infinity();
+    ActuatorCommand c;
+    c.master_shutoff = c.lpg_valve = c.spark = true;
+    const ActuatorCommand out = s.filter(f, c, cutting(), at(1));
+    EXPECT_TRUE(s.faulted());
+    EXPECT_FALSE(out.lpg_valve || out.spark || out.master_shutoff);
+  }
+  // A stamp 100 ms ahead of the robot's clock never goes stale: a fault now.
+  {
+    SafetySupervisor s;
+    SensorFrame f = healthy(at(1));
+    f.flame.stamp = at(1.1);
+    (void)s.filter(f, ActuatorCommand{}, {}, at(1));
+    ASSERT_TRUE(s.faulted());
+    EXPECT_NE(s.faults()[0].detail.find("flame is stamped 100 ms in the future"), std::string::npos)
+        << s.faults()[0].detail;
+  }
+  // Within the bound (a sensor's own clock a little ahead) it passes.
+  {
+    SafetySupervisor s;
+    SensorFrame f = healthy(at(1));
+    f.flame.stamp = at(1.003);
+    (void)s.filter(f, ActuatorCommand{}, {}, at(1));
+    EXPECT_FALSE(s.faulted());
+  }
+  // An output that is not a number never reaches the hardware.
+  {
+    SafetySupervisor s;
+    ActuatorCommand c;
+    c.drive_enable = true;
+    c.boom_speed_mps = std::nan("");
+    const ActuatorCommand out = s.filter(healthy(at(1)), c, {}, at(1));
+    ASSERT_TRUE(s.faulted());
+    EXPECT_NE(s.faults()[0].detail.find("output boom_speed_mps is nan"), std::string::npos);
+    EXPECT_DOUBLE_EQ(out.boom_speed_mps, 0.0);
+  }
 }
 
 TEST(Supervisor, FlameLostWhileGasFlowsClosesEveryValveAndStopsInTheSameTick) {

@@ -49,6 +49,9 @@ struct Fault {
 /// Limits of the supervisor. Every constant of the safety rules lives here.
 struct SupervisorOptions {
   core::Duration max_sensor_age = std::chrono::milliseconds(50);
+  /// A sample stamped later than now by more than this is a fault (a clock gone wrong, a forged
+  /// or corrupted stamp): it would never go stale.
+  core::Duration max_future_stamp = std::chrono::milliseconds(5);
   core::Duration ignition_window = std::chrono::seconds(3);      ///< gas without flame allowed
   core::Duration valve_travel = std::chrono::milliseconds(300);  ///< feedback may lag this long
   core::Duration pressure_grace = std::chrono::milliseconds(200);
