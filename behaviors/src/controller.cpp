@@ -234,7 +234,12 @@ ActuatorCommand Controller::tick(const SensorFrame& sensors, bool link_ok, core:
   if (mode_ != Mode::Manual && !control_holder_.empty()) dropControl();
   const ActuatorCommand filtered =
       supervisor_.filter(sensors, out, supervisorContext(link_ok), now);
-  if (supervisor_.faulted()) halt(now);
+  if (supervisor_.faulted()) {
+    halt(now);
+    // Motion after the fault starts again from a standstill and a fresh press of the deadman.
+    teleop_drive_mps_ = 0.0;
+    deadman_rearm_ = true;
+  }
   held_ = filtered;
   last_sensors_ = sensors;
   last_link_ok_ = link_ok;
@@ -252,11 +257,12 @@ bool Controller::teleop(const core::TeleopCommand& command, core::SteadyTime now
   }
   teleop_ = command;
   teleop_received_ = now;
+  if (!command.deadman) deadman_rearm_ = false;  // released: the next press may drive
   return true;
 }
 
 bool Controller::deadmanHeld(core::SteadyTime now) const {
-  return mode_ == Mode::Manual && teleop_ && teleop_->deadman &&
+  return mode_ == Mode::Manual && !deadman_rearm_ && teleop_ && teleop_->deadman &&
          teleop_->sender == control_holder_ && now - teleop_received_ <= options_.teleop_timeout;
 }
 
@@ -466,6 +472,10 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
                        ? "faults cleared; resume to continue, nothing restarts by itself"
                        : "faults cleared";
       if (status_ == ProcedureStatus::Refused) mode_ = Mode::Idle;
+      // A reset never starts motion: the deadman must be released and pressed again, and the
+      // drive's ramp starts from zero.
+      deadman_rearm_ = true;
+      teleop_drive_mps_ = 0.0;
       break;
     }
     case CommandKind::AutonomousMode:

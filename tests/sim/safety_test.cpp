@@ -302,6 +302,47 @@ TEST(Teleoperation, DrivesWithinLimitsOnlyWhileTheDeadmanIsHeldAndStopsOnSilence
   EXPECT_TRUE(run.robot().monitor().violations().empty());
 }
 
+TEST(Teleoperation, AResetNeverStartsMotionEvenWithTheDeadmanStillHeld) {
+  test::SimRun run(shortStrip());
+  ASSERT_EQ(run.send(core::CommandKind::ManualMode).result, core::AckResult::Accepted);
+  core::TeleopCommand t{"op", 1, true, 0.3, 0.05, 0.0, 0};
+  const auto holdFor = [&](int ticks, bool deadman) {
+    double top = 0.0;
+    t.deadman = deadman;
+    for (int i = 0; i < ticks; ++i) {
+      if (i % 5 == 0) {
+        ++t.seq;
+        (void)run.robot().teleop(t, run.now());
+      }
+      run.tick();
+      top = std::max(top, std::abs(run.robot().lastOutput().drive_speed_mps) +
+                              std::abs(run.robot().lastOutput().boom_speed_mps));
+    }
+    return top;
+  };
+  ASSERT_GT(holdFor(100, true), 0.2);
+  // An emergency stop while driving, the deadman still held.
+  run.plant().inject(sim::PlantFault::EmergencyStop, std::chrono::milliseconds(300), run.now());
+  (void)holdFor(100, true);
+  ASSERT_TRUE(run.controller().supervisor().faulted());
+  // Reset with the deadman held the whole time: nothing moves, not in the tick after the reset
+  // and not in the next second.
+  ASSERT_EQ(run.send(core::CommandKind::Reset).result, core::AckResult::Accepted);
+  EXPECT_FALSE(run.controller().supervisor().faulted());
+  EXPECT_EQ(holdFor(100, true), 0.0) << "the reset started motion";
+  EXPECT_FALSE(run.controller().state(run.now()).deadman_held);
+  // Released and pressed again: the drive ramps up from zero within the acceleration limit.
+  (void)holdFor(5, false);
+  t.deadman = true;
+  ++t.seq;
+  ASSERT_TRUE(run.robot().teleop(t, run.now()));
+  run.tick();
+  const double first = run.robot().lastOutput().drive_speed_mps;
+  EXPECT_GT(first, 0.0);
+  EXPECT_LE(first, run.controller().options().teleop_max_accel_mps2 * 0.0101);
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
 core::CommandAck sendAs(test::SimRun& run, const std::string& sender, std::uint32_t seq,
                         core::CommandKind kind) {
   return run.robot().handle({sender + "#" + std::to_string(seq), sender, seq, kind, 0}, run.now());

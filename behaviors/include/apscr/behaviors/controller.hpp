@@ -157,6 +157,9 @@ class Controller {
   std::optional<core::TeleopCommand> teleop_;
   core::SteadyTime teleop_received_{};
   double teleop_drive_mps_ = 0.0;  ///< after the acceleration limit
+  /// After a fault or a reset the deadman counts as held only once a sample has released it:
+  /// a reset never starts motion, even with the deadman still held.
+  bool deadman_rearm_ = false;
   std::string control_holder_;
   std::uint64_t teleop_ignored_ = 0;
   [[nodiscard]] bool deadmanHeld(core::SteadyTime now) const;
