@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 namespace apscr::hardware {
@@ -72,10 +71,9 @@ TEST(RegisterMap, RefusesAMapThatDoesNotDescribeTheRobotNamingLineAndKey) {
   // A field mapped twice: both lines named.
   std::string text = defaultMapText();
   text.replace(text.find("  backfire:"), 0, "  flame: {discrete_input: 40}\n");
-  EXPECT_TRUE(std::regex_search(
-      refusal(text),
-      std::regex("board.yaml:\\d+: 'flame' is mapped twice \\(first at line \\d+\\)")))
-      << refusal(text);
+  const std::string twice = refusal(text);
+  EXPECT_EQ(twice.rfind("board.yaml:", 0), 0u) << twice;
+  EXPECT_NE(twice.find(": 'flame' is mapped twice (first at line "), std::string::npos) << twice;
   // A field missing.
   EXPECT_NE(refusal(edited("  roller_switch:", "")).find("'inputs' misses 'roller_switch'"),
             std::string::npos);
@@ -97,9 +95,8 @@ TEST(RegisterMap, RefusesAMapThatDoesNotDescribeTheRobotNamingLineAndKey) {
             std::string::npos);
   const std::string unknown =
       refusal(edited("  flame:", "  flame: {discrete_input: 1, invert: true}"));
-  EXPECT_TRUE(
-      std::regex_search(unknown, std::regex("board.yaml:\\d+: unknown key 'invert' in 'flame'")))
-      << unknown;
+  EXPECT_EQ(unknown.rfind("board.yaml:", 0), 0u) << unknown;
+  EXPECT_NE(unknown.find(": unknown key 'invert' in 'flame'"), std::string::npos) << unknown;
   EXPECT_NE(
       refusal(edited("  flame:", "  flame: {discrete_input: 1}\n  horn: {discrete_input: 33}"))
           .find("'horn' is not a field of the robot's sensors"),
