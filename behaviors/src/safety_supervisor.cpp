@@ -33,35 +33,83 @@ std::string_view faultCauseName(FaultCause cause) {
   return i < kCauseNames.size() ? kCauseNames[i] : std::string_view{"unknown"};
 }
 
-std::array<SensorField, 25> sensorFields(const SensorFrame& f) {
-  const auto field = [](std::string_view name, const auto& stamped) {
-    return SensorField{name, stamped.valid, stamped.stamp, static_cast<double>(stamped.value)};
-  };
-  return {field("emergency_stop", f.emergency_stop),
-          field("flame", f.flame),
-          field("backfire", f.backfire),
-          field("ultrasonic_front_m", f.ultrasonic_front_m),
-          field("ultrasonic_rear_m", f.ultrasonic_rear_m),
-          field("fence_front_m", f.fence_front_m),
-          field("fence_rear_m", f.fence_rear_m),
-          field("roller_switch", f.roller_switch),
-          field("strip_thickness_m", f.strip_thickness_m),
-          field("inclinometer_roll_rad", f.inclinometer_roll_rad),
-          field("inclinometer_pitch_rad", f.inclinometer_pitch_rad),
-          field("oxygen_pressure_bar", f.oxygen_pressure_bar),
-          field("lpg_pressure_bar", f.lpg_pressure_bar),
-          field("drive_position_m", f.drive_position_m),
-          field("drive_speed_mps", f.drive_speed_mps),
-          field("boom_extension_m", f.boom_extension_m),
-          field("derrick_height_m", f.derrick_height_m),
-          field("torch_gap_m", f.torch_gap_m),
-          field("torch_tip_angle_rad", f.torch_tip_angle_rad),
-          field("igniter_arm_out", f.igniter_arm_out),
-          field("igniter_arm_home", f.igniter_arm_home),
-          field("lpg_valve_open", f.lpg_valve_open),
-          field("preheat_oxygen_valve_open", f.preheat_oxygen_valve_open),
-          field("cutting_oxygen_valve_open", f.cutting_oxygen_valve_open),
-          field("master_shutoff_open", f.master_shutoff_open)};
+const std::array<SensorFieldRef, kSensorFieldCount>& sensorFieldRefs() {
+  using F = SensorFrame;
+  static const std::array<SensorFieldRef, kSensorFieldCount> refs{{
+      {"emergency_stop", &F::emergency_stop, nullptr},
+      {"flame", &F::flame, nullptr},
+      {"backfire", &F::backfire, nullptr},
+      {"ultrasonic_front_m", nullptr, &F::ultrasonic_front_m},
+      {"ultrasonic_rear_m", nullptr, &F::ultrasonic_rear_m},
+      {"fence_front_m", nullptr, &F::fence_front_m},
+      {"fence_rear_m", nullptr, &F::fence_rear_m},
+      {"roller_switch", &F::roller_switch, nullptr},
+      {"strip_thickness_m", nullptr, &F::strip_thickness_m},
+      {"inclinometer_roll_rad", nullptr, &F::inclinometer_roll_rad},
+      {"inclinometer_pitch_rad", nullptr, &F::inclinometer_pitch_rad},
+      {"oxygen_pressure_bar", nullptr, &F::oxygen_pressure_bar},
+      {"lpg_pressure_bar", nullptr, &F::lpg_pressure_bar},
+      {"drive_position_m", nullptr, &F::drive_position_m},
+      {"drive_speed_mps", nullptr, &F::drive_speed_mps},
+      {"boom_extension_m", nullptr, &F::boom_extension_m},
+      {"derrick_height_m", nullptr, &F::derrick_height_m},
+      {"torch_gap_m", nullptr, &F::torch_gap_m},
+      {"torch_tip_angle_rad", nullptr, &F::torch_tip_angle_rad},
+      {"igniter_arm_out", &F::igniter_arm_out, nullptr},
+      {"igniter_arm_home", &F::igniter_arm_home, nullptr},
+      {"lpg_valve_open", &F::lpg_valve_open, nullptr},
+      {"preheat_oxygen_valve_open", &F::preheat_oxygen_valve_open, nullptr},
+      {"cutting_oxygen_valve_open", &F::cutting_oxygen_valve_open, nullptr},
+      {"master_shutoff_open", &F::master_shutoff_open, nullptr},
+  }};
+  return refs;
+}
+
+const std::array<CommandFieldRef, kCommandFieldCount>& commandFieldRefs() {
+  using C = ActuatorCommand;
+  static const std::array<CommandFieldRef, kCommandFieldCount> refs{{
+      {"drive_enable", &C::drive_enable, nullptr},
+      {"drive_speed_mps", nullptr, &C::drive_speed_mps},
+      {"lateral_speed_mps", nullptr, &C::lateral_speed_mps},
+      {"yaw_rate_radps", nullptr, &C::yaw_rate_radps},
+      {"boom_speed_mps", nullptr, &C::boom_speed_mps},
+      {"derrick_speed_mps", nullptr, &C::derrick_speed_mps},
+      {"torch_tip_angle_rad", nullptr, &C::torch_tip_angle_rad},
+      {"igniter_arm_out", &C::igniter_arm_out, nullptr},
+      {"spark", &C::spark, nullptr},
+      {"master_shutoff", &C::master_shutoff, nullptr},
+      {"lpg_valve", &C::lpg_valve, nullptr},
+      {"preheat_oxygen_valve", &C::preheat_oxygen_valve, nullptr},
+      {"cutting_oxygen_valve", &C::cutting_oxygen_valve, nullptr},
+      {"oxygen_setpoint_bar", nullptr, &C::oxygen_setpoint_bar},
+      {"lpg_setpoint_bar", nullptr, &C::lpg_setpoint_bar},
+  }};
+  return refs;
+}
+
+std::array<SensorField, kSensorFieldCount> sensorFields(const SensorFrame& f) {
+  std::array<SensorField, kSensorFieldCount> out{};
+  const auto& refs = sensorFieldRefs();
+  for (std::size_t k = 0; k < kSensorFieldCount; ++k) {
+    const SensorFieldRef& r = refs[k];
+    if (r.bit) {
+      const core::Stamped<bool>& b = f.*r.bit;
+      out[k] = {r.name, b.valid, b.stamp, b.value ? 1.0 : 0.0};
+    } else {
+      const core::Stamped<double>& d = f.*r.number;
+      out[k] = {r.name, d.valid, d.stamp, d.value};
+    }
+  }
+  return out;
+}
+
+SampleState sampleState(const SensorField& f, core::SteadyTime now, core::Duration max_age,
+                        core::Duration max_future) {
+  if (!f.valid) return SampleState::ReportedInvalid;
+  if (!std::isfinite(f.value)) return SampleState::NotFinite;
+  if (f.stamp - now > max_future) return SampleState::FromTheFuture;
+  if (now - f.stamp > max_age) return SampleState::Stale;
+  return SampleState::Ok;
 }
 
 SafetySupervisor::SafetySupervisor(SupervisorOptions options) : options_(options) {}
@@ -71,24 +119,30 @@ void SafetySupervisor::sensorChecks(const SensorFrame& sensors, core::SteadyTime
   for (const SensorField& f : sensorFields(sensors)) {
     const StopCategory stop =
         f.name == "emergency_stop" ? StopCategory::Category0 : StopCategory::Category1;
-    if (!f.valid) {
-      found.push_back({FaultCause::SensorInvalid, std::string(f.name) + " reports invalid", stop});
-    } else if (!std::isfinite(f.value)) {
-      // Every rule below is a comparison, and a comparison with NaN is false: a reading that is
-      // not a number would pass them all.
-      found.push_back({FaultCause::SensorInvalid,
-                       std::string(f.name) + " reads " + format("%g", f.value), stop});
-    } else if (f.stamp - now > options_.max_future_stamp) {
-      found.push_back({FaultCause::SensorInvalid,
-                       std::string(f.name) + " is stamped " +
-                           format("%.0f ms", core::toSeconds(f.stamp - now) * 1000.0) +
-                           " in the future",
-                       stop});
-    } else if (now - f.stamp > options_.max_sensor_age) {
-      found.push_back({FaultCause::SensorStale,
-                       std::string(f.name) + " is " +
-                           format("%.0f ms old", core::toSeconds(now - f.stamp) * 1000.0),
-                       stop});
+    const std::string name(f.name);
+    switch (sampleState(f, now, options_.max_sensor_age, options_.max_future_stamp)) {
+      case SampleState::Ok: break;
+      case SampleState::ReportedInvalid:
+        found.push_back({FaultCause::SensorInvalid, name + " reports invalid", stop});
+        break;
+      case SampleState::NotFinite:
+        // Every rule below is a comparison, and a comparison with NaN is false: a reading that
+        // is not a number would pass them all.
+        found.push_back(
+            {FaultCause::SensorInvalid, name + " reads " + format("%g", f.value), stop});
+        break;
+      case SampleState::FromTheFuture:
+        found.push_back({FaultCause::SensorInvalid,
+                         name + " is stamped " +
+                             format("%.0f ms", core::toSeconds(f.stamp - now) * 1000.0) +
+                             " in the future",
+                         stop});
+        break;
+      case SampleState::Stale:
+        found.push_back(
+            {FaultCause::SensorStale,
+             name + " is " + format("%.0f ms old", core::toSeconds(now - f.stamp) * 1000.0), stop});
+        break;
     }
   }
 }
@@ -264,17 +318,12 @@ ActuatorCommand SafetySupervisor::filter(const SensorFrame& s, const ActuatorCom
 
   // Every number that goes to the hardware is finite: a NaN rate or setpoint is a fault of the
   // controller, and the safe state goes out instead.
-  for (const auto& [name, value] : {std::pair{"drive_speed_mps", request.drive_speed_mps},
-                                    std::pair{"lateral_speed_mps", request.lateral_speed_mps},
-                                    std::pair{"yaw_rate_radps", request.yaw_rate_radps},
-                                    std::pair{"boom_speed_mps", request.boom_speed_mps},
-                                    std::pair{"derrick_speed_mps", request.derrick_speed_mps},
-                                    std::pair{"torch_tip_angle_rad", request.torch_tip_angle_rad},
-                                    std::pair{"oxygen_setpoint_bar", request.oxygen_setpoint_bar},
-                                    std::pair{"lpg_setpoint_bar", request.lpg_setpoint_bar}}) {
-    if (!std::isfinite(value)) {
+  for (const CommandFieldRef& r : commandFieldRefs()) {
+    if (r.number && !std::isfinite(request.*r.number)) {
       latch(FaultCause::BehaviorFailed,
-            std::string("output ") + name + " is " + format("%g", value) + ": not written", now);
+            "output " + std::string(r.name) + " is " + format("%g", request.*r.number) +
+                ": not written",
+            now);
     }
   }
 

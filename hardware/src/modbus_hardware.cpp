@@ -214,8 +214,10 @@ bool ModbusHardware::ensureConnected(core::SteadyTime now) {
 behaviors::SensorFrame ModbusHardware::read(core::SteadyTime now) {
   ++stats_.ticks;
   behaviors::SensorFrame frame;  // every field invalid until a transaction says otherwise
-  for (const auto& f : boolInputs()) (frame.*f.member).stamp = now;
-  for (const auto& f : analogInputs()) (frame.*f.member).stamp = now;
+  for (const behaviors::SensorFieldRef& r : behaviors::sensorFieldRefs()) {
+    if (r.bit) (frame.*r.bit).stamp = now;
+    if (r.number) (frame.*r.number).stamp = now;
+  }
   if (!ensureConnected(now)) {
     stats_.last_read_ms = 0.0;
     return frame;

@@ -66,46 +66,46 @@ std::string describe(const Channel& c, double value) {
 
 InputImage encodeInputs(const RegisterMap& map, const SensorFrame& frame) {
   InputImage image{bitBlock(map, Table::DiscreteInput), wordBlock(map, Table::InputRegister)};
-  for (const BoolInputField& f : boolInputs()) {
-    const Channel* c = map.input(f.name);
-    bitAt(image.discrete_inputs, *c) = (frame.*f.member).value ? 1 : 0;
-  }
-  for (const AnalogInputField& f : analogInputs()) {
-    const Channel* c = map.input(f.name);
-    const core::Stamped<double>& s = frame.*f.member;
-    const std::int64_t raw = s.valid && std::isfinite(s.value) ? c->encode(s.value) : *c->fault_raw;
-    putWord(image.input_registers, *c, raw);
+  const auto& refs = behaviors::sensorFieldRefs();
+  for (std::size_t k = 0; k < refs.size(); ++k) {
+    const Channel& c = map.inputs[k];
+    if (refs[k].bit) {
+      bitAt(image.discrete_inputs, c) = (frame.*refs[k].bit).value ? 1 : 0;
+      continue;
+    }
+    const core::Stamped<double>& s = frame.*refs[k].number;
+    const std::int64_t raw = s.valid && std::isfinite(s.value) ? c.encode(s.value) : *c.fault_raw;
+    putWord(image.input_registers, c, raw);
   }
   return image;
 }
 
 void decodeInputs(const RegisterMap& map, const BitBlock* bits, const WordBlock* words,
                   core::SteadyTime now, SensorFrame& frame, DecodeCounts& counts) {
-  if (bits) {
-    for (const BoolInputField& f : boolInputs()) {
-      const Channel* c = map.input(f.name);
-      frame.*f.member = {bitAt(*bits, *c) != 0, now, true};
+  const auto& refs = behaviors::sensorFieldRefs();
+  for (std::size_t k = 0; k < refs.size(); ++k) {
+    const Channel& c = map.inputs[k];
+    if (refs[k].bit) {
+      if (bits) frame.*refs[k].bit = {bitAt(*bits, c) != 0, now, true};
+      continue;
     }
-  }
-  if (words) {
-    for (const AnalogInputField& f : analogInputs()) {
-      const Channel* c = map.input(f.name);
-      const std::int64_t raw = getWord(*words, *c);
-      core::Stamped<double>& s = frame.*f.member;
-      s.stamp = now;
-      if (c->fault_raw && raw == *c->fault_raw) {
-        s.valid = false;
-        ++counts.fault_values;
-        if (counts.first_problem.empty())
-          counts.first_problem = c->field + ": the board reports a sensor fault";
-        continue;
+    if (!words) continue;
+    const std::int64_t raw = getWord(*words, c);
+    core::Stamped<double>& s = frame.*refs[k].number;
+    s.stamp = now;
+    if (c.fault_raw && raw == *c.fault_raw) {
+      s.valid = false;
+      ++counts.fault_values;
+      if (counts.first_problem.empty()) {
+        counts.first_problem = c.field + ": the board reports a sensor fault";
       }
-      s.value = c->decode(raw);
-      s.valid = s.value >= c->min && s.value <= c->max;
-      if (!s.valid) {
-        ++counts.out_of_range;
-        if (counts.first_problem.empty()) counts.first_problem = describe(*c, s.value);
-      }
+      continue;
+    }
+    s.value = c.decode(raw);
+    s.valid = s.value >= c.min && s.value <= c.max;
+    if (!s.valid) {
+      ++counts.out_of_range;
+      if (counts.first_problem.empty()) counts.first_problem = describe(c, s.value);
     }
   }
 }
@@ -113,18 +113,20 @@ void decodeInputs(const RegisterMap& map, const BitBlock* bits, const WordBlock*
 core::Expected<OutputImage> encodeOutputs(const RegisterMap& map, const ActuatorCommand& command,
                                           std::uint16_t watchdog) {
   OutputImage image{bitBlock(map, Table::Coil), wordBlock(map, Table::HoldingRegister)};
-  for (const BoolOutputField& f : boolOutputs()) {
-    bitAt(image.coils, *map.output(f.name)) = command.*f.member ? 1 : 0;
-  }
-  for (const AnalogOutputField& f : analogOutputs()) {
-    const Channel* c = map.output(f.name);
-    const double v = command.*f.member;
-    if (!std::isfinite(v) || v < c->min || v > c->max) {
-      return core::Status(core::ErrorCode::InvalidArgument,
-                          "output " + describe(*c, v) + " (" + map.source + ":" +
-                              std::to_string(c->line) + "): not written, the safe state instead");
+  const auto& refs = behaviors::commandFieldRefs();
+  for (std::size_t k = 0; k < refs.size(); ++k) {
+    const Channel& c = map.outputs[k];
+    if (refs[k].bit) {
+      bitAt(image.coils, c) = command.*refs[k].bit ? 1 : 0;
+      continue;
     }
-    putWord(image.holding_registers, *c, c->encode(v));
+    const double v = command.*refs[k].number;
+    if (!std::isfinite(v) || v < c.min || v > c.max) {
+      return core::Status(core::ErrorCode::InvalidArgument,
+                          "output " + describe(c, v) + " (" + map.source + ":" +
+                              std::to_string(c.line) + "): not written, the safe state instead");
+    }
+    putWord(image.holding_registers, c, c.encode(v));
   }
   image.holding_registers.words[static_cast<std::size_t>(
       map.watchdog_register - image.holding_registers.block.start)] = watchdog;
@@ -134,13 +136,15 @@ core::Expected<OutputImage> encodeOutputs(const RegisterMap& map, const Actuator
 ActuatorCommand decodeOutputs(const RegisterMap& map, const BitBlock& coils,
                               const WordBlock& holding_registers) {
   ActuatorCommand command;
-  for (const BoolOutputField& f : boolOutputs()) {
-    command.*f.member = bitAt(coils, *map.output(f.name)) != 0;
-  }
-  for (const AnalogOutputField& f : analogOutputs()) {
-    const Channel* c = map.output(f.name);
-    // The board clamps what it drives to the channel's range.
-    command.*f.member = std::clamp(c->decode(getWord(holding_registers, *c)), c->min, c->max);
+  const auto& refs = behaviors::commandFieldRefs();
+  for (std::size_t k = 0; k < refs.size(); ++k) {
+    const Channel& c = map.outputs[k];
+    if (refs[k].bit) {
+      command.*refs[k].bit = bitAt(coils, c) != 0;
+    } else {
+      // The board clamps what it drives to the channel's range.
+      command.*refs[k].number = std::clamp(c.decode(getWord(holding_registers, c)), c.min, c.max);
+    }
   }
   return command;
 }
@@ -152,13 +156,13 @@ std::uint16_t watchdogValue(const RegisterMap& map, const WordBlock& holding_reg
 
 bool isSafe(const ActuatorCommand& c) {
   const ActuatorCommand safe;
-  for (const BoolOutputField& f : boolOutputs()) {
-    if (c.*f.member != safe.*f.member) return false;
-  }
-  for (const AnalogOutputField& f : analogOutputs()) {
+  for (const behaviors::CommandFieldRef& r : behaviors::commandFieldRefs()) {
+    if (r.bit && c.*r.bit != safe.*r.bit) return false;
     // The tip turret's setpoint is a position, not a motion: holding it is safe.
-    if (f.member == &ActuatorCommand::torch_tip_angle_rad) continue;
-    if (std::abs(c.*f.member - safe.*f.member) > 1e-9) return false;
+    if (r.number && r.number != &ActuatorCommand::torch_tip_angle_rad &&
+        std::abs(c.*r.number - safe.*r.number) > 1e-9) {
+      return false;
+    }
   }
   return true;
 }

@@ -92,70 +92,6 @@ const Channel* findIn(const std::vector<Channel>& list, std::string_view field) 
 const Channel* RegisterMap::input(std::string_view field) const { return findIn(inputs, field); }
 const Channel* RegisterMap::output(std::string_view field) const { return findIn(outputs, field); }
 
-const std::vector<BoolInputField>& boolInputs() {
-  static const std::vector<BoolInputField> fields{
-      {"emergency_stop", &SensorFrame::emergency_stop},
-      {"flame", &SensorFrame::flame},
-      {"backfire", &SensorFrame::backfire},
-      {"roller_switch", &SensorFrame::roller_switch},
-      {"igniter_arm_out", &SensorFrame::igniter_arm_out},
-      {"igniter_arm_home", &SensorFrame::igniter_arm_home},
-      {"lpg_valve_open", &SensorFrame::lpg_valve_open},
-      {"preheat_oxygen_valve_open", &SensorFrame::preheat_oxygen_valve_open},
-      {"cutting_oxygen_valve_open", &SensorFrame::cutting_oxygen_valve_open},
-      {"master_shutoff_open", &SensorFrame::master_shutoff_open},
-  };
-  return fields;
-}
-
-const std::vector<AnalogInputField>& analogInputs() {
-  static const std::vector<AnalogInputField> fields{
-      {"ultrasonic_front_m", &SensorFrame::ultrasonic_front_m},
-      {"ultrasonic_rear_m", &SensorFrame::ultrasonic_rear_m},
-      {"fence_front_m", &SensorFrame::fence_front_m},
-      {"fence_rear_m", &SensorFrame::fence_rear_m},
-      {"strip_thickness_m", &SensorFrame::strip_thickness_m},
-      {"inclinometer_roll_rad", &SensorFrame::inclinometer_roll_rad},
-      {"inclinometer_pitch_rad", &SensorFrame::inclinometer_pitch_rad},
-      {"oxygen_pressure_bar", &SensorFrame::oxygen_pressure_bar},
-      {"lpg_pressure_bar", &SensorFrame::lpg_pressure_bar},
-      {"drive_position_m", &SensorFrame::drive_position_m},
-      {"drive_speed_mps", &SensorFrame::drive_speed_mps},
-      {"boom_extension_m", &SensorFrame::boom_extension_m},
-      {"derrick_height_m", &SensorFrame::derrick_height_m},
-      {"torch_gap_m", &SensorFrame::torch_gap_m},
-      {"torch_tip_angle_rad", &SensorFrame::torch_tip_angle_rad},
-  };
-  return fields;
-}
-
-const std::vector<BoolOutputField>& boolOutputs() {
-  static const std::vector<BoolOutputField> fields{
-      {"drive_enable", &ActuatorCommand::drive_enable},
-      {"igniter_arm_out", &ActuatorCommand::igniter_arm_out},
-      {"spark", &ActuatorCommand::spark},
-      {"master_shutoff", &ActuatorCommand::master_shutoff},
-      {"lpg_valve", &ActuatorCommand::lpg_valve},
-      {"preheat_oxygen_valve", &ActuatorCommand::preheat_oxygen_valve},
-      {"cutting_oxygen_valve", &ActuatorCommand::cutting_oxygen_valve},
-  };
-  return fields;
-}
-
-const std::vector<AnalogOutputField>& analogOutputs() {
-  static const std::vector<AnalogOutputField> fields{
-      {"drive_speed_mps", &ActuatorCommand::drive_speed_mps},
-      {"lateral_speed_mps", &ActuatorCommand::lateral_speed_mps},
-      {"yaw_rate_radps", &ActuatorCommand::yaw_rate_radps},
-      {"boom_speed_mps", &ActuatorCommand::boom_speed_mps},
-      {"derrick_speed_mps", &ActuatorCommand::derrick_speed_mps},
-      {"torch_tip_angle_rad", &ActuatorCommand::torch_tip_angle_rad},
-      {"oxygen_setpoint_bar", &ActuatorCommand::oxygen_setpoint_bar},
-      {"lpg_setpoint_bar", &ActuatorCommand::lpg_setpoint_bar},
-  };
-  return fields;
-}
-
 namespace {
 
 class Reader {
@@ -210,21 +146,31 @@ class Reader {
   std::string name_;
 };
 
-const std::set<std::string>& fieldNames(bool inputs, bool bits) {
-  static const auto make = [](auto const& list) {
-    std::set<std::string> s;
-    for (const auto& f : list) s.emplace(f.name);
-    return s;
-  };
-  static const std::set<std::string> bool_in = make(boolInputs());
-  static const std::set<std::string> analog_in = make(analogInputs());
-  static const std::set<std::string> bool_out = make(boolOutputs());
-  static const std::set<std::string> analog_out = make(analogOutputs());
-  return inputs ? (bits ? bool_in : analog_in) : (bits ? bool_out : analog_out);
+/// The fields' names of one side, bits or numbers, and each field's place in its table.
+struct FieldNames {
+  std::set<std::string> bits;
+  std::set<std::string> numbers;
+  std::map<std::string, std::size_t> index;
+};
+
+template <typename Refs>
+FieldNames namesOf(const Refs& refs) {
+  FieldNames n;
+  for (std::size_t k = 0; k < refs.size(); ++k) {
+    (refs[k].bit ? n.bits : n.numbers).emplace(refs[k].name);
+    n.index.emplace(std::string(refs[k].name), k);
+  }
+  return n;
+}
+
+const FieldNames& fieldNames(bool inputs) {
+  static const FieldNames in = namesOf(behaviors::sensorFieldRefs());
+  static const FieldNames out = namesOf(behaviors::commandFieldRefs());
+  return inputs ? in : out;
 }
 
 Channel readChannel(const Reader& r, const std::string& field, const YAML::Node& node, bool input) {
-  const bool bit = fieldNames(input, true).contains(field);
+  const bool bit = fieldNames(input).bits.contains(field);
   Channel c;
   c.field = field;
   c.line = node.Mark().line + 1;
@@ -314,12 +260,12 @@ Channel readChannel(const Reader& r, const std::string& field, const YAML::Node&
 void readChannels(const Reader& r, const YAML::Node& section, const std::string& key, bool input,
                   std::vector<Channel>& out) {
   if (!section || !section.IsMap()) r.fail(section, "'" + key + "' must be a mapping of fields");
-  const auto& bits = fieldNames(input, true);
-  const auto& words = fieldNames(input, false);
+  const FieldNames& names = fieldNames(input);
   std::map<std::string, int> seen;
+  std::vector<Channel> read;
   for (const auto& kv : section) {
     const std::string field = kv.first.Scalar();
-    if (!bits.contains(field) && !words.contains(field)) {
+    if (!names.index.contains(field)) {
       r.fail(kv.first, "'" + field + "' is not a field of the robot's " +
                            (input ? "sensors (SensorFrame)" : "commands (ActuatorCommand)"));
     }
@@ -328,13 +274,14 @@ void readChannels(const Reader& r, const YAML::Node& section, const std::string&
              "'" + field + "' is mapped twice (first at line " + std::to_string(it->second) + ")");
     }
     seen[field] = kv.first.Mark().line + 1;
-    out.push_back(readChannel(r, field, kv.second, input));
+    read.push_back(readChannel(r, field, kv.second, input));
   }
-  for (const auto* names : {&bits, &words}) {
-    for (const std::string& name : *names) {
-      if (!seen.contains(name)) r.fail(section, "'" + key + "' misses '" + name + "'");
-    }
+  for (const auto& [name, k] : names.index) {
+    if (!seen.contains(name)) r.fail(section, "'" + key + "' misses '" + name + "'");
   }
+  // In the field table's order: a tick finds each field's channel by its place.
+  out.assign(read.size(), Channel{});
+  for (Channel& c : read) out[names.index.at(c.field)] = std::move(c);
 }
 
 }  // namespace

@@ -56,10 +56,18 @@ TEST(RegisterMap, TheShippedMapHoldsEveryFieldOnceInOneBlockPerTable) {
   EXPECT_EQ(map.block(Table::Coil).count, 7);
   EXPECT_EQ(map.block(Table::HoldingRegister).count, 9);  // the watchdog and 8 outputs
   EXPECT_EQ(map.watchdog_timeout, std::chrono::milliseconds(100));
-  for (const auto& f : boolInputs()) EXPECT_NE(map.input(f.name), nullptr) << f.name;
-  for (const auto& f : analogInputs()) {
-    ASSERT_NE(map.input(f.name), nullptr) << f.name;
-    EXPECT_TRUE(map.input(f.name)->fault_raw.has_value()) << f.name;
+  // Held in the field table's order (the file lists the bits first), each number with its
+  // fault value.
+  for (std::size_t k = 0; k < behaviors::kSensorFieldCount; ++k) {
+    const behaviors::SensorFieldRef& r = behaviors::sensorFieldRefs()[k];
+    EXPECT_EQ(map.inputs[k].field, r.name);
+    EXPECT_EQ(map.input(r.name), &map.inputs[k]) << r.name;
+    if (r.number) {
+      EXPECT_TRUE(map.inputs[k].fault_raw.has_value()) << r.name;
+    }
+  }
+  for (std::size_t k = 0; k < behaviors::kCommandFieldCount; ++k) {
+    EXPECT_EQ(map.outputs[k].field, behaviors::commandFieldRefs()[k].name);
   }
   // A name both measured and commanded has a channel on each side.
   ASSERT_NE(map.output("drive_speed_mps"), nullptr);
@@ -125,17 +133,18 @@ SensorFrame sampleFrame() {
   SensorFrame f;
   const core::SteadyTime t{std::chrono::seconds(3)};
   double v = 0.01;
-  for (const auto& field : analogInputs()) {
-    f.*field.member = {v, t, true};
-    v += 0.0371;
+  bool b = true;
+  for (const behaviors::SensorFieldRef& field : behaviors::sensorFieldRefs()) {
+    if (field.number) {
+      f.*field.number = {v, t, true};
+      v += 0.0371;
+    } else {
+      f.*field.bit = {b, t, true};
+      b = !b;
+    }
   }
   f.drive_position_m = {-12.3456, t, true};
   f.inclinometer_roll_rad = {-0.0123, t, true};
-  bool b = true;
-  for (const auto& field : boolInputs()) {
-    f.*field.member = {b, t, true};
-    b = !b;
-  }
   return f;
 }
 
@@ -152,9 +161,14 @@ TEST(RegisterImage, InputsSurviveTheBoardAndTheBusToTheirResolution) {
   decodeInputs(map, &image.discrete_inputs, &image.input_registers, now, got, counts);
   EXPECT_EQ(counts.fault_values, 2);  // fence_rear_m and lpg_pressure_bar
   EXPECT_EQ(counts.out_of_range, 1);  // ultrasonic_rear_m
-  for (const auto& field : analogInputs()) {
-    const auto& s = sent.*field.member;
-    const auto& g = got.*field.member;
+  for (const behaviors::SensorFieldRef& field : behaviors::sensorFieldRefs()) {
+    if (field.bit) {
+      EXPECT_EQ((got.*field.bit).value, (sent.*field.bit).value) << field.name;
+      EXPECT_TRUE((got.*field.bit).valid) << field.name;
+      continue;
+    }
+    const auto& s = sent.*field.number;
+    const auto& g = got.*field.number;
     EXPECT_EQ(g.stamp, now) << field.name;
     if (field.name == "fence_rear_m" || field.name == "lpg_pressure_bar" ||
         field.name == "ultrasonic_rear_m") {
@@ -164,10 +178,6 @@ TEST(RegisterImage, InputsSurviveTheBoardAndTheBusToTheirResolution) {
     const Channel* c = map.input(field.name);
     EXPECT_TRUE(g.valid) << field.name;
     EXPECT_NEAR(g.value, s.value, 0.5 * std::abs(c->scale) + 1e-12) << field.name;
-  }
-  for (const auto& field : boolInputs()) {
-    EXPECT_EQ((got.*field.member).value, (sent.*field.member).value) << field.name;
-    EXPECT_TRUE((got.*field.member).valid) << field.name;
   }
 }
 

@@ -4,6 +4,8 @@
 #include "apscr/core/time.hpp"
 
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <string_view>
 
 namespace apscr::behaviors {
@@ -106,6 +108,28 @@ class Hardware {
   }
 };
 
+/// One field of SensorFrame by name: a contact (`bit`) or a measurement (`number`); exactly one
+/// of the two is set. The one list of the robot's sensors: reports, the sensor health and the
+/// field bus's register map all go through it.
+struct SensorFieldRef {
+  std::string_view name;
+  core::Stamped<bool> SensorFrame::*bit = nullptr;
+  core::Stamped<double> SensorFrame::*number = nullptr;
+};
+inline constexpr std::size_t kSensorFieldCount = 25;
+/// Every field of SensorFrame, in declaration order.
+[[nodiscard]] const std::array<SensorFieldRef, kSensorFieldCount>& sensorFieldRefs();
+
+/// One field of ActuatorCommand by name: an on/off output (`bit`) or a number (`number`).
+struct CommandFieldRef {
+  std::string_view name;
+  bool ActuatorCommand::*bit = nullptr;
+  double ActuatorCommand::*number = nullptr;
+};
+inline constexpr std::size_t kCommandFieldCount = 15;
+/// Every field of ActuatorCommand, in declaration order.
+[[nodiscard]] const std::array<CommandFieldRef, kCommandFieldCount>& commandFieldRefs();
+
 /// A sensor field of SensorFrame, for reports ("ultrasonic_front_m invalid").
 struct SensorField {
   std::string_view name;
@@ -114,6 +138,17 @@ struct SensorField {
   double value;  ///< booleans as 0 / 1
 };
 /// Every field of a frame with its name, validity and stamp, in declaration order.
-[[nodiscard]] std::array<SensorField, 25> sensorFields(const SensorFrame& frame);
+[[nodiscard]] std::array<SensorField, kSensorFieldCount> sensorFields(const SensorFrame& frame);
+
+/// How a sensor's sample stands at `now`. The one rule for the supervisor and the sensor health.
+enum class SampleState : std::uint8_t {
+  Ok = 0,
+  ReportedInvalid = 1,  ///< the device (or the bus) says the sample is not good
+  NotFinite = 2,        ///< a number that is NaN or infinite: every comparison would pass it
+  FromTheFuture = 3,    ///< stamped later than now by more than the bound: it would never age
+  Stale = 4,            ///< older than allowed
+};
+[[nodiscard]] SampleState sampleState(const SensorField& field, core::SteadyTime now,
+                                      core::Duration max_age, core::Duration max_future);
 
 }  // namespace apscr::behaviors

@@ -76,8 +76,11 @@ struct RegisterMap {
   int watchdog_register = 0;  ///< holding register the robot toggles every tick
   /// No toggle for this long and the board drops every output to the safe state by itself.
   core::Duration watchdog_timeout = std::chrono::milliseconds(100);
-  std::vector<Channel> inputs;   ///< every SensorFrame field, once
-  std::vector<Channel> outputs;  ///< every ActuatorCommand field, once
+  /// Every SensorFrame field once, in behaviors::sensorFieldRefs()'s order (whatever the
+  /// file's): inputs[k] is the channel of sensorFieldRefs()[k].
+  std::vector<Channel> inputs;
+  /// Every ActuatorCommand field once, in behaviors::commandFieldRefs()'s order.
+  std::vector<Channel> outputs;
 
   /// What one tick reads (discrete inputs, input registers) and writes (coils, holding
   /// registers, the watchdog included): the smallest runs that hold every channel.
@@ -125,27 +128,5 @@ struct BusBudget {
 };
 [[nodiscard]] BusBudget rtuTickBudget(const RegisterMap& map, const SerialLine& line,
                                       core::Duration board_turnaround);
-
-/// The fields of the robot's I/O by name, to read and write them through a map.
-struct BoolInputField {
-  std::string_view name;
-  core::Stamped<bool> behaviors::SensorFrame::*member;
-};
-struct AnalogInputField {
-  std::string_view name;
-  core::Stamped<double> behaviors::SensorFrame::*member;
-};
-struct BoolOutputField {
-  std::string_view name;
-  bool behaviors::ActuatorCommand::*member;
-};
-struct AnalogOutputField {
-  std::string_view name;
-  double behaviors::ActuatorCommand::*member;
-};
-[[nodiscard]] const std::vector<BoolInputField>& boolInputs();
-[[nodiscard]] const std::vector<AnalogInputField>& analogInputs();
-[[nodiscard]] const std::vector<BoolOutputField>& boolOutputs();
-[[nodiscard]] const std::vector<AnalogOutputField>& analogOutputs();
 
 }  // namespace apscr::hardware
