@@ -46,6 +46,7 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link
       sensors_([&] {
         behaviors::SensorHealthOptions o;
         o.max_sensor_age = options.robot.controller.supervisor.max_sensor_age;
+        o.max_future_stamp = options.robot.controller.supervisor.max_future_stamp;
         o.ceiling_camera = plant && options.camera_every_loops > 0;
         o.forward_camera = plant && options.forward_camera_every_loops > 0;
         return o;

@@ -55,9 +55,13 @@ bool SensorHealthMonitor::update(const SensorFrame& frame, core::SteadyTime now)
     }
     s.value = f.value;
     s.age_s = core::toSeconds(now - f.stamp);
-    set(s, !f.valid                                  ? core::SensorState::Invalid
-           : now - f.stamp > options_.max_sensor_age ? core::SensorState::Stale
-                                                     : core::SensorState::Ok);
+    // The supervisor's rule: a number that is not finite, or a stamp from the future, is as
+    // invalid as a sample the device marked so.
+    switch (sampleState(f, now, options_.max_sensor_age, options_.max_future_stamp)) {
+      case SampleState::Ok: set(s, core::SensorState::Ok); break;
+      case SampleState::Stale: set(s, core::SensorState::Stale); break;
+      default: set(s, core::SensorState::Invalid); break;
+    }
   }
   for (CameraTrack& t : cameras_) {
     if (t.index == 0) continue;

@@ -401,6 +401,28 @@ TEST(SensorHealth, InvalidAndStaleAreToldApartCountedOnceEachAndSummarised) {
   EXPECT_EQ(m.health().stamp_ns, core::toNanoseconds(at(1.05)));
 }
 
+TEST(SensorHealth, ANumberThatIsNotFiniteOrAStampFromTheFutureShowsInvalidAsTheSupervisorSeesIt) {
+  SensorHealthMonitor m;
+  SensorFrame f = healthy(at(1));
+  f.oxygen_pressure_bar.value = std::nan("");
+  f.fence_front_m.stamp = at(1.1);   // 100 ms ahead
+  f.fence_rear_m.stamp = at(1.003);  // within the 5 ms bound
+  EXPECT_TRUE(m.update(f, at(1)));
+  EXPECT_EQ(sensor(m, "oxygen_pressure_bar").state, core::SensorState::Invalid);
+  EXPECT_EQ(sensor(m, "fence_front_m").state, core::SensorState::Invalid);
+  EXPECT_EQ(sensor(m, "fence_rear_m").state, core::SensorState::Ok);
+  // The supervisor stops on exactly these two.
+  SafetySupervisor s;
+  (void)s.filter(f, ActuatorCommand{}, {}, at(1));
+  ASSERT_TRUE(s.faulted());
+  const std::vector<std::string> lines = s.activeConditions(f, {}, at(1));
+  std::string all;
+  for (const std::string& l : lines) all += l + "\n";
+  EXPECT_NE(all.find("oxygen_pressure_bar"), std::string::npos) << all;
+  EXPECT_NE(all.find("fence_front_m"), std::string::npos) << all;
+  EXPECT_EQ(all.find("fence_rear_m"), std::string::npos) << all;
+}
+
 TEST(SensorHealth, CamerasGiveTheirFrameRateAndGoStaleAfterASecondWithoutAFrame) {
   SensorHealthMonitor m;
   for (int k = 0; k <= 20; ++k) m.cameraFrame(Camera::Ceiling, at(1.0 + 0.1 * k));  // 10 Hz

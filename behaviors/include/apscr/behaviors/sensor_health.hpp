@@ -18,6 +18,8 @@ enum class Camera : std::uint8_t { Ceiling = 0, Forward = 1 };
 struct SensorHealthOptions {
   /// A field older than this is stale: the supervisor's own limit (SupervisorOptions).
   core::Duration max_sensor_age = std::chrono::milliseconds(50);
+  /// A sample stamped later than now by more than this is invalid (SupervisorOptions).
+  core::Duration max_future_stamp = std::chrono::milliseconds(5);
   /// A camera with no frame for this long is stale (10 Hz cameras; their rate falls under load
   /// before a frame is really missing).
   core::Duration max_camera_age = std::chrono::seconds(1);
@@ -41,7 +43,7 @@ class SensorHealthMonitor {
   /// ceiling and the forward camera (those it has).
   [[nodiscard]] const core::SensorHealth& health() const { return health_; }
 
-  static constexpr std::size_t kFieldCount = 25;
+  static constexpr std::size_t kFieldCount = kSensorFieldCount;
   static constexpr std::size_t kCameraCount = 2;
 
  private:
