@@ -257,15 +257,21 @@ int main(int argc, char** argv) {
           options.robot.controller, apscr::behaviors::CuttingTables::standard(), *board);
     }
     // Whatever ends this process from here on, the outputs go safe on the way out.
+    // Written at once when the loop ends or throws (before the link is torn down, which may
+    // take longer than the board's watchdog), and by the destructor on any other way out.
     struct SafeOnExit {
       apscr::app::RobotSystem& robot;
       apscr::core::ManualClock& clock;
-      ~SafeOnExit() {
+      bool written = false;
+      void write() {
+        if (written) return;
+        written = true;
         if (const apscr::core::Status s = robot.writeSafe(clock.now()); !s.ok()) {
           std::fprintf(stderr, "apscr-onboard: the safe state was not written on exit: %s\n",
                        s.message().c_str());
         }
       }
+      ~SafeOnExit() { write(); }
     } safe_on_exit{*robot, plant_clock};
 
     apscr::link::RobotLink link(link_config);
@@ -315,42 +321,52 @@ int main(int argc, char** argv) {
     std::uint64_t overruns = 0;
     auto camera_stamp = modified(camera_file);
     auto next_camera_check = start;
-    while (!g_stop.load()) {
-      const auto t0 = std::chrono::steady_clock::now();
-      // A new camera file (a calibration saved, an alignment stored) is taken without a
-      // restart; one that does not read is reported and the old one kept.
-      const bool forced = g_reload.exchange(false);
-      if (forced || t0 >= next_camera_check) {
-        next_camera_check = t0 + std::chrono::seconds(1);
-        const auto stamp = modified(camera_file);
-        if (stamp && (forced || stamp != camera_stamp)) {
-          camera_stamp = stamp;
-          try {
-            loop.setCamera(apscr::localization::readCameraFile(camera_file));
-            std::fprintf(stderr, "apscr-onboard: camera file %s reloaded\n", camera_file.c_str());
-          } catch (const apscr::localization::CameraFileError& e) {
-            std::fprintf(stderr, "apscr-onboard: %s; keeping the camera in use\n", e.what());
+    try {
+      while (!g_stop.load()) {
+        const auto t0 = std::chrono::steady_clock::now();
+        // A new camera file (a calibration saved, an alignment stored) is taken without a
+        // restart; one that does not read is reported and the old one kept.
+        const bool forced = g_reload.exchange(false);
+        if (forced || t0 >= next_camera_check) {
+          next_camera_check = t0 + std::chrono::seconds(1);
+          const auto stamp = modified(camera_file);
+          if (stamp && (forced || stamp != camera_stamp)) {
+            camera_stamp = stamp;
+            try {
+              loop.setCamera(apscr::localization::readCameraFile(camera_file));
+              std::fprintf(stderr, "apscr-onboard: camera file %s reloaded\n", camera_file.c_str());
+            } catch (const apscr::localization::CameraFileError& e) {
+              std::fprintf(stderr, "apscr-onboard: %s; keeping the camera in use\n", e.what());
+            }
           }
         }
+        loop.iterate();
+        const auto t1 = std::chrono::steady_clock::now();
+        if (work_ms.size() < 1'000'000)
+          work_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        next += options.loop_period;
+        if (t1 > next) ++overruns;
+        // At real time the clock has skipped a long gap already: the slots missed in it are
+        // skipped too, not run back to back with nothing to do.
+        if (options.time_scale == 1.0 && t1 > next + options.loop_period) next = t1;
+        if (duration_s > 0.0 && std::chrono::duration<double>(next - start).count() >= duration_s)
+          break;
+        if (dry_run &&
+            (loop.robot().settled() ||
+             apscr::core::toSeconds(plant_clock.now() - loop.startTime()) > max_plant_s)) {
+          break;
+        }
+        // Until the next iteration, commands are answered as they arrive.
+        for (auto now = std::chrono::steady_clock::now(); now < next;
+             now = std::chrono::steady_clock::now()) {
+          if (link.waitForCommands(next - now)) loop.answerCommandsNow();
+        }
       }
-      loop.iterate();
-      const auto t1 = std::chrono::steady_clock::now();
-      if (work_ms.size() < 1'000'000)
-        work_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      next += options.loop_period;
-      if (t1 > next) ++overruns;
-      if (duration_s > 0.0 && std::chrono::duration<double>(next - start).count() >= duration_s)
-        break;
-      if (dry_run && (loop.robot().settled() ||
-                      apscr::core::toSeconds(plant_clock.now() - loop.startTime()) > max_plant_s)) {
-        break;
-      }
-      // Until the next iteration, commands are answered as they arrive.
-      for (auto now = std::chrono::steady_clock::now(); now < next;
-           now = std::chrono::steady_clock::now()) {
-        if (link.waitForCommands(next - now)) loop.answerCommandsNow();
-      }
+    } catch (...) {
+      safe_on_exit.write();
+      throw;
     }
+    safe_on_exit.write();
     std::sort(work_ms.begin(), work_ms.end());
     const double median = work_ms.empty() ? 0.0 : work_ms[work_ms.size() / 2];
     const double worst = work_ms.empty() ? 0.0 : work_ms.back();

@@ -262,7 +262,9 @@ TEST(IoSim, BusFaultsMarkTheSensorsInvalidAreCountedAndTheBusRecovers) {
 /// this test's own; the rehearsal 20 times faster than real time with the board in lockstep.
 class RobotOnBoard : public ::testing::Test {
  protected:
-  void start(const std::string& transport, std::vector<std::string> board_args = {}) {
+  /// `real_time`: the board's plant and the robot's clock at real time, no lockstep.
+  void start(const std::string& transport, std::vector<std::string> board_args = {},
+             bool real_time = false) {
     config_ = test::isolatedLinkConfig("io-board-test");
     std::string spec;
     if (transport == "tcp") {
@@ -276,15 +278,16 @@ class RobotOnBoard : public ::testing::Test {
       board_args.insert(board_args.begin(), {"--rtu-pty", pty_});
       spec = "modbus-rtu:" + pty_ + ",460800,8N1,unit=1";
     }
-    board_args.insert(board_args.end(), {"--lockstep-ms", "10", "--strip", kStrip});
+    board_args.insert(board_args.end(), {"--strip", kStrip});
+    if (!real_time) board_args.insert(board_args.end(), {"--lockstep-ms", "10"});
     board_ = std::make_unique<IoSim>(board_args);
     ASSERT_TRUE(test::waitFor([&] { return board_->count() > 0; }, milliseconds(5000)));
     if (!pty_.empty()) {
       ASSERT_TRUE(test::waitFor([&] { return std::filesystem::exists(pty_); }, milliseconds(5000)));
     }
     auto args = test::linkArgs(config_);
-    args.insert(args.end(), {"--hardware", spec, "--time-scale", "20", "--strip", kStrip,
-                             "--crane-capacity", "1"});
+    args.insert(args.end(), {"--hardware", spec, "--strip", kStrip, "--crane-capacity", "1"});
+    if (!real_time) args.insert(args.end(), {"--time-scale", "20"});
     onboard_ = std::make_unique<test::ChildProcess>(APSCR_ONBOARD_EXE, args);
     auto op = test::linkArgs(config_);
     op.insert(op.begin(), "operator");
@@ -413,6 +416,44 @@ TEST_F(RobotOnBoard, StoppedMidCutTheBoardShutsTheGasByItself) {
   EXPECT_GE(ms, 0.0);
   EXPECT_LT(ms, kSafeWithinMs);
   std::fprintf(stderr, "kill -STOP mid-cut: every output safe after %.1f ms\n", ms);
+}
+
+TEST_F(RobotOnBoard, TerminatedMidPreheatTheRobotWritesTheSafeStateItselfBeforeTheWatchdog) {
+  start("tcp");
+  const auto at = board_->waitFor(preheating, 0, milliseconds(120'000));
+  ASSERT_TRUE(at);
+  const auto sent_at = Clock::now();
+  ::kill(onboard_->pid(), SIGTERM);
+  const auto safe =
+      board_->waitFor([](const BoardLine& l) { return l.allSafe(); }, *at, milliseconds(3000));
+  ASSERT_TRUE(safe);
+  // The robot's own write, not the board's watchdog: not tripped, and sooner than 100 ms.
+  EXPECT_FALSE(board_->line(*safe).tripped()) << "the outputs went safe only by the watchdog";
+  const double ms =
+      std::chrono::duration<double, std::milli>(board_->line(*safe).at - sent_at).count();
+  EXPECT_LT(ms, 100.0);
+  std::fprintf(stderr, "SIGTERM mid-preheat: the robot wrote the safe state after %.1f ms\n", ms);
+}
+
+TEST_F(RobotOnBoard, AStalledLoopAtRealTimeLatchesAFaultWhenItRunsAgain) {
+  start("tcp", {}, /*real_time=*/true);
+  ASSERT_TRUE(waitForState([](const core::RobotStatus&) { return true; }, milliseconds(15'000)));
+  ASSERT_TRUE(waitForState([](const core::RobotStatus& s) { return s.faults.empty(); },
+                           milliseconds(5000)));
+  ::kill(onboard_->pid(), SIGSTOP);
+  std::this_thread::sleep_for(milliseconds(400));  // over the 250 ms --max-stall-ms
+  ::kill(onboard_->pid(), SIGCONT);
+  const auto stalled = waitForState(
+      [](const core::RobotStatus& s) {
+        for (const auto& f : s.faults) {
+          if (f.detail.find("the control loop stalled for") != std::string::npos) return true;
+        }
+        return false;
+      },
+      milliseconds(5000));
+  ASSERT_TRUE(stalled) << "no stall fault after the process stood still for 400 ms";
+  // The board's watchdog went first, and nothing came on again after the loop ran on.
+  EXPECT_TRUE(board_->waitFor([](const BoardLine& l) { return l.tripped(); }, 0, milliseconds(0)));
 }
 
 TEST(OnboardHardware, RefusesARegisterMapOrALineThatCannotWork) {
