@@ -138,11 +138,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "apscr-io-sim: %s\n", parsed.status().message().c_str());
       return 2;
     }
-    auto& layout = plant_options.layout;
-    layout.strip.max_x_m = layout.strip.min_x_m + parsed->length_m;
-    layout.strip.max_y_m = layout.strip.min_y_m + parsed->width_m;
-    layout.conveyor.max_x_m = std::max(layout.conveyor.max_x_m, layout.strip.max_x_m + 4.0);
-    plant_options.strip_thickness_m = parsed->thickness_m;
+    apscr::sim::placeStrip(plant_options, *parsed);
 
     apscr::hardware::RegisterMap map = apscr::hardware::readRegisterMap(map_file);
     const auto wall0 = std::chrono::steady_clock::now();

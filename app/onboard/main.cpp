@@ -160,16 +160,13 @@ int main(int argc, char** argv) {
 
   options.robot.controller.procedure.travel_speed_mps = speed_mps;
   {
-    auto& layout = options.robot.plant.layout;
+    const auto& layout = options.robot.plant.layout;
     const auto parsed = apscr::behaviors::parseStripSpec(strip, layout.strip.min_x_m);
     if (!parsed) {
       std::fprintf(stderr, "apscr-onboard: %s\n", parsed.status().message().c_str());
       return 2;
     }
-    layout.strip.max_x_m = layout.strip.min_x_m + parsed->length_m;
-    layout.strip.max_y_m = layout.strip.min_y_m + parsed->width_m;
-    layout.conveyor.max_x_m = std::max(layout.conveyor.max_x_m, layout.strip.max_x_m + 4.0);
-    options.robot.plant.strip_thickness_m = parsed->thickness_m;
+    apscr::sim::placeStrip(options.robot.plant, *parsed);
     options.robot.controller.strip = *parsed;
   }
   for (const std::string& text : faults) {

@@ -153,6 +153,14 @@ behaviors::SensorFrame CuttingPlant::read(core::SteadyTime now) {
   return f;
 }
 
+void placeStrip(CuttingPlantOptions& options, const behaviors::StripSpec& strip) {
+  core::PlantLayout& layout = options.layout;
+  layout.strip.max_x_m = layout.strip.min_x_m + strip.length_m;
+  layout.strip.max_y_m = layout.strip.min_y_m + strip.width_m;
+  layout.conveyor.max_x_m = std::max(layout.conveyor.max_x_m, layout.strip.max_x_m + 4.0);
+  options.strip_thickness_m = strip.thickness_m;
+}
+
 core::Status CuttingPlant::write(const behaviors::ActuatorCommand& command, core::SteadyTime now) {
   step(now);
   command_ = command;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "apscr/behaviors/cut_plan.hpp"
 #include "apscr/behaviors/hardware.hpp"
 #include "apscr/core/plant_layout.hpp"
 #include "apscr/core/pose2.hpp"
@@ -74,6 +75,10 @@ struct CuttingPlantOptions {
   double tilt_fault_rad = 0.14;   ///< 8 degrees
   std::uint32_t seed = 1;
 };
+
+/// Lays the strip on the conveyor from its start (the operator's --strip): its length and
+/// width, the conveyor long enough to hold it, and its thickness.
+void placeStrip(CuttingPlantOptions& options, const behaviors::StripSpec& strip);
 
 /// What the simulator knows that the robot's sensors may not tell (for the invariant monitor
 /// and the dry-run's report).
