@@ -308,6 +308,12 @@ int main(int argc, char** argv) {
               continue;
             }
             line >> seconds;
+            if (!(ms >= 0.0 && ms <= 10'000.0) || !(seconds >= 0.0 && seconds <= 3600.0)) {
+              std::fprintf(stderr,
+                           "apscr-io-sim: 'bus %s': MS is 0 to 10000 and SECONDS 0 to 3600\n",
+                           what.c_str());
+              continue;
+            }
             server->setFault(fault, std::chrono::milliseconds(static_cast<int>(ms)));
             bus_fault_until = std::chrono::steady_clock::time_point::max();
             if (fault != BusFault::None && seconds > 0.0) {
