@@ -161,6 +161,8 @@ int main(int argc, char** argv) {
       dirty = true;
     };
 
+    hooks.while_late = [&] { board.poll(std::chrono::steady_clock::now()); };
+
     std::unique_ptr<apscr::hardware::ModbusBoardServer> server;
     Pty pty;
     if (!tcp.empty()) {

@@ -26,12 +26,15 @@ void IoBoard::setInputs(const behaviors::SensorFrame& frame) {
 
 bool IoBoard::onWrite(const BitBlock& coils, const WordBlock& holding_registers,
                       core::SteadyTime now) {
-  commanded_ = decodeOutputs(map_, coils, holding_registers);
+  // Outputs take effect only with a watchdog toggle: a write of the coils alone (or a tick's
+  // holding registers that never came) changes nothing the board drives.
+  const behaviors::ActuatorCommand written = decodeOutputs(map_, coils, holding_registers);
   const std::uint16_t value = watchdogValue(map_, holding_registers);
   if (watchdog_ && *watchdog_ == value) return false;
   const bool first = !watchdog_.has_value();
   watchdog_ = value;
   if (first) return false;  // the power-up contents are no toggle
+  commanded_ = written;
   last_toggle_ = now;
   ++toggles_;
   // Armed again only by a live watchdog with nothing commanded open or moving.
@@ -190,8 +193,15 @@ void ModbusBoardServer::answer(int length, core::SteadyTime now) {
     (void)!::write(fd, junk, sizeof(junk));
     return;
   }
-  if (fault_ == BusFault::Late) std::this_thread::sleep_for(late_);
+  if (fault_ == BusFault::Late) {
+    const auto until = std::chrono::steady_clock::now() + late_;
+    while (std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      if (hooks_.while_late) hooks_.while_late();
+    }
+  }
   const int header = modbus_get_header_length(asCtx(ctx_));
+  if (tcp_ && header >= 1 && query_[header - 1] != unit_) return;  // for another unit
   const int function = query_[header];
   const bool read =
       function == MODBUS_FC_READ_DISCRETE_INPUTS || function == MODBUS_FC_READ_INPUT_REGISTERS;

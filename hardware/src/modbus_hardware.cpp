@@ -101,7 +101,8 @@ core::Expected<ModbusEndpoint> parseModbusEndpoint(std::string_view spec) {
     int n = 0;
     double x = 0.0;
     if (key == "unit") {
-      if (!parseInt(value, n) || n < 0 || n > 247) return bad(spec, "unit must be 0 to 247");
+      // 0 is the RTU broadcast address: a board never answers it.
+      if (!parseInt(value, n) || n < 1 || n > 247) return bad(spec, "unit must be 1 to 247");
       e.unit = n;
     } else if (key == "timeout_ms") {
       if (!parseInt(value, n) || n < 1 || n > 5000)
@@ -270,7 +271,7 @@ core::Status ModbusHardware::write(const behaviors::ActuatorCommand& command,
     behaviors::ActuatorCommand safe;
     safe.torch_tip_angle_rad = last_tip_rad_;
     image = encodeOutputs(map_, safe, watchdog_ + 1);
-    if (!image) return image.status();  // the map cannot hold the safe state: checked at load
+    if (!image) return image.status();  // not reached: a map is refused unless it holds it
   } else {
     last_tip_rad_ = command.torch_tip_angle_rad;
   }

@@ -154,27 +154,12 @@ std::uint16_t watchdogValue(const RegisterMap& map, const WordBlock& holding_reg
       .words[static_cast<std::size_t>(map.watchdog_register - holding_registers.block.start)];
 }
 
-bool isSafe(const ActuatorCommand& c) {
-  const ActuatorCommand safe;
-  for (const behaviors::CommandFieldRef& r : behaviors::commandFieldRefs()) {
-    if (r.bit && c.*r.bit != safe.*r.bit) return false;
-    // The tip turret's setpoint is a position, not a motion: holding it is safe.
-    if (r.number && r.number != &ActuatorCommand::torch_tip_angle_rad &&
-        std::abs(c.*r.number - safe.*r.number) > 1e-9) {
-      return false;
-    }
-  }
-  return true;
-}
-
-}  // namespace apscr::hardware
-
-namespace apscr::hardware {
-
 bool isAtRest(const ActuatorCommand& c) {
-  ActuatorCommand without_power = c;
-  without_power.drive_enable = false;
-  return isSafe(without_power);
+  // Setpoints that move nothing stay as they are: the tip turret's position and the regulators'
+  // pressures (with every valve closed no gas flows whatever they hold).
+  return !c.anyGasValve() && !c.master_shutoff && !c.spark && !c.igniter_arm_out && !c.anyMotion();
 }
+
+bool isSafe(const ActuatorCommand& c) { return isAtRest(c) && !c.drive_enable; }
 
 }  // namespace apscr::hardware

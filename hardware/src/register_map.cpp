@@ -326,6 +326,13 @@ RegisterMap parseRegisterMap(const std::string& text, const std::string& name) {
   readChannels(r, root["inputs"], "inputs", true, map.inputs);
   readChannels(r, root["outputs"], "outputs", false, map.outputs);
 
+  // The safe state (every output 0 / off) must be writable: it is what goes out on a fault.
+  for (const Channel& c : map.outputs) {
+    if (c.encoding != Encoding::Bit && !(c.min <= 0.0 && c.max >= 0.0)) {
+      throw RegisterMapError(name + ":" + std::to_string(c.line) + ": '" + c.field +
+                             "': its range excludes 0, so the safe state could not be written");
+    }
+  }
   // No two channels on one address of a table (the watchdog counts as a holding register).
   std::map<std::pair<Table, int>, std::string> used;
   const auto claim = [&](Table table, int address, const std::string& who, int line) {

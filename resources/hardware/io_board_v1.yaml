@@ -7,7 +7,7 @@
 # The board's duties (behaviors/README.md, "What the hardware must do"): it drops every output to
 # the safe state by itself when the watchdog register stops changing for timeout_ms, and applies
 # outputs again only after the watchdog changes again with a command at rest (nothing open, nothing
-# moving; drive power may be on).
+# moving; drive power may be on). Outputs take effect only with a watchdog toggle.
 #
 # Tables: discrete_input (bits, FC 2), input_register (FC 4), coil (bits, FC 15), holding_register
 # (FC 16). Types: int16, uint16, int32 (two registers, high word first). One tick reads each input

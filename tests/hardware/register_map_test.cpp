@@ -2,6 +2,7 @@
 #include "apscr/hardware/register_map.hpp"
 #include "apscr/core/resources.hpp"
 #include "apscr/hardware/io_board.hpp"
+#include "apscr/hardware/modbus_hardware.hpp"
 #include "apscr/hardware/register_image.hpp"
 
 #include <gtest/gtest.h>
@@ -123,6 +124,12 @@ TEST(RegisterMap, RefusesAMapThatDoesNotDescribeTheRobotNamingLineAndKey) {
                            "scale: 0.00001, range: [-0.1, 0.1]}"))
                 .find("share holding_register 0"),
             std::string::npos);
+  // A map whose safe state (every output 0) the robot could not write.
+  EXPECT_NE(refusal(edited("  oxygen_setpoint_bar:",
+                           "  oxygen_setpoint_bar: {holding_register: 7, "
+                           "type: int16, scale: 0.001, range: [1, 20]}"))
+                .find("'oxygen_setpoint_bar': its range excludes 0"),
+            std::string::npos);
   EXPECT_NE(refusal(edited("version: 1", "version: 2")).find("version 2 (this build reads 1)"),
             std::string::npos);
   EXPECT_NE(refusal("format: apscr-register-map\nversion: 1\nwatchdog: [").find("board.yaml:"),
@@ -235,6 +242,32 @@ TEST(BusBudget, TheDefaultMapsTickCostsItsFramesAndSilencesOnTheLine) {
   EXPECT_GT(rtuTickBudget(map, standard, std::chrono::microseconds(500)).bus_s, 8 * 1.75e-3);
 }
 
+TEST(ModbusEndpoint, ParsesTheHardwareOptionAndNamesWhatIsWrong) {
+  const auto tcp = parseModbusEndpoint("modbus-tcp:127.0.0.1:1502,unit=3,timeout_ms=20");
+  ASSERT_TRUE(tcp.ok()) << tcp.status().message();
+  EXPECT_EQ(tcp->kind, ModbusEndpoint::Kind::Tcp);
+  EXPECT_EQ(tcp->port, 1502);
+  EXPECT_EQ(tcp->unit, 3);
+  EXPECT_EQ(tcp->timeout, std::chrono::milliseconds(20));
+  const auto rtu = parseModbusEndpoint("modbus-rtu:/dev/ttyUSB0,460800,8E1,silence_ms=1.75");
+  ASSERT_TRUE(rtu.ok()) << rtu.status().message();
+  EXPECT_EQ(rtu->line.baud, 460800);
+  EXPECT_EQ(rtu->line.parity, 'E');
+  EXPECT_EQ(rtu->line.bitsPerCharacter(), 11);
+  EXPECT_DOUBLE_EQ(rtu->line.min_silence_s, 1.75e-3);
+  const auto why = [](const char* spec) {
+    const auto e = parseModbusEndpoint(spec);
+    return e.ok() ? std::string("(accepted)") : e.status().message();
+  };
+  // Unit 0 is the RTU broadcast: no board answers it.
+  EXPECT_NE(why("modbus-rtu:/dev/ttyS0,unit=0").find("unit must be 1 to 247"), std::string::npos);
+  EXPECT_NE(why("modbus-tcp:127.0.0.1:70000").find("port '70000'"), std::string::npos);
+  EXPECT_NE(why("modbus-tcp:127.0.0.1:502,speed=9").find("unknown option 'speed'"),
+            std::string::npos);
+  EXPECT_NE(why("modbus-rtu:/dev/ttyS0,silence_ms=nan").find("silence_ms"), std::string::npos);
+  EXPECT_NE(why("modbus-udp:x").find("unknown kind"), std::string::npos);
+}
+
 TEST(IoBoard, TheWatchdogDropsEveryOutputAndOnlyASafeCommandReArmsIt) {
   const RegisterMap map = defaultMap();
   core::SteadyTime t{std::chrono::seconds(1)};
@@ -276,6 +309,27 @@ TEST(IoBoard, TheWatchdogDropsEveryOutputAndOnlyASafeCommandReArmsIt) {
   EXPECT_TRUE(write(ActuatorCommand{}));
   EXPECT_FALSE(board.tripped());
   EXPECT_TRUE(board.armed());
+  // Re-armed with the regulators still set (the controller holds them after a fault): no gas
+  // flows with every valve closed, so that is at rest.
+  t += std::chrono::milliseconds(150);
+  board.poll(t);
+  ASSERT_TRUE(board.tripped());
+  ActuatorCommand set = ActuatorCommand{};
+  set.oxygen_setpoint_bar = 7.5;
+  set.lpg_setpoint_bar = 0.3;
+  set.drive_enable = true;
+  EXPECT_TRUE(write(set));
+  EXPECT_TRUE(board.armed()) << "a held regulator setpoint kept the board dark for good";
+  // Outputs take effect only with a toggle: the coils of a tick whose holding registers never
+  // came (the same watchdog value) change nothing.
+  {
+    const auto last = encodeOutputs(map, set, wd - 1);  // the watchdog value already seen
+    const auto valve = encodeOutputs(map, open, wd - 1);
+    EXPECT_FALSE(board.onWrite(valve->coils, last->holding_registers, t));
+    EXPECT_FALSE(board.applied(0.0).lpg_valve) << "a coils-only write opened a valve";
+  }
+  EXPECT_TRUE(write(open));
+  EXPECT_TRUE(board.applied(0.0).lpg_valve);
   // Writes that do not change the watchdog keep nothing alive.
   const auto same = encodeOutputs(map, open, wd);
   EXPECT_TRUE(board.onWrite(same->coils, same->holding_registers, t));
@@ -285,7 +339,7 @@ TEST(IoBoard, TheWatchdogDropsEveryOutputAndOnlyASafeCommandReArmsIt) {
     board.poll(t);
   }
   EXPECT_TRUE(board.tripped());
-  EXPECT_EQ(board.trips(), 2u);
+  EXPECT_EQ(board.trips(), 3u);
 }
 
 }  // namespace

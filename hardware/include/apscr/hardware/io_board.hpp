@@ -18,9 +18,10 @@ namespace apscr::hardware {
 /// hardware must do"): the register tables, and the watchdog that drops every output to the
 /// safe state by itself when the robot stops toggling the watchdog register. After a trip the
 /// board applies outputs again only once the watchdog changes again and the robot commands
-/// nothing open and nothing moving (isAtRest): a robot process that comes back never finds a valve
-/// it had opened still open, nor has one opened by a stale register. Time is given to every call
-/// (the board's own timer). Single-threaded.
+/// nothing open and nothing moving (isAtRest). Outputs take effect only with a toggle, so the
+/// coils and holding registers of one tick act together, never half of one. A robot process that
+/// comes back never finds a valve it had opened still open, nor has one opened by a stale register.
+/// Time is given to every call (the board's own timer). Single-threaded.
 class IoBoard {
  public:
   explicit IoBoard(RegisterMap map, core::SteadyTime now);
@@ -28,8 +29,8 @@ class IoBoard {
   /// The sensors' sample the next read transaction returns.
   void setInputs(const behaviors::SensorFrame& frame);
   [[nodiscard]] const InputImage& inputs() const { return inputs_; }
-  /// A write transaction arrived with these outputs (the coils or the holding registers, as
-  /// they are now). Returns true when the watchdog register changed with it.
+  /// A write transaction arrived; the tables as they are now. The outputs take effect when the
+  /// watchdog register changed with it (returns true), else nothing changes.
   bool onWrite(const BitBlock& coils, const WordBlock& holding_registers, core::SteadyTime now);
   /// Checks the watchdog; call at least once per poll interval.
   void poll(core::SteadyTime now);
@@ -75,6 +76,9 @@ class ModbusBoardServer {
   struct Hooks {
     std::function<void()> before_read;  ///< refresh the inputs (IoBoard::setInputs)
     std::function<void(bool watchdog_changed)> after_write;
+    /// Called every 2 ms while an answer is held back (BusFault::Late): the board's own
+    /// watchdog keeps running (IoBoard::poll) while the bus is slow.
+    std::function<void()> while_late;
   };
   /// Listens on HOST:PORT (port 0: any free one; port() says which).
   [[nodiscard]] static core::Expected<std::unique_ptr<ModbusBoardServer>> tcp(
@@ -99,7 +103,7 @@ class ModbusBoardServer {
   void closeClient();
 
   IoBoard& board_;
-  int unit_;
+  int unit_;  ///< TCP requests for another unit are not answered (RTU: libmodbus filters)
   Hooks hooks_;
   void* ctx_ = nullptr;      ///< modbus_t
   void* mapping_ = nullptr;  ///< modbus_mapping_t

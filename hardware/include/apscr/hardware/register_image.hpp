@@ -57,12 +57,12 @@ struct OutputImage {
 /// The watchdog register's value in a holding-register block.
 [[nodiscard]] std::uint16_t watchdogValue(const RegisterMap& map,
                                           const WordBlock& holding_registers);
-/// True when every output of the command is in its safe state (ActuatorCommand's defaults; the
-/// tip turret's position setpoint may hold where it is).
-[[nodiscard]] bool isSafe(const behaviors::ActuatorCommand& command);
 /// True when the command opens nothing and moves nothing: every valve, the master, the spark
-/// and the igniter arm off, every motion rate zero (drive power may be on, holding still). What
-/// re-arms the board's watchdog.
+/// and the igniter arm off, every motion rate zero. Drive power may be on (holding still), and
+/// setpoints that move nothing may hold (the tip turret's position, the regulators' pressures).
+/// What re-arms the board's watchdog.
 [[nodiscard]] bool isAtRest(const behaviors::ActuatorCommand& command);
+/// At rest with drive power off: the state the board drops to by itself.
+[[nodiscard]] bool isSafe(const behaviors::ActuatorCommand& command);
 
 }  // namespace apscr::hardware
