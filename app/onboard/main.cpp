@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
   std::string hardware_spec;
   std::string register_map_file = apscr::core::findResource("hardware/io_board_v1.yaml").string();
   int control_tick_ms = 10;
-  int max_stall_ms = 250;
+  int max_stall_ms = -1;  // from the map's watchdog
+  bool board_is_simulated = false;
   apscr::link::LinkConfig link_config;
   apscr::app::OnboardOptions options;
   double duration_s = 0.0;
@@ -76,9 +77,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(2, 100))
       ->capture_default_str();
   cli.add_option("--max-stall-ms", max_stall_ms,
-                 "with --hardware: a loop gap longer than this latches a fault (0: off)")
-      ->check(CLI::Range(0, 5000))
-      ->capture_default_str();
+                 "with --hardware: a loop gap longer than this latches a fault; at most the "
+                 "board's watchdog time less one tick (default: the watchdog less two ticks)")
+      ->check(CLI::Range(1, 5000));
+  cli.add_flag("--board-is-simulated", board_is_simulated,
+               "with --hardware: the board is apscr-io-sim in lockstep, so --time-scale may "
+               "differ from 1 (on a real board every safety timer would stretch with it)");
   cli.add_option("--domain", link_config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
   cli.add_option("--partition", link_config.partition, "DDS partition")->capture_default_str();
   apscr::app::addSecurityOptions(&cli, link_config);
@@ -210,10 +214,40 @@ int main(int argc, char** argv) {
         return 2;
       }
       apscr::hardware::RegisterMap map = apscr::hardware::readRegisterMap(register_map_file);
+      const auto watchdog_ms = static_cast<int>(
+          std::chrono::duration_cast<std::chrono::milliseconds>(map.watchdog_timeout).count());
+      // The board must hear a toggle at least twice per watchdog time.
+      if (2 * control_tick_ms > watchdog_ms) {
+        std::fprintf(stderr,
+                     "apscr-onboard: refusing to start: a %d ms tick toggles the watchdog less "
+                     "than twice in the board's %d ms (%s); use --control-tick-ms %d or less\n",
+                     control_tick_ms, watchdog_ms, register_map_file.c_str(), watchdog_ms / 2);
+        return 2;
+      }
+      // A stall the board's watchdog may have caught must latch on the robot too: the bound
+      // lies below the watchdog time, so the robot never goes on after a trip it did not see.
+      if (max_stall_ms < 0) max_stall_ms = watchdog_ms - 2 * control_tick_ms;
+      if (max_stall_ms < control_tick_ms || max_stall_ms > watchdog_ms - control_tick_ms) {
+        std::fprintf(stderr,
+                     "apscr-onboard: --max-stall-ms %d: must be %d to %d ms (one tick to the "
+                     "board's %d ms watchdog less one tick)\n",
+                     max_stall_ms, control_tick_ms, watchdog_ms - control_tick_ms, watchdog_ms);
+        return 2;
+      }
+      if (options.time_scale != 1.0 && !board_is_simulated) {
+        std::fprintf(stderr,
+                     "apscr-onboard: --time-scale %g with --hardware: only against a simulated "
+                     "board in lockstep (--board-is-simulated); on a real board the ignition "
+                     "window, the valve travel and the teleoperation timeout would stretch with "
+                     "the clock\n",
+                     options.time_scale);
+        return 2;
+      }
       options.control_tick = std::chrono::milliseconds(control_tick_ms);
       options.loop_period = std::chrono::milliseconds(control_tick_ms);
-      // Faster than real time only against a simulated board in lockstep (apscr-io-sim
-      // --lockstep-ms): there a stall is the rehearsal's, not the robot's.
+      options.max_catch_up = std::max(options.max_catch_up, 2 * options.loop_period);
+      // Faster than real time the board is apscr-io-sim in lockstep: a stall there is the
+      // rehearsal's, not the robot's.
       if (options.time_scale == 1.0) options.max_stall = std::chrono::milliseconds(max_stall_ms);
       // The link's rates stay as with the simulator's 20 ms loop.
       const int per20 = std::max(1, 20 / control_tick_ms);

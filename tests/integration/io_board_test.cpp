@@ -287,7 +287,7 @@ class RobotOnBoard : public ::testing::Test {
     }
     auto args = test::linkArgs(config_);
     args.insert(args.end(), {"--hardware", spec, "--strip", kStrip, "--crane-capacity", "1"});
-    if (!real_time) args.insert(args.end(), {"--time-scale", "20"});
+    if (!real_time) args.insert(args.end(), {"--time-scale", "20", "--board-is-simulated"});
     onboard_ = std::make_unique<test::ChildProcess>(APSCR_ONBOARD_EXE, args);
     auto op = test::linkArgs(config_);
     op.insert(op.begin(), "operator");
@@ -364,14 +364,33 @@ TEST_F(RobotOnBoard, TheBoardVanishingMidCutLatchesAStopAndNothingReopensWhenItR
   const auto safe =
       board_->waitFor([](const BoardLine& l) { return l.allSafe(); }, *cutting, milliseconds(5000));
   ASSERT_TRUE(safe);
-  // The bus is back after a second: nothing opens again by itself.
-  std::this_thread::sleep_for(milliseconds(2500));
-  EXPECT_FALSE(
-      board_->waitFor([](const BoardLine& l) { return !l.allSafe(); }, *safe + 1, milliseconds(0)))
-      << "an output came on again after the bus returned, without a reset";
+  // The bus is back after a second and the board live again (its watchdog re-armed by the
+  // robot's writes, at rest), but no gas and no spark without the operator.
+  const auto gas = [](const BoardLine& l) {
+    return l.output("master_shutoff") || l.output("lpg_valve") ||
+           l.output("preheat_oxygen_valve") || l.output("cutting_oxygen_valve") ||
+           l.output("spark");
+  };
+  const auto tripped =
+      board_->waitFor([](const BoardLine& l) { return l.tripped(); }, *safe, milliseconds(5000));
+  ASSERT_TRUE(tripped) << "the robot's writes stopped, yet the board's watchdog never tripped";
+  EXPECT_TRUE(board_->waitFor([](const BoardLine& l) { return !l.tripped(); }, *tripped + 1,
+                              milliseconds(5000)))
+      << "the board never took the robot's writes again after the bus returned";
+  std::this_thread::sleep_for(milliseconds(2000));
+  EXPECT_FALSE(board_->waitFor(gas, *safe + 1, milliseconds(0)))
+      << "gas or spark came on again after the bus returned, without a reset";
   const auto still = station_->latestState();
   ASSERT_TRUE(still);
   EXPECT_EQ(still->first.status_name, "halted");
+  // Only the operator's reset and resume bring the cut back, and the board burns gas again.
+  const std::size_t before = board_->count();
+  (void)station_->sendCommand(core::CommandKind::Reset);
+  ASSERT_TRUE(waitForState([](const core::RobotStatus& s) { return s.faults.empty(); },
+                           milliseconds(5000)));
+  (void)station_->sendCommand(core::CommandKind::Resume);
+  EXPECT_TRUE(board_->waitFor(gas, before, milliseconds(60'000)))
+      << "after reset and resume the board never opened the gas again";
 }
 
 /// Kills (or stops) the robot's process when the board shows `moment`, and measures how long
@@ -441,7 +460,9 @@ TEST_F(RobotOnBoard, AStalledLoopAtRealTimeLatchesAFaultWhenItRunsAgain) {
   ASSERT_TRUE(waitForState([](const core::RobotStatus& s) { return s.faults.empty(); },
                            milliseconds(5000)));
   ::kill(onboard_->pid(), SIGSTOP);
-  std::this_thread::sleep_for(milliseconds(400));  // over the 250 ms --max-stall-ms
+  // Past the board's 100 ms watchdog and the robot's 80 ms stall bound, as short as the board
+  // needs to notice: the robot must notice too.
+  std::this_thread::sleep_for(milliseconds(150));
   ::kill(onboard_->pid(), SIGCONT);
   const auto stalled = waitForState(
       [](const core::RobotStatus& s) {
@@ -451,9 +472,17 @@ TEST_F(RobotOnBoard, AStalledLoopAtRealTimeLatchesAFaultWhenItRunsAgain) {
         return false;
       },
       milliseconds(5000));
-  ASSERT_TRUE(stalled) << "no stall fault after the process stood still for 400 ms";
-  // The board's watchdog went first, and nothing came on again after the loop ran on.
-  EXPECT_TRUE(board_->waitFor([](const BoardLine& l) { return l.tripped(); }, 0, milliseconds(0)));
+  ASSERT_TRUE(stalled) << "no stall fault after the process stood still for 150 ms";
+  // The board's watchdog went first; after the loop ran on, no gas and no spark.
+  const auto trip =
+      board_->waitFor([](const BoardLine& l) { return l.tripped(); }, 0, milliseconds(0));
+  ASSERT_TRUE(trip);
+  std::this_thread::sleep_for(milliseconds(1000));
+  EXPECT_FALSE(board_->waitFor(
+      [](const BoardLine& l) {
+        return l.output("master_shutoff") || l.output("lpg_valve") || l.output("spark");
+      },
+      *trip, milliseconds(0)));
 }
 
 TEST(OnboardHardware, RefusesARegisterMapOrALineThatCannotWork) {
@@ -481,6 +510,21 @@ TEST(OnboardHardware, RefusesARegisterMapOrALineThatCannotWork) {
   EXPECT_NE(slow.stderr_text.find("refusing to start"), std::string::npos) << slow.stderr_text;
   EXPECT_NE(slow.stderr_text.find("115200 baud"), std::string::npos);
   EXPECT_NE(slow.stderr_text.find("80 % of the 10 ms tick"), std::string::npos);
+  // Timing that cannot keep the board's 100 ms watchdog, or a clock that would stretch every
+  // safety timer on a real board: refused before anything is opened.
+  const std::string onboard = std::string(APSCR_ONBOARD_EXE) + " --hardware modbus-tcp:127.0.0.1:1";
+  const auto long_tick = test::runCommand(onboard + " --control-tick-ms 60");
+  EXPECT_EQ(long_tick.status, 2);
+  EXPECT_NE(long_tick.stderr_text.find("less than twice in the board's 100 ms"), std::string::npos)
+      << long_tick.stderr_text;
+  const auto late_stall = test::runCommand(onboard + " --max-stall-ms 150");
+  EXPECT_EQ(late_stall.status, 2);
+  EXPECT_NE(late_stall.stderr_text.find("must be 10 to 90 ms"), std::string::npos)
+      << late_stall.stderr_text;
+  const auto scaled = test::runCommand(onboard + " --time-scale 20");
+  EXPECT_EQ(scaled.status, 2);
+  EXPECT_NE(scaled.stderr_text.find("--board-is-simulated"), std::string::npos)
+      << scaled.stderr_text;
   // Neither --sim nor --hardware: told what to pass.
   const auto none = test::runCommand(std::string(APSCR_ONBOARD_EXE));
   EXPECT_EQ(none.status, 2);
