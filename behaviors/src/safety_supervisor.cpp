@@ -119,21 +119,21 @@ void SafetySupervisor::sensorChecks(const SensorFrame& sensors, core::SteadyTime
   for (const SensorField& f : sensorFields(sensors)) {
     const StopCategory stop =
         f.name == "emergency_stop" ? StopCategory::Category0 : StopCategory::Category1;
-    const std::string name(f.name);
+    const auto name = [&] { return std::string(f.name); };  // only when one is reported
     switch (sampleState(f, now, options_.max_sensor_age, options_.max_future_stamp)) {
       case SampleState::Ok: break;
       case SampleState::ReportedInvalid:
-        found.push_back({FaultCause::SensorInvalid, name + " reports invalid", stop});
+        found.push_back({FaultCause::SensorInvalid, name() + " reports invalid", stop});
         break;
       case SampleState::NotFinite:
         // Every rule below is a comparison, and a comparison with NaN is false: a reading that
         // is not a number would pass them all.
         found.push_back(
-            {FaultCause::SensorInvalid, name + " reads " + format("%g", f.value), stop});
+            {FaultCause::SensorInvalid, name() + " reads " + format("%g", f.value), stop});
         break;
       case SampleState::FromTheFuture:
         found.push_back({FaultCause::SensorInvalid,
-                         name + " is stamped " +
+                         name() + " is stamped " +
                              format("%.0f ms", core::toSeconds(f.stamp - now) * 1000.0) +
                              " in the future",
                          stop});
@@ -141,7 +141,8 @@ void SafetySupervisor::sensorChecks(const SensorFrame& sensors, core::SteadyTime
       case SampleState::Stale:
         found.push_back(
             {FaultCause::SensorStale,
-             name + " is " + format("%.0f ms old", core::toSeconds(now - f.stamp) * 1000.0), stop});
+             name() + " is " + format("%.0f ms old", core::toSeconds(now - f.stamp) * 1000.0),
+             stop});
         break;
     }
   }
