@@ -4,6 +4,9 @@
 # Usage: scripts/demo.sh [station options...]   e.g. scripts/demo.sh --quit-after 20
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache: paths under this folder hash as relative ones and the working directory is not hashed,
+# so a clone in another folder (CI's) hits what a build here compiled.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 scripts/bootstrap.sh
 cmake --preset default
 cmake --build --preset default -j "$(nproc)"

@@ -9,6 +9,9 @@
 # Usage: scripts/test.sh [--quick]   (--quick: skip the sanitizer and fuzz builds)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache: paths under this folder hash as relative ones and the working directory is not hashed,
+# so a clone in another folder (CI's) hits what a build here compiled.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 start=$(date +%s)
 scripts/bootstrap.sh
 
