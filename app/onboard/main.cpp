@@ -248,7 +248,10 @@ int main(int argc, char** argv) {
       options.max_catch_up = std::max(options.max_catch_up, 2 * options.loop_period);
       // Faster than real time the board is apscr-io-sim in lockstep: a stall there is the
       // rehearsal's, not the robot's.
-      if (options.time_scale == 1.0) options.max_stall = std::chrono::milliseconds(max_stall_ms);
+      if (options.time_scale == 1.0) {
+        options.follow_real_time = true;
+        options.max_stall = std::chrono::milliseconds(max_stall_ms);
+      }
       // The link's rates stay as with the simulator's 20 ms loop.
       const int per20 = std::max(1, 20 / control_tick_ms);
       options.heartbeat_every_loops *= per20;
@@ -377,9 +380,9 @@ int main(int argc, char** argv) {
           work_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         next += options.loop_period;
         if (t1 > next) ++overruns;
-        // At real time the clock has skipped a long gap already: the slots missed in it are
-        // skipped too, not run back to back with nothing to do.
-        if (options.time_scale == 1.0 && t1 > next + options.loop_period) next = t1;
+        // Following real time the clock has skipped a long gap already: the slots missed in it
+        // are skipped too, not run back to back with nothing to do.
+        if (options.follow_real_time && t1 > next + options.loop_period) next = t1;
         if (duration_s > 0.0 && std::chrono::duration<double>(next - start).count() >= duration_s)
           break;
         if (dry_run &&

@@ -215,9 +215,9 @@ void OnboardLoop::answerCommandsNow() {
 void OnboardLoop::iterate() {
   const core::SteadyTime wall_now = wall_clock_.now();
 
-  // The robot's clock follows real time at time scale 1: a late loop shows as a gap.
+  // On a real board the robot's clock follows real time: a late loop shows as a gap.
   std::chrono::nanoseconds elapsed = options_.loop_period;
-  if (options_.time_scale == 1.0 && last_iterate_wall_) {
+  if (options_.follow_real_time && last_iterate_wall_) {
     elapsed = wall_now - *last_iterate_wall_;
     if (options_.max_stall.count() > 0 && elapsed > options_.max_stall) {
       ++stalls_;

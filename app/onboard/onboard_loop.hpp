@@ -25,11 +25,14 @@ struct OnboardOptions {
                                        /// come at 20 Hz, so six in a row.
   std::chrono::milliseconds station_timeout{350};
   double time_scale = 1.0;  ///< plant seconds per real second
-  /// At time scale 1 the robot's clock follows real time: a loop that comes late runs the ticks
-  /// it owes at once up to this much, and the rest of the gap is skipped, not replayed.
+  /// The robot's clock follows real time (a real board at time scale 1): a loop that comes late
+  /// runs the ticks it owes at once up to max_catch_up, and the rest of the gap is skipped, not
+  /// replayed. Off: each loop is worth its nominal period of plant time (the built-in
+  /// simulator, whose plant is as virtual as its clock).
+  bool follow_real_time = false;
   std::chrono::milliseconds max_catch_up{50};
-  /// A gap between loops longer than this (real time, at time scale 1) latches a fault: the
-  /// robot acted blind for that long. 0: off (the simulator, where the board is not real).
+  /// With follow_real_time: a gap between loops longer than this latches a fault, the robot
+  /// acted blind for that long. 0: off.
   std::chrono::milliseconds max_stall{0};
   sim::SimulatedRobotOptions robot;
   /// The simulated upward IR camera: a frame every this many loops (10 Hz), rendered at the
