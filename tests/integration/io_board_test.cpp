@@ -184,12 +184,14 @@ TEST(IoSim, TheRobotsSideReadsTheSensorsAndTheBoardsWatchdogTripsWhenItStops) {
   // Armed by a safe write, then drive power on: the board drives it while the robot toggles.
   behaviors::ActuatorCommand power;
   power.drive_enable = true;
+  Clock::time_point last_write{};  // when the board had answered the last toggle
   const auto keepWriting = [&](const behaviors::ActuatorCommand& c, milliseconds for_how_long) {
     const auto until = Clock::now() + for_how_long;
     while (Clock::now() < until) {
       t += milliseconds(10);
       (void)hw->read(t);
       ASSERT_TRUE(hw->write(c, t).ok());
+      last_write = Clock::now();
       std::this_thread::sleep_for(milliseconds(10));
     }
   };
@@ -198,14 +200,14 @@ TEST(IoSim, TheRobotsSideReadsTheSensorsAndTheBoardsWatchdogTripsWhenItStops) {
   const auto on = board.waitFor([](const BoardLine& l) { return l.output("drive_enable"); }, 0,
                                 milliseconds(2000));
   ASSERT_TRUE(on) << "the board never drove what the robot wrote";
-  const auto silent_at = Clock::now();
   const auto tripped = board.waitFor([](const BoardLine& l) { return l.tripped() && l.allSafe(); },
                                      *on, milliseconds(2000));
   ASSERT_TRUE(tripped);
   const double after_ms =
-      std::chrono::duration<double, std::milli>(board.line(*tripped).at - silent_at).count();
+      std::chrono::duration<double, std::milli>(board.line(*tripped).at - last_write).count();
   EXPECT_LT(after_ms, 100.0 + 2.0 + 50.0) << "watchdog 100 ms, poll 2 ms, 50 ms for this machine";
-  EXPECT_GT(after_ms, 90.0) << "the board tripped before its watchdog time";
+  // The board took the toggle before it answered, so it trips no sooner than 100 ms after.
+  EXPECT_GT(after_ms, 99.0) << "the board tripped before its watchdog time";
   EXPECT_EQ(hw->stats().failed, 0u);
 }
 
