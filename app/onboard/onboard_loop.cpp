@@ -172,15 +172,15 @@ bool OnboardLoop::answerCommands() {
   for (const auto& command : link_.takeCommands()) {
     if (radio_down) continue;  // lost on the air
     const core::CommandAck ack = robot_.handle(command, clock_.now());
-    if (ack.duplicate) {  // answered once already; not again
-      std::fprintf(stderr, "apscr-onboard: %s dropped: %s\n", command.command_id.c_str(),
-                   ack.reason.c_str());
-      continue;
-    }
-    changed = true;
     if (const core::Status s = link_.sendAck(ack); !s.ok()) {
       std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
     }
+    if (ack.duplicate) {  // not executed again: answered (the original answer for a repeat)
+      std::fprintf(stderr, "apscr-onboard: %s from %s not executed again: %s\n",
+                   command.command_id.c_str(), command.sender.c_str(), ack.reason.c_str());
+      continue;
+    }
+    changed = true;
     (void)link_.publishEvent(core::RobotEventKind::Command,
                              "command: " + std::string(core::commandKindName(command.kind)) +
                                  " from " + command.sender + ": " +

@@ -866,6 +866,7 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
   QJsonObject record{{"confirmation", "confirm-preheat"},
                      {"command_id", QString::fromStdString(id)},
                      {"operator", QString::fromStdString(link_->identity())},
+                     {"origin", QString::fromStdString(link_->origin())},
                      {"utc", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)},
                      {"held_s", core::toSeconds(preheat_hold_.holdTime())}};
   if (state_) {
@@ -900,6 +901,8 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
   statusBar()->showMessage("Preheat confirmed by " + QString::fromStdString(link_->identity()) +
                            "; recorded in " + out.fileName());
 }
+
+const std::string& MainWindow::linkOrigin() const { return link_->origin(); }
 
 void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool fresh,
                               bool link_up) {
@@ -1183,7 +1186,7 @@ void MainWindow::onRefresh() {
   std::optional<core::RobotStatus> st;
   if (state_) st = state_->first;
   const widgets::model::TeleopView teleop =
-      widgets::model::teleopView(st, fresh, link_up, link_->identity());
+      widgets::model::teleopView(st, fresh, link_up, link_->origin());
   control_label_->setText(QString::fromStdString(teleop.control_text));
   pad_enabled_ = teleop.pad_enabled && review_ == nullptr;
   {

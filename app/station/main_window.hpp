@@ -99,6 +99,8 @@ class MainWindow : public QMainWindow {
   // What the operator sees, for GUI tests.
   [[nodiscard]] const widgets::model::LinkHealthView& linkHealth() const { return health_; }
   [[nodiscard]] const widgets::model::CommandTracker& commands() const { return tracker_; }
+  /// What the robot calls this station (StationLink::origin).
+  [[nodiscard]] const std::string& linkOrigin() const;
   [[nodiscard]] QPushButton* movingForwardButton() const { return moving_forward_; }
   [[nodiscard]] QPushButton* startButton() const { return start_; }
   /// Hold to confirm (about 2 s; F2 held does the same): a click does nothing.

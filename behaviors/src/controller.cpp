@@ -381,24 +381,26 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
   core::CommandAck ack{
       command.command_id,      command.sender, command.seq, core::AckResult::Rejected, {},
       core::toNanoseconds(now)};
-  // Each command once: a repeat (the network's or a replay's) is recognised by its sender's
-  // sequence number and neither executed nor answered again.
-  auto seen = std::find_if(last_seq_.begin(), last_seq_.end(),
-                           [&](const auto& entry) { return entry.first == command.sender; });
+  // Each command once: a repeat (the network's or a replay's) is recognised by its origin's
+  // sequence number and not executed again. The origin is the link's (the writing participant,
+  // robot_link's OriginResolver), so no one can number commands for another; a sequence
+  // number counts only once a command is accepted, so a refused one consumes nothing.
+  auto seen = std::find_if(answered_.begin(), answered_.end(),
+                           [&](const Answered& a) { return a.origin == command.sender; });
   // An emergency stop is never taken for a replay: stopping twice is harmless, ignoring one
-  // (a station restarted under the same identity, numbering from 1 again) is not.
+  // is not.
   const bool estop = command.kind == core::CommandKind::EmergencyStop;
-  if (!estop && seen != last_seq_.end() && command.seq <= seen->second) {
+  if (!estop && seen != answered_.end() && command.seq <= seen->seq) {
+    if (command.seq == seen->seq && command.command_id == seen->ack.command_id) {
+      // The same command again: answered with the original acknowledgement.
+      core::CommandAck original = seen->ack;
+      original.duplicate = true;
+      return original;
+    }
     ack.duplicate = true;
-    ack.reason = "duplicate of a command already answered (" + command.sender + " seq " +
-                 std::to_string(command.seq) + ", last " + std::to_string(seen->second) + ")";
+    ack.reason = "an old command, not executed (" + command.sender + " seq " +
+                 std::to_string(command.seq) + ", last accepted " + std::to_string(seen->seq) + ")";
     return ack;
-  }
-  if (seen != last_seq_.end()) {
-    seen->second = std::max(seen->second, command.seq);
-  } else {
-    if (last_seq_.size() >= kMaxSenders) last_seq_.erase(last_seq_.begin());
-    last_seq_.emplace_back(command.sender, command.seq);
   }
   if (std::string why = blocker(command.kind, command.sender); !why.empty()) {
     ack.reason = std::move(why);
@@ -525,6 +527,15 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
                            : "emergency stop latched: motion "
                              "stopped, gas shut; reset clears it";
       break;
+    }
+  }
+  if (ack.result == core::AckResult::Accepted && !estop) {
+    if (seen != answered_.end()) {
+      seen->seq = command.seq;
+      seen->ack = ack;
+    } else {
+      if (answered_.size() >= kMaxOrigins) answered_.erase(answered_.begin());
+      answered_.push_back({command.sender, command.seq, ack});
     }
   }
   return ack;

@@ -276,6 +276,9 @@ Participant::Participant(const LinkConfig& config)
         checkEntity(dds_create_publisher(participant_, q.get(), nullptr), "creating publisher");
     subscriber_ =
         checkEntity(dds_create_subscriber(participant_, q.get(), nullptr), "creating subscriber");
+    dds_guid_t guid{};
+    checkEntity(dds_get_guid(participant_, &guid), "reading the participant's GUID");
+    origin_ = originOf(identity_, guid);
   } catch (...) {
     release();
     throw;
@@ -283,6 +286,40 @@ Participant::Participant(const LinkConfig& config)
 }
 
 Participant::~Participant() { release(); }
+
+namespace {
+constexpr std::size_t kGuidPrefixBytes = 12;
+constexpr std::size_t kMaxOriginName = 64 - 1 - 2 * kGuidPrefixBytes;
+
+std::string prefixHex(const dds_guid_t& guid) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  hex.reserve(2 * kGuidPrefixBytes);
+  for (std::size_t i = 0; i < kGuidPrefixBytes; ++i) {
+    hex += kHex[guid.v[i] >> 4U];
+    hex += kHex[guid.v[i] & 0xfU];
+  }
+  return hex;
+}
+}  // namespace
+
+std::string originOf(std::string_view name, const dds_guid_t& participant_guid) {
+  return std::string(name.substr(0, kMaxOriginName)) + "@" + prefixHex(participant_guid);
+}
+
+std::string OriginResolver::resolve(dds_entity_t reader, dds_instance_handle_t publication,
+                                    std::string_view claimed_name) {
+  auto it = prefixes_.find(publication);
+  if (it == prefixes_.end()) {
+    dds_builtintopic_endpoint_t* writer = dds_get_matched_publication_data(reader, publication);
+    if (writer == nullptr) return {};
+    const std::string hex = prefixHex(writer->participant_key);
+    dds_builtintopic_free_endpoint(writer);
+    if (prefixes_.size() >= kMaxWriters) prefixes_.clear();
+    it = prefixes_.emplace(publication, hex).first;
+  }
+  return std::string(claimed_name.substr(0, kMaxOriginName)) + "@" + it->second;
+}
 
 void Participant::release() {
   if (participant_ > 0) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <unordered_map>
 
 namespace apscr::link::detail {
 
@@ -76,6 +77,10 @@ class Participant {
   /// nothing is lost between two takes and a quiet topic raises no event.
   dds_entity_t makeRecorderReader(Topic topic);
   [[nodiscard]] const std::string& identity() const { return identity_; }
+  /// What the robot calls this participant: its identity (cut to fit) and its DDS GUID prefix,
+  /// the same string the robot derives from the writer of every sample it receives
+  /// (originOf). Unique per participant, so a restarted process is never taken for the old one.
+  [[nodiscard]] const std::string& origin() const { return origin_; }
 
  private:
   dds_entity_t topicEntity(Topic topic);
@@ -87,6 +92,30 @@ class Participant {
   dds_entity_t publisher_ = 0;
   dds_entity_t subscriber_ = 0;
   std::string identity_;
+  std::string origin_;
+};
+
+/// The origin of a sample: the claimed name of its writer's participant (at most 39
+/// characters of it, informative only) and "@" with the 12 bytes of the participant's GUID
+/// prefix in hex, which the link itself gives (with DDS Security, Cyclone derives the prefix
+/// from the authenticated certificate's subject and refuses a participant whose prefix does not
+/// match). At most 64 characters, the bound of every sender field on the wire.
+[[nodiscard]] std::string originOf(std::string_view name, const dds_guid_t& participant_guid);
+
+/// Resolves the participant of the writer of a received sample (its publication handle) to
+/// its origin, once per writer. Empty when the writer is no longer matched (it left between
+/// the write and the take) or the handle is unknown.
+class OriginResolver {
+ public:
+  [[nodiscard]] std::string resolve(dds_entity_t reader, dds_instance_handle_t publication,
+                                    std::string_view claimed_name);
+
+ private:
+  // Writer handle -> participant GUID prefix (hex). Bounded: a participant that makes
+  // writers without end cannot grow it past kMaxWriters (then it starts afresh, and
+  // each writer is looked up again).
+  static constexpr std::size_t kMaxWriters = 1024;
+  std::unordered_map<dds_instance_handle_t, std::string> prefixes_;
 };
 
 /// A received enumeration's value as the bytes carried it: reading an out-of-range value

@@ -85,6 +85,7 @@ struct RobotLink::Impl {
   LinkSupervision supervision;
   std::uint32_t heartbeat_seq = 0;
   LinkCounters counters;
+  detail::OriginResolver origins;
 };
 
 RobotLink::RobotLink(const LinkConfig& config) : impl_(std::make_unique<Impl>(config)) {}
@@ -192,20 +193,34 @@ core::Status RobotLink::publishFrame(const std::uint8_t* pixels, int width, int 
 }
 
 namespace {
-// Takes every waiting sample of `reader`, converted and checked: valid ones are returned and
-// counted in `taken`, the rest are dropped and counted in `dropped`.
-template <typename Msg>
-auto takeChecked(dds_entity_t reader, std::uint64_t& taken, std::uint64_t& dropped) {
+// Takes every waiting sample of `reader`, converted and checked, with its sender replaced by
+// its origin on the link (the writer's participant, OriginResolver): valid ones are returned
+// and counted in `taken`, the rest are dropped and counted in `dropped`. A sample whose writer
+// cannot be resolved (it left before the take) is kept only when `keep_unresolved(value)`
+// says so, with "@unknown" for a GUID; otherwise it is counted in `unresolved`.
+template <typename Msg, typename Keep>
+auto takeWithOrigin(dds_entity_t reader, detail::OriginResolver& origins, std::uint64_t& taken,
+                    std::uint64_t& dropped, std::uint64_t& unresolved, Keep&& keep_unresolved) {
   std::vector<typename decltype(detail::fromWire(std::declval<const Msg&>()))::value_type> out;
   dds_return_t n = 0;
   do {
-    n = detail::takeEach<Msg>(reader, [&](const Msg& msg) {
-      if (auto value = detail::fromWire(msg)) {
-        out.push_back(std::move(*value));
-        ++taken;
-      } else {
+    n = detail::takeEachWithInfo<Msg>(reader, [&](const Msg& msg, const dds_sample_info_t& info) {
+      auto value = detail::fromWire(msg);
+      if (!value) {
         ++dropped;
+        return;
       }
+      std::string origin = origins.resolve(reader, info.publication_handle, value->sender);
+      if (origin.empty()) {
+        if (!keep_unresolved(*value)) {
+          ++unresolved;
+          return;
+        }
+        origin = value->sender.substr(0, 40) + "@unknown";
+      }
+      value->sender = std::move(origin);
+      out.push_back(std::move(*value));
+      ++taken;
     });
   } while (n == 32);
   return out;
@@ -213,13 +228,18 @@ auto takeChecked(dds_entity_t reader, std::uint64_t& taken, std::uint64_t& dropp
 }  // namespace
 
 std::vector<core::OperatorCommand> RobotLink::takeCommands() {
-  return takeChecked<apscr_msg_OperatorCommand>(impl_->command_reader, impl_->counters.commands,
-                                                impl_->counters.dropped_bad);
+  // An emergency stop is obeyed from anyone, even a writer that left before its stop was taken.
+  return takeWithOrigin<apscr_msg_OperatorCommand>(
+      impl_->command_reader, impl_->origins, impl_->counters.commands, impl_->counters.dropped_bad,
+      impl_->counters.dropped_unresolved,
+      [](const core::OperatorCommand& c) { return c.kind == core::CommandKind::EmergencyStop; });
 }
 
 std::vector<core::SimFaultRequest> RobotLink::takeSimFaults() {
-  return takeChecked<apscr_msg_SimFault>(impl_->sim_fault_reader, impl_->counters.commands,
-                                         impl_->counters.dropped_bad);
+  return takeWithOrigin<apscr_msg_SimFault>(impl_->sim_fault_reader, impl_->origins,
+                                            impl_->counters.commands, impl_->counters.dropped_bad,
+                                            impl_->counters.dropped_unresolved,
+                                            [](const core::SimFaultRequest&) { return false; });
 }
 
 bool RobotLink::waitForCommands(std::chrono::nanoseconds timeout) {
@@ -231,8 +251,9 @@ bool RobotLink::waitForCommands(std::chrono::nanoseconds timeout) {
 }
 
 std::vector<core::TeleopCommand> RobotLink::takeTeleop() {
-  return takeChecked<apscr_msg_TeleopCommand>(impl_->teleop_reader, impl_->counters.teleop,
-                                              impl_->counters.dropped_bad);
+  return takeWithOrigin<apscr_msg_TeleopCommand>(
+      impl_->teleop_reader, impl_->origins, impl_->counters.teleop, impl_->counters.dropped_bad,
+      impl_->counters.dropped_unresolved, [](const core::TeleopCommand&) { return false; });
 }
 
 std::vector<HeartbeatSample> RobotLink::takeStationHeartbeats() {

@@ -185,7 +185,7 @@ struct StationLink::Impl {
         ++counters.dropped_bad;
         return;
       }
-      if (ack->sender != participant.identity()) return;  // another station's command
+      if (ack->sender != participant.origin()) return;  // another station's command
       acks.push_back(std::move(*ack));
       if (acks.size() > kMaxQueuedAcks) acks.pop_front();
       ++counters.acks;
@@ -512,6 +512,7 @@ LinkCounters StationLink::counters() const {
 }
 
 const std::string& StationLink::identity() const { return impl_->participant.identity(); }
+const std::string& StationLink::origin() const { return impl_->participant.origin(); }
 
 std::uint64_t StationLink::updateCount() const {
   std::lock_guard lock(impl_->mutex);

@@ -334,6 +334,8 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   ASSERT_TRUE(file.open(QIODevice::ReadOnly));
   const QJsonObject j = QJsonDocument::fromJson(file.readAll()).object();
   EXPECT_EQ(j["operator"].toString().toStdString(), config_.identity);
+  // And the origin the robot knew it by (the identity and its participant's GUID prefix).
+  EXPECT_EQ(j["origin"].toString().toStdString().rfind(config_.identity + "@", 0), 0U);
   EXPECT_EQ(j["command_id"].toString().toStdString(), sent->command.command_id);
   EXPECT_TRUE(j["torch"].toObject()["flame"].toBool()) << "preheating: the torch is lit";
   EXPECT_GT(j["torch"].toObject()["oxygen_bar"].toDouble(), 0.0);
@@ -501,15 +503,19 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
   EXPECT_TRUE(waitFor([&] { return map->cutLineCounts()[0] == 1; }, 2000)) << "the first cut done";
   EXPECT_FALSE(map->drawnFlame());
   // The event log holds the whole story.
-  const auto logged = [&](const QString& text) {
+  const auto logged = [&](const QString& text, const QString& also = {}) {
     for (int i = 0; i < window.eventLog()->count(); ++i) {
-      if (window.eventLog()->item(i)->text().contains(text)) return true;
+      const QString line = window.eventLog()->item(i)->text();
+      if (line.contains(text) && line.contains(also)) return true;
     }
     return false;
   };
-  EXPECT_TRUE(logged("simulator: flame-loss for 2 s from station-cut"));
+  // Senders are named by their origin on the link: the station's name and its GUID prefix.
+  const QString origin = QString::fromStdString(window.linkOrigin());
+  EXPECT_TRUE(origin.startsWith("station-cut@")) << origin.toStdString();
+  EXPECT_TRUE(logged("simulator: flame-loss for 2 s from " + origin));
   EXPECT_TRUE(logged("fault: flame-lost"));
-  EXPECT_TRUE(logged("command: reset from station-cut: accepted"));
+  EXPECT_TRUE(logged("command: reset from " + origin + ": accepted"));
 }
 
 std::uint64_t stateMessages(const std::string& file) {

@@ -203,6 +203,72 @@ TEST_F(OnboardProcess, EmergencyStopLatchesAtOnceAndOnlyAResetClearsIt) {
   EXPECT_TRUE(waitForState([](const auto& st) { return st.faults.empty(); }, milliseconds(2000)));
 }
 
+// A second participant that claims the control holder's identity (the sample's sender field)
+// is another origin to the robot: its teleoperation is ignored, it cannot release the holder's
+// control, and the holder's own commands still count.
+TEST_F(OnboardProcess, AForgerClaimingTheHoldersIdentityCommandsNothingAsIt) {
+  start({"--camera-every", "0", "--forward-camera-every", "0"});
+  std::optional<std::pair<core::CommandAck, Clock::duration>> manual;
+  const auto deadline = Clock::now() + milliseconds(5000);
+  do {
+    manual = roundTrip(core::CommandKind::ManualMode, milliseconds(2000));
+  } while (Clock::now() < deadline &&
+           (!manual || manual->first.result != core::AckResult::Accepted));
+  ASSERT_TRUE(manual.has_value());
+  ASSERT_EQ(manual->first.result, core::AckResult::Accepted) << manual->first.reason;
+  const std::string holder = station_->origin();
+  ASSERT_TRUE(waitForState([&](const auto& st) { return st.control_holder == holder; },
+                           milliseconds(3000)));
+
+  link::LinkConfig forger_config = config_;  // the very same identity string
+  link::StationLink forger(forger_config);
+  ASSERT_EQ(forger.identity(), station_->identity());
+  ASSERT_NE(forger.origin(), holder);
+  const std::uint32_t ignored_before = station_->latestState()->first.teleop_ignored;
+  forger.setTeleop({true, 0.3, 0.0, 0.0});
+  ASSERT_TRUE(waitForState([&](const auto& st) { return st.teleop_ignored > ignored_before + 5; },
+                           milliseconds(5000)))
+      << "the forger's teleoperation never reached the robot";
+  const core::RobotStatus during = station_->latestState()->first;
+  EXPECT_FALSE(during.deadman_held);
+  EXPECT_EQ(during.drive_command_mps, 0.0);
+  EXPECT_EQ(during.control_holder, holder);
+  forger.setTeleop({false, 0.0, 0.0, 0.0});
+
+  // The forger's release-control is its own, refused, and answered to the forger only.
+  (void)station_->takeAcks();
+  std::optional<core::CommandAck> refused;
+  const auto until = Clock::now() + milliseconds(5000);
+  while (!refused && Clock::now() < until) {
+    if (!forger.commandsMatched()) {
+      std::this_thread::sleep_for(milliseconds(20));
+      continue;
+    }
+    const core::OperatorCommand sent = forger.sendCommand(core::CommandKind::ReleaseControl);
+    const auto wait = Clock::now() + milliseconds(1000);
+    while (!refused && Clock::now() < wait) {
+      for (const auto& ack : forger.takeAcks()) {
+        if (ack.command_id == sent.command_id) refused = ack;
+      }
+      (void)forger.waitForUpdate(forger.updateCount(), milliseconds(10));
+    }
+  }
+  ASSERT_TRUE(refused.has_value());
+  EXPECT_EQ(refused->result, core::AckResult::Rejected);
+  EXPECT_EQ(refused->sender, forger.origin());
+  EXPECT_NE(refused->reason.find("which holds control, may release it"), std::string::npos)
+      << refused->reason;
+  for (const auto& ack : station_->takeAcks()) {
+    EXPECT_NE(ack.command_id, refused->command_id) << "the holder was answered the forger's";
+  }
+  EXPECT_EQ(station_->latestState()->first.control_holder, holder);
+  const auto release = roundTrip(core::CommandKind::ReleaseControl, milliseconds(2000));
+  ASSERT_TRUE(release.has_value());
+  EXPECT_EQ(release->first.result, core::AckResult::Accepted) << release->first.reason;
+  EXPECT_TRUE(
+      waitForState([](const auto& st) { return st.control_holder.empty(); }, milliseconds(2000)));
+}
+
 // Teleoperation between processes: the station that switched to manual mode drives while it
 // holds the deadman; letting go, going silent, or the link going away each stop the drive.
 TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLettingGoStopsIt) {
@@ -218,7 +284,7 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
            (!manual || manual->first.result != core::AckResult::Accepted));
   ASSERT_TRUE(manual.has_value());
   ASSERT_EQ(manual->first.result, core::AckResult::Accepted) << manual->first.reason;
-  const std::string me = station_->identity();
+  const std::string me = station_->origin();
   ASSERT_TRUE(
       waitForState([&](const auto& st) { return st.control_holder == me; }, milliseconds(3000)));
   const auto drive = [&](double mps) {

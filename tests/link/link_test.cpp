@@ -131,7 +131,12 @@ TEST(Link, CommandIsAnsweredOnlyToItsSender) {
   }
   ASSERT_FALSE(received.empty());
   const core::OperatorCommand& got = received.back();
-  EXPECT_EQ(got.sender, "station-a");
+  // The robot names the sender by the link's origin, its participant's GUID prefix after the
+  // name: a second participant claiming "station-a" would be another origin.
+  EXPECT_EQ(got.sender, station_a.origin());
+  EXPECT_EQ(got.sender.rfind("station-a@", 0), 0U) << got.sender;
+  EXPECT_EQ(got.sender.size(), std::string("station-a@").size() + 24);
+  EXPECT_NE(station_a.origin(), station_b.origin());
   EXPECT_EQ(got.kind, core::CommandKind::Pause);
   EXPECT_EQ(got.command_id, "station-a#" + std::to_string(got.seq));
   EXPECT_GE(sent.seq, got.seq);
@@ -260,7 +265,7 @@ TEST(Link, TeleopGoesOutAt20HzWhileTheDeadmanIsHeldAndEndsWithAnExplicitStop) {
     seen = robot.takeTeleop();
   }
   ASSERT_FALSE(seen.empty());
-  EXPECT_EQ(seen.back().sender, "station-teleop");
+  EXPECT_EQ(seen.back().sender, station.origin());
   EXPECT_TRUE(seen.back().deadman);
   EXPECT_DOUBLE_EQ(seen.back().drive_mps, 0.2);
   EXPECT_DOUBLE_EQ(seen.back().boom_mps, -0.05);

@@ -241,21 +241,43 @@ TEST(Safety, ADuplicatedOrReplayedCommandIsNotExecutedTwice) {
   const core::CommandAck first = run.robot().handle(pause, run.now());
   ASSERT_EQ(first.result, core::AckResult::Accepted);
   EXPECT_FALSE(first.duplicate);
-  // The same command again (a duplicate on the network): recognised, not executed.
+  // The same command again (a duplicate on the network): recognised, not executed, and
+  // answered with the original acknowledgement.
   const core::CommandAck again = run.robot().handle(pause, run.now());
   EXPECT_TRUE(again.duplicate);
-  EXPECT_NE(again.reason.find("seq 100, last 100"), std::string::npos) << again.reason;
+  EXPECT_EQ(again.result, first.result);
+  EXPECT_EQ(again.reason, first.reason);
+  EXPECT_EQ(again.robot_ns, first.robot_ns);
   const core::OperatorCommand resume{"st#101", "st", 101, core::CommandKind::Resume, 0};
   ASSERT_EQ(run.robot().handle(resume, run.now()).result, core::AckResult::Accepted);
   EXPECT_EQ(run.controller().status(), ProcedureStatus::Running);
   // The old Pause replayed later: still recognised (seq 100 <= 101), the robot keeps going.
   const core::CommandAck replay = run.robot().handle(pause, run.now());
   EXPECT_TRUE(replay.duplicate);
+  EXPECT_EQ(replay.result, core::AckResult::Rejected);
+  EXPECT_NE(replay.reason.find("seq 100, last accepted 101"), std::string::npos) << replay.reason;
   run.runFor(seconds(2));
   EXPECT_EQ(run.controller().status(), ProcedureStatus::Running);
-  // Another sender's numbering is its own.
+  // Another origin's numbering is its own.
   const core::OperatorCommand other{"other#1", "other", 1, core::CommandKind::Pause, 0};
   EXPECT_FALSE(run.robot().handle(other, run.now()).duplicate);
+  EXPECT_EQ(run.controller().status(), ProcedureStatus::Paused);
+}
+
+TEST(Safety, ARefusedCommandConsumesNoSequenceNumber) {
+  // A command numbered 4294967295 that is refused (here: confirm-preheat while nothing
+  // preheats) must not make every later command of its origin look like a replay.
+  test::SimRun run(shortStrip(), seconds(1));
+  ASSERT_TRUE(startAndDriveToTheFirstCut(run));
+  const core::OperatorCommand huge{"st#4294967295", "st", 4294967295U,
+                                   core::CommandKind::ConfirmPreheat, 0};
+  const core::CommandAck refused = run.robot().handle(huge, run.now());
+  ASSERT_EQ(refused.result, core::AckResult::Rejected) << refused.reason;
+  EXPECT_FALSE(refused.duplicate);
+  const core::OperatorCommand pause{"st#2", "st", 2, core::CommandKind::Pause, 0};
+  const core::CommandAck paused = run.robot().handle(pause, run.now());
+  EXPECT_FALSE(paused.duplicate) << paused.reason;
+  EXPECT_EQ(paused.result, core::AckResult::Accepted) << paused.reason;
   EXPECT_EQ(run.controller().status(), ProcedureStatus::Paused);
 }
 

@@ -134,10 +134,16 @@ class Controller {
   CuttingTables tables_;
   SafetySupervisor supervisor_;
   ProcedureData data_;
-  /// The highest sequence number answered per sender: a command at or below it is a duplicate
-  /// or a replay, never executed twice. At most kMaxSenders are remembered (the oldest go).
-  std::vector<std::pair<std::string, std::uint32_t>> last_seq_;
-  static constexpr std::size_t kMaxSenders = 32;
+  /// The last command accepted per origin (the link's, not the sample's): one at or below its
+  /// number is a duplicate (answered with the same acknowledgement) or a replay, never
+  /// executed twice. At most kMaxOrigins are remembered (the one remembered longest goes).
+  struct Answered {
+    std::string origin;
+    std::uint32_t seq = 0;
+    core::CommandAck ack;
+  };
+  std::vector<Answered> answered_;
+  static constexpr std::size_t kMaxOrigins = 256;
   Mode mode_ = Mode::Idle;
   ProcedureStatus status_ = ProcedureStatus::NotStarted;
   bool in_start_sequence_ = true;

@@ -87,6 +87,10 @@ class StationLink {
   [[nodiscard]] std::optional<HeartbeatSample> lastRobotHeartbeat() const;
   [[nodiscard]] LinkCounters counters() const;
   [[nodiscard]] const std::string& identity() const;
+  /// What the robot calls this station: its identity and its participant's GUID prefix
+  /// ("name@hex"), taken by the robot from the link itself, never from a sample's fields. The
+  /// robot's acknowledgements and RobotState.control_holder name stations by it.
+  [[nodiscard]] const std::string& origin() const;
 
   /// A number that grows with every sample received.
   [[nodiscard]] std::uint64_t updateCount() const;
