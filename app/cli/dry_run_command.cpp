@@ -1,14 +1,23 @@
 // `apscr dry-run`: a rehearsal of a strip before the real cut, and the project's end-to-end
 // check. It starts the simulated robot (apscr-onboard --sim --dry-run) and a scripted operator
 // (apscr operator) as two processes on a private partition of the loopback link, waits for the
-// run to end, and prints the robot's JSON summary.
+// run to end, and prints the robot's JSON summary. With --hardware io-sim the plant is the I/O
+// board's simulator instead (apscr-io-sim over Modbus TCP on loopback, in lockstep with the
+// robot's ticks) and the robot runs as on a real robot (apscr-onboard --hardware
+// modbus-tcp:127.0.0.1:PORT --board-is-simulated): the same summary, with the plant's kerfs
+// and the strip's thickness from the board simulator's own summary.
 #include "apscr/behaviors/cut_plan.hpp"
 #include "apscr/sim/simulated_robot.hpp"
 #include "commands.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,8 +28,10 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -38,7 +49,43 @@ struct DryRunOptions {
   std::string dds_config;
   double max_plant_s = 4.0 * 3600.0;
   bool quiet = false;
+  std::string hardware;  ///< empty: the built-in plant; "io-sim": apscr-io-sim over Modbus TCP
 };
+
+/// The robot's control tick, which the board's simulator advances the plant by per watchdog
+/// toggle (apscr-onboard's --control-tick-ms default).
+constexpr int kLockstepMs = 20;
+
+/// A loopback TCP port that was free a moment ago (the kernel's choice).
+int freeLoopbackPort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return -1;
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  socklen_t len = sizeof addr;
+  int port = -1;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0) {
+    port = ntohs(addr.sin_port);
+  }
+  ::close(fd);
+  return port;
+}
+
+/// True once something accepts connections on 127.0.0.1:`port`.
+bool acceptsConnections(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return false;
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  ::close(fd);
+  return ok;
+}
 
 std::filesystem::path selfDir() {
   std::error_code ec;
@@ -46,9 +93,10 @@ std::filesystem::path selfDir() {
   return ec ? std::filesystem::path(".") : exe.parent_path();
 }
 
-/// Starts a program; its stdout goes to `stdout_fd` when >= 0, stderr to /dev/null if quiet.
+/// Starts a program; its stdout goes to `stdout_fd` when >= 0 (/dev/null when -2), its stdin
+/// comes from `stdin_fd` when >= 0, stderr goes to /dev/null if quiet.
 pid_t spawn(const std::filesystem::path& program, const std::vector<std::string>& args,
-            int stdout_fd, bool quiet) {
+            int stdout_fd, bool quiet, int stdin_fd = -1) {
   std::vector<std::string> all = {program.string()};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -57,6 +105,10 @@ pid_t spawn(const std::filesystem::path& program, const std::vector<std::string>
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   if (stdout_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdout_fd, STDOUT_FILENO);
+  if (stdout_fd == -2) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  }
+  if (stdin_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdin_fd, STDIN_FILENO);
   if (quiet) posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
@@ -94,6 +146,78 @@ int runDryRun(const DryRunOptions& o) {
     std::fprintf(stderr, "apscr dry-run: %s not found beside apscr\n", onboard.c_str());
     return 1;
   }
+  if (!o.hardware.empty() && !o.faults.empty()) {
+    std::fprintf(stderr,
+                 "apscr dry-run: --fault needs the built-in plant (a fault due at a phase is "
+                 "injected by the robot's own simulator); with --hardware io-sim, inject faults "
+                 "on apscr-io-sim's standard input (README, apscr-io-sim)\n");
+    return kExitBadInput;
+  }
+  // The I/O board's simulator, serving Modbus TCP on loopback, in lockstep with the robot.
+  pid_t board = -1;
+  int board_stdin = -1;
+  std::string board_endpoint;
+  const std::filesystem::path board_summary =
+      std::filesystem::temp_directory_path() /
+      ("apscr-dry-run-board-" + std::to_string(getpid()) + ".json");
+  const auto stopBoard = [&]() -> int {
+    if (board <= 0) return 0;
+    if (board_stdin >= 0) {
+      (void)!write(board_stdin, "quit\n", 5);
+      close(board_stdin);
+      board_stdin = -1;
+    }
+    const int rc = waitExit(board);
+    board = -1;
+    return rc;
+  };
+  if (o.hardware == "io-sim") {
+    const std::filesystem::path io_sim = dir / "apscr-io-sim";
+    if (!std::filesystem::exists(io_sim)) {
+      std::fprintf(stderr, "apscr dry-run: %s not found beside apscr\n", io_sim.c_str());
+      return 1;
+    }
+    const int port = freeLoopbackPort();
+    if (port <= 0) {
+      std::perror("apscr dry-run: no free loopback port");
+      return 1;
+    }
+    std::array<int, 2> in{};
+    if (pipe(in.data()) != 0) {
+      std::perror("apscr dry-run: pipe");
+      return 1;
+    }
+    board = spawn(
+        io_sim,
+        {"--tcp", "127.0.0.1:" + std::to_string(port), "--lockstep-ms", std::to_string(kLockstepMs),
+         "--strip", o.strip, "--summary", board_summary.string(), "--exit-with-stdin"},
+        -2, o.quiet, in[0]);
+    close(in[0]);
+    board_stdin = in[1];
+    (void)fcntl(board_stdin, F_SETFD, FD_CLOEXEC);  // the robot and the operator never hold it
+    if (board < 0) return 1;
+    // Until the board listens (or has died).
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    bool up = false;
+    while (!up && std::chrono::steady_clock::now() < until) {
+      int status = 0;
+      if (waitpid(board, &status, WNOHANG) == board) {
+        board = -1;
+        std::fprintf(stderr, "apscr dry-run: apscr-io-sim exited before it served\n");
+        return 1;
+      }
+      up = acceptsConnections(port);
+      if (!up) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!up) {
+      std::fprintf(stderr, "apscr dry-run: apscr-io-sim did not listen on 127.0.0.1:%d in 10 s\n",
+                   port);
+      kill(board, SIGTERM);
+      (void)stopBoard();
+      return 1;
+    }
+    board_endpoint = "modbus-tcp:127.0.0.1:" + std::to_string(port);
+  }
   // A private partition: a rehearsal never talks to a real robot or station.
   const std::string partition = "dry-run-" + std::to_string(getpid());
   std::vector<std::string> link = {"--domain", std::to_string(o.domain), "--partition", partition};
@@ -106,10 +230,15 @@ int runDryRun(const DryRunOptions& o) {
   std::snprintf(crane, sizeof crane, "%g", o.crane_capacity_t);
   std::snprintf(delay, sizeof delay, "%g", o.operator_delay_s);
   std::snprintf(max_plant, sizeof max_plant, "%g", o.max_plant_s);
-  std::vector<std::string> robot_args = {
-      "--sim",        "--dry-run", "--camera-every",   "0",
-      "--strip",      o.strip,     "--crane-capacity", crane,
-      "--time-scale", time_scale,  "--max-plant-s",    max_plant};
+  std::vector<std::string> robot_args = {"--dry-run",        "--strip",       o.strip,
+                                         "--crane-capacity", crane,           "--time-scale",
+                                         time_scale,         "--max-plant-s", max_plant};
+  if (board_endpoint.empty()) {
+    robot_args.insert(robot_args.begin(), {"--sim", "--camera-every", "0"});
+  } else {
+    robot_args.insert(robot_args.begin(), {"--hardware", board_endpoint, "--board-is-simulated",
+                                           "--control-tick-ms", std::to_string(kLockstepMs)});
+  }
   for (const auto& f : o.faults) {
     robot_args.push_back("--fault");
     robot_args.push_back(f);
@@ -118,11 +247,15 @@ int runDryRun(const DryRunOptions& o) {
   std::array<int, 2> pipe_fds{};
   if (pipe(pipe_fds.data()) != 0) {
     std::perror("apscr dry-run: pipe");
+    (void)stopBoard();
     return 1;
   }
   const pid_t robot = spawn(onboard, robot_args, pipe_fds[1], o.quiet);
   close(pipe_fds[1]);
-  if (robot < 0) return 1;
+  if (robot < 0) {
+    (void)stopBoard();
+    return 1;
+  }
   std::vector<std::string> operator_args = {"operator", "--delay", delay};
   operator_args.insert(operator_args.end(), link.begin(), link.end());
   const pid_t op = spawn(dir / "apscr", operator_args, -1, o.quiet);
@@ -150,6 +283,7 @@ int runDryRun(const DryRunOptions& o) {
   }
   close(pipe_fds[0]);
   const int robot_exit = waitExit(robot);
+  const int board_exit = stopBoard();
   if (operator_exit >= 0) {
     std::fprintf(stderr,
                  "apscr dry-run: the scripted operator exited (status %d) before the run "
@@ -166,7 +300,40 @@ int runDryRun(const DryRunOptions& o) {
     std::fprintf(stderr, "apscr dry-run: the simulated robot exited with status %d\n", robot_exit);
     return 1;
   }
-  std::cout << summary << std::flush;
+  if (board_endpoint.empty()) {
+    std::cout << summary << std::flush;
+    return kExitOk;
+  }
+  // Through the board's simulator: what only the plant knows comes from its summary.
+  nlohmann::json out = nlohmann::json::parse(summary, nullptr, false);
+  std::ifstream in(board_summary);
+  nlohmann::json plant = nlohmann::json::parse(in, nullptr, false);
+  in.close();
+  std::error_code ec;
+  std::filesystem::remove(board_summary, ec);
+  if (out.is_discarded() || !out.is_object()) {
+    std::fprintf(stderr, "apscr dry-run: the robot's summary is not JSON\n");
+    return 1;
+  }
+  if (board_exit != 0 || plant.is_discarded() || !plant.is_object()) {
+    std::fprintf(stderr, "apscr dry-run: apscr-io-sim exited with status %d and no summary\n",
+                 board_exit);
+    return 1;
+  }
+  out["strip"]["thickness_m"] = plant["strip"]["thickness_m"];
+  const nlohmann::json& kerfs = plant["kerfs"];
+  for (nlohmann::json& cut : out["cuts"]) {
+    const int index = cut.value("index", 0);
+    if (index >= 1 && static_cast<std::size_t>(index) <= kerfs.size()) {
+      cut["kerf"] = kerfs[static_cast<std::size_t>(index - 1)];
+    }
+  }
+  out["hardware"] = {{"board", "apscr-io-sim"},
+                     {"endpoint", board_endpoint},
+                     {"lockstep_ms", kLockstepMs},
+                     {"requests", plant["requests"]},
+                     {"watchdog_trips", plant["watchdog_trips"]}};
+  std::cout << out.dump() << std::endl;
   return kExitOk;
 }
 
@@ -184,7 +351,8 @@ void addDryRunCommand(CLI::App& app, int& exit_code) {
       "  apscr dry-run --strip 1.5x60x0.15 --crane-capacity 25 --time-scale 200\n"
       "  apscr dry-run --fault flame-loss@2:Preheating4Cutting --fault "
       "obstacle@3:MovingNextCuttingPosition\n"
-      "  apscr dry-run --operator-delay 20 | jq .total_s\n");
+      "  apscr dry-run --operator-delay 20 | jq .total_s\n"
+      "  apscr dry-run --hardware io-sim --time-scale 20 | jq '.cuts[].duration_s'\n");
   cmd->add_option("--strip", o->strip, "WIDTHxLENGTHxTHICKNESS in metres")->capture_default_str();
   cmd->add_option("--crane-capacity", o->crane_capacity_t, "tonnes")
       ->check(CLI::Range(0.5, 500.0))
@@ -206,7 +374,12 @@ void addDryRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-plant-s", o->max_plant_s, "give up after this much plant time")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_flag("--quiet", o->quiet, "no progress from the two processes on standard error");
+  cmd->add_option("--hardware", o->hardware,
+                  "rehearse through the robot's hardware seam: 'io-sim' runs the plant in "
+                  "apscr-io-sim (the I/O board's simulator, Modbus TCP on 127.0.0.1) and the "
+                  "robot as on a real robot (apscr-onboard --hardware ... --board-is-simulated)")
+      ->check(CLI::IsMember({"io-sim"}));
+  cmd->add_flag("--quiet", o->quiet, "no progress from the processes on standard error");
   cmd->callback([o, &exit_code] { exit_code = runDryRun(*o); });
 }
 

@@ -21,6 +21,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -130,6 +131,14 @@ int main(int argc, char** argv) {
   cli.add_option("--start-x-m", plant_options.start_x_m, "start position along the fence")
       ->capture_default_str();
   cli.add_option("--seed", plant_options.seed, "the plant's noise seed")->capture_default_str();
+  std::string summary_file;
+  cli.add_option("--summary", summary_file,
+                 "on exit, write what the plant saw to FILE as JSON: the strip's thickness, each "
+                 "kerf (x_m, from_y_m, to_y_m, through), requests served and watchdog trips");
+  bool exit_with_stdin = false;
+  cli.add_flag("--exit-with-stdin", exit_with_stdin,
+               "stop when standard input closes (when a program that started it through a pipe "
+               "ends, the board goes with it); otherwise it keeps serving");
   CLI11_PARSE(cli, argc, argv);
 
   try {
@@ -263,7 +272,8 @@ int main(int argc, char** argv) {
         char buffer[512];
         const ssize_t n = ::read(STDIN_FILENO, buffer, sizeof(buffer));
         if (n <= 0) {
-          stdin_open = false;  // no more commands; keep serving
+          stdin_open = false;  // no more commands; keep serving, unless told otherwise
+          if (exit_with_stdin) g_stop.store(true);
           continue;
         }
         input.append(buffer, static_cast<std::size_t>(n));
@@ -333,6 +343,29 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "apscr-io-sim: stopped after %llu requests, %llu watchdog trips\n",
                  static_cast<unsigned long long>(server->requests()),
                  static_cast<unsigned long long>(board.trips()));
+    if (!summary_file.empty()) {
+      nlohmann::json out;
+      out["t_s"] = apscr::core::toSeconds(plant_now - plant0);
+      out["strip"] = {{"thickness_m", plant_options.strip_thickness_m}};
+      out["kerfs"] = nlohmann::json::array();
+      for (const apscr::sim::Kerf& k : plant.kerfs()) {
+        out["kerfs"].push_back({{"x_m", k.x_m},
+                                {"from_y_m", k.from_y_m},
+                                {"to_y_m", k.to_y_m},
+                                {"through", k.through(plant.strip())}});
+      }
+      out["requests"] = server->requests();
+      out["watchdog_trips"] = board.trips();
+      // Written whole or not at all: a reader never sees half a file.
+      const std::string tmp = summary_file + ".tmp";
+      std::ofstream f(tmp, std::ios::trunc);
+      f << out.dump() << "\n";
+      f.close();
+      if (!f || std::rename(tmp.c_str(), summary_file.c_str()) != 0) {
+        std::fprintf(stderr, "apscr-io-sim: cannot write the summary %s\n", summary_file.c_str());
+        return 1;
+      }
+    }
     return 0;
   } catch (const apscr::hardware::RegisterMapError& e) {
     std::fprintf(stderr, "apscr-io-sim: %s\n", e.what());

@@ -156,8 +156,16 @@ int main(int argc, char** argv) {
                  "simulator)\n");
     return 2;
   }
-  if (!sim && (dry_run || !faults.empty())) {
-    std::fprintf(stderr, "apscr-onboard: --dry-run and --fault need --sim (the built-in plant)\n");
+  if (!sim && !faults.empty()) {
+    std::fprintf(stderr,
+                 "apscr-onboard: --fault needs --sim (the built-in plant); through the I/O "
+                 "board's simulator, inject faults on apscr-io-sim's standard input\n");
+    return 2;
+  }
+  if (!sim && dry_run && !board_is_simulated) {
+    std::fprintf(stderr,
+                 "apscr-onboard: --dry-run with --hardware needs --board-is-simulated: a "
+                 "rehearsal never drives a real robot\n");
     return 2;
   }
   if (link_config.identity.empty()) link_config.identity = apscr::link::defaultIdentity("robot");
@@ -425,9 +433,12 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(b.out_of_range),
                    static_cast<unsigned long long>(loop.stalls()));
     }
-    if (dry_run && simulated) {
-      std::cout << apscr::app::runSummary(*simulated, loop.startTime(), plant_clock.now()).dump()
-                << std::endl;
+    if (dry_run) {
+      nlohmann::json summary =
+          simulated ? apscr::app::runSummary(*simulated, loop.startTime(), plant_clock.now())
+                    : apscr::app::runSummary(loop.robot().controller(), loop.robot().record(),
+                                             loop.startTime(), plant_clock.now());
+      std::cout << summary.dump() << std::endl;
     }
     return 0;
   } catch (const apscr::localization::CameraFileError& e) {

@@ -2,6 +2,8 @@
 
 #include "apscr/sim/simulated_robot.hpp"
 
+#include <cmath>
+
 namespace apscr::app {
 
 using behaviors::ProcedureStatus;
@@ -32,9 +34,16 @@ void HardwareRobot::write(core::SteadyTime now) {
 
 void HardwareRobot::tick(core::SteadyTime now, bool link_ok) {
   last_link_ = link_ok;
+  const std::optional<behaviors::BehaviorId> behavior = controller_.behavior();
   sensors_ = hardware_.read(now);
   output_ = controller_.tick(sensors_, link_ok, now);
   write(now);
+  // Moving, as far as the robot can tell: anything commanded, or the drive's encoder not still
+  // (or not known to be).
+  constexpr double kStillMps = 0.005;
+  const bool moving = output_.anyMotion() || !sensors_.drive_speed_mps.valid ||
+                      !(std::abs(sensors_.drive_speed_mps.value) < kStillMps);
+  record_.observe(controller_, behavior, output_, moving, now);
 }
 
 core::CommandAck HardwareRobot::handle(const core::OperatorCommand& command, core::SteadyTime now) {
@@ -104,5 +113,7 @@ const behaviors::Controller& SimulatorRobot::controller() const { return robot_.
 const behaviors::SensorFrame& SimulatorRobot::lastSensors() const { return robot_.lastSensors(); }
 const behaviors::ActuatorCommand& SimulatorRobot::lastOutput() const { return robot_.lastOutput(); }
 bool SimulatorRobot::radioDown(core::SteadyTime now) const { return robot_.plant().radioDown(now); }
+
+const behaviors::RunRecorder& SimulatorRobot::record() const { return robot_.record(); }
 
 }  // namespace apscr::app

@@ -2,6 +2,7 @@
 
 #include "apscr/behaviors/controller.hpp"
 #include "apscr/behaviors/hardware.hpp"
+#include "apscr/behaviors/run_record.hpp"
 #include "apscr/core/commands.hpp"
 #include "apscr/core/pose2.hpp"
 #include "apscr/core/status.hpp"
@@ -41,6 +42,8 @@ class RobotSystem {
   [[nodiscard]] virtual const behaviors::Controller& controller() const = 0;
   [[nodiscard]] virtual const behaviors::SensorFrame& lastSensors() const = 0;
   [[nodiscard]] virtual const behaviors::ActuatorCommand& lastOutput() const = 0;
+  /// The run so far: phases and latched faults with their response times (the dry run's).
+  [[nodiscard]] virtual const behaviors::RunRecorder& record() const = 0;
   /// The simulated radio is down (station samples are lost on the air).
   [[nodiscard]] virtual bool radioDown(core::SteadyTime /*now*/) const { return false; }
   /// The procedure will not move on by itself: finished, refused, aborted or halted.
@@ -62,6 +65,7 @@ class HardwareRobot final : public RobotSystem {
   const behaviors::Controller& controller() const override { return controller_; }
   const behaviors::SensorFrame& lastSensors() const override { return sensors_; }
   const behaviors::ActuatorCommand& lastOutput() const override { return output_; }
+  const behaviors::RunRecorder& record() const override { return record_; }
   /// The last write's failure, if the last write failed.
   [[nodiscard]] const std::optional<std::string>& writeProblem() const { return write_problem_; }
 
@@ -73,6 +77,7 @@ class HardwareRobot final : public RobotSystem {
   behaviors::ActuatorCommand output_;
   bool last_link_ = false;
   std::optional<std::string> write_problem_;
+  behaviors::RunRecorder record_;
 };
 
 /// The built-in plant simulator (apscr-onboard --sim): the controller, the plant, its fault
@@ -90,6 +95,7 @@ class SimulatorRobot final : public RobotSystem {
   const behaviors::Controller& controller() const override;
   const behaviors::SensorFrame& lastSensors() const override;
   const behaviors::ActuatorCommand& lastOutput() const override;
+  const behaviors::RunRecorder& record() const override;
   bool radioDown(core::SteadyTime now) const override;
   [[nodiscard]] sim::SimulatedRobot& simulated() { return robot_; }
   [[nodiscard]] const sim::SimulatedRobot& simulated() const { return robot_; }

@@ -9,10 +9,10 @@ double secondsSince(core::SteadyTime start, core::SteadyTime t) {
 }
 }  // namespace
 
-nlohmann::json runSummary(const sim::SimulatedRobot& robot, core::SteadyTime start,
+nlohmann::json runSummary(const behaviors::Controller& controller,
+                          const behaviors::RunRecorder& record, core::SteadyTime start,
                           core::SteadyTime now) {
   using nlohmann::json;
-  const behaviors::Controller& controller = robot.controller();
   const behaviors::ProcedureData& data = controller.data();
   json out;
   out["completed"] = controller.status() == behaviors::ProcedureStatus::Finished;
@@ -20,7 +20,7 @@ nlohmann::json runSummary(const sim::SimulatedRobot& robot, core::SteadyTime sta
   out["total_s"] = secondsSince(start, now);
   out["strip"] = {{"width_m", data.strip.width_m},
                   {"length_m", data.strip.length_m},
-                  {"thickness_m", robot.plant().options().strip_thickness_m},
+                  {"thickness_m", nullptr},
                   {"measured_thickness_m",
                    data.measured_thickness_m ? json(*data.measured_thickness_m) : json(nullptr)}};
   if (data.plan) {
@@ -40,7 +40,7 @@ nlohmann::json runSummary(const sim::SimulatedRobot& robot, core::SteadyTime sta
     out["plan"] = nullptr;
   }
   std::map<int, json> cuts;
-  for (const sim::PhaseRecord& ph : robot.phases()) {
+  for (const behaviors::PhaseRecord& ph : record.phases()) {
     json& cut = cuts[ph.cut];
     const core::SteadyTime end = ph.end == core::SteadyTime::max() ? now : ph.end;
     cut["phases"].push_back({{"name", std::string(behaviors::behaviorName(ph.behavior))},
@@ -48,25 +48,16 @@ nlohmann::json runSummary(const sim::SimulatedRobot& robot, core::SteadyTime sta
                              {"end_s", secondsSince(start, end)}});
   }
   out["cuts"] = json::array();
-  const auto& kerfs = robot.plant().kerfs();
   for (auto& [index, cut] : cuts) {
     cut["index"] = index;
     const double first = cut["phases"].front()["start_s"].get<double>();
     const double last = cut["phases"].back()["end_s"].get<double>();
     cut["duration_s"] = last - first;
-    const bool done = index <= controller.data().cut_index;
-    cut["done"] = done;
-    if (index - 1 < static_cast<int>(kerfs.size())) {
-      const sim::Kerf& k = kerfs[static_cast<std::size_t>(index - 1)];
-      cut["kerf"] = {{"x_m", k.x_m},
-                     {"from_y_m", k.from_y_m},
-                     {"to_y_m", k.to_y_m},
-                     {"through", k.through(robot.plant().strip())}};
-    }
+    cut["done"] = index <= data.cut_index;
     out["cuts"].push_back(cut);
   }
   out["faults"] = json::array();
-  for (const sim::FaultRecord& f : robot.faults()) {
+  for (const behaviors::FaultRecord& f : record.faults()) {
     out["faults"].push_back(
         {{"cause", std::string(behaviors::faultCauseName(f.cause))},
          {"detail", f.detail},
@@ -74,14 +65,33 @@ nlohmann::json runSummary(const sim::SimulatedRobot& robot, core::SteadyTime sta
          {"onset_s", secondsSince(start, f.onset)},
          {"cut", f.cut},
          {"phase", f.phase},
-         {"injected",
-          f.injected ? json(std::string(sim::plantFaultName(*f.injected))) : json(nullptr)},
+         {"injected", f.injected ? json(*f.injected) : json(nullptr)},
          {"valves_closed_after_ms",
           f.valves_closed_after_ms ? json(*f.valves_closed_after_ms) : json(nullptr)},
          {"motion_stopped_after_ms",
           f.motion_stopped_after_ms ? json(*f.motion_stopped_after_ms) : json(nullptr)}});
   }
   out["injected"] = json::array();
+  out["violations"] = nullptr;
+  return out;
+}
+
+nlohmann::json runSummary(const sim::SimulatedRobot& robot, core::SteadyTime start,
+                          core::SteadyTime now) {
+  using nlohmann::json;
+  json out = runSummary(robot.controller(), robot.record(), start, now);
+  out["strip"]["thickness_m"] = robot.plant().options().strip_thickness_m;
+  const auto& kerfs = robot.plant().kerfs();
+  for (json& cut : out["cuts"]) {
+    const int index = cut["index"].get<int>();
+    if (index - 1 < static_cast<int>(kerfs.size())) {
+      const sim::Kerf& k = kerfs[static_cast<std::size_t>(index - 1)];
+      cut["kerf"] = {{"x_m", k.x_m},
+                     {"from_y_m", k.from_y_m},
+                     {"to_y_m", k.to_y_m},
+                     {"through", k.through(robot.plant().strip())}};
+    }
+  }
   for (const sim::InjectionRecord& i : robot.injections()) {
     out["injected"].push_back({{"kind", std::string(sim::plantFaultName(i.spec.kind))},
                                {"cut", i.spec.cut},

@@ -164,6 +164,7 @@ void SimulatedRobot::tick(core::SteadyTime now, bool link_ok) {
         controller_.status() == ProcedureStatus::Running) {
       plant_.inject(it->kind, it->duration, now);
       injections_.push_back({*it, now});
+      record_.noteInjection(std::string(plantFaultName(it->kind)), now);
       it = pending_faults_.erase(it);
     } else {
       ++it;
@@ -176,52 +177,7 @@ void SimulatedRobot::tick(core::SteadyTime now, bool link_ok) {
   (void)plant_.write(output_, now);  // the simulated plant takes every command
   monitor_.observe(controller_, plant_, output_, link, now);
 
-  // Phases as they ran.
-  const std::optional<BehaviorId> after = controller_.behavior();
-  const bool running = controller_.status() == ProcedureStatus::Running;
-  const bool same = !phases_.empty() && phases_.back().end == core::SteadyTime::max() && after &&
-                    phases_.back().behavior == *after &&
-                    phases_.back().cut == controller_.cutNumber();
-  if (!same) {
-    if (!phases_.empty() && phases_.back().end == core::SteadyTime::max()) phases_.back().end = now;
-    if (after && running) {
-      phases_.push_back({controller_.cutNumber(), *after, now, core::SteadyTime::max()});
-    }
-  } else if (!running) {
-    phases_.back().end = now;
-  }
-
-  // Faults: what latched, and how long the torch and the motion took to stop.
-  const auto& history = controller_.supervisor().history();
-  for (; history_seen_ < history.size(); ++history_seen_) {
-    const behaviors::Fault& f = history[history_seen_];
-    FaultRecord r;
-    r.cause = f.cause;
-    r.detail = f.detail;
-    r.latched = f.at;
-    r.onset = f.at;
-    r.cut = controller_.cutNumber();
-    r.phase = behavior ? std::string(behaviors::behaviorName(*behavior)) : std::string("idle");
-    if (!injections_.empty() && injections_.back().at <= f.at) {
-      const bool claimed = std::any_of(faults_.begin(), faults_.end(), [&](const FaultRecord& o) {
-        return o.injected && o.onset == injections_.back().at;
-      });
-      if (!claimed) {
-        r.onset = injections_.back().at;
-        r.injected = injections_.back().spec.kind;
-      }
-    }
-    faults_.push_back(std::move(r));
-  }
-  const PlantTruth truth = plant_.truth();
-  for (FaultRecord& r : faults_) {
-    if (!r.valves_closed_after_ms && !output_.anyGasValve() && !output_.master_shutoff) {
-      r.valves_closed_after_ms = core::toSeconds(now - r.onset) * 1000.0;
-    }
-    if (!r.motion_stopped_after_ms && !truth.any_motion) {
-      r.motion_stopped_after_ms = core::toSeconds(now - r.onset) * 1000.0;
-    }
-  }
+  record_.observe(controller_, behavior, output_, plant_.truth().any_motion, now);
 }
 
 core::CommandAck SimulatedRobot::handle(const core::OperatorCommand& command,
@@ -275,6 +231,7 @@ core::CommandAck SimulatedRobot::inject(const core::SimFaultRequest& request,
       std::chrono::duration_cast<core::Duration>(std::chrono::duration<double>(request.duration_s));
   plant_.inject(spec.kind, spec.duration, now);
   injections_.push_back({spec, now});
+  record_.noteInjection(std::string(plantFaultName(spec.kind)), now);
   ack.result = core::AckResult::Accepted;
   ack.reason = core::simFaultText(request);
   return ack;

@@ -7,6 +7,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -103,12 +104,63 @@ TEST(DryRun, BadOptionsExit2NamingTheProblem) {
            {"--fault smoke@1:StartFiring", "unknown fault kind 'smoke'"},
            {"--fault flame-loss@0:StartFiring", "cut number from 1"},
            {"--fault flame-loss@1:Cutting", "unknown phase 'Cutting'"},
-           {"--time-scale 0", "time-scale"}}) {
+           {"--time-scale 0", "time-scale"},
+           {"--hardware modbus-tcp:10.0.0.1:502", "--hardware"},
+           {"--hardware io-sim --fault flame-loss@1:StartFiring",
+            "--fault needs the built-in plant"}}) {
     const DryRunResult run = dryRun(args);
     EXPECT_EQ(run.status, 2) << args;
     EXPECT_NE(run.stderr_text.find(says), std::string::npos) << args << ": " << run.stderr_text;
     EXPECT_TRUE(run.stdout_text.empty()) << args;
   }
+}
+
+// The same rehearsal through the robot's hardware seam: the plant in apscr-io-sim (Modbus TCP
+// on loopback, in lockstep with the robot's ticks), the robot as on a real robot. Same strip,
+// same plan, same cuts and phases; every phase the robot runs by itself lasts what it lasts on
+// the built-in plant (within 1 %, or a second for the short ones: the two plants draw their
+// sensor noise at different instants, and the board carries readings quantized by the register
+// map, so a settling check may hold some ticks later), every kerf through, nothing latched. The two
+// phases that wait for the scripted operator (Moving Forward, the preheat confirmation) are left
+// out: at this time scale the board's loop runs as fast as the bus lets it (about 100 plant seconds
+// a second), behind its scale, and answers commands between bursts of ticks, so the operator's
+// reaction costs it more plant time than the built-in plant.
+TEST(DryRun, ThroughTheIoBoardSimulatorTheCutsMatchTheBuiltInPlant) {
+  const std::string strip = "--strip 1.5x40x0.08 --time-scale 300 --operator-delay 5";
+  const DryRunResult direct = dryRun(strip);
+  ASSERT_EQ(direct.status, 0) << direct.stderr_text;
+  const DryRunResult board = dryRun(strip + " --hardware io-sim");
+  ASSERT_EQ(board.status, 0) << board.stderr_text;
+  const nlohmann::json& a = direct.summary;
+  const nlohmann::json& b = board.summary;
+  ASSERT_FALSE(b.is_discarded()) << board.stdout_text;
+  EXPECT_TRUE(b["completed"].get<bool>()) << b.dump(2);
+  EXPECT_EQ(b["plan"]["pieces"], a["plan"]["pieces"]);
+  EXPECT_EQ(b["plan"]["cut_x_m"], a["plan"]["cut_x_m"]);
+  EXPECT_EQ(b["strip"]["thickness_m"], a["strip"]["thickness_m"]);
+  ASSERT_EQ(b["cuts"].size(), a["cuts"].size());
+  ASSERT_FALSE(b["cuts"].empty());
+  for (std::size_t i = 0; i < a["cuts"].size(); ++i) {
+    const nlohmann::json& pa = a["cuts"][i]["phases"];
+    const nlohmann::json& pb = b["cuts"][i]["phases"];
+    ASSERT_EQ(pb.size(), pa.size()) << "cut " << i + 1;
+    for (std::size_t k = 0; k < pa.size(); ++k) {
+      ASSERT_EQ(pb[k]["name"], pa[k]["name"]) << "cut " << i + 1;
+      const std::string name = pa[k]["name"];
+      if (name == "MovingNextCuttingPosition" || name == "Preheating4Cutting") continue;
+      const double da = pa[k]["end_s"].get<double>() - pa[k]["start_s"].get<double>();
+      const double db = pb[k]["end_s"].get<double>() - pb[k]["start_s"].get<double>();
+      EXPECT_NEAR(db, da, std::max(1.0, 0.01 * da)) << "cut " << i + 1 << " " << name;
+    }
+    EXPECT_TRUE(b["cuts"][i]["kerf"]["through"].get<bool>()) << b["cuts"][i].dump();
+  }
+  EXPECT_TRUE(b["faults"].empty()) << b["faults"].dump(2);
+  EXPECT_TRUE(b["violations"].is_null()) << "the invariant monitor needs the plant in-process";
+  EXPECT_EQ(b["hardware"]["board"], "apscr-io-sim");
+  EXPECT_EQ(b["hardware"]["endpoint"].get<std::string>().rfind("modbus-tcp:127.0.0.1:", 0), 0U);
+  // Four transactions a tick, for every tick of the run.
+  const double ticks = b["total_s"].get<double>() / 0.020;
+  EXPECT_GE(b["hardware"]["requests"].get<double>(), 4.0 * ticks * 0.99);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "apscr/behaviors/controller.hpp"
+#include "apscr/behaviors/run_record.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/sim/cutting_plant.hpp"
 
@@ -57,26 +58,9 @@ class InvariantMonitor {
   bool reset_accepted_ = false;
 };
 
-/// One behavior as it ran, in plant time.
-struct PhaseRecord {
-  int cut = 0;
-  behaviors::BehaviorId behavior{};
-  core::SteadyTime start{};
-  core::SteadyTime end{};
-};
-
-/// One latched fault with what it took to make the robot safe.
-struct FaultRecord {
-  behaviors::FaultCause cause{};
-  std::string detail;
-  core::SteadyTime latched{};
-  core::SteadyTime onset{};  ///< the injected fault's start, else the latch time
-  int cut = 0;
-  std::string phase;  ///< the behavior running when it latched
-  std::optional<PlantFault> injected;
-  std::optional<double> valves_closed_after_ms;
-  std::optional<double> motion_stopped_after_ms;
-};
+/// One behavior as it ran, and one latched fault with its response times (RunRecorder).
+using PhaseRecord = behaviors::PhaseRecord;
+using FaultRecord = behaviors::FaultRecord;
 
 /// One injected fault and when it started.
 struct InjectionRecord {
@@ -117,8 +101,9 @@ class SimulatedRobot {
   [[nodiscard]] CuttingPlant& plant() { return plant_; }
   [[nodiscard]] const CuttingPlant& plant() const { return plant_; }
   [[nodiscard]] const InvariantMonitor& monitor() const { return monitor_; }
-  [[nodiscard]] const std::vector<PhaseRecord>& phases() const { return phases_; }
-  [[nodiscard]] const std::vector<FaultRecord>& faults() const { return faults_; }
+  [[nodiscard]] const behaviors::RunRecorder& record() const { return record_; }
+  [[nodiscard]] const std::vector<PhaseRecord>& phases() const { return record_.phases(); }
+  [[nodiscard]] const std::vector<FaultRecord>& faults() const { return record_.faults(); }
   [[nodiscard]] const std::vector<InjectionRecord>& injections() const { return injections_; }
   [[nodiscard]] const behaviors::ActuatorCommand& lastOutput() const { return output_; }
   [[nodiscard]] const behaviors::SensorFrame& lastSensors() const { return sensors_; }
@@ -131,9 +116,7 @@ class SimulatedRobot {
   InvariantMonitor monitor_;
   std::vector<FaultSpec> pending_faults_;
   std::vector<InjectionRecord> injections_;
-  std::vector<PhaseRecord> phases_;
-  std::vector<FaultRecord> faults_;
-  std::size_t history_seen_ = 0;
+  behaviors::RunRecorder record_;
   behaviors::ActuatorCommand output_;
   behaviors::SensorFrame sensors_;
   bool last_link_ = true;
