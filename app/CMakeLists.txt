@@ -1,12 +1,15 @@
+include(GNUInstallDirs)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 add_executable(apscr-onboard onboard/main.cpp onboard/onboard_loop.cpp onboard/camera_worker.cpp onboard/localization_pipeline.cpp
-               onboard/robot_system.cpp onboard/run_summary.cpp)
+               onboard/robot_system.cpp onboard/run_summary.cpp onboard/service_notifier.cpp)
 apscr_target(apscr-onboard)
 target_include_directories(apscr-onboard PRIVATE onboard common)
 target_link_libraries(apscr-onboard PRIVATE apscr::behaviors apscr::hardware apscr::sim apscr::robot_link
-                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::SYSTEMD)
 
 # The robot's I/O board, simulated, on the real protocol (Modbus TCP or RTU on a pty).
 add_executable(apscr-io-sim io_sim/main.cpp)
@@ -32,3 +35,15 @@ target_link_libraries(apscr PRIVATE apscr::localization apscr::sim apscr::robot_
 if(APSCR_BUILD_STATION)
   add_subdirectory(station)
 endif()
+
+# The install: programs in bin/, resources where core::findResource looks (share/apscr/resources
+# beside bin/), the robot's systemd unit and the hardware's requirements.
+install(TARGETS apscr-onboard apscr-io-sim apscr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/ DESTINATION ${CMAKE_INSTALL_DATADIR}/apscr/resources)
+set(APSCR_BIN_DIR ${CMAKE_INSTALL_FULL_BINDIR})
+set(APSCR_DOC_DIR ${CMAKE_INSTALL_FULL_DOCDIR})
+configure_file(${PROJECT_SOURCE_DIR}/packaging/systemd/apscr-onboard.service.in
+               ${PROJECT_BINARY_DIR}/packaging/apscr-onboard.service @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/packaging/apscr-onboard.service
+        DESTINATION lib/systemd/system)
+install(FILES ${PROJECT_SOURCE_DIR}/behaviors/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/behaviors)

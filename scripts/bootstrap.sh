@@ -11,6 +11,7 @@ packages=(
   qtbase5-dev libqt5opengl5-dev libqt5svg5-dev qtbase5-dev-tools libqt5gamepad5-dev
   libsdl2-dev  # the station's gamepad (SDL2 game controllers; its virtual one in tests)
   libmodbus-dev  # the robot's I/O board over Modbus RTU / TCP (apscr::hardware, apscr-io-sim)
+  libsystemd-dev  # apscr-onboard as a systemd service: readiness and the watchdog (sd_notify)
   libx11-dev libxi-dev  # the station's emergency-stop watch (X Input raw events)
   libvtk9-dev libvtk9-qt-dev
   libopencv-dev libopencv-contrib-dev

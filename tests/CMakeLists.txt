@@ -64,6 +64,10 @@ target_compile_definitions(io_board_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FIL
                            APSCR_IO_SIM_EXE="$<TARGET_FILE:apscr-io-sim>"
                            APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
 add_dependencies(io_board_test apscr-onboard apscr-io-sim apscr)
+apscr_test(service_test LABEL integration SOURCES integration/service_test.cpp
+           LIBS apscr::robot_link)
+target_compile_definitions(service_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+add_dependencies(service_test apscr-onboard)
 apscr_test(onboard_process_test LABEL integration SOURCES integration/onboard_process_test.cpp
            LIBS apscr::robot_link apscr::localization)
 target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
@@ -139,6 +143,10 @@ if(APSCR_BUILD_STATION)
                          FAIL_REGULAR_EXPRESSION "Running 0 tests from 0 test suites")
   endforeach()
 endif()
+
+# The install (programs, resources, the robot's systemd unit).
+add_test(NAME install_layout COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/install_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install_layout PROPERTIES LABELS packaging TIMEOUT 120)
 
 # House formatting (.clang-format) of every C++ file in the repository.
 find_program(CLANG_FORMAT clang-format)

@@ -8,6 +8,7 @@
 #include "onboard_loop.hpp"
 #include "run_summary.hpp"
 #include "security_options.hpp"
+#include "service_notifier.hpp"
 #include "version_flag.hpp"
 
 #include <CLI/CLI.hpp>
@@ -357,6 +358,16 @@ int main(int argc, char** argv) {
             std::chrono::duration_cast<std::chrono::milliseconds>(options.control_tick).count()),
         options.time_scale);
 
+    // Under systemd (Type=notify): ready now, and the service watchdog petted by every tick.
+    apscr::app::ServiceNotifier service;
+    service.ready(std::string("controlling ") +
+                  (board ? board->endpoint().describe() : std::string("the simulated plant")) +
+                  ", partition " + link_config.partition);
+    if (service.watchdogInterval().count() > 0) {
+      std::fprintf(stderr, "apscr-onboard: petting systemd's watchdog (%lld ms) from the loop\n",
+                   static_cast<long long>(service.watchdogInterval().count() / 1000));
+    }
+
     const auto start = std::chrono::steady_clock::now();
     auto next = start;
     std::vector<double> work_ms;  // how long each tick's work took, for the exit summary
@@ -384,6 +395,7 @@ int main(int argc, char** argv) {
         }
         loop.iterate();
         const auto t1 = std::chrono::steady_clock::now();
+        service.loopAlive(t1);
         if (work_ms.size() < 1'000'000)
           work_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         next += options.loop_period;
@@ -406,9 +418,11 @@ int main(int argc, char** argv) {
       }
     } catch (...) {
       safe_on_exit.write();
+      service.stopping();
       throw;
     }
     safe_on_exit.write();
+    service.stopping();
     std::sort(work_ms.begin(), work_ms.end());
     const double median = work_ms.empty() ? 0.0 : work_ms[work_ms.size() / 2];
     const double worst = work_ms.empty() ? 0.0 : work_ms.back();

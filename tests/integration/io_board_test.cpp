@@ -527,6 +527,15 @@ TEST(OnboardHardware, RefusesARegisterMapOrALineThatCannotWork) {
   EXPECT_EQ(scaled.status, 2);
   EXPECT_NE(scaled.stderr_text.find("--board-is-simulated"), std::string::npos)
       << scaled.stderr_text;
+  // A rehearsal (--dry-run) never drives a real board; --fault is the built-in plant's.
+  const auto rehearsal = test::runCommand(onboard + " --dry-run");
+  EXPECT_EQ(rehearsal.status, 2);
+  EXPECT_NE(rehearsal.stderr_text.find("--dry-run with --hardware needs --board-is-simulated"),
+            std::string::npos)
+      << rehearsal.stderr_text;
+  const auto fault = test::runCommand(onboard + " --fault flame-loss@1:StartFiring");
+  EXPECT_EQ(fault.status, 2);
+  EXPECT_NE(fault.stderr_text.find("--fault needs --sim"), std::string::npos) << fault.stderr_text;
   // Neither --sim nor --hardware: told what to pass.
   const auto none = test::runCommand(std::string(APSCR_ONBOARD_EXE));
   EXPECT_EQ(none.status, 2);

@@ -1,0 +1,33 @@
+#include "service_notifier.hpp"
+
+#include <systemd/sd-daemon.h>
+
+namespace apscr::app {
+
+ServiceNotifier::ServiceNotifier() {
+  std::uint64_t usec = 0;
+  // 0: no watchdog asked for (or meant for another process); > 0: the interval.
+  if (sd_watchdog_enabled(0, &usec) > 0) interval_ = std::chrono::microseconds(usec);
+}
+
+void ServiceNotifier::ready(const std::string& status) {
+  (void)sd_notify(0, ("READY=1\nSTATUS=" + status).c_str());
+}
+
+void ServiceNotifier::status(const std::string& text) {
+  (void)sd_notify(0, ("STATUS=" + text).c_str());
+}
+
+void ServiceNotifier::loopAlive(Clock::time_point now) {
+  if (interval_.count() == 0) return;
+  if (pets_ > 0 && now - last_pet_ < interval_ / 4) return;
+  last_pet_ = now;
+  ++pets_;
+  (void)sd_notify(0, "WATCHDOG=1");
+}
+
+void ServiceNotifier::stopping() {
+  (void)sd_notify(0, "STOPPING=1\nSTATUS=stopping: outputs safe");
+}
+
+}  // namespace apscr::app
