@@ -236,8 +236,9 @@ int runDryRun(const DryRunOptions& o) {
   if (board_endpoint.empty()) {
     robot_args.insert(robot_args.begin(), {"--sim", "--camera-every", "0"});
   } else {
-    robot_args.insert(robot_args.begin(), {"--hardware", board_endpoint, "--board-is-simulated",
-                                           "--control-tick-ms", std::to_string(kLockstepMs)});
+    robot_args.insert(robot_args.begin(),
+                      {"--hardware", board_endpoint, "--board-is-simulated", "--insecure",
+                       "--control-tick-ms", std::to_string(kLockstepMs)});
   }
   for (const auto& f : o.faults) {
     robot_args.push_back("--fault");

@@ -63,6 +63,22 @@ int runOperator(OperatorOptions options) {
         std::fprintf(stderr, "apscr operator: no answer to %s; starting again\n", start_id.c_str());
         start_id.clear();
       }
+      // Only against a simulator: the heartbeat says what the robot runs on, and nothing is
+      // sent before one has arrived.
+      const auto heartbeat = station.lastRobotHeartbeat();
+      if (!heartbeat) {
+        (void)station.waitForUpdate(station.updateCount(), std::chrono::milliseconds(20));
+        continue;
+      }
+      if (!heartbeat->simulated) {
+        std::fprintf(stderr,
+                     "apscr operator: the robot %s is not a simulator (its heartbeat says it runs "
+                     "on real hardware): the scripted operator confirms preheat by itself and "
+                     "runs only against apscr-onboard --sim or --board-is-simulated; nothing "
+                     "was sent\n",
+                     heartbeat->sender.c_str());
+        return kExitBadInput;
+      }
       const auto state = station.latestState();
       if (state) {
         const core::RobotStatus& st = state->first;
@@ -106,7 +122,9 @@ void addOperatorCommand(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "operator",
       "A scripted operator on the link: starts the procedure, confirms preheat and commands "
-      "Moving Forward whenever the robot asks, after a delay of plant time.\n\n"
+      "Moving Forward whenever the robot asks, after a delay of plant time. It runs only against "
+      "a simulated robot (apscr-onboard --sim or --board-is-simulated, as its heartbeat says) and "
+      "exits 2 naming a real one.\n\n"
       "Examples:\n"
       "  apscr operator --delay 5\n"
       "  apscr operator --domain 7 --partition rehearsal --no-start\n");

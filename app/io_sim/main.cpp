@@ -95,9 +95,9 @@ int main(int argc, char** argv) {
       "  quit\n\n"
       "Examples:\n"
       "  apscr-io-sim --tcp 127.0.0.1:1502\n"
-      "  apscr-onboard --hardware modbus-tcp:127.0.0.1:1502\n"
+      "  apscr-onboard --hardware modbus-tcp:127.0.0.1:1502 --insecure\n"
       "  apscr-io-sim --rtu-pty /tmp/apscr-board --lockstep-ms 10\n"
-      "  apscr-onboard --hardware modbus-rtu:/tmp/apscr-board,460800,8N1,unit=1\n",
+      "  apscr-onboard --hardware modbus-rtu:/tmp/apscr-board,460800,8N1,unit=1 --insecure\n",
       "apscr-io-sim"};
   apscr::app::addVersionFlag(cli, "apscr-io-sim");
   std::string tcp;

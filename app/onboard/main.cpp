@@ -48,9 +48,10 @@ int main(int argc, char** argv) {
       "  apscr-onboard --sim --time-scale 10     plant time runs 10x faster\n"
       "  apscr-onboard --sim --strip 1.5x60x0.15 --crane-capacity 25\n"
       "  apscr-onboard --sim --dry-run --time-scale 200 --fault backfire@2:StartFiring\n"
-      "  apscr-onboard --hardware modbus-tcp:127.0.0.1:1502        the I/O board (or "
-      "apscr-io-sim)\n"
-      "  apscr-onboard --hardware modbus-rtu:/dev/ttyUSB0,460800,8N1,unit=1\n",
+      "  apscr-onboard --hardware modbus-rtu:/dev/ttyUSB0,460800,8N1,unit=1 \\\n"
+      "      --security /etc/apscr/pki/robot --security-identity robot     the robot\n"
+      "  apscr-onboard --hardware modbus-tcp:127.0.0.1:1502 --insecure \\\n"
+      "      --time-scale 20 --board-is-simulated          against apscr-io-sim\n",
       "apscr-onboard"};
   apscr::app::addVersionFlag(cli, "apscr-onboard");
   bool sim = false;
@@ -87,6 +88,10 @@ int main(int argc, char** argv) {
   cli.add_option("--domain", link_config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
   cli.add_option("--partition", link_config.partition, "DDS partition")->capture_default_str();
   apscr::app::addSecurityOptions(&cli, link_config);
+  bool insecure = false;
+  cli.add_flag("--insecure", insecure,
+               "run without DDS Security: anyone who reaches the link may command the robot "
+               "(implied by --sim on the project's loopback configuration)");
   cli.add_option(
       "--dds-config", link_config.dds_config,
       "Cyclone DDS configuration file (default: $CYCLONEDDS_URI, else resources/dds/loopback.xml)");
@@ -192,6 +197,17 @@ int main(int argc, char** argv) {
   }
   try {
     const apscr::link::ResolvedDdsConfig dds = apscr::link::resolveDdsConfig(link_config);
+    // Who may command comes from the link's authentication: without it the robot runs only
+    // when told so, or as the simulator on the loopback configuration.
+    if (!link_config.security.enabled() && !insecure && !(sim && dds.source == "default")) {
+      std::fprintf(stderr,
+                   "apscr-onboard: refusing to run on an unauthenticated link (%s, %s): anyone "
+                   "who reaches it could command the robot. Pass --security DIR "
+                   "--security-identity NAME (scripts/make_pki.sh makes them), or --insecure "
+                   "to accept that\n",
+                   dds.value.c_str(), dds.source.c_str());
+      return 2;
+    }
     options.camera = apscr::localization::readCameraFile(camera_file);
     options.true_camera = true_camera_file.empty()
                               ? options.camera
@@ -318,6 +334,7 @@ int main(int argc, char** argv) {
     } safe_on_exit{*robot, plant_clock};
 
     apscr::link::RobotLink link(link_config);
+    link.setSimulated(sim || board_is_simulated);
     {
       // What the robot works with, for every station (durable: late joiners get it too).
       const auto text = [](const std::string& path) {

@@ -104,6 +104,21 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   auto* top = new QHBoxLayout();
   auto* link_column = new QVBoxLayout();
   link_column->addWidget(link_label_);
+  // Whether anyone on the network could command the robot: said once, and in red when so.
+  security_label_ = new QLabel(central);
+  security_label_->setWordWrap(true);
+  if (config.security.enabled()) {
+    security_label_->setText(
+        "Link secured: DDS Security as " +
+        QString::fromStdString(config.security.identity_certificate.filename().string()));
+  } else {
+    security_label_->setText(
+        "INSECURE LINK: no DDS Security. Anyone on this network can send the robot commands "
+        "and read what it sends; use a simulator only, or start with --security.");
+    security_label_->setStyleSheet(
+        "QLabel { background:#c40000; color:white; font-weight:bold; padding:4px 8px; }");
+  }
+  link_column->addWidget(security_label_);
   streams_label_ = new QLabel("Streams: none yet", central);
   streams_label_->setWordWrap(true);
   link_column->addWidget(streams_label_);

@@ -135,6 +135,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QLabel* linkLabel() const { return link_label_; }
   /// Every stream's age ("pose 0.02 s · camera 0.08 s · ..."), amber when one is stale.
   [[nodiscard]] QLabel* streamsLabel() const { return streams_label_; }
+  /// Whether the link is authenticated (DDS Security) or not, in red when not.
+  [[nodiscard]] QLabel* securityLabel() const { return security_label_; }
   [[nodiscard]] QLabel* poseLabel() const { return pose_label_; }
   [[nodiscard]] QLabel* localizationLabel() const { return localization_label_; }
   [[nodiscard]] QLabel* fixLabel() const { return fix_label_; }
@@ -293,6 +295,7 @@ class MainWindow : public QMainWindow {
   std::map<int, QString> landmark_info_;  ///< each landmark's line for the inspector
   QLabel* link_label_ = nullptr;
   QLabel* streams_label_ = nullptr;
+  QLabel* security_label_ = nullptr;
   QLabel* pose_label_ = nullptr;
   QLabel* localization_label_ = nullptr;  ///< covariance, fix age, rejected fixes, forward camera
   QLabel* fix_label_ = nullptr;

@@ -182,7 +182,9 @@ struct LinkMonitor::Impl {
           std::string sender;
           if (!detail::boundedToString(m.sender, sender)) return refuse();
           out({{"sender", sender},
-               {"role", detail::rawEnum(m.role) == apscr_msg_ROLE_ROBOT     ? "robot"
+               {"role", detail::rawEnum(m.role) == apscr_msg_ROLE_ROBOT ? "robot"
+                        : detail::rawEnum(m.role) == apscr_msg_ROLE_SIMULATED_ROBOT
+                            ? "simulated-robot"
                         : detail::rawEnum(m.role) == apscr_msg_ROLE_STATION ? "station"
                                                                             : "unknown"},
                {"seq", m.seq},

@@ -86,6 +86,7 @@ struct RobotLink::Impl {
   std::uint32_t heartbeat_seq = 0;
   LinkCounters counters;
   detail::OriginResolver origins;
+  bool simulated = false;
 };
 
 RobotLink::RobotLink(const LinkConfig& config) : impl_(std::make_unique<Impl>(config)) {}
@@ -102,10 +103,12 @@ core::Status RobotLink::publishFix(const core::LocalizationFix& fix) {
   return detail::fromDds(dds_write(impl_->fix_writer, &msg), "writing landmark fix");
 }
 
+void RobotLink::setSimulated(bool simulated) { impl_->simulated = simulated; }
+
 core::Status RobotLink::publishHeartbeat(std::int64_t robot_ns) {
   apscr_msg_Heartbeat msg{};
   detail::copyBounded(msg.sender, impl_->participant.identity());
-  msg.role = apscr_msg_ROLE_ROBOT;
+  msg.role = impl_->simulated ? apscr_msg_ROLE_SIMULATED_ROBOT : apscr_msg_ROLE_ROBOT;
   msg.seq = ++impl_->heartbeat_seq;
   msg.stamp_ns = robot_ns;
   return detail::fromDds(dds_write(impl_->heartbeat_writer, &msg), "writing heartbeat");

@@ -194,11 +194,13 @@ struct StationLink::Impl {
     (void)detail::takeEach<apscr_msg_Heartbeat>(
         heartbeat_reader, [&](const apscr_msg_Heartbeat& msg) {
           HeartbeatSample hb;
+          const std::int64_t role = detail::rawEnum(msg.role);
           if (!detail::boundedToString(msg.sender, hb.sender) ||
-              detail::rawEnum(msg.role) != apscr_msg_ROLE_ROBOT) {
+              (role != apscr_msg_ROLE_ROBOT && role != apscr_msg_ROLE_SIMULATED_ROBOT)) {
             ++counters.dropped_bad;
             return;
           }
+          hb.simulated = role == apscr_msg_ROLE_SIMULATED_ROBOT;
           hb.seq = msg.seq;
           hb.sender_ns = msg.stamp_ns;
           hb.received = clock.now();

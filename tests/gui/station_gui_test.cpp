@@ -87,6 +87,11 @@ TEST(StationGui, ShowsTheLinkDownWithoutARobotAndStaysResponsive) {
   EXPECT_FALSE(window.movingForwardButton()->isEnabled());
   EXPECT_TRUE(window.streamsLabel()->text().contains("pose none yet"))
       << window.streamsLabel()->text().toStdString();
+  // No DDS Security here: the station says so, in red, and keeps saying it.
+  EXPECT_TRUE(window.securityLabel()->isVisible());
+  EXPECT_TRUE(window.securityLabel()->text().startsWith("INSECURE LINK"))
+      << window.securityLabel()->text().toStdString();
+  EXPECT_TRUE(window.securityLabel()->styleSheet().contains("#c40000"));
   // The refresh timer keeps running: the window is not blocked waiting for the robot (a
   // blocked window would not refresh at all; a loaded machine only refreshes more slowly).
   const auto before = window.refreshCount();

@@ -288,14 +288,19 @@ class RobotOnBoard : public ::testing::Test {
       ASSERT_TRUE(test::waitFor([&] { return std::filesystem::exists(pty_); }, milliseconds(5000)));
     }
     auto args = test::linkArgs(config_);
-    args.insert(args.end(), {"--hardware", spec, "--strip", kStrip, "--crane-capacity", "1"});
-    if (!real_time) args.insert(args.end(), {"--time-scale", "20", "--board-is-simulated"});
+    args.insert(args.end(),
+                {"--hardware", spec, "--insecure", "--strip", kStrip, "--crane-capacity", "1"});
+    // The board is apscr-io-sim: the robot says so on its heartbeat (the scripted operator
+    // runs only against a simulated robot), unless the test poses it as a real one.
+    if (!as_real_robot_) args.push_back("--board-is-simulated");
+    if (!real_time) args.insert(args.end(), {"--time-scale", "20"});
     onboard_ = std::make_unique<test::ChildProcess>(APSCR_ONBOARD_EXE, args);
+    station_ = std::make_unique<link::StationLink>(config_);
+    if (as_real_robot_) return;  // the test runs the operator itself
     auto op = test::linkArgs(config_);
     op.insert(op.begin(), "operator");
     op.insert(op.end(), {"--delay", "1"});
     operator_ = std::make_unique<test::ChildProcess>(APSCR_CLI_EXE, op);
-    station_ = std::make_unique<link::StationLink>(config_);
   }
 
   std::optional<core::RobotStatus> waitForState(
@@ -311,6 +316,7 @@ class RobotOnBoard : public ::testing::Test {
   // 1.8 t of steel for a crane of 1 t: one cut, two pieces.
   static constexpr const char* kStrip = "1.5x3x0.05";
   link::LinkConfig config_;
+  bool as_real_robot_ = false;  ///< start the robot without --board-is-simulated, no operator
   std::string pty_;
   std::unique_ptr<IoSim> board_;
   std::unique_ptr<test::ChildProcess> onboard_;
@@ -338,6 +344,27 @@ void expectAWholeStrip(
   EXPECT_FALSE(board.waitFor([](const BoardLine& l) { return l.tripped(); }, 0, milliseconds(0)))
       << "the watchdog tripped during a healthy run";
   (void)t;
+}
+
+// The scripted operator confirms preheat by itself: it refuses a robot whose heartbeat says it
+// is real (here apscr-onboard on the board's simulator without --board-is-simulated) and sends
+// it nothing.
+TEST_F(RobotOnBoard, TheScriptedOperatorRefusesARobotThatIsNotASimulator) {
+  as_real_robot_ = true;
+  start("tcp", {}, /*real_time=*/true);
+  ASSERT_TRUE(test::waitFor([&] { return station_->lastRobotHeartbeat().has_value(); },
+                            milliseconds(15000)));
+  EXPECT_FALSE(station_->lastRobotHeartbeat()->simulated);
+  auto op = test::linkArgs(config_);
+  std::string command = std::string(APSCR_CLI_EXE) + " operator --delay 0 --timeout 20";
+  for (const auto& a : op) command += " " + a;
+  const auto run = test::runCommand(command);
+  EXPECT_EQ(run.status, 2) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find("is not a simulator"), std::string::npos) << run.stderr_text;
+  // Nothing was started.
+  ASSERT_TRUE(station_->latestState().has_value());
+  EXPECT_EQ(station_->latestState()->first.status_name, "not started");
+  EXPECT_EQ(station_->latestState()->first.mode_name, "idle");
 }
 
 TEST_F(RobotOnBoard, AWholeStripIsCutThroughModbusTcp) {
@@ -500,21 +527,37 @@ TEST(OnboardHardware, RefusesARegisterMapOrALineThatCannotWork) {
       out << line << "\n";
     }
   }
-  const auto run = test::runCommand(std::string(APSCR_ONBOARD_EXE) +
-                                    " --hardware modbus-tcp:127.0.0.1:1 --register-map " +
-                                    (dir / "bad.yaml").string());
+  const auto run =
+      test::runCommand(std::string(APSCR_ONBOARD_EXE) +
+                       " --hardware modbus-tcp:127.0.0.1:1 --insecure --register-map " +
+                       (dir / "bad.yaml").string());
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.stderr_text.find("'outputs' misses 'spark'"), std::string::npos) << run.stderr_text;
   // 115200 baud cannot carry the default map in a 10 ms tick: both numbers named.
   const auto slow = test::runCommand(std::string(APSCR_ONBOARD_EXE) +
-                                     " --hardware modbus-rtu:/dev/null,115200,8N1");
+                                     " --hardware modbus-rtu:/dev/null,115200,8N1 --insecure");
   EXPECT_EQ(slow.status, 2);
   EXPECT_NE(slow.stderr_text.find("refusing to start"), std::string::npos) << slow.stderr_text;
   EXPECT_NE(slow.stderr_text.find("115200 baud"), std::string::npos);
   EXPECT_NE(slow.stderr_text.find("80 % of the 10 ms tick"), std::string::npos);
   // Timing that cannot keep the board's 100 ms watchdog, or a clock that would stretch every
   // safety timer on a real board: refused before anything is opened.
-  const std::string onboard = std::string(APSCR_ONBOARD_EXE) + " --hardware modbus-tcp:127.0.0.1:1";
+  // Without DDS Security a robot runs only when told so: refused, naming both ways out.
+  const auto unauthenticated =
+      test::runCommand(std::string(APSCR_ONBOARD_EXE) + " --hardware modbus-tcp:127.0.0.1:1");
+  EXPECT_EQ(unauthenticated.status, 2);
+  EXPECT_NE(unauthenticated.stderr_text.find("refusing to run on an unauthenticated link"),
+            std::string::npos)
+      << unauthenticated.stderr_text;
+  EXPECT_NE(unauthenticated.stderr_text.find("--insecure"), std::string::npos);
+  // The simulator is implied insecure on the project's loopback configuration only.
+  const auto elsewhere = test::runCommand(std::string(APSCR_ONBOARD_EXE) + " --sim --dds-config " +
+                                          core::findResource("dds/loopback.xml").string());
+  EXPECT_EQ(elsewhere.status, 2);
+  EXPECT_NE(elsewhere.stderr_text.find("unauthenticated link"), std::string::npos)
+      << elsewhere.stderr_text;
+  const std::string onboard =
+      std::string(APSCR_ONBOARD_EXE) + " --hardware modbus-tcp:127.0.0.1:1 --insecure";
   const auto long_tick = test::runCommand(onboard + " --control-tick-ms 60");
   EXPECT_EQ(long_tick.status, 2);
   EXPECT_NE(long_tick.stderr_text.find("less than twice in the board's 100 ms"), std::string::npos)

@@ -129,7 +129,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   }
   // Decoded fields that a misaligned decoder would get wrong.
   const json& ch = outside["channels"];
-  EXPECT_EQ(ch["apscr_robot_heartbeat"]["first"]["role"], 0);  // ROLE_ROBOT
+  EXPECT_EQ(ch["apscr_robot_heartbeat"]["first"]["role"], 2);  // ROLE_SIMULATED_ROBOT (--sim)
   EXPECT_EQ(ch["apscr_station_heartbeat"]["first"]["role"], 1);
   EXPECT_EQ(ch["apscr_station_heartbeat"]["first"]["sender"], station.identity());
   const auto one_of_ours = [&](const json& id) {

@@ -33,6 +33,9 @@ class RobotLink {
                                          std::int64_t robot_ns,
                                          const core::LocalizationHealth& health = {});
   [[nodiscard]] core::Status publishHeartbeat(std::int64_t robot_ns);
+  /// Whether this robot's plant or I/O board is a simulator; its heartbeats say so (stations
+  /// show it, and the scripted operator runs only against a simulated robot). Default false.
+  void setSimulated(bool simulated);
   /// The result of one camera frame's localization (at most kMaxLandmarks landmarks go out).
   [[nodiscard]] core::Status publishFix(const core::LocalizationFix& fix);
   [[nodiscard]] core::Status sendAck(const core::CommandAck& ack);

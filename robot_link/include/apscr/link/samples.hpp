@@ -21,6 +21,9 @@ struct PoseSample {
 /// A heartbeat as received.
 struct HeartbeatSample {
   std::string sender;
+  /// A robot's heartbeat: it runs on a simulated plant or board (apscr-onboard --sim or
+  /// --board-is-simulated), not on a real robot.
+  bool simulated = false;
   std::uint32_t seq = 0;
   std::int64_t sender_ns = 0;
   core::SteadyTime received{};
