@@ -129,6 +129,7 @@ if(APSCR_BUILD_STATION)
                StationWithRobot.StartThenMovingForwardDrivesTheRobotAndTheMapFollows
                StationManualDrive.ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget
                StationManualDrive.AGamepadDrivesOnlyWhileItsDeadmanIsHeld
+               StationManualDrive.AFrozenWindowLetsGoOfTheDeadmanAndTheRobotStopsWithin250ms
                StationEstop.AClickOrEscapeStopsAtOnceWhileTheWindowIsBusyAndOncePerPress
                StationRecording.TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByItself
                StationReview.ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut

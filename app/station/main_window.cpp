@@ -1204,6 +1204,9 @@ void MainWindow::onRefresh() {
       widgets::model::teleopView(st, fresh, link_up, link_->origin());
   control_label_->setText(QString::fromStdString(teleop.control_text));
   pad_enabled_ = teleop.pad_enabled && review_ == nullptr;
+  // A held pad direction is said again on every refresh: the link sends only what this thread
+  // keeps saying, so a frozen window lets go of the deadman (StationLink::kTeleopInputFresh).
+  if (held_direction_ != 0) applyTeleop();
   {
     // The gamepad drives like the pad, while its deadman is held and no pad direction is.
     const widgets::model::GamepadTeleop pad =

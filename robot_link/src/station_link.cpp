@@ -100,18 +100,25 @@ struct StationLink::Impl {
         publishHeartbeat(now);
         next_heartbeat = now + kHeartbeatPeriod;
       }
-      const TeleopInput input = [&] {
+      const auto [input, input_at] = [&] {
         std::lock_guard lock(mutex);
-        return teleop_input;
+        return std::make_pair(teleop_input, teleop_input_at);
       }();
-      if (input.deadman && (!was_held || now >= next_teleop)) {
+      // Held only while the caller keeps saying so: a stale input is a release.
+      const bool held = input.deadman && now - input_at <= kTeleopInputFresh;
+      if (held && (!was_held || now >= next_teleop)) {
         publishTeleop(input, now);
         next_teleop = now + kTeleopPeriod;
-      } else if (!input.deadman && was_held) {
+      } else if (!held && was_held) {
         publishTeleop(TeleopInput{}, now);  // the explicit stop
+        if (input.deadman) ++teleop_stale;  // the window or the poll stopped saying so
       }
-      was_held = input.deadman;
-      const auto due = input.deadman ? std::min(next_heartbeat, next_teleop) : next_heartbeat;
+      was_held = held;
+      // While held, wake in time for the next sample and for the input going stale.
+      const auto due = held
+                           ? std::min({next_heartbeat, next_teleop,
+                                       input_at + kTeleopInputFresh + std::chrono::milliseconds(1)})
+                           : next_heartbeat;
       const auto wait = std::clamp<std::chrono::nanoseconds>(
           due - clock.now(), std::chrono::milliseconds(1), kHeartbeatPeriod);
       std::array<dds_attach_t, 7> triggered{};
@@ -318,6 +325,8 @@ struct StationLink::Impl {
   mutable std::mutex mutex;  // guards everything below
   mutable std::condition_variable updated;
   TeleopInput teleop_input;
+  core::SteadyTime teleop_input_at{};          // when setTeleop last said so
+  std::atomic<std::uint64_t> teleop_stale{0};  // held inputs let go by going stale
   std::optional<PoseSample> latest_pose;
   std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latest_fix;
   std::deque<PoseSample> poses;
@@ -378,6 +387,7 @@ void StationLink::setTeleop(const TeleopInput& input) {
   {
     std::lock_guard lock(impl_->mutex);
     impl_->teleop_input = input;
+    impl_->teleop_input_at = impl_->clock.now();
   }
   (void)dds_set_guardcondition(impl_->wake, true);
 }
@@ -510,7 +520,9 @@ std::optional<HeartbeatSample> StationLink::lastRobotHeartbeat() const {
 
 LinkCounters StationLink::counters() const {
   std::lock_guard lock(impl_->mutex);
-  return impl_->counters;
+  LinkCounters c = impl_->counters;
+  c.teleop_stale = impl_->teleop_stale.load();
+  return c;
 }
 
 const std::string& StationLink::identity() const { return impl_->participant.identity(); }

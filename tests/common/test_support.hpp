@@ -2,8 +2,11 @@
 // Helpers shared by the tests: child processes and a link of the test's own.
 
 #include "apscr/link/link_config.hpp"
+#include "apscr/link/samples.hpp"
 
+#include <atomic>
 #include <chrono>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -45,6 +48,55 @@ struct CommandRun {
 
 /// The arguments that put a child process on the same link.
 [[nodiscard]] std::vector<std::string> linkArgs(const link::LinkConfig& config);
+
+/// The test as a station's window thread holding a teleoperation input: sets it on `station`
+/// again every 30 ms from a thread of its own (as the window's refresh does), until released
+/// or destroyed; then one let-go.
+template <typename Station>
+class HeldTeleop {
+ public:
+  HeldTeleop(Station& station, link::TeleopInput input) : station_(station), input_(input) {
+    station_.setTeleop(input_);
+    thread_ = std::thread([this] {
+      while (!stop_.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        std::lock_guard lock(mutex_);
+        if (!stop_.load()) station_.setTeleop(input_);
+      }
+    });
+  }
+  ~HeldTeleop() { release(); }
+  HeldTeleop(const HeldTeleop&) = delete;
+  HeldTeleop& operator=(const HeldTeleop&) = delete;
+  void set(link::TeleopInput input) {
+    std::lock_guard lock(mutex_);
+    input_ = input;
+    station_.setTeleop(input_);
+  }
+  /// Stops saying it without letting go: as a frozen window would.
+  void freeze() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+  }
+  void release() {
+    freeze();
+    if (!released_) station_.setTeleop({});
+    released_ = true;
+  }
+  /// Stops saying it and never touches the station again (before the station goes away).
+  void abandon() {
+    freeze();
+    released_ = true;
+  }
+
+ private:
+  Station& station_;
+  link::TeleopInput input_;
+  std::mutex mutex_;
+  std::atomic<bool> stop_{false};
+  bool released_ = false;
+  std::thread thread_;
+};
 
 /// Polls `condition` every 10 ms until it holds (true) or `timeout` passes (false).
 template <typename Condition>

@@ -53,9 +53,11 @@
 #include <QWindow>
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace apscr {
@@ -977,6 +979,64 @@ TEST(StationManualDrive, ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget) {
       << window.streamsLabel()->text().toStdString();
   EXPECT_FALSE(window.poseLabel()->isEnabled());
   EXPECT_TRUE(window.poseLabel()->text().contains("(stale)"));
+}
+
+// The deadman end to end: a drive held on the pad, then the window's thread freezes (here it
+// sleeps a second) with the button still down. The link thread runs on, but only sends what
+// the window keeps saying: the robot is stopped within 250 ms of the freeze, seen by another
+// station on the link.
+TEST(StationManualDrive, AFrozenWindowLetsGoOfTheDeadmanAndTheRobotStopsWithin250ms) {
+  const link::LinkConfig config = test::isolatedLinkConfig("station-frozen");
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, manualDriveRobotArgs(config));
+  app::MainWindow window(config);
+  window.resize(1280, 800);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(waitFor([&] { return window.linkHealth().state == LinkState::Up; }, 15000));
+  QPushButton* manual = window.manualModeButton();
+  QPushButton* forward = window.driveForwardButton();
+  ASSERT_TRUE(waitFor([&] { return manual->isEnabled(); }, 5000));
+  QTest::mouseClick(manual, Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return forward->isEnabled(); }, 5000));
+  link::LinkConfig watcher_config = config;
+  watcher_config.identity = "station-frozen-watcher";
+  link::StationLink watcher(watcher_config);
+  QTest::mousePress(forward, Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return drivenByTheDeadman(window); }, 3000));
+  ASSERT_TRUE(waitFor(
+      [&] {
+        const auto st = watcher.latestState();
+        return st && st->first.deadman_held && st->first.drive_command_mps > 0.05;
+      },
+      3000))
+      << "the watcher never saw the robot driving";
+  // Freeze the window's thread; another thread watches the robot.
+  std::atomic<bool> watching{true};
+  std::optional<std::chrono::steady_clock::duration> stopped_after;
+  const auto frozen_at = std::chrono::steady_clock::now();
+  std::thread watch([&] {
+    while (watching.load()) {
+      const auto st = watcher.latestState();
+      if (st && !st->first.deadman_held && st->first.drive_command_mps == 0.0) {
+        stopped_after = std::chrono::steady_clock::now() - frozen_at;
+        return;
+      }
+      (void)watcher.waitForUpdate(watcher.updateCount(), std::chrono::milliseconds(2));
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  watching.store(false);
+  watch.join();
+  ASSERT_TRUE(stopped_after.has_value()) << "the robot drove on under a frozen window";
+  std::printf("the robot stopped %.1f ms after the window froze\n",
+              std::chrono::duration<double, std::milli>(*stopped_after).count());
+  EXPECT_LE(*stopped_after, std::chrono::milliseconds(250))
+      << std::chrono::duration<double, std::milli>(*stopped_after).count() << " ms";
+  // Thawed with the button still down: the window says it again and the robot drives again;
+  // let go, it stops.
+  EXPECT_TRUE(waitFor([&] { return drivenByTheDeadman(window); }, 3000));
+  QTest::mouseRelease(forward, Qt::LeftButton);
+  EXPECT_TRUE(waitFor([&] { return standingFree(window); }, 3000));
 }
 
 // The emergency stop through the X server, as a real mouse and keyboard give it, while the

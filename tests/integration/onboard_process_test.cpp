@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <thread>
 
 namespace apscr {
@@ -225,7 +226,7 @@ TEST_F(OnboardProcess, AForgerClaimingTheHoldersIdentityCommandsNothingAsIt) {
   ASSERT_EQ(forger.identity(), station_->identity());
   ASSERT_NE(forger.origin(), holder);
   const std::uint32_t ignored_before = station_->latestState()->first.teleop_ignored;
-  forger.setTeleop({true, 0.3, 0.0, 0.0});
+  test::HeldTeleop forger_held(forger, {true, 0.3, 0.0, 0.0});
   ASSERT_TRUE(waitForState([&](const auto& st) { return st.teleop_ignored > ignored_before + 5; },
                            milliseconds(5000)))
       << "the forger's teleoperation never reached the robot";
@@ -233,7 +234,7 @@ TEST_F(OnboardProcess, AForgerClaimingTheHoldersIdentityCommandsNothingAsIt) {
   EXPECT_FALSE(during.deadman_held);
   EXPECT_EQ(during.drive_command_mps, 0.0);
   EXPECT_EQ(during.control_holder, holder);
-  forger.setTeleop({false, 0.0, 0.0, 0.0});
+  forger_held.release();
 
   // The forger's release-control is its own, refused, and answered to the forger only.
   (void)station_->takeAcks();
@@ -287,8 +288,10 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   const std::string me = station_->origin();
   ASSERT_TRUE(
       waitForState([&](const auto& st) { return st.control_holder == me; }, milliseconds(3000)));
+  std::optional<test::HeldTeleop<link::StationLink>> held;  // the window saying it, 30 Hz
   const auto drive = [&](double mps) {
-    station_->setTeleop({true, mps, 0.0, 0.0});
+    held.reset();
+    held.emplace(*station_, link::TeleopInput{true, mps, 0.0, 0.0});
     return waitForState(
         [](const auto& st) { return st.deadman_held && st.drive_command_mps > 0.05; },
         milliseconds(5000));
@@ -312,10 +315,11 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   EXPECT_GT(station_->latestPose()->pose.pose.x_m, x0 + 0.05);
   EXPECT_LE(station_->latestState()->first.drive_command_mps, 0.3 + 1e-9);  // clamped
   // Let go: an explicit stop.
-  station_->setTeleop({});
+  held.reset();
   EXPECT_TRUE(stoppedWithin(*station_, milliseconds(2000)));
   // Silence: the driving station goes away while the observer keeps the link up.
   ASSERT_TRUE(drive(0.2).has_value());
+  held->abandon();
   station_.reset();
   EXPECT_TRUE(stoppedWithin(*observer, milliseconds(2000)));
   ASSERT_TRUE(observer->latestState().has_value());
@@ -333,7 +337,7 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   }
   ASSERT_TRUE(taken.has_value());
   ASSERT_EQ(taken->result, core::AckResult::Accepted) << taken->reason;
-  observer->setTeleop({true, -0.2, 0.0, 0.0});
+  test::HeldTeleop observer_held(*observer, {true, -0.2, 0.0, 0.0});
   const auto observed_moving = [&] {
     const auto until = Clock::now() + milliseconds(5000);
     while (Clock::now() < until) {
@@ -345,6 +349,7 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   ASSERT_TRUE(observed_moving);
   // Link loss: no station at all. A station that joins later finds the drive stopped, the
   // link-lost fault latched, and the torch out.
+  observer_held.abandon();
   observer.reset();
   std::this_thread::sleep_for(milliseconds(1000));
   link::LinkConfig late_config = config_;

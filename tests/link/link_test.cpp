@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -257,7 +258,7 @@ TEST(Link, TeleopGoesOutAt20HzWhileTheDeadmanIsHeldAndEndsWithAnExplicitStop) {
   // Nothing goes out before the deadman is held.
   std::this_thread::sleep_for(milliseconds(300));
   EXPECT_TRUE(robot.takeTeleop().empty());
-  station.setTeleop({true, 0.2, -0.05, 0.01});
+  test::HeldTeleop hold(station, {true, 0.2, -0.05, 0.01});
   std::vector<core::TeleopCommand> seen;
   const auto deadline = Clock::now() + milliseconds(10000);
   while (seen.empty() && Clock::now() < deadline) {
@@ -280,7 +281,7 @@ TEST(Link, TeleopGoesOutAt20HzWhileTheDeadmanIsHeldAndEndsWithAnExplicitStop) {
   EXPECT_LE(held.size(), 22U);
   for (std::size_t i = 1; i < held.size(); ++i) EXPECT_GT(held[i].seq, held[i - 1].seq);
   // Let go: one explicit stop arrives, then silence.
-  station.setTeleop({});
+  hold.release();
   std::vector<core::TeleopCommand> after;
   const auto end = Clock::now() + milliseconds(500);
   while (Clock::now() < end) {
@@ -292,6 +293,47 @@ TEST(Link, TeleopGoesOutAt20HzWhileTheDeadmanIsHeldAndEndsWithAnExplicitStop) {
   EXPECT_EQ(after.back().drive_mps, 0.0);
   EXPECT_LE(after.size(), 2U);  // at most one drive sample in flight, then the stop
   EXPECT_GE(robot.counters().teleop, held.size());
+}
+
+// The deadman end to end: a held input that nobody sets again (a frozen window, a stuck
+// gamepad poll) is let go by the link thread after StationLink::kTeleopInputFresh, with one
+// explicit stop, though the link thread itself runs on.
+TEST(Link, AHeldTeleopInputThatIsNotSaidAgainIsLetGoWithAnExplicitStop) {
+  const LinkConfig config = test::isolatedLinkConfig("robot");
+  RobotLink robot(config);
+  LinkConfig sc = config;
+  sc.identity = "station-frozen";
+  StationLink station(sc);
+  // Wait for the match, with a held input said again and again.
+  std::vector<core::TeleopCommand> seen;
+  {
+    test::HeldTeleop hold(station, {true, 0.2, 0.0, 0.0});
+    const auto deadline = Clock::now() + milliseconds(10000);
+    while (seen.empty() && Clock::now() < deadline) {
+      std::this_thread::sleep_for(milliseconds(10));
+      seen = robot.takeTeleop();
+    }
+    ASSERT_FALSE(seen.empty());
+    hold.freeze();  // the window stops: no release, no more calls
+    const auto frozen_at = Clock::now();
+    std::vector<core::TeleopCommand> after;
+    std::optional<Clock::duration> stop_after;
+    while (Clock::now() < frozen_at + milliseconds(1000)) {
+      std::this_thread::sleep_for(milliseconds(2));
+      for (auto& t : robot.takeTeleop()) {
+        if (!t.deadman && !stop_after) stop_after = Clock::now() - frozen_at;
+        after.push_back(std::move(t));
+      }
+    }
+    ASSERT_TRUE(stop_after.has_value()) << "no explicit stop after the input went stale";
+    EXPECT_LE(*stop_after, StationLink::kTeleopInputFresh + milliseconds(60));
+    ASSERT_FALSE(after.empty());
+    EXPECT_FALSE(after.back().deadman) << "samples went on after the stop";
+    // Before the stop, at most the samples of the freshness window (20 Hz).
+    EXPECT_LE(after.size(), 1U + StationLink::kTeleopInputFresh / milliseconds(50) + 1U);
+    EXPECT_EQ(station.counters().teleop_stale, 1U);
+    EXPECT_TRUE(station.teleop().deadman) << "the input itself is as the window left it";
+  }
 }
 
 TEST(Link, PingIsAnsweredByTheRobotsLinkLayerWithoutItsLoop) {

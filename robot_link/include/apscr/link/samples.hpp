@@ -79,6 +79,9 @@ struct LinkCounters {
   /// left between its write and the robot's take): no origin, so never acted on (an
   /// emergency stop excepted).
   std::uint64_t dropped_unresolved = 0;
+  /// Station: held teleoperation inputs let go because nobody set them again in time
+  /// (StationLink::kTeleopInputFresh): a frozen window or gamepad poll.
+  std::uint64_t teleop_stale = 0;
 };
 
 }  // namespace apscr::link

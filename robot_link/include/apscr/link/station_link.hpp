@@ -43,11 +43,17 @@ class StationLink {
   /// Whether discovery has matched a simulator both ways for these requests.
   [[nodiscard]] bool simFaultsMatched() const;
 
-  /// What the teleoperation controls ask for now. While the deadman is held the link thread
-  /// sends a sample every 50 ms (20 Hz); when it is let go, one explicit stop goes out at once.
-  /// Never blocks.
+  /// What the teleoperation controls ask for now (the window's pad or the gamepad). While the
+  /// deadman is held the link thread sends a sample every 50 ms (20 Hz), but only while the
+  /// input is fresh: the caller sets a held input again at least every kTeleopInputFresh (the
+  /// window's refresh, the gamepad poll). An input older than that counts as let go: one
+  /// explicit stop goes out and nothing more until the next call, so a frozen window or poll
+  /// stops the robot, not only a frozen link thread. Let go, one explicit stop goes out at
+  /// once. Never blocks.
   void setTeleop(const TeleopInput& input);
   [[nodiscard]] TeleopInput teleop() const;
+  /// How long a held teleoperation input stays fresh without being set again.
+  static constexpr std::chrono::milliseconds kTeleopInputFresh{150};
 
   /// One round trip to the robot's link layer (apscr_ping -> apscr_pong): nullopt when no
   /// answer came within `timeout`. Blocks the caller (never call it from a GUI thread);
