@@ -68,6 +68,10 @@ apscr_test(service_test LABEL integration SOURCES integration/service_test.cpp
            LIBS apscr::robot_link)
 target_compile_definitions(service_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
 add_dependencies(service_test apscr-onboard)
+apscr_test(robot_config_test LABEL integration SOURCES integration/robot_config_test.cpp
+           LIBS apscr::core)
+target_compile_definitions(robot_config_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+add_dependencies(robot_config_test apscr-onboard)
 apscr_test(onboard_process_test LABEL integration SOURCES integration/onboard_process_test.cpp
            LIBS apscr::robot_link apscr::localization)
 target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"

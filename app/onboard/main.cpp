@@ -6,6 +6,7 @@
 #include "apscr/hardware/modbus_hardware.hpp"
 #include "apscr/link/robot_link.hpp"
 #include "onboard_loop.hpp"
+#include "robot_config.hpp"
 #include "run_summary.hpp"
 #include "security_options.hpp"
 #include "service_notifier.hpp"
@@ -85,7 +86,9 @@ int main(int argc, char** argv) {
   cli.add_flag("--board-is-simulated", board_is_simulated,
                "with --hardware: the board is apscr-io-sim in lockstep, so --time-scale may "
                "differ from 1 (on a real board every safety timer would stretch with it)");
-  cli.add_option("--domain", link_config.domain_id, "DDS domain id")->check(CLI::Range(0, 230));
+  cli.add_option("--domain", link_config.domain_id, "DDS domain id")
+      ->check(CLI::Range(0, 230))
+      ->capture_default_str();
   cli.add_option("--partition", link_config.partition, "DDS partition")->capture_default_str();
   apscr::app::addSecurityOptions(&cli, link_config);
   bool insecure = false;
@@ -153,7 +156,42 @@ int main(int argc, char** argv) {
                  "wheels alone)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
-  CLI11_PARSE(cli, argc, argv);
+  std::string config_file;
+  cli.add_option("--config", config_file,
+                 "the robot's configuration (YAML, resources/robot/): every option below as a "
+                 "key; options on the command line override it");
+  bool print_config = false;
+  cli.add_flag("--print-config", print_config,
+               "print the effective configuration (the file with the command line applied, "
+               "each value with its source) and exit");
+  // The configuration file's settings go in front of the command line, which overrides them.
+  const std::vector<std::string> args(argv, argv + argc);
+  std::vector<apscr::app::ConfigSetting> settings;
+  if (const std::string file = apscr::app::configFileArgument(args); !file.empty()) {
+    try {
+      settings = apscr::app::readRobotConfig(file);
+    } catch (const apscr::app::RobotConfigError& e) {
+      std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
+      return 2;
+    }
+  }
+  {
+    std::vector<std::string> merged = apscr::app::mergeConfig(settings, args);
+    std::vector<char*> merged_argv;
+    for (std::string& a : merged) merged_argv.push_back(a.data());
+    try {
+      cli.parse(static_cast<int>(merged_argv.size()), merged_argv.data());
+    } catch (const CLI::ParseError& e) {
+      if (e.get_exit_code() == 0 || settings.empty()) return cli.exit(e);  // help, version
+      const std::string explained = apscr::app::explainParseError(e.what(), settings, args);
+      std::fprintf(stderr, "apscr-onboard: %s\n", explained.c_str());
+      return explained != e.what() ? 2 : e.get_exit_code();  // 2: the file is wrong
+    }
+  }
+  if (print_config) {
+    std::cout << apscr::app::printRobotConfig(cli, settings, args) << std::flush;
+    return 0;
+  }
 
   if (!sim && hardware_spec.empty()) {
     std::fprintf(stderr,

@@ -1,0 +1,36 @@
+# An example for a real robot, to copy to /etc/apscr/robot.yaml and adapt:
+#   apscr-onboard --config /etc/apscr/robot.yaml
+#   apscr-onboard --config /etc/apscr/robot.yaml --print-config   # what it will run with
+# Every key stands for one option of apscr-onboard (its --help says more); an option on the
+# command line overrides the key. null, or a key left out, is the program's default. Relative
+# paths are from this file's folder, else from the installed resources.
+version: 1
+hardware:
+  # The motion controller's I/O board over Modbus: an RS-485 line at 460800 baud, unit 1
+  # (115200 baud does not carry the default map in a 10 ms tick: the program refuses it and
+  # names both times), or modbus-tcp:HOST:PORT for an Ethernet I/O module on the robot's own
+  # segment.
+  endpoint: modbus-rtu:/dev/ttyS1,460800,8N1,unit=1
+  register_map: ../hardware/io_board_v1.yaml   # versioned; its watchdog is 100 ms
+  control_tick_ms: 10          # at most half the board's watchdog
+  max_stall_ms: null           # null: the watchdog less two ticks (80 ms)
+  board_is_simulated: false    # true only for apscr-io-sim
+link:
+  domain: 0
+  partition: bay1              # one partition per robot on a shared network
+  dds_config: null             # the plant network's Cyclone configuration (null: loopback)
+  security_dir: /etc/apscr/pki/robot   # this host's bundle: scripts/make_pki.sh DIR robot:robot
+  security_identity: robot
+  insecure: false              # never true on a plant
+procedure:
+  travel_speed_mps: 0.25       # between cuts, along the fence
+  start_x_m: 0.5
+  strip: 1.5x60x0.1            # the expected poor strip; the robot measures its thickness
+  crane_capacity_t: 20         # the heaviest piece the crane lifts
+  time_scale: 1                # always 1 on a real board
+localization:
+  camera: ../cameras/ir_upward.yml     # the upward IR camera's calibration (apscr calibrate)
+  landmarks: ../maps/plant_landmarks.yaml   # the surveyed ceiling landmarks
+  camera_z_m: 1.2              # optical centre above the robot origin
+  camera_every: 5              # localize a ceiling frame every 5 ticks
+  forward_camera_every: 5      # forward RGB-D visual odometry every 5 ticks

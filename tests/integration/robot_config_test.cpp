@@ -1,0 +1,151 @@
+// apscr-onboard --config: the robot's one configuration file, read by the real program.
+#include "apscr/core/resources.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+namespace apscr {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string onboard(const std::string& args) { return std::string(APSCR_ONBOARD_EXE) + " " + args; }
+
+/// key path ("procedure.time_scale") -> (value, comment) of a --print-config output.
+std::map<std::string, std::pair<std::string, std::string>> parsePrinted(
+    const std::vector<std::string>& lines) {
+  std::map<std::string, std::pair<std::string, std::string>> out;
+  std::string section;
+  for (const std::string& line : lines) {
+    if (line.empty() || line[0] == '#') continue;
+    const bool nested = line.rfind("  ", 0) == 0;
+    const std::string body = nested ? line.substr(2) : line;
+    const auto colon = body.find(": ");
+    if (colon == std::string::npos) {
+      section = body.substr(0, body.size() - 1);  // "hardware:"
+      continue;
+    }
+    const std::string key = (nested ? section + "." : "") + body.substr(0, colon);
+    std::string rest = body.substr(colon + 2);
+    const auto hash = rest.find("  # ");
+    const std::string comment = hash == std::string::npos ? "" : rest.substr(hash + 4);
+    out[key] = {rest.substr(0, hash), comment};
+  }
+  return out;
+}
+
+class RobotConfig : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("apscr-config-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  fs::path dir_;
+};
+
+TEST_F(RobotConfig, TheShippedFilesReadAndPrintBackTheSame) {
+  for (const char* name : {"robot/sim.yaml", "robot/example_robot.yaml"}) {
+    const fs::path file = core::findResource(name);
+    ASSERT_FALSE(file.empty()) << name;
+    const auto first = test::runCommand(onboard("--config " + file.string() + " --print-config"));
+    ASSERT_EQ(first.status, 0) << name << ": " << first.stderr_text;
+    const auto printed = parsePrinted(first.lines);
+    // Read back, the printed configuration is the same configuration.
+    std::string text;
+    for (const auto& l : first.lines) text += l + "\n";
+    const fs::path again = write("again.yaml", text);
+    const auto second = test::runCommand(onboard("--config " + again.string() + " --print-config"));
+    ASSERT_EQ(second.status, 0) << second.stderr_text;
+    const auto reprinted = parsePrinted(second.lines);
+    ASSERT_EQ(reprinted.size(), printed.size());
+    for (const auto& [key, value] : printed) {
+      EXPECT_EQ(reprinted.at(key).first, value.first) << name << ": " << key;
+    }
+  }
+  const auto robot = parsePrinted(
+      test::runCommand(onboard("--config " +
+                               core::findResource("robot/example_robot.yaml").string() +
+                               " --print-config"))
+          .lines);
+  EXPECT_EQ(robot.at("hardware.endpoint").first, "modbus-rtu:/dev/ttyS1,460800,8N1,unit=1");
+  EXPECT_EQ(robot.at("link.insecure").first, "false");
+  EXPECT_EQ(robot.at("sim").first, "false");
+  // Relative paths are from the file's folder.
+  EXPECT_EQ(
+      robot.at("hardware.register_map").first,
+      fs::absolute(core::findResource("hardware/io_board_v1.yaml")).lexically_normal().string());
+  EXPECT_NE(robot.at("hardware.endpoint").second.find("example_robot.yaml:"), std::string::npos);
+}
+
+TEST_F(RobotConfig, TheCommandLineOverridesTheFileAndSaysSo) {
+  const fs::path file = write(
+      "r.yaml", "version: 1\nsim: true\nprocedure:\n  time_scale: 4\n  crane_capacity_t: 12\n");
+  const auto run =
+      test::runCommand(onboard("--config " + file.string() + " --time-scale 7 --print-config"));
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  const auto printed = parsePrinted(run.lines);
+  EXPECT_EQ(printed.at("procedure.time_scale").first, "7");
+  EXPECT_EQ(printed.at("procedure.time_scale").second.rfind("command line", 0), 0U);
+  EXPECT_EQ(printed.at("procedure.crane_capacity_t").first, "12");
+  EXPECT_EQ(printed.at("procedure.crane_capacity_t").second.rfind(file.string() + ":5", 0), 0U)
+      << printed.at("procedure.crane_capacity_t").second;
+  EXPECT_EQ(printed.at("procedure.travel_speed_mps").second.rfind("default", 0), 0U);
+  // The file says --sim, the command line says --hardware: the command line wins, no clash.
+  const auto hw = test::runCommand(
+      onboard("--config " + file.string() + " --hardware modbus-tcp:127.0.0.1:1 --print-config"));
+  ASSERT_EQ(hw.status, 0) << hw.stderr_text;
+  EXPECT_EQ(parsePrinted(hw.lines).at("sim").first, "false");
+  EXPECT_EQ(parsePrinted(hw.lines).at("hardware.endpoint").first, "modbus-tcp:127.0.0.1:1");
+}
+
+TEST_F(RobotConfig, TheRobotRunsWithWhatTheFileSays) {
+  const std::string partition = "config-test-" + std::to_string(::getpid());
+  const fs::path file =
+      write("run.yaml", "version: 1\nsim: true\nlink:\n  partition: " + partition +
+                            "\nlocalization:\n  camera_every: 0\n");
+  const auto run = test::runCommand(onboard("--config " + file.string() + " --duration 0.5"));
+  EXPECT_EQ(run.status, 0) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find("partition '" + partition + "'"), std::string::npos)
+      << run.stderr_text;
+}
+
+TEST_F(RobotConfig, AWrongKeyTypeOrRangeIsRefusedNamingTheFileLineAndKey) {
+  for (const auto& [text, says] : std::vector<std::pair<std::string, std::string>>{
+           {"version: 1\nsim: true\nlocalization:\n  camera_zz: 3\n",
+            ":4: unknown key 'localization.camera_zz'"},
+           {"version: 1\nsim: true\nlocalisation:\n  camera_z_m: 3\n",
+            ":3: unknown key 'localisation'"},
+           {"version: 1\nsim: true\nlocalization:\n  camera_z_m: 7\n",
+            ":4: localization.camera_z_m: --camera-z: Value 7 not in range"},
+           {"version: 1\nsim: true\nprocedure:\n  travel_speed_mps: fast\n",
+            ":4: procedure.travel_speed_mps: --speed-mps"},
+           {"version: 1\nsim: true\nlocalization:\n  camera_every: [1, 2]\n",
+            ":4: localization.camera_every: a single value expected, not a list"},
+           {"version: 1\nsim: maybe\n", ":2: sim: true or false expected"},
+           {"version: 2\nsim: true\n", ":1: version: this program reads version 1"},
+           {"sim: true\n", "'version' is missing"},
+           {"version: 1\nsim: true\nprocedure: [1\n", "not YAML"}}) {
+    const fs::path file = write("bad.yaml", text);
+    const auto run = test::runCommand(onboard("--config " + file.string() + " --print-config"));
+    EXPECT_EQ(run.status, 2) << text;
+    EXPECT_NE(run.stderr_text.find(file.string()), std::string::npos)
+        << text << ": " << run.stderr_text;
+    EXPECT_NE(run.stderr_text.find(says), std::string::npos) << text << ": " << run.stderr_text;
+    EXPECT_TRUE(run.lines.empty()) << "printed a configuration it refused";
+  }
+}
+
+}  // namespace
+}  // namespace apscr
