@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -128,7 +129,13 @@ int waitExit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+std::atomic<bool> g_stop{false};
+void onStopSignal(int) { g_stop.store(true); }
+
 int runDryRun(const DryRunOptions& o) {
+  // Interrupted (Ctrl-C, SIGTERM): the robot is stopped, and with it the run and the others.
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
   // Bad options are refused here, before any process starts.
   if (const auto strip = behaviors::parseStripSpec(o.strip); !strip) {
     std::fprintf(stderr, "apscr dry-run: %s\n", strip.status().message().c_str());
@@ -183,7 +190,9 @@ int runDryRun(const DryRunOptions& o) {
       return 1;
     }
     std::array<int, 2> in{};
-    if (pipe(in.data()) != 0) {
+    // Close-on-exec from the start: only the board has the read end (as its stdin), and no
+    // child holds the write end, so the board sees EOF the moment this process ends.
+    if (pipe2(in.data(), O_CLOEXEC) != 0) {
       std::perror("apscr dry-run: pipe");
       return 1;
     }
@@ -194,7 +203,6 @@ int runDryRun(const DryRunOptions& o) {
         -2, o.quiet, in[0]);
     close(in[0]);
     board_stdin = in[1];
-    (void)fcntl(board_stdin, F_SETFD, FD_CLOEXEC);  // the robot and the operator never hold it
     if (board < 0) return 1;
     // Until the board listens (or has died).
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
@@ -246,7 +254,7 @@ int runDryRun(const DryRunOptions& o) {
   }
   robot_args.insert(robot_args.end(), link.begin(), link.end());
   std::array<int, 2> pipe_fds{};
-  if (pipe(pipe_fds.data()) != 0) {
+  if (pipe2(pipe_fds.data(), O_CLOEXEC) != 0) {
     std::perror("apscr dry-run: pipe");
     (void)stopBoard();
     return 1;
@@ -274,6 +282,10 @@ int runDryRun(const DryRunOptions& o) {
         continue;
       }
       if (n == 0 || errno != EINTR) break;
+    }
+    if (g_stop.load()) {
+      kill(robot, SIGTERM);
+      g_stop.store(false);
     }
     // The operator must outlive the run; without it the robot would wait for ever.
     int status = 0;

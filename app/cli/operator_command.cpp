@@ -70,10 +70,11 @@ int runOperator(OperatorOptions options) {
         (void)station.waitForUpdate(station.updateCount(), std::chrono::milliseconds(20));
         continue;
       }
-      if (!heartbeat->simulated) {
+      if (!heartbeat->simulated || station.realRobotSeen()) {
         std::fprintf(stderr,
-                     "apscr operator: the robot %s is not a simulator (its heartbeat says it runs "
-                     "on real hardware): the scripted operator confirms preheat by itself and "
+                     "apscr operator: the robot %s is not a simulator, or a robot on real "
+                     "hardware is on this partition (its heartbeat says so): the scripted "
+                     "operator confirms preheat by itself and "
                      "runs only against apscr-onboard --sim or --board-is-simulated; nothing "
                      "was sent\n",
                      heartbeat->sender.c_str());

@@ -1,7 +1,5 @@
 #include "robot_config.hpp"
 
-#include "apscr/core/resources.hpp"
-
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -63,8 +61,13 @@ constexpr std::array kKeys{
 // Options that go together: when the command line gives one, the file's others are left out
 // (the file's --sim beside the command line's --hardware would be a contradiction).
 const std::vector<std::set<std::string>>& optionGroups() {
-  static const std::vector<std::set<std::string>> groups{{"--sim", "--hardware"},
-                                                         {"--security", "--security-identity"}};
+  // What the robot drives and how far it is trusted go together: a command line that names
+  // the hardware (or the simulator) takes none of the file's --board-is-simulated or
+  // --insecure with it, so a rehearsal's file never labels a real board simulated or its link
+  // safe to leave open.
+  static const std::vector<std::set<std::string>> groups{
+      {"--sim", "--hardware", "--board-is-simulated", "--insecure"},
+      {"--security", "--security-identity"}};
   return groups;
 }
 
@@ -90,15 +93,18 @@ bool groupOnCommandLine(const std::string& option, const std::vector<std::string
   return onCommandLine(option, argv);
 }
 
-std::string resolvePath(const std::string& value, const std::filesystem::path& dir) {
+// A relative path is the file's folder's, and only that: a missing file is an error here,
+// never a quiet fall-back to a bundled file of the same name (an uncalibrated camera).
+std::string resolvePath(const std::string& value, const std::filesystem::path& dir,
+                        const std::string& where, const std::string& key) {
   std::filesystem::path p(value);
-  if (p.is_absolute() || value.empty()) return value;
+  if (p.is_absolute()) return value;  // as given; the program checks it where it is used
+  p = (dir / p).lexically_normal();
   std::error_code ec;
-  if (std::filesystem::exists(dir / p, ec)) {
-    return std::filesystem::absolute(dir / p).lexically_normal().string();
+  if (!std::filesystem::exists(p, ec)) {
+    throw RobotConfigError(where + ": " + key + ": no such file or folder: " + p.string());
   }
-  if (const auto r = core::findResource(value); !r.empty()) return r.string();
-  return (dir / p).lexically_normal().string();  // named in the error when it is missing
+  return p.string();
 }
 
 std::string scalarText(const std::string& value) {
@@ -177,7 +183,7 @@ std::vector<ConfigSetting> readRobotConfig(const std::filesystem::path& file) {
           throw RobotConfigError(where + ": " + full + ": a single value expected, not a " +
                                  (value.IsSequence() ? "list" : "map"));
         }
-        s.values.push_back(k.kind == Kind::Path ? resolvePath(value.Scalar(), dir)
+        s.values.push_back(k.kind == Kind::Path ? resolvePath(value.Scalar(), dir, where, full)
                                                 : value.Scalar());
         break;
     }
@@ -278,7 +284,10 @@ std::string printRobotConfig(const CLI::App& app, const std::vector<ConfigSettin
     }
     std::string value;
     if (k.kind == Kind::Flag) {
-      value = o->count() > 0 ? "true" : "false";
+      // --insecure=false counts as given but says false.
+      const bool off =
+          !o->results().empty() && (o->results().back() == "false" || o->results().back() == "0");
+      value = o->count() > 0 && !off ? "true" : "false";
     } else if (k.kind == Kind::List) {
       value = "[";
       for (std::size_t i = 0; i < o->results().size(); ++i) {

@@ -412,7 +412,17 @@ StepResult igniterHome(TickContext& c) {
   return c.in.igniter_arm_home.value ? StepResult::success() : StepResult::running();
 }
 
+// After gas that flowed without a flame (a failed ignition), the supervisor refuses another
+// attempt until its purge interval has passed: wait it out, gas shut, rather than trip it.
+StepResult waitForPurge(TickContext& c) {
+  if (c.data.purge_remaining_s <= 0.0) return StepResult::success();
+  c.data.note = fmt("purging the unburnt gas: %.0f s left", c.data.purge_remaining_s);
+  return StepResult::running();
+}
+
 constexpr PrimitiveAction kStartFiring[] = {
+    {"wait for the purge after a failed ignition",
+     [](const ProcedureData&, const ProcedureOptions&) { return fixed(15.0); }, waitForPurge},
     {"roll the igniter arm out",
      [](const ProcedureData&, const ProcedureOptions&) { return fixed(5.0); }, igniterOut},
     // Longer than the supervisor's ignition window, so the supervisor's rule is what stops it.

@@ -77,6 +77,7 @@ SupervisorContext Controller::supervisorContext(bool link_ok) const {
   context.parameters = data_.parameters;
   context.measured_thickness_m = data_.measured_thickness_m;
   context.max_thickness_m = tables_.maxThicknessM();
+  context.cut = data_.cut_index + 1;
   return context;
 }
 
@@ -172,6 +173,7 @@ void Controller::runProcedure(const SensorFrame& sensors, ActuatorCommand& out,
     supervisor_.latch(FaultCause::Timeout, std::move(detail), now);
     return;
   }
+  data_.purge_remaining_s = core::toSeconds(supervisor_.purgeRemaining(now));
   TickContext context{sensors, out, now, elapsed_s, data_, options_.procedure, tables_};
   StepResult result = action.step(context);
   if (result.outcome == Outcome::Failure) {
@@ -458,6 +460,8 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
       }
       status_ = ProcedureStatus::Aborted;
       mode_ = Mode::Idle;
+      // An ignition lockout may be reset once the procedure is given up.
+      supervisor_.releaseIgnitionLockout();
       data_.awaiting = Awaiting::Nothing;
       navigation_guard_ = cutting_guard_ = false;
       ack.reason = "aborted: the torch is out and motion stops";

@@ -7,11 +7,24 @@
 namespace apscr::behaviors {
 namespace {
 
-constexpr std::array<std::string_view, kFaultCauseCount> kCauseNames = {
-    "emergency-stop",   "flame-lost",        "backfire",     "ignition-failed", "obstacle",
-    "fence-distance",   "sensor-invalid",    "sensor-stale", "link-lost",       "drive-while-lit",
-    "ignition-refused", "thickness-refused", "tilt",         "stuck-valve",     "pressure-drop",
-    "timeout",          "behavior-failed"};
+constexpr std::array<std::string_view, kFaultCauseCount> kCauseNames = {"emergency-stop",
+                                                                        "flame-lost",
+                                                                        "backfire",
+                                                                        "ignition-failed",
+                                                                        "obstacle",
+                                                                        "fence-distance",
+                                                                        "sensor-invalid",
+                                                                        "sensor-stale",
+                                                                        "link-lost",
+                                                                        "drive-while-lit",
+                                                                        "ignition-refused",
+                                                                        "thickness-refused",
+                                                                        "tilt",
+                                                                        "stuck-valve",
+                                                                        "pressure-drop",
+                                                                        "timeout",
+                                                                        "behavior-failed",
+                                                                        "ignition-lockout"};
 
 std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   char text[200];
@@ -175,6 +188,18 @@ void SafetySupervisor::check(const SensorFrame& s, const ActuatorCommand& reques
   // Ignition: opening the LPG or sparking needs the parameters, both pressures in range, and a
   // strip the torch can cut.
   const bool igniting = (request.lpg_valve && !last_output_.lpg_valve) || request.spark;
+  if (igniting && lockout_) {
+    found.push_back({C::IgnitionLockout, "ignition locked out: abort, inspect, then reset",
+                     StopCategory::Category1});
+  }
+  if (igniting && unburnt_closed_at_ && now - *unburnt_closed_at_ < options_.purge_interval) {
+    found.push_back({C::IgnitionRefused,
+                     format("ignition refused: purging, %.1f s of the %.0f s since unburnt gas "
+                            "was shut",
+                            core::toSeconds(now - *unburnt_closed_at_),
+                            core::toSeconds(options_.purge_interval)),
+                     StopCategory::Category1});
+  }
   if (igniting) {
     if (context.measured_thickness_m &&
         *context.measured_thickness_m > context.max_thickness_m + options_.thickness_tolerance_m) {
@@ -278,6 +303,8 @@ ActuatorCommand SafetySupervisor::filter(const SensorFrame& s, const ActuatorCom
   // pressures and the valve feedback have been wrong.
   const bool flows = gasFlows(s, last_output_) || request.lpg_valve || request.preheat_oxygen_valve;
   if (!flows) {
+    // Gas that flowed without a flame has stopped: the purge interval runs from now.
+    if (gas_open_since_ && !lit_) unburnt_closed_at_ = now;
     gas_open_since_.reset();
     lit_ = false;
   } else {
@@ -313,8 +340,25 @@ ActuatorCommand SafetySupervisor::filter(const SensorFrame& s, const ActuatorCom
     }
   }
 
+  if (context.cut != ignition_cut_) {  // a new cut: its own attempts (a lockout stays)
+    ignition_cut_ = context.cut;
+    ignition_attempts_ = 0;
+  }
   std::vector<Violation> found;
   check(s, request, context, now, found);
+  const bool attempt = request.lpg_valve && !last_output_.lpg_valve && !lit_;
+  if (attempt && found.empty() && !faulted()) {
+    if (ignition_attempts_ >= options_.max_ignition_attempts) {
+      lockout_ = true;
+      found.push_back({FaultCause::IgnitionLockout,
+                       format("ignition locked out: %.0f attempts on cut %.0f (at most %.0f); "
+                              "abort, inspect the torch and the igniter, then reset",
+                              ignition_attempts_, context.cut, options_.max_ignition_attempts),
+                       StopCategory::Category1});
+    } else {
+      ++ignition_attempts_;
+    }
+  }
   for (Violation& v : found) latch(v.cause, std::move(v.detail), now, v.stop);
 
   // Every number that goes to the hardware is finite: a NaN rate or setpoint is a fault of the
@@ -395,6 +439,12 @@ std::vector<std::string> SafetySupervisor::activeConditions(const SensorFrame& s
 core::Status SafetySupervisor::reset(const SensorFrame& sensors, const SupervisorContext& context,
                                      core::SteadyTime now) {
   if (faults_.empty()) return core::Status(core::ErrorCode::Refused, "no fault is latched");
+  if (lockout_) {
+    return core::Status(core::ErrorCode::Refused,
+                        "the ignition is locked out after " + std::to_string(ignition_attempts_) +
+                            " attempts: a reset does not clear it; abort the procedure, inspect "
+                            "the torch and the igniter, then reset");
+  }
   const std::vector<std::string> active = activeConditions(sensors, context, now);
   if (!active.empty()) {
     std::string text = "cannot reset while ";
@@ -407,6 +457,17 @@ core::Status SafetySupervisor::reset(const SensorFrame& sensors, const Superviso
   pressure_bad_since_.reset();
   valve_mismatch_since_ = {};
   return core::Status::okStatus();
+}
+
+core::Duration SafetySupervisor::purgeRemaining(core::SteadyTime now) const {
+  if (!unburnt_closed_at_) return core::Duration::zero();
+  const core::Duration left = options_.purge_interval - (now - *unburnt_closed_at_);
+  return left > core::Duration::zero() ? left : core::Duration::zero();
+}
+
+void SafetySupervisor::releaseIgnitionLockout() {
+  lockout_ = false;
+  ignition_attempts_ = 0;
 }
 
 }  // namespace apscr::behaviors

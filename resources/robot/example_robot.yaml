@@ -3,7 +3,11 @@
 #   apscr-onboard --config /etc/apscr/robot.yaml --print-config   # what it will run with
 # Every key stands for one option of apscr-onboard (its --help says more); an option on the
 # command line overrides the key. null, or a key left out, is the program's default. Relative
-# paths are from this file's folder, else from the installed resources.
+# paths are from this file's folder and nowhere else: a file that is not there is refused,
+# naming this file's line. Copied to /etc/apscr/, give the register map, the camera file and
+# the landmark map as absolute paths (or copy them beside it): the installed ones are under
+# PREFIX/share/apscr/resources/. --hardware or --sim on the command line drops
+# board_is_simulated and insecure from this file.
 version: 1
 hardware:
   # The motion controller's I/O board over Modbus: an RS-485 line at 460800 baud, unit 1

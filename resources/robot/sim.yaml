@@ -1,8 +1,8 @@
 # The simulated robot: apscr-onboard --config resources/robot/sim.yaml
 # (the same as apscr-onboard --sim with its defaults). Every key stands for one option of
 # apscr-onboard (its --help says more); an option on the command line overrides the key.
-# null, or a key left out, is the program's default. Relative paths are from this folder,
-# else from the resources.
+# null, or a key left out, is the program's default. Relative paths are from this folder (a
+# file that is not there is refused, naming the line).
 version: 1
 sim: true
 link:

@@ -104,8 +104,17 @@ struct StationLink::Impl {
         std::lock_guard lock(mutex);
         return std::make_pair(teleop_input, teleop_input_at);
       }();
-      // Held only while the caller keeps saying so: a stale input is a release.
-      const bool held = input.deadman && now - input_at <= kTeleopInputFresh;
+      // Held only while the caller keeps saying so: a stale input is a release, and it stays
+      // released until the caller lets go itself (setTeleop with the deadman off): a window
+      // that thaws with the button still down does not start the robot again.
+      const bool fresh = now - input_at <= kTeleopInputFresh;
+      bool latched = false;
+      {
+        std::lock_guard lock(mutex);
+        if (input.deadman && !fresh && was_held) stale_latched = true;
+        latched = stale_latched;  // cleared by setTeleop when the caller lets go
+      }
+      const bool held = input.deadman && fresh && !latched;
       if (held && (!was_held || now >= next_teleop)) {
         publishTeleop(input, now);
         next_teleop = now + kTeleopPeriod;
@@ -208,6 +217,7 @@ struct StationLink::Impl {
             return;
           }
           hb.simulated = role == apscr_msg_ROLE_SIMULATED_ROBOT;
+          if (!hb.simulated) real_robot_seen = true;
           hb.seq = msg.seq;
           hb.sender_ns = msg.stamp_ns;
           hb.received = clock.now();
@@ -327,6 +337,8 @@ struct StationLink::Impl {
   TeleopInput teleop_input;
   core::SteadyTime teleop_input_at{};          // when setTeleop last said so
   std::atomic<std::uint64_t> teleop_stale{0};  // held inputs let go by going stale
+  bool stale_latched = false;    // under mutex: let go by staleness, until the caller lets go
+  bool real_robot_seen = false;  // under mutex: a ROLE_ROBOT heartbeat arrived once
   std::optional<PoseSample> latest_pose;
   std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latest_fix;
   std::deque<PoseSample> poses;
@@ -388,6 +400,7 @@ void StationLink::setTeleop(const TeleopInput& input) {
     std::lock_guard lock(impl_->mutex);
     impl_->teleop_input = input;
     impl_->teleop_input_at = impl_->clock.now();
+    if (!input.deadman) impl_->stale_latched = false;
   }
   (void)dds_set_guardcondition(impl_->wake, true);
 }
@@ -527,6 +540,11 @@ LinkCounters StationLink::counters() const {
 
 const std::string& StationLink::identity() const { return impl_->participant.identity(); }
 const std::string& StationLink::origin() const { return impl_->participant.origin(); }
+
+bool StationLink::realRobotSeen() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->real_robot_seen;
+}
 
 std::uint64_t StationLink::updateCount() const {
   std::lock_guard lock(impl_->mutex);

@@ -447,3 +447,87 @@ TEST(SensorHealth, CamerasGiveTheirFrameRateAndGoStaleAfterASecondWithoutAFrame)
 
 }  // namespace
 }  // namespace apscr::behaviors
+
+namespace apscr::behaviors {
+namespace {
+
+/// One ignition attempt from `t`: the gas opens and sparks with no flame until the supervisor
+/// stops it (or 4 s pass); then the valves close and stay closed for `closed_s`. Returns the
+/// first fault the attempt latched (nullopt: none) and moves `t` on.
+std::optional<Fault> failedAttempt(SafetySupervisor& s, const SupervisorContext& ctx, double& t,
+                                   double closed_s) {
+  std::optional<Fault> latched;
+  const double t0 = t;
+  ActuatorCommand c = burning();
+  c.spark = true;
+  for (; t < t0 + 4.0 && !s.faulted(); t += 0.01) {
+    SensorFrame f = healthy(at(t));
+    const bool open = t > t0 + 0.05;
+    f.master_shutoff_open.value = f.lpg_valve_open.value = f.preheat_oxygen_valve_open.value = open;
+    (void)s.filter(f, c, ctx, at(t));
+  }
+  if (s.faulted()) latched = s.faults().front();
+  for (const double end = t + closed_s; t < end; t += 0.01) {
+    (void)s.filter(healthy(at(t)), ActuatorCommand{}, ctx, at(t));
+  }
+  return latched;
+}
+
+TEST(Supervisor, IgnitionRetriesWaitForThePurgeAndTheFourthAttemptLocksOutUntilAnAbort) {
+  SafetySupervisor s;  // 3 attempts a cut, 10 s purge
+  SupervisorContext ctx = cutting();
+  ctx.cut = 1;
+  double t = 1.0;
+  // Attempt 1 fails (no flame in the ignition window).
+  auto f = failedAttempt(s, ctx, t, 2.0);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(f->cause, FaultCause::IgnitionFailed);
+  EXPECT_EQ(s.ignitionAttempts(), 1);
+  ASSERT_TRUE(s.reset(healthy(at(t)), ctx, at(t)).ok());
+  // A retry 2 s after the gas shut: refused, the unburnt gas is still clearing.
+  f = failedAttempt(s, ctx, t, 0.5);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(f->cause, FaultCause::IgnitionRefused);
+  EXPECT_NE(f->detail.find("purging"), std::string::npos) << f->detail;
+  EXPECT_EQ(s.ignitionAttempts(), 1) << "a refused attempt opens no gas and is not counted";
+  ASSERT_TRUE(s.reset(healthy(at(t)), ctx, at(t)).ok());
+  // After the purge, attempts 2 and 3 are let through (and fail).
+  for (int attempt = 2; attempt <= 3; ++attempt) {
+    for (const double end = t + 10.0; t < end; t += 0.01) {
+      (void)s.filter(healthy(at(t)), ActuatorCommand{}, ctx, at(t));
+    }
+    f = failedAttempt(s, ctx, t, 1.0);
+    ASSERT_TRUE(f.has_value());
+    EXPECT_EQ(f->cause, FaultCause::IgnitionFailed) << "attempt " << attempt << ": " << f->detail;
+    EXPECT_EQ(s.ignitionAttempts(), attempt);
+    ASSERT_TRUE(s.reset(healthy(at(t)), ctx, at(t)).ok());
+  }
+  // The fourth: locked out in the tick the LPG would open, no gas goes out.
+  for (const double end = t + 10.0; t < end; t += 0.01) {
+    (void)s.filter(healthy(at(t)), ActuatorCommand{}, ctx, at(t));
+  }
+  ActuatorCommand c = burning();
+  c.spark = true;
+  const ActuatorCommand out = s.filter(healthy(at(t)), c, ctx, at(t));
+  EXPECT_TRUE(safeState(out));
+  ASSERT_TRUE(s.faulted());
+  EXPECT_EQ(s.faults().front().cause, FaultCause::IgnitionLockout);
+  EXPECT_TRUE(s.ignitionLockedOut());
+  // A reset does not clear it, nor does a new cut.
+  t += 1.0;
+  const core::Status refused = s.reset(healthy(at(t)), ctx, at(t));
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("locked out"), std::string::npos) << refused.message();
+  ctx.cut = 2;
+  (void)s.filter(healthy(at(t)), ActuatorCommand{}, ctx, at(t));
+  EXPECT_FALSE(s.reset(healthy(at(t)), ctx, at(t)).ok());
+  EXPECT_TRUE(s.faulted());
+  // Abort (the controller releases it), then a reset clears it; the count starts again.
+  s.releaseIgnitionLockout();
+  EXPECT_TRUE(s.reset(healthy(at(t)), ctx, at(t)).ok());
+  EXPECT_FALSE(s.faulted());
+  EXPECT_EQ(s.ignitionAttempts(), 0);
+}
+
+}  // namespace
+}  // namespace apscr::behaviors

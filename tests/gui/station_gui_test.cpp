@@ -189,8 +189,10 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   // The safety panel: every interlock clear, and Moving Forward accepted now while Confirm
   // Preheat says why not.
   app::SafetyPanel* safety = window_->safetyPanel();
-  ASSERT_EQ(safety->interlocks()->rowCount(), 17);
-  for (int r = 0; r < 17; ++r) EXPECT_EQ(safety->interlocks()->item(r, 1)->text(), "clear");
+  ASSERT_EQ(safety->interlocks()->rowCount(), 18);  // one row per fault cause
+  for (int r = 0; r < core::RobotStatus::kFaultCauses; ++r) {
+    EXPECT_EQ(safety->interlocks()->item(r, 1)->text(), "clear");
+  }
   const auto command_row = [&](const QString& name) {
     for (int r = 0; r < safety->commands()->rowCount(); ++r) {
       if (safety->commands()->item(r, 0)->text() == name)
@@ -984,7 +986,8 @@ TEST(StationManualDrive, ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget) {
 // The deadman end to end: a drive held on the pad, then the window's thread freezes (here it
 // sleeps a second) with the button still down. The link thread runs on, but only sends what
 // the window keeps saying: the robot is stopped within 250 ms of the freeze, seen by another
-// station on the link.
+// station on the link, and it stays stopped when the window thaws until the button is let go
+// and pressed again.
 TEST(StationManualDrive, AFrozenWindowLetsGoOfTheDeadmanAndTheRobotStopsWithin250ms) {
   const link::LinkConfig config = test::isolatedLinkConfig("station-frozen");
   test::ChildProcess onboard(APSCR_ONBOARD_EXE, manualDriveRobotArgs(config));
@@ -1032,8 +1035,13 @@ TEST(StationManualDrive, AFrozenWindowLetsGoOfTheDeadmanAndTheRobotStopsWithin25
               std::chrono::duration<double, std::milli>(*stopped_after).count());
   EXPECT_LE(*stopped_after, std::chrono::milliseconds(250))
       << std::chrono::duration<double, std::milli>(*stopped_after).count() << " ms";
-  // Thawed with the button still down: the window says it again and the robot drives again;
-  // let go, it stops.
+  // Thawed with the button still down: the robot does not start again by itself; only a
+  // release and a new press drive it.
+  QTest::qWait(500);
+  EXPECT_TRUE(standingFree(window)) << "the robot drove again after the window thawed";
+  QTest::mouseRelease(forward, Qt::LeftButton);
+  QTest::qWait(100);
+  QTest::mousePress(forward, Qt::LeftButton);
   EXPECT_TRUE(waitFor([&] { return drivenByTheDeadman(window); }, 3000));
   QTest::mouseRelease(forward, Qt::LeftButton);
   EXPECT_TRUE(waitFor([&] { return standingFree(window); }, 3000));

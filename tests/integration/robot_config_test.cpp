@@ -108,6 +108,23 @@ TEST_F(RobotConfig, TheCommandLineOverridesTheFileAndSaysSo) {
   ASSERT_EQ(hw.status, 0) << hw.stderr_text;
   EXPECT_EQ(parsePrinted(hw.lines).at("sim").first, "false");
   EXPECT_EQ(parsePrinted(hw.lines).at("hardware.endpoint").first, "modbus-tcp:127.0.0.1:1");
+  // A rehearsal's file names a simulated board and an open link: a command line naming the
+  // hardware takes neither with it.
+  const fs::path rehearsal = write("rehearsal.yaml",
+                                   "version: 1\nhardware:\n  endpoint: modbus-tcp:127.0.0.1:2\n"
+                                   "  board_is_simulated: true\nlink:\n  insecure: true\n");
+  const auto real = test::runCommand(onboard("--config " + rehearsal.string() +
+                                             " --hardware modbus-rtu:/dev/ttyS1,460800 "
+                                             "--print-config"));
+  ASSERT_EQ(real.status, 0) << real.stderr_text;
+  EXPECT_EQ(parsePrinted(real.lines).at("hardware.board_is_simulated").first, "false");
+  EXPECT_EQ(parsePrinted(real.lines).at("link.insecure").first, "false");
+  EXPECT_EQ(
+      parsePrinted(
+          test::runCommand(onboard("--config " + rehearsal.string() + " --print-config")).lines)
+          .at("hardware.board_is_simulated")
+          .first,
+      "true");
 }
 
 TEST_F(RobotConfig, TheRobotRunsWithWhatTheFileSays) {
@@ -136,7 +153,11 @@ TEST_F(RobotConfig, AWrongKeyTypeOrRangeIsRefusedNamingTheFileLineAndKey) {
            {"version: 1\nsim: maybe\n", ":2: sim: true or false expected"},
            {"version: 2\nsim: true\n", ":1: version: this program reads version 1"},
            {"sim: true\n", "'version' is missing"},
-           {"version: 1\nsim: true\nprocedure: [1\n", "not YAML"}}) {
+           {"version: 1\nsim: true\nprocedure: [1\n", "not YAML"},
+           // A relative path is the file's folder's: a missing one is refused, never taken
+           // from the bundled resources under the same name.
+           {"version: 1\nsim: true\nlocalization:\n  camera: cameras/ir_upward.yml\n",
+            ":4: localization.camera: no such file or folder"}}) {
     const fs::path file = write("bad.yaml", text);
     const auto run = test::runCommand(onboard("--config " + file.string() + " --print-config"));
     EXPECT_EQ(run.status, 2) << text;

@@ -333,6 +333,23 @@ TEST(Link, AHeldTeleopInputThatIsNotSaidAgainIsLetGoWithAnExplicitStop) {
     EXPECT_LE(after.size(), 1U + StationLink::kTeleopInputFresh / milliseconds(50) + 1U);
     EXPECT_EQ(station.counters().teleop_stale, 1U);
     EXPECT_TRUE(station.teleop().deadman) << "the input itself is as the window left it";
+    // The window thaws and says the held input again: nothing goes out until it lets go.
+    station.setTeleop({true, 0.2, 0.0, 0.0});
+    std::this_thread::sleep_for(milliseconds(100));
+    station.setTeleop({true, 0.2, 0.0, 0.0});
+    std::this_thread::sleep_for(milliseconds(100));
+    EXPECT_TRUE(robot.takeTeleop().empty()) << "a stale hold came back without a release";
+    station.setTeleop({});
+    test::HeldTeleop again(station, {true, 0.1, 0.0, 0.0});
+    std::vector<core::TeleopCommand> resumed;
+    const auto until = Clock::now() + milliseconds(2000);
+    while (resumed.empty() && Clock::now() < until) {
+      std::this_thread::sleep_for(milliseconds(5));
+      for (auto& t : robot.takeTeleop()) {
+        if (t.deadman) resumed.push_back(std::move(t));
+      }
+    }
+    EXPECT_FALSE(resumed.empty()) << "released and held again, it drives again";
   }
 }
 

@@ -234,6 +234,46 @@ TEST(Safety, PauseStopsTravelAndFreezesTheTimersUntilResume) {
   EXPECT_EQ(run.controller().status(), ProcedureStatus::Finished);
 }
 
+// A flame sensor that never sees the flame: every ignition fails. Each reset and resume may
+// try again (after the purge) until the third failure; the fourth attempt is locked out in the
+// tick the LPG would open, a reset does not clear it, and only an abort lets a reset through.
+TEST(Safety, RepeatedIgnitionFailuresLockOutAfterThreeAttemptsUntilAnAbort) {
+  test::SimRun run(
+      shortStrip({{PlantFault::FlameSensorClogged, 1, BehaviorId::StartFiring, hours(2)}}),
+      seconds(1));
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  const auto faulted = [&] { return run.controller().supervisor().faulted(); };
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    ASSERT_TRUE(run.runUntil(faulted, minutes(30))) << "attempt " << attempt;
+    const behaviors::Fault f = run.controller().supervisor().faults().front();
+    EXPECT_EQ(f.cause, FaultCause::IgnitionFailed) << "attempt " << attempt << ": " << f.detail;
+    EXPECT_EQ(run.controller().supervisor().ignitionAttempts(), attempt);
+    run.runFor(seconds(2));
+    const core::CommandAck reset = run.send(core::CommandKind::Reset);
+    ASSERT_EQ(reset.result, core::AckResult::Accepted) << reset.reason;
+    ASSERT_EQ(run.send(core::CommandKind::Resume).result, core::AckResult::Accepted);
+  }
+  ASSERT_TRUE(run.runUntil(faulted, minutes(30)));
+  const behaviors::Fault lockout = run.controller().supervisor().faults().front();
+  EXPECT_EQ(lockout.cause, FaultCause::IgnitionLockout) << lockout.detail;
+  EXPECT_FALSE(run.robot().lastOutput().lpg_valve) << "the fourth attempt opened the gas";
+  run.runFor(seconds(1));
+  EXPECT_FALSE(run.plant().truth().gas_flowing);
+  // A reset does not clear it, not even much later.
+  run.runFor(minutes(5));
+  const core::CommandAck refused = run.send(core::CommandKind::Reset);
+  EXPECT_EQ(refused.result, core::AckResult::Rejected);
+  EXPECT_NE(refused.reason.find("locked out"), std::string::npos) << refused.reason;
+  EXPECT_TRUE(faulted());
+  // Abort, then a reset clears it.
+  ASSERT_EQ(run.send(core::CommandKind::Abort).result, core::AckResult::Accepted);
+  const core::CommandAck reset = run.send(core::CommandKind::Reset);
+  EXPECT_EQ(reset.result, core::AckResult::Accepted) << reset.reason;
+  EXPECT_FALSE(faulted());
+  const auto& monitor_violations = run.robot().monitor().violations();
+  EXPECT_TRUE(monitor_violations.empty()) << monitor_violations.front().what;
+}
+
 TEST(Safety, ADuplicatedOrReplayedCommandIsNotExecutedTwice) {
   test::SimRun run(shortStrip(), seconds(1));
   ASSERT_TRUE(startAndDriveToTheFirstCut(run));

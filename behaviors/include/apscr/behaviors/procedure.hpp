@@ -89,6 +89,9 @@ struct ProcedureData {
   std::optional<core::SteadyTime> condition_since;  ///< for "holds for settle_s"
   Awaiting awaiting = Awaiting::Nothing;
   std::string note;  ///< the last notable thing the procedure decided, for the event log
+  /// Seconds the supervisor's purge after unburnt gas still runs (0: none): StartFiring waits
+  /// it out before it opens the gas again.
+  double purge_remaining_s = 0.0;
 };
 
 /// What a primitive action's step returns.

@@ -31,8 +31,10 @@ enum class FaultCause : std::uint8_t {
   PressureDrop = 14,      ///< gas or oxygen pressure left its range while burning
   Timeout = 15,           ///< a primitive action ran out of time
   BehaviorFailed = 16,    ///< a behavior could not do its job (edge not found, ...)
+  /// Too many ignition attempts on one cut: a normal reset does not clear it (abort first).
+  IgnitionLockout = 17,
 };
-inline constexpr int kFaultCauseCount = 17;
+inline constexpr int kFaultCauseCount = 18;
 [[nodiscard]] std::string_view faultCauseName(FaultCause cause);
 
 /// IEC 60204-1 stop categories: 0 removes drive power at once, 1 is a controlled stop.
@@ -52,7 +54,13 @@ struct SupervisorOptions {
   /// A sample stamped later than now by more than this is a fault (a clock gone wrong, a forged
   /// or corrupted stamp): it would never go stale.
   core::Duration max_future_stamp = std::chrono::milliseconds(5);
-  core::Duration ignition_window = std::chrono::seconds(3);      ///< gas without flame allowed
+  core::Duration ignition_window = std::chrono::seconds(3);  ///< gas without flame allowed
+  /// Ignition attempts (the LPG opening while the torch is out) allowed on one cut; one more
+  /// latches a lockout that a reset does not clear until the procedure is aborted.
+  int max_ignition_attempts = 3;
+  /// After gas flowed without a flame, how long the gas stays shut before another attempt
+  /// (the unburnt gas clears); an attempt sooner is refused.
+  core::Duration purge_interval = std::chrono::seconds(10);
   core::Duration valve_travel = std::chrono::milliseconds(300);  ///< feedback may lag this long
   core::Duration pressure_grace = std::chrono::milliseconds(200);
   double obstacle_stop_m = 0.6;  ///< nearest echo allowed in the direction of travel
@@ -73,6 +81,8 @@ struct SupervisorContext {
   std::optional<CuttingParameters> parameters;
   std::optional<double> measured_thickness_m;
   double max_thickness_m = 0.150;
+  /// The cut the procedure is on (from 1): ignition attempts are counted per cut.
+  int cut = 0;
 };
 
 /// The safety layer every tick passes through after the active behavior has asked for its
@@ -97,6 +107,14 @@ class SafetySupervisor {
   /// Refused with the conditions that still hold, and nothing changes.
   [[nodiscard]] core::Status reset(const SensorFrame& sensors, const SupervisorContext& context,
                                    core::SteadyTime now);
+  /// The procedure was aborted: the ignition lockout (and the count of attempts) may now be
+  /// cleared by a reset. Nothing else changes.
+  void releaseIgnitionLockout();
+  [[nodiscard]] bool ignitionLockedOut() const { return lockout_; }
+  /// How long the purge after unburnt gas still runs at `now` (zero: none).
+  [[nodiscard]] core::Duration purgeRemaining(core::SteadyTime now) const;
+  /// Ignition attempts so far on the current cut.
+  [[nodiscard]] int ignitionAttempts() const { return ignition_attempts_; }
 
   [[nodiscard]] bool faulted() const { return !faults_.empty(); }
   [[nodiscard]] const std::vector<Fault>& faults() const { return faults_; }
@@ -128,6 +146,11 @@ class SafetySupervisor {
   std::vector<Fault> history_;
   ActuatorCommand last_output_;
   bool lit_ = false;
+  // Ignition attempts on the current cut, when unburnt gas last stopped, the lockout.
+  int ignition_cut_ = -1;
+  int ignition_attempts_ = 0;
+  std::optional<core::SteadyTime> unburnt_closed_at_;
+  bool lockout_ = false;
   std::optional<core::SteadyTime> gas_open_since_;
   std::optional<core::SteadyTime> pressure_bad_since_;
   std::array<std::optional<core::SteadyTime>, 4> valve_mismatch_since_{};

@@ -27,7 +27,7 @@ struct RobotStatus {
   static constexpr int kStatuses = 7;
   static constexpr int kAwaiting = 3;
   static constexpr int kBehaviors = 12;
-  static constexpr int kFaultCauses = 17;
+  static constexpr int kFaultCauses = 18;
   std::int64_t stamp_ns = 0;  ///< the robot's (plant's) clock
   int mode = 0;               ///< behaviors::Mode
   std::string mode_name;

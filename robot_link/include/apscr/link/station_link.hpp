@@ -47,9 +47,10 @@ class StationLink {
   /// deadman is held the link thread sends a sample every 50 ms (20 Hz), but only while the
   /// input is fresh: the caller sets a held input again at least every kTeleopInputFresh (the
   /// window's refresh, the gamepad poll). An input older than that counts as let go: one
-  /// explicit stop goes out and nothing more until the next call, so a frozen window or poll
-  /// stops the robot, not only a frozen link thread. Let go, one explicit stop goes out at
-  /// once. Never blocks.
+  /// explicit stop goes out, and nothing more until the caller has let go (a deadman-off input)
+  /// and holds it again, so a frozen window or poll stops the robot, not only a frozen link
+  /// thread, and a thawed one with the button still down does not start it again. Let go, one
+  /// explicit stop goes out at once. Never blocks.
   void setTeleop(const TeleopInput& input);
   [[nodiscard]] TeleopInput teleop() const;
   /// How long a held teleoperation input stays fresh without being set again.
@@ -91,6 +92,8 @@ class StationLink {
   [[nodiscard]] std::vector<core::CommandAck> takeAcks();
   /// The newest heartbeat of the robot; nullopt when none has arrived yet.
   [[nodiscard]] std::optional<HeartbeatSample> lastRobotHeartbeat() const;
+  /// Whether any heartbeat of a robot on real hardware (not ROLE_SIMULATED_ROBOT) has arrived.
+  [[nodiscard]] bool realRobotSeen() const;
   [[nodiscard]] LinkCounters counters() const;
   [[nodiscard]] const std::string& identity() const;
   /// What the robot calls this station: its identity and its participant's GUID prefix
