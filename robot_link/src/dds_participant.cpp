@@ -150,10 +150,14 @@ QosPtr topicQos(Topic topic) {
       dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
       break;
     case Topic::Teleop:
-      // Newest only, but reliable: the explicit stop on release must arrive (a lost drive
-      // sample is superseded 50 ms later; silence stops the robot on its own clock anyway).
+      // Reliable, and every sample kept until the robot takes it: the explicit stop on release
+      // must arrive, and another station's stream (ignored, since it does not hold control)
+      // must not push the holder's stop out of a one-deep queue. Bounded: a reader that is full
+      // makes the writers wait (reliable flow control) instead of dropping anyone's sample.
       dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(50));
-      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+      dds_qset_resource_limits(q.get(), kMaxQueuedCommands, DDS_LENGTH_UNLIMITED,
+                               kMaxQueuedCommands);
       break;
     case Topic::RobotEvent:
       // Every event must arrive, and a station that joins late gets the last hundred.
@@ -185,9 +189,14 @@ QosPtr topicQos(Topic topic) {
     case Topic::CommandAck:
     case Topic::SimFault:
       // Every command and every answer must arrive; volatile so that a robot that starts
-      // late never executes a command sent before it was there.
+      // late never executes a command sent before it was there. Keep-all, bounded: one
+      // sender's flood cannot push another's command (an emergency stop) out of the robot's
+      // queue; when the queue is full the writers wait (reliable flow control), and the robot
+      // drains it on arrival.
       dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 32);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+      dds_qset_resource_limits(q.get(), kMaxQueuedCommands, DDS_LENGTH_UNLIMITED,
+                               kMaxQueuedCommands);
       break;
   }
   return q;
@@ -347,6 +356,12 @@ dds_entity_t Participant::topicEntity(Topic topic) {
 
 dds_entity_t Participant::makeWriter(Topic topic) {
   const QosPtr q = topicQos(topic);
+  if (topic == Topic::Command || topic == Topic::CommandAck || topic == Topic::SimFault ||
+      topic == Topic::Teleop) {
+    // The writer keeps the last ones and never blocks: a reader that stops taking (a stopped
+    // `apscr echo`) may miss samples, but cannot stall this writer for everyone else.
+    dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, kMaxQueuedCommands);
+  }
   const dds_entity_t w = dds_create_writer(publisher_, topicEntity(topic), q.get(), nullptr);
   if (w == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
     throw LinkError(

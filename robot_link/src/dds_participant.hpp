@@ -20,6 +20,8 @@ namespace apscr::link::detail {
 inline constexpr int kStationHeartbeatDeadlineMs = 300;  ///< beats every 50 ms
 inline constexpr int kStationHeartbeatLeaseMs = 450;
 inline constexpr int kRobotHeartbeatDeadlineMs = 350;  ///< beats every 100 ms
+/// Commands, answers and teleoperation samples a reader holds before its writers must wait.
+inline constexpr int kMaxQueuedCommands = 256;
 inline constexpr int kRobotHeartbeatLeaseMs = 500;
 
 /// The one conversion from a DDS return code to a Status.

@@ -353,6 +353,44 @@ TEST(Link, AHeldTeleopInputThatIsNotSaidAgainIsLetGoWithAnExplicitStop) {
   }
 }
 
+// One sender's flood cannot push another's command out of the robot's queue: an emergency stop
+// sent first, then 200 commands of a flooder while the robot's loop is busy, and the stop is
+// still there when the robot takes its commands (a keep-last-32 queue lost it).
+TEST(Link, AFloodOfCommandsFromOneSenderDoesNotDisplaceAnothersEmergencyStop) {
+  const LinkConfig config = test::isolatedLinkConfig("robot");
+  RobotLink robot(config);
+  LinkConfig v = config;
+  v.identity = "station-victim";
+  LinkConfig f = config;
+  f.identity = "station-flooder";
+  StationLink victim(v);
+  StationLink flooder(f);
+  const auto deadline = Clock::now() + milliseconds(10000);
+  while (!(victim.commandsMatched() && flooder.commandsMatched()) && Clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  ASSERT_TRUE(victim.commandsMatched() && flooder.commandsMatched());
+  const core::OperatorCommand stop = victim.sendCommand(core::CommandKind::EmergencyStop);
+  std::this_thread::sleep_for(milliseconds(20));  // on the robot's side, not yet taken
+  for (int i = 0; i < 200; ++i) (void)flooder.sendCommand(core::CommandKind::Pause);
+  std::this_thread::sleep_for(milliseconds(300));  // the robot's loop was busy
+  std::vector<core::OperatorCommand> taken;
+  const auto until = Clock::now() + milliseconds(3000);
+  bool found = false;
+  while (!found && Clock::now() < until) {
+    for (auto& c : robot.takeCommands()) {
+      if (c.command_id == stop.command_id) found = true;
+      taken.push_back(std::move(c));
+    }
+    if (!found) (void)robot.waitForCommands(milliseconds(20));
+  }
+  EXPECT_TRUE(found) << "the emergency stop was pushed out by the flood (" << taken.size()
+                     << " commands taken)";
+  EXPECT_EQ(taken.front().command_id, stop.command_id) << "taken in arrival order";
+  EXPECT_EQ(taken.front().sender, victim.origin());
+  EXPECT_EQ(taken.size(), 201U);
+}
+
 TEST(Link, PingIsAnsweredByTheRobotsLinkLayerWithoutItsLoop) {
   const LinkConfig config = test::isolatedLinkConfig("robot");
   RobotLink robot(config);  // nobody calls it: the answer comes from DDS's thread
