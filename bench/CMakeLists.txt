@@ -58,3 +58,19 @@ if(APSCR_BUILD_TESTS)
   set_tests_properties(record_bench_runs PROPERTIES LABELS bench TIMEOUT 240
     PASS_REGULAR_EXPRESSION "\"bench\":\"record_summary\"")
 endif()
+
+# One tick's Modbus I/O against apscr-io-sim: ModbusHardware against a plain libmodbus loop in
+# the same run (TCP on loopback), and RTU over a pty beside the computed bus time.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BENCH_MODBUS REQUIRED IMPORTED_TARGET libmodbus>=3.1.6)
+add_executable(modbus_bench modbus_bench.cpp)
+apscr_target(modbus_bench)
+target_compile_definitions(modbus_bench PRIVATE APSCR_IO_SIM_EXE="$<TARGET_FILE:apscr-io-sim>")
+target_link_libraries(modbus_bench PRIVATE apscr::hardware PkgConfig::BENCH_MODBUS
+                      nlohmann_json::nlohmann_json)
+add_dependencies(modbus_bench apscr-io-sim)
+if(APSCR_BUILD_TESTS)
+  add_test(NAME modbus_bench_runs COMMAND modbus_bench --quick)
+  set_tests_properties(modbus_bench_runs PROPERTIES LABELS bench TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "\"bench\":\"modbus_summary\"")
+endif()
