@@ -17,8 +17,9 @@ inline void addSecurityOptions(CLI::App* cmd, link::LinkConfig& config) {
   auto name = std::make_shared<std::string>();
   CLI::Option* d =
       cmd->add_option("--security", *dir,
-                      "DDS Security: the folder scripts/make_pki.sh made (CAs, governance, "
-                      "permissions, certificates)");
+                      "DDS Security: this host's bundle, DIR/NAME/ of scripts/make_pki.sh (the "
+                      "CA certificates, governance, permissions, this host's certificate and "
+                      "key)");
   CLI::Option* n =
       cmd->add_option("--security-identity", *name,
                       "DDS Security: this participant's name in that folder (NAME_cert.pem)");

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -43,7 +44,7 @@ class Security : public ::testing::Test {
          {"--sim", "--camera-every", "0", "--forward-camera-every", "0", "--security"}) {
       args.emplace_back(a);
     }
-    args.push_back(pki_.string());
+    args.push_back((pki_ / "robot").string());
     args.emplace_back("--security-identity");
     args.emplace_back("robot");
     onboard_ = std::make_unique<test::ChildProcess>(APSCR_ONBOARD_EXE, args);
@@ -52,7 +53,7 @@ class Security : public ::testing::Test {
   void TearDown() override { fs::remove_all(pki_); }
 
   [[nodiscard]] std::string as(const std::string& name) const {
-    return " --security " + pki_.string() + " --security-identity " + name;
+    return " --security " + (pki_ / name).string() + " --security-identity " + name;
   }
   [[nodiscard]] test::CommandRun cli(const std::string& args) const {
     return test::runCommand(std::string(APSCR_CLI_EXE) + " " + args + link_);
@@ -66,7 +67,7 @@ class Security : public ::testing::Test {
 
 TEST_F(Security, AnOperatorCommandsTheSecuredRobotWhileAnUnauthenticatedParticipantSeesNothing) {
   link::LinkConfig op = config_;
-  op.security = link::securityFromDirectory(pki_, "op");
+  op.security = link::securityFromDirectory(pki_ / "op", "op");
   link::StationLink station(op);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (!(station.latestState() && station.commandsMatched()) &&
@@ -116,9 +117,9 @@ TEST_F(Security, PermissionsTheParticipantSignedItselfAreRefused) {
   fs::create_directories(forged);
   for (const char* f :
        {"identity_ca.pem", "permissions_ca.pem", "governance.p7s", "obs_cert.pem", "obs_key.pem"}) {
-    fs::copy_file(pki_ / f, forged / f);
+    fs::copy_file(pki_ / "obs" / f, forged / f);
   }
-  std::string xml = slurp(pki_ / "permissions.xml");
+  std::string xml = slurp(pki_ / "ca" / "permissions.xml");
   const std::string sub = "<subscribe>";
   const std::string publish =
       "<publish><topics><topic>apscr_*</topic></topics><partitions><partition>*</partition></"
@@ -142,10 +143,11 @@ TEST_F(Security, PermissionsTheParticipantSignedItselfAreRefused) {
       << run.stderr_text;
   // The control: the very same document signed by the permissions CA is accepted, so what was
   // refused above is the signer, not the document.
-  const test::CommandRun ca_signed = test::runCommand(
-      "openssl smime -sign -text -in " + (forged / "permissions.xml").string() + " -out " +
-      (forged / "permissions.p7s").string() + " -signer " + (pki_ / "permissions_ca.pem").string() +
-      " -inkey " + (pki_ / "permissions_ca_key.pem").string());
+  const test::CommandRun ca_signed =
+      test::runCommand("openssl smime -sign -text -in " + (forged / "permissions.xml").string() +
+                       " -out " + (forged / "permissions.p7s").string() + " -signer " +
+                       (pki_ / "ca" / "permissions_ca.pem").string() + " -inkey " +
+                       (pki_ / "ca" / "permissions_ca_key.pem").string());
   ASSERT_EQ(ca_signed.status, 0) << ca_signed.stderr_text;
   const test::CommandRun accepted =
       test::runCommand(std::string(APSCR_CLI_EXE) + " topics --duration 1" + link_ +
@@ -153,9 +155,53 @@ TEST_F(Security, PermissionsTheParticipantSignedItselfAreRefused) {
   EXPECT_EQ(accepted.status, 0) << accepted.stderr_text;
 
   // A missing file is named.
-  const test::CommandRun missing = cli("topics --duration 1" + as("nobody"));
+  const test::CommandRun missing = cli("topics --duration 1 --security " + (pki_ / "op").string() +
+                                       " --security-identity nobody");
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.stderr_text.find("nobody_cert.pem"), std::string::npos) << missing.stderr_text;
+}
+
+// Each host's bundle holds the CA certificates, the signed documents and its own certificate and
+// key only: an observer handed its bundle has no operator's key and no CA key to make one.
+TEST_F(Security, EachHostsBundleHoldsItsOwnKeyOnlyAndTheCaKeysStayApart) {
+  for (const char* host : {"robot", "op", "obs"}) {
+    std::set<std::string> files;
+    for (const auto& e : fs::directory_iterator(pki_ / host)) {
+      files.insert(e.path().filename().string());
+      // Private from the moment they were written.
+      EXPECT_EQ(fs::status(e.path()).permissions() & (fs::perms::group_all | fs::perms::others_all),
+                fs::perms::none)
+          << e.path();
+    }
+    const std::string h = host;
+    EXPECT_EQ(files,
+              (std::set<std::string>{"identity_ca.pem", "permissions_ca.pem", "governance.p7s",
+                                     "permissions.p7s", h + "_cert.pem", h + "_key.pem"}))
+        << host;
+  }
+  EXPECT_TRUE(fs::exists(pki_ / "ca" / "identity_ca_key.pem"));
+  EXPECT_TRUE(fs::exists(pki_ / "ca" / "permissions_ca_key.pem"));
+  // Valid from before now: a host whose clock is a little behind still accepts it.
+  const test::CommandRun dates = test::runCommand("openssl x509 -noout -startdate -in " +
+                                                  (pki_ / "op" / "op_cert.pem").string());
+  ASSERT_EQ(dates.status, 0);
+  ASSERT_FALSE(dates.lines.empty());
+  const test::CommandRun before =
+      test::runCommand("test $(date -u -d \"$(echo '" + dates.lines[0] +
+                       "' | sed 's/notBefore=//')\" +%s) -lt $(( $(date -u +%s) - 1800 ))");
+  EXPECT_EQ(before.status, 0) << dates.lines[0] << " is not half an hour before now";
+}
+
+// An operator's certificate cannot run a robot: the robot's topics are not the operator's to
+// publish, so a fake robot is refused before it joins, and stations never see it.
+TEST_F(Security, AnOperatorCertificateCannotPoseAsTheRobot) {
+  const test::CommandRun fake = test::runCommand(
+      std::string(APSCR_ONBOARD_EXE) + " --sim --camera-every 0 --duration 3 --partition fake-" +
+      std::to_string(getpid()) + " --domain " + std::to_string(config_.domain_id) + as("op"));
+  EXPECT_NE(fake.status, 0);
+  EXPECT_NE(fake.stderr_text.find("does not allow this participant to publish apscr_"),
+            std::string::npos)
+      << fake.stderr_text;
 }
 
 }  // namespace
