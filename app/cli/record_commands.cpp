@@ -68,9 +68,22 @@ struct RecordOptions {
   std::string landmarks;
   int zstd_level = 3;
   bool json = false;
+  bool force = false;
 };
 
+/// An output file that is there already is kept unless told otherwise (nothing is lost by a
+/// typo); empty when writing may go ahead.
+std::string refuseToOverwrite(const std::string& path, bool force) {
+  std::error_code ec;
+  if (force || !std::filesystem::exists(path, ec)) return {};
+  return path + " exists; pass --force to overwrite it";
+}
+
 int runRecord(RecordOptions o) {
+  if (const std::string why = refuseToOverwrite(o.output, o.force); !why.empty()) {
+    std::fprintf(stderr, "apscr record: %s\n", why.c_str());
+    return kExitBadInput;
+  }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("record");
@@ -312,9 +325,14 @@ struct RecoverOptions {
   std::string input;
   std::string output;
   bool json = false;
+  bool force = false;
 };
 
 int runRecover(const RecoverOptions& o) {
+  if (const std::string why = refuseToOverwrite(o.output, o.force); !why.empty()) {
+    std::fprintf(stderr, "apscr recover: %s\n", why.c_str());
+    return kExitBadInput;
+  }
   recording::RecoverReport report;
   const core::Status s =
       recording::recover(o.input, o.output, &report, [](std::uint64_t done, std::uint64_t total) {
@@ -350,6 +368,7 @@ struct ReplayOptions {
   std::string file;
   link::PlayerOptions player;
   bool json = false;
+  bool force = false;
 };
 
 /// Raw keys from a terminal on standard input for as long as it lives.
@@ -389,6 +408,15 @@ class RawKeys {
 int runReplay(ReplayOptions o) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  // What the recording's robot said would reach a live robot's stations as if it were true.
+  if (o.common.link.partition == link::LinkConfig{}.partition && !o.force) {
+    std::fprintf(stderr,
+                 "apscr replay: refusing to replay onto '%s', the live robots' partition: "
+                 "stations there would take the recording for the robot. Use another "
+                 "--partition (default apscr-replay), or --force\n",
+                 o.common.link.partition.c_str());
+    return kExitBadInput;
+  }
   if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("replay");
   auto player = link::SessionPlayer::open(o.common.link, o.file, o.player);
   if (!player) {
@@ -482,6 +510,7 @@ void addReplayCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--paused", options->player.start_paused, "start paused (space or s to go on)");
   cmd->add_option("--topic", options->player.topics, "replay only this topic (repeatable)");
   cmd->add_flag("--json", options->json, "print the result as one JSON line");
+  cmd->add_flag("--force", options->force, "replay onto the live partition (apscr) all the same");
   addLinkOptions(cmd, options->common);
   cmd->callback([options, &exit_code] { exit_code = runReplay(*options); });
 }
@@ -498,7 +527,9 @@ void addRecordCommand(CLI::App& app, int& exit_code) {
       "  apscr record -o shift.mcap --split-duration 3600      # shift_000.mcap, shift_001.mcap, "
       "...\n"
       "  apscr record -o run.mcap --json | jq .messages\n");
-  cmd->add_option("-o,--output", options->output, "the MCAP file to write")->required();
+  cmd->add_option("-o,--output", options->output, "the MCAP file to write (never an existing one)")
+      ->required();
+  cmd->add_flag("--force", options->force, "overwrite the output file if it exists");
   cmd->add_option("--duration", options->duration_s, "seconds to record (0: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--split-size", options->split_size_mb,
@@ -551,6 +582,7 @@ void addRecoverCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", options->output, "the file to write")->required();
   cmd->add_flag("--json", options->json, "one JSON object");
+  cmd->add_flag("--force", options->force, "overwrite the output file if it exists");
   cmd->callback([options, &exit_code] { exit_code = runRecover(*options); });
 }
 

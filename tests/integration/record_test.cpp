@@ -437,5 +437,32 @@ TEST_F(RecordCli, InfoRefusesAFileThatIsNotMcapAndNamesIt) {
   EXPECT_FALSE(fs::exists(dir_ / "x.mcap"));
 }
 
+// Nothing is lost by a typo: an output that exists is kept unless --force, and a replay onto
+// the live robots' partition is refused unless --force.
+TEST_F(RecordCli, AnExistingOutputIsKeptAndTheLivePartitionIsNotReplayedOnto) {
+  const fs::path kept = dir_ / "kept.mcap";
+  std::ofstream(kept) << "yesterday's cut\n";
+  const test::CommandRun rec = cli("record -o " + kept.string() + " --duration 1" + link_);
+  EXPECT_EQ(rec.status, 2);
+  EXPECT_NE(rec.stderr_text.find(kept.string() + " exists; pass --force"), std::string::npos)
+      << rec.stderr_text;
+  std::ifstream in(kept);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "yesterday's cut");
+  const test::CommandRun recover = cli("recover " + kept.string() + " -o " + kept.string());
+  EXPECT_EQ(recover.status, 2);
+  EXPECT_NE(recover.stderr_text.find("exists; pass --force"), std::string::npos);
+  // A real recording, then a replay onto the live partition: refused, nothing published.
+  const fs::path cut = dir_ / "cut.mcap";
+  ASSERT_EQ(cli("record -o " + cut.string() + " --duration 1" + link_).status, 0);
+  const test::CommandRun live = cli("replay " + cut.string() + " --partition apscr --domain " +
+                                    std::to_string(config_.domain_id));
+  EXPECT_EQ(live.status, 2);
+  EXPECT_NE(live.stderr_text.find("refusing to replay onto 'apscr'"), std::string::npos)
+      << live.stderr_text;
+  EXPECT_EQ(live.stderr_text.find("replayed"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace apscr
