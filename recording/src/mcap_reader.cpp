@@ -22,6 +22,8 @@ namespace {
 
 /// Larger chunks are refused rather than allocated: ours are a few MiB.
 constexpr std::uint64_t kMaxChunkBytes = 256ull << 20;
+/// The decompressed chunks one read holds at once (chunks whose times overlap).
+constexpr std::uint64_t kMaxHeldBytes = 512ull << 20;
 /// Larger non-chunk records (a schema, a summary) are refused likewise.
 constexpr std::uint64_t kMaxRecordBytes = 64ull << 20;
 constexpr std::uint64_t kRecordHead = 9;  // opcode + u64 length
@@ -388,6 +390,24 @@ struct McapReader::Impl {
       damage(summary_start, bad + "; the file is scanned instead");
       return false;
     }
+    // Each chunk once: an index that lists one chunk many times (or chunks that overlap in the
+    // file) would make every read decompress it again and again, all at once for chunks of
+    // the same time. The repeats are reported and left out; what they point at is read once.
+    std::stable_sort(s.chunks.begin(), s.chunks.end(),
+                     [](const ChunkInfo& a, const ChunkInfo& b) { return a.offset < b.offset; });
+    std::vector<ChunkInfo> once;
+    for (ChunkInfo& c : s.chunks) {
+      if (!once.empty() && c.offset < once.back().offset + once.back().length) {
+        damage(summary_start,
+               "the summary's Chunk Index lists the chunk at byte " +
+                   std::to_string(once.back().offset) +
+                   (c.offset == once.back().offset ? " again" : " and one inside it") +
+                   " (at byte " + std::to_string(c.offset) + "): read once");
+        continue;
+      }
+      once.push_back(std::move(c));
+    }
+    s.chunks = std::move(once);
     // The header, right after the leading magic.
     std::vector<std::uint8_t> head;
     if (!source->read(sizeof detail::kMagic, kRecordHead, head)) return false;
@@ -751,9 +771,23 @@ Status McapReader::readMessages(TimeNs start, TimeNs end, const MessageFn& fn,
   TimeNs batch_end = 0;
   for (const Pending& p : pending) batch_end = std::max(batch_end, p.log_time);
   std::vector<std::uint8_t> content;
+  // Chunks of overlapping times are held together; never more than this at once, whatever the
+  // index says (past it, what is held goes out first: still every message, maybe not quite in
+  // log-time order across the cut, which is reported).
+  std::uint64_t held_bytes = 0;
   for (const ChunkInfo* c : chunks) {
     if (stopped) break;
-    if (!pending.empty() && c->message_start_time > batch_end) emit();
+    if (!pending.empty() && c->message_start_time > batch_end) {
+      emit();
+      held_bytes = 0;
+    }
+    if (held_bytes + c->uncompressed_size > kMaxHeldBytes && !buffers.empty()) {
+      report(c->offset, "chunks of overlapping times hold more than " +
+                            std::to_string(kMaxHeldBytes >> 20) +
+                            " MiB together: messages go out in two batches");
+      emit();
+      held_bytes = 0;
+    }
     if (c->length < kRecordHead || !impl_->source->read(c->offset, c->length, content)) {
       report(c->offset, "the chunk at byte " + std::to_string(c->offset) +
                             " is not all in the file (left out)");
@@ -776,6 +810,7 @@ Status McapReader::readMessages(TimeNs start, TimeNs end, const MessageFn& fn,
       continue;
     }
     buffers.push_back(std::move(records));
+    held_bytes += buffers.back().size();
     const std::size_t bi = buffers.size() - 1;
     const std::size_t first_pending = pending.size();
     const std::string why = walkRecords(

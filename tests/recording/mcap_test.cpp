@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -337,6 +339,63 @@ TEST(Mcap, AHugeLengthFieldIsReportedNotAllocated) {
   ASSERT_FALSE(r2->summary().damage.empty());
   EXPECT_NE(r2->summary().damage[0].what.find("more than this reader accepts"), std::string::npos)
       << r2->summary().damage[0].what;
+  fs::remove(path);
+}
+
+// A crafted summary: the Chunk Index lists the first chunk 200 times more (as one large chunk
+// listed over and over would, to make a reader decompress it without end). The footer's CRC is
+// 0 ("not given") and the Summary Offset records are left out, as the format allows. The
+// repeats are reported and read once: every message comes out exactly once.
+TEST(Mcap, AChunkIndexListingOneChunkManyTimesIsReadOnce) {
+  const fs::path path = tempFile("amplified.mcap");
+  const auto sent = writeSample(path, 2.0);
+  const auto bytes = readBytes(path);
+  auto good = McapReader::open(path.string());
+  ASSERT_TRUE(good.ok());
+  const std::size_t chunks = good->summary().chunks.size();
+  ASSERT_GE(chunks, 2U);
+  // The footer: opcode, length 20, summary start, summary offset start, CRC; then the magic.
+  constexpr std::size_t kMagic = 8;
+  constexpr std::size_t kFooter = 1 + 8 + 20;
+  const std::size_t footer_at = bytes.size() - kMagic - kFooter;
+  std::uint64_t summary_start = 0;
+  std::memcpy(&summary_start, &bytes[footer_at + 9], 8);
+  ASSERT_GT(summary_start, 0U);
+  std::vector<std::uint8_t> out(bytes.begin(), bytes.begin() + static_cast<long>(summary_start));
+  std::vector<std::uint8_t> first_index;
+  for (std::size_t at = summary_start; at < footer_at;) {
+    const std::uint8_t op = bytes[at];
+    std::uint64_t len = 0;
+    std::memcpy(&len, &bytes[at + 1], 8);
+    const auto begin = bytes.begin() + static_cast<long>(at);
+    const auto end = begin + static_cast<long>(9 + len);
+    if (op == 0x08 && first_index.empty()) first_index.assign(begin, end);
+    if (op != 0x0E) out.insert(out.end(), begin, end);  // summary offsets left out
+    at += 9 + len;
+  }
+  ASSERT_FALSE(first_index.empty());
+  for (int i = 0; i < 200; ++i) out.insert(out.end(), first_index.begin(), first_index.end());
+  std::vector<std::uint8_t> footer(kFooter, 0);
+  footer[0] = 0x02;
+  const std::uint64_t twenty = 20;
+  std::memcpy(&footer[1], &twenty, 8);
+  std::memcpy(&footer[9], &summary_start, 8);  // summary offset start 0, CRC 0
+  out.insert(out.end(), footer.begin(), footer.end());
+  out.insert(out.end(), bytes.end() - kMagic, bytes.end());
+
+  auto r = McapReader::fromBytes(out);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_TRUE(r->summary().indexed);
+  EXPECT_EQ(r->summary().chunks.size(), chunks);
+  ASSERT_FALSE(r->summary().damage.empty());
+  EXPECT_NE(r->summary().damage[0].what.find("lists the chunk at byte"), std::string::npos)
+      << r->summary().damage[0].what;
+  const auto got = readBack(*r);
+  ASSERT_EQ(got.size(), sent.size()) << "a chunk listed twice was read twice";
+  const auto expected = inLogOrder(sent);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_TRUE(sameMessage(got[i], expected[i])) << "message " << i;
+  }
   fs::remove(path);
 }
 
