@@ -26,6 +26,12 @@ recording::TimeNs systemNowNs() {
                                             .count());
 }
 
+recording::TimeNs steadyNowNs() {
+  return static_cast<recording::TimeNs>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                            std::chrono::steady_clock::now().time_since_epoch())
+                                            .count());
+}
+
 std::string numberedPath(const std::string& path, int index) {
   const std::filesystem::path p(path);
   char suffix[16];
@@ -62,7 +68,16 @@ struct SessionRecorder::Impl {
   std::atomic<bool> running{false};
 
   Impl(const LinkConfig& config, RecorderOptions o) : options(std::move(o)), participant(config) {
-    if (!options.clock) options.clock = systemNowNs;
+    if (!options.clock) {
+      // The wall clock is read once, at the start; from there the monotonic clock counts, so
+      // a step of the wall clock (NTP, an operator setting the time) neither moves log times
+      // backwards nor stops the half-second chunk flush.
+      const auto wall = options.wall_clock ? options.wall_clock : systemNowNs;
+      const auto mono = options.monotonic_clock ? options.monotonic_clock : steadyNowNs;
+      const recording::TimeNs wall0 = wall();
+      const recording::TimeNs mono0 = mono();
+      options.clock = [wall0, mono0, mono] { return wall0 + (mono() - mono0); };
+    }
     for (const detail::Topic t : detail::kAllTopics) {
       readers.push_back({t, participant.makeRecorderReader(t)});
     }

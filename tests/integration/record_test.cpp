@@ -7,6 +7,8 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+
+#include <atomic>
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
@@ -462,6 +464,52 @@ TEST_F(RecordCli, AnExistingOutputIsKeptAndTheLivePartitionIsNotReplayedOnto) {
   EXPECT_NE(live.stderr_text.find("refusing to replay onto 'apscr'"), std::string::npos)
       << live.stderr_text;
   EXPECT_EQ(live.stderr_text.find("replayed"), std::string::npos);
+}
+
+// The recorder's log time follows the monotonic clock from one reading of the wall clock: a
+// wall clock stepped back an hour mid-recording moves no log time backwards, and the messages
+// span the real time recorded.
+TEST_F(RecordCli, TheLogTimeIgnoresAWallClockSteppedBackMidRecording) {
+  const fs::path file = dir_ / "stepped.mcap";
+  link::LinkConfig rc = config_;
+  rc.identity = "stepped-recorder";
+  link::RecorderOptions ro;
+  ro.path = file.string();
+  std::atomic<bool> stepped{false};  // read by the recorder's clock
+  ro.wall_clock = [&]() -> recording::TimeNs {
+    const auto wall =
+        static_cast<recording::TimeNs>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                           std::chrono::system_clock::now().time_since_epoch())
+                                           .count());
+    return stepped.load() ? wall - 3'600'000'000'000ULL : wall;  // an hour back
+  };
+  link::SessionRecorder recorder(rc, ro);
+  ASSERT_TRUE(recorder.start().ok());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  stepped.store(true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_TRUE(recorder.stop().ok());
+  const double real_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  auto in = recording::McapReader::open(file.string());
+  ASSERT_TRUE(in.ok());
+  // Read in log-time order: log times taken from the stepped wall clock would put the last
+  // second and a half an hour before the first, and the span would be an hour.
+  recording::TimeNs last = 0;
+  std::size_t n = 0;
+  recording::TimeNs first = 0;
+  ASSERT_TRUE(in->readMessages(0, ~recording::TimeNs{0},
+                               [&](const recording::Channel&, const recording::MessageView& m) {
+                                 if (n++ == 0) first = m.log_time;
+                                 last = m.log_time;
+                                 return true;
+                               })
+                  .ok());
+  ASSERT_GT(n, 50U) << "the robot's poses should be there";
+  const double span_s = static_cast<double>(last - first) / 1e9;
+  EXPECT_GT(span_s, 2.0);
+  EXPECT_LT(span_s, real_s + 0.5);
 }
 
 }  // namespace

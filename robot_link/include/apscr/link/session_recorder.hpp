@@ -24,8 +24,12 @@ struct RecorderOptions {
   /// "plant", "landmark_map": the configuration files' text).
   std::vector<recording::Metadata> metadata;
   int zstd_level = 3;
-  /// Log time (ns since the Unix epoch); the system clock when empty.
+  /// Log time (ns since the Unix epoch). When empty: the wall clock read once at the start,
+  /// then the monotonic clock's time since (a step of the wall clock does not move it).
   std::function<recording::TimeNs()> clock;
+  /// The two clocks behind the default log time (the system and the steady clock when empty).
+  std::function<recording::TimeNs()> wall_clock;
+  std::function<recording::TimeNs()> monotonic_clock;
 };
 
 /// What a recorder has written so far.
