@@ -55,6 +55,19 @@ class OnboardProcess : public ::testing::Test {
     return std::nullopt;
   }
 
+  // Sends `kind` again until it is accepted or 5 s pass (the robot refuses commands until it
+  // has heard the station's heartbeat); the last answer, nullopt when none came.
+  std::optional<core::CommandAck> sendUntilAccepted(core::CommandKind kind) {
+    std::optional<std::pair<core::CommandAck, Clock::duration>> answer;
+    const auto deadline = Clock::now() + milliseconds(5000);
+    do {
+      answer = roundTrip(kind, milliseconds(2000));
+    } while (Clock::now() < deadline &&
+             (!answer || answer->first.result != core::AckResult::Accepted));
+    if (!answer) return std::nullopt;
+    return answer->first;
+  }
+
   // Bounded wait until the robot's published state satisfies `pred`.
   std::optional<core::RobotStatus> waitForState(
       const std::function<bool(const core::RobotStatus&)>& pred, milliseconds timeout) {
@@ -68,15 +81,9 @@ class OnboardProcess : public ::testing::Test {
 
   // Starts the procedure and drives on to the first cutting position.
   void startAndMoveForward() {
-    // Retried while the robot has not yet heard the station's heartbeat.
-    std::optional<std::pair<core::CommandAck, Clock::duration>> start;
-    const auto deadline = Clock::now() + milliseconds(5000);
-    do {
-      start = roundTrip(core::CommandKind::AutonomousMode, milliseconds(2000));
-    } while (Clock::now() < deadline &&
-             (!start || start->first.result != core::AckResult::Accepted));
+    const auto start = sendUntilAccepted(core::CommandKind::AutonomousMode);
     ASSERT_TRUE(start.has_value());
-    ASSERT_EQ(start->first.result, core::AckResult::Accepted) << start->first.reason;
+    ASSERT_EQ(start->result, core::AckResult::Accepted) << start->reason;
     ASSERT_TRUE(waitForState([](const core::RobotStatus& st) { return st.awaiting == 2; },
                              milliseconds(15000)))
         << "the robot never asked for Moving Forward; it says: "
@@ -209,14 +216,9 @@ TEST_F(OnboardProcess, EmergencyStopLatchesAtOnceAndOnlyAResetClearsIt) {
 // control, and the holder's own commands still count.
 TEST_F(OnboardProcess, AForgerClaimingTheHoldersIdentityCommandsNothingAsIt) {
   start({"--camera-every", "0", "--forward-camera-every", "0"});
-  std::optional<std::pair<core::CommandAck, Clock::duration>> manual;
-  const auto deadline = Clock::now() + milliseconds(5000);
-  do {
-    manual = roundTrip(core::CommandKind::ManualMode, milliseconds(2000));
-  } while (Clock::now() < deadline &&
-           (!manual || manual->first.result != core::AckResult::Accepted));
+  const auto manual = sendUntilAccepted(core::CommandKind::ManualMode);
   ASSERT_TRUE(manual.has_value());
-  ASSERT_EQ(manual->first.result, core::AckResult::Accepted) << manual->first.reason;
+  ASSERT_EQ(manual->result, core::AckResult::Accepted) << manual->reason;
   const std::string holder = station_->origin();
   ASSERT_TRUE(waitForState([&](const auto& st) { return st.control_holder == holder; },
                            milliseconds(3000)));
@@ -277,14 +279,9 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   link::LinkConfig observer_config = config_;
   observer_config.identity = "observer-station";
   auto observer = std::make_unique<link::StationLink>(observer_config);
-  std::optional<std::pair<core::CommandAck, Clock::duration>> manual;
-  const auto deadline = Clock::now() + milliseconds(5000);
-  do {
-    manual = roundTrip(core::CommandKind::ManualMode, milliseconds(2000));
-  } while (Clock::now() < deadline &&
-           (!manual || manual->first.result != core::AckResult::Accepted));
+  const auto manual = sendUntilAccepted(core::CommandKind::ManualMode);
   ASSERT_TRUE(manual.has_value());
-  ASSERT_EQ(manual->first.result, core::AckResult::Accepted) << manual->first.reason;
+  ASSERT_EQ(manual->result, core::AckResult::Accepted) << manual->reason;
   const std::string me = station_->origin();
   ASSERT_TRUE(
       waitForState([&](const auto& st) { return st.control_holder == me; }, milliseconds(3000)));
