@@ -4,12 +4,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
-add_executable(apscr-onboard onboard/main.cpp onboard/onboard_loop.cpp onboard/camera_worker.cpp onboard/localization_pipeline.cpp
-               onboard/robot_system.cpp onboard/run_summary.cpp onboard/service_notifier.cpp
-               onboard/robot_config.cpp)
+add_executable(apscr-onboard onboard/main.cpp onboard/simulator_robot.cpp onboard/run_summary.cpp
+               onboard/service_notifier.cpp onboard/robot_config.cpp)
 apscr_target(apscr-onboard)
 target_include_directories(apscr-onboard PRIVATE onboard common)
-target_link_libraries(apscr-onboard PRIVATE apscr::behaviors apscr::hardware apscr::sim apscr::robot_link
+target_link_libraries(apscr-onboard PRIVATE apscr::onboard apscr::hardware apscr::sim
                       CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::SYSTEMD yaml-cpp)
 
 # The robot's I/O board, simulated, on the real protocol (Modbus TCP or RTU on a pty).

@@ -37,14 +37,11 @@ apscr_test(sim_test LABEL unit TIMEOUT 300 SOURCES sim/plant_test.cpp sim/proced
            sim/safety_test.cpp
            LIBS apscr::sim)
 apscr_test(rgbd_renderer_test LABEL unit SOURCES sim/rgbd_renderer_test.cpp LIBS apscr::sim)
-apscr_test(localization_pipeline_test LABEL unit TIMEOUT 180 SOURCES app/localization_pipeline_test.cpp
-           ${PROJECT_SOURCE_DIR}/app/onboard/localization_pipeline.cpp
-           ${PROJECT_SOURCE_DIR}/app/onboard/camera_worker.cpp LIBS apscr::sim)
-target_include_directories(localization_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/app/onboard)
-apscr_test(localization_run_test LABEL integration TIMEOUT 300 SOURCES app/localization_run_test.cpp
-           ${PROJECT_SOURCE_DIR}/app/onboard/localization_pipeline.cpp
-           ${PROJECT_SOURCE_DIR}/app/onboard/camera_worker.cpp LIBS apscr::sim)
-target_include_directories(localization_run_test PRIVATE ${PROJECT_SOURCE_DIR}/app/onboard)
+apscr_test(localization_pipeline_test LABEL unit TIMEOUT 180 SOURCES onboard/localization_pipeline_test.cpp
+           onboard/wheel_odometry_test.cpp LIBS apscr::onboard apscr::sim)
+apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp LIBS apscr::onboard)
+apscr_test(localization_run_test LABEL integration TIMEOUT 300 SOURCES onboard/localization_run_test.cpp
+           LIBS apscr::onboard apscr::sim)
 apscr_test(exhaustive_test LABEL unit TIMEOUT 900 SOURCES sim/exhaustive_test.cpp LIBS apscr::sim)
 apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.cpp LIBS apscr::localization)
 apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/procedure_view_test.cpp
@@ -112,7 +109,7 @@ add_test(NAME dependency_rules_reject_forbidden_includes
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_dependency_rules.cmake)
 set_tests_properties(dependency_rules dependency_rules_reject_forbidden_includes PROPERTIES LABELS unit)
 set_tests_properties(dependency_rules_reject_forbidden_includes PROPERTIES
-  PASS_REGULAR_EXPRESSION "bad_behavior.hpp.fixture: Qt or VTK below widgets/.*bad_core.cpp.fixture: DDS outside robot_link/src.*bad_core.cpp.fixture: OpenCV in core/, behaviors/ or hardware/.*bad_hardware.hpp.fixture: libmodbus outside hardware/src.*bad_hardware.hpp.fixture: the simulator included by the robot's side")
+  PASS_REGULAR_EXPRESSION "bad_behavior.hpp.fixture: Qt or VTK below widgets/.*bad_core.cpp.fixture: DDS outside robot_link/src.*bad_core.cpp.fixture: OpenCV in core/, behaviors/ or hardware/.*bad_hardware.hpp.fixture: libmodbus outside hardware/src.*bad_hardware.hpp.fixture: the simulator included by the robot's side.*bad_onboard.cpp.fixture: the simulator included by the robot's side")
 
 if(APSCR_BUILD_STATION)
   # GUI tests need an X display: run them under xvfb-run when there is none.

@@ -5,11 +5,14 @@
 #include "apscr/core/version.hpp"
 #include "apscr/hardware/modbus_hardware.hpp"
 #include "apscr/link/robot_link.hpp"
-#include "onboard_loop.hpp"
+#include "apscr/onboard/log.hpp"
+#include "apscr/onboard/onboard_loop.hpp"
+#include "apscr/sim/simulated_cameras.hpp"
 #include "robot_config.hpp"
 #include "run_summary.hpp"
 #include "security_options.hpp"
 #include "service_notifier.hpp"
+#include "simulator_robot.hpp"
 #include "version_flag.hpp"
 
 #include <CLI/CLI.hpp>
@@ -42,6 +45,9 @@ std::optional<std::filesystem::file_time_type> modified(const std::string& path)
 }  // namespace
 
 int main(int argc, char** argv) {
+  // To the journal under systemd, else standard error with time stamps (the level from
+  // --log-level once the command line is read).
+  (void)apscr::onboard::configureLog("apscr-onboard", apscr::onboard::LogLevel::Info);
   CLI::App cli{
       "apscr-onboard: the APSCR robot controller and its link to the station.\n\n"
       "Examples:\n"
@@ -62,7 +68,8 @@ int main(int argc, char** argv) {
   int max_stall_ms = -1;  // from the map's watchdog
   bool board_is_simulated = false;
   apscr::link::LinkConfig link_config;
-  apscr::app::OnboardOptions options;
+  apscr::onboard::OnboardOptions options;
+  apscr::sim::SimulatedRobotOptions robot_options;  // the controller's, and with --sim the plant's
   double duration_s = 0.0;
   std::string camera_file = apscr::core::findResource("cameras/ir_upward.yml").string();
   std::string landmark_file;
@@ -98,16 +105,16 @@ int main(int argc, char** argv) {
   cli.add_option(
       "--dds-config", link_config.dds_config,
       "Cyclone DDS configuration file (default: $CYCLONEDDS_URI, else resources/dds/loopback.xml)");
-  double speed_mps = options.robot.controller.procedure.travel_speed_mps;
+  double speed_mps = robot_options.controller.procedure.travel_speed_mps;
   cli.add_option("--speed-mps", speed_mps, "travel speed along the fence between cuts")
       ->check(CLI::Range(0.01, 0.6))
       ->capture_default_str();
-  cli.add_option("--start-x-m", options.robot.plant.start_x_m, "start position along the fence")
+  cli.add_option("--start-x-m", robot_options.plant.start_x_m, "start position along the fence")
       ->capture_default_str();
   std::string strip = "1.5x60x0.1";
   cli.add_option("--strip", strip, "the poor strip: WIDTHxLENGTHxTHICKNESS in metres")
       ->capture_default_str();
-  cli.add_option("--crane-capacity", options.robot.controller.plan.crane_capacity_t,
+  cli.add_option("--crane-capacity", robot_options.controller.plan.crane_capacity_t,
                  "heaviest piece the crane lifts, tonnes")
       ->check(CLI::Range(0.5, 500.0))
       ->capture_default_str();
@@ -160,6 +167,12 @@ int main(int argc, char** argv) {
   cli.add_option("--config", config_file,
                  "the robot's configuration (YAML, resources/robot/): every option below as a "
                  "key; options on the command line override it");
+  std::string log_level = "info";
+  cli.add_option("--log-level", log_level,
+                 "the least a message must matter to be logged: debug, info, warning or error "
+                 "(to the journal under systemd, else standard error)")
+      ->check(CLI::IsMember({"debug", "info", "warning", "error"}))
+      ->capture_default_str();
   bool print_config = false;
   cli.add_flag("--print-config", print_config,
                "print the effective configuration (the file with the command line applied, "
@@ -171,7 +184,7 @@ int main(int argc, char** argv) {
     try {
       settings = apscr::app::readRobotConfig(file);
     } catch (const apscr::app::RobotConfigError& e) {
-      std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s", e.what());
       return 2;
     }
   }
@@ -184,72 +197,76 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
       if (e.get_exit_code() == 0 || settings.empty()) return cli.exit(e);  // help, version
       const std::string explained = apscr::app::explainParseError(e.what(), settings, args);
-      std::fprintf(stderr, "apscr-onboard: %s\n", explained.c_str());
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s", explained.c_str());
       return explained != e.what() ? 2 : e.get_exit_code();  // 2: the file is wrong
     }
   }
+  apscr::onboard::setLogLevel(
+      apscr::onboard::parseLogLevel(log_level).value_or(apscr::onboard::LogLevel::Info));
   if (print_config) {
     std::cout << apscr::app::printRobotConfig(cli, settings, args) << std::flush;
     return 0;
   }
 
   if (!sim && hardware_spec.empty()) {
-    std::fprintf(stderr,
-                 "apscr-onboard: say what to drive: --hardware modbus-tcp:HOST:PORT or "
-                 "modbus-rtu:DEVICE (the robot's I/O board), or --sim (the built-in plant "
-                 "simulator)\n");
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                         "say what to drive: --hardware modbus-tcp:HOST:PORT or "
+                         "modbus-rtu:DEVICE (the robot's I/O board), or --sim (the built-in plant "
+                         "simulator)");
     return 2;
   }
   if (!sim && !faults.empty()) {
-    std::fprintf(stderr,
-                 "apscr-onboard: --fault needs --sim (the built-in plant); through the I/O "
-                 "board's simulator, inject faults on apscr-io-sim's standard input\n");
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                         "--fault needs --sim (the built-in plant); through the I/O "
+                         "board's simulator, inject faults on apscr-io-sim's standard input");
     return 2;
   }
   if (!sim && dry_run && !board_is_simulated) {
-    std::fprintf(stderr,
-                 "apscr-onboard: --dry-run with --hardware needs --board-is-simulated: a "
-                 "rehearsal never drives a real robot\n");
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                         "--dry-run with --hardware needs --board-is-simulated: a "
+                         "rehearsal never drives a real robot");
     return 2;
   }
   if (link_config.identity.empty()) link_config.identity = apscr::link::defaultIdentity("robot");
 
-  options.robot.controller.procedure.travel_speed_mps = speed_mps;
+  robot_options.controller.procedure.travel_speed_mps = speed_mps;
   {
-    const auto& layout = options.robot.plant.layout;
+    const auto& layout = robot_options.plant.layout;
     const auto parsed = apscr::behaviors::parseStripSpec(strip, layout.strip.min_x_m);
     if (!parsed) {
-      std::fprintf(stderr, "apscr-onboard: %s\n", parsed.status().message().c_str());
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s",
+                           parsed.status().message().c_str());
       return 2;
     }
-    apscr::sim::placeStrip(options.robot.plant, *parsed);
-    options.robot.controller.strip = *parsed;
+    apscr::sim::placeStrip(robot_options.plant, *parsed);
+    robot_options.controller.strip = *parsed;
   }
   for (const std::string& text : faults) {
     auto spec = apscr::sim::parseFaultSpec(text);
     if (!spec) {
-      std::fprintf(stderr, "apscr-onboard: %s\n", spec.status().message().c_str());
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s", spec.status().message().c_str());
       return 2;
     }
-    options.robot.faults.push_back(*spec);
+    robot_options.faults.push_back(*spec);
   }
   try {
     const apscr::link::ResolvedDdsConfig dds = apscr::link::resolveDdsConfig(link_config);
     // Who may command comes from the link's authentication: without it the robot runs only
     // when told so, or as the simulator on the loopback configuration.
     if (!link_config.security.enabled() && !insecure && !(sim && dds.source == "default")) {
-      std::fprintf(stderr,
-                   "apscr-onboard: refusing to run on an unauthenticated link (%s, %s): anyone "
-                   "who reaches it could command the robot. Pass --security DIR "
-                   "--security-identity NAME (scripts/make_pki.sh makes them), or --insecure "
-                   "to accept that\n",
-                   dds.value.c_str(), dds.source.c_str());
+      apscr::onboard::logf(
+          apscr::onboard::LogLevel::Error,
+          "refusing to run on an unauthenticated link (%s, %s): anyone "
+          "who reaches it could command the robot. Pass --security DIR "
+          "--security-identity NAME (scripts/make_pki.sh makes them), or --insecure "
+          "to accept that",
+          dds.value.c_str(), dds.source.c_str());
       return 2;
     }
     options.camera = apscr::localization::readCameraFile(camera_file);
-    options.true_camera = true_camera_file.empty()
-                              ? options.camera
-                              : apscr::localization::readCameraFile(true_camera_file);
+    const apscr::localization::CameraModel true_camera =
+        true_camera_file.empty() ? options.camera
+                                 : apscr::localization::readCameraFile(true_camera_file);
     options.circle_markers = ceiling == "circle";
     if (landmark_file.empty()) {
       landmark_file =
@@ -263,17 +280,32 @@ int main(int argc, char** argv) {
     apscr::core::ManualClock plant_clock;
     std::unique_ptr<apscr::hardware::ModbusHardware> board;
     std::unique_ptr<apscr::sim::SimulatedRobot> simulated;
-    std::unique_ptr<apscr::app::RobotSystem> robot;
-    const apscr::sim::CuttingPlant* plant = nullptr;
+    std::unique_ptr<apscr::onboard::RobotSystem> robot;
+    // The robot's cameras: with --sim the simulator's, rendered where the plant has the robot.
+    std::unique_ptr<apscr::sim::SimulatedCeilingCamera> sim_ceiling;
+    std::unique_ptr<apscr::sim::SimulatedRgbdCamera> sim_forward;
+    apscr::onboard::OnboardCameras cameras;
     if (sim) {
       simulated = std::make_unique<apscr::sim::SimulatedRobot>(
-          options.robot, apscr::behaviors::CuttingTables::standard(), plant_clock.now());
+          robot_options, apscr::behaviors::CuttingTables::standard(), plant_clock.now());
       robot = std::make_unique<apscr::app::SimulatorRobot>(*simulated);
-      plant = &simulated->plant();
+      const apscr::sim::CuttingPlant& plant = simulated->plant();
+      const auto true_pose = [&plant] { return plant.truePose(); };
+      apscr::sim::SimulatedCeilingCameraOptions ceiling_options;
+      ceiling_options.lens = true_camera;
+      ceiling_options.ceiling = options.landmarks;
+      ceiling_options.circle_markers = options.circle_markers;
+      ceiling_options.camera_z_m = options.camera_z_m;
+      sim_ceiling =
+          std::make_unique<apscr::sim::SimulatedCeilingCamera>(true_pose, ceiling_options);
+      sim_forward =
+          std::make_unique<apscr::sim::SimulatedRgbdCamera>(true_pose, robot_options.plant.layout);
+      cameras = {sim_ceiling.get(), sim_forward.get()};
     } else {
       const auto endpoint = apscr::hardware::parseModbusEndpoint(hardware_spec);
       if (!endpoint) {
-        std::fprintf(stderr, "apscr-onboard: %s\n", endpoint.status().message().c_str());
+        apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s",
+                             endpoint.status().message().c_str());
         return 2;
       }
       apscr::hardware::RegisterMap map = apscr::hardware::readRegisterMap(register_map_file);
@@ -281,29 +313,32 @@ int main(int argc, char** argv) {
           std::chrono::duration_cast<std::chrono::milliseconds>(map.watchdog_timeout).count());
       // The board must hear a toggle at least twice per watchdog time.
       if (2 * control_tick_ms > watchdog_ms) {
-        std::fprintf(stderr,
-                     "apscr-onboard: refusing to start: a %d ms tick toggles the watchdog less "
-                     "than twice in the board's %d ms (%s); use --control-tick-ms %d or less\n",
-                     control_tick_ms, watchdog_ms, register_map_file.c_str(), watchdog_ms / 2);
+        apscr::onboard::logf(
+            apscr::onboard::LogLevel::Error,
+            "refusing to start: a %d ms tick toggles the watchdog less "
+            "than twice in the board's %d ms (%s); use --control-tick-ms %d or less",
+            control_tick_ms, watchdog_ms, register_map_file.c_str(), watchdog_ms / 2);
         return 2;
       }
       // A stall the board's watchdog may have caught must latch on the robot too: the bound
       // lies below the watchdog time, so the robot never goes on after a trip it did not see.
       if (max_stall_ms < 0) max_stall_ms = watchdog_ms - 2 * control_tick_ms;
       if (max_stall_ms < control_tick_ms || max_stall_ms > watchdog_ms - control_tick_ms) {
-        std::fprintf(stderr,
-                     "apscr-onboard: --max-stall-ms %d: must be %d to %d ms (one tick to the "
-                     "board's %d ms watchdog less one tick)\n",
-                     max_stall_ms, control_tick_ms, watchdog_ms - control_tick_ms, watchdog_ms);
+        apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                             "--max-stall-ms %d: must be %d to %d ms (one tick to the "
+                             "board's %d ms watchdog less one tick)",
+                             max_stall_ms, control_tick_ms, watchdog_ms - control_tick_ms,
+                             watchdog_ms);
         return 2;
       }
       if (options.time_scale != 1.0 && !board_is_simulated) {
-        std::fprintf(stderr,
-                     "apscr-onboard: --time-scale %g with --hardware: only against a simulated "
-                     "board in lockstep (--board-is-simulated); on a real board the ignition "
-                     "window, the valve travel and the teleoperation timeout would stretch with "
-                     "the clock\n",
-                     options.time_scale);
+        apscr::onboard::logf(
+            apscr::onboard::LogLevel::Error,
+            "--time-scale %g with --hardware: only against a simulated "
+            "board in lockstep (--board-is-simulated); on a real board the ignition "
+            "window, the valve travel and the teleoperation timeout would stretch with "
+            "the clock",
+            options.time_scale);
         return 2;
       }
       options.control_tick = std::chrono::milliseconds(control_tick_ms);
@@ -326,46 +361,49 @@ int main(int argc, char** argv) {
         const apscr::hardware::BusBudget budget =
             apscr::hardware::rtuTickBudget(map, endpoint->line, endpoint->turnaround);
         const double allowed_s = 0.8 * control_tick_ms * 1e-3;
-        std::fprintf(stderr,
-                     "apscr-onboard: one tick needs %.2f ms on the line (%d transactions, %d "
-                     "bytes at %d baud, %.2f ms with the board's turnaround) of the %d ms tick\n",
-                     budget.bus_s * 1e3, budget.transactions, budget.bytes, endpoint->line.baud,
-                     budget.total_s * 1e3, control_tick_ms);
+        apscr::onboard::logf(
+            apscr::onboard::LogLevel::Info,
+            "one tick needs %.2f ms on the line (%d transactions, %d "
+            "bytes at %d baud, %.2f ms with the board's turnaround) of the %d ms tick",
+            budget.bus_s * 1e3, budget.transactions, budget.bytes, endpoint->line.baud,
+            budget.total_s * 1e3, control_tick_ms);
         if (budget.total_s > allowed_s) {
-          std::fprintf(stderr,
-                       "apscr-onboard: refusing to start: the register map %s needs %.2f ms of "
-                       "bus time per tick at %d baud, more than %.2f ms (80 %% of the %d ms "
-                       "tick); use a faster line or a longer --control-tick-ms\n",
-                       register_map_file.c_str(), budget.total_s * 1e3, endpoint->line.baud,
-                       allowed_s * 1e3, control_tick_ms);
+          apscr::onboard::logf(
+              apscr::onboard::LogLevel::Error,
+              "refusing to start: the register map %s needs %.2f ms of "
+              "bus time per tick at %d baud, more than %.2f ms (80 %% of the %d ms "
+              "tick); use a faster line or a longer --control-tick-ms",
+              register_map_file.c_str(), budget.total_s * 1e3, endpoint->line.baud, allowed_s * 1e3,
+              control_tick_ms);
           return 2;
         }
       }
       auto opened = apscr::hardware::ModbusHardware::open(
           *endpoint, std::move(map), [](const std::string& line) {
-            std::fprintf(stderr, "apscr-onboard: %s\n", line.c_str());
+            apscr::onboard::logf(apscr::onboard::LogLevel::Warning, "%s", line.c_str());
           });
       if (!opened) {
-        std::fprintf(stderr, "apscr-onboard: %s\n", opened.status().message().c_str());
+        apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s",
+                             opened.status().message().c_str());
         return 1;
       }
       board = std::move(*opened);
-      robot = std::make_unique<apscr::app::HardwareRobot>(
-          options.robot.controller, apscr::behaviors::CuttingTables::standard(), *board);
+      robot = std::make_unique<apscr::onboard::HardwareRobot>(
+          robot_options.controller, apscr::behaviors::CuttingTables::standard(), *board);
     }
     // Whatever ends this process from here on, the outputs go safe on the way out.
     // Written at once when the loop ends or throws (before the link is torn down, which may
     // take longer than the board's watchdog), and by the destructor on any other way out.
     struct SafeOnExit {
-      apscr::app::RobotSystem& robot;
+      apscr::onboard::RobotSystem& robot;
       apscr::core::ManualClock& clock;
       bool written = false;
       void write() {
         if (written) return;
         written = true;
         if (const apscr::core::Status s = robot.writeSafe(clock.now()); !s.ok()) {
-          std::fprintf(stderr, "apscr-onboard: the safe state was not written on exit: %s\n",
-                       s.message().c_str());
+          apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                               "the safe state was not written on exit: %s", s.message().c_str());
         }
       }
       ~SafeOnExit() { write(); }
@@ -383,26 +421,30 @@ int main(int argc, char** argv) {
       };
       apscr::core::StaticConfig config;
       config.robot = link.identity();
-      config.layout = options.robot.plant.layout;
+      config.layout = robot_options.plant.layout;
       config.landmark_map_file = landmark_file;
       config.landmark_map_yaml = text(landmark_file);
       config.camera_file = camera_file;
       config.camera_yaml = text(camera_file);
       config.sim_faults = robot->simFaults();
       if (const apscr::core::Status s = link.publishStaticConfig(config); !s.ok()) {
-        std::fprintf(stderr, "apscr-onboard: the stations get no static configuration: %s\n",
-                     s.message().c_str());
+        apscr::onboard::logf(apscr::onboard::LogLevel::Warning,
+                             "the stations get no static configuration: %s", s.message().c_str());
       }
     }
     const apscr::core::SystemClock wall_clock;
-    apscr::app::OnboardLoop loop(options, *robot, link, plant_clock, wall_clock, plant);
+    // Parked at the start of the fence, known to a few centimetres until the first fix.
+    options.localization.start.pose = {robot_options.plant.start_x_m,
+                                       robot_options.plant.layout.robot_lane_y_m, 0.0};
+    options.localization.start.covariance = Eigen::Vector3d(4e-4, 2.5e-3, 1e-4).asDiagonal();
+    apscr::onboard::OnboardLoop loop(options, *robot, link, plant_clock, wall_clock, cameras);
     std::signal(SIGHUP, onHangup);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
-    std::fprintf(
-        stderr,
-        "apscr-onboard %s: %s; DDS domain %d, partition '%s', config %s (%s)%s; "
-        "control tick %lld ms of plant time, time scale %.1f\n",
+    apscr::onboard::logf(
+        apscr::onboard::LogLevel::Info,
+        "version %s: %s; DDS domain %d, partition '%s', config %s (%s)%s; "
+        "control tick %lld ms of plant time, time scale %.1f",
         apscr::core::kVersion, board ? board->endpoint().describe().c_str() : "simulated plant",
         link_config.domain_id, link_config.partition.c_str(), dds.value.c_str(), dds.source.c_str(),
         link_config.security.enabled()
@@ -419,8 +461,9 @@ int main(int argc, char** argv) {
                   (board ? board->endpoint().describe() : std::string("the simulated plant")) +
                   ", partition " + link_config.partition);
     if (service.watchdogInterval().count() > 0) {
-      std::fprintf(stderr, "apscr-onboard: petting systemd's watchdog (%lld ms) from the loop\n",
-                   static_cast<long long>(service.watchdogInterval().count() / 1000));
+      apscr::onboard::logf(apscr::onboard::LogLevel::Info,
+                           "petting systemd's watchdog (%lld ms) from the loop",
+                           static_cast<long long>(service.watchdogInterval().count() / 1000));
     }
 
     const auto start = std::chrono::steady_clock::now();
@@ -442,9 +485,11 @@ int main(int argc, char** argv) {
             camera_stamp = stamp;
             try {
               loop.setCamera(apscr::localization::readCameraFile(camera_file));
-              std::fprintf(stderr, "apscr-onboard: camera file %s reloaded\n", camera_file.c_str());
+              apscr::onboard::logf(apscr::onboard::LogLevel::Info, "camera file %s reloaded",
+                                   camera_file.c_str());
             } catch (const apscr::localization::CameraFileError& e) {
-              std::fprintf(stderr, "apscr-onboard: %s; keeping the camera in use\n", e.what());
+              apscr::onboard::logf(apscr::onboard::LogLevel::Warning,
+                                   "%s; keeping the camera in use", e.what());
             }
           }
         }
@@ -481,26 +526,26 @@ int main(int argc, char** argv) {
     std::sort(work_ms.begin(), work_ms.end());
     const double median = work_ms.empty() ? 0.0 : work_ms[work_ms.size() / 2];
     const double worst = work_ms.empty() ? 0.0 : work_ms.back();
-    std::fprintf(stderr,
-                 "apscr-onboard: stopped after %zu ticks; tick work median %.2f ms, max %.2f ms; "
-                 "%llu overruns of the %lld ms period\n",
-                 work_ms.size(), median, worst, static_cast<unsigned long long>(overruns),
-                 static_cast<long long>(options.loop_period.count()));
+    apscr::onboard::logf(apscr::onboard::LogLevel::Info,
+                         "stopped after %zu ticks; tick work median %.2f ms, max %.2f ms; "
+                         "%llu overruns of the %lld ms period",
+                         work_ms.size(), median, worst, static_cast<unsigned long long>(overruns),
+                         static_cast<long long>(options.loop_period.count()));
     if (board) {
       const apscr::hardware::BusStats& b = board->stats();
-      std::fprintf(stderr,
-                   "apscr-onboard: bus: %llu transactions, %llu failed (%llu timeouts, %llu CRC, "
-                   "%llu exceptions), %llu disconnects, %llu fault values, %llu out of range; "
-                   "%llu loop stalls\n",
-                   static_cast<unsigned long long>(b.transactions),
-                   static_cast<unsigned long long>(b.failed),
-                   static_cast<unsigned long long>(b.timeouts),
-                   static_cast<unsigned long long>(b.crc_errors),
-                   static_cast<unsigned long long>(b.exceptions),
-                   static_cast<unsigned long long>(b.disconnects),
-                   static_cast<unsigned long long>(b.fault_values),
-                   static_cast<unsigned long long>(b.out_of_range),
-                   static_cast<unsigned long long>(loop.stalls()));
+      apscr::onboard::logf(
+          apscr::onboard::LogLevel::Info,
+          "bus: %llu transactions, %llu failed (%llu timeouts, %llu CRC, "
+          "%llu exceptions), %llu disconnects, %llu fault values, %llu out of range; "
+          "%llu loop stalls",
+          static_cast<unsigned long long>(b.transactions),
+          static_cast<unsigned long long>(b.failed), static_cast<unsigned long long>(b.timeouts),
+          static_cast<unsigned long long>(b.crc_errors),
+          static_cast<unsigned long long>(b.exceptions),
+          static_cast<unsigned long long>(b.disconnects),
+          static_cast<unsigned long long>(b.fault_values),
+          static_cast<unsigned long long>(b.out_of_range),
+          static_cast<unsigned long long>(loop.stalls()));
     }
     if (dry_run) {
       nlohmann::json summary =
@@ -511,16 +556,16 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const apscr::localization::CameraFileError& e) {
-    std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s", e.what());
     return 2;
   } catch (const apscr::localization::MapFileError& e) {
-    std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s", e.what());
     return 2;
   } catch (const apscr::hardware::RegisterMapError& e) {
-    std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "apscr-onboard: %s\n", e.what());
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s", e.what());
     return 1;
   }
 }

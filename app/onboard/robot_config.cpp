@@ -40,6 +40,7 @@ constexpr std::array kKeys{
     Key{"link", "security_dir", "--security", Kind::Path, "this host's bundle (make_pki.sh)"},
     Key{"link", "security_identity", "--security-identity", Kind::Value, "NAME in that bundle"},
     Key{"link", "insecure", "--insecure", Kind::Flag, "run without DDS Security"},
+    Key{"logging", "level", "--log-level", Kind::Value, "debug, info, warning or error"},
     Key{"procedure", "travel_speed_mps", "--speed-mps", Kind::Value, "0.01 to 0.6"},
     Key{"procedure", "start_x_m", "--start-x-m", Kind::Value, "start along the fence"},
     Key{"procedure", "strip", "--strip", Kind::Value, "WIDTHxLENGTHxTHICKNESS, metres"},

@@ -26,6 +26,8 @@ link:
   security_dir: /etc/apscr/pki/robot   # this host's bundle: scripts/make_pki.sh DIR robot:robot
   security_identity: robot
   insecure: false              # never true on a plant
+logging:
+  level: info                  # debug, info, warning or error; to the journal under systemd
 procedure:
   travel_speed_mps: 0.25       # between cuts, along the fence
   start_x_m: 0.5

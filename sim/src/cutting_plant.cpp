@@ -42,7 +42,29 @@ CuttingPlant::CuttingPlant(CuttingPlantOptions options, core::SteadyTime start)
       x_m_(options_.start_x_m),
       lateral_m_(0.10 - options_.start_fence_distance_m),
       yaw_rad_(options_.start_yaw_rad),
-      derrick_m_(options_.start_derrick_m) {}
+      derrick_m_(options_.start_derrick_m),
+      encoder_(options_.travel_encoder, options_.start_x_m) {}
+
+TravelEncoder::TravelEncoder(const TravelEncoderOptions& options, double start_x_m)
+    : options_(options), start_x_m_(start_x_m), rng_(options.seed) {}
+
+void TravelEncoder::move(double dx_m) {
+  if (dx_m == 0.0) return;
+  double slip = 0.0;
+  if (options_.slip_per_sqrt_m > 0.0) {
+    slip = std::normal_distribution<double>(
+        0.0, options_.slip_per_sqrt_m * std::sqrt(std::abs(dx_m)))(rng_);
+  }
+  counted_m_ += dx_m * (1.0 + options_.scale_error) + slip;
+}
+
+double TravelEncoder::reading() const {
+  const double counted =
+      options_.resolution_m > 0.0
+          ? std::round(counted_m_ / options_.resolution_m) * options_.resolution_m
+          : counted_m_;
+  return start_x_m_ + counted;
+}
 
 double CuttingPlant::gauss(double sigma) {
   return sigma > 0.0 ? std::normal_distribution<double>(0.0, sigma)(rng_) : 0.0;
@@ -137,7 +159,7 @@ behaviors::SensorFrame CuttingPlant::read(core::SteadyTime now) {
   f.inclinometer_pitch_rad = stamped(gauss(options_.tilt_noise_rad), now);
   f.oxygen_pressure_bar = stamped(oxygen_bar_ + gauss(options_.pressure_noise_bar), now);
   f.lpg_pressure_bar = stamped(lpg_bar_ + gauss(options_.pressure_noise_bar * 0.2), now);
-  f.drive_position_m = stamped(x_m_, now);
+  f.drive_position_m = stamped(encoder_.reading(), now);
   f.drive_speed_mps = stamped(speed_mps_, now);
   f.boom_extension_m = stamped(boom_m_, now);
   f.derrick_height_m = stamped(derrick_m_, now);
@@ -183,6 +205,7 @@ void CuttingPlant::step(core::SteadyTime now) {
     speed_mps_ = approach(speed_mps_, 0.0, options_.brake_decel_mps2 * dt);
   }
   x_m_ += speed_mps_ * dt;
+  encoder_.move(x_m_ - old_x);
   lateral_m_ += gauss(options_.drift_per_m * std::sqrt(std::abs(x_m_ - old_x)));
   lateral_rate_ = c.drive_enable ? std::clamp(c.lateral_speed_mps, -0.05, 0.05) : 0.0;
   yaw_rate_ = c.drive_enable ? std::clamp(c.yaw_rate_radps, -0.05, 0.05) : 0.0;

@@ -386,11 +386,15 @@ TEST_F(OnboardProcess, PublishesLandmarkFixesThatAgreeWithTheFusedPose) {
   for (const auto& p : station_->takePoses()) poses[p.robot_ns] = p.pose.pose;
   ASSERT_GE(fixes.size(), 20u) << "in 15 s";
   int compared = 0;
-  for (const auto& fix : fixes) {
+  for (std::size_t k = 0; k < fixes.size(); ++k) {
+    const core::LocalizationFix& fix = fixes[k];
     ASSERT_TRUE(fix.ok) << fix.error;  // landmarks every 2.5 m: one is always in view
     EXPECT_GE(fix.landmarks.size(), 1u);
     for (const auto& l : fix.landmarks) EXPECT_TRUE(l.used) << "id " << l.id;
     EXPECT_GT(fix.stage_us[1], 0.0);  // the runs stage was timed
+    // The robot starts parked where it believes it is, a few centimetres off (the simulator
+    // knows better): the pose at the first fixes' stamps is from before any fix came back.
+    if (k < 3) continue;
     const auto it = poses.find(fix.robot_ns);
     if (it == poses.end()) continue;  // that pose sample was lost (best effort)
     ++compared;
@@ -439,16 +443,20 @@ TEST_F(OnboardProcess, CircleMarkerCeilingGivesFixesToo) {
   start({"--speed-mps", "0.5", "--ceiling", "circle"});
   const auto deadline = Clock::now() + milliseconds(5000);
   std::optional<core::LocalizationFix> fix;
-  while (Clock::now() < deadline && !(fix && fix->ok)) {
+  std::optional<link::PoseSample> pose;
+  // Standing: the fused pose once it has taken a fix, against the fix.
+  while (Clock::now() < deadline && !(fix && fix->ok && pose && pose->health.fixes_applied >= 2)) {
     (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
     if (const auto f = station_->latestFix()) fix = f->first;
+    pose = station_->latestPose();
   }
   ASSERT_TRUE(fix.has_value());
+  ASSERT_TRUE(pose.has_value());
   ASSERT_TRUE(fix->ok) << fix->error;
   EXPECT_TRUE(fix->circle_family);
   ASSERT_FALSE(fix->landmarks.empty());
   EXPECT_TRUE(fix->landmarks[0].circle_family);
-  EXPECT_NEAR(fix->pose.pose.y_m, station_->latestPose()->pose.pose.y_m, 0.005);  // standing
+  EXPECT_NEAR(fix->pose.pose.y_m, pose->pose.pose.y_m, 0.005);
 }
 
 // A new camera file is taken while the robot runs: with a wrong principal point the fixes are off;

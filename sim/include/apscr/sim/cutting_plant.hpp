@@ -31,6 +31,32 @@ inline constexpr int kPlantFaultCount = 10;
 [[nodiscard]] std::string_view plantFaultName(PlantFault fault);  ///< "flame-loss", ...
 [[nodiscard]] std::optional<PlantFault> parsePlantFault(std::string_view name);
 
+/// The travel encoder's own error model (the localization filter's noise model is the robot's
+/// belief, and is not this): a scale error (a worn or evenly slipping wheel), a random slip that
+/// grows with the square root of the distance, and the counter's resolution.
+struct TravelEncoderOptions {
+  double scale_error = 0.0;       ///< reading per metre travelled, less one
+  double slip_per_sqrt_m = 3e-4;  ///< sigma of the slip, metres per sqrt(metre) travelled
+  double resolution_m = 1e-4;     ///< one count
+  std::uint64_t seed = 17;
+};
+
+/// The simulated travel encoder: counts the true travel along the fence through its error model
+/// and reads as the world x of the robot origin it started at.
+class TravelEncoder {
+ public:
+  TravelEncoder(const TravelEncoderOptions& options, double start_x_m);
+  /// The robot truly moved `dx_m` along the fence.
+  void move(double dx_m);
+  [[nodiscard]] double reading() const;
+
+ private:
+  TravelEncoderOptions options_;
+  double start_x_m_;
+  double counted_m_ = 0.0;  ///< what the wheel measured, before the counter's resolution
+  std::mt19937_64 rng_;
+};
+
 /// The simulated plant: its geometry, physics and noise. Every constant lives here.
 struct CuttingPlantOptions {
   core::PlantLayout layout = core::defaultPlantLayout();
@@ -70,6 +96,7 @@ struct CuttingPlantOptions {
   double pressure_noise_bar = 0.01;
   double tilt_noise_rad = 0.0005;
   double gap_noise_m = 0.0002;
+  TravelEncoderOptions travel_encoder;
   // Faults.
   double obstacle_ahead_m = 0.5;  ///< where an injected obstacle appears
   double tilt_fault_rad = 0.14;   ///< 8 degrees
@@ -162,6 +189,7 @@ class CuttingPlant final : public behaviors::Hardware {
   double derrick_m_;
   double derrick_rate_ = 0.0;
   double tip_rad_ = 0.0;
+  TravelEncoder encoder_;
   double igniter_ = 0.0;  ///< 0 home .. 1 at the tip
   // Gas.
   struct Valve {

@@ -1,10 +1,8 @@
-#include "robot_system.hpp"
-
-#include "apscr/sim/simulated_robot.hpp"
+#include "apscr/onboard/robot_system.hpp"
 
 #include <cmath>
 
-namespace apscr::app {
+namespace apscr::onboard {
 
 using behaviors::ProcedureStatus;
 
@@ -81,39 +79,4 @@ core::Status HardwareRobot::writeSafe(core::SteadyTime now) {
   return hardware_.writeSafe(now);
 }
 
-// --- SimulatorRobot -----------------------------------------------------------------------------
-
-void SimulatorRobot::tick(core::SteadyTime now, bool link_ok) { robot_.tick(now, link_ok); }
-core::CommandAck SimulatorRobot::handle(const core::OperatorCommand& command,
-                                        core::SteadyTime now) {
-  return robot_.handle(command, now);
-}
-bool SimulatorRobot::teleop(const core::TeleopCommand& command, core::SteadyTime now) {
-  return robot_.teleop(command, now);
-}
-core::CommandAck SimulatorRobot::inject(const core::SimFaultRequest& request,
-                                        core::SteadyTime now) {
-  return robot_.inject(request, now);
-}
-std::vector<std::string> SimulatorRobot::simFaults() const {
-  std::vector<std::string> names;
-  for (int k = 0; k < sim::kPlantFaultCount; ++k) {
-    names.emplace_back(sim::plantFaultName(static_cast<sim::PlantFault>(k)));
-  }
-  return names;
-}
-void SimulatorRobot::latchFault(behaviors::FaultCause cause, std::string detail,
-                                core::SteadyTime now) {
-  robot_.controller().latchFault(cause, std::move(detail), now);
-}
-core::Status SimulatorRobot::writeSafe(core::SteadyTime now) {
-  return robot_.plant().writeSafe(now);
-}
-const behaviors::Controller& SimulatorRobot::controller() const { return robot_.controller(); }
-const behaviors::SensorFrame& SimulatorRobot::lastSensors() const { return robot_.lastSensors(); }
-const behaviors::ActuatorCommand& SimulatorRobot::lastOutput() const { return robot_.lastOutput(); }
-bool SimulatorRobot::radioDown(core::SteadyTime now) const { return robot_.plant().radioDown(now); }
-
-const behaviors::RunRecorder& SimulatorRobot::record() const { return robot_.record(); }
-
-}  // namespace apscr::app
+}  // namespace apscr::onboard

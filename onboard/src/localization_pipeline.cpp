@@ -1,50 +1,15 @@
-#include "localization_pipeline.hpp"
-
-#include <Eigen/Cholesky>
+#include "apscr/onboard/localization_pipeline.hpp"
 
 #include <cmath>
 
-namespace apscr::app {
+namespace apscr::onboard {
 
 LocalizationPipeline::LocalizationPipeline(
     const LocalizationPipelineOptions& options, std::int64_t start_ns,
     std::optional<Eigen::Isometry3d> robot_from_forward_camera)
-    : options_(options),
-      filter_(options.filter),
-      robot_from_camera_(robot_from_forward_camera),
-      rng_(options.seed) {
+    : options_(options), filter_(options.filter), robot_from_camera_(robot_from_forward_camera) {
   filter_.initialize(options_.start, start_ns);
   latest_ns_ = start_ns;
-}
-
-void LocalizationPipeline::onTick(const core::Pose2& before, const core::Pose2& after,
-                                  std::int64_t t0_ns, std::int64_t t1_ns) {
-  if (t1_ns <= t0_ns || t0_ns < latest_ns_) return;
-  // The encoders: the true motion with the wheels' noise, drawn from the model the filter uses.
-  localization::OdometryIncrement inc;
-  inc.begin_ns = t0_ns;
-  inc.end_ns = t1_ns;
-  const core::Pose2 truth = before.between(after);
-  inc.covariance = options_.wheel_noise.covarianceOf(truth);
-  std::normal_distribution<double> unit(0.0, 1.0);
-  const Eigen::Vector3d e =
-      inc.covariance.llt().matrixL() * Eigen::Vector3d(unit(rng_), unit(rng_), unit(rng_));
-  inc.delta = {truth.x_m + e.x(), truth.y_m + e.y(), core::wrapAngleRad(truth.yaw_rad + e.z())};
-  onWheelIncrement(inc);
-}
-
-localization::OdometryIncrement LocalizationPipeline::encoderIncrement(double x0_m, double x1_m,
-                                                                       std::int64_t t0_ns,
-                                                                       std::int64_t t1_ns) const {
-  localization::OdometryIncrement inc;
-  inc.begin_ns = t0_ns;
-  inc.end_ns = t1_ns;
-  // The robot drives along the fence: the encoder's travel is the increment along its heading.
-  const double heading = filter_.pose().pose.yaw_rad;
-  const double along = (x1_m - x0_m) / std::max(0.5, std::cos(heading));
-  inc.delta = {along, 0.0, 0.0};
-  inc.covariance = options_.wheel_noise.covarianceOf(inc.delta);
-  return inc;
 }
 
 void LocalizationPipeline::onWheelIncrement(const localization::OdometryIncrement& inc) {
@@ -139,4 +104,4 @@ core::LocalizationHealth LocalizationPipeline::health() const {
   return h;
 }
 
-}  // namespace apscr::app
+}  // namespace apscr::onboard

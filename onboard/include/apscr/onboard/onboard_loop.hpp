@@ -5,15 +5,16 @@
 #include "apscr/link/robot_link.hpp"
 #include "apscr/localization/camera_model.hpp"
 #include "apscr/localization/landmark_map.hpp"
-#include "apscr/sim/simulated_robot.hpp"
-#include "camera_worker.hpp"
-#include "localization_pipeline.hpp"
-#include "robot_system.hpp"
+#include "apscr/onboard/camera_worker.hpp"
+#include "apscr/onboard/localization_pipeline.hpp"
+#include "apscr/onboard/log.hpp"
+#include "apscr/onboard/robot_system.hpp"
+#include "apscr/onboard/wheel_odometry.hpp"
 
 #include <chrono>
 #include <optional>
 
-namespace apscr::app {
+namespace apscr::onboard {
 
 struct OnboardOptions {
   std::chrono::milliseconds loop_period{20};  ///< one loop iteration, wall time (50 Hz)
@@ -34,24 +35,29 @@ struct OnboardOptions {
   /// With follow_real_time: a gap between loops longer than this latches a fault, the robot
   /// acted blind for that long. 0: off.
   std::chrono::milliseconds max_stall{0};
-  sim::SimulatedRobotOptions robot;
-  /// The simulated upward IR camera: a frame every this many loops (10 Hz), rendered at the
-  /// true pose, run through the detector and the pose solver, and published as a fix.
+  /// The upward ceiling camera: a frame every this many loops (10 Hz), run through the
+  /// detector and the pose solver, and published as a fix; 0: none.
   int camera_every_loops = 5;
-  /// Which ceiling the simulated camera looks at: ir3x3 landmarks under the IR projector, or
-  /// circle4x4 markers on a white ceiling.
+  /// What the ceiling has: circle4x4 markers on a white ceiling, else ir3x3 landmarks.
   bool circle_markers = false;
   double camera_z_m = 1.2;
   /// The forward RGB-D camera: a frame every this many loops (10 Hz), two loops after the
   /// ceiling camera's so their work falls in different loops; 0: none (the wheels alone).
   int forward_camera_every_loops = 5;
-  /// The fusion of wheels, forward camera and landmark fixes (the published pose).
+  /// The wheels' odometry from the travel encoder and the steering commanded.
+  WheelOdometryOptions wheels;
+  /// The fusion of wheels, forward camera and landmark fixes (the published pose), with where
+  /// the robot is parked when it starts.
   LocalizationPipelineOptions localization;
-  /// The camera as the plant's renderer has it (the simulated lens) and as the robot believes it
-  /// (its camera file, which may be reloaded while running).
-  localization::CameraModel true_camera;
+  /// The robot's camera file (which may be reloaded while running) and landmark map.
   localization::CameraModel camera;
   localization::LandmarkMap landmarks;
+};
+
+/// The robot's cameras, each null when the robot has none (or runs without it).
+struct OnboardCameras {
+  localization::CeilingCameraSource* ceiling = nullptr;
+  localization::RgbdCameraSource* forward = nullptr;
 };
 
 /// One iteration of the onboard loop: read (commands, heartbeats) -> update (the controller
@@ -59,11 +65,9 @@ struct OnboardOptions {
 /// fix, heartbeat). Plant time runs on `plant_clock`; the link's timeouts on `wall_clock`.
 class OnboardLoop {
  public:
-  /// `plant`: the built-in simulator's plant, whose cameras the loop renders; null on a real
-  /// robot (no simulated camera: the wheels' encoder alone carries the localization).
   OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link::RobotLink& link,
               core::ManualClock& plant_clock, const core::Clock& wall_clock,
-              const sim::CuttingPlant* plant);
+              OnboardCameras cameras);
 
   void iterate();
   /// Between iterations: answers the commands that have arrived (an emergency stop reaches the
@@ -77,12 +81,14 @@ class OnboardLoop {
   [[nodiscard]] const core::LocalizationFix& lastFix() const { return last_fix_; }
   [[nodiscard]] const LocalizationPipeline& localization() const { return localization_; }
   [[nodiscard]] core::SteadyTime startTime() const { return start_; }
-  /// Uses another camera file from the next frame on (the robot's belief; the simulated lens
-  /// stays as it is). Called from the loop's thread.
+  /// Uses another camera file from the next frame on. Called from the loop's thread.
   void setCamera(const localization::CameraModel& camera);
 
  private:
   void publishState(const core::RobotStatus& status);
+  /// An entry of the robot's event log, published and logged once.
+  void recordEvent(core::RobotEventKind kind, const std::string& text, std::int64_t stamp_ns,
+                   LogLevel level);
   /// Reads, handles and acknowledges the commands received; true when any was answered.
   bool answerCommands();
   /// The cameras' results finished since the last loop: fixes and frames published, both into
@@ -95,11 +101,13 @@ class OnboardLoop {
   const core::Clock& wall_clock_;
   core::SteadyTime start_;
   RobotSystem& robot_;
-  const sim::CuttingPlant* plant_;
+  OnboardCameras camera_sources_;
   std::optional<core::SteadyTime> last_iterate_wall_;
   std::uint64_t stalls_ = 0;
   LocalizationPipeline localization_;
-  CameraWorker cameras_;  ///< renders, detects and runs the visual odometry off this thread
+  WheelOdometry wheels_;
+  CameraWorker
+      cameras_;  ///< takes the frames, detects and runs the visual odometry off this thread
   core::LocalizationFix last_fix_;
   std::optional<core::Pose2> last_forward_request_;  ///< fused pose at the last forward frame asked
   std::uint64_t loops_ = 0;
@@ -110,10 +118,11 @@ class OnboardLoop {
   std::string last_state_key_;
   std::optional<core::RobotStatus> last_published_;  ///< for the event log's state changes
   behaviors::SensorHealthMonitor sensors_;
+  LogOnce publish_problem_{LogLevel::Warning};  ///< a publication failing, logged once
 };
 
 /// The robot's state in its link form; `sensor_summary` is the sensor health's one line.
 [[nodiscard]] core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
                                             const std::string& sensor_summary);
 
-}  // namespace apscr::app
+}  // namespace apscr::onboard

@@ -1,25 +1,23 @@
-#include "camera_worker.hpp"
+#include "apscr/onboard/camera_worker.hpp"
 
 #include "apscr/localization/pose_solver.hpp"
 
 #include <opencv2/imgproc.hpp>
 
-namespace apscr::app {
+namespace apscr::onboard {
 
-CameraWorker::CameraWorker(const CameraWorkerOptions& options)
-    : options_(options),
-      ir_camera_(options.true_camera.width_px > 0 ? options.true_camera : options.camera,
-                 options.rendered_landmarks ? *options.rendered_landmarks : options.landmarks) {
+CameraWorker::CameraWorker(const CameraWorkerOptions& options,
+                           localization::CeilingCameraSource* ceiling,
+                           localization::RgbdCameraSource* forward)
+    : options_(options), ceiling_source_(ceiling), forward_source_(forward) {
   ir_detector_ = std::make_unique<localization::IrLandmarkDetector>(options_.camera);
   circle_detector_ = std::make_unique<localization::CircleMarkerDetector>(options_.camera);
-  if (options_.forward_camera) {
-    forward_renderer_ = std::make_unique<sim::RgbdRenderer>(sim::RgbdRenderer::defaultCamera(),
-                                                            core::defaultPlantLayout(), mount_);
+  if (forward_source_) {
     localization::RgbdOdometryOptions vo;
     vo.max_features = 600;
     vo.icp_stride_px = 2;
-    vo.vertical_axis_camera = mount_.upInCamera();
-    odometry_ = std::make_unique<localization::RgbdOdometry>(forward_renderer_->camera(), vo);
+    vo.vertical_axis_camera = forward_source_->upInCamera();
+    odometry_ = std::make_unique<localization::RgbdOdometry>(forward_source_->camera(), vo);
   }
   thread_ = std::thread([this] { run(); });
 }
@@ -33,23 +31,24 @@ CameraWorker::~CameraWorker() {
   thread_.join();
 }
 
-void CameraWorker::requestCeiling(const core::Pose2& true_pose, std::int64_t stamp_ns,
-                                  std::uint64_t seed) {
+void CameraWorker::requestCeiling(std::int64_t stamp_ns) {
+  if (!ceiling_source_) return;
+  ceiling_source_->trigger(stamp_ns);
   {
     std::lock_guard lock(mutex_);
-    ceiling_request_ = Request{true_pose, stamp_ns, seed, false};
+    ceiling_request_ = Request{stamp_ns, false};
   }
   wake_.notify_one();
 }
 
-void CameraWorker::requestForward(const core::Pose2& true_pose, std::int64_t stamp_ns,
-                                  bool restart) {
-  if (!odometry_) return;
+void CameraWorker::requestForward(std::int64_t stamp_ns, bool restart) {
+  if (!forward_source_) return;
+  forward_source_->trigger(stamp_ns);
   {
     std::lock_guard lock(mutex_);
     // A replaced request that asked for a restart keeps asking.
     const bool keep_restart = forward_request_ && forward_request_->restart;
-    forward_request_ = Request{true_pose, stamp_ns, 0, restart || keep_restart};
+    forward_request_ = Request{stamp_ns, restart || keep_restart};
   }
   wake_.notify_one();
 }
@@ -120,18 +119,24 @@ void CameraWorker::run() {
 }
 
 CeilingResult CameraWorker::ceiling(const Request& r) {
-  // The simulated camera frame at the true pose; the robot stands level.
-  sim::IrRenderOptions render = options_.circle_markers ? sim::standardCeilingRenderOptions()
-                                                        : sim::standardIrRenderOptions();
-  render.seed = r.seed;
-  const cv::Mat frame = ir_camera_.render(r.pose, {}, options_.camera_z_m, render);
-  const localization::GrayImageView view = sim::grayView(frame);
   CeilingResult out;
+  const std::optional<localization::CameraFrame> frame =
+      ceiling_source_->grab(options_.grab_timeout);
+  if (!frame) {
+    out.fix.robot_ns = r.stamp_ns;
+    out.fix.error =
+        "ceiling camera (" + ceiling_source_->describe() + "): " + ceiling_source_->lastError();
+    return out;
+  }
+  out.frame = true;
+  const localization::GrayImageView view = frame->view();
   {
     // For the station: downscaled to fit the link's 320 x 240.
-    const int down = std::max((frame.cols + 319) / 320, (frame.rows + 239) / 240);
+    const cv::Mat full(frame->height, frame->width, CV_8UC1,
+                       const_cast<std::uint8_t*>(frame->pixels.data()));  // NOLINT: read only
+    const int down = std::max((full.cols + 319) / 320, (full.rows + 239) / 240);
     cv::Mat small;
-    cv::resize(frame, small, cv::Size(frame.cols / down, frame.rows / down), 0, 0, cv::INTER_AREA);
+    cv::resize(full, small, cv::Size(full.cols / down, full.rows / down), 0, 0, cv::INTER_AREA);
     out.pixels.assign(small.datastart, small.dataend);
     out.width = small.cols;
     out.height = small.rows;
@@ -144,12 +149,12 @@ CeilingResult CameraWorker::ceiling(const Request& r) {
     const auto result =
         localization::localizeLandmarks(localization::observationsOf(circle_detections_),
                                         options_.landmarks, options_.camera, {}, solver);
-    out.fix = localization::makeFix(circle_detections_, result, r.stamp_ns);
+    out.fix = localization::makeFix(circle_detections_, result, frame->stamp_ns);
   } else {
     ir_detector_->detect(view, ir_detections_);
     const auto result =
         localization::localizeIr(ir_detections_, options_.landmarks, options_.camera, {}, solver);
-    out.fix = localization::makeFix(ir_detections_, result, r.stamp_ns);
+    out.fix = localization::makeFix(ir_detections_, result, frame->stamp_ns);
   }
   return out;
 }
@@ -161,8 +166,14 @@ ForwardResult CameraWorker::forward(const Request& r) {
     odometry_->reset();
     last_forward_.reset();
   }
-  const localization::RgbdImages images =
-      forward_renderer_->render(r.pose, static_cast<std::uint64_t>(r.stamp_ns));
+  const std::optional<localization::RgbdFrame> frame = forward_source_->grab(options_.grab_timeout);
+  if (!frame) {
+    last_forward_.reset();  // a frame lost: the next one starts over
+    return out;
+  }
+  out.frame = true;
+  out.stamp_ns = frame->stamp_ns;
+  const localization::RgbdImages& images = frame->images;
   const localization::OdometryStep step = odometry_->track(images.grayView(), images.depthView());
   out.inliers = step.inliers;
   if (forward_frames_++ % kRgbdPreviewEvery == 0 && images.width >= 2 && images.height >= 2) {
@@ -198,4 +209,4 @@ ForwardResult CameraWorker::forward(const Request& r) {
   return out;
 }
 
-}  // namespace apscr::app
+}  // namespace apscr::onboard

@@ -1,14 +1,12 @@
 #pragma once
 
 #include "apscr/core/localization_fix.hpp"
-#include "apscr/core/pose2.hpp"
 #include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/camera_source.hpp"
 #include "apscr/localization/circle_detector.hpp"
 #include "apscr/localization/ir_detector.hpp"
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/localization/rgbd_odometry.hpp"
-#include "apscr/sim/ir_camera_renderer.hpp"
-#include "apscr/sim/rgbd_renderer.hpp"
 
 #include <condition_variable>
 #include <cstdint>
@@ -18,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-namespace apscr::app {
+namespace apscr::onboard {
 
 /// What the ceiling camera made of one frame: the fix (stamped at the capture) and the frame
 /// downscaled for the station.
@@ -28,9 +26,9 @@ struct CeilingResult {
   int width = 0;
   int height = 0;
   int downscale = 1;
+  bool frame = false;  ///< a frame came (false: the camera gave none, fix.error says why)
 };
 
-/// What the forward camera's odometry made of one frame.
 /// A forward frame at half size for the station's RGB-D preview (apscr_rgbd_preview).
 struct RgbdPreview {
   int width = 0;
@@ -40,10 +38,12 @@ struct RgbdPreview {
   double metres_per_unit = 0.0;
 };
 
+/// What the forward camera's odometry made of one frame.
 struct ForwardResult {
   std::int64_t stamp_ns = 0;
   bool ok = false;
   bool restarted = false;  ///< the odometry started over with this frame (no motion measured)
+  bool frame = false;      ///< a frame came (false: the camera gave none)
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
   int inliers = 0;
   std::optional<RgbdPreview> preview;  ///< on every kRgbdPreviewEvery-th frame
@@ -53,34 +53,33 @@ struct ForwardResult {
 inline constexpr int kRgbdPreviewEvery = 5;
 
 struct CameraWorkerOptions {
-  bool circle_markers = false;
+  bool circle_markers = false;  ///< the ceiling has circle4x4 markers, else ir3x3 landmarks
   double camera_z_m = 1.2;
-  localization::CameraModel true_camera;  ///< the simulated lens
-  localization::CameraModel camera;       ///< the robot's camera file
-  localization::LandmarkMap landmarks;    ///< the robot's map, for the pose solver
-  /// What the simulated ceiling really has, when it differs from the map (landmarks missing,
-  /// dirty, or moved); nullopt: the map.
-  std::optional<localization::LandmarkMap> rendered_landmarks;
-  bool forward_camera = true;
+  localization::CameraModel camera;     ///< the robot's camera file
+  localization::LandmarkMap landmarks;  ///< the robot's map, for the pose solver
+  /// How long the worker waits for a triggered frame before it counts the frame as lost.
+  std::chrono::milliseconds grab_timeout{250};
 };
 
-/// The cameras' work off the control loop's thread: rendering the simulated frames, the
-/// landmark detector and pose solver, the forward camera's odometry. The loop posts a request
-/// and carries on; results come back stamped with their capture time (the filter applies them
-/// there). While a request of a kind is in work, a newer one of that kind replaces a waiting
-/// one: the camera rate falls under load, the control loop never waits.
+/// The cameras' work off the control loop's thread: taking the frames from the camera sources,
+/// the landmark detector and pose solver, the forward camera's odometry. The loop asks for a
+/// frame and carries on; results come back stamped with their capture time (the filter applies
+/// them there). While a frame of a kind is in work, a newer request of that kind replaces a
+/// waiting one: the camera rate falls under load, the control loop never waits.
 class CameraWorker {
  public:
-  explicit CameraWorker(const CameraWorkerOptions& options);
+  /// Either source may be null (no such camera on this robot).
+  CameraWorker(const CameraWorkerOptions& options, localization::CeilingCameraSource* ceiling,
+               localization::RgbdCameraSource* forward);
   ~CameraWorker();
   CameraWorker(const CameraWorker&) = delete;
   CameraWorker& operator=(const CameraWorker&) = delete;
 
-  /// Asks for a ceiling frame at the true pose (loop thread).
-  void requestCeiling(const core::Pose2& true_pose, std::int64_t stamp_ns, std::uint64_t seed);
-  /// Asks for a forward frame at the true pose; `restart` makes the odometry start over (the
-  /// robot moved too far since the last frame for matching).
-  void requestForward(const core::Pose2& true_pose, std::int64_t stamp_ns, bool restart);
+  /// Asks the ceiling camera for a frame exposed now (loop thread).
+  void requestCeiling(std::int64_t stamp_ns);
+  /// Asks the forward camera for a frame exposed now; `restart` makes the odometry start over
+  /// (the robot moved too far since the last frame for matching).
+  void requestForward(std::int64_t stamp_ns, bool restart);
   /// Results finished since the last call, in order (loop thread).
   [[nodiscard]] std::vector<CeilingResult> takeCeiling();
   [[nodiscard]] std::vector<ForwardResult> takeForward();
@@ -88,13 +87,12 @@ class CameraWorker {
   void setCamera(const localization::CameraModel& camera);
   /// Blocks until every request posted so far is done (tests, shutdown).
   void drain();
-  [[nodiscard]] const sim::RgbdMount& forwardMount() const { return mount_; }
+  [[nodiscard]] bool hasCeiling() const { return ceiling_source_ != nullptr; }
+  [[nodiscard]] bool hasForward() const { return forward_source_ != nullptr; }
 
  private:
   struct Request {
-    core::Pose2 pose;
     std::int64_t stamp_ns = 0;
-    std::uint64_t seed = 0;
     bool restart = false;
   };
   void run();
@@ -102,14 +100,13 @@ class CameraWorker {
   ForwardResult forward(const Request& r);
 
   CameraWorkerOptions options_;
-  sim::RgbdMount mount_;
-  sim::IrCameraRenderer ir_camera_;
+  localization::CeilingCameraSource* ceiling_source_;
+  localization::RgbdCameraSource* forward_source_;
   // The worker thread's own: rebuilt when the camera file changes.
   std::unique_ptr<localization::IrLandmarkDetector> ir_detector_;
   std::unique_ptr<localization::CircleMarkerDetector> circle_detector_;
   localization::IrDetectorResult ir_detections_;
   localization::CircleDetectorResult circle_detections_;
-  std::unique_ptr<sim::RgbdRenderer> forward_renderer_;
   std::unique_ptr<localization::RgbdOdometry> odometry_;
   std::optional<Eigen::Isometry3d> last_forward_;
   std::uint64_t forward_frames_ = 0;  ///< worker thread only
@@ -127,4 +124,4 @@ class CameraWorker {
   std::thread thread_;  // last: started once everything above exists
 };
 
-}  // namespace apscr::app
+}  // namespace apscr::onboard

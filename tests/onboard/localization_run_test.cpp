@@ -4,15 +4,17 @@
 // wrong fixes slipped in. The fused pose against the plant's truth, all the way.
 #include "apscr/core/plant_layout.hpp"
 #include "apscr/core/resources.hpp"
-#include "camera_worker.hpp"
-#include "localization_pipeline.hpp"
+#include "apscr/onboard/camera_worker.hpp"
+#include "apscr/onboard/localization_pipeline.hpp"
+#include "apscr/sim/simulated_cameras.hpp"
+#include "wheels_helper.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
 
-namespace apscr::app {
+namespace apscr::onboard {
 namespace {
 
 constexpr std::int64_t kTickNs = 10'000'000;
@@ -34,16 +36,25 @@ TEST(LocalizationRun, SixtyMetresAlongTheFenceWithinTwentyMillimetresAndHalfADeg
   for (const localization::MapLandmark& l : map.landmarks()) {
     if (missing.count(l.id) == 0) present.push_back(l);
   }
+  // The simulated cameras render where the robot truly is when triggered; the ceiling lacks
+  // the missing landmarks.
+  core::Pose2 truth_now = truth(0.0, y0);
+  const sim::TruePoseSource true_pose = [&truth_now] { return truth_now; };
+  sim::SimulatedCeilingCameraOptions ceiling;
+  ceiling.lens = localization::readCameraFile(core::findResource("cameras/ir_upward.yml"));
+  ceiling.ceiling = localization::LandmarkMap(present);
+  sim::SimulatedCeilingCamera ceiling_camera(true_pose, ceiling);
+  sim::SimulatedRgbdCamera forward_camera(true_pose, core::defaultPlantLayout());
   CameraWorkerOptions cameras;
-  cameras.camera = localization::readCameraFile(core::findResource("cameras/ir_upward.yml"));
+  cameras.camera = ceiling.lens;
   cameras.landmarks = map;
-  cameras.rendered_landmarks = localization::LandmarkMap(present);
-  CameraWorker worker(cameras);
+  CameraWorker worker(cameras, &ceiling_camera, &forward_camera);
 
   LocalizationPipelineOptions options;
   options.start.pose = truth(0.0, y0);
   options.start.covariance = Eigen::Vector3d(4e-4, 4e-4, 1e-4).asDiagonal();
-  LocalizationPipeline pipeline(options, 0, worker.forwardMount().robotFromCamera());
+  LocalizationPipeline pipeline(options, 0, forward_camera.robotFromCamera());
+  test::MeasuredWheels wheels(options.start.pose, 0);
 
   double worst_m = 0.0;
   double worst_deg = 0.0;
@@ -56,16 +67,19 @@ TEST(LocalizationRun, SixtyMetresAlongTheFenceWithinTwentyMillimetresAndHalfADeg
     const core::Pose2 a = truth(k * 0.01, y0);
     const core::Pose2 b = truth((k + 1) * 0.01, y0);
     const std::int64_t t1 = (k + 1) * kTickNs;
-    pipeline.onTick(a, b, k * kTickNs, t1);
+    wheels.tick(pipeline, a, b, k * kTickNs, t1);
+    truth_now = b;
     // Forward camera at 10 Hz, ceiling camera at 5 Hz; the results come back stamped.
-    if ((k + 1) % 10 == 0) worker.requestForward(b, t1, false);
-    if ((k + 1) % 20 == 5) worker.requestCeiling(b, t1, static_cast<std::uint64_t>(k));
+    if ((k + 1) % 10 == 0) worker.requestForward(t1, false);
+    if ((k + 1) % 20 == 5) worker.requestCeiling(t1);
     if ((k + 1) % 10 == 0 || (k + 1) % 20 == 5) {
       worker.drain();
       for (const ForwardResult& r : worker.takeForward()) {
         pipeline.onVisualOdometry(r.stamp_ns, r.ok, r.restarted, r.world_from_camera, r.inliers);
       }
       for (const CeilingResult& r : worker.takeCeiling()) {
+        EXPECT_TRUE(r.frame);
+        EXPECT_EQ(r.fix.robot_ns, t1);  // stamped at the trigger, not when it was worked on
         if (!r.fix.ok) {
           ++frames_without_fix;
           continue;
@@ -103,4 +117,4 @@ TEST(LocalizationRun, SixtyMetresAlongTheFenceWithinTwentyMillimetresAndHalfADeg
 }
 
 }  // namespace
-}  // namespace apscr::app
+}  // namespace apscr::onboard

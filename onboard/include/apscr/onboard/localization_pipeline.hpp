@@ -8,14 +8,10 @@
 
 #include <deque>
 #include <optional>
-#include <random>
 
-namespace apscr::app {
+namespace apscr::onboard {
 
 struct LocalizationPipelineOptions {
-  /// The wheels: the simulated encoders report the true motion with this noise, and the filter
-  /// is told the same.
-  localization::OdometryNoise wheel_noise;
   /// The forward camera's odometry, as the filter weighs it. Its error on the simulator's frames
   /// is mostly a bias (about 1 % of the distance along, 0.17 deg per metre in heading; a white
   /// model that covers it over a few metres needs these values), so the wheels lead along the
@@ -26,7 +22,6 @@ struct LocalizationPipelineOptions {
   localization::PoseFilterOptions filter;
   /// Where the robot is parked when it starts, and how well that is known.
   core::Pose2WithCovariance start;
-  std::uint64_t seed = 1;
 };
 
 /// The onboard localization: wheel increments every control tick, visual odometry from the
@@ -41,16 +36,10 @@ class LocalizationPipeline {
   LocalizationPipeline(const LocalizationPipelineOptions& options, std::int64_t start_ns,
                        std::optional<Eigen::Isometry3d> robot_from_forward_camera);
 
-  /// One control tick of the plant, from `before` to `after` (true poses): the wheels' increment.
-  void onTick(const core::Pose2& before, const core::Pose2& after, std::int64_t t0_ns,
-              std::int64_t t1_ns);
-  /// The wheels' increment measured by the robot's own encoders (travel encoder and steering).
+  /// The wheels' increment measured by the robot's own encoders (WheelOdometry).
   void onWheelIncrement(const localization::OdometryIncrement& increment);
-  /// The increment of a travel-encoder reading from `x0_m` to `x1_m` (world x along the
-  /// fence), with the wheels' noise model as its covariance.
-  [[nodiscard]] localization::OdometryIncrement encoderIncrement(double x0_m, double x1_m,
-                                                                 std::int64_t t0_ns,
-                                                                 std::int64_t t1_ns) const;
+  /// The heading the filter holds now (the wheels' increments are made in the robot's frame).
+  [[nodiscard]] double headingRad() const { return pose().pose.yaw_rad; }
   /// The forward camera's odometry for the frame captured at `stamp_ns`: its camera pose in
   /// the odometry's frame, or !ok; `restarted` when the odometry started over with this frame.
   /// Its motion since the previous frame, fused with the wheels over the same interval,
@@ -76,8 +65,7 @@ class LocalizationPipeline {
   std::deque<localization::OdometryIncrement> wheels_;  ///< ticks after the filter's time
   std::optional<Eigen::Isometry3d> last_camera_pose_;   ///< of the frame at the filter's time
   std::int64_t latest_ns_ = 0;
-  std::mt19937_64 rng_;
   core::LocalizationHealth health_;
 };
 
-}  // namespace apscr::app
+}  // namespace apscr::onboard

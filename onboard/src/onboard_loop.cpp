@@ -1,54 +1,46 @@
-#include "onboard_loop.hpp"
+#include "apscr/onboard/onboard_loop.hpp"
 
 #include "apscr/core/robot_events.hpp"
+#include "apscr/onboard/log.hpp"
 
 #include <cmath>
 
 #include <cstdio>
 
-namespace apscr::app {
+namespace apscr::onboard {
 
 OnboardLoop::OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link::RobotLink& link,
                          core::ManualClock& plant_clock, const core::Clock& wall_clock,
-                         const sim::CuttingPlant* plant)
+                         OnboardCameras cameras)
     : options_(options),
       link_(link),
       clock_(plant_clock),
       wall_clock_(wall_clock),
       start_(plant_clock.now()),
       robot_(robot),
-      plant_(plant),
-      localization_(
+      camera_sources_{options.camera_every_loops > 0 ? cameras.ceiling : nullptr,
+                      options.forward_camera_every_loops > 0 ? cameras.forward : nullptr},
+      localization_(options.localization, core::toNanoseconds(plant_clock.now()),
+                    camera_sources_.forward ? std::optional<Eigen::Isometry3d>(
+                                                  camera_sources_.forward->robotFromCamera())
+                                            : std::nullopt),
+      wheels_(options.wheels),
+      cameras_(
           [&] {
-            // Parked at the start of the fence (the plant layout's start position), known to a
-            // few centimetres until a fix.
-            LocalizationPipelineOptions o = options.localization;
-            const auto& layout = options.robot.plant.layout;
-            o.start.pose = {options.robot.plant.start_x_m, layout.robot_lane_y_m, 0.0};
-            if (plant) o.start.pose = plant->truePose();
-            o.start.covariance = Eigen::Vector3d(4e-4, 4e-4, 1e-4).asDiagonal();
+            CameraWorkerOptions o;
+            o.circle_markers = options.circle_markers;
+            o.camera_z_m = options.camera_z_m;
+            o.camera = options.camera;
+            o.landmarks = options.landmarks;
             return o;
           }(),
-          core::toNanoseconds(plant_clock.now()),
-          plant && options.forward_camera_every_loops > 0
-              ? std::optional<Eigen::Isometry3d>(sim::RgbdMount{}.robotFromCamera())
-              : std::nullopt),
-      cameras_([&] {
-        CameraWorkerOptions o;
-        o.circle_markers = options.circle_markers;
-        o.camera_z_m = options.camera_z_m;
-        o.true_camera = options.true_camera;
-        o.camera = options.camera;
-        o.landmarks = options.landmarks;
-        o.forward_camera = plant && options.forward_camera_every_loops > 0;
-        return o;
-      }()),
+          camera_sources_.ceiling, camera_sources_.forward),
       sensors_([&] {
         behaviors::SensorHealthOptions o;
-        o.max_sensor_age = options.robot.controller.supervisor.max_sensor_age;
-        o.max_future_stamp = options.robot.controller.supervisor.max_future_stamp;
-        o.ceiling_camera = plant && options.camera_every_loops > 0;
-        o.forward_camera = plant && options.forward_camera_every_loops > 0;
+        o.max_sensor_age = robot.controller().options().supervisor.max_sensor_age;
+        o.max_future_stamp = robot.controller().options().supervisor.max_future_stamp;
+        o.ceiling_camera = camera_sources_.ceiling != nullptr;
+        o.forward_camera = camera_sources_.forward != nullptr;
         return o;
       }()) {}
 
@@ -135,27 +127,41 @@ std::string stateKey(const core::RobotStatus& st) {
 }
 }  // namespace
 
+void OnboardLoop::recordEvent(core::RobotEventKind kind, const std::string& text,
+                              std::int64_t stamp_ns, LogLevel level) {
+  log(level, text);
+  if (const core::Status s = link_.publishEvent(kind, text, stamp_ns); !s.ok()) {
+    publish_problem_.report("an event was not published: " + s.message());
+  }
+}
+
 void OnboardLoop::publishState(const core::RobotStatus& st) {
   last_state_key_ = stateKey(st);
   for (const core::RobotEvent& e :
        core::stateEvents(last_published_ ? &*last_published_ : nullptr, st)) {
-    (void)link_.publishEvent(e.kind, e.text, e.stamp_ns);
+    recordEvent(e.kind, e.text, e.stamp_ns,
+                e.kind == core::RobotEventKind::Fault ? LogLevel::Error : LogLevel::Info);
   }
   last_published_ = st;
   if (const core::Status s = link_.publishState(st); !s.ok()) {
-    std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
+    publish_problem_.report(s.message());
+  } else {
+    publish_problem_.clear("the state is published again");
   }
 }
 
 void OnboardLoop::takeCameraResults() {
   for (CeilingResult& r : cameras_.takeCeiling()) {
-    sensors_.cameraFrame(behaviors::Camera::Ceiling, core::fromNanoseconds(r.fix.robot_ns));
-    (void)link_.publishFrame(r.pixels.data(), r.width, r.height, r.downscale, r.fix.robot_ns);
+    if (r.frame) {
+      sensors_.cameraFrame(behaviors::Camera::Ceiling, core::fromNanoseconds(r.fix.robot_ns));
+      (void)link_.publishFrame(r.pixels.data(), r.width, r.height, r.downscale, r.fix.robot_ns);
+    }
     last_fix_ = std::move(r.fix);
     (void)link_.publishFix(last_fix_);
     if (last_fix_.ok) (void)localization_.onFix(last_fix_);
   }
   for (const ForwardResult& r : cameras_.takeForward()) {
+    if (!r.frame) continue;  // lost: the camera's health shows it by the frame's age
     sensors_.cameraFrame(behaviors::Camera::Forward, core::fromNanoseconds(r.stamp_ns));
     localization_.onVisualOdometry(r.stamp_ns, r.ok, r.restarted, r.world_from_camera, r.inliers);
     if (r.preview) {
@@ -173,20 +179,21 @@ bool OnboardLoop::answerCommands() {
     if (radio_down) continue;  // lost on the air
     const core::CommandAck ack = robot_.handle(command, clock_.now());
     if (const core::Status s = link_.sendAck(ack); !s.ok()) {
-      std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
+      logf(LogLevel::Warning, "the answer to %s from %s was not sent: %s",
+           command.command_id.c_str(), command.sender.c_str(), s.message().c_str());
     }
     if (ack.duplicate) {  // not executed again: answered (the original answer for a repeat)
-      std::fprintf(stderr, "apscr-onboard: %s from %s not executed again: %s\n",
-                   command.command_id.c_str(), command.sender.c_str(), ack.reason.c_str());
+      logf(LogLevel::Warning, "%s from %s not executed again: %s", command.command_id.c_str(),
+           command.sender.c_str(), ack.reason.c_str());
       continue;
     }
     changed = true;
-    (void)link_.publishEvent(core::RobotEventKind::Command,
-                             "command: " + std::string(core::commandKindName(command.kind)) +
-                                 " from " + command.sender + ": " +
-                                 std::string(core::ackResultName(ack.result)) +
-                                 (ack.reason.empty() ? "" : " (" + ack.reason + ")"),
-                             ack.robot_ns);
+    recordEvent(core::RobotEventKind::Command,
+                "command: " + std::string(core::commandKindName(command.kind)) + " from " +
+                    command.sender + ": " + std::string(core::ackResultName(ack.result)) +
+                    (ack.reason.empty() ? "" : " (" + ack.reason + ")"),
+                ack.robot_ns,
+                ack.result == core::AckResult::Rejected ? LogLevel::Warning : LogLevel::Info);
   }
   for (const core::SimFaultRequest& request : link_.takeSimFaults()) {
     if (radio_down) continue;
@@ -194,14 +201,15 @@ bool OnboardLoop::answerCommands() {
     if (ack.duplicate) continue;
     changed = true;
     if (const core::Status s = link_.sendAck(ack); !s.ok()) {
-      std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
+      logf(LogLevel::Warning, "the answer to %s from %s was not sent: %s",
+           request.command_id.c_str(), request.sender.c_str(), s.message().c_str());
     }
-    (void)link_.publishEvent(
-        core::RobotEventKind::Simulator,
-        "simulator: " + core::simFaultText(request) + " from " + request.sender + ": " +
-            std::string(core::ackResultName(ack.result)) +
-            (ack.result == core::AckResult::Rejected ? " (" + ack.reason + ")" : ""),
-        ack.robot_ns);
+    recordEvent(core::RobotEventKind::Simulator,
+                "simulator: " + core::simFaultText(request) + " from " + request.sender + ": " +
+                    std::string(core::ackResultName(ack.result)) +
+                    (ack.result == core::AckResult::Rejected ? " (" + ack.reason + ")" : ""),
+                ack.robot_ns,
+                ack.result == core::AckResult::Rejected ? LogLevel::Warning : LogLevel::Info);
   }
   return changed;
 }
@@ -260,8 +268,8 @@ void OnboardLoop::iterate() {
             : deadline_missed ? " (a station's heartbeat deadline was missed)"
                               : " (no station alive: all left, or their leases ran out)";
     }
-    std::fprintf(stderr, "apscr-onboard: station link %s%s\n", connected ? "up" : "down",
-                 why.c_str());
+    logf(connected ? LogLevel::Info : LogLevel::Warning, "station link %s%s",
+         connected ? "up" : "down", why.c_str());
   }
   const bool changed = answerCommands();
 
@@ -277,23 +285,15 @@ void OnboardLoop::iterate() {
       std::chrono::duration_cast<core::Duration>(std::chrono::duration<double, std::nano>(
           static_cast<double>(core::Duration(elapsed).count()) * options_.time_scale));
   while (plant_debt_ >= options_.control_tick) {
-    const std::int64_t t0_ns = core::toNanoseconds(clock_.now());
-    if (plant_) {
-      // The simulator's encoders.
-      const core::Pose2 before = plant_->truePose();
-      robot_.tick(clock_.now(), connected);
-      clock_.advance(options_.control_tick);
-      localization_.onTick(before, plant_->truePose(), t0_ns, core::toNanoseconds(clock_.now()));
-    } else {
-      // The robot's own travel encoder.
-      const core::Stamped<double> x0 = robot_.lastSensors().drive_position_m;
-      robot_.tick(clock_.now(), connected);
-      clock_.advance(options_.control_tick);
-      const core::Stamped<double> x1 = robot_.lastSensors().drive_position_m;
-      if (x0.valid && x1.valid) {
-        localization_.onWheelIncrement(localization_.encoderIncrement(
-            x0.value, x1.value, core::toNanoseconds(x0.stamp), core::toNanoseconds(x1.stamp)));
-      }
+    // The wheels' odometry: the travel encoder before and after the tick, with the steering
+    // commanded over it.
+    const core::Stamped<double> x0 = robot_.lastSensors().drive_position_m;
+    const behaviors::ActuatorCommand steering = robot_.lastOutput();
+    robot_.tick(clock_.now(), connected);
+    clock_.advance(options_.control_tick);
+    if (const auto inc = wheels_.increment(x0, robot_.lastSensors().drive_position_m, steering,
+                                           localization_.headingRad())) {
+      localization_.onWheelIncrement(*inc);
     }
     plant_debt_ -= options_.control_tick;
   }
@@ -307,17 +307,17 @@ void OnboardLoop::iterate() {
   };
   takeCameraResults();
   const core::Pose2WithCovariance fused = localization_.pose();
-  if (plant_ && every(options_.forward_camera_every_loops, 2)) {
+  if (cameras_.hasForward() && every(options_.forward_camera_every_loops, 2)) {
     // Too far since the last frame to match (a high time scale): the odometry starts over.
     const core::Pose2 here = fused.pose;
     const bool restart =
         last_forward_request_ && std::hypot(here.x_m - last_forward_request_->x_m,
                                             here.y_m - last_forward_request_->y_m) > 0.2;
-    cameras_.requestForward(plant_->truePose(), now_ns, restart);
+    cameras_.requestForward(now_ns, restart);
     last_forward_request_ = here;
   }
-  if (plant_ && every(options_.camera_every_loops, 0)) {
-    cameras_.requestCeiling(plant_->truePose(), now_ns, loops_ + 1);
+  if (cameras_.hasCeiling() && every(options_.camera_every_loops, 0)) {
+    cameras_.requestCeiling(now_ns);
   }
   // The fused pose, with how the localization is doing.
   (void)link_.publishPose(fused, now_ns, localization_.health());
@@ -325,7 +325,7 @@ void OnboardLoop::iterate() {
   if (sensors_.update(robot_.lastSensors(), now) ||
       loops_ % static_cast<std::uint64_t>(options_.sensor_health_every_loops) == 0) {
     if (const core::Status s = link_.publishSensorHealth(sensors_.health()); !s.ok()) {
-      std::fprintf(stderr, "apscr-onboard: %s\n", s.message().c_str());
+      publish_problem_.report(s.message());
     }
   }
   const core::RobotStatus peek = robotStatus(robot_, now, sensors_.health().summary());
@@ -342,4 +342,4 @@ void OnboardLoop::iterate() {
   ++loops_;
 }
 
-}  // namespace apscr::app
+}  // namespace apscr::onboard

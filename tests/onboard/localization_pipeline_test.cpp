@@ -1,17 +1,20 @@
-// The onboard localization pipeline on the simulator's frames: wheels every tick, the forward
-// RGB-D camera's odometry from the onboard loop's camera worker, landmark fixes with wrong ones
+// The onboard localization pipeline on the simulator's frames: wheels every tick (the simulated
+// travel encoder through the robot's wheel odometry), the forward RGB-D camera's odometry from
+// the onboard loop's camera worker, landmark fixes with wrong ones
 // among them; the fused pose against the plant's truth.
-#include "localization_pipeline.hpp"
+#include "apscr/onboard/localization_pipeline.hpp"
 #include "apscr/core/plant_layout.hpp"
 #include "apscr/core/resources.hpp"
-#include "camera_worker.hpp"
+#include "apscr/onboard/camera_worker.hpp"
+#include "apscr/sim/simulated_cameras.hpp"
+#include "wheels_helper.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-namespace apscr::app {
+namespace apscr::onboard {
 namespace {
 
 constexpr std::int64_t kTickNs = 10'000'000;
@@ -28,13 +31,22 @@ LocalizationPipelineOptions options(double y0) {
   return o;
 }
 
-// The onboard loop's camera worker (its forward camera; the fixes here are made by the test).
-std::unique_ptr<CameraWorker> cameras() {
-  CameraWorkerOptions o;
-  o.camera = localization::readCameraFile(core::findResource("cameras/ir_upward.yml"));
-  o.landmarks = localization::readLandmarkMap(core::findResource("maps/plant_landmarks.yaml"));
-  return std::make_unique<CameraWorker>(o);
-}
+// The onboard loop's camera worker on the simulated forward camera, which renders where
+// `truth_now` is when triggered (the fixes here are made by the test).
+struct Cameras {
+  core::Pose2 truth_now;
+  sim::SimulatedRgbdCamera forward{[this] { return truth_now; }, core::defaultPlantLayout()};
+  CameraWorker worker{
+      [] {
+        CameraWorkerOptions o;
+        o.camera = localization::readCameraFile(core::findResource("cameras/ir_upward.yml"));
+        o.landmarks =
+            localization::readLandmarkMap(core::findResource("maps/plant_landmarks.yaml"));
+        return o;
+      }(),
+      nullptr, &forward};
+};
+std::unique_ptr<Cameras> cameras() { return std::make_unique<Cameras>(); }
 
 struct Outcome {
   double worst_position_m = 0.0;
@@ -44,24 +56,27 @@ struct Outcome {
 };
 
 // Along the lane at 0.3 m/s: forward frames at 10 Hz, landmark fixes every 2.5 m.
-Outcome drive(LocalizationPipeline& pipeline, CameraWorker* worker, bool fixes, bool wrong_fixes,
+Outcome drive(LocalizationPipeline& pipeline, Cameras* cameras, bool fixes, bool wrong_fixes,
               double seconds) {
   const double y0 = core::defaultPlantLayout().robot_lane_y_m;
   std::mt19937 rng(5);
   std::normal_distribution<double> noise(0.0, 0.0015);
   Outcome out;
+  test::MeasuredWheels wheels(truth(0.0, y0), 0);
   double next_landmark_m = 2.5;
   const auto ticks = static_cast<std::int64_t>(seconds / 0.01);
   for (std::int64_t k = 0; k < ticks; ++k) {
     const core::Pose2 a = truth(k * 0.01, y0);
     const core::Pose2 b = truth((k + 1) * 0.01, y0);
     const std::int64_t t1 = (k + 1) * kTickNs;
-    pipeline.onTick(a, b, k * kTickNs, t1);
-    if ((k + 1) % 10 == 0 && worker != nullptr) {
+    wheels.tick(pipeline, a, b, k * kTickNs, t1);
+    if ((k + 1) % 10 == 0 && cameras != nullptr) {
       // The frame's result comes back stamped with its capture; the filter applies it there.
-      worker->requestForward(b, t1, false);
-      worker->drain();
-      for (const ForwardResult& r : worker->takeForward()) {
+      cameras->truth_now = b;
+      cameras->worker.requestForward(t1, false);
+      cameras->worker.drain();
+      for (const ForwardResult& r : cameras->worker.takeForward()) {
+        EXPECT_TRUE(r.frame);
         pipeline.onVisualOdometry(r.stamp_ns, r.ok, r.restarted, r.world_from_camera, r.inliers);
       }
     }
@@ -92,9 +107,9 @@ Outcome drive(LocalizationPipeline& pipeline, CameraWorker* worker, bool fixes, 
 
 TEST(LocalizationPipeline, WheelsCameraAndFixesStayWithinTwentyMillimetres) {
   const double y0 = core::defaultPlantLayout().robot_lane_y_m;
-  const auto worker = cameras();
-  LocalizationPipeline pipeline(options(y0), 0, worker->forwardMount().robotFromCamera());
-  const Outcome o = drive(pipeline, worker.get(), true, true, 20.0);
+  const auto c = cameras();
+  LocalizationPipeline pipeline(options(y0), 0, c->forward.robotFromCamera());
+  const Outcome o = drive(pipeline, c.get(), true, true, 20.0);
   EXPECT_LE(o.worst_position_m, 0.020);
   EXPECT_LE(o.worst_heading_deg, 0.5);
   EXPECT_EQ(o.wrong_accepted, 0);
@@ -114,11 +129,10 @@ TEST(LocalizationPipeline, WithoutFixesTheCovarianceCoversTheDeadReckoningError)
   // dead reckoning (with and without the camera), the error is inside the reported covariance.
   const double y0 = core::defaultPlantLayout().robot_lane_y_m;
   for (const bool camera : {true, false}) {
-    const auto worker = cameras();
+    const auto c = cameras();
     LocalizationPipeline pipeline(
-        options(y0), 0,
-        camera ? std::optional(worker->forwardMount().robotFromCamera()) : std::nullopt);
-    const Outcome o = drive(pipeline, camera ? worker.get() : nullptr, false, false, 10.0);
+        options(y0), 0, camera ? std::optional(c->forward.robotFromCamera()) : std::nullopt);
+    const Outcome o = drive(pipeline, camera ? c.get() : nullptr, false, false, 10.0);
     EXPECT_FALSE(o.health.localized);
     EXPECT_LT(o.health.since_fix_s, 0.0);
     const core::Pose2WithCovariance est = pipeline.pose();
@@ -139,8 +153,10 @@ TEST(LocalizationPipeline, WhenCameraResultsStopTheWheelsCarryOn) {
   const double y0 = core::defaultPlantLayout().robot_lane_y_m;
   LocalizationPipeline pipeline(options(y0), 0, sim::RgbdMount{}.robotFromCamera());
   // A forward camera that never answers: the filter may lag at most max_visual_lag_ns.
+  test::MeasuredWheels wheels(truth(0.0, y0), 0);
   for (std::int64_t k = 0; k < 300; ++k) {
-    pipeline.onTick(truth(k * 0.01, y0), truth((k + 1) * 0.01, y0), k * kTickNs, (k + 1) * kTickNs);
+    wheels.tick(pipeline, truth(k * 0.01, y0), truth((k + 1) * 0.01, y0), k * kTickNs,
+                (k + 1) * kTickNs);
   }
   core::LocalizationFix fix;
   fix.ok = true;
@@ -152,4 +168,4 @@ TEST(LocalizationPipeline, WhenCameraResultsStopTheWheelsCarryOn) {
 }
 
 }  // namespace
-}  // namespace apscr::app
+}  // namespace apscr::onboard

@@ -1,0 +1,77 @@
+#pragma once
+
+#include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/gray_image.hpp"
+#include "apscr/localization/tum_dataset.hpp"
+
+#include <Eigen/Geometry>
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace apscr::localization {
+
+/// One grey frame of a camera, stamped with the robot's clock at its exposure (ns).
+struct CameraFrame {
+  std::int64_t stamp_ns = 0;
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> pixels;  ///< row-major, width x height, no padding
+
+  [[nodiscard]] GrayImageView view() const {
+    return {pixels.data(), width, height, static_cast<std::ptrdiff_t>(width)};
+  }
+};
+
+/// One registered grey + depth frame of the forward RGB-D camera, stamped as CameraFrame.
+struct RgbdFrame {
+  std::int64_t stamp_ns = 0;
+  RgbdImages images;
+};
+
+/// What a camera source has delivered and lost since it opened.
+struct CameraSourceStats {
+  std::uint64_t triggers = 0;  ///< frames asked for
+  std::uint64_t frames = 0;    ///< frames delivered
+  /// Frames lost: replaced before they were taken, incomplete, or never delivered.
+  std::uint64_t dropped = 0;
+};
+
+/// A camera the robot reads, on its worker thread: the upward ceiling camera (grey frames for
+/// the landmark detector) or the forward RGB-D camera. The onboard loop asks for a frame at the
+/// camera's rate with trigger() (a triggered camera exposes one; a free-running one marks the
+/// next frame as wanted), and the camera's worker takes it with grab(). A frame asked for
+/// while an earlier one waits replaces it (counted as dropped): under load the frame rate
+/// falls, the loop never waits. trigger() is called from the loop's thread, grab() from one
+/// worker thread; implementations make the two safe together.
+template <typename Frame>
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  /// Asks for a frame exposed now, `stamp_ns` on the robot's clock (the loop's thread).
+  virtual void trigger(std::int64_t stamp_ns) = 0;
+  /// The frame asked for last, waiting up to `timeout` for it; nullopt when none came (the
+  /// reason in lastError()).
+  [[nodiscard]] virtual std::optional<Frame> grab(std::chrono::milliseconds timeout) = 0;
+  /// What the source is, for logs and the station ("simulated ceiling camera 1280 x 960").
+  [[nodiscard]] virtual std::string describe() const = 0;
+  [[nodiscard]] virtual CameraSourceStats stats() const = 0;
+  /// Why the last grab() gave nothing; empty after a frame.
+  [[nodiscard]] virtual std::string lastError() const = 0;
+};
+
+using CeilingCameraSource = FrameSource<CameraFrame>;
+
+/// The forward RGB-D camera: its frames, its lens and where it sits on the robot.
+class RgbdCameraSource : public FrameSource<RgbdFrame> {
+ public:
+  [[nodiscard]] virtual const CameraModel& camera() const = 0;
+  [[nodiscard]] virtual Eigen::Isometry3d robotFromCamera() const = 0;
+  /// The world's up direction in the camera frame, standing level (the odometry's prior).
+  [[nodiscard]] virtual Eigen::Vector3d upInCamera() const = 0;
+};
+
+}  // namespace apscr::localization

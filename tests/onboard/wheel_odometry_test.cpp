@@ -1,0 +1,217 @@
+// The robot's seams for its localization: the wheels' odometry from the travel encoder and the
+// steering, the simulated travel encoder's own error model, the simulated cameras as camera
+// sources, and the cameras' worker when a camera delivers nothing.
+#include "apscr/onboard/wheel_odometry.hpp"
+#include "apscr/core/plant_layout.hpp"
+#include "apscr/core/resources.hpp"
+#include "apscr/onboard/camera_worker.hpp"
+#include "apscr/sim/cutting_plant.hpp"
+#include "apscr/sim/simulated_cameras.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace apscr::onboard {
+namespace {
+
+core::Stamped<double> reading(double x_m, std::int64_t ns, bool valid = true) {
+  return {x_m, core::fromNanoseconds(ns), valid};
+}
+
+TEST(WheelOdometry, TheEncodersTravelAlongTheFenceIsTheIncrementInTheRobotsFrame) {
+  WheelOdometry wheels;
+  behaviors::ActuatorCommand still;
+  const auto straight = wheels.increment(reading(1.0, 0), reading(1.3, 1'000'000'000), still, 0.0);
+  ASSERT_TRUE(straight);
+  EXPECT_NEAR(straight->delta.x_m, 0.3, 1e-12);
+  EXPECT_NEAR(straight->delta.y_m, 0.0, 1e-12);
+  EXPECT_EQ(straight->begin_ns, 0);
+  EXPECT_EQ(straight->end_ns, 1'000'000'000);
+  EXPECT_TRUE(
+      straight->covariance.isApprox(WheelOdometryOptions{}.noise.covarianceOf(straight->delta)));
+  // Facing across the strip (+y), travel along +x is to the robot's right.
+  const auto across =
+      wheels.increment(reading(1.0, 0), reading(1.3, 1'000'000'000), still, std::numbers::pi / 2);
+  ASSERT_TRUE(across);
+  EXPECT_NEAR(across->delta.x_m, 0.0, 1e-12);
+  EXPECT_NEAR(across->delta.y_m, -0.3, 1e-12);
+}
+
+TEST(WheelOdometry, SteeringCountsOnlyWithDrivePowerOn) {
+  WheelOdometry wheels;
+  behaviors::ActuatorCommand steering;
+  steering.lateral_speed_mps = 0.02;
+  steering.yaw_rate_radps = 0.01;
+  const auto off = wheels.increment(reading(0.0, 0), reading(0.1, 500'000'000), steering, 0.0);
+  ASSERT_TRUE(off);
+  EXPECT_EQ(off->delta.y_m, 0.0);
+  EXPECT_EQ(off->delta.yaw_rad, 0.0);
+  steering.drive_enable = true;
+  const auto on = wheels.increment(reading(0.0, 0), reading(0.1, 500'000'000), steering, 0.0);
+  ASSERT_TRUE(on);
+  EXPECT_NEAR(on->delta.y_m, 0.01, 1e-12);
+  EXPECT_NEAR(on->delta.yaw_rad, 0.005, 1e-12);
+  // A steering value that is not finite moved nothing the robot knows of.
+  steering.yaw_rate_radps = std::numeric_limits<double>::quiet_NaN();
+  const auto nan = wheels.increment(reading(0.0, 0), reading(0.1, 500'000'000), steering, 0.0);
+  ASSERT_TRUE(nan);
+  EXPECT_EQ(nan->delta.yaw_rad, 0.0);
+  EXPECT_TRUE(nan->covariance.allFinite());
+}
+
+TEST(WheelOdometry, ReadingsThatCannotBeMotionGiveNoIncrement) {
+  WheelOdometry wheels;
+  const behaviors::ActuatorCommand still;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(wheels.increment(reading(0.0, 0, false), reading(0.1, 10'000'000), still, 0.0));
+  EXPECT_FALSE(wheels.increment(reading(0.0, 0), reading(0.1, 10'000'000, false), still, 0.0));
+  EXPECT_FALSE(wheels.increment(reading(0.0, 0), reading(nan, 10'000'000), still, 0.0));
+  EXPECT_FALSE(wheels.increment(reading(0.0, 0), reading(0.001, 10'000'000), still, nan));
+  EXPECT_FALSE(wheels.increment(reading(0.0, 10'000'000), reading(0.001, 10'000'000), still, 0.0));
+  EXPECT_EQ(wheels.rejected(), 0u);
+  // 0.5 m in 10 ms is 50 m/s: a counter that jumped, not a robot that drove.
+  EXPECT_FALSE(wheels.increment(reading(0.0, 0), reading(0.5, 10'000'000), still, 0.0));
+  EXPECT_EQ(wheels.rejected(), 1u);
+  EXPECT_TRUE(wheels.increment(reading(0.0, 0), reading(0.01, 10'000'000), still, 0.0));
+}
+
+TEST(TravelEncoder, ReadsTheTravelThroughItsOwnScaleSlipAndResolution) {
+  sim::TravelEncoderOptions scaled;
+  scaled.scale_error = 0.01;
+  scaled.slip_per_sqrt_m = 0.0;
+  sim::TravelEncoder encoder(scaled, 2.0);
+  EXPECT_EQ(encoder.reading(), 2.0);
+  for (int k = 0; k < 1000; ++k) encoder.move(0.01);
+  EXPECT_NEAR(encoder.reading(), 2.0 + 10.0 * 1.01, scaled.resolution_m);
+  // One count: a movement below it does not show.
+  sim::TravelEncoder counter(scaled, 0.0);
+  counter.move(0.3 * scaled.resolution_m);
+  EXPECT_EQ(counter.reading(), 0.0);
+
+  // The slip: over 1 m, its spread is the configured sigma; a seed repeats its draw.
+  sim::TravelEncoderOptions slipping;
+  slipping.resolution_m = 0.0;
+  double sum2 = 0.0;
+  constexpr int kRuns = 400;
+  for (int run = 0; run < kRuns; ++run) {
+    slipping.seed = static_cast<std::uint64_t>(run) + 1;
+    sim::TravelEncoder e(slipping, 0.0);
+    for (int k = 0; k < 100; ++k) e.move(0.01);
+    sum2 += (e.reading() - 1.0) * (e.reading() - 1.0);
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / kRuns), slipping.slip_per_sqrt_m, 0.15 * slipping.slip_per_sqrt_m);
+  sim::TravelEncoder a(slipping, 0.0);
+  sim::TravelEncoder b(slipping, 0.0);
+  a.move(1.0);
+  b.move(1.0);
+  EXPECT_EQ(a.reading(), b.reading());
+}
+
+TEST(TravelEncoder, ThePlantsEncoderIsNotItsTruePosition) {
+  sim::CuttingPlantOptions options;
+  options.travel_encoder.scale_error = 0.02;
+  const core::SteadyTime t0{};
+  sim::CuttingPlant plant(options, t0);
+  behaviors::ActuatorCommand drive;
+  drive.drive_enable = true;
+  drive.drive_speed_mps = 0.3;
+  (void)plant.write(drive, t0);
+  plant.step(t0 + std::chrono::seconds(10));
+  const double travelled = plant.truePose().x_m - options.start_x_m;
+  ASSERT_GT(travelled, 2.0);
+  const behaviors::SensorFrame f = plant.read(t0 + std::chrono::seconds(10));
+  EXPECT_NEAR(f.drive_position_m.value - options.start_x_m, travelled * 1.02, 0.002);
+}
+
+TEST(SimulatedCameras, AFrameIsRenderedWhereTheRobotWasWhenTriggeredAndStampedThen) {
+  core::Pose2 truth{10.0, core::defaultPlantLayout().robot_lane_y_m, 0.0};
+  sim::SimulatedCeilingCameraOptions o;
+  o.lens = localization::readCameraFile(core::findResource("cameras/ir_upward.yml"));
+  o.ceiling = localization::readLandmarkMap(core::findResource("maps/plant_landmarks.yaml"));
+  sim::SimulatedCeilingCamera camera([&truth] { return truth; }, o);
+
+  // Nothing triggered: no frame, and the reason.
+  EXPECT_FALSE(camera.grab(std::chrono::milliseconds(5)));
+  EXPECT_NE(camera.lastError().find("no frame within 5 ms"), std::string::npos)
+      << camera.lastError();
+
+  camera.trigger(1'000);
+  truth.x_m = 30.0;       // moves on before the frame is worked on: the frame is of x = 10
+  camera.trigger(2'000);  // replaces the first, which was never taken
+  const auto frame = camera.grab(std::chrono::milliseconds(0));
+  ASSERT_TRUE(frame);
+  EXPECT_EQ(frame->stamp_ns, 2'000);
+  EXPECT_EQ(frame->width, o.lens.width_px);
+  EXPECT_EQ(frame->height, o.lens.height_px);
+  EXPECT_EQ(frame->pixels.size(), static_cast<std::size_t>(frame->width) * frame->height);
+  EXPECT_TRUE(camera.lastError().empty());
+  const localization::CameraSourceStats s = camera.stats();
+  EXPECT_EQ(s.triggers, 2u);
+  EXPECT_EQ(s.frames, 1u);
+  EXPECT_EQ(s.dropped, 1u);
+}
+
+TEST(SimulatedCameras, TheCameraWorkerReadsTheSimulatedCeilingAtTheTruePose) {
+  core::Pose2 truth{12.0, core::defaultPlantLayout().robot_lane_y_m + 0.01, 0.004};
+  sim::SimulatedCeilingCameraOptions o;
+  o.lens = localization::readCameraFile(core::findResource("cameras/ir_upward.yml"));
+  o.ceiling = localization::readLandmarkMap(core::findResource("maps/plant_landmarks.yaml"));
+  sim::SimulatedCeilingCamera camera([&truth] { return truth; }, o);
+  CameraWorkerOptions w;
+  w.camera = o.lens;
+  w.landmarks = o.ceiling;
+  CameraWorker worker(w, &camera, nullptr);
+  worker.requestForward(5, false);  // no forward camera: nothing asked, nothing answered
+  worker.requestCeiling(7'000);
+  worker.drain();
+  const std::vector<CeilingResult> results = worker.takeCeiling();
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_TRUE(worker.takeForward().empty());
+  ASSERT_TRUE(results[0].frame);
+  ASSERT_TRUE(results[0].fix.ok) << results[0].fix.error;
+  EXPECT_EQ(results[0].fix.robot_ns, 7'000);
+  EXPECT_NEAR(results[0].fix.pose.pose.x_m, truth.x_m, 0.005);
+  EXPECT_NEAR(results[0].fix.pose.pose.y_m, truth.y_m, 0.005);
+  EXPECT_GT(results[0].width, 0);
+  EXPECT_LE(results[0].width, 320);
+}
+
+// A camera that was asked for a frame and never delivered one (a unit test of the worker
+// above the seam).
+class SilentCamera final : public localization::CeilingCameraSource {
+ public:
+  void trigger(std::int64_t) override { ++triggers_; }
+  std::optional<localization::CameraFrame> grab(std::chrono::milliseconds) override {
+    return std::nullopt;
+  }
+  std::string describe() const override { return "camera 7 on the test bench"; }
+  localization::CameraSourceStats stats() const override { return {triggers_, 0, triggers_}; }
+  std::string lastError() const override { return "the cable is out"; }
+
+ private:
+  std::uint64_t triggers_ = 0;
+};
+
+TEST(CameraWorker, ACameraThatDeliversNothingGivesAResultWithoutAFrameNamingIt) {
+  SilentCamera camera;
+  CameraWorkerOptions w;
+  w.camera = localization::readCameraFile(core::findResource("cameras/ir_upward.yml"));
+  w.grab_timeout = std::chrono::milliseconds(1);
+  CameraWorker worker(w, &camera, nullptr);
+  worker.requestCeiling(42);
+  worker.drain();
+  const std::vector<CeilingResult> results = worker.takeCeiling();
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_FALSE(results[0].frame);
+  EXPECT_FALSE(results[0].fix.ok);
+  EXPECT_EQ(results[0].fix.robot_ns, 42);
+  EXPECT_NE(results[0].fix.error.find("camera 7 on the test bench"), std::string::npos);
+  EXPECT_NE(results[0].fix.error.find("the cable is out"), std::string::npos);
+  EXPECT_EQ(camera.stats().triggers, 1u);
+}
+
+}  // namespace
+}  // namespace apscr::onboard
