@@ -28,6 +28,7 @@ add_subdirectory(sim)
 add_subdirectory(recording)
 add_subdirectory(robot_link)
 add_subdirectory(onboard)
+add_subdirectory(cameras)
 add_subdirectory(widgets)  # its Qt/VTK part only when APSCR_BUILD_STATION
 add_subdirectory(app)
 

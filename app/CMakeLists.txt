@@ -8,7 +8,7 @@ add_executable(apscr-onboard onboard/main.cpp onboard/simulator_robot.cpp onboar
                onboard/service_notifier.cpp onboard/robot_config.cpp)
 apscr_target(apscr-onboard)
 target_include_directories(apscr-onboard PRIVATE onboard common)
-target_link_libraries(apscr-onboard PRIVATE apscr::onboard apscr::hardware apscr::sim
+target_link_libraries(apscr-onboard PRIVATE apscr::onboard apscr::cameras apscr::hardware apscr::sim
                       CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::SYSTEMD yaml-cpp)
 
 # The robot's I/O board, simulated, on the real protocol (Modbus TCP or RTU on a pty).

@@ -40,6 +40,12 @@ apscr_test(rgbd_renderer_test LABEL unit SOURCES sim/rgbd_renderer_test.cpp LIBS
 apscr_test(localization_pipeline_test LABEL unit TIMEOUT 180 SOURCES onboard/localization_pipeline_test.cpp
            onboard/wheel_odometry_test.cpp LIBS apscr::onboard apscr::sim)
 apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp LIBS apscr::onboard)
+apscr_test(aravis_camera_test LABEL integration TIMEOUT 120 SOURCES cameras/aravis_camera_test.cpp
+           LIBS apscr::cameras apscr::onboard apscr::sim)
+# The fake camera's tests, traced: not one socket of an internet family (no discovery).
+add_test(NAME aravis_fake_camera_opens_no_network_socket
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cameras/no_network.sh $<TARGET_FILE:aravis_camera_test>)
+set_tests_properties(aravis_fake_camera_opens_no_network_socket PROPERTIES LABELS integration TIMEOUT 120)
 apscr_test(localization_run_test LABEL integration TIMEOUT 300 SOURCES onboard/localization_run_test.cpp
            LIBS apscr::onboard apscr::sim)
 apscr_test(exhaustive_test LABEL unit TIMEOUT 900 SOURCES sim/exhaustive_test.cpp LIBS apscr::sim)

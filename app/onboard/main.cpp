@@ -1,6 +1,7 @@
 // apscr-onboard: the robot's process. It runs the controller on the robot's I/O board over
 // Modbus (--hardware), or against the built-in plant simulator (--sim), and serves the link to
 // the station.
+#include "apscr/cameras/aravis_camera.hpp"
 #include "apscr/core/resources.hpp"
 #include "apscr/core/version.hpp"
 #include "apscr/hardware/modbus_hardware.hpp"
@@ -147,6 +148,17 @@ int main(int argc, char** argv) {
                  "'circle' (circle4x4 markers on a white ceiling)")
       ->check(CLI::IsMember({"ir", "circle"}))
       ->capture_default_str();
+  std::string ceiling_camera;
+  cli.add_option("--ceiling-camera", ceiling_camera,
+                 "the upward ceiling camera: sim (the simulator's renderer; the default with "
+                 "--sim), aravis-fake (Aravis's in-process fake camera serving the simulator's "
+                 "frames, with --sim), aravis:DEVICE_ID (a GenICam camera through Aravis); "
+                 "default with --hardware: none");
+  double ceiling_fps = 10.0;
+  cli.add_option("--ceiling-fps", ceiling_fps,
+                 "frame rate of a free-running ceiling camera (aravis, aravis-fake)")
+      ->check(CLI::Range(1.0, 120.0))
+      ->capture_default_str();
   cli.add_option("--landmarks", landmark_file,
                  "ceiling landmark map (YAML); default resources/maps/plant_landmarks.yaml, or "
                  "plant_circle_markers.yaml with --ceiling circle");
@@ -214,6 +226,36 @@ int main(int argc, char** argv) {
                          "modbus-rtu:DEVICE (the robot's I/O board), or --sim (the built-in plant "
                          "simulator)");
     return 2;
+  }
+  if (ceiling_camera.empty()) ceiling_camera = sim ? "sim" : "none";
+  const bool aravis_camera = ceiling_camera.rfind("aravis:", 0) == 0;
+  if (ceiling_camera != "sim" && ceiling_camera != "aravis-fake" && ceiling_camera != "none" &&
+      !aravis_camera) {
+    const bool later =
+        ceiling_camera.rfind("v4l2:", 0) == 0 || ceiling_camera.rfind("video:", 0) == 0 ||
+        ceiling_camera.rfind("folder:", 0) == 0 || ceiling_camera.rfind("mcap:", 0) == 0;
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--ceiling-camera %s: %s",
+                         ceiling_camera.c_str(),
+                         later ? "this source is not built yet; use sim, aravis-fake or "
+                                 "aravis:DEVICE_ID"
+                               : "unknown; one of sim, aravis-fake, aravis:DEVICE_ID, none");
+    return 2;
+  }
+  if (!sim && (ceiling_camera == "sim" || ceiling_camera == "aravis-fake")) {
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                         "--ceiling-camera %s needs --sim: it shows the simulated plant's ceiling",
+                         ceiling_camera.c_str());
+    return 2;
+  }
+  if (sim && (aravis_camera || ceiling_camera == "none")) {
+    if (aravis_camera) {
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                           "--ceiling-camera %s with --sim: a real camera sees the real ceiling, "
+                           "not the simulated plant's (use aravis-fake)",
+                           ceiling_camera.c_str());
+      return 2;
+    }
+    options.camera_every_loops = 0;
   }
   if (!sim && !faults.empty()) {
     apscr::onboard::logf(apscr::onboard::LogLevel::Error,
@@ -284,6 +326,8 @@ int main(int argc, char** argv) {
     // The robot's cameras: with --sim the simulator's, rendered where the plant has the robot.
     std::unique_ptr<apscr::sim::SimulatedCeilingCamera> sim_ceiling;
     std::unique_ptr<apscr::sim::SimulatedRgbdCamera> sim_forward;
+    std::unique_ptr<apscr::sim::RenderedCeilingFeed> fake_feed;  // before the camera it feeds
+    std::unique_ptr<apscr::cameras::AravisCamera> aravis;
     apscr::onboard::OnboardCameras cameras;
     if (sim) {
       simulated = std::make_unique<apscr::sim::SimulatedRobot>(
@@ -296,11 +340,33 @@ int main(int argc, char** argv) {
       ceiling_options.ceiling = options.landmarks;
       ceiling_options.circle_markers = options.circle_markers;
       ceiling_options.camera_z_m = options.camera_z_m;
-      sim_ceiling =
-          std::make_unique<apscr::sim::SimulatedCeilingCamera>(true_pose, ceiling_options);
+      if (ceiling_camera == "aravis-fake") {
+        // Through Aravis's real stream and buffers: its fake camera draws the rendered ceiling.
+        fake_feed = std::make_unique<apscr::sim::RenderedCeilingFeed>(true_pose, ceiling_options);
+        apscr::cameras::AravisCameraOptions ao;
+        ao.width = true_camera.width_px;
+        ao.height = true_camera.height_px;
+        ao.frame_rate_hz = ceiling_fps;
+        ao.time_scale = options.time_scale;
+        auto opened = apscr::cameras::AravisCamera::openFake(ao, *fake_feed);
+        if (!opened) {
+          apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s",
+                               opened.status().message().c_str());
+          return 1;
+        }
+        aravis = std::move(*opened);
+        apscr::onboard::logf(apscr::onboard::LogLevel::Info, "ceiling camera: %s",
+                             aravis->describe().c_str());
+      } else {
+        sim_ceiling =
+            std::make_unique<apscr::sim::SimulatedCeilingCamera>(true_pose, ceiling_options);
+      }
       sim_forward =
           std::make_unique<apscr::sim::SimulatedRgbdCamera>(true_pose, robot_options.plant.layout);
-      cameras = {sim_ceiling.get(), sim_forward.get()};
+      cameras = {sim_ceiling
+                     ? static_cast<apscr::localization::CeilingCameraSource*>(sim_ceiling.get())
+                     : aravis.get(),
+                 sim_forward.get()};
     } else {
       const auto endpoint = apscr::hardware::parseModbusEndpoint(hardware_spec);
       if (!endpoint) {
@@ -355,8 +421,8 @@ int main(int argc, char** argv) {
       options.heartbeat_every_loops *= per20;
       options.state_every_loops *= per20;
       options.sensor_health_every_loops *= per20;
-      options.camera_every_loops = 0;  // no camera source on this robot yet
-      options.forward_camera_every_loops = 0;
+      if (!aravis_camera) options.camera_every_loops = 0;  // no ceiling camera configured
+      options.forward_camera_every_loops = 0;              // no forward camera source yet
       if (endpoint->kind == apscr::hardware::ModbusEndpoint::Kind::Rtu) {
         const apscr::hardware::BusBudget budget =
             apscr::hardware::rtuTickBudget(map, endpoint->line, endpoint->turnaround);
@@ -390,6 +456,24 @@ int main(int argc, char** argv) {
       board = std::move(*opened);
       robot = std::make_unique<apscr::onboard::HardwareRobot>(
           robot_options.controller, apscr::behaviors::CuttingTables::standard(), *board);
+      if (aravis_camera) {
+        apscr::cameras::AravisCameraOptions ao;
+        ao.device_id = ceiling_camera.substr(std::string("aravis:").size());
+        ao.width = options.camera.width_px;
+        ao.height = options.camera.height_px;
+        ao.frame_rate_hz = ceiling_fps;
+        ao.time_scale = options.time_scale;
+        auto camera = apscr::cameras::AravisCamera::open(ao);
+        if (!camera) {
+          apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s",
+                               camera.status().message().c_str());
+          return 1;
+        }
+        aravis = std::move(*camera);
+        apscr::onboard::logf(apscr::onboard::LogLevel::Info, "ceiling camera: %s",
+                             aravis->describe().c_str());
+        cameras.ceiling = aravis.get();
+      }
     }
     // Whatever ends this process from here on, the outputs go safe on the way out.
     // Written at once when the loop ends or throws (before the link is torn down, which may

@@ -20,6 +20,9 @@ CameraWorker::CameraWorker(const CameraWorkerOptions& options,
     odometry_ = std::make_unique<localization::RgbdOdometry>(forward_source_->camera(), vo);
   }
   thread_ = std::thread([this] { run(); });
+  if (ceiling_source_ && ceiling_source_->freeRunning()) {
+    ceiling_thread_ = std::thread([this] { runFreeCeiling(); });
+  }
 }
 
 CameraWorker::~CameraWorker() {
@@ -29,11 +32,14 @@ CameraWorker::~CameraWorker() {
   }
   wake_.notify_all();
   thread_.join();
+  if (ceiling_thread_.joinable()) ceiling_thread_.join();
 }
 
 void CameraWorker::requestCeiling(std::int64_t stamp_ns) {
   if (!ceiling_source_) return;
+  latest_trigger_ns_.store(stamp_ns);
   ceiling_source_->trigger(stamp_ns);
+  if (ceiling_source_->freeRunning()) return;  // its own thread takes every frame
   {
     std::lock_guard lock(mutex_);
     ceiling_request_ = Request{stamp_ns, false};
@@ -78,17 +84,14 @@ void CameraWorker::run() {
   while (true) {
     wake_.wait(lock, [this] { return stop_ || ceiling_request_ || forward_request_; });
     if (stop_) return;
+    // A free-running ceiling camera's thread takes the new camera file itself.
     const std::optional<localization::CameraModel> camera =
-        std::exchange(new_camera_, std::nullopt);
+        ceiling_thread_.joinable() ? std::nullopt : std::exchange(new_camera_, std::nullopt);
     const std::optional<Request> ceiling_request = std::exchange(ceiling_request_, std::nullopt);
     const std::optional<Request> forward_request = std::exchange(forward_request_, std::nullopt);
     busy_ = true;
     lock.unlock();
-    if (camera) {  // the worker's own state: rebuilt outside the lock
-      options_.camera = *camera;
-      ir_detector_ = std::make_unique<localization::IrLandmarkDetector>(options_.camera);
-      circle_detector_ = std::make_unique<localization::CircleMarkerDetector>(options_.camera);
-    }
+    if (camera) useCamera(*camera);  // the worker's own state: rebuilt outside the lock
     std::optional<CeilingResult> c;
     std::optional<ForwardResult> f;
     // A frame that throws is a frame without a result, never the end of the process.
@@ -118,16 +121,70 @@ void CameraWorker::run() {
   }
 }
 
+void CameraWorker::useCamera(const localization::CameraModel& camera) {
+  options_.camera = camera;
+  ir_detector_ = std::make_unique<localization::IrLandmarkDetector>(options_.camera);
+  circle_detector_ = std::make_unique<localization::CircleMarkerDetector>(options_.camera);
+}
+
+void CameraWorker::runFreeCeiling() {
+  // Every frame the camera delivers, in order; a camera that stops delivering says so about
+  // once per grab timeout (the fix's error), and its frame age makes localization unhealthy.
+  const auto poll = std::min(options_.grab_timeout, std::chrono::milliseconds(100));
+  auto silent_since = std::chrono::steady_clock::now();
+  while (true) {
+    {
+      std::lock_guard lock(mutex_);
+      if (stop_) return;
+    }
+    std::optional<localization::CameraFrame> frame;
+    std::optional<CeilingResult> result;
+    try {
+      frame = ceiling_source_->grab(poll);
+      if (frame) {
+        std::optional<localization::CameraModel> camera;
+        {
+          std::lock_guard lock(mutex_);
+          camera = std::exchange(new_camera_, std::nullopt);
+        }
+        if (camera) useCamera(*camera);
+        result = processCeiling(*frame);
+        silent_since = std::chrono::steady_clock::now();
+      } else if (std::chrono::steady_clock::now() - silent_since >= options_.grab_timeout) {
+        silent_since = std::chrono::steady_clock::now();
+        result = CeilingResult{};
+        result->fix.robot_ns = latest_trigger_ns_.load();
+        result->fix.error =
+            "ceiling camera (" + ceiling_source_->describe() + "): " + ceiling_source_->lastError();
+      }
+    } catch (const std::exception& e) {
+      result = CeilingResult{};
+      result->fix.robot_ns = frame ? frame->stamp_ns : latest_trigger_ns_.load();
+      result->fix.error = std::string("ceiling camera: ") + e.what();
+    }
+    if (result) {
+      std::lock_guard lock(mutex_);
+      ceiling_done_.push_back(std::move(*result));
+    }
+  }
+}
+
 CeilingResult CameraWorker::ceiling(const Request& r) {
-  CeilingResult out;
   const std::optional<localization::CameraFrame> frame =
       ceiling_source_->grab(options_.grab_timeout);
   if (!frame) {
+    CeilingResult out;
     out.fix.robot_ns = r.stamp_ns;
     out.fix.error =
         "ceiling camera (" + ceiling_source_->describe() + "): " + ceiling_source_->lastError();
     return out;
   }
+  return processCeiling(*frame);
+}
+
+CeilingResult CameraWorker::processCeiling(const localization::CameraFrame& captured) {
+  const localization::CameraFrame* frame = &captured;
+  CeilingResult out;
   out.frame = true;
   const localization::GrayImageView view = frame->view();
   {

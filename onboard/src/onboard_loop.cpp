@@ -154,7 +154,12 @@ void OnboardLoop::takeCameraResults() {
   for (CeilingResult& r : cameras_.takeCeiling()) {
     if (r.frame) {
       sensors_.cameraFrame(behaviors::Camera::Ceiling, core::fromNanoseconds(r.fix.robot_ns));
-      (void)link_.publishFrame(r.pixels.data(), r.width, r.height, r.downscale, r.fix.robot_ns);
+      // The station's view at most about 10 Hz, whatever the camera's rate.
+      if (!last_frame_sent_ns_ || r.fix.robot_ns < *last_frame_sent_ns_ ||
+          r.fix.robot_ns - *last_frame_sent_ns_ >= kFrameEveryNs) {
+        last_frame_sent_ns_ = r.fix.robot_ns;
+        (void)link_.publishFrame(r.pixels.data(), r.width, r.height, r.downscale, r.fix.robot_ns);
+      }
     }
     last_fix_ = std::move(r.fix);
     (void)link_.publishFix(last_fix_);

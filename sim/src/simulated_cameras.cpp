@@ -81,6 +81,47 @@ std::string SimulatedCeilingCamera::lastError() const {
   return error_;
 }
 
+RenderedCeilingFeed::RenderedCeilingFeed(TruePoseSource pose, SimulatedCeilingCameraOptions options)
+    : pose_(std::move(pose)),
+      options_(std::move(options)),
+      renderer_(options_.lens, options_.ceiling) {}
+
+void RenderedCeilingFeed::trigger(std::int64_t stamp_ns) {
+  const core::Pose2 pose = pose_();
+  std::lock_guard lock(mutex_);
+  latest_ = {pose, stamp_ns};
+}
+
+std::optional<std::int64_t> RenderedCeilingFeed::draw(std::uint8_t* pixels, int width, int height,
+                                                      std::ptrdiff_t stride) {
+  std::optional<std::pair<core::Pose2, std::int64_t>> at;
+  std::uint64_t seed = 0;
+  {
+    std::lock_guard lock(mutex_);
+    at = latest_;
+    seed = ++drawn_;
+  }
+  for (int y = 0; y < height; ++y) std::fill(pixels + y * stride, pixels + y * stride + width, 0);
+  if (!at) return std::nullopt;
+  IrRenderOptions render =
+      options_.circle_markers ? standardCeilingRenderOptions() : standardIrRenderOptions();
+  render.seed = seed;
+  const cv::Mat image = renderer_.render(at->first, {}, options_.camera_z_m, render);
+  // The camera's region from the top left (the same size as the lens when configured so).
+  const int w = std::min(width, image.cols);
+  const int h = std::min(height, image.rows);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = image.ptr<std::uint8_t>(y);
+    std::copy(row, row + w, pixels + y * stride);
+  }
+  return at->second;
+}
+
+std::uint64_t RenderedCeilingFeed::drawn() const {
+  std::lock_guard lock(mutex_);
+  return drawn_;
+}
+
 SimulatedRgbdCamera::SimulatedRgbdCamera(TruePoseSource pose, const core::PlantLayout& layout,
                                          const RgbdMount& mount)
     : pose_(std::move(pose)), renderer_(RgbdRenderer::defaultCamera(), layout, mount) {}

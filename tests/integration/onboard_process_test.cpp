@@ -459,6 +459,26 @@ TEST_F(OnboardProcess, CircleMarkerCeilingGivesFixesToo) {
   EXPECT_NEAR(fix->pose.pose.y_m, pose->pose.pose.y_m, 0.005);
 }
 
+// The ceiling camera through Aravis (its in-process fake camera serving the simulator's frames):
+// fixes that agree with the fused pose, as with the renderer called directly.
+TEST_F(OnboardProcess, TheCeilingCameraThroughAravisGivesFixes) {
+  start({"--ceiling-camera", "aravis-fake", "--ceiling-fps", "10"});
+  const auto deadline = Clock::now() + milliseconds(15000);
+  std::optional<core::LocalizationFix> fix;
+  std::optional<link::PoseSample> pose;
+  while (Clock::now() < deadline && !(fix && fix->ok && pose && pose->health.fixes_applied >= 3)) {
+    (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
+    if (const auto f = station_->latestFix()) fix = f->first;
+    pose = station_->latestPose();
+  }
+  ASSERT_TRUE(fix.has_value());
+  ASSERT_TRUE(fix->ok) << fix->error;
+  ASSERT_TRUE(pose.has_value());
+  EXPECT_GE(pose->health.fixes_applied, 3u);
+  EXPECT_NEAR(fix->pose.pose.x_m, pose->pose.pose.x_m, 0.005);  // standing
+  EXPECT_NEAR(fix->pose.pose.y_m, pose->pose.pose.y_m, 0.005);
+}
+
 // A new camera file is taken while the robot runs: with a wrong principal point the fixes are off;
 // once the right file is written over it, they agree with the pose again, without a restart.
 TEST_F(OnboardProcess, ReloadsItsCameraFileWithoutARestart) {

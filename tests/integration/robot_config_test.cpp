@@ -168,5 +168,21 @@ TEST_F(RobotConfig, AWrongKeyTypeOrRangeIsRefusedNamingTheFileLineAndKey) {
   }
 }
 
+// The ceiling camera is chosen by --ceiling-camera (localization.ceiling_camera): one that cannot
+// be used here is refused before anything starts, saying why.
+TEST_F(RobotConfig, ACeilingCameraThatCannotBeUsedIsRefusedSayingWhy) {
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"--sim --ceiling-camera aravis:Basler-1234 --duration 1",
+            "a real camera sees the real ceiling"},
+           {"--sim --ceiling-camera v4l2:/dev/video0 --duration 1", "this source is not built yet"},
+           {"--sim --ceiling-camera webcam --duration 1", "unknown; one of sim, aravis-fake"},
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera aravis-fake",
+            "--ceiling-camera aravis-fake needs --sim"}}) {
+    const auto run = test::runCommand(onboard(args));
+    EXPECT_EQ(run.status, 2) << args << ": " << run.stderr_text;
+    EXPECT_NE(run.stderr_text.find(says), std::string::npos) << args << ": " << run.stderr_text;
+  }
+}
+
 }  // namespace
 }  // namespace apscr

@@ -61,6 +61,10 @@ class FrameSource {
   [[nodiscard]] virtual CameraSourceStats stats() const = 0;
   /// Why the last grab() gave nothing; empty after a frame.
   [[nodiscard]] virtual std::string lastError() const = 0;
+  /// A free-running camera delivers frames at its own rate whether asked or not: its worker
+  /// takes every one, and trigger() only tells it the robot's clock (for its stamps). A
+  /// triggered one delivers one frame per trigger.
+  [[nodiscard]] virtual bool freeRunning() const { return false; }
 };
 
 using CeilingCameraSource = FrameSource<CameraFrame>;
@@ -72,6 +76,21 @@ class RgbdCameraSource : public FrameSource<RgbdFrame> {
   [[nodiscard]] virtual Eigen::Isometry3d robotFromCamera() const = 0;
   /// The world's up direction in the camera frame, standing level (the odometry's prior).
   [[nodiscard]] virtual Eigen::Vector3d upInCamera() const = 0;
+};
+
+/// The pixels of a camera that a camera library simulates in-process (Aravis's fake camera):
+/// the robot's side triggers it as it triggers any camera; the library's own thread asks for
+/// each frame's pixels. Implemented by the simulator (the ceiling rendered where the robot is).
+class FrameFeed {
+ public:
+  virtual ~FrameFeed() = default;
+  /// The robot's clock at a trigger (the onboard loop's thread).
+  virtual void trigger(std::int64_t stamp_ns) = 0;
+  /// Draws one 8-bit frame into `pixels` (`stride` bytes per row) on the camera library's
+  /// thread; returns the robot stamp the frame shows, or nullopt when there is nothing to show
+  /// yet (the frame is then black).
+  [[nodiscard]] virtual std::optional<std::int64_t> draw(std::uint8_t* pixels, int width,
+                                                         int height, std::ptrdiff_t stride) = 0;
 };
 
 }  // namespace apscr::localization

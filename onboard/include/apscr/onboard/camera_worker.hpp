@@ -8,6 +8,7 @@
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/localization/rgbd_odometry.hpp"
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -96,7 +97,11 @@ class CameraWorker {
     bool restart = false;
   };
   void run();
+  /// A free-running ceiling camera: every frame it delivers, on its own thread.
+  void runFreeCeiling();
   CeilingResult ceiling(const Request& r);
+  CeilingResult processCeiling(const localization::CameraFrame& frame);
+  void useCamera(const localization::CameraModel& camera);
   ForwardResult forward(const Request& r);
 
   CameraWorkerOptions options_;
@@ -121,7 +126,9 @@ class CameraWorker {
   std::vector<ForwardResult> forward_done_;
   bool busy_ = false;
   bool stop_ = false;
-  std::thread thread_;  // last: started once everything above exists
+  std::atomic<std::int64_t> latest_trigger_ns_{0};
+  std::thread thread_;          // last: started once everything above exists
+  std::thread ceiling_thread_;  ///< a free-running ceiling camera's
 };
 
 }  // namespace apscr::onboard

@@ -119,6 +119,8 @@ class OnboardLoop {
   std::optional<core::RobotStatus> last_published_;  ///< for the event log's state changes
   behaviors::SensorHealthMonitor sensors_;
   LogOnce publish_problem_{LogLevel::Warning};  ///< a publication failing, logged once
+  static constexpr std::int64_t kFrameEveryNs = 90'000'000;
+  std::optional<std::int64_t> last_frame_sent_ns_;  ///< the last ceiling frame sent (robot clock)
 };
 
 /// The robot's state in its link form; `sensor_summary` is the sensor health's one line.

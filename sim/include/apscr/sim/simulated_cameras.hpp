@@ -53,6 +53,27 @@ class SimulatedCeilingCamera final : public localization::CeilingCameraSource {
   std::string error_;
 };
 
+/// The simulated ceiling as the pixels of a camera that a camera library fakes in-process
+/// (Aravis's fake camera): trigger() notes the robot's true pose and the robot's clock, draw()
+/// renders the ceiling there on the camera library's thread and returns that stamp. A camera
+/// faster than the triggers draws the same instant again (with new sensor noise).
+class RenderedCeilingFeed final : public localization::FrameFeed {
+ public:
+  RenderedCeilingFeed(TruePoseSource pose, SimulatedCeilingCameraOptions options);
+  void trigger(std::int64_t stamp_ns) override;
+  [[nodiscard]] std::optional<std::int64_t> draw(std::uint8_t* pixels, int width, int height,
+                                                 std::ptrdiff_t stride) override;
+  [[nodiscard]] std::uint64_t drawn() const;
+
+ private:
+  TruePoseSource pose_;
+  SimulatedCeilingCameraOptions options_;
+  IrCameraRenderer renderer_;  ///< the drawing thread's only
+  mutable std::mutex mutex_;
+  std::optional<std::pair<core::Pose2, std::int64_t>> latest_;
+  std::uint64_t drawn_ = 0;
+};
+
 /// The forward RGB-D camera of the simulated robot, ray-cast at the true pose as above.
 class SimulatedRgbdCamera final : public localization::RgbdCameraSource {
  public:
