@@ -42,6 +42,10 @@ apscr_test(localization_pipeline_test LABEL unit TIMEOUT 180 SOURCES onboard/loc
 apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp LIBS apscr::onboard)
 apscr_test(aravis_camera_test LABEL integration TIMEOUT 120 SOURCES cameras/aravis_camera_test.cpp
            LIBS apscr::cameras apscr::onboard apscr::sim)
+apscr_test(opencv_cameras_test LABEL integration TIMEOUT 120 SOURCES cameras/opencv_cameras_test.cpp
+           LIBS apscr::cameras apscr::onboard apscr::sim)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+target_link_libraries(opencv_cameras_test PRIVATE ${OpenCV_LIBS})
 # The fake camera's tests, traced: not one socket of an internet family (no discovery).
 add_test(NAME aravis_fake_camera_opens_no_network_socket
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cameras/no_network.sh $<TARGET_FILE:aravis_camera_test>)

@@ -2,6 +2,7 @@
 // Modbus (--hardware), or against the built-in plant simulator (--sim), and serves the link to
 // the station.
 #include "apscr/cameras/aravis_camera.hpp"
+#include "apscr/cameras/opencv_cameras.hpp"
 #include "apscr/core/resources.hpp"
 #include "apscr/core/version.hpp"
 #include "apscr/hardware/modbus_hardware.hpp"
@@ -152,11 +153,13 @@ int main(int argc, char** argv) {
   cli.add_option("--ceiling-camera", ceiling_camera,
                  "the upward ceiling camera: sim (the simulator's renderer; the default with "
                  "--sim), aravis-fake (Aravis's in-process fake camera serving the simulator's "
-                 "frames, with --sim), aravis:DEVICE_ID (a GenICam camera through Aravis); "
-                 "default with --hardware: none");
+                 "frames, with --sim); with --hardware: aravis:DEVICE_ID (a GenICam camera "
+                 "through Aravis), v4l2:/dev/videoN, video:FILE, folder:DIR (its images in name "
+                 "order), or none (the default)");
   double ceiling_fps = 10.0;
   cli.add_option("--ceiling-fps", ceiling_fps,
-                 "frame rate of a free-running ceiling camera (aravis, aravis-fake)")
+                 "frame rate of a free-running ceiling camera (aravis, aravis-fake, folder, video; "
+                 "a V4L2 device is asked for it)")
       ->check(CLI::Range(1.0, 120.0))
       ->capture_default_str();
   cli.add_option("--landmarks", landmark_file,
@@ -228,17 +231,18 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (ceiling_camera.empty()) ceiling_camera = sim ? "sim" : "none";
-  const bool aravis_camera = ceiling_camera.rfind("aravis:", 0) == 0;
+  const auto source_is = [&](const char* prefix) { return ceiling_camera.rfind(prefix, 0) == 0; };
+  // A camera of the robot itself (not the simulator's): with --hardware only.
+  const bool real_camera =
+      source_is("aravis:") || source_is("v4l2:") || source_is("video:") || source_is("folder:");
   if (ceiling_camera != "sim" && ceiling_camera != "aravis-fake" && ceiling_camera != "none" &&
-      !aravis_camera) {
-    const bool later =
-        ceiling_camera.rfind("v4l2:", 0) == 0 || ceiling_camera.rfind("video:", 0) == 0 ||
-        ceiling_camera.rfind("folder:", 0) == 0 || ceiling_camera.rfind("mcap:", 0) == 0;
-    apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--ceiling-camera %s: %s",
-                         ceiling_camera.c_str(),
-                         later ? "this source is not built yet; use sim, aravis-fake or "
-                                 "aravis:DEVICE_ID"
-                               : "unknown; one of sim, aravis-fake, aravis:DEVICE_ID, none");
+      !real_camera) {
+    apscr::onboard::logf(
+        apscr::onboard::LogLevel::Error, "--ceiling-camera %s: %s", ceiling_camera.c_str(),
+        source_is("mcap:") ? "this source is not built yet; use sim, aravis-fake, "
+                             "aravis:DEVICE_ID, v4l2:/dev/videoN, video:FILE or folder:DIR"
+                           : "unknown; one of sim, aravis-fake, aravis:DEVICE_ID, "
+                             "v4l2:/dev/videoN, video:FILE, folder:DIR, none");
     return 2;
   }
   if (!sim && (ceiling_camera == "sim" || ceiling_camera == "aravis-fake")) {
@@ -247,8 +251,8 @@ int main(int argc, char** argv) {
                          ceiling_camera.c_str());
     return 2;
   }
-  if (sim && (aravis_camera || ceiling_camera == "none")) {
-    if (aravis_camera) {
+  if (sim && (real_camera || ceiling_camera == "none")) {
+    if (real_camera) {
       apscr::onboard::logf(apscr::onboard::LogLevel::Error,
                            "--ceiling-camera %s with --sim: a real camera sees the real ceiling, "
                            "not the simulated plant's (use aravis-fake)",
@@ -328,6 +332,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<apscr::sim::SimulatedRgbdCamera> sim_forward;
     std::unique_ptr<apscr::sim::RenderedCeilingFeed> fake_feed;  // before the camera it feeds
     std::unique_ptr<apscr::cameras::AravisCamera> aravis;
+    std::unique_ptr<apscr::localization::CeilingCameraSource> real_ceiling;  // --hardware
     apscr::onboard::OnboardCameras cameras;
     if (sim) {
       simulated = std::make_unique<apscr::sim::SimulatedRobot>(
@@ -373,6 +378,44 @@ int main(int argc, char** argv) {
         apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s",
                              endpoint.status().message().c_str());
         return 2;
+      }
+      // The camera before the board: a camera that cannot be opened is a configuration
+      // error, refused before anything is driven.
+      if (real_camera) {
+        const std::string what = ceiling_camera.substr(ceiling_camera.find(':') + 1);
+        apscr::cameras::PlaybackOptions playback;
+        playback.frame_rate_hz = ceiling_fps;
+        playback.time_scale = options.time_scale;
+        apscr::core::Status opened_camera;
+        if (source_is("aravis:")) {
+          apscr::cameras::AravisCameraOptions ao;
+          ao.device_id = what;
+          ao.width = options.camera.width_px;
+          ao.height = options.camera.height_px;
+          ao.frame_rate_hz = ceiling_fps;
+          ao.time_scale = options.time_scale;
+          auto camera = apscr::cameras::AravisCamera::open(ao);
+          if (camera) real_ceiling = std::move(*camera);
+          opened_camera = camera.status();
+        } else if (source_is("folder:")) {
+          auto camera = apscr::cameras::FolderCamera::open(what, playback);
+          if (camera) real_ceiling = std::move(*camera);
+          opened_camera = camera.status();
+        } else {
+          auto camera = source_is("video:")
+                            ? apscr::cameras::VideoCaptureCamera::openFile(what, playback)
+                            : apscr::cameras::VideoCaptureCamera::openDevice(what, playback);
+          if (camera) real_ceiling = std::move(*camera);
+          opened_camera = camera.status();
+        }
+        if (!opened_camera.ok()) {
+          apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--ceiling-camera %s: %s",
+                               ceiling_camera.c_str(), opened_camera.message().c_str());
+          return 2;
+        }
+        apscr::onboard::logf(apscr::onboard::LogLevel::Info, "ceiling camera: %s",
+                             real_ceiling->describe().c_str());
+        cameras.ceiling = real_ceiling.get();
       }
       apscr::hardware::RegisterMap map = apscr::hardware::readRegisterMap(register_map_file);
       const auto watchdog_ms = static_cast<int>(
@@ -421,8 +464,8 @@ int main(int argc, char** argv) {
       options.heartbeat_every_loops *= per20;
       options.state_every_loops *= per20;
       options.sensor_health_every_loops *= per20;
-      if (!aravis_camera) options.camera_every_loops = 0;  // no ceiling camera configured
-      options.forward_camera_every_loops = 0;              // no forward camera source yet
+      if (!real_camera) options.camera_every_loops = 0;  // no ceiling camera configured
+      options.forward_camera_every_loops = 0;            // no forward camera source yet
       if (endpoint->kind == apscr::hardware::ModbusEndpoint::Kind::Rtu) {
         const apscr::hardware::BusBudget budget =
             apscr::hardware::rtuTickBudget(map, endpoint->line, endpoint->turnaround);
@@ -456,24 +499,6 @@ int main(int argc, char** argv) {
       board = std::move(*opened);
       robot = std::make_unique<apscr::onboard::HardwareRobot>(
           robot_options.controller, apscr::behaviors::CuttingTables::standard(), *board);
-      if (aravis_camera) {
-        apscr::cameras::AravisCameraOptions ao;
-        ao.device_id = ceiling_camera.substr(std::string("aravis:").size());
-        ao.width = options.camera.width_px;
-        ao.height = options.camera.height_px;
-        ao.frame_rate_hz = ceiling_fps;
-        ao.time_scale = options.time_scale;
-        auto camera = apscr::cameras::AravisCamera::open(ao);
-        if (!camera) {
-          apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s",
-                               camera.status().message().c_str());
-          return 1;
-        }
-        aravis = std::move(*camera);
-        apscr::onboard::logf(apscr::onboard::LogLevel::Info, "ceiling camera: %s",
-                             aravis->describe().c_str());
-        cameras.ceiling = aravis.get();
-      }
     }
     // Whatever ends this process from here on, the outputs go safe on the way out.
     // Written at once when the loop ends or throws (before the link is torn down, which may

@@ -52,7 +52,7 @@ constexpr std::array kKeys{
         "null: the plant's map for the ceiling"},
     Key{"localization", "camera_z_m", "--camera-z", Kind::Value, "0 to 5"},
     Key{"localization", "ceiling_camera", "--ceiling-camera", Kind::Value,
-        "sim, aravis-fake, aravis:DEVICE_ID or none"},
+        "sim, aravis-fake, aravis:ID, v4l2:DEV, video:FILE, folder:DIR, none"},
     Key{"localization", "ceiling_fps", "--ceiling-fps", Kind::Value,
         "free-running camera, 1 to 120"},
     Key{"localization", "camera_every", "--camera-every", Kind::Value, "ticks, 0: no camera"},

@@ -1,5 +1,7 @@
 #include "apscr/cameras/aravis_camera.hpp"
 
+#include "robot_clock.hpp"
+
 #include <arv.h>
 
 #include <algorithm>
@@ -42,8 +44,7 @@ struct AravisCamera::Impl {
 
   mutable std::mutex mutex;
   std::map<const ArvBuffer*, std::optional<std::int64_t>> fed_stamps;  ///< the feed's, per buffer
-  std::optional<std::int64_t> trigger_robot_ns;  ///< the robot's clock at the last trigger
-  std::int64_t trigger_steady_ns = 0;            ///< and this machine's monotonic clock then
+  std::optional<RobotClockMap> clock;  ///< the robot's clock at the last trigger
   std::uint64_t triggers = 0;
   AravisStats stats;
   std::string last_error;
@@ -198,8 +199,8 @@ void AravisCamera::trigger(std::int64_t stamp_ns) {
   {
     std::lock_guard lock(impl_->mutex);
     ++impl_->triggers;
-    impl_->trigger_robot_ns = stamp_ns;
-    impl_->trigger_steady_ns = clockNs(CLOCK_MONOTONIC);
+    if (!impl_->clock) impl_->clock.emplace(impl_->options.time_scale);
+    impl_->clock->trigger(stamp_ns);
   }
   if (impl_->feed != nullptr) impl_->feed->trigger(stamp_ns);
 }
@@ -280,13 +281,11 @@ std::optional<localization::CameraFrame> AravisCamera::grab(std::chrono::millise
   // over from the last trigger.
   if (fed_stamp) {
     frame.stamp_ns = fed_stamp->value_or(0);
-  } else if (m.trigger_robot_ns) {
+  } else if (m.clock) {
+    // The frame's system time (the real-time clock) as a moment of the monotonic clock.
     const auto system_ns = static_cast<std::int64_t>(arv_buffer_get_system_timestamp(buffer));
-    const std::int64_t steady_ns = system_ns - (clockNs(CLOCK_REALTIME) - clockNs(CLOCK_MONOTONIC));
     frame.stamp_ns =
-        *m.trigger_robot_ns +
-        static_cast<std::int64_t>(static_cast<double>(steady_ns - m.trigger_steady_ns) *
-                                  m.options.time_scale);
+        m.clock->robotNs(system_ns - (clockNs(CLOCK_REALTIME) - clockNs(CLOCK_MONOTONIC)));
   }
   give_back();
   ++m.stats.frames;

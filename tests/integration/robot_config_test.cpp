@@ -174,7 +174,15 @@ TEST_F(RobotConfig, ACeilingCameraThatCannotBeUsedIsRefusedSayingWhy) {
   for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
            {"--sim --ceiling-camera aravis:Basler-1234 --duration 1",
             "a real camera sees the real ceiling"},
-           {"--sim --ceiling-camera v4l2:/dev/video0 --duration 1", "this source is not built yet"},
+           {"--sim --ceiling-camera mcap:session.mcap --duration 1",
+            "this source is not built yet"},
+           {"--sim --ceiling-camera folder:/tmp --duration 1",
+            "a real camera sees the real ceiling"},
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera "
+            "folder:/nonexistent-apscr",
+            "folder /nonexistent-apscr: no such folder"},
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera video:/nonexistent.avi",
+            "video /nonexistent.avi: no such file"},
            {"--sim --ceiling-camera webcam --duration 1", "unknown; one of sim, aravis-fake"},
            {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera aravis-fake",
             "--ceiling-camera aravis-fake needs --sim"}}) {
