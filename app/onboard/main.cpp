@@ -120,6 +120,66 @@ int main(int argc, char** argv) {
                  "heaviest piece the crane lifts, tonnes")
       ->check(CLI::Range(0.5, 500.0))
       ->capture_default_str();
+  // The controller's tuning and the safety rules' limits (behaviors/README.md says what each
+  // guards); the cutting tables.
+  std::string insertion_table = apscr::core::findResource("cutting/insertion_table.csv").string();
+  std::string speed_table = apscr::core::findResource("cutting/speed_table.csv").string();
+  cli.add_option("--insertion-table", insertion_table,
+                 "the cutting tables' insertion table (CSV: thickness to tip, oxygen, preheat)")
+      ->capture_default_str();
+  cli.add_option("--speed-table", speed_table,
+                 "the cutting tables' speed table (CSV: thickness to cutting speed)")
+      ->capture_default_str();
+  cli.add_option("--steer-gain", robot_options.controller.procedure.steer_gain_per_s,
+                 "steering toward the fence line, per second")
+      ->check(CLI::Range(0.05, 10.0))
+      ->capture_default_str();
+  cli.add_option("--preheat-confirm-timeout-s",
+                 robot_options.controller.procedure.preheat_confirm_timeout_s,
+                 "how long the robot waits for the operator's go after preheat")
+      ->check(CLI::Range(10.0, 3600.0))
+      ->capture_default_str();
+  int max_sensor_age_ms = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                               robot_options.controller.supervisor.max_sensor_age)
+                                               .count());
+  cli.add_option("--max-sensor-age-ms", max_sensor_age_ms,
+                 "a sensor reading older than this stops the robot")
+      ->check(CLI::Range(5, 1000))
+      ->capture_default_str();
+  int max_future_stamp_ms =
+      static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                           robot_options.controller.supervisor.max_future_stamp)
+                           .count());
+  cli.add_option("--max-future-stamp-ms", max_future_stamp_ms,
+                 "a reading stamped later than now by more than this stops the robot")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  int station_timeout_ms = static_cast<int>(options.station_timeout.count());
+  cli.add_option("--station-timeout-ms", station_timeout_ms,
+                 "no station heartbeat for this long is a lost link (the robot stops when active)")
+      ->check(CLI::Range(100, 5000))
+      ->capture_default_str();
+  cli.add_option("--ignition-attempts", robot_options.controller.supervisor.max_ignition_attempts,
+                 "ignition attempts on one cut before a lockout that only an abort clears")
+      ->check(CLI::Range(1, 10))
+      ->capture_default_str();
+  double purge_s = apscr::core::toSeconds(robot_options.controller.supervisor.purge_interval);
+  cli.add_option("--purge-s", purge_s,
+                 "after gas flowed without a flame, how long the gas stays shut")
+      ->check(CLI::Range(1.0, 300.0))
+      ->capture_default_str();
+  cli.add_option("--wheel-noise-along", options.wheels.noise.along_per_m,
+                 "the wheels' odometry as the filter weighs it: sigma along, m per m")
+      ->check(CLI::Range(1e-5, 1.0))
+      ->capture_default_str();
+  cli.add_option("--wheel-noise-across", options.wheels.noise.across_per_m,
+                 "the wheels' odometry: sigma across, m per m")
+      ->check(CLI::Range(1e-5, 1.0))
+      ->capture_default_str();
+  cli.add_option("--wheel-noise-yaw", options.wheels.noise.yaw_per_m,
+                 "the wheels' odometry: sigma of heading, rad per m")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
   std::vector<std::string> faults;
   cli.add_option(
       "--fault", faults,
@@ -276,6 +336,19 @@ int main(int argc, char** argv) {
   if (link_config.identity.empty()) link_config.identity = apscr::link::defaultIdentity("robot");
 
   robot_options.controller.procedure.travel_speed_mps = speed_mps;
+  robot_options.controller.supervisor.max_sensor_age = std::chrono::milliseconds(max_sensor_age_ms);
+  robot_options.controller.supervisor.max_future_stamp =
+      std::chrono::milliseconds(max_future_stamp_ms);
+  robot_options.controller.supervisor.purge_interval =
+      std::chrono::duration_cast<apscr::core::Duration>(std::chrono::duration<double>(purge_s));
+  options.station_timeout = std::chrono::milliseconds(station_timeout_ms);
+  std::optional<apscr::behaviors::CuttingTables> tables;
+  try {
+    tables = apscr::behaviors::CuttingTables::read(insertion_table, speed_table);
+  } catch (const apscr::behaviors::TableFileError& e) {
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s", e.what());
+    return 2;
+  }
   {
     const auto& layout = robot_options.plant.layout;
     const auto parsed = apscr::behaviors::parseStripSpec(strip, layout.strip.min_x_m);
@@ -335,8 +408,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<apscr::localization::CeilingCameraSource> real_ceiling;  // --hardware
     apscr::onboard::OnboardCameras cameras;
     if (sim) {
-      simulated = std::make_unique<apscr::sim::SimulatedRobot>(
-          robot_options, apscr::behaviors::CuttingTables::standard(), plant_clock.now());
+      simulated =
+          std::make_unique<apscr::sim::SimulatedRobot>(robot_options, *tables, plant_clock.now());
       robot = std::make_unique<apscr::app::SimulatorRobot>(*simulated);
       const apscr::sim::CuttingPlant& plant = simulated->plant();
       const auto true_pose = [&plant] { return plant.truePose(); };
@@ -497,8 +570,8 @@ int main(int argc, char** argv) {
         return 1;
       }
       board = std::move(*opened);
-      robot = std::make_unique<apscr::onboard::HardwareRobot>(
-          robot_options.controller, apscr::behaviors::CuttingTables::standard(), *board);
+      robot = std::make_unique<apscr::onboard::HardwareRobot>(robot_options.controller, *tables,
+                                                              *board);
     }
     // Whatever ends this process from here on, the outputs go safe on the way out.
     // Written at once when the loop ends or throws (before the link is torn down, which may

@@ -34,9 +34,24 @@ procedure:
   strip: 1.5x60x0.1            # the expected poor strip; the robot measures its thickness
   crane_capacity_t: 20         # the heaviest piece the crane lifts
   time_scale: 1                # always 1 on a real board
+  insertion_table: ../cutting/insertion_table.csv   # the cutting tables (Table 1 of the source)
+  speed_table: ../cutting/speed_table.csv
+  steer_gain_per_s: 1.0        # steering toward the fence line
+  preheat_confirm_timeout_s: 300   # the operator's go after preheat
+safety:
+  max_sensor_age_ms: 50        # an older reading stops the robot
+  max_future_stamp_ms: 5       # a reading stamped in the future stops the robot
+  station_timeout_ms: 350      # no station heartbeat this long: the link is lost
+  ignition_attempts: 3         # per cut; then a lockout only an abort clears
+  purge_s: 10                  # gas shut after a failed ignition
 localization:
   camera: ../cameras/ir_upward.yml     # the upward IR camera's calibration (apscr calibrate)
   landmarks: ../maps/plant_landmarks.yaml   # the surveyed ceiling landmarks
   camera_z_m: 1.2              # optical centre above the robot origin
   camera_every: 5              # localize a ceiling frame every 5 ticks
   forward_camera_every: 5      # forward RGB-D visual odometry every 5 ticks
+  ceiling_camera: aravis:Basler-acA1300-12345678   # the IR ceiling camera (GenICam, Aravis)
+  ceiling_fps: 10
+  wheel_noise_along_per_m: 0.05    # the filter's model of the wheels' odometry
+  wheel_noise_across_per_m: 0.02
+  wheel_noise_yaw_per_m: 0.01

@@ -192,5 +192,34 @@ TEST_F(RobotConfig, ACeilingCameraThatCannotBeUsedIsRefusedSayingWhy) {
   }
 }
 
+// The cutting tables and the safety limits come from the configuration too: a table that does
+// not read is refused naming its file and line; a limit out of its range, naming the key.
+TEST_F(RobotConfig, TablesAndLimitsAreReadFromTheFileAndABadOneIsRefused) {
+  const fs::path table = write("insertion.csv", "thickness_mm,this is not the table\n1,2\n");
+  auto run = test::runCommand(onboard("--sim --duration 1 --insertion-table " + table.string()));
+  EXPECT_EQ(run.status, 2) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find(table.string()), std::string::npos) << run.stderr_text;
+
+  const fs::path file =
+      write("limits.yaml", "version: 1\nsim: true\nsafety:\n  ignition_attempts: 0\n");
+  run = test::runCommand(onboard("--config " + file.string() + " --print-config"));
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.stderr_text.find(":4: safety.ignition_attempts: --ignition-attempts"),
+            std::string::npos)
+      << run.stderr_text;
+
+  const fs::path good =
+      write("good.yaml",
+            "version: 1\nsim: true\nsafety:\n  purge_s: 25\n"
+            "  station_timeout_ms: 500\nprocedure:\n  insertion_table: " +
+                core::findResource("cutting/insertion_table.csv").string() + "\n");
+  run = test::runCommand(onboard("--config " + good.string() + " --print-config"));
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  const auto printed = parsePrinted(run.lines);
+  EXPECT_EQ(printed.at("safety.purge_s").first, "25");
+  EXPECT_EQ(printed.at("safety.station_timeout_ms").first, "500");
+  EXPECT_NE(printed.at("safety.purge_s").second.find("good.yaml:4"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace apscr
