@@ -66,8 +66,12 @@ struct AravisCamera::Impl {
     const int w = arv_buffer_get_image_width(buffer);
     const int h = arv_buffer_get_image_height(buffer);
     if (pixels == nullptr || w <= 0 || h <= 0) return;
+    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    const bool sixteen = format == ARV_PIXEL_FORMAT_MONO_12 || format == ARV_PIXEL_FORMAT_MONO_16;
     std::optional<std::int64_t> stamp;
-    if (format == ARV_PIXEL_FORMAT_MONO_8) {
+    if ((format != ARV_PIXEL_FORMAT_MONO_8 && !sixteen) || (sixteen ? 2 * n : n) > self->payload) {
+      // Not a layout the feed can draw into this buffer: the frame shows nothing.
+    } else if (format == ARV_PIXEL_FORMAT_MONO_8) {
       stamp = self->feed->draw(pixels, w, h, w);
     } else {
       // 16-bit containers: the feed's grey level in the format's top bits.
@@ -209,41 +213,58 @@ std::optional<localization::CameraFrame> AravisCamera::grab(std::chrono::millise
   Impl& m = *impl_;
   ArvBuffer* buffer = arv_stream_timeout_pop_buffer(
       m.stream, static_cast<guint64>(std::max<std::int64_t>(0, timeout.count())) * 1000);
-  std::lock_guard lock(m.mutex);
-  {
-    guint64 completed = 0;
-    guint64 failures = 0;
-    guint64 underruns = 0;
-    arv_stream_get_statistics(m.stream, &completed, &failures, &underruns);
+  guint64 completed = 0;
+  guint64 failures = 0;
+  guint64 underruns = 0;
+  arv_stream_get_statistics(m.stream, &completed, &failures, &underruns);
+  // The lock guards the counts, the stamps and the clock only: never held over a copy, so the
+  // loop's trigger() never waits for a frame's work.
+  const auto fail = [&](std::string why) {
+    std::lock_guard lock(m.mutex);
     m.stats.underruns = underruns;
-  }
-  if (buffer == nullptr) {
-    m.last_error = "no frame within " + std::to_string(timeout.count()) + " ms (" +
-                   std::to_string(m.stats.frames) + " frames so far)";
+    m.last_error = std::move(why);
     return std::nullopt;
+  };
+  if (buffer == nullptr) {
+    return fail("no frame within " + std::to_string(timeout.count()) + " ms");
   }
-  const auto fed = m.fed_stamps.find(buffer);
+  // Behind (the worker slower than the camera): the newest frame only, the older ones given
+  // back unread and counted as skipped, so the latency stays one frame, not the pool.
+  std::uint64_t skipped = 0;
+  const auto forget = [&](ArvBuffer* b) {
+    std::lock_guard lock(m.mutex);
+    m.fed_stamps.erase(b);
+  };
+  while (ArvBuffer* newer = arv_stream_try_pop_buffer(m.stream)) {
+    forget(buffer);
+    arv_stream_push_buffer(m.stream, buffer);
+    buffer = newer;
+    ++skipped;
+  }
   std::optional<std::optional<std::int64_t>> fed_stamp;
-  if (fed != m.fed_stamps.end()) {
-    fed_stamp = fed->second;
-    m.fed_stamps.erase(fed);
+  std::optional<RobotClockMap> clock;
+  {
+    std::lock_guard lock(m.mutex);
+    m.stats.underruns = underruns;
+    m.stats.skipped += skipped;
+    if (const auto fed = m.fed_stamps.find(buffer); fed != m.fed_stamps.end()) {
+      fed_stamp = fed->second;
+      m.fed_stamps.erase(fed);
+    }
+    clock = m.clock;
   }
   const auto give_back = [&] { arv_stream_push_buffer(m.stream, buffer); };
   if (arv_buffer_get_status(buffer) != ARV_BUFFER_STATUS_SUCCESS ||
       arv_buffer_get_payload_type(buffer) != ARV_BUFFER_PAYLOAD_TYPE_IMAGE) {
-    ++m.stats.incomplete;
-    m.last_error =
-        "an incomplete frame (status " + std::to_string(arv_buffer_get_status(buffer)) + ")";
+    const int status = arv_buffer_get_status(buffer);
     give_back();
-    return std::nullopt;
+    {
+      std::lock_guard lock(m.mutex);
+      ++m.stats.incomplete;
+    }
+    return fail("an incomplete frame (status " + std::to_string(status) + ")");
   }
   const std::uint64_t id = arv_buffer_get_frame_id(buffer);
-  if (m.stats.frames > 0 && id > m.stats.last_frame_id + 1) {
-    m.stats.missing_ids += id - m.stats.last_frame_id - 1;
-  }
-  if (m.stats.frames == 0) m.stats.first_frame_id = id;
-  m.stats.last_frame_id = id;
-
   localization::CameraFrame frame;
   frame.width = arv_buffer_get_image_width(buffer);
   frame.height = arv_buffer_get_image_height(buffer);
@@ -253,41 +274,57 @@ std::optional<localization::CameraFrame> AravisCamera::grab(std::chrono::millise
   // whole buffer (the payload allocated) holds it.
   if (size == 0 && m.feed != nullptr) size = m.payload;
   const ArvPixelFormat format = arv_buffer_get_image_pixel_format(buffer);
-  const std::size_t n = static_cast<std::size_t>(frame.width) * frame.height;
+  const std::size_t n = static_cast<std::size_t>(std::max(0, frame.width)) *
+                        static_cast<std::size_t>(std::max(0, frame.height));
   const std::size_t bytes = format == ARV_PIXEL_FORMAT_MONO_8 ? n : 2 * n;
   if (data == nullptr || frame.width <= 0 || frame.height <= 0 || size < bytes ||
       (format != ARV_PIXEL_FORMAT_MONO_8 && format != ARV_PIXEL_FORMAT_MONO_12 &&
        format != ARV_PIXEL_FORMAT_MONO_16)) {
-    ++m.stats.incomplete;
-    m.last_error = "a frame of " + std::to_string(size) + " bytes for " +
-                   std::to_string(frame.width) + " x " + std::to_string(frame.height) +
-                   " in pixel format 0x" + std::to_string(format);
     give_back();
-    return std::nullopt;
+    {
+      std::lock_guard lock(m.mutex);
+      ++m.stats.incomplete;
+    }
+    return fail("a frame of " + std::to_string(size) + " bytes for " + std::to_string(frame.width) +
+                " x " + std::to_string(frame.height) + " in pixel format " +
+                std::to_string(format));
   }
   frame.pixels.resize(n);
   if (format == ARV_PIXEL_FORMAT_MONO_8) {
     std::copy(data, data + n, frame.pixels.begin());
   } else {
     const int shift = format == ARV_PIXEL_FORMAT_MONO_12 ? 4 : 8;
-    const int top = format == ARV_PIXEL_FORMAT_MONO_12 ? 4095 : 65535;
+    const unsigned top = format == ARV_PIXEL_FORMAT_MONO_12 ? 4095 : 65535;
     for (std::size_t i = 0; i < n; ++i) {
       const unsigned v =
           static_cast<unsigned>(data[2 * i]) | (static_cast<unsigned>(data[2 * i + 1]) << 8);
-      frame.pixels[i] = static_cast<std::uint8_t>(std::min<unsigned>(v, top) >> shift);
+      frame.pixels[i] = static_cast<std::uint8_t>(std::min(v, top) >> shift);
     }
   }
-  // The robot's clock: the feed's stamp for a fake frame, else the frame's system time carried
-  // over from the last trigger.
-  if (fed_stamp) {
-    frame.stamp_ns = fed_stamp->value_or(0);
-  } else if (m.clock) {
-    // The frame's system time (the real-time clock) as a moment of the monotonic clock.
-    const auto system_ns = static_cast<std::int64_t>(arv_buffer_get_system_timestamp(buffer));
-    frame.stamp_ns =
-        m.clock->robotNs(system_ns - (clockNs(CLOCK_REALTIME) - clockNs(CLOCK_MONOTONIC)));
-  }
+  const auto system_ns = static_cast<std::int64_t>(arv_buffer_get_system_timestamp(buffer));
   give_back();
+  // The robot's clock: the feed's stamp for a fake frame (none: it had nothing new to show),
+  // else the frame's arrival on this machine carried over from the last trigger (the
+  // real-time clock's reading as one of the monotonic clock), never later than now.
+  std::optional<std::int64_t> stamp;
+  if (m.feed != nullptr) {
+    if (fed_stamp) stamp = *fed_stamp;
+    if (!stamp) return fail("the fake camera's feed had no new instant to show");
+  } else {
+    if (!clock) return fail("a frame before the first trigger: no robot time for it yet");
+    const std::int64_t now_steady = RobotClockMap::steadyNowNs();
+    const std::int64_t arrival = system_ns - (clockNs(CLOCK_REALTIME) - clockNs(CLOCK_MONOTONIC));
+    stamp = clock->robotNs(std::min(arrival, now_steady));
+    if (!stamp) return fail("a frame whose time stamp maps to no robot time");
+  }
+  frame.stamp_ns = *stamp;
+  std::lock_guard lock(m.mutex);
+  if (m.stats.frames > 0 && id > m.stats.last_frame_id + 1) {
+    const std::uint64_t gap = id - m.stats.last_frame_id - 1;
+    m.stats.missing_ids += gap > skipped ? gap - skipped : 0;  // skipped ones were ours
+  }
+  if (m.stats.frames == 0) m.stats.first_frame_id = id;
+  m.stats.last_frame_id = id;
   ++m.stats.frames;
   m.last_error.clear();
   return frame;
@@ -298,7 +335,7 @@ std::string AravisCamera::describe() const { return impl_->description; }
 localization::CameraSourceStats AravisCamera::stats() const {
   std::lock_guard lock(impl_->mutex);
   const AravisStats& a = impl_->stats;
-  return {impl_->triggers, a.frames, a.incomplete + a.missing_ids + a.underruns};
+  return {impl_->triggers, a.frames, a.incomplete + a.missing_ids + a.underruns + a.skipped};
 }
 
 AravisStats AravisCamera::aravisStats() const {

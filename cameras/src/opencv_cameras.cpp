@@ -160,6 +160,14 @@ std::optional<localization::CameraFrame> VideoCaptureCamera::grab(
     m.error = std::move(why);
     return std::nullopt;
   };
+  {
+    std::unique_lock lock(m.mutex);
+    if (!m.clock.started()) {  // no robot time to stamp a frame with: not one is spent
+      lock.unlock();
+      std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(20)));
+      return fail("waiting for the first trigger (the robot's clock)");
+    }
+  }
   if (!m.pacer.wait(timeout)) return fail("the next frame is not due yet");
   cv::Mat image;
   if (!m.capture.read(image) || image.empty()) {
@@ -184,9 +192,14 @@ std::optional<localization::CameraFrame> VideoCaptureCamera::grab(
               " channels of depth " + std::to_string(image.depth()) + " is not a grey image";
     return std::nullopt;
   }
+  const std::optional<std::int64_t> stamp = m.clock.robotNs(taken);
+  if (!stamp) {
+    m.error = "a frame before the first trigger: no robot time for it yet";
+    return std::nullopt;
+  }
   ++m.stats.frames;
   m.error.clear();
-  return frameOf(gray, m.clock.robotNs(taken));
+  return frameOf(gray, *stamp);
 }
 
 std::string VideoCaptureCamera::describe() const { return impl_->description; }
@@ -261,6 +274,16 @@ void FolderCamera::trigger(std::int64_t stamp_ns) {
 
 std::optional<localization::CameraFrame> FolderCamera::grab(std::chrono::milliseconds timeout) {
   Impl& m = *impl_;
+  {
+    std::unique_lock lock(m.mutex);
+    if (!m.clock.started()) {  // no robot time to stamp an image with: not one is spent
+      lock.unlock();
+      std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(20)));
+      std::lock_guard again(m.mutex);
+      m.error = "waiting for the first trigger (the robot's clock)";
+      return std::nullopt;
+    }
+  }
   if (m.next >= m.files.size()) {
     if (!m.options.loop) {
       std::this_thread::sleep_for(timeout);
@@ -287,9 +310,14 @@ std::optional<localization::CameraFrame> FolderCamera::grab(std::chrono::millise
               (image.empty() ? ": not an image OpenCV can read" : ": not a grey or colour image");
     return std::nullopt;
   }
+  const std::optional<std::int64_t> stamp = m.clock.robotNs(taken);
+  if (!stamp) {
+    m.error = "an image before the first trigger: no robot time for it yet";
+    return std::nullopt;
+  }
   ++m.stats.frames;
   m.error.clear();
-  return frameOf(gray, m.clock.robotNs(taken));
+  return frameOf(gray, *stamp);
 }
 
 std::string FolderCamera::describe() const { return impl_->description; }

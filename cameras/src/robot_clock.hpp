@@ -3,6 +3,7 @@
 // carried forward by this machine's monotonic clock (times the time scale).
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 
@@ -21,11 +22,16 @@ class RobotClockMap {
     robot_ns_ = robot_ns;
     steady_ns_ = steadyNowNs();
   }
-  /// The robot's time of a moment of the monotonic clock; 0 before the first trigger.
-  [[nodiscard]] std::int64_t robotNs(std::int64_t steady_ns) const {
-    if (!robot_ns_) return 0;
-    return *robot_ns_ +
-           static_cast<std::int64_t>(static_cast<double>(steady_ns - steady_ns_) * time_scale_);
+  [[nodiscard]] bool started() const { return robot_ns_.has_value(); }
+  /// The robot's time of a moment of the monotonic clock; nullopt before the first trigger
+  /// or when it would not fit the clock (a wild time stamp).
+  [[nodiscard]] std::optional<std::int64_t> robotNs(std::int64_t steady_ns) const {
+    if (!robot_ns_) return std::nullopt;
+    const double t =
+        static_cast<double>(*robot_ns_) +
+        (static_cast<double>(steady_ns) - static_cast<double>(steady_ns_)) * time_scale_;
+    if (!std::isfinite(t) || t < 0.0 || t > 9.0e18) return std::nullopt;
+    return static_cast<std::int64_t>(t);
   }
 
  private:

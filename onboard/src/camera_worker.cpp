@@ -9,7 +9,10 @@ namespace apscr::onboard {
 CameraWorker::CameraWorker(const CameraWorkerOptions& options,
                            localization::CeilingCameraSource* ceiling,
                            localization::RgbdCameraSource* forward)
-    : options_(options), ceiling_source_(ceiling), forward_source_(forward) {
+    : options_(options),
+      ceiling_source_(ceiling),
+      forward_source_(forward),
+      free_running_(ceiling != nullptr && ceiling->freeRunning()) {
   ir_detector_ = std::make_unique<localization::IrLandmarkDetector>(options_.camera);
   circle_detector_ = std::make_unique<localization::CircleMarkerDetector>(options_.camera);
   if (forward_source_) {
@@ -20,9 +23,7 @@ CameraWorker::CameraWorker(const CameraWorkerOptions& options,
     odometry_ = std::make_unique<localization::RgbdOdometry>(forward_source_->camera(), vo);
   }
   thread_ = std::thread([this] { run(); });
-  if (ceiling_source_ && ceiling_source_->freeRunning()) {
-    ceiling_thread_ = std::thread([this] { runFreeCeiling(); });
-  }
+  if (free_running_) ceiling_thread_ = std::thread([this] { runFreeCeiling(); });
 }
 
 CameraWorker::~CameraWorker() {
@@ -39,7 +40,7 @@ void CameraWorker::requestCeiling(std::int64_t stamp_ns) {
   if (!ceiling_source_) return;
   latest_trigger_ns_.store(stamp_ns);
   ceiling_source_->trigger(stamp_ns);
-  if (ceiling_source_->freeRunning()) return;  // its own thread takes every frame
+  if (free_running_) return;  // its own thread takes every frame
   {
     std::lock_guard lock(mutex_);
     ceiling_request_ = Request{stamp_ns, false};
@@ -86,7 +87,7 @@ void CameraWorker::run() {
     if (stop_) return;
     // A free-running ceiling camera's thread takes the new camera file itself.
     const std::optional<localization::CameraModel> camera =
-        ceiling_thread_.joinable() ? std::nullopt : std::exchange(new_camera_, std::nullopt);
+        free_running_ ? std::nullopt : std::exchange(new_camera_, std::nullopt);
     const std::optional<Request> ceiling_request = std::exchange(ceiling_request_, std::nullopt);
     const std::optional<Request> forward_request = std::exchange(forward_request_, std::nullopt);
     busy_ = true;
@@ -185,6 +186,19 @@ CeilingResult CameraWorker::ceiling(const Request& r) {
 CeilingResult CameraWorker::processCeiling(const localization::CameraFrame& captured) {
   const localization::CameraFrame* frame = &captured;
   CeilingResult out;
+  // A frame the camera file does not describe (another resolution, a binned or cropped camera,
+  // a broken source) would be solved with the wrong lens: refused, never a plausible wrong fix.
+  if (frame->width != options_.camera.width_px || frame->height != options_.camera.height_px ||
+      frame->pixels.size() != static_cast<std::size_t>(frame->width) * frame->height ||
+      frame->width <= 0 || frame->height <= 0) {
+    out.fix.robot_ns = frame->stamp_ns;
+    out.fix.error = "ceiling camera (" + ceiling_source_->describe() + "): a " +
+                    std::to_string(frame->width) + " x " + std::to_string(frame->height) +
+                    " frame of " + std::to_string(frame->pixels.size()) + " pixels, but the " +
+                    "camera file is for " + std::to_string(options_.camera.width_px) + " x " +
+                    std::to_string(options_.camera.height_px);
+    return out;
+  }
   out.frame = true;
   const localization::GrayImageView view = frame->view();
   {

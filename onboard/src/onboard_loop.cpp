@@ -131,7 +131,9 @@ void OnboardLoop::recordEvent(core::RobotEventKind kind, const std::string& text
                               std::int64_t stamp_ns, LogLevel level) {
   log(level, text);
   if (const core::Status s = link_.publishEvent(kind, text, stamp_ns); !s.ok()) {
-    publish_problem_.report("an event was not published: " + s.message());
+    event_problem_.report("an event was not published: " + s.message());
+  } else {
+    event_problem_.clear("events are published again");
   }
 }
 
@@ -144,14 +146,19 @@ void OnboardLoop::publishState(const core::RobotStatus& st) {
   }
   last_published_ = st;
   if (const core::Status s = link_.publishState(st); !s.ok()) {
-    publish_problem_.report(s.message());
+    state_problem_.report("the state was not published: " + s.message());
   } else {
-    publish_problem_.clear("the state is published again");
+    state_problem_.clear("the state is published again");
   }
 }
 
 void OnboardLoop::takeCameraResults() {
   for (CeilingResult& r : cameras_.takeCeiling()) {
+    if (!r.frame) {
+      camera_problem_.report(r.fix.error);
+    } else {
+      camera_problem_.clear("the ceiling camera delivers frames again");
+    }
     if (r.frame) {
       sensors_.cameraFrame(behaviors::Camera::Ceiling, core::fromNanoseconds(r.fix.robot_ns));
       // The station's view at most about 10 Hz, whatever the camera's rate.
@@ -163,7 +170,12 @@ void OnboardLoop::takeCameraResults() {
     }
     last_fix_ = std::move(r.fix);
     (void)link_.publishFix(last_fix_);
-    if (last_fix_.ok) (void)localization_.onFix(last_fix_);
+    // Each instant's fix is fused once: a camera that repeats a frame (or a stamp) adds no
+    // information, and fusing it again would make the filter overconfident.
+    if (last_fix_.ok && (!last_fused_fix_ns_ || last_fix_.robot_ns > *last_fused_fix_ns_)) {
+      last_fused_fix_ns_ = last_fix_.robot_ns;
+      (void)localization_.onFix(last_fix_);
+    }
   }
   for (const ForwardResult& r : cameras_.takeForward()) {
     if (!r.frame) continue;  // lost: the camera's health shows it by the frame's age
@@ -188,7 +200,13 @@ bool OnboardLoop::answerCommands() {
            command.command_id.c_str(), command.sender.c_str(), s.message().c_str());
     }
     if (ack.duplicate) {  // not executed again: answered (the original answer for a repeat)
-      logf(LogLevel::Warning, "%s from %s not executed again: %s", command.command_id.c_str(),
+      // Answered each time; logged once while they keep coming (a station re-sending, or one
+      // replaying), the details at debug level.
+      duplicate_commands_.report(
+          "repeated or old commands answered without executing them "
+          "again (from " +
+          command.sender + ")");
+      logf(LogLevel::Debug, "%s from %s not executed again: %s", command.command_id.c_str(),
            command.sender.c_str(), ack.reason.c_str());
       continue;
     }
@@ -290,15 +308,20 @@ void OnboardLoop::iterate() {
       std::chrono::duration_cast<core::Duration>(std::chrono::duration<double, std::nano>(
           static_cast<double>(core::Duration(elapsed).count()) * options_.time_scale));
   while (plant_debt_ >= options_.control_tick) {
-    // The wheels' odometry: the travel encoder before and after the tick, with the steering
-    // commanded over it.
-    const core::Stamped<double> x0 = robot_.lastSensors().drive_position_m;
+    // The wheels' odometry: the travel encoder's reading of this tick against the last valid
+    // one, with the steering commanded since.
     const behaviors::ActuatorCommand steering = robot_.lastOutput();
     robot_.tick(clock_.now(), connected);
     clock_.advance(options_.control_tick);
-    if (const auto inc = wheels_.increment(x0, robot_.lastSensors().drive_position_m, steering,
-                                           localization_.headingRad())) {
+    const std::uint64_t refused = wheels_.rejected();
+    if (const auto inc = wheels_.update(robot_.lastSensors().drive_position_m, steering,
+                                        localization_.headingRad())) {
       localization_.onWheelIncrement(*inc);
+      wheel_problem_.clear("the travel encoder reads plausible steps again");
+    } else if (wheels_.rejected() != refused) {
+      wheel_problem_.report(
+          "the travel encoder jumped faster than the robot can drive: readings "
+          "refused by the wheels' odometry");
     }
     plant_debt_ -= options_.control_tick;
   }
@@ -330,7 +353,9 @@ void OnboardLoop::iterate() {
   if (sensors_.update(robot_.lastSensors(), now) ||
       loops_ % static_cast<std::uint64_t>(options_.sensor_health_every_loops) == 0) {
     if (const core::Status s = link_.publishSensorHealth(sensors_.health()); !s.ok()) {
-      publish_problem_.report(s.message());
+      health_problem_.report("the sensor health was not published: " + s.message());
+    } else {
+      health_problem_.clear("the sensor health is published again");
     }
   }
   const core::RobotStatus peek = robotStatus(robot_, now, sensors_.health().summary());

@@ -36,4 +36,27 @@ std::optional<localization::OdometryIncrement> WheelOdometry::increment(
   return inc;
 }
 
+std::optional<localization::OdometryIncrement> WheelOdometry::update(
+    const core::Stamped<double>& reading, const behaviors::ActuatorCommand& steering,
+    double heading_rad) {
+  if (!reading.valid || !std::isfinite(reading.value)) {
+    ++invalid_;
+    return std::nullopt;
+  }
+  if (!last_valid_ || reading.stamp <= last_valid_->stamp) {
+    last_valid_ = reading;
+    return std::nullopt;
+  }
+  if (core::toSeconds(reading.stamp - last_valid_->stamp) > options_.max_gap_s) {
+    ++gaps_;
+    last_valid_ = reading;
+    return std::nullopt;
+  }
+  const std::uint64_t rejected_before = rejected_;
+  auto inc = increment(*last_valid_, reading, steering, heading_rad);
+  // A refused step keeps the last valid reading: the next good one is measured from it.
+  if (inc || rejected_ == rejected_before) last_valid_ = reading;
+  return inc;
+}
+
 }  // namespace apscr::onboard

@@ -98,8 +98,12 @@ std::optional<std::int64_t> RenderedCeilingFeed::draw(std::uint8_t* pixels, int 
   std::uint64_t seed = 0;
   {
     std::lock_guard lock(mutex_);
-    at = latest_;
-    seed = ++drawn_;
+    // Each instant once: a camera faster than the triggers gets nothing new between them.
+    if (latest_ && (!drawn_at_ || latest_->second != *drawn_at_)) {
+      at = latest_;
+      drawn_at_ = latest_->second;
+      seed = ++drawn_;
+    }
   }
   for (int y = 0; y < height; ++y) std::fill(pixels + y * stride, pixels + y * stride + width, 0);
   if (!at) return std::nullopt;

@@ -70,7 +70,9 @@ TEST(AravisFakeCamera, EveryFrameComesInOrderWithTheFeedsPixelsAndStamps) {
   }
   const AravisStats s = (*camera)->aravisStats();
   EXPECT_EQ(s.frames, 20u);
-  EXPECT_EQ(s.last_frame_id - s.first_frame_id, 19u);  // consecutive frame ids: none lost
+  // Consecutive frame ids: none lost upstream; any passed over for a newer one (a slow test
+  // machine) are counted as ours.
+  EXPECT_EQ(s.last_frame_id - s.first_frame_id, 19u + s.skipped);
   EXPECT_EQ(s.missing_ids, 0u);
   EXPECT_EQ(s.incomplete, 0u);
   (*camera)->trigger(5);
@@ -108,6 +110,15 @@ TEST(AravisFakeCamera, AConfigurationTheCameraCannotTakeIsRefusedSayingWhy) {
   camera = AravisCamera::openFake(format, feed);
   ASSERT_FALSE(camera);
   EXPECT_NE(camera.status().message().find("pixel format 'BayerRG8'"), std::string::npos);
+  // A format the camera does not offer (the fake camera has no Mono12): the camera's own answer.
+  AravisCameraOptions twelve;
+  twelve.pixel_format = "Mono12";
+  camera = AravisCamera::openFake(twelve, feed);
+  ASSERT_FALSE(camera);
+  EXPECT_NE(
+      camera.status().message().find("pixel format Mono12: [PixelFormat] 'Mono12' not an entry"),
+      std::string::npos)
+      << camera.status().message();
   AravisCameraOptions missing;
   missing.device_id = "Fake_9";
   camera = AravisCamera::openFake(missing, feed);
@@ -135,22 +146,31 @@ TEST(AravisFakeCamera, TheSimulatedCeilingThroughAravisGivesFixesAtTheTruePose) 
   w.camera = ceiling.lens;
   w.landmarks = ceiling.ceiling;
   onboard::CameraWorker worker(w, camera->get(), nullptr);
-  worker.requestCeiling(123'000'000);  // the loop's trigger: the robot's clock and its pose
+  // Three triggers at three places: each frame is drawn where the robot was at its trigger and
+  // stamped then; each instant once.
   std::vector<onboard::CeilingResult> results;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (std::chrono::steady_clock::now() < deadline && results.size() < 3) {
-    for (auto& r : worker.takeCeiling()) {
-      if (r.frame && r.fix.robot_ns == 123'000'000) results.push_back(std::move(r));
+  for (int k = 0; k < 3; ++k) {
+    const std::int64_t stamp = 100'000'000 * (k + 1);
+    worker.requestCeiling(stamp);  // the loop's trigger: the robot's clock and its pose
+    const core::Pose2 there = truth;
+    truth.x_m += 0.3;  // the robot moves on at once: the frame must still be of `there`
+    std::optional<onboard::CeilingResult> got;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (!got && std::chrono::steady_clock::now() < deadline) {
+      for (auto& r : worker.takeCeiling()) {
+        if (!r.frame) continue;
+        EXPECT_EQ(r.fix.robot_ns, stamp) << "a frame of another instant, or one drawn twice";
+        got = std::move(r);
+      }
+      std::this_thread::sleep_for(milliseconds(10));
     }
-    std::this_thread::sleep_for(milliseconds(20));
+    ASSERT_TRUE(got) << "no frame from Aravis's fake camera in 5 s for trigger " << k;
+    ASSERT_TRUE(got->fix.ok) << got->fix.error;
+    EXPECT_NEAR(got->fix.pose.pose.x_m, there.x_m, 0.005);
+    EXPECT_NEAR(got->fix.pose.pose.y_m, there.y_m, 0.005);
+    results.push_back(std::move(*got));
   }
-  ASSERT_GE(results.size(), 3u) << "fixes from Aravis's fake camera in 10 s";
-  for (const onboard::CeilingResult& r : results) {
-    ASSERT_TRUE(r.fix.ok) << r.fix.error;
-    EXPECT_NEAR(r.fix.pose.pose.x_m, truth.x_m, 0.005);
-    EXPECT_NEAR(r.fix.pose.pose.y_m, truth.y_m, 0.005);
-  }
-  EXPECT_GE(feed.drawn(), 3u);
+  EXPECT_EQ(feed.drawn(), 3u);  // once per instant
   EXPECT_EQ((*camera)->aravisStats().missing_ids, 0u);
 }
 

@@ -153,6 +153,10 @@ TEST_F(OpenCvCameras, AVideoFileIsPlayedAtItsOwnRateToItsEnd) {
   }
   auto replay = VideoCaptureCamera::openFile(file, {});
   ASSERT_TRUE(replay);
+  // Before the robot's clock is known no frame is spent (it could not be stamped).
+  EXPECT_FALSE((*replay)->grab(milliseconds(50)));
+  EXPECT_NE((*replay)->lastError().find("waiting for the first trigger"), std::string::npos);
+  (*replay)->trigger(7);
   for (int k = 0; k < 4; ++k) ASSERT_TRUE((*replay)->grab(milliseconds(500)));
   EXPECT_FALSE((*replay)->grab(milliseconds(500)));
   EXPECT_NE((*replay)->lastError().find("end of the video"), std::string::npos)

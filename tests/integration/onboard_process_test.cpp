@@ -475,8 +475,11 @@ TEST_F(OnboardProcess, TheCeilingCameraThroughAravisGivesFixes) {
   ASSERT_TRUE(fix->ok) << fix->error;
   ASSERT_TRUE(pose.has_value());
   EXPECT_GE(pose->health.fixes_applied, 3u);
-  EXPECT_NEAR(fix->pose.pose.x_m, pose->pose.pose.x_m, 0.005);  // standing
-  EXPECT_NEAR(fix->pose.pose.y_m, pose->pose.pose.y_m, 0.005);
+  // Standing where the simulator parks it (sim::CuttingPlantOptions: x 0.5 m, 13 cm from the
+  // fence where the lane is 10 cm, turned 0.006 rad): the fix against that truth.
+  EXPECT_NEAR(fix->pose.pose.x_m, 0.5, 0.005);
+  EXPECT_NEAR(fix->pose.pose.y_m, core::defaultPlantLayout().robot_lane_y_m - 0.03, 0.005);
+  EXPECT_NEAR(fix->pose.pose.yaw_rad, 0.006, core::degToRad(0.1));
 }
 
 // A new camera file is taken while the robot runs: with a wrong principal point the fixes are off;

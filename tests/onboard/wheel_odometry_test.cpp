@@ -78,6 +78,31 @@ TEST(WheelOdometry, ReadingsThatCannotBeMotionGiveNoIncrement) {
   EXPECT_TRUE(wheels.increment(reading(0.0, 0), reading(0.01, 10'000'000), still, 0.0));
 }
 
+TEST(WheelOdometry, ABadReadingBetweenTwoGoodOnesLosesNoTravel) {
+  WheelOdometry wheels;
+  const behaviors::ActuatorCommand still;
+  EXPECT_FALSE(wheels.update(reading(1.00, 0), still, 0.0));  // the first: nothing to measure yet
+  const auto a = wheels.update(reading(1.01, 10'000'000), still, 0.0);
+  ASSERT_TRUE(a);
+  EXPECT_NEAR(a->delta.x_m, 0.01, 1e-12);
+  // An invalid reading, then one that jumped: neither moves the odometry's reference.
+  EXPECT_FALSE(wheels.update(reading(1.02, 20'000'000, false), still, 0.0));
+  EXPECT_FALSE(wheels.update(reading(9.00, 30'000'000), still, 0.0));
+  const auto b = wheels.update(reading(1.04, 40'000'000), still, 0.0);
+  ASSERT_TRUE(b);
+  EXPECT_NEAR(b->delta.x_m, 0.03, 1e-12);  // from the last good reading, 30 ms before
+  EXPECT_EQ(b->begin_ns, 10'000'000);
+  EXPECT_EQ(b->end_ns, 40'000'000);
+  EXPECT_EQ(wheels.invalid(), 1u);
+  EXPECT_EQ(wheels.rejected(), 1u);
+  // Invalid for longer than max_gap_s: no increment across the gap, the odometry starts over.
+  EXPECT_FALSE(wheels.update(reading(1.50, 2'000'000'000), still, 0.0));
+  EXPECT_EQ(wheels.gaps(), 1u);
+  const auto c = wheels.update(reading(1.51, 2'010'000'000), still, 0.0);
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->delta.x_m, 0.01, 1e-12);
+}
+
 TEST(TravelEncoder, ReadsTheTravelThroughItsOwnScaleSlipAndResolution) {
   sim::TravelEncoderOptions scaled;
   scaled.scale_error = 0.01;
@@ -166,6 +191,8 @@ TEST(SimulatedCameras, TheCameraWorkerReadsTheSimulatedCeilingAtTheTruePose) {
   CameraWorker worker(w, &camera, nullptr);
   worker.requestForward(5, false);  // no forward camera: nothing asked, nothing answered
   worker.requestCeiling(7'000);
+  const core::Pose2 there = truth;
+  truth.x_m += 0.4;  // the robot moves on before the frame is rendered: it is still of `there`
   worker.drain();
   const std::vector<CeilingResult> results = worker.takeCeiling();
   ASSERT_EQ(results.size(), 1u);
@@ -173,8 +200,8 @@ TEST(SimulatedCameras, TheCameraWorkerReadsTheSimulatedCeilingAtTheTruePose) {
   ASSERT_TRUE(results[0].frame);
   ASSERT_TRUE(results[0].fix.ok) << results[0].fix.error;
   EXPECT_EQ(results[0].fix.robot_ns, 7'000);
-  EXPECT_NEAR(results[0].fix.pose.pose.x_m, truth.x_m, 0.005);
-  EXPECT_NEAR(results[0].fix.pose.pose.y_m, truth.y_m, 0.005);
+  EXPECT_NEAR(results[0].fix.pose.pose.x_m, there.x_m, 0.005);
+  EXPECT_NEAR(results[0].fix.pose.pose.y_m, there.y_m, 0.005);
   EXPECT_GT(results[0].width, 0);
   EXPECT_LE(results[0].width, 320);
 }

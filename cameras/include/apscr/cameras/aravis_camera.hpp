@@ -28,10 +28,12 @@ struct AravisCameraOptions {
 
 /// What the camera has delivered and lost, by the camera's own frame ids.
 struct AravisStats {
-  std::uint64_t frames = 0;          ///< complete frames taken
-  std::uint64_t incomplete = 0;      ///< buffers that came back not complete (counted, dropped)
-  std::uint64_t missing_ids = 0;     ///< frame ids skipped between frames taken (lost upstream)
-  std::uint64_t underruns = 0;       ///< Aravis had no free buffer for a frame
+  std::uint64_t frames = 0;       ///< complete frames taken
+  std::uint64_t incomplete = 0;   ///< buffers that came back not complete (counted, dropped)
+  std::uint64_t missing_ids = 0;  ///< frame ids skipped between frames taken (lost upstream)
+  std::uint64_t underruns = 0;    ///< Aravis had no free buffer for a frame
+  /// Frames passed over for a newer one because the worker was behind (ours, not the camera's).
+  std::uint64_t skipped = 0;
   std::uint64_t first_frame_id = 0;  ///< of the first frame taken
   std::uint64_t last_frame_id = 0;
 };
@@ -46,8 +48,9 @@ class AravisCamera final : public localization::CeilingCameraSource {
   AravisCamera& operator=(const AravisCamera&) = delete;
 
   /// Opens a real camera by its device id. On a GigE Vision network Aravis finds it by
-  /// discovery (a broadcast on every interface): for the plant's camera network only, never
-  /// in tests.
+  /// discovery, a broadcast on every interface of the machine (the station's radio link
+  /// included: the robot's computer needs the camera on a network of its own, and nothing in
+  /// tests or the demo calls this).
   [[nodiscard]] static core::Expected<std::unique_ptr<AravisCamera>> open(
       const AravisCameraOptions& options);
   /// Aravis's fake camera, in-process: the Fake interface alone is enabled (GigE Vision and

@@ -107,6 +107,7 @@ class CameraWorker {
   CameraWorkerOptions options_;
   localization::CeilingCameraSource* ceiling_source_;
   localization::RgbdCameraSource* forward_source_;
+  const bool free_running_;  ///< the ceiling camera runs free: its own thread (set before both)
   // The worker thread's own: rebuilt when the camera file changes.
   std::unique_ptr<localization::IrLandmarkDetector> ir_detector_;
   std::unique_ptr<localization::CircleMarkerDetector> circle_detector_;

@@ -118,9 +118,17 @@ class OnboardLoop {
   std::string last_state_key_;
   std::optional<core::RobotStatus> last_published_;  ///< for the event log's state changes
   behaviors::SensorHealthMonitor sensors_;
-  LogOnce publish_problem_{LogLevel::Warning};  ///< a publication failing, logged once
+  // Lasting conditions, each logged once (with its repeats counted) and once when it ends.
+  LogOnce state_problem_{LogLevel::Warning};   ///< the state not published
+  LogOnce health_problem_{LogLevel::Warning};  ///< the sensor health not published
+  LogOnce event_problem_{LogLevel::Warning};   ///< an event not published
+  LogOnce duplicate_commands_{LogLevel::Warning};
+  LogOnce camera_problem_{LogLevel::Warning};  ///< the ceiling camera gives no frame
+  LogOnce wheel_problem_{LogLevel::Warning};
   static constexpr std::int64_t kFrameEveryNs = 90'000'000;
-  std::optional<std::int64_t> last_frame_sent_ns_;  ///< the last ceiling frame sent (robot clock)
+  std::optional<std::int64_t> last_frame_sent_ns_;
+  std::optional<std::int64_t> last_fused_fix_ns_;  ///< the stamp of the last fix fused  ///< the
+                                                   ///< last ceiling frame sent (robot clock)
 };
 
 /// The robot's state in its link form; `sensor_summary` is the sensor health's one line.

@@ -55,8 +55,9 @@ class SimulatedCeilingCamera final : public localization::CeilingCameraSource {
 
 /// The simulated ceiling as the pixels of a camera that a camera library fakes in-process
 /// (Aravis's fake camera): trigger() notes the robot's true pose and the robot's clock, draw()
-/// renders the ceiling there on the camera library's thread and returns that stamp. A camera
-/// faster than the triggers draws the same instant again (with new sensor noise).
+/// renders the ceiling there on the camera library's thread and returns that stamp. Each instant
+/// is drawn once: a camera faster than the triggers gets a black frame and no stamp between
+/// them (the camera source drops it).
 class RenderedCeilingFeed final : public localization::FrameFeed {
  public:
   RenderedCeilingFeed(TruePoseSource pose, SimulatedCeilingCameraOptions options);
@@ -71,6 +72,7 @@ class RenderedCeilingFeed final : public localization::FrameFeed {
   IrCameraRenderer renderer_;  ///< the drawing thread's only
   mutable std::mutex mutex_;
   std::optional<std::pair<core::Pose2, std::int64_t>> latest_;
+  std::optional<std::int64_t> drawn_at_;
   std::uint64_t drawn_ = 0;
 };
 
