@@ -12,7 +12,9 @@ cmake --preset default
 cmake --build --preset default -j "$(nproc)"
 bin=build/default/bin
 
-"$bin/apscr-onboard" --sim &
+# The ceiling camera through Aravis's in-process fake camera (no network), serving the
+# simulator's frames: the demo runs the real camera library's stream and buffers.
+"$bin/apscr-onboard" --sim --ceiling-camera aravis-fake &
 onboard=$!
 trap 'kill "$onboard" 2>/dev/null || true; wait "$onboard" 2>/dev/null || true' EXIT
 if [ -n "${DISPLAY:-}" ]; then

@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -179,6 +180,13 @@ int main(int argc, char** argv) {
   cli.add_option("--wheel-noise-yaw", options.wheels.noise.yaw_per_m,
                  "the wheels' odometry: sigma of heading, rad per m")
       ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  double sim_tilt_deg = 0.0;
+  cli.add_option("--sim-tilt-deg", sim_tilt_deg,
+                 "with --sim: the floor under the fence rolls the base by up to this much (pitch "
+                 "half as much) over 12 m; the inclinometer reads it, the ceiling camera looks "
+                 "through it")
+      ->check(CLI::Range(0.0, 4.5))
       ->capture_default_str();
   std::vector<std::string> faults;
   cli.add_option(
@@ -336,6 +344,7 @@ int main(int argc, char** argv) {
   if (link_config.identity.empty()) link_config.identity = apscr::link::defaultIdentity("robot");
 
   robot_options.controller.procedure.travel_speed_mps = speed_mps;
+  robot_options.plant.tilt_amplitude_rad = sim_tilt_deg * std::numbers::pi / 180.0;
   robot_options.controller.supervisor.max_sensor_age = std::chrono::milliseconds(max_sensor_age_ms);
   robot_options.controller.supervisor.max_future_stamp =
       std::chrono::milliseconds(max_future_stamp_ms);
@@ -413,11 +422,16 @@ int main(int argc, char** argv) {
       robot = std::make_unique<apscr::app::SimulatorRobot>(*simulated);
       const apscr::sim::CuttingPlant& plant = simulated->plant();
       const auto true_pose = [&plant] { return plant.truePose(); };
+      const auto true_attitude = [&plant, &plant_clock] {
+        const auto [roll, pitch] = plant.trueRollPitch(plant_clock.now());
+        return apscr::localization::Attitude{roll, pitch};
+      };
       apscr::sim::SimulatedCeilingCameraOptions ceiling_options;
       ceiling_options.lens = true_camera;
       ceiling_options.ceiling = options.landmarks;
       ceiling_options.circle_markers = options.circle_markers;
       ceiling_options.camera_z_m = options.camera_z_m;
+      ceiling_options.attitude = true_attitude;
       if (ceiling_camera == "aravis-fake") {
         // Through Aravis's real stream and buffers: its fake camera draws the rendered ceiling.
         fake_feed = std::make_unique<apscr::sim::RenderedCeilingFeed>(true_pose, ceiling_options);

@@ -80,6 +80,7 @@ constexpr std::array kKeys{
         "ticks, 0: wheels alone"},
     Key{"simulator", "ceiling", "--ceiling", Kind::Value, "ir or circle"},
     Key{"simulator", "lens", "--sim-lens", Kind::Path, "null: the same as camera"},
+    Key{"simulator", "tilt_deg", "--sim-tilt-deg", Kind::Value, "the floor's roll, 0 to 4.5"},
     Key{"simulator", "faults", "--fault", Kind::List, "KIND@CUT:PHASE each"},
 };
 

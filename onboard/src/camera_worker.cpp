@@ -4,6 +4,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 namespace apscr::onboard {
 
 CameraWorker::CameraWorker(const CameraWorkerOptions& options,
@@ -15,6 +18,10 @@ CameraWorker::CameraWorker(const CameraWorkerOptions& options,
       free_running_(ceiling != nullptr && ceiling->freeRunning()) {
   ir_detector_ = std::make_unique<localization::IrLandmarkDetector>(options_.camera);
   circle_detector_ = std::make_unique<localization::CircleMarkerDetector>(options_.camera);
+  for (const localization::MapLandmark& l : options_.landmarks.landmarks()) {
+    ceiling_above_camera_m_ =
+        std::max(ceiling_above_camera_m_, l.centre_w.z() - options_.camera_z_m);
+  }
   if (forward_source_) {
     localization::RgbdOdometryOptions vo;
     vo.max_features = 600;
@@ -213,19 +220,47 @@ CeilingResult CameraWorker::processCeiling(const localization::CameraFrame& capt
     out.height = small.rows;
     out.downscale = down;
   }
+  localization::Attitude attitude;
+  double attitude_sigma = 0.0;  ///< of the attitude used, rad
+  if (options_.attitude != nullptr) {
+    const auto nearest = options_.attitude->at(
+        frame->stamp_ns, std::chrono::nanoseconds(options_.max_attitude_gap).count());
+    if (!nearest) {
+      out.fix.robot_ns = frame->stamp_ns;
+      out.fix.error = "no inclinometer reading within " +
+                      std::to_string(options_.max_attitude_gap.count()) +
+                      " ms of the frame: not solved (as level it would be off by the tilt)";
+      return out;
+    }
+    attitude = *nearest;
+    int readings = 1;
+    if (const auto mean = options_.attitude->mean(
+            frame->stamp_ns, std::chrono::nanoseconds(options_.attitude_window).count())) {
+      attitude = mean->attitude;
+      readings = mean->readings;
+    }
+    attitude_sigma = options_.inclinometer_sigma_rad / std::sqrt(static_cast<double>(readings));
+  }
   localization::PoseSolverOptions solver;
   solver.camera_z_m = options_.camera_z_m;
   if (options_.circle_markers) {
     circle_detector_->detect(view, circle_detections_);
     const auto result =
         localization::localizeLandmarks(localization::observationsOf(circle_detections_),
-                                        options_.landmarks, options_.camera, {}, solver);
+                                        options_.landmarks, options_.camera, attitude, solver);
     out.fix = localization::makeFix(circle_detections_, result, frame->stamp_ns);
   } else {
     ir_detector_->detect(view, ir_detections_);
-    const auto result =
-        localization::localizeIr(ir_detections_, options_.landmarks, options_.camera, {}, solver);
+    const auto result = localization::localizeIr(ir_detections_, options_.landmarks,
+                                                 options_.camera, attitude, solver);
     out.fix = localization::makeFix(ir_detections_, result, frame->stamp_ns);
+  }
+  // The attitude's own error moves the fix by the ceiling's height above the camera times it:
+  // the solve's covariance (from the pixels alone) grows by that much in x and y.
+  if (out.fix.ok && attitude_sigma > 0.0) {
+    const double across = ceiling_above_camera_m_ * attitude_sigma;
+    out.fix.pose.covariance(0, 0) += across * across;
+    out.fix.pose.covariance(1, 1) += across * across;
   }
   return out;
 }

@@ -32,6 +32,7 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link
             o.camera_z_m = options.camera_z_m;
             o.camera = options.camera;
             o.landmarks = options.landmarks;
+            o.attitude = &attitude_;
             return o;
           }(),
           camera_sources_.ceiling, camera_sources_.forward),
@@ -313,6 +314,8 @@ void OnboardLoop::iterate() {
     const behaviors::ActuatorCommand steering = robot_.lastOutput();
     robot_.tick(clock_.now(), connected);
     clock_.advance(options_.control_tick);
+    attitude_.add(robot_.lastSensors().inclinometer_roll_rad,
+                  robot_.lastSensors().inclinometer_pitch_rad);
     const std::uint64_t refused = wheels_.rejected();
     if (const auto inc = wheels_.update(robot_.lastSensors().drive_position_m, steering,
                                         localization_.headingRad())) {

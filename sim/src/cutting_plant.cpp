@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 
 namespace apscr::sim {
 namespace {
@@ -109,6 +110,17 @@ core::Pose2 CuttingPlant::truePose() const {
   return {x_m_, options_.layout.robot_lane_y_m + lateral_m_, yaw_rad_};
 }
 
+std::pair<double, double> CuttingPlant::trueRollPitch(core::SteadyTime now) const {
+  double roll = faultActive(PlantFault::Tilt, now) ? options_.tilt_fault_rad : 0.0;
+  double pitch = 0.0;
+  if (options_.tilt_amplitude_rad != 0.0 && options_.tilt_wavelength_m > 0.0) {
+    const double phase = 2.0 * std::numbers::pi * x_m_ / options_.tilt_wavelength_m;
+    roll += options_.tilt_amplitude_rad * std::sin(phase);
+    pitch += 0.5 * options_.tilt_amplitude_rad * std::cos(phase);
+  }
+  return {roll, pitch};
+}
+
 PlantTruth CuttingPlant::truth() const {
   PlantTruth t;
   t.gas_flowing = master_.open && (lpg_.open || preheat_.open);
@@ -154,9 +166,9 @@ behaviors::SensorFrame CuttingPlant::read(core::SteadyTime now) {
   f.roller_switch = stamped(roller, now);
   f.strip_thickness_m = stamped(beside_strip ? thickness + gauss(options_.thickness_noise_m) : 0.0,
                                 now, beside_strip);
-  const double tilt = faultActive(PlantFault::Tilt, now) ? options_.tilt_fault_rad : 0.0;
-  f.inclinometer_roll_rad = stamped(tilt + gauss(options_.tilt_noise_rad), now);
-  f.inclinometer_pitch_rad = stamped(gauss(options_.tilt_noise_rad), now);
+  const auto [roll, pitch] = trueRollPitch(now);
+  f.inclinometer_roll_rad = stamped(roll + gauss(options_.tilt_noise_rad), now);
+  f.inclinometer_pitch_rad = stamped(pitch + gauss(options_.tilt_noise_rad), now);
   f.oxygen_pressure_bar = stamped(oxygen_bar_ + gauss(options_.pressure_noise_bar), now);
   f.lpg_pressure_bar = stamped(lpg_bar_ + gauss(options_.pressure_noise_bar * 0.2), now);
   f.drive_position_m = stamped(encoder_.reading(), now);

@@ -26,11 +26,13 @@ SimulatedCeilingCamera::SimulatedCeilingCamera(TruePoseSource pose,
 
 void SimulatedCeilingCamera::trigger(std::int64_t stamp_ns) {
   const core::Pose2 pose = pose_();
+  const localization::Attitude attitude =
+      options_.attitude ? options_.attitude() : localization::Attitude{};
   {
     std::lock_guard lock(mutex_);
     ++stats_.triggers;
     if (pending_) ++stats_.dropped;  // never taken: replaced by this one
-    pending_ = Pending{pose, stamp_ns, stats_.triggers};
+    pending_ = Pending{pose, attitude, stamp_ns, stats_.triggers};
   }
   ready_.notify_one();
 }
@@ -46,8 +48,8 @@ std::optional<localization::CameraFrame> SimulatedCeilingCamera::grab(
   IrRenderOptions render =
       options_.circle_markers ? standardCeilingRenderOptions() : standardIrRenderOptions();
   render.seed = request->seed;
-  // The robot stands level in this simulator.
-  const cv::Mat image = renderer_.render(request->pose, {}, options_.camera_z_m, render);
+  const cv::Mat image =
+      renderer_.render(request->pose, request->attitude, options_.camera_z_m, render);
   localization::CameraFrame frame;
   frame.stamp_ns = request->stamp_ns;
   frame.width = image.cols;
@@ -88,20 +90,22 @@ RenderedCeilingFeed::RenderedCeilingFeed(TruePoseSource pose, SimulatedCeilingCa
 
 void RenderedCeilingFeed::trigger(std::int64_t stamp_ns) {
   const core::Pose2 pose = pose_();
+  const localization::Attitude attitude =
+      options_.attitude ? options_.attitude() : localization::Attitude{};
   std::lock_guard lock(mutex_);
-  latest_ = {pose, stamp_ns};
+  latest_ = Instant{pose, attitude, stamp_ns};
 }
 
 std::optional<std::int64_t> RenderedCeilingFeed::draw(std::uint8_t* pixels, int width, int height,
                                                       std::ptrdiff_t stride) {
-  std::optional<std::pair<core::Pose2, std::int64_t>> at;
+  std::optional<Instant> at;
   std::uint64_t seed = 0;
   {
     std::lock_guard lock(mutex_);
     // Each instant once: a camera faster than the triggers gets nothing new between them.
-    if (latest_ && (!drawn_at_ || latest_->second != *drawn_at_)) {
+    if (latest_ && (!drawn_at_ || latest_->stamp_ns != *drawn_at_)) {
       at = latest_;
-      drawn_at_ = latest_->second;
+      drawn_at_ = latest_->stamp_ns;
       seed = ++drawn_;
     }
   }
@@ -110,7 +114,7 @@ std::optional<std::int64_t> RenderedCeilingFeed::draw(std::uint8_t* pixels, int 
   IrRenderOptions render =
       options_.circle_markers ? standardCeilingRenderOptions() : standardIrRenderOptions();
   render.seed = seed;
-  const cv::Mat image = renderer_.render(at->first, {}, options_.camera_z_m, render);
+  const cv::Mat image = renderer_.render(at->pose, at->attitude, options_.camera_z_m, render);
   // The camera's region from the top left (the same size as the lens when configured so).
   const int w = std::min(width, image.cols);
   const int h = std::min(height, image.rows);
@@ -118,7 +122,7 @@ std::optional<std::int64_t> RenderedCeilingFeed::draw(std::uint8_t* pixels, int 
     const std::uint8_t* row = image.ptr<std::uint8_t>(y);
     std::copy(row, row + w, pixels + y * stride);
   }
-  return at->second;
+  return at->stamp_ns;
 }
 
 std::uint64_t RenderedCeilingFeed::drawn() const {

@@ -482,6 +482,24 @@ TEST_F(OnboardProcess, TheCeilingCameraThroughAravisGivesFixes) {
   EXPECT_NEAR(fix->pose.pose.yaw_rad, 0.006, core::degToRad(0.1));
 }
 
+// On a floor that rolls the base by up to 3 degrees, the fixes still agree with where the
+// robot stands (each frame solved with the inclinometer's reading at its capture).
+TEST_F(OnboardProcess, OnATiltingFloorTheFixesStillAgreeWithTheParkedTruth) {
+  start({"--sim-tilt-deg", "3", "--start-x-m", "3.0"});
+  const auto deadline = Clock::now() + milliseconds(15000);
+  std::optional<core::LocalizationFix> fix;
+  while (Clock::now() < deadline && !(fix && fix->ok)) {
+    (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
+    if (const auto f = station_->latestFix()) fix = f->first;
+  }
+  ASSERT_TRUE(fix.has_value());
+  ASSERT_TRUE(fix->ok) << fix->error;
+  // At x = 3 m a quarter of the 12 m wave: rolled the whole 3 degrees, 0.16 m of offset on the
+  // ceiling 4.8 m above the camera were it solved as level.
+  EXPECT_NEAR(fix->pose.pose.x_m, 3.0, 0.005);
+  EXPECT_NEAR(fix->pose.pose.y_m, core::defaultPlantLayout().robot_lane_y_m - 0.03, 0.005);
+}
+
 // A new camera file is taken while the robot runs: with a wrong principal point the fixes are off;
 // once the right file is written over it, they agree with the pose again, without a restart.
 TEST_F(OnboardProcess, ReloadsItsCameraFileWithoutARestart) {

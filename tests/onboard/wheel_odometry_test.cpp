@@ -4,6 +4,7 @@
 #include "apscr/onboard/wheel_odometry.hpp"
 #include "apscr/core/plant_layout.hpp"
 #include "apscr/core/resources.hpp"
+#include "apscr/onboard/attitude_history.hpp"
 #include "apscr/onboard/camera_worker.hpp"
 #include "apscr/sim/cutting_plant.hpp"
 #include "apscr/sim/simulated_cameras.hpp"
@@ -238,6 +239,113 @@ TEST(CameraWorker, ACameraThatDeliversNothingGivesAResultWithoutAFrameNamingIt) 
   EXPECT_NE(results[0].fix.error.find("camera 7 on the test bench"), std::string::npos);
   EXPECT_NE(results[0].fix.error.find("the cable is out"), std::string::npos);
   EXPECT_EQ(camera.stats().triggers, 1u);
+}
+
+TEST(AttitudeHistory, TheReadingNearestAFrameWithinItsGapOnlyValidOnesKept) {
+  AttitudeHistory history(4);
+  const auto at = [](double v, std::int64_t ns, bool valid = true) {
+    return core::Stamped<double>{v, core::fromNanoseconds(ns), valid};
+  };
+  EXPECT_FALSE(history.at(0, 1'000'000'000));  // nothing yet
+  history.add(at(0.01, 100), at(0.02, 100));
+  history.add(at(0.03, 200), at(0.04, 200));
+  history.add(at(std::numeric_limits<double>::quiet_NaN(), 300), at(0.0, 300));  // not kept
+  history.add(at(0.05, 400), at(0.06, 400, false));                              // not kept
+  history.add(at(0.07, 150), at(0.08, 150));  // older than the newest: not kept
+  EXPECT_EQ(history.size(), 2u);
+  EXPECT_EQ(history.at(140, 100)->roll_rad, 0.01);  // nearer 100 than 200
+  EXPECT_EQ(history.at(160, 100)->pitch_rad, 0.04);
+  EXPECT_FALSE(history.at(450, 100));  // 250 ns from the nearest: beyond the gap
+  for (int k = 1; k <= 10; ++k) history.add(at(k, 1000 * k), at(k, 1000 * k));
+  EXPECT_EQ(history.size(), 4u);  // bounded
+  EXPECT_FALSE(history.at(200, 100));
+  EXPECT_EQ(history.at(9'990, 100)->roll_rad, 10.0);
+  // The mean of the readings around a moment: 8000, 9000 and 10000 within 1000 of 9000.
+  const auto mean = history.mean(9'000, 1'000);
+  ASSERT_TRUE(mean);
+  EXPECT_EQ(mean->readings, 3);
+  EXPECT_DOUBLE_EQ(mean->attitude.roll_rad, 9.0);
+  EXPECT_FALSE(history.mean(20'000, 1'000));
+}
+
+// The ceiling camera tilted with the robot (2 degrees of roll, 1 of pitch): solved with the
+// inclinometer's reading at the frame, the fix is where the robot is; taken as level, it would
+// be off by about the camera's height times the tilt; with no reading near the frame, no fix.
+TEST(CameraWorker, EachCeilingFrameIsSolvedWithTheInclinometerAtItsCapture) {
+  const core::Pose2 truth{16.0, core::defaultPlantLayout().robot_lane_y_m, 0.0};
+  const localization::Attitude tilted{0.035, 0.0175};
+  sim::SimulatedCeilingCameraOptions o;
+  o.lens = localization::readCameraFile(core::findResource("cameras/ir_upward.yml"));
+  o.ceiling = localization::readLandmarkMap(core::findResource("maps/plant_landmarks.yaml"));
+  o.attitude = [tilted] { return tilted; };
+  const auto solve = [&](const AttitudeHistory& history, std::int64_t stamp) {
+    sim::SimulatedCeilingCamera camera([&truth] { return truth; }, o);
+    CameraWorkerOptions w;
+    w.camera = o.lens;
+    w.landmarks = o.ceiling;
+    w.attitude = &history;
+    CameraWorker worker(w, &camera, nullptr);
+    worker.requestCeiling(stamp);
+    worker.drain();
+    const std::vector<CeilingResult> results = worker.takeCeiling();
+    EXPECT_EQ(results.size(), 1u);
+    return results.empty() ? CeilingResult{} : results[0];
+  };
+  const auto reading = [](double v, std::int64_t ns) {
+    return core::Stamped<double>{v, core::fromNanoseconds(ns), true};
+  };
+  constexpr std::int64_t kFrame = 5'000'000'000;
+  AttitudeHistory measured;
+  measured.add(reading(0.0, kFrame - 2'000'000'000), reading(0.0, kFrame - 2'000'000'000));
+  measured.add(reading(tilted.roll_rad, kFrame - 5'000'000),
+               reading(tilted.pitch_rad, kFrame - 5'000'000));
+  const CeilingResult right = solve(measured, kFrame);
+  ASSERT_TRUE(right.fix.ok) << right.fix.error;
+  EXPECT_NEAR(right.fix.pose.pose.x_m, truth.x_m, 0.005);
+  EXPECT_NEAR(right.fix.pose.pose.y_m, truth.y_m, 0.005);
+
+  AttitudeHistory level;
+  level.add(reading(0.0, kFrame), reading(0.0, kFrame));
+  const CeilingResult wrong = solve(level, kFrame);
+  if (wrong.fix.ok) {
+    EXPECT_GT(std::hypot(wrong.fix.pose.pose.x_m - truth.x_m, wrong.fix.pose.pose.y_m - truth.y_m),
+              0.02)
+        << "the tilt made no difference: the inclinometer is not what the solve used";
+  }
+
+  AttitudeHistory stale;
+  stale.add(reading(tilted.roll_rad, kFrame - 1'000'000'000),
+            reading(tilted.pitch_rad, kFrame - 1'000'000'000));
+  const CeilingResult none = solve(stale, kFrame);
+  EXPECT_TRUE(none.frame);
+  EXPECT_FALSE(none.fix.ok);
+  EXPECT_NE(none.fix.error.find("no inclinometer reading within 100 ms"), std::string::npos)
+      << none.fix.error;
+}
+
+TEST(TravelEncoder, TheUnevenFloorTiltsThePlantAndItsInclinometerReadsIt) {
+  sim::CuttingPlantOptions options;
+  options.tilt_amplitude_rad = 0.05;
+  options.tilt_noise_rad = 0.0;
+  const core::SteadyTime t0{};
+  sim::CuttingPlant plant(options, t0);
+  behaviors::ActuatorCommand drive;
+  drive.drive_enable = true;
+  drive.drive_speed_mps = 0.5;
+  (void)plant.write(drive, t0);
+  double most = 0.0;
+  for (int k = 1; k <= 300; ++k) {
+    const core::SteadyTime now = t0 + std::chrono::milliseconds(100 * k);
+    const behaviors::SensorFrame f = plant.read(now);
+    const auto [roll, pitch] = plant.trueRollPitch(now);
+    EXPECT_DOUBLE_EQ(f.inclinometer_roll_rad.value, roll);
+    EXPECT_DOUBLE_EQ(f.inclinometer_pitch_rad.value, pitch);
+    most = std::max(most, std::abs(roll));
+  }
+  EXPECT_GT(most, 0.045);  // it did roll, up to its amplitude
+  EXPECT_LE(most, 0.05 + 1e-12);
+  sim::CuttingPlant flat(sim::CuttingPlantOptions{}, t0);
+  EXPECT_EQ(flat.trueRollPitch(t0).first, 0.0);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "apscr/localization/ir_detector.hpp"
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/localization/rgbd_odometry.hpp"
+#include "apscr/onboard/attitude_history.hpp"
 
 #include <atomic>
 #include <condition_variable>
@@ -60,6 +61,18 @@ struct CameraWorkerOptions {
   localization::LandmarkMap landmarks;  ///< the robot's map, for the pose solver
   /// How long the worker waits for a triggered frame before it counts the frame as lost.
   std::chrono::milliseconds grab_timeout{250};
+  /// The inclinometer's readings: each frame is solved with the one nearest its capture (the
+  /// camera file's mount offset added by the solver). Null: the camera is taken as level (a
+  /// bench without an inclinometer).
+  const AttitudeHistory* attitude = nullptr;
+  /// A frame with no inclinometer reading this close is not solved (level it would be off by
+  /// the camera's height times the tilt).
+  std::chrono::milliseconds max_attitude_gap{100};
+  /// The readings within this of a frame are averaged for its solve.
+  std::chrono::milliseconds attitude_window{50};
+  /// The inclinometer's noise per reading (the robot's belief): its mean's error, times the
+  /// ceiling's height above the camera, is added to each fix's covariance.
+  double inclinometer_sigma_rad = 0.0005;
 };
 
 /// The cameras' work off the control loop's thread: taking the frames from the camera sources,
@@ -107,7 +120,10 @@ class CameraWorker {
   CameraWorkerOptions options_;
   localization::CeilingCameraSource* ceiling_source_;
   localization::RgbdCameraSource* forward_source_;
-  const bool free_running_;  ///< the ceiling camera runs free: its own thread (set before both)
+  const bool free_running_;
+  double ceiling_above_camera_m_ =
+      0.0;  ///< the highest landmark above the camera  ///< the ceiling camera runs free: its own
+            ///< thread (set before both)
   // The worker thread's own: rebuilt when the camera file changes.
   std::unique_ptr<localization::IrLandmarkDetector> ir_detector_;
   std::unique_ptr<localization::CircleMarkerDetector> circle_detector_;

@@ -5,6 +5,7 @@
 #include "apscr/link/robot_link.hpp"
 #include "apscr/localization/camera_model.hpp"
 #include "apscr/localization/landmark_map.hpp"
+#include "apscr/onboard/attitude_history.hpp"
 #include "apscr/onboard/camera_worker.hpp"
 #include "apscr/onboard/localization_pipeline.hpp"
 #include "apscr/onboard/log.hpp"
@@ -106,8 +107,10 @@ class OnboardLoop {
   std::uint64_t stalls_ = 0;
   LocalizationPipeline localization_;
   WheelOdometry wheels_;
-  CameraWorker
-      cameras_;  ///< takes the frames, detects and runs the visual odometry off this thread
+  /// The inclinometer's readings, for each ceiling frame's solve (constructed before cameras_).
+  AttitudeHistory attitude_;
+  /// Takes the frames, detects and runs the visual odometry off this thread.
+  CameraWorker cameras_;
   core::LocalizationFix last_fix_;
   std::optional<core::Pose2> last_forward_request_;  ///< fused pose at the last forward frame asked
   std::uint64_t loops_ = 0;

@@ -95,6 +95,11 @@ struct CuttingPlantOptions {
   double thickness_noise_m = 0.0003;
   double pressure_noise_bar = 0.01;
   double tilt_noise_rad = 0.0005;
+  /// The floor under the fence is not level: the base rolls by this much at most, rising and
+  /// falling over tilt_wavelength_m along the fence (pitch half as much, a quarter wave later);
+  /// the inclinometer reads it, the upward camera looks through it. 0: level.
+  double tilt_amplitude_rad = 0.0;
+  double tilt_wavelength_m = 12.0;
   double gap_noise_m = 0.0002;
   TravelEncoderOptions travel_encoder;
   // Faults.
@@ -158,6 +163,8 @@ class CuttingPlant final : public behaviors::Hardware {
   }
 
   [[nodiscard]] core::Pose2 truePose() const;
+  /// The base's true roll and pitch (the uneven floor and an injected tilt), radians.
+  [[nodiscard]] std::pair<double, double> trueRollPitch(core::SteadyTime now) const;
   [[nodiscard]] PlantTruth truth() const;
   [[nodiscard]] const std::vector<Kerf>& kerfs() const { return kerfs_; }
   [[nodiscard]] const CuttingPlantOptions& options() const { return options_; }

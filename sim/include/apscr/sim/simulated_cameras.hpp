@@ -16,12 +16,15 @@ namespace apscr::sim {
 /// Where the simulated robot truly is when a camera is triggered (the plant's pose, or a
 /// test's trajectory). Called on the onboard loop's thread, inside trigger().
 using TruePoseSource = std::function<core::Pose2()>;
+/// The simulated robot's true roll and pitch at a trigger (the camera looks through them).
+using TrueAttitudeSource = std::function<localization::Attitude()>;
 
 struct SimulatedCeilingCameraOptions {
   localization::CameraModel lens;     ///< the simulated lens (the robot's camera file may differ)
   localization::LandmarkMap ceiling;  ///< what the ceiling really has (the map may differ)
   bool circle_markers = false;        ///< circle4x4 on a white ceiling, else ir3x3 under IR
   double camera_z_m = 1.2;
+  TrueAttitudeSource attitude;  ///< null: the robot stands level
 };
 
 /// The upward camera of the simulated robot as a camera source: trigger() notes the robot's
@@ -40,6 +43,7 @@ class SimulatedCeilingCamera final : public localization::CeilingCameraSource {
  private:
   struct Pending {
     core::Pose2 pose;
+    localization::Attitude attitude;
     std::int64_t stamp_ns = 0;
     std::uint64_t seed = 0;
   };
@@ -71,7 +75,12 @@ class RenderedCeilingFeed final : public localization::FrameFeed {
   SimulatedCeilingCameraOptions options_;
   IrCameraRenderer renderer_;  ///< the drawing thread's only
   mutable std::mutex mutex_;
-  std::optional<std::pair<core::Pose2, std::int64_t>> latest_;
+  struct Instant {
+    core::Pose2 pose;
+    localization::Attitude attitude;
+    std::int64_t stamp_ns = 0;
+  };
+  std::optional<Instant> latest_;
   std::optional<std::int64_t> drawn_at_;
   std::uint64_t drawn_ = 0;
 };

@@ -1,0 +1,45 @@
+#pragma once
+
+#include "apscr/core/time.hpp"
+#include "apscr/localization/pose_solver.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <optional>
+
+namespace apscr::onboard {
+
+/// The inclinometer's recent readings, for solving each ceiling frame with the attitude of its
+/// capture: written by the onboard loop every tick, read by the cameras' worker. Only readings
+/// with both axes valid and finite are kept, in time order.
+class AttitudeHistory {
+ public:
+  explicit AttitudeHistory(std::size_t capacity = 512) : capacity_(capacity) {}
+
+  /// One reading (the two axes are sampled together; the roll's stamp is the reading's).
+  void add(const core::Stamped<double>& roll, const core::Stamped<double>& pitch);
+  /// The reading nearest `stamp_ns`, when one lies within `max_gap_ns` of it.
+  [[nodiscard]] std::optional<localization::Attitude> at(std::int64_t stamp_ns,
+                                                         std::int64_t max_gap_ns) const;
+  /// The mean of the readings within `half_window_ns` of `stamp_ns` (an inclinometer's noise
+  /// averaged over the frame's moment), with how many there were; nullopt when none.
+  struct Mean {
+    localization::Attitude attitude;
+    int readings = 0;
+  };
+  [[nodiscard]] std::optional<Mean> mean(std::int64_t stamp_ns, std::int64_t half_window_ns) const;
+  [[nodiscard]] std::size_t size() const;
+
+ private:
+  struct Reading {
+    std::int64_t stamp_ns;
+    localization::Attitude attitude;
+  };
+  std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::deque<Reading> readings_;
+};
+
+}  // namespace apscr::onboard
