@@ -5,6 +5,9 @@
 set -euo pipefail
 trace=$(mktemp)
 trap 'rm -f "$trace"' EXIT
+# LeakSanitizer cannot run under ptrace: off for the traced run only (the tests' own run, not
+# traced, checks for leaks).
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 strace -f -qq -e trace=socket -o "$trace" "$1" > /dev/null
 if grep -E 'AF_INET|AF_INET6|AF_PACKET' "$trace"; then
   echo "no_network: the Aravis camera tests opened a network socket (above)" >&2
