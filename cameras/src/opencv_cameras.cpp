@@ -81,6 +81,20 @@ class Pacer {
   std::int64_t next_ns_ = 0;
 };
 
+// A free-running source before the robot's clock is known: no frame can be stamped, so none is
+// spent. Waits a little (the worker polls) and says why; false when the clock is known.
+bool beforeFirstTrigger(std::mutex& mutex, const RobotClockMap& clock, std::string& error,
+                        std::chrono::milliseconds timeout) {
+  {
+    std::lock_guard lock(mutex);
+    if (clock.started()) return false;
+  }
+  std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(20)));
+  std::lock_guard lock(mutex);
+  error = "waiting for the first trigger (the robot's clock)";
+  return true;
+}
+
 }  // namespace
 
 // --- VideoCaptureCamera ------------------------------------------------------------------------
@@ -160,14 +174,7 @@ std::optional<localization::CameraFrame> VideoCaptureCamera::grab(
     m.error = std::move(why);
     return std::nullopt;
   };
-  {
-    std::unique_lock lock(m.mutex);
-    if (!m.clock.started()) {  // no robot time to stamp a frame with: not one is spent
-      lock.unlock();
-      std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(20)));
-      return fail("waiting for the first trigger (the robot's clock)");
-    }
-  }
+  if (beforeFirstTrigger(m.mutex, m.clock, m.error, timeout)) return std::nullopt;
   if (!m.pacer.wait(timeout)) return fail("the next frame is not due yet");
   cv::Mat image;
   if (!m.capture.read(image) || image.empty()) {
@@ -274,16 +281,7 @@ void FolderCamera::trigger(std::int64_t stamp_ns) {
 
 std::optional<localization::CameraFrame> FolderCamera::grab(std::chrono::milliseconds timeout) {
   Impl& m = *impl_;
-  {
-    std::unique_lock lock(m.mutex);
-    if (!m.clock.started()) {  // no robot time to stamp an image with: not one is spent
-      lock.unlock();
-      std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(20)));
-      std::lock_guard again(m.mutex);
-      m.error = "waiting for the first trigger (the robot's clock)";
-      return std::nullopt;
-    }
-  }
+  if (beforeFirstTrigger(m.mutex, m.clock, m.error, timeout)) return std::nullopt;
   if (m.next >= m.files.size()) {
     if (!m.options.loop) {
       std::this_thread::sleep_for(timeout);
