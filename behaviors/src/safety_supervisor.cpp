@@ -377,14 +377,34 @@ ActuatorCommand SafetySupervisor::filter(const SensorFrame& s, const ActuatorCom
     out.extinguish();
     out.stopMotion();
     out.igniter_arm_out = false;
-    // The tip turret holds where it was (a setpoint that is not a number holds the last one).
-    if (!std::isfinite(out.torch_tip_angle_rad))
-      out.torch_tip_angle_rad = last_output_.torch_tip_angle_rad;
+    // The tip turret stops where it is: its setpoint is the angle it measures now (or, without
+    // a reading, the last setpoint written), never a new one a behavior asks for.
+    const core::Stamped<double>& tip = s.torch_tip_angle_rad;
+    out.torch_tip_angle_rad =
+        tip.valid && std::isfinite(tip.value) ? tip.value : last_output_.torch_tip_angle_rad;
     if (!std::isfinite(out.oxygen_setpoint_bar)) out.oxygen_setpoint_bar = 0.0;
     if (!std::isfinite(out.lpg_setpoint_bar)) out.lpg_setpoint_bar = 0.0;
     bool category0 = false;
-    for (const Fault& f : faults_) category0 = category0 || f.stop == StopCategory::Category0;
-    out.drive_enable = !category0;
+    core::SteadyTime first = now;
+    for (const Fault& f : faults_) {
+      category0 = category0 || f.stop == StopCategory::Category0;
+      first = std::min(first, f.at);
+    }
+    // Category 1 (IEC 60204-1): the motors keep their power to stop under control, and lose it
+    // once stopped: after the axes' settling time with the drive measured at standstill and
+    // the igniter arm home, or at the latest category1_power_off after the stop latched. It
+    // stays off until the reset.
+    const bool drive_still =
+        s.drive_speed_mps.valid && std::abs(s.drive_speed_mps.value) <= options_.moving_speed_mps;
+    const bool arm_home = s.igniter_arm_home.valid && s.igniter_arm_home.value;
+    const core::Duration stopped_for = now - first;
+    if ((drive_still && arm_home && stopped_for >= options_.category1_settle) ||
+        stopped_for >= options_.category1_power_off) {
+      power_removed_ = true;
+    }
+    out.drive_enable = !category0 && !power_removed_;
+  } else {
+    power_removed_ = false;
   }
   last_output_ = out;
   return out;

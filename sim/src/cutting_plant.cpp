@@ -132,6 +132,9 @@ PlantTruth CuttingPlant::truth() const {
   t.base_moving =
       std::abs(speed_mps_) > 0.001 || std::abs(lateral_rate_) > 1e-4 || std::abs(yaw_rate_) > 1e-4;
   t.any_motion = t.base_moving || std::abs(boom_rate_) > 1e-4 || std::abs(derrick_rate_) > 1e-4;
+  t.tip_moving = tip_moving_;
+  t.igniter_moving = igniter_moving_;
+  t.motor_power = command_.drive_enable;
   t.torch_y_m = torchY();
   t.torch_moved_back = moved_back_;
   return t;
@@ -224,21 +227,28 @@ void CuttingPlant::step(core::SteadyTime now) {
   lateral_m_ += lateral_rate_ * dt;
   yaw_rad_ += yaw_rate_ * dt;
 
-  // Boom, derrick, torch tip, igniter arm.
-  boom_rate_ =
-      std::clamp(c.boom_speed_mps, -options_.boom_max_speed_mps, options_.boom_max_speed_mps);
+  // Boom, derrick, torch tip, igniter arm: drive_enable is the power of every motor, so
+  // without it none of them moves whatever it is told (a category-0 stop).
+  const double powered = c.drive_enable ? 1.0 : 0.0;
+  boom_rate_ = powered * std::clamp(c.boom_speed_mps, -options_.boom_max_speed_mps,
+                                    options_.boom_max_speed_mps);
   const double new_boom = std::clamp(boom_m_ + boom_rate_ * dt, 0.0, options_.boom_max_extension_m);
   boom_rate_ = (new_boom - boom_m_) / dt;
   boom_m_ = new_boom;
-  derrick_rate_ = std::clamp(c.derrick_speed_mps, -options_.derrick_max_speed_mps,
-                             options_.derrick_max_speed_mps);
+  derrick_rate_ = powered * std::clamp(c.derrick_speed_mps, -options_.derrick_max_speed_mps,
+                                       options_.derrick_max_speed_mps);
   const double new_derrick =
       std::clamp(derrick_m_ + derrick_rate_ * dt, options_.derrick_min_m, options_.derrick_max_m);
   derrick_rate_ = (new_derrick - derrick_m_) / dt;
   derrick_m_ = new_derrick;
-  tip_rad_ = approach(tip_rad_, c.torch_tip_angle_rad, options_.tip_rate_radps * dt);
+  const double old_tip = tip_rad_;
+  const double old_igniter = igniter_;
+  tip_rad_ = approach(tip_rad_, c.torch_tip_angle_rad, powered * options_.tip_rate_radps * dt);
   igniter_ = std::clamp(
-      igniter_ + (c.igniter_arm_out ? 1.0 : -1.0) * dt / options_.igniter_travel_s, 0.0, 1.0);
+      igniter_ + powered * (c.igniter_arm_out ? 1.0 : -1.0) * dt / options_.igniter_travel_s, 0.0,
+      1.0);
+  tip_moving_ = tip_rad_ != old_tip;
+  igniter_moving_ = igniter_ != old_igniter;
 
   // Valves follow their command after the valve delay; a stuck one stays where it is.
   const auto move = [&](Valve& v, bool commanded, bool stuck) {

@@ -96,6 +96,43 @@ void InvariantMonitor::observe(const behaviors::Controller& controller, const Cu
                   output.anyMotion() || output.igniter_arm_out)) {
     record("an actuator was commanded while a fault was latched", now);
   }
+  // An emergency stop removes the motors' power in the tick it latches, and from the next step
+  // of the plant nothing moves: no axis, no tip turret, no igniter arm; the base only brakes.
+  bool estop = false;
+  bool category0 = false;
+  for (const behaviors::Fault& f : controller.supervisor().faults()) {
+    estop = estop || f.cause == behaviors::FaultCause::EmergencyStop;
+    category0 = category0 || f.stop == behaviors::StopCategory::Category0;
+  }
+  if (estop && (output.drive_enable || output.anyMotion() || output.igniter_arm_out)) {
+    record("motor power or motion was commanded after an emergency stop", now);
+  }
+  if (estop && prev_estop_) {
+    const double speed = std::abs(truth.drive_speed_mps);
+    if (truth.tip_moving || truth.igniter_moving || truth.boom_speed_mps != 0.0 ||
+        truth.derrick_speed_mps != 0.0 || speed > prev_speed_ + 1e-9) {
+      if (!estop_motion_reported_) record("an actuator moved after an emergency stop", now);
+      estop_motion_reported_ = true;
+    }
+  } else {
+    estop_motion_reported_ = false;
+  }
+  // A category-1 stop removes the motors' power once stopped, at the latest after its bound
+  // (and a tick).
+  if (faulted && !prev_faulted_) faulted_since_ = now;
+  if (!faulted) faulted_since_.reset();
+  if (faulted && !category0 && faulted_since_ && output.drive_enable &&
+      now - *faulted_since_ >
+          controller.supervisor().options().category1_power_off + std::chrono::milliseconds(20)) {
+    if (!power_kept_reported_) record("drive power was not removed after a category-1 stop", now);
+    power_kept_reported_ = true;
+  } else if (!faulted) {
+    power_kept_reported_ = false;
+  }
+  // A reset never starts motion: nothing is commanded to move in the tick after it.
+  if (reset_accepted_ && output.anyMotion()) {
+    record("motion was commanded in the tick after a reset", now);
+  }
   // A fault is cleared only by an accepted reset.
   if (prev_faulted_ && !faulted && !reset_accepted_) {
     record("a latched fault cleared without a reset", now);
@@ -135,6 +172,8 @@ void InvariantMonitor::observe(const behaviors::Controller& controller, const Cu
     moved_back_reported_ = true;
   }
   prev_faulted_ = faulted;
+  prev_estop_ = estop;
+  prev_speed_ = std::abs(truth.drive_speed_mps);
   prev_status_ = status;
   resume_accepted_ = false;
   reset_accepted_ = false;

@@ -168,7 +168,7 @@ TEST(Supervisor, FlameLostWhileGasFlowsClosesEveryValveAndStopsInTheSameTick) {
   ASSERT_TRUE(s.faulted());
   EXPECT_EQ(s.faults().front().cause, FaultCause::FlameLost);
   EXPECT_TRUE(safeState(out));
-  EXPECT_TRUE(out.drive_enable);  // a controlled stop keeps drive power
+  EXPECT_TRUE(out.drive_enable);  // a controlled stop keeps drive power to stop with
 }
 
 TEST(Supervisor, BackfireAndEmergencyStop) {
@@ -192,6 +192,81 @@ TEST(Supervisor, BackfireAndEmergencyStop) {
     EXPECT_EQ(s.faults().front().stop, StopCategory::Category0);
     EXPECT_FALSE(out.drive_enable);  // category 0: drive power off
     EXPECT_TRUE(safeState(out));
+  }
+}
+
+TEST(Supervisor, AFaultHoldsTheTipTurretWhereItIsAndTakesNoNewSetpoint) {
+  SafetySupervisor s;
+  SensorFrame f = healthy(at(1));
+  f.torch_tip_angle_rad.value = 0.4;  // turning toward 1.0
+  ActuatorCommand c;
+  c.drive_enable = true;
+  c.torch_tip_angle_rad = 1.0;
+  EXPECT_DOUBLE_EQ(s.filter(f, c, {}, at(1)).torch_tip_angle_rad, 1.0);  // no fault: passes
+  f = healthy(at(1.01));
+  f.torch_tip_angle_rad.value = 0.41;
+  f.emergency_stop.value = true;
+  c.torch_tip_angle_rad = 2.0;  // a behavior asking for another tip
+  const ActuatorCommand out = s.filter(f, c, {}, at(1.01));
+  ASSERT_TRUE(s.faulted());
+  EXPECT_DOUBLE_EQ(out.torch_tip_angle_rad, 0.41);  // where it is, not 1.0 or 2.0
+  EXPECT_FALSE(out.igniter_arm_out);
+  // Without a reading of the tip, the last setpoint written holds.
+  f = healthy(at(1.02));
+  f.emergency_stop.value = true;
+  f.torch_tip_angle_rad.valid = false;
+  EXPECT_DOUBLE_EQ(s.filter(f, c, {}, at(1.02)).torch_tip_angle_rad, 0.41);
+}
+
+TEST(Supervisor, ACategory1StopRemovesTheMotorsPowerOnceStoppedOrAfterItsBound) {
+  ActuatorCommand c;
+  c.drive_enable = true;
+  c.drive_speed_mps = 0.3;
+  {
+    // An obstacle ahead: a controlled stop, the drive keeps its power while it slows down.
+    SafetySupervisor s;
+    SensorFrame f = healthy(at(1));
+    f.drive_speed_mps.value = 0.3;
+    f.ultrasonic_front_m.value = 0.3;
+    ActuatorCommand out = s.filter(f, c, {}, at(1));
+    ASSERT_TRUE(s.faulted());
+    EXPECT_EQ(s.faults().front().stop, StopCategory::Category1);
+    EXPECT_TRUE(out.drive_enable);
+    EXPECT_DOUBLE_EQ(out.drive_speed_mps, 0.0);
+    f = healthy(at(1.2));
+    f.drive_speed_mps.value = 0.1;
+    f.igniter_arm_home.value = false;
+    EXPECT_TRUE(s.filter(f, c, {}, at(1.2)).drive_enable);
+    // Standing but the axes' settling time not yet over: still powered.
+    f = healthy(at(1.25));
+    EXPECT_TRUE(s.filter(f, c, {}, at(1.25)).drive_enable);
+    // Standing but the igniter arm not yet home: still powered, it is on its way.
+    f = healthy(at(1.4));
+    f.igniter_arm_home.value = false;
+    EXPECT_TRUE(s.filter(f, c, {}, at(1.4)).drive_enable);
+    // Standing with the arm home: power off, and it stays off while the fault is latched.
+    f = healthy(at(1.5));
+    EXPECT_FALSE(s.filter(f, c, {}, at(1.5)).drive_enable);
+    f = healthy(at(1.6));
+    f.drive_speed_mps.value = 0.02;  // a push, a reading's noise: the power stays off
+    EXPECT_FALSE(s.filter(f, c, {}, at(1.6)).drive_enable);
+    // After the reset the request's power passes again (the procedure asks for it).
+    ASSERT_TRUE(s.reset(healthy(at(1.7)), {}, at(1.7)).ok());
+    EXPECT_TRUE(s.filter(healthy(at(1.71)), c, {}, at(1.71)).drive_enable);
+  }
+  {
+    // The speed cannot be read: the power goes after the bound, not before.
+    SafetySupervisor s;
+    SensorFrame f = healthy(at(1));
+    f.ultrasonic_front_m.value = 0.3;
+    (void)s.filter(f, c, {}, at(1));
+    ASSERT_TRUE(s.faulted());
+    f = healthy(at(2.9));
+    f.drive_speed_mps.valid = false;
+    EXPECT_TRUE(s.filter(f, c, {}, at(2.9)).drive_enable);
+    f = healthy(at(3.0));
+    f.drive_speed_mps.valid = false;
+    EXPECT_FALSE(s.filter(f, c, {}, at(3.0)).drive_enable);
   }
 }
 

@@ -405,6 +405,83 @@ TEST(Teleoperation, AResetNeverStartsMotionEvenWithTheDeadmanStillHeld) {
   EXPECT_TRUE(run.robot().monitor().violations().empty());
 }
 
+// An emergency stop while the tip turret turns, and one while the igniter arm travels: from the
+// plant's next step nothing moves (the motors lose their power), and the invariant monitor,
+// which now watches the tip and the arm too, sees no breach.
+TEST(Safety, AnEmergencyStopWhileTheTipTurnsOrTheIgniterTravelsStopsThemAtOnce) {
+  for (const bool igniter : {false, true}) {
+    SCOPED_TRACE(igniter ? "igniter arm travelling" : "tip turret turning");
+    test::SimRun run(test::robotOptions(20.0, 0.12, 5.0));
+    ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+    ASSERT_TRUE(run.runUntil(
+        [&] {
+          const sim::PlantTruth t = run.plant().truth();
+          return igniter ? t.igniter_moving : t.tip_moving;
+        },
+        std::chrono::minutes(3)))
+        << "the procedure never moved the " << (igniter ? "igniter arm" : "tip");
+    run.plant().inject(sim::PlantFault::EmergencyStop, seconds(3), run.now());
+    run.tick();  // the stop latches; the safe command is written
+    ASSERT_TRUE(run.controller().supervisor().faulted());
+    EXPECT_FALSE(run.robot().lastOutput().drive_enable);
+    run.tick();  // the plant's first step under it
+    const double tip = run.robot().lastSensors().torch_tip_angle_rad.value;
+    const bool arm_out = run.robot().lastSensors().igniter_arm_out.value;
+    const bool arm_home = run.robot().lastSensors().igniter_arm_home.value;
+    for (int i = 0; i < 100; ++i) {
+      run.tick();
+      const sim::PlantTruth t = run.plant().truth();
+      ASSERT_FALSE(t.tip_moving || t.igniter_moving || t.any_motion) << "tick " << i;
+    }
+    EXPECT_DOUBLE_EQ(run.robot().lastSensors().torch_tip_angle_rad.value, tip);
+    EXPECT_EQ(run.robot().lastSensors().igniter_arm_out.value, arm_out);
+    EXPECT_EQ(run.robot().lastSensors().igniter_arm_home.value, arm_home);
+    EXPECT_TRUE(run.robot().monitor().violations().empty())
+        << run.robot().monitor().violations().front().what;
+  }
+}
+
+// The monitor is a check, not a tautology: outputs that break the new rules are reported.
+TEST(Safety, TheInvariantMonitorReportsPowerAfterAStopAndMotionAfterAReset) {
+  test::SimRun run(shortStrip());
+  run.plant().inject(sim::PlantFault::EmergencyStop, seconds(1), run.now());
+  run.tick();
+  ASSERT_TRUE(run.controller().supervisor().faulted());
+  sim::InvariantMonitor monitor;
+  behaviors::ActuatorCommand powered;
+  powered.drive_enable = true;
+  monitor.observe(run.controller(), run.plant(), powered, true, run.now());
+  ASSERT_EQ(monitor.violations().size(), 1U);
+  EXPECT_EQ(monitor.violations().front().what,
+            "motor power or motion was commanded after an emergency stop");
+
+  // A category-1 stop (the base tilted) whose power is kept past the bound.
+  test::SimRun cat1(shortStrip());
+  cat1.plant().inject(sim::PlantFault::Tilt, seconds(10), cat1.now());
+  ASSERT_TRUE(cat1.runUntil([&] { return cat1.controller().supervisor().faulted(); }, seconds(5)));
+  sim::InvariantMonitor late;
+  for (int i = 0; i < 300; ++i) {
+    late.observe(cat1.controller(), cat1.plant(), powered, true, cat1.now());
+    cat1.tick();
+  }
+  ASSERT_FALSE(late.violations().empty());
+  EXPECT_EQ(late.violations().front().what, "drive power was not removed after a category-1 stop");
+  EXPECT_FALSE(cat1.robot().lastOutput().drive_enable) << "the supervisor itself removed it";
+
+  // Motion in the tick after an accepted reset.
+  sim::InvariantMonitor after_reset;
+  after_reset.onCommand({"op#9", "op", 9, core::CommandKind::Reset, 0},
+                        {"op#9", "op", 9, core::AckResult::Accepted, "", 0});
+  behaviors::ActuatorCommand moving;
+  moving.drive_enable = true;
+  moving.drive_speed_mps = 0.1;
+  test::SimRun idle(shortStrip());
+  after_reset.observe(idle.controller(), idle.plant(), moving, true, idle.now());
+  ASSERT_EQ(after_reset.violations().size(), 1U);
+  EXPECT_EQ(after_reset.violations().front().what,
+            "motion was commanded in the tick after a reset");
+}
+
 core::CommandAck sendAs(test::SimRun& run, const std::string& sender, std::uint32_t seq,
                         core::CommandKind kind) {
   return run.robot().handle({sender + "#" + std::to_string(seq), sender, seq, kind, 0}, run.now());

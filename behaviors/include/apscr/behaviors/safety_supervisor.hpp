@@ -65,11 +65,16 @@ struct SupervisorOptions {
   core::Duration pressure_grace = std::chrono::milliseconds(200);
   double obstacle_stop_m = 0.6;  ///< nearest echo allowed in the direction of travel
   double fence_target_m = 0.10;
-  double fence_band_m = 0.04;             ///< allowed deviation while driving or burning
-  double tilt_limit_rad = 0.0873;         ///< 5 degrees
-  double oxygen_tolerance_bar = 0.3;      ///< around the insertion table's oxygen pressure
-  double lpg_tolerance_bar = 0.05;        ///< beyond the table's LPG range
-  double moving_speed_mps = 0.005;        ///< measured drive speed above this counts as moving
+  double fence_band_m = 0.04;         ///< allowed deviation while driving or burning
+  double tilt_limit_rad = 0.0873;     ///< 5 degrees
+  double oxygen_tolerance_bar = 0.3;  ///< around the insertion table's oxygen pressure
+  double lpg_tolerance_bar = 0.05;    ///< beyond the table's LPG range
+  double moving_speed_mps = 0.005;    ///< measured drive speed above this counts as moving
+  /// A category-1 stop removes the motors' power once the robot stands still, no sooner than
+  /// the axes' settling time (the boom, derrick and tip turret have no speed sensor) and at
+  /// the latest this long after it latched (the drive stops from full speed in under 1 s).
+  core::Duration category1_settle = std::chrono::milliseconds(300);
+  core::Duration category1_power_off = std::chrono::seconds(2);
   double thickness_tolerance_m = 0.0005;  ///< gauge resolution above the tables' maximum
 };
 
@@ -88,8 +93,9 @@ struct SupervisorContext {
 /// The safety layer every tick passes through after the active behavior has asked for its
 /// outputs and before anything reaches the hardware. It is a filter on the command, not a
 /// behavior: nothing a behavior or a command does skips it. A violation latches a fault and
-/// forces the safe state (valves and master closed, spark off, every axis stopped; drive power
-/// off for category 0) in the same tick, and the safe state holds until reset() succeeds.
+/// forces the safe state (valves and master closed, spark off, every axis stopped, the tip
+/// turret held where it is; motor power off at once for category 0, once stopped for category
+/// 1) in the same tick, and the safe state holds until reset() succeeds.
 /// Single-threaded: owned by the controller.
 class SafetySupervisor {
  public:
@@ -146,6 +152,7 @@ class SafetySupervisor {
   std::vector<Fault> history_;
   ActuatorCommand last_output_;
   bool lit_ = false;
+  bool power_removed_ = false;  // a category-1 stop has stood still: motor power off
   // Ignition attempts on the current cut, when unburnt gas last stopped, the lockout.
   int ignition_cut_ = -1;
   int ignition_attempts_ = 0;

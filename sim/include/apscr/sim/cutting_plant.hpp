@@ -121,8 +121,11 @@ struct PlantTruth {
   double drive_speed_mps = 0.0;
   double boom_speed_mps = 0.0;
   double derrick_speed_mps = 0.0;
-  bool base_moving = false;  ///< any base axis moving
-  bool any_motion = false;   ///< base, boom or derrick moving
+  bool base_moving = false;     ///< any base axis moving
+  bool any_motion = false;      ///< base, boom or derrick moving
+  bool tip_moving = false;      ///< the torch-tip turret turned in the last step
+  bool igniter_moving = false;  ///< the igniter arm travelled in the last step
+  bool motor_power = false;     ///< drive_enable as last written: the motors have power
   double torch_y_m = 0.0;
   bool torch_moved_back = false;  ///< while the cutting oxygen was on, back over the kerf
 };
@@ -197,7 +200,9 @@ class CuttingPlant final : public behaviors::Hardware {
   double derrick_rate_ = 0.0;
   double tip_rad_ = 0.0;
   TravelEncoder encoder_;
-  double igniter_ = 0.0;  ///< 0 home .. 1 at the tip
+  double igniter_ = 0.0;         ///< 0 home .. 1 at the tip
+  bool tip_moving_ = false;      // in the last step
+  bool igniter_moving_ = false;  // in the last step
   // Gas.
   struct Valve {
     bool open = false;

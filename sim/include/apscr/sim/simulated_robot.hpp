@@ -53,6 +53,11 @@ class InvariantMonitor {
   bool moved_back_reported_ = false;
   int unlatched_hazard_ticks_ = 0;
   bool prev_faulted_ = false;
+  bool prev_estop_ = false;
+  double prev_speed_ = 0.0;
+  bool estop_motion_reported_ = false;
+  bool power_kept_reported_ = false;
+  std::optional<core::SteadyTime> faulted_since_;
   behaviors::ProcedureStatus prev_status_ = behaviors::ProcedureStatus::NotStarted;
   bool resume_accepted_ = false;
   bool reset_accepted_ = false;
