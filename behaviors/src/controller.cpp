@@ -478,9 +478,10 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
                        ? "faults cleared; resume to continue, nothing restarts by itself"
                        : "faults cleared";
       if (status_ == ProcedureStatus::Refused) mode_ = Mode::Idle;
-      // A reset never starts motion: the deadman must be released and pressed again, and the
-      // drive's ramp starts from zero.
-      deadman_rearm_ = true;
+      // A reset never starts motion: a deadman held through it must be released and pressed
+      // again (a station that was not pressing it presses afresh), and the drive's ramp
+      // starts from zero.
+      deadman_rearm_ = teleop_.has_value() && teleop_->deadman;
       teleop_drive_mps_ = 0.0;
       break;
     }

@@ -3,6 +3,7 @@
 #include "apscr/core/robot_events.hpp"
 #include "apscr/onboard/log.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <cstdio>
@@ -119,6 +120,9 @@ core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
 }
 
 namespace {
+/// Stations whose heartbeats the loop keeps apart at once.
+constexpr std::size_t kMaxStations = 64;
+
 // What makes a state worth publishing at once rather than at the next 10 Hz slot.
 std::string stateKey(const core::RobotStatus& st) {
   return st.status_name + "|" + st.behavior_name + "|" + st.step + "|" +
@@ -272,23 +276,44 @@ void OnboardLoop::iterate() {
 
   // Read: the station's heartbeats (dropped while the simulated radio is down) and commands.
   const bool radio_down = robot_.radioDown(clock_.now());
-  if (!link_.takeStationHeartbeats().empty() && !radio_down) last_station_heartbeat_ = wall_now;
-  // Link supervision: the newest heartbeat's age on this clock, and DDS's own view: a missed
-  // deadline (some station's beats stopped without it leaving) or no station alive (leases
-  // ran out). Any one of them is the supervisor's link-lost input.
+  for (link::HeartbeatSample& hb : link_.takeStationHeartbeats()) {
+    if (!radio_down) station_beats_[std::move(hb.sender)] = wall_now;
+  }
+  // Stations long silent are forgotten, and the table never grows past its bound (a
+  // participant making names without end): the oldest goes first.
+  for (auto it = station_beats_.begin(); it != station_beats_.end();) {
+    it = wall_now - it->second > 10 * options_.station_timeout ? station_beats_.erase(it)
+                                                               : std::next(it);
+  }
+  while (station_beats_.size() > kMaxStations) {
+    station_beats_.erase(
+        std::min_element(station_beats_.begin(), station_beats_.end(),
+                         [](const auto& a, const auto& b) { return a.second < b.second; }));
+  }
+  // Link supervision: the age of the newest heartbeat of the station holding control (of any
+  // station while none does), by origin on the link, so another participant's heartbeats
+  // cannot stand in for the holder's; and DDS's own view: a missed deadline (some station's
+  // beats stopped without it leaving) or no station alive (leases ran out). Any one of them is
+  // the supervisor's link-lost input.
+  const std::string& holder = robot_.controller().controlHolder();
+  std::optional<core::SteadyTime> newest;
+  for (const auto& [origin, at] : station_beats_) {
+    if ((holder.empty() || origin == holder) && (!newest || at > *newest)) newest = at;
+  }
   const link::LinkSupervision dds = link_.supervision();
   const bool deadline_missed = dds.deadlines_missed != deadlines_missed_seen_;
   deadlines_missed_seen_ = dds.deadlines_missed;
-  const bool fresh =
-      last_station_heartbeat_ && wall_now - *last_station_heartbeat_ < options_.station_timeout;
+  const bool fresh = newest && wall_now - *newest < options_.station_timeout;
   const bool connected = fresh && !deadline_missed && dds.stations_alive > 0 && !radio_down;
   if (connected != station_connected_) {
     station_connected_ = connected;
     std::string why;
     if (!connected) {
+      const std::string silent = holder.empty() ? std::string("any station")
+                                                : "the station holding control (" + holder + ")";
       why = radio_down ? " (radio down)"
-            : !fresh
-                ? " (no heartbeat for " + std::to_string(options_.station_timeout.count()) + " ms)"
+            : !fresh   ? " (no heartbeat from " + silent + " for " +
+                           std::to_string(options_.station_timeout.count()) + " ms)"
             : deadline_missed ? " (a station's heartbeat deadline was missed)"
                               : " (no station alive: all left, or their leases ran out)";
     }

@@ -261,19 +261,32 @@ std::vector<core::TeleopCommand> RobotLink::takeTeleop() {
 
 std::vector<HeartbeatSample> RobotLink::takeStationHeartbeats() {
   std::vector<HeartbeatSample> out;
-  (void)detail::takeEach<apscr_msg_Heartbeat>(
-      impl_->station_heartbeat_reader, [&](const auto& msg) {
-        HeartbeatSample hb;
-        if (!detail::boundedToString(msg.sender, hb.sender) ||
-            detail::rawEnum(msg.role) != apscr_msg_ROLE_STATION) {
-          ++impl_->counters.dropped_bad;
-          return;
-        }
-        hb.seq = msg.seq;
-        hb.sender_ns = msg.stamp_ns;
-        out.push_back(std::move(hb));
-        ++impl_->counters.heartbeats;
-      });
+  dds_return_t n = 0;
+  do {
+    n = detail::takeEachWithInfo<apscr_msg_Heartbeat>(
+        impl_->station_heartbeat_reader,
+        [&](const apscr_msg_Heartbeat& msg, const dds_sample_info_t& info) {
+          HeartbeatSample hb;
+          if (!detail::boundedToString(msg.sender, hb.sender) ||
+              detail::rawEnum(msg.role) != apscr_msg_ROLE_STATION) {
+            ++impl_->counters.dropped_bad;
+            return;
+          }
+          // Named by its origin on the link, as commands are: a heartbeat under another
+          // station's name keeps only its own writer's origin alive.
+          std::string origin = impl_->origins.resolve(impl_->station_heartbeat_reader,
+                                                      info.publication_handle, hb.sender);
+          if (origin.empty()) {
+            ++impl_->counters.dropped_unresolved;
+            return;
+          }
+          hb.sender = std::move(origin);
+          hb.seq = msg.seq;
+          hb.sender_ns = msg.stamp_ns;
+          out.push_back(std::move(hb));
+          ++impl_->counters.heartbeats;
+        });
+  } while (n == 32);
   return out;
 }
 

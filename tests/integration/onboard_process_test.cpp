@@ -314,26 +314,52 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   // Let go: an explicit stop.
   held.reset();
   EXPECT_TRUE(stoppedWithin(*station_, milliseconds(2000)));
-  // Silence: the driving station goes away while the observer keeps the link up.
+  // Silence: the driving station goes away. The observer's heartbeats do not stand in for the
+  // holder's: the link to the station holding control is lost, and that latches.
   ASSERT_TRUE(drive(0.2).has_value());
   held->abandon();
   station_.reset();
   EXPECT_TRUE(stoppedWithin(*observer, milliseconds(2000)));
-  ASSERT_TRUE(observer->latestState().has_value());
-  EXPECT_TRUE(observer->latestState()->first.faults.empty()) << "the observer kept the link up";
-  EXPECT_EQ(observer->latestState()->first.control_holder, me);
-  // The observer takes control explicitly (nobody is driving) and drives.
-  const core::OperatorCommand take = observer->sendCommand(core::CommandKind::TakeControl);
-  std::optional<core::CommandAck> taken;
-  const auto take_deadline = Clock::now() + milliseconds(3000);
-  while (!taken && Clock::now() < take_deadline) {
-    for (const auto& ack : observer->takeAcks()) {
-      if (ack.command_id == take.command_id) taken = ack;
-    }
-    (void)observer->waitForUpdate(observer->updateCount(), milliseconds(5));
+  const auto lost_deadline = Clock::now() + milliseconds(3000);
+  while (Clock::now() < lost_deadline &&
+         (!observer->latestState() || observer->latestState()->first.faults.empty())) {
+    (void)observer->waitForUpdate(observer->updateCount(), milliseconds(10));
   }
+  ASSERT_TRUE(observer->latestState().has_value());
+  ASSERT_FALSE(observer->latestState()->first.faults.empty())
+      << "another station's heartbeats kept the holder's link up";
+  EXPECT_EQ(observer->latestState()->first.faults[0].cause_name, "link-lost");
+  EXPECT_EQ(observer->latestState()->first.control_holder, me);
+  const auto answer = [&](core::CommandKind kind) {
+    const core::OperatorCommand sent = observer->sendCommand(kind);
+    std::optional<core::CommandAck> got;
+    const auto deadline = Clock::now() + milliseconds(3000);
+    while (!got && Clock::now() < deadline) {
+      for (const auto& ack : observer->takeAcks()) {
+        if (ack.command_id == sent.command_id) got = ack;
+      }
+      (void)observer->waitForUpdate(observer->updateCount(), milliseconds(5));
+    }
+    return got;
+  };
+  // A reset is refused while the holder stays silent; the observer takes control explicitly
+  // (nobody is driving), its own heartbeats now count, and its reset clears the fault.
+  const auto refused = answer(core::CommandKind::Reset);
+  ASSERT_TRUE(refused.has_value());
+  EXPECT_EQ(refused->result, core::AckResult::Rejected);
+  const auto taken = answer(core::CommandKind::TakeControl);
   ASSERT_TRUE(taken.has_value());
   ASSERT_EQ(taken->result, core::AckResult::Accepted) << taken->reason;
+  std::optional<core::CommandAck> reset;
+  for (int attempt = 0; attempt < 20 && !(reset && reset->result == core::AckResult::Accepted);
+       ++attempt) {
+    reset = answer(core::CommandKind::Reset);  // once the next tick has seen its heartbeat
+    if (!reset || reset->result != core::AckResult::Accepted)
+      std::this_thread::sleep_for(milliseconds(50));
+  }
+  ASSERT_TRUE(reset.has_value());
+  ASSERT_EQ(reset->result, core::AckResult::Accepted) << reset->reason;
+  // The observer was not pressing the deadman through the reset: its first press drives.
   test::HeldTeleop observer_held(*observer, {true, -0.2, 0.0, 0.0});
   const auto observed_moving = [&] {
     const auto until = Clock::now() + milliseconds(5000);

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <optional>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -246,7 +247,19 @@ TEST(Link, StationHeartbeatsReachTheRobot) {
     seen = robot.takeStationHeartbeats();
   }
   ASSERT_FALSE(seen.empty());
-  EXPECT_EQ(seen[0].sender, "station-hb");
+  // Named by the writer's participant, as commands are, never by the sample's own field: a
+  // second participant under the very same name has an origin of its own.
+  EXPECT_EQ(seen[0].sender, station.origin());
+  EXPECT_EQ(seen[0].sender.rfind("station-hb@", 0), 0U) << seen[0].sender;
+  StationLink twin(sc);
+  ASSERT_NE(twin.origin(), station.origin());
+  std::set<std::string> origins;
+  const auto until = Clock::now() + milliseconds(10000);
+  while (origins.size() < 2 && Clock::now() < until) {
+    std::this_thread::sleep_for(milliseconds(20));
+    for (const HeartbeatSample& hb : robot.takeStationHeartbeats()) origins.insert(hb.sender);
+  }
+  EXPECT_EQ(origins, (std::set<std::string>{station.origin(), twin.origin()}));
 }
 
 TEST(Link, TeleopGoesOutAt20HzWhileTheDeadmanIsHeldAndEndsWithAnExplicitStop) {

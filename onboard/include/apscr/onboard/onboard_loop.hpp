@@ -13,6 +13,7 @@
 #include "apscr/onboard/wheel_odometry.hpp"
 
 #include <chrono>
+#include <map>
 #include <optional>
 
 namespace apscr::onboard {
@@ -115,7 +116,8 @@ class OnboardLoop {
   std::optional<core::Pose2> last_forward_request_;  ///< fused pose at the last forward frame asked
   std::uint64_t loops_ = 0;
   core::Duration plant_debt_{0};
-  std::optional<core::SteadyTime> last_station_heartbeat_;  ///< wall clock
+  /// The newest heartbeat of each station by its origin on the link (wall clock); bounded.
+  std::map<std::string, core::SteadyTime> station_beats_;
   bool station_connected_ = false;
   std::uint64_t deadlines_missed_seen_ = 0;
   std::string last_state_key_;

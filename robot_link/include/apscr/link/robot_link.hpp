@@ -73,7 +73,9 @@ class RobotLink {
   /// Teleoperation samples received since the last call, in arrival order; malformed ones
   /// (non-finite or absurd rates, no sender) are dropped and counted.
   [[nodiscard]] std::vector<core::TeleopCommand> takeTeleop();
-  /// Station heartbeats received since the last call.
+  /// Station heartbeats received since the last call, each `sender` replaced by its origin on
+  /// the link ("name@participant", as commands are named); ones whose writer cannot be
+  /// resolved are dropped and counted.
   [[nodiscard]] std::vector<HeartbeatSample> takeStationHeartbeats();
 
   /// DDS's deadline and liveliness status of the stations' heartbeats (non-blocking).
