@@ -70,6 +70,13 @@ int runOperator(OperatorOptions options) {
         (void)station.waitForUpdate(station.updateCount(), std::chrono::milliseconds(20));
         continue;
       }
+      if (heartbeat->replay) {
+        std::fprintf(stderr,
+                     "apscr operator: %s is a recording played back (its heartbeat says so), "
+                     "not a robot: nothing was sent\n",
+                     heartbeat->sender.c_str());
+        return kExitBadInput;
+      }
       if (!heartbeat->simulated || station.realRobotSeen()) {
         std::fprintf(stderr,
                      "apscr operator: the robot %s is not a simulator, or a robot on real "

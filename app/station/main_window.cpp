@@ -67,6 +67,8 @@ QString linkStyle(widgets::model::LinkState state) {
     case widgets::model::LinkState::Stale: return "background:#b07d00; color:white;";
     case widgets::model::LinkState::Waiting: return "background:#3b4a6b; color:white;";
     case widgets::model::LinkState::Down: return "background:#a11d1d; color:white;";
+    case widgets::model::LinkState::Replay:
+      return "background:#6a1b9a; color:white; font-weight:bold;";
   }
   return {};
 }
@@ -937,7 +939,8 @@ void MainWindow::onRefresh() {
   const auto heartbeat = link_->lastRobotHeartbeat();
   health_ = widgets::model::evaluateLinkHealth(
       live_now, started_,
-      heartbeat ? std::optional<core::SteadyTime>(heartbeat->received) : std::nullopt);
+      heartbeat ? std::optional<core::SteadyTime>(heartbeat->received) : std::nullopt,
+      heartbeat && heartbeat->replay);
   showLinkHealth();
   const auto live_state = link_->latestState();
   const bool live_fresh =

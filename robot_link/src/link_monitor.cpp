@@ -186,6 +186,7 @@ struct LinkMonitor::Impl {
                         : detail::rawEnum(m.role) == apscr_msg_ROLE_SIMULATED_ROBOT
                             ? "simulated-robot"
                         : detail::rawEnum(m.role) == apscr_msg_ROLE_STATION ? "station"
+                        : detail::rawEnum(m.role) == apscr_msg_ROLE_REPLAY  ? "replay"
                                                                             : "unknown"},
                {"seq", m.seq},
                {"stamp_ns", m.stamp_ns}});

@@ -1,6 +1,7 @@
 #include "apscr/link/session_player.hpp"
 
 #include "apscr/recording/mcap_reader.hpp"
+#include "apscr_link.h"
 #include "cdr.hpp"
 #include "dds_participant.hpp"
 
@@ -122,6 +123,10 @@ struct SessionPlayer::Impl {
                                          sizeof(std::max_align_t));
     std::memset(sample.data(), 0, desc->m_size);
     if (!detail::decodeCdr(desc, m.data, sample.data(), scratch)) return false;
+    if (out.topic == detail::Topic::RobotHeartbeat) {
+      // A replay says it is one: a station shows it, and the scripted operator refuses it.
+      reinterpret_cast<apscr_msg_Heartbeat*>(sample.data())->role = apscr_msg_ROLE_REPLAY;
+    }
     return dds_write(out.writer, sample.data()) == DDS_RETCODE_OK;
   }
 };

@@ -212,12 +212,14 @@ struct StationLink::Impl {
           HeartbeatSample hb;
           const std::int64_t role = detail::rawEnum(msg.role);
           if (!detail::boundedToString(msg.sender, hb.sender) ||
-              (role != apscr_msg_ROLE_ROBOT && role != apscr_msg_ROLE_SIMULATED_ROBOT)) {
+              (role != apscr_msg_ROLE_ROBOT && role != apscr_msg_ROLE_SIMULATED_ROBOT &&
+               role != apscr_msg_ROLE_REPLAY)) {
             ++counters.dropped_bad;
             return;
           }
           hb.simulated = role == apscr_msg_ROLE_SIMULATED_ROBOT;
-          if (!hb.simulated) real_robot_seen = true;
+          hb.replay = role == apscr_msg_ROLE_REPLAY;
+          if (role == apscr_msg_ROLE_ROBOT) real_robot_seen = true;
           hb.seq = msg.seq;
           hb.sender_ns = msg.stamp_ns;
           hb.received = clock.now();

@@ -296,6 +296,9 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
   ro.path = replayed.string();
   link::SessionRecorder listener(replay_link, ro);
   ASSERT_TRUE(listener.start().ok());
+  link::LinkConfig watcher_link = replay_link;
+  watcher_link.identity = "replay-watcher";
+  link::StationLink watcher(watcher_link);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto t0 = std::chrono::steady_clock::now();
   const test::CommandRun run =
@@ -325,7 +328,35 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
   }
   EXPECT_EQ(counts["apscr_command"], 0u);
   EXPECT_EQ(counts["apscr_teleop"], 0u);
-  EXPECT_EQ(counts["apscr_station_heartbeat"], 0u);
+  // The only station heartbeats are the watcher's own (its sender string right after the CDR
+  // header and length): the replay sent none.
+  for (const auto& p : payloads(*out, "apscr_station_heartbeat")) {
+    const std::string sender(p.begin() + std::min<std::size_t>(8, p.size()), p.end());
+    EXPECT_EQ(sender.rfind("replay-watcher", 0), 0U);
+  }
+  // The robot's heartbeats go out marked as a replay: a station shows it, never a robot.
+  const auto beat = watcher.lastRobotHeartbeat();
+  ASSERT_TRUE(beat.has_value()) << "no heartbeat replayed";
+  EXPECT_TRUE(beat->replay);
+  EXPECT_FALSE(beat->simulated);
+  EXPECT_FALSE(watcher.realRobotSeen());
+  // In the file too: the role of every heartbeat the listener recorded (little-endian CDR:
+  // the header, the sender string, then the role aligned to 4).
+  const auto role = [](const std::vector<std::uint8_t>& p) -> std::int64_t {
+    const auto u32 = [&](std::size_t at) {
+      return at + 4 <= p.size()
+                 ? std::uint32_t{p[at]} | std::uint32_t{p[at + 1]} << 8 |
+                       std::uint32_t{p[at + 2]} << 16 | std::uint32_t{p[at + 3]} << 24
+                 : 0xffffffffU;
+    };
+    if (p.size() < 8 || p[1] != 0x01) return -1;
+    const std::size_t end = 8 + u32(4);
+    return u32(4 + (end - 4 + 3) / 4 * 4);
+  };
+  const auto replayed_beats = payloads(*out, "apscr_robot_heartbeat");
+  ASSERT_FALSE(replayed_beats.empty());
+  for (const auto& p : replayed_beats) EXPECT_EQ(role(p), 3) << "ROLE_REPLAY";
+  for (const auto& p : payloads(*in, "apscr_robot_heartbeat")) EXPECT_NE(role(p), 3);
   // The robot's state and the acknowledgement (reliable) arrive byte for byte as recorded.
   const auto state_in = payloads(*in, "apscr_robot_state");
   const auto state_out = payloads(*out, "apscr_robot_state");

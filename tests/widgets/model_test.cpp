@@ -34,6 +34,17 @@ TEST(LinkHealth, UpStaleDownByHeartbeatAge) {
   EXPECT_EQ(*down.heartbeat_age, milliseconds(2500));
 }
 
+TEST(LinkHealth, AReplaysHeartbeatIsNeverALiveLink) {
+  const core::SteadyTime start{};
+  const core::SteadyTime hb = start + milliseconds(100);
+  const LinkHealthView replay = evaluateLinkHealth(hb + milliseconds(50), start, hb, true);
+  EXPECT_EQ(replay.state, LinkState::Replay);
+  EXPECT_NE(replay.text.find("REPLAY, not a live robot"), std::string::npos) << replay.text;
+  EXPECT_EQ(evaluateLinkHealth(hb + milliseconds(400), start, hb, true).state, LinkState::Replay);
+  // A replay that has stopped is a link down like any other.
+  EXPECT_EQ(evaluateLinkHealth(hb + milliseconds(2500), start, hb, true).state, LinkState::Down);
+}
+
 core::OperatorCommand cmd(std::uint32_t seq) {
   return {"st#" + std::to_string(seq), "st", seq, core::CommandKind::MovingForward, 0};
 }

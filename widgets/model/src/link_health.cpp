@@ -17,7 +17,7 @@ std::string secondsFine(core::Duration d) {
 }  // namespace
 
 LinkHealthView evaluateLinkHealth(core::SteadyTime now, core::SteadyTime started,
-                                  std::optional<core::SteadyTime> last_heartbeat,
+                                  std::optional<core::SteadyTime> last_heartbeat, bool replay,
                                   const LinkHealthOptions& options) {
   LinkHealthView view;
   if (!last_heartbeat) {
@@ -43,6 +43,11 @@ LinkHealthView evaluateLinkHealth(core::SteadyTime now, core::SteadyTime started
   } else {
     view.state = LinkState::Up;
     view.text = "Link up: robot heartbeat " + secondsFine(age) + " ago";
+  }
+  if (replay && view.state != LinkState::Down) {
+    view.state = LinkState::Replay;
+    view.text = "REPLAY, not a live robot: a recording is played on this partition (heartbeat " +
+                secondsFine(age) + " ago); commands are not offered";
   }
   return view;
 }

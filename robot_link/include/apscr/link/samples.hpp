@@ -24,6 +24,8 @@ struct HeartbeatSample {
   /// A robot's heartbeat: it runs on a simulated plant or board (apscr-onboard --sim or
   /// --board-is-simulated), not on a real robot.
   bool simulated = false;
+  /// A recording played back (apscr replay) on this partition: no robot is there.
+  bool replay = false;
   std::uint32_t seq = 0;
   std::int64_t sender_ns = 0;
   core::SteadyTime received{};

@@ -14,6 +14,7 @@ enum class LinkState {
   Up,       ///< heartbeats arrive on time
   Stale,    ///< the last heartbeat is late
   Down,     ///< no heartbeat for longer than the down threshold (or never, after the grace)
+  Replay,   ///< heartbeats arrive, from a recording played back: no robot to command
 };
 
 struct LinkHealthOptions {
@@ -29,9 +30,11 @@ struct LinkHealthView {
   std::string text;  ///< one line for the operator, e.g. "Link up: robot heartbeat 0.04 s ago"
 };
 
-/// `started` is when the station began listening; `last_heartbeat` the newest arrival.
+/// `started` is when the station began listening; `last_heartbeat` the newest arrival;
+/// `replay` whether that heartbeat says it comes from a recording played back (never Up then).
 [[nodiscard]] LinkHealthView evaluateLinkHealth(core::SteadyTime now, core::SteadyTime started,
                                                 std::optional<core::SteadyTime> last_heartbeat,
+                                                bool replay = false,
                                                 const LinkHealthOptions& options = {});
 
 /// The age of one stream the station receives, and whether it is stale.
