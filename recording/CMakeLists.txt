@@ -6,5 +6,6 @@ find_package(ZLIB REQUIRED)  # crc32: the CRC-32 the MCAP specification names
 apscr_library(recording SOURCES
   src/mcap_writer.cpp
   src/mcap_reader.cpp
-  src/mcap_recover.cpp)
+  src/mcap_recover.cpp
+  src/retention.cpp)
 target_link_libraries(apscr_recording PUBLIC apscr::core PRIVATE zstd::libzstd_shared ZLIB::ZLIB)

@@ -29,7 +29,8 @@ function(apscr_test name)
 endfunction()
 
 apscr_test(core_test LABEL unit SOURCES core/core_test.cpp LIBS apscr::core)
-apscr_test(recording_test LABEL unit TIMEOUT 120 SOURCES recording/mcap_test.cpp LIBS apscr::recording)
+apscr_test(recording_test LABEL unit TIMEOUT 120 SOURCES recording/mcap_test.cpp
+           recording/retention_test.cpp LIBS apscr::recording)
 apscr_test(behaviors_test LABEL unit SOURCES behaviors/cutting_tables_test.cpp
            behaviors/supervisor_test.cpp LIBS apscr::behaviors)
 target_compile_definitions(behaviors_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

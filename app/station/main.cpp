@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       "  apscr-station                       join the robot on the default loopback link\n"
       "  apscr-station --domain 7            join the robot of DDS domain 7\n"
       "  apscr-station --recordings /data/cuts   every autonomous cut recorded there\n"
+      "  apscr-station --recordings-max-gb 50 --recordings-max-days 90\n"
       "  apscr-station --review ~/apscr-recordings/cut-20261215-101500-000.mcap\n"
       "  apscr-station --screenshot s.png --quit-after 8\n",
       "apscr-station"};
@@ -45,6 +46,17 @@ int main(int argc, char** argv) {
       "Cyclone DDS configuration file (default: $CYCLONEDDS_URI, else resources/dds/loopback.xml)");
   cli.add_option("--recordings", station.recordings_dir,
                  "folder for recordings (default ~/apscr-recordings)");
+  double max_gb = static_cast<double>(station.recordings_max_bytes) / 1e9;
+  int max_days = static_cast<int>(station.recordings_max_age.count() / 24);
+  cli.add_option("--recordings-max-gb", max_gb,
+                 "the recordings folder's size limit: beyond it the oldest recordings are "
+                 "removed (0: no limit)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
+  cli.add_option("--recordings-max-days", max_days,
+                 "recordings older than this are removed (0: kept for ever)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 36500));
   cli.add_flag("--no-auto-record", no_auto_record, "do not record every autonomous cut by itself");
   cli.add_option("--review", station.review_file, "open this recording for review at start")
       ->check(CLI::ExistingFile);
@@ -55,6 +67,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(cli, argc, argv);
   if (config.identity.empty()) config.identity = apscr::link::defaultIdentity("station");
   station.auto_record = !no_auto_record && !station.recordings_dir.empty();
+  station.recordings_max_bytes = static_cast<std::uint64_t>(max_gb * 1e9);
+  station.recordings_max_age = std::chrono::hours(24 * max_days);
   station.keep_layout = true;
 
   // VTK's widget needs its surface format before the QApplication exists.

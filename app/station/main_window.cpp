@@ -15,6 +15,7 @@
 #include "apscr/link/session_review.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/localization/landmark_map.hpp"
+#include "apscr/recording/retention.hpp"
 #include "apscr/widgets/hold_button.hpp"
 #include "apscr/widgets/map_view.hpp"
 #include "apscr/widgets/model/event_filter.hpp"
@@ -355,6 +356,8 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     auto_record_box_->setEnabled(false);
     auto_record_box_->setChecked(false);
     record_->setToolTip("No recordings folder: start the station with --recordings DIR");
+  } else {
+    pruneRecordings();  // what earlier sessions left beyond the limits goes now
   }
   root->addLayout(side, 1);
   setCentralWidget(central);
@@ -530,10 +533,54 @@ MainWindow::~MainWindow() {
   delete calibration_;
 }
 
+void MainWindow::pruneRecordings() {
+  if (options_.recordings_dir.empty()) return;
+  const auto report = recording::pruneRecordings(
+      options_.recordings_dir,
+      {options_.recordings_max_bytes,
+       std::chrono::duration_cast<std::chrono::seconds>(options_.recordings_max_age)},
+      std::filesystem::file_time_type::clock::now(),
+      recorder_ != nullptr ? std::filesystem::path(recording_file_) : std::filesystem::path{});
+  if (!report.ok()) {
+    retention_text_ = report.status().message();
+    return;
+  }
+  const auto gb = [](std::uint64_t bytes) { return static_cast<double>(bytes) / 1e9; };
+  QString limits;
+  if (options_.recordings_max_bytes > 0)
+    limits += QString("%1 GB").arg(gb(options_.recordings_max_bytes), 0, 'f', 1);
+  if (options_.recordings_max_age.count() > 0) {
+    limits += QString("%1%2 days")
+                  .arg(limits.isEmpty() ? "" : ", ")
+                  .arg(options_.recordings_max_age.count() / 24);
+  }
+  QString text = QString("Folder: %1 recordings, %2 GB (kept within %3, oldest removed first)")
+                     .arg(report->kept_files)
+                     .arg(gb(report->kept_bytes), 0, 'f', 2)
+                     .arg(limits.isEmpty() ? QString("no limit") : limits);
+  if (!report->removed.empty()) {
+    // Said until something else is removed, so it is not gone before the operator looks.
+    QStringList names;
+    for (const auto& p : report->removed) names << QString::fromStdString(p.filename().string());
+    retention_removed_ = QString("removed %1 (%2 MB): %3 (at %4)")
+                             .arg(report->removed.size())
+                             .arg(static_cast<double>(report->removed_bytes) / 1e6, 0, 'f', 1)
+                             .arg(names.join(", "))
+                             .arg(QDateTime::currentDateTime().toString("HH:mm"))
+                             .toStdString();
+  }
+  if (!retention_removed_.empty()) text += "; " + QString::fromStdString(retention_removed_);
+  for (const std::string& f : report->failures) {
+    text += QString("; cannot remove %1").arg(QString::fromStdString(f));
+  }
+  retention_text_ = text.toStdString();
+}
+
 void MainWindow::startRecording(bool automatic) {
   recording_error_.clear();
   std::error_code ec;
   std::filesystem::create_directories(options_.recordings_dir, ec);
+  pruneRecordings();
   const std::string stamp =
       QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz").toStdString();
   const std::filesystem::path file =
@@ -567,6 +614,7 @@ void MainWindow::stopRecording() {
   if (core::Status s = recorder_->stop(); !s.ok()) recording_error_ = s.message();
   recorder_.reset();
   recording_automatic_ = false;
+  pruneRecordings();
   showRecording();
 }
 
@@ -592,6 +640,7 @@ void MainWindow::showRecording() {
                : QString("Not recording; last: %1").arg(QString::fromStdString(recording_file_));
     recording_label_->setStyleSheet("");
   }
+  if (!retention_text_.empty()) text += "\n" + QString::fromStdString(retention_text_);
   recording_label_->setText(text);
 
   // The status bar: mode, robot and recording, at a glance whichever panels are shown.

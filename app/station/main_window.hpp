@@ -74,6 +74,11 @@ class EstopWatch;
 struct StationOptions {
   /// Where recordings go; empty: recording is off (the record button says why).
   std::filesystem::path recordings_dir;
+  /// What the folder keeps: its recordings' total size and age (0: no limit); beyond them
+  /// the oldest recordings are removed, at start and around every recording, and the
+  /// recording box says what went.
+  std::uint64_t recordings_max_bytes = 20'000'000'000ULL;
+  std::chrono::hours recordings_max_age{24 * 30};
   /// Record every autonomous cut (a file per cut, from entering autonomous mode until five
   /// seconds after leaving it).
   bool auto_record = false;
@@ -178,6 +183,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QLabel* recordingLabel() const { return recording_label_; }
   /// The file being recorded, or the last one finished (empty before any).
   [[nodiscard]] const std::string& recordingFile() const { return recording_file_; }
+  /// Keeps the recordings folder within its limits (the file being recorded stays).
+  void pruneRecordings();
   [[nodiscard]] bool isRecording() const { return recorder_ != nullptr; }
 
   // Review of a recorded session: every panel shows the recording at the timeline's position;
@@ -254,6 +261,8 @@ class MainWindow : public QMainWindow {
   bool recording_automatic_ = false;
   std::string recording_file_;
   std::string recording_error_;
+  std::string retention_text_;     ///< what the recordings folder holds, and what was removed
+  std::string retention_removed_;  ///< the last removal, said until the next one
   widgets::model::AutoRecord auto_record_;
   QPushButton* record_ = nullptr;
   QCheckBox* auto_record_box_ = nullptr;

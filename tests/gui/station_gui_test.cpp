@@ -55,6 +55,7 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -552,10 +553,34 @@ TEST(StationRecording, TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByIt
   app::StationOptions options;
   options.recordings_dir = dir;
   options.auto_record = true;
+  // What an earlier session left: one recording past the age limit, one within it, and a
+  // file that is not a recording (never touched).
+  std::filesystem::create_directories(dir);
+  const auto old_file = [&](const char* name, std::chrono::hours age) {
+    std::ofstream(dir / name) << std::string(1000, 'x');
+    std::filesystem::last_write_time(dir / name,
+                                     std::filesystem::file_time_type::clock::now() - age);
+  };
+  old_file("cut-20260101-000000-000.mcap", std::chrono::hours(24 * 45));
+  old_file("cut-20261201-000000-000.mcap", std::chrono::hours(24 * 5));
+  old_file("notes.txt", std::chrono::hours(24 * 400));
+  options.recordings_max_age = std::chrono::hours(24 * 30);
   app::MainWindow window(config, options);
   window.resize(1280, 720);
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  EXPECT_FALSE(std::filesystem::exists(dir / "cut-20260101-000000-000.mcap"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "cut-20261201-000000-000.mcap"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "notes.txt"));
+  EXPECT_TRUE(waitFor(
+      [&] {
+        return window.recordingLabel()->text().contains(
+            "removed 1 (0.0 MB): cut-20260101-000000-000.mcap");
+      },
+      3000))
+      << window.recordingLabel()->text().toStdString();
+  EXPECT_TRUE(window.recordingLabel()->text().contains("20.0 GB, 30 days"))
+      << window.recordingLabel()->text().toStdString();
   ASSERT_TRUE(waitFor([&] { return window.startButton()->isEnabled(); }, 15000));
   EXPECT_TRUE(window.autoRecordBox()->isChecked());
   EXPECT_FALSE(window.isRecording());  // idle: nothing recorded by itself
