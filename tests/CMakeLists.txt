@@ -39,7 +39,8 @@ apscr_test(sim_test LABEL unit TIMEOUT 300 SOURCES sim/plant_test.cpp sim/proced
            LIBS apscr::sim)
 apscr_test(rgbd_renderer_test LABEL unit SOURCES sim/rgbd_renderer_test.cpp LIBS apscr::sim)
 apscr_test(localization_pipeline_test LABEL unit TIMEOUT 180 SOURCES onboard/localization_pipeline_test.cpp
-           onboard/wheel_odometry_test.cpp LIBS apscr::onboard apscr::sim)
+           onboard/wheel_odometry_test.cpp onboard/robot_status_test.cpp
+           LIBS apscr::onboard apscr::sim)
 apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp LIBS apscr::onboard)
 apscr_test(aravis_camera_test LABEL integration TIMEOUT 120 SOURCES cameras/aravis_camera_test.cpp
            LIBS apscr::cameras apscr::onboard apscr::sim)

@@ -1103,8 +1103,11 @@ void MainWindow::onRefresh() {
     const bool live = now - pose->received < std::chrono::milliseconds(300);
     map_->setRobotPose(pose->pose.pose, live);
     if (review_ == nullptr) map_->appendPath({pose->pose.pose.x_m, pose->pose.pose.y_m});
-    map_->setRobotDetail(pose->pose.covariance, state_ ? state_->first.boom_extension_m : 0.0,
-                         state_ && state_->first.flame);
+    // A boom whose extension cannot be read is drawn retracted (the torch panel says invalid).
+    const double boom = state_ && std::isfinite(state_->first.boom_extension_m)
+                            ? state_->first.boom_extension_m
+                            : 0.0;
+    map_->setRobotDetail(pose->pose.covariance, boom, state_ && state_->first.flame);
     pose_label_->setText(QString("x %1 m   y %2 m   yaw %3°%4")
                              .arg(pose->pose.pose.x_m, 0, 'f', 3)
                              .arg(pose->pose.pose.y_m, 0, 'f', 3)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <cstdio>
 
@@ -54,6 +55,14 @@ static_assert(core::RobotStatus::kModes == 3 && core::RobotStatus::kStatuses == 
                   core::RobotStatus::kFaultCauses == behaviors::kFaultCauseCount,
               "the link's enumeration bounds must follow behaviors/");
 
+namespace {
+/// A sensor's reading for the station: its value, or NaN when the reading is invalid or not a
+/// number (the station shows it invalid).
+double reading(const core::Stamped<double>& r) {
+  return r.valid && std::isfinite(r.value) ? r.value : std::numeric_limits<double>::quiet_NaN();
+}
+}  // namespace
+
 core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
                               const std::string& sensor_summary) {
   const behaviors::ControllerState s = robot.controller().state(now);
@@ -87,20 +96,20 @@ core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
   st.preheat_oxygen_valve = out.preheat_oxygen_valve;
   st.cutting_oxygen_valve = out.cutting_oxygen_valve;
   st.master_shutoff = out.master_shutoff;
-  st.oxygen_bar = in.oxygen_pressure_bar.value;
-  st.lpg_bar = in.lpg_pressure_bar.value;
+  st.oxygen_bar = reading(in.oxygen_pressure_bar);
+  st.lpg_bar = reading(in.lpg_pressure_bar);
   st.oxygen_setpoint_bar = out.oxygen_setpoint_bar;
   st.lpg_setpoint_bar = out.lpg_setpoint_bar;
   st.thickness_m = s.thickness_m.value_or(0.0);
-  st.boom_extension_m = in.boom_extension_m.value;
-  st.derrick_height_m = in.derrick_height_m.value;
-  st.torch_gap_m = in.torch_gap_m.value;
+  st.boom_extension_m = reading(in.boom_extension_m);
+  st.derrick_height_m = reading(in.derrick_height_m);
+  st.torch_gap_m = reading(in.torch_gap_m);
   st.sensor_health = sensor_summary;
   st.control_holder = s.control_holder;
   st.deadman_held = s.deadman_held;
   st.teleop_ignored = static_cast<std::uint32_t>(s.teleop_ignored);
   st.drive_command_mps = out.drive_speed_mps;
-  st.drive_speed_mps = in.drive_speed_mps.value;
+  st.drive_speed_mps = reading(in.drive_speed_mps);
   for (const behaviors::Fault& f : s.faults) {
     st.faults.push_back({static_cast<int>(f.cause), std::string(behaviors::faultCauseName(f.cause)),
                          f.detail, core::toNanoseconds(f.at)});

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace apscr::link::detail {
 
@@ -298,13 +299,20 @@ apscr_msg_RobotState toWire(const core::RobotStatus& st) {
   return msg;
 }
 
+namespace {
+/// A sensor's reading as the station keeps it: a number, or NaN when it is not one (invalid).
+double reading(double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); }
+}  // namespace
+
 std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   core::RobotStatus st;
+  // The robot's own numbers (timers, setpoints, commands, the plan) are always finite: one that
+  // is not makes the sample corrupt. A sensor's reading may not be (the sensor is invalid):
+  // it is kept as NaN, and the station shows it invalid rather than losing the whole state.
   for (const double v :
-       {msg.behavior_elapsed_s, msg.step_elapsed_s, msg.step_timeout_s, msg.oxygen_bar, msg.lpg_bar,
-        msg.oxygen_setpoint_bar, msg.lpg_setpoint_bar, msg.thickness_m, msg.boom_extension_m,
-        msg.derrick_height_m, msg.torch_gap_m, msg.piece_mass_t, msg.plan_total_s,
-        msg.drive_command_mps, msg.drive_speed_mps, msg.procedure_elapsed_s}) {
+       {msg.behavior_elapsed_s, msg.step_elapsed_s, msg.step_timeout_s, msg.oxygen_setpoint_bar,
+        msg.lpg_setpoint_bar, msg.thickness_m, msg.piece_mass_t, msg.plan_total_s,
+        msg.drive_command_mps, msg.procedure_elapsed_s}) {
     if (!std::isfinite(v)) return std::nullopt;
   }
   if (msg.fault_count > core::RobotStatus::kMaxFaults) return std::nullopt;
@@ -348,14 +356,14 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   st.preheat_oxygen_valve = msg.preheat_oxygen_valve;
   st.cutting_oxygen_valve = msg.cutting_oxygen_valve;
   st.master_shutoff = msg.master_shutoff;
-  st.oxygen_bar = msg.oxygen_bar;
-  st.lpg_bar = msg.lpg_bar;
+  st.oxygen_bar = reading(msg.oxygen_bar);
+  st.lpg_bar = reading(msg.lpg_bar);
   st.oxygen_setpoint_bar = msg.oxygen_setpoint_bar;
   st.lpg_setpoint_bar = msg.lpg_setpoint_bar;
   st.thickness_m = msg.thickness_m;
-  st.boom_extension_m = msg.boom_extension_m;
-  st.derrick_height_m = msg.derrick_height_m;
-  st.torch_gap_m = msg.torch_gap_m;
+  st.boom_extension_m = reading(msg.boom_extension_m);
+  st.derrick_height_m = reading(msg.derrick_height_m);
+  st.torch_gap_m = reading(msg.torch_gap_m);
   for (std::size_t i = 0; i < msg.fault_count; ++i) {
     core::FaultReport f;
     f.cause = msg.faults[i].cause;
@@ -372,7 +380,7 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   if (!boundedToString(msg.control_holder, st.control_holder)) return std::nullopt;
   st.deadman_held = msg.deadman_held;
   st.drive_command_mps = msg.drive_command_mps;
-  st.drive_speed_mps = msg.drive_speed_mps;
+  st.drive_speed_mps = reading(msg.drive_speed_mps);
   st.teleop_ignored = msg.teleop_ignored;
   st.pieces = msg.pieces;
   st.piece_mass_t = msg.piece_mass_t;

@@ -170,8 +170,27 @@ TEST(WireChecks, RobotStateRefusesUnknownEnumerationsOversizeFaultsAndNonFiniteN
   EXPECT_TRUE(refused([](auto& m) { m.behavior = -2; }));
   EXPECT_TRUE(refused([](auto& m) { m.faults[0].cause = core::RobotStatus::kFaultCauses; }));
   EXPECT_TRUE(refused([](auto& m) { m.fault_count = 9; }));
-  EXPECT_TRUE(refused([](auto& m) { m.oxygen_bar = kNaN; }));
+  EXPECT_TRUE(refused([](auto& m) { m.oxygen_setpoint_bar = kNaN; }));
   EXPECT_TRUE(refused([](auto& m) { m.drive_command_mps = kInf; }));
+  // A sensor's reading that is not a number is the sensor invalid, not a corrupt sample: the
+  // state arrives with that reading NaN and everything else as sent.
+  for (const auto spoil : {+[](apscr_msg_RobotState& m) { m.oxygen_bar = kNaN; },
+                           +[](apscr_msg_RobotState& m) { m.lpg_bar = kInf; },
+                           +[](apscr_msg_RobotState& m) { m.boom_extension_m = -kInf; },
+                           +[](apscr_msg_RobotState& m) { m.derrick_height_m = kNaN; },
+                           +[](apscr_msg_RobotState& m) { m.torch_gap_m = kNaN; },
+                           +[](apscr_msg_RobotState& m) { m.drive_speed_mps = kNaN; }}) {
+    auto bad = std::make_unique<apscr_msg_RobotState>(msg);
+    spoil(*bad);
+    const auto kept = fromWire(*bad);
+    ASSERT_TRUE(kept.has_value());
+    const int invalid = std::isnan(kept->oxygen_bar) + std::isnan(kept->lpg_bar) +
+                        std::isnan(kept->boom_extension_m) + std::isnan(kept->derrick_height_m) +
+                        std::isnan(kept->torch_gap_m) + std::isnan(kept->drive_speed_mps);
+    EXPECT_EQ(invalid, 1);
+    EXPECT_EQ(kept->control_holder, "st");
+    EXPECT_DOUBLE_EQ(kept->drive_command_mps, 0.1);
+  }
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.control_holder); }));
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.command_blockers[10]); }));
   EXPECT_TRUE(refused([](auto& m) { unterminate(m.faults[0].detail); }));

@@ -1,8 +1,11 @@
 // The torch and gas panel's rows: each reading against the insertion table at the strip's
 // thickness, and the alarms an operator must not miss (flame out while lit, backfire).
 #include "apscr/widgets/model/torch_view.hpp"
+#include "apscr/widgets/model/procedure_view.hpp"
 
 #include <gtest/gtest.h>
+
+#include <limits>
 
 namespace apscr::widgets::model {
 namespace {
@@ -98,6 +101,23 @@ TEST(TorchView, AlarmsOnFlameOutWhileLitBackfireAndPressureOffTheTable) {
   s.oxygen_bar = 0.2;
   s.lpg_bar = 0.0;
   EXPECT_EQ(worstLevel(torchRows(s, &h, table100mm())), TorchLevel::Normal);
+}
+
+TEST(TorchView, APressureThatCannotBeReadShowsInvalidAsAnAlarmWhateverTheValves) {
+  core::RobotStatus s = burning();
+  s.oxygen_bar = std::numeric_limits<double>::quiet_NaN();
+  const core::SensorHealth h = sensors(0.0, 0.0);
+  auto rows = torchRows(s, &h, table100mm());
+  EXPECT_EQ(row(rows, "Oxygen pressure").value, "invalid (no reading)");
+  EXPECT_EQ(row(rows, "Oxygen pressure").level, TorchLevel::Alarm);
+  EXPECT_EQ(row(rows, "LPG pressure").value, "0.50 bar");  // the other row as it was
+  s = burning();
+  s.master_shutoff = s.lpg_valve = s.preheat_oxygen_valve = false;
+  s.lpg_bar = std::numeric_limits<double>::quiet_NaN();
+  rows = torchRows(s, &h, table100mm());
+  EXPECT_EQ(row(rows, "LPG pressure").value, "invalid (no reading)");
+  EXPECT_EQ(row(rows, "LPG pressure").level, TorchLevel::Alarm);
+  EXPECT_NE(torchText(s).find("LPG invalid/0.50 bar"), std::string::npos) << torchText(s);
 }
 
 TEST(TorchView, IgnitionAndPreheatFollowTheProcedure) {

@@ -1,6 +1,7 @@
 #include "apscr/widgets/model/procedure_view.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace apscr::widgets::model {
@@ -47,14 +48,21 @@ std::string safetyText(const core::RobotStatus& s) {
 }
 
 std::string torchText(const core::RobotStatus& s) {
+  // A pressure the robot could not read shows as invalid, never as a number.
+  const auto bar = [](double v) {
+    char b[32];
+    if (!std::isfinite(v)) return std::string("invalid");
+    std::snprintf(b, sizeof b, "%.2f", v);
+    return std::string(b);
+  };
   char line[256];
   std::snprintf(line, sizeof line,
-                "Flame %s   LPG %s  preheat O2 %s  cutting O2 %s   O2 %.2f/%.2f bar  LPG "
-                "%.2f/%.2f bar   thickness %.1f mm",
+                "Flame %s   LPG %s  preheat O2 %s  cutting O2 %s   O2 %s/%.2f bar  LPG "
+                "%s/%.2f bar   thickness %.1f mm",
                 s.flame ? "ON" : "off", s.lpg_valve ? "open" : "shut",
                 s.preheat_oxygen_valve ? "open" : "shut", s.cutting_oxygen_valve ? "open" : "shut",
-                s.oxygen_bar, s.oxygen_setpoint_bar, s.lpg_bar, s.lpg_setpoint_bar,
-                s.thickness_m * 1000.0);
+                bar(s.oxygen_bar).c_str(), s.oxygen_setpoint_bar, bar(s.lpg_bar).c_str(),
+                s.lpg_setpoint_bar, s.thickness_m * 1000.0);
   return line;
 }
 

@@ -14,6 +14,11 @@ std::string fmt(const char* format, double a, double b = 0.0) {
   return s;
 }
 
+/// A sensor's reading, or "invalid" when it is not a number (the robot could not read it).
+std::string reading(const char* format, double v) {
+  return std::isfinite(v) ? fmt(format, v) : std::string("invalid (no reading)");
+}
+
 const core::SensorStatus* find(const core::SensorHealth* sensors, const char* name) {
   if (sensors == nullptr) return nullptr;
   for (const core::SensorStatus& s : sensors->sensors) {
@@ -32,6 +37,7 @@ bool latched(const core::RobotStatus& st, const char* cause) {
 // A pressure against what is asked: off by more than 10 % warns, by more than 25 % alarms,
 // but only while the line is open (a shut line reads what is left in the hose).
 TorchLevel pressureLevel(double value, double asked, bool open) {
+  if (!std::isfinite(value)) return TorchLevel::Alarm;  // the gauge cannot be read
   if (!open || asked <= 0.0) return TorchLevel::Normal;
   const double off = std::abs(value - asked) / asked;
   return off > 0.25 ? TorchLevel::Alarm : off > 0.10 ? TorchLevel::Warn : TorchLevel::Normal;
@@ -93,14 +99,14 @@ std::vector<TorchRow> torchRows(const core::RobotStatus& st, const core::SensorH
   const bool oxygen_open =
       st.master_shutoff && (st.preheat_oxygen_valve || st.cutting_oxygen_valve);
   {
-    TorchRow r{"Oxygen pressure", fmt("%.2f bar", st.oxygen_bar),
+    TorchRow r{"Oxygen pressure", reading("%.2f bar", st.oxygen_bar),
                fmt("set %.2f bar", st.oxygen_setpoint_bar)};
     if (target) r.target += fmt(" (table %.2f bar)", target->oxygen_bar);
     r.level = pressureLevel(st.oxygen_bar, st.oxygen_setpoint_bar, oxygen_open);
     rows.push_back(std::move(r));
   }
   {
-    TorchRow r{"LPG pressure", fmt("%.2f bar", st.lpg_bar),
+    TorchRow r{"LPG pressure", reading("%.2f bar", st.lpg_bar),
                fmt("set %.2f bar", st.lpg_setpoint_bar)};
     const bool lpg_open = st.master_shutoff && st.lpg_valve;
     r.level = pressureLevel(st.lpg_bar, st.lpg_setpoint_bar, lpg_open);
