@@ -3,6 +3,7 @@ apscr_library(behaviors SOURCES
   src/controller.cpp
   src/cut_plan.cpp
   src/cutting_tables.cpp
+  src/positioning.cpp
   src/run_record.cpp
   src/safety_supervisor.cpp
   src/sensor_health.cpp)

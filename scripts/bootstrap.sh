@@ -14,6 +14,7 @@ packages=(
   libsystemd-dev  # apscr-onboard as a systemd service: readiness and the watchdog (sd_notify)
   libaravis-dev libusb-1.0-0-dev  # GenICam ceiling cameras; Aravis's fake camera in tests
   strace  # tests: the fake camera's tests traced, no network socket opened
+  jq  # bench/positioning_dry_run.sh reads the dry-run's JSON
   libspdlog-dev  # apscr-onboard's log: levels and time stamps, to the journal under systemd
   libx11-dev libxi-dev  # the station's emergency-stop watch (X Input raw events)
   libvtk9-dev libvtk9-qt-dev

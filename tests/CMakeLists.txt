@@ -32,7 +32,7 @@ apscr_test(core_test LABEL unit SOURCES core/core_test.cpp LIBS apscr::core)
 apscr_test(recording_test LABEL unit TIMEOUT 120 SOURCES recording/mcap_test.cpp
            recording/retention_test.cpp LIBS apscr::recording)
 apscr_test(behaviors_test LABEL unit SOURCES behaviors/cutting_tables_test.cpp
-           behaviors/supervisor_test.cpp LIBS apscr::behaviors)
+           behaviors/supervisor_test.cpp behaviors/positioning_test.cpp LIBS apscr::behaviors)
 target_compile_definitions(behaviors_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 apscr_test(sim_test LABEL unit TIMEOUT 300 SOURCES sim/plant_test.cpp sim/procedure_test.cpp
            sim/safety_test.cpp

@@ -51,6 +51,10 @@ struct DryRunOptions {
   double max_plant_s = 4.0 * 3600.0;
   bool quiet = false;
   std::string hardware;  ///< empty: the built-in plant; "io-sim": apscr-io-sim over Modbus TCP
+  /// The ceiling camera and the localization in the loop (else the wheels alone position it).
+  bool localize = false;
+  double encoder_scale_error = 0.0;
+  std::uint64_t encoder_seed = 17;
 };
 
 /// The robot's control tick, which the board's simulator advances the plant by per watchdog
@@ -242,7 +246,12 @@ int runDryRun(const DryRunOptions& o) {
                                          "--crane-capacity", crane,           "--time-scale",
                                          time_scale,         "--max-plant-s", max_plant};
   if (board_endpoint.empty()) {
-    robot_args.insert(robot_args.begin(), {"--sim", "--camera-every", "0"});
+    char scale[32];
+    std::snprintf(scale, sizeof scale, "%g", o.encoder_scale_error);
+    robot_args.insert(robot_args.begin(),
+                      {"--sim", "--sim-encoder-scale-error", scale, "--sim-encoder-seed",
+                       std::to_string(o.encoder_seed), "--forward-camera-every", "0"});
+    if (!o.localize) robot_args.insert(robot_args.begin() + 1, {"--camera-every", "0"});
   } else {
     robot_args.insert(robot_args.begin(),
                       {"--hardware", board_endpoint, "--board-is-simulated", "--insecure",
@@ -365,6 +374,8 @@ void addDryRunCommand(CLI::App& app, int& exit_code) {
       "  apscr dry-run --fault flame-loss@2:Preheating4Cutting --fault "
       "obstacle@3:MovingNextCuttingPosition\n"
       "  apscr dry-run --operator-delay 20 | jq .total_s\n"
+      "  apscr dry-run --localize --encoder-scale-error 0.01 --time-scale 20 | jq "
+      "'.cuts[].kerf.x_m'\n"
       "  apscr dry-run --hardware io-sim --time-scale 20 | jq '.cuts[].duration_s'\n");
   cmd->add_option("--strip", o->strip, "WIDTHxLENGTHxTHICKNESS in metres")->capture_default_str();
   cmd->add_option("--crane-capacity", o->crane_capacity_t, "tonnes")
@@ -392,6 +403,15 @@ void addDryRunCommand(CLI::App& app, int& exit_code) {
                   "apscr-io-sim (the I/O board's simulator, Modbus TCP on 127.0.0.1) and the "
                   "robot as on a real robot (apscr-onboard --hardware ... --board-is-simulated)")
       ->check(CLI::IsMember({"io-sim"}));
+  cmd->add_flag("--localize", o->localize,
+                "the simulated ceiling camera and the localization in the loop: the fused pose "
+                "positions the robot (without it, the wheels alone do)");
+  cmd->add_option("--encoder-scale-error", o->encoder_scale_error,
+                  "the simulated travel encoder reads this much long per metre (0.01: 1 %)")
+      ->check(CLI::Range(-0.1, 0.1))
+      ->capture_default_str();
+  cmd->add_option("--encoder-seed", o->encoder_seed, "the travel encoder's slip seed")
+      ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress from the processes on standard error");
   cmd->callback([o, &exit_code] { exit_code = runDryRun(*o); });
 }

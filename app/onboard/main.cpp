@@ -169,6 +169,11 @@ int main(int argc, char** argv) {
                  "after gas flowed without a flame, how long the gas stays shut")
       ->check(CLI::Range(1.0, 300.0))
       ->capture_default_str();
+  cli.add_option("--wheel-noise-along-sqrt", options.wheels.noise.along_per_sqrt_m,
+                 "the wheels' odometry as the filter weighs it: sigma along growing with the "
+                 "distance itself, m per square root of a metre (a wheel's scale error)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   cli.add_option("--wheel-noise-along", options.wheels.noise.along_per_m,
                  "the wheels' odometry as the filter weighs it: sigma along, m per m")
       ->check(CLI::Range(1e-5, 1.0))
@@ -180,6 +185,22 @@ int main(int argc, char** argv) {
   cli.add_option("--wheel-noise-yaw", options.wheels.noise.yaw_per_m,
                  "the wheels' odometry: sigma of heading, rad per m")
       ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  double sim_encoder_scale = 0.0;
+  cli.add_option("--sim-encoder-scale-error", sim_encoder_scale,
+                 "with --sim: the travel encoder reads this much more per metre than the robot "
+                 "travels (0.01: 1 %, 0.6 m over 60 m), its own error, not the filter's model")
+      ->check(CLI::Range(-0.1, 0.1))
+      ->capture_default_str();
+  std::uint64_t sim_encoder_seed = 17;
+  cli.add_option("--sim-encoder-seed", sim_encoder_seed,
+                 "with --sim: the seed of the travel encoder's random slip")
+      ->capture_default_str();
+  double position_disagreement_m = robot_options.controller.positioning.disagreement_m;
+  cli.add_option("--position-disagreement-m", position_disagreement_m,
+                 "the travel encoder and the fused pose may differ by this much (plus 3 % of "
+                 "the travel) over each 2 m before the robot stops and says which it distrusts")
+      ->check(CLI::Range(0.005, 1.0))
       ->capture_default_str();
   double sim_tilt_deg = 0.0;
   cli.add_option("--sim-tilt-deg", sim_tilt_deg,
@@ -345,6 +366,9 @@ int main(int argc, char** argv) {
 
   robot_options.controller.procedure.travel_speed_mps = speed_mps;
   robot_options.plant.tilt_amplitude_rad = sim_tilt_deg * std::numbers::pi / 180.0;
+  robot_options.plant.travel_encoder.scale_error = sim_encoder_scale;
+  robot_options.plant.travel_encoder.seed = sim_encoder_seed;
+  robot_options.controller.positioning.disagreement_m = position_disagreement_m;
   robot_options.controller.supervisor.max_sensor_age = std::chrono::milliseconds(max_sensor_age_ms);
   robot_options.controller.supervisor.max_future_stamp =
       std::chrono::milliseconds(max_future_stamp_ms);
@@ -748,6 +772,12 @@ int main(int argc, char** argv) {
           simulated ? apscr::app::runSummary(*simulated, loop.startTime(), plant_clock.now())
                     : apscr::app::runSummary(loop.robot().controller(), loop.robot().record(),
                                              loop.startTime(), plant_clock.now());
+      const apscr::core::LocalizationHealth h = loop.localization().health();
+      summary["localization"] = {{"localized", h.localized},
+                                 {"fixes_applied", h.fixes_applied},
+                                 {"fixes_rejected", h.fixes_rejected},
+                                 {"fixes_too_old", h.fixes_too_old},
+                                 {"fixes_invalid", h.fixes_invalid}};
       std::cout << summary.dump() << std::endl;
     }
     return 0;

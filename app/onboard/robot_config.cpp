@@ -57,6 +57,8 @@ constexpr std::array kKeys{
     Key{"safety", "max_sensor_age_ms", "--max-sensor-age-ms", Kind::Value,
         "older readings stop the robot, 5 to 1000"},
     Key{"safety", "max_future_stamp_ms", "--max-future-stamp-ms", Kind::Value, "1 to 100"},
+    Key{"safety", "position_disagreement_m", "--position-disagreement-m", Kind::Value,
+        "0.005 to 1"},
     Key{"safety", "station_timeout_ms", "--station-timeout-ms", Kind::Value,
         "no heartbeat this long: link lost, 100 to 5000"},
     Key{"safety", "ignition_attempts", "--ignition-attempts", Kind::Value,
@@ -69,6 +71,8 @@ constexpr std::array kKeys{
     Key{"localization", "camera_z_m", "--camera-z", Kind::Value, "0 to 5"},
     Key{"localization", "ceiling_camera", "--ceiling-camera", Kind::Value,
         "sim, aravis-fake, aravis:ID, v4l2:DEV, video:FILE, folder:DIR, none"},
+    Key{"localization", "wheel_noise_along_per_sqrt_m", "--wheel-noise-along-sqrt", Kind::Value,
+        "m per sqrt m"},
     Key{"localization", "wheel_noise_along_per_m", "--wheel-noise-along", Kind::Value,
         "the filter's wheel model, m per m"},
     Key{"localization", "wheel_noise_across_per_m", "--wheel-noise-across", Kind::Value, "m per m"},
@@ -81,6 +85,9 @@ constexpr std::array kKeys{
     Key{"simulator", "ceiling", "--ceiling", Kind::Value, "ir or circle"},
     Key{"simulator", "lens", "--sim-lens", Kind::Path, "null: the same as camera"},
     Key{"simulator", "tilt_deg", "--sim-tilt-deg", Kind::Value, "the floor's roll, 0 to 4.5"},
+    Key{"simulator", "encoder_scale_error", "--sim-encoder-scale-error", Kind::Value,
+        "-0.1 to 0.1"},
+    Key{"simulator", "encoder_seed", "--sim-encoder-seed", Kind::Value, "the slip's seed"},
     Key{"simulator", "faults", "--fault", Kind::List, "KIND@CUT:PHASE each"},
 };
 

@@ -81,6 +81,12 @@ nlohmann::json runSummary(const sim::SimulatedRobot& robot, core::SteadyTime sta
   using nlohmann::json;
   json out = runSummary(robot.controller(), robot.record(), start, now);
   out["strip"]["thickness_m"] = robot.plant().options().strip_thickness_m;
+  {
+    const behaviors::Positioning& p = robot.controller().positioning();
+    out["positioning"] = {{"source", std::string(behaviors::positionSourceName(p.source()))},
+                          {"fallback", p.fallbackReason()},
+                          {"encoder_offset_m", p.encoderOffset()}};
+  }
   const auto& kerfs = robot.plant().kerfs();
   for (json& cut : out["cuts"]) {
     const int index = cut["index"].get<int>();
@@ -90,6 +96,11 @@ nlohmann::json runSummary(const sim::SimulatedRobot& robot, core::SteadyTime sta
                      {"from_y_m", k.from_y_m},
                      {"to_y_m", k.to_y_m},
                      {"through", k.through(robot.plant().strip())}};
+      // Where the plant's truth has it against the plan: what positioning achieved.
+      const auto& plan = robot.controller().data().plan;
+      if (plan && index >= 1 && static_cast<std::size_t>(index) <= plan->cut_x_m.size()) {
+        cut["kerf"]["off_plan_m"] = k.x_m - plan->cut_x_m[static_cast<std::size_t>(index - 1)];
+      }
     }
   }
   for (const sim::InjectionRecord& i : robot.injections()) {

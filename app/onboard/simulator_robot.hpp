@@ -17,6 +17,9 @@ class SimulatorRobot final : public onboard::RobotSystem {
   std::vector<std::string> simFaults() const override;
   void latchFault(behaviors::FaultCause cause, std::string detail, core::SteadyTime now) override;
   core::Status writeSafe(core::SteadyTime now) override;
+  void setFusedPosition(std::optional<behaviors::FusedPosition> fused) override {
+    robot_.controller().setFusedPosition(fused);
+  }
   const behaviors::Controller& controller() const override;
   const behaviors::SensorFrame& lastSensors() const override;
   const behaviors::ActuatorCommand& lastOutput() const override;

@@ -540,7 +540,8 @@ void MainWindow::pruneRecordings() {
       {options_.recordings_max_bytes,
        std::chrono::duration_cast<std::chrono::seconds>(options_.recordings_max_age)},
       std::filesystem::file_time_type::clock::now(),
-      recorder_ != nullptr ? std::filesystem::path(recording_file_) : std::filesystem::path{});
+      // The file being recorded, or the one just finished: never removed by its own limits.
+      recording_file_.empty() ? std::filesystem::path{} : std::filesystem::path(recording_file_));
   if (!report.ok()) {
     retention_text_ = report.status().message();
     return;
@@ -649,6 +650,12 @@ void MainWindow::showRecording() {
             : state_           ? QString::fromStdString(state_->first.mode_name)
                                : QString("no robot state"));
   if (const auto hb = link_->lastRobotHeartbeat()) parts << QString::fromStdString(hb->sender);
+  // What positions the robot along the fence: the fused pose, or the encoder and why.
+  if (state_ && !state_->first.positioning.empty()) {
+    parts << QString("x %1 m by %2")
+                 .arg(state_->first.position_m, 0, 'f', 3)
+                 .arg(QString::fromStdString(state_->first.positioning));
+  }
   parts << (recorder_ != nullptr
                 ? QString("● REC %1")
                       .arg(QString::fromStdString(

@@ -205,7 +205,7 @@ StepResult checkThicknessAndPlan(TickContext& c) {
     return refused;
   }
   if (!c.data.plan) {
-    auto plan = planCuts(c.data.strip, c.tables, c.data.plan_options, c.in.drive_position_m.value);
+    auto plan = planCuts(c.data.strip, c.tables, c.data.plan_options, c.data.position_m);
     if (!plan) return StepResult::failure("no cut plan: " + plan.status().message());
     c.data.plan = std::move(plan.value());
     c.data.note = c.data.plan->warning.empty()
@@ -246,7 +246,7 @@ StepResult waitForMovingForward(TickContext& c) {
 
 StepResult driveToCut(TickContext& c) {
   const double target = c.data.plan->cut_x_m.at(static_cast<std::size_t>(c.data.cut_index));
-  const double to_go = target - c.in.drive_position_m.value;
+  const double to_go = target - c.data.position_m;
   const double magnitude = std::min(
       c.options.travel_speed_mps,
       std::max(c.options.creep_speed_mps, c.options.approach_gain_per_s * std::abs(to_go)));

@@ -44,7 +44,10 @@ std::string_view procedureStatusName(ProcedureStatus status) {
 }
 
 Controller::Controller(ControllerOptions options, CuttingTables tables)
-    : options_(std::move(options)), tables_(std::move(tables)), supervisor_(options_.supervisor) {
+    : options_(std::move(options)),
+      tables_(std::move(tables)),
+      supervisor_(options_.supervisor),
+      positioning_(options_.positioning) {
   data_.strip = options_.strip;
   data_.plan_options = options_.plan;
   data_.plan_options.travel_speed_mps = options_.procedure.travel_speed_mps;
@@ -218,6 +221,13 @@ void Controller::runTeleop(ActuatorCommand& out, core::SteadyTime now) {
 }
 
 ActuatorCommand Controller::tick(const SensorFrame& sensors, bool link_ok, core::SteadyTime now) {
+  // Where the robot is: the fused pose, or the travel encoder carried on from it. A
+  // disagreement between the two stops an active robot, naming what it distrusts.
+  positioning_.update(sensors.drive_position_m, now);
+  data_.position_m = positioning_.x();
+  if (positioning_.disagreement() && mode_ != Mode::Idle) {
+    supervisor_.latch(FaultCause::PositionDisagreement, *positioning_.disagreement(), now);
+  }
   ActuatorCommand out = held_;
   out.stopMotion();
   out.spark = false;
@@ -478,6 +488,7 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
                        ? "faults cleared; resume to continue, nothing restarts by itself"
                        : "faults cleared";
       if (status_ == ProcedureStatus::Refused) mode_ = Mode::Idle;
+      positioning_.rebase();  // the two are compared afresh from here
       // A reset never starts motion: a deadman held through it must be released and pressed
       // again (a station that was not pressing it presses afresh), and the drive's ramp
       // starts from zero.
@@ -582,6 +593,9 @@ ControllerState Controller::state(core::SteadyTime now) const {
   s.control_holder = control_holder_;
   s.deadman_held = deadmanHeld(now);
   s.teleop_ignored = teleop_ignored_;
+  s.position_m = positioning_.x();
+  s.position_source = positioning_.source();
+  s.position_fallback = positioning_.fallbackReason();
   return s;
 }
 

@@ -24,7 +24,8 @@ constexpr std::array<std::string_view, kFaultCauseCount> kCauseNames = {"emergen
                                                                         "pressure-drop",
                                                                         "timeout",
                                                                         "behavior-failed",
-                                                                        "ignition-lockout"};
+                                                                        "ignition-lockout",
+                                                                        "position-disagreement"};
 
 std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   char text[200];
@@ -377,11 +378,15 @@ ActuatorCommand SafetySupervisor::filter(const SensorFrame& s, const ActuatorCom
     out.extinguish();
     out.stopMotion();
     out.igniter_arm_out = false;
-    // The tip turret stops where it is: its setpoint is the angle it measures now (or, without
-    // a reading, the last setpoint written), never a new one a behavior asks for.
-    const core::Stamped<double>& tip = s.torch_tip_angle_rad;
-    out.torch_tip_angle_rad =
-        tip.valid && std::isfinite(tip.value) ? tip.value : last_output_.torch_tip_angle_rad;
+    // The tip turret stops where it is: its setpoint is the angle it measured in the tick the
+    // fault latched (or, without a reading, the last setpoint written), held until the reset,
+    // never a new one a behavior asks for.
+    if (!tip_hold_) {
+      const core::Stamped<double>& tip = s.torch_tip_angle_rad;
+      tip_hold_ =
+          tip.valid && std::isfinite(tip.value) ? tip.value : last_output_.torch_tip_angle_rad;
+    }
+    out.torch_tip_angle_rad = *tip_hold_;
     if (!std::isfinite(out.oxygen_setpoint_bar)) out.oxygen_setpoint_bar = 0.0;
     if (!std::isfinite(out.lpg_setpoint_bar)) out.lpg_setpoint_bar = 0.0;
     bool category0 = false;
@@ -405,6 +410,7 @@ ActuatorCommand SafetySupervisor::filter(const SensorFrame& s, const ActuatorCom
     out.drive_enable = !category0 && !power_removed_;
   } else {
     power_removed_ = false;
+    tip_hold_.reset();
   }
   last_output_ = out;
   return out;

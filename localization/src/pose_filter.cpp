@@ -83,7 +83,8 @@ std::pair<OdometryIncrement, OdometryIncrement> splitIncrement(const OdometryInc
 
 Eigen::Matrix3d OdometryNoise::covarianceOf(const core::Pose2& delta) const {
   const double distance = std::hypot(delta.x_m, delta.y_m);
-  const double along = std::max(floor, along_per_m * distance);
+  const double along = std::max(floor, std::sqrt(along_per_m * distance * along_per_m * distance +
+                                                 along_per_sqrt_m * along_per_sqrt_m * distance));
   const double across = std::max(floor, across_per_m * distance);
   const double yaw = std::max(floor, yaw_per_m * distance + yaw_per_rad * std::abs(delta.yaw_rad));
   return Eigen::Vector3d(along * along, across * across, yaw * yaw).asDiagonal();

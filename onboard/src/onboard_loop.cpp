@@ -85,6 +85,9 @@ core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
   st.start_sequence = s.start_sequence;
   st.sequence_index = s.sequence_index;
   st.procedure_elapsed_s = s.procedure_elapsed_s;
+  st.positioning = std::string(behaviors::positionSourceName(s.position_source));
+  if (!s.position_fallback.empty()) st.positioning += " (" + s.position_fallback + ")";
+  st.position_m = s.position_m;
   st.cut = s.cut;
   st.cuts = s.cuts;
   st.cuts_done = s.cuts_done;
@@ -131,6 +134,8 @@ core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
 namespace {
 /// Stations whose heartbeats the loop keeps apart at once.
 constexpr std::size_t kMaxStations = 64;
+/// A landmark fix this recent makes the fused pose the one to trust over the encoder.
+constexpr double kLandmarksRecentS = 3.0;
 
 // What makes a state worth publishing at once rather than at the next 10 Hz slot.
 std::string stateKey(const core::RobotStatus& st) {
@@ -294,10 +299,16 @@ void OnboardLoop::iterate() {
     it = wall_now - it->second > 10 * options_.station_timeout ? station_beats_.erase(it)
                                                                : std::next(it);
   }
+  // The control holder's own entry is never the one evicted (names made without end cannot
+  // push it out and stop the robot).
+  const std::string& holding = robot_.controller().controlHolder();
   while (station_beats_.size() > kMaxStations) {
-    station_beats_.erase(
-        std::min_element(station_beats_.begin(), station_beats_.end(),
-                         [](const auto& a, const auto& b) { return a.second < b.second; }));
+    station_beats_.erase(std::min_element(station_beats_.begin(), station_beats_.end(),
+                                          [&](const auto& a, const auto& b) {
+                                            if ((a.first == holding) != (b.first == holding))
+                                              return b.first == holding;
+                                            return a.second < b.second;
+                                          }));
   }
   // Link supervision: the age of the newest heartbeat of the station holding control (of any
   // station while none does), by origin on the link, so another participant's heartbeats
@@ -305,6 +316,15 @@ void OnboardLoop::iterate() {
   // beats stopped without it leaving) or no station alive (leases ran out). Any one of them is
   // the supervisor's link-lost input.
   const std::string& holder = robot_.controller().controlHolder();
+  if (holder != last_holder_) {
+    // A station that has just taken control proved itself alive with that command, though
+    // its first heartbeat may not have been taken yet: its silence counts from now.
+    last_holder_ = holder;
+    if (!holder.empty()) {
+      core::SteadyTime& beat = station_beats_[holder];
+      beat = std::max(beat, wall_now);
+    }
+  }
   std::optional<core::SteadyTime> newest;
   for (const auto& [origin, at] : station_beats_) {
     if ((holder.empty() || origin == holder) && (!newest || at > *newest)) newest = at;
@@ -329,14 +349,16 @@ void OnboardLoop::iterate() {
     logf(connected ? LogLevel::Info : LogLevel::Warning, "station link %s%s",
          connected ? "up" : "down", why.c_str());
   }
-  const bool changed = answerCommands();
-
-  // Teleoperation: stamped with the robot's clock on arrival (the silence timeout runs from
-  // it); the controller obeys only the station holding control.
+  // Teleoperation first, then the commands: a deadman press that arrives with a reset is
+  // taken before it, so the reset sees it held and re-arms (a reset never starts motion).
+  // Stamped with the robot's clock on arrival (the silence timeout runs from it); the
+  // controller obeys only the station holding control.
   for (const core::TeleopCommand& t : link_.takeTeleop()) {
     if (radio_down) continue;
     (void)robot_.teleop(t, clock_.now());
   }
+
+  const bool changed = answerCommands();
 
   // Update: as many control ticks of plant time as this loop period is worth.
   plant_debt_ +=
@@ -346,6 +368,21 @@ void OnboardLoop::iterate() {
     // The wheels' odometry: the travel encoder's reading of this tick against the last valid
     // one, with the steering commanded since.
     const behaviors::ActuatorCommand steering = robot_.lastOutput();
+    // The fused pose positions the robot (the controller falls back on the travel encoder when
+    // it is stale or uncertain, and stops when the two disagree).
+    {
+      const core::Pose2WithCovariance fused = localization_.pose();
+      const core::LocalizationHealth health = localization_.health();
+      // A variance that is not a number or negative is no certainty at all (NaN: refused). The
+      // pose is the filter's carried on to this tick by the wheels, so it is stamped now.
+      const double variance = fused.covariance(0, 0);
+      robot_.setFusedPosition(behaviors::FusedPosition{
+          fused.pose.x_m,
+          std::isfinite(variance) && variance >= 0.0 ? std::sqrt(variance)
+                                                     : std::numeric_limits<double>::quiet_NaN(),
+          clock_.now(),
+          health.localized && health.since_fix_s >= 0.0 && health.since_fix_s < kLandmarksRecentS});
+    }
     robot_.tick(clock_.now(), connected);
     clock_.advance(options_.control_tick);
     attitude_.add(robot_.lastSensors().inclinometer_roll_rad,

@@ -296,6 +296,8 @@ apscr_msg_RobotState toWire(const core::RobotStatus& st) {
   msg.start_sequence = st.start_sequence;
   msg.sequence_index = static_cast<std::uint8_t>(std::clamp(st.sequence_index, 0, 255));
   msg.procedure_elapsed_s = st.procedure_elapsed_s;
+  copyBounded(msg.positioning, st.positioning);
+  msg.position_m = st.position_m;
   return msg;
 }
 
@@ -312,7 +314,7 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   for (const double v :
        {msg.behavior_elapsed_s, msg.step_elapsed_s, msg.step_timeout_s, msg.oxygen_setpoint_bar,
         msg.lpg_setpoint_bar, msg.thickness_m, msg.piece_mass_t, msg.plan_total_s,
-        msg.drive_command_mps, msg.procedure_elapsed_s}) {
+        msg.drive_command_mps, msg.procedure_elapsed_s, msg.position_m}) {
     if (!std::isfinite(v)) return std::nullopt;
   }
   if (msg.fault_count > core::RobotStatus::kMaxFaults) return std::nullopt;
@@ -390,6 +392,8 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   st.start_sequence = msg.start_sequence;
   st.sequence_index = msg.sequence_index;
   st.procedure_elapsed_s = msg.procedure_elapsed_s;
+  if (!boundedToString(msg.positioning, st.positioning)) return std::nullopt;
+  st.position_m = msg.position_m;
   return st;
 }
 

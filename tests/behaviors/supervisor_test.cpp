@@ -216,6 +216,10 @@ TEST(Supervisor, AFaultHoldsTheTipTurretWhereItIsAndTakesNoNewSetpoint) {
   f.emergency_stop.value = true;
   f.torch_tip_angle_rad.valid = false;
   EXPECT_DOUBLE_EQ(s.filter(f, c, {}, at(1.02)).torch_tip_angle_rad, 0.41);
+  // Held, not followed: a turret that sags (or a reading that lags) is set back to where it
+  // stopped.
+  f.torch_tip_angle_rad = {0.5, at(1.03), true};
+  EXPECT_DOUBLE_EQ(s.filter(f, c, {}, at(1.03)).torch_tip_angle_rad, 0.41);
 }
 
 TEST(Supervisor, ACategory1StopRemovesTheMotorsPowerOnceStoppedOrAfterItsBound) {

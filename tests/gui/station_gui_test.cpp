@@ -190,7 +190,10 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   // The safety panel: every interlock clear, and Moving Forward accepted now while Confirm
   // Preheat says why not.
   app::SafetyPanel* safety = window_->safetyPanel();
-  ASSERT_EQ(safety->interlocks()->rowCount(), 18);  // one row per fault cause
+  ASSERT_EQ(safety->interlocks()->rowCount(), 19);  // one row per fault cause
+  // What positions the robot: the fused pose (the simulated ceiling gives it fixes).
+  EXPECT_TRUE(window_->statusSummary()->text().contains(" m by fused pose"))
+      << window_->statusSummary()->text().toStdString();
   for (int r = 0; r < core::RobotStatus::kFaultCauses; ++r) {
     EXPECT_EQ(safety->interlocks()->item(r, 1)->text(), "clear");
   }

@@ -192,6 +192,24 @@ TEST(PoseFilter, AfterTenMetresWithoutALandmarkTheCovarianceStillCoversTheError)
 }
 
 // Two filters fed the same increments; one gets a fix on time, the other 60 ms late.
+// The per-increment term shrinks with the tick (a metre in 100 ticks has a hundredth of the
+// variance of a metre in one); the term per square root of a metre does not, so a wheel whose
+// scale is off stays within the belief however often the odometry is sampled.
+TEST(PoseFilter, TheSquareRootTermOfTheWheelsNoiseDoesNotDependOnTheTick) {
+  localization::OdometryNoise noise{0.05, 0.02, 0.01, 0.02, 1e-9, 0.0};
+  const auto along_variance = [&](int ticks) {
+    double sum = 0.0;
+    for (int i = 0; i < ticks; ++i) sum += noise.covarianceOf({1.0 / ticks, 0.0, 0.0})(0, 0);
+    return sum;
+  };
+  EXPECT_NEAR(along_variance(100) / along_variance(1), 0.01, 1e-9);
+  noise.along_per_sqrt_m = 0.02;
+  noise.along_per_m = 0.0;
+  EXPECT_NEAR(along_variance(1), 0.02 * 0.02, 1e-12);
+  EXPECT_NEAR(along_variance(100), 0.02 * 0.02, 1e-12);
+  EXPECT_NEAR(along_variance(10000), 0.02 * 0.02, 1e-12);
+}
+
 TEST(PoseFilter, ALateFixIsAppliedAtItsOwnTime) {
   Sim sim(7);
   std::vector<OdometryIncrement> increments;

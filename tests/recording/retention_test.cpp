@@ -62,6 +62,7 @@ TEST_F(Retention, RecordingsOlderThanTheAgeGoFirstThenTheOldestUntilTheSizeFits)
 TEST_F(Retention, OnlyTheFoldersOwnRecordingsCountAndTheOneBeingWrittenIsKept) {
   const fs::path recording = make("cut-now.mcap", 5000, hours(24 * 100));
   const fs::path notes = make("notes.txt", 5000, hours(24 * 100));
+  const fs::path foreign = make("evidence-from-the-plant.mcap", 5000, hours(24 * 100));
   fs::create_directories(dir_ / "confirmations");
   std::ofstream(dir_ / "confirmations" / "old.mcap") << std::string(5000, 'x');
   fs::create_symlink(notes, dir_ / "link.mcap");
@@ -71,6 +72,7 @@ TEST_F(Retention, OnlyTheFoldersOwnRecordingsCountAndTheOneBeingWrittenIsKept) {
   EXPECT_EQ(r->removed, (std::vector<fs::path>{old}));
   EXPECT_TRUE(fs::exists(recording)) << "the file being recorded was removed";
   EXPECT_TRUE(fs::exists(notes));
+  EXPECT_TRUE(fs::exists(foreign)) << "a recording the station did not name was removed";
   EXPECT_TRUE(fs::exists(dir_ / "confirmations" / "old.mcap"));
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.mcap"));
   EXPECT_EQ(r->kept_files, 1U);

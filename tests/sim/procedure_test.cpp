@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
+#include <random>
 
 namespace apscr {
 namespace {
@@ -38,6 +40,87 @@ TEST(Procedure, CutsA60mStripIntoPiecesTheCraneCanLiftWithinTheHour) {
   EXPECT_LT(core::toSeconds(run.now() - core::SteadyTime{}), 3600.0);
   EXPECT_TRUE(run.robot().monitor().violations().empty())
       << run.robot().monitor().violations().front().what;
+}
+
+// Positioning by the fused pose: with the travel encoder reading 1 % long, cuts placed by the
+// encoder alone land centimetres off their plan; placed by a fused pose (here the plant's truth
+// with millimetre noise, as the localization gives it) every cut is within 10 mm.
+TEST(Procedure, WithTheEncoderOnePercentLongTheFusedPosePutsEveryCutWithinTenMillimetres) {
+  sim::SimulatedRobotOptions options = test::robotOptions(60.0, 0.10, 20.0);
+  options.plant.travel_encoder.scale_error = 0.01;
+  const auto worst = [](test::SimRun& run) {
+    double w = 0.0;
+    const auto& plan = *run.controller().data().plan;
+    EXPECT_EQ(run.plant().kerfs().size(), plan.cut_x_m.size());
+    for (std::size_t i = 0; i < run.plant().kerfs().size() && i < plan.cut_x_m.size(); ++i) {
+      w = std::max(w, std::abs(run.plant().kerfs()[i].x_m - plan.cut_x_m[i]));
+    }
+    return w;
+  };
+  {
+    test::SimRun run(options);
+    ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+    ASSERT_TRUE(run.runUntil([&] { return run.robot().settled(); }, hours(2)));
+    ASSERT_EQ(run.controller().status(), ProcedureStatus::Finished);
+    EXPECT_EQ(run.controller().positioning().source(), behaviors::PositionSource::TravelEncoder);
+    EXPECT_GT(worst(run), 0.05) << "the encoder's error should show without the fused pose";
+  }
+  test::SimRun run(options);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  const auto feed = [&] {
+    run.controller().setFusedPosition(
+        behaviors::FusedPosition{run.plant().truePose().x_m + noise(rng), 0.004, run.now(), true});
+  };
+  feed();
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  const core::SteadyTime limit = run.now() + hours(2);
+  while (!run.robot().settled() && run.now() < limit) {
+    feed();
+    run.tick();
+  }
+  ASSERT_EQ(run.controller().status(), ProcedureStatus::Finished)
+      << (run.controller().supervisor().history().empty()
+              ? std::string("no fault")
+              : run.controller().supervisor().history().front().detail);
+  EXPECT_EQ(run.controller().positioning().source(), behaviors::PositionSource::FusedPose);
+  EXPECT_LE(worst(run), 0.010);
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
+// A fused pose that jumps half a metre with no landmark fix behind it: the robot stops, and
+// says it distrusts the fused pose.
+TEST(Procedure, AFusedPoseThatDisagreesWithTheEncoderStopsTheRobotNamingWhatItDistrusts) {
+  test::SimRun run(test::robotOptions(60.0, 0.10, 20.0));
+  double jump = 0.0;
+  const auto feed = [&] {
+    run.controller().setFusedPosition(
+        behaviors::FusedPosition{run.plant().truePose().x_m + jump, 0.004, run.now(), false});
+  };
+  feed();
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  const auto until = [&](const std::function<bool()>& done, core::Duration d) {
+    const core::SteadyTime end = run.now() + d;
+    while (!done() && run.now() < end) {
+      feed();
+      run.tick();
+    }
+    return done();
+  };
+  ASSERT_TRUE(until(
+      [&] {
+        return run.controller().behavior() == BehaviorId::MovingNextCuttingPosition &&
+               std::abs(run.plant().truth().drive_speed_mps) > 0.1;
+      },
+      minutes(30)));
+  jump = 0.5;
+  ASSERT_TRUE(until([&] { return run.controller().supervisor().faulted(); }, seconds(1)));
+  const behaviors::Fault& f = run.controller().supervisor().faults().front();
+  EXPECT_EQ(f.cause, behaviors::FaultCause::PositionDisagreement);
+  EXPECT_NE(f.detail.find("distrusting the fused pose"), std::string::npos) << f.detail;
+  EXPECT_TRUE(
+      until([&] { return std::abs(run.plant().truth().drive_speed_mps) < 1e-3; }, seconds(5)));
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
 }
 
 TEST(Procedure, RefusesAStripThickerThan150mmBeforeIgnition) {

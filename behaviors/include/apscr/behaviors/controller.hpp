@@ -1,5 +1,6 @@
 #pragma once
 
+#include "apscr/behaviors/positioning.hpp"
 #include "apscr/behaviors/procedure.hpp"
 #include "apscr/behaviors/safety_supervisor.hpp"
 #include "apscr/core/commands.hpp"
@@ -43,6 +44,7 @@ struct ControllerOptions {
   double teleop_max_accel_mps2 = 0.5;  ///< change of commanded drive speed per second
   StripSpec strip;                     ///< the operator's description; thickness is measured
   CutPlanOptions plan;
+  PositioningOptions positioning;
 };
 
 /// A snapshot of everything the station shows about the controller.
@@ -76,6 +78,10 @@ struct ControllerState {
   std::string control_holder;
   bool deadman_held = false;         ///< a fresh teleoperation sample with the deadman held
   std::uint64_t teleop_ignored = 0;  ///< samples not obeyed: not the holder, stale, wrong mode
+  /// Where the robot is along the fence, and what says so.
+  double position_m = 0.0;
+  PositionSource position_source = PositionSource::TravelEncoder;
+  std::string position_fallback;  ///< why the encoder positions it (empty: the fused pose)
 };
 
 /// The safety-oriented reactive controller: modes, the autonomous procedure of the twelve
@@ -102,6 +108,10 @@ class Controller {
   /// the hardware, the loop itself stalled) exactly as a supervisor rule would: the procedure
   /// halts and every tick writes the safe state until a reset.
   void latchFault(FaultCause cause, std::string detail, core::SteadyTime now);
+  /// The localization's newest fused position (none on a robot without one): while it is fresh
+  /// and certain it positions the robot, else the travel encoder does (Positioning).
+  void setFusedPosition(std::optional<FusedPosition> fused) { positioning_.setFused(fused); }
+  [[nodiscard]] const Positioning& positioning() const { return positioning_; }
   /// The station whose teleoperation is obeyed; empty outside manual mode or after a release.
   [[nodiscard]] const std::string& controlHolder() const { return control_holder_; }
 
@@ -133,6 +143,7 @@ class Controller {
   ControllerOptions options_;
   CuttingTables tables_;
   SafetySupervisor supervisor_;
+  Positioning positioning_;
   ProcedureData data_;
   /// The last command accepted per origin (the link's, not the sample's): one at or below its
   /// number is a duplicate (answered with the same acknowledgement) or a replay, never

@@ -75,6 +75,9 @@ struct ProcedureOptions {
 struct ProcedureData {
   StripSpec strip;
   CutPlanOptions plan_options;
+  /// The robot origin's x along the fence this tick (Positioning: the fused pose, else the
+  /// travel encoder): what the plan and the travel to each cut go by.
+  double position_m = 0.0;
   std::optional<CutPlan> plan;
   int cut_index = 0;  ///< index into plan->cut_x_m of the cut being worked on
   std::optional<double> measured_thickness_m;

@@ -33,8 +33,10 @@ enum class FaultCause : std::uint8_t {
   BehaviorFailed = 16,    ///< a behavior could not do its job (edge not found, ...)
   /// Too many ignition attempts on one cut: a normal reset does not clear it (abort first).
   IgnitionLockout = 17,
+  /// The travel encoder and the fused pose disagree beyond their bound (Positioning).
+  PositionDisagreement = 18,
 };
-inline constexpr int kFaultCauseCount = 18;
+inline constexpr int kFaultCauseCount = 19;
 [[nodiscard]] std::string_view faultCauseName(FaultCause cause);
 
 /// IEC 60204-1 stop categories: 0 removes drive power at once, 1 is a controlled stop.
@@ -152,7 +154,8 @@ class SafetySupervisor {
   std::vector<Fault> history_;
   ActuatorCommand last_output_;
   bool lit_ = false;
-  bool power_removed_ = false;  // a category-1 stop has stood still: motor power off
+  bool power_removed_ = false;      // a category-1 stop has stood still: motor power off
+  std::optional<double> tip_hold_;  // the tip turret's angle when the fault latched
   // Ignition attempts on the current cut, when unburnt gas last stopped, the lockout.
   int ignition_cut_ = -1;
   int ignition_attempts_ = 0;

@@ -27,7 +27,7 @@ struct RobotStatus {
   static constexpr int kStatuses = 7;
   static constexpr int kAwaiting = 3;
   static constexpr int kBehaviors = 12;
-  static constexpr int kFaultCauses = 18;
+  static constexpr int kFaultCauses = 19;
   std::int64_t stamp_ns = 0;  ///< the robot's (plant's) clock
   int mode = 0;               ///< behaviors::Mode
   std::string mode_name;
@@ -83,6 +83,9 @@ struct RobotStatus {
   bool start_sequence = true;         ///< the behavior is in the start sequence (else a cut's)
   int sequence_index = 0;             ///< the behavior's place in its sequence
   double procedure_elapsed_s = -1.0;  ///< since the autonomous procedure started; -1 before
+  /// What positions the robot along the fence: "fused pose", or "travel encoder (why)".
+  std::string positioning;
+  double position_m = 0.0;  ///< the robot origin's x the procedure goes by
   static constexpr std::size_t kMaxCuts = 32;
 };
 

@@ -29,6 +29,11 @@ struct OdometryNoise {
   double yaw_per_m = 0.01;     ///< sigma of dyaw per metre, rad
   double yaw_per_rad = 0.02;   ///< sigma of dyaw per radian turned
   double floor = 1e-5;         ///< a standing robot still drifts this much (m, rad) per increment
+  /// A variance along that grows with the distance itself (sigma per square root of a metre),
+  /// whatever the increments' size: with it, a wheel whose scale is off by a percent is still
+  /// within the filter's belief over a stretch without landmark fixes, where the per-increment
+  /// term alone shrinks with the tick and the filter would gate every fix after it out.
+  double along_per_sqrt_m = 0.0;
 
   [[nodiscard]] Eigen::Matrix3d covarianceOf(const core::Pose2& delta) const;
 };

@@ -118,6 +118,7 @@ class OnboardLoop {
   core::Duration plant_debt_{0};
   /// The newest heartbeat of each station by its origin on the link (wall clock); bounded.
   std::map<std::string, core::SteadyTime> station_beats_;
+  std::string last_holder_;  ///< the control holder the loop last saw
   bool station_connected_ = false;
   std::uint64_t deadlines_missed_seen_ = 0;
   std::string last_state_key_;

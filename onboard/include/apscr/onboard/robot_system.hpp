@@ -34,6 +34,8 @@ class RobotSystem {
                           core::SteadyTime now) = 0;
   /// Writes the safe state to the hardware at once (a signal, an exception, exit).
   [[nodiscard]] virtual core::Status writeSafe(core::SteadyTime now) = 0;
+  /// The localization's newest fused position, for the controller's positioning.
+  virtual void setFusedPosition(std::optional<behaviors::FusedPosition> fused) = 0;
 
   [[nodiscard]] virtual const behaviors::Controller& controller() const = 0;
   [[nodiscard]] virtual const behaviors::SensorFrame& lastSensors() const = 0;
@@ -58,6 +60,9 @@ class HardwareRobot final : public RobotSystem {
   core::CommandAck inject(const core::SimFaultRequest& request, core::SteadyTime now) override;
   void latchFault(behaviors::FaultCause cause, std::string detail, core::SteadyTime now) override;
   core::Status writeSafe(core::SteadyTime now) override;
+  void setFusedPosition(std::optional<behaviors::FusedPosition> fused) override {
+    controller_.setFusedPosition(fused);
+  }
   const behaviors::Controller& controller() const override { return controller_; }
   const behaviors::SensorFrame& lastSensors() const override { return sensors_; }
   const behaviors::ActuatorCommand& lastOutput() const override { return output_; }

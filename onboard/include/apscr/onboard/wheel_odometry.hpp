@@ -9,8 +9,10 @@
 namespace apscr::onboard {
 
 struct WheelOdometryOptions {
-  /// The wheels' noise as the filter weighs it (the robot's belief about its encoders).
-  localization::OdometryNoise noise;
+  /// The wheels' noise as the filter weighs it (the robot's belief about its encoders): a
+  /// travel encoder's scale may be off by a percent or two (a worn wheel), so the variance
+  /// along also grows with the distance itself.
+  localization::OdometryNoise noise{0.05, 0.02, 0.01, 0.02, 1e-5, 0.02};
   /// A travel-encoder step faster than this is no motion the robot can make (a counter that
   /// wrapped or jumped, a bus glitch): no increment, counted.
   double max_speed_mps = 1.5;

@@ -29,9 +29,10 @@ struct RetentionReport {
 
 /// Removes recordings from `dir` until it is within `policy`: first every one older than the
 /// age limit, then the oldest until the total fits. Only the folder's own regular files named
-/// `*.mcap` count and are ever removed (not subfolders, links, or other files); `keep` (the
-/// file being recorded) is counted but never removed. Age is the file's modification time
-/// against `now` (a file stamped in the future is the newest). A folder that does not exist
+/// as the station names its recordings, `cut-*.mcap` and `session-*.mcap`, count and are ever
+/// removed (not subfolders, links, other recordings, or other files); `keep` (the file being
+/// recorded, or the one just finished) is counted but never removed. Age is the file's modification
+/// time against `now` (a file stamped in the future is the newest). A folder that does not exist
 /// holds nothing; one that cannot be read is an error naming it.
 [[nodiscard]] core::Expected<RetentionReport> pruneRecordings(
     const std::filesystem::path& dir, const RetentionPolicy& policy,
