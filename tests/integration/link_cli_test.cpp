@@ -7,11 +7,14 @@
 
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <thread>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -69,8 +72,9 @@ TEST_F(LinkCli, PingWithoutARobotSaysSoAndFails) {
 }
 
 TEST_F(LinkCli, SendPrintsTheAcknowledgementWithTheReason) {
-  // A station watching keeps the link up between the tools (each tool is a station only while
-  // it runs; alone, the robot in manual mode would latch link-lost when one exits).
+  // A station that stays: it switches to manual mode and holds control, so its heartbeats keep
+  // the link up between the tools (each tool is a station only while it runs, and the robot in
+  // manual mode latches link-lost when the station holding control falls silent).
   link::LinkConfig watcher_config = config_;
   watcher_config.identity = "watching-station";
   link::StationLink watcher(watcher_config);
@@ -81,17 +85,42 @@ TEST_F(LinkCli, SendPrintsTheAcknowledgementWithTheReason) {
   EXPECT_EQ(r["command"], "pause");
   EXPECT_EQ(r["result"], "rejected");
   EXPECT_NE(r["reason"].get<std::string>().find("nothing runs to pause"), std::string::npos);
-  const CliRun manual = cli("send manual-mode" + link_);
-  ASSERT_EQ(manual.lines.size(), 1U) << manual.stderr_text;
-  const auto m = nlohmann::json::parse(manual.lines[0]);
-  EXPECT_EQ(manual.status, 0);
-  EXPECT_EQ(m["result"], "accepted");
-  EXPECT_NE(m["reason"].get<std::string>().find("holds control"), std::string::npos);
+  std::optional<core::CommandAck> manual;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!(manual && manual->result == core::AckResult::Accepted) &&
+         std::chrono::steady_clock::now() < deadline) {
+    if (!watcher.commandsMatched()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
+    const core::OperatorCommand sent = watcher.sendCommand(core::CommandKind::ManualMode);
+    const auto wait = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    manual.reset();
+    while (!manual && std::chrono::steady_clock::now() < wait) {
+      for (const auto& ack : watcher.takeAcks()) {
+        if (ack.command_id == sent.command_id) manual = ack;
+      }
+      (void)watcher.waitForUpdate(watcher.updateCount(), std::chrono::milliseconds(10));
+    }
+  }
+  ASSERT_TRUE(manual && manual->result == core::AckResult::Accepted)
+      << (manual ? manual->reason : std::string("no answer"));
   // A second station cannot switch again; it is told who holds control and how to take it.
   const CliRun again = cli("send manual-mode" + link_);
   ASSERT_EQ(again.lines.size(), 1U) << again.stderr_text;
+  EXPECT_EQ(again.status, 1);
   EXPECT_NE(nlohmann::json::parse(again.lines[0])["reason"].get<std::string>().find("take-control"),
-            std::string::npos);
+            std::string::npos)
+      << again.lines[0];
+  // Taking control is accepted (nobody drives), and the answer says from whom.
+  const CliRun take = cli("send take-control" + link_);
+  ASSERT_EQ(take.lines.size(), 1U) << take.stderr_text;
+  const auto t = nlohmann::json::parse(take.lines[0]);
+  EXPECT_EQ(take.status, 0);
+  EXPECT_EQ(t["result"], "accepted");
+  EXPECT_NE(t["reason"].get<std::string>().find("handed over from watching-station"),
+            std::string::npos)
+      << take.lines[0];
 }
 
 TEST_F(LinkCli, TopicsListsEveryTopicWithItsTypePublishersAndRate) {
