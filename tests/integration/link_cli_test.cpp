@@ -14,9 +14,9 @@
 #include <fstream>
 #include <map>
 #include <optional>
-#include <thread>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace apscr {
