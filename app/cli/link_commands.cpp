@@ -61,7 +61,12 @@ int runPing(PingOptions o) {
   if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("ping");
   try {
     link::StationLink station(o.common.link);
-    if (!waitForRobot("apscr ping", o.common.wait_s, [&] { return station.pingMatched(); })) {
+    // Matched on this side is not yet matched on the robot's (its answer to a ping sent before
+    // it has discovered this tool's reader is lost, under load for up to a second or more): one
+    // answered ping, not counted, proves the link both ways before the first counted one.
+    if (!waitForRobot("apscr ping", o.common.wait_s, [&] {
+          return station.pingMatched() && station.ping(std::chrono::milliseconds(100)).has_value();
+        })) {
       return 1;
     }
     const auto timeout = std::chrono::milliseconds(static_cast<int>(o.timeout_s * 1000.0));
