@@ -12,6 +12,7 @@ apscr_library(robot_link SOURCES
   src/cdr.cpp
   src/conversions.cpp
   src/dds_participant.cpp
+  src/frame_recording.cpp
   src/link_monitor.cpp
   src/robot_link.cpp
   src/session_player.cpp

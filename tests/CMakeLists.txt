@@ -45,7 +45,7 @@ apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp LIBS apscr::
 apscr_test(aravis_camera_test LABEL integration TIMEOUT 120 SOURCES cameras/aravis_camera_test.cpp
            LIBS apscr::cameras apscr::onboard apscr::sim)
 apscr_test(opencv_cameras_test LABEL integration TIMEOUT 120 SOURCES cameras/opencv_cameras_test.cpp
-           LIBS apscr::cameras apscr::onboard apscr::sim)
+           cameras/mcap_camera_test.cpp LIBS apscr::cameras apscr::onboard apscr::sim)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 target_link_libraries(opencv_cameras_test PRIVATE ${OpenCV_LIBS})
 # The fake camera's tests, traced: not one socket of an internet family (no discovery).
@@ -63,7 +63,8 @@ apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/
            widgets/time_series_test.cpp widgets/sim_control_test.cpp
            widgets/torch_view_test.cpp widgets/plant_scene_test.cpp
            LIBS apscr::widgets_model)
-apscr_test(link_test LABEL integration SOURCES link/link_test.cpp LIBS apscr::robot_link)
+apscr_test(link_test LABEL integration SOURCES link/link_test.cpp link/frame_recording_test.cpp
+           LIBS apscr::robot_link)
 target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
 add_dependencies(link_test apscr)
 apscr_test(hardware_test LABEL unit SOURCES hardware/register_map_test.cpp LIBS apscr::hardware)
@@ -81,11 +82,13 @@ apscr_test(robot_config_test LABEL integration SOURCES integration/robot_config_
            LIBS apscr::core)
 target_compile_definitions(robot_config_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
 add_dependencies(robot_config_test apscr-onboard)
+find_package(nlohmann_json 3 REQUIRED)
 apscr_test(onboard_process_test LABEL integration SOURCES integration/onboard_process_test.cpp
-           LIBS apscr::robot_link apscr::localization)
+           LIBS apscr::robot_link apscr::localization nlohmann_json::nlohmann_json)
 target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                           APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
                            APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(onboard_process_test apscr-onboard)
+add_dependencies(onboard_process_test apscr-onboard apscr)
 find_package(nlohmann_json 3 REQUIRED)
 apscr_test(dry_run_test LABEL integration TIMEOUT 120 SOURCES integration/dry_run_test.cpp
            LIBS nlohmann_json::nlohmann_json)

@@ -2,9 +2,11 @@
 // TUM format. `apscr evaluate`: ATE and RPE of a trajectory against ground truth, as TUM's
 // evaluate_ate.py and evaluate_rpe.py compute them.
 #include "apscr/core/resources.hpp"
+#include "apscr/link/frame_recording.hpp"
 #include "apscr/localization/rgbd_odometry.hpp"
 #include "apscr/localization/trajectory.hpp"
 #include "apscr/localization/tum_dataset.hpp"
+#include "apscr/recording/mcap_reader.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 
@@ -22,6 +24,7 @@ namespace fs = std::filesystem;
 
 struct OdometryArgs {
   std::string tum;
+  std::string recording;
   std::string camera;
   std::string method = "features-icp";
   std::string features = "orb";
@@ -46,6 +49,41 @@ fs::path cameraFor(const OdometryArgs& args, std::string& why) {
   return {};
 }
 
+// The forward camera a frame recording names in its metadata (apscr-onboard writes it).
+std::optional<localization::CameraModel> recordedForwardCamera(const std::string& path,
+                                                               std::string& why) {
+  auto reader = recording::McapReader::open(path);
+  if (!reader) {
+    why = reader.status().message();
+    return std::nullopt;
+  }
+  for (const recording::Metadata& m : reader->summary().metadata) {
+    if (m.name != "forward_camera") continue;
+    try {
+      const auto num = [&](const char* key) { return std::stod(m.values.at(key)); };
+      localization::CameraModel c;
+      c.width_px = static_cast<int>(num("width"));
+      c.height_px = static_cast<int>(num("height"));
+      c.fx = num("fx");
+      c.fy = num("fy");
+      c.cx = num("cx");
+      c.cy = num("cy");
+      const char* keys[] = {"k1", "k2", "p1", "p2", "k3"};
+      for (std::size_t i = 0; i < 5; ++i) c.distortion[i] = num(keys[i]);
+      if (const std::string bad = c.validate(); !bad.empty()) {
+        why = path + ": its forward_camera metadata: " + bad;
+        return std::nullopt;
+      }
+      return c;
+    } catch (const std::exception&) {
+      why = path + ": its forward_camera metadata is incomplete or not numbers";
+      return std::nullopt;
+    }
+  }
+  why = path + ": no forward_camera metadata; give the camera file with --camera";
+  return std::nullopt;
+}
+
 int runOdometry(const OdometryArgs& args) {
   localization::RgbdOdometryOptions options;
   const auto method = localization::parseOdometryMethod(args.method);
@@ -55,25 +93,38 @@ int runOdometry(const OdometryArgs& args) {
               << (method ? "--features '" + args.features : "--method '" + args.method) << "'\n";
     return kExitBadInput;
   }
+  if (args.tum.empty() == args.recording.empty()) {
+    std::cerr << "apscr odometry: give one input: --tum DIR or --recording FILE.mcap\n";
+    return kExitBadInput;
+  }
   options.method = *method;
   options.features = *features;
   options.keyframe_min_inliers = args.keyframe_threshold;
   localization::TumSequence sequence;
   localization::CameraModel camera;
   try {
-    sequence = localization::readTumSequence(args.tum);
     std::string why;
-    const fs::path camera_path = cameraFor(args, why);
-    if (camera_path.empty()) {
+    if (!args.tum.empty()) {
+      sequence = localization::readTumSequence(args.tum);
+      const fs::path camera_path = cameraFor(args, why);
+      if (camera_path.empty()) {
+        std::cerr << "apscr odometry: " << why << "\n";
+        return kExitBadInput;
+      }
+      camera = localization::readCameraFile(camera_path);
+    } else if (!args.camera.empty()) {
+      camera = localization::readCameraFile(args.camera);
+    } else if (const auto recorded = recordedForwardCamera(args.recording, why)) {
+      camera = *recorded;
+    } else {
       std::cerr << "apscr odometry: " << why << "\n";
       return kExitBadInput;
     }
-    camera = localization::readCameraFile(camera_path);
   } catch (const std::exception& e) {
     std::cerr << "apscr odometry: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (sequence.frames.empty()) {
+  if (!args.tum.empty() && sequence.frames.empty()) {
     std::cerr << "apscr odometry: " << args.tum
               << ": no RGB frame has a depth frame within 20 ms\n";
     return kExitBadInput;
@@ -90,20 +141,11 @@ int runOdometry(const OdometryArgs& args) {
   localization::Trajectory trajectory;
   std::size_t failed = 0;
   std::size_t keyframes = 0;
+  std::size_t count = 0;
   double total_us = 0.0;
-  const std::size_t count = args.max_frames > 0
-                                ? std::min<std::size_t>(sequence.frames.size(), args.max_frames)
-                                : sequence.frames.size();
-  for (std::size_t i = 0; i < count; ++i) {
-    const localization::TumFrame& frame = sequence.frames[i];
-    app::showProgress("odometry", i, count, frame.rgb_path.filename().string());
-    localization::RgbdImages images;
-    try {
-      images = localization::loadTumFrame(frame);
-    } catch (const std::exception& e) {
-      std::cerr << "\napscr odometry: " << e.what() << "\n";
-      return kExitBadInput;
-    }
+  // One frame through the odometry, into the trajectory and the log.
+  const auto track = [&](const localization::RgbdImages& images, double stamp_s) {
+    const std::size_t i = count++;
     const localization::OdometryStep step = odometry.track(images.grayView(), images.depthView());
     if (!step.ok && i > 0) {
       ++failed;
@@ -112,11 +154,11 @@ int runOdometry(const OdometryArgs& args) {
     }
     if (step.new_keyframe) ++keyframes;
     total_us += step.stage_us.back();
-    trajectory.push_back({frame.rgb_stamp_s, step.world_from_camera});
+    trajectory.push_back({stamp_s, step.world_from_camera});
     if (log_file) {
       nlohmann::json line;
       line["frame"] = i;
-      line["stamp"] = frame.rgb_stamp_s;
+      line["stamp"] = stamp_s;
       line["ok"] = step.ok;
       if (!step.ok) line["error"] = step.error;
       line["keyframe"] = step.keyframe_index;
@@ -131,8 +173,69 @@ int runOdometry(const OdometryArgs& args) {
       }
       log_file << line.dump() << "\n";
     }
+  };
+  if (!args.tum.empty()) {
+    const std::size_t total = args.max_frames > 0
+                                  ? std::min<std::size_t>(sequence.frames.size(), args.max_frames)
+                                  : sequence.frames.size();
+    for (std::size_t i = 0; i < total; ++i) {
+      const localization::TumFrame& frame = sequence.frames[i];
+      app::showProgress("odometry", i, total, frame.rgb_path.filename().string());
+      localization::RgbdImages images;
+      try {
+        images = localization::loadTumFrame(frame);
+      } catch (const std::exception& e) {
+        std::cerr << "\napscr odometry: " << e.what() << "\n";
+        return kExitBadInput;
+      }
+      track(images, frame.rgb_stamp_s);
+    }
+    app::showProgress("odometry", total, total, "");
+  } else {
+    // A frame recording: every forward frame, stamped with its capture on the robot's clock.
+    link::FrameReadReport report;
+    std::string refused;
+    const core::Status s = link::readRgbdFrames(
+        args.recording,
+        [&](const link::FullRgbdFrame& f, recording::TimeNs) {
+          if (f.width != camera.width_px || f.height != camera.height_px) {
+            refused = "frame " + std::to_string(f.frame_index) + " is " + std::to_string(f.width) +
+                      "x" + std::to_string(f.height) + ", the camera is " +
+                      std::to_string(camera.width_px) + "x" + std::to_string(camera.height_px);
+            return false;
+          }
+          localization::RgbdImages images;
+          images.width = f.width;
+          images.height = f.height;
+          images.gray = *f.gray;
+          images.depth = *f.depth;
+          images.metres_per_unit = f.metres_per_unit;
+          const std::size_t total = std::max<std::size_t>(count + 1, report.listed);
+          app::showProgress("odometry", count, total, std::to_string(f.frame_index));
+          track(images, static_cast<double>(f.stamp_ns) * 1e-9);
+          return args.max_frames == 0 || count < static_cast<std::size_t>(args.max_frames);
+        },
+        &report);
+    app::showProgress("odometry", count, count, "");
+    if (!s.ok() || !refused.empty()) {
+      std::cerr << "apscr odometry: " << (s.ok() ? args.recording + ": " + refused : s.message())
+                << "\n";
+      return kExitBadInput;
+    }
+    for (const recording::Damage& d : report.damage) {
+      std::cerr << "apscr odometry: " << args.recording << ": damaged at byte " << d.offset << ": "
+                << d.what << " (what is intact was read)\n";
+    }
+    if (report.undecoded > 0) {
+      std::cerr << "apscr odometry: " << args.recording << ": " << report.undecoded
+                << " frames did not decode and were left out\n";
+    }
+    if (count == 0) {
+      std::cerr << "apscr odometry: " << args.recording
+                << ": no forward RGB-D frame in it (apscr-onboard --record-forward-every)\n";
+      return kExitBadInput;
+    }
   }
-  app::showProgress("odometry", count, count, "");
   const std::string text = localization::formatTumTrajectory(trajectory);
   if (args.output.empty() || args.output == "-") {
     std::cout << "# timestamp tx ty tz qx qy qz qw\n" << text;
@@ -223,19 +326,29 @@ void addOdometryCommand(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<OdometryArgs>();
   CLI::App* cmd = app.add_subcommand(
       "odometry",
-      "RGB-D visual odometry over a TUM RGB-D sequence; writes the camera trajectory in TUM "
-      "format\n"
+      "RGB-D visual odometry over a TUM RGB-D sequence or a recording of the robot's forward\n"
+      "frames; writes the camera trajectory in TUM format\n"
       "(timestamp tx ty tz qx qy qz qw, one line per RGB frame, the first frame at the origin).\n\n"
       "Examples:\n"
       "  apscr odometry --tum rgbd_dataset_freiburg1_rpy -o trajectory.txt\n"
       "  apscr odometry --tum DIR --method features --features sift --keyframe-threshold 75\n"
-      "  apscr odometry --tum DIR --log steps.jsonl | apscr evaluate DIR/groundtruth.txt -\n");
-  cmd->add_option("--tum", args->tum, "the sequence's directory (rgb.txt, depth.txt, rgb/, depth/)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+      "  apscr odometry --tum DIR --log steps.jsonl | apscr evaluate DIR/groundtruth.txt -\n"
+      "  apscr odometry --recording frames-20261222T091500Z.mcap -o trajectory.txt\n"
+      "      (the forward frames the robot recorded, apscr-onboard --record-forward-every 0.1;\n"
+      "      stamps are the robot's clock, the camera file the one the recording names)\n");
+  auto* tum = cmd->add_option("--tum", args->tum,
+                              "the sequence's directory (rgb.txt, depth.txt, rgb/, depth/)")
+                  ->check(CLI::ExistingDirectory);
+  auto* rec = cmd->add_option("--recording", args->recording,
+                              "or a recording of the robot's full-resolution forward frames "
+                              "(MCAP, apscr-onboard --record-frames)")
+                  ->check(CLI::ExistingFile);
+  tum->excludes(rec);
+  rec->excludes(tum);
   cmd->add_option(
       "--camera", args->camera,
-      "its colour camera file (default: the freiburg1 one when the lists name freiburg1)");
+      "its colour camera file (default: the freiburg1 one when the lists name freiburg1; for a "
+      "recording, the forward camera it names)");
   cmd->add_option("--method", args->method, "features, features-icp or icp")->capture_default_str();
   cmd->add_option("--features", args->features, "orb or sift")->capture_default_str();
   cmd->add_option("--keyframe-threshold", args->keyframe_threshold,

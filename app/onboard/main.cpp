@@ -2,10 +2,12 @@
 // Modbus (--hardware), or against the built-in plant simulator (--sim), and serves the link to
 // the station.
 #include "apscr/cameras/aravis_camera.hpp"
+#include "apscr/cameras/mcap_camera.hpp"
 #include "apscr/cameras/opencv_cameras.hpp"
 #include "apscr/core/resources.hpp"
 #include "apscr/core/version.hpp"
 #include "apscr/hardware/modbus_hardware.hpp"
+#include "apscr/link/frame_recording.hpp"
 #include "apscr/link/robot_link.hpp"
 #include "apscr/onboard/log.hpp"
 #include "apscr/onboard/onboard_loop.hpp"
@@ -23,6 +25,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -31,6 +34,8 @@
 #include <sstream>
 #include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -244,7 +249,8 @@ int main(int argc, char** argv) {
                  "--sim), aravis-fake (Aravis's in-process fake camera serving the simulator's "
                  "frames, with --sim); with --hardware: aravis:DEVICE_ID (a GenICam camera "
                  "through Aravis), v4l2:/dev/videoN, video:FILE, folder:DIR (its images in name "
-                 "order), or none (the default)");
+                 "order), mcap:FILE (the full-resolution frames of a --record-frames recording, "
+                 "at their recorded times), or none (the default)");
   double ceiling_fps = 10.0;
   cli.add_option("--ceiling-fps", ceiling_fps,
                  "frame rate of a free-running ceiling camera (aravis, aravis-fake, folder, video; "
@@ -266,6 +272,30 @@ int main(int argc, char** argv) {
                  "render the forward RGB-D camera and run visual odometry every N ticks (0: the "
                  "wheels alone)")
       ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  std::string record_frames_dir;
+  cli.add_option("--record-frames", record_frames_dir,
+                 "a folder to record full-resolution camera frames in, on the robot's own disk "
+                 "(one MCAP file per run, frames-<UTC time>.mcap; the link carries only the "
+                 "station's downscaled view), for apscr localize / apscr odometry "
+                 "RECORDING.mcap or --ceiling-camera mcap:FILE; none by default");
+  double record_ceiling_every_s = 1.0;
+  cli.add_option("--record-ceiling-every", record_ceiling_every_s,
+                 "with --record-frames: seconds between recorded ceiling frames (0: only the "
+                 "frames before, of and after each rejected fix, which are always recorded)")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  double record_forward_every_s = 0.0;
+  cli.add_option("--record-forward-every", record_forward_every_s,
+                 "with --record-frames: seconds between recorded forward RGB-D frames (0: none; "
+                 "0.1 at the camera's 10 Hz: every one, for apscr odometry)")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  int record_frames_max_mb = 4000;
+  cli.add_option("--record-frames-max-mb", record_frames_max_mb,
+                 "with --record-frames: the file's size at which recording stops (the robot "
+                 "says so)")
+      ->check(CLI::Range(10, 1000000))
       ->capture_default_str();
   std::string config_file;
   cli.add_option("--config", config_file,
@@ -322,16 +352,15 @@ int main(int argc, char** argv) {
   if (ceiling_camera.empty()) ceiling_camera = sim ? "sim" : "none";
   const auto source_is = [&](const char* prefix) { return ceiling_camera.rfind(prefix, 0) == 0; };
   // A camera of the robot itself (not the simulator's): with --hardware only.
-  const bool real_camera =
-      source_is("aravis:") || source_is("v4l2:") || source_is("video:") || source_is("folder:");
+  const bool real_camera = source_is("aravis:") || source_is("v4l2:") || source_is("video:") ||
+                           source_is("folder:") || source_is("mcap:");
   if (ceiling_camera != "sim" && ceiling_camera != "aravis-fake" && ceiling_camera != "none" &&
       !real_camera) {
-    apscr::onboard::logf(
-        apscr::onboard::LogLevel::Error, "--ceiling-camera %s: %s", ceiling_camera.c_str(),
-        source_is("mcap:") ? "this source is not built yet; use sim, aravis-fake, "
-                             "aravis:DEVICE_ID, v4l2:/dev/videoN, video:FILE or folder:DIR"
-                           : "unknown; one of sim, aravis-fake, aravis:DEVICE_ID, "
-                             "v4l2:/dev/videoN, video:FILE, folder:DIR, none");
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                         "--ceiling-camera %s: unknown; one of sim, aravis-fake, "
+                         "aravis:DEVICE_ID, v4l2:/dev/videoN, video:FILE, folder:DIR, mcap:FILE, "
+                         "none",
+                         ceiling_camera.c_str());
     return 2;
   }
   if (!sim && (ceiling_camera == "sim" || ceiling_camera == "aravis-fake")) {
@@ -508,6 +537,10 @@ int main(int argc, char** argv) {
           auto camera = apscr::cameras::AravisCamera::open(ao);
           if (camera) real_ceiling = std::move(*camera);
           opened_camera = camera.status();
+        } else if (source_is("mcap:")) {
+          auto camera = apscr::cameras::McapCamera::open(what, playback);
+          if (camera) real_ceiling = std::move(*camera);
+          opened_camera = camera.status();
         } else if (source_is("folder:")) {
           auto camera = apscr::cameras::FolderCamera::open(what, playback);
           if (camera) real_ceiling = std::move(*camera);
@@ -657,6 +690,70 @@ int main(int argc, char** argv) {
     options.localization.start.pose = {robot_options.plant.start_x_m,
                                        robot_options.plant.layout.robot_lane_y_m, 0.0};
     options.localization.start.covariance = Eigen::Vector3d(4e-4, 2.5e-3, 1e-4).asDiagonal();
+    // The robot's own recording of full-resolution frames.
+    std::unique_ptr<apscr::link::FrameRecorder> frames;
+    if (!record_frames_dir.empty()) {
+      std::error_code ec;
+      if (!std::filesystem::is_directory(record_frames_dir, ec)) {
+        apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--record-frames %s: no such folder",
+                             record_frames_dir.c_str());
+        return 2;
+      }
+      const std::time_t now = std::time(nullptr);
+      char stamp[32];
+      std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", std::gmtime(&now));
+      apscr::link::FrameRecorderOptions fo;
+      fo.path = (std::filesystem::path(record_frames_dir) /
+                 ("frames-" + std::string(stamp) + "-" + std::to_string(::getpid()) + ".mcap"))
+                    .string();
+      fo.max_bytes = static_cast<std::uint64_t>(record_frames_max_mb) * 1000000u;
+      fo.metadata.push_back({"robot",
+                             {{"identity", link.identity()},
+                              {"software", std::string("apscr-onboard ") + apscr::core::kVersion},
+                              {"camera_file", camera_file},
+                              {"camera_z_m", std::to_string(options.camera_z_m)},
+                              {"ceiling_camera", ceiling_camera}}});
+      if (cameras.forward != nullptr) {
+        // The forward camera's lens, so that `apscr odometry --recording` needs no camera file.
+        const apscr::localization::CameraModel& c = cameras.forward->camera();
+        const auto num = [](double v) {
+          char b[32];
+          std::snprintf(b, sizeof b, "%.17g", v);
+          return std::string(b);
+        };
+        fo.metadata.push_back({"forward_camera",
+                               {{"width", std::to_string(c.width_px)},
+                                {"height", std::to_string(c.height_px)},
+                                {"fx", num(c.fx)},
+                                {"fy", num(c.fy)},
+                                {"cx", num(c.cx)},
+                                {"cy", num(c.cy)},
+                                {"k1", num(c.distortion[0])},
+                                {"k2", num(c.distortion[1])},
+                                {"p1", num(c.distortion[2])},
+                                {"p2", num(c.distortion[3])},
+                                {"k3", num(c.distortion[4])}}});
+      }
+      auto made = apscr::link::FrameRecorder::create(fo);
+      if (!made) {
+        apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--record-frames: %s",
+                             made.status().message().c_str());
+        return 2;
+      }
+      frames = std::move(*made);
+      cameras.frames = frames.get();
+      options.record_ceiling_every =
+          std::chrono::milliseconds(static_cast<std::int64_t>(record_ceiling_every_s * 1000.0));
+      options.record_forward_every =
+          std::chrono::milliseconds(static_cast<std::int64_t>(record_forward_every_s * 1000.0));
+      apscr::onboard::logf(apscr::onboard::LogLevel::Info,
+                           "recording full-resolution frames into %s (ceiling every %g s and "
+                           "around rejected fixes, forward %s)",
+                           fo.path.c_str(), record_ceiling_every_s,
+                           record_forward_every_s > 0.0
+                               ? ("every " + std::to_string(record_forward_every_s) + " s").c_str()
+                               : "none");
+    }
     apscr::onboard::OnboardLoop loop(options, *robot, link, plant_clock, wall_clock, cameras);
     std::signal(SIGHUP, onHangup);
     std::signal(SIGINT, onSignal);
@@ -766,6 +863,19 @@ int main(int argc, char** argv) {
           static_cast<unsigned long long>(b.fault_values),
           static_cast<unsigned long long>(b.out_of_range),
           static_cast<unsigned long long>(loop.stalls()));
+    }
+    if (frames) {
+      const apscr::core::Status closed = frames->close();
+      const apscr::link::FrameRecorderStats fs = frames->stats();
+      apscr::onboard::logf(closed.ok() && fs.error.empty() ? apscr::onboard::LogLevel::Info
+                                                           : apscr::onboard::LogLevel::Warning,
+                           "recorded %llu ceiling and %llu forward frames (%.1f MB) into %s; "
+                           "%llu dropped%s%s",
+                           static_cast<unsigned long long>(fs.ceiling_frames),
+                           static_cast<unsigned long long>(fs.rgbd_frames),
+                           static_cast<double>(fs.bytes) / 1e6, frames->path().c_str(),
+                           static_cast<unsigned long long>(fs.dropped),
+                           fs.error.empty() ? "" : "; ", fs.error.c_str());
     }
     if (dry_run) {
       nlohmann::json summary =

@@ -156,7 +156,7 @@ void CameraWorker::runFreeCeiling() {
           camera = std::exchange(new_camera_, std::nullopt);
         }
         if (camera) useCamera(*camera);
-        result = processCeiling(*frame);
+        result = processCeiling(std::move(*frame));
         silent_since = std::chrono::steady_clock::now();
       } else if (std::chrono::steady_clock::now() - silent_since >= options_.grab_timeout) {
         silent_since = std::chrono::steady_clock::now();
@@ -178,8 +178,7 @@ void CameraWorker::runFreeCeiling() {
 }
 
 CeilingResult CameraWorker::ceiling(const Request& r) {
-  const std::optional<localization::CameraFrame> frame =
-      ceiling_source_->grab(options_.grab_timeout);
+  std::optional<localization::CameraFrame> frame = ceiling_source_->grab(options_.grab_timeout);
   if (!frame) {
     CeilingResult out;
     out.fix.robot_ns = r.stamp_ns;
@@ -187,10 +186,21 @@ CeilingResult CameraWorker::ceiling(const Request& r) {
         "ceiling camera (" + ceiling_source_->describe() + "): " + ceiling_source_->lastError();
     return out;
   }
-  return processCeiling(*frame);
+  return processCeiling(std::move(*frame));
 }
 
-CeilingResult CameraWorker::processCeiling(const localization::CameraFrame& captured) {
+CeilingResult CameraWorker::processCeiling(localization::CameraFrame&& frame) {
+  CeilingResult out = solveCeiling(frame);
+  out.frame_index = ceiling_frames_++;
+  if (out.frame && options_.keep_full_frames) {
+    out.full_width = frame.width;
+    out.full_height = frame.height;
+    out.full = std::make_shared<const std::vector<std::uint8_t>>(std::move(frame.pixels));
+  }
+  return out;
+}
+
+CeilingResult CameraWorker::solveCeiling(const localization::CameraFrame& captured) {
   const localization::CameraFrame* frame = &captured;
   CeilingResult out;
   // A frame the camera file does not describe (another resolution, a binned or cropped camera,
@@ -240,6 +250,7 @@ CeilingResult CameraWorker::processCeiling(const localization::CameraFrame& capt
       readings = mean->readings;
     }
     attitude_sigma = options_.inclinometer_sigma_rad / std::sqrt(static_cast<double>(readings));
+    out.attitude = attitude;
   }
   localization::PoseSolverOptions solver;
   solver.camera_z_m = options_.camera_z_m;
@@ -272,7 +283,7 @@ ForwardResult CameraWorker::forward(const Request& r) {
     odometry_->reset();
     last_forward_.reset();
   }
-  const std::optional<localization::RgbdFrame> frame = forward_source_->grab(options_.grab_timeout);
+  std::optional<localization::RgbdFrame> frame = forward_source_->grab(options_.grab_timeout);
   if (!frame) {
     last_forward_.reset();  // a frame lost: the next one starts over
     return out;
@@ -303,6 +314,17 @@ ForwardResult CameraWorker::forward(const Request& r) {
       }
     }
     out.preview = std::move(p);
+  }
+  out.frame_index = forward_frames_ - 1;
+  if (options_.keep_full_frames && !images.gray.empty() &&
+      images.depth.size() == images.gray.size()) {
+    // The odometry and the preview have done with the frame: its images move into the result.
+    localization::RgbdImages& owned = frame->images;
+    out.full_width = images.width;
+    out.full_height = images.height;
+    out.metres_per_unit = images.metres_per_unit;
+    out.full_gray = std::make_shared<const std::vector<std::uint8_t>>(std::move(owned.gray));
+    out.full_depth = std::make_shared<const std::vector<std::uint16_t>>(std::move(owned.depth));
   }
   out.restarted = !last_forward_.has_value();
   out.ok = step.ok;

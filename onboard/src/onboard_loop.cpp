@@ -21,7 +21,8 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link
       start_(plant_clock.now()),
       robot_(robot),
       camera_sources_{options.camera_every_loops > 0 ? cameras.ceiling : nullptr,
-                      options.forward_camera_every_loops > 0 ? cameras.forward : nullptr},
+                      options.forward_camera_every_loops > 0 ? cameras.forward : nullptr,
+                      cameras.frames},
       localization_(options.localization, core::toNanoseconds(plant_clock.now()),
                     camera_sources_.forward ? std::optional<Eigen::Isometry3d>(
                                                   camera_sources_.forward->robotFromCamera())
@@ -35,6 +36,7 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link
             o.camera = options.camera;
             o.landmarks = options.landmarks;
             o.attitude = &attitude_;
+            o.keep_full_frames = cameras.frames != nullptr;
             return o;
           }(),
           camera_sources_.ceiling, camera_sources_.forward),
@@ -56,6 +58,25 @@ static_assert(core::RobotStatus::kModes == 3 && core::RobotStatus::kStatuses == 
               "the link's enumeration bounds must follow behaviors/");
 
 namespace {
+/// A frame this much early still counts as due by a recording rate (the camera's own jitter).
+constexpr std::int64_t kRecordSlackNs = 20'000'000;
+
+std::string fixOutcomeText(localization::FixOutcome outcome) {
+  switch (outcome) {
+    case localization::FixOutcome::Applied: return "applied";
+    case localization::FixOutcome::Pending:
+      return "pending: held until the odometry reaches its time, then applied or gated";
+    case localization::FixOutcome::RejectedGate: return "rejected: beyond the filter's gate";
+    case localization::FixOutcome::RejectedTooOld:
+      return "rejected: older than the filter's history";
+    case localization::FixOutcome::RejectedInvalid:
+      return "rejected: not finite, or its covariance not positive definite";
+    case localization::FixOutcome::RejectedNotStarted:
+      return "not fused: the filter has not started";
+  }
+  return "unknown";
+}
+
 /// A sensor's reading for the station: its value, or NaN when the reading is invalid or not a
 /// number (the station shows it invalid).
 double reading(const core::Stamped<double>& r) {
@@ -191,9 +212,21 @@ void OnboardLoop::takeCameraResults() {
     (void)link_.publishFix(last_fix_);
     // Each instant's fix is fused once: a camera that repeats a frame (or a stamp) adds no
     // information, and fusing it again would make the filter overconfident.
+    std::optional<localization::FixOutcome> outcome;
     if (last_fix_.ok && (!last_fused_fix_ns_ || last_fix_.robot_ns > *last_fused_fix_ns_)) {
       last_fused_fix_ns_ = last_fix_.robot_ns;
-      (void)localization_.onFix(last_fix_);
+      outcome = localization_.onFix(last_fix_);
+    }
+    if (camera_sources_.frames != nullptr && r.frame) {
+      // Rejected: landmarks were seen but gave no fix, or the filter refused the fix. A frame
+      // with no landmark in view is no rejected fix (between landmarks it is the normal case).
+      const bool refused = outcome && *outcome != localization::FixOutcome::Applied &&
+                           *outcome != localization::FixOutcome::Pending &&
+                           *outcome != localization::FixOutcome::RejectedNotStarted;
+      const bool unsolved = !last_fix_.ok && !last_fix_.landmarks.empty();
+      const std::string text = last_fix_.ok ? (outcome ? fixOutcomeText(*outcome) : "not fused")
+                                            : "no fix: " + last_fix_.error;
+      recordCeiling(r, refused || unsolved, text);
     }
   }
   for (const ForwardResult& r : cameras_.takeForward()) {
@@ -205,7 +238,75 @@ void OnboardLoop::takeCameraResults() {
       (void)link_.publishRgbdPreview(p.gray.data(), p.depth.data(), p.width, p.height,
                                      p.metres_per_unit, r.stamp_ns);
     }
+    if (camera_sources_.frames != nullptr && r.full_gray &&
+        options_.record_forward_every.count() > 0 &&
+        (!last_forward_recorded_ns_ || r.stamp_ns < *last_forward_recorded_ns_ ||
+         r.stamp_ns - *last_forward_recorded_ns_ >=
+             std::chrono::nanoseconds(options_.record_forward_every).count() - kRecordSlackNs)) {
+      last_forward_recorded_ns_ = r.stamp_ns;
+      link::FullRgbdFrame f;
+      f.stamp_ns = r.stamp_ns;
+      f.frame_index = r.frame_index;
+      f.width = r.full_width;
+      f.height = r.full_height;
+      f.metres_per_unit = r.metres_per_unit;
+      f.gray = r.full_gray;
+      f.depth = r.full_depth;
+      noteRecorded(camera_sources_.frames->post(std::move(f)));
+    }
   }
+}
+
+void OnboardLoop::noteRecorded(bool queued) {
+  const link::FrameRecorderStats st = camera_sources_.frames->stats();
+  if (st.stopped && !st.error.empty()) {
+    recording_problem_.report("frames are no longer recorded: " + st.error);
+  } else if (!queued) {
+    recording_problem_.report("full-resolution frames dropped: the recorder's disk is behind (" +
+                              std::to_string(st.dropped) + " so far)");
+  } else {
+    recording_problem_.clear("full-resolution frames are recorded again");
+  }
+}
+
+void OnboardLoop::recordCeiling(const CeilingResult& r, bool rejected, const std::string& outcome) {
+  if (!r.full) return;
+  link::FullCeilingFrame f;
+  f.stamp_ns = r.fix.robot_ns;
+  f.frame_index = r.frame_index;
+  f.width = r.full_width;
+  f.height = r.full_height;
+  f.attitude_valid = r.attitude.has_value();
+  if (r.attitude) {
+    f.roll_rad = r.attitude->roll_rad;
+    f.pitch_rad = r.attitude->pitch_rad;
+  }
+  f.fix_ok = r.fix.ok;
+  f.fix_outcome = outcome;
+  f.pixels = r.full;
+  const std::int64_t every = std::chrono::nanoseconds(options_.record_ceiling_every).count();
+  bool record = false;
+  if (rejected) {
+    if (previous_ceiling_ && !previous_recorded_) {
+      previous_ceiling_->reason = link::FrameReason::BeforeRejected;
+      noteRecorded(camera_sources_.frames->post(std::move(*previous_ceiling_)));
+    }
+    f.reason = link::FrameReason::Rejected;
+    record = true;
+    record_next_after_rejected_ = true;
+  } else if (record_next_after_rejected_) {
+    f.reason = link::FrameReason::AfterRejected;
+    record = true;
+    record_next_after_rejected_ = false;
+  } else if (every > 0 && (!last_ceiling_recorded_ns_ || f.stamp_ns < *last_ceiling_recorded_ns_ ||
+                           f.stamp_ns - *last_ceiling_recorded_ns_ >= every - kRecordSlackNs)) {
+    f.reason = link::FrameReason::Periodic;
+    record = true;
+  }
+  if (record && f.reason == link::FrameReason::Periodic) last_ceiling_recorded_ns_ = f.stamp_ns;
+  previous_ceiling_ = f;  // shares the pixels
+  previous_recorded_ = record;
+  if (record) noteRecorded(camera_sources_.frames->post(std::move(f)));
 }
 
 bool OnboardLoop::answerCommands() {

@@ -55,3 +55,10 @@ localization:
   wheel_noise_along_per_m: 0.05    # the filter's model of the wheels' odometry
   wheel_noise_across_per_m: 0.02
   wheel_noise_yaw_per_m: 0.01
+recording:
+  # Full-resolution frames on the robot's own disk, for localizing a run again
+  # (apscr localize / apscr odometry RECORDING.mcap). The folder must exist.
+  # frames_dir: /var/lib/apscr/frames
+  ceiling_every_s: 1           # a ceiling frame a second, and those around every rejected fix
+  forward_every_s: 0           # forward RGB-D frames: none (0.1: every one)
+  frames_max_mb: 4000          # recording stops at this size

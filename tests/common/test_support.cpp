@@ -97,4 +97,17 @@ CommandRun runCommand(const std::string& command_line) {
   return run;
 }
 
+ScratchDir::ScratchDir(const std::string& name) {
+  static std::atomic<int> made{0};
+  path_ = std::filesystem::temp_directory_path() /
+          ("apscr-" + name + "-" + std::to_string(getpid()) + "-" + std::to_string(made++));
+  std::filesystem::remove_all(path_);
+  std::filesystem::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
 }  // namespace apscr::test

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -96,6 +97,23 @@ class HeldTeleop {
   std::atomic<bool> stop_{false};
   bool released_ = false;
   std::thread thread_;
+};
+
+/// A folder of the test's own under the system's temporary folder, made empty and removed with
+/// everything in it when it goes.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name);
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::filesystem::path operator/(const std::string& name) const {
+    return path_ / name;
+  }
+
+ private:
+  std::filesystem::path path_;
 };
 
 /// Polls `condition` every 10 ms until it holds (true) or `timeout` passes (false).

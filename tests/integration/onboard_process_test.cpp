@@ -6,6 +6,7 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 namespace apscr {
@@ -524,6 +526,96 @@ TEST_F(OnboardProcess, OnATiltingFloorTheFixesStillAgreeWithTheParkedTruth) {
   // ceiling 4.8 m above the camera were it solved as level.
   EXPECT_NEAR(fix->pose.pose.x_m, 3.0, 0.005);
   EXPECT_NEAR(fix->pose.pose.y_m, core::defaultPlantLayout().robot_lane_y_m - 0.03, 0.005);
+}
+
+// The robot records full-resolution ceiling frames on its own disk: one a second, and the
+// frames before, of and after each fix it rejects. `apscr localize` localizes the recording
+// again, each frame with the inclinometer reading the robot solved it with: on a floor rolling
+// by 3 degrees the poses agree with where the robot stands, and the frames of a base tilted
+// beyond the limit are refused for the tilt again.
+TEST_F(OnboardProcess, ItsRecordedFullResolutionFramesAreLocalizedAgainByApscrLocalize) {
+  test::ScratchDir dir("onboard-frames");
+  start({"--sim-tilt-deg", "3", "--start-x-m", "3.0", "--record-frames", dir.path().string(),
+         "--record-ceiling-every", "0.5", "--record-forward-every", "0.1"});
+  std::this_thread::sleep_for(milliseconds(1500));
+  // The base tilts by 8 degrees for half a second: every frame of it is refused.
+  const core::SimFaultRequest tilt = station_->injectSimFault("tilt", 0.5);
+  ASSERT_FALSE(tilt.command_id.empty());
+  ASSERT_TRUE(waitForState([](const core::RobotStatus& st) { return !st.faults.empty(); },
+                           milliseconds(5000)));
+  std::this_thread::sleep_for(milliseconds(1500));
+  ASSERT_EQ(onboard_->stop(), 0);
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 1U);
+  EXPECT_EQ(files[0].filename().string().rfind("frames-", 0), 0U) << files[0];
+
+  const std::string root = APSCR_SOURCE_DIR;
+  const test::CommandRun run =
+      test::runCommand(std::string(APSCR_CLI_EXE) + " localize --camera " + root +
+                       "/resources/cameras/ir_upward.yml --map " + root +
+                       "/resources/maps/plant_landmarks.yaml --camera-z 1.2 " + files[0].string());
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  std::map<std::string, int> reasons;
+  std::vector<std::uint64_t> indexes;
+  std::optional<std::uint64_t> first_rejected;
+  int agreeing = 0;
+  int refused_for_tilt = 0;
+  for (const std::string& text : run.lines) {
+    const auto line = nlohmann::json::parse(text);
+    EXPECT_EQ(line["image"].get<std::string>().rfind(files[0].string() + "@", 0), 0U) << text;
+    const std::string reason = line["reason"];
+    ++reasons[reason];
+    indexes.push_back(line["frame_index"].get<std::uint64_t>());
+    if (reason == "rejected" && !first_rejected) first_rejected = indexes.back();
+    EXPECT_TRUE(line["attitude"]["recorded"].get<bool>()) << text;
+    if (reason == "rejected") {
+      // Refused by the robot, and again here: the frame's own reading is beyond the limit.
+      EXPECT_FALSE(line["robot_fix"]["ok"].get<bool>()) << text;
+      EXPECT_FALSE(line["ok"].get<bool>()) << text;
+      if (line.contains("error") &&
+          line["error"].get<std::string>().find("tilt") != std::string::npos) {
+        ++refused_for_tilt;
+      }
+    } else if (line["ok"].get<bool>() && line["robot_fix"]["ok"].get<bool>()) {
+      // Solved as the robot solved it: where it stands (3 degrees of roll would be 0.16 m).
+      EXPECT_NEAR(line["x"].get<double>(), 3.0, 0.005) << text;
+      EXPECT_NEAR(line["y"].get<double>(), core::defaultPlantLayout().robot_lane_y_m - 0.03, 0.005)
+          << text;
+      ++agreeing;
+    }
+  }
+  EXPECT_GE(reasons["periodic"], 4) << run.lines.size() << " lines";
+  EXPECT_GE(reasons["rejected"], 2);
+  // The frame before the first rejected one is there (recorded for it, or by the rate), and
+  // the one after the last (one tilt, one run of rejected frames).
+  ASSERT_TRUE(first_rejected.has_value());
+  EXPECT_LE(reasons["before-rejected"], 1);
+  EXPECT_NE(std::find(indexes.begin(), indexes.end(), *first_rejected - 1), indexes.end());
+  EXPECT_EQ(reasons["after-rejected"], 1);
+  EXPECT_TRUE(std::is_sorted(indexes.begin(), indexes.end()));
+  EXPECT_EQ(refused_for_tilt, reasons["rejected"]);
+  EXPECT_GE(agreeing, 4);
+
+  // Every forward frame of the same recording, through `apscr odometry` with the lens the
+  // recording names: the robot stood still, and so does the camera's trajectory.
+  const std::filesystem::path trajectory = dir / "trajectory.txt";
+  const test::CommandRun odometry =
+      test::runCommand(std::string(APSCR_CLI_EXE) + " odometry --recording " + files[0].string() +
+                       " -o " + trajectory.string());
+  ASSERT_EQ(odometry.status, 0) << odometry.stderr_text;
+  std::ifstream in(trajectory);
+  std::string text;
+  int poses = 0;
+  while (std::getline(in, text)) {
+    if (text.empty() || text[0] == '#') continue;
+    std::istringstream fields(text);
+    double t = 0, x = 0, y = 0, z = 0;
+    ASSERT_TRUE(fields >> t >> x >> y >> z) << text;
+    EXPECT_LT(std::hypot(x, y, z), 0.01) << text;
+    ++poses;
+  }
+  EXPECT_GE(poses, 25);  // 10 a second over about 4.5 s
 }
 
 // A new camera file is taken while the robot runs: with a wrong principal point the fixes are off;

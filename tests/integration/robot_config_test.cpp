@@ -175,7 +175,10 @@ TEST_F(RobotConfig, ACeilingCameraThatCannotBeUsedIsRefusedSayingWhy) {
            {"--sim --ceiling-camera aravis:Basler-1234 --duration 1",
             "a real camera sees the real ceiling"},
            {"--sim --ceiling-camera mcap:session.mcap --duration 1",
-            "this source is not built yet"},
+            "a real camera sees the real ceiling"},
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera "
+            "mcap:/nonexistent-apscr.mcap",
+            "/nonexistent-apscr.mcap"},
            {"--sim --ceiling-camera folder:/tmp --duration 1",
             "a real camera sees the real ceiling"},
            {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera "

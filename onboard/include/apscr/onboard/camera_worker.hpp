@@ -6,6 +6,7 @@
 #include "apscr/localization/circle_detector.hpp"
 #include "apscr/localization/ir_detector.hpp"
 #include "apscr/localization/landmark_map.hpp"
+#include "apscr/localization/pose_solver.hpp"
 #include "apscr/localization/rgbd_odometry.hpp"
 #include "apscr/onboard/attitude_history.hpp"
 
@@ -29,6 +30,14 @@ struct CeilingResult {
   int height = 0;
   int downscale = 1;
   bool frame = false;  ///< a frame came (false: the camera gave none, fix.error says why)
+  std::uint64_t frame_index = 0;  ///< frames the camera delivered before this one
+  /// The inclinometer's reading the frame was solved with (none: solved as level).
+  std::optional<localization::Attitude> attitude;
+  /// The frame at full resolution (CameraWorkerOptions::keep_full_frames), for the robot's
+  /// own recording; moved out of the camera's frame, never copied.
+  std::shared_ptr<const std::vector<std::uint8_t>> full;
+  int full_width = 0;
+  int full_height = 0;
 };
 
 /// A forward frame at half size for the station's RGB-D preview (apscr_rgbd_preview).
@@ -49,6 +58,13 @@ struct ForwardResult {
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
   int inliers = 0;
   std::optional<RgbdPreview> preview;  ///< on every kRgbdPreviewEvery-th frame
+  std::uint64_t frame_index = 0;       ///< frames the camera delivered before this one
+  /// The frame at full size (CameraWorkerOptions::keep_full_frames), moved, never copied.
+  std::shared_ptr<const std::vector<std::uint8_t>> full_gray;
+  std::shared_ptr<const std::vector<std::uint16_t>> full_depth;
+  int full_width = 0;
+  int full_height = 0;
+  double metres_per_unit = 0.0;
 };
 
 /// One forward frame in this many goes out as a preview (10 Hz frames: 2 Hz previews).
@@ -73,6 +89,8 @@ struct CameraWorkerOptions {
   /// The inclinometer's noise per reading (the robot's belief): its mean's error, times the
   /// ceiling's height above the camera, is added to each fix's covariance.
   double inclinometer_sigma_rad = 0.0005;
+  /// Every result carries its frame at full resolution (the robot records some of them).
+  bool keep_full_frames = false;
 };
 
 /// The cameras' work off the control loop's thread: taking the frames from the camera sources,
@@ -113,7 +131,9 @@ class CameraWorker {
   /// A free-running ceiling camera: every frame it delivers, on its own thread.
   void runFreeCeiling();
   CeilingResult ceiling(const Request& r);
-  CeilingResult processCeiling(const localization::CameraFrame& frame);
+  /// Solves the frame, then moves its pixels into the result when they are kept.
+  CeilingResult processCeiling(localization::CameraFrame&& frame);
+  CeilingResult solveCeiling(const localization::CameraFrame& frame);
   void useCamera(const localization::CameraModel& camera);
   ForwardResult forward(const Request& r);
 
@@ -121,9 +141,8 @@ class CameraWorker {
   localization::CeilingCameraSource* ceiling_source_;
   localization::RgbdCameraSource* forward_source_;
   const bool free_running_;
-  double ceiling_above_camera_m_ =
-      0.0;  ///< the highest landmark above the camera  ///< the ceiling camera runs free: its own
-            ///< thread (set before both)
+  double ceiling_above_camera_m_ = 0.0;  ///< the highest landmark above the camera
+  std::uint64_t ceiling_frames_ = 0;     ///< the one thread that takes ceiling frames only
   // The worker thread's own: rebuilt when the camera file changes.
   std::unique_ptr<localization::IrLandmarkDetector> ir_detector_;
   std::unique_ptr<localization::CircleMarkerDetector> circle_detector_;

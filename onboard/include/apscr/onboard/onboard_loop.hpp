@@ -2,6 +2,7 @@
 
 #include "apscr/behaviors/sensor_health.hpp"
 #include "apscr/core/time.hpp"
+#include "apscr/link/frame_recording.hpp"
 #include "apscr/link/robot_link.hpp"
 #include "apscr/localization/camera_model.hpp"
 #include "apscr/localization/landmark_map.hpp"
@@ -54,12 +55,21 @@ struct OnboardOptions {
   /// The robot's camera file (which may be reloaded while running) and landmark map.
   localization::CameraModel camera;
   localization::LandmarkMap landmarks;
+  /// With a frame recorder (OnboardCameras::frames): a full-resolution ceiling frame at most
+  /// this often (robot time; 0: only those around rejected fixes), and the frames before,
+  /// of and after each rejected fix ...
+  std::chrono::milliseconds record_ceiling_every{1000};
+  /// ... and a forward RGB-D frame at most this often (0: none; the camera's period: every
+  /// one, for `apscr odometry RECORDING.mcap`).
+  std::chrono::milliseconds record_forward_every{0};
 };
 
 /// The robot's cameras, each null when the robot has none (or runs without it).
 struct OnboardCameras {
   localization::CeilingCameraSource* ceiling = nullptr;
   localization::RgbdCameraSource* forward = nullptr;
+  /// Records full-resolution frames on the robot's disk; null: none recorded.
+  link::FrameRecorder* frames = nullptr;
 };
 
 /// One iteration of the onboard loop: read (commands, heartbeats) -> update (the controller
@@ -96,6 +106,10 @@ class OnboardLoop {
   /// The cameras' results finished since the last loop: fixes and frames published, both into
   /// the localization at their capture stamps.
   void takeCameraResults();
+  /// Records the ceiling frame when the rate or a rejected fix (before, at, after) asks.
+  void recordCeiling(const CeilingResult& r, bool rejected, const std::string& outcome);
+  /// Logs (once) when the recorder dropped a frame or stopped.
+  void noteRecorded(bool queued);
 
   OnboardOptions options_;
   link::RobotLink& link_;
@@ -133,8 +147,15 @@ class OnboardLoop {
   LogOnce wheel_problem_{LogLevel::Warning};
   static constexpr std::int64_t kFrameEveryNs = 90'000'000;
   std::optional<std::int64_t> last_frame_sent_ns_;
-  std::optional<std::int64_t> last_fused_fix_ns_;  ///< the stamp of the last fix fused  ///< the
-                                                   ///< last ceiling frame sent (robot clock)
+  std::optional<std::int64_t> last_fused_fix_ns_;  ///< the stamp of the last fix fused
+  // The robot's own recording of full-resolution frames.
+  std::optional<std::int64_t> last_ceiling_recorded_ns_;  ///< by the rate
+  std::optional<std::int64_t> last_forward_recorded_ns_;
+  /// The last ceiling frame, kept (shared, not copied) in case the next fix is rejected.
+  std::optional<link::FullCeilingFrame> previous_ceiling_;
+  bool previous_recorded_ = false;  ///< previous_ceiling_ is in the recording already
+  bool record_next_after_rejected_ = false;
+  LogOnce recording_problem_{LogLevel::Warning};
 };
 
 /// The robot's state in its link form; `sensor_summary` is the sensor health's one line.
