@@ -6,6 +6,7 @@ pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
-apscr_library(cameras SOURCES src/aravis_camera.cpp src/mcap_camera.cpp src/opencv_cameras.cpp)
+apscr_library(cameras SOURCES src/aravis_camera.cpp src/mcap_camera.cpp src/opencv_cameras.cpp
+              src/tum_rgbd_camera.cpp)
 target_link_libraries(apscr_cameras PUBLIC apscr::localization PRIVATE apscr::robot_link PkgConfig::ARAVIS ${OpenCV_LIBS})
 target_include_directories(apscr_cameras SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -45,7 +45,9 @@ apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp LIBS apscr::
 apscr_test(aravis_camera_test LABEL integration TIMEOUT 120 SOURCES cameras/aravis_camera_test.cpp
            LIBS apscr::cameras apscr::onboard apscr::sim)
 apscr_test(opencv_cameras_test LABEL integration TIMEOUT 120 SOURCES cameras/opencv_cameras_test.cpp
-           cameras/mcap_camera_test.cpp LIBS apscr::cameras apscr::onboard apscr::sim)
+           cameras/mcap_camera_test.cpp cameras/tum_rgbd_camera_test.cpp
+           LIBS apscr::cameras apscr::onboard apscr::sim)
+target_compile_definitions(opencv_cameras_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 target_link_libraries(opencv_cameras_test PRIVATE ${OpenCV_LIBS})
 # The fake camera's tests, traced: not one socket of an internet family (no discovery).

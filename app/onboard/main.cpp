@@ -4,6 +4,7 @@
 #include "apscr/cameras/aravis_camera.hpp"
 #include "apscr/cameras/mcap_camera.hpp"
 #include "apscr/cameras/opencv_cameras.hpp"
+#include "apscr/cameras/tum_rgbd_camera.hpp"
 #include "apscr/core/resources.hpp"
 #include "apscr/core/version.hpp"
 #include "apscr/hardware/modbus_hardware.hpp"
@@ -273,6 +274,23 @@ int main(int argc, char** argv) {
                  "wheels alone)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
+  std::string forward_camera;
+  cli.add_option("--forward-camera", forward_camera,
+                 "the forward RGB-D camera: sim (the simulator's renderer; the default with "
+                 "--sim), tum:DIR (a TUM RGB-D sequence played as the camera at its recorded "
+                 "rate, from the start again at its end; its lens from --forward-camera-file), or "
+                 "none (the wheels alone; the default with --hardware)");
+  std::string forward_camera_file;
+  cli.add_option("--forward-camera-file", forward_camera_file,
+                 "the forward camera's lens (OpenCV YAML); default for tum:DIR "
+                 "resources/cameras/tum_freiburg1.yml (the TUM sequences' Kinect)");
+  std::vector<double> forward_mount{0.75, 0.0, 0.65, 10.0};
+  cli.add_option("--forward-camera-mount", forward_mount,
+                 "X,Y,Z,TILT_DEG: where the forward camera sits on the robot (metres from the "
+                 "robot origin, forward, left, up) and how far it looks down (degrees)")
+      ->expected(4)
+      ->delimiter(',')
+      ->capture_default_str();
   std::string record_frames_dir;
   cli.add_option("--record-frames", record_frames_dir,
                  "a folder to record full-resolution camera frames in, on the robot's own disk "
@@ -468,6 +486,42 @@ int main(int argc, char** argv) {
     std::unique_ptr<apscr::sim::RenderedCeilingFeed> fake_feed;  // before the camera it feeds
     std::unique_ptr<apscr::cameras::AravisCamera> aravis;
     std::unique_ptr<apscr::localization::CeilingCameraSource> real_ceiling;  // --hardware
+    if (forward_camera.empty()) forward_camera = sim ? "sim" : "none";
+    const bool tum_camera = forward_camera.rfind("tum:", 0) == 0;
+    if (forward_camera != "sim" && forward_camera != "none" && !tum_camera) {
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                           "--forward-camera %s: unknown; one of sim, tum:DIR, none",
+                           forward_camera.c_str());
+      return 2;
+    }
+    if (!sim && forward_camera == "sim") {
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                           "--forward-camera sim needs --sim: it shows the simulated plant");
+      return 2;
+    }
+    std::unique_ptr<apscr::cameras::TumRgbdCamera> tum_forward;
+    if (tum_camera) {
+      const std::string lens = forward_camera_file.empty()
+                                   ? apscr::core::findResource("cameras/tum_freiburg1.yml").string()
+                                   : forward_camera_file;
+      apscr::cameras::PlaybackOptions playback;
+      playback.time_scale = options.time_scale;
+      playback.loop = true;
+      auto opened = apscr::cameras::TumRgbdCamera::open(
+          forward_camera.substr(4), apscr::localization::readCameraFile(lens),
+          apscr::localization::forwardCameraMount(
+              Eigen::Vector3d(forward_mount[0], forward_mount[1], forward_mount[2]),
+              forward_mount[3] * std::numbers::pi / 180.0),
+          playback);
+      if (!opened) {
+        apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--forward-camera %s: %s",
+                             forward_camera.c_str(), opened.status().message().c_str());
+        return 2;
+      }
+      tum_forward = std::move(*opened);
+      apscr::onboard::logf(apscr::onboard::LogLevel::Info, "forward camera: %s",
+                           tum_forward->describe().c_str());
+    }
     apscr::onboard::OnboardCameras cameras;
     if (sim) {
       simulated =
@@ -506,12 +560,15 @@ int main(int argc, char** argv) {
         sim_ceiling =
             std::make_unique<apscr::sim::SimulatedCeilingCamera>(true_pose, ceiling_options);
       }
-      sim_forward =
-          std::make_unique<apscr::sim::SimulatedRgbdCamera>(true_pose, robot_options.plant.layout);
-      cameras = {sim_ceiling
-                     ? static_cast<apscr::localization::CeilingCameraSource*>(sim_ceiling.get())
-                     : aravis.get(),
-                 sim_forward.get()};
+      if (forward_camera == "sim") {
+        sim_forward = std::make_unique<apscr::sim::SimulatedRgbdCamera>(true_pose,
+                                                                        robot_options.plant.layout);
+      }
+      cameras = {
+          sim_ceiling ? static_cast<apscr::localization::CeilingCameraSource*>(sim_ceiling.get())
+                      : aravis.get(),
+          tum_forward ? static_cast<apscr::localization::RgbdCameraSource*>(tum_forward.get())
+                      : sim_forward.get()};
     } else {
       const auto endpoint = apscr::hardware::parseModbusEndpoint(hardware_spec);
       if (!endpoint) {
@@ -561,6 +618,7 @@ int main(int argc, char** argv) {
                              real_ceiling->describe().c_str());
         cameras.ceiling = real_ceiling.get();
       }
+      cameras.forward = tum_forward.get();
       apscr::hardware::RegisterMap map = apscr::hardware::readRegisterMap(register_map_file);
       const auto watchdog_ms = static_cast<int>(
           std::chrono::duration_cast<std::chrono::milliseconds>(map.watchdog_timeout).count());

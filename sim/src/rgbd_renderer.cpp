@@ -1,5 +1,7 @@
 #include "apscr/sim/rgbd_renderer.hpp"
 
+#include "apscr/localization/camera_source.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -51,16 +53,7 @@ constexpr std::array<std::array<double, 3>, 9> kTints{
 }  // namespace
 
 Eigen::Isometry3d RgbdMount::robotFromCamera() const {
-  // Camera axes in the robot frame: z (view) forward and tilted down, x right, y down.
-  const Eigen::Vector3d view(std::cos(tilt_down_rad), 0.0, -std::sin(tilt_down_rad));
-  const Eigen::Vector3d right(0.0, -1.0, 0.0);
-  const Eigen::Vector3d down = view.cross(right);
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear().col(0) = right;
-  t.linear().col(1) = down;
-  t.linear().col(2) = view;
-  t.translation() = position_m;
-  return t;
+  return localization::forwardCameraMount(position_m, tilt_down_rad);
 }
 
 Eigen::Vector3d RgbdMount::upInCamera() const {

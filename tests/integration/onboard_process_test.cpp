@@ -618,6 +618,23 @@ TEST_F(OnboardProcess, ItsRecordedFullResolutionFramesAreLocalizedAgainByApscrLo
   EXPECT_GE(poses, 25);  // 10 a second over about 4.5 s
 }
 
+// The forward camera played from the real TUM excerpt: its frames reach the robot's visual
+// odometry through the same worker as the simulator's.
+TEST_F(OnboardProcess, ATumSequenceAsTheForwardCameraFeedsTheVisualOdometry) {
+  start({"--forward-camera",
+         std::string("tum:") + APSCR_SOURCE_DIR + "/tests/data/tum_rgbd_fr1_rpy_excerpt"});
+  const auto deadline = Clock::now() + milliseconds(10000);
+  std::optional<link::PoseSample> pose;
+  while (Clock::now() < deadline && !(pose && pose->health.vo_frames >= 10)) {
+    (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
+    pose = station_->latestPose();
+  }
+  ASSERT_TRUE(pose.has_value());
+  EXPECT_GE(pose->health.vo_frames, 10U);
+  // Most frame pairs are tracked (a failure at each jump back to the start of the excerpt).
+  EXPECT_LT(pose->health.vo_failures, pose->health.vo_frames / 2);
+}
+
 // A new camera file is taken while the robot runs: with a wrong principal point the fixes are off;
 // once the right file is written over it, they agree with the pose again, without a restart.
 TEST_F(OnboardProcess, ReloadsItsCameraFileWithoutARestart) {

@@ -187,6 +187,11 @@ TEST_F(RobotConfig, ACeilingCameraThatCannotBeUsedIsRefusedSayingWhy) {
            {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera video:/nonexistent.avi",
             "video /nonexistent.avi: no such file"},
            {"--sim --ceiling-camera webcam --duration 1", "unknown; one of sim, aravis-fake"},
+           {"--sim --forward-camera kinect --duration 1", "unknown; one of sim, tum:DIR, none"},
+           {"--sim --forward-camera tum:/nonexistent-apscr-tum --duration 1",
+            "TUM sequence /nonexistent-apscr-tum"},
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --forward-camera sim",
+            "--forward-camera sim needs --sim"},
            {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera aravis-fake",
             "--ceiling-camera aravis-fake needs --sim"}}) {
     const auto run = test::runCommand(onboard(args));

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -77,6 +78,21 @@ class RgbdCameraSource : public FrameSource<RgbdFrame> {
   /// The world's up direction in the camera frame, standing level (the odometry's prior).
   [[nodiscard]] virtual Eigen::Vector3d upInCamera() const = 0;
 };
+
+/// Where a forward camera sits on the robot (robot frame: x forward, y left, z up): at
+/// `position_m`, looking forward and tilted down by `tilt_down_rad`, upright (image x to the
+/// robot's right, image y down). The robot_from_camera motion of RgbdCameraSource.
+[[nodiscard]] inline Eigen::Isometry3d forwardCameraMount(const Eigen::Vector3d& position_m,
+                                                          double tilt_down_rad) {
+  const Eigen::Vector3d view(std::cos(tilt_down_rad), 0.0, -std::sin(tilt_down_rad));
+  const Eigen::Vector3d right(0.0, -1.0, 0.0);
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear().col(0) = right;
+  t.linear().col(1) = view.cross(right);
+  t.linear().col(2) = view;
+  t.translation() = position_m;
+  return t;
+}
 
 /// The pixels of a camera that a camera library simulates in-process (Aravis's fake camera):
 /// the robot's side triggers it as it triggers any camera; the library's own thread asks for
