@@ -74,3 +74,27 @@ if(APSCR_BUILD_TESTS)
   set_tests_properties(modbus_bench_runs PROPERTIES LABELS bench TIMEOUT 120
     PASS_REGULAR_EXPRESSION "\"bench\":\"modbus_summary\"")
 endif()
+
+# The ceiling camera's capture-to-fix path through Aravis's fake camera (no network).
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(ceiling_capture_bench ceiling_capture_bench.cpp)
+apscr_target(ceiling_capture_bench)
+target_link_libraries(ceiling_capture_bench PRIVATE apscr::cameras apscr::onboard apscr::sim
+                      nlohmann_json::nlohmann_json)
+if(APSCR_BUILD_TESTS)
+  add_test(NAME ceiling_capture_bench_runs COMMAND ceiling_capture_bench --quick)
+  set_tests_properties(ceiling_capture_bench_runs PROPERTIES LABELS bench TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "\"bench\":\"ceiling_capture\".*\"ok\":true")
+endif()
+
+# The 60 m localization run on a tilting floor against a level one (the test's harness).
+add_executable(tilt_localization_bench tilt_localization_bench.cpp)
+apscr_target(tilt_localization_bench)
+target_include_directories(tilt_localization_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/onboard)
+target_link_libraries(tilt_localization_bench PRIVATE apscr::onboard apscr::sim
+                      nlohmann_json::nlohmann_json)
+if(APSCR_BUILD_TESTS)
+  add_test(NAME tilt_localization_bench_runs COMMAND tilt_localization_bench --quick)
+  set_tests_properties(tilt_localization_bench_runs PROPERTIES LABELS bench TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "\"bench\":\"tilt_localization\".*\"ok\":true")
+endif()

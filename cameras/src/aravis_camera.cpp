@@ -45,6 +45,7 @@ struct AravisCamera::Impl {
   mutable std::mutex mutex;
   std::map<const ArvBuffer*, std::optional<std::int64_t>> fed_stamps;  ///< the feed's, per buffer
   std::optional<RobotClockMap> clock;  ///< the robot's clock at the last trigger
+  std::uint64_t last_raw_id = 0;       ///< the camera's own id of the last frame taken
   std::uint64_t triggers = 0;
   AravisStats stats;
   std::string last_error;
@@ -319,12 +320,21 @@ std::optional<localization::CameraFrame> AravisCamera::grab(std::chrono::millise
   }
   frame.stamp_ns = *stamp;
   std::lock_guard lock(m.mutex);
-  if (m.stats.frames > 0 && id > m.stats.last_frame_id + 1) {
-    const std::uint64_t gap = id - m.stats.last_frame_id - 1;
+  if (m.stats.frames == 0) {
+    m.stats.first_frame_id = id;
+    m.stats.last_frame_id = id;
+  } else {
+    // GigE Vision's block ids are 16 bits and skip 0: 65535 is followed by 1. Counted on
+    // unwrapped, so a wrap is no gap (and a gap across it is one).
+    const std::uint64_t step = id > m.last_raw_id ? id - m.last_raw_id
+                               : m.last_raw_id <= 65535 && id <= 65535
+                                   ? 65535 - m.last_raw_id + id
+                                   : 1;  // an id that went back otherwise: a restart, no gap
+    const std::uint64_t gap = step - 1;
     m.stats.missing_ids += gap > skipped ? gap - skipped : 0;  // skipped ones were ours
+    m.stats.last_frame_id += step;
   }
-  if (m.stats.frames == 0) m.stats.first_frame_id = id;
-  m.stats.last_frame_id = id;
+  m.last_raw_id = id;
   ++m.stats.frames;
   m.last_error.clear();
   return frame;

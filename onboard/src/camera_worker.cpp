@@ -121,6 +121,7 @@ void CameraWorker::run() {
         last_forward_.reset();
       }
     }
+    if (c && options_.on_fix) options_.on_fix(c->fix);
     lock.lock();
     if (c) ceiling_done_.push_back(std::move(*c));
     if (f) forward_done_.push_back(*f);
@@ -171,6 +172,7 @@ void CameraWorker::runFreeCeiling() {
       result->fix.error = std::string("ceiling camera: ") + e.what();
     }
     if (result) {
+      if (options_.on_fix) options_.on_fix(result->fix);
       std::lock_guard lock(mutex_);
       ceiling_done_.push_back(std::move(*result));
     }

@@ -37,6 +37,12 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link
             o.landmarks = options.landmarks;
             o.attitude = &attitude_;
             o.keep_full_frames = cameras.frames != nullptr;
+            // Each fix goes to the station the moment it is made (a DDS write is thread-safe).
+            o.on_fix = [this](const core::LocalizationFix& fix) {
+              if (const core::Status s = link_.publishFix(fix); !s.ok()) {
+                fix_problem_failures_.fetch_add(1, std::memory_order_relaxed);
+              }
+            };
             return o;
           }(),
           camera_sources_.ceiling, camera_sources_.forward),
@@ -193,6 +199,12 @@ void OnboardLoop::publishState(const core::RobotStatus& st) {
 }
 
 void OnboardLoop::takeCameraResults() {
+  if (const std::uint64_t failed = fix_problem_failures_.load(std::memory_order_relaxed);
+      failed != fix_failures_seen_) {
+    fix_failures_seen_ = failed;
+    fix_problem_.report("landmark fixes were not published (" + std::to_string(failed) +
+                        " so far)");
+  }
   for (CeilingResult& r : cameras_.takeCeiling()) {
     if (!r.frame) {
       camera_problem_.report(r.fix.error);
@@ -208,8 +220,7 @@ void OnboardLoop::takeCameraResults() {
         (void)link_.publishFrame(r.pixels.data(), r.width, r.height, r.downscale, r.fix.robot_ns);
       }
     }
-    last_fix_ = std::move(r.fix);
-    (void)link_.publishFix(last_fix_);
+    last_fix_ = std::move(r.fix);  // published by the worker when it was made
     // Each instant's fix is fused once: a camera that repeats a frame (or a stamp) adds no
     // information, and fusing it again would make the filter overconfident.
     std::optional<localization::FixOutcome> outcome;

@@ -72,12 +72,41 @@ TEST(AravisFakeCamera, EveryFrameComesInOrderWithTheFeedsPixelsAndStamps) {
   EXPECT_EQ(s.frames, 20u);
   // Consecutive frame ids: none lost upstream; any passed over for a newer one (a slow test
   // machine) are counted as ours.
-  EXPECT_EQ(s.last_frame_id - s.first_frame_id, 19u + s.skipped);
+  EXPECT_GE(s.last_frame_id - s.first_frame_id, 19u);
+  EXPECT_LE(s.last_frame_id - s.first_frame_id, 19u + s.skipped);  // a skip before the first
   EXPECT_EQ(s.missing_ids, 0u);
   EXPECT_EQ(s.incomplete, 0u);
   (*camera)->trigger(5);
   EXPECT_EQ(feed.triggers.load(), 1);  // the feed hears the robot's clock
   EXPECT_EQ((*camera)->stats().triggers, 1u);
+}
+
+// GigE Vision's frame ids are 16 bits and skip 0 (the fake camera's start near the top of
+// the range): counted across the wrap, 65535 then 1 is no lost frame, and the ids span the
+// frames taken.
+TEST(AravisFakeCamera, FrameIdsAreCountedOnAcrossTheSixteenBitWrap) {
+  PatternFeed feed;
+  AravisCameraOptions o;
+  o.width = 64;
+  o.height = 48;
+  o.frame_rate_hz = 200.0;
+  auto camera = AravisCamera::openFake(o, feed);
+  ASSERT_TRUE(camera) << camera.status().message();
+  std::uint64_t first_raw = 0;
+  for (int n = 0; n < 300; ++n) {
+    ASSERT_TRUE((*camera)->grab(milliseconds(1000))) << (*camera)->lastError();
+    if (n == 0) first_raw = (*camera)->aravisStats().first_frame_id;
+  }
+  const AravisStats s = (*camera)->aravisStats();
+  EXPECT_EQ(s.frames, 300u);
+  // Every id between the first and the last frame taken is a frame taken or passed over (one
+  // passed over before the first frame taken is not between them).
+  EXPECT_GE(s.last_frame_id - s.first_frame_id, 299u);
+  EXPECT_LE(s.last_frame_id - s.first_frame_id, 299u + s.skipped);
+  EXPECT_EQ(s.missing_ids, 0u);
+  // The run crossed the wrap (the fake camera's ids start a few hundred below it), or the
+  // test says nothing about it.
+  EXPECT_GT(first_raw + 299u + s.skipped, 65535u) << "started at " << first_raw;
 }
 
 TEST(AravisFakeCamera, SixteenBitFramesAreScaledToEightBits) {

@@ -34,7 +34,9 @@ struct AravisStats {
   std::uint64_t underruns = 0;    ///< Aravis had no free buffer for a frame
   /// Frames passed over for a newer one because the worker was behind (ours, not the camera's).
   std::uint64_t skipped = 0;
-  std::uint64_t first_frame_id = 0;  ///< of the first frame taken
+  std::uint64_t first_frame_id = 0;  ///< of the first frame taken, the camera's own
+  /// Of the last frame taken, counted on from the first past a wrap of GigE Vision's 16-bit
+  /// ids (65535 is followed by 1): last - first + 1 frames were made in between.
   std::uint64_t last_frame_id = 0;
 };
 

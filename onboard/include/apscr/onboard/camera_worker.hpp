@@ -13,6 +13,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -91,6 +92,10 @@ struct CameraWorkerOptions {
   double inclinometer_sigma_rad = 0.0005;
   /// Every result carries its frame at full resolution (the robot records some of them).
   bool keep_full_frames = false;
+  /// Called on the worker's thread with each ceiling fix the moment it is made, before the
+  /// result waits for the control loop (the robot publishes it then: the loop's period would
+  /// add up to 20 ms to every fix the station sees). Must be quick and thread-safe.
+  std::function<void(const core::LocalizationFix&)> on_fix;
 };
 
 /// The cameras' work off the control loop's thread: taking the frames from the camera sources,

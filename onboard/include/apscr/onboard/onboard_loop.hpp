@@ -13,6 +13,7 @@
 #include "apscr/onboard/robot_system.hpp"
 #include "apscr/onboard/wheel_odometry.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <optional>
@@ -124,6 +125,9 @@ class OnboardLoop {
   WheelOdometry wheels_;
   /// The inclinometer's readings, for each ceiling frame's solve (constructed before cameras_).
   AttitudeHistory attitude_;
+  /// Fixes the worker could not publish (counted on its thread, logged by the loop's);
+  /// before cameras_, whose threads count into it, so it outlives them.
+  std::atomic<std::uint64_t> fix_problem_failures_{0};
   /// Takes the frames, detects and runs the visual odometry off this thread.
   CameraWorker cameras_;
   core::LocalizationFix last_fix_;
@@ -156,6 +160,8 @@ class OnboardLoop {
   bool previous_recorded_ = false;  ///< previous_ceiling_ is in the recording already
   bool record_next_after_rejected_ = false;
   LogOnce recording_problem_{LogLevel::Warning};
+  std::uint64_t fix_failures_seen_ = 0;
+  LogOnce fix_problem_{LogLevel::Warning};
 };
 
 /// The robot's state in its link form; `sensor_summary` is the sensor health's one line.
