@@ -13,6 +13,7 @@ packages=(
   libmodbus-dev  # the robot's I/O board over Modbus RTU / TCP (apscr::hardware, apscr-io-sim)
   libsystemd-dev  # apscr-onboard as a systemd service: readiness and the watchdog (sd_notify)
   libaravis-dev libusb-1.0-0-dev  # GenICam ceiling cameras; Aravis's fake camera in tests
+  libfreenect-dev  # the Kinect as the forward RGB-D camera; its fakenect playback in tests
   strace  # tests: the fake camera's tests traced, no network socket opened
   jq  # bench/positioning_dry_run.sh reads the dry-run's JSON
   libspdlog-dev  # apscr-onboard's log: levels and time stamps, to the journal under systemd

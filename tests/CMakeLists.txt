@@ -50,6 +50,17 @@ apscr_test(opencv_cameras_test LABEL integration TIMEOUT 120 SOURCES cameras/ope
 target_compile_definitions(opencv_cameras_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 target_link_libraries(opencv_cameras_test PRIVATE ${OpenCV_LIBS})
+# The Kinect backend on libfreenect's own playback: fakenect (Debian's libfreenect0.5 ships it)
+# loaded in place of libfreenect for these tests alone; each test a process of its own.
+find_path(APSCR_FAKENECT_DIR libfreenect.so.0.5
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/fakenect NO_DEFAULT_PATH REQUIRED)
+add_executable(freenect_camera_test cameras/freenect_camera_test.cpp)
+apscr_target(freenect_camera_test)
+target_link_libraries(freenect_camera_test PRIVATE apscr::cameras apscr_test_support
+                      ${OpenCV_LIBS} GTest::gtest GTest::gtest_main)
+target_compile_definitions(freenect_camera_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(freenect_camera_test PROPERTIES LABELS integration TIMEOUT 120
+                     ENVIRONMENT "LD_LIBRARY_PATH=${APSCR_FAKENECT_DIR}" DISCOVERY_TIMEOUT 30)
 # The fake camera's tests, traced: not one socket of an internet family (no discovery).
 add_test(NAME aravis_fake_camera_opens_no_network_socket
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cameras/no_network.sh $<TARGET_FILE:aravis_camera_test>)
@@ -71,10 +82,14 @@ target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>
 add_dependencies(link_test apscr)
 apscr_test(hardware_test LABEL unit SOURCES hardware/register_map_test.cpp LIBS apscr::hardware)
 apscr_test(io_board_test LABEL integration TIMEOUT 240 SOURCES integration/io_board_test.cpp
-           LIBS apscr::hardware apscr::robot_link nlohmann_json::nlohmann_json)
+           LIBS apscr::hardware apscr::robot_link apscr::cameras apscr::localization
+           nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_include_directories(io_board_test PRIVATE cameras)
 target_compile_definitions(io_board_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
                            APSCR_IO_SIM_EXE="$<TARGET_FILE:apscr-io-sim>"
-                           APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
+                           APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                           APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           APSCR_FAKENECT_DIR="${APSCR_FAKENECT_DIR}")
 add_dependencies(io_board_test apscr-onboard apscr-io-sim apscr)
 apscr_test(service_test LABEL integration SOURCES integration/service_test.cpp
            LIBS apscr::robot_link)

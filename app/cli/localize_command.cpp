@@ -80,32 +80,39 @@ int localizeRecording(const std::string& path, const localization::CameraModel& 
                       const localization::PoseSolverOptions& options) {
   link::FrameReadReport report;
   std::size_t done = 0;
-  const core::Status s = link::readCeilingFrames(
-      path,
-      [&](const link::FullCeilingFrame& f, recording::TimeNs log_time) {
-        nlohmann::json line;
-        line["image"] = path + "@" + std::to_string(log_time);
-        line["recording"] = path;
-        line["log_time_ns"] = log_time;
-        line["stamp_ns"] = f.stamp_ns;
-        line["frame_index"] = f.frame_index;
-        line["reason"] = link::frameReasonName(f.reason);
-        line["robot_fix"] = {{"ok", f.fix_ok}, {"outcome", f.fix_outcome}};
-        const localization::Attitude attitude =
-            f.attitude_valid ? localization::Attitude{f.roll_rad, f.pitch_rad} : given;
-        line["attitude"] = {{"roll_deg", core::radToDeg(attitude.roll_rad)},
-                            {"pitch_deg", core::radToDeg(attitude.pitch_rad)},
-                            {"recorded", f.attitude_valid}};
-        const localization::GrayImageView view{f.pixels->data(), f.width, f.height,
-                                               static_cast<std::ptrdiff_t>(f.width)};
-        localizeFrame(view, camera, map, observer, attitude, options, line);
-        std::cout << line.dump() << std::endl;
-        ++done;
-        app::showProgress("localize", done, std::max<std::size_t>(done, report.listed),
-                          std::to_string(f.frame_index));
-        return true;
-      },
-      &report);
+  core::Status s;
+  try {
+    s = link::readCeilingFrames(
+        path,
+        [&](const link::FullCeilingFrame& f, recording::TimeNs log_time) {
+          nlohmann::json line;
+          line["image"] = path + "@" + std::to_string(log_time);
+          line["recording"] = path;
+          line["log_time_ns"] = log_time;
+          line["stamp_ns"] = f.stamp_ns;
+          line["frame_index"] = f.frame_index;
+          line["reason"] = link::frameReasonName(f.reason);
+          line["robot_fix"] = {{"ok", f.fix_ok}, {"outcome", f.fix_outcome}};
+          const localization::Attitude attitude =
+              f.attitude_valid ? localization::Attitude{f.roll_rad, f.pitch_rad} : given;
+          line["attitude"] = {{"roll_deg", core::radToDeg(attitude.roll_rad)},
+                              {"pitch_deg", core::radToDeg(attitude.pitch_rad)},
+                              {"recorded", f.attitude_valid}};
+          const localization::GrayImageView view{f.pixels->data(), f.width, f.height,
+                                                 static_cast<std::ptrdiff_t>(f.width)};
+          localizeFrame(view, camera, map, observer, attitude, options, line);
+          // The recording's texts may hold any bytes: replaced, never a reason to stop.
+          std::cout << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+                    << std::endl;
+          ++done;
+          app::showProgress("localize", done, std::max<std::size_t>(done, report.listed),
+                            std::to_string(f.frame_index));
+          return true;
+        },
+        &report);
+  } catch (const std::exception& e) {
+    s = core::Status(core::ErrorCode::InvalidArgument, path + ": " + e.what());
+  }
   if (!s.ok()) {
     std::cerr << "apscr localize: " << s.message() << "\n";
     return kExitBadInput;

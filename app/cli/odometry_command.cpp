@@ -61,9 +61,14 @@ std::optional<localization::CameraModel> recordedForwardCamera(const std::string
     if (m.name != "forward_camera") continue;
     try {
       const auto num = [&](const char* key) { return std::stod(m.values.at(key)); };
+      const auto pixels = [&](const char* key) {
+        const int v = std::stoi(m.values.at(key));
+        if (v <= 0 || v > 16384) throw std::out_of_range(key);
+        return v;
+      };
       localization::CameraModel c;
-      c.width_px = static_cast<int>(num("width"));
-      c.height_px = static_cast<int>(num("height"));
+      c.width_px = pixels("width");
+      c.height_px = pixels("height");
       c.fx = num("fx");
       c.fy = num("fy");
       c.cx = num("cx");
@@ -142,6 +147,7 @@ int runOdometry(const OdometryArgs& args) {
   std::size_t failed = 0;
   std::size_t keyframes = 0;
   std::size_t count = 0;
+  bool damaged = false;
   double total_us = 0.0;
   // One frame through the odometry, into the trajectory and the log.
   const auto track = [&](const localization::RgbdImages& images, double stamp_s) {
@@ -195,27 +201,33 @@ int runOdometry(const OdometryArgs& args) {
     // A frame recording: every forward frame, stamped with its capture on the robot's clock.
     link::FrameReadReport report;
     std::string refused;
-    const core::Status s = link::readRgbdFrames(
-        args.recording,
-        [&](const link::FullRgbdFrame& f, recording::TimeNs) {
-          if (f.width != camera.width_px || f.height != camera.height_px) {
-            refused = "frame " + std::to_string(f.frame_index) + " is " + std::to_string(f.width) +
-                      "x" + std::to_string(f.height) + ", the camera is " +
-                      std::to_string(camera.width_px) + "x" + std::to_string(camera.height_px);
-            return false;
-          }
-          localization::RgbdImages images;
-          images.width = f.width;
-          images.height = f.height;
-          images.gray = *f.gray;
-          images.depth = *f.depth;
-          images.metres_per_unit = f.metres_per_unit;
-          const std::size_t total = std::max<std::size_t>(count + 1, report.listed);
-          app::showProgress("odometry", count, total, std::to_string(f.frame_index));
-          track(images, static_cast<double>(f.stamp_ns) * 1e-9);
-          return args.max_frames == 0 || count < static_cast<std::size_t>(args.max_frames);
-        },
-        &report);
+    core::Status s;
+    try {
+      s = link::readRgbdFrames(
+          args.recording,
+          [&](const link::FullRgbdFrame& f, recording::TimeNs) {
+            if (f.width != camera.width_px || f.height != camera.height_px) {
+              refused = "frame " + std::to_string(f.frame_index) + " is " +
+                        std::to_string(f.width) + "x" + std::to_string(f.height) +
+                        ", the camera is " + std::to_string(camera.width_px) + "x" +
+                        std::to_string(camera.height_px);
+              return false;
+            }
+            localization::RgbdImages images;
+            images.width = f.width;
+            images.height = f.height;
+            images.gray = *f.gray;
+            images.depth = *f.depth;
+            images.metres_per_unit = f.metres_per_unit;
+            const std::size_t total = std::max<std::size_t>(count + 1, report.listed);
+            app::showProgress("odometry", count, total, std::to_string(f.frame_index));
+            track(images, static_cast<double>(f.stamp_ns) * 1e-9);
+            return args.max_frames == 0 || count < static_cast<std::size_t>(args.max_frames);
+          },
+          &report);
+    } catch (const std::exception& e) {
+      s = core::Status(core::ErrorCode::InvalidArgument, args.recording + ": " + e.what());
+    }
     app::showProgress("odometry", count, count, "");
     if (!s.ok() || !refused.empty()) {
       std::cerr << "apscr odometry: " << (s.ok() ? args.recording + ": " + refused : s.message())
@@ -235,6 +247,9 @@ int runOdometry(const OdometryArgs& args) {
                 << ": no forward RGB-D frame in it (apscr-onboard --record-forward-every)\n";
       return kExitBadInput;
     }
+    // A damaged recording gives what is intact, and says it is damaged by its exit status too
+    // (as apscr localize does).
+    damaged = !report.damage.empty() || report.undecoded > 0;
   }
   const std::string text = localization::formatTumTrajectory(trajectory);
   if (args.output.empty() || args.output == "-") {
@@ -253,7 +268,7 @@ int runOdometry(const OdometryArgs& args) {
   std::fprintf(stderr,
                "apscr odometry: %zu frames, %zu not tracked, %zu keyframes, %.1f ms per frame\n",
                count, failed, keyframes, total_us / 1000.0 / static_cast<double>(count));
-  return kExitOk;
+  return damaged ? kExitBadInput : kExitOk;
 }
 
 struct EvaluateArgs {

@@ -2,6 +2,7 @@
 // Modbus (--hardware), or against the built-in plant simulator (--sim), and serves the link to
 // the station.
 #include "apscr/cameras/aravis_camera.hpp"
+#include "apscr/cameras/freenect_camera.hpp"
 #include "apscr/cameras/mcap_camera.hpp"
 #include "apscr/cameras/opencv_cameras.hpp"
 #include "apscr/cameras/tum_rgbd_camera.hpp"
@@ -12,6 +13,7 @@
 #include "apscr/link/robot_link.hpp"
 #include "apscr/onboard/log.hpp"
 #include "apscr/onboard/onboard_loop.hpp"
+#include "apscr/recording/retention.hpp"
 #include "apscr/sim/simulated_cameras.hpp"
 #include "robot_config.hpp"
 #include "run_summary.hpp"
@@ -24,6 +26,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -50,6 +53,27 @@ std::optional<std::filesystem::file_time_type> modified(const std::string& path)
   const auto t = std::filesystem::last_write_time(path, ec);
   if (ec) return std::nullopt;
   return t;
+}
+}  // namespace
+
+namespace {
+// "a,b,c": the numbers, or nothing when one is not a finite number or there are not `count`.
+std::optional<std::vector<double>> parseNumbers(const std::string& text, std::size_t count) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(v)) return std::nullopt;
+      out.push_back(v);
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+  if (out.size() != count) return std::nullopt;
+  return out;
 }
 }  // namespace
 
@@ -278,18 +302,26 @@ int main(int argc, char** argv) {
   cli.add_option("--forward-camera", forward_camera,
                  "the forward RGB-D camera: sim (the simulator's renderer; the default with "
                  "--sim), tum:DIR (a TUM RGB-D sequence played as the camera at its recorded "
-                 "rate, from the start again at its end; its lens from --forward-camera-file), or "
-                 "none (the wheels alone; the default with --hardware)");
+                 "rate, from the start again at its end; its lens from --forward-camera-file), "
+                 "freenect:N (Kinect N through libfreenect, its depth registered to its colour "
+                 "camera by --forward-camera-depth-file and --forward-camera-baseline; with "
+                 "--hardware), or none (the wheels alone; the default with --hardware)");
+  std::string forward_depth_file;
+  cli.add_option("--forward-camera-depth-file", forward_depth_file,
+                 "freenect: the Kinect's depth (IR) camera lens (OpenCV YAML); default: the "
+                 "colour camera's");
+  std::string forward_baseline_text = "-0.025,0,0";
+  cli.add_option("--forward-camera-baseline", forward_baseline_text,
+                 "freenect: X,Y,Z of the depth camera seen from the colour camera, metres")
+      ->capture_default_str();
   std::string forward_camera_file;
   cli.add_option("--forward-camera-file", forward_camera_file,
                  "the forward camera's lens (OpenCV YAML); default for tum:DIR "
                  "resources/cameras/tum_freiburg1.yml (the TUM sequences' Kinect)");
-  std::vector<double> forward_mount{0.75, 0.0, 0.65, 10.0};
-  cli.add_option("--forward-camera-mount", forward_mount,
+  std::string forward_mount_text = "0.75,0,0.65,10";
+  cli.add_option("--forward-camera-mount", forward_mount_text,
                  "X,Y,Z,TILT_DEG: where the forward camera sits on the robot (metres from the "
                  "robot origin, forward, left, up) and how far it looks down (degrees)")
-      ->expected(4)
-      ->delimiter(',')
       ->capture_default_str();
   std::string record_frames_dir;
   cli.add_option("--record-frames", record_frames_dir,
@@ -308,6 +340,12 @@ int main(int argc, char** argv) {
                  "with --record-frames: seconds between recorded forward RGB-D frames (0: none; "
                  "0.1 at the camera's 10 Hz: every one, for apscr odometry)")
       ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  double record_frames_keep_gb = 20.0;
+  cli.add_option("--record-frames-keep-gb", record_frames_keep_gb,
+                 "with --record-frames: the folder's frames-*.mcap files kept over the runs; "
+                 "the oldest go first, at the start of each run")
+      ->check(CLI::Range(0.01, 100000.0))
       ->capture_default_str();
   int record_frames_max_mb = 4000;
   cli.add_option("--record-frames-max-mb", record_frames_max_mb,
@@ -409,6 +447,94 @@ int main(int argc, char** argv) {
                          "rehearsal never drives a real robot");
     return 2;
   }
+  if (forward_camera.empty()) forward_camera = sim ? "sim" : "none";
+  const bool tum_camera = forward_camera.rfind("tum:", 0) == 0;
+  const bool kinect = forward_camera.rfind("freenect:", 0) == 0;
+  if (forward_camera != "sim" && forward_camera != "none" && !tum_camera && !kinect) {
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                         "--forward-camera %s: unknown; one of sim, tum:DIR, freenect:N, none",
+                         forward_camera.c_str());
+    return 2;
+  }
+  int kinect_index = 0;
+  std::vector<double> forward_baseline;
+  if (kinect) {
+    const std::string n = forward_camera.substr(9);
+    if (n.empty() || n.size() > 2 ||
+        !std::all_of(n.begin(), n.end(), [](unsigned char c) { return std::isdigit(c) != 0; })) {
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                           "--forward-camera %s: N is the Kinect's index, 0 to 99",
+                           forward_camera.c_str());
+      return 2;
+    }
+    kinect_index = std::stoi(n);
+    if (sim) {
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                           "--forward-camera %s with --sim: a real camera sees the real hall, "
+                           "not the simulated plant's",
+                           forward_camera.c_str());
+      return 2;
+    }
+    forward_baseline = parseNumbers(forward_baseline_text, 3).value_or(std::vector<double>{});
+    if (forward_baseline.size() != 3 ||
+        !std::all_of(forward_baseline.begin(), forward_baseline.end(),
+                     [](double v) { return std::abs(v) < 1.0; })) {
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                           "--forward-camera-baseline: three numbers within 1 m");
+      return 2;
+    }
+  }
+  if (!sim && forward_camera == "sim") {
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                         "--forward-camera sim needs --sim: it shows the simulated plant");
+    return 2;
+  }
+  // A recorded camera (a video, a folder of images, a recording, a TUM sequence) shows another
+  // time and place: on a real board it would position a real torch by it.
+  const bool recorded_camera =
+      source_is("video:") || source_is("folder:") || source_is("mcap:") || tum_camera;
+  if (!sim && recorded_camera && !board_is_simulated) {
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                         "a recorded camera (--ceiling-camera %s, --forward-camera %s) with "
+                         "--hardware needs --board-is-simulated: it shows another time and "
+                         "place, and would position a real robot by it",
+                         ceiling_camera.c_str(), forward_camera.c_str());
+    return 2;
+  }
+  // Numbers that are not numbers (CLI11's ranges let NaN through) are refused by name.
+  for (const auto& [name, value] : std::vector<std::pair<const char*, double>>{
+           {"--time-scale", options.time_scale},
+           {"--record-ceiling-every", record_ceiling_every_s},
+           {"--record-forward-every", record_forward_every_s},
+           {"--record-frames-keep-gb", record_frames_keep_gb},
+           {"--ceiling-fps", ceiling_fps},
+           {"--camera-z", options.camera_z_m}}) {
+    if (!std::isfinite(value)) {
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s %g: not a number", name, value);
+      return 2;
+    }
+  }
+  const std::vector<double> forward_mount =
+      parseNumbers(forward_mount_text, 4).value_or(std::vector<double>{});
+  if (forward_mount.size() != 4 || std::abs(forward_mount[0]) > 10.0 ||
+      std::abs(forward_mount[1]) > 10.0 || std::abs(forward_mount[2]) > 10.0 ||
+      std::abs(forward_mount[3]) > 90.0) {
+    apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                         "--forward-camera-mount: X,Y,Z within 10 m of the robot origin and a "
+                         "tilt of at most 90 degrees, four numbers");
+    return 2;
+  }
+  // The recording's folder is checked before anything is opened or announced.
+  if (!record_frames_dir.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(record_frames_dir, ec) ||
+        ::access(record_frames_dir.c_str(), W_OK) != 0) {
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error,
+                           "--record-frames %s: no such folder, or not writable",
+                           record_frames_dir.c_str());
+      return 2;
+    }
+  }
   if (link_config.identity.empty()) link_config.identity = apscr::link::defaultIdentity("robot");
 
   robot_options.controller.procedure.travel_speed_mps = speed_mps;
@@ -486,20 +612,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<apscr::sim::RenderedCeilingFeed> fake_feed;  // before the camera it feeds
     std::unique_ptr<apscr::cameras::AravisCamera> aravis;
     std::unique_ptr<apscr::localization::CeilingCameraSource> real_ceiling;  // --hardware
-    if (forward_camera.empty()) forward_camera = sim ? "sim" : "none";
-    const bool tum_camera = forward_camera.rfind("tum:", 0) == 0;
-    if (forward_camera != "sim" && forward_camera != "none" && !tum_camera) {
-      apscr::onboard::logf(apscr::onboard::LogLevel::Error,
-                           "--forward-camera %s: unknown; one of sim, tum:DIR, none",
-                           forward_camera.c_str());
-      return 2;
-    }
-    if (!sim && forward_camera == "sim") {
-      apscr::onboard::logf(apscr::onboard::LogLevel::Error,
-                           "--forward-camera sim needs --sim: it shows the simulated plant");
-      return 2;
-    }
-    std::unique_ptr<apscr::cameras::TumRgbdCamera> tum_forward;
+    std::unique_ptr<apscr::localization::RgbdCameraSource> tum_forward;      // tum: or freenect:
     if (tum_camera) {
       const std::string lens = forward_camera_file.empty()
                                    ? apscr::core::findResource("cameras/tum_freiburg1.yml").string()
@@ -513,6 +626,30 @@ int main(int argc, char** argv) {
               Eigen::Vector3d(forward_mount[0], forward_mount[1], forward_mount[2]),
               forward_mount[3] * std::numbers::pi / 180.0),
           playback);
+      if (!opened) {
+        apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--forward-camera %s: %s",
+                             forward_camera.c_str(), opened.status().message().c_str());
+        return 2;
+      }
+      tum_forward = std::move(*opened);
+      apscr::onboard::logf(apscr::onboard::LogLevel::Info, "forward camera: %s",
+                           tum_forward->describe().c_str());
+    } else if (kinect) {
+      apscr::cameras::FreenectOptions fo;
+      fo.device_index = kinect_index;
+      fo.color_lens = apscr::localization::readCameraFile(
+          forward_camera_file.empty()
+              ? apscr::core::findResource("cameras/tum_freiburg1.yml").string()
+              : forward_camera_file);
+      if (!forward_depth_file.empty()) {
+        fo.depth_lens = apscr::localization::readCameraFile(forward_depth_file);
+      }
+      fo.depth_in_color_m = {forward_baseline[0], forward_baseline[1], forward_baseline[2]};
+      fo.robot_from_camera = apscr::localization::forwardCameraMount(
+          Eigen::Vector3d(forward_mount[0], forward_mount[1], forward_mount[2]),
+          forward_mount[3] * std::numbers::pi / 180.0);
+      fo.time_scale = options.time_scale;
+      auto opened = apscr::cameras::FreenectRgbdCamera::open(fo);
       if (!opened) {
         apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--forward-camera %s: %s",
                              forward_camera.c_str(), opened.status().message().c_str());
@@ -564,11 +701,10 @@ int main(int argc, char** argv) {
         sim_forward = std::make_unique<apscr::sim::SimulatedRgbdCamera>(true_pose,
                                                                         robot_options.plant.layout);
       }
-      cameras = {
-          sim_ceiling ? static_cast<apscr::localization::CeilingCameraSource*>(sim_ceiling.get())
-                      : aravis.get(),
-          tum_forward ? static_cast<apscr::localization::RgbdCameraSource*>(tum_forward.get())
-                      : sim_forward.get()};
+      cameras = {sim_ceiling
+                     ? static_cast<apscr::localization::CeilingCameraSource*>(sim_ceiling.get())
+                     : aravis.get(),
+                 tum_forward ? tum_forward.get() : sim_forward.get()};
     } else {
       const auto endpoint = apscr::hardware::parseModbusEndpoint(hardware_spec);
       if (!endpoint) {
@@ -666,8 +802,8 @@ int main(int argc, char** argv) {
       options.heartbeat_every_loops *= per20;
       options.state_every_loops *= per20;
       options.sensor_health_every_loops *= per20;
-      if (!real_camera) options.camera_every_loops = 0;  // no ceiling camera configured
-      options.forward_camera_every_loops = 0;            // no forward camera source yet
+      if (!real_camera) options.camera_every_loops = 0;              // no ceiling camera configured
+      if (!cameras.forward) options.forward_camera_every_loops = 0;  // no forward camera
       if (endpoint->kind == apscr::hardware::ModbusEndpoint::Kind::Rtu) {
         const apscr::hardware::BusBudget budget =
             apscr::hardware::rtuTickBudget(map, endpoint->line, endpoint->turnaround);
@@ -751,12 +887,6 @@ int main(int argc, char** argv) {
     // The robot's own recording of full-resolution frames.
     std::unique_ptr<apscr::link::FrameRecorder> frames;
     if (!record_frames_dir.empty()) {
-      std::error_code ec;
-      if (!std::filesystem::is_directory(record_frames_dir, ec)) {
-        apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--record-frames %s: no such folder",
-                             record_frames_dir.c_str());
-        return 2;
-      }
       const std::time_t now = std::time(nullptr);
       char stamp[32];
       std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", std::gmtime(&now));
@@ -791,6 +921,24 @@ int main(int argc, char** argv) {
                                 {"p1", num(c.distortion[2])},
                                 {"p2", num(c.distortion[3])},
                                 {"k3", num(c.distortion[4])}}});
+      }
+      // The runs before within their share of the robot's disk, this one's file counted in.
+      apscr::recording::RetentionPolicy retention;
+      retention.prefixes = {"frames-"};
+      retention.max_bytes = static_cast<std::uint64_t>(record_frames_keep_gb * 1e9);
+      retention.max_bytes -= std::min(retention.max_bytes, fo.max_bytes);
+      if (const auto pruned = apscr::recording::pruneRecordings(
+              record_frames_dir, retention, std::filesystem::file_time_type::clock::now());
+          !pruned) {
+        apscr::onboard::logf(apscr::onboard::LogLevel::Warning, "--record-frames: %s",
+                             pruned.status().message().c_str());
+      } else if (!pruned->removed.empty()) {
+        apscr::onboard::logf(apscr::onboard::LogLevel::Info,
+                             "removed %zu older frame recordings (%.1f MB) to stay within "
+                             "--record-frames-keep-gb %g",
+                             pruned->removed.size(),
+                             static_cast<double>(pruned->removed_bytes) / 1e6,
+                             record_frames_keep_gb);
       }
       auto made = apscr::link::FrameRecorder::create(fo);
       if (!made) {

@@ -326,10 +326,13 @@ std::optional<localization::CameraFrame> AravisCamera::grab(std::chrono::millise
   } else {
     // GigE Vision's block ids are 16 bits and skip 0: 65535 is followed by 1. Counted on
     // unwrapped, so a wrap is no gap (and a gap across it is one).
+    // A wrap goes from near the top of the 16-bit range to near its start; an id repeated,
+    // or one that went back otherwise (the camera restarted its count), is no gap.
+    const bool wrapped =
+        id < m.last_raw_id && m.last_raw_id <= 65535 && m.last_raw_id > 65535 - 1024 && id < 1024;
     const std::uint64_t step = id > m.last_raw_id ? id - m.last_raw_id
-                               : m.last_raw_id <= 65535 && id <= 65535
-                                   ? 65535 - m.last_raw_id + id
-                                   : 1;  // an id that went back otherwise: a restart, no gap
+                               : wrapped ? 65535 - m.last_raw_id + std::max<std::uint64_t>(id, 1)
+                                         : 1;
     const std::uint64_t gap = step - 1;
     m.stats.missing_ids += gap > skipped ? gap - skipped : 0;  // skipped ones were ours
     m.stats.last_frame_id += step;

@@ -3,6 +3,8 @@
 #include "apscr/link/frame_recording.hpp"
 #include "robot_clock.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -35,6 +37,7 @@ struct McapCamera::Impl {
   // The grabbing thread's own: the replay's time base.
   std::optional<std::int64_t> first_stamp_ns;
   std::int64_t first_steady_ns = 0;
+  std::int64_t previous_stamp_ns = 0;
 
   void read() {
     while (true) {
@@ -136,13 +139,19 @@ std::optional<localization::CameraFrame> McapCamera::grab(std::chrono::milliseco
   // When the frame is due: its stamp's distance from the first frame's, in real time.
   const std::int64_t stamp = m.ahead.front().stamp_ns;
   const std::int64_t now = RobotClockMap::steadyNowNs();
-  if (!m.first_stamp_ns || stamp < *m.first_stamp_ns) {  // the start, or the loop begins again
+  // The start, or time going back (the loop begins again, or a file stamped out of order).
+  if (!m.first_stamp_ns || stamp < m.previous_stamp_ns) {
     m.first_stamp_ns = stamp;
     m.first_steady_ns = now;
   }
-  const auto due =
-      m.first_steady_ns + static_cast<std::int64_t>(static_cast<double>(stamp - *m.first_stamp_ns) /
-                                                    std::max(m.options.time_scale, 1e-6));
+  m.previous_stamp_ns = stamp;
+  // In double, clamped: a crafted stamp far from the first waits at most a minute.
+  const double scale = std::isfinite(m.options.time_scale) && m.options.time_scale > 1e-6
+                           ? m.options.time_scale
+                           : 1.0;
+  const double wait_ns = std::clamp(
+      (static_cast<double>(stamp) - static_cast<double>(*m.first_stamp_ns)) / scale, 0.0, 6e10);
+  const auto due = m.first_steady_ns + static_cast<std::int64_t>(wait_ns);
   const std::int64_t deadline_ns = now + std::chrono::duration_cast<std::chrono::nanoseconds>(
                                              deadline - std::chrono::steady_clock::now())
                                              .count();

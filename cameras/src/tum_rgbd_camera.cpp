@@ -94,13 +94,22 @@ std::optional<localization::RgbdFrame> TumRgbdCamera::grab(std::chrono::millisec
                            1e-9 * m.options.time_scale;
   double at_s = frames.front().rgb_stamp_s + elapsed_s;
   const double length_s = frames.back().rgb_stamp_s - frames.front().rgb_stamp_s;
+  bool begun_again = false;
   if (m.options.loop && length_s > 0.0 && elapsed_s > length_s) {
     at_s = frames.front().rgb_stamp_s + std::fmod(elapsed_s, length_s);
-    if (m.next > 0 && at_s < frames[m.next - 1].rgb_stamp_s) m.next = 0;  // begun again
+    if (m.next > 0 && at_s < frames[m.next - 1].rgb_stamp_s) {
+      m.next = 0;
+      begun_again = true;
+    }
   }
   if (m.next >= frames.size()) {
-    m.error = "end of the TUM sequence " + m.sequence.directory.string() + " after " +
-              std::to_string(frames.size()) + " frames";
+    m.error = m.options.loop ? "the sequence starts again soon"
+                             : "end of the TUM sequence " + m.sequence.directory.string() +
+                                   " after " + std::to_string(frames.size()) + " frames";
+    return std::nullopt;
+  }
+  if (frames[m.next].rgb_stamp_s > at_s) {  // asked for faster than the sequence's rate
+    m.error = "the sequence's next frame is not due yet";
     return std::nullopt;
   }
   // The newest frame due by now (none passed over twice).
@@ -111,6 +120,7 @@ std::optional<localization::RgbdFrame> TumRgbdCamera::grab(std::chrono::millisec
   lock.unlock();
   localization::RgbdFrame out;
   out.stamp_ns = stamp;
+  out.discontinuity = begun_again;
   try {
     out.images = localization::loadTumFrame(frame);
   } catch (const std::exception& e) {

@@ -292,6 +292,10 @@ ForwardResult CameraWorker::forward(const Request& r) {
   }
   out.frame = true;
   out.stamp_ns = frame->stamp_ns;
+  if (frame->discontinuity) {  // nothing to match across: start over with this frame
+    odometry_->reset();
+    last_forward_.reset();
+  }
   const localization::RgbdImages& images = frame->images;
   const localization::OdometryStep step = odometry_->track(images.grayView(), images.depthView());
   out.inliers = step.inliers;

@@ -237,7 +237,7 @@ void OnboardLoop::takeCameraResults() {
       const bool unsolved = !last_fix_.ok && !last_fix_.landmarks.empty();
       const std::string text = last_fix_.ok ? (outcome ? fixOutcomeText(*outcome) : "not fused")
                                             : "no fix: " + last_fix_.error;
-      recordCeiling(r, refused || unsolved, text);
+      recordCeiling(r, last_fix_, refused || unsolved, text);
     }
   }
   for (const ForwardResult& r : cameras_.takeForward()) {
@@ -280,10 +280,11 @@ void OnboardLoop::noteRecorded(bool queued) {
   }
 }
 
-void OnboardLoop::recordCeiling(const CeilingResult& r, bool rejected, const std::string& outcome) {
+void OnboardLoop::recordCeiling(const CeilingResult& r, const core::LocalizationFix& fix,
+                                bool rejected, const std::string& outcome) {
   if (!r.full) return;
   link::FullCeilingFrame f;
-  f.stamp_ns = r.fix.robot_ns;
+  f.stamp_ns = fix.robot_ns;
   f.frame_index = r.frame_index;
   f.width = r.full_width;
   f.height = r.full_height;
@@ -292,14 +293,17 @@ void OnboardLoop::recordCeiling(const CeilingResult& r, bool rejected, const std
     f.roll_rad = r.attitude->roll_rad;
     f.pitch_rad = r.attitude->pitch_rad;
   }
-  f.fix_ok = r.fix.ok;
+  f.fix_ok = fix.ok;
   f.fix_outcome = outcome;
   f.pixels = r.full;
   const std::int64_t every = std::chrono::nanoseconds(options_.record_ceiling_every).count();
   bool record = false;
   if (rejected) {
     if (previous_ceiling_ && !previous_recorded_) {
-      previous_ceiling_->reason = link::FrameReason::BeforeRejected;
+      // Not recorded yet: the frame before, or a rejected one whose post was dropped.
+      if (previous_ceiling_->reason != link::FrameReason::Rejected) {
+        previous_ceiling_->reason = link::FrameReason::BeforeRejected;
+      }
       noteRecorded(camera_sources_.frames->post(std::move(*previous_ceiling_)));
     }
     f.reason = link::FrameReason::Rejected;
@@ -316,8 +320,12 @@ void OnboardLoop::recordCeiling(const CeilingResult& r, bool rejected, const std
   }
   if (record && f.reason == link::FrameReason::Periodic) last_ceiling_recorded_ns_ = f.stamp_ns;
   previous_ceiling_ = f;  // shares the pixels
-  previous_recorded_ = record;
-  if (record) noteRecorded(camera_sources_.frames->post(std::move(f)));
+  bool posted = false;
+  if (record) {
+    posted = camera_sources_.frames->post(std::move(f));
+    noteRecorded(posted);
+  }
+  previous_recorded_ = posted;  // one dropped can still go as the frame before a rejected one
 }
 
 bool OnboardLoop::answerCommands() {

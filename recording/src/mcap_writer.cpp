@@ -296,8 +296,14 @@ Expected<std::unique_ptr<McapWriter>> McapWriter::create(const std::string& path
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->options = std::move(options);
-  impl->fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int how = impl->options.exclusive ? O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC
+                                          : O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC;
+  impl->fd = ::open(path.c_str(), how, 0644);
   if (impl->fd < 0) {
+    if (errno == EEXIST) {
+      return Status(ErrorCode::InvalidArgument,
+                    path + " exists already: a new recording never replaces a file");
+    }
     return Status(ErrorCode::NotFound, "cannot create " + path + ": " + std::strerror(errno));
   }
   if (impl->options.zstd_level > 0) impl->zstd = ZSTD_createCCtx();

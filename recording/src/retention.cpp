@@ -29,9 +29,11 @@ core::Expected<RetentionReport> pruneRecordings(const fs::path& dir, const Reten
     if (ec) break;
     const fs::directory_entry& e = *it;
     std::error_code entry_ec;
-    // The station's own recordings only: cut-*.mcap and session-*.mcap.
+    // The folder's owner's own recordings only: by default the station's, cut-*.mcap and
+    // session-*.mcap.
     const std::string name = e.path().filename().string();
-    const bool ours = name.rfind("cut-", 0) == 0 || name.rfind("session-", 0) == 0;
+    const bool ours = std::any_of(policy.prefixes.begin(), policy.prefixes.end(),
+                                  [&](const std::string& p) { return name.rfind(p, 0) == 0; });
     if (!ours || !e.is_regular_file(entry_ec) || e.is_symlink(entry_ec) ||
         e.path().extension() != ".mcap") {
       continue;

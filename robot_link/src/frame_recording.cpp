@@ -10,6 +10,7 @@
 #include <dds/ddsi/ddsi_cdrstream.h>
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
@@ -43,7 +44,10 @@ constexpr const char* kRgbdType = "apscr::msg::RgbdFrameFull";
 std::vector<std::uint8_t> encodeCdr(const dds_topic_descriptor_t& desc, const void* sample) {
   dds_ostreamLE_t os{};
   dds_ostreamLE_init(&os, 0, 1);
-  (void)dds_stream_writeLE(&os, static_cast<const char*>(sample), desc.m_ops);
+  if (dds_stream_writeLE(&os, static_cast<const char*>(sample), desc.m_ops) == nullptr) {
+    dds_ostreamLE_fini(&os);
+    return {};  // the sample does not fit its type (a sequence over its bound)
+  }
   std::vector<std::uint8_t> out(4 + os.x.m_index);
   out[0] = 0x00;
   out[1] = 0x01;  // CDR_LE
@@ -110,6 +114,9 @@ struct FrameRecorder::Impl {
   bool closing = false;
   FrameRecorderStats stats;
   std::thread thread;
+  std::mutex close_mutex;  ///< held through close()
+  bool closed = false;     ///< close() has finished (close_mutex)
+  Status close_status;
 
   Status writeOne(const Queued& q) {
     std::vector<std::uint8_t> bytes;
@@ -148,6 +155,9 @@ struct FrameRecorder::Impl {
       bytes = encodeCdr(apscr_msg_RgbdFrameFull_desc, &m);
       channel = rgbd_channel;
       sequence = rgbd_sequence++;
+    }
+    if (bytes.empty()) {
+      return Status(ErrorCode::InvalidArgument, "a frame that does not fit its IDL type");
     }
     return writer->write(channel, sequence, q.log_time, q.log_time, bytes);
   }
@@ -217,16 +227,12 @@ FrameRecorder::FrameRecorder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)
 FrameRecorder::~FrameRecorder() { (void)close(); }
 
 core::Expected<std::unique_ptr<FrameRecorder>> FrameRecorder::create(FrameRecorderOptions options) {
-  std::error_code ec;
-  if (std::filesystem::exists(options.path, ec)) {
-    return Status(ErrorCode::InvalidArgument,
-                  options.path + " exists already: frames are recorded into a new file only");
-  }
   if (!options.clock) options.clock = defaultClock;
   if (options.queue_frames == 0) options.queue_frames = 1;
   recording::WriterOptions w;
   w.library = std::string("apscr ") + core::kVersion;
   w.zstd_level = options.zstd_level;
+  w.exclusive = true;  // never replaces a file, nor follows a link planted at the name
   auto writer = recording::McapWriter::create(options.path, w);
   if (!writer) return writer.status();
   auto impl = std::make_unique<Impl>();
@@ -272,19 +278,23 @@ bool FrameRecorder::post(FullRgbdFrame frame) {
 }
 
 Status FrameRecorder::close() {
+  // One closer at a time, the whole way (the destructor is one too); a second close answers
+  // what the first found.
+  std::lock_guard closing(impl_->close_mutex);
+  if (impl_->closed) return impl_->close_status;
   {
     std::lock_guard lock(impl_->mutex);
     impl_->closing = true;
   }
   impl_->wake.notify_one();
   if (impl_->thread.joinable()) impl_->thread.join();
-  if (!impl_->writer) return {};
   Status s = impl_->writer->close();
   std::lock_guard lock(impl_->mutex);
   impl_->stats.bytes = impl_->writer->bytesWritten();
-  impl_->writer.reset();
   impl_->stats.stopped = true;
   if (!s.ok() && impl_->stats.error.empty()) impl_->stats.error = s.message();
+  impl_->closed = true;
+  impl_->close_status = s;
   return s;
 }
 
@@ -299,12 +309,25 @@ namespace {
 
 // Opens `path` and finds the channel named `topic`; the error names the channels it holds.
 core::Expected<std::pair<recording::McapReader, std::uint16_t>> openChannel(const std::string& path,
-                                                                            const char* topic) {
+                                                                            const char* topic,
+                                                                            const char* type) {
   auto reader = recording::McapReader::open(path);
   if (!reader) return reader.status();
   std::string have;
   for (const auto& [id, channel] : reader->summary().channels) {
-    if (channel.topic == topic) return std::make_pair(std::move(*reader), id);
+    if (channel.topic == topic) {
+      const auto& schemas = reader->summary().schemas;
+      const auto schema = schemas.find(channel.schema_id);
+      if (channel.message_encoding != "cdr" || schema == schemas.end() ||
+          schema->second.name != type) {
+        return Status(ErrorCode::InvalidArgument,
+                      path + ": its " + topic + " channel is not " + type + " in CDR (" +
+                          channel.message_encoding + ", schema " +
+                          (schema == schemas.end() ? std::string("none") : schema->second.name) +
+                          ")");
+      }
+      return std::make_pair(std::move(*reader), id);
+    }
     have += (have.empty() ? "" : ", ") + channel.topic;
   }
   return Status(ErrorCode::InvalidArgument,
@@ -314,9 +337,9 @@ core::Expected<std::pair<recording::McapReader, std::uint16_t>> openChannel(cons
 }
 
 template <typename Decode>
-Status readChannel(const std::string& path, const char* topic, FrameReadReport* report,
-                   const Decode& decode) {
-  auto opened = openChannel(path, topic);
+Status readChannel(const std::string& path, const char* topic, const char* type,
+                   FrameReadReport* report, const Decode& decode) {
+  auto opened = openChannel(path, topic, type);
   if (!opened) return opened.status();
   auto& [reader, channel_id] = *opened;
   FrameReadReport local;
@@ -340,7 +363,7 @@ Status readChannel(const std::string& path, const char* topic, FrameReadReport* 
 Status readCeilingFrames(const std::string& path, const CeilingFrameFn& fn,
                          FrameReadReport* report) {
   std::vector<std::uint8_t> scratch;
-  return readChannel(path, kCeilingFrameChannel, report,
+  return readChannel(path, kCeilingFrameChannel, kCeilingType, report,
                      [&](const recording::MessageView& m, FrameReadReport& out) {
                        DecodedSample<apscr_msg_CeilingFrameFull> d(apscr_msg_CeilingFrameFull_desc,
                                                                    m.data, scratch);
@@ -371,28 +394,30 @@ Status readCeilingFrames(const std::string& path, const CeilingFrameFn& fn,
 
 Status readRgbdFrames(const std::string& path, const RgbdFrameFn& fn, FrameReadReport* report) {
   std::vector<std::uint8_t> scratch;
-  return readChannel(
-      path, kRgbdFrameChannel, report, [&](const recording::MessageView& m, FrameReadReport& out) {
-        DecodedSample<apscr_msg_RgbdFrameFull> d(apscr_msg_RgbdFrameFull_desc, m.data, scratch);
-        const apscr_msg_RgbdFrameFull& s = d.sample;
-        if (!d.ok || !frameFits(s.width, s.height, s.gray._length) ||
-            s.depth._length != s.gray._length) {
-          ++out.undecoded;
-          return true;
-        }
-        FullRgbdFrame f;
-        f.stamp_ns = s.stamp_ns;
-        f.frame_index = s.frame_index;
-        f.width = s.width;
-        f.height = s.height;
-        f.metres_per_unit = s.metres_per_unit;
-        f.gray = std::make_shared<const std::vector<std::uint8_t>>(s.gray._buffer,
-                                                                   s.gray._buffer + s.gray._length);
-        f.depth = std::make_shared<const std::vector<std::uint16_t>>(
-            s.depth._buffer, s.depth._buffer + s.depth._length);
-        ++out.frames;
-        return fn(f, m.log_time);
-      });
+  return readChannel(path, kRgbdFrameChannel, kRgbdType, report,
+                     [&](const recording::MessageView& m, FrameReadReport& out) {
+                       DecodedSample<apscr_msg_RgbdFrameFull> d(apscr_msg_RgbdFrameFull_desc,
+                                                                m.data, scratch);
+                       const apscr_msg_RgbdFrameFull& s = d.sample;
+                       if (!d.ok || !frameFits(s.width, s.height, s.gray._length) ||
+                           s.depth._length != s.gray._length || !std::isfinite(s.metres_per_unit) ||
+                           s.metres_per_unit <= 0.0f) {
+                         ++out.undecoded;
+                         return true;
+                       }
+                       FullRgbdFrame f;
+                       f.stamp_ns = s.stamp_ns;
+                       f.frame_index = s.frame_index;
+                       f.width = s.width;
+                       f.height = s.height;
+                       f.metres_per_unit = s.metres_per_unit;
+                       f.gray = std::make_shared<const std::vector<std::uint8_t>>(
+                           s.gray._buffer, s.gray._buffer + s.gray._length);
+                       f.depth = std::make_shared<const std::vector<std::uint16_t>>(
+                           s.depth._buffer, s.depth._buffer + s.depth._length);
+                       ++out.frames;
+                       return fn(f, m.log_time);
+                     });
 }
 
 }  // namespace apscr::link

@@ -63,12 +63,22 @@ TEST(TumRgbdCamera, TheSequencesFramesComeInOrderAtTheirRateStampedByTheirTrigge
   const double at =
       sequence.frames[static_cast<std::size_t>(later)].rgb_stamp_s - sequence.frames[0].rgb_stamp_s;
   EXPECT_GE(at, 0.25);  // not before its time (a busy machine may make it later)
-  // Asked for at once again: the next frame, never one already given.
+  // Asked for at once again: nothing before the next frame is due (the sequence never runs
+  // ahead of its time), and never one already given.
   (*camera)->trigger(7'331'000'000);
   frame = (*camera)->grab(std::chrono::milliseconds(100));
-  ASSERT_TRUE(frame);
-  EXPECT_EQ(whichFrame(all, frame->images), later + 1);
-  EXPECT_EQ((*camera)->stats().frames, 3U);
+  if (frame) {
+    EXPECT_EQ(whichFrame(all, frame->images), later + 1);  // it fell due in between
+  } else {
+    EXPECT_NE((*camera)->lastError().find("not due yet"), std::string::npos)
+        << (*camera)->lastError();
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  (*camera)->trigger(7'381'000'000);
+  frame = (*camera)->grab(std::chrono::milliseconds(100));
+  ASSERT_TRUE(frame) << (*camera)->lastError();
+  EXPECT_GT(whichFrame(all, frame->images), later);
+  EXPECT_GE((*camera)->stats().frames, 3U);
   EXPECT_EQ((*camera)->stats().dropped, 0U);
   // The world's up, seen from a camera looking forward and 10 degrees down: mostly image-up.
   const Eigen::Vector3d up = (*camera)->upInCamera();
@@ -79,12 +89,12 @@ TEST(TumRgbdCamera, TheSequencesFramesComeInOrderAtTheirRateStampedByTheirTrigge
 
 TEST(TumRgbdCamera, PlayedFastItEndsAfterTheLastFrameSayingSo) {
   PlaybackOptions options;
-  options.time_scale = 100.0;  // the whole second and a bit in about 13 ms
+  options.time_scale = 10.0;  // the whole second and a bit in about 130 ms
   auto camera = TumRgbdCamera::open(kExcerpt, freiburg1(), mount(), options);
   ASSERT_TRUE(camera);
   (*camera)->trigger(1);
   ASSERT_TRUE((*camera)->grab(std::chrono::milliseconds(100)));
-  std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   (*camera)->trigger(2);
   ASSERT_TRUE((*camera)->grab(std::chrono::milliseconds(100)));  // the last one
   (*camera)->trigger(3);

@@ -5,10 +5,14 @@
 #include "apscr/core/resources.hpp"
 #include "apscr/hardware/modbus_hardware.hpp"
 #include "apscr/link/station_link.hpp"
+#include "apscr/localization/tum_dataset.hpp"
+#include "fakenect_writer.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <netinet/in.h>
 #include <signal.h>
@@ -294,6 +298,7 @@ class RobotOnBoard : public ::testing::Test {
     // runs only against a simulated robot), unless the test poses it as a real one.
     if (!as_real_robot_) args.push_back("--board-is-simulated");
     if (!real_time) args.insert(args.end(), {"--time-scale", "20"});
+    args.insert(args.end(), onboard_extra_.begin(), onboard_extra_.end());
     onboard_ = std::make_unique<test::ChildProcess>(APSCR_ONBOARD_EXE, args);
     station_ = std::make_unique<link::StationLink>(config_);
     if (as_real_robot_) return;  // the test runs the operator itself
@@ -317,6 +322,7 @@ class RobotOnBoard : public ::testing::Test {
   static constexpr const char* kStrip = "1.5x3x0.05";
   link::LinkConfig config_;
   bool as_real_robot_ = false;  ///< start the robot without --board-is-simulated, no operator
+  std::vector<std::string> onboard_extra_;  ///< more options for apscr-onboard
   std::string pty_;
   std::unique_ptr<IoSim> board_;
   std::unique_ptr<test::ChildProcess> onboard_;
@@ -512,6 +518,41 @@ TEST_F(RobotOnBoard, AStalledLoopAtRealTimeLatchesAFaultWhenItRunsAgain) {
         return l.output("master_shutoff") || l.output("lpg_valve") || l.output("spark");
       },
       *trip, milliseconds(0)));
+}
+
+// The forward camera as a Kinect through libfreenect, on a robot that drives its I/O board:
+// libfreenect's own playback (fakenect, in place of libfreenect for the robot this test
+// starts) plays the real TUM excerpt as the device, and the robot's visual odometry tracks it.
+TEST_F(RobotOnBoard, AKinectThroughLibfreenectFeedsTheRobotsVisualOdometry) {
+  test::ScratchDir dir("fakenect-robot");
+  const localization::TumSequence sequence = localization::readTumSequence(
+      std::filesystem::path(APSCR_SOURCE_DIR) / "tests/data/tum_rgbd_fr1_rpy_excerpt");
+  cameras::FakenectWriter writer(dir.path());
+  for (const localization::TumFrame& f : sequence.frames) {
+    const localization::RgbdImages images = localization::loadTumFrame(f);
+    std::vector<double> z(images.depth.size());
+    for (std::size_t k = 0; k < z.size(); ++k) z[k] = images.depth[k] * images.metres_per_unit;
+    cv::Mat rgb;
+    cv::cvtColor(cv::imread(f.rgb_path.string(), cv::IMREAD_COLOR), rgb, cv::COLOR_BGR2RGB);
+    writer.add(f.rgb_stamp_s, z, rgb);
+  }
+  writer.close();
+  ::setenv("FAKENECT_PATH", dir.path().c_str(), 1);
+  ::setenv("LD_LIBRARY_PATH", APSCR_FAKENECT_DIR, 1);  // the robot's libfreenect: its playback
+  as_real_robot_ = true;  // a live camera: no --board-is-simulated needed
+  onboard_extra_ = {"--forward-camera", "freenect:0", "--forward-camera-baseline", "0,0,0"};
+  start("tcp", {}, /*real_time=*/true);
+  ::unsetenv("LD_LIBRARY_PATH");
+  ::unsetenv("FAKENECT_PATH");
+  std::optional<link::PoseSample> pose;
+  ASSERT_TRUE(test::waitFor(
+      [&] {
+        pose = station_->latestPose();
+        return pose && pose->health.vo_frames >= 10;
+      },
+      milliseconds(15000)))
+      << "visual odometry frames: " << (pose ? pose->health.vo_frames : 0);
+  EXPECT_LT(pose->health.vo_failures, pose->health.vo_frames / 2);
 }
 
 TEST(OnboardHardware, RefusesARegisterMapOrALineThatCannotWork) {

@@ -568,7 +568,10 @@ TEST_F(OnboardProcess, ItsRecordedFullResolutionFramesAreLocalizedAgainByApscrLo
     ++reasons[reason];
     indexes.push_back(line["frame_index"].get<std::uint64_t>());
     if (reason == "rejected" && !first_rejected) first_rejected = indexes.back();
-    EXPECT_TRUE(line["attitude"]["recorded"].get<bool>()) << text;
+    // Solved (or refused for its tilt) with the inclinometer's reading, which it carries.
+    if (line["robot_fix"]["ok"].get<bool>() || reason == "rejected") {
+      EXPECT_TRUE(line["attitude"]["recorded"].get<bool>()) << text;
+    }
     if (reason == "rejected") {
       // Refused by the robot, and again here: the frame's own reading is beyond the limit.
       EXPECT_FALSE(line["robot_fix"]["ok"].get<bool>()) << text;
@@ -615,7 +618,7 @@ TEST_F(OnboardProcess, ItsRecordedFullResolutionFramesAreLocalizedAgainByApscrLo
     EXPECT_LT(std::hypot(x, y, z), 0.01) << text;
     ++poses;
   }
-  EXPECT_GE(poses, 25);  // 10 a second over about 4.5 s
+  EXPECT_GE(poses, 15);  // 10 a second over 3 s and more
 }
 
 // The forward camera played from the real TUM excerpt: its frames reach the robot's visual

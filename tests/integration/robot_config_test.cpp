@@ -176,22 +176,38 @@ TEST_F(RobotConfig, ACeilingCameraThatCannotBeUsedIsRefusedSayingWhy) {
             "a real camera sees the real ceiling"},
            {"--sim --ceiling-camera mcap:session.mcap --duration 1",
             "a real camera sees the real ceiling"},
-           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera "
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --board-is-simulated --ceiling-camera "
             "mcap:/nonexistent-apscr.mcap",
             "/nonexistent-apscr.mcap"},
            {"--sim --ceiling-camera folder:/tmp --duration 1",
             "a real camera sees the real ceiling"},
-           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera "
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --board-is-simulated --ceiling-camera "
             "folder:/nonexistent-apscr",
             "folder /nonexistent-apscr: no such folder"},
-           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera video:/nonexistent.avi",
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --board-is-simulated --ceiling-camera "
+            "video:/nonexistent.avi",
             "video /nonexistent.avi: no such file"},
+           // A recorded camera would position a real robot by another time and place.
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera folder:/tmp",
+            "needs --board-is-simulated"},
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --forward-camera tum:/tmp",
+            "needs --board-is-simulated"},
            {"--sim --ceiling-camera webcam --duration 1", "unknown; one of sim, aravis-fake"},
-           {"--sim --forward-camera kinect --duration 1", "unknown; one of sim, tum:DIR, none"},
+           {"--sim --forward-camera kinect --duration 1",
+            "unknown; one of sim, tum:DIR, freenect:N, none"},
            {"--sim --forward-camera tum:/nonexistent-apscr-tum --duration 1",
             "TUM sequence /nonexistent-apscr-tum"},
+           {"--sim --forward-camera freenect:0 --duration 1", "a real camera sees the real hall"},
+           {"--hardware modbus-tcp:127.0.0.1:1 --insecure --forward-camera freenect:one",
+            "N is the Kinect's index"},
            {"--hardware modbus-tcp:127.0.0.1:1 --insecure --forward-camera sim",
             "--forward-camera sim needs --sim"},
+           // Numbers that are not numbers.
+           {"--sim --duration 1 --record-ceiling-every nan",
+            "--record-ceiling-every nan: not a number"},
+           {"--sim --duration 1 --forward-camera-mount 0.75,0,nan,10", "--forward-camera-mount"},
+           {"--sim --duration 1 --record-frames /nonexistent-apscr-frames",
+            "--record-frames /nonexistent-apscr-frames: no such folder"},
            {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera aravis-fake",
             "--ceiling-camera aravis-fake needs --sim"}}) {
     const auto run = test::runCommand(onboard(args));

@@ -7,9 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <thread>
 
 namespace apscr::link {
 namespace {
@@ -199,6 +201,47 @@ TEST(FrameRecording, RecordingStopsAtItsLimitAndSaysSo) {
   EXPECT_LT(fs::file_size(o.path), o.max_bytes + 600'000);
 }
 
+// Posting, closing and asking from several threads at once: one close finishes the file, the
+// others answer what it found, and what was written reads back whole.
+TEST(FrameRecording, ClosedFromTwoThreadsWhileAThirdPostsTheFileIsWhole) {
+  test::ScratchDir dir("frames");
+  FrameRecorderOptions o;
+  o.path = (dir / "busy.mcap").string();
+  auto made = FrameRecorder::create(o);
+  ASSERT_TRUE(made);
+  FrameRecorder& r = **made;
+  std::atomic<bool> go{false};
+  std::thread poster([&] {
+    while (!go.load()) std::this_thread::yield();
+    for (int i = 0; i < 40; ++i) {
+      (void)r.post(ceilingFrame(i, 64, 48));
+      (void)r.stats();
+    }
+  });
+  std::thread closer([&] {
+    while (!go.load()) std::this_thread::yield();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    EXPECT_TRUE(r.close().ok());
+  });
+  go.store(true);
+  const core::Status mine = r.close();
+  poster.join();
+  closer.join();
+  EXPECT_TRUE(mine.ok()) << mine.message();
+  EXPECT_TRUE(r.close().ok());  // and once more: the same answer
+  const FrameRecorderStats st = r.stats();
+  EXPECT_TRUE(st.stopped);
+  EXPECT_EQ(st.ceiling_frames + st.dropped, 40U);  // each frame written or counted dropped
+  std::uint64_t read = 0;
+  FrameReadReport report;
+  ASSERT_TRUE(
+      readCeilingFrames(
+          o.path, [&](const FullCeilingFrame&, recording::TimeNs) { return ++read, true; }, &report)
+          .ok());
+  EXPECT_EQ(read, st.ceiling_frames);
+  EXPECT_TRUE(report.damage.empty());
+}
+
 TEST(FrameRecording, AnExistingFileAFrameUnlikeItsSizeAndAFileWithoutFramesAreRefused) {
   test::ScratchDir dir("frames");
   const fs::path existing = dir / "kept.mcap";
@@ -212,6 +255,12 @@ TEST(FrameRecording, AnExistingFileAFrameUnlikeItsSizeAndAFileWithoutFramesAreRe
   std::string kept;
   std::getline(in, kept);
   EXPECT_EQ(kept, "an earlier recording");  // nothing lost
+  // Nor a link planted at the name, dangling or not: its target is never created or truncated.
+  const fs::path link = dir / "planted.mcap";
+  fs::create_symlink(dir / "target.mcap", link);
+  o.path = link.string();
+  EXPECT_FALSE(FrameRecorder::create(o));
+  EXPECT_FALSE(fs::exists(dir / "target.mcap"));
 
   o.path = (dir / "new.mcap").string();
   auto made = FrameRecorder::create(o);

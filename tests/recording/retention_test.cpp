@@ -79,6 +79,23 @@ TEST_F(Retention, OnlyTheFoldersOwnRecordingsCountAndTheOneBeingWrittenIsKept) {
   EXPECT_EQ(r->kept_bytes, 5000U);
 }
 
+// The robot's own frame recordings are pruned by their own name; the station's beside them
+// are not the robot's to remove.
+TEST_F(Retention, AnotherOwnersPrefixPrunesItsRecordingsAndLeavesTheStationsAlone) {
+  const fs::path old_frames = make("frames-20261201T000000Z-1.mcap", 1000, hours(48));
+  const fs::path new_frames = make("frames-20261221T000000Z-2.mcap", 1000, hours(1));
+  const fs::path cut = make("cut-a.mcap", 5000, hours(24 * 40));
+  RetentionPolicy policy;
+  policy.max_bytes = 1500;
+  policy.prefixes = {"frames-"};
+  auto r = pruneRecordings(dir_, policy, now_);
+  ASSERT_TRUE(r) << r.status().message();
+  ASSERT_EQ(r->removed.size(), 1U);
+  EXPECT_EQ(r->removed[0], old_frames);
+  EXPECT_TRUE(fs::exists(new_frames));
+  EXPECT_TRUE(fs::exists(cut));  // far older and larger, but the station's
+}
+
 TEST_F(Retention, NoLimitRemovesNothingAndAFolderThatIsNotOneIsNamed) {
   make("cut-a.mcap", 1000, hours(24 * 400));
   auto r = pruneRecordings(dir_, {}, now_);

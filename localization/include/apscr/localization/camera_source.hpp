@@ -31,6 +31,9 @@ struct CameraFrame {
 struct RgbdFrame {
   std::int64_t stamp_ns = 0;
   RgbdImages images;
+  /// The camera's view jumped since its last frame (a recording started over): the odometry
+  /// must not match across it.
+  bool discontinuity = false;
 };
 
 /// What a camera source has delivered and lost since it opened.

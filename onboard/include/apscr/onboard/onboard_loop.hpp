@@ -108,7 +108,8 @@ class OnboardLoop {
   /// the localization at their capture stamps.
   void takeCameraResults();
   /// Records the ceiling frame when the rate or a rejected fix (before, at, after) asks.
-  void recordCeiling(const CeilingResult& r, bool rejected, const std::string& outcome);
+  void recordCeiling(const CeilingResult& r, const core::LocalizationFix& fix, bool rejected,
+                     const std::string& outcome);
   /// Logs (once) when the recorder dropped a frame or stopped.
   void noteRecorded(bool queued);
 

@@ -23,6 +23,9 @@ struct WriterOptions {
   int zstd_level = 3;
   /// fdatasync after every chunk, so a power loss (not only a killed process) keeps it too.
   bool sync_chunks = false;
+  /// Create the file only if there is none (O_EXCL, no symbolic link followed): an existing
+  /// file is an error, never truncated.
+  bool exclusive = false;
 };
 
 /// Writes one MCAP file: magic and header at once, schemas, channels and metadata in the data

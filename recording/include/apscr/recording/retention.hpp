@@ -15,6 +15,9 @@ namespace apscr::recording {
 struct RetentionPolicy {
   std::uint64_t max_bytes = 0;
   std::chrono::seconds max_age{0};
+  /// The names of the recordings that count and may go (before ".mcap"): the station's by
+  /// default; the robot's own frame recordings are "frames-".
+  std::vector<std::string> prefixes{"cut-", "session-"};
 };
 
 /// What a folder holds and what pruning removed from it.
@@ -29,7 +32,8 @@ struct RetentionReport {
 
 /// Removes recordings from `dir` until it is within `policy`: first every one older than the
 /// age limit, then the oldest until the total fits. Only the folder's own regular files named
-/// as the station names its recordings, `cut-*.mcap` and `session-*.mcap`, count and are ever
+/// as the policy's prefixes say (by default the station's, `cut-*.mcap` and `session-*.mcap`),
+/// count and are ever
 /// removed (not subfolders, links, other recordings, or other files); `keep` (the file being
 /// recorded, or the one just finished) is counted but never removed. Age is the file's modification
 /// time against `now` (a file stamped in the future is the newest). A folder that does not exist
