@@ -5,9 +5,11 @@
 
 #include <sys/time.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <deque>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -44,10 +46,16 @@ struct FreenectRgbdCamera::Impl {
 
   mutable std::mutex mutex;
   std::condition_variable arrived;
-  std::vector<std::uint8_t> rgb;     ///< the newest colour frame (callback copies)
-  std::vector<std::uint16_t> depth;  ///< the newest raw disparity frame
-  bool rgb_new = false;
-  bool depth_new = false;
+  /// The last few depth frames with their device stamps: each colour frame is paired with the
+  /// one nearest its own stamp (the two streams come separately, in either order).
+  struct Depth {
+    std::uint32_t stamp = 0;
+    std::vector<std::uint16_t> raw;
+  };
+  std::deque<Depth> depths;
+  std::vector<std::uint8_t> rgb;           ///< the colour frame of the newest pair
+  std::vector<std::uint16_t> depth;        ///< its depth frame
+  bool pair_new = false;                   ///< a pair not yet handed out
   std::optional<std::int64_t> pending_ns;  ///< the trigger not yet served
   bool ended = false;
   std::string ended_why;
@@ -56,26 +64,33 @@ struct FreenectRgbdCamera::Impl {
 
   static Impl* of(freenect_device* d) { return static_cast<Impl*>(freenect_get_user(d)); }
 
-  static void onVideo(freenect_device* d, void* data, std::uint32_t) {
+  static void onVideo(freenect_device* d, void* data, std::uint32_t stamp) {
     Impl& m = *of(d);
     const auto* p = static_cast<const std::uint8_t*>(data);
     {
       std::lock_guard lock(m.mutex);
+      if (m.depths.empty()) return;  // no depth to pair it with yet
+      // The depth frame nearest in the device's (wrapping) clock.
+      const auto distance = [stamp](const Depth& x) {
+        return std::abs(static_cast<std::int64_t>(static_cast<std::int32_t>(x.stamp - stamp)));
+      };
+      const Depth& nearest = *std::min_element(
+          m.depths.begin(), m.depths.end(),
+          [&](const Depth& a, const Depth& b) { return distance(a) < distance(b); });
       m.rgb.assign(p, p + static_cast<std::size_t>(kWidth) * kHeight * 3);
-      m.rgb_new = true;
+      m.depth = nearest.raw;
+      m.pair_new = true;
     }
     m.arrived.notify_all();
   }
 
-  static void onDepth(freenect_device* d, void* data, std::uint32_t) {
+  static void onDepth(freenect_device* d, void* data, std::uint32_t stamp) {
     Impl& m = *of(d);
     const auto* p = static_cast<const std::uint16_t*>(data);
-    {
-      std::lock_guard lock(m.mutex);
-      m.depth.assign(p, p + static_cast<std::size_t>(kWidth) * kHeight);
-      m.depth_new = true;
-    }
-    m.arrived.notify_all();
+    std::lock_guard lock(m.mutex);
+    m.depths.push_back(
+        {stamp, std::vector<std::uint16_t>(p, p + static_cast<std::size_t>(kWidth) * kHeight)});
+    while (m.depths.size() > 3) m.depths.pop_front();
   }
 
   void run() {
@@ -202,19 +217,18 @@ void FreenectRgbdCamera::trigger(std::int64_t stamp_ns) {
 std::optional<localization::RgbdFrame> FreenectRgbdCamera::grab(std::chrono::milliseconds timeout) {
   Impl& m = *impl_;
   std::unique_lock lock(m.mutex);
-  if (!m.arrived.wait_for(lock, timeout,
-                          [&] { return m.ended || (m.pending_ns && m.rgb_new && m.depth_new); })) {
+  if (!m.arrived.wait_for(lock, timeout, [&] { return m.ended || (m.pending_ns && m.pair_new); })) {
     m.error = !m.pending_ns ? "no frame asked for" : "no new colour and depth frame pair yet";
     return std::nullopt;
   }
-  if (!(m.pending_ns && m.rgb_new && m.depth_new)) {
+  if (!(m.pending_ns && m.pair_new)) {
     m.error = m.ended_why;
     return std::nullopt;
   }
   const std::int64_t stamp = *std::exchange(m.pending_ns, std::nullopt);
   const std::vector<std::uint8_t> rgb = m.rgb;
   const std::vector<std::uint16_t> raw = m.depth;
-  m.rgb_new = m.depth_new = false;
+  m.pair_new = false;
   lock.unlock();
   localization::RgbdFrame out;
   out.stamp_ns = stamp;

@@ -19,7 +19,12 @@ class FakenectWriter {
  public:
   explicit FakenectWriter(const std::filesystem::path& dir)
       : dir_(dir), index_(dir / "INDEX.txt") {}
-  void add(double time_s, const std::vector<double>& depth_m, const cv::Mat& rgb) {
+  /// The frame pair's two files, for again().
+  struct Pair {
+    std::string depth;
+    std::string rgb;
+  };
+  Pair add(double time_s, const std::vector<double>& depth_m, const cv::Mat& rgb) {
     const std::string stamp = std::to_string(time_s) + "-" + std::to_string(count_++);
     const std::string d = "d-" + stamp + "-depth.pgm";
     std::ofstream dout(dir_ / d, std::ios::binary);
@@ -33,6 +38,16 @@ class FakenectWriter {
     rout << "P6 640 480 255\n";
     rout.write(reinterpret_cast<const char*>(rgb.data), 640 * 480 * 3);
     index_ << d << "\n" << r << "\n";
+    return {d, r};
+  }
+  /// A pair written before, played again at `time_s` (hard links under the new time's names:
+  /// fakenect takes each frame's time from its file's name).
+  void again(double time_s, const Pair& pair) {
+    const std::string stamp = std::to_string(time_s) + "-" + std::to_string(count_++);
+    const Pair now{"d-" + stamp + "-depth.pgm", "r-" + stamp + "-rgb.ppm"};
+    std::filesystem::create_hard_link(dir_ / pair.depth, dir_ / now.depth);
+    std::filesystem::create_hard_link(dir_ / pair.rgb, dir_ / now.rgb);
+    index_ << now.depth << "\n" << now.rgb << "\n";
   }
   void close() { index_.close(); }
 

@@ -67,7 +67,8 @@ TEST(FreenectCamera, TheTumExcerptPlayedAsAKinectGivesItsFramesAndTheOdometryTra
     cv::Mat rgb;
     cv::cvtColor(cv::imread(sequence.frames[i].rgb_path.string(), cv::IMREAD_COLOR), rgb,
                  cv::COLOR_BGR2RGB);
-    writer.add(sequence.frames[i].rgb_stamp_s, z, rgb);
+    // A frame every 0.4 s (not the recorded 30 a second): a slow machine takes every one.
+    (void)writer.add(0.4 * static_cast<double>(i), z, rgb);
     cv::Mat gray;
     cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
     grays.emplace_back(gray.datastart, gray.dataend);
@@ -123,7 +124,9 @@ TEST(FreenectCamera, DepthIsRegisteredToTheColourCameraByTheBaseline) {
   test::ScratchDir dir("fakenect");
   FakenectWriter writer(dir.path());
   const cv::Mat rgb(480, 640, CV_8UC3, cv::Scalar(90, 120, 150));
-  for (int i = 0; i < 3; ++i) writer.add(1.0 + 0.033 * i, std::vector<double>(640 * 480, 2.0), rgb);
+  for (int i = 0; i < 3; ++i) {
+    (void)writer.add(1.0 + 0.033 * i, std::vector<double>(640 * 480, 2.0), rgb);
+  }
   writer.close();
   FreenectOptions o;
   o.color_lens.width_px = 640;

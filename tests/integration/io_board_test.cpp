@@ -528,13 +528,23 @@ TEST_F(RobotOnBoard, AKinectThroughLibfreenectFeedsTheRobotsVisualOdometry) {
   const localization::TumSequence sequence = localization::readTumSequence(
       std::filesystem::path(APSCR_SOURCE_DIR) / "tests/data/tum_rgbd_fr1_rpy_excerpt");
   cameras::FakenectWriter writer(dir.path());
+  std::vector<cameras::FakenectWriter::Pair> pairs;
   for (const localization::TumFrame& f : sequence.frames) {
     const localization::RgbdImages images = localization::loadTumFrame(f);
     std::vector<double> z(images.depth.size());
     for (std::size_t k = 0; k < z.size(); ++k) z[k] = images.depth[k] * images.metres_per_unit;
     cv::Mat rgb;
     cv::cvtColor(cv::imread(f.rgb_path.string(), cv::IMREAD_COLOR), rgb, cv::COLOR_BGR2RGB);
-    writer.add(f.rgb_stamp_s, z, rgb);
+    pairs.push_back(writer.add(f.rgb_stamp_s - sequence.frames[0].rgb_stamp_s, z, rgb));
+  }
+  // Played back and forth for 20 s (the excerpt is 1.3 s): the camera turns back smoothly at
+  // each end, and a slow robot (a sanitizer build) still sees many frames.
+  double t = sequence.frames.back().rgb_stamp_s - sequence.frames[0].rgb_stamp_s;
+  for (int leg = 1; t < 20.0; ++leg) {
+    for (std::size_t k = 1; k < pairs.size(); ++k) {
+      t += 1.0 / 30.0;
+      writer.again(t, pairs[leg % 2 == 1 ? pairs.size() - 1 - k : k]);
+    }
   }
   writer.close();
   ::setenv("FAKENECT_PATH", dir.path().c_str(), 1);

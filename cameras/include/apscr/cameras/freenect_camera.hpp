@@ -35,8 +35,9 @@ struct FreenectOptions {
 /// Its inverse, rounded (for writing a playback directory); 2047 for no reading.
 [[nodiscard]] unsigned kinectMetresToDisparity(double metres);
 
-/// Triggered: each trigger asks for the next frame pair (colour and depth both newer than the
-/// last pair given), stamped with the trigger's robot time.
+/// Triggered: each trigger asks for the next frame pair (a colour frame newer than the last
+/// pair given, with the depth frame nearest it by the device's stamps), stamped with the
+/// trigger's robot time.
 class FreenectRgbdCamera final : public localization::RgbdCameraSource {
  public:
   ~FreenectRgbdCamera() override;
