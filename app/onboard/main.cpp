@@ -612,52 +612,47 @@ int main(int argc, char** argv) {
     std::unique_ptr<apscr::sim::RenderedCeilingFeed> fake_feed;  // before the camera it feeds
     std::unique_ptr<apscr::cameras::AravisCamera> aravis;
     std::unique_ptr<apscr::localization::CeilingCameraSource> real_ceiling;  // --hardware
-    std::unique_ptr<apscr::localization::RgbdCameraSource> tum_forward;      // tum: or freenect:
-    if (tum_camera) {
-      const std::string lens = forward_camera_file.empty()
-                                   ? apscr::core::findResource("cameras/tum_freiburg1.yml").string()
-                                   : forward_camera_file;
-      apscr::cameras::PlaybackOptions playback;
-      playback.time_scale = options.time_scale;
-      playback.loop = true;
-      auto opened = apscr::cameras::TumRgbdCamera::open(
-          forward_camera.substr(4), apscr::localization::readCameraFile(lens),
-          apscr::localization::forwardCameraMount(
-              Eigen::Vector3d(forward_mount[0], forward_mount[1], forward_mount[2]),
-              forward_mount[3] * std::numbers::pi / 180.0),
-          playback);
-      if (!opened) {
-        apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--forward-camera %s: %s",
-                             forward_camera.c_str(), opened.status().message().c_str());
-        return 2;
-      }
-      tum_forward = std::move(*opened);
-      apscr::onboard::logf(apscr::onboard::LogLevel::Info, "forward camera: %s",
-                           tum_forward->describe().c_str());
-    } else if (kinect) {
-      apscr::cameras::FreenectOptions fo;
-      fo.device_index = kinect_index;
-      fo.color_lens = apscr::localization::readCameraFile(
+    std::unique_ptr<apscr::localization::RgbdCameraSource> real_forward;     // tum: or freenect:
+    if (tum_camera || kinect) {
+      // The forward camera's lens (a TUM sequence's and a Kinect's default: the TUM Kinect's)
+      // and where it sits on the robot.
+      const apscr::localization::CameraModel lens = apscr::localization::readCameraFile(
           forward_camera_file.empty()
               ? apscr::core::findResource("cameras/tum_freiburg1.yml").string()
               : forward_camera_file);
-      if (!forward_depth_file.empty()) {
-        fo.depth_lens = apscr::localization::readCameraFile(forward_depth_file);
-      }
-      fo.depth_in_color_m = {forward_baseline[0], forward_baseline[1], forward_baseline[2]};
-      fo.robot_from_camera = apscr::localization::forwardCameraMount(
+      const Eigen::Isometry3d mount = apscr::localization::forwardCameraMount(
           Eigen::Vector3d(forward_mount[0], forward_mount[1], forward_mount[2]),
           forward_mount[3] * std::numbers::pi / 180.0);
-      fo.time_scale = options.time_scale;
-      auto opened = apscr::cameras::FreenectRgbdCamera::open(fo);
-      if (!opened) {
+      apscr::core::Status opened_forward;
+      if (tum_camera) {
+        apscr::cameras::PlaybackOptions playback;
+        playback.time_scale = options.time_scale;
+        playback.loop = true;
+        auto opened =
+            apscr::cameras::TumRgbdCamera::open(forward_camera.substr(4), lens, mount, playback);
+        if (opened) real_forward = std::move(*opened);
+        opened_forward = opened.status();
+      } else {
+        apscr::cameras::FreenectOptions fo;
+        fo.device_index = kinect_index;
+        fo.color_lens = lens;
+        if (!forward_depth_file.empty()) {
+          fo.depth_lens = apscr::localization::readCameraFile(forward_depth_file);
+        }
+        fo.depth_in_color_m = {forward_baseline[0], forward_baseline[1], forward_baseline[2]};
+        fo.robot_from_camera = mount;
+        fo.time_scale = options.time_scale;
+        auto opened = apscr::cameras::FreenectRgbdCamera::open(fo);
+        if (opened) real_forward = std::move(*opened);
+        opened_forward = opened.status();
+      }
+      if (!opened_forward.ok()) {
         apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--forward-camera %s: %s",
-                             forward_camera.c_str(), opened.status().message().c_str());
+                             forward_camera.c_str(), opened_forward.message().c_str());
         return 2;
       }
-      tum_forward = std::move(*opened);
       apscr::onboard::logf(apscr::onboard::LogLevel::Info, "forward camera: %s",
-                           tum_forward->describe().c_str());
+                           real_forward->describe().c_str());
     }
     apscr::onboard::OnboardCameras cameras;
     if (sim) {
@@ -704,7 +699,7 @@ int main(int argc, char** argv) {
       cameras = {sim_ceiling
                      ? static_cast<apscr::localization::CeilingCameraSource*>(sim_ceiling.get())
                      : aravis.get(),
-                 tum_forward ? tum_forward.get() : sim_forward.get()};
+                 real_forward ? real_forward.get() : sim_forward.get()};
     } else {
       const auto endpoint = apscr::hardware::parseModbusEndpoint(hardware_spec);
       if (!endpoint) {
@@ -754,7 +749,7 @@ int main(int argc, char** argv) {
                              real_ceiling->describe().c_str());
         cameras.ceiling = real_ceiling.get();
       }
-      cameras.forward = tum_forward.get();
+      cameras.forward = real_forward.get();
       apscr::hardware::RegisterMap map = apscr::hardware::readRegisterMap(register_map_file);
       const auto watchdog_ms = static_cast<int>(
           std::chrono::duration_cast<std::chrono::milliseconds>(map.watchdog_timeout).count());
