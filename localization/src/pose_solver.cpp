@@ -206,6 +206,14 @@ LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& see
   }
   std::vector<Correspondence> points;
   std::optional<core::Pose2> initial;
+  // Each used landmark's points in `points` and its own start, for leaving one out.
+  struct Group {
+    std::size_t report = 0;
+    std::size_t first = 0;
+    std::size_t count = 0;
+    core::Pose2 start;
+  };
+  std::vector<Group> groups;
   for (std::size_t k = 0; k < seen.size(); ++k) {
     const LandmarkObservation& o = seen[k];
     LandmarkReport& rep = result.landmarks[k];
@@ -226,14 +234,15 @@ LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& see
       rep.note = buf;
       continue;
     }
+    const std::size_t first = points.size();
     for (const auto& p : o.points) points.push_back({l->platePoint(p.u, p.v), p.normalized});
-    if (!initial) {
-      const std::array<Correspondence, 3> start{
-          Correspondence{l->platePoint(o.points[0].u, o.points[0].v), o.points[0].normalized},
-          Correspondence{l->platePoint(o.points[1].u, o.points[1].v), o.points[1].normalized},
-          Correspondence{l->platePoint(o.points[2].u, o.points[2].v), o.points[2].normalized}};
-      initial = centroidAzimuthPose(start, attitude, options.camera_z_m);
-    }
+    const std::array<Correspondence, 3> start{
+        Correspondence{l->platePoint(o.points[0].u, o.points[0].v), o.points[0].normalized},
+        Correspondence{l->platePoint(o.points[1].u, o.points[1].v), o.points[1].normalized},
+        Correspondence{l->platePoint(o.points[2].u, o.points[2].v), o.points[2].normalized}};
+    groups.push_back(
+        {k, first, o.points.size(), centroidAzimuthPose(start, attitude, options.camera_z_m)});
+    if (!initial) initial = groups.back().start;
     rep.used = true;
   }
   if (!initial) {
@@ -241,7 +250,45 @@ LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& see
     return result;
   }
   result.centroid_azimuth = *initial;
-  const auto solved = solvePoseLeastSquares(points, camera, attitude, *initial, options);
+  auto solved = solvePoseLeastSquares(points, camera, attitude, *initial, options);
+  if (solved && solved->rms_px > options.max_rms_px && groups.size() >= 3) {
+    // One landmark disagreeing with all the others (an ID misread into another mapped one, a
+    // landmark moved): the others agree without it. Only when exactly one such landmark
+    // explains the disagreement; with two landmarks there is no telling which is wrong.
+    std::optional<std::size_t> culprit;
+    std::optional<LeastSquaresPose> without;
+    int explanations = 0;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      std::vector<Correspondence> rest;
+      for (std::size_t h = 0; h < groups.size(); ++h) {
+        if (h == g) continue;
+        rest.insert(
+            rest.end(), points.begin() + static_cast<std::ptrdiff_t>(groups[h].first),
+            points.begin() + static_cast<std::ptrdiff_t>(groups[h].first + groups[h].count));
+      }
+      auto attempt =
+          solvePoseLeastSquares(rest, camera, attitude, groups[g == 0 ? 1 : 0].start, options);
+      if (attempt && attempt->rms_px <= options.max_rms_px) {
+        ++explanations;
+        culprit = g;
+        without = std::move(attempt);
+      }
+    }
+    if (explanations == 1) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf),
+                    "left out: its marks disagree with the other landmarks' (RMS %.1f px with "
+                    "it; a misread ID?)",
+                    solved->rms_px);
+      LandmarkReport& rep = result.landmarks[groups[*culprit].report];
+      rep.used = false;
+      rep.note = buf;
+      points.erase(points.begin() + static_cast<std::ptrdiff_t>(groups[*culprit].first),
+                   points.begin() + static_cast<std::ptrdiff_t>(groups[*culprit].first +
+                                                                groups[*culprit].count));
+      solved = std::move(without);
+    }
+  }
   if (!solved) {
     result.error = "the pose solver did not converge";
     return result;

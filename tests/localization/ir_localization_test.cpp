@@ -128,6 +128,42 @@ TEST(IrLocalization, SeveralLandmarksAreSolvedJointly) {
   EXPECT_LT(headingErrorDeg(f.result, truth), 0.05);
 }
 
+// A landmark whose marks disagree with all the others (its ID misread into another mapped
+// landmark, here the map's entry moved 2 m): with three in view the other two agree without
+// it, and it is left out saying why; with two there is no telling which is wrong: no pose.
+TEST(IrLocalization, OneLandmarkDisagreeingWithTheOthersIsLeftOutAndWithTwoNoPoseIsGiven) {
+  const LandmarkMap truth_map({irLandmark(17, 10.0, 3.0, 5.5, 0.0),
+                               irLandmark(300, 11.2, 3.3, 5.6, 1.5),
+                               irLandmark(45, 10.6, 2.3, 5.4, -2.0)});
+  const sim::IrCameraRenderer renderer(testCamera(), truth_map);
+  const core::Pose2 truth{10.55, 2.95, -0.4};
+  const Frame f = detectAndLocalize(renderer, truth);
+  ASSERT_EQ(f.detections.landmarks.size(), 3u);
+  PoseSolverOptions so;
+  so.camera_z_m = kCameraZ;
+  const LandmarkMap wrong({irLandmark(17, 10.0, 3.0, 5.5, 0.0),
+                           irLandmark(300, 11.2, 3.3, 5.6, 1.5),
+                           irLandmark(45, 12.6, 2.3, 5.4, -2.0)});
+  const LocalizationResult r = localizeIr(f.detections, wrong, renderer.camera(), {}, so);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_LT(positionError(r, truth), 0.004);
+  for (const auto& rep : r.landmarks) {
+    EXPECT_EQ(rep.used, rep.id != 45) << rep.id << ": " << rep.note;
+    if (rep.id == 45) {
+      EXPECT_NE(rep.note.find("left out"), std::string::npos) << rep.note;
+    }
+  }
+  std::size_t others = 0;  // every mark of the two landmarks kept
+  for (const auto& d : f.detections.landmarks) others += d.id == 45 ? 0 : d.marks.size();
+  EXPECT_EQ(r.marks_used, static_cast<int>(others));
+  // Two in view, one of them wrong: refused.
+  const LandmarkMap two(
+      {irLandmark(17, 10.0, 3.0, 5.5, 0.0), irLandmark(45, 12.6, 2.3, 5.4, -2.0)});
+  const LocalizationResult r2 = localizeIr(f.detections, two, renderer.camera(), {}, so);
+  EXPECT_FALSE(r2.ok);
+  EXPECT_NE(r2.error.find("reprojection RMS"), std::string::npos) << r2.error;
+}
+
 TEST(IrLocalization, BrightDistractorsDoNotChangeTheAnswer) {
   const LandmarkMap map({irLandmark(201, 5.0, 2.0, 5.0, 0.7)});
   const sim::IrCameraRenderer renderer(testCamera(), map);
