@@ -6,6 +6,7 @@
 #include <sys/time.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
@@ -108,17 +109,21 @@ struct FreenectRgbdCamera::Impl {
     }
   }
 
+  // Made once at open, used for every frame: each depth pixel's undistorted ray, and each raw
+  // disparity value in metres.
+  std::vector<Eigen::Vector2d> rays;
+  std::array<double, kNoReading + 1> metres{};
+
   // The raw disparity in metres, seen from the colour camera: each depth pixel's point moved
   // by the baseline and projected into the colour image, the nearest kept where two meet.
   [[nodiscard]] std::vector<std::uint16_t> registered(const std::vector<std::uint16_t>& raw) const {
-    const localization::CameraModel& depth_lens =
-        options.depth_lens.width_px > 0 ? options.depth_lens : options.color_lens;
     std::vector<std::uint16_t> out(static_cast<std::size_t>(kWidth) * kHeight, 0);
     for (int v = 0; v < kHeight; ++v) {
       for (int u = 0; u < kWidth; ++u) {
-        const double z = kinectDisparityToMetres(raw[static_cast<std::size_t>(v) * kWidth + u]);
+        const std::size_t i = static_cast<std::size_t>(v) * kWidth + static_cast<std::size_t>(u);
+        const double z = metres[std::min<std::size_t>(raw[i], kNoReading)];
         if (z <= 0.0) continue;
-        const Eigen::Vector2d n = depth_lens.undistortToNormalized(Eigen::Vector2d(u, v));
+        const Eigen::Vector2d& n = rays[i];
         const Eigen::Vector3d p =
             Eigen::Vector3d(n.x() * z, n.y() * z, z) + options.depth_in_color_m;
         const auto px = options.color_lens.project(p);
@@ -198,6 +203,16 @@ core::Expected<std::unique_ptr<FreenectRgbdCamera>> FreenectRgbdCamera::open(
   if (freenect_start_video(m.dev) < 0 || freenect_start_depth(m.dev) < 0) {
     return Status(ErrorCode::Unavailable, "the Kinect's streams could not be started");
   }
+  const localization::CameraModel& depth_lens =
+      options.depth_lens.width_px > 0 ? options.depth_lens : options.color_lens;
+  m.rays.resize(static_cast<std::size_t>(kWidth) * kHeight);
+  for (int v = 0; v < kHeight; ++v) {
+    for (int u = 0; u < kWidth; ++u) {
+      m.rays[static_cast<std::size_t>(v) * kWidth + static_cast<std::size_t>(u)] =
+          depth_lens.undistortToNormalized(Eigen::Vector2d(u, v));
+    }
+  }
+  for (unsigned raw = 0; raw <= kNoReading; ++raw) m.metres[raw] = kinectDisparityToMetres(raw);
   m.description = "Kinect " + std::to_string(options.device_index) +
                   " through libfreenect (640 x 480 colour, 11-bit depth registered to it)";
   m.events = std::thread([&m] { m.run(); });
@@ -226,8 +241,9 @@ std::optional<localization::RgbdFrame> FreenectRgbdCamera::grab(std::chrono::mil
     return std::nullopt;
   }
   const std::int64_t stamp = *std::exchange(m.pending_ns, std::nullopt);
-  const std::vector<std::uint8_t> rgb = m.rgb;
-  const std::vector<std::uint16_t> raw = m.depth;
+  // Taken, not copied: the next pair's callback fills them anew.
+  const std::vector<std::uint8_t> rgb = std::move(m.rgb);
+  const std::vector<std::uint16_t> raw = std::move(m.depth);
   m.pair_new = false;
   lock.unlock();
   localization::RgbdFrame out;
