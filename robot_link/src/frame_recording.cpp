@@ -377,7 +377,9 @@ Status readCeilingFrames(const std::string& path, const CeilingFrameFn& fn,
                        f.frame_index = s.frame_index;
                        f.width = s.width;
                        f.height = s.height;
-                       f.attitude_valid = s.attitude_valid;
+                       // A reading that is not a number is no reading (a damaged or crafted file).
+                       f.attitude_valid = s.attitude_valid && std::isfinite(s.roll_rad) &&
+                                          std::isfinite(s.pitch_rad);
                        f.roll_rad = s.roll_rad;
                        f.pitch_rad = s.pitch_rad;
                        f.reason = s.reason <= apscr_msg_FRAME_AFTER_REJECTED

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -135,6 +136,27 @@ TEST(FrameRecording, EveryFrameIsReadBackAsItWasWrittenWithWhyItWasRecorded) {
   ASSERT_TRUE(reader);
   ASSERT_EQ(reader->summary().metadata.size(), 1U);
   EXPECT_EQ(reader->summary().metadata[0].values.at("identity"), "robot-1");
+}
+
+// An inclinometer reading that is not a number reads back as no reading: a re-localization
+// then solves the frame as the command line says, never with NaN.
+TEST(FrameRecording, AnAttitudeThatIsNotANumberReadsBackAsNone) {
+  test::ScratchDir dir("frames");
+  FrameRecorderOptions o;
+  o.path = (dir / "nan.mcap").string();
+  auto made = FrameRecorder::create(o);
+  ASSERT_TRUE(made);
+  FullCeilingFrame f = ceilingFrame(0, 64, 48);
+  f.attitude_valid = true;
+  f.roll_rad = std::nan("");
+  ASSERT_TRUE((*made)->post(f));
+  ASSERT_TRUE((*made)->close().ok());
+  int read = 0;
+  ASSERT_TRUE(readCeilingFrames(o.path, [&](const FullCeilingFrame& g, recording::TimeNs) {
+                EXPECT_FALSE(g.attitude_valid);
+                return ++read, true;
+              }).ok());
+  EXPECT_EQ(read, 1);
 }
 
 TEST(FrameRecording, ACutFileGivesEveryIntactFrameAndSaysWhereItIsDamaged) {
