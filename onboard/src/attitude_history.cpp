@@ -32,22 +32,47 @@ std::optional<localization::Attitude> AttitudeHistory::at(std::int64_t stamp_ns,
   return best->attitude;
 }
 
-std::optional<AttitudeHistory::Mean> AttitudeHistory::mean(std::int64_t stamp_ns,
-                                                           std::int64_t half_window_ns) const {
+std::optional<AttitudeHistory::Estimate> AttitudeHistory::estimate(
+    std::int64_t stamp_ns, std::int64_t half_window_ns) const {
   std::lock_guard lock(mutex_);
-  Mean m;
-  double roll = 0.0;
-  double pitch = 0.0;
-  for (auto it = std::lower_bound(readings_.begin(), readings_.end(), stamp_ns - half_window_ns,
-                                  [](const Reading&r, std::int64_t t) { return r.stamp_ns < t; });
-       it != readings_.end() && it->stamp_ns <= stamp_ns + half_window_ns; ++it) {
-    roll += it->attitude.roll_rad;
-    pitch += it->attitude.pitch_rad;
-    ++m.readings;
+  const auto first =
+      std::lower_bound(readings_.begin(), readings_.end(), stamp_ns - half_window_ns,
+                       [](const Reading& r, std::int64_t t) { return r.stamp_ns < t; });
+  auto last = first;
+  while (last != readings_.end() && last->stamp_ns <= stamp_ns + half_window_ns) ++last;
+  const auto n = static_cast<int>(std::distance(first, last));
+  if (n == 0) return std::nullopt;
+  // Times in seconds from the frame: the fitted line's value at 0 is the estimate.
+  double t_mean = 0.0;
+  double roll_mean = 0.0;
+  double pitch_mean = 0.0;
+  for (auto it = first; it != last; ++it) {
+    t_mean += static_cast<double>(it->stamp_ns - stamp_ns) * 1e-9;
+    roll_mean += it->attitude.roll_rad;
+    pitch_mean += it->attitude.pitch_rad;
   }
-  if (m.readings == 0) return std::nullopt;
-  m.attitude = {roll / m.readings, pitch / m.readings};
-  return m;
+  t_mean /= n;
+  roll_mean /= n;
+  pitch_mean /= n;
+  double sxx = 0.0;
+  double sx_roll = 0.0;
+  double sx_pitch = 0.0;
+  for (auto it = first; it != last; ++it) {
+    const double dt = static_cast<double>(it->stamp_ns - stamp_ns) * 1e-9 - t_mean;
+    sxx += dt * dt;
+    sx_roll += dt * (it->attitude.roll_rad - roll_mean);
+    sx_pitch += dt * (it->attitude.pitch_rad - pitch_mean);
+  }
+  Estimate e;
+  e.readings = n;
+  if (n < 3 || sxx <= 0.0) {
+    e.attitude = {roll_mean, pitch_mean};
+    e.sigma_factor = 1.0 / std::sqrt(static_cast<double>(n));
+    return e;
+  }
+  e.attitude = {roll_mean - sx_roll / sxx * t_mean, pitch_mean - sx_pitch / sxx * t_mean};
+  e.sigma_factor = std::sqrt(1.0 / n + t_mean * t_mean / sxx);
+  return e;
 }
 
 std::size_t AttitudeHistory::size() const {

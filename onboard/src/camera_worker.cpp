@@ -245,13 +245,13 @@ CeilingResult CameraWorker::solveCeiling(const localization::CameraFrame& captur
       return out;
     }
     attitude = *nearest;
-    int readings = 1;
-    if (const auto mean = options_.attitude->mean(
+    double sigma_factor = 1.0;
+    if (const auto estimate = options_.attitude->estimate(
             frame->stamp_ns, std::chrono::nanoseconds(options_.attitude_window).count())) {
-      attitude = mean->attitude;
-      readings = mean->readings;
+      attitude = estimate->attitude;
+      sigma_factor = estimate->sigma_factor;
     }
-    attitude_sigma = options_.inclinometer_sigma_rad / std::sqrt(static_cast<double>(readings));
+    attitude_sigma = options_.inclinometer_sigma_rad * sigma_factor;
     out.attitude = attitude;
   }
   localization::PoseSolverOptions solver;

@@ -260,12 +260,35 @@ TEST(AttitudeHistory, TheReadingNearestAFrameWithinItsGapOnlyValidOnesKept) {
   EXPECT_EQ(history.size(), 4u);  // bounded
   EXPECT_FALSE(history.at(200, 100));
   EXPECT_EQ(history.at(9'990, 100)->roll_rad, 10.0);
-  // The mean of the readings around a moment: 8000, 9000 and 10000 within 1000 of 9000.
-  const auto mean = history.mean(9'000, 1'000);
-  ASSERT_TRUE(mean);
-  EXPECT_EQ(mean->readings, 3);
-  EXPECT_DOUBLE_EQ(mean->attitude.roll_rad, 9.0);
-  EXPECT_FALSE(history.mean(20'000, 1'000));
+  // Three readings within 1000 of 9000 (8000, 9000, 10000) on one line: read at 9000.
+  const auto mid = history.estimate(9'000, 1'000);
+  ASSERT_TRUE(mid);
+  EXPECT_EQ(mid->readings, 3);
+  EXPECT_NEAR(mid->attitude.roll_rad, 9.0, 1e-9);
+  EXPECT_NEAR(mid->sigma_factor, 1.0 / std::sqrt(3.0), 1e-9);
+  EXPECT_FALSE(history.estimate(20'000, 1'000));
+}
+
+// A frame solved before the readings after it exist: the window holds only earlier ones. Their
+// mean lags the tilting base by half the window; the fitted line, read at the frame, does not.
+TEST(AttitudeHistory, AFrameBeyondItsLastReadingsGetsTheTiltOfItsMomentNotTheirMean) {
+  AttitudeHistory history;
+  const auto roll_at = [](std::int64_t ns) { return 0.02 + 0.03 * static_cast<double>(ns) * 1e-9; };
+  for (std::int64_t ns = 0; ns <= 1'000'000'000; ns += 10'000'000) {
+    history.add({roll_at(ns), core::fromNanoseconds(ns), true},
+                {-roll_at(ns), core::fromNanoseconds(ns), true});
+  }
+  const std::int64_t frame = 1'000'000'000;
+  const auto e = history.estimate(frame, 50'000'000);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->readings, 6);  // 950 to 1000 ms
+  EXPECT_NEAR(e->attitude.roll_rad, roll_at(frame), 1e-9);
+  EXPECT_NEAR(e->attitude.pitch_rad, -roll_at(frame), 1e-9);
+  // The mean of those six would be 25 ms late: 0.00075 rad, 5 mm at 6.7 m of ceiling.
+  EXPECT_GT(std::abs(roll_at(frame - 25'000'000) - roll_at(frame)), 7e-4);
+  // Read at the window's end, a line's value is less sure than a mean: more than 1/sqrt(6).
+  EXPECT_GT(e->sigma_factor, 1.0 / std::sqrt(6.0));
+  EXPECT_LT(e->sigma_factor, 1.0);
 }
 
 // The ceiling camera tilted with the robot (2 degrees of roll, 1 of pitch): solved with the

@@ -23,13 +23,20 @@ class AttitudeHistory {
   /// The reading nearest `stamp_ns`, when one lies within `max_gap_ns` of it.
   [[nodiscard]] std::optional<localization::Attitude> at(std::int64_t stamp_ns,
                                                          std::int64_t max_gap_ns) const;
-  /// The mean of the readings within `half_window_ns` of `stamp_ns` (an inclinometer's noise
-  /// averaged over the frame's moment), with how many there were; nullopt when none.
-  struct Mean {
+  /// The attitude at `stamp_ns` from the readings within `half_window_ns` of it (an
+  /// inclinometer's noise averaged over the frame's moment): a straight line fitted through
+  /// them by least squares and read at the stamp, so a window that holds only readings before
+  /// the frame (the usual case: the frame is solved before later readings exist) gives no lag
+  /// while the floor tilts the base; their mean when fewer than three readings or all at one
+  /// moment. `sigma_factor` is the estimate's standard deviation in units of one reading's
+  /// noise. nullopt when no reading lies in the window.
+  struct Estimate {
     localization::Attitude attitude;
     int readings = 0;
+    double sigma_factor = 1.0;
   };
-  [[nodiscard]] std::optional<Mean> mean(std::int64_t stamp_ns, std::int64_t half_window_ns) const;
+  [[nodiscard]] std::optional<Estimate> estimate(std::int64_t stamp_ns,
+                                                 std::int64_t half_window_ns) const;
   [[nodiscard]] std::size_t size() const;
 
  private:

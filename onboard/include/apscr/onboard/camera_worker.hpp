@@ -85,9 +85,10 @@ struct CameraWorkerOptions {
   /// A frame with no inclinometer reading this close is not solved (level it would be off by
   /// the camera's height times the tilt).
   std::chrono::milliseconds max_attitude_gap{100};
-  /// The readings within this of a frame are averaged for its solve.
-  std::chrono::milliseconds attitude_window{50};
-  /// The inclinometer's noise per reading (the robot's belief): its mean's error, times the
+  /// The readings within this of a frame give its solve's attitude (a line fitted through them,
+  /// read at the frame's capture: AttitudeHistory::estimate).
+  std::chrono::milliseconds attitude_window{100};
+  /// The inclinometer's noise per reading (the robot's belief): the estimate's error, times the
   /// ceiling's height above the camera, is added to each fix's covariance.
   double inclinometer_sigma_rad = 0.0005;
   /// Every result carries its frame at full resolution (the robot records some of them).
