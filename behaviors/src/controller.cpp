@@ -546,13 +546,16 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
     }
   }
   if (ack.result == core::AckResult::Accepted && !estop) {
-    if (seen != answered_.end()) {
-      seen->seq = command.seq;
-      seen->ack = ack;
-    } else {
-      if (answered_.size() >= kMaxOrigins) answered_.erase(answered_.begin());
-      answered_.push_back({command.sender, command.seq, ack});
+    // Kept in the order of their last accepted command: the origin that has been silent
+    // longest is forgotten first, never the one that holds control (a flood of new origins
+    // cannot make the robot forget the station that drives it).
+    if (seen != answered_.end()) answered_.erase(seen);
+    if (answered_.size() >= kMaxOrigins) {
+      auto oldest = std::find_if(answered_.begin(), answered_.end(),
+                                 [&](const Answered& a) { return a.origin != control_holder_; });
+      if (oldest != answered_.end()) answered_.erase(oldest);
     }
+    answered_.push_back({command.sender, command.seq, ack});
   }
   return ack;
 }

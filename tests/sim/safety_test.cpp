@@ -304,6 +304,43 @@ TEST(Safety, ADuplicatedOrReplayedCommandIsNotExecutedTwice) {
   EXPECT_EQ(run.controller().status(), ProcedureStatus::Paused);
 }
 
+// The robot remembers the last accepted command of at most 256 origins. A crowd of new origins
+// makes it forget the one silent longest, never a station that keeps commanding: that
+// station's old command replayed after the crowd is still recognised.
+TEST(Safety, ACrowdOfNewOriginsDoesNotMakeTheRobotForgetAStationThatKeepsCommanding) {
+  test::SimRun run(shortStrip(), seconds(1));
+  ASSERT_TRUE(startAndDriveToTheFirstCut(run));
+  std::uint32_t st_seq = 100;
+  const auto st = [&](core::CommandKind kind) {
+    ++st_seq;
+    return run.robot().handle({"st#" + std::to_string(st_seq), "st", st_seq, kind, 0}, run.now());
+  };
+  ASSERT_EQ(st(core::CommandKind::Pause).result, core::AckResult::Accepted);
+  const core::OperatorCommand old_resume{"st#102", "st", 102, core::CommandKind::Resume, 0};
+  ASSERT_EQ(run.robot().handle(old_resume, run.now()).result, core::AckResult::Accepted);
+  st_seq = 102;
+  for (int i = 0; i < 600; ++i) {
+    const std::string origin = "crowd-" + std::to_string(i);
+    const core::CommandKind kind =
+        i % 2 == 0 ? core::CommandKind::Pause : core::CommandKind::Resume;
+    ASSERT_EQ(run.robot().handle({origin + "#1", origin, 1, kind, 0}, run.now()).result,
+              core::AckResult::Accepted);
+    if (i % 100 == 99 && i < 400) {  // the station commands now and then, last 200 ago
+      ASSERT_EQ(st(core::CommandKind::Pause).result, core::AckResult::Accepted);
+      ASSERT_EQ(st(core::CommandKind::Resume).result, core::AckResult::Accepted);
+    }
+  }
+  ASSERT_EQ(run.controller().status(), ProcedureStatus::Running);
+  // Its Resume of long ago, replayed: still an old command of an origin the robot remembers.
+  const core::CommandAck replay = run.robot().handle(old_resume, run.now());
+  EXPECT_TRUE(replay.duplicate) << replay.reason;
+  EXPECT_NE(replay.reason.find("seq 102, last accepted 110"), std::string::npos) << replay.reason;
+  // The first of the crowd, silent longest, is forgotten: its number counts afresh.
+  EXPECT_FALSE(run.robot()
+                   .handle({"crowd-0#1", "crowd-0", 1, core::CommandKind::Resume, 0}, run.now())
+                   .duplicate);
+}
+
 TEST(Safety, ARefusedCommandConsumesNoSequenceNumber) {
   // A command numbered 4294967295 that is refused (here: confirm-preheat while nothing
   // preheats) must not make every later command of its origin look like a replay.

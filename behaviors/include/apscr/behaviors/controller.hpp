@@ -147,7 +147,8 @@ class Controller {
   ProcedureData data_;
   /// The last command accepted per origin (the link's, not the sample's): one at or below its
   /// number is a duplicate (answered with the same acknowledgement) or a replay, never
-  /// executed twice. At most kMaxOrigins are remembered (the one remembered longest goes).
+  /// executed twice. At most kMaxOrigins are remembered (the one silent longest goes, never the
+  /// control holder).
   struct Answered {
     std::string origin;
     std::uint32_t seq = 0;
