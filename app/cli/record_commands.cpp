@@ -15,10 +15,12 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -79,8 +81,39 @@ std::string refuseToOverwrite(const std::string& path, bool force) {
   return path + " exists; pass --force to overwrite it";
 }
 
+/// With splitting, the numbered files ("run_000.mcap", ...) a recording to `path` would write:
+/// the first one that is there already, or empty.
+std::string existingSplitFile(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string stem = p.stem().string() + "_";
+  const std::string ext = p.has_extension() ? p.extension().string() : ".mcap";
+  const std::filesystem::path folder = p.parent_path().empty() ? "." : p.parent_path();
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() != stem.size() + 3 + ext.size() || name.rfind(stem, 0) != 0 ||
+        name.compare(name.size() - ext.size(), ext.size(), ext) != 0) {
+      continue;
+    }
+    const std::string digits = name.substr(stem.size(), 3);
+    if (std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      return (p.parent_path() / name).string();
+    }
+  }
+  return {};
+}
+
 int runRecord(RecordOptions o) {
-  if (const std::string why = refuseToOverwrite(o.output, o.force); !why.empty()) {
+  const bool split = o.split_duration_s > 0.0 || o.split_size_mb > 0.0;
+  std::string why = refuseToOverwrite(o.output, o.force);
+  if (why.empty() && split && !o.force) {
+    if (const std::string there = existingSplitFile(o.output); !there.empty()) {
+      why = there + " exists (a split recording numbers its files " +
+            std::filesystem::path(o.output).stem().string() +
+            "_000, _001, ...); pass --force to overwrite them";
+    }
+  }
+  if (!why.empty()) {
     std::fprintf(stderr, "apscr record: %s\n", why.c_str());
     return kExitBadInput;
   }
@@ -92,6 +125,7 @@ int runRecord(RecordOptions o) {
   ro.split_after = std::chrono::seconds(static_cast<long>(o.split_duration_s));
   ro.split_bytes = static_cast<std::uint64_t>(o.split_size_mb * 1e6);
   ro.zstd_level = o.zstd_level;
+  ro.overwrite = o.force;
   char host[256] = {};
   (void)gethostname(host, sizeof host - 1);
   ro.metadata.push_back(

@@ -103,6 +103,7 @@ struct SessionRecorder::Impl {
     recording::WriterOptions w;
     w.library = std::string("apscr ") + core::kVersion;
     w.zstd_level = options.zstd_level;
+    w.exclusive = !options.overwrite;
     auto made = recording::McapWriter::create(currentPath(), w);
     if (!made) return made.status();
     std::map<std::string, std::uint16_t> schema_ids;

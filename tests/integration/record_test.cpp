@@ -483,6 +483,19 @@ TEST_F(RecordCli, AnExistingOutputIsKeptAndTheLivePartitionIsNotReplayedOnto) {
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "yesterday's cut");
+  // Split, the numbered files are outputs too: yesterday's second part is kept as well.
+  const fs::path part = dir_ / "split_001.mcap";
+  std::ofstream(part) << "yesterday's second part\n";
+  const test::CommandRun split = cli("record -o " + (dir_ / "split.mcap").string() +
+                                     " --split-duration 1 --duration 1" + link_);
+  EXPECT_EQ(split.status, 2);
+  EXPECT_NE(split.stderr_text.find(part.string() + " exists (a split recording numbers"),
+            std::string::npos)
+      << split.stderr_text;
+  EXPECT_FALSE(fs::exists(dir_ / "split_000.mcap"));
+  std::ifstream part_in(part);
+  std::getline(part_in, line);
+  EXPECT_EQ(line, "yesterday's second part");
   const test::CommandRun recover = cli("recover " + kept.string() + " -o " + kept.string());
   EXPECT_EQ(recover.status, 2);
   EXPECT_NE(recover.stderr_text.find("exists; pass --force"), std::string::npos);

@@ -24,6 +24,9 @@ struct RecorderOptions {
   /// "plant", "landmark_map": the configuration files' text).
   std::vector<recording::Metadata> metadata;
   int zstd_level = 3;
+  /// Replace files that exist (apscr record --force). Otherwise each file is created anew
+  /// (exclusively, no symbolic link followed): one that exists stops the recording, named.
+  bool overwrite = false;
   /// Log time (ns since the Unix epoch). When empty: the wall clock read once at the start,
   /// then the monotonic clock's time since (a step of the wall clock does not move it).
   std::function<recording::TimeNs()> clock;
