@@ -104,7 +104,7 @@ topics_xml() {  # topics_xml TOPIC...
 }
 robot_topics=(apscr_pose apscr_landmark_fix apscr_robot_heartbeat apscr_robot_state apscr_camera_frame
   apscr_pong apscr_command_ack apscr_static_config apscr_robot_event apscr_rgbd_preview apscr_sensor_health)
-operator_topics=(apscr_command apscr_teleop apscr_station_heartbeat apscr_ping apscr_sim_fault)
+operator_topics=(apscr_command apscr_emergency_stop apscr_teleop apscr_station_heartbeat apscr_ping apscr_sim_fault)
 partitions='<partitions><partition>*</partition></partitions>'
 
 not_before="$(date -u -d '-1 hour' +%Y-%m-%dT%H:%M:%S)"

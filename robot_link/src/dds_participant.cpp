@@ -108,6 +108,7 @@ TopicSpec topicSpec(Topic topic) {
     case Topic::RgbdPreview: return {"apscr_rgbd_preview", &apscr_msg_RgbdPreview_desc};
     case Topic::SensorHealth: return {"apscr_sensor_health", &apscr_msg_SensorHealth_desc};
     case Topic::SimFault: return {"apscr_sim_fault", &apscr_msg_SimFault_desc};
+    case Topic::EmergencyStop: return {"apscr_emergency_stop", &apscr_msg_OperatorCommand_desc};
   }
   return {"", nullptr};
 }
@@ -197,6 +198,15 @@ QosPtr topicQos(Topic topic) {
       dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
       dds_qset_resource_limits(q.get(), kMaxQueuedCommands, DDS_LENGTH_UNLIMITED,
                                kMaxQueuedCommands);
+      break;
+    case Topic::EmergencyStop:
+      // A path of its own, so no flood of commands can hold an emergency stop back: the
+      // commands' queue, full, refuses what arrives (and a writer in the robot's own process
+      // drops it). Keep-last on both sides: a new sample pushes out only an older one of this
+      // topic, and every sample on it is an emergency stop, so a flood of them only stops the
+      // robot.
+      dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, kMaxQueuedEmergencyStops);
       break;
   }
   return q;

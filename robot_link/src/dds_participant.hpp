@@ -22,6 +22,8 @@ inline constexpr int kStationHeartbeatLeaseMs = 450;
 inline constexpr int kRobotHeartbeatDeadlineMs = 350;  ///< beats every 100 ms
 /// Commands, answers and teleoperation samples a reader holds before its writers must wait.
 inline constexpr int kMaxQueuedCommands = 256;
+/// Emergency stops a reader or writer keeps (the newest; each one stops the robot).
+inline constexpr int kMaxQueuedEmergencyStops = 64;
 inline constexpr int kRobotHeartbeatLeaseMs = 500;
 
 /// The one conversion from a DDS return code to a Status.
@@ -47,7 +49,8 @@ enum class Topic {
   RobotEvent,
   RgbdPreview,
   SensorHealth,
-  SimFault
+  SimFault,
+  EmergencyStop
 };
 
 /// Every topic, in the contract's order (robot_link/README.md).
@@ -55,7 +58,8 @@ inline constexpr Topic kAllTopics[] = {
     Topic::Pose,           Topic::LandmarkFix,      Topic::CameraFrame,  Topic::RobotState,
     Topic::RobotHeartbeat, Topic::StationHeartbeat, Topic::Teleop,       Topic::Ping,
     Topic::Pong,           Topic::Command,          Topic::CommandAck,   Topic::StaticConfig,
-    Topic::RobotEvent,     Topic::RgbdPreview,      Topic::SensorHealth, Topic::SimFault};
+    Topic::RobotEvent,     Topic::RgbdPreview,      Topic::SensorHealth, Topic::SimFault,
+    Topic::EmergencyStop};
 /// The topic's DDS name ("apscr_pose") and IDL type name ("apscr::msg::RobotPose").
 [[nodiscard]] const char* topicName(Topic topic);
 [[nodiscard]] const char* topicTypeName(Topic topic);

@@ -214,9 +214,12 @@ struct LinkMonitor::Impl {
         });
         break;
       case detail::Topic::Command:
+      case detail::Topic::EmergencyStop:
         n = detail::takeEach<apscr_msg_OperatorCommand>(c.reader, [&](const auto& m) {
           auto k = detail::fromWire(m);
           if (!k) return refuse();
+          // The robot takes whatever comes on the emergency stops' topic as one.
+          if (c.topic == detail::Topic::EmergencyStop) k->kind = core::CommandKind::EmergencyStop;
           out({{"command_id", k->command_id},
                {"sender", k->sender},
                {"seq", k->seq},

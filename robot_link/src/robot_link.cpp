@@ -8,6 +8,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <iterator>
 #include <utility>
 
 namespace apscr::link {
@@ -30,6 +31,11 @@ struct RobotLink::Impl {
     const dds_entity_t rc = detail::checkEntity(
         dds_create_readcondition(command_reader, DDS_ANY_STATE), "creating read condition");
     detail::checkEntity(dds_waitset_attach(command_waitset, rc, command_reader),
+                        "attaching read condition");
+    estop_reader = participant.makeReader(detail::Topic::EmergencyStop);
+    const dds_entity_t estop_rc = detail::checkEntity(
+        dds_create_readcondition(estop_reader, DDS_ANY_STATE), "creating read condition");
+    detail::checkEntity(dds_waitset_attach(command_waitset, estop_rc, estop_reader),
                         "attaching read condition");
     sim_fault_reader = participant.makeReader(detail::Topic::SimFault);
     const dds_entity_t sim_rc = detail::checkEntity(
@@ -75,6 +81,7 @@ struct RobotLink::Impl {
   std::uint32_t event_seq = 0;
   std::unique_ptr<apscr_msg_CameraFrame> frame = std::make_unique<apscr_msg_CameraFrame>();
   dds_entity_t command_reader = 0;
+  dds_entity_t estop_reader = 0;  ///< apscr_emergency_stop: taken before the commands
   dds_entity_t sim_fault_reader = 0;
   dds_entity_t station_heartbeat_reader = 0;
   dds_entity_t teleop_reader = 0;
@@ -232,10 +239,19 @@ auto takeWithOrigin(dds_entity_t reader, detail::OriginResolver& origins, std::u
 
 std::vector<core::OperatorCommand> RobotLink::takeCommands() {
   // An emergency stop is obeyed from anyone, even a writer that left before its stop was taken.
-  return takeWithOrigin<apscr_msg_OperatorCommand>(
+  const auto keep_stop = [](const core::OperatorCommand& c) {
+    return c.kind == core::CommandKind::EmergencyStop;
+  };
+  // The emergency stops' own topic first: whatever a sample on it names, it is a stop.
+  std::vector<core::OperatorCommand> out = takeWithOrigin<apscr_msg_OperatorCommand>(
+      impl_->estop_reader, impl_->origins, impl_->counters.commands, impl_->counters.dropped_bad,
+      impl_->counters.dropped_unresolved, [](const core::OperatorCommand&) { return true; });
+  for (core::OperatorCommand& c : out) c.kind = core::CommandKind::EmergencyStop;
+  std::vector<core::OperatorCommand> rest = takeWithOrigin<apscr_msg_OperatorCommand>(
       impl_->command_reader, impl_->origins, impl_->counters.commands, impl_->counters.dropped_bad,
-      impl_->counters.dropped_unresolved,
-      [](const core::OperatorCommand& c) { return c.kind == core::CommandKind::EmergencyStop; });
+      impl_->counters.dropped_unresolved, keep_stop);
+  out.insert(out.end(), std::make_move_iterator(rest.begin()), std::make_move_iterator(rest.end()));
+  return out;
 }
 
 std::vector<core::SimFaultRequest> RobotLink::takeSimFaults() {
@@ -246,7 +262,7 @@ std::vector<core::SimFaultRequest> RobotLink::takeSimFaults() {
 }
 
 bool RobotLink::waitForCommands(std::chrono::nanoseconds timeout) {
-  std::array<dds_attach_t, 2> triggered{};
+  std::array<dds_attach_t, 3> triggered{};
   const dds_return_t n =
       dds_waitset_wait(impl_->command_waitset, triggered.data(), triggered.size(),
                        std::max<std::int64_t>(0, timeout.count()));

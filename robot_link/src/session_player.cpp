@@ -36,6 +36,7 @@ bool robotToStation(detail::Topic t) {
     case detail::Topic::SensorHealth: return true;
     case detail::Topic::StationHeartbeat:
     case detail::Topic::Command:
+    case detail::Topic::EmergencyStop:
     case detail::Topic::Teleop:
     case detail::Topic::SimFault:
     case detail::Topic::Ping: return false;

@@ -238,12 +238,15 @@ Status SessionReview::index(const std::function<void(double)>& progress,
                 {m.log_time, static_cast<ReviewEventKind>(static_cast<int>(e.kind)), e.text});
           }
           last = st;
-        } else if (*topic == detail::Topic::Command) {
+        } else if (*topic == detail::Topic::Command || *topic == detail::Topic::EmergencyStop) {
           apscr_msg_OperatorCommand msg{};
-          const auto cmd =
-              detail::decodeCdrAs(detail::topicDescriptor(*topic), m.data, msg, scratch)
-                  ? detail::fromWire(msg)
-                  : std::nullopt;
+          auto cmd = detail::decodeCdrAs(detail::topicDescriptor(*topic), m.data, msg, scratch)
+                         ? detail::fromWire(msg)
+                         : std::nullopt;
+          // Whatever a sample on the emergency stops' topic names, the robot takes it as one.
+          if (cmd && *topic == detail::Topic::EmergencyStop) {
+            cmd->kind = core::CommandKind::EmergencyStop;
+          }
           if (!cmd) {
             ++undecodable;
             return true;

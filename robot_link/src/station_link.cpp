@@ -33,6 +33,7 @@ struct StationLink::Impl {
     health_reader = participant.makeReader(detail::Topic::SensorHealth);
     frame_reader = participant.makeReader(detail::Topic::CameraFrame);
     command_writer = participant.makeWriter(detail::Topic::Command);
+    estop_writer = participant.makeWriter(detail::Topic::EmergencyStop);
     sim_fault_writer = participant.makeWriter(detail::Topic::SimFault);
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
     teleop_writer = participant.makeWriter(detail::Topic::Teleop);
@@ -311,6 +312,7 @@ struct StationLink::Impl {
   dds_entity_t health_reader = 0;
   dds_entity_t frame_reader = 0;
   dds_entity_t command_writer = 0;
+  dds_entity_t estop_writer = 0;  ///< apscr_emergency_stop: a path no command can block
   dds_entity_t sim_fault_writer = 0;
   dds_entity_t heartbeat_writer = 0;
   dds_entity_t teleop_writer = 0;
@@ -379,7 +381,10 @@ core::OperatorCommand StationLink::sendCommand(core::CommandKind kind) {
   command.kind = kind;
   command.sent_ns = core::toNanoseconds(impl_->clock.now());
   const apscr_msg_OperatorCommand msg = detail::toWire(command);
-  (void)dds_write(impl_->command_writer, &msg);
+  // The emergency stop on its own topic: a queue full of commands (a flooding sender's)
+  // cannot hold it back.
+  (void)dds_write(
+      kind == core::CommandKind::EmergencyStop ? impl_->estop_writer : impl_->command_writer, &msg);
   return command;
 }
 
@@ -454,7 +459,8 @@ bool readerMatched(dds_entity_t reader) {
 }  // namespace
 
 bool StationLink::commandsMatched() const {
-  return writerMatched(impl_->command_writer) && readerMatched(impl_->ack_reader);
+  return writerMatched(impl_->command_writer) && writerMatched(impl_->estop_writer) &&
+         readerMatched(impl_->ack_reader);
 }
 
 bool StationLink::simFaultsMatched() const {

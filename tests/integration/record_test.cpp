@@ -83,7 +83,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const recording::FileSummary& s = reader->summary();
   EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
   EXPECT_TRUE(s.data_section_verified);
-  EXPECT_EQ(s.channels.size(), 16u);
+  EXPECT_EQ(s.channels.size(), 17u);
   EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>());
   std::map<std::string, std::uint64_t> counts;
   for (const auto& [id, c] : s.channels) {
@@ -191,7 +191,7 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
     const recording::FileSummary& s = reader->summary();
     EXPECT_FALSE(s.indexed);
     ASSERT_FALSE(s.damage.empty());
-    EXPECT_EQ(s.channels.size(), 16u);
+    EXPECT_EQ(s.channels.size(), 17u);
     ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
     const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
     EXPECT_LT(lost_s, 1.0) << "trial " << trial;
@@ -244,7 +244,7 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
-    EXPECT_EQ(r->summary().channels.size(), 16u) << f;
+    EXPECT_EQ(r->summary().channels.size(), 17u) << f;
     EXPECT_EQ(r->summary().metadata.size(), 4u) << f;  // session, plant, landmark map, robot
     total += r->summary().statistics.message_count;
   }
@@ -311,8 +311,8 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
   ASSERT_EQ(run.status, 0) << run.stderr_text;
   const json result = json::parse(run.lines.at(0));
   const auto withheld = result["withheld"].get<std::vector<std::string>>();
-  for (const char* t : {"apscr_command", "apscr_teleop", "apscr_station_heartbeat", "apscr_ping",
-                        "apscr_sim_fault"}) {
+  for (const char* t : {"apscr_command", "apscr_emergency_stop", "apscr_teleop",
+                        "apscr_station_heartbeat", "apscr_ping", "apscr_sim_fault"}) {
     EXPECT_NE(std::find(withheld.begin(), withheld.end(), t), withheld.end()) << t;
   }
   // Original timing at twice the speed: it cannot be done sooner than half the span.

@@ -404,6 +404,61 @@ TEST(Link, AFloodOfCommandsFromOneSenderDoesNotDisplaceAnothersEmergencyStop) {
   EXPECT_EQ(taken.size(), 201U);
 }
 
+// The flood beyond the robot's queue (256): the flooder's writes wait on the robot's reader,
+// and a station's emergency stop sent in the middle of it still arrives, soon after the robot
+// takes again, before the flooder's backlog is through.
+TEST(Link, AnEmergencyStopInsideAFloodBeyondTheQueueArrivesBeforeTheFloodsBacklog) {
+  const LinkConfig config = test::isolatedLinkConfig("robot");
+  RobotLink robot(config);
+  LinkConfig v = config;
+  v.identity = "station-victim";
+  LinkConfig f = config;
+  f.identity = "station-flooder";
+  StationLink victim(v);
+  StationLink flooder(f);
+  const auto deadline = Clock::now() + milliseconds(10000);
+  while (!(victim.commandsMatched() && flooder.commandsMatched()) && Clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  ASSERT_TRUE(victim.commandsMatched() && flooder.commandsMatched());
+  std::atomic<int> flooded{0};
+  std::atomic<bool> stop_flood{false};
+  std::thread flood([&] {
+    for (int i = 0; i < 2000 && !stop_flood; ++i) {
+      (void)flooder.sendCommand(core::CommandKind::Pause);
+      ++flooded;
+    }
+  });
+  // The robot's queue is full of the flood before the stop is sent.
+  while (flooded < 300 && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(1));
+  std::this_thread::sleep_for(milliseconds(100));
+  const core::OperatorCommand stop = victim.sendCommand(core::CommandKind::EmergencyStop);
+  std::this_thread::sleep_for(milliseconds(300));  // the robot's loop was busy
+  const auto drain_start = Clock::now();
+  std::size_t before = 0;
+  bool found = false;
+  while (!found && Clock::now() < drain_start + milliseconds(5000)) {
+    for (auto& c : robot.takeCommands()) {
+      if (c.command_id == stop.command_id) {
+        found = true;
+        EXPECT_EQ(c.sender, victim.origin());
+        break;
+      }
+      ++before;
+    }
+    if (!found) (void)robot.waitForCommands(milliseconds(20));
+  }
+  const auto took = Clock::now() - drain_start;
+  stop_flood = true;
+  flood.join();
+  ASSERT_TRUE(found) << "the emergency stop never arrived (" << before << " of the flood taken, "
+                     << flooded << " sent)";
+  EXPECT_LT(took, milliseconds(500)) << before << " of the flood taken before it";
+  std::printf("e-stop taken %lld ms after the robot took again, behind %zu of %d flooded\n",
+              static_cast<long long>(std::chrono::duration_cast<milliseconds>(took).count()),
+              before, flooded.load());
+}
+
 TEST(Link, PingIsAnsweredByTheRobotsLinkLayerWithoutItsLoop) {
   const LinkConfig config = test::isolatedLinkConfig("robot");
   RobotLink robot(config);  // nobody calls it: the answer comes from DDS's thread
