@@ -452,6 +452,7 @@ int runReplay(ReplayOptions o) {
     return kExitBadInput;
   }
   if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("replay");
+  o.player.refuse_live_robot = !o.force;
   auto player = link::SessionPlayer::open(o.common.link, o.file, o.player);
   if (!player) {
     std::fprintf(stderr, "apscr replay: %s\n", player.status().message().c_str());
@@ -513,7 +514,7 @@ int runReplay(ReplayOptions o) {
   }
   if (!result.ok()) {
     std::fprintf(stderr, "apscr replay: %s\n", result.message().c_str());
-    return kExitDamaged;
+    return result.code() == core::ErrorCode::Refused ? kExitBadInput : kExitDamaged;
   }
   return kExitOk;
 }
@@ -544,7 +545,9 @@ void addReplayCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--paused", options->player.start_paused, "start paused (space or s to go on)");
   cmd->add_option("--topic", options->player.topics, "replay only this topic (repeatable)");
   cmd->add_flag("--json", options->json, "print the result as one JSON line");
-  cmd->add_flag("--force", options->force, "replay onto the live partition (apscr) all the same");
+  cmd->add_flag("--force", options->force,
+                "replay onto the live partition (apscr), or one where a live robot's heartbeat "
+                "is heard, all the same");
   addLinkOptions(cmd, options->common);
   cmd->callback([options, &exit_code] { exit_code = runReplay(*options); });
 }

@@ -4,6 +4,7 @@
 #include "apscr_link.h"
 #include "cdr.hpp"
 #include "dds_participant.hpp"
+#include "take.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -65,8 +66,50 @@ struct SessionPlayer::Impl {
   PlayerProgress state;
   int steps = 0;  // messages to publish while paused
 
+  std::string partition;
+  dds_entity_t heartbeat_reader = 0;  ///< the robots' heartbeats: is a live one here?
+  std::chrono::steady_clock::time_point heartbeats_read{};
+
   Impl(recording::McapReader r, PlayerOptions o, const LinkConfig& config)
-      : reader(std::move(r)), options(std::move(o)), participant(config) {}
+      : reader(std::move(r)),
+        options(std::move(o)),
+        participant(config),
+        partition(config.partition) {
+    if (options.refuse_live_robot) {
+      heartbeat_reader = participant.makeReader(detail::Topic::RobotHeartbeat);
+    }
+  }
+
+  /// The name of a live robot whose heartbeat has arrived (a replay's own, ROLE_REPLAY, is
+  /// not one), or empty. Reads at most every 50 ms.
+  [[nodiscard]] std::string liveRobot() {
+    if (heartbeat_reader == 0) return {};
+    const auto now = std::chrono::steady_clock::now();
+    if (now - heartbeats_read < std::chrono::milliseconds(50)) return {};
+    heartbeats_read = now;
+    std::string live;
+    dds_return_t n = 0;
+    do {
+      n = detail::takeEach<apscr_msg_Heartbeat>(
+          heartbeat_reader, [&](const apscr_msg_Heartbeat& m) {
+            const std::int64_t role = detail::rawEnum(m.role);
+            std::string sender;
+            if ((role == apscr_msg_ROLE_ROBOT || role == apscr_msg_ROLE_SIMULATED_ROBOT) &&
+                live.empty()) {
+              live = detail::boundedToString(m.sender, sender) ? sender : std::string("(unnamed)");
+              live += role == apscr_msg_ROLE_ROBOT ? " (a robot)" : " (a simulated robot)";
+            }
+          });
+    } while (n == 32);
+    return live;
+  }
+
+  [[nodiscard]] Status refuseLive(const std::string& robot) const {
+    return Status(ErrorCode::Refused,
+                  "a live robot is on partition '" + partition + "': " + robot +
+                      "; the replay stopped (stations there would take the recording for it). "
+                      "Replay onto another --partition, or --force");
+  }
 
   /// Matched readers over every writer.
   [[nodiscard]] std::uint32_t matchedReaders() const {
@@ -201,6 +244,9 @@ core::Expected<std::unique_ptr<SessionPlayer>> SessionPlayer::open(const LinkCon
 Status SessionPlayer::run(const std::atomic<bool>& stop) {
   Impl& m = *impl_;
   m.waitForReaders(stop);
+  m.heartbeats_read = {};
+  if (const std::string live = m.liveRobot(); !live.empty()) return m.refuseLive(live);
+  std::string live_robot;
   const TimeNs from = m.state.start + static_cast<TimeNs>(m.options.start_s * 1e9);
   std::vector<std::uint8_t> scratch;
   std::uint64_t undecodable = 0;
@@ -213,6 +259,8 @@ Status SessionPlayer::run(const std::atomic<bool>& stop) {
         from, ~TimeNs{0}, [&](const recording::Channel& c, const recording::MessageView& msg) {
           const auto out = m.outs.find(c.id);
           if (out == m.outs.end()) return !stop.load();
+          live_robot = m.liveRobot();
+          if (!live_robot.empty()) return false;
           {
             std::unique_lock lock(m.mutex);
             bool waited = false;
@@ -261,6 +309,7 @@ Status SessionPlayer::run(const std::atomic<bool>& stop) {
           return true;
         });
     if (!read.ok()) return read;
+    if (!live_robot.empty()) return m.refuseLive(live_robot);
   } while (m.options.loop && !stop.load());
   if (undecodable > 0) {
     return Status(ErrorCode::InvalidArgument,

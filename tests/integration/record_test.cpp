@@ -508,6 +508,14 @@ TEST_F(RecordCli, AnExistingOutputIsKeptAndTheLivePartitionIsNotReplayedOnto) {
   EXPECT_NE(live.stderr_text.find("refusing to replay onto 'apscr'"), std::string::npos)
       << live.stderr_text;
   EXPECT_EQ(live.stderr_text.find("replayed"), std::string::npos);
+  // Nor onto any partition where a robot is live (here the simulated one of this test's own).
+  const test::CommandRun robot_here = cli("replay " + cut.string() + link_);
+  EXPECT_EQ(robot_here.status, 2) << robot_here.stderr_text;
+  EXPECT_NE(robot_here.stderr_text.find("a live robot is on partition '" + config_.partition + "'"),
+            std::string::npos)
+      << robot_here.stderr_text;
+  EXPECT_NE(robot_here.stderr_text.find("(a simulated robot)"), std::string::npos)
+      << robot_here.stderr_text;
 }
 
 // The recorder's log time follows the monotonic clock from one reading of the wall clock: a

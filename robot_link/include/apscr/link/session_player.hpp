@@ -22,6 +22,10 @@ struct PlayerOptions {
   /// before discovery has matched a reader is lost to it), then until no new one matches for
   /// 200 ms. Playing starts after the wait even when nobody listens.
   double wait_for_readers_s = 2.0;
+  /// A live robot's heartbeat on the partition (a robot's or a simulator's, not a replay's)
+  /// stops the player, before its first message or at any moment while it plays: stations
+  /// there would show the recording as that robot. false: played anyway (apscr replay --force).
+  bool refuse_live_robot = true;
   /// Topics to publish; empty: every robot-to-station topic in the file.
   std::vector<std::string> topics;
 };
