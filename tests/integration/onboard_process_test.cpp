@@ -274,6 +274,36 @@ TEST_F(OnboardProcess, AForgerClaimingTheHoldersIdentityCommandsNothingAsIt) {
       waitForState([](const auto& st) { return st.control_holder.empty(); }, milliseconds(2000)));
 }
 
+// A station restarted with the same identity (a container, a boot-time service: the same host
+// name and process id) numbers its commands from 1 again. It is another origin on the link,
+// so its commands are answered and executed, never taken for replays of the old one's.
+TEST_F(OnboardProcess, AStationRestartedWithTheSameIdentityIsAnsweredNotTakenForAReplay) {
+  start({"--camera-every", "0", "--forward-camera-every", "0"});
+  ASSERT_EQ(sendUntilAccepted(core::CommandKind::ManualMode)->result, core::AckResult::Accepted);
+  for (int i = 0; i < 3; ++i) {
+    const auto take = roundTrip(core::CommandKind::ReleaseControl, milliseconds(2000));
+    ASSERT_TRUE(take.has_value());
+    ASSERT_EQ(take->first.result, core::AckResult::Accepted) << take->first.reason;
+    const auto again = roundTrip(core::CommandKind::TakeControl, milliseconds(2000));
+    ASSERT_TRUE(again.has_value());
+    ASSERT_EQ(again->first.result, core::AckResult::Accepted) << again->first.reason;
+  }
+  const std::string old_origin = station_->origin();
+  const std::string identity = station_->identity();
+  station_.reset();  // the station's process ends
+  station_ = std::make_unique<link::StationLink>(config_);
+  ASSERT_EQ(station_->identity(), identity);
+  ASSERT_NE(station_->origin(), old_origin);
+  // Its first command, numbered 1 like the old one's first: taken and answered as new.
+  const auto taken = sendUntilAccepted(core::CommandKind::TakeControl);
+  ASSERT_TRUE(taken.has_value());
+  EXPECT_EQ(taken->result, core::AckResult::Accepted) << taken->reason;
+  EXPECT_FALSE(taken->duplicate) << taken->reason;
+  EXPECT_EQ(taken->sender, station_->origin());
+  EXPECT_TRUE(waitForState([&](const auto& st) { return st.control_holder == station_->origin(); },
+                           milliseconds(3000)));
+}
+
 // Teleoperation between processes: the station that switched to manual mode drives while it
 // holds the deadman; letting go, going silent, or the link going away each stop the drive.
 TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLettingGoStopsIt) {
