@@ -1,6 +1,7 @@
 // The exhaustive check: the real controller on the simulated plant, driven through every
-// interleaving of sensor events and operator commands up to depth 3, from a snapshot at every
-// phase of a cut, with the invariant monitor watching every tick.
+// interleaving of sensor events and operator commands up to depth 3 (the deadman pressed and let
+// go among them, so resets and stops come while it is held), from a snapshot at every phase of
+// a cut, with the invariant monitor watching every tick.
 #include "sim_support.hpp"
 
 #include <gtest/gtest.h>
@@ -38,15 +39,17 @@ enum class Event {
   Reset,
   AutonomousMode,
   ManualMode,
-  Wait,  ///< one more second of nothing
+  Deadman,  ///< the operator presses the deadman (driving), or lets it go
+  Wait,     ///< one more second of nothing
 };
-constexpr int kEventCount = 19;
+constexpr int kEventCount = 20;
 
 struct Coverage {
   std::uint64_t leaves = 0;
   std::uint64_t leaves_faulted = 0;
   std::uint64_t resets_accepted = 0;
   std::uint64_t resumes_accepted = 0;
+  std::uint64_t leaves_driven_by_hand = 0;  ///< the base moving by teleoperation
   std::set<int> causes;
   std::set<std::pair<int, int>> states;  ///< (status, behavior)
   std::map<std::string, std::uint64_t> violations;
@@ -83,6 +86,7 @@ void apply(test::SimRun& run, Event e, Coverage& coverage) {
     case Event::Reset: command(core::CommandKind::Reset); break;
     case Event::AutonomousMode: command(core::CommandKind::AutonomousMode); break;
     case Event::ManualMode: command(core::CommandKind::ManualMode); break;
+    case Event::Deadman: run.holdDeadman(!run.deadmanHeld()); break;
     case Event::Wait: run.runFor(seconds(1)); break;
   }
   for (int i = 0; i < kTicksBetweenEvents; ++i) run.tick();
@@ -109,6 +113,10 @@ void explore(const test::SimRun& from, int depth, Coverage& coverage) {
       run.tick();
     }
     ++coverage.leaves;
+    if (run.deadmanHeld() && run.controller().mode() == behaviors::Mode::Manual &&
+        run.robot().lastOutput().drive_speed_mps != 0.0) {
+      ++coverage.leaves_driven_by_hand;
+    }
     if (c.supervisor().faulted()) ++coverage.leaves_faulted;
     for (const behaviors::Fault& f : c.supervisor().history()) {
       coverage.causes.insert(static_cast<int>(f.cause));
@@ -150,6 +158,28 @@ TEST(Exhaustive, NoInvariantBreaksInAnyInterleavingUpToDepth3) {
     }
   }
   ASSERT_GE(snapshots.size(), 40u) << "a snapshot in every step of every behavior of cut 1";
+  // And some where the operator has taken the robot by hand and holds the deadman, driving: a
+  // stop, a fault and a reset within the depth come while it is held.
+  const std::size_t autonomous = snapshots.size();
+  for (std::size_t i = 0; i < autonomous; i += 5) {
+    test::SimRun by_hand = snapshots[i];
+    // Paused on the way, or aborted (the torch put out) in a cut, then manual mode.
+    if (by_hand.send(core::CommandKind::Pause).result != core::AckResult::Accepted) {
+      (void)by_hand.send(core::CommandKind::Abort);
+      by_hand.runFor(seconds(2));
+    }
+    if (by_hand.send(core::CommandKind::ManualMode).result != core::AckResult::Accepted) continue;
+    by_hand.holdDeadman(true);
+    by_hand.runFor(milliseconds(300));
+    snapshots.push_back(by_hand);
+    // The same, stopped by the emergency-stop button (released again) with the deadman held
+    // through it: the next reset comes with the deadman held.
+    test::SimRun stopped = by_hand;
+    stopped.plant().inject(sim::PlantFault::EmergencyStop, milliseconds(300), stopped.now());
+    stopped.runFor(milliseconds(500));
+    if (stopped.controller().supervisor().faulted()) snapshots.push_back(stopped);
+  }
+  ASSERT_GE(snapshots.size(), autonomous + 10) << "manual mode refused almost everywhere";
 
   Coverage coverage;
   for (const test::SimRun& s : snapshots) {
@@ -171,6 +201,7 @@ TEST(Exhaustive, NoInvariantBreaksInAnyInterleavingUpToDepth3) {
   EXPECT_GT(coverage.leaves_faulted, coverage.leaves / 4);
   EXPECT_GT(coverage.resets_accepted, 0u);
   EXPECT_GT(coverage.resumes_accepted, 0u);
+  EXPECT_GT(coverage.leaves_driven_by_hand, 0u) << "the deadman never drove the base";
   EXPECT_GE(coverage.states.size(), 20u);
   for (const behaviors::FaultCause cause :
        {behaviors::FaultCause::EmergencyStop, behaviors::FaultCause::FlameLost,

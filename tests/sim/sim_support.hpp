@@ -44,6 +44,10 @@ class SimRun {
 
   /// One tick; the scripted operator answers requests once they have waited `delay`.
   void tick(bool link_ok = true) {
+    if (deadman_held_ && ticks_ % 5 == 0) {  // a fresh teleoperation sample every 50 ms
+      (void)robot_.teleop({"op", ++teleop_seq_, true, 0.2, 0.0, 0.0, 0}, now_);
+    }
+    ++ticks_;
     robot_.tick(now_, link_ok);
     const behaviors::Awaiting awaiting = robot_.controller().data().awaiting;
     if (awaiting != behaviors::Awaiting::Nothing && operator_enabled_) {
@@ -79,6 +83,10 @@ class SimRun {
   sim::CuttingPlant& plant() { return robot_.plant(); }
   core::SteadyTime now() const { return now_; }
   void setOperator(bool enabled) { operator_enabled_ = enabled; }
+  /// "op" holds the deadman and asks to drive at 0.2 m/s (a sample every 50 ms) from the next
+  /// tick on, or lets go (silence: the robot's teleoperation timeout stops it).
+  void holdDeadman(bool held) { deadman_held_ = held; }
+  [[nodiscard]] bool deadmanHeld() const { return deadman_held_; }
 
  private:
   sim::SimulatedRobot robot_;
@@ -87,6 +95,9 @@ class SimRun {
   std::uint32_t seq_ = 0;
   std::optional<core::SteadyTime> asked_since_;
   bool operator_enabled_ = true;
+  bool deadman_held_ = false;
+  std::uint32_t teleop_seq_ = 0;
+  std::uint64_t ticks_ = 0;
 };
 
 }  // namespace apscr::test
