@@ -300,12 +300,24 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
   watcher_link.identity = "replay-watcher";
   link::StationLink watcher(watcher_link);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The scripted operator (which confirms preheat by itself) started against the replay: it
+  // sees a recording's heartbeat, not a robot's, and sends nothing.
+  test::CommandRun scripted;
+  std::thread operator_run([&] {
+    scripted = cli("operator --timeout 20 --domain " + std::to_string(replay_link.domain_id) +
+                   " --partition " + replay_link.partition);
+  });
   const auto t0 = std::chrono::steady_clock::now();
   const test::CommandRun run =
       cli("replay " + original.string() + " --rate 2 --json --domain " +
           std::to_string(replay_link.domain_id) + " --partition " + replay_link.partition);
   const double took_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  operator_run.join();
+  EXPECT_EQ(scripted.status, 2) << scripted.stderr_text;
+  EXPECT_NE(scripted.stderr_text.find("is a recording played back"), std::string::npos)
+      << scripted.stderr_text;
+  EXPECT_EQ(scripted.stderr_text.find("starting the autonomous procedure"), std::string::npos);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_TRUE(listener.stop().ok());
   ASSERT_EQ(run.status, 0) << run.stderr_text;
@@ -328,11 +340,12 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
   }
   EXPECT_EQ(counts["apscr_command"], 0u);
   EXPECT_EQ(counts["apscr_teleop"], 0u);
-  // The only station heartbeats are the watcher's own (its sender string right after the CDR
-  // header and length): the replay sent none.
+  // The only station heartbeats are the watcher's and the scripted operator's (the sender
+  // string right after the CDR header and length): the replay sent none.
   for (const auto& p : payloads(*out, "apscr_station_heartbeat")) {
     const std::string sender(p.begin() + std::min<std::size_t>(8, p.size()), p.end());
-    EXPECT_EQ(sender.rfind("replay-watcher", 0), 0U);
+    EXPECT_TRUE(sender.rfind("replay-watcher", 0) == 0 || sender.rfind("operator-", 0) == 0)
+        << sender;
   }
   // The robot's heartbeats go out marked as a replay: a station shows it, never a robot.
   const auto beat = watcher.lastRobotHeartbeat();
