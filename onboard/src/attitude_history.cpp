@@ -32,16 +32,14 @@ std::optional<localization::Attitude> AttitudeHistory::at(std::int64_t stamp_ns,
   return best->attitude;
 }
 
-std::optional<AttitudeHistory::Estimate> AttitudeHistory::estimate(
-    std::int64_t stamp_ns, std::int64_t half_window_ns) const {
-  std::lock_guard lock(mutex_);
-  const auto first =
-      std::lower_bound(readings_.begin(), readings_.end(), stamp_ns - half_window_ns,
-                       [](const Reading& r, std::int64_t t) { return r.stamp_ns < t; });
-  auto last = first;
-  while (last != readings_.end() && last->stamp_ns <= stamp_ns + half_window_ns) ++last;
+namespace {
+
+/// A line through each axis of the readings [first, last) by least squares, read at `stamp_ns`;
+/// their mean when fewer than three or all at one moment. With the fit's residual (the larger
+/// axis's RMS), which says whether a line explains them.
+template <typename It>
+AttitudeHistory::Estimate fitAt(It first, It last, std::int64_t stamp_ns, double& residual_rms) {
   const auto n = static_cast<int>(std::distance(first, last));
-  if (n == 0) return std::nullopt;
   // Times in seconds from the frame: the fitted line's value at 0 is the estimate.
   double t_mean = 0.0;
   double roll_mean = 0.0;
@@ -63,15 +61,69 @@ std::optional<AttitudeHistory::Estimate> AttitudeHistory::estimate(
     sx_roll += dt * (it->attitude.roll_rad - roll_mean);
     sx_pitch += dt * (it->attitude.pitch_rad - pitch_mean);
   }
-  Estimate e;
+  AttitudeHistory::Estimate e;
   e.readings = n;
-  if (n < 3 || sxx <= 0.0) {
+  const bool line = n >= 3 && sxx > 0.0;
+  const double roll_slope = line ? sx_roll / sxx : 0.0;
+  const double pitch_slope = line ? sx_pitch / sxx : 0.0;
+  double roll_sq = 0.0;
+  double pitch_sq = 0.0;
+  for (auto it = first; it != last; ++it) {
+    const double dt = static_cast<double>(it->stamp_ns - stamp_ns) * 1e-9 - t_mean;
+    const double r = it->attitude.roll_rad - (roll_mean + roll_slope * dt);
+    const double p = it->attitude.pitch_rad - (pitch_mean + pitch_slope * dt);
+    roll_sq += r * r;
+    pitch_sq += p * p;
+  }
+  residual_rms = std::sqrt(std::max(roll_sq, pitch_sq) / n);
+  if (!line) {
     e.attitude = {roll_mean, pitch_mean};
     e.sigma_factor = 1.0 / std::sqrt(static_cast<double>(n));
     return e;
   }
-  e.attitude = {roll_mean - sx_roll / sxx * t_mean, pitch_mean - sx_pitch / sxx * t_mean};
+  e.attitude = {roll_mean - roll_slope * t_mean, pitch_mean - pitch_slope * t_mean};
   e.sigma_factor = std::sqrt(1.0 / n + t_mean * t_mean / sxx);
+  return e;
+}
+
+}  // namespace
+
+std::optional<AttitudeHistory::Estimate> AttitudeHistory::estimate(std::int64_t stamp_ns,
+                                                                   std::int64_t half_window_ns,
+                                                                   double noise_rad) const {
+  std::lock_guard lock(mutex_);
+  const auto in_window = [&](std::int64_t half) {
+    const auto first =
+        std::lower_bound(readings_.begin(), readings_.end(), stamp_ns - half,
+                         [](const Reading& r, std::int64_t t) { return r.stamp_ns < t; });
+    auto last = first;
+    while (last != readings_.end() && last->stamp_ns <= stamp_ns + half) ++last;
+    return std::make_pair(first, last);
+  };
+  // A line must explain the readings to within their noise; where it does not (the base was
+  // jolted, a step in the tilt), the window shrinks towards the frame until it does, and with
+  // fewer than three readings left the one nearest the frame stands for it.
+  const double explained = std::max(2.5 * noise_rad, 1e-9);
+  bool shrunk = false;
+  for (std::int64_t half = half_window_ns; half > 0; half /= 2) {
+    const auto [first, last] = in_window(half);
+    const auto n = std::distance(first, last);
+    if (n == 0) break;
+    if (n < 3 && shrunk) break;
+    double residual = 0.0;
+    Estimate e = fitAt(first, last, stamp_ns, residual);
+    if (n < 3 || residual <= explained) return e;
+    shrunk = true;
+  }
+  if (!shrunk) return std::nullopt;  // no reading in the window at all
+  const auto [first, last] = in_window(half_window_ns);
+  const auto nearest = std::min_element(first, last, [&](const Reading& a, const Reading& b) {
+    return std::abs(a.stamp_ns - stamp_ns) < std::abs(b.stamp_ns - stamp_ns);
+  });
+  Estimate e;
+  e.attitude = nearest->attitude;
+  e.readings = 1;
+  e.sigma_factor = 1.0;
   return e;
 }
 

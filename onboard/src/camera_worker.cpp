@@ -247,7 +247,8 @@ CeilingResult CameraWorker::solveCeiling(const localization::CameraFrame& captur
     attitude = *nearest;
     double sigma_factor = 1.0;
     if (const auto estimate = options_.attitude->estimate(
-            frame->stamp_ns, std::chrono::nanoseconds(options_.attitude_window).count())) {
+            frame->stamp_ns, std::chrono::nanoseconds(options_.attitude_window).count(),
+            options_.inclinometer_sigma_rad)) {
       attitude = estimate->attitude;
       sigma_factor = estimate->sigma_factor;
     }

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 
 namespace apscr::onboard {
 namespace {
@@ -261,12 +262,12 @@ TEST(AttitudeHistory, TheReadingNearestAFrameWithinItsGapOnlyValidOnesKept) {
   EXPECT_FALSE(history.at(200, 100));
   EXPECT_EQ(history.at(9'990, 100)->roll_rad, 10.0);
   // Three readings within 1000 of 9000 (8000, 9000, 10000) on one line: read at 9000.
-  const auto mid = history.estimate(9'000, 1'000);
+  const auto mid = history.estimate(9'000, 1'000, 0.01);
   ASSERT_TRUE(mid);
   EXPECT_EQ(mid->readings, 3);
   EXPECT_NEAR(mid->attitude.roll_rad, 9.0, 1e-9);
   EXPECT_NEAR(mid->sigma_factor, 1.0 / std::sqrt(3.0), 1e-9);
-  EXPECT_FALSE(history.estimate(20'000, 1'000));
+  EXPECT_FALSE(history.estimate(20'000, 1'000, 0.01));
 }
 
 // A frame solved before the readings after it exist: the window holds only earlier ones. Their
@@ -279,7 +280,7 @@ TEST(AttitudeHistory, AFrameBeyondItsLastReadingsGetsTheTiltOfItsMomentNotTheirM
                 {-roll_at(ns), core::fromNanoseconds(ns), true});
   }
   const std::int64_t frame = 1'000'000'000;
-  const auto e = history.estimate(frame, 50'000'000);
+  const auto e = history.estimate(frame, 50'000'000, 0.0005);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->readings, 6);  // 950 to 1000 ms
   EXPECT_NEAR(e->attitude.roll_rad, roll_at(frame), 1e-9);
@@ -289,6 +290,36 @@ TEST(AttitudeHistory, AFrameBeyondItsLastReadingsGetsTheTiltOfItsMomentNotTheirM
   // Read at the window's end, a line's value is less sure than a mean: more than 1/sqrt(6).
   EXPECT_GT(e->sigma_factor, 1.0 / std::sqrt(6.0));
   EXPECT_LT(e->sigma_factor, 1.0);
+}
+
+// A jolt: the base's tilt steps by 10 degrees 30 ms before the frame. No line explains the
+// window's readings, so it shrinks to the readings after the step: their value, not a line
+// through the step (which would be off by more than the step).
+TEST(AttitudeHistory, AStepInTheTiltWithinTheWindowGivesTheTiltAfterItNotALineThroughIt) {
+  AttitudeHistory history;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.0005);
+  const std::int64_t frame = 1'000'000'000;
+  for (std::int64_t ns = 0; ns <= frame; ns += 10'000'000) {
+    const double roll = ns < frame - 30'000'000 ? 0.2 : 0.025;
+    history.add({roll + noise(rng), core::fromNanoseconds(ns), true},
+                {0.01 + noise(rng), core::fromNanoseconds(ns), true});
+  }
+  const auto e = history.estimate(frame, 300'000'000, 0.0005);
+  ASSERT_TRUE(e);
+  EXPECT_NEAR(e->attitude.roll_rad, 0.025, 0.0015);
+  EXPECT_NEAR(e->attitude.pitch_rad, 0.01, 0.0015);
+  EXPECT_LE(e->readings, 4);
+  // Without the step the whole window's 31 readings are used.
+  AttitudeHistory steady;
+  for (std::int64_t ns = 0; ns <= frame; ns += 10'000'000) {
+    steady.add({0.025 + noise(rng), core::fromNanoseconds(ns), true},
+               {0.01 + noise(rng), core::fromNanoseconds(ns), true});
+  }
+  const auto s = steady.estimate(frame, 300'000'000, 0.0005);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->readings, 31);
+  EXPECT_NEAR(s->attitude.roll_rad, 0.025, 0.0005);
 }
 
 // The ceiling camera tilted with the robot (2 degrees of roll, 1 of pitch): solved with the

@@ -27,16 +27,18 @@ class AttitudeHistory {
   /// inclinometer's noise averaged over the frame's moment): a straight line fitted through
   /// them by least squares and read at the stamp, so a window that holds only readings before
   /// the frame (the usual case: the frame is solved before later readings exist) gives no lag
-  /// while the floor tilts the base; their mean when fewer than three readings or all at one
-  /// moment. `sigma_factor` is the estimate's standard deviation in units of one reading's
-  /// noise. nullopt when no reading lies in the window.
+  /// while the floor tilts the base; their mean when fewer than three or all at one moment.
+  /// Where a line does not explain the readings to within 2.5 times `noise_rad` (a jolt, a
+  /// step in the tilt), the window is halved until it does; with fewer than three readings
+  /// left, the reading nearest the stamp. `sigma_factor` is the estimate's standard deviation
+  /// in units of one reading's noise. nullopt when no reading lies in the window.
   struct Estimate {
     localization::Attitude attitude;
     int readings = 0;
     double sigma_factor = 1.0;
   };
-  [[nodiscard]] std::optional<Estimate> estimate(std::int64_t stamp_ns,
-                                                 std::int64_t half_window_ns) const;
+  [[nodiscard]] std::optional<Estimate> estimate(std::int64_t stamp_ns, std::int64_t half_window_ns,
+                                                 double noise_rad) const;
   [[nodiscard]] std::size_t size() const;
 
  private:

@@ -86,8 +86,9 @@ struct CameraWorkerOptions {
   /// the camera's height times the tilt).
   std::chrono::milliseconds max_attitude_gap{100};
   /// The readings within this of a frame give its solve's attitude (a line fitted through them,
-  /// read at the frame's capture: AttitudeHistory::estimate).
-  std::chrono::milliseconds attitude_window{100};
+  /// read at the frame's capture, the window shrunk where a line does not explain them:
+  /// AttitudeHistory::estimate).
+  std::chrono::milliseconds attitude_window{300};
   /// The inclinometer's noise per reading (the robot's belief): the estimate's error, times the
   /// ceiling's height above the camera, is added to each fix's covariance.
   double inclinometer_sigma_rad = 0.0005;
