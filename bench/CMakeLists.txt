@@ -20,6 +20,18 @@ if(APSCR_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "\"bench\":\"ir3x3_speed\",\"frame\":\"1280x960\",\"ok\":true")
 endif()
 
+# Landmark integrity under stress: wrong IDs, phantoms and the detection rate, both families.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(landmark_integrity_bench landmark_integrity_bench.cpp)
+apscr_target(landmark_integrity_bench)
+target_include_directories(landmark_integrity_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/localization)
+target_link_libraries(landmark_integrity_bench PRIVATE apscr::sim nlohmann_json::nlohmann_json)
+if(APSCR_BUILD_TESTS)
+  add_test(NAME landmark_integrity_bench_runs COMMAND landmark_integrity_bench --quick)
+  set_tests_properties(landmark_integrity_bench_runs PROPERTIES LABELS bench TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "\"bench\":\"landmark_integrity\",\"clean_detected\"")
+endif()
+
 find_package(OpenCV 4 REQUIRED COMPONENTS core rgbd)
 add_executable(rgbd_odometry_bench rgbd_odometry_bench.cpp)
 apscr_target(rgbd_odometry_bench)

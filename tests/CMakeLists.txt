@@ -191,6 +191,9 @@ endif()
 
 apscr_test(ir_localization_test LABEL unit SOURCES localization/ir_localization_test.cpp
            LIBS apscr::localization apscr::sim)
+apscr_test(landmark_integrity_test LABEL unit TIMEOUT 180
+           SOURCES localization/landmark_integrity_test.cpp
+           LIBS apscr::localization apscr::sim)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 apscr_test(calibration_test LABEL unit TIMEOUT 120 SOURCES localization/calibration_test.cpp

@@ -59,6 +59,11 @@ void localizeFrame(const localization::GrayImageView& frame,
     line["yaw_deg"] = core::radToDeg(core::wrapAngleRad(result.pose.pose.yaw_rad));
   } else {
     line["error"] = result.error;
+    if (!observer.rejected().empty()) {
+      line["error"] = result.error + "; " + std::to_string(observer.rejected().size()) +
+                      " landmark(s) found with an ID that is not certain (see rejected): " +
+                      observer.rejected().front().reason;
+    }
   }
   nlohmann::json landmarks = nlohmann::json::array();
   for (const auto& rep : result.landmarks) {
@@ -69,6 +74,18 @@ void localizeFrame(const localization::GrayImageView& frame,
                          {"marks_px", marks}});
   }
   line["landmarks"] = landmarks;
+  // Candidates whose ID is not certain: never in the pose, their ID only a guess.
+  nlohmann::json rejected = nlohmann::json::array();
+  for (const auto& r : observer.rejected()) {
+    nlohmann::json marks = nlohmann::json::array();
+    for (const auto& m : r.marks_px) marks.push_back(point(m));
+    nlohmann::json entry{{"family", std::string(localization::familyName(r.family))},
+                         {"reason", r.reason},
+                         {"marks_px", marks}};
+    if (r.id_guess >= 0) entry["id_guess"] = r.id_guess;
+    rejected.push_back(std::move(entry));
+  }
+  line["rejected"] = rejected;
 }
 
 // Every full-resolution ceiling frame of a recording, each solved with the inclinometer
@@ -180,13 +197,18 @@ void addLocalizeCommand(CLI::App& app, int& exit_code) {
       "ending in .mcap is a recording of the robot's full-resolution ceiling frames\n"
       "(apscr-onboard --record-frames): every frame is localized, each with the inclinometer\n"
       "reading the robot solved it with; its line's \"image\" is FILE@LOG_TIME_NS and it\n"
-      "also says why the frame was recorded and what the robot made of it.\n\n"
+      "also says why the frame was recorded and what the robot made of it.\n"
+      "\"landmarks\" holds only landmarks whose ID was read with certainty; a landmark whose\n"
+      "ID is not certain (a cell neither clearly lit nor dark, its lattice cut by the border,\n"
+      "a streak or glint on its plate) is in \"rejected\" with the reason, never in the pose.\n\n"
       "Examples:\n"
       "  apscr localize --camera camera.yml --map map.yaml --camera-z 1.2 frame.png\n"
       "  apscr localize --camera camera.yml --map map.yaml --camera-z 1.2 --roll-deg 0.8 \\\n"
       "                 --pitch-deg -1.5 frames/*.png | jq .x\n"
       "  apscr localize --camera camera.yml --map map.yaml --camera-z 1.2 \\\n"
-      "                 frames-20261222T091500Z.mcap | jq 'select(.reason == \"rejected\")'\n\n"
+      "                 frames-20261222T091500Z.mcap | jq 'select(.reason == \"rejected\")'\n"
+      "  apscr localize --camera camera.yml --map map.yaml --camera-z 1.2 frames/*.png \\\n"
+      "                 | jq -c '.rejected[] | [.reason, .id_guess]'\n\n"
       "Exit status: 0 when every image was read; 2 for a bad argument, an unreadable image or\n"
       "recording (a damaged recording is read as far as it is intact), or a refused map or\n"
       "camera file (the reason on standard error).");

@@ -56,6 +56,7 @@ int nextBright(const std::uint8_t* row, int x, int width, std::uint8_t threshold
 struct Triple {
   int b, c, a;
   double leg;
+  int id_marks = 0;  ///< candidates on its ID lattice points
 };
 
 }  // namespace
@@ -258,7 +259,7 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
         const double la = va.norm();
         if (std::abs(lc - la) > options_.max_leg_mismatch * std::max(lc, la)) continue;
         if (std::abs(vc.dot(va)) > options_.max_abs_cos * lc * la) continue;
-        triples.push_back({b, c, a, 0.5 * (lc + la)});
+        triples.push_back({b, c, a, 0.5 * (lc + la), 0});
       }
     }
     if (static_cast<int>(triples.size()) > options_.max_triples) {
@@ -268,8 +269,25 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
     }
   }
   // The largest triple on a plate is its position marks; ID marks only form smaller ones.
-  std::sort(triples.begin(), triples.end(),
-            [](const Triple& x, const Triple& y) { return x.leg > y.leg; });
+  // And a triple with marks on its ID lattice goes before one without: position marks of two
+  // landmarks side by side can form a right angle over the dark between them, which would
+  // read as an ID without discs and take the landmarks' marks for itself.
+  for (Triple& t : triples) {
+    const Eigen::Vector2d pb = p[static_cast<std::size_t>(t.b)];
+    Eigen::Matrix2d basis;
+    basis.col(0) = (p[static_cast<std::size_t>(t.c)] - pb) / 4.0;
+    basis.col(1) = (p[static_cast<std::size_t>(t.a)] - pb) / 4.0;
+    const Eigen::Matrix2d to_lattice = basis.inverse();
+    for (int q = 0; q < n; ++q) {
+      if (q == t.b || q == t.c || q == t.a) continue;
+      const Eigen::Vector2d st = to_lattice * (p[static_cast<std::size_t>(q)] - pb);
+      if (st.x() < 0.5 || st.y() < 0.5 || st.x() > 3.5 || st.y() > 3.5) continue;
+      if ((st - st.array().round().matrix()).norm() <= options_.lattice_tolerance) ++t.id_marks;
+    }
+  }
+  std::sort(triples.begin(), triples.end(), [](const Triple& x, const Triple& y) {
+    return x.id_marks != y.id_marks ? x.id_marks > y.id_marks : x.leg > y.leg;
+  });
   const auto t_triples = SteadyClock::now();
   out.times.triples = t_triples - t_start;
 
@@ -312,8 +330,8 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
     // Step 7. Every other candidate on the plate must sit on an ID lattice point.
     std::array<int, 9> id_mark;
     id_mark.fill(-1);
-    bool consistent = true;
-    for (int q = 0; q < n && consistent; ++q) {
+    bool off_lattice = false;
+    for (int q = 0; q < n && !off_lattice; ++q) {
       if (q == t.b || q == t.c || q == t.a) continue;
       const Eigen::Vector2d st = plate.to_lattice * (p[static_cast<std::size_t>(q)] - pb);
       if (!(st.x() > -0.5 && st.y() > -0.5 && st.x() < 4.5 && st.y() < 4.5)) continue;
@@ -321,11 +339,11 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
       const int j = static_cast<int>(std::lround(st.y()));
       if ((st - Eigen::Vector2d(i, j)).norm() > options_.lattice_tolerance || i < 1 || i > 3 ||
           j < 1 || j > 3) {
-        consistent = false;
+        off_lattice = true;
         break;
       }
       int& slot = id_mark[static_cast<std::size_t>(3 * (j - 1) + (i - 1))];
-      if (slot >= 0) consistent = false;
+      if (slot >= 0) off_lattice = true;
       slot = q;
     }
     int max_id_pixels = 0;
@@ -335,16 +353,38 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
     const int min_position_pixels = std::min({cand[static_cast<std::size_t>(t.b)].pixels,
                                               cand[static_cast<std::size_t>(t.c)].pixels,
                                               cand[static_cast<std::size_t>(t.a)].pixels});
-    if (consistent && max_id_pixels > 0 &&
+    if (!off_lattice && max_id_pixels > 0 &&
         min_position_pixels < options_.min_position_to_id_area * max_id_pixels) {
-      consistent = false;
-    }
-    if (!consistent) {
+      // A mark larger than these three: they are not a plate's position marks.
       ++out.inconsistent;
       continue;
     }
-    // From here on the plate is real: smaller triples on it are its own ID marks.
+    int id_guess = 0;
+    for (int bit = 0; bit < 9; ++bit) {
+      if (id_mark[static_cast<std::size_t>(bit)] >= 0) id_guess |= 1 << bit;
+    }
+    const auto reject = [&](std::string reason) {
+      IrRejected r;
+      r.reason = std::move(reason);
+      r.position_px = {cand[static_cast<std::size_t>(t.b)].centroid_px,
+                       cand[static_cast<std::size_t>(t.c)].centroid_px,
+                       cand[static_cast<std::size_t>(t.a)].centroid_px};
+      r.id_guess = id_guess;
+      out.rejected.push_back(std::move(r));
+    };
+    if (off_lattice) {
+      // A streak or glint on a plate, or three marks of different landmarks that happen to
+      // form a right angle: either way no landmark to read here.
+      ++out.inconsistent;
+      reject("a bright blob inside the landmark's outline off its lattice (a streak, a glint)");
+      continue;
+    }
+    // From here on the plate is real: smaller triples on it are its own ID marks, never
+    // another landmark, whether or not its ID can be read.
     plates.push_back(plate);
+    for (int q = 0; q < n; ++q) {
+      if (onPlate(plate, p[static_cast<std::size_t>(q)])) used[static_cast<std::size_t>(q)] = 1;
+    }
     // A landmark the border cuts could hide ID marks: every lattice point must be in view.
     const double radius_px =
         std::sqrt(min_position_pixels / std::numbers::pi) + options_.border_margin_px;
@@ -365,10 +405,19 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
       complete = complete && (q < 0 || !cand[static_cast<std::size_t>(q)].touches_border);
     if (!complete) {
       ++out.cut_by_border;
+      reject("the image border cuts the landmark's lattice");
       continue;
     }
-    // Step 8. The ID and the marks, with their sub-pixel centroids.
+    // Step 8. The ID as the plate shows it: each lattice cell clearly lit or clearly dark, and
+    // dark everywhere between the marks; otherwise the ID is not certain.
+    std::string why;
+    const int id = readPlate(image, pb, basis, why);
+    if (id < 0) {
+      reject(why);
+      continue;
+    }
     IrDetection det;
+    det.id = id;
     det.leg_normalized = t.leg / std::sqrt(camera_.fx * camera_.fy);
     const std::array<std::pair<int, Eigen::Vector2i>, 3> position{
         {{t.b, {0, 0}}, {t.c, {4, 0}}, {t.a, {0, 4}}}};
@@ -377,12 +426,12 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
       det.position_px[k] = blob.centroid_px;
       det.marks.push_back(
           {position[k].second.x(), position[k].second.y(), blob.centroid_px, blob.normalized});
-      used[static_cast<std::size_t>(position[k].first)] = 1;
     }
+    // The ID marks found as blobs lend their sub-pixel centres to the pose (a faint one that
+    // only the plate's samples show counts for the ID alone).
     for (int bit = 0; bit < 9; ++bit) {
       const int q = id_mark[static_cast<std::size_t>(bit)];
-      if (q < 0) continue;
-      det.id |= 1 << bit;
+      if (q < 0 || ((id >> bit) & 1) == 0) continue;
       const auto& blob = cand[static_cast<std::size_t>(q)];
       det.marks.push_back({bit % 3 + 1, bit / 3 + 1, blob.centroid_px, blob.normalized});
       used[static_cast<std::size_t>(q)] = 1;
@@ -392,8 +441,175 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
   out.times.decode = SteadyClock::now() - t_triples;
 }
 
+// Step 8. The plate read from its pixels: the lattice's 25 points mapped into the image, and
+// back by an affine fit over them (the lens's distortion is smooth over one plate); each pixel
+// of the outline is a sample of the lattice point nearest it (within the point's disc) or of
+// the dark plate between the marks. The plate's own background and noise come from the dark
+// samples, the marks' brightness from the position marks. An ID cell is lit or dark only when
+// clearly so; a disc where the landmark has none, or anything bright between the marks (a
+// streak, a glint, a blob merged with a mark), makes the ID uncertain.
+int IrLandmarkDetector::readPlate(const GrayImageView& image, const Eigen::Vector2d& pb,
+                                  const Eigen::Matrix2d& basis, std::string& why) {
+  std::array<Eigen::Vector2d, 25> at{};
+  const auto toImage = [&](double u, double v) {
+    const Eigen::Vector2d ideal = pb + basis * Eigen::Vector2d(u, v);
+    return camera_.project(
+        {(ideal.x() - camera_.cx) / camera_.fx, (ideal.y() - camera_.cy) / camera_.fy, 1.0});
+  };
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, 2> atb = Eigen::Matrix<double, 3, 2>::Zero();
+  for (int j = 0; j <= 4; ++j) {
+    for (int i = 0; i <= 4; ++i) {
+      const auto px = toImage(i, j);
+      if (!px) {
+        why = "the landmark's lattice does not project into the image";
+        return -1;
+      }
+      at[static_cast<std::size_t>(5 * j + i)] = *px;
+      const Eigen::Vector3d a(px->x(), px->y(), 1.0);
+      ata += a * a.transpose();
+      atb += a * Eigen::RowVector2d(i, j);
+    }
+  }
+  const Eigen::Matrix<double, 3, 2> to_lattice = ata.inverse() * atb;
+  double x0 = image.width, y0 = image.height, x1 = -1.0, y1 = -1.0;
+  for (const auto& [u, v] : {std::pair{-0.5, -0.5}, {4.5, -0.5}, {4.5, 4.5}, {-0.5, 4.5}}) {
+    const auto px = toImage(u, v);
+    if (!px) {
+      why = "the landmark's outline does not project into the image";
+      return -1;
+    }
+    x0 = std::min(x0, px->x());
+    y0 = std::min(y0, px->y());
+    x1 = std::max(x1, px->x());
+    y1 = std::max(y1, px->y());
+  }
+  const int bx0 = std::max(0, static_cast<int>(std::floor(x0)));
+  const int by0 = std::max(0, static_cast<int>(std::floor(y0)));
+  const int bx1 = std::min(image.width - 1, static_cast<int>(std::ceil(x1)));
+  const int by1 = std::min(image.height - 1, static_cast<int>(std::ceil(y1)));
+  const double pitch_px = 0.125 * ((at[4] - at[0]).norm() + (at[20] - at[0]).norm());
+  // Between a mark's edge and the dark samples: a fifth of the pitch, and at least the reach
+  // of an optical blur.
+  const double margin = std::max(options_.plate_clear_margin, options_.plate_clear_px / pitch_px);
+  const auto radius = [](int i, int j) {
+    const bool position = (i == 0 || i == 4) && (j == 0 || j == 4) && !(i == 4 && j == 4);
+    return position ? 0.225 : 0.15;
+  };
+  // Each lattice point's brightest pixel within its disc (and a little more), at full
+  // resolution: a disc's peak is a pixel or two.
+  std::array<int, 25> peak{};
+  for (int k = 0; k < 25; ++k) {
+    const double reach = (radius(k % 5, k / 5) + 0.1) * pitch_px + 0.5;
+    const Eigen::Vector2d c = at[static_cast<std::size_t>(k)];
+    const int px0 = std::max(0, static_cast<int>(std::floor(c.x() - reach)));
+    const int px1 = std::min(image.width - 1, static_cast<int>(std::ceil(c.x() + reach)));
+    const int py0 = std::max(0, static_cast<int>(std::floor(c.y() - reach)));
+    const int py1 = std::min(image.height - 1, static_cast<int>(std::ceil(c.y() + reach)));
+    int best = 0;
+    for (int y = py0; y <= py1; ++y) {
+      const std::uint8_t* row = image.row(y);
+      const double dy = y - c.y();
+      for (int x = px0; x <= px1; ++x) {
+        const double dx = x - c.x();
+        if (dx * dx + dy * dy <= reach * reach) best = std::max(best, static_cast<int>(row[x]));
+      }
+    }
+    peak[static_cast<std::size_t>(k)] = best;
+  }
+  // The dark plate between the marks, on a grid of a sixth of the pitch (a streak is wider
+  // than that): its level (median), spread (median deviation) and brightest sample.
+  const int step = std::max(1, static_cast<int>(std::lround(pitch_px / 6.0)));
+  std::array<int, 256> histogram{};
+  int samples = 0;
+  int brightest = 0;
+  std::array<double, 25> clear2{};
+  for (int k = 0; k < 25; ++k) {
+    const double c = radius(k % 5, k / 5) + margin;
+    clear2[static_cast<std::size_t>(k)] = c * c;
+  }
+  for (int y = by0; y <= by1; y += step) {
+    const std::uint8_t* row = image.row(y);
+    double s = to_lattice(0, 0) * bx0 + to_lattice(1, 0) * y + to_lattice(2, 0);
+    double t = to_lattice(0, 1) * bx0 + to_lattice(1, 1) * y + to_lattice(2, 1);
+    const double ds = to_lattice(0, 0) * step;
+    const double dt = to_lattice(0, 1) * step;
+    for (int x = bx0; x <= bx1; x += step, s += ds, t += dt) {
+      if (s < -0.45 || t < -0.45 || s > 4.45 || t > 4.45) continue;
+      const int i = std::min(4, static_cast<int>(s + 0.5));
+      const int j = std::min(4, static_cast<int>(t + 0.5));
+      const double ei = s - i;
+      const double ej = t - j;
+      if (ei * ei + ej * ej <= clear2[static_cast<std::size_t>(5 * j + i)]) continue;
+      const int v = row[x];
+      ++histogram[static_cast<std::size_t>(v)];
+      brightest = std::max(brightest, v);
+      ++samples;
+    }
+  }
+  if (samples < 24) {
+    why = "too few pixels between the marks to tell the plate from a streak";
+    return -1;
+  }
+  const auto median = [](const std::array<int, 256>& h, int n) {
+    int acc = 0;
+    for (int v = 0; v < 256; ++v) {
+      acc += h[static_cast<std::size_t>(v)];
+      if (2 * acc >= n) return v;
+    }
+    return 255;
+  };
+  const int background = median(histogram, samples);
+  std::array<int, 256> deviation{};
+  for (int v = 0; v < 256; ++v) {
+    deviation[static_cast<std::size_t>(std::abs(v - background))] +=
+        histogram[static_cast<std::size_t>(v)];
+  }
+  const double noise = std::max(0.5, 1.4826 * median(deviation, samples));
+  const double lit = std::min({peak[0], peak[4], peak[20]}) - background;
+  if (lit < options_.plate_min_snr * noise) {
+    why = "the position marks are too faint over the plate's noise";
+    return -1;
+  }
+  if (brightest - background >
+      std::max(options_.plate_dark_fraction * lit, options_.plate_dark_sigmas * noise)) {
+    why = "something bright on the plate between its marks (a streak, a glint, a blob)";
+    return -1;
+  }
+  const double absent_max =
+      std::max(options_.cell_absent_fraction * lit, options_.cell_absent_sigmas * noise);
+  const double present_min =
+      std::max(options_.cell_present_fraction * lit, options_.cell_present_sigmas * noise);
+  int id = 0;
+  for (int j = 0; j <= 4; ++j) {
+    for (int i = 0; i <= 4; ++i) {
+      const bool position = (i == 0 || i == 4) && (j == 0 || j == 4) && !(i == 4 && j == 4);
+      if (position) continue;
+      const double v = peak[static_cast<std::size_t>(5 * j + i)] - background;
+      const bool id_cell = i >= 1 && i <= 3 && j >= 1 && j <= 3;
+      if (!id_cell) {
+        if (v > absent_max) {
+          why = "a disc at lattice point (" + std::to_string(i) + ", " + std::to_string(j) +
+                "), where the landmark has none";
+          return -1;
+        }
+        continue;
+      }
+      if (v >= present_min) {
+        id |= 1 << (3 * (j - 1) + (i - 1));
+      } else if (v > absent_max) {
+        why = "ID cell (" + std::to_string(i) + ", " + std::to_string(j) +
+              ") is neither clearly lit nor clearly dark";
+        return -1;
+      }
+    }
+  }
+  return id;
+}
+
 void IrLandmarkDetector::detect(const GrayImageView& image, IrDetectorResult& out) {
   out.landmarks.clear();
+  out.rejected.clear();
   out.candidates.clear();
   out.regions = 0;
   out.cut_by_border = 0;

@@ -16,14 +16,21 @@ LandmarkObserver::LandmarkObserver(const CameraModel& camera, const LandmarkMap&
 
 std::vector<LandmarkObservation> LandmarkObserver::observe(const GrayImageView& frame) {
   std::vector<LandmarkObservation> seen;
+  rejected_.clear();
   if (want_ir_) {
     ir_detector_.detect(frame, ir_detections_);
     seen = observationsOf(ir_detections_);
+    for (const IrRejected& r : ir_detections_.rejected) {
+      rejected_.push_back({LandmarkFamily::Ir3x3, r.reason, r.position_px, r.id_guess});
+    }
   }
   if (want_circle_) {
     circle_detector_.detect(frame, circle_detections_);
     const auto circles = observationsOf(circle_detections_);
     seen.insert(seen.end(), circles.begin(), circles.end());
+    for (const CircleRejected& r : circle_detections_.rejected) {
+      rejected_.push_back({LandmarkFamily::Circle4x4, r.reason, r.discs_px, r.id_guess});
+    }
   }
   return seen;
 }

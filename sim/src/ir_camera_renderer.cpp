@@ -224,6 +224,18 @@ cv::Mat IrCameraRenderer::render(const core::Pose2& pose, const localization::At
     }
   }
 
+  for (int k = 0; k < options.dots; ++k) {
+    for (int attempt = 0; attempt < kPlacementTries; ++attempt) {
+      const cv::Point centre_px(rng.uniform(0, width), rng.uniform(0, height));
+      const int radius_px = rng.uniform(std::max(1, width / 300), std::max(2, width / 140));
+      const cv::Rect box(centre_px.x - radius_px - 3, centre_px.y - radius_px - 3,
+                         2 * radius_px + 7, 2 * radius_px + 7);
+      if (!clear(box)) continue;
+      cv::circle(coverage, centre_px, radius_px, cv::Scalar(1.0), cv::FILLED, cv::LINE_AA);
+      break;
+    }
+  }
+
   // Light. IR: the projector's light reflected by the discs falls off towards the corners
   // (vignetting) over uneven ambient infrared. White ceiling: the hall's light on the ceiling,
   // with vignetting, a gradient, and a partial shadow across part of the view; the markers'

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <opencv2/imgproc.hpp>
 
 namespace apscr::localization {
 namespace {
@@ -226,8 +228,86 @@ TEST(IrLocalization, LandmarkCutByTheBorderGivesNoWrongPose) {
       EXPECT_LT(positionError(f.result, truth), 0.008) << "step " << k;
     }
     cut_reported += f.detections.cut_by_border;
+    // A cut landmark is reported as not certain, never decoded.
+    for (const IrRejected& r : f.detections.rejected) {
+      if (r.reason.find("border") != std::string::npos) {
+        EXPECT_EQ(f.detections.landmarks.size(), 0u);
+      }
+    }
   }
   EXPECT_GT(cut_reported, 0) << "the sweep never cut the landmark: move it";
+}
+
+// A thin bright streak (a tube lamp's reflection, a glinting pipe) crossing the landmark at
+// every angle: the landmark is either read with its own ID or refused as uncertain with the
+// reason, never read with another ID, and never gives a wrong pose.
+TEST(IrIntegrity, AStreakAcrossTheLandmarkAtAnyAngleNeverGivesAnotherId) {
+  const MapLandmark lm = irLandmark(0b100101011, 12.0, 3.5, 5.7, 0.3);
+  const sim::IrCameraRenderer renderer(testCamera(), LandmarkMap({lm}));
+  const core::Pose2 truth{12.03, 3.47, 0.1};
+  const cv::Mat clean = renderer.render(truth, {}, kCameraZ, sim::standardIrRenderOptions());
+  IrLandmarkDetector detector(renderer.camera());
+  IrDetectorResult out;
+  detector.detect(sim::grayView(clean), out);
+  ASSERT_EQ(out.landmarks.size(), 1u);
+  ASSERT_EQ(out.landmarks[0].id, lm.id);
+  const Eigen::Vector2d b = out.landmarks[0].position_px[0];
+  const Eigen::Vector2d c = out.landmarks[0].position_px[1];
+  const Eigen::Vector2d a = out.landmarks[0].position_px[2];
+  int refused = 0;
+  int read = 0;
+  for (int k = 0; k < 36; ++k) {
+    // Through an ID cell of the lattice, or beside it, at 36 angles.
+    const double u = 1.0 + (k % 3);
+    const double v = 1.0 + (k / 3) % 3 + (k % 2 == 0 ? 0.0 : 0.4);
+    const Eigen::Vector2d through = b + (c - b) * (u / 4.0) + (a - b) * (v / 4.0);
+    const double angle = std::numbers::pi * k / 36.0;
+    const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
+    cv::Mat frame = clean.clone();
+    const Eigen::Vector2d p0 = through - 60.0 * dir;
+    const Eigen::Vector2d p1 = through + 60.0 * dir;
+    cv::line(frame, cv::Point(static_cast<int>(p0.x()), static_cast<int>(p0.y())),
+             cv::Point(static_cast<int>(p1.x()), static_cast<int>(p1.y())), cv::Scalar(200), 2,
+             cv::LINE_AA);
+    detector.detect(sim::grayView(frame), out);
+    for (const IrDetection& d : out.landmarks) EXPECT_EQ(d.id, lm.id) << "angle " << k;
+    if (out.landmarks.empty()) {
+      // Refused with its reason, or not found at all (the streak took a position mark).
+      for (const IrRejected& r : out.rejected) EXPECT_FALSE(r.reason.empty());
+      ++refused;
+    } else {
+      ++read;
+    }
+    PoseSolverOptions so;
+    so.camera_z_m = kCameraZ;
+    const LocalizationResult r = localizeIr(out, renderer.map(), renderer.camera(), {}, so);
+    if (r.ok) {
+      EXPECT_LT(positionError(r, truth), 0.005) << "angle " << k;
+    }
+  }
+  EXPECT_GT(refused, 18) << "a streak through the plate makes its ID uncertain";
+  std::printf("streaks: %d refused as uncertain, %d read (the streak off the plate's marks)\n",
+              refused, read);
+}
+
+// A blurred frame where the ID discs fall below the frame's threshold but stay clearly lit on
+// the plate: the ID is read from the plate's pixels (each cell lit or dark), not from the
+// blobs alone, which would read it with missing bits.
+TEST(IrIntegrity, IdDiscsFaintUnderBlurAreReadFromThePlateNotLost) {
+  const MapLandmark lm = irLandmark(0b111000101, 12.0, 3.5, 8.5, 0.3);
+  const sim::IrCameraRenderer renderer(testCamera(), LandmarkMap({lm}));
+  sim::IrRenderOptions blurred = sim::standardIrRenderOptions();
+  blurred.blur_sigma_px = 2.0;
+  const core::Pose2 truth{12.03, 3.47, 0.1};
+  IrDetectorOptions high;  // a threshold this high leaves some ID discs out of the blobs
+  high.auto_fraction = 0.6;
+  const Frame f = detectAndLocalize(renderer, truth, {}, blurred, high);
+  ASSERT_EQ(f.detections.landmarks.size(), 1u);
+  EXPECT_EQ(f.detections.landmarks[0].id, lm.id);
+  // None of its five ID discs was a blob: read from the plate alone.
+  EXPECT_EQ(f.detections.landmarks[0].marks.size(), 3u);
+  ASSERT_TRUE(f.result.ok) << f.result.error;
+  EXPECT_LT(positionError(f.result, truth), 0.01);
 }
 
 TEST(IrLocalization, NoLandmarkGivesNoPoseAndSaysWhy) {

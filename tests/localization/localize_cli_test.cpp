@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -105,6 +106,39 @@ TEST_F(LocalizeCli, PrintsOneJsonLinePerImageInOrder) {
   EXPECT_EQ(miss["error"], "no landmark in view");
   EXPECT_FALSE(miss.contains("x"));
   EXPECT_FALSE(miss.contains("yaw_deg"));
+}
+
+// A short glint across the middle of the landmark's plate: its ID is not certain, so the landmark
+// goes into `rejected` with the reason and its ID only as a guess, never into `landmarks` or the
+// pose.
+TEST_F(LocalizeCli, ALandmarkWhoseIdIsUncertainIsRejectedWithItsReasonNeverUsed) {
+  const localization::CameraModel camera = test::testCamera(0.5);
+  const localization::LandmarkMap map({test::irLandmark(17, 12.0, 3.5, 5.2, core::degToRad(90.0))});
+  sim::IrCameraRenderer renderer(camera, map);
+  cv::Mat frame = renderer.render(truth_, {}, 1.2, sim::standardIrRenderOptions());
+  const auto centre = renderer.projectWorld(map.landmarks()[0].centre_w, truth_, {}, 1.2);
+  ASSERT_TRUE(centre.has_value());
+  cv::line(frame, cv::Point(static_cast<int>(centre->x()) - 10, static_cast<int>(centre->y()) - 6),
+           cv::Point(static_cast<int>(centre->x()) + 10, static_cast<int>(centre->y()) + 6),
+           cv::Scalar(220), 2, cv::LINE_AA);
+  cv::imwrite((dir_ / "streak.png").string(), frame);
+  const ProcessRun run = runApscr(
+      files() + (dir_ / "streak.png").string() + " " + (dir_ / "landmark.png").string(), dir_);
+  EXPECT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_EQ(run.lines.size(), 2u);
+  const auto& streak = run.lines[0];
+  EXPECT_FALSE(streak["ok"].get<bool>()) << streak.dump();
+  EXPECT_TRUE(streak["landmarks"].empty()) << streak.dump();
+  ASSERT_EQ(streak["rejected"].size(), 1u) << streak.dump();
+  EXPECT_EQ(streak["rejected"][0]["family"], "ir3x3");
+  EXPECT_FALSE(streak["rejected"][0]["reason"].get<std::string>().empty());
+  EXPECT_EQ(streak["rejected"][0]["marks_px"].size(), 3u);
+  EXPECT_FALSE(streak["rejected"][0].contains("id"));
+  EXPECT_NE(streak["error"].get<std::string>().find("not certain"), std::string::npos)
+      << streak.dump();
+  // The clean frame: nothing rejected.
+  EXPECT_TRUE(run.lines[1]["ok"].get<bool>());
+  EXPECT_TRUE(run.lines[1]["rejected"].empty()) << run.lines[1].dump();
 }
 
 TEST_F(LocalizeCli, TiltBeyondTheLimitIsReportedPerImage) {

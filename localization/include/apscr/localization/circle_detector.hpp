@@ -7,6 +7,7 @@
 
 #include <array>
 #include <chrono>
+#include <string>
 #include <vector>
 
 namespace apscr::localization {
@@ -61,6 +62,13 @@ struct CircleDetection {
   double side_px = 0.0;
 };
 
+/// A marker found whose ID is not certain: reported with the reason, never used for a pose.
+struct CircleRejected {
+  std::string reason;
+  std::array<Eigen::Vector2d, 3> discs_px;  ///< the orientation discs (0,0), (3,0), (0,3)
+  int id_guess = -1;                        ///< the bits as they were read; -1: none
+};
+
 struct CircleStageTimes {
   std::chrono::nanoseconds binarize{0};    ///< Step 2
   std::chrono::nanoseconds morphology{0};  ///< Step 4: erosion and labeling
@@ -75,9 +83,10 @@ struct CircleStageTimes {
 
 struct CircleDetectorResult {
   std::vector<CircleDetection> markers;
-  int candidates = 0;      ///< dark components kept after Step 4
-  int rejected_lines = 0;  ///< candidates whose lines were not two pairs at 0/90 deg
-  int rejected_code = 0;   ///< squares whose orientation discs were not as the contract says
+  std::vector<CircleRejected> rejected;  ///< markers found whose ID is not certain
+  int candidates = 0;                    ///< dark components kept after Step 4
+  int rejected_lines = 0;                ///< candidates whose lines were not two pairs at 0/90 deg
+  int rejected_code = 0;  ///< squares whose orientation discs were not as the contract says
   int cut_by_border = 0;
   CircleStageTimes times;
 };

@@ -8,6 +8,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace apscr::localization {
@@ -20,7 +21,7 @@ struct IrDetectorOptions {
   /// Auto: threshold = background + fraction * (peak - background); the background is the
   /// median of a sparse sample (every `auto_sample_step`-th pixel of every such row), the peak
   /// the brightest pixel of every other row.
-  double auto_fraction = 0.5;
+  double auto_fraction = 0.3;
   int auto_sample_step = 16;
   int min_contrast = 40;  ///< Auto: below this peak-over-background, the frame holds no mark
 
@@ -33,18 +34,34 @@ struct IrDetectorOptions {
   double max_leg_px = 800.0;
   double max_leg_mismatch = 0.10;        ///< Step 5: |BC - BA| / max(BC, BA)
   double max_abs_cos = 0.10;             ///< Step 5: |cos| of the angle at B (0 = right angle)
-  double max_position_size_ratio = 2.5;  ///< Step 5: largest / smallest position mark, pixels
+  double max_position_size_ratio = 1.6;  ///< Step 5: largest / smallest position mark, pixels
   /// Step 5: leg over position-disc diameter (8.9 by design; blur and pixels spread it).
   double min_leg_to_diameter = 5.0;
   double max_leg_to_diameter = 16.0;
   double lattice_tolerance = 0.22;  ///< Step 7: distance to a lattice point, lattice units
   /// Step 7: a position mark may not be smaller than this fraction of the largest ID mark.
-  double min_position_to_id_area = 0.9;
+  double min_position_to_id_area = 1.3;
   /// Bounds on the work of one frame (glare can make thousands of bright specks): beyond
   /// these the frame is reported overloaded and no landmark is searched.
   int max_candidates = 200;
   int max_triples = 4000;
   int border_margin_px = 2;  ///< a mark closer than this to the border is cut by it
+  /// Step 8, the plate read from its pixels. Dark samples lie this far beyond a disc's edge:
+  /// the larger of a fraction of the pitch and a number of pixels (an optical blur's reach).
+  double plate_clear_margin = 0.2;
+  double plate_clear_px = 2.5;
+  /// The position marks over the plate's noise (its dark samples' spread): fainter, no ID.
+  double plate_min_snr = 8.0;
+  /// Anything brighter than this between the marks (of the position marks' brightness over
+  /// the plate, or noise sigmas, the larger) makes the ID uncertain.
+  double plate_dark_fraction = 0.25;
+  double plate_dark_sigmas = 5.0;
+  /// An ID cell is dark at or below, lit at or above (the same two measures); between, the
+  /// cell is uncertain and so is the ID.
+  double cell_absent_fraction = 0.15;
+  double cell_absent_sigmas = 4.0;
+  double cell_present_fraction = 0.30;
+  double cell_present_sigmas = 6.0;
 };
 
 /// A bright region kept as a mark candidate (Steps 2-4).
@@ -73,6 +90,14 @@ struct IrDetection {
   double leg_normalized = 0.0;  ///< mean of |BC| and |BA|, normalised image units
 };
 
+/// A landmark found whose ID is not certain: reported with the reason, never used for a pose
+/// (shared/spec/localization-contract.md, `rejected`).
+struct IrRejected {
+  std::string reason;
+  std::array<Eigen::Vector2d, 3> position_px;  ///< B, C, A
+  int id_guess = -1;                           ///< the bits as they were read; -1: none
+};
+
 /// Per-stage durations of one frame, as AprilTag's time profile.
 struct IrStageTimes {
   std::chrono::nanoseconds threshold{0};   ///< Step 1
@@ -88,6 +113,7 @@ struct IrStageTimes {
 
 struct IrDetectorResult {
   std::vector<IrDetection> landmarks;
+  std::vector<IrRejected> rejected;  ///< landmarks found whose ID is not certain
   std::vector<MarkBlob> candidates;
   int threshold = 0;        ///< the threshold used on this frame
   int background = 0;       ///< Auto: the background level found
@@ -128,6 +154,9 @@ class IrLandmarkDetector {
   void labelRuns(const GrayImageView& image, int background);
   void keepCandidates(const GrayImageView& image, IrDetectorResult& out);
   void findLandmarks(const GrayImageView& image, IrDetectorResult& out);
+  /// Step 8: the ID the plate's pixels show, or -1 with `why` when it is not certain.
+  int readPlate(const GrayImageView& image, const Eigen::Vector2d& pb, const Eigen::Matrix2d& basis,
+                std::string& why);
 
   CameraModel camera_;
   IrDetectorOptions options_;

@@ -29,12 +29,13 @@ struct IrRenderOptions {
   double noise_sigma = 2.5;       ///< sensor noise, grey levels
   int supersample = 4;            ///< anti-aliasing: samples per pixel side
   double ceiling_level = 215.0;   ///< WhiteCeiling: the lit ceiling at the image centre
-  double black_reflectance = 0.12;     ///< WhiteCeiling: a black square's share of the light
-  double shadow_depth = 0.0;           ///< WhiteCeiling: light lost in the shadowed part (0: none)
-  double shadow_angle_rad = 0.6;       ///< WhiteCeiling: direction of the shadow's edge normal
-  double shadow_offset_px = 0.0;       ///< WhiteCeiling: the edge's distance from the centre
-  int lamps = 0;                       ///< bright distractors: round lamps, larger than any mark
-  int glints = 0;                      ///< bright distractors: elongated glints off steel
+  double black_reflectance = 0.12;  ///< WhiteCeiling: a black square's share of the light
+  double shadow_depth = 0.0;        ///< WhiteCeiling: light lost in the shadowed part (0: none)
+  double shadow_angle_rad = 0.6;    ///< WhiteCeiling: direction of the shadow's edge normal
+  double shadow_offset_px = 0.0;    ///< WhiteCeiling: the edge's distance from the centre
+  int lamps = 0;                    ///< bright distractors: round lamps, larger than any mark
+  int glints = 0;                   ///< bright distractors: elongated glints off steel
+  int dots = 0;  ///< bright distractors: small discs the size of an ID mark (rivets, drops)
   bool distractors_off_plates = true;  ///< never place a distractor over a landmark's plate
   std::uint64_t seed = 1;              ///< noise and distractor placement
 };

@@ -1,0 +1,31 @@
+// Landmark integrity on stress frames (tests/localization/integrity_stress.hpp): streaks and
+// glints across the landmarks, lamps, distractor discs, landmarks cut by the border, two close
+// together, blur, noise and tilt. The figures over 10 000 frames per family come from
+// landmark_integrity_bench; this keeps a few hundred of them in every test run.
+#include "integrity_stress.hpp"
+
+#include <gtest/gtest.h>
+
+namespace apscr {
+namespace {
+
+std::string summary(const test::IntegrityTally& t) {
+  std::string s = std::to_string(t.wrong_id) + " wrong IDs, " + std::to_string(t.phantom) +
+                  " phantoms, " + std::to_string(t.clean_detected) + " of " +
+                  std::to_string(t.clean_visible) + " clean landmarks detected";
+  for (const std::string& e : t.examples) s += "\n  " + e;
+  return s;
+}
+
+TEST(LandmarkIntegrity, Ir3x3StressFramesGiveNoWrongIdAndNoPhantom) {
+  const test::IntegrityTally t = test::runIntegrityStress(false, 500, 11);
+  EXPECT_EQ(t.wrong_id, 0) << summary(t);
+  EXPECT_EQ(t.phantom, 0) << summary(t);
+  ASSERT_GT(t.clean_visible, 250) << summary(t);
+  EXPECT_GE(t.clean_detected, t.clean_visible - t.clean_visible / 100) << summary(t);
+  EXPECT_GT(t.rejected, 20) << "the frames hold uncertain landmarks: " << summary(t);
+  EXPECT_LT(t.mark_error_max_px, 0.5) << summary(t);
+}
+
+}  // namespace
+}  // namespace apscr
