@@ -386,6 +386,7 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
                                    (c_px[3] - c_px[2]).norm() + (c_px[0] - c_px[3]).norm());
     const double probe_px = 0.12 * side_px / 4.0;
     int decoded = -1;
+    std::string uncertain;  ///< why the ID is not certain; empty: it is
     std::size_t rotation = 0;
     cv::Matx33d best_h;
     for (std::size_t rot = 0; rot < 4 && decoded < 0; ++rot) {
@@ -419,18 +420,63 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
         for (int i = 1; i <= 3; ++i)
           black[static_cast<std::size_t>(3 * (j - 1) + (i - 1))] = probe(i, j);
       }
+      // A cell is a disc only when its centre is and none of nine samples over the disc (its
+      // centre and a ring inside the disc's edge) is black; black only when none of them is a
+      // disc's white; anything else (a cable across a disc, a shadow's edge through it) makes
+      // the cell and so the ID uncertain.
+      const auto lit = [&](double level, double b) {
+        return level > options_.min_disc_to_black_ratio * b &&
+               level - b > options_.min_disc_contrast;
+      };
+      const auto blackish = [&](double level, double b) {
+        return level <= options_.max_dark_to_black_ratio * b ||
+               level - b <= options_.max_dark_contrast;
+      };
       std::array<bool, 16> cells{};
-      for (int j = 0; j < 4; ++j) {
-        for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4 && uncertain.empty(); ++j) {
+        for (int i = 0; i < 4 && uncertain.empty(); ++i) {
           const int bi = std::clamp(i, 1, 3);  // the cell's nearest interior lattice point
           const int bj = std::clamp(j, 1, 3);
           const double local_black = black[static_cast<std::size_t>(3 * (bj - 1) + (bi - 1))];
-          const double level = probe(i + 0.5, j + 0.5);
-          cells[static_cast<std::size_t>(4 * j + i)] =
-              level > options_.min_disc_to_black_ratio * local_black &&
-              level - local_black > options_.min_disc_contrast;
+          int n_lit = 0;
+          int n_dark = 0;
+          for (int sample = 0; sample < 9; ++sample) {
+            const double angle = sample * std::numbers::pi / 4.0;
+            const double reach = sample == 8 ? 0.0 : 0.14;
+            const Eigen::Vector2d q =
+                mapCell(i + 0.5 + reach * std::cos(angle), j + 0.5 + reach * std::sin(angle));
+            const double level = sampleAt(gray, q.x(), q.y());
+            n_lit += lit(level, local_black) ? 1 : 0;
+            n_dark += blackish(level, local_black) ? 1 : 0;
+          }
+          if (lit(probe(i + 0.5, j + 0.5), local_black) && n_dark == 0) {
+            cells[static_cast<std::size_t>(4 * j + i)] = true;
+          } else if (n_lit != 0) {
+            uncertain = "cell (" + std::to_string(i) + ", " + std::to_string(j) +
+                        ") is neither clearly a disc nor clearly black (a cable, a shadow's edge)";
+          }
         }
       }
+      if (!uncertain.empty()) break;
+      // The white ceiling all round the square: something dark across its border (a cable)
+      // could have moved the edges the corners come from.
+      double black_mean = 0.0;
+      for (const double b : black) black_mean += b / 9.0;
+      for (int side_k = 0; side_k < 16 && uncertain.empty(); ++side_k) {
+        const double along = 0.5 + side_k % 4;
+        const double out_by = -options_.ring_offset_cells;
+        const Eigen::Vector2d uv = side_k < 4    ? Eigen::Vector2d(along, out_by)
+                                   : side_k < 8  ? Eigen::Vector2d(4.0 - out_by, along)
+                                   : side_k < 12 ? Eigen::Vector2d(along, 4.0 - out_by)
+                                                 : Eigen::Vector2d(out_by, along);
+        const Eigen::Vector2d q = mapCell(uv.x(), uv.y());
+        if (q.x() < 0 || q.y() < 0 || q.x() > image.width - 1 || q.y() > image.height - 1) {
+          uncertain = "the image border cuts the ceiling round the marker";
+        } else if (!lit(sampleAt(gray, q.x(), q.y()), black_mean)) {
+          uncertain = "something dark across the marker's border (a cable, a shadow)";
+        }
+      }
+      if (!uncertain.empty()) break;
       decoded = circle4x4Decode(cells);
       if (decoded >= 0) {
         rotation = rot;
@@ -438,8 +484,30 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
       }
     }
     out.times.decode += SteadyClock::now() - s3;
-    if (decoded < 0) {
-      ++out.rejected_code;
+    if (!uncertain.empty() || decoded < 0) {
+      if (decoded < 0 && uncertain.empty()) ++out.rejected_code;
+      // Reported only where the square is a marker's for certain: its black, its discs.
+      if (!uncertain.empty()) {
+        CircleRejected rejected;
+        rejected.reason = uncertain;
+        const cv::Matx33d h0 = cv::getPerspectiveTransform(
+            std::array<cv::Point2f, 4>{cv::Point2f(0, 0), cv::Point2f(4, 0), cv::Point2f(4, 4),
+                                       cv::Point2f(0, 4)}
+                .data(),
+            std::array<cv::Point2f, 4>{
+                cv::Point2f(static_cast<float>(cn[0].x()), static_cast<float>(cn[0].y())),
+                cv::Point2f(static_cast<float>(cn[1].x()), static_cast<float>(cn[1].y())),
+                cv::Point2f(static_cast<float>(cn[2].x()), static_cast<float>(cn[2].y())),
+                cv::Point2f(static_cast<float>(cn[3].x()), static_cast<float>(cn[3].y()))}
+                .data());
+        const std::array<Eigen::Vector2d, 3> disc_cells{
+            Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(3.5, 0.5), Eigen::Vector2d(0.5, 3.5)};
+        for (std::size_t q = 0; q < 3; ++q) {
+          const cv::Vec3d w = h0 * cv::Vec3d(disc_cells[q].x(), disc_cells[q].y(), 1.0);
+          rejected.discs_px[q] = toPixel({w[0] / w[2], w[1] / w[2]});
+        }
+        out.rejected.push_back(std::move(rejected));
+      }
       continue;
     }
     det.id = decoded;

@@ -36,7 +36,13 @@ struct CircleDetectorOptions {
   double edge_end_margin = 0.12;  ///< Step 7: fraction of a side left out at each corner
   double min_disc_to_black_ratio = 2.0;  ///< Step 8: a disc is this much brighter than black
   double min_disc_contrast = 15.0;       ///< Step 8: and brighter by at least this much
-  int border_margin_px = 3;              ///< a corner closer to the border: the marker is cut
+  /// Step 8: a sample is black at or below this ratio to the black nearby, or within this
+  /// much of it; between black and a disc, a cell is uncertain.
+  double max_dark_to_black_ratio = 1.4;
+  double max_dark_contrast = 8.0;
+  /// Step 8: the white ceiling is checked this far outside the square, in cells.
+  double ring_offset_cells = 0.3;
+  int border_margin_px = 3;  ///< a corner closer to the border: the marker is cut
 };
 
 /// One decoded marker.
