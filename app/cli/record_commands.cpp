@@ -105,7 +105,8 @@ std::string existingSplitFile(const std::string& path) {
 
 int runRecord(RecordOptions o) {
   const bool split = o.split_duration_s > 0.0 || o.split_size_mb > 0.0;
-  std::string why = refuseToOverwrite(o.output, o.force);
+  // Split, the recording never writes the name given, only its numbered files.
+  std::string why = split ? std::string() : refuseToOverwrite(o.output, o.force);
   if (why.empty() && split && !o.force) {
     if (const std::string there = existingSplitFile(o.output); !there.empty()) {
       why = there + " exists (a split recording numbers its files " +

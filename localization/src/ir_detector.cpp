@@ -416,6 +416,17 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
       reject(why);
       continue;
     }
+    // The blobs and the pixels must agree: a blob on a cell the plate reads as dark is not
+    // explained.
+    bool disagree = false;
+    for (int bit = 0; bit < 9; ++bit) {
+      disagree =
+          disagree || (id_mark[static_cast<std::size_t>(bit)] >= 0 && ((id >> bit) & 1) == 0);
+    }
+    if (disagree) {
+      reject("a blob on an ID cell that the plate's pixels read as dark");
+      continue;
+    }
     IrDetection det;
     det.id = id;
     det.leg_normalized = t.leg / std::sqrt(camera_.fx * camera_.fy);

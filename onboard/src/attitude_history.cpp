@@ -104,19 +104,24 @@ std::optional<AttitudeHistory::Estimate> AttitudeHistory::estimate(std::int64_t 
   // jolted, a step in the tilt), the window shrinks towards the frame until it does, and with
   // fewer than three readings left the one nearest the frame stands for it.
   const double explained = std::max(2.5 * noise_rad, 1e-9);
-  bool shrunk = false;
-  for (std::int64_t half = half_window_ns; half > 0; half /= 2) {
+  const auto [all_first, all_last] = in_window(half_window_ns);
+  if (all_first == all_last) return std::nullopt;  // no reading in the window at all
+  // A line is read at most 30 ms beyond its last reading (an inclinometer that stalled is
+  // not extrapolated), and only through three readings or more.
+  const bool near_end = stamp_ns - std::prev(all_last)->stamp_ns <= 30'000'000;
+  for (std::int64_t half = half_window_ns; half > 0 && near_end; half /= 2) {
     const auto [first, last] = in_window(half);
-    const auto n = std::distance(first, last);
-    if (n == 0) break;
-    if (n < 3 && shrunk) break;
+    if (std::distance(first, last) < 3) break;
     double residual = 0.0;
     Estimate e = fitAt(first, last, stamp_ns, residual);
-    if (n < 3 || residual <= explained) return e;
-    shrunk = true;
+    if (residual <= explained) {
+      // Readings that scatter more than the inclinometer's noise make the estimate less sure.
+      e.sigma_factor *= std::max(1.0, residual / std::max(noise_rad, 1e-12));
+      return e;
+    }
   }
-  if (!shrunk) return std::nullopt;  // no reading in the window at all
-  const auto [first, last] = in_window(half_window_ns);
+  const auto first = all_first;
+  const auto last = all_last;
   const auto nearest = std::min_element(first, last, [&](const Reading& a, const Reading& b) {
     return std::abs(a.stamp_ns - stamp_ns) < std::abs(b.stamp_ns - stamp_ns);
   });

@@ -388,6 +388,14 @@ dds_entity_t Participant::makeReader(Topic topic, const dds_listener_t* listener
                      std::string("creating reader for ") + topicSpec(topic).name);
 }
 
+dds_entity_t Participant::makeForeignReader(Topic topic, int depth) {
+  const QosPtr q = topicQos(topic);
+  dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
+  return checkEntity(dds_create_reader(subscriber_, topicEntity(topic), q.get(), nullptr),
+                     std::string("creating reader for ") + topicSpec(topic).name);
+}
+
 dds_entity_t Participant::makeRecorderReader(Topic topic) {
   const QosPtr q = topicQos(topic);
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 64);

@@ -79,6 +79,9 @@ class Participant {
   dds_entity_t makeWriter(Topic topic);
   /// A reader; `listener` (may be null) is called on DDS's own thread.
   dds_entity_t makeReader(Topic topic, const dds_listener_t* listener = nullptr);
+  /// A reader that never sees this participant's own samples, keeping the last `depth` of
+  /// each instance (apscr replay's watch for a live robot beside its own heartbeats).
+  dds_entity_t makeForeignReader(Topic topic, int depth);
   /// A reader for a recorder: the topic's QoS with a deeper history and no deadline, so that
   /// nothing is lost between two takes and a quiet topic raises no event.
   dds_entity_t makeRecorderReader(Topic topic);

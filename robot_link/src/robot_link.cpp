@@ -208,13 +208,16 @@ namespace {
 // and counted in `taken`, the rest are dropped and counted in `dropped`. A sample whose writer
 // cannot be resolved (it left before the take) is kept only when `keep_unresolved(value)`
 // says so, with "@unknown" for a GUID; otherwise it is counted in `unresolved`.
-template <typename Msg, typename Keep>
+template <typename Msg, typename Keep, typename Prepare>
 auto takeWithOrigin(dds_entity_t reader, detail::OriginResolver& origins, std::uint64_t& taken,
-                    std::uint64_t& dropped, std::uint64_t& unresolved, Keep&& keep_unresolved) {
+                    std::uint64_t& dropped, std::uint64_t& unresolved, Keep&& keep_unresolved,
+                    Prepare&& prepare, std::vector<dds_time_t>* stamps = nullptr) {
   std::vector<typename decltype(detail::fromWire(std::declval<const Msg&>()))::value_type> out;
   dds_return_t n = 0;
   do {
-    n = detail::takeEachWithInfo<Msg>(reader, [&](const Msg& msg, const dds_sample_info_t& info) {
+    n = detail::takeEachWithInfo<Msg>(reader, [&](const Msg& wire, const dds_sample_info_t& info) {
+      Msg msg = wire;
+      prepare(msg);
       auto value = detail::fromWire(msg);
       if (!value) {
         ++dropped;
@@ -230,27 +233,52 @@ auto takeWithOrigin(dds_entity_t reader, detail::OriginResolver& origins, std::u
       }
       value->sender = std::move(origin);
       out.push_back(std::move(*value));
+      if (stamps != nullptr) stamps->push_back(info.source_timestamp);
       ++taken;
     });
   } while (n == 32);
   return out;
 }
+
+template <typename Msg, typename Keep>
+auto takeWithOrigin(dds_entity_t reader, detail::OriginResolver& origins, std::uint64_t& taken,
+                    std::uint64_t& dropped, std::uint64_t& unresolved, Keep&& keep_unresolved) {
+  return takeWithOrigin<Msg>(reader, origins, taken, dropped, unresolved, keep_unresolved,
+                             [](Msg&) {});
+}
 }  // namespace
 
 std::vector<core::OperatorCommand> RobotLink::takeCommands() {
-  // An emergency stop is obeyed from anyone, even a writer that left before its stop was taken.
-  const auto keep_stop = [](const core::OperatorCommand& c) {
-    return c.kind == core::CommandKind::EmergencyStop;
-  };
-  // The emergency stops' own topic first: whatever a sample on it names, it is a stop.
-  std::vector<core::OperatorCommand> out = takeWithOrigin<apscr_msg_OperatorCommand>(
+  // The emergency stops' own topic: whatever a sample on it names, it is a stop (its kind is
+  // set before the sample is checked, so no value of it can make the stop be dropped), obeyed
+  // from anyone, even a writer that left before its stop was taken.
+  std::vector<dds_time_t> stop_stamps;
+  std::vector<core::OperatorCommand> stops = takeWithOrigin<apscr_msg_OperatorCommand>(
       impl_->estop_reader, impl_->origins, impl_->counters.commands, impl_->counters.dropped_bad,
-      impl_->counters.dropped_unresolved, [](const core::OperatorCommand&) { return true; });
-  for (core::OperatorCommand& c : out) c.kind = core::CommandKind::EmergencyStop;
-  std::vector<core::OperatorCommand> rest = takeWithOrigin<apscr_msg_OperatorCommand>(
+      impl_->counters.dropped_unresolved, [](const core::OperatorCommand&) { return true; },
+      [](apscr_msg_OperatorCommand& m) { m.kind = apscr_msg_CMD_EMERGENCY_STOP; }, &stop_stamps);
+  std::vector<dds_time_t> stamps;
+  std::vector<core::OperatorCommand> commands = takeWithOrigin<apscr_msg_OperatorCommand>(
       impl_->command_reader, impl_->origins, impl_->counters.commands, impl_->counters.dropped_bad,
-      impl_->counters.dropped_unresolved, keep_stop);
-  out.insert(out.end(), std::make_move_iterator(rest.begin()), std::make_move_iterator(rest.end()));
+      impl_->counters.dropped_unresolved,
+      [](const core::OperatorCommand& c) { return c.kind == core::CommandKind::EmergencyStop; },
+      [](apscr_msg_OperatorCommand&) {}, &stamps);
+  if (stops.empty()) return commands;
+  // In the order they were written (each writer's clock stamps its samples): a reset and a
+  // resume sent before a stop and taken with it in one batch must not run after it and undo
+  // it. The stop's own topic only keeps it from waiting behind a flood.
+  std::vector<std::pair<dds_time_t, core::OperatorCommand>> all;
+  all.reserve(stops.size() + commands.size());
+  for (std::size_t i = 0; i < stops.size(); ++i)
+    all.emplace_back(stop_stamps[i], std::move(stops[i]));
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    all.emplace_back(stamps[i], std::move(commands[i]));
+  }
+  std::stable_sort(all.begin(), all.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<core::OperatorCommand> out;
+  out.reserve(all.size());
+  for (auto& [stamp, c] : all) out.push_back(std::move(c));
   return out;
 }
 

@@ -76,7 +76,8 @@ struct SessionPlayer::Impl {
         participant(config),
         partition(config.partition) {
     if (options.refuse_live_robot) {
-      heartbeat_reader = participant.makeReader(detail::Topic::RobotHeartbeat);
+      // Not its own replayed heartbeats, which may carry the live robot's very name.
+      heartbeat_reader = participant.makeForeignReader(detail::Topic::RobotHeartbeat, 8);
     }
   }
 
@@ -94,10 +95,13 @@ struct SessionPlayer::Impl {
           heartbeat_reader, [&](const apscr_msg_Heartbeat& m) {
             const std::int64_t role = detail::rawEnum(m.role);
             std::string sender;
-            if ((role == apscr_msg_ROLE_ROBOT || role == apscr_msg_ROLE_SIMULATED_ROBOT) &&
-                live.empty()) {
+            // Anything on the robots' heartbeats that is not a replay: a robot, a simulator,
+            // or a role this build does not know.
+            if (role != apscr_msg_ROLE_REPLAY && role != apscr_msg_ROLE_STATION && live.empty()) {
               live = detail::boundedToString(m.sender, sender) ? sender : std::string("(unnamed)");
-              live += role == apscr_msg_ROLE_ROBOT ? " (a robot)" : " (a simulated robot)";
+              live += role == apscr_msg_ROLE_ROBOT             ? " (a robot)"
+                      : role == apscr_msg_ROLE_SIMULATED_ROBOT ? " (a simulated robot)"
+                                                               : " (a robot of an unknown role)";
             }
           });
     } while (n == 32);

@@ -14,6 +14,10 @@
 
 namespace apscr::link {
 namespace {
+bool writerMatched(dds_entity_t writer);
+}  // namespace
+
+namespace {
 constexpr auto kHeartbeatPeriod = std::chrono::milliseconds(50);
 constexpr auto kTeleopPeriod = std::chrono::milliseconds(50);
 constexpr std::size_t kMaxQueuedPoses = 512;
@@ -33,7 +37,13 @@ struct StationLink::Impl {
     health_reader = participant.makeReader(detail::Topic::SensorHealth);
     frame_reader = participant.makeReader(detail::Topic::CameraFrame);
     command_writer = participant.makeWriter(detail::Topic::Command);
-    estop_writer = participant.makeWriter(detail::Topic::EmergencyStop);
+    try {
+      estop_writer = participant.makeWriter(detail::Topic::EmergencyStop);
+    } catch (const LinkError&) {
+      // An operator certificate issued before the emergency stop had a topic of its own
+      // grants no publish rule for it: the stop goes with the commands, as it did then.
+      estop_writer = 0;
+    }
     sim_fault_writer = participant.makeWriter(detail::Topic::SimFault);
     heartbeat_writer = participant.makeWriter(detail::Topic::StationHeartbeat);
     teleop_writer = participant.makeWriter(detail::Topic::Teleop);
@@ -382,9 +392,11 @@ core::OperatorCommand StationLink::sendCommand(core::CommandKind kind) {
   command.sent_ns = core::toNanoseconds(impl_->clock.now());
   const apscr_msg_OperatorCommand msg = detail::toWire(command);
   // The emergency stop on its own topic: a queue full of commands (a flooding sender's)
-  // cannot hold it back.
-  (void)dds_write(
-      kind == core::CommandKind::EmergencyStop ? impl_->estop_writer : impl_->command_writer, &msg);
+  // cannot hold it back. A robot from before that topic has no reader on it (and an operator
+  // certificate from before grants no writer): then the stop goes with the commands.
+  const bool own_path = kind == core::CommandKind::EmergencyStop && impl_->estop_writer > 0 &&
+                        writerMatched(impl_->estop_writer);
+  (void)dds_write(own_path ? impl_->estop_writer : impl_->command_writer, &msg);
   return command;
 }
 
@@ -459,8 +471,8 @@ bool readerMatched(dds_entity_t reader) {
 }  // namespace
 
 bool StationLink::commandsMatched() const {
-  return writerMatched(impl_->command_writer) && writerMatched(impl_->estop_writer) &&
-         readerMatched(impl_->ack_reader);
+  return writerMatched(impl_->command_writer) && readerMatched(impl_->ack_reader) &&
+         (impl_->estop_writer == 0 || writerMatched(impl_->estop_writer));
 }
 
 bool StationLink::simFaultsMatched() const {

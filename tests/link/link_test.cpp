@@ -459,6 +459,39 @@ TEST(Link, AnEmergencyStopInsideAFloodBeyondTheQueueArrivesBeforeTheFloodsBacklo
               before, flooded.load());
 }
 
+// A reset and a resume sent just before an emergency stop and taken with it in one batch come
+// in the order they were written: the stop's topic of its own must not put the stop first,
+// where the reset and resume after it would undo it.
+TEST(Link, AStopTakenWithCommandsSentBeforeItComesAfterThem) {
+  const LinkConfig config = test::isolatedLinkConfig("robot");
+  RobotLink robot(config);
+  LinkConfig s = config;
+  s.identity = "station-order";
+  StationLink station(s);
+  const auto deadline = Clock::now() + milliseconds(10000);
+  while (!station.commandsMatched() && Clock::now() < deadline) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  ASSERT_TRUE(station.commandsMatched());
+  std::this_thread::sleep_for(milliseconds(200));  // both of the robot's readers matched too
+  (void)station.sendCommand(core::CommandKind::Reset);
+  std::this_thread::sleep_for(milliseconds(2));
+  (void)station.sendCommand(core::CommandKind::Resume);
+  std::this_thread::sleep_for(milliseconds(2));
+  (void)station.sendCommand(core::CommandKind::EmergencyStop);
+  std::this_thread::sleep_for(milliseconds(300));  // the robot's loop was busy: one batch
+  std::vector<core::CommandKind> kinds;
+  const auto until = Clock::now() + milliseconds(3000);
+  while (kinds.size() < 3 && Clock::now() < until) {
+    for (const auto& c : robot.takeCommands()) kinds.push_back(c.kind);
+    if (kinds.size() < 3) (void)robot.waitForCommands(milliseconds(20));
+  }
+  ASSERT_EQ(kinds.size(), 3u);
+  EXPECT_EQ(kinds[0], core::CommandKind::Reset);
+  EXPECT_EQ(kinds[1], core::CommandKind::Resume);
+  EXPECT_EQ(kinds[2], core::CommandKind::EmergencyStop) << "the stop ran before what came first";
+}
+
 TEST(Link, PingIsAnsweredByTheRobotsLinkLayerWithoutItsLoop) {
   const LinkConfig config = test::isolatedLinkConfig("robot");
   RobotLink robot(config);  // nobody calls it: the answer comes from DDS's thread

@@ -27,11 +27,12 @@ class AttitudeHistory {
   /// inclinometer's noise averaged over the frame's moment): a straight line fitted through
   /// them by least squares and read at the stamp, so a window that holds only readings before
   /// the frame (the usual case: the frame is solved before later readings exist) gives no lag
-  /// while the floor tilts the base; their mean when fewer than three or all at one moment.
-  /// Where a line does not explain the readings to within 2.5 times `noise_rad` (a jolt, a
-  /// step in the tilt), the window is halved until it does; with fewer than three readings
-  /// left, the reading nearest the stamp. `sigma_factor` is the estimate's standard deviation
-  /// in units of one reading's noise. nullopt when no reading lies in the window.
+  /// while the floor tilts the base. Where a line does not explain the readings to within 2.5
+  /// times `noise_rad` (a jolt, a step in the tilt), the window is halved until it does; with
+  /// fewer than three readings left, or the last reading more than 30 ms before the stamp (a
+  /// line is not extrapolated far), the reading nearest the stamp. `sigma_factor` is the estimate's
+  /// standard deviation in units of one reading's noise. nullopt when no reading lies in the
+  /// window.
   struct Estimate {
     localization::Attitude attitude;
     int readings = 0;
