@@ -86,6 +86,30 @@ AttitudeHistory::Estimate fitAt(It first, It last, std::int64_t stamp_ns, double
   return e;
 }
 
+/// The mean of the readings [first, last), with the larger axis's RMS deviation from it.
+template <typename It>
+AttitudeHistory::Estimate meanOf(It first, It last, double& residual_rms) {
+  const auto n = static_cast<int>(std::distance(first, last));
+  double roll = 0.0;
+  double pitch = 0.0;
+  for (auto it = first; it != last; ++it) {
+    roll += it->attitude.roll_rad / n;
+    pitch += it->attitude.pitch_rad / n;
+  }
+  double roll_sq = 0.0;
+  double pitch_sq = 0.0;
+  for (auto it = first; it != last; ++it) {
+    roll_sq += (it->attitude.roll_rad - roll) * (it->attitude.roll_rad - roll);
+    pitch_sq += (it->attitude.pitch_rad - pitch) * (it->attitude.pitch_rad - pitch);
+  }
+  residual_rms = std::sqrt(std::max(roll_sq, pitch_sq) / n);
+  AttitudeHistory::Estimate e;
+  e.attitude = {roll, pitch};
+  e.readings = n;
+  e.sigma_factor = 1.0 / std::sqrt(static_cast<double>(n));
+  return e;
+}
+
 }  // namespace
 
 std::optional<AttitudeHistory::Estimate> AttitudeHistory::estimate(std::int64_t stamp_ns,
@@ -111,9 +135,14 @@ std::optional<AttitudeHistory::Estimate> AttitudeHistory::estimate(std::int64_t 
   const bool near_end = stamp_ns - std::prev(all_last)->stamp_ns <= 30'000'000;
   for (std::int64_t half = half_window_ns; half > 0 && near_end; half /= 2) {
     const auto [first, last] = in_window(half);
-    if (std::distance(first, last) < 3) break;
+    const auto n = std::distance(first, last);
+    if (n < 3) break;
     double residual = 0.0;
-    Estimate e = fitAt(first, last, stamp_ns, residual);
+    // Shrunk after a jolt, the window holds a few readings from after it: a line through so
+    // few, read at its end, is noisier than their mean, whose lag over so short a window is
+    // small.
+    Estimate e = half == half_window_ns || n >= 8 ? fitAt(first, last, stamp_ns, residual)
+                                                  : meanOf(first, last, residual);
     if (residual <= explained) {
       // Readings that scatter more than the inclinometer's noise make the estimate less sure.
       e.sigma_factor *= std::max(1.0, residual / std::max(noise_rad, 1e-12));

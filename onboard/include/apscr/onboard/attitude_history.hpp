@@ -28,7 +28,8 @@ class AttitudeHistory {
   /// them by least squares and read at the stamp, so a window that holds only readings before
   /// the frame (the usual case: the frame is solved before later readings exist) gives no lag
   /// while the floor tilts the base. Where a line does not explain the readings to within 2.5
-  /// times `noise_rad` (a jolt, a step in the tilt), the window is halved until it does; with
+  /// times `noise_rad` (a jolt, a step in the tilt), the window is halved until a line (or,
+  /// with fewer than eight readings left, their mean) does; with
   /// fewer than three readings left, or the last reading more than 30 ms before the stamp (a
   /// line is not extrapolated far), the reading nearest the stamp. `sigma_factor` is the estimate's
   /// standard deviation in units of one reading's noise. nullopt when no reading lies in the
