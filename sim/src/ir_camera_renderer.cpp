@@ -199,16 +199,20 @@ cv::Mat IrCameraRenderer::render(const core::Pose2& pose, const localization::At
                         [&](const cv::Rect& p) { return (p & box).area() > 0; });
   };
   constexpr int kPlacementTries = 50;
-  for (int k = 0; k < options.lamps; ++k) {
+  // A round distractor of a radius in [min_r, max_r) pixels, where it may go.
+  const auto placeDisc = [&](int min_r, int max_r, double level) {
     for (int attempt = 0; attempt < kPlacementTries; ++attempt) {
       const cv::Point centre_px(rng.uniform(0, width), rng.uniform(0, height));
-      const int radius_px = rng.uniform(std::max(8, width / 40), std::max(9, width / 15));
+      const int radius_px = rng.uniform(min_r, max_r);
       const cv::Rect box(centre_px.x - radius_px - 3, centre_px.y - radius_px - 3,
                          2 * radius_px + 7, 2 * radius_px + 7);
       if (!clear(box)) continue;
-      cv::circle(coverage, centre_px, radius_px, cv::Scalar(1.2), cv::FILLED, cv::LINE_AA);
-      break;
+      cv::circle(coverage, centre_px, radius_px, cv::Scalar(level), cv::FILLED, cv::LINE_AA);
+      return;
     }
+  };
+  for (int k = 0; k < options.lamps; ++k) {
+    placeDisc(std::max(8, width / 40), std::max(9, width / 15), 1.2);
   }
   for (int k = 0; k < options.glints; ++k) {
     for (int attempt = 0; attempt < kPlacementTries; ++attempt) {
@@ -225,15 +229,7 @@ cv::Mat IrCameraRenderer::render(const core::Pose2& pose, const localization::At
   }
 
   for (int k = 0; k < options.dots; ++k) {
-    for (int attempt = 0; attempt < kPlacementTries; ++attempt) {
-      const cv::Point centre_px(rng.uniform(0, width), rng.uniform(0, height));
-      const int radius_px = rng.uniform(std::max(1, width / 300), std::max(2, width / 140));
-      const cv::Rect box(centre_px.x - radius_px - 3, centre_px.y - radius_px - 3,
-                         2 * radius_px + 7, 2 * radius_px + 7);
-      if (!clear(box)) continue;
-      cv::circle(coverage, centre_px, radius_px, cv::Scalar(1.0), cv::FILLED, cv::LINE_AA);
-      break;
-    }
+    placeDisc(std::max(1, width / 300), std::max(2, width / 140), 1.0);
   }
 
   // Light. IR: the projector's light reflected by the discs falls off towards the corners

@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <initializer_list>
 #include <optional>
 #include <set>
 #include <thread>
@@ -366,6 +368,17 @@ TEST(Link, AHeldTeleopInputThatIsNotSaidAgainIsLetGoWithAnExplicitStop) {
   }
 }
 
+// Waits up to 10 s until every station's command path is matched with the robot.
+bool commandsMatched(std::initializer_list<const StationLink*> stations) {
+  const auto all = [&] {
+    return std::all_of(stations.begin(), stations.end(),
+                       [](const StationLink* s) { return s->commandsMatched(); });
+  };
+  const auto deadline = Clock::now() + milliseconds(10000);
+  while (!all() && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(10));
+  return all();
+}
+
 // One sender's flood cannot push another's command out of the robot's queue: an emergency stop
 // sent first, then 200 commands of a flooder while the robot's loop is busy, and the stop is
 // still there when the robot takes its commands (a keep-last-32 queue lost it).
@@ -378,11 +391,7 @@ TEST(Link, AFloodOfCommandsFromOneSenderDoesNotDisplaceAnothersEmergencyStop) {
   f.identity = "station-flooder";
   StationLink victim(v);
   StationLink flooder(f);
-  const auto deadline = Clock::now() + milliseconds(10000);
-  while (!(victim.commandsMatched() && flooder.commandsMatched()) && Clock::now() < deadline) {
-    std::this_thread::sleep_for(milliseconds(10));
-  }
-  ASSERT_TRUE(victim.commandsMatched() && flooder.commandsMatched());
+  ASSERT_TRUE(commandsMatched({&victim, &flooder}));
   const core::OperatorCommand stop = victim.sendCommand(core::CommandKind::EmergencyStop);
   std::this_thread::sleep_for(milliseconds(20));  // on the robot's side, not yet taken
   for (int i = 0; i < 200; ++i) (void)flooder.sendCommand(core::CommandKind::Pause);
@@ -416,11 +425,7 @@ TEST(Link, AnEmergencyStopInsideAFloodBeyondTheQueueArrivesBeforeTheFloodsBacklo
   f.identity = "station-flooder";
   StationLink victim(v);
   StationLink flooder(f);
-  const auto deadline = Clock::now() + milliseconds(10000);
-  while (!(victim.commandsMatched() && flooder.commandsMatched()) && Clock::now() < deadline) {
-    std::this_thread::sleep_for(milliseconds(10));
-  }
-  ASSERT_TRUE(victim.commandsMatched() && flooder.commandsMatched());
+  ASSERT_TRUE(commandsMatched({&victim, &flooder}));
   std::atomic<int> flooded{0};
   std::atomic<bool> stop_flood{false};
   std::thread flood([&] {
@@ -430,6 +435,7 @@ TEST(Link, AnEmergencyStopInsideAFloodBeyondTheQueueArrivesBeforeTheFloodsBacklo
     }
   });
   // The robot's queue is full of the flood before the stop is sent.
+  const auto deadline = Clock::now() + milliseconds(10000);
   while (flooded < 300 && Clock::now() < deadline) std::this_thread::sleep_for(milliseconds(1));
   std::this_thread::sleep_for(milliseconds(100));
   const core::OperatorCommand stop = victim.sendCommand(core::CommandKind::EmergencyStop);
@@ -468,11 +474,7 @@ TEST(Link, AStopTakenWithCommandsSentBeforeItComesAfterThem) {
   LinkConfig s = config;
   s.identity = "station-order";
   StationLink station(s);
-  const auto deadline = Clock::now() + milliseconds(10000);
-  while (!station.commandsMatched() && Clock::now() < deadline) {
-    std::this_thread::sleep_for(milliseconds(10));
-  }
-  ASSERT_TRUE(station.commandsMatched());
+  ASSERT_TRUE(commandsMatched({&station}));
   std::this_thread::sleep_for(milliseconds(200));  // both of the robot's readers matched too
   (void)station.sendCommand(core::CommandKind::Reset);
   std::this_thread::sleep_for(milliseconds(2));
