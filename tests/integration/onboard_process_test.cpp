@@ -612,8 +612,12 @@ TEST_F(OnboardProcess, ItsRecordedFullResolutionFramesAreLocalizedAgainByApscrLo
       }
     } else if (line["ok"].get<bool>() && line["robot_fix"]["ok"].get<bool>()) {
       // Solved as the robot solved it: where it stands (3 degrees of roll would be 0.16 m).
-      EXPECT_NEAR(line["x"].get<double>(), 3.0, 0.005) << text;
-      EXPECT_NEAR(line["y"].get<double>(), core::defaultPlantLayout().robot_lane_y_m - 0.03, 0.005)
+      // A frame just after the tilt fault's step has only the one inclinometer reading after
+      // the step for its attitude (noise 0.0005 rad, 3.4 mm at the ceiling's 6.7 m), not the
+      // line through 300 ms of readings: 3 sigmas of that.
+      const double bound = reason == "after-rejected" ? 0.011 : 0.005;
+      EXPECT_NEAR(line["x"].get<double>(), 3.0, bound) << text;
+      EXPECT_NEAR(line["y"].get<double>(), core::defaultPlantLayout().robot_lane_y_m - 0.03, bound)
           << text;
       ++agreeing;
     }
