@@ -24,7 +24,8 @@ add_executable(apscr cli/main.cpp cli/align_command.cpp cli/calibrate_command.cp
                cli/dry_run_command.cpp
                cli/operator_command.cpp
                cli/link_commands.cpp
-               cli/record_commands.cpp)
+               cli/record_commands.cpp
+               cli/map_command.cpp)
 apscr_target(apscr)
 target_include_directories(apscr PRIVATE cli common)
 target_include_directories(apscr SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

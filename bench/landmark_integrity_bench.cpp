@@ -52,15 +52,19 @@ int main(int argc, char** argv) {
     const double rate = t.clean_visible > 0 ? static_cast<double>(t.clean_detected) /
                                                   static_cast<double>(t.clean_visible)
                                             : 0.0;
-    const bool ok = t.wrong_id == 0 && t.phantom == 0 && rate >= 0.995;
+    const bool ok = t.wrong_id == 0 && t.phantom == 0 && t.shown_id == t.shown_id_within_2_flips &&
+                    rate >= 0.995;
     all_ok = all_ok && ok;
     std::printf(
         "%-9s frames %6d  landmarks in view %6d  reported %6d  wrong IDs %d  phantoms %d  "
+        "other IDs the frame shows %d (within 2 flips %d, only weak bits flipped %d)  "
+        "right IDs with a weak bit %d  "
         "rejected as uncertain %d  fully visible and untouched %d, detected %d (%.2f %%), "
-        "mark error median %.2f px, max %.2f px\n",
+        "mark error median %.2f px, max %.2f px, over 1 px %d and over 2 px %d of %d\n",
         circle ? "circle4x4" : "ir3x3", t.frames, t.in_view, t.reported, t.wrong_id, t.phantom,
+        t.shown_id, t.shown_id_within_2_flips, t.shown_id_flips_weak, t.correct_with_weak_bit,
         t.rejected, t.clean_visible, t.clean_detected, 100.0 * rate, t.mark_error_median_px,
-        t.mark_error_max_px);
+        t.mark_error_max_px, t.marks_over_1px, t.marks_over_2px, t.marks_measured);
     for (const auto& [reason, n] : t.rejected_by_reason) {
       std::printf("  rejected: %6d  %s\n", n, reason.c_str());
     }
@@ -74,12 +78,19 @@ int main(int argc, char** argv) {
                              {"reported", t.reported},
                              {"wrong_id", t.wrong_id},
                              {"phantom", t.phantom},
+                             {"shown_id", t.shown_id},
+                             {"shown_id_within_2_flips", t.shown_id_within_2_flips},
+                             {"shown_id_flips_weak", t.shown_id_flips_weak},
+                             {"correct_with_weak_bit", t.correct_with_weak_bit},
                              {"rejected", t.rejected},
                              {"clean_visible", t.clean_visible},
                              {"clean_detected", t.clean_detected},
                              {"detection_rate", rate},
                              {"mark_error_median_px", t.mark_error_median_px},
                              {"mark_error_max_px", t.mark_error_max_px},
+                             {"marks_over_1px", t.marks_over_1px},
+                             {"marks_over_2px", t.marks_over_2px},
+                             {"marks_measured", t.marks_measured},
                              {"ok", ok}};
     std::printf("%s\n", out.dump().c_str());
     std::fflush(stdout);

@@ -6,6 +6,7 @@ apscr_library(localization SOURCES
   src/camera_model.cpp
   src/circle_detector.cpp
   src/ir_detector.cpp
+  src/landmark_ids.cpp
   src/landmark_map.cpp
   src/landmark_observer.cpp
   src/mount_alignment.cpp

@@ -7,6 +7,8 @@ namespace apscr::cli {
 /// Exit status of a subcommand: 0 success, 2 bad input (the reason went to stderr).
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;
+/// `apscr map check`: the map was read and has warnings.
+inline constexpr int kExitWarnings = 1;
 
 /// Registers `apscr localize`; `exit_code` receives its status when it runs.
 void addLocalizeCommand(CLI::App& app, int& exit_code);
@@ -34,6 +36,8 @@ void addRecordCommand(CLI::App& app, int& exit_code);
 void addInfoCommand(CLI::App& app, int& exit_code);
 void addRecoverCommand(CLI::App& app, int& exit_code);
 void addReplayCommand(CLI::App& app, int& exit_code);
+/// Registers `apscr map suggest-ids` and `apscr map check`.
+void addMapCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr dry-run`.
 void addDryRunCommand(CLI::App& app, int& exit_code);
 

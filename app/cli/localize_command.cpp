@@ -66,16 +66,24 @@ void localizeFrame(const localization::GrayImageView& frame,
     }
   }
   nlohmann::json landmarks = nlohmann::json::array();
+  // A mapped ID one weakly read flip from another mapped ID is not certain: under "rejected".
+  nlohmann::json rejected = nlohmann::json::array();
   for (const auto& rep : result.landmarks) {
     nlohmann::json marks = nlohmann::json::array();
     for (const auto& m : rep.marks_px) marks.push_back(point(m));
+    if (rep.id_uncertain) {
+      rejected.push_back({{"family", std::string(localization::familyName(rep.family))},
+                          {"reason", rep.note},
+                          {"marks_px", marks},
+                          {"id_guess", rep.id}});
+      continue;
+    }
     landmarks.push_back({{"id", rep.id},
                          {"family", std::string(localization::familyName(rep.family))},
                          {"marks_px", marks}});
   }
   line["landmarks"] = landmarks;
   // Candidates whose ID is not certain: never in the pose, their ID only a guess.
-  nlohmann::json rejected = nlohmann::json::array();
   for (const auto& r : observer.rejected()) {
     nlohmann::json marks = nlohmann::json::array();
     for (const auto& m : r.marks_px) marks.push_back(point(m));

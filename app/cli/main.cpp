@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
       "  apscr ping --count 100\n"
       "  apscr send pause\n"
       "  apscr inject flame-loss --duration 10\n"
+      "  apscr map suggest-ids 24 --family ir3x3\n"
+      "  apscr map check plant.yaml\n"
       "  apscr localize --help\n"
       "  apscr --version\n",
       "apscr"};
@@ -43,6 +45,7 @@ int main(int argc, char** argv) {
   apscr::cli::addInfoCommand(cli, exit_code);
   apscr::cli::addRecoverCommand(cli, exit_code);
   apscr::cli::addReplayCommand(cli, exit_code);
+  apscr::cli::addMapCommand(cli, exit_code);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

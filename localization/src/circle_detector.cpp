@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace apscr::localization {
@@ -51,9 +52,88 @@ double angleBetween(double t1, double t2) {  // of two undirected line normals, 
   return std::min(d, std::numbers::pi - d);
 }
 
+// Step 5-6. The four sides of a square among a candidate's Hough lines (strongest first), and
+// its corners. Lines of one side (the edge of a blurred, small square gives a fan of them) are
+// merged: a line joins a side when it is as steep within merge_theta and passes the box's
+// centre within a fifth of the box (the opposite side is a whole side away). Of the first
+// eight sides, four that are two parallel pairs at right angles, each pair on both sides of
+// the centre, are the square. Empty when there is none.
+std::vector<cv::Point2f> squareCorners(const std::vector<HoughLine>& lines, const cv::Rect& box,
+                                       const CircleDetectorOptions& options) {
+  const Eigen::Vector2d centre(box.x + 0.5 * box.width, box.y + 0.5 * box.height);
+  const double extent = std::min(box.width, box.height);
+  const double merge_theta = options.merge_theta_deg * std::numbers::pi / 180.0;
+  const double merge_px = std::max(options.merge_rho_px, 0.2 * extent);
+  // A line's signed distance from the centre, with its normal turned into [0, pi) as theta
+  // is: two lines of one side have about the same.
+  const auto offset = [&](const HoughLine& h) {
+    return centre.x() * std::cos(h.theta) + centre.y() * std::sin(h.theta) - h.rho;
+  };
+  const auto sameSide = [&](const HoughLine& a, const HoughLine& b) {
+    const double dt = std::abs(a.theta - b.theta);
+    if (dt < merge_theta) return std::abs(offset(a) - offset(b)) < merge_px;
+    if (dt > std::numbers::pi - merge_theta) return std::abs(offset(a) + offset(b)) < merge_px;
+    return false;
+  };
+  constexpr std::size_t kMaxSides = 8;
+  std::vector<HoughLine> sides;
+  for (const HoughLine& h : lines) {
+    if (std::none_of(sides.begin(), sides.end(),
+                     [&](const HoughLine& o) { return sameSide(h, o); })) {
+      sides.push_back(h);
+      if (sides.size() == kMaxSides) break;
+    }
+  }
+  const double tol = options.max_right_angle_error_deg * std::numbers::pi / 180.0;
+  // Parallel with the centre between them: how far apart (0: not a pair).
+  const auto separation = [&](const HoughLine& a, const HoughLine& b) {
+    if (angleBetween(a.theta, b.theta) >= tol) return 0.0;
+    const double da = offset(a);
+    const double db = std::cos(a.theta - b.theta) > 0.0 ? offset(b) : -offset(b);
+    return da * db < 0.0 ? std::abs(da - db) : 0.0;
+  };
+  // The strongest pairs of pairs at right angles whose two pairs are about as far apart
+  // (max_side_mismatch): a line along a row of discs that the blur joins to the ceiling makes
+  // a narrower rectangle.
+  const std::size_t n = sides.size();
+  std::array<std::size_t, 4> best{};
+  bool found = false;
+  for (std::size_t a = 0; a < n && !found; ++a) {
+    for (std::size_t b = a + 1; b < n && !found; ++b) {
+      const double ab = separation(sides[a], sides[b]);
+      if (ab < 0.4 * extent) continue;
+      for (std::size_t c = a + 1; c < n && !found; ++c) {
+        if (c == b) continue;
+        for (std::size_t d = c + 1; d < n && !found; ++d) {
+          if (d == b) continue;
+          const double cd = separation(sides[c], sides[d]);
+          if (cd < 0.4 * extent || std::abs(angleBetween(sides[a].theta, sides[c].theta) -
+                                            std::numbers::pi / 2.0) >= tol) {
+            continue;
+          }
+          if (std::abs(ab - cd) / std::max(ab, cd) < options.max_side_mismatch) {
+            best = {a, b, c, d};
+            found = true;
+          }
+        }
+      }
+    }
+  }
+  if (!found) return {};
+  std::vector<cv::Point2f> corners;
+  for (const std::size_t p : {best[0], best[1]}) {
+    for (const std::size_t q : {best[2], best[3]}) {
+      const auto x = intersect(sides[p], sides[q]);
+      if (!x) return {};
+      corners.emplace_back(static_cast<float>(x->x()), static_cast<float>(x->y()));
+    }
+  }
+  return corners;
+}
+
 // A line through normalised points, weighted total least squares: point and unit direction.
 bool fitLine(const std::vector<Eigen::Vector2d>& pts, const std::vector<double>& w,
-             Eigen::Vector2d& point, Eigen::Vector2d& dir) {
+             Eigen::Vector2d& point, Eigen::Vector2d& dir, double& rms) {
   if (pts.size() < 5) return false;
   double sw = 0.0;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -71,6 +151,13 @@ bool fitLine(const std::vector<Eigen::Vector2d>& pts, const std::vector<double>&
   const double angle = 0.5 * std::atan2(2.0 * b, a - c);  // principal direction
   point = mean;
   dir = {std::cos(angle), std::sin(angle)};
+  double sq = 0.0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const Eigen::Vector2d d = pts[k] - mean;
+    const double across = d.x() * dir.y() - d.y() * dir.x();
+    sq += w[k] * across * across;
+  }
+  rms = std::sqrt(sq / sw);
   return true;
 }
 
@@ -99,6 +186,128 @@ std::array<bool, 16> circle4x4Cells(int id) {
   return cells;
 }
 
+enum class CellRead { Disc, Black, Uncertain };
+
+// Step 8. One cell of the square from its pixels, against the black between the discs next to
+// it (as ratios: a shadow across the marker dims black and white alike), on nine samples: its
+// centre and a ring inside the disc's edge. Black only when none of the nine samples about
+// where the centre should be is a disc's white. A disc when that centre is lit and none of the
+// nine is black, or, on a marker of a few pixels a cell where a pixel's error in the corners
+// puts the ring on the disc's edge, none of nine about the disc's bright core found within a
+// quarter of a cell. Anything else (a cable across a disc, a shadow's edge through it) is
+// uncertain.
+CellRead readCell(const cv::Mat& gray, const Eigen::Vector2d& centre, double cell_px, double black,
+                  const CircleDetectorOptions& options) {
+  const auto lit = [&](double level) {
+    return level > options.min_disc_to_black_ratio * black &&
+           level - black > options.min_disc_contrast;
+  };
+  const auto blackish = [&](double level) {
+    return level <= options.max_dark_to_black_ratio * black ||
+           level - black <= options.max_dark_contrast;
+  };
+  const double reach = 0.14 * cell_px;
+  const auto ring = [&](const Eigen::Vector2d& at, int& n_lit, int& n_dark) {
+    n_lit = n_dark = 0;
+    for (int sample = 0; sample < 9; ++sample) {
+      const double angle = sample * std::numbers::pi / 4.0;
+      const double r = sample == 8 ? 0.0 : reach;
+      const double level =
+          sampleAt(gray, at.x() + r * std::cos(angle), at.y() + r * std::sin(angle));
+      n_lit += lit(level) ? 1 : 0;
+      n_dark += blackish(level) ? 1 : 0;
+    }
+  };
+  int n_lit = 0;
+  int n_dark = 0;
+  ring(centre, n_lit, n_dark);
+  if (n_lit == 0) return CellRead::Black;
+  if (lit(sampleAt(gray, centre.x(), centre.y())) && n_dark == 0) return CellRead::Disc;
+  // The bright core near the centre: the pixels above half-way between black and the
+  // brightest, their brightness-weighted centre.
+  const double radius = std::max(1.5, 0.25 * cell_px);
+  const int x0 = std::max(0, static_cast<int>(std::floor(centre.x() - radius)));
+  const int x1 = std::min(gray.cols - 1, static_cast<int>(std::ceil(centre.x() + radius)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(centre.y() - radius)));
+  const int y1 = std::min(gray.rows - 1, static_cast<int>(std::ceil(centre.y() + radius)));
+  const auto inside = [&](int x, int y) {
+    return (x - centre.x()) * (x - centre.x()) + (y - centre.y()) * (y - centre.y()) <=
+           radius * radius;
+  };
+  int peak = 0;
+  for (int y = y0; y <= y1; ++y) {
+    const auto* row = gray.ptr<std::uint8_t>(y);
+    for (int x = x0; x <= x1; ++x) {
+      if (inside(x, y)) peak = std::max(peak, static_cast<int>(row[x]));
+    }
+  }
+  const double half = 0.5 * (peak + black);
+  double w = 0.0;
+  double wx = 0.0;
+  double wy = 0.0;
+  for (int y = y0; y <= y1; ++y) {
+    const auto* row = gray.ptr<std::uint8_t>(y);
+    for (int x = x0; x <= x1; ++x) {
+      if (!inside(x, y) || row[x] <= half) continue;
+      w += row[x] - half;
+      wx += (row[x] - half) * x;
+      wy += (row[x] - half) * y;
+    }
+  }
+  if (w <= 0.0) return CellRead::Uncertain;
+  // A blurred disc of a few pixels is brightest at its core and falls off evenly: the ring
+  // round the core is compared with the core, not with a fixed ratio to black.
+  const Eigen::Vector2d core(wx / w, wy / w);
+  const double core_level = sampleAt(gray, core.x(), core.y());
+  if (!lit(core_level)) return CellRead::Uncertain;
+  const double dark_below = black + options.disc_ring_fraction * (core_level - black);
+  for (int sample = 0; sample < 8; ++sample) {
+    const double angle = sample * std::numbers::pi / 4.0;
+    if (sampleAt(gray, core.x() + reach * std::cos(angle), core.y() + reach * std::sin(angle)) <
+        dark_below) {
+      return CellRead::Uncertain;
+    }
+  }
+  return CellRead::Disc;
+}
+
+// Step 8. Whether the ceiling round a square is clear: the ring's samples in order round it, a
+// pixel apart (NaN: another dark component's, not counted). A sample is dark below the middle
+// between the square's black and the ceiling's white about it (the median within a cell along
+// the ring): a cable is far darker than the ceiling but can be twice the square's black, and
+// a shadow's edge across the marker dims the white on one side only.
+bool ringClear(const std::vector<double>& ring, double black, double cell_px,
+               const CircleDetectorOptions& options) {
+  const auto n = static_cast<std::ptrdiff_t>(ring.size());
+  const auto half = static_cast<std::ptrdiff_t>(std::ceil(cell_px));
+  // The white about a sample: the median of the window round the middle of its stretch (a
+  // quarter of a cell), so that a long ring takes a median per stretch, not per sample.
+  const std::ptrdiff_t stretch = std::max<std::ptrdiff_t>(1, half / 4);
+  std::vector<double> window;
+  for (std::ptrdiff_t start = 0; start < n; start += stretch) {
+    const std::ptrdiff_t mid = std::min(n - 1, start + stretch / 2);
+    window.clear();
+    for (std::ptrdiff_t d = -half; d <= half; ++d) {
+      const double w = ring[static_cast<std::size_t>(((mid + d) % n + n) % n)];
+      if (!std::isnan(w)) window.push_back(w);
+    }
+    if (window.empty()) continue;
+    std::nth_element(window.begin(),
+                     window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2), window.end());
+    const double white = window[window.size() / 2];
+    if (white < options.min_disc_to_black_ratio * black ||
+        white - black < options.min_disc_contrast) {
+      return false;  // no white ceiling here at all
+    }
+    const double dark_below = black + options.ring_dark_fraction * (white - black);
+    for (std::ptrdiff_t i = start; i < std::min(n, start + stretch); ++i) {
+      const double v = ring[static_cast<std::size_t>(i)];
+      if (!std::isnan(v) && v < dark_below) return false;
+    }
+  }
+  return true;
+}
+
 int circle4x4Decode(const std::array<bool, 16>& cells) {
   if (!cells[0] || !cells[3] || !cells[12] || cells[15]) return -1;
   int id = 0;
@@ -111,56 +320,62 @@ int circle4x4Decode(const std::array<bool, 16>& cells) {
   return id;
 }
 
-CircleMarkerDetector::CircleMarkerDetector(const CameraModel& camera, CircleDetectorOptions options)
-    : camera_(camera), options_(options) {}
+struct CircleMarkerDetector::Buffers {
+  cv::Mat gray_half, quarter, white_quarter, limit_quarter, limit_half, dark_half;
+  cv::Mat eroded, labels, stats, centroids;
+};
 
-void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResult& out) const {
+CircleMarkerDetector::CircleMarkerDetector(const CameraModel& camera, CircleDetectorOptions options)
+    : camera_(camera), options_(options), buffers_(std::make_unique<Buffers>()) {}
+CircleMarkerDetector::~CircleMarkerDetector() = default;
+CircleMarkerDetector::CircleMarkerDetector(CircleMarkerDetector&&) noexcept = default;
+CircleMarkerDetector& CircleMarkerDetector::operator=(CircleMarkerDetector&&) noexcept = default;
+
+void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResult& out) {
   out = {};
   const cv::Mat gray(image.height, image.width, CV_8U, const_cast<std::uint8_t*>(image.data),
                      static_cast<std::size_t>(image.stride));
+  Buffers& buf = *buffers_;
   const auto t0 = SteadyClock::now();
   // Step 1 is the caller's: the frame arrives as grayscale.
   // Step 2. Binarisation against the local white: the ceiling's brightness, taken as the
   // largest value near each pixel (a max filter on a quarter-size copy), follows vignetting,
-  // uneven light and shadow edges; a marker pixel reflects less than a fraction of it.
+  // uneven light and shadow edges; a marker pixel reflects less than a fraction of it. The
+  // frame is binarised at half size (a marker is tens of pixels across); each candidate's
+  // own mask is taken at full size below, against the same limit.
   const int window =
       options_.white_window_px > 0 ? options_.white_window_px : std::max(16, image.width / 6);
-  cv::Mat small, white_small;
-  cv::resize(gray, small, cv::Size(), 0.25, 0.25, cv::INTER_AREA);
+  cv::resize(gray, buf.gray_half, cv::Size((image.width + 1) / 2, (image.height + 1) / 2), 0.0, 0.0,
+             cv::INTER_AREA);
+  cv::resize(buf.gray_half, buf.quarter, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
   const int kw = std::max(3, (window / 4) | 1);
-  cv::dilate(small, white_small, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(kw, kw)));
-  cv::Mat limit_small, limit;
-  white_small.convertTo(limit_small, CV_8U, options_.dark_fraction);
-  cv::resize(limit_small, limit, gray.size(), 0.0, 0.0, cv::INTER_LINEAR);
-  cv::Mat dark;
-  cv::compare(gray, limit, dark, cv::CMP_LT);
+  cv::dilate(buf.quarter, buf.white_quarter,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(kw, kw)));
+  buf.white_quarter.convertTo(buf.limit_quarter, CV_8U, options_.dark_fraction);
+  cv::resize(buf.limit_quarter, buf.limit_half, buf.gray_half.size(), 0.0, 0.0, cv::INTER_LINEAR);
+  cv::compare(buf.gray_half, buf.limit_half, buf.dark_half, cv::CMP_LT);
   const auto t1 = SteadyClock::now();
-  // Step 4. Erosion removes specks; labeling keeps large dark components. Both run on a
-  // half-size copy of the mask (a marker is tens of pixels across); each candidate's own mask
-  // is taken at full size below.
+  // Step 4. Erosion removes specks; labeling keeps large dark components (at half size, where
+  // a speck of erode_px is already gone or half as large: erode by half).
   const int r = options_.erode_px;
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * r + 1, 2 * r + 1));
-  cv::Mat dark_half, eroded, labels, stats, centroids;
-  cv::resize(dark, dark_half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-  cv::threshold(dark_half, dark_half, 127, 255, cv::THRESH_BINARY);
-  // At half size a speck of erode_px is already gone or half as large: erode by half.
   const int half_r = r / 2;
   if (half_r > 0) {
-    cv::erode(dark_half, eroded,
+    cv::erode(buf.dark_half, buf.eroded,
               cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * half_r + 1, 2 * half_r + 1)));
   } else {
-    eroded = dark_half;
+    buf.eroded = buf.dark_half;
   }
-  const int n = cv::connectedComponentsWithStats(eroded, labels, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponentsWithStats(buf.eroded, buf.labels, buf.stats, buf.centroids,
+                                                 8, CV_32S, cv::CCL_SPAGHETTI);
   const auto t2 = SteadyClock::now();
   out.times.binarize = t1 - t0;
   out.times.morphology = t2 - t1;
 
   for (int k = 1; k < n; ++k) {
-    const int area = 4 * stats.at<int>(k, cv::CC_STAT_AREA);  // in full-size pixels
-    const cv::Rect half_box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
-                            stats.at<int>(k, cv::CC_STAT_WIDTH),
-                            stats.at<int>(k, cv::CC_STAT_HEIGHT));
+    const int area = 4 * buf.stats.at<int>(k, cv::CC_STAT_AREA);  // in full-size pixels
+    const cv::Rect half_box(
+        buf.stats.at<int>(k, cv::CC_STAT_LEFT), buf.stats.at<int>(k, cv::CC_STAT_TOP),
+        buf.stats.at<int>(k, cv::CC_STAT_WIDTH), buf.stats.at<int>(k, cv::CC_STAT_HEIGHT));
     const cv::Rect box(2 * half_box.x, 2 * half_box.y, 2 * half_box.width, 2 * half_box.height);
     if (area < options_.min_area_px) continue;
     if (static_cast<double>(area) / box.area() < options_.min_fill) continue;
@@ -182,16 +397,20 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
     const int half_pad = (5 + r) / 2;
     const cv::Rect half_roi =
         (half_box + cv::Size(2 * half_pad, 2 * half_pad) - cv::Point(half_pad, half_pad)) &
-        cv::Rect(0, 0, labels.cols, labels.rows);
+        cv::Rect(0, 0, buf.labels.cols, buf.labels.rows);
     const cv::Rect roi =
         cv::Rect(2 * half_roi.x, 2 * half_roi.y, 2 * half_roi.width, 2 * half_roi.height) &
         cv::Rect(0, 0, image.width, image.height);
-    cv::Mat own_half = labels(half_roi) == k;
+    cv::Mat own_half = buf.labels(half_roi) == k;
     cv::dilate(own_half, own_half, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
     cv::Mat own;
     cv::resize(own_half, own, cv::Size(2 * half_roi.width, 2 * half_roi.height), 0.0, 0.0,
                cv::INTER_NEAREST);
-    cv::Mat mask = dark(roi) & own(cv::Rect(0, 0, roi.width, roi.height));
+    cv::Mat roi_limit, mask;
+    cv::resize(buf.limit_half(half_roi), roi_limit,
+               cv::Size(2 * half_roi.width, 2 * half_roi.height), 0.0, 0.0, cv::INTER_LINEAR);
+    cv::compare(gray(roi), roi_limit(cv::Rect(0, 0, roi.width, roi.height)), mask, cv::CMP_LT);
+    mask &= own(cv::Rect(0, 0, roi.width, roi.height));
     std::vector<std::vector<cv::Point>> contours;
     cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     if (contours.empty()) continue;
@@ -212,75 +431,48 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
     const auto s1 = SteadyClock::now();
     out.times.edges += s1 - s0;
 
-    // Step 5. Hough lines, near-duplicates merged.
+    // Step 5. Hough lines; Step 6. the square's four sides among them.
     std::vector<cv::Vec2f> raw;
     const int votes = std::max(
         8, static_cast<int>(options_.hough_votes_fraction * std::min(box.width, box.height)));
     cv::HoughLines(edge, raw, 1.0, std::numbers::pi / 180.0, votes);
-    std::vector<HoughLine> lines;
-    const double merge_theta = options_.merge_theta_deg * std::numbers::pi / 180.0;
-    // Lines are compared where they matter, at the box's centre: the signed distance of the
-    // centre from each (a small turn about a far origin moves rho a lot).
-    const Eigen::Vector2d box_centre(box.x + 0.5 * box.width, box.y + 0.5 * box.height);
-    const auto centreDistance = [&](const HoughLine& h) {
-      return box_centre.x() * std::cos(h.theta) + box_centre.y() * std::sin(h.theta) - h.rho;
-    };
+    std::vector<HoughLine> found;
+    found.reserve(raw.size());
     for (const auto& l : raw) {
-      HoughLine h{l[0] + roi.x * std::cos(l[1]) + roi.y * std::sin(l[1]), l[1]};
-      const bool duplicate = std::any_of(lines.begin(), lines.end(), [&](const HoughLine& o) {
-        const double dt = std::abs(h.theta - o.theta);
-        if (dt < merge_theta) {
-          return std::abs(centreDistance(h) - centreDistance(o)) < options_.merge_rho_px;
-        }
-        if (dt > std::numbers::pi - merge_theta) {
-          return std::abs(centreDistance(h) + centreDistance(o)) < options_.merge_rho_px;
-        }
-        return false;
-      });
-      if (!duplicate) lines.push_back(h);
-      if (lines.size() == 4) break;
+      found.push_back({l[0] + roi.x * std::cos(l[1]) + roi.y * std::sin(l[1]), l[1]});
     }
-    // Step 6. Two pairs of parallel lines at right angles, and their four intersections.
-    const double tol = options_.max_right_angle_error_deg * std::numbers::pi / 180.0;
-    bool square = lines.size() == 4;
-    std::array<int, 4> order{0, 1, 2, 3};
-    if (square) {
-      int partner = 1;
-      for (int q = 2; q < 4; ++q) {
-        if (angleBetween(lines[0].theta, lines[static_cast<std::size_t>(q)].theta) <
-            angleBetween(lines[0].theta, lines[static_cast<std::size_t>(partner)].theta)) {
-          partner = q;
-        }
-      }
-      std::vector<int> rest;
-      for (int q = 1; q < 4; ++q) {
-        if (q != partner) rest.push_back(q);
-      }
-      order = {0, partner, rest[0], rest[1]};
-      const auto& L = lines;
-      square = angleBetween(L[0].theta, L[static_cast<std::size_t>(partner)].theta) < tol &&
-               angleBetween(L[static_cast<std::size_t>(rest[0])].theta,
-                            L[static_cast<std::size_t>(rest[1])].theta) < tol &&
-               std::abs(angleBetween(L[0].theta, L[static_cast<std::size_t>(rest[0])].theta) -
-                        std::numbers::pi / 2.0) < tol;
-    }
-    std::vector<cv::Point2f> corners;
-    if (square) {
-      for (const int a : {order[0], order[1]}) {
-        for (const int b : {order[2], order[3]}) {
-          const auto p =
-              intersect(lines[static_cast<std::size_t>(a)], lines[static_cast<std::size_t>(b)]);
-          if (!p) {
-            square = false;
-            continue;
-          }
-          corners.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
-        }
+    std::vector<cv::Point2f> corners = squareCorners(found, box, options_);
+    bool from_outline = false;
+    // The outline's own rectangle: where the lines miss a side or take a wrong one (a blurred
+    // marker of a few pixels whose border discs notch its edges), its corners start Step 7.
+    const auto largest = std::max_element(
+        contours.begin(), contours.end(),
+        [](const auto& a, const auto& b) { return cv::contourArea(a) < cv::contourArea(b); });
+    const cv::RotatedRect outline = cv::minAreaRect(*largest);
+    const double outline_side = std::sqrt(outline.size.area());
+    if (outline.size.width > 0.0F && outline.size.height > 0.0F &&
+        std::max(outline.size.width, outline.size.height) <
+            (1.0 + options_.max_side_mismatch) *
+                std::min(outline.size.width, outline.size.height) &&
+        cv::contourArea(*largest) > 0.6 * outline.size.area()) {
+      std::array<cv::Point2f, 4> rect;
+      outline.points(rect.data());
+      for (auto& c : rect) c += cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+      const bool agree = corners.size() == 4 &&
+                         std::all_of(corners.begin(), corners.end(), [&](const cv::Point2f& c) {
+                           return std::any_of(rect.begin(), rect.end(), [&](const cv::Point2f& o) {
+                             return cv::norm(c - o) <
+                                    std::max(2.0, options_.max_corner_disagreement * outline_side);
+                           });
+                         });
+      if (!agree) {
+        corners.assign(rect.begin(), rect.end());
+        from_outline = true;
       }
     }
     const auto s2 = SteadyClock::now();
     out.times.hough += s2 - s1;
-    if (!square || corners.size() != 4) {
+    if (corners.size() != 4) {
       ++out.rejected_lines;
       continue;
     }
@@ -310,7 +502,9 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
     const Eigen::Vector2d centre_px = 0.25 * (c_px[0] + c_px[1] + c_px[2] + c_px[3]);
     std::array<Eigen::Vector2d, 4> line_p, line_d;
     bool refined = true;
-    for (std::size_t q = 0; q < 4 && refined; ++q) {
+    bool ragged = false;
+    const double max_edge_rms = options_.max_edge_rms_px / std::sqrt(camera_.fx * camera_.fy);
+    for (std::size_t q = 0; q < 4 && refined && !ragged; ++q) {
       const Eigen::Vector2d a = c_px[q];
       const Eigen::Vector2d b = c_px[(q + 1) % 4];
       const double len = (b - a).norm();
@@ -356,7 +550,15 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
         pts.push_back(camera_.undistortToNormalized(e));
         weights.push_back(best);
       }
-      refined = fitLine(pts, weights, line_p[q], line_d[q]);
+      double rms = 0.0;
+      refined = fitLine(pts, weights, line_p[q], line_d[q], rms);
+      // An edge that is no straight line (border discs blurred into the ceiling notch it, a
+      // cable along it): its corners would be off by pixels.
+      ragged = ragged || (refined && rms > max_edge_rms);
+    }
+    if (ragged) {
+      ++out.rejected_lines;
+      continue;
     }
     CircleDetection det;
     for (std::size_t q = 0; q < 4; ++q) det.corners_subpix_px[q] = c_px[q];
@@ -371,6 +573,11 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
         cn[q] = *p;
     }
     if (!refined) {
+      // The outline's rectangle is a start, not a measurement: without its edges, no marker.
+      if (from_outline) {
+        ++out.rejected_lines;
+        continue;
+      }
       for (std::size_t q = 0; q < 4; ++q) cn[q] = camera_.undistortToNormalized(c_px[q]);
     }
     const auto s3 = SteadyClock::now();
@@ -389,6 +596,15 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
     std::string uncertain;  ///< why the ID is not certain; empty: it is
     std::size_t rotation = 0;
     cv::Matx33d best_h;
+    // The dark component a pixel is in (0: none): another landmark beside this one, or a
+    // cable that does not touch it, may darken its ring without touching the square.
+    const auto ownerOf = [&](const Eigen::Vector2d& q) {
+      const int hx = std::clamp(static_cast<int>(q.x() / 2.0), 0, buf.labels.cols - 1);
+      const int hy = std::clamp(static_cast<int>(q.y() / 2.0), 0, buf.labels.rows - 1);
+      return buf.labels.at<int>(hy, hx);
+    };
+    std::vector<double> ring_levels;
+    std::uint32_t weak_bits = 0;
     for (std::size_t rot = 0; rot < 4 && decoded < 0; ++rot) {
       std::array<cv::Point2f, 4> src{cv::Point2f(0, 0), cv::Point2f(4, 0), cv::Point2f(4, 4),
                                      cv::Point2f(0, 4)};
@@ -420,67 +636,106 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
         for (int i = 1; i <= 3; ++i)
           black[static_cast<std::size_t>(3 * (j - 1) + (i - 1))] = probe(i, j);
       }
-      // A cell is a disc only when its centre is and none of nine samples over the disc (its
-      // centre and a ring inside the disc's edge) is black; black only when none of them is a
-      // disc's white; anything else (a cable across a disc, a shadow's edge through it) makes
-      // the cell and so the ID uncertain.
-      const auto lit = [&](double level, double b) {
-        return level > options_.min_disc_to_black_ratio * b &&
-               level - b > options_.min_disc_contrast;
-      };
-      const auto blackish = [&](double level, double b) {
-        return level <= options_.max_dark_to_black_ratio * b ||
-               level - b <= options_.max_dark_contrast;
-      };
+      // Each cell a disc, black, or uncertain (readCell); one uncertain cell makes the ID so.
       std::array<bool, 16> cells{};
-      for (int j = 0; j < 4 && uncertain.empty(); ++j) {
-        for (int i = 0; i < 4 && uncertain.empty(); ++i) {
+      std::array<CellRead, 16> reads{};
+      const double cell_px = side_px / 4.0;
+      std::string first_uncertain;
+      for (int j = 0; j < 4; ++j) {
+        for (int i = 0; i < 4; ++i) {
           const int bi = std::clamp(i, 1, 3);  // the cell's nearest interior lattice point
           const int bj = std::clamp(j, 1, 3);
           const double local_black = black[static_cast<std::size_t>(3 * (bj - 1) + (bi - 1))];
-          int n_lit = 0;
-          int n_dark = 0;
+          const auto index = static_cast<std::size_t>(4 * j + i);
+          reads[index] = readCell(gray, mapCell(i + 0.5, j + 0.5), cell_px, local_black, options_);
+          cells[index] = reads[index] == CellRead::Disc;
+          if (reads[index] == CellRead::Uncertain && first_uncertain.empty()) {
+            first_uncertain = "cell (" + std::to_string(i) + ", " + std::to_string(j) +
+                              ") is neither clearly a disc nor clearly black (a cable, a shadow's "
+                              "edge)";
+          }
+        }
+      }
+      // A marker's for certain only with three corner discs and one black corner (in some
+      // turn): anything else dark and square (a dot, a cable's blob) is no marker, and is not
+      // reported as an uncertain one.
+      int corner_discs = 0;
+      int corner_blacks = 0;
+      for (const int c : kCornerCells) {
+        corner_discs += reads[static_cast<std::size_t>(c)] == CellRead::Disc ? 1 : 0;
+        corner_blacks += reads[static_cast<std::size_t>(c)] == CellRead::Black ? 1 : 0;
+      }
+      if (corner_discs != 3 || corner_blacks != 1) break;
+      uncertain = first_uncertain;
+      if (!uncertain.empty()) break;
+      decoded = circle4x4Decode(cells);
+      if (decoded < 0) continue;  // the black corner is not this turn's (3, 3)
+      // The white ceiling all round the square, a pixel apart and round its corners: something
+      // dark across its border (a cable) could have moved the edges the corners come from, or
+      // lie over a disc and hide it (ringClear). What belongs to another dark component (a
+      // landmark beside this one, a cable that passes without touching the square) is not
+      // across its border.
+      double black_mean = 0.0;
+      for (const double b : black) black_mean += b / 9.0;
+      const double ring_out = options_.ring_offset_cells;
+      const int per_side = static_cast<int>(std::ceil((4.0 + 2.0 * ring_out) * side_px / 4.0));
+      ring_levels.clear();
+      for (int side_k = 0; side_k < 4 && uncertain.empty(); ++side_k) {
+        for (int step = 0; step <= per_side && uncertain.empty(); ++step) {
+          const double along = -ring_out + (4.0 + 2.0 * ring_out) * step / per_side;
+          const Eigen::Vector2d uv = side_k == 0   ? Eigen::Vector2d(along, -ring_out)
+                                     : side_k == 1 ? Eigen::Vector2d(4.0 + ring_out, along)
+                                     : side_k == 2 ? Eigen::Vector2d(along, 4.0 + ring_out)
+                                                   : Eigen::Vector2d(-ring_out, along);
+          const Eigen::Vector2d q = mapCell(uv.x(), uv.y());
+          if (q.x() < 0 || q.y() < 0 || q.x() > image.width - 1 || q.y() > image.height - 1) {
+            uncertain = "the image border cuts the ceiling round the marker";
+          } else {
+            ring_levels.push_back(ownerOf(q) == 0 || ownerOf(q) == k
+                                      ? sampleAt(gray, q.x(), q.y())
+                                      : std::numeric_limits<double>::quiet_NaN());
+          }
+        }
+      }
+      if (uncertain.empty() && !ringClear(ring_levels, black_mean, cell_px, options_)) {
+        uncertain = "something dark across the marker's border (a cable, a shadow)";
+      }
+      if (!uncertain.empty()) {
+        decoded = -1;
+        break;
+      }
+      rotation = rot;
+      best_h = h;
+      // The bits read weakly: a disc whose centre is dim beside the corner discs, a black cell
+      // with something bright in it (a dot's rim over a hidden disc).
+      double disc_ref = 0.0;
+      for (const auto& [u, v] : {std::pair{0.5, 0.5}, {3.5, 0.5}, {0.5, 3.5}}) {
+        disc_ref += probe(u, v) / 3.0;
+      }
+      weak_bits = 0;
+      int bit = 0;
+      for (int index = 0; index < 16; ++index) {
+        if (isCornerCell(index)) continue;
+        const int i = index % 4;
+        const int j = index / 4;
+        const double b = black[static_cast<std::size_t>(3 * (std::clamp(j, 1, 3) - 1) +
+                                                        (std::clamp(i, 1, 3) - 1))];
+        const double span = std::max(1.0, disc_ref - b);
+        double level = 0.0;
+        if (cells[static_cast<std::size_t>(index)]) {
+          level = (probe(i + 0.5, j + 0.5) - b) / span;
+          if (level < options_.weak_disc_fraction) weak_bits |= 1U << bit;
+        } else {
           for (int sample = 0; sample < 9; ++sample) {
             const double angle = sample * std::numbers::pi / 4.0;
             const double reach = sample == 8 ? 0.0 : 0.14;
             const Eigen::Vector2d q =
                 mapCell(i + 0.5 + reach * std::cos(angle), j + 0.5 + reach * std::sin(angle));
-            const double level = sampleAt(gray, q.x(), q.y());
-            n_lit += lit(level, local_black) ? 1 : 0;
-            n_dark += blackish(level, local_black) ? 1 : 0;
+            level = std::max(level, (sampleAt(gray, q.x(), q.y()) - b) / span);
           }
-          if (lit(probe(i + 0.5, j + 0.5), local_black) && n_dark == 0) {
-            cells[static_cast<std::size_t>(4 * j + i)] = true;
-          } else if (n_lit != 0) {
-            uncertain = "cell (" + std::to_string(i) + ", " + std::to_string(j) +
-                        ") is neither clearly a disc nor clearly black (a cable, a shadow's edge)";
-          }
+          if (level > options_.weak_black_fraction) weak_bits |= 1U << bit;
         }
-      }
-      if (!uncertain.empty()) break;
-      // The white ceiling all round the square: something dark across its border (a cable)
-      // could have moved the edges the corners come from.
-      double black_mean = 0.0;
-      for (const double b : black) black_mean += b / 9.0;
-      for (int side_k = 0; side_k < 16 && uncertain.empty(); ++side_k) {
-        const double along = 0.5 + side_k % 4;
-        const double out_by = -options_.ring_offset_cells;
-        const Eigen::Vector2d uv = side_k < 4    ? Eigen::Vector2d(along, out_by)
-                                   : side_k < 8  ? Eigen::Vector2d(4.0 - out_by, along)
-                                   : side_k < 12 ? Eigen::Vector2d(along, 4.0 - out_by)
-                                                 : Eigen::Vector2d(out_by, along);
-        const Eigen::Vector2d q = mapCell(uv.x(), uv.y());
-        if (q.x() < 0 || q.y() < 0 || q.x() > image.width - 1 || q.y() > image.height - 1) {
-          uncertain = "the image border cuts the ceiling round the marker";
-        } else if (!lit(sampleAt(gray, q.x(), q.y()), black_mean)) {
-          uncertain = "something dark across the marker's border (a cable, a shadow)";
-        }
-      }
-      if (!uncertain.empty()) break;
-      decoded = circle4x4Decode(cells);
-      if (decoded >= 0) {
-        rotation = rot;
-        best_h = h;
+        ++bit;
       }
     }
     out.times.decode += SteadyClock::now() - s3;
@@ -511,6 +766,7 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
       continue;
     }
     det.id = decoded;
+    det.weak_bits = weak_bits;
     for (std::size_t q = 0; q < 4; ++q) {
       det.corners_normalized[q] = cn[(q + rotation) % 4];
       det.corners_px[q] = toPixel(det.corners_normalized[q]);

@@ -411,7 +411,8 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
     // Step 8. The ID as the plate shows it: each lattice cell clearly lit or clearly dark, and
     // dark everywhere between the marks; otherwise the ID is not certain.
     std::string why;
-    const int id = readPlate(image, pb, basis, why);
+    std::uint32_t weak_bits = 0;
+    const int id = readPlate(image, pb, basis, why, weak_bits);
     if (id < 0) {
       reject(why);
       continue;
@@ -429,6 +430,7 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
     }
     IrDetection det;
     det.id = id;
+    det.weak_bits = weak_bits;
     det.leg_normalized = t.leg / std::sqrt(camera_.fx * camera_.fy);
     const std::array<std::pair<int, Eigen::Vector2i>, 3> position{
         {{t.b, {0, 0}}, {t.c, {4, 0}}, {t.a, {0, 4}}}};
@@ -460,7 +462,9 @@ void IrLandmarkDetector::findLandmarks(const GrayImageView& image, IrDetectorRes
 // clearly so; a disc where the landmark has none, or anything bright between the marks (a
 // streak, a glint, a blob merged with a mark), makes the ID uncertain.
 int IrLandmarkDetector::readPlate(const GrayImageView& image, const Eigen::Vector2d& pb,
-                                  const Eigen::Matrix2d& basis, std::string& why) {
+                                  const Eigen::Matrix2d& basis, std::string& why,
+                                  std::uint32_t& weak_bits) {
+  weak_bits = 0;
   std::array<Eigen::Vector2d, 25> at{};
   const auto toImage = [&](double u, double v) {
     const Eigen::Vector2d ideal = pb + basis * Eigen::Vector2d(u, v);
@@ -606,12 +610,16 @@ int IrLandmarkDetector::readPlate(const GrayImageView& image, const Eigen::Vecto
         }
         continue;
       }
+      const int bit = 3 * (j - 1) + (i - 1);
       if (v >= present_min) {
-        id |= 1 << (3 * (j - 1) + (i - 1));
+        id |= 1 << bit;
+        if (v < options_.weak_present_factor * present_min) weak_bits |= 1U << bit;
       } else if (v > absent_max) {
         why = "ID cell (" + std::to_string(i) + ", " + std::to_string(j) +
               ") is neither clearly lit nor clearly dark";
         return -1;
+      } else if (v > options_.weak_absent_factor * absent_max) {
+        weak_bits |= 1U << bit;
       }
     }
   }

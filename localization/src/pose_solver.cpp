@@ -1,5 +1,7 @@
 #include "apscr/localization/pose_solver.hpp"
 
+#include "apscr/localization/landmark_ids.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -9,6 +11,21 @@
 
 namespace apscr::localization {
 namespace {
+
+// ", one flip (bit b) from mapped ID M" for the first bit among `bits` whose flip gives another
+// ID of the map; empty when none does.
+std::string oneFlipFrom(const LandmarkObservation& o, const LandmarkMap& map, std::uint32_t bits) {
+  const int n = idBits(o.family);
+  for (int bit = 0; bit < n; ++bit) {
+    if (((bits >> bit) & 1U) == 0) continue;
+    const int other = o.id ^ (1 << bit);
+    if (map.find(o.family, other) != nullptr) {
+      return ", one flip (bit " + std::to_string(bit) + ") from mapped ID " +
+             std::to_string(other) + ": not used";
+    }
+  }
+  return {};
+}
 
 Eigen::Matrix3d tiltRotation(const Attitude& a) {
   return (Eigen::AngleAxisd(a.pitch_rad, Eigen::Vector3d::UnitY()) *
@@ -130,6 +147,7 @@ std::vector<LandmarkObservation> observationsOf(const IrDetectorResult& detectio
     LandmarkObservation o;
     o.family = LandmarkFamily::Ir3x3;
     o.id = det.id;
+    o.weak_bits = det.weak_bits;
     o.leg_normalized = det.leg_normalized;
     o.marks_px.assign(det.position_px.begin(), det.position_px.end());
     for (const auto& mark : det.marks)
@@ -146,6 +164,7 @@ std::vector<LandmarkObservation> observationsOf(const CircleDetectorResult& dete
     LandmarkObservation o;
     o.family = LandmarkFamily::Circle4x4;
     o.id = det.id;
+    o.weak_bits = det.weak_bits;
     o.leg_normalized = det.side_normalized;
     o.marks_px.assign(det.discs_px.begin(), det.discs_px.end());
     // Corners (0,0), (4,0), (0,4) first, then (4,4), then every disc's measured centre.
@@ -190,7 +209,16 @@ LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& see
     rep.id = o.id;
     rep.marks_px = o.marks_px;
     rep.in_map = map.find(o.family, o.id) != nullptr;
-    if (!rep.in_map) rep.note = "not in the map";
+    if (!rep.in_map) rep.note = "not in the map" + oneFlipFrom(o, map, ~0U);
+    // A mapped ID one flip of a weakly read bit away from another mapped ID: the reading
+    // could be either landmark, many metres apart.
+    if (rep.in_map) {
+      const std::string flip = oneFlipFrom(o, map, o.weak_bits);
+      if (!flip.empty()) {
+        rep.id_uncertain = true;
+        rep.note = "ID " + std::to_string(o.id) + " read with a weak bit" + flip;
+      }
+    }
     result.landmarks.push_back(std::move(rep));
   }
   const double tilt = std::hypot(attitude.roll_rad, attitude.pitch_rad);
@@ -218,7 +246,7 @@ LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& see
     const LandmarkObservation& o = seen[k];
     LandmarkReport& rep = result.landmarks[k];
     const MapLandmark* l = map.find(o.family, o.id);
-    if (l == nullptr || o.points.size() < 3) continue;
+    if (l == nullptr || o.points.size() < 3 || rep.id_uncertain) continue;
     // The plate's size in the image must match the map: a triple of ID marks (or another
     // plate's) is half as large or less.
     const double depth = l->centre_w.z() - options.camera_z_m;
@@ -247,6 +275,12 @@ LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& see
   }
   if (!initial) {
     result.error = seen.empty() ? "no landmark in view" : "no mapped landmark in view";
+    for (const auto& rep : result.landmarks) {
+      if (rep.id_uncertain) {
+        result.error = "no mapped landmark in view whose ID is certain: " + rep.note;
+        break;
+      }
+    }
     return result;
   }
   result.centroid_azimuth = *initial;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace apscr::localization {
 namespace {
@@ -173,7 +174,8 @@ TEST(CircleLocalization, BlurNoiseAndAPartialShadow) {
     ASSERT_EQ(f.detections.markers.size(), 1u)
         << "shadow at " << offset << ": candidates " << f.detections.candidates
         << ", lines rejected " << f.detections.rejected_lines << ", code rejected "
-        << f.detections.rejected_code;
+        << f.detections.rejected_code << ", uncertain: "
+        << (f.detections.rejected.empty() ? "none" : f.detections.rejected[0].reason);
     EXPECT_EQ(f.detections.markers[0].id, 2021);
     ASSERT_TRUE(f.result.ok) << f.result.error;
     EXPECT_LT(positionError(f.result, truth), 0.008) << "shadow at " << offset;
@@ -207,6 +209,74 @@ TEST(CircleLocalization, MarkerCutByTheBorderGivesNoWrongPose) {
   }
   EXPECT_GT(seen, 0) << "the sweep never saw the whole marker: move it";
   EXPECT_GT(cut, 0) << "the sweep never cut the marker: move it";
+}
+
+// A dark cable that crosses the square's border and ends over a disc hides that disc: the
+// marker then shows another ID. The ring of white round the square, sampled a pixel apart,
+// sees the cable where it crosses (between the samples a cell apart that the border check
+// once took), and the marker is refused, never read with that bit lost.
+TEST(CircleIntegrity, ACableAcrossTheBorderHidingADiscIsRefusedNotReadAsAnotherId) {
+  const int id = 0b100100100101 | (1 << 5);  // bit 5: cell (3, 1)
+  const MapLandmark m = circleMarker(id, 5.0, 2.0, 5.0, 0.4);
+  const sim::IrCameraRenderer renderer(testCamera(), LandmarkMap({m}));
+  for (const double enter_v : {0.95, 1.0, 1.05}) {
+    const core::Pose2 pose{5.02, 1.97, 0.1};
+    sim::IrRenderOptions render = sim::standardCeilingRenderOptions();
+    cv::Mat image = renderer.render(pose, {}, kCameraZ, render);
+    const auto px = [&](double u, double v) {
+      const auto p = renderer.projectWorld(m.platePoint(u, v), pose, {}, kCameraZ);
+      EXPECT_TRUE(p.has_value());
+      return cv::Point(static_cast<int>(std::lround(p->x())),
+                       static_cast<int>(std::lround(p->y())));
+    };
+    const double cell_px = cv::norm(px(4.0, 0.0) - px(0.0, 0.0)) / 4.0;
+    ASSERT_GT(image.at<std::uint8_t>(px(3.5, 1.5)), 150) << "no disc where the cable ends";
+    ASSERT_LT(image.at<std::uint8_t>(px(3.5, 2.5)), 100) << "a disc beside it";
+    // From the disc's centre out through (4.3, enter_v), on the ring's line 0.3 cells outside
+    // the square, between two of its old samples; a cable as dark as the square.
+    const Eigen::Vector2d disc(3.5, 1.5);
+    const Eigen::Vector2d out = disc + 2.5 * (Eigen::Vector2d(4.3, enter_v) - disc);
+    cv::line(image, px(out.x(), out.y()), px(disc.x(), disc.y()), cv::Scalar(30),
+             static_cast<int>(std::lround(0.65 * cell_px)), cv::LINE_AA);
+    CircleDetectorResult det;
+    CircleMarkerDetector(renderer.camera()).detect(sim::grayView(image), det);
+    for (const auto& d : det.markers) {
+      EXPECT_NE(d.id, id & ~(1 << 5)) << "read with the hidden disc's bit lost";
+    }
+    EXPECT_TRUE(det.markers.empty())
+        << "cable entering at v " << enter_v << ": read as "
+        << (det.markers.empty() ? -1 : det.markers[0].id) << ", the marker is " << id;
+    ASSERT_EQ(det.rejected.size(), 1u) << "cable entering at v " << enter_v;
+    EXPECT_NE(det.rejected[0].reason.find("border"), std::string::npos) << det.rejected[0].reason;
+  }
+}
+
+// At 640 x 480, 4.8 m below the ceiling, a marker is 28 px across and its discs 4 px; under a
+// blur of 1.5 px its border discs run into the white ceiling and notch its edges. The square
+// is still found (from its outline where its lines fail) and its cells read about the discs'
+// bright cores.
+TEST(CircleLocalization, ASmallBlurredMarkerIsFoundAndReadWithItsId) {
+  const localization::CameraModel camera = test::testCamera(0.5);
+  int found = 0;
+  int tries = 0;
+  for (int k = 0; k < 24; ++k) {
+    const int id = (k * 977 + 311) % 4096;
+    const MapLandmark m = circleMarker(id, 5.0, 2.0, 6.0, 0.26 * k);
+    const sim::IrCameraRenderer renderer(camera, LandmarkMap({m}));
+    sim::IrRenderOptions render = sim::standardCeilingRenderOptions();
+    render.blur_sigma_px = 1.5;
+    render.noise_sigma = 3.0;
+    render.seed = static_cast<std::uint64_t>(k);
+    const core::Pose2 truth{5.0 + 0.05 * (k % 5), 2.0 - 0.04 * (k % 3), 0.1 * k};
+    const Frame f = run(renderer, truth, {}, render);
+    ++tries;
+    for (const auto& d : f.detections.markers) EXPECT_EQ(d.id, id) << "pose " << k;
+    if (f.detections.markers.size() == 1 && f.result.ok) {
+      ++found;
+      EXPECT_LT(positionError(f.result, truth), 0.02) << "pose " << k;
+    }
+  }
+  EXPECT_GE(found, tries - 1) << found << " of " << tries << " small blurred markers found";
 }
 
 TEST(CircleLocalization, NoMarkerGivesNoPose) {

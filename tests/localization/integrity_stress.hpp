@@ -5,8 +5,8 @@
 // the white ceiling), lamps, small distractor discs, landmarks anywhere in the image (cut by
 // every edge), a second landmark close by, blur, noise and tilt to the solver's limit. Every
 // landmark the detector reports is matched against where the renderer put the landmarks.
-// APSCR_STRESS_DUMP=DIR writes each frame with a wrong ID, a phantom or a missed landmark
-// there as a PNG, for a person to look at.
+// APSCR_STRESS_DUMP=DIR writes each frame with a wrong ID, a phantom, a missed landmark or a
+// position mark more than 2 px off there as a PNG, for a person to look at.
 #include "apscr/core/resources.hpp"
 #include "apscr/localization/circle_detector.hpp"
 #include "apscr/localization/ir_detector.hpp"
@@ -32,15 +32,30 @@ namespace apscr::test {
 
 struct IntegrityTally {
   int frames = 0;
-  int in_view = 0;                    ///< true landmarks whose centre is in the image
-  int reported = 0;                   ///< landmarks the detector reported (decoded with certainty)
-  int wrong_id = 0;                   ///< reported at a landmark, under another ID
+  int in_view = 0;   ///< true landmarks whose centre is in the image
+  int reported = 0;  ///< landmarks the detector reported (decoded with certainty)
+  int wrong_id = 0;  ///< reported at a landmark, under another ID the image does not show
+  /// Reported under another ID that the image shows: a distractor hides a disc or adds one
+  /// (the frame is closer to that ID's landmark than to the true one's). No detector can
+  /// tell; a map whose IDs differ in at least 3 bits keeps it from becoming a fix when it is
+  /// at most 2 flips from the truth (counted in shown_id_within_2_flips).
+  int shown_id = 0;
+  int shown_id_within_2_flips = 0;
+  /// Of those, misread only in bits the detector marked weak: refused by the localizer even
+  /// when the map holds the ID they read as.
+  int shown_id_flips_weak = 0;
+  /// Landmarks reported with their own ID but some bit weak: refused only where the map holds
+  /// the ID that bit's flip gives (a map of IDs 3 bits apart never does).
+  int correct_with_weak_bit = 0;
   int phantom = 0;                    ///< reported where no landmark is
   int rejected = 0;                   ///< candidates the detector refused as uncertain
   int clean_visible = 0;              ///< fully in view, no distractor on the plate
   int clean_detected = 0;             ///< of those, reported with the right ID
   double mark_error_median_px = 0.0;  ///< position marks (corners) of the clean ones
   double mark_error_max_px = 0.0;
+  int marks_measured = 0;  ///< position marks (corners) of the clean landmarks reported
+  int marks_over_1px = 0;  ///< of those, farther than 1 px from the truth
+  int marks_over_2px = 0;
   std::map<std::string, int> rejected_by_reason;
   std::map<std::string, int> missed_by_reason;  ///< clean landmarks not reported: why
   std::vector<std::string> examples;            ///< the first wrong IDs and phantoms, for a person
@@ -116,6 +131,8 @@ inline IntegrityTally runIntegrityStress(bool circle, int frames, std::uint64_t 
     const cv::Mat without = renderer.render(pose, attitude, kStressCameraZ, quiet);
 
     struct Truth {
+      std::size_t index = 0;  // in truth
+      cv::Rect box;
       int id = 0;
       Eigen::Vector2d centre = Eigen::Vector2d::Zero();
       double scale_px = 0.0;  // ir3x3: a leg (4 pitches); circle4x4: a side
@@ -125,13 +142,15 @@ inline IntegrityTally runIntegrityStress(bool circle, int frames, std::uint64_t 
       bool matched = false;
     };
     std::vector<Truth> in_image;
-    for (const MapLandmark& l : truth) {
+    for (std::size_t li = 0; li < truth.size(); ++li) {
+      const MapLandmark& l = truth[li];
       const auto centre = renderer.projectWorld(l.centre_w, pose, attitude, kStressCameraZ);
       if (!centre || centre->x() < 0 || centre->y() < 0 || centre->x() > camera.width_px - 1 ||
           centre->y() > camera.height_px - 1) {
         continue;
       }
       Truth tr;
+      tr.index = li;
       tr.id = l.id;
       tr.centre = *centre;
       bool full = true;
@@ -170,6 +189,7 @@ inline IntegrityTally runIntegrityStress(bool circle, int frames, std::uint64_t 
       const cv::Rect box = cv::Rect(cv::Point(static_cast<int>(x0) - 2, static_cast<int>(y0) - 2),
                                     cv::Point(static_cast<int>(x1) + 3, static_cast<int>(y1) + 3)) &
                            cv::Rect(0, 0, camera.width_px, camera.height_px);
+      tr.box = box;
       if (box.area() > 0) {
         cv::Mat diff;
         cv::absdiff(with(box), without(box), diff);
@@ -186,6 +206,7 @@ inline IntegrityTally runIntegrityStress(bool circle, int frames, std::uint64_t 
       int id;
       Eigen::Vector2d centre;
       std::array<Eigen::Vector2d, 4> marks;
+      std::uint32_t weak_bits = 0;
     };
     std::vector<Reported> reported;
     std::vector<std::pair<Eigen::Vector2d, std::string>> refused;  // centre, reason
@@ -195,7 +216,7 @@ inline IntegrityTally runIntegrityStress(bool circle, int frames, std::uint64_t 
       for (const auto& m : circle_out.markers) {
         Eigen::Vector2d c = Eigen::Vector2d::Zero();
         for (const auto& p : m.corners_px) c += p / 4.0;
-        reported.push_back({m.id, c, m.corners_px});
+        reported.push_back({m.id, c, m.corners_px, m.weak_bits});
       }
       for (const auto& r : circle_out.rejected) {
         ++t.rejected;
@@ -211,7 +232,8 @@ inline IntegrityTally runIntegrityStress(bool circle, int frames, std::uint64_t 
         reported.push_back(
             {d.id,
              c,
-             {d.position_px[0], d.position_px[1], d.position_px[2], Eigen::Vector2d::Zero()}});
+             {d.position_px[0], d.position_px[1], d.position_px[2], Eigen::Vector2d::Zero()},
+             d.weak_bits});
       }
       for (const auto& r : ir_out.rejected) {
         ++t.rejected;
@@ -248,22 +270,50 @@ inline IntegrityTally runIntegrityStress(bool circle, int frames, std::uint64_t 
         continue;
       }
       if (match->id != r.id) {
+        // Which landmark the frame shows: the noise-free frame against the true landmark and
+        // against one of the reported ID, both without distractors, over the plate.
+        std::vector<MapLandmark> other = truth;
+        other[match->index].id = r.id;
+        renderer.setMap(localization::LandmarkMap(other));
+        const cv::Mat as_reported = renderer.render(pose, attitude, kStressCameraZ, quiet);
+        renderer.setMap(localization::LandmarkMap(truth));
+        const double off_true = cv::norm(with(match->box), without(match->box), cv::NORM_L1);
+        const double off_reported =
+            cv::norm(with(match->box), as_reported(match->box), cv::NORM_L1);
+        const bool shown = off_reported < off_true;
+        const int flips = __builtin_popcount(static_cast<unsigned>(match->id ^ r.id));
         if (const char* dir = std::getenv("APSCR_STRESS_DUMP")) {
-          cv::imwrite(std::string(dir) + "/wrong-" + std::to_string(k) + ".png", frame);
+          cv::imwrite(
+              std::string(dir) + (shown ? "/shown-" : "/wrong-") + std::to_string(k) + ".png",
+              frame);
         }
-        ++t.wrong_id;
-        std::snprintf(line, sizeof line, "frame %d: ID %d read as %d at (%.0f, %.0f)%s", k,
-                      match->id, r.id, r.centre.x(), r.centre.y(),
-                      match->touched ? ", a distractor on it" : "");
+        if (shown) {
+          ++t.shown_id;
+          if (flips <= 2) ++t.shown_id_within_2_flips;
+          const auto flipped = static_cast<std::uint32_t>(match->id ^ r.id);
+          if ((flipped & ~r.weak_bits) == 0) ++t.shown_id_flips_weak;
+        } else {
+          ++t.wrong_id;
+        }
+        std::snprintf(line, sizeof line, "frame %d: ID %d read as %d (%d bit%s) at (%.0f, %.0f)%s",
+                      k, match->id, r.id, flips, flips == 1 ? "" : "s", r.centre.x(), r.centre.y(),
+                      shown ? ", which the frame shows (a distractor hides or adds a disc)"
+                      : match->touched ? ", a distractor on it"
+                                       : "");
         if (t.examples.size() < 12) t.examples.emplace_back(line);
         continue;
       }
       match->matched = true;
+      if (r.weak_bits != 0) ++t.correct_with_weak_bit;
       if (match->full && !match->touched) {
         for (int m = 0; m < (circle ? 4 : 3); ++m) {
           mark_errors.push_back(
               (r.marks[static_cast<std::size_t>(m)] - match->marks[static_cast<std::size_t>(m)])
                   .norm());
+          const char* dir = std::getenv("APSCR_STRESS_DUMP");
+          if (dir != nullptr && mark_errors.back() > 2.0) {
+            cv::imwrite(std::string(dir) + "/offset-" + std::to_string(k) + ".png", frame);
+          }
         }
       }
     }
@@ -292,6 +342,11 @@ inline IntegrityTally runIntegrityStress(bool circle, int frames, std::uint64_t 
     std::sort(mark_errors.begin(), mark_errors.end());
     t.mark_error_median_px = mark_errors[mark_errors.size() / 2];
     t.mark_error_max_px = mark_errors.back();
+    t.marks_measured = static_cast<int>(mark_errors.size());
+    t.marks_over_1px = static_cast<int>(
+        std::count_if(mark_errors.begin(), mark_errors.end(), [](double e) { return e > 1.0; }));
+    t.marks_over_2px = static_cast<int>(
+        std::count_if(mark_errors.begin(), mark_errors.end(), [](double e) { return e > 2.0; }));
   }
   return t;
 }

@@ -27,5 +27,19 @@ TEST(LandmarkIntegrity, Ir3x3StressFramesGiveNoWrongIdAndNoPhantom) {
   EXPECT_LT(t.mark_error_max_px, 0.5) << summary(t);
 }
 
+// circle4x4: dark cables across the white ceiling, dark dots, a second marker close by, blur
+// to 1.5 px on markers 28 px across. A dot lying wholly over a disc makes the frame show
+// another ID (shown_id): no detector can tell, and such a misread is at most 2 bits from the
+// truth, which a map whose IDs differ in 3 bits or more never takes (apscr map check).
+TEST(LandmarkIntegrity, Circle4x4StressFramesGiveNoWrongIdAndNoPhantom) {
+  const test::IntegrityTally t = test::runIntegrityStress(true, 600, 11);
+  EXPECT_EQ(t.wrong_id, 0) << summary(t);
+  EXPECT_EQ(t.phantom, 0) << summary(t);
+  EXPECT_EQ(t.shown_id, t.shown_id_within_2_flips) << summary(t);
+  ASSERT_GT(t.clean_visible, 300) << summary(t);
+  EXPECT_GE(t.clean_detected, t.clean_visible - t.clean_visible / 100) << summary(t);
+  EXPECT_GT(t.rejected, 5) << "the frames hold uncertain markers: " << summary(t);
+}
+
 }  // namespace
 }  // namespace apscr

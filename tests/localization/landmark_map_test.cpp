@@ -1,7 +1,9 @@
 #include "apscr/localization/landmark_map.hpp"
+#include "apscr/localization/landmark_ids.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 
 namespace apscr::localization {
@@ -123,6 +125,70 @@ TEST(LandmarkMap, SameIdInTwoFamiliesIsAllowed) {
 
 TEST(LandmarkMap, MissingFileIsNamed) {
   EXPECT_THROW((void)readLandmarkMap("/nonexistent/map.yaml"), MapFileError);
+}
+
+// Every pair of proposed IDs differs in at least the distance reported, which for a plant's
+// few dozen landmarks is at least 3 (a misread of 1 or 2 bits never gives another of them).
+void expectCode(const IdSuggestion& s, LandmarkFamily family, std::size_t count,
+                const std::vector<int>& keep = {}) {
+  ASSERT_EQ(s.ids.size(), count);
+  std::vector<int> all = keep;
+  all.insert(all.end(), s.ids.begin(), s.ids.end());
+  int closest = 99;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_GT(all[i], 0);
+    EXPECT_LT(all[i], 1 << idBits(family));
+    for (std::size_t j = i + 1; j < all.size(); ++j) {
+      EXPECT_NE(all[i], all[j]);
+      closest = std::min(closest, hammingDistance(all[i], all[j]));
+    }
+  }
+  EXPECT_EQ(closest, s.min_distance);
+  EXPECT_TRUE(std::is_sorted(s.ids.begin(), s.ids.end()));
+}
+
+TEST(LandmarkIds, SuggestedIdsKeepTheirDistanceFromEachOtherAndFromTheKeptOnes) {
+  const IdSuggestion ir = suggestIds(LandmarkFamily::Ir3x3, 24);
+  expectCode(ir, LandmarkFamily::Ir3x3, 24);
+  EXPECT_GE(ir.min_distance, 3);
+  const IdSuggestion few = suggestIds(LandmarkFamily::Ir3x3, 2);
+  expectCode(few, LandmarkFamily::Ir3x3, 2);
+  EXPECT_EQ(few.min_distance, 9);  // two IDs can differ in every bit
+  const IdSuggestion circle = suggestIds(LandmarkFamily::Circle4x4, 100);
+  expectCode(circle, LandmarkFamily::Circle4x4, 100);
+  EXPECT_GE(circle.min_distance, 3);
+  const std::vector<int> keep{17, 42, 300};
+  const IdSuggestion more = suggestIds(LandmarkFamily::Ir3x3, 10, keep);
+  expectCode(more, LandmarkFamily::Ir3x3, 10, keep);
+  EXPECT_GE(more.min_distance, 3);
+  for (const int k : keep) EXPECT_EQ(std::count(more.ids.begin(), more.ids.end(), k), 0);
+  // More than the family can tell apart at any distance: nothing.
+  EXPECT_TRUE(suggestIds(LandmarkFamily::Ir3x3, 512).ids.empty());
+  EXPECT_EQ(suggestIds(LandmarkFamily::Ir3x3, 511).min_distance, 1);
+}
+
+TEST(LandmarkIds, CloseIdPairsAreFoundWithinAFamilyClosestFirst) {
+  std::vector<MapLandmark> ls;
+  const auto add = [&](int id, LandmarkFamily f) {
+    MapLandmark l;
+    l.id = id;
+    l.family = f;
+    l.size_m = 0.1;
+    ls.push_back(l);
+  };
+  add(0b000010001, LandmarkFamily::Ir3x3);
+  add(0b000010011, LandmarkFamily::Ir3x3);  // 1 bit from the first
+  add(0b111100000, LandmarkFamily::Ir3x3);
+  add(0b111100110, LandmarkFamily::Ir3x3);      // 2 bits from the third
+  add(0b000010011, LandmarkFamily::Circle4x4);  // another family: no conflict
+  const auto pairs = closeIdPairs(LandmarkMap(ls));
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0].distance, 1);
+  EXPECT_EQ(pairs[0].a, 0b000010001);
+  EXPECT_EQ(pairs[0].b, 0b000010011);
+  EXPECT_EQ(pairs[1].distance, 2);
+  EXPECT_EQ(pairs[1].family, LandmarkFamily::Ir3x3);
+  EXPECT_TRUE(closeIdPairs(LandmarkMap(ls), 1).empty());
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // `apscr localize` as a real process on rendered images: its JSON lines and exit codes.
+#include "apscr/core/resources.hpp"
 #include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/landmark_ids.hpp"
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/sim/ir_camera_renderer.hpp"
 #include "ir_fixtures.hpp"
@@ -212,6 +214,109 @@ TEST_F(LocalizeCli, MixedFamilyMapReadsCircleMarkers) {
   EXPECT_EQ(run.lines[0]["landmarks"][0]["id"], 3003);
   EXPECT_EQ(run.lines[0]["landmarks"][0]["marks_px"].size(), 3u);
   EXPECT_EQ(run.lines[1]["landmarks"][0]["family"], "ir3x3");
+}
+
+// A lit ID disc dimmed to the edge of lit (a dirty lamp, a glint's shadow) is read, but
+// weakly: where the map holds the ID that bit's flip gives, the reading could be either
+// landmark, and it is refused and reported; where it does not, it is used.
+TEST_F(LocalizeCli, AWeaklyReadBitOneFlipFromAnotherMappedIdIsRejectedNotUsed) {
+  const localization::CameraModel camera = test::testCamera(0.5);
+  const localization::MapLandmark lm = test::irLandmark(17, 12.0, 3.5, 5.2, core::degToRad(90.0));
+  sim::IrCameraRenderer renderer(camera, localization::LandmarkMap({lm}));
+  cv::Mat frame = renderer.render(truth_, {}, 1.2, sim::standardIrRenderOptions());
+  // ID 17 = bits 0 and 4; bit 4 is lattice point (2, 2). Its disc at 38 % of its brightness
+  // over the plate (lit from 30 %, weak below 45 %).
+  const auto disc = renderer.projectWorld(lm.ir3x3Point(2, 2), truth_, {}, 1.2);
+  const auto next = renderer.projectWorld(lm.ir3x3Point(3, 2), truth_, {}, 1.2);
+  ASSERT_TRUE(disc && next);
+  const double reach = 0.4 * (*next - *disc).norm();
+  const double plate =
+      frame.at<std::uint8_t>(cv::Point(static_cast<int>(0.5 * (disc->x() + next->x())),
+                                       static_cast<int>(0.5 * (disc->y() + next->y()))));
+  for (int y = static_cast<int>(disc->y() - reach); y <= static_cast<int>(disc->y() + reach); ++y) {
+    for (int x = static_cast<int>(disc->x() - reach); x <= static_cast<int>(disc->x() + reach);
+         ++x) {
+      auto& p = frame.at<std::uint8_t>(y, x);
+      if (std::hypot(x - disc->x(), y - disc->y()) <= reach && p > plate) {
+        p = static_cast<std::uint8_t>(plate + 0.38 * (p - plate));
+      }
+    }
+  }
+  cv::imwrite((dir_ / "dim.png").string(), frame);
+  localization::MapLandmark flipped = test::irLandmark(17 ^ (1 << 4), 40.0, 3.5, 5.2, 0.0);
+  localization::writeLandmarkMap(dir_ / "close.yaml", localization::LandmarkMap({lm, flipped}));
+  const std::string close = "--camera " + (dir_ / "camera.yml").string() + " --map " +
+                            (dir_ / "close.yaml").string() + " --camera-z 1.2 ";
+  const ProcessRun run =
+      runApscr(close + (dir_ / "dim.png").string() + " " + (dir_ / "landmark.png").string(), dir_);
+  EXPECT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_EQ(run.lines.size(), 2u);
+  const auto& dim = run.lines[0];
+  EXPECT_FALSE(dim["ok"].get<bool>()) << dim.dump();
+  EXPECT_TRUE(dim["landmarks"].empty()) << dim.dump();
+  ASSERT_EQ(dim["rejected"].size(), 1u) << dim.dump();
+  EXPECT_EQ(dim["rejected"][0]["id_guess"], 17);
+  const std::string reason = dim["rejected"][0]["reason"].get<std::string>();
+  EXPECT_NE(reason.find("one flip (bit 4) from mapped ID 1"), std::string::npos) << reason;
+  EXPECT_NE(dim["error"].get<std::string>().find("whose ID is certain"), std::string::npos)
+      << dim.dump();
+  // The same landmark with its disc at full brightness: used beside the close ID.
+  EXPECT_TRUE(run.lines[1]["ok"].get<bool>()) << run.lines[1].dump();
+  // The dimmed frame with a map that lacks the close ID: read and used.
+  const ProcessRun alone = runApscr(files() + (dir_ / "dim.png").string(), dir_);
+  ASSERT_EQ(alone.lines.size(), 1u);
+  EXPECT_TRUE(alone.lines[0]["ok"].get<bool>()) << alone.lines[0].dump();
+  EXPECT_NEAR(alone.lines[0]["x"].get<double>(), truth_.x_m, 0.01);
+}
+
+TEST_F(LocalizeCli, MapSuggestIdsGivesIdsThreeBitsApartAsOneJsonLine) {
+  const ProcessRun run = runApscr("map suggest-ids 24 --family ir3x3", dir_);
+  EXPECT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_EQ(run.lines.size(), 1u);
+  const auto ids = run.lines[0]["ids"].get<std::vector<int>>();
+  ASSERT_EQ(ids.size(), 24u);
+  EXPECT_GE(run.lines[0]["min_distance"].get<int>(), 3);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    for (std::size_t j = i + 1; j < ids.size(); ++j)
+      EXPECT_GE(localization::hammingDistance(ids[i], ids[j]), 3) << ids[i] << " " << ids[j];
+  }
+  // Beside a map's IDs: 17 is kept, the new ones keep away from it.
+  const ProcessRun beside =
+      runApscr("map suggest-ids 5 --family ir3x3 --map " + (dir_ / "map.yaml").string(), dir_);
+  ASSERT_EQ(beside.lines.size(), 1u) << beside.stderr_text;
+  EXPECT_EQ(beside.lines[0]["kept"], nlohmann::json::array({17}));
+  for (const int id : beside.lines[0]["ids"].get<std::vector<int>>())
+    EXPECT_GE(localization::hammingDistance(id, 17), 3);
+  EXPECT_EQ(runApscr("map suggest-ids 5 --family ir4x4", dir_).status, 2);
+  EXPECT_EQ(runApscr("map suggest-ids 600 --family ir3x3", dir_).status, 2);
+}
+
+TEST_F(LocalizeCli, MapCheckWarnsAboutIdsLessThanThreeBitsApart) {
+  localization::writeLandmarkMap(
+      dir_ / "close.yaml", localization::LandmarkMap({test::irLandmark(17, 1.0, 0.0, 5.0, 0.0),
+                                                      test::irLandmark(19, 2.0, 0.0, 5.0, 0.0),
+                                                      test::irLandmark(300, 3.0, 0.0, 5.0, 0.0)}));
+  const ProcessRun bad = runApscr("map check " + (dir_ / "close.yaml").string(), dir_);
+  EXPECT_EQ(bad.status, 1) << bad.stderr_text;
+  ASSERT_EQ(bad.lines.size(), 2u);
+  EXPECT_EQ(bad.lines[0]["warning"], "close_ids");
+  EXPECT_EQ(bad.lines[0]["ids"], nlohmann::json::array({17, 19}));
+  EXPECT_EQ(bad.lines[0]["distance"], 1);
+  EXPECT_FALSE(bad.lines[1]["ok"].get<bool>());
+  EXPECT_EQ(bad.lines[1]["warnings"], 1);
+  const ProcessRun good = runApscr("map check " + (dir_ / "map.yaml").string(), dir_);
+  EXPECT_EQ(good.status, 0);
+  ASSERT_EQ(good.lines.size(), 1u);
+  EXPECT_TRUE(good.lines[0]["ok"].get<bool>());
+  // The plant's own maps keep every pair of IDs 3 bits apart.
+  for (const char* shipped : {"maps/plant_landmarks.yaml", "maps/plant_circle_markers.yaml"}) {
+    const ProcessRun plant = runApscr("map check " + core::findResource(shipped).string(), dir_);
+    EXPECT_EQ(plant.status, 0) << shipped << ": "
+                               << (plant.lines.empty() ? "" : plant.lines[0].dump());
+  }
+  const ProcessRun broken = runApscr("map check " + (dir_ / "broken.png").string(), dir_);
+  EXPECT_EQ(broken.status, 2);
+  EXPECT_NE(broken.stderr_text.find("broken.png"), std::string::npos) << broken.stderr_text;
 }
 
 TEST_F(LocalizeCli, BadArgumentsExit2) {

@@ -58,11 +58,12 @@ inline SixtyMetreRunResult runSixtyMetres(const SixtyMetreRunOptions& o = {}) {
   const localization::LandmarkMap map =
       localization::readLandmarkMap(core::findResource("maps/plant_landmarks.yaml"));
   // Five of the 26 landmarks are gone from the ceiling, two and three in a row (the robot's map
-  // still has them): 7.5 m and 10 m between the landmarks left there.
-  const std::set<int> missing{9, 10, 18, 19, 20};
+  // still has them): 7.5 m and 10 m between the landmarks left there. By their place in the
+  // map (the 9th, 10th, 18th, 19th and 20th along the fence), whatever their IDs.
+  const std::set<std::size_t> missing{8, 9, 17, 18, 19};
   std::vector<localization::MapLandmark> present;
-  for (const localization::MapLandmark& l : map.landmarks()) {
-    if (missing.count(l.id) == 0) present.push_back(l);
+  for (std::size_t k = 0; k < map.landmarks().size(); ++k) {
+    if (missing.count(k) == 0) present.push_back(map.landmarks()[k]);
   }
   // The simulated cameras render where the robot truly is, tilted as it truly is, when
   // triggered; the ceiling lacks the missing landmarks.

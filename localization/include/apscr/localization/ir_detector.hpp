@@ -62,6 +62,11 @@ struct IrDetectorOptions {
   double cell_absent_sigmas = 4.0;
   double cell_present_fraction = 0.30;
   double cell_present_sigmas = 6.0;
+  /// Step 8: a lit ID cell below this many times the lit threshold, or a dark one above this
+  /// fraction of the dark threshold, is read weakly: its bit is the one a misread would flip
+  /// (IrDetection::weak_bits).
+  double weak_present_factor = 1.2;
+  double weak_absent_factor = 0.75;
 };
 
 /// A bright region kept as a mark candidate (Steps 2-4).
@@ -77,6 +82,9 @@ struct MarkBlob {
 /// One decoded landmark (Steps 5-8).
 struct IrDetection {
   int id = 0;
+  /// ID bits whose cells were read, but weakly (Step 8): a map ID one of these flips away is
+  /// not trusted from this reading.
+  std::uint32_t weak_bits = 0;
   /// B, C, A: the position marks, image pixels.
   std::array<Eigen::Vector2d, 3> position_px;
   /// Every mark of the landmark (position and ID marks) with its lattice point (i, j).
@@ -156,7 +164,7 @@ class IrLandmarkDetector {
   void findLandmarks(const GrayImageView& image, IrDetectorResult& out);
   /// Step 8: the ID the plate's pixels show, or -1 with `why` when it is not certain.
   int readPlate(const GrayImageView& image, const Eigen::Vector2d& pb, const Eigen::Matrix2d& basis,
-                std::string& why);
+                std::string& why, std::uint32_t& weak_bits);
 
   CameraModel camera_;
   IrDetectorOptions options_;

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,7 +44,10 @@ struct LandmarkReport {
   int id = 0;
   bool in_map = false;
   bool used = false;
-  std::string note;                       ///< why it was not used, when it was not
+  std::string note;  ///< why it was not used, when it was not
+  /// Its ID is one flip from another mapped ID, and that bit was read weakly: the ID is not
+  /// certain (apscr localize reports it under "rejected").
+  bool id_uncertain = false;
   std::vector<Eigen::Vector2d> marks_px;  ///< its position marks, image pixels
 };
 
@@ -86,6 +90,7 @@ struct LandmarkObservation {
   std::vector<Point> points;    ///< the first three are plate (0,0), (4,0), (0,4)
   double leg_normalized = 0.0;  ///< image length of 4 plate units, normalised (size check)
   std::vector<Eigen::Vector2d> marks_px;  ///< reported: B, C, A or the three corner discs
+  std::uint32_t weak_bits = 0;            ///< ID bits read weakly (the detector's weak_bits)
 };
 [[nodiscard]] std::vector<LandmarkObservation> observationsOf(const IrDetectorResult& detections);
 [[nodiscard]] std::vector<LandmarkObservation> observationsOf(
