@@ -89,8 +89,11 @@ int checkMap(const MapOptions& o) {
     std::cout << nlohmann::json{{"warning", "id_zero"},
                                 {"family", std::string(localization::familyName(l.family))},
                                 {"ids", {0}},
-                                {"message",
-                                 "ID 0 has no ID marks: three stray spots can read as it"}}
+                                {"message", l.family == LandmarkFamily::Ir3x3
+                                                ? "ID 0 has no ID marks: three stray bright "
+                                                  "spots at a right angle can read as it"
+                                                : "ID 0 has only its corner discs: the fewest "
+                                                  "marks to lose or fake"}}
                      .dump()
               << "\n";
     ++warnings;

@@ -22,6 +22,7 @@ bool isCornerCell(int index) {
 
 // Bilinear sample of the image at a sub-pixel position (clamped to the frame).
 double sampleAt(const cv::Mat& gray, double x, double y) {
+  if (!std::isfinite(x) || !std::isfinite(y)) return 0.0;  // broken geometry: refused before
   x = std::clamp(x, 0.0, gray.cols - 1.001);
   y = std::clamp(y, 0.0, gray.rows - 1.001);
   const int x0 = static_cast<int>(x);
@@ -188,6 +189,17 @@ std::array<bool, 16> circle4x4Cells(int id) {
 
 enum class CellRead { Disc, Black, Uncertain };
 
+// A normalised point in the image, NaN when the lens model has no image of it.
+Eigen::Vector2d toPixelOrNan(const CameraModel& camera, const Eigen::Vector2d& n) {
+  if (!std::isfinite(n.x()) || !std::isfinite(n.y())) {
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  }
+  const auto px = camera.project({n.x(), n.y(), 1.0});
+  return px ? *px
+            : Eigen::Vector2d(std::numeric_limits<double>::quiet_NaN(),
+                              std::numeric_limits<double>::quiet_NaN());
+}
+
 // Step 8. One cell of the square from its pixels, against the black between the discs next to
 // it (as ratios: a shadow across the marker dims black and white alike), on nine samples: its
 // centre and a ring inside the disc's edge. Black only when none of the nine samples about
@@ -206,6 +218,7 @@ CellRead readCell(const cv::Mat& gray, const Eigen::Vector2d& centre, double cel
     return level <= options.max_dark_to_black_ratio * black ||
            level - black <= options.max_dark_contrast;
   };
+  if (!std::isfinite(centre.x()) || !std::isfinite(centre.y())) return CellRead::Uncertain;
   const double reach = 0.14 * cell_px;
   const auto ring = [&](const Eigen::Vector2d& at, int& n_lit, int& n_dark) {
     n_lit = n_dark = 0;
@@ -279,6 +292,10 @@ CellRead readCell(const cv::Mat& gray, const Eigen::Vector2d& centre, double cel
 bool ringClear(const std::vector<double>& ring, double black, double cell_px,
                const CircleDetectorOptions& options) {
   const auto n = static_cast<std::ptrdiff_t>(ring.size());
+  // Most of the ring must be ceiling: a ring hidden under other dark components shows nothing.
+  const auto counted =
+      std::count_if(ring.begin(), ring.end(), [](double v) { return !std::isnan(v); });
+  if (2 * counted < n || counted == 0) return false;
   const auto half = static_cast<std::ptrdiff_t>(std::ceil(cell_px));
   // The white about a sample: the median of the window round the middle of its stretch (a
   // quarter of a cell), so that a long ring takes a median per stretch, not per sample.
@@ -572,6 +589,13 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
       else
         cn[q] = *p;
     }
+    // The refined corners must be finite and near where the corners were found: nearly
+    // parallel fitted lines meet far away.
+    for (std::size_t q = 0; q < 4 && refined; ++q) {
+      const Eigen::Vector2d px = toPixelOrNan(camera_, cn[q]);
+      refined = std::isfinite(px.x()) && std::isfinite(px.y()) &&
+                (px - c_px[q]).norm() <= std::max(3.0, 0.25 * (c_px[(q + 1) % 4] - c_px[q]).norm());
+    }
     if (!refined) {
       // The outline's rectangle is a start, not a measurement: without its edges, no marker.
       if (from_outline) {
@@ -688,7 +712,8 @@ void CircleMarkerDetector::detect(const GrayImageView& image, CircleDetectorResu
                                      : side_k == 2 ? Eigen::Vector2d(along, 4.0 + ring_out)
                                                    : Eigen::Vector2d(-ring_out, along);
           const Eigen::Vector2d q = mapCell(uv.x(), uv.y());
-          if (q.x() < 0 || q.y() < 0 || q.x() > image.width - 1 || q.y() > image.height - 1) {
+          if (!(q.x() >= 0 && q.y() >= 0 && q.x() <= image.width - 1 &&
+                q.y() <= image.height - 1)) {
             uncertain = "the image border cuts the ceiling round the marker";
           } else {
             ring_levels.push_back(ownerOf(q) == 0 || ownerOf(q) == k

@@ -41,13 +41,9 @@ IdSuggestion suggestIds(LandmarkFamily family, int count, const std::vector<int>
       std::remove_if(base.begin(), base.end(),
                      [&](int id) { return std::find(keep.begin(), keep.end(), id) != keep.end(); }),
       base.end());
-  // The kept IDs bound the distance from above.
-  int kept_min = bits;
-  for (std::size_t i = 0; i < keep.size(); ++i) {
-    for (std::size_t j = i + 1; j < keep.size(); ++j)
-      kept_min = std::min(kept_min, hammingDistance(keep[i], keep[j]));
-  }
   // Lexicographic order first (the lexicode: a good code for its length), then fixed shuffles.
+  // The distance asked is between the new IDs and from them to the kept ones (which may be
+  // closer to each other: they are on the ceiling already).
   std::mt19937 rng(20261222);
   std::vector<std::vector<int>> orders{base};
   for (int k = 0; k < 24; ++k) {
@@ -55,13 +51,20 @@ IdSuggestion suggestIds(LandmarkFamily family, int count, const std::vector<int>
     std::shuffle(o.begin(), o.end(), rng);
     orders.push_back(std::move(o));
   }
-  for (int distance = kept_min; distance >= 1; --distance) {
+  for (int distance = bits; distance >= 1; --distance) {
     for (const auto& order : orders) {
       std::vector<int> ids = greedyCode(order, keep, distance, count);
       if (ids.empty()) continue;
       std::sort(ids.begin(), ids.end());
+      // The smallest distance measured, among the new ones and to the kept ones.
+      int closest = bits;
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        for (std::size_t j = i + 1; j < ids.size(); ++j)
+          closest = std::min(closest, hammingDistance(ids[i], ids[j]));
+        for (const int k : keep) closest = std::min(closest, hammingDistance(ids[i], k));
+      }
       out.ids = std::move(ids);
-      out.min_distance = distance;
+      out.min_distance = closest;
       return out;
     }
   }

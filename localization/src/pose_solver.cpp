@@ -12,16 +12,33 @@
 namespace apscr::localization {
 namespace {
 
-// ", one flip (bit b) from mapped ID M" for the first bit among `bits` whose flip gives another
-// ID of the map; empty when none does.
-std::string oneFlipFrom(const LandmarkObservation& o, const LandmarkMap& map, std::uint32_t bits) {
-  const int n = idBits(o.family);
-  for (int bit = 0; bit < n; ++bit) {
-    if (((bits >> bit) & 1U) == 0) continue;
+// ", one flip (bit b) from mapped ID M" (or "N flips (bits ...)") for the first other ID of
+// the map that flipping only bits among `bits` gives; empty when none does.
+std::string flipsTo(const LandmarkObservation& o, const LandmarkMap& map, std::uint32_t bits) {
+  const std::uint32_t mask = bits & ((1U << idBits(o.family)) - 1U);
+  if (mask == 0) return {};
+  for (const MapLandmark& l : map.landmarks()) {
+    if (l.family != o.family || l.id == o.id) continue;
+    const auto diff = static_cast<std::uint32_t>(l.id ^ o.id);
+    if ((diff & ~mask) != 0) continue;
+    std::string which;
+    for (int bit = 0; bit < idBits(o.family); ++bit) {
+      if (((diff >> bit) & 1U) != 0) which += (which.empty() ? "" : ", ") + std::to_string(bit);
+    }
+    const int n = hammingDistance(l.id, o.id);
+    return ", " + (n == 1 ? std::string("one flip (bit ") : std::to_string(n) + " flips (bits ") +
+           which + ") from mapped ID " + std::to_string(l.id) + ": not used";
+  }
+  return {};
+}
+
+// ", one flip (bit b) from mapped ID M" for an unmapped ID one bit from a mapped one (the
+// inspector's hint that a disc may have been lost or added); empty otherwise.
+std::string nearestMapped(const LandmarkObservation& o, const LandmarkMap& map) {
+  for (int bit = 0; bit < idBits(o.family); ++bit) {
     const int other = o.id ^ (1 << bit);
     if (map.find(o.family, other) != nullptr) {
-      return ", one flip (bit " + std::to_string(bit) + ") from mapped ID " +
-             std::to_string(other) + ": not used";
+      return ", one flip (bit " + std::to_string(bit) + ") from mapped ID " + std::to_string(other);
     }
   }
   return {};
@@ -209,11 +226,11 @@ LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& see
     rep.id = o.id;
     rep.marks_px = o.marks_px;
     rep.in_map = map.find(o.family, o.id) != nullptr;
-    if (!rep.in_map) rep.note = "not in the map" + oneFlipFrom(o, map, ~0U);
-    // A mapped ID one flip of a weakly read bit away from another mapped ID: the reading
+    if (!rep.in_map) rep.note = "not in the map" + nearestMapped(o, map);
+    // A mapped ID that flipping weakly read bits turns into another mapped ID: the reading
     // could be either landmark, many metres apart.
     if (rep.in_map) {
-      const std::string flip = oneFlipFrom(o, map, o.weak_bits);
+      const std::string flip = flipsTo(o, map, o.weak_bits);
       if (!flip.empty()) {
         rep.id_uncertain = true;
         rep.note = "ID " + std::to_string(o.id) + " read with a weak bit" + flip;
@@ -228,7 +245,7 @@ LocalizationResult localizeLandmarks(const std::vector<LandmarkObservation>& see
                   tilt * 180.0 / M_PI, options.max_tilt_rad * 180.0 / M_PI);
     result.error = buf;
     for (auto& rep : result.landmarks) {
-      if (rep.in_map) rep.note = "frame refused: tilt";
+      if (rep.in_map && !rep.id_uncertain) rep.note = "frame refused: tilt";
     }
     return result;
   }

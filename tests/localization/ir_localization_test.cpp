@@ -346,6 +346,37 @@ TEST(IrLocalization, UnmappedIdIsReportedAndNotUsed) {
   EXPECT_FALSE(r.landmarks[0].used);
 }
 
+// A mapped ID that flipping only its weakly read bits turns into another mapped ID is not used,
+// however many bits that takes; a flip that needs a strongly read bit is no doubt.
+TEST(IrLocalization, AMappedIdWhoseWeakBitsGiveAnotherMappedIdIsNotUsed) {
+  const int id = 0b000010001;
+  const sim::IrCameraRenderer renderer(testCamera(),
+                                       LandmarkMap({irLandmark(id, 5.0, 2.0, 5.0, 0.0)}));
+  const IrDetectorResult det = detectLevelFrame(renderer, {5.0, 2.0, 0.0});
+  std::vector<LandmarkObservation> seen = observationsOf(det);
+  ASSERT_EQ(seen.size(), 1u);
+  ASSERT_EQ(seen[0].weak_bits, 0u) << "a clean frame has no weak bit";
+  PoseSolverOptions so;
+  so.camera_z_m = kCameraZ;
+  const int other = id ^ 0b100000100;  // bits 2 and 8
+  const LandmarkMap map(
+      {irLandmark(id, 5.0, 2.0, 5.0, 0.0), irLandmark(other, 30.0, 2.0, 5.0, 0.0)});
+  EXPECT_TRUE(localizeLandmarks(seen, map, renderer.camera(), {}, so).ok);
+  seen[0].weak_bits = 0b100000100;
+  LocalizationResult r = localizeLandmarks(seen, map, renderer.camera(), {}, so);
+  EXPECT_FALSE(r.ok);
+  ASSERT_EQ(r.landmarks.size(), 1u);
+  EXPECT_TRUE(r.landmarks[0].id_uncertain);
+  EXPECT_FALSE(r.landmarks[0].used);
+  EXPECT_NE(r.landmarks[0].note.find("2 flips (bits 2, 8) from mapped ID " + std::to_string(other)),
+            std::string::npos)
+      << r.landmarks[0].note;
+  seen[0].weak_bits = 0b000000100;  // bit 8 read strongly: the other ID is not in reach
+  r = localizeLandmarks(seen, map, renderer.camera(), {}, so);
+  EXPECT_TRUE(r.ok) << r.error;
+  EXPECT_FALSE(r.landmarks[0].id_uncertain);
+}
+
 TEST(IrLocalization, AMapLandmarkOfTheWrongSizeIsNotUsed) {
   const sim::IrCameraRenderer renderer(testCamera(),
                                        LandmarkMap({irLandmark(5, 5.0, 2.0, 5.0, 0.0)}));

@@ -10,9 +10,10 @@ namespace apscr {
 namespace {
 
 std::string summary(const test::IntegrityTally& t) {
-  std::string s = std::to_string(t.wrong_id) + " wrong IDs, " + std::to_string(t.phantom) +
-                  " phantoms, " + std::to_string(t.clean_detected) + " of " +
-                  std::to_string(t.clean_visible) + " clean landmarks detected";
+  std::string s = std::to_string(t.wrong_id) + " wrong IDs, " + std::to_string(t.shown_id) +
+                  " IDs the frame shows, " + std::to_string(t.phantom) + " phantoms, " +
+                  std::to_string(t.clean_detected) + " of " + std::to_string(t.clean_visible) +
+                  " clean landmarks detected";
   for (const std::string& e : t.examples) s += "\n  " + e;
   return s;
 }
@@ -20,6 +21,7 @@ std::string summary(const test::IntegrityTally& t) {
 TEST(LandmarkIntegrity, Ir3x3StressFramesGiveNoWrongIdAndNoPhantom) {
   const test::IntegrityTally t = test::runIntegrityStress(false, 500, 11);
   EXPECT_EQ(t.wrong_id, 0) << summary(t);
+  EXPECT_EQ(t.shown_id, 0) << summary(t);
   EXPECT_EQ(t.phantom, 0) << summary(t);
   ASSERT_GT(t.clean_visible, 250) << summary(t);
   EXPECT_GE(t.clean_detected, t.clean_visible - t.clean_visible / 100) << summary(t);
@@ -36,6 +38,8 @@ TEST(LandmarkIntegrity, Circle4x4StressFramesGiveNoWrongIdAndNoPhantom) {
   EXPECT_EQ(t.wrong_id, 0) << summary(t);
   EXPECT_EQ(t.phantom, 0) << summary(t);
   EXPECT_EQ(t.shown_id, t.shown_id_within_2_flips) << summary(t);
+  EXPECT_EQ(t.shown_id, t.shown_id_flips_weak)
+      << "a misread in a strongly read bit: " << summary(t);
   ASSERT_GT(t.clean_visible, 300) << summary(t);
   EXPECT_GE(t.clean_detected, t.clean_visible - t.clean_visible / 100) << summary(t);
   EXPECT_GT(t.rejected, 5) << "the frames hold uncertain markers: " << summary(t);

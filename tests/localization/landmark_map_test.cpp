@@ -134,13 +134,13 @@ void expectCode(const IdSuggestion& s, LandmarkFamily family, std::size_t count,
   ASSERT_EQ(s.ids.size(), count);
   std::vector<int> all = keep;
   all.insert(all.end(), s.ids.begin(), s.ids.end());
-  int closest = 99;
+  int closest = idBits(family);  // over pairs with a new ID in them
   for (std::size_t i = 0; i < all.size(); ++i) {
     EXPECT_GT(all[i], 0);
     EXPECT_LT(all[i], 1 << idBits(family));
     for (std::size_t j = i + 1; j < all.size(); ++j) {
       EXPECT_NE(all[i], all[j]);
-      closest = std::min(closest, hammingDistance(all[i], all[j]));
+      if (j >= keep.size()) closest = std::min(closest, hammingDistance(all[i], all[j]));
     }
   }
   EXPECT_EQ(closest, s.min_distance);
@@ -162,6 +162,13 @@ TEST(LandmarkIds, SuggestedIdsKeepTheirDistanceFromEachOtherAndFromTheKeptOnes) 
   expectCode(more, LandmarkFamily::Ir3x3, 10, keep);
   EXPECT_GE(more.min_distance, 3);
   for (const int k : keep) EXPECT_EQ(std::count(more.ids.begin(), more.ids.end(), k), 0);
+  // Beside a map whose own IDs are 1 bit apart, the new ones still keep 3 bits from them and
+  // from each other.
+  const std::vector<int> legacy{1, 2, 3, 4, 5};
+  const IdSuggestion beside = suggestIds(LandmarkFamily::Ir3x3, 8, legacy);
+  expectCode(beside, LandmarkFamily::Ir3x3, 8, legacy);
+  EXPECT_GE(beside.min_distance, 3);
+  EXPECT_EQ(suggestIds(LandmarkFamily::Circle4x4, 1).min_distance, 12);  // no pair at all
   // More than the family can tell apart at any distance: nothing.
   EXPECT_TRUE(suggestIds(LandmarkFamily::Ir3x3, 512).ids.empty());
   EXPECT_EQ(suggestIds(LandmarkFamily::Ir3x3, 511).min_distance, 1);

@@ -225,7 +225,8 @@ TEST_F(LocalizeCli, AWeaklyReadBitOneFlipFromAnotherMappedIdIsRejectedNotUsed) {
   sim::IrCameraRenderer renderer(camera, localization::LandmarkMap({lm}));
   cv::Mat frame = renderer.render(truth_, {}, 1.2, sim::standardIrRenderOptions());
   // ID 17 = bits 0 and 4; bit 4 is lattice point (2, 2). Its disc at 38 % of its brightness
-  // over the plate (lit from 30 %, weak below 45 %).
+  // over the plate: lit from 30 % of the position marks' brightness, weak below 1.2 times that
+  // (36 %), and an ID disc is a little dimmer than a position mark.
   const auto disc = renderer.projectWorld(lm.ir3x3Point(2, 2), truth_, {}, 1.2);
   const auto next = renderer.projectWorld(lm.ir3x3Point(3, 2), truth_, {}, 1.2);
   ASSERT_TRUE(disc && next);

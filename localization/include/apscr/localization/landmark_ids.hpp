@@ -19,7 +19,9 @@ inline constexpr int kRecommendedIdDistance = 3;
 
 struct IdSuggestion {
   std::vector<int> ids;  ///< ascending; empty when even distance 1 cannot hold that many
-  int min_distance = 0;  ///< the smallest pairwise distance among them and the kept ones
+  /// The smallest distance among them and from them to the kept ones (the kept ones among
+  /// themselves are not counted); the number of bits when there is no pair.
+  int min_distance = 0;
 };
 
 /// `count` IDs of `family` with the largest smallest pairwise distance this search reaches
