@@ -159,7 +159,7 @@ if(APSCR_BUILD_STATION)
   target_link_libraries(station_gui_test PRIVATE SDL2::SDL2)  # a virtual gamepad
   add_dependencies(station_gui_test apscr-onboard)
   foreach(case StationGui.ShowsTheLinkDownWithoutARobotAndStaysResponsive
-               StationWithRobot.StartThenMovingForwardDrivesTheRobotAndTheMapFollows
+               StationWithRobot.StartThenReleaseMoveDrivesTheRobotAndTheMapFollows
                StationManualDrive.ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget
                StationManualDrive.AGamepadDrivesOnlyWhileItsDeadmanIsHeld
                StationManualDrive.AFrozenWindowLetsGoOfTheDeadmanAndTheRobotStopsWithin250ms

@@ -164,8 +164,10 @@ int runSend(SendOptions o) {
       names +=
           (k ? ", " : "") + std::string(core::commandKindName(static_cast<core::CommandKind>(k)));
     }
-    std::fprintf(stderr, "apscr send: unknown command '%s' (one of: %s)\n", o.kind.c_str(),
-                 names.c_str());
+    // The old name of the go after preheat: say what it is called now, send nothing.
+    const bool renamed = o.kind == core::legacyCommandKindName(core::CommandKind::MovingForward);
+    std::fprintf(stderr, "apscr send: unknown command '%s'%s (one of: %s)\n", o.kind.c_str(),
+                 renamed ? ": the go after preheat is now moving-forward" : "", names.c_str());
     return kExitBadInput;
   }
   if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("send");
@@ -403,9 +405,11 @@ void addSendCommand(CLI::App& app, int& exit_code) {
       "Sends one operator command to the robot and prints its acknowledgement as a JSON line\n"
       "(command_id, command, result, reason, round_trip_ms). Exit 0 accepted or done, 1\n"
       "rejected or no robot, 2 bad input, 3 no answer.\n\n"
-      "Commands: moving-forward, confirm-preheat, pause, resume, abort, reset, autonomous-mode,\n"
-      "manual-mode, take-control, release-control.\n\n"
+      "Commands: moving-forward (the go after preheat: the torch moves across the strip),\n"
+      "release-move (with the robot's confirm each move on: drive to the next cut), pause,\n"
+      "resume, abort, reset, autonomous-mode, manual-mode, take-control, release-control.\n\n"
       "Examples:\n"
+      "  apscr send moving-forward\n"
       "  apscr send pause\n"
       "  apscr send reset --domain 7 --partition rehearsal\n"
       "  apscr send autonomous-mode --timeout 2\n");

@@ -1,6 +1,7 @@
 // `apscr operator`: a scripted operator on the link. It starts the autonomous procedure, then
-// confirms preheat and commands Moving Forward whenever the robot asks, after a delay in the
-// robot's plant time. The robot never confirms anything itself; this is the dry-run's operator.
+// gives Moving Forward after each preheat (and, with confirm each move on, releases each move)
+// whenever the robot asks, after a delay in the robot's plant time. The robot never confirms
+// anything itself; this is the dry-run's operator.
 #include "apscr/link/station_link.hpp"
 #include "commands.hpp"
 
@@ -81,7 +82,7 @@ int runOperator(OperatorOptions options) {
         std::fprintf(stderr,
                      "apscr operator: the robot %s is not a simulator, or a robot on real "
                      "hardware is on this partition (its heartbeat says so): the scripted "
-                     "operator confirms preheat by itself and "
+                     "operator judges the preheat by itself and "
                      "runs only against apscr-onboard --sim or --board-is-simulated; nothing "
                      "was sent\n",
                      heartbeat->sender.c_str());
@@ -105,8 +106,8 @@ int runOperator(OperatorOptions options) {
           }
           const double waited_s = static_cast<double>(st.stamp_ns - asked_at_ns) * 1e-9;
           if (key != answered_key && waited_s >= options.delay_s) {
-            const core::CommandKind kind = st.awaiting == 1 ? core::CommandKind::ConfirmPreheat
-                                                            : core::CommandKind::MovingForward;
+            const core::CommandKind kind = st.awaiting == 1 ? core::CommandKind::MovingForward
+                                                            : core::CommandKind::ReleaseMove;
             (void)station.sendCommand(kind);
             std::fprintf(stderr, "apscr operator: cut %d: %s after %.1f s\n", st.cut,
                          std::string(core::commandKindName(kind)).c_str(), waited_s);
@@ -129,8 +130,9 @@ void addOperatorCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<OperatorOptions>();
   CLI::App* cmd = app.add_subcommand(
       "operator",
-      "A scripted operator on the link: starts the procedure, confirms preheat and commands "
-      "Moving Forward whenever the robot asks, after a delay of plant time. It runs only against "
+      "A scripted operator on the link: starts the procedure, gives Moving Forward after each "
+      "preheat (and release-move before each move when the robot's confirm each move is on) "
+      "whenever the robot asks, after a delay of plant time. It runs only against "
       "a simulated robot (apscr-onboard --sim or --board-is-simulated, as its heartbeat says) and "
       "exits 2 naming a real one.\n\n"
       "Examples:\n"

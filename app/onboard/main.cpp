@@ -170,6 +170,9 @@ int main(int argc, char** argv) {
                  "how long the robot waits for the operator's go after preheat")
       ->check(CLI::Range(10.0, 3600.0))
       ->capture_default_str();
+  cli.add_flag("--confirm-each-move", robot_options.controller.procedure.confirm_each_move,
+               "the robot waits for the operator's release-move before each move to the next "
+               "cutting position (off: that move is autonomous, as the source has it)");
   int max_sensor_age_ms = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
                                                robot_options.controller.supervisor.max_sensor_age)
                                                .count());

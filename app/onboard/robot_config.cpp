@@ -54,6 +54,8 @@ constexpr std::array kKeys{
     Key{"procedure", "steer_gain_per_s", "--steer-gain", Kind::Value, "0.05 to 10"},
     Key{"procedure", "preheat_confirm_timeout_s", "--preheat-confirm-timeout-s", Kind::Value,
         "the operator's go after preheat, 10 to 3600"},
+    Key{"procedure", "confirm_each_move", "--confirm-each-move", Kind::Flag,
+        "wait for the operator's release-move before each move to the next cut"},
     Key{"safety", "max_sensor_age_ms", "--max-sensor-age-ms", Kind::Value,
         "older readings stop the robot, 5 to 1000"},
     Key{"safety", "max_future_stamp_ms", "--max-future-stamp-ms", Kind::Value, "1 to 100"},

@@ -251,12 +251,23 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
 
   auto* cmd_box = new QGroupBox("Operator", central);
   auto* cmd_layout = new QVBoxLayout(cmd_box);
-  moving_forward_ = new QPushButton("Moving Forward", cmd_box);
+  // The source's one human act of a cut: the preheat judged right, "Moving Forward" sends the
+  // torch across the strip. Held, not clicked: the model fires once the hold has lasted.
+  moving_forward_ = new widgets::HoldButton("Hold: Preheat OK: Moving Forward [F2]", cmd_box);
+  moving_forward_->setObjectName("moving_forward");
   moving_forward_->setMinimumHeight(72);  // large enough for a gloved hand
   moving_forward_->setFont(big);
-  moving_forward_->setToolTip(
-      "Drive on to the next cutting position (the robot must be waiting at one)");
   cmd_layout->addWidget(moving_forward_);
+  move_policy_label_ = new QLabel("Move to the next cut: waiting for the robot's state", cmd_box);
+  move_policy_label_->setObjectName("move_policy");
+  move_policy_label_->setWordWrap(true);
+  cmd_layout->addWidget(move_policy_label_);
+  release_move_ = new QPushButton("Release move to the next cut", cmd_box);
+  release_move_->setObjectName("release_move");
+  release_move_->setMinimumHeight(56);
+  release_move_->setFont(big);
+  release_move_->setVisible(false);  // only under the robot's confirm each move
+  cmd_layout->addWidget(release_move_);
   const auto make_button = [&](const char* text, const char* tip) {
     auto* b = new QPushButton(text, cmd_box);
     b->setMinimumHeight(56);
@@ -264,9 +275,6 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     b->setToolTip(tip);
     return b;
   };
-  confirm_preheat_ = new widgets::HoldButton("Hold: Confirm Preheat [F2]", cmd_box);
-  confirm_preheat_->setMinimumHeight(56);
-  confirm_preheat_->setFont(big);
   start_ = make_button("Start autonomous cut", "Start the autonomous cutting procedure");
   reset_ = make_button("Reset fault", "Clear the latched faults once their causes are gone");
   abort_ = make_button("Abort", "Stop the procedure: the torch goes out and motion stops");
@@ -274,7 +282,6 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   resume_ = make_button("Resume",
                         "Go on after a pause, or re-enter the cut where it is safe after a reset");
   auto* row = new QHBoxLayout();
-  row->addWidget(confirm_preheat_);
   row->addWidget(start_);
   cmd_layout->addLayout(row);
   auto* row2 = new QHBoxLayout();
@@ -425,12 +432,12 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     }
   }
 
-  connect(moving_forward_, &QPushButton::clicked, this,
-          [this] { send(core::CommandKind::MovingForward); });
-  // Confirm Preheat is held, not clicked: the model fires once the hold has lasted.
-  connect(confirm_preheat_, &QPushButton::pressed, this,
+  connect(release_move_, &QPushButton::clicked, this,
+          [this] { send(core::CommandKind::ReleaseMove); });
+  // Moving Forward is held, not clicked: the model fires once the hold has lasted.
+  connect(moving_forward_, &QPushButton::pressed, this,
           [this] { preheat_hold_.press(link::StationLink::systemClock().now()); });
-  connect(confirm_preheat_, &QPushButton::released, this, [this] { preheat_hold_.release(); });
+  connect(moving_forward_, &QPushButton::released, this, [this] { preheat_hold_.release(); });
   connect(start_, &QPushButton::clicked, this, [this] { send(core::CommandKind::AutonomousMode); });
   connect(reset_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Reset); });
   connect(abort_, &QPushButton::clicked, this, [this] { send(core::CommandKind::Abort); });
@@ -877,7 +884,7 @@ CalibrationWindow* MainWindow::calibrationWindow() {
   return calibration_;
 }
 
-QPushButton* MainWindow::confirmPreheatButton() const { return confirm_preheat_; }
+QPushButton* MainWindow::movingForwardButton() const { return moving_forward_; }
 
 widgets::model::EventFilter MainWindow::logFilter() const {
   widgets::model::EventFilter f;
@@ -926,7 +933,7 @@ std::string MainWindow::send(core::CommandKind kind) {
 }
 
 void MainWindow::confirmPreheat(core::SteadyTime now) {
-  const std::string id = send(core::CommandKind::ConfirmPreheat);
+  const std::string id = send(core::CommandKind::MovingForward);
   if (id.empty() || options_.recordings_dir.empty()) return;
   // The record: who confirmed, when, the torch as the station saw it, and the camera frame.
   const QString stamp = QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz");
@@ -936,7 +943,7 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
     return;
   }
   const QString base = dir.filePath("preheat-" + stamp);
-  QJsonObject record{{"confirmation", "confirm-preheat"},
+  QJsonObject record{{"confirmation", "moving-forward"},
                      {"command_id", QString::fromStdString(id)},
                      {"operator", QString::fromStdString(link_->identity())},
                      {"origin", QString::fromStdString(link_->origin())},
@@ -971,11 +978,21 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
     return;
   }
   confirmation_record_ = out.fileName().toStdString();
-  statusBar()->showMessage("Preheat confirmed by " + QString::fromStdString(link_->identity()) +
-                           "; recorded in " + out.fileName());
+  statusBar()->showMessage("Moving Forward (preheat OK) given by " +
+                           QString::fromStdString(link_->identity()) + "; recorded in " +
+                           out.fileName());
 }
 
 const std::string& MainWindow::linkOrigin() const { return link_->origin(); }
+
+void MainWindow::showMovePolicy() {
+  if (!state_) return;  // the label says it waits for the robot's state
+  const bool each = state_->first.confirm_each_move;
+  move_policy_label_->setText(
+      each ? "Move to the next cut: released by the operator (the robot's confirm each move)"
+           : "Move to the next cut: autonomous (the robot moves on by itself)");
+  release_move_->setVisible(each);
+}
 
 void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool fresh,
                               bool link_up) {
@@ -1247,11 +1264,12 @@ void MainWindow::onRefresh() {
                      link_up && review_ == nullptr);
   }
   updateButton(moving_forward_, core::CommandKind::MovingForward, fresh, link_up);
-  updateButton(confirm_preheat_, core::CommandKind::ConfirmPreheat, fresh, link_up);
+  updateButton(release_move_, core::CommandKind::ReleaseMove, fresh, link_up);
+  showMovePolicy();
   // Offered only while the robot asks (and not while reviewing); held long enough, it goes.
-  preheat_hold_.setOffered(confirm_preheat_->isEnabled() && review_ == nullptr);
+  preheat_hold_.setOffered(moving_forward_->isEnabled() && review_ == nullptr);
   if (preheat_hold_.update(live_now)) confirmPreheat(live_now);
-  confirm_preheat_->setProgress(preheat_hold_.progress(live_now));
+  moving_forward_->setProgress(preheat_hold_.progress(live_now));
   updateButton(start_, core::CommandKind::AutonomousMode, fresh, link_up);
   updateButton(reset_, core::CommandKind::Reset, fresh, link_up);
   updateButton(abort_, core::CommandKind::Abort, fresh, link_up);
@@ -1297,9 +1315,9 @@ void MainWindow::onRefresh() {
   }
   if (review_ != nullptr) {
     // Reviewing: the buttons would command the live robot from a recording's state.
-    for (QPushButton* b : {moving_forward_, static_cast<QPushButton*>(confirm_preheat_), start_,
-                           reset_, abort_, pause_, resume_, manual_mode_, take_control_,
-                           release_control_, drive_forward_, drive_back_}) {
+    for (QPushButton* b :
+         {release_move_, static_cast<QPushButton*>(moving_forward_), start_, reset_, abort_, pause_,
+          resume_, manual_mode_, take_control_, release_control_, drive_forward_, drive_back_}) {
       b->setEnabled(false);
       b->setToolTip(
           "Reviewing a recording: close the review to command the robot "

@@ -106,10 +106,14 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const widgets::model::CommandTracker& commands() const { return tracker_; }
   /// What the robot calls this station (StationLink::origin).
   [[nodiscard]] const std::string& linkOrigin() const;
-  [[nodiscard]] QPushButton* movingForwardButton() const { return moving_forward_; }
+  /// "Preheat OK: Moving Forward", the source's go after preheat: held about 2 s (F2 held
+  /// does the same); a click does nothing.
+  [[nodiscard]] QPushButton* movingForwardButton() const;
+  /// Shown only when the robot's confirm each move is on: releases the move to the next cut.
+  [[nodiscard]] QPushButton* releaseMoveButton() const { return release_move_; }
+  /// Which policy moves the robot to the next cut: autonomous, or released by the operator.
+  [[nodiscard]] QLabel* movePolicyLabel() const { return move_policy_label_; }
   [[nodiscard]] QPushButton* startButton() const { return start_; }
-  /// Hold to confirm (about 2 s; F2 held does the same): a click does nothing.
-  [[nodiscard]] QPushButton* confirmPreheatButton() const;
   [[nodiscard]] const widgets::model::HoldToConfirm& preheatHold() const { return preheat_hold_; }
   /// The record of the last preheat confirmation (a JSON file beside the frame), empty before.
   [[nodiscard]] const std::string& lastConfirmationRecord() const { return confirmation_record_; }
@@ -231,10 +235,12 @@ class MainWindow : public QMainWindow {
   void takeWatchedStopsLocked();
   /// Points the watch at the e-stop button's and the window's current X windows.
   void aimEstopWatch();
-  /// Sends Confirm Preheat and records who confirmed, on which camera frame, with which torch
-  /// state (in the recordings folder, when there is one).
+  /// Sends Moving Forward (the go after preheat) and records who gave it, on which camera
+  /// frame, with which torch state (in the recordings folder, when there is one).
   void confirmPreheat(core::SteadyTime now);
   void updateButton(QPushButton* button, core::CommandKind kind, bool fresh, bool link_up);
+  /// The move policy the robot's state names, and the release button under confirm each move.
+  void showMovePolicy();
   void showLinkHealth();
   void startRecording(bool automatic);
   void stopRecording();
@@ -338,9 +344,10 @@ class MainWindow : public QMainWindow {
   std::optional<link::FrameSample> live_frame_;  ///< fetched only when a newer one arrived
   bool robot_landmarks_ = false;                 ///< the map shows the robot's own landmark map
   QLabel* command_label_ = nullptr;
-  QPushButton* moving_forward_ = nullptr;
+  QPushButton* release_move_ = nullptr;
+  QLabel* move_policy_label_ = nullptr;
   QPushButton* start_ = nullptr;
-  widgets::HoldButton* confirm_preheat_ = nullptr;
+  widgets::HoldButton* moving_forward_ = nullptr;
   widgets::model::HoldToConfirm preheat_hold_;
   std::string confirmation_record_;
   QPushButton* reset_ = nullptr;

@@ -235,12 +235,15 @@ StepResult checkNavigationSensors(TickContext& c) {
   return StepResult::running();
 }
 
-StepResult waitForMovingForward(TickContext& c) {
-  if (c.data.moving_forward_given) {
+// The source's MovingNextCuttingPosition is autonomous; a plant that wants a person to release
+// every move turns on "confirm each move", and then the robot waits here for release-move.
+StepResult waitForMoveRelease(TickContext& c) {
+  if (!c.options.confirm_each_move || c.data.move_released) {
     c.data.awaiting = Awaiting::Nothing;
     return StepResult::success();
   }
-  c.data.awaiting = Awaiting::MovingForward;
+  c.data.awaiting = Awaiting::ReleaseMove;
+  c.data.note = "confirm each move: waits for the operator's release-move";
   return StepResult::running();
 }
 
@@ -252,7 +255,7 @@ StepResult driveToCut(TickContext& c) {
       std::max(c.options.creep_speed_mps, c.options.approach_gain_per_s * std::abs(to_go)));
   if (std::abs(to_go) <= c.options.arrive_tolerance_m) {
     if (std::abs(c.in.drive_speed_mps.value) < 0.005) {
-      c.data.moving_forward_given = false;
+      c.data.move_released = false;
       return StepResult::success();
     }
     return StepResult::running();  // stopped command, wait for the drive to stand still
@@ -268,7 +271,7 @@ constexpr PrimitiveAction kCheckNavigation[] = {
      checkNavigationSensors},
 };
 constexpr PrimitiveAction kMovingNext[] = {
-    {"wait for the operator's Moving Forward", noLimit, waitForMovingForward},
+    {"release of the move (confirm each move only)", noLimit, waitForMoveRelease},
     {"drive to the next cutting position",
      [](const ProcedureData& d, const ProcedureOptions& o) {
        const double pitch = d.plan ? d.plan->piece_length_m + 2.0 : 62.0;
@@ -441,13 +444,15 @@ StepResult preheat(TickContext& c) {
   return c.step_elapsed_s >= need ? StepResult::success() : StepResult::running();
 }
 
-StepResult waitForPreheatConfirmation(TickContext& c) {
+// The source, section 5: "the human inspects the right condition for preheating and send
+// command for 'Moving Forward' to the robot": one act, and the torch travels across the strip.
+StepResult waitForMovingForward(TickContext& c) {
   holdGap(c);
-  if (c.data.preheat_confirmed) {
+  if (c.data.moving_forward_given) {
     c.data.awaiting = Awaiting::Nothing;
     return StepResult::success();
   }
-  c.data.awaiting = Awaiting::ConfirmPreheat;
+  c.data.awaiting = Awaiting::MovingForward;
   return StepResult::running();
 }
 
@@ -457,9 +462,9 @@ constexpr PrimitiveAction kPreheating[] = {
        return (d.parameters ? d.parameters->preheat_s : 0.0) + 30.0;
      },
      preheat},
-    {"wait for the operator to confirm preheat",
+    {"wait for the operator's Moving Forward (preheat judged right)",
      [](const ProcedureData&, const ProcedureOptions& o) { return o.preheat_confirm_timeout_s; },
-     waitForPreheatConfirmation},
+     waitForMovingForward},
 };
 
 // --- SetFinishingPosition4Cutting: the cut itself, to the finishing edge ----------------------
@@ -555,8 +560,8 @@ std::optional<BehaviorId> parseBehaviorName(std::string_view name) {
 std::string_view awaitingName(Awaiting awaiting) {
   switch (awaiting) {
     case Awaiting::Nothing: return "nothing";
-    case Awaiting::ConfirmPreheat: return "confirm-preheat";
     case Awaiting::MovingForward: return "moving-forward";
+    case Awaiting::ReleaseMove: return "release-move";
   }
   return "unknown";
 }

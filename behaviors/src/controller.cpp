@@ -90,8 +90,8 @@ void Controller::startProcedure(core::SteadyTime now) {
   in_start_sequence_ = true;
   procedure_started_ = now;
   navigation_guard_ = cutting_guard_ = false;
-  data_.preheat_confirmed = false;
   data_.moving_forward_given = false;
+  data_.move_released = false;
   enterBehavior(0, now);
 }
 
@@ -121,7 +121,7 @@ void Controller::advance(core::SteadyTime now) {
     }
   } else if (!in_start_sequence_ && next == cutSequence().size()) {
     ++data_.cut_index;
-    data_.preheat_confirmed = false;
+    data_.moving_forward_given = false;
     next = 0;
     if (data_.cut_index >= static_cast<int>(data_.plan->cut_x_m.size())) {
       status_ = ProcedureStatus::Finished;
@@ -303,20 +303,23 @@ std::string Controller::blocker(core::CommandKind kind) const {
                             std::string(procedureStatusName(status_)) + ")";
   const std::optional<BehaviorId> current = behavior();
   switch (kind) {
-    case CommandKind::MovingForward:
+    case CommandKind::ReleaseMove:
+      if (!options_.procedure.confirm_each_move) {
+        return "confirm each move is off: the robot moves to each next cut by itself";
+      }
       if (faulted) return "a fault is latched: reset it first";
-      if (!running || data_.awaiting != Awaiting::MovingForward) {
-        return "Moving Forward applies only while the robot waits at a cutting position" + where;
+      if (!running || data_.awaiting != Awaiting::ReleaseMove) {
+        return "release-move applies only while the robot waits to move to the next cut" + where;
       }
       return {};
-    case CommandKind::ConfirmPreheat:
+    case CommandKind::MovingForward:
       if (faulted) return "a fault is latched: reset it first";
       if (running && current == BehaviorId::Preheating4Cutting && step_index_ == 0) {
         return "still preheating: " + data_.note +
-               "; the robot asks for confirmation when the table's preheat time has passed";
+               "; the robot asks for Moving Forward when the table's preheat time has passed";
       }
-      if (!running || data_.awaiting != Awaiting::ConfirmPreheat) {
-        return "Confirm preheat applies only while the robot asks for it" + where;
+      if (!running || data_.awaiting != Awaiting::MovingForward) {
+        return "Moving Forward applies only after preheat, while the robot asks for it" + where;
       }
       return {};
     case CommandKind::Pause: {
@@ -421,13 +424,13 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
   using core::CommandKind;
   ack.result = core::AckResult::Accepted;
   switch (command.kind) {
-    case CommandKind::MovingForward:
-      data_.moving_forward_given = true;
+    case CommandKind::ReleaseMove:
+      data_.move_released = true;
       ack.reason = "driving to the next cutting position";
       break;
-    case CommandKind::ConfirmPreheat:
-      data_.preheat_confirmed = true;
-      ack.reason = "preheat confirmed; cutting oxygen opens";
+    case CommandKind::MovingForward:
+      data_.moving_forward_given = true;
+      ack.reason = "preheat judged right: cutting oxygen opens, the torch moves across the strip";
       break;
     case CommandKind::Pause:
       status_ = ProcedureStatus::Paused;
@@ -451,10 +454,11 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
           enterBehavior(0, now);
         } else if (behavior_index_ < cutIndexOf(BehaviorId::CheckSensorStatus4Cutting)) {
           navigation_guard_ = false;
+          data_.move_released = false;  // confirm each move: the move is released again
           enterBehavior(0, now);
         } else {
           cutting_guard_ = false;
-          data_.preheat_confirmed = false;
+          data_.moving_forward_given = false;
           enterBehavior(cutIndexOf(BehaviorId::CheckSensorStatus4Cutting), now);
         }
         ack.reason = "resumed at " + std::string(behaviorName(sequence()[behavior_index_]));
@@ -584,6 +588,7 @@ ControllerState Controller::state(core::SteadyTime now) const {
   s.cuts = data_.plan ? static_cast<int>(data_.plan->cut_x_m.size()) : 0;
   s.cuts_done = std::min(data_.cut_index, s.cuts);
   s.awaiting = data_.awaiting;
+  s.confirm_each_move = options_.procedure.confirm_each_move;
   s.note = data_.note;
   s.torch_lit = supervisor_.torchLit();
   s.faults = supervisor_.faults();

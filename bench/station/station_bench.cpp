@@ -376,10 +376,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "station_bench: the robot did not come up\n");
       return 1;
     }
-    // Driving: start, and Moving Forward once the robot asks.
+    // Driving: start; the robot moves to its first cut by itself.
     QTest::mouseClick(window.startButton(), Qt::LeftButton);
-    while (wait.elapsed() < 40000 && !window.movingForwardButton()->isEnabled()) processEvents(50);
-    QTest::mouseClick(window.movingForwardButton(), Qt::LeftButton);
+    while (wait.elapsed() < 40000 &&
+           !(window.robotState() && window.robotState()->drive_speed_mps > 0.05)) {
+      processEvents(50);
+    }
     processEvents(1000);
     const double seconds = quick ? 5.0 : 20.0;
     const double cpu0 = cpuSeconds();

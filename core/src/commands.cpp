@@ -6,9 +6,9 @@
 namespace apscr::core {
 namespace {
 constexpr std::array<std::string_view, kCommandKindCount> kCommandNames = {
-    "moving-forward", "confirm-preheat", "pause",           "resume",
-    "abort",          "reset",           "autonomous-mode", "manual-mode",
-    "take-control",   "release-control", "emergency-stop"};
+    "release-move", "moving-forward",  "pause",           "resume",
+    "abort",        "reset",           "autonomous-mode", "manual-mode",
+    "take-control", "release-control", "emergency-stop"};
 }  // namespace
 
 std::string_view commandKindName(CommandKind kind) {
@@ -21,6 +21,44 @@ std::optional<CommandKind> parseCommandKind(std::string_view name) {
     if (kCommandNames[i] == name) return static_cast<CommandKind>(i);
   }
   return std::nullopt;
+}
+
+std::string_view legacyCommandKindName(CommandKind kind) {
+  switch (kind) {
+    case CommandKind::MovingForward: return "confirm-preheat";
+    case CommandKind::ReleaseMove: return "moving-forward";
+    default: return commandKindName(kind);
+  }
+}
+
+std::string mapLegacyCommandNames(std::string_view text) {
+  // One pass from left to right, so a name already replaced is never replaced again
+  // ("confirm-preheat" becomes "moving-forward", which must not become "release-move").
+  struct Rename {
+    std::string_view from;
+    std::string_view to;
+  };
+  static constexpr std::array<Rename, 5> kRenames{{{"moving-forward", "release-move"},
+                                                   {"confirm-preheat", "moving-forward"},
+                                                   {"Moving Forward", "Release move"},
+                                                   {"Confirm Preheat", "Moving Forward"},
+                                                   {"Confirm preheat", "Moving Forward"}}};
+  std::string out;
+  out.reserve(text.size() + 16);
+  std::size_t i = 0;
+  while (i < text.size()) {
+    bool renamed = false;
+    for (const Rename& r : kRenames) {
+      if (text.substr(i, r.from.size()) == r.from) {
+        out += r.to;
+        i += r.from.size();
+        renamed = true;
+        break;
+      }
+    }
+    if (!renamed) out += text[i++];
+  }
+  return out;
 }
 
 std::string_view ackResultName(AckResult result) {

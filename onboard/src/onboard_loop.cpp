@@ -119,6 +119,7 @@ core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
   st.cuts = s.cuts;
   st.cuts_done = s.cuts_done;
   st.awaiting = static_cast<int>(s.awaiting);
+  st.confirm_each_move = s.confirm_each_move;
   st.note = s.note;
   st.flame = in.flame.valid && in.flame.value;
   st.torch_lit = s.torch_lit;

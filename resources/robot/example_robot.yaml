@@ -37,7 +37,8 @@ procedure:
   insertion_table: ../cutting/insertion_table.csv   # the cutting tables (Table 1 of the source)
   speed_table: ../cutting/speed_table.csv
   steer_gain_per_s: 1.0        # steering toward the fence line
-  preheat_confirm_timeout_s: 300   # the operator's go after preheat
+  preheat_confirm_timeout_s: 300   # how long the robot waits for Moving Forward after preheat
+  confirm_each_move: false     # true: the operator releases each move to the next cut
 safety:
   max_sensor_age_ms: 50        # an older reading stops the robot
   max_future_stamp_ms: 5       # a reading stamped in the future stops the robot

@@ -2,6 +2,8 @@
 
 #include <dds/ddsi/ddsi_cdrstream.h>
 
+#include <cstring>
+
 namespace apscr::link::detail {
 
 bool decodeCdr(const dds_topic_descriptor_t* desc, std::span<const std::uint8_t> bytes,
@@ -24,6 +26,23 @@ bool decodeCdr(const dds_topic_descriptor_t* desc, std::span<const std::uint8_t>
   (void)dds_stream_read(&is, static_cast<char*>(sample), desc->m_ops);
   dds_istream_fini(&is);
   return true;
+}
+
+// A generated sample as CDR bytes: the 4-byte encapsulation header (XCDR1, little-endian),
+// then Cyclone's own serialization of the sample.
+std::vector<std::uint8_t> encodeCdr(const dds_topic_descriptor_t& desc, const void* sample) {
+  dds_ostreamLE_t os{};
+  dds_ostreamLE_init(&os, 0, 1);
+  if (dds_stream_writeLE(&os, static_cast<const char*>(sample), desc.m_ops) == nullptr) {
+    dds_ostreamLE_fini(&os);
+    return {};  // the sample does not fit its type (a sequence over its bound)
+  }
+  std::vector<std::uint8_t> out(4 + os.x.m_index);
+  out[0] = 0x00;
+  out[1] = 0x01;  // CDR_LE
+  if (os.x.m_index > 0) std::memcpy(out.data() + 4, os.x.m_buffer, os.x.m_index);
+  dds_ostreamLE_fini(&os);
+  return out;
 }
 
 }  // namespace apscr::link::detail

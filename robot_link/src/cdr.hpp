@@ -17,6 +17,11 @@ namespace apscr::link::detail {
                              std::span<const std::uint8_t> bytes, void* sample,
                              std::vector<std::uint8_t>& scratch);
 
+/// A generated sample as CDR bytes (XCDR1, little-endian, with the encapsulation header);
+/// empty when the sample does not fit its type (a sequence over its bound).
+[[nodiscard]] std::vector<std::uint8_t> encodeCdr(const dds_topic_descriptor_t& desc,
+                                                  const void* sample);
+
 /// The same into a T (a generated struct).
 template <typename T>
 [[nodiscard]] bool decodeCdrAs(const dds_topic_descriptor_t* desc,

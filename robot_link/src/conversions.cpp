@@ -298,6 +298,7 @@ apscr_msg_RobotState toWire(const core::RobotStatus& st) {
   msg.procedure_elapsed_s = st.procedure_elapsed_s;
   copyBounded(msg.positioning, st.positioning);
   msg.position_m = st.position_m;
+  msg.confirm_each_move = st.confirm_each_move;
   return msg;
 }
 
@@ -394,6 +395,7 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   st.procedure_elapsed_s = msg.procedure_elapsed_s;
   if (!boundedToString(msg.positioning, st.positioning)) return std::nullopt;
   st.position_m = msg.position_m;
+  st.confirm_each_move = msg.confirm_each_move;
   return st;
 }
 

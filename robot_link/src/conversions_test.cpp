@@ -4,12 +4,19 @@
 // the conversions because it needs the wire types.
 #include "conversions.hpp"
 
+#include "apscr/link/session_recorder.hpp"
+#include "apscr/link/session_review.hpp"
+#include "apscr/recording/mcap_writer.hpp"
+#include "cdr.hpp"
 #include "dds_participant.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <memory>
 
@@ -334,6 +341,82 @@ TEST(WireChecks, SensorHealthRoundTripsAndRefusesOversizeCountsUnknownStatesAndB
   // More sensors than the message holds: refused on the way out, never cut.
   h.sensors.resize(core::kMaxSensors + 1, h.sensors[0]);
   EXPECT_FALSE(toWire(h).has_value());
+}
+
+// A recording made before "Moving Forward" became the go after preheat: its schema names wire
+// value 1 CMD_CONFIRM_PREHEAT and 0 CMD_MOVING_FORWARD, and the robot's answers name the
+// commands so. The review shows today's names for both.
+// Writes a recording of two commands (kinds 1 and 0) and the robot's refusal of the second,
+// under the schema text `idl`, and returns the review's event texts.
+std::vector<std::string> reviewedCommands(const std::string& idl, const std::string& reason) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("apscr_old_names_" + std::to_string(getpid()) + ".mcap");
+  std::vector<std::string> texts;
+  {
+    auto writer = recording::McapWriter::create(path.string());
+    EXPECT_TRUE(writer.ok());
+    if (!writer.ok()) return texts;
+    const auto cmd_schema = (*writer)->addSchema(topicTypeName(Topic::Command), "omgidl", idl);
+    const auto ack_schema = (*writer)->addSchema(topicTypeName(Topic::CommandAck), "omgidl", idl);
+    // A review opens only a recording of the link: one with the robot's state channel.
+    const auto state_schema = (*writer)->addSchema(topicTypeName(Topic::RobotState), "omgidl", idl);
+    EXPECT_TRUE((*writer)->addChannel(*state_schema, topicName(Topic::RobotState), "cdr").ok());
+    const auto cmd_channel = (*writer)->addChannel(*cmd_schema, topicName(Topic::Command), "cdr");
+    const auto ack_channel =
+        (*writer)->addChannel(*ack_schema, topicName(Topic::CommandAck), "cdr");
+    const recording::TimeNs t0 = 1'700'000'000'000'000'000ULL;
+    for (std::uint32_t seq = 1; seq <= 2; ++seq) {
+      const auto kind =
+          seq == 1 ? core::CommandKind::MovingForward : core::CommandKind::ReleaseMove;
+      const apscr_msg_OperatorCommand cmd =
+          toWire(core::OperatorCommand{"st#" + std::to_string(seq), "st", seq, kind, 0});
+      const std::vector<std::uint8_t> bytes = encodeCdr(apscr_msg_OperatorCommand_desc, &cmd);
+      EXPECT_FALSE(bytes.empty());
+      EXPECT_TRUE((*writer)->write(*cmd_channel, seq, t0 + seq * 1'000'000, t0, bytes).ok());
+    }
+    core::CommandAck ack;
+    ack.command_id = "st#2";
+    ack.sender = "st";
+    ack.seq = 2;
+    ack.result = core::AckResult::Rejected;
+    ack.reason = reason;
+    const apscr_msg_CommandAck wire = toWire(ack);
+    const std::vector<std::uint8_t> bytes = encodeCdr(apscr_msg_CommandAck_desc, &wire);
+    EXPECT_TRUE((*writer)->write(*ack_channel, 1, t0 + 3'000'000, t0, bytes).ok());
+    EXPECT_TRUE((*writer)->close().ok());
+  }
+  auto review = SessionReview::open(path.string());
+  EXPECT_TRUE(review.ok()) << review.status().message();
+  const std::atomic<bool> cancel{false};
+  if (review.ok() && (*review)->index({}, cancel).ok()) {
+    for (const ReviewEvent& e : (*review)->events()) texts.push_back(e.text);
+  }
+  std::filesystem::remove(path);
+  return texts;
+}
+
+// A recording made before "Moving Forward" became the go after preheat: its schema names wire
+// value 1 CMD_CONFIRM_PREHEAT and 0 CMD_MOVING_FORWARD, and the robot's answers name the
+// commands so. The review shows today's names for both; today's recordings are left as written.
+TEST(OldRecordings, TheirCommandsAndTheRobotsAnswersTakeTodaysNames) {
+  std::string idl = SessionRecorder::idlText();
+  const std::string today = "CMD_RELEASE_MOVE, CMD_MOVING_FORWARD,";
+  const auto at = idl.find(today);
+  ASSERT_NE(at, std::string::npos);
+  const std::string today_idl = idl;
+  idl.replace(at, today.size(), "CMD_MOVING_FORWARD, CMD_CONFIRM_PREHEAT,");
+  const std::string reason =
+      "Moving Forward applies only while the robot waits at a cutting position";
+  const std::vector<std::string> old = reviewedCommands(idl, reason);
+  ASSERT_EQ(old.size(), 3U);
+  EXPECT_EQ(old[0], "command: moving-forward from st");
+  EXPECT_EQ(old[1], "command: release-move from st");
+  EXPECT_EQ(old[2],
+            "refused: Release move applies only while the robot waits at a cutting "
+            "position");
+  const std::vector<std::string> now = reviewedCommands(today_idl, reason);
+  ASSERT_EQ(now.size(), 3U);
+  EXPECT_EQ(now[2], "refused: " + reason);
 }
 
 }  // namespace

@@ -39,23 +39,6 @@ namespace {
 constexpr const char* kCeilingType = "apscr::msg::CeilingFrameFull";
 constexpr const char* kRgbdType = "apscr::msg::RgbdFrameFull";
 
-// A generated sample as CDR bytes: the 4-byte encapsulation header (XCDR1, little-endian),
-// then Cyclone's own serialization of the sample.
-std::vector<std::uint8_t> encodeCdr(const dds_topic_descriptor_t& desc, const void* sample) {
-  dds_ostreamLE_t os{};
-  dds_ostreamLE_init(&os, 0, 1);
-  if (dds_stream_writeLE(&os, static_cast<const char*>(sample), desc.m_ops) == nullptr) {
-    dds_ostreamLE_fini(&os);
-    return {};  // the sample does not fit its type (a sequence over its bound)
-  }
-  std::vector<std::uint8_t> out(4 + os.x.m_index);
-  out[0] = 0x00;
-  out[1] = 0x01;  // CDR_LE
-  if (os.x.m_index > 0) std::memcpy(out.data() + 4, os.x.m_buffer, os.x.m_index);
-  dds_ostreamLE_fini(&os);
-  return out;
-}
-
 // Decodes into a zeroed generated sample whose sequences the decoder allocates; frees them
 // when it goes.
 template <typename T>
@@ -137,7 +120,7 @@ struct FrameRecorder::Impl {
       m.pixels._length = m.pixels._maximum = static_cast<std::uint32_t>(c->pixels->size());
       m.pixels._buffer = const_cast<std::uint8_t*>(c->pixels->data());  // read only
       m.pixels._release = false;
-      bytes = encodeCdr(apscr_msg_CeilingFrameFull_desc, &m);
+      bytes = detail::encodeCdr(apscr_msg_CeilingFrameFull_desc, &m);
       channel = ceiling_channel;
       sequence = ceiling_sequence++;
     } else {
@@ -152,7 +135,7 @@ struct FrameRecorder::Impl {
       m.gray._buffer = const_cast<std::uint8_t*>(r.gray->data());
       m.depth._length = m.depth._maximum = static_cast<std::uint32_t>(r.depth->size());
       m.depth._buffer = const_cast<std::uint16_t*>(r.depth->data());
-      bytes = encodeCdr(apscr_msg_RgbdFrameFull_desc, &m);
+      bytes = detail::encodeCdr(apscr_msg_RgbdFrameFull_desc, &m);
       channel = rgbd_channel;
       sequence = rgbd_sequence++;
     }

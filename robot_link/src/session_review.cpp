@@ -199,6 +199,14 @@ Status SessionReview::index(const std::function<void(double)>& progress,
   double sigma_m = -1.0;     // the newest pose's, for the trends
   double fix_rms_px = -1.0;  // the newest fix's
   std::uint64_t undecodable = 0;
+  // A recording made before "Moving Forward" became the go after preheat: its schema's
+  // CommandKind reads "CMD_MOVING_FORWARD, CMD_CONFIRM_PREHEAT". The values mean what they meant
+  // (decoded kinds take today's names); the texts the robot wrote name commands the old way and are
+  // mapped.
+  const auto& schemas = impl_->reader.summary().schemas;
+  const bool old_command_names = std::any_of(schemas.begin(), schemas.end(), [](const auto& kv) {
+    return kv.second.data.find("CMD_MOVING_FORWARD, CMD_CONFIRM_PREHEAT") != std::string::npos;
+  });
   const Status read = impl_->reader.readAll(
       [&](const recording::Channel& c, const recording::MessageView& m) {
         if (cancel.load()) return false;
@@ -273,7 +281,10 @@ Status SessionReview::index(const std::function<void(double)>& progress,
                   ? detail::fromWire(msg)
                   : std::nullopt;
           if (ack && ack->result == core::AckResult::Rejected) {
-            events.push_back({m.log_time, ReviewEventKind::Command, "refused: " + ack->reason});
+            events.push_back(
+                {m.log_time, ReviewEventKind::Command,
+                 "refused: " +
+                     (old_command_names ? core::mapLegacyCommandNames(ack->reason) : ack->reason)});
           }
         }
         return true;

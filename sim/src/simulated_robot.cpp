@@ -64,6 +64,7 @@ void InvariantMonitor::onCommand(const core::OperatorCommand& command,
     resume_accepted_ = true;
   }
   if (command.kind == core::CommandKind::Reset) reset_accepted_ = true;
+  if (command.kind == core::CommandKind::MovingForward) moving_forward_accepted_ = true;
 }
 
 void InvariantMonitor::observe(const behaviors::Controller& controller, const CuttingPlant& plant,
@@ -171,6 +172,16 @@ void InvariantMonitor::observe(const behaviors::Controller& controller, const Cu
     record("the torch moved back over a finished part of the cut", now);
     moved_back_reported_ = true;
   }
+  // The cutting oxygen opens only on the operator's Moving Forward (the source's go after the
+  // preheat a person judged), one opening per go: a cut re-entered after a fault waits again.
+  if (output.cutting_oxygen_valve && !prev_cutting_oxygen_) {
+    if (!moving_forward_accepted_) {
+      record("the cutting oxygen opened without the operator's Moving Forward", now);
+    }
+    moving_forward_accepted_ = false;
+  }
+  if (faulted || status != ProcedureStatus::Running) moving_forward_accepted_ = false;
+  prev_cutting_oxygen_ = output.cutting_oxygen_valve;
   prev_faulted_ = faulted;
   prev_estop_ = estop;
   prev_speed_ = std::abs(truth.drive_speed_mps);

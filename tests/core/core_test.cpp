@@ -80,6 +80,33 @@ TEST(Commands, EveryKindHasANameThatParsesBack) {
   EXPECT_EQ(commandKindName(static_cast<CommandKind>(200)), "unknown");
 }
 
+TEST(Commands, MovingForwardIsTheGoAfterPreheatOnTheOldConfirmPreheatsWireValue) {
+  // The source's "Moving Forward" answers the preheat; the old name of that act was
+  // confirm-preheat, wire value 1, and the old moving-forward (0) was the move's release.
+  EXPECT_EQ(static_cast<int>(CommandKind::MovingForward), 1);
+  EXPECT_EQ(static_cast<int>(CommandKind::ReleaseMove), 0);
+  EXPECT_EQ(commandKindName(CommandKind::MovingForward), "moving-forward");
+  EXPECT_EQ(commandKindName(CommandKind::ReleaseMove), "release-move");
+  EXPECT_FALSE(parseCommandKind("confirm-preheat").has_value());
+  EXPECT_EQ(legacyCommandKindName(CommandKind::MovingForward), "confirm-preheat");
+  EXPECT_EQ(legacyCommandKindName(CommandKind::ReleaseMove), "moving-forward");
+  EXPECT_EQ(legacyCommandKindName(CommandKind::Pause), "pause");
+}
+
+TEST(Commands, AnOldRecordingsTextTakesTodaysNamesInOnePass) {
+  // The old moving-forward becomes release-move, and the confirm-preheat that becomes
+  // moving-forward is not renamed a second time.
+  EXPECT_EQ(mapLegacyCommandNames("command: confirm-preheat from st-1: accepted; then "
+                                  "moving-forward from st-1"),
+            "command: moving-forward from st-1: accepted; then release-move from st-1");
+  EXPECT_EQ(mapLegacyCommandNames("Confirm preheat applies only while the robot asks for it"),
+            "Moving Forward applies only while the robot asks for it");
+  EXPECT_EQ(mapLegacyCommandNames("Moving Forward applies only while the robot waits"),
+            "Release move applies only while the robot waits");
+  EXPECT_EQ(mapLegacyCommandNames("paused; motion stops"), "paused; motion stops");
+  EXPECT_EQ(mapLegacyCommandNames(""), "");
+}
+
 }  // namespace
 TEST(Pose2WithCovariance, PositionSigmaIsTheLargerSemiAxisOfTheEllipse) {
   core::Pose2WithCovariance p;

@@ -107,7 +107,10 @@ class StationWithRobot : public ::testing::Test {
   void SetUp() override {
     config_ = test::isolatedLinkConfig("station-gui");
     auto args = test::linkArgs(config_);
-    args.insert(args.begin(), {"--sim", "--speed-mps", "0.5", "--time-scale", "4"});
+    // Confirm each move: the operator releases the move to the first cut (the policy a plant
+    // may choose; the source's own, autonomous moves are StationCut's).
+    args.insert(args.begin(),
+                {"--sim", "--speed-mps", "0.5", "--time-scale", "4", "--confirm-each-move"});
     onboard_ = std::make_unique<test::ChildProcess>(APSCR_ONBOARD_EXE, args);
     app::StationOptions options;
     options.recordings_dir = recordings_;
@@ -129,16 +132,22 @@ class StationWithRobot : public ::testing::Test {
   std::unique_ptr<app::MainWindow> window_;
 };
 
-TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
+TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
   widgets::MapView* map = window_->mapView();
-  // Before the start the robot stands still, and Moving Forward is not offered: the button
-  // says why.
+  // Before the start the robot stands still, and the release of the move is not offered: the
+  // button says why. The station shows the policy the robot's configuration is under.
   QPushButton* start = window_->startButton();
-  QPushButton* forward = window_->movingForwardButton();
+  QPushButton* forward = window_->releaseMoveButton();
   ASSERT_TRUE(waitFor([&] { return start->isEnabled(); }, 5000)) << start->toolTip().toStdString();
+  EXPECT_TRUE(window_->movePolicyLabel()->text().contains("released by the operator"))
+      << window_->movePolicyLabel()->text().toStdString();
+  EXPECT_TRUE(forward->isVisible());
   EXPECT_FALSE(forward->isEnabled());
-  EXPECT_TRUE(forward->toolTip().contains("waits at a cutting position"))
+  EXPECT_TRUE(forward->toolTip().contains("waits to move to the next cut"))
       << forward->toolTip().toStdString();
+  EXPECT_FALSE(window_->movingForwardButton()->isEnabled());
+  EXPECT_TRUE(window_->movingForwardButton()->toolTip().contains("after preheat"))
+      << window_->movingForwardButton()->toolTip().toStdString();
   EXPECT_TRUE(window_->procedureLabel()->text().contains("not started"))
       << window_->procedureLabel()->text().toStdString();
   EXPECT_TRUE(window_->safetyLabel()->text().startsWith("Safe"));
@@ -182,13 +191,13 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   window_->eventTextFilter()->clear();
   window_->eventKindFilter()->setCurrentIndex(0);
   EXPECT_EQ(shown().size(), window_->eventLog()->count());
-  // The robot checks itself, aligns, measures, and asks for Moving Forward.
+  // The robot checks itself, aligns, measures, and asks for the release of the move.
   ASSERT_TRUE(waitFor([&] { return forward->isEnabled(); }, 15000))
       << window_->procedureLabel()->text().toStdString();
-  EXPECT_TRUE(window_->procedureLabel()->text().contains("MOVING FORWARD"))
+  EXPECT_TRUE(window_->procedureLabel()->text().contains("RELEASE THE MOVE"))
       << window_->procedureLabel()->text().toStdString();
-  // The safety panel: every interlock clear, and Moving Forward accepted now while Confirm
-  // Preheat says why not.
+  // The safety panel: every interlock clear, and release-move accepted now while Moving
+  // Forward (the go after preheat) says why not.
   app::SafetyPanel* safety = window_->safetyPanel();
   ASSERT_EQ(safety->interlocks()->rowCount(), 19);  // one row per fault cause
   // What positions the robot: the fused pose (the simulated ceiling gives it fixes).
@@ -204,9 +213,9 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
     }
     return QString("no row");
   };
-  EXPECT_EQ(command_row("moving-forward"), "accepted");
-  EXPECT_NE(command_row("confirm-preheat"), "accepted");
-  EXPECT_FALSE(command_row("confirm-preheat").isEmpty());
+  EXPECT_EQ(command_row("release-move"), "accepted");
+  EXPECT_NE(command_row("moving-forward"), "accepted");
+  EXPECT_FALSE(command_row("moving-forward").isEmpty());
   EXPECT_EQ(command_row("emergency-stop"), "accepted");
   // Standing still, the map is not drawn again: nothing on it changes by half a pixel.
   const int still0 = map->renderCount();
@@ -313,8 +322,8 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   EXPECT_LE(static_cast<std::uint64_t>(renders), refreshes + 5)
       << renders << " renders in " << refreshes << " refresh ticks";
 
-  // At the first cut the robot finds the edge, ignites, preheats and asks for Confirm Preheat.
-  auto* confirm = qobject_cast<widgets::HoldButton*>(window_->confirmPreheatButton());
+  // At the first cut the robot finds the edge, ignites, preheats and asks for Moving Forward.
+  auto* confirm = qobject_cast<widgets::HoldButton*>(window_->movingForwardButton());
   ASSERT_NE(confirm, nullptr);
   ASSERT_TRUE(waitFor([&] { return confirm->isEnabled(); }, 40000))
       << window_->procedureLabel()->text().toStdString();
@@ -337,9 +346,13 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   QTest::qWait(500);
   QTest::mouseRelease(confirm, Qt::LeftButton);
   const auto* sent = window_->commands().latest();
-  EXPECT_EQ(sent->command.kind, core::CommandKind::ConfirmPreheat);
+  EXPECT_EQ(sent->command.kind, core::CommandKind::MovingForward);
   ASSERT_TRUE(waitFor([&] { return sent->state != CommandState::Pending; }, 3000));
   EXPECT_EQ(sent->state, CommandState::Accepted) << sent->reason;
+  // And the torch moves across the strip: the cutting oxygen opens.
+  EXPECT_TRUE(waitFor(
+      [&] { return window_->robotState() && window_->robotState()->cutting_oxygen_valve; }, 10000))
+      << window_->procedureLabel()->text().toStdString();
   // Recorded: the operator, the command, the torch as shown, and the camera frame.
   const std::string record = window_->lastConfirmationRecord();
   ASSERT_FALSE(record.empty());
@@ -357,9 +370,9 @@ TEST_F(StationWithRobot, StartThenMovingForwardDrivesTheRobotAndTheMapFollows) {
   EXPECT_TRUE(std::filesystem::exists(frame)) << frame;
 }
 
-// Holds Confirm Preheat for its 2 s and waits for the robot's answer.
+// Holds "Preheat OK: Moving Forward" for its 2 s and waits for the robot's answer.
 void holdToConfirm(app::MainWindow& window) {
-  auto* confirm = window.confirmPreheatButton();
+  auto* confirm = window.movingForwardButton();
   ASSERT_TRUE(waitFor([&] { return confirm->isEnabled(); }, 60000))
       << window.procedureLabel()->text().toStdString();
   const std::string before =
@@ -373,7 +386,7 @@ void holdToConfirm(app::MainWindow& window) {
       4000));
   QTest::mouseRelease(confirm, Qt::LeftButton);
   const auto* sent = window.commands().latest();
-  ASSERT_EQ(sent->command.kind, core::CommandKind::ConfirmPreheat);
+  ASSERT_EQ(sent->command.kind, core::CommandKind::MovingForward);
   ASSERT_TRUE(waitFor([&] { return sent->state != CommandState::Pending; }, 3000));
   ASSERT_EQ(sent->state, CommandState::Accepted) << sent->reason;
 }
@@ -406,10 +419,12 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
   ASSERT_GE(sim->faultBox()->findText("flame-loss"), 0);
   EXPECT_GE(sim->faultBox()->findText("backfire"), 0);
 
+  // The source's policy: the robot moves to each cut by itself; no release is offered.
+  ASSERT_TRUE(waitFor([&] { return window.robotState().has_value(); }, 5000));
+  EXPECT_TRUE(window.movePolicyLabel()->text().contains("autonomous"))
+      << window.movePolicyLabel()->text().toStdString();
+  EXPECT_FALSE(window.releaseMoveButton()->isVisible());
   QTest::mouseClick(window.startButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return window.movingForwardButton()->isEnabled(); }, 20000))
-      << window.procedureLabel()->text().toStdString();
-  QTest::mouseClick(window.movingForwardButton(), Qt::LeftButton);
   holdToConfirm(window);
   // Cutting: the torch panel shows the flame lit and the cutting oxygen open.
   ASSERT_TRUE(waitFor(
@@ -507,10 +522,15 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
   EXPECT_EQ(window.commands().latest()->state, CommandState::Accepted)
       << window.commands().latest()->reason;
   holdToConfirm(window);
-  // The cut is finished this time, and the robot asks to move on to the next one.
+  // The cut is finished this time, and the robot drives on to the next one by itself.
   ASSERT_TRUE(waitFor([&] { return window.robotState()->cuts_done >= 1; }, 60000))
       << window.procedureLabel()->text().toStdString();
-  EXPECT_TRUE(waitFor([&] { return window.movingForwardButton()->isEnabled(); }, 30000))
+  EXPECT_TRUE(waitFor(
+      [&] {
+        return window.robotState()->behavior_name == "MovingNextCuttingPosition" &&
+               window.robotState()->drive_command_mps > 0.05;
+      },
+      30000))
       << window.procedureLabel()->text().toStdString();
   EXPECT_TRUE(window.robotState()->faults.empty());
   EXPECT_TRUE(waitFor([&] { return map->cutLineCounts()[0] == 1; }, 2000)) << "the first cut done";

@@ -120,11 +120,12 @@ TEST(DryRun, BadOptionsExit2NamingTheProblem) {
 // same plan, same cuts and phases; every phase the robot runs by itself lasts what it lasts on
 // the built-in plant (within 1 %, or a second for the short ones: the two plants draw their
 // sensor noise at different instants, and the board carries readings quantized by the register
-// map, so a settling check may hold some ticks later), every kerf through, nothing latched. The two
-// phases that wait for the scripted operator (Moving Forward, the preheat confirmation) are left
-// out: at this time scale the board's loop runs as fast as the bus lets it (about 100 plant seconds
-// a second), behind its scale, and answers commands between bursts of ticks, so the operator's
-// reaction costs it more plant time than the built-in plant.
+// map, so a settling check may hold some ticks later), every kerf through, nothing latched. The
+// phase that waits for the scripted operator (Preheating4Cutting, which ends on the operator's
+// Moving Forward) is left out: at this time scale the board's loop runs as fast as the bus lets
+// it (about 100 plant seconds a second), behind its scale, and answers commands between bursts
+// of ticks, so the operator's reaction costs it more plant time than the built-in plant. The
+// move to each cut is the robot's own and is compared.
 TEST(DryRun, ThroughTheIoBoardSimulatorTheCutsMatchTheBuiltInPlant) {
   const std::string strip = "--strip 1.5x40x0.08 --time-scale 300 --operator-delay 5";
   const DryRunResult direct = dryRun(strip);
@@ -147,7 +148,7 @@ TEST(DryRun, ThroughTheIoBoardSimulatorTheCutsMatchTheBuiltInPlant) {
     for (std::size_t k = 0; k < pa.size(); ++k) {
       ASSERT_EQ(pb[k]["name"], pa[k]["name"]) << "cut " << i + 1;
       const std::string name = pa[k]["name"];
-      if (name == "MovingNextCuttingPosition" || name == "Preheating4Cutting") continue;
+      if (name == "Preheating4Cutting") continue;
       const double da = pa[k]["end_s"].get<double>() - pa[k]["start_s"].get<double>();
       const double db = pb[k]["end_s"].get<double>() - pb[k]["start_s"].get<double>();
       EXPECT_NEAR(db, da, std::max(1.0, 0.01 * da)) << "cut " << i + 1 << " " << name;

@@ -81,14 +81,19 @@ class OnboardProcess : public ::testing::Test {
     return std::nullopt;
   }
 
-  // Starts the procedure and drives on to the first cutting position.
-  void startAndMoveForward() {
+  // Starts the procedure; the robot drives on to the first cutting position by itself (the
+  // source's MovingNextCuttingPosition needs no one's word).
+  void startAndDriveToTheFirstCut() {
     const auto start = sendUntilAccepted(core::CommandKind::AutonomousMode);
     ASSERT_TRUE(start.has_value());
     ASSERT_EQ(start->result, core::AckResult::Accepted) << start->reason;
-    ASSERT_TRUE(waitForState([](const core::RobotStatus& st) { return st.awaiting == 2; },
-                             milliseconds(15000)))
-        << "the robot never asked for Moving Forward; it says: "
+    ASSERT_TRUE(waitForState(
+        [](const core::RobotStatus& st) {
+          return st.behavior_name == "MovingNextCuttingPosition" && st.step_index == 1 &&
+                 st.awaiting == 0;
+        },
+        milliseconds(15000)))
+        << "the robot never drove to its first cut; it says: "
         << (station_->latestState()
                 ? station_->latestState()->first.status_name + " " +
                       station_->latestState()->first.behavior_name + " " +
@@ -98,9 +103,6 @@ class OnboardProcess : public ::testing::Test {
                            ? std::string()
                            : " fault: " + station_->latestState()->first.faults[0].detail)
                 : std::string("no state"));
-    const auto mf = roundTrip(core::CommandKind::MovingForward, milliseconds(2000));
-    ASSERT_TRUE(mf.has_value());
-    ASSERT_EQ(mf->first.result, core::AckResult::Accepted) << mf->first.reason;
   }
 
   link::LinkConfig config_;
@@ -111,7 +113,7 @@ class OnboardProcess : public ::testing::Test {
 TEST_F(OnboardProcess, PublishesPosesAtFiftyHertzAlongTheFence) {
   // No camera: the rate of the pose stream alone (sanitizer builds render slowly).
   start({"--speed-mps", "0.5", "--time-scale", "4", "--camera-every", "0"});
-  startAndMoveForward();
+  startAndDriveToTheFirstCut();
   (void)station_->takePoses();
   (void)station_->takePoses();
   const auto t0 = Clock::now();
@@ -141,8 +143,7 @@ TEST_F(OnboardProcess, CommandIsAcknowledgedWithin100ms) {
     ASSERT_TRUE(r.has_value()) << "command " << i << " not acknowledged";
     // Before the procedure starts, Moving Forward does not apply: rejected with the reason.
     EXPECT_EQ(r->first.result, core::AckResult::Rejected);
-    EXPECT_NE(r->first.reason.find("waits at a cutting position"), std::string::npos)
-        << r->first.reason;
+    EXPECT_NE(r->first.reason.find("only after preheat"), std::string::npos) << r->first.reason;
     ms.push_back(std::chrono::duration<double, std::milli>(r->second).count());
   }
   std::sort(ms.begin(), ms.end());
@@ -163,7 +164,7 @@ TEST_F(OnboardProcess, RunsTheProcedureOnCommandAndPublishesItsState) {
   EXPECT_TRUE(idle->command_blockers[static_cast<int>(core::CommandKind::AutonomousMode)].empty());
   EXPECT_FALSE(idle->command_blockers[static_cast<int>(core::CommandKind::MovingForward)].empty());
   const double x0 = station_->latestPose()->pose.pose.x_m;
-  startAndMoveForward();
+  startAndDriveToTheFirstCut();
   const auto driving = waitForState(
       [](const core::RobotStatus& st) {
         return st.behavior_name == "MovingNextCuttingPosition" && st.step_index == 1;
@@ -189,7 +190,7 @@ TEST_F(OnboardProcess, RunsTheProcedureOnCommandAndPublishesItsState) {
 // The emergency stop is answered as it arrives (not at the next loop iteration) and latches.
 TEST_F(OnboardProcess, EmergencyStopLatchesAtOnceAndOnlyAResetClearsIt) {
   start({"--speed-mps", "0.5", "--camera-every", "0", "--forward-camera-every", "0"});
-  startAndMoveForward();
+  startAndDriveToTheFirstCut();
   ASSERT_TRUE(
       waitForState([](const auto& st) { return st.drive_command_mps > 0.05; }, milliseconds(5000)));
   const auto stop = roundTrip(core::CommandKind::EmergencyStop, milliseconds(2000));
@@ -467,7 +468,7 @@ TEST_F(OnboardProcess, PublishesLandmarkFixesThatAgreeWithTheFusedPose) {
 // health says so while the robot drives.
 TEST_F(OnboardProcess, PublishesTheFusedPoseWithItsLocalizationHealth) {
   start({"--speed-mps", "0.3"});
-  startAndMoveForward();
+  startAndDriveToTheFirstCut();
   std::optional<link::PoseSample> pose;
   const auto deadline = Clock::now() + milliseconds(8000);
   while (Clock::now() < deadline) {

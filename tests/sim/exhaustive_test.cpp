@@ -31,8 +31,8 @@ enum class Event {
   StuckValve,
   Tilt,
   LinkLoss,
-  ConfirmPreheat,
   MovingForward,
+  ReleaseMove,
   Pause,
   Resume,
   Abort,
@@ -78,8 +78,8 @@ void apply(test::SimRun& run, Event e, Coverage& coverage) {
     case Event::StuckValve: inject(sim::PlantFault::StuckValve); break;
     case Event::Tilt: inject(sim::PlantFault::Tilt); break;
     case Event::LinkLoss: inject(sim::PlantFault::LinkLoss); break;
-    case Event::ConfirmPreheat: command(core::CommandKind::ConfirmPreheat); break;
     case Event::MovingForward: command(core::CommandKind::MovingForward); break;
+    case Event::ReleaseMove: command(core::CommandKind::ReleaseMove); break;
     case Event::Pause: command(core::CommandKind::Pause); break;
     case Event::Resume: command(core::CommandKind::Resume); break;
     case Event::Abort: command(core::CommandKind::Abort); break;

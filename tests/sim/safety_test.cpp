@@ -153,9 +153,8 @@ TEST(Safety, ACommandThatDoesNotApplyIsRejectedWithTheReasonAndChangesNothing) {
   test::SimRun run(shortStrip());
   run.setOperator(false);
   for (const core::CommandKind kind :
-       {core::CommandKind::MovingForward, core::CommandKind::ConfirmPreheat,
-        core::CommandKind::Pause, core::CommandKind::Resume, core::CommandKind::Abort,
-        core::CommandKind::Reset}) {
+       {core::CommandKind::ReleaseMove, core::CommandKind::MovingForward, core::CommandKind::Pause,
+        core::CommandKind::Resume, core::CommandKind::Abort, core::CommandKind::Reset}) {
     const core::CommandAck ack = run.send(kind);
     EXPECT_EQ(ack.result, core::AckResult::Rejected) << core::commandKindName(kind);
     EXPECT_FALSE(ack.reason.empty());
@@ -163,21 +162,18 @@ TEST(Safety, ACommandThatDoesNotApplyIsRejectedWithTheReasonAndChangesNothing) {
   EXPECT_EQ(run.controller().mode(), behaviors::Mode::Idle);
   EXPECT_EQ(run.controller().status(), ProcedureStatus::NotStarted);
   ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
-  // Preheating: confirming before the table's preheat time is refused, naming the time.
-  ASSERT_TRUE(
-      run.runUntil([&] { return run.controller().behavior() == BehaviorId::Preheating4Cutting; },
-                   minutes(10)) ||
-      run.controller().data().awaiting == behaviors::Awaiting::MovingForward);
-  if (run.controller().data().awaiting == behaviors::Awaiting::MovingForward) {
-    ASSERT_EQ(run.send(core::CommandKind::MovingForward).result, core::AckResult::Accepted);
-    ASSERT_TRUE(
-        run.runUntil([&] { return run.controller().behavior() == BehaviorId::Preheating4Cutting; },
-                     minutes(10)));
-  }
-  const core::CommandAck early = run.send(core::CommandKind::ConfirmPreheat);
+  // The move to the first cut is the robot's own (confirm each move is off): release-move is
+  // refused, naming the policy, and the robot reaches preheat without anyone's word.
+  const core::CommandAck release = run.send(core::CommandKind::ReleaseMove);
+  EXPECT_EQ(release.result, core::AckResult::Rejected);
+  EXPECT_NE(release.reason.find("confirm each move is off"), std::string::npos) << release.reason;
+  ASSERT_TRUE(run.runUntil(
+      [&] { return run.controller().behavior() == BehaviorId::Preheating4Cutting; }, minutes(10)));
+  // Preheating: Moving Forward before the table's preheat time is refused, naming the time.
+  const core::CommandAck early = run.send(core::CommandKind::MovingForward);
   EXPECT_EQ(early.result, core::AckResult::Rejected);
   EXPECT_NE(early.reason.find("preheating"), std::string::npos) << early.reason;
-  EXPECT_FALSE(run.controller().data().preheat_confirmed);
+  EXPECT_FALSE(run.controller().data().moving_forward_given);
   // A lit torch cannot pause, and manual mode is refused while the procedure runs.
   const core::CommandAck pause = run.send(core::CommandKind::Pause);
   EXPECT_EQ(pause.result, core::AckResult::Rejected);
@@ -189,6 +185,59 @@ TEST(Safety, ACommandThatDoesNotApplyIsRejectedWithTheReasonAndChangesNothing) {
   run.runFor(seconds(1));
   EXPECT_FALSE(run.plant().truth().gas_flowing);
   EXPECT_FALSE(run.plant().truth().flame_lit);
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
+TEST(Safety, MovingForwardAfterPreheatIsTheOnlyWordTheRobotNeedsForACut) {
+  // The source: the move to each cutting position is autonomous (MovingNextCuttingPosition),
+  // and the one human act of a cut is "Moving Forward" once the preheat is judged right.
+  test::SimRun run(shortStrip());
+  run.setOperator(false);
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil(
+      [&] { return run.controller().data().awaiting == behaviors::Awaiting::MovingForward; },
+      minutes(20)));
+  EXPECT_EQ(run.controller().behavior(), BehaviorId::Preheating4Cutting);
+  EXPECT_FALSE(run.plant().truth().cutting_oxygen);
+  const core::CommandAck go = run.send(core::CommandKind::MovingForward);
+  ASSERT_EQ(go.result, core::AckResult::Accepted) << go.reason;
+  ASSERT_TRUE(run.runUntil([&] { return run.plant().truth().cutting_oxygen; }, minutes(1)));
+  EXPECT_EQ(run.controller().behavior(), BehaviorId::SetFinishingPosition4Cutting);
+  // The cut done, the robot drives on to the next cut by itself.
+  ASSERT_TRUE(run.runUntil(
+      [&] {
+        return run.controller().data().cut_index == 1 &&
+               run.controller().behavior() == BehaviorId::MovingNextCuttingPosition &&
+               run.plant().truth().drive_speed_mps > 0.2;
+      },
+      minutes(30)));
+  EXPECT_FALSE(run.controller().state(run.now()).confirm_each_move);
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
+TEST(Safety, ConfirmEachMoveHoldsTheRobotUntilTheOperatorReleasesTheMove) {
+  sim::SimulatedRobotOptions options = shortStrip();
+  options.controller.procedure.confirm_each_move = true;
+  test::SimRun run(options);
+  run.setOperator(false);
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil(
+      [&] { return run.controller().data().awaiting == behaviors::Awaiting::ReleaseMove; },
+      minutes(10)));
+  EXPECT_EQ(run.controller().behavior(), BehaviorId::MovingNextCuttingPosition);
+  EXPECT_TRUE(run.controller().state(run.now()).confirm_each_move);
+  run.runFor(seconds(2));  // any motion of the alignment brakes to a stop
+  const double x = run.plant().truePose().x_m;
+  run.runFor(minutes(30));  // no timeout: the robot waits for a person as long as it takes
+  EXPECT_NEAR(run.plant().truePose().x_m, x, 1e-6);
+  EXPECT_EQ(run.controller().data().awaiting, behaviors::Awaiting::ReleaseMove);
+  EXPECT_FALSE(run.controller().supervisor().faulted());
+  // Moving Forward answers the preheat, not the move: refused, and nothing changes.
+  EXPECT_EQ(run.send(core::CommandKind::MovingForward).result, core::AckResult::Rejected);
+  EXPECT_EQ(run.controller().data().awaiting, behaviors::Awaiting::ReleaseMove);
+  const core::CommandAck release = run.send(core::CommandKind::ReleaseMove);
+  ASSERT_EQ(release.result, core::AckResult::Accepted) << release.reason;
+  ASSERT_TRUE(run.runUntil([&] { return run.plant().truth().drive_speed_mps > 0.2; }, minutes(1)));
   EXPECT_TRUE(run.robot().monitor().violations().empty());
 }
 
@@ -342,12 +391,12 @@ TEST(Safety, ACrowdOfNewOriginsDoesNotMakeTheRobotForgetAStationThatKeepsCommand
 }
 
 TEST(Safety, ARefusedCommandConsumesNoSequenceNumber) {
-  // A command numbered 4294967295 that is refused (here: confirm-preheat while nothing
+  // A command numbered 4294967295 that is refused (here: moving-forward while nothing
   // preheats) must not make every later command of its origin look like a replay.
   test::SimRun run(shortStrip(), seconds(1));
   ASSERT_TRUE(startAndDriveToTheFirstCut(run));
   const core::OperatorCommand huge{"st#4294967295", "st", 4294967295U,
-                                   core::CommandKind::ConfirmPreheat, 0};
+                                   core::CommandKind::MovingForward, 0};
   const core::CommandAck refused = run.robot().handle(huge, run.now());
   ASSERT_EQ(refused.result, core::AckResult::Rejected) << refused.reason;
   EXPECT_FALSE(refused.duplicate);
@@ -729,7 +778,7 @@ TEST(Behaviors, APrimitiveActionThatCannotFinishFailsWithItsReasonAndLeavesTheTo
        {},
        false,
        FaultCause::Timeout,
-       "'wait for the operator to confirm preheat' timed out after 300.0 s"},
+       "'wait for the operator's Moving Forward (preheat judged right)' timed out after 300.0 s"},
   };
   for (Case& k : cases) {
     k.options.faults = k.faults;
@@ -739,10 +788,10 @@ TEST(Behaviors, APrimitiveActionThatCannotFinishFailsWithItsReasonAndLeavesTheTo
     ASSERT_TRUE(run.runUntil(
         [&] {
           if (!k.confirm &&
-              run.controller().data().awaiting == behaviors::Awaiting::ConfirmPreheat) {
+              run.controller().data().awaiting == behaviors::Awaiting::MovingForward) {
             run.setOperator(false);
           }
-          confirmed_never = confirmed_never && !run.controller().data().preheat_confirmed;
+          confirmed_never = confirmed_never && !run.controller().data().moving_forward_given;
           return run.robot().settled();
         },
         hours(1)))

@@ -26,8 +26,9 @@ inline sim::SimulatedRobotOptions robotOptions(double length_m = 60.0, double th
   return o;
 }
 
-/// Drives a simulated robot tick by tick with an operator that confirms preheat and commands
-/// Moving Forward whenever asked, after `delay`.
+/// Drives a simulated robot tick by tick with an operator that gives Moving Forward after
+/// each preheat (and, with confirm each move on, releases each move) whenever asked, after
+/// `delay`.
 class SimRun {
  public:
   explicit SimRun(sim::SimulatedRobotOptions options,
@@ -53,9 +54,8 @@ class SimRun {
     if (awaiting != behaviors::Awaiting::Nothing && operator_enabled_) {
       if (!asked_since_) asked_since_ = now_;
       if (now_ - *asked_since_ >= delay_) {
-        (void)send(awaiting == behaviors::Awaiting::ConfirmPreheat
-                       ? core::CommandKind::ConfirmPreheat
-                       : core::CommandKind::MovingForward);
+        (void)send(awaiting == behaviors::Awaiting::MovingForward ? core::CommandKind::MovingForward
+                                                                  : core::CommandKind::ReleaseMove);
         asked_since_.reset();
       }
     } else {

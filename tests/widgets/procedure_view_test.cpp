@@ -5,12 +5,12 @@
 namespace apscr::widgets::model {
 namespace {
 
-core::RobotStatus waitingForMovingForward() {
+core::RobotStatus waitingForTheMovesRelease() {
   core::RobotStatus s;
   s.mode_name = "autonomous";
   s.status_name = "running";
   s.behavior_name = "MovingNextCuttingPosition";
-  s.step = "wait for the operator's Moving Forward";
+  s.step = "release of the move (confirm each move only)";
   s.step_index = 0;
   s.step_count = 2;
   s.step_elapsed_s = 12.0;
@@ -19,34 +19,39 @@ core::RobotStatus waitingForMovingForward() {
   s.cuts = 3;
   s.awaiting = 2;
   for (auto& b : s.command_blockers) b = "not now";
-  s.command_blockers[static_cast<int>(core::CommandKind::MovingForward)].clear();
+  s.command_blockers[static_cast<int>(core::CommandKind::ReleaseMove)].clear();
   return s;
 }
 
 TEST(CommandOffer, FollowsTheRobotsBlockersOnlyWhileTheLinkIsUpAndTheStateFresh) {
-  const auto state = std::optional<core::RobotStatus>(waitingForMovingForward());
-  EXPECT_TRUE(commandOffer(state, true, true, core::CommandKind::MovingForward).enabled);
-  const CommandOffer no = commandOffer(state, true, true, core::CommandKind::ConfirmPreheat);
+  const auto state = std::optional<core::RobotStatus>(waitingForTheMovesRelease());
+  EXPECT_TRUE(commandOffer(state, true, true, core::CommandKind::ReleaseMove).enabled);
+  const CommandOffer no = commandOffer(state, true, true, core::CommandKind::MovingForward);
   EXPECT_FALSE(no.enabled);
   EXPECT_EQ(no.why, "not now");
-  EXPECT_FALSE(commandOffer(state, false, true, core::CommandKind::MovingForward).enabled);
-  EXPECT_NE(commandOffer(state, true, false, core::CommandKind::MovingForward).why.find("link"),
+  EXPECT_FALSE(commandOffer(state, false, true, core::CommandKind::ReleaseMove).enabled);
+  EXPECT_NE(commandOffer(state, true, false, core::CommandKind::ReleaseMove).why.find("link"),
             std::string::npos);
-  EXPECT_FALSE(commandOffer(std::nullopt, true, true, core::CommandKind::MovingForward).enabled);
+  EXPECT_FALSE(commandOffer(std::nullopt, true, true, core::CommandKind::ReleaseMove).enabled);
 }
 
 TEST(ProcedureText, SaysTheCutTheBehaviorTheStepItsTimerAndWhatTheRobotWaitsFor) {
-  core::RobotStatus s = waitingForMovingForward();
+  core::RobotStatus s = waitingForTheMovesRelease();
   const std::string text = procedureText(s);
   EXPECT_NE(text.find("Cut 2 of 3"), std::string::npos) << text;
   EXPECT_NE(text.find("MovingNextCuttingPosition"), std::string::npos) << text;
   EXPECT_NE(text.find("step 1/2"), std::string::npos) << text;
   EXPECT_NE(text.find("12 s"), std::string::npos) << text;
-  EXPECT_NE(text.find("MOVING FORWARD"), std::string::npos) << text;
+  EXPECT_NE(text.find("RELEASE THE MOVE"), std::string::npos) << text;
+  EXPECT_EQ(text.find("MOVING FORWARD"), std::string::npos) << text;
+  s.awaiting = 1;  // after preheat: the source's Moving Forward
+  EXPECT_NE(procedureText(s).find("PREHEAT OK? MOVING FORWARD"), std::string::npos)
+      << procedureText(s);
   s.awaiting = 0;
   s.step_timeout_s = 60.0;
   EXPECT_NE(procedureText(s).find("12 / 60 s"), std::string::npos) << procedureText(s);
   EXPECT_EQ(procedureText(s).find("MOVING FORWARD"), std::string::npos);
+  EXPECT_EQ(procedureText(s).find("RELEASE"), std::string::npos);
 }
 
 TEST(SafetyText, ListsEveryLatchedFaultWithItsCause) {
@@ -66,7 +71,7 @@ const std::vector<std::string> kCut = {"CheckSensorStatus4Navigation", "MovingNe
                                        "CheckDistance10cm", "Preheating4Cutting"};
 
 TEST(ProcedureRows, TheStartSequenceIsDoneAndTheCutsCurrentBehaviorShowsItsStepAndTimer) {
-  core::RobotStatus s = waitingForMovingForward();
+  core::RobotStatus s = waitingForTheMovesRelease();
   s.start_sequence = false;
   s.sequence_index = 1;
   s.procedure_elapsed_s = 90.0;
@@ -77,7 +82,8 @@ TEST(ProcedureRows, TheStartSequenceIsDoneAndTheCutsCurrentBehaviorShowsItsStepA
   EXPECT_EQ(rows[5].state, StepState::Current);
   EXPECT_EQ(rows[5].sequence, "Cut 2");
   EXPECT_EQ(rows[5].detail,
-            "step 1/2: wait for the operator's Moving Forward (12 s) - waits for Moving Forward");
+            "step 1/2: release of the move (confirm each move only) (12 s) - waits for the "
+            "release of the move");
   EXPECT_EQ(rows[5].progress, -1.0) << "no timeout: no progress bar";
   EXPECT_EQ(rows[6].state, StepState::Next);
   // A step with a timeout fills its bar; a paused one says so.

@@ -31,8 +31,8 @@ std::string procedureText(const core::RobotStatus& s) {
   } else {
     std::snprintf(timer, sizeof timer, "%.0f s", s.step_elapsed_s);
   }
-  const char* waiting = s.awaiting == 1   ? "   >> CONFIRM PREHEAT <<"
-                        : s.awaiting == 2 ? "   >> MOVING FORWARD? <<"
+  const char* waiting = s.awaiting == 1   ? "   >> PREHEAT OK? MOVING FORWARD <<"
+                        : s.awaiting == 2 ? "   >> RELEASE THE MOVE? <<"
                                           : "";
   std::snprintf(line, sizeof line, "Cut %d of %d  %s  step %d/%d: %s (%s)  [%s]%s", s.cut, s.cuts,
                 s.behavior_name.c_str(), s.step_index + 1, s.step_count, s.step.c_str(), timer,
@@ -92,8 +92,8 @@ std::vector<ProcedureRow> procedureRows(const core::RobotStatus& st,
         r.detail = "step " + std::to_string(st.step_index + 1) + "/" +
                    std::to_string(st.step_count) + ": " + st.step + " (" + timer + ")";
         if (st.status_name != "running") r.detail += " [" + st.status_name + "]";
-        if (st.awaiting == 1) r.detail += " - waits for Confirm Preheat";
-        if (st.awaiting == 2) r.detail += " - waits for Moving Forward";
+        if (st.awaiting == 1) r.detail += " - waits for Moving Forward (preheat OK?)";
+        if (st.awaiting == 2) r.detail += " - waits for the release of the move";
       }
       rows.push_back(std::move(r));
     }

@@ -66,6 +66,7 @@ struct ControllerState {
   int cuts = 0;  ///< cuts in the plan
   int cuts_done = 0;
   Awaiting awaiting = Awaiting::Nothing;
+  bool confirm_each_move = false;  ///< the procedure's policy (ProcedureOptions)
   std::string note;
   bool torch_lit = false;
   std::vector<Fault> faults;

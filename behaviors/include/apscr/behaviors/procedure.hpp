@@ -33,8 +33,9 @@ inline constexpr int kBehaviorCount = 12;
 [[nodiscard]] std::string_view behaviorName(BehaviorId id);
 [[nodiscard]] std::optional<BehaviorId> parseBehaviorName(std::string_view name);
 
-/// What the robot waits for from the operator, if anything.
-enum class Awaiting : std::uint8_t { Nothing = 0, ConfirmPreheat = 1, MovingForward = 2 };
+/// What the robot waits for from the operator, if anything: the source's "Moving Forward"
+/// after preheat, or (with "confirm each move" on) the release of the move to the next cut.
+enum class Awaiting : std::uint8_t { Nothing = 0, MovingForward = 1, ReleaseMove = 2 };
 [[nodiscard]] std::string_view awaitingName(Awaiting awaiting);
 
 /// Tuning of the procedure's behaviors and primitive actions: every constant lives here.
@@ -65,7 +66,10 @@ struct ProcedureOptions {
   double thickness_sample_s = 1.0;    ///< MeasureDepthOfPoorStrip averages this long
   double oxygen_tolerance_bar = 0.2;  ///< SettingCuttingParameter: pressures settled
   double lpg_settle_margin_bar = 0.0;
-  double preheat_confirm_timeout_s = 300.0;
+  double preheat_confirm_timeout_s = 300.0;  ///< how long the robot waits for Moving Forward
+  /// "Confirm each move": the robot waits for the operator's release-move before each move
+  /// to the next cutting position. Off, as the source has it: that move is autonomous.
+  bool confirm_each_move = false;
   double tip_angle_per_tip_rad = 0.7854;  ///< the tip turret: 45 degrees per tip
   double tip_tolerance_rad = 0.01;
 };
@@ -84,11 +88,11 @@ struct ProcedureData {
   std::optional<CuttingParameters> parameters;
   double thickness_sum_m = 0.0;
   int thickness_count = 0;
-  bool preheat_confirmed = false;
-  bool moving_forward_given = false;
-  bool cut_started = false;          ///< cutting oxygen opened in this cut
-  double cut_end_extension_m = 0.0;  ///< farthest boom extension cut so far in this cut
-  double edge_extension_m = 0.0;     ///< boom extension where the strip edge was felt
+  bool moving_forward_given = false;  ///< the operator's go after this cut's preheat
+  bool move_released = false;         ///< confirm each move: the next move is released
+  bool cut_started = false;           ///< cutting oxygen opened in this cut
+  double cut_end_extension_m = 0.0;   ///< farthest boom extension cut so far in this cut
+  double edge_extension_m = 0.0;      ///< boom extension where the strip edge was felt
   std::optional<core::SteadyTime> condition_since;  ///< for "holds for settle_s"
   Awaiting awaiting = Awaiting::Nothing;
   std::string note;  ///< the last notable thing the procedure decided, for the event log

@@ -10,8 +10,14 @@ namespace apscr::core {
 /// What an operator can ask the robot to do. The list grows with the procedure; every
 /// kind has a stable wire value (see robot_link/README.md).
 enum class CommandKind : std::uint8_t {
-  MovingForward = 0,  ///< drive on to the next cutting position (the source's "Moving Forward")
-  ConfirmPreheat = 1,
+  /// With the robot configuration's "confirm each move" on: the operator releases the drive
+  /// to the next cutting position (otherwise that move is autonomous and this is refused).
+  /// Wire value 0 is the old "moving-forward", which was this gate.
+  ReleaseMove = 0,
+  /// The source's "Moving Forward" (000, section 5): the operator has judged the preheat
+  /// right, and the torch travels across the strip (the cutting oxygen opens). Wire value 1
+  /// is the old "confirm-preheat", the same act.
+  MovingForward = 1,
   Pause = 2,
   Resume = 3,
   Abort = 4,
@@ -30,13 +36,20 @@ inline constexpr int kCommandKindCount = 11;
 [[nodiscard]] std::string_view commandKindName(CommandKind kind);
 /// Parses a name such as "moving-forward"; nullopt for an unknown name.
 [[nodiscard]] std::optional<CommandKind> parseCommandKind(std::string_view name);
+/// The name a command had before "Moving Forward" became the go after preheat (recordings
+/// made before then name kinds so in their text): "confirm-preheat" for MovingForward,
+/// "moving-forward" for ReleaseMove, else the current name.
+[[nodiscard]] std::string_view legacyCommandKindName(CommandKind kind);
+/// Rewrites command names in a text of such a recording ("command: confirm-preheat from ...")
+/// into today's names; other text is left as it is.
+[[nodiscard]] std::string mapLegacyCommandNames(std::string_view text);
 
 /// One operator command as the robot receives it.
 struct OperatorCommand {
   std::string command_id;  ///< unique per command: sender + sequence number
   std::string sender;      ///< the station's identity
   std::uint32_t seq = 0;   ///< per sender, increasing
-  CommandKind kind = CommandKind::MovingForward;
+  CommandKind kind = CommandKind::ReleaseMove;
   std::int64_t sent_ns = 0;  ///< the sender's clock; informative only, never used for timeouts
 };
 

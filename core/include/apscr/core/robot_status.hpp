@@ -44,7 +44,9 @@ struct RobotStatus {
   int cut = 0;
   int cuts = 0;
   int cuts_done = 0;
-  int awaiting = 0;  ///< behaviors::Awaiting: 0 nothing, 1 confirm preheat, 2 Moving Forward
+  /// behaviors::Awaiting: 0 nothing, 1 the operator's Moving Forward after preheat, 2 the
+  /// release of the move to the next cut (confirm each move only)
+  int awaiting = 0;
   std::string note;
   // Torch and gas.
   bool flame = false;
@@ -86,6 +88,9 @@ struct RobotStatus {
   /// What positions the robot along the fence: "fused pose", or "travel encoder (why)".
   std::string positioning;
   double position_m = 0.0;  ///< the robot origin's x the procedure goes by
+  /// The robot configuration's "confirm each move": each move to the next cut waits for the
+  /// operator's release-move (else the robot moves on by itself, as the source's does).
+  bool confirm_each_move = false;
   static constexpr std::size_t kMaxCuts = 32;
 };
 

@@ -61,6 +61,9 @@ class InvariantMonitor {
   behaviors::ProcedureStatus prev_status_ = behaviors::ProcedureStatus::NotStarted;
   bool resume_accepted_ = false;
   bool reset_accepted_ = false;
+  /// A Moving Forward accepted and not yet used by an opening of the cutting oxygen.
+  bool moving_forward_accepted_ = false;
+  bool prev_cutting_oxygen_ = false;
 };
 
 /// One behavior as it ran, and one latched fault with its response times (RunRecorder).
