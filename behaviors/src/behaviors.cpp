@@ -65,6 +65,9 @@ bool moveBoomAndDerrick(TickContext& c, double extension_m, double height_m, dou
 }
 
 double fixed(double s) { return s; }
+/// The last stretch of the cut, before the strip's far side as described, over which
+/// SetFinishingPosition4Cutting looks for the finishing edge.
+constexpr double kFinishingApproachM = 0.1;
 double noLimit(const ProcedureData&, const ProcedureOptions&) { return -1.0; }
 
 // --- SelfWalkThrough -------------------------------------------------------------------------
@@ -204,6 +207,9 @@ StepResult checkThicknessAndPlan(TickContext& c) {
     refused.refusal = true;
     return refused;
   }
+  // The cutting parameters follow the thickness measured here: the tip, next, then the
+  // pressures of the ignition and the speed of the cut.
+  c.data.parameters = parameters.value();
   if (!c.data.plan) {
     auto plan = planCuts(c.data.strip, c.tables, c.data.plan_options, c.data.position_m);
     if (!plan) return StepResult::failure("no cut plan: " + plan.status().message());
@@ -217,6 +223,18 @@ StepResult checkThicknessAndPlan(TickContext& c) {
   return StepResult::success();
 }
 
+// The source (000, section 5): "the first procedure ... is to choose the proper torch tip
+// based on the slab thickness": the tip turns as soon as the thickness is known.
+StepResult rotateTip(TickContext& c) {
+  const double angle = (c.data.parameters->insertion.tip - 1) * c.options.tip_angle_per_tip_rad;
+  c.out.torch_tip_angle_rad = angle;
+  c.data.note =
+      fmt("torch tip %.0f for %.0f mm", c.data.parameters->insertion.tip, thickness(c) * 1000.0);
+  return std::abs(c.in.torch_tip_angle_rad.value - angle) < c.options.tip_tolerance_rad
+             ? StepResult::success()
+             : StepResult::running();
+}
+
 constexpr PrimitiveAction kMeasureDepth[] = {
     {"sample the thickness gauge",
      [](const ProcedureData&, const ProcedureOptions& o) { return o.thickness_sample_s + 2.0; },
@@ -224,6 +242,8 @@ constexpr PrimitiveAction kMeasureDepth[] = {
     {"check the thickness against the tables",
      [](const ProcedureData&, const ProcedureOptions&) { return fixed(1.0); },
      checkThicknessAndPlan},
+    {"choose the torch tip for the thickness and rotate it",
+     [](const ProcedureData&, const ProcedureOptions&) { return fixed(10.0); }, rotateTip},
 };
 
 // --- CheckSensorStatus4Navigation, MovingNextCuttingPosition -------------------------------
@@ -344,30 +364,18 @@ constexpr PrimitiveAction kSetStarting[] = {
      [](const ProcedureData&, const ProcedureOptions&) { return fixed(30.0); }, raiseToGap},
 };
 
-// --- SettingCuttingParameter ---------------------------------------------------------------
+// --- StartFiring -----------------------------------------------------------------------------
 
-StepResult lookUpTable(TickContext& c) {
-  const auto parameters = c.tables.lookup(thickness(c));
-  if (!parameters) {
-    StepResult refused = StepResult::failure(parameters.status().message());
-    refused.refusal = true;
-    return refused;
-  }
-  c.data.parameters = parameters.value();
+// Ignition by Table 1 (000, section 5: "ignition procedure is operated based on the table
+// explained in the Table 1"): the regulators at the row's pressures before the gas opens.
+StepResult setRegulators(TickContext& c) {
+  const CuttingParameters& p = *c.data.parameters;
   c.out.master_shutoff = true;
-  c.out.oxygen_setpoint_bar = parameters->insertion.oxygen_bar;
-  c.out.lpg_setpoint_bar = parameters->lpg_setpoint_bar;
-  c.data.note = fmt("insertion table: oxygen %.1f bar, tip %.0f", parameters->insertion.oxygen_bar,
-                    parameters->insertion.tip);
+  c.out.oxygen_setpoint_bar = p.insertion.oxygen_bar;
+  c.out.lpg_setpoint_bar = p.lpg_setpoint_bar;
+  c.data.note = fmt("insertion table: oxygen %.1f bar, LPG %.2f bar", p.insertion.oxygen_bar,
+                    p.lpg_setpoint_bar);
   return StepResult::success();
-}
-
-StepResult rotateTip(TickContext& c) {
-  const double angle = (c.data.parameters->insertion.tip - 1) * c.options.tip_angle_per_tip_rad;
-  c.out.torch_tip_angle_rad = angle;
-  return std::abs(c.in.torch_tip_angle_rad.value - angle) < c.options.tip_tolerance_rad
-             ? StepResult::success()
-             : StepResult::running();
 }
 
 StepResult waitForPressures(TickContext& c) {
@@ -379,17 +387,6 @@ StepResult waitForPressures(TickContext& c) {
   c.data.note = fmt("oxygen %.2f bar, LPG %.2f bar", o2, lpg);
   return heldFor(c, ok, c.options.settle_s) ? StepResult::success() : StepResult::running();
 }
-
-constexpr PrimitiveAction kSettingParameter[] = {
-    {"look up the insertion table and set the regulators",
-     [](const ProcedureData&, const ProcedureOptions&) { return fixed(1.0); }, lookUpTable},
-    {"rotate the torch tip",
-     [](const ProcedureData&, const ProcedureOptions&) { return fixed(10.0); }, rotateTip},
-    {"wait for both pressures in range",
-     [](const ProcedureData&, const ProcedureOptions&) { return fixed(20.0); }, waitForPressures},
-};
-
-// --- StartFiring -----------------------------------------------------------------------------
 
 StepResult igniterOut(TickContext& c) {
   c.out.igniter_arm_out = true;
@@ -426,6 +423,10 @@ StepResult waitForPurge(TickContext& c) {
 constexpr PrimitiveAction kStartFiring[] = {
     {"wait for the purge after a failed ignition",
      [](const ProcedureData&, const ProcedureOptions&) { return fixed(15.0); }, waitForPurge},
+    {"set the regulators from the insertion table",
+     [](const ProcedureData&, const ProcedureOptions&) { return fixed(1.0); }, setRegulators},
+    {"wait for both pressures in range",
+     [](const ProcedureData&, const ProcedureOptions&) { return fixed(20.0); }, waitForPressures},
     {"roll the igniter arm out",
      [](const ProcedureData&, const ProcedureOptions&) { return fixed(5.0); }, igniterOut},
     // Longer than the supervisor's ignition window, so the supervisor's rule is what stops it.
@@ -467,7 +468,12 @@ constexpr PrimitiveAction kPreheating[] = {
      waitForMovingForward},
 };
 
-// --- SetFinishingPosition4Cutting: the cut itself, to the finishing edge ----------------------
+// --- SettingCuttingParameter: the cut, its boom speed and tip gap under control -------------
+//
+// The source (000, section 3.1): the robot "cuts the poor strip with controlling the speed of
+// Boom and Derrick and maintaining the gap between the torch tip and surface of the strip
+// (StartFiring, Preheating4Cutting, SettingCuttingParameter), and finally detects the finishing
+// edge of the strip (SetfinishigPosition4cutting)".
 
 StepResult openCuttingOxygen(TickContext& c) {
   holdGap(c);
@@ -480,11 +486,13 @@ StepResult openCuttingOxygen(TickContext& c) {
   return StepResult::running();
 }
 
-StepResult cutAcross(TickContext& c) {
+// One tick of the cut at the speed table's speed, the gap held: whether the finishing edge has
+// been felt (the roller has left the strip's far side, and the torch has moved on), or a
+// failure beyond the boom's reach.
+std::optional<StepResult> cutOn(TickContext& c) {
   holdGap(c);
   const double ext = c.in.boom_extension_m.value;
   c.data.cut_end_extension_m = std::max(c.data.cut_end_extension_m, ext);
-  // The finishing edge: the roller leaves the strip's far side (and the torch has moved on).
   if (!c.in.roller_switch.value && ext > c.data.edge_extension_m + 0.05) {
     c.data.note = fmt("finishing edge at boom extension %.3f m", ext);
     return StepResult::success();
@@ -496,7 +504,26 @@ StepResult cutAcross(TickContext& c) {
   c.data.note =
       fmt("cutting: %.0f mm across at %.0f mm/min", (ext - c.data.edge_extension_m) * 1000.0,
           c.data.parameters->cut_speed_mps * 60000.0);
-  return StepResult::running();
+  return std::nullopt;
+}
+
+// Across the strip until the torch nears its far side, the strip's expected width less the
+// approach: there the finishing edge is looked for. A narrower strip whose edge comes first
+// ends the step too, and the next one sees the edge at once.
+StepResult cutAcross(TickContext& c) {
+  if (std::optional<StepResult> done = cutOn(c)) {
+    return done->outcome == Outcome::Failure ? *done : StepResult::success();
+  }
+  const double across = c.in.boom_extension_m.value - c.data.edge_extension_m;
+  return across >= c.data.strip.width_m - kFinishingApproachM ? StepResult::success()
+                                                              : StepResult::running();
+}
+
+// --- SetFinishingPosition4Cutting: the finishing edge, the torch out, the boom back ----------
+
+StepResult cutToFinishingEdge(TickContext& c) {
+  std::optional<StepResult> done = cutOn(c);
+  return done ? *done : StepResult::running();
 }
 
 StepResult extinguish(TickContext& c) {
@@ -513,15 +540,25 @@ StepResult retractBoom(TickContext& c) {
   return parkBoom(c);
 }
 
-constexpr PrimitiveAction kSetFinishing[] = {
+constexpr PrimitiveAction kSettingParameter[] = {
     {"open the cutting oxygen",
      [](const ProcedureData&, const ProcedureOptions&) { return fixed(2.0); }, openCuttingOxygen},
-    {"cut across to the finishing edge",
-     [](const ProcedureData& d, const ProcedureOptions& o) {
+    {"cut across at the table's speed, holding the gap",
+     [](const ProcedureData& d, const ProcedureOptions&) {
        const double speed = d.parameters ? d.parameters->cut_speed_mps : 0.001;
-       return 1.5 * (d.strip.width_m + 0.3) / speed + 30.0 + 0.0 * o.travel_speed_mps;
+       return 1.5 * (d.strip.width_m + 0.3) / speed + 30.0;
      },
      cutAcross},
+};
+
+constexpr PrimitiveAction kSetFinishing[] = {
+    {"cut on to the finishing edge (roller switch)",
+     [](const ProcedureData& d, const ProcedureOptions&) {
+       const double speed = d.parameters ? d.parameters->cut_speed_mps : 0.001;
+       // A strip wider than described is cut on to its edge: half its width again of slack.
+       return 1.5 * (kFinishingApproachM + 0.5 * d.strip.width_m + 0.3) / speed + 30.0;
+     },
+     cutToFinishingEdge},
     {"close the cutting oxygen and put the torch out",
      [](const ProcedureData&, const ProcedureOptions&) { return fixed(5.0); }, extinguish},
     {"retract the boom", [](const ProcedureData&, const ProcedureOptions&) { return fixed(60.0); },
@@ -538,9 +575,9 @@ constexpr std::array<BehaviorId, 11> kCut = {BehaviorId::CheckSensorStatus4Navig
                                              BehaviorId::MeasureDepthOfPoorStrip,
                                              BehaviorId::CheckSensorStatus4Cutting,
                                              BehaviorId::SetStartingPosition4Cutting,
-                                             BehaviorId::SettingCuttingParameter,
                                              BehaviorId::StartFiring,
                                              BehaviorId::Preheating4Cutting,
+                                             BehaviorId::SettingCuttingParameter,
                                              BehaviorId::SetFinishingPosition4Cutting};
 
 }  // namespace

@@ -34,7 +34,7 @@ procedure:
   strip: 1.5x60x0.1            # the expected poor strip; the robot measures its thickness
   crane_capacity_t: 20         # the heaviest piece the crane lifts
   time_scale: 1                # always 1 on a real board
-  insertion_table: ../cutting/insertion_table.csv   # the cutting tables (Table 1 of the source)
+  insertion_table: ../cutting/insertion_table.csv   # the insertion table (Table 1's pressures and flow)
   speed_table: ../cutting/speed_table.csv
   steer_gain_per_s: 1.0        # steering toward the fence line
   preheat_confirm_timeout_s: 300   # how long the robot waits for Moving Forward after preheat

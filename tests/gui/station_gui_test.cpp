@@ -443,7 +443,7 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
     EXPECT_TRUE(waitFor(
         [&] {
           for (int r = 0; r < procedure->steps()->rowCount(); ++r) {
-            if (procedure->steps()->item(r, 1)->text() == "SetFinishingPosition4Cutting" &&
+            if (procedure->steps()->item(r, 1)->text() == "SettingCuttingParameter" &&
                 procedure->steps()->item(r, 2)->text().startsWith("step "))
               return true;
           }
@@ -456,8 +456,7 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
         << procedure->plan()->text().toStdString();
     EXPECT_TRUE(procedure->plan()->text().contains(" used of 1:00:00"))
         << procedure->plan()->text().toStdString();
-    EXPECT_TRUE(
-        procedure->stepProgress()->format().startsWith("SetFinishingPosition4Cutting: step"))
+    EXPECT_TRUE(procedure->stepProgress()->format().startsWith("SettingCuttingParameter: step"))
         << procedure->stepProgress()->format().toStdString();
   }
   // The map: the plan's cut lines (the first under way), piece numbers, the torch lit over

@@ -89,6 +89,7 @@ TEST_P(FaultAtPhase, MakesTheRobotSafeLatchesAndRecoversOnlyThroughTheOperator) 
   const auto& faults = run.robot().faults();
   if (alwaysHazard(inj.kind) || (inj.kind == PlantFault::FlameLoss &&
                                  (inj.phase == BehaviorId::Preheating4Cutting ||
+                                  inj.phase == BehaviorId::SettingCuttingParameter ||
                                   inj.phase == BehaviorId::SetFinishingPosition4Cutting))) {
     ASSERT_FALSE(faults.empty()) << "nothing latched";
     // The supervisor's rule latches (a behavior's guard may have latched in the same tick).
@@ -202,7 +203,7 @@ TEST(Safety, MovingForwardAfterPreheatIsTheOnlyWordTheRobotNeedsForACut) {
   const core::CommandAck go = run.send(core::CommandKind::MovingForward);
   ASSERT_EQ(go.result, core::AckResult::Accepted) << go.reason;
   ASSERT_TRUE(run.runUntil([&] { return run.plant().truth().cutting_oxygen; }, minutes(1)));
-  EXPECT_EQ(run.controller().behavior(), BehaviorId::SetFinishingPosition4Cutting);
+  EXPECT_EQ(run.controller().behavior(), BehaviorId::SettingCuttingParameter);
   // The cut done, the robot drives on to the next cut by itself.
   ASSERT_TRUE(run.runUntil(
       [&] {
@@ -212,6 +213,57 @@ TEST(Safety, MovingForwardAfterPreheatIsTheOnlyWordTheRobotNeedsForACut) {
       },
       minutes(30)));
   EXPECT_FALSE(run.controller().state(run.now()).confirm_each_move);
+  EXPECT_TRUE(run.robot().monitor().violations().empty());
+}
+
+// The order and the roles the source fixes (000, sections 3.1 and 5; behaviors/README.md,
+// "The procedure against the source"): the torch tip is chosen from the thickness first, the
+// ignition goes by Table 1's pressures, the start is found by the roller before the torch is
+// lit, SettingCuttingParameter is the cut under control of boom speed and tip gap after the
+// preheat, and SetFinishingPosition4Cutting finds the finishing edge.
+TEST(Safety, TheCutFollowsTheSourcesOrderAndRoles) {
+  const auto cut = behaviors::cutSequence();
+  const auto at = [&](BehaviorId id) {
+    return std::find(cut.begin(), cut.end(), id) - cut.begin();
+  };
+  EXPECT_LT(at(BehaviorId::MeasureDepthOfPoorStrip), at(BehaviorId::SetStartingPosition4Cutting));
+  EXPECT_LT(at(BehaviorId::SetStartingPosition4Cutting), at(BehaviorId::StartFiring));
+  EXPECT_LT(at(BehaviorId::StartFiring), at(BehaviorId::Preheating4Cutting));
+  EXPECT_LT(at(BehaviorId::Preheating4Cutting), at(BehaviorId::SettingCuttingParameter));
+  EXPECT_LT(at(BehaviorId::SettingCuttingParameter), at(BehaviorId::SetFinishingPosition4Cutting));
+
+  test::SimRun run(shortStrip());
+  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  std::set<BehaviorId> tip_turned, master_opened, lit, boom_cut, edge_felt;
+  bool master_before = false;
+  bool lit_before = false;
+  bool roller_before = false;
+  bool tip_before = false;
+  ASSERT_TRUE(run.runUntil(
+      [&] {
+        const std::optional<BehaviorId> b = run.controller().behavior();
+        if (!b) return false;
+        const sim::PlantTruth truth = run.plant().truth();
+        const behaviors::ActuatorCommand& out = run.robot().lastOutput();
+        const bool roller = run.robot().lastSensors().roller_switch.value;
+        if (truth.tip_moving && !tip_before) tip_turned.insert(*b);  // where it starts to turn
+        if (out.master_shutoff && !master_before) master_opened.insert(*b);
+        if (truth.flame_lit && !lit_before) lit.insert(*b);
+        if (truth.cutting_oxygen && truth.boom_speed_mps > 0.0) boom_cut.insert(*b);
+        if (truth.cutting_oxygen && roller_before && !roller) edge_felt.insert(*b);
+        master_before = out.master_shutoff;
+        lit_before = truth.flame_lit;
+        roller_before = roller;
+        tip_before = truth.tip_moving;
+        return run.controller().data().cut_index >= 1;
+      },
+      hours(1)));
+  EXPECT_EQ(tip_turned, std::set<BehaviorId>{BehaviorId::MeasureDepthOfPoorStrip});
+  EXPECT_EQ(master_opened, std::set<BehaviorId>{BehaviorId::StartFiring});
+  EXPECT_EQ(lit, std::set<BehaviorId>{BehaviorId::StartFiring});
+  EXPECT_EQ(boom_cut, (std::set<BehaviorId>{BehaviorId::SettingCuttingParameter,
+                                            BehaviorId::SetFinishingPosition4Cutting}));
+  EXPECT_EQ(edge_felt, std::set<BehaviorId>{BehaviorId::SetFinishingPosition4Cutting});
   EXPECT_TRUE(run.robot().monitor().violations().empty());
 }
 
@@ -769,7 +821,7 @@ TEST(Behaviors, APrimitiveActionThatCannotFinishFailsWithItsReasonAndLeavesTheTo
        "SetStartingPosition4Cutting: no strip edge within the boom's reach"},
       {"regulator never settles",
        shortStrip(),
-       {{PlantFault::PressureDrop, 1, BehaviorId::SettingCuttingParameter, hours(1)}},
+       {{PlantFault::PressureDrop, 1, BehaviorId::StartFiring, hours(1)}},
        true,
        FaultCause::Timeout,
        "'wait for both pressures in range' timed out after 20.0 s"},

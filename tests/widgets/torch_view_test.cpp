@@ -63,12 +63,18 @@ TEST(TorchView, ABurningTorchOnTheTableIsAllNormalWithTheTablesValuesShown) {
   EXPECT_EQ(row(rows, "Flame").value, "lit");
   EXPECT_EQ(row(rows, "Ignition").value, "igniter home");
   EXPECT_EQ(row(rows, "Backfire").value, "none");
-  EXPECT_EQ(row(rows, "Oxygen pressure").target, "set 6.00 bar (table 6.00 bar)");
-  EXPECT_EQ(row(rows, "LPG pressure").target, "set 0.50 bar (table 0.40-0.60 bar)");
-  EXPECT_EQ(row(rows, "Oxygen flow").target, "table 19000 l/h");
+  EXPECT_EQ(row(rows, "Oxygen pressure").target, "set 6.00 bar (Table 1 6.00 bar)");
+  EXPECT_EQ(row(rows, "LPG pressure").target, "set 0.50 bar (Table 1 0.40-0.60 bar)");
+  EXPECT_EQ(row(rows, "Oxygen flow").target, "Table 1 19000 l/h");
   EXPECT_EQ(row(rows, "Torch tip").value, "at 90°");
-  EXPECT_EQ(row(rows, "Torch tip").target, "tip 5");
-  EXPECT_EQ(row(rows, "Cutting speed").target, "table 340 mm/min");
+  EXPECT_EQ(row(rows, "Torch tip").target, "tip 5 (our column: Table 1 has no tip)");
+  EXPECT_EQ(row(rows, "Cutting speed").target, "our table 340 mm/min");
+  // A row we extrapolated (above 100 mm) is never shown as the source's.
+  TorchTarget extrapolated = table100mm();
+  extrapolated.from_source = false;
+  const auto ours = torchRows(burning(), &h, extrapolated);
+  EXPECT_EQ(row(ours, "Oxygen flow").target, "our extrapolated row 19000 l/h");
+  EXPECT_EQ(row(ours, "Oxygen pressure").target, "set 6.00 bar (our extrapolated row 6.00 bar)");
 }
 
 TEST(TorchView, AlarmsOnFlameOutWhileLitBackfireAndPressureOffTheTable) {
@@ -133,7 +139,7 @@ TEST(TorchView, IgnitionAndPreheatFollowTheProcedure) {
   s.behavior_elapsed_s = 12.5;
   rows = torchRows(s, &h, table100mm());
   EXPECT_EQ(row(rows, "Preheat timer").value, "12.5 s");
-  EXPECT_EQ(row(rows, "Preheat timer").target, "table 40 s");
+  EXPECT_EQ(row(rows, "Preheat timer").target, "our table 40 s");
   EXPECT_EQ(row(rows, "Ignition").level, TorchLevel::Warn) << "igniter left in the flame";
   s.behavior_elapsed_s = 41.0;
   EXPECT_NE(row(torchRows(s, &h, table100mm()), "Preheat timer").value.find("reached"),

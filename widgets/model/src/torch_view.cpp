@@ -8,6 +8,12 @@
 namespace apscr::widgets::model {
 namespace {
 
+// Whose the insertion row's pressures and flow are: the source's Table 1 (1-100 mm), or a row
+// we extrapolated. The tip, preheat and speed columns are ours in every row.
+std::string insertionSource(const TorchTarget& t) {
+  return t.from_source ? "Table 1" : "our extrapolated row";
+}
+
 std::string fmt(const char* format, double a, double b = 0.0) {
   char s[96];
   std::snprintf(s, sizeof s, format, a, b);
@@ -101,7 +107,10 @@ std::vector<TorchRow> torchRows(const core::RobotStatus& st, const core::SensorH
   {
     TorchRow r{"Oxygen pressure", reading("%.2f bar", st.oxygen_bar),
                fmt("set %.2f bar", st.oxygen_setpoint_bar)};
-    if (target) r.target += fmt(" (table %.2f bar)", target->oxygen_bar);
+    if (target) {
+      r.target +=
+          std::string(" (") + insertionSource(*target) + fmt(" %.2f bar)", target->oxygen_bar);
+    }
     r.level = pressureLevel(st.oxygen_bar, st.oxygen_setpoint_bar, oxygen_open);
     rows.push_back(std::move(r));
   }
@@ -111,26 +120,28 @@ std::vector<TorchRow> torchRows(const core::RobotStatus& st, const core::SensorH
     const bool lpg_open = st.master_shutoff && st.lpg_valve;
     r.level = pressureLevel(st.lpg_bar, st.lpg_setpoint_bar, lpg_open);
     if (target) {
-      r.target += fmt(" (table %.2f-%.2f bar)", target->lpg_min_bar, target->lpg_max_bar);
+      r.target += std::string(" (") + insertionSource(*target) +
+                  fmt(" %.2f-%.2f bar)", target->lpg_min_bar, target->lpg_max_bar);
       if (lpg_open &&
           (st.lpg_bar < 0.9 * target->lpg_min_bar || st.lpg_bar > 1.1 * target->lpg_max_bar))
         r.level = TorchLevel::Alarm;
     }
     rows.push_back(std::move(r));
   }
-  rows.push_back({"Oxygen flow", "not measured (no flow meter on the robot)",
-                  target ? fmt("table %.0f l/h", target->oxygen_flow_l_per_h) : "-",
-                  TorchLevel::Normal});
+  rows.push_back(
+      {"Oxygen flow", "not measured (no flow meter on the robot)",
+       target ? insertionSource(*target) + fmt(" %.0f l/h", target->oxygen_flow_l_per_h) : "-",
+       TorchLevel::Normal});
   {
     const core::SensorStatus* tip = find(sensors, "torch_tip_angle_rad");
     TorchRow r{"Torch tip", tip == nullptr ? "-" : fmt("at %.0f°", core::radToDeg(tip->value)),
-               target ? fmt("tip %.0f", target->tip) : "-"};
+               target ? fmt("tip %.0f (our column: Table 1 has no tip)", target->tip) : "-"};
     rows.push_back(std::move(r));
   }
   {
     const bool preheating = st.behavior_name == "Preheating4Cutting";
     TorchRow r{"Preheat timer", preheating ? fmt("%.1f s", st.behavior_elapsed_s) : "-",
-               target ? fmt("table %.0f s", target->preheat_s) : "-"};
+               target ? fmt("our table %.0f s", target->preheat_s) : "-"};
     if (preheating && target && st.behavior_elapsed_s >= target->preheat_s) {
       r.value += " (the table's time is reached)";
     }
@@ -138,8 +149,7 @@ std::vector<TorchRow> torchRows(const core::RobotStatus& st, const core::SensorH
   }
   {
     TorchRow r{"Cutting speed", "-",
-               target ? fmt("table %.0f mm/min", target->cut_speed_mm_per_min) : "-"};
-    if (target && !target->from_source) r.target += " (extrapolated row)";
+               target ? fmt("our table %.0f mm/min", target->cut_speed_mm_per_min) : "-"};
     rows.push_back(std::move(r));
   }
   return rows;

@@ -23,8 +23,10 @@ struct InsertionRow {
   double lpg_min_bar = 0.0;
   double lpg_max_bar = 0.0;
   double oxygen_flow_l_per_h = 0.0;
-  int tip = 1;              ///< torch tip number: the tip rotation selects it
-  bool from_source = true;  ///< false for the rows we extrapolated
+  int tip = 1;  ///< torch tip number, which the tip rotation selects: ours (Table 1 has none)
+  /// True where the pressures and the flow are the source's Table 1; false for the rows we
+  /// extrapolated. The tip is ours either way.
+  bool from_source = true;
 };
 
 /// One row of the thickness-to-speed table.
