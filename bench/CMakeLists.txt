@@ -110,3 +110,50 @@ if(APSCR_BUILD_TESTS)
   set_tests_properties(tilt_localization_bench_runs PROPERTIES LABELS bench TIMEOUT 300
     PASS_REGULAR_EXPRESSION "\"bench\":\"tilt_localization\".*\"ok\":true")
 endif()
+
+# The papers' results side by side with ours (docs/source_results.md): one program per table.
+# 000, section 2.2's operation targets, per thickness, from apscr dry-run.
+add_executable(source_operation_bench source_operation_bench.cpp)
+apscr_target(source_operation_bench)
+target_link_libraries(source_operation_bench PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(source_operation_bench apscr apscr-onboard)
+if(APSCR_BUILD_TESTS)
+  add_test(NAME source_operation_bench_runs COMMAND source_operation_bench --quick)
+  set_tests_properties(source_operation_bench_runs PROPERTIES LABELS bench TIMEOUT 180
+    PASS_REGULAR_EXPRESSION "\"bench\":\"source_operation_summary\",\"meeting_targets\":2")
+endif()
+
+# 000, section 6 (Figures 16-17): the peak error under 3 cm, per condition, the source's
+# centroid-and-azimuth method against our joint solve.
+add_executable(source_localization_bench source_localization_bench.cpp)
+apscr_target(source_localization_bench)
+target_include_directories(source_localization_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/localization)
+target_link_libraries(source_localization_bench PRIVATE apscr::sim nlohmann_json::nlohmann_json)
+if(APSCR_BUILD_TESTS)
+  add_test(NAME source_localization_bench_runs COMMAND source_localization_bench --quick)
+  set_tests_properties(source_localization_bench_runs PROPERTIES LABELS bench TIMEOUT 180
+    PASS_REGULAR_EXPRESSION "\"bench\":\"source_localization_summary\"")
+endif()
+
+# 001, Figure 12: a U-shaped path under circle markers, the source's pixel-size method (Eqs.
+# 1-3, averaged over the markers in view) against our joint solve.
+add_executable(circle_path_bench circle_path_bench.cpp)
+apscr_target(circle_path_bench)
+target_include_directories(circle_path_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/localization)
+target_link_libraries(circle_path_bench PRIVATE apscr::sim nlohmann_json::nlohmann_json)
+if(APSCR_BUILD_TESTS)
+  add_test(NAME circle_path_bench_runs COMMAND circle_path_bench --quick)
+  set_tests_properties(circle_path_bench_runs PROPERTIES LABELS bench TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "\"bench\":\"circle_path_summary\",\"ratio_max_error_source_over_ours\":[0-9]")
+endif()
+
+# 001, Figure 13: a closed loop before the forward RGB-D camera, the return-to-start error for
+# keyframe thresholds 30, 50, 75, 100 against frame to frame.
+add_executable(vo_loop_bench vo_loop_bench.cpp)
+apscr_target(vo_loop_bench)
+target_link_libraries(vo_loop_bench PRIVATE apscr::sim nlohmann_json::nlohmann_json)
+if(APSCR_BUILD_TESTS)
+  add_test(NAME vo_loop_bench_runs COMMAND vo_loop_bench --quick)
+  set_tests_properties(vo_loop_bench_runs PROPERTIES LABELS bench TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "\"bench\":\"vo_loop_summary\",\"best_threshold\":[0-9]+")
+endif()
