@@ -125,6 +125,7 @@ struct SendOptions {
   LinkToolOptions common;
   std::string kind;
   double timeout_s = 5.0;
+  bool preheat_judged = false;  ///< moving-forward only: the sender has judged the preheat
 };
 
 // Waits for the answer to `command_id` and prints it as one JSON line (`fields` first); exit
@@ -168,6 +169,14 @@ int runSend(SendOptions o) {
     const bool renamed = o.kind == core::legacyCommandKindName(core::CommandKind::MovingForward);
     std::fprintf(stderr, "apscr send: unknown command '%s'%s (one of: %s)\n", o.kind.c_str(),
                  renamed ? ": the go after preheat is now moving-forward" : "", names.c_str());
+    return kExitBadInput;
+  }
+  if (*kind == core::CommandKind::MovingForward && !o.preheat_judged) {
+    // It opens the cutting oxygen: the one who sends it says they judged the preheat.
+    std::fprintf(stderr,
+                 "apscr send: moving-forward opens the cutting oxygen and sends the torch across "
+                 "the strip; give --preheat-judged to say you have judged the preheat right "
+                 "(nothing was sent)\n");
     return kExitBadInput;
   }
   if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("send");
@@ -409,11 +418,14 @@ void addSendCommand(CLI::App& app, int& exit_code) {
       "release-move (with the robot's confirm each move on: drive to the next cut), pause,\n"
       "resume, abort, reset, autonomous-mode, manual-mode, take-control, release-control.\n\n"
       "Examples:\n"
-      "  apscr send moving-forward\n"
+      "  apscr send moving-forward --preheat-judged\n"
       "  apscr send pause\n"
       "  apscr send reset --domain 7 --partition rehearsal\n"
       "  apscr send autonomous-mode --timeout 2\n");
   cmd->add_option("command", options->kind, "the command")->required();
+  cmd->add_flag("--preheat-judged", options->preheat_judged,
+                "moving-forward only: you have judged the preheat right (it opens the cutting "
+                "oxygen)");
   cmd->add_option("--timeout", options->timeout_s, "seconds to wait for the answer")
       ->check(CLI::Range(0.01, 600.0))
       ->capture_default_str();

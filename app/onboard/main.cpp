@@ -657,6 +657,11 @@ int main(int argc, char** argv) {
       apscr::onboard::logf(apscr::onboard::LogLevel::Info, "forward camera: %s",
                            real_forward->describe().c_str());
     }
+    // The move policy, said at every start: a configuration without the key moves on by itself.
+    apscr::onboard::logf(apscr::onboard::LogLevel::Info, "move to the next cut: %s",
+                         robot_options.controller.procedure.confirm_each_move
+                             ? "released by the operator (procedure.confirm_each_move)"
+                             : "autonomous, as the source's (procedure.confirm_each_move off)");
     apscr::onboard::OnboardCameras cameras;
     if (sim) {
       simulated =

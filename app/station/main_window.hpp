@@ -115,7 +115,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QLabel* movePolicyLabel() const { return move_policy_label_; }
   [[nodiscard]] QPushButton* startButton() const { return start_; }
   [[nodiscard]] const widgets::model::HoldToConfirm& preheatHold() const { return preheat_hold_; }
-  /// The record of the last preheat confirmation (a JSON file beside the frame), empty before.
+  /// The record of the last Moving Forward after preheat (a JSON file beside the frame), empty
+  /// before.
   [[nodiscard]] const std::string& lastConfirmationRecord() const { return confirmation_record_; }
   [[nodiscard]] QPushButton* resetButton() const { return reset_; }
   [[nodiscard]] QPushButton* abortButton() const { return abort_; }

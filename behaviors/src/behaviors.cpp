@@ -421,6 +421,10 @@ StepResult waitForPurge(TickContext& c) {
 }
 
 constexpr PrimitiveAction kStartFiring[] = {
+    // Chosen and turned in MeasureDepthOfPoorStrip; checked again before any gas, since a cut
+    // resumed after a fault comes here without that behavior (at the angle: done at once).
+    {"check the torch tip before the gas",
+     [](const ProcedureData&, const ProcedureOptions&) { return fixed(10.0); }, rotateTip},
     {"wait for the purge after a failed ignition",
      [](const ProcedureData&, const ProcedureOptions&) { return fixed(15.0); }, waitForPurge},
     {"set the regulators from the insertion table",

@@ -7,6 +7,10 @@
 namespace apscr::behaviors {
 namespace {
 
+/// A Moving Forward is refused when less than this is left of its wait (the control tick is at
+/// most 100 ms): the timeout would latch before a step could use it.
+constexpr double kLateCommandMarginS = 0.2;
+
 /// Index of a behavior in the cut sequence.
 std::size_t cutIndexOf(BehaviorId id) {
   const auto seq = cutSequence();
@@ -420,6 +424,19 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
   if (std::string why = blocker(command.kind, command.sender); !why.empty()) {
     ack.reason = std::move(why);
     return ack;
+  }
+  if (command.kind == core::CommandKind::MovingForward) {
+    // A go so late that the wait's timeout latches before the next step could use it would be
+    // answered "cutting oxygen opens" and then put the torch out: refused instead.
+    const PrimitiveAction& wait = behaviorSpec(*behavior()).actions[step_index_];
+    const double left_s =
+        wait.timeout_s(data_, options_.procedure) - core::toSeconds(now - step_started_);
+    if (left_s < kLateCommandMarginS) {
+      ack.reason =
+          "too late: the wait for Moving Forward has run out; the robot latches a "
+          "timeout and puts the torch out";
+      return ack;
+    }
   }
   using core::CommandKind;
   ack.result = core::AckResult::Accepted;

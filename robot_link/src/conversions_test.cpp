@@ -419,5 +419,62 @@ TEST(OldRecordings, TheirCommandsAndTheRobotsAnswersTakeTodaysNames) {
   EXPECT_EQ(now[2], "refused: " + reason);
 }
 
+// A state recorded before confirm_each_move was appended to RobotState is that one boolean
+// short: the review reads it (with the policy off, as every robot of then moved) when the
+// recording's schema is the older one, and counts it undecodable under today's.
+std::size_t reviewedStates(const std::string& idl, std::vector<std::uint8_t> state_bytes,
+                           bool& damaged) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("apscr_old_state_" + std::to_string(getpid()) + ".mcap");
+  {
+    auto writer = recording::McapWriter::create(path.string());
+    EXPECT_TRUE(writer.ok());
+    if (!writer.ok()) return 0;
+    const auto schema = (*writer)->addSchema(topicTypeName(Topic::RobotState), "omgidl", idl);
+    const auto channel = (*writer)->addChannel(*schema, topicName(Topic::RobotState), "cdr");
+    EXPECT_TRUE((*writer)
+                    ->write(*channel, 1, 1'700'000'000'000'000'000ULL, 1'700'000'000'000'000'000ULL,
+                            state_bytes)
+                    .ok());
+    EXPECT_TRUE((*writer)->close().ok());
+  }
+  auto review = SessionReview::open(path.string());
+  EXPECT_TRUE(review.ok()) << review.status().message();
+  std::size_t states = 0;
+  damaged = false;
+  const std::atomic<bool> cancel{false};
+  if (review.ok() && (*review)->index({}, cancel).ok()) {
+    states = (*review)->trends().size();
+    for (const recording::Damage& d : (*review)->damage()) {
+      damaged = damaged || d.what.find("did not decode") != std::string::npos;
+    }
+  }
+  std::filesystem::remove(path);
+  return states;
+}
+
+TEST(OldRecordings, AStateFromBeforeTheMovePolicyIsStillRead) {
+  core::RobotStatus st;
+  st.mode_name = "autonomous";
+  st.mode = 1;
+  st.positioning = "fused pose";
+  st.position_m = 12.5;
+  const apscr_msg_RobotState msg = toWire(st);
+  std::vector<std::uint8_t> bytes = encodeCdr(apscr_msg_RobotState_desc, &msg);
+  ASSERT_FALSE(bytes.empty());
+  bytes.pop_back();  // the trailing boolean, as the older type had none
+  const std::string today = SessionRecorder::idlText();
+  std::string older = today;
+  const std::string member = "boolean confirm_each_move;";
+  const auto at = older.find(member);
+  ASSERT_NE(at, std::string::npos);
+  older.erase(at, member.size());
+  bool damaged = true;
+  EXPECT_EQ(reviewedStates(older, bytes, damaged), 1U);
+  EXPECT_FALSE(damaged);
+  EXPECT_EQ(reviewedStates(today, bytes, damaged), 0U);
+  EXPECT_TRUE(damaged) << "a short state under today's schema is damage, not read";
+}
+
 }  // namespace
 }  // namespace apscr::link::detail

@@ -45,13 +45,27 @@ struct SessionReview::Impl {
   std::vector<TrendSample> trends;
   std::vector<recording::Damage> damage;
 
+  /// The recording's RobotState schema is the one before `confirm_each_move` was appended (its
+  /// last member): such a state is that one boolean short, and is read with it false.
+  bool state_without_policy = false;
+
   Impl(std::string p, recording::McapReader r) : path(std::move(p)), reader(std::move(r)) {
     damage = reader.summary().damage;
+    const recording::FileSummary& summary = reader.summary();
+    for (const auto& [id, c] : summary.channels) {
+      const auto schema = summary.schemas.find(c.schema_id);
+      if (c.topic == detail::topicName(detail::Topic::RobotState) &&
+          schema != summary.schemas.end() &&
+          schema->second.data.find("positioning;") != std::string::npos &&
+          schema->second.data.find("confirm_each_move;") == std::string::npos) {
+        state_without_policy = true;
+      }
+    }
   }
 
   /// Decodes one message of a known topic into the snapshot; false when it does not decode.
-  static bool apply(detail::Topic topic, const recording::MessageView& m, ReviewSnapshot& s,
-                    std::vector<std::uint8_t>& scratch) {
+  bool apply(detail::Topic topic, const recording::MessageView& m, ReviewSnapshot& s,
+             std::vector<std::uint8_t>& scratch) const {
     const core::SteadyTime received = steadyOf(m.log_time);
     const dds_topic_descriptor_t* desc = detail::topicDescriptor(topic);
     switch (topic) {
@@ -74,7 +88,12 @@ struct SessionReview::Impl {
       }
       case detail::Topic::RobotState: {
         apscr_msg_RobotState msg{};
-        if (!detail::decodeCdrAs(desc, m.data, msg, scratch)) return false;
+        if (!detail::decodeCdrAs(desc, m.data, msg, scratch)) {
+          if (!state_without_policy) return false;
+          std::vector<std::uint8_t> padded(m.data.begin(), m.data.end());
+          padded.push_back(0);  // confirm_each_move: false, as every robot of then moved
+          if (!detail::decodeCdrAs(desc, padded, msg, scratch)) return false;
+        }
         auto st = detail::fromWire(msg);
         if (!st) return false;
         s.state = std::make_pair(std::move(*st), received);
@@ -157,7 +176,7 @@ ReviewSnapshot SessionReview::at(TimeNs t) const {
           keep->at = m.log_time;
           keep->seen = true;
         }
-        (void)Impl::apply(*topic, m, s, scratch);
+        (void)impl_->apply(*topic, m, s, scratch);
         return true;
       });
   if (frame.seen) {
@@ -203,10 +222,17 @@ Status SessionReview::index(const std::function<void(double)>& progress,
   // CommandKind reads "CMD_MOVING_FORWARD, CMD_CONFIRM_PREHEAT". The values mean what they meant
   // (decoded kinds take today's names); the texts the robot wrote name commands the old way and are
   // mapped.
-  const auto& schemas = impl_->reader.summary().schemas;
-  const bool old_command_names = std::any_of(schemas.begin(), schemas.end(), [](const auto& kv) {
-    return kv.second.data.find("CMD_MOVING_FORWARD, CMD_CONFIRM_PREHEAT") != std::string::npos;
-  });
+  // Only the command channel's own schema says so.
+  const recording::FileSummary& summary = impl_->reader.summary();
+  const bool old_command_names =
+      std::any_of(summary.channels.begin(), summary.channels.end(), [&](const auto& kv) {
+        const auto schema = summary.schemas.find(kv.second.schema_id);
+        return kv.second.topic == detail::topicName(detail::Topic::Command) &&
+               schema != summary.schemas.end() &&
+               schema->second.data.find(
+                   "enum CommandKind {\n      CMD_MOVING_FORWARD, "
+                   "CMD_CONFIRM_PREHEAT,") != std::string::npos;
+      });
   const Status read = impl_->reader.readAll(
       [&](const recording::Channel& c, const recording::MessageView& m) {
         if (cancel.load()) return false;
@@ -218,14 +244,14 @@ Status SessionReview::index(const std::function<void(double)>& progress,
         if (!topic) return true;
         ReviewSnapshot s;
         if (*topic == detail::Topic::LandmarkFix) {
-          if (Impl::apply(*topic, m, s, scratch)) {
+          if (impl_->apply(*topic, m, s, scratch)) {
             fix_rms_px = s.fix->first.ok ? s.fix->first.rms_px : -1.0;
           } else {
             ++undecodable;
           }
         } else if (*topic == detail::Topic::Pose) {
           if (m.log_time < next_path) return true;
-          if (Impl::apply(*topic, m, s, scratch)) {
+          if (impl_->apply(*topic, m, s, scratch)) {
             sigma_m = s.pose->pose.positionSigma();
             path_points.emplace_back(m.log_time, s.pose->pose.pose);
             next_path = m.log_time + kPathStepNs;
@@ -233,7 +259,7 @@ Status SessionReview::index(const std::function<void(double)>& progress,
             ++undecodable;
           }
         } else if (*topic == detail::Topic::RobotState) {
-          if (!Impl::apply(*topic, m, s, scratch)) {
+          if (!impl_->apply(*topic, m, s, scratch)) {
             ++undecodable;
             return true;
           }

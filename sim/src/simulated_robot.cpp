@@ -58,13 +58,15 @@ void InvariantMonitor::record(std::string what, core::SteadyTime now) {
 
 void InvariantMonitor::onCommand(const core::OperatorCommand& command,
                                  const core::CommandAck& ack) {
-  if (ack.result != core::AckResult::Accepted) return;
+  // A repeat answered with the original acknowledgement executed nothing.
+  if (ack.result != core::AckResult::Accepted || ack.duplicate) return;
   if (command.kind == core::CommandKind::Resume ||
       command.kind == core::CommandKind::AutonomousMode) {
     resume_accepted_ = true;
   }
   if (command.kind == core::CommandKind::Reset) reset_accepted_ = true;
   if (command.kind == core::CommandKind::MovingForward) moving_forward_accepted_ = true;
+  if (command.kind == core::CommandKind::ReleaseMove) release_accepted_ = true;
 }
 
 void InvariantMonitor::observe(const behaviors::Controller& controller, const CuttingPlant& plant,
@@ -181,6 +183,21 @@ void InvariantMonitor::observe(const behaviors::Controller& controller, const Cu
     moving_forward_accepted_ = false;
   }
   if (faulted || status != ProcedureStatus::Running) moving_forward_accepted_ = false;
+  // Under confirm each move, the drive moves to the next cut only on this move's release: one
+  // given before a fault or for an earlier move does not count.
+  const std::optional<BehaviorId> behavior = controller.behavior();
+  const bool in_move = behavior && *behavior == BehaviorId::MovingNextCuttingPosition &&
+                       controller.mode() == behaviors::Mode::Autonomous;
+  if (controller.options().procedure.confirm_each_move && in_move &&
+      output.drive_speed_mps != 0.0 && !release_accepted_) {
+    if (!unreleased_move_reported_) {
+      record("under confirm each move the robot drove to the next cut without a release-move", now);
+    }
+    unreleased_move_reported_ = true;
+  } else {
+    unreleased_move_reported_ = false;
+  }
+  if (!in_move || faulted) release_accepted_ = false;
   prev_cutting_oxygen_ = output.cutting_oxygen_valve;
   prev_faulted_ = faulted;
   prev_estop_ = estop;

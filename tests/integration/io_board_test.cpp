@@ -352,7 +352,7 @@ void expectAWholeStrip(
   (void)t;
 }
 
-// The scripted operator confirms preheat by itself: it refuses a robot whose heartbeat says it
+// The scripted operator gives Moving Forward by itself: it refuses a robot whose heartbeat says it
 // is real (here apscr-onboard on the board's simulator without --board-is-simulated) and sends
 // it nothing.
 TEST_F(RobotOnBoard, TheScriptedOperatorRefusesARobotThatIsNotASimulator) {

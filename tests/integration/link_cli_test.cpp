@@ -199,6 +199,26 @@ TEST_F(LinkCli, SendRefusesAnUnknownCommandNamingTheKnownOnes) {
   EXPECT_NE(run.stderr_text.find("release-control"), std::string::npos) << run.stderr_text;
 }
 
+// moving-forward opens the cutting oxygen: apscr send gives it only with --preheat-judged (the
+// sender says a person judged the preheat), and then the robot answers it as any command (here
+// refused: nothing preheats); the old name of that act says what it is called now.
+TEST_F(LinkCli, SendGivesMovingForwardOnlyWithPreheatJudged) {
+  const CliRun bare = cli("send moving-forward" + link_);
+  EXPECT_EQ(bare.status, 2);
+  EXPECT_TRUE(bare.lines.empty());
+  EXPECT_NE(bare.stderr_text.find("--preheat-judged"), std::string::npos) << bare.stderr_text;
+  const CliRun judged = cli("send moving-forward --preheat-judged" + link_);
+  ASSERT_EQ(judged.lines.size(), 1U) << judged.stderr_text;
+  const auto r = nlohmann::json::parse(judged.lines[0]);
+  EXPECT_EQ(r["command"], "moving-forward");
+  EXPECT_EQ(r["result"], "rejected");
+  EXPECT_NE(r["reason"].get<std::string>().find("only after preheat"), std::string::npos)
+      << r["reason"];
+  const CliRun old = cli("send confirm-preheat" + link_);
+  EXPECT_EQ(old.status, 2);
+  EXPECT_NE(old.stderr_text.find("now moving-forward"), std::string::npos) << old.stderr_text;
+}
+
 TEST_F(LinkCli, InjectStartsASimulatorFaultThatLatchesUntilAReset) {
   link::LinkConfig watcher_config = config_;
   watcher_config.identity = "watching-station";

@@ -300,7 +300,7 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
   watcher_link.identity = "replay-watcher";
   link::StationLink watcher(watcher_link);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  // The scripted operator (which confirms preheat by itself) started against the replay: it
+  // The scripted operator (which gives Moving Forward by itself) started against the replay: it
   // sees a recording's heartbeat, not a robot's, and sends nothing.
   test::CommandRun scripted;
   std::thread operator_run([&] {

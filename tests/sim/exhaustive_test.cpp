@@ -49,6 +49,7 @@ struct Coverage {
   std::uint64_t leaves_faulted = 0;
   std::uint64_t resets_accepted = 0;
   std::uint64_t resumes_accepted = 0;
+  std::uint64_t releases_accepted = 0;
   std::uint64_t leaves_driven_by_hand = 0;  ///< the base moving by teleoperation
   std::set<int> causes;
   std::set<std::pair<int, int>> states;  ///< (status, behavior)
@@ -65,6 +66,7 @@ void apply(test::SimRun& run, Event e, Coverage& coverage) {
     if (ack.result == core::AckResult::Accepted) {
       if (k == core::CommandKind::Reset) ++coverage.resets_accepted;
       if (k == core::CommandKind::Resume) ++coverage.resumes_accepted;
+      if (k == core::CommandKind::ReleaseMove) ++coverage.releases_accepted;
     }
   };
   switch (e) {
@@ -216,6 +218,44 @@ TEST(Exhaustive, NoInvariantBreaksInAnyInterleavingUpToDepth3) {
       "%zu (status, behavior) states\n",
       snapshots.size(), kEventCount, kDepth, static_cast<unsigned long long>(coverage.leaves),
       static_cast<unsigned long long>(coverage.leaves_faulted), coverage.states.size());
+}
+
+// The same search under the "confirm each move" policy, from the travel to the first cut (the
+// behaviors before CheckSensorStatus4Cutting): no interleaving of faults, resets, resumes,
+// pauses and releases drives the robot on without this move's release-move (the monitor's
+// rule), and the releases were reached.
+TEST(Exhaustive, UnderConfirmEachMoveNoInterleavingDrivesWithoutARelease) {
+  sim::SimulatedRobotOptions options = test::robotOptions(20.0, 0.05, 5.0);
+  options.controller.procedure.confirm_each_move = true;
+  test::SimRun nominal(options, seconds(1));
+  ASSERT_EQ(nominal.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+  std::vector<test::SimRun> snapshots;
+  std::set<std::pair<int, std::string>> taken;
+  const core::SteadyTime limit = nominal.now() + std::chrono::hours(1);
+  while (nominal.controller().behavior() != BehaviorId::CheckSensorStatus4Cutting &&
+         nominal.now() < limit && !nominal.robot().settled()) {
+    nominal.tick();
+    const auto b = nominal.controller().behavior();
+    if (!b) continue;
+    const auto st = nominal.controller().state(nominal.now());
+    const auto key = std::make_pair(static_cast<int>(*b) * 2 + (st.step_elapsed_s >= 0.3 ? 1 : 0),
+                                    std::string(st.step));
+    if (!taken.count(key)) {
+      taken.insert(key);
+      snapshots.push_back(nominal);
+      snapshots.back().setOperator(false);
+    }
+  }
+  ASSERT_GE(snapshots.size(), 8u);
+  Coverage coverage;
+  for (const test::SimRun& s : snapshots) explore(s, kDepth, coverage);
+  std::string broken;
+  for (const auto& [what, n] : coverage.violations)
+    broken += what + " (" + std::to_string(n) + "); ";
+  EXPECT_TRUE(coverage.violations.empty()) << broken << " first: " << coverage.first_broken;
+  EXPECT_GT(coverage.releases_accepted, 0u) << "no release-move was ever accepted";
+  EXPECT_GT(coverage.resumes_accepted, 0u);
+  EXPECT_GT(coverage.leaves_faulted, 0u);
 }
 
 }  // namespace

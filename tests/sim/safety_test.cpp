@@ -267,6 +267,75 @@ TEST(Safety, TheCutFollowsTheSourcesOrderAndRoles) {
   EXPECT_TRUE(run.robot().monitor().violations().empty());
 }
 
+// The monitor's rule that the cutting oxygen opens only on the operator's Moving Forward can
+// fail: an opening without a go, a second opening on one go, and a repeat's acknowledgement
+// (which executed nothing) taken for a go are each seen.
+TEST(Safety, TheMonitorSeesTheCuttingOxygenOpenWithoutAMovingForward) {
+  const sim::SimulatedRobotOptions o = shortStrip();
+  const behaviors::Controller controller(o.controller, behaviors::CuttingTables::standard());
+  const sim::CuttingPlant plant(o.plant, core::SteadyTime{});
+  behaviors::ActuatorCommand open;
+  open.cutting_oxygen_valve = true;
+  const behaviors::ActuatorCommand shut;
+  const core::SteadyTime t{};
+  const auto opened_without = [](const sim::InvariantMonitor& m) {
+    return std::count_if(m.violations().begin(), m.violations().end(), [](const auto& v) {
+      return v.what == "the cutting oxygen opened without the operator's Moving Forward";
+    });
+  };
+  const core::OperatorCommand go{"st#1", "st", 1, core::CommandKind::MovingForward, 0};
+  core::CommandAck accepted{"st#1", "st", 1, core::AckResult::Accepted, {}, 0};
+
+  sim::InvariantMonitor without;
+  without.observe(controller, plant, open, true, t);
+  EXPECT_EQ(opened_without(without), 1);
+
+  sim::InvariantMonitor with;
+  with.onCommand(go, accepted);
+  with.observe(controller, plant, open, true, t);
+  EXPECT_EQ(opened_without(with), 0);
+  with.observe(controller, plant, shut, true, t);
+  with.observe(controller, plant, open, true, t);  // the same go, used again
+  EXPECT_EQ(opened_without(with), 1);
+
+  sim::InvariantMonitor repeat;
+  accepted.duplicate = true;
+  repeat.onCommand(go, accepted);
+  repeat.observe(controller, plant, open, true, t);
+  EXPECT_EQ(opened_without(repeat), 1);
+}
+
+// A Moving Forward so late that the wait's timeout latches before a step could use it is refused
+// (it would be answered "cutting oxygen opens" and then put the torch out); one a little
+// earlier is taken.
+TEST(Safety, AMovingForwardInTheWaitsLastMomentIsRefusedNotAnsweredThenTimedOut) {
+  for (const bool too_late : {true, false}) {
+    test::SimRun run(shortStrip());
+    run.setOperator(false);
+    ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
+    ASSERT_TRUE(run.runUntil(
+        [&] { return run.controller().data().awaiting == behaviors::Awaiting::MovingForward; },
+        minutes(20)));
+    const double timeout_s = run.controller().state(run.now()).step_timeout_s;
+    const double left_s = too_late ? 0.15 : 0.5;
+    run.runUntil(
+        [&] { return run.controller().state(run.now()).step_elapsed_s >= timeout_s - left_s; },
+        minutes(10));
+    const core::CommandAck go = run.send(core::CommandKind::MovingForward);
+    if (too_late) {
+      EXPECT_EQ(go.result, core::AckResult::Rejected);
+      EXPECT_NE(go.reason.find("too late"), std::string::npos) << go.reason;
+      run.runFor(seconds(1));
+      EXPECT_TRUE(run.controller().supervisor().faulted()) << "the wait timed out";
+      EXPECT_FALSE(run.plant().truth().cutting_oxygen);
+    } else {
+      ASSERT_EQ(go.result, core::AckResult::Accepted) << go.reason;
+      EXPECT_TRUE(run.runUntil([&] { return run.plant().truth().cutting_oxygen; }, seconds(5)));
+      EXPECT_FALSE(run.controller().supervisor().faulted());
+    }
+  }
+}
+
 TEST(Safety, ConfirmEachMoveHoldsTheRobotUntilTheOperatorReleasesTheMove) {
   sim::SimulatedRobotOptions options = shortStrip();
   options.controller.procedure.confirm_each_move = true;
@@ -289,6 +358,21 @@ TEST(Safety, ConfirmEachMoveHoldsTheRobotUntilTheOperatorReleasesTheMove) {
   EXPECT_EQ(run.controller().data().awaiting, behaviors::Awaiting::ReleaseMove);
   const core::CommandAck release = run.send(core::CommandKind::ReleaseMove);
   ASSERT_EQ(release.result, core::AckResult::Accepted) << release.reason;
+  ASSERT_TRUE(run.runUntil([&] { return run.plant().truth().drive_speed_mps > 0.2; }, minutes(1)));
+  // A fault on the way, its reset and the resume: the release was for the move the fault
+  // stopped; the resumed move waits for a new one.
+  run.plant().inject(sim::PlantFault::EmergencyStop, seconds(1), run.now());
+  ASSERT_TRUE(run.runUntil([&] { return run.controller().supervisor().faulted(); }, seconds(1)));
+  run.runFor(seconds(5));
+  ASSERT_EQ(run.send(core::CommandKind::Reset).result, core::AckResult::Accepted);
+  ASSERT_EQ(run.send(core::CommandKind::Resume).result, core::AckResult::Accepted);
+  ASSERT_TRUE(run.runUntil(
+      [&] { return run.controller().data().awaiting == behaviors::Awaiting::ReleaseMove; },
+      minutes(2)));
+  const double stopped_at = run.plant().truePose().x_m;
+  run.runFor(minutes(5));
+  EXPECT_NEAR(run.plant().truePose().x_m, stopped_at, 1e-6) << "drove on an old release";
+  ASSERT_EQ(run.send(core::CommandKind::ReleaseMove).result, core::AckResult::Accepted);
   ASSERT_TRUE(run.runUntil([&] { return run.plant().truth().drive_speed_mps > 0.2; }, minutes(1)));
   EXPECT_TRUE(run.robot().monitor().violations().empty());
 }

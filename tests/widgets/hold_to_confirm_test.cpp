@@ -1,5 +1,5 @@
-// Confirm Preheat's hold-to-confirm: fires once after the hold, never on a short press, and
-// never while the robot does not ask.
+// "Preheat OK: Moving Forward"'s hold-to-confirm: fires once after the hold, never on a short
+// press, and never while the robot does not ask.
 #include "apscr/widgets/model/hold_to_confirm.hpp"
 
 #include <gtest/gtest.h>

@@ -63,6 +63,9 @@ class InvariantMonitor {
   bool reset_accepted_ = false;
   /// A Moving Forward accepted and not yet used by an opening of the cutting oxygen.
   bool moving_forward_accepted_ = false;
+  /// Under confirm each move: a release-move accepted in this MovingNextCuttingPosition.
+  bool release_accepted_ = false;
+  bool unreleased_move_reported_ = false;
   bool prev_cutting_oxygen_ = false;
 };
 

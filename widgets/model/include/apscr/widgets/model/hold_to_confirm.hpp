@@ -7,7 +7,7 @@
 
 namespace apscr::widgets::model {
 
-/// A control that acts only after being held for a while (Confirm Preheat: about 2 s, with a
+/// A control that acts only after being held for a while (Moving Forward: about 2 s, with a
 /// gloved hand or a key), so that a brush or a slip does not confirm. It fires once per hold;
 /// letting go early, losing the offer or the focus cancels. Times come from the caller (the
 /// station's clock), so tests run it without waiting.
