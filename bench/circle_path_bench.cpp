@@ -17,6 +17,7 @@
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/localization/pose_solver.hpp"
 #include "apscr/sim/ir_camera_renderer.hpp"
+#include "bench_stats.hpp"
 #include "ir_fixtures.hpp"
 
 #include <nlohmann/json.hpp>
@@ -161,13 +162,7 @@ std::optional<core::Pose2> sourcePose(const localization::CircleDetectorResult& 
   return core::Pose2{sum_x / n, sum_y / n, std::atan2(sum_sin, sum_cos)};
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(
-      std::clamp(q * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)));
-  return v[i];
-}
+using bench::quantile;
 
 double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());

@@ -8,6 +8,7 @@
 #include "apscr/localization/ir_detector.hpp"
 #include "apscr/localization/pose_solver.hpp"
 #include "apscr/sim/ir_camera_renderer.hpp"
+#include "bench_stats.hpp"
 #include "ir_fixtures.hpp"
 
 extern "C" {  // libapriltag's common/ headers lack C++ guards
@@ -33,13 +34,7 @@ using namespace apscr;
 using Clock = std::chrono::steady_clock;
 constexpr double kCameraZ = 1.2;
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(
-      std::clamp(q * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)));
-  return v[i];
-}
+using bench::quantile;
 
 struct Condition {
   const char* name;

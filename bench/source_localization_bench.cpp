@@ -16,6 +16,7 @@
 #include "apscr/localization/landmark_ids.hpp"
 #include "apscr/localization/pose_solver.hpp"
 #include "apscr/sim/ir_camera_renderer.hpp"
+#include "bench_stats.hpp"
 #include "ir_fixtures.hpp"
 
 #include <nlohmann/json.hpp>
@@ -50,12 +51,7 @@ struct Errors {
   int no_pose = 0;
 };
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-  return v[std::min(i, v.size() - 1)];
-}
+using bench::quantile;
 
 double rms(const std::vector<double>& v) {
   double s = 0.0;

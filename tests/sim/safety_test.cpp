@@ -189,15 +189,26 @@ TEST(Safety, ACommandThatDoesNotApplyIsRejectedWithTheReasonAndChangesNothing) {
   EXPECT_TRUE(run.robot().monitor().violations().empty());
 }
 
+// Starts the procedure with nobody answering, and runs until the robot asks for Moving Forward
+// after the first cut's preheat.
+::testing::AssertionResult startWithNoOperatorUntilAskedForMovingForward(test::SimRun& run) {
+  run.setOperator(false);
+  if (run.send(core::CommandKind::AutonomousMode).result != core::AckResult::Accepted) {
+    return ::testing::AssertionFailure() << "autonomous mode refused";
+  }
+  if (!run.runUntil(
+          [&] { return run.controller().data().awaiting == behaviors::Awaiting::MovingForward; },
+          minutes(20))) {
+    return ::testing::AssertionFailure() << "the robot never asked for Moving Forward";
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(Safety, MovingForwardAfterPreheatIsTheOnlyWordTheRobotNeedsForACut) {
   // The source: the move to each cutting position is autonomous (MovingNextCuttingPosition),
   // and the one human act of a cut is "Moving Forward" once the preheat is judged right.
   test::SimRun run(shortStrip());
-  run.setOperator(false);
-  ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
-  ASSERT_TRUE(run.runUntil(
-      [&] { return run.controller().data().awaiting == behaviors::Awaiting::MovingForward; },
-      minutes(20)));
+  ASSERT_TRUE(startWithNoOperatorUntilAskedForMovingForward(run));
   EXPECT_EQ(run.controller().behavior(), BehaviorId::Preheating4Cutting);
   EXPECT_FALSE(run.plant().truth().cutting_oxygen);
   const core::CommandAck go = run.send(core::CommandKind::MovingForward);
@@ -311,11 +322,7 @@ TEST(Safety, TheMonitorSeesTheCuttingOxygenOpenWithoutAMovingForward) {
 TEST(Safety, AMovingForwardInTheWaitsLastMomentIsRefusedNotAnsweredThenTimedOut) {
   for (const bool too_late : {true, false}) {
     test::SimRun run(shortStrip());
-    run.setOperator(false);
-    ASSERT_EQ(run.send(core::CommandKind::AutonomousMode).result, core::AckResult::Accepted);
-    ASSERT_TRUE(run.runUntil(
-        [&] { return run.controller().data().awaiting == behaviors::Awaiting::MovingForward; },
-        minutes(20)));
+    ASSERT_TRUE(startWithNoOperatorUntilAskedForMovingForward(run));
     const double timeout_s = run.controller().state(run.now()).step_timeout_s;
     const double left_s = too_late ? 0.15 : 0.5;
     run.runUntil(
