@@ -8,7 +8,8 @@ packages=(
   # toolchain and build
   build-essential cmake ninja-build ccache pkg-config git clang clang-format libclang-rt-14-dev
   # libraries
-  qtbase5-dev libqt5opengl5-dev libqt5svg5-dev qtbase5-dev-tools libqt5gamepad5-dev
+  # Qt Widgets and Test only (the gamepad is SDL2's; VTK's Qt package brings what it needs)
+  qtbase5-dev qtbase5-dev-tools
   libsdl2-dev  # the station's gamepad (SDL2 game controllers; its virtual one in tests)
   libmodbus-dev  # the robot's I/O board over Modbus RTU / TCP (apscr::hardware, apscr-io-sim)
   libsystemd-dev  # apscr-onboard as a systemd service: readiness and the watchdog (sd_notify)
