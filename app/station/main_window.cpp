@@ -498,7 +498,10 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
         [this] {
           std::lock_guard lock(watch_mutex_);
           const core::SteadyTime now = link::StationLink::systemClock().now();
-          watch_sent_.emplace_back(link_->sendCommand(core::CommandKind::EmergencyStop), now);
+          core::Status written;
+          const core::OperatorCommand stop =
+              link_->sendCommand(core::CommandKind::EmergencyStop, &written);
+          watch_sent_.push_back({stop, now, written});
           QMetaObject::invokeMethod(
               this,
               [this] {
@@ -913,9 +916,27 @@ void MainWindow::sendEstopFor(unsigned long x_time) {
 
 void MainWindow::takeWatchedStopsLocked() {
   if (watch_sent_.empty()) return;
-  for (const auto& [command, at] : watch_sent_) tracker_.onSent(command, at);
+  for (const WatchedStop& w : watch_sent_) {
+    if (w.written.ok()) {
+      tracker_.onSent(w.command, w.at);
+    } else {
+      notSent(w.command, w.written, w.at);
+    }
+  }
   watch_sent_.clear();
   command_label_->setText(QString::fromStdString(tracker_.latestText()));
+}
+
+void MainWindow::notSent(const core::OperatorCommand& command, const core::Status& written,
+                         core::SteadyTime at) {
+  tracker_.onNotSent(command, written.message(), at);
+  command_label_->setText(QString::fromStdString(tracker_.latestText()));
+  const bool stop = command.kind == core::CommandKind::EmergencyStop;
+  statusBar()->showMessage(
+      QString::fromStdString(std::string(stop ? "EMERGENCY STOP NOT SENT" : "Command not sent") +
+                             ": " + written.message() +
+                             (stop ? " - use the hardware emergency stop" : "")),
+      15000);
 }
 
 void MainWindow::aimEstopWatch() {
@@ -926,7 +947,12 @@ std::string MainWindow::send(core::CommandKind kind) {
   // While reviewing only the emergency stop goes out (to the live robot).
   if (review_ != nullptr && kind != core::CommandKind::EmergencyStop) return {};
   const core::SteadyTime now = link::StationLink::systemClock().now();
-  const core::OperatorCommand sent = link_->sendCommand(kind);
+  core::Status written;
+  const core::OperatorCommand sent = link_->sendCommand(kind, &written);
+  if (!written.ok()) {
+    notSent(sent, written, now);
+    return {};
+  }
   tracker_.onSent(sent, now);
   command_label_->setText(QString::fromStdString(tracker_.latestText()));
   return sent.command_id;

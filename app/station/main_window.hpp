@@ -4,6 +4,7 @@
 #include "apscr/core/plant_layout.hpp"
 #include "apscr/core/pose2.hpp"
 #include "apscr/core/robot_status.hpp"
+#include "apscr/core/status.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
 #include "apscr/widgets/model/auto_record.hpp"
@@ -240,6 +241,9 @@ class MainWindow : public QMainWindow {
   /// frame, with which torch state (in the recordings folder, when there is one).
   void confirmPreheat(core::SteadyTime now);
   void updateButton(QPushButton* button, core::CommandKind kind, bool fresh, bool link_up);
+  /// A command whose write failed: the tracker and the status bar say it never left.
+  void notSent(const core::OperatorCommand& command, const core::Status& written,
+               core::SteadyTime at);
   /// The move policy the robot's state names, and the release button under confirm each move.
   void showMovePolicy();
   void showLinkHealth();
@@ -263,7 +267,12 @@ class MainWindow : public QMainWindow {
   // Stops the watch sent, for the command tracker; taken with the acks under the same lock,
   // so an answer is never taken before its command is known.
   std::mutex watch_mutex_;
-  std::vector<std::pair<core::OperatorCommand, core::SteadyTime>> watch_sent_;
+  struct WatchedStop {
+    core::OperatorCommand command;
+    core::SteadyTime at;
+    core::Status written;
+  };
+  std::vector<WatchedStop> watch_sent_;
   std::unique_ptr<link::SessionRecorder> recorder_;  ///< while recording
   bool recording_automatic_ = false;
   std::string recording_file_;

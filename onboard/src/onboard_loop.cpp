@@ -218,7 +218,13 @@ void OnboardLoop::takeCameraResults() {
       if (!last_frame_sent_ns_ || r.fix.robot_ns < *last_frame_sent_ns_ ||
           r.fix.robot_ns - *last_frame_sent_ns_ >= kFrameEveryNs) {
         last_frame_sent_ns_ = r.fix.robot_ns;
-        (void)link_.publishFrame(r.pixels.data(), r.width, r.height, r.downscale, r.fix.robot_ns);
+        if (const core::Status s =
+                link_.publishFrame(r.pixels.data(), r.width, r.height, r.downscale, r.fix.robot_ns);
+            !s.ok()) {
+          frame_problem_.report("the station's camera frame was not published: " + s.message());
+        } else {
+          frame_problem_.clear("the station's camera frames are published again");
+        }
       }
     }
     last_fix_ = std::move(r.fix);  // published by the worker when it was made
@@ -247,8 +253,13 @@ void OnboardLoop::takeCameraResults() {
     localization_.onVisualOdometry(r.stamp_ns, r.ok, r.restarted, r.world_from_camera, r.inliers);
     if (r.preview) {
       const RgbdPreview& p = *r.preview;
-      (void)link_.publishRgbdPreview(p.gray.data(), p.depth.data(), p.width, p.height,
-                                     p.metres_per_unit, r.stamp_ns);
+      if (const core::Status s = link_.publishRgbdPreview(p.gray.data(), p.depth.data(), p.width,
+                                                          p.height, p.metres_per_unit, r.stamp_ns);
+          !s.ok()) {
+        preview_problem_.report("the RGB-D preview was not published: " + s.message());
+      } else {
+        preview_problem_.clear("the RGB-D preview is published again");
+      }
     }
     if (camera_sources_.frames != nullptr && r.full_gray &&
         options_.record_forward_every.count() > 0 &&
@@ -543,7 +554,11 @@ void OnboardLoop::iterate() {
     cameras_.requestCeiling(now_ns);
   }
   // The fused pose, with how the localization is doing.
-  (void)link_.publishPose(fused, now_ns, localization_.health());
+  if (const core::Status s = link_.publishPose(fused, now_ns, localization_.health()); !s.ok()) {
+    pose_problem_.report("the fused pose was not published: " + s.message());
+  } else {
+    pose_problem_.clear("the fused pose is published again");
+  }
   // Every sensor, from the frame the controller last read: at once on a change, else 2 Hz.
   if (sensors_.update(robot_.lastSensors(), now) ||
       loops_ % static_cast<std::uint64_t>(options_.sensor_health_every_loops) == 0) {
@@ -562,7 +577,11 @@ void OnboardLoop::iterate() {
     publishState(peek);
   }
   if (loops_ % static_cast<std::uint64_t>(options_.heartbeat_every_loops) == 0) {
-    (void)link_.publishHeartbeat(now_ns);
+    if (const core::Status s = link_.publishHeartbeat(now_ns); !s.ok()) {
+      heartbeat_problem_.report("the heartbeat was not published: " + s.message());
+    } else {
+      heartbeat_problem_.clear("the heartbeat is published again");
+    }
   }
   ++loops_;
 }

@@ -380,7 +380,7 @@ const core::Clock& StationLink::systemClock() {
   return clock;
 }
 
-core::OperatorCommand StationLink::sendCommand(core::CommandKind kind) {
+core::OperatorCommand StationLink::sendCommand(core::CommandKind kind, core::Status* written) {
   // Written here, on the caller's thread (Cyclone's writes are thread-safe): waking the link
   // thread for it cost an emergency stop milliseconds whenever the two cores were busy.
   std::lock_guard lock(impl_->send_mutex);
@@ -396,7 +396,10 @@ core::OperatorCommand StationLink::sendCommand(core::CommandKind kind) {
   // certificate from before grants no writer): then the stop goes with the commands.
   const bool own_path = kind == core::CommandKind::EmergencyStop && impl_->estop_writer > 0 &&
                         writerMatched(impl_->estop_writer);
-  (void)dds_write(own_path ? impl_->estop_writer : impl_->command_writer, &msg);
+  const core::Status status =
+      detail::fromDds(dds_write(own_path ? impl_->estop_writer : impl_->command_writer, &msg),
+                      "writing the command");
+  if (written != nullptr) *written = status;
   return command;
 }
 

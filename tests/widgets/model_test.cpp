@@ -65,6 +65,22 @@ TEST(CommandTracker, PendingThenAnsweredOnce) {
   EXPECT_FALSE(tracker.onAck({"other#9", "other", 9, core::AckResult::Accepted, "", 0}, t0));
 }
 
+// A command whose write failed never left the station: shown as not sent with why, never
+// waited for (no timeout turns it into "timed out"), and no answer can claim it.
+TEST(CommandTracker, ACommandNotWrittenIsShownNotSentAndNeverWaitedFor) {
+  CommandTracker tracker(milliseconds(1000));
+  const core::SteadyTime t0{};
+  tracker.onNotSent(cmd(1), "writing the command: DDS_RETCODE_TIMEOUT", t0);
+  EXPECT_EQ(tracker.latest()->state, CommandState::NotSent);
+  EXPECT_EQ(tracker.latestText(),
+            "moving-forward: NOT SENT - writing the command: "
+            "DDS_RETCODE_TIMEOUT");
+  tracker.expire(t0 + milliseconds(5000));
+  EXPECT_EQ(tracker.latest()->state, CommandState::NotSent);
+  EXPECT_FALSE(tracker.onAck({"st#1", "st", 1, core::AckResult::Accepted, "", 0}, t0));
+  EXPECT_EQ(tracker.latest()->state, CommandState::NotSent);
+}
+
 TEST(CommandTracker, TimesOutWithoutAnswer) {
   CommandTracker tracker(milliseconds(1000));
   const core::SteadyTime t0{};

@@ -11,12 +11,19 @@ std::string_view commandStateName(CommandState state) {
     case CommandState::Rejected: return "rejected";
     case CommandState::Done: return "done";
     case CommandState::TimedOut: return "timed out";
+    case CommandState::NotSent: return "NOT SENT";
   }
   return "unknown";
 }
 
 void CommandTracker::onSent(const core::OperatorCommand& command, core::SteadyTime now) {
   commands_.push_back({command, CommandState::Pending, {}, now, std::nullopt});
+  while (commands_.size() > keep_) commands_.pop_front();
+}
+
+void CommandTracker::onNotSent(const core::OperatorCommand& command, std::string why,
+                               core::SteadyTime now) {
+  commands_.push_back({command, CommandState::NotSent, std::move(why), now, std::nullopt});
   while (commands_.size() > keep_) commands_.pop_front();
 }
 

@@ -57,6 +57,7 @@ std::string SimFaultTracker::latestText() const {
     case CommandState::Accepted:
     case CommandState::Done: return what + ": injected";
     case CommandState::Rejected: return what + ": rejected - " + r.reason;
+    case CommandState::NotSent: return what + ": NOT SENT - " + r.reason;
     case CommandState::TimedOut: {
       char s[96];
       std::snprintf(s, sizeof s, ": no answer within %.1f s (is the robot a simulator?)",

@@ -6,6 +6,7 @@
 #include "apscr/core/robot_status.hpp"
 #include "apscr/core/sensor_health.hpp"
 #include "apscr/core/static_config.hpp"
+#include "apscr/core/status.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
@@ -33,8 +34,9 @@ class StationLink {
 
   /// Writes a command at once, on the calling thread, and returns it as sent (its id and
   /// sequence number). A reliable keep-last write: it does not wait for the robot, and takes
-  /// tens of microseconds.
-  core::OperatorCommand sendCommand(core::CommandKind kind);
+  /// tens of microseconds. `written`, when given, gets the write's status: a failed write never
+  /// left this station (a station shows it as not sent rather than waiting for an answer).
+  core::OperatorCommand sendCommand(core::CommandKind kind, core::Status* written = nullptr);
 
   /// Writes a request to the plant simulator (apscr_sim_fault) at once, as sendCommand does:
   /// start `fault` now for `duration_s` of plant time. Numbered from the commands' sequence,

@@ -11,7 +11,8 @@
 
 namespace apscr::widgets::model {
 
-enum class CommandState { Pending, Accepted, Rejected, Done, TimedOut };
+/// NotSent: the station's write of the command failed; it never left the station.
+enum class CommandState { Pending, Accepted, Rejected, Done, TimedOut, NotSent };
 [[nodiscard]] std::string_view commandStateName(CommandState state);
 
 /// One command the station sent, and what became of it.
@@ -32,6 +33,8 @@ class CommandTracker {
       : ack_timeout_(ack_timeout), keep_(keep) {}
 
   void onSent(const core::OperatorCommand& command, core::SteadyTime now);
+  /// A command whose write failed (`why`): shown as not sent, never waited for.
+  void onNotSent(const core::OperatorCommand& command, std::string why, core::SteadyTime now);
   /// Applies an acknowledgement; returns false when it names no command we sent (ignored),
   /// or a command already answered (the first answer stands).
   bool onAck(const core::CommandAck& ack, core::SteadyTime now);
