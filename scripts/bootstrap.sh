@@ -11,6 +11,7 @@ packages=(
   # Qt Widgets and Test only (the gamepad is SDL2's; VTK's Qt package brings what it needs)
   qtbase5-dev qtbase5-dev-tools
   libsdl2-dev  # the station's gamepad (SDL2 game controllers; its virtual one in tests)
+  liblz4-dev  # MCAP files whose chunks are lz4 (other tools write them)
   libmodbus-dev  # the robot's I/O board over Modbus RTU / TCP (apscr::hardware, apscr-io-sim)
   libsystemd-dev  # apscr-onboard as a systemd service: readiness and the watchdog (sd_notify)
   libaravis-dev libusb-1.0-0-dev  # GenICam ceiling cameras; Aravis's fake camera in tests

@@ -3,6 +3,7 @@
 #include "byte_io.hpp"
 
 #include <fcntl.h>
+#include <lz4frame.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zstd.h>
@@ -145,6 +146,49 @@ struct ChunkHead {
   std::uint64_t compressed_size = 0;
 };
 
+/// An LZ4 frame (MCAP's "lz4" chunks) of `size` bytes into exactly `expected` bytes; the empty
+/// string on success, the reason otherwise.
+std::string decompressLz4(const std::uint8_t* frame, std::size_t size, std::uint64_t expected,
+                          std::vector<std::uint8_t>& out) {
+  LZ4F_dctx* ctx = nullptr;
+  if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)) != 0u) {
+    return "lz4: no decompression context";
+  }
+  out.resize(expected);
+  std::size_t in_at = 0;
+  std::size_t out_at = 0;
+  std::string why;
+  while (true) {
+    std::size_t in_n = size - in_at;
+    std::size_t out_n = out.size() - out_at;
+    const std::size_t hint =
+        LZ4F_decompress(ctx, out.data() + out_at, &out_n, frame + in_at, &in_n, nullptr);
+    if (LZ4F_isError(hint) != 0u) {
+      why = std::string("lz4: ") + LZ4F_getErrorName(hint);
+      break;
+    }
+    in_at += in_n;
+    out_at += out_n;
+    if (hint == 0) {  // the frame is complete
+      if (out_at != expected) {
+        why = "lz4 gave " + std::to_string(out_at) + " bytes, the chunk claims " +
+              std::to_string(expected);
+      } else if (in_at != size) {
+        why = "lz4: " + std::to_string(size - in_at) + " bytes after the end of its frame";
+      }
+      break;
+    }
+    if (in_n == 0 && out_n == 0) {
+      why = out_at == expected ? "lz4: the frame ends early (truncated)"
+                               : "lz4: the frame holds more than the chunk claims (" +
+                                     std::to_string(expected) + " bytes)";
+      break;
+    }
+  }
+  LZ4F_freeDecompressionContext(ctx);
+  return why;
+}
+
 /// Parses a chunk record's content and decompresses its records into `records`; the empty
 /// string on success, the reason otherwise.
 std::string openChunk(const std::uint8_t* content, std::size_t n, ChunkHead& head,
@@ -185,8 +229,14 @@ std::string openChunk(const std::uint8_t* content, std::size_t n, ChunkHead& hea
       return "zstd gave " + std::to_string(got) + " bytes, the chunk claims " +
              std::to_string(head.uncompressed_size);
     }
+  } else if (head.compression == "lz4") {
+    if (std::string why =
+            decompressLz4(payload, head.compressed_size, head.uncompressed_size, records);
+        !why.empty()) {
+      return why;
+    }
   } else {
-    return "compression '" + head.compression + "' is not supported (only zstd or none)";
+    return "compression '" + head.compression + "' is not supported (only zstd, lz4 or none)";
   }
   if (head.crc != 0) {
     const std::uint32_t crc = detail::crc32Update(0, records.data(), records.size());

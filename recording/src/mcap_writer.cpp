@@ -3,6 +3,7 @@
 #include "byte_io.hpp"
 
 #include <fcntl.h>
+#include <lz4frame.h>
 #include <unistd.h>
 #include <zstd.h>
 
@@ -83,7 +84,18 @@ struct McapWriter::Impl {
     std::string compression;
     const std::uint8_t* payload = chunk.data();
     std::size_t payload_size = chunk.size();
-    if (options.zstd_level > 0) {
+    if (options.lz4) {
+      compressed.resize(LZ4F_compressFrameBound(chunk.size(), nullptr));
+      const std::size_t n = LZ4F_compressFrame(compressed.data(), compressed.size(), chunk.data(),
+                                               chunk.size(), nullptr);
+      if (LZ4F_isError(n) != 0u) {
+        return Status(ErrorCode::Internal,
+                      path + ": lz4 could not compress a chunk: " + LZ4F_getErrorName(n));
+      }
+      compression = "lz4";
+      payload = compressed.data();
+      payload_size = n;
+    } else if (options.zstd_level > 0) {
       compressed.resize(ZSTD_compressBound(chunk.size()));
       const std::size_t n = ZSTD_compressCCtx(zstd, compressed.data(), compressed.size(),
                                               chunk.data(), chunk.size(), options.zstd_level);

@@ -156,6 +156,49 @@ TEST(Mcap, UncompressedChunksReadTheSame) {
   fs::remove(path);
 }
 
+// Chunks in the LZ4 frame format (MCAP's "lz4", as other MCAP tools write them) read as zstd
+// ones do; a damaged one is reported naming lz4 and the others are still read.
+TEST(Mcap, Lz4ChunksReadTheSameAndADamagedOneIsLeftOut) {
+  const fs::path path = tempFile("lz4.mcap");
+  WriterOptions o;
+  o.lz4 = true;
+  const auto sent = inLogOrder(writeSample(path, 3.0, o));
+  {
+    auto r = McapReader::open(path.string());
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    ASSERT_GE(r->summary().chunks.size(), 4u);
+    for (const ChunkInfo& c : r->summary().chunks) EXPECT_EQ(c.compression, "lz4");
+    const auto got = readBack(*r);
+    ASSERT_EQ(got.size(), sent.size());
+    for (std::size_t i = 0; i < got.size(); ++i) ASSERT_TRUE(sameMessage(got[i], sent[i])) << i;
+  }
+  auto full = McapReader::open(path.string());
+  ASSERT_TRUE(full.ok());
+  const ChunkInfo bad = full->summary().chunks[1];
+  auto bytes = readBytes(path);
+  bytes[bad.offset + bad.length - 9] ^= 0xA5;  // inside the lz4 frame
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
+  }
+  std::size_t expected = 0;
+  for (const Sent& m : sent) {
+    if (m.log_time < bad.message_start_time || m.log_time > bad.message_end_time) ++expected;
+  }
+  auto r = McapReader::open(path.string());
+  ASSERT_TRUE(r.ok());
+  std::vector<Damage> damage;
+  const auto got = readBack(*r, 0, ~TimeNs{0}, &damage);
+  EXPECT_EQ(got.size(), expected);
+  ASSERT_EQ(damage.size(), 1u);
+  EXPECT_EQ(damage[0].offset, bad.offset);
+  EXPECT_TRUE(damage[0].what.find("lz4") != std::string::npos ||
+              damage[0].what.find("CRC") != std::string::npos)
+      << damage[0].what;
+  fs::remove(path);
+}
+
 TEST(Mcap, ASeekReturnsExactlyTheMessagesOfTheRange) {
   const fs::path path = tempFile("seek.mcap");
   const auto sent = inLogOrder(writeSample(path, 5.0));

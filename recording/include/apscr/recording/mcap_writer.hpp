@@ -21,6 +21,9 @@ struct WriterOptions {
   std::chrono::nanoseconds chunk_duration = std::chrono::milliseconds(500);
   /// zstd level; 0 writes chunks uncompressed.
   int zstd_level = 3;
+  /// Chunks in the LZ4 frame format instead (MCAP's "lz4"), for tools that want it; zstd_level
+  /// is then not used.
+  bool lz4 = false;
   /// fdatasync after every chunk, so a power loss (not only a killed process) keeps it too.
   bool sync_chunks = false;
   /// Create the file only if there is none (O_EXCL, no symbolic link followed): an existing
