@@ -191,7 +191,13 @@ int runSend(SendOptions o) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(150));
     const auto sent_at = Clock::now();
-    const core::OperatorCommand command = station.sendCommand(*kind);
+    core::Status written;
+    const core::OperatorCommand command = station.sendCommand(*kind, &written);
+    if (!written.ok()) {
+      std::fprintf(stderr, "apscr send: %s was not sent: %s\n", o.kind.c_str(),
+                   written.message().c_str());
+      return 1;
+    }
     return printAnswer("apscr send", station, command.command_id, sent_at, o.timeout_s,
                        {{"command", o.kind}});
   } catch (const link::LinkError& e) {
@@ -238,7 +244,13 @@ int runInject(InjectOptions o) {
       return 1;
     }
     const auto sent_at = Clock::now();
-    const core::SimFaultRequest request = station.injectSimFault(o.fault, o.duration_s);
+    core::Status written;
+    const core::SimFaultRequest request = station.injectSimFault(o.fault, o.duration_s, &written);
+    if (!written.ok()) {
+      std::fprintf(stderr, "apscr inject: the request was not sent: %s\n",
+                   written.message().c_str());
+      return 1;
+    }
     return printAnswer("apscr inject", station, request.command_id, sent_at, o.timeout_s,
                        {{"fault", o.fault}, {"duration_s", o.duration_s}});
   } catch (const link::LinkError& e) {

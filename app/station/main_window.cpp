@@ -469,8 +469,15 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   connect(sim_panel_, &SimulatorPanel::injectRequested, this,
           [this](const QString& fault, double duration_s) {
             if (review_ != nullptr) return;  // a review never reaches the robot
-            sim_tracker_.onSent(link_->injectSimFault(fault.toStdString(), duration_s),
-                                link::StationLink::systemClock().now());
+            core::Status written;
+            const core::SimFaultRequest request =
+                link_->injectSimFault(fault.toStdString(), duration_s, &written);
+            const core::SteadyTime now = link::StationLink::systemClock().now();
+            if (written.ok()) {
+              sim_tracker_.onSent(request, now);
+            } else {
+              sim_tracker_.onNotSent(request, written.message(), now);
+            }
           });
   const auto set_view = [this](widgets::MapViewMode mode) {
     map_->setViewMode(mode);
@@ -1033,6 +1040,15 @@ void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool 
 void MainWindow::onRefresh() {
   ++refreshes_;
   const core::SteadyTime live_now = link::StationLink::systemClock().now();
+  // The link thread's writes (this station's heartbeat, teleoperation): a failure is said.
+  if (const link::StationLink::WriteFailures f = link_->writeFailures();
+      f.count > write_failures_shown_) {
+    write_failures_shown_ = f.count;
+    statusBar()->showMessage(QString("The link could not write %1 sample(s) of this station: %2")
+                                 .arg(f.count)
+                                 .arg(QString::fromStdString(f.last)),
+                             10000);
+  }
 
   // The live link's health: shown, and what the emergency stop and the commands rely on.
   const auto heartbeat = link_->lastRobotHeartbeat();

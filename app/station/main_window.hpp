@@ -385,6 +385,7 @@ class MainWindow : public QMainWindow {
   std::optional<std::pair<core::RobotStatus, core::SteadyTime>> state_;
   QTimer* refresh_timer_ = nullptr;
   std::uint64_t refreshes_ = 0;
+  std::uint64_t write_failures_shown_ = 0;  ///< the link's failed writes the operator was told of
 };
 
 }  // namespace apscr::app

@@ -157,7 +157,15 @@ struct StationLink::Impl {
     msg.role = apscr_msg_ROLE_STATION;
     msg.seq = ++heartbeat_seq;
     msg.stamp_ns = core::toNanoseconds(now);
-    (void)dds_write(heartbeat_writer, &msg);
+    noteWrite(dds_write(heartbeat_writer, &msg), "writing the station's heartbeat");
+  }
+
+  // A write of the link thread's: a failure is counted and its reason kept for the station.
+  void noteWrite(dds_return_t rc, std::string_view what) {
+    if (rc >= 0) return;
+    write_failures.fetch_add(1);
+    std::lock_guard lock(write_error_mutex);
+    last_write_error = detail::fromDds(rc, what).message();
   }
 
   void publishTeleop(const TeleopInput& input, core::SteadyTime now) {
@@ -170,7 +178,7 @@ struct StationLink::Impl {
     command.derrick_mps = input.derrick_mps;
     command.sent_ns = core::toNanoseconds(now);
     const apscr_msg_TeleopCommand msg = detail::toWire(command);
-    (void)dds_write(teleop_writer, &msg);
+    noteWrite(dds_write(teleop_writer, &msg), "writing teleoperation");
   }
 
   void drain() {
@@ -346,6 +354,10 @@ struct StationLink::Impl {
   std::mutex send_mutex;
   std::uint32_t command_seq = 0;
 
+  std::atomic<std::uint64_t> write_failures{0};
+  mutable std::mutex write_error_mutex;  // guards last_write_error
+  std::string last_write_error;
+
   mutable std::mutex mutex;  // guards everything below
   mutable std::condition_variable updated;
   TeleopInput teleop_input;
@@ -403,7 +415,16 @@ core::OperatorCommand StationLink::sendCommand(core::CommandKind kind, core::Sta
   return command;
 }
 
-core::SimFaultRequest StationLink::injectSimFault(const std::string& fault, double duration_s) {
+StationLink::WriteFailures StationLink::writeFailures() const {
+  WriteFailures f;
+  f.count = impl_->write_failures.load();
+  std::lock_guard lock(impl_->write_error_mutex);
+  f.last = impl_->last_write_error;
+  return f;
+}
+
+core::SimFaultRequest StationLink::injectSimFault(const std::string& fault, double duration_s,
+                                                  core::Status* written) {
   std::lock_guard lock(impl_->send_mutex);
   core::SimFaultRequest request;
   request.seq = ++impl_->command_seq;
@@ -413,7 +434,9 @@ core::SimFaultRequest StationLink::injectSimFault(const std::string& fault, doub
   request.duration_s = duration_s;
   request.sent_ns = core::toNanoseconds(impl_->clock.now());
   const apscr_msg_SimFault msg = detail::toWire(request);
-  (void)dds_write(impl_->sim_fault_writer, &msg);
+  const core::Status status =
+      detail::fromDds(dds_write(impl_->sim_fault_writer, &msg), "writing the simulator request");
+  if (written != nullptr) *written = status;
   return request;
 }
 

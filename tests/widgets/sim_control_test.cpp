@@ -75,5 +75,17 @@ TEST(SimFaultTracker, ARejectionSaysWhyAndSilenceTimesOut) {
   EXPECT_FALSE(t.onAck(ack("s#2", core::AckResult::Accepted, ""), at(6.0)));
 }
 
+TEST(SimFaultTracker, ARequestNotWrittenSaysSoAndIsNeverWaitedFor) {
+  SimFaultTracker t(std::chrono::milliseconds(1000));
+  t.onNotSent(request("s#1", "tilt", 5.0), "writing the simulator request: DDS_RETCODE_ERROR",
+              at(1.0));
+  EXPECT_EQ(t.latestText(),
+            "tilt for 5 s: NOT SENT - writing the simulator request: DDS_RETCODE_ERROR");
+  EXPECT_FALSE(t.expire(at(9.0)));
+  EXPECT_EQ(t.requests().back().state, CommandState::NotSent);
+  EXPECT_FALSE(t.onAck(ack("s#1", core::AckResult::Accepted, ""), at(9.5)));
+  EXPECT_TRUE(t.active(robot(2.0)).empty());
+}
+
 }  // namespace
 }  // namespace apscr::widgets::model

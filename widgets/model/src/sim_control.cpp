@@ -10,6 +10,12 @@ void SimFaultTracker::onSent(const core::SimFaultRequest& request, core::SteadyT
   while (requests_.size() > keep_) requests_.pop_front();
 }
 
+void SimFaultTracker::onNotSent(const core::SimFaultRequest& request, std::string why,
+                                core::SteadyTime now) {
+  requests_.push_back({request, CommandState::NotSent, std::move(why), now, std::nullopt});
+  while (requests_.size() > keep_) requests_.pop_front();
+}
+
 bool SimFaultTracker::onAck(const core::CommandAck& ack, core::SteadyTime now) {
   for (TrackedSimFault& r : requests_) {
     if (r.request.command_id != ack.command_id) continue;

@@ -41,7 +41,16 @@ class StationLink {
   /// Writes a request to the plant simulator (apscr_sim_fault) at once, as sendCommand does:
   /// start `fault` now for `duration_s` of plant time. Numbered from the commands' sequence,
   /// so its answer comes through takeAcks() under the returned id.
-  core::SimFaultRequest injectSimFault(const std::string& fault, double duration_s);
+  /// `written`, when given, gets the write's status, as sendCommand's.
+  core::SimFaultRequest injectSimFault(const std::string& fault, double duration_s,
+                                       core::Status* written = nullptr);
+  /// The writes of the link's own thread (the heartbeat, teleoperation) that failed: how many
+  /// since the start, and the last one's reason (empty: none).
+  struct WriteFailures {
+    std::uint64_t count = 0;
+    std::string last;
+  };
+  [[nodiscard]] WriteFailures writeFailures() const;
   /// Whether discovery has matched a simulator both ways for these requests.
   [[nodiscard]] bool simFaultsMatched() const;
 

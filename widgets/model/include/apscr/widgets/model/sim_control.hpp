@@ -38,6 +38,8 @@ class SimFaultTracker {
       : ack_timeout_(ack_timeout), keep_(keep) {}
 
   void onSent(const core::SimFaultRequest& request, core::SteadyTime now);
+  /// A request whose write failed (`why`): shown as not sent, never waited for.
+  void onNotSent(const core::SimFaultRequest& request, std::string why, core::SteadyTime now);
   /// Applies an answer; false when it names no request of ours or one already answered.
   bool onAck(const core::CommandAck& ack, core::SteadyTime now);
   /// Marks requests without an answer past the timeout; true when one was.
