@@ -28,7 +28,7 @@ struct Row {
   double cut_max_s = 0.0;  ///< a cut: from its move to the boom parked
   double cut_mean_s = 0.0;
   double at_point_max_s = 0.0;  ///< a cut at its cutting point: arrived to the boom parked
-  double torch_max_s = 0.0;     ///< StartFiring to the torch out: the gas burning at the cut
+  double torch_max_s = 0.0;     ///< StartFiring to the end of SetFinishingPosition4Cutting
   double total_s = 0.0;         ///< the strip: the procedure's first phase to its last
   int violations = 0;
   std::string error;
@@ -67,7 +67,7 @@ Row summarize(int thickness_mm, const nlohmann::json& j) {
   // counts the plant time before the scripted operator started the procedure).
   double first_start = -1.0;
   double last_end = 0.0;
-  r.pieces = j["plan"].value("pieces", 0);
+  r.pieces = j.contains("plan") && j["plan"].is_object() ? j["plan"].value("pieces", 0) : 0;
   r.violations = static_cast<int>(j["violations"].size());
   double sum = 0.0;
   for (const nlohmann::json& cut : j["cuts"]) {
@@ -144,7 +144,8 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "| thickness | cuts | pieces | a cut with its move, mean / max (min) | at the cutting "
-      "point, max (min) | torch lit, max (min) | strip (min) | source: a cut within 10-15 min, "
+      "point, max (min) | StartFiring to the boom parked, max (min) | strip (min) | source: a cut "
+      "within 10-15 min, "
       "a strip within 60 min |\n"
       "|---|---|---|---|---|---|---|---|\n");
   int met = 0;

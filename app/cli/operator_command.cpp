@@ -108,7 +108,16 @@ int runOperator(OperatorOptions options) {
           if (key != answered_key && waited_s >= options.delay_s) {
             const core::CommandKind kind = st.awaiting == 1 ? core::CommandKind::MovingForward
                                                             : core::CommandKind::ReleaseMove;
-            (void)station.sendCommand(kind);
+            core::Status written;
+            (void)station.sendCommand(kind, &written);
+            if (!written.ok()) {
+              // Not marked answered: the next pass sends it again.
+              std::fprintf(stderr, "apscr operator: cut %d: %s not sent: %s\n", st.cut,
+                           std::string(core::commandKindName(kind)).c_str(),
+                           written.message().c_str());
+              (void)station.waitForUpdate(station.updateCount(), std::chrono::milliseconds(20));
+              continue;
+            }
             std::fprintf(stderr, "apscr operator: cut %d: %s after %.1f s\n", st.cut,
                          std::string(core::commandKindName(kind)).c_str(), waited_s);
             answered_key = key;

@@ -122,6 +122,14 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
         "QLabel { background:#c40000; color:white; font-weight:bold; padding:4px 8px; }");
   }
   link_column->addWidget(security_label_);
+  // A stop that never left this station: said here, in red, until a later stop is written.
+  estop_alarm_ = new QLabel(central);
+  estop_alarm_->setObjectName("estop_alarm");
+  estop_alarm_->setWordWrap(true);
+  estop_alarm_->setStyleSheet(
+      "QLabel { background:#c40000; color:white; font-weight:bold; padding:4px 8px; }");
+  estop_alarm_->setVisible(false);
+  link_column->addWidget(estop_alarm_);
   streams_label_ = new QLabel("Streams: none yet", central);
   streams_label_->setWordWrap(true);
   link_column->addWidget(streams_label_);
@@ -925,6 +933,7 @@ void MainWindow::takeWatchedStopsLocked() {
   if (watch_sent_.empty()) return;
   for (const WatchedStop& w : watch_sent_) {
     if (w.written.ok()) {
+      estop_alarm_->setVisible(false);  // a later stop went out
       tracker_.onSent(w.command, w.at);
     } else {
       notSent(w.command, w.written, w.at);
@@ -939,6 +948,12 @@ void MainWindow::notSent(const core::OperatorCommand& command, const core::Statu
   tracker_.onNotSent(command, written.message(), at);
   command_label_->setText(QString::fromStdString(tracker_.latestText()));
   const bool stop = command.kind == core::CommandKind::EmergencyStop;
+  if (stop) {
+    estop_alarm_->setText(QString::fromStdString(
+        "EMERGENCY STOP NOT SENT (" + written.message() +
+        "): use the hardware emergency stop; press the button again to retry"));
+    estop_alarm_->setVisible(true);
+  }
   statusBar()->showMessage(
       QString::fromStdString(std::string(stop ? "EMERGENCY STOP NOT SENT" : "Command not sent") +
                              ": " + written.message() +
@@ -960,6 +975,7 @@ std::string MainWindow::send(core::CommandKind kind) {
     notSent(sent, written, now);
     return {};
   }
+  if (kind == core::CommandKind::EmergencyStop) estop_alarm_->setVisible(false);
   tracker_.onSent(sent, now);
   command_label_->setText(QString::fromStdString(tracker_.latestText()));
   return sent.command_id;
@@ -1040,10 +1056,13 @@ void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool 
 void MainWindow::onRefresh() {
   ++refreshes_;
   const core::SteadyTime live_now = link::StationLink::systemClock().now();
-  // The link thread's writes (this station's heartbeat, teleoperation): a failure is said.
+  // The link thread's writes (this station's heartbeat, teleoperation): a failure is said, at
+  // most every 5 s (they fail 20 times a second when they fail).
   if (const link::StationLink::WriteFailures f = link_->writeFailures();
-      f.count > write_failures_shown_) {
+      f.count > write_failures_shown_ &&
+      (!write_failures_said_ || live_now - *write_failures_said_ >= std::chrono::seconds(5))) {
     write_failures_shown_ = f.count;
+    write_failures_said_ = live_now;
     statusBar()->showMessage(QString("The link could not write %1 sample(s) of this station: %2")
                                  .arg(f.count)
                                  .arg(QString::fromStdString(f.last)),

@@ -386,6 +386,8 @@ class MainWindow : public QMainWindow {
   QTimer* refresh_timer_ = nullptr;
   std::uint64_t refreshes_ = 0;
   std::uint64_t write_failures_shown_ = 0;  ///< the link's failed writes the operator was told of
+  std::optional<core::SteadyTime> write_failures_said_;
+  QLabel* estop_alarm_ = nullptr;  ///< shown while the last emergency stop was not written
 };
 
 }  // namespace apscr::app

@@ -8,6 +8,8 @@
 #include <unistd.h>
 #include <zstd.h>
 
+#include <memory>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -150,10 +152,12 @@ struct ChunkHead {
 /// string on success, the reason otherwise.
 std::string decompressLz4(const std::uint8_t* frame, std::size_t size, std::uint64_t expected,
                           std::vector<std::uint8_t>& out) {
-  LZ4F_dctx* ctx = nullptr;
-  if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)) != 0u) {
+  LZ4F_dctx* raw = nullptr;
+  if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION)) != 0u) {
     return "lz4: no decompression context";
   }
+  const std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> ctx(
+      raw, &LZ4F_freeDecompressionContext);
   out.resize(expected);
   std::size_t in_at = 0;
   std::size_t out_at = 0;
@@ -162,7 +166,7 @@ std::string decompressLz4(const std::uint8_t* frame, std::size_t size, std::uint
     std::size_t in_n = size - in_at;
     std::size_t out_n = out.size() - out_at;
     const std::size_t hint =
-        LZ4F_decompress(ctx, out.data() + out_at, &out_n, frame + in_at, &in_n, nullptr);
+        LZ4F_decompress(ctx.get(), out.data() + out_at, &out_n, frame + in_at, &in_n, nullptr);
     if (LZ4F_isError(hint) != 0u) {
       why = std::string("lz4: ") + LZ4F_getErrorName(hint);
       break;
@@ -179,13 +183,13 @@ std::string decompressLz4(const std::uint8_t* frame, std::size_t size, std::uint
       break;
     }
     if (in_n == 0 && out_n == 0) {
-      why = out_at == expected ? "lz4: the frame ends early (truncated)"
-                               : "lz4: the frame holds more than the chunk claims (" +
-                                     std::to_string(expected) + " bytes)";
+      // No progress: the input is used up (a frame cut short), or the output is full.
+      why = in_at == size ? "lz4: the frame ends early (truncated)"
+                          : "lz4: the frame holds more than the chunk claims (" +
+                                std::to_string(expected) + " bytes)";
       break;
     }
   }
-  LZ4F_freeDecompressionContext(ctx);
   return why;
 }
 

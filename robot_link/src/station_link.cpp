@@ -163,9 +163,9 @@ struct StationLink::Impl {
   // A write of the link thread's: a failure is counted and its reason kept for the station.
   void noteWrite(dds_return_t rc, std::string_view what) {
     if (rc >= 0) return;
-    write_failures.fetch_add(1);
     std::lock_guard lock(write_error_mutex);
     last_write_error = detail::fromDds(rc, what).message();
+    write_failures.fetch_add(1);  // after the reason: a count read never lacks one
   }
 
   void publishTeleop(const TeleopInput& input, core::SteadyTime now) {

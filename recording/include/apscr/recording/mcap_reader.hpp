@@ -41,8 +41,8 @@ enum class OpenMode {
 };
 
 /// Reads MCAP files (https://mcap.dev/spec) written by us or by any other writer, chunked or
-/// not, zstd-compressed or uncompressed. Bad input never crashes it: a file that is not MCAP
-/// is refused with the reason; a truncated or partly corrupt one is read up to the damage (and
+/// not, zstd- or lz4-compressed or uncompressed. Bad input never crashes it: a file that is not
+/// MCAP is refused with the reason; a truncated or partly corrupt one is read up to the damage (and
 /// past damaged chunks whose framing is intact), the damage listed in the summary.
 /// Const member functions may be called from several threads at once.
 class McapReader {
