@@ -90,6 +90,24 @@ std::vector<Sent> readBack(const McapReader& r, TimeNs from = 0, TimeNs to = ~Ti
   return got;
 }
 
+/// Flips bits of the byte `from_end` bytes before the end of chunk `bad` in the file, and
+/// returns how many of `sent` lie outside that chunk's time range (what a reader still gives).
+std::size_t damageChunk(const fs::path& path, const ChunkInfo& bad, std::uint64_t from_end,
+                        std::uint8_t flip, const std::vector<Sent>& sent) {
+  auto bytes = readBytes(path);
+  bytes[bad.offset + bad.length - from_end] ^= flip;
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
+  }
+  std::size_t outside = 0;
+  for (const Sent& m : sent) {
+    if (m.log_time < bad.message_start_time || m.log_time > bad.message_end_time) ++outside;
+  }
+  return outside;
+}
+
 bool sameMessage(const Sent& a, const Sent& b) {
   return a.channel == b.channel && a.sequence == b.sequence && a.log_time == b.log_time &&
          a.data == b.data;
@@ -175,17 +193,7 @@ TEST(Mcap, Lz4ChunksReadTheSameAndADamagedOneIsLeftOut) {
   auto full = McapReader::open(path.string());
   ASSERT_TRUE(full.ok());
   const ChunkInfo bad = full->summary().chunks[1];
-  auto bytes = readBytes(path);
-  bytes[bad.offset + bad.length - 9] ^= 0xA5;  // inside the lz4 frame
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()),
-              static_cast<std::streamsize>(bytes.size()));
-  }
-  std::size_t expected = 0;
-  for (const Sent& m : sent) {
-    if (m.log_time < bad.message_start_time || m.log_time > bad.message_end_time) ++expected;
-  }
+  const std::size_t expected = damageChunk(path, bad, 9, 0xA5, sent);  // in the lz4 frame
   auto r = McapReader::open(path.string());
   ASSERT_TRUE(r.ok());
   std::vector<Damage> damage;
@@ -280,17 +288,8 @@ TEST(Mcap, ACorruptChunkIsLeftOutAndReportedWhileTheOthersAreRead) {
   const auto chunks = full->summary().chunks;
   ASSERT_GE(chunks.size(), 4u);
   const ChunkInfo bad = chunks[2];
-  auto bytes = readBytes(path);
-  bytes[bad.offset + bad.length - 5] ^= 0x5A;  // inside the compressed records
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()),
-              static_cast<std::streamsize>(bytes.size()));
-  }
-  std::size_t expected = 0;
-  for (const Sent& m : sent) {
-    if (m.log_time < bad.message_start_time || m.log_time > bad.message_end_time) ++expected;
-  }
+  const std::size_t expected =
+      damageChunk(path, bad, 5, 0x5A, sent);  // inside the compressed records
   for (const OpenMode mode : {OpenMode::Auto, OpenMode::Scan}) {
     auto r = McapReader::open(path.string(), mode);
     ASSERT_TRUE(r.ok());
