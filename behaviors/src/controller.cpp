@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <utility>
 
 namespace apscr::behaviors {
 namespace {
@@ -21,6 +23,22 @@ std::string seconds(double s) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f s", s);
   return text;
+}
+
+/// The answer to a command at or below its origin's last accepted sequence number: the same
+/// command again gets the original acknowledgement, an older one `ack` (rejected) saying so.
+core::CommandAck answerRepeat(const core::OperatorCommand& command, std::uint32_t last_seq,
+                              const core::CommandAck& last_ack, core::CommandAck ack) {
+  if (command.seq == last_seq && command.command_id == last_ack.command_id) {
+    // The same command again: answered with the original acknowledgement.
+    core::CommandAck original = last_ack;
+    original.duplicate = true;
+    return original;
+  }
+  ack.duplicate = true;
+  ack.reason = "an old command, not executed (" + command.sender + " seq " +
+               std::to_string(command.seq) + ", last accepted " + std::to_string(last_seq) + ")";
+  return ack;
 }
 
 }  // namespace
@@ -409,22 +427,26 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
   // An emergency stop is never taken for a replay: stopping twice is harmless, ignoring one
   // is not.
   const bool estop = command.kind == core::CommandKind::EmergencyStop;
+  // Step 1. A repeat or an old command: answered, not executed again.
   if (!estop && seen != answered_.end() && command.seq <= seen->seq) {
-    if (command.seq == seen->seq && command.command_id == seen->ack.command_id) {
-      // The same command again: answered with the original acknowledgement.
-      core::CommandAck original = seen->ack;
-      original.duplicate = true;
-      return original;
-    }
-    ack.duplicate = true;
-    ack.reason = "an old command, not executed (" + command.sender + " seq " +
-                 std::to_string(command.seq) + ", last accepted " + std::to_string(seen->seq) + ")";
-    return ack;
+    return answerRepeat(command, seen->seq, seen->ack, std::move(ack));
   }
-  if (std::string why = blocker(command.kind, command.sender); !why.empty()) {
+  // Step 2. Whether the command applies now: the first reason against it is the answer.
+  if (std::string why = refusalReason(command, now); !why.empty()) {
     ack.reason = std::move(why);
     return ack;
   }
+  // Step 3. The command's own work.
+  ack.result = core::AckResult::Accepted;
+  applyCommand(command, now, ack);
+  // Step 4. Its sequence number counts once it is accepted.
+  if (ack.result == core::AckResult::Accepted && !estop) rememberAccepted(command, seen, ack);
+  return ack;
+}
+
+std::string Controller::refusalReason(const core::OperatorCommand& command,
+                                      core::SteadyTime now) const {
+  if (std::string why = blocker(command.kind, command.sender); !why.empty()) return why;
   if (command.kind == core::CommandKind::MovingForward) {
     // A go so late that the wait's timeout latches before the next step could use it would be
     // answered "cutting oxygen opens" and then put the torch out: refused instead.
@@ -432,14 +454,16 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
     const double left_s =
         wait.timeout_s(data_, options_.procedure) - core::toSeconds(now - step_started_);
     if (left_s < kLateCommandMarginS) {
-      ack.reason =
-          "too late: the wait for Moving Forward has run out; the robot latches a "
-          "timeout and puts the torch out";
-      return ack;
+      return "too late: the wait for Moving Forward has run out; the robot latches a "
+             "timeout and puts the torch out";
     }
   }
+  return {};
+}
+
+void Controller::applyCommand(const core::OperatorCommand& command, core::SteadyTime now,
+                              core::CommandAck& ack) {
   using core::CommandKind;
-  ack.result = core::AckResult::Accepted;
   switch (command.kind) {
     case CommandKind::ReleaseMove:
       data_.move_released = true;
@@ -454,69 +478,9 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
       paused_at_ = now;
       ack.reason = "paused; motion stops";
       break;
-    case CommandKind::Resume:
-      if (status_ == ProcedureStatus::Paused) {
-        // The timers stand still while paused.
-        const core::Duration paused = now - paused_at_.value_or(now);
-        step_started_ += paused;
-        behavior_started_ += paused;
-        data_.condition_since.reset();
-        paused_at_.reset();
-        status_ = ProcedureStatus::Running;
-        ack.reason = "resumed";
-      } else {
-        // After a fault and its reset: re-enter the cut where it is safe to.
-        status_ = ProcedureStatus::Running;
-        if (in_start_sequence_) {
-          enterBehavior(0, now);
-        } else if (behavior_index_ < cutIndexOf(BehaviorId::CheckSensorStatus4Cutting)) {
-          navigation_guard_ = false;
-          data_.move_released = false;  // confirm each move: the move is released again
-          enterBehavior(0, now);
-        } else {
-          cutting_guard_ = false;
-          data_.moving_forward_given = false;
-          enterBehavior(cutIndexOf(BehaviorId::CheckSensorStatus4Cutting), now);
-        }
-        ack.reason = "resumed at " + std::string(behaviorName(sequence()[behavior_index_]));
-      }
-      break;
-    case CommandKind::Abort:
-      if (mode_ == Mode::Manual && status_ != ProcedureStatus::Paused &&
-          status_ != ProcedureStatus::Halted) {
-        mode_ = Mode::Idle;
-        dropControl();
-        ack.reason = "manual mode ended: motion stops";
-        break;
-      }
-      status_ = ProcedureStatus::Aborted;
-      mode_ = Mode::Idle;
-      // An ignition lockout may be reset once the procedure is given up.
-      supervisor_.releaseIgnitionLockout();
-      data_.awaiting = Awaiting::Nothing;
-      navigation_guard_ = cutting_guard_ = false;
-      ack.reason = "aborted: the torch is out and motion stops";
-      break;
-    case CommandKind::Reset: {
-      const core::Status reset =
-          supervisor_.reset(last_sensors_, supervisorContext(last_link_ok_), now);
-      if (!reset.ok()) {
-        ack.result = core::AckResult::Rejected;
-        ack.reason = reset.message();
-        break;
-      }
-      ack.reason = status_ == ProcedureStatus::Halted
-                       ? "faults cleared; resume to continue, nothing restarts by itself"
-                       : "faults cleared";
-      if (status_ == ProcedureStatus::Refused) mode_ = Mode::Idle;
-      positioning_.rebase();  // the two are compared afresh from here
-      // A reset never starts motion: a deadman held through it must be released and pressed
-      // again (a station that was not pressing it presses afresh), and the drive's ramp
-      // starts from zero.
-      deadman_rearm_ = teleop_.has_value() && teleop_->deadman;
-      teleop_drive_mps_ = 0.0;
-      break;
-    }
+    case CommandKind::Resume: ack.reason = applyResume(now); break;
+    case CommandKind::Abort: ack.reason = applyAbort(); break;
+    case CommandKind::Reset: applyReset(now, ack); break;
     case CommandKind::AutonomousMode:
       if (mode_ == Mode::Manual &&
           (status_ == ProcedureStatus::Halted || status_ == ProcedureStatus::Paused)) {
@@ -546,39 +510,105 @@ core::CommandAck Controller::handle(const core::OperatorCommand& command, core::
       dropControl();
       ack.reason = "control released; motion stops until a station takes control";
       break;
-    case CommandKind::EmergencyStop: {
-      const bool already =
-          std::any_of(supervisor_.faults().begin(), supervisor_.faults().end(),
-                      [](const Fault& f) { return f.cause == FaultCause::EmergencyStop; });
-      if (!already) {
-        supervisor_.latch(FaultCause::EmergencyStop, "emergency stop from " + command.sender, now,
-                          StopCategory::Category0);
-      }
-      halt(now);
-      dropControl();
-      // What the hardware holds until the next tick: nothing moves, no gas, no spark.
-      held_.stopMotion();
-      held_.extinguish();
-      held_.spark = false;
-      ack.reason = already ? "emergency stop already latched"
-                           : "emergency stop latched: motion "
-                             "stopped, gas shut; reset clears it";
-      break;
-    }
+    case CommandKind::EmergencyStop: ack.reason = applyEmergencyStop(command.sender, now); break;
   }
-  if (ack.result == core::AckResult::Accepted && !estop) {
-    // Kept in the order of their last accepted command: the origin that has been silent
-    // longest is forgotten first, never the one that holds control (a flood of new origins
-    // cannot make the robot forget the station that drives it).
-    if (seen != answered_.end()) answered_.erase(seen);
-    if (answered_.size() >= kMaxOrigins) {
-      auto oldest = std::find_if(answered_.begin(), answered_.end(),
-                                 [&](const Answered& a) { return a.origin != control_holder_; });
-      if (oldest != answered_.end()) answered_.erase(oldest);
-    }
-    answered_.push_back({command.sender, command.seq, ack});
+}
+
+std::string Controller::applyResume(core::SteadyTime now) {
+  if (status_ == ProcedureStatus::Paused) {
+    // The timers stand still while paused.
+    const core::Duration paused = now - paused_at_.value_or(now);
+    step_started_ += paused;
+    behavior_started_ += paused;
+    data_.condition_since.reset();
+    paused_at_.reset();
+    status_ = ProcedureStatus::Running;
+    return "resumed";
   }
-  return ack;
+  // After a fault and its reset: re-enter the cut where it is safe to.
+  status_ = ProcedureStatus::Running;
+  if (in_start_sequence_) {
+    enterBehavior(0, now);
+  } else if (behavior_index_ < cutIndexOf(BehaviorId::CheckSensorStatus4Cutting)) {
+    navigation_guard_ = false;
+    data_.move_released = false;  // confirm each move: the move is released again
+    enterBehavior(0, now);
+  } else {
+    cutting_guard_ = false;
+    data_.moving_forward_given = false;
+    enterBehavior(cutIndexOf(BehaviorId::CheckSensorStatus4Cutting), now);
+  }
+  return "resumed at " + std::string(behaviorName(sequence()[behavior_index_]));
+}
+
+std::string Controller::applyAbort() {
+  if (mode_ == Mode::Manual && status_ != ProcedureStatus::Paused &&
+      status_ != ProcedureStatus::Halted) {
+    mode_ = Mode::Idle;
+    dropControl();
+    return "manual mode ended: motion stops";
+  }
+  status_ = ProcedureStatus::Aborted;
+  mode_ = Mode::Idle;
+  // An ignition lockout may be reset once the procedure is given up.
+  supervisor_.releaseIgnitionLockout();
+  data_.awaiting = Awaiting::Nothing;
+  navigation_guard_ = cutting_guard_ = false;
+  return "aborted: the torch is out and motion stops";
+}
+
+void Controller::applyReset(core::SteadyTime now, core::CommandAck& ack) {
+  const core::Status reset =
+      supervisor_.reset(last_sensors_, supervisorContext(last_link_ok_), now);
+  if (!reset.ok()) {
+    ack.result = core::AckResult::Rejected;
+    ack.reason = reset.message();
+    return;
+  }
+  ack.reason = status_ == ProcedureStatus::Halted
+                   ? "faults cleared; resume to continue, nothing restarts by itself"
+                   : "faults cleared";
+  if (status_ == ProcedureStatus::Refused) mode_ = Mode::Idle;
+  positioning_.rebase();  // the two are compared afresh from here
+  // A reset never starts motion: a deadman held through it must be released and pressed
+  // again (a station that was not pressing it presses afresh), and the drive's ramp
+  // starts from zero.
+  deadman_rearm_ = teleop_.has_value() && teleop_->deadman;
+  teleop_drive_mps_ = 0.0;
+}
+
+std::string Controller::applyEmergencyStop(const std::string& sender, core::SteadyTime now) {
+  const bool already =
+      std::any_of(supervisor_.faults().begin(), supervisor_.faults().end(),
+                  [](const Fault& f) { return f.cause == FaultCause::EmergencyStop; });
+  if (!already) {
+    supervisor_.latch(FaultCause::EmergencyStop, "emergency stop from " + sender, now,
+                      StopCategory::Category0);
+  }
+  halt(now);
+  dropControl();
+  // What the hardware holds until the next tick: nothing moves, no gas, no spark.
+  held_.stopMotion();
+  held_.extinguish();
+  held_.spark = false;
+  return already ? "emergency stop already latched"
+                 : "emergency stop latched: motion "
+                   "stopped, gas shut; reset clears it";
+}
+
+void Controller::rememberAccepted(const core::OperatorCommand& command,
+                                  std::vector<Answered>::iterator seen,
+                                  const core::CommandAck& ack) {
+  // Kept in the order of their last accepted command: the origin that has been silent
+  // longest is forgotten first, never the one that holds control (a flood of new origins
+  // cannot make the robot forget the station that drives it).
+  if (seen != answered_.end()) answered_.erase(seen);
+  if (answered_.size() >= kMaxOrigins) {
+    auto oldest = std::find_if(answered_.begin(), answered_.end(),
+                               [&](const Answered& a) { return a.origin != control_holder_; });
+    if (oldest != answered_.end()) answered_.erase(oldest);
+  }
+  answered_.push_back({command.sender, command.seq, ack});
 }
 
 ControllerState Controller::state(core::SteadyTime now) const {

@@ -396,7 +396,37 @@ void OnboardLoop::answerCommandsNow() {
 
 void OnboardLoop::iterate() {
   const core::SteadyTime wall_now = wall_clock_.now();
+  const std::chrono::nanoseconds elapsed = loopElapsed(wall_now);
 
+  // Read: the station's heartbeats (dropped while the simulated radio is down) and commands.
+  const bool radio_down = robot_.radioDown(clock_.now());
+  noteStationHeartbeats(wall_now, radio_down);
+  const bool connected = superviseLink(wall_now, radio_down);
+  // Teleoperation first, then the commands: a deadman press that arrives with a reset is
+  // taken before it, so the reset sees it held and re-arms (a reset never starts motion).
+  // Stamped with the robot's clock on arrival (the silence timeout runs from it); the
+  // controller obeys only the station holding control.
+  for (const core::TeleopCommand& t : link_.takeTeleop()) {
+    if (radio_down) continue;
+    // discarded: a sample the controller refuses it counts (the state's teleop_ignored).
+    (void)robot_.teleop(t, clock_.now());
+  }
+
+  const bool changed = answerCommands();
+
+  // Update: as many control ticks of plant time as this loop period is worth.
+  runControlTicks(elapsed, connected);
+
+  // Write.
+  const core::SteadyTime now = clock_.now();
+  takeCameraResults();
+  const core::Pose2WithCovariance fused = localization_.pose();
+  requestCameraFrames(fused, core::toNanoseconds(now));
+  publishOutputs(fused, now, changed);
+  ++loops_;
+}
+
+std::chrono::nanoseconds OnboardLoop::loopElapsed(core::SteadyTime wall_now) {
   // On a real board the robot's clock follows real time: a late loop shows as a gap.
   std::chrono::nanoseconds elapsed = options_.loop_period;
   if (options_.follow_real_time && last_iterate_wall_) {
@@ -419,9 +449,10 @@ void OnboardLoop::iterate() {
     }
   }
   last_iterate_wall_ = wall_now;
+  return elapsed;
+}
 
-  // Read: the station's heartbeats (dropped while the simulated radio is down) and commands.
-  const bool radio_down = robot_.radioDown(clock_.now());
+void OnboardLoop::noteStationHeartbeats(core::SteadyTime wall_now, bool radio_down) {
   for (link::HeartbeatSample& hb : link_.takeStationHeartbeats()) {
     if (!radio_down) station_beats_[std::move(hb.sender)] = wall_now;
   }
@@ -442,6 +473,9 @@ void OnboardLoop::iterate() {
                                             return a.second < b.second;
                                           }));
   }
+}
+
+bool OnboardLoop::superviseLink(core::SteadyTime wall_now, bool radio_down) {
   // Link supervision: the age of the newest heartbeat of the station holding control (of any
   // station while none does), by origin on the link, so another participant's heartbeats
   // cannot stand in for the holder's; and DDS's own view: a missed deadline (some station's
@@ -481,18 +515,10 @@ void OnboardLoop::iterate() {
     logf(connected ? LogLevel::Info : LogLevel::Warning, "station link %s%s",
          connected ? "up" : "down", why.c_str());
   }
-  // Teleoperation first, then the commands: a deadman press that arrives with a reset is
-  // taken before it, so the reset sees it held and re-arms (a reset never starts motion).
-  // Stamped with the robot's clock on arrival (the silence timeout runs from it); the
-  // controller obeys only the station holding control.
-  for (const core::TeleopCommand& t : link_.takeTeleop()) {
-    if (radio_down) continue;
-    (void)robot_.teleop(t, clock_.now());
-  }
+  return connected;
+}
 
-  const bool changed = answerCommands();
-
-  // Update: as many control ticks of plant time as this loop period is worth.
+void OnboardLoop::runControlTicks(std::chrono::nanoseconds elapsed, bool connected) {
   plant_debt_ +=
       std::chrono::duration_cast<core::Duration>(std::chrono::duration<double, std::nano>(
           static_cast<double>(core::Duration(elapsed).count()) * options_.time_scale));
@@ -502,19 +528,7 @@ void OnboardLoop::iterate() {
     const behaviors::ActuatorCommand steering = robot_.lastOutput();
     // The fused pose positions the robot (the controller falls back on the travel encoder when
     // it is stale or uncertain, and stops when the two disagree).
-    {
-      const core::Pose2WithCovariance fused = localization_.pose();
-      const core::LocalizationHealth health = localization_.health();
-      // A variance that is not a number or negative is no certainty at all (NaN: refused). The
-      // pose is the filter's carried on to this tick by the wheels, so it is stamped now.
-      const double variance = fused.covariance(0, 0);
-      robot_.setFusedPosition(behaviors::FusedPosition{
-          fused.pose.x_m,
-          std::isfinite(variance) && variance >= 0.0 ? std::sqrt(variance)
-                                                     : std::numeric_limits<double>::quiet_NaN(),
-          clock_.now(),
-          health.localized && health.since_fix_s >= 0.0 && health.since_fix_s < kLandmarksRecentS});
-    }
+    passFusedPosition();
     robot_.tick(clock_.now(), connected);
     clock_.advance(options_.control_tick);
     attitude_.add(robot_.lastSensors().inclinometer_roll_rad,
@@ -531,16 +545,27 @@ void OnboardLoop::iterate() {
     }
     plant_debt_ -= options_.control_tick;
   }
+}
 
-  // Write.
-  const core::SteadyTime now = clock_.now();
-  const std::int64_t now_ns = core::toNanoseconds(now);
+void OnboardLoop::passFusedPosition() {
+  const core::Pose2WithCovariance fused = localization_.pose();
+  const core::LocalizationHealth health = localization_.health();
+  // A variance that is not a number or negative is no certainty at all (NaN: refused). The
+  // pose is the filter's carried on to this tick by the wheels, so it is stamped now.
+  const double variance = fused.covariance(0, 0);
+  robot_.setFusedPosition(behaviors::FusedPosition{
+      fused.pose.x_m,
+      std::isfinite(variance) && variance >= 0.0 ? std::sqrt(variance)
+                                                 : std::numeric_limits<double>::quiet_NaN(),
+      clock_.now(),
+      health.localized && health.since_fix_s >= 0.0 && health.since_fix_s < kLandmarksRecentS});
+}
+
+void OnboardLoop::requestCameraFrames(const core::Pose2WithCovariance& fused, std::int64_t now_ns) {
   const auto every = [&](int period, int phase) {
     return period > 0 && loops_ % static_cast<std::uint64_t>(period) ==
                              static_cast<std::uint64_t>(phase % period);
   };
-  takeCameraResults();
-  const core::Pose2WithCovariance fused = localization_.pose();
   if (cameras_.hasForward() && every(options_.forward_camera_every_loops, 2)) {
     // Too far since the last frame to match (a high time scale): the odometry starts over.
     const core::Pose2 here = fused.pose;
@@ -553,6 +578,11 @@ void OnboardLoop::iterate() {
   if (cameras_.hasCeiling() && every(options_.camera_every_loops, 0)) {
     cameras_.requestCeiling(now_ns);
   }
+}
+
+void OnboardLoop::publishOutputs(const core::Pose2WithCovariance& fused, core::SteadyTime now,
+                                 bool changed) {
+  const std::int64_t now_ns = core::toNanoseconds(now);
   // The fused pose, with how the localization is doing.
   if (const core::Status s = link_.publishPose(fused, now_ns, localization_.health()); !s.ok()) {
     pose_problem_.report("the fused pose was not published: " + s.message());
@@ -583,7 +613,6 @@ void OnboardLoop::iterate() {
       heartbeat_problem_.clear("the heartbeat is published again");
     }
   }
-  ++loops_;
 }
 
 }  // namespace apscr::onboard

@@ -7,7 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
+#include <memory>
+#include <utility>
 
 namespace apscr::link {
 namespace {
@@ -71,6 +74,251 @@ json stateJson(const core::RobotStatus& st) {
           {"plan_fits", st.plan_fits}};
 }
 
+/// Where one channel's samples go: each valid one counted, tagged with its topic and handed to
+/// `emit`; each refused one counted as bad.
+struct Sink {
+  detail::Topic topic;
+  std::uint64_t& samples;
+  std::uint64_t& bad;
+  const std::function<void(json)>& emit;
+
+  void out(json j) const {
+    ++samples;
+    j["topic"] = detail::topicName(topic);
+    if (emit) emit(std::move(j));
+  }
+  void refuse() const { ++bad; }
+};
+
+dds_return_t takePose(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_RobotPose>(reader, [&](const auto& m) {
+    auto p = detail::fromWire(m);
+    auto h = detail::healthFromWire(m.health);
+    if (!p || !h) return sink.refuse();
+    json j = poseJson(*p);
+    j["stamp_ns"] = m.stamp_ns;
+    j["health"] = {{"localized", h->localized},
+                   {"since_fix_s", h->since_fix_s},
+                   {"fixes_applied", h->fixes_applied},
+                   {"fixes_rejected", h->fixes_rejected},
+                   {"visual_odometry", h->visual_odometry},
+                   {"vo_frames", h->vo_frames},
+                   {"vo_failures", h->vo_failures}};
+    sink.out(std::move(j));
+  });
+}
+
+dds_return_t takeLandmarkFix(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_LandmarkFix, 4>(reader, [&](const auto& m) {
+    auto f = detail::fromWire(m);
+    if (!f) return sink.refuse();
+    json ids = json::array();
+    for (const auto& l : f->landmarks) ids.push_back({{"id", l.id}, {"used", l.used}});
+    json j = {{"stamp_ns", f->robot_ns}, {"ok", f->ok},      {"rms_px", f->rms_px},
+              {"error", f->error},       {"landmarks", ids}, {"stage_us", f->stage_us}};
+    if (f->ok) j["pose"] = poseJson(f->pose);
+    sink.out(std::move(j));
+  });
+}
+
+void takeCameraFrame(dds_entity_t reader, const Sink& sink) {
+  // One at a time, off the stack (75 kB); the pixels are summarised, not printed.
+  auto buffer = std::make_unique<apscr_msg_CameraFrame>();
+  void* ptr = buffer.get();
+  dds_sample_info_t info{};
+  while (dds_take(reader, &ptr, &info, 1, 1) == 1) {
+    if (!info.valid_data) continue;
+    const apscr_msg_CameraFrame& m = *buffer;
+    const std::size_t px = static_cast<std::size_t>(m.width) * m.height;
+    if (m.width == 0 || m.height == 0 || px > sizeof(m.pixels) || m.downscale == 0) {
+      sink.refuse();
+      continue;
+    }
+    double sum = 0.0;
+    for (std::size_t i = 0; i < px; ++i) sum += m.pixels[i];
+    sink.out({{"stamp_ns", m.stamp_ns},
+              {"width", m.width},
+              {"height", m.height},
+              {"downscale", m.downscale},
+              {"mean_level", sum / static_cast<double>(px)}});
+  }
+}
+
+dds_return_t takeRobotState(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_RobotState, 2>(reader, [&](const auto& m) {
+    auto st = detail::fromWire(m);
+    if (!st) return sink.refuse();
+    sink.out(stateJson(*st));
+  });
+}
+
+dds_return_t takeHeartbeat(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_Heartbeat>(reader, [&](const auto& m) {
+    std::string sender;
+    if (!detail::boundedToString(m.sender, sender)) return sink.refuse();
+    sink.out(
+        {{"sender", sender},
+         {"role", detail::rawEnum(m.role) == apscr_msg_ROLE_ROBOT             ? "robot"
+                  : detail::rawEnum(m.role) == apscr_msg_ROLE_SIMULATED_ROBOT ? "simulated-robot"
+                  : detail::rawEnum(m.role) == apscr_msg_ROLE_STATION         ? "station"
+                  : detail::rawEnum(m.role) == apscr_msg_ROLE_REPLAY          ? "replay"
+                                                                              : "unknown"},
+         {"seq", m.seq},
+         {"stamp_ns", m.stamp_ns}});
+  });
+}
+
+dds_return_t takeTeleop(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_TeleopCommand>(reader, [&](const auto& m) {
+    auto t = detail::fromWire(m);
+    if (!t) return sink.refuse();
+    sink.out({{"sender", t->sender},
+              {"seq", t->seq},
+              {"deadman", t->deadman},
+              {"drive_mps", t->drive_mps},
+              {"boom_mps", t->boom_mps},
+              {"derrick_mps", t->derrick_mps},
+              {"sent_ns", t->sent_ns}});
+  });
+}
+
+dds_return_t takePing(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_LinkPing>(reader, [&](const auto& m) {
+    std::string sender;
+    if (!detail::boundedToString(m.sender, sender)) return sink.refuse();
+    sink.out({{"sender", sender}, {"seq", m.seq}, {"sent_ns", m.sent_ns}});
+  });
+}
+
+dds_return_t takeCommand(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_OperatorCommand>(reader, [&](const auto& m) {
+    auto k = detail::fromWire(m);
+    if (!k) return sink.refuse();
+    // The robot takes whatever comes on the emergency stops' topic as one.
+    if (sink.topic == detail::Topic::EmergencyStop) k->kind = core::CommandKind::EmergencyStop;
+    sink.out({{"command_id", k->command_id},
+              {"sender", k->sender},
+              {"seq", k->seq},
+              {"command", std::string(core::commandKindName(k->kind))},
+              {"sent_ns", k->sent_ns}});
+  });
+}
+
+dds_return_t takeCommandAck(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_CommandAck>(reader, [&](const auto& m) {
+    auto a = detail::fromWire(m);
+    if (!a) return sink.refuse();
+    sink.out({{"command_id", a->command_id},
+              {"sender", a->sender},
+              {"seq", a->seq},
+              {"result", std::string(core::ackResultName(a->result))},
+              {"reason", a->reason},
+              {"robot_ns", a->robot_ns}});
+  });
+}
+
+dds_return_t takeRgbdPreview(dds_entity_t reader, const Sink& sink) {
+  // Summarised like the camera frames: sizes, mean grey, how much has depth.
+  static thread_local std::unique_ptr<apscr_msg_RgbdPreview> buf =
+      std::make_unique<apscr_msg_RgbdPreview>();
+  void* ptr = buf.get();
+  dds_sample_info_t info{};
+  dds_return_t n = 0;
+  while ((n = dds_take(reader, &ptr, &info, 1, 1)) == 1) {
+    if (!info.valid_data) continue;
+    const std::size_t px = static_cast<std::size_t>(buf->width) * buf->height;
+    if (px == 0 || px > sizeof(buf->gray) || !std::isfinite(buf->metres_per_unit) ||
+        buf->metres_per_unit <= 0.0F) {
+      sink.refuse();
+      continue;
+    }
+    double sum = 0.0;
+    std::size_t with_depth = 0;
+    double depth_sum_m = 0.0;
+    for (std::size_t i = 0; i < px; ++i) {
+      sum += buf->gray[i];
+      if (buf->depth[i] != 0) {
+        ++with_depth;
+        depth_sum_m += buf->depth[i] * static_cast<double>(buf->metres_per_unit);
+      }
+    }
+    sink.out({{"stamp_ns", buf->stamp_ns},
+              {"width", buf->width},
+              {"height", buf->height},
+              {"mean_level", sum / static_cast<double>(px)},
+              {"depth_fraction", static_cast<double>(with_depth) / static_cast<double>(px)},
+              {"mean_depth_m", with_depth ? depth_sum_m / static_cast<double>(with_depth) : 0.0}});
+  }
+  return n;
+}
+
+dds_return_t takeRobotEvent(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_RobotEvent>(reader, [&](const auto& m) {
+    auto e = detail::fromWire(m);
+    if (!e) return sink.refuse();
+    sink.out({{"stamp_ns", e->stamp_ns},
+              {"seq", e->seq},
+              {"kind", std::string(core::robotEventKindName(e->kind))},
+              {"text", e->text}});
+  });
+}
+
+dds_return_t takeSensorHealth(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_SensorHealth, 1>(reader, [&](const auto& m) {
+    auto h = detail::fromWire(m);
+    if (!h) return sink.refuse();
+    json sensors = json::array();
+    for (const core::SensorStatus& s : h->sensors) {
+      sensors.push_back({{"name", s.name},
+                         {"state", std::string(core::sensorStateName(s.state))},
+                         {"value", s.value},
+                         {"age_s", s.age_s},
+                         {"limit_s", s.limit_s},
+                         {"faults", s.faults}});
+    }
+    sink.out({{"stamp_ns", h->stamp_ns},
+              {"ok", h->okCount()},
+              {"summary", h->summary()},
+              {"sensors", std::move(sensors)}});
+  });
+}
+
+dds_return_t takeStaticConfig(dds_entity_t reader, const Sink& sink) {
+  // takeEach would put a batch of 33 kB samples on the stack: one at a time off it.
+  return detail::takeEach<apscr_msg_StaticConfig, 1>(reader, [&](const auto& m) {
+    auto k = detail::fromWire(m);
+    if (!k) return sink.refuse();
+    const auto rect = [](const core::FloorRect& r) {
+      return json::array({r.min_x_m, r.min_y_m, r.max_x_m, r.max_y_m});
+    };
+    sink.out({{"robot", k->robot},
+              {"stamp_ns", k->stamp_ns},
+              {"conveyor_m", rect(k->layout.conveyor)},
+              {"strip_m", rect(k->layout.strip)},
+              {"fence_y_m", k->layout.fence_y_m},
+              {"robot_lane_y_m", k->layout.robot_lane_y_m},
+              {"boom_reach_m", k->layout.boom_reach_m},
+              {"landmark_map_file", k->landmark_map_file},
+              {"landmark_map_bytes", k->landmark_map_yaml.size()},
+              {"camera_file", k->camera_file},
+              {"camera_bytes", k->camera_yaml.size()},
+              {"sim_faults", k->sim_faults}});
+  });
+}
+
+dds_return_t takeSimFault(dds_entity_t reader, const Sink& sink) {
+  return detail::takeEach<apscr_msg_SimFault>(reader, [&](const auto& m) {
+    auto r = detail::fromWire(m);
+    if (!r) return sink.refuse();
+    sink.out({{"command_id", r->command_id},
+              {"sender", r->sender},
+              {"seq", r->seq},
+              {"fault", r->fault},
+              {"duration_s", r->duration_s},
+              {"sent_ns", r->sent_ns}});
+  });
+}
+
 }  // namespace
 
 struct LinkMonitor::Impl {
@@ -109,233 +357,29 @@ struct LinkMonitor::Impl {
 
   // Takes every sample of one channel; `emit` gets the JSON of each valid one.
   void take(Channel& c, const std::function<void(json)>& emit) {
-    const auto out = [&](json j) {
-      ++c.samples;
-      j["topic"] = detail::topicName(c.topic);
-      if (emit) emit(std::move(j));
-    };
-    const auto refuse = [&] { ++c.bad; };
+    const Sink sink{c.topic, c.samples, c.bad, emit};
     dds_return_t n = 0;
     switch (c.topic) {
-      case detail::Topic::Pose:
-        n = detail::takeEach<apscr_msg_RobotPose>(c.reader, [&](const auto& m) {
-          auto p = detail::fromWire(m);
-          auto h = detail::healthFromWire(m.health);
-          if (!p || !h) return refuse();
-          json j = poseJson(*p);
-          j["stamp_ns"] = m.stamp_ns;
-          j["health"] = {{"localized", h->localized},
-                         {"since_fix_s", h->since_fix_s},
-                         {"fixes_applied", h->fixes_applied},
-                         {"fixes_rejected", h->fixes_rejected},
-                         {"visual_odometry", h->visual_odometry},
-                         {"vo_frames", h->vo_frames},
-                         {"vo_failures", h->vo_failures}};
-          out(std::move(j));
-        });
-        break;
-      case detail::Topic::LandmarkFix:
-        n = detail::takeEach<apscr_msg_LandmarkFix, 4>(c.reader, [&](const auto& m) {
-          auto f = detail::fromWire(m);
-          if (!f) return refuse();
-          json ids = json::array();
-          for (const auto& l : f->landmarks) ids.push_back({{"id", l.id}, {"used", l.used}});
-          json j = {{"stamp_ns", f->robot_ns}, {"ok", f->ok},      {"rms_px", f->rms_px},
-                    {"error", f->error},       {"landmarks", ids}, {"stage_us", f->stage_us}};
-          if (f->ok) j["pose"] = poseJson(f->pose);
-          out(std::move(j));
-        });
-        break;
-      case detail::Topic::CameraFrame: {
-        // One at a time, off the stack (75 kB); the pixels are summarised, not printed.
-        auto buffer = std::make_unique<apscr_msg_CameraFrame>();
-        void* ptr = buffer.get();
-        dds_sample_info_t info{};
-        while (dds_take(c.reader, &ptr, &info, 1, 1) == 1) {
-          if (!info.valid_data) continue;
-          const apscr_msg_CameraFrame& m = *buffer;
-          const std::size_t px = static_cast<std::size_t>(m.width) * m.height;
-          if (m.width == 0 || m.height == 0 || px > sizeof(m.pixels) || m.downscale == 0) {
-            refuse();
-            continue;
-          }
-          double sum = 0.0;
-          for (std::size_t i = 0; i < px; ++i) sum += m.pixels[i];
-          out({{"stamp_ns", m.stamp_ns},
-               {"width", m.width},
-               {"height", m.height},
-               {"downscale", m.downscale},
-               {"mean_level", sum / static_cast<double>(px)}});
-        }
-        break;
-      }
-      case detail::Topic::RobotState:
-        n = detail::takeEach<apscr_msg_RobotState, 2>(c.reader, [&](const auto& m) {
-          auto st = detail::fromWire(m);
-          if (!st) return refuse();
-          out(stateJson(*st));
-        });
-        break;
+      case detail::Topic::Pose: n = takePose(c.reader, sink); break;
+      case detail::Topic::LandmarkFix: n = takeLandmarkFix(c.reader, sink); break;
+      case detail::Topic::CameraFrame: takeCameraFrame(c.reader, sink); break;
+      case detail::Topic::RobotState: n = takeRobotState(c.reader, sink); break;
       case detail::Topic::RobotHeartbeat:
-      case detail::Topic::StationHeartbeat:
-        n = detail::takeEach<apscr_msg_Heartbeat>(c.reader, [&](const auto& m) {
-          std::string sender;
-          if (!detail::boundedToString(m.sender, sender)) return refuse();
-          out({{"sender", sender},
-               {"role", detail::rawEnum(m.role) == apscr_msg_ROLE_ROBOT ? "robot"
-                        : detail::rawEnum(m.role) == apscr_msg_ROLE_SIMULATED_ROBOT
-                            ? "simulated-robot"
-                        : detail::rawEnum(m.role) == apscr_msg_ROLE_STATION ? "station"
-                        : detail::rawEnum(m.role) == apscr_msg_ROLE_REPLAY  ? "replay"
-                                                                            : "unknown"},
-               {"seq", m.seq},
-               {"stamp_ns", m.stamp_ns}});
-        });
-        break;
-      case detail::Topic::Teleop:
-        n = detail::takeEach<apscr_msg_TeleopCommand>(c.reader, [&](const auto& m) {
-          auto t = detail::fromWire(m);
-          if (!t) return refuse();
-          out({{"sender", t->sender},
-               {"seq", t->seq},
-               {"deadman", t->deadman},
-               {"drive_mps", t->drive_mps},
-               {"boom_mps", t->boom_mps},
-               {"derrick_mps", t->derrick_mps},
-               {"sent_ns", t->sent_ns}});
-        });
-        break;
+      case detail::Topic::StationHeartbeat: n = takeHeartbeat(c.reader, sink); break;
+      case detail::Topic::Teleop: n = takeTeleop(c.reader, sink); break;
       case detail::Topic::Ping:
-      case detail::Topic::Pong:
-        n = detail::takeEach<apscr_msg_LinkPing>(c.reader, [&](const auto& m) {
-          std::string sender;
-          if (!detail::boundedToString(m.sender, sender)) return refuse();
-          out({{"sender", sender}, {"seq", m.seq}, {"sent_ns", m.sent_ns}});
-        });
-        break;
+      case detail::Topic::Pong: n = takePing(c.reader, sink); break;
       case detail::Topic::Command:
-      case detail::Topic::EmergencyStop:
-        n = detail::takeEach<apscr_msg_OperatorCommand>(c.reader, [&](const auto& m) {
-          auto k = detail::fromWire(m);
-          if (!k) return refuse();
-          // The robot takes whatever comes on the emergency stops' topic as one.
-          if (c.topic == detail::Topic::EmergencyStop) k->kind = core::CommandKind::EmergencyStop;
-          out({{"command_id", k->command_id},
-               {"sender", k->sender},
-               {"seq", k->seq},
-               {"command", std::string(core::commandKindName(k->kind))},
-               {"sent_ns", k->sent_ns}});
-        });
-        break;
-      case detail::Topic::CommandAck:
-        n = detail::takeEach<apscr_msg_CommandAck>(c.reader, [&](const auto& m) {
-          auto a = detail::fromWire(m);
-          if (!a) return refuse();
-          out({{"command_id", a->command_id},
-               {"sender", a->sender},
-               {"seq", a->seq},
-               {"result", std::string(core::ackResultName(a->result))},
-               {"reason", a->reason},
-               {"robot_ns", a->robot_ns}});
-        });
-        break;
-      case detail::Topic::RgbdPreview: {
-        // Summarised like the camera frames: sizes, mean grey, how much has depth.
-        static thread_local std::unique_ptr<apscr_msg_RgbdPreview> buf =
-            std::make_unique<apscr_msg_RgbdPreview>();
-        void* ptr = buf.get();
-        dds_sample_info_t info{};
-        while ((n = dds_take(c.reader, &ptr, &info, 1, 1)) == 1) {
-          if (!info.valid_data) continue;
-          const std::size_t px = static_cast<std::size_t>(buf->width) * buf->height;
-          if (px == 0 || px > sizeof(buf->gray) || !std::isfinite(buf->metres_per_unit) ||
-              buf->metres_per_unit <= 0.0F) {
-            refuse();
-            continue;
-          }
-          double sum = 0.0;
-          std::size_t with_depth = 0;
-          double depth_sum_m = 0.0;
-          for (std::size_t i = 0; i < px; ++i) {
-            sum += buf->gray[i];
-            if (buf->depth[i] != 0) {
-              ++with_depth;
-              depth_sum_m += buf->depth[i] * static_cast<double>(buf->metres_per_unit);
-            }
-          }
-          out({{"stamp_ns", buf->stamp_ns},
-               {"width", buf->width},
-               {"height", buf->height},
-               {"mean_level", sum / static_cast<double>(px)},
-               {"depth_fraction", static_cast<double>(with_depth) / static_cast<double>(px)},
-               {"mean_depth_m", with_depth ? depth_sum_m / static_cast<double>(with_depth) : 0.0}});
-        }
-        break;
-      }
-      case detail::Topic::RobotEvent:
-        n = detail::takeEach<apscr_msg_RobotEvent>(c.reader, [&](const auto& m) {
-          auto e = detail::fromWire(m);
-          if (!e) return refuse();
-          out({{"stamp_ns", e->stamp_ns},
-               {"seq", e->seq},
-               {"kind", std::string(core::robotEventKindName(e->kind))},
-               {"text", e->text}});
-        });
-        break;
-      case detail::Topic::SensorHealth:
-        n = detail::takeEach<apscr_msg_SensorHealth, 1>(c.reader, [&](const auto& m) {
-          auto h = detail::fromWire(m);
-          if (!h) return refuse();
-          json sensors = json::array();
-          for (const core::SensorStatus& s : h->sensors) {
-            sensors.push_back({{"name", s.name},
-                               {"state", std::string(core::sensorStateName(s.state))},
-                               {"value", s.value},
-                               {"age_s", s.age_s},
-                               {"limit_s", s.limit_s},
-                               {"faults", s.faults}});
-          }
-          out({{"stamp_ns", h->stamp_ns},
-               {"ok", h->okCount()},
-               {"summary", h->summary()},
-               {"sensors", std::move(sensors)}});
-        });
-        break;
-      case detail::Topic::StaticConfig:
-        // takeEach would put a batch of 33 kB samples on the stack: one at a time off it.
-        n = detail::takeEach<apscr_msg_StaticConfig, 1>(c.reader, [&](const auto& m) {
-          auto k = detail::fromWire(m);
-          if (!k) return refuse();
-          const auto rect = [](const core::FloorRect& r) {
-            return json::array({r.min_x_m, r.min_y_m, r.max_x_m, r.max_y_m});
-          };
-          out({{"robot", k->robot},
-               {"stamp_ns", k->stamp_ns},
-               {"conveyor_m", rect(k->layout.conveyor)},
-               {"strip_m", rect(k->layout.strip)},
-               {"fence_y_m", k->layout.fence_y_m},
-               {"robot_lane_y_m", k->layout.robot_lane_y_m},
-               {"boom_reach_m", k->layout.boom_reach_m},
-               {"landmark_map_file", k->landmark_map_file},
-               {"landmark_map_bytes", k->landmark_map_yaml.size()},
-               {"camera_file", k->camera_file},
-               {"camera_bytes", k->camera_yaml.size()},
-               {"sim_faults", k->sim_faults}});
-        });
-        break;
-      case detail::Topic::SimFault:
-        n = detail::takeEach<apscr_msg_SimFault>(c.reader, [&](const auto& m) {
-          auto r = detail::fromWire(m);
-          if (!r) return refuse();
-          out({{"command_id", r->command_id},
-               {"sender", r->sender},
-               {"seq", r->seq},
-               {"fault", r->fault},
-               {"duration_s", r->duration_s},
-               {"sent_ns", r->sent_ns}});
-        });
-        break;
+      case detail::Topic::EmergencyStop: n = takeCommand(c.reader, sink); break;
+      case detail::Topic::CommandAck: n = takeCommandAck(c.reader, sink); break;
+      case detail::Topic::RgbdPreview: n = takeRgbdPreview(c.reader, sink); break;
+      case detail::Topic::RobotEvent: n = takeRobotEvent(c.reader, sink); break;
+      case detail::Topic::SensorHealth: n = takeSensorHealth(c.reader, sink); break;
+      case detail::Topic::StaticConfig: n = takeStaticConfig(c.reader, sink); break;
+      case detail::Topic::SimFault: n = takeSimFault(c.reader, sink); break;
     }
+    // discarded: a failed take leaves the samples for the next poll; the monitor reports what
+    // it read.
     (void)n;
   }
 

@@ -183,6 +183,18 @@ class Controller {
   std::uint64_t teleop_ignored_ = 0;
   [[nodiscard]] bool deadmanHeld(core::SteadyTime now) const;
   void dropControl();
+  // The stages of handle(): why the command is refused (empty: it is not), its own work, and
+  // the origin's sequence number remembered once it is accepted.
+  [[nodiscard]] std::string refusalReason(const core::OperatorCommand& command,
+                                          core::SteadyTime now) const;
+  void applyCommand(const core::OperatorCommand& command, core::SteadyTime now,
+                    core::CommandAck& ack);
+  [[nodiscard]] std::string applyResume(core::SteadyTime now);  ///< returns the ack's reason
+  [[nodiscard]] std::string applyAbort();                       ///< returns the ack's reason
+  void applyReset(core::SteadyTime now, core::CommandAck& ack);
+  [[nodiscard]] std::string applyEmergencyStop(const std::string& sender, core::SteadyTime now);
+  void rememberAccepted(const core::OperatorCommand& command, std::vector<Answered>::iterator seen,
+                        const core::CommandAck& ack);
 };
 
 }  // namespace apscr::behaviors

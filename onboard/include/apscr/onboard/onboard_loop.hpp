@@ -112,6 +112,23 @@ class OnboardLoop {
                      const std::string& outcome);
   /// Logs (once) when the recorder dropped a frame or stopped.
   void noteRecorded(bool queued);
+  // The stages of iterate().
+  /// The time since the last loop, before the time scale: the nominal period, or when following
+  /// real time the wall-clock gap (a stall latches a fault; the part beyond max_catch_up is
+  /// skipped on the robot's clock).
+  [[nodiscard]] std::chrono::nanoseconds loopElapsed(core::SteadyTime wall_now);
+  /// Read: the stations' heartbeats into the bounded table.
+  void noteStationHeartbeats(core::SteadyTime wall_now, bool radio_down);
+  /// Whether the station link is up (logged when that changes): the supervisor's link input.
+  [[nodiscard]] bool superviseLink(core::SteadyTime wall_now, bool radio_down);
+  /// Update: the control ticks this loop owes, with the wheels' odometry after each.
+  void runControlTicks(std::chrono::nanoseconds elapsed, bool connected);
+  /// The localization's fused position handed to the controller for the next tick.
+  void passFusedPosition();
+  /// Write: the camera frames due in this loop.
+  void requestCameraFrames(const core::Pose2WithCovariance& fused, std::int64_t now_ns);
+  /// Publish: pose, sensor health, state and heartbeat, each at its rate.
+  void publishOutputs(const core::Pose2WithCovariance& fused, core::SteadyTime now, bool changed);
 
   OnboardOptions options_;
   link::RobotLink& link_;
