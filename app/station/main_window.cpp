@@ -73,7 +73,27 @@ QString linkStyle(widgets::model::LinkState state) {
   }
   return {};
 }
+
+// A command button, large enough for a gloved hand.
+QPushButton* makeButton(QWidget* parent, const QFont& font, const char* text, const char* tip) {
+  auto* b = new QPushButton(text, parent);
+  b->setMinimumHeight(56);
+  b->setFont(font);
+  b->setToolTip(tip);
+  return b;
+}
 }  // namespace
+
+/// What the constructor's stages share while they build the central widget.
+struct MainWindow::CentralParts {
+  QWidget* central = nullptr;
+  QVBoxLayout* root = nullptr;
+  QFont big;                    ///< the link label's font, larger and bold
+  QHBoxLayout* side = nullptr;  ///< the operator and drive boxes
+  QGroupBox* robot_box = nullptr;
+  QGroupBox* cmd_box = nullptr;  ///< the first parent of every makeButton, drive and record too
+  QGroupBox* rec_box = nullptr;
+};
 
 MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, QWidget* parent)
     : QMainWindow(parent),
@@ -83,11 +103,40 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
       link_(std::make_unique<link::StationLink>(config)),
       started_(link::StationLink::systemClock().now()) {
   setWindowTitle("APSCR station");
-  auto* central = new QWidget(this);
-  auto* root = new QVBoxLayout(central);
+  CentralParts parts;
+  parts.central = new QWidget(this);
+  parts.root = new QVBoxLayout(parts.central);
+  buildLinkBar(parts);
+  buildReviewBar(parts);
+  buildStateLabels(parts);
+  buildMapArea(parts);
+  parts.side = new QHBoxLayout();
+  buildRobotBox(parts);
+  buildOperatorBox(parts);
+  buildDriveBox(parts);
+  buildRecordingBox(parts);
+  parts.root->addLayout(parts.side, 1);
+  setCentralWidget(parts.central);
+  buildDocks(parts);
+  buildMenuAndStatusBar();
+  showDefaultLandmarks();
+  connectCommandButtons();
+  connectPanels();
+  qApp->installEventFilter(this);
+  startEstopWatch();
+  refresh_timer_ = new QTimer(this);
+  connect(refresh_timer_, &QTimer::timeout, this, &MainWindow::onRefresh);
+  refresh_timer_->start(kRefreshPeriodMs);
+  command_label_->setText(QString::fromStdString(tracker_.latestText()));
+  if (!options_.review_file.empty()) (void)openReview(options_.review_file);
+  onRefresh();
+}
 
+void MainWindow::buildLinkBar(CentralParts& parts) {
+  QWidget* const central = parts.central;
   link_label_ = new QLabel(central);
-  QFont big = link_label_->font();
+  QFont& big = parts.big;
+  big = link_label_->font();
   big.setPointSize(big.pointSize() + 5);
   big.setBold(true);
   link_label_->setFont(big);
@@ -110,10 +159,10 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   // Whether anyone on the network could command the robot: said once, and in red when so.
   security_label_ = new QLabel(central);
   security_label_->setWordWrap(true);
-  if (config.security.enabled()) {
+  if (config_.security.enabled()) {
     security_label_->setText(
         "Link secured: DDS Security as " +
-        QString::fromStdString(config.security.identity_certificate.filename().string()));
+        QString::fromStdString(config_.security.identity_certificate.filename().string()));
   } else {
     security_label_->setText(
         "INSECURE LINK: no DDS Security. Anyone on this network can send the robot commands "
@@ -135,10 +184,12 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   link_column->addWidget(streams_label_);
   top->addLayout(link_column, 1);
   top->addWidget(estop_, 0, Qt::AlignTop);  // stays put when the link line wraps
-  root->addLayout(top);
+  parts.root->addLayout(top);
+}
 
+void MainWindow::buildReviewBar(CentralParts& parts) {
   // The review bar: shown while a recording is open instead of the live robot.
-  review_bar_ = new QWidget(central);
+  review_bar_ = new QWidget(parts.central);
   auto* review_layout = new QVBoxLayout(review_bar_);
   review_layout->setContentsMargins(0, 0, 0, 0);
   auto* review_row = new QHBoxLayout();
@@ -166,7 +217,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   review_events_->setMaximumHeight(110);
   review_layout->addWidget(review_events_);
   review_bar_->setVisible(false);
-  root->addWidget(review_bar_);
+  parts.root->addWidget(review_bar_);
   connect(review_play_, &QPushButton::clicked, this,
           [this] { setReviewPlaying(!review_playing_); });
   connect(review_step, &QPushButton::clicked, this, [this] { stepReview(); });
@@ -178,19 +229,25 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
           [this](std::int64_t t) { seekReview(t); });
   connect(review_events_, &QListWidget::itemClicked, this,
           [this](QListWidgetItem* item) { seekReview(item->data(Qt::UserRole).toLongLong()); });
+}
 
+void MainWindow::buildStateLabels(CentralParts& parts) {
+  QWidget* const central = parts.central;
   procedure_label_ = new QLabel("Procedure: waiting for the robot's state", central);
-  procedure_label_->setFont(big);
+  procedure_label_->setFont(parts.big);
   procedure_label_->setWordWrap(true);
-  root->addWidget(procedure_label_);
+  parts.root->addWidget(procedure_label_);
   safety_label_ = new QLabel("Safety: waiting for the robot's state", central);
   safety_label_->setWordWrap(true);
   safety_label_->setMargin(6);
-  root->addWidget(safety_label_);
+  parts.root->addWidget(safety_label_);
   torch_label_ = new QLabel("Torch: waiting for the robot's state", central);
   torch_label_->setWordWrap(true);
-  root->addWidget(torch_label_);
+  parts.root->addWidget(torch_label_);
+}
 
+void MainWindow::buildMapArea(CentralParts& parts) {
+  QWidget* const central = parts.central;
   map_ = new widgets::MapView(layout_, central);
   map_->setMinimumSize(640, 240);
   auto* map_column = new QVBoxLayout();
@@ -235,13 +292,15 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   connect(event_kind_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this] { filterEventLog(); });
   connect(event_text_, &QLineEdit::textChanged, this, [this] { filterEventLog(); });
-  root->addLayout(map_row, 4);
+  parts.root->addLayout(map_row, 4);
+}
 
-  auto* side = new QHBoxLayout();
-  auto* robot_box = new QGroupBox("Robot", central);
+void MainWindow::buildRobotBox(CentralParts& parts) {
+  auto* robot_box = new QGroupBox("Robot", parts.central);
+  parts.robot_box = robot_box;
   auto* robot_layout = new QVBoxLayout(robot_box);
   pose_label_ = new QLabel("Pose: no data yet", robot_box);
-  pose_label_->setFont(big);
+  pose_label_->setFont(parts.big);
   robot_layout->addWidget(pose_label_);
   localization_label_ = new QLabel("Localization: no data yet", robot_box);
   localization_label_->setWordWrap(true);
@@ -256,8 +315,12 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   });
   robot_layout->addWidget(calibration);
   robot_layout->addStretch(1);
+}
 
-  auto* cmd_box = new QGroupBox("Operator", central);
+void MainWindow::buildOperatorBox(CentralParts& parts) {
+  const QFont& big = parts.big;
+  auto* cmd_box = new QGroupBox("Operator", parts.central);
+  parts.cmd_box = cmd_box;
   auto* cmd_layout = new QVBoxLayout(cmd_box);
   // The source's one human act of a cut: the preheat judged right, "Moving Forward" sends the
   // torch across the strip. Held, not clicked: the model fires once the hold has lasted.
@@ -276,19 +339,16 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   release_move_->setFont(big);
   release_move_->setVisible(false);  // only under the robot's confirm each move
   cmd_layout->addWidget(release_move_);
-  const auto make_button = [&](const char* text, const char* tip) {
-    auto* b = new QPushButton(text, cmd_box);
-    b->setMinimumHeight(56);
-    b->setFont(big);
-    b->setToolTip(tip);
-    return b;
-  };
-  start_ = make_button("Start autonomous cut", "Start the autonomous cutting procedure");
-  reset_ = make_button("Reset fault", "Clear the latched faults once their causes are gone");
-  abort_ = make_button("Abort", "Stop the procedure: the torch goes out and motion stops");
-  pause_ = make_button("Pause", "Hold the procedure where it is; its timers stand still");
-  resume_ = make_button("Resume",
-                        "Go on after a pause, or re-enter the cut where it is safe after a reset");
+  start_ = makeButton(parts.cmd_box, parts.big, "Start autonomous cut",
+                      "Start the autonomous cutting procedure");
+  reset_ = makeButton(parts.cmd_box, parts.big, "Reset fault",
+                      "Clear the latched faults once their causes are gone");
+  abort_ = makeButton(parts.cmd_box, parts.big, "Abort",
+                      "Stop the procedure: the torch goes out and motion stops");
+  pause_ = makeButton(parts.cmd_box, parts.big, "Pause",
+                      "Hold the procedure where it is; its timers stand still");
+  resume_ = makeButton(parts.cmd_box, parts.big, "Resume",
+                       "Go on after a pause, or re-enter the cut where it is safe after a reset");
   auto* row = new QHBoxLayout();
   row->addWidget(start_);
   cmd_layout->addLayout(row);
@@ -302,14 +362,19 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   command_label_->setWordWrap(true);
   cmd_layout->addWidget(command_label_);
   cmd_layout->addStretch(1);
-  side->addWidget(cmd_box, 1);
+  parts.side->addWidget(cmd_box, 1);
+}
 
+void MainWindow::buildDriveBox(CentralParts& parts) {
   // Manual drive: the mode, control and its hand-over, and a hold-to-drive pad (the deadman).
-  auto* drive_box = new QGroupBox("Manual drive", central);
+  auto* drive_box = new QGroupBox("Manual drive", parts.central);
   auto* drive_layout = new QVBoxLayout(drive_box);
-  manual_mode_ = make_button("Manual mode", "Teleoperation of the base; the torch stays off");
-  take_control_ = make_button("Take control", "Take control from the station holding it");
-  release_control_ = make_button("Release control", "Give control up; motion stops");
+  manual_mode_ = makeButton(parts.cmd_box, parts.big, "Manual mode",
+                            "Teleoperation of the base; the torch stays off");
+  take_control_ = makeButton(parts.cmd_box, parts.big, "Take control",
+                             "Take control from the station holding it");
+  release_control_ =
+      makeButton(parts.cmd_box, parts.big, "Release control", "Give control up; motion stops");
   drive_layout->addWidget(manual_mode_);
   auto* mode_row = new QHBoxLayout();
   mode_row->addWidget(take_control_);
@@ -322,8 +387,10 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   gamepad_label_ = new QLabel("No gamepad connected", drive_box);
   gamepad_label_->setWordWrap(true);
   drive_layout->addWidget(gamepad_label_);
-  drive_back_ = make_button("◀ Back  [←]", "Hold to drive back along the fence");
-  drive_forward_ = make_button("Forward ▶  [→]", "Hold to drive forward along the fence");
+  drive_back_ =
+      makeButton(parts.cmd_box, parts.big, "◀ Back  [←]", "Hold to drive back along the fence");
+  drive_forward_ = makeButton(parts.cmd_box, parts.big, "Forward ▶  [→]",
+                              "Hold to drive forward along the fence");
   for (QPushButton* b : {drive_back_, drive_forward_}) b->setMinimumHeight(80);
   auto* pad = new QHBoxLayout();
   pad->addWidget(drive_back_);
@@ -340,12 +407,16 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   speed_row->addStretch(1);
   drive_layout->addLayout(speed_row);
   drive_layout->addStretch(1);
-  side->addWidget(drive_box, 1);
+  parts.side->addWidget(drive_box, 1);
+}
 
+void MainWindow::buildRecordingBox(CentralParts& parts) {
   // Recording: by hand, and every autonomous cut by itself.
-  auto* rec_box = new QGroupBox("Recording", central);
+  auto* rec_box = new QGroupBox("Recording", parts.central);
+  parts.rec_box = rec_box;
   auto* rec_layout = new QVBoxLayout(rec_box);
-  record_ = make_button("● Record", "Record every topic of the link into an MCAP file");
+  record_ = makeButton(parts.cmd_box, parts.big, "● Record",
+                       "Record every topic of the link into an MCAP file");
   record_->setCheckable(true);
   rec_layout->addWidget(record_);
   auto_record_box_ = new QCheckBox("Record every autonomous cut", rec_box);
@@ -374,9 +445,9 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   } else {
     pruneRecordings();  // what earlier sessions left beyond the limits goes now
   }
-  root->addLayout(side, 1);
-  setCentralWidget(central);
+}
 
+void MainWindow::buildDocks(const CentralParts& parts) {
   // Dockable panels: beside the main screen by default; moved, floated or closed by the
   // operator, and (keep_layout) back where they were at the next start.
   camera_panel_ = new CameraPanel(this);
@@ -387,8 +458,8 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   torch_panel_ = new TorchPanel(this);
   procedure_panel_ = new ProcedurePanel(this);
   sim_panel_ = new SimulatorPanel(this);
-  robot_box->setTitle(QString());  // the docks have the titles
-  rec_box->setTitle(QString());
+  parts.robot_box->setTitle(QString());  // the docks have the titles
+  parts.rec_box->setTitle(QString());
   // Each panel a tab of the right-hand dock area, in this order.
   const auto dock = [this](const char* title, const char* name, QWidget* panel) {
     auto* d = new QDockWidget(title, this);
@@ -404,11 +475,14 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   torch_dock_ = dock("Torch && gas", "torch_dock", torch_panel_);
   safety_dock_ = dock("Safety", "safety_dock", safety_panel_);
   sensors_dock_ = dock("Sensors", "sensors_dock", sensors_panel_);
-  localization_dock_ = dock("Localization", "localization_dock", robot_box);
+  localization_dock_ = dock("Localization", "localization_dock", parts.robot_box);
   plots_dock_ = dock("Plots", "plots_dock", plots_panel_);
-  recording_dock_ = dock("Recording", "recording_dock", rec_box);
+  recording_dock_ = dock("Recording", "recording_dock", parts.rec_box);
   sim_dock_ = dock("Simulator", "simulator_dock", sim_panel_);
   camera_dock_->raise();
+}
+
+void MainWindow::buildMenuAndStatusBar() {
   QMenu* view_menu = menuBar()->addMenu("&View");
   for (QDockWidget* d : docks_) view_menu->addAction(d->toggleViewAction());
   sim_dock_->toggleViewAction()->setVisible(false);  // until the robot says it is the simulator
@@ -426,10 +500,12 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   }
   sim_dock_->hide();
   statusBar()->showMessage(QString("DDS domain %1, partition '%2', station %3")
-                               .arg(config.domain_id)
-                               .arg(QString::fromStdString(config.partition))
+                               .arg(config_.domain_id)
+                               .arg(QString::fromStdString(config_.partition))
                                .arg(QString::fromStdString(link_->identity())));
+}
 
+void MainWindow::showDefaultLandmarks() {
   // The ceiling landmarks, from the default map until the link carries the static configuration.
   const std::filesystem::path landmarks_file = core::findResource("maps/plant_landmarks.yaml");
   if (!landmarks_file.empty()) {
@@ -439,7 +515,9 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
       statusBar()->showMessage(QString("Landmark map not shown: %1").arg(e.what()));
     }
   }
+}
 
+void MainWindow::connectCommandButtons() {
   connect(release_move_, &QPushButton::clicked, this,
           [this] { send(core::CommandKind::ReleaseMove); });
   // Moving Forward is held, not clicked: the model fires once the hold has lasted.
@@ -474,6 +552,9 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   }
   connect(drive_speed_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
           [this] { applyTeleop(); });
+}
+
+void MainWindow::connectPanels() {
   connect(sim_panel_, &SimulatorPanel::injectRequested, this,
           [this](const QString& fault, double duration_s) {
             if (review_ != nullptr) return;  // a review never reaches the robot
@@ -502,7 +583,9 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     if (on && recorder_ == nullptr) startRecording(false);
     if (!on && recorder_ != nullptr) stopRecording();
   });
-  qApp->installEventFilter(this);
+}
+
+void MainWindow::startEstopWatch() {
   // The e-stop button has an X window of its own, so the watch knows a press on it by the
   // pointer's crossings of that window.
   if (QGuiApplication::platformName() == "xcb") {
@@ -530,12 +613,6 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   } else {
     estop_watch_why_ = "the display is " + QGuiApplication::platformName().toStdString();
   }
-  refresh_timer_ = new QTimer(this);
-  connect(refresh_timer_, &QTimer::timeout, this, &MainWindow::onRefresh);
-  refresh_timer_->start(kRefreshPeriodMs);
-  command_label_->setText(QString::fromStdString(tracker_.latestText()));
-  if (!options_.review_file.empty()) (void)openReview(options_.review_file);
-  onRefresh();
 }
 
 void MainWindow::resetLayout() {
@@ -1053,9 +1130,63 @@ void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool 
   button->setToolTip(offer.enabled ? QString() : QString::fromStdString(offer.why));
 }
 
+/// What one refresh shows, chosen once: the live robot's newest samples, or the recording's at
+/// the timeline's position.
+struct MainWindow::RefreshData {
+  core::SteadyTime live_now{};  ///< this station's clock
+  std::optional<std::pair<core::RobotStatus, core::SteadyTime>> live_state;
+  bool live_fresh = false;  ///< the live state is under 1 s old
+  core::SteadyTime now{};   ///< live_now, or the review clock at the position
+  std::optional<link::PoseSample> pose;
+  std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> fix;
+  std::optional<core::SteadyTime> frame;
+  std::optional<link::FrameSample> frame_sample;
+  std::optional<link::RgbdPreviewSample> preview;
+  std::optional<std::pair<core::SensorHealth, core::SteadyTime>> sensor_health;
+};
+
 void MainWindow::onRefresh() {
   ++refreshes_;
-  const core::SteadyTime live_now = link::StationLink::systemClock().now();
+  RefreshData shown;
+  shown.live_now = link::StationLink::systemClock().now();
+  reportWriteFailures(shown.live_now);
+  refreshLinkHealth(shown.live_now);
+  shown.live_state = link_->latestState();
+  shown.live_fresh = shown.live_state &&
+                     shown.live_now - shown.live_state->second < std::chrono::milliseconds(1000);
+
+  // What the panels show: the live robot, or the recording at the timeline's position (its
+  // arrival times on the review clock, so every age is the recording's own).
+  shown.now = shown.live_now;
+  if (review_ != nullptr) {
+    takeReviewSamples(shown);
+  } else {
+    takeLiveSamples(shown);
+  }
+
+  refreshPose(shown);
+  refreshFix(shown);
+  refreshPlots(shown);
+  camera_panel_->show(shown.frame_sample, shown.fix, shown.preview, shown.now, known_ids_);
+  sensors_panel_->show(shown.sensor_health, shown.now);
+  refreshEventLog();
+  refreshCommands(shown.live_now);
+
+  const bool fresh = state_ && shown.now - state_->second < std::chrono::milliseconds(1000);
+  refreshStateLabels(fresh);
+  refreshStreams(shown);
+  const bool link_up = health_.state == widgets::model::LinkState::Up;
+  refreshPanels(shown, fresh, link_up);
+  refreshCommandButtons(shown.live_now, fresh, link_up);
+  refreshTeleop(fresh, link_up);
+  if (review_ != nullptr) disableCommandsInReview();
+  if (!pad_enabled_ && held_direction_ != 0) holdDirection(0);  // control lost: let go
+
+  refreshRecording(shown);
+  map_->render();
+}
+
+void MainWindow::reportWriteFailures(core::SteadyTime live_now) {
   // The link thread's writes (this station's heartbeat, teleoperation): a failure is said, at
   // most every 5 s (they fail 20 times a second when they fail).
   if (const link::StationLink::WriteFailures f = link_->writeFailures();
@@ -1068,7 +1199,9 @@ void MainWindow::onRefresh() {
                                  .arg(QString::fromStdString(f.last)),
                              10000);
   }
+}
 
+void MainWindow::refreshLinkHealth(core::SteadyTime live_now) {
   // The live link's health: shown, and what the emergency stop and the commands rely on.
   const auto heartbeat = link_->lastRobotHeartbeat();
   health_ = widgets::model::evaluateLinkHealth(
@@ -1076,182 +1209,187 @@ void MainWindow::onRefresh() {
       heartbeat ? std::optional<core::SteadyTime>(heartbeat->received) : std::nullopt,
       heartbeat && heartbeat->replay);
   showLinkHealth();
-  const auto live_state = link_->latestState();
-  const bool live_fresh =
-      live_state && live_now - live_state->second < std::chrono::milliseconds(1000);
+}
 
-  // What the panels show: the live robot, or the recording at the timeline's position (its
-  // arrival times on the review clock, so every age is the recording's own).
-  core::SteadyTime now = live_now;
-  std::optional<link::PoseSample> pose;
-  std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> fix;
-  std::optional<core::SteadyTime> frame;
-  std::optional<link::FrameSample> frame_sample;
-  std::optional<link::RgbdPreviewSample> preview;
-  std::optional<std::pair<core::SensorHealth, core::SteadyTime>> sensor_health;
-  if (review_ != nullptr) {
-    if (review_playing_) {
-      const core::SteadyTime real = std::chrono::steady_clock::now();
-      review_pos_ = timeline_->timeline().advance(review_pos_, real - review_tick_, review_rate_);
-      review_tick_ = real;
-      if (review_pos_ >= static_cast<std::int64_t>(review_->end())) review_playing_ = false;
-    }
-    if (review_->indexed() && !review_events_shown_) {
-      std::vector<widgets::model::TimelineEvent> marks;
-      review_events_->clear();
-      for (const link::ReviewEvent& e : review_->events()) {
-        const auto kind = static_cast<widgets::model::MarkerKind>(static_cast<int>(e.kind));
-        marks.push_back({static_cast<std::int64_t>(e.at), kind, e.text});
-        auto* item = new QListWidgetItem(
-            QString("%1 s   %2")
-                .arg(static_cast<double>(e.at - review_->start()) / 1e9, 7, 'f', 1)
-                .arg(QString::fromStdString(e.text)),
-            review_events_);
-        item->setData(Qt::UserRole, QVariant::fromValue<qlonglong>(static_cast<qlonglong>(e.at)));
-        if (e.kind == link::ReviewEventKind::Fault) item->setForeground(QColor(170, 20, 20));
-      }
-      if (marks.empty())
-        review_events_->addItem("no fault, command, behavior or mode change in this recording");
-      widgets::model::Timeline t(static_cast<std::int64_t>(review_->start()),
-                                 static_cast<std::int64_t>(review_->end()), std::move(marks));
-      timeline_->setTimeline(std::move(t));
-      review_path_ = review_->pathPoints();
-      plots_panel_->setTrends(review_->trends());
-      shown_path_ = 0;
-      review_events_shown_ = true;
-    }
-    // The path so far: it grows as the recording plays.
-    const auto upto = std::upper_bound(review_path_.begin(), review_path_.end(),
-                                       static_cast<std::uint64_t>(review_pos_),
-                                       [](std::uint64_t t, const auto& p) { return t < p.first; });
-    const auto n = static_cast<std::size_t>(upto - review_path_.begin());
-    if (n != shown_path_) {
-      std::vector<Eigen::Vector2d> points;
-      points.reserve(n);
-      for (auto it = review_path_.begin(); it != upto; ++it)
-        points.emplace_back(it->second.x_m, it->second.y_m);
-      map_->setPath(points);
-      shown_path_ = n;
-    }
-    timeline_->setPosition(review_pos_);
-    if (review_snapshot_ == nullptr || snapshot_pos_ != review_pos_) {
-      review_snapshot_ = std::make_unique<link::ReviewSnapshot>(
-          review_->at(static_cast<recording::TimeNs>(review_pos_)));
-      snapshot_pos_ = review_pos_;
-    }
-    const link::ReviewSnapshot& snap = *review_snapshot_;
-    now = link::SessionReview::steadyOf(static_cast<recording::TimeNs>(review_pos_));
-    pose = snap.pose;
-    fix = snap.fix;
-    frame = snap.frame;
-    frame_sample = snap.frame_sample;
-    preview = snap.preview;
-    sensor_health = snap.sensor_health;
-    state_ = snap.state;
-    showReview();
-  } else {
-    if (!robot_landmarks_) {
-      if (const auto config = link_->staticConfig()) {
-        // The robot's own landmark map replaces the station's default one.
-        robot_landmarks_ = true;
-        try {
-          showLandmarks(
-              localization::parseLandmarkMap(config->landmark_map_yaml, config->landmark_map_file));
-          statusBar()->showMessage(QString("Landmarks from robot %1 (%2)")
-                                       .arg(QString::fromStdString(config->robot))
-                                       .arg(QString::fromStdString(config->landmark_map_file)));
-        } catch (const localization::MapFileError& e) {
-          statusBar()->showMessage(
-              QString("The robot's landmark map is not shown: %1").arg(e.what()));
-        }
-        if (!config->sim_faults.empty()) {
-          simulator_ = true;
-          sim_panel_->setFaults(config->sim_faults);
-          sim_dock_->toggleViewAction()->setVisible(true);
-          sim_dock_->show();
-        }
-      }
-    }
-    pose = link_->latestPose();
-    fix = link_->latestFix();
-    frame = link_->lastFrameArrival();
-    // The pixels only when a newer frame arrived (75 kB each; the refresh runs at 30 Hz).
-    if (frame && (!live_frame_ || live_frame_->received != *frame))
-      live_frame_ = link_->latestFrame();
-    frame_sample = live_frame_;
-    preview = link_->latestRgbdPreview();
-    sensor_health = link_->latestSensorHealth();
-    if (live_state) state_ = live_state;
+void MainWindow::takeReviewSamples(RefreshData& shown) {
+  if (review_playing_) {
+    const core::SteadyTime real = std::chrono::steady_clock::now();
+    review_pos_ = timeline_->timeline().advance(review_pos_, real - review_tick_, review_rate_);
+    review_tick_ = real;
+    if (review_pos_ >= static_cast<std::int64_t>(review_->end())) review_playing_ = false;
   }
-
-  if (pose) {
-    const bool live = now - pose->received < std::chrono::milliseconds(300);
-    map_->setRobotPose(pose->pose.pose, live);
-    if (review_ == nullptr) map_->appendPath({pose->pose.pose.x_m, pose->pose.pose.y_m});
-    // A boom whose extension cannot be read is drawn retracted (the torch panel says invalid).
-    const double boom = state_ && std::isfinite(state_->first.boom_extension_m)
-                            ? state_->first.boom_extension_m
-                            : 0.0;
-    map_->setRobotDetail(pose->pose.covariance, boom, state_ && state_->first.flame);
-    pose_label_->setText(QString("x %1 m   y %2 m   yaw %3°%4")
-                             .arg(pose->pose.pose.x_m, 0, 'f', 3)
-                             .arg(pose->pose.pose.y_m, 0, 'f', 3)
-                             .arg(core::radToDeg(pose->pose.pose.yaw_rad), 0, 'f', 1)
-                             .arg(live ? "" : "   (stale)"));
-    pose_label_->setEnabled(live);
-    const bool warn = widgets::model::localizationWarning(pose->pose, pose->health);
-    localization_label_->setText(
-        QString::fromStdString(widgets::model::localizationText(pose->pose, pose->health)));
-    localization_label_->setStyleSheet(warn && live ? "color: #b35900;" : "");
-    localization_label_->setEnabled(live);
+  if (review_->indexed() && !review_events_shown_) showReviewEvents();
+  showReviewPath();
+  timeline_->setPosition(review_pos_);
+  if (review_snapshot_ == nullptr || snapshot_pos_ != review_pos_) {
+    review_snapshot_ = std::make_unique<link::ReviewSnapshot>(
+        review_->at(static_cast<recording::TimeNs>(review_pos_)));
+    snapshot_pos_ = review_pos_;
   }
+  const link::ReviewSnapshot& snap = *review_snapshot_;
+  shown.now = link::SessionReview::steadyOf(static_cast<recording::TimeNs>(review_pos_));
+  shown.pose = snap.pose;
+  shown.fix = snap.fix;
+  shown.frame = snap.frame;
+  shown.frame_sample = snap.frame_sample;
+  shown.preview = snap.preview;
+  shown.sensor_health = snap.sensor_health;
+  state_ = snap.state;
+  showReview();
+}
 
-  if (fix) {
-    const bool live = now - fix->second < std::chrono::milliseconds(500);
-    if (fix->first.robot_ns != shown_fix_ns_ || !live) {
-      shown_fix_ns_ = fix->first.robot_ns;
-      if (fix->first.ok && live)
-        map_->appendFixMark({fix->first.pose.pose.x_m, fix->first.pose.pose.y_m});
-      QStringList ids;
-      for (const auto& l : fix->first.landmarks) ids << QString::number(l.id) + (l.used ? "" : "?");
-      double detector_us = 0.0;
-      for (const double us : fix->first.stage_us) detector_us += us;
-      const QString age = live ? "" : "   (stale)";
-      fix_label_->setText(fix->first.ok
-                              ? QString("Landmark fix: ids %1   rms %2 px   detector %3 ms%4")
-                                    .arg(ids.join(", "))
-                                    .arg(fix->first.rms_px, 0, 'f', 2)
-                                    .arg(detector_us / 1000.0, 0, 'f', 2)
-                                    .arg(age)
-                              : QString("No landmark fix: %1%2")
-                                    .arg(QString::fromStdString(fix->first.error))
-                                    .arg(age));
-      fix_label_->setEnabled(live);
+void MainWindow::showReviewEvents() {
+  std::vector<widgets::model::TimelineEvent> marks;
+  review_events_->clear();
+  for (const link::ReviewEvent& e : review_->events()) {
+    const auto kind = static_cast<widgets::model::MarkerKind>(static_cast<int>(e.kind));
+    marks.push_back({static_cast<std::int64_t>(e.at), kind, e.text});
+    auto* item =
+        new QListWidgetItem(QString("%1 s   %2")
+                                .arg(static_cast<double>(e.at - review_->start()) / 1e9, 7, 'f', 1)
+                                .arg(QString::fromStdString(e.text)),
+                            review_events_);
+    item->setData(Qt::UserRole, QVariant::fromValue<qlonglong>(static_cast<qlonglong>(e.at)));
+    if (e.kind == link::ReviewEventKind::Fault) item->setForeground(QColor(170, 20, 20));
+  }
+  if (marks.empty())
+    review_events_->addItem("no fault, command, behavior or mode change in this recording");
+  widgets::model::Timeline t(static_cast<std::int64_t>(review_->start()),
+                             static_cast<std::int64_t>(review_->end()), std::move(marks));
+  timeline_->setTimeline(std::move(t));
+  review_path_ = review_->pathPoints();
+  plots_panel_->setTrends(review_->trends());
+  shown_path_ = 0;
+  review_events_shown_ = true;
+}
+
+void MainWindow::showReviewPath() {
+  // The path so far: it grows as the recording plays.
+  const auto upto = std::upper_bound(review_path_.begin(), review_path_.end(),
+                                     static_cast<std::uint64_t>(review_pos_),
+                                     [](std::uint64_t t, const auto& p) { return t < p.first; });
+  const auto n = static_cast<std::size_t>(upto - review_path_.begin());
+  if (n != shown_path_) {
+    std::vector<Eigen::Vector2d> points;
+    points.reserve(n);
+    for (auto it = review_path_.begin(); it != upto; ++it)
+      points.emplace_back(it->second.x_m, it->second.y_m);
+    map_->setPath(points);
+    shown_path_ = n;
+  }
+}
+
+void MainWindow::takeLiveSamples(RefreshData& shown) {
+  if (!robot_landmarks_) adoptRobotConfig();
+  shown.pose = link_->latestPose();
+  shown.fix = link_->latestFix();
+  shown.frame = link_->lastFrameArrival();
+  // The pixels only when a newer frame arrived (75 kB each; the refresh runs at 30 Hz).
+  if (shown.frame && (!live_frame_ || live_frame_->received != *shown.frame))
+    live_frame_ = link_->latestFrame();
+  shown.frame_sample = live_frame_;
+  shown.preview = link_->latestRgbdPreview();
+  shown.sensor_health = link_->latestSensorHealth();
+  if (shown.live_state) state_ = shown.live_state;
+}
+
+void MainWindow::adoptRobotConfig() {
+  if (const auto config = link_->staticConfig()) {
+    // The robot's own landmark map replaces the station's default one.
+    robot_landmarks_ = true;
+    try {
+      showLandmarks(
+          localization::parseLandmarkMap(config->landmark_map_yaml, config->landmark_map_file));
+      statusBar()->showMessage(QString("Landmarks from robot %1 (%2)")
+                                   .arg(QString::fromStdString(config->robot))
+                                   .arg(QString::fromStdString(config->landmark_map_file)));
+    } catch (const localization::MapFileError& e) {
+      statusBar()->showMessage(QString("The robot's landmark map is not shown: %1").arg(e.what()));
+    }
+    if (!config->sim_faults.empty()) {
+      simulator_ = true;
+      sim_panel_->setFaults(config->sim_faults);
+      sim_dock_->toggleViewAction()->setVisible(true);
+      sim_dock_->show();
     }
   }
+}
 
+void MainWindow::refreshPose(const RefreshData& shown) {
+  const auto& pose = shown.pose;
+  if (!pose) return;
+  const bool live = shown.now - pose->received < std::chrono::milliseconds(300);
+  map_->setRobotPose(pose->pose.pose, live);
+  if (review_ == nullptr) map_->appendPath({pose->pose.pose.x_m, pose->pose.pose.y_m});
+  // A boom whose extension cannot be read is drawn retracted (the torch panel says invalid).
+  const double boom = state_ && std::isfinite(state_->first.boom_extension_m)
+                          ? state_->first.boom_extension_m
+                          : 0.0;
+  map_->setRobotDetail(pose->pose.covariance, boom, state_ && state_->first.flame);
+  pose_label_->setText(QString("x %1 m   y %2 m   yaw %3°%4")
+                           .arg(pose->pose.pose.x_m, 0, 'f', 3)
+                           .arg(pose->pose.pose.y_m, 0, 'f', 3)
+                           .arg(core::radToDeg(pose->pose.pose.yaw_rad), 0, 'f', 1)
+                           .arg(live ? "" : "   (stale)"));
+  pose_label_->setEnabled(live);
+  const bool warn = widgets::model::localizationWarning(pose->pose, pose->health);
+  localization_label_->setText(
+      QString::fromStdString(widgets::model::localizationText(pose->pose, pose->health)));
+  localization_label_->setStyleSheet(warn && live ? "color: #b35900;" : "");
+  localization_label_->setEnabled(live);
+}
+
+void MainWindow::refreshFix(const RefreshData& shown) {
+  const auto& fix = shown.fix;
+  if (!fix) return;
+  const bool live = shown.now - fix->second < std::chrono::milliseconds(500);
+  if (fix->first.robot_ns != shown_fix_ns_ || !live) {
+    shown_fix_ns_ = fix->first.robot_ns;
+    if (fix->first.ok && live)
+      map_->appendFixMark({fix->first.pose.pose.x_m, fix->first.pose.pose.y_m});
+    QStringList ids;
+    for (const auto& l : fix->first.landmarks) ids << QString::number(l.id) + (l.used ? "" : "?");
+    double detector_us = 0.0;
+    for (const double us : fix->first.stage_us) detector_us += us;
+    const QString age = live ? "" : "   (stale)";
+    fix_label_->setText(fix->first.ok
+                            ? QString("Landmark fix: ids %1   rms %2 px   detector %3 ms%4")
+                                  .arg(ids.join(", "))
+                                  .arg(fix->first.rms_px, 0, 'f', 2)
+                                  .arg(detector_us / 1000.0, 0, 'f', 2)
+                                  .arg(age)
+                            : QString("No landmark fix: %1%2")
+                                  .arg(QString::fromStdString(fix->first.error))
+                                  .arg(age));
+    fix_label_->setEnabled(live);
+  }
+}
+
+void MainWindow::refreshPlots(const RefreshData& shown) {
   if (review_ != nullptr) {
     plots_panel_->showUpTo(static_cast<double>(review_pos_) / 1e9);
-  } else {
-    // Live: each new sample once, on the station's clock.
-    const auto secs = [](core::SteadyTime t) { return core::toSeconds(t.time_since_epoch()); };
-    if (state_ && state_->second != plotted_state_) {
-      plotted_state_ = state_->second;
-      plots_panel_->addState(state_->first, secs(plotted_state_));
-    }
-    if (pose && pose->received != plotted_pose_) {
-      plotted_pose_ = pose->received;
-      plots_panel_->addPose(pose->pose, secs(plotted_pose_));
-    }
-    if (fix && fix->second != plotted_fix_) {
-      plotted_fix_ = fix->second;
-      plots_panel_->addFix(fix->first, secs(plotted_fix_));
-    }
-    plots_panel_->showUpTo(secs(live_now));
+    return;
   }
-  camera_panel_->show(frame_sample, fix, preview, now, known_ids_);
-  sensors_panel_->show(sensor_health, now);
+  // Live: each new sample once, on the station's clock.
+  const auto& pose = shown.pose;
+  const auto& fix = shown.fix;
+  const auto secs = [](core::SteadyTime t) { return core::toSeconds(t.time_since_epoch()); };
+  if (state_ && state_->second != plotted_state_) {
+    plotted_state_ = state_->second;
+    plots_panel_->addState(state_->first, secs(plotted_state_));
+  }
+  if (pose && pose->received != plotted_pose_) {
+    plotted_pose_ = pose->received;
+    plots_panel_->addPose(pose->pose, secs(plotted_pose_));
+  }
+  if (fix && fix->second != plotted_fix_) {
+    plotted_fix_ = fix->second;
+    plots_panel_->addFix(fix->first, secs(plotted_fix_));
+  }
+  plots_panel_->showUpTo(secs(shown.live_now));
+}
 
+void MainWindow::refreshEventLog() {
   for (const core::RobotEvent& e : link_->takeEvents()) {
     auto* item = new QListWidgetItem(QString("%1 s  %2")
                                          .arg(static_cast<double>(e.stamp_ns) / 1e9, 0, 'f', 1)
@@ -1262,7 +1400,9 @@ void MainWindow::onRefresh() {
     event_log_->insertItem(0, item);
     while (event_log_->count() > 300) delete event_log_->takeItem(event_log_->count() - 1);
   }
+}
 
+void MainWindow::refreshCommands(core::SteadyTime live_now) {
   bool changed = false;
   std::vector<core::CommandAck> acks;
   {
@@ -1280,50 +1420,57 @@ void MainWindow::onRefresh() {
   tracker_.expire(live_now);
   changed |= was_pending && latest->state != widgets::model::CommandState::Pending;
   if (changed) command_label_->setText(QString::fromStdString(tracker_.latestText()));
+}
 
-  const bool fresh = state_ && now - state_->second < std::chrono::milliseconds(1000);
-  if (state_) {
-    const core::RobotStatus& st = state_->first;
-    map_->setCutPlan(st);
-    procedure_label_->setText(QString::fromStdString(widgets::model::procedureText(st)));
-    safety_label_->setText(QString::fromStdString(widgets::model::safetyText(st)));
-    safety_label_->setStyleSheet(st.faults.empty() ? "background:#1f7a3a; color:white;"
-                                                   : "background:#a11d1d; color:white;");
-    torch_label_->setText(QString::fromStdString(widgets::model::torchText(st)));
-    procedure_label_->setEnabled(fresh);
-    torch_label_->setEnabled(fresh);
-  }
-  {
-    // Every stream's age on this station's clock (or the recording's); a stale one is said,
-    // and its panel greyed.
-    using std::chrono::milliseconds;
-    const auto opt = [](bool has, core::SteadyTime t) {
-      return has ? std::optional<core::SteadyTime>(t) : std::nullopt;
-    };
-    bool stale = false;
-    const std::string ages = widgets::model::streamAgesText(
-        now,
-        {{"pose", opt(pose.has_value(), pose ? pose->received : now), milliseconds(300)},
-         {"state", opt(state_.has_value(), state_ ? state_->second : now), milliseconds(1000)},
-         {"fix", opt(fix.has_value(), fix ? fix->second : now), milliseconds(500)},
-         {"camera", frame, milliseconds(500)}},
-        &stale);
-    streams_label_->setText(
-        QString::fromStdString((review_ ? "Recorded streams: " : "Streams: ") + ages));
-    streams_label_->setStyleSheet(stale ? "color: #b35900; font-weight: bold;" : "");
-  }
-  const bool link_up = health_.state == widgets::model::LinkState::Up;
-  {
-    std::optional<core::RobotStatus> shown;
-    if (state_) shown = state_->first;
-    safety_panel_->show(shown, fresh, link_up && review_ == nullptr);
-    torch_panel_->show(shown, sensor_health ? &sensor_health->first : nullptr, fresh);
-    procedure_panel_->show(shown, fresh);
-  }
+void MainWindow::refreshStateLabels(bool fresh) {
+  if (!state_) return;
+  const core::RobotStatus& st = state_->first;
+  map_->setCutPlan(st);
+  procedure_label_->setText(QString::fromStdString(widgets::model::procedureText(st)));
+  safety_label_->setText(QString::fromStdString(widgets::model::safetyText(st)));
+  safety_label_->setStyleSheet(st.faults.empty() ? "background:#1f7a3a; color:white;"
+                                                 : "background:#a11d1d; color:white;");
+  torch_label_->setText(QString::fromStdString(widgets::model::torchText(st)));
+  procedure_label_->setEnabled(fresh);
+  torch_label_->setEnabled(fresh);
+}
+
+void MainWindow::refreshStreams(const RefreshData& shown) {
+  // Every stream's age on this station's clock (or the recording's); a stale one is said,
+  // and its panel greyed.
+  using std::chrono::milliseconds;
+  const auto& pose = shown.pose;
+  const auto& fix = shown.fix;
+  const core::SteadyTime now = shown.now;
+  const auto opt = [](bool has, core::SteadyTime t) {
+    return has ? std::optional<core::SteadyTime>(t) : std::nullopt;
+  };
+  bool stale = false;
+  const std::string ages = widgets::model::streamAgesText(
+      now,
+      {{"pose", opt(pose.has_value(), pose ? pose->received : now), milliseconds(300)},
+       {"state", opt(state_.has_value(), state_ ? state_->second : now), milliseconds(1000)},
+       {"fix", opt(fix.has_value(), fix ? fix->second : now), milliseconds(500)},
+       {"camera", shown.frame, milliseconds(500)}},
+      &stale);
+  streams_label_->setText(
+      QString::fromStdString((review_ ? "Recorded streams: " : "Streams: ") + ages));
+  streams_label_->setStyleSheet(stale ? "color: #b35900; font-weight: bold;" : "");
+}
+
+void MainWindow::refreshPanels(const RefreshData& shown, bool fresh, bool link_up) {
+  std::optional<core::RobotStatus> status;
+  if (state_) status = state_->first;
+  safety_panel_->show(status, fresh, link_up && review_ == nullptr);
+  torch_panel_->show(status, shown.sensor_health ? &shown.sensor_health->first : nullptr, fresh);
+  procedure_panel_->show(status, fresh);
   if (simulator_) {
-    sim_panel_->show(sim_tracker_, live_state ? live_state->first.stamp_ns : 0,
+    sim_panel_->show(sim_tracker_, shown.live_state ? shown.live_state->first.stamp_ns : 0,
                      link_up && review_ == nullptr);
   }
+}
+
+void MainWindow::refreshCommandButtons(core::SteadyTime live_now, bool fresh, bool link_up) {
   updateButton(moving_forward_, core::CommandKind::MovingForward, fresh, link_up);
   updateButton(release_move_, core::CommandKind::ReleaseMove, fresh, link_up);
   showMovePolicy();
@@ -1339,6 +1486,9 @@ void MainWindow::onRefresh() {
   updateButton(manual_mode_, core::CommandKind::ManualMode, fresh, link_up);
   updateButton(take_control_, core::CommandKind::TakeControl, fresh, link_up);
   updateButton(release_control_, core::CommandKind::ReleaseControl, fresh, link_up);
+}
+
+void MainWindow::refreshTeleop(bool fresh, bool link_up) {
   std::optional<core::RobotStatus> st;
   if (state_) st = state_->first;
   const widgets::model::TeleopView teleop =
@@ -1348,23 +1498,7 @@ void MainWindow::onRefresh() {
   // A held pad direction is said again on every refresh: the link sends only what this thread
   // keeps saying, so a frozen window lets go of the deadman (StationLink::kTeleopInputFresh).
   if (held_direction_ != 0) applyTeleop();
-  {
-    // The gamepad drives like the pad, while its deadman is held and no pad direction is.
-    const widgets::model::GamepadTeleop pad =
-        widgets::model::gamepadTeleop(gamepad_->read(), drive_speed_->value());
-    const QString text =
-        QString::fromStdString(gamepad_->error().empty() ? pad.text : gamepad_->error());
-    if (gamepad_label_->text() != text) gamepad_label_->setText(text);
-    if (held_direction_ == 0) {
-      if (pad.deadman && pad_enabled_) {
-        link_->setTeleop({true, pad.drive_mps, pad.boom_mps, 0.0});
-        gamepad_driving_ = true;
-      } else if (gamepad_driving_) {
-        link_->setTeleop({});  // let go (or control lost): one explicit stop
-        gamepad_driving_ = false;
-      }
-    }
-  }
+  refreshGamepad();
   drive_forward_->setEnabled(pad_enabled_);
   drive_back_->setEnabled(pad_enabled_);
   if (teleop.this_station_holds) {
@@ -1374,24 +1508,44 @@ void MainWindow::onRefresh() {
     release_control_->setEnabled(false);
     release_control_->setToolTip("only the station holding control may release it");
   }
-  if (review_ != nullptr) {
-    // Reviewing: the buttons would command the live robot from a recording's state.
-    for (QPushButton* b :
-         {release_move_, static_cast<QPushButton*>(moving_forward_), start_, reset_, abort_, pause_,
-          resume_, manual_mode_, take_control_, release_control_, drive_forward_, drive_back_}) {
-      b->setEnabled(false);
-      b->setToolTip(
-          "Reviewing a recording: close the review to command the robot "
-          "(the emergency stop still stops the live robot)");
+}
+
+void MainWindow::refreshGamepad() {
+  // The gamepad drives like the pad, while its deadman is held and no pad direction is.
+  const widgets::model::GamepadTeleop pad =
+      widgets::model::gamepadTeleop(gamepad_->read(), drive_speed_->value());
+  const QString text =
+      QString::fromStdString(gamepad_->error().empty() ? pad.text : gamepad_->error());
+  if (gamepad_label_->text() != text) gamepad_label_->setText(text);
+  if (held_direction_ == 0) {
+    if (pad.deadman && pad_enabled_) {
+      link_->setTeleop({true, pad.drive_mps, pad.boom_mps, 0.0});
+      gamepad_driving_ = true;
+    } else if (gamepad_driving_) {
+      link_->setTeleop({});  // let go (or control lost): one explicit stop
+      gamepad_driving_ = false;
     }
   }
-  if (!pad_enabled_ && held_direction_ != 0) holdDirection(0);  // control lost: let go
+}
 
+void MainWindow::disableCommandsInReview() {
+  // Reviewing: the buttons would command the live robot from a recording's state.
+  for (QPushButton* b :
+       {release_move_, static_cast<QPushButton*>(moving_forward_), start_, reset_, abort_, pause_,
+        resume_, manual_mode_, take_control_, release_control_, drive_forward_, drive_back_}) {
+    b->setEnabled(false);
+    b->setToolTip(
+        "Reviewing a recording: close the review to command the robot "
+        "(the emergency stop still stops the live robot)");
+  }
+}
+
+void MainWindow::refreshRecording(const RefreshData& shown) {
   if (auto_record_box_->isChecked()) {
     // The live robot's mode, also while reviewing: a cut that starts is recorded all the same.
     const std::optional<int> mode =
-        live_fresh ? std::optional<int>(live_state->first.mode) : std::nullopt;
-    switch (auto_record_.update(mode, recorder_ != nullptr, recording_automatic_, live_now)) {
+        shown.live_fresh ? std::optional<int>(shown.live_state->first.mode) : std::nullopt;
+    switch (auto_record_.update(mode, recorder_ != nullptr, recording_automatic_, shown.live_now)) {
       case widgets::model::RecordAction::StartAutomatic: startRecording(true); break;
       case widgets::model::RecordAction::StopAutomatic: stopRecording(); break;
       case widgets::model::RecordAction::None: break;
@@ -1399,7 +1553,6 @@ void MainWindow::onRefresh() {
   }
   if (recorder_ != nullptr && !recorder_->recording()) stopRecording();  // it failed: say why
   if (refreshes_ % 10 == 0 || recorder_ == nullptr) showRecording();
-  map_->render();
 }
 
 void MainWindow::showLinkHealth() {

@@ -224,7 +224,50 @@ class MainWindow : public QMainWindow {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
+  // The constructor's stages, in this order: the central widget's parts top to bottom, the
+  // docks, the menu and status bar, then the connections and the emergency stop's watch.
+  struct CentralParts;
+  void buildLinkBar(CentralParts& parts);
+  void buildReviewBar(CentralParts& parts);
+  void buildStateLabels(CentralParts& parts);
+  void buildMapArea(CentralParts& parts);
+  void buildRobotBox(CentralParts& parts);
+  void buildOperatorBox(CentralParts& parts);
+  void buildDriveBox(CentralParts& parts);
+  void buildRecordingBox(CentralParts& parts);
+  void buildDocks(const CentralParts& parts);
+  void buildMenuAndStatusBar();
+  void showDefaultLandmarks();
+  void connectCommandButtons();
+  void connectPanels();
+  void startEstopWatch();
+
   void onRefresh();
+  // onRefresh's stages, in this order (RefreshData: what one refresh shows, chosen once).
+  struct RefreshData;
+  void reportWriteFailures(core::SteadyTime live_now);
+  void refreshLinkHealth(core::SteadyTime live_now);
+  /// The recording at the timeline's position (it moves on while playing).
+  void takeReviewSamples(RefreshData& shown);
+  /// The review's events, markers, path and trends, once they have been read.
+  void showReviewEvents();
+  void showReviewPath();
+  void takeLiveSamples(RefreshData& shown);
+  /// The robot's static configuration, once it came: its landmark map, its simulator faults.
+  void adoptRobotConfig();
+  void refreshPose(const RefreshData& shown);
+  void refreshFix(const RefreshData& shown);
+  void refreshPlots(const RefreshData& shown);
+  void refreshEventLog();
+  void refreshCommands(core::SteadyTime live_now);
+  void refreshStateLabels(bool fresh);
+  void refreshStreams(const RefreshData& shown);
+  void refreshPanels(const RefreshData& shown, bool fresh, bool link_up);
+  void refreshCommandButtons(core::SteadyTime live_now, bool fresh, bool link_up);
+  void refreshTeleop(bool fresh, bool link_up);
+  void refreshGamepad();
+  void disableCommandsInReview();
+  void refreshRecording(const RefreshData& shown);
   /// The deadman: held while a direction is held, and only while this station may drive.
   void holdDirection(int direction);
   void applyTeleop();
