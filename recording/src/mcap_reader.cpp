@@ -274,6 +274,112 @@ std::string walkRecords(const std::vector<std::uint8_t>& records, Fn&& fn) {
   return {};
 }
 
+bool parseStatistics(detail::Cursor& c, Statistics& st) {
+  st.message_count = c.get<std::uint64_t>();
+  st.schema_count = c.get<std::uint16_t>();
+  st.channel_count = c.get<std::uint32_t>();
+  st.attachment_count = c.get<std::uint32_t>();
+  st.metadata_count = c.get<std::uint32_t>();
+  st.chunk_count = c.get<std::uint32_t>();
+  st.message_start_time = c.get<std::uint64_t>();
+  st.message_end_time = c.get<std::uint64_t>();
+  st.channel_message_counts = c.idMap();
+  return c.ok();
+}
+
+bool parseChunkIndex(detail::Cursor& c, ChunkInfo& ci) {
+  ci.message_start_time = c.get<std::uint64_t>();
+  ci.message_end_time = c.get<std::uint64_t>();
+  ci.offset = c.get<std::uint64_t>();
+  ci.length = c.get<std::uint64_t>();
+  ci.message_index_offsets = c.idMap();
+  ci.message_index_length = c.get<std::uint64_t>();
+  ci.compression = c.str();
+  ci.compressed_size = c.get<std::uint64_t>();
+  ci.uncompressed_size = c.get<std::uint64_t>();
+  return c.ok();
+}
+
+/// The Footer record at the end of a file, as read from the file's last bytes.
+struct Footer {
+  std::uint64_t offset = 0;  ///< of the record in the file
+  std::uint64_t summary_start = 0;
+  std::uint64_t summary_offset_start = 0;
+  std::uint32_t summary_crc = 0;
+  std::vector<std::uint8_t> tail;  ///< the record and the trailing magic
+};
+
+/// What the summary section's records give, before the header and the metadata are read.
+struct SummaryContent {
+  FileSummary s;
+  /// Offset and length of each metadata record, from the Metadata Index records.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> metadata_at;
+};
+
+/// One record of the summary section (which starts at byte `summary_start`), at byte
+/// `record_at` of the file; the reason it is malformed, empty when it is not.
+std::string parseSummaryRecord(std::uint8_t rop, detail::Cursor& c, std::uint64_t record_at,
+                               std::uint64_t summary_start, SummaryContent& out) {
+  const auto where = [&] { return recordName(rop) + " at byte " + std::to_string(record_at); };
+  FileSummary& s = out.s;
+  switch (rop) {
+    case detail::kSchema: {
+      Schema sc;
+      if (!parseSchema(c, sc)) return "summary: malformed " + where();
+      s.schemas.emplace(sc.id, std::move(sc));
+      break;
+    }
+    case detail::kChannel: {
+      Channel ch;
+      if (!parseChannel(c, ch)) return "summary: malformed " + where();
+      s.channels.emplace(ch.id, std::move(ch));
+      break;
+    }
+    case detail::kStatistics:
+      if (!parseStatistics(c, s.statistics)) return "summary: malformed " + where();
+      break;
+    case detail::kChunkIndex: {
+      ChunkInfo ci;
+      if (!parseChunkIndex(c, ci)) return "summary: malformed " + where();
+      if (ci.offset < sizeof detail::kMagic || ci.offset > summary_start ||
+          ci.length > summary_start - ci.offset) {
+        return "summary: " + where() + " points outside the data section";
+      }
+      s.chunks.push_back(std::move(ci));
+      break;
+    }
+    case detail::kMetadataIndex: {
+      const auto offset = c.get<std::uint64_t>();
+      const auto length = c.get<std::uint64_t>();
+      (void)c.str();
+      if (!c.ok()) return "summary: malformed " + where();
+      out.metadata_at.emplace_back(offset, length);
+      break;
+    }
+    default: break;  // summary offsets, attachment indexes, records we do not know: skipped
+  }
+  return {};
+}
+
+/// Where a scan is: the next record, the data section's CRC so far, and the buffers it reuses
+/// from record to record.
+struct ScanState {
+  std::uint64_t size = 0;  ///< of the file
+  std::uint64_t at = 0;    ///< the next record's offset
+  std::uint32_t crc = 0;
+  std::vector<std::uint8_t> buf;      ///< the record's opcode and length
+  std::vector<std::uint8_t> records;  ///< a chunk's records, decompressed
+  bool first = true;
+  std::uint64_t last_report = 0;
+};
+
+/// A record's framing, as a scan reads it.
+struct ScanRecord {
+  std::uint8_t op = 0;
+  std::uint64_t len = 0;  ///< of its content
+  std::string where;      ///< the record and its offset, for messages
+};
+
 }  // namespace
 
 struct McapReader::Impl {
@@ -332,9 +438,39 @@ struct McapReader::Impl {
   /// when the file has to be scanned.
   bool readSummary() {
     const std::uint64_t size = source->size();
+    Footer footer;
+    if (!readFooter(size, footer)) return false;
+    std::vector<std::uint8_t> sum;
+    if (!readSummarySection(footer, sum)) return false;
+    const std::uint64_t summary_start = footer.summary_start;
+    SummaryContent content;
+    std::string bad =
+        walkRecords(sum, [&](std::uint8_t rop, detail::Cursor& c, std::uint64_t at) -> std::string {
+          return parseSummaryRecord(rop, c, summary_start + at, summary_start, content);
+        });
+    if (!bad.empty()) {
+      damage(summary_start, bad + "; the file is scanned instead");
+      return false;
+    }
+    FileSummary& s = content.s;
+    keepEachChunkOnce(s.chunks, summary_start);
+    if (!readIndexedHeader(s)) return false;
+    readIndexedMetadata(content.metadata_at, s);
+    s.damage = std::move(summary.damage);
+    s.indexed = true;
+    s.file_size = size;
+    s.intact_bytes = size;
+    summary = std::move(s);
+    return true;
+  }
+
+  /// The Footer record before the trailing magic of a file of `size` bytes; false when there is
+  /// none (reported when the trailing magic is there).
+  bool readFooter(std::uint64_t size, Footer& footer) {
     if (size < sizeof detail::kMagic * 2 + kFooterRecord) return false;
-    std::vector<std::uint8_t> tail;
     const std::uint64_t footer_at = size - sizeof detail::kMagic - kFooterRecord;
+    footer.offset = footer_at;
+    std::vector<std::uint8_t>& tail = footer.tail;
     if (!source->read(footer_at, kFooterRecord + sizeof detail::kMagic, tail)) return false;
     if (!std::equal(std::begin(detail::kMagic), std::end(detail::kMagic),
                     tail.begin() + kFooterRecord)) {
@@ -343,13 +479,23 @@ struct McapReader::Impl {
     detail::Cursor f(tail.data(), kFooterRecord);
     const auto op = f.get<std::uint8_t>();
     const auto len = f.get<std::uint64_t>();
-    const auto summary_start = f.get<std::uint64_t>();
-    const auto summary_offset_start = f.get<std::uint64_t>();
-    const auto summary_crc = f.get<std::uint32_t>();
+    footer.summary_start = f.get<std::uint64_t>();
+    footer.summary_offset_start = f.get<std::uint64_t>();
+    footer.summary_crc = f.get<std::uint32_t>();
     if (op != detail::kFooter || len != 20) {
       damage(footer_at, "the trailing magic is there but no Footer record precedes it");
       return false;
     }
+    return true;
+  }
+
+  /// The summary section's bytes, where the footer points, checked against its CRC; false
+  /// when the file has no summary or it cannot be used (reported).
+  bool readSummarySection(const Footer& footer, std::vector<std::uint8_t>& sum) {
+    const std::uint64_t footer_at = footer.offset;
+    const std::uint64_t summary_start = footer.summary_start;
+    const std::uint64_t summary_offset_start = footer.summary_offset_start;
+    const std::uint32_t summary_crc = footer.summary_crc;
     if (summary_start == 0) return false;  // a file without a summary
     if (summary_start < sizeof detail::kMagic || summary_start > footer_at ||
         summary_offset_start > footer_at ||
@@ -363,11 +509,10 @@ struct McapReader::Impl {
                                 " bytes, more than this reader accepts");
       return false;
     }
-    std::vector<std::uint8_t> sum;
     if (!source->read(summary_start, footer_at - summary_start, sum)) return false;
     if (summary_crc != 0) {
       std::uint32_t crc = detail::crc32Update(0, sum.data(), sum.size());
-      crc = detail::crc32Update(crc, tail.data(), kFooterRecord - 4);
+      crc = detail::crc32Update(crc, footer.tail.data(), kFooterRecord - 4);
       if (crc != summary_crc) {
         damage(summary_start, "summary CRC mismatch (" + std::to_string(crc) +
                                   ", the footer says " + std::to_string(summary_crc) +
@@ -375,82 +520,19 @@ struct McapReader::Impl {
         return false;
       }
     }
-    FileSummary s;
-    std::vector<std::pair<std::uint64_t, std::uint64_t>> metadata_at;
-    std::string bad =
-        walkRecords(sum, [&](std::uint8_t rop, detail::Cursor& c, std::uint64_t at) -> std::string {
-          const auto where = [&] {
-            return recordName(rop) + " at byte " + std::to_string(summary_start + at);
-          };
-          switch (rop) {
-            case detail::kSchema: {
-              Schema sc;
-              if (!parseSchema(c, sc)) return "summary: malformed " + where();
-              s.schemas.emplace(sc.id, std::move(sc));
-              break;
-            }
-            case detail::kChannel: {
-              Channel ch;
-              if (!parseChannel(c, ch)) return "summary: malformed " + where();
-              s.channels.emplace(ch.id, std::move(ch));
-              break;
-            }
-            case detail::kStatistics: {
-              Statistics& st = s.statistics;
-              st.message_count = c.get<std::uint64_t>();
-              st.schema_count = c.get<std::uint16_t>();
-              st.channel_count = c.get<std::uint32_t>();
-              st.attachment_count = c.get<std::uint32_t>();
-              st.metadata_count = c.get<std::uint32_t>();
-              st.chunk_count = c.get<std::uint32_t>();
-              st.message_start_time = c.get<std::uint64_t>();
-              st.message_end_time = c.get<std::uint64_t>();
-              st.channel_message_counts = c.idMap();
-              if (!c.ok()) return "summary: malformed " + where();
-              break;
-            }
-            case detail::kChunkIndex: {
-              ChunkInfo ci;
-              ci.message_start_time = c.get<std::uint64_t>();
-              ci.message_end_time = c.get<std::uint64_t>();
-              ci.offset = c.get<std::uint64_t>();
-              ci.length = c.get<std::uint64_t>();
-              ci.message_index_offsets = c.idMap();
-              ci.message_index_length = c.get<std::uint64_t>();
-              ci.compression = c.str();
-              ci.compressed_size = c.get<std::uint64_t>();
-              ci.uncompressed_size = c.get<std::uint64_t>();
-              if (!c.ok()) return "summary: malformed " + where();
-              if (ci.offset < sizeof detail::kMagic || ci.offset > summary_start ||
-                  ci.length > summary_start - ci.offset) {
-                return "summary: " + where() + " points outside the data section";
-              }
-              s.chunks.push_back(std::move(ci));
-              break;
-            }
-            case detail::kMetadataIndex: {
-              const auto offset = c.get<std::uint64_t>();
-              const auto length = c.get<std::uint64_t>();
-              (void)c.str();
-              if (!c.ok()) return "summary: malformed " + where();
-              metadata_at.emplace_back(offset, length);
-              break;
-            }
-            default: break;  // summary offsets, attachment indexes, records we do not know: skipped
-          }
-          return {};
-        });
-    if (!bad.empty()) {
-      damage(summary_start, bad + "; the file is scanned instead");
-      return false;
-    }
+    return true;
+  }
+
+  /// Sorts the summary's chunks by offset and leaves out (reporting them) those that repeat
+  /// or lie inside another.
+  void keepEachChunkOnce(std::vector<ChunkInfo>& chunks, std::uint64_t summary_start) {
     // Each chunk once: an index that lists one chunk many times (or chunks that overlap in the
     // file) would make every read decompress it again and again, all at once for chunks of
     // the same time. The repeats are reported and left out; what they point at is read once.
-    std::stable_sort(s.chunks.begin(), s.chunks.end(),
+    std::stable_sort(chunks.begin(), chunks.end(),
                      [](const ChunkInfo& a, const ChunkInfo& b) { return a.offset < b.offset; });
     std::vector<ChunkInfo> once;
-    for (ChunkInfo& c : s.chunks) {
+    for (ChunkInfo& c : chunks) {
       if (!once.empty() && c.offset < once.back().offset + once.back().length) {
         damage(summary_start,
                "the summary's Chunk Index lists the chunk at byte " +
@@ -461,7 +543,12 @@ struct McapReader::Impl {
       }
       once.push_back(std::move(c));
     }
-    s.chunks = std::move(once);
+    chunks = std::move(once);
+  }
+
+  /// The Header record's fields into `s`; false (reported when the record is not a Header or
+  /// is too large) when the file has to be scanned.
+  bool readIndexedHeader(FileSummary& s) {
     // The header, right after the leading magic.
     std::vector<std::uint8_t> head;
     if (!source->read(sizeof detail::kMagic, kRecordHead, head)) return false;
@@ -477,6 +564,13 @@ struct McapReader::Impl {
     detail::Cursor hc(head.data(), head.size());
     s.profile = hc.str();
     s.library = hc.str();
+    return true;
+  }
+
+  /// The metadata records the summary's Metadata Index points at, into `s`; a missing or
+  /// malformed one is reported and left out.
+  void readIndexedMetadata(const std::vector<std::pair<std::uint64_t, std::uint64_t>>& metadata_at,
+                           FileSummary& s) {
     for (const auto& [offset, length] : metadata_at) {
       std::vector<std::uint8_t> rec;
       if (length < kRecordHead || length > kMaxRecordBytes || !source->read(offset, length, rec)) {
@@ -495,12 +589,6 @@ struct McapReader::Impl {
       }
       s.metadata.push_back(std::move(md));
     }
-    s.damage = std::move(summary.damage);
-    s.indexed = true;
-    s.file_size = size;
-    s.intact_bytes = size;
-    summary = std::move(s);
-    return true;
   }
 
   /// The file ends with a Footer record and the magic.
@@ -516,11 +604,21 @@ struct McapReader::Impl {
            std::equal(std::begin(detail::kMagic), std::end(detail::kMagic),
                       tail.begin() + kFooterRecord);
   }
-
   // ---- Scan: every record from the start. ----------------------------------------------------
 
   void scan(const Progress& progress) {
-    const std::uint64_t size = source->size();
+    ScanState state;
+    state.size = source->size();
+    startScan(state.size);
+    state.crc = detail::crc32Update(0, detail::kMagic, sizeof detail::kMagic);
+    state.at = sizeof detail::kMagic;
+    while (scanRecord(state, progress)) {
+    }
+    finishScan(state.size, progress);
+  }
+
+  /// Forgets what was read of a file of `size` bytes before the scan, except the damage found.
+  void startScan(std::uint64_t size) {
     FileSummary kept_damage;
     kept_damage.damage = std::move(summary.damage);
     summary = FileSummary{};
@@ -528,185 +626,233 @@ struct McapReader::Impl {
     summary.file_size = size;
     loose.clear();
     tally.clear();
-    std::uint32_t crc = detail::crc32Update(0, detail::kMagic, sizeof detail::kMagic);
-    std::uint64_t at = sizeof detail::kMagic;
-    std::vector<std::uint8_t> buf;
-    std::vector<std::uint8_t> records;
-    bool first = true;
-    std::uint64_t last_report = 0;
-    while (true) {
-      summary.intact_bytes = at;
-      if (progress && (at - last_report > (8u << 20) || at == size)) {
-        progress(at, size);
-        last_report = at;
-      }
-      if (at == size) {
-        damage(at, "the file ends after byte " + std::to_string(at) +
-                       " without a Data End record or footer (the writer did not finish)");
-        break;
-      }
-      if (!source->read(at, kRecordHead, buf)) {
-        damage(at, "truncated: a record header at byte " + std::to_string(at) +
-                       " is cut off by the end of the file");
-        break;
-      }
-      detail::Cursor h(buf.data(), buf.size());
-      const auto op = h.get<std::uint8_t>();
-      const auto len = h.get<std::uint64_t>();
-      const std::string where = recordName(op) + " at byte " + std::to_string(at);
-      if (op == 0) {
-        damage(at, "corrupt: opcode 0 at byte " + std::to_string(at) +
-                       "; nothing after it can be read");
-        break;
-      }
-      if (len > size - at - kRecordHead) {
-        damage(at, "truncated: " + where + " claims " + std::to_string(len) + " bytes, " +
-                       std::to_string(size - at - kRecordHead) + " remain");
-        break;
-      }
-      const std::uint64_t limit = op == detail::kChunk ? kMaxChunkBytes + 4096 : kMaxRecordBytes;
-      if (len > limit && op != detail::kAttachment) {
-        damage(at, "corrupt: " + where + " claims " + std::to_string(len) +
-                       " bytes, more than this reader accepts");
-        break;
-      }
-      const std::uint64_t head_crc_at = at;
-      if (op == detail::kAttachment) {
-        // Skipped unread: an attachment can be large and we do not show them.
-        std::vector<std::uint8_t> piece;
-        std::uint64_t done = 0;
-        crc = detail::crc32Update(crc, buf.data(), buf.size());
-        while (done < len) {
-          const std::uint64_t n = std::min<std::uint64_t>(len - done, 8u << 20);
-          if (!source->read(at + kRecordHead + done, n, piece)) break;
-          crc = detail::crc32Update(crc, piece.data(), piece.size());
-          done += n;
-        }
-        ++summary.statistics.attachment_count;
-        at += kRecordHead + len;
-        continue;
-      }
-      std::vector<std::uint8_t> content;
-      if (!source->read(at + kRecordHead, len, content)) {
-        damage(at, "truncated: " + where + " cannot be read");
-        break;
-      }
-      if (first && op != detail::kHeader) {
-        damage(at, "malformed: the first record is a " + where + ", not a Header");
-        break;
-      }
-      first = false;
-      if (op == detail::kDataEnd) {
-        detail::Cursor c(content.data(), content.size());
-        const auto expected = c.get<std::uint32_t>();
-        summary.data_section_verified = c.ok() && (expected == 0 || expected == crc);
-        if (c.ok() && expected != 0 && expected != crc) {
-          damage(at, "data section CRC mismatch: the records give " + std::to_string(crc) +
-                         ", the Data End record says " + std::to_string(expected));
-        }
-        summary.intact_bytes = size;
-        if (!tailIntact()) {
-          damage(at + kRecordHead + len,
-                 "the summary or footer after the data section is cut off or damaged "
-                 "(the data section is whole)");
-        }
-        break;
-      }
-      if (op == detail::kFooter) {
-        summary.intact_bytes = size;
-        break;  // a file without a Data End record
-      }
-      crc = detail::crc32Update(crc, buf.data(), buf.size());
-      crc = detail::crc32Update(crc, content.data(), content.size());
-      detail::Cursor c(content.data(), content.size());
-      switch (op) {
-        case detail::kHeader:
-          summary.profile = c.str();
-          summary.library = c.str();
-          if (!c.ok()) damage(at, "malformed " + where);
-          break;
-        case detail::kSchema: {
-          Schema s;
-          if (parseSchema(c, s))
-            addSchema(s);
-          else
-            damage(at, "malformed " + where + " (left out)");
-          break;
-        }
-        case detail::kChannel: {
-          Channel ch;
-          if (parseChannel(c, ch))
-            addChannel(ch);
-          else
-            damage(at, "malformed " + where + " (left out)");
-          break;
-        }
-        case detail::kMessage: {
-          MessageView m;
-          if (parseMessageHead(c, m)) {
-            countMessage(m);
-            loose.emplace_back(head_crc_at, m.log_time);
-          } else {
-            damage(at, "malformed " + where + " (left out)");
-          }
-          break;
-        }
-        case detail::kChunk: {
-          ChunkHead ch;
-          if (std::string why = openChunk(content.data(), content.size(), ch, records);
-              !why.empty()) {
-            damage(at, "damaged " + where + ": " + why + " (its messages are left out)");
-            break;
-          }
-          ChunkInfo info;
-          info.message_start_time = ch.start;
-          info.message_end_time = ch.end;
-          info.offset = at;
-          info.length = kRecordHead + len;
-          info.compression = ch.compression;
-          info.compressed_size = ch.compressed_size;
-          info.uncompressed_size = ch.uncompressed_size;
-          const std::map<std::uint16_t, Tally> before = tally;
-          const std::string why = walkRecords(
-              records, [&](std::uint8_t rop, detail::Cursor& rc, std::uint64_t) -> std::string {
-                if (rop == detail::kSchema) {
-                  Schema s;
-                  if (!parseSchema(rc, s)) return "a malformed Schema record";
-                  addSchema(s);
-                } else if (rop == detail::kChannel) {
-                  Channel chl;
-                  if (!parseChannel(rc, chl)) return "a malformed Channel record";
-                  addChannel(chl);
-                } else if (rop == detail::kMessage) {
-                  MessageView m;
-                  if (!parseMessageHead(rc, m)) return "a malformed Message record";
-                  countMessage(m);
-                }
-                return {};
-              });
-          if (!why.empty()) {
-            tally = before;
-            damage(at, "damaged " + where + ": " + why + " (its messages are left out)");
-            break;
-          }
-          summary.chunks.push_back(std::move(info));
-          ++summary.statistics.chunk_count;
-          break;
-        }
-        case detail::kMetadata: {
-          Metadata md;
-          md.name = c.str();
-          md.values = c.strMap();
-          if (c.ok())
-            summary.metadata.push_back(std::move(md));
-          else
-            damage(at, "malformed " + where + " (left out)");
-          break;
-        }
-        default: break;  // message indexes, attachments' indexes, unknown records: skipped
-      }
-      at += kRecordHead + len;
+  }
+
+  /// Reads the record at `state.at` and moves past it; false when the scan stops there (the
+  /// end of the data section, or damage that leaves nothing after it readable).
+  bool scanRecord(ScanState& state, const Progress& progress) {
+    const std::uint64_t size = state.size;
+    const std::uint64_t at = state.at;
+    summary.intact_bytes = at;
+    if (progress && (at - state.last_report > (8u << 20) || at == size)) {
+      progress(at, size);
+      state.last_report = at;
     }
+    if (at == size) {
+      damage(at, "the file ends after byte " + std::to_string(at) +
+                     " without a Data End record or footer (the writer did not finish)");
+      return false;
+    }
+    ScanRecord rec;
+    if (!readRecordHead(state, rec)) return false;
+    const std::uint8_t op = rec.op;
+    const std::uint64_t len = rec.len;
+    const std::string& where = rec.where;
+    if (op == detail::kAttachment) {
+      skipAttachment(state, len);
+      return true;
+    }
+    std::vector<std::uint8_t> content;
+    if (!source->read(at + kRecordHead, len, content)) {
+      damage(at, "truncated: " + where + " cannot be read");
+      return false;
+    }
+    if (state.first && op != detail::kHeader) {
+      damage(at, "malformed: the first record is a " + where + ", not a Header");
+      return false;
+    }
+    state.first = false;
+    if (op == detail::kDataEnd) {
+      checkDataEnd(state, len, content);
+      return false;
+    }
+    if (op == detail::kFooter) {
+      summary.intact_bytes = size;
+      return false;  // a file without a Data End record
+    }
+    state.crc = detail::crc32Update(state.crc, state.buf.data(), state.buf.size());
+    state.crc = detail::crc32Update(state.crc, content.data(), content.size());
+    scanContent(state, rec, content);
+    state.at += kRecordHead + len;
+    return true;
+  }
+
+  /// The opcode and length of the record at `state.at` (read into `state.buf`); false, the
+  /// damage reported, when they cannot be read or the record cannot be.
+  bool readRecordHead(ScanState& state, ScanRecord& rec) {
+    const std::uint64_t size = state.size;
+    const std::uint64_t at = state.at;
+    if (!source->read(at, kRecordHead, state.buf)) {
+      damage(at, "truncated: a record header at byte " + std::to_string(at) +
+                     " is cut off by the end of the file");
+      return false;
+    }
+    detail::Cursor h(state.buf.data(), state.buf.size());
+    const auto op = h.get<std::uint8_t>();
+    const auto len = h.get<std::uint64_t>();
+    rec.op = op;
+    rec.len = len;
+    rec.where = recordName(op) + " at byte " + std::to_string(at);
+    const std::string& where = rec.where;
+    if (op == 0) {
+      damage(at,
+             "corrupt: opcode 0 at byte " + std::to_string(at) + "; nothing after it can be read");
+      return false;
+    }
+    if (len > size - at - kRecordHead) {
+      damage(at, "truncated: " + where + " claims " + std::to_string(len) + " bytes, " +
+                     std::to_string(size - at - kRecordHead) + " remain");
+      return false;
+    }
+    const std::uint64_t limit = op == detail::kChunk ? kMaxChunkBytes + 4096 : kMaxRecordBytes;
+    if (len > limit && op != detail::kAttachment) {
+      damage(at, "corrupt: " + where + " claims " + std::to_string(len) +
+                     " bytes, more than this reader accepts");
+      return false;
+    }
+    return true;
+  }
+
+  /// Counts the attachment at `state.at`, of `len` content bytes, into the CRC and moves past.
+  void skipAttachment(ScanState& state, std::uint64_t len) {
+    // Skipped unread: an attachment can be large and we do not show them.
+    std::vector<std::uint8_t> piece;
+    std::uint64_t done = 0;
+    state.crc = detail::crc32Update(state.crc, state.buf.data(), state.buf.size());
+    while (done < len) {
+      const std::uint64_t n = std::min<std::uint64_t>(len - done, 8u << 20);
+      if (!source->read(state.at + kRecordHead + done, n, piece)) break;
+      state.crc = detail::crc32Update(state.crc, piece.data(), piece.size());
+      done += n;
+    }
+    ++summary.statistics.attachment_count;
+    state.at += kRecordHead + len;
+  }
+
+  /// The Data End record at `state.at` (`len` content bytes): the data section's CRC, then
+  /// whether the summary and footer after it are whole.
+  void checkDataEnd(const ScanState& state, std::uint64_t len,
+                    const std::vector<std::uint8_t>& content) {
+    const std::uint64_t at = state.at;
+    const std::uint32_t crc = state.crc;
+    detail::Cursor c(content.data(), content.size());
+    const auto expected = c.get<std::uint32_t>();
+    summary.data_section_verified = c.ok() && (expected == 0 || expected == crc);
+    if (c.ok() && expected != 0 && expected != crc) {
+      damage(at, "data section CRC mismatch: the records give " + std::to_string(crc) +
+                     ", the Data End record says " + std::to_string(expected));
+    }
+    summary.intact_bytes = state.size;
+    if (!tailIntact()) {
+      damage(at + kRecordHead + len,
+             "the summary or footer after the data section is cut off or damaged "
+             "(the data section is whole)");
+    }
+  }
+
+  /// A data section record at `state.at` by its opcode; a malformed one is reported and left
+  /// out.
+  void scanContent(ScanState& state, const ScanRecord& rec,
+                   const std::vector<std::uint8_t>& content) {
+    const std::uint64_t at = state.at;
+    const std::string& where = rec.where;
+    detail::Cursor c(content.data(), content.size());
+    switch (rec.op) {
+      case detail::kHeader:
+        summary.profile = c.str();
+        summary.library = c.str();
+        if (!c.ok()) damage(at, "malformed " + where);
+        break;
+      case detail::kSchema: {
+        Schema s;
+        if (parseSchema(c, s))
+          addSchema(s);
+        else
+          damage(at, "malformed " + where + " (left out)");
+        break;
+      }
+      case detail::kChannel: {
+        Channel ch;
+        if (parseChannel(c, ch))
+          addChannel(ch);
+        else
+          damage(at, "malformed " + where + " (left out)");
+        break;
+      }
+      case detail::kMessage: {
+        MessageView m;
+        if (parseMessageHead(c, m)) {
+          countMessage(m);
+          loose.emplace_back(at, m.log_time);
+        } else {
+          damage(at, "malformed " + where + " (left out)");
+        }
+        break;
+      }
+      case detail::kChunk: scanChunk(state, rec, content); break;
+      case detail::kMetadata: {
+        Metadata md;
+        md.name = c.str();
+        md.values = c.strMap();
+        if (c.ok())
+          summary.metadata.push_back(std::move(md));
+        else
+          damage(at, "malformed " + where + " (left out)");
+        break;
+      }
+      default: break;  // message indexes, attachments' indexes, unknown records: skipped
+    }
+  }
+
+  /// The chunk at `state.at`: its schemas, channels and message counts, and its entry in the
+  /// summary; a damaged chunk is reported and what it holds left out.
+  void scanChunk(ScanState& state, const ScanRecord& rec,
+                 const std::vector<std::uint8_t>& content) {
+    const std::uint64_t at = state.at;
+    const std::string& where = rec.where;
+    ChunkHead ch;
+    if (std::string why = openChunk(content.data(), content.size(), ch, state.records);
+        !why.empty()) {
+      damage(at, "damaged " + where + ": " + why + " (its messages are left out)");
+      return;
+    }
+    ChunkInfo info;
+    info.message_start_time = ch.start;
+    info.message_end_time = ch.end;
+    info.offset = at;
+    info.length = kRecordHead + rec.len;
+    info.compression = ch.compression;
+    info.compressed_size = ch.compressed_size;
+    info.uncompressed_size = ch.uncompressed_size;
+    const std::map<std::uint16_t, Tally> before = tally;
+    const std::string why = walkRecords(
+        state.records, [&](std::uint8_t rop, detail::Cursor& rc, std::uint64_t) -> std::string {
+          if (rop == detail::kSchema) {
+            Schema s;
+            if (!parseSchema(rc, s)) return "a malformed Schema record";
+            addSchema(s);
+          } else if (rop == detail::kChannel) {
+            Channel chl;
+            if (!parseChannel(rc, chl)) return "a malformed Channel record";
+            addChannel(chl);
+          } else if (rop == detail::kMessage) {
+            MessageView m;
+            if (!parseMessageHead(rc, m)) return "a malformed Message record";
+            countMessage(m);
+          }
+          return {};
+        });
+    if (!why.empty()) {
+      tally = before;
+      damage(at, "damaged " + where + ": " + why + " (its messages are left out)");
+      return;
+    }
+    summary.chunks.push_back(std::move(info));
+    ++summary.statistics.chunk_count;
+  }
+
+  /// The statistics once the scan has stopped, and the last progress report.
+  void finishScan(std::uint64_t size, const Progress& progress) {
     finishStatistics();
     Statistics& st = summary.statistics;
     st.schema_count = static_cast<std::uint16_t>(summary.schemas.size());
