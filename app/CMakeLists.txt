@@ -4,7 +4,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
-add_executable(apscr-onboard onboard/main.cpp onboard/simulator_robot.cpp onboard/run_summary.cpp
+add_executable(apscr-onboard onboard/main.cpp onboard/onboard_options.cpp onboard/simulator_robot.cpp onboard/run_summary.cpp
                onboard/service_notifier.cpp onboard/robot_config.cpp)
 apscr_target(apscr-onboard)
 target_include_directories(apscr-onboard PRIVATE onboard common)

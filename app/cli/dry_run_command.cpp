@@ -136,100 +136,104 @@ int waitExit(pid_t pid) {
 std::atomic<bool> g_stop{false};
 void onStopSignal(int) { g_stop.store(true); }
 
-int runDryRun(const DryRunOptions& o) {
-  // Interrupted (Ctrl-C, SIGTERM): the robot is stopped, and with it the run and the others.
-  std::signal(SIGINT, onStopSignal);
-  std::signal(SIGTERM, onStopSignal);
-  // Bad options are refused here, before any process starts.
+/// `v` as printf's %g writes it.
+std::string formatG(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+/// Whether the strip and every fault parse (the reason said on stderr when not).
+bool specsParse(const DryRunOptions& o) {
   if (const auto strip = behaviors::parseStripSpec(o.strip); !strip) {
     std::fprintf(stderr, "apscr dry-run: %s\n", strip.status().message().c_str());
-    return kExitBadInput;
+    return false;
   }
   for (const std::string& f : o.faults) {
     if (const auto spec = sim::parseFaultSpec(f); !spec) {
       std::fprintf(stderr, "apscr dry-run: %s\n", spec.status().message().c_str());
-      return kExitBadInput;
+      return false;
     }
   }
-  const std::filesystem::path dir = selfDir();
-  const std::filesystem::path onboard = dir / "apscr-onboard";
-  if (!std::filesystem::exists(onboard)) {
-    std::fprintf(stderr, "apscr dry-run: %s not found beside apscr\n", onboard.c_str());
+  return true;
+}
+
+/// The I/O board's simulator as a child process (--hardware io-sim); none runs when pid <= 0.
+struct BoardProcess {
+  pid_t pid = -1;
+  int stdin_fd = -1;
+  /// "modbus-tcp:127.0.0.1:PORT" once it listens; empty: the robot's built-in plant.
+  std::string endpoint;
+  std::filesystem::path summary;  ///< where it writes what the plant saw (--summary)
+
+  /// Tells it to quit and waits for it: its exit status (0 when none runs).
+  int stop() {
+    if (pid <= 0) return 0;
+    if (stdin_fd >= 0) {
+      (void)!write(stdin_fd, "quit\n", 5);
+      close(stdin_fd);
+      stdin_fd = -1;
+    }
+    const int rc = waitExit(pid);
+    pid = -1;
+    return rc;
+  }
+};
+
+/// Starts apscr-io-sim serving Modbus TCP on a free loopback port, in lockstep with the robot,
+/// and waits until it listens: kExitOk, or 1 with the reason said.
+int startBoard(const DryRunOptions& o, const std::filesystem::path& dir, BoardProcess& board) {
+  const std::filesystem::path io_sim = dir / "apscr-io-sim";
+  if (!std::filesystem::exists(io_sim)) {
+    std::fprintf(stderr, "apscr dry-run: %s not found beside apscr\n", io_sim.c_str());
     return 1;
   }
-  if (!o.hardware.empty() && !o.faults.empty()) {
-    std::fprintf(stderr,
-                 "apscr dry-run: --fault needs the built-in plant (a fault due at a phase is "
-                 "injected by the robot's own simulator); with --hardware io-sim, inject faults "
-                 "on apscr-io-sim's standard input (README, apscr-io-sim)\n");
-    return kExitBadInput;
+  const int port = freeLoopbackPort();
+  if (port <= 0) {
+    std::perror("apscr dry-run: no free loopback port");
+    return 1;
   }
-  // The I/O board's simulator, serving Modbus TCP on loopback, in lockstep with the robot.
-  pid_t board = -1;
-  int board_stdin = -1;
-  std::string board_endpoint;
-  const std::filesystem::path board_summary =
-      std::filesystem::temp_directory_path() /
-      ("apscr-dry-run-board-" + std::to_string(getpid()) + ".json");
-  const auto stopBoard = [&]() -> int {
-    if (board <= 0) return 0;
-    if (board_stdin >= 0) {
-      (void)!write(board_stdin, "quit\n", 5);
-      close(board_stdin);
-      board_stdin = -1;
-    }
-    const int rc = waitExit(board);
-    board = -1;
-    return rc;
-  };
-  if (o.hardware == "io-sim") {
-    const std::filesystem::path io_sim = dir / "apscr-io-sim";
-    if (!std::filesystem::exists(io_sim)) {
-      std::fprintf(stderr, "apscr dry-run: %s not found beside apscr\n", io_sim.c_str());
-      return 1;
-    }
-    const int port = freeLoopbackPort();
-    if (port <= 0) {
-      std::perror("apscr dry-run: no free loopback port");
-      return 1;
-    }
-    std::array<int, 2> in{};
-    // Close-on-exec from the start: only the board has the read end (as its stdin), and no
-    // child holds the write end, so the board sees EOF the moment this process ends.
-    if (pipe2(in.data(), O_CLOEXEC) != 0) {
-      std::perror("apscr dry-run: pipe");
-      return 1;
-    }
-    board = spawn(
-        io_sim,
-        {"--tcp", "127.0.0.1:" + std::to_string(port), "--lockstep-ms", std::to_string(kLockstepMs),
-         "--strip", o.strip, "--summary", board_summary.string(), "--exit-with-stdin"},
-        -2, o.quiet, in[0]);
-    close(in[0]);
-    board_stdin = in[1];
-    if (board < 0) return 1;
-    // Until the board listens (or has died).
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    bool up = false;
-    while (!up && std::chrono::steady_clock::now() < until) {
-      int status = 0;
-      if (waitpid(board, &status, WNOHANG) == board) {
-        board = -1;
-        std::fprintf(stderr, "apscr dry-run: apscr-io-sim exited before it served\n");
-        return 1;
-      }
-      up = acceptsConnections(port);
-      if (!up) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    if (!up) {
-      std::fprintf(stderr, "apscr dry-run: apscr-io-sim did not listen on 127.0.0.1:%d in 10 s\n",
-                   port);
-      kill(board, SIGTERM);
-      (void)stopBoard();
-      return 1;
-    }
-    board_endpoint = "modbus-tcp:127.0.0.1:" + std::to_string(port);
+  std::array<int, 2> in{};
+  // Close-on-exec from the start: only the board has the read end (as its stdin), and no
+  // child holds the write end, so the board sees EOF the moment this process ends.
+  if (pipe2(in.data(), O_CLOEXEC) != 0) {
+    std::perror("apscr dry-run: pipe");
+    return 1;
   }
+  board.pid = spawn(
+      io_sim,
+      {"--tcp", "127.0.0.1:" + std::to_string(port), "--lockstep-ms", std::to_string(kLockstepMs),
+       "--strip", o.strip, "--summary", board.summary.string(), "--exit-with-stdin"},
+      -2, o.quiet, in[0]);
+  close(in[0]);
+  board.stdin_fd = in[1];
+  if (board.pid < 0) return 1;
+  // Until the board listens (or has died).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  bool up = false;
+  while (!up && std::chrono::steady_clock::now() < until) {
+    int status = 0;
+    if (waitpid(board.pid, &status, WNOHANG) == board.pid) {
+      board.pid = -1;
+      std::fprintf(stderr, "apscr dry-run: apscr-io-sim exited before it served\n");
+      return 1;
+    }
+    up = acceptsConnections(port);
+    if (!up) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!up) {
+    std::fprintf(stderr, "apscr dry-run: apscr-io-sim did not listen on 127.0.0.1:%d in 10 s\n",
+                 port);
+    kill(board.pid, SIGTERM);
+    (void)board.stop();
+    return 1;
+  }
+  board.endpoint = "modbus-tcp:127.0.0.1:" + std::to_string(port);
+  return kExitOk;
+}
+
+/// The link's arguments for both processes.
+std::vector<std::string> linkArgs(const DryRunOptions& o) {
   // A private partition: a rehearsal never talks to a real robot or station.
   const std::string partition = "dry-run-" + std::to_string(getpid());
   std::vector<std::string> link = {"--domain", std::to_string(o.domain), "--partition", partition};
@@ -237,20 +241,26 @@ int runDryRun(const DryRunOptions& o) {
     link.push_back("--dds-config");
     link.push_back(o.dds_config);
   }
-  char time_scale[32], crane[32], delay[32], max_plant[32];
-  std::snprintf(time_scale, sizeof time_scale, "%g", o.time_scale);
-  std::snprintf(crane, sizeof crane, "%g", o.crane_capacity_t);
-  std::snprintf(delay, sizeof delay, "%g", o.operator_delay_s);
-  std::snprintf(max_plant, sizeof max_plant, "%g", o.max_plant_s);
-  std::vector<std::string> robot_args = {"--dry-run",        "--strip",       o.strip,
-                                         "--crane-capacity", crane,           "--time-scale",
-                                         time_scale,         "--max-plant-s", max_plant};
+  return link;
+}
+
+/// apscr-onboard's arguments: the built-in plant, or the board at `board_endpoint` when set.
+std::vector<std::string> robotArgs(const DryRunOptions& o, const std::string& board_endpoint,
+                                   const std::vector<std::string>& link) {
+  std::vector<std::string> robot_args = {"--dry-run",
+                                         "--strip",
+                                         o.strip,
+                                         "--crane-capacity",
+                                         formatG(o.crane_capacity_t),
+                                         "--time-scale",
+                                         formatG(o.time_scale),
+                                         "--max-plant-s",
+                                         formatG(o.max_plant_s)};
   if (board_endpoint.empty()) {
-    char scale[32];
-    std::snprintf(scale, sizeof scale, "%g", o.encoder_scale_error);
-    robot_args.insert(robot_args.begin(),
-                      {"--sim", "--sim-encoder-scale-error", scale, "--sim-encoder-seed",
-                       std::to_string(o.encoder_seed), "--forward-camera-every", "0"});
+    robot_args.insert(
+        robot_args.begin(),
+        {"--sim", "--sim-encoder-scale-error", formatG(o.encoder_scale_error), "--sim-encoder-seed",
+         std::to_string(o.encoder_seed), "--forward-camera-every", "0"});
     if (!o.localize) robot_args.insert(robot_args.begin() + 1, {"--camera-every", "0"});
   } else {
     robot_args.insert(robot_args.begin(),
@@ -262,32 +272,27 @@ int runDryRun(const DryRunOptions& o) {
     robot_args.push_back(f);
   }
   robot_args.insert(robot_args.end(), link.begin(), link.end());
-  std::array<int, 2> pipe_fds{};
-  if (pipe2(pipe_fds.data(), O_CLOEXEC) != 0) {
-    std::perror("apscr dry-run: pipe");
-    (void)stopBoard();
-    return 1;
-  }
-  const pid_t robot = spawn(onboard, robot_args, pipe_fds[1], o.quiet);
-  close(pipe_fds[1]);
-  if (robot < 0) {
-    (void)stopBoard();
-    return 1;
-  }
-  std::vector<std::string> operator_args = {"operator", "--delay", delay};
-  operator_args.insert(operator_args.end(), link.begin(), link.end());
-  const pid_t op = spawn(dir / "apscr", operator_args, -1, o.quiet);
+  return robot_args;
+}
 
+/// What the robot printed, and the operator's status if it ended before the robot.
+struct RobotOutput {
   std::string summary;
-  std::array<char, 4096> buffer{};
   int operator_exit = -1;  // set if the operator ends before the robot
+};
+
+/// Reads the robot's standard output (`robot_out`) until it closes. A signal stops the robot,
+/// and so does the operator's end.
+RobotOutput readRobotOutput(int robot_out, pid_t robot, pid_t op) {
+  RobotOutput output;
+  std::array<char, 4096> buffer{};
   for (;;) {
-    pollfd p{pipe_fds[0], POLLIN, 0};
+    pollfd p{robot_out, POLLIN, 0};
     const int ready = poll(&p, 1, 200);
     if (ready > 0) {
-      const ssize_t n = read(pipe_fds[0], buffer.data(), buffer.size());
+      const ssize_t n = read(robot_out, buffer.data(), buffer.size());
       if (n > 0) {
-        summary.append(buffer.data(), static_cast<std::size_t>(n));
+        output.summary.append(buffer.data(), static_cast<std::size_t>(n));
         continue;
       }
       if (n == 0 || errno != EINTR) break;
@@ -298,41 +303,23 @@ int runDryRun(const DryRunOptions& o) {
     }
     // The operator must outlive the run; without it the robot would wait for ever.
     int status = 0;
-    if (op > 0 && operator_exit < 0 && waitpid(op, &status, WNOHANG) == op) {
-      operator_exit = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (op > 0 && output.operator_exit < 0 && waitpid(op, &status, WNOHANG) == op) {
+      output.operator_exit = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       kill(robot, SIGTERM);
     }
   }
-  close(pipe_fds[0]);
-  const int robot_exit = waitExit(robot);
-  const int board_exit = stopBoard();
-  if (operator_exit >= 0) {
-    std::fprintf(stderr,
-                 "apscr dry-run: the scripted operator exited (status %d) before the run "
-                 "ended\n",
-                 operator_exit);
-    return 1;
-  }
-  if (op > 0) {
-    kill(op, SIGTERM);
-    (void)waitExit(op);
-  }
-  if (robot_exit == 2) return kExitBadInput;  // the robot named the bad option on stderr
-  if (robot_exit != 0 || summary.empty()) {
-    std::fprintf(stderr, "apscr dry-run: the simulated robot exited with status %d\n", robot_exit);
-    return 1;
-  }
-  if (board_endpoint.empty()) {
-    std::cout << summary << std::flush;
-    return kExitOk;
-  }
-  // Through the board's simulator: what only the plant knows comes from its summary.
+  return output;
+}
+
+/// The robot's summary, with the plant's kerfs and the strip's thickness from the board's
+/// simulator's summary, printed: the exit status.
+int printWithPlant(const std::string& summary, const BoardProcess& board, int board_exit) {
   nlohmann::json out = nlohmann::json::parse(summary, nullptr, false);
-  std::ifstream in(board_summary);
+  std::ifstream in(board.summary);
   nlohmann::json plant = nlohmann::json::parse(in, nullptr, false);
   in.close();
   std::error_code ec;
-  std::filesystem::remove(board_summary, ec);
+  std::filesystem::remove(board.summary, ec);
   if (out.is_discarded() || !out.is_object()) {
     std::fprintf(stderr, "apscr dry-run: the robot's summary is not JSON\n");
     return 1;
@@ -351,12 +338,84 @@ int runDryRun(const DryRunOptions& o) {
     }
   }
   out["hardware"] = {{"board", "apscr-io-sim"},
-                     {"endpoint", board_endpoint},
+                     {"endpoint", board.endpoint},
                      {"lockstep_ms", kLockstepMs},
                      {"requests", plant["requests"]},
                      {"watchdog_trips", plant["watchdog_trips"]}};
   std::cout << out.dump() << std::endl;
   return kExitOk;
+}
+
+int runDryRun(const DryRunOptions& o) {
+  // Interrupted (Ctrl-C, SIGTERM): the robot is stopped, and with it the run and the others.
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+  // Bad options are refused here, before any process starts.
+  if (!specsParse(o)) return kExitBadInput;
+  const std::filesystem::path dir = selfDir();
+  const std::filesystem::path onboard = dir / "apscr-onboard";
+  if (!std::filesystem::exists(onboard)) {
+    std::fprintf(stderr, "apscr dry-run: %s not found beside apscr\n", onboard.c_str());
+    return 1;
+  }
+  if (!o.hardware.empty() && !o.faults.empty()) {
+    std::fprintf(stderr,
+                 "apscr dry-run: --fault needs the built-in plant (a fault due at a phase is "
+                 "injected by the robot's own simulator); with --hardware io-sim, inject faults "
+                 "on apscr-io-sim's standard input (README, apscr-io-sim)\n");
+    return kExitBadInput;
+  }
+  // The I/O board's simulator, serving Modbus TCP on loopback, in lockstep with the robot.
+  BoardProcess board;
+  board.summary = std::filesystem::temp_directory_path() /
+                  ("apscr-dry-run-board-" + std::to_string(getpid()) + ".json");
+  if (o.hardware == "io-sim") {
+    if (const int failed = startBoard(o, dir, board); failed != kExitOk) return failed;
+  }
+  const std::vector<std::string> link = linkArgs(o);
+  const std::vector<std::string> robot_args = robotArgs(o, board.endpoint, link);
+  std::array<int, 2> pipe_fds{};
+  if (pipe2(pipe_fds.data(), O_CLOEXEC) != 0) {
+    std::perror("apscr dry-run: pipe");
+    (void)board.stop();
+    return 1;
+  }
+  const pid_t robot = spawn(onboard, robot_args, pipe_fds[1], o.quiet);
+  close(pipe_fds[1]);
+  if (robot < 0) {
+    (void)board.stop();
+    return 1;
+  }
+  std::vector<std::string> operator_args = {"operator", "--delay", formatG(o.operator_delay_s)};
+  operator_args.insert(operator_args.end(), link.begin(), link.end());
+  const pid_t op = spawn(dir / "apscr", operator_args, -1, o.quiet);
+
+  const RobotOutput output = readRobotOutput(pipe_fds[0], robot, op);
+  close(pipe_fds[0]);
+  const int robot_exit = waitExit(robot);
+  const int board_exit = board.stop();
+  if (output.operator_exit >= 0) {
+    std::fprintf(stderr,
+                 "apscr dry-run: the scripted operator exited (status %d) before the run "
+                 "ended\n",
+                 output.operator_exit);
+    return 1;
+  }
+  if (op > 0) {
+    kill(op, SIGTERM);
+    (void)waitExit(op);
+  }
+  if (robot_exit == 2) return kExitBadInput;  // the robot named the bad option on stderr
+  if (robot_exit != 0 || output.summary.empty()) {
+    std::fprintf(stderr, "apscr dry-run: the simulated robot exited with status %d\n", robot_exit);
+    return 1;
+  }
+  if (board.endpoint.empty()) {
+    std::cout << output.summary << std::flush;
+    return kExitOk;
+  }
+  // Through the board's simulator: what only the plant knows comes from its summary.
+  return printWithPlant(output.summary, board, board_exit);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // apscr: the command line for localization, calibration, recording and inspection.
 #include "apscr/core/version.hpp"
 #include "commands.hpp"
+#include "finite_numbers.hpp"
 #include "version_flag.hpp"
 
 #include <CLI/CLI.hpp>
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   apscr::cli::addRecoverCommand(cli, exit_code);
   apscr::cli::addReplayCommand(cli, exit_code);
   apscr::cli::addMapCommand(cli, exit_code);
+  apscr::app::refuseNonFiniteNumbers(cli);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,10 +12,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <string>
 
 namespace apscr::cli {
 namespace {
@@ -89,24 +92,30 @@ std::optional<localization::CameraModel> recordedForwardCamera(const std::string
   return std::nullopt;
 }
 
-int runOdometry(const OdometryArgs& args) {
+/// The odometry's options from the command line; none (the reason said) when a name is unknown
+/// or the input is not one of --tum and --recording.
+std::optional<localization::RgbdOdometryOptions> odometryOptions(const OdometryArgs& args) {
   localization::RgbdOdometryOptions options;
   const auto method = localization::parseOdometryMethod(args.method);
   const auto features = localization::parseFeatureKind(args.features);
   if (!method || !features) {
     std::cerr << "apscr odometry: unknown "
               << (method ? "--features '" + args.features : "--method '" + args.method) << "'\n";
-    return kExitBadInput;
+    return std::nullopt;
   }
   if (args.tum.empty() == args.recording.empty()) {
     std::cerr << "apscr odometry: give one input: --tum DIR or --recording FILE.mcap\n";
-    return kExitBadInput;
+    return std::nullopt;
   }
   options.method = *method;
   options.features = *features;
   options.keyframe_min_inliers = args.keyframe_threshold;
-  localization::TumSequence sequence;
-  localization::CameraModel camera;
+  return options;
+}
+
+/// The TUM sequence (with --tum) and the camera: kExitOk, or kExitBadInput with the reason said.
+int readInputs(const OdometryArgs& args, localization::TumSequence& sequence,
+               localization::CameraModel& camera) {
   try {
     std::string why;
     if (!args.tum.empty()) {
@@ -134,23 +143,38 @@ int runOdometry(const OdometryArgs& args) {
               << ": no RGB frame has a depth frame within 20 ms\n";
     return kExitBadInput;
   }
-  std::ofstream log_file;
-  if (!args.log.empty()) {
-    log_file.open(args.log);
-    if (!log_file) {
-      std::cerr << "apscr odometry: " << args.log << ": cannot be written\n";
-      return kExitBadInput;
-    }
+  return kExitOk;
+}
+
+/// Frame `i`'s line of the --log.
+nlohmann::json logLine(std::size_t i, double stamp_s, const localization::OdometryStep& step) {
+  nlohmann::json line;
+  line["frame"] = i;
+  line["stamp"] = stamp_s;
+  line["ok"] = step.ok;
+  if (!step.ok) line["error"] = step.error;
+  line["keyframe"] = step.keyframe_index;
+  line["new_keyframe"] = step.new_keyframe;
+  line["features"] = step.features;
+  line["matches"] = step.matches;
+  line["inliers"] = step.inliers;
+  line["icp_points"] = step.icp_points;
+  line["icp_rms_m"] = step.icp_rms_m;
+  for (std::size_t s = 0; s < step.stage_us.size(); ++s) {
+    line["stage_us"][localization::OdometryStep::kStageNames[s]] = step.stage_us[s];
   }
-  localization::RgbdOdometry odometry(camera, options);
-  localization::Trajectory trajectory;
-  std::size_t failed = 0;
-  std::size_t keyframes = 0;
-  std::size_t count = 0;
-  bool damaged = false;
-  double total_us = 0.0;
-  // One frame through the odometry, into the trajectory and the log.
-  const auto track = [&](const localization::RgbdImages& images, double stamp_s) {
+  return line;
+}
+
+/// The odometry over the frames, the trajectory it gives and the counts the summary says.
+struct OdometryRun {
+  OdometryRun(const localization::CameraModel& camera,
+              const localization::RgbdOdometryOptions& options, const OdometryArgs& run_args,
+              std::ofstream& log_out)
+      : args(run_args), log_file(log_out), odometry(camera, options) {}
+
+  /// One frame through the odometry, into the trajectory and the log.
+  void track(const localization::RgbdImages& images, double stamp_s) {
     const std::size_t i = count++;
     const localization::OdometryStep step = odometry.track(images.grayView(), images.depthView());
     if (!step.ok && i > 0) {
@@ -161,96 +185,103 @@ int runOdometry(const OdometryArgs& args) {
     if (step.new_keyframe) ++keyframes;
     total_us += step.stage_us.back();
     trajectory.push_back({stamp_s, step.world_from_camera});
-    if (log_file) {
-      nlohmann::json line;
-      line["frame"] = i;
-      line["stamp"] = stamp_s;
-      line["ok"] = step.ok;
-      if (!step.ok) line["error"] = step.error;
-      line["keyframe"] = step.keyframe_index;
-      line["new_keyframe"] = step.new_keyframe;
-      line["features"] = step.features;
-      line["matches"] = step.matches;
-      line["inliers"] = step.inliers;
-      line["icp_points"] = step.icp_points;
-      line["icp_rms_m"] = step.icp_rms_m;
-      for (std::size_t s = 0; s < step.stage_us.size(); ++s) {
-        line["stage_us"][localization::OdometryStep::kStageNames[s]] = step.stage_us[s];
-      }
-      log_file << line.dump() << "\n";
-    }
-  };
-  if (!args.tum.empty()) {
-    const std::size_t total = args.max_frames > 0
-                                  ? std::min<std::size_t>(sequence.frames.size(), args.max_frames)
-                                  : sequence.frames.size();
-    for (std::size_t i = 0; i < total; ++i) {
-      const localization::TumFrame& frame = sequence.frames[i];
-      app::showProgress("odometry", i, total, frame.rgb_path.filename().string());
-      localization::RgbdImages images;
-      try {
-        images = localization::loadTumFrame(frame);
-      } catch (const std::exception& e) {
-        std::cerr << "\napscr odometry: " << e.what() << "\n";
-        return kExitBadInput;
-      }
-      track(images, frame.rgb_stamp_s);
-    }
-    app::showProgress("odometry", total, total, "");
-  } else {
-    // A frame recording: every forward frame, stamped with its capture on the robot's clock.
-    link::FrameReadReport report;
-    std::string refused;
-    core::Status s;
-    try {
-      s = link::readRgbdFrames(
-          args.recording,
-          [&](const link::FullRgbdFrame& f, recording::TimeNs) {
-            if (f.width != camera.width_px || f.height != camera.height_px) {
-              refused = "frame " + std::to_string(f.frame_index) + " is " +
-                        std::to_string(f.width) + "x" + std::to_string(f.height) +
-                        ", the camera is " + std::to_string(camera.width_px) + "x" +
-                        std::to_string(camera.height_px);
-              return false;
-            }
-            localization::RgbdImages images;
-            images.width = f.width;
-            images.height = f.height;
-            images.gray = *f.gray;
-            images.depth = *f.depth;
-            images.metres_per_unit = f.metres_per_unit;
-            const std::size_t total = std::max<std::size_t>(count + 1, report.listed);
-            app::showProgress("odometry", count, total, std::to_string(f.frame_index));
-            track(images, static_cast<double>(f.stamp_ns) * 1e-9);
-            return args.max_frames == 0 || count < static_cast<std::size_t>(args.max_frames);
-          },
-          &report);
-    } catch (const std::exception& e) {
-      s = core::Status(core::ErrorCode::InvalidArgument, args.recording + ": " + e.what());
-    }
-    app::showProgress("odometry", count, count, "");
-    if (!s.ok() || !refused.empty()) {
-      std::cerr << "apscr odometry: " << (s.ok() ? args.recording + ": " + refused : s.message())
-                << "\n";
-      return kExitBadInput;
-    }
-    for (const recording::Damage& d : report.damage) {
-      std::cerr << "apscr odometry: " << args.recording << ": damaged at byte " << d.offset << ": "
-                << d.what << " (what is intact was read)\n";
-    }
-    if (report.undecoded > 0) {
-      std::cerr << "apscr odometry: " << args.recording << ": " << report.undecoded
-                << " frames did not decode and were left out\n";
-    }
-    if (count == 0) {
-      std::cerr << "apscr odometry: " << args.recording
-                << ": no forward RGB-D frame in it (apscr-onboard --record-forward-every)\n";
-      return kExitBadInput;
-    }
-    // A damaged recording gives what is intact, and says it is damaged by its exit status too
-    // (as apscr localize does).
-    damaged = !report.damage.empty() || report.undecoded > 0;
+    if (log_file) log_file << logLine(i, stamp_s, step).dump() << "\n";
   }
+
+  const OdometryArgs& args;
+  std::ofstream& log_file;  ///< open with --log
+  localization::RgbdOdometry odometry;
+  localization::Trajectory trajectory;
+  std::size_t failed = 0;
+  std::size_t keyframes = 0;
+  std::size_t count = 0;
+  bool damaged = false;
+  double total_us = 0.0;
+};
+
+/// A TUM sequence: its frames, or the first --max-frames of them: kExitOk, or kExitBadInput
+/// (the reason said) when a frame does not load.
+int trackTum(const OdometryArgs& args, const localization::TumSequence& sequence,
+             OdometryRun& run) {
+  const std::size_t total = args.max_frames > 0
+                                ? std::min<std::size_t>(sequence.frames.size(), args.max_frames)
+                                : sequence.frames.size();
+  for (std::size_t i = 0; i < total; ++i) {
+    const localization::TumFrame& frame = sequence.frames[i];
+    app::showProgress("odometry", i, total, frame.rgb_path.filename().string());
+    localization::RgbdImages images;
+    try {
+      images = localization::loadTumFrame(frame);
+    } catch (const std::exception& e) {
+      std::cerr << "\napscr odometry: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    run.track(images, frame.rgb_stamp_s);
+  }
+  app::showProgress("odometry", total, total, "");
+  return kExitOk;
+}
+
+/// A frame recording: every forward frame, stamped with its capture on the robot's clock.
+/// kExitOk (run.damaged when the recording is damaged), or kExitBadInput with the reason said.
+int trackRecording(const OdometryArgs& args, const localization::CameraModel& camera,
+                   OdometryRun& run) {
+  link::FrameReadReport report;
+  std::string refused;
+  core::Status s;
+  try {
+    s = link::readRgbdFrames(
+        args.recording,
+        [&](const link::FullRgbdFrame& f, recording::TimeNs) {
+          if (f.width != camera.width_px || f.height != camera.height_px) {
+            refused = "frame " + std::to_string(f.frame_index) + " is " + std::to_string(f.width) +
+                      "x" + std::to_string(f.height) + ", the camera is " +
+                      std::to_string(camera.width_px) + "x" + std::to_string(camera.height_px);
+            return false;
+          }
+          localization::RgbdImages images;
+          images.width = f.width;
+          images.height = f.height;
+          images.gray = *f.gray;
+          images.depth = *f.depth;
+          images.metres_per_unit = f.metres_per_unit;
+          const std::size_t total = std::max<std::size_t>(run.count + 1, report.listed);
+          app::showProgress("odometry", run.count, total, std::to_string(f.frame_index));
+          run.track(images, static_cast<double>(f.stamp_ns) * 1e-9);
+          return args.max_frames == 0 || run.count < static_cast<std::size_t>(args.max_frames);
+        },
+        &report);
+  } catch (const std::exception& e) {
+    s = core::Status(core::ErrorCode::InvalidArgument, args.recording + ": " + e.what());
+  }
+  app::showProgress("odometry", run.count, run.count, "");
+  if (!s.ok() || !refused.empty()) {
+    std::cerr << "apscr odometry: " << (s.ok() ? args.recording + ": " + refused : s.message())
+              << "\n";
+    return kExitBadInput;
+  }
+  for (const recording::Damage& d : report.damage) {
+    std::cerr << "apscr odometry: " << args.recording << ": damaged at byte " << d.offset << ": "
+              << d.what << " (what is intact was read)\n";
+  }
+  if (report.undecoded > 0) {
+    std::cerr << "apscr odometry: " << args.recording << ": " << report.undecoded
+              << " frames did not decode and were left out\n";
+  }
+  if (run.count == 0) {
+    std::cerr << "apscr odometry: " << args.recording
+              << ": no forward RGB-D frame in it (apscr-onboard --record-forward-every)\n";
+    return kExitBadInput;
+  }
+  // A damaged recording gives what is intact, and says it is damaged by its exit status too
+  // (as apscr localize does).
+  run.damaged = !report.damage.empty() || report.undecoded > 0;
+  return kExitOk;
+}
+
+/// The trajectory in TUM format, on standard output or in --output: kExitOk, or kExitBadInput
+/// (the reason said) when it cannot be written.
+int writeTrajectory(const OdometryArgs& args, const localization::Trajectory& trajectory) {
   const std::string text = localization::formatTumTrajectory(trajectory);
   if (args.output.empty() || args.output == "-") {
     std::cout << "# timestamp tx ty tz qx qy qz qw\n" << text;
@@ -265,10 +296,34 @@ int runOdometry(const OdometryArgs& args) {
       return kExitBadInput;
     }
   }
-  std::fprintf(stderr,
-               "apscr odometry: %zu frames, %zu not tracked, %zu keyframes, %.1f ms per frame\n",
-               count, failed, keyframes, total_us / 1000.0 / static_cast<double>(count));
-  return damaged ? kExitBadInput : kExitOk;
+  return kExitOk;
+}
+
+int runOdometry(const OdometryArgs& args) {
+  const std::optional<localization::RgbdOdometryOptions> options = odometryOptions(args);
+  if (!options) return kExitBadInput;
+  localization::TumSequence sequence;
+  localization::CameraModel camera;
+  if (const int bad = readInputs(args, sequence, camera); bad != kExitOk) return bad;
+  std::ofstream log_file;
+  if (!args.log.empty()) {
+    log_file.open(args.log);
+    if (!log_file) {
+      std::cerr << "apscr odometry: " << args.log << ": cannot be written\n";
+      return kExitBadInput;
+    }
+  }
+  OdometryRun run(camera, *options, args, log_file);
+  const int tracked =
+      !args.tum.empty() ? trackTum(args, sequence, run) : trackRecording(args, camera, run);
+  if (tracked != kExitOk) return tracked;
+  if (const int written = writeTrajectory(args, run.trajectory); written != kExitOk) {
+    return written;
+  }
+  std::fprintf(
+      stderr, "apscr odometry: %zu frames, %zu not tracked, %zu keyframes, %.1f ms per frame\n",
+      run.count, run.failed, run.keyframes, run.total_us / 1000.0 / static_cast<double>(run.count));
+  return run.damaged ? kExitBadInput : kExitOk;
 }
 
 struct EvaluateArgs {

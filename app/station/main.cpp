@@ -1,6 +1,7 @@
 // apscr-station: the operator's desktop station.
 #include "apscr/core/version.hpp"
 #include "apscr/link/link_config.hpp"
+#include "finite_numbers.hpp"
 #include "main_window.hpp"
 #include "security_options.hpp"
 #include "version_flag.hpp"
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   cli.add_option("--screenshot", screenshot,
                  "save a PNG of the window just before --quit-after ends");
+  apscr::app::refuseNonFiniteNumbers(cli);
   CLI11_PARSE(cli, argc, argv);
   if (config.identity.empty()) config.identity = apscr::link::defaultIdentity("station");
   station.auto_record = !no_auto_record && !station.recordings_dir.empty();

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace apscr {
 namespace {
@@ -203,8 +205,6 @@ TEST_F(RobotConfig, ACeilingCameraThatCannotBeUsedIsRefusedSayingWhy) {
            {"--hardware modbus-tcp:127.0.0.1:1 --insecure --forward-camera sim",
             "--forward-camera sim needs --sim"},
            // Numbers that are not numbers.
-           {"--sim --duration 1 --record-ceiling-every nan",
-            "--record-ceiling-every nan: not a number"},
            {"--sim --duration 1 --forward-camera-mount 0.75,0,nan,10", "--forward-camera-mount"},
            {"--sim --duration 1 --record-frames /nonexistent-apscr-frames",
             "--record-frames /nonexistent-apscr-frames: no such folder"},
@@ -214,6 +214,31 @@ TEST_F(RobotConfig, ACeilingCameraThatCannotBeUsedIsRefusedSayingWhy) {
     EXPECT_EQ(run.status, 2) << args << ": " << run.stderr_text;
     EXPECT_NE(run.stderr_text.find(says), std::string::npos) << args << ": " << run.stderr_text;
   }
+}
+
+// Every number option refuses NaN and infinities by name, before anything starts: a range
+// alone lets NaN through (it compares false with both ends), so `--duration nan` ran forever.
+TEST_F(RobotConfig, EveryNumberOptionRefusesWhatIsNotAFiniteNumber) {
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"--sim --duration nan", "--duration: 'nan' is not a finite number"},
+           {"--sim --duration 1 --speed-mps -nan", "--speed-mps: '-nan' is not a finite number"},
+           {"--sim --duration 1 --start-x-m inf", "--start-x-m: 'inf' is not a finite number"},
+           {"--sim --duration 1 --purge-s NaN", "--purge-s: 'NaN' is not a finite number"},
+           {"--sim --duration 1 --record-ceiling-every nan",
+            "--record-ceiling-every: 'nan' is not a finite number"}}) {
+    const auto run = test::runCommand(onboard(args));
+    EXPECT_NE(run.status, 0) << args << ": " << run.stderr_text;
+    EXPECT_NE(run.stderr_text.find(says), std::string::npos) << args << ": " << run.stderr_text;
+    EXPECT_EQ(run.stderr_text.find("simulated plant"), std::string::npos)
+        << args << " started: " << run.stderr_text;
+  }
+  // The help text is unchanged by the check (finite numbers pass: the other tests give them).
+  const auto help = test::runCommand(onboard("--help"));
+  EXPECT_EQ(help.status, 0);
+  std::string text;
+  for (const std::string& line : help.lines) text += line + "\n";
+  EXPECT_NE(text.find("--duration FLOAT:NONNEGATIVE"), std::string::npos) << text;
+  EXPECT_EQ(text.find("finite"), std::string::npos) << text;
 }
 
 // The cutting tables and the safety limits come from the configuration too: a table that does
