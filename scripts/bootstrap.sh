@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   # toolchain and build
-  build-essential cmake ninja-build ccache pkg-config git clang clang-format libclang-rt-14-dev
+  build-essential cmake ninja-build ccache pkg-config git clang clang-format universal-ctags libclang-rt-14-dev
   # libraries
   # Qt Widgets and Test only (the gamepad is SDL2's; VTK's Qt package brings what it needs)
   qtbase5-dev qtbase5-dev-tools
@@ -29,6 +29,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth x11-utils imagemagick opencv-doc
   libxtst-dev  # station_bench and the GUI tests click the e-stop through the X server (XTEST)
   nodejs  # runs the MCAP project's own reader on our recordings (tests/outside)
+  desktop-file-utils  # tests/packaging: the station's desktop entry validated
 )
 
 missing=()

@@ -41,6 +41,8 @@ apscr_test(rgbd_renderer_test LABEL unit SOURCES sim/rgbd_renderer_test.cpp LIBS
 apscr_test(localization_pipeline_test LABEL unit TIMEOUT 180 SOURCES onboard/localization_pipeline_test.cpp
            onboard/wheel_odometry_test.cpp onboard/robot_status_test.cpp
            LIBS apscr::onboard apscr::sim)
+apscr_test(estop_write_test LABEL unit SOURCES link/estop_write_test.cpp LIBS apscr::core)
+target_include_directories(estop_write_test PRIVATE ${PROJECT_SOURCE_DIR}/robot_link/src)
 apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp LIBS apscr::onboard)
 apscr_test(aravis_camera_test LABEL integration TIMEOUT 120 SOURCES cameras/aravis_camera_test.cpp
            LIBS apscr::cameras apscr::onboard apscr::sim)
@@ -142,6 +144,29 @@ add_test(NAME dependency_rules_reject_forbidden_includes
 set_tests_properties(dependency_rules dependency_rules_reject_forbidden_includes PROPERTIES LABELS unit)
 set_tests_properties(dependency_rules_reject_forbidden_includes PROPERTIES
   PASS_REGULAR_EXPRESSION "bad_behavior.hpp.fixture: Qt or VTK below widgets/.*bad_core.cpp.fixture: DDS outside robot_link/src.*bad_core.cpp.fixture: OpenCV in core/, behaviors/ or hardware/.*bad_hardware.hpp.fixture: libmodbus outside hardware/src.*bad_hardware.hpp.fixture: the simulator included by the robot's side.*bad_onboard.cpp.fixture: the simulator included by the robot's side")
+
+# No function needs a scroll bar (#25): at most 150 lines outside bench/ and tests/, measured
+# by Universal Ctags; and no status is discarded in the link and the loop without a reason.
+# Each checker is also run on a fixture it must reject, line by line.
+add_test(NAME function_length_rule
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rules/check_function_length.sh ${PROJECT_SOURCE_DIR} 150)
+add_test(NAME function_length_rule_rejects_a_long_function
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rules/check_function_length.sh
+                 ${CMAKE_CURRENT_SOURCE_DIR}/rules/fixture_long 150 .fixture)
+set_tests_properties(function_length_rule_rejects_a_long_function PROPERTIES
+  PASS_REGULAR_EXPRESSION "  151 app/long_function.cpp.fixture:3 tooLong"
+  FAIL_REGULAR_EXPRESSION "justRight")
+add_test(NAME discarded_status_rule
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rules/check_discarded_statuses.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME discarded_status_rule_rejects_unexplained_discards
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rules/check_discarded_statuses.sh
+                 ${CMAKE_CURRENT_SOURCE_DIR}/rules/fixture_discard .fixture)
+set_tests_properties(discarded_status_rule_rejects_unexplained_discards PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_link.cpp.fixture:3: a write, publish or send is discarded.*bad_link.cpp.fixture:4: a write, publish or send is discarded.*bad_link.cpp.fixture:8: a result is discarded without a reason"
+  FAIL_REGULAR_EXPRESSION "fixture:[67]:")
+set_tests_properties(function_length_rule function_length_rule_rejects_a_long_function
+                     discarded_status_rule discarded_status_rule_rejects_unexplained_discards
+                     PROPERTIES LABELS unit)
 
 if(APSCR_BUILD_STATION)
   # GUI tests need an X display: run them under xvfb-run when there is none.

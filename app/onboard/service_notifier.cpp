@@ -11,10 +11,12 @@ ServiceNotifier::ServiceNotifier() {
 }
 
 void ServiceNotifier::ready(const std::string& status) {
+  // discarded: without systemd (no NOTIFY_SOCKET) there is nobody to tell.
   (void)sd_notify(0, ("READY=1\nSTATUS=" + status).c_str());
 }
 
 void ServiceNotifier::status(const std::string& text) {
+  // discarded: without systemd (no NOTIFY_SOCKET) there is nobody to tell.
   (void)sd_notify(0, ("STATUS=" + text).c_str());
 }
 
@@ -23,10 +25,12 @@ void ServiceNotifier::loopAlive(Clock::time_point now) {
   if (pets_ > 0 && now - last_pet_ < interval_ / 4) return;
   last_pet_ = now;
   ++pets_;
+  // discarded: a pet that does not arrive is what systemd's watchdog is there to catch.
   (void)sd_notify(0, "WATCHDOG=1");
 }
 
 void ServiceNotifier::stopping() {
+  // discarded: without systemd (no NOTIFY_SOCKET) there is nobody to tell.
   (void)sd_notify(0, "STOPPING=1\nSTATUS=stopping: outputs safe");
 }
 

@@ -47,6 +47,8 @@ localization::OdometryIncrement LocalizationPipeline::takeWheelsUntil(std::int64
 }
 
 void LocalizationPipeline::predict(const localization::OdometryIncrement& increment) {
+  // discarded: before the first fix there is nothing to predict, and an increment the filter
+  // refuses (not finite, out of order) leaves it as it was: the next fix corrects it.
   if (increment.end_ns > increment.begin_ns) (void)filter_.predict(increment);
 }
 

@@ -23,6 +23,8 @@ bool decodeCdr(const dds_topic_descriptor_t* desc, std::span<const std::uint8_t>
   }
   dds_istream_t is{};
   dds_istream_init(&is, static_cast<std::uint32_t>(scratch.size()), scratch.data(), xcdr);
+  // discarded: dds_stream_normalize above accepted these bytes for this type, so the read cannot
+  // fail.
   (void)dds_stream_read(&is, static_cast<char*>(sample), desc->m_ops);
   dds_istream_fini(&is);
   return true;

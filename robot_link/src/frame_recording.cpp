@@ -207,6 +207,8 @@ struct FrameRecorder::Impl {
 
 FrameRecorder::FrameRecorder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
+// discarded: a destructor cannot report; close() is called first by every owner that needs its
+// status.
 FrameRecorder::~FrameRecorder() { (void)close(); }
 
 core::Expected<std::unique_ptr<FrameRecorder>> FrameRecorder::create(FrameRecorderOptions options) {

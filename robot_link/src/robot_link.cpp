@@ -52,6 +52,7 @@ struct RobotLink::Impl {
   }
   ~Impl() {
     // No answer may run while the members it uses go away.
+    // discarded: tearing down: the reader is deleted with the participant in any case.
     (void)dds_set_listener(ping_reader, nullptr);
   }
   Impl(const Impl&) = delete;
@@ -60,8 +61,11 @@ struct RobotLink::Impl {
   // DDS's thread: a ping is answered the moment it arrives (same sender, seq and stamp).
   static void onPing(dds_entity_t reader, void* arg) {
     auto* self = static_cast<Impl*>(arg);
+    // discarded: a failed take leaves the pings in the reader, answered at the next one.
     (void)detail::takeEach<apscr_msg_LinkPing, 16>(reader, [&](const apscr_msg_LinkPing& msg) {
-      (void)dds_write(self->pong_writer, &msg);
+      if (dds_write(self->pong_writer, &msg) < 0) {
+        self->pongs_not_written.fetch_add(1, std::memory_order_relaxed);
+      }
       self->pings.fetch_add(1, std::memory_order_relaxed);
     });
   }
@@ -89,6 +93,7 @@ struct RobotLink::Impl {
   dds_entity_t ping_reader = 0;
   dds_entity_t pong_writer = 0;
   std::atomic<std::uint64_t> pings{0};
+  std::atomic<std::uint64_t> pongs_not_written{0};
   LinkSupervision supervision;
   std::uint32_t heartbeat_seq = 0;
   LinkCounters counters;
@@ -353,6 +358,7 @@ LinkSupervision RobotLink::supervision() {
 LinkCounters RobotLink::counters() const {
   LinkCounters c = impl_->counters;
   c.pings = impl_->pings.load(std::memory_order_relaxed);
+  c.pongs_not_written = impl_->pongs_not_written.load(std::memory_order_relaxed);
   return c;
 }
 const std::string& RobotLink::identity() const { return impl_->participant.identity(); }

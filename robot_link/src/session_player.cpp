@@ -132,7 +132,10 @@ struct SessionPlayer::Impl {
     const dds_entity_t ws = dds_create_waitset(participant.participant());
     if (ws < 0) return;
     for (const auto& [id, out] : outs) {
+      // discarded: the wait for readers is best effort (bounded by wait_for_readers_s); playing
+      // starts anyway.
       (void)dds_set_status_mask(out.writer, DDS_PUBLICATION_MATCHED_STATUS);
+      // discarded: as the line above.
       (void)dds_waitset_attach(ws, out.writer, out.writer);
     }
     const auto deadline =
@@ -147,10 +150,12 @@ struct SessionPlayer::Impl {
       const auto until = seen > 0 ? std::min(deadline, settle) : deadline;
       const auto wait =
           std::min<SteadyClock::duration>(until - now, std::chrono::milliseconds(100));
+      // discarded: the loop is bounded by its deadline whatever the wait returns.
       (void)dds_waitset_wait(ws, fired.data(), fired.size(),
                              std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count());
       for (const auto& [id, out] : outs) {
         std::uint32_t status = 0;
+        // discarded: only resets the status; matchedReaders() reads the count.
         (void)dds_take_status(out.writer, &status, DDS_PUBLICATION_MATCHED_STATUS);
       }
       const std::uint32_t n = matchedReaders();
@@ -159,6 +164,7 @@ struct SessionPlayer::Impl {
         settle = SteadyClock::now() + std::chrono::milliseconds(200);
       }
     }
+    // discarded: a waitset of our own, deleted with the participant in any case.
     (void)dds_delete(ws);
   }
 

@@ -207,6 +207,7 @@ struct SessionRecorder::Impl {
     std::vector<std::uint8_t> buf;
     while (running.load()) {
       // Wakes at least every 100 ms, so the open chunk is written within its half second.
+      // discarded: a timeout or an error alike: the loop drains and writes every 100 ms regardless.
       (void)dds_waitset_wait(waitset, triggered.data(), triggered.size(), DDS_MSECS(100));
       std::lock_guard lock(mutex);
       if (!writer) break;
@@ -220,6 +221,7 @@ struct SessionRecorder::Impl {
       if (s.ok()) s = maybeSplit(now);
       if (!s.ok()) {
         stats.error = s.message();
+        // discarded: the first error is kept in stats.error; a second from closing adds nothing.
         (void)closeFile();
         running.store(false);
         break;
@@ -231,6 +233,7 @@ struct SessionRecorder::Impl {
 SessionRecorder::SessionRecorder(const LinkConfig& config, RecorderOptions options)
     : impl_(std::make_unique<Impl>(config, std::move(options))) {}
 
+// discarded: a destructor cannot report; owners that need the status call stop() first.
 SessionRecorder::~SessionRecorder() { (void)stop(); }
 
 Status SessionRecorder::start() {
@@ -249,8 +252,10 @@ Status SessionRecorder::start() {
 
 Status SessionRecorder::stop() {
   impl_->running.store(false);
+  // discarded: a wake not set only delays the join to the loop's 100 ms wait.
   (void)dds_set_guardcondition(impl_->wake, true);
   if (impl_->thread.joinable()) impl_->thread.join();
+  // discarded: resetting our own guard condition cannot fail while it exists.
   (void)dds_set_guardcondition(impl_->wake, false);
   std::lock_guard lock(impl_->mutex);
   Status s;

@@ -163,6 +163,8 @@ ReviewSnapshot SessionReview::at(TimeNs t) const {
     bool seen = false;
   };
   Newest frame, preview, health;
+  // discarded: opening the review indexed the file and reported its damage and undecodable messages
+  // (damage()); a snapshot shows what is intact.
   (void)impl_->reader.readMessages(
       from, t, [&](const recording::Channel& c, const recording::MessageView& m) {
         const auto topic = topicOf(c.topic);
@@ -176,6 +178,7 @@ ReviewSnapshot SessionReview::at(TimeNs t) const {
           keep->at = m.log_time;
           keep->seen = true;
         }
+        // discarded: an undecodable message was counted in damage() when the file was opened.
         (void)impl_->apply(*topic, m, s, scratch);
         return true;
       });

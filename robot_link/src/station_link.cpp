@@ -2,6 +2,7 @@
 
 #include "conversions.hpp"
 #include "dds_participant.hpp"
+#include "estop_write.hpp"
 #include "take.hpp"
 
 #include <algorithm>
@@ -77,6 +78,8 @@ struct StationLink::Impl {
     auto* self = static_cast<Impl*>(arg);
     const auto arrived = std::chrono::steady_clock::now();
     bool ours = false;
+    // discarded: a failed take leaves the pongs in the reader; the ping's own timeout reports it
+    // lost.
     (void)detail::takeEach<apscr_msg_LinkPing, 16>(reader, [&](const apscr_msg_LinkPing& pong) {
       // Pongs to other stations' pings are not ours.
       std::string sender;
@@ -93,8 +96,10 @@ struct StationLink::Impl {
   }
 
   ~Impl() {
+    // discarded: tearing down: the reader is deleted with the participant in any case.
     (void)dds_set_listener(pong_reader, nullptr);
     stop.store(true);
+    // discarded: a wake not set only delays the join to the thread's heartbeat period.
     (void)dds_set_guardcondition(wake, true);
     if (thread.joinable()) thread.join();
   }
@@ -142,10 +147,12 @@ struct StationLink::Impl {
       const auto wait = std::clamp<std::chrono::nanoseconds>(
           due - clock.now(), std::chrono::milliseconds(1), kHeartbeatPeriod);
       std::array<dds_attach_t, 7> triggered{};
+      // discarded: a timeout or an error alike: the thread drains and writes on every pass.
       (void)dds_waitset_wait(waitset, triggered.data(), triggered.size(), wait.count());
       // Reset the wake-up (Cyclone refuses a null `triggered` and would leave it set: the
       // thread would spin).
       bool woken = false;
+      // discarded: only resets the wake-up; a failure leaves it set and the next pass resets it.
       (void)dds_take_guardcondition(wake, &woken);
       drain();
     }
@@ -198,6 +205,8 @@ struct StationLink::Impl {
         ++received;
       };
     };
+    // discarded: a failed take leaves the samples in their readers, taken at the next pass (every
+    // heartbeat period at most).
     (void)detail::takeEach<apscr_msg_RobotPose>(pose_reader, [&](const apscr_msg_RobotPose& msg) {
       auto pose = detail::fromWire(msg);
       auto health = detail::healthFromWire(msg.health);
@@ -212,8 +221,10 @@ struct StationLink::Impl {
       ++counters.poses;
       ++received;
     });
+    // discarded: as the poses' take above.
     (void)detail::takeEach<apscr_msg_LandmarkFix, 4>(fix_reader,
                                                      keepNewest(latest_fix, &counters.fixes));
+    // discarded: as the poses' take above.
     (void)detail::takeEach<apscr_msg_CommandAck>(ack_reader, [&](const apscr_msg_CommandAck& msg) {
       auto ack = detail::fromWire(msg);
       if (!ack) {
@@ -226,6 +237,7 @@ struct StationLink::Impl {
       ++counters.acks;
       ++received;
     });
+    // discarded: as the poses' take above.
     (void)detail::takeEach<apscr_msg_Heartbeat>(
         heartbeat_reader, [&](const apscr_msg_Heartbeat& msg) {
           HeartbeatSample hb;
@@ -246,8 +258,11 @@ struct StationLink::Impl {
           ++counters.heartbeats;
           ++received;
         });
+    // discarded: as the poses' take above.
     (void)detail::takeEach<apscr_msg_RobotState, 2>(state_reader, keepNewest(latest_state));
+    // discarded: as the poses' take above.
     (void)detail::takeEach<apscr_msg_SensorHealth, 1>(health_reader, keepNewest(latest_health));
+    // discarded: as the poses' take above.
     (void)detail::takeEach<apscr_msg_RobotEvent, 8>(event_reader,
                                                     [&](const apscr_msg_RobotEvent& msg) {
                                                       auto e = detail::fromWire(msg);
@@ -408,9 +423,14 @@ core::OperatorCommand StationLink::sendCommand(core::CommandKind kind, core::Sta
   // certificate from before grants no writer): then the stop goes with the commands.
   const bool own_path = kind == core::CommandKind::EmergencyStop && impl_->estop_writer > 0 &&
                         writerMatched(impl_->estop_writer);
-  const core::Status status =
-      detail::fromDds(dds_write(own_path ? impl_->estop_writer : impl_->command_writer, &msg),
-                      "writing the command");
+  const auto writeOn = [&](bool on_own_topic) {
+    return detail::fromDds(
+        dds_write(on_own_topic ? impl_->estop_writer : impl_->command_writer, &msg),
+        "writing the command");
+  };
+  const core::Status status = kind == core::CommandKind::EmergencyStop
+                                  ? detail::writeEmergencyStop(own_path, writeOn)
+                                  : writeOn(false);
   if (written != nullptr) *written = status;
   return command;
 }
@@ -447,6 +467,8 @@ void StationLink::setTeleop(const TeleopInput& input) {
     impl_->teleop_input_at = impl_->clock.now();
     if (!input.deadman) impl_->stale_latched = false;
   }
+  // discarded: a wake not set delays the teleoperation sample to the thread's next pass, bounded by
+  // kHeartbeatPeriod.
   (void)dds_set_guardcondition(impl_->wake, true);
 }
 

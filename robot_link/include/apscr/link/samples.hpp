@@ -74,8 +74,10 @@ struct LinkCounters {
   std::uint64_t heartbeats = 0;
   std::uint64_t acks = 0;
   std::uint64_t commands = 0;
-  std::uint64_t teleop = 0;       ///< teleoperation samples received
-  std::uint64_t pings = 0;        ///< link pings answered (robot) or sent (station)
+  std::uint64_t teleop = 0;  ///< teleoperation samples received
+  std::uint64_t pings = 0;   ///< link pings answered (robot) or sent (station)
+  /// Robot: ping answers whose write failed (the pinger sees them lost; counted, not hidden).
+  std::uint64_t pongs_not_written = 0;
   std::uint64_t dropped_bad = 0;  ///< samples refused by the field checks, never acted on
   /// Commands and teleoperation samples whose writer's participant could not be found (it
   /// left between its write and the robot's take): no origin, so never acted on (an
