@@ -39,3 +39,5 @@ endif()
 if(APSCR_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(ApscrPackaging)  # last: CPack reads the install rules above

@@ -39,12 +39,18 @@ endif()
 
 # The install: programs in bin/, resources where core::findResource looks (share/apscr/resources
 # beside bin/), the robot's systemd unit and the hardware's requirements.
-install(TARGETS apscr-onboard apscr-io-sim apscr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/ DESTINATION ${CMAKE_INSTALL_DATADIR}/apscr/resources)
-set(APSCR_BIN_DIR ${CMAKE_INSTALL_FULL_BINDIR})
-set(APSCR_DOC_DIR ${CMAKE_INSTALL_FULL_DOCDIR})
-configure_file(${PROJECT_SOURCE_DIR}/packaging/systemd/apscr-onboard.service.in
-               ${PROJECT_BINARY_DIR}/packaging/apscr-onboard.service @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/packaging/apscr-onboard.service
-        DESTINATION lib/systemd/system)
-install(FILES ${PROJECT_SOURCE_DIR}/behaviors/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/behaviors)
+install(TARGETS apscr-onboard apscr-io-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT onboard)
+install(TARGETS apscr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/ DESTINATION ${CMAKE_INSTALL_DATADIR}/apscr/resources
+        COMPONENT common)
+# The unit is written at install time, so its ExecStart names where the program went: a
+# prefix's bin/ (cmake --install --prefix), or /usr/bin in the package.
+set(APSCR_UNIT ${PROJECT_BINARY_DIR}/packaging/apscr-onboard.service)
+install(CODE "
+  set(APSCR_BIN_DIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
+  set(APSCR_DOC_DIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}\")
+  configure_file(\"${PROJECT_SOURCE_DIR}/packaging/systemd/apscr-onboard.service.in\" \"${APSCR_UNIT}\" @ONLY)"
+  COMPONENT onboard)
+install(FILES ${APSCR_UNIT} DESTINATION lib/systemd/system COMPONENT onboard)
+install(FILES ${PROJECT_SOURCE_DIR}/behaviors/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/behaviors
+        COMPONENT common)

@@ -3,9 +3,10 @@
 #   1. installs the Debian packages (scripts/bootstrap.sh; asks for sudo when not root),
 #   2. builds the full project with warnings as errors and runs all tests (GUI tests under
 #      Xvfb when there is no display),
-#   3. builds the onboard libraries with address and undefined-behaviour sanitizers and runs
+#   3. builds the Debian packages and runs the programs from them, unpacked in a scratch root,
+#   4. builds the onboard libraries with address and undefined-behaviour sanitizers and runs
 #      their unit and integration tests,
-#   4. builds the libFuzzer targets (clang) and runs each for a bounded time.
+#   5. builds the libFuzzer targets (clang) and runs each for a bounded time.
 # Usage: scripts/test.sh [--quick]   (--quick: skip the sanitizer and fuzz builds)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,6 +22,9 @@ cmake --preset ci
 cmake --build --preset ci -j "$jobs"
 echo "== tests (preset ci)"
 ctest --preset ci -j "$jobs" --timeout 180
+echo "== packages (scripts/package.sh), unpacked in a scratch root and run from there"
+scripts/package.sh --output build/packages
+tests/packaging/package_test.sh build/packages
 
 if [ "${1:-}" != "--quick" ]; then
   echo "== build (preset asan: onboard libraries, address + undefined sanitizers)"

@@ -33,4 +33,8 @@ apscr_target(apscr-station)
 target_include_directories(apscr-station PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_link_libraries(apscr-station PRIVATE apscr_station_app CLI11::CLI11 ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS apscr-station MODULES ${VTK_LIBRARIES})
-install(TARGETS apscr-station RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS apscr-station RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT station)
+install(FILES ${PROJECT_SOURCE_DIR}/packaging/desktop/apscr-station.desktop
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/applications COMPONENT station)
+install(FILES ${PROJECT_SOURCE_DIR}/packaging/desktop/apscr-station.svg
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps COMPONENT station)
