@@ -47,8 +47,14 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/ DESTINATION ${CMAKE_INSTALL_D
 # prefix's bin/ (cmake --install --prefix), or /usr/bin in the package.
 set(APSCR_UNIT ${PROJECT_BINARY_DIR}/packaging/apscr-onboard.service)
 install(CODE "
-  set(APSCR_BIN_DIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
-  set(APSCR_DOC_DIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}\")
+  set(APSCR_BIN_DIR \"${CMAKE_INSTALL_BINDIR}\")
+  if(NOT IS_ABSOLUTE \"\${APSCR_BIN_DIR}\")
+    set(APSCR_BIN_DIR \"\${CMAKE_INSTALL_PREFIX}/\${APSCR_BIN_DIR}\")
+  endif()
+  set(APSCR_DOC_DIR \"${CMAKE_INSTALL_DOCDIR}\")
+  if(NOT IS_ABSOLUTE \"\${APSCR_DOC_DIR}\")
+    set(APSCR_DOC_DIR \"\${CMAKE_INSTALL_PREFIX}/\${APSCR_DOC_DIR}\")
+  endif()
   configure_file(\"${PROJECT_SOURCE_DIR}/packaging/systemd/apscr-onboard.service.in\" \"${APSCR_UNIT}\" @ONLY)"
   COMPONENT onboard)
 install(FILES ${APSCR_UNIT} DESTINATION lib/systemd/system COMPONENT onboard)

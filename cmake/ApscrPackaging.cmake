@@ -44,7 +44,8 @@ set(CPACK_COMPONENT_STATION_DESCRIPTION
     "APSCR's operator station: live camera, map, torch and safety state, the operator's go, teleoperation and review")
 
 set(CPACK_DEBIAN_TOOLS_PACKAGE_NAME apscr-tools)
-set(CPACK_COMPONENT_TOOLS_DEPENDS common)
+# apscr dry-run runs apscr-onboard (and apscr-io-sim) beside it.
+set(CPACK_COMPONENT_TOOLS_DEPENDS common onboard)
 set(CPACK_COMPONENT_TOOLS_DESCRIPTION
     "APSCR's command line (apscr): localization, calibration, recording, inspection and dry runs")
 

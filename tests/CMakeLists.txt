@@ -162,8 +162,8 @@ add_test(NAME discarded_status_rule_rejects_unexplained_discards
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rules/check_discarded_statuses.sh
                  ${CMAKE_CURRENT_SOURCE_DIR}/rules/fixture_discard .fixture)
 set_tests_properties(discarded_status_rule_rejects_unexplained_discards PROPERTIES
-  PASS_REGULAR_EXPRESSION "bad_link.cpp.fixture:3: a write, publish or send is discarded.*bad_link.cpp.fixture:4: a write, publish or send is discarded.*bad_link.cpp.fixture:8: a result is discarded without a reason"
-  FAIL_REGULAR_EXPRESSION "fixture:[67]:")
+  PASS_REGULAR_EXPRESSION "fixture:4: a write, publish or send is discarded.*fixture:5: a write, publish or send is discarded.*fixture:9: a result is discarded without a reason.*fixture:10: a write, publish or send is discarded.*fixture:11: a result is discarded without a reason.*fixture:13: a result is discarded without a reason"
+  FAIL_REGULAR_EXPRESSION "fixture:(1|2|3|6|7|8|12|14|15):")
 set_tests_properties(function_length_rule function_length_rule_rejects_a_long_function
                      discarded_status_rule discarded_status_rule_rejects_unexplained_discards
                      PROPERTIES LABELS unit)

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 namespace apscr::app {
@@ -15,9 +16,13 @@ namespace apscr::app {
 inline CLI::Validator finiteNumber() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
+        // As CLI11 reads it (strtold, then narrowed): a value finite as a long double but
+        // past double's range would arrive as an infinity.
         char* end = nullptr;
-        const double value = std::strtod(text.c_str(), &end);
-        if (end != text.c_str() && *end == '\0' && !std::isfinite(value)) {
+        const long double value = std::strtold(text.c_str(), &end);
+        if (end != text.c_str() && *end == '\0' &&
+            (!std::isfinite(value) ||
+             std::fabs(value) > static_cast<long double>(std::numeric_limits<double>::max()))) {
           return "'" + text + "' is not a finite number";
         }
         return {};

@@ -130,10 +130,12 @@ ExitCode parseCommandLine(CLI::App& cli, const OnboardCommandLine& values, int a
     try {
       cli.parse(static_cast<int>(merged_argv.size()), merged_argv.data());
     } catch (const CLI::ParseError& e) {
-      if (e.get_exit_code() == 0 || settings.empty()) return cli.exit(e);  // help, version
+      // Help and version exit 0; every value refused exits 2 (bad input), from the command
+      // line or the file.
+      if (e.get_exit_code() == 0 || settings.empty()) return cli.exit(e) == 0 ? 0 : 2;
       const std::string explained = apscr::app::explainParseError(e.what(), settings, args);
       apscr::onboard::logf(apscr::onboard::LogLevel::Error, "%s", explained.c_str());
-      return explained != e.what() ? 2 : e.get_exit_code();  // 2: the file is wrong
+      return 2;
     }
   }
   apscr::onboard::setLogLevel(

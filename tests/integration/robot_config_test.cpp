@@ -227,7 +227,7 @@ TEST_F(RobotConfig, EveryNumberOptionRefusesWhatIsNotAFiniteNumber) {
            {"--sim --duration 1 --record-ceiling-every nan",
             "--record-ceiling-every: 'nan' is not a finite number"}}) {
     const auto run = test::runCommand(onboard(args));
-    EXPECT_NE(run.status, 0) << args << ": " << run.stderr_text;
+    EXPECT_EQ(run.status, 2) << args << ": " << run.stderr_text;
     EXPECT_NE(run.stderr_text.find(says), std::string::npos) << args << ": " << run.stderr_text;
     EXPECT_EQ(run.stderr_text.find("simulated plant"), std::string::npos)
         << args << " started: " << run.stderr_text;

@@ -4,12 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
 namespace {
 using apscr::core::ErrorCode;
 using apscr::core::Status;
 using apscr::link::detail::kEmergencyStopAttempts;
+using apscr::link::detail::kEmergencyStopAttemptsOnePath;
 using apscr::link::detail::writeEmergencyStop;
 
 // A writer that fails its first `failures` attempts and records which topic each one used.
@@ -51,11 +53,26 @@ TEST(EmergencyStopWrite, AStopThatNeverWentOutSaysHowOftenAndWhereItWasTried) {
             "the commands')");
 }
 
-TEST(EmergencyStopWrite, ARobotWithoutTheStopsTopicGetsEveryAttemptOnTheCommandsTopic) {
-  FlakyWriter w(2);
+TEST(EmergencyStopWrite, ARobotWithoutTheStopsTopicGetsTwoAttemptsOnTheCommandsTopic) {
+  FlakyWriter w(1);
   EXPECT_TRUE(writeEmergencyStop(false, [&](bool own) { return w(own); }).ok());
-  EXPECT_EQ(w.topics, (std::vector<bool>{false, false, false}));
+  EXPECT_EQ(w.topics, (std::vector<bool>{false, false}));
   FlakyWriter never(100);
   EXPECT_EQ(writeEmergencyStop(false, [&](bool own) { return never(own); }).message(),
-            "writing the command: DDS_RETCODE_TIMEOUT (tried 3 times)");
+            "writing the command: DDS_RETCODE_TIMEOUT (tried 2 times)");
+  EXPECT_EQ(static_cast<int>(never.topics.size()), kEmergencyStopAttemptsOnePath);
+}
+
+TEST(EmergencyStopWrite, TheFirstAndTheLastReasonAreBothSaidWhenTheyDiffer) {
+  const std::vector<std::string> reasons = {"writing the command: DDS_RETCODE_ERROR",
+                                            "writing the command: DDS_RETCODE_TIMEOUT",
+                                            "writing the command: DDS_RETCODE_OUT_OF_RESOURCES"};
+  std::size_t calls = 0;
+  const Status s = writeEmergencyStop(true, [&](bool) -> Status {
+    return {ErrorCode::Internal, reasons.at(calls++)};
+  });
+  EXPECT_EQ(calls, 3U);
+  EXPECT_EQ(s.message(),
+            "writing the command: DDS_RETCODE_ERROR; then writing the command: "
+            "DDS_RETCODE_OUT_OF_RESOURCES (tried 3 times, on the stop's topic and the commands')");
 }

@@ -35,6 +35,8 @@ for p in apscr-onboard apscr-station apscr-tools; do
   depends "$p" | grep -q "apscr-common (= $version)" || fail "$p does not depend on apscr-common $version"
   ! depends "$p" | grep -q -- "-dev\b" || fail "$p depends on a development package: $(depends "$p")"
 done
+depends apscr-tools | grep -q "apscr-onboard (= $version)" ||
+  fail "apscr-tools does not depend on apscr-onboard, which apscr dry-run runs: $(depends apscr-tools)"
 depends apscr-onboard | grep -q "libddsc0debian" || fail "apscr-onboard's dependencies miss Cyclone DDS: $(depends apscr-onboard)"
 depends apscr-onboard | grep -q "libmodbus5" || fail "apscr-onboard's dependencies miss libmodbus: $(depends apscr-onboard)"
 depends apscr-station | grep -q "libqt5widgets5" || fail "apscr-station's dependencies miss Qt: $(depends apscr-station)"
