@@ -14,6 +14,7 @@ apscr_library(robot_link SOURCES
   src/dds_participant.cpp
   src/frame_recording.cpp
   src/link_monitor.cpp
+  src/network_report.cpp
   src/robot_link.cpp
   src/session_player.cpp
   src/session_review.cpp

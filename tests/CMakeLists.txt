@@ -113,6 +113,12 @@ apscr_test(dry_run_test LABEL integration TIMEOUT 120 SOURCES integration/dry_ru
            LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(dry_run_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
 add_dependencies(dry_run_test apscr apscr-onboard)
+apscr_test(network_test LABEL integration TIMEOUT 120 SOURCES integration/network_test.cpp
+           LIBS apscr::robot_link nlohmann_json::nlohmann_json)
+target_compile_definitions(network_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                           APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                           APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(network_test apscr apscr-onboard)
 apscr_test(link_cli_test LABEL integration TIMEOUT 120 SOURCES integration/link_cli_test.cpp
            LIBS apscr::robot_link nlohmann_json::nlohmann_json)
 target_compile_definitions(link_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"

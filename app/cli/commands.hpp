@@ -25,6 +25,8 @@ void addEvaluateCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr topics` (the link's topics with their rates) and `apscr echo TOPIC`.
 void addTopicsCommand(CLI::App& app, int& exit_code);
 void addEchoCommand(CLI::App& app, int& exit_code);
+/// Registers `apscr network` (the effective DDS interface, peers and buffers).
+void addNetworkCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr ping` (round trips to the robot's link layer).
 void addPingCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr send` (one operator command and its acknowledgement).

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       "  apscr topics\n"
       "  apscr echo apscr_robot_state --count 1\n"
       "  apscr ping --count 100\n"
+      "  apscr network\n"
       "  apscr send pause\n"
       "  apscr inject flame-loss --duration 10\n"
       "  apscr map suggest-ids 24 --family ir3x3\n"
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   apscr::cli::addTopicsCommand(cli, exit_code);
   apscr::cli::addEchoCommand(cli, exit_code);
   apscr::cli::addPingCommand(cli, exit_code);
+  apscr::cli::addNetworkCommand(cli, exit_code);
   apscr::cli::addSendCommand(cli, exit_code);
   apscr::cli::addInjectCommand(cli, exit_code);
   apscr::cli::addRecordCommand(cli, exit_code);
