@@ -6,7 +6,7 @@ find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
-apscr_library(onboard SOURCES src/attitude_history.cpp src/camera_worker.cpp src/localization_pipeline.cpp src/onboard_loop.cpp
+apscr_library(onboard SOURCES src/attitude_history.cpp src/camera_worker.cpp src/cpu_budget.cpp src/localization_pipeline.cpp src/onboard_loop.cpp
               src/log.cpp src/robot_system.cpp src/wheel_odometry.cpp)
 target_link_libraries(apscr_onboard PUBLIC apscr::behaviors apscr::localization apscr::robot_link
                       PRIVATE ${OpenCV_LIBS} spdlog::spdlog PkgConfig::SYSTEMD)

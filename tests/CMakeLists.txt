@@ -43,7 +43,8 @@ apscr_test(localization_pipeline_test LABEL unit TIMEOUT 180 SOURCES onboard/loc
            LIBS apscr::onboard apscr::sim)
 apscr_test(estop_write_test LABEL unit SOURCES link/estop_write_test.cpp LIBS apscr::core)
 target_include_directories(estop_write_test PRIVATE ${PROJECT_SOURCE_DIR}/robot_link/src)
-apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp LIBS apscr::onboard)
+apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp onboard/cpu_budget_test.cpp
+           LIBS apscr::onboard)
 apscr_test(aravis_camera_test LABEL integration TIMEOUT 120 SOURCES cameras/aravis_camera_test.cpp
            LIBS apscr::cameras apscr::onboard apscr::sim)
 apscr_test(opencv_cameras_test LABEL integration TIMEOUT 120 SOURCES cameras/opencv_cameras_test.cpp

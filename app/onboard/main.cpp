@@ -923,7 +923,7 @@ TickStats runLoop(const OnboardCommandLine& values, apscr::onboard::OnboardLoop&
 /// The exit summary: the ticks' work and overruns, the bus's counters with --hardware.
 void logExitSummary(TickStats& ticks, const OnboardCommandLine& values,
                     const apscr::hardware::ModbusHardware* board,
-                    const apscr::onboard::OnboardLoop& loop) {
+                    const apscr::onboard::OnboardLoop& loop, const apscr::link::RobotLink& link) {
   std::vector<double>& work_ms = ticks.work_ms;
   std::sort(work_ms.begin(), work_ms.end());
   const double median = work_ms.empty() ? 0.0 : work_ms[work_ms.size() / 2];
@@ -934,6 +934,19 @@ void logExitSummary(TickStats& ticks, const OnboardCommandLine& values,
                        work_ms.size(), median, worst,
                        static_cast<unsigned long long>(ticks.overruns),
                        static_cast<long long>(values.options.loop_period.count()));
+  // What each part of the robot cost, for an integrator sizing the robot's computer.
+  apscr::onboard::logf(apscr::onboard::LogLevel::Info, "CPU (percent of one core): %s",
+                       loop.cpuUse().summary().c_str());
+  const apscr::link::LinkCounters c = link.counters();
+  apscr::onboard::logf(
+      apscr::onboard::LogLevel::Info,
+      "link: %llu commands, %llu teleoperation samples, %llu refused by the field checks, "
+      "%llu without a known sender; %llu pings answered, %llu answers not written",
+      static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.teleop),
+      static_cast<unsigned long long>(c.dropped_bad),
+      static_cast<unsigned long long>(c.dropped_unresolved),
+      static_cast<unsigned long long>(c.pings),
+      static_cast<unsigned long long>(c.pongs_not_written));
   if (board) {
     const apscr::hardware::BusStats& b = board->stats();
     apscr::onboard::logf(
@@ -1043,7 +1056,7 @@ int run(OnboardCommandLine& values, const CameraChoice& choice,
   }
   safe_on_exit.write();
   service.stopping();
-  logExitSummary(ticks, values, devices.board.get(), loop);
+  logExitSummary(ticks, values, devices.board.get(), loop, link);
   if (frames) closeFrameRecording(*frames);
   if (values.dry_run) printDryRunSummary(devices.simulated.get(), loop, devices.plant_clock);
   return 0;

@@ -215,6 +215,13 @@ SensorsPanel::SensorsPanel(QWidget* parent) : QWidget(parent) {
   table_ = readOnlyTable(this, {"Sensor", "State", "Reading", "Age", "Faults"}, 0);
   table_->setToolTip("Faults: how often the sensor went invalid or stale since the robot started");
   root->addWidget(table_, 1);
+  cpu_ = new QLabel("Robot CPU: not reported", this);
+  cpu_->setObjectName("robot_cpu");
+  cpu_->setWordWrap(true);
+  cpu_->setToolTip(
+      "The onboard program's CPU since the last sensor-health sample, in percent of one core, "
+      "by subsystem: what the cameras and the localization cost the robot's computer");
+  root->addWidget(cpu_);
 }
 
 void SensorsPanel::show(
@@ -241,6 +248,10 @@ void SensorsPanel::show(
                           : ok == health->first.sensors.size()
                               ? "background:#1f7a3a; color:white;"
                               : "background:#a11d1d; color:white;");
+  cpu_->setText(health->first.cpu.measured()
+                    ? "Robot CPU (percent of one core): " +
+                          QString::fromStdString(health->first.cpu.summary())
+                    : QString("Robot CPU: not reported (a robot from before it was sent)"));
   table_->setRowCount(static_cast<int>(rows.size()));
   for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
     const widgets::model::SensorRow& row = rows[static_cast<std::size_t>(r)];

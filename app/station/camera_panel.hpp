@@ -84,6 +84,7 @@ class SensorsPanel : public QWidget {
  private:
   QLabel* summary_ = nullptr;
   QTableWidget* table_ = nullptr;
+  QLabel* cpu_ = nullptr;  ///< the robot's CPU by subsystem, from the same sample
   std::int64_t shown_ns_ = -1;
 };
 

@@ -149,7 +149,10 @@ void CameraWorker::runFreeCeiling() {
     std::optional<localization::CameraFrame> frame;
     std::optional<CeilingResult> result;
     try {
-      frame = ceiling_source_->grab(poll);
+      {
+        const ScopedCpu cpu(options_.cpu, core::CpuSubsystem::CeilingCapture);
+        frame = ceiling_source_->grab(poll);
+      }
       if (frame) {
         std::optional<localization::CameraModel> camera;
         {
@@ -157,6 +160,7 @@ void CameraWorker::runFreeCeiling() {
           camera = std::exchange(new_camera_, std::nullopt);
         }
         if (camera) useCamera(*camera);
+        const ScopedCpu cpu(options_.cpu, core::CpuSubsystem::CeilingDetection);
         result = processCeiling(std::move(*frame));
         silent_since = std::chrono::steady_clock::now();
       } else if (std::chrono::steady_clock::now() - silent_since >= options_.grab_timeout) {
@@ -180,7 +184,11 @@ void CameraWorker::runFreeCeiling() {
 }
 
 CeilingResult CameraWorker::ceiling(const Request& r) {
-  std::optional<localization::CameraFrame> frame = ceiling_source_->grab(options_.grab_timeout);
+  std::optional<localization::CameraFrame> frame;
+  {
+    const ScopedCpu cpu(options_.cpu, core::CpuSubsystem::CeilingCapture);
+    frame = ceiling_source_->grab(options_.grab_timeout);
+  }
   if (!frame) {
     CeilingResult out;
     out.fix.robot_ns = r.stamp_ns;
@@ -188,6 +196,7 @@ CeilingResult CameraWorker::ceiling(const Request& r) {
         "ceiling camera (" + ceiling_source_->describe() + "): " + ceiling_source_->lastError();
     return out;
   }
+  const ScopedCpu cpu(options_.cpu, core::CpuSubsystem::CeilingDetection);
   return processCeiling(std::move(*frame));
 }
 
@@ -286,11 +295,16 @@ ForwardResult CameraWorker::forward(const Request& r) {
     odometry_->reset();
     last_forward_.reset();
   }
-  std::optional<localization::RgbdFrame> frame = forward_source_->grab(options_.grab_timeout);
+  std::optional<localization::RgbdFrame> frame;
+  {
+    const ScopedCpu cpu(options_.cpu, core::CpuSubsystem::ForwardCapture);
+    frame = forward_source_->grab(options_.grab_timeout);
+  }
   if (!frame) {
     last_forward_.reset();  // a frame lost: the next one starts over
     return out;
   }
+  const ScopedCpu cpu(options_.cpu, core::CpuSubsystem::Odometry);
   out.frame = true;
   out.stamp_ns = frame->stamp_ns;
   if (frame->discontinuity) {  // nothing to match across: start over with this frame

@@ -37,6 +37,7 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link
             o.landmarks = options.landmarks;
             o.attitude = &attitude_;
             o.keep_full_frames = cameras.frames != nullptr;
+            o.cpu = &cpu_;
             // Each fix goes to the station the moment it is made (a DDS write is thread-safe).
             o.on_fix = [this](const core::LocalizationFix& fix) {
               if (const core::Status s = link_.publishFix(fix); !s.ok()) {
@@ -53,7 +54,14 @@ OnboardLoop::OnboardLoop(const OnboardOptions& options, RobotSystem& robot, link
         o.ceiling_camera = camera_sources_.ceiling != nullptr;
         o.forward_camera = camera_sources_.forward != nullptr;
         return o;
-      }()) {}
+      }()) {
+  cpu_start_ = cpu_.totals(core::toNanoseconds(wall_clock_.now()));
+  cpu_sampled_ = cpu_start_;
+}
+
+core::CpuUse OnboardLoop::cpuUse() const {
+  return CpuBudget::use(cpu_start_, cpu_.totals(core::toNanoseconds(wall_clock_.now())));
+}
 
 void OnboardLoop::setCamera(const localization::CameraModel& camera) { cameras_.setCamera(camera); }
 
@@ -233,6 +241,7 @@ void OnboardLoop::takeCameraResults() {
     std::optional<localization::FixOutcome> outcome;
     if (last_fix_.ok && (!last_fused_fix_ns_ || last_fix_.robot_ns > *last_fused_fix_ns_)) {
       last_fused_fix_ns_ = last_fix_.robot_ns;
+      const ScopedCpu cpu(&cpu_, core::CpuSubsystem::Fusion);
       outcome = localization_.onFix(last_fix_);
     }
     if (camera_sources_.frames != nullptr && r.frame) {
@@ -250,7 +259,10 @@ void OnboardLoop::takeCameraResults() {
   for (const ForwardResult& r : cameras_.takeForward()) {
     if (!r.frame) continue;  // lost: the camera's health shows it by the frame's age
     sensors_.cameraFrame(behaviors::Camera::Forward, core::fromNanoseconds(r.stamp_ns));
-    localization_.onVisualOdometry(r.stamp_ns, r.ok, r.restarted, r.world_from_camera, r.inliers);
+    {
+      const ScopedCpu cpu(&cpu_, core::CpuSubsystem::Fusion);
+      localization_.onVisualOdometry(r.stamp_ns, r.ok, r.restarted, r.world_from_camera, r.inliers);
+    }
     if (r.preview) {
       const RgbdPreview& p = *r.preview;
       if (const core::Status s = link_.publishRgbdPreview(p.gray.data(), p.depth.data(), p.width,
@@ -389,12 +401,18 @@ bool OnboardLoop::answerCommands() {
 }
 
 void OnboardLoop::answerCommandsNow() {
+  const ScopedCpu cpu(&cpu_, core::CpuSubsystem::LinkAndLoop);
   if (answerCommands()) {
     publishState(robotStatus(robot_, clock_.now(), sensors_.health().summary()));
   }
 }
 
 void OnboardLoop::iterate() {
+  // This thread's CPU in this loop, less what the controller and the fusion claimed of it, is
+  // the link's and the loop's own.
+  const std::chrono::nanoseconds thread_start = CpuBudget::threadCpu();
+  const std::chrono::nanoseconds claimed_start =
+      cpu_.spent(core::CpuSubsystem::Controller) + cpu_.spent(core::CpuSubsystem::Fusion);
   const core::SteadyTime wall_now = wall_clock_.now();
   const std::chrono::nanoseconds elapsed = loopElapsed(wall_now);
 
@@ -424,6 +442,9 @@ void OnboardLoop::iterate() {
   requestCameraFrames(fused, core::toNanoseconds(now));
   publishOutputs(fused, now, changed);
   ++loops_;
+  const std::chrono::nanoseconds claimed = cpu_.spent(core::CpuSubsystem::Controller) +
+                                           cpu_.spent(core::CpuSubsystem::Fusion) - claimed_start;
+  cpu_.add(core::CpuSubsystem::LinkAndLoop, CpuBudget::threadCpu() - thread_start - claimed);
 }
 
 std::chrono::nanoseconds OnboardLoop::loopElapsed(core::SteadyTime wall_now) {
@@ -519,6 +540,7 @@ bool OnboardLoop::superviseLink(core::SteadyTime wall_now, bool radio_down) {
 }
 
 void OnboardLoop::runControlTicks(std::chrono::nanoseconds elapsed, bool connected) {
+  const ScopedCpu cpu(&cpu_, core::CpuSubsystem::Controller);
   plant_debt_ +=
       std::chrono::duration_cast<core::Duration>(std::chrono::duration<double, std::nano>(
           static_cast<double>(core::Duration(elapsed).count()) * options_.time_scale));
@@ -592,7 +614,12 @@ void OnboardLoop::publishOutputs(const core::Pose2WithCovariance& fused, core::S
   // Every sensor, from the frame the controller last read: at once on a change, else 2 Hz.
   if (sensors_.update(robot_.lastSensors(), now) ||
       loops_ % static_cast<std::uint64_t>(options_.sensor_health_every_loops) == 0) {
-    if (const core::Status s = link_.publishSensorHealth(sensors_.health()); !s.ok()) {
+    // With the CPU by subsystem since the last sample (wall clock): what the cameras cost now.
+    core::SensorHealth health = sensors_.health();
+    const CpuBudget::Totals cpu_now = cpu_.totals(core::toNanoseconds(wall_clock_.now()));
+    health.cpu = CpuBudget::use(cpu_sampled_, cpu_now);
+    cpu_sampled_ = cpu_now;
+    if (const core::Status s = link_.publishSensorHealth(health); !s.ok()) {
       health_problem_.report("the sensor health was not published: " + s.message());
     } else {
       health_problem_.clear("the sensor health is published again");

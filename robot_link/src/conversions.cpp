@@ -514,6 +514,10 @@ std::optional<core::RobotEvent> fromWire(const apscr_msg_RobotEvent& m) {
   return e;
 }
 
+static_assert(sizeof(apscr_msg_SensorHealth::cpu_percent) / sizeof(float) ==
+                  core::kCpuSubsystemCount,
+              "the IDL's cpu_percent has one entry per core::CpuSubsystem");
+
 std::optional<apscr_msg_SensorHealth> toWire(const core::SensorHealth& h) {
   apscr_msg_SensorHealth m{};
   if (h.sensors.size() > std::size(m.sensors)) return std::nullopt;
@@ -529,6 +533,8 @@ std::optional<apscr_msg_SensorHealth> toWire(const core::SensorHealth& h) {
     w.limit_s = s.limit_s;
     w.faults = s.faults;
   }
+  for (std::size_t i = 0; i < core::kCpuSubsystemCount; ++i) m.cpu_percent[i] = h.cpu.percent[i];
+  m.cpu_total_percent = h.cpu.total_percent;
   return m;
 }
 
@@ -549,6 +555,15 @@ std::optional<core::SensorHealth> fromWire(const apscr_msg_SensorHealth& m) {
     s.age_s = w.age_s;
     s.limit_s = w.limit_s;
     s.faults = w.faults;
+  }
+  // Percent of one core: at most every core of a large machine, never negative or NaN.
+  constexpr float kMaxPercent = 100.0F * 1024.0F;
+  const auto valid = [&](float p) { return std::isfinite(p) && p >= 0.0F && p <= kMaxPercent; };
+  if (!valid(m.cpu_total_percent)) return std::nullopt;
+  h.cpu.total_percent = m.cpu_total_percent;
+  for (std::size_t i = 0; i < core::kCpuSubsystemCount; ++i) {
+    if (!valid(m.cpu_percent[i])) return std::nullopt;
+    h.cpu.percent[i] = m.cpu_percent[i];
   }
   return h;
 }

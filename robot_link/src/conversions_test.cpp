@@ -343,6 +343,33 @@ TEST(WireChecks, SensorHealthRoundTripsAndRefusesOversizeCountsUnknownStatesAndB
   EXPECT_FALSE(toWire(h).has_value());
 }
 
+TEST(WireChecks, TheRobotsCpuTravelsWithTheSensorHealthAndABadFigureIsRefused) {
+  core::SensorHealth h;
+  h.stamp_ns = 7;
+  h.sensors = {{"ceiling_camera", core::SensorState::Ok, 9.5, 0.02, 1.0, 0}};
+  h.cpu.total_percent = 23.5F;
+  h.cpu.percent[static_cast<std::size_t>(core::CpuSubsystem::CeilingDetection)] = 11.25F;
+  h.cpu.percent[static_cast<std::size_t>(core::CpuSubsystem::Odometry)] = 7.5F;
+  const auto wire = toWire(h);
+  ASSERT_TRUE(wire.has_value());
+  const auto back = fromWire(*wire);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_TRUE(back->cpu.measured());
+  EXPECT_FLOAT_EQ(back->cpu.total_percent, 23.5F);
+  EXPECT_FLOAT_EQ(back->cpu.of(core::CpuSubsystem::CeilingDetection), 11.25F);
+  EXPECT_FLOAT_EQ(back->cpu.of(core::CpuSubsystem::Odometry), 7.5F);
+  EXPECT_FLOAT_EQ(back->cpu.of(core::CpuSubsystem::Controller), 0.0F);
+  for (const float bad : {std::numeric_limits<float>::quiet_NaN(),
+                          std::numeric_limits<float>::infinity(), -1.0F, 1.0e9F}) {
+    apscr_msg_SensorHealth m = *wire;
+    m.cpu_percent[3] = bad;
+    EXPECT_FALSE(fromWire(m).has_value()) << bad;
+    m = *wire;
+    m.cpu_total_percent = bad;
+    EXPECT_FALSE(fromWire(m).has_value()) << bad;
+  }
+}
+
 // A recording made before "Moving Forward" became the go after preheat: its schema names wire
 // value 1 CMD_CONFIRM_PREHEAT and 0 CMD_MOVING_FORWARD, and the robot's answers name the
 // commands so. The review shows today's names for both.
@@ -474,6 +501,69 @@ TEST(OldRecordings, AStateFromBeforeTheMovePolicyIsStillRead) {
   EXPECT_FALSE(damaged);
   EXPECT_EQ(reviewedStates(today, bytes, damaged), 0U);
   EXPECT_TRUE(damaged) << "a short state under today's schema is damage, not read";
+}
+
+// A sensor-health sample recorded before the CPU figures were appended is their nine floats
+// short: the review reads its sensors (the CPU not measured) when the recording's schema is
+// the older one, and reads nothing of it under today's.
+std::optional<core::SensorHealth> reviewedHealth(const std::string& idl,
+                                                 const std::vector<std::uint8_t>& bytes) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("apscr_old_health_" + std::to_string(getpid()) + ".mcap");
+  constexpr std::uint64_t kAt = 1'700'000'000'000'000'000ULL;
+  {
+    auto writer = recording::McapWriter::create(path.string());
+    EXPECT_TRUE(writer.ok());
+    if (!writer.ok()) return std::nullopt;
+    const auto schema = (*writer)->addSchema(topicTypeName(Topic::SensorHealth), "omgidl", idl);
+    const auto channel = (*writer)->addChannel(*schema, topicName(Topic::SensorHealth), "cdr");
+    EXPECT_TRUE((*writer)->write(*channel, 1, kAt, kAt, bytes).ok());
+    // A review needs the robot's state channel to take the file for a session.
+    const apscr_msg_RobotState state = toWire(core::RobotStatus{});
+    const auto state_schema = (*writer)->addSchema(topicTypeName(Topic::RobotState), "omgidl", idl);
+    const auto state_channel =
+        (*writer)->addChannel(*state_schema, topicName(Topic::RobotState), "cdr");
+    EXPECT_TRUE(
+        (*writer)
+            ->write(*state_channel, 1, kAt, kAt, encodeCdr(apscr_msg_RobotState_desc, &state))
+            .ok());
+    EXPECT_TRUE((*writer)->close().ok());
+  }
+  std::optional<core::SensorHealth> health;
+  auto review = SessionReview::open(path.string());
+  EXPECT_TRUE(review.ok()) << review.status().message();
+  const std::atomic<bool> cancel{false};
+  if (review.ok() && (*review)->index({}, cancel).ok()) {
+    const ReviewSnapshot snap = (*review)->at(kAt + 1);
+    if (snap.sensor_health) health = snap.sensor_health->first;
+  }
+  std::filesystem::remove(path);
+  return health;
+}
+
+TEST(OldRecordings, ASensorHealthFromBeforeTheCpuFiguresIsStillRead) {
+  core::SensorHealth h;
+  h.stamp_ns = 99;
+  h.sensors = {{"torch_gap_m", core::SensorState::Ok, 0.01, 0.02, 0.05, 0}};
+  const auto msg = toWire(h);
+  ASSERT_TRUE(msg.has_value());
+  std::vector<std::uint8_t> bytes = encodeCdr(apscr_msg_SensorHealth_desc, &*msg);
+  ASSERT_GT(bytes.size(), 36U);
+  bytes.resize(bytes.size() - 9 * sizeof(float));  // the older type ended with the sensors
+  const std::string today = SessionRecorder::idlText();
+  std::string older = today;
+  for (const std::string member : {"float cpu_percent[8];", "float cpu_total_percent;"}) {
+    const auto at = older.find(member);
+    ASSERT_NE(at, std::string::npos) << member;
+    older.erase(at, member.size());
+  }
+  const auto old = reviewedHealth(older, bytes);
+  ASSERT_TRUE(old.has_value());
+  ASSERT_EQ(old->sensors.size(), 1U);
+  EXPECT_EQ(old->sensors[0].name, "torch_gap_m");
+  EXPECT_FALSE(old->cpu.measured());
+  EXPECT_FALSE(reviewedHealth(today, bytes).has_value())
+      << "a short sample under today's schema is not read";
 }
 
 }  // namespace

@@ -276,10 +276,16 @@ dds_return_t takeSensorHealth(dds_entity_t reader, const Sink& sink) {
                          {"limit_s", s.limit_s},
                          {"faults", s.faults}});
     }
+    json cpu = {{"total_percent", h->cpu.total_percent}};
+    for (std::size_t i = 0; i < core::kCpuSubsystemCount; ++i) {
+      cpu[std::string(core::cpuSubsystemName(static_cast<core::CpuSubsystem>(i)))] =
+          h->cpu.percent[i];
+    }
     sink.out({{"stamp_ns", h->stamp_ns},
               {"ok", h->okCount()},
               {"summary", h->summary()},
-              {"sensors", std::move(sensors)}});
+              {"sensors", std::move(sensors)},
+              {"cpu_percent", std::move(cpu)}});
   });
 }
 

@@ -48,6 +48,9 @@ struct SessionReview::Impl {
   /// The recording's RobotState schema is the one before `confirm_each_move` was appended (its
   /// last member): such a state is that one boolean short, and is read with it false.
   bool state_without_policy = false;
+  /// The recording's SensorHealth schema is the one before the CPU figures were appended: such
+  /// a sample is 36 bytes short (nine floats), read with them zero (not measured).
+  bool health_without_cpu = false;
 
   Impl(std::string p, recording::McapReader r) : path(std::move(p)), reader(std::move(r)) {
     damage = reader.summary().damage;
@@ -59,6 +62,12 @@ struct SessionReview::Impl {
           schema->second.data.find("positioning;") != std::string::npos &&
           schema->second.data.find("confirm_each_move;") == std::string::npos) {
         state_without_policy = true;
+      }
+      if (c.topic == detail::topicName(detail::Topic::SensorHealth) &&
+          schema != summary.schemas.end() &&
+          schema->second.data.find("SensorStatus sensors[32];") != std::string::npos &&
+          schema->second.data.find("cpu_total_percent;") == std::string::npos) {
+        health_without_cpu = true;
       }
     }
   }
@@ -198,8 +207,14 @@ ReviewSnapshot SessionReview::at(TimeNs t) const {
   }
   if (health.seen) {
     apscr_msg_SensorHealth msg{};
-    if (detail::decodeCdrAs(detail::topicDescriptor(detail::Topic::SensorHealth), health.bytes, msg,
-                            scratch)) {
+    const dds_topic_descriptor_t* desc = detail::topicDescriptor(detail::Topic::SensorHealth);
+    bool decoded = detail::decodeCdrAs(desc, health.bytes, msg, scratch);
+    if (!decoded && impl_->health_without_cpu) {
+      std::vector<std::uint8_t> padded = health.bytes;
+      padded.resize(padded.size() + 9 * sizeof(float), 0);  // cpu_percent[8], cpu_total_percent
+      decoded = detail::decodeCdrAs(desc, padded, msg, scratch);
+    }
+    if (decoded) {
       if (auto h = detail::fromWire(msg)) s.sensor_health = std::make_pair(*h, steadyOf(health.at));
     }
   }

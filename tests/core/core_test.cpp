@@ -1,4 +1,5 @@
 #include "apscr/core/commands.hpp"
+#include "apscr/core/cpu_use.hpp"
 #include "apscr/core/pose2.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/core/time.hpp"
@@ -135,4 +136,22 @@ TEST(Pose2, InverseAndBetweenUndoComposition) {
   EXPECT_NEAR(seen.x_m, d.x_m, 1e-12);
   EXPECT_NEAR(seen.y_m, d.y_m, 1e-12);
   EXPECT_NEAR(seen.yaw_rad, d.yaw_rad, 1e-12);  // across the +-pi wrap too (2.9 + 0.7)
+}
+
+TEST(CpuUse, TheSummaryNamesEverySubsystemAndSaysWhenNothingWasMeasured) {
+  apscr::core::CpuUse u;
+  EXPECT_FALSE(u.measured());
+  EXPECT_EQ(u.summary(), "not measured");
+  u.total_percent = 12.34F;
+  u.percent[static_cast<std::size_t>(apscr::core::CpuSubsystem::CeilingDetection)] = 4.06F;
+  u.percent[static_cast<std::size_t>(apscr::core::CpuSubsystem::Controller)] = 1.2F;
+  u.percent[static_cast<std::size_t>(apscr::core::CpuSubsystem::Odometry)] = 0.01F;
+  EXPECT_EQ(u.summary(),
+            "total 12.3 %: controller 1.2 %, link and loop 0.0 %, fusion 0.0 %, ceiling capture "
+            "0.0 %, ceiling detection and solve 4.1 %, forward capture 0.0 %, odometry 0.0 %, "
+            "other threads 0.0 %");
+  for (std::size_t i = 0; i < apscr::core::kCpuSubsystemCount; ++i) {
+    EXPECT_NE(apscr::core::cpuSubsystemName(static_cast<apscr::core::CpuSubsystem>(i)), "unknown")
+        << i;
+  }
 }

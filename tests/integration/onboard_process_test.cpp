@@ -464,6 +464,36 @@ TEST_F(OnboardProcess, PublishesLandmarkFixesThatAgreeWithTheFusedPose) {
   EXPECT_GE(compared, 10);
 }
 
+// The sensor-health sample says what the robot's CPU went to: with the simulated ceiling and
+// forward cameras, the rendering, the landmark detection and the odometry each cost something,
+// and the parts add up to no more than the whole.
+TEST_F(OnboardProcess, TheSensorHealthSaysWhatTheCamerasCostTheRobotsCpu) {
+  start({});
+  std::optional<core::CpuUse> cpu;
+  const auto deadline = Clock::now() + milliseconds(15000);
+  while (Clock::now() < deadline) {
+    (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
+    if (const auto h = station_->latestSensorHealth();
+        h && h->first.cpu.measured() &&
+        h->first.cpu.of(core::CpuSubsystem::CeilingDetection) > 0.0F &&
+        h->first.cpu.of(core::CpuSubsystem::Odometry) > 0.0F) {
+      cpu = h->first.cpu;
+      break;
+    }
+  }
+  ASSERT_TRUE(cpu.has_value()) << "no sensor health with the cameras' CPU in 15 s";
+  for (const core::CpuSubsystem s :
+       {core::CpuSubsystem::Controller, core::CpuSubsystem::LinkAndLoop,
+        core::CpuSubsystem::CeilingCapture, core::CpuSubsystem::ForwardCapture}) {
+    EXPECT_GT(cpu->of(s), 0.0F) << core::cpuSubsystemName(s) << ": " << cpu->summary();
+  }
+  float sum = 0.0F;
+  for (const float p : cpu->percent) sum += p;
+  EXPECT_LE(sum, cpu->total_percent * 1.01F + 0.1F) << cpu->summary();
+  EXPECT_LT(cpu->total_percent, 200.0F) << cpu->summary();  // two cores at most
+  EXPECT_EQ(onboard_->stop(), 0);
+}
+
 // The published pose is the fusion of wheels, forward-camera odometry and landmark fixes; its
 // health says so while the robot drives.
 TEST_F(OnboardProcess, PublishesTheFusedPoseWithItsLocalizationHealth) {

@@ -241,6 +241,22 @@ TEST_F(RobotConfig, EveryNumberOptionRefusesWhatIsNotAFiniteNumber) {
   EXPECT_EQ(text.find("finite"), std::string::npos) << text;
 }
 
+// The exit summary says what the run cost by subsystem, the cameras' work among it.
+TEST_F(RobotConfig, TheExitSummarySaysTheCpuBySubsystem) {
+  const auto run = test::runCommand(onboard("--sim --duration 3"));
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  const std::size_t at = run.stderr_text.find("CPU (percent of one core): total ");
+  ASSERT_NE(at, std::string::npos) << run.stderr_text;
+  const std::string line = run.stderr_text.substr(at, run.stderr_text.find('\n', at) - at);
+  for (const char* part : {"controller ", "link and loop ", "ceiling capture ",
+                           "ceiling detection and solve ", "odometry "}) {
+    EXPECT_NE(line.find(part), std::string::npos) << part << " not in: " << line;
+  }
+  // And what the link did, the ping answers it could not write among it.
+  EXPECT_NE(run.stderr_text.find("pings answered, 0 answers not written"), std::string::npos)
+      << run.stderr_text;
+}
+
 // The cutting tables and the safety limits come from the configuration too: a table that does
 // not read is refused naming its file and line; a limit out of its range, naming the key.
 TEST_F(RobotConfig, TablesAndLimitsAreReadFromTheFileAndABadOneIsRefused) {

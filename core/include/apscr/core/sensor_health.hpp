@@ -1,5 +1,7 @@
 #pragma once
 
+#include "apscr/core/cpu_use.hpp"
+
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -31,6 +33,9 @@ struct SensorStatus {
 struct SensorHealth {
   std::int64_t stamp_ns = 0;  ///< the robot's clock
   std::vector<SensorStatus> sensors;
+  /// The onboard program's CPU by subsystem since it started (not measured: all zero, as in
+  /// recordings from before it was sent).
+  CpuUse cpu;
 
   [[nodiscard]] std::size_t okCount() const;
   /// "all 27 sensors ok", or the ones that are not ("torch_gap_m invalid, ceiling_camera

@@ -9,6 +9,7 @@
 #include "apscr/localization/pose_solver.hpp"
 #include "apscr/localization/rgbd_odometry.hpp"
 #include "apscr/onboard/attitude_history.hpp"
+#include "apscr/onboard/cpu_budget.hpp"
 
 #include <atomic>
 #include <condition_variable>
@@ -98,6 +99,9 @@ struct CameraWorkerOptions {
   /// result waits for the control loop (the robot publishes it then: the loop's period would
   /// add up to 20 ms to every fix the station sees). Must be quick and thread-safe.
   std::function<void(const core::LocalizationFix&)> on_fix;
+  /// Where the worker's threads add the CPU of capture, detection and solve, and odometry
+  /// (null: not measured). Must outlive the worker.
+  CpuBudget* cpu = nullptr;
 };
 
 /// The cameras' work off the control loop's thread: taking the frames from the camera sources,

@@ -8,6 +8,7 @@
 #include "apscr/localization/landmark_map.hpp"
 #include "apscr/onboard/attitude_history.hpp"
 #include "apscr/onboard/camera_worker.hpp"
+#include "apscr/onboard/cpu_budget.hpp"
 #include "apscr/onboard/localization_pipeline.hpp"
 #include "apscr/onboard/log.hpp"
 #include "apscr/onboard/robot_system.hpp"
@@ -96,6 +97,9 @@ class OnboardLoop {
   [[nodiscard]] core::SteadyTime startTime() const { return start_; }
   /// Uses another camera file from the next frame on. Called from the loop's thread.
   void setCamera(const localization::CameraModel& camera);
+  /// The program's CPU by subsystem since the loop was made (the exit summary's figures), in
+  /// percent of one core over the wall clock's time.
+  [[nodiscard]] core::CpuUse cpuUse() const;
 
  private:
   void publishState(const core::RobotStatus& status);
@@ -143,6 +147,11 @@ class OnboardLoop {
   WheelOdometry wheels_;
   /// The inclinometer's readings, for each ceiling frame's solve (constructed before cameras_).
   AttitudeHistory attitude_;
+  /// CPU by subsystem: this thread's and the camera worker's (before cameras_, whose threads
+  /// add to it); the totals at the start and at the last sensor-health sample.
+  CpuBudget cpu_;
+  CpuBudget::Totals cpu_start_;
+  CpuBudget::Totals cpu_sampled_;
   /// Fixes the worker could not publish (counted on its thread, logged by the loop's);
   /// before cameras_, whose threads count into it, so it outlives them.
   std::atomic<std::uint64_t> fix_problem_failures_{0};
