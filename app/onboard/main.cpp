@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -1003,6 +1004,26 @@ int run(OnboardCommandLine& values, const CameraChoice& choice,
         const apscr::behaviors::CuttingTables& tables) {
   const apscr::link::ResolvedDdsConfig dds = apscr::link::resolveDdsConfig(values.link_config);
   if (const ExitCode code = checkLinkSecurity(values, dds)) return *code;
+  // The end-to-end latency trace: the moment each emergency stop's safe outputs were written.
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> stop_trace(
+      values.stop_trace.empty() ? nullptr : std::fopen(values.stop_trace.c_str(), "a"),
+      [](std::FILE* f) { return f != nullptr ? std::fclose(f) : 0; });
+  if (!values.stop_trace.empty()) {
+    if (!stop_trace) {
+      apscr::onboard::logf(apscr::onboard::LogLevel::Error, "--stop-trace %s: cannot be written",
+                           values.stop_trace.c_str());
+      return 2;
+    }
+    values.options.on_emergency_stop =
+        [f = stop_trace.get()](const apscr::core::OperatorCommand& c) {
+          const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                              std::chrono::steady_clock::now().time_since_epoch())
+                              .count();
+          std::fprintf(f, "%s %lld\n", c.command_id.c_str(), static_cast<long long>(ns));
+          std::fflush(f);
+        };
+  }
+
   const apscr::localization::CameraModel true_camera = readCameraAndMap(values);
 
   // What the loop drives: the I/O board over Modbus, or the built-in simulator.

@@ -58,6 +58,7 @@ struct OnboardCommandLine {
   bool dry_run = false;
   double max_plant_s = 4.0 * 3600.0;
   double duration_s = 0.0;
+  std::string stop_trace;  ///< --stop-trace: a line per emergency stop carried out
 
   // The cameras.
   std::string true_camera_file;

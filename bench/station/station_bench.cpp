@@ -56,7 +56,9 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -195,12 +197,53 @@ Latency summarise(std::vector<double> ms, int lost) {
 struct Arrival {
   Clock::time_point at;    // seen by the watching reader
   Clock::time_point sent;  // stamped by the sender before its write
+  std::string command_id;  // for the robot's own trace of carrying it out
 };
+
+// One stop pressed: when the press began and the command it sent (from the wire).
+struct Pressed {
+  Clock::time_point t0;
+  std::string command_id;
+};
+
+// The robot's trace of the stops it carried out (apscr-onboard --stop-trace): by command id,
+// the moment its safe outputs were written, on this machine's monotonic clock (the bench's).
+std::map<std::string, Clock::time_point> readStopTrace(const std::filesystem::path& path) {
+  std::map<std::string, Clock::time_point> done;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t space = line.rfind(' ');
+    if (space == std::string::npos) continue;
+    try {
+      done[line.substr(0, space)] =
+          Clock::time_point(std::chrono::nanoseconds(std::stoll(line.substr(space + 1))));
+    } catch (const std::exception&) {
+      // a line cut short by the robot's exit: not a stop carried out
+    }
+  }
+  return done;
+}
+
+// From each press to the robot's safe outputs; a stop the robot never carried out is lost.
+std::vector<double> toRobot(const std::vector<Pressed>& pressed,
+                            const std::map<std::string, Clock::time_point>& done, int& lost) {
+  std::vector<double> ms;
+  for (const Pressed& p : pressed) {
+    const auto it = done.find(p.command_id);
+    if (it == done.end()) {
+      ++lost;
+      continue;
+    }
+    ms.push_back(std::chrono::duration<double, std::milli>(it->second - p.t0).count());
+  }
+  return ms;
+}
 
 class WireWatch {
  public:
   explicit WireWatch(const apscr::link::LinkConfig& config)
-      : monitor_(config, std::vector<std::string>{"apscr_command"}), thread_([this] { run(); }) {}
+      : monitor_(config, std::vector<std::string>{"apscr_emergency_stop", "apscr_command"}),
+        thread_([this] { run(); }) {}
   ~WireWatch() {
     stop_.store(true);
     thread_.join();
@@ -241,14 +284,20 @@ class WireWatch {
       const auto now = Clock::now();
       std::vector<std::string> json;
       monitor_.poll(&json);
-      publishers_.store(monitor_.topics()[0].publishers);
+      // The stop's own topic (a robot of today has a reader on it, so every station writes
+      // its stops there; the commands topic carries them only for an older robot).
+      for (const apscr::link::TopicInfo& t : monitor_.topics()) {
+        if (t.name == "apscr_emergency_stop") publishers_.store(t.publishers);
+      }
       const bool more = !json.empty();
       {
         std::lock_guard lock(mutex_);
         for (const std::string& j : json) {
           // When the sender stamped it, just before its write: the moment it left.
-          const auto sent = nlohmann::json::parse(j).value("sent_ns", std::int64_t{0});
-          arrivals_.push_back({now, Clock::time_point(std::chrono::nanoseconds(sent))});
+          const nlohmann::json command = nlohmann::json::parse(j);
+          const auto sent = command.value("sent_ns", std::int64_t{0});
+          arrivals_.push_back({now, Clock::time_point(std::chrono::nanoseconds(sent)),
+                               command.value("command_id", std::string())});
         }
       }
       if (more) {
@@ -273,7 +322,7 @@ class WireWatch {
 // `run_events`, the GUI thread runs its event loop meanwhile (input through the X server).
 template <typename Send>
 void timeStop(WireWatch& wire, std::vector<double>& ms, int& lost, bool run_events, Send&& send,
-              std::vector<double>* to_write = nullptr) {
+              std::vector<double>* to_write, std::vector<Pressed>& pressed) {
   const std::size_t n = wire.count();
   const auto t0 = Clock::now();
   send();
@@ -281,6 +330,7 @@ void timeStop(WireWatch& wire, std::vector<double>& ms, int& lost, bool run_even
   if (const auto got =
           run_events ? wire.arrivalRunningEvents(n, deadline) : wire.arrival(n, deadline)) {
     ms.push_back(std::chrono::duration<double, std::milli>(got->at - t0).count());
+    pressed.push_back({t0, got->command_id});
     if (to_write != nullptr) {
       to_write->push_back(std::chrono::duration<double, std::milli>(got->sent - t0).count());
     }
@@ -310,7 +360,8 @@ int main(int argc, char** argv) {
     (help ? std::cout : std::cerr)
         << "station_bench: the station's targets in its real window, each against a peer\n"
            "measured in the same run (map fps with a million-point path vs a plain VTK\n"
-           "polyline; e-stop click and Escape to the wire vs a direct call; CPU and panel\n"
+           "polyline; e-stop click and Escape to the wire and to the robot's safe outputs vs a\n"
+           "direct call; CPU and panel\n"
            "rates with the demo running). Prints JSON lines, then a summary line.\n"
            "It clicks the e-stop through the X server: run it under Xvfb, or leave the mouse.\n"
            "Usage: station_bench [--quick]\n"
@@ -351,8 +402,14 @@ int main(int argc, char** argv) {
   config.domain_id = domain;
   config.partition = "station-bench-" + std::to_string(getpid());
   config.identity = "station-bench";
+  // The robot writes down the moment each stop's safe outputs were written: the far end of
+  // the emergency stop's path, from the operator's click to the robot's actuators.
+  const std::filesystem::path stop_trace =
+      std::filesystem::temp_directory_path() /
+      ("station-bench-stops-" + std::to_string(getpid()) + ".txt");
+  std::filesystem::remove(stop_trace);
   Child robot({onboard, "--sim", "--domain", std::to_string(domain), "--partition",
-               config.partition, "--speed-mps", "0.3"});
+               config.partition, "--speed-mps", "0.3", "--stop-trace", stop_trace.string()});
   std::optional<WireWatch> wire;
   double cpu_pct = 0.0;
   double refresh_hz = 0.0;
@@ -362,6 +419,9 @@ int main(int argc, char** argv) {
   Latency click_write;  // the input to the station's write: the command leaving the station
   Latency key_write;
   Latency direct_stop;
+  Latency click_robot;  // the input to the robot's safe outputs
+  Latency key_robot;
+  Latency call_robot;
   std::string input;
   const int trials = quick ? 30 : 300;
   {
@@ -453,6 +513,9 @@ int main(int argc, char** argv) {
     std::vector<double> clicked_write;  // from the input to the station's write
     std::vector<double> keyed_write;
     std::vector<double> called;
+    std::vector<Pressed> clicks;  // each press and its command, for the robot's trace
+    std::vector<Pressed> keys;
+    std::vector<Pressed> calls;
     int clicked_lost = 0;
     int keyed_lost = 0;
     int called_lost = 0;
@@ -463,20 +526,22 @@ int main(int argc, char** argv) {
         x->moveTo(at.x(), at.y());
         processEvents(10);
         timeStop(
-            *wire, clicked, clicked_lost, true, [&] { x->button(true); }, &clicked_write);
+            *wire, clicked, clicked_lost, true, [&] { x->button(true); }, &clicked_write, clicks);
         x->button(false);
         processEvents(10);
         timeStop(
-            *wire, keyed, keyed_lost, true, [&] { x->escape(true); }, &keyed_write);
+            *wire, keyed, keyed_lost, true, [&] { x->escape(true); }, &keyed_write, keys);
         x->escape(false);
       } else {
         timeStop(
             *wire, clicked, clicked_lost, false, [&] { QTest::mouseClick(estop, Qt::LeftButton); },
-            &clicked_write);
+            &clicked_write, clicks);
       }
       processEvents(10);
-      timeStop(*wire, called, called_lost, false,
-               [&] { (void)direct.sendCommand(apscr::core::CommandKind::EmergencyStop); });
+      timeStop(
+          *wire, called, called_lost, false,
+          [&] { (void)direct.sendCommand(apscr::core::CommandKind::EmergencyStop); }, nullptr,
+          calls);
       processEvents(10);
     }
     moving.stop();
@@ -500,7 +565,16 @@ int main(int argc, char** argv) {
     click_write = summarise(clicked_write, 0);
     key_write = summarise(keyed_write, 0);
     direct_stop = summarise(called, called_lost);
+    // The robot's end: its trace, read once every stop had time to arrive.
+    const auto done = readStopTrace(stop_trace);
+    int click_robot_lost = 0;
+    int key_robot_lost = 0;
+    int call_robot_lost = 0;
+    click_robot = summarise(toRobot(clicks, done, click_robot_lost), click_robot_lost);
+    key_robot = summarise(toRobot(keys, done, key_robot_lost), key_robot_lost);
+    call_robot = summarise(toRobot(calls, done, call_robot_lost), call_robot_lost);
   }
+  std::filesystem::remove(stop_trace);
   printLatency("estop_click_to_write", click_write, trials, input);
   printLatency("estop_click_to_wire", window_stop, trials, input);
   if (input == "xtest") {
@@ -508,6 +582,10 @@ int main(int argc, char** argv) {
     printLatency("estop_escape_key_to_wire", key_stop, trials, input);
   }
   printLatency("estop_call_to_wire", direct_stop, trials, "direct call");
+  printLatency("estop_click_to_robot_outputs_safe", click_robot, trials, input);
+  if (input == "xtest")
+    printLatency("estop_escape_key_to_robot_outputs_safe", key_robot, trials, input);
+  printLatency("estop_call_to_robot_outputs_safe", call_robot, trials, "direct call");
   std::cout << nlohmann::json{{"bench", "station_summary"},
                               {"map_fps_million_points", ours.fps},
                               {"map_fps_ratio_vs_plain_polyline", ours.fps / plain_fps},
@@ -525,8 +603,20 @@ int main(int argc, char** argv) {
                                direct_stop.median_ms > 0
                                    ? window_stop.median_ms / direct_stop.median_ms
                                    : 0.0},
-                              {"estop_target_ms", 5}}
+                              {"estop_target_ms", 5},
+                              {"estop_click_to_robot_outputs_safe_p99_ms", click_robot.p99_ms},
+                              {"estop_escape_key_to_robot_outputs_safe_p99_ms", key_robot.p99_ms},
+                              {"estop_call_to_robot_outputs_safe_p99_ms", call_robot.p99_ms},
+                              {"estop_robot_target_p99_ms", 15}}
                    .dump()
             << std::endl;
+  // A stop that never reached the wire or the robot's outputs is a failure, not a figure.
+  const int lost = window_stop.lost + key_stop.lost + direct_stop.lost + click_robot.lost +
+                   key_robot.lost + call_robot.lost;
+  if (lost > 0) {
+    std::fprintf(stderr,
+                 "station_bench: %d emergency stops were lost on their way (see \"lost\")\n", lost);
+    return 1;
+  }
   return 0;
 }

@@ -358,6 +358,10 @@ bool OnboardLoop::answerCommands() {
   for (const auto& command : link_.takeCommands()) {
     if (radio_down) continue;  // lost on the air
     const core::CommandAck ack = robot_.handle(command, clock_.now());
+    if (command.kind == core::CommandKind::EmergencyStop && !ack.duplicate &&
+        options_.on_emergency_stop) {
+      options_.on_emergency_stop(command);
+    }
     if (const core::Status s = link_.sendAck(ack); !s.ok()) {
       logf(LogLevel::Warning, "the answer to %s from %s was not sent: %s",
            command.command_id.c_str(), command.sender.c_str(), s.message().c_str());

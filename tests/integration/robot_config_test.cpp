@@ -208,6 +208,8 @@ TEST_F(RobotConfig, ACeilingCameraThatCannotBeUsedIsRefusedSayingWhy) {
            {"--sim --duration 1 --forward-camera-mount 0.75,0,nan,10", "--forward-camera-mount"},
            {"--sim --duration 1 --record-frames /nonexistent-apscr-frames",
             "--record-frames /nonexistent-apscr-frames: no such folder"},
+           {"--sim --duration 1 --stop-trace /nonexistent-apscr/stops.txt",
+            "--stop-trace /nonexistent-apscr/stops.txt: cannot be written"},
            {"--hardware modbus-tcp:127.0.0.1:1 --insecure --ceiling-camera aravis-fake",
             "--ceiling-camera aravis-fake needs --sim"}}) {
     const auto run = test::runCommand(onboard(args));

@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <optional>
 
@@ -64,6 +65,10 @@ struct OnboardOptions {
   /// ... and a forward RGB-D frame at most this often (0: none; the camera's period: every
   /// one, for `apscr odometry RECORDING.mcap`).
   std::chrono::milliseconds record_forward_every{0};
+  /// Called on the loop's thread the moment an emergency stop has been carried out (the safe
+  /// outputs written to the hardware), before it is acknowledged: the end-to-end latency trace
+  /// (apscr-onboard --stop-trace, station_bench). Must be quick. Null: nothing is called.
+  std::function<void(const core::OperatorCommand&)> on_emergency_stop;
 };
 
 /// The robot's cameras, each null when the robot has none (or runs without it).
