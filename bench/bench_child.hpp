@@ -18,10 +18,11 @@ namespace apscr::bench {
 
 class Child {
  public:
-  explicit Child(std::vector<std::string> argv) {
+  /// `stdout_path`: where its standard output goes (default: discarded).
+  explicit Child(std::vector<std::string> argv, const std::string& stdout_path = "/dev/null") {
     pid_ = fork();
     if (pid_ == 0) {
-      (void)std::freopen("/dev/null", "w", stdout);
+      (void)std::freopen(stdout_path.c_str(), "w", stdout);
       (void)std::freopen("/dev/null", "w", stderr);
       std::vector<char*> args;
       for (auto& a : argv) args.push_back(a.data());

@@ -50,16 +50,19 @@ OutputState outputState(const apscr::behaviors::ActuatorCommand& c, bool tripped
           c.drive_enable,   tripped};
 }
 
-void printState(const OutputState& s, double t_s) {
-  const nlohmann::json line = {{"t_s", t_s},
-                               {"outputs",
-                                {{"master_shutoff", s.master_shutoff},
-                                 {"lpg_valve", s.lpg_valve},
-                                 {"preheat_oxygen_valve", s.preheat_oxygen_valve},
-                                 {"cutting_oxygen_valve", s.cutting_oxygen_valve},
-                                 {"spark", s.spark},
-                                 {"drive_enable", s.drive_enable}}},
-                               {"watchdog_tripped", s.tripped}};
+void printState(const OutputState& s, double t_s, std::chrono::steady_clock::time_point at) {
+  const nlohmann::json line = {
+      {"t_s", t_s},
+      {"monotonic_ns",
+       std::chrono::duration_cast<std::chrono::nanoseconds>(at.time_since_epoch()).count()},
+      {"outputs",
+       {{"master_shutoff", s.master_shutoff},
+        {"lpg_valve", s.lpg_valve},
+        {"preheat_oxygen_valve", s.preheat_oxygen_valve},
+        {"cutting_oxygen_valve", s.cutting_oxygen_valve},
+        {"spark", s.spark},
+        {"drive_enable", s.drive_enable}}},
+      {"watchdog_tripped", s.tripped}};
   std::cout << line.dump() << std::endl;  // a line at a time: a reader acts on it at once
 }
 
@@ -84,8 +87,10 @@ constexpr char kDescription[] =
     "apscr-io-sim: the robot's I/O board, simulated. Serves the plant simulator as a Modbus\n"
     "device with the board's watchdog (every output safe by itself when the robot stops\n"
     "toggling it), and prints a JSON line on standard output whenever an output changes:\n"
-    "  {\"t_s\": ..., \"outputs\": {\"master_shutoff\": b, \"lpg_valve\": b, ...},\n"
-    "   \"watchdog_tripped\": b}\n\n"
+    "  {\"t_s\": ..., \"monotonic_ns\": ..., \"outputs\": {\"master_shutoff\": b, ...},\n"
+    "   \"watchdog_tripped\": b}\n"
+    "(monotonic_ns: this machine's monotonic clock when the outputs were applied; station_bench\n"
+    "times the emergency stop to it)\n\n"
     "Commands on standard input, one a line:\n"
     "  fault KIND SECONDS      a plant fault now (flame-loss, backfire, obstacle, ...)\n"
     "  bus drop SECONDS        the board vanishes (connections closed, no answers)\n"
@@ -295,7 +300,7 @@ std::chrono::steady_clock::time_point serveAndDrive(BoardSim& sim, const IoSimOp
   }
   const OutputState state = outputState(sim.board.applied(sim.tip_rad), sim.board.tripped());
   if (!loop.printed || *loop.printed != state) {
-    printState(state, apscr::core::toSeconds(sim.plant_now - sim.plant0));
+    printState(state, apscr::core::toSeconds(sim.plant_now - sim.plant0), after);
     loop.printed = state;
   }
   return after;

@@ -10,10 +10,10 @@ target_include_directories(station_bench PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(station_bench PRIVATE apscr_station_app Qt5::Test nlohmann_json::nlohmann_json
                       apscr_x_input ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS station_bench MODULES ${VTK_LIBRARIES})
-add_dependencies(station_bench apscr-onboard)
+add_dependencies(station_bench apscr-onboard apscr-io-sim)
 if(APSCR_BUILD_TESTS)
   add_test(NAME station_bench_runs COMMAND ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
-           $<TARGET_FILE:station_bench> --quick)
+           $<TARGET_FILE:station_bench> --quick --board-presses 10)
   set_tests_properties(station_bench_runs PROPERTIES LABELS bench TIMEOUT 240
     PASS_REGULAR_EXPRESSION "\"bench\":\"station_summary\"")
 endif()

@@ -239,6 +239,37 @@ std::vector<double> toRobot(const std::vector<Pressed>& pressed,
   return ms;
 }
 
+// The I/O board simulator's output lines (apscr-io-sim's standard output, into a file), read
+// as they are appended: each change of the outputs with the monotonic moment it was applied.
+class BoardLines {
+ public:
+  explicit BoardLines(std::filesystem::path path) : path_(std::move(path)) {}
+  // The newest drive_enable with its moment, after reading what was appended.
+  std::optional<std::pair<bool, Clock::time_point>> driveEnable() {
+    std::ifstream in(path_);
+    in.seekg(offset_);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (in.eof()) break;  // a line not finished yet: read again next time
+      offset_ += static_cast<std::streamoff>(line.size() + 1);
+      try {
+        const nlohmann::json j = nlohmann::json::parse(line);
+        last_ = std::make_pair(
+            j.at("outputs").at("drive_enable").get<bool>(),
+            Clock::time_point(std::chrono::nanoseconds(j.at("monotonic_ns").get<std::int64_t>())));
+      } catch (const std::exception&) {
+        // not an output line
+      }
+    }
+    return last_;
+  }
+
+ private:
+  std::filesystem::path path_;
+  std::streamoff offset_ = 0;
+  std::optional<std::pair<bool, Clock::time_point>> last_;
+};
+
 class WireWatch {
  public:
   explicit WireWatch(const apscr::link::LinkConfig& config)
@@ -347,31 +378,141 @@ void printLatency(const std::string& name, const Latency& l, int trials, const s
             << std::endl;
 }
 
+// 4. The emergency stop to the I/O board: the robot on apscr-io-sim over Modbus TCP on
+// loopback (as on a real robot, its board simulated), the window's stop clicked through the X
+// server while the board drives the drive's enable, timed to the moment the board applied it
+// off. Before each press a second station resets the stop; the board enables the drive again
+// (a reset never starts motion: enabled, nothing moves).
+Latency benchBoardStop(int presses, const std::filesystem::path& bin, int domain) {
+  const std::string tag = std::to_string(getpid());
+  const std::filesystem::path board_out =
+      std::filesystem::temp_directory_path() / ("station-bench-board-" + tag + ".jsonl");
+  const int port = 20000 + static_cast<int>(getpid() % 20000);
+  Child board({(bin / "apscr-io-sim").string(), "--tcp", "127.0.0.1:" + std::to_string(port)},
+              board_out.string());
+  BoardLines lines(board_out);
+  QElapsedTimer wait;
+  wait.start();
+  while (wait.elapsed() < 10000 && !lines.driveEnable()) processEvents(20);  // serving
+  apscr::link::LinkConfig config;
+  config.domain_id = domain;
+  config.partition = "station-bench-board-" + tag;
+  config.identity = "station-bench-board";
+  Child robot({(bin / "apscr-onboard").string(), "--hardware",
+               "modbus-tcp:127.0.0.1:" + std::to_string(port), "--board-is-simulated", "--insecure",
+               "--domain", std::to_string(domain), "--partition", config.partition});
+  Latency result;
+  {
+    apscr::app::MainWindow window(config);
+    window.resize(1600, 900);
+    window.show();
+    (void)QTest::qWaitForWindowExposed(&window);
+    apscr::link::LinkConfig resetter_config = config;
+    resetter_config.identity = "station-bench-resetter";
+    apscr::link::StationLink resetter(resetter_config);
+    std::string why;
+    const std::unique_ptr<apscr::testing::XInput> x = apscr::testing::XInput::open("", why);
+    const auto enabled = [&] {
+      const auto d = lines.driveEnable();
+      return d && d->first;
+    };
+    while (wait.elapsed() < 40000 && !(enabled() && window.startButton()->isEnabled())) {
+      processEvents(20);
+    }
+    if (!x || !enabled()) {
+      std::fprintf(stderr, "station_bench: the board's stop not measured: %s\n",
+                   !x ? why.c_str() : "the board never enabled the drive");
+      std::filesystem::remove(board_out);
+      result.lost = presses;
+      return result;
+    }
+    QPushButton* estop = window.emergencyStopButton();
+    std::vector<double> ms;
+    int lost = 0;
+    for (int i = 0; i < presses; ++i) {
+      QElapsedTimer reset;
+      reset.start();
+      qint64 last_reset = -1000;
+      while (!enabled() && reset.elapsed() < 5000) {
+        if (reset.elapsed() - last_reset >= 500) {
+          (void)resetter.sendCommand(apscr::core::CommandKind::Reset);
+          last_reset = reset.elapsed();
+        }
+        processEvents(5);
+      }
+      if (!enabled()) {
+        ++lost;
+        continue;
+      }
+      const QPoint at = estop->mapToGlobal(estop->rect().center());
+      x->moveTo(at.x(), at.y());
+      processEvents(10);
+      const auto t0 = Clock::now();
+      x->button(true);
+      std::optional<Clock::time_point> off;
+      while (!off && Clock::now() - t0 < std::chrono::milliseconds(500)) {
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 1);
+        if (const auto d = lines.driveEnable(); d && !d->first && d->second >= t0) off = d->second;
+      }
+      x->button(false);
+      if (off) {
+        ms.push_back(std::chrono::duration<double, std::milli>(*off - t0).count());
+      } else {
+        ++lost;
+      }
+      processEvents(10);
+    }
+    result = summarise(ms, lost);
+  }
+  std::filesystem::remove(board_out);
+  return result;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string arg = argc > 1 ? argv[1] : "";
-  const bool help = arg == "--help" || arg == "-h";
-  if (help || argc > 2 || (!arg.empty() && arg != "--quick")) {
-    if (!help) {
-      std::cerr << "station_bench: unknown argument '" << (arg == "--quick" ? argv[2] : argv[1])
-                << "'\n";
+  bool quick = false;
+  bool help = false;
+  int board_presses = 0;
+  std::string bad;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") {
+      quick = true;
+    } else if (a == "--help" || a == "-h") {
+      help = true;
+    } else if (a == "--board-presses" && i + 1 < argc) {
+      try {
+        board_presses = std::stoi(argv[++i]);
+      } catch (const std::exception&) {
+        board_presses = -1;
+      }
+      if (board_presses < 0 || board_presses > 100000)
+        bad = std::string("--board-presses ") + argv[i];
+    } else {
+      bad = a;
     }
+  }
+  if (help || !bad.empty()) {
+    if (!bad.empty()) std::cerr << "station_bench: unknown or bad argument '" << bad << "'\n";
     (help ? std::cout : std::cerr)
         << "station_bench: the station's targets in its real window, each against a peer\n"
            "measured in the same run (map fps with a million-point path vs a plain VTK\n"
            "polyline; e-stop click and Escape to the wire and to the robot's safe outputs vs a\n"
-           "direct call; CPU and panel\n"
-           "rates with the demo running). Prints JSON lines, then a summary line.\n"
-           "It clicks the e-stop through the X server: run it under Xvfb, or leave the mouse.\n"
-           "Usage: station_bench [--quick]\n"
-           "  --quick   fewer frames and presses (30 instead of 300: 20 s, not 70)\n"
+           "direct call; CPU and panel rates with the demo running). Prints JSON lines, then a\n"
+           "summary line. It clicks the e-stop through the X server: run it under Xvfb, or\n"
+           "leave the mouse.\n"
+           "Usage: station_bench [--quick] [--board-presses N]\n"
+           "  --quick             fewer frames and presses (30 instead of 300: 20 s, not 70)\n"
+           "  --board-presses N   also N presses with the robot on apscr-io-sim (Modbus TCP on\n"
+           "                      loopback), each timed to the board's drive enable going off\n"
            "Examples:\n"
            "  xvfb-run -a -s \"-screen 0 1920x1080x24\" build/ci/bin/station_bench\n"
+           "  xvfb-run -a -s \"-screen 0 1920x1080x24\" build/ci/bin/station_bench --board-presses "
+           "300\n"
            "  build/ci/bin/station_bench --quick | grep estop\n";
     return help ? 0 : 2;
   }
-  const bool quick = arg == "--quick";
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
   QApplication app(argc, argv);
   const std::filesystem::path exe = std::filesystem::canonical("/proc/self/exe");
@@ -586,6 +727,11 @@ int main(int argc, char** argv) {
   if (input == "xtest")
     printLatency("estop_escape_key_to_robot_outputs_safe", key_robot, trials, input);
   printLatency("estop_call_to_robot_outputs_safe", call_robot, trials, "direct call");
+  Latency board_stop;
+  if (board_presses > 0) {
+    board_stop = benchBoardStop(board_presses, exe.parent_path(), domain + 1);
+    printLatency("estop_click_to_board_drive_disabled", board_stop, board_presses, input);
+  }
   std::cout << nlohmann::json{{"bench", "station_summary"},
                               {"map_fps_million_points", ours.fps},
                               {"map_fps_ratio_vs_plain_polyline", ours.fps / plain_fps},
@@ -607,12 +753,16 @@ int main(int argc, char** argv) {
                               {"estop_click_to_robot_outputs_safe_p99_ms", click_robot.p99_ms},
                               {"estop_escape_key_to_robot_outputs_safe_p99_ms", key_robot.p99_ms},
                               {"estop_call_to_robot_outputs_safe_p99_ms", call_robot.p99_ms},
-                              {"estop_robot_target_p99_ms", 15}}
+                              {"estop_robot_target_p99_ms", 15},
+                              {"estop_click_to_board_drive_disabled_p99_ms",
+                               board_presses > 0 ? nlohmann::json(board_stop.p99_ms)
+                                                 : nlohmann::json(nullptr)},
+                              {"estop_board_target_p99_ms", 25}}
                    .dump()
             << std::endl;
   // A stop that never reached the wire or the robot's outputs is a failure, not a figure.
   const int lost = window_stop.lost + key_stop.lost + direct_stop.lost + click_robot.lost +
-                   key_robot.lost + call_robot.lost;
+                   key_robot.lost + call_robot.lost + board_stop.lost;
   if (lost > 0) {
     std::fprintf(stderr,
                  "station_bench: %d emergency stops were lost on their way (see \"lost\")\n", lost);
