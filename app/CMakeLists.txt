@@ -25,6 +25,7 @@ add_executable(apscr cli/main.cpp cli/align_command.cpp cli/calibrate_command.cp
                cli/operator_command.cpp
                cli/link_commands.cpp
                cli/network_command.cpp
+               cli/export_command.cpp
                cli/record_commands.cpp
                cli/map_command.cpp)
 apscr_target(apscr)

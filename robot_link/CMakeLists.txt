@@ -17,6 +17,7 @@ apscr_library(robot_link SOURCES
   src/network_report.cpp
   src/robot_link.cpp
   src/session_player.cpp
+  src/session_export.cpp
   src/session_review.cpp
   src/session_recorder.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp

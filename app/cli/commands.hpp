@@ -38,6 +38,8 @@ void addRecordCommand(CLI::App& app, int& exit_code);
 void addInfoCommand(CLI::App& app, int& exit_code);
 void addRecoverCommand(CLI::App& app, int& exit_code);
 void addReplayCommand(CLI::App& app, int& exit_code);
+/// Registers `apscr export` (a session's trajectory, frames and time slices).
+void addExportCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr map suggest-ids` and `apscr map check`.
 void addMapCommand(CLI::App& app, int& exit_code);
 /// Registers `apscr dry-run`.

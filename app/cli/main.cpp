@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
       "  apscr echo apscr_robot_state --count 1\n"
       "  apscr ping --count 100\n"
       "  apscr network\n"
+      "  apscr export cut.mcap --tum fused.txt\n"
       "  apscr send pause\n"
       "  apscr inject flame-loss --duration 10\n"
       "  apscr map suggest-ids 24 --family ir3x3\n"
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   apscr::cli::addInfoCommand(cli, exit_code);
   apscr::cli::addRecoverCommand(cli, exit_code);
   apscr::cli::addReplayCommand(cli, exit_code);
+  apscr::cli::addExportCommand(cli, exit_code);
   apscr::cli::addMapCommand(cli, exit_code);
   apscr::app::refuseNonFiniteNumbers(cli);
   try {

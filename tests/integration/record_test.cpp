@@ -16,8 +16,12 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
+#include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 namespace apscr {
 namespace {
@@ -468,6 +472,105 @@ TEST_F(RecordCli, TheForwardCameraPreviewComesAtHalfSizeWithDepth) {
   const std::int64_t apart = b["stamp_ns"].get<std::int64_t>() - a["stamp_ns"].get<std::int64_t>();
   EXPECT_GE(apart, 500'000'000);
   EXPECT_EQ(apart % 100'000'000, 0);
+}
+
+// apscr export: the fused trajectory as TUM lines (one per recorded pose), the ceiling frames
+// as PNG files (one per recorded frame), and a time slice that reads back whole with only the
+// messages of its range; a slice backwards or without its output is refused by name.
+TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
+  const fs::path file = dir_ / "session.mcap";
+  const auto recorded = cli("record -o " + file.string() + " --duration 3" + link_);
+  ASSERT_EQ(recorded.status, 0) << recorded.stderr_text;
+  auto reader = recording::McapReader::open(file.string());
+  ASSERT_TRUE(reader.ok()) << reader.status().message();
+  const recording::FileSummary& in = reader->summary();
+  std::map<std::string, std::uint64_t> counts;
+  for (const auto& [id, c] : in.channels) {
+    const auto n = in.statistics.channel_message_counts.find(id);
+    counts[c.topic] = n == in.statistics.channel_message_counts.end() ? 0 : n->second;
+  }
+  ASSERT_GT(counts["apscr_pose"], 50U);
+  ASSERT_GT(counts["apscr_camera_frame"], 5U);
+
+  const fs::path tum = dir_ / "fused.txt";
+  const fs::path frames = dir_ / "frames";
+  const fs::path slice = dir_ / "slice.mcap";
+  const auto run = cli("export " + file.string() + " --tum " + tum.string() + " --frames " +
+                       frames.string() + " --slice 1:2 -o " + slice.string() + " --json");
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  ASSERT_EQ(run.lines.size(), 1U);
+  const json out = json::parse(run.lines[0]);
+
+  // The trajectory: a line per pose, eight numbers, time never going back, unit quaternions.
+  std::ifstream t(tum);
+  std::size_t poses = 0;
+  double last_time = -1.0;
+  for (std::string line; std::getline(t, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::vector<double> v;
+    for (double x = 0.0; fields >> x;) v.push_back(x);
+    ASSERT_EQ(v.size(), 8U) << line;
+    EXPECT_GE(v[0], last_time) << line;
+    last_time = v[0];
+    EXPECT_NEAR(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7], 1.0, 1e-6) << line;
+    EXPECT_GT(v[1], 0.0) << "x along the fence: " << line;
+    ++poses;
+  }
+  EXPECT_EQ(poses, counts["apscr_pose"]);
+  EXPECT_EQ(out["tum"]["poses"].get<std::uint64_t>(), counts["apscr_pose"]);
+
+  // The frames: one PNG per recorded frame.
+  std::size_t pngs = 0;
+  for (const auto& e : fs::directory_iterator(frames)) {
+    std::ifstream png(e.path(), std::ios::binary);
+    char magic[8] = {};
+    png.read(magic, sizeof(magic));
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << e.path();
+    ++pngs;
+  }
+  EXPECT_EQ(pngs, counts["apscr_camera_frame"]);
+
+  // The slice: whole, every channel kept, only the messages of its second.
+  auto sliced = recording::McapReader::open(slice.string(), recording::OpenMode::Scan);
+  ASSERT_TRUE(sliced.ok()) << sliced.status().message();
+  EXPECT_TRUE(sliced->summary().damage.empty());
+  EXPECT_TRUE(sliced->summary().data_section_verified);
+  EXPECT_EQ(sliced->summary().channels.size(), in.channels.size());
+  const recording::TimeNs from = in.statistics.message_start_time + 1'000'000'000ULL;
+  const recording::TimeNs to = in.statistics.message_start_time + 2'000'000'000ULL;
+  std::uint64_t inside = 0;
+  ASSERT_TRUE(reader
+                  ->readMessages(from, to,
+                                 [&](const recording::Channel&, const recording::MessageView&) {
+                                   ++inside;
+                                   return true;
+                                 })
+                  .ok());
+  std::uint64_t copied = 0;
+  ASSERT_TRUE(sliced
+                  ->readAll([&](const recording::Channel&, const recording::MessageView& m) {
+                    EXPECT_GE(m.log_time, from);
+                    EXPECT_LE(m.log_time, to);
+                    ++copied;
+                    return true;
+                  })
+                  .ok());
+  EXPECT_GT(copied, 0U);
+  EXPECT_EQ(copied, inside);
+  EXPECT_EQ(out["slice"]["messages"].get<std::uint64_t>(), copied);
+
+  const auto backwards = cli("export " + file.string() + " --slice 2:1 -o " + slice.string());
+  EXPECT_EQ(backwards.status, 2);
+  EXPECT_NE(backwards.stderr_text.find("--slice 2:1: FROM and TO are seconds, 0 <= FROM <= TO"),
+            std::string::npos)
+      << backwards.stderr_text;
+  const auto no_output = cli("export " + file.string() + " --slice 1:2");
+  EXPECT_EQ(no_output.status, 2);
+  EXPECT_NE(no_output.stderr_text.find("--slice needs -o OUT.mcap"), std::string::npos);
+  const auto nothing = cli("export " + file.string());
+  EXPECT_EQ(nothing.status, 2);
+  EXPECT_NE(nothing.stderr_text.find("nothing to export"), std::string::npos);
 }
 
 TEST_F(RecordCli, InfoRefusesAFileThatIsNotMcapAndNamesIt) {

@@ -99,4 +99,13 @@ struct RecoverReport {
                                    RecoverReport* report = nullptr,
                                    const McapReader::Progress& progress = {});
 
+/// Writes to `output` a valid, indexed MCAP file of the messages of `input` whose log times are
+/// in [from, to] (nanoseconds since the Unix epoch), with all its schemas, channels and
+/// metadata: a time slice of a session that any MCAP tool opens. Damaged chunks in the range
+/// are left out and listed in the report; the rest is written. `progress` gets the fraction
+/// of the range written. Refuses to overwrite the input.
+[[nodiscard]] core::Status copySlice(const std::string& input, const std::string& output,
+                                     TimeNs from, TimeNs to, RecoverReport* report = nullptr,
+                                     const std::function<void(double)>& progress = {});
+
 }  // namespace apscr::recording

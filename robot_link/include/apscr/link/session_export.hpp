@@ -1,0 +1,41 @@
+#pragma once
+
+#include "apscr/core/pose2.hpp"
+#include "apscr/core/status.hpp"
+#include "apscr/link/samples.hpp"
+#include "apscr/recording/mcap_reader.hpp"
+
+#include <cstdint>
+#include <functional>
+
+namespace apscr::link {
+
+/// One fused pose of a recorded session: the robot's estimate at `robot_ns` (its clock), logged
+/// at `log_time` (UTC ns).
+struct RecordedPose {
+  std::int64_t robot_ns = 0;
+  recording::TimeNs log_time = 0;
+  core::Pose2WithCovariance pose;
+};
+
+/// What a reading of one topic found: how many were handed out, how many did not decode.
+struct ExportCount {
+  std::uint64_t handed = 0;
+  std::uint64_t undecodable = 0;
+};
+
+/// Hands out every fused pose (apscr_pose) of a recording in log-time order; `fn` returns false
+/// to stop. A message that does not decode is counted and skipped; damaged chunks are skipped
+/// and listed in `damage` (when given).
+[[nodiscard]] core::Expected<ExportCount> forEachRecordedPose(
+    const recording::McapReader& reader, const std::function<bool(const RecordedPose&)>& fn,
+    std::vector<recording::Damage>* damage = nullptr);
+
+/// The same for the station's ceiling camera frames (apscr_camera_frame, downscaled as the
+/// link carries them), with their log times.
+[[nodiscard]] core::Expected<ExportCount> forEachRecordedFrame(
+    const recording::McapReader& reader,
+    const std::function<bool(const FrameSample&, recording::TimeNs log_time)>& fn,
+    std::vector<recording::Damage>* damage = nullptr);
+
+}  // namespace apscr::link
