@@ -60,6 +60,11 @@ std::optional<Slice> parseSlice(const std::string& text, std::string& why) {
 /// The fused trajectory as TUM lines: "time x y z qx qy qz qw" (the robot's clock in seconds,
 /// the plant frame in metres, the heading as a rotation about z).
 int writeTum(const recording::McapReader& reader, const ExportOptions& o, nlohmann::json& out) {
+  std::error_code ec;
+  if (std::filesystem::equivalent(o.tum, o.input, ec)) {
+    std::cerr << "apscr export: --tum " << o.tum << " is the recording itself\n";
+    return kExitBadInput;
+  }
   std::ofstream file(o.tum);
   if (!file) {
     std::cerr << "apscr export: --tum " << o.tum << ": cannot be written\n";
@@ -137,10 +142,16 @@ int writeFrames(const recording::McapReader& reader, const ExportOptions& o, nlo
 /// The messages between FROM and TO into a new MCAP file.
 int writeSlice(const recording::McapReader& reader, const ExportOptions& o, const Slice& slice,
                nlohmann::json& out) {
-  const recording::TimeNs start = reader.summary().statistics.message_start_time;
+  const recording::Statistics& stats = reader.summary().statistics;
+  const recording::TimeNs start = stats.message_start_time;
   const auto at = [start](double s) {
     return start + static_cast<recording::TimeNs>(std::llround(s * 1e9));
   };
+  if (stats.message_count == 0 || at(slice.from_s) > stats.message_end_time) {
+    std::cerr << "apscr export: --slice " << o.slice << ": nothing in it, the recording's messages "
+              << "span " << static_cast<double>(stats.message_end_time - start) * 1e-9 << " s\n";
+    return kExitBadInput;
+  }
   recording::RecoverReport report;
   const core::Status st = recording::copySlice(
       o.input, o.output, at(slice.from_s), at(slice.to_s), &report,

@@ -1014,14 +1014,15 @@ int run(OnboardCommandLine& values, const CameraChoice& choice,
                            values.stop_trace.c_str());
       return 2;
     }
-    values.options.on_emergency_stop =
-        [f = stop_trace.get()](const apscr::core::OperatorCommand& c) {
-          const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                              std::chrono::steady_clock::now().time_since_epoch())
-                              .count();
-          std::fprintf(f, "%s %lld\n", c.command_id.c_str(), static_cast<long long>(ns));
-          std::fflush(f);
-        };
+    values.options.on_emergency_stop = [f = stop_trace.get()](
+                                           const apscr::core::OperatorCommand& c,
+                                           std::chrono::steady_clock::time_point outputs_safe) {
+      const auto ns =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(outputs_safe.time_since_epoch())
+              .count();
+      std::fprintf(f, "%s %lld\n", c.command_id.c_str(), static_cast<long long>(ns));
+      std::fflush(f);
+    };
   }
 
   const apscr::localization::CameraModel true_camera = readCameraAndMap(values);

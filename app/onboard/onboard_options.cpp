@@ -183,7 +183,7 @@ void declareRunOptions(CLI::App& cli, OnboardCommandLine& values) {
   cli.add_option("--stop-trace", values.stop_trace,
                  "append a line per emergency stop carried out to this file: its command id and "
                  "this machine's monotonic clock in ns the moment the safe outputs were written "
-                 "(station_bench times the stop end to end with it)");
+                 "(for the benches: station_bench times the stop end to end with it)");
 }
 
 // The cameras: the upward ceiling camera and its landmark map, the forward RGB-D camera.

@@ -358,14 +358,15 @@ bool OnboardLoop::answerCommands() {
   for (const auto& command : link_.takeCommands()) {
     if (radio_down) continue;  // lost on the air
     const core::CommandAck ack = robot_.handle(command, clock_.now());
-    if (command.kind == core::CommandKind::EmergencyStop && !ack.duplicate &&
-        options_.on_emergency_stop) {
-      options_.on_emergency_stop(command);
-    }
+    const bool traced = command.kind == core::CommandKind::EmergencyStop && !ack.duplicate &&
+                        options_.on_emergency_stop;
+    const auto outputs_safe =
+        traced ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     if (const core::Status s = link_.sendAck(ack); !s.ok()) {
       logf(LogLevel::Warning, "the answer to %s from %s was not sent: %s",
            command.command_id.c_str(), command.sender.c_str(), s.message().c_str());
     }
+    if (traced) options_.on_emergency_stop(command, outputs_safe);
     if (ack.duplicate) {  // not executed again: answered (the original answer for a repeat)
       // Answered each time; logged once while they keep coming (a station re-sending, or one
       // replaying), the details at debug level.
@@ -618,11 +619,16 @@ void OnboardLoop::publishOutputs(const core::Pose2WithCovariance& fused, core::S
   // Every sensor, from the frame the controller last read: at once on a change, else 2 Hz.
   if (sensors_.update(robot_.lastSensors(), now) ||
       loops_ % static_cast<std::uint64_t>(options_.sensor_health_every_loops) == 0) {
-    // With the CPU by subsystem since the last sample (wall clock): what the cameras cost now.
+    // With the CPU by subsystem over the last second or more (wall clock): what the cameras
+    // cost now. A sample sent sooner (on a change) repeats the last figures: a window of one
+    // loop would count a camera's whole frame in the loop where its work ended.
     core::SensorHealth health = sensors_.health();
     const CpuBudget::Totals cpu_now = cpu_.totals(core::toNanoseconds(wall_clock_.now()));
-    health.cpu = CpuBudget::use(cpu_sampled_, cpu_now);
-    cpu_sampled_ = cpu_now;
+    if (cpu_now.wall_ns - cpu_sampled_.wall_ns >= kCpuWindowNs) {
+      cpu_shown_ = CpuBudget::use(cpu_sampled_, cpu_now);
+      cpu_sampled_ = cpu_now;
+    }
+    health.cpu = cpu_shown_;
     if (const core::Status s = link_.publishSensorHealth(health); !s.ok()) {
       health_problem_.report("the sensor health was not published: " + s.message());
     } else {

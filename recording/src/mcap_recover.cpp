@@ -18,9 +18,13 @@ namespace {
 /// Writes to `output` the schemas, channels and metadata of `reader`'s file and its messages
 /// with log times in [from, to], counting into `r`; `on_message` sees each message's log time.
 Status copyInto(const McapReader& reader, const std::string& output, const std::string& library,
-                TimeNs from, TimeNs to, bool add_read_damage, RecoverReport& r,
+                TimeNs from, TimeNs to, bool add_read_damage, RecoverReport* report,
                 const std::function<void(TimeNs)>& on_message) {
   const FileSummary& in = reader.summary();
+  RecoverReport local;
+  RecoverReport& r = report != nullptr ? *report : local;
+  r = RecoverReport{};
+  r.damage = in.damage;
   WriterOptions options;
   options.profile = in.profile;
   options.library = library;
@@ -89,14 +93,10 @@ Status recover(const std::string& input, const std::string& output, RecoverRepor
   auto reader = McapReader::open(input, OpenMode::Scan, progress);
   if (!reader) return reader.status();
   const FileSummary& in = reader->summary();
-  RecoverReport local;
-  RecoverReport& r = report != nullptr ? *report : local;
-  r = RecoverReport{};
-  r.damage = in.damage;
   // A scan already listed every damaged chunk; reading again finds the same ones.
   return copyInto(*reader, output,
                   in.library.empty() ? "apscr recover" : in.library + " (recovered by apscr)", 0,
-                  std::numeric_limits<TimeNs>::max(), false, r, {});
+                  std::numeric_limits<TimeNs>::max(), false, report, {});
 }
 
 Status copySlice(const std::string& input, const std::string& output, TimeNs from, TimeNs to,
@@ -111,16 +111,12 @@ Status copySlice(const std::string& input, const std::string& output, TimeNs fro
   auto reader = McapReader::open(input);
   if (!reader) return reader.status();
   const FileSummary& in = reader->summary();
-  RecoverReport local;
-  RecoverReport& r = report != nullptr ? *report : local;
-  r = RecoverReport{};
-  r.damage = in.damage;
   const TimeNs first = std::max(from, in.statistics.message_start_time);
   const TimeNs last = std::min(to, in.statistics.message_end_time);
   return copyInto(
       *reader, output,
       in.library.empty() ? "apscr export --slice" : in.library + " (sliced by apscr)", from, to,
-      true, r, [&](TimeNs t) {
+      true, report, [&](TimeNs t) {
         if (progress && last > first) {
           progress(static_cast<double>(t - std::min(t, first)) / static_cast<double>(last - first));
         }

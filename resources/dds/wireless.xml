@@ -30,9 +30,9 @@
       </Peers>
     </Discovery>
     <Internal>
-      <!-- Room for a second of both cameras' frames while the receiver is busy. -->
-      <SocketReceiveBufferSize min="4MB" />
-      <SocketSendBufferSize min="1MB" />
+      <!-- Room for a second of both cameras' frames while the receiver is busy (the kernel must
+           allow it: net.core.rmem_max; APSCR_DDS_RECEIVE_BUFFER sets another, e.g. 8MB). -->
+      <SocketReceiveBufferSize min="${APSCR_DDS_RECEIVE_BUFFER:-4MB}" />
     </Internal>
   </Domain>
 </CycloneDDS>

@@ -556,14 +556,16 @@ std::optional<core::SensorHealth> fromWire(const apscr_msg_SensorHealth& m) {
     s.limit_s = w.limit_s;
     s.faults = w.faults;
   }
-  // Percent of one core: at most every core of a large machine, never negative or NaN.
+  // Percent of one core: at most every core of a large machine, never negative or NaN. A bad
+  // figure makes the CPU not measured, never the sensors unread (they are what matters).
   constexpr float kMaxPercent = 100.0F * 1024.0F;
   const auto valid = [&](float p) { return std::isfinite(p) && p >= 0.0F && p <= kMaxPercent; };
-  if (!valid(m.cpu_total_percent)) return std::nullopt;
-  h.cpu.total_percent = m.cpu_total_percent;
-  for (std::size_t i = 0; i < core::kCpuSubsystemCount; ++i) {
-    if (!valid(m.cpu_percent[i])) return std::nullopt;
-    h.cpu.percent[i] = m.cpu_percent[i];
+  bool cpu_valid = valid(m.cpu_total_percent);
+  for (std::size_t i = 0; i < core::kCpuSubsystemCount; ++i)
+    cpu_valid = cpu_valid && valid(m.cpu_percent[i]);
+  if (cpu_valid) {
+    h.cpu.total_percent = m.cpu_total_percent;
+    for (std::size_t i = 0; i < core::kCpuSubsystemCount; ++i) h.cpu.percent[i] = m.cpu_percent[i];
   }
   return h;
 }

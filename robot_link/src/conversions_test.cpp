@@ -343,7 +343,7 @@ TEST(WireChecks, SensorHealthRoundTripsAndRefusesOversizeCountsUnknownStatesAndB
   EXPECT_FALSE(toWire(h).has_value());
 }
 
-TEST(WireChecks, TheRobotsCpuTravelsWithTheSensorHealthAndABadFigureIsRefused) {
+TEST(WireChecks, TheRobotsCpuTravelsWithTheSensorHealthAndABadFigureIsNotMeasured) {
   core::SensorHealth h;
   h.stamp_ns = 7;
   h.sensors = {{"ceiling_camera", core::SensorState::Ok, 9.5, 0.02, 1.0, 0}};
@@ -363,10 +363,16 @@ TEST(WireChecks, TheRobotsCpuTravelsWithTheSensorHealthAndABadFigureIsRefused) {
                           std::numeric_limits<float>::infinity(), -1.0F, 1.0e9F}) {
     apscr_msg_SensorHealth m = *wire;
     m.cpu_percent[3] = bad;
-    EXPECT_FALSE(fromWire(m).has_value()) << bad;
+    auto read = fromWire(m);
+    ASSERT_TRUE(read.has_value()) << bad << ": the sensors are still read";
+    EXPECT_EQ(read->sensors.size(), 1U);
+    EXPECT_FALSE(read->cpu.measured()) << bad;
+    EXPECT_FLOAT_EQ(read->cpu.of(core::CpuSubsystem::CeilingDetection), 0.0F) << bad;
     m = *wire;
     m.cpu_total_percent = bad;
-    EXPECT_FALSE(fromWire(m).has_value()) << bad;
+    read = fromWire(m);
+    ASSERT_TRUE(read.has_value()) << bad;
+    EXPECT_FALSE(read->cpu.measured()) << bad;
   }
 }
 

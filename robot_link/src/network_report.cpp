@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
 #include <string_view>
 
@@ -74,11 +74,60 @@ std::string configValue(std::string_view message, std::string_view path) {
   return std::string(rest.substr(0, brace));
 }
 
+/// The names before each " (index" of "lo (index 1 priority 2), wlan0 (index 3 priority 0)".
+std::vector<std::string> selectedNames(std::string_view list) {
+  std::vector<std::string> names;
+  std::size_t from = 0;
+  for (std::size_t at = list.find(" (index"); at != std::string_view::npos;
+       at = list.find(" (index", at + 1)) {
+    const std::size_t comma = list.rfind(", ", at);
+    const std::size_t begin = comma == std::string_view::npos || comma < from ? from : comma + 2;
+    names.emplace_back(list.substr(begin, at - begin));
+    from = at;
+  }
+  return names;
+}
+
+/// "NAME ADDRESS" for each address of "lo udp/127.0.0.1(q1) eth0 udp/192.0.2.2(q9)" (a name is
+/// printed once before all of its addresses).
+std::vector<std::string> foundInterfaces(std::string_view list) {
+  std::vector<std::string> found;
+  std::string name;
+  std::size_t pos = 0;
+  while (pos < list.size()) {
+    const std::size_t space = list.find(' ', pos);
+    const std::string_view token =
+        list.substr(pos, space == std::string_view::npos ? std::string_view::npos : space - pos);
+    if (startsWith(token, "udp/")) {
+      const std::string_view address = token.substr(4, token.find('(') - 4);
+      found.push_back(name + " " + std::string(address));
+    } else if (!token.empty()) {
+      name = std::string(token);
+    }
+    if (space == std::string_view::npos) break;
+    pos = space + 1;
+  }
+  return found;
+}
+
+/// The N of "... socket receive buffer size set to N bytes", if the message says so.
+std::optional<std::uint64_t> receiveBuffer(std::string_view message) {
+  constexpr std::string_view kSetTo = "socket receive buffer size set to ";
+  const std::size_t at = message.find(kSetTo);
+  if (at == std::string_view::npos) return std::nullopt;
+  std::uint64_t bytes = 0;
+  std::size_t i = at + kSetTo.size();
+  bool digits = false;
+  for (; i < message.size() && message[i] >= '0' && message[i] <= '9'; ++i) {
+    bytes = bytes * 10 + static_cast<std::uint64_t>(message[i] - '0');
+    digits = true;
+  }
+  if (!digits) return std::nullopt;
+  return bytes;
+}
+
 void readTrace(const std::string& path, NetworkReport& report, std::vector<std::string>& lines) {
   std::ifstream in(path);
-  const std::regex selected(R"(([^ ,]+) \(index)");
-  const std::regex found(R"(([^ ]+) udp/([^ (]+))");
-  const std::regex buffer(R"(socket receive buffer size set to ([0-9]+) bytes)");
   constexpr std::string_view kPeer = "config: Domain/Discovery/Peers/Peer[@Address]";
   constexpr std::string_view kMulticast = "config: Domain/General/AllowMulticast/#text";
   constexpr std::string_view kMaxMessage = "config: Domain/General/MaxMessageSize/#text";
@@ -86,25 +135,15 @@ void readTrace(const std::string& path, NetworkReport& report, std::vector<std::
     const std::string message(messageOf(line));
     if (message.empty()) continue;
     if (!startsWith(message, "config: ")) lines.push_back(message);
-    std::smatch m;
     if (startsWith(message, "selected interfaces: ")) {
-      const std::string list = message.substr(21);
-      for (auto it = std::sregex_iterator(list.begin(), list.end(), selected);
-           it != std::sregex_iterator(); ++it) {
-        report.interfaces.push_back((*it)[1]);
-      }
+      report.interfaces = selectedNames(std::string_view(message).substr(21));
     } else if (startsWith(message, "interfaces: ")) {
-      const std::string list = message.substr(12);
-      for (auto it = std::sregex_iterator(list.begin(), list.end(), found);
-           it != std::sregex_iterator(); ++it) {
-        report.interfaces_found.push_back((*it)[1].str() + " " + (*it)[2].str());
-      }
+      report.interfaces_found = foundInterfaces(std::string_view(message).substr(12));
     } else if (startsWith(message, "ownip: udp/")) {
       report.own_address = message.substr(11);
-    } else if (std::regex_search(message, m, buffer)) {
-      const std::uint64_t bytes = std::stoull(m[1]);
+    } else if (const auto bytes = receiveBuffer(message)) {
       report.receive_buffer_bytes =
-          report.receive_buffer_bytes ? std::min(*report.receive_buffer_bytes, bytes) : bytes;
+          report.receive_buffer_bytes ? std::min(*report.receive_buffer_bytes, *bytes) : *bytes;
     } else if (startsWith(message, kPeer)) {
       if (std::string v = configValue(message, kPeer); !v.empty()) report.peers.push_back(v);
     } else if (startsWith(message, kMulticast)) {

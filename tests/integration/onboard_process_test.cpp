@@ -489,7 +489,9 @@ TEST_F(OnboardProcess, TheSensorHealthSaysWhatTheCamerasCostTheRobotsCpu) {
   }
   float sum = 0.0F;
   for (const float p : cpu->percent) sum += p;
-  EXPECT_LE(sum, cpu->total_percent * 1.01F + 0.1F) << cpu->summary();
+  // Over a window of a second, a camera's frame that began before it counts whole in it: a few
+  // points of slack.
+  EXPECT_LE(sum, cpu->total_percent + 5.0F) << cpu->summary();
   EXPECT_LT(cpu->total_percent, 200.0F) << cpu->summary();  // two cores at most
   EXPECT_EQ(onboard_->stop(), 0);
 }

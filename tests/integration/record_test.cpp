@@ -568,6 +568,14 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
   const auto no_output = cli("export " + file.string() + " --slice 1:2");
   EXPECT_EQ(no_output.status, 2);
   EXPECT_NE(no_output.stderr_text.find("--slice needs -o OUT.mcap"), std::string::npos);
+  const auto beyond = cli("export " + file.string() + " --slice 100:200 -o " + slice.string());
+  EXPECT_EQ(beyond.status, 2);
+  EXPECT_NE(beyond.stderr_text.find("--slice 100:200: nothing in it"), std::string::npos)
+      << beyond.stderr_text;
+  const auto itself = cli("export " + file.string() + " --tum " + file.string());
+  EXPECT_EQ(itself.status, 2);
+  EXPECT_NE(itself.stderr_text.find("is the recording itself"), std::string::npos);
+  EXPECT_TRUE(recording::McapReader::open(file.string()).ok()) << "the recording was kept";
   const auto nothing = cli("export " + file.string());
   EXPECT_EQ(nothing.status, 2);
   EXPECT_NE(nothing.stderr_text.find("nothing to export"), std::string::npos);

@@ -25,7 +25,8 @@ inline constexpr std::size_t kCpuSubsystemCount = 8;
 /// "controller", "link and loop", ..., "other threads".
 [[nodiscard]] std::string_view cpuSubsystemName(CpuSubsystem subsystem);
 
-/// What the onboard program spent, in percent of one core, over the time it has run.
+/// What the onboard program spent, in percent of one core, over a stretch of wall time (the
+/// exit summary's: the whole run; a sensor-health sample's: the last second or more).
 struct CpuUse {
   std::array<float, kCpuSubsystemCount> percent{};  ///< by CpuSubsystem
   float total_percent = 0.0F;                       ///< the whole process

@@ -33,8 +33,8 @@ struct SensorStatus {
 struct SensorHealth {
   std::int64_t stamp_ns = 0;  ///< the robot's clock
   std::vector<SensorStatus> sensors;
-  /// The onboard program's CPU by subsystem since it started (not measured: all zero, as in
-  /// recordings from before it was sent).
+  /// The onboard program's CPU by subsystem over the last second or more (not measured: all
+  /// zero, as in recordings from before it was sent).
   CpuUse cpu;
 
   [[nodiscard]] std::size_t okCount() const;

@@ -65,10 +65,12 @@ struct OnboardOptions {
   /// ... and a forward RGB-D frame at most this often (0: none; the camera's period: every
   /// one, for `apscr odometry RECORDING.mcap`).
   std::chrono::milliseconds record_forward_every{0};
-  /// Called on the loop's thread the moment an emergency stop has been carried out (the safe
-  /// outputs written to the hardware), before it is acknowledged: the end-to-end latency trace
-  /// (apscr-onboard --stop-trace, station_bench). Must be quick. Null: nothing is called.
-  std::function<void(const core::OperatorCommand&)> on_emergency_stop;
+  /// Called on the loop's thread after an emergency stop was carried out and acknowledged, with
+  /// the moment its safe outputs had been written (taken before the acknowledgement): the
+  /// end-to-end latency trace of the benches (apscr-onboard --stop-trace, station_bench).
+  /// Null: nothing is called.
+  std::function<void(const core::OperatorCommand&, std::chrono::steady_clock::time_point)>
+      on_emergency_stop;
 };
 
 /// The robot's cameras, each null when the robot has none (or runs without it).
@@ -153,10 +155,12 @@ class OnboardLoop {
   /// The inclinometer's readings, for each ceiling frame's solve (constructed before cameras_).
   AttitudeHistory attitude_;
   /// CPU by subsystem: this thread's and the camera worker's (before cameras_, whose threads
-  /// add to it); the totals at the start and at the last sensor-health sample.
+  /// add to it); the totals at the start and where the last window of the samples' figures began.
   CpuBudget cpu_;
   CpuBudget::Totals cpu_start_;
   CpuBudget::Totals cpu_sampled_;
+  core::CpuUse cpu_shown_;  ///< the figures the sensor-health samples carry
+  static constexpr std::int64_t kCpuWindowNs = 1'000'000'000;
   /// Fixes the worker could not publish (counted on its thread, logged by the loop's);
   /// before cameras_, whose threads count into it, so it outlives them.
   std::atomic<std::uint64_t> fix_problem_failures_{0};
