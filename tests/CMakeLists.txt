@@ -80,7 +80,7 @@ apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/
            widgets/torch_view_test.cpp widgets/plant_scene_test.cpp
            LIBS apscr::widgets_model)
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp link/frame_recording_test.cpp
-           LIBS apscr::robot_link)
+           LIBS apscr::robot_link nlohmann_json::nlohmann_json)
 target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
 add_dependencies(link_test apscr)
 apscr_test(hardware_test LABEL unit SOURCES hardware/register_map_test.cpp LIBS apscr::hardware)

@@ -6,16 +6,20 @@
 #include "take.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace apscr::link {
 namespace {
 bool writerMatched(dds_entity_t writer);
+bool robotReadsStops(dds_entity_t estop_writer, dds_entity_t robot_heartbeat_reader);
 }  // namespace
 
 namespace {
@@ -421,8 +425,10 @@ core::OperatorCommand StationLink::sendCommand(core::CommandKind kind, core::Sta
   // The emergency stop on its own topic: a queue full of commands (a flooding sender's)
   // cannot hold it back. A robot from before that topic has no reader on it (and an operator
   // certificate from before grants no writer): then the stop goes with the commands.
+  // Only a robot's reader counts: this station's own recorder, `apscr echo` or a bench read the
+  // stop's topic too, and a robot too old to read it would otherwise never get the stop.
   const bool own_path = kind == core::CommandKind::EmergencyStop && impl_->estop_writer > 0 &&
-                        writerMatched(impl_->estop_writer);
+                        robotReadsStops(impl_->estop_writer, impl_->heartbeat_reader);
   const auto writeOn = [&](bool on_own_topic) {
     return detail::fromDds(
         dds_write(on_own_topic ? impl_->estop_writer : impl_->command_writer, &msg),
@@ -511,6 +517,40 @@ namespace {
 bool writerMatched(dds_entity_t writer) {
   dds_publication_matched_status_t st{};
   return dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK && st.current_count > 0;
+}
+
+/// The participant keys of the endpoints `entity` has matched (its readers for a writer, its
+/// writers for a reader).
+std::vector<dds_guid_t> matchedParticipants(dds_entity_t entity, bool writer) {
+  std::array<dds_instance_handle_t, 64> handles{};
+  const dds_return_t n = writer
+                             ? dds_get_matched_subscriptions(entity, handles.data(), handles.size())
+                             : dds_get_matched_publications(entity, handles.data(), handles.size());
+  std::vector<dds_guid_t> keys;
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, static_cast<dds_return_t>(handles.size()));
+       ++i) {
+    const dds_instance_handle_t h = handles[static_cast<std::size_t>(i)];
+    dds_builtintopic_endpoint_t* e = writer ? dds_get_matched_subscription_data(entity, h)
+                                            : dds_get_matched_publication_data(entity, h);
+    if (e == nullptr) continue;  // it left between the two calls
+    keys.push_back(e->participant_key);
+    dds_builtintopic_free_endpoint(e);
+  }
+  return keys;
+}
+
+/// Whether a participant that publishes the robot's heartbeat (a robot) reads the stop's own
+/// topic: then the stop goes there, where no queue of commands can hold it back; otherwise
+/// with the commands, which every robot reads.
+bool robotReadsStops(dds_entity_t estop_writer, dds_entity_t robot_heartbeat_reader) {
+  if (!writerMatched(estop_writer)) return false;
+  const std::vector<dds_guid_t> robots = matchedParticipants(robot_heartbeat_reader, false);
+  for (const dds_guid_t& reader : matchedParticipants(estop_writer, true)) {
+    for (const dds_guid_t& robot : robots) {
+      if (std::memcmp(reader.v, robot.v, sizeof(reader.v)) == 0) return true;
+    }
+  }
+  return false;
 }
 bool readerMatched(dds_entity_t reader) {
   dds_subscription_matched_status_t st{};

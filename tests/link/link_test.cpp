@@ -1,9 +1,11 @@
 // The robot and station ends of the link in one process, over real DDS on loopback.
+#include "apscr/link/link_monitor.hpp"
 #include "apscr/link/robot_link.hpp"
 #include "apscr/link/station_link.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -14,6 +16,7 @@
 #include <initializer_list>
 #include <optional>
 #include <set>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -161,6 +164,64 @@ TEST(Link, CommandIsAnsweredOnlyToItsSender) {
   (void)pumpUntil(
       robot, station_b, [] { return false; }, milliseconds(200));
   EXPECT_TRUE(station_b.takeAcks().empty());
+}
+
+// The emergency stop goes on its own topic only when a robot reads it there: a reader that is
+// no robot (this station's recorder, `apscr echo`) once made the station send it there beside a
+// robot too old to read that topic, where nobody acted on it. Without a robot's reader the stop
+// goes with the commands, which every robot reads.
+TEST(Link, TheStopTakesItsOwnTopicOnlyWhenARobotReadsIt) {
+  const LinkConfig config = test::isolatedLinkConfig("stop-station");
+  StationLink station(config);
+  LinkMonitor watch(config, {"apscr_emergency_stop", "apscr_command"});
+  const auto watched = [&] {
+    for (const TopicInfo& t : watch.topics()) {
+      if (t.name == "apscr_emergency_stop" && t.publishers == 0) return false;
+    }
+    return true;
+  };
+  const auto deadline = Clock::now() + milliseconds(10000);
+  while (!watched() && Clock::now() < deadline) {
+    (void)watch.wait(20);
+    watch.poll();
+  }
+  ASSERT_TRUE(watched()) << "the watcher never matched the station's stop writer";
+  std::this_thread::sleep_for(milliseconds(200));  // the station's side of the match
+  // Which topic each stop arrived on, as the watcher saw it.
+  const auto arrivals = [&](std::chrono::milliseconds for_how_long) {
+    std::vector<std::string> topics;
+    const auto until = Clock::now() + for_how_long;
+    while (Clock::now() < until) {
+      (void)watch.wait(20);
+      std::vector<std::string> json;
+      watch.poll(&json);
+      for (const std::string& j : json) {
+        const auto parsed = nlohmann::json::parse(j);
+        if (parsed.value("command", std::string()) == "emergency-stop") {
+          topics.push_back(parsed.value("topic", std::string()));
+        }
+      }
+    }
+    return topics;
+  };
+  (void)station.sendCommand(core::CommandKind::EmergencyStop);
+  EXPECT_EQ(arrivals(milliseconds(500)), std::vector<std::string>{"apscr_command"})
+      << "with no robot on the link the stop goes with the commands";
+
+  LinkConfig robot_config = config;
+  robot_config.identity = "stop-robot";
+  RobotLink robot(robot_config);
+  // Once the station has matched the robot (its heartbeat writer, its stop reader), the stop
+  // goes on its own topic.
+  std::vector<std::string> seen;
+  const auto robot_deadline = Clock::now() + milliseconds(10000);
+  while (Clock::now() < robot_deadline) {
+    (void)station.sendCommand(core::CommandKind::EmergencyStop);
+    seen = arrivals(milliseconds(100));
+    if (seen == std::vector<std::string>{"apscr_emergency_stop"}) break;
+  }
+  EXPECT_EQ(seen, std::vector<std::string>{"apscr_emergency_stop"});
+  EXPECT_FALSE(robot.takeCommands().empty()) << "the robot got the stops";
 }
 
 // The link thread sleeps between its heartbeats once a command has woken it: it once kept
