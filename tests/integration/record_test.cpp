@@ -1,5 +1,6 @@
 // `apscr record`, `apscr info` and `apscr recover` against apscr-onboard --sim, as real
 // processes on a loopback link; the files checked by our reader and by the MCAP project's own.
+#include "apscr/link/session_export.hpp"
 #include "apscr/link/session_recorder.hpp"
 #include "apscr/link/session_review.hpp"
 #include "apscr/link/station_link.hpp"
@@ -14,6 +15,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -501,7 +503,13 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
   ASSERT_EQ(run.lines.size(), 1U);
   const json out = json::parse(run.lines[0]);
 
-  // The trajectory: a line per pose, eight numbers, time never going back, unit quaternions.
+  // The trajectory: a line per pose, eight numbers, each the recorded pose (its stamp, x, y and
+  // its heading as a rotation about z), time never going back.
+  std::vector<link::RecordedPose> recorded_poses;
+  ASSERT_TRUE(link::forEachRecordedPose(*reader, [&](const link::RecordedPose& p) {
+                recorded_poses.push_back(p);
+                return true;
+              }).ok());
   std::ifstream t(tum);
   std::size_t poses = 0;
   double last_time = -1.0;
@@ -513,8 +521,16 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
     ASSERT_EQ(v.size(), 8U) << line;
     EXPECT_GE(v[0], last_time) << line;
     last_time = v[0];
-    EXPECT_NEAR(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7], 1.0, 1e-6) << line;
-    EXPECT_GT(v[1], 0.0) << "x along the fence: " << line;
+    ASSERT_LT(poses, recorded_poses.size());
+    const link::RecordedPose& p = recorded_poses[poses];
+    EXPECT_NEAR(v[0], static_cast<double>(p.robot_ns) * 1e-9, 1e-9) << line;
+    EXPECT_NEAR(v[1], p.pose.pose.x_m, 1e-6) << line;
+    EXPECT_NEAR(v[2], p.pose.pose.y_m, 1e-6) << line;
+    EXPECT_EQ(v[3], 0.0);
+    EXPECT_EQ(v[4], 0.0);
+    EXPECT_EQ(v[5], 0.0);
+    EXPECT_NEAR(core::wrapAngleRad(2.0 * std::atan2(v[6], v[7]) - p.pose.pose.yaw_rad), 0.0, 1e-6)
+        << line;
     ++poses;
   }
   EXPECT_EQ(poses, counts["apscr_pose"]);
