@@ -58,8 +58,10 @@ TEST(CpuBudget, AScopeAddsItsThreadsWorkAndNotItsWaiting) {
   }
   EXPECT_GE(budget.spent(CpuSubsystem::Odometry) - slept, std::chrono::milliseconds(30));
   EXPECT_EQ(budget.spent(CpuSubsystem::Controller), std::chrono::nanoseconds{0});
-  // A null budget measures nothing and costs nothing.
+  // A worker without a budget (a null one) is allowed: its scopes add to nothing and never
+  // dereference it (a crash here would say otherwise).
   { const ScopedCpu cpu(nullptr, CpuSubsystem::Controller); }
+  EXPECT_EQ(budget.spent(CpuSubsystem::Controller), std::chrono::nanoseconds{0});
 }
 
 }  // namespace
