@@ -39,6 +39,17 @@ target_include_directories(rgbd_odometry_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_D
 target_compile_definitions(rgbd_odometry_bench PRIVATE
   APSCR_TUM_EXCERPT_DIR="${PROJECT_SOURCE_DIR}/tests/data/tum_rgbd_fr1_rpy_excerpt")
 target_link_libraries(rgbd_odometry_bench PRIVATE apscr::localization ${OpenCV_LIBS})
+# Open3D's RGB-D odometry as a further peer, in its own source file: its headers and libraries
+# reach only this bench (bootstrap installs libopen3d-dev; without it the bench runs without).
+find_package(Open3D QUIET)  # (its version file accepts only an exact request)
+find_package(OpenMP QUIET COMPONENTS CXX)
+if(Open3D_FOUND AND Open3D_VERSION VERSION_GREATER_EQUAL 0.16 AND OpenMP_CXX_FOUND)
+  target_sources(rgbd_odometry_bench PRIVATE open3d_peer.cpp)
+  target_compile_definitions(rgbd_odometry_bench PRIVATE APSCR_HAVE_OPEN3D=1)
+  target_link_libraries(rgbd_odometry_bench PRIVATE Open3D::Open3D OpenMP::OpenMP_CXX)
+else()
+  message(STATUS "Open3D 0.16 not found: rgbd_odometry_bench runs without its peer")
+endif()
 if(APSCR_BUILD_TESTS)
   add_test(NAME rgbd_odometry_bench_runs COMMAND rgbd_odometry_bench)
   set_tests_properties(rgbd_odometry_bench_runs PROPERTIES LABELS bench TIMEOUT 300

@@ -1,13 +1,20 @@
 // RGB-D odometry on TUM's real freiburg1_rpy frames: ours (each method) against OpenCV's rgbd
-// module (RgbdOdometry, ICPOdometry, RgbdICPOdometry, Debian's libopencv-contrib) on the same
-// frames in the same run, everything on one thread. Prints one JSON line per method (RPE per
-// frame, ATE, time per frame pair) and a summary line with the ratios the targets name.
+// module (RgbdOdometry, ICPOdometry, RgbdICPOdometry, Debian's libopencv-contrib) and, when
+// built with it, Open3D 0.16's RGB-D odometry (its colour and hybrid terms, Debian's
+// libopen3d-dev) on the same frames in the same run, everything on one thread. Prints one JSON
+// line per method (RPE per frame, ATE, time per frame pair) and a summary line with the ratios
+// the targets name: RPE translation at most 0.75x and rotation at most 0.95x the best OpenCV
+// method's, time at most 0.5x RgbdOdometry's ("ok").
 //
 // Usage: rgbd_odometry_bench [--tum DIR] [--camera FILE] [--repeat N]
 #include "apscr/core/resources.hpp"
 #include "apscr/localization/rgbd_odometry.hpp"
 #include "apscr/localization/trajectory.hpp"
 #include "apscr/localization/tum_dataset.hpp"
+
+#if APSCR_HAVE_OPEN3D
+#include "open3d_peer.hpp"
+#endif
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -143,6 +150,36 @@ Outcome runOpenCv(const std::vector<Loaded>& frames, const localization::CameraM
   return o;
 }
 
+#if APSCR_HAVE_OPEN3D
+Outcome runOpen3d(const std::vector<Loaded>& frames, const localization::CameraModel& camera,
+                  bench::Open3dTerm term) {
+  std::vector<bench::PeerFrame> peer;
+  for (const Loaded& l : frames) {
+    peer.push_back({l.images.gray.data(), l.images.depth.data(), l.images.width, l.images.height,
+                    l.images.metres_per_unit});
+  }
+  const bench::PeerRun run =
+      bench::runOpen3dOdometry(peer, camera.fx, camera.fy, camera.cx, camera.cy, term);
+  Outcome o;
+  o.name =
+      term == bench::Open3dTerm::Color ? "open3d RGBDOdometry color" : "open3d RGBDOdometry hybrid";
+  o.pair_ms = run.pair_ms;
+  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+  o.trajectory.push_back({frames.front().stamp_s, world_from_camera});
+  for (std::size_t i = 0; i < run.previous_from_current.size(); ++i) {
+    if (run.previous_from_current[i]) {
+      Eigen::Isometry3d motion;
+      motion.matrix() = *run.previous_from_current[i];
+      world_from_camera = world_from_camera * motion;
+    } else {
+      ++o.failed;
+    }
+    o.trajectory.push_back({frames[i + 1].stamp_s, world_from_camera});
+  }
+  return o;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -192,6 +229,10 @@ int main(int argc, char** argv) {
     std::vector<Outcome> round_theirs{runOpenCv(frames, camera, CvKind::Rgbd),
                                       runOpenCv(frames, camera, CvKind::Icp),
                                       runOpenCv(frames, camera, CvKind::RgbdIcp)};
+#if APSCR_HAVE_OPEN3D
+    round_theirs.push_back(runOpen3d(frames, camera, bench::Open3dTerm::Color));
+    round_theirs.push_back(runOpen3d(frames, camera, bench::Open3dTerm::Hybrid));
+#endif
     for (std::size_t i = 0; i < round_ours.size(); ++i) {
       if (r == 0)
         ours.push_back(round_ours[i]);
@@ -215,12 +256,14 @@ int main(int argc, char** argv) {
   double their_trans = 1e9;
   double their_rot = 1e9;
   for (const Outcome& o : theirs) {
+    if (o.name.rfind("opencv ", 0) != 0) continue;
     their_trans = std::min(their_trans, o.rpe.translation_m.rmse);
     their_rot = std::min(their_rot, o.rpe.rotation_deg.rmse);
   }
   const double time_ratio = mean(best.pair_ms) / mean(theirs.front().pair_ms);
-  const bool ok = best.rpe.translation_m.rmse < their_trans &&
-                  best.rpe.rotation_deg.rmse < their_rot && time_ratio <= 1.0 && best.failed == 0;
+  const bool ok = best.rpe.translation_m.rmse <= 0.75 * their_trans &&
+                  best.rpe.rotation_deg.rmse <= 0.95 * their_rot && time_ratio <= 0.5 &&
+                  best.failed == 0;
   std::printf(
       "{\"bench\":\"rgbd_odometry_summary\",\"ours\":\"%s\",\"rpe_trans_vs_best_opencv\":%.3f,"
       "\"rpe_rot_vs_best_opencv\":%.3f,\"time_vs_RgbdOdometry\":%.3f,\"ok\":%s}\n",

@@ -27,6 +27,7 @@ packages=(
   openssl  # scripts/make_pki.sh: the DDS Security CAs and certificates
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth x11-utils imagemagick opencv-doc
+  libopen3d-dev  # rgbd_odometry_bench: Open3D's RGB-D odometry as a peer (that bench alone links it)
   libxtst-dev  # station_bench and the GUI tests click the e-stop through the X server (XTEST)
   nodejs  # runs the MCAP project's own reader on our recordings (tests/outside)
   desktop-file-utils  # tests/packaging: the station's desktop entry validated
