@@ -5,6 +5,7 @@ apscr_library(localization SOURCES
   src/calibration.cpp
   src/camera_model.cpp
   src/circle_detector.cpp
+  src/dense_icp.cpp
   src/ir_detector.cpp
   src/landmark_ids.cpp
   src/landmark_map.cpp

@@ -247,7 +247,9 @@ apscr_test(localize_cli_test LABEL integration SOURCES localization/localize_cli
 target_compile_definitions(localize_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
 add_dependencies(localize_cli_test apscr)
 apscr_test(odometry_test LABEL unit TIMEOUT 180 SOURCES localization/trajectory_test.cpp
-           localization/rgbd_odometry_test.cpp localization/pose_filter_test.cpp LIBS apscr::localization)
+           localization/rgbd_odometry_test.cpp localization/pose_filter_test.cpp
+           localization/dense_icp_test.cpp LIBS apscr::localization)
+target_include_directories(odometry_test PRIVATE ${PROJECT_SOURCE_DIR}/localization/src)
 target_compile_definitions(odometry_test PRIVATE
                            APSCR_TUM_EXCERPT_DIR="${PROJECT_SOURCE_DIR}/tests/data/tum_rgbd_fr1_rpy_excerpt")
 apscr_test(circle_localization_test LABEL unit SOURCES localization/circle_localization_test.cpp

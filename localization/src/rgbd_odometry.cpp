@@ -1,5 +1,7 @@
 #include "apscr/localization/rgbd_odometry.hpp"
 
+#include "dense_icp.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <opencv2/calib3d.hpp>
@@ -10,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <random>
@@ -47,18 +50,24 @@ double microsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
 }
 
-constexpr float kNoPoint = std::numeric_limits<float>::quiet_NaN();
+// An ORB descriptor: 256 bits.
+struct OrbBits {
+  std::array<std::uint64_t, 4> w{};
+};
 
 // One frame, as the odometry keeps it while it may serve as the reference.
 struct Frame {
   int index = 0;
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
-  std::vector<float> depth_m;            // full resolution; 0 when no reading in range
-  std::vector<Eigen::Vector3f> normals;  // full resolution, built when it first serves as reference
+  std::vector<float> depth_m;  // full resolution; 0 when no reading in range
+  // Full resolution, built when it first serves as reference: what the ICP reads of a pixel.
+  std::vector<detail::Surfel> surfels;
   bool has_normals = false;
-  std::vector<Eigen::Vector3f> samples;         // every icp_stride-th valid point
+  detail::SampleSet samples;                    // every icp_stride-th valid point
+  detail::SampleSet coarse_samples;             // every other one of those
   std::vector<Eigen::Vector3d> feature_points;  // 3-D point of each kept feature
   cv::Mat descriptors;                          // one row per kept feature
+  std::vector<OrbBits> orb;                     // the same, ORB's, for our own matcher
 };
 
 struct Correspondence {
@@ -125,6 +134,60 @@ double huberWeight(double r_over_sigma, double k) {
   return a <= k ? 1.0 : k / a;
 }
 
+// Best and second-best descriptor distance of one feature over the candidates offered to it.
+struct Knn2 {
+  int best = -1;
+  int best_distance = std::numeric_limits<int>::max();
+  int second_distance = std::numeric_limits<int>::max();
+  void offer(int index, int distance) {
+    if (distance < best_distance) {
+      second_distance = best_distance;
+      best_distance = distance;
+      best = index;
+    } else if (distance < second_distance) {
+      second_distance = distance;
+    }
+  }
+};
+
+// The matching loops, written once and compiled twice: with the POPCNT instruction where the
+// processor has it (a table-free count in one instruction), and portably.
+[[gnu::always_inline]] inline int hamming(const OrbBits& a, const OrbBits& b) {
+  return __builtin_popcountll(a.w[0] ^ b.w[0]) + __builtin_popcountll(a.w[1] ^ b.w[1]) +
+         __builtin_popcountll(a.w[2] ^ b.w[2]) + __builtin_popcountll(a.w[3] ^ b.w[3]);
+}
+
+// Each current feature against every reference feature.
+[[gnu::always_inline]] inline void allPairsBody(const std::vector<OrbBits>& cur,
+                                                const std::vector<OrbBits>& ref,
+                                                std::vector<Knn2>& knn) {
+  for (std::size_t q = 0; q < cur.size(); ++q) {
+    Knn2 k;
+    const OrbBits d = cur[q];
+    for (std::size_t t = 0; t < ref.size(); ++t) k.offer(static_cast<int>(t), hamming(d, ref[t]));
+    knn[q] = k;
+  }
+}
+
+#if defined(__x86_64__)
+[[gnu::target("popcnt")]] void allPairsPopcnt(const std::vector<OrbBits>& cur,
+                                              const std::vector<OrbBits>& ref,
+                                              std::vector<Knn2>& knn) {
+  allPairsBody(cur, ref, knn);
+}
+bool hasPopcnt() { return __builtin_cpu_supports("popcnt") != 0; }
+#else
+void allPairsPopcnt(const std::vector<OrbBits>& cur, const std::vector<OrbBits>& ref,
+                    std::vector<Knn2>& knn) {
+  allPairsBody(cur, ref, knn);
+}
+bool hasPopcnt() { return false; }
+#endif
+void allPairsPortable(const std::vector<OrbBits>& cur, const std::vector<OrbBits>& ref,
+                      std::vector<Knn2>& knn) {
+  allPairsBody(cur, ref, knn);
+}
+
 }  // namespace
 
 struct RgbdOdometry::Impl {
@@ -139,23 +202,23 @@ struct RgbdOdometry::Impl {
   Eigen::Isometry3d last_motion =
       Eigen::Isometry3d::Identity();  // previous_from_current of the last step
   int frame_count = 0;
-
-  // The camera's constants in float, for project().
-  float fxf = 0, fyf = 0, cxf = 0, cyf = 0, k1f = 0, k2f = 0, p1f = 0, p2f = 0, k3f = 0, widthf = 0,
-        heightf = 0;
+  bool popcnt = hasPopcnt();
+  detail::IcpCamera icp_camera;  // the camera in float, for the dense terms
+  std::vector<Knn2> knn;         // scratch, reused frame after frame
 
   Impl(const CameraModel& cam, const RgbdOdometryOptions& opts) : camera(cam), options(opts) {
-    fxf = static_cast<float>(camera.fx);
-    fyf = static_cast<float>(camera.fy);
-    cxf = static_cast<float>(camera.cx);
-    cyf = static_cast<float>(camera.cy);
-    k1f = static_cast<float>(camera.distortion[0]);
-    k2f = static_cast<float>(camera.distortion[1]);
-    p1f = static_cast<float>(camera.distortion[2]);
-    p2f = static_cast<float>(camera.distortion[3]);
-    k3f = static_cast<float>(camera.distortion[4]);
-    widthf = static_cast<float>(camera.width_px);
-    heightf = static_cast<float>(camera.height_px);
+    const auto f = [](double v) { return static_cast<float>(v); };
+    icp_camera = {f(camera.fx),
+                  f(camera.fy),
+                  f(camera.cx),
+                  f(camera.cy),
+                  f(camera.distortion[0]),
+                  f(camera.distortion[1]),
+                  f(camera.distortion[2]),
+                  f(camera.distortion[3]),
+                  f(camera.distortion[4]),
+                  camera.width_px,
+                  camera.height_px};
     const int n = camera.width_px * camera.height_px;
     std::vector<cv::Point2f> pixels;
     pixels.reserve(static_cast<std::size_t>(n));
@@ -186,25 +249,6 @@ struct RgbdOdometry::Impl {
     return std::sqrt(depthSigma(z) * depthSigma(z) + lateral * lateral);
   }
 
-  // Pixel of a camera-frame point through the distorted model; false outside the image.
-  // (float: this runs for every ICP sample at every iteration.)
-  bool project(const Eigen::Vector3f& p, int& u, int& v) const {
-    if (p.z() <= 0.0f) return false;
-    const float inv_z = 1.0f / p.z();
-    const float x = p.x() * inv_z;
-    const float y = p.y() * inv_z;
-    const float r2 = x * x + y * y;
-    const float radial = 1.0f + r2 * (k1f + r2 * (k2f + r2 * k3f));
-    const float xd = x * radial + 2.0f * p1f * x * y + p2f * (r2 + 2.0f * x * x);
-    const float yd = y * radial + p1f * (r2 + 2.0f * y * y) + 2.0f * p2f * x * y;
-    const float uf = fxf * xd + cxf + 0.5f;
-    const float vf = fyf * yd + cyf + 0.5f;
-    if (!(uf >= 0.0f && vf >= 0.0f && uf < widthf && vf < heightf)) return false;
-    u = static_cast<int>(uf);
-    v = static_cast<int>(vf);
-    return true;
-  }
-
   [[nodiscard]] Eigen::Vector3f pointAt(const Frame& frame, std::size_t k) const {
     const float z = frame.depth_m[k];
     return {normalized[k].x() * z, normalized[k].y() * z, z};
@@ -215,6 +259,7 @@ struct RgbdOdometry::Impl {
     const int h = camera.height_px;
     frame.depth_m.assign(static_cast<std::size_t>(w * h), 0.0f);
     frame.samples.clear();
+    frame.coarse_samples.clear();
     const int stride = std::max(1, options.icp_stride_px);
     const auto min_z = static_cast<float>(options.min_depth_m);
     const auto max_z = static_cast<float>(options.max_depth_m);
@@ -228,10 +273,13 @@ struct RgbdOdometry::Impl {
       }
       if (y % stride != 0) continue;
       for (int x = 0; x < w; x += stride) {
-        if (out[x] > 0.0f)
-          frame.samples.push_back(pointAt(frame, static_cast<std::size_t>(y * w + x)));
+        if (out[x] > 0.0f) frame.samples.push(pointAt(frame, static_cast<std::size_t>(y * w + x)));
       }
     }
+    for (std::size_t i = 0; i < frame.samples.size(); i += 2)
+      frame.coarse_samples.push({frame.samples.x[i], frame.samples.y[i], frame.samples.z[i]});
+    frame.samples.pad();
+    frame.coarse_samples.pad();
   }
 
   // Normals by the cross product of neighbours two pixels away, kept only where the surface is
@@ -241,7 +289,8 @@ struct RgbdOdometry::Impl {
     frame.has_normals = true;
     const int w = camera.width_px;
     const int h = camera.height_px;
-    frame.normals.assign(frame.depth_m.size(), Eigen::Vector3f(kNoPoint, kNoPoint, kNoPoint));
+    frame.surfels.assign(frame.depth_m.size(), detail::Surfel{});
+    const auto depth_k = static_cast<float>(options.depth_noise_per_m);
     constexpr int kStep = 2;
     const auto sw = static_cast<std::size_t>(w);
     for (int y = kStep; y < h - kStep; ++y) {
@@ -262,7 +311,15 @@ struct RgbdOdometry::Impl {
         if (len <= 0.0f) continue;
         n /= len;
         if (n.dot(pointAt(frame, i)) > 0.0f) n = -n;  // towards the camera
-        frame.normals[i] = n;
+        detail::Surfel& out = frame.surfels[i];
+        const Eigen::Vector3f p = pointAt(frame, i);
+        out.px = p.x();
+        out.py = p.y();
+        out.pz = p.z();
+        out.nx = n.x();
+        out.ny = n.y();
+        out.nz = n.z();
+        out.sigma_z = depth_k * zc * zc;
       }
     }
   }
@@ -333,24 +390,57 @@ struct RgbdOdometry::Impl {
         cv::Mat(static_cast<int>(keep.size()), descriptors.cols, descriptors.type());
     for (std::size_t i = 0; i < keep.size(); ++i)
       descriptors.row(keep[i]).copyTo(frame.descriptors.row(static_cast<int>(i)));
+    frame.orb.clear();
+    if (options.features == FeatureKind::Orb && descriptors.cols == sizeof(OrbBits)) {
+      frame.orb.resize(keep.size());
+      for (std::size_t i = 0; i < keep.size(); ++i)
+        std::memcpy(frame.orb[i].w.data(), descriptors.ptr(keep[i]), sizeof(OrbBits));
+    }
   }
 
-  std::vector<Correspondence> match(const Frame& ref, const Frame& cur) const {
+  [[nodiscard]] Correspondence pairOf(const Frame& ref, const Frame& cur, std::size_t r,
+                                      std::size_t q) const {
+    Correspondence c;
+    c.cur = cur.feature_points[q];
+    c.ref = ref.feature_points[r];
+    const double s_ref = pointSigma(c.ref.z());
+    const double s_cur = pointSigma(c.cur.z());
+    c.sigma_m = std::sqrt(s_ref * s_ref + s_cur * s_cur);
+    return c;
+  }
+
+  // Each current feature's nearest reference descriptor, kept when it passes Lowe's ratio test
+  // (ORB: our own matcher, exactly OpenCV's brute force without its per-pair call; SIFT:
+  // OpenCV's).
+  std::vector<Correspondence> match(const Frame& ref, const Frame& cur) {
     std::vector<Correspondence> pairs;
     if (ref.descriptors.empty() || cur.descriptors.empty()) return pairs;
-    std::vector<std::vector<cv::DMatch>> knn;
-    matcher->knnMatch(cur.descriptors, ref.descriptors, knn, 2);
-    for (const auto& m : knn) {
-      if (m.empty()) continue;
-      if (m.size() == 2 && m[0].distance >= static_cast<float>(options.ratio_test) * m[1].distance)
+    if (cur.orb.empty() || ref.orb.empty()) {
+      std::vector<std::vector<cv::DMatch>> matches;
+      matcher->knnMatch(cur.descriptors, ref.descriptors, matches, 2);
+      for (const auto& m : matches) {
+        if (m.empty()) continue;
+        if (m.size() == 2 &&
+            m[0].distance >= static_cast<float>(options.ratio_test) * m[1].distance)
+          continue;
+        pairs.push_back(pairOf(ref, cur, static_cast<std::size_t>(m[0].trainIdx),
+                               static_cast<std::size_t>(m[0].queryIdx)));
+      }
+      return pairs;
+    }
+    knn.assign(cur.orb.size(), Knn2{});
+    if (popcnt)
+      allPairsPopcnt(cur.orb, ref.orb, knn);
+    else
+      allPairsPortable(cur.orb, ref.orb, knn);
+    const auto ratio = static_cast<float>(options.ratio_test);
+    for (std::size_t q = 0; q < knn.size(); ++q) {
+      const Knn2& k = knn[q];
+      if (k.best < 0) continue;
+      if (k.second_distance != std::numeric_limits<int>::max() &&
+          static_cast<float>(k.best_distance) >= ratio * static_cast<float>(k.second_distance))
         continue;
-      Correspondence c;
-      c.cur = cur.feature_points[static_cast<std::size_t>(m[0].queryIdx)];
-      c.ref = ref.feature_points[static_cast<std::size_t>(m[0].trainIdx)];
-      const double s_ref = pointSigma(c.ref.z());
-      const double s_cur = pointSigma(c.cur.z());
-      c.sigma_m = std::sqrt(s_ref * s_ref + s_cur * s_cur);
-      pairs.push_back(c);
+      pairs.push_back(pairOf(ref, cur, static_cast<std::size_t>(k.best), q));
     }
     return pairs;
   }
@@ -413,7 +503,7 @@ struct RgbdOdometry::Impl {
   // reference's depth noise) and the vertical prior.
   void refine(const Frame& ref, const Frame& cur, const std::vector<Correspondence>& pairs,
               const std::vector<int>& inliers, bool dense, Eigen::Isometry3d& ref_from_cur,
-              OdometryStep& step) const {
+              OdometryStep& step) {
     using Vec6 = Eigen::Matrix<double, 6, 1>;
     using Mat6 = Eigen::Matrix<double, 6, 6>;
     const int iterations = std::max(1, options.icp_iterations);
@@ -437,54 +527,28 @@ struct RgbdOdometry::Impl {
       int associated = 0;
       double sum_sq = 0.0;
       if (dense) {
-        const Eigen::Matrix3f rot = ref_from_cur.rotation().cast<float>();
-        const Eigen::Vector3f tr = ref_from_cur.translation().cast<float>();
-        // The 21 distinct entries of J^T W J and the 6 of J^T W r, summed in double.
-        std::array<double, 21> hs{};
-        std::array<double, 6> gs{};
-        const float gate_sq = static_cast<float>(gate * gate);
+        detail::IcpStepParams params;
+        params.rotation = ref_from_cur.rotation().cast<float>();
+        params.translation = ref_from_cur.translation().cast<float>();
+        params.gate_sq = static_cast<float>(gate * gate);
         const float min_facing = static_cast<float>(cos_max_angle) * 0.5f;
-        const auto depth_k = static_cast<float>(options.depth_noise_per_m);
-        const auto weight = static_cast<float>(options.icp_weight);
+        params.min_facing_sq = min_facing * min_facing;
+        params.sqrt_weight = std::sqrt(static_cast<float>(options.icp_weight));
         // Coarse to fine: every other sample in the first half of the iterations.
-        const std::size_t sample_step = it < iterations / 2 ? 2 : 1;
-        for (std::size_t si = 0; si < cur.samples.size(); si += sample_step) {
-          const Eigen::Vector3f qf = rot * cur.samples[si] + tr;
-          int u = 0;
-          int v = 0;
-          if (!project(qf, u, v)) continue;
-          const std::size_t k = static_cast<std::size_t>(v * camera.width_px + u);
-          const Eigen::Vector3f& nr = ref.normals[k];
-          if (std::isnan(nr.x())) continue;
-          const Eigen::Vector3f pr = pointAt(ref, k);
-          const Eigen::Vector3f diff = qf - pr;
-          if (diff.squaredNorm() > gate_sq) continue;
-          // The surface must face the reference camera at a similar angle from both sides.
-          if (-nr.dot(qf) < min_facing * qf.norm()) continue;
-          const float r = nr.dot(diff);
-          const float sz = depth_k * pr.z() * pr.z();
-          const float abs_r = std::abs(r);
-          const float w = weight * (abs_r <= 2.0f * sz ? 1.0f : 2.0f * sz / abs_r) / (sz * sz);
-          const Eigen::Vector3f c = qf.cross(nr);
-          const float j[6] = {c.x(), c.y(), c.z(), nr.x(), nr.y(), nr.z()};
-          int e = 0;
-          for (int a = 0; a < 6; ++a) {
-            const float wja = w * j[a];
-            gs[a] += wja * r;
-            for (int b = a; b < 6; ++b) hs[e++] += wja * j[b];
-          }
-          ++associated;
-          sum_sq += static_cast<double>(r) * r;
-        }
+        const detail::SampleSet& samples = it < iterations / 2 ? cur.coarse_samples : cur.samples;
+        const detail::DenseIcpSums sums =
+            detail::denseIcpTerms(samples, ref.surfels, icp_camera, params);
         int e = 0;
         for (int a = 0; a < 6; ++a) {
-          g(a) += gs[a];
+          g(a) += sums.g[static_cast<std::size_t>(a)];
           for (int b = a; b < 6; ++b) {
-            h(a, b) += hs[e];
-            if (a != b) h(b, a) += hs[e];
+            h(a, b) += sums.h[static_cast<std::size_t>(e)];
+            if (a != b) h(b, a) += sums.h[static_cast<std::size_t>(e)];
             ++e;
           }
         }
+        associated = sums.associated;
+        sum_sq = sums.sum_sq;
       }
       if (options.vertical_axis_camera) {
         // Residual: displacement along the up axis; d(a.t)/dxi = [(t x a), a].
@@ -520,13 +584,13 @@ struct RgbdOdometry::Impl {
     if (options.method != OdometryMethod::Icp) {
       auto t0 = Clock::now();
       pairs = match(ref, cur);
-      step.matches = static_cast<int>(pairs.size());
       step.stage_us[2] += microsSince(t0);
       t0 = Clock::now();
       Eigen::Isometry3d t = guess;
       inliers = ransac(pairs, t);
-      step.inliers = static_cast<int>(inliers.size());
       step.stage_us[3] += microsSince(t0);
+      step.matches = static_cast<int>(pairs.size());
+      step.inliers = static_cast<int>(inliers.size());
       if (step.inliers < options.min_inliers) {
         step.error = "too few feature matches (" + std::to_string(step.inliers) +
                      " RANSAC inliers of " + std::to_string(step.matches) + ")";
