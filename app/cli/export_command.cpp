@@ -1,5 +1,6 @@
 // apscr export: a recorded session turned into what other tools read: the fused trajectory in
-// TUM format, the ceiling camera's frames as PNG, a time slice as a new MCAP file.
+// TUM format, the ceiling camera's frames as PNG, a topic as JSON lines or chosen fields of it as
+// CSV, a time slice as a new MCAP file.
 #include "apscr/link/session_export.hpp"
 #include "apscr/recording/mcap_reader.hpp"
 #include "commands.hpp"
@@ -15,7 +16,9 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace apscr::cli {
 namespace {
@@ -25,7 +28,10 @@ struct ExportOptions {
   std::string tum;
   std::string frames_dir;
   std::string slice;  ///< "FROM:TO", seconds from the recording's first message
-  std::string output;
+  std::string jsonl_topic;
+  std::string csv_topic;
+  std::string fields;  ///< for --csv: dotted paths, comma-separated; empty: every leaf
+  std::string output;  ///< the slice's, the JSON lines' or the CSV's file; "-" stdout
   bool json = false;
 };
 
@@ -139,6 +145,210 @@ int writeFrames(const recording::McapReader& reader, const ExportOptions& o, nlo
   return kExitOk;
 }
 
+/// How many messages of `topic` the recording's statistics count (for the progress bar).
+std::uint64_t messagesOf(const recording::McapReader& reader, const std::string& topic) {
+  std::uint64_t total = 0;
+  const recording::FileSummary& s = reader.summary();
+  for (const auto& [id, c] : s.channels) {
+    const auto n = s.statistics.channel_message_counts.find(id);
+    if (c.topic == topic && n != s.statistics.channel_message_counts.end()) total += n->second;
+  }
+  return total;
+}
+
+/// Where a topic's lines go: -o FILE, or standard output for "-".
+class LineOutput {
+ public:
+  explicit LineOutput(const std::string& path) : path_(path) {
+    if (path != "-") file_.open(path);
+  }
+  [[nodiscard]] bool ok() const { return path_ == "-" || static_cast<bool>(file_); }
+  std::ostream& stream() { return path_ == "-" ? std::cout : file_; }
+  [[nodiscard]] bool close() {
+    if (path_ == "-") return static_cast<bool>(std::cout.flush());
+    file_.close();
+    return static_cast<bool>(file_);
+  }
+  void discard() {
+    if (path_ == "-") return;
+    file_.close();
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);  // nothing half-written is left
+  }
+
+ private:
+  std::string path_;
+  std::ofstream file_;
+};
+
+/// Refuses an output that is the recording itself (which a write would destroy).
+bool isTheRecording(const ExportOptions& o, const char* flag) {
+  std::error_code ec;
+  if (o.output == "-" || !std::filesystem::equivalent(o.output, o.input, ec)) return false;
+  std::cerr << "apscr export: " << flag << " -o " << o.output << " is the recording itself\n";
+  return true;
+}
+
+/// A topic as JSON lines, each the line `apscr echo` prints live plus its log time.
+int writeJsonl(const recording::McapReader& reader, const ExportOptions& o, nlohmann::json& out) {
+  if (isTheRecording(o, "--jsonl")) return kExitBadInput;
+  LineOutput lines(o.output);
+  if (!lines.ok()) {
+    std::cerr << "apscr export: -o " << o.output << ": cannot be written\n";
+    return kExitBadInput;
+  }
+  const std::uint64_t total = messagesOf(reader, o.jsonl_topic);
+  std::uint64_t written = 0;
+  const auto count = link::forEachRecordedJson(
+      reader, o.jsonl_topic, [&](const std::string& line, recording::TimeNs) {
+        lines.stream() << line << '\n';
+        ++written;
+        app::showProgress("jsonl", static_cast<std::size_t>(written),
+                          static_cast<std::size_t>(std::max(total, written)), "");
+        return true;
+      });
+  if (!count.ok()) {
+    lines.discard();
+    std::cerr << "apscr export: --jsonl " << count.status().message() << "\n";
+    return count.status().code() == core::ErrorCode::InvalidArgument ? kExitBadInput : 1;
+  }
+  if (!lines.close()) {
+    std::cerr << "apscr export: -o " << o.output << ": writing failed\n";
+    return 1;
+  }
+  out["jsonl"] = {{"topic", o.jsonl_topic},
+                  {"file", o.output},
+                  {"lines", written},
+                  {"undecodable", count->undecodable}};
+  return kExitOk;
+}
+
+/// Every leaf of a sample as a dotted path (object keys, array indices), in the JSON's order.
+void leafPaths(const nlohmann::json& j, const std::string& prefix, std::vector<std::string>& out) {
+  if (j.is_object() || j.is_array()) {
+    std::size_t i = 0;
+    for (auto it = j.begin(); it != j.end(); ++it, ++i) {
+      const std::string key = j.is_object() ? it.key() : std::to_string(i);
+      leafPaths(*it, prefix.empty() ? key : prefix + "." + key, out);
+    }
+    return;
+  }
+  out.push_back(prefix);
+}
+
+/// The value at a dotted path; nullptr when the sample has none there.
+const nlohmann::json* at(const nlohmann::json& j, const std::string& path) {
+  const nlohmann::json* node = &j;
+  std::istringstream parts(path);
+  for (std::string part; std::getline(parts, part, '.');) {
+    if (node->is_object()) {
+      const auto it = node->find(part);
+      if (it == node->end()) return nullptr;
+      node = &*it;
+    } else if (node->is_array()) {
+      std::size_t used = 0;
+      std::size_t index = 0;
+      try {
+        index = std::stoul(part, &used);
+      } catch (const std::exception&) {
+        return nullptr;
+      }
+      if (used != part.size() || index >= node->size()) return nullptr;
+      node = &(*node)[index];
+    } else {
+      return nullptr;
+    }
+  }
+  return node;
+}
+
+/// One CSV cell (RFC 4180: quoted when it holds a comma, a quote or a line break).
+std::string csvCell(const nlohmann::json* v) {
+  if (v == nullptr || v->is_null()) return "";
+  const std::string text = v->is_string() ? v->get<std::string>() : v->dump();
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+/// Fields of a topic as CSV: a header of the dotted paths, a row per message.
+int writeCsv(const recording::McapReader& reader, const ExportOptions& o, nlohmann::json& out) {
+  if (isTheRecording(o, "--csv")) return kExitBadInput;
+  LineOutput csv(o.output);
+  if (!csv.ok()) {
+    std::cerr << "apscr export: -o " << o.output << ": cannot be written\n";
+    return kExitBadInput;
+  }
+  std::vector<std::string> columns;
+  if (!o.fields.empty()) {
+    std::istringstream list(o.fields);
+    for (std::string f; std::getline(list, f, ',');) {
+      if (!f.empty()) columns.push_back(f);
+    }
+  }
+  const bool chosen = !columns.empty();
+  std::string missing;                 // a chosen field the first sample does not have
+  std::vector<std::string> available;  // then the first sample's fields, to say so
+  const std::uint64_t total = messagesOf(reader, o.csv_topic);
+  std::uint64_t rows = 0;
+  const auto count = link::forEachRecordedJson(
+      reader, o.csv_topic, [&](const std::string& line, recording::TimeNs) {
+        const nlohmann::json sample = nlohmann::json::parse(line);
+        if (rows == 0) {
+          if (!chosen) {
+            columns = {"log_time_ns"};
+            std::vector<std::string> rest;
+            leafPaths(sample, "", rest);
+            for (const std::string& c : rest) {
+              if (c != "log_time_ns") columns.push_back(c);
+            }
+          }
+          for (const std::string& c : columns) {
+            if (at(sample, c) == nullptr) {
+              missing = c;
+              leafPaths(sample, "", available);
+              return false;
+            }
+          }
+          std::string header;
+          for (const std::string& c : columns) header += (header.empty() ? "" : ",") + c;
+          csv.stream() << header << '\n';
+        }
+        std::string row;
+        for (std::size_t i = 0; i < columns.size(); ++i) {
+          row += (i == 0 ? "" : ",") + csvCell(at(sample, columns[i]));
+        }
+        csv.stream() << row << '\n';
+        ++rows;
+        app::showProgress("csv", static_cast<std::size_t>(rows),
+                          static_cast<std::size_t>(std::max(total, rows)), "");
+        return true;
+      });
+  if (!count.ok() || !missing.empty()) {
+    csv.discard();
+    if (!missing.empty()) {
+      std::string list;
+      for (const std::string& h : available) list += (list.empty() ? "" : ", ") + h;
+      std::cerr << "apscr export: --fields: " << o.csv_topic << " has no field '" << missing
+                << "' (its fields: " << list << ")\n";
+      return kExitBadInput;
+    }
+    std::cerr << "apscr export: --csv " << count.status().message() << "\n";
+    return count.status().code() == core::ErrorCode::InvalidArgument ? kExitBadInput : 1;
+  }
+  if (!csv.close()) {
+    std::cerr << "apscr export: -o " << o.output << ": writing failed\n";
+    return 1;
+  }
+  out["csv"] = {{"topic", o.csv_topic},
+                {"file", o.output},
+                {"rows", rows},
+                {"columns", columns},
+                {"undecodable", count->undecodable}};
+  return kExitOk;
+}
+
 /// The messages between FROM and TO into a new MCAP file.
 int writeSlice(const recording::McapReader& reader, const ExportOptions& o, const Slice& slice,
                nlohmann::json& out) {
@@ -181,13 +391,34 @@ int runExport(const ExportOptions& o) {
       std::cerr << "apscr export: " << why << "\n";
       return kExitBadInput;
     }
-    if (o.output.empty()) {
+    if (o.output.empty() || o.output == "-") {
       std::cerr << "apscr export: --slice needs -o OUT.mcap\n";
       return kExitBadInput;
     }
   }
-  if (o.tum.empty() && o.frames_dir.empty() && !slice) {
-    std::cerr << "apscr export: nothing to export: give --tum, --frames or --slice (see --help)\n";
+  const int to_output =
+      (slice ? 1 : 0) + (o.jsonl_topic.empty() ? 0 : 1) + (o.csv_topic.empty() ? 0 : 1);
+  if (to_output > 1) {
+    std::cerr << "apscr export: --slice, --jsonl and --csv each write -o: give one of them\n";
+    return kExitBadInput;
+  }
+  if ((!o.jsonl_topic.empty() || !o.csv_topic.empty()) && o.output.empty()) {
+    std::cerr << "apscr export: " << (o.csv_topic.empty() ? "--jsonl" : "--csv")
+              << " needs -o FILE (- for standard output)\n";
+    return kExitBadInput;
+  }
+  if (!o.fields.empty() && o.csv_topic.empty()) {
+    std::cerr << "apscr export: --fields chooses the columns of --csv\n";
+    return kExitBadInput;
+  }
+  if (!o.output.empty() && to_output == 0) {
+    std::cerr << "apscr export: -o " << o.output
+              << ": it is written by --slice, --jsonl or --csv\n";
+    return kExitBadInput;
+  }
+  if (o.tum.empty() && o.frames_dir.empty() && to_output == 0) {
+    std::cerr << "apscr export: nothing to export: give --tum, --frames, --jsonl, --csv or --slice "
+                 "(see --help)\n";
     return kExitBadInput;
   }
   auto reader = recording::McapReader::open(o.input);
@@ -208,18 +439,33 @@ int runExport(const ExportOptions& o) {
   if (slice) {
     if (const int rc = writeSlice(*reader, o, *slice, out); rc != kExitOk) return rc;
   }
+  if (!o.jsonl_topic.empty()) {
+    if (const int rc = writeJsonl(*reader, o, out); rc != kExitOk) return rc;
+  }
+  if (!o.csv_topic.empty()) {
+    if (const int rc = writeCsv(*reader, o, out); rc != kExitOk) return rc;
+  }
+  // With the data on standard output, the summary goes to standard error.
+  std::ostream& summary = o.output == "-" ? std::cerr : std::cout;
   if (o.json) {
-    std::cout << out.dump() << "\n";
+    summary << out.dump() << "\n";
   } else {
     if (out.contains("tum")) {
-      std::cout << "trajectory: " << out["tum"]["poses"] << " poses in " << o.tum << "\n";
+      summary << "trajectory: " << out["tum"]["poses"] << " poses in " << o.tum << "\n";
     }
     if (out.contains("frames")) {
-      std::cout << "frames:     " << out["frames"]["written"] << " PNG in " << o.frames_dir << "\n";
+      summary << "frames:     " << out["frames"]["written"] << " PNG in " << o.frames_dir << "\n";
     }
     if (out.contains("slice")) {
-      std::cout << "slice:      " << out["slice"]["messages"] << " messages in " << o.output
-                << "\n";
+      summary << "slice:      " << out["slice"]["messages"] << " messages in " << o.output << "\n";
+    }
+    if (out.contains("jsonl")) {
+      summary << "jsonl:      " << out["jsonl"]["lines"] << " lines of " << o.jsonl_topic << " in "
+              << o.output << "\n";
+    }
+    if (out.contains("csv")) {
+      summary << "csv:        " << out["csv"]["rows"] << " rows of " << o.csv_topic << " ("
+              << out["csv"]["columns"].size() << " columns) in " << o.output << "\n";
     }
   }
   return kExitOk;
@@ -233,13 +479,21 @@ void addExportCommand(CLI::App& app, int& exit_code) {
       "export",
       "Turns a recorded session into what other tools read: the fused trajectory in TUM format\n"
       "(for apscr evaluate and the TUM tools), the ceiling camera's frames as PNG (as the link\n"
-      "carried them), and a time slice as a new, indexed MCAP file written as our recordings are\n"
-      "(every schema, channel and metadata record kept). A damaged file is said so and what is\n"
-      "intact is exported. A progress bar on a terminal; --json for one summary line.\n\n"
+      "carried them), a topic as JSON lines (each as `apscr echo` prints it live, with the\n"
+      "recording's log_time_ns), chosen fields of a topic as CSV (dotted paths into those lines;\n"
+      "without --fields every field of the first message), and a time slice as a new, indexed\n"
+      "MCAP file written as our recordings are (every schema, channel and metadata record kept).\n"
+      "--slice, --jsonl and --csv write -o (- for standard output; the summary then goes to\n"
+      "standard error). A damaged file is said so and what is intact is exported. A progress bar\n"
+      "on a terminal; --json for one summary line.\n\n"
       "Examples:\n"
       "  apscr export cut.mcap --tum fused.txt\n"
       "  apscr export cut.mcap --frames frames/\n"
       "  apscr export cut.mcap --slice 120:180 -o preheat.mcap\n"
+      "  apscr export cut.mcap --jsonl apscr_robot_event -o events.jsonl\n"
+      "  apscr export cut.mcap --csv apscr_robot_state --fields log_time_ns,behavior,torch_gap_m "
+      "-o gap.csv\n"
+      "  apscr export cut.mcap --csv apscr_pose -o - | head\n"
       "  apscr export cut.mcap --tum fused.txt --frames frames/ --json | jq .frames.written\n");
   cmd->add_option("recording", options->input, "the MCAP file")
       ->required()
@@ -250,7 +504,16 @@ void addExportCommand(CLI::App& app, int& exit_code) {
                   "write the ceiling camera's frames (apscr_camera_frame) here as PNG");
   cmd->add_option("--slice", options->slice,
                   "FROM:TO seconds from the recording's first message: those messages into -o");
-  cmd->add_option("-o,--output", options->output, "the slice's MCAP file");
+  cmd->add_option("--jsonl", options->jsonl_topic,
+                  "write this topic's messages as JSON lines into -o (apscr echo --help lists "
+                  "the topics)");
+  cmd->add_option("--csv", options->csv_topic, "write this topic's messages as CSV into -o");
+  cmd->add_option("--fields", options->fields,
+                  "for --csv: comma-separated dotted paths (pose.x_m, landmarks.0.id); default "
+                  "every field");
+  cmd->add_option("-o,--output", options->output,
+                  "the slice's MCAP file, or the JSON lines' or CSV's file (- for standard "
+                  "output)");
   cmd->add_flag("--json", options->json, "one JSON line saying what was written");
   cmd->callback([options, &exit_code] { exit_code = runExport(*options); });
 }

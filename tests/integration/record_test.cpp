@@ -477,8 +477,10 @@ TEST_F(RecordCli, TheForwardCameraPreviewComesAtHalfSizeWithDepth) {
 }
 
 // apscr export: the fused trajectory as TUM lines (one per recorded pose), the ceiling frames
-// as PNG files (one per recorded frame), and a time slice that reads back whole with only the
-// messages of its range; a slice backwards or without its output is refused by name.
+// as PNG files (one per recorded frame), a time slice that reads back whole with only the
+// messages of its range, a topic as JSON lines and chosen fields of it as CSV, each holding the
+// recorded values; a slice backwards or without its output, a field or topic that does not
+// exist, two outputs at once are refused by name.
 TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
   const fs::path file = dir_ / "session.mcap";
   const auto recorded = cli("record -o " + file.string() + " --duration 3" + link_);
@@ -595,6 +597,69 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
   const auto nothing = cli("export " + file.string());
   EXPECT_EQ(nothing.status, 2);
   EXPECT_NE(nothing.stderr_text.find("nothing to export"), std::string::npos);
+
+  // A topic as JSON lines: one per recorded pose, as apscr echo prints them, with log times
+  // that never go back and the recorded values.
+  const fs::path jsonl = dir_ / "poses.jsonl";
+  const auto lines = cli("export " + file.string() + " --jsonl apscr_pose -o " + jsonl.string());
+  ASSERT_EQ(lines.status, 0) << lines.stderr_text;
+  std::ifstream jl(jsonl);
+  std::size_t n = 0;
+  std::uint64_t last_log = 0;
+  for (std::string line; std::getline(jl, line); ++n) {
+    const json j = json::parse(line);
+    ASSERT_LT(n, recorded_poses.size());
+    EXPECT_EQ(j["topic"], "apscr_pose");
+    EXPECT_GE(j["log_time_ns"].get<std::uint64_t>(), last_log);
+    last_log = j["log_time_ns"].get<std::uint64_t>();
+    EXPECT_EQ(j["log_time_ns"].get<std::uint64_t>(), recorded_poses[n].log_time);
+    EXPECT_EQ(j["stamp_ns"].get<std::int64_t>(), recorded_poses[n].robot_ns);
+    EXPECT_DOUBLE_EQ(j["x_m"].get<double>(), recorded_poses[n].pose.pose.x_m);
+  }
+  EXPECT_EQ(n, counts["apscr_pose"]);
+
+  // Chosen fields as CSV, the header the paths asked for; on standard output with "-o -", the
+  // summary then on standard error.
+  const auto csv =
+      cli("export " + file.string() +
+          " --csv apscr_pose --fields stamp_ns,x_m,health.localized,covariance.8 -o -");
+  ASSERT_EQ(csv.status, 0) << csv.stderr_text;
+  ASSERT_EQ(csv.lines.size(), counts["apscr_pose"] + 1);
+  EXPECT_EQ(csv.lines[0], "stamp_ns,x_m,health.localized,covariance.8");
+  for (std::size_t i = 1; i < csv.lines.size(); ++i) {
+    std::istringstream cells(csv.lines[i]);
+    std::vector<std::string> v;
+    for (std::string c; std::getline(cells, c, ',');) v.push_back(c);
+    ASSERT_EQ(v.size(), 4U) << csv.lines[i];
+    const link::RecordedPose& p = recorded_poses[i - 1];
+    EXPECT_EQ(std::stoll(v[0]), p.robot_ns);
+    EXPECT_DOUBLE_EQ(std::stod(v[1]), p.pose.pose.x_m);
+    EXPECT_TRUE(v[2] == "true" || v[2] == "false") << v[2];
+    EXPECT_DOUBLE_EQ(std::stod(v[3]), p.pose.covariance(2, 2));
+  }
+  EXPECT_NE(csv.stderr_text.find("rows of apscr_pose"), std::string::npos) << csv.stderr_text;
+  // Without --fields: every field of the first message, the log time first.
+  const auto all = cli("export " + file.string() + " --csv apscr_pose -o -");
+  ASSERT_EQ(all.status, 0) << all.stderr_text;
+  ASSERT_FALSE(all.lines.empty());
+  EXPECT_EQ(all.lines[0].rfind("log_time_ns,", 0), 0U) << all.lines[0];
+  EXPECT_NE(all.lines[0].find(",covariance.8,"), std::string::npos) << all.lines[0];
+  EXPECT_NE(all.lines[0].find(",x_m,"), std::string::npos) << all.lines[0];
+  // A field the topic does not have is refused by name with the ones it has; nothing is left.
+  const fs::path refused = dir_ / "refused.csv";
+  const auto no_field =
+      cli("export " + file.string() + " --csv apscr_pose --fields x_m,nope -o " + refused.string());
+  EXPECT_EQ(no_field.status, 2);
+  EXPECT_NE(no_field.stderr_text.find("apscr_pose has no field 'nope' (its fields: "),
+            std::string::npos)
+      << no_field.stderr_text;
+  EXPECT_FALSE(fs::exists(refused));
+  const auto no_topic = cli("export " + file.string() + " --jsonl apscr_nothing -o -");
+  EXPECT_EQ(no_topic.status, 2);
+  EXPECT_NE(no_topic.stderr_text.find("unknown topic 'apscr_nothing'"), std::string::npos);
+  const auto two = cli("export " + file.string() + " --jsonl apscr_pose --csv apscr_pose -o -");
+  EXPECT_EQ(two.status, 2);
+  EXPECT_NE(two.stderr_text.find("give one of them"), std::string::npos);
 }
 
 TEST_F(RecordCli, InfoRefusesAFileThatIsNotMcapAndNamesIt) {

@@ -7,6 +7,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
+#include <string_view>
 
 namespace apscr::link {
 
@@ -36,6 +38,17 @@ struct ExportCount {
 [[nodiscard]] core::Expected<ExportCount> forEachRecordedFrame(
     const recording::McapReader& reader,
     const std::function<bool(const FrameSample&, recording::TimeNs log_time)>& fn,
+    std::vector<recording::Damage>* damage = nullptr);
+
+/// `fn(json_line, log_time)`: one recorded sample as the JSON line `apscr echo` prints for it
+/// live, with its "topic" and the recording's "log_time_ns" (UTC); false stops.
+using RecordedJsonFn = std::function<bool(const std::string& json_line, recording::TimeNs)>;
+
+/// Every recorded message of `topic` (one of LinkMonitor::topicNames()) handed to `fn` in
+/// log-time order. A message that does not decode, or whose fields the link refuses, is counted
+/// as undecodable and skipped. InvalidArgument for a topic the link does not have.
+[[nodiscard]] core::Expected<ExportCount> forEachRecordedJson(
+    const recording::McapReader& reader, std::string_view topic, const RecordedJsonFn& fn,
     std::vector<recording::Damage>* damage = nullptr);
 
 }  // namespace apscr::link
