@@ -11,6 +11,7 @@ apscr_library(localization SOURCES
   src/landmark_map.cpp
   src/landmark_observer.cpp
   src/mount_alignment.cpp
+  src/orb_matcher.cpp
   src/pose_filter.cpp
   src/pose_solver.cpp
   src/rgbd_odometry.cpp

@@ -248,8 +248,13 @@ target_compile_definitions(localize_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FIL
 add_dependencies(localize_cli_test apscr)
 apscr_test(odometry_test LABEL unit TIMEOUT 180 SOURCES localization/trajectory_test.cpp
            localization/rgbd_odometry_test.cpp localization/pose_filter_test.cpp
-           localization/dense_icp_test.cpp LIBS apscr::localization)
+           localization/dense_icp_test.cpp localization/orb_matcher_test.cpp
+           LIBS apscr::localization)
+# The private headers of the odometry's kernels, and OpenCV's matcher to check ours against.
+find_package(OpenCV 4 REQUIRED COMPONENTS core features2d)
 target_include_directories(odometry_test PRIVATE ${PROJECT_SOURCE_DIR}/localization/src)
+target_include_directories(odometry_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(odometry_test PRIVATE ${OpenCV_LIBS})
 target_compile_definitions(odometry_test PRIVATE
                            APSCR_TUM_EXCERPT_DIR="${PROJECT_SOURCE_DIR}/tests/data/tum_rgbd_fr1_rpy_excerpt")
 apscr_test(circle_localization_test LABEL unit SOURCES localization/circle_localization_test.cpp

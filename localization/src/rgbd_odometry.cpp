@@ -1,6 +1,7 @@
 #include "apscr/localization/rgbd_odometry.hpp"
 
 #include "dense_icp.hpp"
+#include "orb_matcher.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
@@ -50,12 +51,10 @@ double microsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
 }
 
-// An ORB descriptor: 256 bits.
-struct OrbBits {
-  std::array<std::uint64_t, 4> w{};
-};
-
 // One frame, as the odometry keeps it while it may serve as the reference.
+using detail::Knn2;
+using detail::OrbBits;
+
 struct Frame {
   int index = 0;
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
@@ -134,60 +133,6 @@ double huberWeight(double r_over_sigma, double k) {
   return a <= k ? 1.0 : k / a;
 }
 
-// Best and second-best descriptor distance of one feature over the candidates offered to it.
-struct Knn2 {
-  int best = -1;
-  int best_distance = std::numeric_limits<int>::max();
-  int second_distance = std::numeric_limits<int>::max();
-  void offer(int index, int distance) {
-    if (distance < best_distance) {
-      second_distance = best_distance;
-      best_distance = distance;
-      best = index;
-    } else if (distance < second_distance) {
-      second_distance = distance;
-    }
-  }
-};
-
-// The matching loops, written once and compiled twice: with the POPCNT instruction where the
-// processor has it (a table-free count in one instruction), and portably.
-[[gnu::always_inline]] inline int hamming(const OrbBits& a, const OrbBits& b) {
-  return __builtin_popcountll(a.w[0] ^ b.w[0]) + __builtin_popcountll(a.w[1] ^ b.w[1]) +
-         __builtin_popcountll(a.w[2] ^ b.w[2]) + __builtin_popcountll(a.w[3] ^ b.w[3]);
-}
-
-// Each current feature against every reference feature.
-[[gnu::always_inline]] inline void allPairsBody(const std::vector<OrbBits>& cur,
-                                                const std::vector<OrbBits>& ref,
-                                                std::vector<Knn2>& knn) {
-  for (std::size_t q = 0; q < cur.size(); ++q) {
-    Knn2 k;
-    const OrbBits d = cur[q];
-    for (std::size_t t = 0; t < ref.size(); ++t) k.offer(static_cast<int>(t), hamming(d, ref[t]));
-    knn[q] = k;
-  }
-}
-
-#if defined(__x86_64__)
-[[gnu::target("popcnt")]] void allPairsPopcnt(const std::vector<OrbBits>& cur,
-                                              const std::vector<OrbBits>& ref,
-                                              std::vector<Knn2>& knn) {
-  allPairsBody(cur, ref, knn);
-}
-bool hasPopcnt() { return __builtin_cpu_supports("popcnt") != 0; }
-#else
-void allPairsPopcnt(const std::vector<OrbBits>& cur, const std::vector<OrbBits>& ref,
-                    std::vector<Knn2>& knn) {
-  allPairsBody(cur, ref, knn);
-}
-bool hasPopcnt() { return false; }
-#endif
-void allPairsPortable(const std::vector<OrbBits>& cur, const std::vector<OrbBits>& ref,
-                      std::vector<Knn2>& knn) {
-  allPairsBody(cur, ref, knn);
-}
-
 }  // namespace
 
 struct RgbdOdometry::Impl {
@@ -202,7 +147,7 @@ struct RgbdOdometry::Impl {
   Eigen::Isometry3d last_motion =
       Eigen::Isometry3d::Identity();  // previous_from_current of the last step
   int frame_count = 0;
-  bool popcnt = hasPopcnt();
+  bool popcnt = detail::hasPopcnt();
   detail::IcpCamera icp_camera;  // the camera in float, for the dense terms
   std::vector<Knn2> knn;         // scratch, reused frame after frame
 
@@ -313,13 +258,13 @@ struct RgbdOdometry::Impl {
         if (n.dot(pointAt(frame, i)) > 0.0f) n = -n;  // towards the camera
         detail::Surfel& out = frame.surfels[i];
         const Eigen::Vector3f p = pointAt(frame, i);
-        out.px = p.x();
-        out.py = p.y();
-        out.pz = p.z();
+        out.x_m = p.x();
+        out.y_m = p.y();
+        out.z_m = p.z();
         out.nx = n.x();
         out.ny = n.y();
         out.nz = n.z();
-        out.sigma_z = depth_k * zc * zc;
+        out.sigma_m = depth_k * zc * zc;
       }
     }
   }
@@ -428,11 +373,7 @@ struct RgbdOdometry::Impl {
       }
       return pairs;
     }
-    knn.assign(cur.orb.size(), Knn2{});
-    if (popcnt)
-      allPairsPopcnt(cur.orb, ref.orb, knn);
-    else
-      allPairsPortable(cur.orb, ref.orb, knn);
+    detail::nearestTwo(cur.orb, ref.orb, knn, popcnt);
     const auto ratio = static_cast<float>(options.ratio_test);
     for (std::size_t q = 0; q < knn.size(); ++q) {
       const Knn2& k = knn[q];
@@ -503,7 +444,7 @@ struct RgbdOdometry::Impl {
   // reference's depth noise) and the vertical prior.
   void refine(const Frame& ref, const Frame& cur, const std::vector<Correspondence>& pairs,
               const std::vector<int>& inliers, bool dense, Eigen::Isometry3d& ref_from_cur,
-              OdometryStep& step) {
+              OdometryStep& step) const {
     using Vec6 = Eigen::Matrix<double, 6, 1>;
     using Mat6 = Eigen::Matrix<double, 6, 6>;
     const int iterations = std::max(1, options.icp_iterations);
@@ -530,9 +471,8 @@ struct RgbdOdometry::Impl {
         detail::IcpStepParams params;
         params.rotation = ref_from_cur.rotation().cast<float>();
         params.translation = ref_from_cur.translation().cast<float>();
-        params.gate_sq = static_cast<float>(gate * gate);
-        const float min_facing = static_cast<float>(cos_max_angle) * 0.5f;
-        params.min_facing_sq = min_facing * min_facing;
+        params.gate_sq_m2 = static_cast<float>(gate * gate);
+        params.min_facing = static_cast<float>(cos_max_angle) * 0.5f;
         params.sqrt_weight = std::sqrt(static_cast<float>(options.icp_weight));
         // Coarse to fine: every other sample in the first half of the iterations.
         const detail::SampleSet& samples = it < iterations / 2 ? cur.coarse_samples : cur.samples;
