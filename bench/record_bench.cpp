@@ -1,6 +1,8 @@
 // Session recording, measured against named peers in the same run:
 //  1. the recorder's CPU and file size on the demo's topics at full rate (apscr record),
-//     against a plain reader of the same topics that writes nothing (apscr topics);
+//     against a plain reader of the same topics that writes nothing (apscr topics), and with
+//     the Foxglove channels against the link's alone (apscr record --no-foxglove; target: at
+//     most 1.5x the CPU and the file size);
 //  2. opening and seeking a one-hour file by its summary and chunk index, against reading the
 //     file from the start (a scan), the only way without an index;
 //  3. recorders killed with SIGKILL at random moments: every file readable, data lost.
@@ -81,10 +83,17 @@ int main(int argc, char** argv) {
     Child rec(concat({cli, "record", "-o", sample.string(), "--duration", std::to_string(seconds)},
                      linkArgs(partition)));
     Child peer(concat({cli, "topics", "--duration", std::to_string(seconds)}, linkArgs(partition)));
+    // The link's channels alone (as before the Foxglove channels), in the same run.
+    const fs::path link_only = dir / "link_only.mcap";
+    Child bare(concat({cli, "record", "--no-foxglove", "-o", link_only.string(), "--duration",
+                       std::to_string(seconds)},
+                      linkArgs(partition)));
     const auto [rec_cpu, rec_ok] = rec.wait();
     const auto [peer_cpu, peer_ok] = peer.wait();
+    const auto [bare_cpu, bare_ok] = bare.wait();
     auto r = apscr::recording::McapReader::open(sample.string());
-    if (!rec_ok || !peer_ok || !r) {
+    auto b = apscr::recording::McapReader::open(link_only.string());
+    if (!rec_ok || !peer_ok || !bare_ok || !r || !b) {
       std::cerr << "record_bench: the recording run failed\n";
       return 1;
     }
@@ -100,11 +109,17 @@ int main(int argc, char** argv) {
                     {"recorder_cpu_pct_of_core", rec_pct},
                     {"plain_reader_cpu_pct_of_core", peer_pct},
                     {"ratio_vs_plain_reader", rec_cpu / std::max(peer_cpu, 1e-6)},
-                    {"file_mb_per_hour", bytes_per_s * 3600.0 / 1e6}};
+                    {"file_mb_per_hour", bytes_per_s * 3600.0 / 1e6},
+                    {"link_only_cpu_pct_of_core", 100.0 * bare_cpu / seconds},
+                    {"cpu_vs_link_only", rec_cpu / std::max(bare_cpu, 1e-6)},
+                    {"size_vs_link_only", static_cast<double>(s.file_size) /
+                                              static_cast<double>(b->summary().file_size)}};
     std::cout << j.dump() << std::endl;
     summary["recorder_cpu_pct_of_core"] = rec_pct;
     summary["recorder_vs_plain_reader"] = j["ratio_vs_plain_reader"];
     summary["file_mb_per_hour"] = j["file_mb_per_hour"];
+    summary["foxglove_cpu_vs_link_only"] = j["cpu_vs_link_only"];
+    summary["foxglove_size_vs_link_only"] = j["size_vs_link_only"];
   }
 
   // 2. A long file made of the real messages just recorded, repeated with shifted times.

@@ -5,13 +5,27 @@ find_package(nlohmann_json 3 REQUIRED)
 idlc_generate(TARGET apscr_link_idl FILES idl/apscr_link.idl WARNINGS no-implicit-extensibility)
 # The IDL's text, compiled in: the schema of every recorded channel.
 file(READ idl/apscr_link.idl APSCR_LINK_IDL_TEXT)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS idl/apscr_link.idl)
+# Foxglove's schemas, for the channels every recording derives for Foxglove's panels.
+set(APSCR_FOXGLOVE_IDL common transforms image log)
+list(TRANSFORM APSCR_FOXGLOVE_IDL PREPEND idl/foxglove/foxglove_ OUTPUT_VARIABLE foxglove_idl_files)
+list(TRANSFORM foxglove_idl_files APPEND .idl)
+idlc_generate(TARGET apscr_foxglove_idl
+              FILES ${foxglove_idl_files} idl/foxglove/foxglove_image_wire.idl
+              INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl/foxglove WARNINGS no-implicit-extensibility)
+foreach(part ${APSCR_FOXGLOVE_IDL})
+  file(READ idl/foxglove/foxglove_${part}.idl text)
+  string(TOUPPER ${part} PART)
+  set(APSCR_FOXGLOVE_${PART}_IDL "${text}")
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS idl/apscr_link.idl ${foxglove_idl_files})
 configure_file(src/idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp @ONLY)
 
 apscr_library(robot_link SOURCES
   src/cdr.cpp
   src/conversions.cpp
   src/dds_participant.cpp
+  src/foxglove_channels.cpp
+  src/foxglove_log.cpp
   src/frame_recording.cpp
   src/link_monitor.cpp
   src/network_report.cpp
@@ -22,8 +36,10 @@ apscr_library(robot_link SOURCES
   src/session_recorder.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp
   src/station_link.cpp)
-target_link_libraries(apscr_robot_link PUBLIC apscr::core apscr::recording PRIVATE apscr_link_idl CycloneDDS::ddsc Threads::Threads
+target_link_libraries(apscr_robot_link PUBLIC apscr::core apscr::recording PRIVATE apscr_link_idl apscr_foxglove_idl CycloneDDS::ddsc Threads::Threads
                       nlohmann_json::nlohmann_json)
+# The generated idl_text.cpp declares what src/foxglove_channels.hpp does.
+target_include_directories(apscr_robot_link PRIVATE src)
 
 if(APSCR_BUILD_TESTS AND NOT APSCR_FUZZ)
   # The wire checks need the wire types, which only this folder sees.

@@ -71,6 +71,7 @@ struct RecordOptions {
   int zstd_level = 3;
   bool json = false;
   bool force = false;
+  bool no_foxglove = false;
 };
 
 /// An output file that is there already is kept unless told otherwise (nothing is lost by a
@@ -127,6 +128,7 @@ int runRecord(RecordOptions o) {
   ro.split_bytes = static_cast<std::uint64_t>(o.split_size_mb * 1e6);
   ro.zstd_level = o.zstd_level;
   ro.overwrite = o.force;
+  ro.foxglove_channels = !o.no_foxglove;
   char host[256] = {};
   (void)gethostname(host, sizeof host - 1);
   ro.metadata.push_back(
@@ -197,14 +199,17 @@ int runRecord(RecordOptions o) {
     if (tty) std::fprintf(stderr, "\n");
     json j = {{"files", st.files},
               {"messages", st.messages},
+              {"derived_messages", st.derived},
               {"bytes", st.bytes},
               {"topics", st.per_topic}};
+    if (st.not_derived > 0) j["not_derived"] = st.not_derived;
     if (!stopped.ok()) j["error"] = stopped.message();
     if (o.json) {
       std::cout << j.dump() << std::endl;
     } else {
-      std::printf("recorded %llu messages (%s) to", static_cast<unsigned long long>(st.messages),
-                  megabytes(st.bytes).c_str());
+      std::printf("recorded %llu messages and %llu for Foxglove (%s) to",
+                  static_cast<unsigned long long>(st.messages),
+                  static_cast<unsigned long long>(st.derived), megabytes(st.bytes).c_str());
       for (const std::string& f : st.files) std::printf(" %s", f.c_str());
       std::printf("\n");
     }
@@ -558,8 +563,10 @@ void addRecordCommand(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "record",
       "Records every topic of the link, as the bytes DDS carried, into an MCAP file (zstd chunks,\n"
-      "indexed; opens in Foxglove Studio and `apscr info`). Sends nothing. A chunk is written at\n"
-      "least every half second: a recorder killed at any moment loses less than a second.\n\n"
+      "indexed; opens in Foxglove and `apscr info`), with channels derived for Foxglove's panels\n"
+      "(/ceiling/image, /ceiling/annotations, /robot/pose, /tf, /robot/log; open the file with\n"
+      "resources/foxglove/apscr_session.json). Sends nothing. A chunk is written at least every\n"
+      "half second: a recorder killed at any moment loses less than a second.\n\n"
       "Examples:\n"
       "  apscr record -o cut.mcap --duration 60\n"
       "  apscr record -o shift.mcap --split-duration 3600      # shift_000.mcap, shift_001.mcap, "
@@ -568,6 +575,8 @@ void addRecordCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("-o,--output", options->output, "the MCAP file to write (never an existing one)")
       ->required();
   cmd->add_flag("--force", options->force, "overwrite the output file if it exists");
+  cmd->add_flag("--no-foxglove", options->no_foxglove,
+                "only the link's channels, not the ones derived for Foxglove's panels");
   cmd->add_option("--duration", options->duration_s, "seconds to record (0: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--split-size", options->split_size_mb,

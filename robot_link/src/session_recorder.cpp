@@ -5,6 +5,7 @@
 #include "apscr_link.h"
 #include "cdr.hpp"
 #include "dds_participant.hpp"
+#include "foxglove_channels.hpp"
 
 #include <dds/ddsi/ddsi_serdata.h>
 
@@ -62,7 +63,8 @@ struct SessionRecorder::Impl {
   std::uint64_t closed_bytes = 0;  // in finished files
   int file_index = 0;
   recording::TimeNs file_started = 0;
-  bool robot_named = false;  // this file has the "robot" metadata record
+  bool robot_named = false;           // this file has the "robot" metadata record
+  detail::FoxgloveChannels foxglove;  // the channels derived for Foxglove's panels
 
   std::thread thread;
   std::atomic<bool> running{false};
@@ -119,6 +121,9 @@ struct SessionRecorder::Impl {
           (*made)->addChannel(it->second, detail::topicName(r.topic), "cdr", {{"dds_type", type}});
       if (!ch) return ch.status();
       r.channel = *ch;
+    }
+    if (options.foxglove_channels) {
+      if (Status s = foxglove.addTo(**made); !s.ok()) return s;
     }
     for (const recording::Metadata& m : options.metadata) {
       if (Status s = (*made)->addMetadata(m.name, m.values); !s.ok()) return s;
@@ -190,6 +195,8 @@ struct SessionRecorder::Impl {
           failed = writer->write(r.channel, r.sequence++, now, publish, buf);
           if (failed.ok() && !robot_named && r.topic == detail::Topic::RobotHeartbeat)
             failed = nameRobot(buf);
+          if (failed.ok() && options.foxglove_channels)
+            failed = foxglove.derive(*writer, r.topic, buf, now);
           if (failed.ok()) {
             ++stats.messages;
             ++stats.per_topic[detail::topicName(r.topic)];
@@ -276,6 +283,8 @@ bool SessionRecorder::recording() const { return impl_->running.load(); }
 RecorderStats SessionRecorder::stats() const {
   std::lock_guard lock(impl_->mutex);
   RecorderStats s = impl_->stats;
+  s.derived = impl_->foxglove.written();
+  s.not_derived = impl_->foxglove.skipped();
   s.bytes = impl_->closed_bytes + (impl_->writer ? impl_->writer->bytesWritten() : 0);
   return s;
 }

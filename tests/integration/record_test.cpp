@@ -20,6 +20,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -89,8 +90,10 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const recording::FileSummary& s = reader->summary();
   EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
   EXPECT_TRUE(s.data_section_verified);
-  EXPECT_EQ(s.channels.size(), 17u);
-  EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>());
+  EXPECT_EQ(s.channels.size(), 17u + 5u);  // the link's and the five derived for Foxglove
+  EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>() +
+                                            result["derived_messages"].get<std::uint64_t>());
+  EXPECT_FALSE(result.contains("not_derived")) << result.dump();
   std::map<std::string, std::uint64_t> counts;
   for (const auto& [id, c] : s.channels) {
     EXPECT_EQ(c.message_encoding, "cdr");
@@ -115,8 +118,13 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
     names.push_back(m.name);
     if (m.name == "robot") robot = m.values.at("identity");
   }
-  // The session's records first; the robot's name once its first heartbeat was heard.
-  EXPECT_EQ(names, (std::vector<std::string>{"session", "plant", "landmark_map", "robot"}));
+  // The session's records first; the robot's name once its first heartbeat was heard and its
+  // clock's offset onto UTC once its first stamped message was (either first).
+  ASSERT_EQ(names.size(), 5u);
+  EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 3),
+            (std::vector<std::string>{"session", "plant", "landmark_map"}));
+  EXPECT_EQ(std::set<std::string>(names.begin() + 3, names.end()),
+            (std::set<std::string>{"robot", "robot_clock"}));
   EXPECT_EQ(robot.rfind("robot-", 0), 0u) << robot;
 
   // The MCAP project's TypeScript reader, indexed and streamed with every CRC checked, and
@@ -163,6 +171,32 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   EXPECT_NE(
       ch["apscr_static_config"]["first"]["landmark_map_yaml"].get<std::string>().find("landmarks"),
       std::string::npos);
+
+  // The Foxglove channels, with Foxglove's own packages: the schema is Foxglove's, field for
+  // field; every message decodes, holds the values of the link message it came from, and is
+  // the bytes Foxglove's own writer makes of it; every image's annotations have their image.
+  // And the layout we ship: every topic, message path and frame it names is in the file.
+  const test::CommandRun fox =
+      test::runCommand(std::string(APSCR_NODE_EXE) + " " + APSCR_OUTSIDE_DIR +
+                       "/foxglove_check.cjs " + file.string() + " --layout " + APSCR_OUTSIDE_DIR +
+                       "/../../resources/foxglove/apscr_session.json");
+  ASSERT_EQ(fox.lines.size(), 1u) << fox.stderr_text;
+  const json foxglove = json::parse(fox.lines[0]);
+  ASSERT_EQ(fox.status, 0) << foxglove["errors"].dump();
+  EXPECT_EQ(foxglove["compared_types"].size(), 18u);
+  EXPECT_EQ(foxglove["layout_topics"].size(), 6u) << foxglove["layout_topics"].dump();
+  const json& derived = foxglove["channels"];
+  EXPECT_EQ(derived["/ceiling/image"]["checked"].get<std::uint64_t>(),
+            counts["apscr_camera_frame"]);
+  EXPECT_EQ(derived["/robot/pose"]["checked"].get<std::uint64_t>(), counts["apscr_pose"]);
+  EXPECT_EQ(derived["/tf"]["checked"].get<std::uint64_t>(), counts["apscr_pose"]);
+  EXPECT_EQ(derived["/robot/log"]["checked"].get<std::uint64_t>(), counts["apscr_robot_event"]);
+  // A fix before the first frame has no image to be drawn on; every later one is drawn.
+  const std::uint64_t annotated = derived["/ceiling/annotations"]["checked"].get<std::uint64_t>();
+  EXPECT_GT(annotated, counts["apscr_landmark_fix"] / 2);
+  EXPECT_LE(annotated, counts["apscr_landmark_fix"]);
+  EXPECT_EQ(foxglove["annotations_with_their_image"].get<std::uint64_t>(), annotated);
+  EXPECT_GT(counts["apscr_robot_event"], 0u);
 }
 
 TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderASecond) {
@@ -197,7 +231,7 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
     const recording::FileSummary& s = reader->summary();
     EXPECT_FALSE(s.indexed);
     ASSERT_FALSE(s.damage.empty());
-    EXPECT_EQ(s.channels.size(), 17u);
+    EXPECT_EQ(s.channels.size(), 17u + 5u);  // with the Foxglove channels
     ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
     const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
     EXPECT_LT(lost_s, 1.0) << "trial " << trial;
@@ -250,11 +284,13 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
-    EXPECT_EQ(r->summary().channels.size(), 17u) << f;
-    EXPECT_EQ(r->summary().metadata.size(), 4u) << f;  // session, plant, landmark map, robot
+    EXPECT_EQ(r->summary().channels.size(), 17u + 5u) << f;  // every file has them
+    // Session, plant, landmark map, robot and the robot's clock offset (every file its own).
+    EXPECT_EQ(r->summary().metadata.size(), 5u) << f;
     total += r->summary().statistics.message_count;
   }
-  EXPECT_EQ(total, result["messages"].get<std::uint64_t>());
+  EXPECT_EQ(total, result["messages"].get<std::uint64_t>() +
+                       result["derived_messages"].get<std::uint64_t>());
 }
 
 std::vector<std::vector<std::uint8_t>> payloads(const recording::McapReader& r,

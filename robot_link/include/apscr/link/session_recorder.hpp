@@ -27,6 +27,9 @@ struct RecorderOptions {
   /// Replace files that exist (apscr record --force). Otherwise each file is created anew
   /// (exclusively, no symbolic link followed): one that exists stops the recording, named.
   bool overwrite = false;
+  /// Beside the link's channels, the ones derived for Foxglove's panels (RecorderStats::derived;
+  /// apscr record --no-foxglove turns them off).
+  bool foxglove_channels = true;
   /// Log time (ns since the Unix epoch). When empty: the wall clock read once at the start,
   /// then the monotonic clock's time since (a step of the wall clock does not move it).
   std::function<recording::TimeNs()> clock;
@@ -37,7 +40,11 @@ struct RecorderOptions {
 
 /// What a recorder has written so far.
 struct RecorderStats {
-  std::uint64_t messages = 0;
+  std::uint64_t messages = 0;  ///< the link's, as DDS carried them
+  /// Of the Foxglove channels derived from them (/ceiling/image, /robot/pose, /tf, /robot/log:
+  /// robot_link/README.md, "Foxglove"), and link messages that derived nothing they should have.
+  std::uint64_t derived = 0;
+  std::uint64_t not_derived = 0;
   std::uint64_t bytes = 0;  ///< over every file, including what is not flushed yet
   std::map<std::string, std::uint64_t> per_topic;
   std::vector<std::string> files;  ///< finished and current

@@ -1,0 +1,231 @@
+#include "foxglove_channels.hpp"
+
+#include "apscr_link.h"
+#include "cdr.hpp"
+#include "conversions.hpp"
+#include "foxglove_image.h"
+#include "foxglove_image_wire.h"
+#include "foxglove_transforms.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+
+namespace apscr::link::detail {
+
+namespace {
+
+constexpr const char* kEncoding = "cdr";
+
+foxglove_Time timeOf(std::uint64_t utc_ns) {
+  return {static_cast<std::uint32_t>(utc_ns / 1'000'000'000ULL),
+          static_cast<std::uint32_t>(utc_ns % 1'000'000'000ULL)};
+}
+
+// A heading about z as Foxglove's quaternion.
+foxglove_Quaternion yawQuaternion(double yaw_rad) {
+  return {0.0, 0.0, std::sin(yaw_rad / 2.0), std::cos(yaw_rad / 2.0)};
+}
+
+char* text(const std::string& s) { return const_cast<char*>(s.c_str()); }  // read only
+
+constexpr foxglove_Color kUsed{0.2, 0.9, 0.2, 1.0};     // the fix used the landmark
+constexpr foxglove_Color kNotUsed{1.0, 0.6, 0.1, 1.0};  // seen, not used
+constexpr foxglove_Color kClear{0.0, 0.0, 0.0, 0.0};
+
+// The annotations of one fix, with the storage their sequences point into.
+struct FixMarks {
+  std::vector<foxglove_wire_CircleAnnotation> circles;
+  std::vector<foxglove_wire_PointsAnnotation> outlines;
+  std::vector<foxglove_wire_TextAnnotation> labels;
+  std::vector<std::array<foxglove_Point2, 3>> corners;
+  std::vector<std::string> names;
+};
+
+FixMarks marksOf(const apscr_msg_LandmarkFix& fix, foxglove_Time at, double per_pixel) {
+  FixMarks m;
+  const std::size_t n = std::min<std::size_t>(fix.landmark_count, 8);
+  m.corners.resize(n);
+  m.names.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const apscr_msg_SeenLandmark& l = fix.landmarks[i];
+    const foxglove_Color color = l.used ? kUsed : kNotUsed;
+    for (std::size_t k = 0; k < 3; ++k) {
+      m.corners[i][k] = {l.marks_px[2 * k] * per_pixel, l.marks_px[2 * k + 1] * per_pixel};
+      foxglove_wire_CircleAnnotation c{};
+      c.timestamp = at;
+      c.position = m.corners[i][k];
+      c.diameter = 7.0;
+      c.thickness = 1.5;
+      c.fill_color = kClear;
+      c.outline_color = color;
+      m.circles.push_back(c);
+    }
+    foxglove_wire_PointsAnnotation outline{};
+    outline.timestamp = at;
+    outline.type = foxglove_LINE_LOOP;
+    outline.points = {3, 3, m.corners[i].data(), false};
+    outline.outline_color = color;
+    outline.fill_color = kClear;
+    outline.thickness = 1.0;
+    m.outlines.push_back(outline);
+    m.names[i] = "ID " + std::to_string(l.id) + (l.used ? "" : " (not used)");
+    foxglove_wire_TextAnnotation label{};
+    label.timestamp = at;
+    label.position = {m.corners[i][0].x + 6.0, m.corners[i][0].y - 6.0};
+    label.text = text(m.names[i]);
+    label.font_size = 12.0;
+    label.text_color = color;
+    label.background_color = {0.0, 0.0, 0.0, 0.6};
+    m.labels.push_back(label);
+  }
+  return m;
+}
+
+}  // namespace
+
+core::Status FoxgloveChannels::addTo(recording::McapWriter& writer) {
+  const struct {
+    Channel* channel;
+    const char* topic;
+    const char* schema;
+    FoxglovePart part;
+  } channels[] = {
+      {&image_, "/ceiling/image", "foxglove::RawImage", FoxglovePart::Image},
+      {&annotations_, "/ceiling/annotations", "foxglove::ImageAnnotations", FoxglovePart::Image},
+      {&pose_, "/robot/pose", "foxglove::PoseInFrame", FoxglovePart::Transforms},
+      {&tf_, "/tf", "foxglove::FrameTransforms", FoxglovePart::Transforms},
+      {&log_, "/robot/log", "foxglove::Log", FoxglovePart::Log}};
+  for (const auto& c : channels) {
+    auto schema = writer.addSchema(c.schema, "omgidl", foxgloveIdlText(c.part));
+    if (!schema) return schema.status();
+    auto id = writer.addChannel(*schema, c.topic, kEncoding, {{"derived_from_link", "yes"}});
+    if (!id) return id.status();
+    *c.channel = Channel{*id, 0};
+  }
+  offset_in_file_ = false;
+  if (offset_ns_) {
+    offset_in_file_ = true;
+    return writer.addMetadata("robot_clock", {{"utc_minus_robot_ns", std::to_string(*offset_ns_)}});
+  }
+  return {};
+}
+
+std::uint64_t FoxgloveChannels::utcOf(std::int64_t robot_ns, recording::TimeNs log_time,
+                                      recording::McapWriter& writer, core::Status& status) {
+  if (!offset_ns_) offset_ns_ = static_cast<std::int64_t>(log_time) - robot_ns;
+  if (!offset_in_file_) {
+    offset_in_file_ = true;
+    status =
+        writer.addMetadata("robot_clock", {{"utc_minus_robot_ns", std::to_string(*offset_ns_)}});
+  }
+  const std::int64_t utc = robot_ns + *offset_ns_;
+  return utc > 0 ? static_cast<std::uint64_t>(utc) : 0;
+}
+
+core::Status FoxgloveChannels::write(recording::McapWriter& writer, Channel& channel,
+                                     recording::TimeNs log_time,
+                                     const std::vector<std::uint8_t>& bytes) {
+  if (bytes.empty()) {
+    ++skipped_;  // did not fit its type
+    return {};
+  }
+  core::Status s = writer.write(channel.id, channel.sequence++, log_time, log_time, bytes);
+  if (s.ok()) ++written_;
+  return s;
+}
+
+core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic,
+                                      std::span<const std::uint8_t> cdr,
+                                      recording::TimeNs log_time) {
+  core::Status status;
+  switch (topic) {
+    case Topic::CameraFrame: {
+      auto msg = std::make_unique<apscr_msg_CameraFrame>();  // 76 kB: never on the stack
+      if (!decodeCdrAs(topicDescriptor(topic), cdr, *msg, scratch_) ||
+          !frameFromWire(*msg, core::SteadyTime{})) {
+        ++skipped_;
+        return {};
+      }
+      const std::string frame = "ceiling_camera";
+      const std::string encoding = "mono8";
+      foxglove_RawImage image{};
+      image.timestamp = timeOf(utcOf(msg->stamp_ns, log_time, writer, status));
+      image.frame_id = text(frame);
+      image.width = msg->width;
+      image.height = msg->height;
+      image.encoding = text(encoding);
+      image.step = msg->width;
+      const std::uint32_t size = static_cast<std::uint32_t>(msg->width) * msg->height;
+      image.data = {size, size, msg->pixels, false};
+      if (!status.ok()) return status;
+      downscale_ = msg->downscale;
+      return write(writer, image_, log_time, encodeCdr(foxglove_RawImage_desc, &image));
+    }
+    case Topic::LandmarkFix: {
+      if (downscale_ <= 0) return {};  // before the first frame: no image to draw on yet
+      apscr_msg_LandmarkFix msg{};
+      if (!decodeCdrAs(topicDescriptor(topic), cdr, msg, scratch_) || !fromWire(msg)) {
+        ++skipped_;
+        return {};
+      }
+      const foxglove_Time at = timeOf(utcOf(msg.stamp_ns, log_time, writer, status));
+      if (!status.ok()) return status;
+      FixMarks marks = marksOf(msg, at, 1.0 / downscale_);
+      foxglove_wire_ImageAnnotations annotations{};
+      annotations.timestamp = at;
+      const auto count = [](const auto& v) { return static_cast<std::uint32_t>(v.size()); };
+      annotations.circles = {count(marks.circles), count(marks.circles), marks.circles.data(),
+                             false};
+      annotations.points = {count(marks.outlines), count(marks.outlines), marks.outlines.data(),
+                            false};
+      annotations.texts = {count(marks.labels), count(marks.labels), marks.labels.data(), false};
+      // (The metadata sequences stay empty: zeroed.)
+      return write(writer, annotations_, log_time,
+                   encodeCdr(foxglove_wire_ImageAnnotations_desc, &annotations));
+    }
+    case Topic::Pose: {
+      apscr_msg_RobotPose msg{};
+      std::optional<core::Pose2WithCovariance> pose;
+      if (!decodeCdrAs(topicDescriptor(topic), cdr, msg, scratch_) || !(pose = fromWire(msg))) {
+        ++skipped_;
+        return {};
+      }
+      const foxglove_Time at = timeOf(utcOf(msg.stamp_ns, log_time, writer, status));
+      if (!status.ok()) return status;
+      const std::string plant = "plant";
+      const std::string robot = "robot";
+      foxglove_PoseInFrame in_frame{};
+      in_frame.timestamp = at;
+      in_frame.frame_id = text(plant);
+      in_frame.pose.position = {pose->pose.x_m, pose->pose.y_m, 0.0};
+      in_frame.pose.orientation = yawQuaternion(pose->pose.yaw_rad);
+      status = write(writer, pose_, log_time, encodeCdr(foxglove_PoseInFrame_desc, &in_frame));
+      if (!status.ok()) return status;
+      foxglove_FrameTransform transform{};
+      transform.timestamp = at;
+      transform.parent_frame_id = text(plant);
+      transform.child_frame_id = text(robot);
+      transform.translation = in_frame.pose.position;
+      transform.rotation = in_frame.pose.orientation;
+      foxglove_FrameTransforms transforms{};
+      transforms.transforms = {1, 1, &transform, false};
+      return write(writer, tf_, log_time, encodeCdr(foxglove_FrameTransforms_desc, &transforms));
+    }
+    case Topic::RobotEvent: {
+      apscr_msg_RobotEvent msg{};
+      std::optional<core::RobotEvent> event;
+      if (!decodeCdrAs(topicDescriptor(topic), cdr, msg, scratch_) || !(event = fromWire(msg))) {
+        ++skipped_;
+        return {};
+      }
+      const std::uint64_t at = utcOf(event->stamp_ns, log_time, writer, status);
+      if (!status.ok()) return status;
+      return write(writer, log_, log_time, foxgloveLog(*event, at));
+    }
+    default: return {};
+  }
+}
+
+}  // namespace apscr::link::detail

@@ -1,0 +1,76 @@
+#pragma once
+
+// Private to robot_link: the Foxglove channels a recording derives from the link's, so that
+// Foxglove's own panels show a session (idl/foxglove.idl; robot_link/README.md, "Foxglove").
+
+#include "apscr/core/robot_events.hpp"
+#include "apscr/core/status.hpp"
+#include "apscr/recording/mcap_writer.hpp"
+#include "dds_participant.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace apscr::link::detail {
+
+/// The files of idl/foxglove/ beyond the shared one.
+enum class FoxglovePart { Transforms, Image, Log };
+/// A channel's schema: idl/foxglove/foxglove_common.idl and the part's file.
+[[nodiscard]] const std::string& foxgloveIdlText(FoxglovePart part);
+
+/// A robot event as foxglove::Log's CDR (foxglove_log.cpp: its enumerators cannot share a
+/// translation unit with the image's).
+[[nodiscard]] std::vector<std::uint8_t> foxgloveLog(const core::RobotEvent& event,
+                                                    std::uint64_t utc_ns);
+
+/// The derived channels, their names and what they come from:
+///   /ceiling/image        foxglove::RawImage        apscr_camera_frame (mono8, "ceiling_camera")
+///   /ceiling/annotations  foxglove::ImageAnnotations apscr_landmark_fix (each landmark's
+///                         marks, their outline and its ID; green when the fix used it, orange
+///                         when not), in the image's pixels
+///   /robot/pose           foxglove::PoseInFrame     apscr_pose (frame "plant")
+///   /tf                   foxglove::FrameTransforms apscr_pose (plant -> robot)
+///   /robot/log            foxglove::Log             apscr_robot_event
+/// Their timestamps are the robot's stamps moved onto UTC by one offset, taken at the first
+/// robot message (its log time minus its stamp) and kept in the file's "robot_clock" metadata,
+/// so that an image and the pose of the same instant have the same timestamp.
+class FoxgloveChannels {
+ public:
+  /// Adds the schemas and channels to a file just opened (and the clock offset, once known).
+  [[nodiscard]] core::Status addTo(recording::McapWriter& writer);
+  /// The derived messages of one link message (`cdr`, its topic, its log time), written. A
+  /// message that does not decode or convert derives nothing (counted in skipped()); only a
+  /// write that fails is an error.
+  [[nodiscard]] core::Status derive(recording::McapWriter& writer, Topic topic,
+                                    std::span<const std::uint8_t> cdr, recording::TimeNs log_time);
+  [[nodiscard]] std::uint64_t written() const { return written_; }
+  [[nodiscard]] std::uint64_t skipped() const { return skipped_; }
+
+ private:
+  struct Channel {
+    std::uint16_t id = 0;
+    std::uint32_t sequence = 0;
+  };
+  core::Status write(recording::McapWriter& writer, Channel& channel, recording::TimeNs log_time,
+                     const std::vector<std::uint8_t>& bytes);
+  /// The robot's stamp on UTC (nanoseconds), fixing the offset at the first call.
+  std::uint64_t utcOf(std::int64_t robot_ns, recording::TimeNs log_time,
+                      recording::McapWriter& writer, core::Status& status);
+
+  Channel image_;
+  Channel annotations_;
+  Channel pose_;
+  Channel tf_;
+  Channel log_;
+  std::optional<std::int64_t> offset_ns_;
+  int downscale_ = 0;  // of the last camera frame: the marks' pixels per image pixel
+  bool offset_in_file_ = false;
+  std::uint64_t written_ = 0;
+  std::uint64_t skipped_ = 0;
+  std::vector<std::uint8_t> scratch_;
+};
+
+}  // namespace apscr::link::detail

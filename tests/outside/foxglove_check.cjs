@@ -1,0 +1,315 @@
+// Checks a recording's Foxglove channels with Foxglove's own packages: that the schema the file
+// carries (robot_link/idl/foxglove.idl) defines each type as Foxglove's published schemas do
+// (@foxglove/schemas, field for field), that every derived message decodes with Foxglove's
+// OMG IDL decoder, and that its values are the link message it was derived from (pose, image,
+// event; timestamps the robot's stamps plus the file's robot_clock offset), and that
+// Foxglove's own writer, given the decoded message, writes the very bytes we did. Prints one JSON
+// object; exits 1 on any mismatch.
+// With --layout LAYOUT (resources/foxglove/apscr_session.json): every topic, message path and
+// frame the layout names is in the file (a path ends on a number of a decoded message), and
+// the layout's tree places each of its panels once. (No Foxglove app runs here: that the app
+// draws the panels so is not checked.)
+// Usage: node foxglove_check.cjs FILE [--layout LAYOUT]
+"use strict";
+const fs = require("node:fs");
+const { McapIndexedReader } = require("@mcap/core");
+const { loadDecompressHandlers } = require("@mcap/support");
+const { parseIDL } = require("@foxglove/omgidl-parser");
+const { MessageReader, MessageWriter } = require("@foxglove/omgidl-serialization");
+const { EncapsulationKind } = require("@foxglove/cdr");
+const { foxgloveMessageSchemas, foxgloveEnumSchemas } = require("@foxglove/schemas/internal");
+const { generateOmgIdl } = require("@foxglove/schemas/dist/internal/generateOmgIdl");
+
+const DERIVED = {
+  "/ceiling/image": { schema: "foxglove::RawImage", from: "apscr_camera_frame" },
+  "/ceiling/annotations": { schema: "foxglove::ImageAnnotations", from: "apscr_landmark_fix" },
+  "/robot/pose": { schema: "foxglove::PoseInFrame", from: "apscr_pose" },
+  "/tf": { schema: "foxglove::FrameTransforms", from: "apscr_pose" },
+  "/robot/log": { schema: "foxglove::Log", from: "apscr_robot_event" },
+};
+// Foxglove's schema of each type our IDL defines (Time is its Timestamp's OMG IDL name).
+const REFERENCE = {
+  "foxglove::Time": foxgloveMessageSchemas.Timestamp,
+  "foxglove::Vector3": foxgloveMessageSchemas.Vector3,
+  "foxglove::Quaternion": foxgloveMessageSchemas.Quaternion,
+  "foxglove::Pose": foxgloveMessageSchemas.Pose,
+  "foxglove::PoseInFrame": foxgloveMessageSchemas.PoseInFrame,
+  "foxglove::FrameTransform": foxgloveMessageSchemas.FrameTransform,
+  "foxglove::FrameTransforms": foxgloveMessageSchemas.FrameTransforms,
+  "foxglove::Point2": foxgloveMessageSchemas.Point2,
+  "foxglove::Color": foxgloveMessageSchemas.Color,
+  "foxglove::KeyValuePair": foxgloveMessageSchemas.KeyValuePair,
+  "foxglove::RawImage": foxgloveMessageSchemas.RawImage,
+  "foxglove::PointsAnnotationType": foxgloveEnumSchemas.PointsAnnotationType,
+  "foxglove::CircleAnnotation": foxgloveMessageSchemas.CircleAnnotation,
+  "foxglove::PointsAnnotation": foxgloveMessageSchemas.PointsAnnotation,
+  "foxglove::TextAnnotation": foxgloveMessageSchemas.TextAnnotation,
+  "foxglove::ImageAnnotations": foxgloveMessageSchemas.ImageAnnotations,
+  "foxglove::LogLevel": foxgloveEnumSchemas.LogLevel,
+  "foxglove::Log": foxgloveMessageSchemas.Log,
+};
+
+// What decoding depends on, per field: no comments, no default values.
+function shape(definition) {
+  return definition.definitions.map((f) => ({
+    name: f.name,
+    type: f.type,
+    isComplex: Boolean(f.isComplex),
+    isArray: Boolean(f.isArray),
+    arrayLengths: f.arrayLengths ?? null,
+    arrayUpperBound: f.arrayUpperBound ?? null,
+    upperBound: f.upperBound ?? null,
+    isConstant: Boolean(f.isConstant),
+    isOptional: (f.annotations ?? {}).optional !== undefined,
+    value: f.value ?? null,
+    enumType: f.enumType ?? null,
+  }));
+}
+
+function compareSchemas(ourTexts, errors) {
+  // Every derived channel's schema: the types they define between them.
+  const ours = new Map();
+  for (const text of ourTexts) for (const d of parseIDL(text)) ours.set(d.name, d);
+  const theirText = Object.values(REFERENCE)
+    .map((s) => generateOmgIdl(s).replace(/^#include.*$/gm, ""))
+    .join("\n");
+  const theirs = new Map(parseIDL(theirText).map((d) => [d.name, d]));
+  const compared = [];
+  for (const name of Object.keys(REFERENCE)) {
+    const a = ours.get(name);
+    const b = theirs.get(name);
+    if (!a || !b) {
+      errors.push(`${name}: ${a ? "not in Foxglove's schemas" : "not in the file's schema"}`);
+      continue;
+    }
+    const sa = JSON.stringify(shape(a));
+    const sb = JSON.stringify(shape(b));
+    if (sa !== sb) errors.push(`${name}: ours ${sa} differs from Foxglove's ${sb}`);
+    compared.push(name);
+  }
+  return compared;
+}
+
+const near = (a, b, tol = 1e-9) => Math.abs(a - b) <= tol;
+
+// A message path of Foxglove's: "topic".field.field or /topic.field.field.
+function splitPath(path, topics) {
+  if (path.startsWith('"')) {
+    const end = path.indexOf('"', 1);
+    return { topic: path.slice(1, end), fields: path.slice(end + 2).split(".").filter(Boolean) };
+  }
+  const topic = [...topics].filter((t) => path.startsWith(`${t}.`)).sort((a, b) => b.length - a.length)[0];
+  return topic ? { topic, fields: path.slice(topic.length + 1).split(".") } : { topic: null, fields: [] };
+}
+
+function checkLayout(layout, topics, firstOf, frames, errors) {
+  const named = [];
+  const need = (topic, where) => {
+    named.push(topic);
+    if (!topics.has(topic)) errors.push(`layout ${where}: no topic ${topic} in the file`);
+  };
+  for (const [id, config] of Object.entries(layout.configById)) {
+    const image = config.imageMode;
+    if (image) {
+      need(image.imageTopic, id);
+      for (const t of Object.keys(image.annotations ?? {})) need(t, id);
+    }
+    for (const t of Object.keys(config.topics ?? {})) need(t, id);
+    if (config.topicToRender) need(config.topicToRender, id);
+    if (config.followTf && !frames.has(config.followTf)) errors.push(`layout ${id}: no frame ${config.followTf}`);
+    for (const layer of Object.values(config.layers ?? {})) {
+      if (layer.frameId && !frames.has(layer.frameId)) errors.push(`layout ${id}: no frame ${layer.frameId}`);
+    }
+    for (const p of config.paths ?? []) {
+      const { topic, fields } = splitPath(p.value, topics);
+      if (!topic) {
+        errors.push(`layout ${id}: ${p.value} names no topic of the file`);
+        continue;
+      }
+      need(topic, id);
+      let value = firstOf.get(topic);
+      for (const f of fields) value = value === undefined ? undefined : value[f];
+      if (typeof value !== "number") errors.push(`layout ${id}: ${p.value} is not a number (${value})`);
+    }
+  }
+  // The tree: every leaf a panel of configById, each panel placed once.
+  const placed = [];
+  const walk = (node) => {
+    if (typeof node === "string") placed.push(node);
+    else {
+      walk(node.first);
+      walk(node.second);
+    }
+  };
+  walk(layout.layout);
+  const ids = Object.keys(layout.configById).sort();
+  if (JSON.stringify([...placed].sort()) !== JSON.stringify(ids)) {
+    errors.push(`layout: the tree places ${placed.join(", ")}; the panels are ${ids.join(", ")}`);
+  }
+  return [...new Set(named)].sort();
+}
+const utcNs = (t) => BigInt(t.sec) * 1000000000n + BigInt(t.nsec);
+
+async function main() {
+  const file = process.argv[2];
+  if (!file) throw new Error("usage: node foxglove_check.cjs FILE");
+  const bytes = fs.readFileSync(file);
+  const readable = {
+    size: async () => BigInt(bytes.length),
+    read: async (offset, length) => bytes.subarray(Number(offset), Number(offset + length)),
+  };
+  const reader = await McapIndexedReader.Initialize({
+    readable,
+    decompressHandlers: await loadDecompressHandlers(),
+  });
+  const result = { file, errors: [], compared_types: [], channels: {} };
+  const decoders = new Map();
+  const writers = new Map();
+  const topicOf = new Map();
+  const foxgloveTexts = [];
+  for (const [id, channel] of reader.channelsById) {
+    const schema = reader.schemasById.get(channel.schemaId);
+    topicOf.set(id, channel.topic);
+    const text = new TextDecoder().decode(schema.data);
+    decoders.set(id, new MessageReader(schema.name, parseIDL(text)));
+    const derived = DERIVED[channel.topic];
+    if (derived) {
+      writers.set(id, new MessageWriter(schema.name, parseIDL(text),
+                                        { kind: EncapsulationKind.CDR_LE }));
+      if (schema.name !== derived.schema || schema.encoding !== "omgidl" ||
+          channel.messageEncoding !== "cdr") {
+        result.errors.push(`${channel.topic}: ${schema.encoding} ${schema.name} ${channel.messageEncoding}`);
+      }
+      foxgloveTexts.push(text);
+    }
+  }
+  for (const topic of Object.keys(DERIVED)) {
+    if (![...topicOf.values()].includes(topic)) result.errors.push(`no channel ${topic}`);
+    result.channels[topic] = { messages: 0, checked: 0 };
+  }
+  if (foxgloveTexts.length > 0) result.compared_types = compareSchemas(foxgloveTexts, result.errors);
+
+  // The robot clock's offset onto UTC, as the file says.
+  let offset = null;
+  for await (const m of reader.readMetadata({ name: "robot_clock" })) {
+    offset = BigInt(m.metadata.get("utc_minus_robot_ns"));
+  }
+  if (offset === null) result.errors.push("no robot_clock metadata");
+
+  // Each derived message right after the link message it comes from (same log time).
+  const pending = {};  // link topic -> its last decoded message
+  const imageTimes = new Set();  // every image's timestamp, for the annotations to find theirs
+  let downscale = 0;  // of the last camera frame
+  const annotationTimes = [];
+  const fail = (topic, what) => {
+    if (result.errors.length < 30) result.errors.push(`${topic}: ${what}`);
+  };
+  const firstOf = new Map();  // topic -> its first decoded message (for the layout's paths)
+  const frames = new Set();   // every frame /tf names
+  for await (const message of reader.readMessages()) {
+    const topic = topicOf.get(message.channelId);
+    let decoded;
+    try {
+      decoded = decoders.get(message.channelId).readMessage(message.data);
+    } catch (e) {
+      fail(topic, `does not decode: ${e.message}`);
+      continue;
+    }
+    if (!firstOf.has(topic)) firstOf.set(topic, decoded);
+    if (topic === "/tf") {
+      for (const t of decoded.transforms) frames.add(t.parent_frame_id).add(t.child_frame_id);
+    }
+    const derived = DERIVED[topic];
+    if (!derived) {
+      pending[topic] = { decoded, log_time: message.logTime };
+      if (topic === "apscr_camera_frame") downscale = decoded.downscale;
+      continue;
+    }
+    const entry = result.channels[topic];
+    entry.messages += 1;
+    const theirs = writers.get(message.channelId).writeMessage(decoded);
+    if (Buffer.compare(Buffer.from(theirs), Buffer.from(message.data)) !== 0) {
+      fail(topic, `#${entry.messages}: Foxglove's writer gives other bytes (${theirs.length} against ${message.data.length})`);
+      continue;
+    }
+    const source = pending[derived.from];
+    if (!source || source.log_time !== message.logTime) {
+      fail(topic, `#${entry.messages} has no ${derived.from} message at its log time`);
+      continue;
+    }
+    const link = source.decoded;
+    const at = offset === null ? null : BigInt(link.stamp_ns) + offset;
+    let ok = true;
+    const expect = (cond, what) => {
+      if (!cond) {
+        ok = false;
+        fail(topic, `#${entry.messages}: ${what}`);
+      }
+    };
+    if (topic === "/ceiling/image") {
+      imageTimes.add(utcNs(decoded.timestamp));
+      expect(utcNs(decoded.timestamp) === at, `timestamp ${utcNs(decoded.timestamp)} != ${at}`);
+      expect(decoded.frame_id === "ceiling_camera" && decoded.encoding === "mono8", "frame or encoding");
+      expect(decoded.width === link.width && decoded.height === link.height && decoded.step === link.width, "size");
+      const n = link.width * link.height;
+      const same = decoded.data.length === n && decoded.data.every((v, i) => v === link.pixels[i]);
+      expect(same, "pixels differ from apscr_camera_frame's");
+    } else if (topic === "/robot/pose" || topic === "/tf") {
+      const pose = topic === "/tf" ? decoded.transforms[0] : decoded;
+      const position = topic === "/tf" ? pose.translation : pose.pose.position;
+      const q = topic === "/tf" ? pose.rotation : pose.pose.orientation;
+      expect(utcNs(pose.timestamp) === at, `timestamp ${utcNs(pose.timestamp)} != ${at}`);
+      expect(near(position.x, link.x_m) && near(position.y, link.y_m) && position.z === 0, "position");
+      expect(near(q.z, Math.sin(link.yaw_rad / 2)) && near(q.w, Math.cos(link.yaw_rad / 2)) &&
+             q.x === 0 && q.y === 0, "orientation is not the heading");
+      if (topic === "/tf") {
+        expect(decoded.transforms.length === 1 && pose.parent_frame_id === "plant" &&
+               pose.child_frame_id === "robot", "frames");
+      } else {
+        expect(pose.frame_id === "plant", "frame");
+      }
+    } else if (topic === "/ceiling/annotations") {
+      expect(decoded.timestamp && utcNs(decoded.timestamp) === at, "timestamp");
+      annotationTimes.push(at);
+      const n = link.landmark_count;
+      expect(decoded.circles.length === 3 * n && decoded.points.length === n &&
+             decoded.texts.length === n, `${n} landmarks: ${decoded.circles.length} circles`);
+      for (let i = 0; i < n && i < decoded.texts.length; i += 1) {
+        const l = link.landmarks[i];
+        const green = l.used ? 0.9 : 0.6;
+        expect(decoded.texts[i].text.startsWith(`ID ${l.id}`), `label ${decoded.texts[i].text}`);
+        expect(near(decoded.points[i].outline_color.g, green), "colour is not used / not used");
+        expect(decoded.points[i].type === 2 && decoded.points[i].points.length === 3, "outline");
+        for (let k = 0; k < 3; k += 1) {
+          const c = decoded.circles[3 * i + k].position;
+          expect(near(c.x, l.marks_px[2 * k] / downscale, 1e-4) &&
+                 near(c.y, l.marks_px[2 * k + 1] / downscale, 1e-4), "mark not at the landmark's");
+        }
+      }
+    } else if (topic === "/robot/log") {
+      expect(utcNs(decoded.timestamp) === at, "timestamp");
+      expect(decoded.message === link.text, "message is not the event's text");
+      const level = link.kind === 0 ? 4 : link.kind === 4 ? 3 : 2;  // fault ERROR, simulator WARNING
+      expect(decoded.level === level, `level ${decoded.level} for kind ${link.kind}`);
+      expect(decoded.name === "apscr-onboard", "name");
+    }
+    if (ok) entry.checked += 1;
+  }
+  const layoutAt = process.argv.indexOf("--layout");
+  if (layoutAt > 0) {
+    const layout = JSON.parse(fs.readFileSync(process.argv[layoutAt + 1], "utf8"));
+    result.layout_topics = checkLayout(layout, new Set(topicOf.values()), firstOf, frames, result.errors);
+  }
+  // Foxglove draws annotations over the image of the same timestamp: each has its image.
+  result.annotations_with_their_image = annotationTimes.filter((t) => imageTimes.has(t)).length;
+  if (result.annotations_with_their_image !== annotationTimes.length) {
+    result.errors.push(`${annotationTimes.length - result.annotations_with_their_image} annotations have no image of their timestamp`);
+  }
+  console.log(JSON.stringify(result));
+  process.exit(result.errors.length === 0 ? 0 : 1);
+}
+
+main().catch((e) => {
+  console.log(JSON.stringify({ errors: [`rejected: ${e.message}`] }));
+  process.exit(1);
+});
