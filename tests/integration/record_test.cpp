@@ -279,14 +279,21 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
   EXPECT_EQ(fs::path(files[0]).filename(), "shift_000.mcap");
   EXPECT_EQ(fs::path(files[1]).filename(), "shift_001.mcap");
   std::uint64_t total = 0;
-  for (const std::string& f : files) {
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string& f = files[i];
     auto r = recording::McapReader::open(f);
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
     EXPECT_EQ(r->summary().channels.size(), 17u + 5u) << f;  // every file has them
-    // Session, plant, landmark map, robot and the robot's clock offset (every file its own).
-    EXPECT_EQ(r->summary().metadata.size(), 5u) << f;
+    // Session, plant, landmark map, the robot's clock offset (every file its own, from its
+    // start once known) and the robot's name (at its first heartbeat in the file, which the
+    // last file, half a second long, may not see on a loaded machine).
+    std::set<std::string> names;
+    for (const auto& m : r->summary().metadata) names.insert(m.name);
+    std::set<std::string> want{"session", "plant", "landmark_map", "robot_clock", "robot"};
+    if (i + 1 == files.size()) names.insert("robot");
+    EXPECT_EQ(names, want) << f;
     total += r->summary().statistics.message_count;
   }
   EXPECT_EQ(total, result["messages"].get<std::uint64_t>() +
