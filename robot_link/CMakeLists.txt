@@ -6,7 +6,7 @@ idlc_generate(TARGET apscr_link_idl FILES idl/apscr_link.idl WARNINGS no-implici
 # The IDL's text, compiled in: the schema of every recorded channel.
 file(READ idl/apscr_link.idl APSCR_LINK_IDL_TEXT)
 # Foxglove's schemas, for the channels every recording derives for Foxglove's panels.
-set(APSCR_FOXGLOVE_IDL common transforms image log)
+set(APSCR_FOXGLOVE_IDL common transforms image log scene)
 list(TRANSFORM APSCR_FOXGLOVE_IDL PREPEND idl/foxglove/foxglove_ OUTPUT_VARIABLE foxglove_idl_files)
 list(TRANSFORM foxglove_idl_files APPEND .idl)
 idlc_generate(TARGET apscr_foxglove_idl
@@ -26,6 +26,7 @@ apscr_library(robot_link SOURCES
   src/dds_participant.cpp
   src/foxglove_channels.cpp
   src/foxglove_log.cpp
+  src/foxglove_scene.cpp
   src/frame_recording.cpp
   src/link_monitor.cpp
   src/network_report.cpp

@@ -85,7 +85,7 @@ FixMarks marksOf(const apscr_msg_LandmarkFix& fix, foxglove_Time at, double per_
 
 }  // namespace
 
-core::Status FoxgloveChannels::addTo(recording::McapWriter& writer) {
+core::Status FoxgloveChannels::addTo(recording::McapWriter& writer, recording::TimeNs now) {
   const struct {
     Channel* channel;
     const char* topic;
@@ -96,7 +96,8 @@ core::Status FoxgloveChannels::addTo(recording::McapWriter& writer) {
       {&annotations_, "/ceiling/annotations", "foxglove::ImageAnnotations", FoxglovePart::Image},
       {&pose_, "/robot/pose", "foxglove::PoseInFrame", FoxglovePart::Transforms},
       {&tf_, "/tf", "foxglove::FrameTransforms", FoxglovePart::Transforms},
-      {&log_, "/robot/log", "foxglove::Log", FoxglovePart::Log}};
+      {&log_, "/robot/log", "foxglove::Log", FoxglovePart::Log},
+      {&scene_, "/plant/scene", "foxglove::SceneUpdate", FoxglovePart::Scene}};
   for (const auto& c : channels) {
     auto schema = writer.addSchema(c.schema, "omgidl", foxgloveIdlText(c.part));
     if (!schema) return schema.status();
@@ -107,7 +108,15 @@ core::Status FoxgloveChannels::addTo(recording::McapWriter& writer) {
   offset_in_file_ = false;
   if (offset_ns_) {
     offset_in_file_ = true;
-    return writer.addMetadata("robot_clock", {{"utc_minus_robot_ns", std::to_string(*offset_ns_)}});
+    if (core::Status s = writer.addMetadata("robot_clock",
+                                            {{"utc_minus_robot_ns", std::to_string(*offset_ns_)}});
+        !s.ok())
+      return s;
+  }
+  // A later file of a split recording: the scene again, as of its start (the static
+  // configuration is sent once).
+  if (!last_scene_.empty()) {
+    return write(writer, scene_, now, last_scene_);
   }
   return {};
 }
@@ -223,6 +232,18 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       const std::uint64_t at = utcOf(event->stamp_ns, log_time, writer, status);
       if (!status.ok()) return status;
       return write(writer, log_, log_time, foxgloveLog(*event, at));
+    }
+    case Topic::StaticConfig: {
+      auto msg = std::make_unique<apscr_msg_StaticConfig>();  // 33 kB: never on the stack
+      std::optional<core::StaticConfig> config;
+      if (!decodeCdrAs(topicDescriptor(topic), cdr, *msg, scratch_) || !(config = fromWire(*msg))) {
+        ++skipped_;
+        return {};
+      }
+      const std::uint64_t at = utcOf(config->stamp_ns, log_time, writer, status);
+      if (!status.ok()) return status;
+      last_scene_ = foxgloveScene(config->layout, at);
+      return write(writer, scene_, log_time, last_scene_);
     }
     default: return {};
   }

@@ -3,6 +3,7 @@
 // Private to robot_link: the Foxglove channels a recording derives from the link's, so that
 // Foxglove's own panels show a session (idl/foxglove.idl; robot_link/README.md, "Foxglove").
 
+#include "apscr/core/plant_layout.hpp"
 #include "apscr/core/robot_events.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/recording/mcap_writer.hpp"
@@ -17,7 +18,7 @@
 namespace apscr::link::detail {
 
 /// The files of idl/foxglove/ beyond the shared one.
-enum class FoxglovePart { Transforms, Image, Log };
+enum class FoxglovePart { Transforms, Image, Log, Scene };
 /// A channel's schema: idl/foxglove/foxglove_common.idl and the part's file.
 [[nodiscard]] const std::string& foxgloveIdlText(FoxglovePart part);
 
@@ -25,6 +26,11 @@ enum class FoxglovePart { Transforms, Image, Log };
 /// translation unit with the image's).
 [[nodiscard]] std::vector<std::uint8_t> foxgloveLog(const core::RobotEvent& event,
                                                     std::uint64_t utc_ns);
+
+/// The plant's layout and the robot (its body and boom, locked to its frame) as
+/// foxglove::SceneUpdate's CDR (foxglove_scene.cpp).
+[[nodiscard]] std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant,
+                                                      std::uint64_t utc_ns);
 
 /// The derived channels, their names and what they come from:
 ///   /ceiling/image        foxglove::RawImage        apscr_camera_frame (mono8, "ceiling_camera")
@@ -34,13 +40,17 @@ enum class FoxglovePart { Transforms, Image, Log };
 ///   /robot/pose           foxglove::PoseInFrame     apscr_pose (frame "plant")
 ///   /tf                   foxglove::FrameTransforms apscr_pose (plant -> robot)
 ///   /robot/log            foxglove::Log             apscr_robot_event
+///   /plant/scene          foxglove::SceneUpdate     apscr_static_config (the bay: conveyor,
+///                         strip, fence, the robot's lane; the robot's body and boom), and again
+///                         at the start of every later file of a split recording
 /// Their timestamps are the robot's stamps moved onto UTC by one offset, taken at the first
 /// robot message (its log time minus its stamp) and kept in the file's "robot_clock" metadata,
 /// so that an image and the pose of the same instant have the same timestamp.
 class FoxgloveChannels {
  public:
-  /// Adds the schemas and channels to a file just opened (and the clock offset, once known).
-  [[nodiscard]] core::Status addTo(recording::McapWriter& writer);
+  /// Adds the schemas and channels to a file just opened at log time `now` (and the clock
+  /// offset and the scene, once known).
+  [[nodiscard]] core::Status addTo(recording::McapWriter& writer, recording::TimeNs now);
   /// The derived messages of one link message (`cdr`, its topic, its log time), written. A
   /// message that does not decode or convert derives nothing (counted in skipped()); only a
   /// write that fails is an error.
@@ -65,6 +75,8 @@ class FoxgloveChannels {
   Channel pose_;
   Channel tf_;
   Channel log_;
+  Channel scene_;
+  std::vector<std::uint8_t> last_scene_;  // written again into each new file
   std::optional<std::int64_t> offset_ns_;
   int downscale_ = 0;  // of the last camera frame: the marks' pixels per image pixel
   bool offset_in_file_ = false;

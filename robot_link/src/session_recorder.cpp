@@ -123,7 +123,7 @@ struct SessionRecorder::Impl {
       r.channel = *ch;
     }
     if (options.foxglove_channels) {
-      if (Status s = foxglove.addTo(**made); !s.ok()) return s;
+      if (Status s = foxglove.addTo(**made, options.clock()); !s.ok()) return s;
     }
     for (const recording::Metadata& m : options.metadata) {
       if (Status s = (*made)->addMetadata(m.name, m.values); !s.ok()) return s;

@@ -90,7 +90,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const recording::FileSummary& s = reader->summary();
   EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
   EXPECT_TRUE(s.data_section_verified);
-  EXPECT_EQ(s.channels.size(), 17u + 5u);  // the link's and the five derived for Foxglove
+  EXPECT_EQ(s.channels.size(), 17u + 6u);  // the link's and the six derived for Foxglove
   EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>() +
                                             result["derived_messages"].get<std::uint64_t>());
   EXPECT_FALSE(result.contains("not_derived")) << result.dump();
@@ -183,19 +183,24 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   ASSERT_EQ(fox.lines.size(), 1u) << fox.stderr_text;
   const json foxglove = json::parse(fox.lines[0]);
   ASSERT_EQ(fox.status, 0) << foxglove["errors"].dump();
-  EXPECT_EQ(foxglove["compared_types"].size(), 18u);
-  EXPECT_EQ(foxglove["layout_topics"].size(), 6u) << foxglove["layout_topics"].dump();
+  EXPECT_EQ(foxglove["compared_types"].size(), 33u);
+  EXPECT_EQ(foxglove["layout_topics"].size(), 7u) << foxglove["layout_topics"].dump();
   const json& derived = foxglove["channels"];
   EXPECT_EQ(derived["/ceiling/image"]["checked"].get<std::uint64_t>(),
             counts["apscr_camera_frame"]);
   EXPECT_EQ(derived["/robot/pose"]["checked"].get<std::uint64_t>(), counts["apscr_pose"]);
   EXPECT_EQ(derived["/tf"]["checked"].get<std::uint64_t>(), counts["apscr_pose"]);
   EXPECT_EQ(derived["/robot/log"]["checked"].get<std::uint64_t>(), counts["apscr_robot_event"]);
+  EXPECT_EQ(derived["/plant/scene"]["checked"].get<std::uint64_t>(), 1u);  // the bay, once
   // A fix before the first frame has no image to be drawn on; every later one is drawn.
   const std::uint64_t annotated = derived["/ceiling/annotations"]["checked"].get<std::uint64_t>();
   EXPECT_GT(annotated, counts["apscr_landmark_fix"] / 2);
   EXPECT_LE(annotated, counts["apscr_landmark_fix"]);
-  EXPECT_EQ(foxglove["annotations_with_their_image"].get<std::uint64_t>(), annotated);
+  // (A fix whose frame the recording missed, a best-effort topic, has no image to pair with.)
+  EXPECT_EQ(foxglove["annotations_with_their_image"].get<std::uint64_t>() +
+                foxglove["annotations_whose_frame_was_not_recorded"].get<std::uint64_t>(),
+            annotated);
+  EXPECT_GT(foxglove["annotations_with_their_image"].get<std::uint64_t>(), annotated / 2);
   EXPECT_GT(counts["apscr_robot_event"], 0u);
 }
 
@@ -231,7 +236,7 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
     const recording::FileSummary& s = reader->summary();
     EXPECT_FALSE(s.indexed);
     ASSERT_FALSE(s.damage.empty());
-    EXPECT_EQ(s.channels.size(), 17u + 5u);  // with the Foxglove channels
+    EXPECT_EQ(s.channels.size(), 17u + 6u);  // with the Foxglove channels
     ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
     const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
     EXPECT_LT(lost_s, 1.0) << "trial " << trial;
@@ -285,7 +290,7 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
-    EXPECT_EQ(r->summary().channels.size(), 17u + 5u) << f;  // every file has them
+    EXPECT_EQ(r->summary().channels.size(), 17u + 6u) << f;  // every file has them
     // Session, plant, landmark map, the robot's clock offset (every file its own, from its
     // start once known) and the robot's name (at its first heartbeat in the file, which the
     // last file, half a second long, may not see on a loaded machine).

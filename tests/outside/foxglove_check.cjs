@@ -26,6 +26,7 @@ const DERIVED = {
   "/robot/pose": { schema: "foxglove::PoseInFrame", from: "apscr_pose" },
   "/tf": { schema: "foxglove::FrameTransforms", from: "apscr_pose" },
   "/robot/log": { schema: "foxglove::Log", from: "apscr_robot_event" },
+  "/plant/scene": { schema: "foxglove::SceneUpdate", from: "apscr_static_config" },
 };
 // Foxglove's schema of each type our IDL defines (Time is its Timestamp's OMG IDL name).
 const REFERENCE = {
@@ -47,6 +48,21 @@ const REFERENCE = {
   "foxglove::ImageAnnotations": foxgloveMessageSchemas.ImageAnnotations,
   "foxglove::LogLevel": foxgloveEnumSchemas.LogLevel,
   "foxglove::Log": foxgloveMessageSchemas.Log,
+  "foxglove::Duration": foxgloveMessageSchemas.Duration,
+  "foxglove::Point3": foxgloveMessageSchemas.Point3,
+  "foxglove::LineType": foxgloveEnumSchemas.LineType,
+  "foxglove::SceneEntityDeletionType": foxgloveEnumSchemas.SceneEntityDeletionType,
+  "foxglove::ArrowPrimitive": foxgloveMessageSchemas.ArrowPrimitive,
+  "foxglove::CubePrimitive": foxgloveMessageSchemas.CubePrimitive,
+  "foxglove::SpherePrimitive": foxgloveMessageSchemas.SpherePrimitive,
+  "foxglove::CylinderPrimitive": foxgloveMessageSchemas.CylinderPrimitive,
+  "foxglove::LinePrimitive": foxgloveMessageSchemas.LinePrimitive,
+  "foxglove::TriangleListPrimitive": foxgloveMessageSchemas.TriangleListPrimitive,
+  "foxglove::TextPrimitive": foxgloveMessageSchemas.TextPrimitive,
+  "foxglove::ModelPrimitive": foxgloveMessageSchemas.ModelPrimitive,
+  "foxglove::SceneEntityDeletion": foxgloveMessageSchemas.SceneEntityDeletion,
+  "foxglove::SceneEntity": foxgloveMessageSchemas.SceneEntity,
+  "foxglove::SceneUpdate": foxgloveMessageSchemas.SceneUpdate,
 };
 
 // What decoding depends on, per field: no comments, no default values.
@@ -201,6 +217,7 @@ async function main() {
   const imageTimes = new Set();  // every image's timestamp, for the annotations to find theirs
   let downscale = 0;  // of the last camera frame
   const annotationTimes = [];
+  const frameStamps = new Set();  // the robot stamps of the recorded camera frames
   const fail = (topic, what) => {
     if (result.errors.length < 30) result.errors.push(`${topic}: ${what}`);
   };
@@ -222,7 +239,10 @@ async function main() {
     const derived = DERIVED[topic];
     if (!derived) {
       pending[topic] = { decoded, log_time: message.logTime };
-      if (topic === "apscr_camera_frame") downscale = decoded.downscale;
+      if (topic === "apscr_camera_frame") {
+        downscale = decoded.downscale;
+        frameStamps.add(BigInt(decoded.stamp_ns));
+      }
       continue;
     }
     const entry = result.channels[topic];
@@ -270,7 +290,7 @@ async function main() {
       }
     } else if (topic === "/ceiling/annotations") {
       expect(decoded.timestamp && utcNs(decoded.timestamp) === at, "timestamp");
-      annotationTimes.push(at);
+      annotationTimes.push({ at, stamp: BigInt(link.stamp_ns) });
       const n = link.landmark_count;
       expect(decoded.circles.length === 3 * n && decoded.points.length === n &&
              decoded.texts.length === n, `${n} landmarks: ${decoded.circles.length} circles`);
@@ -286,6 +306,25 @@ async function main() {
                  near(c.y, l.marks_px[2 * k + 1] / downscale, 1e-4), "mark not at the landmark's");
         }
       }
+    } else if (topic === "/plant/scene") {
+      const [bay, robot] = decoded.entities;
+      expect(decoded.entities.length === 2 && bay.frame_id === "plant" && robot.frame_id === "robot" &&
+             robot.frame_locked && !bay.frame_locked, "entities");
+      expect(utcNs(bay.timestamp) === at, "timestamp");
+      const centre = (r) => [(r[0] + r[2]) / 2, (r[1] + r[3]) / 2];
+      const [cx, cy] = centre(link.conveyor_m);
+      const [sx, sy] = centre(link.strip_m);
+      expect(near(bay.cubes[0].pose.position.x, cx) && near(bay.cubes[0].pose.position.y, cy) &&
+             near(bay.cubes[0].size.x, link.conveyor_m[2] - link.conveyor_m[0]), "conveyor");
+      expect(near(bay.cubes[1].pose.position.x, sx) && near(bay.cubes[1].pose.position.y, sy) &&
+             near(bay.cubes[1].size.y, link.strip_m[3] - link.strip_m[1]), "strip");
+      expect(near(bay.cubes[2].pose.position.y, link.fence_y_m - 0.025), "fence");
+      expect(near(bay.lines[0].points[0].y, link.robot_lane_y_m), "lane");
+      expect(near(robot.cubes[0].size.x, link.robot_length_m) &&
+             near(robot.cubes[0].size.y, link.robot_width_m), "the robot's body");
+      const boom = robot.lines[0].points;
+      expect(near(boom[0].y, link.boom_base_m) && near(boom[1].y - boom[0].y, link.boom_reach_m),
+             "the boom");
     } else if (topic === "/robot/log") {
       expect(utcNs(decoded.timestamp) === at, "timestamp");
       expect(decoded.message === link.text, "message is not the event's text");
@@ -300,10 +339,15 @@ async function main() {
     const layout = JSON.parse(fs.readFileSync(process.argv[layoutAt + 1], "utf8"));
     result.layout_topics = checkLayout(layout, new Set(topicOf.values()), firstOf, frames, result.errors);
   }
-  // Foxglove draws annotations over the image of the same timestamp: each has its image.
-  result.annotations_with_their_image = annotationTimes.filter((t) => imageTimes.has(t)).length;
-  if (result.annotations_with_their_image !== annotationTimes.length) {
-    result.errors.push(`${annotationTimes.length - result.annotations_with_their_image} annotations have no image of their timestamp`);
+  // Foxglove draws annotations over the image of the same timestamp: each has its image,
+  // unless the frame itself is not in the recording (another topic, best effort: lost on the
+  // link, or come after the recording stopped).
+  const orphans = annotationTimes.filter((t) => !imageTimes.has(t.at));
+  const unexplained = orphans.filter((t) => frameStamps.has(t.stamp));
+  result.annotations_with_their_image = annotationTimes.length - orphans.length;
+  result.annotations_whose_frame_was_not_recorded = orphans.length - unexplained.length;
+  if (unexplained.length > 0) {
+    result.errors.push(`${unexplained.length} annotations have no image of their timestamp though their frame was recorded`);
   }
   console.log(JSON.stringify(result));
   process.exit(result.errors.length === 0 ? 0 : 1);

@@ -1,0 +1,95 @@
+// The plant and the robot as Foxglove's scene (see foxglove_channels.hpp). Its own translation
+// unit: LineType's enumerators have the names of PointsAnnotationType's.
+#include "foxglove_scene.h"
+#include "cdr.hpp"
+#include "foxglove_channels.hpp"
+
+#include <array>
+
+namespace apscr::link::detail {
+
+namespace {
+
+char* text(const std::string& s) { return const_cast<char*>(s.c_str()); }  // read only
+
+constexpr foxglove_Quaternion kLevel{0.0, 0.0, 0.0, 1.0};
+
+// A box standing on the floor (z from `z0_m` up by `height_m`) over a rectangle.
+foxglove_CubePrimitive box(const core::FloorRect& r, double z0_m, double height_m,
+                           foxglove_Color color) {
+  foxglove_CubePrimitive c{};
+  c.pose.position = {(r.min_x_m + r.max_x_m) / 2.0, (r.min_y_m + r.max_y_m) / 2.0,
+                     z0_m + height_m / 2.0};
+  c.pose.orientation = kLevel;
+  c.size = {r.width_m(), r.depth_m(), height_m};
+  c.color = color;
+  return c;
+}
+
+template <typename T, typename Seq>
+void point(Seq& sequence, T* items, std::uint32_t count) {
+  sequence = {count, count, items, false};
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant, std::uint64_t utc_ns) {
+  const foxglove_Time at{static_cast<std::uint32_t>(utc_ns / 1'000'000'000ULL),
+                         static_cast<std::uint32_t>(utc_ns % 1'000'000'000ULL)};
+  const std::string plant_frame = "plant";
+  const std::string robot_frame = "robot";
+  const std::string plant_id = "plant";
+  const std::string robot_id = "robot";
+
+  // The bay: the conveyor, the strip on it (its nominal 100 mm), the guide fence; the robot's
+  // lane as a line.
+  const core::FloorRect fence{plant.conveyor.min_x_m, plant.fence_y_m - 0.05,
+                              plant.conveyor.max_x_m, plant.fence_y_m};
+  std::array<foxglove_CubePrimitive, 3> bay{box(plant.conveyor, 0.0, 0.05, {0.35, 0.35, 0.38, 1.0}),
+                                            box(plant.strip, 0.05, 0.10, {0.85, 0.33, 0.10, 1.0}),
+                                            box(fence, 0.0, 0.30, {0.95, 0.80, 0.10, 1.0})};
+  std::array<foxglove_Point3, 2> lane_points{
+      foxglove_Point3{plant.conveyor.min_x_m, plant.robot_lane_y_m, 0.01},
+      foxglove_Point3{plant.conveyor.max_x_m, plant.robot_lane_y_m, 0.01}};
+  foxglove_LinePrimitive lane{};
+  lane.type = foxglove_LINE_STRIP;
+  lane.pose.orientation = kLevel;
+  lane.thickness = 0.02;
+  point(lane.points, lane_points.data(), 2);
+  lane.color = {0.6, 0.8, 1.0, 1.0};
+
+  // The robot, locked to its frame: its body and its boom from the pivot across the strip.
+  const core::FloorRect body_rect{-plant.robot_length_m / 2.0, -plant.robot_width_m / 2.0,
+                                  plant.robot_length_m / 2.0, plant.robot_width_m / 2.0};
+  std::array<foxglove_CubePrimitive, 1> body{box(body_rect, 0.0, 0.5, {0.2, 0.45, 0.85, 1.0})};
+  std::array<foxglove_Point3, 2> boom_points{
+      foxglove_Point3{0.0, plant.boom_base_m, 0.6},
+      foxglove_Point3{0.0, plant.boom_base_m + plant.boom_reach_m, 0.6}};
+  foxglove_LinePrimitive boom{};
+  boom.type = foxglove_LINE_STRIP;
+  boom.pose.orientation = kLevel;
+  boom.thickness = 0.08;
+  point(boom.points, boom_points.data(), 2);
+  boom.color = {0.9, 0.9, 0.9, 1.0};
+
+  std::array<foxglove_SceneEntity, 2> entities{};
+  foxglove_SceneEntity& bay_entity = entities[0];
+  bay_entity.timestamp = at;
+  bay_entity.frame_id = text(plant_frame);
+  bay_entity.id = text(plant_id);
+  point(bay_entity.cubes, bay.data(), static_cast<std::uint32_t>(bay.size()));
+  point(bay_entity.lines, &lane, 1);
+  foxglove_SceneEntity& robot_entity = entities[1];
+  robot_entity.timestamp = at;
+  robot_entity.frame_id = text(robot_frame);
+  robot_entity.id = text(robot_id);
+  robot_entity.frame_locked = true;
+  point(robot_entity.cubes, body.data(), 1);
+  point(robot_entity.lines, &boom, 1);
+  // (Both live forever: their lifetime stays zero.)
+  foxglove_SceneUpdate update{};
+  point(update.entities, entities.data(), static_cast<std::uint32_t>(entities.size()));
+  return encodeCdr(foxglove_SceneUpdate_desc, &update);
+}
+
+}  // namespace apscr::link::detail
