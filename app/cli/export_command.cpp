@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,9 +17,12 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace apscr::cli {
 namespace {
@@ -156,29 +160,40 @@ std::uint64_t messagesOf(const recording::McapReader& reader, const std::string&
   return total;
 }
 
-/// Where a topic's lines go: -o FILE, or standard output for "-".
+/// Where a topic's lines go: -o FILE, or standard output for "-". A file is written beside
+/// FILE and takes its place only when whole: a refused or failed export leaves FILE as it was.
 class LineOutput {
  public:
-  explicit LineOutput(const std::string& path) : path_(path) {
-    if (path != "-") file_.open(path);
+  explicit LineOutput(const std::string& path)
+      : path_(path), partial_(path + ".partial-" + std::to_string(getpid())) {
+    if (path != "-") file_.open(partial_);
   }
+  LineOutput(const LineOutput&) = delete;
+  LineOutput& operator=(const LineOutput&) = delete;
+  ~LineOutput() { discard(); }
   [[nodiscard]] bool ok() const { return path_ == "-" || static_cast<bool>(file_); }
   std::ostream& stream() { return path_ == "-" ? std::cout : file_; }
   [[nodiscard]] bool close() {
     if (path_ == "-") return static_cast<bool>(std::cout.flush());
     file_.close();
-    return static_cast<bool>(file_);
+    if (!file_) return false;
+    std::error_code ec;
+    std::filesystem::rename(partial_, path_, ec);
+    done_ = !ec;
+    return done_;
   }
   void discard() {
-    if (path_ == "-") return;
+    if (path_ == "-" || done_) return;
     file_.close();
     std::error_code ec;
-    std::filesystem::remove(path_, ec);  // nothing half-written is left
+    std::filesystem::remove(partial_, ec);  // nothing half-written is left
   }
 
  private:
   std::string path_;
+  std::string partial_;
   std::ofstream file_;
+  bool done_ = false;
 };
 
 /// Refuses an output that is the recording itself (which a write would destroy).
@@ -272,49 +287,69 @@ std::string csvCell(const nlohmann::json* v) {
   return quoted + "\"";
 }
 
-/// Fields of a topic as CSV: a header of the dotted paths, a row per message.
+/// Every leaf path any message of the topic has, in the order first seen (an array at its
+/// longest, a field some messages lack); `messages` counts them. The recording's error, if any.
+core::Status csvPaths(const recording::McapReader& reader, const std::string& topic,
+                      std::vector<std::string>& paths, std::uint64_t& messages) {
+  std::set<std::string> seen;
+  const auto count =
+      link::forEachRecordedJson(reader, topic, [&](const std::string& line, recording::TimeNs) {
+        std::vector<std::string> leaves;
+        leafPaths(nlohmann::json::parse(line), "", leaves);
+        for (std::string& p : leaves) {
+          if (seen.insert(p).second) paths.push_back(std::move(p));
+        }
+        ++messages;
+        return true;
+      });
+  return count.ok() ? core::Status{} : count.status();
+}
+
+/// Fields of a topic as CSV: a header of the dotted paths, a row per message (a cell empty
+/// where the message has no such field).
 int writeCsv(const recording::McapReader& reader, const ExportOptions& o, nlohmann::json& out) {
   if (isTheRecording(o, "--csv")) return kExitBadInput;
+  std::vector<std::string> paths;
+  std::uint64_t total = 0;
+  if (const core::Status st = csvPaths(reader, o.csv_topic, paths, total); !st.ok()) {
+    std::cerr << "apscr export: --csv " << st.message() << "\n";
+    return st.code() == core::ErrorCode::InvalidArgument ? kExitBadInput : 1;
+  }
+  if (total == 0) {
+    std::cerr << "apscr export: --csv " << o.csv_topic << ": no message of it in the recording\n";
+    return kExitBadInput;
+  }
+  std::vector<std::string> columns;
+  std::istringstream list(o.fields);
+  for (std::string f; std::getline(list, f, ',');) {
+    if (f.empty()) continue;
+    if (std::find(paths.begin(), paths.end(), f) == paths.end()) {
+      std::string have;
+      for (const std::string& h : paths) have += (have.empty() ? "" : ", ") + h;
+      std::cerr << "apscr export: --fields: " << o.csv_topic << " has no field '" << f
+                << "' (its fields: " << have << ")\n";
+      return kExitBadInput;
+    }
+    columns.push_back(f);
+  }
+  if (columns.empty()) {  // every field, the log time first
+    columns = {"log_time_ns"};
+    for (const std::string& c : paths) {
+      if (c != "log_time_ns") columns.push_back(c);
+    }
+  }
   LineOutput csv(o.output);
   if (!csv.ok()) {
     std::cerr << "apscr export: -o " << o.output << ": cannot be written\n";
     return kExitBadInput;
   }
-  std::vector<std::string> columns;
-  if (!o.fields.empty()) {
-    std::istringstream list(o.fields);
-    for (std::string f; std::getline(list, f, ',');) {
-      if (!f.empty()) columns.push_back(f);
-    }
-  }
-  const bool chosen = !columns.empty();
-  std::string missing;                 // a chosen field the first sample does not have
-  std::vector<std::string> available;  // then the first sample's fields, to say so
-  const std::uint64_t total = messagesOf(reader, o.csv_topic);
+  std::string header;
+  for (const std::string& c : columns) header += (header.empty() ? "" : ",") + c;
+  csv.stream() << header << '\n';
   std::uint64_t rows = 0;
   const auto count = link::forEachRecordedJson(
       reader, o.csv_topic, [&](const std::string& line, recording::TimeNs) {
         const nlohmann::json sample = nlohmann::json::parse(line);
-        if (rows == 0) {
-          if (!chosen) {
-            columns = {"log_time_ns"};
-            std::vector<std::string> rest;
-            leafPaths(sample, "", rest);
-            for (const std::string& c : rest) {
-              if (c != "log_time_ns") columns.push_back(c);
-            }
-          }
-          for (const std::string& c : columns) {
-            if (at(sample, c) == nullptr) {
-              missing = c;
-              leafPaths(sample, "", available);
-              return false;
-            }
-          }
-          std::string header;
-          for (const std::string& c : columns) header += (header.empty() ? "" : ",") + c;
-          csv.stream() << header << '\n';
-        }
         std::string row;
         for (std::size_t i = 0; i < columns.size(); ++i) {
           row += (i == 0 ? "" : ",") + csvCell(at(sample, columns[i]));
@@ -325,17 +360,9 @@ int writeCsv(const recording::McapReader& reader, const ExportOptions& o, nlohma
                           static_cast<std::size_t>(std::max(total, rows)), "");
         return true;
       });
-  if (!count.ok() || !missing.empty()) {
-    csv.discard();
-    if (!missing.empty()) {
-      std::string list;
-      for (const std::string& h : available) list += (list.empty() ? "" : ", ") + h;
-      std::cerr << "apscr export: --fields: " << o.csv_topic << " has no field '" << missing
-                << "' (its fields: " << list << ")\n";
-      return kExitBadInput;
-    }
+  if (!count.ok()) {
     std::cerr << "apscr export: --csv " << count.status().message() << "\n";
-    return count.status().code() == core::ErrorCode::InvalidArgument ? kExitBadInput : 1;
+    return 1;
   }
   if (!csv.close()) {
     std::cerr << "apscr export: -o " << o.output << ": writing failed\n";
@@ -481,7 +508,7 @@ void addExportCommand(CLI::App& app, int& exit_code) {
       "(for apscr evaluate and the TUM tools), the ceiling camera's frames as PNG (as the link\n"
       "carried them), a topic as JSON lines (each as `apscr echo` prints it live, with the\n"
       "recording's log_time_ns), chosen fields of a topic as CSV (dotted paths into those lines;\n"
-      "without --fields every field of the first message), and a time slice as a new, indexed\n"
+      "without --fields every field any message has), and a time slice as a new, indexed\n"
       "MCAP file written as our recordings are (every schema, channel and metadata record kept).\n"
       "--slice, --jsonl and --csv write -o (- for standard output; the summary then goes to\n"
       "standard error). A damaged file is said so and what is intact is exported. A progress bar\n"

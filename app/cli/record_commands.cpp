@@ -564,9 +564,9 @@ void addRecordCommand(CLI::App& app, int& exit_code) {
       "record",
       "Records every topic of the link, as the bytes DDS carried, into an MCAP file (zstd chunks,\n"
       "indexed; opens in Foxglove and `apscr info`), with channels derived for Foxglove's panels\n"
-      "(/ceiling/image, /ceiling/annotations, /robot/pose, /tf, /robot/log; open the file with\n"
-      "resources/foxglove/apscr_session.json). Sends nothing. A chunk is written at least every\n"
-      "half second: a recorder killed at any moment loses less than a second.\n\n"
+      "(/ceiling/image, /ceiling/annotations, /robot/pose, /tf, /robot/log, /plant/scene; open\n"
+      "the file with resources/foxglove/apscr_session.json). Sends nothing. A chunk is written at\n"
+      "least every half second: a recorder killed at any moment loses less than a second.\n\n"
       "Examples:\n"
       "  apscr record -o cut.mcap --duration 60\n"
       "  apscr record -o shift.mcap --split-duration 3600      # shift_000.mcap, shift_001.mcap, "

@@ -19,8 +19,8 @@ namespace {
 constexpr const char* kEncoding = "cdr";
 
 foxglove_Time timeOf(std::uint64_t utc_ns) {
-  return {static_cast<std::uint32_t>(utc_ns / 1'000'000'000ULL),
-          static_cast<std::uint32_t>(utc_ns % 1'000'000'000ULL)};
+  const FoxgloveTime t = foxgloveTime(utc_ns);
+  return {t.sec, t.nsec};
 }
 
 // A heading about z as Foxglove's quaternion.
@@ -121,16 +121,31 @@ core::Status FoxgloveChannels::addTo(recording::McapWriter& writer, recording::T
   return {};
 }
 
-std::uint64_t FoxgloveChannels::utcOf(std::int64_t robot_ns, recording::TimeNs log_time,
-                                      recording::McapWriter& writer, core::Status& status) {
-  if (!offset_ns_) offset_ns_ = static_cast<std::int64_t>(log_time) - robot_ns;
+std::optional<std::uint64_t> FoxgloveChannels::utcOf(std::int64_t robot_ns,
+                                                     recording::TimeNs log_time, bool fresh,
+                                                     recording::McapWriter& writer,
+                                                     core::Status& status) {
+  constexpr std::int64_t kLatest = (std::int64_t{1} << 32) * 1'000'000'000LL;  // 2106
+  constexpr std::int64_t kAheadNs = 60'000'000'000LL;  // a minute after it arrived at most
+  if (log_time > static_cast<recording::TimeNs>(kLatest)) return std::nullopt;
+  const auto logged = static_cast<std::int64_t>(log_time);
+  if (!offset_ns_) {
+    if (!fresh) return log_time;  // not yet known: its arrival stands in
+    std::int64_t offset = 0;
+    if (__builtin_sub_overflow(logged, robot_ns, &offset)) return std::nullopt;
+    offset_ns_ = offset;
+  }
   if (!offset_in_file_) {
     offset_in_file_ = true;
     status =
         writer.addMetadata("robot_clock", {{"utc_minus_robot_ns", std::to_string(*offset_ns_)}});
   }
-  const std::int64_t utc = robot_ns + *offset_ns_;
-  return utc > 0 ? static_cast<std::uint64_t>(utc) : 0;
+  std::int64_t utc = 0;
+  if (__builtin_add_overflow(robot_ns, *offset_ns_, &utc) || utc < 0 || utc >= kLatest ||
+      utc > logged + kAheadNs) {
+    return std::nullopt;
+  }
+  return static_cast<std::uint64_t>(utc);
 }
 
 core::Status FoxgloveChannels::write(recording::McapWriter& writer, Channel& channel,
@@ -160,7 +175,13 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       const std::string frame = "ceiling_camera";
       const std::string encoding = "mono8";
       foxglove_RawImage image{};
-      image.timestamp = timeOf(utcOf(msg->stamp_ns, log_time, writer, status));
+      const std::optional<std::uint64_t> utc = utcOf(msg->stamp_ns, log_time, true, writer, status);
+      if (!status.ok()) return status;
+      if (!utc) {
+        ++skipped_;
+        return {};
+      }
+      image.timestamp = timeOf(*utc);
       image.frame_id = text(frame);
       image.width = msg->width;
       image.height = msg->height;
@@ -179,8 +200,13 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
         ++skipped_;
         return {};
       }
-      const foxglove_Time at = timeOf(utcOf(msg.stamp_ns, log_time, writer, status));
+      const std::optional<std::uint64_t> utc = utcOf(msg.stamp_ns, log_time, true, writer, status);
       if (!status.ok()) return status;
+      if (!utc) {
+        ++skipped_;
+        return {};
+      }
+      const foxglove_Time at = timeOf(*utc);
       FixMarks marks = marksOf(msg, at, 1.0 / downscale_);
       foxglove_wire_ImageAnnotations annotations{};
       annotations.timestamp = at;
@@ -201,8 +227,13 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
         ++skipped_;
         return {};
       }
-      const foxglove_Time at = timeOf(utcOf(msg.stamp_ns, log_time, writer, status));
+      const std::optional<std::uint64_t> utc = utcOf(msg.stamp_ns, log_time, true, writer, status);
       if (!status.ok()) return status;
+      if (!utc) {
+        ++skipped_;
+        return {};
+      }
+      const foxglove_Time at = timeOf(*utc);
       const std::string plant = "plant";
       const std::string robot = "robot";
       foxglove_PoseInFrame in_frame{};
@@ -229,9 +260,14 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
         ++skipped_;
         return {};
       }
-      const std::uint64_t at = utcOf(event->stamp_ns, log_time, writer, status);
+      const std::optional<std::uint64_t> at =
+          utcOf(event->stamp_ns, log_time, false, writer, status);
       if (!status.ok()) return status;
-      return write(writer, log_, log_time, foxgloveLog(*event, at));
+      if (!at) {
+        ++skipped_;
+        return {};
+      }
+      return write(writer, log_, log_time, foxgloveLog(*event, *at));
     }
     case Topic::StaticConfig: {
       auto msg = std::make_unique<apscr_msg_StaticConfig>();  // 33 kB: never on the stack
@@ -240,9 +276,14 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
         ++skipped_;
         return {};
       }
-      const std::uint64_t at = utcOf(config->stamp_ns, log_time, writer, status);
+      const std::optional<std::uint64_t> at =
+          utcOf(config->stamp_ns, log_time, false, writer, status);
       if (!status.ok()) return status;
-      last_scene_ = foxgloveScene(config->layout, at);
+      if (!at) {
+        ++skipped_;
+        return {};
+      }
+      last_scene_ = foxgloveScene(config->layout, *at);
       return write(writer, scene_, log_time, last_scene_);
     }
     default: return {};

@@ -22,6 +22,16 @@ enum class FoxglovePart { Transforms, Image, Log, Scene };
 /// A channel's schema: idl/foxglove/foxglove_common.idl and the part's file.
 [[nodiscard]] const std::string& foxgloveIdlText(FoxglovePart part);
 
+/// Foxglove's time (seconds, nanoseconds) of a UTC time under 2^32 s (utcOf's).
+struct FoxgloveTime {
+  std::uint32_t sec = 0;
+  std::uint32_t nsec = 0;
+};
+[[nodiscard]] inline FoxgloveTime foxgloveTime(std::uint64_t utc_ns) {
+  return {static_cast<std::uint32_t>(utc_ns / 1'000'000'000ULL),
+          static_cast<std::uint32_t>(utc_ns % 1'000'000'000ULL)};
+}
+
 /// A robot event as foxglove::Log's CDR (foxglove_log.cpp: its enumerators cannot share a
 /// translation unit with the image's).
 [[nodiscard]] std::vector<std::uint8_t> foxgloveLog(const core::RobotEvent& event,
@@ -44,16 +54,17 @@ enum class FoxglovePart { Transforms, Image, Log, Scene };
 ///                         strip, fence, the robot's lane; the robot's body and boom), and again
 ///                         at the start of every later file of a split recording
 /// Their timestamps are the robot's stamps moved onto UTC by one offset, taken at the first
-/// robot message (its log time minus its stamp) and kept in the file's "robot_clock" metadata,
-/// so that an image and the pose of the same instant have the same timestamp.
+/// pose, fix or frame (its log time minus its stamp) and kept in the file's "robot_clock"
+/// metadata, so that an image and its annotations have the same timestamp.
 class FoxgloveChannels {
  public:
   /// Adds the schemas and channels to a file just opened at log time `now` (and the clock
   /// offset and the scene, once known).
   [[nodiscard]] core::Status addTo(recording::McapWriter& writer, recording::TimeNs now);
   /// The derived messages of one link message (`cdr`, its topic, its log time), written. A
-  /// message that does not decode or convert derives nothing (counted in skipped()); only a
-  /// write that fails is an error.
+  /// message that does not decode or convert, or whose time is invalid (utcOf), derives nothing
+  /// (counted in skipped()); a fix before the first frame derives nothing (nothing to draw it
+  /// on) and is not counted; only a write that fails is an error.
   [[nodiscard]] core::Status derive(recording::McapWriter& writer, Topic topic,
                                     std::span<const std::uint8_t> cdr, recording::TimeNs log_time);
   [[nodiscard]] std::uint64_t written() const { return written_; }
@@ -66,9 +77,13 @@ class FoxgloveChannels {
   };
   core::Status write(recording::McapWriter& writer, Channel& channel, recording::TimeNs log_time,
                      const std::vector<std::uint8_t>& bytes);
-  /// The robot's stamp on UTC (nanoseconds), fixing the offset at the first call.
-  std::uint64_t utcOf(std::int64_t robot_ns, recording::TimeNs log_time,
-                      recording::McapWriter& writer, core::Status& status);
+  /// The robot's stamp on UTC (nanoseconds). The offset is fixed by the first sample of a
+  /// topic that only carries fresh samples (`fresh`: pose, fix, frame; not the configuration
+  /// or the events, which a late recorder is handed from the robot's start); before it is
+  /// known, a message's log time stands in. nullopt (derive nothing) when the sums overflow
+  /// or the time is before 1970, from 2106 on, or more than a minute after its log time.
+  std::optional<std::uint64_t> utcOf(std::int64_t robot_ns, recording::TimeNs log_time, bool fresh,
+                                     recording::McapWriter& writer, core::Status& status);
 
   Channel image_;
   Channel annotations_;

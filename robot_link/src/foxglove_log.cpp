@@ -26,8 +26,8 @@ std::vector<std::uint8_t> foxgloveLog(const core::RobotEvent& event, std::uint64
   const std::string name = "apscr-onboard";
   const std::string none;
   foxglove_Log entry{};
-  entry.timestamp = {static_cast<std::uint32_t>(utc_ns / 1'000'000'000ULL),
-                     static_cast<std::uint32_t>(utc_ns % 1'000'000'000ULL)};
+  const FoxgloveTime t = foxgloveTime(utc_ns);
+  entry.timestamp = {t.sec, t.nsec};
   entry.level = levelOf(event.kind);
   entry.message = text(event.text);
   entry.name = text(name);

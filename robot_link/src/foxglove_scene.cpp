@@ -34,8 +34,8 @@ void point(Seq& sequence, T* items, std::uint32_t count) {
 }  // namespace
 
 std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant, std::uint64_t utc_ns) {
-  const foxglove_Time at{static_cast<std::uint32_t>(utc_ns / 1'000'000'000ULL),
-                         static_cast<std::uint32_t>(utc_ns % 1'000'000'000ULL)};
+  const FoxgloveTime t = foxgloveTime(utc_ns);
+  const foxglove_Time at{t.sec, t.nsec};
   const std::string plant_frame = "plant";
   const std::string robot_frame = "robot";
   const std::string plant_id = "plant";

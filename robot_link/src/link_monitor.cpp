@@ -386,7 +386,8 @@ core::Expected<ExportCount> recordedJson(const recording::McapReader& reader, de
         emit(m, sink);
         if (!got) return 0;
         (*got)["log_time_ns"] = log_time;
-        return fn(got->dump(), log_time) ? 1 : 2;
+        // (A string that is not UTF-8, which any participant may send, is replaced, not thrown.)
+        return fn(got->dump(-1, ' ', false, json::error_handler_t::replace), log_time) ? 1 : 2;
       },
       damage);
 }
@@ -523,7 +524,10 @@ void LinkMonitor::poll(std::vector<std::string>* json_lines) {
       before = c.samples + c.bad;
       std::function<void(nlohmann::json)> emit;
       if (json_lines != nullptr) {
-        emit = [&](nlohmann::json j) { json_lines->push_back(j.dump()); };
+        emit = [&](nlohmann::json j) {
+          // (A string that is not UTF-8, which any participant may send, is replaced.)
+          json_lines->push_back(j.dump(-1, ' ', false, json::error_handler_t::replace));
+        };
       }
       impl_->take(c, emit);
     }

@@ -193,14 +193,14 @@ struct SessionRecorder::Impl {
                                    ? static_cast<recording::TimeNs>(infos[i].source_timestamp)
                                    : now;
           failed = writer->write(r.channel, r.sequence++, now, publish, buf);
-          if (failed.ok() && !robot_named && r.topic == detail::Topic::RobotHeartbeat)
-            failed = nameRobot(buf);
-          if (failed.ok() && options.foxglove_channels)
-            failed = foxglove.derive(*writer, r.topic, buf, now);
           if (failed.ok()) {
             ++stats.messages;
             ++stats.per_topic[detail::topicName(r.topic)];
           }
+          if (failed.ok() && !robot_named && r.topic == detail::Topic::RobotHeartbeat)
+            failed = nameRobot(buf);
+          if (failed.ok() && options.foxglove_channels)
+            failed = foxglove.derive(*writer, r.topic, buf, now);
         }
         ddsi_serdata_unref(samples[i]);
       }

@@ -284,6 +284,7 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
   EXPECT_EQ(fs::path(files[0]).filename(), "shift_000.mcap");
   EXPECT_EQ(fs::path(files[1]).filename(), "shift_001.mcap");
   std::uint64_t total = 0;
+  bool robot_heard = false;  // a pose before: the clock's offset is known from a file's start
   for (std::size_t i = 0; i < files.size(); ++i) {
     const std::string& f = files[i];
     auto r = recording::McapReader::open(f);
@@ -291,14 +292,30 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
     EXPECT_EQ(r->summary().channels.size(), 17u + 6u) << f;  // every file has them
-    // Session, plant, landmark map, the robot's clock offset (every file its own, from its
-    // start once known) and the robot's name (at its first heartbeat in the file, which the
-    // last file, half a second long, may not see on a loaded machine).
+    std::map<std::string, std::uint64_t> n;
+    for (const auto& [id, c] : r->summary().channels) {
+      const auto k = r->summary().statistics.channel_message_counts.find(id);
+      n[c.topic] = k == r->summary().statistics.channel_message_counts.end() ? 0 : k->second;
+    }
+    // Every file its own session, plant and landmark map; the robot's clock offset once a pose
+    // has been heard (from the file's start after that); the robot's name at its first
+    // heartbeat in the file (a half-second file on a loaded machine may hear none).
     std::set<std::string> names;
     for (const auto& m : r->summary().metadata) names.insert(m.name);
-    std::set<std::string> want{"session", "plant", "landmark_map", "robot_clock", "robot"};
-    if (i + 1 == files.size()) names.insert("robot");
+    std::set<std::string> want{"session", "plant", "landmark_map"};
+    robot_heard = robot_heard || n["apscr_pose"] > 0;
+    if (robot_heard) want.insert("robot_clock");
+    if (n["apscr_robot_heartbeat"] > 0) want.insert("robot");
     EXPECT_EQ(names, want) << f;
+    // Foxglove's packages read each file whole: the scene in each (carried over at the start of
+    // the later ones), every derived message as its link message says.
+    const test::CommandRun fox = test::runCommand(std::string(APSCR_NODE_EXE) + " " +
+                                                  APSCR_OUTSIDE_DIR + "/foxglove_check.cjs " + f);
+    ASSERT_EQ(fox.lines.size(), 1u) << fox.stderr_text;
+    const json checked = json::parse(fox.lines[0]);
+    EXPECT_EQ(fox.status, 0) << f << ": " << checked["errors"].dump();
+    EXPECT_EQ(checked["channels"]["/plant/scene"]["checked"], 1) << f;
+    EXPECT_EQ(checked.value("scene_carried_over", false), i > 0) << f;
     total += r->summary().statistics.message_count;
   }
   EXPECT_EQ(total, result["messages"].get<std::uint64_t>() +
@@ -693,15 +710,23 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
   EXPECT_EQ(all.lines[0].rfind("log_time_ns,", 0), 0U) << all.lines[0];
   EXPECT_NE(all.lines[0].find(",covariance.8,"), std::string::npos) << all.lines[0];
   EXPECT_NE(all.lines[0].find(",x_m,"), std::string::npos) << all.lines[0];
-  // A field the topic does not have is refused by name with the ones it has; nothing is left.
+  // A field the topic does not have is refused by name with the ones it has; a file that was
+  // there is left as it was, and no partial file beside it.
   const fs::path refused = dir_ / "refused.csv";
+  std::ofstream(refused) << "yesterday's export\n";
   const auto no_field =
       cli("export " + file.string() + " --csv apscr_pose --fields x_m,nope -o " + refused.string());
   EXPECT_EQ(no_field.status, 2);
   EXPECT_NE(no_field.stderr_text.find("apscr_pose has no field 'nope' (its fields: "),
             std::string::npos)
       << no_field.stderr_text;
-  EXPECT_FALSE(fs::exists(refused));
+  std::ifstream kept(refused);
+  std::string kept_line;
+  std::getline(kept, kept_line);
+  EXPECT_EQ(kept_line, "yesterday's export");
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
+  }
   const auto no_topic = cli("export " + file.string() + " --jsonl apscr_nothing -o -");
   EXPECT_EQ(no_topic.status, 2);
   EXPECT_NE(no_topic.stderr_text.find("unknown topic 'apscr_nothing'"), std::string::npos);

@@ -1,5 +1,5 @@
 // Checks a recording's Foxglove channels with Foxglove's own packages: that the schema the file
-// carries (robot_link/idl/foxglove.idl) defines each type as Foxglove's published schemas do
+// carries (robot_link/idl/foxglove/) defines each type as Foxglove's published schemas do
 // (@foxglove/schemas, field for field), that every derived message decodes with Foxglove's
 // OMG IDL decoder, and that its values are the link message it was derived from (pose, image,
 // event; timestamps the robot's stamps plus the file's robot_clock offset), and that
@@ -65,9 +65,16 @@ const REFERENCE = {
   "foxglove::SceneUpdate": foxgloveMessageSchemas.SceneUpdate,
 };
 
-// What decoding depends on, per field: no comments, no default values.
+// What decoding depends on: the type's kind and annotations (extensibility), and per field
+// everything but comments and default values.
+const annotationsOf = (a) =>
+  Object.keys(a ?? {}).filter((k) => k !== "default").sort().map((k) => [k, a[k]]);
 function shape(definition) {
-  return definition.definitions.map((f) => ({
+  const head = {
+    kind: definition.aggregatedKind ?? null,
+    annotations: annotationsOf(definition.annotations),
+  };
+  return [head, ...definition.definitions.map((f) => ({
     name: f.name,
     type: f.type,
     isComplex: Boolean(f.isComplex),
@@ -76,10 +83,10 @@ function shape(definition) {
     arrayUpperBound: f.arrayUpperBound ?? null,
     upperBound: f.upperBound ?? null,
     isConstant: Boolean(f.isConstant),
-    isOptional: (f.annotations ?? {}).optional !== undefined,
+    annotations: annotationsOf(f.annotations),
     value: f.value ?? null,
     enumType: f.enumType ?? null,
-  }));
+  }))];
 }
 
 function compareSchemas(ourTexts, errors) {
@@ -210,7 +217,7 @@ async function main() {
   for await (const m of reader.readMetadata({ name: "robot_clock" })) {
     offset = BigInt(m.metadata.get("utc_minus_robot_ns"));
   }
-  if (offset === null) result.errors.push("no robot_clock metadata");
+  // (A file that heard no pose, fix or frame has no offset: nothing fresh was derived in it.)
 
   // Each derived message right after the link message it comes from (same log time).
   const pending = {};  // link topic -> its last decoded message
@@ -253,6 +260,12 @@ async function main() {
       continue;
     }
     const source = pending[derived.from];
+    if (topic === "/plant/scene" && !source && entry.messages === 1) {
+      // A later file of a split recording: the scene carried over at its start.
+      result.scene_carried_over = true;
+      entry.checked += 1;
+      continue;
+    }
     if (!source || source.log_time !== message.logTime) {
       fail(topic, `#${entry.messages} has no ${derived.from} message at its log time`);
       continue;
@@ -266,6 +279,13 @@ async function main() {
         fail(topic, `#${entry.messages}: ${what}`);
       }
     };
+    // A fresh sample's time on UTC is within a second of its arrival (a wrong offset is not).
+    const fresh = topic === "/plant/scene" || topic === "/robot/log" ? null
+      : topic === "/tf" ? decoded.transforms[0].timestamp : decoded.timestamp;
+    if (fresh) {
+      const apart = utcNs(fresh) - message.logTime;
+      expect(apart < 1000000000n && apart > -1000000000n, `timestamp ${apart} ns from its log time`);
+    }
     if (topic === "/ceiling/image") {
       imageTimes.add(utcNs(decoded.timestamp));
       expect(utcNs(decoded.timestamp) === at, `timestamp ${utcNs(decoded.timestamp)} != ${at}`);
@@ -294,7 +314,8 @@ async function main() {
       const n = link.landmark_count;
       expect(decoded.circles.length === 3 * n && decoded.points.length === n &&
              decoded.texts.length === n, `${n} landmarks: ${decoded.circles.length} circles`);
-      for (let i = 0; i < n && i < decoded.texts.length; i += 1) {
+      // (In a later file of a split recording the frame before may be in the file before.)
+      for (let i = 0; downscale > 0 && i < n && i < decoded.texts.length; i += 1) {
         const l = link.landmarks[i];
         const green = l.used ? 0.9 : 0.6;
         expect(decoded.texts[i].text.startsWith(`ID ${l.id}`), `label ${decoded.texts[i].text}`);
@@ -310,7 +331,9 @@ async function main() {
       const [bay, robot] = decoded.entities;
       expect(decoded.entities.length === 2 && bay.frame_id === "plant" && robot.frame_id === "robot" &&
              robot.frame_locked && !bay.frame_locked, "entities");
-      expect(utcNs(bay.timestamp) === at, "timestamp");
+      // The configuration is handed to a late recorder from the robot's start: before the
+      // offset is known its arrival stands in.
+      expect(utcNs(bay.timestamp) === at || utcNs(bay.timestamp) === message.logTime, "timestamp");
       const centre = (r) => [(r[0] + r[2]) / 2, (r[1] + r[3]) / 2];
       const [cx, cy] = centre(link.conveyor_m);
       const [sx, sy] = centre(link.strip_m);
@@ -326,7 +349,8 @@ async function main() {
       expect(near(boom[0].y, link.boom_base_m) && near(boom[1].y - boom[0].y, link.boom_reach_m),
              "the boom");
     } else if (topic === "/robot/log") {
-      expect(utcNs(decoded.timestamp) === at, "timestamp");
+      expect(utcNs(decoded.timestamp) === at || utcNs(decoded.timestamp) === message.logTime,
+             "timestamp");
       expect(decoded.message === link.text, "message is not the event's text");
       const level = link.kind === 0 ? 4 : link.kind === 4 ? 3 : 2;  // fault ERROR, simulator WARNING
       expect(decoded.level === level, `level ${decoded.level} for kind ${link.kind}`);
@@ -349,6 +373,8 @@ async function main() {
   if (unexplained.length > 0) {
     result.errors.push(`${unexplained.length} annotations have no image of their timestamp though their frame was recorded`);
   }
+  const freshDerived = ["/ceiling/image", "/robot/pose"].some((t) => result.channels[t].messages > 0);
+  if (offset === null && freshDerived) result.errors.push("no robot_clock metadata");
   console.log(JSON.stringify(result));
   process.exit(result.errors.length === 0 ? 0 : 1);
 }

@@ -41,8 +41,9 @@ struct RecorderOptions {
 /// What a recorder has written so far.
 struct RecorderStats {
   std::uint64_t messages = 0;  ///< the link's, as DDS carried them
-  /// Of the Foxglove channels derived from them (/ceiling/image, /robot/pose, /tf, /robot/log:
-  /// robot_link/README.md, "Foxglove"), and link messages that derived nothing they should have.
+  /// Of the Foxglove channels derived from them (/ceiling/image, /ceiling/annotations,
+  /// /robot/pose, /tf, /robot/log, /plant/scene: robot_link/README.md, "Foxglove"), and link
+  /// messages that derived nothing they should have (undecodable, or an invalid time).
   std::uint64_t derived = 0;
   std::uint64_t not_derived = 0;
   std::uint64_t bytes = 0;  ///< over every file, including what is not flushed yet
