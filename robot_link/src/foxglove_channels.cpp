@@ -127,12 +127,16 @@ std::optional<std::uint64_t> FoxgloveChannels::utcOf(std::int64_t robot_ns,
                                                      core::Status& status) {
   constexpr std::int64_t kLatest = (std::int64_t{1} << 32) * 1'000'000'000LL;  // 2106
   constexpr std::int64_t kAheadNs = 60'000'000'000LL;  // a minute after it arrived at most
-  if (log_time > static_cast<recording::TimeNs>(kLatest)) return std::nullopt;
+  const auto refuse = [this] {
+    ++skipped_;
+    return std::nullopt;
+  };
+  if (log_time > static_cast<recording::TimeNs>(kLatest)) return refuse();
   const auto logged = static_cast<std::int64_t>(log_time);
   if (!offset_ns_) {
     if (!fresh) return log_time;  // not yet known: its arrival stands in
     std::int64_t offset = 0;
-    if (__builtin_sub_overflow(logged, robot_ns, &offset)) return std::nullopt;
+    if (__builtin_sub_overflow(logged, robot_ns, &offset)) return refuse();
     offset_ns_ = offset;
   }
   if (!offset_in_file_) {
@@ -143,7 +147,7 @@ std::optional<std::uint64_t> FoxgloveChannels::utcOf(std::int64_t robot_ns,
   std::int64_t utc = 0;
   if (__builtin_add_overflow(robot_ns, *offset_ns_, &utc) || utc < 0 || utc >= kLatest ||
       utc > logged + kAheadNs) {
-    return std::nullopt;
+    return refuse();
   }
   return static_cast<std::uint64_t>(utc);
 }
@@ -177,10 +181,7 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       foxglove_RawImage image{};
       const std::optional<std::uint64_t> utc = utcOf(msg->stamp_ns, log_time, true, writer, status);
       if (!status.ok()) return status;
-      if (!utc) {
-        ++skipped_;
-        return {};
-      }
+      if (!utc) return {};  // (counted by utcOf)
       image.timestamp = timeOf(*utc);
       image.frame_id = text(frame);
       image.width = msg->width;
@@ -202,10 +203,7 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       }
       const std::optional<std::uint64_t> utc = utcOf(msg.stamp_ns, log_time, true, writer, status);
       if (!status.ok()) return status;
-      if (!utc) {
-        ++skipped_;
-        return {};
-      }
+      if (!utc) return {};  // (counted by utcOf)
       const foxglove_Time at = timeOf(*utc);
       FixMarks marks = marksOf(msg, at, 1.0 / downscale_);
       foxglove_wire_ImageAnnotations annotations{};
@@ -229,10 +227,7 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       }
       const std::optional<std::uint64_t> utc = utcOf(msg.stamp_ns, log_time, true, writer, status);
       if (!status.ok()) return status;
-      if (!utc) {
-        ++skipped_;
-        return {};
-      }
+      if (!utc) return {};  // (counted by utcOf)
       const foxglove_Time at = timeOf(*utc);
       const std::string plant = "plant";
       const std::string robot = "robot";
@@ -263,10 +258,7 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       const std::optional<std::uint64_t> at =
           utcOf(event->stamp_ns, log_time, false, writer, status);
       if (!status.ok()) return status;
-      if (!at) {
-        ++skipped_;
-        return {};
-      }
+      if (!at) return {};  // (counted by utcOf)
       return write(writer, log_, log_time, foxgloveLog(*event, *at));
     }
     case Topic::StaticConfig: {
@@ -279,10 +271,7 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       const std::optional<std::uint64_t> at =
           utcOf(config->stamp_ns, log_time, false, writer, status);
       if (!status.ok()) return status;
-      if (!at) {
-        ++skipped_;
-        return {};
-      }
+      if (!at) return {};  // (counted by utcOf)
       last_scene_ = foxgloveScene(config->layout, *at);
       return write(writer, scene_, log_time, last_scene_);
     }

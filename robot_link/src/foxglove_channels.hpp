@@ -80,8 +80,9 @@ class FoxgloveChannels {
   /// The robot's stamp on UTC (nanoseconds). The offset is fixed by the first sample of a
   /// topic that only carries fresh samples (`fresh`: pose, fix, frame; not the configuration
   /// or the events, which a late recorder is handed from the robot's start); before it is
-  /// known, a message's log time stands in. nullopt (derive nothing) when the sums overflow
-  /// or the time is before 1970, from 2106 on, or more than a minute after its log time.
+  /// known, a message's log time stands in. nullopt (derive nothing; counted in skipped())
+  /// when the sums overflow or the time is before 1970, from 2106 on, or more than a minute
+  /// after its log time.
   std::optional<std::uint64_t> utcOf(std::int64_t robot_ns, recording::TimeNs log_time, bool fresh,
                                      recording::McapWriter& writer, core::Status& status);
 

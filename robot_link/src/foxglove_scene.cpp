@@ -26,9 +26,22 @@ foxglove_CubePrimitive box(const core::FloorRect& r, double z0_m, double height_
   return c;
 }
 
+// A sequence over items the caller keeps alive until the encoding.
 template <typename T, typename Seq>
-void point(Seq& sequence, T* items, std::uint32_t count) {
+void view(Seq& sequence, T* items, std::uint32_t count) {
   sequence = {count, count, items, false};
+}
+
+// A straight line through two points (which the caller keeps alive).
+foxglove_LinePrimitive segment(std::array<foxglove_Point3, 2>& ends, double thickness_m,
+                               foxglove_Color color) {
+  foxglove_LinePrimitive line{};
+  line.type = foxglove_LINE_STRIP;
+  line.pose.orientation = kLevel;
+  line.thickness = thickness_m;
+  view(line.points, ends.data(), 2);
+  line.color = color;
+  return line;
 }
 
 }  // namespace
@@ -51,12 +64,7 @@ std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant, std::uin
   std::array<foxglove_Point3, 2> lane_points{
       foxglove_Point3{plant.conveyor.min_x_m, plant.robot_lane_y_m, 0.01},
       foxglove_Point3{plant.conveyor.max_x_m, plant.robot_lane_y_m, 0.01}};
-  foxglove_LinePrimitive lane{};
-  lane.type = foxglove_LINE_STRIP;
-  lane.pose.orientation = kLevel;
-  lane.thickness = 0.02;
-  point(lane.points, lane_points.data(), 2);
-  lane.color = {0.6, 0.8, 1.0, 1.0};
+  foxglove_LinePrimitive lane = segment(lane_points, 0.02, {0.6, 0.8, 1.0, 1.0});
 
   // The robot, locked to its frame: its body and its boom from the pivot across the strip.
   const core::FloorRect body_rect{-plant.robot_length_m / 2.0, -plant.robot_width_m / 2.0,
@@ -65,30 +73,25 @@ std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant, std::uin
   std::array<foxglove_Point3, 2> boom_points{
       foxglove_Point3{0.0, plant.boom_base_m, 0.6},
       foxglove_Point3{0.0, plant.boom_base_m + plant.boom_reach_m, 0.6}};
-  foxglove_LinePrimitive boom{};
-  boom.type = foxglove_LINE_STRIP;
-  boom.pose.orientation = kLevel;
-  boom.thickness = 0.08;
-  point(boom.points, boom_points.data(), 2);
-  boom.color = {0.9, 0.9, 0.9, 1.0};
+  foxglove_LinePrimitive boom = segment(boom_points, 0.08, {0.9, 0.9, 0.9, 1.0});
 
   std::array<foxglove_SceneEntity, 2> entities{};
   foxglove_SceneEntity& bay_entity = entities[0];
   bay_entity.timestamp = at;
   bay_entity.frame_id = text(plant_frame);
   bay_entity.id = text(plant_id);
-  point(bay_entity.cubes, bay.data(), static_cast<std::uint32_t>(bay.size()));
-  point(bay_entity.lines, &lane, 1);
+  view(bay_entity.cubes, bay.data(), static_cast<std::uint32_t>(bay.size()));
+  view(bay_entity.lines, &lane, 1);
   foxglove_SceneEntity& robot_entity = entities[1];
   robot_entity.timestamp = at;
   robot_entity.frame_id = text(robot_frame);
   robot_entity.id = text(robot_id);
   robot_entity.frame_locked = true;
-  point(robot_entity.cubes, body.data(), 1);
-  point(robot_entity.lines, &boom, 1);
+  view(robot_entity.cubes, body.data(), 1);
+  view(robot_entity.lines, &boom, 1);
   // (Both live forever: their lifetime stays zero.)
   foxglove_SceneUpdate update{};
-  point(update.entities, entities.data(), static_cast<std::uint32_t>(entities.size()));
+  view(update.entities, entities.data(), static_cast<std::uint32_t>(entities.size()));
   return encodeCdr(foxglove_SceneUpdate_desc, &update);
 }
 
