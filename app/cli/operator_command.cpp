@@ -90,7 +90,7 @@ int runOperator(OperatorOptions options) {
       }
       const auto state = station.latestState();
       if (state) {
-        const core::RobotStatus& st = state->first;
+        const core::RobotStatus& st = state->value;
         if (!started && start_id.empty() && st.status_name == "not started" &&
             st.mode_name == "idle" && std::chrono::steady_clock::now() >= retry_start_at) {
           start_id = station.sendCommand(core::CommandKind::AutonomousMode).command_id;

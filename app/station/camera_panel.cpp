@@ -90,17 +90,17 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
 }
 
 void CameraPanel::show(const std::optional<link::FrameSample>& frame,
-                       const std::optional<std::pair<core::LocalizationFix, core::SteadyTime>>& fix,
+                       const std::optional<core::Received<core::LocalizationFix>>& fix,
                        const std::optional<link::RgbdPreviewSample>& preview, core::SteadyTime now,
                        const std::set<int>& known_ids) {
   const bool new_frame = frame && frame->robot_ns != frame_ns_;
-  const bool new_fix = fix && fix->first.robot_ns != fix_ns_;
+  const bool new_fix = fix && fix->value.robot_ns != fix_ns_;
   if (frame && (new_frame || new_fix || known_ids.size() != known_count_)) {
     frame_ns_ = frame->robot_ns;
     known_count_ = known_ids.size();
     if (fix) {
-      fix_ = fix->first;
-      fix_ns_ = fix->first.robot_ns;
+      fix_ = fix->value;
+      fix_ns_ = fix->value.robot_ns;
     }
     QImage image(frame->width, frame->height, QImage::Format_Grayscale8);
     for (int y = 0; y < frame->height; ++y) {
@@ -224,33 +224,32 @@ SensorsPanel::SensorsPanel(QWidget* parent) : QWidget(parent) {
   root->addWidget(cpu_);
 }
 
-void SensorsPanel::show(
-    const std::optional<std::pair<core::SensorHealth, core::SteadyTime>>& health,
-    core::SteadyTime now) {
+void SensorsPanel::show(const std::optional<core::Received<core::SensorHealth>>& health,
+                        core::SteadyTime now) {
   if (!health) return;
-  const bool stale = now - health->second > kHealthStale;
+  const bool stale = now - health->received > kHealthStale;
   table_->setEnabled(!stale);
-  if (health->first.stamp_ns == shown_ns_ && !stale) return;
-  shown_ns_ = health->first.stamp_ns;
-  std::vector<widgets::model::SensorRow> rows = widgets::model::sensorRows(health->first);
+  if (health->value.stamp_ns == shown_ns_ && !stale) return;
+  shown_ns_ = health->value.stamp_ns;
+  std::vector<widgets::model::SensorRow> rows = widgets::model::sensorRows(health->value);
   // What is not ok first, then in the robot's order.
   std::stable_partition(rows.begin(), rows.end(), [](const auto& r) { return r.bad; });
-  const std::size_t ok = health->first.okCount();
+  const std::size_t ok = health->value.okCount();
   summary_->setText(
       QString("Sensors: %1 of %2 ok%3%4")
           .arg(ok)
-          .arg(health->first.sensors.size())
-          .arg(ok == health->first.sensors.size()
+          .arg(health->value.sensors.size())
+          .arg(ok == health->value.sensors.size()
                    ? QString()
-                   : " · " + QString::fromStdString(health->first.summary()))
-          .arg(stale ? "   (stale: " + ageText(now - health->second) + " old)" : QString()));
+                   : " · " + QString::fromStdString(health->value.summary()))
+          .arg(stale ? "   (stale: " + ageText(now - health->received) + " old)" : QString()));
   summary_->setStyleSheet(stale ? "color:gray;"
-                          : ok == health->first.sensors.size()
+                          : ok == health->value.sensors.size()
                               ? "background:#1f7a3a; color:white;"
                               : "background:#a11d1d; color:white;");
-  cpu_->setText(health->first.cpu.measured()
+  cpu_->setText(health->value.cpu.measured()
                     ? "Robot CPU (percent of one core): " +
-                          QString::fromStdString(health->first.cpu.summary())
+                          QString::fromStdString(health->value.cpu.summary())
                     : QString("Robot CPU: not reported (a robot from before it was sent)"));
   table_->setRowCount(static_cast<int>(rows.size()));
   for (int r = 0; r < static_cast<int>(rows.size()); ++r) {

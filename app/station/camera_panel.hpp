@@ -1,6 +1,7 @@
 #pragma once
 
 #include "apscr/core/localization_fix.hpp"
+#include "apscr/core/received.hpp"
 #include "apscr/core/sensor_health.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/link/samples.hpp"
@@ -33,7 +34,7 @@ class CameraPanel : public QWidget {
   /// What the panel shows now (from the live link or a recording), at `now` on that clock.
   /// Images are rebuilt only when a newer frame or preview arrives.
   void show(const std::optional<link::FrameSample>& frame,
-            const std::optional<std::pair<core::LocalizationFix, core::SteadyTime>>& fix,
+            const std::optional<core::Received<core::LocalizationFix>>& fix,
             const std::optional<link::RgbdPreviewSample>& preview, core::SteadyTime now,
             const std::set<int>& known_ids);
   /// Writes the frame shown as `path` (a PNG, the link's grey pixels) and the frame with the
@@ -76,8 +77,7 @@ class SensorsPanel : public QWidget {
 
  public:
   explicit SensorsPanel(QWidget* parent = nullptr);
-  void show(const std::optional<std::pair<core::SensorHealth, core::SteadyTime>>& health,
-            core::SteadyTime now);
+  void show(const std::optional<core::Received<core::SensorHealth>>& health, core::SteadyTime now);
   [[nodiscard]] QTableWidget* table() const { return table_; }
   [[nodiscard]] QLabel* summaryLabel() const { return summary_; }
 

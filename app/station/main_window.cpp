@@ -749,14 +749,14 @@ void MainWindow::showRecording() {
   // The status bar: mode, robot and recording, at a glance whichever panels are shown.
   QStringList parts;
   parts << (review_ != nullptr ? QString("REVIEW")
-            : state_           ? QString::fromStdString(state_->first.mode_name)
+            : state_           ? QString::fromStdString(state_->value.mode_name)
                                : QString("no robot state"));
   if (const auto hb = link_->lastRobotHeartbeat()) parts << QString::fromStdString(hb->sender);
   // What positions the robot along the fence: the fused pose, or the encoder and why.
-  if (state_ && !state_->first.positioning.empty()) {
+  if (state_ && !state_->value.positioning.empty()) {
     parts << QString("x %1 m by %2")
-                 .arg(state_->first.position_m, 0, 'f', 3)
-                 .arg(QString::fromStdString(state_->first.positioning));
+                 .arg(state_->value.position_m, 0, 'f', 3)
+                 .arg(QString::fromStdString(state_->value.positioning));
   }
   parts << (recorder_ != nullptr
                 ? QString("● REC %1")
@@ -794,7 +794,7 @@ void MainWindow::inspectLandmark(int id) {
   const auto it = landmark_info_.find(id);
   QString text = it != landmark_info_.end() ? it->second : QString("Landmark %1").arg(id);
   if (const auto fix = link_->latestFix()) {
-    for (const core::SeenLandmark& l : fix->first.landmarks) {
+    for (const core::SeenLandmark& l : fix->value.landmarks) {
       if (l.id == id)
         text += l.used ? "; in the newest fix" : "; seen, not used, in the newest fix";
     }
@@ -1076,9 +1076,9 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
                      {"utc", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)},
                      {"held_s", core::toSeconds(preheat_hold_.holdTime())}};
   if (state_) {
-    const core::RobotStatus& st = state_->first;
+    const core::RobotStatus& st = state_->value;
     record["robot_ns"] = static_cast<qint64>(st.stamp_ns);
-    record["state_age_s"] = core::toSeconds(now - state_->second);
+    record["state_age_s"] = core::toSeconds(now - state_->received);
     record["cut"] = st.cut;
     record["torch"] = QJsonObject{{"flame", st.flame},
                                   {"lit", st.torch_lit},
@@ -1113,7 +1113,7 @@ const std::string& MainWindow::linkOrigin() const { return link_->origin(); }
 
 void MainWindow::showMovePolicy() {
   if (!state_) return;  // the label says it waits for the robot's state
-  const bool each = state_->first.confirm_each_move;
+  const bool each = state_->value.confirm_each_move;
   move_policy_label_->setText(
       each ? "Move to the next cut: released by the operator (the robot's confirm each move)"
            : "Move to the next cut: autonomous (the robot moves on by itself)");
@@ -1123,7 +1123,7 @@ void MainWindow::showMovePolicy() {
 void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool fresh,
                               bool link_up) {
   std::optional<core::RobotStatus> state;
-  if (state_) state = state_->first;
+  if (state_) state = state_->value;
   const widgets::model::CommandOffer offer =
       widgets::model::commandOffer(state, fresh, link_up, kind);
   button->setEnabled(offer.enabled);
@@ -1134,15 +1134,15 @@ void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool 
 /// the timeline's position.
 struct MainWindow::RefreshData {
   core::SteadyTime live_now{};  ///< this station's clock
-  std::optional<std::pair<core::RobotStatus, core::SteadyTime>> live_state;
+  std::optional<core::Received<core::RobotStatus>> live_state;
   bool live_fresh = false;  ///< the live state is under 1 s old
   core::SteadyTime now{};   ///< live_now, or the review clock at the position
   std::optional<link::PoseSample> pose;
-  std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> fix;
+  std::optional<core::Received<core::LocalizationFix>> fix;
   std::optional<core::SteadyTime> frame;
   std::optional<link::FrameSample> frame_sample;
   std::optional<link::RgbdPreviewSample> preview;
-  std::optional<std::pair<core::SensorHealth, core::SteadyTime>> sensor_health;
+  std::optional<core::Received<core::SensorHealth>> sensor_health;
 };
 
 void MainWindow::onRefresh() {
@@ -1153,7 +1153,7 @@ void MainWindow::onRefresh() {
   refreshLinkHealth(shown.live_now);
   shown.live_state = link_->latestState();
   shown.live_fresh = shown.live_state &&
-                     shown.live_now - shown.live_state->second < std::chrono::milliseconds(1000);
+                     shown.live_now - shown.live_state->received < std::chrono::milliseconds(1000);
 
   // What the panels show: the live robot, or the recording at the timeline's position (its
   // arrival times on the review clock, so every age is the recording's own).
@@ -1172,7 +1172,7 @@ void MainWindow::onRefresh() {
   refreshEventLog();
   refreshCommands(shown.live_now);
 
-  const bool fresh = state_ && shown.now - state_->second < std::chrono::milliseconds(1000);
+  const bool fresh = state_ && shown.now - state_->received < std::chrono::milliseconds(1000);
   refreshStateLabels(fresh);
   refreshStreams(shown);
   const bool link_up = health_.state == widgets::model::LinkState::Up;
@@ -1322,10 +1322,10 @@ void MainWindow::refreshPose(const RefreshData& shown) {
   map_->setRobotPose(pose->pose.pose, live);
   if (review_ == nullptr) map_->appendPath({pose->pose.pose.x_m, pose->pose.pose.y_m});
   // A boom whose extension cannot be read is drawn retracted (the torch panel says invalid).
-  const double boom = state_ && std::isfinite(state_->first.boom_extension_m)
-                          ? state_->first.boom_extension_m
+  const double boom = state_ && std::isfinite(state_->value.boom_extension_m)
+                          ? state_->value.boom_extension_m
                           : 0.0;
-  map_->setRobotDetail(pose->pose.covariance, boom, state_ && state_->first.flame);
+  map_->setRobotDetail(pose->pose.covariance, boom, state_ && state_->value.flame);
   pose_label_->setText(QString("x %1 m   y %2 m   yaw %3°%4")
                            .arg(pose->pose.pose.x_m, 0, 'f', 3)
                            .arg(pose->pose.pose.y_m, 0, 'f', 3)
@@ -1342,24 +1342,24 @@ void MainWindow::refreshPose(const RefreshData& shown) {
 void MainWindow::refreshFix(const RefreshData& shown) {
   const auto& fix = shown.fix;
   if (!fix) return;
-  const bool live = shown.now - fix->second < std::chrono::milliseconds(500);
-  if (fix->first.robot_ns != shown_fix_ns_ || !live) {
-    shown_fix_ns_ = fix->first.robot_ns;
-    if (fix->first.ok && live)
-      map_->appendFixMark({fix->first.pose.pose.x_m, fix->first.pose.pose.y_m});
+  const bool live = shown.now - fix->received < std::chrono::milliseconds(500);
+  if (fix->value.robot_ns != shown_fix_ns_ || !live) {
+    shown_fix_ns_ = fix->value.robot_ns;
+    if (fix->value.ok && live)
+      map_->appendFixMark({fix->value.pose.pose.x_m, fix->value.pose.pose.y_m});
     QStringList ids;
-    for (const auto& l : fix->first.landmarks) ids << QString::number(l.id) + (l.used ? "" : "?");
+    for (const auto& l : fix->value.landmarks) ids << QString::number(l.id) + (l.used ? "" : "?");
     double detector_us = 0.0;
-    for (const double us : fix->first.stage_us) detector_us += us;
+    for (const double us : fix->value.stage_us) detector_us += us;
     const QString age = live ? "" : "   (stale)";
-    fix_label_->setText(fix->first.ok
+    fix_label_->setText(fix->value.ok
                             ? QString("Landmark fix: ids %1   rms %2 px   detector %3 ms%4")
                                   .arg(ids.join(", "))
-                                  .arg(fix->first.rms_px, 0, 'f', 2)
+                                  .arg(fix->value.rms_px, 0, 'f', 2)
                                   .arg(detector_us / 1000.0, 0, 'f', 2)
                                   .arg(age)
                             : QString("No landmark fix: %1%2")
-                                  .arg(QString::fromStdString(fix->first.error))
+                                  .arg(QString::fromStdString(fix->value.error))
                                   .arg(age));
     fix_label_->setEnabled(live);
   }
@@ -1374,17 +1374,17 @@ void MainWindow::refreshPlots(const RefreshData& shown) {
   const auto& pose = shown.pose;
   const auto& fix = shown.fix;
   const auto secs = [](core::SteadyTime t) { return core::toSeconds(t.time_since_epoch()); };
-  if (state_ && state_->second != plotted_state_) {
-    plotted_state_ = state_->second;
-    plots_panel_->addState(state_->first, secs(plotted_state_));
+  if (state_ && state_->received != plotted_state_) {
+    plotted_state_ = state_->received;
+    plots_panel_->addState(state_->value, secs(plotted_state_));
   }
   if (pose && pose->received != plotted_pose_) {
     plotted_pose_ = pose->received;
     plots_panel_->addPose(pose->pose, secs(plotted_pose_));
   }
-  if (fix && fix->second != plotted_fix_) {
-    plotted_fix_ = fix->second;
-    plots_panel_->addFix(fix->first, secs(plotted_fix_));
+  if (fix && fix->received != plotted_fix_) {
+    plotted_fix_ = fix->received;
+    plots_panel_->addFix(fix->value, secs(plotted_fix_));
   }
   plots_panel_->showUpTo(secs(shown.live_now));
 }
@@ -1424,7 +1424,7 @@ void MainWindow::refreshCommands(core::SteadyTime live_now) {
 
 void MainWindow::refreshStateLabels(bool fresh) {
   if (!state_) return;
-  const core::RobotStatus& st = state_->first;
+  const core::RobotStatus& st = state_->value;
   map_->setCutPlan(st);
   procedure_label_->setText(QString::fromStdString(widgets::model::procedureText(st)));
   safety_label_->setText(QString::fromStdString(widgets::model::safetyText(st)));
@@ -1449,8 +1449,8 @@ void MainWindow::refreshStreams(const RefreshData& shown) {
   const std::string ages = widgets::model::streamAgesText(
       now,
       {{"pose", opt(pose.has_value(), pose ? pose->received : now), milliseconds(300)},
-       {"state", opt(state_.has_value(), state_ ? state_->second : now), milliseconds(1000)},
-       {"fix", opt(fix.has_value(), fix ? fix->second : now), milliseconds(500)},
+       {"state", opt(state_.has_value(), state_ ? state_->received : now), milliseconds(1000)},
+       {"fix", opt(fix.has_value(), fix ? fix->received : now), milliseconds(500)},
        {"camera", shown.frame, milliseconds(500)}},
       &stale);
   streams_label_->setText(
@@ -1460,12 +1460,12 @@ void MainWindow::refreshStreams(const RefreshData& shown) {
 
 void MainWindow::refreshPanels(const RefreshData& shown, bool fresh, bool link_up) {
   std::optional<core::RobotStatus> status;
-  if (state_) status = state_->first;
+  if (state_) status = state_->value;
   safety_panel_->show(status, fresh, link_up && review_ == nullptr);
-  torch_panel_->show(status, shown.sensor_health ? &shown.sensor_health->first : nullptr, fresh);
+  torch_panel_->show(status, shown.sensor_health ? &shown.sensor_health->value : nullptr, fresh);
   procedure_panel_->show(status, fresh);
   if (simulator_) {
-    sim_panel_->show(sim_tracker_, shown.live_state ? shown.live_state->first.stamp_ns : 0,
+    sim_panel_->show(sim_tracker_, shown.live_state ? shown.live_state->value.stamp_ns : 0,
                      link_up && review_ == nullptr);
   }
 }
@@ -1490,7 +1490,7 @@ void MainWindow::refreshCommandButtons(core::SteadyTime live_now, bool fresh, bo
 
 void MainWindow::refreshTeleop(bool fresh, bool link_up) {
   std::optional<core::RobotStatus> st;
-  if (state_) st = state_->first;
+  if (state_) st = state_->value;
   const widgets::model::TeleopView teleop =
       widgets::model::teleopView(st, fresh, link_up, link_->origin());
   control_label_->setText(QString::fromStdString(teleop.control_text));
@@ -1544,7 +1544,7 @@ void MainWindow::refreshRecording(const RefreshData& shown) {
   if (auto_record_box_->isChecked()) {
     // The live robot's mode, also while reviewing: a cut that starts is recorded all the same.
     const std::optional<int> mode =
-        shown.live_fresh ? std::optional<int>(shown.live_state->first.mode) : std::nullopt;
+        shown.live_fresh ? std::optional<int>(shown.live_state->value.mode) : std::nullopt;
     switch (auto_record_.update(mode, recorder_ != nullptr, recording_automatic_, shown.live_now)) {
       case widgets::model::RecordAction::StartAutomatic: startRecording(true); break;
       case widgets::model::RecordAction::StopAutomatic: stopRecording(); break;

@@ -3,6 +3,7 @@
 #include "apscr/core/commands.hpp"
 #include "apscr/core/plant_layout.hpp"
 #include "apscr/core/pose2.hpp"
+#include "apscr/core/received.hpp"
 #include "apscr/core/robot_status.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/link/link_config.hpp"
@@ -135,7 +136,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QLabel* gamepadLabel() const { return gamepad_label_; }
   /// The robot's newest state as received (nullopt before the first).
   [[nodiscard]] std::optional<core::RobotStatus> robotState() const {
-    return state_ ? std::optional<core::RobotStatus>(state_->first) : std::nullopt;
+    return state_ ? std::optional<core::RobotStatus>(state_->value) : std::nullopt;
   }
   /// The drive direction held on the pad or the arrow keys (-1, 0, +1).
   [[nodiscard]] int heldDirection() const { return held_direction_; }
@@ -425,7 +426,7 @@ class MainWindow : public QMainWindow {
   QLabel* safety_label_ = nullptr;
   QLabel* torch_label_ = nullptr;
   CalibrationWindow* calibration_ = nullptr;
-  std::optional<std::pair<core::RobotStatus, core::SteadyTime>> state_;
+  std::optional<core::Received<core::RobotStatus>> state_;
   QTimer* refresh_timer_ = nullptr;
   std::uint64_t refreshes_ = 0;
   std::uint64_t write_failures_shown_ = 0;  ///< the link's failed writes the operator was told of

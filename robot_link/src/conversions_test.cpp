@@ -541,7 +541,7 @@ std::optional<core::SensorHealth> reviewedHealth(const std::string& idl,
   const std::atomic<bool> cancel{false};
   if (review.ok() && (*review)->index({}, cancel).ok()) {
     const ReviewSnapshot snap = (*review)->at(kAt + 1);
-    if (snap.sensor_health) health = snap.sensor_health->first;
+    if (snap.sensor_health) health = snap.sensor_health->value;
   }
   std::filesystem::remove(path);
   return health;

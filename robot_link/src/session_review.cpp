@@ -92,7 +92,7 @@ struct SessionReview::Impl {
         if (!detail::decodeCdrAs(desc, m.data, msg, scratch)) return false;
         auto fix = detail::fromWire(msg);
         if (!fix) return false;
-        s.fix = std::make_pair(std::move(*fix), received);
+        s.fix = core::Received<core::LocalizationFix>{std::move(*fix), received};
         return true;
       }
       case detail::Topic::RobotState: {
@@ -105,7 +105,7 @@ struct SessionReview::Impl {
         }
         auto st = detail::fromWire(msg);
         if (!st) return false;
-        s.state = std::make_pair(std::move(*st), received);
+        s.state = core::Received<core::RobotStatus>{std::move(*st), received};
         return true;
       }
       case detail::Topic::CameraFrame:
@@ -215,7 +215,8 @@ ReviewSnapshot SessionReview::at(TimeNs t) const {
       decoded = detail::decodeCdrAs(desc, padded, msg, scratch);
     }
     if (decoded) {
-      if (auto h = detail::fromWire(msg)) s.sensor_health = std::make_pair(*h, steadyOf(health.at));
+      if (auto h = detail::fromWire(msg))
+        s.sensor_health = core::Received<core::SensorHealth>{*h, steadyOf(health.at)};
     }
   }
   return s;
@@ -263,7 +264,7 @@ Status SessionReview::index(const std::function<void(double)>& progress,
         ReviewSnapshot s;
         if (*topic == detail::Topic::LandmarkFix) {
           if (impl_->apply(*topic, m, s, scratch)) {
-            fix_rms_px = s.fix->first.ok ? s.fix->first.rms_px : -1.0;
+            fix_rms_px = s.fix->value.ok ? s.fix->value.rms_px : -1.0;
           } else {
             ++undecodable;
           }
@@ -281,7 +282,7 @@ Status SessionReview::index(const std::function<void(double)>& progress,
             ++undecodable;
             return true;
           }
-          const core::RobotStatus& st = s.state->first;
+          const core::RobotStatus& st = s.state->value;
           trends.push_back({m.log_time, st.torch_gap_m, st.drive_command_mps, st.drive_speed_mps,
                             st.oxygen_bar, st.oxygen_setpoint_bar, st.lpg_bar, st.lpg_setpoint_bar,
                             sigma_m, fix_rms_px});

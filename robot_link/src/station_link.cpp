@@ -204,7 +204,8 @@ struct StationLink::Impl {
           ++counters.dropped_bad;
           return;
         }
-        latest = std::make_pair(std::move(*value), clock.now());
+        using Sample = typename std::remove_reference_t<decltype(latest)>::value_type;
+        latest = Sample{std::move(*value), clock.now()};
         if (also != nullptr) ++*also;
         ++received;
       };
@@ -385,15 +386,15 @@ struct StationLink::Impl {
   bool stale_latched = false;    // under mutex: let go by staleness, until the caller lets go
   bool real_robot_seen = false;  // under mutex: a ROLE_ROBOT heartbeat arrived once
   std::optional<PoseSample> latest_pose;
-  std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latest_fix;
+  std::optional<core::Received<core::LocalizationFix>> latest_fix;
   std::deque<PoseSample> poses;
   std::deque<core::CommandAck> acks;
   std::optional<HeartbeatSample> robot_heartbeat;
-  std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latest_state;
+  std::optional<core::Received<core::RobotStatus>> latest_state;
   std::optional<core::StaticConfig> static_config;
   std::deque<core::RobotEvent> events;
   std::optional<RgbdPreviewSample> latest_preview;
-  std::optional<std::pair<core::SensorHealth, core::SteadyTime>> latest_health;
+  std::optional<core::Received<core::SensorHealth>> latest_health;
   std::optional<FrameSample> latest_frame;
   LinkCounters counters;
   std::uint64_t update_count = 0;
@@ -576,18 +577,17 @@ std::optional<PoseSample> StationLink::latestPose() const {
   return impl_->latest_pose;
 }
 
-std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> StationLink::latestFix() const {
+std::optional<core::Received<core::LocalizationFix>> StationLink::latestFix() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->latest_fix;
 }
 
-std::optional<std::pair<core::RobotStatus, core::SteadyTime>> StationLink::latestState() const {
+std::optional<core::Received<core::RobotStatus>> StationLink::latestState() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->latest_state;
 }
 
-std::optional<std::pair<core::SensorHealth, core::SteadyTime>> StationLink::latestSensorHealth()
-    const {
+std::optional<core::Received<core::SensorHealth>> StationLink::latestSensorHealth() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->latest_health;
 }

@@ -659,11 +659,11 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
     QTest::qWait(500);
     (void)station.sendCommand(core::CommandKind::AutonomousMode);
     ASSERT_TRUE(waitFor(
-        [&] { return station.latestState() && station.latestState()->first.mode == 1; }, 5000));
+        [&] { return station.latestState() && station.latestState()->value.mode == 1; }, 5000));
     QTest::qWait(2000);
     (void)station.sendCommand(core::CommandKind::EmergencyStop);
     ASSERT_TRUE(waitFor(
-        [&] { return station.latestState() && !station.latestState()->first.faults.empty(); },
+        [&] { return station.latestState() && !station.latestState()->value.faults.empty(); },
         5000));
     QTest::qWait(1000);
     ASSERT_TRUE(recorder.stop().ok());
@@ -1056,7 +1056,7 @@ TEST(StationManualDrive, AFrozenWindowLetsGoOfTheDeadmanAndTheRobotStopsWithin25
   ASSERT_TRUE(waitFor(
       [&] {
         const auto st = watcher.latestState();
-        return st && st->first.deadman_held && st->first.drive_command_mps > 0.05;
+        return st && st->value.deadman_held && st->value.drive_command_mps > 0.05;
       },
       3000))
       << "the watcher never saw the robot driving";
@@ -1067,7 +1067,7 @@ TEST(StationManualDrive, AFrozenWindowLetsGoOfTheDeadmanAndTheRobotStopsWithin25
   std::thread watch([&] {
     while (watching.load()) {
       const auto st = watcher.latestState();
-      if (st && !st->first.deadman_held && st->first.drive_command_mps == 0.0) {
+      if (st && !st->value.deadman_held && st->value.drive_command_mps == 0.0) {
         stopped_after = std::chrono::steady_clock::now() - frozen_at;
         return;
       }

@@ -312,7 +312,7 @@ class RobotOnBoard : public ::testing::Test {
       const std::function<bool(const core::RobotStatus&)>& pred, milliseconds timeout) {
     const auto deadline = Clock::now() + timeout;
     while (Clock::now() < deadline) {
-      if (const auto s = station_->latestState(); s && pred(s->first)) return s->first;
+      if (const auto s = station_->latestState(); s && pred(s->value)) return s->value;
       (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
     }
     return std::nullopt;
@@ -369,8 +369,8 @@ TEST_F(RobotOnBoard, TheScriptedOperatorRefusesARobotThatIsNotASimulator) {
   EXPECT_NE(run.stderr_text.find("is not a simulator"), std::string::npos) << run.stderr_text;
   // Nothing was started.
   ASSERT_TRUE(station_->latestState().has_value());
-  EXPECT_EQ(station_->latestState()->first.status_name, "not started");
-  EXPECT_EQ(station_->latestState()->first.mode_name, "idle");
+  EXPECT_EQ(station_->latestState()->value.status_name, "not started");
+  EXPECT_EQ(station_->latestState()->value.mode_name, "idle");
 }
 
 TEST_F(RobotOnBoard, AWholeStripIsCutThroughModbusTcp) {
@@ -417,7 +417,7 @@ TEST_F(RobotOnBoard, TheBoardVanishingMidCutLatchesAStopAndNothingReopensWhenItR
       << "gas or spark came on again after the bus returned, without a reset";
   const auto still = station_->latestState();
   ASSERT_TRUE(still);
-  EXPECT_EQ(still->first.status_name, "halted");
+  EXPECT_EQ(still->value.status_name, "halted");
   // Only the operator's reset and resume bring the cut back, and the board burns gas again.
   const std::size_t before = board_->count();
   (void)station_->sendCommand(core::CommandKind::Reset);

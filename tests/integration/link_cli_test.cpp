@@ -239,7 +239,7 @@ TEST_F(LinkCli, InjectStartsASimulatorFaultThatLatchesUntilAReset) {
   EXPECT_EQ(j["reason"], "estop for 0.5 s");
   const auto latched = [&] {
     const auto st = watcher.latestState();
-    return st && !st->first.faults.empty() && st->first.faults[0].cause_name == "emergency-stop";
+    return st && !st->value.faults.empty() && st->value.faults[0].cause_name == "emergency-stop";
   };
   ASSERT_TRUE(test::waitFor(latched, std::chrono::seconds(5)));
   // The hazard is over by itself; the fault stays latched until an operator resets it.
@@ -250,7 +250,7 @@ TEST_F(LinkCli, InjectStartsASimulatorFaultThatLatchesUntilAReset) {
   ASSERT_TRUE(test::waitFor(
       [&] {
         const auto st = watcher.latestState();
-        return st && st->first.faults.empty();
+        return st && st->value.faults.empty();
       },
       std::chrono::seconds(5)));
   // The event log says what the simulator did and for whom.

@@ -75,7 +75,7 @@ class OnboardProcess : public ::testing::Test {
       const std::function<bool(const core::RobotStatus&)>& pred, milliseconds timeout) {
     const auto deadline = Clock::now() + timeout;
     while (Clock::now() < deadline) {
-      if (auto st = station_->latestState(); st && pred(st->first)) return st->first;
+      if (auto st = station_->latestState(); st && pred(st->value)) return st->value;
       (void)station_->waitForUpdate(station_->updateCount(), milliseconds(20));
     }
     return std::nullopt;
@@ -95,13 +95,13 @@ class OnboardProcess : public ::testing::Test {
         milliseconds(15000)))
         << "the robot never drove to its first cut; it says: "
         << (station_->latestState()
-                ? station_->latestState()->first.status_name + " " +
-                      station_->latestState()->first.behavior_name + " " +
-                      station_->latestState()->first.step + " " +
-                      station_->latestState()->first.note +
-                      (station_->latestState()->first.faults.empty()
+                ? station_->latestState()->value.status_name + " " +
+                      station_->latestState()->value.behavior_name + " " +
+                      station_->latestState()->value.step + " " +
+                      station_->latestState()->value.note +
+                      (station_->latestState()->value.faults.empty()
                            ? std::string()
-                           : " fault: " + station_->latestState()->first.faults[0].detail)
+                           : " fault: " + station_->latestState()->value.faults[0].detail)
                 : std::string("no state"));
   }
 
@@ -184,7 +184,7 @@ TEST_F(OnboardProcess, RunsTheProcedureOnCommandAndPublishesItsState) {
     (void)late.waitForUpdate(late.updateCount(), milliseconds(50));
   }
   ASSERT_TRUE(late.latestState().has_value());
-  EXPECT_EQ(late.latestState()->first.mode_name, "autonomous");
+  EXPECT_EQ(late.latestState()->value.mode_name, "autonomous");
 }
 
 // The emergency stop is answered as it arrives (not at the next loop iteration) and latches.
@@ -206,8 +206,8 @@ TEST_F(OnboardProcess, EmergencyStopLatchesAtOnceAndOnlyAResetClearsIt) {
   ASSERT_TRUE(stopped.has_value());
   EXPECT_EQ(stopped->status_name, "halted");
   std::this_thread::sleep_for(milliseconds(500));  // nothing restarts by itself
-  EXPECT_EQ(station_->latestState()->first.drive_command_mps, 0.0);
-  EXPECT_FALSE(station_->latestState()->first.faults.empty());
+  EXPECT_EQ(station_->latestState()->value.drive_command_mps, 0.0);
+  EXPECT_FALSE(station_->latestState()->value.faults.empty());
   const auto reset = roundTrip(core::CommandKind::Reset, milliseconds(2000));
   ASSERT_TRUE(reset.has_value());
   EXPECT_EQ(reset->first.result, core::AckResult::Accepted) << reset->first.reason;
@@ -230,12 +230,12 @@ TEST_F(OnboardProcess, AForgerClaimingTheHoldersIdentityCommandsNothingAsIt) {
   link::StationLink forger(forger_config);
   ASSERT_EQ(forger.identity(), station_->identity());
   ASSERT_NE(forger.origin(), holder);
-  const std::uint32_t ignored_before = station_->latestState()->first.teleop_ignored;
+  const std::uint32_t ignored_before = station_->latestState()->value.teleop_ignored;
   test::HeldTeleop forger_held(forger, {true, 0.3, 0.0, 0.0});
   ASSERT_TRUE(waitForState([&](const auto& st) { return st.teleop_ignored > ignored_before + 5; },
                            milliseconds(5000)))
       << "the forger's teleoperation never reached the robot";
-  const core::RobotStatus during = station_->latestState()->first;
+  const core::RobotStatus during = station_->latestState()->value;
   EXPECT_FALSE(during.deadman_held);
   EXPECT_EQ(during.drive_command_mps, 0.0);
   EXPECT_EQ(during.control_holder, holder);
@@ -267,7 +267,7 @@ TEST_F(OnboardProcess, AForgerClaimingTheHoldersIdentityCommandsNothingAsIt) {
   for (const auto& ack : station_->takeAcks()) {
     EXPECT_NE(ack.command_id, refused->command_id) << "the holder was answered the forger's";
   }
-  EXPECT_EQ(station_->latestState()->first.control_holder, holder);
+  EXPECT_EQ(station_->latestState()->value.control_holder, holder);
   const auto release = roundTrip(core::CommandKind::ReleaseControl, milliseconds(2000));
   ASSERT_TRUE(release.has_value());
   EXPECT_EQ(release->first.result, core::AckResult::Accepted) << release->first.reason;
@@ -330,7 +330,7 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
     const auto until = Clock::now() + timeout;
     while (Clock::now() < until) {
       if (auto st = watcher.latestState();
-          st && st->first.drive_command_mps == 0.0 && !st->first.deadman_held) {
+          st && st->value.drive_command_mps == 0.0 && !st->value.deadman_held) {
         return true;
       }
       (void)watcher.waitForUpdate(watcher.updateCount(), milliseconds(5));
@@ -343,7 +343,7 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   ASSERT_TRUE(moving.has_value()) << "the drive never moved under teleoperation";
   std::this_thread::sleep_for(milliseconds(800));
   EXPECT_GT(station_->latestPose()->pose.pose.x_m, x0 + 0.05);
-  EXPECT_LE(station_->latestState()->first.drive_command_mps, 0.3 + 1e-9);  // clamped
+  EXPECT_LE(station_->latestState()->value.drive_command_mps, 0.3 + 1e-9);  // clamped
   // Let go: an explicit stop.
   held.reset();
   EXPECT_TRUE(stoppedWithin(*station_, milliseconds(2000)));
@@ -355,14 +355,14 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   EXPECT_TRUE(stoppedWithin(*observer, milliseconds(2000)));
   const auto lost_deadline = Clock::now() + milliseconds(3000);
   while (Clock::now() < lost_deadline &&
-         (!observer->latestState() || observer->latestState()->first.faults.empty())) {
+         (!observer->latestState() || observer->latestState()->value.faults.empty())) {
     (void)observer->waitForUpdate(observer->updateCount(), milliseconds(10));
   }
   ASSERT_TRUE(observer->latestState().has_value());
-  ASSERT_FALSE(observer->latestState()->first.faults.empty())
+  ASSERT_FALSE(observer->latestState()->value.faults.empty())
       << "another station's heartbeats kept the holder's link up";
-  EXPECT_EQ(observer->latestState()->first.faults[0].cause_name, "link-lost");
-  EXPECT_EQ(observer->latestState()->first.control_holder, me);
+  EXPECT_EQ(observer->latestState()->value.faults[0].cause_name, "link-lost");
+  EXPECT_EQ(observer->latestState()->value.control_holder, me);
   const auto answer = [&](core::CommandKind kind) {
     const core::OperatorCommand sent = observer->sendCommand(kind);
     std::optional<core::CommandAck> got;
@@ -397,7 +397,7 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   const auto observed_moving = [&] {
     const auto until = Clock::now() + milliseconds(5000);
     while (Clock::now() < until) {
-      if (auto st = observer->latestState(); st && st->first.drive_command_mps < -0.05) return true;
+      if (auto st = observer->latestState(); st && st->value.drive_command_mps < -0.05) return true;
       (void)observer->waitForUpdate(observer->updateCount(), milliseconds(5));
     }
     return false;
@@ -416,7 +416,7 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
     (void)late.waitForUpdate(late.updateCount(), milliseconds(50));
   }
   ASSERT_TRUE(late.latestState().has_value());
-  const core::RobotStatus after = late.latestState()->first;
+  const core::RobotStatus after = late.latestState()->value;
   EXPECT_EQ(after.drive_command_mps, 0.0);
   EXPECT_FALSE(after.torch_lit);
   ASSERT_FALSE(after.faults.empty());
@@ -437,9 +437,9 @@ TEST_F(OnboardProcess, PublishesLandmarkFixesThatAgreeWithTheFusedPose) {
   while (Clock::now() < deadline && fixes.size() < 20u) {
     (void)station_->waitForUpdate(station_->updateCount(), milliseconds(20));
     for (const auto& p : station_->takePoses()) poses[p.robot_ns] = p.pose.pose;
-    if (const auto fix = station_->latestFix(); fix && fix->first.robot_ns != last_fix_ns) {
-      last_fix_ns = fix->first.robot_ns;
-      fixes.push_back(fix->first);
+    if (const auto fix = station_->latestFix(); fix && fix->value.robot_ns != last_fix_ns) {
+      last_fix_ns = fix->value.robot_ns;
+      fixes.push_back(fix->value);
     }
   }
   for (const auto& p : station_->takePoses()) poses[p.robot_ns] = p.pose.pose;
@@ -474,10 +474,10 @@ TEST_F(OnboardProcess, TheSensorHealthSaysWhatTheCamerasCostTheRobotsCpu) {
   while (Clock::now() < deadline) {
     (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
     if (const auto h = station_->latestSensorHealth();
-        h && h->first.cpu.measured() &&
-        h->first.cpu.of(core::CpuSubsystem::CeilingDetection) > 0.0F &&
-        h->first.cpu.of(core::CpuSubsystem::Odometry) > 0.0F) {
-      cpu = h->first.cpu;
+        h && h->value.cpu.measured() &&
+        h->value.cpu.of(core::CpuSubsystem::CeilingDetection) > 0.0F &&
+        h->value.cpu.of(core::CpuSubsystem::Odometry) > 0.0F) {
+      cpu = h->value.cpu;
       break;
     }
   }
@@ -524,10 +524,10 @@ TEST_F(OnboardProcess, PublishesTheFusedPoseWithItsLocalizationHealth) {
   ASSERT_TRUE(fix.has_value());
   // The fix may be older than the newest pose (fewer fixes under a sanitizer's load): at most
   // the travel at 0.3 m/s between the two stamps apart, plus the fix's own error.
-  const double apart_s = std::abs(static_cast<double>(pose->robot_ns - fix->first.robot_ns)) / 1e9;
-  EXPECT_LE(std::abs(pose->pose.pose.x_m - fix->first.pose.pose.x_m), 0.3 * apart_s + 0.02)
+  const double apart_s = std::abs(static_cast<double>(pose->robot_ns - fix->value.robot_ns)) / 1e9;
+  EXPECT_LE(std::abs(pose->pose.pose.x_m - fix->value.pose.pose.x_m), 0.3 * apart_s + 0.02)
       << "pose and fix " << apart_s << " s apart";
-  EXPECT_NEAR(pose->pose.pose.y_m, fix->first.pose.pose.y_m, 0.01);
+  EXPECT_NEAR(pose->pose.pose.y_m, fix->value.pose.pose.y_m, 0.01);
 }
 
 TEST_F(OnboardProcess, CircleMarkerCeilingGivesFixesToo) {
@@ -538,7 +538,7 @@ TEST_F(OnboardProcess, CircleMarkerCeilingGivesFixesToo) {
   // Standing: the fused pose once it has taken a fix, against the fix.
   while (Clock::now() < deadline && !(fix && fix->ok && pose && pose->health.fixes_applied >= 2)) {
     (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
-    if (const auto f = station_->latestFix()) fix = f->first;
+    if (const auto f = station_->latestFix()) fix = f->value;
     pose = station_->latestPose();
   }
   ASSERT_TRUE(fix.has_value());
@@ -559,7 +559,7 @@ TEST_F(OnboardProcess, TheCeilingCameraThroughAravisGivesFixes) {
   std::optional<link::PoseSample> pose;
   while (Clock::now() < deadline && !(fix && fix->ok && pose && pose->health.fixes_applied >= 3)) {
     (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
-    if (const auto f = station_->latestFix()) fix = f->first;
+    if (const auto f = station_->latestFix()) fix = f->value;
     pose = station_->latestPose();
   }
   ASSERT_TRUE(fix.has_value());
@@ -581,7 +581,7 @@ TEST_F(OnboardProcess, OnATiltingFloorTheFixesStillAgreeWithTheParkedTruth) {
   std::optional<core::LocalizationFix> fix;
   while (Clock::now() < deadline && !(fix && fix->ok)) {
     (void)station_->waitForUpdate(station_->updateCount(), milliseconds(50));
-    if (const auto f = station_->latestFix()) fix = f->first;
+    if (const auto f = station_->latestFix()) fix = f->value;
   }
   ASSERT_TRUE(fix.has_value());
   ASSERT_TRUE(fix->ok) << fix->error;
@@ -725,9 +725,9 @@ TEST_F(OnboardProcess, ReloadsItsCameraFileWithoutARestart) {
       (void)station_->waitForUpdate(station_->updateCount(), milliseconds(20));
       const auto fix = station_->latestFix();
       const auto pose = station_->latestPose();
-      if (fix && fix->first.ok && pose) {
-        return std::hypot(fix->first.pose.pose.x_m - pose->pose.pose.x_m,
-                          fix->first.pose.pose.y_m - pose->pose.pose.y_m);
+      if (fix && fix->value.ok && pose) {
+        return std::hypot(fix->value.pose.pose.x_m - pose->pose.pose.x_m,
+                          fix->value.pose.pose.y_m - pose->pose.pose.y_m);
       }
     }
     return -1.0;

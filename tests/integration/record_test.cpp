@@ -489,12 +489,12 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
   EXPECT_EQ(last.preview->width, 160);
   EXPECT_EQ(last.preview->depth.size(), 160u * 120u);
   ASSERT_TRUE(last.sensor_health.has_value());
-  EXPECT_EQ(last.sensor_health->first.sensors.size(), 27u);
+  EXPECT_EQ(last.sensor_health->value.sensors.size(), 27u);
   EXPECT_FALSE(none.frame_sample.has_value());
-  EXPECT_EQ(last.state->first.mode_name, "idle");
+  EXPECT_EQ(last.state->value.mode_name, "idle");
   // The newest state before the end: the robot publishes ten a second.
-  EXPECT_LE(last.state->second, link::SessionReview::steadyOf((*review)->end()));
-  EXPECT_GE(last.state->second, link::SessionReview::steadyOf((*review)->end() - 300'000'000));
+  EXPECT_LE(last.state->received, link::SessionReview::steadyOf((*review)->end()));
+  EXPECT_GE(last.state->received, link::SessionReview::steadyOf((*review)->end() - 300'000'000));
   std::atomic<bool> cancel{false};
   double progress = 0.0;
   ASSERT_TRUE((*review)->index([&](double f) { progress = f; }, cancel).ok());
@@ -512,7 +512,7 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
                              [](const auto& a, const auto& b) { return a.at < b.at; }));
   EXPECT_GE(trends.back().position_sigma_m, 0.0);
   EXPECT_GT(trends.back().position_sigma_m, 0.0) << "a fused pose always has some uncertainty";
-  EXPECT_DOUBLE_EQ(trends.back().torch_gap_m, last.state->first.torch_gap_m);
+  EXPECT_DOUBLE_EQ(trends.back().torch_gap_m, last.state->value.torch_gap_m);
   EXPECT_FALSE(link::SessionReview::open((dir_ / "nothing.mcap").string()).ok());
 
   // A topic the file does not have is refused by name.

@@ -3,6 +3,7 @@
 #include "apscr/core/commands.hpp"
 #include "apscr/core/localization_fix.hpp"
 #include "apscr/core/pose2.hpp"
+#include "apscr/core/received.hpp"
 #include "apscr/core/robot_status.hpp"
 #include "apscr/core/sensor_health.hpp"
 #include "apscr/core/status.hpp"
@@ -35,15 +36,15 @@ struct ReviewEvent {
 struct ReviewSnapshot {
   recording::TimeNs at = 0;
   std::optional<PoseSample> pose;
-  std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> fix;
-  std::optional<std::pair<core::RobotStatus, core::SteadyTime>> state;
+  std::optional<core::Received<core::LocalizationFix>> fix;
+  std::optional<core::Received<core::RobotStatus>> state;
   std::optional<core::SteadyTime> frame;
   std::optional<HeartbeatSample> robot_heartbeat;
   /// The newest camera frame, forward-camera preview and sensor health, decoded (the frames
   /// before them in the look-back are skipped, not decoded).
   std::optional<FrameSample> frame_sample;
   std::optional<RgbdPreviewSample> preview;
-  std::optional<std::pair<core::SensorHealth, core::SteadyTime>> sensor_health;
+  std::optional<core::Received<core::SensorHealth>> sensor_health;
 };
 
 /// What the station plots, one per state message (10 Hz), with the newest pose and fix then.

@@ -2,6 +2,7 @@
 
 #include "apscr/core/commands.hpp"
 #include "apscr/core/localization_fix.hpp"
+#include "apscr/core/received.hpp"
 #include "apscr/core/robot_events.hpp"
 #include "apscr/core/robot_status.hpp"
 #include "apscr/core/sensor_health.hpp"
@@ -82,17 +83,16 @@ class StationLink {
   /// Every pose received since the last call (the oldest dropped past a bound).
   [[nodiscard]] std::vector<PoseSample> takePoses();
   /// The newest landmark fix with its arrival time on this station's clock.
-  [[nodiscard]] std::optional<std::pair<core::LocalizationFix, core::SteadyTime>> latestFix() const;
+  [[nodiscard]] std::optional<core::Received<core::LocalizationFix>> latestFix() const;
   /// The newest controller state with its arrival time on this station's clock.
-  [[nodiscard]] std::optional<std::pair<core::RobotStatus, core::SteadyTime>> latestState() const;
+  [[nodiscard]] std::optional<core::Received<core::RobotStatus>> latestState() const;
   /// The robot's event log entries received since the last call, in order (at most the last
   /// 200 are kept between calls).
   [[nodiscard]] std::vector<core::RobotEvent> takeEvents();
   /// The robot's static configuration (plant, landmark map, camera), once received.
   [[nodiscard]] std::optional<core::StaticConfig> staticConfig() const;
   /// Every sensor's state, newest, with when it arrived.
-  [[nodiscard]] std::optional<std::pair<core::SensorHealth, core::SteadyTime>> latestSensorHealth()
-      const;
+  [[nodiscard]] std::optional<core::Received<core::SensorHealth>> latestSensorHealth() const;
   /// The newest preview of the forward RGB-D camera.
   [[nodiscard]] std::optional<RgbdPreviewSample> latestRgbdPreview() const;
   /// The newest camera frame.
