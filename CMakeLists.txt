@@ -30,6 +30,7 @@ add_subdirectory(robot_link)
 add_subdirectory(onboard)
 add_subdirectory(cameras)
 add_subdirectory(widgets)  # its Qt/VTK part only when APSCR_BUILD_STATION
+add_subdirectory(presenter)
 add_subdirectory(app)
 
 if(APSCR_BUILD_TESTS)

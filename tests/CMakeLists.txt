@@ -102,6 +102,12 @@ apscr_test(robot_config_test LABEL integration SOURCES integration/robot_config_
            LIBS apscr::core)
 target_compile_definitions(robot_config_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
 add_dependencies(robot_config_test apscr-onboard)
+# The station's presenter, no display: a recording of the real onboard program reviewed on an
+# injected clock, and the live link and the review through one presenter.
+apscr_test(presenter_test LABEL integration TIMEOUT 120 SOURCES presenter/presenter_test.cpp
+           LIBS apscr::presenter)
+target_compile_definitions(presenter_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+add_dependencies(presenter_test apscr-onboard)
 find_package(nlohmann_json 3 REQUIRED)
 apscr_test(onboard_process_test LABEL integration SOURCES integration/onboard_process_test.cpp
            LIBS apscr::robot_link apscr::localization nlohmann_json::nlohmann_json)

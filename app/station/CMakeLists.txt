@@ -15,7 +15,7 @@ find_package(X11 REQUIRED)
 if(NOT X11_Xi_FOUND)
   message(FATAL_ERROR "the station needs libXi (Debian: libxi-dev; scripts/bootstrap.sh installs it)")
 endif()
-target_link_libraries(apscr_station_app PUBLIC apscr::widgets apscr::robot_link Qt5::Widgets
+target_link_libraries(apscr_station_app PUBLIC apscr::widgets apscr::robot_link apscr::presenter Qt5::Widgets
                       PRIVATE apscr::localization apscr::behaviors SDL2::SDL2 X11::X11 X11::Xi)
 
 # Clicks and keys through the X server's test extension, for the GUI tests and station_bench

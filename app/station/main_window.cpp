@@ -101,7 +101,8 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
       config_(config),
       options_(std::move(options)),
       link_(std::make_unique<link::StationLink>(config)),
-      started_(link::StationLink::systemClock().now()) {
+      presenter_(
+          std::make_unique<presenter::StationPresenter>(*link_, link::StationLink::systemClock())) {
   setWindowTitle("APSCR station");
   CentralParts parts;
   parts.central = new QWidget(this);
@@ -219,7 +220,7 @@ void MainWindow::buildReviewBar(CentralParts& parts) {
   review_bar_->setVisible(false);
   parts.root->addWidget(review_bar_);
   connect(review_play_, &QPushButton::clicked, this,
-          [this] { setReviewPlaying(!review_playing_); });
+          [this] { setReviewPlaying(!(reviewing() && presenter_->review()->playing())); });
   connect(review_step, &QPushButton::clicked, this, [this] { stepReview(); });
   connect(review_next, &QPushButton::clicked, this, [this] { (void)nextReviewEvent(); });
   connect(review_close, &QPushButton::clicked, this, [this] { closeReview(); });
@@ -557,7 +558,7 @@ void MainWindow::connectCommandButtons() {
 void MainWindow::connectPanels() {
   connect(sim_panel_, &SimulatorPanel::injectRequested, this,
           [this](const QString& fault, double duration_s) {
-            if (review_ != nullptr) return;  // a review never reaches the robot
+            if (reviewing()) return;  // a review never reaches the robot
             core::Status written;
             const core::SimFaultRequest request =
                 link_->injectSimFault(fault.toStdString(), duration_s, &written);
@@ -748,9 +749,9 @@ void MainWindow::showRecording() {
 
   // The status bar: mode, robot and recording, at a glance whichever panels are shown.
   QStringList parts;
-  parts << (review_ != nullptr ? QString("REVIEW")
-            : state_           ? QString::fromStdString(state_->value.mode_name)
-                               : QString("no robot state"));
+  parts << (reviewing() ? QString("REVIEW")
+            : state_    ? QString::fromStdString(state_->value.mode_name)
+                        : QString("no robot state"));
   if (const auto hb = link_->lastRobotHeartbeat()) parts << QString::fromStdString(hb->sender);
   // What positions the robot along the fence: the fused pose, or the encoder and why.
   if (state_ && !state_->value.positioning.empty()) {
@@ -793,7 +794,7 @@ void MainWindow::showLandmarks(const localization::LandmarkMap& landmarks) {
 void MainWindow::inspectLandmark(int id) {
   const auto it = landmark_info_.find(id);
   QString text = it != landmark_info_.end() ? it->second : QString("Landmark %1").arg(id);
-  if (const auto fix = link_->latestFix()) {
+  if (const auto& fix = shown_fix_) {  // the fix on the panels: live, or the reviewed one
     for (const core::SeenLandmark& l : fix->value.landmarks) {
       if (l.id == id)
         text += l.used ? "; in the newest fix" : "; seen, not used, in the newest fix";
@@ -803,32 +804,26 @@ void MainWindow::inspectLandmark(int id) {
 }
 
 bool MainWindow::openReview(const std::string& path) {
-  closeReview();
-  auto review = link::SessionReview::open(path);
-  if (!review) {
-    review_error_ = review.status().message();
+  // A file that cannot be read is refused, and what was shown stays (live, or the review).
+  if (const core::Status opened = presenter_->openReview(path); !opened.ok()) {
+    review_error_ = opened.message();
     statusBar()->showMessage(
         QString("Cannot review: %1").arg(QString::fromStdString(review_error_)));
     return false;
   }
   review_error_.clear();
-  review_ = std::move(*review);
-  review_snapshot_.reset();
-  snapshot_pos_ = -1;
-  review_pos_ = static_cast<std::int64_t>(review_->start());
-  review_playing_ = false;
+  presenter::ReviewPlayback& review = *presenter_->review();
+  (void)review.setRate(review_speed_->currentData().toDouble());  // the box offers valid ones
   review_events_shown_ = false;
-  review_progress_.store(0.0);
-  review_cancel_.store(false);
-  timeline_->setTimeline(widgets::model::Timeline(static_cast<std::int64_t>(review_->start()),
-                                                  static_cast<std::int64_t>(review_->end())));
+  timeline_->setTimeline(review.timeline());
   review_events_->clear();
   review_events_->addItem("reading the events...");
   plots_panel_->clear();  // the recording's values once its events are read
-  link::SessionReview* r = review_.get();
-  review_indexer_ = std::thread([this, r] {
-    (void)r->index([this](double f) { review_progress_.store(f); }, review_cancel_);
-  });
+  shown_path_ = 0;
+  map_->setPath({});
+  map_->clearFixMarks();
+  shown_fix_ns_ = -1;
+  shown_fix_.reset();
   held_direction_ = 0;
   applyTeleop();  // nothing drives while reviewing
   review_bar_->setVisible(true);
@@ -838,79 +833,79 @@ bool MainWindow::openReview(const std::string& path) {
 }
 
 void MainWindow::closeReview() {
-  if (review_ == nullptr) return;
-  review_cancel_.store(true);
-  if (review_indexer_.joinable()) review_indexer_.join();
-  review_.reset();
-  review_path_.clear();
+  if (!presenter_->reviewing()) return;
+  presenter_->closeReview();  // its reading thread is cancelled and joined
   shown_path_ = 0;
   map_->setPath({});
   map_->clearFixMarks();
-  review_snapshot_.reset();
-  snapshot_pos_ = -1;
-  review_playing_ = false;
   review_bar_->setVisible(false);
   state_.reset();  // the reviewed state must never pass for the live robot's
   shown_fix_ns_ = -1;
+  shown_fix_.reset();
   plots_panel_->clear();  // the live plots start again
 }
 
 bool MainWindow::reviewIndexed() const {
-  return review_ != nullptr && review_->indexed() && review_events_shown_;
+  return presenter_->review() != nullptr && presenter_->review()->indexed() && review_events_shown_;
 }
 
 void MainWindow::seekReview(std::int64_t t) {
-  if (review_ == nullptr) return;
-  review_pos_ = std::clamp(t, static_cast<std::int64_t>(review_->start()),
-                           static_cast<std::int64_t>(review_->end()));
-  timeline_->setPosition(review_pos_);
-  onRefresh();
+  if (presenter::ReviewPlayback* review = presenter_->review()) {
+    review->seek(t);
+    onRefresh();
+  }
 }
 
 void MainWindow::setReviewPlaying(bool playing) {
-  if (review_ == nullptr) return;
-  if (playing && review_pos_ >= static_cast<std::int64_t>(review_->end())) {
-    review_pos_ = static_cast<std::int64_t>(review_->start());  // play again from the start
+  if (presenter::ReviewPlayback* review = presenter_->review()) {
+    review->setPlaying(playing);
+    showReview();
   }
-  review_playing_ = playing;
-  review_tick_ = std::chrono::steady_clock::now();
-  showReview();
 }
 
 void MainWindow::setReviewRate(double rate) {
-  if (rate > 0.0) review_rate_ = rate;
+  // The box offers only valid rates; another is refused and the rate stays.
+  if (presenter::ReviewPlayback* review = presenter_->review()) (void)review->setRate(rate);
 }
 
 bool MainWindow::nextReviewEvent() {
-  const auto next = timeline_->timeline().nextEvent(review_pos_);
-  if (!next) return false;
-  setReviewPlaying(false);
-  seekReview(next->at_ns);
+  presenter::ReviewPlayback* review = presenter_->review();
+  if (review == nullptr || !review->nextEvent()) return false;
+  onRefresh();
   return true;
 }
 
 void MainWindow::stepReview() {
-  setReviewPlaying(false);
-  seekReview(review_pos_ + 100'000'000);
+  if (presenter::ReviewPlayback* review = presenter_->review()) {
+    review->step();
+    onRefresh();
+  }
 }
 
 void MainWindow::showReview() {
-  if (review_ == nullptr) return;
-  review_play_->setText(review_playing_ ? "❚❚ Pause" : "▶ Play");
-  const std::string name = std::filesystem::path(review_->path()).filename().string();
+  const presenter::ReviewPlayback* review = presenter_->review();
+  if (review == nullptr) return;
+  if (review->indexed() && !review_events_shown_) showReviewEvents(*review);
+  showReviewPath(*review);
+  timeline_->setPosition(review->position());
+  review_play_->setText(review->playing() ? "❚❚ Pause" : "▶ Play");
+  const std::string name = std::filesystem::path(review->path()).filename().string();
   QString text = QString("Reviewing %1 · %2%3")
                      .arg(QString::fromStdString(name))
-                     .arg(QString::fromStdString(timeline_->timeline().positionText(review_pos_)))
-                     .arg(review_playing_ ? "" : " · paused");
-  if (!review_->indexed()) {
+                     .arg(QString::fromStdString(review->positionText()))
+                     .arg(review->playing() ? "" : " · paused");
+  if (!review->indexError().empty()) {
+    text += QString(" · its events could not be read: %1")
+                .arg(QString::fromStdString(review->indexError()));
+  } else if (!review->indexed()) {
     text += QString(" · reading the events %1 %")
-                .arg(static_cast<int>(review_progress_.load() * 100.0));
+                .arg(static_cast<int>(review->indexProgress() * 100.0));
   }
   review_label_->setText(text);
 }
 
 void MainWindow::holdDirection(int direction) {
-  held_direction_ = pad_enabled_ && review_ == nullptr ? direction : 0;
+  held_direction_ = pad_enabled_ && !reviewing() ? direction : 0;
   applyTeleop();
 }
 
@@ -1044,7 +1039,7 @@ void MainWindow::aimEstopWatch() {
 
 std::string MainWindow::send(core::CommandKind kind) {
   // While reviewing only the emergency stop goes out (to the live robot).
-  if (review_ != nullptr && kind != core::CommandKind::EmergencyStop) return {};
+  if (reviewing() && kind != core::CommandKind::EmergencyStop) return {};
   const core::SteadyTime now = link::StationLink::systemClock().now();
   core::Status written;
   const core::OperatorCommand sent = link_->sendCommand(kind, &written);
@@ -1132,37 +1127,21 @@ void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool 
 
 /// What one refresh shows, chosen once: the live robot's newest samples, or the recording's at
 /// the timeline's position.
-struct MainWindow::RefreshData {
-  core::SteadyTime live_now{};  ///< this station's clock
-  std::optional<core::Received<core::RobotStatus>> live_state;
-  bool live_fresh = false;  ///< the live state is under 1 s old
-  core::SteadyTime now{};   ///< live_now, or the review clock at the position
-  std::optional<link::PoseSample> pose;
-  std::optional<core::Received<core::LocalizationFix>> fix;
-  std::optional<core::SteadyTime> frame;
-  std::optional<link::FrameSample> frame_sample;
-  std::optional<link::RgbdPreviewSample> preview;
-  std::optional<core::Received<core::SensorHealth>> sensor_health;
-};
-
 void MainWindow::onRefresh() {
   ++refreshes_;
-  RefreshData shown;
-  shown.live_now = link::StationLink::systemClock().now();
-  reportWriteFailures(shown.live_now);
-  refreshLinkHealth(shown.live_now);
-  shown.live_state = link_->latestState();
-  shown.live_fresh = shown.live_state &&
-                     shown.live_now - shown.live_state->received < std::chrono::milliseconds(1000);
-
-  // What the panels show: the live robot, or the recording at the timeline's position (its
-  // arrival times on the review clock, so every age is the recording's own).
-  shown.now = shown.live_now;
-  if (review_ != nullptr) {
-    takeReviewSamples(shown);
-  } else {
-    takeLiveSamples(shown);
+  // One frame of what the panels show: the live robot, or the recording at the review's
+  // position (its arrival times on the review clock, so every age is the recording's own).
+  const presenter::StationFrame frame = presenter_->refresh();
+  const presenter::SessionFrame& shown = frame.shown;
+  reportWriteFailures(frame.live_now);
+  health_ = frame.health;  // the live link's: what the emergency stop and the commands rely on
+  showLinkHealth();
+  if (frame.reviewing) {
+    showReview();
+  } else if (!robot_landmarks_) {
+    adoptRobotConfig();
   }
+  state_ = shown.state;
 
   refreshPose(shown);
   refreshFix(shown);
@@ -1170,19 +1149,19 @@ void MainWindow::onRefresh() {
   camera_panel_->show(shown.frame_sample, shown.fix, shown.preview, shown.now, known_ids_);
   sensors_panel_->show(shown.sensor_health, shown.now);
   refreshEventLog();
-  refreshCommands(shown.live_now);
+  refreshCommands(frame.live_now);
 
-  const bool fresh = state_ && shown.now - state_->received < std::chrono::milliseconds(1000);
+  const bool fresh = shown.fresh();
   refreshStateLabels(fresh);
   refreshStreams(shown);
   const bool link_up = health_.state == widgets::model::LinkState::Up;
-  refreshPanels(shown, fresh, link_up);
-  refreshCommandButtons(shown.live_now, fresh, link_up);
+  refreshPanels(frame, fresh, link_up);
+  refreshCommandButtons(frame.live_now, fresh, link_up);
   refreshTeleop(fresh, link_up);
-  if (review_ != nullptr) disableCommandsInReview();
+  if (frame.reviewing) disableCommandsInReview();
   if (!pad_enabled_ && held_direction_ != 0) holdDirection(0);  // control lost: let go
 
-  refreshRecording(shown);
+  refreshRecording(frame);
   map_->render();
 }
 
@@ -1201,96 +1180,37 @@ void MainWindow::reportWriteFailures(core::SteadyTime live_now) {
   }
 }
 
-void MainWindow::refreshLinkHealth(core::SteadyTime live_now) {
-  // The live link's health: shown, and what the emergency stop and the commands rely on.
-  const auto heartbeat = link_->lastRobotHeartbeat();
-  health_ = widgets::model::evaluateLinkHealth(
-      live_now, started_,
-      heartbeat ? std::optional<core::SteadyTime>(heartbeat->received) : std::nullopt,
-      heartbeat && heartbeat->replay);
-  showLinkHealth();
-}
-
-void MainWindow::takeReviewSamples(RefreshData& shown) {
-  if (review_playing_) {
-    const core::SteadyTime real = std::chrono::steady_clock::now();
-    review_pos_ = timeline_->timeline().advance(review_pos_, real - review_tick_, review_rate_);
-    review_tick_ = real;
-    if (review_pos_ >= static_cast<std::int64_t>(review_->end())) review_playing_ = false;
-  }
-  if (review_->indexed() && !review_events_shown_) showReviewEvents();
-  showReviewPath();
-  timeline_->setPosition(review_pos_);
-  if (review_snapshot_ == nullptr || snapshot_pos_ != review_pos_) {
-    review_snapshot_ = std::make_unique<link::ReviewSnapshot>(
-        review_->at(static_cast<recording::TimeNs>(review_pos_)));
-    snapshot_pos_ = review_pos_;
-  }
-  const link::ReviewSnapshot& snap = *review_snapshot_;
-  shown.now = link::SessionReview::steadyOf(static_cast<recording::TimeNs>(review_pos_));
-  shown.pose = snap.pose;
-  shown.fix = snap.fix;
-  shown.frame = snap.frame;
-  shown.frame_sample = snap.frame_sample;
-  shown.preview = snap.preview;
-  shown.sensor_health = snap.sensor_health;
-  state_ = snap.state;
-  showReview();
-}
-
-void MainWindow::showReviewEvents() {
-  std::vector<widgets::model::TimelineEvent> marks;
+void MainWindow::showReviewEvents(const presenter::ReviewPlayback& review) {
   review_events_->clear();
-  for (const link::ReviewEvent& e : review_->events()) {
-    const auto kind = static_cast<widgets::model::MarkerKind>(static_cast<int>(e.kind));
-    marks.push_back({static_cast<std::int64_t>(e.at), kind, e.text});
-    auto* item =
-        new QListWidgetItem(QString("%1 s   %2")
-                                .arg(static_cast<double>(e.at - review_->start()) / 1e9, 7, 'f', 1)
-                                .arg(QString::fromStdString(e.text)),
-                            review_events_);
+  for (const link::ReviewEvent& e : review.events()) {
+    auto* item = new QListWidgetItem(
+        QString("%1 s   %2")
+            .arg(static_cast<double>(static_cast<std::int64_t>(e.at) - review.start()) / 1e9, 7,
+                 'f', 1)
+            .arg(QString::fromStdString(e.text)),
+        review_events_);
     item->setData(Qt::UserRole, QVariant::fromValue<qlonglong>(static_cast<qlonglong>(e.at)));
     if (e.kind == link::ReviewEventKind::Fault) item->setForeground(QColor(170, 20, 20));
   }
-  if (marks.empty())
+  if (review.events().empty())
     review_events_->addItem("no fault, command, behavior or mode change in this recording");
-  widgets::model::Timeline t(static_cast<std::int64_t>(review_->start()),
-                             static_cast<std::int64_t>(review_->end()), std::move(marks));
-  timeline_->setTimeline(std::move(t));
-  review_path_ = review_->pathPoints();
-  plots_panel_->setTrends(review_->trends());
+  timeline_->setTimeline(review.timeline());
+  plots_panel_->setTrends(review.trends());
   shown_path_ = 0;
   review_events_shown_ = true;
 }
 
-void MainWindow::showReviewPath() {
+void MainWindow::showReviewPath(const presenter::ReviewPlayback& review) {
   // The path so far: it grows as the recording plays.
-  const auto upto = std::upper_bound(review_path_.begin(), review_path_.end(),
-                                     static_cast<std::uint64_t>(review_pos_),
-                                     [](std::uint64_t t, const auto& p) { return t < p.first; });
-  const auto n = static_cast<std::size_t>(upto - review_path_.begin());
+  const std::size_t n = review.pathPointsShown();
   if (n != shown_path_) {
     std::vector<Eigen::Vector2d> points;
     points.reserve(n);
-    for (auto it = review_path_.begin(); it != upto; ++it)
-      points.emplace_back(it->second.x_m, it->second.y_m);
+    for (std::size_t i = 0; i < n; ++i)
+      points.emplace_back(review.robotPath()[i].second.x_m, review.robotPath()[i].second.y_m);
     map_->setPath(points);
     shown_path_ = n;
   }
-}
-
-void MainWindow::takeLiveSamples(RefreshData& shown) {
-  if (!robot_landmarks_) adoptRobotConfig();
-  shown.pose = link_->latestPose();
-  shown.fix = link_->latestFix();
-  shown.frame = link_->lastFrameArrival();
-  // The pixels only when a newer frame arrived (75 kB each; the refresh runs at 30 Hz).
-  if (shown.frame && (!live_frame_ || live_frame_->received != *shown.frame))
-    live_frame_ = link_->latestFrame();
-  shown.frame_sample = live_frame_;
-  shown.preview = link_->latestRgbdPreview();
-  shown.sensor_health = link_->latestSensorHealth();
-  if (shown.live_state) state_ = shown.live_state;
 }
 
 void MainWindow::adoptRobotConfig() {
@@ -1315,12 +1235,12 @@ void MainWindow::adoptRobotConfig() {
   }
 }
 
-void MainWindow::refreshPose(const RefreshData& shown) {
+void MainWindow::refreshPose(const presenter::SessionFrame& shown) {
   const auto& pose = shown.pose;
   if (!pose) return;
   const bool live = shown.now - pose->received < std::chrono::milliseconds(300);
   map_->setRobotPose(pose->pose.pose, live);
-  if (review_ == nullptr) map_->appendPath({pose->pose.pose.x_m, pose->pose.pose.y_m});
+  if (!reviewing()) map_->appendPath({pose->pose.pose.x_m, pose->pose.pose.y_m});
   // A boom whose extension cannot be read is drawn retracted (the torch panel says invalid).
   const double boom = state_ && std::isfinite(state_->value.boom_extension_m)
                           ? state_->value.boom_extension_m
@@ -1339,8 +1259,9 @@ void MainWindow::refreshPose(const RefreshData& shown) {
   localization_label_->setEnabled(live);
 }
 
-void MainWindow::refreshFix(const RefreshData& shown) {
+void MainWindow::refreshFix(const presenter::SessionFrame& shown) {
   const auto& fix = shown.fix;
+  shown_fix_ = fix;
   if (!fix) return;
   const bool live = shown.now - fix->received < std::chrono::milliseconds(500);
   if (fix->value.robot_ns != shown_fix_ns_ || !live) {
@@ -1365,9 +1286,9 @@ void MainWindow::refreshFix(const RefreshData& shown) {
   }
 }
 
-void MainWindow::refreshPlots(const RefreshData& shown) {
-  if (review_ != nullptr) {
-    plots_panel_->showUpTo(static_cast<double>(review_pos_) / 1e9);
+void MainWindow::refreshPlots(const presenter::SessionFrame& shown) {
+  if (const presenter::ReviewPlayback* review = presenter_->review()) {
+    plots_panel_->showUpTo(static_cast<double>(review->position()) / 1e9);
     return;
   }
   // Live: each new sample once, on the station's clock.
@@ -1386,7 +1307,7 @@ void MainWindow::refreshPlots(const RefreshData& shown) {
     plotted_fix_ = fix->received;
     plots_panel_->addFix(fix->value, secs(plotted_fix_));
   }
-  plots_panel_->showUpTo(secs(shown.live_now));
+  plots_panel_->showUpTo(secs(shown.now));
 }
 
 void MainWindow::refreshEventLog() {
@@ -1435,7 +1356,7 @@ void MainWindow::refreshStateLabels(bool fresh) {
   torch_label_->setEnabled(fresh);
 }
 
-void MainWindow::refreshStreams(const RefreshData& shown) {
+void MainWindow::refreshStreams(const presenter::SessionFrame& shown) {
   // Every stream's age on this station's clock (or the recording's); a stale one is said,
   // and its panel greyed.
   using std::chrono::milliseconds;
@@ -1454,19 +1375,20 @@ void MainWindow::refreshStreams(const RefreshData& shown) {
        {"camera", shown.frame, milliseconds(500)}},
       &stale);
   streams_label_->setText(
-      QString::fromStdString((review_ ? "Recorded streams: " : "Streams: ") + ages));
+      QString::fromStdString((reviewing() ? "Recorded streams: " : "Streams: ") + ages));
   streams_label_->setStyleSheet(stale ? "color: #b35900; font-weight: bold;" : "");
 }
 
-void MainWindow::refreshPanels(const RefreshData& shown, bool fresh, bool link_up) {
+void MainWindow::refreshPanels(const presenter::StationFrame& frame, bool fresh, bool link_up) {
   std::optional<core::RobotStatus> status;
   if (state_) status = state_->value;
-  safety_panel_->show(status, fresh, link_up && review_ == nullptr);
-  torch_panel_->show(status, shown.sensor_health ? &shown.sensor_health->value : nullptr, fresh);
+  const auto& health = frame.shown.sensor_health;
+  safety_panel_->show(status, fresh, link_up && !frame.reviewing);
+  torch_panel_->show(status, health ? &health->value : nullptr, fresh);
   procedure_panel_->show(status, fresh);
   if (simulator_) {
-    sim_panel_->show(sim_tracker_, shown.live_state ? shown.live_state->value.stamp_ns : 0,
-                     link_up && review_ == nullptr);
+    sim_panel_->show(sim_tracker_, frame.live_state ? frame.live_state->value.stamp_ns : 0,
+                     link_up && !frame.reviewing);
   }
 }
 
@@ -1475,7 +1397,7 @@ void MainWindow::refreshCommandButtons(core::SteadyTime live_now, bool fresh, bo
   updateButton(release_move_, core::CommandKind::ReleaseMove, fresh, link_up);
   showMovePolicy();
   // Offered only while the robot asks (and not while reviewing); held long enough, it goes.
-  preheat_hold_.setOffered(moving_forward_->isEnabled() && review_ == nullptr);
+  preheat_hold_.setOffered(moving_forward_->isEnabled() && !reviewing());
   if (preheat_hold_.update(live_now)) confirmPreheat(live_now);
   moving_forward_->setProgress(preheat_hold_.progress(live_now));
   updateButton(start_, core::CommandKind::AutonomousMode, fresh, link_up);
@@ -1494,7 +1416,7 @@ void MainWindow::refreshTeleop(bool fresh, bool link_up) {
   const widgets::model::TeleopView teleop =
       widgets::model::teleopView(st, fresh, link_up, link_->origin());
   control_label_->setText(QString::fromStdString(teleop.control_text));
-  pad_enabled_ = teleop.pad_enabled && review_ == nullptr;
+  pad_enabled_ = teleop.pad_enabled && !reviewing();
   // A held pad direction is said again on every refresh: the link sends only what this thread
   // keeps saying, so a frozen window lets go of the deadman (StationLink::kTeleopInputFresh).
   if (held_direction_ != 0) applyTeleop();
@@ -1540,7 +1462,7 @@ void MainWindow::disableCommandsInReview() {
   }
 }
 
-void MainWindow::refreshRecording(const RefreshData& shown) {
+void MainWindow::refreshRecording(const presenter::StationFrame& shown) {
   if (auto_record_box_->isChecked()) {
     // The live robot's mode, also while reviewing: a cut that starts is recorded all the same.
     const std::optional<int> mode =

@@ -8,6 +8,7 @@
 #include "apscr/core/status.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
+#include "apscr/presenter/station_presenter.hpp"
 #include "apscr/widgets/model/auto_record.hpp"
 #include "apscr/widgets/model/command_tracker.hpp"
 #include "apscr/widgets/model/hold_to_confirm.hpp"
@@ -16,9 +17,7 @@
 
 #include <QMainWindow>
 
-#include <atomic>
 #include <mutex>
-#include <thread>
 
 #include <filesystem>
 #include <map>
@@ -41,8 +40,6 @@ class QTimer;
 
 namespace apscr::link {
 class SessionRecorder;
-class SessionReview;
-struct ReviewSnapshot;
 class StationLink;
 }  // namespace apscr::link
 namespace apscr::app {
@@ -199,10 +196,12 @@ class MainWindow : public QMainWindow {
   /// Opens `path` for review; false (the reason in the review label) when it cannot be read.
   bool openReview(const std::string& path);
   void closeReview();
-  [[nodiscard]] bool reviewing() const { return review_ != nullptr; }
+  [[nodiscard]] bool reviewing() const { return presenter_->reviewing(); }
   /// The events have been read (markers and list filled).
   [[nodiscard]] bool reviewIndexed() const;
-  [[nodiscard]] std::int64_t reviewPosition() const { return review_pos_; }
+  [[nodiscard]] std::int64_t reviewPosition() const {
+    return presenter_->review() != nullptr ? presenter_->review()->position() : 0;
+  }
   void seekReview(std::int64_t t);
   void setReviewPlaying(bool playing);
   void setReviewRate(double rate);
@@ -244,31 +243,26 @@ class MainWindow : public QMainWindow {
   void startEstopWatch();
 
   void onRefresh();
-  // onRefresh's stages, in this order (RefreshData: what one refresh shows, chosen once).
-  struct RefreshData;
+  // onRefresh's stages, in this order, on the presenter's frame (what one refresh shows).
   void reportWriteFailures(core::SteadyTime live_now);
-  void refreshLinkHealth(core::SteadyTime live_now);
-  /// The recording at the timeline's position (it moves on while playing).
-  void takeReviewSamples(RefreshData& shown);
   /// The review's events, markers, path and trends, once they have been read.
-  void showReviewEvents();
-  void showReviewPath();
-  void takeLiveSamples(RefreshData& shown);
+  void showReviewEvents(const presenter::ReviewPlayback& review);
+  void showReviewPath(const presenter::ReviewPlayback& review);
   /// The robot's static configuration, once it came: its landmark map, its simulator faults.
   void adoptRobotConfig();
-  void refreshPose(const RefreshData& shown);
-  void refreshFix(const RefreshData& shown);
-  void refreshPlots(const RefreshData& shown);
+  void refreshPose(const presenter::SessionFrame& shown);
+  void refreshFix(const presenter::SessionFrame& shown);
+  void refreshPlots(const presenter::SessionFrame& shown);
   void refreshEventLog();
   void refreshCommands(core::SteadyTime live_now);
   void refreshStateLabels(bool fresh);
-  void refreshStreams(const RefreshData& shown);
-  void refreshPanels(const RefreshData& shown, bool fresh, bool link_up);
+  void refreshStreams(const presenter::SessionFrame& shown);
+  void refreshPanels(const presenter::StationFrame& frame, bool fresh, bool link_up);
   void refreshCommandButtons(core::SteadyTime live_now, bool fresh, bool link_up);
   void refreshTeleop(bool fresh, bool link_up);
   void refreshGamepad();
   void disableCommandsInReview();
-  void refreshRecording(const RefreshData& shown);
+  void refreshRecording(const presenter::StationFrame& frame);
   /// The deadman: held while a direction is held, and only while this station may drive.
   void holdDirection(int direction);
   void applyTeleop();
@@ -304,6 +298,8 @@ class MainWindow : public QMainWindow {
   link::LinkConfig config_;
   StationOptions options_;
   std::unique_ptr<link::StationLink> link_;
+  // What the panels show (the live link, or a recording under review); before link_ goes.
+  std::unique_ptr<presenter::StationPresenter> presenter_;
   // The emergency stop watched on a thread of its own (X11; nullptr elsewhere). Destroyed
   // before link_, which it sends on.
   std::unique_ptr<EstopWatch> estop_watch_;
@@ -329,19 +325,8 @@ class MainWindow : public QMainWindow {
   QLabel* recording_label_ = nullptr;
   QPushButton* open_recording_ = nullptr;
 
-  std::unique_ptr<link::SessionReview> review_;
-  std::thread review_indexer_;  ///< reads the events in the background: the window never waits
-  std::atomic<double> review_progress_{0.0};
-  std::atomic<bool> review_cancel_{false};
-  bool review_events_shown_ = false;
-  std::vector<std::pair<std::uint64_t, core::Pose2>> review_path_;  ///< log time, pose
-  std::size_t shown_path_ = 0;  ///< path points drawn (those up to the position)
-  std::int64_t review_pos_ = 0;
-  std::int64_t snapshot_pos_ = -1;                         ///< where review_snapshot_ was read
-  std::unique_ptr<link::ReviewSnapshot> review_snapshot_;  ///< read again only when it moved
-  bool review_playing_ = false;
-  double review_rate_ = 1.0;
-  core::SteadyTime review_tick_{};
+  bool review_events_shown_ = false;  ///< the review's events are in the list and on the bar
+  std::size_t shown_path_ = 0;        ///< path points drawn (those up to the position)
   std::string review_error_;
   QWidget* review_bar_ = nullptr;
   QLabel* review_label_ = nullptr;
@@ -354,7 +339,6 @@ class MainWindow : public QMainWindow {
   QLineEdit* event_text_ = nullptr;
   [[nodiscard]] widgets::model::EventFilter logFilter() const;
   void filterEventLog();
-  core::SteadyTime started_;
   widgets::model::LinkHealthView health_;
   widgets::model::CommandTracker tracker_;
   widgets::MapView* map_ = nullptr;
@@ -369,6 +353,7 @@ class MainWindow : public QMainWindow {
   QLabel* localization_label_ = nullptr;  ///< covariance, fix age, rejected fixes, forward camera
   QLabel* fix_label_ = nullptr;
   std::int64_t shown_fix_ns_ = -1;
+  std::optional<core::Received<core::LocalizationFix>> shown_fix_;  ///< the fix on the panels
   CameraPanel* camera_panel_ = nullptr;
   SensorsPanel* sensors_panel_ = nullptr;
   QDockWidget* camera_dock_ = nullptr;

@@ -1,0 +1,63 @@
+#pragma once
+
+#include "apscr/core/received.hpp"
+#include "apscr/core/robot_status.hpp"
+#include "apscr/core/status.hpp"
+#include "apscr/core/time.hpp"
+#include "apscr/presenter/live_session.hpp"
+#include "apscr/presenter/review_playback.hpp"
+#include "apscr/presenter/session_source.hpp"
+#include "apscr/widgets/model/link_health.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace apscr::link {
+class StationLink;
+}
+
+namespace apscr::presenter {
+
+/// One refresh of the station: the session it shows (the live robot, or the recording under
+/// review) and, always, the live link's own state, which the emergency stop, the commands and
+/// the link indicator go by while a recording is shown.
+struct StationFrame {
+  core::SteadyTime live_now{};            ///< this station's clock
+  widgets::model::LinkHealthView health;  ///< the live link's
+  std::optional<core::Received<core::RobotStatus>> live_state;
+  bool live_fresh = false;  ///< the live state arrived under a second ago
+  bool reviewing = false;
+  SessionFrame shown;  ///< what the panels show: from the live link, or from the review
+};
+
+/// The station's session: which source the panels show, and one frame of it per refresh. The
+/// same path for the live robot and a review, so a panel cannot show one as the other. Qt-free;
+/// called from one thread (the window's).
+class StationPresenter {
+ public:
+  /// `link` and `clock` (this station's) must outlive the presenter.
+  StationPresenter(const link::StationLink& link, const core::Clock& clock);
+
+  /// Shows a recording instead of the live robot. A file that cannot be opened is refused with
+  /// the reason, and what was shown (the live robot, or the review before) stays.
+  [[nodiscard]] core::Status openReview(const std::string& path);
+  /// The live robot again (nothing of the review stays).
+  void closeReview();
+  [[nodiscard]] bool reviewing() const { return review_ != nullptr; }
+  /// The review's playback while reviewing, else nullptr.
+  [[nodiscard]] ReviewPlayback* review() { return review_.get(); }
+  [[nodiscard]] const ReviewPlayback* review() const { return review_.get(); }
+
+  /// The frame for this refresh, at the clock's now.
+  [[nodiscard]] StationFrame refresh();
+
+ private:
+  const link::StationLink& link_;
+  const core::Clock& clock_;
+  core::SteadyTime started_;  ///< when the station began listening
+  LiveSession live_;
+  std::unique_ptr<ReviewPlayback> review_;
+};
+
+}  // namespace apscr::presenter

@@ -1,0 +1,35 @@
+#include "apscr/presenter/station_presenter.hpp"
+
+#include "apscr/link/station_link.hpp"
+
+namespace apscr::presenter {
+
+StationPresenter::StationPresenter(const link::StationLink& link, const core::Clock& clock)
+    : link_(link), clock_(clock), started_(clock.now()), live_(link) {}
+
+core::Status StationPresenter::openReview(const std::string& path) {
+  auto opened = ReviewPlayback::open(path, clock_);
+  if (!opened) return opened.status();
+  review_ = std::move(*opened);  // the review before, if any, closes here
+  return {};
+}
+
+void StationPresenter::closeReview() { review_.reset(); }
+
+StationFrame StationPresenter::refresh() {
+  StationFrame f;
+  f.live_now = clock_.now();
+  const auto heartbeat = link_.lastRobotHeartbeat();
+  f.health = widgets::model::evaluateLinkHealth(
+      f.live_now, started_,
+      heartbeat ? std::optional<core::SteadyTime>(heartbeat->received) : std::nullopt,
+      heartbeat && heartbeat->replay);
+  f.live_state = link_.latestState();
+  f.live_fresh = f.live_state && f.live_now - f.live_state->received < SessionFrame::kStateFresh;
+  f.reviewing = review_ != nullptr;
+  SessionSource& source = review_ != nullptr ? static_cast<SessionSource&>(*review_) : live_;
+  f.shown = source.take(f.live_now);
+  return f;
+}
+
+}  // namespace apscr::presenter

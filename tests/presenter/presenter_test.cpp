@@ -1,0 +1,274 @@
+// The station's presenter without a display: a session recorded from the real onboard program
+// (a cut started, then an emergency stop) reviewed through ReviewPlayback on an injected clock,
+// and the live link and the review shown through one StationPresenter.
+#include "apscr/core/commands.hpp"
+#include "apscr/core/time.hpp"
+#include "apscr/link/session_recorder.hpp"
+#include "apscr/link/session_review.hpp"
+#include "apscr/link/station_link.hpp"
+#include "apscr/presenter/review_playback.hpp"
+#include "apscr/presenter/station_presenter.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <string>
+#include <thread>
+
+namespace apscr {
+namespace {
+
+using namespace std::chrono_literals;
+using presenter::ReviewPlayback;
+using presenter::SessionFrame;
+using presenter::StationFrame;
+using presenter::StationPresenter;
+
+class Presenter : public ::testing::Test {
+ protected:
+  // One recording for every test: the simulated robot started on a cut, then stopped.
+  static void SetUpTestSuite() {
+    scratch_ = std::make_unique<test::ScratchDir>("apscr_presenter_test");
+    file_ = (*scratch_ / "cut.mcap").string();
+    const link::LinkConfig config = test::isolatedLinkConfig("presenter-record");
+    auto args = test::linkArgs(config);
+    args.insert(args.begin(), {"--sim", "--time-scale", "4"});
+    test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+    link::RecorderOptions ro;
+    ro.path = file_;
+    link::SessionRecorder recorder(config, ro);
+    ASSERT_TRUE(recorder.start().ok());
+    link::StationLink station(config);
+    ASSERT_TRUE(test::waitFor(
+        [&] { return station.commandsMatched() && station.latestState().has_value(); }, 15s));
+    std::this_thread::sleep_for(500ms);
+    core::Status written;
+    (void)station.sendCommand(core::CommandKind::AutonomousMode, &written);
+    ASSERT_TRUE(written.ok()) << written.message();
+    ASSERT_TRUE(test::waitFor(
+        [&] { return station.latestState() && station.latestState()->value.mode == 1; }, 5s));
+    std::this_thread::sleep_for(1500ms);
+    (void)station.sendCommand(core::CommandKind::EmergencyStop, &written);
+    ASSERT_TRUE(written.ok()) << written.message();
+    ASSERT_TRUE(test::waitFor(
+        [&] { return station.latestState() && !station.latestState()->value.faults.empty(); }, 5s));
+    std::this_thread::sleep_for(700ms);
+    ASSERT_TRUE(recorder.stop().ok());
+  }
+  static void TearDownTestSuite() { scratch_.reset(); }
+
+  static std::unique_ptr<ReviewPlayback> open(const core::Clock& clock) {
+    auto playback = ReviewPlayback::open(file_, clock);
+    EXPECT_TRUE(playback.ok()) << playback.status().message();
+    return playback.ok() ? std::move(*playback) : nullptr;
+  }
+  // Takes frames until the events have been read (the reading thread's), or 20 s pass.
+  static bool waitIndexed(ReviewPlayback& playback) {
+    return test::waitFor(
+        [&] {
+          (void)playback.take({});
+          return playback.indexed() || !playback.indexError().empty();
+        },
+        20s);
+  }
+
+  static inline std::unique_ptr<test::ScratchDir> scratch_;
+  static inline std::string file_;
+};
+
+TEST_F(Presenter, PlaybackMovesOnlyWithTheInjectedClockAtItsRateAndPausesAtTheEnd) {
+  core::ManualClock clock(core::SteadyTime{100s});
+  const auto playback = open(clock);
+  ASSERT_NE(playback, nullptr);
+  ASSERT_GT(playback->end() - playback->start(), 2'600'000'000)
+      << "the recording is 2.7 s at least";
+  EXPECT_EQ(playback->position(), playback->start());
+  EXPECT_FALSE(playback->playing());
+
+  // Paused: time passes, the position stays.
+  clock.advance(10s);
+  (void)playback->take({});
+  EXPECT_EQ(playback->position(), playback->start());
+
+  // Playing at 4x: half a second of the clock is two seconds of recording, to the nanosecond.
+  ASSERT_TRUE(playback->setRate(4.0));
+  playback->setPlaying(true);
+  clock.advance(500ms);
+  const SessionFrame f = playback->take({});
+  EXPECT_EQ(playback->position(), playback->start() + 2'000'000'000);
+  EXPECT_EQ(f.now,
+            link::SessionReview::steadyOf(static_cast<recording::TimeNs>(playback->position())));
+
+  // A rate that is not a rate is refused and the rate stays; a change counts the time played
+  // at the old rate first.
+  for (const double bad : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()})
+    EXPECT_FALSE(playback->setRate(bad)) << bad;
+  EXPECT_EQ(playback->rate(), 4.0);
+  clock.advance(100ms);
+  ASSERT_TRUE(playback->setRate(1.0));
+  clock.advance(100ms);
+  (void)playback->take({});
+  EXPECT_EQ(playback->position(), playback->start() + 2'500'000'000);
+
+  // An hour later the playback has paused at the end; playing again starts from the start.
+  clock.advance(1h);
+  (void)playback->take({});
+  EXPECT_EQ(playback->position(), playback->end());
+  EXPECT_FALSE(playback->playing());
+  playback->setPlaying(true);
+  EXPECT_EQ(playback->position(), playback->start());
+
+  // Seeking clamps; a step pauses and moves on by 0.1 s.
+  playback->seek(playback->end() + 5'000'000'000);
+  EXPECT_EQ(playback->position(), playback->end());
+  playback->seek(playback->start() - 5'000'000'000);
+  EXPECT_EQ(playback->position(), playback->start());
+  playback->step();
+  EXPECT_FALSE(playback->playing());
+  EXPECT_EQ(playback->position(), playback->start() + 100'000'000);
+}
+
+TEST_F(Presenter, AReviewedFrameIsTheRecordingAtThePositionWithItsOwnAges) {
+  core::ManualClock clock;
+  const auto playback = open(clock);
+  ASSERT_NE(playback, nullptr);
+  const std::int64_t mid = playback->start() + (playback->end() - playback->start()) / 2;
+  playback->seek(mid);
+  const SessionFrame f = playback->take({});
+  ASSERT_TRUE(f.state.has_value()) << "the robot's state is sent at 10 Hz";
+  ASSERT_TRUE(f.pose.has_value());
+  EXPECT_LE(f.state->received, f.now);
+  EXPECT_GT(f.state->received, f.now - 300ms);
+  EXPECT_TRUE(f.fresh()) << "a state of the recording is as fresh as it was then";
+  EXPECT_LE(f.pose->received, f.now);
+  // At the end the emergency stop's fault is latched; the frame at the start has nothing yet.
+  playback->seek(playback->end());
+  const SessionFrame last = playback->take({});
+  ASSERT_TRUE(last.state.has_value());
+  EXPECT_FALSE(last.state->value.faults.empty());
+  playback->seek(playback->start());
+  EXPECT_FALSE(playback->take({}).state.has_value());
+}
+
+TEST_F(Presenter, TheEventsAreReadInTheBackgroundAndNextEventJumpsToThem) {
+  core::ManualClock clock;
+  const auto playback = open(clock);
+  ASSERT_NE(playback, nullptr);
+  EXPECT_FALSE(playback->nextEvent()) << "no event is known before they are read";
+  EXPECT_EQ(playback->position(), playback->start());
+  ASSERT_TRUE(waitIndexed(*playback)) << "the events were not read within 20 s";
+  ASSERT_TRUE(playback->indexError().empty()) << playback->indexError();
+  EXPECT_EQ(playback->indexProgress(), 1.0);
+  ASSERT_FALSE(playback->events().empty());
+  EXPECT_EQ(playback->timeline().events().size(), playback->events().size());
+  bool fault = false;
+  for (const link::ReviewEvent& e : playback->events())
+    fault |=
+        e.kind == link::ReviewEventKind::Fault && e.text.find("emergency") != std::string::npos;
+  EXPECT_TRUE(fault) << "the emergency stop's fault is an event";
+
+  // Next event: the first one strictly after the position, paused there.
+  std::int64_t first_after = -1;
+  for (const link::ReviewEvent& e : playback->events()) {
+    if (static_cast<std::int64_t>(e.at) > playback->position()) {
+      first_after = static_cast<std::int64_t>(e.at);
+      break;
+    }
+  }
+  ASSERT_GE(first_after, 0);
+  playback->setPlaying(true);
+  ASSERT_TRUE(playback->nextEvent());
+  EXPECT_FALSE(playback->playing());
+  EXPECT_EQ(playback->position(), first_after);
+  playback->seek(playback->end());
+  EXPECT_FALSE(playback->nextEvent()) << "none after the end";
+  EXPECT_EQ(playback->position(), playback->end());
+
+  // The path drawn grows with the position, and is all of it at the end.
+  ASSERT_FALSE(playback->robotPath().empty());
+  playback->seek(playback->start());
+  EXPECT_EQ(playback->pathPointsShown(), 0u);
+  playback->seek(playback->start() + (playback->end() - playback->start()) / 2);
+  const std::size_t half = playback->pathPointsShown();
+  EXPECT_GT(half, 0u);
+  EXPECT_LT(half, playback->robotPath().size());
+  playback->seek(playback->end());
+  EXPECT_EQ(playback->pathPointsShown(), playback->robotPath().size());
+}
+
+TEST_F(Presenter, ClosingAReviewWhileItsEventsAreReadStopsTheReading) {
+  // Many opens closed at once: each destructor cancels and joins its reading thread (a hang
+  // here is the test's timeout; a use after free, the sanitizer's report).
+  core::ManualClock clock;
+  for (int i = 0; i < 20; ++i) {
+    auto playback = open(clock);
+    ASSERT_NE(playback, nullptr);
+    (void)playback->take({});
+  }
+}
+
+TEST_F(Presenter, TheLiveLinkAndAReviewAreShownThroughOnePresenter) {
+  const link::LinkConfig config = test::isolatedLinkConfig("presenter-live");
+  auto args = test::linkArgs(config);
+  args.insert(args.begin(), "--sim");
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  link::StationLink link(config);
+  StationPresenter presenter(link, link::StationLink::systemClock());
+
+  StationFrame live;
+  ASSERT_TRUE(test::waitFor(
+      [&] {
+        live = presenter.refresh();
+        return live.shown.state && live.shown.pose &&
+               live.health.state == widgets::model::LinkState::Up;
+      },
+      15s))
+      << live.health.text;
+  EXPECT_FALSE(live.reviewing);
+  EXPECT_EQ(live.shown.now, live.live_now) << "live, the panels' clock is the station's";
+  EXPECT_TRUE(live.shown.fresh());
+  EXPECT_TRUE(live.live_fresh);
+  EXPECT_EQ(live.shown.state->received, live.live_state->received);
+
+  // A file that cannot be read is refused by name, and the live robot stays shown.
+  const core::Status refused = presenter.openReview((*scratch_ / "missing.mcap").string());
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("missing.mcap"), std::string::npos) << refused.message();
+  EXPECT_FALSE(presenter.reviewing());
+  EXPECT_FALSE(presenter.refresh().reviewing);
+
+  // Reviewing: the panels show the recording on its own clock; the live link's state and
+  // health are still there for the emergency stop and the link indicator.
+  ASSERT_TRUE(presenter.openReview(file_).ok());
+  ASSERT_NE(presenter.review(), nullptr);
+  presenter.review()->seek(presenter.review()->end());
+  const StationFrame reviewed = presenter.refresh();
+  EXPECT_TRUE(reviewed.reviewing);
+  EXPECT_EQ(reviewed.shown.now, link::SessionReview::steadyOf(
+                                    static_cast<recording::TimeNs>(presenter.review()->end())));
+  ASSERT_TRUE(reviewed.shown.state.has_value());
+  EXPECT_FALSE(reviewed.shown.state->value.faults.empty()) << "the recording's latched stop";
+  ASSERT_TRUE(reviewed.live_state.has_value());
+  EXPECT_TRUE(reviewed.live_state->value.faults.empty()) << "the live robot has no fault";
+  EXPECT_EQ(reviewed.health.state, widgets::model::LinkState::Up);
+
+  // A refused file while reviewing leaves the review as it was.
+  ASSERT_FALSE(presenter.openReview((*scratch_ / "missing.mcap").string()).ok());
+  ASSERT_TRUE(presenter.reviewing());
+  EXPECT_EQ(presenter.review()->position(), presenter.review()->end());
+
+  presenter.closeReview();
+  const StationFrame again = presenter.refresh();
+  EXPECT_FALSE(again.reviewing);
+  EXPECT_EQ(again.shown.now, again.live_now);
+  ASSERT_TRUE(again.shown.state.has_value());
+  EXPECT_TRUE(again.shown.state->value.faults.empty()) << "the live robot's state again";
+}
+
+}  // namespace
+}  // namespace apscr
