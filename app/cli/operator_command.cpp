@@ -91,23 +91,25 @@ int runOperator(OperatorOptions options) {
       const auto state = station.latestState();
       if (state) {
         const core::RobotStatus& st = state->value;
-        if (!started && start_id.empty() && st.status_name == "not started" &&
-            st.mode_name == "idle" && std::chrono::steady_clock::now() >= retry_start_at) {
+        if (!started && start_id.empty() && st.status == core::ProcedureStatus::NotStarted &&
+            st.mode == core::Mode::Idle && std::chrono::steady_clock::now() >= retry_start_at) {
           start_id = station.sendCommand(core::CommandKind::AutonomousMode).command_id;
           start_sent_at = std::chrono::steady_clock::now();
           std::fprintf(stderr, "apscr operator: starting the autonomous procedure\n");
         }
-        if (st.awaiting != 0) {
-          const std::string key =
-              std::to_string(st.cut) + "/" + st.behavior_name + "/" + std::to_string(st.awaiting);
+        if (st.awaiting != core::Awaiting::Nothing) {
+          const std::string key = std::to_string(st.cut) + "/" +
+                                  std::string(st.behavior ? core::behaviorName(*st.behavior) : "") +
+                                  "/" + std::string(core::awaitingName(st.awaiting));
           if (key != asked_key) {
             asked_key = key;
             asked_at_ns = st.stamp_ns;
           }
           const double waited_s = static_cast<double>(st.stamp_ns - asked_at_ns) * 1e-9;
           if (key != answered_key && waited_s >= options.delay_s) {
-            const core::CommandKind kind = st.awaiting == 1 ? core::CommandKind::MovingForward
-                                                            : core::CommandKind::ReleaseMove;
+            const core::CommandKind kind = st.awaiting == core::Awaiting::MovingForward
+                                               ? core::CommandKind::MovingForward
+                                               : core::CommandKind::ReleaseMove;
             core::Status written;
             (void)station.sendCommand(kind, &written);
             if (!written.ok()) {

@@ -750,7 +750,7 @@ void MainWindow::showRecording() {
   // The status bar: mode, robot and recording, at a glance whichever panels are shown.
   QStringList parts;
   parts << (reviewing() ? QString("REVIEW")
-            : state_    ? QString::fromStdString(state_->value.mode_name)
+            : state_    ? QString::fromStdString(std::string(core::modeName(state_->value.mode)))
                         : QString("no robot state"));
   if (const auto hb = link_->lastRobotHeartbeat()) parts << QString::fromStdString(hb->sender);
   // What positions the robot along the fence: the fused pose, or the encoder and why.
@@ -1465,8 +1465,8 @@ void MainWindow::disableCommandsInReview() {
 void MainWindow::refreshRecording(const presenter::StationFrame& shown) {
   if (auto_record_box_->isChecked()) {
     // The live robot's mode, also while reviewing: a cut that starts is recorded all the same.
-    const std::optional<int> mode =
-        shown.live_fresh ? std::optional<int>(shown.live_state->value.mode) : std::nullopt;
+    const std::optional<core::Mode> mode =
+        shown.live_fresh ? std::optional(shown.live_state->value.mode) : std::nullopt;
     switch (auto_record_.update(mode, recorder_ != nullptr, recording_automatic_, shown.live_now)) {
       case widgets::model::RecordAction::StartAutomatic: startRecording(true); break;
       case widgets::model::RecordAction::StopAutomatic: stopRecording(); break;

@@ -66,8 +66,8 @@ void ProcedurePanel::show(const std::optional<core::RobotStatus>& state, bool fr
   }
   if (current_row < 0) {
     progress_->setValue(0);
-    progress_->setFormat(
-        QString::fromStdString("no behavior running (" + state->status_name + ")"));
+    progress_->setFormat(QString::fromStdString(
+        "no behavior running (" + std::string(core::procedureStatusName(state->status)) + ")"));
   } else {
     steps_->scrollToItem(steps_->item(current_row, 1));
   }

@@ -30,9 +30,10 @@ SafetyPanel::SafetyPanel(QWidget* parent) : QWidget(parent) {
 void SafetyPanel::show(const std::optional<core::RobotStatus>& state, bool fresh, bool link_up) {
   std::string key = std::string(fresh ? "f" : "s") + (link_up ? "u" : "d");
   if (state) {
-    for (const core::FaultReport& f : state->faults) key += "|" + f.cause_name + f.detail;
+    for (const core::FaultReport& f : state->faults)
+      key += "|" + std::to_string(core::toWire(f.cause)) + f.detail;
     for (const std::string& b : state->command_blockers) key += "|" + b;
-    key += "|" + std::to_string(state->mode);
+    key += "|" + std::to_string(core::toWire(state->mode));
   }
   if (key == shown_key_) return;
   shown_key_ = key;
@@ -44,7 +45,7 @@ void SafetyPanel::show(const std::optional<core::RobotStatus>& state, bool fresh
     const core::FaultReport* f = nullptr;
     if (state) {
       for (const core::FaultReport& r : state->faults) {
-        if (r.cause == i) f = &r;
+        if (core::toWire(r.cause) == i) f = &r;
       }
     }
     if (f != nullptr) ++latched;

@@ -11,19 +11,6 @@
 namespace apscr::behaviors {
 namespace {
 
-constexpr std::array<std::string_view, kBehaviorCount> kNames = {"SelfWalkThrough",
-                                                                 "CheckDistance10cm",
-                                                                 "InitialAlignmentWithLane",
-                                                                 "MeasureDepthOfPoorStrip",
-                                                                 "SetStartingPosition4Cutting",
-                                                                 "SettingCuttingParameter",
-                                                                 "StartFiring",
-                                                                 "Preheating4Cutting",
-                                                                 "SetFinishingPosition4Cutting",
-                                                                 "MovingNextCuttingPosition",
-                                                                 "CheckSensorStatus4Navigation",
-                                                                 "CheckSensorStatus4Cutting"};
-
 std::string fmt(const char* format, double a, double b = 0.0) {
   char text[160];
   std::snprintf(text, sizeof text, format, a, b);
@@ -585,27 +572,6 @@ constexpr std::array<BehaviorId, 11> kCut = {BehaviorId::CheckSensorStatus4Navig
                                              BehaviorId::SetFinishingPosition4Cutting};
 
 }  // namespace
-
-std::string_view behaviorName(BehaviorId id) {
-  const auto i = static_cast<std::size_t>(id);
-  return i < kNames.size() ? kNames[i] : std::string_view{"unknown"};
-}
-
-std::optional<BehaviorId> parseBehaviorName(std::string_view name) {
-  for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (kNames[i] == name) return static_cast<BehaviorId>(i);
-  }
-  return std::nullopt;
-}
-
-std::string_view awaitingName(Awaiting awaiting) {
-  switch (awaiting) {
-    case Awaiting::Nothing: return "nothing";
-    case Awaiting::MovingForward: return "moving-forward";
-    case Awaiting::ReleaseMove: return "release-move";
-  }
-  return "unknown";
-}
 
 BehaviorSpec behaviorSpec(BehaviorId id) {
   switch (id) {

@@ -43,28 +43,6 @@ core::CommandAck answerRepeat(const core::OperatorCommand& command, std::uint32_
 
 }  // namespace
 
-std::string_view modeName(Mode mode) {
-  switch (mode) {
-    case Mode::Idle: return "idle";
-    case Mode::Autonomous: return "autonomous";
-    case Mode::Manual: return "manual";
-  }
-  return "unknown";
-}
-
-std::string_view procedureStatusName(ProcedureStatus status) {
-  switch (status) {
-    case ProcedureStatus::NotStarted: return "not started";
-    case ProcedureStatus::Running: return "running";
-    case ProcedureStatus::Paused: return "paused";
-    case ProcedureStatus::Halted: return "halted";
-    case ProcedureStatus::Aborted: return "aborted";
-    case ProcedureStatus::Finished: return "finished";
-    case ProcedureStatus::Refused: return "refused";
-  }
-  return "unknown";
-}
-
 Controller::Controller(ControllerOptions options, CuttingTables tables)
     : options_(std::move(options)),
       tables_(std::move(tables)),

@@ -7,26 +7,6 @@
 namespace apscr::behaviors {
 namespace {
 
-constexpr std::array<std::string_view, kFaultCauseCount> kCauseNames = {"emergency-stop",
-                                                                        "flame-lost",
-                                                                        "backfire",
-                                                                        "ignition-failed",
-                                                                        "obstacle",
-                                                                        "fence-distance",
-                                                                        "sensor-invalid",
-                                                                        "sensor-stale",
-                                                                        "link-lost",
-                                                                        "drive-while-lit",
-                                                                        "ignition-refused",
-                                                                        "thickness-refused",
-                                                                        "tilt",
-                                                                        "stuck-valve",
-                                                                        "pressure-drop",
-                                                                        "timeout",
-                                                                        "behavior-failed",
-                                                                        "ignition-lockout",
-                                                                        "position-disagreement"};
-
 std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   char text[200];
   std::snprintf(text, sizeof text, fmt, a, b, c);
@@ -41,11 +21,6 @@ bool gasFlows(const SensorFrame& s, const ActuatorCommand& last) {
 }
 
 }  // namespace
-
-std::string_view faultCauseName(FaultCause cause) {
-  const auto i = static_cast<std::size_t>(cause);
-  return i < kCauseNames.size() ? kCauseNames[i] : std::string_view{"unknown"};
-}
 
 const std::array<SensorFieldRef, kSensorFieldCount>& sensorFieldRefs() {
   using F = SensorFrame;

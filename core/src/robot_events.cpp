@@ -20,21 +20,21 @@ std::vector<RobotEvent> stateEvents(const RobotStatus* prev, const RobotStatus& 
   const auto add = [&](RobotEventKind kind, std::string text) {
     out.push_back({now.stamp_ns, 0, kind, std::move(text)});
   };
-  if (prev != nullptr && now.mode_name != prev->mode_name) {
-    add(RobotEventKind::Mode, "mode: " + prev->mode_name + " -> " + now.mode_name);
+  if (prev != nullptr && now.mode != prev->mode) {
+    add(RobotEventKind::Mode,
+        "mode: " + std::string(modeName(prev->mode)) + " -> " + std::string(modeName(now.mode)));
   }
-  if (!now.behavior_name.empty() && (prev == nullptr || now.behavior_name != prev->behavior_name)) {
-    add(RobotEventKind::Behavior, "behavior: " + now.behavior_name);
+  if (now.behavior && (prev == nullptr || now.behavior != prev->behavior)) {
+    add(RobotEventKind::Behavior, "behavior: " + std::string(behaviorName(*now.behavior)));
   }
   for (const FaultReport& f : now.faults) {
     const bool known =
         prev != nullptr &&
-        std::any_of(prev->faults.begin(), prev->faults.end(), [&](const FaultReport& g) {
-          return g.cause_name == f.cause_name && g.at_ns == f.at_ns;
-        });
+        std::any_of(prev->faults.begin(), prev->faults.end(),
+                    [&](const FaultReport& g) { return g.cause == f.cause && g.at_ns == f.at_ns; });
     if (!known)
-      add(RobotEventKind::Fault,
-          "fault: " + f.cause_name + (f.detail.empty() ? "" : " (" + f.detail + ")"));
+      add(RobotEventKind::Fault, "fault: " + std::string(faultCauseName(f.cause)) +
+                                     (f.detail.empty() ? "" : " (" + f.detail + ")"));
   }
   return out;
 }

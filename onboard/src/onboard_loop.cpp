@@ -65,12 +65,6 @@ core::CpuUse OnboardLoop::cpuUse() const {
 
 void OnboardLoop::setCamera(const localization::CameraModel& camera) { cameras_.setCamera(camera); }
 
-static_assert(core::RobotStatus::kModes == 3 && core::RobotStatus::kStatuses == 7 &&
-                  core::RobotStatus::kAwaiting == 3 &&
-                  core::RobotStatus::kBehaviors == behaviors::kBehaviorCount &&
-                  core::RobotStatus::kFaultCauses == behaviors::kFaultCauseCount,
-              "the link's enumeration bounds must follow behaviors/");
-
 namespace {
 /// A frame this much early still counts as due by a recording rate (the camera's own jitter).
 constexpr std::int64_t kRecordSlackNs = 20'000'000;
@@ -105,12 +99,9 @@ core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
   const behaviors::ActuatorCommand& out = robot.lastOutput();
   core::RobotStatus st;
   st.stamp_ns = core::toNanoseconds(now);
-  st.mode = static_cast<int>(s.mode);
-  st.mode_name = behaviors::modeName(s.mode);
-  st.status = static_cast<int>(s.status);
-  st.status_name = behaviors::procedureStatusName(s.status);
-  st.behavior = s.behavior ? static_cast<int>(*s.behavior) : -1;
-  st.behavior_name = s.behavior ? std::string(behaviors::behaviorName(*s.behavior)) : "";
+  st.mode = s.mode;
+  st.status = s.status;
+  st.behavior = s.behavior;
   st.step = s.step;
   st.step_index = s.step_index;
   st.step_count = s.step_count;
@@ -126,7 +117,7 @@ core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
   st.cut = s.cut;
   st.cuts = s.cuts;
   st.cuts_done = s.cuts_done;
-  st.awaiting = static_cast<int>(s.awaiting);
+  st.awaiting = s.awaiting;
   st.confirm_each_move = s.confirm_each_move;
   st.note = s.note;
   st.flame = in.flame.valid && in.flame.value;
@@ -150,8 +141,7 @@ core::RobotStatus robotStatus(const RobotSystem& robot, core::SteadyTime now,
   st.drive_command_mps = out.drive_speed_mps;
   st.drive_speed_mps = reading(in.drive_speed_mps);
   for (const behaviors::Fault& f : s.faults) {
-    st.faults.push_back({static_cast<int>(f.cause), std::string(behaviors::faultCauseName(f.cause)),
-                         f.detail, core::toNanoseconds(f.at)});
+    st.faults.push_back({f.cause, f.detail, core::toNanoseconds(f.at)});
   }
   for (std::size_t k = 0; k < st.command_blockers.size() && k < s.command_blockers.size(); ++k) {
     st.command_blockers[k] = s.command_blockers[k];
@@ -175,9 +165,11 @@ constexpr double kLandmarksRecentS = 3.0;
 
 // What makes a state worth publishing at once rather than at the next 10 Hz slot.
 std::string stateKey(const core::RobotStatus& st) {
-  return st.status_name + "|" + st.behavior_name + "|" + st.step + "|" +
-         std::to_string(st.awaiting) + "|" + std::to_string(st.faults.size()) + "|" + st.mode_name +
-         "|" + st.control_holder + "|" + (st.deadman_held ? "held" : "free") + "|" +
+  return std::to_string(core::toWire(st.status)) + "|" +
+         std::to_string(st.behavior ? core::toWire(*st.behavior) : -1) + "|" + st.step + "|" +
+         std::to_string(core::toWire(st.awaiting)) + "|" + std::to_string(st.faults.size()) + "|" +
+         std::to_string(core::toWire(st.mode)) + "|" + st.control_holder + "|" +
+         (st.deadman_held ? "held" : "free") + "|" +
          (st.drive_command_mps == 0.0 ? "still" : "moving");
 }
 }  // namespace
@@ -639,7 +631,7 @@ void OnboardLoop::publishOutputs(const core::Pose2WithCovariance& fused, core::S
   const std::string key = stateKey(peek);
   // 10 Hz, at once on a change, and every loop while the robot waits for the operator (so an
   // answer is not held up by the publication rate at a high time scale).
-  if (changed || key != last_state_key_ || peek.awaiting != 0 ||
+  if (changed || key != last_state_key_ || peek.awaiting != core::Awaiting::Nothing ||
       loops_ % static_cast<std::uint64_t>(options_.state_every_loops) == 0) {
     publishState(peek);
   }

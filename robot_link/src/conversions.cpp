@@ -237,12 +237,13 @@ std::optional<core::LocalizationFix> fromWire(const apscr_msg_LandmarkFix& msg) 
 apscr_msg_RobotState toWire(const core::RobotStatus& st) {
   apscr_msg_RobotState msg{};
   msg.stamp_ns = st.stamp_ns;
+  // The names beside the values come from core's one function each: a reader needs no table.
   msg.mode = static_cast<std::uint8_t>(st.mode);
-  copyBounded(msg.mode_name, st.mode_name);
+  copyBounded(msg.mode_name, core::modeName(st.mode));
   msg.status = static_cast<std::uint8_t>(st.status);
-  copyBounded(msg.status_name, st.status_name);
-  msg.behavior = static_cast<std::int16_t>(st.behavior);
-  copyBounded(msg.behavior_name, st.behavior_name);
+  copyBounded(msg.status_name, core::procedureStatusName(st.status));
+  msg.behavior = static_cast<std::int16_t>(st.behavior ? core::toWire(*st.behavior) : -1);
+  copyBounded(msg.behavior_name, st.behavior ? core::behaviorName(*st.behavior) : "");
   copyBounded(msg.step, st.step);
   msg.step_index = static_cast<std::uint8_t>(st.step_index);
   msg.step_count = static_cast<std::uint8_t>(st.step_count);
@@ -273,7 +274,7 @@ apscr_msg_RobotState toWire(const core::RobotStatus& st) {
   msg.fault_count = static_cast<std::uint8_t>(faults);
   for (std::size_t i = 0; i < faults; ++i) {
     msg.faults[i].cause = static_cast<std::uint8_t>(st.faults[i].cause);
-    copyBounded(msg.faults[i].cause_name, st.faults[i].cause_name);
+    copyBounded(msg.faults[i].cause_name, core::faultCauseName(st.faults[i].cause));
     copyBounded(msg.faults[i].detail, st.faults[i].detail);
     msg.faults[i].at_ns = st.faults[i].at_ns;
   }
@@ -324,26 +325,29 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
     if (!std::isfinite(msg.cut_x_m[i])) return std::nullopt;
   }
   // Unknown enumeration values are refused, never shown or acted on.
-  if (msg.mode >= core::RobotStatus::kModes || msg.status >= core::RobotStatus::kStatuses ||
-      msg.awaiting >= core::RobotStatus::kAwaiting || msg.behavior < -1 ||
-      msg.behavior >= core::RobotStatus::kBehaviors) {
-    return std::nullopt;
-  }
+  const auto mode = core::enumFromWire<core::Mode, core::kModeCount>(msg.mode);
+  const auto status =
+      core::enumFromWire<core::ProcedureStatus, core::kProcedureStatusCount>(msg.status);
+  const auto awaiting = core::enumFromWire<core::Awaiting, core::kAwaitingCount>(msg.awaiting);
+  const auto behavior = core::enumFromWire<core::BehaviorId, core::kBehaviorCount>(msg.behavior);
+  if (!mode || !status || !awaiting || (msg.behavior != -1 && !behavior)) return std::nullopt;
   for (std::size_t i = 0; i < msg.fault_count; ++i) {
-    if (msg.faults[i].cause >= core::RobotStatus::kFaultCauses) return std::nullopt;
+    if (!core::enumFromWire<core::FaultCause, core::kFaultCauseCount>(msg.faults[i].cause))
+      return std::nullopt;
   }
-  if (!boundedToString(msg.mode_name, st.mode_name) ||
-      !boundedToString(msg.status_name, st.status_name) ||
-      !boundedToString(msg.behavior_name, st.behavior_name) ||
-      !boundedToString(msg.step, st.step) || !boundedToString(msg.note, st.note) ||
-      !boundedToString(msg.plan_warning, st.plan_warning) ||
+  // The names beside the values are checked for their bounds and not kept: a name is what
+  // core's function says of the value.
+  std::string name;
+  if (!boundedToString(msg.mode_name, name) || !boundedToString(msg.status_name, name) ||
+      !boundedToString(msg.behavior_name, name) || !boundedToString(msg.step, st.step) ||
+      !boundedToString(msg.note, st.note) || !boundedToString(msg.plan_warning, st.plan_warning) ||
       !boundedToString(msg.sensor_health, st.sensor_health)) {
     return std::nullopt;
   }
   st.stamp_ns = msg.stamp_ns;
-  st.mode = msg.mode;
-  st.status = msg.status;
-  st.behavior = msg.behavior;
+  st.mode = *mode;
+  st.status = *status;
+  st.behavior = behavior;
   st.step_index = msg.step_index;
   st.step_count = msg.step_count;
   st.behavior_elapsed_s = msg.behavior_elapsed_s;
@@ -352,7 +356,7 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   st.cut = msg.cut;
   st.cuts = msg.cuts;
   st.cuts_done = msg.cuts_done;
-  st.awaiting = msg.awaiting;
+  st.awaiting = *awaiting;
   st.flame = msg.flame;
   st.torch_lit = msg.torch_lit;
   st.lpg_valve = msg.lpg_valve;
@@ -369,9 +373,9 @@ std::optional<core::RobotStatus> fromWire(const apscr_msg_RobotState& msg) {
   st.torch_gap_m = reading(msg.torch_gap_m);
   for (std::size_t i = 0; i < msg.fault_count; ++i) {
     core::FaultReport f;
-    f.cause = msg.faults[i].cause;
+    f.cause = static_cast<core::FaultCause>(msg.faults[i].cause);  // checked above
     f.at_ns = msg.faults[i].at_ns;
-    if (!boundedToString(msg.faults[i].cause_name, f.cause_name) ||
+    if (!boundedToString(msg.faults[i].cause_name, name) ||
         !boundedToString(msg.faults[i].detail, f.detail)) {
       return std::nullopt;
     }

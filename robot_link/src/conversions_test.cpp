@@ -151,31 +151,44 @@ TEST(WireChecks, LandmarkFixRefusesOversizeCountsAndNonFiniteNumbers) {
 
 TEST(WireChecks, RobotStateRefusesUnknownEnumerationsOversizeFaultsAndNonFiniteNumbers) {
   core::RobotStatus st;
-  st.mode = 2;
-  st.mode_name = "manual";
-  st.status = 3;
-  st.behavior = 11;
-  st.awaiting = 2;
+  st.mode = core::Mode::Manual;
+  st.status = core::ProcedureStatus::Halted;
+  st.behavior = core::BehaviorId::CheckSensorStatus4Cutting;
+  st.awaiting = core::Awaiting::ReleaseMove;
   st.control_holder = "st";
   st.drive_command_mps = 0.1;
-  st.faults.push_back({16, "behavior-failed", "edge not found", 5});
+  st.faults.push_back({core::FaultCause::BehaviorFailed, "edge not found", 5});
   st.cut_x_m = {12.0, 24.0, 36.0};
   const apscr_msg_RobotState msg = toWire(st);
   ASSERT_TRUE(fromWire(msg).has_value());
   EXPECT_EQ(fromWire(msg)->control_holder, "st");
   EXPECT_EQ(fromWire(msg)->cut_x_m, st.cut_x_m);
   EXPECT_EQ(fromWire(msg)->faults.size(), 1U);
+  // Each enumeration arrives as itself, its name beside it on the wire from core's function.
+  EXPECT_EQ(fromWire(msg)->mode, core::Mode::Manual);
+  EXPECT_EQ(fromWire(msg)->status, core::ProcedureStatus::Halted);
+  EXPECT_EQ(fromWire(msg)->behavior, core::BehaviorId::CheckSensorStatus4Cutting);
+  EXPECT_EQ(fromWire(msg)->awaiting, core::Awaiting::ReleaseMove);
+  EXPECT_EQ(fromWire(msg)->faults[0].cause, core::FaultCause::BehaviorFailed);
+  EXPECT_STREQ(msg.mode_name, "manual");
+  EXPECT_STREQ(msg.status_name, "halted");
+  EXPECT_STREQ(msg.behavior_name, "CheckSensorStatus4Cutting");
+  EXPECT_STREQ(msg.faults[0].cause_name, "behavior-failed");
+  st.behavior.reset();
+  EXPECT_EQ(toWire(st).behavior, -1);
+  EXPECT_STREQ(toWire(st).behavior_name, "");
+  EXPECT_FALSE(fromWire(toWire(st))->behavior.has_value());
   const auto refused = [&](auto&& spoil) {
     auto bad = std::make_unique<apscr_msg_RobotState>(msg);
     spoil(*bad);
     return !fromWire(*bad).has_value();
   };
-  EXPECT_TRUE(refused([](auto& m) { m.mode = core::RobotStatus::kModes; }));
-  EXPECT_TRUE(refused([](auto& m) { m.status = core::RobotStatus::kStatuses; }));
-  EXPECT_TRUE(refused([](auto& m) { m.awaiting = core::RobotStatus::kAwaiting; }));
-  EXPECT_TRUE(refused([](auto& m) { m.behavior = core::RobotStatus::kBehaviors; }));
+  EXPECT_TRUE(refused([](auto& m) { m.mode = core::kModeCount; }));
+  EXPECT_TRUE(refused([](auto& m) { m.status = core::kProcedureStatusCount; }));
+  EXPECT_TRUE(refused([](auto& m) { m.awaiting = core::kAwaitingCount; }));
+  EXPECT_TRUE(refused([](auto& m) { m.behavior = core::kBehaviorCount; }));
   EXPECT_TRUE(refused([](auto& m) { m.behavior = -2; }));
-  EXPECT_TRUE(refused([](auto& m) { m.faults[0].cause = core::RobotStatus::kFaultCauses; }));
+  EXPECT_TRUE(refused([](auto& m) { m.faults[0].cause = core::kFaultCauseCount; }));
   EXPECT_TRUE(refused([](auto& m) { m.fault_count = 9; }));
   EXPECT_TRUE(refused([](auto& m) { m.oxygen_setpoint_bar = kNaN; }));
   EXPECT_TRUE(refused([](auto& m) { m.drive_command_mps = kInf; }));
@@ -488,8 +501,7 @@ std::size_t reviewedStates(const std::string& idl, std::vector<std::uint8_t> sta
 
 TEST(OldRecordings, AStateFromBeforeTheMovePolicyIsStillRead) {
   core::RobotStatus st;
-  st.mode_name = "autonomous";
-  st.mode = 1;
+  st.mode = core::Mode::Autonomous;
   st.positioning = "fused pose";
   st.position_m = 12.5;
   const apscr_msg_RobotState msg = toWire(st);

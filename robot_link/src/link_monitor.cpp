@@ -32,7 +32,8 @@ json poseJson(const core::Pose2WithCovariance& p) {
 json stateJson(const core::RobotStatus& st) {
   json faults = json::array();
   for (const auto& f : st.faults) {
-    faults.push_back({{"cause", f.cause_name}, {"detail", f.detail}, {"at_ns", f.at_ns}});
+    faults.push_back(
+        {{"cause", core::faultCauseName(f.cause)}, {"detail", f.detail}, {"at_ns", f.at_ns}});
   }
   json blockers = json::object();
   for (int k = 0; k < core::kCommandKindCount; ++k) {
@@ -40,9 +41,9 @@ json stateJson(const core::RobotStatus& st) {
         st.command_blockers[static_cast<std::size_t>(k)];
   }
   return {{"stamp_ns", st.stamp_ns},
-          {"mode", st.mode_name},
-          {"status", st.status_name},
-          {"behavior", st.behavior_name},
+          {"mode", core::modeName(st.mode)},
+          {"status", core::procedureStatusName(st.status)},
+          {"behavior", st.behavior ? core::behaviorName(*st.behavior) : ""},
           {"step", st.step},
           {"step_index", st.step_index},
           {"step_count", st.step_count},
@@ -52,7 +53,7 @@ json stateJson(const core::RobotStatus& st) {
           {"cut", st.cut},
           {"cuts", st.cuts},
           {"cuts_done", st.cuts_done},
-          {"awaiting", st.awaiting},
+          {"awaiting", core::toWire(st.awaiting)},
           {"note", st.note},
           {"flame", st.flame},
           {"torch_lit", st.torch_lit},

@@ -203,7 +203,7 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
   // What positions the robot: the fused pose (the simulated ceiling gives it fixes).
   EXPECT_TRUE(window_->statusSummary()->text().contains(" m by fused pose"))
       << window_->statusSummary()->text().toStdString();
-  for (int r = 0; r < core::RobotStatus::kFaultCauses; ++r) {
+  for (int r = 0; r < core::kFaultCauseCount; ++r) {
     EXPECT_EQ(safety->interlocks()->item(r, 1)->text(), "clear");
   }
   const auto command_row = [&](const QString& name) {
@@ -526,7 +526,7 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
       << window.procedureLabel()->text().toStdString();
   EXPECT_TRUE(waitFor(
       [&] {
-        return window.robotState()->behavior_name == "MovingNextCuttingPosition" &&
+        return window.robotState()->behavior == core::BehaviorId::MovingNextCuttingPosition &&
                window.robotState()->drive_command_mps > 0.05;
       },
       30000))
@@ -659,7 +659,11 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
     QTest::qWait(500);
     (void)station.sendCommand(core::CommandKind::AutonomousMode);
     ASSERT_TRUE(waitFor(
-        [&] { return station.latestState() && station.latestState()->value.mode == 1; }, 5000));
+        [&] {
+          return station.latestState() &&
+                 station.latestState()->value.mode == core::Mode::Autonomous;
+        },
+        5000));
     QTest::qWait(2000);
     (void)station.sendCommand(core::CommandKind::EmergencyStop);
     ASSERT_TRUE(waitFor(

@@ -336,11 +336,12 @@ void expectAWholeStrip(
         const std::function<bool(const core::RobotStatus&)>&, milliseconds)>& wait) {
   const auto done = wait(
       [](const core::RobotStatus& s) {
-        return s.status_name == "finished" || s.status_name == "halted" || !s.faults.empty();
+        return s.status == core::ProcedureStatus::Finished ||
+               s.status == core::ProcedureStatus::Halted || !s.faults.empty();
       },
       milliseconds(150'000));
   ASSERT_TRUE(done) << "the procedure neither finished nor stopped";
-  EXPECT_EQ(done->status_name, "finished")
+  EXPECT_EQ(done->status, core::ProcedureStatus::Finished)
       << (done->faults.empty() ? done->note : done->faults[0].detail);
   EXPECT_GE(done->cuts_done, 1);
   EXPECT_EQ(done->cuts_done, done->cuts);
@@ -369,8 +370,8 @@ TEST_F(RobotOnBoard, TheScriptedOperatorRefusesARobotThatIsNotASimulator) {
   EXPECT_NE(run.stderr_text.find("is not a simulator"), std::string::npos) << run.stderr_text;
   // Nothing was started.
   ASSERT_TRUE(station_->latestState().has_value());
-  EXPECT_EQ(station_->latestState()->value.status_name, "not started");
-  EXPECT_EQ(station_->latestState()->value.mode_name, "idle");
+  EXPECT_EQ(station_->latestState()->value.status, core::ProcedureStatus::NotStarted);
+  EXPECT_EQ(station_->latestState()->value.mode, core::Mode::Idle);
 }
 
 TEST_F(RobotOnBoard, AWholeStripIsCutThroughModbusTcp) {
@@ -395,7 +396,7 @@ TEST_F(RobotOnBoard, TheBoardVanishingMidCutLatchesAStopAndNothingReopensWhenItR
   const auto halted = waitForState([](const core::RobotStatus& s) { return !s.faults.empty(); },
                                    milliseconds(10'000));
   ASSERT_TRUE(halted);
-  EXPECT_EQ(halted->status_name, "halted");
+  EXPECT_EQ(halted->status, core::ProcedureStatus::Halted);
   const auto safe =
       board_->waitFor([](const BoardLine& l) { return l.allSafe(); }, *cutting, milliseconds(5000));
   ASSERT_TRUE(safe);
@@ -417,7 +418,7 @@ TEST_F(RobotOnBoard, TheBoardVanishingMidCutLatchesAStopAndNothingReopensWhenItR
       << "gas or spark came on again after the bus returned, without a reset";
   const auto still = station_->latestState();
   ASSERT_TRUE(still);
-  EXPECT_EQ(still->value.status_name, "halted");
+  EXPECT_EQ(still->value.status, core::ProcedureStatus::Halted);
   // Only the operator's reset and resume bring the cut back, and the board burns gas again.
   const std::size_t before = board_->count();
   (void)station_->sendCommand(core::CommandKind::Reset);

@@ -239,7 +239,8 @@ TEST_F(LinkCli, InjectStartsASimulatorFaultThatLatchesUntilAReset) {
   EXPECT_EQ(j["reason"], "estop for 0.5 s");
   const auto latched = [&] {
     const auto st = watcher.latestState();
-    return st && !st->value.faults.empty() && st->value.faults[0].cause_name == "emergency-stop";
+    return st && !st->value.faults.empty() &&
+           st->value.faults[0].cause == core::FaultCause::EmergencyStop;
   };
   ASSERT_TRUE(test::waitFor(latched, std::chrono::seconds(5)));
   // The hazard is over by itself; the fault stays latched until an operator resets it.

@@ -89,15 +89,18 @@ class OnboardProcess : public ::testing::Test {
     ASSERT_EQ(start->result, core::AckResult::Accepted) << start->reason;
     ASSERT_TRUE(waitForState(
         [](const core::RobotStatus& st) {
-          return st.behavior_name == "MovingNextCuttingPosition" && st.step_index == 1 &&
-                 st.awaiting == 0;
+          return st.behavior == core::BehaviorId::MovingNextCuttingPosition && st.step_index == 1 &&
+                 st.awaiting == core::Awaiting::Nothing;
         },
         milliseconds(15000)))
         << "the robot never drove to its first cut; it says: "
         << (station_->latestState()
-                ? station_->latestState()->value.status_name + " " +
-                      station_->latestState()->value.behavior_name + " " +
-                      station_->latestState()->value.step + " " +
+                ? std::string(core::procedureStatusName(station_->latestState()->value.status)) +
+                      " " +
+                      std::string(station_->latestState()->value.behavior
+                                      ? core::behaviorName(*station_->latestState()->value.behavior)
+                                      : "") +
+                      " " + station_->latestState()->value.step + " " +
                       station_->latestState()->value.note +
                       (station_->latestState()->value.faults.empty()
                            ? std::string()
@@ -159,15 +162,15 @@ TEST_F(OnboardProcess, RunsTheProcedureOnCommandAndPublishesItsState) {
       },
       milliseconds(5000));
   ASSERT_TRUE(idle.has_value()) << "no robot state";
-  EXPECT_EQ(idle->mode_name, "idle");
-  EXPECT_EQ(idle->status_name, "not started");
+  EXPECT_EQ(idle->mode, core::Mode::Idle);
+  EXPECT_EQ(idle->status, core::ProcedureStatus::NotStarted);
   EXPECT_TRUE(idle->command_blockers[static_cast<int>(core::CommandKind::AutonomousMode)].empty());
   EXPECT_FALSE(idle->command_blockers[static_cast<int>(core::CommandKind::MovingForward)].empty());
   const double x0 = station_->latestPose()->pose.pose.x_m;
   startAndDriveToTheFirstCut();
   const auto driving = waitForState(
       [](const core::RobotStatus& st) {
-        return st.behavior_name == "MovingNextCuttingPosition" && st.step_index == 1;
+        return st.behavior == core::BehaviorId::MovingNextCuttingPosition && st.step_index == 1;
       },
       milliseconds(3000));
   ASSERT_TRUE(driving.has_value());
@@ -184,7 +187,7 @@ TEST_F(OnboardProcess, RunsTheProcedureOnCommandAndPublishesItsState) {
     (void)late.waitForUpdate(late.updateCount(), milliseconds(50));
   }
   ASSERT_TRUE(late.latestState().has_value());
-  EXPECT_EQ(late.latestState()->value.mode_name, "autonomous");
+  EXPECT_EQ(late.latestState()->value.mode, core::Mode::Autonomous);
 }
 
 // The emergency stop is answered as it arrives (not at the next loop iteration) and latches.
@@ -199,12 +202,12 @@ TEST_F(OnboardProcess, EmergencyStopLatchesAtOnceAndOnlyAResetClearsIt) {
   EXPECT_NE(stop->first.reason.find("latched"), std::string::npos) << stop->first.reason;
   const auto stopped = waitForState(
       [](const auto& st) {
-        return !st.faults.empty() && st.faults[0].cause_name == "emergency-stop" &&
+        return !st.faults.empty() && st.faults[0].cause == core::FaultCause::EmergencyStop &&
                st.drive_command_mps == 0.0;
       },
       milliseconds(2000));
   ASSERT_TRUE(stopped.has_value());
-  EXPECT_EQ(stopped->status_name, "halted");
+  EXPECT_EQ(stopped->status, core::ProcedureStatus::Halted);
   std::this_thread::sleep_for(milliseconds(500));  // nothing restarts by itself
   EXPECT_EQ(station_->latestState()->value.drive_command_mps, 0.0);
   EXPECT_FALSE(station_->latestState()->value.faults.empty());
@@ -361,7 +364,7 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   ASSERT_TRUE(observer->latestState().has_value());
   ASSERT_FALSE(observer->latestState()->value.faults.empty())
       << "another station's heartbeats kept the holder's link up";
-  EXPECT_EQ(observer->latestState()->value.faults[0].cause_name, "link-lost");
+  EXPECT_EQ(observer->latestState()->value.faults[0].cause, core::FaultCause::LinkLost);
   EXPECT_EQ(observer->latestState()->value.control_holder, me);
   const auto answer = [&](core::CommandKind kind) {
     const core::OperatorCommand sent = observer->sendCommand(kind);
@@ -420,7 +423,7 @@ TEST_F(OnboardProcess, TeleopDrivesOnlyWhileTheDeadmanIsHeldAndEveryWayOfLetting
   EXPECT_EQ(after.drive_command_mps, 0.0);
   EXPECT_FALSE(after.torch_lit);
   ASSERT_FALSE(after.faults.empty());
-  EXPECT_EQ(after.faults[0].cause_name, "link-lost");
+  EXPECT_EQ(after.faults[0].cause, core::FaultCause::LinkLost);
   EXPECT_TRUE(onboard_->running());
 }
 

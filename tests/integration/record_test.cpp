@@ -491,7 +491,7 @@ TEST_F(RecordCli, AReplayPublishesWhatTheRobotSentWithItsTimingAndNeverTheComman
   ASSERT_TRUE(last.sensor_health.has_value());
   EXPECT_EQ(last.sensor_health->value.sensors.size(), 27u);
   EXPECT_FALSE(none.frame_sample.has_value());
-  EXPECT_EQ(last.state->value.mode_name, "idle");
+  EXPECT_EQ(last.state->value.mode, core::Mode::Idle);
   // The newest state before the end: the robot publishes ten a second.
   EXPECT_LE(last.state->received, link::SessionReview::steadyOf((*review)->end()));
   EXPECT_GE(last.state->received, link::SessionReview::steadyOf((*review)->end() - 300'000'000));

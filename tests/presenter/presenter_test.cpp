@@ -51,7 +51,11 @@ class Presenter : public ::testing::Test {
     (void)station.sendCommand(core::CommandKind::AutonomousMode, &written);
     ASSERT_TRUE(written.ok()) << written.message();
     ASSERT_TRUE(test::waitFor(
-        [&] { return station.latestState() && station.latestState()->value.mode == 1; }, 5s));
+        [&] {
+          return station.latestState() &&
+                 station.latestState()->value.mode == core::Mode::Autonomous;
+        },
+        5s));
     std::this_thread::sleep_for(1500ms);
     (void)station.sendCommand(core::CommandKind::EmergencyStop, &written);
     ASSERT_TRUE(written.ok()) << written.message();

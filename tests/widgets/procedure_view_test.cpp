@@ -7,9 +7,9 @@ namespace {
 
 core::RobotStatus waitingForTheMovesRelease() {
   core::RobotStatus s;
-  s.mode_name = "autonomous";
-  s.status_name = "running";
-  s.behavior_name = "MovingNextCuttingPosition";
+  s.mode = core::Mode::Autonomous;
+  s.status = core::ProcedureStatus::Running;
+  s.behavior = core::BehaviorId::MovingNextCuttingPosition;
   s.step = "release of the move (confirm each move only)";
   s.step_index = 0;
   s.step_count = 2;
@@ -17,7 +17,7 @@ core::RobotStatus waitingForTheMovesRelease() {
   s.step_timeout_s = -1.0;
   s.cut = 2;
   s.cuts = 3;
-  s.awaiting = 2;
+  s.awaiting = core::Awaiting::ReleaseMove;
   for (auto& b : s.command_blockers) b = "not now";
   s.command_blockers[static_cast<int>(core::CommandKind::ReleaseMove)].clear();
   return s;
@@ -44,10 +44,10 @@ TEST(ProcedureText, SaysTheCutTheBehaviorTheStepItsTimerAndWhatTheRobotWaitsFor)
   EXPECT_NE(text.find("12 s"), std::string::npos) << text;
   EXPECT_NE(text.find("RELEASE THE MOVE"), std::string::npos) << text;
   EXPECT_EQ(text.find("MOVING FORWARD"), std::string::npos) << text;
-  s.awaiting = 1;  // after preheat: the source's Moving Forward
+  s.awaiting = core::Awaiting::MovingForward;  // after preheat: the source's Moving Forward
   EXPECT_NE(procedureText(s).find("PREHEAT OK? MOVING FORWARD"), std::string::npos)
       << procedureText(s);
-  s.awaiting = 0;
+  s.awaiting = core::Awaiting::Nothing;
   s.step_timeout_s = 60.0;
   EXPECT_NE(procedureText(s).find("12 / 60 s"), std::string::npos) << procedureText(s);
   EXPECT_EQ(procedureText(s).find("MOVING FORWARD"), std::string::npos);
@@ -57,8 +57,8 @@ TEST(ProcedureText, SaysTheCutTheBehaviorTheStepItsTimerAndWhatTheRobotWaitsFor)
 TEST(SafetyText, ListsEveryLatchedFaultWithItsCause) {
   core::RobotStatus s;
   EXPECT_EQ(safetyText(s).rfind("Safe", 0), 0u);
-  s.faults.push_back({1, "flame-lost", "flame lost while the gas valves are open", 0});
-  s.faults.push_back({8, "link-lost", "station heartbeat lost", 0});
+  s.faults.push_back({core::FaultCause::FlameLost, "flame lost while the gas valves are open", 0});
+  s.faults.push_back({core::FaultCause::LinkLost, "station heartbeat lost", 0});
   const std::string text = safetyText(s);
   EXPECT_EQ(text.rfind("FAULT", 0), 0u);
   EXPECT_NE(text.find("flame-lost: flame lost"), std::string::npos) << text;
@@ -88,8 +88,8 @@ TEST(ProcedureRows, TheStartSequenceIsDoneAndTheCutsCurrentBehaviorShowsItsStepA
   EXPECT_EQ(rows[6].state, StepState::Next);
   // A step with a timeout fills its bar; a paused one says so.
   s.step_timeout_s = 48.0;
-  s.status_name = "paused";
-  s.awaiting = 0;
+  s.status = core::ProcedureStatus::Paused;
+  s.awaiting = core::Awaiting::Nothing;
   const auto paused = procedureRows(s, kStart, kCut);
   EXPECT_NEAR(paused[5].progress, 0.25, 1e-12);
   EXPECT_NE(paused[5].detail.find("12 / 48 s) [paused]"), std::string::npos) << paused[5].detail;
@@ -97,17 +97,17 @@ TEST(ProcedureRows, TheStartSequenceIsDoneAndTheCutsCurrentBehaviorShowsItsStepA
 
 TEST(ProcedureRows, NothingIsCurrentBeforeTheStartAndEverythingIsDoneAtTheEnd) {
   core::RobotStatus s;
-  s.status_name = "not started";
+  s.status = core::ProcedureStatus::NotStarted;
   for (const ProcedureRow& r : procedureRows(s, kStart, kCut)) EXPECT_EQ(r.state, StepState::Next);
-  s.status_name = "running";
+  s.status = core::ProcedureStatus::Running;
   s.procedure_elapsed_s = 1.0;
   s.start_sequence = true;
   s.sequence_index = 1;
-  s.behavior_name = "CheckDistance10cm";
+  s.behavior = core::BehaviorId::CheckDistance10cm;
   const auto rows = procedureRows(s, kStart, kCut);
   EXPECT_EQ(rows[1].state, StepState::Current);
   EXPECT_EQ(rows[6].state, StepState::Next) << "the same behavior in the cut is not current";
-  s.status_name = "finished";
+  s.status = core::ProcedureStatus::Finished;
   for (const ProcedureRow& r : procedureRows(s, kStart, kCut)) EXPECT_EQ(r.state, StepState::Done);
 }
 

@@ -10,7 +10,7 @@ namespace {
 
 core::RobotStatus manual(const std::string& holder, bool driving = false) {
   core::RobotStatus st;
-  st.mode_name = "manual";
+  st.mode = core::Mode::Manual;
   st.control_holder = holder;
   st.deadman_held = driving;
   return st;
@@ -29,7 +29,7 @@ TEST(TeleopView, OnlyTheHolderInManualModeWithAFreshStateMayDrive) {
   faulted.faults.push_back({});
   EXPECT_FALSE(teleopView(faulted, true, true, "me").pad_enabled);
   core::RobotStatus idle;
-  idle.mode_name = "idle";
+  idle.mode = core::Mode::Idle;
   EXPECT_FALSE(teleopView(idle, true, true, "me").pad_enabled);
   EXPECT_EQ(teleopView(idle, true, true, "me").control_text,
             "Control: manual mode is off (mode idle)");

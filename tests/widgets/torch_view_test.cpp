@@ -135,7 +135,7 @@ TEST(TorchView, IgnitionAndPreheatFollowTheProcedure) {
   EXPECT_EQ(row(rows, "Flame").level, TorchLevel::Warn);
   EXPECT_EQ(row(rows, "Ignition").value, "igniter at the tip");
   s = burning();
-  s.behavior_name = "Preheating4Cutting";
+  s.behavior = core::BehaviorId::Preheating4Cutting;
   s.behavior_elapsed_s = 12.5;
   rows = torchRows(s, &h, table100mm());
   EXPECT_EQ(row(rows, "Preheat timer").value, "12.5 s");

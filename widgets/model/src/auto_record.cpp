@@ -2,9 +2,9 @@
 
 namespace apscr::widgets::model {
 
-RecordAction AutoRecord::update(std::optional<int> mode, bool recording, bool automatic,
+RecordAction AutoRecord::update(std::optional<core::Mode> mode, bool recording, bool automatic,
                                 core::SteadyTime now) {
-  const bool autonomous = mode && *mode == kAutonomous;
+  const bool autonomous = mode == core::Mode::Autonomous;
   const bool entered = autonomous && !was_autonomous_;
   if (mode) was_autonomous_ = autonomous;  // without a state, nothing is known to have changed
   if (autonomous) left_autonomous_.reset();

@@ -20,9 +20,11 @@ CommandOffer commandOffer(const std::optional<core::RobotStatus>& state, bool st
 
 std::string procedureText(const core::RobotStatus& s) {
   char line[512];
-  if (s.behavior_name.empty()) {
-    std::snprintf(line, sizeof line, "Mode %s, procedure %s%s%s", s.mode_name.c_str(),
-                  s.status_name.c_str(), s.note.empty() ? "" : ": ", s.note.c_str());
+  const std::string status(core::procedureStatusName(s.status));
+  if (!s.behavior) {
+    std::snprintf(line, sizeof line, "Mode %s, procedure %s%s%s",
+                  std::string(core::modeName(s.mode)).c_str(), status.c_str(),
+                  s.note.empty() ? "" : ": ", s.note.c_str());
     return line;
   }
   char timer[64];
@@ -31,19 +33,21 @@ std::string procedureText(const core::RobotStatus& s) {
   } else {
     std::snprintf(timer, sizeof timer, "%.0f s", s.step_elapsed_s);
   }
-  const char* waiting = s.awaiting == 1   ? "   >> PREHEAT OK? MOVING FORWARD <<"
-                        : s.awaiting == 2 ? "   >> RELEASE THE MOVE? <<"
-                                          : "";
+  const char* waiting = s.awaiting == core::Awaiting::MovingForward
+                            ? "   >> PREHEAT OK? MOVING FORWARD <<"
+                        : s.awaiting == core::Awaiting::ReleaseMove ? "   >> RELEASE THE MOVE? <<"
+                                                                    : "";
   std::snprintf(line, sizeof line, "Cut %d of %d  %s  step %d/%d: %s (%s)  [%s]%s", s.cut, s.cuts,
-                s.behavior_name.c_str(), s.step_index + 1, s.step_count, s.step.c_str(), timer,
-                s.status_name.c_str(), waiting);
+                std::string(core::behaviorName(*s.behavior)).c_str(), s.step_index + 1,
+                s.step_count, s.step.c_str(), timer, status.c_str(), waiting);
   return line;
 }
 
 std::string safetyText(const core::RobotStatus& s) {
   if (s.faults.empty()) return "Safe: no fault latched; " + s.sensor_health;
   std::string text = "FAULT";
-  for (const core::FaultReport& f : s.faults) text += "  |  " + f.cause_name + ": " + f.detail;
+  for (const core::FaultReport& f : s.faults)
+    text += "  |  " + std::string(core::faultCauseName(f.cause)) + ": " + f.detail;
   return text + "  (reset when the cause is gone)";
 }
 
@@ -70,8 +74,9 @@ std::vector<ProcedureRow> procedureRows(const core::RobotStatus& st,
                                         const std::vector<std::string>& start,
                                         const std::vector<std::string>& cut) {
   std::vector<ProcedureRow> rows;
-  const bool finished = st.status_name == "finished";
-  const bool started = st.procedure_elapsed_s >= 0.0 && st.status_name != "not started";
+  const bool finished = st.status == core::ProcedureStatus::Finished;
+  const bool started =
+      st.procedure_elapsed_s >= 0.0 && st.status != core::ProcedureStatus::NotStarted;
   const std::string cut_label = "Cut " + std::to_string(std::max(1, st.cut));
   const auto add = [&](const std::vector<std::string>& names, const std::string& label,
                        bool this_sequence, bool sequence_done) {
@@ -80,7 +85,8 @@ std::vector<ProcedureRow> procedureRows(const core::RobotStatus& st,
       const auto index = static_cast<std::size_t>(std::max(0, st.sequence_index));
       if (finished || sequence_done || (this_sequence && i < index)) {
         r.state = StepState::Done;
-      } else if (this_sequence && i == index && started && st.behavior_name == names[i]) {
+      } else if (this_sequence && i == index && started && st.behavior &&
+                 core::behaviorName(*st.behavior) == names[i]) {
         r.state = StepState::Current;
         char timer[64];
         if (st.step_timeout_s > 0.0) {
@@ -91,9 +97,12 @@ std::vector<ProcedureRow> procedureRows(const core::RobotStatus& st,
         }
         r.detail = "step " + std::to_string(st.step_index + 1) + "/" +
                    std::to_string(st.step_count) + ": " + st.step + " (" + timer + ")";
-        if (st.status_name != "running") r.detail += " [" + st.status_name + "]";
-        if (st.awaiting == 1) r.detail += " - waits for Moving Forward (preheat OK?)";
-        if (st.awaiting == 2) r.detail += " - waits for the release of the move";
+        if (st.status != core::ProcedureStatus::Running)
+          r.detail += " [" + std::string(core::procedureStatusName(st.status)) + "]";
+        if (st.awaiting == core::Awaiting::MovingForward)
+          r.detail += " - waits for Moving Forward (preheat OK?)";
+        if (st.awaiting == core::Awaiting::ReleaseMove)
+          r.detail += " - waits for the release of the move";
       }
       rows.push_back(std::move(r));
     }

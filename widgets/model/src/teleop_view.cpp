@@ -12,8 +12,9 @@ TeleopView teleopView(const std::optional<core::RobotStatus>& state, bool state_
     v.control_text = "Control: waiting for the robot's state";
     return v;
   }
-  if (state->mode_name != "manual") {
-    v.control_text = "Control: manual mode is off (mode " + state->mode_name + ")";
+  if (state->mode != core::Mode::Manual) {
+    v.control_text =
+        "Control: manual mode is off (mode " + std::string(core::modeName(state->mode)) + ")";
     return v;
   }
   v.this_station_holds = !identity.empty() && state->control_holder == identity;

@@ -33,9 +33,9 @@ const core::SensorStatus* find(const core::SensorHealth* sensors, const char* na
   return nullptr;
 }
 
-bool latched(const core::RobotStatus& st, const char* cause) {
+bool latched(const core::RobotStatus& st, core::FaultCause cause) {
   for (const core::FaultReport& f : st.faults) {
-    if (f.cause_name == cause) return true;
+    if (f.cause == cause) return true;
   }
   return false;
 }
@@ -64,7 +64,7 @@ std::vector<TorchRow> torchRows(const core::RobotStatus& st, const core::SensorH
     } else if (gas && !st.flame) {
       r.level = TorchLevel::Warn;
       r.value = "out, gas flowing (igniting?)";
-    } else if (latched(st, "flame-lost")) {
+    } else if (latched(st, core::FaultCause::FlameLost)) {
       r.level = TorchLevel::Alarm;
       r.value += " (flame loss latched)";
     }
@@ -80,7 +80,7 @@ std::vector<TorchRow> torchRows(const core::RobotStatus& st, const core::SensorH
                                     : "igniter moving";
       if (st.flame && out->value > 0.5) r.level = TorchLevel::Warn;  // left in the flame
     }
-    if (latched(st, "ignition-failed")) {
+    if (latched(st, core::FaultCause::IgnitionFailed)) {
       r.value += " (ignition failed, latched)";
       r.level = TorchLevel::Alarm;
     }
@@ -89,9 +89,9 @@ std::vector<TorchRow> torchRows(const core::RobotStatus& st, const core::SensorH
   {
     const core::SensorStatus* b = find(sensors, "backfire");
     TorchRow r{"Backfire", b == nullptr ? "-" : b->value > 0.5 ? "BACKFIRE" : "none", "none"};
-    if ((b != nullptr && b->value > 0.5) || latched(st, "backfire")) {
+    if ((b != nullptr && b->value > 0.5) || latched(st, core::FaultCause::Backfire)) {
       r.level = TorchLevel::Alarm;
-      if (latched(st, "backfire")) r.value += " (latched: gas shut)";
+      if (latched(st, core::FaultCause::Backfire)) r.value += " (latched: gas shut)";
     }
     rows.push_back(std::move(r));
   }
@@ -139,7 +139,7 @@ std::vector<TorchRow> torchRows(const core::RobotStatus& st, const core::SensorH
     rows.push_back(std::move(r));
   }
   {
-    const bool preheating = st.behavior_name == "Preheating4Cutting";
+    const bool preheating = st.behavior == core::BehaviorId::Preheating4Cutting;
     TorchRow r{"Preheat timer", preheating ? fmt("%.1f s", st.behavior_elapsed_s) : "-",
                target ? fmt("our table %.0f s", target->preheat_s) : "-"};
     if (preheating && target && st.behavior_elapsed_s >= target->preheat_s) {

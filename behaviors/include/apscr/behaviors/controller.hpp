@@ -4,6 +4,7 @@
 #include "apscr/behaviors/procedure.hpp"
 #include "apscr/behaviors/safety_supervisor.hpp"
 #include "apscr/core/commands.hpp"
+#include "apscr/core/robot_enums.hpp"
 
 #include <array>
 #include <optional>
@@ -12,26 +13,11 @@
 
 namespace apscr::behaviors {
 
-/// The controller's modes. Per mode (the lifecycle contract, robot_link/README.md): what is
-/// honoured and whether the torch may ignite.
-enum class Mode : std::uint8_t {
-  Idle = 0,        ///< nothing runs; the torch is off; autonomous-mode or manual-mode start
-  Autonomous = 1,  ///< the cutting procedure runs; the torch may ignite (through the supervisor)
-  Manual = 2,      ///< teleoperation of base and boom within limits; the torch never ignites
-};
-[[nodiscard]] std::string_view modeName(Mode mode);
-
-/// Where the autonomous procedure stands.
-enum class ProcedureStatus : std::uint8_t {
-  NotStarted = 0,
-  Running = 1,
-  Paused = 2,    ///< by the operator, during travel or alignment only
-  Halted = 3,    ///< stopped by a fault; needs reset, then resume
-  Aborted = 4,   ///< by the operator; the torch is out
-  Finished = 5,  ///< every cut of the plan is done
-  Refused = 6,   ///< the strip cannot be cut (too thick); nothing was ignited
-};
-[[nodiscard]] std::string_view procedureStatusName(ProcedureStatus status);
+// The modes and the procedure's status are core's (shared with the link and the station).
+using core::Mode;
+using core::modeName;
+using core::ProcedureStatus;
+using core::procedureStatusName;
 
 /// Settings of the controller.
 struct ControllerOptions {

@@ -3,6 +3,7 @@
 #include "apscr/behaviors/cut_plan.hpp"
 #include "apscr/behaviors/cutting_tables.hpp"
 #include "apscr/behaviors/hardware.hpp"
+#include "apscr/core/robot_enums.hpp"
 #include "apscr/core/time.hpp"
 
 #include <optional>
@@ -13,30 +14,14 @@
 
 namespace apscr::behaviors {
 
-/// The twelve task-achieving behaviors of the source (section 3.1). Stable wire values.
-enum class BehaviorId : std::uint8_t {
-  SelfWalkThrough = 0,
-  CheckDistance10cm = 1,
-  InitialAlignmentWithLane = 2,
-  MeasureDepthOfPoorStrip = 3,
-  SetStartingPosition4Cutting = 4,
-  SettingCuttingParameter = 5,
-  StartFiring = 6,
-  Preheating4Cutting = 7,
-  SetFinishingPosition4Cutting = 8,
-  MovingNextCuttingPosition = 9,
-  CheckSensorStatus4Navigation = 10,
-  CheckSensorStatus4Cutting = 11,
-};
-inline constexpr int kBehaviorCount = 12;
-/// The source's name without the BEHAVIOR_ prefix ("Preheating4Cutting").
-[[nodiscard]] std::string_view behaviorName(BehaviorId id);
-[[nodiscard]] std::optional<BehaviorId> parseBehaviorName(std::string_view name);
-
-/// What the robot waits for from the operator, if anything: the source's "Moving Forward"
-/// after preheat, or (with "confirm each move" on) the release of the move to the next cut.
-enum class Awaiting : std::uint8_t { Nothing = 0, MovingForward = 1, ReleaseMove = 2 };
-[[nodiscard]] std::string_view awaitingName(Awaiting awaiting);
+// The twelve behaviors and what the robot awaits are core's (shared with the link and the
+// station).
+using core::Awaiting;
+using core::awaitingName;
+using core::BehaviorId;
+using core::behaviorName;
+using core::kBehaviorCount;
+using core::parseBehaviorName;
 
 /// Tuning of the procedure's behaviors and primitive actions: every constant lives here.
 struct ProcedureOptions {

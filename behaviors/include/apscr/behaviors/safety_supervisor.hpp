@@ -2,6 +2,7 @@
 
 #include "apscr/behaviors/cutting_tables.hpp"
 #include "apscr/behaviors/hardware.hpp"
+#include "apscr/core/robot_enums.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/core/time.hpp"
 
@@ -12,32 +13,10 @@
 
 namespace apscr::behaviors {
 
-/// Why the supervisor stopped the robot. Stable wire values (robot_link/README.md).
-enum class FaultCause : std::uint8_t {
-  EmergencyStop = 0,      ///< e-stop pressed: stop category 0
-  FlameLost = 1,          ///< flame gone while gas flows
-  Backfire = 2,           ///< flashback arrestor tripped
-  IgnitionFailed = 3,     ///< gas open without flame beyond the ignition window
-  Obstacle = 4,           ///< an echo inside the stopping distance in the direction of travel
-  FenceDistance = 5,      ///< guide-fence distance out of band while driving or burning
-  SensorInvalid = 6,      ///< a sensor reports itself invalid
-  SensorStale = 7,        ///< a sensor's sample is older than allowed
-  LinkLost = 8,           ///< the station's heartbeat is lost while the robot is active
-  DriveWhileLit = 9,      ///< base motion was requested while the torch is lit
-  IgnitionRefused = 10,   ///< ignition requested without both pressures in range or parameters
-  ThicknessRefused = 11,  ///< the strip is thicker than the torch can cut
-  Tilt = 12,              ///< inclinometer beyond the limit
-  StuckValve = 13,        ///< a valve's feedback disagrees with its command
-  PressureDrop = 14,      ///< gas or oxygen pressure left its range while burning
-  Timeout = 15,           ///< a primitive action ran out of time
-  BehaviorFailed = 16,    ///< a behavior could not do its job (edge not found, ...)
-  /// Too many ignition attempts on one cut: a normal reset does not clear it (abort first).
-  IgnitionLockout = 17,
-  /// The travel encoder and the fused pose disagree beyond their bound (Positioning).
-  PositionDisagreement = 18,
-};
-inline constexpr int kFaultCauseCount = 19;
-[[nodiscard]] std::string_view faultCauseName(FaultCause cause);
+// Why the supervisor stopped the robot: core's (shared with the link and the station).
+using core::FaultCause;
+using core::faultCauseName;
+using core::kFaultCauseCount;
 
 /// IEC 60204-1 stop categories: 0 removes drive power at once, 1 is a controlled stop.
 enum class StopCategory : std::uint8_t { Category0 = 0, Category1 = 1 };

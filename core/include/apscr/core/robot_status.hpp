@@ -1,7 +1,10 @@
 #pragma once
 
+#include "apscr/core/robot_enums.hpp"
+
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,32 +12,21 @@ namespace apscr::core {
 
 /// One latched fault as the station sees it.
 struct FaultReport {
-  int cause = 0;  ///< behaviors::FaultCause wire value
-  std::string cause_name;
+  FaultCause cause = FaultCause::BehaviorFailed;  ///< its name: faultCauseName(cause)
   std::string detail;
   std::int64_t at_ns = 0;
 };
 
 /// The controller's state as it goes out on the link (apscr_robot_state, 10 Hz): behavior and
-/// procedure, torch and gas, safety. Enumerations travel as their stable wire values with their
-/// names beside them, so a reader needs no table.
+/// procedure, torch and gas, safety. Enumerations are core's (robot_enums.hpp); on the wire they
+/// travel as their stable values with their names beside them, so a reader needs no table.
 struct RobotStatus {
   static constexpr std::size_t kMaxFaults = 8;
   static constexpr std::size_t kCommandKinds = 11;
-  // How many values each enumeration has (the link refuses any other; app/onboard checks these
-  // against behaviors/ at compile time).
-  static constexpr int kModes = 3;
-  static constexpr int kStatuses = 7;
-  static constexpr int kAwaiting = 3;
-  static constexpr int kBehaviors = 12;
-  static constexpr int kFaultCauses = 19;
   std::int64_t stamp_ns = 0;  ///< the robot's (plant's) clock
-  int mode = 0;               ///< behaviors::Mode
-  std::string mode_name;
-  int status = 0;  ///< behaviors::ProcedureStatus
-  std::string status_name;
-  int behavior = -1;  ///< behaviors::BehaviorId, -1 for none
-  std::string behavior_name;
+  Mode mode = Mode::Idle;
+  ProcedureStatus status = ProcedureStatus::NotStarted;
+  std::optional<BehaviorId> behavior;  ///< none between behaviors and outside the procedure
   std::string step;
   int step_index = 0;
   int step_count = 0;
@@ -44,9 +36,9 @@ struct RobotStatus {
   int cut = 0;
   int cuts = 0;
   int cuts_done = 0;
-  /// behaviors::Awaiting: 0 nothing, 1 the operator's Moving Forward after preheat, 2 the
-  /// release of the move to the next cut (confirm each move only)
-  int awaiting = 0;
+  /// The operator's Moving Forward after preheat, or the release of the move to the next cut
+  /// (confirm each move only), or nothing.
+  Awaiting awaiting = Awaiting::Nothing;
   std::string note;
   // Torch and gas.
   bool flame = false;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "apscr/core/robot_enums.hpp"
 #include "apscr/core/time.hpp"
 
 #include <chrono>
@@ -20,13 +21,12 @@ class AutoRecord {
   explicit AutoRecord(std::chrono::milliseconds linger = std::chrono::seconds(5))
       : linger_(linger) {}
 
-  /// `mode`: the robot's mode (behaviors::Mode: 1 autonomous), nullopt without a state;
+  /// `mode`: the robot's mode, nullopt without a state;
   /// `recording`: whether any recording runs now; `automatic`: whether it is ours.
-  [[nodiscard]] RecordAction update(std::optional<int> mode, bool recording, bool automatic,
+  [[nodiscard]] RecordAction update(std::optional<core::Mode> mode, bool recording, bool automatic,
                                     core::SteadyTime now);
 
  private:
-  static constexpr int kAutonomous = 1;
   std::chrono::milliseconds linger_;
   std::optional<core::SteadyTime> left_autonomous_;
   bool was_autonomous_ = false;
