@@ -1089,9 +1089,9 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
                                   {"step", QString::fromStdString(st.step)},
                                   {"step_elapsed_s", st.step_elapsed_s}};
   }
-  if (live_frame_ && camera_panel_->saveFrame(base + ".png")) {
+  if (live_frame_ns_ && camera_panel_->saveFrame(base + ".png")) {
     record["frame"] = QFileInfo(base + ".png").fileName();
-    record["frame_robot_ns"] = static_cast<qint64>(live_frame_->robot_ns);
+    record["frame_robot_ns"] = static_cast<qint64>(*live_frame_ns_);
   }
   QFile out(base + ".json");
   if (!out.open(QIODevice::WriteOnly) || out.write(QJsonDocument(record).toJson()) < 0) {
@@ -1142,6 +1142,7 @@ void MainWindow::onRefresh() {
     adoptRobotConfig();
   }
   state_ = shown.state;
+  if (!frame.reviewing && shown.frame_sample) live_frame_ns_ = shown.frame_sample->robot_ns;
 
   refreshPose(shown);
   refreshFix(shown);

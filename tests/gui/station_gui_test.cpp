@@ -365,9 +365,12 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
   EXPECT_EQ(j["command_id"].toString().toStdString(), sent->command.command_id);
   EXPECT_TRUE(j["torch"].toObject()["flame"].toBool()) << "preheating: the torch is lit";
   EXPECT_GT(j["torch"].toObject()["oxygen_bar"].toDouble(), 0.0);
+  ASSERT_TRUE(j.contains("frame")) << "the camera frame the operator saw is saved with it";
   const std::filesystem::path frame =
       std::filesystem::path(record).parent_path() / j["frame"].toString().toStdString();
-  EXPECT_TRUE(std::filesystem::exists(frame)) << frame;
+  EXPECT_EQ(frame.extension(), ".png");
+  EXPECT_TRUE(std::filesystem::is_regular_file(frame)) << frame;
+  EXPECT_GT(j["frame_robot_ns"].toDouble(), 0.0);
 }
 
 // Holds "Preheat OK: Moving Forward" for its 2 s and waits for the robot's answer.
