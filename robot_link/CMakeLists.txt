@@ -27,6 +27,7 @@ apscr_library(robot_link SOURCES
   src/foxglove_channels.cpp
   src/foxglove_log.cpp
   src/foxglove_scene.cpp
+  src/frame_fix_join.cpp
   src/frame_recording.cpp
   src/link_monitor.cpp
   src/network_report.cpp

@@ -43,6 +43,7 @@ apscr_test(localization_pipeline_test LABEL unit TIMEOUT 180 SOURCES onboard/loc
            LIBS apscr::onboard apscr::sim)
 apscr_test(estop_write_test LABEL unit SOURCES link/estop_write_test.cpp LIBS apscr::core)
 target_include_directories(estop_write_test PRIVATE ${PROJECT_SOURCE_DIR}/robot_link/src)
+apscr_test(frame_fix_join_test LABEL unit SOURCES link/frame_fix_join_test.cpp LIBS apscr::robot_link)
 apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp onboard/cpu_budget_test.cpp
            LIBS apscr::onboard)
 apscr_test(aravis_camera_test LABEL integration TIMEOUT 120 SOURCES cameras/aravis_camera_test.cpp

@@ -93,14 +93,18 @@ void CameraPanel::show(const std::optional<link::FrameSample>& frame,
                        const std::optional<core::Received<core::LocalizationFix>>& fix,
                        const std::optional<link::RgbdPreviewSample>& preview, core::SteadyTime now,
                        const std::set<int>& known_ids) {
+  // The detections made from this very frame (the link joins them); until they arrive, the
+  // newest fix, said to be another frame's.
+  const core::LocalizationFix* drawn =
+      frame && frame->fix ? &*frame->fix : (fix ? &fix->value : nullptr);
   const bool new_frame = frame && frame->robot_ns != frame_ns_;
-  const bool new_fix = fix && fix->value.robot_ns != fix_ns_;
+  const bool new_fix = drawn != nullptr && drawn->robot_ns != fix_ns_;
   if (frame && (new_frame || new_fix || known_ids.size() != known_count_)) {
     frame_ns_ = frame->robot_ns;
     known_count_ = known_ids.size();
-    if (fix) {
-      fix_ = fix->value;
-      fix_ns_ = fix->value.robot_ns;
+    if (drawn != nullptr) {
+      fix_ = *drawn;
+      fix_ns_ = drawn->robot_ns;
     }
     QImage image(frame->width, frame->height, QImage::Format_Grayscale8);
     for (int y = 0; y < frame->height; ++y) {
@@ -108,16 +112,18 @@ void CameraPanel::show(const std::optional<link::FrameSample>& frame,
                   image.scanLine(y));
     }
     widgets::model::CameraOverlay overlay =
-        fix ? widgets::model::cameraOverlay(fix_, frame->downscale, frame->robot_ns,
+        drawn != nullptr
+            ? widgets::model::cameraOverlay(fix_, frame->downscale, frame->robot_ns,
                                             [&](int id) { return known_ids.count(id) > 0; })
             : widgets::model::CameraOverlay{};
     const widgets::model::IrQuality q = widgets::model::irQuality(
-        frame->pixels.data(), frame->width, frame->height, fix ? &fix_ : nullptr);
+        frame->pixels.data(), frame->width, frame->height, drawn != nullptr ? &fix_ : nullptr);
     quality_->setText(QString::fromStdString("IR quality: " + q.text +
                                              (q.warning.empty() ? "" : "\n" + q.warning)));
     quality_->setStyleSheet(qualityStyle(q.level));
     stages_->setText(
-        fix ? QString::fromStdString(overlay.status +
+        drawn != nullptr
+            ? QString::fromStdString(overlay.status +
                                      (overlay.same_frame ? "" : " (newest fix, another frame)") +
                                      "\nDetector: " + overlay.stages)
             : QString("Detector: no fix yet"));

@@ -41,6 +41,8 @@ class CameraPanel : public QWidget {
   /// detections drawn as `<path without .png>-overlay.png`; false (the reason in the status
   /// line) when there is no frame or a file cannot be written.
   bool saveFrame(const QString& path);
+  /// The robot's stamp of the frame shown (-1 before any), the one saveFrame writes.
+  [[nodiscard]] std::int64_t frameStamp() const { return frame_ns_; }
   /// Where Save frame... proposes to save (a folder; empty: the working directory).
   void setSaveFolder(const QString& folder) { save_folder_ = folder; }
 

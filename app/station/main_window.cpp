@@ -101,8 +101,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
       config_(config),
       options_(std::move(options)),
       link_(std::make_unique<link::StationLink>(config)),
-      presenter_(
-          std::make_unique<presenter::StationPresenter>(*link_, link::StationLink::systemClock())) {
+      presenter_(std::make_unique<presenter::StationPresenter>(*link_)) {
   setWindowTitle("APSCR station");
   CentralParts parts;
   parts.central = new QWidget(this);
@@ -894,9 +893,15 @@ void MainWindow::showReview() {
                      .arg(QString::fromStdString(name))
                      .arg(QString::fromStdString(review->positionText()))
                      .arg(review->playing() ? "" : " · paused");
-  if (!review->indexError().empty()) {
-    text += QString(" · its events could not be read: %1")
-                .arg(QString::fromStdString(review->indexError()));
+  if (review->indexFailed()) {
+    const QString why = QString("its events could not be read: %1")
+                            .arg(QString::fromStdString(review->indexError()));
+    text += " · " + why;
+    if (!review_events_shown_) {  // the list says it too, once
+      review_events_->clear();
+      review_events_->addItem(why);
+      review_events_shown_ = true;
+    }
   } else if (!review->indexed()) {
     text += QString(" · reading the events %1 %")
                 .arg(static_cast<int>(review->indexProgress() * 100.0));
@@ -1089,9 +1094,9 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
                                   {"step", QString::fromStdString(st.step)},
                                   {"step_elapsed_s", st.step_elapsed_s}};
   }
-  if (live_frame_ns_ && camera_panel_->saveFrame(base + ".png")) {
+  if (camera_panel_->saveFrame(base + ".png")) {  // the frame shown, live (commands are)
     record["frame"] = QFileInfo(base + ".png").fileName();
-    record["frame_robot_ns"] = static_cast<qint64>(*live_frame_ns_);
+    record["frame_robot_ns"] = static_cast<qint64>(camera_panel_->frameStamp());
   }
   QFile out(base + ".json");
   if (!out.open(QIODevice::WriteOnly) || out.write(QJsonDocument(record).toJson()) < 0) {
@@ -1142,7 +1147,6 @@ void MainWindow::onRefresh() {
     adoptRobotConfig();
   }
   state_ = shown.state;
-  if (!frame.reviewing && shown.frame_sample) live_frame_ns_ = shown.frame_sample->robot_ns;
 
   refreshPose(shown);
   refreshFix(shown);

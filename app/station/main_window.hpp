@@ -378,10 +378,9 @@ class MainWindow : public QMainWindow {
   core::SteadyTime plotted_pose_{};
   core::SteadyTime plotted_fix_{};
   QLabel* status_summary_ = nullptr;
-  QByteArray default_layout_;  ///< the docks as first placed, for View > Reset layout
-  std::set<int> known_ids_;    ///< the landmark map's IDs (the camera panel's known / unknown)
-  std::optional<std::int64_t> live_frame_ns_;  ///< the live camera frame shown (its robot stamp)
-  bool robot_landmarks_ = false;               ///< the map shows the robot's own landmark map
+  QByteArray default_layout_;     ///< the docks as first placed, for View > Reset layout
+  std::set<int> known_ids_;       ///< the landmark map's IDs (the camera panel's known / unknown)
+  bool robot_landmarks_ = false;  ///< the map shows the robot's own landmark map
   QLabel* command_label_ = nullptr;
   QPushButton* release_move_ = nullptr;
   QLabel* move_policy_label_ = nullptr;

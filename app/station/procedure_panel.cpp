@@ -13,10 +13,8 @@
 namespace apscr::app {
 
 ProcedurePanel::ProcedurePanel(QWidget* parent) : QWidget(parent) {
-  for (const behaviors::BehaviorId b : behaviors::startSequence())
-    start_.emplace_back(behaviors::behaviorName(b));
-  for (const behaviors::BehaviorId b : behaviors::cutSequence())
-    cut_.emplace_back(behaviors::behaviorName(b));
+  for (const behaviors::BehaviorId b : behaviors::startSequence()) start_.push_back(b);
+  for (const behaviors::BehaviorId b : behaviors::cutSequence()) cut_.push_back(b);
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
   plan_ = summaryLabel("Cut plan: waiting for the robot's state", this);

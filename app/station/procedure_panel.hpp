@@ -28,8 +28,8 @@ class ProcedurePanel : public QWidget {
   [[nodiscard]] QProgressBar* stepProgress() const { return progress_; }
 
  private:
-  std::vector<std::string> start_;
-  std::vector<std::string> cut_;
+  std::vector<core::BehaviorId> start_;
+  std::vector<core::BehaviorId> cut_;
   QLabel* plan_ = nullptr;
   QTableWidget* steps_ = nullptr;
   QProgressBar* progress_ = nullptr;

@@ -31,7 +31,7 @@ void SafetyPanel::show(const std::optional<core::RobotStatus>& state, bool fresh
   std::string key = std::string(fresh ? "f" : "s") + (link_up ? "u" : "d");
   if (state) {
     for (const core::FaultReport& f : state->faults)
-      key += "|" + std::to_string(core::toWire(f.cause)) + f.detail;
+      key += "|" + std::to_string(core::toWire(f.cause)) + "|" + f.detail;
     for (const std::string& b : state->command_blockers) key += "|" + b;
     key += "|" + std::to_string(core::toWire(state->mode));
   }

@@ -45,9 +45,11 @@ ReviewPlayback::~ReviewPlayback() {
 }
 
 void ReviewPlayback::adoptIndex() {
-  if (adopted_ || !index_error_.empty() || !done_.load(std::memory_order_acquire)) return;
+  if (adopted_ || index_failed_ || !done_.load(std::memory_order_acquire)) return;
   if (!index_status_.ok()) {
-    index_error_ = index_status_.message();
+    index_failed_ = true;
+    index_error_ = index_status_.message().empty() ? std::string("the reading failed")
+                                                   : index_status_.message();
     return;
   }
   events_ = review_->events();

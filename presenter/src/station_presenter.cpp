@@ -4,8 +4,8 @@
 
 namespace apscr::presenter {
 
-StationPresenter::StationPresenter(const link::StationLink& link, const core::Clock& clock)
-    : link_(link), clock_(clock), started_(clock.now()), live_(link) {}
+StationPresenter::StationPresenter(const link::StationLink& link)
+    : link_(link), clock_(link.clock()), started_(clock_.now()), live_(link) {}
 
 core::Status StationPresenter::openReview(const std::string& path) {
   auto opened = ReviewPlayback::open(path, clock_);
@@ -24,11 +24,15 @@ StationFrame StationPresenter::refresh() {
       f.live_now, started_,
       heartbeat ? std::optional<core::SteadyTime>(heartbeat->received) : std::nullopt,
       heartbeat && heartbeat->replay);
-  f.live_state = link_.latestState();
-  f.live_fresh = f.live_state && f.live_now - f.live_state->received < SessionFrame::kStateFresh;
   f.reviewing = review_ != nullptr;
-  SessionSource& source = review_ != nullptr ? static_cast<SessionSource&>(*review_) : live_;
-  f.shown = source.take(f.live_now);
+  if (review_ != nullptr) {
+    f.shown = review_->take(f.live_now);
+    f.live_state = link_.latestState();
+  } else {
+    f.shown = live_.take(f.live_now);
+    f.live_state = f.shown.state;  // one read: the panels and the live state are one sample
+  }
+  f.live_fresh = f.live_state && f.live_now - f.live_state->received < SessionFrame::kStateFresh;
   return f;
 }
 

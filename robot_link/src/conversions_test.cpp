@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -174,6 +175,15 @@ TEST(WireChecks, RobotStateRefusesUnknownEnumerationsOversizeFaultsAndNonFiniteN
   EXPECT_STREQ(msg.status_name, "halted");
   EXPECT_STREQ(msg.behavior_name, "CheckSensorStatus4Cutting");
   EXPECT_STREQ(msg.faults[0].cause_name, "behavior-failed");
+  // A name on the wire is never what the value means: "manual" beside the value of idle reads
+  // as idle (teleoperation once went by the name).
+  {
+    auto spoofed = std::make_unique<apscr_msg_RobotState>(msg);
+    spoofed->mode = static_cast<std::uint8_t>(core::Mode::Idle);
+    std::snprintf(spoofed->mode_name, sizeof spoofed->mode_name, "%s", "manual");
+    ASSERT_TRUE(fromWire(*spoofed).has_value());
+    EXPECT_EQ(fromWire(*spoofed)->mode, core::Mode::Idle);
+  }
   st.behavior.reset();
   EXPECT_EQ(toWire(st).behavior, -1);
   EXPECT_STREQ(toWire(st).behavior_name, "");

@@ -1,4 +1,5 @@
 #include "apscr/link/session_review.hpp"
+#include "apscr/link/frame_fix_join.hpp"
 
 #include "apscr/core/robot_events.hpp"
 #include "apscr/recording/mcap_reader.hpp"
@@ -172,6 +173,7 @@ ReviewSnapshot SessionReview::at(TimeNs t) const {
     bool seen = false;
   };
   Newest frame, preview, health;
+  FrameFixJoin frame_fixes;  // the fixes of the look-back, for the frame's own
   // discarded: opening the review indexed the file and reported its damage and undecodable messages
   // (damage()); a snapshot shows what is intact.
   (void)impl_->reader.readMessages(
@@ -187,8 +189,10 @@ ReviewSnapshot SessionReview::at(TimeNs t) const {
           keep->at = m.log_time;
           keep->seen = true;
         }
-        // discarded: an undecodable message was counted in damage() when the file was opened.
-        (void)impl_->apply(*topic, m, s, scratch);
+        // An undecodable message was counted in damage() when the file was opened: nothing of
+        // it is kept.
+        if (impl_->apply(*topic, m, s, scratch) && *topic == detail::Topic::LandmarkFix)
+          frame_fixes.addFix(s.fix->value);
         return true;
       });
   if (frame.seen) {
@@ -196,6 +200,7 @@ ReviewSnapshot SessionReview::at(TimeNs t) const {
     if (detail::decodeCdrAs(detail::topicDescriptor(detail::Topic::CameraFrame), frame.bytes, *msg,
                             scratch)) {
       s.frame_sample = detail::frameFromWire(*msg, steadyOf(frame.at));
+      if (s.frame_sample) s.frame_sample->fix = frame_fixes.fixOf(s.frame_sample->robot_ns);
     }
   }
   if (preview.seen) {

@@ -1,4 +1,5 @@
 #include "apscr/link/station_link.hpp"
+#include "apscr/link/frame_fix_join.hpp"
 
 #include "conversions.hpp"
 #include "dds_participant.hpp"
@@ -227,8 +228,17 @@ struct StationLink::Impl {
       ++received;
     });
     // discarded: as the poses' take above.
-    (void)detail::takeEach<apscr_msg_LandmarkFix, 4>(fix_reader,
-                                                     keepNewest(latest_fix, &counters.fixes));
+    (void)detail::takeEach<apscr_msg_LandmarkFix, 4>(
+        fix_reader, [&, keep = keepNewest(latest_fix, &counters.fixes)](const auto& msg) {
+          const std::uint64_t before = counters.fixes;
+          keep(msg);
+          if (counters.fixes == before) return;  // refused by the field checks
+          // The frame's own fix: a frame that came first gets it now.
+          frame_fixes.addFix(latest_fix->value);
+          if (latest_frame && !latest_frame->fix &&
+              latest_frame->robot_ns == latest_fix->value.robot_ns)
+            latest_frame->fix = latest_fix->value;
+        });
     // discarded: as the poses' take above.
     (void)detail::takeEach<apscr_msg_CommandAck>(ack_reader, [&](const apscr_msg_CommandAck& msg) {
       auto ack = detail::fromWire(msg);
@@ -326,6 +336,7 @@ struct StationLink::Impl {
           ++counters.dropped_bad;
           continue;
         }
+        f->fix = frame_fixes.fixOf(f->robot_ns);
         latest_frame = std::move(*f);
         ++received;
       }
@@ -396,6 +407,7 @@ struct StationLink::Impl {
   std::optional<RgbdPreviewSample> latest_preview;
   std::optional<core::Received<core::SensorHealth>> latest_health;
   std::optional<FrameSample> latest_frame;
+  FrameFixJoin frame_fixes;  ///< the fixes kept for their frames
   LinkCounters counters;
   std::uint64_t update_count = 0;
 
@@ -576,6 +588,8 @@ std::optional<PoseSample> StationLink::latestPose() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->latest_pose;
 }
+
+const core::Clock& StationLink::clock() const { return impl_->clock; }
 
 std::optional<core::Received<core::LocalizationFix>> StationLink::latestFix() const {
   std::lock_guard lock(impl_->mutex);

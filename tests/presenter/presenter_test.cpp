@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -76,7 +77,7 @@ class Presenter : public ::testing::Test {
     return test::waitFor(
         [&] {
           (void)playback.take({});
-          return playback.indexed() || !playback.indexError().empty();
+          return playback.indexed() || playback.indexFailed();
         },
         20s);
   }
@@ -150,6 +151,10 @@ TEST_F(Presenter, AReviewedFrameIsTheRecordingAtThePositionWithItsOwnAges) {
   EXPECT_GT(f.state->received, f.now - 300ms);
   EXPECT_TRUE(f.fresh()) << "a state of the recording is as fresh as it was then";
   EXPECT_LE(f.pose->received, f.now);
+  // The camera frame comes with the fix made from it (joined by the robot's stamp).
+  ASSERT_TRUE(f.frame_sample.has_value());
+  ASSERT_TRUE(f.frame_sample->fix.has_value()) << "the frame's own fix is in the recording";
+  EXPECT_EQ(f.frame_sample->fix->robot_ns, f.frame_sample->robot_ns);
   // At the end the emergency stop's fault is latched; the frame at the start has nothing yet.
   playback->seek(playback->end());
   const SessionFrame last = playback->take({});
@@ -166,7 +171,7 @@ TEST_F(Presenter, TheEventsAreReadInTheBackgroundAndNextEventJumpsToThem) {
   EXPECT_FALSE(playback->nextEvent()) << "no event is known before they are read";
   EXPECT_EQ(playback->position(), playback->start());
   ASSERT_TRUE(waitIndexed(*playback)) << "the events were not read within 20 s";
-  ASSERT_TRUE(playback->indexError().empty()) << playback->indexError();
+  ASSERT_FALSE(playback->indexFailed()) << playback->indexError();
   EXPECT_EQ(playback->indexProgress(), 1.0);
   ASSERT_FALSE(playback->events().empty());
   EXPECT_EQ(playback->timeline().events().size(), playback->events().size());
@@ -205,9 +210,11 @@ TEST_F(Presenter, TheEventsAreReadInTheBackgroundAndNextEventJumpsToThem) {
   EXPECT_EQ(playback->pathPointsShown(), playback->robotPath().size());
 }
 
-TEST_F(Presenter, ClosingAReviewWhileItsEventsAreReadStopsTheReading) {
-  // Many opens closed at once: each destructor cancels and joins its reading thread (a hang
-  // here is the test's timeout; a use after free, the sanitizer's report).
+TEST_F(Presenter, AReviewClosedAtOnceJoinsItsReadingThread) {
+  // Many opens closed at once, most while their events are still read: each destructor
+  // cancels and joins its reading thread (an unjoined thread ends the program; a use after
+  // free is the sanitizer's report). The recording is short, so this does not show that the
+  // cancel itself is heeded: SessionReview's own tests do.
   core::ManualClock clock;
   for (int i = 0; i < 20; ++i) {
     auto playback = open(clock);
@@ -222,7 +229,7 @@ TEST_F(Presenter, TheLiveLinkAndAReviewAreShownThroughOnePresenter) {
   args.insert(args.begin(), "--sim");
   test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
   link::StationLink link(config);
-  StationPresenter presenter(link, link::StationLink::systemClock());
+  StationPresenter presenter(link);
 
   StationFrame live;
   ASSERT_TRUE(test::waitFor(
@@ -238,6 +245,20 @@ TEST_F(Presenter, TheLiveLinkAndAReviewAreShownThroughOnePresenter) {
   EXPECT_TRUE(live.shown.fresh());
   EXPECT_TRUE(live.live_fresh);
   EXPECT_EQ(live.shown.state->received, live.live_state->received);
+  // Live, each frame comes with the fix made from it, never a newer one's (fixes come at the
+  // camera's rate, frames at most 10 Hz).
+  std::set<std::int64_t> joined;  // frames seen with their own fix
+  ASSERT_TRUE(test::waitFor(
+      [&] {
+        const StationFrame f = presenter.refresh();
+        if (f.shown.frame_sample && f.shown.frame_sample->fix) {
+          EXPECT_EQ(f.shown.frame_sample->fix->robot_ns, f.shown.frame_sample->robot_ns);
+          joined.insert(f.shown.frame_sample->robot_ns);
+        }
+        return joined.size() >= 5;
+      },
+      10s))
+      << joined.size() << " frames came with their own fix";
 
   // A file that cannot be read is refused by name, and the live robot stays shown.
   const core::Status refused = presenter.openReview((*scratch_ / "missing.mcap").string());

@@ -65,10 +65,13 @@ TEST(SafetyText, ListsEveryLatchedFaultWithItsCause) {
   EXPECT_NE(text.find("link-lost"), std::string::npos) << text;
 }
 
-const std::vector<std::string> kStart = {"SelfWalkThrough", "CheckDistance10cm",
-                                         "InitialAlignmentWithLane", "MeasureDepthOfPoorStrip"};
-const std::vector<std::string> kCut = {"CheckSensorStatus4Navigation", "MovingNextCuttingPosition",
-                                       "CheckDistance10cm", "Preheating4Cutting"};
+using core::BehaviorId;
+const std::vector<BehaviorId> kStart = {BehaviorId::SelfWalkThrough, BehaviorId::CheckDistance10cm,
+                                        BehaviorId::InitialAlignmentWithLane,
+                                        BehaviorId::MeasureDepthOfPoorStrip};
+const std::vector<BehaviorId> kCut = {
+    BehaviorId::CheckSensorStatus4Navigation, BehaviorId::MovingNextCuttingPosition,
+    BehaviorId::CheckDistance10cm, BehaviorId::Preheating4Cutting};
 
 TEST(ProcedureRows, TheStartSequenceIsDoneAndTheCutsCurrentBehaviorShowsItsStepAndTimer) {
   core::RobotStatus s = waitingForTheMovesRelease();

@@ -71,22 +71,21 @@ std::string torchText(const core::RobotStatus& s) {
 }
 
 std::vector<ProcedureRow> procedureRows(const core::RobotStatus& st,
-                                        const std::vector<std::string>& start,
-                                        const std::vector<std::string>& cut) {
+                                        const std::vector<core::BehaviorId>& start,
+                                        const std::vector<core::BehaviorId>& cut) {
   std::vector<ProcedureRow> rows;
   const bool finished = st.status == core::ProcedureStatus::Finished;
   const bool started =
       st.procedure_elapsed_s >= 0.0 && st.status != core::ProcedureStatus::NotStarted;
   const std::string cut_label = "Cut " + std::to_string(std::max(1, st.cut));
-  const auto add = [&](const std::vector<std::string>& names, const std::string& label,
+  const auto add = [&](const std::vector<core::BehaviorId>& ids, const std::string& label,
                        bool this_sequence, bool sequence_done) {
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      ProcedureRow r{label, names[i], StepState::Next, {}, -1.0};
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      ProcedureRow r{label, std::string(core::behaviorName(ids[i])), StepState::Next, {}, -1.0};
       const auto index = static_cast<std::size_t>(std::max(0, st.sequence_index));
       if (finished || sequence_done || (this_sequence && i < index)) {
         r.state = StepState::Done;
-      } else if (this_sequence && i == index && started && st.behavior &&
-                 core::behaviorName(*st.behavior) == names[i]) {
+      } else if (this_sequence && i == index && started && st.behavior == ids[i]) {
         r.state = StepState::Current;
         char timer[64];
         if (st.step_timeout_s > 0.0) {

@@ -67,7 +67,8 @@ class ReviewPlayback final : public SessionSource {
   [[nodiscard]] bool indexed() const { return adopted_; }
   /// The reading's progress, 0..1.
   [[nodiscard]] double indexProgress() const { return progress_.load(); }
-  /// Why the events could not be read (empty while reading and after success).
+  /// The events could not be read (the reading ended with an error): indexError() says why.
+  [[nodiscard]] bool indexFailed() const { return index_failed_; }
   [[nodiscard]] const std::string& indexError() const { return index_error_; }
   /// The timeline: the recording's span, and its events once indexed.
   [[nodiscard]] const widgets::model::Timeline& timeline() const { return timeline_; }
@@ -104,6 +105,7 @@ class ReviewPlayback final : public SessionSource {
   std::thread indexer_;
 
   bool adopted_ = false;
+  bool index_failed_ = false;
   std::string index_error_;
   std::vector<link::ReviewEvent> events_;
   std::vector<std::pair<recording::TimeNs, core::Pose2>> path_;

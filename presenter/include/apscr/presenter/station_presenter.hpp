@@ -36,8 +36,9 @@ struct StationFrame {
 /// called from one thread (the window's).
 class StationPresenter {
  public:
-  /// `link` and `clock` (this station's) must outlive the presenter.
-  StationPresenter(const link::StationLink& link, const core::Clock& clock);
+  /// `link` must outlive the presenter; its clock (this station's, which stamps every arrival)
+  /// is the presenter's and the review playback's.
+  explicit StationPresenter(const link::StationLink& link);
 
   /// Shows a recording instead of the live robot. A file that cannot be opened is refused with
   /// the reason, and what was shown (the live robot, or the review before) stays.

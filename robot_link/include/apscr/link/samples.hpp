@@ -5,6 +5,7 @@
 #include "apscr/core/time.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,9 @@ struct FrameSample {
   int downscale = 1;  ///< camera pixels per frame pixel
   std::vector<std::uint8_t> pixels;
   core::SteadyTime received{};
+  /// The landmark fix made from this very frame (the same robot stamp), joined by FrameFixJoin;
+  /// nullopt while it has not arrived (or was lost).
+  std::optional<core::LocalizationFix> fix;
 };
 
 /// What the operator's teleoperation controls ask for now (the station's side).

@@ -118,6 +118,8 @@ class StationLink {
   [[nodiscard]] bool waitForUpdate(std::uint64_t seen, std::chrono::milliseconds timeout) const;
 
   static const core::Clock& systemClock();
+  /// The clock this link stamps arrivals with (the one it was made with).
+  [[nodiscard]] const core::Clock& clock() const;
 
  private:
   struct Impl;

@@ -39,11 +39,11 @@ struct ProcedureRow {
   double progress = -1.0;  ///< the current step's time against its timeout, 0..1; -1: none
 };
 
-/// The procedure's behaviors in order: the start sequence (`start`, names) then the cut
-/// sequence (`cut`) for the cut under way, each done, current or next.
+/// The procedure's behaviors in order: the start sequence (`start`) then the cut sequence
+/// (`cut`) for the cut under way, each done, current or next.
 [[nodiscard]] std::vector<ProcedureRow> procedureRows(const core::RobotStatus& state,
-                                                      const std::vector<std::string>& start,
-                                                      const std::vector<std::string>& cut);
+                                                      const std::vector<core::BehaviorId>& start,
+                                                      const std::vector<core::BehaviorId>& cut);
 
 /// The cut plan against the hour: "Cut 2 of 5, 1 done · 12:40 used of 60:00 · plan 48:00,
 /// fits" (or the plan's warning).
