@@ -407,6 +407,7 @@ struct ReplayOptions {
   LinkToolOptions common;
   std::string file;
   link::PlayerOptions player;
+  double start_s = 0.0;  ///< --start, into player.start
   bool json = false;
   bool force = false;
 };
@@ -459,6 +460,8 @@ int runReplay(ReplayOptions o) {
   }
   if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("replay");
   o.player.refuse_live_robot = !o.force;
+  o.player.start = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(o.start_s));
   auto player = link::SessionPlayer::open(o.common.link, o.file, o.player);
   if (!player) {
     std::fprintf(stderr, "apscr replay: %s\n", player.status().message().c_str());
@@ -545,7 +548,7 @@ void addReplayCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--rate", options->player.rate, "speed: 2 plays twice as fast")
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
-  cmd->add_option("--start", options->player.start_s, "seconds from the recording's start")
+  cmd->add_option("--start", options->start_s, "seconds from the recording's start")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--loop", options->player.loop, "start again at the end");
   cmd->add_flag("--paused", options->player.start_paused, "start paused (space or s to go on)");

@@ -333,6 +333,9 @@ ExitCode configureRobot(OnboardCommandLine& values,
       std::chrono::duration_cast<apscr::core::Duration>(
           std::chrono::duration<double>(values.purge_s));
   values.options.station_timeout = std::chrono::milliseconds(values.station_timeout_ms);
+  robot_options.controller.procedure.preheat_confirm_timeout =
+      std::chrono::duration_cast<apscr::core::Duration>(
+          std::chrono::duration<double>(values.preheat_confirm_timeout_s));
   try {
     tables = apscr::behaviors::CuttingTables::read(values.insertion_table, values.speed_table);
   } catch (const apscr::behaviors::TableFileError& e) {

@@ -79,8 +79,9 @@ void declareControllerOptions(CLI::App& cli, OnboardCommandLine& values) {
                  "steering toward the fence line, per second")
       ->check(CLI::Range(0.05, 10.0))
       ->capture_default_str();
-  cli.add_option("--preheat-confirm-timeout-s",
-                 values.robot_options.controller.procedure.preheat_confirm_timeout_s,
+  values.preheat_confirm_timeout_s =
+      core::toSeconds(values.robot_options.controller.procedure.preheat_confirm_timeout);
+  cli.add_option("--preheat-confirm-timeout-s", values.preheat_confirm_timeout_s,
                  "how long the robot waits for the operator's go after preheat")
       ->check(CLI::Range(10.0, 3600.0))
       ->capture_default_str();

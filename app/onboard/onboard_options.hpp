@@ -46,6 +46,7 @@ struct OnboardCommandLine {
   int max_future_stamp_ms = 0;
   int station_timeout_ms = 0;
   double purge_s = 0.0;
+  double preheat_confirm_timeout_s = 0.0;  ///< the robot's wait for Moving Forward
 
   // The simulated travel encoder and floor; how far the encoder and the fused pose may differ.
   double sim_encoder_scale = 0.0;

@@ -22,14 +22,14 @@ double toward(double target, double current, double gain, double max_speed) {
   return std::clamp(gain * (target - current), -max_speed, max_speed);
 }
 
-/// True once `condition` has held for settle_s without a break.
-bool heldFor(TickContext& c, bool condition, double seconds) {
+/// True once `condition` has held for `time` without a break.
+bool heldFor(TickContext& c, bool condition, core::Duration time) {
   if (!condition) {
     c.data.condition_since.reset();
     return false;
   }
   if (!c.data.condition_since) c.data.condition_since = c.now;
-  return core::toSeconds(c.now - *c.data.condition_since) >= seconds;
+  return c.now - *c.data.condition_since >= time;
 }
 
 double thickness(const TickContext& c) { return c.data.measured_thickness_m.value_or(0.0); }
@@ -136,7 +136,7 @@ StepResult steerToFence(TickContext& c) {
       std::clamp(c.options.steer_gain_per_s * error, -c.options.max_lateral_speed_mps,
                  c.options.max_lateral_speed_mps);
   c.data.note = fmt("fence distance %.3f m", d);
-  if (heldFor(c, std::abs(error) < c.options.fence_tolerance_m, c.options.settle_s)) {
+  if (heldFor(c, std::abs(error) < c.options.fence_tolerance_m, c.options.settle)) {
     c.out.lateral_speed_mps = 0.0;
     return StepResult::success();
   }
@@ -149,7 +149,7 @@ StepResult alignWithFence(TickContext& c) {
   c.out.yaw_rate_radps = std::clamp(-c.options.steer_gain_per_s * yaw,
                                     -c.options.max_yaw_rate_radps, c.options.max_yaw_rate_radps);
   c.data.note = fmt("heading %.2f deg off the fence", yaw * 57.2958);
-  if (heldFor(c, std::abs(yaw) < c.options.align_tolerance_rad, c.options.settle_s)) {
+  if (heldFor(c, std::abs(yaw) < c.options.align_tolerance_rad, c.options.settle)) {
     c.out.yaw_rate_radps = 0.0;
     return StepResult::success();
   }
@@ -176,7 +176,8 @@ StepResult sampleThickness(TickContext& c) {
     c.data.thickness_sum_m += c.in.strip_thickness_m.value;
     ++c.data.thickness_count;
   }
-  if (c.step_elapsed_s >= c.options.thickness_sample_s && c.data.thickness_count > 0) {
+  if (c.step_elapsed_s >= core::toSeconds(c.options.thickness_sample) &&
+      c.data.thickness_count > 0) {
     c.data.measured_thickness_m = c.data.thickness_sum_m / c.data.thickness_count;
     c.data.strip.thickness_m = *c.data.measured_thickness_m;
     c.data.note = fmt("strip thickness %.1f mm", *c.data.measured_thickness_m * 1000.0);
@@ -224,7 +225,9 @@ StepResult rotateTip(TickContext& c) {
 
 constexpr PrimitiveAction kMeasureDepth[] = {
     {"sample the thickness gauge",
-     [](const ProcedureData&, const ProcedureOptions& o) { return o.thickness_sample_s + 2.0; },
+     [](const ProcedureData&, const ProcedureOptions& o) {
+       return core::toSeconds(o.thickness_sample) + 2.0;
+     },
      sampleThickness},
     {"check the thickness against the tables",
      [](const ProcedureData&, const ProcedureOptions&) { return fixed(1.0); },
@@ -372,7 +375,7 @@ StepResult waitForPressures(TickContext& c) {
   const bool ok = std::abs(o2 - p.insertion.oxygen_bar) < c.options.oxygen_tolerance_bar &&
                   lpg >= p.insertion.lpg_min_bar && lpg <= p.insertion.lpg_max_bar;
   c.data.note = fmt("oxygen %.2f bar, LPG %.2f bar", o2, lpg);
-  return heldFor(c, ok, c.options.settle_s) ? StepResult::success() : StepResult::running();
+  return heldFor(c, ok, c.options.settle) ? StepResult::success() : StepResult::running();
 }
 
 StepResult igniterOut(TickContext& c) {
@@ -386,7 +389,7 @@ StepResult sparkUntilFlame(TickContext& c) {
   c.out.preheat_oxygen_valve = true;
   c.out.spark = true;
   holdGap(c);
-  if (heldFor(c, c.in.flame.value, 0.3)) {
+  if (heldFor(c, c.in.flame.value, std::chrono::milliseconds(300))) {
     c.out.spark = false;
     return StepResult::success();
   }
@@ -455,7 +458,9 @@ constexpr PrimitiveAction kPreheating[] = {
      },
      preheat},
     {"wait for the operator's Moving Forward (preheat judged right)",
-     [](const ProcedureData&, const ProcedureOptions& o) { return o.preheat_confirm_timeout_s; },
+     [](const ProcedureData&, const ProcedureOptions& o) {
+       return core::toSeconds(o.preheat_confirm_timeout);
+     },
      waitForMovingForward},
 };
 
@@ -522,7 +527,9 @@ StepResult extinguish(TickContext& c) {
   const SensorFrame& s = c.in;
   const bool closed = !s.lpg_valve_open.value && !s.preheat_oxygen_valve_open.value &&
                       !s.cutting_oxygen_valve_open.value && !s.master_shutoff_open.value;
-  return heldFor(c, closed && !s.flame.value, 0.2) ? StepResult::success() : StepResult::running();
+  return heldFor(c, closed && !s.flame.value, std::chrono::milliseconds(200))
+             ? StepResult::success()
+             : StepResult::running();
 }
 
 StepResult retractBoom(TickContext& c) {

@@ -132,15 +132,13 @@ struct SessionPlayer::Impl {
     const dds_entity_t ws = dds_create_waitset(participant.participant());
     if (ws < 0) return;
     for (const auto& [id, out] : outs) {
-      // discarded: the wait for readers is best effort (bounded by wait_for_readers_s); playing
+      // discarded: the wait for readers is best effort (bounded by wait_for_readers); playing
       // starts anyway.
       (void)dds_set_status_mask(out.writer, DDS_PUBLICATION_MATCHED_STATUS);
       // discarded: as the line above.
       (void)dds_waitset_attach(ws, out.writer, out.writer);
     }
-    const auto deadline =
-        SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
-                                 std::chrono::duration<double>(options.wait_for_readers_s));
+    const auto deadline = SteadyClock::now() + options.wait_for_readers;
     std::uint32_t seen = matchedReaders();
     auto settle = SteadyClock::now() + std::chrono::milliseconds(200);
     std::vector<dds_attach_t> fired(outs.size());
@@ -195,7 +193,7 @@ core::Expected<std::unique_ptr<SessionPlayer>> SessionPlayer::open(const LinkCon
     return Status(ErrorCode::InvalidArgument,
                   "replay: rate " + std::to_string(options.rate) + " is not in (0, 1000]");
   }
-  if (options.start_s < 0.0)
+  if (options.start.count() < 0)
     return Status(ErrorCode::InvalidArgument, "replay: the start offset is negative");
   auto reader = recording::McapReader::open(path);
   if (!reader) return reader.status();
@@ -257,7 +255,7 @@ Status SessionPlayer::run(const std::atomic<bool>& stop) {
   m.heartbeats_read = {};
   if (const std::string live = m.liveRobot(); !live.empty()) return m.refuseLive(live);
   std::string live_robot;
-  const TimeNs from = m.state.start + static_cast<TimeNs>(m.options.start_s * 1e9);
+  const TimeNs from = m.state.start + static_cast<TimeNs>(m.options.start.count());
   std::vector<std::uint8_t> scratch;
   std::uint64_t undecodable = 0;
   do {

@@ -32,7 +32,7 @@ struct ProcedureOptions {
   double steer_gain_per_s = 1.0;
   double max_lateral_speed_mps = 0.02;
   double max_yaw_rate_radps = 0.02;
-  double settle_s = 0.5;           ///< a condition must hold this long to count
+  core::Duration settle = std::chrono::milliseconds(500);  ///< a condition holds this long
   double travel_speed_mps = 0.25;  ///< along the fence between cutting positions
   double approach_gain_per_s = 1.0;
   double creep_speed_mps = 0.02;
@@ -48,10 +48,11 @@ struct ProcedureOptions {
   double torch_gap_m = 0.008;  ///< torch tip to strip surface while preheating/cutting
   double gap_tolerance_m = 0.002;
   double max_boom_extension_m = 3.3;  ///< with the base offset: the 3.8 m reach
-  double thickness_sample_s = 1.0;    ///< MeasureDepthOfPoorStrip averages this long
+  core::Duration thickness_sample = std::chrono::seconds(1);  ///< the depth averages this long
   double oxygen_tolerance_bar = 0.2;  ///< SettingCuttingParameter: pressures settled
   double lpg_settle_margin_bar = 0.0;
-  double preheat_confirm_timeout_s = 300.0;  ///< how long the robot waits for Moving Forward
+  /// How long the robot waits for Moving Forward after preheat.
+  core::Duration preheat_confirm_timeout = std::chrono::seconds(300);
   /// "Confirm each move": the robot waits for the operator's release-move before each move
   /// to the next cutting position. Off, as the source has it: that move is autonomous.
   bool confirm_each_move = false;
@@ -78,7 +79,7 @@ struct ProcedureData {
   bool cut_started = false;           ///< cutting oxygen opened in this cut
   double cut_end_extension_m = 0.0;   ///< farthest boom extension cut so far in this cut
   double edge_extension_m = 0.0;      ///< boom extension where the strip edge was felt
-  std::optional<core::SteadyTime> condition_since;  ///< for "holds for settle_s"
+  std::optional<core::SteadyTime> condition_since;  ///< for "holds for settle"
   Awaiting awaiting = Awaiting::Nothing;
   std::string note;  ///< the last notable thing the procedure decided, for the event log
   /// Seconds the supervisor's purge after unburnt gas still runs (0: none): StartFiring waits

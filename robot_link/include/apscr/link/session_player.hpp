@@ -5,6 +5,7 @@
 #include "apscr/recording/mcap_types.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -14,14 +15,14 @@
 namespace apscr::link {
 
 struct PlayerOptions {
-  double rate = 1.0;     ///< plant seconds of the recording per real second
-  double start_s = 0.0;  ///< offset from the recording's first message
-  bool loop = false;     ///< start again at `start_s` after the last message
+  double rate = 1.0;                  ///< plant seconds of the recording per real second
+  std::chrono::nanoseconds start{0};  ///< offset from the recording's first message
+  bool loop = false;                  ///< start again at `start` after the last message
   bool start_paused = false;
   /// Before the first message: wait up to this long for readers to match (a message written
   /// before discovery has matched a reader is lost to it), then until no new one matches for
   /// 200 ms. Playing starts after the wait even when nobody listens.
-  double wait_for_readers_s = 2.0;
+  std::chrono::milliseconds wait_for_readers{2000};
   /// A live robot's heartbeat on the partition (a robot's or a simulator's, not a replay's)
   /// stops the player, before its first message or at any moment while it plays: stations
   /// there would show the recording as that robot. false: played anyway (apscr replay --force).
