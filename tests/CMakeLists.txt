@@ -103,6 +103,8 @@ apscr_test(robot_config_test LABEL integration SOURCES integration/robot_config_
            LIBS apscr::core)
 target_compile_definitions(robot_config_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
 add_dependencies(robot_config_test apscr-onboard)
+apscr_test(command_offers_test LABEL unit SOURCES presenter/command_offers_test.cpp
+           LIBS apscr::presenter)
 # The station's presenter, no display: a recording of the real onboard program reviewed on an
 # injected clock, and the live link and the review through one presenter.
 apscr_test(presenter_test LABEL integration TIMEOUT 120 SOURCES presenter/presenter_test.cpp

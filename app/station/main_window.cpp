@@ -101,7 +101,8 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
       config_(config),
       options_(std::move(options)),
       link_(std::make_unique<link::StationLink>(config)),
-      presenter_(std::make_unique<presenter::StationPresenter>(*link_)) {
+      presenter_(std::make_unique<presenter::StationPresenter>(*link_)),
+      teleop_([this](const link::TeleopInput& input) { link_->setTeleop(input); }) {
   setWindowTitle("APSCR station");
   CentralParts parts;
   parts.central = new QWidget(this);
@@ -550,8 +551,10 @@ void MainWindow::connectCommandButtons() {
   for (QPushButton* b : {drive_forward_, drive_back_}) {
     connect(b, &QPushButton::released, this, [this] { holdDirection(0); });
   }
-  connect(drive_speed_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
-          [this] { applyTeleop(); });
+  // A held direction goes on at the new speed.
+  connect(drive_speed_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] {
+    if (teleop_.heldDirection() != 0) holdDirection(teleop_.heldDirection());
+  });
 }
 
 void MainWindow::connectPanels() {
@@ -823,8 +826,7 @@ bool MainWindow::openReview(const std::string& path) {
   map_->clearFixMarks();
   shown_fix_ns_ = -1;
   shown_fix_.reset();
-  held_direction_ = 0;
-  applyTeleop();  // nothing drives while reviewing
+  teleop_.hold(0, drive_speed_->value());  // nothing drives while reviewing
   review_bar_->setVisible(true);
   state_.reset();
   showReview();
@@ -909,20 +911,7 @@ void MainWindow::showReview() {
   review_label_->setText(text);
 }
 
-void MainWindow::holdDirection(int direction) {
-  held_direction_ = pad_enabled_ && !reviewing() ? direction : 0;
-  applyTeleop();
-}
-
-void MainWindow::applyTeleop() {
-  if (held_direction_ == 0 || !pad_enabled_) {
-    held_direction_ = 0;
-    if (link_->teleop().deadman) link_->setTeleop({});  // let go: one explicit stop
-    return;
-  }
-  link_->setTeleop(
-      {true, widgets::model::padDriveMps(held_direction_, drive_speed_->value()), 0.0, 0.0});
-}
+void MainWindow::holdDirection(int direction) { teleop_.hold(direction, drive_speed_->value()); }
 
 bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   const QEvent::Type type = event->type();
@@ -957,7 +946,7 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
       }
       return true;
     }
-    if (arrow && pad_enabled_) {
+    if (arrow && offers_.drive.enabled) {
       if (!key->isAutoRepeat()) {
         holdDirection(type == QEvent::KeyRelease ? 0 : key->key() == Qt::Key_Right ? 1 : -1);
       }
@@ -1120,16 +1109,6 @@ void MainWindow::showMovePolicy() {
   release_move_->setVisible(each);
 }
 
-void MainWindow::updateButton(QPushButton* button, core::CommandKind kind, bool fresh,
-                              bool link_up) {
-  std::optional<core::RobotStatus> state;
-  if (state_) state = state_->value;
-  const widgets::model::CommandOffer offer =
-      widgets::model::commandOffer(state, fresh, link_up, kind);
-  button->setEnabled(offer.enabled);
-  button->setToolTip(offer.enabled ? QString() : QString::fromStdString(offer.why));
-}
-
 /// What one refresh shows, chosen once: the live robot's newest samples, or the recording's at
 /// the timeline's position.
 void MainWindow::onRefresh() {
@@ -1161,10 +1140,9 @@ void MainWindow::onRefresh() {
   refreshStreams(shown);
   const bool link_up = health_.state == widgets::model::LinkState::Up;
   refreshPanels(frame, fresh, link_up);
-  refreshCommandButtons(frame.live_now, fresh, link_up);
-  refreshTeleop(fresh, link_up);
-  if (frame.reviewing) disableCommandsInReview();
-  if (!pad_enabled_ && held_direction_ != 0) holdDirection(0);  // control lost: let go
+  offers_ = frame.commands;
+  refreshCommandButtons(frame);
+  refreshTeleop(frame);
 
   refreshRecording(frame);
   map_->render();
@@ -1397,74 +1375,47 @@ void MainWindow::refreshPanels(const presenter::StationFrame& frame, bool fresh,
   }
 }
 
-void MainWindow::refreshCommandButtons(core::SteadyTime live_now, bool fresh, bool link_up) {
-  updateButton(moving_forward_, core::CommandKind::MovingForward, fresh, link_up);
-  updateButton(release_move_, core::CommandKind::ReleaseMove, fresh, link_up);
+namespace {
+void showOffer(QPushButton* button, const widgets::model::CommandOffer& offer) {
+  button->setEnabled(offer.enabled);
+  button->setToolTip(offer.enabled ? QString() : QString::fromStdString(offer.why));
+}
+}  // namespace
+
+void MainWindow::refreshCommandButtons(const presenter::StationFrame& frame) {
+  using core::CommandKind;
+  const presenter::CommandOffers& o = frame.commands;
+  showOffer(moving_forward_, o.of(CommandKind::MovingForward));
+  showOffer(release_move_, o.of(CommandKind::ReleaseMove));
   showMovePolicy();
-  // Offered only while the robot asks (and not while reviewing); held long enough, it goes.
-  preheat_hold_.setOffered(moving_forward_->isEnabled() && !reviewing());
-  if (preheat_hold_.update(live_now)) confirmPreheat(live_now);
-  moving_forward_->setProgress(preheat_hold_.progress(live_now));
-  updateButton(start_, core::CommandKind::AutonomousMode, fresh, link_up);
-  updateButton(reset_, core::CommandKind::Reset, fresh, link_up);
-  updateButton(abort_, core::CommandKind::Abort, fresh, link_up);
-  updateButton(pause_, core::CommandKind::Pause, fresh, link_up);
-  updateButton(resume_, core::CommandKind::Resume, fresh, link_up);
-  updateButton(manual_mode_, core::CommandKind::ManualMode, fresh, link_up);
-  updateButton(take_control_, core::CommandKind::TakeControl, fresh, link_up);
-  updateButton(release_control_, core::CommandKind::ReleaseControl, fresh, link_up);
+  // Offered only while the robot asks (never while reviewing); held long enough, it goes.
+  preheat_hold_.setOffered(o.of(CommandKind::MovingForward).enabled);
+  if (preheat_hold_.update(frame.live_now)) confirmPreheat(frame.live_now);
+  moving_forward_->setProgress(preheat_hold_.progress(frame.live_now));
+  showOffer(start_, o.of(CommandKind::AutonomousMode));
+  showOffer(reset_, o.of(CommandKind::Reset));
+  showOffer(abort_, o.of(CommandKind::Abort));
+  showOffer(pause_, o.of(CommandKind::Pause));
+  showOffer(resume_, o.of(CommandKind::Resume));
+  showOffer(manual_mode_, o.of(CommandKind::ManualMode));
+  showOffer(take_control_, o.of(CommandKind::TakeControl));
+  showOffer(release_control_, o.of(CommandKind::ReleaseControl));
 }
 
-void MainWindow::refreshTeleop(bool fresh, bool link_up) {
-  std::optional<core::RobotStatus> st;
-  if (state_) st = state_->value;
-  const widgets::model::TeleopView teleop =
-      widgets::model::teleopView(st, fresh, link_up, link_->origin());
-  control_label_->setText(QString::fromStdString(teleop.control_text));
-  pad_enabled_ = teleop.pad_enabled && !reviewing();
-  // A held pad direction is said again on every refresh: the link sends only what this thread
-  // keeps saying, so a frozen window lets go of the deadman (StationLink::kTeleopInputFresh).
-  if (held_direction_ != 0) applyTeleop();
-  refreshGamepad();
-  drive_forward_->setEnabled(pad_enabled_);
-  drive_back_->setEnabled(pad_enabled_);
-  if (teleop.this_station_holds) {
-    take_control_->setEnabled(false);
-    take_control_->setToolTip("this station holds control");
-  } else {
-    release_control_->setEnabled(false);
-    release_control_->setToolTip("only the station holding control may release it");
-  }
-}
-
-void MainWindow::refreshGamepad() {
-  // The gamepad drives like the pad, while its deadman is held and no pad direction is.
+void MainWindow::refreshTeleop(const presenter::StationFrame& frame) {
+  const presenter::CommandOffers& o = frame.commands;
+  control_label_->setText(QString::fromStdString(o.control_text));
+  showOffer(drive_forward_, o.drive);
+  showOffer(drive_back_, o.drive);
+  // The gamepad drives like the pad, while its deadman is held and no pad direction is; a held
+  // pad direction is said again (a frozen window lets go: StationLink::kTeleopInputFresh), and
+  // let go when this station may no longer drive.
   const widgets::model::GamepadTeleop pad =
       widgets::model::gamepadTeleop(gamepad_->read(), drive_speed_->value());
   const QString text =
       QString::fromStdString(gamepad_->error().empty() ? pad.text : gamepad_->error());
   if (gamepad_label_->text() != text) gamepad_label_->setText(text);
-  if (held_direction_ == 0) {
-    if (pad.deadman && pad_enabled_) {
-      link_->setTeleop({true, pad.drive_mps, pad.boom_mps, 0.0});
-      gamepad_driving_ = true;
-    } else if (gamepad_driving_) {
-      link_->setTeleop({});  // let go (or control lost): one explicit stop
-      gamepad_driving_ = false;
-    }
-  }
-}
-
-void MainWindow::disableCommandsInReview() {
-  // Reviewing: the buttons would command the live robot from a recording's state.
-  for (QPushButton* b :
-       {release_move_, static_cast<QPushButton*>(moving_forward_), start_, reset_, abort_, pause_,
-        resume_, manual_mode_, take_control_, release_control_, drive_forward_, drive_back_}) {
-    b->setEnabled(false);
-    b->setToolTip(
-        "Reviewing a recording: close the review to command the robot "
-        "(the emergency stop still stops the live robot)");
-  }
+  teleop_.refresh(o.drive.enabled, drive_speed_->value(), pad);
 }
 
 void MainWindow::refreshRecording(const presenter::StationFrame& shown) {

@@ -9,6 +9,7 @@
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
 #include "apscr/presenter/station_presenter.hpp"
+#include "apscr/presenter/teleop_driver.hpp"
 #include "apscr/widgets/model/auto_record.hpp"
 #include "apscr/widgets/model/command_tracker.hpp"
 #include "apscr/widgets/model/hold_to_confirm.hpp"
@@ -136,7 +137,7 @@ class MainWindow : public QMainWindow {
     return state_ ? std::optional<core::RobotStatus>(state_->value) : std::nullopt;
   }
   /// The drive direction held on the pad or the arrow keys (-1, 0, +1).
-  [[nodiscard]] int heldDirection() const { return held_direction_; }
+  [[nodiscard]] int heldDirection() const { return teleop_.heldDirection(); }
   [[nodiscard]] QLabel* procedureLabel() const { return procedure_label_; }
   [[nodiscard]] QLabel* safetyLabel() const { return safety_label_; }
   /// The camera calibration view (created on first use).
@@ -258,14 +259,12 @@ class MainWindow : public QMainWindow {
   void refreshStateLabels(bool fresh);
   void refreshStreams(const presenter::SessionFrame& shown);
   void refreshPanels(const presenter::StationFrame& frame, bool fresh, bool link_up);
-  void refreshCommandButtons(core::SteadyTime live_now, bool fresh, bool link_up);
-  void refreshTeleop(bool fresh, bool link_up);
-  void refreshGamepad();
-  void disableCommandsInReview();
+  /// The presenter's offers on the buttons: enabled, or why not in the tooltip.
+  void refreshCommandButtons(const presenter::StationFrame& frame);
+  void refreshTeleop(const presenter::StationFrame& frame);
   void refreshRecording(const presenter::StationFrame& frame);
   /// The deadman: held while a direction is held, and only while this station may drive.
   void holdDirection(int direction);
-  void applyTeleop();
   /// Returns the command's id (empty when not sent: a review).
   std::string send(core::CommandKind kind);
   /// Sends the emergency stop for an input event of X time `x_time` (0: unknown), unless the
@@ -278,7 +277,6 @@ class MainWindow : public QMainWindow {
   /// Sends Moving Forward (the go after preheat) and records who gave it, on which camera
   /// frame, with which torch state (in the recordings folder, when there is one).
   void confirmPreheat(core::SteadyTime now);
-  void updateButton(QPushButton* button, core::CommandKind kind, bool fresh, bool link_up);
   /// A command whose write failed: the tracker and the status bar say it never left.
   void notSent(const core::OperatorCommand& command, const core::Status& written,
                core::SteadyTime at);
@@ -403,9 +401,8 @@ class MainWindow : public QMainWindow {
   QLabel* control_label_ = nullptr;
   std::unique_ptr<Gamepad> gamepad_;
   QLabel* gamepad_label_ = nullptr;
-  bool gamepad_driving_ = false;  ///< the gamepad's deadman is held and it drives
-  int held_direction_ = 0;
-  bool pad_enabled_ = false;
+  presenter::TeleopDriver teleop_;   ///< the pad, the arrow keys and the gamepad, to the link
+  presenter::CommandOffers offers_;  ///< what the last refresh offered
   QLabel* procedure_label_ = nullptr;
   QLabel* safety_label_ = nullptr;
   QLabel* torch_label_ = nullptr;

@@ -33,6 +33,9 @@ StationFrame StationPresenter::refresh() {
     f.live_state = f.shown.state;  // one read: the panels and the live state are one sample
   }
   f.live_fresh = f.live_state && f.live_now - f.live_state->received < SessionFrame::kStateFresh;
+  f.commands = commandOffers(f.shown.state ? std::optional(f.shown.state->value) : std::nullopt,
+                             f.shown.fresh(), f.health.state == widgets::model::LinkState::Up,
+                             f.reviewing, link_.origin());
   return f;
 }
 

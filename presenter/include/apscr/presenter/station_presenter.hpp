@@ -4,6 +4,7 @@
 #include "apscr/core/robot_status.hpp"
 #include "apscr/core/status.hpp"
 #include "apscr/core/time.hpp"
+#include "apscr/presenter/command_offers.hpp"
 #include "apscr/presenter/live_session.hpp"
 #include "apscr/presenter/review_playback.hpp"
 #include "apscr/presenter/session_source.hpp"
@@ -28,7 +29,8 @@ struct StationFrame {
   std::optional<core::Received<core::RobotStatus>> live_state;
   bool live_fresh = false;  ///< the live state arrived under a second ago
   bool reviewing = false;
-  SessionFrame shown;  ///< what the panels show: from the live link, or from the review
+  SessionFrame shown;      ///< what the panels show: from the live link, or from the review
+  CommandOffers commands;  ///< what the operator may command now (nothing but the stop in review)
 };
 
 /// The station's session: which source the panels show, and one frame of it per refresh. The

@@ -1,0 +1,39 @@
+#pragma once
+
+#include "apscr/core/commands.hpp"
+#include "apscr/core/robot_status.hpp"
+#include "apscr/widgets/model/procedure_view.hpp"
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace apscr::presenter {
+
+/// What the station offers the operator at one refresh: every command, enabled or why not,
+/// and whether the pad and the gamepad drive. One decision for all of them, from the robot's
+/// published blockers, the link, the state's age, who holds control, and whether a recording
+/// is shown: then nothing is offered but the emergency stop, which always goes to the live
+/// robot (and is never disabled).
+struct CommandOffers {
+  std::array<widgets::model::CommandOffer, core::kCommandKindCount> command{};
+  widgets::model::CommandOffer drive;  ///< the pad, the arrow keys and the gamepad
+  std::string control_text;            ///< who holds control ("Control: this station", ...)
+  bool this_station_holds = false;
+
+  [[nodiscard]] const widgets::model::CommandOffer& of(core::CommandKind kind) const {
+    return command[static_cast<std::size_t>(kind)];
+  }
+};
+
+/// What a disabled command says while a recording is reviewed.
+inline constexpr const char* kReviewingWhy =
+    "Reviewing a recording: close the review to command the robot (the emergency stop still "
+    "stops the live robot)";
+
+/// `state` is the one shown (a reviewed one while `reviewing`), `fresh` its age's verdict,
+/// `link_up` the live link's, `origin` what the robot calls this station.
+[[nodiscard]] CommandOffers commandOffers(const std::optional<core::RobotStatus>& state, bool fresh,
+                                          bool link_up, bool reviewing, const std::string& origin);
+
+}  // namespace apscr::presenter

@@ -1,0 +1,39 @@
+#include "apscr/presenter/command_offers.hpp"
+
+#include "apscr/widgets/model/teleop_view.hpp"
+
+namespace apscr::presenter {
+
+CommandOffers commandOffers(const std::optional<core::RobotStatus>& state, bool fresh, bool link_up,
+                            bool reviewing, const std::string& origin) {
+  CommandOffers o;
+  for (int i = 0; i < core::kCommandKindCount; ++i) {
+    const auto kind = static_cast<core::CommandKind>(i);
+    o.command[static_cast<std::size_t>(i)] =
+        reviewing ? widgets::model::CommandOffer{false, kReviewingWhy}
+                  : widgets::model::commandOffer(state, fresh, link_up, kind);
+  }
+  const widgets::model::TeleopView teleop =
+      widgets::model::teleopView(state, fresh, link_up, origin);
+  o.control_text = teleop.control_text;
+  o.this_station_holds = teleop.this_station_holds;
+  if (reviewing) {
+    o.drive = {false, kReviewingWhy};
+  } else {
+    // Control is taken by another station and released by the one holding it.
+    if (teleop.this_station_holds) {
+      o.command[static_cast<std::size_t>(core::CommandKind::TakeControl)] = {
+          false, "this station holds control"};
+    } else {
+      o.command[static_cast<std::size_t>(core::CommandKind::ReleaseControl)] = {
+          false, "only the station holding control may release it"};
+    }
+    o.drive = teleop.pad_enabled ? widgets::model::CommandOffer{true, {}}
+                                 : widgets::model::CommandOffer{false, teleop.control_text};
+  }
+  // Whatever else holds, the emergency stop is offered.
+  o.command[static_cast<std::size_t>(core::CommandKind::EmergencyStop)] = {true, {}};
+  return o;
+}
+
+}  // namespace apscr::presenter
