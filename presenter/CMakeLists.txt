@@ -5,5 +5,6 @@ apscr_library(presenter SOURCES
   src/live_session.cpp
   src/review_playback.cpp
   src/station_presenter.cpp
+  src/station_recording.cpp
   src/teleop_driver.cpp)
 target_link_libraries(apscr_presenter PUBLIC apscr::robot_link apscr::widgets_model)

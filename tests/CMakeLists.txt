@@ -105,6 +105,8 @@ target_compile_definitions(robot_config_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET
 add_dependencies(robot_config_test apscr-onboard)
 apscr_test(command_offers_test LABEL unit SOURCES presenter/command_offers_test.cpp
            LIBS apscr::presenter)
+apscr_test(station_recording_test LABEL integration SOURCES presenter/station_recording_test.cpp
+           LIBS apscr::presenter)
 # The station's presenter, no display: a recording of the real onboard program reviewed on an
 # injected clock, and the live link and the review through one presenter.
 apscr_test(presenter_test LABEL integration TIMEOUT 120 SOURCES presenter/presenter_test.cpp

@@ -102,6 +102,9 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
       options_(std::move(options)),
       link_(std::make_unique<link::StationLink>(config)),
       presenter_(std::make_unique<presenter::StationPresenter>(*link_)),
+      recording_(std::make_unique<presenter::StationRecording>(presenter::StationRecordingOptions{
+          options_.recordings_dir, options_.recordings_max_bytes, options_.recordings_max_age,
+          config_, link_->identity()})),
       teleop_([this](const link::TeleopInput& input) { link_->setTeleop(input); }) {
   setWindowTitle("APSCR station");
   CentralParts parts;
@@ -443,9 +446,7 @@ void MainWindow::buildRecordingBox(CentralParts& parts) {
     auto_record_box_->setEnabled(false);
     auto_record_box_->setChecked(false);
     record_->setToolTip("No recordings folder: start the station with --recordings DIR");
-  } else {
-    pruneRecordings();  // what earlier sessions left beyond the limits goes now
-  }
+  }  // what earlier sessions left beyond the limits went at the start: the refresh says it
 }
 
 void MainWindow::buildDocks(const CentralParts& parts) {
@@ -583,8 +584,13 @@ void MainWindow::connectPanels() {
           [set_view] { set_view(widgets::MapViewMode::Follow); });
   connect(map_, &widgets::MapView::landmarkClicked, this, [this](int id) { inspectLandmark(id); });
   connect(record_, &QPushButton::clicked, this, [this](bool on) {
-    if (on && recorder_ == nullptr) startRecording(false);
-    if (!on && recorder_ != nullptr) stopRecording();
+    if (on && !recording_->recording()) {
+      if (const core::Status started = recording_->start(false); !started.ok())
+        statusBar()->showMessage(
+            QString("Not recording: %1").arg(QString::fromStdString(started.message())), 10000);
+    }
+    if (!on && recording_->recording()) recording_->stop();
+    showRecording();
   });
 }
 
@@ -633,121 +639,25 @@ MainWindow::~MainWindow() {
   }
   qApp->removeEventFilter(this);
   closeReview();
-  if (recorder_ != nullptr) stopRecording();  // the file gets its summary
-  link_->setTeleop({});                       // the explicit stop goes out before the link closes
+  recording_->stop();    // the file gets its summary
+  link_->setTeleop({});  // the explicit stop goes out before the link closes
   delete calibration_;
 }
 
 void MainWindow::pruneRecordings() {
-  if (options_.recordings_dir.empty()) return;
-  const auto report = recording::pruneRecordings(
-      options_.recordings_dir,
-      {options_.recordings_max_bytes,
-       std::chrono::duration_cast<std::chrono::seconds>(options_.recordings_max_age)},
-      std::filesystem::file_time_type::clock::now(),
-      // The file being recorded, or the one just finished: never removed by its own limits.
-      recording_file_.empty() ? std::filesystem::path{} : std::filesystem::path(recording_file_));
-  if (!report.ok()) {
-    retention_text_ = report.status().message();
-    return;
-  }
-  const auto gb = [](std::uint64_t bytes) { return static_cast<double>(bytes) / 1e9; };
-  QString limits;
-  if (options_.recordings_max_bytes > 0)
-    limits += QString("%1 GB").arg(gb(options_.recordings_max_bytes), 0, 'f', 1);
-  if (options_.recordings_max_age.count() > 0) {
-    limits += QString("%1%2 days")
-                  .arg(limits.isEmpty() ? "" : ", ")
-                  .arg(options_.recordings_max_age.count() / 24);
-  }
-  QString text = QString("Folder: %1 recordings, %2 GB (kept within %3, oldest removed first)")
-                     .arg(report->kept_files)
-                     .arg(gb(report->kept_bytes), 0, 'f', 2)
-                     .arg(limits.isEmpty() ? QString("no limit") : limits);
-  if (!report->removed.empty()) {
-    // Said until something else is removed, so it is not gone before the operator looks.
-    QStringList names;
-    for (const auto& p : report->removed) names << QString::fromStdString(p.filename().string());
-    retention_removed_ = QString("removed %1 (%2 MB): %3 (at %4)")
-                             .arg(report->removed.size())
-                             .arg(static_cast<double>(report->removed_bytes) / 1e6, 0, 'f', 1)
-                             .arg(names.join(", "))
-                             .arg(QDateTime::currentDateTime().toString("HH:mm"))
-                             .toStdString();
-  }
-  if (!retention_removed_.empty()) text += "; " + QString::fromStdString(retention_removed_);
-  for (const std::string& f : report->failures) {
-    text += QString("; cannot remove %1").arg(QString::fromStdString(f));
-  }
-  retention_text_ = text.toStdString();
-}
-
-void MainWindow::startRecording(bool automatic) {
-  recording_error_.clear();
-  std::error_code ec;
-  std::filesystem::create_directories(options_.recordings_dir, ec);
-  pruneRecordings();
-  const std::string stamp =
-      QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz").toStdString();
-  const std::filesystem::path file =
-      options_.recordings_dir / ((automatic ? "cut-" : "session-") + stamp + ".mcap");
-  link::RecorderOptions ro;
-  ro.path = file.string();
-  ro.metadata.push_back({"session",
-                         {{"station", link_->identity()},
-                          {"started_by", automatic ? "autonomous cut" : "operator"},
-                          {"dds_partition", config_.partition},
-                          {"dds_domain", std::to_string(config_.domain_id)}}});
-  try {
-    link::LinkConfig rc = config_;
-    rc.identity = link_->identity() + "-recorder";
-    auto recorder = std::make_unique<link::SessionRecorder>(rc, ro);
-    if (core::Status s = recorder->start(); !s.ok()) {
-      recording_error_ = s.message();
-    } else {
-      recorder_ = std::move(recorder);
-      recording_automatic_ = automatic;
-      recording_file_ = file.string();
-    }
-  } catch (const link::LinkError& e) {
-    recording_error_ = e.what();
-  }
-  showRecording();
-}
-
-void MainWindow::stopRecording() {
-  if (recorder_ == nullptr) return;
-  if (core::Status s = recorder_->stop(); !s.ok()) recording_error_ = s.message();
-  recorder_.reset();
-  recording_automatic_ = false;
-  pruneRecordings();
+  recording_->prune();
   showRecording();
 }
 
 void MainWindow::showRecording() {
-  record_->setChecked(recorder_ != nullptr);
-  record_->setText(recorder_ != nullptr ? "■ Stop recording" : "● Record");
-  QString text;
-  if (!recording_error_.empty()) {
-    text = QString("Recording failed: %1").arg(QString::fromStdString(recording_error_));
-    recording_label_->setStyleSheet("color: #a11d1d; font-weight: bold;");
-  } else if (recorder_ != nullptr) {
-    const link::RecorderStats st = recorder_->stats();
-    text =
-        QString("Recording %1%2: %3 messages, %4 MB")
-            .arg(QString::fromStdString(std::filesystem::path(recording_file_).filename().string()))
-            .arg(recording_automatic_ ? " (autonomous cut)" : "")
-            .arg(st.messages)
-            .arg(static_cast<double>(st.bytes) / 1e6, 0, 'f', 1);
-    recording_label_->setStyleSheet("color: #a11d1d;");
-  } else {
-    text = recording_file_.empty()
-               ? QString("Not recording")
-               : QString("Not recording; last: %1").arg(QString::fromStdString(recording_file_));
-    recording_label_->setStyleSheet("");
-  }
-  if (!retention_text_.empty()) text += "\n" + QString::fromStdString(retention_text_);
-  recording_label_->setText(text);
+  const bool on = recording_->recording();
+  record_->setChecked(on);
+  record_->setText(on ? "■ Stop recording" : "● Record");
+  recording_label_->setText(QString::fromStdString(recording_->statusText()));
+  recording_label_->setStyleSheet(!recording_->error().empty()
+                                      ? "color: #a11d1d; font-weight: bold;"
+                                  : on ? "color: #a11d1d;"
+                                       : "");
 
   // The status bar: mode, robot and recording, at a glance whichever panels are shown.
   QStringList parts;
@@ -761,13 +671,12 @@ void MainWindow::showRecording() {
                  .arg(state_->value.position_m, 0, 'f', 3)
                  .arg(QString::fromStdString(state_->value.positioning));
   }
-  parts << (recorder_ != nullptr
-                ? QString("● REC %1")
-                      .arg(QString::fromStdString(
-                          std::filesystem::path(recording_file_).filename().string()))
-                : QString("not recording"));
+  parts << (on ? QString("● REC %1")
+                     .arg(QString::fromStdString(
+                         std::filesystem::path(recording_->file()).filename().string()))
+               : QString("not recording"));
   status_summary_->setText(parts.join("  ·  "));
-  status_summary_->setStyleSheet(recorder_ != nullptr ? "color:#a11d1d; font-weight:bold;" : "");
+  status_summary_->setStyleSheet(on ? "color:#a11d1d; font-weight:bold;" : "");
 }
 
 void MainWindow::showLandmarks(const localization::LandmarkMap& landmarks) {
@@ -1419,18 +1328,13 @@ void MainWindow::refreshTeleop(const presenter::StationFrame& frame) {
 }
 
 void MainWindow::refreshRecording(const presenter::StationFrame& shown) {
-  if (auto_record_box_->isChecked()) {
-    // The live robot's mode, also while reviewing: a cut that starts is recorded all the same.
-    const std::optional<core::Mode> mode =
-        shown.live_fresh ? std::optional(shown.live_state->value.mode) : std::nullopt;
-    switch (auto_record_.update(mode, recorder_ != nullptr, recording_automatic_, shown.live_now)) {
-      case widgets::model::RecordAction::StartAutomatic: startRecording(true); break;
-      case widgets::model::RecordAction::StopAutomatic: stopRecording(); break;
-      case widgets::model::RecordAction::None: break;
-    }
-  }
-  if (recorder_ != nullptr && !recorder_->recording()) stopRecording();  // it failed: say why
-  if (refreshes_ % 10 == 0 || recorder_ == nullptr) showRecording();
+  // The live robot's mode, also while reviewing: a cut that starts is recorded all the same.
+  const bool was = recording_->recording();
+  recording_->update(auto_record_box_->isChecked(),
+                     shown.live_fresh ? std::optional(shown.live_state->value.mode) : std::nullopt,
+                     shown.live_now);
+  if (was != recording_->recording() || refreshes_ % 10 == 0 || !recording_->recording())
+    showRecording();
 }
 
 void MainWindow::showLinkHealth() {

@@ -9,6 +9,7 @@
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
 #include "apscr/presenter/station_presenter.hpp"
+#include "apscr/presenter/station_recording.hpp"
 #include "apscr/presenter/teleop_driver.hpp"
 #include "apscr/widgets/model/auto_record.hpp"
 #include "apscr/widgets/model/command_tracker.hpp"
@@ -187,10 +188,10 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QCheckBox* autoRecordBox() const { return auto_record_box_; }
   [[nodiscard]] QLabel* recordingLabel() const { return recording_label_; }
   /// The file being recorded, or the last one finished (empty before any).
-  [[nodiscard]] const std::string& recordingFile() const { return recording_file_; }
+  [[nodiscard]] const std::string& recordingFile() const { return recording_->file(); }
   /// Keeps the recordings folder within its limits (the file being recorded stays).
   void pruneRecordings();
-  [[nodiscard]] bool isRecording() const { return recorder_ != nullptr; }
+  [[nodiscard]] bool isRecording() const { return recording_->recording(); }
 
   // Review of a recorded session: every panel shows the recording at the timeline's position;
   // commands and driving are disabled (the emergency stop still goes to the live robot).
@@ -283,8 +284,6 @@ class MainWindow : public QMainWindow {
   /// The move policy the robot's state names, and the release button under confirm each move.
   void showMovePolicy();
   void showLinkHealth();
-  void startRecording(bool automatic);
-  void stopRecording();
   void showRecording();
   void showReview();
   /// Draws the map's landmark plates.
@@ -311,13 +310,7 @@ class MainWindow : public QMainWindow {
     core::Status written;
   };
   std::vector<WatchedStop> watch_sent_;
-  std::unique_ptr<link::SessionRecorder> recorder_;  ///< while recording
-  bool recording_automatic_ = false;
-  std::string recording_file_;
-  std::string recording_error_;
-  std::string retention_text_;     ///< what the recordings folder holds, and what was removed
-  std::string retention_removed_;  ///< the last removal, said until the next one
-  widgets::model::AutoRecord auto_record_;
+  std::unique_ptr<presenter::StationRecording> recording_;  ///< by hand and of every cut
   QPushButton* record_ = nullptr;
   QCheckBox* auto_record_box_ = nullptr;
   QLabel* recording_label_ = nullptr;
