@@ -193,6 +193,28 @@ struct StationLink::Impl {
     noteWrite(dds_write(teleop_writer, &msg), "writing teleoperation");
   }
 
+  /// The camera frames received, each with its own fix when it came first; with the mutex held.
+  std::uint64_t takeFrames() {
+    std::uint64_t received = 0;
+    // One frame at a time, off the stack (75 kB).
+    static thread_local std::unique_ptr<apscr_msg_CameraFrame> buffer =
+        std::make_unique<apscr_msg_CameraFrame>();
+    void* ptr = buffer.get();
+    dds_sample_info_t info{};
+    while (dds_take(frame_reader, &ptr, &info, 1, 1) == 1) {
+      if (!info.valid_data) continue;
+      auto f = detail::frameFromWire(*buffer, clock.now());
+      if (!f) {
+        ++counters.dropped_bad;
+        continue;
+      }
+      f->fix = frame_fixes.fixOf(f->robot_ns);
+      latest_frame = std::move(*f);
+      ++received;
+    }
+    return received;
+  }
+
   void drain() {
     std::uint64_t received = 0;
     std::unique_lock lock(mutex);
@@ -323,24 +345,7 @@ struct StationLink::Impl {
         ++received;
       }
     }
-    {
-      // One frame at a time, off the stack (75 kB).
-      static thread_local std::unique_ptr<apscr_msg_CameraFrame> buffer =
-          std::make_unique<apscr_msg_CameraFrame>();
-      void* ptr = buffer.get();
-      dds_sample_info_t info{};
-      while (dds_take(frame_reader, &ptr, &info, 1, 1) == 1) {
-        if (!info.valid_data) continue;
-        auto f = detail::frameFromWire(*buffer, clock.now());
-        if (!f) {
-          ++counters.dropped_bad;
-          continue;
-        }
-        f->fix = frame_fixes.fixOf(f->robot_ns);
-        latest_frame = std::move(*f);
-        ++received;
-      }
-    }
+    received += takeFrames();
     if (received > 0) {
       update_count += received;
       lock.unlock();
