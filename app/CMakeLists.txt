@@ -31,7 +31,7 @@ add_executable(apscr cli/main.cpp cli/align_command.cpp cli/calibrate_command.cp
 apscr_target(apscr)
 target_include_directories(apscr PRIVATE cli common)
 target_include_directories(apscr SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(apscr PRIVATE apscr::localization apscr::sim apscr::robot_link CLI11::CLI11
+target_link_libraries(apscr PRIVATE apscr::localization apscr::sim apscr::robot_link apscr::widgets_model CLI11::CLI11
                       nlohmann_json::nlohmann_json
                       ${OpenCV_LIBS})
 

@@ -140,7 +140,7 @@ add_dependencies(link_cli_test apscr apscr-onboard)
 # installed by scripts/bootstrap.sh.
 find_program(APSCR_NODE_EXE node REQUIRED)
 apscr_test(record_test LABEL integration TIMEOUT 180 SOURCES integration/record_test.cpp
-           LIBS apscr::robot_link apscr::recording nlohmann_json::nlohmann_json)
+           LIBS apscr::robot_link apscr::recording nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_compile_definitions(record_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
                            APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
                            APSCR_NODE_EXE="${APSCR_NODE_EXE}"

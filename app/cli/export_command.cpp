@@ -3,11 +3,13 @@
 // CSV, a time slice as a new MCAP file.
 #include "apscr/link/session_export.hpp"
 #include "apscr/recording/mcap_reader.hpp"
+#include "apscr/widgets/model/camera_view.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -31,7 +33,8 @@ struct ExportOptions {
   std::string input;
   std::string tum;
   std::string frames_dir;
-  std::string slice;  ///< "FROM:TO", seconds from the recording's first message
+  bool detections = false;  ///< --frames in colour with each frame's own detections drawn
+  std::string slice;        ///< "FROM:TO", seconds from the recording's first message
   std::string jsonl_topic;
   std::string csv_topic;
   std::string fields;  ///< for --csv: dotted paths, comma-separated; empty: every leaf
@@ -103,7 +106,32 @@ int writeTum(const recording::McapReader& reader, const ExportOptions& o, nlohma
   return kExitOk;
 }
 
-/// Each ceiling camera frame as an 8-bit grey PNG named by its robot clock stamp.
+/// The frame in colour with the detections made from it, drawn as the station's camera panel
+/// draws them: each landmark's marks, its axes and its ID, green when the fix used it, orange
+/// when it was seen and not used.
+cv::Mat withDetections(const cv::Mat& grey, const link::FrameSample& f) {
+  cv::Mat colour;
+  cv::cvtColor(grey, colour, cv::COLOR_GRAY2BGR);
+  if (!f.fix) return colour;
+  const widgets::model::CameraOverlay overlay =
+      widgets::model::cameraOverlay(*f.fix, f.downscale, f.robot_ns, nullptr);
+  const auto at = [](const widgets::model::FramePoint& p) {
+    return cv::Point(static_cast<int>(std::lround(p.u)), static_cast<int>(std::lround(p.v)));
+  };
+  for (const widgets::model::LandmarkOverlay& l : overlay.landmarks) {
+    const cv::Scalar ink = l.used ? cv::Scalar(60, 200, 60) : cv::Scalar(0, 150, 255);
+    cv::line(colour, at(l.origin), at(l.x_axis), cv::Scalar(60, 60, 230), 1, cv::LINE_AA);
+    cv::line(colour, at(l.origin), at(l.y_axis), cv::Scalar(230, 160, 40), 1, cv::LINE_AA);
+    for (const widgets::model::FramePoint& m : l.marks)
+      cv::circle(colour, at(m), 3, ink, 1, cv::LINE_AA);
+    cv::putText(colour, std::to_string(l.id), at(l.label), cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1,
+                cv::LINE_AA);
+  }
+  return colour;
+}
+
+/// Each ceiling camera frame as an 8-bit grey PNG named by its robot clock stamp (in colour with
+/// its detections under --detections).
 int writeFrames(const recording::McapReader& reader, const ExportOptions& o, nlohmann::json& out) {
   std::error_code ec;
   std::filesystem::create_directories(o.frames_dir, ec);
@@ -120,6 +148,7 @@ int writeFrames(const recording::McapReader& reader, const ExportOptions& o, nlo
     }
   }
   std::uint64_t written = 0;
+  std::uint64_t with_fix = 0;  // frames whose own fix the recording has
   std::string failed;
   const auto count =
       link::forEachRecordedFrame(reader, [&](const link::FrameSample& f, recording::TimeNs) {
@@ -127,7 +156,8 @@ int writeFrames(const recording::McapReader& reader, const ExportOptions& o, nlo
                             const_cast<std::uint8_t*>(f.pixels.data()));  // read only
         const std::filesystem::path path = std::filesystem::path(o.frames_dir) /
                                            ("ceiling-" + std::to_string(f.robot_ns) + ".png");
-        if (!cv::imwrite(path.string(), image)) {
+        if (f.fix) ++with_fix;
+        if (!cv::imwrite(path.string(), o.detections ? withDetections(image, f) : image)) {
           failed = path.string();
           return false;
         }
@@ -144,8 +174,11 @@ int writeFrames(const recording::McapReader& reader, const ExportOptions& o, nlo
     std::cerr << "apscr export: " << failed << ": the PNG could not be written\n";
     return 1;
   }
-  out["frames"] = {
-      {"folder", o.frames_dir}, {"written", written}, {"undecodable", count->undecodable}};
+  out["frames"] = {{"folder", o.frames_dir},
+                   {"written", written},
+                   {"with_own_fix", with_fix},
+                   {"detections", o.detections},
+                   {"undecodable", count->undecodable}};
   return kExitOk;
 }
 
@@ -438,6 +471,10 @@ int runExport(const ExportOptions& o) {
     std::cerr << "apscr export: --fields chooses the columns of --csv\n";
     return kExitBadInput;
   }
+  if (o.detections && o.frames_dir.empty()) {
+    std::cerr << "apscr export: --detections draws on the frames of --frames DIR\n";
+    return kExitBadInput;
+  }
   if (!o.output.empty() && to_output == 0) {
     std::cerr << "apscr export: -o " << o.output
               << ": it is written by --slice, --jsonl or --csv\n";
@@ -516,6 +553,7 @@ void addExportCommand(CLI::App& app, int& exit_code) {
       "Examples:\n"
       "  apscr export cut.mcap --tum fused.txt\n"
       "  apscr export cut.mcap --frames frames/\n"
+      "  apscr export cut.mcap --frames frames/ --detections   # each with its landmarks\n"
       "  apscr export cut.mcap --slice 120:180 -o preheat.mcap\n"
       "  apscr export cut.mcap --jsonl apscr_robot_event -o events.jsonl\n"
       "  apscr export cut.mcap --csv apscr_robot_state --fields log_time_ns,behavior,torch_gap_m "
@@ -529,6 +567,9 @@ void addExportCommand(CLI::App& app, int& exit_code) {
                   "write the fused trajectory (apscr_pose) here, TUM format");
   cmd->add_option("--frames", options->frames_dir,
                   "write the ceiling camera's frames (apscr_camera_frame) here as PNG");
+  cmd->add_flag("--detections", options->detections,
+                "--frames in colour, with the landmarks each frame's own fix found drawn over it "
+                "(marks, axes and ID; green used, orange seen and not used)");
   cmd->add_option("--slice", options->slice,
                   "FROM:TO seconds from the recording's first message: those messages into -o");
   cmd->add_option("--jsonl", options->jsonl_topic,

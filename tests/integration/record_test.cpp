@@ -11,6 +11,8 @@
 
 #include <atomic>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <signal.h>
 
@@ -613,6 +615,47 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
     ++pngs;
   }
   EXPECT_EQ(pngs, counts["apscr_camera_frame"]);
+
+  // With their detections: each frame in colour, its own fix's landmarks drawn on it (the
+  // fix joined by the capture's stamp), nothing drawn on a frame without landmarks.
+  const fs::path drawn = dir_ / "drawn";
+  const auto with =
+      cli("export " + file.string() + " --frames " + drawn.string() + " --detections --json");
+  ASSERT_EQ(with.status, 0) << with.stderr_text;
+  const json w = json::parse(with.lines.at(0));
+  EXPECT_EQ(w["frames"]["written"].get<std::uint64_t>(), counts["apscr_camera_frame"]);
+  std::size_t with_landmarks = 0;
+  std::uint64_t own_fix = 0;
+  ASSERT_TRUE(
+      link::forEachRecordedFrame(*reader, [&](const link::FrameSample& f, recording::TimeNs) {
+        const std::string name = "ceiling-" + std::to_string(f.robot_ns) + ".png";
+        const cv::Mat grey = cv::imread((frames / name).string(), cv::IMREAD_UNCHANGED);
+        const cv::Mat colour = cv::imread((drawn / name).string(), cv::IMREAD_UNCHANGED);
+        EXPECT_EQ(grey.channels(), 1) << name;
+        EXPECT_EQ(colour.channels(), 3) << name;
+        if (colour.channels() != 3 || grey.empty()) return false;
+        cv::Mat planes[3];
+        cv::split(colour, planes);
+        const int inked =
+            cv::countNonZero(planes[0] != planes[1]) + cv::countNonZero(planes[1] != planes[2]);
+        const bool landmarks = f.fix && !f.fix->landmarks.empty();
+        if (f.fix) {
+          ++own_fix;
+          EXPECT_EQ(f.fix->robot_ns, f.robot_ns);
+        }
+        EXPECT_EQ(inked > 0, landmarks) << name << ": " << inked << " coloured pixels";
+        // Where nothing is drawn (the three channels equal), the frame is as recorded.
+        const cv::Mat undrawn = (planes[0] == planes[1]) & (planes[1] == planes[2]);
+        cv::Mat off;
+        cv::absdiff(planes[1], grey, off);
+        EXPECT_EQ(cv::countNonZero((off > 2) & undrawn), 0) << name;
+        with_landmarks += landmarks ? 1 : 0;
+        return true;
+      }).ok());
+  EXPECT_GT(with_landmarks, 0u) << "the simulated ceiling shows landmarks";
+  EXPECT_EQ(w["frames"]["with_own_fix"].get<std::uint64_t>(), own_fix);
+  EXPECT_NE(cli("export " + file.string() + " --detections").status, 0)
+      << "--detections without --frames is refused";
 
   // The slice: whole, every channel kept, only the messages of its second.
   auto sliced = recording::McapReader::open(slice.string(), recording::OpenMode::Scan);

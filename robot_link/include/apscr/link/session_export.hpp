@@ -34,7 +34,8 @@ struct ExportCount {
     std::vector<recording::Damage>* damage = nullptr);
 
 /// The same for the station's ceiling camera frames (apscr_camera_frame, downscaled as the
-/// link carries them), with their log times.
+/// link carries them), with their log times, each with the fix made from it (FrameFixJoin over
+/// the recorded fixes before it) when the recording has it.
 [[nodiscard]] core::Expected<ExportCount> forEachRecordedFrame(
     const recording::McapReader& reader,
     const std::function<bool(const FrameSample&, recording::TimeNs log_time)>& fn,
