@@ -97,7 +97,8 @@ core::Status FoxgloveChannels::addTo(recording::McapWriter& writer, recording::T
       {&pose_, "/robot/pose", "foxglove::PoseInFrame", FoxglovePart::Transforms},
       {&tf_, "/tf", "foxglove::FrameTransforms", FoxglovePart::Transforms},
       {&log_, "/robot/log", "foxglove::Log", FoxglovePart::Log},
-      {&scene_, "/plant/scene", "foxglove::SceneUpdate", FoxglovePart::Scene}};
+      {&scene_, "/plant/scene", "foxglove::SceneUpdate", FoxglovePart::Scene},
+      {&cut_plan_, "/plant/cut_plan", "foxglove::SceneUpdate", FoxglovePart::Scene}};
   for (const auto& c : channels) {
     auto schema = writer.addSchema(c.schema, "omgidl", foxgloveIdlText(c.part));
     if (!schema) return schema.status();
@@ -106,6 +107,7 @@ core::Status FoxgloveChannels::addTo(recording::McapWriter& writer, recording::T
     *c.channel = Channel{*id, 0};
   }
   offset_in_file_ = false;
+  plan_shown_.reset();  // the plan again at the first state of this file
   if (offset_ns_) {
     offset_in_file_ = true;
     if (core::Status s = writer.addMetadata("robot_clock",
@@ -273,7 +275,24 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       if (!status.ok()) return status;
       if (!at) return {};  // (counted by utcOf)
       last_scene_ = foxgloveScene(config->layout, *at);
+      layout_ = config->layout;
       return write(writer, scene_, log_time, last_scene_);
+    }
+    case Topic::RobotState: {
+      if (!layout_) return {};  // the plan is drawn on the strip: its layout first
+      apscr_msg_RobotState msg{};
+      std::optional<core::RobotStatus> state;
+      if (!decodeCdrAs(topicDescriptor(topic), cdr, msg, scratch_) || !(state = fromWire(msg))) {
+        ++skipped_;
+        return {};
+      }
+      if (plan_shown_ == state->cut_x_m) return {};  // only a new plan is drawn
+      const std::optional<std::uint64_t> at =
+          utcOf(state->stamp_ns, log_time, false, writer, status);
+      if (!status.ok()) return status;
+      if (!at) return {};  // (counted by utcOf)
+      plan_shown_ = state->cut_x_m;
+      return write(writer, cut_plan_, log_time, foxgloveCutPlan(*layout_, state->cut_x_m, *at));
     }
     default: return {};
   }

@@ -42,6 +42,12 @@ struct FoxgloveTime {
 [[nodiscard]] std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant,
                                                       std::uint64_t utc_ns);
 
+/// The robot's cut plan (a line across the strip at each planned cut, numbered) as a
+/// foxglove::SceneUpdate's CDR of one entity, "cut_plan", in frame "plant" (foxglove_scene.cpp).
+[[nodiscard]] std::vector<std::uint8_t> foxgloveCutPlan(const core::PlantLayout& plant,
+                                                        const std::vector<double>& cut_x_m,
+                                                        std::uint64_t utc_ns);
+
 /// The derived channels, their names and what they come from:
 ///   /ceiling/image        foxglove::RawImage        apscr_camera_frame (mono8, "ceiling_camera")
 ///   /ceiling/annotations  foxglove::ImageAnnotations apscr_landmark_fix (each landmark's
@@ -53,6 +59,9 @@ struct FoxgloveTime {
 ///   /plant/scene          foxglove::SceneUpdate     apscr_static_config (the bay: conveyor,
 ///                         strip, fence, the robot's lane; the robot's body and boom), and again
 ///                         at the start of every later file of a split recording
+///   /plant/cut_plan       foxglove::SceneUpdate     apscr_robot_state, when its cut plan
+///                         changes (once the plant's layout is known), and at its first state
+///                         in every later file
 /// Their timestamps are the robot's stamps moved onto UTC by one offset, taken at the first
 /// pose, fix or frame (its log time minus its stamp) and kept in the file's "robot_clock"
 /// metadata, so that an image and its annotations have the same timestamp.
@@ -92,7 +101,10 @@ class FoxgloveChannels {
   Channel tf_;
   Channel log_;
   Channel scene_;
-  std::vector<std::uint8_t> last_scene_;  // written again into each new file
+  Channel cut_plan_;
+  std::vector<std::uint8_t> last_scene_;           // written again into each new file
+  std::optional<core::PlantLayout> layout_;        // the static configuration's
+  std::optional<std::vector<double>> plan_shown_;  // the cut plan written in this file
   std::optional<std::int64_t> offset_ns_;
   int downscale_ = 0;  // of the last camera frame: the marks' pixels per image pixel
   bool offset_in_file_ = false;

@@ -5,6 +5,8 @@
 #include "foxglove_channels.hpp"
 
 #include <array>
+#include <string>
+#include <vector>
 
 namespace apscr::link::detail {
 
@@ -92,6 +94,51 @@ std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant, std::uin
   // (Both live forever: their lifetime stays zero.)
   foxglove_SceneUpdate update{};
   view(update.entities, entities.data(), static_cast<std::uint32_t>(entities.size()));
+  return encodeCdr(foxglove_SceneUpdate_desc, &update);
+}
+
+std::vector<std::uint8_t> foxgloveCutPlan(const core::PlantLayout& plant,
+                                          const std::vector<double>& cut_x_m,
+                                          std::uint64_t utc_ns) {
+  const FoxgloveTime t = foxgloveTime(utc_ns);
+  const std::string plant_frame = "plant";
+  const std::string id = "cut_plan";
+  // A red line across the strip at each planned cut, a little above it, and its number beside
+  // the strip's far edge.
+  const foxglove_Color red{0.95, 0.15, 0.15, 1.0};
+  const double z = 0.05 + 0.10 + 0.02;
+  std::vector<std::array<foxglove_Point3, 2>> ends(cut_x_m.size());
+  std::vector<foxglove_LinePrimitive> lines;
+  std::vector<foxglove_TextPrimitive> texts;
+  std::vector<std::string> labels;
+  lines.reserve(cut_x_m.size());
+  texts.reserve(cut_x_m.size());
+  labels.reserve(cut_x_m.size());
+  for (std::size_t i = 0; i < cut_x_m.size(); ++i) {
+    ends[i] = {foxglove_Point3{cut_x_m[i], plant.strip.min_y_m - 0.1, z},
+               foxglove_Point3{cut_x_m[i], plant.strip.max_y_m + 0.1, z}};
+    lines.push_back(segment(ends[i], 0.03, red));
+    labels.push_back("cut " + std::to_string(i + 1));
+  }
+  for (std::size_t i = 0; i < cut_x_m.size(); ++i) {
+    foxglove_TextPrimitive label{};
+    label.pose.position = {cut_x_m[i], plant.strip.max_y_m + 0.35, z};
+    label.pose.orientation = kLevel;
+    label.billboard = true;
+    label.font_size = 14.0;
+    label.scale_invariant = true;
+    label.color = red;
+    label.text = text(labels[i]);
+    texts.push_back(label);
+  }
+  foxglove_SceneEntity plan{};
+  plan.timestamp = {t.sec, t.nsec};
+  plan.frame_id = text(plant_frame);
+  plan.id = text(id);  // each plan replaces the one before (an empty one clears it)
+  view(plan.lines, lines.data(), static_cast<std::uint32_t>(lines.size()));
+  view(plan.texts, texts.data(), static_cast<std::uint32_t>(texts.size()));
+  foxglove_SceneUpdate update{};
+  view(update.entities, &plan, 1);
   return encodeCdr(foxglove_SceneUpdate_desc, &update);
 }
 

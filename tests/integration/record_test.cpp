@@ -92,7 +92,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const recording::FileSummary& s = reader->summary();
   EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
   EXPECT_TRUE(s.data_section_verified);
-  EXPECT_EQ(s.channels.size(), 17u + 6u);  // the link's and the six derived for Foxglove
+  EXPECT_EQ(s.channels.size(), 17u + 7u);  // the link's and the seven derived for Foxglove
   EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>() +
                                             result["derived_messages"].get<std::uint64_t>());
   EXPECT_FALSE(result.contains("not_derived")) << result.dump();
@@ -186,7 +186,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const json foxglove = json::parse(fox.lines[0]);
   ASSERT_EQ(fox.status, 0) << foxglove["errors"].dump();
   EXPECT_EQ(foxglove["compared_types"].size(), 33u);
-  EXPECT_EQ(foxglove["layout_topics"].size(), 7u) << foxglove["layout_topics"].dump();
+  EXPECT_EQ(foxglove["layout_topics"].size(), 8u) << foxglove["layout_topics"].dump();
   const json& derived = foxglove["channels"];
   EXPECT_EQ(derived["/ceiling/image"]["checked"].get<std::uint64_t>(),
             counts["apscr_camera_frame"]);
@@ -194,6 +194,11 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   EXPECT_EQ(derived["/tf"]["checked"].get<std::uint64_t>(), counts["apscr_pose"]);
   EXPECT_EQ(derived["/robot/log"]["checked"].get<std::uint64_t>(), counts["apscr_robot_event"]);
   EXPECT_EQ(derived["/plant/scene"]["checked"].get<std::uint64_t>(), 1u);  // the bay, once
+  // The cut plan: drawn at the first state, and again only when it changed; every cut of it.
+  EXPECT_GE(derived["/plant/cut_plan"]["checked"].get<std::uint64_t>(), 1u);
+  EXPECT_LT(derived["/plant/cut_plan"]["checked"].get<std::uint64_t>(),
+            counts["apscr_robot_state"] / 4);
+  EXPECT_EQ(foxglove.value("cuts_drawn", -1), 0) << "idle: no plan yet, drawn empty";
   // A fix before the first frame has no image to be drawn on; every later one is drawn.
   const std::uint64_t annotated = derived["/ceiling/annotations"]["checked"].get<std::uint64_t>();
   EXPECT_GT(annotated, counts["apscr_landmark_fix"] / 2);
@@ -238,7 +243,7 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
     const recording::FileSummary& s = reader->summary();
     EXPECT_FALSE(s.indexed);
     ASSERT_FALSE(s.damage.empty());
-    EXPECT_EQ(s.channels.size(), 17u + 6u);  // with the Foxglove channels
+    EXPECT_EQ(s.channels.size(), 17u + 7u);  // with the Foxglove channels
     ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
     const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
     EXPECT_LT(lost_s, 1.0) << "trial " << trial;
@@ -275,6 +280,47 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
   }
 }
 
+// The cut plan in Foxglove's 3D panel: a robot fast enough (time scale 40) to have measured the
+// strip and planned its cuts while recorded; Foxglove's packages read every cut of the plan the
+// robot's state carried.
+TEST_F(RecordCli, TheCutPlanIsDrawnOnTheStripInFoxglovesScene) {
+  const link::LinkConfig fast = test::isolatedLinkConfig("record-cut-plan");
+  auto args = test::linkArgs(fast);
+  args.insert(args.begin(), {"--sim", "--time-scale", "40"});
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  link::StationLink station(fast);
+  ASSERT_TRUE(test::waitFor([&] { return station.commandsMatched(); }, std::chrono::seconds(15)));
+  const fs::path file = dir_ / "plan.mcap";
+  test::CommandRun run;
+  std::thread recorder([&] {
+    run = cli("record -o " + file.string() + " --duration 8 --json --domain " +
+              std::to_string(fast.domain_id) + " --partition " + fast.partition);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  core::Status written;
+  (void)station.sendCommand(core::CommandKind::AutonomousMode, &written);
+  ASSERT_TRUE(written.ok()) << written.message();
+  std::vector<double> plan;
+  EXPECT_TRUE(test::waitFor(
+      [&] {
+        const auto st = station.latestState();
+        if (st && !st->value.cut_x_m.empty()) plan = st->value.cut_x_m;
+        return !plan.empty();
+      },
+      std::chrono::seconds(6)))
+      << "the robot planned no cut";
+  recorder.join();
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  const test::CommandRun fox =
+      test::runCommand(std::string(APSCR_NODE_EXE) + " " + APSCR_OUTSIDE_DIR +
+                       "/foxglove_check.cjs " + file.string() + " --time-scaled");
+  ASSERT_EQ(fox.lines.size(), 1u) << fox.stderr_text;
+  const json foxglove = json::parse(fox.lines[0]);
+  ASSERT_EQ(fox.status, 0) << foxglove["errors"].dump();
+  EXPECT_GE(foxglove.value("cut_plans", 0), 2) << "the empty plan of idle, then the robot's";
+  EXPECT_EQ(foxglove.value("cuts_drawn", 0), static_cast<int>(plan.size()));
+}
+
 TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
   const fs::path file = dir_ / "shift.mcap";
   const test::CommandRun run =
@@ -293,7 +339,7 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
-    EXPECT_EQ(r->summary().channels.size(), 17u + 6u) << f;  // every file has them
+    EXPECT_EQ(r->summary().channels.size(), 17u + 7u) << f;  // every file has them
     std::map<std::string, std::uint64_t> n;
     for (const auto& [id, c] : r->summary().channels) {
       const auto k = r->summary().statistics.channel_message_counts.find(id);

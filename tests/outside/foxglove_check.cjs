@@ -9,7 +9,10 @@
 // frame the layout names is in the file (a path ends on a number of a decoded message), and
 // the layout's tree places each of its panels once. (No Foxglove app runs here: that the app
 // draws the panels so is not checked.)
-// Usage: node foxglove_check.cjs FILE [--layout LAYOUT]
+// With --time-scaled: the robot was a simulator running faster than real time (--time-scale),
+// so its stamps on UTC run ahead of the log times; that a fresh derived time is within a
+// second of its arrival is then not checked (everything else is).
+// Usage: node foxglove_check.cjs FILE [--layout LAYOUT] [--time-scaled]
 "use strict";
 const fs = require("node:fs");
 const { McapIndexedReader } = require("@mcap/core");
@@ -27,6 +30,7 @@ const DERIVED = {
   "/tf": { schema: "foxglove::FrameTransforms", from: "apscr_pose" },
   "/robot/log": { schema: "foxglove::Log", from: "apscr_robot_event" },
   "/plant/scene": { schema: "foxglove::SceneUpdate", from: "apscr_static_config" },
+  "/plant/cut_plan": { schema: "foxglove::SceneUpdate", from: "apscr_robot_state" },
 };
 // Foxglove's schema of each type our IDL defines (Time is its Timestamp's OMG IDL name).
 const REFERENCE = {
@@ -175,6 +179,7 @@ const utcNs = (t) => BigInt(t.sec) * 1000000000n + BigInt(t.nsec);
 
 async function main() {
   const file = process.argv[2];
+  const timeScaled = process.argv.includes("--time-scaled");
   if (!file) throw new Error("usage: node foxglove_check.cjs FILE");
   const bytes = fs.readFileSync(file);
   const readable = {
@@ -280,9 +285,10 @@ async function main() {
       }
     };
     // A fresh sample's time on UTC is within a second of its arrival (a wrong offset is not).
-    const fresh = topic === "/plant/scene" || topic === "/robot/log" ? null
+    const fresh = topic === "/plant/scene" || topic === "/plant/cut_plan" || topic === "/robot/log"
+      ? null
       : topic === "/tf" ? decoded.transforms[0].timestamp : decoded.timestamp;
-    if (fresh) {
+    if (fresh && !timeScaled) {
       const apart = utcNs(fresh) - message.logTime;
       expect(apart < 1000000000n && apart > -1000000000n, `timestamp ${apart} ns from its log time`);
     }
@@ -348,6 +354,23 @@ async function main() {
       const boom = robot.lines[0].points;
       expect(near(boom[0].y, link.boom_base_m) && near(boom[1].y - boom[0].y, link.boom_reach_m),
              "the boom");
+    } else if (topic === "/plant/cut_plan") {
+      // The state's plan, a line across the strip at each cut, numbered in driving order.
+      const [plan] = decoded.entities;
+      const cuts = Array.from(link.cut_x_m).slice(0, link.cut_x_count);
+      expect(decoded.entities.length === 1 && plan.id === "cut_plan" && plan.frame_id === "plant" &&
+             !plan.frame_locked, "entity");
+      expect(utcNs(plan.timestamp) === at || utcNs(plan.timestamp) === message.logTime, "timestamp");
+      expect(plan.lines.length === cuts.length && plan.texts.length === cuts.length,
+             `${plan.lines.length} lines for ${cuts.length} cuts`);
+      cuts.forEach((x, i) => {
+        const [a, b] = plan.lines[i].points;
+        expect(near(a.x, x) && near(b.x, x) && a.y < b.y, `cut ${i + 1} not at x ${x}`);
+        expect(plan.texts[i].text === `cut ${i + 1}` && near(plan.texts[i].pose.position.x, x),
+               `label ${plan.texts[i].text}`);
+      });
+      result.cut_plans = (result.cut_plans ?? 0) + 1;
+      result.cuts_drawn = cuts.length;
     } else if (topic === "/robot/log") {
       expect(utcNs(decoded.timestamp) === at || utcNs(decoded.timestamp) === message.logTime,
              "timestamp");
