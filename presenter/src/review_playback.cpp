@@ -32,6 +32,9 @@ ReviewPlayback::ReviewPlayback(std::unique_ptr<link::SessionReview> review,
       timeline_(static_cast<std::int64_t>(review_->start()),
                 static_cast<std::int64_t>(review_->end())),
       position_(timeline_.start()) {
+  // Open where the robot's state first exists: before it every panel would wait.
+  if (const auto first = review_->firstState())
+    position_ = std::clamp(static_cast<std::int64_t>(*first), timeline_.start(), timeline_.end());
   link::SessionReview* r = review_.get();
   indexer_ = std::thread([this, r] {
     index_status_ = r->index([this](double f) { progress_.store(f); }, cancel_);

@@ -156,6 +156,20 @@ TimeNs SessionReview::start() const {
 }
 TimeNs SessionReview::end() const { return impl_->reader.summary().statistics.message_end_time; }
 
+std::optional<TimeNs> SessionReview::firstState() const {
+  const std::string state = detail::topicName(detail::Topic::RobotState);
+  std::optional<TimeNs> first;
+  // discarded: a damaged chunk before the first state is skipped (damage() lists it); the
+  // first state read after it is the one.
+  (void)impl_->reader.readMessages(
+      start(), end(), [&](const recording::Channel& c, const recording::MessageView& m) {
+        if (c.topic != state) return true;
+        first = m.log_time;
+        return false;
+      });
+  return first;
+}
+
 core::SteadyTime SessionReview::steadyOf(TimeNs t) {
   return core::SteadyTime(std::chrono::duration_cast<core::SteadyTime::duration>(
       std::chrono::nanoseconds(static_cast<std::int64_t>(t))));

@@ -92,8 +92,13 @@ TEST_F(Presenter, PlaybackMovesOnlyWithTheInjectedClockAtItsRateAndPausesAtTheEn
   ASSERT_NE(playback, nullptr);
   ASSERT_GT(playback->end() - playback->start(), 2'600'000'000)
       << "the recording is 2.7 s at least";
-  EXPECT_EQ(playback->position(), playback->start());
+  // A review opens where the robot's state first exists, paused: every panel has something.
   EXPECT_FALSE(playback->playing());
+  const SessionFrame opened = playback->take({});
+  ASSERT_TRUE(opened.state.has_value()) << "opened before the robot's first state";
+  EXPECT_EQ(opened.state->received, opened.now) << "opened later than the first state";
+  EXPECT_GE(playback->position(), playback->start());
+  playback->seek(playback->start());  // played from the recording's start from here on
 
   // Paused: time passes, the position stays.
   clock.advance(10s);
@@ -168,8 +173,9 @@ TEST_F(Presenter, TheEventsAreReadInTheBackgroundAndNextEventJumpsToThem) {
   core::ManualClock clock;
   const auto playback = open(clock);
   ASSERT_NE(playback, nullptr);
+  const std::int64_t opened = playback->position();
   EXPECT_FALSE(playback->nextEvent()) << "no event is known before they are read";
-  EXPECT_EQ(playback->position(), playback->start());
+  EXPECT_EQ(playback->position(), opened);
   ASSERT_TRUE(waitIndexed(*playback)) << "the events were not read within 20 s";
   ASSERT_FALSE(playback->indexFailed()) << playback->indexError();
   EXPECT_EQ(playback->indexProgress(), 1.0);

@@ -28,8 +28,9 @@ namespace apscr::presenter {
 /// thread is its own.
 class ReviewPlayback final : public SessionSource {
  public:
-  /// Opens `path`; an error names what is wrong with the file. The position is the start,
-  /// paused, at 1x. `clock` must outlive the playback.
+  /// Opens `path`; an error names what is wrong with the file. The position is the first
+  /// robot state (the start when there is none), paused, at 1x. `clock` must outlive the
+  /// playback.
   [[nodiscard]] static core::Expected<std::unique_ptr<ReviewPlayback>> open(
       const std::string& path, const core::Clock& clock);
   ~ReviewPlayback() override;

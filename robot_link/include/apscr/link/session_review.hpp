@@ -80,6 +80,9 @@ class SessionReview {
   /// The review clock: a log time as the SteadyTime the panels compare ages with.
   [[nodiscard]] static core::SteadyTime steadyOf(recording::TimeNs t);
 
+  /// The log time of the recording's first robot state (where a review opens: before it the
+  /// panels have nothing to show); nullopt when it has none.
+  [[nodiscard]] std::optional<recording::TimeNs> firstState() const;
   /// The newest of each stream at or before `t` (looking back up to two seconds).
   [[nodiscard]] ReviewSnapshot at(recording::TimeNs t) const;
 
