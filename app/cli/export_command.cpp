@@ -115,8 +115,13 @@ cv::Mat withDetections(const cv::Mat& grey, const link::FrameSample& f) {
   if (!f.fix) return colour;
   const widgets::model::CameraOverlay overlay =
       widgets::model::cameraOverlay(*f.fix, f.downscale, f.robot_ns, nullptr);
-  const auto at = [](const widgets::model::FramePoint& p) {
-    return cv::Point(static_cast<int>(std::lround(p.u)), static_cast<int>(std::lround(p.v)));
+  // A mark far outside the frame (a fix's numbers are finite, not bounded) is drawn at the
+  // frame's edge, never handed to OpenCV as an overflowing pixel.
+  const auto at = [&](const widgets::model::FramePoint& p) {
+    const auto clamp = [](double v, int size) {
+      return static_cast<int>(std::lround(std::clamp(v, -100.0, size + 100.0)));
+    };
+    return cv::Point(clamp(p.u, colour.cols), clamp(p.v, colour.rows));
   };
   for (const widgets::model::LandmarkOverlay& l : overlay.landmarks) {
     const cv::Scalar ink = l.used ? cv::Scalar(60, 200, 60) : cv::Scalar(0, 150, 255);

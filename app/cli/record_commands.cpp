@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -460,6 +461,11 @@ int runReplay(ReplayOptions o) {
   }
   if (o.common.link.identity.empty()) o.common.link.identity = link::defaultIdentity("replay");
   o.player.refuse_live_robot = !o.force;
+  if (!std::isfinite(o.start_s) || o.start_s < 0.0 || o.start_s > 1e9) {
+    std::fprintf(stderr, "apscr replay: --start %g is not a number of seconds from 0 to 1e9\n",
+                 o.start_s);
+    return kExitBadInput;
+  }
   o.player.start = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(o.start_s));
   auto player = link::SessionPlayer::open(o.common.link, o.file, o.player);
@@ -549,7 +555,7 @@ void addReplayCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
   cmd->add_option("--start", options->start_s, "seconds from the recording's start")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 1e9));  // finite, and whole nanoseconds fit
   cmd->add_flag("--loop", options->player.loop, "start again at the end");
   cmd->add_flag("--paused", options->player.start_paused, "start paused (space or s to go on)");
   cmd->add_option("--topic", options->player.topics, "replay only this topic (repeatable)");

@@ -74,6 +74,12 @@ QString linkStyle(widgets::model::LinkState state) {
   return {};
 }
 
+// A button as the presenter offers it: enabled, or why not in its tooltip.
+void showOffer(QPushButton* button, const widgets::model::CommandOffer& offer) {
+  button->setEnabled(offer.enabled);
+  button->setToolTip(offer.enabled ? QString() : QString::fromStdString(offer.why));
+}
+
 // A command button, large enough for a gloved hand.
 QPushButton* makeButton(QWidget* parent, const QFont& font, const char* text, const char* tip) {
   auto* b = new QPushButton(text, parent);
@@ -160,6 +166,12 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   auto* top = new QHBoxLayout();
   auto* link_column = new QVBoxLayout();
   link_column->addWidget(link_label_);
+  live_link_label_ = new QLabel(central);
+  live_link_label_->setObjectName("live_link");
+  live_link_label_->setWordWrap(true);
+  live_link_label_->setMargin(4);
+  live_link_label_->setVisible(false);  // only while a recording is the banner
+  link_column->addWidget(live_link_label_);
   // Whether anyone on the network could command the robot: said once, and in red when so.
   security_label_ = new QLabel(central);
   security_label_->setWordWrap(true);
@@ -639,8 +651,8 @@ MainWindow::~MainWindow() {
   }
   qApp->removeEventFilter(this);
   closeReview();
+  link_->setTeleop({});  // the explicit stop first, before anything else closes
   recording_->stop();    // the file gets its summary
-  link_->setTeleop({});  // the explicit stop goes out before the link closes
   delete calibration_;
 }
 
@@ -735,7 +747,10 @@ bool MainWindow::openReview(const std::string& path) {
   map_->clearFixMarks();
   shown_fix_ns_ = -1;
   shown_fix_.reset();
-  teleop_.hold(0, drive_speed_->value());  // nothing drives while reviewing
+  teleop_.letGo();  // nothing drives while reviewing, from this moment (not the next refresh)
+  offers_.drive = {false, presenter::kReviewingWhy};
+  showOffer(drive_forward_, offers_.drive);
+  showOffer(drive_back_, offers_.drive);
   review_bar_->setVisible(true);
   state_.reset();
   showReview();
@@ -1028,7 +1043,7 @@ void MainWindow::onRefresh() {
   const presenter::SessionFrame& shown = frame.shown;
   reportWriteFailures(frame.live_now);
   health_ = frame.health;  // the live link's: what the emergency stop and the commands rely on
-  showLinkHealth();
+  showLinkHealth(frame);
   if (frame.reviewing) {
     showReview();
   } else if (!robot_landmarks_) {
@@ -1284,13 +1299,6 @@ void MainWindow::refreshPanels(const presenter::StationFrame& frame, bool fresh,
   }
 }
 
-namespace {
-void showOffer(QPushButton* button, const widgets::model::CommandOffer& offer) {
-  button->setEnabled(offer.enabled);
-  button->setToolTip(offer.enabled ? QString() : QString::fromStdString(offer.why));
-}
-}  // namespace
-
 void MainWindow::refreshCommandButtons(const presenter::StationFrame& frame) {
   using core::CommandKind;
   const presenter::CommandOffers& o = frame.commands;
@@ -1337,9 +1345,20 @@ void MainWindow::refreshRecording(const presenter::StationFrame& shown) {
     showRecording();
 }
 
-void MainWindow::showLinkHealth() {
+void MainWindow::showLinkHealth(const presenter::StationFrame& frame) {
+  // Reviewing: the banner is the recording's (its robot, its time of day, its link then); the
+  // live link's state goes second, smaller, beside the live emergency stop.
+  if (frame.reviewing) {
+    link_label_->setText(QString::fromStdString(frame.review.text));
+    link_label_->setStyleSheet(linkStyle(widgets::model::LinkState::Replay));
+    live_link_label_->setText("Live link: " + QString::fromStdString(health_.text));
+    live_link_label_->setStyleSheet(linkStyle(health_.state) + " font-weight:normal;");
+    live_link_label_->setVisible(true);
+    return;
+  }
   link_label_->setText(QString::fromStdString(health_.text));
   link_label_->setStyleSheet(linkStyle(health_.state));
+  live_link_label_->setVisible(false);
 }
 
 }  // namespace apscr::app

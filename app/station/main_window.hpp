@@ -283,7 +283,7 @@ class MainWindow : public QMainWindow {
                core::SteadyTime at);
   /// The move policy the robot's state names, and the release button under confirm each move.
   void showMovePolicy();
-  void showLinkHealth();
+  void showLinkHealth(const presenter::StationFrame& frame);
   void showRecording();
   void showReview();
   /// Draws the map's landmark plates.
@@ -338,6 +338,7 @@ class MainWindow : public QMainWindow {
   QLabel* map_inspector_ = nullptr;
   std::map<int, QString> landmark_info_;  ///< each landmark's line for the inspector
   QLabel* link_label_ = nullptr;
+  QLabel* live_link_label_ = nullptr;  ///< the live link, second, while reviewing
   QLabel* streams_label_ = nullptr;
   QLabel* security_label_ = nullptr;
   QLabel* pose_label_ = nullptr;

@@ -15,6 +15,7 @@ SessionFrame LiveSession::take(core::SteadyTime live_now) {
   f.frame_sample = frame_;
   f.preview = link_.latestRgbdPreview();
   f.sensor_health = link_.latestSensorHealth();
+  f.robot_heartbeat = link_.lastRobotHeartbeat();
   return f;
 }
 

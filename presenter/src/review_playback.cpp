@@ -29,6 +29,7 @@ ReviewPlayback::ReviewPlayback(std::unique_ptr<link::SessionReview> review,
                                const core::Clock& clock)
     : review_(std::move(review)),
       clock_(clock),
+      robot_(review_->robotIdentity()),
       timeline_(static_cast<std::int64_t>(review_->start()),
                 static_cast<std::int64_t>(review_->end())),
       position_(timeline_.start()) {
@@ -90,6 +91,7 @@ SessionFrame ReviewPlayback::take(core::SteadyTime /*live_now*/) {
   f.frame_sample = snapshot_->frame_sample;
   f.preview = snapshot_->preview;
   f.sensor_health = snapshot_->sensor_health;
+  f.robot_heartbeat = snapshot_->robot_heartbeat;
   return f;
 }
 

@@ -1,8 +1,31 @@
 #include "apscr/presenter/station_presenter.hpp"
 
+#include "apscr/link/session_review.hpp"
 #include "apscr/link/station_link.hpp"
 
+#include <ctime>
+
 namespace apscr::presenter {
+
+ReviewBanner reviewBanner(const ReviewPlayback& review, const SessionFrame& shown) {
+  ReviewBanner b;
+  // The recording's own link at its position: its robot's heartbeat then, on the review clock.
+  const widgets::model::LinkHealthView then = widgets::model::evaluateLinkHealth(
+      shown.now, link::SessionReview::steadyOf(static_cast<recording::TimeNs>(review.start())),
+      shown.robot_heartbeat ? std::optional(shown.robot_heartbeat->received) : std::nullopt,
+      shown.robot_heartbeat && shown.robot_heartbeat->replay);
+  b.link = then.state;
+  // Log times are UTC: the position as this station's local time of day.
+  const auto secs = static_cast<std::time_t>(review.position() / 1'000'000'000);
+  std::tm tm{};
+  localtime_r(&secs, &tm);
+  char when[32];
+  std::strftime(when, sizeof when, "%d %b %H:%M:%S", &tm);
+  b.text = "REVIEW of " +
+           (review.robot().empty() ? std::string("an unnamed robot") : review.robot()) + " at " +
+           when + " · its link then: " + then.text;
+  return b;
+}
 
 StationPresenter::StationPresenter(const link::StationLink& link)
     : link_(link), clock_(link.clock()), started_(clock_.now()), live_(link) {}
@@ -33,6 +56,7 @@ StationFrame StationPresenter::refresh() {
     f.live_state = f.shown.state;  // one read: the panels and the live state are one sample
   }
   f.live_fresh = f.live_state && f.live_now - f.live_state->received < SessionFrame::kStateFresh;
+  if (review_ != nullptr) f.review = reviewBanner(*review_, f.shown);
   f.commands = commandOffers(f.shown.state ? std::optional(f.shown.state->value) : std::nullopt,
                              f.shown.fresh(), f.health.state == widgets::model::LinkState::Up,
                              f.reviewing, link_.origin());

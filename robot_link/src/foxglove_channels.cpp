@@ -287,12 +287,11 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
         return {};
       }
       if (plan_shown_ == state->cut_x_m) return {};  // only a new plan is drawn
-      const std::optional<std::uint64_t> at =
-          utcOf(state->stamp_ns, log_time, false, writer, status);
-      if (!status.ok()) return status;
-      if (!at) return {};  // (counted by utcOf)
+      // Stamped with its arrival (UTC), not the robot's stamp: a plan is not a measurement to
+      // pair with another, and a simulator faster than real time stamps ahead of UTC.
       plan_shown_ = state->cut_x_m;
-      return write(writer, cut_plan_, log_time, foxgloveCutPlan(*layout_, state->cut_x_m, *at));
+      return write(writer, cut_plan_, log_time,
+                   foxgloveCutPlan(*layout_, state->cut_x_m, log_time));
     }
     default: return {};
   }

@@ -61,7 +61,7 @@ struct FoxgloveTime {
 ///                         at the start of every later file of a split recording
 ///   /plant/cut_plan       foxglove::SceneUpdate     apscr_robot_state, when its cut plan
 ///                         changes (once the plant's layout is known), and at its first state
-///                         in every later file
+///                         in every later file; stamped with its arrival (UTC)
 /// Their timestamps are the robot's stamps moved onto UTC by one offset, taken at the first
 /// pose, fix or frame (its log time minus its stamp) and kept in the file's "robot_clock"
 /// metadata, so that an image and its annotations have the same timestamp.

@@ -156,6 +156,14 @@ TimeNs SessionReview::start() const {
 }
 TimeNs SessionReview::end() const { return impl_->reader.summary().statistics.message_end_time; }
 
+std::string SessionReview::robotIdentity() const {
+  for (const recording::Metadata& m : impl_->reader.summary().metadata) {
+    if (m.name != "robot") continue;
+    if (const auto it = m.values.find("identity"); it != m.values.end()) return it->second;
+  }
+  return {};
+}
+
 std::optional<TimeNs> SessionReview::firstState() const {
   const std::string state = detail::topicName(detail::Topic::RobotState);
   std::optional<TimeNs> first;

@@ -45,6 +45,7 @@
 #include <QMenu>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QSurfaceFormat>
 #include <QTableWidget>
@@ -689,6 +690,25 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
       << window.reviewLabel()->text().toStdString();
   EXPECT_TRUE(window.reviewLabel()->text().startsWith("Reviewing apscr_review_"))
       << window.reviewLabel()->text().toStdString();
+  // The banner is the recording's: its robot, its time of day, its own link then; the live
+  // link (no robot here) second, still shown.
+  const QString banner = window.linkLabel()->text();
+  EXPECT_TRUE(banner.startsWith("REVIEW of robot-")) << banner.toStdString();
+  EXPECT_TRUE(banner.contains(QRegularExpression(" at \\d\\d \\w+ \\d\\d:\\d\\d:\\d\\d ")))
+      << banner.toStdString();
+  EXPECT_TRUE(banner.contains("its link then: ")) << banner.toStdString();
+  {
+    // Mid-recording the robot's heartbeats were arriving: its link then was up.
+    const auto& span = window.reviewTimeline()->timeline();
+    window.seekReview(span.start() + (span.end() - span.start()) / 2);
+    EXPECT_TRUE(window.linkLabel()->text().contains("its link then: Link up"))
+        << window.linkLabel()->text().toStdString();
+  }
+  auto* live = window.findChild<QLabel*>("live_link");
+  ASSERT_NE(live, nullptr);
+  EXPECT_TRUE(live->isVisible());
+  EXPECT_TRUE(live->text().startsWith("Live link: ")) << live->text().toStdString();
+  EXPECT_FALSE(live->text().contains("Link up")) << "no robot on this station's link";
 
   // The events: the two commands, the mode change and the fault, on the timeline and listed.
   const auto& events = window.reviewTimeline()->timeline().events();
@@ -777,6 +797,8 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   EXPECT_FALSE(window.startButton()->isEnabled());  // no robot on this link
   EXPECT_FALSE(window.robotState().has_value())
       << "the reviewed state must not stay as the live one";
+  EXPECT_FALSE(live->isVisible()) << "the live link is the banner again";
+  EXPECT_FALSE(window.linkLabel()->text().startsWith("REVIEW")) << "the live link's banner";
   std::filesystem::remove(file);
 }
 

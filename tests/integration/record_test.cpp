@@ -670,10 +670,29 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
   ASSERT_EQ(with.status, 0) << with.stderr_text;
   const json w = json::parse(with.lines.at(0));
   EXPECT_EQ(w["frames"]["written"].get<std::uint64_t>(), counts["apscr_camera_frame"]);
+  // The fixes on their own, as JSON: each capture's stamp, when it was logged, how many
+  // landmarks it saw. A frame's own fix is the one of its stamp logged before it.
+  std::map<std::int64_t, std::pair<recording::TimeNs, std::size_t>> fixes;
+  ASSERT_TRUE(link::forEachRecordedJson(
+                  *reader, "apscr_landmark_fix",
+                  [&](const std::string& line, recording::TimeNs at) {
+                    const json j = json::parse(line);
+                    fixes[j["stamp_ns"].get<std::int64_t>()] = {at, j["landmarks"].size()};
+                    return true;
+                  })
+                  .ok());
   std::size_t with_landmarks = 0;
   std::uint64_t own_fix = 0;
+  std::uint64_t expected_own = 0;
   ASSERT_TRUE(
-      link::forEachRecordedFrame(*reader, [&](const link::FrameSample& f, recording::TimeNs) {
+      link::forEachRecordedFrame(*reader, [&](const link::FrameSample& f, recording::TimeNs at) {
+        const auto fix = fixes.find(f.robot_ns);
+        const bool joinable = fix != fixes.end() && fix->second.first <= at;
+        expected_own += joinable ? 1 : 0;
+        EXPECT_EQ(f.fix.has_value(), joinable) << "frame " << f.robot_ns;
+        if (joinable && f.fix) {
+          EXPECT_EQ(f.fix->landmarks.size(), fix->second.second);
+        }
         const std::string name = "ceiling-" + std::to_string(f.robot_ns) + ".png";
         const cv::Mat grey = cv::imread((frames / name).string(), cv::IMREAD_UNCHANGED);
         const cv::Mat colour = cv::imread((drawn / name).string(), cv::IMREAD_UNCHANGED);
@@ -684,11 +703,8 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
         cv::split(colour, planes);
         const int inked =
             cv::countNonZero(planes[0] != planes[1]) + cv::countNonZero(planes[1] != planes[2]);
-        const bool landmarks = f.fix && !f.fix->landmarks.empty();
-        if (f.fix) {
-          ++own_fix;
-          EXPECT_EQ(f.fix->robot_ns, f.robot_ns);
-        }
+        const bool landmarks = joinable && fix->second.second > 0;
+        own_fix += f.fix ? 1 : 0;
         EXPECT_EQ(inked > 0, landmarks) << name << ": " << inked << " coloured pixels";
         // Where nothing is drawn (the three channels equal), the frame is as recorded.
         const cv::Mat undrawn = (planes[0] == planes[1]) & (planes[1] == planes[2]);
@@ -700,6 +716,8 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
       }).ok());
   EXPECT_GT(with_landmarks, 0u) << "the simulated ceiling shows landmarks";
   EXPECT_EQ(w["frames"]["with_own_fix"].get<std::uint64_t>(), own_fix);
+  EXPECT_EQ(own_fix, expected_own);
+  EXPECT_GT(own_fix, counts["apscr_camera_frame"] / 2) << "most frames come after their fix";
   EXPECT_NE(cli("export " + file.string() + " --detections").status, 0)
       << "--detections without --frames is refused";
 

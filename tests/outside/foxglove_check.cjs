@@ -180,6 +180,9 @@ const utcNs = (t) => BigInt(t.sec) * 1000000000n + BigInt(t.nsec);
 async function main() {
   const file = process.argv[2];
   const timeScaled = process.argv.includes("--time-scaled");
+  let sceneSeen = false;  // the plant is drawn: from then on every new plan is
+  let lastPlan = null;
+  let planOwed = null;  // the log time of a state whose new plan is still to be drawn
   if (!file) throw new Error("usage: node foxglove_check.cjs FILE");
   const bytes = fs.readFileSync(file);
   const readable = {
@@ -250,6 +253,13 @@ async function main() {
     }
     const derived = DERIVED[topic];
     if (!derived) {
+      if (topic === "apscr_robot_state") {
+        // Every change of the plan, once the plant is drawn, is drawn at that state's log time.
+        if (planOwed !== null) fail("/plant/cut_plan", `the plan of the state at ${planOwed} was not drawn`);
+        const plan = JSON.stringify(Array.from(decoded.cut_x_m).slice(0, decoded.cut_x_count));
+        planOwed = sceneSeen && plan !== lastPlan ? message.logTime : null;
+        lastPlan = sceneSeen ? plan : lastPlan;
+      }
       pending[topic] = { decoded, log_time: message.logTime };
       if (topic === "apscr_camera_frame") {
         downscale = decoded.downscale;
@@ -259,6 +269,7 @@ async function main() {
     }
     const entry = result.channels[topic];
     entry.messages += 1;
+    if (topic === "/plant/scene") sceneSeen = true;
     const theirs = writers.get(message.channelId).writeMessage(decoded);
     if (Buffer.compare(Buffer.from(theirs), Buffer.from(message.data)) !== 0) {
       fail(topic, `#${entry.messages}: Foxglove's writer gives other bytes (${theirs.length} against ${message.data.length})`);
@@ -355,6 +366,7 @@ async function main() {
       expect(near(boom[0].y, link.boom_base_m) && near(boom[1].y - boom[0].y, link.boom_reach_m),
              "the boom");
     } else if (topic === "/plant/cut_plan") {
+      if (planOwed === message.logTime) planOwed = null;
       // The state's plan, a line across the strip at each cut, numbered in driving order.
       const [plan] = decoded.entities;
       const cuts = Array.from(link.cut_x_m).slice(0, link.cut_x_count);

@@ -135,5 +135,34 @@ TEST_F(Driver, TheGamepadDrivesWhileItsDeadmanIsHeldAndNoDirectionIs) {
   EXPECT_EQ(sent_.size(), n);
 }
 
+TEST_F(Driver, AReviewOpeningLetsGoAtOnceAndNothingDrivesUntilTheNextRefreshAllows) {
+  widgets::model::GamepadTeleop pad;
+  pad.deadman = true;
+  pad.drive_mps = 0.1;
+  driver_.refresh(true, 0.3, pad);
+  ASSERT_TRUE(driver_.deadmanOut());
+  driver_.letGo();  // a review opens between two refreshes
+  ASSERT_EQ(sent_.size(), 2u);
+  EXPECT_FALSE(sent_.back().deadman) << "one explicit stop at once";
+  driver_.hold(1, 0.3);
+  EXPECT_EQ(sent_.size(), 2u) << "a pad press before the next refresh drives nothing";
+  EXPECT_EQ(driver_.heldDirection(), 0);
+}
+
+TEST_F(Driver, AGamepadHeldThroughTheLossOfControlNeedsANewPress) {
+  widgets::model::GamepadTeleop pad;
+  pad.deadman = true;
+  pad.drive_mps = 0.1;
+  driver_.refresh(true, 0.3, pad);
+  driver_.refresh(false, 0.3, pad);  // the link drops, the state goes stale, control is taken
+  EXPECT_FALSE(sent_.back().deadman);
+  const std::size_t n = sent_.size();
+  driver_.refresh(true, 0.3, pad);  // given back, the deadman still held: nothing moves
+  EXPECT_EQ(sent_.size(), n);
+  driver_.refresh(true, 0.3, idle_pad_);  // released
+  driver_.refresh(true, 0.3, pad);        // and pressed again: it drives
+  EXPECT_TRUE(sent_.back().deadman);
+}
+
 }  // namespace
 }  // namespace apscr::presenter

@@ -43,6 +43,8 @@ class ReviewPlayback final : public SessionSource {
   [[nodiscard]] SessionFrame take(core::SteadyTime live_now) override;
 
   [[nodiscard]] const std::string& path() const { return review_->path(); }
+  /// The robot the recording heard (empty when none was).
+  [[nodiscard]] const std::string& robot() const { return robot_; }
   [[nodiscard]] std::int64_t start() const { return timeline_.start(); }
   [[nodiscard]] std::int64_t end() const { return timeline_.end(); }
   [[nodiscard]] std::int64_t position() const { return position_; }
@@ -89,6 +91,7 @@ class ReviewPlayback final : public SessionSource {
 
   std::unique_ptr<link::SessionReview> review_;
   const core::Clock& clock_;
+  std::string robot_;
   widgets::model::Timeline timeline_;
   std::int64_t position_ = 0;
   bool playing_ = false;

@@ -24,6 +24,7 @@ struct SessionFrame {
   std::optional<link::FrameSample> frame_sample;
   std::optional<link::RgbdPreviewSample> preview;
   std::optional<core::Received<core::SensorHealth>> sensor_health;
+  std::optional<link::HeartbeatSample> robot_heartbeat;  ///< the robot's newest
 
   /// A state older than this is not shown as the robot's present.
   static constexpr std::chrono::milliseconds kStateFresh{1000};

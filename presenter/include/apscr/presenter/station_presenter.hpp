@@ -20,6 +20,13 @@ class StationLink;
 
 namespace apscr::presenter {
 
+/// While a recording is shown: what the main banner says of it, the recording's robot, its
+/// time of day and its own link then; the live link goes second.
+struct ReviewBanner {
+  std::string text;  ///< "REVIEW of robot-1 at 24 Dec 13:05:22 · its link then: Link up: ..."
+  widgets::model::LinkState link = widgets::model::LinkState::Waiting;  ///< the recorded link's
+};
+
 /// One refresh of the station: the session it shows (the live robot, or the recording under
 /// review) and, always, the live link's own state, which the emergency stop, the commands and
 /// the link indicator go by while a recording is shown.
@@ -31,7 +38,11 @@ struct StationFrame {
   bool reviewing = false;
   SessionFrame shown;      ///< what the panels show: from the live link, or from the review
   CommandOffers commands;  ///< what the operator may command now (nothing but the stop in review)
+  ReviewBanner review;     ///< while reviewing
 };
+
+/// The banner of a review at its position: `log_time_ns` is UTC, shown as local time.
+[[nodiscard]] ReviewBanner reviewBanner(const ReviewPlayback& review, const SessionFrame& shown);
 
 /// The station's session: which source the panels show, and one frame of it per refresh. The
 /// same path for the live robot and a review, so a panel cannot show one as the other. Qt-free;

@@ -13,7 +13,8 @@ namespace apscr::presenter {
 ///   renewed (StationLink::kTeleopInputFresh), so a frozen window stops the robot.
 /// - The right to drive lost (CommandOffers::drive), whatever was held is let go at once, with
 ///   one explicit stop; a direction asked for without it holds nothing.
-/// - The gamepad drives only while no direction is held, and only while its deadman is.
+/// - The gamepad drives only while no direction is held, and only while its deadman is; after
+///   the right to drive was lost with its deadman held, only a new press drives again.
 class TeleopDriver {
  public:
   /// Where the input goes (StationLink::setTeleop); called on the caller's thread.
@@ -24,6 +25,9 @@ class TeleopDriver {
   void hold(int direction, double speed_mps);
   /// Each refresh: whether this station may drive now, the pad's speed, and the gamepad's wish.
   void refresh(bool may_drive, double speed_mps, const widgets::model::GamepadTeleop& gamepad);
+  /// At once, whatever the last refresh said: nothing may drive (a review opens, the station
+  /// closes); what was held is let go with one explicit stop.
+  void letGo();
 
   [[nodiscard]] int heldDirection() const { return held_; }
   [[nodiscard]] bool mayDrive() const { return may_drive_; }
@@ -40,6 +44,7 @@ class TeleopDriver {
   double speed_mps_ = 0.0;
   bool deadman_out_ = false;
   bool gamepad_driving_ = false;
+  bool gamepad_needs_release_ = false;  ///< its deadman was held when driving was taken away
 };
 
 }  // namespace apscr::presenter

@@ -80,6 +80,9 @@ class SessionReview {
   /// The review clock: a log time as the SteadyTime the panels compare ages with.
   [[nodiscard]] static core::SteadyTime steadyOf(recording::TimeNs t);
 
+  /// The robot the recording heard (its heartbeat's identity, the file's "robot" metadata);
+  /// empty when none was heard.
+  [[nodiscard]] std::string robotIdentity() const;
   /// The log time of the recording's first robot state (where a review opens: before it the
   /// panels have nothing to show); nullopt when it has none.
   [[nodiscard]] std::optional<recording::TimeNs> firstState() const;
