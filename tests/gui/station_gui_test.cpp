@@ -967,6 +967,9 @@ TEST(StationManualDrive, AGamepadDrivesOnlyWhileItsDeadmanIsHeld) {
       waitFor([&] { return window.gamepadLabel()->text().contains("APSCR test pad"); }, 3000))
       << window.gamepadLabel()->text().toStdString();
 
+  // The link is up before the robot's first state: the button is offered once that came.
+  ASSERT_TRUE(waitFor([&] { return window.manualModeButton()->isEnabled(); }, 5000))
+      << window.manualModeButton()->toolTip().toStdString();
   QTest::mouseClick(window.manualModeButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return window.driveForwardButton()->isEnabled(); }, 5000))
       << window.controlLabel()->text().toStdString();
