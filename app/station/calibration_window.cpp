@@ -101,11 +101,13 @@ CalibrationWindow::CalibrationWindow(link::StationLink* link, QWidget* parent)
   grab->setEnabled(link_ != nullptr);
   calibrate_ = new QPushButton("Calibrate", this);
   save_ = new QPushButton("Save camera file...", this);
+  save_->setObjectName("calibration_save");
   save_->setEnabled(false);
   for (QPushButton* b : {load, grab, calibrate_, save_}) top->addWidget(b);
   root->addLayout(top);
   auto* middle = new QHBoxLayout();
   list_ = new QListWidget(this);
+  list_->setObjectName("calibration_views");
   list_->setMinimumWidth(320);
   middle->addWidget(list_);
   image_ = new QLabel("Load a folder of images or grab frames from the robot's camera", this);
@@ -116,6 +118,7 @@ CalibrationWindow::CalibrationWindow(link::StationLink* link, QWidget* parent)
   plots_ = new CalibrationPlots(this);
   root->addWidget(plots_);
   status_ = new QLabel("No views yet", this);
+  status_->setObjectName("calibration_status");
   status_->setWordWrap(true);
   root->addWidget(status_);
 

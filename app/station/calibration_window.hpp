@@ -61,8 +61,6 @@ class CalibrationWindow : public QWidget {
 
   // What the engineer sees, for GUI tests.
   [[nodiscard]] bool busy() const { return job_.valid(); }
-  [[nodiscard]] QLabel* statusLabel() const { return status_; }
-  [[nodiscard]] QListWidget* viewList() const { return list_; }
   [[nodiscard]] const std::optional<localization::CalibrationResult>& result() const {
     return result_;
   }

@@ -47,31 +47,38 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
   quality_ = summaryLabel("IR quality: no frame yet", this);
+  quality_->setObjectName("camera_quality");
   quality_->setToolTip(
       "Saturation, background level and peak of the infrared image: hot steel and lamps "
       "degrade detection");
   root->addWidget(quality_);
   view_ = new widgets::CameraView(this);
+  view_->setObjectName("camera_view");
   root->addWidget(view_, 1);
   inspector_ = new QLabel("Point at a landmark to inspect it", this);
+  inspector_->setObjectName("camera_inspector");
   inspector_->setWordWrap(true);
   root->addWidget(inspector_);
   stages_ = new QLabel("Detector: no fix yet", this);
+  stages_->setObjectName("camera_stages");
   stages_->setWordWrap(true);
   root->addWidget(stages_);
   auto* row = new QHBoxLayout();
   auto* fit = new QPushButton("Fit", this);
   fit->setToolTip("The whole frame (or double-click the image)");
   save_ = new QPushButton("Save frame...", this);
+  save_->setObjectName("camera_save");
   save_->setToolTip("Save the frame as PNG, and a copy with the detections drawn");
   row->addWidget(fit);
   row->addWidget(save_);
   row->addStretch(1);
   root->addLayout(row);
   preview_caption_ = new QLabel("Forward RGB-D camera: no preview yet", this);
+  preview_caption_->setObjectName("camera_preview_caption");
   preview_caption_->setWordWrap(true);
   root->addWidget(preview_caption_);
   preview_ = new QLabel(this);
+  preview_->setObjectName("camera_preview");
   preview_->setFixedHeight(kPreviewHeight);
   preview_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);  // never widens the dock
   preview_->setAlignment(Qt::AlignCenter);
@@ -217,8 +224,10 @@ SensorsPanel::SensorsPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
   summary_ = app::summaryLabel("Sensors: waiting for the robot's sensor health", this);
+  summary_->setObjectName("sensors_summary");
   root->addWidget(summary_);
   table_ = readOnlyTable(this, {"Sensor", "State", "Reading", "Age", "Faults"}, 0);
+  table_->setObjectName("sensors_table");
   table_->setToolTip("Faults: how often the sensor went invalid or stale since the robot started");
   root->addWidget(table_, 1);
   cpu_ = new QLabel("Robot CPU: not reported", this);

@@ -46,14 +46,6 @@ class CameraPanel : public QWidget {
   /// Where Save frame... proposes to save (a folder; empty: the working directory).
   void setSaveFolder(const QString& folder) { save_folder_ = folder; }
 
-  [[nodiscard]] widgets::CameraView* view() const { return view_; }
-  [[nodiscard]] QLabel* qualityLabel() const { return quality_; }
-  [[nodiscard]] QLabel* stagesLabel() const { return stages_; }
-  [[nodiscard]] QLabel* inspectorLabel() const { return inspector_; }
-  [[nodiscard]] QLabel* previewLabel() const { return preview_; }
-  [[nodiscard]] QLabel* previewCaption() const { return preview_caption_; }
-  [[nodiscard]] QPushButton* saveButton() const { return save_; }
-
  private:
   void showInspector();
 
@@ -80,8 +72,6 @@ class SensorsPanel : public QWidget {
  public:
   explicit SensorsPanel(QWidget* parent = nullptr);
   void show(const std::optional<core::Received<core::SensorHealth>>& health, core::SteadyTime now);
-  [[nodiscard]] QTableWidget* table() const { return table_; }
-  [[nodiscard]] QLabel* summaryLabel() const { return summary_; }
 
  private:
   QLabel* summary_ = nullptr;

@@ -145,6 +145,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
 void MainWindow::buildLinkBar(CentralParts& parts) {
   QWidget* const central = parts.central;
   link_label_ = new QLabel(central);
+  link_label_->setObjectName("link");
   QFont& big = parts.big;
   big = link_label_->font();
   big.setPointSize(big.pointSize() + 5);
@@ -157,6 +158,7 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   // The emergency stop: on top of every screen, always enabled, and bound to Esc whatever has
   // focus (the application's event filter; on X11 the watch sends both at once).
   estop_ = new QPushButton("EMERGENCY STOP  [Esc]", central);
+  estop_->setObjectName("emergency_stop");
   estop_->setMinimumHeight(64);
   estop_->setFont(big);
   estop_->setStyleSheet(
@@ -174,6 +176,7 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   link_column->addWidget(live_link_label_);
   // Whether anyone on the network could command the robot: said once, and in red when so.
   security_label_ = new QLabel(central);
+  security_label_->setObjectName("security");
   security_label_->setWordWrap(true);
   if (config_.security.enabled()) {
     security_label_->setText(
@@ -196,6 +199,7 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   estop_alarm_->setVisible(false);
   link_column->addWidget(estop_alarm_);
   streams_label_ = new QLabel("Streams: none yet", central);
+  streams_label_->setObjectName("streams");
   streams_label_->setWordWrap(true);
   link_column->addWidget(streams_label_);
   top->addLayout(link_column, 1);
@@ -206,20 +210,27 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
 void MainWindow::buildReviewBar(CentralParts& parts) {
   // The review bar: shown while a recording is open instead of the live robot.
   review_bar_ = new QWidget(parts.central);
+  review_bar_->setObjectName("review_bar");
   auto* review_layout = new QVBoxLayout(review_bar_);
   review_layout->setContentsMargins(0, 0, 0, 0);
   auto* review_row = new QHBoxLayout();
   review_play_ = new QPushButton("▶ Play", review_bar_);
+  review_play_->setObjectName("review_play");
   auto* review_step = new QPushButton("Step", review_bar_);
+  review_step->setObjectName("review_step");
   review_step->setToolTip("Pause and go on by 0.1 s (one state message)");
   auto* review_next = new QPushButton("Next event ▸", review_bar_);
+  review_next->setObjectName("review_next");
   review_next->setToolTip("Jump to the next fault, command, behavior or mode change");
   review_speed_ = new QComboBox(review_bar_);
+  review_speed_->setObjectName("review_speed");
   for (const double r : {0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0})
     review_speed_->addItem(QString("%1x").arg(r), r);
   review_speed_->setCurrentIndex(2);
   auto* review_close = new QPushButton("Close review", review_bar_);
+  review_close->setObjectName("review_close");
   review_label_ = new QLabel(review_bar_);
+  review_label_->setObjectName("review");
   review_row->addWidget(review_play_);
   review_row->addWidget(review_step);
   review_row->addWidget(review_next);
@@ -228,8 +239,10 @@ void MainWindow::buildReviewBar(CentralParts& parts) {
   review_row->addWidget(review_close);
   review_layout->addLayout(review_row);
   timeline_ = new widgets::TimelineWidget(review_bar_);
+  timeline_->setObjectName("review_timeline");
   review_layout->addWidget(timeline_);
   review_events_ = new QListWidget(review_bar_);
+  review_events_->setObjectName("review_events");
   review_events_->setMaximumHeight(110);
   review_layout->addWidget(review_events_);
   review_bar_->setVisible(false);
@@ -250,14 +263,17 @@ void MainWindow::buildReviewBar(CentralParts& parts) {
 void MainWindow::buildStateLabels(CentralParts& parts) {
   QWidget* const central = parts.central;
   procedure_label_ = new QLabel("Procedure: waiting for the robot's state", central);
+  procedure_label_->setObjectName("procedure");
   procedure_label_->setFont(parts.big);
   procedure_label_->setWordWrap(true);
   parts.root->addWidget(procedure_label_);
   safety_label_ = new QLabel("Safety: waiting for the robot's state", central);
+  safety_label_->setObjectName("safety");
   safety_label_->setWordWrap(true);
   safety_label_->setMargin(6);
   parts.root->addWidget(safety_label_);
   torch_label_ = new QLabel("Torch: waiting for the robot's state", central);
+  torch_label_->setObjectName("torch");
   torch_label_->setWordWrap(true);
   parts.root->addWidget(torch_label_);
 }
@@ -265,11 +281,14 @@ void MainWindow::buildStateLabels(CentralParts& parts) {
 void MainWindow::buildMapArea(CentralParts& parts) {
   QWidget* const central = parts.central;
   map_ = new widgets::MapView(layout_, central);
+  map_->setObjectName("map");
   map_->setMinimumSize(640, 240);
   auto* map_column = new QVBoxLayout();
   auto* view_row = new QHBoxLayout();
   top_down_ = new QPushButton("Top-down", central);
+  top_down_->setObjectName("top_down");
   follow_ = new QPushButton("Follow robot", central);
+  follow_->setObjectName("follow");
   for (QPushButton* b : {top_down_, follow_}) {
     b->setCheckable(true);
     b->setMinimumHeight(36);
@@ -277,6 +296,7 @@ void MainWindow::buildMapArea(CentralParts& parts) {
   }
   top_down_->setChecked(true);
   map_inspector_ = new QLabel("Click a landmark on the map to inspect it", central);
+  map_inspector_->setObjectName("map_inspector");
   map_inspector_->setWordWrap(true);
   view_row->addWidget(map_inspector_, 1);
   map_column->addLayout(view_row);
@@ -287,6 +307,7 @@ void MainWindow::buildMapArea(CentralParts& parts) {
   auto* log_layout = new QVBoxLayout(log_box);
   auto* filter_row = new QHBoxLayout();
   event_kind_ = new QComboBox(log_box);
+  event_kind_->setObjectName("event_kind");
   event_kind_->addItem("All", -1);
   for (int k = 0; k < core::kRobotEventKindCount; ++k) {
     const auto kind = static_cast<core::RobotEventKind>(k);
@@ -294,12 +315,14 @@ void MainWindow::buildMapArea(CentralParts& parts) {
                          k);
   }
   event_text_ = new QLineEdit(log_box);
+  event_text_->setObjectName("event_text");
   event_text_->setPlaceholderText("Filter...");
   event_text_->setClearButtonEnabled(true);
   filter_row->addWidget(event_kind_);
   filter_row->addWidget(event_text_, 1);
   log_layout->addLayout(filter_row);
   event_log_ = new QListWidget(log_box);
+  event_log_->setObjectName("event_log");
   event_log_->setWordWrap(true);
   event_log_->setToolTip(
       "The robot's events, newest first: faults, commands answered, behaviors, modes");
@@ -316,15 +339,19 @@ void MainWindow::buildRobotBox(CentralParts& parts) {
   parts.robot_box = robot_box;
   auto* robot_layout = new QVBoxLayout(robot_box);
   pose_label_ = new QLabel("Pose: no data yet", robot_box);
+  pose_label_->setObjectName("pose");
   pose_label_->setFont(parts.big);
   robot_layout->addWidget(pose_label_);
   localization_label_ = new QLabel("Localization: no data yet", robot_box);
+  localization_label_->setObjectName("localization");
   localization_label_->setWordWrap(true);
   robot_layout->addWidget(localization_label_);
   fix_label_ = new QLabel("Landmark fix: none yet", robot_box);
+  fix_label_->setObjectName("fix");
   fix_label_->setWordWrap(true);
   robot_layout->addWidget(fix_label_);
   auto* calibration = new QPushButton("Camera calibration...", robot_box);
+  calibration->setObjectName("open_calibration");
   connect(calibration, &QPushButton::clicked, this, [this] {
     calibrationWindow()->show();
     calibrationWindow()->raise();
@@ -357,14 +384,19 @@ void MainWindow::buildOperatorBox(CentralParts& parts) {
   cmd_layout->addWidget(release_move_);
   start_ = makeButton(parts.cmd_box, parts.big, "Start autonomous cut",
                       "Start the autonomous cutting procedure");
+  start_->setObjectName("start");
   reset_ = makeButton(parts.cmd_box, parts.big, "Reset fault",
                       "Clear the latched faults once their causes are gone");
+  reset_->setObjectName("reset_fault");
   abort_ = makeButton(parts.cmd_box, parts.big, "Abort",
                       "Stop the procedure: the torch goes out and motion stops");
+  abort_->setObjectName("abort");
   pause_ = makeButton(parts.cmd_box, parts.big, "Pause",
                       "Hold the procedure where it is; its timers stand still");
+  pause_->setObjectName("pause");
   resume_ = makeButton(parts.cmd_box, parts.big, "Resume",
                        "Go on after a pause, or re-enter the cut where it is safe after a reset");
+  resume_->setObjectName("resume");
   auto* row = new QHBoxLayout();
   row->addWidget(start_);
   cmd_layout->addLayout(row);
@@ -375,6 +407,7 @@ void MainWindow::buildOperatorBox(CentralParts& parts) {
   row2->addWidget(abort_);
   cmd_layout->addLayout(row2);
   command_label_ = new QLabel(cmd_box);
+  command_label_->setObjectName("command");
   command_label_->setWordWrap(true);
   cmd_layout->addWidget(command_label_);
   cmd_layout->addStretch(1);
@@ -387,26 +420,33 @@ void MainWindow::buildDriveBox(CentralParts& parts) {
   auto* drive_layout = new QVBoxLayout(drive_box);
   manual_mode_ = makeButton(parts.cmd_box, parts.big, "Manual mode",
                             "Teleoperation of the base; the torch stays off");
+  manual_mode_->setObjectName("manual_mode");
   take_control_ = makeButton(parts.cmd_box, parts.big, "Take control",
                              "Take control from the station holding it");
+  take_control_->setObjectName("take_control");
   release_control_ =
       makeButton(parts.cmd_box, parts.big, "Release control", "Give control up; motion stops");
+  release_control_->setObjectName("release_control");
   drive_layout->addWidget(manual_mode_);
   auto* mode_row = new QHBoxLayout();
   mode_row->addWidget(take_control_);
   mode_row->addWidget(release_control_);
   drive_layout->addLayout(mode_row);
   control_label_ = new QLabel("Control: waiting for the robot's state", drive_box);
+  control_label_->setObjectName("control");
   control_label_->setWordWrap(true);
   drive_layout->addWidget(control_label_);
   gamepad_ = std::make_unique<Gamepad>();
   gamepad_label_ = new QLabel("No gamepad connected", drive_box);
+  gamepad_label_->setObjectName("gamepad");
   gamepad_label_->setWordWrap(true);
   drive_layout->addWidget(gamepad_label_);
   drive_back_ =
       makeButton(parts.cmd_box, parts.big, "◀ Back  [←]", "Hold to drive back along the fence");
+  drive_back_->setObjectName("drive_back");
   drive_forward_ = makeButton(parts.cmd_box, parts.big, "Forward ▶  [→]",
                               "Hold to drive forward along the fence");
+  drive_forward_->setObjectName("drive_forward");
   for (QPushButton* b : {drive_back_, drive_forward_}) b->setMinimumHeight(80);
   auto* pad = new QHBoxLayout();
   pad->addWidget(drive_back_);
@@ -415,6 +455,7 @@ void MainWindow::buildDriveBox(CentralParts& parts) {
   auto* speed_row = new QHBoxLayout();
   speed_row->addWidget(new QLabel("Speed", drive_box));
   drive_speed_ = new QDoubleSpinBox(drive_box);
+  drive_speed_->setObjectName("drive_speed");
   drive_speed_->setRange(0.02, 0.3);  // the robot's own limit is 0.3 m/s
   drive_speed_->setSingleStep(0.02);
   drive_speed_->setValue(0.1);
@@ -433,15 +474,19 @@ void MainWindow::buildRecordingBox(CentralParts& parts) {
   auto* rec_layout = new QVBoxLayout(rec_box);
   record_ = makeButton(parts.cmd_box, parts.big, "● Record",
                        "Record every topic of the link into an MCAP file");
+  record_->setObjectName("record");
   record_->setCheckable(true);
   rec_layout->addWidget(record_);
   auto_record_box_ = new QCheckBox("Record every autonomous cut", rec_box);
+  auto_record_box_->setObjectName("auto_record");
   auto_record_box_->setChecked(options_.auto_record);
   rec_layout->addWidget(auto_record_box_);
   recording_label_ = new QLabel(rec_box);
+  recording_label_->setObjectName("recording");
   recording_label_->setWordWrap(true);
   rec_layout->addWidget(recording_label_);
   open_recording_ = new QPushButton("Open recording...", rec_box);
+  open_recording_->setObjectName("open_recording");
   open_recording_->setToolTip("Review a recorded session: every panel shows it as it was");
   rec_layout->addWidget(open_recording_);
   connect(open_recording_, &QPushButton::clicked, this, [this] {
@@ -465,13 +510,20 @@ void MainWindow::buildDocks(const CentralParts& parts) {
   // Dockable panels: beside the main screen by default; moved, floated or closed by the
   // operator, and (keep_layout) back where they were at the next start.
   camera_panel_ = new CameraPanel(this);
+  camera_panel_->setObjectName("camera_panel");
   camera_panel_->setSaveFolder(QString::fromStdString(options_.recordings_dir.string()));
   sensors_panel_ = new SensorsPanel(this);
+  sensors_panel_->setObjectName("sensors_panel");
   plots_panel_ = new PlotsPanel(this);
+  plots_panel_->setObjectName("plots_panel");
   safety_panel_ = new SafetyPanel(this);
+  safety_panel_->setObjectName("safety_panel");
   torch_panel_ = new TorchPanel(this);
+  torch_panel_->setObjectName("torch_panel");
   procedure_panel_ = new ProcedurePanel(this);
+  procedure_panel_->setObjectName("procedure_panel");
   sim_panel_ = new SimulatorPanel(this);
+  sim_panel_->setObjectName("simulator_panel");
   parts.robot_box->setTitle(QString());  // the docks have the titles
   parts.rec_box->setTitle(QString());
   // Each panel a tab of the right-hand dock area, in this order.
@@ -501,8 +553,10 @@ void MainWindow::buildMenuAndStatusBar() {
   for (QDockWidget* d : docks_) view_menu->addAction(d->toggleViewAction());
   sim_dock_->toggleViewAction()->setVisible(false);  // until the robot says it is the simulator
   view_menu->addSeparator();
-  view_menu->addAction("Reset layout", this, [this] { resetLayout(); });
+  view_menu->addAction("Reset layout", this, [this] { resetLayout(); })
+      ->setObjectName("reset_layout");
   status_summary_ = new QLabel("waiting for the robot", this);
+  status_summary_->setObjectName("status_summary");
   status_summary_->setMargin(2);
   statusBar()->addPermanentWidget(status_summary_);
   default_layout_ = saveState();
@@ -654,11 +708,6 @@ MainWindow::~MainWindow() {
   link_->setTeleop({});  // the explicit stop first, before anything else closes
   recording_->stop();    // the file gets its summary
   delete calibration_;
-}
-
-void MainWindow::pruneRecordings() {
-  recording_->prune();
-  showRecording();
 }
 
 void MainWindow::showRecording() {
@@ -887,12 +936,11 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
 CalibrationWindow* MainWindow::calibrationWindow() {
   if (calibration_ == nullptr) {
     calibration_ = new CalibrationWindow(link_.get());
+    calibration_->setObjectName("calibration");
     calibration_->resize(1100, 720);
   }
   return calibration_;
 }
-
-QPushButton* MainWindow::movingForwardButton() const { return moving_forward_; }
 
 widgets::model::EventFilter MainWindow::logFilter() const {
   widgets::model::EventFilter f;

@@ -102,81 +102,32 @@ class MainWindow : public QMainWindow {
                       QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  // What the operator sees, for GUI tests.
+  // The widgets carry object names ("start", "emergency_stop", "safety_panel", ...): GUI tests
+  // and an operator's tools find them by name (find_named.hpp), not through accessors.
+  // Below, only what the window knows and no widget shows whole.
+
+  /// Opens `path` for review (File dialog: the Open recording... button); false, with the
+  /// reason in the review label, when it cannot be read. Every panel shows the recording at
+  /// the timeline's position; commands and driving are disabled (the emergency stop still goes
+  /// to the live robot).
+  bool openReview(const std::string& path);
+  [[nodiscard]] bool reviewing() const { return presenter_->reviewing(); }
+  /// The review's events have been read (markers and list filled).
+  [[nodiscard]] bool reviewIndexed() const;
   [[nodiscard]] const widgets::model::LinkHealthView& linkHealth() const { return health_; }
+  /// Every command sent and what became of it (the command line shows the latest only).
   [[nodiscard]] const widgets::model::CommandTracker& commands() const { return tracker_; }
   /// What the robot calls this station (StationLink::origin).
   [[nodiscard]] const std::string& linkOrigin() const;
-  /// "Preheat OK: Moving Forward", the source's go after preheat: held about 2 s (F2 held
-  /// does the same); a click does nothing.
-  [[nodiscard]] QPushButton* movingForwardButton() const;
-  /// Shown only when the robot's confirm each move is on: releases the move to the next cut.
-  [[nodiscard]] QPushButton* releaseMoveButton() const { return release_move_; }
-  /// Which policy moves the robot to the next cut: autonomous, or released by the operator.
-  [[nodiscard]] QLabel* movePolicyLabel() const { return move_policy_label_; }
-  [[nodiscard]] QPushButton* startButton() const { return start_; }
-  [[nodiscard]] const widgets::model::HoldToConfirm& preheatHold() const { return preheat_hold_; }
   /// The record of the last Moving Forward after preheat (a JSON file beside the frame), empty
   /// before.
   [[nodiscard]] const std::string& lastConfirmationRecord() const { return confirmation_record_; }
-  [[nodiscard]] QPushButton* resetButton() const { return reset_; }
-  [[nodiscard]] QPushButton* abortButton() const { return abort_; }
-  [[nodiscard]] QPushButton* pauseButton() const { return pause_; }
-  [[nodiscard]] QPushButton* resumeButton() const { return resume_; }
-  [[nodiscard]] QPushButton* emergencyStopButton() const { return estop_; }
-  [[nodiscard]] QPushButton* manualModeButton() const { return manual_mode_; }
-  [[nodiscard]] QPushButton* takeControlButton() const { return take_control_; }
-  [[nodiscard]] QPushButton* releaseControlButton() const { return release_control_; }
-  [[nodiscard]] QPushButton* driveForwardButton() const { return drive_forward_; }
-  [[nodiscard]] QPushButton* driveBackButton() const { return drive_back_; }
-  [[nodiscard]] QDoubleSpinBox* driveSpeedBox() const { return drive_speed_; }
-  [[nodiscard]] QLabel* controlLabel() const { return control_label_; }
-  /// Which gamepad drives, and how (or that there is none).
-  [[nodiscard]] QLabel* gamepadLabel() const { return gamepad_label_; }
   /// The robot's newest state as received (nullopt before the first).
   [[nodiscard]] std::optional<core::RobotStatus> robotState() const {
     return state_ ? std::optional<core::RobotStatus>(state_->value) : std::nullopt;
   }
   /// The drive direction held on the pad or the arrow keys (-1, 0, +1).
   [[nodiscard]] int heldDirection() const { return teleop_.heldDirection(); }
-  [[nodiscard]] QLabel* procedureLabel() const { return procedure_label_; }
-  [[nodiscard]] QLabel* safetyLabel() const { return safety_label_; }
-  /// The camera calibration view (created on first use).
-  CalibrationWindow* calibrationWindow();
-  [[nodiscard]] QLabel* linkLabel() const { return link_label_; }
-  /// Every stream's age ("pose 0.02 s · camera 0.08 s · ..."), amber when one is stale.
-  [[nodiscard]] QLabel* streamsLabel() const { return streams_label_; }
-  /// Whether the link is authenticated (DDS Security) or not, in red when not.
-  [[nodiscard]] QLabel* securityLabel() const { return security_label_; }
-  [[nodiscard]] QLabel* poseLabel() const { return pose_label_; }
-  [[nodiscard]] QLabel* localizationLabel() const { return localization_label_; }
-  [[nodiscard]] QLabel* fixLabel() const { return fix_label_; }
-  [[nodiscard]] widgets::MapView* mapView() const { return map_; }
-  [[nodiscard]] QPushButton* topDownButton() const { return top_down_; }
-  [[nodiscard]] QPushButton* followButton() const { return follow_; }
-  /// What the map's landmark inspector says (after a click on a landmark).
-  [[nodiscard]] QLabel* mapInspector() const { return map_inspector_; }
-  [[nodiscard]] CameraPanel* cameraPanel() const { return camera_panel_; }
-  [[nodiscard]] SensorsPanel* sensorsPanel() const { return sensors_panel_; }
-  [[nodiscard]] QDockWidget* cameraDock() const { return camera_dock_; }
-  [[nodiscard]] QDockWidget* sensorsDock() const { return sensors_dock_; }
-  [[nodiscard]] PlotsPanel* plotsPanel() const { return plots_panel_; }
-  [[nodiscard]] SafetyPanel* safetyPanel() const { return safety_panel_; }
-  [[nodiscard]] QDockWidget* safetyDock() const { return safety_dock_; }
-  [[nodiscard]] QDockWidget* plotsDock() const { return plots_dock_; }
-  [[nodiscard]] TorchPanel* torchPanel() const { return torch_panel_; }
-  [[nodiscard]] ProcedurePanel* procedurePanel() const { return procedure_panel_; }
-  [[nodiscard]] QDockWidget* procedureDock() const { return procedure_dock_; }
-  [[nodiscard]] QDockWidget* torchDock() const { return torch_dock_; }
-  /// Fault injection: offered only when the robot's static configuration lists simulator
-  /// faults (apscr-onboard --sim); hidden, and absent from the View menu, otherwise.
-  [[nodiscard]] SimulatorPanel* simulatorPanel() const { return sim_panel_; }
-  [[nodiscard]] QDockWidget* simulatorDock() const { return sim_dock_; }
-  [[nodiscard]] const widgets::model::SimFaultTracker& simFaults() const { return sim_tracker_; }
-  /// The status bar's summary: mode, robot, recording ("autonomous · robot-x · ● REC cut-...").
-  [[nodiscard]] QLabel* statusSummary() const { return status_summary_; }
-  /// The dockable panels back where a first start puts them.
-  void resetLayout();
   [[nodiscard]] std::uint64_t refreshCount() const { return refreshes_; }
   /// The emergency stop's own watch (nullptr when the display is not X11; then
   /// estopWatchMissing() says why, and the window alone sends the stop).
@@ -184,41 +135,9 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const std::string& estopWatchMissing() const { return estop_watch_why_; }
   /// The map's landmarks came from the robot's static configuration (not the station's file).
   [[nodiscard]] bool landmarksFromRobot() const { return robot_landmarks_; }
-  [[nodiscard]] QPushButton* recordButton() const { return record_; }
-  [[nodiscard]] QCheckBox* autoRecordBox() const { return auto_record_box_; }
-  [[nodiscard]] QLabel* recordingLabel() const { return recording_label_; }
   /// The file being recorded, or the last one finished (empty before any).
   [[nodiscard]] const std::string& recordingFile() const { return recording_->file(); }
-  /// Keeps the recordings folder within its limits (the file being recorded stays).
-  void pruneRecordings();
   [[nodiscard]] bool isRecording() const { return recording_->recording(); }
-
-  // Review of a recorded session: every panel shows the recording at the timeline's position;
-  // commands and driving are disabled (the emergency stop still goes to the live robot).
-  /// Opens `path` for review; false (the reason in the review label) when it cannot be read.
-  bool openReview(const std::string& path);
-  void closeReview();
-  [[nodiscard]] bool reviewing() const { return presenter_->reviewing(); }
-  /// The events have been read (markers and list filled).
-  [[nodiscard]] bool reviewIndexed() const;
-  [[nodiscard]] std::int64_t reviewPosition() const {
-    return presenter_->review() != nullptr ? presenter_->review()->position() : 0;
-  }
-  void seekReview(std::int64_t t);
-  void setReviewPlaying(bool playing);
-  void setReviewRate(double rate);
-  /// Jumps to the first event after the position; false when there is none.
-  bool nextReviewEvent();
-  void stepReview();
-  [[nodiscard]] widgets::TimelineWidget* reviewTimeline() const { return timeline_; }
-  [[nodiscard]] QListWidget* reviewEvents() const { return review_events_; }
-  /// The live robot's event log, newest first; entries the filter leaves out are hidden.
-  [[nodiscard]] QListWidget* eventLog() const { return event_log_; }
-  [[nodiscard]] QComboBox* eventKindFilter() const { return event_kind_; }
-  [[nodiscard]] QLineEdit* eventTextFilter() const { return event_text_; }
-  [[nodiscard]] QLabel* reviewLabel() const { return review_label_; }
-  [[nodiscard]] QPushButton* reviewPlayButton() const { return review_play_; }
-  [[nodiscard]] QPushButton* openRecordingButton() const { return open_recording_; }
 
  protected:
   /// The arrow keys drive while held (whatever widget has focus); losing the window's focus
@@ -226,6 +145,17 @@ class MainWindow : public QMainWindow {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
+  // What the review bar's buttons and timeline do.
+  void closeReview();
+  void seekReview(std::int64_t t);
+  void setReviewPlaying(bool playing);
+  void setReviewRate(double rate);
+  /// Jumps to the first event after the position; false when there is none.
+  bool nextReviewEvent();
+  void stepReview();
+  /// The dockable panels back where a first start puts them (View > Reset layout).
+  void resetLayout();
+
   // The constructor's stages, in this order: the central widget's parts top to bottom, the
   // docks, the menu and status bar, then the connections and the emergency stop's watch.
   struct CentralParts;
@@ -243,6 +173,8 @@ class MainWindow : public QMainWindow {
   void connectCommandButtons();
   void connectPanels();
   void startEstopWatch();
+  /// The camera calibration view (created on first use).
+  CalibrationWindow* calibrationWindow();
 
   void onRefresh();
   // onRefresh's stages, in this order, on the presenter's frame (what one refresh shows).

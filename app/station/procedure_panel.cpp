@@ -18,14 +18,17 @@ ProcedurePanel::ProcedurePanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
   plan_ = summaryLabel("Cut plan: waiting for the robot's state", this);
+  plan_->setObjectName("procedure_plan");
   root->addWidget(plan_);
   progress_ = new QProgressBar(this);
+  progress_->setObjectName("procedure_step_progress");
   progress_->setRange(0, 1000);
   progress_->setTextVisible(true);
   progress_->setFormat("no step running");
   progress_->setMinimumHeight(28);
   root->addWidget(progress_);
   steps_ = readOnlyTable(this, {"", "Behavior", "State"}, 2);
+  steps_->setObjectName("procedure_steps");
   steps_->setRowCount(static_cast<int>(start_.size() + cut_.size()));
   root->addWidget(steps_, 1);
 }

@@ -23,9 +23,6 @@ class ProcedurePanel : public QWidget {
  public:
   explicit ProcedurePanel(QWidget* parent = nullptr);
   void show(const std::optional<core::RobotStatus>& state, bool fresh);
-  [[nodiscard]] QTableWidget* steps() const { return steps_; }
-  [[nodiscard]] QLabel* plan() const { return plan_; }
-  [[nodiscard]] QProgressBar* stepProgress() const { return progress_; }
 
  private:
   std::vector<core::BehaviorId> start_;

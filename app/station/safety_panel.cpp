@@ -16,13 +16,16 @@ SafetyPanel::SafetyPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
   summary_ = summaryLabel("Safety: waiting for the robot's state", this);
+  summary_->setObjectName("safety_summary");
   root->addWidget(summary_);
   root->addWidget(new QLabel("Interlocks (the safety supervisor's rules)", this));
   interlocks_ = readOnlyTable(this, {"Interlock", "State"}, 1);
+  interlocks_->setObjectName("safety_interlocks");
   interlocks_->setRowCount(behaviors::kFaultCauseCount);
   root->addWidget(interlocks_, 3);
   root->addWidget(new QLabel("Commands: accepted now, or why not", this));
   commands_ = readOnlyTable(this, {"Command", "Now"}, 1);
+  commands_->setObjectName("safety_commands");
   commands_->setRowCount(core::kCommandKindCount);
   root->addWidget(commands_, 2);
 }

@@ -21,9 +21,6 @@ class SafetyPanel : public QWidget {
   explicit SafetyPanel(QWidget* parent = nullptr);
   /// `fresh`: the state is recent; `link_up`: the robot's heartbeat is.
   void show(const std::optional<core::RobotStatus>& state, bool fresh, bool link_up);
-  [[nodiscard]] QTableWidget* interlocks() const { return interlocks_; }
-  [[nodiscard]] QTableWidget* commands() const { return commands_; }
-  [[nodiscard]] QLabel* summary() const { return summary_; }
 
  private:
   QLabel* summary_ = nullptr;

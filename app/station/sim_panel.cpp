@@ -20,9 +20,11 @@ SimulatorPanel::SimulatorPanel(QWidget* parent) : QWidget(parent) {
       this));
   auto* form = new QFormLayout();
   fault_ = new QComboBox(this);
+  fault_->setObjectName("simulator_fault");
   fault_->setMinimumHeight(36);
   form->addRow("Fault", fault_);
   duration_ = new QDoubleSpinBox(this);
+  duration_->setObjectName("simulator_duration");
   duration_->setRange(0.1, 3600.0);
   duration_->setDecimals(1);
   duration_->setValue(10.0);
@@ -31,12 +33,15 @@ SimulatorPanel::SimulatorPanel(QWidget* parent) : QWidget(parent) {
   form->addRow("Lasts", duration_);
   root->addLayout(form);
   inject_ = new QPushButton("Inject fault", this);
+  inject_->setObjectName("simulator_inject");
   inject_->setMinimumHeight(48);
   inject_->setStyleSheet("font-weight: bold;");
   root->addWidget(inject_);
   answer_ = summaryLabel("", this);
+  answer_->setObjectName("simulator_answer");
   root->addWidget(answer_);
   active_ = summaryLabel("Running: none", this);
+  active_->setObjectName("simulator_active");
   root->addWidget(active_);
   root->addStretch(1);
   connect(inject_, &QPushButton::clicked, this,

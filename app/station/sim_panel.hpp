@@ -29,11 +29,6 @@ class SimulatorPanel : public QWidget {
   /// false while reviewing or with no link.
   void show(const widgets::model::SimFaultTracker& tracker, std::int64_t robot_now_ns,
             bool enabled);
-  [[nodiscard]] QComboBox* faultBox() const { return fault_; }
-  [[nodiscard]] QDoubleSpinBox* durationBox() const { return duration_; }
-  [[nodiscard]] QPushButton* injectButton() const { return inject_; }
-  [[nodiscard]] QLabel* answerLabel() const { return answer_; }
-  [[nodiscard]] QLabel* activeLabel() const { return active_; }
 
  signals:
   void injectRequested(const QString& fault, double duration_s);

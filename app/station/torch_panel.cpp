@@ -17,8 +17,10 @@ TorchPanel::TorchPanel(QWidget* parent)
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
   summary_ = summaryLabel("Torch and gas: waiting for the robot's state", this);
+  summary_->setObjectName("torch_summary");
   root->addWidget(summary_);
   table_ = readOnlyTable(this, {"", "Now", "Asked for"}, 1);
+  table_->setObjectName("torch_table");
   root->addWidget(table_, 1);
 }
 

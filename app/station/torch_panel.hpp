@@ -30,8 +30,6 @@ class TorchPanel : public QWidget {
   /// `fresh`: the state is recent (stale rows are greyed).
   void show(const std::optional<core::RobotStatus>& state, const core::SensorHealth* sensors,
             bool fresh);
-  [[nodiscard]] QTableWidget* table() const { return table_; }
-  [[nodiscard]] QLabel* summary() const { return summary_; }
 
  private:
   std::unique_ptr<behaviors::CuttingTables>

@@ -21,6 +21,7 @@
 #include "apscr/widgets/map_view.hpp"
 #include "bench_child.hpp"
 #include "estop_watch.hpp"
+#include "find_named.hpp"
 #include "main_window.hpp"
 #include "x_input.hpp"
 
@@ -69,6 +70,7 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using apscr::app::ui;
 using apscr::core::Pose2;
 
 using apscr::bench::Child;
@@ -416,7 +418,8 @@ Latency benchBoardStop(int presses, const std::filesystem::path& bin, int domain
       const auto d = lines.driveEnable();
       return d && d->first;
     };
-    while (wait.elapsed() < 40000 && !(enabled() && window.startButton()->isEnabled())) {
+    while (wait.elapsed() < 40000 &&
+           !(enabled() && ui<QPushButton>(window, "start")->isEnabled())) {
       processEvents(20);
     }
     if (!x || !enabled()) {
@@ -426,7 +429,7 @@ Latency benchBoardStop(int presses, const std::filesystem::path& bin, int domain
       result.lost = presses;
       return result;
     }
-    QPushButton* estop = window.emergencyStopButton();
+    QPushButton* estop = ui<QPushButton>(window, "emergency_stop");
     std::vector<double> ms;
     int lost = 0;
     for (int i = 0; i < presses; ++i) {
@@ -572,13 +575,14 @@ int main(int argc, char** argv) {
     (void)QTest::qWaitForWindowExposed(&window);
     QElapsedTimer wait;
     wait.start();
-    while (wait.elapsed() < 20000 && !window.startButton()->isEnabled()) processEvents(50);
-    if (!window.startButton()->isEnabled()) {
+    while (wait.elapsed() < 20000 && !ui<QPushButton>(window, "start")->isEnabled())
+      processEvents(50);
+    if (!ui<QPushButton>(window, "start")->isEnabled()) {
       std::fprintf(stderr, "station_bench: the robot did not come up\n");
       return 1;
     }
     // Driving: start; the robot moves to its first cut by itself.
-    QTest::mouseClick(window.startButton(), Qt::LeftButton);
+    QTest::mouseClick(ui<QPushButton>(window, "start"), Qt::LeftButton);
     while (wait.elapsed() < 40000 &&
            !(window.robotState() && window.robotState()->drive_speed_mps > 0.05)) {
       processEvents(50);
@@ -605,7 +609,7 @@ int main(int argc, char** argv) {
     // demo runs on (the window's refresh, the robot and the simulator share the two cores):
     // each turn handles the window's events, moves the robot two pixels and draws.
     {
-      apscr::widgets::MapView* map = window.mapView();
+      apscr::widgets::MapView* map = ui<apscr::widgets::MapView>(window, "map");
       for (const Eigen::Vector2d& p : path) map->appendPath(p);
       processEvents(200);
       const int renders0 = map->renderCount();
@@ -642,13 +646,14 @@ int main(int argc, char** argv) {
     QTimer moving;
     int step = 0;
     QObject::connect(&moving, &QTimer::timeout, [&] {
-      window.mapView()->setRobotPose({++step % 2 == 0 ? 20.0 : 20.1, -0.55, 0.0}, true);
+      ui<apscr::widgets::MapView>(window, "map")
+          ->setRobotPose({++step % 2 == 0 ? 20.0 : 20.1, -0.55, 0.0}, true);
     });
     moving.start(30);
     std::string why;
     const std::unique_ptr<apscr::testing::XInput> x = apscr::testing::XInput::open("", why);
     if (!x) std::fprintf(stderr, "station_bench: %s: the clicks go through QTest\n", why.c_str());
-    QPushButton* estop = window.emergencyStopButton();
+    QPushButton* estop = ui<QPushButton>(window, "emergency_stop");
     std::vector<double> clicked;
     std::vector<double> keyed;
     std::vector<double> clicked_write;  // from the input to the station's write

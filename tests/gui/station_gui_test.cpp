@@ -16,6 +16,7 @@
 #include "calibration_window.hpp"
 #include "camera_panel.hpp"
 #include "estop_watch.hpp"
+#include "find_named.hpp"
 #include "main_window.hpp"
 #include "plots_panel.hpp"
 #include "procedure_panel.hpp"
@@ -30,6 +31,7 @@
 #include <SDL.h>
 #include <gtest/gtest.h>
 
+#include <QAction>
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -65,8 +67,17 @@
 namespace apscr {
 namespace {
 
+using app::ui;
 using widgets::model::CommandState;
 using widgets::model::LinkState;
+
+// Clicks the review's timeline at `fraction` (0..1) of the recording, as the operator would.
+void clickTimelineAt(const QWidget& window, double fraction) {
+  auto* bar = ui<widgets::TimelineWidget>(window, "review_timeline");
+  const int x = 6 + static_cast<int>(fraction * (bar->width() - 12));
+  QTest::mouseClick(bar, Qt::LeftButton, {},
+                    QPoint(std::min(x, bar->width() - 6), bar->height() / 2));
+}
 
 // Processes events until `done()` or `timeout_ms`; true when done.
 template <typename F>
@@ -86,16 +97,16 @@ TEST(StationGui, ShowsTheLinkDownWithoutARobotAndStaysResponsive) {
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   EXPECT_TRUE(waitFor([&] { return window.linkHealth().state == LinkState::Down; }, 3000));
-  EXPECT_TRUE(window.linkLabel()->text().startsWith("Link down"))
-      << window.linkLabel()->text().toStdString();
-  EXPECT_FALSE(window.movingForwardButton()->isEnabled());
-  EXPECT_TRUE(window.streamsLabel()->text().contains("pose none yet"))
-      << window.streamsLabel()->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "link")->text().startsWith("Link down"))
+      << ui<QLabel>(window, "link")->text().toStdString();
+  EXPECT_FALSE(ui<QPushButton>(window, "moving_forward")->isEnabled());
+  EXPECT_TRUE(ui<QLabel>(window, "streams")->text().contains("pose none yet"))
+      << ui<QLabel>(window, "streams")->text().toStdString();
   // No DDS Security here: the station says so, in red, and keeps saying it.
-  EXPECT_TRUE(window.securityLabel()->isVisible());
-  EXPECT_TRUE(window.securityLabel()->text().startsWith("INSECURE LINK"))
-      << window.securityLabel()->text().toStdString();
-  EXPECT_TRUE(window.securityLabel()->styleSheet().contains("#c40000"));
+  EXPECT_TRUE(ui<QLabel>(window, "security")->isVisible());
+  EXPECT_TRUE(ui<QLabel>(window, "security")->text().startsWith("INSECURE LINK"))
+      << ui<QLabel>(window, "security")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "security")->styleSheet().contains("#c40000"));
   // The refresh timer keeps running: the window is not blocked waiting for the robot (a
   // blocked window would not refresh at all; a loaded machine only refreshes more slowly).
   const auto before = window.refreshCount();
@@ -120,7 +131,7 @@ class StationWithRobot : public ::testing::Test {
     window_->show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
     ASSERT_TRUE(waitFor([&] { return window_->linkHealth().state == LinkState::Up; }, 15000))
-        << window_->linkLabel()->text().toStdString();
+        << ui<QLabel>(*window_, "link")->text().toStdString();
   }
   void TearDown() override {
     window_.reset();
@@ -134,24 +145,24 @@ class StationWithRobot : public ::testing::Test {
 };
 
 TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
-  widgets::MapView* map = window_->mapView();
+  widgets::MapView* map = ui<widgets::MapView>(*window_, "map");
   // Before the start the robot stands still, and the release of the move is not offered: the
   // button says why. The station shows the policy the robot's configuration is under.
-  QPushButton* start = window_->startButton();
-  QPushButton* forward = window_->releaseMoveButton();
+  QPushButton* start = ui<QPushButton>(*window_, "start");
+  QPushButton* forward = ui<QPushButton>(*window_, "release_move");
   ASSERT_TRUE(waitFor([&] { return start->isEnabled(); }, 5000)) << start->toolTip().toStdString();
-  EXPECT_TRUE(window_->movePolicyLabel()->text().contains("released by the operator"))
-      << window_->movePolicyLabel()->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*window_, "move_policy")->text().contains("released by the operator"))
+      << ui<QLabel>(*window_, "move_policy")->text().toStdString();
   EXPECT_TRUE(forward->isVisible());
   EXPECT_FALSE(forward->isEnabled());
   EXPECT_TRUE(forward->toolTip().contains("waits to move to the next cut"))
       << forward->toolTip().toStdString();
-  EXPECT_FALSE(window_->movingForwardButton()->isEnabled());
-  EXPECT_TRUE(window_->movingForwardButton()->toolTip().contains("after preheat"))
-      << window_->movingForwardButton()->toolTip().toStdString();
-  EXPECT_TRUE(window_->procedureLabel()->text().contains("not started"))
-      << window_->procedureLabel()->text().toStdString();
-  EXPECT_TRUE(window_->safetyLabel()->text().startsWith("Safe"));
+  EXPECT_FALSE(ui<QPushButton>(*window_, "moving_forward")->isEnabled());
+  EXPECT_TRUE(ui<QPushButton>(*window_, "moving_forward")->toolTip().contains("after preheat"))
+      << ui<QPushButton>(*window_, "moving_forward")->toolTip().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*window_, "procedure")->text().contains("not started"))
+      << ui<QLabel>(*window_, "procedure")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*window_, "safety")->text().startsWith("Safe"));
   // The robot's own landmark map (its durable static configuration) replaces the default.
   EXPECT_TRUE(waitFor([&] { return window_->landmarksFromRobot(); }, 5000));
   const double x0 = map->drawnRobotPose().x_m;
@@ -163,8 +174,8 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
       << window_->commands().latest()->reason;
   // The robot's event log says what it did with the command and what it does now.
   const auto logged = [&](const QString& text) {
-    for (int i = 0; i < window_->eventLog()->count(); ++i) {
-      if (window_->eventLog()->item(i)->text().contains(text)) return true;
+    for (int i = 0; i < ui<QListWidget>(*window_, "event_log")->count(); ++i) {
+      if (ui<QListWidget>(*window_, "event_log")->item(i)->text().contains(text)) return true;
     }
     return false;
   };
@@ -178,39 +189,42 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
   // The log's filter: the commands only, then a text nothing has; then everything again.
   const auto shown = [&] {
     QStringList out;
-    for (int i = 0; i < window_->eventLog()->count(); ++i) {
-      if (!window_->eventLog()->item(i)->isHidden()) out << window_->eventLog()->item(i)->text();
+    for (int i = 0; i < ui<QListWidget>(*window_, "event_log")->count(); ++i) {
+      if (!ui<QListWidget>(*window_, "event_log")->item(i)->isHidden())
+        out << ui<QListWidget>(*window_, "event_log")->item(i)->text();
     }
     return out;
   };
-  window_->eventKindFilter()->setCurrentIndex(2);  // All, faults, commands, ...
+  ui<QComboBox>(*window_, "event_kind")->setCurrentIndex(2);  // All, faults, commands, ...
   ASSERT_FALSE(shown().isEmpty());
   for (const QString& t : shown()) EXPECT_TRUE(t.contains("command: ")) << t.toStdString();
-  EXPECT_LT(shown().size(), window_->eventLog()->count()) << "behaviors and modes left out";
-  window_->eventTextFilter()->setText("NO SUCH EVENT");
+  EXPECT_LT(shown().size(), ui<QListWidget>(*window_, "event_log")->count())
+      << "behaviors and modes left out";
+  ui<QLineEdit>(*window_, "event_text")->setText("NO SUCH EVENT");
   EXPECT_TRUE(shown().isEmpty());
-  window_->eventTextFilter()->clear();
-  window_->eventKindFilter()->setCurrentIndex(0);
-  EXPECT_EQ(shown().size(), window_->eventLog()->count());
+  ui<QLineEdit>(*window_, "event_text")->clear();
+  ui<QComboBox>(*window_, "event_kind")->setCurrentIndex(0);
+  EXPECT_EQ(shown().size(), ui<QListWidget>(*window_, "event_log")->count());
   // The robot checks itself, aligns, measures, and asks for the release of the move.
   ASSERT_TRUE(waitFor([&] { return forward->isEnabled(); }, 15000))
-      << window_->procedureLabel()->text().toStdString();
-  EXPECT_TRUE(window_->procedureLabel()->text().contains("RELEASE THE MOVE"))
-      << window_->procedureLabel()->text().toStdString();
+      << ui<QLabel>(*window_, "procedure")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*window_, "procedure")->text().contains("RELEASE THE MOVE"))
+      << ui<QLabel>(*window_, "procedure")->text().toStdString();
   // The safety panel: every interlock clear, and release-move accepted now while Moving
   // Forward (the go after preheat) says why not.
-  app::SafetyPanel* safety = window_->safetyPanel();
-  ASSERT_EQ(safety->interlocks()->rowCount(), 19);  // one row per fault cause
+  app::SafetyPanel* safety = ui<app::SafetyPanel>(*window_, "safety_panel");
+  ASSERT_EQ(ui<QTableWidget>(*safety, "safety_interlocks")->rowCount(),
+            19);  // one row per fault cause
   // What positions the robot: the fused pose (the simulated ceiling gives it fixes).
-  EXPECT_TRUE(window_->statusSummary()->text().contains(" m by fused pose"))
-      << window_->statusSummary()->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*window_, "status_summary")->text().contains(" m by fused pose"))
+      << ui<QLabel>(*window_, "status_summary")->text().toStdString();
   for (int r = 0; r < core::kFaultCauseCount; ++r) {
-    EXPECT_EQ(safety->interlocks()->item(r, 1)->text(), "clear");
+    EXPECT_EQ(ui<QTableWidget>(*safety, "safety_interlocks")->item(r, 1)->text(), "clear");
   }
   const auto command_row = [&](const QString& name) {
-    for (int r = 0; r < safety->commands()->rowCount(); ++r) {
-      if (safety->commands()->item(r, 0)->text() == name)
-        return safety->commands()->item(r, 1)->text();
+    for (int r = 0; r < ui<QTableWidget>(*safety, "safety_commands")->rowCount(); ++r) {
+      if (ui<QTableWidget>(*safety, "safety_commands")->item(r, 0)->text() == name)
+        return ui<QTableWidget>(*safety, "safety_commands")->item(r, 1)->text();
     }
     return QString("no row");
   };
@@ -233,45 +247,46 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
       << "the robot on the map did not move";
   EXPECT_NEAR(map->drawnRobotPose().y_m, core::defaultPlantLayout().robot_lane_y_m, 0.01);
   // The plots follow: the drive's measured speed reaches the commanded 0.5 m/s.
-  app::PlotsPanel* plots = window_->plotsPanel();
+  app::PlotsPanel* plots = ui<app::PlotsPanel>(*window_, "plots_panel");
   EXPECT_TRUE(waitFor(
       [&] {
         const auto r = plots->series(2).range(-1e18, 1e18);
         return r && r->second > 0.4;
       },
       5000));
-  window_->plotsDock()->raise();
+  ui<QDockWidget>(*window_, "plots_dock")->raise();
   const std::uint64_t painted = plots->plots()[1]->paintCount();
   EXPECT_TRUE(waitFor([&] { return plots->plots()[1]->paintCount() > painted + 3; }, 3000))
       << "the speed plot is redrawn as the window moves";
   EXPECT_TRUE(plots->plots()[1]->headline().startsWith("Speed   command "))
       << plots->plots()[1]->headline().toStdString();
-  window_->cameraDock()->raise();
-  EXPECT_TRUE(window_->procedureLabel()->text().contains("MovingNextCuttingPosition"))
-      << window_->procedureLabel()->text().toStdString();
+  ui<QDockWidget>(*window_, "camera_dock")->raise();
+  EXPECT_TRUE(ui<QLabel>(*window_, "procedure")->text().contains("MovingNextCuttingPosition"))
+      << ui<QLabel>(*window_, "procedure")->text().toStdString();
   EXPECT_FALSE(forward->isEnabled());  // asked once, answered once
-  EXPECT_TRUE(window_->poseLabel()->text().contains("x "))
-      << window_->poseLabel()->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*window_, "pose")->text().contains("x "))
+      << ui<QLabel>(*window_, "pose")->text().toStdString();
   // The fused pose's line: its uncertainty, the last fix's age, the forward camera.
-  EXPECT_TRUE(waitFor([&] { return window_->localizationLabel()->text().contains("s ago"); }, 3000))
-      << window_->localizationLabel()->text().toStdString();
+  EXPECT_TRUE(
+      waitFor([&] { return ui<QLabel>(*window_, "localization")->text().contains("s ago"); }, 3000))
+      << ui<QLabel>(*window_, "localization")->text().toStdString();
   // The forward camera's state is shown. At this test's time scale (2 m/s of plant travel, 0.2 m
   // between forward frames) the odometry loses some frames, so either state may be current.
-  const QString line = window_->localizationLabel()->text();
+  const QString line = ui<QLabel>(*window_, "localization")->text();
   EXPECT_TRUE(line.contains("forward camera tracking") || line.contains("forward camera lost"))
       << line.toStdString();
   // Every stream's age is shown once it has arrived.
   EXPECT_TRUE(waitFor(
       [&] {
-        const QString t = window_->streamsLabel()->text();
+        const QString t = ui<QLabel>(*window_, "streams")->text();
         return !t.contains("none yet") && t.contains("pose ") && t.contains("camera ");
       },
       3000))
-      << window_->streamsLabel()->text().toStdString();
+      << ui<QLabel>(*window_, "streams")->text().toStdString();
   // The onboard camera's landmark fixes are shown.
-  EXPECT_TRUE(
-      waitFor([&] { return window_->fixLabel()->text().startsWith("Landmark fix: ids"); }, 3000))
-      << window_->fixLabel()->text().toStdString();
+  EXPECT_TRUE(waitFor(
+      [&] { return ui<QLabel>(*window_, "fix")->text().startsWith("Landmark fix: ids"); }, 3000))
+      << ui<QLabel>(*window_, "fix")->text().toStdString();
   // The map: the path as driven (thinned), the fixes marked on it, the pose's ellipse.
   EXPECT_TRUE(waitFor([&] { return map->fixMarkCount() > 0; }, 3000));
   EXPECT_GT(map->pathPointCount(), 20u);
@@ -297,21 +312,24 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
     QTest::mouseRelease(gl_window, Qt::LeftButton, Qt::NoModifier, qt);
     EXPECT_TRUE(waitFor(
         [&] {
-          return window_->mapInspector()->text().startsWith(QString("Landmark %1 ").arg(l.id));
+          return ui<QLabel>(*window_, "map_inspector")
+              ->text()
+              .startsWith(QString("Landmark %1 ").arg(l.id));
         },
         2000))
-        << window_->mapInspector()->text().toStdString();
-    EXPECT_TRUE(window_->mapInspector()->text().contains("height")) << "at its height in 3-D";
+        << ui<QLabel>(*window_, "map_inspector")->text().toStdString();
+    EXPECT_TRUE(ui<QLabel>(*window_, "map_inspector")->text().contains("height"))
+        << "at its height in 3-D";
   }
   // The follow view follows the robot in perspective; top-down again.
   {
     const int before = map->renderCount();
-    QTest::mouseClick(window_->followButton(), Qt::LeftButton);
+    QTest::mouseClick(ui<QPushButton>(*window_, "follow"), Qt::LeftButton);
     EXPECT_EQ(map->viewMode(), widgets::MapViewMode::Follow);
-    EXPECT_TRUE(window_->followButton()->isChecked());
-    EXPECT_FALSE(window_->topDownButton()->isChecked());
+    EXPECT_TRUE(ui<QPushButton>(*window_, "follow")->isChecked());
+    EXPECT_FALSE(ui<QPushButton>(*window_, "top_down")->isChecked());
     EXPECT_TRUE(waitFor([&] { return map->renderCount() > before + 3; }, 3000));
-    QTest::mouseClick(window_->topDownButton(), Qt::LeftButton);
+    QTest::mouseClick(ui<QPushButton>(*window_, "top_down"), Qt::LeftButton);
     EXPECT_EQ(map->viewMode(), widgets::MapViewMode::TopDown);
   }
   // Coalesced: at most one render per refresh tick (~30 Hz), not one per 50 Hz pose.
@@ -324,10 +342,10 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
       << renders << " renders in " << refreshes << " refresh ticks";
 
   // At the first cut the robot finds the edge, ignites, preheats and asks for Moving Forward.
-  auto* confirm = qobject_cast<widgets::HoldButton*>(window_->movingForwardButton());
+  auto* confirm = qobject_cast<widgets::HoldButton*>(ui<QPushButton>(*window_, "moving_forward"));
   ASSERT_NE(confirm, nullptr);
   ASSERT_TRUE(waitFor([&] { return confirm->isEnabled(); }, 40000))
-      << window_->procedureLabel()->text().toStdString();
+      << ui<QLabel>(*window_, "procedure")->text().toStdString();
   const std::string before = window_->commands().latest()->command.command_id;
   // A click is not a confirmation, nor a press let go after half a second.
   QTest::mouseClick(confirm, Qt::LeftButton);
@@ -353,7 +371,7 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
   // And the torch moves across the strip: the cutting oxygen opens.
   EXPECT_TRUE(waitFor(
       [&] { return window_->robotState() && window_->robotState()->cutting_oxygen_valve; }, 10000))
-      << window_->procedureLabel()->text().toStdString();
+      << ui<QLabel>(*window_, "procedure")->text().toStdString();
   // Recorded: the operator, the command, the torch as shown, and the camera frame.
   const std::string record = window_->lastConfirmationRecord();
   ASSERT_FALSE(record.empty());
@@ -376,9 +394,9 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
 
 // Holds "Preheat OK: Moving Forward" for its 2 s and waits for the robot's answer.
 void holdToConfirm(app::MainWindow& window) {
-  auto* confirm = window.movingForwardButton();
+  auto* confirm = ui<QPushButton>(window, "moving_forward");
   ASSERT_TRUE(waitFor([&] { return confirm->isEnabled(); }, 60000))
-      << window.procedureLabel()->text().toStdString();
+      << ui<QLabel>(window, "procedure")->text().toStdString();
   const std::string before =
       window.commands().latest() ? window.commands().latest()->command.command_id : "";
   QTest::mousePress(confirm, Qt::LeftButton);
@@ -397,7 +415,7 @@ void holdToConfirm(app::MainWindow& window) {
 
 // The torch panel's row `name`: its "Now" text.
 QString torchRow(app::MainWindow& window, const QString& name) {
-  QTableWidget* t = window.torchPanel()->table();
+  QTableWidget* t = ui<QTableWidget>(window, "torch_table");
   for (int r = 0; r < t->rowCount(); ++r) {
     if (t->item(r, 0) != nullptr && t->item(r, 0)->text() == name) return t->item(r, 1)->text();
   }
@@ -416,56 +434,63 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
   window.resize(1280, 720);
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  ASSERT_TRUE(waitFor([&] { return window.startButton()->isEnabled(); }, 15000));
+  ASSERT_TRUE(waitFor([&] { return ui<QPushButton>(window, "start")->isEnabled(); }, 15000));
   // The robot is the simulator: its fault-injection panel is offered, with its faults.
-  ASSERT_TRUE(waitFor([&] { return window.simulatorDock()->isVisible(); }, 5000));
-  app::SimulatorPanel* sim = window.simulatorPanel();
-  ASSERT_GE(sim->faultBox()->findText("flame-loss"), 0);
-  EXPECT_GE(sim->faultBox()->findText("backfire"), 0);
+  ASSERT_TRUE(
+      waitFor([&] { return ui<QDockWidget>(window, "simulator_dock")->isVisible(); }, 5000));
+  app::SimulatorPanel* sim = ui<app::SimulatorPanel>(window, "simulator_panel");
+  ASSERT_GE(ui<QComboBox>(*sim, "simulator_fault")->findText("flame-loss"), 0);
+  EXPECT_GE(ui<QComboBox>(*sim, "simulator_fault")->findText("backfire"), 0);
 
   // The source's policy: the robot moves to each cut by itself; no release is offered.
   ASSERT_TRUE(waitFor([&] { return window.robotState().has_value(); }, 5000));
-  EXPECT_TRUE(window.movePolicyLabel()->text().contains("autonomous"))
-      << window.movePolicyLabel()->text().toStdString();
-  EXPECT_FALSE(window.releaseMoveButton()->isVisible());
-  QTest::mouseClick(window.startButton(), Qt::LeftButton);
+  EXPECT_TRUE(ui<QLabel>(window, "move_policy")->text().contains("autonomous"))
+      << ui<QLabel>(window, "move_policy")->text().toStdString();
+  EXPECT_FALSE(ui<QPushButton>(window, "release_move")->isVisible());
+  QTest::mouseClick(ui<QPushButton>(window, "start"), Qt::LeftButton);
   holdToConfirm(window);
   // Cutting: the torch panel shows the flame lit and the cutting oxygen open.
   ASSERT_TRUE(waitFor(
       [&] { return window.robotState() && window.robotState()->cutting_oxygen_valve; }, 30000))
-      << window.procedureLabel()->text().toStdString();
-  window.torchDock()->raise();
+      << ui<QLabel>(window, "procedure")->text().toStdString();
+  ui<QDockWidget>(window, "torch_dock")->raise();
   EXPECT_TRUE(waitFor([&] { return torchRow(window, "Cutting oxygen valve") == "open"; }, 2000));
   EXPECT_EQ(torchRow(window, "Flame"), "lit");
-  EXPECT_TRUE(window.torchPanel()->summary()->text().startsWith("Thickness 20."))
-      << window.torchPanel()->summary()->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "torch_summary")->text().startsWith("Thickness 20."))
+      << ui<QLabel>(window, "torch_summary")->text().toStdString();
   // The procedure panel: the start sequence done, the cut's current behavior with its step,
   // and the plan against the hour.
   {
-    app::ProcedurePanel* procedure = window.procedurePanel();
-    window.procedureDock()->raise();
+    app::ProcedurePanel* procedure = ui<app::ProcedurePanel>(window, "procedure_panel");
+    ui<QDockWidget>(window, "procedure_dock")->raise();
     EXPECT_TRUE(waitFor(
         [&] {
-          for (int r = 0; r < procedure->steps()->rowCount(); ++r) {
-            if (procedure->steps()->item(r, 1)->text() == "SettingCuttingParameter" &&
-                procedure->steps()->item(r, 2)->text().startsWith("step "))
+          for (int r = 0; r < ui<QTableWidget>(*procedure, "procedure_steps")->rowCount(); ++r) {
+            if (ui<QTableWidget>(*procedure, "procedure_steps")->item(r, 1)->text() ==
+                    "SettingCuttingParameter" &&
+                ui<QTableWidget>(*procedure, "procedure_steps")
+                    ->item(r, 2)
+                    ->text()
+                    .startsWith("step "))
               return true;
           }
           return false;
         },
         3000));
-    EXPECT_EQ(procedure->steps()->item(0, 0)->text(), "Start");
-    EXPECT_EQ(procedure->steps()->item(0, 2)->text(), "done");
-    EXPECT_TRUE(procedure->plan()->text().startsWith("Cut 1 of "))
-        << procedure->plan()->text().toStdString();
-    EXPECT_TRUE(procedure->plan()->text().contains(" used of 1:00:00"))
-        << procedure->plan()->text().toStdString();
-    EXPECT_TRUE(procedure->stepProgress()->format().startsWith("SettingCuttingParameter: step"))
-        << procedure->stepProgress()->format().toStdString();
+    EXPECT_EQ(ui<QTableWidget>(*procedure, "procedure_steps")->item(0, 0)->text(), "Start");
+    EXPECT_EQ(ui<QTableWidget>(*procedure, "procedure_steps")->item(0, 2)->text(), "done");
+    EXPECT_TRUE(ui<QLabel>(*procedure, "procedure_plan")->text().startsWith("Cut 1 of "))
+        << ui<QLabel>(*procedure, "procedure_plan")->text().toStdString();
+    EXPECT_TRUE(ui<QLabel>(*procedure, "procedure_plan")->text().contains(" used of 1:00:00"))
+        << ui<QLabel>(*procedure, "procedure_plan")->text().toStdString();
+    EXPECT_TRUE(ui<QProgressBar>(*procedure, "procedure_step_progress")
+                    ->format()
+                    .startsWith("SettingCuttingParameter: step"))
+        << ui<QProgressBar>(*procedure, "procedure_step_progress")->format().toStdString();
   }
   // The map: the plan's cut lines (the first under way), piece numbers, the torch lit over
   // the strip at the end of the boom.
-  widgets::MapView* map = window.mapView();
+  widgets::MapView* map = ui<widgets::MapView>(window, "map");
   const auto st = *window.robotState();
   ASSERT_GE(st.cut_x_m.size(), 2u);
   EXPECT_TRUE(waitFor([&] { return map->cutLineCounts()[1] == 1; }, 2000));
@@ -478,48 +503,52 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
   EXPECT_NEAR(map->drawnTorch().x(), st.cut_x_m[0], 0.1);
 
   // The flame blows out for 2 s of plant time.
-  window.simulatorDock()->raise();
-  sim->faultBox()->setCurrentIndex(sim->faultBox()->findText("flame-loss"));
-  sim->durationBox()->setValue(2.0);
-  ASSERT_TRUE(sim->injectButton()->isEnabled());
-  QTest::mouseClick(sim->injectButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return sim->answerLabel()->text().endsWith(": injected"); }, 3000))
-      << sim->answerLabel()->text().toStdString();
-  EXPECT_EQ(sim->answerLabel()->text(), "flame-loss for 2 s: injected");
+  ui<QDockWidget>(window, "simulator_dock")->raise();
+  ui<QComboBox>(*sim, "simulator_fault")
+      ->setCurrentIndex(ui<QComboBox>(*sim, "simulator_fault")->findText("flame-loss"));
+  ui<QDoubleSpinBox>(*sim, "simulator_duration")->setValue(2.0);
+  ASSERT_TRUE(ui<QPushButton>(*sim, "simulator_inject")->isEnabled());
+  QTest::mouseClick(ui<QPushButton>(*sim, "simulator_inject"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor(
+      [&] { return ui<QLabel>(*sim, "simulator_answer")->text().endsWith(": injected"); }, 3000))
+      << ui<QLabel>(*sim, "simulator_answer")->text().toStdString();
+  EXPECT_EQ(ui<QLabel>(*sim, "simulator_answer")->text(), "flame-loss for 2 s: injected");
   // The supervisor latches it: gas shut, the safety panel says which interlock and why.
-  app::SafetyPanel* safety = window.safetyPanel();
+  app::SafetyPanel* safety = ui<app::SafetyPanel>(window, "safety_panel");
   const auto flame_interlock = [&] {
-    for (int r = 0; r < safety->interlocks()->rowCount(); ++r) {
-      if (safety->interlocks()->item(r, 0)->text() == "flame-lost")
-        return safety->interlocks()->item(r, 1)->text();
+    for (int r = 0; r < ui<QTableWidget>(*safety, "safety_interlocks")->rowCount(); ++r) {
+      if (ui<QTableWidget>(*safety, "safety_interlocks")->item(r, 0)->text() == "flame-lost")
+        return ui<QTableWidget>(*safety, "safety_interlocks")->item(r, 1)->text();
     }
     return QString("no row");
   };
   ASSERT_TRUE(waitFor([&] { return flame_interlock().startsWith("LATCHED"); }, 5000))
       << flame_interlock().toStdString();
-  EXPECT_TRUE(safety->summary()->text().startsWith("FAULT"));
+  EXPECT_TRUE(ui<QLabel>(*safety, "safety_summary")->text().startsWith("FAULT"));
   EXPECT_TRUE(waitFor([&] { return !window.robotState()->cutting_oxygen_valve; }, 2000));
   EXPECT_TRUE(torchRow(window, "Flame").contains("flame loss latched"))
       << torchRow(window, "Flame").toStdString();
-  EXPECT_FALSE(window.resumeButton()->isEnabled()) << "no resume while a fault is latched";
-  EXPECT_TRUE(window.resumeButton()->toolTip().contains("reset it first"))
-      << window.resumeButton()->toolTip().toStdString();
+  EXPECT_FALSE(ui<QPushButton>(window, "resume")->isEnabled())
+      << "no resume while a fault is latched";
+  EXPECT_TRUE(ui<QPushButton>(window, "resume")->toolTip().contains("reset it first"))
+      << ui<QPushButton>(window, "resume")->toolTip().toStdString();
   // Nothing clears by itself: a second later (8 s of plant time, the hazard long over) it is
   // still latched.
   QTest::qWait(1000);
   EXPECT_TRUE(flame_interlock().startsWith("LATCHED"));
-  EXPECT_TRUE(sim->activeLabel()->text().startsWith("Running: none"))
-      << sim->activeLabel()->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*sim, "simulator_active")->text().startsWith("Running: none"))
+      << ui<QLabel>(*sim, "simulator_active")->text().toStdString();
 
   // The operator resets, then resumes: the robot re-enters the cut, lights again, and asks
   // for the preheat to be confirmed again.
-  ASSERT_TRUE(window.resetButton()->isEnabled()) << window.resetButton()->toolTip().toStdString();
-  QTest::mouseClick(window.resetButton(), Qt::LeftButton);
+  ASSERT_TRUE(ui<QPushButton>(window, "reset_fault")->isEnabled())
+      << ui<QPushButton>(window, "reset_fault")->toolTip().toStdString();
+  QTest::mouseClick(ui<QPushButton>(window, "reset_fault"), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return flame_interlock() == "clear"; }, 3000))
       << flame_interlock().toStdString() << " / " << window.commands().latestText();
-  ASSERT_TRUE(waitFor([&] { return window.resumeButton()->isEnabled(); }, 3000))
-      << window.resumeButton()->toolTip().toStdString();
-  QTest::mouseClick(window.resumeButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return ui<QPushButton>(window, "resume")->isEnabled(); }, 3000))
+      << ui<QPushButton>(window, "resume")->toolTip().toStdString();
+  QTest::mouseClick(ui<QPushButton>(window, "resume"), Qt::LeftButton);
   ASSERT_TRUE(
       waitFor([&] { return window.commands().latest()->state != CommandState::Pending; }, 3000));
   EXPECT_EQ(window.commands().latest()->state, CommandState::Accepted)
@@ -527,21 +556,21 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
   holdToConfirm(window);
   // The cut is finished this time, and the robot drives on to the next one by itself.
   ASSERT_TRUE(waitFor([&] { return window.robotState()->cuts_done >= 1; }, 60000))
-      << window.procedureLabel()->text().toStdString();
+      << ui<QLabel>(window, "procedure")->text().toStdString();
   EXPECT_TRUE(waitFor(
       [&] {
         return window.robotState()->behavior == core::BehaviorId::MovingNextCuttingPosition &&
                window.robotState()->drive_command_mps > 0.05;
       },
       30000))
-      << window.procedureLabel()->text().toStdString();
+      << ui<QLabel>(window, "procedure")->text().toStdString();
   EXPECT_TRUE(window.robotState()->faults.empty());
   EXPECT_TRUE(waitFor([&] { return map->cutLineCounts()[0] == 1; }, 2000)) << "the first cut done";
   EXPECT_FALSE(map->drawnFlame());
   // The event log holds the whole story.
   const auto logged = [&](const QString& text, const QString& also = {}) {
-    for (int i = 0; i < window.eventLog()->count(); ++i) {
-      const QString line = window.eventLog()->item(i)->text();
+    for (int i = 0; i < ui<QListWidget>(window, "event_log")->count(); ++i) {
+      const QString line = ui<QListWidget>(window, "event_log")->item(i)->text();
       if (line.contains(text) && line.contains(also)) return true;
     }
     return false;
@@ -600,40 +629,41 @@ TEST(StationRecording, TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByIt
   EXPECT_TRUE(std::filesystem::exists(dir / "notes.txt"));
   EXPECT_TRUE(waitFor(
       [&] {
-        return window.recordingLabel()->text().contains(
-            "removed 1 (0.0 MB): cut-20260101-000000-000.mcap");
+        return ui<QLabel>(window, "recording")
+            ->text()
+            .contains("removed 1 (0.0 MB): cut-20260101-000000-000.mcap");
       },
       3000))
-      << window.recordingLabel()->text().toStdString();
-  EXPECT_TRUE(window.recordingLabel()->text().contains("20.0 GB, 30 days"))
-      << window.recordingLabel()->text().toStdString();
-  ASSERT_TRUE(waitFor([&] { return window.startButton()->isEnabled(); }, 15000));
-  EXPECT_TRUE(window.autoRecordBox()->isChecked());
+      << ui<QLabel>(window, "recording")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "recording")->text().contains("20.0 GB, 30 days"))
+      << ui<QLabel>(window, "recording")->text().toStdString();
+  ASSERT_TRUE(waitFor([&] { return ui<QPushButton>(window, "start")->isEnabled(); }, 15000));
+  EXPECT_TRUE(ui<QCheckBox>(window, "auto_record")->isChecked());
   EXPECT_FALSE(window.isRecording());  // idle: nothing recorded by itself
 
   // By hand.
-  QTest::mouseClick(window.recordButton(), Qt::LeftButton);
-  ASSERT_TRUE(window.isRecording()) << window.recordingLabel()->text().toStdString();
-  EXPECT_TRUE(window.recordingLabel()->text().startsWith("Recording session-"))
-      << window.recordingLabel()->text().toStdString();
-  EXPECT_TRUE(window.statusSummary()->text().contains("● REC session-"))
-      << window.statusSummary()->text().toStdString();
-  EXPECT_TRUE(window.statusSummary()->text().startsWith("idle  ·  robot-"))
-      << window.statusSummary()->text().toStdString();
+  QTest::mouseClick(ui<QPushButton>(window, "record"), Qt::LeftButton);
+  ASSERT_TRUE(window.isRecording()) << ui<QLabel>(window, "recording")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "recording")->text().startsWith("Recording session-"))
+      << ui<QLabel>(window, "recording")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "status_summary")->text().contains("● REC session-"))
+      << ui<QLabel>(window, "status_summary")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "status_summary")->text().startsWith("idle  ·  robot-"))
+      << ui<QLabel>(window, "status_summary")->text().toStdString();
   QTest::qWait(1500);
-  QTest::mouseClick(window.recordButton(), Qt::LeftButton);
+  QTest::mouseClick(ui<QPushButton>(window, "record"), Qt::LeftButton);
   ASSERT_FALSE(window.isRecording());
   const std::string by_hand = window.recordingFile();
   EXPECT_GT(stateMessages(by_hand), 5u);
-  EXPECT_TRUE(window.recordingLabel()->text().contains("last:"));
+  EXPECT_TRUE(ui<QLabel>(window, "recording")->text().contains("last:"));
 
   // An autonomous cut: recorded from the start command until five seconds after it ends.
-  QTest::mouseClick(window.startButton(), Qt::LeftButton);
+  QTest::mouseClick(ui<QPushButton>(window, "start"), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return window.isRecording(); }, 5000));
   EXPECT_NE(window.recordingFile().find("cut-"), std::string::npos) << window.recordingFile();
-  EXPECT_TRUE(window.recordingLabel()->text().contains("(autonomous cut)"));
+  EXPECT_TRUE(ui<QLabel>(window, "recording")->text().contains("(autonomous cut)"));
   QTest::qWait(1500);
-  QTest::mouseClick(window.abortButton(), Qt::LeftButton);
+  QTest::mouseClick(ui<QPushButton>(window, "abort"), Qt::LeftButton);
   QTest::qWait(2000);
   EXPECT_TRUE(window.isRecording()) << "stopped before the linger";
   ASSERT_TRUE(waitFor([&] { return !window.isRecording(); }, 8000));
@@ -687,22 +717,21 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   EXPECT_FALSE(window.reviewing());
   ASSERT_TRUE(window.openReview(file.string()));
   ASSERT_TRUE(waitFor([&] { return window.reviewIndexed(); }, 10000))
-      << window.reviewLabel()->text().toStdString();
-  EXPECT_TRUE(window.reviewLabel()->text().startsWith("Reviewing apscr_review_"))
-      << window.reviewLabel()->text().toStdString();
+      << ui<QLabel>(window, "review")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "review")->text().startsWith("Reviewing apscr_review_"))
+      << ui<QLabel>(window, "review")->text().toStdString();
   // The banner is the recording's: its robot, its time of day, its own link then; the live
   // link (no robot here) second, still shown.
-  const QString banner = window.linkLabel()->text();
+  const QString banner = ui<QLabel>(window, "link")->text();
   EXPECT_TRUE(banner.startsWith("REVIEW of robot-")) << banner.toStdString();
   EXPECT_TRUE(banner.contains(QRegularExpression(" at \\d\\d \\w+ \\d\\d:\\d\\d:\\d\\d ")))
       << banner.toStdString();
   EXPECT_TRUE(banner.contains("its link then: ")) << banner.toStdString();
   {
     // Mid-recording the robot's heartbeats were arriving: its link then was up.
-    const auto& span = window.reviewTimeline()->timeline();
-    window.seekReview(span.start() + (span.end() - span.start()) / 2);
-    EXPECT_TRUE(window.linkLabel()->text().contains("its link then: Link up"))
-        << window.linkLabel()->text().toStdString();
+    clickTimelineAt(window, 0.5);
+    EXPECT_TRUE(ui<QLabel>(window, "link")->text().contains("its link then: Link up"))
+        << ui<QLabel>(window, "link")->text().toStdString();
   }
   auto* live = window.findChild<QLabel*>("live_link");
   ASSERT_NE(live, nullptr);
@@ -711,7 +740,7 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   EXPECT_FALSE(live->text().contains("Link up")) << "no robot on this station's link";
 
   // The events: the two commands, the mode change and the fault, on the timeline and listed.
-  const auto& events = window.reviewTimeline()->timeline().events();
+  const auto& events = ui<widgets::TimelineWidget>(window, "review_timeline")->timeline().events();
   const auto has = [&](widgets::model::MarkerKind kind, const std::string& text) {
     return std::any_of(events.begin(), events.end(), [&](const auto& e) {
       return e.kind == kind && e.text.find(text) != std::string::npos;
@@ -721,84 +750,89 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   EXPECT_TRUE(has(widgets::model::MarkerKind::Command, "command: emergency-stop"));
   EXPECT_TRUE(has(widgets::model::MarkerKind::Mode, "idle -> autonomous"));
   EXPECT_TRUE(has(widgets::model::MarkerKind::Fault, "fault: emergency-stop"));
-  EXPECT_EQ(window.reviewEvents()->count(), static_cast<int>(events.size()));
+  EXPECT_EQ(ui<QListWidget>(window, "review_events")->count(), static_cast<int>(events.size()));
 
   // At the start of the recording: the robot idle, no fault; every command disabled, the
   // emergency stop still enabled (it goes to the live link).
   QTest::qWait(200);
-  EXPECT_TRUE(window.safetyLabel()->text().startsWith("Safe"))
-      << window.safetyLabel()->text().toStdString();
-  EXPECT_FALSE(window.startButton()->isEnabled());
-  EXPECT_TRUE(window.startButton()->toolTip().contains("Reviewing a recording"));
-  EXPECT_TRUE(window.emergencyStopButton()->isEnabled());
+  EXPECT_TRUE(ui<QLabel>(window, "safety")->text().startsWith("Safe"))
+      << ui<QLabel>(window, "safety")->text().toStdString();
+  EXPECT_FALSE(ui<QPushButton>(window, "start")->isEnabled());
+  EXPECT_TRUE(ui<QPushButton>(window, "start")->toolTip().contains("Reviewing a recording"));
+  EXPECT_TRUE(ui<QPushButton>(window, "emergency_stop")->isEnabled());
   EXPECT_EQ(window.commands().latest(), nullptr);  // nothing was sent
 
   // Next event, again and again, up to the fault: the safety panel shows it as it was.
   int jumps = 0;
-  while (jumps < 50 && !window.safetyLabel()->text().startsWith("FAULT") &&
-         window.nextReviewEvent())
+  while (jumps < 50 && !ui<QLabel>(window, "safety")->text().startsWith("FAULT")) {
+    QTest::mouseClick(ui<QPushButton>(window, "review_next"), Qt::LeftButton);
     ++jumps;
-  EXPECT_TRUE(window.safetyLabel()->text().contains("emergency-stop"))
-      << window.safetyLabel()->text().toStdString();
+  }
+  EXPECT_TRUE(ui<QLabel>(window, "safety")->text().contains("emergency-stop"))
+      << ui<QLabel>(window, "safety")->text().toStdString();
   QTest::qWait(100);
   bool latched = false;
-  for (int r = 0; r < window.safetyPanel()->interlocks()->rowCount(); ++r) {
-    const auto* t = window.safetyPanel()->interlocks();
+  for (int r = 0; r < ui<QTableWidget>(window, "safety_interlocks")->rowCount(); ++r) {
+    const auto* t = ui<QTableWidget>(window, "safety_interlocks");
     if (t->item(r, 0)->text() == "emergency-stop")
       latched = t->item(r, 1)->text().startsWith("LATCHED at ");
   }
   EXPECT_TRUE(latched);
-  EXPECT_TRUE(window.safetyPanel()->summary()->text().startsWith("FAULT: 1 interlock latched"))
-      << window.safetyPanel()->summary()->text().toStdString();
-  EXPECT_TRUE(window.procedureLabel()->isEnabled());  // the reviewed state is fresh at its moment
+  EXPECT_TRUE(ui<QLabel>(window, "safety_summary")->text().startsWith("FAULT: 1 interlock latched"))
+      << ui<QLabel>(window, "safety_summary")->text().toStdString();
+  EXPECT_TRUE(
+      ui<QLabel>(window, "procedure")->isEnabled());  // the reviewed state is fresh at its moment
 
   // A click on the timeline seeks there: a tenth of the way along.
-  widgets::TimelineWidget* bar = window.reviewTimeline();
-  QTest::mouseClick(bar, Qt::LeftButton, {},
-                    QPoint(6 + (bar->width() - 12) / 10, bar->height() / 2));
+  widgets::TimelineWidget* bar = ui<widgets::TimelineWidget>(window, "review_timeline");
+  clickTimelineAt(window, 0.1);
   const auto& tl = bar->timeline();
-  EXPECT_NEAR(tl.fractionOf(window.reviewPosition()), 0.1, 0.02);
+  EXPECT_NEAR(tl.fractionOf(bar->position()), 0.1, 0.02);
   QTest::qWait(100);
-  EXPECT_TRUE(window.safetyLabel()->text().startsWith("Safe")) << "before the stop, no fault";
+  EXPECT_TRUE(ui<QLabel>(window, "safety")->text().startsWith("Safe"))
+      << "before the stop, no fault";
 
   // The path on the map: the poses up to the position, so fewer than at the end.
-  const std::size_t path_early = window.mapView()->pathPointCount();
-  window.seekReview(static_cast<std::int64_t>(tl.end()));
+  const std::size_t path_early = ui<widgets::MapView>(window, "map")->pathPointCount();
+  clickTimelineAt(window, 1.0);
+  EXPECT_EQ(bar->position(), tl.end());
   // The plots show the recording's values around the position.
-  EXPECT_GT(window.plotsPanel()->series(0).size(), 20u);
+  EXPECT_GT(ui<app::PlotsPanel>(window, "plots_panel")->series(0).size(), 20u);
   QTest::qWait(100);
-  EXPECT_NEAR(window.plotsPanel()->plots()[0]->windowEnd(),
-              static_cast<double>(window.reviewPosition()) / 1e9, 1e-6);
+  EXPECT_NEAR(ui<app::PlotsPanel>(window, "plots_panel")->plots()[0]->windowEnd(),
+              static_cast<double>(bar->position()) / 1e9, 1e-6);
   // The camera and sensor panels show the recording at the position.
   QTest::qWait(100);
-  EXPECT_FALSE(window.cameraPanel()->view()->frame().isNull());
-  EXPECT_EQ(window.sensorsPanel()->table()->rowCount(), 27);
-  EXPECT_GT(window.mapView()->pathPointCount(), path_early);
-  EXPECT_GT(window.mapView()->pathPointCount(), 10u);  // a point every 0.2 s
-  QTest::mouseClick(bar, Qt::LeftButton, {},
-                    QPoint(6 + (bar->width() - 12) / 10, bar->height() / 2));
+  EXPECT_FALSE(ui<widgets::CameraView>(window, "camera_view")->frame().isNull());
+  EXPECT_EQ(ui<QTableWidget>(window, "sensors_table")->rowCount(), 27);
+  EXPECT_GT(ui<widgets::MapView>(window, "map")->pathPointCount(), path_early);
+  EXPECT_GT(ui<widgets::MapView>(window, "map")->pathPointCount(), 10u);  // a point every 0.2 s
+  clickTimelineAt(window, 0.1);
 
   // Play at 4x: the position moves on by itself, and pausing stops it.
-  window.setReviewRate(4.0);
-  const std::int64_t before = window.reviewPosition();
-  QTest::mouseClick(window.reviewPlayButton(), Qt::LeftButton);
+  QComboBox* speed = ui<QComboBox>(window, "review_speed");
+  speed->setCurrentIndex(speed->findText("4x"));
+  const std::int64_t before = bar->position();
+  QTest::mouseClick(ui<QPushButton>(window, "review_play"), Qt::LeftButton);
   QTest::qWait(500);
-  QTest::mouseClick(window.reviewPlayButton(), Qt::LeftButton);
-  const std::int64_t after = window.reviewPosition();
+  QTest::mouseClick(ui<QPushButton>(window, "review_play"), Qt::LeftButton);
+  const std::int64_t after = bar->position();
   EXPECT_GT(after - before, 1'000'000'000)
       << "4x for half a second is two seconds of the recording";
   QTest::qWait(300);
-  EXPECT_EQ(window.reviewPosition(), after);
+  QTest::qWait(100);  // a refresh or more
+  EXPECT_EQ(bar->position(), after);
 
-  window.closeReview();
+  QTest::mouseClick(ui<QPushButton>(window, "review_close"), Qt::LeftButton);
   EXPECT_FALSE(window.reviewing());
-  EXPECT_EQ(window.mapView()->pathPointCount(), 0u);
+  EXPECT_FALSE(ui<QWidget>(window, "review_bar")->isVisible());
+  EXPECT_EQ(ui<widgets::MapView>(window, "map")->pathPointCount(), 0u);
   QTest::qWait(200);
-  EXPECT_FALSE(window.startButton()->isEnabled());  // no robot on this link
+  EXPECT_FALSE(ui<QPushButton>(window, "start")->isEnabled());  // no robot on this link
   EXPECT_FALSE(window.robotState().has_value())
       << "the reviewed state must not stay as the live one";
   EXPECT_FALSE(live->isVisible()) << "the live link is the banner again";
-  EXPECT_FALSE(window.linkLabel()->text().startsWith("REVIEW")) << "the live link's banner";
+  EXPECT_FALSE(ui<QLabel>(window, "link")->text().startsWith("REVIEW")) << "the live link's banner";
   std::filesystem::remove(file);
 }
 
@@ -812,21 +846,21 @@ TEST(StationCameraPanel, ShowsTheCeilingImageWithDetectionsTheRgbdPreviewAndEver
   app::MainWindow window(config);
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-  app::CameraPanel* panel = window.cameraPanel();
-  widgets::CameraView* view = panel->view();
-  ASSERT_TRUE(window.cameraDock()->isVisible());
+  app::CameraPanel* panel = ui<app::CameraPanel>(window, "camera_panel");
+  widgets::CameraView* view = ui<widgets::CameraView>(*panel, "camera_view");
+  ASSERT_TRUE(ui<QDockWidget>(window, "camera_dock")->isVisible());
   // The robot parked under its first landmarks: a frame with detections drawn over it.
   ASSERT_TRUE(
       waitFor([&] { return !view->frame().isNull() && !view->overlay().landmarks.empty(); }, 20000))
-      << panel->stagesLabel()->text().toStdString();
+      << ui<QLabel>(*panel, "camera_stages")->text().toStdString();
   EXPECT_TRUE(waitFor([&] { return window.landmarksFromRobot(); }, 5000));
   QTest::qWait(300);  // the overlay again, with the robot's own map
-  EXPECT_TRUE(panel->qualityLabel()->text().startsWith("IR quality: saturated"))
-      << panel->qualityLabel()->text().toStdString();
-  EXPECT_TRUE(panel->stagesLabel()->text().contains("Detector: threshold"))
-      << panel->stagesLabel()->text().toStdString();
-  EXPECT_TRUE(panel->stagesLabel()->text().startsWith("pose from"))
-      << panel->stagesLabel()->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*panel, "camera_quality")->text().startsWith("IR quality: saturated"))
+      << ui<QLabel>(*panel, "camera_quality")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*panel, "camera_stages")->text().contains("Detector: threshold"))
+      << ui<QLabel>(*panel, "camera_stages")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*panel, "camera_stages")->text().startsWith("pose from"))
+      << ui<QLabel>(*panel, "camera_stages")->text().toStdString();
 
   // The cursor on a landmark's first mark: the inspector names it, known and used.
   const widgets::model::LandmarkOverlay l = view->overlay().landmarks.front();
@@ -835,9 +869,10 @@ TEST(StationCameraPanel, ShowsTheCeilingImageWithDetectionsTheRgbdPreviewAndEver
   QMouseEvent move(QEvent::MouseMove, cursor, view->mapToGlobal(cursor.toPoint()), Qt::NoButton,
                    Qt::NoButton, Qt::NoModifier);
   QApplication::sendEvent(view, &move);
-  ASSERT_TRUE(waitFor([&] { return panel->inspectorLabel()->text().startsWith("ID "); }, 2000))
-      << panel->inspectorLabel()->text().toStdString();
-  EXPECT_TRUE(panel->inspectorLabel()->text().contains(QString::number(l.id)));
+  ASSERT_TRUE(waitFor(
+      [&] { return ui<QLabel>(*panel, "camera_inspector")->text().startsWith("ID "); }, 2000))
+      << ui<QLabel>(*panel, "camera_inspector")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(*panel, "camera_inspector")->text().contains(QString::number(l.id)));
   EXPECT_TRUE(l.known) << "the simulated ceiling holds the map's landmarks";
 
   // The wheel zooms about the cursor.
@@ -854,7 +889,7 @@ TEST(StationCameraPanel, ShowsTheCeilingImageWithDetectionsTheRgbdPreviewAndEver
       std::filesystem::temp_directory_path() / ("apscr_frames_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const QString png = QString::fromStdString((dir / "frame.png").string());
-  ASSERT_TRUE(panel->saveFrame(png)) << panel->stagesLabel()->text().toStdString();
+  ASSERT_TRUE(panel->saveFrame(png)) << ui<QLabel>(*panel, "camera_stages")->text().toStdString();
   const QImage saved(png);
   const QImage overlay(QString::fromStdString((dir / "frame-overlay.png").string()));
   EXPECT_EQ(saved.size(), view->frame().size());
@@ -866,24 +901,27 @@ TEST(StationCameraPanel, ShowsTheCeilingImageWithDetectionsTheRgbdPreviewAndEver
   std::filesystem::remove_all(dir);
 
   // The forward RGB-D camera's preview: grey and depth side by side.
-  ASSERT_TRUE(
-      waitFor([&] { return !panel->previewLabel()->pixmap(Qt::ReturnByValue).isNull(); }, 5000));
-  EXPECT_TRUE(panel->previewCaption()->text().contains("160 x 120: depth on"))
-      << panel->previewCaption()->text().toStdString();
+  ASSERT_TRUE(waitFor(
+      [&] { return !ui<QLabel>(*panel, "camera_preview")->pixmap(Qt::ReturnByValue).isNull(); },
+      5000));
+  EXPECT_TRUE(ui<QLabel>(*panel, "camera_preview_caption")->text().contains("160 x 120: depth on"))
+      << ui<QLabel>(*panel, "camera_preview_caption")->text().toStdString();
 
   // Every sensor, the plant's 25 and both cameras.
-  window.sensorsDock()->raise();
-  app::SensorsPanel* sensors = window.sensorsPanel();
-  ASSERT_TRUE(waitFor([&] { return sensors->table()->rowCount() == 27; }, 5000));
-  EXPECT_TRUE(sensors->summaryLabel()->text().startsWith("Sensors: "))
-      << sensors->summaryLabel()->text().toStdString();
+  ui<QDockWidget>(window, "sensors_dock")->raise();
+  app::SensorsPanel* sensors = ui<app::SensorsPanel>(window, "sensors_panel");
+  ASSERT_TRUE(
+      waitFor([&] { return ui<QTableWidget>(*sensors, "sensors_table")->rowCount() == 27; }, 5000));
+  EXPECT_TRUE(ui<QLabel>(*sensors, "sensors_summary")->text().startsWith("Sensors: "))
+      << ui<QLabel>(*sensors, "sensors_summary")->text().toStdString();
   int ok = 0;
-  for (int r = 0; r < 27; ++r) ok += sensors->table()->item(r, 1)->text() == "ok" ? 1 : 0;
-  EXPECT_GE(ok, 25) << sensors->summaryLabel()->text().toStdString();
+  for (int r = 0; r < 27; ++r)
+    ok += ui<QTableWidget>(*sensors, "sensors_table")->item(r, 1)->text() == "ok" ? 1 : 0;
+  EXPECT_GE(ok, 25) << ui<QLabel>(*sensors, "sensors_summary")->text().toStdString();
 
   // The robot stops: the frame is greyed as stale, not shown as live.
   (void)onboard.stop();
-  EXPECT_TRUE(waitFor([&] { return !panel->qualityLabel()->isEnabled(); }, 3000));
+  EXPECT_TRUE(waitFor([&] { return !ui<QLabel>(*panel, "camera_quality")->isEnabled(); }, 3000));
 }
 
 // The docked panels' layout is kept from one start to the next (the user's settings, here in a
@@ -900,24 +938,25 @@ TEST(StationLayout, ThePanelsComeBackAsTheOperatorLeftThemAndResetRestoresTheDef
     app::MainWindow window(config, options);
     window.show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-    EXPECT_TRUE(window.cameraDock()->isVisible());
-    window.cameraDock()->close();  // the operator closes the camera panel
-    EXPECT_FALSE(window.cameraDock()->isVisible());
+    EXPECT_TRUE(ui<QDockWidget>(window, "camera_dock")->isVisible());
+    ui<QDockWidget>(window, "camera_dock")->close();  // the operator closes the camera panel
+    EXPECT_FALSE(ui<QDockWidget>(window, "camera_dock")->isVisible());
   }  // closed: the layout is saved
   {
     app::MainWindow window(config, options);
     window.show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-    EXPECT_FALSE(window.cameraDock()->isVisible()) << "the layout of the last session";
-    window.resetLayout();
-    EXPECT_TRUE(window.cameraDock()->isVisible());
+    EXPECT_FALSE(ui<QDockWidget>(window, "camera_dock")->isVisible())
+        << "the layout of the last session";
+    ui<QAction>(window, "reset_layout")->trigger();  // View > Reset layout
+    EXPECT_TRUE(ui<QDockWidget>(window, "camera_dock")->isVisible());
   }
   // Without keep_layout (the tests' default) nothing is read: the defaults.
   {
     app::MainWindow window(config);
     window.show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-    EXPECT_TRUE(window.cameraDock()->isVisible());
+    EXPECT_TRUE(ui<QDockWidget>(window, "camera_dock")->isVisible());
   }
   std::filesystem::remove_all(dir);
 }
@@ -950,8 +989,8 @@ TEST(StationManualDrive, AGamepadDrivesOnlyWhileItsDeadmanIsHeld) {
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   ASSERT_TRUE(waitFor([&] { return window.linkHealth().state == LinkState::Up; }, 15000));
-  EXPECT_TRUE(window.gamepadLabel()->text().startsWith("No gamepad"))
-      << window.gamepadLabel()->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "gamepad")->text().startsWith("No gamepad"))
+      << ui<QLabel>(window, "gamepad")->text().toStdString();
   ASSERT_EQ(SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER), 0) << SDL_GetError();
   SDL_VirtualJoystickDesc desc{};
   desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
@@ -963,16 +1002,16 @@ TEST(StationManualDrive, AGamepadDrivesOnlyWhileItsDeadmanIsHeld) {
   ASSERT_GE(index, 0) << SDL_GetError();
   SDL_Joystick* pad = SDL_JoystickOpen(index);
   ASSERT_NE(pad, nullptr) << SDL_GetError();
-  EXPECT_TRUE(
-      waitFor([&] { return window.gamepadLabel()->text().contains("APSCR test pad"); }, 3000))
-      << window.gamepadLabel()->text().toStdString();
+  EXPECT_TRUE(waitFor(
+      [&] { return ui<QLabel>(window, "gamepad")->text().contains("APSCR test pad"); }, 3000))
+      << ui<QLabel>(window, "gamepad")->text().toStdString();
 
   // The link is up before the robot's first state: the button is offered once that came.
-  ASSERT_TRUE(waitFor([&] { return window.manualModeButton()->isEnabled(); }, 5000))
-      << window.manualModeButton()->toolTip().toStdString();
-  QTest::mouseClick(window.manualModeButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return window.driveForwardButton()->isEnabled(); }, 5000))
-      << window.controlLabel()->text().toStdString();
+  ASSERT_TRUE(waitFor([&] { return ui<QPushButton>(window, "manual_mode")->isEnabled(); }, 5000))
+      << ui<QPushButton>(window, "manual_mode")->toolTip().toStdString();
+  QTest::mouseClick(ui<QPushButton>(window, "manual_mode"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return ui<QPushButton>(window, "drive_forward")->isEnabled(); }, 5000))
+      << ui<QLabel>(window, "control")->text().toStdString();
   const auto driving = [&] { return drivenByTheDeadman(window); };
   const auto still = [&] { return standingFree(window); };
   // The stick pushed forward without the deadman: nothing.
@@ -990,8 +1029,8 @@ TEST(StationManualDrive, AGamepadDrivesOnlyWhileItsDeadmanIsHeld) {
   SDL_JoystickClose(pad);
   SDL_JoystickDetachVirtual(index);
   EXPECT_TRUE(waitFor(still, 3000));
-  EXPECT_TRUE(
-      waitFor([&] { return window.gamepadLabel()->text().startsWith("No gamepad"); }, 3000));
+  EXPECT_TRUE(waitFor(
+      [&] { return ui<QLabel>(window, "gamepad")->text().startsWith("No gamepad"); }, 3000));
   SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
 }
 
@@ -1007,59 +1046,60 @@ TEST(StationManualDrive, ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget) {
   window.activateWindow();  // keys and shortcuts go to the active window
   ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
   ASSERT_TRUE(waitFor([&] { return window.linkHealth().state == LinkState::Up; }, 15000));
-  QPushButton* manual = window.manualModeButton();
-  QPushButton* forward = window.driveForwardButton();
+  QPushButton* manual = ui<QPushButton>(window, "manual_mode");
+  QPushButton* forward = ui<QPushButton>(window, "drive_forward");
   ASSERT_TRUE(waitFor([&] { return manual->isEnabled(); }, 5000))
       << manual->toolTip().toStdString();
   EXPECT_FALSE(forward->isEnabled());  // not in manual mode yet
   QTest::mouseClick(manual, Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return forward->isEnabled(); }, 5000))
-      << window.controlLabel()->text().toStdString();
-  EXPECT_TRUE(window.controlLabel()->text().startsWith("Control: this station"))
-      << window.controlLabel()->text().toStdString();
-  EXPECT_FALSE(window.takeControlButton()->isEnabled());  // it holds control already
+      << ui<QLabel>(window, "control")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "control")->text().startsWith("Control: this station"))
+      << ui<QLabel>(window, "control")->text().toStdString();
+  EXPECT_FALSE(ui<QPushButton>(window, "take_control")->isEnabled());  // it holds control already
   const auto driving = [&] { return drivenByTheDeadman(window); };
   const auto still = [&] { return standingFree(window); };
   // The on-screen pad: pressed = deadman held, released = the explicit stop.
   QTest::mousePress(forward, Qt::LeftButton);
-  EXPECT_TRUE(waitFor(driving, 3000)) << window.controlLabel()->text().toStdString();
+  EXPECT_TRUE(waitFor(driving, 3000)) << ui<QLabel>(window, "control")->text().toStdString();
   EXPECT_EQ(window.heldDirection(), 1);
   QTest::mouseRelease(forward, Qt::LeftButton);
   EXPECT_TRUE(waitFor(still, 3000));
   EXPECT_EQ(window.heldDirection(), 0);
   // The arrow keys do the same whatever has focus (here the speed box, which they would
   // otherwise change).
-  window.driveSpeedBox()->setFocus();
-  const double speed = window.driveSpeedBox()->value();
-  QTest::keyPress(window.driveSpeedBox(), Qt::Key_Right);
+  ui<QDoubleSpinBox>(window, "drive_speed")->setFocus();
+  const double speed = ui<QDoubleSpinBox>(window, "drive_speed")->value();
+  QTest::keyPress(ui<QDoubleSpinBox>(window, "drive_speed"), Qt::Key_Right);
   EXPECT_TRUE(waitFor(driving, 3000));
-  QTest::keyRelease(window.driveSpeedBox(), Qt::Key_Right);
+  QTest::keyRelease(ui<QDoubleSpinBox>(window, "drive_speed"), Qt::Key_Right);
   EXPECT_TRUE(waitFor(still, 3000));
-  EXPECT_DOUBLE_EQ(window.driveSpeedBox()->value(), speed);
+  EXPECT_DOUBLE_EQ(ui<QDoubleSpinBox>(window, "drive_speed")->value(), speed);
   // Esc from the speed box: the emergency stop, accepted and latched.
   QTest::mousePress(forward, Qt::LeftButton);
   ASSERT_TRUE(waitFor(driving, 3000));
-  QTest::keyClick(window.driveSpeedBox(), Qt::Key_Escape);
+  QTest::keyClick(ui<QDoubleSpinBox>(window, "drive_speed"), Qt::Key_Escape);
   ASSERT_NE(window.commands().latest(), nullptr);
   EXPECT_EQ(window.commands().latest()->command.kind, core::CommandKind::EmergencyStop);
   ASSERT_TRUE(
       waitFor([&] { return window.commands().latest()->state != CommandState::Pending; }, 3000));
   EXPECT_EQ(window.commands().latest()->state, CommandState::Accepted)
       << window.commands().latest()->reason;
-  EXPECT_TRUE(
-      waitFor([&] { return window.safetyLabel()->text().contains("emergency-stop"); }, 3000))
-      << window.safetyLabel()->text().toStdString();
+  EXPECT_TRUE(waitFor(
+      [&] { return ui<QLabel>(window, "safety")->text().contains("emergency-stop"); }, 3000))
+      << ui<QLabel>(window, "safety")->text().toStdString();
   // The fault takes the pad away and lets go of the deadman, though the button is still down.
   EXPECT_TRUE(waitFor([&] { return !forward->isEnabled(); }, 3000));
   EXPECT_TRUE(waitFor(still, 3000));
   QTest::mouseRelease(forward, Qt::LeftButton);
-  EXPECT_TRUE(window.emergencyStopButton()->isEnabled());
+  EXPECT_TRUE(ui<QPushButton>(window, "emergency_stop")->isEnabled());
   // The robot goes away: its streams are said to be stale, the pose is greyed, not shown live.
   (void)onboard.stop();
-  EXPECT_TRUE(waitFor([&] { return window.streamsLabel()->text().contains("pose STALE"); }, 3000))
-      << window.streamsLabel()->text().toStdString();
-  EXPECT_FALSE(window.poseLabel()->isEnabled());
-  EXPECT_TRUE(window.poseLabel()->text().contains("(stale)"));
+  EXPECT_TRUE(
+      waitFor([&] { return ui<QLabel>(window, "streams")->text().contains("pose STALE"); }, 3000))
+      << ui<QLabel>(window, "streams")->text().toStdString();
+  EXPECT_FALSE(ui<QLabel>(window, "pose")->isEnabled());
+  EXPECT_TRUE(ui<QLabel>(window, "pose")->text().contains("(stale)"));
 }
 
 // The deadman end to end: a drive held on the pad, then the window's thread freezes (here it
@@ -1075,8 +1115,8 @@ TEST(StationManualDrive, AFrozenWindowLetsGoOfTheDeadmanAndTheRobotStopsWithin25
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   ASSERT_TRUE(waitFor([&] { return window.linkHealth().state == LinkState::Up; }, 15000));
-  QPushButton* manual = window.manualModeButton();
-  QPushButton* forward = window.driveForwardButton();
+  QPushButton* manual = ui<QPushButton>(window, "manual_mode");
+  QPushButton* forward = ui<QPushButton>(window, "drive_forward");
   ASSERT_TRUE(waitFor([&] { return manual->isEnabled(); }, 5000));
   QTest::mouseClick(manual, Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return forward->isEnabled(); }, 5000));
@@ -1142,7 +1182,7 @@ TEST(StationEstop, AClickOrEscapeStopsAtOnceWhileTheWindowIsBusyAndOncePerPress)
   window.activateWindow();
   ASSERT_TRUE(QTest::qWaitForWindowActive(&window));
   ASSERT_NE(window.estopWatch(), nullptr) << window.estopWatchMissing();
-  QPushButton* estop = window.emergencyStopButton();
+  QPushButton* estop = ui<QPushButton>(window, "emergency_stop");
   const auto placeOf = [](const QWidget* w) {
     const QPoint at = w->mapToGlobal(QPoint(0, 0));
     return std::to_string(at.x()) + "," + std::to_string(at.y()) + " " +
@@ -1186,7 +1226,8 @@ TEST(StationEstop, AClickOrEscapeStopsAtOnceWhileTheWindowIsBusyAndOncePerPress)
   QTest::qWait(300);
   // No heartbeat comes (this robot sends none): the link line's long "Link down" state wraps,
   // it neither widens the window nor moves the e-stop.
-  ASSERT_TRUE(waitFor([&] { return window.linkLabel()->text().startsWith("Link down"); }, 5000));
+  ASSERT_TRUE(
+      waitFor([&] { return ui<QLabel>(window, "link")->text().startsWith("Link down"); }, 5000));
   QTest::qWait(200);
   EXPECT_EQ(window.width(), 1280);
   EXPECT_EQ(placeOf(estop), estop_at_show);
@@ -1241,7 +1282,7 @@ TEST(StationEstop, AClickOrEscapeStopsAtOnceWhileTheWindowIsBusyAndOncePerPress)
   EXPECT_EQ(stops(), stops0 + 2);
 
   // A click elsewhere (the link line) while the window sleeps sends nothing, then or after.
-  QLabel* elsewhere_label = window.linkLabel();
+  QLabel* elsewhere_label = ui<QLabel>(window, "link");
   const QPoint off_button = elsewhere_label->mapToGlobal(elsewhere_label->rect().center());
   const auto elsewhere = clickWhileBusy(off_button);
   EXPECT_TRUE(elsewhere.empty()) << elsewhere.size() << " commands while the window slept";
@@ -1291,16 +1332,18 @@ TEST(StationCalibration, CalibratesFromAFolderWithoutFreezingAndSavesTheCameraFi
   ASSERT_TRUE(waitFor([&] { return !window.busy(); }, 30000));
   EXPECT_GT(window.ticks(), ticks0);  // the window's timer ran and brought the result in
   ASSERT_EQ(window.viewCount(), 13);
-  EXPECT_EQ(window.viewList()->count(), 13);
+  EXPECT_EQ(ui<QListWidget>(window, "calibration_views")->count(), 13);
   window.startCalibration();
   ASSERT_TRUE(waitFor([&] { return !window.busy(); }, 30000));
-  ASSERT_TRUE(window.result().has_value()) << window.statusLabel()->text().toStdString();
+  ASSERT_TRUE(window.result().has_value())
+      << ui<QLabel>(window, "calibration_status")->text().toStdString();
   EXPECT_LT(window.result()->rms_px, 0.5);
   EXPECT_NEAR(window.result()->camera.fx, 535.9, 5.4);
-  EXPECT_TRUE(window.statusLabel()->text().contains("RMS reprojection error"))
-      << window.statusLabel()->text().toStdString();
-  EXPECT_TRUE(window.viewList()->item(1)->text().contains("dropped"))  // left02
-      << window.viewList()->item(1)->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "calibration_status")->text().contains("RMS reprojection error"))
+      << ui<QLabel>(window, "calibration_status")->text().toStdString();
+  EXPECT_TRUE(
+      ui<QListWidget>(window, "calibration_views")->item(1)->text().contains("dropped"))  // left02
+      << ui<QListWidget>(window, "calibration_views")->item(1)->text().toStdString();
   const std::filesystem::path out = dir / "camera.yml";
   ASSERT_TRUE(window.saveTo(QString::fromStdString(out.string())));
   const localization::CameraModel saved = localization::readCameraFile(out);
