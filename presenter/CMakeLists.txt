@@ -2,9 +2,15 @@
 # under review) turned into one frame per refresh. Built and tested in every preset.
 apscr_library(presenter SOURCES
   src/command_offers.cpp
+  src/confirmation_record.cpp
+  src/event_log.cpp
+  src/landmark_inspector.cpp
   src/live_session.cpp
   src/review_playback.cpp
+  src/robot_clock.cpp
   src/station_presenter.cpp
   src/station_recording.cpp
   src/teleop_driver.cpp)
-target_link_libraries(apscr_presenter PUBLIC apscr::robot_link apscr::widgets_model)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(apscr_presenter PUBLIC apscr::robot_link apscr::widgets_model
+                      PRIVATE nlohmann_json::nlohmann_json)

@@ -27,15 +27,10 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
-#include <QDateTime>
-#include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileDialog>
-#include <QFileInfo>
-#include <QJsonDocument>
-#include <QJsonObject>
 #include <QKeyEvent>
 #include <QLineEdit>
 #include <QListWidget>
@@ -742,37 +737,23 @@ void MainWindow::showRecording() {
 
 void MainWindow::showLandmarks(const localization::LandmarkMap& landmarks) {
   std::vector<widgets::MapLandmarkItem> items;
-  known_ids_.clear();
-  landmark_info_.clear();
+  std::vector<presenter::LandmarkPlate> plates;
   for (const auto& l : landmarks.landmarks()) {
-    known_ids_.insert(l.id);
     // The plate around the dots: five lattice units (ir3x3) or the square (circle4x4).
     const double side_m =
         l.family == localization::LandmarkFamily::Ir3x3 ? 5.0 * l.size_m : l.size_m;
     items.push_back({l.id, l.centre_w, l.yaw_rad, side_m});
-    landmark_info_[l.id] =
-        QString("Landmark %1 (%2): x %3 m  y %4 m  height %5 m  yaw %6°  plate %7 m")
-            .arg(l.id)
-            .arg(QString::fromStdString(std::string(localization::familyName(l.family))))
-            .arg(l.centre_w.x(), 0, 'f', 3)
-            .arg(l.centre_w.y(), 0, 'f', 3)
-            .arg(l.centre_w.z(), 0, 'f', 3)
-            .arg(core::radToDeg(l.yaw_rad), 0, 'f', 1)
-            .arg(side_m, 0, 'f', 2);
+    plates.push_back({l.id, std::string(localization::familyName(l.family)), l.centre_w.x(),
+                      l.centre_w.y(), l.centre_w.z(), l.yaw_rad, side_m});
   }
+  landmarks_.setLandmarks(plates);
   map_->setLandmarks(items);
 }
 
 void MainWindow::inspectLandmark(int id) {
-  const auto it = landmark_info_.find(id);
-  QString text = it != landmark_info_.end() ? it->second : QString("Landmark %1").arg(id);
-  if (const auto& fix = shown_fix_) {  // the fix on the panels: live, or the reviewed one
-    for (const core::SeenLandmark& l : fix->value.landmarks) {
-      if (l.id == id)
-        text += l.used ? "; in the newest fix" : "; seen, not used, in the newest fix";
-    }
-  }
-  map_inspector_->setText(text);
+  // The fix on the panels: live, or the reviewed one.
+  map_inspector_->setText(
+      QString::fromStdString(landmarks_.describe(id, shown_fix_ ? &shown_fix_->value : nullptr)));
 }
 
 bool MainWindow::openReview(const std::string& path) {
@@ -951,14 +932,8 @@ widgets::model::EventFilter MainWindow::logFilter() const {
 }
 
 void MainWindow::filterEventLog() {
-  const widgets::model::EventFilter f = logFilter();
-  for (int i = 0; i < event_log_->count(); ++i) {
-    QListWidgetItem* item = event_log_->item(i);
-    const auto kind = static_cast<core::RobotEventKind>(item->data(Qt::UserRole).toInt());
-    // The text after the time stamp ("12.3 s  fault: ...").
-    const QString text = item->text().section("  ", 1);
-    item->setHidden(!widgets::model::eventMatches(f, kind, text.toStdString()));
-  }
+  presenter_->eventLog().setFilter(logFilter());
+  refreshEventLog();
 }
 
 void MainWindow::sendEstopFor(unsigned long x_time) {
@@ -1023,51 +998,33 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
   const std::string id = send(core::CommandKind::MovingForward);
   if (id.empty() || options_.recordings_dir.empty()) return;
   // The record: who confirmed, when, the torch as the station saw it, and the camera frame.
-  const QString stamp = QDateTime::currentDateTimeUtc().toString("yyyyMMdd-HHmmss-zzz");
-  const QDir dir(QString::fromStdString((options_.recordings_dir / "confirmations").string()));
-  if (!dir.mkpath(".")) {
-    statusBar()->showMessage("Confirmation not recorded: cannot create " + dir.path());
+  presenter::PreheatConfirmation c;
+  c.command_id = id;
+  c.station = link_->identity();
+  c.origin = link_->origin();
+  c.utc_ns = presenter::StationPresenter::systemWallClock();
+  c.held = preheat_hold_.holdTime();
+  c.state = state_;
+  c.now = now;
+  const std::filesystem::path base =
+      presenter::confirmationBase(options_.recordings_dir / "confirmations", c.utc_ns);
+  std::error_code ec;
+  std::filesystem::create_directories(base.parent_path(), ec);
+  const QString png = QString::fromStdString(base.string() + ".png");
+  if (!ec && camera_panel_->saveFrame(png)) {  // the frame shown, live (commands are)
+    c.frame = base.filename().string() + ".png";
+    c.frame_robot_ns = camera_panel_->frameStamp();
+  }
+  const auto written = presenter::writeConfirmationRecord(base, c);
+  if (!written) {
+    statusBar()->showMessage("Confirmation not recorded: " +
+                             QString::fromStdString(written.status().message()));
     return;
   }
-  const QString base = dir.filePath("preheat-" + stamp);
-  QJsonObject record{{"confirmation", "moving-forward"},
-                     {"command_id", QString::fromStdString(id)},
-                     {"operator", QString::fromStdString(link_->identity())},
-                     {"origin", QString::fromStdString(link_->origin())},
-                     {"utc", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)},
-                     {"held_s", core::toSeconds(preheat_hold_.holdTime())}};
-  if (state_) {
-    const core::RobotStatus& st = state_->value;
-    record["robot_ns"] = static_cast<qint64>(st.stamp_ns);
-    record["state_age_s"] = core::toSeconds(now - state_->received);
-    record["cut"] = st.cut;
-    record["torch"] = QJsonObject{{"flame", st.flame},
-                                  {"lit", st.torch_lit},
-                                  {"lpg_valve", st.lpg_valve},
-                                  {"preheat_oxygen_valve", st.preheat_oxygen_valve},
-                                  {"cutting_oxygen_valve", st.cutting_oxygen_valve},
-                                  {"oxygen_bar", st.oxygen_bar},
-                                  {"oxygen_setpoint_bar", st.oxygen_setpoint_bar},
-                                  {"lpg_bar", st.lpg_bar},
-                                  {"lpg_setpoint_bar", st.lpg_setpoint_bar},
-                                  {"torch_gap_m", st.torch_gap_m},
-                                  {"thickness_m", st.thickness_m},
-                                  {"step", QString::fromStdString(st.step)},
-                                  {"step_elapsed_s", st.step_elapsed_s}};
-  }
-  if (camera_panel_->saveFrame(base + ".png")) {  // the frame shown, live (commands are)
-    record["frame"] = QFileInfo(base + ".png").fileName();
-    record["frame_robot_ns"] = static_cast<qint64>(camera_panel_->frameStamp());
-  }
-  QFile out(base + ".json");
-  if (!out.open(QIODevice::WriteOnly) || out.write(QJsonDocument(record).toJson()) < 0) {
-    statusBar()->showMessage("Confirmation not recorded: cannot write " + out.fileName());
-    return;
-  }
-  confirmation_record_ = out.fileName().toStdString();
+  confirmation_record_ = written->string();
   statusBar()->showMessage("Moving Forward (preheat OK) given by " +
                            QString::fromStdString(link_->identity()) + "; recorded in " +
-                           out.fileName());
+                           QString::fromStdString(confirmation_record_));
 }
 
 const std::string& MainWindow::linkOrigin() const { return link_->origin(); }
@@ -1102,7 +1059,7 @@ void MainWindow::onRefresh() {
   refreshPose(shown);
   refreshFix(shown);
   refreshPlots(shown);
-  camera_panel_->show(shown.frame_sample, shown.fix, shown.preview, shown.now, known_ids_);
+  camera_panel_->show(shown.frame_sample, shown.fix, shown.preview, shown.now, landmarks_.ids());
   sensors_panel_->show(shown.sensor_health, shown.now);
   refreshEventLog();
   refreshCommands(frame.live_now);
@@ -1138,12 +1095,15 @@ void MainWindow::reportWriteFailures(core::SteadyTime live_now) {
 void MainWindow::showReviewEvents(const presenter::ReviewPlayback& review) {
   review_events_->clear();
   for (const link::ReviewEvent& e : review.events()) {
-    auto* item = new QListWidgetItem(
-        QString("%1 s   %2")
-            .arg(static_cast<double>(static_cast<std::int64_t>(e.at) - review.start()) / 1e9, 7,
-                 'f', 1)
-            .arg(QString::fromStdString(e.text)),
-        review_events_);
+    // When it happened, on this station's local clock (log times are UTC), and how far into
+    // the recording.
+    const auto at = static_cast<std::int64_t>(e.at);
+    auto* item =
+        new QListWidgetItem(QString("%1  +%2 s   %3")
+                                .arg(QString::fromStdString(presenter::localTimeOfDay(at)))
+                                .arg(static_cast<double>(at - review.start()) / 1e9, 0, 'f', 1)
+                                .arg(QString::fromStdString(e.text)),
+                            review_events_);
     item->setData(Qt::UserRole, QVariant::fromValue<qlonglong>(static_cast<qlonglong>(e.at)));
     if (e.kind == link::ReviewEventKind::Fault) item->setForeground(QColor(170, 20, 20));
   }
@@ -1266,16 +1226,19 @@ void MainWindow::refreshPlots(const presenter::SessionFrame& shown) {
 }
 
 void MainWindow::refreshEventLog() {
-  for (const core::RobotEvent& e : link_->takeEvents()) {
-    auto* item = new QListWidgetItem(QString("%1 s  %2")
-                                         .arg(static_cast<double>(e.stamp_ns) / 1e9, 0, 'f', 1)
-                                         .arg(QString::fromStdString(e.text)));
+  const presenter::EventLog& log = presenter_->eventLog();
+  if (log.revision() == shown_log_revision_) return;
+  shown_log_revision_ = log.revision();
+  // At most the log's 300 lines, and only when it changed: redrawn whole, newest first.
+  event_log_->setUpdatesEnabled(false);
+  event_log_->clear();
+  for (const presenter::EventLogEntry& e : log.entries()) {
+    auto* item = new QListWidgetItem(QString::fromStdString(e.line()), event_log_);
+    item->setToolTip(QString::fromStdString(e.plantText()));
     if (e.kind == core::RobotEventKind::Fault) item->setForeground(QColor(170, 20, 20));
-    item->setData(Qt::UserRole, static_cast<int>(e.kind));
-    item->setHidden(!widgets::model::eventMatches(logFilter(), e.kind, e.text));
-    event_log_->insertItem(0, item);
-    while (event_log_->count() > 300) delete event_log_->takeItem(event_log_->count() - 1);
+    item->setHidden(!log.shows(e));
   }
+  event_log_->setUpdatesEnabled(true);
 }
 
 void MainWindow::refreshCommands(core::SteadyTime live_now) {

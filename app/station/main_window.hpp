@@ -8,6 +8,8 @@
 #include "apscr/core/status.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/samples.hpp"
+#include "apscr/presenter/confirmation_record.hpp"
+#include "apscr/presenter/landmark_inspector.hpp"
 #include "apscr/presenter/station_presenter.hpp"
 #include "apscr/presenter/station_recording.hpp"
 #include "apscr/presenter/teleop_driver.hpp"
@@ -259,6 +261,7 @@ class MainWindow : public QMainWindow {
   QListWidget* review_events_ = nullptr;
   QListWidget* event_log_ = nullptr;
   QComboBox* event_kind_ = nullptr;
+  std::uint64_t shown_log_revision_ = 0;  ///< the event log as drawn
   QLineEdit* event_text_ = nullptr;
   [[nodiscard]] widgets::model::EventFilter logFilter() const;
   void filterEventLog();
@@ -268,7 +271,6 @@ class MainWindow : public QMainWindow {
   QPushButton* top_down_ = nullptr;
   QPushButton* follow_ = nullptr;
   QLabel* map_inspector_ = nullptr;
-  std::map<int, QString> landmark_info_;  ///< each landmark's line for the inspector
   QLabel* link_label_ = nullptr;
   QLabel* live_link_label_ = nullptr;  ///< the live link, second, while reviewing
   QLabel* streams_label_ = nullptr;
@@ -302,9 +304,9 @@ class MainWindow : public QMainWindow {
   core::SteadyTime plotted_pose_{};
   core::SteadyTime plotted_fix_{};
   QLabel* status_summary_ = nullptr;
-  QByteArray default_layout_;     ///< the docks as first placed, for View > Reset layout
-  std::set<int> known_ids_;       ///< the landmark map's IDs (the camera panel's known / unknown)
-  bool robot_landmarks_ = false;  ///< the map shows the robot's own landmark map
+  QByteArray default_layout_;               ///< the docks as first placed, for View > Reset layout
+  presenter::LandmarkInspector landmarks_;  ///< the map's landmarks, for the inspector and camera
+  bool robot_landmarks_ = false;            ///< the map shows the robot's own landmark map
   QLabel* command_label_ = nullptr;
   QPushButton* release_move_ = nullptr;
   QLabel* move_policy_label_ = nullptr;

@@ -3,7 +3,9 @@
 #include "apscr/link/session_review.hpp"
 #include "apscr/link/station_link.hpp"
 
+#include <chrono>
 #include <ctime>
+#include <utility>
 
 namespace apscr::presenter {
 
@@ -27,8 +29,18 @@ ReviewBanner reviewBanner(const ReviewPlayback& review, const SessionFrame& show
   return b;
 }
 
-StationPresenter::StationPresenter(const link::StationLink& link)
-    : link_(link), clock_(link.clock()), started_(clock_.now()), live_(link) {}
+std::int64_t StationPresenter::systemWallClock() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+StationPresenter::StationPresenter(link::StationLink& link, WallClock wall)
+    : link_(link),
+      clock_(link.clock()),
+      started_(clock_.now()),
+      wall_(std::move(wall)),
+      live_(link) {}
 
 core::Status StationPresenter::openReview(const std::string& path) {
   auto opened = ReviewPlayback::open(path, clock_);
@@ -56,6 +68,12 @@ StationFrame StationPresenter::refresh() {
     f.live_state = f.shown.state;  // one read: the panels and the live state are one sample
   }
   f.live_fresh = f.live_state && f.live_now - f.live_state->received < SessionFrame::kStateFresh;
+  if (f.live_state) {  // the wall clock when the state arrived, against its stamp
+    const auto age =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(f.live_now - f.live_state->received);
+    robot_clock_.observe(f.live_state->value.stamp_ns, wall_() - age.count());
+  }
+  events_.add(link_.takeEvents(), robot_clock_);
   if (review_ != nullptr) f.review = reviewBanner(*review_, f.shown);
   f.commands = commandOffers(f.shown.state ? std::optional(f.shown.state->value) : std::nullopt,
                              f.shown.fresh(), f.health.state == widgets::model::LinkState::Up,

@@ -52,6 +52,7 @@
 #include <QSurfaceFormat>
 #include <QTableWidget>
 #include <QTest>
+#include <QTime>
 #include <QWheelEvent>
 #include <QWindow>
 #include <algorithm>
@@ -186,6 +187,24 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
       },
       3000));
   EXPECT_TRUE(logged(": accepted"));
+  // Timed on this station's clock: the local time of day the robot's event happened (its
+  // clock's offset learned from its states), the plant seconds in the tooltip.
+  {
+    QListWidget* log = ui<QListWidget>(*window_, "event_log");
+    const QRegularExpression timed("^(\\d\\d):(\\d\\d):(\\d\\d)\\.\\d  command: autonomous-mode");
+    bool found = false;
+    for (int i = 0; i < log->count() && !found; ++i) {
+      const QRegularExpressionMatch m = timed.match(log->item(i)->text());
+      if (!m.hasMatch()) continue;
+      found = true;
+      const QTime at(m.captured(1).toInt(), m.captured(2).toInt(), m.captured(3).toInt());
+      const int apart = std::abs(at.secsTo(QTime::currentTime()));  // around midnight too
+      EXPECT_LT(std::min(apart, 86400 - apart), 10) << log->item(i)->text().toStdString();
+      EXPECT_TRUE(log->item(i)->toolTip().startsWith("plant time "))
+          << log->item(i)->toolTip().toStdString();
+    }
+    EXPECT_TRUE(found) << "no line of the command on the local clock";
+  }
   // The log's filter: the commands only, then a text nothing has; then everything again.
   const auto shown = [&] {
     QStringList out;
@@ -751,6 +770,12 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   EXPECT_TRUE(has(widgets::model::MarkerKind::Mode, "idle -> autonomous"));
   EXPECT_TRUE(has(widgets::model::MarkerKind::Fault, "fault: emergency-stop"));
   EXPECT_EQ(ui<QListWidget>(window, "review_events")->count(), static_cast<int>(events.size()));
+  // Each listed at its local time of day and its offset into the recording.
+  const QRegularExpression listed("^\\d\\d:\\d\\d:\\d\\d\\.\\d  \\+\\d+\\.\\d s   ");
+  for (int i = 0; i < ui<QListWidget>(window, "review_events")->count(); ++i) {
+    const QString line = ui<QListWidget>(window, "review_events")->item(i)->text();
+    EXPECT_TRUE(listed.match(line).hasMatch()) << line.toStdString();
+  }
 
   // At the start of the recording: the robot idle, no fault; every command disabled, the
   // emergency stop still enabled (it goes to the live link).

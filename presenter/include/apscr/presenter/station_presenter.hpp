@@ -5,11 +5,15 @@
 #include "apscr/core/status.hpp"
 #include "apscr/core/time.hpp"
 #include "apscr/presenter/command_offers.hpp"
+#include "apscr/presenter/event_log.hpp"
 #include "apscr/presenter/live_session.hpp"
 #include "apscr/presenter/review_playback.hpp"
+#include "apscr/presenter/robot_clock.hpp"
 #include "apscr/presenter/session_source.hpp"
 #include "apscr/widgets/model/link_health.hpp"
 
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,9 +53,15 @@ struct StationFrame {
 /// called from one thread (the window's).
 class StationPresenter {
  public:
+  /// This station's wall clock: UTC ns since 1970.
+  using WallClock = std::function<std::int64_t()>;
+  /// The system's clock (std::chrono::system_clock).
+  [[nodiscard]] static std::int64_t systemWallClock();
+
   /// `link` must outlive the presenter; its clock (this station's, which stamps every arrival)
-  /// is the presenter's and the review playback's.
-  explicit StationPresenter(const link::StationLink& link);
+  /// is the presenter's and the review playback's. `wall` times the robot's events (the
+  /// robot's clock offset is learned against it).
+  explicit StationPresenter(link::StationLink& link, WallClock wall = systemWallClock);
 
   /// Shows a recording instead of the live robot. A file that cannot be opened is refused with
   /// the reason, and what was shown (the live robot, or the review before) stays.
@@ -63,15 +73,25 @@ class StationPresenter {
   [[nodiscard]] ReviewPlayback* review() { return review_.get(); }
   [[nodiscard]] const ReviewPlayback* review() const { return review_.get(); }
 
-  /// The frame for this refresh, at the clock's now.
+  /// The frame for this refresh, at the clock's now. Takes the live robot's new events into
+  /// the event log (while reviewing too: the log is the live robot's).
   [[nodiscard]] StationFrame refresh();
 
+  /// The live robot's event log, timed on this station's wall clock.
+  [[nodiscard]] EventLog& eventLog() { return events_; }
+  [[nodiscard]] const EventLog& eventLog() const { return events_; }
+  /// The live robot's clock offset, as learned from its states.
+  [[nodiscard]] const RobotClock& robotClock() const { return robot_clock_; }
+
  private:
-  const link::StationLink& link_;
+  link::StationLink& link_;
   const core::Clock& clock_;
   core::SteadyTime started_;  ///< when the station began listening
+  WallClock wall_;
   LiveSession live_;
   std::unique_ptr<ReviewPlayback> review_;
+  RobotClock robot_clock_;
+  EventLog events_;
 };
 
 }  // namespace apscr::presenter

@@ -1,0 +1,57 @@
+#pragma once
+
+#include "apscr/core/robot_events.hpp"
+#include "apscr/presenter/robot_clock.hpp"
+#include "apscr/widgets/model/event_filter.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace apscr::presenter {
+
+/// One line of the station's event log.
+struct EventLogEntry {
+  core::RobotEventKind kind = core::RobotEventKind::Behavior;
+  std::string text;                 ///< the robot's ("fault: backfire (...)")
+  std::int64_t robot_ns = 0;        ///< the robot's (plant's) clock
+  std::optional<std::int64_t> utc;  ///< on this station's wall clock, once the offset is known
+  /// The time the operator reads: local time of day ("14:32:05.3"), or the plant seconds
+  /// ("plant 12.3 s") while the robot's clock offset is not known yet.
+  [[nodiscard]] std::string timeText() const;
+  /// "14:32:05.3  fault: backfire (...)".
+  [[nodiscard]] std::string line() const { return timeText() + "  " + text; }
+  /// The plant seconds, for a tooltip beside the local time ("plant time 12.3 s").
+  [[nodiscard]] std::string plantText() const;
+};
+
+/// The live robot's event log: the newest `capacity` events, newest first, with a filter on
+/// kind and text. Qt-free; one thread (the window's refresh).
+class EventLog {
+ public:
+  explicit EventLog(std::size_t capacity = 300) : capacity_(capacity) {}
+
+  /// Events as they arrived (oldest first), each timed on the wall clock by `clock` when it
+  /// knows the robot's offset. Changes the revision when there was one.
+  void add(const std::vector<core::RobotEvent>& events, const RobotClock& clock);
+  /// Changes the revision when the filter changes.
+  void setFilter(widgets::model::EventFilter filter);
+  [[nodiscard]] const widgets::model::EventFilter& filter() const { return filter_; }
+  /// Every entry kept, newest first.
+  [[nodiscard]] const std::deque<EventLogEntry>& entries() const { return entries_; }
+  /// Whether the filter shows `e`.
+  [[nodiscard]] bool shows(const EventLogEntry& e) const;
+  /// Counts every change of what the log shows: a view redraws when it moved.
+  [[nodiscard]] std::uint64_t revision() const { return revision_; }
+
+ private:
+  std::size_t capacity_;
+  std::deque<EventLogEntry> entries_;
+  widgets::model::EventFilter filter_;
+  std::uint64_t revision_ = 0;
+};
+
+}  // namespace apscr::presenter

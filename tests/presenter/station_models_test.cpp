@@ -1,0 +1,213 @@
+// The station's small models without a display: the robot's clock offset, the event log on the
+// wall clock, the landmark inspector and the record of a Moving Forward after preheat.
+#include "apscr/presenter/confirmation_record.hpp"
+#include "apscr/presenter/event_log.hpp"
+#include "apscr/presenter/landmark_inspector.hpp"
+#include "apscr/presenter/robot_clock.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+namespace apscr::presenter {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+constexpr std::int64_t kS = 1'000'000'000;
+// 2026-12-24T05:32:05Z.
+constexpr std::int64_t kWall = 1'798'090'325LL * kS;
+
+// Runs the test body in a time zone of its own, restoring the process's after.
+class InTimeZone {
+ public:
+  explicit InTimeZone(const char* tz) {
+    if (const char* old = std::getenv("TZ")) old_ = old;
+    setenv("TZ", tz, 1);
+    tzset();
+  }
+  ~InTimeZone() {
+    if (old_) {
+      setenv("TZ", old_->c_str(), 1);
+    } else {
+      unsetenv("TZ");
+    }
+    tzset();
+  }
+  InTimeZone(const InTimeZone&) = delete;
+  InTimeZone& operator=(const InTimeZone&) = delete;
+
+ private:
+  std::optional<std::string> old_;
+};
+
+TEST(RobotClock, TheSmallestDelaySeenIsTheOffsetAndARestartOfTheRobotsClockStartsOver) {
+  RobotClock clock;
+  EXPECT_FALSE(clock.known());
+  EXPECT_FALSE(clock.toWall(5 * kS).has_value());
+  clock.observe(10 * kS, kWall + 10 * kS + 5'000'000);  // 5 ms on the way
+  ASSERT_TRUE(clock.known());
+  EXPECT_EQ(*clock.toWall(12 * kS), kWall + 12 * kS + 5'000'000);
+  clock.observe(11 * kS, kWall + 11 * kS + 2'000'000);  // a faster one: 2 ms
+  EXPECT_EQ(*clock.toWall(12 * kS), kWall + 12 * kS + 2'000'000);
+  clock.observe(12 * kS, kWall + 12 * kS + 900'000'000);  // a late one does not move it
+  EXPECT_EQ(*clock.toWall(12 * kS), kWall + 12 * kS + 2'000'000);
+  clock.observe(-1, kWall);  // invalid: ignored
+  clock.observe(13 * kS, -1);
+  EXPECT_EQ(*clock.toWall(12 * kS), kWall + 12 * kS + 2'000'000);
+  // The robot started again: its clock reads 1 s at the wall's +100 s.
+  clock.observe(1 * kS, kWall + 100 * kS);
+  EXPECT_EQ(*clock.toWall(2 * kS), kWall + 101 * kS);
+}
+
+TEST(RobotClock, TimesOfDayAreTheStationsLocalTime) {
+  const InTimeZone seoul("KST-9");  // UTC+9, the source's plant
+  EXPECT_EQ(localTimeOfDay(kWall + 300'000'000), "14:32:05.3");
+  EXPECT_EQ(localTimeOfDay(kWall + 999'000'000, false), "14:32:05");
+  const InTimeZone utc("UTC0");
+  EXPECT_EQ(localTimeOfDay(kWall), "05:32:05.0");
+}
+
+TEST(EventLog, NewestFirstOnTheWallClockOnceTheOffsetIsKnownAndFiltered) {
+  const InTimeZone utc("UTC0");
+  EventLog log(3);
+  RobotClock clock;
+  const std::uint64_t r0 = log.revision();
+  log.add({}, clock);
+  EXPECT_EQ(log.revision(), r0) << "nothing new, nothing to redraw";
+  log.add({{12'300'000'000, 1, core::RobotEventKind::Fault, "fault: backfire (sensor)"}}, clock);
+  ASSERT_EQ(log.entries().size(), 1u);
+  EXPECT_EQ(log.entries()[0].line(), "plant 12.3 s  fault: backfire (sensor)")
+      << "no offset yet: the plant seconds";
+  EXPECT_GT(log.revision(), r0);
+  clock.observe(13 * kS, kWall);
+  log.add({{14 * kS, 2, core::RobotEventKind::Mode, "mode: idle -> manual"},
+           {15 * kS, 3, core::RobotEventKind::Command, "command: reset-fault accepted"},
+           {16 * kS, 4, core::RobotEventKind::Behavior, "behavior: Idle"}},
+          clock);
+  ASSERT_EQ(log.entries().size(), 3u) << "the oldest went";
+  EXPECT_EQ(log.entries()[0].line(), "05:32:08.0  behavior: Idle");
+  EXPECT_EQ(log.entries()[0].plantText(), "plant time 16.0 s");
+  EXPECT_EQ(log.entries()[2].line(), "05:32:06.0  mode: idle -> manual");
+
+  const std::uint64_t r1 = log.revision();
+  log.setFilter({core::RobotEventKind::Command, ""});
+  EXPECT_GT(log.revision(), r1);
+  EXPECT_FALSE(log.shows(log.entries()[0]));
+  EXPECT_TRUE(log.shows(log.entries()[1]));
+  const std::uint64_t r2 = log.revision();
+  log.setFilter({core::RobotEventKind::Command, ""});
+  EXPECT_EQ(log.revision(), r2) << "the same filter";
+  log.setFilter({std::nullopt, "MANUAL"});
+  EXPECT_TRUE(log.shows(log.entries()[2])) << "any case";
+  EXPECT_FALSE(log.shows(log.entries()[1]));
+}
+
+TEST(LandmarkInspector, SaysWhereTheMapHasALandmarkAndWhatTheFixMadeOfIt) {
+  LandmarkInspector inspector;
+  inspector.setLandmarks(
+      {{7, "ir3x3", 1.0, 2.0, 4.1, M_PI / 2, 0.25}, {9, "circle4x4", 3.0, -0.5, 4.0, 0.0, 0.3}});
+  EXPECT_EQ(inspector.ids(), (std::set<int>{7, 9}));
+  EXPECT_EQ(inspector.describe(7, nullptr),
+            "Landmark 7 (ir3x3): x 1.000 m  y 2.000 m  height 4.100 m  yaw 90.0°  plate 0.25 m");
+  core::LocalizationFix fix;
+  fix.landmarks.push_back({7, false, true, {}});
+  fix.landmarks.push_back({9, true, false, {}});
+  EXPECT_NE(inspector.describe(7, &fix).find("; in the newest fix"), std::string::npos);
+  EXPECT_NE(inspector.describe(9, &fix).find("; seen, not used, in the newest fix"),
+            std::string::npos);
+  EXPECT_EQ(inspector.describe(4, &fix), "Landmark 4: not in the map");
+  inspector.setLandmarks({});
+  EXPECT_TRUE(inspector.ids().empty()) << "another map replaces the first";
+}
+
+PreheatConfirmation confirmation() {
+  PreheatConfirmation c;
+  c.command_id = "station-x/17";
+  c.station = "station-x@host";
+  c.origin = "station-x";
+  c.utc_ns = kWall + 250'000'000;
+  c.held = 2100ms;
+  core::RobotStatus st;
+  st.stamp_ns = 42 * kS;
+  st.cut = 3;
+  st.flame = true;
+  st.oxygen_bar = 6.5;
+  st.step = "Preheating4Cutting";
+  c.state = core::Received<core::RobotStatus>{st, core::SteadyTime(10s)};
+  c.now = core::SteadyTime(10s + 300ms);
+  c.frame = "preheat-20261224-053205-250.png";
+  c.frame_robot_ns = 41 * kS;
+  return c;
+}
+
+nlohmann::json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+TEST(ConfirmationRecord, WritesWhoWhenTheTorchAndTheFrame) {
+  test::ScratchDir dir("apscr_confirmation_test");
+  const fs::path base = confirmationBase(dir / "confirmations", kWall + 250'000'000);
+  EXPECT_EQ(base.filename(), "preheat-20261224-053205-250");
+  const auto written = writeConfirmationRecord(base, confirmation());
+  ASSERT_TRUE(written) << written.status().message();
+  EXPECT_EQ(written->filename(), "preheat-20261224-053205-250.json");
+  const nlohmann::json j = readJson(*written);
+  EXPECT_EQ(j["confirmation"], "moving-forward");
+  EXPECT_EQ(j["command_id"], "station-x/17");
+  EXPECT_EQ(j["operator"], "station-x@host");
+  EXPECT_EQ(j["utc"], "2026-12-24T05:32:05.250Z");
+  EXPECT_DOUBLE_EQ(j["held_s"].get<double>(), 2.1);
+  EXPECT_EQ(j["robot_ns"], 42 * kS);
+  EXPECT_NEAR(j["state_age_s"].get<double>(), 0.3, 1e-9);
+  EXPECT_EQ(j["cut"], 3);
+  EXPECT_EQ(j["torch"]["flame"], true);
+  EXPECT_DOUBLE_EQ(j["torch"]["oxygen_bar"].get<double>(), 6.5);
+  EXPECT_EQ(j["torch"]["step"], "Preheating4Cutting");
+  EXPECT_EQ(j["frame"], "preheat-20261224-053205-250.png");
+  EXPECT_EQ(j["frame_robot_ns"], 41 * kS);
+  EXPECT_FALSE(fs::exists(base.string() + ".json.tmp"));
+}
+
+TEST(ConfirmationRecord, ANotANumberIsWrittenAsNullAndNothingIsMadeUpWithoutAStateOrFrame) {
+  test::ScratchDir dir("apscr_confirmation_test");
+  PreheatConfirmation c = confirmation();
+  c.state->value.lpg_bar = std::numeric_limits<double>::quiet_NaN();
+  const auto written = writeConfirmationRecord(dir / "a", c);
+  ASSERT_TRUE(written) << written.status().message();
+  const nlohmann::json j = readJson(*written);  // parses: valid JSON
+  EXPECT_TRUE(j["torch"]["lpg_bar"].is_null());
+  c.state.reset();
+  c.frame.clear();
+  const auto bare = writeConfirmationRecord(dir / "b", c);
+  ASSERT_TRUE(bare) << bare.status().message();
+  const nlohmann::json b = readJson(*bare);
+  EXPECT_FALSE(b.contains("torch"));
+  EXPECT_FALSE(b.contains("robot_ns"));
+  EXPECT_FALSE(b.contains("frame"));
+  EXPECT_EQ(b["command_id"], "station-x/17");
+}
+
+TEST(ConfirmationRecord, AFolderThatCannotBeMadeIsNamedAndNothingIsLeft) {
+  test::ScratchDir dir("apscr_confirmation_test");
+  { std::ofstream(dir / "confirmations") << "a file where the folder would be"; }
+  const fs::path base = confirmationBase(dir / "confirmations", kWall);
+  const auto written = writeConfirmationRecord(base, confirmation());
+  ASSERT_FALSE(written);
+  EXPECT_NE(written.status().message().find((dir / "confirmations").string()), std::string::npos)
+      << written.status().message();
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator{}), 1);
+}
+
+}  // namespace
+}  // namespace apscr::presenter
