@@ -8,6 +8,7 @@ apscr_library(presenter SOURCES
   src/live_session.cpp
   src/review_playback.cpp
   src/robot_clock.cpp
+  src/station_commands.cpp
   src/station_presenter.cpp
   src/station_recording.cpp
   src/teleop_driver.cpp)

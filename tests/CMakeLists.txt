@@ -105,6 +105,8 @@ target_compile_definitions(robot_config_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET
 add_dependencies(robot_config_test apscr-onboard)
 apscr_test(command_offers_test LABEL unit SOURCES presenter/command_offers_test.cpp
            LIBS apscr::presenter)
+apscr_test(station_commands_test LABEL unit SOURCES presenter/station_commands_test.cpp
+           LIBS apscr::presenter)
 apscr_test(station_models_test LABEL unit SOURCES presenter/station_models_test.cpp
            LIBS apscr::presenter nlohmann_json::nlohmann_json)
 apscr_test(station_recording_test LABEL integration SOURCES presenter/station_recording_test.cpp

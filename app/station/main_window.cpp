@@ -103,6 +103,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
       options_(std::move(options)),
       link_(std::make_unique<link::StationLink>(config)),
       presenter_(std::make_unique<presenter::StationPresenter>(*link_)),
+      commands_(presenter::CommandPort::of(*link_)),
       recording_(std::make_unique<presenter::StationRecording>(presenter::StationRecordingOptions{
           options_.recordings_dir, options_.recordings_max_bytes, options_.recordings_max_age,
           config_, link_->identity()})),
@@ -132,7 +133,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   refresh_timer_ = new QTimer(this);
   connect(refresh_timer_, &QTimer::timeout, this, &MainWindow::onRefresh);
   refresh_timer_->start(kRefreshPeriodMs);
-  command_label_->setText(QString::fromStdString(tracker_.latestText()));
+  showCommands(true);
   if (!options_.review_file.empty()) (void)openReview(options_.review_file);
   onRefresh();
 }
@@ -623,15 +624,8 @@ void MainWindow::connectPanels() {
   connect(sim_panel_, &SimulatorPanel::injectRequested, this,
           [this](const QString& fault, double duration_s) {
             if (reviewing()) return;  // a review never reaches the robot
-            core::Status written;
-            const core::SimFaultRequest request =
-                link_->injectSimFault(fault.toStdString(), duration_s, &written);
-            const core::SteadyTime now = link::StationLink::systemClock().now();
-            if (written.ok()) {
-              sim_tracker_.onSent(request, now);
-            } else {
-              sim_tracker_.onNotSent(request, written.message(), now);
-            }
+            commands_.injectSimFault(fault.toStdString(),
+                                     duration_s);  // the panel says how it went
           });
   const auto set_view = [this](widgets::MapViewMode mode) {
     map_->setViewMode(mode);
@@ -664,19 +658,9 @@ void MainWindow::startEstopWatch() {
     estop_watch_ = EstopWatch::start(
         "",
         [this] {
-          std::lock_guard lock(watch_mutex_);
-          const core::SteadyTime now = link::StationLink::systemClock().now();
-          core::Status written;
-          const core::OperatorCommand stop =
-              link_->sendCommand(core::CommandKind::EmergencyStop, &written);
-          watch_sent_.push_back({stop, now, written});
+          commands_.sendStopNow();  // on the watch's thread, at once
           QMetaObject::invokeMethod(
-              this,
-              [this] {
-                std::lock_guard relock(watch_mutex_);
-                takeWatchedStopsLocked();
-              },
-              Qt::QueuedConnection);
+              this, [this] { showCommands(commands_.refresh()); }, Qt::QueuedConnection);
         },
         estop_watch_why_);
     aimEstopWatch();
@@ -942,36 +926,24 @@ void MainWindow::sendEstopFor(unsigned long x_time) {
   }
 }
 
-void MainWindow::takeWatchedStopsLocked() {
-  if (watch_sent_.empty()) return;
-  for (const WatchedStop& w : watch_sent_) {
-    if (w.written.ok()) {
-      estop_alarm_->setVisible(false);  // a later stop went out
-      tracker_.onSent(w.command, w.at);
-    } else {
-      notSent(w.command, w.written, w.at);
-    }
+void MainWindow::showCommands(bool latest_changed) {
+  if (latest_changed)
+    command_label_->setText(QString::fromStdString(commands_.tracker().latestText()));
+  for (const presenter::SentCommand& s : commands_.takeNotSent()) {
+    const bool stop = s.command.kind == core::CommandKind::EmergencyStop;
+    statusBar()->showMessage(
+        QString::fromStdString(std::string(stop ? "EMERGENCY STOP NOT SENT" : "Command not sent") +
+                               ": " + s.written.message() +
+                               (stop ? " - use the hardware emergency stop" : "")),
+        15000);
   }
-  watch_sent_.clear();
-  command_label_->setText(QString::fromStdString(tracker_.latestText()));
-}
-
-void MainWindow::notSent(const core::OperatorCommand& command, const core::Status& written,
-                         core::SteadyTime at) {
-  tracker_.onNotSent(command, written.message(), at);
-  command_label_->setText(QString::fromStdString(tracker_.latestText()));
-  const bool stop = command.kind == core::CommandKind::EmergencyStop;
-  if (stop) {
+  const std::string& stop_failed = commands_.stopNotSent();
+  if (!stop_failed.empty()) {
     estop_alarm_->setText(QString::fromStdString(
-        "EMERGENCY STOP NOT SENT (" + written.message() +
+        "EMERGENCY STOP NOT SENT (" + stop_failed +
         "): use the hardware emergency stop; press the button again to retry"));
-    estop_alarm_->setVisible(true);
   }
-  statusBar()->showMessage(
-      QString::fromStdString(std::string(stop ? "EMERGENCY STOP NOT SENT" : "Command not sent") +
-                             ": " + written.message() +
-                             (stop ? " - use the hardware emergency stop" : "")),
-      15000);
+  estop_alarm_->setVisible(!stop_failed.empty());
 }
 
 void MainWindow::aimEstopWatch() {
@@ -981,17 +953,9 @@ void MainWindow::aimEstopWatch() {
 std::string MainWindow::send(core::CommandKind kind) {
   // While reviewing only the emergency stop goes out (to the live robot).
   if (reviewing() && kind != core::CommandKind::EmergencyStop) return {};
-  const core::SteadyTime now = link::StationLink::systemClock().now();
-  core::Status written;
-  const core::OperatorCommand sent = link_->sendCommand(kind, &written);
-  if (!written.ok()) {
-    notSent(sent, written, now);
-    return {};
-  }
-  if (kind == core::CommandKind::EmergencyStop) estop_alarm_->setVisible(false);
-  tracker_.onSent(sent, now);
-  command_label_->setText(QString::fromStdString(tracker_.latestText()));
-  return sent.command_id;
+  const presenter::SentCommand sent = commands_.send(kind);
+  showCommands(true);
+  return sent.written.ok() ? sent.command.command_id : std::string();
 }
 
 void MainWindow::confirmPreheat(core::SteadyTime now) {
@@ -1062,7 +1026,7 @@ void MainWindow::onRefresh() {
   camera_panel_->show(shown.frame_sample, shown.fix, shown.preview, shown.now, landmarks_.ids());
   sensors_panel_->show(shown.sensor_health, shown.now);
   refreshEventLog();
-  refreshCommands(frame.live_now);
+  refreshCommands();
 
   const bool fresh = shown.fresh();
   refreshStateLabels(fresh);
@@ -1241,25 +1205,7 @@ void MainWindow::refreshEventLog() {
   event_log_->setUpdatesEnabled(true);
 }
 
-void MainWindow::refreshCommands(core::SteadyTime live_now) {
-  bool changed = false;
-  std::vector<core::CommandAck> acks;
-  {
-    std::lock_guard lock(watch_mutex_);
-    takeWatchedStopsLocked();
-    acks = link_->takeAcks();
-  }
-  for (const auto& ack : acks) {
-    if (!sim_tracker_.onAck(ack, live_now)) changed |= tracker_.onAck(ack, live_now);
-  }
-  (void)sim_tracker_.expire(live_now);
-  const auto* latest = tracker_.latest();
-  const bool was_pending =
-      latest != nullptr && latest->state == widgets::model::CommandState::Pending;
-  tracker_.expire(live_now);
-  changed |= was_pending && latest->state != widgets::model::CommandState::Pending;
-  if (changed) command_label_->setText(QString::fromStdString(tracker_.latestText()));
-}
+void MainWindow::refreshCommands() { showCommands(commands_.refresh()); }
 
 void MainWindow::refreshStateLabels(bool fresh) {
   if (!state_) return;
@@ -1305,7 +1251,7 @@ void MainWindow::refreshPanels(const presenter::StationFrame& frame, bool fresh,
   torch_panel_->show(status, health ? &health->value : nullptr, fresh);
   procedure_panel_->show(status, fresh);
   if (simulator_) {
-    sim_panel_->show(sim_tracker_, frame.live_state ? frame.live_state->value.stamp_ns : 0,
+    sim_panel_->show(commands_.simFaults(), frame.live_state ? frame.live_state->value.stamp_ns : 0,
                      link_up && !frame.reviewing);
   }
 }

@@ -10,18 +10,15 @@
 #include "apscr/link/samples.hpp"
 #include "apscr/presenter/confirmation_record.hpp"
 #include "apscr/presenter/landmark_inspector.hpp"
+#include "apscr/presenter/station_commands.hpp"
 #include "apscr/presenter/station_presenter.hpp"
 #include "apscr/presenter/station_recording.hpp"
 #include "apscr/presenter/teleop_driver.hpp"
 #include "apscr/widgets/model/auto_record.hpp"
-#include "apscr/widgets/model/command_tracker.hpp"
 #include "apscr/widgets/model/hold_to_confirm.hpp"
 #include "apscr/widgets/model/link_health.hpp"
-#include "apscr/widgets/model/sim_control.hpp"
 
 #include <QMainWindow>
-
-#include <mutex>
 
 #include <filesystem>
 #include <map>
@@ -118,7 +115,9 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] bool reviewIndexed() const;
   [[nodiscard]] const widgets::model::LinkHealthView& linkHealth() const { return health_; }
   /// Every command sent and what became of it (the command line shows the latest only).
-  [[nodiscard]] const widgets::model::CommandTracker& commands() const { return tracker_; }
+  [[nodiscard]] const widgets::model::CommandTracker& commands() const {
+    return commands_.tracker();
+  }
   /// What the robot calls this station (StationLink::origin).
   [[nodiscard]] const std::string& linkOrigin() const;
   /// The record of the last Moving Forward after preheat (a JSON file beside the frame), empty
@@ -190,7 +189,7 @@ class MainWindow : public QMainWindow {
   void refreshFix(const presenter::SessionFrame& shown);
   void refreshPlots(const presenter::SessionFrame& shown);
   void refreshEventLog();
-  void refreshCommands(core::SteadyTime live_now);
+  void refreshCommands();
   void refreshStateLabels(bool fresh);
   void refreshStreams(const presenter::SessionFrame& shown);
   void refreshPanels(const presenter::StationFrame& frame, bool fresh, bool link_up);
@@ -205,16 +204,14 @@ class MainWindow : public QMainWindow {
   /// Sends the emergency stop for an input event of X time `x_time` (0: unknown), unless the
   /// watch already did for the same press.
   void sendEstopFor(unsigned long x_time);
-  /// The tracker learns of the stops the watch sent; with watch_mutex_ held.
-  void takeWatchedStopsLocked();
   /// Points the watch at the e-stop button's and the window's current X windows.
   void aimEstopWatch();
   /// Sends Moving Forward (the go after preheat) and records who gave it, on which camera
   /// frame, with which torch state (in the recordings folder, when there is one).
   void confirmPreheat(core::SteadyTime now);
-  /// A command whose write failed: the tracker and the status bar say it never left.
-  void notSent(const core::OperatorCommand& command, const core::Status& written,
-               core::SteadyTime at);
+  /// The latest command on its line; each write that failed on the status bar; a stop that
+  /// was not written on the red line under the link until a later stop is.
+  void showCommands(bool latest_changed);
   /// The move policy the robot's state names, and the release button under confirm each move.
   void showMovePolicy();
   void showLinkHealth(const presenter::StationFrame& frame);
@@ -231,19 +228,12 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<link::StationLink> link_;
   // What the panels show (the live link, or a recording under review); before link_ goes.
   std::unique_ptr<presenter::StationPresenter> presenter_;
+  // The commands and what became of them; before the watch, which sends the stop through it.
+  presenter::StationCommands commands_;
   // The emergency stop watched on a thread of its own (X11; nullptr elsewhere). Destroyed
   // before link_, which it sends on.
   std::unique_ptr<EstopWatch> estop_watch_;
-  std::string estop_watch_why_;  ///< why there is none
-  // Stops the watch sent, for the command tracker; taken with the acks under the same lock,
-  // so an answer is never taken before its command is known.
-  std::mutex watch_mutex_;
-  struct WatchedStop {
-    core::OperatorCommand command;
-    core::SteadyTime at;
-    core::Status written;
-  };
-  std::vector<WatchedStop> watch_sent_;
+  std::string estop_watch_why_;                             ///< why there is none
   std::unique_ptr<presenter::StationRecording> recording_;  ///< by hand and of every cut
   QPushButton* record_ = nullptr;
   QCheckBox* auto_record_box_ = nullptr;
@@ -266,7 +256,6 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] widgets::model::EventFilter logFilter() const;
   void filterEventLog();
   widgets::model::LinkHealthView health_;
-  widgets::model::CommandTracker tracker_;
   widgets::MapView* map_ = nullptr;
   QPushButton* top_down_ = nullptr;
   QPushButton* follow_ = nullptr;
@@ -298,7 +287,6 @@ class MainWindow : public QMainWindow {
   SimulatorPanel* sim_panel_ = nullptr;
   QDockWidget* sim_dock_ = nullptr;
   bool simulator_ = false;  ///< the robot said it is the plant simulator
-  widgets::model::SimFaultTracker sim_tracker_;
   // The newest sample of each kind already plotted (arrival times), live.
   core::SteadyTime plotted_state_{};
   core::SteadyTime plotted_pose_{};
