@@ -1,6 +1,7 @@
 # presenter: what the station shows, Qt-free: a session source (the live link, or a recording
 # under review) turned into one frame per refresh. Built and tested in every preset.
 apscr_library(presenter SOURCES
+  src/alarms.cpp
   src/command_offers.cpp
   src/confirmation_record.cpp
   src/event_log.cpp
@@ -8,6 +9,7 @@ apscr_library(presenter SOURCES
   src/live_session.cpp
   src/review_playback.cpp
   src/robot_clock.cpp
+  src/station_alarms.cpp
   src/station_commands.cpp
   src/station_presenter.cpp
   src/station_recording.cpp

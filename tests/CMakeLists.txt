@@ -105,6 +105,7 @@ target_compile_definitions(robot_config_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET
 add_dependencies(robot_config_test apscr-onboard)
 apscr_test(command_offers_test LABEL unit SOURCES presenter/command_offers_test.cpp
            LIBS apscr::presenter)
+apscr_test(alarms_test LABEL unit SOURCES presenter/alarms_test.cpp LIBS apscr::presenter)
 apscr_test(station_commands_test LABEL unit SOURCES presenter/station_commands_test.cpp
            LIBS apscr::presenter)
 apscr_test(station_models_test LABEL unit SOURCES presenter/station_models_test.cpp
