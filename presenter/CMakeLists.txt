@@ -1,6 +1,7 @@
 # presenter: what the station shows, Qt-free: a session source (the live link, or a recording
 # under review) turned into one frame per refresh. Built and tested in every preset.
 apscr_library(presenter SOURCES
+  src/alarm_tone.cpp
   src/alarms.cpp
   src/command_offers.cpp
   src/confirmation_record.cpp

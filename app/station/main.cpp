@@ -59,6 +59,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0, 36500));
   cli.add_flag("--no-auto-record", no_auto_record, "do not record every autonomous cut by itself");
+  bool mute_alarms = false;
+  cli.add_flag("--mute-alarms", mute_alarms,
+               "no alarm tones (they still flash and wait for acknowledgement); for a desk "
+               "without speakers, or a demonstration");
   cli.add_option("--review", station.review_file, "open this recording for review at start")
       ->check(CLI::ExistingFile);
   cli.add_option("--quit-after", quit_after_s, "quit after this many seconds (0: run until closed)")
@@ -72,6 +76,7 @@ int main(int argc, char** argv) {
   station.recordings_max_bytes = static_cast<std::uint64_t>(max_gb * 1e9);
   station.recordings_max_age = std::chrono::hours(24 * max_days);
   station.keep_layout = true;
+  station.alarm_tones = !mute_alarms;
 
   // VTK's widget needs its surface format before the QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());

@@ -1,5 +1,6 @@
 #include "main_window.hpp"
 
+#include "alarm_panel.hpp"
 #include "calibration_window.hpp"
 #include "camera_panel.hpp"
 #include "estop_watch.hpp"
@@ -124,6 +125,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   parts.root->addLayout(parts.side, 1);
   setCentralWidget(parts.central);
   buildDocks(parts);
+  horn_ = new AlarmHorn(!options_.alarm_tones, this);
   buildMenuAndStatusBar();
   showDefaultLandmarks();
   connectCommandButtons();
@@ -310,6 +312,7 @@ void MainWindow::buildMapArea(CentralParts& parts) {
     event_kind_->addItem(QString::fromStdString(std::string(core::robotEventKindName(kind))) + "s",
                          k);
   }
+  event_kind_->addItem("Alarms (this station's)", -2);
   event_text_ = new QLineEdit(log_box);
   event_text_->setObjectName("event_text");
   event_text_->setPlaceholderText("Filter...");
@@ -519,6 +522,8 @@ void MainWindow::buildDocks(const CentralParts& parts) {
   procedure_panel_ = new ProcedurePanel(this);
   procedure_panel_->setObjectName("procedure_panel");
   sim_panel_ = new SimulatorPanel(this);
+  alarm_panel_ = new AlarmPanel(this);
+  alarm_panel_->setObjectName("alarm_panel");
   sim_panel_->setObjectName("simulator_panel");
   parts.robot_box->setTitle(QString());  // the docks have the titles
   parts.rec_box->setTitle(QString());
@@ -540,6 +545,7 @@ void MainWindow::buildDocks(const CentralParts& parts) {
   localization_dock_ = dock("Localization", "localization_dock", parts.robot_box);
   plots_dock_ = dock("Plots", "plots_dock", plots_panel_);
   recording_dock_ = dock("Recording", "recording_dock", parts.rec_box);
+  alarm_dock_ = dock("Alarms", "alarms_dock", alarm_panel_);
   sim_dock_ = dock("Simulator", "simulator_dock", sim_panel_);
   camera_dock_->raise();
 }
@@ -551,6 +557,16 @@ void MainWindow::buildMenuAndStatusBar() {
   view_menu->addSeparator();
   view_menu->addAction("Reset layout", this, [this] { resetLayout(); })
       ->setObjectName("reset_layout");
+  // The alarms' line: flashing while one waits for acknowledgement; a click shows the list.
+  alarm_summary_ = new QPushButton(this);
+  alarm_summary_->setObjectName("alarm_summary");
+  alarm_summary_->setFlat(true);
+  alarm_summary_->setVisible(false);
+  connect(alarm_summary_, &QPushButton::clicked, this, [this] {
+    alarm_dock_->show();
+    alarm_dock_->raise();
+  });
+  statusBar()->addPermanentWidget(alarm_summary_);
   status_summary_ = new QLabel("waiting for the robot", this);
   status_summary_->setObjectName("status_summary");
   status_summary_->setMargin(2);
@@ -621,6 +637,21 @@ void MainWindow::connectCommandButtons() {
 }
 
 void MainWindow::connectPanels() {
+  connect(alarm_panel_, &AlarmPanel::acknowledgeRequested, this,
+          [this](const QString& key) { acknowledgeAlarm(key.toStdString()); });
+  connect(alarm_panel_, &AlarmPanel::acknowledgeAllRequested, this, [this] {
+    (void)alarms_.book().acknowledgeAll(link_->identity(), presenter_->wallNow());
+    showAlarms(link_->clock().now());
+    refreshEventLog();
+  });
+  connect(alarm_panel_, &AlarmPanel::shelveRequested, this, [this](const QString& key) {
+    const core::Status shelved =
+        alarms_.book().shelve(key.toStdString(), link_->identity(), std::chrono::minutes(10),
+                              link_->clock().now(), presenter_->wallNow());
+    if (!shelved.ok()) statusBar()->showMessage(QString::fromStdString(shelved.message()), 10000);
+    showAlarms(link_->clock().now());
+    refreshEventLog();
+  });
   connect(sim_panel_, &SimulatorPanel::injectRequested, this,
           [this](const QString& fault, double duration_s) {
             if (reviewing()) return;  // a review never reaches the robot
@@ -874,6 +905,10 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
       return true;
     }
     const bool arrow = key->key() == Qt::Key_Left || key->key() == Qt::Key_Right;
+    if (key->key() == Qt::Key_F4) {  // acknowledges the first alarm waiting: one action
+      if (type == QEvent::KeyPress && !key->isAutoRepeat()) acknowledgeAlarm({});
+      return true;
+    }
     if (key->key() == Qt::Key_F2) {
       if (!key->isAutoRepeat()) {
         if (type == QEvent::KeyPress) {
@@ -915,8 +950,82 @@ widgets::model::EventFilter MainWindow::logFilter() const {
   return f;
 }
 
+void MainWindow::acknowledgeAlarm(const std::string& key) {
+  presenter::AlarmBook& book = alarms_.book();
+  std::string which = key;
+  if (which.empty()) {
+    for (const presenter::Alarm* a : book.list()) {
+      if (a->state == presenter::AlarmState::Unacknowledged ||
+          a->state == presenter::AlarmState::ClearedUnacknowledged) {
+        which = a->condition.key;
+        break;
+      }
+    }
+  }
+  if (which.empty()) return;
+  (void)book.acknowledge(which, link_->identity(), presenter_->wallNow());
+  showAlarms(link_->clock().now());
+  refreshEventLog();
+}
+
+void MainWindow::showAlarms(core::SteadyTime live_now) {
+  presenter::AlarmBook& book = alarms_.book();
+  const std::vector<presenter::AlarmJournalEntry> journal = book.takeJournal();
+  presenter_->eventLog().addAlarms(journal);
+  if (!options_.recordings_dir.empty() && !journal.empty()) {
+    const core::Status written = presenter::appendAlarmJournal(
+        options_.recordings_dir / "alarms.jsonl", journal, link_->identity());
+    if (!written.ok() && written.message() != alarm_journal_error_) {
+      statusBar()->showMessage("Alarm journal: " + QString::fromStdString(written.message()),
+                               15000);
+    }
+    alarm_journal_error_ = written.ok() ? std::string() : written.message();
+  }
+  alarm_panel_->show(book);
+  horn_->sound(book.sounding());
+  const std::size_t waiting = book.unacknowledged();
+  const auto sounding = book.sounding();
+  if (waiting > alarms_waiting_ && sounding == presenter::AlarmPriority::High) {
+    alarm_dock_->show();  // a new high alarm: its list comes forward
+    alarm_dock_->raise();
+  }
+  alarms_waiting_ = waiting;
+  std::size_t active = 0;
+  for (const presenter::Alarm* a : book.list()) {
+    active += a->state == presenter::AlarmState::Acknowledged ? 1 : 0;
+  }
+  if (waiting == 0 && active == 0) {
+    alarm_summary_->setVisible(false);
+    return;
+  }
+  alarm_summary_->setVisible(true);
+  if (waiting > 0) {
+    // Flashing, twice a second, in the colour of the highest priority waiting.
+    const bool on =
+        (std::chrono::duration_cast<std::chrono::milliseconds>(live_now.time_since_epoch())
+             .count() /
+         500) %
+            2 ==
+        0;
+    const std::string priority(
+        presenter::alarmPriorityName(sounding.value_or(presenter::AlarmPriority::Low)));
+    alarm_summary_->setText(QString("▲ %1 ALARM%2 %3 · F4 acknowledges")
+                                .arg(waiting)
+                                .arg(waiting == 1 ? "" : "S")
+                                .arg(QString::fromStdString(priority)));
+    alarm_summary_->setStyleSheet(
+        on ? "QPushButton { background:#c40000; color:white; font-weight:bold; padding:2px 8px; }"
+           : "QPushButton { background:#5a0000; color:white; font-weight:bold; padding:2px 8px; }");
+  } else {
+    alarm_summary_->setText(
+        QString("%1 alarm%2 active, acknowledged").arg(active).arg(active == 1 ? "" : "s"));
+    alarm_summary_->setStyleSheet(
+        "QPushButton { background:#ffd27f; color:black; padding:2px 8px; }");
+  }
+}
+
 void MainWindow::filterEventLog() {
-  presenter_->eventLog().setFilter(logFilter());
+  presenter_->eventLog().setFilter(logFilter(), event_kind_->currentData().toInt() == -2);
   refreshEventLog();
 }
 
@@ -1025,8 +1134,10 @@ void MainWindow::onRefresh() {
   refreshPlots(shown);
   camera_panel_->show(shown.frame_sample, shown.fix, shown.preview, shown.now, landmarks_.ids());
   sensors_panel_->show(shown.sensor_health, shown.now);
-  refreshEventLog();
   refreshCommands();
+  alarms_.refresh(frame, commands_.tracker(), presenter_->wallNow());
+  showAlarms(frame.live_now);
+  refreshEventLog();
 
   const bool fresh = shown.fresh();
   refreshStateLabels(fresh);
@@ -1199,7 +1310,15 @@ void MainWindow::refreshEventLog() {
   for (const presenter::EventLogEntry& e : log.entries()) {
     auto* item = new QListWidgetItem(QString::fromStdString(e.line()), event_log_);
     item->setToolTip(QString::fromStdString(e.plantText()));
-    if (e.kind == core::RobotEventKind::Fault) item->setForeground(QColor(170, 20, 20));
+    if (e.alarm) {
+      QFont bold = item->font();
+      bold.setBold(e.priority == presenter::AlarmPriority::High);
+      item->setFont(bold);
+      item->setForeground(e.priority == presenter::AlarmPriority::Low ? QColor(140, 100, 0)
+                                                                      : QColor(170, 20, 20));
+    } else if (e.kind == core::RobotEventKind::Fault) {
+      item->setForeground(QColor(170, 20, 20));
+    }
     item->setHidden(!log.shows(e));
   }
   event_log_->setUpdatesEnabled(true);

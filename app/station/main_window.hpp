@@ -10,6 +10,7 @@
 #include "apscr/link/samples.hpp"
 #include "apscr/presenter/confirmation_record.hpp"
 #include "apscr/presenter/landmark_inspector.hpp"
+#include "apscr/presenter/station_alarms.hpp"
 #include "apscr/presenter/station_commands.hpp"
 #include "apscr/presenter/station_presenter.hpp"
 #include "apscr/presenter/station_recording.hpp"
@@ -44,6 +45,8 @@ class SessionRecorder;
 class StationLink;
 }  // namespace apscr::link
 namespace apscr::app {
+class AlarmHorn;
+class AlarmPanel;
 class CalibrationWindow;
 class Gamepad;
 class CameraPanel;
@@ -87,6 +90,9 @@ struct StationOptions {
   /// Restore the panels' layout of the last session at start and save it on close (the
   /// user's settings); off in tests, which always start from the defaults.
   bool keep_layout = false;
+  /// Sound the alarm tones (apscr-station --mute-alarms turns them off; APSCR_MUTE_ALARMS in
+  /// the environment too, as the tests have it).
+  bool alarm_tones = true;
 };
 
 /// The station's main window and its bridge to the link: one QTimer (about 30 Hz) pulls what
@@ -139,6 +145,10 @@ class MainWindow : public QMainWindow {
   /// The file being recorded, or the last one finished (empty before any).
   [[nodiscard]] const std::string& recordingFile() const { return recording_->file(); }
   [[nodiscard]] bool isRecording() const { return recording_->recording(); }
+  /// The station's alarms (the Alarms panel lists them, the status bar flashes for them).
+  [[nodiscard]] const presenter::AlarmBook& alarms() const { return alarms_.book(); }
+  /// What the alarm tone sounds now, muted or not.
+  [[nodiscard]] const AlarmHorn& alarmHorn() const { return *horn_; }
 
  protected:
   /// The arrow keys drive while held (whatever widget has focus); losing the window's focus
@@ -216,6 +226,11 @@ class MainWindow : public QMainWindow {
   void showMovePolicy();
   void showLinkHealth(const presenter::StationFrame& frame);
   void showRecording();
+  /// The alarms after a refresh or an acknowledgement: journal to the event log and the
+  /// journal file, the list, the tone, the status bar's flashing line.
+  void showAlarms(core::SteadyTime live_now);
+  /// Acknowledges an alarm (an empty key: the first waiting), as this station's operator.
+  void acknowledgeAlarm(const std::string& key);
   void showReview();
   /// Draws the map's landmark plates.
   void showLandmarks(const localization::LandmarkMap& landmarks);
@@ -230,6 +245,13 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<presenter::StationPresenter> presenter_;
   // The commands and what became of them; before the watch, which sends the stop through it.
   presenter::StationCommands commands_;
+  presenter::StationAlarms alarms_;
+  AlarmPanel* alarm_panel_ = nullptr;
+  QDockWidget* alarm_dock_ = nullptr;
+  AlarmHorn* horn_ = nullptr;
+  QPushButton* alarm_summary_ = nullptr;  ///< the status bar's alarm line (raises the list)
+  std::size_t alarms_waiting_ = 0;        ///< at the last refresh
+  std::string alarm_journal_error_;       ///< the journal file's last failure, said once
   // The emergency stop watched on a thread of its own (X11; nullptr elsewhere). Destroyed
   // before link_, which it sends on.
   std::unique_ptr<EstopWatch> estop_watch_;

@@ -16,5 +16,5 @@ if(APSCR_BUILD_TESTS)
            $<TARGET_FILE:station_bench> --quick --board-presses 10)
   set_tests_properties(station_bench_runs PROPERTIES LABELS bench TIMEOUT 240
     PASS_REGULAR_EXPRESSION "\"bench\":\"station_summary\""
-    FAIL_REGULAR_EXPRESSION "emergency stops were lost")
+    FAIL_REGULAR_EXPRESSION "emergency stops were lost;raised no alarm")
 endif()

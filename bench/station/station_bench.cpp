@@ -13,9 +13,13 @@
 //   3. The station with the demo running (apscr-onboard --sim, camera and pose streams, the
 //      robot driving): its CPU (this process) and how often its panels refresh. Targets: under
 //      50 % of one core, every panel at least 20 times a second.
+//   4. An alarm: from the robot's state with a new latched fault arriving (the plant
+//      simulator's backfire, heard by a second station's reader in this process) to the
+//      window's alarm raised and its tone chosen. Target: within 200 ms.
 // JSON lines, then a summary line. Usage: station_bench [--quick]
 // On a desktop it moves the pointer to the emergency stop and clicks it: leave the mouse alone
 // while it runs, or run it under xvfb-run.
+#include "alarm_panel.hpp"
 #include "apscr/link/link_monitor.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/widgets/map_view.hpp"
@@ -517,6 +521,7 @@ int main(int argc, char** argv) {
     return help ? 0 : 2;
   }
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
+  setenv("APSCR_MUTE_ALARMS", "1", 1);  // a bench measures; it does not sound
   QApplication app(argc, argv);
   const std::filesystem::path exe = std::filesystem::canonical("/proc/self/exe");
   const std::string onboard = (exe.parent_path() / "apscr-onboard").string();
@@ -566,6 +571,8 @@ int main(int argc, char** argv) {
   Latency click_robot;  // the input to the robot's safe outputs
   Latency key_robot;
   Latency call_robot;
+  Latency alarm_latency;  // the robot's state with a new fault arriving to the alarm raised
+  int alarm_lost = 0;
   std::string input;
   const int trials = quick ? 30 : 300;
   {
@@ -719,6 +726,63 @@ int main(int argc, char** argv) {
     click_robot = summarise(toRobot(clicks, done, click_robot_lost), click_robot_lost);
     key_robot = summarise(toRobot(keys, done, key_robot_lost), key_robot_lost);
     call_robot = summarise(toRobot(calls, done, call_robot_lost), call_robot_lost);
+
+    // 4. An alarm: from the robot's state with a new latched fault arriving (at a second
+    // station's reader in this process, which hears the same samples) to the window's alarm
+    // raised, listed and sounding. The plant simulator trips the backfire arrestor; the other
+    // station resets between trials, and the window's operator acknowledges.
+    apscr::link::LinkConfig watch_config = config;
+    watch_config.identity = "station-bench-watch";
+    apscr::link::StationLink watcher(watch_config);
+    processEvents(500);
+    const auto backfire =
+        [](const std::optional<apscr::core::Received<apscr::core::RobotStatus>>& st) {
+          return st &&
+                 std::any_of(st->value.faults.begin(), st->value.faults.end(), [](const auto& f) {
+                   return f.cause == apscr::core::FaultCause::Backfire;
+                 });
+        };
+    std::vector<double> alarm_ms;
+    const int alarm_trials = quick ? 3 : 10;
+    for (int i = 0; i < alarm_trials; ++i) {
+      // The last backfire reset (again every half second: one while its hazard lasts is
+      // refused) and its alarm acknowledged, so this one raises a new alarm.
+      QElapsedTimer clear;
+      clear.start();
+      std::int64_t reset_at = -1000;
+      while (clear.elapsed() < 10000 && (backfire(watcher.latestState()) ||
+                                         window.alarms().find("fault:backfire") != nullptr)) {
+        if (clear.elapsed() - reset_at >= 500) {
+          (void)direct.sendCommand(apscr::core::CommandKind::Reset);
+          reset_at = clear.elapsed();
+        }
+        if (window.alarms().unacknowledged() > 0)
+          QTest::mouseClick(ui<QPushButton>(window, "acknowledge_all"), Qt::LeftButton);
+        processEvents(20);
+      }
+      (void)direct.injectSimFault("backfire", 0.2);
+      std::optional<Clock::time_point> arrived;
+      std::optional<Clock::time_point> alarmed;
+      QElapsedTimer trial;
+      trial.start();
+      while (trial.elapsed() < 5000 && !alarmed) {
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 1);
+        if (!arrived) {
+          if (const auto st = watcher.latestState(); backfire(st)) arrived = st->received;
+        }
+        const apscr::presenter::Alarm* a = window.alarms().find("fault:backfire");
+        if (a != nullptr && a->state == apscr::presenter::AlarmState::Unacknowledged &&
+            window.alarmHorn().sounding() == apscr::presenter::AlarmPriority::High) {
+          alarmed = Clock::now();
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+      if (arrived && alarmed) {
+        alarm_ms.push_back(std::chrono::duration<double, std::milli>(*alarmed - *arrived).count());
+      }
+    }
+    alarm_latency = summarise(alarm_ms, alarm_trials - static_cast<int>(alarm_ms.size()));
+    alarm_lost = alarm_latency.lost;
   }
   std::filesystem::remove(stop_trace);
   printLatency("estop_click_to_write", click_write, trials, input);
@@ -732,6 +796,8 @@ int main(int argc, char** argv) {
   if (input == "xtest")
     printLatency("estop_escape_key_to_robot_outputs_safe", key_robot, trials, input);
   printLatency("estop_call_to_robot_outputs_safe", call_robot, trials, "direct call");
+  printLatency("alarm_state_arrival_to_alarm_raised", alarm_latency, quick ? 3 : 10,
+               "plant simulator's backfire");
   Latency board_stop;
   if (board_presses > 0) {
     board_stop = benchBoardStop(board_presses, exe.parent_path(), domain + 1);
@@ -762,12 +828,18 @@ int main(int argc, char** argv) {
                               {"estop_click_to_board_drive_disabled_p99_ms",
                                board_presses > 0 ? nlohmann::json(board_stop.p99_ms)
                                                  : nlohmann::json(nullptr)},
-                              {"estop_board_target_p99_ms", 25}}
+                              {"estop_board_target_p99_ms", 25},
+                              {"alarm_raised_after_state_max_ms", alarm_latency.max_ms},
+                              {"alarm_target_ms", 200}}
                    .dump()
             << std::endl;
   // A stop that never reached the wire or the robot's outputs is a failure, not a figure.
   const int lost = window_stop.lost + key_stop.lost + direct_stop.lost + click_robot.lost +
                    key_robot.lost + call_robot.lost + board_stop.lost;
+  if (alarm_lost > 0) {
+    std::fprintf(stderr, "station_bench: %d of the backfires raised no alarm in 5 s\n", alarm_lost);
+    return 1;
+  }
   if (lost > 0) {
     std::fprintf(stderr,
                  "station_bench: %d emergency stops were lost on their way (see \"lost\")\n", lost);

@@ -16,7 +16,9 @@ std::string EventLogEntry::timeText() const {
   return utc ? localTimeOfDay(*utc) : "plant " + plantSeconds(robot_ns);
 }
 
-std::string EventLogEntry::plantText() const { return "plant time " + plantSeconds(robot_ns); }
+std::string EventLogEntry::plantText() const {
+  return alarm ? "this station's alarm journal" : "plant time " + plantSeconds(robot_ns);
+}
 
 void EventLog::add(const std::vector<core::RobotEvent>& events, const RobotClock& clock) {
   if (events.empty()) return;
@@ -27,13 +29,35 @@ void EventLog::add(const std::vector<core::RobotEvent>& events, const RobotClock
   ++revision_;
 }
 
-void EventLog::setFilter(widgets::model::EventFilter filter) {
-  if (filter.kind == filter_.kind && filter.text == filter_.text) return;
+void EventLog::addAlarms(const std::vector<AlarmJournalEntry>& entries) {
+  if (entries.empty()) return;
+  for (const AlarmJournalEntry& a : entries) {
+    EventLogEntry e;
+    e.kind = core::RobotEventKind::Fault;
+    e.text = a.line();
+    e.utc = a.utc;
+    e.alarm = true;
+    e.priority = a.priority;
+    entries_.push_front(std::move(e));
+  }
+  while (entries_.size() > capacity_) entries_.pop_back();
+  ++revision_;
+}
+
+void EventLog::setFilter(widgets::model::EventFilter filter, bool alarms_only) {
+  if (filter.kind == filter_.kind && filter.text == filter_.text && alarms_only == alarms_only_)
+    return;
   filter_ = std::move(filter);
+  alarms_only_ = alarms_only;
   ++revision_;
 }
 
 bool EventLog::shows(const EventLogEntry& e) const {
+  if (alarms_only_) {
+    widgets::model::EventFilter text_only{std::nullopt, filter_.text};
+    return e.alarm && widgets::model::eventMatches(text_only, e.kind, e.text);
+  }
+  if (e.alarm && filter_.kind) return false;  // a kind of the robot's events was asked for
   return widgets::model::eventMatches(filter_, e.kind, e.text);
 }
 

@@ -1,5 +1,6 @@
 // The station's real window under a real X server (Xvfb in CI), against a real apscr-onboard
 // process over loopback DDS.
+#include "alarm_panel.hpp"
 #include "apscr/core/resources.hpp"
 #include "apscr/link/link_config.hpp"
 #include "apscr/link/robot_link.hpp"
@@ -449,7 +450,10 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
               {"--sim", "--time-scale", "8", "--strip", "1.5x60x0.02", "--crane-capacity", "5",
                "--camera-every", "0", "--forward-camera-every", "0"});
   test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
-  app::MainWindow window(config);
+  const test::ScratchDir recordings("apscr_gui_cut");
+  app::StationOptions options;
+  options.recordings_dir = recordings.path();  // the alarm journal goes there
+  app::MainWindow window(config, options);
   window.resize(1280, 720);
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
@@ -551,6 +555,41 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
       << "no resume while a fault is latched";
   EXPECT_TRUE(ui<QPushButton>(window, "resume")->toolTip().contains("reset it first"))
       << ui<QPushButton>(window, "resume")->toolTip().toStdString();
+  // The latched fault is a high safety alarm waiting for acknowledgement: first in the list
+  // (which came forward), flashing on the status bar, sounding (muted here), not shelvable.
+  using presenter::AlarmPriority;
+  using presenter::AlarmState;
+  ASSERT_TRUE(waitFor([&] { return window.alarms().find("fault:flame-lost") != nullptr; }, 2000));
+  const presenter::Alarm* alarm = window.alarms().find("fault:flame-lost");
+  EXPECT_EQ(alarm->condition.priority, AlarmPriority::High);
+  EXPECT_TRUE(alarm->condition.safety);
+  EXPECT_EQ(alarm->state, AlarmState::Unacknowledged);
+  auto* alarm_list = ui<QTableWidget>(window, "alarm_list");
+  QTest::qWait(100);
+  ASSERT_GE(alarm_list->rowCount(), 1);
+  EXPECT_TRUE(alarm_list->item(0, 1)->text().startsWith("Fault latched: flame-lost"))
+      << alarm_list->item(0, 1)->text().toStdString();
+  EXPECT_EQ(alarm_list->item(0, 0)->text(), "HIGH");
+  EXPECT_TRUE(ui<QDockWidget>(window, "alarms_dock")->isVisible());
+  auto* alarm_line = ui<QPushButton>(window, "alarm_summary");
+  EXPECT_TRUE(alarm_line->isVisible());
+  EXPECT_TRUE(alarm_line->text().contains("ALARM")) << alarm_line->text().toStdString();
+  EXPECT_TRUE(window.alarmHorn().muted());
+  EXPECT_EQ(window.alarmHorn().sounding(), AlarmPriority::High);
+  EXPECT_TRUE(window.findChildren<QPushButton*>("shelve:fault:flame-lost").isEmpty());
+  // One action acknowledges it, as this station's operator; the event log says who.
+  QTest::mouseClick(ui<QPushButton>(window, "acknowledge:fault:flame-lost"), Qt::LeftButton);
+  alarm = window.alarms().find("fault:flame-lost");
+  ASSERT_NE(alarm, nullptr);
+  EXPECT_EQ(alarm->state, AlarmState::Acknowledged);
+  EXPECT_FALSE(alarm->acknowledged_by.empty());
+  EXPECT_NE(window.alarmHorn().sounding(), AlarmPriority::High);
+  const QString acknowledged = QString::fromStdString(
+      "ALARM acknowledged by " + alarm->acknowledged_by + ": Fault latched: flame-lost");
+  QListWidget* log = ui<QListWidget>(window, "event_log");
+  bool in_log = false;
+  for (int i = 0; i < log->count(); ++i) in_log |= log->item(i)->text().contains(acknowledged);
+  EXPECT_TRUE(in_log) << acknowledged.toStdString();
   // Nothing clears by itself: a second later (8 s of plant time, the hazard long over) it is
   // still latched.
   QTest::qWait(1000);
@@ -565,6 +604,22 @@ TEST(StationCut, AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorRese
   QTest::mouseClick(ui<QPushButton>(window, "reset_fault"), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return flame_interlock() == "clear"; }, 3000))
       << flame_interlock().toStdString() << " / " << window.commands().latestText();
+  // Reset: the alarm clears, kept in the list's history; its journal has the three steps.
+  EXPECT_TRUE(waitFor([&] { return window.alarms().find("fault:flame-lost") == nullptr; }, 2000));
+  {
+    std::ifstream in(recordings.path() / "alarms.jsonl");
+    std::vector<std::string> steps;
+    for (std::string line; std::getline(in, line);) {
+      if (line.find("\"key\":\"fault:flame-lost\"") == std::string::npos) continue;
+      const auto what = line.find("\"what\":\"");
+      ASSERT_NE(what, std::string::npos) << line;
+      steps.push_back(line.substr(what + 8, line.find('"', what + 8) - what - 8));
+      if (steps.back() == "acknowledged") {
+        EXPECT_EQ(line.find("\"who\":\"\""), std::string::npos) << "says who: " << line;
+      }
+    }
+    EXPECT_EQ(steps, (std::vector<std::string>{"raised", "acknowledged", "cleared"}));
+  }
   ASSERT_TRUE(waitFor([&] { return ui<QPushButton>(window, "resume")->isEnabled(); }, 3000))
       << ui<QPushButton>(window, "resume")->toolTip().toStdString();
   QTest::mouseClick(ui<QPushButton>(window, "resume"), Qt::LeftButton);
@@ -1383,6 +1438,7 @@ TEST(StationCalibration, CalibratesFromAFolderWithoutFreezingAndSavesTheCameraFi
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  setenv("APSCR_MUTE_ALARMS", "1", 1);  // the alarm tones stay silent under test
   QApplication app(argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -1,11 +1,13 @@
 // The station's alarms without a display: their life as ISA-18.2 has it (raised, acknowledged,
 // cleared, back again), their order, delays and shelving, and the conditions a refresh raises.
 #include "apscr/presenter/alarms.hpp"
+#include "apscr/presenter/alarm_tone.hpp"
 #include "apscr/presenter/station_alarms.hpp"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -222,6 +224,51 @@ TEST(StationAlarms, FaultsTheLinkStaleStreamsAndRefusedCommandsRaiseAlarms) {
   EXPECT_NE(refused->condition.text.find("refused by the robot: a fault is latched"),
             std::string::npos)
       << refused->condition.text;
+}
+
+// Pulses of a tone: runs of sound between silences of at least 20 ms.
+int pulses(const std::vector<std::int16_t>& pcm, int rate) {
+  int n = 0;
+  std::size_t quiet = static_cast<std::size_t>(rate);  // before the first
+  for (const std::int16_t v : pcm) {
+    if (std::abs(v) > 50) {
+      if (quiet * 50 >= static_cast<std::size_t>(rate)) ++n;
+      quiet = 0;
+    } else {
+      ++quiet;
+    }
+  }
+  return n;
+}
+
+// The main frequency of a tone, from its zero crossings over the sounding samples.
+double pitch(const std::vector<std::int16_t>& pcm, int rate) {
+  int crossings = 0;
+  std::size_t sounding = 0;
+  for (std::size_t i = 1; i < pcm.size(); ++i) {
+    if (pcm[i] == 0 && pcm[i - 1] == 0) continue;
+    ++sounding;
+    if ((pcm[i - 1] < 0) != (pcm[i] < 0)) ++crossings;
+  }
+  return crossings / 2.0 / (static_cast<double>(sounding) / rate);
+}
+
+TEST(AlarmTone, EachPriorityHasItsOwnPitchAndRhythmAndTheHighestIsTheMostUrgent) {
+  constexpr int kRate = 16000;
+  const auto high = alarmTone(AlarmPriority::High, kRate);
+  const auto medium = alarmTone(AlarmPriority::Medium, kRate);
+  const auto low = alarmTone(AlarmPriority::Low, kRate);
+  EXPECT_EQ(high.size(), 2u * kRate);
+  EXPECT_EQ(medium.size(), 3u * kRate);
+  EXPECT_EQ(low.size(), 6u * kRate);
+  EXPECT_EQ(pulses(high, kRate), 5);
+  EXPECT_EQ(pulses(medium, kRate), 3);
+  EXPECT_EQ(pulses(low, kRate), 2);
+  EXPECT_NEAR(pitch(high, kRate), 880.0, 20.0);
+  EXPECT_NEAR(pitch(medium, kRate), 660.0, 20.0);
+  EXPECT_NEAR(pitch(low, kRate), 440.0, 20.0);
+  // Faded in: the first samples of a pulse are quiet, so it does not click.
+  EXPECT_LT(std::abs(high[1]), 2000);
 }
 
 }  // namespace

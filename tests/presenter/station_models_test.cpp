@@ -112,6 +112,54 @@ TEST(EventLog, NewestFirstOnTheWallClockOnceTheOffsetIsKnownAndFiltered) {
   EXPECT_FALSE(log.shows(log.entries()[1]));
 }
 
+TEST(EventLog, TheStationsAlarmJournalIsAmongTheRobotsEventsAndHasAFilterOfItsOwn) {
+  const InTimeZone utc("UTC0");
+  EventLog log;
+  RobotClock clock;
+  clock.observe(0, kWall);
+  log.add({{1 * kS, 1, core::RobotEventKind::Fault, "fault: backfire (sensor)"}}, clock);
+  log.addAlarms({{kWall + 2 * kS, "fault:backfire", "acknowledged", AlarmPriority::High,
+                  "Fault latched: backfire", "Kim"}});
+  ASSERT_EQ(log.entries().size(), 2u);
+  const EventLogEntry& alarm = log.entries()[0];
+  EXPECT_TRUE(alarm.alarm);
+  EXPECT_EQ(alarm.line(), "05:32:07.0  ALARM acknowledged by Kim: Fault latched: backfire");
+  EXPECT_EQ(alarm.plantText(), "this station's alarm journal");
+  log.setFilter({}, true);
+  EXPECT_TRUE(log.shows(alarm));
+  EXPECT_FALSE(log.shows(log.entries()[1])) << "the robot's event is not an alarm";
+  log.setFilter({core::RobotEventKind::Fault, ""});
+  EXPECT_FALSE(log.shows(alarm)) << "a kind of the robot's events asked for";
+  EXPECT_TRUE(log.shows(log.entries()[1]));
+  log.setFilter({std::nullopt, "kim"}, true);
+  EXPECT_TRUE(log.shows(alarm));
+}
+
+TEST(AlarmJournal, AppendsOneJsonLinePerChangeAndNamesAFileItCannotWrite) {
+  test::ScratchDir dir("apscr_alarm_journal_test");
+  const fs::path file = dir / "alarms.jsonl";
+  const std::vector<AlarmJournalEntry> first{
+      {kWall, "link", "raised", AlarmPriority::High, "Link to the robot lost", ""}};
+  ASSERT_TRUE(appendAlarmJournal(file, first, "station-x").ok());
+  const std::vector<AlarmJournalEntry> second{{kWall + 1'500'000'000, "link", "acknowledged",
+                                               AlarmPriority::High, "Link to the robot lost",
+                                               "Kim"}};
+  ASSERT_TRUE(appendAlarmJournal(file, second, "station-x").ok());
+  std::ifstream in(file);
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(lines.size(), 2u) << "appended, not replaced";
+  EXPECT_EQ(lines[0]["utc"], "2026-12-24T05:32:05.000Z");
+  EXPECT_EQ(lines[0]["what"], "raised");
+  EXPECT_EQ(lines[0]["priority"], "HIGH");
+  EXPECT_EQ(lines[0]["station"], "station-x");
+  EXPECT_EQ(lines[1]["utc"], "2026-12-24T05:32:06.500Z");
+  EXPECT_EQ(lines[1]["who"], "Kim");
+  const core::Status refused = appendAlarmJournal(dir.path(), first, "station-x");
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find(dir.path().string()), std::string::npos) << refused.message();
+}
+
 TEST(LandmarkInspector, SaysWhereTheMapHasALandmarkAndWhatTheFixMadeOfIt) {
   LandmarkInspector inspector;
   inspector.setLandmarks(

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
@@ -65,6 +66,13 @@ struct AlarmJournalEntry {
   /// "ALARM HIGH raised: Fault latched: backfire", "ALARM acknowledged by Kim: ...".
   [[nodiscard]] std::string line() const;
 };
+
+/// Appends `entries` to a JSON-lines journal (the file made when missing), one object per
+/// line: "utc" (ISO 8601), "key", "what", "priority", "text", "who", "station". The reason,
+/// with the file, when it cannot be written.
+[[nodiscard]] core::Status appendAlarmJournal(const std::filesystem::path& file,
+                                              const std::vector<AlarmJournalEntry>& entries,
+                                              const std::string& station);
 
 /// The station's alarms: raised from conditions, acknowledged by the operator, cleared when
 /// their condition is gone, each change journaled with who and when. Qt-free; one thread.

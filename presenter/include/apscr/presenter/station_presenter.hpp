@@ -80,6 +80,8 @@ class StationPresenter {
   /// The live robot's event log, timed on this station's wall clock.
   [[nodiscard]] EventLog& eventLog() { return events_; }
   [[nodiscard]] const EventLog& eventLog() const { return events_; }
+  /// This station's wall clock now (UTC ns).
+  [[nodiscard]] std::int64_t wallNow() const { return wall_(); }
   /// The live robot's clock offset, as learned from its states.
   [[nodiscard]] const RobotClock& robotClock() const { return robot_clock_; }
 
