@@ -8,6 +8,7 @@ apscr_library(presenter SOURCES
   src/event_log.cpp
   src/landmark_inspector.cpp
   src/live_session.cpp
+  src/operator_session.cpp
   src/review_playback.cpp
   src/robot_clock.cpp
   src/station_alarms.cpp

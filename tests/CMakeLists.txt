@@ -217,7 +217,8 @@ if(APSCR_BUILD_STATION)
                StationCameraPanel.ShowsTheCeilingImageWithDetectionsTheRgbdPreviewAndEverySensor
                StationLayout.ThePanelsComeBackAsTheOperatorLeftThemAndResetRestoresTheDefault
                StationCalibration.CalibratesFromAFolderWithoutFreezingAndSavesTheCameraFile
-               StationCut.AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorResets)
+               StationCut.AWholeCutWithAnInjectedFlameLossThatLatchesUntilTheOperatorResets
+               StationSignIn.NobodySignedInMayOnlyStopAndTheJournalNamesWhoGaveEachCommand)
     add_test(NAME ${case} COMMAND ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
              $<TARGET_FILE:station_gui_test> --gtest_filter=${case})
     # A name the binary does not have would otherwise run nothing and pass.

@@ -58,16 +58,19 @@ AlarmPanel::AlarmPanel(QWidget* parent) : QWidget(parent) {
           [this] { emit acknowledgeAllRequested(); });
 }
 
-void AlarmPanel::show(const presenter::AlarmBook& book) {
-  if (book.revision() == shown_revision_) return;
+void AlarmPanel::show(const presenter::AlarmBook& book, bool may_act) {
+  if (book.revision() == shown_revision_ && may_act == shown_may_act_) return;
   shown_revision_ = book.revision();
+  shown_may_act_ = may_act;
+  const QString signed_out = "Sign in to acknowledge or shelve";
   const std::vector<const presenter::Alarm*> alarms = book.list();
   const std::size_t waiting = book.unacknowledged();
   summary_->setText(
       alarms.empty()
           ? QString("No alarm")
           : QString("%1 waiting for acknowledgement · %2 listed").arg(waiting).arg(alarms.size()));
-  acknowledge_all_->setEnabled(waiting > 0);
+  acknowledge_all_->setEnabled(waiting > 0 && may_act);
+  acknowledge_all_->setToolTip(may_act ? QString() : signed_out);
   table_->setRowCount(static_cast<int>(alarms.size()));
   for (int r = 0; r < static_cast<int>(alarms.size()); ++r) {
     const presenter::Alarm& a = *alarms[static_cast<std::size_t>(r)];
@@ -97,12 +100,16 @@ void AlarmPanel::show(const presenter::AlarmBook& book) {
       if (unacknowledged) {
         auto* ack = new QPushButton("Acknowledge", actions);
         ack->setObjectName("acknowledge:" + key);
+        ack->setEnabled(may_act);
+        ack->setToolTip(may_act ? QString() : signed_out);
         connect(ack, &QPushButton::clicked, this, [this, key] { emit acknowledgeRequested(key); });
         row->addWidget(ack);
       }
       if (active && !a.condition.safety && !a.shelved_until) {
         auto* shelve = new QPushButton("Shelve 10 min", actions);
         shelve->setObjectName("shelve:" + key);
+        shelve->setEnabled(may_act);
+        shelve->setToolTip(may_act ? QString() : signed_out);
         connect(shelve, &QPushButton::clicked, this, [this, key] { emit shelveRequested(key); });
         row->addWidget(shelve);
       }

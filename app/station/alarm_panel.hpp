@@ -27,8 +27,9 @@ class AlarmPanel : public QWidget {
 
  public:
   explicit AlarmPanel(QWidget* parent = nullptr);
-  /// Redraws when the book changed since the last call.
-  void show(const presenter::AlarmBook& book);
+  /// Redraws when the book changed since the last call. `may_act`: someone is signed in (or
+  /// need not be) to acknowledge and shelve; otherwise the buttons are disabled.
+  void show(const presenter::AlarmBook& book, bool may_act);
 
  signals:
   void acknowledgeRequested(const QString& key);
@@ -40,6 +41,7 @@ class AlarmPanel : public QWidget {
   QPushButton* acknowledge_all_ = nullptr;
   QTableWidget* table_ = nullptr;
   std::uint64_t shown_revision_ = ~0ULL;
+  bool shown_may_act_ = false;
 };
 
 /// The alarm tones: the pattern of the highest priority waiting for acknowledgement, looped

@@ -59,6 +59,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0, 36500));
   cli.add_flag("--no-auto-record", no_auto_record, "do not record every autonomous cut by itself");
+  bool no_sign_in = false;
+  cli.add_option("--operator", station.operator_name,
+                 "sign this operator in at start (else the first command waits for a sign-in)");
+  cli.add_flag("--no-sign-in", no_sign_in,
+               "commands need nobody signed in: the station's identity stands for its "
+               "operator (a demonstration, a test bench)");
   bool mute_alarms = false;
   cli.add_flag("--mute-alarms", mute_alarms,
                "no alarm tones (they still flash and wait for acknowledgement); for a desk "
@@ -77,6 +83,7 @@ int main(int argc, char** argv) {
   station.recordings_max_age = std::chrono::hours(24 * max_days);
   station.keep_layout = true;
   station.alarm_tones = !mute_alarms;
+  station.require_sign_in = !no_sign_in;
 
   // VTK's widget needs its surface format before the QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());

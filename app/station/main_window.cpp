@@ -103,7 +103,8 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
       config_(config),
       options_(std::move(options)),
       link_(std::make_unique<link::StationLink>(config)),
-      presenter_(std::make_unique<presenter::StationPresenter>(*link_)),
+      presenter_(std::make_unique<presenter::StationPresenter>(
+          *link_, presenter::StationPresenter::systemWallClock, options_.require_sign_in)),
       commands_(presenter::CommandPort::of(*link_)),
       recording_(std::make_unique<presenter::StationRecording>(presenter::StationRecordingOptions{
           options_.recordings_dir, options_.recordings_max_bytes, options_.recordings_max_age,
@@ -136,6 +137,14 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   connect(refresh_timer_, &QTimer::timeout, this, &MainWindow::onRefresh);
   refresh_timer_->start(kRefreshPeriodMs);
   showCommands(true);
+  if (!options_.operator_name.empty()) {
+    if (const core::Status in =
+            presenter_->session().signIn(options_.operator_name, presenter_->wallNow());
+        !in.ok()) {
+      statusBar()->showMessage("--operator: " + QString::fromStdString(in.message()), 15000);
+    }
+  }
+  showSession();
   if (!options_.review_file.empty()) (void)openReview(options_.review_file);
   onRefresh();
 }
@@ -196,6 +205,33 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
       "QLabel { background:#c40000; color:white; font-weight:bold; padding:4px 8px; }");
   estop_alarm_->setVisible(false);
   link_column->addWidget(estop_alarm_);
+  // Who is at the desk: signed in by name, or nobody (then only the emergency stop works).
+  auto* operator_row = new QHBoxLayout();
+  operator_label_ = new QLabel(central);
+  operator_label_->setObjectName("operator");
+  operator_label_->setWordWrap(true);  // a long name or identity never widens the window
+  sign_in_name_ = new QLineEdit(central);
+  sign_in_name_->setObjectName("sign_in_name");
+  sign_in_name_->setPlaceholderText("Your name");
+  sign_in_name_->setMaxLength(static_cast<int>(presenter::OperatorSession::kMaxName));
+  sign_in_name_->setMaximumWidth(200);
+  sign_in_ = new QPushButton("Sign in", central);
+  sign_in_->setObjectName("sign_in");
+  sign_out_ = new QPushButton("Sign out", central);
+  sign_out_->setObjectName("sign_out");
+  sign_out_->setToolTip("Leave the desk: only the emergency stop works until someone signs in");
+  operator_row->addWidget(operator_label_, 1);
+  operator_row->addWidget(sign_in_name_);
+  operator_row->addWidget(sign_in_);
+  operator_row->addWidget(sign_out_);
+  link_column->addLayout(operator_row);
+  connect(sign_in_, &QPushButton::clicked, this, [this] { signIn(); });
+  connect(sign_in_name_, &QLineEdit::returnPressed, this, [this] { signIn(); });
+  connect(sign_out_, &QPushButton::clicked, this, [this] {
+    holdDirection(0);  // whoever drove lets go
+    presenter_->session().signOut(presenter_->wallNow());
+    showSession();
+  });
   streams_label_ = new QLabel("Streams: none yet", central);
   streams_label_->setObjectName("streams");
   streams_label_->setWordWrap(true);
@@ -312,7 +348,7 @@ void MainWindow::buildMapArea(CentralParts& parts) {
     event_kind_->addItem(QString::fromStdString(std::string(core::robotEventKindName(kind))) + "s",
                          k);
   }
-  event_kind_->addItem("Alarms (this station's)", -2);
+  event_kind_->addItem("Station journal", -2);  // alarms, sign-ins, commands
   event_text_ = new QLineEdit(log_box);
   event_text_->setObjectName("event_text");
   event_text_->setPlaceholderText("Filter...");
@@ -640,13 +676,17 @@ void MainWindow::connectPanels() {
   connect(alarm_panel_, &AlarmPanel::acknowledgeRequested, this,
           [this](const QString& key) { acknowledgeAlarm(key.toStdString()); });
   connect(alarm_panel_, &AlarmPanel::acknowledgeAllRequested, this, [this] {
-    (void)alarms_.book().acknowledgeAll(link_->identity(), presenter_->wallNow());
+    const std::string who = presenter_->session().who();
+    if (who.empty()) return;  // the panel offers it only to someone signed in
+    (void)alarms_.book().acknowledgeAll(who, presenter_->wallNow());
     showAlarms(link_->clock().now());
     refreshEventLog();
   });
   connect(alarm_panel_, &AlarmPanel::shelveRequested, this, [this](const QString& key) {
+    const std::string who = presenter_->session().who();
+    if (who.empty()) return;
     const core::Status shelved =
-        alarms_.book().shelve(key.toStdString(), link_->identity(), std::chrono::minutes(10),
+        alarms_.book().shelve(key.toStdString(), who, std::chrono::minutes(10),
                               link_->clock().now(), presenter_->wallNow());
     if (!shelved.ok()) statusBar()->showMessage(QString::fromStdString(shelved.message()), 10000);
     showAlarms(link_->clock().now());
@@ -950,7 +990,37 @@ widgets::model::EventFilter MainWindow::logFilter() const {
   return f;
 }
 
+void MainWindow::signIn() {
+  const core::Status in =
+      presenter_->session().signIn(sign_in_name_->text().toStdString(), presenter_->wallNow());
+  if (!in.ok()) {
+    statusBar()->showMessage("Not signed in: " + QString::fromStdString(in.message()), 10000);
+    return;
+  }
+  sign_in_name_->clear();
+  showSession();
+}
+
+void MainWindow::showSession() {
+  const presenter::OperatorSession& s = presenter_->session();
+  operator_label_->setText(QString::fromStdString(s.text()));
+  operator_label_->setToolTip(s.who().empty() ? QString()
+                                              : "Commands and acknowledgements are given as " +
+                                                    QString::fromStdString(s.who()));
+  operator_label_->setStyleSheet(s.who().empty() ? "QLabel { color:#b35900; font-weight:bold; }"
+                                                 : "");
+  sign_in_name_->setVisible(!s.signedIn());
+  sign_in_->setVisible(!s.signedIn());
+  sign_out_->setVisible(s.signedIn());
+  if (refresh_timer_ != nullptr) onRefresh();  // the commands offered, or not, at once
+}
+
 void MainWindow::acknowledgeAlarm(const std::string& key) {
+  const std::string who = presenter_->session().who();
+  if (who.empty()) {
+    statusBar()->showMessage("Sign in to acknowledge an alarm", 10000);
+    return;
+  }
   presenter::AlarmBook& book = alarms_.book();
   std::string which = key;
   if (which.empty()) {
@@ -963,7 +1033,7 @@ void MainWindow::acknowledgeAlarm(const std::string& key) {
     }
   }
   if (which.empty()) return;
-  (void)book.acknowledge(which, link_->identity(), presenter_->wallNow());
+  (void)book.acknowledge(which, who, presenter_->wallNow());
   showAlarms(link_->clock().now());
   refreshEventLog();
 }
@@ -981,7 +1051,7 @@ void MainWindow::showAlarms(core::SteadyTime live_now) {
     }
     alarm_journal_error_ = written.ok() ? std::string() : written.message();
   }
-  alarm_panel_->show(book);
+  alarm_panel_->show(book, !presenter_->session().who().empty());
   horn_->sound(book.sounding());
   const std::size_t waiting = book.unacknowledged();
   const auto sounding = book.sounding();
@@ -1036,6 +1106,16 @@ void MainWindow::sendEstopFor(unsigned long x_time) {
 }
 
 void MainWindow::showCommands(bool latest_changed) {
+  // Every command in this station's journal, with who gave it (the robot's own event names
+  // the station).
+  for (const presenter::SentCommand& s : commands_.takeSent()) {
+    const std::string who = presenter_->session().who();
+    presenter_->session().note("COMMAND " + std::string(core::commandKindName(s.command.kind)) +
+                                   " (" + s.command.command_id + ") by " +
+                                   (who.empty() ? "nobody signed in" : who) +
+                                   (s.written.ok() ? "" : ": not sent, " + s.written.message()),
+                               presenter_->wallNow());
+  }
   if (latest_changed)
     command_label_->setText(QString::fromStdString(commands_.tracker().latestText()));
   for (const presenter::SentCommand& s : commands_.takeNotSent()) {
@@ -1073,6 +1153,7 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
   // The record: who confirmed, when, the torch as the station saw it, and the camera frame.
   presenter::PreheatConfirmation c;
   c.command_id = id;
+  c.who = presenter_->session().who();
   c.station = link_->identity();
   c.origin = link_->origin();
   c.utc_ns = presenter::StationPresenter::systemWallClock();
@@ -1095,9 +1176,8 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
     return;
   }
   confirmation_record_ = written->string();
-  statusBar()->showMessage("Moving Forward (preheat OK) given by " +
-                           QString::fromStdString(link_->identity()) + "; recorded in " +
-                           QString::fromStdString(confirmation_record_));
+  statusBar()->showMessage("Moving Forward (preheat OK) given by " + QString::fromStdString(c.who) +
+                           "; recorded in " + QString::fromStdString(confirmation_record_));
 }
 
 const std::string& MainWindow::linkOrigin() const { return link_->origin(); }

@@ -93,6 +93,11 @@ struct StationOptions {
   /// Sound the alarm tones (apscr-station --mute-alarms turns them off; APSCR_MUTE_ALARMS in
   /// the environment too, as the tests have it).
   bool alarm_tones = true;
+  /// Commands and acknowledgements need an operator signed in by name (apscr-station; off in
+  /// tests, where the station's identity stands for its operator).
+  bool require_sign_in = false;
+  /// Signed in at start (apscr-station --operator NAME); empty: nobody.
+  std::string operator_name;
 };
 
 /// The station's main window and its bridge to the link: one QTimer (about 30 Hz) pulls what
@@ -226,6 +231,9 @@ class MainWindow : public QMainWindow {
   void showMovePolicy();
   void showLinkHealth(const presenter::StationFrame& frame);
   void showRecording();
+  /// Who is at the desk: the operator line, the sign-in field or the sign-out button.
+  void showSession();
+  void signIn();
   /// The alarms after a refresh or an acknowledgement: journal to the event log and the
   /// journal file, the list, the tone, the status bar's flashing line.
   void showAlarms(core::SteadyTime live_now);
@@ -351,6 +359,10 @@ class MainWindow : public QMainWindow {
   std::uint64_t write_failures_shown_ = 0;  ///< the link's failed writes the operator was told of
   std::optional<core::SteadyTime> write_failures_said_;
   QLabel* estop_alarm_ = nullptr;  ///< shown while the last emergency stop was not written
+  QLabel* operator_label_ = nullptr;
+  QLineEdit* sign_in_name_ = nullptr;
+  QPushButton* sign_in_ = nullptr;
+  QPushButton* sign_out_ = nullptr;
 };
 
 }  // namespace apscr::app

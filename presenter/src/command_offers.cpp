@@ -5,20 +5,21 @@
 namespace apscr::presenter {
 
 CommandOffers commandOffers(const std::optional<core::RobotStatus>& state, bool fresh, bool link_up,
-                            bool reviewing, const std::string& origin) {
+                            const std::string& only_stop_why, const std::string& origin) {
   CommandOffers o;
+  const bool only_stop = !only_stop_why.empty();
   for (int i = 0; i < core::kCommandKindCount; ++i) {
     const auto kind = static_cast<core::CommandKind>(i);
     o.command[static_cast<std::size_t>(i)] =
-        reviewing ? widgets::model::CommandOffer{false, kReviewingWhy}
+        only_stop ? widgets::model::CommandOffer{false, only_stop_why}
                   : widgets::model::commandOffer(state, fresh, link_up, kind);
   }
   const widgets::model::TeleopView teleop =
       widgets::model::teleopView(state, fresh, link_up, origin);
   o.control_text = teleop.control_text;
   o.this_station_holds = teleop.this_station_holds;
-  if (reviewing) {
-    o.drive = {false, kReviewingWhy};
+  if (only_stop) {
+    o.drive = {false, only_stop_why};
   } else {
     // Control is taken by another station and released by the one holding it.
     if (teleop.this_station_holds) {

@@ -53,7 +53,8 @@ core::Expected<std::filesystem::path> writeConfirmationRecord(const std::filesys
                                                               const PreheatConfirmation& c) {
   nlohmann::json record{{"confirmation", "moving-forward"},
                         {"command_id", c.command_id},
-                        {"operator", c.station},
+                        {"operator", c.who},
+                        {"station", c.station},
                         {"origin", c.origin},
                         {"utc", utcText(c.utc_ns, "%Y-%m-%dT%H:%M:%S.", true) + "Z"},
                         {"held_s", seconds(c.held)}};

@@ -17,7 +17,7 @@ std::string EventLogEntry::timeText() const {
 }
 
 std::string EventLogEntry::plantText() const {
-  return alarm ? "this station's alarm journal" : "plant time " + plantSeconds(robot_ns);
+  return station ? "this station's journal" : "plant time " + plantSeconds(robot_ns);
 }
 
 void EventLog::add(const std::vector<core::RobotEvent>& events, const RobotClock& clock) {
@@ -36,6 +36,7 @@ void EventLog::addAlarms(const std::vector<AlarmJournalEntry>& entries) {
     e.kind = core::RobotEventKind::Fault;
     e.text = a.line();
     e.utc = a.utc;
+    e.station = true;
     e.alarm = true;
     e.priority = a.priority;
     entries_.push_front(std::move(e));
@@ -44,20 +45,34 @@ void EventLog::addAlarms(const std::vector<AlarmJournalEntry>& entries) {
   ++revision_;
 }
 
-void EventLog::setFilter(widgets::model::EventFilter filter, bool alarms_only) {
-  if (filter.kind == filter_.kind && filter.text == filter_.text && alarms_only == alarms_only_)
+void EventLog::addStation(const std::vector<StationJournalEntry>& entries) {
+  if (entries.empty()) return;
+  for (const StationJournalEntry& j : entries) {
+    EventLogEntry e;
+    e.kind = core::RobotEventKind::Command;
+    e.text = j.text;
+    e.utc = j.utc;
+    e.station = true;
+    entries_.push_front(std::move(e));
+  }
+  while (entries_.size() > capacity_) entries_.pop_back();
+  ++revision_;
+}
+
+void EventLog::setFilter(widgets::model::EventFilter filter, bool station_only) {
+  if (filter.kind == filter_.kind && filter.text == filter_.text && station_only == station_only_)
     return;
   filter_ = std::move(filter);
-  alarms_only_ = alarms_only;
+  station_only_ = station_only;
   ++revision_;
 }
 
 bool EventLog::shows(const EventLogEntry& e) const {
-  if (alarms_only_) {
+  if (station_only_) {
     widgets::model::EventFilter text_only{std::nullopt, filter_.text};
-    return e.alarm && widgets::model::eventMatches(text_only, e.kind, e.text);
+    return e.station && widgets::model::eventMatches(text_only, e.kind, e.text);
   }
-  if (e.alarm && filter_.kind) return false;  // a kind of the robot's events was asked for
+  if (e.station && filter_.kind) return false;  // a kind of the robot's events was asked for
   return widgets::model::eventMatches(filter_, e.kind, e.text);
 }
 

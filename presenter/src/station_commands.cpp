@@ -22,6 +22,7 @@ CommandPort CommandPort::of(link::StationLink& link) {
 StationCommands::StationCommands(CommandPort port) : port_(std::move(port)) {}
 
 void StationCommands::track(const SentCommand& s) {
+  sent_.push_back(s);
   const bool stop = s.command.kind == core::CommandKind::EmergencyStop;
   if (s.written.ok()) {
     tracker_.onSent(s.command, s.at);
@@ -86,6 +87,12 @@ bool StationCommands::refresh() {
   if (after == nullptr) return before != nullptr;
   return before == nullptr || after->command.command_id != before_id ||
          after->state != before_state;
+}
+
+std::vector<SentCommand> StationCommands::takeSent() {
+  std::vector<SentCommand> out;
+  out.swap(sent_);
+  return out;
 }
 
 std::vector<SentCommand> StationCommands::takeNotSent() {

@@ -35,12 +35,13 @@ std::int64_t StationPresenter::systemWallClock() {
       .count();
 }
 
-StationPresenter::StationPresenter(link::StationLink& link, WallClock wall)
+StationPresenter::StationPresenter(link::StationLink& link, WallClock wall, bool sign_in_required)
     : link_(link),
       clock_(link.clock()),
       started_(clock_.now()),
       wall_(std::move(wall)),
-      live_(link) {}
+      live_(link),
+      session_(sign_in_required, link.identity()) {}
 
 core::Status StationPresenter::openReview(const std::string& path) {
   auto opened = ReviewPlayback::open(path, clock_);
@@ -74,10 +75,12 @@ StationFrame StationPresenter::refresh() {
     robot_clock_.observe(f.live_state->value.stamp_ns, wall_() - age.count());
   }
   events_.add(link_.takeEvents(), robot_clock_);
+  events_.addStation(session_.takeJournal());
   if (review_ != nullptr) f.review = reviewBanner(*review_, f.shown);
   f.commands = commandOffers(f.shown.state ? std::optional(f.shown.state->value) : std::nullopt,
                              f.shown.fresh(), f.health.state == widgets::model::LinkState::Up,
-                             f.reviewing, link_.origin());
+                             f.reviewing ? std::string(kReviewingWhy) : session_.onlyStopWhy(),
+                             link_.origin());
   return f;
 }
 

@@ -672,6 +672,90 @@ std::uint64_t stateMessages(const std::string& file) {
   return 0;
 }
 
+// Who is at the desk: nobody signed in, only the emergency stop works (and nobody may
+// acknowledge an alarm); signed in by name, the commands are offered, and this station's
+// journal in the event log says who gave each.
+TEST(StationSignIn, NobodySignedInMayOnlyStopAndTheJournalNamesWhoGaveEachCommand) {
+  const link::LinkConfig config = test::isolatedLinkConfig("station-sign-in");
+  auto args = test::linkArgs(config);
+  args.insert(args.begin(), {"--sim", "--time-scale", "4"});
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  app::StationOptions options;
+  options.require_sign_in = true;
+  app::MainWindow window(config, options);
+  window.resize(1280, 800);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(waitFor([&] { return window.robotState().has_value(); }, 15000));
+  QTest::qWait(300);
+  QPushButton* start = ui<QPushButton>(window, "start");
+  EXPECT_FALSE(start->isEnabled());
+  EXPECT_EQ(start->toolTip().toStdString(), presenter::kSignedOutWhy);
+  EXPECT_TRUE(ui<QPushButton>(window, "emergency_stop")->isEnabled());
+  EXPECT_TRUE(ui<QLabel>(window, "operator")->text().startsWith("Nobody signed in"))
+      << ui<QLabel>(window, "operator")->text().toStdString();
+  QLineEdit* name = ui<QLineEdit>(window, "sign_in_name");
+  QTest::keyClicks(name, "   ");  // nothing but spaces: refused, nobody signed in
+  QTest::mouseClick(ui<QPushButton>(window, "sign_in"), Qt::LeftButton);
+  QTest::qWait(100);
+  EXPECT_FALSE(start->isEnabled());
+
+  name->setText(QString::fromUtf8("김철수"));
+  QTest::keyClick(name, Qt::Key_Return);
+  EXPECT_EQ(ui<QLabel>(window, "operator")->text(), QString::fromUtf8("Operator: 김철수"));
+  EXPECT_TRUE(ui<QPushButton>(window, "sign_out")->isVisible());
+  ASSERT_TRUE(waitFor([&] { return start->isEnabled(); }, 5000)) << start->toolTip().toStdString();
+  QTest::mouseClick(start, Qt::LeftButton);
+  ASSERT_TRUE(
+      waitFor([&] { return window.commands().latest()->state != CommandState::Pending; }, 3000));
+  const QString start_id = QString::fromStdString(window.commands().latest()->command.command_id);
+  const auto logged = [&](const QString& text) {
+    QListWidget* log = ui<QListWidget>(window, "event_log");
+    for (int i = 0; i < log->count(); ++i) {
+      if (log->item(i)->text().contains(text)) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(waitFor(
+      [&] {
+        return logged(QString::fromUtf8("COMMAND autonomous-mode (") + start_id +
+                      QString::fromUtf8(") by 김철수"));
+      },
+      2000));
+  EXPECT_TRUE(logged(QString::fromUtf8("김철수 signed in at ")));
+
+  // Signed out: nothing but the stop, and the stop still goes out.
+  QTest::mouseClick(ui<QPushButton>(window, "sign_out"), Qt::LeftButton);
+  QTest::qWait(100);
+  EXPECT_FALSE(ui<QPushButton>(window, "pause")->isEnabled());
+  EXPECT_EQ(ui<QPushButton>(window, "pause")->toolTip().toStdString(), presenter::kSignedOutWhy);
+  EXPECT_FALSE(ui<QPushButton>(window, "abort")->isEnabled());
+  QTest::mouseClick(ui<QPushButton>(window, "emergency_stop"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor(
+      [&] {
+        const auto* c = window.commands().latest();
+        return c->command.kind == core::CommandKind::EmergencyStop &&
+               c->state != CommandState::Pending;
+      },
+      3000));
+  EXPECT_NE(window.commands().latest()->state, CommandState::NotSent);
+  EXPECT_TRUE(waitFor([&] { return logged("by nobody signed in"); }, 2000));
+  // Its latched stop is an alarm nobody may acknowledge until someone signs in.
+  ASSERT_TRUE(
+      waitFor([&] { return window.alarms().find("fault:emergency-stop") != nullptr; }, 3000));
+  QTest::qWait(100);
+  EXPECT_FALSE(ui<QPushButton>(window, "acknowledge:fault:emergency-stop")->isEnabled());
+  QTest::keyClick(&window, Qt::Key_F4);
+  EXPECT_EQ(window.alarms().find("fault:emergency-stop")->state,
+            presenter::AlarmState::Unacknowledged);
+  name->setText("Lee");
+  QTest::mouseClick(ui<QPushButton>(window, "sign_in"), Qt::LeftButton);
+  QTest::keyClick(&window, Qt::Key_F4);
+  EXPECT_EQ(window.alarms().find("fault:emergency-stop")->state,
+            presenter::AlarmState::Acknowledged);
+  EXPECT_EQ(window.alarms().find("fault:emergency-stop")->acknowledged_by, "Lee");
+}
+
 TEST(StationRecording, TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByItself) {
   const link::LinkConfig config = test::isolatedLinkConfig("station-rec");
   auto args = test::linkArgs(config);

@@ -22,24 +22,24 @@ core::RobotStatus manualHeldBy(const std::string& holder) {
 TEST(CommandOffers, TheRobotsBlockersTheLinkAndTheStatesAgeDecide) {
   core::RobotStatus st;
   st.command_blockers[static_cast<std::size_t>(CommandKind::Resume)] = "nothing is paused";
-  const CommandOffers live = commandOffers(st, true, true, false, "me@1");
+  const CommandOffers live = commandOffers(st, true, true, "", "me@1");
   EXPECT_TRUE(live.of(CommandKind::AutonomousMode).enabled);
   EXPECT_FALSE(live.of(CommandKind::Resume).enabled);
   EXPECT_EQ(live.of(CommandKind::Resume).why, "nothing is paused");
   for (const auto& [fresh, up, why] : {std::tuple{true, false, "the link to the robot is down"},
                                        std::tuple{false, true, "the robot's state is stale"}}) {
-    const CommandOffers o = commandOffers(st, fresh, up, false, "me@1");
+    const CommandOffers o = commandOffers(st, fresh, up, "", "me@1");
     EXPECT_FALSE(o.of(CommandKind::AutonomousMode).enabled);
     EXPECT_EQ(o.of(CommandKind::AutonomousMode).why, why);
     EXPECT_TRUE(o.of(CommandKind::EmergencyStop).enabled) << "the stop is never disabled";
   }
-  EXPECT_EQ(commandOffers(std::nullopt, false, true, false, "me").of(CommandKind::Reset).why,
+  EXPECT_EQ(commandOffers(std::nullopt, false, true, "", "me").of(CommandKind::Reset).why,
             "waiting for the robot's state");
 }
 
 TEST(CommandOffers, AReviewOffersNothingButTheEmergencyStop) {
   // A recorded state that would accept everything: still nothing goes to the live robot.
-  const CommandOffers o = commandOffers(manualHeldBy("me@1"), true, true, true, "me@1");
+  const CommandOffers o = commandOffers(manualHeldBy("me@1"), true, true, kReviewingWhy, "me@1");
   for (int i = 0; i < core::kCommandKindCount; ++i) {
     const auto kind = static_cast<CommandKind>(i);
     if (kind == CommandKind::EmergencyStop) {
@@ -53,12 +53,12 @@ TEST(CommandOffers, AReviewOffersNothingButTheEmergencyStop) {
 }
 
 TEST(CommandOffers, ControlIsTakenByAnotherStationAndDrivenAndReleasedByItsHolder) {
-  const CommandOffers mine = commandOffers(manualHeldBy("me@1"), true, true, false, "me@1");
+  const CommandOffers mine = commandOffers(manualHeldBy("me@1"), true, true, "", "me@1");
   EXPECT_TRUE(mine.this_station_holds);
   EXPECT_TRUE(mine.drive.enabled);
   EXPECT_TRUE(mine.of(CommandKind::ReleaseControl).enabled);
   EXPECT_FALSE(mine.of(CommandKind::TakeControl).enabled);
-  const CommandOffers theirs = commandOffers(manualHeldBy("other@2"), true, true, false, "me@1");
+  const CommandOffers theirs = commandOffers(manualHeldBy("other@2"), true, true, "", "me@1");
   EXPECT_FALSE(theirs.drive.enabled);
   EXPECT_FALSE(theirs.of(CommandKind::ReleaseControl).enabled);
   EXPECT_TRUE(theirs.of(CommandKind::TakeControl).enabled);
@@ -66,7 +66,7 @@ TEST(CommandOffers, ControlIsTakenByAnotherStationAndDrivenAndReleasedByItsHolde
   // A latched fault: the holder may not drive.
   core::RobotStatus faulted = manualHeldBy("me@1");
   faulted.faults.push_back({core::FaultCause::EmergencyStop, "pressed", 1});
-  EXPECT_FALSE(commandOffers(faulted, true, true, false, "me@1").drive.enabled);
+  EXPECT_FALSE(commandOffers(faulted, true, true, "", "me@1").drive.enabled);
 }
 
 class Driver : public ::testing::Test {

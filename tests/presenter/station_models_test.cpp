@@ -1,8 +1,10 @@
 // The station's small models without a display: the robot's clock offset, the event log on the
 // wall clock, the landmark inspector and the record of a Moving Forward after preheat.
+#include "apscr/presenter/command_offers.hpp"
 #include "apscr/presenter/confirmation_record.hpp"
 #include "apscr/presenter/event_log.hpp"
 #include "apscr/presenter/landmark_inspector.hpp"
+#include "apscr/presenter/operator_session.hpp"
 #include "apscr/presenter/robot_clock.hpp"
 #include "test_support.hpp"
 
@@ -124,7 +126,7 @@ TEST(EventLog, TheStationsAlarmJournalIsAmongTheRobotsEventsAndHasAFilterOfItsOw
   const EventLogEntry& alarm = log.entries()[0];
   EXPECT_TRUE(alarm.alarm);
   EXPECT_EQ(alarm.line(), "05:32:07.0  ALARM acknowledged by Kim: Fault latched: backfire");
-  EXPECT_EQ(alarm.plantText(), "this station's alarm journal");
+  EXPECT_EQ(alarm.plantText(), "this station's journal");
   log.setFilter({}, true);
   EXPECT_TRUE(log.shows(alarm));
   EXPECT_FALSE(log.shows(log.entries()[1])) << "the robot's event is not an alarm";
@@ -160,6 +162,42 @@ TEST(AlarmJournal, AppendsOneJsonLinePerChangeAndNamesAFileItCannotWrite) {
   EXPECT_NE(refused.message().find(dir.path().string()), std::string::npos) << refused.message();
 }
 
+TEST(OperatorSession, WhereSignInIsRequiredNobodySignedInMayOnlyStop) {
+  OperatorSession desk(true, "station-x@host");
+  EXPECT_FALSE(desk.signedIn());
+  EXPECT_EQ(desk.who(), "");
+  EXPECT_EQ(desk.onlyStopWhy(), kSignedOutWhy);
+  EXPECT_EQ(desk.signIn("   ", kWall).code(), core::ErrorCode::InvalidArgument);
+  EXPECT_FALSE(desk.signIn(std::string("Kim\x07"), kWall).ok()) << "a control character";
+  EXPECT_FALSE(desk.signIn(std::string("Kim \xc3"), kWall).ok()) << "cut-short UTF-8";
+  EXPECT_FALSE(desk.signIn(std::string(65, 'k'), kWall).ok());
+  EXPECT_FALSE(desk.signedIn()) << "a refused name signs nobody in";
+  ASSERT_TRUE(desk.signIn("  김철수 Kim ", kWall).ok());
+  EXPECT_EQ(desk.who(), "김철수 Kim") << "trimmed";
+  EXPECT_TRUE(desk.onlyStopWhy().empty());
+  EXPECT_EQ(desk.text(), "Operator: 김철수 Kim");
+  ASSERT_TRUE(desk.signIn("Lee", kWall + kS).ok()) << "the next shift";
+  EXPECT_FALSE(desk.signIn("", kWall + 2 * kS).ok());
+  EXPECT_EQ(desk.who(), "Lee") << "a refused sign-in leaves who was there";
+  desk.signOut(kWall + 3 * kS);
+  EXPECT_EQ(desk.who(), "");
+  std::vector<std::string> journal;
+  for (const auto& e : desk.takeJournal()) journal.push_back(e.text);
+  EXPECT_EQ(journal, (std::vector<std::string>{
+                         "김철수 Kim signed in at station-x@host", "김철수 Kim signed out",
+                         "Lee signed in at station-x@host", "Lee signed out"}));
+}
+
+TEST(OperatorSession, WhereItIsNotRequiredTheStationStandsForItsOperator) {
+  OperatorSession desk(false, "station-x@host");
+  EXPECT_EQ(desk.who(), "station-x@host");
+  EXPECT_TRUE(desk.onlyStopWhy().empty());
+  ASSERT_TRUE(desk.signIn("Kim", kWall).ok());
+  EXPECT_EQ(desk.who(), "Kim");
+  desk.signOut(kWall);
+  EXPECT_EQ(desk.who(), "station-x@host");
+}
+
 TEST(LandmarkInspector, SaysWhereTheMapHasALandmarkAndWhatTheFixMadeOfIt) {
   LandmarkInspector inspector;
   inspector.setLandmarks(
@@ -181,6 +219,7 @@ TEST(LandmarkInspector, SaysWhereTheMapHasALandmarkAndWhatTheFixMadeOfIt) {
 PreheatConfirmation confirmation() {
   PreheatConfirmation c;
   c.command_id = "station-x/17";
+  c.who = "김철수";  // signed in at the station
   c.station = "station-x@host";
   c.origin = "station-x";
   c.utc_ns = kWall + 250'000'000;
@@ -213,7 +252,8 @@ TEST(ConfirmationRecord, WritesWhoWhenTheTorchAndTheFrame) {
   const nlohmann::json j = readJson(*written);
   EXPECT_EQ(j["confirmation"], "moving-forward");
   EXPECT_EQ(j["command_id"], "station-x/17");
-  EXPECT_EQ(j["operator"], "station-x@host");
+  EXPECT_EQ(j["operator"], "김철수");
+  EXPECT_EQ(j["station"], "station-x@host");
   EXPECT_EQ(j["utc"], "2026-12-24T05:32:05.250Z");
   EXPECT_DOUBLE_EQ(j["held_s"].get<double>(), 2.1);
   EXPECT_EQ(j["robot_ns"], 42 * kS);

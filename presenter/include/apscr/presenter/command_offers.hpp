@@ -31,9 +31,16 @@ inline constexpr const char* kReviewingWhy =
     "Reviewing a recording: close the review to command the robot (the emergency stop still "
     "stops the live robot)";
 
-/// `state` is the one shown (a reviewed one while `reviewing`), `fresh` its age's verdict,
-/// `link_up` the live link's, `origin` what the robot calls this station.
+/// What a disabled command says while nobody is signed in at a station that requires it.
+inline constexpr const char* kSignedOutWhy =
+    "Nobody is signed in: sign in by name to command the robot (the emergency stop works "
+    "without)";
+
+/// `state` is the one shown (a reviewed one while reviewing), `fresh` its age's verdict,
+/// `link_up` the live link's, `origin` what the robot calls this station. `only_stop_why`:
+/// empty, or why nothing but the emergency stop is offered now (kReviewingWhy, kSignedOutWhy).
 [[nodiscard]] CommandOffers commandOffers(const std::optional<core::RobotStatus>& state, bool fresh,
-                                          bool link_up, bool reviewing, const std::string& origin);
+                                          bool link_up, const std::string& only_stop_why,
+                                          const std::string& origin);
 
 }  // namespace apscr::presenter

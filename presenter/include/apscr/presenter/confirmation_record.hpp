@@ -18,6 +18,7 @@ namespace apscr::presenter {
 /// and the camera frame it was given on.
 struct PreheatConfirmation {
   std::string command_id;
+  std::string who;      ///< the operator signed in (OperatorSession::who)
   std::string station;  ///< this station's identity on the link
   std::string origin;   ///< what the robot calls this station
   std::int64_t utc_ns = 0;

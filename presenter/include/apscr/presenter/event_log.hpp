@@ -2,6 +2,7 @@
 
 #include "apscr/core/robot_events.hpp"
 #include "apscr/presenter/alarms.hpp"
+#include "apscr/presenter/operator_session.hpp"
 #include "apscr/presenter/robot_clock.hpp"
 #include "apscr/widgets/model/event_filter.hpp"
 
@@ -20,8 +21,10 @@ struct EventLogEntry {
   std::string text;                 ///< the robot's ("fault: backfire (...)")
   std::int64_t robot_ns = 0;        ///< the robot's (plant's) clock
   std::optional<std::int64_t> utc;  ///< on this station's wall clock, once the offset is known
-  /// This station's alarm journal, not the robot's event (`kind` then means nothing).
-  bool alarm = false;
+  /// This station's journal (an alarm, a sign-in, a command given), not the robot's event
+  /// (`kind` then means nothing).
+  bool station = false;
+  bool alarm = false;                              ///< of the journal, an alarm's line
   AlarmPriority priority = AlarmPriority::Medium;  ///< an alarm's
   /// The time the operator reads: local time of day ("14:32:05.3"), or the plant seconds
   /// ("plant 12.3 s") while the robot's clock offset is not known yet.
@@ -43,9 +46,11 @@ class EventLog {
   void add(const std::vector<core::RobotEvent>& events, const RobotClock& clock);
   /// This station's alarm journal, each line where it happened among the robot's events.
   void addAlarms(const std::vector<AlarmJournalEntry>& entries);
-  /// Changes the revision when the filter changes. `alarms_only`: the alarm journal alone
-  /// (the kind is then not asked).
-  void setFilter(widgets::model::EventFilter filter, bool alarms_only = false);
+  /// This station's other journal lines: sign-ins, commands given and by whom.
+  void addStation(const std::vector<StationJournalEntry>& entries);
+  /// Changes the revision when the filter changes. `station_only`: this station's journal
+  /// alone (the kind is then not asked).
+  void setFilter(widgets::model::EventFilter filter, bool station_only = false);
   [[nodiscard]] const widgets::model::EventFilter& filter() const { return filter_; }
   /// Every entry kept, newest first.
   [[nodiscard]] const std::deque<EventLogEntry>& entries() const { return entries_; }
@@ -58,7 +63,7 @@ class EventLog {
   std::size_t capacity_;
   std::deque<EventLogEntry> entries_;
   widgets::model::EventFilter filter_;
-  bool alarms_only_ = false;
+  bool station_only_ = false;
   std::uint64_t revision_ = 0;
 };
 

@@ -62,6 +62,9 @@ class StationCommands {
 
   /// Window thread. The writes that failed since the last call, oldest first.
   [[nodiscard]] std::vector<SentCommand> takeNotSent();
+  /// Window thread. Every command tracked since the last call (written or not, the watch's
+  /// stops among them), oldest first: the journal says who gave each.
+  [[nodiscard]] std::vector<SentCommand> takeSent();
   /// Why the last emergency stop was not written, while no later stop was; empty otherwise.
   [[nodiscard]] const std::string& stopNotSent() const { return stop_not_sent_; }
   [[nodiscard]] const widgets::model::CommandTracker& tracker() const { return tracker_; }
@@ -76,6 +79,7 @@ class StationCommands {
   widgets::model::CommandTracker tracker_;
   widgets::model::SimFaultTracker sim_;
   std::vector<SentCommand> not_sent_;
+  std::vector<SentCommand> sent_;
   std::string stop_not_sent_;
 };
 

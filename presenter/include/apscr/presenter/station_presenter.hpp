@@ -7,6 +7,7 @@
 #include "apscr/presenter/command_offers.hpp"
 #include "apscr/presenter/event_log.hpp"
 #include "apscr/presenter/live_session.hpp"
+#include "apscr/presenter/operator_session.hpp"
 #include "apscr/presenter/review_playback.hpp"
 #include "apscr/presenter/robot_clock.hpp"
 #include "apscr/presenter/session_source.hpp"
@@ -61,7 +62,9 @@ class StationPresenter {
   /// `link` must outlive the presenter; its clock (this station's, which stamps every arrival)
   /// is the presenter's and the review playback's. `wall` times the robot's events (the
   /// robot's clock offset is learned against it).
-  explicit StationPresenter(link::StationLink& link, WallClock wall = systemWallClock);
+  /// `sign_in_required`: commands need an operator signed in (OperatorSession).
+  explicit StationPresenter(link::StationLink& link, WallClock wall = systemWallClock,
+                            bool sign_in_required = false);
 
   /// Shows a recording instead of the live robot. A file that cannot be opened is refused with
   /// the reason, and what was shown (the live robot, or the review before) stays.
@@ -80,6 +83,9 @@ class StationPresenter {
   /// The live robot's event log, timed on this station's wall clock.
   [[nodiscard]] EventLog& eventLog() { return events_; }
   [[nodiscard]] const EventLog& eventLog() const { return events_; }
+  /// Who is at the desk.
+  [[nodiscard]] OperatorSession& session() { return session_; }
+  [[nodiscard]] const OperatorSession& session() const { return session_; }
   /// This station's wall clock now (UTC ns).
   [[nodiscard]] std::int64_t wallNow() const { return wall_(); }
   /// The live robot's clock offset, as learned from its states.
@@ -94,6 +100,7 @@ class StationPresenter {
   std::unique_ptr<ReviewPlayback> review_;
   RobotClock robot_clock_;
   EventLog events_;
+  OperatorSession session_;
 };
 
 }  // namespace apscr::presenter
