@@ -51,6 +51,10 @@ AlarmPanel::AlarmPanel(QWidget* parent) : QWidget(parent) {
   top->addWidget(summary_, 1);
   top->addWidget(acknowledge_all_);
   layout->addLayout(top);
+  horn_ = new QLabel(this);
+  horn_->setObjectName("alarm_tones");
+  horn_->setWordWrap(true);
+  layout->addWidget(horn_);
   table_ = readOnlyTable(this, {"Priority", "Alarm", "State", "Raised", "Acknowledged", ""}, 1);
   table_->setObjectName("alarm_list");
   layout->addWidget(table_, 1);
@@ -92,8 +96,17 @@ void AlarmPanel::show(const presenter::AlarmBook& book, bool may_act) {
     const QString key = QString::fromStdString(a.condition.key);
     const bool active = a.state == presenter::AlarmState::Unacknowledged ||
                         a.state == presenter::AlarmState::Acknowledged;
+    const bool may_shelve = active && !a.condition.safety && !a.shelved_until;
+    const std::string signature = a.condition.key + "|" + (unacknowledged ? "a" : "") + "|" +
+                                  (may_shelve ? "s" : "") + "|" + (may_act ? "m" : "");
+    if (static_cast<std::size_t>(r) < row_actions_.size() &&
+        row_actions_[static_cast<std::size_t>(r)] == signature) {
+      continue;  // the same buttons: kept
+    }
+    if (static_cast<std::size_t>(r) >= row_actions_.size()) row_actions_.resize(r + 1);
+    row_actions_[static_cast<std::size_t>(r)] = signature;
     QWidget* actions = nullptr;
-    if (unacknowledged || (active && !a.condition.safety && !a.shelved_until)) {
+    if (unacknowledged || may_shelve) {
       actions = new QWidget(table_);
       auto* row = new QHBoxLayout(actions);
       row->setContentsMargins(2, 2, 2, 2);
@@ -105,7 +118,7 @@ void AlarmPanel::show(const presenter::AlarmBook& book, bool may_act) {
         connect(ack, &QPushButton::clicked, this, [this, key] { emit acknowledgeRequested(key); });
         row->addWidget(ack);
       }
-      if (active && !a.condition.safety && !a.shelved_until) {
+      if (may_shelve) {
         auto* shelve = new QPushButton("Shelve 10 min", actions);
         shelve->setObjectName("shelve:" + key);
         shelve->setEnabled(may_act);
@@ -116,9 +129,12 @@ void AlarmPanel::show(const presenter::AlarmBook& book, bool may_act) {
     }
     table_->setCellWidget(r, 5, actions);  // replaces (and deletes) the row's old buttons
   }
+  row_actions_.resize(alarms.size());
   table_->resizeColumnToContents(5);
   table_->resizeRowsToContents();
 }
+
+void AlarmPanel::setHornStatus(const QString& status) { horn_->setText("Alarm tones: " + status); }
 
 AlarmHorn::AlarmHorn(bool muted, QObject* parent)
     : QObject(parent), muted_(muted || std::getenv("APSCR_MUTE_ALARMS") != nullptr) {

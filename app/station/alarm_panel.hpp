@@ -8,6 +8,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <vector>
 
 class QAudioOutput;
 class QBuffer;
@@ -30,6 +32,8 @@ class AlarmPanel : public QWidget {
   /// Redraws when the book changed since the last call. `may_act`: someone is signed in (or
   /// need not be) to acknowledge and shelve; otherwise the buttons are disabled.
   void show(const presenter::AlarmBook& book, bool may_act);
+  /// What the alarm tones do here (AlarmHorn::status).
+  void setHornStatus(const QString& status);
 
  signals:
   void acknowledgeRequested(const QString& key);
@@ -42,6 +46,10 @@ class AlarmPanel : public QWidget {
   QTableWidget* table_ = nullptr;
   std::uint64_t shown_revision_ = ~0ULL;
   bool shown_may_act_ = false;
+  /// Each row's buttons as drawn ("key|ack|shelve|may act"): a row whose buttons did not
+  /// change keeps them, so a redraw between a press and its release does not lose the click.
+  std::vector<std::string> row_actions_;
+  QLabel* horn_ = nullptr;  ///< whether the tones sound here (muted, no device, ...)
 };
 
 /// The alarm tones: the pattern of the highest priority waiting for acknowledgement, looped

@@ -127,6 +127,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
   setCentralWidget(parts.central);
   buildDocks(parts);
   horn_ = new AlarmHorn(!options_.alarm_tones, this);
+  alarm_panel_->setHornStatus(horn_->status());
   buildMenuAndStatusBar();
   showDefaultLandmarks();
   connectCommandButtons();
@@ -1053,7 +1054,7 @@ void MainWindow::showAlarms(core::SteadyTime live_now) {
   }
   alarm_panel_->show(book, !presenter_->session().who().empty());
   horn_->sound(book.sounding());
-  const std::size_t waiting = book.unacknowledged();
+  const std::size_t waiting = book.unacknowledgedUnshelved();  // a shelved one does not flash
   const auto sounding = book.sounding();
   if (waiting > alarms_waiting_ && sounding == presenter::AlarmPriority::High) {
     alarm_dock_->show();  // a new high alarm: its list comes forward
@@ -1062,35 +1063,39 @@ void MainWindow::showAlarms(core::SteadyTime live_now) {
   alarms_waiting_ = waiting;
   std::size_t active = 0;
   for (const presenter::Alarm* a : book.list()) {
-    active += a->state == presenter::AlarmState::Acknowledged ? 1 : 0;
+    active += a->state != presenter::AlarmState::Cleared ? 1 : 0;
   }
-  if (waiting == 0 && active == 0) {
-    alarm_summary_->setVisible(false);
-    return;
-  }
-  alarm_summary_->setVisible(true);
+  alarm_summary_->setVisible(active > 0);
+  if (active == 0) return;
+  // Flashing twice a second while one waits; steady amber once all are acknowledged (or
+  // shelved). The style is set only when it changes.
+  const bool on =
+      waiting > 0 &&
+      (std::chrono::duration_cast<std::chrono::milliseconds>(live_now.time_since_epoch()).count() /
+       500) % 2 ==
+          0;
+  const int look = waiting == 0 ? 0 : on ? 1 : 2;
+  QString text;
   if (waiting > 0) {
-    // Flashing, twice a second, in the colour of the highest priority waiting.
-    const bool on =
-        (std::chrono::duration_cast<std::chrono::milliseconds>(live_now.time_since_epoch())
-             .count() /
-         500) %
-            2 ==
-        0;
     const std::string priority(
         presenter::alarmPriorityName(sounding.value_or(presenter::AlarmPriority::Low)));
-    alarm_summary_->setText(QString("▲ %1 ALARM%2 %3 · F4 acknowledges")
-                                .arg(waiting)
-                                .arg(waiting == 1 ? "" : "S")
-                                .arg(QString::fromStdString(priority)));
-    alarm_summary_->setStyleSheet(
-        on ? "QPushButton { background:#c40000; color:white; font-weight:bold; padding:2px 8px; }"
-           : "QPushButton { background:#5a0000; color:white; font-weight:bold; padding:2px 8px; }");
+    text = QString("▲ %1 ALARM%2 %3 · F4 acknowledges")
+               .arg(waiting)
+               .arg(waiting == 1 ? "" : "S")
+               .arg(QString::fromStdString(priority));
   } else {
-    alarm_summary_->setText(
-        QString("%1 alarm%2 active, acknowledged").arg(active).arg(active == 1 ? "" : "s"));
-    alarm_summary_->setStyleSheet(
-        "QPushButton { background:#ffd27f; color:black; padding:2px 8px; }");
+    text = QString("%1 alarm%2 active (acknowledged or shelved)")
+               .arg(active)
+               .arg(active == 1 ? "" : "s");
+  }
+  if (alarm_summary_->text() != text) alarm_summary_->setText(text);
+  if (look != alarm_look_) {
+    alarm_look_ = look;
+    static const char* const kLooks[] = {
+        "QPushButton { background:#ffd27f; color:black; padding:2px 8px; }",
+        "QPushButton { background:#c40000; color:white; font-weight:bold; padding:2px 8px; }",
+        "QPushButton { background:#5a0000; color:white; font-weight:bold; padding:2px 8px; }"};
+    alarm_summary_->setStyleSheet(kLooks[look]);
   }
 }
 
@@ -1384,24 +1389,44 @@ void MainWindow::refreshEventLog() {
   const presenter::EventLog& log = presenter_->eventLog();
   if (log.revision() == shown_log_revision_) return;
   shown_log_revision_ = log.revision();
-  // At most the log's 300 lines, and only when it changed: redrawn whole, newest first.
-  event_log_->setUpdatesEnabled(false);
-  event_log_->clear();
-  for (const presenter::EventLogEntry& e : log.entries()) {
-    auto* item = new QListWidgetItem(QString::fromStdString(e.line()), event_log_);
-    item->setToolTip(QString::fromStdString(e.plantText()));
+  const auto item = [&log](const presenter::EventLogEntry& e) {
+    auto* it = new QListWidgetItem(QString::fromStdString(e.line()));
+    it->setToolTip(QString::fromStdString(e.plantText()));
     if (e.alarm) {
-      QFont bold = item->font();
+      QFont bold = it->font();
       bold.setBold(e.priority == presenter::AlarmPriority::High);
-      item->setFont(bold);
-      item->setForeground(e.priority == presenter::AlarmPriority::Low ? QColor(140, 100, 0)
-                                                                      : QColor(170, 20, 20));
-    } else if (e.kind == core::RobotEventKind::Fault) {
-      item->setForeground(QColor(170, 20, 20));
+      it->setFont(bold);
+      it->setForeground(e.priority == presenter::AlarmPriority::Low ? QColor(140, 100, 0)
+                                                                    : QColor(170, 20, 20));
+    } else if (!e.station && e.kind == core::RobotEventKind::Fault) {
+      it->setForeground(QColor(170, 20, 20));
     }
-    item->setHidden(!log.shows(e));
+    return it;  // hidden (by the filter) once in the list: a list holds that, not the item
+  };
+  const std::size_t kept = log.entries().size();
+  if (log.filterRevision() != shown_log_filter_ ||
+      static_cast<std::size_t>(event_log_->count()) > kept) {
+    // Another filter: drawn whole (at most the log's 300 lines).
+    shown_log_filter_ = log.filterRevision();
+    event_log_->setUpdatesEnabled(false);
+    event_log_->clear();
+    for (const presenter::EventLogEntry& e : log.entries()) {
+      event_log_->addItem(item(e));
+      event_log_->item(event_log_->count() - 1)->setHidden(!log.shows(e));
+    }
+    event_log_->setUpdatesEnabled(true);
+  } else {
+    // Only the new lines, on top: the reader's place and selection stay.
+    const std::size_t fresh =
+        static_cast<std::size_t>(std::min<std::uint64_t>(log.added() - shown_log_added_, kept));
+    for (std::size_t i = fresh; i-- > 0;) {
+      event_log_->insertItem(0, item(log.entries()[i]));
+      event_log_->item(0)->setHidden(!log.shows(log.entries()[i]));
+    }
+    while (static_cast<std::size_t>(event_log_->count()) > kept)
+      delete event_log_->takeItem(event_log_->count() - 1);
   }
-  event_log_->setUpdatesEnabled(true);
+  shown_log_added_ = log.added();
 }
 
 void MainWindow::refreshCommands() { showCommands(commands_.refresh()); }

@@ -259,6 +259,7 @@ class MainWindow : public QMainWindow {
   AlarmHorn* horn_ = nullptr;
   QPushButton* alarm_summary_ = nullptr;  ///< the status bar's alarm line (raises the list)
   std::size_t alarms_waiting_ = 0;        ///< at the last refresh
+  int alarm_look_ = -1;                   ///< the alarm line's style: steady, flash on, off
   std::string alarm_journal_error_;       ///< the journal file's last failure, said once
   // The emergency stop watched on a thread of its own (X11; nullptr elsewhere). Destroyed
   // before link_, which it sends on.
@@ -282,6 +283,8 @@ class MainWindow : public QMainWindow {
   QListWidget* event_log_ = nullptr;
   QComboBox* event_kind_ = nullptr;
   std::uint64_t shown_log_revision_ = 0;  ///< the event log as drawn
+  std::uint64_t shown_log_added_ = 0;     ///< its entries drawn (EventLog::added)
+  std::uint64_t shown_log_filter_ = 0;    ///< with that filter (EventLog::filterRevision)
   QLineEdit* event_text_ = nullptr;
   [[nodiscard]] widgets::model::EventFilter logFilter() const;
   void filterEventLog();

@@ -100,8 +100,15 @@ void AlarmBook::update(const std::vector<AlarmCondition>& holding, core::SteadyT
         ++a.occurrences;
         a.condition.text = c.text;
         journal(a, "raised", utc);
-      } else if (a.condition.text != c.text) {
+      } else if (c.priority < a.condition.priority && a.state == AlarmState::Acknowledged) {
+        a.condition.text = c.text;  // worse than when acknowledged: it asks again
+        a.condition.priority = c.priority;
+        a.state = AlarmState::Unacknowledged;
+        ++a.occurrences;
+        journal(a, "raised", utc);
+      } else if (a.condition.text != c.text || a.condition.priority != c.priority) {
         a.condition.text = c.text;
+        a.condition.priority = c.priority;
         ++revision_;
       }
       continue;
@@ -123,7 +130,8 @@ void AlarmBook::update(const std::vector<AlarmCondition>& holding, core::SteadyT
     const bool active =
         a.state == AlarmState::Unacknowledged || a.state == AlarmState::Acknowledged;
     if (a.event || !active || held.count(key) != 0) continue;
-    const auto delay = a.condition.safety ? std::chrono::milliseconds(0) : a.condition.off_delay;
+    // A safety alarm is raised at once, but may wait out an off-delay (it stays raised).
+    const auto delay = a.condition.off_delay;
     if (delay.count() > 0) {
       const auto [pending, inserted] = clearing_.try_emplace(key, Pending{now});
       if (now - pending->second.since < delay) continue;
@@ -246,6 +254,13 @@ std::size_t AlarmBook::unacknowledged() const {
   return static_cast<std::size_t>(std::count_if(alarms_.begin(), alarms_.end(), [](const auto& p) {
     return p.second.state == AlarmState::Unacknowledged ||
            p.second.state == AlarmState::ClearedUnacknowledged;
+  }));
+}
+
+std::size_t AlarmBook::unacknowledgedUnshelved() const {
+  return static_cast<std::size_t>(std::count_if(alarms_.begin(), alarms_.end(), [](const auto& p) {
+    return !p.second.shelved_until && (p.second.state == AlarmState::Unacknowledged ||
+                                       p.second.state == AlarmState::ClearedUnacknowledged);
   }));
 }
 

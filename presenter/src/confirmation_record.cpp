@@ -2,8 +2,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <cstdio>
 #include <ctime>
+
+#include <cerrno>
 #include <fstream>
 #include <system_error>
 
@@ -81,22 +85,35 @@ core::Expected<std::filesystem::path> writeConfirmationRecord(const std::filesys
   file += ".json";
   std::filesystem::path tmp = base;
   tmp += ".json.tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text << '\n';
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      return core::Status(core::ErrorCode::Unavailable, "cannot write " + tmp.string());
-    }
+  // Written, synced, renamed into place and the folder synced: after a power loss the record
+  // is there whole, or not at all.
+  const std::string bytes = text + "\n";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return core::Status(core::ErrorCode::Unavailable, "cannot create " + tmp.string());
+  bool ok = true;
+  for (std::size_t done = 0; ok && done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    ok = n > 0;
+    if (ok) done += static_cast<std::size_t>(n);
   }
+  ok = ok && ::fsync(fd) == 0;
+  ok = ::close(fd) == 0 && ok;
   std::error_code ec;
+  if (!ok) {
+    std::filesystem::remove(tmp, ec);
+    return core::Status(core::ErrorCode::Unavailable, "cannot write " + tmp.string());
+  }
   std::filesystem::rename(tmp, file, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
     return core::Status(core::ErrorCode::Unavailable,
                         "cannot rename " + tmp.string() + " to " + file.string());
+  }
+  if (const int dir = ::open(base.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+      dir >= 0) {
+    (void)::fsync(dir);  // the rename itself on disk; a folder that cannot be synced still has it
+    ::close(dir);
   }
   return file;
 }

@@ -24,6 +24,7 @@ void EventLog::add(const std::vector<core::RobotEvent>& events, const RobotClock
   if (events.empty()) return;
   for (const core::RobotEvent& e : events) {
     entries_.push_front({e.kind, e.text, e.stamp_ns, clock.toWall(e.stamp_ns)});
+    ++added_;
   }
   while (entries_.size() > capacity_) entries_.pop_back();
   ++revision_;
@@ -40,6 +41,7 @@ void EventLog::addAlarms(const std::vector<AlarmJournalEntry>& entries) {
     e.alarm = true;
     e.priority = a.priority;
     entries_.push_front(std::move(e));
+    ++added_;
   }
   while (entries_.size() > capacity_) entries_.pop_back();
   ++revision_;
@@ -54,6 +56,7 @@ void EventLog::addStation(const std::vector<StationJournalEntry>& entries) {
     e.utc = j.utc;
     e.station = true;
     entries_.push_front(std::move(e));
+    ++added_;
   }
   while (entries_.size() > capacity_) entries_.pop_back();
   ++revision_;
@@ -65,6 +68,7 @@ void EventLog::setFilter(widgets::model::EventFilter filter, bool station_only) 
   filter_ = std::move(filter);
   station_only_ = station_only;
   ++revision_;
+  ++filter_revision_;
 }
 
 bool EventLog::shows(const EventLogEntry& e) const {

@@ -7,13 +7,26 @@ namespace apscr::presenter {
 
 void RobotClock::observe(std::int64_t robot_ns, std::int64_t wall_ns) {
   if (robot_ns < 0 || wall_ns < 0) return;
+  if (last_robot_ && robot_ns < *last_robot_ - kBackwards) {  // the robot's clock restarted
+    current_.reset();
+    previous_.reset();
+    bucket_start_.reset();
+  }
+  last_robot_ = robot_ns;
   const std::int64_t offset = wall_ns - robot_ns;
-  if (!offset_ || offset < *offset_ || offset - *offset_ > kRestartJump) offset_ = offset;
+  if (!bucket_start_ || wall_ns - *bucket_start_ >= kWindow || wall_ns < *bucket_start_) {
+    previous_ = current_;
+    current_.reset();
+    bucket_start_ = wall_ns;
+  }
+  if (!current_ || offset < *current_) current_ = offset;
 }
 
 std::optional<std::int64_t> RobotClock::toWall(std::int64_t robot_ns) const {
-  if (!offset_) return std::nullopt;
-  return robot_ns + *offset_;
+  std::optional<std::int64_t> offset = current_;
+  if (previous_ && (!offset || *previous_ < *offset)) offset = previous_;
+  if (!offset) return std::nullopt;
+  return robot_ns + *offset;
 }
 
 std::string localTimeOfDay(std::int64_t utc_ns, bool tenths) {

@@ -39,7 +39,8 @@ std::vector<AlarmCondition> StationAlarms::conditions(const StationFrame& frame)
   if (link == widgets::model::LinkState::Up) link_was_up_ = true;
   if (link == widgets::model::LinkState::Down && link_was_up_) {
     // A fixed text: the banner counts the seconds, the alarm need not redraw with them.
-    out.push_back({"link", "Link to the robot lost: no heartbeat", AlarmPriority::High, true});
+    out.push_back({"link", "Link to the robot lost: no heartbeat", AlarmPriority::High, true,
+                   milliseconds(0), milliseconds(3000)});
   }
   if (frame.reviewing || link != widgets::model::LinkState::Up) return out;
   const SessionFrame& s = frame.shown;
@@ -63,15 +64,18 @@ std::vector<AlarmCondition> StationAlarms::conditions(const StationFrame& frame)
         f.pixels.size() == static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height)) {
       const widgets::model::IrQuality q =
           widgets::model::irQuality(f.pixels.data(), f.width, f.height, f.fix ? &*f.fix : nullptr);
-      if (q.level == widgets::model::IrQualityLevel::Poor) {
-        ir_condition_ = AlarmCondition{"ir-quality:poor",     "Ceiling image poor: " + q.warning,
-                                       AlarmPriority::Medium, false,
-                                       milliseconds(2000),    milliseconds(5000)};
-      } else if (q.level == widgets::model::IrQualityLevel::Degraded) {
-        ir_condition_ =
-            AlarmCondition{"ir-quality:degraded", "Ceiling image degraded: " + q.warning,
-                           AlarmPriority::Low,    false,
-                           milliseconds(2000),    milliseconds(5000)};
+      // A fixed text per level: the measured figures change every frame and are the
+      // camera panel's strip's to show; the alarm would redraw at the camera's rate.
+      if (q.level != widgets::model::IrQualityLevel::Good) {
+        const bool poor = q.level == widgets::model::IrQualityLevel::Poor;
+        ir_condition_ = AlarmCondition{
+            "ir-quality",
+            poor ? "Ceiling image poor: landmarks may not be found (see the camera panel's strip)"
+                 : "Ceiling image degraded (see the camera panel's strip)",
+            poor ? AlarmPriority::Medium : AlarmPriority::Low,
+            false,
+            milliseconds(2000),
+            milliseconds(5000)};
       }
     }
   }

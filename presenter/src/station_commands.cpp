@@ -35,6 +35,14 @@ void StationCommands::track(const SentCommand& s) {
 }
 
 SentCommand StationCommands::send(core::CommandKind kind) {
+  // The watch's stops first: what this one's write says of the emergency stop is then the
+  // newest word, and the tracker's latest is the newest command.
+  std::vector<SentCommand> watched;
+  {
+    std::lock_guard lock(mutex_);
+    watched.swap(from_watch_);
+  }
+  for (const SentCommand& w : watched) track(w);
   SentCommand s;
   s.at = port_.clock->now();
   s.command = port_.send(kind, &s.written);
@@ -58,10 +66,12 @@ SentCommand StationCommands::injectSimFault(const std::string& fault, double dur
 }
 
 void StationCommands::sendStopNow() {
-  std::lock_guard lock(mutex_);
+  // Written before any lock of ours: the window's thread never holds the stop back. Its answer
+  // may then be taken before the stop is queued here; refresh keeps such answers a while.
   SentCommand s;
   s.at = port_.clock->now();
   s.command = port_.send(core::CommandKind::EmergencyStop, &s.written);
+  std::lock_guard lock(mutex_);
   from_watch_.push_back(std::move(s));
 }
 
@@ -78,15 +88,34 @@ bool StationCommands::refresh() {
   const std::string before_id = before != nullptr ? before->command.command_id : std::string();
   const auto before_state = before != nullptr ? before->state : widgets::model::CommandState{};
   for (const SentCommand& s : watched) track(s);
-  for (const core::CommandAck& ack : acks) {
-    if (!sim_.onAck(ack, now)) (void)tracker_.onAck(ack, now);
+  // Answers that named no command known yet (a watch's stop written, answered and taken
+  // before it was queued) are tried again for a while.
+  std::vector<Unmatched> keep;
+  for (Unmatched& u : unmatched_) {
+    if (sim_.onAck(u.ack, now) || tracker_.onAck(u.ack, now)) continue;
+    if (now - u.taken < kKeepUnmatched) keep.push_back(std::move(u));
   }
+  for (const core::CommandAck& ack : acks) {
+    if (sim_.onAck(ack, now) || tracker_.onAck(ack, now)) continue;
+    if (!known(ack.command_id)) keep.push_back({ack, now});
+  }
+  unmatched_ = std::move(keep);
   (void)sim_.expire(now);
   tracker_.expire(now);
   const widgets::model::TrackedCommand* after = tracker_.latest();
   if (after == nullptr) return before != nullptr;
   return before == nullptr || after->command.command_id != before_id ||
          after->state != before_state;
+}
+
+bool StationCommands::known(const std::string& id) const {
+  for (const auto& t : tracker_.commands()) {
+    if (t.command.command_id == id) return true;
+  }
+  for (const auto& r : sim_.requests()) {
+    if (r.request.command_id == id) return true;
+  }
+  return false;
 }
 
 std::vector<SentCommand> StationCommands::takeSent() {

@@ -115,11 +115,48 @@ TEST(AlarmBook, NonSafetyAlarmsWaitOutTheirDelaysSoAFlickerDoesNotChatter) {
   EXPECT_EQ(book.find("stream:pose")->state, AlarmState::Unacknowledged) << "2.5 s gone";
   book.update({}, t0 + 8100ms, kUtc);
   EXPECT_EQ(book.find("stream:pose")->state, AlarmState::ClearedUnacknowledged) << "3 s gone";
-  // A safety alarm has no delay, whatever its condition asks for.
+  // A safety alarm is raised at once, whatever on-delay its condition asks for; it may wait
+  // out an off-delay (the link's, on the edge of its threshold), staying raised meanwhile.
   AlarmCondition f = fault("backfire");
   f.on_delay = 5000ms;
   book.update({f}, t0 + 9s, kUtc);
   EXPECT_NE(book.find("fault:backfire"), nullptr);
+  AlarmCondition link{"link", "Link lost", AlarmPriority::High, true, 0ms, 3000ms};
+  book.update({f, link}, t0 + 10s, kUtc);
+  ASSERT_NE(book.find("link"), nullptr);
+  book.update({f}, t0 + 11s, kUtc);
+  book.update({f, link}, t0 + 12s, kUtc);  // down again within 3 s: the same alarm, no chatter
+  book.update({f}, t0 + 13s, kUtc);
+  book.update({f}, t0 + 15500ms, kUtc);
+  EXPECT_EQ(book.find("link")->state, AlarmState::Unacknowledged);
+  EXPECT_EQ(book.find("link")->occurrences, 1u);
+  book.update({f}, t0 + 16100ms, kUtc);
+  EXPECT_EQ(book.find("link")->state, AlarmState::ClearedUnacknowledged);
+}
+
+TEST(AlarmBook, AnAcknowledgedAlarmThatGetsWorseAsksAgainAndShelvedOnesDoNotFlash) {
+  AlarmBook book;
+  const core::SteadyTime t0(100s);
+  AlarmCondition degraded{"ir-quality", "Ceiling image degraded", AlarmPriority::Low, false};
+  AlarmCondition poor{"ir-quality", "Ceiling image poor", AlarmPriority::Medium, false};
+  book.update({degraded}, t0, kUtc);
+  ASSERT_TRUE(book.acknowledge("ir-quality", "Kim", kUtc));
+  book.update({degraded}, t0 + 1s, kUtc);
+  EXPECT_EQ(book.find("ir-quality")->state, AlarmState::Acknowledged);
+  book.update({poor}, t0 + 2s, kUtc);
+  EXPECT_EQ(book.find("ir-quality")->state, AlarmState::Unacknowledged) << "worse: asks again";
+  EXPECT_EQ(book.find("ir-quality")->condition.priority, AlarmPriority::Medium);
+  EXPECT_EQ(book.list().size(), 1u) << "one alarm, its priority following the image";
+  ASSERT_TRUE(book.acknowledge("ir-quality", "Kim", kUtc));
+  book.update({degraded}, t0 + 3s, kUtc);
+  EXPECT_EQ(book.find("ir-quality")->state, AlarmState::Acknowledged) << "better: no new ask";
+  EXPECT_EQ(book.find("ir-quality")->condition.priority, AlarmPriority::Low);
+  AlarmCondition camera{"stream:camera", "No camera", AlarmPriority::Medium, false};
+  book.update({degraded, camera}, t0 + 4s, kUtc);
+  EXPECT_EQ(book.unacknowledgedUnshelved(), 1u);
+  ASSERT_TRUE(book.shelve("stream:camera", "Kim", 10min, t0 + 4s, kUtc).ok());
+  EXPECT_EQ(book.unacknowledged(), 1u) << "still waits for acknowledgement";
+  EXPECT_EQ(book.unacknowledgedUnshelved(), 0u) << "but the status bar need not flash";
 }
 
 TEST(AlarmBook, ASafetyAlarmCannotBeShelvedAnotherIsSilencedForAWhile) {

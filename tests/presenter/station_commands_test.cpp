@@ -7,6 +7,7 @@
 #include <chrono>
 #include <deque>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -146,11 +147,52 @@ TEST(StationCommands, AStopFromTheWatchsThreadIsKnownBeforeItsAnswerIsTaken) {
   for (int i = 0; i < 50; ++i) (void)commands.refresh();
   presses.join();
   (void)commands.refresh();
-  std::size_t stops = 0;
-  for (const auto& c : commands.tracker().commands())
-    stops += c.command.kind == core::CommandKind::EmergencyStop ? 1 : 0;
-  EXPECT_EQ(stops, std::min<std::size_t>(201, 50)) << "the tracker keeps its last 50";
   EXPECT_EQ(link.sent().size(), 201u);
+  // The tracker keeps its last 50: exactly the last 50 written, each once.
+  std::set<std::string> kept;
+  for (const auto& c : commands.tracker().commands()) {
+    EXPECT_EQ(c.command.kind, core::CommandKind::EmergencyStop);
+    EXPECT_TRUE(kept.insert(c.command.command_id).second)
+        << "tracked twice: " << c.command.command_id;
+  }
+  std::set<std::string> last;
+  for (int seq = 152; seq <= 201; ++seq) last.insert("station#" + std::to_string(seq));
+  EXPECT_EQ(kept, last);
+}
+
+TEST(StationCommands, AnAnswerTakenBeforeItsStopIsQueuedIsKeptForItsStopAWhile) {
+  FakeLink link;
+  StationCommands commands(link.port());
+  // The watch's write can be answered and the answer taken before the stop is queued (the
+  // write holds no lock): an answer naming no command yet is kept...
+  link.answer("station#1", core::AckResult::Done);
+  EXPECT_FALSE(commands.refresh());
+  commands.sendStopNow();  // ...and finds its stop at the next refresh
+  EXPECT_TRUE(commands.refresh());
+  ASSERT_NE(commands.tracker().latest(), nullptr);
+  EXPECT_EQ(commands.tracker().latest()->state, CommandState::Done);
+  // ...but not for ever.
+  link.answer("station#2", core::AckResult::Done);
+  (void)commands.refresh();
+  link.clock.advance(2500ms);
+  (void)commands.refresh();
+  commands.sendStopNow();
+  (void)commands.refresh();
+  EXPECT_EQ(commands.tracker().latest()->command.command_id, "station#2");
+  EXPECT_EQ(commands.tracker().latest()->state, CommandState::Pending) << "its old answer went";
+}
+
+TEST(StationCommands, AStopFromTheWindowAfterAWatchedOneIsTheNewestWord) {
+  FakeLink link;
+  StationCommands commands(link.port());
+  link.failWrites(true);
+  commands.sendStopNow();  // the watch's stop fails...
+  link.failWrites(false);
+  (void)commands.send(core::CommandKind::EmergencyStop);  // ...then the window's goes out
+  EXPECT_TRUE(commands.stopNotSent().empty()) << "the later stop was written";
+  EXPECT_EQ(commands.tracker().latest()->command.command_id, "station#2");
+  (void)commands.refresh();
+  EXPECT_TRUE(commands.stopNotSent().empty());
 }
 
 TEST(StationCommands, ASimulatorRequestsAnswerGoesToItsOwnTracker) {

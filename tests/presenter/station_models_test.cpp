@@ -66,9 +66,25 @@ TEST(RobotClock, TheSmallestDelaySeenIsTheOffsetAndARestartOfTheRobotsClockStart
   clock.observe(-1, kWall);  // invalid: ignored
   clock.observe(13 * kS, -1);
   EXPECT_EQ(*clock.toWall(12 * kS), kWall + 12 * kS + 2'000'000);
+  // A state held back 2.5 s by an outage moves nothing.
+  clock.observe(14 * kS, kWall + 16 * kS + 500'000'000);
+  EXPECT_EQ(*clock.toWall(12 * kS), kWall + 12 * kS + 2'000'000);
   // The robot started again: its clock reads 1 s at the wall's +100 s.
   clock.observe(1 * kS, kWall + 100 * kS);
   EXPECT_EQ(*clock.toWall(2 * kS), kWall + 101 * kS);
+}
+
+TEST(RobotClock, AClockThatDriftsIsFollowedWithinAMinute) {
+  RobotClock clock;
+  // The robot's clock loses 10 ms a second against the station's: the offset grows.
+  for (int s = 0; s <= 120; ++s) {
+    const std::int64_t robot = static_cast<std::int64_t>(s) * (kS - 10'000'000);
+    clock.observe(robot, kWall + static_cast<std::int64_t>(s) * kS);
+  }
+  const std::int64_t robot_now = 120 * (kS - 10'000'000);
+  const std::int64_t error = *clock.toWall(robot_now) - (kWall + 120 * kS);
+  EXPECT_LE(error, 0) << "never later than the truth";
+  EXPECT_GT(error, -610'000'000) << "at most a minute's drift behind: " << error << " ns";
 }
 
 TEST(RobotClock, TimesOfDayAreTheStationsLocalTime) {
@@ -271,10 +287,12 @@ TEST(ConfirmationRecord, ANotANumberIsWrittenAsNullAndNothingIsMadeUpWithoutASta
   test::ScratchDir dir("apscr_confirmation_test");
   PreheatConfirmation c = confirmation();
   c.state->value.lpg_bar = std::numeric_limits<double>::quiet_NaN();
+  c.origin = std::string("station-\xff");  // not UTF-8: replaced, the file still valid JSON
   const auto written = writeConfirmationRecord(dir / "a", c);
   ASSERT_TRUE(written) << written.status().message();
   const nlohmann::json j = readJson(*written);  // parses: valid JSON
   EXPECT_TRUE(j["torch"]["lpg_bar"].is_null());
+  EXPECT_EQ(j["origin"], "station-\xef\xbf\xbd") << "U+FFFD for the byte";
   c.state.reset();
   c.frame.clear();
   const auto bare = writeConfirmationRecord(dir / "b", c);

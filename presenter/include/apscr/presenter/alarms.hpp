@@ -35,9 +35,10 @@ struct AlarmCondition {
   std::string key;   ///< stable: "fault:backfire", "link", "stream:pose", "ir-quality"
   std::string text;  ///< what the operator reads; may change while it holds
   AlarmPriority priority = AlarmPriority::Medium;
-  bool safety = false;  ///< a safety alarm: never shelved, never delayed
-  /// A non-safety condition must hold this long before it is an alarm, and be gone this long
-  /// before the alarm clears (so a flickering one does not chatter).
+  bool safety = false;  ///< a safety alarm: never shelved, never raised late
+  /// A non-safety condition must hold this long before it is an alarm (a safety one is raised
+  /// at once); any must be gone this long before its alarm clears (so a flickering one does
+  /// not chatter).
   std::chrono::milliseconds on_delay{0};
   std::chrono::milliseconds off_delay{0};
 };
@@ -103,6 +104,8 @@ class AlarmBook {
   /// The highest priority waiting for acknowledgement and not shelved: what sounds now.
   [[nodiscard]] std::optional<AlarmPriority> sounding() const;
   [[nodiscard]] std::size_t unacknowledged() const;
+  /// Of those, the ones not shelved: what the status bar flashes for.
+  [[nodiscard]] std::size_t unacknowledgedUnshelved() const;
   [[nodiscard]] const Alarm* find(const std::string& key) const;
   /// The journal since the last call, oldest first.
   [[nodiscard]] std::vector<AlarmJournalEntry> takeJournal();

@@ -58,6 +58,11 @@ class EventLog {
   [[nodiscard]] bool shows(const EventLogEntry& e) const;
   /// Counts every change of what the log shows: a view redraws when it moved.
   [[nodiscard]] std::uint64_t revision() const { return revision_; }
+  /// Every entry ever added (the newest `added() - before` are entries()'s first, up to its
+  /// size): a view inserts only those, and keeps its reader's place.
+  [[nodiscard]] std::uint64_t added() const { return added_; }
+  /// Counts the changes of the filter: a view redraws whole when it moved.
+  [[nodiscard]] std::uint64_t filterRevision() const { return filter_revision_; }
 
  private:
   std::size_t capacity_;
@@ -65,6 +70,8 @@ class EventLog {
   widgets::model::EventFilter filter_;
   bool station_only_ = false;
   std::uint64_t revision_ = 0;
+  std::uint64_t added_ = 0;
+  std::uint64_t filter_revision_ = 0;
 };
 
 }  // namespace apscr::presenter

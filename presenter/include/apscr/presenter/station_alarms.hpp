@@ -12,19 +12,16 @@
 
 namespace apscr::presenter {
 
-/// The station's alarms, from what each refresh knows (robot_link/README.md and
-/// docs/operator_guide.md list them):
-///
-/// | alarm | priority | safety | raised when |
-/// |---|---|---|---|
-/// | `fault:<cause>` | high | yes | the live robot reports the fault latched |
-/// | `link` | high | yes | the link went down after the robot was heard |
-/// | `command:<id>` | medium (the emergency stop: high, safety) | no | a command the operator gave
-/// was refused, not answered, or not sent | | `stream:<name>` | medium | no | the live pose, state,
-/// fix or camera stream is stale while the link is up (1 s on, 3 s off) | | `ir-quality:poor`,
-/// `ir-quality:degraded` | medium, low | no | the ceiling camera's image degrades detection (2 s
-/// on, 5 s off) |
-///
+/// The station's alarms, from what each refresh knows (docs/operator_guide.md, "Alarms"):
+/// - `fault:<cause>`: high, safety; the live robot reports the fault latched.
+/// - `link`: high, safety; the link went down after the robot was heard (3 s off-delay, so a
+///   link on the edge of its threshold does not chatter).
+/// - `command:<id>`: medium (the emergency stop's: high, safety); a command the operator gave
+///   was refused, not answered, or not sent. A one-off: it goes with its acknowledgement.
+/// - `stream:<name>`: medium; the live pose, state, fix or camera is stale while the link is
+///   up (1 s on, 3 s off).
+/// - `ir-quality`: low while the ceiling image is degraded, medium while poor (2 s on, 5 s
+///   off); one alarm whose priority follows the image.
 /// While a recording is reviewed, the live robot's faults, link and commands still alarm; the
 /// streams and the image are the review's, so they do not.
 class StationAlarms {

@@ -6,6 +6,7 @@
 #include "apscr/widgets/model/command_tracker.hpp"
 #include "apscr/widgets/model/sim_control.hpp"
 
+#include <chrono>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -52,12 +53,12 @@ class StationCommands {
   SentCommand send(core::CommandKind kind);
   /// Window thread. A request to the plant simulator, followed by simFaults().
   SentCommand injectSimFault(const std::string& fault, double duration_s);
-  /// Any thread (the emergency stop's watch): writes the stop now, before anything else; the
-  /// tracker learns of it at the next refresh.
+  /// Any thread (the emergency stop's watch): writes the stop now, before taking any lock of
+  /// this object's; the tracker learns of it at the next refresh (or the next send).
   void sendStopNow();
   /// Window thread, each refresh: the stops written from other threads, then the robot's
-  /// answers (taken together, so an answer is never taken before its command is known), then
-  /// the overdue. True when the latest command's state changed.
+  /// answers (one that names no command known yet is kept kKeepUnmatched for it to turn up),
+  /// then the overdue. True when the latest command's state changed.
   bool refresh();
 
   /// Window thread. The writes that failed since the last call, oldest first.
@@ -72,6 +73,14 @@ class StationCommands {
 
  private:
   void track(const SentCommand& s);  ///< window thread
+  [[nodiscard]] bool known(const std::string& command_id) const;
+
+  /// How long an answer naming no known command is kept for its command to turn up.
+  static constexpr std::chrono::seconds kKeepUnmatched{2};
+  struct Unmatched {
+    core::CommandAck ack;
+    core::SteadyTime taken;
+  };
 
   CommandPort port_;
   std::mutex mutex_;                     ///< guards from_watch_, and the acks taken with it
@@ -80,6 +89,7 @@ class StationCommands {
   widgets::model::SimFaultTracker sim_;
   std::vector<SentCommand> not_sent_;
   std::vector<SentCommand> sent_;
+  std::vector<Unmatched> unmatched_;
   std::string stop_not_sent_;
 };
 
