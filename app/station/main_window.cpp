@@ -901,8 +901,10 @@ void MainWindow::showReview() {
   timeline_->setPosition(review->position());
   review_play_->setText(review->playing() ? "❚❚ Pause" : "▶ Play");
   const std::string name = std::filesystem::path(review->path()).filename().string();
-  QString text = QString("Reviewing %1 · %2%3")
+  // Where in the recording, as its local time of day (log times are UTC) and its seconds.
+  QString text = QString("Reviewing %1 · %2 · %3%4")
                      .arg(QString::fromStdString(name))
+                     .arg(QString::fromStdString(presenter::localTimeOfDay(review->position())))
                      .arg(QString::fromStdString(review->positionText()))
                      .arg(review->playing() ? "" : " · paused");
   if (review->indexFailed()) {
@@ -1363,7 +1365,7 @@ void MainWindow::refreshFix(const presenter::SessionFrame& shown) {
 
 void MainWindow::refreshPlots(const presenter::SessionFrame& shown) {
   if (const presenter::ReviewPlayback* review = presenter_->review()) {
-    plots_panel_->showUpTo(static_cast<double>(review->position()) / 1e9);
+    plots_panel_->showUpTo(static_cast<double>(review->position()) / 1e9, 0.0);  // log times: UTC
     return;
   }
   // Live: each new sample once, on the station's clock.
@@ -1382,7 +1384,9 @@ void MainWindow::refreshPlots(const presenter::SessionFrame& shown) {
     plotted_fix_ = fix->received;
     plots_panel_->addFix(fix->value, secs(plotted_fix_));
   }
-  plots_panel_->showUpTo(secs(shown.now));
+  // The station's steady clock against its wall clock: the times of day under the plots.
+  const double wall_s = static_cast<double>(presenter_->wallNow()) / 1e9;
+  plots_panel_->showUpTo(secs(shown.now), wall_s - secs(shown.now));
 }
 
 void MainWindow::refreshEventLog() {

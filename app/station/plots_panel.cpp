@@ -85,8 +85,9 @@ void PlotsPanel::clear() {
   for (auto& s : series_) s.clear();
 }
 
-void PlotsPanel::showUpTo(double t_s, double span_s) {
+void PlotsPanel::showUpTo(double t_s, double utc_offset_s, double span_s) {
   for (widgets::PlotWidget* p : plots_) p->setWindow(t_s - span_s, t_s);
+  for (widgets::PlotWidget* p : plots_) p->setClock(utc_offset_s);
 }
 
 }  // namespace apscr::app

@@ -35,8 +35,9 @@ class PlotsPanel : public QWidget {
   /// A recording's values (replacing what was shown), `t_s` on the review clock.
   void setTrends(const std::vector<link::TrendSample>& trends);
   void clear();
-  /// Shows the `span_s` seconds up to `t_s` in every plot.
-  void showUpTo(double t_s, double span_s = 60.0);
+  /// Shows the `span_s` seconds up to `t_s` in every plot; `utc_offset_s` turns the series'
+  /// clock into UTC for the times of day under them.
+  void showUpTo(double t_s, double utc_offset_s, double span_s = 60.0);
 
   [[nodiscard]] const std::vector<widgets::PlotWidget*>& plots() const { return plots_; }
   /// The series, for tests: gap, drive command, drive speed, O2, O2 set, LPG, LPG set, sigma,

@@ -36,6 +36,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDateTime>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
@@ -280,6 +281,16 @@ TEST_F(StationWithRobot, StartThenReleaseMoveDrivesTheRobotAndTheMapFollows) {
       << "the speed plot is redrawn as the window moves";
   EXPECT_TRUE(plots->plots()[1]->headline().startsWith("Speed   command "))
       << plots->plots()[1]->headline().toStdString();
+  {
+    // Under each plot the window's ends on the local clock: a minute ago and now.
+    const auto [from, to] = plots->plots()[1]->timeLabels();
+    const QTime end = QTime::fromString(to, "HH:mm:ss");
+    ASSERT_TRUE(end.isValid()) << to.toStdString();
+    const int apart = std::abs(end.secsTo(QTime::currentTime()));
+    EXPECT_LT(std::min(apart, 86400 - apart), 3) << to.toStdString();
+    const int span = QTime::fromString(from, "HH:mm:ss").secsTo(end);
+    EXPECT_EQ((span + 86400) % 86400, 60) << from.toStdString() << " - " << to.toStdString();
+  }
   ui<QDockWidget>(*window_, "camera_dock")->raise();
   EXPECT_TRUE(ui<QLabel>(*window_, "procedure")->text().contains("MovingNextCuttingPosition"))
       << ui<QLabel>(*window_, "procedure")->text().toStdString();
@@ -878,6 +889,11 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
       << ui<QLabel>(window, "review")->text().toStdString();
   EXPECT_TRUE(ui<QLabel>(window, "review")->text().startsWith("Reviewing apscr_review_"))
       << ui<QLabel>(window, "review")->text().toStdString();
+  EXPECT_TRUE(ui<QLabel>(window, "review")
+                  ->text()
+                  .contains(QRegularExpression(" · \\d\\d:\\d\\d:\\d\\d\\.\\d · \\d+\\.\\d s / ")))
+      << "its local time of day and its seconds: "
+      << ui<QLabel>(window, "review")->text().toStdString();
   // The banner is the recording's: its robot, its time of day, its own link then; the live
   // link (no robot here) second, still shown.
   const QString banner = ui<QLabel>(window, "link")->text();
@@ -965,6 +981,11 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   QTest::qWait(100);
   EXPECT_NEAR(ui<app::PlotsPanel>(window, "plots_panel")->plots()[0]->windowEnd(),
               static_cast<double>(bar->position()) / 1e9, 1e-6);
+  EXPECT_EQ(ui<app::PlotsPanel>(window, "plots_panel")->plots()[0]->timeLabels().second,
+            QDateTime::fromMSecsSinceEpoch(bar->position() / 1'000'000)
+                .toLocalTime()
+                .toString("HH:mm:ss"))
+      << "the recording's own time of day";
   // The camera and sensor panels show the recording at the position.
   QTest::qWait(100);
   EXPECT_FALSE(ui<widgets::CameraView>(window, "camera_view")->frame().isNull());

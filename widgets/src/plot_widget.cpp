@@ -1,5 +1,6 @@
 #include "apscr/widgets/plot_widget.hpp"
 
+#include <QDateTime>
 #include <QPainter>
 #include <QPainterPath>
 
@@ -22,6 +23,25 @@ void PlotWidget::setWindow(double t0, double t1) {
   update();
 }
 
+void PlotWidget::setClock(std::optional<double> utc_offset_s) {
+  if (utc_offset_s.has_value() != utc_offset_s_.has_value() ||
+      (utc_offset_s && std::abs(*utc_offset_s - *utc_offset_s_) >= 0.5)) {
+    utc_offset_s_ = utc_offset_s;  // a change under half a second would not show
+    update();
+  }
+}
+
+std::pair<QString, QString> PlotWidget::timeLabels() const {
+  if (!utc_offset_s_) return {};
+  const auto at = [this](double t) {
+    return QDateTime::fromMSecsSinceEpoch(
+               static_cast<qint64>(std::llround((t + *utc_offset_s_) * 1e3)))
+        .toLocalTime()
+        .toString("HH:mm:ss");
+  };
+  return {at(t0_), at(t1_)};
+}
+
 QString PlotWidget::headline() const {
   QString s = title_;
   for (const PlotLine& l : lines_) {
@@ -35,7 +55,14 @@ void PlotWidget::paintEvent(QPaintEvent*) {
   ++paints_;
   QPainter p(this);
   p.fillRect(rect(), QColor(24, 26, 32));
-  const QRect plot = rect().adjusted(46, 20, -6, -4);
+  const QRect plot = rect().adjusted(46, 20, -6, utc_offset_s_ ? -16 : -4);
+  if (utc_offset_s_) {  // the window's ends on the local clock, under the plot
+    const auto [from, to] = timeLabels();
+    p.setPen(QColor(160, 160, 160));
+    const QRect under(plot.left(), plot.bottom() + 2, plot.width(), 14);
+    p.drawText(under, Qt::AlignLeft | Qt::AlignVCenter, from);
+    p.drawText(under, Qt::AlignRight | Qt::AlignVCenter, to);
+  }
   p.setPen(QColor(220, 220, 220));
   p.drawText(rect().adjusted(6, 2, -6, 0), Qt::AlignLeft | Qt::AlignTop, headline());
   if (plot.width() < 10 || plot.height() < 10) return;

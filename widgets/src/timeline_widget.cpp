@@ -1,5 +1,6 @@
 #include "apscr/widgets/timeline_widget.hpp"
 
+#include <QDateTime>
 #include <QHelpEvent>
 #include <QMouseEvent>
 #include <QPainter>
@@ -97,10 +98,13 @@ bool TimelineWidget::event(QEvent* event) {
     if (nearest != nullptr) {
       QToolTip::showText(help->globalPos(), QString::fromStdString(nearest->text), this);
     } else {
-      QToolTip::showText(help->globalPos(),
-                         QString::fromStdString(timeline_.positionText(
-                             timeline_.timeAt(fractionAtX(help->pos().x())))),
-                         this);
+      // The time under the pointer: its local time of day (log times are UTC) and its seconds.
+      const std::int64_t t = timeline_.timeAt(fractionAtX(help->pos().x()));
+      QToolTip::showText(
+          help->globalPos(),
+          QDateTime::fromMSecsSinceEpoch(t / 1'000'000).toLocalTime().toString("HH:mm:ss.z") +
+              " · " + QString::fromStdString(timeline_.positionText(t)),
+          this);
     }
     return true;
   }

@@ -31,6 +31,11 @@ class PlotWidget : public QWidget {
   void setLines(std::vector<PlotLine> lines);
   /// The time window shown, seconds on the series' clock; repaints.
   void setWindow(double t0, double t1);
+  /// Times of day under the plot: the series' clock plus `utc_offset_s` is UTC (seconds), shown
+  /// as local time at the window's two ends; nullopt: none.
+  void setClock(std::optional<double> utc_offset_s);
+  /// The window's ends as local times of day ("14:32:05", "14:33:05"); empty without a clock.
+  [[nodiscard]] std::pair<QString, QString> timeLabels() const;
   /// A value the y range always includes (0 for speeds), or none.
   void setAnchor(std::optional<double> anchor) { anchor_ = anchor; }
   [[nodiscard]] double windowStart() const { return t0_; }
@@ -49,6 +54,7 @@ class PlotWidget : public QWidget {
   QString unit_;
   double min_span_;
   std::optional<double> anchor_;
+  std::optional<double> utc_offset_s_;
   std::vector<PlotLine> lines_;
   double t0_ = 0.0;
   double t1_ = 1.0;
