@@ -20,6 +20,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <random>
 #include <set>
@@ -594,6 +595,46 @@ TEST_F(RecordCli, TheForwardCameraPreviewComesAtHalfSizeWithDepth) {
 // messages of its range, a topic as JSON lines and chosen fields of it as CSV, each holding the
 // recorded values; a slice backwards or without its output, a field or topic that does not
 // exist, two outputs at once are refused by name.
+// An RFC 4180 reader (the test's own, so the export is checked against the standard, not
+// against itself): quoted cells with doubled quotes, commas and line breaks; CRLF or LF rows.
+std::vector<std::vector<std::string>> readCsv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> row;
+  std::string cell;
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c != '"') {
+        cell += c;
+      } else if (i + 1 < text.size() && text[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else {
+        quoted = false;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      row.push_back(std::move(cell));
+      cell.clear();
+    } else if (c == '\n' || (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n')) {
+      if (c == '\r') ++i;
+      row.push_back(std::move(cell));
+      cell.clear();
+      rows.push_back(std::move(row));
+      row.clear();
+    } else {
+      cell += c;
+    }
+  }
+  if (!cell.empty() || !row.empty()) {
+    row.push_back(std::move(cell));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
 TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
   const fs::path file = dir_ / "session.mcap";
   const auto recorded = cli("record -o " + file.string() + " --duration 3" + link_);
@@ -817,6 +858,36 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
   EXPECT_EQ(all.lines[0].rfind("log_time_ns,", 0), 0U) << all.lines[0];
   EXPECT_NE(all.lines[0].find(",covariance.8,"), std::string::npos) << all.lines[0];
   EXPECT_NE(all.lines[0].find(",x_m,"), std::string::npos) << all.lines[0];
+  // Text with commas or quotes is quoted as RFC 4180 has it: the robot state's command
+  // blockers say "nothing runs to pause (mode idle, procedure not-started)". Read back by an
+  // RFC 4180 reader, each cell is the recorded text.
+  const std::vector<std::string> kinds{"pause",          "resume",       "abort",
+                                       "moving-forward", "release-move", "manual-mode"};
+  std::string fields = "stamp_ns";
+  for (const std::string& k : kinds) fields += ",command_blockers." + k;
+  const fs::path state_csv = dir_ / "state.csv";
+  const auto quoted = cli("export " + file.string() + " --csv apscr_robot_state --fields " +
+                          fields + " -o " + state_csv.string());
+  ASSERT_EQ(quoted.status, 0) << quoted.stderr_text;
+  std::ifstream state_in(state_csv, std::ios::binary);
+  const std::string state_text((std::istreambuf_iterator<char>(state_in)),
+                               std::istreambuf_iterator<char>());
+  const auto rows = readCsv(state_text);
+  const auto states = cli("export " + file.string() + " --jsonl apscr_robot_state -o -");
+  ASSERT_EQ(states.status, 0) << states.stderr_text;
+  ASSERT_EQ(rows.size(), states.lines.size() + 1) << "a header, then a row per state";
+  std::size_t with_comma = 0;
+  for (std::size_t i = 0; i < states.lines.size(); ++i) {
+    const json st = json::parse(states.lines[i]);
+    const std::vector<std::string>& row = rows[i + 1];
+    ASSERT_EQ(row.size(), kinds.size() + 1) << states.lines[i];
+    EXPECT_EQ(row[0], std::to_string(st["stamp_ns"].get<std::int64_t>()));
+    for (std::size_t k = 0; k < kinds.size(); ++k) {
+      EXPECT_EQ(row[k + 1], st["command_blockers"][kinds[k]].get<std::string>());
+      with_comma += row[k + 1].find(',') != std::string::npos ? 1 : 0;
+    }
+  }
+  EXPECT_GT(with_comma, 0U) << "no cell held a comma: the quoting went untested";
   // A field the topic does not have is refused by name with the ones it has; a file that was
   // there is left as it was, and no partial file beside it.
   const fs::path refused = dir_ / "refused.csv";
