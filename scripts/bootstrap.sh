@@ -32,6 +32,7 @@ packages=(
   libxtst-dev  # station_bench and the GUI tests click the e-stop through the X server (XTEST)
   nodejs  # runs the MCAP project's own reader on our recordings (tests/outside)
   desktop-file-utils  # tests/packaging: the station's desktop entry validated
+  dbus-daemon dbus-bin  # the GUI tests: a private session bus, whose screen lock signs out
 )
 
 missing=()

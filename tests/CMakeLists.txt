@@ -225,6 +225,14 @@ if(APSCR_BUILD_STATION)
     set_tests_properties(${case} PROPERTIES LABELS gui TIMEOUT 120
                          FAIL_REGULAR_EXPRESSION "Running 0 tests from 0 test suites")
   endforeach()
+  # The screen lock on a private session bus of its own (D-Bus's dbus-run-session).
+  add_test(NAME StationScreenLock.ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive
+           COMMAND dbus-run-session -- ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
+                   $<TARGET_FILE:station_gui_test>
+                   --gtest_filter=StationScreenLock.ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive)
+  set_tests_properties(StationScreenLock.ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive
+                       PROPERTIES LABELS gui TIMEOUT 120
+                       FAIL_REGULAR_EXPRESSION "Running 0 tests from 0 test suites")
 endif()
 
 # The install (programs, resources, the robot's systemd unit).

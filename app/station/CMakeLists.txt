@@ -1,11 +1,11 @@
-find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Multimedia)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Multimedia DBus)
 find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
 
 # The station's window as a library, so GUI tests drive the very window operators use.
 add_library(apscr_station_app STATIC alarm_panel.cpp alarm_panel.hpp calibration_window.cpp calibration_window.hpp gamepad.cpp gamepad.hpp
             camera_panel.cpp camera_panel.hpp estop_watch.cpp estop_watch.hpp main_window.cpp plots_panel.cpp plots_panel.hpp
             panel_table.cpp panel_table.hpp safety_panel.cpp safety_panel.hpp procedure_panel.cpp procedure_panel.hpp sim_panel.cpp
-            sim_panel.hpp torch_panel.cpp torch_panel.hpp main_window.hpp)
+            sim_panel.hpp torch_panel.cpp torch_panel.hpp main_window.hpp screen_lock.cpp screen_lock.hpp)
 apscr_target(apscr_station_app)
 set_target_properties(apscr_station_app PROPERTIES AUTOMOC ON)
 target_include_directories(apscr_station_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -16,7 +16,7 @@ if(NOT X11_Xi_FOUND)
   message(FATAL_ERROR "the station needs libXi (Debian: libxi-dev; scripts/bootstrap.sh installs it)")
 endif()
 target_link_libraries(apscr_station_app PUBLIC apscr::widgets apscr::robot_link apscr::presenter Qt5::Widgets
-                      PRIVATE apscr::localization apscr::behaviors Qt5::Multimedia SDL2::SDL2 X11::X11 X11::Xi)
+                      PRIVATE apscr::localization apscr::behaviors Qt5::Multimedia Qt5::DBus SDL2::SDL2 X11::X11 X11::Xi)
 
 # Clicks and keys through the X server's test extension, for the GUI tests and station_bench
 # (not part of the station).

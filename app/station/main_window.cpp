@@ -8,6 +8,7 @@
 #include "plots_panel.hpp"
 #include "procedure_panel.hpp"
 #include "safety_panel.hpp"
+#include "screen_lock.hpp"
 #include "sim_panel.hpp"
 #include "torch_panel.hpp"
 
@@ -228,6 +229,12 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   link_column->addLayout(operator_row);
   connect(sign_in_, &QPushButton::clicked, this, [this] { signIn(); });
   connect(sign_in_name_, &QLineEdit::returnPressed, this, [this] { signIn(); });
+  screen_lock_ = new ScreenLockWatch(this);
+  connect(screen_lock_, &ScreenLockWatch::locked, this, [this] {
+    holdDirection(0);
+    presenter_->session().signOut(presenter_->wallNow(), "the screen locked");
+    showSession();
+  });
   connect(sign_out_, &QPushButton::clicked, this, [this] {
     holdDirection(0);  // whoever drove lets go
     presenter_->session().signOut(presenter_->wallNow());
@@ -1007,9 +1014,11 @@ void MainWindow::signIn() {
 void MainWindow::showSession() {
   const presenter::OperatorSession& s = presenter_->session();
   operator_label_->setText(QString::fromStdString(s.text()));
-  operator_label_->setToolTip(s.who().empty() ? QString()
-                                              : "Commands and acknowledgements are given as " +
-                                                    QString::fromStdString(s.who()));
+  QString tip = s.who().empty() ? QString()
+                                : "Commands and acknowledgements are given as " +
+                                      QString::fromStdString(s.who());
+  if (!screen_lock_->watching()) tip += (tip.isEmpty() ? "" : "\n") + screen_lock_->why();
+  operator_label_->setToolTip(tip);
   operator_label_->setStyleSheet(s.who().empty() ? "QLabel { color:#b35900; font-weight:bold; }"
                                                  : "");
   sign_in_name_->setVisible(!s.signedIn());

@@ -47,6 +47,7 @@ class StationLink;
 namespace apscr::app {
 class AlarmHorn;
 class AlarmPanel;
+class ScreenLockWatch;
 class CalibrationWindow;
 class Gamepad;
 class CameraPanel;
@@ -154,6 +155,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const presenter::AlarmBook& alarms() const { return alarms_.book(); }
   /// What the alarm tone sounds now, muted or not.
   [[nodiscard]] const AlarmHorn& alarmHorn() const { return *horn_; }
+  /// Whether a locked screen signs the operator out here (a session bus to watch it on).
+  [[nodiscard]] const ScreenLockWatch& screenLock() const { return *screen_lock_; }
 
  protected:
   /// The arrow keys drive while held (whatever widget has focus); losing the window's focus
@@ -366,6 +369,7 @@ class MainWindow : public QMainWindow {
   QLineEdit* sign_in_name_ = nullptr;
   QPushButton* sign_in_ = nullptr;
   QPushButton* sign_out_ = nullptr;
+  ScreenLockWatch* screen_lock_ = nullptr;  ///< a locked screen signs the operator out
 };
 
 }  // namespace apscr::app

@@ -57,9 +57,9 @@ core::Status OperatorSession::signIn(const std::string& name, std::int64_t utc) 
   return {};
 }
 
-void OperatorSession::signOut(std::int64_t utc) {
+void OperatorSession::signOut(std::int64_t utc, const std::string& why) {
   if (!signedIn()) return;
-  journal_.push_back({utc, name_ + " signed out"});
+  journal_.push_back({utc, name_ + " signed out" + (why.empty() ? "" : " (" + why + ")")});
   name_.clear();
 }
 

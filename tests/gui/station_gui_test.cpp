@@ -22,6 +22,7 @@
 #include "plots_panel.hpp"
 #include "procedure_panel.hpp"
 #include "safety_panel.hpp"
+#include "screen_lock.hpp"
 #include "sim_panel.hpp"
 #include "test_support.hpp"
 #include "torch_panel.hpp"
@@ -60,6 +61,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -765,6 +767,58 @@ TEST(StationSignIn, NobodySignedInMayOnlyStopAndTheJournalNamesWhoGaveEachComman
   EXPECT_EQ(window.alarms().find("fault:emergency-stop")->state,
             presenter::AlarmState::Acknowledged);
   EXPECT_EQ(window.alarms().find("fault:emergency-stop")->acknowledged_by, "Lee");
+}
+
+// A locked screen signs the operator out, as the desktop's screensaver says on the session
+// bus (a private one: ctest runs this under dbus-run-session; the signal is dbus-send's).
+TEST(StationScreenLock, ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive) {
+  ASSERT_FALSE(qEnvironmentVariableIsEmpty("DBUS_SESSION_BUS_ADDRESS"))
+      << "run under dbus-run-session, as ctest does";
+  const link::LinkConfig config = test::isolatedLinkConfig("station-screen-lock");
+  auto args = test::linkArgs(config);
+  args.insert(args.begin(), {"--sim", "--time-scale", "4"});
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  app::StationOptions options;
+  options.require_sign_in = true;
+  options.operator_name = "Kim";
+  app::MainWindow window(config, options);
+  window.resize(1280, 800);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.screenLock().watching()) << window.screenLock().why().toStdString();
+  QPushButton* start = ui<QPushButton>(window, "start");
+  ASSERT_TRUE(waitFor([&] { return start->isEnabled(); }, 15000)) << "Kim signed in at start";
+  const auto signal = [](const char* path, const char* interface, bool active) {
+    const std::string command = std::string("dbus-send --session --type=signal ") + path + " " +
+                                interface + ".ActiveChanged boolean:" + (active ? "true" : "false");
+    return std::system(command.c_str());
+  };
+  const auto logged = [&](const QString& text) {
+    QListWidget* log = ui<QListWidget>(window, "event_log");
+    for (int i = 0; i < log->count(); ++i) {
+      if (log->item(i)->text().contains(text)) return true;
+    }
+    return false;
+  };
+  // The screensaver ends (the screen unlocked): nothing changes.
+  ASSERT_EQ(signal("/org/freedesktop/ScreenSaver", "org.freedesktop.ScreenSaver", false), 0);
+  QTest::qWait(300);
+  EXPECT_TRUE(start->isEnabled());
+  // It starts (the screen locked): Kim is signed out; only the stop works.
+  ASSERT_EQ(signal("/org/freedesktop/ScreenSaver", "org.freedesktop.ScreenSaver", true), 0);
+  ASSERT_TRUE(waitFor(
+      [&] { return ui<QLabel>(window, "operator")->text().startsWith("Nobody signed in"); }, 3000));
+  QTest::qWait(100);
+  EXPECT_FALSE(start->isEnabled());
+  EXPECT_TRUE(ui<QPushButton>(window, "emergency_stop")->isEnabled());
+  EXPECT_TRUE(waitFor([&] { return logged("Kim signed out (the screen locked)"); }, 2000));
+  // GNOME's screensaver says the same on its own interface.
+  ui<QLineEdit>(window, "sign_in_name")->setText("Lee");
+  QTest::mouseClick(ui<QPushButton>(window, "sign_in"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return start->isEnabled(); }, 3000));
+  ASSERT_EQ(signal("/org/gnome/ScreenSaver", "org.gnome.ScreenSaver", true), 0);
+  EXPECT_TRUE(waitFor([&] { return !start->isEnabled(); }, 3000));
+  EXPECT_TRUE(waitFor([&] { return logged("Lee signed out (the screen locked)"); }, 2000));
 }
 
 TEST(StationRecording, TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByItself) {

@@ -29,8 +29,8 @@ class OperatorSession {
   /// with what is wrong, for an empty name, one longer than kMaxName bytes, or one with a
   /// control character or invalid UTF-8; then whoever was signed in stays.
   [[nodiscard]] core::Status signIn(const std::string& name, std::int64_t utc);
-  /// Nobody at the desk now (also when the screen is locked).
-  void signOut(std::int64_t utc);
+  /// Nobody at the desk now; `why` goes in the journal ("the screen locked").
+  void signOut(std::int64_t utc, const std::string& why = {});
 
   [[nodiscard]] bool required() const { return required_; }
   [[nodiscard]] bool signedIn() const { return !name_.empty(); }

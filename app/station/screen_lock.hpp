@@ -1,0 +1,32 @@
+#pragma once
+// The desktop's screen lock, watched on the session bus (D-Bus): the screensaver's
+// ActiveChanged(true) of freedesktop.org (KDE, Xfce, ...) or GNOME. A station whose screen
+// locks signs its operator out: the emergency stop stays live, nothing else is offered.
+
+#include <QObject>
+#include <QString>
+
+namespace apscr::app {
+
+class ScreenLockWatch : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit ScreenLockWatch(QObject* parent = nullptr);
+  /// Whether the watch listens; when not, why ("no session bus: ...").
+  [[nodiscard]] bool watching() const { return watching_; }
+  [[nodiscard]] const QString& why() const { return why_; }
+
+ signals:
+  /// The screen locked.
+  void locked();
+
+ private slots:
+  void activeChanged(bool active);
+
+ private:
+  bool watching_ = false;
+  QString why_;
+};
+
+}  // namespace apscr::app
