@@ -111,7 +111,7 @@ apscr_test(station_commands_test LABEL unit SOURCES presenter/station_commands_t
 apscr_test(station_models_test LABEL unit SOURCES presenter/station_models_test.cpp
            LIBS apscr::presenter nlohmann_json::nlohmann_json)
 apscr_test(station_recording_test LABEL integration SOURCES presenter/station_recording_test.cpp
-           LIBS apscr::presenter)
+           LIBS apscr::presenter nlohmann_json::nlohmann_json)
 # The station's presenter, no display: a recording of the real onboard program reviewed on an
 # injected clock, and the live link and the review through one presenter.
 apscr_test(presenter_test LABEL integration TIMEOUT 120 SOURCES presenter/presenter_test.cpp

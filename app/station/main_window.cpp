@@ -1050,10 +1050,21 @@ void MainWindow::acknowledgeAlarm(const std::string& key) {
   refreshEventLog();
 }
 
+void MainWindow::noteInRecording(const std::string& json) {
+  const core::Status noted = recording_->note(json);
+  if (!noted.ok() && noted.message() != note_error_) {
+    statusBar()->showMessage(
+        "Journal not in the recording: " + QString::fromStdString(noted.message()), 15000);
+  }
+  note_error_ = noted.ok() ? std::string() : noted.message();
+}
+
 void MainWindow::showAlarms(core::SteadyTime live_now) {
   presenter::AlarmBook& book = alarms_.book();
   const std::vector<presenter::AlarmJournalEntry> journal = book.takeJournal();
   presenter_->eventLog().addAlarms(journal);
+  for (const presenter::AlarmJournalEntry& e : journal)
+    noteInRecording(presenter::alarmJournalJson(e, link_->identity()));
   if (!options_.recordings_dir.empty() && !journal.empty()) {
     const core::Status written = presenter::appendAlarmJournal(
         options_.recordings_dir / "alarms.jsonl", journal, link_->identity());
@@ -1231,6 +1242,8 @@ void MainWindow::onRefresh() {
   camera_panel_->show(shown.frame_sample, shown.fix, shown.preview, shown.now, landmarks_.ids());
   sensors_panel_->show(shown.sensor_health, shown.now);
   refreshCommands();
+  for (const presenter::StationJournalEntry& e : presenter_->takeJournal())
+    noteInRecording(presenter::stationJournalJson(e, link_->identity()));
   alarms_.refresh(frame, commands_.tracker(), presenter_->wallNow());
   showAlarms(frame.live_now);
   refreshEventLog();

@@ -240,6 +240,8 @@ class MainWindow : public QMainWindow {
   /// The alarms after a refresh or an acknowledgement: journal to the event log and the
   /// journal file, the list, the tone, the status bar's flashing line.
   void showAlarms(core::SteadyTime live_now);
+  /// A line of this station's journal into the recording running, if any.
+  void noteInRecording(const std::string& json);
   /// Acknowledges an alarm (an empty key: the first waiting), as this station's operator.
   void acknowledgeAlarm(const std::string& key);
   void showReview();
@@ -264,6 +266,7 @@ class MainWindow : public QMainWindow {
   std::size_t alarms_waiting_ = 0;        ///< at the last refresh
   int alarm_look_ = -1;                   ///< the alarm line's style: steady, flash on, off
   std::string alarm_journal_error_;       ///< the journal file's last failure, said once
+  std::string note_error_;                ///< the recording's last refusal of a note
   // The emergency stop watched on a thread of its own (X11; nullptr elsewhere). Destroyed
   // before link_, which it sends on.
   std::unique_ptr<EstopWatch> estop_watch_;

@@ -1,5 +1,7 @@
 #include "apscr/presenter/alarms.hpp"
 
+#include "apscr/presenter/robot_clock.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -39,29 +41,22 @@ std::string AlarmJournalEntry::line() const {
   return s + ": " + text;
 }
 
+std::string alarmJournalJson(const AlarmJournalEntry& e, const std::string& station) {
+  const nlohmann::json j{
+      {"utc", utcIsoText(e.utc)}, {"key", e.key},
+      {"what", e.what},           {"priority", std::string(alarmPriorityName(e.priority))},
+      {"text", e.text},           {"who", e.who},
+      {"station", station}};
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 core::Status appendAlarmJournal(const std::filesystem::path& file,
                                 const std::vector<AlarmJournalEntry>& entries,
                                 const std::string& station) {
   if (entries.empty()) return {};
   std::ofstream out(file, std::ios::app | std::ios::binary);
   if (!out) return {core::ErrorCode::Unavailable, "cannot open " + file.string()};
-  for (const AlarmJournalEntry& e : entries) {
-    const auto t = static_cast<std::time_t>(e.utc / 1'000'000'000);
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    char when[40];
-    const std::size_t n = std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", &tm);
-    char ms[8];
-    std::snprintf(ms, sizeof ms, ".%03dZ", static_cast<int>((e.utc / 1'000'000) % 1000));
-    const nlohmann::json j{{"utc", std::string(when, n) + ms},
-                           {"key", e.key},
-                           {"what", e.what},
-                           {"priority", std::string(alarmPriorityName(e.priority))},
-                           {"text", e.text},
-                           {"who", e.who},
-                           {"station", station}};
-    out << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
-  }
+  for (const AlarmJournalEntry& e : entries) out << alarmJournalJson(e, station) << '\n';
   out.flush();
   if (!out) return {core::ErrorCode::Unavailable, "cannot write " + file.string()};
   return {};

@@ -1,6 +1,9 @@
 #include "apscr/presenter/operator_session.hpp"
 
 #include "apscr/presenter/command_offers.hpp"
+#include "apscr/presenter/robot_clock.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <utility>
 
@@ -36,6 +39,12 @@ bool validUtf8WithoutControls(const std::string& s) {
 }
 
 }  // namespace
+
+std::string stationJournalJson(const StationJournalEntry& e, const std::string& station) {
+  const nlohmann::json j{
+      {"utc", utcIsoText(e.utc)}, {"what", "note"}, {"text", e.text}, {"station", station}};
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 core::Status OperatorSession::signIn(const std::string& name, std::int64_t utc) {
   const std::size_t first = name.find_first_not_of(" \t");

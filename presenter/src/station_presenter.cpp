@@ -75,7 +75,11 @@ StationFrame StationPresenter::refresh() {
     robot_clock_.observe(f.live_state->value.stamp_ns, wall_() - age.count());
   }
   events_.add(link_.takeEvents(), robot_clock_);
-  events_.addStation(session_.takeJournal());
+  {
+    std::vector<StationJournalEntry> lines = session_.takeJournal();
+    events_.addStation(lines);
+    journal_.insert(journal_.end(), lines.begin(), lines.end());
+  }
   if (review_ != nullptr) f.review = reviewBanner(*review_, f.shown);
   f.commands = commandOffers(f.shown.state ? std::optional(f.shown.state->value) : std::nullopt,
                              f.shown.fresh(), f.health.state == widgets::model::LinkState::Up,

@@ -159,4 +159,9 @@ std::string StationRecording::statusText() const {
   return text;
 }
 
+core::Status StationRecording::note(const std::string& json_object) {
+  if (recorder_ == nullptr) return {};
+  return recorder_->note(json_object);
+}
+
 }  // namespace apscr::presenter

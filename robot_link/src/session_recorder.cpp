@@ -1,5 +1,7 @@
 #include "apscr/link/session_recorder.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include "apscr/core/version.hpp"
 #include "apscr/recording/mcap_writer.hpp"
 #include "apscr_link.h"
@@ -64,6 +66,8 @@ struct SessionRecorder::Impl {
   int file_index = 0;
   recording::TimeNs file_started = 0;
   bool robot_named = false;           // this file has the "robot" metadata record
+  std::uint16_t journal_channel = 0;  // this file's /station/journal, once a note came
+  std::uint32_t journal_sequence = 0;
   detail::FoxgloveChannels foxglove;  // the channels derived for Foxglove's panels
 
   std::thread thread;
@@ -131,6 +135,7 @@ struct SessionRecorder::Impl {
     writer = std::move(*made);
     file_started = options.clock();
     robot_named = false;
+    journal_channel = 0;  // made in each file with its first note
     stats.files.push_back(writer->path());
     return {};
   }
@@ -279,6 +284,31 @@ Status SessionRecorder::stop() {
 }
 
 bool SessionRecorder::recording() const { return impl_->running.load(); }
+
+Status SessionRecorder::note(const std::string& json_object) {
+  const nlohmann::json parsed = nlohmann::json::parse(json_object, nullptr, false);
+  if (parsed.is_discarded() || !parsed.is_object())
+    return Status(ErrorCode::InvalidArgument, "a journal note is a JSON object");
+  std::lock_guard lock(impl_->mutex);
+  if (!impl_->writer || !impl_->running.load()) return Status(ErrorCode::Refused, "not recording");
+  if (impl_->journal_channel == 0) {
+    static const std::string kSchema =
+        R"({"$schema":"https://json-schema.org/draft/2020-12/schema","title":"APSCR station journal",)"
+        R"("type":"object","properties":{"utc":{"type":"string"},"what":{"type":"string"},)"
+        R"("text":{"type":"string"},"who":{"type":"string"},"key":{"type":"string"},)"
+        R"("priority":{"type":"string"},"station":{"type":"string"}},"required":["text"]})";
+    auto schema = impl_->writer->addSchema(kJournalSchema, "jsonschema", kSchema);
+    if (!schema) return schema.status();
+    auto channel = impl_->writer->addChannel(*schema, kJournalTopic, "json");
+    if (!channel) return channel.status();
+    impl_->journal_channel = *channel;
+  }
+  const std::string bytes = parsed.dump();
+  const recording::TimeNs now = impl_->options.clock();
+  return impl_->writer->write(
+      impl_->journal_channel, impl_->journal_sequence++, now, now,
+      std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
+}
 
 RecorderStats SessionRecorder::stats() const {
   std::lock_guard lock(impl_->mutex);

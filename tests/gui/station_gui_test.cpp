@@ -893,6 +893,23 @@ TEST(StationRecording, TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByIt
   const std::string cut = window.recordingFile();
   EXPECT_NE(cut, by_hand);
   EXPECT_GT(stateMessages(cut), 10u);
+  // This station's journal is in the cut's recording: the abort given, and by whom.
+  {
+    auto r = recording::McapReader::open(cut);
+    ASSERT_TRUE(r.ok()) << cut;
+    std::vector<std::string> notes;
+    ASSERT_TRUE(r->readAll([&](const recording::Channel& c, const recording::MessageView& m) {
+                   if (c.topic == link::SessionRecorder::kJournalTopic)
+                     notes.emplace_back(m.data.begin(), m.data.end());
+                   return true;
+                 }).ok());
+    EXPECT_TRUE(std::any_of(notes.begin(), notes.end(),
+                            [&](const std::string& n) {
+                              return n.find("COMMAND abort (") != std::string::npos &&
+                                     n.find(") by " + config.identity) != std::string::npos;
+                            }))
+        << notes.size() << " notes";
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -1,9 +1,12 @@
 // The station's recordings without a display: by hand, of every autonomous cut on an injected
 // clock, and the folder kept within its limits. Real recorders on an isolated loopback link.
 #include "apscr/presenter/station_recording.hpp"
+#include "apscr/link/session_recorder.hpp"
+#include "apscr/recording/mcap_reader.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <filesystem>
@@ -40,6 +43,47 @@ TEST_F(Recording, WithoutAFolderNothingStartsAndItSaysWhy) {
   EXPECT_NE(s.message().find("--recordings"), std::string::npos) << s.message();
   EXPECT_FALSE(rec.recording());
   EXPECT_EQ(rec.statusText(), "Not recording");
+}
+
+// This station's journal (an alarm acknowledged and by whom, a command given) goes into the
+// recording's own channel, JSON with its JSON Schema, read back as written.
+TEST_F(Recording, TheStationsJournalIsInTheRecordingAsJson) {
+  StationRecording rec(options(dir_.path()), numbered());
+  EXPECT_TRUE(rec.note(R"({"text":"before"})").ok()) << "nothing recorded, nothing refused";
+  ASSERT_TRUE(rec.start(false).ok()) << rec.error();
+  ASSERT_TRUE(rec.note(R"({"utc":"2026-12-24T05:32:05.250Z","what":"acknowledged","who":"Kim",)"
+                       R"("text":"Fault latched: backfire"})")
+                  .ok());
+  ASSERT_TRUE(rec.note(R"({"what":"note","text":"COMMAND reset (s#3) by Kim"})").ok());
+  const core::Status not_json = rec.note("COMMAND reset");
+  EXPECT_EQ(not_json.code(), core::ErrorCode::InvalidArgument) << not_json.message();
+  const std::string file = rec.file();
+  rec.stop();
+  auto reader = recording::McapReader::open(file);
+  ASSERT_TRUE(reader.ok()) << reader.status().message();
+  const recording::Channel* journal = nullptr;
+  for (const auto& [id, c] : reader->summary().channels) {
+    if (c.topic == link::SessionRecorder::kJournalTopic)
+      journal = &reader->summary().channels.at(id);
+  }
+  ASSERT_NE(journal, nullptr) << "no " << link::SessionRecorder::kJournalTopic << " channel";
+  EXPECT_EQ(journal->message_encoding, "json");
+  const recording::Schema& schema = reader->summary().schemas.at(journal->schema_id);
+  EXPECT_EQ(schema.name, link::SessionRecorder::kJournalSchema);
+  EXPECT_EQ(schema.encoding, "jsonschema");
+  EXPECT_TRUE(nlohmann::json::parse(schema.data).contains("properties"));
+  std::vector<nlohmann::json> notes;
+  ASSERT_TRUE(reader
+                  ->readAll([&](const recording::Channel& c, const recording::MessageView& m) {
+                    if (c.topic == link::SessionRecorder::kJournalTopic)
+                      notes.push_back(nlohmann::json::parse(m.data.begin(), m.data.end()));
+                    return true;
+                  })
+                  .ok());
+  ASSERT_EQ(notes.size(), 2U);
+  EXPECT_EQ(notes[0]["who"], "Kim");
+  EXPECT_EQ(notes[0]["text"], "Fault latched: backfire");
+  EXPECT_EQ(notes[1]["text"], "COMMAND reset (s#3) by Kim");
 }
 
 TEST_F(Recording, ByHandOneAtATimeAndTheFileIsComplete) {

@@ -68,6 +68,9 @@ struct AlarmJournalEntry {
   [[nodiscard]] std::string line() const;
 };
 
+/// One journal entry as the JSON object appendAlarmJournal writes a line of.
+[[nodiscard]] std::string alarmJournalJson(const AlarmJournalEntry& e, const std::string& station);
+
 /// Appends `entries` to a JSON-lines journal (the file made when missing), one object per
 /// line: "utc" (ISO 8601), "key", "what", "priority", "text", "who", "station". The reason,
 /// with the file, when it cannot be written.

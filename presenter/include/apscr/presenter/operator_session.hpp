@@ -14,6 +14,10 @@ struct StationJournalEntry {
   std::string text;  ///< "Kim signed in", "COMMAND reset (station#12) by Kim"
 };
 
+/// One station journal line as a JSON object ("utc", "what": "note", "text", "station").
+[[nodiscard]] std::string stationJournalJson(const StationJournalEntry& e,
+                                             const std::string& station);
+
 /// Who is at the desk: an operator signed in by name, or nobody. Where sign-in is required
 /// (apscr-station), nobody signed in means nothing but the emergency stop is offered; where
 /// it is not (a test, a bench), this station's identity on the link stands for its operator

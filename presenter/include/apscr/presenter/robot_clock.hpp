@@ -34,6 +34,9 @@ class RobotClock {
   std::optional<std::int64_t> previous_;      ///< in the bucket before
 };
 
+/// A UTC time as ISO 8601 with milliseconds: "2026-12-24T05:32:05.250Z".
+[[nodiscard]] std::string utcIsoText(std::int64_t utc_ns);
+
 /// A UTC time as this station's local time of day: "14:32:05.3" (tenths) or "14:32:05"
 /// (`tenths` false); the time zone is the process's (TZ, or the system's).
 [[nodiscard]] std::string localTimeOfDay(std::int64_t utc_ns, bool tenths = true);

@@ -83,6 +83,13 @@ class StationPresenter {
   /// The live robot's event log, timed on this station's wall clock.
   [[nodiscard]] EventLog& eventLog() { return events_; }
   [[nodiscard]] const EventLog& eventLog() const { return events_; }
+  /// This station's journal lines (sign-ins, commands given) since the last call, as the event
+  /// log got them: for the recording.
+  [[nodiscard]] std::vector<StationJournalEntry> takeJournal() {
+    std::vector<StationJournalEntry> out;
+    out.swap(journal_);
+    return out;
+  }
   /// Who is at the desk.
   [[nodiscard]] OperatorSession& session() { return session_; }
   [[nodiscard]] const OperatorSession& session() const { return session_; }
@@ -101,6 +108,7 @@ class StationPresenter {
   RobotClock robot_clock_;
   EventLog events_;
   OperatorSession session_;
+  std::vector<StationJournalEntry> journal_;
 };
 
 }  // namespace apscr::presenter

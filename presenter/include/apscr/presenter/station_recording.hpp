@@ -58,6 +58,9 @@ class StationRecording {
   void prune();
 
   [[nodiscard]] bool recording() const { return recorder_ != nullptr; }
+  /// A line of this station's journal into the recording (SessionRecorder::note); nothing
+  /// while not recording. The recorder's refusal, if any.
+  [[nodiscard]] core::Status note(const std::string& json_object);
   [[nodiscard]] bool automatic() const { return automatic_; }
   /// The file being recorded, or the last one finished (empty before any).
   [[nodiscard]] const std::string& file() const { return file_; }

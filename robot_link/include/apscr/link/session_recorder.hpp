@@ -72,6 +72,14 @@ class SessionRecorder {
   [[nodiscard]] core::Status stop();
   [[nodiscard]] bool recording() const;
   [[nodiscard]] RecorderStats stats() const;
+  /// A line of the station's own journal (an alarm raised or acknowledged and by whom, a
+  /// sign-in, a command given), a JSON object, into the file's "/station/journal" channel
+  /// (JSON, its JSON Schema as the channel's schema) at the recorder's log time. Refused when
+  /// not recording, or when `json_object` is not a JSON object.
+  [[nodiscard]] core::Status note(const std::string& json_object);
+  /// The journal channel's topic and its schema's name.
+  static constexpr const char* kJournalTopic = "/station/journal";
+  static constexpr const char* kJournalSchema = "apscr.StationJournal";
 
   /// The topics' OMG IDL (robot_link/idl/apscr_link.idl), the schema of every channel.
   [[nodiscard]] static const std::string& idlText();
