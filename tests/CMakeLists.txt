@@ -205,6 +205,8 @@ if(APSCR_BUILD_STATION)
   target_link_libraries(station_gui_test PRIVATE apscr::localization)
   find_package(SDL2 REQUIRED)
   target_link_libraries(station_gui_test PRIVATE SDL2::SDL2)  # a virtual gamepad
+  find_package(Qt5 5.15 REQUIRED COMPONENTS DBus)
+  target_link_libraries(station_gui_test PRIVATE Qt5::DBus)  # a screensaver of its own
   add_dependencies(station_gui_test apscr-onboard)
   foreach(case StationGui.ShowsTheLinkDownWithoutARobotAndStaysResponsive
                StationWithRobot.StartThenReleaseMoveDrivesTheRobotAndTheMapFollows

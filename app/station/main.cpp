@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-auto-record", no_auto_record, "do not record every autonomous cut by itself");
   bool no_sign_in = false;
   cli.add_option("--operator", station.operator_name,
-                 "sign this operator in at start (else the first command waits for a sign-in)");
+                 "sign this operator in at start (else only the emergency stop works until "
+                 "someone signs in)");
   cli.add_flag("--no-sign-in", no_sign_in,
                "commands need nobody signed in: the station's identity stands for its "
                "operator (a demonstration, a test bench)");

@@ -230,16 +230,8 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   connect(sign_in_, &QPushButton::clicked, this, [this] { signIn(); });
   connect(sign_in_name_, &QLineEdit::returnPressed, this, [this] { signIn(); });
   screen_lock_ = new ScreenLockWatch(this);
-  connect(screen_lock_, &ScreenLockWatch::locked, this, [this] {
-    holdDirection(0);
-    presenter_->session().signOut(presenter_->wallNow(), "the screen locked");
-    showSession();
-  });
-  connect(sign_out_, &QPushButton::clicked, this, [this] {
-    holdDirection(0);  // whoever drove lets go
-    presenter_->session().signOut(presenter_->wallNow());
-    showSession();
-  });
+  connect(screen_lock_, &ScreenLockWatch::locked, this, [this] { signOut("the screen locked"); });
+  connect(sign_out_, &QPushButton::clicked, this, [this] { signOut({}); });
   streams_label_ = new QLabel("Streams: none yet", central);
   streams_label_->setObjectName("streams");
   streams_label_->setWordWrap(true);
@@ -703,8 +695,15 @@ void MainWindow::connectPanels() {
   connect(sim_panel_, &SimulatorPanel::injectRequested, this,
           [this](const QString& fault, double duration_s) {
             if (reviewing()) return;  // a review never reaches the robot
-            commands_.injectSimFault(fault.toStdString(),
-                                     duration_s);  // the panel says how it went
+            const std::string who = presenter_->session().who();
+            if (who.empty()) return;  // nobody signed in: the panel offers nothing
+            const presenter::SentCommand s =
+                commands_.injectSimFault(fault.toStdString(), duration_s);  // the panel says
+            presenter_->session().note(
+                "SIMULATOR " + fault.toStdString() + " for " +
+                    QString::number(duration_s).toStdString() + " s (" + s.command.command_id +
+                    ") by " + who + (s.written.ok() ? "" : ": not sent, " + s.written.message()),
+                presenter_->wallNow());
           });
   const auto set_view = [this](widgets::MapViewMode mode) {
     map_->setViewMode(mode);
@@ -1000,7 +999,18 @@ widgets::model::EventFilter MainWindow::logFilter() const {
   return f;
 }
 
+void MainWindow::signOut(const std::string& why) {
+  holdDirection(0);                               // whoever drove lets go
+  if (!presenter_->session().signedIn()) return;  // a flood of lock signals costs nothing
+  refreshCommands();  // the commands so far are journaled as the one leaving gave them
+  // Control held by this station is given up: nobody here could release it afterwards.
+  if (offers_.this_station_holds) (void)send(core::CommandKind::ReleaseControl);
+  presenter_->session().signOut(presenter_->wallNow(), why);
+  showSession();
+}
+
 void MainWindow::signIn() {
+  refreshCommands();  // the commands so far are journaled as the one before gave them
   const core::Status in =
       presenter_->session().signIn(sign_in_name_->text().toStdString(), presenter_->wallNow());
   if (!in.ok()) {
@@ -1167,8 +1177,12 @@ void MainWindow::aimEstopWatch() {
 }
 
 std::string MainWindow::send(core::CommandKind kind) {
-  // While reviewing only the emergency stop goes out (to the live robot).
-  if (reviewing() && kind != core::CommandKind::EmergencyStop) return {};
+  // While reviewing, or with nobody signed in where that is required, only the emergency stop
+  // goes out (the offers say so too; this is the last guard).
+  if (kind != core::CommandKind::EmergencyStop &&
+      (reviewing() || presenter_->session().who().empty())) {
+    return {};
+  }
   const presenter::SentCommand sent = commands_.send(kind);
   showCommands(true);
   return sent.written.ok() ? sent.command.command_id : std::string();
@@ -1502,7 +1516,7 @@ void MainWindow::refreshPanels(const presenter::StationFrame& frame, bool fresh,
   procedure_panel_->show(status, fresh);
   if (simulator_) {
     sim_panel_->show(commands_.simFaults(), frame.live_state ? frame.live_state->value.stamp_ns : 0,
-                     link_up && !frame.reviewing);
+                     link_up && !frame.reviewing && !presenter_->session().who().empty());
   }
 }
 

@@ -237,6 +237,8 @@ class MainWindow : public QMainWindow {
   /// Who is at the desk: the operator line, the sign-in field or the sign-out button.
   void showSession();
   void signIn();
+  /// Nobody at the desk: a held drive let go, control this station holds released.
+  void signOut(const std::string& why);
   /// The alarms after a refresh or an acknowledgement: journal to the event log and the
   /// journal file, the list, the tone, the status bar's flashing line.
   void showAlarms(core::SteadyTime live_now);

@@ -22,14 +22,18 @@ ScreenLockWatch::ScreenLockWatch(QObject* parent) : QObject(parent) {
     return;
   }
   // Any sender: the screensaver is whichever the desktop runs.
+  // From the screensaver's own name on the bus only (Qt filters on who owns it), so another
+  // client cannot sign the operator out by speaking for it.
   const struct {
+    const char* service;
     const char* path;
     const char* interface;
-  } sources[] = {{"/org/freedesktop/ScreenSaver", "org.freedesktop.ScreenSaver"},
-                 {"/ScreenSaver", "org.freedesktop.ScreenSaver"},
-                 {"/org/gnome/ScreenSaver", "org.gnome.ScreenSaver"}};
+  } sources[] = {{"org.freedesktop.ScreenSaver", "/org/freedesktop/ScreenSaver",
+                  "org.freedesktop.ScreenSaver"},
+                 {"org.freedesktop.ScreenSaver", "/ScreenSaver", "org.freedesktop.ScreenSaver"},
+                 {"org.gnome.ScreenSaver", "/org/gnome/ScreenSaver", "org.gnome.ScreenSaver"}};
   for (const auto& s : sources) {
-    watching_ |= bus.connect(QString(), s.path, s.interface, "ActiveChanged", this,
+    watching_ |= bus.connect(s.service, s.path, s.interface, "ActiveChanged", this,
                              SLOT(activeChanged(bool)));
   }
   if (!watching_) why_ = "the screensaver's signals cannot be watched on the session bus";

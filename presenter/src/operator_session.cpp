@@ -5,37 +5,61 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <utility>
 
 namespace apscr::presenter {
 namespace {
 
-// A name as an operator types it: printable, valid UTF-8 (Korean names among them).
-bool validUtf8WithoutControls(const std::string& s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (c < 0x20 || c == 0x7f) return false;
+// A name as an operator types it: well-formed UTF-8 (RFC 3629: no overlong form, no
+// surrogate, nothing past U+10FFFF), any script, no control character (C0, DEL, C1), no line
+// or paragraph separator and no bidirectional control (either could make a journal line read
+// as something else), and something visible. Returns its length in code points, or -1.
+int nameLength(const std::string& s) {
+  int count = 0;
+  bool visible = false;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b0 = static_cast<unsigned char>(s[i]);
+    std::uint32_t cp = 0;
     int extra = 0;
-    if (c < 0x80) {
-      extra = 0;
-    } else if ((c & 0xe0) == 0xc0 && c >= 0xc2) {
+    unsigned char lo = 0x80;
+    unsigned char hi = 0xbf;
+    if (b0 < 0x80) {
+      cp = b0;
+    } else if (b0 >= 0xc2 && b0 <= 0xdf) {
+      cp = b0 & 0x1fu;
       extra = 1;
-    } else if ((c & 0xf0) == 0xe0) {
+    } else if (b0 >= 0xe0 && b0 <= 0xef) {
+      cp = b0 & 0x0fu;
       extra = 2;
-    } else if ((c & 0xf8) == 0xf0 && c <= 0xf4) {
+      if (b0 == 0xe0) lo = 0xa0;  // overlong
+      if (b0 == 0xed) hi = 0x9f;  // surrogates
+    } else if (b0 >= 0xf0 && b0 <= 0xf4) {
+      cp = b0 & 0x07u;
       extra = 3;
+      if (b0 == 0xf0) lo = 0x90;  // overlong
+      if (b0 == 0xf4) hi = 0x8f;  // past U+10FFFF
     } else {
-      return false;
+      return -1;
     }
-    if (i + static_cast<std::size_t>(extra) >= s.size()) return false;  // cut short
+    if (i + static_cast<std::size_t>(extra) >= s.size() + (extra == 0 ? 1 : 0)) return -1;
     for (int k = 1; k <= extra; ++k) {
-      if ((static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]) & 0xc0) != 0x80)
-        return false;
+      const auto b = static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]);
+      if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xbf)) return -1;
+      cp = (cp << 6) | (b & 0x3fu);
     }
     i += static_cast<std::size_t>(extra) + 1;
+    const bool control = cp < 0x20 || (cp >= 0x7f && cp <= 0x9f);
+    const bool separator = cp == 0x2028 || cp == 0x2029;
+    const bool bidi = cp == 0x061c || cp == 0x200e || cp == 0x200f ||
+                      (cp >= 0x202a && cp <= 0x202e) || (cp >= 0x2066 && cp <= 0x2069);
+    if (control || separator || bidi) return -1;
+    const bool blank = cp == 0x20 || cp == 0xa0 || cp == 0x3000 || cp == 0xfeff ||
+                       (cp >= 0x2000 && cp <= 0x200d) || cp == 0x202f || cp == 0x205f;
+    visible |= !blank;
+    ++count;
   }
-  return true;
+  return visible ? count : -1;
 }
 
 }  // namespace
@@ -52,13 +76,15 @@ core::Status OperatorSession::signIn(const std::string& name, std::int64_t utc) 
   const std::string trimmed =
       first == std::string::npos ? std::string() : name.substr(first, last - first + 1);
   if (trimmed.empty()) return {core::ErrorCode::InvalidArgument, "type your name to sign in"};
-  if (trimmed.size() > kMaxName) {
+  const int length = nameLength(trimmed);
+  if (length < 0) {
     return {core::ErrorCode::InvalidArgument,
-            "a name of at most " + std::to_string(kMaxName) + " bytes, please"};
+            "the name has a control character, a direction or line mark, nothing visible, or "
+            "is not valid text"};
   }
-  if (!validUtf8WithoutControls(trimmed)) {
+  if (static_cast<std::size_t>(length) > kMaxName) {
     return {core::ErrorCode::InvalidArgument,
-            "the name has a control character or is not valid text"};
+            "a name of at most " + std::to_string(kMaxName) + " characters, please"};
   }
   if (signedIn()) signOut(utc);
   name_ = trimmed;

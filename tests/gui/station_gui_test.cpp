@@ -37,6 +37,8 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDBusConnection>
+#include <QDBusMessage>
 #include <QDateTime>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -788,11 +790,24 @@ TEST(StationScreenLock, ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive) {
   ASSERT_TRUE(window.screenLock().watching()) << window.screenLock().why().toStdString();
   QPushButton* start = ui<QPushButton>(window, "start");
   ASSERT_TRUE(waitFor([&] { return start->isEnabled(); }, 15000)) << "Kim signed in at start";
-  const auto signal = [](const char* path, const char* interface, bool active) {
-    const std::string command = std::string("dbus-send --session --type=signal ") + path + " " +
-                                interface + ".ActiveChanged boolean:" + (active ? "true" : "false");
-    return std::system(command.c_str());
+  // A screensaver of the test's own: a second connection to the bus owning the screensavers'
+  // names, emitting their signal as GNOME's or KDE's would.
+  QDBusConnection screensaver =
+      QDBusConnection::connectToBus(QDBusConnection::SessionBus, "apscr-test-screensaver");
+  ASSERT_TRUE(screensaver.isConnected());
+  ASSERT_TRUE(screensaver.registerService("org.freedesktop.ScreenSaver"));
+  ASSERT_TRUE(screensaver.registerService("org.gnome.ScreenSaver"));
+  const auto signal = [&](const char* path, const char* interface, bool active) {
+    QDBusMessage m = QDBusMessage::createSignal(path, interface, "ActiveChanged");
+    m << active;
+    return screensaver.send(m);
   };
+  // Anyone else on the bus (dbus-send here) is not the screensaver: ignored.
+  ASSERT_EQ(std::system("dbus-send --session --type=signal /org/freedesktop/ScreenSaver "
+                        "org.freedesktop.ScreenSaver.ActiveChanged boolean:true"),
+            0);
+  QTest::qWait(300);
+  EXPECT_TRUE(start->isEnabled()) << "a signal from another client signed Kim out";
   const auto logged = [&](const QString& text) {
     QListWidget* log = ui<QListWidget>(window, "event_log");
     for (int i = 0; i < log->count(); ++i) {
@@ -801,11 +816,11 @@ TEST(StationScreenLock, ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive) {
     return false;
   };
   // The screensaver ends (the screen unlocked): nothing changes.
-  ASSERT_EQ(signal("/org/freedesktop/ScreenSaver", "org.freedesktop.ScreenSaver", false), 0);
+  ASSERT_TRUE(signal("/org/freedesktop/ScreenSaver", "org.freedesktop.ScreenSaver", false));
   QTest::qWait(300);
   EXPECT_TRUE(start->isEnabled());
   // It starts (the screen locked): Kim is signed out; only the stop works.
-  ASSERT_EQ(signal("/org/freedesktop/ScreenSaver", "org.freedesktop.ScreenSaver", true), 0);
+  ASSERT_TRUE(signal("/org/freedesktop/ScreenSaver", "org.freedesktop.ScreenSaver", true));
   ASSERT_TRUE(waitFor(
       [&] { return ui<QLabel>(window, "operator")->text().startsWith("Nobody signed in"); }, 3000));
   QTest::qWait(100);
@@ -816,7 +831,7 @@ TEST(StationScreenLock, ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive) {
   ui<QLineEdit>(window, "sign_in_name")->setText("Lee");
   QTest::mouseClick(ui<QPushButton>(window, "sign_in"), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return start->isEnabled(); }, 3000));
-  ASSERT_EQ(signal("/org/gnome/ScreenSaver", "org.gnome.ScreenSaver", true), 0);
+  ASSERT_TRUE(signal("/org/gnome/ScreenSaver", "org.gnome.ScreenSaver", true));
   EXPECT_TRUE(waitFor([&] { return !start->isEnabled(); }, 3000));
   EXPECT_TRUE(waitFor([&] { return logged("Lee signed out (the screen locked)"); }, 2000));
 }

@@ -602,8 +602,10 @@ std::vector<std::vector<std::string>> readCsv(const std::string& text) {
   std::vector<std::string> row;
   std::string cell;
   bool quoted = false;
+  bool closed = false;  // a quoted cell's closing quote: only a comma or a line end may follow
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
+    const bool line_end = c == '\n' || (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n');
     if (quoted) {
       if (c != '"') {
         cell += c;
@@ -612,22 +614,27 @@ std::vector<std::vector<std::string>> readCsv(const std::string& text) {
         ++i;
       } else {
         quoted = false;
+        closed = true;
       }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      row.push_back(std::move(cell));
-      cell.clear();
-    } else if (c == '\n' || (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n')) {
+    } else if (c == ',' || line_end) {
       if (c == '\r') ++i;
       row.push_back(std::move(cell));
       cell.clear();
-      rows.push_back(std::move(row));
-      row.clear();
+      closed = false;
+      if (line_end) {
+        rows.push_back(std::move(row));
+        row.clear();
+      }
+    } else if (closed || (c == '"' && !cell.empty())) {
+      ADD_FAILURE() << "not RFC 4180 at byte " << i << ": " << text.substr(i, 40);
+      return rows;
+    } else if (c == '"') {
+      quoted = true;
     } else {
       cell += c;
     }
   }
+  EXPECT_FALSE(quoted) << "a quoted cell never closed";
   if (!cell.empty() || !row.empty()) {
     row.push_back(std::move(cell));
     rows.push_back(std::move(row));
@@ -876,6 +883,9 @@ TEST_F(RecordCli, ExportWritesTheTrajectoryTheFramesAndASliceThatReadsBack) {
   const auto states = cli("export " + file.string() + " --jsonl apscr_robot_state -o -");
   ASSERT_EQ(states.status, 0) << states.stderr_text;
   ASSERT_EQ(rows.size(), states.lines.size() + 1) << "a header, then a row per state";
+  std::vector<std::string> header{"stamp_ns"};
+  for (const std::string& k : kinds) header.push_back("command_blockers." + k);
+  EXPECT_EQ(rows[0], header);
   std::size_t with_comma = 0;
   for (std::size_t i = 0; i < states.lines.size(); ++i) {
     const json st = json::parse(states.lines[i]);

@@ -187,6 +187,23 @@ TEST(OperatorSession, WhereSignInIsRequiredNobodySignedInMayOnlyStop) {
   EXPECT_FALSE(desk.signIn(std::string("Kim\x07"), kWall).ok()) << "a control character";
   EXPECT_FALSE(desk.signIn(std::string("Kim \xc3"), kWall).ok()) << "cut-short UTF-8";
   EXPECT_FALSE(desk.signIn(std::string(65, 'k'), kWall).ok());
+  EXPECT_TRUE(desk.signIn(std::string(64, 'k'), kWall).ok()) << "64 characters";
+  desk.signOut(kWall);
+  // 64 Korean characters are 192 bytes: characters are counted, not bytes.
+  std::string korean;
+  for (int i = 0; i < 64; ++i) korean += "김";
+  EXPECT_TRUE(desk.signIn(korean, kWall).ok());
+  desk.signOut(kWall);
+  for (const char* bad : {"Kim\xe0\x80\x8a",              // an overlong line feed
+                          "Kim\xed\xa0\x80",              // a surrogate
+                          "Kim\xf4\x90\x80\x80",          // past U+10FFFF
+                          "Kim\xc2\x85",                  // NEL, a C1 control
+                          "Kim\xe2\x80\xa8Lee",           // a line separator
+                          "Kim\xe2\x80\xae",              // a right-to-left override
+                          "\xe3\x80\x80\xe2\x80\x8b"}) {  // ideographic and zero-width spaces
+    EXPECT_FALSE(desk.signIn(bad, kWall).ok()) << "accepted a bad name";
+  }
+  (void)desk.takeJournal();
   EXPECT_FALSE(desk.signedIn()) << "a refused name signs nobody in";
   ASSERT_TRUE(desk.signIn("  김철수 Kim ", kWall).ok());
   EXPECT_EQ(desk.who(), "김철수 Kim") << "trimmed";

@@ -18,8 +18,10 @@ void PlotWidget::setLines(std::vector<PlotLine> lines) {
 }
 
 void PlotWidget::setWindow(double t0, double t1) {
+  t1 = std::max(t1, t0 + 1e-3);
+  if (t0 == t0_ && t1 == t1_) return;  // a paused review: nothing to redraw
   t0_ = t0;
-  t1_ = std::max(t1, t0 + 1e-3);
+  t1_ = t1;
   update();
 }
 

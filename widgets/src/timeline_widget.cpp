@@ -100,11 +100,11 @@ bool TimelineWidget::event(QEvent* event) {
     } else {
       // The time under the pointer: its local time of day (log times are UTC) and its seconds.
       const std::int64_t t = timeline_.timeAt(fractionAtX(help->pos().x()));
-      QToolTip::showText(
-          help->globalPos(),
-          QDateTime::fromMSecsSinceEpoch(t / 1'000'000).toLocalTime().toString("HH:mm:ss.z") +
-              " · " + QString::fromStdString(timeline_.positionText(t)),
-          this);
+      const QDateTime at = QDateTime::fromMSecsSinceEpoch(t / 1'000'000).toLocalTime();
+      QToolTip::showText(help->globalPos(),
+                         at.toString("HH:mm:ss") + QString(".%1").arg(at.time().msec() / 100) +
+                             " · " + QString::fromStdString(timeline_.positionText(t)),
+                         this);
     }
     return true;
   }

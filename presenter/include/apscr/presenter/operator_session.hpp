@@ -24,14 +24,15 @@ struct StationJournalEntry {
 /// until someone signs in. Qt-free; one thread.
 class OperatorSession {
  public:
-  static constexpr std::size_t kMaxName = 64;
+  static constexpr std::size_t kMaxName = 64;  ///< characters (code points)
 
   OperatorSession(bool required, std::string station)
       : required_(required), station_(std::move(station)) {}
 
   /// Signs `name` in (trimmed of spaces); whoever was signed in is signed out first. Refused,
-  /// with what is wrong, for an empty name, one longer than kMaxName bytes, or one with a
-  /// control character or invalid UTF-8; then whoever was signed in stays.
+  /// with what is wrong, for an empty or invisible name, one longer than kMaxName characters,
+  /// or one with a control character, a line or paragraph separator, a bidirectional control,
+  /// or malformed UTF-8 (an overlong form, a surrogate); then whoever was signed in stays.
   [[nodiscard]] core::Status signIn(const std::string& name, std::int64_t utc);
   /// Nobody at the desk now; `why` goes in the journal ("the screen locked").
   void signOut(std::int64_t utc, const std::string& why = {});
