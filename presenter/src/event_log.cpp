@@ -20,46 +20,43 @@ std::string EventLogEntry::plantText() const {
   return station ? "this station's journal" : "plant time " + plantSeconds(robot_ns);
 }
 
-void EventLog::add(const std::vector<core::RobotEvent>& events, const RobotClock& clock) {
-  if (events.empty()) return;
-  for (const core::RobotEvent& e : events) {
-    entries_.push_front({e.kind, e.text, e.stamp_ns, clock.toWall(e.stamp_ns)});
-    ++added_;
-  }
+void EventLog::push(EventLogEntry e) {
+  entries_.push_front(std::move(e));
+  ++added_;
+}
+
+void EventLog::trim() {
   while (entries_.size() > capacity_) entries_.pop_back();
   ++revision_;
+}
+
+void EventLog::add(const std::vector<core::RobotEvent>& events, const RobotClock& clock) {
+  if (events.empty()) return;
+  for (const core::RobotEvent& e : events)
+    push({e.kind, e.text, e.stamp_ns, clock.toWall(e.stamp_ns)});
+  trim();
 }
 
 void EventLog::addAlarms(const std::vector<AlarmJournalEntry>& entries) {
   if (entries.empty()) return;
   for (const AlarmJournalEntry& a : entries) {
-    EventLogEntry e;
-    e.kind = core::RobotEventKind::Fault;
-    e.text = a.line();
-    e.utc = a.utc;
+    EventLogEntry e{core::RobotEventKind::Fault, a.line(), 0, a.utc};
     e.station = true;
     e.alarm = true;
     e.priority = a.priority;
-    entries_.push_front(std::move(e));
-    ++added_;
+    push(std::move(e));
   }
-  while (entries_.size() > capacity_) entries_.pop_back();
-  ++revision_;
+  trim();
 }
 
 void EventLog::addStation(const std::vector<StationJournalEntry>& entries) {
   if (entries.empty()) return;
   for (const StationJournalEntry& j : entries) {
-    EventLogEntry e;
-    e.kind = core::RobotEventKind::Command;
-    e.text = j.text;
-    e.utc = j.utc;
+    EventLogEntry e{core::RobotEventKind::Command, j.text, 0, j.utc};
     e.station = true;
-    entries_.push_front(std::move(e));
-    ++added_;
+    push(std::move(e));
   }
-  while (entries_.size() > capacity_) entries_.pop_back();
-  ++revision_;
+  trim();
 }
 
 void EventLog::setFilter(widgets::model::EventFilter filter, bool station_only) {

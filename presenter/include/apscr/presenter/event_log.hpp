@@ -65,6 +65,8 @@ class EventLog {
   [[nodiscard]] std::uint64_t filterRevision() const { return filter_revision_; }
 
  private:
+  void push(EventLogEntry e);  ///< newest first
+  void trim();                 ///< to the capacity; the revision moves
   std::size_t capacity_;
   std::deque<EventLogEntry> entries_;
   widgets::model::EventFilter filter_;
