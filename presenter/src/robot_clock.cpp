@@ -6,7 +6,9 @@
 namespace apscr::presenter {
 
 void RobotClock::observe(std::int64_t robot_ns, std::int64_t wall_ns) {
-  if (robot_ns < 0 || wall_ns < 0) return;
+  // A robot's clock counts from its start: a stamp past this station's wall clock is no
+  // robot's (a hostile or broken sample) and would move every time shown.
+  if (robot_ns < 0 || wall_ns < 0 || robot_ns > wall_ns) return;
   if (last_robot_ && robot_ns < *last_robot_ - kBackwards) {  // the robot's clock restarted
     current_.reset();
     previous_.reset();
@@ -25,8 +27,9 @@ void RobotClock::observe(std::int64_t robot_ns, std::int64_t wall_ns) {
 std::optional<std::int64_t> RobotClock::toWall(std::int64_t robot_ns) const {
   std::optional<std::int64_t> offset = current_;
   if (previous_ && (!offset || *previous_ < *offset)) offset = previous_;
-  if (!offset) return std::nullopt;
-  return robot_ns + *offset;
+  std::int64_t wall = 0;
+  if (!offset || __builtin_add_overflow(robot_ns, *offset, &wall)) return std::nullopt;
+  return wall;
 }
 
 std::string utcIsoText(std::int64_t utc_ns) {

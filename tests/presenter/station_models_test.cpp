@@ -66,6 +66,11 @@ TEST(RobotClock, TheSmallestDelaySeenIsTheOffsetAndARestartOfTheRobotsClockStart
   clock.observe(-1, kWall);  // invalid: ignored
   clock.observe(13 * kS, -1);
   EXPECT_EQ(*clock.toWall(12 * kS), kWall + 12 * kS + 2'000'000);
+  // A stamp from the future (past the wall clock itself) is no robot's: ignored.
+  clock.observe(kWall + 3600 * kS, kWall + 13 * kS);
+  EXPECT_EQ(*clock.toWall(12 * kS), kWall + 12 * kS + 2'000'000);
+  EXPECT_FALSE(clock.toWall(std::numeric_limits<std::int64_t>::max()).has_value())
+      << "an event stamp that would overflow has no wall time";
   // A state held back 2.5 s by an outage moves nothing.
   clock.observe(14 * kS, kWall + 16 * kS + 500'000'000);
   EXPECT_EQ(*clock.toWall(12 * kS), kWall + 12 * kS + 2'000'000);

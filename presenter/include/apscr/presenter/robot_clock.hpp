@@ -21,10 +21,12 @@ class RobotClock {
   static constexpr std::int64_t kBackwards = 1'000'000'000;  ///< ns back: a restart
 
   /// A sample stamped `robot_ns` arrived when this station's wall clock read `wall_ns`.
-  /// Negative stamps or wall times are invalid and ignored.
+  /// Negative stamps or wall times, and a stamp past the wall time (no robot's clock has run
+  /// since 1970), are invalid and ignored.
   void observe(std::int64_t robot_ns, std::int64_t wall_ns);
   [[nodiscard]] bool known() const { return current_.has_value() || previous_.has_value(); }
-  /// The wall time (UTC ns) of the robot's `robot_ns`; nullopt before any sample.
+  /// The wall time (UTC ns) of the robot's `robot_ns`; nullopt before any sample, or for a
+  /// stamp so far off that it overflows.
   [[nodiscard]] std::optional<std::int64_t> toWall(std::int64_t robot_ns) const;
 
  private:
