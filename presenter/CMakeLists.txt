@@ -11,6 +11,7 @@ apscr_library(presenter SOURCES
   src/operator_session.cpp
   src/review_playback.cpp
   src/robot_clock.cpp
+  src/shown_names.cpp
   src/station_alarms.cpp
   src/station_commands.cpp
   src/station_presenter.cpp

@@ -11,6 +11,9 @@ packages=(
   # Qt Widgets and Test only (the gamepad is SDL2's; VTK's Qt package brings what it needs)
   qtbase5-dev qtbase5-dev-tools
   qtmultimedia5-dev  # the station's alarm tones (Qt Multimedia's audio output)
+  qttools5-dev qttools5-dev-tools  # the station's translations (Qt Linguist's lupdate, lrelease)
+  qttranslations5-l10n  # Qt's own dialogs in the operator's language
+  fonts-nanum  # Korean glyphs for the station's Korean texts
   libsdl2-dev  # the station's gamepad (SDL2 game controllers; its virtual one in tests)
   liblz4-dev  # MCAP files whose chunks are lz4 (other tools write them)
   libmodbus-dev  # the robot's I/O board over Modbus RTU / TCP (apscr::hardware, apscr-io-sim)

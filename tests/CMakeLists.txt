@@ -28,7 +28,7 @@ function(apscr_test name)
                        DISCOVERY_TIMEOUT 30)
 endfunction()
 
-apscr_test(core_test LABEL unit SOURCES core/core_test.cpp LIBS apscr::core)
+apscr_test(core_test LABEL unit SOURCES core/core_test.cpp core/text_test.cpp LIBS apscr::core)
 apscr_test(recording_test LABEL unit TIMEOUT 120 SOURCES recording/mcap_test.cpp
            recording/retention_test.cpp LIBS apscr::recording)
 apscr_test(behaviors_test LABEL unit SOURCES behaviors/cutting_tables_test.cpp
@@ -195,7 +195,7 @@ if(APSCR_BUILD_STATION)
   # GUI tests need an X display: run them under xvfb-run when there is none.
   find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
   find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
-  add_executable(station_gui_test gui/station_gui_test.cpp)
+  add_executable(station_gui_test gui/station_gui_test.cpp gui/station_language_test.cpp)
   apscr_target(station_gui_test)
   target_link_libraries(station_gui_test PRIVATE apscr_station_app apscr_test_support apscr_x_input
                         Qt5::Test GTest::gtest ${VTK_LIBRARIES})
@@ -235,6 +235,28 @@ if(APSCR_BUILD_STATION)
   set_tests_properties(StationScreenLock.ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive
                        PROPERTIES LABELS gui TIMEOUT 120
                        FAIL_REGULAR_EXPRESSION "Running 0 tests from 0 test suites")
+  # Both languages at 1280 x 800 and 1920 x 1080: a private X screen large enough for both.
+  add_test(NAME StationLanguage.NothingIsCutOrOverlapsInEnglishAndKoreanAt1280x800And1920x1080
+           COMMAND xvfb-run -a -s "-screen 0 1920x1200x24" $<TARGET_FILE:station_gui_test>
+                   --gtest_filter=StationLanguage.NothingIsCutOrOverlapsInEnglishAndKoreanAt1280x800And1920x1080)
+  set_tests_properties(StationLanguage.NothingIsCutOrOverlapsInEnglishAndKoreanAt1280x800And1920x1080
+                       PROPERTIES LABELS gui TIMEOUT 180
+                       FAIL_REGULAR_EXPRESSION "Running 0 tests from 0 test suites")
+endif()
+
+if(APSCR_BUILD_STATION)
+  # The operator's language: the shipped translations against the code (Qt's lupdate), and
+  # installed into a running program.
+  find_package(Qt5 5.15 REQUIRED COMPONENTS Core LinguistTools)
+  add_executable(station_translations_test gui/translations_test.cpp)
+  apscr_target(station_translations_test)
+  target_link_libraries(station_translations_test PRIVATE apscr_station_app GTest::gtest ${VTK_LIBRARIES})
+  target_compile_definitions(station_translations_test PRIVATE
+                             APSCR_KOREAN_TS="${PROJECT_SOURCE_DIR}/resources/translations/apscr_station_ko.ts"
+                             APSCR_LUPDATE="$<TARGET_FILE:Qt5::lupdate>"
+                             APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME station_translations_test COMMAND station_translations_test)
+  set_tests_properties(station_translations_test PROPERTIES LABELS unit TIMEOUT 180)
 endif()
 
 # The install (programs, resources, the robot's systemd unit).

@@ -9,6 +9,7 @@ apscr_library(widgets_model SOURCES
   model/src/localization_view.cpp
   model/src/plant_scene.cpp
   model/src/procedure_view.cpp
+  model/src/shown_names.cpp
   model/src/sim_control.cpp
   model/src/teleop_view.cpp
   model/src/time_series.cpp

@@ -1,11 +1,23 @@
-find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Multimedia DBus)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Multimedia DBus LinguistTools)
 find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
 
 # The station's window as a library, so GUI tests drive the very window operators use.
 add_library(apscr_station_app STATIC alarm_panel.cpp alarm_panel.hpp calibration_window.cpp calibration_window.hpp gamepad.cpp gamepad.hpp
             camera_panel.cpp camera_panel.hpp estop_watch.cpp estop_watch.hpp main_window.cpp plots_panel.cpp plots_panel.hpp
             panel_table.cpp panel_table.hpp safety_panel.cpp safety_panel.hpp procedure_panel.cpp procedure_panel.hpp sim_panel.cpp
-            sim_panel.hpp torch_panel.cpp torch_panel.hpp main_window.hpp screen_lock.cpp screen_lock.hpp)
+            sim_panel.hpp torch_panel.cpp torch_panel.hpp main_window.hpp screen_lock.cpp screen_lock.hpp
+            translations.cpp translations.hpp)
+
+# The operator's language: resources/translations/*.ts (Qt Linguist; refreshed from the sources
+# by scripts/update_translations.sh) compiled by lrelease into .qm files, built into the
+# station as a Qt resource (":/i18n/").
+set(APSCR_STATION_TS ${PROJECT_SOURCE_DIR}/resources/translations/apscr_station_ko.ts)
+qt5_add_translation(APSCR_STATION_QM ${APSCR_STATION_TS})
+set(APSCR_TRANSLATIONS_QRC ${CMAKE_CURRENT_BINARY_DIR}/apscr_translations.qrc)
+file(CONFIGURE OUTPUT ${APSCR_TRANSLATIONS_QRC}
+     CONTENT "<RCC><qresource prefix=\"/i18n\"><file>apscr_station_ko.qm</file></qresource></RCC>\n")
+qt5_add_resources(APSCR_TRANSLATIONS_RCC ${APSCR_TRANSLATIONS_QRC})
+target_sources(apscr_station_app PRIVATE ${APSCR_STATION_QM} ${APSCR_TRANSLATIONS_RCC})
 apscr_target(apscr_station_app)
 set_target_properties(apscr_station_app PROPERTIES AUTOMOC ON)
 target_include_directories(apscr_station_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,12 +2,14 @@
 
 #include "apscr/presenter/alarm_tone.hpp"
 #include "apscr/presenter/robot_clock.hpp"
+#include "apscr/presenter/shown_names.hpp"
 #include "panel_table.hpp"
 
 #include <QAudioDeviceInfo>
 #include <QAudioFormat>
 #include <QAudioOutput>
 #include <QBuffer>
+#include <QCoreApplication>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -34,8 +36,9 @@ QColor rowColour(const presenter::Alarm& a) {
 
 QString acknowledgedText(const presenter::Alarm& a) {
   if (!a.acknowledged_utc) return {};
-  return QString::fromStdString(presenter::localTimeOfDay(*a.acknowledged_utc, false) + " by " +
-                                a.acknowledged_by);
+  return QCoreApplication::translate("Alarms", "%1 by %2")
+      .arg(QString::fromStdString(presenter::localTimeOfDay(*a.acknowledged_utc, false)),
+           QString::fromStdString(a.acknowledged_by));
 }
 
 }  // namespace
@@ -43,9 +46,9 @@ QString acknowledgedText(const presenter::Alarm& a) {
 AlarmPanel::AlarmPanel(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   auto* top = new QHBoxLayout();
-  summary_ = summaryLabel("No alarm", this);
+  summary_ = summaryLabel(tr("No alarm"), this);
   summary_->setObjectName("alarm_panel_summary");
-  acknowledge_all_ = new QPushButton("Acknowledge all", this);
+  acknowledge_all_ = new QPushButton(tr("Acknowledge all"), this);
   acknowledge_all_->setObjectName("acknowledge_all");
   acknowledge_all_->setMinimumHeight(40);
   top->addWidget(summary_, 1);
@@ -55,7 +58,8 @@ AlarmPanel::AlarmPanel(QWidget* parent) : QWidget(parent) {
   horn_->setObjectName("alarm_tones");
   horn_->setWordWrap(true);
   layout->addWidget(horn_);
-  table_ = readOnlyTable(this, {"Priority", "Alarm", "State", "Raised", "Acknowledged", ""}, 1);
+  table_ = readOnlyTable(
+      this, {tr("Priority"), tr("Alarm"), tr("State"), tr("Raised"), tr("Acknowledged"), ""}, 1);
   table_->setObjectName("alarm_list");
   layout->addWidget(table_, 1);
   connect(acknowledge_all_, &QPushButton::clicked, this,
@@ -66,28 +70,29 @@ void AlarmPanel::show(const presenter::AlarmBook& book, bool may_act) {
   if (book.revision() == shown_revision_ && may_act == shown_may_act_) return;
   shown_revision_ = book.revision();
   shown_may_act_ = may_act;
-  const QString signed_out = "Sign in to acknowledge or shelve";
+  const QString signed_out = tr("Sign in to acknowledge or shelve");
   const std::vector<const presenter::Alarm*> alarms = book.list();
   const std::size_t waiting = book.unacknowledged();
   summary_->setText(
       alarms.empty()
-          ? QString("No alarm")
-          : QString("%1 waiting for acknowledgement · %2 listed").arg(waiting).arg(alarms.size()));
+          ? tr("No alarm")
+          : tr("%1 waiting for acknowledgement · %2 listed").arg(waiting).arg(alarms.size()));
   acknowledge_all_->setEnabled(waiting > 0 && may_act);
   acknowledge_all_->setToolTip(may_act ? QString() : signed_out);
   table_->setRowCount(static_cast<int>(alarms.size()));
   for (int r = 0; r < static_cast<int>(alarms.size()); ++r) {
     const presenter::Alarm& a = *alarms[static_cast<std::size_t>(r)];
-    QString state = QString::fromStdString(std::string(presenter::alarmStateName(a.state)));
-    if (a.shelved_until) state += " · shelved by " + QString::fromStdString(a.shelved_by);
-    if (a.occurrences > 1) state += QString(" · %1 times").arg(a.occurrences);
-    setTableRow(
-        table_, r,
-        {QString::fromStdString(std::string(presenter::alarmPriorityName(a.condition.priority))),
-         QString::fromStdString(a.condition.text), state,
-         QString::fromStdString(presenter::localTimeOfDay(a.raised_utc, false)),
-         acknowledgedText(a), QString()},
-        rowColour(a));
+    QString state = QString::fromStdString(presenter::shownAlarmState(a.state));
+    if (a.shelved_until) {
+      state = tr("%1 · shelved by %2").arg(state, QString::fromStdString(a.shelved_by));
+    }
+    if (a.occurrences > 1) state = tr("%1 · %2 times").arg(state, QString::number(a.occurrences));
+    setTableRow(table_, r,
+                {QString::fromStdString(presenter::shownAlarmPriority(a.condition.priority)),
+                 QString::fromStdString(a.condition.text), state,
+                 QString::fromStdString(presenter::localTimeOfDay(a.raised_utc, false)),
+                 acknowledgedText(a), QString()},
+                rowColour(a));
     QFont font = table_->item(r, 1)->font();
     const bool unacknowledged = a.state == presenter::AlarmState::Unacknowledged ||
                                 a.state == presenter::AlarmState::ClearedUnacknowledged;
@@ -111,7 +116,7 @@ void AlarmPanel::show(const presenter::AlarmBook& book, bool may_act) {
       auto* row = new QHBoxLayout(actions);
       row->setContentsMargins(2, 2, 2, 2);
       if (unacknowledged) {
-        auto* ack = new QPushButton("Acknowledge", actions);
+        auto* ack = new QPushButton(tr("Acknowledge"), actions);
         ack->setObjectName("acknowledge:" + key);
         ack->setEnabled(may_act);
         ack->setToolTip(may_act ? QString() : signed_out);
@@ -119,7 +124,7 @@ void AlarmPanel::show(const presenter::AlarmBook& book, bool may_act) {
         row->addWidget(ack);
       }
       if (may_shelve) {
-        auto* shelve = new QPushButton("Shelve 10 min", actions);
+        auto* shelve = new QPushButton(tr("Shelve 10 min"), actions);
         shelve->setObjectName("shelve:" + key);
         shelve->setEnabled(may_act);
         shelve->setToolTip(may_act ? QString() : signed_out);
@@ -134,12 +139,14 @@ void AlarmPanel::show(const presenter::AlarmBook& book, bool may_act) {
   table_->resizeRowsToContents();
 }
 
-void AlarmPanel::setHornStatus(const QString& status) { horn_->setText("Alarm tones: " + status); }
+void AlarmPanel::setHornStatus(const QString& status) {
+  horn_->setText(tr("Alarm tones: %1").arg(status));
+}
 
 AlarmHorn::AlarmHorn(bool muted, QObject* parent)
     : QObject(parent), muted_(muted || std::getenv("APSCR_MUTE_ALARMS") != nullptr) {
   if (muted_) {
-    status_ = "muted";
+    status_ = QCoreApplication::translate("Alarms", "muted");
     return;
   }
   QAudioFormat format;
@@ -151,7 +158,8 @@ AlarmHorn::AlarmHorn(bool muted, QObject* parent)
   format.setSampleType(QAudioFormat::SignedInt);
   const QAudioDeviceInfo device = QAudioDeviceInfo::defaultOutputDevice();
   if (device.isNull() || !device.isFormatSupported(format)) {
-    status_ = "no audio output device: alarms are not audible";
+    status_ =
+        QCoreApplication::translate("Alarms", "no audio output device: alarms are not audible");
     return;
   }
   status_ = device.deviceName();

@@ -2,6 +2,7 @@
 
 #include "apscr/link/station_link.hpp"
 
+#include <QCoreApplication>
 #include <QDir>
 #include <QFileDialog>
 #include <QHBoxLayout>
@@ -50,7 +51,7 @@ void CalibrationPlots::paintEvent(QPaintEvent*) {
   p.setPen(Qt::white);
   const int half = width() / 2;
   // Per-view error bars, with the line above which a view is dropped.
-  p.drawText(6, 14, "per-view reprojection error (px)");
+  p.drawText(6, 14, QCoreApplication::translate("Calibration", "per-view reprojection error (px)"));
   if (result_ && !result_->per_view_rms_px.empty()) {
     const auto& e = result_->per_view_rms_px;
     std::vector<double> sorted = e;
@@ -70,7 +71,7 @@ void CalibrationPlots::paintEvent(QPaintEvent*) {
   }
   // Coverage: target points seen in each of the image's 8 x 6 cells.
   p.setPen(Qt::white);
-  p.drawText(half + 6, 14, "coverage of the image");
+  p.drawText(half + 6, 14, QCoreApplication::translate("Calibration", "coverage of the image"));
   const int max_count = std::max(1, *std::max_element(cells_.begin(), cells_.end()));
   const double cw = static_cast<double>(half - 12) / kCellsX;
   const double ch = static_cast<double>(height() - 26) / kCellsY;
@@ -88,19 +89,20 @@ void CalibrationPlots::paintEvent(QPaintEvent*) {
 
 CalibrationWindow::CalibrationWindow(link::StationLink* link, QWidget* parent)
     : QWidget(parent), link_(link) {
-  setWindowTitle("APSCR station: camera calibration");
+  setWindowTitle(QCoreApplication::translate("Calibration", "APSCR station: camera calibration"));
   auto* root = new QVBoxLayout(this);
   auto* top = new QHBoxLayout();
-  top->addWidget(new QLabel("Target", this));
+  top->addWidget(new QLabel(QCoreApplication::translate("Calibration", "Target"), this));
   target_edit_ = new QLineEdit("chessboard:9x6:0.025", this);
-  target_edit_->setToolTip(
-      "KIND:COLSxROWS:SPACING_M, e.g. chessboard:9x6:0.025, acircles:4x11:0.02, irdots:7x5:0.04");
+  target_edit_->setToolTip(QCoreApplication::translate(
+      "Calibration",
+      "KIND:COLSxROWS:SPACING_M, e.g. chessboard:9x6:0.025, acircles:4x11:0.02, irdots:7x5:0.04"));
   top->addWidget(target_edit_, 1);
-  auto* load = new QPushButton("Load folder...", this);
-  auto* grab = new QPushButton("Grab live frame", this);
+  auto* load = new QPushButton(QCoreApplication::translate("Calibration", "Load folder..."), this);
+  auto* grab = new QPushButton(QCoreApplication::translate("Calibration", "Grab live frame"), this);
   grab->setEnabled(link_ != nullptr);
-  calibrate_ = new QPushButton("Calibrate", this);
-  save_ = new QPushButton("Save camera file...", this);
+  calibrate_ = new QPushButton(QCoreApplication::translate("Calibration", "Calibrate"), this);
+  save_ = new QPushButton(QCoreApplication::translate("Calibration", "Save camera file..."), this);
   save_->setObjectName("calibration_save");
   save_->setEnabled(false);
   for (QPushButton* b : {load, grab, calibrate_, save_}) top->addWidget(b);
@@ -110,27 +112,32 @@ CalibrationWindow::CalibrationWindow(link::StationLink* link, QWidget* parent)
   list_->setObjectName("calibration_views");
   list_->setMinimumWidth(320);
   middle->addWidget(list_);
-  image_ = new QLabel("Load a folder of images or grab frames from the robot's camera", this);
+  image_ = new QLabel(
+      QCoreApplication::translate("Calibration",
+                                  "Load a folder of images or grab frames from the robot's camera"),
+      this);
   image_->setMinimumSize(480, 360);
   image_->setAlignment(Qt::AlignCenter);
   middle->addWidget(image_, 1);
   root->addLayout(middle, 1);
   plots_ = new CalibrationPlots(this);
   root->addWidget(plots_);
-  status_ = new QLabel("No views yet", this);
+  status_ = new QLabel(QCoreApplication::translate("Calibration", "No views yet"), this);
   status_->setObjectName("calibration_status");
   status_->setWordWrap(true);
   root->addWidget(status_);
 
   connect(load, &QPushButton::clicked, this, [this] {
-    const QString folder = QFileDialog::getExistingDirectory(this, "Folder of calibration images");
+    const QString folder = QFileDialog::getExistingDirectory(
+        this, QCoreApplication::translate("Calibration", "Folder of calibration images"));
     if (!folder.isEmpty()) loadFolder(folder);
   });
   connect(grab, &QPushButton::clicked, this, &CalibrationWindow::grabLiveFrame);
   connect(calibrate_, &QPushButton::clicked, this, &CalibrationWindow::startCalibration);
   connect(save_, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, "Camera file", "camera.yml",
-                                                      "OpenCV YAML (*.yml *.yaml)");
+    const QString path = QFileDialog::getSaveFileName(
+        this, QCoreApplication::translate("Calibration", "Camera file"), "camera.yml",
+        QCoreApplication::translate("Calibration", "OpenCV YAML (*.yml *.yaml)"));
     if (!path.isEmpty()) (void)saveTo(path);
   });
   connect(list_, &QListWidget::currentRowChanged, this, &CalibrationWindow::onSelect);
@@ -154,7 +161,7 @@ std::optional<localization::TargetSpec> CalibrationWindow::target() {
 
 void CalibrationWindow::runJob(std::function<JobResult(std::atomic<int>&)> job, QString what) {
   if (job_.valid()) {
-    status_->setText("Busy: " + job_what_);
+    status_->setText(QCoreApplication::translate("Calibration", "Busy: %1").arg(job_what_));
     return;
   }
   progress_ = 0;
@@ -169,7 +176,8 @@ void CalibrationWindow::loadFolder(const QString& folder) {
   const QStringList names = QDir(folder).entryList(
       {"*.png", "*.jpg", "*.jpeg", "*.bmp", "*.tif", "*.tiff", "*.pgm"}, QDir::Files, QDir::Name);
   if (names.isEmpty()) {
-    status_->setText("No image files in " + folder);
+    status_->setText(
+        QCoreApplication::translate("Calibration", "No image files in %1").arg(folder));
     return;
   }
   progress_total_ = static_cast<int>(names.size());
@@ -180,7 +188,10 @@ void CalibrationWindow::loadFolder(const QString& folder) {
           QImage image(QDir(folder).filePath(name));
           ++progress;
           if (image.isNull()) {
-            out.error += name.toStdString() + " cannot be read as an image; ";
+            out.error +=
+                QCoreApplication::translate("Calibration", "%1 cannot be read as an image; ")
+                    .arg(name)
+                    .toStdString();
             continue;
           }
           image = image.convertToFormat(QImage::Format_Grayscale8);
@@ -189,7 +200,8 @@ void CalibrationWindow::loadFolder(const QString& folder) {
         }
         return out;
       },
-      "detecting the target in " + QString::number(names.size()) + " images");
+      QCoreApplication::translate("Calibration", "detecting the target in %1 images")
+          .arg(names.size()));
 }
 
 void CalibrationWindow::grabLiveFrame() {
@@ -198,7 +210,8 @@ void CalibrationWindow::grabLiveFrame() {
   if (!spec) return;
   const auto frame = link_->latestFrame();
   if (!frame) {
-    status_->setText("No camera frame from the robot yet (waiting for apscr_camera_frame)");
+    status_->setText(QCoreApplication::translate(
+        "Calibration", "No camera frame from the robot yet (waiting for apscr_camera_frame)"));
     return;
   }
   QImage image(frame->width, frame->height, QImage::Format_Grayscale8);
@@ -216,14 +229,14 @@ void CalibrationWindow::grabLiveFrame() {
         ++progress;
         return out;
       },
-      "detecting the target in the live frame");
+      QCoreApplication::translate("Calibration", "detecting the target in the live frame"));
 }
 
 void CalibrationWindow::startCalibration() {
   const auto spec = target();
   if (!spec) return;
   if (views_.empty()) {
-    status_->setText("No views to calibrate from");
+    status_->setText(QCoreApplication::translate("Calibration", "No views to calibrate from"));
     return;
   }
   std::vector<localization::CalibrationView> input;
@@ -232,7 +245,9 @@ void CalibrationWindow::startCalibration() {
   const int h = views_.front().image.height();
   for (const View& v : views_) {
     if (v.image.width() != w || v.image.height() != h) {
-      status_->setText(QString::fromStdString(v.name) + " has another size than the first view");
+      status_->setText(
+          QCoreApplication::translate("Calibration", "%1 has another size than the first view")
+              .arg(QString::fromStdString(v.name)));
       return;
     }
   }
@@ -240,7 +255,9 @@ void CalibrationWindow::startCalibration() {
   const int down = views_.front().downscale;
   for (const View& v : views_) {
     if (v.downscale != down) {
-      status_->setText("The views mix scales (folder images and live frames): calibrate one kind");
+      status_->setText(QCoreApplication::translate(
+          "Calibration",
+          "The views mix scales (folder images and live frames): calibrate one kind"));
       return;
     }
   }
@@ -264,14 +281,14 @@ void CalibrationWindow::startCalibration() {
         ++progress;
         return out;
       },
-      "calibrating");
+      QCoreApplication::translate("Calibration", "calibrating"));
 }
 
 void CalibrationWindow::onTick() {
   ++ticks_;
   if (!job_.valid()) return;
   if (job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
-    status_->setText(QString("Working: %1 (%2 of %3)")
+    status_->setText(QCoreApplication::translate("Calibration", "Working: %1 (%2 of %3)")
                          .arg(job_what_)
                          .arg(progress_.load())
                          .arg(progress_total_));
@@ -285,9 +302,9 @@ void CalibrationWindow::onTick() {
   refreshList();
   QString text;
   if (result_) {
-    text = QString(
-               "RMS reprojection error %1 px: %2 views used, %3 rejected; fx %4 fy %5 cx %6 "
-               "cy %7; coverage %8 %")
+    text = QCoreApplication::translate("Calibration",
+                                       "RMS reprojection error %1 px: %2 views used, %3 "
+                                       "rejected; fx %4 fy %5 cx %6 cy %7; coverage %8 %")
                .arg(result_->rms_px, 0, 'f', 3)
                .arg(result_->used.size())
                .arg(result_->rejected.size())
@@ -296,12 +313,18 @@ void CalibrationWindow::onTick() {
                .arg(result_->camera.cx, 0, 'f', 1)
                .arg(result_->camera.cy, 0, 'f', 1)
                .arg(result_->coverage * 100.0, 0, 'f', 0);
-    for (const auto& w : result_->warnings) text += "\nWARNING: " + QString::fromStdString(w);
+    for (const auto& w : result_->warnings) {
+      text +=
+          "\n" +
+          QCoreApplication::translate("Calibration", "WARNING: %1").arg(QString::fromStdString(w));
+    }
   } else {
     const auto found = std::count_if(views_.begin(), views_.end(),
                                      [](const View& v) { return v.detection.found; });
-    text =
-        QString("%1 views, the target found in %2; press Calibrate").arg(views_.size()).arg(found);
+    text = QCoreApplication::translate("Calibration",
+                                       "%1 views, the target found in %2; press Calibrate")
+               .arg(views_.size())
+               .arg(found);
   }
   if (!done.error.empty()) text += "\n" + QString::fromStdString(done.error);
   status_->setText(text);
@@ -331,22 +354,26 @@ void CalibrationWindow::refreshList() {
   for (const View& v : views_) {
     QString line = QString::fromStdString(v.name);
     if (!v.detection.found) {
-      line += "  -  no target: " + QString::fromStdString(v.detection.why_not);
+      line = QCoreApplication::translate("Calibration", "%1  -  no target: %2")
+                 .arg(line, QString::fromStdString(v.detection.why_not));
     } else if (result_) {
       const auto used = std::find(result_->used.begin(), result_->used.end(), v.name);
       if (used != result_->used.end()) {
-        line +=
-            QString("  -  %1 px")
-                .arg(result_
-                         ->per_view_rms_px[static_cast<std::size_t>(used - result_->used.begin())],
-                     0, 'f', 3);
+        line = QCoreApplication::translate("Calibration", "%1  -  %2 px")
+                   .arg(line, QString::number(result_->per_view_rms_px[static_cast<std::size_t>(
+                                                  used - result_->used.begin())],
+                                              'f', 3));
       } else {
         for (const auto& r : result_->rejected) {
-          if (r.name == v.name) line += "  -  dropped: " + QString::fromStdString(r.reason);
+          if (r.name == v.name) {
+            line = QCoreApplication::translate("Calibration", "%1  -  dropped: %2")
+                       .arg(line, QString::fromStdString(r.reason));
+          }
         }
       }
     } else {
-      line += QString("  -  %1 points").arg(v.detection.points_px.size());
+      line = QCoreApplication::translate("Calibration", "%1  -  %2 points")
+                 .arg(line, QString::number(v.detection.points_px.size()));
     }
     list_->addItem(line);
   }
@@ -379,17 +406,21 @@ void CalibrationWindow::onSelect() {
 
 bool CalibrationWindow::saveTo(const QString& path) {
   if (!result_) {
-    status_->setText("Nothing to save: calibrate first");
+    status_->setText(
+        QCoreApplication::translate("Calibration", "Nothing to save: calibrate first"));
     return false;
   }
   try {
     localization::writeCalibrationFile(path.toStdString(), *result_);
   } catch (const std::exception& e) {
-    status_->setText(QString("Not saved: %1").arg(e.what()));
+    status_->setText(QCoreApplication::translate("Calibration", "Not saved: %1").arg(e.what()));
     return false;
   }
-  status_->setText(status_->text() + "\nSaved " + path +
-                   " (an apscr-onboard using this file takes it within a second)");
+  status_->setText(
+      status_->text() + "\n" +
+      QCoreApplication::translate(
+          "Calibration", "Saved %1 (an apscr-onboard using this file takes it within a second)")
+          .arg(path));
   return true;
 }
 

@@ -4,7 +4,9 @@
 
 #include "apscr/widgets/camera_view.hpp"
 #include "apscr/widgets/model/camera_view.hpp"
+#include "apscr/widgets/model/shown_names.hpp"
 
+#include <QCoreApplication>
 #include <QDateTime>
 #include <QDir>
 #include <QFileDialog>
@@ -39,41 +41,42 @@ QString qualityStyle(widgets::model::IrQualityLevel level) {
 }
 
 QString ageText(core::Duration d) {
-  return QString("%1 s").arg(std::chrono::duration<double>(d).count(), 0, 'f', 1);
+  return QCoreApplication::translate("Camera", "%1 s")
+      .arg(std::chrono::duration<double>(d).count(), 0, 'f', 1);
 }
 }  // namespace
 
 CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
-  quality_ = summaryLabel("IR quality: no frame yet", this);
+  quality_ = summaryLabel(tr("IR quality: no frame yet"), this);
   quality_->setObjectName("camera_quality");
   quality_->setToolTip(
-      "Saturation, background level and peak of the infrared image: hot steel and lamps "
-      "degrade detection");
+      tr("Saturation, background level and peak of the infrared image: hot steel and lamps "
+         "degrade detection"));
   root->addWidget(quality_);
   view_ = new widgets::CameraView(this);
   view_->setObjectName("camera_view");
   root->addWidget(view_, 1);
-  inspector_ = new QLabel("Point at a landmark to inspect it", this);
+  inspector_ = new QLabel(tr("Point at a landmark to inspect it"), this);
   inspector_->setObjectName("camera_inspector");
   inspector_->setWordWrap(true);
   root->addWidget(inspector_);
-  stages_ = new QLabel("Detector: no fix yet", this);
+  stages_ = new QLabel(tr("Detector: no fix yet"), this);
   stages_->setObjectName("camera_stages");
   stages_->setWordWrap(true);
   root->addWidget(stages_);
   auto* row = new QHBoxLayout();
-  auto* fit = new QPushButton("Fit", this);
-  fit->setToolTip("The whole frame (or double-click the image)");
-  save_ = new QPushButton("Save frame...", this);
+  auto* fit = new QPushButton(tr("Fit"), this);
+  fit->setToolTip(tr("The whole frame (or double-click the image)"));
+  save_ = new QPushButton(tr("Save frame..."), this);
   save_->setObjectName("camera_save");
-  save_->setToolTip("Save the frame as PNG, and a copy with the detections drawn");
+  save_->setToolTip(tr("Save the frame as PNG, and a copy with the detections drawn"));
   row->addWidget(fit);
   row->addWidget(save_);
   row->addStretch(1);
   root->addLayout(row);
-  preview_caption_ = new QLabel("Forward RGB-D camera: no preview yet", this);
+  preview_caption_ = new QLabel(tr("Forward RGB-D camera: no preview yet"), this);
   preview_caption_->setObjectName("camera_preview_caption");
   preview_caption_->setWordWrap(true);
   root->addWidget(preview_caption_);
@@ -82,7 +85,7 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
   preview_->setFixedHeight(kPreviewHeight);
   preview_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);  // never widens the dock
   preview_->setAlignment(Qt::AlignCenter);
-  preview_->setToolTip("Left: grey levels; right: depth (warm near, cold far, black none)");
+  preview_->setToolTip(tr("Left: grey levels; right: depth (warm near, cold far, black none)"));
   root->addWidget(preview_);
 
   connect(fit, &QPushButton::clicked, this, [this] { view_->resetView(); });
@@ -91,7 +94,7 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
     const QString name =
         QString("frame-%1.png").arg(QDateTime::currentDateTime().toString("yyyyMMdd-hhmmss-zzz"));
     const QString path = QFileDialog::getSaveFileName(
-        this, "Save camera frame", QDir(save_folder_).filePath(name), "PNG images (*.png)");
+        this, tr("Save camera frame"), QDir(save_folder_).filePath(name), tr("PNG images (*.png)"));
     if (!path.isEmpty()) (void)saveFrame(path);
   });
 }
@@ -125,15 +128,16 @@ void CameraPanel::show(const std::optional<link::FrameSample>& frame,
             : widgets::model::CameraOverlay{};
     const widgets::model::IrQuality q = widgets::model::irQuality(
         frame->pixels.data(), frame->width, frame->height, drawn != nullptr ? &fix_ : nullptr);
-    quality_->setText(QString::fromStdString("IR quality: " + q.text +
-                                             (q.warning.empty() ? "" : "\n" + q.warning)));
+    quality_->setText(tr("IR quality: %1").arg(QString::fromStdString(q.text)) +
+                      (q.warning.empty() ? QString() : "\n" + QString::fromStdString(q.warning)));
     quality_->setStyleSheet(qualityStyle(q.level));
-    stages_->setText(
-        drawn != nullptr
-            ? QString::fromStdString(overlay.status +
-                                     (overlay.same_frame ? "" : " (newest fix, another frame)") +
-                                     "\nDetector: " + overlay.stages)
-            : QString("Detector: no fix yet"));
+    const QString overlay_status = QString::fromStdString(overlay.status);
+    stages_->setText(drawn != nullptr
+                         ? (overlay.same_frame
+                                ? overlay_status
+                                : tr("%1 (newest fix, another frame)").arg(overlay_status)) +
+                               "\n" + tr("Detector: %1").arg(QString::fromStdString(overlay.stages))
+                         : tr("Detector: no fix yet"));
     view_->setFrame(std::move(image), std::move(overlay));
     showInspector();
   }
@@ -141,7 +145,7 @@ void CameraPanel::show(const std::optional<link::FrameSample>& frame,
     view_->setStale("");
   } else {
     const auto age = now - frame->received;
-    view_->setStale(age > kFrameStale ? "camera frame " + ageText(age) + " old" : QString());
+    view_->setStale(age > kFrameStale ? tr("camera frame %1 old").arg(ageText(age)) : QString());
     quality_->setEnabled(age <= kFrameStale);
     stages_->setEnabled(age <= kFrameStale);
   }
@@ -174,8 +178,8 @@ void CameraPanel::show(const std::optional<link::FrameSample>& frame,
         both.scaled(std::max(2 * w, preview_->width()), kPreviewHeight, Qt::KeepAspectRatio)));
     preview_caption_->setText(
         with_depth == 0
-            ? QString("Forward RGB-D camera %1 x %2: no depth").arg(w).arg(h)
-            : QString("Forward RGB-D camera %1 x %2: depth on %3 % of pixels, %4 to %5 m")
+            ? tr("Forward RGB-D camera %1 x %2: no depth").arg(w).arg(h)
+            : tr("Forward RGB-D camera %1 x %2: depth on %3 % of pixels, %4 to %5 m")
                   .arg(w)
                   .arg(h)
                   .arg(100.0 * static_cast<double>(with_depth) / (static_cast<double>(w) * h), 0,
@@ -187,17 +191,18 @@ void CameraPanel::show(const std::optional<link::FrameSample>& frame,
     const bool stale = now - preview->received > kPreviewStale;
     preview_->setEnabled(!stale);
     preview_caption_->setEnabled(!stale);
-    preview_caption_->setToolTip(stale ? "stale: the last preview is " +
-                                             ageText(now - preview->received) + " old"
-                                       : QString());
+    preview_caption_->setToolTip(
+        stale ? tr("stale: the last preview is %1 old").arg(ageText(now - preview->received))
+              : QString());
   }
 }
 
 void CameraPanel::showInspector() {
   const auto i = view_->hovered();
   if (!i) {
-    inspector_->setText(view_->overlay().landmarks.empty() ? "No landmark detected in this frame"
-                                                           : "Point at a landmark to inspect it");
+    inspector_->setText(view_->overlay().landmarks.empty()
+                            ? tr("No landmark detected in this frame")
+                            : tr("Point at a landmark to inspect it"));
     return;
   }
   inspector_->setText(
@@ -206,36 +211,38 @@ void CameraPanel::showInspector() {
 
 bool CameraPanel::saveFrame(const QString& path) {
   if (view_->frame().isNull()) {
-    stages_->setText("Nothing saved: no camera frame yet");
+    stages_->setText(tr("Nothing saved: no camera frame yet"));
     return false;
   }
   QString overlay_path = path;
   if (overlay_path.endsWith(".png", Qt::CaseInsensitive)) overlay_path.chop(4);
   overlay_path += "-overlay.png";
   if (!view_->frame().save(path, "PNG") || !view_->renderWithOverlay().save(overlay_path, "PNG")) {
-    stages_->setText("Cannot write " + path + " (is the folder writable?)");
+    stages_->setText(tr("Cannot write %1 (is the folder writable?)").arg(path));
     return false;
   }
-  inspector_->setText("Saved " + path + " and " + overlay_path);
+  inspector_->setText(tr("Saved %1 and %2").arg(path, overlay_path));
   return true;
 }
 
 SensorsPanel::SensorsPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
-  summary_ = app::summaryLabel("Sensors: waiting for the robot's sensor health", this);
+  summary_ = app::summaryLabel(tr("Sensors: waiting for the robot's sensor health"), this);
   summary_->setObjectName("sensors_summary");
   root->addWidget(summary_);
-  table_ = readOnlyTable(this, {"Sensor", "State", "Reading", "Age", "Faults"}, 0);
+  table_ =
+      readOnlyTable(this, {tr("Sensor"), tr("State"), tr("Reading"), tr("Age"), tr("Faults")}, 0);
   table_->setObjectName("sensors_table");
-  table_->setToolTip("Faults: how often the sensor went invalid or stale since the robot started");
+  table_->setToolTip(
+      tr("Faults: how often the sensor went invalid or stale since the robot started"));
   root->addWidget(table_, 1);
-  cpu_ = new QLabel("Robot CPU: not reported", this);
+  cpu_ = new QLabel(tr("Robot CPU: not reported"), this);
   cpu_->setObjectName("robot_cpu");
   cpu_->setWordWrap(true);
   cpu_->setToolTip(
-      "The onboard program's CPU since the last sensor-health sample, in percent of one core, "
-      "by subsystem: what the cameras and the localization cost the robot's computer");
+      tr("The onboard program's CPU since the last sensor-health sample, in percent of one core, "
+         "by subsystem: what the cameras and the localization cost the robot's computer"));
   root->addWidget(cpu_);
 }
 
@@ -251,21 +258,21 @@ void SensorsPanel::show(const std::optional<core::Received<core::SensorHealth>>&
   std::stable_partition(rows.begin(), rows.end(), [](const auto& r) { return r.bad; });
   const std::size_t ok = health->value.okCount();
   summary_->setText(
-      QString("Sensors: %1 of %2 ok%3%4")
+      tr("Sensors: %1 of %2 ok%3%4")
           .arg(ok)
           .arg(health->value.sensors.size())
           .arg(ok == health->value.sensors.size()
                    ? QString()
                    : " · " + QString::fromStdString(health->value.summary()))
-          .arg(stale ? "   (stale: " + ageText(now - health->received) + " old)" : QString()));
+          .arg(stale ? tr("   (stale: %1 old)").arg(ageText(now - health->received)) : QString()));
   summary_->setStyleSheet(stale ? "color:gray;"
                           : ok == health->value.sensors.size()
                               ? "background:#1f7a3a; color:white;"
                               : "background:#a11d1d; color:white;");
   cpu_->setText(health->value.cpu.measured()
-                    ? "Robot CPU (percent of one core): " +
-                          QString::fromStdString(health->value.cpu.summary())
-                    : QString("Robot CPU: not reported (a robot from before it was sent)"));
+                    ? tr("Robot CPU (percent of one core): %1")
+                          .arg(QString::fromStdString(health->value.cpu.summary()))
+                    : tr("Robot CPU: not reported (a robot from before it was sent)"));
   table_->setRowCount(static_cast<int>(rows.size()));
   for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
     const widgets::model::SensorRow& row = rows[static_cast<std::size_t>(r)];
@@ -273,7 +280,11 @@ void SensorsPanel::show(const std::optional<core::Received<core::SensorHealth>>&
                                QString::fromStdString(row.value), QString::fromStdString(row.age),
                                QString::number(row.faults)};
     setTableRow(table_, r, cells,
-                row.bad ? QColor(row.state == "stale" ? "#f3d27a" : "#f0a0a0") : QColor());
+                row.bad
+                    ? QColor(row.state == widgets::model::shownSensorState(core::SensorState::Stale)
+                                 ? "#f3d27a"
+                                 : "#f0a0a0")
+                    : QColor());
   }
 }
 

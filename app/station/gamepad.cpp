@@ -1,5 +1,8 @@
 #include "gamepad.hpp"
 
+#include <QCoreApplication>
+#include <QString>
+
 #include <SDL.h>
 
 namespace apscr::app {
@@ -9,7 +12,9 @@ Gamepad::Gamepad() {
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
   SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
   if (SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER) != 0) {
-    error_ = std::string("no gamepad support: ") + SDL_GetError();
+    error_ = QCoreApplication::translate("Teleop", "no gamepad support: %1")
+                 .arg(QString::fromUtf8(SDL_GetError()))
+                 .toStdString();
     return;
   }
   started_ = true;
@@ -41,7 +46,8 @@ widgets::model::GamepadReading Gamepad::read() {
   if (c == nullptr) return r;
   r.connected = true;
   const char* name = SDL_GameControllerName(c);
-  r.name = name != nullptr ? name : "(unnamed)";
+  r.name =
+      name != nullptr ? name : QCoreApplication::translate("Teleop", "(unnamed)").toStdString();
   const auto axis = [&](SDL_GameControllerAxis a) {
     return static_cast<double>(SDL_GameControllerGetAxis(c, a)) / 32767.0;
   };

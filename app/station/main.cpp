@@ -4,13 +4,16 @@
 #include "finite_numbers.hpp"
 #include "main_window.hpp"
 #include "security_options.hpp"
+#include "translations.hpp"
 #include "version_flag.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <CLI/CLI.hpp>
 #include <QApplication>
+#include <QLocale>
 #include <QPixmap>
 #include <QScreen>
+#include <QSettings>
 #include <QSurfaceFormat>
 #include <QTimer>
 
@@ -28,7 +31,8 @@ int main(int argc, char** argv) {
       "  apscr-station --recordings /data/cuts   every autonomous cut recorded there\n"
       "  apscr-station --recordings-max-gb 50 --recordings-max-days 90\n"
       "  apscr-station --review ~/apscr-recordings/cut-20261215-101500-000.mcap\n"
-      "  apscr-station --screenshot s.png --quit-after 8\n",
+      "  apscr-station --screenshot s.png --quit-after 8\n"
+      "  apscr-station --language ko          the station in Korean (saved for the next start)\n",
       "apscr-station"};
   apscr::app::addVersionFlag(cli, "apscr-station");
   apscr::link::LinkConfig config;
@@ -70,6 +74,11 @@ int main(int argc, char** argv) {
   cli.add_flag("--mute-alarms", mute_alarms,
                "no alarm tones (they still flash and wait for acknowledgement); for a desk "
                "without speakers, or a demonstration");
+  std::string language;
+  cli.add_option("--language", language,
+                 "the station's language: en, ko, or system (the desktop's language); kept for "
+                 "the next start (default: the last one chosen, else system)")
+      ->check(CLI::IsMember({"en", "ko", "system"}));
   cli.add_option("--review", station.review_file, "open this recording for review at start")
       ->check(CLI::ExistingFile);
   cli.add_option("--quit-after", quit_after_s, "quit after this many seconds (0: run until closed)")
@@ -89,6 +98,16 @@ int main(int argc, char** argv) {
   // VTK's widget needs its surface format before the QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
+  {
+    QSettings settings("APSCR", "apscr-station");
+    if (!language.empty()) settings.setValue("language", QString::fromStdString(language));
+    const QString chosen = apscr::app::chooseLanguage(
+        settings.value("language", "system").toString(), QLocale::system().uiLanguages());
+    if (!apscr::app::installTranslations(app, chosen.isEmpty() ? QString("en") : chosen)) {
+      std::fprintf(stderr, "apscr-station: the %s translation does not load; English is shown\n",
+                   chosen.toStdString().c_str());
+    }
+  }
   try {
     apscr::app::MainWindow window(config, station);
     window.show();

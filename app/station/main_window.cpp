@@ -11,12 +11,14 @@
 #include "screen_lock.hpp"
 #include "sim_panel.hpp"
 #include "torch_panel.hpp"
+#include "translations.hpp"
 
 #include "apscr/core/resources.hpp"
 #include "apscr/link/session_recorder.hpp"
 #include "apscr/link/session_review.hpp"
 #include "apscr/link/station_link.hpp"
 #include "apscr/localization/landmark_map.hpp"
+#include "apscr/presenter/shown_names.hpp"
 #include "apscr/recording/retention.hpp"
 #include "apscr/widgets/hold_button.hpp"
 #include "apscr/widgets/map_view.hpp"
@@ -26,6 +28,7 @@
 #include "apscr/widgets/model/teleop_view.hpp"
 #include "apscr/widgets/timeline_widget.hpp"
 
+#include <QActionGroup>
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -57,6 +60,14 @@
 
 namespace apscr::app {
 namespace {
+
+// A list that asks for little room: the event log takes what the map row has left, so a
+// 1280 x 800 desk keeps the operator's buttons whole (a list's own wish is 192 px high).
+class CompactList : public QListWidget {
+ public:
+  using QListWidget::QListWidget;
+  [[nodiscard]] QSize sizeHint() const override { return {200, 60}; }
+};
 constexpr int kRefreshPeriodMs = 33;  // ~30 Hz: coalesced widget updates and one render
 
 QString linkStyle(widgets::model::LinkState state) {
@@ -78,7 +89,8 @@ void showOffer(QPushButton* button, const widgets::model::CommandOffer& offer) {
 }
 
 // A command button, large enough for a gloved hand.
-QPushButton* makeButton(QWidget* parent, const QFont& font, const char* text, const char* tip) {
+QPushButton* makeButton(QWidget* parent, const QFont& font, const QString& text,
+                        const QString& tip) {
   auto* b = new QPushButton(text, parent);
   b->setMinimumHeight(56);
   b->setFont(font);
@@ -111,10 +123,11 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
           options_.recordings_dir, options_.recordings_max_bytes, options_.recordings_max_age,
           config_, link_->identity()})),
       teleop_([this](const link::TeleopInput& input) { link_->setTeleop(input); }) {
-  setWindowTitle("APSCR station");
+  setWindowTitle(tr("APSCR station"));
   CentralParts parts;
   parts.central = new QWidget(this);
   parts.root = new QVBoxLayout(parts.central);
+  parts.root->setSpacing(4);
   buildLinkBar(parts);
   buildReviewBar(parts);
   buildStateLabels(parts);
@@ -143,7 +156,8 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
     if (const core::Status in =
             presenter_->session().signIn(options_.operator_name, presenter_->wallNow());
         !in.ok()) {
-      statusBar()->showMessage("--operator: " + QString::fromStdString(in.message()), 15000);
+      statusBar()->showMessage(tr("--operator: %1").arg(QString::fromStdString(in.message())),
+                               15000);
     }
   }
   showSession();
@@ -166,14 +180,14 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   link_label_->setWordWrap(true);
   // The emergency stop: on top of every screen, always enabled, and bound to Esc whatever has
   // focus (the application's event filter; on X11 the watch sends both at once).
-  estop_ = new QPushButton("EMERGENCY STOP  [Esc]", central);
+  estop_ = new QPushButton(tr("EMERGENCY STOP  [Esc]"), central);
   estop_->setObjectName("emergency_stop");
   estop_->setMinimumHeight(64);
   estop_->setFont(big);
   estop_->setStyleSheet(
       "QPushButton { background:#c40000; color:white; border:3px solid #5a0000; padding:6px 24px; }"
       "QPushButton:pressed { background:#7a0000; }");
-  estop_->setToolTip("Stops motion and shuts the gas at once; latched until Reset fault");
+  estop_->setToolTip(tr("Stops motion and shuts the gas at once; latched until Reset fault"));
   auto* top = new QHBoxLayout();
   auto* link_column = new QVBoxLayout();
   link_column->addWidget(link_label_);
@@ -188,13 +202,13 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   security_label_->setObjectName("security");
   security_label_->setWordWrap(true);
   if (config_.security.enabled()) {
-    security_label_->setText(
-        "Link secured: DDS Security as " +
-        QString::fromStdString(config_.security.identity_certificate.filename().string()));
+    security_label_->setText(tr("Link secured: DDS Security as %1")
+                                 .arg(QString::fromStdString(
+                                     config_.security.identity_certificate.filename().string())));
   } else {
     security_label_->setText(
-        "INSECURE LINK: no DDS Security. Anyone on this network can send the robot commands "
-        "and read what it sends; use a simulator only, or start with --security.");
+        tr("INSECURE LINK: no DDS Security. Anyone on this network can send the robot commands "
+           "and read what it sends; use a simulator only, or start with --security."));
     security_label_->setStyleSheet(
         "QLabel { background:#c40000; color:white; font-weight:bold; padding:4px 8px; }");
   }
@@ -214,14 +228,14 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   operator_label_->setWordWrap(true);  // a long name or identity never widens the window
   sign_in_name_ = new QLineEdit(central);
   sign_in_name_->setObjectName("sign_in_name");
-  sign_in_name_->setPlaceholderText("Your name");
+  sign_in_name_->setPlaceholderText(tr("Your name"));
   sign_in_name_->setMaxLength(static_cast<int>(presenter::OperatorSession::kMaxName));
   sign_in_name_->setMaximumWidth(200);
-  sign_in_ = new QPushButton("Sign in", central);
+  sign_in_ = new QPushButton(tr("Sign in"), central);
   sign_in_->setObjectName("sign_in");
-  sign_out_ = new QPushButton("Sign out", central);
+  sign_out_ = new QPushButton(tr("Sign out"), central);
   sign_out_->setObjectName("sign_out");
-  sign_out_->setToolTip("Leave the desk: only the emergency stop works until someone signs in");
+  sign_out_->setToolTip(tr("Leave the desk: only the emergency stop works until someone signs in"));
   operator_row->addWidget(operator_label_, 1);
   operator_row->addWidget(sign_in_name_);
   operator_row->addWidget(sign_in_);
@@ -232,7 +246,7 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   screen_lock_ = new ScreenLockWatch(this);
   connect(screen_lock_, &ScreenLockWatch::locked, this, [this] { signOut("the screen locked"); });
   connect(sign_out_, &QPushButton::clicked, this, [this] { signOut({}); });
-  streams_label_ = new QLabel("Streams: none yet", central);
+  streams_label_ = new QLabel(tr("Streams: none yet"), central);
   streams_label_->setObjectName("streams");
   streams_label_->setWordWrap(true);
   link_column->addWidget(streams_label_);
@@ -248,20 +262,20 @@ void MainWindow::buildReviewBar(CentralParts& parts) {
   auto* review_layout = new QVBoxLayout(review_bar_);
   review_layout->setContentsMargins(0, 0, 0, 0);
   auto* review_row = new QHBoxLayout();
-  review_play_ = new QPushButton("▶ Play", review_bar_);
+  review_play_ = new QPushButton(tr("▶ Play"), review_bar_);
   review_play_->setObjectName("review_play");
-  auto* review_step = new QPushButton("Step", review_bar_);
+  auto* review_step = new QPushButton(tr("Step"), review_bar_);
   review_step->setObjectName("review_step");
-  review_step->setToolTip("Pause and go on by 0.1 s (one state message)");
-  auto* review_next = new QPushButton("Next event ▸", review_bar_);
+  review_step->setToolTip(tr("Pause and go on by 0.1 s (one state message)"));
+  auto* review_next = new QPushButton(tr("Next event ▸"), review_bar_);
   review_next->setObjectName("review_next");
-  review_next->setToolTip("Jump to the next fault, command, behavior or mode change");
+  review_next->setToolTip(tr("Jump to the next fault, command, behavior or mode change"));
   review_speed_ = new QComboBox(review_bar_);
   review_speed_->setObjectName("review_speed");
   for (const double r : {0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0})
-    review_speed_->addItem(QString("%1x").arg(r), r);
+    review_speed_->addItem(tr("%1x", "review speed").arg(r), r);
   review_speed_->setCurrentIndex(2);
-  auto* review_close = new QPushButton("Close review", review_bar_);
+  auto* review_close = new QPushButton(tr("Close review"), review_bar_);
   review_close->setObjectName("review_close");
   review_label_ = new QLabel(review_bar_);
   review_label_->setObjectName("review");
@@ -296,17 +310,17 @@ void MainWindow::buildReviewBar(CentralParts& parts) {
 
 void MainWindow::buildStateLabels(CentralParts& parts) {
   QWidget* const central = parts.central;
-  procedure_label_ = new QLabel("Procedure: waiting for the robot's state", central);
+  procedure_label_ = new QLabel(tr("Procedure: waiting for the robot's state"), central);
   procedure_label_->setObjectName("procedure");
   procedure_label_->setFont(parts.big);
   procedure_label_->setWordWrap(true);
   parts.root->addWidget(procedure_label_);
-  safety_label_ = new QLabel("Safety: waiting for the robot's state", central);
+  safety_label_ = new QLabel(tr("Safety: waiting for the robot's state"), central);
   safety_label_->setObjectName("safety");
   safety_label_->setWordWrap(true);
   safety_label_->setMargin(6);
   parts.root->addWidget(safety_label_);
-  torch_label_ = new QLabel("Torch: waiting for the robot's state", central);
+  torch_label_ = new QLabel(tr("Torch: waiting for the robot's state"), central);
   torch_label_->setObjectName("torch");
   torch_label_->setWordWrap(true);
   parts.root->addWidget(torch_label_);
@@ -316,12 +330,12 @@ void MainWindow::buildMapArea(CentralParts& parts) {
   QWidget* const central = parts.central;
   map_ = new widgets::MapView(layout_, central);
   map_->setObjectName("map");
-  map_->setMinimumSize(640, 240);
+  map_->setMinimumSize(640, 120);  // a 1280 x 800 desk keeps the whole window on its screen
   auto* map_column = new QVBoxLayout();
   auto* view_row = new QHBoxLayout();
-  top_down_ = new QPushButton("Top-down", central);
+  top_down_ = new QPushButton(tr("Top-down"), central);
   top_down_->setObjectName("top_down");
-  follow_ = new QPushButton("Follow robot", central);
+  follow_ = new QPushButton(tr("Follow robot"), central);
   follow_->setObjectName("follow");
   for (QPushButton* b : {top_down_, follow_}) {
     b->setCheckable(true);
@@ -329,7 +343,7 @@ void MainWindow::buildMapArea(CentralParts& parts) {
     view_row->addWidget(b);
   }
   top_down_->setChecked(true);
-  map_inspector_ = new QLabel("Click a landmark on the map to inspect it", central);
+  map_inspector_ = new QLabel(tr("Click a landmark on the map to inspect it"), central);
   map_inspector_->setObjectName("map_inspector");
   map_inspector_->setWordWrap(true);
   view_row->addWidget(map_inspector_, 1);
@@ -337,30 +351,38 @@ void MainWindow::buildMapArea(CentralParts& parts) {
   map_column->addWidget(map_, 1);
   auto* map_row = new QHBoxLayout();
   map_row->addLayout(map_column, 3);
-  auto* log_box = new QGroupBox("Event log", central);
+  auto* log_box = new QGroupBox(tr("Event log"), central);
   auto* log_layout = new QVBoxLayout(log_box);
   auto* filter_row = new QHBoxLayout();
   event_kind_ = new QComboBox(log_box);
   event_kind_->setObjectName("event_kind");
-  event_kind_->addItem("All", -1);
+  event_kind_->addItem(tr("All"), -1);
   for (int k = 0; k < core::kRobotEventKindCount; ++k) {
     const auto kind = static_cast<core::RobotEventKind>(k);
-    event_kind_->addItem(QString::fromStdString(std::string(core::robotEventKindName(kind))) + "s",
-                         k);
+    // Each kind's name in the plural, as the filter offers it.
+    QString title = QString::fromStdString(std::string(core::robotEventKindName(kind))) + "s";
+    switch (kind) {
+      case core::RobotEventKind::Fault: title = tr("faults"); break;
+      case core::RobotEventKind::Command: title = tr("commands"); break;
+      case core::RobotEventKind::Behavior: title = tr("behaviors"); break;
+      case core::RobotEventKind::Mode: title = tr("modes"); break;
+      case core::RobotEventKind::Simulator: title = tr("simulators"); break;
+    }
+    event_kind_->addItem(title, k);
   }
-  event_kind_->addItem("Station journal", -2);  // alarms, sign-ins, commands
+  event_kind_->addItem(tr("Station journal"), -2);  // alarms, sign-ins, commands
   event_text_ = new QLineEdit(log_box);
   event_text_->setObjectName("event_text");
-  event_text_->setPlaceholderText("Filter...");
+  event_text_->setPlaceholderText(tr("Filter..."));
   event_text_->setClearButtonEnabled(true);
   filter_row->addWidget(event_kind_);
   filter_row->addWidget(event_text_, 1);
   log_layout->addLayout(filter_row);
-  event_log_ = new QListWidget(log_box);
+  event_log_ = new CompactList(log_box);
   event_log_->setObjectName("event_log");
   event_log_->setWordWrap(true);
   event_log_->setToolTip(
-      "The robot's events, newest first: faults, commands answered, behaviors, modes");
+      tr("The robot's events, newest first: faults, commands answered, behaviors, modes"));
   log_layout->addWidget(event_log_);
   map_row->addWidget(log_box, 1);
   connect(event_kind_, qOverload<int>(&QComboBox::currentIndexChanged), this,
@@ -370,22 +392,22 @@ void MainWindow::buildMapArea(CentralParts& parts) {
 }
 
 void MainWindow::buildRobotBox(CentralParts& parts) {
-  auto* robot_box = new QGroupBox("Robot", parts.central);
+  auto* robot_box = new QGroupBox(tr("Robot"), parts.central);
   parts.robot_box = robot_box;
   auto* robot_layout = new QVBoxLayout(robot_box);
-  pose_label_ = new QLabel("Pose: no data yet", robot_box);
+  pose_label_ = new QLabel(tr("Pose: no data yet"), robot_box);
   pose_label_->setObjectName("pose");
   pose_label_->setFont(parts.big);
   robot_layout->addWidget(pose_label_);
-  localization_label_ = new QLabel("Localization: no data yet", robot_box);
+  localization_label_ = new QLabel(tr("Localization: no data yet"), robot_box);
   localization_label_->setObjectName("localization");
   localization_label_->setWordWrap(true);
   robot_layout->addWidget(localization_label_);
-  fix_label_ = new QLabel("Landmark fix: none yet", robot_box);
+  fix_label_ = new QLabel(tr("Landmark fix: none yet"), robot_box);
   fix_label_->setObjectName("fix");
   fix_label_->setWordWrap(true);
   robot_layout->addWidget(fix_label_);
-  auto* calibration = new QPushButton("Camera calibration...", robot_box);
+  auto* calibration = new QPushButton(tr("Camera calibration..."), robot_box);
   calibration->setObjectName("open_calibration");
   connect(calibration, &QPushButton::clicked, this, [this] {
     calibrationWindow()->show();
@@ -397,40 +419,42 @@ void MainWindow::buildRobotBox(CentralParts& parts) {
 
 void MainWindow::buildOperatorBox(CentralParts& parts) {
   const QFont& big = parts.big;
-  auto* cmd_box = new QGroupBox("Operator", parts.central);
+  auto* cmd_box = new QGroupBox(tr("Operator"), parts.central);
   parts.cmd_box = cmd_box;
   auto* cmd_layout = new QVBoxLayout(cmd_box);
   // The source's one human act of a cut: the preheat judged right, "Moving Forward" sends the
   // torch across the strip. Held, not clicked: the model fires once the hold has lasted.
-  moving_forward_ = new widgets::HoldButton("Hold: Preheat OK: Moving Forward [F2]", cmd_box);
+  moving_forward_ = new widgets::HoldButton(tr("Hold: Preheat OK: Moving Forward [F2]"), cmd_box);
   moving_forward_->setObjectName("moving_forward");
   moving_forward_->setMinimumHeight(72);  // large enough for a gloved hand
   moving_forward_->setFont(big);
   cmd_layout->addWidget(moving_forward_);
-  move_policy_label_ = new QLabel("Move to the next cut: waiting for the robot's state", cmd_box);
+  move_policy_label_ =
+      new QLabel(tr("Move to the next cut: waiting for the robot's state"), cmd_box);
   move_policy_label_->setObjectName("move_policy");
   move_policy_label_->setWordWrap(true);
   cmd_layout->addWidget(move_policy_label_);
-  release_move_ = new QPushButton("Release move to the next cut", cmd_box);
+  release_move_ = new QPushButton(tr("Release move to the next cut"), cmd_box);
   release_move_->setObjectName("release_move");
   release_move_->setMinimumHeight(56);
   release_move_->setFont(big);
   release_move_->setVisible(false);  // only under the robot's confirm each move
   cmd_layout->addWidget(release_move_);
-  start_ = makeButton(parts.cmd_box, parts.big, "Start autonomous cut",
-                      "Start the autonomous cutting procedure");
+  start_ = makeButton(parts.cmd_box, parts.big, tr("Start autonomous cut"),
+                      tr("Start the autonomous cutting procedure"));
   start_->setObjectName("start");
-  reset_ = makeButton(parts.cmd_box, parts.big, "Reset fault",
-                      "Clear the latched faults once their causes are gone");
+  reset_ = makeButton(parts.cmd_box, parts.big, tr("Reset fault"),
+                      tr("Clear the latched faults once their causes are gone"));
   reset_->setObjectName("reset_fault");
-  abort_ = makeButton(parts.cmd_box, parts.big, "Abort",
-                      "Stop the procedure: the torch goes out and motion stops");
+  abort_ = makeButton(parts.cmd_box, parts.big, tr("Abort"),
+                      tr("Stop the procedure: the torch goes out and motion stops"));
   abort_->setObjectName("abort");
-  pause_ = makeButton(parts.cmd_box, parts.big, "Pause",
-                      "Hold the procedure where it is; its timers stand still");
+  pause_ = makeButton(parts.cmd_box, parts.big, tr("Pause"),
+                      tr("Hold the procedure where it is; its timers stand still"));
   pause_->setObjectName("pause");
-  resume_ = makeButton(parts.cmd_box, parts.big, "Resume",
-                       "Go on after a pause, or re-enter the cut where it is safe after a reset");
+  resume_ =
+      makeButton(parts.cmd_box, parts.big, tr("Resume"),
+                 tr("Go on after a pause, or re-enter the cut where it is safe after a reset"));
   resume_->setObjectName("resume");
   auto* row = new QHBoxLayout();
   row->addWidget(start_);
@@ -451,44 +475,44 @@ void MainWindow::buildOperatorBox(CentralParts& parts) {
 
 void MainWindow::buildDriveBox(CentralParts& parts) {
   // Manual drive: the mode, control and its hand-over, and a hold-to-drive pad (the deadman).
-  auto* drive_box = new QGroupBox("Manual drive", parts.central);
+  auto* drive_box = new QGroupBox(tr("Manual drive"), parts.central);
   auto* drive_layout = new QVBoxLayout(drive_box);
-  manual_mode_ = makeButton(parts.cmd_box, parts.big, "Manual mode",
-                            "Teleoperation of the base; the torch stays off");
+  manual_mode_ = makeButton(parts.cmd_box, parts.big, tr("Manual mode"),
+                            tr("Teleoperation of the base; the torch stays off"));
   manual_mode_->setObjectName("manual_mode");
-  take_control_ = makeButton(parts.cmd_box, parts.big, "Take control",
-                             "Take control from the station holding it");
+  take_control_ = makeButton(parts.cmd_box, parts.big, tr("Take control"),
+                             tr("Take control from the station holding it"));
   take_control_->setObjectName("take_control");
-  release_control_ =
-      makeButton(parts.cmd_box, parts.big, "Release control", "Give control up; motion stops");
+  release_control_ = makeButton(parts.cmd_box, parts.big, tr("Release control"),
+                                tr("Give control up; motion stops"));
   release_control_->setObjectName("release_control");
   drive_layout->addWidget(manual_mode_);
   auto* mode_row = new QHBoxLayout();
   mode_row->addWidget(take_control_);
   mode_row->addWidget(release_control_);
   drive_layout->addLayout(mode_row);
-  control_label_ = new QLabel("Control: waiting for the robot's state", drive_box);
+  control_label_ = new QLabel(tr("Control: waiting for the robot's state"), drive_box);
   control_label_->setObjectName("control");
   control_label_->setWordWrap(true);
   drive_layout->addWidget(control_label_);
   gamepad_ = std::make_unique<Gamepad>();
-  gamepad_label_ = new QLabel("No gamepad connected", drive_box);
+  gamepad_label_ = new QLabel(tr("No gamepad connected"), drive_box);
   gamepad_label_->setObjectName("gamepad");
   gamepad_label_->setWordWrap(true);
   drive_layout->addWidget(gamepad_label_);
-  drive_back_ =
-      makeButton(parts.cmd_box, parts.big, "◀ Back  [←]", "Hold to drive back along the fence");
+  drive_back_ = makeButton(parts.cmd_box, parts.big, tr("◀ Back  [←]"),
+                           tr("Hold to drive back along the fence"));
   drive_back_->setObjectName("drive_back");
-  drive_forward_ = makeButton(parts.cmd_box, parts.big, "Forward ▶  [→]",
-                              "Hold to drive forward along the fence");
+  drive_forward_ = makeButton(parts.cmd_box, parts.big, tr("Forward ▶  [→]"),
+                              tr("Hold to drive forward along the fence"));
   drive_forward_->setObjectName("drive_forward");
-  for (QPushButton* b : {drive_back_, drive_forward_}) b->setMinimumHeight(80);
+  for (QPushButton* b : {drive_back_, drive_forward_}) b->setMinimumHeight(64);
   auto* pad = new QHBoxLayout();
   pad->addWidget(drive_back_);
   pad->addWidget(drive_forward_);
   drive_layout->addLayout(pad);
   auto* speed_row = new QHBoxLayout();
-  speed_row->addWidget(new QLabel("Speed", drive_box));
+  speed_row->addWidget(new QLabel(tr("Speed"), drive_box));
   drive_speed_ = new QDoubleSpinBox(drive_box);
   drive_speed_->setObjectName("drive_speed");
   drive_speed_->setRange(0.02, 0.3);  // the robot's own limit is 0.3 m/s
@@ -504,15 +528,15 @@ void MainWindow::buildDriveBox(CentralParts& parts) {
 
 void MainWindow::buildRecordingBox(CentralParts& parts) {
   // Recording: by hand, and every autonomous cut by itself.
-  auto* rec_box = new QGroupBox("Recording", parts.central);
+  auto* rec_box = new QGroupBox(tr("Recording"), parts.central);
   parts.rec_box = rec_box;
   auto* rec_layout = new QVBoxLayout(rec_box);
-  record_ = makeButton(parts.cmd_box, parts.big, "● Record",
-                       "Record every topic of the link into an MCAP file");
+  record_ = makeButton(parts.cmd_box, parts.big, tr("● Record"),
+                       tr("Record every topic of the link into an MCAP file"));
   record_->setObjectName("record");
   record_->setCheckable(true);
   rec_layout->addWidget(record_);
-  auto_record_box_ = new QCheckBox("Record every autonomous cut", rec_box);
+  auto_record_box_ = new QCheckBox(tr("Record every autonomous cut"), rec_box);
   auto_record_box_->setObjectName("auto_record");
   auto_record_box_->setChecked(options_.auto_record);
   rec_layout->addWidget(auto_record_box_);
@@ -520,16 +544,16 @@ void MainWindow::buildRecordingBox(CentralParts& parts) {
   recording_label_->setObjectName("recording");
   recording_label_->setWordWrap(true);
   rec_layout->addWidget(recording_label_);
-  open_recording_ = new QPushButton("Open recording...", rec_box);
+  open_recording_ = new QPushButton(tr("Open recording..."), rec_box);
   open_recording_->setObjectName("open_recording");
-  open_recording_->setToolTip("Review a recorded session: every panel shows it as it was");
+  open_recording_->setToolTip(tr("Review a recorded session: every panel shows it as it was"));
   rec_layout->addWidget(open_recording_);
   connect(open_recording_, &QPushButton::clicked, this, [this] {
     const QString file = QFileDialog::getOpenFileName(
-        this, "Open recording", QString::fromStdString(options_.recordings_dir.string()),
-        "MCAP recordings (*.mcap);;All files (*)");
+        this, tr("Open recording"), QString::fromStdString(options_.recordings_dir.string()),
+        tr("MCAP recordings (*.mcap);;All files (*)"));
     if (!file.isEmpty() && !openReview(file.toStdString())) {
-      QMessageBox::warning(this, "Cannot review", QString::fromStdString(review_error_));
+      QMessageBox::warning(this, tr("Cannot review"), QString::fromStdString(review_error_));
     }
   });
   rec_layout->addStretch(1);
@@ -537,7 +561,7 @@ void MainWindow::buildRecordingBox(CentralParts& parts) {
     record_->setEnabled(false);
     auto_record_box_->setEnabled(false);
     auto_record_box_->setChecked(false);
-    record_->setToolTip("No recordings folder: start the station with --recordings DIR");
+    record_->setToolTip(tr("No recordings folder: start the station with --recordings DIR"));
   }  // what earlier sessions left beyond the limits went at the start: the refresh says it
 }
 
@@ -564,7 +588,7 @@ void MainWindow::buildDocks(const CentralParts& parts) {
   parts.robot_box->setTitle(QString());  // the docks have the titles
   parts.rec_box->setTitle(QString());
   // Each panel a tab of the right-hand dock area, in this order.
-  const auto dock = [this](const char* title, const char* name, QWidget* panel) {
+  const auto dock = [this](const QString& title, const char* name, QWidget* panel) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(name);  // what the saved layout knows it by
     d->setWidget(panel);
@@ -573,26 +597,41 @@ void MainWindow::buildDocks(const CentralParts& parts) {
     docks_.push_back(d);
     return d;
   };
-  camera_dock_ = dock("Camera", "camera_dock", camera_panel_);
-  procedure_dock_ = dock("Procedure", "procedure_dock", procedure_panel_);
-  torch_dock_ = dock("Torch && gas", "torch_dock", torch_panel_);
-  safety_dock_ = dock("Safety", "safety_dock", safety_panel_);
-  sensors_dock_ = dock("Sensors", "sensors_dock", sensors_panel_);
-  localization_dock_ = dock("Localization", "localization_dock", parts.robot_box);
-  plots_dock_ = dock("Plots", "plots_dock", plots_panel_);
-  recording_dock_ = dock("Recording", "recording_dock", parts.rec_box);
-  alarm_dock_ = dock("Alarms", "alarms_dock", alarm_panel_);
-  sim_dock_ = dock("Simulator", "simulator_dock", sim_panel_);
+  camera_dock_ = dock(tr("Camera"), "camera_dock", camera_panel_);
+  procedure_dock_ = dock(tr("Procedure"), "procedure_dock", procedure_panel_);
+  torch_dock_ = dock(tr("Torch && gas"), "torch_dock", torch_panel_);
+  safety_dock_ = dock(tr("Safety"), "safety_dock", safety_panel_);
+  sensors_dock_ = dock(tr("Sensors"), "sensors_dock", sensors_panel_);
+  localization_dock_ = dock(tr("Localization"), "localization_dock", parts.robot_box);
+  plots_dock_ = dock(tr("Plots"), "plots_dock", plots_panel_);
+  recording_dock_ = dock(tr("Recording"), "recording_dock", parts.rec_box);
+  alarm_dock_ = dock(tr("Alarms"), "alarms_dock", alarm_panel_);
+  sim_dock_ = dock(tr("Simulator"), "simulator_dock", sim_panel_);
   camera_dock_->raise();
 }
 
 void MainWindow::buildMenuAndStatusBar() {
-  QMenu* view_menu = menuBar()->addMenu("&View");
+  QMenu* view_menu = menuBar()->addMenu(tr("&View"));
   for (QDockWidget* d : docks_) view_menu->addAction(d->toggleViewAction());
   sim_dock_->toggleViewAction()->setVisible(false);  // until the robot says it is the simulator
   view_menu->addSeparator();
-  view_menu->addAction("Reset layout", this, [this] { resetLayout(); })
+  view_menu->addAction(tr("Reset layout"), this, [this] { resetLayout(); })
       ->setObjectName("reset_layout");
+  // The language, each in its own name; it takes effect at the next start (the window's texts
+  // are built once), kept in the user's settings like the layout.
+  QMenu* language_menu = view_menu->addMenu(tr("Language"));
+  auto* languages = new QActionGroup(language_menu);
+  for (const auto& [code, name] : {std::pair{"en", "English"}, std::pair{"ko", "한국어"}}) {
+    QAction* a = language_menu->addAction(QString::fromUtf8(name));
+    a->setObjectName(QString("language_%1").arg(code));
+    a->setCheckable(true);
+    a->setChecked(installedLanguage() == QLatin1String(code));
+    languages->addAction(a);
+    connect(a, &QAction::triggered, this, [this, language = QString(code)] {
+      if (options_.keep_layout) QSettings("APSCR", "apscr-station").setValue("language", language);
+      statusBar()->showMessage(tr("The language changes at the next start of the station"), 8000);
+    });
+  }
   // The alarms' line: flashing while one waits for acknowledgement; a click shows the list.
   alarm_summary_ = new QPushButton(this);
   alarm_summary_->setObjectName("alarm_summary");
@@ -603,7 +642,7 @@ void MainWindow::buildMenuAndStatusBar() {
     alarm_dock_->raise();
   });
   statusBar()->addPermanentWidget(alarm_summary_);
-  status_summary_ = new QLabel("waiting for the robot", this);
+  status_summary_ = new QLabel(tr("waiting for the robot"), this);
   status_summary_->setObjectName("status_summary");
   status_summary_->setMargin(2);
   statusBar()->addPermanentWidget(status_summary_);
@@ -615,7 +654,7 @@ void MainWindow::buildMenuAndStatusBar() {
     restoreState(settings.value("window/layout").toByteArray());
   }
   sim_dock_->hide();
-  statusBar()->showMessage(QString("DDS domain %1, partition '%2', station %3")
+  statusBar()->showMessage(tr("DDS domain %1, partition '%2', station %3")
                                .arg(config_.domain_id)
                                .arg(QString::fromStdString(config_.partition))
                                .arg(QString::fromStdString(link_->identity())));
@@ -628,7 +667,7 @@ void MainWindow::showDefaultLandmarks() {
     try {
       showLandmarks(localization::readLandmarkMap(landmarks_file));
     } catch (const localization::MapFileError& e) {
-      statusBar()->showMessage(QString("Landmark map not shown: %1").arg(e.what()));
+      statusBar()->showMessage(tr("Landmark map not shown: %1").arg(e.what()));
     }
   }
 }
@@ -720,7 +759,7 @@ void MainWindow::connectPanels() {
     if (on && !recording_->recording()) {
       if (const core::Status started = recording_->start(false); !started.ok())
         statusBar()->showMessage(
-            QString("Not recording: %1").arg(QString::fromStdString(started.message())), 10000);
+            tr("Not recording: %1").arg(QString::fromStdString(started.message())), 10000);
     }
     if (!on && recording_->recording()) recording_->stop();
     showRecording();
@@ -770,7 +809,7 @@ MainWindow::~MainWindow() {
 void MainWindow::showRecording() {
   const bool on = recording_->recording();
   record_->setChecked(on);
-  record_->setText(on ? "■ Stop recording" : "● Record");
+  record_->setText(on ? tr("■ Stop recording") : tr("● Record"));
   recording_label_->setText(QString::fromStdString(recording_->statusText()));
   recording_label_->setStyleSheet(!recording_->error().empty()
                                       ? "color: #a11d1d; font-weight: bold;"
@@ -779,20 +818,30 @@ void MainWindow::showRecording() {
 
   // The status bar: mode, robot and recording, at a glance whichever panels are shown.
   QStringList parts;
-  parts << (reviewing() ? QString("REVIEW")
-            : state_    ? QString::fromStdString(std::string(core::modeName(state_->value.mode)))
-                        : QString("no robot state"));
+  if (reviewing()) {
+    parts << tr("REVIEW");
+  } else if (state_) {
+    QString mode = QString::fromStdString(std::string(core::modeName(state_->value.mode)));
+    switch (state_->value.mode) {  // the mode's name as shown (core::modeName's, translated)
+      case core::Mode::Idle: mode = tr("idle", "mode"); break;
+      case core::Mode::Autonomous: mode = tr("autonomous", "mode"); break;
+      case core::Mode::Manual: mode = tr("manual", "mode"); break;
+    }
+    parts << mode;
+  } else {
+    parts << tr("no robot state");
+  }
   if (const auto hb = link_->lastRobotHeartbeat()) parts << QString::fromStdString(hb->sender);
   // What positions the robot along the fence: the fused pose, or the encoder and why.
   if (state_ && !state_->value.positioning.empty()) {
-    parts << QString("x %1 m by %2")
+    parts << tr("x %1 m by %2")
                  .arg(state_->value.position_m, 0, 'f', 3)
                  .arg(QString::fromStdString(state_->value.positioning));
   }
-  parts << (on ? QString("● REC %1")
+  parts << (on ? tr("● REC %1")
                      .arg(QString::fromStdString(
                          std::filesystem::path(recording_->file()).filename().string()))
-               : QString("not recording"));
+               : tr("not recording"));
   status_summary_->setText(parts.join("  ·  "));
   status_summary_->setStyleSheet(on ? "color:#a11d1d; font-weight:bold;" : "");
 }
@@ -822,8 +871,7 @@ bool MainWindow::openReview(const std::string& path) {
   // A file that cannot be read is refused, and what was shown stays (live, or the review).
   if (const core::Status opened = presenter_->openReview(path); !opened.ok()) {
     review_error_ = opened.message();
-    statusBar()->showMessage(
-        QString("Cannot review: %1").arg(QString::fromStdString(review_error_)));
+    statusBar()->showMessage(tr("Cannot review: %1").arg(QString::fromStdString(review_error_)));
     return false;
   }
   review_error_.clear();
@@ -832,7 +880,7 @@ bool MainWindow::openReview(const std::string& path) {
   review_events_shown_ = false;
   timeline_->setTimeline(review.timeline());
   review_events_->clear();
-  review_events_->addItem("reading the events...");
+  review_events_->addItem(tr("reading the events..."));
   plots_panel_->clear();  // the recording's values once its events are read
   shown_path_ = 0;
   map_->setPath({});
@@ -840,7 +888,7 @@ bool MainWindow::openReview(const std::string& path) {
   shown_fix_ns_ = -1;
   shown_fix_.reset();
   teleop_.letGo();  // nothing drives while reviewing, from this moment (not the next refresh)
-  offers_.drive = {false, presenter::kReviewingWhy};
+  offers_.drive = {false, presenter::reviewingWhy()};
   showOffer(drive_forward_, offers_.drive);
   showOffer(drive_back_, offers_.drive);
   review_bar_->setVisible(true);
@@ -905,17 +953,17 @@ void MainWindow::showReview() {
   if (review->indexed() && !review_events_shown_) showReviewEvents(*review);
   showReviewPath(*review);
   timeline_->setPosition(review->position());
-  review_play_->setText(review->playing() ? "❚❚ Pause" : "▶ Play");
+  review_play_->setText(review->playing() ? tr("❚❚ Pause") : tr("▶ Play"));
   const std::string name = std::filesystem::path(review->path()).filename().string();
   // Where in the recording, as its local time of day (log times are UTC) and its seconds.
-  QString text = QString("Reviewing %1 · %2 · %3%4")
-                     .arg(QString::fromStdString(name))
-                     .arg(QString::fromStdString(presenter::localTimeOfDay(review->position())))
-                     .arg(QString::fromStdString(review->positionText()))
-                     .arg(review->playing() ? "" : " · paused");
+  QString text =
+      (review->playing() ? tr("Reviewing %1 · %2 · %3") : tr("Reviewing %1 · %2 · %3 · paused"))
+          .arg(QString::fromStdString(name))
+          .arg(QString::fromStdString(presenter::localTimeOfDay(review->position())))
+          .arg(QString::fromStdString(review->positionText()));
   if (review->indexFailed()) {
-    const QString why = QString("its events could not be read: %1")
-                            .arg(QString::fromStdString(review->indexError()));
+    const QString why =
+        tr("its events could not be read: %1").arg(QString::fromStdString(review->indexError()));
     text += " · " + why;
     if (!review_events_shown_) {  // the list says it too, once
       review_events_->clear();
@@ -923,8 +971,8 @@ void MainWindow::showReview() {
       review_events_shown_ = true;
     }
   } else if (!review->indexed()) {
-    text += QString(" · reading the events %1 %")
-                .arg(static_cast<int>(review->indexProgress() * 100.0));
+    text += " · " +
+            tr("reading the events %1 %").arg(static_cast<int>(review->indexProgress() * 100.0));
   }
   review_label_->setText(text);
 }
@@ -1014,7 +1062,8 @@ void MainWindow::signIn() {
   const core::Status in =
       presenter_->session().signIn(sign_in_name_->text().toStdString(), presenter_->wallNow());
   if (!in.ok()) {
-    statusBar()->showMessage("Not signed in: " + QString::fromStdString(in.message()), 10000);
+    statusBar()->showMessage(tr("Not signed in: %1").arg(QString::fromStdString(in.message())),
+                             10000);
     return;
   }
   sign_in_name_->clear();
@@ -1025,8 +1074,8 @@ void MainWindow::showSession() {
   const presenter::OperatorSession& s = presenter_->session();
   operator_label_->setText(QString::fromStdString(s.text()));
   QString tip = s.who().empty() ? QString()
-                                : "Commands and acknowledgements are given as " +
-                                      QString::fromStdString(s.who());
+                                : tr("Commands and acknowledgements are given as %1")
+                                      .arg(QString::fromStdString(s.who()));
   if (!screen_lock_->watching()) tip += (tip.isEmpty() ? "" : "\n") + screen_lock_->why();
   operator_label_->setToolTip(tip);
   operator_label_->setStyleSheet(s.who().empty() ? "QLabel { color:#b35900; font-weight:bold; }"
@@ -1040,7 +1089,7 @@ void MainWindow::showSession() {
 void MainWindow::acknowledgeAlarm(const std::string& key) {
   const std::string who = presenter_->session().who();
   if (who.empty()) {
-    statusBar()->showMessage("Sign in to acknowledge an alarm", 10000);
+    statusBar()->showMessage(tr("Sign in to acknowledge an alarm"), 10000);
     return;
   }
   presenter::AlarmBook& book = alarms_.book();
@@ -1064,7 +1113,7 @@ void MainWindow::noteInRecording(const std::string& json) {
   const core::Status noted = recording_->note(json);
   if (!noted.ok() && noted.message() != note_error_) {
     statusBar()->showMessage(
-        "Journal not in the recording: " + QString::fromStdString(noted.message()), 15000);
+        tr("Journal not in the recording: %1").arg(QString::fromStdString(noted.message())), 15000);
   }
   note_error_ = noted.ok() ? std::string() : noted.message();
 }
@@ -1079,8 +1128,8 @@ void MainWindow::showAlarms(core::SteadyTime live_now) {
     const core::Status written = presenter::appendAlarmJournal(
         options_.recordings_dir / "alarms.jsonl", journal, link_->identity());
     if (!written.ok() && written.message() != alarm_journal_error_) {
-      statusBar()->showMessage("Alarm journal: " + QString::fromStdString(written.message()),
-                               15000);
+      statusBar()->showMessage(
+          tr("Alarm journal: %1").arg(QString::fromStdString(written.message())), 15000);
     }
     alarm_journal_error_ = written.ok() ? std::string() : written.message();
   }
@@ -1109,16 +1158,16 @@ void MainWindow::showAlarms(core::SteadyTime live_now) {
   const int look = waiting == 0 ? 0 : on ? 1 : 2;
   QString text;
   if (waiting > 0) {
-    const std::string priority(
-        presenter::alarmPriorityName(sounding.value_or(presenter::AlarmPriority::Low)));
-    text = QString("▲ %1 ALARM%2 %3 · F4 acknowledges")
+    const std::string priority =
+        presenter::shownAlarmPriority(sounding.value_or(presenter::AlarmPriority::Low));
+    text = (waiting == 1 ? tr("▲ %1 ALARM %2 · F4 acknowledges")
+                         : tr("▲ %1 ALARMS %2 · F4 acknowledges"))
                .arg(waiting)
-               .arg(waiting == 1 ? "" : "S")
                .arg(QString::fromStdString(priority));
   } else {
-    text = QString("%1 alarm%2 active (acknowledged or shelved)")
-               .arg(active)
-               .arg(active == 1 ? "" : "s");
+    text = (active == 1 ? tr("%1 alarm active (acknowledged or shelved)")
+                        : tr("%1 alarms active (acknowledged or shelved)"))
+               .arg(active);
   }
   if (alarm_summary_->text() != text) alarm_summary_->setText(text);
   if (look != alarm_look_) {
@@ -1157,17 +1206,17 @@ void MainWindow::showCommands(bool latest_changed) {
     command_label_->setText(QString::fromStdString(commands_.tracker().latestText()));
   for (const presenter::SentCommand& s : commands_.takeNotSent()) {
     const bool stop = s.command.kind == core::CommandKind::EmergencyStop;
-    statusBar()->showMessage(
-        QString::fromStdString(std::string(stop ? "EMERGENCY STOP NOT SENT" : "Command not sent") +
-                               ": " + s.written.message() +
-                               (stop ? " - use the hardware emergency stop" : "")),
-        15000);
+    statusBar()->showMessage((stop ? tr("EMERGENCY STOP NOT SENT: %1 - use the hardware "
+                                        "emergency stop")
+                                   : tr("Command not sent: %1"))
+                                 .arg(QString::fromStdString(s.written.message())),
+                             15000);
   }
   const std::string& stop_failed = commands_.stopNotSent();
   if (!stop_failed.empty()) {
-    estop_alarm_->setText(QString::fromStdString(
-        "EMERGENCY STOP NOT SENT (" + stop_failed +
-        "): use the hardware emergency stop; press the button again to retry"));
+    estop_alarm_->setText(tr("EMERGENCY STOP NOT SENT (%1): use the hardware emergency stop; "
+                             "press the button again to retry")
+                              .arg(QString::fromStdString(stop_failed)));
   }
   estop_alarm_->setVisible(!stop_failed.empty());
 }
@@ -1212,13 +1261,14 @@ void MainWindow::confirmPreheat(core::SteadyTime now) {
   }
   const auto written = presenter::writeConfirmationRecord(base, c);
   if (!written) {
-    statusBar()->showMessage("Confirmation not recorded: " +
-                             QString::fromStdString(written.status().message()));
+    statusBar()->showMessage(tr("Confirmation not recorded: %1")
+                                 .arg(QString::fromStdString(written.status().message())));
     return;
   }
   confirmation_record_ = written->string();
-  statusBar()->showMessage("Moving Forward (preheat OK) given by " + QString::fromStdString(c.who) +
-                           "; recorded in " + QString::fromStdString(confirmation_record_));
+  statusBar()->showMessage(
+      tr("Moving Forward (preheat OK) given by %1; recorded in %2")
+          .arg(QString::fromStdString(c.who), QString::fromStdString(confirmation_record_)));
 }
 
 const std::string& MainWindow::linkOrigin() const { return link_->origin(); }
@@ -1227,8 +1277,8 @@ void MainWindow::showMovePolicy() {
   if (!state_) return;  // the label says it waits for the robot's state
   const bool each = state_->value.confirm_each_move;
   move_policy_label_->setText(
-      each ? "Move to the next cut: released by the operator (the robot's confirm each move)"
-           : "Move to the next cut: autonomous (the robot moves on by itself)");
+      each ? tr("Move to the next cut: released by the operator (the robot's confirm each move)")
+           : tr("Move to the next cut: autonomous (the robot moves on by itself)"));
   release_move_->setVisible(each);
 }
 
@@ -1283,7 +1333,7 @@ void MainWindow::reportWriteFailures(core::SteadyTime live_now) {
       (!write_failures_said_ || live_now - *write_failures_said_ >= std::chrono::seconds(5))) {
     write_failures_shown_ = f.count;
     write_failures_said_ = live_now;
-    statusBar()->showMessage(QString("The link could not write %1 sample(s) of this station: %2")
+    statusBar()->showMessage(tr("The link could not write %1 sample(s) of this station: %2")
                                  .arg(f.count)
                                  .arg(QString::fromStdString(f.last)),
                              10000);
@@ -1306,7 +1356,7 @@ void MainWindow::showReviewEvents(const presenter::ReviewPlayback& review) {
     if (e.kind == link::ReviewEventKind::Fault) item->setForeground(QColor(170, 20, 20));
   }
   if (review.events().empty())
-    review_events_->addItem("no fault, command, behavior or mode change in this recording");
+    review_events_->addItem(tr("no fault, command, behavior or mode change in this recording"));
   timeline_->setTimeline(review.timeline());
   plots_panel_->setTrends(review.trends());
   shown_path_ = 0;
@@ -1333,11 +1383,11 @@ void MainWindow::adoptRobotConfig() {
     try {
       showLandmarks(
           localization::parseLandmarkMap(config->landmark_map_yaml, config->landmark_map_file));
-      statusBar()->showMessage(QString("Landmarks from robot %1 (%2)")
+      statusBar()->showMessage(tr("Landmarks from robot %1 (%2)")
                                    .arg(QString::fromStdString(config->robot))
                                    .arg(QString::fromStdString(config->landmark_map_file)));
     } catch (const localization::MapFileError& e) {
-      statusBar()->showMessage(QString("The robot's landmark map is not shown: %1").arg(e.what()));
+      statusBar()->showMessage(tr("The robot's landmark map is not shown: %1").arg(e.what()));
     }
     if (!config->sim_faults.empty()) {
       simulator_ = true;
@@ -1359,11 +1409,11 @@ void MainWindow::refreshPose(const presenter::SessionFrame& shown) {
                           ? state_->value.boom_extension_m
                           : 0.0;
   map_->setRobotDetail(pose->pose.covariance, boom, state_ && state_->value.flame);
-  pose_label_->setText(QString("x %1 m   y %2 m   yaw %3°%4")
-                           .arg(pose->pose.pose.x_m, 0, 'f', 3)
-                           .arg(pose->pose.pose.y_m, 0, 'f', 3)
-                           .arg(core::radToDeg(pose->pose.pose.yaw_rad), 0, 'f', 1)
-                           .arg(live ? "" : "   (stale)"));
+  pose_label_->setText(
+      (live ? tr("x %1 m   y %2 m   yaw %3°") : tr("x %1 m   y %2 m   yaw %3°   (stale)"))
+          .arg(pose->pose.pose.x_m, 0, 'f', 3)
+          .arg(pose->pose.pose.y_m, 0, 'f', 3)
+          .arg(core::radToDeg(pose->pose.pose.yaw_rad), 0, 'f', 1));
   pose_label_->setEnabled(live);
   const bool warn = widgets::model::localizationWarning(pose->pose, pose->health);
   localization_label_->setText(
@@ -1385,16 +1435,14 @@ void MainWindow::refreshFix(const presenter::SessionFrame& shown) {
     for (const auto& l : fix->value.landmarks) ids << QString::number(l.id) + (l.used ? "" : "?");
     double detector_us = 0.0;
     for (const double us : fix->value.stage_us) detector_us += us;
-    const QString age = live ? "" : "   (stale)";
-    fix_label_->setText(fix->value.ok
-                            ? QString("Landmark fix: ids %1   rms %2 px   detector %3 ms%4")
-                                  .arg(ids.join(", "))
-                                  .arg(fix->value.rms_px, 0, 'f', 2)
-                                  .arg(detector_us / 1000.0, 0, 'f', 2)
-                                  .arg(age)
-                            : QString("No landmark fix: %1%2")
-                                  .arg(QString::fromStdString(fix->value.error))
-                                  .arg(age));
+    fix_label_->setText(
+        fix->value.ok ? (live ? tr("Landmark fix: ids %1   rms %2 px   detector %3 ms")
+                              : tr("Landmark fix: ids %1   rms %2 px   detector %3 ms   (stale)"))
+                            .arg(ids.join(", "))
+                            .arg(fix->value.rms_px, 0, 'f', 2)
+                            .arg(detector_us / 1000.0, 0, 'f', 2)
+                      : (live ? tr("No landmark fix: %1") : tr("No landmark fix: %1   (stale)"))
+                            .arg(QString::fromStdString(fix->value.error)));
     fix_label_->setEnabled(live);
   }
 }
@@ -1495,15 +1543,22 @@ void MainWindow::refreshStreams(const presenter::SessionFrame& shown) {
     return has ? std::optional<core::SteadyTime>(t) : std::nullopt;
   };
   bool stale = false;
+  // The streams' names as shown (the model keeps the pointers only during the call).
+  const QByteArray pose_name = tr("pose", "stream").toUtf8();
+  const QByteArray state_name = tr("state", "stream").toUtf8();
+  const QByteArray fix_name = tr("fix", "stream").toUtf8();
+  const QByteArray camera_name = tr("camera", "stream").toUtf8();
   const std::string ages = widgets::model::streamAgesText(
       now,
-      {{"pose", opt(pose.has_value(), pose ? pose->received : now), milliseconds(300)},
-       {"state", opt(state_.has_value(), state_ ? state_->received : now), milliseconds(1000)},
-       {"fix", opt(fix.has_value(), fix ? fix->received : now), milliseconds(500)},
-       {"camera", shown.frame, milliseconds(500)}},
+      {{pose_name.constData(), opt(pose.has_value(), pose ? pose->received : now),
+        milliseconds(300)},
+       {state_name.constData(), opt(state_.has_value(), state_ ? state_->received : now),
+        milliseconds(1000)},
+       {fix_name.constData(), opt(fix.has_value(), fix ? fix->received : now), milliseconds(500)},
+       {camera_name.constData(), shown.frame, milliseconds(500)}},
       &stale);
-  streams_label_->setText(
-      QString::fromStdString((reviewing() ? "Recorded streams: " : "Streams: ") + ages));
+  streams_label_->setText((reviewing() ? tr("Recorded streams: %1") : tr("Streams: %1"))
+                              .arg(QString::fromStdString(ages)));
   streams_label_->setStyleSheet(stale ? "color: #b35900; font-weight: bold;" : "");
 }
 
@@ -1572,7 +1627,7 @@ void MainWindow::showLinkHealth(const presenter::StationFrame& frame) {
   if (frame.reviewing) {
     link_label_->setText(QString::fromStdString(frame.review.text));
     link_label_->setStyleSheet(linkStyle(widgets::model::LinkState::Replay));
-    live_link_label_->setText("Live link: " + QString::fromStdString(health_.text));
+    live_link_label_->setText(tr("Live link: %1").arg(QString::fromStdString(health_.text)));
     live_link_label_->setStyleSheet(linkStyle(health_.state) + " font-weight:normal;");
     live_link_label_->setVisible(true);
     return;

@@ -81,7 +81,7 @@ struct StationOptions {
   /// What the folder keeps: its recordings' total size and age (0: no limit); beyond them
   /// the oldest recordings are removed, at start and around every recording, and the
   /// recording box says what went.
-  std::uint64_t recordings_max_bytes = 20'000'000'000ULL;
+  std::uint64_t recordings_max_bytes = 20000000000ULL;
   std::chrono::hours recordings_max_age{24 * 30};
   /// Record every autonomous cut (a file per cut, from entering autonomous mode until five
   /// seconds after leaving it).

@@ -1,8 +1,11 @@
 #include "panel_table.hpp"
 
+#include <QFontMetrics>
 #include <QHeaderView>
 #include <QLabel>
 #include <QTableWidget>
+
+#include <algorithm>
 
 namespace apscr::app {
 
@@ -14,6 +17,13 @@ QTableWidget* readOnlyTable(QWidget* parent, const QStringList& headers, int str
   t->setSelectionMode(QAbstractItemView::NoSelection);
   t->setWordWrap(true);
   t->horizontalHeader()->setSectionResizeMode(stretch, QHeaderView::Stretch);
+  // The other columns start as wide as their heading (in the operator's language) and a little
+  // more, so a narrow panel leaves the stretching column its room; the operator may widen any.
+  const QFontMetrics fm(t->horizontalHeader()->font());
+  for (int c = 0; c < headers.size(); ++c) {
+    if (c != stretch)
+      t->horizontalHeader()->resizeSection(c, std::max(64, fm.horizontalAdvance(headers[c]) + 24));
+  }
   return t;
 }
 

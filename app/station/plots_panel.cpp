@@ -3,6 +3,7 @@
 #include "apscr/link/session_review.hpp"
 #include "apscr/widgets/plot_widget.hpp"
 
+#include <QCoreApplication>
 #include <QVBoxLayout>
 
 #include <cmath>
@@ -18,7 +19,7 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
   root->setSpacing(4);
-  const auto add = [&](const char* title, const char* unit, double min_span,
+  const auto add = [&](const QString& title, const QString& unit, double min_span,
                        std::vector<widgets::PlotLine> lines, std::optional<double> anchor) {
     auto* w = new widgets::PlotWidget(title, unit, min_span, this);
     w->setLines(std::move(lines));
@@ -27,20 +28,22 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
     plots_.push_back(w);
   };
   const QColor amber(255, 176, 0), cyan(80, 200, 255), green(90, 220, 120), grey(190, 190, 190);
-  add("Torch gap", "mm", 5.0, {{&series_[Gap], "gap", amber, false, 1000.0}}, std::nullopt);
-  add("Speed", "m/s", 0.05,
-      {{&series_[DriveCmd], "command", grey, true, 1.0},
-       {&series_[DriveSpeed], "measured", cyan, false, 1.0}},
+  add(QCoreApplication::translate("Plots", "Torch gap"), "mm", 5.0,
+      {{&series_[Gap], QCoreApplication::translate("Plots", "gap"), amber, false, 1000.0}},
+      std::nullopt);
+  add(QCoreApplication::translate("Plots", "Speed"), "m/s", 0.05,
+      {{&series_[DriveCmd], QCoreApplication::translate("Plots", "command"), grey, true, 1.0},
+       {&series_[DriveSpeed], QCoreApplication::translate("Plots", "measured"), cyan, false, 1.0}},
       0.0);
-  add("Pressures", "bar", 0.5,
+  add(QCoreApplication::translate("Plots", "Pressures"), "bar", 0.5,
       {{&series_[O2], "O2", cyan, false, 1.0},
-       {&series_[O2Set], "O2 set", cyan, true, 1.0},
+       {&series_[O2Set], QCoreApplication::translate("Plots", "O2 set"), cyan, true, 1.0},
        {&series_[Lpg], "LPG", amber, false, 1.0},
-       {&series_[LpgSet], "LPG set", amber, true, 1.0}},
+       {&series_[LpgSet], QCoreApplication::translate("Plots", "LPG set"), amber, true, 1.0}},
       0.0);
-  add("Localization", "mm / px", 2.0,
-      {{&series_[Sigma], "sigma mm", green, false, 1000.0},
-       {&series_[FixRms], "fix rms px", grey, false, 1.0}},
+  add(QCoreApplication::translate("Plots", "Localization"), "mm / px", 2.0,
+      {{&series_[Sigma], QCoreApplication::translate("Plots", "sigma mm"), green, false, 1000.0},
+       {&series_[FixRms], QCoreApplication::translate("Plots", "fix rms px"), grey, false, 1.0}},
       0.0);
 }
 

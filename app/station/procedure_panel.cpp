@@ -4,6 +4,7 @@
 
 #include "apscr/behaviors/procedure.hpp"
 #include "apscr/widgets/model/procedure_view.hpp"
+#include "apscr/widgets/model/shown_names.hpp"
 
 #include <QLabel>
 #include <QProgressBar>
@@ -17,17 +18,17 @@ ProcedurePanel::ProcedurePanel(QWidget* parent) : QWidget(parent) {
   for (const behaviors::BehaviorId b : behaviors::cutSequence()) cut_.push_back(b);
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
-  plan_ = summaryLabel("Cut plan: waiting for the robot's state", this);
+  plan_ = summaryLabel(tr("Cut plan: waiting for the robot's state"), this);
   plan_->setObjectName("procedure_plan");
   root->addWidget(plan_);
   progress_ = new QProgressBar(this);
   progress_->setObjectName("procedure_step_progress");
   progress_->setRange(0, 1000);
   progress_->setTextVisible(true);
-  progress_->setFormat("no step running");
+  progress_->setFormat(tr("no step running"));
   progress_->setMinimumHeight(28);
   root->addWidget(progress_);
-  steps_ = readOnlyTable(this, {"", "Behavior", "State"}, 2);
+  steps_ = readOnlyTable(this, {"", tr("Behavior"), tr("State")}, 2);
   steps_->setObjectName("procedure_steps");
   steps_->setRowCount(static_cast<int>(start_.size() + cut_.size()));
   root->addWidget(steps_, 1);
@@ -41,7 +42,8 @@ void ProcedurePanel::show(const std::optional<core::RobotStatus>& state, bool fr
   for (const auto& r : rows) key += "|" + std::to_string(static_cast<int>(r.state)) + r.detail;
   if (key == shown_key_) return;
   shown_key_ = key;
-  plan_->setText(QString::fromStdString(plan) + (fresh ? "" : " (stale)"));
+  plan_->setText(fresh ? QString::fromStdString(plan)
+                       : tr("%1 (stale)").arg(QString::fromStdString(plan)));
   plan_->setStyleSheet(state->plan_fits && state->procedure_elapsed_s <= 3600.0
                            ? ""
                            : "background:#b35900; color:white;");
@@ -55,7 +57,7 @@ void ProcedurePanel::show(const std::optional<core::RobotStatus>& state, bool fr
     setTableRow(steps_, static_cast<int>(i),
                 {QString::fromStdString(r.sequence), QString::fromStdString(r.name),
                  is_current                                   ? QString::fromStdString(r.detail)
-                 : r.state == widgets::model::StepState::Done ? QString("done")
+                 : r.state == widgets::model::StepState::Done ? tr("done")
                                                               : QString()},
                 is_current                                   ? current
                 : r.state == widgets::model::StepState::Done ? done
@@ -67,8 +69,9 @@ void ProcedurePanel::show(const std::optional<core::RobotStatus>& state, bool fr
   }
   if (current_row < 0) {
     progress_->setValue(0);
-    progress_->setFormat(QString::fromStdString(
-        "no behavior running (" + std::string(core::procedureStatusName(state->status)) + ")"));
+    progress_->setFormat(
+        tr("no behavior running (%1)")
+            .arg(QString::fromStdString(widgets::model::shownProcedureStatus(state->status))));
   } else {
     steps_->scrollToItem(steps_->item(current_row, 1));
   }

@@ -5,6 +5,7 @@
 #include "apscr/behaviors/safety_supervisor.hpp"
 #include "apscr/core/commands.hpp"
 #include "apscr/widgets/model/procedure_view.hpp"
+#include "apscr/widgets/model/shown_names.hpp"
 
 #include <QLabel>
 #include <QTableWidget>
@@ -15,16 +16,16 @@ namespace apscr::app {
 SafetyPanel::SafetyPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
-  summary_ = summaryLabel("Safety: waiting for the robot's state", this);
+  summary_ = summaryLabel(tr("Safety: waiting for the robot's state"), this);
   summary_->setObjectName("safety_summary");
   root->addWidget(summary_);
-  root->addWidget(new QLabel("Interlocks (the safety supervisor's rules)", this));
-  interlocks_ = readOnlyTable(this, {"Interlock", "State"}, 1);
+  root->addWidget(new QLabel(tr("Interlocks (the safety supervisor's rules)"), this));
+  interlocks_ = readOnlyTable(this, {tr("Interlock"), tr("State")}, 1);
   interlocks_->setObjectName("safety_interlocks");
   interlocks_->setRowCount(behaviors::kFaultCauseCount);
   root->addWidget(interlocks_, 3);
-  root->addWidget(new QLabel("Commands: accepted now, or why not", this));
-  commands_ = readOnlyTable(this, {"Command", "Now"}, 1);
+  root->addWidget(new QLabel(tr("Commands: accepted now, or why not"), this));
+  commands_ = readOnlyTable(this, {tr("Command"), tr("Now")}, 1);
   commands_->setObjectName("safety_commands");
   commands_->setRowCount(core::kCommandKindCount);
   root->addWidget(commands_, 2);
@@ -44,7 +45,7 @@ void SafetyPanel::show(const std::optional<core::RobotStatus>& state, bool fresh
 
   int latched = 0;
   for (int i = 0; i < behaviors::kFaultCauseCount; ++i) {
-    const std::string name(behaviors::faultCauseName(static_cast<behaviors::FaultCause>(i)));
+    const std::string name = widgets::model::shownFaultCause(static_cast<core::FaultCause>(i));
     const core::FaultReport* f = nullptr;
     if (state) {
       for (const core::FaultReport& r : state->faults) {
@@ -54,10 +55,10 @@ void SafetyPanel::show(const std::optional<core::RobotStatus>& state, bool fresh
     if (f != nullptr) ++latched;
     setTableRow(interlocks_, i,
                 {QString::fromStdString(name),
-                 f != nullptr ? QString("LATCHED at %1 s: %2")
+                 f != nullptr ? tr("LATCHED at %1 s: %2")
                                     .arg(static_cast<double>(f->at_ns) / 1e9, 0, 'f', 1)
                                     .arg(QString::fromStdString(f->detail))
-                 : state ? QString("clear")
+                 : state ? tr("clear")
                          : QString("-")},
                 f != nullptr ? red : grey);
   }
@@ -68,22 +69,24 @@ void SafetyPanel::show(const std::optional<core::RobotStatus>& state, bool fresh
     // The emergency stop is never refused: whatever the state, it goes out.
     const bool estop = kind == core::CommandKind::EmergencyStop;
     setTableRow(commands_, k,
-                {QString::fromStdString(std::string(core::commandKindName(kind))),
-                 estop || offer.enabled ? QString("accepted") : QString::fromStdString(offer.why)},
+                {QString::fromStdString(widgets::model::shownCommandKind(kind)),
+                 estop || offer.enabled ? tr("accepted") : QString::fromStdString(offer.why)},
                 estop || offer.enabled ? green : grey);
   }
   commands_->resizeRowsToContents();
   interlocks_->resizeRowsToContents();
   if (!state) {
-    summary_->setText("Safety: waiting for the robot's state");
+    summary_->setText(tr("Safety: waiting for the robot's state"));
     summary_->setStyleSheet("");
   } else if (latched == 0) {
-    summary_->setText(QString("Safe: every interlock clear%1").arg(fresh ? "" : " (stale)"));
+    summary_->setText(fresh ? tr("Safe: every interlock clear")
+                            : tr("Safe: every interlock clear (stale)"));
     summary_->setStyleSheet(fresh ? "background:#1f7a3a; color:white;" : "color:gray;");
   } else {
-    summary_->setText(QString("FAULT: %1 interlock%2 latched; Reset fault once the cause is gone")
-                          .arg(latched)
-                          .arg(latched == 1 ? "" : "s"));
+    summary_->setText(
+        latched == 1
+            ? tr("FAULT: %1 interlock latched; Reset fault once the cause is gone").arg(latched)
+            : tr("FAULT: %1 interlocks latched; Reset fault once the cause is gone").arg(latched));
     summary_->setStyleSheet("background:#a11d1d; color:white;");
   }
 }

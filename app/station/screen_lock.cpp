@@ -12,13 +12,14 @@ ScreenLockWatch::ScreenLockWatch(QObject* parent) : QObject(parent) {
   const QString runtime = qEnvironmentVariable("XDG_RUNTIME_DIR");
   if (qEnvironmentVariableIsEmpty("DBUS_SESSION_BUS_ADDRESS") &&
       (runtime.isEmpty() || !QFileInfo::exists(runtime + "/bus"))) {
-    why_ = "no session bus: a locked screen does not sign the operator out";
+    why_ = tr("no session bus: a locked screen does not sign the operator out");
     return;
   }
   QDBusConnection bus = QDBusConnection::sessionBus();
   if (!bus.isConnected()) {
-    why_ = "the session bus cannot be reached (" + bus.lastError().message() +
-           "): a locked screen does not sign the operator out";
+    why_ = tr("the session bus cannot be reached (%1): a locked screen does not sign the operator "
+              "out")
+               .arg(bus.lastError().message());
     return;
   }
   // Any sender: the screensaver is whichever the desktop runs.
@@ -36,7 +37,7 @@ ScreenLockWatch::ScreenLockWatch(QObject* parent) : QObject(parent) {
     watching_ |= bus.connect(s.service, s.path, s.interface, "ActiveChanged", this,
                              SLOT(activeChanged(bool)));
   }
-  if (!watching_) why_ = "the screensaver's signals cannot be watched on the session bus";
+  if (!watching_) why_ = tr("the screensaver's signals cannot be watched on the session bus");
 }
 
 void ScreenLockWatch::activeChanged(bool active) {

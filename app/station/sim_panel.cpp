@@ -15,14 +15,14 @@ SimulatorPanel::SimulatorPanel(QWidget* parent) : QWidget(parent) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
   root->addWidget(summaryLabel(
-      "Plant simulator: start a fault now. The hazard clears by itself after its duration; "
-      "what the robot latched stays until Reset fault.",
+      tr("Plant simulator: start a fault now. The hazard clears by itself after its duration; "
+         "what the robot latched stays until Reset fault."),
       this));
   auto* form = new QFormLayout();
   fault_ = new QComboBox(this);
   fault_->setObjectName("simulator_fault");
   fault_->setMinimumHeight(36);
-  form->addRow("Fault", fault_);
+  form->addRow(tr("Fault"), fault_);
   duration_ = new QDoubleSpinBox(this);
   duration_->setObjectName("simulator_duration");
   duration_->setRange(0.1, 3600.0);
@@ -30,9 +30,9 @@ SimulatorPanel::SimulatorPanel(QWidget* parent) : QWidget(parent) {
   duration_->setValue(10.0);
   duration_->setSuffix(" s");
   duration_->setMinimumHeight(36);
-  form->addRow("Lasts", duration_);
+  form->addRow(tr("Lasts"), duration_);
   root->addLayout(form);
-  inject_ = new QPushButton("Inject fault", this);
+  inject_ = new QPushButton(tr("Inject fault"), this);
   inject_->setObjectName("simulator_inject");
   inject_->setMinimumHeight(48);
   inject_->setStyleSheet("font-weight: bold;");
@@ -40,7 +40,7 @@ SimulatorPanel::SimulatorPanel(QWidget* parent) : QWidget(parent) {
   answer_ = summaryLabel("", this);
   answer_->setObjectName("simulator_answer");
   root->addWidget(answer_);
-  active_ = summaryLabel("Running: none", this);
+  active_ = summaryLabel(tr("Running: none"), this);
   active_->setObjectName("simulator_active");
   root->addWidget(active_);
   root->addStretch(1);
@@ -62,11 +62,11 @@ void SimulatorPanel::show(const widgets::model::SimFaultTracker& tracker, std::i
   if (answer_->text() != answer) answer_->setText(answer);
   QStringList running;
   for (const widgets::model::ActiveSimFault& a : tracker.active(robot_now_ns)) {
-    running << QString("%1 (%2 s left)")
-                   .arg(QString::fromStdString(a.fault))
-                   .arg(a.remaining_s, 0, 'f', 0);
+    running
+        << tr("%1 (%2 s left)").arg(QString::fromStdString(a.fault)).arg(a.remaining_s, 0, 'f', 0);
   }
-  const QString text = "Running: " + (running.isEmpty() ? QString("none") : running.join(", "));
+  const QString text =
+      running.isEmpty() ? tr("Running: none") : tr("Running: %1").arg(running.join(", "));
   if (active_->text() != text) active_->setText(text);
   active_->setStyleSheet(running.isEmpty() ? "" : "background:#b35900; color:white;");
 }

@@ -16,10 +16,10 @@ TorchPanel::TorchPanel(QWidget* parent)
       tables_(std::make_unique<behaviors::CuttingTables>(behaviors::CuttingTables::standard())) {
   auto* root = new QVBoxLayout(this);
   root->setContentsMargins(4, 4, 4, 4);
-  summary_ = summaryLabel("Torch and gas: waiting for the robot's state", this);
+  summary_ = summaryLabel(tr("Torch and gas: waiting for the robot's state"), this);
   summary_->setObjectName("torch_summary");
   root->addWidget(summary_);
-  table_ = readOnlyTable(this, {"", "Now", "Asked for"}, 1);
+  table_ = readOnlyTable(this, {"", tr("Now"), tr("Asked for")}, 1);
   table_->setObjectName("torch_table");
   root->addWidget(table_, 1);
 }
@@ -64,14 +64,17 @@ void TorchPanel::show(const std::optional<core::RobotStatus>& state,
   }
   table_->setEnabled(fresh);
   const widgets::model::TorchLevel worst = widgets::model::worstLevel(rows);
-  QString text = QString("Thickness %1 mm").arg(state->thickness_m * 1000.0, 0, 'f', 1);
+  QString text;
   if (state->thickness_m <= 0.0)
-    text = "Thickness not measured yet";
+    text = tr("Thickness not measured yet");
   else if (!target)
-    text += ": beyond the cutting tables";
+    text = tr("Thickness %1 mm: beyond the cutting tables")
+               .arg(state->thickness_m * 1000.0, 0, 'f', 1);
   else
-    text += QString(": insertion table tip %1").arg(target->tip);
-  if (!fresh) text += " (stale)";
+    text = tr("Thickness %1 mm: insertion table tip %2")
+               .arg(state->thickness_m * 1000.0, 0, 'f', 1)
+               .arg(target->tip);
+  if (!fresh) text = tr("%1 (stale)").arg(text);
   summary_->setText(text);
   summary_->setStyleSheet(
       !fresh                                       ? "color:gray;"

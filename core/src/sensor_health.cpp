@@ -1,5 +1,7 @@
 #include "apscr/core/sensor_health.hpp"
 
+#include "apscr/core/text.hpp"
+
 #include <algorithm>
 #include <cstdio>
 
@@ -25,14 +27,22 @@ std::string SensorHealth::summary() const {
   for (const SensorStatus& s : sensors) {
     if (s.state == SensorState::Ok) continue;
     if (!bad.empty()) bad += ", ";
-    bad += s.name + " " + std::string(sensorStateName(s.state));
+    // In the station's language (text::translate; English without a translator, as onboard).
+    bad += s.name + " " +
+           (s.state == SensorState::Invalid  ? text::translate("Sensors", "invalid")
+            : s.state == SensorState::Stale  ? text::translate("Sensors", "stale")
+            : s.state == SensorState::NoData ? text::translate("Sensors", "no data")
+                                             : std::string(sensorStateName(s.state)));
     if (s.state == SensorState::Stale) {
       char age[32];
       std::snprintf(age, sizeof age, " %.1f s", s.age_s);
       bad += age;
     }
   }
-  if (bad.empty()) return "all " + std::to_string(sensors.size()) + " sensors ok";
+  if (bad.empty()) {
+    return text::arg(text::translate("Sensors", "all %1 sensors ok"),
+                     {std::to_string(sensors.size())});
+  }
   return bad;
 }
 

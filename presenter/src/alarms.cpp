@@ -1,6 +1,8 @@
 #include "apscr/presenter/alarms.hpp"
 
+#include "apscr/core/text.hpp"
 #include "apscr/presenter/robot_clock.hpp"
+#include "apscr/presenter/shown_names.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -33,12 +35,35 @@ std::string_view alarmStateName(AlarmState s) {
   return "?";
 }
 
+namespace {
+
+/// A journal entry's `what` (the journal's own English, kept in the file) as the event log
+/// shows it.
+std::string shownWhat(const std::string& what) {
+  if (what == "raised") return text::translate("Alarms", "raised");
+  if (what == "cleared") return text::translate("Alarms", "cleared");
+  if (what == "acknowledged") return text::translate("Alarms", "acknowledged");
+  if (what == "unshelved") return text::translate("Alarms", "unshelved");
+  // "shelved for 10 min" (AlarmBook::shelve)
+  constexpr std::string_view shelved = "shelved for ";
+  constexpr std::string_view minutes = " min";
+  if (what.size() > shelved.size() + minutes.size() && what.starts_with(shelved) &&
+      what.ends_with(minutes)) {
+    const std::string count =
+        what.substr(shelved.size(), what.size() - shelved.size() - minutes.size());
+    return text::arg(text::translate("Alarms", "shelved for %1 min"), {count});
+  }
+  return what;
+}
+
+}  // namespace
+
 std::string AlarmJournalEntry::line() const {
-  std::string s = "ALARM ";
-  if (what == "raised") s += std::string(alarmPriorityName(priority)) + " ";
-  s += what;
-  if (!who.empty()) s += " by " + who;
-  return s + ": " + text;
+  std::string s = what == "raised" ? text::arg(text::translate("Alarms", "%1 raised"),
+                                               {shownAlarmPriority(priority)})
+                                   : shownWhat(what);
+  if (!who.empty()) s = text::arg(text::translate("Alarms", "%1 by %2"), {s, who});
+  return text::arg(text::translate("Alarms", "ALARM %1: %2"), {s, text});
 }
 
 std::string alarmJournalJson(const AlarmJournalEntry& e, const std::string& station) {
@@ -55,10 +80,16 @@ core::Status appendAlarmJournal(const std::filesystem::path& file,
                                 const std::string& station) {
   if (entries.empty()) return {};
   std::ofstream out(file, std::ios::app | std::ios::binary);
-  if (!out) return {core::ErrorCode::Unavailable, "cannot open " + file.string()};
+  if (!out) {
+    return {core::ErrorCode::Unavailable,
+            text::arg(text::translate("Files", "cannot open %1"), {file.string()})};
+  }
   for (const AlarmJournalEntry& e : entries) out << alarmJournalJson(e, station) << '\n';
   out.flush();
-  if (!out) return {core::ErrorCode::Unavailable, "cannot write " + file.string()};
+  if (!out) {
+    return {core::ErrorCode::Unavailable,
+            text::arg(text::translate("Files", "cannot write %1"), {file.string()})};
+  }
   return {};
 }
 
@@ -200,15 +231,18 @@ core::Status AlarmBook::shelve(const std::string& key, const std::string& who,
   const auto it = alarms_.find(key);
   if (it == alarms_.end() || (it->second.state != AlarmState::Unacknowledged &&
                               it->second.state != AlarmState::Acknowledged)) {
-    return {core::ErrorCode::Refused, "no active alarm \"" + key + "\" to shelve"};
+    return {core::ErrorCode::Refused,
+            text::arg(text::translate("Alarms", "no active alarm \"%1\" to shelve"), {key})};
   }
   Alarm& a = it->second;
   if (a.condition.safety) {
     return {core::ErrorCode::Refused,
-            "\"" + a.condition.text + "\" is a safety alarm: it cannot be shelved"};
+            text::arg(text::translate("Alarms", "\"%1\" is a safety alarm: it cannot be shelved"),
+                      {a.condition.text})};
   }
   if (duration.count() <= 0) {
-    return {core::ErrorCode::InvalidArgument, "a shelving lasts a positive number of minutes"};
+    return {core::ErrorCode::InvalidArgument,
+            text::translate("Alarms", "a shelving lasts a positive number of minutes")};
   }
   a.shelved_until = now + duration;
   a.shelved_by = who;

@@ -1,8 +1,21 @@
 #include "apscr/presenter/command_offers.hpp"
 
+#include "apscr/core/text.hpp"
 #include "apscr/widgets/model/teleop_view.hpp"
 
 namespace apscr::presenter {
+
+std::string reviewingWhy() {
+  return text::translate("Commands",
+                         "Reviewing a recording: close the review to command the robot (the "
+                         "emergency stop still stops the live robot)");
+}
+
+std::string signedOutWhy() {
+  return text::translate("Commands",
+                         "Nobody is signed in: sign in by name to command the robot (the "
+                         "emergency stop works without)");
+}
 
 CommandOffers commandOffers(const std::optional<core::RobotStatus>& state, bool fresh, bool link_up,
                             const std::string& only_stop_why, const std::string& origin) {
@@ -24,10 +37,10 @@ CommandOffers commandOffers(const std::optional<core::RobotStatus>& state, bool 
     // Control is taken by another station and released by the one holding it.
     if (teleop.this_station_holds) {
       o.command[static_cast<std::size_t>(core::CommandKind::TakeControl)] = {
-          false, "this station holds control"};
+          false, text::translate("Commands", "this station holds control")};
     } else {
       o.command[static_cast<std::size_t>(core::CommandKind::ReleaseControl)] = {
-          false, "only the station holding control may release it"};
+          false, text::translate("Commands", "only the station holding control may release it")};
     }
     o.drive = teleop.pad_enabled ? widgets::model::CommandOffer{true, {}}
                                  : widgets::model::CommandOffer{false, teleop.control_text};

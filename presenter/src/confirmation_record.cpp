@@ -1,5 +1,7 @@
 #include "apscr/presenter/confirmation_record.hpp"
 
+#include "apscr/core/text.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
@@ -15,7 +17,7 @@ namespace apscr::presenter {
 namespace {
 
 std::string utcText(std::int64_t utc_ns, const char* format, bool millis) {
-  const auto t = static_cast<std::time_t>(utc_ns / 1'000'000'000);
+  const auto t = static_cast<std::time_t>(utc_ns / 1000000000);
   std::tm tm{};
   gmtime_r(&t, &tm);
   char text[48];
@@ -23,7 +25,7 @@ std::string utcText(std::int64_t utc_ns, const char* format, bool millis) {
   std::string s(text, n);
   if (millis) {
     char ms[8];
-    std::snprintf(ms, sizeof ms, "%03d", static_cast<int>((utc_ns / 1'000'000) % 1000));
+    std::snprintf(ms, sizeof ms, "%03d", static_cast<int>((utc_ns / 1000000) % 1000));
     s += ms;
   }
   return s;
@@ -79,7 +81,8 @@ core::Expected<std::filesystem::path> writeConfirmationRecord(const std::filesys
   std::filesystem::create_directories(base.parent_path(), made);
   if (made) {
     return core::Status(core::ErrorCode::Unavailable,
-                        "cannot create " + base.parent_path().string() + ": " + made.message());
+                        text::arg(text::translate("Files", "cannot create %1: %2"),
+                                  {base.parent_path().string(), made.message()}));
   }
   std::filesystem::path file = base;
   file += ".json";
@@ -89,7 +92,10 @@ core::Expected<std::filesystem::path> writeConfirmationRecord(const std::filesys
   // is there whole, or not at all.
   const std::string bytes = text + "\n";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return core::Status(core::ErrorCode::Unavailable, "cannot create " + tmp.string());
+  if (fd < 0) {
+    return core::Status(core::ErrorCode::Unavailable,
+                        text::arg(text::translate("Files", "cannot create %1"), {tmp.string()}));
+  }
   bool ok = true;
   for (std::size_t done = 0; ok && done < bytes.size();) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -102,13 +108,15 @@ core::Expected<std::filesystem::path> writeConfirmationRecord(const std::filesys
   std::error_code ec;
   if (!ok) {
     std::filesystem::remove(tmp, ec);
-    return core::Status(core::ErrorCode::Unavailable, "cannot write " + tmp.string());
+    return core::Status(core::ErrorCode::Unavailable,
+                        text::arg(text::translate("Files", "cannot write %1"), {tmp.string()}));
   }
   std::filesystem::rename(tmp, file, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
     return core::Status(core::ErrorCode::Unavailable,
-                        "cannot rename " + tmp.string() + " to " + file.string());
+                        text::arg(text::translate("Files", "cannot rename %1 to %2"),
+                                  {tmp.string(), file.string()}));
   }
   if (const int dir = ::open(base.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
       dir >= 0) {

@@ -1,5 +1,7 @@
 #include "apscr/presenter/event_log.hpp"
 
+#include "apscr/core/text.hpp"
+
 #include <cstdio>
 #include <utility>
 
@@ -13,11 +15,14 @@ std::string plantSeconds(std::int64_t robot_ns) {
 }  // namespace
 
 std::string EventLogEntry::timeText() const {
-  return utc ? localTimeOfDay(*utc) : "plant " + plantSeconds(robot_ns);
+  return utc ? localTimeOfDay(*utc)
+             : text::arg(text::translate("EventLog", "plant %1"), {plantSeconds(robot_ns)});
 }
 
 std::string EventLogEntry::plantText() const {
-  return station ? "this station's journal" : "plant time " + plantSeconds(robot_ns);
+  return station
+             ? text::translate("EventLog", "this station's journal")
+             : text::arg(text::translate("EventLog", "plant time %1"), {plantSeconds(robot_ns)});
 }
 
 void EventLog::push(EventLogEntry e) {

@@ -1,33 +1,46 @@
 #include "apscr/presenter/landmark_inspector.hpp"
 
 #include "apscr/core/pose2.hpp"
+#include "apscr/core/text.hpp"
 
 #include <cstdio>
 
 namespace apscr::presenter {
+namespace {
+std::string fixed(const char* format, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+}  // namespace
 
 void LandmarkInspector::setLandmarks(const std::vector<LandmarkPlate>& plates) {
   ids_.clear();
   lines_.clear();
   for (const LandmarkPlate& p : plates) {
     ids_.insert(p.id);
-    char text[192];
-    std::snprintf(text, sizeof text,
-                  "Landmark %d (%s): x %.3f m  y %.3f m  height %.3f m  yaw %.1f°  plate %.2f m",
-                  p.id, p.family.c_str(), p.x_m, p.y_m, p.height_m, core::radToDeg(p.yaw_rad),
-                  p.side_m);
-    lines_[p.id] = text;
+    lines_[p.id] =
+        text::arg(text::translate(
+                      "Map", "Landmark %1 (%2): x %3 m  y %4 m  height %5 m  yaw %6°  plate %7 m"),
+                  {std::to_string(p.id), p.family, fixed("%.3f", p.x_m), fixed("%.3f", p.y_m),
+                   fixed("%.3f", p.height_m), fixed("%.1f", core::radToDeg(p.yaw_rad)),
+                   fixed("%.2f", p.side_m)});
   }
 }
 
 std::string LandmarkInspector::describe(int id, const core::LocalizationFix* fix) const {
   const auto it = lines_.find(id);
   std::string text =
-      it != lines_.end() ? it->second : "Landmark " + std::to_string(id) + ": not in the map";
+      it != lines_.end()
+          ? it->second
+          : text::arg(text::translate("Map", "Landmark %1: not in the map"), {std::to_string(id)});
   if (fix != nullptr) {
     for (const core::SeenLandmark& l : fix->landmarks) {
-      if (l.id == id)
-        text += l.used ? "; in the newest fix" : "; seen, not used, in the newest fix";
+      if (l.id == id) {
+        text = l.used ? text::arg(text::translate("Map", "%1; in the newest fix"), {text})
+                      : text::arg(text::translate("Map", "%1; seen, not used, in the newest fix"),
+                                  {text});
+      }
     }
   }
   return text;

@@ -1,5 +1,6 @@
 #include "apscr/presenter/operator_session.hpp"
 
+#include "apscr/core/text.hpp"
 #include "apscr/presenter/command_offers.hpp"
 #include "apscr/presenter/robot_clock.hpp"
 
@@ -75,26 +76,35 @@ core::Status OperatorSession::signIn(const std::string& name, std::int64_t utc) 
   const std::size_t last = name.find_last_not_of(" \t");
   const std::string trimmed =
       first == std::string::npos ? std::string() : name.substr(first, last - first + 1);
-  if (trimmed.empty()) return {core::ErrorCode::InvalidArgument, "type your name to sign in"};
+  if (trimmed.empty()) {
+    return {core::ErrorCode::InvalidArgument,
+            text::translate("Operator", "type your name to sign in")};
+  }
   const int length = nameLength(trimmed);
   if (length < 0) {
     return {core::ErrorCode::InvalidArgument,
-            "the name has a control character, a direction or line mark, nothing visible, or "
-            "is not valid text"};
+            text::translate("Operator",
+                            "the name has a control character, a direction or line mark, nothing "
+                            "visible, or is not valid text")};
   }
   if (static_cast<std::size_t>(length) > kMaxName) {
     return {core::ErrorCode::InvalidArgument,
-            "a name of at most " + std::to_string(kMaxName) + " characters, please"};
+            text::arg(text::translate("Operator", "a name of at most %1 characters, please"),
+                      {std::to_string(kMaxName)})};
   }
   if (signedIn()) signOut(utc);
   name_ = trimmed;
-  journal_.push_back({utc, name_ + " signed in at " + station_});
+  journal_.push_back(
+      {utc, text::arg(text::translate("Operator", "%1 signed in at %2"), {name_, station_})});
   return {};
 }
 
 void OperatorSession::signOut(std::int64_t utc, const std::string& why) {
   if (!signedIn()) return;
-  journal_.push_back({utc, name_ + " signed out" + (why.empty() ? "" : " (" + why + ")")});
+  journal_.push_back(
+      {utc, why.empty()
+                ? text::arg(text::translate("Operator", "%1 signed out"), {name_})
+                : text::arg(text::translate("Operator", "%1 signed out (%2)"), {name_, why})});
   name_.clear();
 }
 
@@ -104,13 +114,13 @@ std::string OperatorSession::who() const {
 }
 
 std::string OperatorSession::onlyStopWhy() const {
-  return who().empty() ? std::string(kSignedOutWhy) : std::string();
+  return who().empty() ? signedOutWhy() : std::string();
 }
 
 std::string OperatorSession::text() const {
-  if (signedIn()) return "Operator: " + name_;
-  return required_ ? "Nobody signed in: only the emergency stop works"
-                   : "Nobody signed in (not required at this station)";
+  if (signedIn()) return text::arg(text::translate("Operator", "Operator: %1"), {name_});
+  return required_ ? text::translate("Operator", "Nobody signed in: only the emergency stop works")
+                   : text::translate("Operator", "Nobody signed in (not required at this station)");
 }
 
 void OperatorSession::note(std::string text, std::int64_t utc) {

@@ -1,5 +1,7 @@
 #include "apscr/presenter/review_playback.hpp"
 
+#include "apscr/core/text.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -52,7 +54,7 @@ void ReviewPlayback::adoptIndex() {
   if (adopted_ || index_failed_ || !done_.load(std::memory_order_acquire)) return;
   if (!index_status_.ok()) {
     index_failed_ = true;
-    index_error_ = index_status_.message().empty() ? std::string("the reading failed")
+    index_error_ = index_status_.message().empty() ? text::translate("Review", "the reading failed")
                                                    : index_status_.message();
     return;
   }

@@ -33,23 +33,23 @@ std::optional<std::int64_t> RobotClock::toWall(std::int64_t robot_ns) const {
 }
 
 std::string utcIsoText(std::int64_t utc_ns) {
-  const auto t = static_cast<std::time_t>(utc_ns / 1'000'000'000);
+  const auto t = static_cast<std::time_t>(utc_ns / 1000000000);
   std::tm tm{};
   gmtime_r(&t, &tm);
   char text[48];
   std::snprintf(text, sizeof text, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
                 tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
-                static_cast<int>((utc_ns / 1'000'000) % 1000));
+                static_cast<int>((utc_ns / 1000000) % 1000));
   return text;
 }
 
 std::string localTimeOfDay(std::int64_t utc_ns, bool tenths) {
   // Floor division, so a time before 1970 (never a real one here) still formats sanely.
-  std::int64_t secs = utc_ns / 1'000'000'000;
-  std::int64_t rest = utc_ns % 1'000'000'000;
+  std::int64_t secs = utc_ns / 1000000000;
+  std::int64_t rest = utc_ns % 1000000000;
   if (rest < 0) {
     --secs;
-    rest += 1'000'000'000;
+    rest += 1000000000;
   }
   const auto t = static_cast<std::time_t>(secs);
   std::tm tm{};
@@ -57,7 +57,7 @@ std::string localTimeOfDay(std::int64_t utc_ns, bool tenths) {
   char text[32];
   if (tenths) {
     std::snprintf(text, sizeof text, "%02d:%02d:%02d.%d", tm.tm_hour, tm.tm_min, tm.tm_sec,
-                  static_cast<int>(rest / 100'000'000));
+                  static_cast<int>(rest / 100000000));
   } else {
     std::snprintf(text, sizeof text, "%02d:%02d:%02d", tm.tm_hour, tm.tm_min, tm.tm_sec);
   }

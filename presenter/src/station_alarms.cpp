@@ -1,6 +1,8 @@
 #include "apscr/presenter/station_alarms.hpp"
 
 #include "apscr/core/robot_enums.hpp"
+#include "apscr/core/text.hpp"
+#include "apscr/presenter/shown_names.hpp"
 #include "apscr/widgets/model/camera_view.hpp"
 
 #include <chrono>
@@ -11,11 +13,11 @@ namespace {
 
 using std::chrono::milliseconds;
 
-void staleStream(const char* name, const char* text, core::SteadyTime now,
+void staleStream(const char* name, std::string text, core::SteadyTime now,
                  std::optional<core::SteadyTime> received, milliseconds limit,
                  std::vector<AlarmCondition>& out) {
   AlarmCondition c{std::string("stream:") + name,
-                   std::string(text),
+                   std::move(text),
                    AlarmPriority::Medium,
                    false,
                    milliseconds(1000),
@@ -29,32 +31,38 @@ std::vector<AlarmCondition> StationAlarms::conditions(const StationFrame& frame)
   std::vector<AlarmCondition> out;
   if (frame.live_state) {
     for (const core::FaultReport& f : frame.live_state->value.faults) {
+      // The key is the cause's name; the text is the operator's language (the robot's detail
+      // as it said it).
       const std::string name(core::faultCauseName(f.cause));
-      out.push_back({"fault:" + name,
-                     "Fault latched: " + name + (f.detail.empty() ? "" : " (" + f.detail + ")"),
-                     AlarmPriority::High, true});
+      const std::string shown = shownFaultCause(f.cause);
+      out.push_back(
+          {"fault:" + name,
+           f.detail.empty()
+               ? text::arg(text::translate("Alarms", "Fault latched: %1"), {shown})
+               : text::arg(text::translate("Alarms", "Fault latched: %1 (%2)"), {shown, f.detail}),
+           AlarmPriority::High, true});
     }
   }
   const widgets::model::LinkState link = frame.health.state;
   if (link == widgets::model::LinkState::Up) link_was_up_ = true;
   if (link == widgets::model::LinkState::Down && link_was_up_) {
     // A fixed text: the banner counts the seconds, the alarm need not redraw with them.
-    out.push_back({"link", "Link to the robot lost: no heartbeat", AlarmPriority::High, true,
-                   milliseconds(0), milliseconds(3000)});
+    out.push_back({"link", text::translate("Alarms", "Link to the robot lost: no heartbeat"),
+                   AlarmPriority::High, true, milliseconds(0), milliseconds(3000)});
   }
   if (frame.reviewing || link != widgets::model::LinkState::Up) return out;
   const SessionFrame& s = frame.shown;
   const auto at = [](const auto& sample) {
     return sample ? std::optional<core::SteadyTime>(sample->received) : std::nullopt;
   };
-  staleStream("pose", "No pose from the robot for over 0.3 s", s.now, at(s.pose), milliseconds(300),
-              out);
-  staleStream("state", "No state from the robot for over 1 s", s.now, at(s.state),
-              milliseconds(1000), out);
-  staleStream("fix", "No landmark fix from the robot for over 0.5 s", s.now, at(s.fix),
-              milliseconds(500), out);
-  staleStream("camera", "No ceiling camera frame for over 0.5 s", s.now, s.frame, milliseconds(500),
-              out);
+  staleStream("pose", text::translate("Alarms", "No pose from the robot for over 0.3 s"), s.now,
+              at(s.pose), milliseconds(300), out);
+  staleStream("state", text::translate("Alarms", "No state from the robot for over 1 s"), s.now,
+              at(s.state), milliseconds(1000), out);
+  staleStream("fix", text::translate("Alarms", "No landmark fix from the robot for over 0.5 s"),
+              s.now, at(s.fix), milliseconds(500), out);
+  staleStream("camera", text::translate("Alarms", "No ceiling camera frame for over 0.5 s"), s.now,
+              s.frame, milliseconds(500), out);
   // The ceiling image's quality, once per frame (the camera panel's strip says the same).
   if (s.frame_sample && s.frame_sample->robot_ns != ir_frame_ns_) {
     ir_frame_ns_ = s.frame_sample->robot_ns;
@@ -70,8 +78,11 @@ std::vector<AlarmCondition> StationAlarms::conditions(const StationFrame& frame)
         const bool poor = q.level == widgets::model::IrQualityLevel::Poor;
         ir_condition_ = AlarmCondition{
             "ir-quality",
-            poor ? "Ceiling image poor: landmarks may not be found (see the camera panel's strip)"
-                 : "Ceiling image degraded (see the camera panel's strip)",
+            poor ? text::translate("Alarms",
+                                   "Ceiling image poor: landmarks may not be found (see the "
+                                   "camera panel's strip)")
+                 : text::translate("Alarms",
+                                   "Ceiling image degraded (see the camera panel's strip)"),
             poor ? AlarmPriority::Medium : AlarmPriority::Low,
             false,
             milliseconds(2000),
@@ -96,14 +107,21 @@ void StationAlarms::alarmCommands(const widgets::model::CommandTracker& commands
     }
     if (!commands_alarmed_.insert(id).second) continue;
     const bool stop = t.command.kind == core::CommandKind::EmergencyStop;
-    const std::string kind(core::commandKindName(t.command.kind));
-    std::string text;
+    const std::string kind = shownCommandKind(t.command.kind);
+    std::string shown;
     switch (t.state) {
-      case CommandState::Rejected: text = kind + " refused by the robot: " + t.reason; break;
-      case CommandState::TimedOut: text = kind + " not answered by the robot"; break;
-      default: text = kind + " not sent: " + t.reason; break;
+      case CommandState::Rejected:
+        shown =
+            text::arg(text::translate("Alarms", "%1 refused by the robot: %2"), {kind, t.reason});
+        break;
+      case CommandState::TimedOut:
+        shown = text::arg(text::translate("Alarms", "%1 not answered by the robot"), {kind});
+        break;
+      default:
+        shown = text::arg(text::translate("Alarms", "%1 not sent: %2"), {kind, t.reason});
+        break;
     }
-    book_.raise({"command:" + id, text, stop ? AlarmPriority::High : AlarmPriority::Medium, stop},
+    book_.raise({"command:" + id, shown, stop ? AlarmPriority::High : AlarmPriority::Medium, stop},
                 now, utc);
   }
   std::erase_if(commands_alarmed_, [&](const std::string& id) { return kept.count(id) == 0; });

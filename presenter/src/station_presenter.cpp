@@ -1,5 +1,6 @@
 #include "apscr/presenter/station_presenter.hpp"
 
+#include "apscr/core/text.hpp"
 #include "apscr/link/session_review.hpp"
 #include "apscr/link/station_link.hpp"
 
@@ -18,14 +19,15 @@ ReviewBanner reviewBanner(const ReviewPlayback& review, const SessionFrame& show
       shown.robot_heartbeat && shown.robot_heartbeat->replay);
   b.link = then.state;
   // Log times are UTC: the position as this station's local time of day.
-  const auto secs = static_cast<std::time_t>(review.position() / 1'000'000'000);
+  const auto secs = static_cast<std::time_t>(review.position() / 1000000000);
   std::tm tm{};
   localtime_r(&secs, &tm);
   char when[32];
   std::strftime(when, sizeof when, "%d %b %H:%M:%S", &tm);
-  b.text = "REVIEW of " +
-           (review.robot().empty() ? std::string("an unnamed robot") : review.robot()) + " at " +
-           when + " · its link then: " + then.text;
+  b.text = text::arg(
+      text::translate("Review", "REVIEW of %1 at %2 · its link then: %3"),
+      {review.robot().empty() ? text::translate("Review", "an unnamed robot") : review.robot(),
+       when, then.text});
   return b;
 }
 
@@ -83,8 +85,7 @@ StationFrame StationPresenter::refresh() {
   if (review_ != nullptr) f.review = reviewBanner(*review_, f.shown);
   f.commands = commandOffers(f.shown.state ? std::optional(f.shown.state->value) : std::nullopt,
                              f.shown.fresh(), f.health.state == widgets::model::LinkState::Up,
-                             f.reviewing ? std::string(kReviewingWhy) : session_.onlyStopWhy(),
-                             link_.origin());
+                             f.reviewing ? reviewingWhy() : session_.onlyStopWhy(), link_.origin());
   return f;
 }
 

@@ -1,5 +1,6 @@
 #include "apscr/presenter/station_recording.hpp"
 
+#include "apscr/core/text.hpp"
 #include "apscr/recording/retention.hpp"
 
 #include <cstdio>
@@ -62,33 +63,42 @@ void StationRecording::prune() {
   const auto gb = [](std::uint64_t bytes) { return static_cast<double>(bytes) / 1e9; };
   std::string limits;
   if (options_.max_bytes > 0) limits += fmt("%.1f GB", gb(options_.max_bytes));
-  if (options_.max_age.count() > 0)
+  if (options_.max_age.count() > 0) {
     limits +=
-        (limits.empty() ? "" : ", ") + std::to_string(options_.max_age.count() / 24) + " days";
-  std::string text = "Folder: " + std::to_string(report->kept_files) + " recordings, " +
-                     fmt("%.2f", gb(report->kept_bytes)) + " GB (kept within " +
-                     (limits.empty() ? std::string("no limit") : limits) +
-                     ", oldest removed first)";
+        (limits.empty() ? "" : ", ") + text::arg(text::translate("Recording", "%1 days"),
+                                                 {std::to_string(options_.max_age.count() / 24)});
+  }
+  std::string text = text::arg(
+      text::translate("Recording",
+                      "Folder: %1 recordings, %2 GB (kept within %3, oldest removed first)"),
+      {std::to_string(report->kept_files), fmt("%.2f", gb(report->kept_bytes)),
+       limits.empty() ? text::translate("Recording", "no limit") : limits});
   if (!report->removed.empty()) {
     // Said until something else is removed, so it is not gone before the operator looks.
     std::string names;
     for (const auto& p : report->removed)
       names += (names.empty() ? "" : ", ") + p.filename().string();
-    removed_text_ = "removed " + std::to_string(report->removed.size()) + " (" +
-                    fmt("%.1f", static_cast<double>(report->removed_bytes) / 1e6) +
-                    " MB): " + names + " (at " + localClock() + ")";
+    removed_text_ = text::arg(
+        text::translate("Recording", "removed %1 (%2 MB): %3 (at %4)"),
+        {std::to_string(report->removed.size()),
+         fmt("%.1f", static_cast<double>(report->removed_bytes) / 1e6), names, localClock()});
   }
   if (!removed_text_.empty()) text += "; " + removed_text_;
-  for (const std::string& f : report->failures) text += "; cannot remove " + f;
+  for (const std::string& f : report->failures)
+    text += "; " + text::arg(text::translate("Recording", "cannot remove %1"), {f});
   folder_text_ = text;
 }
 
 core::Status StationRecording::start(bool automatic) {
   if (options_.dir.empty()) {
     return {core::ErrorCode::Refused,
-            "no recordings folder: start the station with --recordings DIR"};
+            text::translate("Recording",
+                            "no recordings folder: start the station with --recordings DIR")};
   }
-  if (recorder_ != nullptr) return {core::ErrorCode::Refused, "a recording runs already: " + file_};
+  if (recorder_ != nullptr) {
+    return {core::ErrorCode::Refused,
+            text::arg(text::translate("Recording", "a recording runs already: %1"), {file_})};
+  }
   error_.clear();
   std::error_code ec;
   std::filesystem::create_directories(options_.dir, ec);
@@ -146,14 +156,22 @@ void StationRecording::update(bool automatic_on, std::optional<core::Mode> live_
 std::string StationRecording::statusText() const {
   std::string text;
   if (!error_.empty()) {
-    text = "Recording failed: " + error_;
+    text = text::arg(text::translate("Recording", "Recording failed: %1"), {error_});
   } else if (recorder_ != nullptr) {
     const link::RecorderStats st = recorder_->stats();
-    text = "Recording " + std::filesystem::path(file_).filename().string() +
-           (automatic_ ? " (autonomous cut)" : "") + ": " + std::to_string(st.messages) +
-           " messages, " + fmt("%.1f", static_cast<double>(st.bytes) / 1e6) + " MB";
+    const std::string name = std::filesystem::path(file_).filename().string();
+    const std::string messages = std::to_string(st.messages);
+    const std::string megabytes = fmt("%.1f", static_cast<double>(st.bytes) / 1e6);
+    text = automatic_
+               ? text::arg(text::translate("Recording",
+                                           "Recording %1 (autonomous cut): %2 messages, %3 MB"),
+                           {name, messages, megabytes})
+               : text::arg(text::translate("Recording", "Recording %1: %2 messages, %3 MB"),
+                           {name, messages, megabytes});
   } else {
-    text = file_.empty() ? std::string("Not recording") : "Not recording; last: " + file_;
+    text = file_.empty()
+               ? text::translate("Recording", "Not recording")
+               : text::arg(text::translate("Recording", "Not recording; last: %1"), {file_});
   }
   if (!folder_text_.empty()) text += "\n" + folder_text_;
   return text;

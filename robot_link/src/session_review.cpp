@@ -2,6 +2,7 @@
 #include "apscr/link/frame_fix_join.hpp"
 
 #include "apscr/core/robot_events.hpp"
+#include "apscr/core/text.hpp"
 #include "apscr/recording/mcap_reader.hpp"
 #include "cdr.hpp"
 #include "conversions.hpp"
@@ -24,8 +25,8 @@ static_assert(static_cast<int>(ReviewEventKind::Fault) ==
                   static_cast<int>(core::RobotEventKind::Mode) &&
               static_cast<int>(ReviewEventKind::Simulator) ==
                   static_cast<int>(core::RobotEventKind::Simulator));
-constexpr TimeNs kLookBackNs = 2'000'000'000;  // every stream but the heartbeat beats faster
-constexpr TimeNs kPathStepNs = 200'000'000;
+constexpr TimeNs kLookBackNs = 2000000000;  // every stream but the heartbeat beats faster
+constexpr TimeNs kPathStepNs = 200000000;
 
 std::optional<detail::Topic> topicOf(const std::string& name) {
   for (const detail::Topic t : detail::kAllTopics) {
@@ -282,7 +283,7 @@ Status SessionReview::index(const std::function<void(double)>& progress,
   const Status read = impl_->reader.readAll(
       [&](const recording::Channel& c, const recording::MessageView& m) {
         if (cancel.load()) return false;
-        if (progress && m.log_time - last_progress > 500'000'000) {
+        if (progress && m.log_time - last_progress > 500000000) {
           last_progress = m.log_time;
           progress(static_cast<double>(m.log_time - t0) / span);
         }
@@ -332,8 +333,8 @@ Status SessionReview::index(const std::function<void(double)>& progress,
             return true;
           }
           events.push_back({m.log_time, ReviewEventKind::Command,
-                            "command: " + std::string(core::commandKindName(cmd->kind)) + " from " +
-                                cmd->sender});
+                            text::arg(text::translate("Review", "command: %1 from %2"),
+                                      {core::commandKindName(cmd->kind), cmd->sender})});
         } else if (*topic == detail::Topic::SimFault) {
           apscr_msg_SimFault msg{};
           const auto req =
@@ -345,7 +346,8 @@ Status SessionReview::index(const std::function<void(double)>& progress,
             return true;
           }
           events.push_back({m.log_time, ReviewEventKind::Simulator,
-                            "simulator: " + core::simFaultText(*req) + " from " + req->sender});
+                            text::arg(text::translate("Review", "simulator: %1 from %2"),
+                                      {core::simFaultText(*req), req->sender})});
         } else if (*topic == detail::Topic::CommandAck) {
           apscr_msg_CommandAck msg{};
           const auto ack =
@@ -353,10 +355,12 @@ Status SessionReview::index(const std::function<void(double)>& progress,
                   ? detail::fromWire(msg)
                   : std::nullopt;
           if (ack && ack->result == core::AckResult::Rejected) {
+            // The reason is the robot's text, shown as it was recorded.
             events.push_back(
                 {m.log_time, ReviewEventKind::Command,
-                 "refused: " +
-                     (old_command_names ? core::mapLegacyCommandNames(ack->reason) : ack->reason)});
+                 text::arg(text::translate("Review", "refused: %1"),
+                           {old_command_names ? core::mapLegacyCommandNames(ack->reason)
+                                              : ack->reason})});
           }
         }
         return true;

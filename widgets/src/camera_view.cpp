@@ -23,7 +23,7 @@ QPointF at(const model::ImageViewTransform& v, model::FramePoint p) {
 CameraView::CameraView(QWidget* parent) : QWidget(parent) {
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
-  setToolTip("Wheel: zoom · drag: pan · double-click: fit");
+  setToolTip(tr("Wheel: zoom · drag: pan · double-click: fit"));
 }
 
 void CameraView::setFrame(QImage frame, model::CameraOverlay overlay) {
@@ -93,7 +93,7 @@ void CameraView::paintEvent(QPaintEvent*) {
   p.fillRect(rect(), QColor(16, 16, 20));
   if (frame_.isNull()) {
     p.setPen(Qt::lightGray);
-    p.drawText(rect(), Qt::AlignCenter, "Waiting for the ceiling camera's first frame...");
+    p.drawText(rect(), Qt::AlignCenter, tr("Waiting for the ceiling camera's first frame..."));
     return;
   }
   const model::FramePoint o = view_.toWidget({0.0, 0.0});

@@ -82,7 +82,7 @@ void PlotWidget::paintEvent(QPaintEvent*) {
   }
   if (!range) {
     p.setPen(Qt::gray);
-    p.drawText(plot, Qt::AlignCenter, "no data in this window");
+    p.drawText(plot, Qt::AlignCenter, tr("no data in this window"));
     return;
   }
   const auto [lo, hi] = model::niceRange(range->first, range->second, min_span_, anchor_);

@@ -28,7 +28,7 @@ TimelineWidget::TimelineWidget(QWidget* parent) : QWidget(parent) {
   setMinimumHeight(30);
   setMouseTracking(true);
   setCursor(Qt::PointingHandCursor);
-  setToolTip("Click or drag to seek");
+  setToolTip(tr("Click or drag to seek"));
 }
 
 void TimelineWidget::setTimeline(model::Timeline timeline) {
@@ -100,7 +100,7 @@ bool TimelineWidget::event(QEvent* event) {
     } else {
       // The time under the pointer: its local time of day (log times are UTC) and its seconds.
       const std::int64_t t = timeline_.timeAt(fractionAtX(help->pos().x()));
-      const QDateTime at = QDateTime::fromMSecsSinceEpoch(t / 1'000'000).toLocalTime();
+      const QDateTime at = QDateTime::fromMSecsSinceEpoch(t / 1000000).toLocalTime();
       QToolTip::showText(help->globalPos(),
                          at.toString("HH:mm:ss") + QString(".%1").arg(at.time().msec() / 100) +
                              " · " + QString::fromStdString(timeline_.positionText(t)),

@@ -1,5 +1,8 @@
 #include "apscr/widgets/model/camera_view.hpp"
 
+#include "apscr/core/text.hpp"
+#include "apscr/widgets/model/shown_names.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,10 +22,29 @@ bool endsWith(std::string_view s, std::string_view tail) {
 }
 
 constexpr std::size_t kPeakPixels = 4;
-constexpr std::array<const char*, 6> kIrStages = {"threshold",  "runs",    "labeling",
-                                                  "candidates", "triples", "decode"};
-constexpr std::array<const char*, 6> kCircleStages = {"binarize", "morphology", "edges",
-                                                      "hough",    "subpixel",   "decode"};
+constexpr std::size_t kStages = 6;
+
+/// The detector's stage `i` (of kStages), as the camera panel's strip names it.
+std::string stageName(bool circle_family, std::size_t i) {
+  if (circle_family) {
+    switch (i) {
+      case 0: return text::translate("Camera", "binarize");
+      case 1: return text::translate("Camera", "morphology");
+      case 2: return text::translate("Camera", "edges");
+      case 3: return text::translate("Camera", "hough");
+      case 4: return text::translate("Camera", "subpixel");
+      default: return text::translate("Camera", "decode");
+    }
+  }
+  switch (i) {
+    case 0: return text::translate("Camera", "threshold");
+    case 1: return text::translate("Camera", "runs");
+    case 2: return text::translate("Camera", "labeling");
+    case 3: return text::translate("Camera", "candidates");
+    case 4: return text::translate("Camera", "triples");
+    default: return text::translate("Camera", "decode");
+  }
+}
 }  // namespace
 
 CameraOverlay cameraOverlay(const core::LocalizationFix& fix, int downscale,
@@ -50,22 +72,29 @@ CameraOverlay cameraOverlay(const core::LocalizationFix& fix, int downscale,
                o.origin.v - 0.4 * (o.marks[1].v - o.origin.v + o.marks[2].v - o.origin.v)};
     out.landmarks.push_back(o);
   }
-  const auto& names = fix.circle_family ? kCircleStages : kIrStages;
+  std::string stages;
   double total = 0.0;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (!out.stages.empty()) out.stages += " · ";
-    out.stages += std::string(names[i]) + " " + format("%.0f", fix.stage_us[i]);
+  for (std::size_t i = 0; i < kStages; ++i) {
+    if (!stages.empty()) stages += " · ";
+    stages += stageName(fix.circle_family, i) + " " + format("%.0f", fix.stage_us[i]);
     total += fix.stage_us[i];
   }
-  out.stages += " µs · total " +
-                (total < 1000.0 ? format("%.0f µs", total) : format("%.2f ms", total / 1000.0));
+  out.stages = text::arg(
+      text::translate("Camera", "%1 µs · total %2"),
+      {stages, total < 1000.0 ? format("%.0f µs", total) : format("%.2f ms", total / 1000.0)});
   if (fix.ok) {
     const auto used = std::count_if(fix.landmarks.begin(), fix.landmarks.end(),
                                     [](const core::SeenLandmark& s) { return s.used; });
-    out.status = "pose from " + std::to_string(used) + (used == 1 ? " landmark" : " landmarks") +
-                 ", rms " + format("%.2f px", fix.rms_px);
+    const std::string rms = format("%.2f", fix.rms_px);
+    out.status = used == 1
+                     ? text::arg(text::translate("Camera", "pose from %1 landmark, rms %2 px"),
+                                 {std::to_string(used), rms})
+                     : text::arg(text::translate("Camera", "pose from %1 landmarks, rms %2 px"),
+                                 {std::to_string(used), rms});
   } else {
-    out.status = "no pose: " + (fix.error.empty() ? std::string("no landmark found") : fix.error);
+    out.status =
+        text::arg(text::translate("Camera", "no pose: %1"),
+                  {fix.error.empty() ? text::translate("Camera", "no landmark found") : fix.error});
   }
   return out;
 }
@@ -93,17 +122,32 @@ std::optional<std::size_t> landmarkAt(const CameraOverlay& overlay, FramePoint a
 }
 
 std::string inspectText(const LandmarkOverlay& l, const core::LocalizationFix& fix) {
-  std::string s = "ID " + std::to_string(l.id) + (l.circle_family ? " (circle4x4)" : " (ir3x3)");
+  const std::string id = std::to_string(l.id);
+  const char* const family = l.circle_family ? "circle4x4" : "ir3x3";  // detector names
+  const std::string u = format("%.0f", l.marks[0].u);
+  const std::string v = format("%.0f", l.marks[0].v);
   if (l.used) {
-    s += ": used for the pose; fix residual " + format("%.2f px rms", fix.rms_px);
-  } else if (!l.known) {
-    s += ": unknown, not in the landmark map";
-  } else {
-    s += ": in the map, not used for this pose" +
-         (fix.error.empty() ? std::string() : " (" + fix.error + ")");
+    return text::arg(
+        text::translate("Camera",
+                        "ID %1 (%2): used for the pose; fix residual %3 px rms; marks at (%4, %5)"),
+        {id, family, format("%.2f", fix.rms_px), u, v});
   }
-  s += "; marks at " + format("(%.0f, ", l.marks[0].u) + format("%.0f)", l.marks[0].v);
-  return s;
+  if (!l.known) {
+    return text::arg(
+        text::translate("Camera",
+                        "ID %1 (%2): unknown, not in the landmark map; marks at (%3, %4)"),
+        {id, family, u, v});
+  }
+  if (fix.error.empty()) {
+    return text::arg(
+        text::translate("Camera",
+                        "ID %1 (%2): in the map, not used for this pose; marks at (%3, %4)"),
+        {id, family, u, v});
+  }
+  return text::arg(
+      text::translate("Camera",
+                      "ID %1 (%2): in the map, not used for this pose (%3); marks at (%4, %5)"),
+      {id, family, fix.error, u, v});
 }
 
 IrQuality irQuality(const std::uint8_t* pixels, int width, int height,
@@ -112,7 +156,7 @@ IrQuality irQuality(const std::uint8_t* pixels, int width, int height,
   const std::size_t n = width > 0 && height > 0 ? static_cast<std::size_t>(width) * height : 0;
   if (pixels == nullptr || n == 0) {
     q.level = IrQualityLevel::Poor;
-    q.warning = "no image";
+    q.warning = text::translate("Camera", "no image");
     return q;
   }
   std::array<std::size_t, 256> hist{};
@@ -143,9 +187,15 @@ IrQuality irQuality(const std::uint8_t* pixels, int width, int height,
       }
     }
   }
-  q.text = "saturated " + format("%.1f %%", 100.0 * q.saturated_fraction) + " · background " +
-           std::to_string(q.background) + " · peak " + std::to_string(q.peak);
-  if (fix != nullptr) q.text += " · threshold " + std::to_string(fix->threshold);
+  const std::string saturated_text = format("%.1f %%", 100.0 * q.saturated_fraction);
+  q.text = fix != nullptr
+               ? text::arg(text::translate("Camera",
+                                           "saturated %1 · background %2 · peak %3 · "
+                                           "threshold %4"),
+                           {saturated_text, std::to_string(q.background), std::to_string(q.peak),
+                            std::to_string(fix->threshold)})
+               : text::arg(text::translate("Camera", "saturated %1 · background %2 · peak %3"),
+                           {saturated_text, std::to_string(q.background), std::to_string(q.peak)});
 
   std::vector<std::string> why;
   const auto worse = [&](IrQualityLevel l, std::string what) {
@@ -154,27 +204,37 @@ IrQuality irQuality(const std::uint8_t* pixels, int width, int height,
   };
   if (q.saturated_fraction >= limits.poor_saturated) {
     worse(IrQualityLevel::Poor,
-          format("%.1f %% of the image saturated", 100.0 * q.saturated_fraction) +
-              " (hot steel or a lamp in view?)");
+          text::arg(
+              text::translate("Camera", "%1 of the image saturated (hot steel or a lamp in view?)"),
+              {saturated_text}));
   } else if (q.saturated_fraction >= limits.warn_saturated) {
     worse(IrQualityLevel::Degraded,
-          format("%.1f %% of the image saturated", 100.0 * q.saturated_fraction) +
-              " (hot steel or a lamp in view?)");
+          text::arg(
+              text::translate("Camera", "%1 of the image saturated (hot steel or a lamp in view?)"),
+              {saturated_text}));
   }
   if (q.background >= limits.poor_background) {
-    worse(IrQualityLevel::Poor, "background level " + std::to_string(q.background) +
-                                    ": marks drown in it (hot steel below, lamps, daylight?)");
+    worse(
+        IrQualityLevel::Poor,
+        text::arg(text::translate(
+                      "Camera",
+                      "background level %1: marks drown in it (hot steel below, lamps, daylight?)"),
+                  {std::to_string(q.background)}));
   } else if (q.background >= limits.warn_background) {
     worse(IrQualityLevel::Degraded,
-          "background level " + std::to_string(q.background) + " is high (hot steel, lamps?)");
+          text::arg(text::translate("Camera", "background level %1 is high (hot steel, lamps?)"),
+                    {std::to_string(q.background)}));
   }
   if (q.peak - q.background < limits.min_contrast) {
-    worse(IrQualityLevel::Poor, "contrast " + std::to_string(q.peak - q.background) +
-                                    " under the detector's " + std::to_string(limits.min_contrast) +
-                                    ": no mark can be found (IR projector off or lens dirty?)");
+    worse(IrQualityLevel::Poor,
+          text::arg(text::translate("Camera",
+                                    "contrast %1 under the detector's %2: no mark can be found (IR "
+                                    "projector off or lens dirty?)"),
+                    {std::to_string(q.peak - q.background), std::to_string(limits.min_contrast)}));
   }
   if (fix != nullptr && !fix->ok && fix->landmarks.empty() && q.level == IrQualityLevel::Good) {
-    worse(IrQualityLevel::Degraded, "no landmark detected in this frame");
+    worse(IrQualityLevel::Degraded,
+          text::translate("Camera", "no landmark detected in this frame"));
   }
   for (std::size_t i = 0; i < why.size(); ++i) q.warning += (i ? "; " : "") + why[i];
   return q;
@@ -248,7 +308,7 @@ std::vector<SensorRow> sensorRows(const core::SensorHealth& health) {
   for (const core::SensorStatus& s : health.sensors) {
     SensorRow r;
     r.name = s.name;
-    r.state = std::string(core::sensorStateName(s.state));
+    r.state = shownSensorState(s.state);
     r.faults = s.faults;
     r.bad = s.state != core::SensorState::Ok;
     const std::string_view n = s.name;
@@ -265,7 +325,8 @@ std::vector<SensorRow> sensorRows(const core::SensorHealth& health) {
     } else if (endsWith(n, "_bar")) {
       r.value = format("%.2f bar", s.value);
     } else {
-      r.value = s.value != 0.0 ? "on" : "off";
+      r.value =
+          s.value != 0.0 ? text::translate("Sensors", "on") : text::translate("Sensors", "off");
     }
     r.age = s.age_s < 0.0 ? "-" : format("%.2f s", s.age_s);
     rows.push_back(std::move(r));

@@ -1,5 +1,8 @@
 #include "apscr/widgets/model/command_tracker.hpp"
 
+#include "apscr/core/text.hpp"
+#include "apscr/widgets/model/shown_names.hpp"
+
 #include <cstdio>
 
 namespace apscr::widgets::model {
@@ -47,21 +50,19 @@ void CommandTracker::expire(core::SteadyTime now) {
   for (auto& tracked : commands_) {
     if (tracked.state == CommandState::Pending && now - tracked.sent_at >= ack_timeout_) {
       tracked.state = CommandState::TimedOut;
-      tracked.reason = "no acknowledgement from the robot";
+      tracked.reason = text::translate("Commands", "no acknowledgement from the robot");
     }
   }
 }
 
 std::string CommandTracker::latestText() const {
   const TrackedCommand* t = latest();
-  if (t == nullptr) return "No command sent yet";
-  std::string text = std::string(core::commandKindName(t->command.kind)) + ": " +
-                     std::string(commandStateName(t->state));
+  if (t == nullptr) return text::translate("Commands", "No command sent yet");
+  std::string text = shownCommandKind(t->command.kind) + ": " + shownCommandState(t->state);
   if (t->answered_at) {
     char buf[32];
-    std::snprintf(buf, sizeof(buf), " in %.0f ms",
-                  core::toSeconds(*t->answered_at - t->sent_at) * 1000.0);
-    text += buf;
+    std::snprintf(buf, sizeof(buf), "%.0f", core::toSeconds(*t->answered_at - t->sent_at) * 1000.0);
+    text = text::arg(text::translate("Commands", "%1 in %2 ms"), {text, buf});
   }
   if (!t->reason.empty()) text += " - " + t->reason;
   return text;

@@ -1,5 +1,7 @@
 #include "apscr/widgets/model/link_health.hpp"
 
+#include "apscr/core/text.hpp"
+
 #include <cstdio>
 
 namespace apscr::widgets::model {
@@ -24,11 +26,14 @@ LinkHealthView evaluateLinkHealth(core::SteadyTime now, core::SteadyTime started
     const core::Duration waited = now - started;
     if (waited < options.down_after) {
       view.state = LinkState::Waiting;
-      view.text = "Waiting for the robot: no heartbeat yet (" + seconds(waited) + ")";
+      view.text = text::arg(text::translate("Link", "Waiting for the robot: no heartbeat yet (%1)"),
+                            {seconds(waited)});
     } else {
       view.state = LinkState::Down;
-      view.text = "Link down: no heartbeat from the robot since the station started " +
-                  seconds(waited) + " ago";
+      view.text = text::arg(
+          text::translate(
+              "Link", "Link down: no heartbeat from the robot since the station started %1 ago"),
+          {seconds(waited)});
     }
     return view;
   }
@@ -36,18 +41,23 @@ LinkHealthView evaluateLinkHealth(core::SteadyTime now, core::SteadyTime started
   view.heartbeat_age = age;
   if (age >= options.down_after) {
     view.state = LinkState::Down;
-    view.text = "Link down: last robot heartbeat " + seconds(age) + " ago";
+    view.text = text::arg(text::translate("Link", "Link down: last robot heartbeat %1 ago"),
+                          {seconds(age)});
   } else if (age >= options.stale_after) {
     view.state = LinkState::Stale;
-    view.text = "Link late: robot heartbeat " + secondsFine(age) + " ago";
+    view.text =
+        text::arg(text::translate("Link", "Link late: robot heartbeat %1 ago"), {secondsFine(age)});
   } else {
     view.state = LinkState::Up;
-    view.text = "Link up: robot heartbeat " + secondsFine(age) + " ago";
+    view.text =
+        text::arg(text::translate("Link", "Link up: robot heartbeat %1 ago"), {secondsFine(age)});
   }
   if (replay && view.state != LinkState::Down) {
     view.state = LinkState::Replay;
-    view.text = "REPLAY, not a live robot: a recording is played on this partition (heartbeat " +
-                secondsFine(age) + " ago); commands are not offered";
+    view.text = text::arg(text::translate("Link",
+                                          "REPLAY, not a live robot: a recording is played on this "
+                                          "partition (heartbeat %1 ago); commands are not offered"),
+                          {secondsFine(age)});
   }
   return view;
 }
@@ -58,19 +68,19 @@ std::string streamAgesText(core::SteadyTime now, const std::vector<StreamAge>& s
   bool any_stale = false;
   for (const StreamAge& s : streams) {
     if (!out.empty()) out += " \u00b7 ";
-    out += s.name;
     if (!s.received) {
-      out += " none yet";
+      out += text::arg(text::translate("Link", "%1 none yet"), {s.name});
       continue;
     }
     const core::Duration age = now - *s.received;
     char buf[32];
-    std::snprintf(buf, sizeof buf, " %.2f s", core::toSeconds(age));
+    std::snprintf(buf, sizeof buf, "%.2f s", core::toSeconds(age));
     if (age > s.stale_after) {
       any_stale = true;
-      out += " STALE";
+      out += text::arg(text::translate("Link", "%1 STALE %2"), {s.name, buf});
+    } else {
+      out += std::string(s.name) + " " + buf;
     }
-    out += buf;
   }
   if (stale != nullptr) *stale = any_stale;
   return out;

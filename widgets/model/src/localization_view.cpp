@@ -1,5 +1,7 @@
 #include "apscr/widgets/model/localization_view.hpp"
 
+#include "apscr/core/text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,31 +22,38 @@ std::string localizationText(const core::Pose2WithCovariance& pose,
   std::string out;
   const double sigma_m = pose.positionSigma();
   if (!health.localized) {
-    out = "Not localized yet: no landmark fix, the start position only. ";
+    out = text::translate("Localization",
+                          "Not localized yet: no landmark fix, the start position only.") +
+          " ";
   } else if (health.since_fix_s > limits.warn_since_fix_s) {
-    std::snprintf(buf, sizeof buf, "No landmark fix for %.0f s: dead reckoning. ",
-                  health.since_fix_s);
-    out = buf;
+    std::snprintf(buf, sizeof buf, "%.0f", health.since_fix_s);
+    out = text::arg(text::translate("Localization", "No landmark fix for %1 s: dead reckoning."),
+                    {buf}) +
+          " ";
   } else if (sigma_m > limits.warn_sigma_m) {
-    out = "Position uncertain. ";
+    out = text::translate("Localization", "Position uncertain.") + " ";
   }
   std::snprintf(buf, sizeof buf, "+-%.1f mm, +-%.2f deg", sigma_m * 1e3,
                 core::radToDeg(std::sqrt(std::max(0.0, pose.covariance(2, 2)))));
   out += buf;
   if (health.localized) {
-    std::snprintf(buf, sizeof buf, "   fix %.1f s ago", health.since_fix_s);
-    out += buf;
+    std::snprintf(buf, sizeof buf, "%.1f", health.since_fix_s);
+    out += "   " + text::arg(text::translate("Localization", "fix %1 s ago"), {buf});
   }
   if (health.fixes_rejected > 0) {
-    std::snprintf(buf, sizeof buf, "   %u rejected", health.fixes_rejected);
-    out += buf;
+    out += "   " + text::arg(text::translate("Localization", "%1 rejected"),
+                             {std::to_string(health.fixes_rejected)});
   }
   if (health.vo_frames > 0) {
-    std::snprintf(buf, sizeof buf, "   forward camera %s (%d inliers)",
-                  health.visual_odometry ? "tracking" : "lost", health.vo_inliers);
-    out += buf;
+    const std::string inliers = std::to_string(health.vo_inliers);
+    out += "   " +
+           (health.visual_odometry
+                ? text::arg(text::translate("Localization", "forward camera tracking (%1 inliers)"),
+                            {inliers})
+                : text::arg(text::translate("Localization", "forward camera lost (%1 inliers)"),
+                            {inliers}));
   } else {
-    out += "   no forward camera";
+    out += "   " + text::translate("Localization", "no forward camera");
   }
   return out;
 }

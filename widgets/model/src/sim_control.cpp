@@ -1,5 +1,7 @@
 #include "apscr/widgets/model/sim_control.hpp"
 
+#include "apscr/core/text.hpp"
+
 #include <algorithm>
 #include <cstdio>
 
@@ -55,20 +57,25 @@ std::vector<ActiveSimFault> SimFaultTracker::active(std::int64_t robot_now_ns) c
 }
 
 std::string SimFaultTracker::latestText() const {
-  if (requests_.empty()) return "Choose a fault and its duration, then Inject";
+  if (requests_.empty())
+    return text::translate("Sim", "Choose a fault and its duration, then Inject");
   const TrackedSimFault& r = requests_.back();
-  const std::string what = core::simFaultText(r.request);
+  const std::string what = core::simFaultText(r.request);  // core's: "flame-loss for 10 s"
   switch (r.state) {
-    case CommandState::Pending: return what + ": sent, waiting for the simulator";
+    case CommandState::Pending:
+      return text::arg(text::translate("Sim", "%1: sent, waiting for the simulator"), {what});
     case CommandState::Accepted:
-    case CommandState::Done: return what + ": injected";
-    case CommandState::Rejected: return what + ": rejected - " + r.reason;
-    case CommandState::NotSent: return what + ": NOT SENT - " + r.reason;
+    case CommandState::Done: return text::arg(text::translate("Sim", "%1: injected"), {what});
+    case CommandState::Rejected:
+      return text::arg(text::translate("Sim", "%1: rejected - %2"), {what, r.reason});
+    case CommandState::NotSent:
+      return text::arg(text::translate("Sim", "%1: NOT SENT - %2"), {what, r.reason});
     case CommandState::TimedOut: {
-      char s[96];
-      std::snprintf(s, sizeof s, ": no answer within %.1f s (is the robot a simulator?)",
-                    std::chrono::duration<double>(ack_timeout_).count());
-      return what + s;
+      char s[32];
+      std::snprintf(s, sizeof s, "%.1f", std::chrono::duration<double>(ack_timeout_).count());
+      return text::arg(
+          text::translate("Sim", "%1: no answer within %2 s (is the robot a simulator?)"),
+          {what, s});
     }
   }
   return what;

@@ -1,5 +1,8 @@
 #include "apscr/widgets/model/teleop_view.hpp"
 
+#include "apscr/core/text.hpp"
+#include "apscr/widgets/model/shown_names.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,28 +12,34 @@ TeleopView teleopView(const std::optional<core::RobotStatus>& state, bool state_
                       const std::string& identity) {
   TeleopView v;
   if (!state) {
-    v.control_text = "Control: waiting for the robot's state";
+    v.control_text = text::translate("Teleop", "Control: waiting for the robot's state");
     return v;
   }
   if (state->mode != core::Mode::Manual) {
-    v.control_text =
-        "Control: manual mode is off (mode " + std::string(core::modeName(state->mode)) + ")";
+    v.control_text = text::arg(text::translate("Teleop", "Control: manual mode is off (mode %1)"),
+                               {shownMode(state->mode)});
     return v;
   }
   v.this_station_holds = !identity.empty() && state->control_holder == identity;
   if (state->control_holder.empty()) {
-    v.control_text = "Control: nobody holds it (Take control to drive)";
+    v.control_text = text::translate("Teleop", "Control: nobody holds it (Take control to drive)");
   } else if (v.this_station_holds) {
-    v.control_text = std::string("Control: this station") +
-                     (state->deadman_held ? " (driving)" : " (hold a drive button to move)");
+    v.control_text =
+        state->deadman_held
+            ? text::translate("Teleop", "Control: this station (driving)")
+            : text::translate("Teleop", "Control: this station (hold a drive button to move)");
   } else {
-    v.control_text = "Control: " + state->control_holder +
-                     (state->deadman_held ? " is driving" : " (Take control to hand over)");
+    v.control_text =
+        state->deadman_held
+            ? text::arg(text::translate("Teleop", "Control: %1 is driving"),
+                        {state->control_holder})
+            : text::arg(text::translate("Teleop", "Control: %1 (Take control to hand over)"),
+                        {state->control_holder});
   }
   if (!link_up) {
-    v.control_text += "; link down";
+    v.control_text += "; " + text::translate("Teleop", "link down");
   } else if (!state_fresh) {
-    v.control_text += "; the robot's state is stale";
+    v.control_text += "; " + text::translate("Teleop", "the robot's state is stale");
   }
   v.pad_enabled = v.this_station_holds && state_fresh && link_up && state->faults.empty();
   return v;
@@ -45,10 +54,13 @@ GamepadTeleop gamepadTeleop(const GamepadReading& pad, double speed_mps, double 
                             double boom_max_mps, double dead_zone) {
   GamepadTeleop out;
   if (!pad.connected) {
-    out.text = "No gamepad connected";
+    out.text = text::translate("Teleop", "No gamepad connected");
     return out;
   }
-  out.text = "Gamepad " + pad.name + ": hold R1 (deadman), left stick drives, right stick the boom";
+  out.text = text::arg(
+      text::translate("Teleop",
+                      "Gamepad %1: hold R1 (deadman), left stick drives, right stick the boom"),
+      {pad.name});
   if (!pad.deadman) return out;
   const auto shaped = [&](double a) {
     if (!std::isfinite(a)) return 0.0;

@@ -1,6 +1,7 @@
 #include "apscr/widgets/model/torch_view.hpp"
 
 #include "apscr/core/pose2.hpp"
+#include "apscr/core/text.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -11,7 +12,8 @@ namespace {
 // Whose the insertion row's pressures and flow are: the source's Table 1 (1-100 mm), or a row
 // we extrapolated. The tip, preheat and speed columns are ours in every row.
 std::string insertionSource(const TorchTarget& t) {
-  return t.from_source ? "Table 1" : "our extrapolated row";
+  return t.from_source ? text::translate("Torch", "Table 1")
+                       : text::translate("Torch", "our extrapolated row");
 }
 
 std::string fmt(const char* format, double a, double b = 0.0) {
@@ -22,7 +24,7 @@ std::string fmt(const char* format, double a, double b = 0.0) {
 
 /// A sensor's reading, or "invalid" when it is not a number (the robot could not read it).
 std::string reading(const char* format, double v) {
-  return std::isfinite(v) ? fmt(format, v) : std::string("invalid (no reading)");
+  return std::isfinite(v) ? fmt(format, v) : text::translate("Torch", "invalid (no reading)");
 }
 
 const core::SensorStatus* find(const core::SensorHealth* sensors, const char* name) {
@@ -57,71 +59,83 @@ std::vector<TorchRow> torchRows(const core::RobotStatus& st, const core::SensorH
   const bool gas = st.master_shutoff && (st.lpg_valve || st.preheat_oxygen_valve);
   // Flame: the detector against what the controller believes and what the gas says.
   {
-    TorchRow r{"Flame", st.flame ? "lit" : "out", gas ? "lit (gas flows)" : "out (no gas)"};
+    TorchRow r{text::translate("Torch", "Flame"),
+               st.flame ? text::translate("Torch", "lit") : text::translate("Torch", "out"),
+               gas ? text::translate("Torch", "lit (gas flows)")
+                   : text::translate("Torch", "out (no gas)")};
     if (st.torch_lit && !st.flame) {
       r.level = TorchLevel::Alarm;
-      r.value = "OUT (the torch should be lit)";
+      r.value = text::translate("Torch", "OUT (the torch should be lit)");
     } else if (gas && !st.flame) {
       r.level = TorchLevel::Warn;
-      r.value = "out, gas flowing (igniting?)";
+      r.value = text::translate("Torch", "out, gas flowing (igniting?)");
     } else if (latched(st, core::FaultCause::FlameLost)) {
       r.level = TorchLevel::Alarm;
-      r.value += " (flame loss latched)";
+      r.value = text::arg(text::translate("Torch", "%1 (flame loss latched)"), {r.value});
     }
     rows.push_back(std::move(r));
   }
   {
     const core::SensorStatus* out = find(sensors, "igniter_arm_out");
     const core::SensorStatus* home = find(sensors, "igniter_arm_home");
-    TorchRow r{"Ignition", "-", "at the tip to light; home once lit"};
+    TorchRow r{text::translate("Torch", "Ignition"), "-",
+               text::translate("Torch", "at the tip to light; home once lit")};
     if (out != nullptr && home != nullptr) {
-      r.value = out->value > 0.5    ? "igniter at the tip"
-                : home->value > 0.5 ? "igniter home"
-                                    : "igniter moving";
+      r.value = out->value > 0.5    ? text::translate("Torch", "igniter at the tip")
+                : home->value > 0.5 ? text::translate("Torch", "igniter home")
+                                    : text::translate("Torch", "igniter moving");
       if (st.flame && out->value > 0.5) r.level = TorchLevel::Warn;  // left in the flame
     }
     if (latched(st, core::FaultCause::IgnitionFailed)) {
-      r.value += " (ignition failed, latched)";
+      r.value = text::arg(text::translate("Torch", "%1 (ignition failed, latched)"), {r.value});
       r.level = TorchLevel::Alarm;
     }
     rows.push_back(std::move(r));
   }
   {
     const core::SensorStatus* b = find(sensors, "backfire");
-    TorchRow r{"Backfire", b == nullptr ? "-" : b->value > 0.5 ? "BACKFIRE" : "none", "none"};
+    TorchRow r{text::translate("Torch", "Backfire"),
+               b == nullptr     ? std::string("-")
+               : b->value > 0.5 ? text::translate("Torch", "BACKFIRE")
+                                : text::translate("Torch", "none"),
+               text::translate("Torch", "none")};
     if ((b != nullptr && b->value > 0.5) || latched(st, core::FaultCause::Backfire)) {
       r.level = TorchLevel::Alarm;
-      if (latched(st, core::FaultCause::Backfire)) r.value += " (latched: gas shut)";
+      if (latched(st, core::FaultCause::Backfire))
+        r.value = text::arg(text::translate("Torch", "%1 (latched: gas shut)"), {r.value});
     }
     rows.push_back(std::move(r));
   }
-  const auto valve = [&](const char* name, bool open) {
-    rows.push_back({name, open ? "open" : "shut", "-", TorchLevel::Normal});
+  const auto valve = [&](std::string name, bool open) {
+    rows.push_back({std::move(name),
+                    open ? text::translate("Torch", "open") : text::translate("Torch", "shut"), "-",
+                    TorchLevel::Normal});
   };
-  valve("Master shut-off", st.master_shutoff);
-  valve("LPG valve", st.lpg_valve);
-  valve("Preheat oxygen valve", st.preheat_oxygen_valve);
-  valve("Cutting oxygen valve", st.cutting_oxygen_valve);
+  valve(text::translate("Torch", "Master shut-off"), st.master_shutoff);
+  valve(text::translate("Torch", "LPG valve"), st.lpg_valve);
+  valve(text::translate("Torch", "Preheat oxygen valve"), st.preheat_oxygen_valve);
+  valve(text::translate("Torch", "Cutting oxygen valve"), st.cutting_oxygen_valve);
   const bool oxygen_open =
       st.master_shutoff && (st.preheat_oxygen_valve || st.cutting_oxygen_valve);
   {
-    TorchRow r{"Oxygen pressure", reading("%.2f bar", st.oxygen_bar),
-               fmt("set %.2f bar", st.oxygen_setpoint_bar)};
-    if (target) {
-      r.target +=
-          std::string(" (") + insertionSource(*target) + fmt(" %.2f bar)", target->oxygen_bar);
-    }
+    const std::string set = fmt("%.2f", st.oxygen_setpoint_bar);
+    TorchRow r{text::translate("Torch", "Oxygen pressure"), reading("%.2f bar", st.oxygen_bar),
+               target ? text::arg(text::translate("Torch", "set %1 bar (%2 %3 bar)"),
+                                  {set, insertionSource(*target), fmt("%.2f", target->oxygen_bar)})
+                      : text::arg(text::translate("Torch", "set %1 bar"), {set})};
     r.level = pressureLevel(st.oxygen_bar, st.oxygen_setpoint_bar, oxygen_open);
     rows.push_back(std::move(r));
   }
   {
-    TorchRow r{"LPG pressure", reading("%.2f bar", st.lpg_bar),
-               fmt("set %.2f bar", st.lpg_setpoint_bar)};
+    const std::string set = fmt("%.2f", st.lpg_setpoint_bar);
+    TorchRow r{text::translate("Torch", "LPG pressure"), reading("%.2f bar", st.lpg_bar),
+               target ? text::arg(text::translate("Torch", "set %1 bar (%2 %3-%4 bar)"),
+                                  {set, insertionSource(*target), fmt("%.2f", target->lpg_min_bar),
+                                   fmt("%.2f", target->lpg_max_bar)})
+                      : text::arg(text::translate("Torch", "set %1 bar"), {set})};
     const bool lpg_open = st.master_shutoff && st.lpg_valve;
     r.level = pressureLevel(st.lpg_bar, st.lpg_setpoint_bar, lpg_open);
     if (target) {
-      r.target += std::string(" (") + insertionSource(*target) +
-                  fmt(" %.2f-%.2f bar)", target->lpg_min_bar, target->lpg_max_bar);
       if (lpg_open &&
           (st.lpg_bar < 0.9 * target->lpg_min_bar || st.lpg_bar > 1.1 * target->lpg_max_bar))
         r.level = TorchLevel::Alarm;
@@ -129,27 +143,41 @@ std::vector<TorchRow> torchRows(const core::RobotStatus& st, const core::SensorH
     rows.push_back(std::move(r));
   }
   rows.push_back(
-      {"Oxygen flow", "not measured (no flow meter on the robot)",
-       target ? insertionSource(*target) + fmt(" %.0f l/h", target->oxygen_flow_l_per_h) : "-",
+      {text::translate("Torch", "Oxygen flow"),
+       text::translate("Torch", "not measured (no flow meter on the robot)"),
+       target ? text::arg(text::translate("Torch", "%1 %2 l/h"),
+                          {insertionSource(*target), fmt("%.0f", target->oxygen_flow_l_per_h)})
+              : "-",
        TorchLevel::Normal});
   {
     const core::SensorStatus* tip = find(sensors, "torch_tip_angle_rad");
-    TorchRow r{"Torch tip", tip == nullptr ? "-" : fmt("at %.0f°", core::radToDeg(tip->value)),
-               target ? fmt("tip %.0f (our column: Table 1 has no tip)", target->tip) : "-"};
+    TorchRow r{text::translate("Torch", "Torch tip"),
+               tip == nullptr ? "-"
+                              : text::arg(text::translate("Torch", "at %1°"),
+                                          {fmt("%.0f", core::radToDeg(tip->value))}),
+               target
+                   ? text::arg(text::translate("Torch", "tip %1 (our column: Table 1 has no tip)"),
+                               {fmt("%.0f", target->tip)})
+                   : "-"};
     rows.push_back(std::move(r));
   }
   {
     const bool preheating = st.behavior == core::BehaviorId::Preheating4Cutting;
-    TorchRow r{"Preheat timer", preheating ? fmt("%.1f s", st.behavior_elapsed_s) : "-",
-               target ? fmt("our table %.0f s", target->preheat_s) : "-"};
+    TorchRow r{text::translate("Torch", "Preheat timer"),
+               preheating ? fmt("%.1f s", st.behavior_elapsed_s) : "-",
+               target ? text::arg(text::translate("Torch", "our table %1 s"),
+                                  {fmt("%.0f", target->preheat_s)})
+                      : "-"};
     if (preheating && target && st.behavior_elapsed_s >= target->preheat_s) {
-      r.value += " (the table's time is reached)";
+      r.value = text::arg(text::translate("Torch", "%1 (the table's time is reached)"), {r.value});
     }
     rows.push_back(std::move(r));
   }
   {
-    TorchRow r{"Cutting speed", "-",
-               target ? fmt("our table %.0f mm/min", target->cut_speed_mm_per_min) : "-"};
+    TorchRow r{text::translate("Torch", "Cutting speed"), "-",
+               target ? text::arg(text::translate("Torch", "our table %1 mm/min"),
+                                  {fmt("%.0f", target->cut_speed_mm_per_min)})
+                      : "-"};
     rows.push_back(std::move(r));
   }
   return rows;

@@ -26,19 +26,25 @@ struct CommandOffers {
   }
 };
 
-/// What a disabled command says while a recording is reviewed.
+/// What a disabled command says while a recording is reviewed: in English (the source of
+/// reviewingWhy(), which must say the same).
 inline constexpr const char* kReviewingWhy =
     "Reviewing a recording: close the review to command the robot (the emergency stop still "
     "stops the live robot)";
+/// kReviewingWhy in the operator's language (text::translate): what the station shows.
+[[nodiscard]] std::string reviewingWhy();
 
-/// What a disabled command says while nobody is signed in at a station that requires it.
+/// What a disabled command says while nobody is signed in at a station that requires it: in
+/// English (the source of signedOutWhy(), which must say the same).
 inline constexpr const char* kSignedOutWhy =
     "Nobody is signed in: sign in by name to command the robot (the emergency stop works "
     "without)";
+/// kSignedOutWhy in the operator's language (text::translate): what the station shows.
+[[nodiscard]] std::string signedOutWhy();
 
 /// `state` is the one shown (a reviewed one while reviewing), `fresh` its age's verdict,
 /// `link_up` the live link's, `origin` what the robot calls this station. `only_stop_why`:
-/// empty, or why nothing but the emergency stop is offered now (kReviewingWhy, kSignedOutWhy).
+/// empty, or why nothing but the emergency stop is offered now (reviewingWhy(), signedOutWhy()).
 [[nodiscard]] CommandOffers commandOffers(const std::optional<core::RobotStatus>& state, bool fresh,
                                           bool link_up, const std::string& only_stop_why,
                                           const std::string& origin);

@@ -17,8 +17,8 @@ namespace apscr::presenter {
 /// over. Qt-free; one thread.
 class RobotClock {
  public:
-  static constexpr std::int64_t kWindow = 30'000'000'000;    ///< ns of wall time per bucket
-  static constexpr std::int64_t kBackwards = 1'000'000'000;  ///< ns back: a restart
+  static constexpr std::int64_t kWindow = 30000000000;    ///< ns of wall time per bucket
+  static constexpr std::int64_t kBackwards = 1000000000;  ///< ns back: a restart
 
   /// A sample stamped `robot_ns` arrived when this station's wall clock read `wall_ns`.
   /// Negative stamps or wall times, and a stamp past the wall time (no robot's clock has run

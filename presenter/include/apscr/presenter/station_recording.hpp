@@ -21,7 +21,7 @@ struct StationRecordingOptions {
   std::filesystem::path dir;
   /// What the folder keeps: its recordings' total size and age (0: no limit); beyond them the
   /// oldest are removed, at start and around every recording.
-  std::uint64_t max_bytes = 20'000'000'000ULL;
+  std::uint64_t max_bytes = 20000000000ULL;
   std::chrono::hours max_age{24 * 30};
   /// The link the recorder joins (its identity gets "-recorder"), and the station's name in
   /// each file's metadata.
