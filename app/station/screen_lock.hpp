@@ -1,12 +1,17 @@
 #pragma once
-// The desktop's screen lock, watched on the session bus (D-Bus): the screensaver's
-// ActiveChanged(true) of freedesktop.org (KDE, Xfce, ...) or GNOME. A station whose screen
-// locks signs its operator out: the emergency stop stays live, nothing else is offered.
+// The desktop's screen lock, watched on D-Bus: the screensaver's ActiveChanged(true) of
+// freedesktop.org (KDE, Xfce, ...) or GNOME on the session bus, and logind's Lock of this
+// session (loginctl lock-session, a lock without a screensaver) on the system bus. A station
+// whose screen locks signs its operator out: the emergency stop stays live, nothing else is
+// offered.
 
 #include <QObject>
 #include <QString>
 
 namespace apscr::app {
+
+/// logind's object path of session `id` (sd_bus_path_encode: "2" -> ".../session/_32").
+[[nodiscard]] QString logindSessionPath(const QString& id);
 
 class ScreenLockWatch : public QObject {
   Q_OBJECT
@@ -23,6 +28,7 @@ class ScreenLockWatch : public QObject {
 
  private slots:
   void activeChanged(bool active);
+  void sessionLocked();
 
  private:
   bool watching_ = false;

@@ -776,6 +776,12 @@ TEST(StationSignIn, NobodySignedInMayOnlyStopAndTheJournalNamesWhoGaveEachComman
 TEST(StationScreenLock, ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive) {
   ASSERT_FALSE(qEnvironmentVariableIsEmpty("DBUS_SESSION_BUS_ADDRESS"))
       << "run under dbus-run-session, as ctest does";
+  // The private bus stands for the system bus too, where logind says a session locked.
+  EXPECT_EQ(app::logindSessionPath("2"), "/org/freedesktop/login1/session/_32");
+  EXPECT_EQ(app::logindSessionPath("c7"), "/org/freedesktop/login1/session/c7");
+  EXPECT_EQ(app::logindSessionPath("a-b"), "/org/freedesktop/login1/session/a_2db");
+  setenv("DBUS_SYSTEM_BUS_ADDRESS", getenv("DBUS_SESSION_BUS_ADDRESS"), 1);
+  setenv("XDG_SESSION_ID", "c7", 1);
   const link::LinkConfig config = test::isolatedLinkConfig("station-screen-lock");
   auto args = test::linkArgs(config);
   args.insert(args.begin(), {"--sim", "--time-scale", "4"});
@@ -834,6 +840,28 @@ TEST(StationScreenLock, ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive) {
   ASSERT_TRUE(signal("/org/gnome/ScreenSaver", "org.gnome.ScreenSaver", true));
   EXPECT_TRUE(waitFor([&] { return !start->isEnabled(); }, 3000));
   EXPECT_TRUE(waitFor([&] { return logged("Lee signed out (the screen locked)"); }, 2000));
+
+  // logind locks the session without a screensaver (loginctl lock-session): from logind's
+  // own name, for this session only.
+  QDBusConnection logind =
+      QDBusConnection::connectToBus(QDBusConnection::SystemBus, "apscr-test-logind");
+  ASSERT_TRUE(logind.isConnected());
+  ASSERT_TRUE(logind.registerService("org.freedesktop.login1"));
+  ui<QLineEdit>(window, "sign_in_name")->setText("Park");
+  QTest::mouseClick(ui<QPushButton>(window, "sign_in"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return start->isEnabled(); }, 3000));
+  const auto lock = [&](const char* path) {
+    return logind.send(QDBusMessage::createSignal(path, "org.freedesktop.login1.Session", "Lock"));
+  };
+  ASSERT_TRUE(lock("/org/freedesktop/login1/session/c8"));  // another session's
+  ASSERT_EQ(std::system("dbus-send --system --type=signal /org/freedesktop/login1/session/c7 "
+                        "org.freedesktop.login1.Session.Lock"),
+            0);  // not logind
+  QTest::qWait(300);
+  EXPECT_TRUE(start->isEnabled()) << "another session's lock, or not logind's, signed Park out";
+  ASSERT_TRUE(lock("/org/freedesktop/login1/session/c7"));
+  EXPECT_TRUE(waitFor([&] { return !start->isEnabled(); }, 3000));
+  EXPECT_TRUE(waitFor([&] { return logged("Park signed out (the screen locked)"); }, 2000));
 }
 
 TEST(StationRecording, TheButtonRecordsByHandAndEveryAutonomousCutIsRecordedByItself) {
