@@ -201,6 +201,7 @@ if(APSCR_BUILD_STATION)
                         Qt5::Test GTest::gtest ${VTK_LIBRARIES})
   vtk_module_autoinit(TARGETS station_gui_test MODULES ${VTK_LIBRARIES})
   target_compile_definitions(station_gui_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                             APSCR_MAKE_PKI="${PROJECT_SOURCE_DIR}/scripts/make_pki.sh"
                              APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}")
   target_link_libraries(station_gui_test PRIVATE apscr::localization)
   find_package(SDL2 REQUIRED)
@@ -209,6 +210,7 @@ if(APSCR_BUILD_STATION)
   target_link_libraries(station_gui_test PRIVATE Qt5::DBus)  # a screensaver of its own
   add_dependencies(station_gui_test apscr-onboard)
   foreach(case StationGui.ShowsTheLinkDownWithoutARobotAndStaysResponsive
+               StationSecurity.TheLinkBannerNamesTheCertificatesHostAndRole
                StationWithRobot.StartThenReleaseMoveDrivesTheRobotAndTheMapFollows
                StationManualDrive.ThePadDrivesOnlyWhileHeldAndEscStopsFromAnyWidget
                StationManualDrive.AGamepadDrivesOnlyWhileItsDeadmanIsHeld

@@ -1,4 +1,4 @@
-find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Multimedia DBus LinguistTools)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Multimedia DBus Network LinguistTools)
 find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2)
 
 # The station's window as a library, so GUI tests drive the very window operators use.
@@ -28,7 +28,8 @@ if(NOT X11_Xi_FOUND)
   message(FATAL_ERROR "the station needs libXi (Debian: libxi-dev; scripts/bootstrap.sh installs it)")
 endif()
 target_link_libraries(apscr_station_app PUBLIC apscr::widgets apscr::robot_link apscr::presenter Qt5::Widgets
-                      PRIVATE apscr::localization apscr::behaviors Qt5::Multimedia Qt5::DBus SDL2::SDL2 X11::X11 X11::Xi)
+                      PRIVATE apscr::localization apscr::behaviors Qt5::Multimedia Qt5::DBus Qt5::Network
+                              SDL2::SDL2 X11::X11 X11::Xi)
 
 # Clicks and keys through the X server's test extension, for the GUI tests and station_bench
 # (not part of the station).

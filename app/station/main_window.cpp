@@ -43,6 +43,7 @@
 #include <QMessageBox>
 #include <QMouseEvent>
 #include <QSettings>
+#include <QSslCertificate>
 
 #include <QFont>
 #include <QGroupBox>
@@ -202,9 +203,26 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   security_label_->setObjectName("security");
   security_label_->setWordWrap(true);
   if (config_.security.enabled()) {
-    security_label_->setText(tr("Link secured: DDS Security as %1")
-                                 .arg(QString::fromStdString(
-                                     config_.security.identity_certificate.filename().string())));
+    // Who the certificate says this station is: scripts/make_pki.sh names the host (CN) and
+    // its role (OU), whose permissions are granted to that subject alone.
+    const QList<QSslCertificate> certs = QSslCertificate::fromPath(
+        QString::fromStdString(config_.security.identity_certificate.string()), QSsl::Pem,
+        QSslCertificate::PatternSyntax::FixedString);
+    const QString name = certs.isEmpty()
+                             ? QString()
+                             : certs.front().subjectInfo(QSslCertificate::CommonName).join(", ");
+    const QString role =
+        certs.isEmpty()
+            ? QString()
+            : certs.front().subjectInfo(QSslCertificate::OrganizationalUnitName).join(", ");
+    if (name.isEmpty()) {
+      security_label_->setText(tr("Link secured: DDS Security as %1")
+                                   .arg(QString::fromStdString(
+                                       config_.security.identity_certificate.filename().string())));
+    } else {  // (an observer's certificate never gets here: the link refuses to start)
+      security_label_->setText(
+          tr("Link secured: DDS Security as %1, role %2").arg(name, role.isEmpty() ? "-" : role));
+    }
   } else {
     security_label_->setText(
         tr("INSECURE LINK: no DDS Security. Anyone on this network can send the robot commands "

@@ -2092,6 +2092,10 @@
         <source>The language changes at the next start of the station</source>
         <translation>언어는 스테이션을 다시 시작하면 바뀝니다</translation>
     </message>
+    <message>
+        <source>Link secured: DDS Security as %1, role %2</source>
+        <translation>링크 보안 적용: DDS Security, 신원 %1, 역할 %2</translation>
+    </message>
 </context>
 <context>
     <name>apscr::app::ProcedurePanel</name>

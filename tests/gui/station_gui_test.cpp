@@ -121,6 +121,34 @@ TEST(StationGui, ShowsTheLinkDownWithoutARobotAndStaysResponsive) {
       << window.refreshCount() - before << " refreshes";
 }
 
+// With DDS Security the banner says who the station's certificate says it is: the host and
+// its role (scripts/make_pki.sh writes them into the subject). An observer's certificate
+// starts no station: its permissions grant no command.
+TEST(StationSecurity, TheLinkBannerNamesTheCertificatesHostAndRole) {
+  const test::ScratchDir pki("apscr_gui_pki");
+  const test::CommandRun made =
+      test::runCommand(std::string(APSCR_MAKE_PKI) + " " + pki.path().string() +
+                       " bay2-station:operator office:observer");
+  ASSERT_EQ(made.status, 0) << made.stderr_text;
+  link::LinkConfig config = test::isolatedLinkConfig("station-security");
+  config.security = link::securityFromDirectory(pki.path() / "bay2-station", "bay2-station");
+  {
+    app::MainWindow window(config);
+    const QString text = ui<QLabel>(window, "security")->text();
+    EXPECT_EQ(text, "Link secured: DDS Security as bay2-station, role operator");
+    EXPECT_FALSE(ui<QLabel>(window, "security")->styleSheet().contains("#c40000"))
+        << "a secured link is not shown as insecure";
+  }
+  config.security = link::securityFromDirectory(pki.path() / "office", "office");
+  try {
+    app::MainWindow window(config);
+    ADD_FAILURE() << "an observer's certificate started a station";
+  } catch (const std::exception& e) {
+    EXPECT_TRUE(std::string(e.what()).find("an observer may only subscribe") != std::string::npos)
+        << e.what();
+  }
+}
+
 class StationWithRobot : public ::testing::Test {
  protected:
   void SetUp() override {
