@@ -75,7 +75,7 @@ apscr_test(exhaustive_test LABEL unit TIMEOUT 900 SOURCES sim/exhaustive_test.cp
 apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.cpp LIBS apscr::localization)
 apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/procedure_view_test.cpp
            widgets/localization_view_test.cpp widgets/teleop_view_test.cpp widgets/auto_record_test.cpp
-           widgets/timeline_test.cpp widgets/camera_view_test.cpp
+           widgets/timeline_test.cpp widgets/camera_view_test.cpp widgets/shown_names_test.cpp
            widgets/hold_to_confirm_test.cpp widgets/event_filter_test.cpp
            widgets/time_series_test.cpp widgets/sim_control_test.cpp
            widgets/torch_view_test.cpp widgets/plant_scene_test.cpp

@@ -280,11 +280,8 @@ void SensorsPanel::show(const std::optional<core::Received<core::SensorHealth>>&
                                QString::fromStdString(row.value), QString::fromStdString(row.age),
                                QString::number(row.faults)};
     setTableRow(table_, r, cells,
-                row.bad
-                    ? QColor(row.state == widgets::model::shownSensorState(core::SensorState::Stale)
-                                 ? "#f3d27a"
-                                 : "#f0a0a0")
-                    : QColor());
+                row.bad ? QColor(row.state_id == core::SensorState::Stale ? "#f3d27a" : "#f0a0a0")
+                        : QColor());
   }
 }
 

@@ -1,11 +1,8 @@
 #include "panel_table.hpp"
 
-#include <QFontMetrics>
 #include <QHeaderView>
 #include <QLabel>
 #include <QTableWidget>
-
-#include <algorithm>
 
 namespace apscr::app {
 
@@ -17,12 +14,10 @@ QTableWidget* readOnlyTable(QWidget* parent, const QStringList& headers, int str
   t->setSelectionMode(QAbstractItemView::NoSelection);
   t->setWordWrap(true);
   t->horizontalHeader()->setSectionResizeMode(stretch, QHeaderView::Stretch);
-  // The other columns start as wide as their heading (in the operator's language) and a little
-  // more, so a narrow panel leaves the stretching column its room; the operator may widen any.
-  const QFontMetrics fm(t->horizontalHeader()->font());
+  // The other columns as wide as their heading and cells (in the operator's language), so a
+  // narrow panel leaves the stretching column the rest, and no value is cut.
   for (int c = 0; c < headers.size(); ++c) {
-    if (c != stretch)
-      t->horizontalHeader()->resizeSection(c, std::max(64, fm.horizontalAdvance(headers[c]) + 24));
+    if (c != stretch) t->horizontalHeader()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
   }
   return t;
 }

@@ -29,7 +29,7 @@ std::vector<std::unique_ptr<QTranslator>>& installed() {
 // apscr::text's translator: Qt's lookup, or empty for "keep the English source".
 std::string qtTranslate(const char* context, const char* source) {
   const QString shown = QCoreApplication::translate(context, source);
-  if (shown == QLatin1String(source)) return {};
+  if (shown == QString::fromUtf8(source)) return {};
   return shown.toStdString();
 }
 

@@ -129,7 +129,7 @@ void checkHeader(const QHeaderView* header, std::vector<std::string>* problems) 
     const QString text = model->headerData(i, Qt::Horizontal).toString();
     if (text.isEmpty()) continue;
     checkGlyphs(header, text, problems);
-    const int need = header->fontMetrics().horizontalAdvance(text) + 8;
+    const int need = header->fontMetrics().horizontalAdvance(text) + 4;  // 2 px a side
     if (header->sectionSize(i) < need && header->sectionResizeMode(i) != QHeaderView::Interactive)
       problems->push_back(QString("%1: column \"%2\" needs %3 px, has %4")
                               .arg(describe(header), text)

@@ -95,12 +95,11 @@ TEST(StationTranslations, EveryKoreanTextIsTranslatedWithTheSamePlaceholders) {
     for (const QString& t : m.translations) {
       EXPECT_FALSE(t.trimmed().isEmpty()) << where << ": no translation";
       QStringList want = placeholders(m.source);
-      if (m.translations.size() > 1 || m.source.contains(QLatin1String("%n"))) {
-        want.removeAll(QStringLiteral("%n"));  // a plural form may spell the number out
-      }
       QStringList have = placeholders(t);
-      have.removeAll(QStringLiteral("%n"));
-      want.removeAll(QStringLiteral("%n"));
+      if (m.translations.size() > 1) {  // a plural form may spell its number out
+        want.removeAll(QStringLiteral("%n"));
+        have.removeAll(QStringLiteral("%n"));
+      }
       EXPECT_EQ(have, want) << where << " -> \"" << t.toStdString() << "\"";
     }
   }
@@ -184,8 +183,12 @@ TEST(StationTranslations, KoreanIsInstalledForQtAndThePresenterAndRemovedAgain) 
   // English is the source: nothing to load, and it always works.
   EXPECT_TRUE(app::installTranslations(*app, QStringLiteral("en")));
   EXPECT_EQ(text::translate("Torch", "Flame"), "Flame");
-  // A language the station does not have is refused, with nothing installed.
+  // A language the station does not have is refused, and what was installed is gone.
+  ASSERT_TRUE(app::installTranslations(*app, QStringLiteral("ko")));
+  EXPECT_EQ(app::installedLanguage(), "ko");
   EXPECT_FALSE(app::installTranslations(*app, QStringLiteral("fr")));
+  EXPECT_EQ(app::installedLanguage(), "en");
+  EXPECT_EQ(text::translate("Torch", "Flame"), "Flame");
   EXPECT_EQ(QCoreApplication::translate("apscr::app::MainWindow", "Start autonomous cut"),
             QStringLiteral("Start autonomous cut"));
 }

@@ -19,6 +19,11 @@ core::RobotStatus manualHeldBy(const std::string& holder) {
   return st;
 }
 
+TEST(CommandOffers, TheReasonsInTheOperatorsLanguageAreTheEnglishOnesWithoutATranslator) {
+  EXPECT_EQ(reviewingWhy(), kReviewingWhy);
+  EXPECT_EQ(signedOutWhy(), kSignedOutWhy);
+}
+
 TEST(CommandOffers, TheRobotsBlockersTheLinkAndTheStatesAgeDecide) {
   core::RobotStatus st;
   st.command_blockers[static_cast<std::size_t>(CommandKind::Resume)] = "nothing is paused";

@@ -309,6 +309,7 @@ std::vector<SensorRow> sensorRows(const core::SensorHealth& health) {
     SensorRow r;
     r.name = s.name;
     r.state = shownSensorState(s.state);
+    r.state_id = s.state;
     r.faults = s.faults;
     r.bad = s.state != core::SensorState::Ok;
     const std::string_view n = s.name;

@@ -106,9 +106,10 @@ class ImageViewTransform {
 /// One row of the sensors table.
 struct SensorRow {
   std::string name;
-  std::string state;  ///< "ok", "invalid", ...
-  std::string value;  ///< "0.400", "on" / "off", "9.8 fps"
-  std::string age;    ///< "0.01 s" or "-"
+  std::string state;  ///< "ok", "invalid", ... (as shown: in the operator's language)
+  core::SensorState state_id = core::SensorState::NoData;  ///< what `state` says, for logic
+  std::string value;                                       ///< "0.400", "on" / "off", "9.8 fps"
+  std::string age;                                         ///< "0.01 s" or "-"
   std::uint32_t faults = 0;
   bool bad = false;  ///< not ok: drawn in the warning colour
 };
