@@ -31,12 +31,17 @@ if [ "${1:-}" != "--quick" ]; then
   cmake --preset asan
   cmake --build --preset asan -j "$jobs"
   echo "== tests (preset asan: unit and integration)"
-  # Left out here: the robot at real time on its I/O board with a Kinect's frames registered
-  # and tracked (a sanitizer build of all that starves the control loop of two cores and the
-  # board's watchdog trips); it runs in the ci preset, and the Kinect backend's own tests run
-  # here.
+  # Left out here, each run in the ci preset:
+  # - the robot at real time on its I/O board with a Kinect's frames registered and tracked (a
+  #   sanitizer build of all that starves the control loop of two cores and the board's
+  #   watchdog trips); the Kinect backend's own tests run here;
+  # - the depth-3 exhaustive interleavings (161 s under the sanitizers; the same search under
+  #   confirm-each-move, to the first cut, runs here) and the two 60 m localization runs (55 s
+  #   each; shorter runs of the same code run here): the same code paths, a quarter of this
+  #   phase's test time.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build/asan -L 'unit|integration' -E 'AKinectThroughLibfreenect' \
+    ctest --test-dir build/asan -L 'unit|integration' \
+      -E 'AKinectThroughLibfreenect|NoInvariantBreaksInAnyInterleavingUpToDepth3|LocalizationRun\.(OnAFloorTilting|SixtyMetresAlongTheFence)' \
       -j "$jobs" --output-on-failure --timeout 180
   echo "== fuzz (preset fuzz: clang, libFuzzer, address + undefined; each target for a bounded time)"
   cmake --preset fuzz
