@@ -229,13 +229,15 @@ if(APSCR_BUILD_STATION)
     set_tests_properties(${case} PROPERTIES LABELS gui TIMEOUT 120
                          FAIL_REGULAR_EXPRESSION "Running 0 tests from 0 test suites")
   endforeach()
-  # The screen lock on a private session bus of its own (D-Bus's dbus-run-session).
+  # The screen lock on private buses of its own (D-Bus's dbus-run-session): the outer one
+  # stands for the system bus (logind's), the inner one is the desktop's session bus.
   add_test(NAME StationScreenLock.ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive
-           COMMAND dbus-run-session -- ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
-                   $<TARGET_FILE:station_gui_test>
+           COMMAND dbus-run-session -- sh -c
+                   "DBUS_SYSTEM_BUS_ADDRESS=$DBUS_SESSION_BUS_ADDRESS exec dbus-run-session -- \"$0\" \"$@\""
+                   ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh $<TARGET_FILE:station_gui_test>
                    --gtest_filter=StationScreenLock.ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive)
   set_tests_properties(StationScreenLock.ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive
-                       PROPERTIES LABELS gui TIMEOUT 120
+                       PROPERTIES LABELS gui TIMEOUT 120 ENVIRONMENT XDG_SESSION_ID=2
                        FAIL_REGULAR_EXPRESSION "Running 0 tests from 0 test suites")
   # Both languages at 1280 x 800 and 1920 x 1080: a private X screen large enough for both.
   add_test(NAME StationLanguage.NothingIsCutOrOverlapsInEnglishAndKoreanAt1280x800And1920x1080

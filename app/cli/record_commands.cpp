@@ -5,6 +5,7 @@
 #include "apscr/link/session_player.hpp"
 #include "apscr/link/session_recorder.hpp"
 #include "apscr/recording/mcap_reader.hpp"
+#include "camera_file_reader.hpp"
 #include "commands.hpp"
 #include "link_options.hpp"
 #include "progress.hpp"
@@ -130,6 +131,7 @@ int runRecord(RecordOptions o) {
   ro.zstd_level = o.zstd_level;
   ro.overwrite = o.force;
   ro.foxglove_channels = !o.no_foxglove;
+  ro.camera_file_reader = app::cameraFileReader();
   char host[256] = {};
   (void)gethostname(host, sizeof host - 1);
   ro.metadata.push_back(

@@ -20,7 +20,8 @@ qt5_add_resources(APSCR_TRANSLATIONS_RCC ${APSCR_TRANSLATIONS_QRC})
 target_sources(apscr_station_app PRIVATE ${APSCR_STATION_QM} ${APSCR_TRANSLATIONS_RCC})
 apscr_target(apscr_station_app)
 set_target_properties(apscr_station_app PROPERTIES AUTOMOC ON)
-target_include_directories(apscr_station_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(apscr_station_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 find_package(SDL2 REQUIRED)
 # The emergency stop's own watch: X11 with the X Input extension (raw events).
 find_package(X11 REQUIRED)

@@ -258,13 +258,13 @@ void SensorsPanel::show(const std::optional<core::Received<core::SensorHealth>>&
   std::stable_partition(rows.begin(), rows.end(), [](const auto& r) { return r.bad; });
   const std::size_t ok = health->value.okCount();
   summary_->setText(
+      // One .arg() for all: a sensor's name holding "%4" is not read again as a place.
       tr("Sensors: %1 of %2 ok%3%4")
-          .arg(ok)
-          .arg(health->value.sensors.size())
-          .arg(ok == health->value.sensors.size()
+          .arg(QString::number(ok), QString::number(health->value.sensors.size()),
+               ok == health->value.sensors.size()
                    ? QString()
-                   : " · " + QString::fromStdString(health->value.summary()))
-          .arg(stale ? tr("   (stale: %1 old)").arg(ageText(now - health->received)) : QString()));
+                   : " · " + QString::fromStdString(health->value.summary()),
+               stale ? tr("   (stale: %1 old)").arg(ageText(now - health->received)) : QString()));
   summary_->setStyleSheet(stale ? "color:gray;"
                           : ok == health->value.sensors.size()
                               ? "background:#1f7a3a; color:white;"

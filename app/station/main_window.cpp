@@ -13,6 +13,8 @@
 #include "torch_panel.hpp"
 #include "translations.hpp"
 
+#include "camera_file_reader.hpp"
+
 #include "apscr/core/resources.hpp"
 #include "apscr/link/session_recorder.hpp"
 #include "apscr/link/session_review.hpp"
@@ -122,7 +124,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
       commands_(presenter::CommandPort::of(*link_)),
       recording_(std::make_unique<presenter::StationRecording>(presenter::StationRecordingOptions{
           options_.recordings_dir, options_.recordings_max_bytes, options_.recordings_max_age,
-          config_, link_->identity()})),
+          config_, link_->identity(), cameraFileReader()})),
       teleop_([this](const link::TeleopInput& input) { link_->setTeleop(input); }) {
   setWindowTitle(tr("APSCR station"));
   CentralParts parts;
@@ -202,26 +204,28 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   security_label_ = new QLabel(central);
   security_label_->setObjectName("security");
   security_label_->setWordWrap(true);
+  security_label_->setTextFormat(Qt::PlainText);  // a certificate's subject is text, never markup
   if (config_.security.enabled()) {
     // Who the certificate says this station is: scripts/make_pki.sh names the host (CN) and
     // its role (OU), whose permissions are granted to that subject alone.
     const QList<QSslCertificate> certs = QSslCertificate::fromPath(
         QString::fromStdString(config_.security.identity_certificate.string()), QSsl::Pem,
         QSslCertificate::PatternSyntax::FixedString);
-    const QString name = certs.isEmpty()
-                             ? QString()
-                             : certs.front().subjectInfo(QSslCertificate::CommonName).join(", ");
-    const QString role =
-        certs.isEmpty()
-            ? QString()
-            : certs.front().subjectInfo(QSslCertificate::OrganizationalUnitName).join(", ");
+    // At most 64 characters each (a long word would widen the window past the stop button).
+    const auto field = [&](QSslCertificate::SubjectInfo what) {
+      const QString v = certs.isEmpty() ? QString() : certs.front().subjectInfo(what).join(", ");
+      return v.size() > 64 ? v.left(63) + QChar(0x2026) : v;
+    };
+    const QString name = field(QSslCertificate::CommonName);
+    const QString role = field(QSslCertificate::OrganizationalUnitName);
     if (name.isEmpty()) {
       security_label_->setText(tr("Link secured: DDS Security as %1")
                                    .arg(QString::fromStdString(
                                        config_.security.identity_certificate.filename().string())));
     } else {  // (an observer's certificate never gets here: the link refuses to start)
-      security_label_->setText(
-          tr("Link secured: DDS Security as %1, role %2").arg(name, role.isEmpty() ? "-" : role));
+      security_label_->setText(tr("Link secured: DDS Security as %1, role %2 (its certificate)")
+                                   .arg(name, role.isEmpty() ? "-" : role));
+      if (!certs.isEmpty()) security_label_->setToolTip(certs.front().subjectDisplayName());
     }
   } else {
     security_label_->setText(
@@ -243,7 +247,8 @@ void MainWindow::buildLinkBar(CentralParts& parts) {
   auto* operator_row = new QHBoxLayout();
   operator_label_ = new QLabel(central);
   operator_label_->setObjectName("operator");
-  operator_label_->setWordWrap(true);  // a long name or identity never widens the window
+  operator_label_->setWordWrap(true);             // a long name or identity never widens the window
+  operator_label_->setTextFormat(Qt::PlainText);  // a typed name is text, never markup
   sign_in_name_ = new QLineEdit(central);
   sign_in_name_->setObjectName("sign_in_name");
   sign_in_name_->setPlaceholderText(tr("Your name"));
@@ -673,9 +678,9 @@ void MainWindow::buildMenuAndStatusBar() {
   }
   sim_dock_->hide();
   statusBar()->showMessage(tr("DDS domain %1, partition '%2', station %3")
-                               .arg(config_.domain_id)
-                               .arg(QString::fromStdString(config_.partition))
-                               .arg(QString::fromStdString(link_->identity())));
+                               .arg(QString::number(config_.domain_id),
+                                    QString::fromStdString(config_.partition),
+                                    QString::fromStdString(link_->identity())));
 }
 
 void MainWindow::showDefaultLandmarks() {
@@ -976,9 +981,9 @@ void MainWindow::showReview() {
   // Where in the recording, as its local time of day (log times are UTC) and its seconds.
   QString text =
       (review->playing() ? tr("Reviewing %1 · %2 · %3") : tr("Reviewing %1 · %2 · %3 · paused"))
-          .arg(QString::fromStdString(name))
-          .arg(QString::fromStdString(presenter::localTimeOfDay(review->position())))
-          .arg(QString::fromStdString(review->positionText()));
+          .arg(QString::fromStdString(name),
+               QString::fromStdString(presenter::localTimeOfDay(review->position())),
+               QString::fromStdString(review->positionText()));
   if (review->indexFailed()) {
     const QString why =
         tr("its events could not be read: %1").arg(QString::fromStdString(review->indexError()));
@@ -1094,7 +1099,7 @@ void MainWindow::showSession() {
   QString tip = s.who().empty() ? QString()
                                 : tr("Commands and acknowledgements are given as %1")
                                       .arg(QString::fromStdString(s.who()));
-  if (!screen_lock_->watching()) tip += (tip.isEmpty() ? "" : "\n") + screen_lock_->why();
+  if (!screen_lock_->why().isEmpty()) tip += (tip.isEmpty() ? "" : "\n") + screen_lock_->why();
   operator_label_->setToolTip(tip);
   operator_label_->setStyleSheet(s.who().empty() ? "QLabel { color:#b35900; font-weight:bold; }"
                                                  : "");
@@ -1402,8 +1407,8 @@ void MainWindow::adoptRobotConfig() {
       showLandmarks(
           localization::parseLandmarkMap(config->landmark_map_yaml, config->landmark_map_file));
       statusBar()->showMessage(tr("Landmarks from robot %1 (%2)")
-                                   .arg(QString::fromStdString(config->robot))
-                                   .arg(QString::fromStdString(config->landmark_map_file)));
+                                   .arg(QString::fromStdString(config->robot),
+                                        QString::fromStdString(config->landmark_map_file)));
     } catch (const localization::MapFileError& e) {
       statusBar()->showMessage(tr("The robot's landmark map is not shown: %1").arg(e.what()));
     }

@@ -24,31 +24,35 @@ QString logindSessionPath(const QString& id) {
 }
 
 ScreenLockWatch::ScreenLockWatch(QObject* parent) : QObject(parent) {
+  // What is not watched is said whatever else is (the operator line's tooltip).
+  const auto say = [this](const QString& why) {
+    why_ += (why_.isEmpty() ? QString() : QStringLiteral("\n")) + why;
+  };
   // logind's Lock of this session, from logind's own name on the system bus (only systemd may
   // own it there): a lock without a screensaver (loginctl lock-session, a lid, a policy).
   const QString session = qEnvironmentVariable("XDG_SESSION_ID");
-  if (!session.isEmpty()) {
-    QDBusConnection system = QDBusConnection::systemBus();
-    if (system.isConnected()) {
-      watching_ |=
-          system.connect("org.freedesktop.login1", logindSessionPath(session),
-                         "org.freedesktop.login1.Session", "Lock", this, SLOT(sessionLocked()));
-    }
+  if (session.isEmpty()) {
+    say(tr("no desktop session (XDG_SESSION_ID): a lock through logind is not noticed"));
+  } else if (QDBusConnection system = QDBusConnection::systemBus(); !system.isConnected()) {
+    say(tr("no system bus: a lock through logind is not noticed"));
+  } else if (!system.connect("org.freedesktop.login1", logindSessionPath(session),
+                             "org.freedesktop.login1.Session", "Lock", this,
+                             SLOT(sessionLocked()))) {
+    say(tr("logind's Lock cannot be watched: a lock through logind is not noticed"));
+  } else {
+    watching_ = true;
   }
   // Only a bus that is there: without one, libdbus would try to start one by itself.
   const QString runtime = qEnvironmentVariable("XDG_RUNTIME_DIR");
   if (qEnvironmentVariableIsEmpty("DBUS_SESSION_BUS_ADDRESS") &&
       (runtime.isEmpty() || !QFileInfo::exists(runtime + "/bus"))) {
-    if (!watching_) why_ = tr("no session bus: a locked screen does not sign the operator out");
+    say(tr("no session bus: the screensaver's lock is not noticed"));
     return;
   }
   QDBusConnection bus = QDBusConnection::sessionBus();
   if (!bus.isConnected()) {
-    if (!watching_) {
-      why_ = tr("the session bus cannot be reached (%1): a locked screen does not sign the "
-                "operator out")
-                 .arg(bus.lastError().message());
-    }
+    say(tr("the session bus cannot be reached (%1): the screensaver's lock is not noticed")
+            .arg(bus.lastError().message()));
     return;
   }
   // From the screensaver's own name on the bus only (Qt filters on who owns it), so another
@@ -61,11 +65,13 @@ ScreenLockWatch::ScreenLockWatch(QObject* parent) : QObject(parent) {
                   "org.freedesktop.ScreenSaver"},
                  {"org.freedesktop.ScreenSaver", "/ScreenSaver", "org.freedesktop.ScreenSaver"},
                  {"org.gnome.ScreenSaver", "/org/gnome/ScreenSaver", "org.gnome.ScreenSaver"}};
+  bool screensaver = false;
   for (const auto& s : sources) {
-    watching_ |= bus.connect(s.service, s.path, s.interface, "ActiveChanged", this,
-                             SLOT(activeChanged(bool)));
+    screensaver |= bus.connect(s.service, s.path, s.interface, "ActiveChanged", this,
+                               SLOT(activeChanged(bool)));
   }
-  if (!watching_) why_ = tr("the screensaver's signals cannot be watched on the session bus");
+  if (!screensaver) say(tr("the screensaver's signals cannot be watched on the session bus"));
+  watching_ |= screensaver;
 }
 
 void ScreenLockWatch::activeChanged(bool active) {

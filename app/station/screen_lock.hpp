@@ -18,7 +18,8 @@ class ScreenLockWatch : public QObject {
 
  public:
   explicit ScreenLockWatch(QObject* parent = nullptr);
-  /// Whether the watch listens; when not, why ("no session bus: ...").
+  /// Whether the watch listens to any lock; what it does not notice, and why ("no session
+  /// bus: ...", one line each), whatever else it watches.
   [[nodiscard]] bool watching() const { return watching_; }
   [[nodiscard]] const QString& why() const { return why_; }
 

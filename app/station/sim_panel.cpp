@@ -62,8 +62,8 @@ void SimulatorPanel::show(const widgets::model::SimFaultTracker& tracker, std::i
   if (answer_->text() != answer) answer_->setText(answer);
   QStringList running;
   for (const widgets::model::ActiveSimFault& a : tracker.active(robot_now_ns)) {
-    running
-        << tr("%1 (%2 s left)").arg(QString::fromStdString(a.fault)).arg(a.remaining_s, 0, 'f', 0);
+    running << tr("%1 (%2 s left)")
+                   .arg(QString::fromStdString(a.fault), QString::number(a.remaining_s, 'f', 0));
   }
   const QString text =
       running.isEmpty() ? tr("Running: none") : tr("Running: %1").arg(running.join(", "));

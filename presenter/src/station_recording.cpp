@@ -107,6 +107,7 @@ core::Status StationRecording::start(bool automatic) {
       options_.dir / ((automatic ? "cut-" : "session-") + wall_stamp_() + ".mcap");
   link::RecorderOptions ro;
   ro.path = path.string();
+  ro.camera_file_reader = options_.camera_file_reader;
   ro.metadata.push_back({"session",
                          {{"station", options_.station},
                           {"started_by", automatic ? "autonomous cut" : "operator"},

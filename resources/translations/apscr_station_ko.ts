@@ -2093,8 +2093,8 @@
         <translation>언어는 스테이션을 다시 시작하면 바뀝니다</translation>
     </message>
     <message>
-        <source>Link secured: DDS Security as %1, role %2</source>
-        <translation>링크 보안 적용: DDS Security, 신원 %1, 역할 %2</translation>
+        <source>Link secured: DDS Security as %1, role %2 (its certificate)</source>
+        <translation>링크 보안 적용: DDS Security, 신원 %1, 역할 %2 (인증서 기준)</translation>
     </message>
 </context>
 <context>
@@ -2190,16 +2190,28 @@
 <context>
     <name>apscr::app::ScreenLockWatch</name>
     <message>
-        <source>no session bus: a locked screen does not sign the operator out</source>
-        <translation>세션 버스 없음: 화면이 잠겨도 운전원이 로그아웃되지 않음</translation>
-    </message>
-    <message>
-        <source>the session bus cannot be reached (%1): a locked screen does not sign the operator out</source>
-        <translation>세션 버스에 연결할 수 없음 (%1): 화면이 잠겨도 운전원이 로그아웃되지 않음</translation>
-    </message>
-    <message>
         <source>the screensaver&apos;s signals cannot be watched on the session bus</source>
         <translation>세션 버스에서 화면 보호기 신호를 감시할 수 없음</translation>
+    </message>
+    <message>
+        <source>no desktop session (XDG_SESSION_ID): a lock through logind is not noticed</source>
+        <translation>데스크톱 세션 없음 (XDG_SESSION_ID): logind를 통한 잠금을 감지하지 못함</translation>
+    </message>
+    <message>
+        <source>no system bus: a lock through logind is not noticed</source>
+        <translation>시스템 버스 없음: logind를 통한 잠금을 감지하지 못함</translation>
+    </message>
+    <message>
+        <source>logind&apos;s Lock cannot be watched: a lock through logind is not noticed</source>
+        <translation>logind의 Lock 신호를 감시할 수 없음: logind를 통한 잠금을 감지하지 못함</translation>
+    </message>
+    <message>
+        <source>no session bus: the screensaver&apos;s lock is not noticed</source>
+        <translation>세션 버스 없음: 화면 보호기 잠금을 감지하지 못함</translation>
+    </message>
+    <message>
+        <source>the session bus cannot be reached (%1): the screensaver&apos;s lock is not noticed</source>
+        <translation>세션 버스에 연결할 수 없음 (%1): 화면 보호기 잠금을 감지하지 못함</translation>
     </message>
 </context>
 <context>

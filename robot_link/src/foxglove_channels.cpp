@@ -85,6 +85,23 @@ FixMarks marksOf(const apscr_msg_LandmarkFix& fix, foxglove_Time at, double per_
 
 }  // namespace
 
+ScaledCalibration scaledCalibration(const CameraIntrinsics& camera, int downscale,
+                                    std::uint32_t width, std::uint32_t height) {
+  const double d = downscale > 0 ? static_cast<double>(downscale) : 1.0;
+  const double fx = camera.fx / d;
+  const double fy = camera.fy / d;
+  const double cx = (camera.cx + 0.5) / d - 0.5;
+  const double cy = (camera.cy + 0.5) / d - 0.5;
+  ScaledCalibration s;
+  s.width = width;
+  s.height = height;
+  s.k = {fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0};
+  s.r = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+  s.p = {fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0};
+  s.d = camera.distortion;
+  return s;
+}
+
 core::Status FoxgloveChannels::addTo(recording::McapWriter& writer, recording::TimeNs now) {
   const struct {
     Channel* channel;
@@ -93,6 +110,7 @@ core::Status FoxgloveChannels::addTo(recording::McapWriter& writer, recording::T
     FoxglovePart part;
   } channels[] = {
       {&image_, "/ceiling/image", "foxglove::RawImage", FoxglovePart::Image},
+      {&calibration_, "/ceiling/calibration", "foxglove::CameraCalibration", FoxglovePart::Image},
       {&annotations_, "/ceiling/annotations", "foxglove::ImageAnnotations", FoxglovePart::Image},
       {&pose_, "/robot/pose", "foxglove::PoseInFrame", FoxglovePart::Transforms},
       {&tf_, "/tf", "foxglove::FrameTransforms", FoxglovePart::Transforms},
@@ -194,7 +212,26 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       image.data = {size, size, msg->pixels, false};
       if (!status.ok()) return status;
       downscale_ = msg->downscale;
-      return write(writer, image_, log_time, encodeCdr(foxglove_RawImage_desc, &image));
+      status = write(writer, image_, log_time, encodeCdr(foxglove_RawImage_desc, &image));
+      if (!status.ok() || !camera_) return status;
+      // The camera's model at this image's size, beside it (Foxglove's image panel and 3D view
+      // project with it).
+      const ScaledCalibration c =
+          scaledCalibration(*camera_, msg->downscale, msg->width, msg->height);
+      const std::string model = "plumb_bob";
+      foxglove_CameraCalibration calibration{};
+      calibration.timestamp = image.timestamp;
+      calibration.frame_id = text(frame);
+      calibration.width = c.width;
+      calibration.height = c.height;
+      calibration.distortion_model = text(model);
+      const auto n = static_cast<std::uint32_t>(c.d.size());
+      calibration.D = {n, n, const_cast<double*>(c.d.data()), false};  // read only
+      std::copy(c.k.begin(), c.k.end(), calibration.K);
+      std::copy(c.r.begin(), c.r.end(), calibration.R);
+      std::copy(c.p.begin(), c.p.end(), calibration.P);
+      return write(writer, calibration_, log_time,
+                   encodeCdr(foxglove_CameraCalibration_desc, &calibration));
     }
     case Topic::LandmarkFix: {
       if (downscale_ <= 0) return {};  // before the first frame: no image to draw on yet
@@ -276,6 +313,7 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       if (!at) return {};  // (counted by utcOf)
       last_scene_ = foxgloveScene(config->layout, *at);
       layout_ = config->layout;
+      if (camera_file_reader_) camera_ = camera_file_reader_(config->camera_yaml);
       return write(writer, scene_, log_time, last_scene_);
     }
     case Topic::RobotState: {

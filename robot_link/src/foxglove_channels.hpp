@@ -6,9 +6,11 @@
 #include "apscr/core/plant_layout.hpp"
 #include "apscr/core/robot_events.hpp"
 #include "apscr/core/status.hpp"
+#include "apscr/link/session_recorder.hpp"
 #include "apscr/recording/mcap_writer.hpp"
 #include "dds_participant.hpp"
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -50,6 +52,9 @@ struct FoxgloveTime {
 
 /// The derived channels, their names and what they come from:
 ///   /ceiling/image        foxglove::RawImage        apscr_camera_frame (mono8, "ceiling_camera")
+///   /ceiling/calibration  foxglove::CameraCalibration apscr_camera_frame, with the camera file
+///                         of apscr_static_config (read by the recorder's CameraFileReader)
+///                         scaled to the frame's size; "ceiling_camera", the image's timestamp
 ///   /ceiling/annotations  foxglove::ImageAnnotations apscr_landmark_fix (each landmark's
 ///                         marks, their outline and its ID; green when the fix used it, orange
 ///                         when not), in the image's pixels
@@ -65,8 +70,25 @@ struct FoxgloveTime {
 /// Their timestamps are the robot's stamps moved onto UTC by one offset, taken at the first
 /// pose, fix or frame (its log time minus its stamp) and kept in the file's "robot_clock"
 /// metadata, so that an image and its annotations have the same timestamp.
+/// The calibration of a camera whose image is binned by `downscale` (each image pixel the mean
+/// of downscale x downscale camera pixels): the focal lengths divided, the principal point
+/// moved so that pixel centres stay centres (c' = (c + 0.5) / d - 0.5), the distortion as it
+/// is (it acts on normalised coordinates). R is the identity, P the pinhole of K.
+struct ScaledCalibration {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  std::array<double, 9> k{};
+  std::array<double, 9> r{};
+  std::array<double, 12> p{};
+  std::vector<double> d;
+};
+[[nodiscard]] ScaledCalibration scaledCalibration(const CameraIntrinsics& camera, int downscale,
+                                                  std::uint32_t width, std::uint32_t height);
+
 class FoxgloveChannels {
  public:
+  explicit FoxgloveChannels(CameraFileReader camera_file_reader = {})
+      : camera_file_reader_(std::move(camera_file_reader)) {}
   /// Adds the schemas and channels to a file just opened at log time `now` (and the clock
   /// offset and the scene, once known).
   [[nodiscard]] core::Status addTo(recording::McapWriter& writer, recording::TimeNs now);
@@ -96,14 +118,17 @@ class FoxgloveChannels {
                                      recording::McapWriter& writer, core::Status& status);
 
   Channel image_;
+  Channel calibration_;
   Channel annotations_;
   Channel pose_;
   Channel tf_;
   Channel log_;
   Channel scene_;
   Channel cut_plan_;
-  std::vector<std::uint8_t> last_scene_;           // written again into each new file
-  std::optional<core::PlantLayout> layout_;        // the static configuration's
+  std::vector<std::uint8_t> last_scene_;     // written again into each new file
+  std::optional<core::PlantLayout> layout_;  // the static configuration's
+  CameraFileReader camera_file_reader_;
+  std::optional<CameraIntrinsics> camera_;         // the static configuration's camera file, read
   std::optional<std::vector<double>> plan_shown_;  // the cut plan written in this file
   std::optional<std::int64_t> offset_ns_;
   int downscale_ = 0;  // of the last camera frame: the marks' pixels per image pixel

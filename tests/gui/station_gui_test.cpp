@@ -26,6 +26,7 @@
 #include "sim_panel.hpp"
 #include "test_support.hpp"
 #include "torch_panel.hpp"
+#include "wait_for.hpp"
 #include "x_input.hpp"
 
 #include <QVTKOpenGLNativeWidget.h>
@@ -42,7 +43,6 @@
 #include <QDateTime>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
-#include <QElapsedTimer>
 #include <QFile>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -86,14 +86,7 @@ void clickTimelineAt(const QWidget& window, double fraction) {
                     QPoint(std::min(x, bar->width() - 6), bar->height() / 2));
 }
 
-// Processes events until `done()` or `timeout_ms`; true when done.
-template <typename F>
-bool waitFor(F&& done, int timeout_ms) {
-  QElapsedTimer timer;
-  timer.start();
-  while (!done() && timer.elapsed() < timeout_ms) QTest::qWait(20);
-  return done();
-}
+using test::waitFor;
 
 TEST(StationGui, ShowsTheLinkDownWithoutARobotAndStaysResponsive) {
   const link::LinkConfig config = test::isolatedLinkConfig("station-alone");
@@ -135,7 +128,8 @@ TEST(StationSecurity, TheLinkBannerNamesTheCertificatesHostAndRole) {
   {
     app::MainWindow window(config);
     const QString text = ui<QLabel>(window, "security")->text();
-    EXPECT_EQ(text, "Link secured: DDS Security as bay2-station, role operator");
+    EXPECT_EQ(text, "Link secured: DDS Security as bay2-station, role operator (its certificate)");
+    EXPECT_EQ(ui<QLabel>(window, "security")->textFormat(), Qt::PlainText);
     EXPECT_FALSE(ui<QLabel>(window, "security")->styleSheet().contains("#c40000"))
         << "a secured link is not shown as insecure";
   }
@@ -804,12 +798,15 @@ TEST(StationSignIn, NobodySignedInMayOnlyStopAndTheJournalNamesWhoGaveEachComman
 TEST(StationScreenLock, ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive) {
   ASSERT_FALSE(qEnvironmentVariableIsEmpty("DBUS_SESSION_BUS_ADDRESS"))
       << "run under dbus-run-session, as ctest does";
-  // The private bus stands for the system bus too, where logind says a session locked.
+  // A second private bus stands for the system bus, where logind says a session locked; this
+  // desktop's session is "2" (ctest's ENVIRONMENT).
+  ASSERT_FALSE(qEnvironmentVariableIsEmpty("DBUS_SYSTEM_BUS_ADDRESS"));
+  ASSERT_NE(qEnvironmentVariable("DBUS_SYSTEM_BUS_ADDRESS"),
+            qEnvironmentVariable("DBUS_SESSION_BUS_ADDRESS"));
+  ASSERT_EQ(qEnvironmentVariable("XDG_SESSION_ID"), "2");
   EXPECT_EQ(app::logindSessionPath("2"), "/org/freedesktop/login1/session/_32");
   EXPECT_EQ(app::logindSessionPath("c7"), "/org/freedesktop/login1/session/c7");
   EXPECT_EQ(app::logindSessionPath("a-b"), "/org/freedesktop/login1/session/a_2db");
-  setenv("DBUS_SYSTEM_BUS_ADDRESS", getenv("DBUS_SESSION_BUS_ADDRESS"), 1);
-  setenv("XDG_SESSION_ID", "c7", 1);
   const link::LinkConfig config = test::isolatedLinkConfig("station-screen-lock");
   auto args = test::linkArgs(config);
   args.insert(args.begin(), {"--sim", "--time-scale", "4"});
@@ -881,13 +878,17 @@ TEST(StationScreenLock, ALockedScreenSignsTheOperatorOutAndLeavesTheStopLive) {
   const auto lock = [&](const char* path) {
     return logind.send(QDBusMessage::createSignal(path, "org.freedesktop.login1.Session", "Lock"));
   };
-  ASSERT_TRUE(lock("/org/freedesktop/login1/session/c8"));  // another session's
-  ASSERT_EQ(std::system("dbus-send --system --type=signal /org/freedesktop/login1/session/c7 "
+  ASSERT_TRUE(lock("/org/freedesktop/login1/session/_33"));  // another session's
+  ASSERT_EQ(std::system("dbus-send --system --type=signal /org/freedesktop/login1/session/_32 "
                         "org.freedesktop.login1.Session.Lock"),
             0);  // not logind
+  // logind's name on the session bus is not logind.
+  ASSERT_TRUE(screensaver.registerService("org.freedesktop.login1"));
+  ASSERT_TRUE(screensaver.send(QDBusMessage::createSignal(
+      "/org/freedesktop/login1/session/_32", "org.freedesktop.login1.Session", "Lock")));
   QTest::qWait(300);
   EXPECT_TRUE(start->isEnabled()) << "another session's lock, or not logind's, signed Park out";
-  ASSERT_TRUE(lock("/org/freedesktop/login1/session/c7"));
+  ASSERT_TRUE(lock("/org/freedesktop/login1/session/_32"));
   EXPECT_TRUE(waitFor([&] { return !start->isEnabled(); }, 3000));
   EXPECT_TRUE(waitFor([&] { return logged("Park signed out (the screen locked)"); }, 2000));
 }

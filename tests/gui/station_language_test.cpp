@@ -6,13 +6,13 @@
 #include "main_window.hpp"
 #include "test_support.hpp"
 #include "translations.hpp"
+#include "wait_for.hpp"
 
 #include <gtest/gtest.h>
 
 #include <QAbstractButton>
 #include <QApplication>
 #include <QDockWidget>
-#include <QElapsedTimer>
 #include <QGroupBox>
 #include <QHeaderView>
 #include <QLabel>
@@ -35,13 +35,7 @@ namespace {
 
 using app::ui;
 
-template <typename F>
-bool waitUntil(F&& done, int timeout_ms) {
-  QElapsedTimer timer;
-  timer.start();
-  while (!done() && timer.elapsed() < timeout_ms) QTest::qWait(20);
-  return done();
-}
+using test::waitFor;
 
 QString describe(const QWidget* w) {
   QString name = w->objectName();
@@ -237,7 +231,7 @@ TEST(StationLanguage, NothingIsCutOrOverlapsInEnglishAndKoreanAt1280x800And1920x
       window.resize(size);
       window.show();
       ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
-      ASSERT_TRUE(waitUntil([&] { return window.robotState().has_value(); }, 20000));
+      ASSERT_TRUE(waitFor([&] { return window.robotState().has_value(); }, 20000));
       QTest::qWait(1500);  // the panels filled from the robot's state, sensors and camera
       EXPECT_EQ(window.size(), size) << "the window needs more than the desk's screen";
       if (language == QLatin1String("ko")) {

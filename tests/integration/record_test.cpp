@@ -93,7 +93,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const recording::FileSummary& s = reader->summary();
   EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
   EXPECT_TRUE(s.data_section_verified);
-  EXPECT_EQ(s.channels.size(), 17u + 7u);  // the link's and the seven derived for Foxglove
+  EXPECT_EQ(s.channels.size(), 17u + 8u);  // the link's and the eight derived for Foxglove
   EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>() +
                                             result["derived_messages"].get<std::uint64_t>());
   EXPECT_FALSE(result.contains("not_derived")) << result.dump();
@@ -186,10 +186,16 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   ASSERT_EQ(fox.lines.size(), 1u) << fox.stderr_text;
   const json foxglove = json::parse(fox.lines[0]);
   ASSERT_EQ(fox.status, 0) << foxglove["errors"].dump();
-  EXPECT_EQ(foxglove["compared_types"].size(), 33u);
-  EXPECT_EQ(foxglove["layout_topics"].size(), 8u) << foxglove["layout_topics"].dump();
+  EXPECT_EQ(foxglove["compared_types"].size(), 34u);
+  EXPECT_EQ(foxglove["layout_topics"].size(), 9u) << foxglove["layout_topics"].dump();
   const json& derived = foxglove["channels"];
   EXPECT_EQ(derived["/ceiling/image"]["checked"].get<std::uint64_t>(),
+            counts["apscr_camera_frame"]);
+  // Each image once the robot's camera file is known has its calibration (the check counts
+  // them against the images): the configuration is durable, so that is nearly every one.
+  EXPECT_GT(derived["/ceiling/calibration"]["checked"].get<std::uint64_t>(),
+            counts["apscr_camera_frame"] / 2);
+  EXPECT_LE(derived["/ceiling/calibration"]["checked"].get<std::uint64_t>(),
             counts["apscr_camera_frame"]);
   EXPECT_EQ(derived["/robot/pose"]["checked"].get<std::uint64_t>(), counts["apscr_pose"]);
   EXPECT_EQ(derived["/tf"]["checked"].get<std::uint64_t>(), counts["apscr_pose"]);
@@ -244,7 +250,7 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
     const recording::FileSummary& s = reader->summary();
     EXPECT_FALSE(s.indexed);
     ASSERT_FALSE(s.damage.empty());
-    EXPECT_EQ(s.channels.size(), 17u + 7u);  // with the Foxglove channels
+    EXPECT_EQ(s.channels.size(), 17u + 8u);  // with the Foxglove channels
     ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
     const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
     EXPECT_LT(lost_s, 1.0) << "trial " << trial;
@@ -340,7 +346,7 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
-    EXPECT_EQ(r->summary().channels.size(), 17u + 7u) << f;  // every file has them
+    EXPECT_EQ(r->summary().channels.size(), 17u + 8u) << f;  // every file has them
     std::map<std::string, std::uint64_t> n;
     for (const auto& [id, c] : r->summary().channels) {
       const auto k = r->summary().statistics.channel_message_counts.find(id);

@@ -25,6 +25,7 @@ const { generateOmgIdl } = require("@foxglove/schemas/dist/internal/generateOmgI
 
 const DERIVED = {
   "/ceiling/image": { schema: "foxglove::RawImage", from: "apscr_camera_frame" },
+  "/ceiling/calibration": { schema: "foxglove::CameraCalibration", from: "apscr_camera_frame" },
   "/ceiling/annotations": { schema: "foxglove::ImageAnnotations", from: "apscr_landmark_fix" },
   "/robot/pose": { schema: "foxglove::PoseInFrame", from: "apscr_pose" },
   "/tf": { schema: "foxglove::FrameTransforms", from: "apscr_pose" },
@@ -45,6 +46,7 @@ const REFERENCE = {
   "foxglove::Color": foxgloveMessageSchemas.Color,
   "foxglove::KeyValuePair": foxgloveMessageSchemas.KeyValuePair,
   "foxglove::RawImage": foxgloveMessageSchemas.RawImage,
+  "foxglove::CameraCalibration": foxgloveMessageSchemas.CameraCalibration,
   "foxglove::PointsAnnotationType": foxgloveEnumSchemas.PointsAnnotationType,
   "foxglove::CircleAnnotation": foxgloveMessageSchemas.CircleAnnotation,
   "foxglove::PointsAnnotation": foxgloveMessageSchemas.PointsAnnotation,
@@ -139,6 +141,7 @@ function checkLayout(layout, topics, firstOf, frames, errors) {
     const image = config.imageMode;
     if (image) {
       need(image.imageTopic, id);
+      if (image.calibrationTopic) need(image.calibrationTopic, id);
       for (const t of Object.keys(image.annotations ?? {})) need(t, id);
     }
     for (const t of Object.keys(config.topics ?? {})) need(t, id);
@@ -176,6 +179,22 @@ function checkLayout(layout, topics, firstOf, frames, errors) {
   return [...new Set(named)].sort();
 }
 const utcNs = (t) => BigInt(t.sec) * 1000000000n + BigInt(t.nsec);
+
+// The camera of the robot's camera file (OpenCV YAML, as the static configuration carries it):
+// read here on its own, to check the recorder's reading of it.
+function cameraOf(yaml) {
+  const number = (key) => {
+    const m = yaml.match(new RegExp(`^${key}:\\s*([-0-9.eE+]+)`, "m"));
+    return m ? Number(m[1]) : NaN;
+  };
+  const data = (key) => {
+    const m = yaml.match(new RegExp(`${key}:[^\\[]*\\[([^\\]]*)\\]`));
+    return m ? m[1].split(",").map((v) => Number(v.trim())) : null;
+  };
+  const K = data("camera_matrix");
+  const D = data("distortion_coefficients");
+  return K && D && K.length === 9 ? { width: number("image_width"), K, D } : null;
+}
 
 async function main() {
   const file = process.argv[2];
@@ -233,6 +252,7 @@ async function main() {
   let downscale = 0;  // of the last camera frame
   const annotationTimes = [];
   const frameStamps = new Set();  // the robot stamps of the recorded camera frames
+  let calibrationsOwed = 0;  // images recorded after the camera file was known
   const fail = (topic, what) => {
     if (result.errors.length < 30) result.errors.push(`${topic}: ${what}`);
   };
@@ -304,6 +324,8 @@ async function main() {
       expect(apart < 1000000000n && apart > -1000000000n, `timestamp ${apart} ns from its log time`);
     }
     if (topic === "/ceiling/image") {
+      const config = pending["apscr_static_config"];
+      if (config && cameraOf(config.decoded.camera_yaml)) calibrationsOwed += 1;
       imageTimes.add(utcNs(decoded.timestamp));
       expect(utcNs(decoded.timestamp) === at, `timestamp ${utcNs(decoded.timestamp)} != ${at}`);
       expect(decoded.frame_id === "ceiling_camera" && decoded.encoding === "mono8", "frame or encoding");
@@ -311,6 +333,35 @@ async function main() {
       const n = link.width * link.height;
       const same = decoded.data.length === n && decoded.data.every((v, i) => v === link.pixels[i]);
       expect(same, "pixels differ from apscr_camera_frame's");
+    } else if (topic === "/ceiling/calibration") {
+      // The camera file's model at the frame's size: binned by its downscale d, pixel centres
+      // staying centres (c' = (c + 0.5) / d - 0.5), the distortion as it is.
+      // In a later file of a split recording the configuration is in the file before: the
+      // camera carries over, and every image has its calibration.
+      const config = pending["apscr_static_config"];
+      const camera = config ? cameraOf(config.decoded.camera_yaml) : null;
+      if (!config) result.calibration_carried_over = true;
+      expect(camera !== null || !config, "a calibration without a camera file in the configuration");
+      expect(utcNs(decoded.timestamp) === at, `timestamp ${utcNs(decoded.timestamp)} != ${at}`);
+      expect(decoded.frame_id === "ceiling_camera" && decoded.distortion_model === "plumb_bob",
+             "frame or distortion model");
+      expect(decoded.width === link.width && decoded.height === link.height, "size");
+      if (camera) {
+        const d = link.downscale > 0 ? link.downscale : 1;
+        const [fx, , cx, , fy, cy] = camera.K;
+        const K = [fx / d, 0, (cx + 0.5) / d - 0.5, 0, fy / d, (cy + 0.5) / d - 0.5, 0, 0, 1];
+        expect(K.every((v, i) => near(decoded.K[i], v, 1e-9)), `K ${Array.from(decoded.K)} != ${K}`);
+        expect(camera.width === link.width * d, `the camera is ${camera.width} px wide, the frame ${link.width} x ${d}`);
+        expect(decoded.D.length === camera.D.length && camera.D.every((v, i) => near(decoded.D[i], v, 1e-12)),
+               "distortion");
+        const R = [1, 0, 0, 0, 1, 0, 0, 0, 1];
+        expect(R.every((v, i) => decoded.R[i] === v), "R is not the identity");
+      }
+      const k = decoded.K;
+      const P = [k[0], 0, k[2], 0, 0, k[4], k[5], 0, 0, 0, 1, 0];
+      expect(P.every((v, i) => near(decoded.P[i], v, 1e-9)), "P is not K's pinhole");
+      expect(k[0] > 0 && k[4] > 0 && k[8] === 1, "K is not a camera's");
+      result.calibrations = (result.calibrations ?? 0) + 1;
     } else if (topic === "/robot/pose" || topic === "/tf") {
       const pose = topic === "/tf" ? decoded.transforms[0] : decoded;
       const position = topic === "/tf" ? pose.translation : pose.pose.position;
@@ -407,6 +458,11 @@ async function main() {
   result.annotations_whose_frame_was_not_recorded = orphans.length - unexplained.length;
   if (unexplained.length > 0) {
     result.errors.push(`${unexplained.length} annotations have no image of their timestamp though their frame was recorded`);
+  }
+  // Every image recorded once the camera file was known has its calibration beside it.
+  if (result.calibration_carried_over) calibrationsOwed = result.channels["/ceiling/image"].messages;
+  if ((result.calibrations ?? 0) !== calibrationsOwed) {
+    result.errors.push(`${result.calibrations ?? 0} calibrations for ${calibrationsOwed} images after the camera file`);
   }
   const freshDerived = ["/ceiling/image", "/robot/pose"].some((t) => result.channels[t].messages > 0);
   if (offset === null && freshDerived) result.errors.push("no robot_clock metadata");

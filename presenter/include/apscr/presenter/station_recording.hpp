@@ -27,6 +27,8 @@ struct StationRecordingOptions {
   /// each file's metadata.
   link::LinkConfig link;
   std::string station;
+  /// The robot's camera file read, for the recordings' Foxglove calibration channel.
+  link::CameraFileReader camera_file_reader;
 };
 
 /// The station's recordings, one at a time: started by the operator, or by every autonomous

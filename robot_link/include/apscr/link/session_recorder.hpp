@@ -9,10 +9,27 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace apscr::link {
+
+/// A camera's pinhole model with OpenCV's five distortion coefficients (k1, k2, p1, p2, k3), at
+/// its full resolution, as a recording's Foxglove calibration channel needs it.
+struct CameraIntrinsics {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  double fx = 0.0;
+  double fy = 0.0;
+  double cx = 0.0;
+  double cy = 0.0;
+  std::vector<double> distortion;
+};
+/// Reads the robot's camera file (its static configuration's text), or nullopt when it does not
+/// read (the calibration channel then stays empty). The link knows no camera file format: the
+/// program that records gives it (apscr and the station: localization's parser).
+using CameraFileReader = std::function<std::optional<CameraIntrinsics>(const std::string& text)>;
 
 struct RecorderOptions {
   /// The file to write. With splitting on, the files are numbered: "run.mcap" becomes
@@ -30,6 +47,9 @@ struct RecorderOptions {
   /// Beside the link's channels, the ones derived for Foxglove's panels (RecorderStats::derived;
   /// apscr record --no-foxglove turns them off).
   bool foxglove_channels = true;
+  /// For /ceiling/calibration (foxglove::CameraCalibration): the robot's camera file read.
+  /// Empty: no calibration channel messages.
+  CameraFileReader camera_file_reader;
   /// Log time (ns since the Unix epoch). When empty: the wall clock read once at the start,
   /// then the monotonic clock's time since (a step of the wall clock does not move it).
   std::function<recording::TimeNs()> clock;
