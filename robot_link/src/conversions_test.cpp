@@ -9,6 +9,7 @@
 #include "apscr/recording/mcap_writer.hpp"
 #include "cdr.hpp"
 #include "dds_participant.hpp"
+#include "foxglove_channels.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -36,6 +37,47 @@ void setRaw(E& field, std::int32_t value) {
 template <std::size_t N>
 void unterminate(char (&field)[N]) {
   std::memset(field, 'x', N);
+}
+
+// The ceiling camera's calibration at the size of the frame the link carries: each axis by
+// the camera's size over the frame's (pixel centres stay centres), and none for a camera file
+// that is not this frame's camera or holds a value that is not a number.
+TEST(FoxgloveCalibration, EachAxisIsScaledAsTheFrameWasAndAForeignOrBrokenCameraGivesNone) {
+  const CameraIntrinsics camera{640, 480, 500.0, 510.0, 321.5, 238.5, {-0.1, 0.03, 0.0, 0.0, 0.0}};
+  const auto half = scaledCalibration(camera, 2, 320, 240);
+  ASSERT_TRUE(half.has_value());
+  EXPECT_DOUBLE_EQ(half->k[0], 250.0);
+  EXPECT_DOUBLE_EQ(half->k[4], 255.0);
+  EXPECT_DOUBLE_EQ(half->k[2], 160.5);  // (321.5 + 0.5) / 2 - 0.5
+  EXPECT_DOUBLE_EQ(half->k[5], 119.0);
+  EXPECT_EQ(half->d, camera.distortion);
+  EXPECT_DOUBLE_EQ(half->p[0], half->k[0]);
+  EXPECT_DOUBLE_EQ(half->p[6], half->k[5]);
+  EXPECT_DOUBLE_EQ(half->r[4], 1.0);
+  // 1280 x 1024 binned by 5 is 256 x 204 (the last four rows dropped): y scales by 1024 / 204.
+  const CameraIntrinsics big{1280, 1024, 1000.0, 1000.0, 639.5, 511.5, {0, 0, 0, 0, 0}};
+  const auto fifth = scaledCalibration(big, 5, 256, 204);
+  ASSERT_TRUE(fifth.has_value());
+  EXPECT_DOUBLE_EQ(fifth->k[0], 200.0);
+  EXPECT_DOUBLE_EQ(fifth->k[4], 1000.0 * 204.0 / 1024.0);
+  EXPECT_DOUBLE_EQ(fifth->k[5], 512.0 * 204.0 / 1024.0 - 0.5);
+  // Not this frame's camera: none.
+  EXPECT_FALSE(scaledCalibration(camera, 2, 400, 240).has_value());
+  EXPECT_FALSE(scaledCalibration(camera, 1, 320, 240).has_value());
+  EXPECT_FALSE(scaledCalibration(camera, 2, 0, 240).has_value());
+  // Broken: a value that is not a number, a focal length that is not positive, another model.
+  CameraIntrinsics broken = camera;
+  broken.cx = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(scaledCalibration(broken, 2, 320, 240).has_value());
+  broken = camera;
+  broken.fy = 0.0;
+  EXPECT_FALSE(scaledCalibration(broken, 2, 320, 240).has_value());
+  broken = camera;
+  broken.distortion.push_back(0.0);
+  EXPECT_FALSE(scaledCalibration(broken, 2, 320, 240).has_value());
+  broken = camera;
+  broken.distortion[0] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(scaledCalibration(broken, 2, 320, 240).has_value());
 }
 
 TEST(WireChecks, PoseRoundTripsAndRefusesNonFiniteFields) {

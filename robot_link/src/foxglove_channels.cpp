@@ -85,13 +85,32 @@ FixMarks marksOf(const apscr_msg_LandmarkFix& fix, foxglove_Time at, double per_
 
 }  // namespace
 
-ScaledCalibration scaledCalibration(const CameraIntrinsics& camera, int downscale,
-                                    std::uint32_t width, std::uint32_t height) {
-  const double d = downscale > 0 ? static_cast<double>(downscale) : 1.0;
-  const double fx = camera.fx / d;
-  const double fy = camera.fy / d;
-  const double cx = (camera.cx + 0.5) / d - 0.5;
-  const double cy = (camera.cy + 0.5) / d - 0.5;
+std::optional<ScaledCalibration> scaledCalibration(const CameraIntrinsics& camera, int downscale,
+                                                   std::uint32_t width, std::uint32_t height) {
+  // The camera file must be this camera's: its size the frame's times the downscale (the
+  // robot's binning drops the last width % d columns and height % d rows).
+  const std::int64_t d = downscale > 0 ? downscale : 1;
+  const auto fits = [d](std::uint32_t camera_px, std::uint32_t frame_px) {
+    const std::int64_t binned = static_cast<std::int64_t>(frame_px) * d;
+    return frame_px > 0 && binned <= camera_px && camera_px - binned < d;
+  };
+  if (!fits(camera.width, width) || !fits(camera.height, height)) return std::nullopt;
+  if (camera.distortion.size() != 5) return std::nullopt;  // plumb_bob's k1, k2, p1, p2, k3
+  // The scale of each axis as the frame has it (the camera's size over the frame's, as a
+  // resize of those sizes maps pixel centres).
+  const double sx = static_cast<double>(camera.width) / width;
+  const double sy = static_cast<double>(camera.height) / height;
+  const double fx = camera.fx / sx;
+  const double fy = camera.fy / sy;
+  const double cx = (camera.cx + 0.5) / sx - 0.5;
+  const double cy = (camera.cy + 0.5) / sy - 0.5;
+  for (const double v : {fx, fy, cx, cy}) {
+    if (!std::isfinite(v)) return std::nullopt;
+  }
+  for (const double v : camera.distortion) {
+    if (!std::isfinite(v)) return std::nullopt;
+  }
+  if (fx < 1e-6 || fy < 1e-6) return std::nullopt;  // Foxglove reads K[0] == 0 as uncalibrated
   ScaledCalibration s;
   s.width = width;
   s.height = height;
@@ -100,6 +119,17 @@ ScaledCalibration scaledCalibration(const CameraIntrinsics& camera, int downscal
   s.p = {fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0};
   s.d = camera.distortion;
   return s;
+}
+
+void FoxgloveChannels::readCamera(const std::string& text) {
+  camera_.reset();
+  if (!camera_file_reader_) return;
+  try {  // (a reader must not throw; if one does, the recording goes on without a calibration)
+    camera_ = camera_file_reader_(text);
+  } catch (...) {
+    camera_.reset();
+    ++skipped_;
+  }
 }
 
 core::Status FoxgloveChannels::addTo(recording::McapWriter& writer, recording::TimeNs now) {
@@ -212,12 +242,18 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       image.data = {size, size, msg->pixels, false};
       if (!status.ok()) return status;
       downscale_ = msg->downscale;
-      status = write(writer, image_, log_time, encodeCdr(foxglove_RawImage_desc, &image));
-      if (!status.ok() || !camera_) return status;
-      // The camera's model at this image's size, beside it (Foxglove's image panel and 3D view
-      // project with it).
-      const ScaledCalibration c =
+      const std::vector<std::uint8_t> image_bytes = encodeCdr(foxglove_RawImage_desc, &image);
+      status = write(writer, image_, log_time, image_bytes);
+      if (!status.ok() || image_bytes.empty() || !camera_) return status;
+      // The camera's model at this image's size, beside it; none when the camera file is not
+      // this camera's (counted in skipped()).
+      const std::optional<ScaledCalibration> scaled =
           scaledCalibration(*camera_, msg->downscale, msg->width, msg->height);
+      if (!scaled) {
+        ++skipped_;
+        return {};
+      }
+      const ScaledCalibration& c = *scaled;
       const std::string model = "plumb_bob";
       foxglove_CameraCalibration calibration{};
       calibration.timestamp = image.timestamp;
@@ -307,13 +343,13 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
         ++skipped_;
         return {};
       }
+      readCamera(config->camera_yaml);  // (needs no time: the images bring theirs)
       const std::optional<std::uint64_t> at =
           utcOf(config->stamp_ns, log_time, false, writer, status);
       if (!status.ok()) return status;
       if (!at) return {};  // (counted by utcOf)
       last_scene_ = foxgloveScene(config->layout, *at);
       layout_ = config->layout;
-      if (camera_file_reader_) camera_ = camera_file_reader_(config->camera_yaml);
       return write(writer, scene_, log_time, last_scene_);
     }
     case Topic::RobotState: {

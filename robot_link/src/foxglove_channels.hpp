@@ -70,10 +70,13 @@ struct FoxgloveTime {
 /// Their timestamps are the robot's stamps moved onto UTC by one offset, taken at the first
 /// pose, fix or frame (its log time minus its stamp) and kept in the file's "robot_clock"
 /// metadata, so that an image and its annotations have the same timestamp.
-/// The calibration of a camera whose image is binned by `downscale` (each image pixel the mean
-/// of downscale x downscale camera pixels): the focal lengths divided, the principal point
-/// moved so that pixel centres stay centres (c' = (c + 0.5) / d - 0.5), the distortion as it
-/// is (it acts on normalised coordinates). R is the identity, P the pinhole of K.
+/// The calibration of a camera whose image is binned by `downscale` into `width` x `height`:
+/// on each axis the scale s is the camera's size over the frame's, the focal length divided by
+/// it, the principal point moved so that pixel centres stay centres (c' = (c + 0.5) / s - 0.5),
+/// the distortion as it is (it acts on normalised coordinates). R is the identity, P the
+/// pinhole of K. nullopt when the camera is not this frame's (its size not the frame's times
+/// the downscale, to the rows and columns binning drops), its distortion not five coefficients,
+/// or a value not finite or the focal lengths not positive.
 struct ScaledCalibration {
   std::uint32_t width = 0;
   std::uint32_t height = 0;
@@ -82,8 +85,9 @@ struct ScaledCalibration {
   std::array<double, 12> p{};
   std::vector<double> d;
 };
-[[nodiscard]] ScaledCalibration scaledCalibration(const CameraIntrinsics& camera, int downscale,
-                                                  std::uint32_t width, std::uint32_t height);
+[[nodiscard]] std::optional<ScaledCalibration> scaledCalibration(const CameraIntrinsics& camera,
+                                                                 int downscale, std::uint32_t width,
+                                                                 std::uint32_t height);
 
 class FoxgloveChannels {
  public:
@@ -108,6 +112,9 @@ class FoxgloveChannels {
   };
   core::Status write(recording::McapWriter& writer, Channel& channel, recording::TimeNs log_time,
                      const std::vector<std::uint8_t>& bytes);
+  /// The static configuration's camera file through the recorder's reader (none when it does
+  /// not read, or the reader throws).
+  void readCamera(const std::string& text);
   /// The robot's stamp on UTC (nanoseconds). The offset is fixed by the first sample of a
   /// topic that only carries fresh samples (`fresh`: pose, fix, frame; not the configuration
   /// or the events, which a late recorder is handed from the robot's start); before it is

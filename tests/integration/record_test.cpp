@@ -371,6 +371,13 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     EXPECT_EQ(fox.status, 0) << f << ": " << checked["errors"].dump();
     EXPECT_EQ(checked["channels"]["/plant/scene"]["checked"], 1) << f;
     EXPECT_EQ(checked.value("scene_carried_over", false), i > 0) << f;
+    // The camera carries over too: in a later file every image has its calibration.
+    if (i > 0 && checked["channels"]["/ceiling/image"]["checked"].get<int>() > 0) {
+      EXPECT_TRUE(checked.value("calibration_carried_over", false)) << f;
+      EXPECT_EQ(checked["channels"]["/ceiling/calibration"]["checked"],
+                checked["channels"]["/ceiling/image"]["checked"])
+          << f;
+    }
     total += r->summary().statistics.message_count;
   }
   EXPECT_EQ(total, result["messages"].get<std::uint64_t>() +

@@ -193,7 +193,9 @@ function cameraOf(yaml) {
   };
   const K = data("camera_matrix");
   const D = data("distortion_coefficients");
-  return K && D && K.length === 9 ? { width: number("image_width"), K, D } : null;
+  return K && D && K.length === 9
+    ? { width: number("image_width"), height: number("image_height"), K, D }
+    : null;
 }
 
 async function main() {
@@ -334,8 +336,9 @@ async function main() {
       const same = decoded.data.length === n && decoded.data.every((v, i) => v === link.pixels[i]);
       expect(same, "pixels differ from apscr_camera_frame's");
     } else if (topic === "/ceiling/calibration") {
-      // The camera file's model at the frame's size: binned by its downscale d, pixel centres
-      // staying centres (c' = (c + 0.5) / d - 0.5), the distortion as it is.
+      // The camera file's model at the frame's size: on each axis s = the camera's size over
+      // the frame's, pixel centres staying centres (c' = (c + 0.5) / s - 0.5), the distortion
+      // as it is.
       // In a later file of a split recording the configuration is in the file before: the
       // camera carries over, and every image has its calibration.
       const config = pending["apscr_static_config"];
@@ -348,10 +351,14 @@ async function main() {
       expect(decoded.width === link.width && decoded.height === link.height, "size");
       if (camera) {
         const d = link.downscale > 0 ? link.downscale : 1;
+        const sx = camera.width / link.width;
+        const sy = camera.height / link.height;
         const [fx, , cx, , fy, cy] = camera.K;
-        const K = [fx / d, 0, (cx + 0.5) / d - 0.5, 0, fy / d, (cy + 0.5) / d - 0.5, 0, 0, 1];
+        const K = [fx / sx, 0, (cx + 0.5) / sx - 0.5, 0, fy / sy, (cy + 0.5) / sy - 0.5, 0, 0, 1];
         expect(K.every((v, i) => near(decoded.K[i], v, 1e-9)), `K ${Array.from(decoded.K)} != ${K}`);
-        expect(camera.width === link.width * d, `the camera is ${camera.width} px wide, the frame ${link.width} x ${d}`);
+        const fits = (cam, frame) => cam - frame * d >= 0 && cam - frame * d < d;
+        expect(fits(camera.width, link.width) && fits(camera.height, link.height),
+               `the camera is ${camera.width} x ${camera.height}, the frame ${link.width} x ${link.height} binned by ${d}`);
         expect(decoded.D.length === camera.D.length && camera.D.every((v, i) => near(decoded.D[i], v, 1e-12)),
                "distortion");
         const R = [1, 0, 0, 0, 1, 0, 0, 0, 1];
