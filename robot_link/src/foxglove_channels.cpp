@@ -121,6 +121,26 @@ std::optional<ScaledCalibration> scaledCalibration(const CameraIntrinsics& camer
   return s;
 }
 
+namespace {
+// A calibration as foxglove::CameraCalibration's CDR, in `frame` at `at`.
+std::vector<std::uint8_t> calibrationCdr(const ScaledCalibration& c, const foxglove_Time& at,
+                                         const std::string& frame) {
+  const std::string model = "plumb_bob";
+  foxglove_CameraCalibration calibration{};
+  calibration.timestamp = at;
+  calibration.frame_id = text(frame);
+  calibration.width = c.width;
+  calibration.height = c.height;
+  calibration.distortion_model = text(model);
+  const auto n = static_cast<std::uint32_t>(c.d.size());
+  calibration.D = {n, n, const_cast<double*>(c.d.data()), false};  // read only
+  std::copy(c.k.begin(), c.k.end(), calibration.K);
+  std::copy(c.r.begin(), c.r.end(), calibration.R);
+  std::copy(c.p.begin(), c.p.end(), calibration.P);
+  return encodeCdr(foxglove_CameraCalibration_desc, &calibration);
+}
+}  // namespace
+
 void FoxgloveChannels::readCamera(const std::string& text) {
   camera_.reset();
   if (!camera_file_reader_) return;
@@ -253,21 +273,7 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
         ++skipped_;
         return {};
       }
-      const ScaledCalibration& c = *scaled;
-      const std::string model = "plumb_bob";
-      foxglove_CameraCalibration calibration{};
-      calibration.timestamp = image.timestamp;
-      calibration.frame_id = text(frame);
-      calibration.width = c.width;
-      calibration.height = c.height;
-      calibration.distortion_model = text(model);
-      const auto n = static_cast<std::uint32_t>(c.d.size());
-      calibration.D = {n, n, const_cast<double*>(c.d.data()), false};  // read only
-      std::copy(c.k.begin(), c.k.end(), calibration.K);
-      std::copy(c.r.begin(), c.r.end(), calibration.R);
-      std::copy(c.p.begin(), c.p.end(), calibration.P);
-      return write(writer, calibration_, log_time,
-                   encodeCdr(foxglove_CameraCalibration_desc, &calibration));
+      return write(writer, calibration_, log_time, calibrationCdr(*scaled, image.timestamp, frame));
     }
     case Topic::LandmarkFix: {
       if (downscale_ <= 0) return {};  // before the first frame: no image to draw on yet
