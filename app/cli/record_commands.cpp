@@ -132,6 +132,7 @@ int runRecord(RecordOptions o) {
   ro.overwrite = o.force;
   ro.foxglove_channels = !o.no_foxglove;
   ro.camera_file_reader = app::cameraFileReader();
+  ro.landmark_map_reader = app::landmarkMapReader();
   char host[256] = {};
   (void)gethostname(host, sizeof host - 1);
   ro.metadata.push_back(

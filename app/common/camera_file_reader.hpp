@@ -1,13 +1,16 @@
 #pragma once
-// The robot's camera file (its static configuration's text) read for a recording's Foxglove
-// calibration channel: the link knows no camera file format, localization's parser does.
+// The robot's camera file and landmark map (its static configuration's texts) read for a
+// recording's Foxglove channels (the camera's calibration, the landmarks in the scene): the link
+// knows neither file format, localization's parsers do.
 
 #include "apscr/link/session_recorder.hpp"
 #include "apscr/localization/camera_model.hpp"
+#include "apscr/localization/landmark_map.hpp"
 
 #include <exception>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace apscr::app {
 
@@ -27,6 +30,27 @@ inline link::CameraFileReader cameraFileReader() {
                                     m.cx,
                                     m.cy,
                                     {m.distortion.begin(), m.distortion.end()}};
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  };
+}
+
+/// A reader that never throws: a map that does not read (localization's refusals: a missing
+/// field, a number not finite, a duplicate) gives nullopt (the scene then has no landmarks).
+inline link::LandmarkMapReader landmarkMapReader() {
+  return [](const std::string& text) -> std::optional<std::vector<link::LandmarkPlate>> {
+    if (text.empty()) return std::nullopt;
+    try {
+      const localization::LandmarkMap map =
+          localization::parseLandmarkMap(text, "the robot's landmark map");
+      std::vector<link::LandmarkPlate> plates;
+      for (const localization::MapLandmark& l : map.landmarks()) {
+        const Eigen::Vector3d centre = l.platePoint(2.0, 2.0);
+        plates.push_back({l.id, std::string(localization::familyName(l.family)), centre.x(),
+                          centre.y(), centre.z(), l.yaw_rad, 4.0 * l.plateUnit()});
+      }
+      return plates;
     } catch (const std::exception&) {
       return std::nullopt;
     }

@@ -124,7 +124,7 @@ MainWindow::MainWindow(const link::LinkConfig& config, StationOptions options, Q
       commands_(presenter::CommandPort::of(*link_)),
       recording_(std::make_unique<presenter::StationRecording>(presenter::StationRecordingOptions{
           options_.recordings_dir, options_.recordings_max_bytes, options_.recordings_max_age,
-          config_, link_->identity(), cameraFileReader()})),
+          config_, link_->identity(), cameraFileReader(), landmarkMapReader()})),
       teleop_([this](const link::TeleopInput& input) { link_->setTeleop(input); }) {
   setWindowTitle(tr("APSCR station"));
   CentralParts parts;

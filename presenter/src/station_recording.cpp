@@ -108,6 +108,7 @@ core::Status StationRecording::start(bool automatic) {
   link::RecorderOptions ro;
   ro.path = path.string();
   ro.camera_file_reader = options_.camera_file_reader;
+  ro.landmark_map_reader = options_.landmark_map_reader;
   ro.metadata.push_back({"session",
                          {{"station", options_.station},
                           {"started_by", automatic ? "autonomous cut" : "operator"},

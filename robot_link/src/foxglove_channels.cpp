@@ -152,6 +152,29 @@ void FoxgloveChannels::readCamera(const std::string& text) {
   }
 }
 
+std::vector<LandmarkPlate> FoxgloveChannels::readLandmarks(const std::string& text) {
+  if (!landmark_map_reader_) return {};
+  std::optional<std::vector<LandmarkPlate>> plates;
+  try {  // (as the camera's: a reader that throws leaves the scene without landmarks)
+    plates = landmark_map_reader_(text);
+  } catch (...) {
+    plates.reset();
+  }
+  if (!plates) {
+    ++skipped_;
+    return {};
+  }
+  for (const LandmarkPlate& p : *plates) {
+    const bool finite = std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.z_m) &&
+                        std::isfinite(p.yaw_rad) && std::isfinite(p.side_m);
+    if (!finite || !(p.side_m > 0.0)) {
+      ++skipped_;
+      return {};
+    }
+  }
+  return std::move(*plates);
+}
+
 core::Status FoxgloveChannels::addTo(recording::McapWriter& writer, recording::TimeNs now) {
   const struct {
     Channel* channel;
@@ -354,7 +377,7 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
           utcOf(config->stamp_ns, log_time, false, writer, status);
       if (!status.ok()) return status;
       if (!at) return {};  // (counted by utcOf)
-      last_scene_ = foxgloveScene(config->layout, *at);
+      last_scene_ = foxgloveScene(config->layout, readLandmarks(config->landmark_map_yaml), *at);
       layout_ = config->layout;
       return write(writer, scene_, log_time, last_scene_);
     }

@@ -39,9 +39,11 @@ struct FoxgloveTime {
 [[nodiscard]] std::vector<std::uint8_t> foxgloveLog(const core::RobotEvent& event,
                                                     std::uint64_t utc_ns);
 
-/// The plant's layout and the robot (its body and boom, locked to its frame) as
-/// foxglove::SceneUpdate's CDR (foxglove_scene.cpp).
+/// The plant's layout, the robot (its body and boom, locked to its frame) and, when the map
+/// was read, the ceiling's landmarks (entity "landmarks": each plate a thin square at its
+/// place and heading, its ID below it) as foxglove::SceneUpdate's CDR (foxglove_scene.cpp).
 [[nodiscard]] std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant,
+                                                      const std::vector<LandmarkPlate>& landmarks,
                                                       std::uint64_t utc_ns);
 
 /// The robot's cut plan (a line across the strip at each planned cut, numbered) as a
@@ -62,8 +64,9 @@ struct FoxgloveTime {
 ///   /tf                   foxglove::FrameTransforms apscr_pose (plant -> robot)
 ///   /robot/log            foxglove::Log             apscr_robot_event
 ///   /plant/scene          foxglove::SceneUpdate     apscr_static_config (the bay: conveyor,
-///                         strip, fence, the robot's lane; the robot's body and boom), and again
-///                         at the start of every later file of a split recording
+///                         strip, fence, the robot's lane; the robot's body and boom; the
+///                         landmarks of its map, read by the recorder's LandmarkMapReader),
+///                         and again at the start of every later file of a split recording
 ///   /plant/cut_plan       foxglove::SceneUpdate     apscr_robot_state, when its cut plan
 ///                         changes (once the plant's layout is known), and at its first state
 ///                         in every later file; stamped with its arrival (UTC)
@@ -91,8 +94,10 @@ struct ScaledCalibration {
 
 class FoxgloveChannels {
  public:
-  explicit FoxgloveChannels(CameraFileReader camera_file_reader = {})
-      : camera_file_reader_(std::move(camera_file_reader)) {}
+  explicit FoxgloveChannels(CameraFileReader camera_file_reader = {},
+                            LandmarkMapReader landmark_map_reader = {})
+      : camera_file_reader_(std::move(camera_file_reader)),
+        landmark_map_reader_(std::move(landmark_map_reader)) {}
   /// Adds the schemas and channels to a file just opened at log time `now` (and the clock
   /// offset and the scene, once known).
   [[nodiscard]] core::Status addTo(recording::McapWriter& writer, recording::TimeNs now);
@@ -115,6 +120,9 @@ class FoxgloveChannels {
   /// The static configuration's camera file through the recorder's reader (none when it does
   /// not read, or the reader throws).
   void readCamera(const std::string& text);
+  /// The static configuration's landmark map through the recorder's reader (none when it does
+  /// not read, the reader throws, or a plate is not finite).
+  [[nodiscard]] std::vector<LandmarkPlate> readLandmarks(const std::string& text);
   /// The robot's stamp on UTC (nanoseconds). The offset is fixed by the first sample of a
   /// topic that only carries fresh samples (`fresh`: pose, fix, frame; not the configuration
   /// or the events, which a late recorder is handed from the robot's start); before it is
@@ -135,6 +143,7 @@ class FoxgloveChannels {
   std::vector<std::uint8_t> last_scene_;     // written again into each new file
   std::optional<core::PlantLayout> layout_;  // the static configuration's
   CameraFileReader camera_file_reader_;
+  LandmarkMapReader landmark_map_reader_;
   std::optional<CameraIntrinsics> camera_;         // the static configuration's camera file, read
   std::optional<std::vector<double>> plan_shown_;  // the cut plan written in this file
   std::optional<std::int64_t> offset_ns_;

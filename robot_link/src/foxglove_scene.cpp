@@ -5,6 +5,7 @@
 #include "foxglove_channels.hpp"
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -46,9 +47,46 @@ foxglove_LinePrimitive segment(std::array<foxglove_Point3, 2>& ends, double thic
   return line;
 }
 
+// The ceiling's landmarks: each plate a thin square at its height and heading (ir3x3 dark red,
+// circle4x4 white), its ID below it, turned to the viewer. The caller keeps `plates` and
+// `labels` alive until the encoding.
+struct LandmarkPrimitives {
+  std::vector<foxglove_CubePrimitive> plates;
+  std::vector<foxglove_TextPrimitive> ids;
+  std::vector<std::string> labels;
+};
+void landmarkPrimitives(const std::vector<LandmarkPlate>& landmarks, LandmarkPrimitives& out) {
+  out.plates.reserve(landmarks.size());
+  out.ids.reserve(landmarks.size());
+  out.labels.reserve(landmarks.size());
+  for (const LandmarkPlate& l : landmarks) {
+    foxglove_CubePrimitive plate{};
+    plate.pose.position = {l.x_m, l.y_m, l.z_m};
+    plate.pose.orientation = {0.0, 0.0, std::sin(l.yaw_rad / 2.0), std::cos(l.yaw_rad / 2.0)};
+    plate.size = {l.side_m, l.side_m, 0.01};
+    plate.color = l.family == "ir3x3" ? foxglove_Color{0.55, 0.05, 0.05, 1.0}
+                                      : foxglove_Color{0.95, 0.95, 0.95, 1.0};
+    out.plates.push_back(plate);
+    out.labels.push_back("ID " + std::to_string(l.id));
+  }
+  for (std::size_t i = 0; i < landmarks.size(); ++i) {
+    foxglove_TextPrimitive id{};
+    id.pose.position = {landmarks[i].x_m, landmarks[i].y_m, landmarks[i].z_m - 0.15};
+    id.pose.orientation = kLevel;
+    id.billboard = true;
+    id.font_size = 12.0;
+    id.scale_invariant = true;
+    id.color = {1.0, 1.0, 1.0, 1.0};
+    id.text = text(out.labels[i]);
+    out.ids.push_back(id);
+  }
+}
+
 }  // namespace
 
-std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant, std::uint64_t utc_ns) {
+std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant,
+                                        const std::vector<LandmarkPlate>& landmarks,
+                                        std::uint64_t utc_ns) {
   const FoxgloveTime t = foxgloveTime(utc_ns);
   const foxglove_Time at{t.sec, t.nsec};
   const std::string plant_frame = "plant";
@@ -77,7 +115,11 @@ std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant, std::uin
       foxglove_Point3{0.0, plant.boom_base_m + plant.boom_reach_m, 0.6}};
   foxglove_LinePrimitive boom = segment(boom_points, 0.08, {0.9, 0.9, 0.9, 1.0});
 
-  std::array<foxglove_SceneEntity, 2> entities{};
+  LandmarkPrimitives marks;
+  landmarkPrimitives(landmarks, marks);
+  const std::string landmarks_id = "landmarks";
+
+  std::array<foxglove_SceneEntity, 3> entities{};
   foxglove_SceneEntity& bay_entity = entities[0];
   bay_entity.timestamp = at;
   bay_entity.frame_id = text(plant_frame);
@@ -91,9 +133,15 @@ std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant, std::uin
   robot_entity.frame_locked = true;
   view(robot_entity.cubes, body.data(), 1);
   view(robot_entity.lines, &boom, 1);
-  // (Both live forever: their lifetime stays zero.)
+  foxglove_SceneEntity& landmark_entity = entities[2];
+  landmark_entity.timestamp = at;
+  landmark_entity.frame_id = text(plant_frame);
+  landmark_entity.id = text(landmarks_id);
+  view(landmark_entity.cubes, marks.plates.data(), static_cast<std::uint32_t>(marks.plates.size()));
+  view(landmark_entity.texts, marks.ids.data(), static_cast<std::uint32_t>(marks.ids.size()));
+  // (All live forever: their lifetime stays zero. No map read: no landmarks entity.)
   foxglove_SceneUpdate update{};
-  view(update.entities, entities.data(), static_cast<std::uint32_t>(entities.size()));
+  view(update.entities, entities.data(), landmarks.empty() ? 2U : 3U);
   return encodeCdr(foxglove_SceneUpdate_desc, &update);
 }
 

@@ -68,7 +68,8 @@ struct SessionRecorder::Impl {
   bool robot_named = false;           // this file has the "robot" metadata record
   std::uint16_t journal_channel = 0;  // this file's /station/journal, once a note came
   std::uint32_t journal_sequence = 0;
-  detail::FoxgloveChannels foxglove{options.camera_file_reader};  // for Foxglove's panels
+  detail::FoxgloveChannels foxglove{options.camera_file_reader,
+                                    options.landmark_map_reader};  // for Foxglove's panels
 
   std::thread thread;
   std::atomic<bool> running{false};

@@ -201,6 +201,16 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   EXPECT_EQ(derived["/tf"]["checked"].get<std::uint64_t>(), counts["apscr_pose"]);
   EXPECT_EQ(derived["/robot/log"]["checked"].get<std::uint64_t>(), counts["apscr_robot_event"]);
   EXPECT_EQ(derived["/plant/scene"]["checked"].get<std::uint64_t>(), 1u);  // the bay, once
+  // With every landmark of the robot's map (the check compares each plate with the map's text).
+  const std::string map_text =
+      ch["apscr_static_config"]["first"]["landmark_map_yaml"].get<std::string>();
+  int map_landmarks = 0;
+  for (std::size_t at = map_text.find("{id:"); at != std::string::npos;
+       at = map_text.find("{id:", at + 1)) {
+    ++map_landmarks;
+  }
+  EXPECT_GT(map_landmarks, 0);
+  EXPECT_EQ(foxglove.value("landmarks_drawn", 0), map_landmarks);
   // The cut plan: drawn at the first state, and again only when it changed; every cut of it.
   EXPECT_GE(derived["/plant/cut_plan"]["checked"].get<std::uint64_t>(), 1u);
   EXPECT_LT(derived["/plant/cut_plan"]["checked"].get<std::uint64_t>(),

@@ -198,6 +198,24 @@ function cameraOf(yaml) {
     : null;
 }
 
+// The landmarks of the robot's map (the contract's YAML as the static configuration carries it,
+// one flow mapping per landmark as our maps are written), read here on its own: each plate's
+// centre, heading and side (ir3x3: four pitches; circle4x4: its side).
+function landmarksOf(yaml) {
+  const plates = [];
+  for (const entry of yaml.matchAll(/\{([^}]*)\}/g)) {
+    const f = Object.fromEntries(entry[1].split(",").map((kv) => kv.split(":").map((s) => s.trim())));
+    if (f.id === undefined) continue;
+    plates.push({
+      id: Number(f.id), x: Number(f.x), y: Number(f.y), z: Number(f.z),
+      yaw: (Number(f.yaw_deg) * Math.PI) / 180,
+      side: f.family === "ir3x3" ? 4 * Number(f.pitch) : Number(f.side),
+      ir: f.family === "ir3x3",
+    });
+  }
+  return plates;
+}
+
 async function main() {
   const file = process.argv[2];
   const timeScaled = process.argv.includes("--time-scaled");
@@ -403,9 +421,29 @@ async function main() {
         }
       }
     } else if (topic === "/plant/scene") {
-      const [bay, robot] = decoded.entities;
-      expect(decoded.entities.length === 2 && bay.frame_id === "plant" && robot.frame_id === "robot" &&
-             robot.frame_locked && !bay.frame_locked, "entities");
+      const [bay, robot, landmarks] = decoded.entities;
+      const plates = landmarksOf(link.landmark_map_yaml);
+      expect(decoded.entities.length === (plates.length > 0 ? 3 : 2) && bay.frame_id === "plant" &&
+             robot.frame_id === "robot" && robot.frame_locked && !bay.frame_locked,
+             `${decoded.entities.length} entities for a map of ${plates.length} landmarks`);
+      // Each landmark of the map: its plate at its place, height and heading, its ID below it.
+      if (landmarks) {
+        expect(landmarks.id === "landmarks" && landmarks.frame_id === "plant" && !landmarks.frame_locked &&
+               landmarks.cubes.length === plates.length && landmarks.texts.length === plates.length,
+               `${landmarks.cubes.length} plates for ${plates.length} landmarks`);
+        plates.forEach((p, i) => {
+          const cube = landmarks.cubes[i];
+          const q = cube.pose.orientation;
+          expect(near(cube.pose.position.x, p.x) && near(cube.pose.position.y, p.y) &&
+                 near(cube.pose.position.z, p.z), `landmark ${p.id} not at its place`);
+          expect(near(q.z, Math.sin(p.yaw / 2)) && near(q.w, Math.cos(p.yaw / 2)), `landmark ${p.id} heading`);
+          expect(near(cube.size.x, p.side) && near(cube.size.y, p.side), `landmark ${p.id} plate size`);
+          expect(near(cube.color.r, p.ir ? 0.55 : 0.95), `landmark ${p.id} colour is not its family's`);
+          expect(landmarks.texts[i].text === `ID ${p.id}` &&
+                 near(landmarks.texts[i].pose.position.x, p.x), `label ${landmarks.texts[i].text}`);
+        });
+        result.landmarks_drawn = plates.length;
+      }
       // The configuration is handed to a late recorder from the robot's start: before the
       // offset is known its arrival stands in.
       expect(utcNs(bay.timestamp) === at || utcNs(bay.timestamp) === message.logTime, "timestamp");

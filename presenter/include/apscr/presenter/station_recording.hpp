@@ -29,6 +29,8 @@ struct StationRecordingOptions {
   std::string station;
   /// The robot's camera file read, for the recordings' Foxglove calibration channel.
   link::CameraFileReader camera_file_reader;
+  /// The robot's landmark map read, for the landmarks of the recordings' Foxglove scene.
+  link::LandmarkMapReader landmark_map_reader;
 };
 
 /// The station's recordings, one at a time: started by the operator, or by every autonomous

@@ -30,6 +30,23 @@ struct CameraIntrinsics {
 /// read (the calibration channel then stays empty). The link knows no camera file format: the
 /// program that records gives it (apscr and the station: localization's parser).
 using CameraFileReader = std::function<std::optional<CameraIntrinsics>(const std::string& text)>;
+/// One ceiling landmark of the robot's map, as a recording's Foxglove scene draws it: its ID,
+/// family name ("ir3x3", "circle4x4"), centre in the plant's frame, heading, and the side of its
+/// plate (ir3x3: its 5 x 5 lattice, four pitches; circle4x4: the square).
+struct LandmarkPlate {
+  int id = 0;
+  std::string family;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double z_m = 0.0;
+  double yaw_rad = 0.0;
+  double side_m = 0.0;
+};
+/// Reads the robot's landmark map (its static configuration's text), or nullopt when it does
+/// not read (the scene then has no landmarks). The program that records gives it, as it gives
+/// the camera file's reader.
+using LandmarkMapReader =
+    std::function<std::optional<std::vector<LandmarkPlate>>(const std::string& text)>;
 
 struct RecorderOptions {
   /// The file to write. With splitting on, the files are numbered: "run.mcap" becomes
@@ -50,6 +67,9 @@ struct RecorderOptions {
   /// For /ceiling/calibration (foxglove::CameraCalibration): the robot's camera file read.
   /// Empty: no calibration channel messages.
   CameraFileReader camera_file_reader;
+  /// For /plant/scene's "landmarks" (each plate and its ID): the robot's landmark map read.
+  /// Empty: the scene has no landmarks.
+  LandmarkMapReader landmark_map_reader;
   /// Log time (ns since the Unix epoch). When empty: the wall clock read once at the start,
   /// then the monotonic clock's time since (a step of the wall clock does not move it).
   std::function<recording::TimeNs()> clock;
