@@ -576,7 +576,8 @@ void addRecordCommand(CLI::App& app, int& exit_code) {
       "record",
       "Records every topic of the link, as the bytes DDS carried, into an MCAP file (zstd chunks,\n"
       "indexed; opens in Foxglove and `apscr info`), with channels derived for Foxglove's panels\n"
-      "(/ceiling/image, /ceiling/annotations, /robot/pose, /tf, /robot/log, /plant/scene; open\n"
+      "(/ceiling/image and its calibration and annotations, /forward/image and its depth,\n"
+      "/robot/pose, /tf, /robot/log, /plant/scene with the landmarks, /plant/cut_plan; open\n"
       "the file with resources/foxglove/apscr_session.json). Sends nothing. A chunk is written at\n"
       "least every half second: a recorder killed at any moment loses less than a second.\n\n"
       "Examples:\n"

@@ -185,6 +185,8 @@ core::Status FoxgloveChannels::addTo(recording::McapWriter& writer, recording::T
       {&image_, "/ceiling/image", "foxglove::RawImage", FoxglovePart::Image},
       {&calibration_, "/ceiling/calibration", "foxglove::CameraCalibration", FoxglovePart::Image},
       {&annotations_, "/ceiling/annotations", "foxglove::ImageAnnotations", FoxglovePart::Image},
+      {&forward_image_, "/forward/image", "foxglove::RawImage", FoxglovePart::Image},
+      {&forward_depth_, "/forward/depth", "foxglove::RawImage", FoxglovePart::Image},
       {&pose_, "/robot/pose", "foxglove::PoseInFrame", FoxglovePart::Transforms},
       {&tf_, "/tf", "foxglove::FrameTransforms", FoxglovePart::Transforms},
       {&log_, "/robot/log", "foxglove::Log", FoxglovePart::Log},
@@ -255,6 +257,48 @@ core::Status FoxgloveChannels::write(recording::McapWriter& writer, Channel& cha
   core::Status s = writer.write(channel.id, channel.sequence++, log_time, log_time, bytes);
   if (s.ok()) ++written_;
   return s;
+}
+
+core::Status FoxgloveChannels::derivePreview(recording::McapWriter& writer,
+                                             std::span<const std::uint8_t> cdr,
+                                             recording::TimeNs log_time) {
+  auto msg = std::make_unique<apscr_msg_RgbdPreview>();  // 58 kB: never on the stack
+  if (!decodeCdrAs(topicDescriptor(Topic::RgbdPreview), cdr, *msg, scratch_) ||
+      !previewFromWire(*msg, core::SteadyTime{})) {
+    ++skipped_;
+    return {};
+  }
+  core::Status status;
+  const std::optional<std::uint64_t> utc = utcOf(msg->stamp_ns, log_time, true, writer, status);
+  if (!status.ok()) return status;
+  if (!utc) return {};  // (counted by utcOf)
+  const std::string frame = "forward_camera";
+  const std::string mono = "mono8";
+  const std::string depth16 = "16UC1";
+  const std::uint32_t pixels = static_cast<std::uint32_t>(msg->width) * msg->height;
+  foxglove_RawImage image{};
+  image.timestamp = timeOf(*utc);
+  image.frame_id = text(frame);
+  image.width = msg->width;
+  image.height = msg->height;
+  image.encoding = text(mono);
+  image.step = msg->width;
+  image.data = {pixels, pixels, msg->gray, false};
+  status = write(writer, forward_image_, log_time, encodeCdr(foxglove_RawImage_desc, &image));
+  if (!status.ok()) return status;
+  // Millimetres, little-endian, as REP 118's 16UC1 (Foxglove's depth images) has them.
+  std::vector<std::uint8_t> millimetres(2 * static_cast<std::size_t>(pixels));
+  for (std::uint32_t i = 0; i < pixels; ++i) {
+    const double mm = std::round(msg->depth[i] * static_cast<double>(msg->metres_per_unit) * 1e3);
+    const auto v = mm > 0.0 && mm <= 65535.0 ? static_cast<std::uint16_t>(mm) : std::uint16_t{0};
+    millimetres[2 * i] = static_cast<std::uint8_t>(v & 0xFFU);
+    millimetres[2 * i + 1] = static_cast<std::uint8_t>(v >> 8U);
+  }
+  image.encoding = text(depth16);
+  image.step = 2U * msg->width;
+  const auto bytes = static_cast<std::uint32_t>(millimetres.size());
+  image.data = {bytes, bytes, millimetres.data(), false};
+  return write(writer, forward_depth_, log_time, encodeCdr(foxglove_RawImage_desc, &image));
 }
 
 core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic,
@@ -396,6 +440,7 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       return write(writer, cut_plan_, log_time,
                    foxgloveCutPlan(*layout_, state->cut_x_m, log_time));
     }
+    case Topic::RgbdPreview: return derivePreview(writer, cdr, log_time);
     default: return {};
   }
 }

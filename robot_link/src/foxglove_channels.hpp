@@ -57,6 +57,11 @@ struct FoxgloveTime {
 ///   /ceiling/calibration  foxglove::CameraCalibration apscr_camera_frame, with the camera file
 ///                         of apscr_static_config (read by the recorder's CameraFileReader)
 ///                         scaled to the frame's size; "ceiling_camera", the image's timestamp
+///   /forward/image        foxglove::RawImage        apscr_rgbd_preview's grey levels (mono8,
+///                         "forward_camera")
+///   /forward/depth        foxglove::RawImage        apscr_rgbd_preview's depth in millimetres
+///                         (16UC1, ROS's REP 118; 0: no measurement, as is a depth beyond
+///                         65.535 m), "forward_camera", the grey image's timestamp
 ///   /ceiling/annotations  foxglove::ImageAnnotations apscr_landmark_fix (each landmark's
 ///                         marks, their outline and its ID; green when the fix used it, orange
 ///                         when not), in the image's pixels
@@ -120,6 +125,9 @@ class FoxgloveChannels {
   /// The static configuration's camera file through the recorder's reader (none when it does
   /// not read, or the reader throws).
   void readCamera(const std::string& text);
+  /// The forward camera's preview as its two images (derive's part for Topic::RgbdPreview).
+  core::Status derivePreview(recording::McapWriter& writer, std::span<const std::uint8_t> cdr,
+                             recording::TimeNs log_time);
   /// The static configuration's landmark map through the recorder's reader (none when it does
   /// not read, the reader throws, or a plate is not finite).
   [[nodiscard]] std::vector<LandmarkPlate> readLandmarks(const std::string& text);
@@ -133,6 +141,8 @@ class FoxgloveChannels {
                                      recording::McapWriter& writer, core::Status& status);
 
   Channel image_;
+  Channel forward_image_;
+  Channel forward_depth_;
   Channel calibration_;
   Channel annotations_;
   Channel pose_;

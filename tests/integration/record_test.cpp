@@ -93,7 +93,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const recording::FileSummary& s = reader->summary();
   EXPECT_TRUE(s.damage.empty()) << s.damage[0].what;
   EXPECT_TRUE(s.data_section_verified);
-  EXPECT_EQ(s.channels.size(), 17u + 8u);  // the link's and the eight derived for Foxglove
+  EXPECT_EQ(s.channels.size(), 17u + 10u);  // the link's and the ten derived for Foxglove
   EXPECT_EQ(s.statistics.message_count, result["messages"].get<std::uint64_t>() +
                                             result["derived_messages"].get<std::uint64_t>());
   EXPECT_FALSE(result.contains("not_derived")) << result.dump();
@@ -198,6 +198,13 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   EXPECT_LE(derived["/ceiling/calibration"]["checked"].get<std::uint64_t>(),
             counts["apscr_camera_frame"]);
   EXPECT_EQ(derived["/robot/pose"]["checked"].get<std::uint64_t>(), counts["apscr_pose"]);
+  // The forward camera's preview as its grey image and its depth, each checked pixel for pixel.
+  EXPECT_GT(counts["apscr_rgbd_preview"], 0u);
+  EXPECT_EQ(derived["/forward/image"]["checked"].get<std::uint64_t>(),
+            counts["apscr_rgbd_preview"]);
+  EXPECT_EQ(derived["/forward/depth"]["checked"].get<std::uint64_t>(),
+            counts["apscr_rgbd_preview"]);
+  EXPECT_GT(foxglove.value("forward_depths_with_values", 0), 0) << "the simulator's depth is drawn";
   EXPECT_EQ(derived["/tf"]["checked"].get<std::uint64_t>(), counts["apscr_pose"]);
   EXPECT_EQ(derived["/robot/log"]["checked"].get<std::uint64_t>(), counts["apscr_robot_event"]);
   EXPECT_EQ(derived["/plant/scene"]["checked"].get<std::uint64_t>(), 1u);  // the bay, once
@@ -260,7 +267,7 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
     const recording::FileSummary& s = reader->summary();
     EXPECT_FALSE(s.indexed);
     ASSERT_FALSE(s.damage.empty());
-    EXPECT_EQ(s.channels.size(), 17u + 8u);  // with the Foxglove channels
+    EXPECT_EQ(s.channels.size(), 17u + 10u);  // with the Foxglove channels
     ASSERT_GT(s.statistics.message_count, 0u) << "trial " << trial;
     const double lost_s = static_cast<double>(killed_ns - s.statistics.message_end_time) / 1e9;
     EXPECT_LT(lost_s, 1.0) << "trial " << trial;
@@ -356,7 +363,7 @@ TEST_F(RecordCli, SplittingByDurationWritesCompleteNumberedFiles) {
     ASSERT_TRUE(r.ok()) << f;
     EXPECT_TRUE(r->summary().indexed) << f;
     EXPECT_TRUE(r->summary().damage.empty()) << f;
-    EXPECT_EQ(r->summary().channels.size(), 17u + 8u) << f;  // every file has them
+    EXPECT_EQ(r->summary().channels.size(), 17u + 10u) << f;  // every file has them
     std::map<std::string, std::uint64_t> n;
     for (const auto& [id, c] : r->summary().channels) {
       const auto k = r->summary().statistics.channel_message_counts.find(id);

@@ -27,6 +27,8 @@ const DERIVED = {
   "/ceiling/image": { schema: "foxglove::RawImage", from: "apscr_camera_frame" },
   "/ceiling/calibration": { schema: "foxglove::CameraCalibration", from: "apscr_camera_frame" },
   "/ceiling/annotations": { schema: "foxglove::ImageAnnotations", from: "apscr_landmark_fix" },
+  "/forward/image": { schema: "foxglove::RawImage", from: "apscr_rgbd_preview" },
+  "/forward/depth": { schema: "foxglove::RawImage", from: "apscr_rgbd_preview" },
   "/robot/pose": { schema: "foxglove::PoseInFrame", from: "apscr_pose" },
   "/tf": { schema: "foxglove::FrameTransforms", from: "apscr_pose" },
   "/robot/log": { schema: "foxglove::Log", from: "apscr_robot_event" },
@@ -353,6 +355,30 @@ async function main() {
       const n = link.width * link.height;
       const same = decoded.data.length === n && decoded.data.every((v, i) => v === link.pixels[i]);
       expect(same, "pixels differ from apscr_camera_frame's");
+    } else if (topic === "/forward/image" || topic === "/forward/depth") {
+      // The forward camera's preview: its grey levels, and its depth in millimetres (REP 118's
+      // 16UC1, little-endian; 0 where there is no measurement or it is beyond 65.535 m).
+      const depth = topic === "/forward/depth";
+      const n = link.width * link.height;
+      expect(utcNs(decoded.timestamp) === at, `timestamp ${utcNs(decoded.timestamp)} != ${at}`);
+      expect(decoded.frame_id === "forward_camera" && decoded.encoding === (depth ? "16UC1" : "mono8"),
+             "frame or encoding");
+      expect(decoded.width === link.width && decoded.height === link.height &&
+             decoded.step === (depth ? 2 : 1) * link.width && decoded.data.length === decoded.step * link.height,
+             "size");
+      let same = true;
+      for (let i = 0; same && i < n; i += 1) {
+        if (depth) {
+          const mm = Math.round(link.depth[i] * Math.fround(link.metres_per_unit) * 1000);
+          const want = mm > 0 && mm <= 65535 ? mm : 0;
+          same = decoded.data[2 * i] + 256 * decoded.data[2 * i + 1] === want;
+        } else {
+          same = decoded.data[i] === link.gray[i];
+        }
+      }
+      expect(same, `${depth ? "depth" : "grey levels"} differ from apscr_rgbd_preview's`);
+      if (depth) result.forward_depths_with_values = (result.forward_depths_with_values ?? 0) +
+        (decoded.data.some((v) => v !== 0) ? 1 : 0);
     } else if (topic === "/ceiling/calibration") {
       // The camera file's model at the frame's size: on each axis s = the camera's size over
       // the frame's, pixel centres staying centres (c' = (c + 0.5) / s - 0.5), the distortion
@@ -508,6 +534,10 @@ async function main() {
   if (result.calibration_carried_over) calibrationsOwed = result.channels["/ceiling/image"].messages;
   if ((result.calibrations ?? 0) !== calibrationsOwed) {
     result.errors.push(`${result.calibrations ?? 0} calibrations for ${calibrationsOwed} images after the camera file`);
+  }
+  // Each preview gives both images.
+  if (result.channels["/forward/image"].messages !== result.channels["/forward/depth"].messages) {
+    result.errors.push(`${result.channels["/forward/image"].messages} forward images, ${result.channels["/forward/depth"].messages} depths`);
   }
   const freshDerived = ["/ceiling/image", "/robot/pose"].some((t) => result.channels[t].messages > 0);
   if (offset === null && freshDerived) result.errors.push("no robot_clock metadata");

@@ -81,8 +81,8 @@ struct RecorderOptions {
 /// What a recorder has written so far.
 struct RecorderStats {
   std::uint64_t messages = 0;  ///< the link's, as DDS carried them
-  /// Of the Foxglove channels derived from them (/ceiling/image, /ceiling/annotations,
-  /// /robot/pose, /tf, /robot/log, /plant/scene: robot_link/README.md, "Foxglove"), and link
+  /// Of the Foxglove channels derived from them (/ceiling/image, /forward/image, /robot/pose,
+  /// /plant/scene, ...: robot_link/README.md, "Foxglove"), and link
   /// messages that derived nothing they should have (undecodable, or an invalid time).
   std::uint64_t derived = 0;
   std::uint64_t not_derived = 0;
