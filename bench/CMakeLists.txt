@@ -51,7 +51,7 @@ else()
   message(STATUS "Open3D 0.16 not found: rgbd_odometry_bench runs without its peer")
 endif()
 if(APSCR_BUILD_TESTS)
-  add_test(NAME rgbd_odometry_bench_runs COMMAND rgbd_odometry_bench)
+  add_test(NAME rgbd_odometry_bench_runs COMMAND rgbd_odometry_bench --quick)
   set_tests_properties(rgbd_odometry_bench_runs PROPERTIES LABELS bench TIMEOUT 300
     PASS_REGULAR_EXPRESSION "\"bench\":\"rgbd_odometry_summary\"")
 endif()

@@ -6,7 +6,9 @@
 // the targets name: RPE translation at most 0.75x and rotation at most 0.95x the best OpenCV
 // method's, time at most 0.5x RgbdOdometry's ("ok").
 //
-// Usage: rgbd_odometry_bench [--tum DIR] [--camera FILE] [--repeat N]
+// Usage: rgbd_odometry_bench [--tum DIR] [--camera FILE] [--repeat N] [--quick]
+//   --quick: our default method against OpenCV's three only (no Open3D, none of our other
+//            methods): the run CI makes, a quarter of the full run's time.
 #include "apscr/core/resources.hpp"
 #include "apscr/localization/rgbd_odometry.hpp"
 #include "apscr/localization/trajectory.hpp"
@@ -186,6 +188,7 @@ int main(int argc, char** argv) {
   std::string tum = APSCR_TUM_EXCERPT_DIR;
   std::string camera_path = core::findResource("cameras/tum_freiburg1.yml").string();
   int repeat = 1;
+  bool quick = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--tum") && i + 1 < argc)
       tum = argv[++i];
@@ -193,8 +196,12 @@ int main(int argc, char** argv) {
       camera_path = argv[++i];
     else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
       repeat = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--quick"))
+      quick = true;
     else {
-      std::fprintf(stderr, "usage: rgbd_odometry_bench [--tum DIR] [--camera FILE] [--repeat N]\n");
+      std::fprintf(
+          stderr,
+          "usage: rgbd_odometry_bench [--tum DIR] [--camera FILE] [--repeat N] [--quick]\n");
       return 2;
     }
   }
@@ -221,17 +228,22 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeat; ++r) {
     using M = localization::OdometryMethod;
     using F = localization::FeatureKind;
-    std::vector<Outcome> round_ours{runOurs(frames, camera, M::FeaturesIcp, F::Orb, 50),
-                                    runOurs(frames, camera, M::Features, F::Orb, 50),
-                                    runOurs(frames, camera, M::FeaturesIcp, F::Sift, 50),
-                                    runOurs(frames, camera, M::FeaturesIcp, F::Orb, 0),
-                                    runOurs(frames, camera, M::Icp, F::Orb, 0)};
+    // The default first: the summary compares it.
+    std::vector<Outcome> round_ours{runOurs(frames, camera, M::FeaturesIcp, F::Orb, 50)};
+    if (!quick) {
+      round_ours.push_back(runOurs(frames, camera, M::Features, F::Orb, 50));
+      round_ours.push_back(runOurs(frames, camera, M::FeaturesIcp, F::Sift, 50));
+      round_ours.push_back(runOurs(frames, camera, M::FeaturesIcp, F::Orb, 0));
+      round_ours.push_back(runOurs(frames, camera, M::Icp, F::Orb, 0));
+    }
     std::vector<Outcome> round_theirs{runOpenCv(frames, camera, CvKind::Rgbd),
                                       runOpenCv(frames, camera, CvKind::Icp),
                                       runOpenCv(frames, camera, CvKind::RgbdIcp)};
 #if APSCR_HAVE_OPEN3D
-    round_theirs.push_back(runOpen3d(frames, camera, bench::Open3dTerm::Color));
-    round_theirs.push_back(runOpen3d(frames, camera, bench::Open3dTerm::Hybrid));
+    if (!quick) {
+      round_theirs.push_back(runOpen3d(frames, camera, bench::Open3dTerm::Color));
+      round_theirs.push_back(runOpen3d(frames, camera, bench::Open3dTerm::Hybrid));
+    }
 #endif
     for (std::size_t i = 0; i < round_ours.size(); ++i) {
       if (r == 0)

@@ -1,5 +1,8 @@
-# apscr_target(<target>): the one place that applies the project's language level,
-# warnings and sanitizers to a target of ours (never to imported or generated code).
+# apscr_target(<target> [SANITIZERS_LINK_ONLY]): the one place that applies the project's
+# language level, warnings and sanitizers to a target of ours (never to imported or generated
+# code). SANITIZERS_LINK_ONLY: the target's own sources are compiled without the sanitizers
+# and linked with their runtime, so that everything it calls stays instrumented (the command
+# line's front end: its options and printing, in the asan build).
 include_guard(GLOBAL)
 
 option(APSCR_WERROR "Treat warnings as errors" OFF)
@@ -7,6 +10,7 @@ option(APSCR_FUZZ "Instrument our targets for libFuzzer (clang) and build tests/
 set(APSCR_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
 
 function(apscr_target target)
+  cmake_parse_arguments(ARG "SANITIZERS_LINK_ONLY" "" "" ${ARGN})
   target_compile_features(${target} PUBLIC cxx_std_20)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE
@@ -17,7 +21,10 @@ function(apscr_target target)
   endif()
   if(APSCR_SANITIZE)
     string(REPLACE ";" "," _san "${APSCR_SANITIZE}")
-    target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    if(NOT ARG_SANITIZERS_LINK_ONLY)
+      target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer
+                             -fno-sanitize-recover=all)
+    endif()
     target_link_options(${target} PUBLIC -fsanitize=${_san})
   endif()
 endfunction()

@@ -43,7 +43,7 @@ target_link_libraries(apscr_robot_link PUBLIC apscr::core apscr::recording PRIVA
 # The generated idl_text.cpp declares what src/foxglove_channels.hpp does.
 target_include_directories(apscr_robot_link PRIVATE src)
 
-if(APSCR_BUILD_TESTS AND NOT APSCR_FUZZ)
+if(APSCR_BUILD_TESTS AND APSCR_UNIT_TESTS AND NOT APSCR_FUZZ)
   # The wire checks need the wire types, which only this folder sees.
   find_package(GTest REQUIRED)
   include(GoogleTest)

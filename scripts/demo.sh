@@ -8,9 +8,11 @@ cd "$(dirname "$0")/.."
 # so a clone in another folder (CI's) hits what a build here compiled.
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 scripts/bootstrap.sh
-cmake --preset default
-cmake --build --preset default -j "$(nproc)"
-bin=build/default/bin
+# The ci preset's build, shared with scripts/test.sh: whichever runs first builds what the other
+# needs, and the demo builds only its two programs.
+cmake --preset ci
+cmake --build --preset ci -j "$(nproc)" --target apscr-onboard apscr-station
+bin=build/ci/bin
 
 # The ceiling camera through Aravis's in-process fake camera (no network), serving the
 # simulator's frames: the demo runs the real camera library's stream and buffers.

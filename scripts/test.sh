@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test of APSCR on Debian 12:
 #   1. installs the Debian packages (scripts/bootstrap.sh; asks for sudo when not root),
-#   2. builds the full project with warnings as errors and runs all tests (GUI tests under
-#      Xvfb when there is no display),
+#   2. builds the full project with warnings as errors and runs its integration, GUI (under
+#      Xvfb when there is no display), bench and rule tests,
 #   3. builds the Debian packages and runs the programs from them, unpacked in a scratch root,
-#   4. builds the onboard libraries with address and undefined-behaviour sanitizers and runs
-#      their unit and integration tests,
+#   4. builds the Qt-free code with address and undefined-behaviour sanitizers and runs its
+#      unit and integration tests (the unit tests run here only: once, not twice),
 #   5. builds the libFuzzer targets (clang) and runs each for a bounded time.
-# Usage: scripts/test.sh [--quick]   (--quick: skip the sanitizer and fuzz builds)
+# Usage: scripts/test.sh [--quick]   (--quick: skip the sanitizer and fuzz builds; the unit
+#                                     tests then run in step 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # ccache: paths under this folder hash as relative ones and the working directory is not hashed,
@@ -17,19 +18,37 @@ start=$(date +%s)
 scripts/bootstrap.sh
 
 jobs=$(nproc)
+quick=0
+[ "${1:-}" = "--quick" ] && quick=1
 echo "== build (preset ci: onboard + station, -Werror)"
-cmake --preset ci
+# The unit tests are built here only when the sanitizer phase does not run them.
+if [ "$quick" = 1 ]; then unit=ON; else unit=OFF; fi
+cmake --preset ci -DAPSCR_UNIT_TESTS=$unit
 cmake --build --preset ci -j "$jobs"
+if [ "$quick" = 0 ]; then
+  # The sanitizer build runs beside the ci tests and the packages, at the lowest priority, on
+  # the CPU they leave idle: much of their time is real time waited for (a third of the two
+  # cores idle, measured), and two niced compilers slow a CPU-bound test by about 2 % (18.46 s
+  # against 18.06 s alone). Its own process group, stopped if this script ends first.
+  echo "== build (preset asan), in the background at nice 19 while the ci tests run"
+  setsid nice -n 19 bash -c 'cmake --preset asan && cmake --build --preset asan -j "$1"' _ "$jobs" \
+    > build/asan-build.log 2>&1 &
+  asan_build=$!
+  trap 'kill -- -"$asan_build" 2>/dev/null || true' EXIT
+fi
 echo "== tests (preset ci)"
 ctest --preset ci -j "$jobs" --timeout 180
 echo "== packages (scripts/package.sh), unpacked in a scratch root and run from there"
 scripts/package.sh --output build/packages
 tests/packaging/package_test.sh build/packages
 
-if [ "${1:-}" != "--quick" ]; then
-  echo "== build (preset asan: onboard libraries, address + undefined sanitizers)"
-  cmake --preset asan
-  cmake --build --preset asan -j "$jobs"
+if [ "$quick" = 0 ]; then
+  echo "== build (preset asan: the Qt-free code, address + undefined sanitizers): its output"
+  built=0
+  wait "$asan_build" || built=$?
+  trap - EXIT
+  cat build/asan-build.log
+  [ "$built" = 0 ] || { echo "the asan build failed ($built)"; exit 1; }
   echo "== tests (preset asan: unit and integration)"
   # Left out here, each run in the ci preset:
   # - the robot at real time on its I/O board with a Kinect's frames registered and tracked (a

@@ -14,10 +14,15 @@ apscr_target(apscr_test_support)
 target_include_directories(apscr_test_support PUBLIC common)
 target_link_libraries(apscr_test_support PUBLIC apscr::robot_link GTest::gtest)
 
-# apscr_test(<name> LABEL <label> SOURCES ... LIBS ...): a GoogleTest program, each case its
-# own ctest test, with the label given.
+# apscr_test(<name> LABEL <label> [EVERY_BUILD] SOURCES ... LIBS ...): a GoogleTest program,
+# each case its own ctest test, with the label given. A unit test is left out when
+# APSCR_UNIT_TESTS is off (the sanitizer build runs it), unless EVERY_BUILD: a test the
+# sanitizer phase leaves out in part.
 function(apscr_test name)
-  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "EVERY_BUILD" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(ARG_LABEL STREQUAL "unit" AND NOT APSCR_UNIT_TESTS AND NOT ARG_EVERY_BUILD)
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   apscr_target(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} apscr_test_support GTest::gtest GTest::gtest_main)
@@ -33,7 +38,9 @@ apscr_test(recording_test LABEL unit TIMEOUT 120 SOURCES recording/mcap_test.cpp
            recording/retention_test.cpp LIBS apscr::recording)
 apscr_test(behaviors_test LABEL unit SOURCES behaviors/cutting_tables_test.cpp
            behaviors/supervisor_test.cpp behaviors/positioning_test.cpp LIBS apscr::behaviors)
-target_compile_definitions(behaviors_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET behaviors_test)  # (each unit program's own settings: only when it is built)
+  target_compile_definitions(behaviors_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 apscr_test(sim_test LABEL unit TIMEOUT 300 SOURCES sim/plant_test.cpp sim/procedure_test.cpp
            sim/safety_test.cpp
            LIBS apscr::sim)
@@ -42,7 +49,9 @@ apscr_test(localization_pipeline_test LABEL unit TIMEOUT 180 SOURCES onboard/loc
            onboard/wheel_odometry_test.cpp onboard/robot_status_test.cpp
            LIBS apscr::onboard apscr::sim)
 apscr_test(estop_write_test LABEL unit SOURCES link/estop_write_test.cpp LIBS apscr::core)
-target_include_directories(estop_write_test PRIVATE ${PROJECT_SOURCE_DIR}/robot_link/src)
+if(TARGET estop_write_test)
+  target_include_directories(estop_write_test PRIVATE ${PROJECT_SOURCE_DIR}/robot_link/src)
+endif()
 apscr_test(frame_fix_join_test LABEL unit SOURCES link/frame_fix_join_test.cpp LIBS apscr::robot_link)
 apscr_test(onboard_log_test LABEL unit SOURCES onboard/log_test.cpp onboard/cpu_budget_test.cpp
            LIBS apscr::onboard)
@@ -71,7 +80,8 @@ add_test(NAME aravis_fake_camera_opens_no_network_socket
 set_tests_properties(aravis_fake_camera_opens_no_network_socket PROPERTIES LABELS integration TIMEOUT 120)
 apscr_test(localization_run_test LABEL integration TIMEOUT 300 SOURCES onboard/localization_run_test.cpp
            LIBS apscr::onboard apscr::sim)
-apscr_test(exhaustive_test LABEL unit TIMEOUT 900 SOURCES sim/exhaustive_test.cpp LIBS apscr::sim)
+# (Its depth-3 search is left out of the sanitizer phase: scripts/test.sh.)
+apscr_test(exhaustive_test LABEL unit EVERY_BUILD TIMEOUT 900 SOURCES sim/exhaustive_test.cpp LIBS apscr::sim)
 apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.cpp LIBS apscr::localization)
 apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/procedure_view_test.cpp
            widgets/localization_view_test.cpp widgets/teleop_view_test.cpp widgets/auto_record_test.cpp
@@ -164,7 +174,8 @@ add_test(NAME dependency_rules
 add_test(NAME dependency_rules_reject_forbidden_includes
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/rules/fixture_bad -DSUFFIX=.fixture
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_dependency_rules.cmake)
-set_tests_properties(dependency_rules dependency_rules_reject_forbidden_includes PROPERTIES LABELS unit)
+# Label `rules`: checks of the tree, not of a build, so the sanitizer phase does not run them again.
+set_tests_properties(dependency_rules dependency_rules_reject_forbidden_includes PROPERTIES LABELS rules)
 set_tests_properties(dependency_rules_reject_forbidden_includes PROPERTIES
   PASS_REGULAR_EXPRESSION "bad_behavior.hpp.fixture: Qt or VTK below widgets/.*bad_core.cpp.fixture: DDS outside robot_link/src.*bad_core.cpp.fixture: OpenCV in core/, behaviors/ or hardware/.*bad_hardware.hpp.fixture: libmodbus outside hardware/src.*bad_hardware.hpp.fixture: the simulator included by the robot's side.*bad_onboard.cpp.fixture: the simulator included by the robot's side")
 
@@ -189,7 +200,7 @@ set_tests_properties(discarded_status_rule_rejects_unexplained_discards PROPERTI
   FAIL_REGULAR_EXPRESSION "fixture:(1|2|3|6|7|8|12|14|15):")
 set_tests_properties(function_length_rule function_length_rule_rejects_a_long_function
                      discarded_status_rule discarded_status_rule_rejects_unexplained_discards
-                     PROPERTIES LABELS unit)
+                     PROPERTIES LABELS rules)
 
 if(APSCR_BUILD_STATION)
   # GUI tests need an X display: run them under xvfb-run when there is none.
@@ -271,7 +282,7 @@ set_tests_properties(install_layout PROPERTIES LABELS packaging TIMEOUT 120)
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
-  set_tests_properties(clang_format PROPERTIES LABELS unit)
+  set_tests_properties(clang_format PROPERTIES LABELS rules)
 endif()
 
 apscr_test(ir_localization_test LABEL unit SOURCES localization/ir_localization_test.cpp
@@ -284,8 +295,10 @@ find_package(nlohmann_json 3 REQUIRED)
 apscr_test(calibration_test LABEL unit TIMEOUT 120 SOURCES localization/calibration_test.cpp
            localization/mount_alignment_test.cpp
            LIBS apscr::localization apscr::sim ${OpenCV_LIBS})
-target_compile_definitions(calibration_test PRIVATE
-                           APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}")
+if(TARGET calibration_test)
+  target_compile_definitions(calibration_test PRIVATE
+                             APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}")
+endif()
 apscr_test(calibrate_cli_test LABEL integration SOURCES localization/calibrate_cli_test.cpp
            LIBS apscr::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_compile_definitions(calibrate_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
@@ -305,10 +318,12 @@ apscr_test(odometry_test LABEL unit TIMEOUT 180 SOURCES localization/trajectory_
            LIBS apscr::localization)
 # The private headers of the odometry's kernels, and OpenCV's matcher to check ours against.
 find_package(OpenCV 4 REQUIRED COMPONENTS core features2d)
-target_include_directories(odometry_test PRIVATE ${PROJECT_SOURCE_DIR}/localization/src)
-target_include_directories(odometry_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(odometry_test PRIVATE ${OpenCV_LIBS})
-target_compile_definitions(odometry_test PRIVATE
-                           APSCR_TUM_EXCERPT_DIR="${PROJECT_SOURCE_DIR}/tests/data/tum_rgbd_fr1_rpy_excerpt")
+if(TARGET odometry_test)
+  target_include_directories(odometry_test PRIVATE ${PROJECT_SOURCE_DIR}/localization/src)
+  target_include_directories(odometry_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(odometry_test PRIVATE ${OpenCV_LIBS})
+  target_compile_definitions(odometry_test PRIVATE
+                             APSCR_TUM_EXCERPT_DIR="${PROJECT_SOURCE_DIR}/tests/data/tum_rgbd_fr1_rpy_excerpt")
+endif()
 apscr_test(circle_localization_test LABEL unit SOURCES localization/circle_localization_test.cpp
            LIBS apscr::localization apscr::sim)

@@ -216,7 +216,7 @@ core::Expected<std::unique_ptr<SessionPlayer>> SessionPlayer::open(const LinkCon
   for (const auto& [id, c] : sum.channels) {
     const auto topic =
         std::find_if(std::begin(detail::kAllTopics), std::end(detail::kAllTopics),
-                     [&](detail::Topic t) { return c.topic == detail::topicName(t); });
+                     [&name = c.topic](detail::Topic t) { return name == detail::topicName(t); });
     if (topic == std::end(detail::kAllTopics)) continue;  // not one of the link's topics
     const bool wanted =
         options.topics.empty() ||

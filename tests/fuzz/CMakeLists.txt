@@ -1,10 +1,21 @@
 # libFuzzer targets (preset `fuzz`: clang, address + undefined sanitizers). Each ctest test
 # runs one fuzzer for a bounded time from its seed corpus.
 set(APSCR_FUZZ_SECONDS 15 CACHE STRING "How long each fuzz test runs")
+# Only the localization sources the fuzzed parsers and detector are made of (#25: the fuzz
+# build compiles what its tests use, not the odometry, filter and calibration around them).
+find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d features2d imgcodecs imgproc)
+find_package(yaml-cpp REQUIRED)
+set(_loc ${PROJECT_SOURCE_DIR}/localization/src)
+add_library(apscr_fuzz_localization STATIC ${_loc}/camera_model.cpp ${_loc}/landmark_map.cpp
+            ${_loc}/landmark_ids.cpp ${_loc}/ir_detector.cpp ${_loc}/pose_solver.cpp)
+apscr_target(apscr_fuzz_localization)
+target_include_directories(apscr_fuzz_localization PUBLIC ${PROJECT_SOURCE_DIR}/localization/include)
+target_include_directories(apscr_fuzz_localization SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(apscr_fuzz_localization PUBLIC apscr::core PRIVATE ${OpenCV_LIBS} yaml-cpp)
 foreach(name fuzz_map fuzz_camera fuzz_ir_detector)
   add_executable(${name} ${name}.cpp)
   apscr_target(${name})
-  target_link_libraries(${name} PRIVATE apscr::localization)
+  target_link_libraries(${name} PRIVATE apscr_fuzz_localization)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
 add_executable(fuzz_mcap fuzz_mcap.cpp)
