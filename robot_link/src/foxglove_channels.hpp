@@ -39,9 +39,10 @@ struct FoxgloveTime {
 [[nodiscard]] std::vector<std::uint8_t> foxgloveLog(const core::RobotEvent& event,
                                                     std::uint64_t utc_ns);
 
-/// The plant's layout, the robot (its body and boom, locked to its frame) and, when the map
-/// was read, the ceiling's landmarks (entity "landmarks": each plate a thin square at its
-/// place and heading, its ID below it) as foxglove::SceneUpdate's CDR (foxglove_scene.cpp).
+/// The plant's layout, the robot (its body and boom, locked to its frame) and the ceiling's
+/// landmarks (entity "landmarks": each plate a thin square at its place and heading, its ID
+/// below it; empty when the map was not read) as foxglove::SceneUpdate's CDR
+/// (foxglove_scene.cpp).
 [[nodiscard]] std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant,
                                                       const std::vector<LandmarkPlate>& landmarks,
                                                       std::uint64_t utc_ns);
@@ -132,9 +133,9 @@ class FoxgloveChannels {
   /// not read, the reader throws, or a plate is not finite).
   [[nodiscard]] std::vector<LandmarkPlate> readLandmarks(const std::string& text);
   /// The robot's stamp on UTC (nanoseconds). The offset is fixed by the first sample of a
-  /// topic that only carries fresh samples (`fresh`: pose, fix, frame; not the configuration
-  /// or the events, which a late recorder is handed from the robot's start); before it is
-  /// known, a message's log time stands in. nullopt (derive nothing; counted in skipped())
+  /// topic that only carries fresh samples (`fresh`: pose, fix, frame, preview; not the
+  /// configuration or the events, which a late recorder is handed from the robot's start); before
+  /// it is known, a message's log time stands in. nullopt (derive nothing; counted in skipped())
   /// when the sums overflow or the time is before 1970, from 2106 on, or more than a minute
   /// after its log time.
   std::optional<std::uint64_t> utcOf(std::int64_t robot_ns, recording::TimeNs log_time, bool fresh,

@@ -139,9 +139,10 @@ std::vector<std::uint8_t> foxgloveScene(const core::PlantLayout& plant,
   landmark_entity.id = text(landmarks_id);
   view(landmark_entity.cubes, marks.plates.data(), static_cast<std::uint32_t>(marks.plates.size()));
   view(landmark_entity.texts, marks.ids.data(), static_cast<std::uint32_t>(marks.ids.size()));
-  // (All live forever: their lifetime stays zero. No map read: no landmarks entity.)
+  // (All live forever: their lifetime stays zero. No map read: the landmarks entity is empty,
+  // so that a configuration without a map clears the one shown before.)
   foxglove_SceneUpdate update{};
-  view(update.entities, entities.data(), landmarks.empty() ? 2U : 3U);
+  view(update.entities, entities.data(), static_cast<std::uint32_t>(entities.size()));
   return encodeCdr(foxglove_SceneUpdate_desc, &update);
 }
 

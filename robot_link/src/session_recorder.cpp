@@ -14,6 +14,7 @@
 #include <atomic>
 #include <filesystem>
 #include <mutex>
+#include <new>
 #include <thread>
 
 namespace apscr::link {
@@ -62,7 +63,8 @@ struct SessionRecorder::Impl {
   mutable std::mutex mutex;  // guards writer, stats and file_index against stats()/stop()
   std::unique_ptr<recording::McapWriter> writer;
   RecorderStats stats;
-  std::uint64_t closed_bytes = 0;  // in finished files
+  std::uint64_t closed_bytes = 0;          // in finished files
+  std::uint64_t derive_out_of_memory = 0;  // link messages whose derived ones did not fit
   int file_index = 0;
   recording::TimeNs file_started = 0;
   bool robot_named = false;           // this file has the "robot" metadata record
@@ -205,8 +207,13 @@ struct SessionRecorder::Impl {
           }
           if (failed.ok() && !robot_named && r.topic == detail::Topic::RobotHeartbeat)
             failed = nameRobot(buf);
-          if (failed.ok() && options.foxglove_channels)
-            failed = foxglove.derive(*writer, r.topic, buf, now);
+          if (failed.ok() && options.foxglove_channels) {
+            try {  // (memory running out while deriving costs those messages, not the recording)
+              failed = foxglove.derive(*writer, r.topic, buf, now);
+            } catch (const std::bad_alloc&) {
+              ++derive_out_of_memory;
+            }
+          }
         }
         ddsi_serdata_unref(samples[i]);
       }
@@ -315,7 +322,7 @@ RecorderStats SessionRecorder::stats() const {
   std::lock_guard lock(impl_->mutex);
   RecorderStats s = impl_->stats;
   s.derived = impl_->foxglove.written();
-  s.not_derived = impl_->foxglove.skipped();
+  s.not_derived = impl_->foxglove.skipped() + impl_->derive_out_of_memory;
   s.bytes = impl_->closed_bytes + (impl_->writer ? impl_->writer->bytesWritten() : 0);
   return s;
 }

@@ -449,10 +449,11 @@ async function main() {
     } else if (topic === "/plant/scene") {
       const [bay, robot, landmarks] = decoded.entities;
       const plates = landmarksOf(link.landmark_map_yaml);
-      expect(decoded.entities.length === (plates.length > 0 ? 3 : 2) && bay.frame_id === "plant" &&
+      expect(decoded.entities.length === 3 && bay.frame_id === "plant" &&
              robot.frame_id === "robot" && robot.frame_locked && !bay.frame_locked,
              `${decoded.entities.length} entities for a map of ${plates.length} landmarks`);
-      // Each landmark of the map: its plate at its place, height and heading, its ID below it.
+      // Each landmark of the map: its plate at its place, height and heading, its ID below it
+      // (none when the map does not read: the entity is there, empty, and clears the last).
       if (landmarks) {
         expect(landmarks.id === "landmarks" && landmarks.frame_id === "plant" && !landmarks.frame_locked &&
                landmarks.cubes.length === plates.length && landmarks.texts.length === plates.length,
@@ -468,7 +469,7 @@ async function main() {
           expect(landmarks.texts[i].text === `ID ${p.id}` &&
                  near(landmarks.texts[i].pose.position.x, p.x), `label ${landmarks.texts[i].text}`);
         });
-        result.landmarks_drawn = plates.length;
+        result.landmarks_drawn = landmarks.cubes.length;
       }
       // The configuration is handed to a late recorder from the robot's start: before the
       // offset is known its arrival stands in.
