@@ -29,8 +29,9 @@ add_executable(apscr cli/main.cpp cli/align_command.cpp cli/calibrate_command.cp
                cli/record_commands.cpp
                cli/map_command.cpp)
 # In the asan build its own sources (options, printing, each command's glue: app/cli/) are
-# compiled plain, and the libraries it calls are instrumented: its 12 files took 215 s of CPU
-# under the sanitizers, a sixth of that build (#25: the sanitizer build's time).
+# compiled plain and the libraries it calls instrumented (see apscr_target): its 12 files took
+# 215 s of CPU under the sanitizers, a sixth of that build (#25: the sanitizer build's time).
+# The onboard program, the simulators and every test program stay instrumented throughout.
 apscr_target(apscr SANITIZERS_LINK_ONLY)
 target_include_directories(apscr PRIVATE cli common)
 target_include_directories(apscr SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,13 +1,15 @@
 # apscr_target(<target> [SANITIZERS_LINK_ONLY]): the one place that applies the project's
 # language level, warnings and sanitizers to a target of ours (never to imported or generated
 # code). SANITIZERS_LINK_ONLY: the target's own sources are compiled without the sanitizers
-# and linked with their runtime, so that everything it calls stays instrumented (the command
-# line's front end: its options and printing, in the asan build).
+# and linked with their runtime; the libraries it calls stay instrumented, but inline and
+# template code its sources share with them may be linked from its plain copy (the linker
+# keeps the first). For the command line in the asan build only.
 include_guard(GLOBAL)
 
 option(APSCR_WERROR "Treat warnings as errors" OFF)
 option(APSCR_FUZZ "Instrument our targets for libFuzzer (clang) and build tests/fuzz" OFF)
 set(APSCR_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
+set(APSCR_NO_SANITIZE "" CACHE STRING "Checks of those sanitizers left out, e.g. 'alignment;null'")
 
 function(apscr_target target)
   cmake_parse_arguments(ARG "SANITIZERS_LINK_ONLY" "" "" ${ARGN})
@@ -24,6 +26,10 @@ function(apscr_target target)
     if(NOT ARG_SANITIZERS_LINK_ONLY)
       target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer
                              -fno-sanitize-recover=all)
+      if(APSCR_NO_SANITIZE)
+        string(REPLACE ";" "," _no "${APSCR_NO_SANITIZE}")
+        target_compile_options(${target} PRIVATE -fno-sanitize=${_no})
+      endif()
     endif()
     target_link_options(${target} PUBLIC -fsanitize=${_san})
   endif()

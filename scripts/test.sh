@@ -25,8 +25,12 @@ echo "== build (preset ci: onboard + station, -Werror)"
 if [ "$quick" = 1 ]; then unit=ON; else unit=OFF; fi
 cmake --preset ci -DAPSCR_UNIT_TESTS=$unit
 cmake --build --preset ci -j "$jobs"
+# The station's window tests first, on a machine left to them: they wait on its refreshes (a
+# review test's fixed wait once missed one beside the background build below).
+echo "== tests (preset ci): the station's window"
+ctest --preset ci -L gui -j "$jobs" --timeout 180
 if [ "$quick" = 0 ]; then
-  # The sanitizer build runs beside the ci tests and the packages, at the lowest priority, on
+  # The sanitizer build runs beside the other ci tests and the packages, at the lowest priority, on
   # the CPU they leave idle: much of their time is real time waited for (a third of the two
   # cores idle, measured), and two niced compilers slow a CPU-bound test by about 2 % (18.46 s
   # against 18.06 s alone). Its own process group, stopped if this script ends first.
@@ -36,8 +40,8 @@ if [ "$quick" = 0 ]; then
   asan_build=$!
   trap 'kill -- -"$asan_build" 2>/dev/null || true' EXIT
 fi
-echo "== tests (preset ci)"
-ctest --preset ci -j "$jobs" --timeout 180
+echo "== tests (preset ci): the rest"
+ctest --preset ci -LE gui -j "$jobs" --timeout 180
 echo "== packages (scripts/package.sh), unpacked in a scratch root and run from there"
 scripts/package.sh --output build/packages
 tests/packaging/package_test.sh build/packages

@@ -14,7 +14,8 @@ add_dependencies(station_bench apscr-onboard apscr-io-sim)
 if(APSCR_BUILD_TESTS)
   add_test(NAME station_bench_runs COMMAND ${PROJECT_SOURCE_DIR}/tests/gui/with_display.sh
            $<TARGET_FILE:station_bench> --quick --board-presses 10)
-  set_tests_properties(station_bench_runs PROPERTIES LABELS bench TIMEOUT 240
+  # (Also `gui`: run with the window tests, before scripts/test.sh starts the sanitizer build.)
+  set_tests_properties(station_bench_runs PROPERTIES LABELS "bench;gui" TIMEOUT 240
     PASS_REGULAR_EXPRESSION "\"bench\":\"station_summary\""
     FAIL_REGULAR_EXPRESSION "emergency stops were lost;raised no alarm")
 endif()

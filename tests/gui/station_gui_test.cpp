@@ -62,6 +62,7 @@
 #include <QWindow>
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -1077,9 +1078,9 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
 
   // At the start of the recording: the robot idle, no fault; every command disabled, the
   // emergency stop still enabled (it goes to the live link).
-  QTest::qWait(200);
-  EXPECT_TRUE(ui<QLabel>(window, "safety")->text().startsWith("Safe"))
-      << ui<QLabel>(window, "safety")->text().toStdString();
+  // (Each view of the review is waited for, not a fixed time: a loaded machine is slower.)
+  const auto safe = [&] { return ui<QLabel>(window, "safety")->text().startsWith("Safe"); };
+  EXPECT_TRUE(test::waitFor(safe, 5000)) << ui<QLabel>(window, "safety")->text().toStdString();
   EXPECT_FALSE(ui<QPushButton>(window, "start")->isEnabled());
   EXPECT_TRUE(ui<QPushButton>(window, "start")->toolTip().contains("Reviewing a recording"));
   EXPECT_TRUE(ui<QPushButton>(window, "emergency_stop")->isEnabled());
@@ -1111,9 +1112,8 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   clickTimelineAt(window, 0.1);
   const auto& tl = bar->timeline();
   EXPECT_NEAR(tl.fractionOf(bar->position()), 0.1, 0.02);
-  QTest::qWait(100);
-  EXPECT_TRUE(ui<QLabel>(window, "safety")->text().startsWith("Safe"))
-      << "before the stop, no fault";
+  EXPECT_TRUE(test::waitFor(safe, 5000))
+      << "before the stop, no fault: " << ui<QLabel>(window, "safety")->text().toStdString();
 
   // The path on the map: the poses up to the position, so fewer than at the end.
   const std::size_t path_early = ui<widgets::MapView>(window, "map")->pathPointCount();
@@ -1121,17 +1121,20 @@ TEST(StationReview, ARecordedCutIsReviewedWithItsEventsAndNoCommandGoesOut) {
   EXPECT_EQ(bar->position(), tl.end());
   // The plots show the recording's values around the position.
   EXPECT_GT(ui<app::PlotsPanel>(window, "plots_panel")->series(0).size(), 20u);
-  QTest::qWait(100);
-  EXPECT_NEAR(ui<app::PlotsPanel>(window, "plots_panel")->plots()[0]->windowEnd(),
-              static_cast<double>(bar->position()) / 1e9, 1e-6);
+  const auto plot_end = [&] {
+    return ui<app::PlotsPanel>(window, "plots_panel")->plots()[0]->windowEnd();
+  };
+  const double end_s = static_cast<double>(bar->position()) / 1e9;
+  EXPECT_TRUE(test::waitFor([&] { return std::abs(plot_end() - end_s) <= 1e-6; }, 5000))
+      << plot_end() << " against " << end_s;
   EXPECT_EQ(ui<app::PlotsPanel>(window, "plots_panel")->plots()[0]->timeLabels().second,
             QDateTime::fromMSecsSinceEpoch(bar->position() / 1'000'000)
                 .toLocalTime()
                 .toString("HH:mm:ss"))
       << "the recording's own time of day";
   // The camera and sensor panels show the recording at the position.
-  QTest::qWait(100);
-  EXPECT_FALSE(ui<widgets::CameraView>(window, "camera_view")->frame().isNull());
+  EXPECT_TRUE(test::waitFor(
+      [&] { return !ui<widgets::CameraView>(window, "camera_view")->frame().isNull(); }, 5000));
   EXPECT_EQ(ui<QTableWidget>(window, "sensors_table")->rowCount(), 27);
   EXPECT_GT(ui<widgets::MapView>(window, "map")->pathPointCount(), path_early);
   EXPECT_GT(ui<widgets::MapView>(window, "map")->pathPointCount(), 10u);  // a point every 0.2 s
