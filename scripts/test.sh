@@ -58,13 +58,17 @@ if [ "$quick" = 0 ]; then
   # - the robot at real time on its I/O board with a Kinect's frames registered and tracked (a
   #   sanitizer build of all that starves the control loop of two cores and the board's
   #   watchdog trips); the Kinect backend's own tests run here;
-  # - the depth-3 exhaustive interleavings (161 s under the sanitizers; the same search under
-  #   confirm-each-move, to the first cut, runs here) and the two 60 m localization runs (55 s
-  #   each; shorter runs of the same code run here): the same code paths, a quarter of this
-  #   phase's test time.
+  # - the exhaustive interleavings (a search of the controller's states: 161 s at depth 3 under
+  #   the sanitizers; the behaviors' own unit tests run here) and the two 60 m localization runs
+  #   (55 s each; shorter runs of the same code run here);
+  # - the command line's own suites (RecordCli, LinkCli, LocalizeCli, CalibrateCli: 100 s of
+  #   this phase's test time), whose sources are compiled plain here: what they drive runs
+  #   instrumented in its own tests here (the recorder in Recording.*, the station's, MCAP in
+  #   recording_test and fuzz_mcap, the link in Link.* and OnboardProcess.*, the localization
+  #   in IrLocalization.* and Calibration.*).
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build/asan -L 'unit|integration' \
-      -E 'AKinectThroughLibfreenect|NoInvariantBreaksInAnyInterleavingUpToDepth3|LocalizationRun\.(OnAFloorTilting|SixtyMetresAlongTheFence)' \
+      -E 'AKinectThroughLibfreenect|^Exhaustive\.|LocalizationRun\.(OnAFloorTilting|SixtyMetresAlongTheFence)|^(RecordCli|LinkCli|LocalizeCli|CalibrateCli)\.' \
       -j "$jobs" --output-on-failure --timeout 180
   echo "== fuzz (preset fuzz: clang, libFuzzer, address + undefined; each target for a bounded time)"
   cmake --preset fuzz

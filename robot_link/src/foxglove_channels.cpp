@@ -30,6 +30,23 @@ foxglove_Quaternion yawQuaternion(double yaw_rad) {
 
 char* text(const std::string& s) { return const_cast<char*>(s.c_str()); }  // read only
 
+// A foxglove::RawImage of `height` rows of `step` bytes over `data`, in `frame` at `at` (the
+// strings and the data stay the caller's, alive until the encoding).
+foxglove_RawImage rawImage(foxglove_Time at, const std::string& frame, const std::string& encoding,
+                           std::uint32_t width, std::uint32_t height, std::uint32_t step,
+                           std::uint8_t* data) {
+  foxglove_RawImage image{};
+  image.timestamp = at;
+  image.frame_id = text(frame);
+  image.width = width;
+  image.height = height;
+  image.encoding = text(encoding);
+  image.step = step;
+  const std::uint32_t bytes = step * height;
+  image.data = {bytes, bytes, data, false};
+  return image;
+}
+
 constexpr foxglove_Color kUsed{0.2, 0.9, 0.2, 1.0};     // the fix used the landmark
 constexpr foxglove_Color kNotUsed{1.0, 0.6, 0.1, 1.0};  // seen, not used
 constexpr foxglove_Color kClear{0.0, 0.0, 0.0, 0.0};
@@ -276,15 +293,10 @@ core::Status FoxgloveChannels::derivePreview(recording::McapWriter& writer,
   const std::string mono = "mono8";
   const std::string depth16 = "16UC1";
   const std::uint32_t pixels = static_cast<std::uint32_t>(msg->width) * msg->height;
-  foxglove_RawImage image{};
-  image.timestamp = timeOf(*utc);
-  image.frame_id = text(frame);
-  image.width = msg->width;
-  image.height = msg->height;
-  image.encoding = text(mono);
-  image.step = msg->width;
-  image.data = {pixels, pixels, msg->gray, false};
-  status = write(writer, forward_image_, log_time, encodeCdr(foxglove_RawImage_desc, &image));
+  const foxglove_Time at = timeOf(*utc);
+  const foxglove_RawImage grey =
+      rawImage(at, frame, mono, msg->width, msg->height, msg->width, msg->gray);
+  status = write(writer, forward_image_, log_time, encodeCdr(foxglove_RawImage_desc, &grey));
   if (!status.ok()) return status;
   // Millimetres, little-endian, as REP 118's 16UC1 (Foxglove's depth images) has them.
   std::vector<std::uint8_t> millimetres(2 * static_cast<std::size_t>(pixels));
@@ -294,11 +306,9 @@ core::Status FoxgloveChannels::derivePreview(recording::McapWriter& writer,
     millimetres[2 * i] = static_cast<std::uint8_t>(v & 0xFFU);
     millimetres[2 * i + 1] = static_cast<std::uint8_t>(v >> 8U);
   }
-  image.encoding = text(depth16);
-  image.step = 2U * msg->width;
-  const auto bytes = static_cast<std::uint32_t>(millimetres.size());
-  image.data = {bytes, bytes, millimetres.data(), false};
-  return write(writer, forward_depth_, log_time, encodeCdr(foxglove_RawImage_desc, &image));
+  const foxglove_RawImage depth =
+      rawImage(at, frame, depth16, msg->width, msg->height, 2U * msg->width, millimetres.data());
+  return write(writer, forward_depth_, log_time, encodeCdr(foxglove_RawImage_desc, &depth));
 }
 
 core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic,
@@ -315,19 +325,11 @@ core::Status FoxgloveChannels::derive(recording::McapWriter& writer, Topic topic
       }
       const std::string frame = "ceiling_camera";
       const std::string encoding = "mono8";
-      foxglove_RawImage image{};
       const std::optional<std::uint64_t> utc = utcOf(msg->stamp_ns, log_time, true, writer, status);
       if (!status.ok()) return status;
       if (!utc) return {};  // (counted by utcOf)
-      image.timestamp = timeOf(*utc);
-      image.frame_id = text(frame);
-      image.width = msg->width;
-      image.height = msg->height;
-      image.encoding = text(encoding);
-      image.step = msg->width;
-      const std::uint32_t size = static_cast<std::uint32_t>(msg->width) * msg->height;
-      image.data = {size, size, msg->pixels, false};
-      if (!status.ok()) return status;
+      const foxglove_RawImage image =
+          rawImage(timeOf(*utc), frame, encoding, msg->width, msg->height, msg->width, msg->pixels);
       downscale_ = msg->downscale;
       const std::vector<std::uint8_t> image_bytes = encodeCdr(foxglove_RawImage_desc, &image);
       status = write(writer, image_, log_time, image_bytes);
