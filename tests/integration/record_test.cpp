@@ -304,6 +304,36 @@ TEST_F(RecordCli, ARecorderKilledAtRandomMomentsLeavesAReadableFileMissingUnderA
   }
 }
 
+// The circle markers' bay in Foxglove's 3D panel: every marker of that map (white squares of its
+// side, "ID n"), compared by Foxglove's check with the map's own text.
+TEST_F(RecordCli, ACircleMarkerBaysLandmarksAreDrawnInFoxglovesScene) {
+  const link::LinkConfig circles = test::isolatedLinkConfig("record-circles");
+  auto args = test::linkArgs(circles);
+  args.insert(args.begin(), {"--sim", "--ceiling", "circle"});
+  test::ChildProcess onboard(APSCR_ONBOARD_EXE, args);
+  const fs::path file = dir_ / "circles.mcap";
+  const test::CommandRun run =
+      cli("record -o " + file.string() + " --duration 3 --json --domain " +
+          std::to_string(circles.domain_id) + " --partition " + circles.partition);
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  const test::CommandRun fox =
+      test::runCommand(std::string(APSCR_NODE_EXE) + " " + APSCR_OUTSIDE_DIR +
+                       "/foxglove_check.cjs " + file.string());
+  ASSERT_EQ(fox.lines.size(), 1u) << fox.stderr_text;
+  const json foxglove = json::parse(fox.lines[0]);
+  ASSERT_EQ(fox.status, 0) << foxglove["errors"].dump();
+  std::ifstream map_file(std::string(APSCR_OUTSIDE_DIR) +
+                         "/../../resources/maps/plant_circle_markers.yaml");
+  const std::string map_text((std::istreambuf_iterator<char>(map_file)), {});
+  ASSERT_NE(map_text.find("family: circle4x4"), std::string::npos);
+  int markers = 0;
+  for (std::size_t at = map_text.find("{id:"); at != std::string::npos;
+       at = map_text.find("{id:", at + 1)) {
+    ++markers;
+  }
+  EXPECT_EQ(foxglove.value("landmarks_drawn", 0), markers);
+}
+
 // The cut plan in Foxglove's 3D panel: a robot fast enough (time scale 40) to have measured the
 // strip and planned its cuts while recorded; Foxglove's packages read every cut of the plan the
 // robot's state carried.
