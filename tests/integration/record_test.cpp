@@ -187,7 +187,7 @@ TEST_F(RecordCli, RecordsEveryTopicAndTheMcapProjectsReaderDecodesEveryMessage) 
   const json foxglove = json::parse(fox.lines[0]);
   ASSERT_EQ(fox.status, 0) << foxglove["errors"].dump();
   EXPECT_EQ(foxglove["compared_types"].size(), 34u);
-  EXPECT_EQ(foxglove["layout_topics"].size(), 9u) << foxglove["layout_topics"].dump();
+  EXPECT_EQ(foxglove["layout_topics"].size(), 10u) << foxglove["layout_topics"].dump();
   const json& derived = foxglove["channels"];
   EXPECT_EQ(derived["/ceiling/image"]["checked"].get<std::uint64_t>(),
             counts["apscr_camera_frame"]);
