@@ -6,9 +6,11 @@ project(APSCR VERSION 0.1.0 LANGUAGES C CXX
 option(APSCR_BUILD_STATION "Build the Qt5/VTK operator station (widgets/, apscr-station)" ON)
 option(APSCR_BUILD_TESTS "Build the tests" ON)
 # scripts/test.sh turns this off in the ci preset when its sanitizer phase follows: that phase
-# builds and runs every unit test of the Qt-free code under ASan and UBSan, so they are compiled
-# and run once, not twice (#25: a cold CI within 25 minutes).
-option(APSCR_UNIT_TESTS "Build the unit tests of the Qt-free code (label unit)" ON)
+# builds and runs the unit and integration tests of the Qt-free code under ASan and UBSan, so
+# they are compiled and run once, not twice (#25: a cold CI within 25 minutes). The programs
+# that phase does not run, or runs in part, stay (tests/CMakeLists.txt: PLAIN_ONLY, EVERY_BUILD).
+option(APSCR_SANITIZER_STAGE_TESTS
+       "Build the unit and integration tests that CI's sanitizer stage also runs" ON)
 option(APSCR_BUILD_BENCH "Build the benchmarks" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)

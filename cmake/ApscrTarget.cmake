@@ -35,6 +35,16 @@ function(apscr_target target)
   endif()
 endfunction()
 
+# apscr_test_optimization(<target>): with APSCR_TESTS_O0 (the asan preset), a test program's own
+# sources at -O0: they compile in about half the time. The libraries they test keep the build's
+# level, but inline and template code a test shares with them may be linked from its -O0 copy.
+option(APSCR_TESTS_O0 "Compile the test programs' own sources at -O0" OFF)
+function(apscr_test_optimization target)
+  if(APSCR_TESTS_O0)
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
+
 # apscr_library(<name> SOURCES ... ): apscr_<name> with alias apscr::<name>, public include/ dir.
 function(apscr_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})

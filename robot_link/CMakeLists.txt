@@ -43,12 +43,13 @@ target_link_libraries(apscr_robot_link PUBLIC apscr::core apscr::recording PRIVA
 # The generated idl_text.cpp declares what src/foxglove_channels.hpp does.
 target_include_directories(apscr_robot_link PRIVATE src)
 
-if(APSCR_BUILD_TESTS AND APSCR_UNIT_TESTS AND NOT APSCR_FUZZ)
+if(APSCR_BUILD_TESTS AND APSCR_SANITIZER_STAGE_TESTS AND NOT APSCR_FUZZ)
   # The wire checks need the wire types, which only this folder sees.
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_executable(link_wire_test src/conversions_test.cpp)
   apscr_target(link_wire_test)
+  apscr_test_optimization(link_wire_test)
   target_link_libraries(link_wire_test PRIVATE apscr::robot_link apscr_link_idl CycloneDDS::ddsc
                         GTest::gtest GTest::gtest_main)
   target_include_directories(link_wire_test PRIVATE src)

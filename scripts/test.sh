@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test of APSCR on Debian 12:
 #   1. installs the Debian packages (scripts/bootstrap.sh; asks for sudo when not root),
-#   2. builds the full project with warnings as errors and runs its integration, GUI (under
-#      Xvfb when there is no display), bench and rule tests,
+#   2. builds the full project with warnings as errors and runs its GUI (under Xvfb when there
+#      is no display), bench and rule tests, and the tests the sanitizer stage does not run,
 #   3. builds the Debian packages and runs the programs from them, unpacked in a scratch root,
 #   4. builds the Qt-free code with address and undefined-behaviour sanitizers and runs its
-#      unit and integration tests (the unit tests run here only: once, not twice),
+#      unit and integration tests (here only: each runs once, not twice),
 #   5. builds the libFuzzer targets (clang) and runs each for a bounded time.
-# Usage: scripts/test.sh [--quick]   (--quick: skip the sanitizer and fuzz builds; the unit
-#                                     tests then run in step 2)
+# Usage: scripts/test.sh [--quick]   (--quick: skip the sanitizer and fuzz builds; their unit
+#                                     and integration tests then run in step 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # ccache: paths under this folder hash as relative ones and the working directory is not hashed,
@@ -21,9 +21,11 @@ jobs=$(nproc)
 quick=0
 [ "${1:-}" = "--quick" ] && quick=1
 echo "== build (preset ci: onboard + station, -Werror)"
-# The unit tests are built here only when the sanitizer phase does not run them.
-if [ "$quick" = 1 ]; then unit=ON; else unit=OFF; fi
-cmake --preset ci -DAPSCR_UNIT_TESTS=$unit
+# The unit and integration tests are built here only when the sanitizer phase does not run them;
+# the programs it does not run, or runs in part, always are (tests/CMakeLists.txt: PLAIN_ONLY,
+# EVERY_BUILD).
+if [ "$quick" = 1 ]; then sanitized=ON; else sanitized=OFF; fi
+cmake --preset ci -DAPSCR_SANITIZER_STAGE_TESTS=$sanitized
 cmake --build --preset ci -j "$jobs"
 # The station's window tests first, on a machine left to them: they wait on its refreshes (a
 # review test's fixed wait once missed one beside the background build below).
@@ -58,17 +60,17 @@ if [ "$quick" = 0 ]; then
   # - the robot at real time on its I/O board with a Kinect's frames registered and tracked (a
   #   sanitizer build of all that starves the control loop of two cores and the board's
   #   watchdog trips); the Kinect backend's own tests run here;
-  # - the exhaustive interleavings (a search of the controller's states: 161 s at depth 3 under
-  #   the sanitizers; the behaviors' own unit tests run here) and the two 60 m localization runs
-  #   (55 s each; shorter runs of the same code run here);
-  # - the command line's own suites (RecordCli, LinkCli, LocalizeCli, CalibrateCli: 100 s of
-  #   this phase's test time), whose sources are compiled plain here: what they drive runs
-  #   instrumented in its own tests here (the recorder in Recording.*, the station's, MCAP in
-  #   recording_test and fuzz_mcap, the link in Link.* and OnboardProcess.*, the localization
-  #   in IrLocalization.* and Calibration.*).
+  # - not even built here (PLAIN_ONLY in tests/CMakeLists.txt):
+  #   - the exhaustive interleavings (a search of the controller's states: 161 s at depth 3
+  #     under the sanitizers; the behaviors' own unit tests run here) and the two 60 m
+  #     localization runs (55 s each; shorter runs of the same code run here);
+  #   - the command line's own suites (RecordCli, LinkCli, LocalizeCli, CalibrateCli: 100 s of
+  #     this phase's test time), whose sources are compiled plain here: what they drive runs
+  #     instrumented in its own tests here (the recorder in Recording.*, the station's, MCAP in
+  #     recording_test and fuzz_mcap, the link in Link.* and OnboardProcess.*, the
+  #     localization in IrLocalization.* and Calibration.*).
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build/asan -L 'unit|integration' \
-      -E 'AKinectThroughLibfreenect|^Exhaustive\.|LocalizationRun\.(OnAFloorTilting|SixtyMetresAlongTheFence)|^(RecordCli|LinkCli|LocalizeCli|CalibrateCli)\.' \
+    ctest --test-dir build/asan -L 'unit|integration' -E 'AKinectThroughLibfreenect' \
       -j "$jobs" --output-on-failure --timeout 180
   echo "== fuzz (preset fuzz: clang, libFuzzer, address + undefined; each target for a bounded time)"
   cmake --preset fuzz

@@ -11,20 +11,35 @@ include(GoogleTest)
 
 add_library(apscr_test_support STATIC common/test_support.cpp)
 apscr_target(apscr_test_support)
+apscr_test_optimization(apscr_test_support)
 target_include_directories(apscr_test_support PUBLIC common)
 target_link_libraries(apscr_test_support PUBLIC apscr::robot_link GTest::gtest)
 
-# apscr_test(<name> LABEL <label> [EVERY_BUILD] SOURCES ... LIBS ...): a GoogleTest program,
-# each case its own ctest test, with the label given. A unit test is left out when
-# APSCR_UNIT_TESTS is off (the sanitizer build runs it), unless EVERY_BUILD: a test the
-# sanitizer phase leaves out in part.
+# apscr_test(<name> LABEL <label> [EVERY_BUILD | PLAIN_ONLY] SOURCES ... LIBS ...): a
+# GoogleTest program, each case its own ctest test, with the label given. Where it is built
+# (#25: each test compiled and run once in CI, scripts/test.sh):
+# - by default in every build but one with APSCR_SANITIZER_STAGE_TESTS off (CI's plain stage,
+#   whose sanitizer stage runs it instrumented);
+# - EVERY_BUILD: in every build (a program the sanitizer stage runs in part);
+# - PLAIN_ONLY: in every build without sanitizers (a program none of whose cases the sanitizer
+#   stage runs: scripts/test.sh says why for each).
+# A program left out is not defined: its own settings below are under if(TARGET ...).
+# OPTIMIZED: its sources keep the build's level with APSCR_TESTS_O0 (cmake/ApscrTarget.cmake):
+# a test whose inline code, shared with the code under test, is its time (Eigen's in the
+# filter's: 13.4 s against 2.9 s under the sanitizers at -O0).
 function(apscr_test name)
-  cmake_parse_arguments(ARG "EVERY_BUILD" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
-  if(ARG_LABEL STREQUAL "unit" AND NOT APSCR_UNIT_TESTS AND NOT ARG_EVERY_BUILD)
+  cmake_parse_arguments(ARG "EVERY_BUILD;PLAIN_ONLY;OPTIMIZED" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(ARG_PLAIN_ONLY AND APSCR_SANITIZE)
+    return()
+  endif()
+  if(NOT APSCR_SANITIZER_STAGE_TESTS AND NOT ARG_EVERY_BUILD AND NOT ARG_PLAIN_ONLY)
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES})
   apscr_target(${name})
+  if(NOT ARG_OPTIMIZED)
+    apscr_test_optimization(${name})
+  endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} apscr_test_support GTest::gtest GTest::gtest_main)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 60)
@@ -60,28 +75,34 @@ apscr_test(aravis_camera_test LABEL integration TIMEOUT 120 SOURCES cameras/arav
 apscr_test(opencv_cameras_test LABEL integration TIMEOUT 120 SOURCES cameras/opencv_cameras_test.cpp
            cameras/mcap_camera_test.cpp cameras/tum_rgbd_camera_test.cpp
            LIBS apscr::cameras apscr::onboard apscr::sim)
-target_compile_definitions(opencv_cameras_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
-target_link_libraries(opencv_cameras_test PRIVATE ${OpenCV_LIBS})
+if(TARGET opencv_cameras_test)
+  target_compile_definitions(opencv_cameras_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(opencv_cameras_test PRIVATE ${OpenCV_LIBS})
+endif()
 # The Kinect backend on libfreenect's own playback: fakenect (Debian's libfreenect0.5 ships it)
 # loaded in place of libfreenect for these tests alone; each test a process of its own.
 find_path(APSCR_FAKENECT_DIR libfreenect.so.0.5
           PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/fakenect NO_DEFAULT_PATH REQUIRED)
-add_executable(freenect_camera_test cameras/freenect_camera_test.cpp)
-apscr_target(freenect_camera_test)
-target_link_libraries(freenect_camera_test PRIVATE apscr::cameras apscr_test_support
-                      ${OpenCV_LIBS} GTest::gtest GTest::gtest_main)
-target_compile_definitions(freenect_camera_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(freenect_camera_test PROPERTIES LABELS integration TIMEOUT 120
-                     ENVIRONMENT "LD_LIBRARY_PATH=${APSCR_FAKENECT_DIR}" DISCOVERY_TIMEOUT 30)
-# The fake camera's tests, traced: not one socket of an internet family (no discovery).
-add_test(NAME aravis_fake_camera_opens_no_network_socket
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cameras/no_network.sh $<TARGET_FILE:aravis_camera_test>)
-set_tests_properties(aravis_fake_camera_opens_no_network_socket PROPERTIES LABELS integration TIMEOUT 120)
-apscr_test(localization_run_test LABEL integration TIMEOUT 300 SOURCES onboard/localization_run_test.cpp
-           LIBS apscr::onboard apscr::sim)
-# (Its depth-3 search is left out of the sanitizer phase: scripts/test.sh.)
-apscr_test(exhaustive_test LABEL unit EVERY_BUILD TIMEOUT 900 SOURCES sim/exhaustive_test.cpp LIBS apscr::sim)
+if(APSCR_SANITIZER_STAGE_TESTS)  # (as apscr_test's default)
+  add_executable(freenect_camera_test cameras/freenect_camera_test.cpp)
+  apscr_target(freenect_camera_test)
+  apscr_test_optimization(freenect_camera_test)
+  target_link_libraries(freenect_camera_test PRIVATE apscr::cameras apscr_test_support
+                        ${OpenCV_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(freenect_camera_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(freenect_camera_test PROPERTIES LABELS integration TIMEOUT 120
+                       ENVIRONMENT "LD_LIBRARY_PATH=${APSCR_FAKENECT_DIR}" DISCOVERY_TIMEOUT 30)
+endif()
+if(TARGET aravis_camera_test)
+  # The fake camera's tests, traced: not one socket of an internet family (no discovery).
+  add_test(NAME aravis_fake_camera_opens_no_network_socket
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cameras/no_network.sh $<TARGET_FILE:aravis_camera_test>)
+  set_tests_properties(aravis_fake_camera_opens_no_network_socket PROPERTIES LABELS integration TIMEOUT 120)
+endif()
+apscr_test(localization_run_test LABEL integration PLAIN_ONLY TIMEOUT 300
+           SOURCES onboard/localization_run_test.cpp LIBS apscr::onboard apscr::sim)
+apscr_test(exhaustive_test LABEL unit PLAIN_ONLY TIMEOUT 900 SOURCES sim/exhaustive_test.cpp LIBS apscr::sim)
 apscr_test(localization_test LABEL unit SOURCES localization/camera_model_test.cpp LIBS apscr::localization)
 apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/procedure_view_test.cpp
            widgets/localization_view_test.cpp widgets/teleop_view_test.cpp widgets/auto_record_test.cpp
@@ -92,10 +113,12 @@ apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/
            LIBS apscr::widgets_model)
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp link/frame_recording_test.cpp
            LIBS apscr::robot_link nlohmann_json::nlohmann_json)
-target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
-add_dependencies(link_test apscr)
+if(TARGET link_test)
+  target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
+  add_dependencies(link_test apscr)
+endif()
 apscr_test(hardware_test LABEL unit SOURCES hardware/register_map_test.cpp LIBS apscr::hardware)
-apscr_test(io_board_test LABEL integration TIMEOUT 240 SOURCES integration/io_board_test.cpp
+apscr_test(io_board_test LABEL integration EVERY_BUILD TIMEOUT 240 SOURCES integration/io_board_test.cpp
            LIBS apscr::hardware apscr::robot_link apscr::cameras apscr::localization
            nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_include_directories(io_board_test PRIVATE cameras)
@@ -107,12 +130,16 @@ target_compile_definitions(io_board_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FIL
 add_dependencies(io_board_test apscr-onboard apscr-io-sim apscr)
 apscr_test(service_test LABEL integration SOURCES integration/service_test.cpp
            LIBS apscr::robot_link)
-target_compile_definitions(service_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
-add_dependencies(service_test apscr-onboard)
+if(TARGET service_test)
+  target_compile_definitions(service_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+  add_dependencies(service_test apscr-onboard)
+endif()
 apscr_test(robot_config_test LABEL integration SOURCES integration/robot_config_test.cpp
            LIBS apscr::core)
-target_compile_definitions(robot_config_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
-add_dependencies(robot_config_test apscr-onboard)
+if(TARGET robot_config_test)
+  target_compile_definitions(robot_config_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+  add_dependencies(robot_config_test apscr-onboard)
+endif()
 apscr_test(command_offers_test LABEL unit SOURCES presenter/command_offers_test.cpp
            LIBS apscr::presenter)
 apscr_test(alarms_test LABEL unit SOURCES presenter/alarms_test.cpp LIBS apscr::presenter)
@@ -126,47 +153,61 @@ apscr_test(station_recording_test LABEL integration SOURCES presenter/station_re
 # injected clock, and the live link and the review through one presenter.
 apscr_test(presenter_test LABEL integration TIMEOUT 120 SOURCES presenter/presenter_test.cpp
            LIBS apscr::presenter)
-target_compile_definitions(presenter_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
-add_dependencies(presenter_test apscr-onboard)
+if(TARGET presenter_test)
+  target_compile_definitions(presenter_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+  add_dependencies(presenter_test apscr-onboard)
+endif()
 find_package(nlohmann_json 3 REQUIRED)
 apscr_test(onboard_process_test LABEL integration SOURCES integration/onboard_process_test.cpp
            LIBS apscr::robot_link apscr::localization nlohmann_json::nlohmann_json)
-target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
-                           APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                           APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(onboard_process_test apscr-onboard apscr)
+if(TARGET onboard_process_test)
+  target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                             APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                             APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(onboard_process_test apscr-onboard apscr)
+endif()
 find_package(nlohmann_json 3 REQUIRED)
 apscr_test(dry_run_test LABEL integration TIMEOUT 120 SOURCES integration/dry_run_test.cpp
            LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(dry_run_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
-add_dependencies(dry_run_test apscr apscr-onboard)
+if(TARGET dry_run_test)
+  target_compile_definitions(dry_run_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
+  add_dependencies(dry_run_test apscr apscr-onboard)
+endif()
 apscr_test(network_test LABEL integration TIMEOUT 120 SOURCES integration/network_test.cpp
            LIBS apscr::robot_link nlohmann_json::nlohmann_json)
-target_compile_definitions(network_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                           APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
-                           APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(network_test apscr apscr-onboard)
-apscr_test(link_cli_test LABEL integration TIMEOUT 120 SOURCES integration/link_cli_test.cpp
+if(TARGET network_test)
+  target_compile_definitions(network_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                             APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                             APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(network_test apscr apscr-onboard)
+endif()
+apscr_test(link_cli_test LABEL integration PLAIN_ONLY TIMEOUT 120 SOURCES integration/link_cli_test.cpp
            LIBS apscr::robot_link nlohmann_json::nlohmann_json)
-target_compile_definitions(link_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                           APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
-add_dependencies(link_cli_test apscr apscr-onboard)
+if(TARGET link_cli_test)
+  target_compile_definitions(link_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                             APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
+  add_dependencies(link_cli_test apscr apscr-onboard)
+endif()
 # The MCAP project's own reader checks our files: Node and tests/outside/node_modules, both
 # installed by scripts/bootstrap.sh.
 find_program(APSCR_NODE_EXE node REQUIRED)
-apscr_test(record_test LABEL integration TIMEOUT 180 SOURCES integration/record_test.cpp
+apscr_test(record_test LABEL integration PLAIN_ONLY TIMEOUT 180 SOURCES integration/record_test.cpp
            LIBS apscr::robot_link apscr::recording nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-target_compile_definitions(record_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                           APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
-                           APSCR_NODE_EXE="${APSCR_NODE_EXE}"
-                           APSCR_OUTSIDE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/outside")
-add_dependencies(record_test apscr apscr-onboard)
+if(TARGET record_test)
+  target_compile_definitions(record_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                             APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                             APSCR_NODE_EXE="${APSCR_NODE_EXE}"
+                             APSCR_OUTSIDE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/outside")
+  add_dependencies(record_test apscr apscr-onboard)
+endif()
 apscr_test(security_test LABEL integration TIMEOUT 120 SOURCES integration/security_test.cpp
            LIBS apscr::robot_link nlohmann_json::nlohmann_json)
-target_compile_definitions(security_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                           APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
-                           APSCR_MAKE_PKI="${PROJECT_SOURCE_DIR}/scripts/make_pki.sh")
-add_dependencies(security_test apscr apscr-onboard)
+if(TARGET security_test)
+  target_compile_definitions(security_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                             APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                             APSCR_MAKE_PKI="${PROJECT_SOURCE_DIR}/scripts/make_pki.sh")
+  add_dependencies(security_test apscr apscr-onboard)
+endif()
 
 # The dependency direction, checked on the tree, and the checker checked on a broken tree.
 add_test(NAME dependency_rules
@@ -292,27 +333,31 @@ apscr_test(landmark_integrity_test LABEL unit TIMEOUT 180
            LIBS apscr::localization apscr::sim)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
-apscr_test(calibration_test LABEL unit TIMEOUT 120 SOURCES localization/calibration_test.cpp
+apscr_test(calibration_test LABEL unit OPTIMIZED TIMEOUT 120 SOURCES localization/calibration_test.cpp
            localization/mount_alignment_test.cpp
            LIBS apscr::localization apscr::sim ${OpenCV_LIBS})
 if(TARGET calibration_test)
   target_compile_definitions(calibration_test PRIVATE
                              APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}")
 endif()
-apscr_test(calibrate_cli_test LABEL integration SOURCES localization/calibrate_cli_test.cpp
+apscr_test(calibrate_cli_test LABEL integration PLAIN_ONLY SOURCES localization/calibrate_cli_test.cpp
            LIBS apscr::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-target_compile_definitions(calibrate_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                           APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}"
-                           APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(calibrate_cli_test apscr)
+if(TARGET calibrate_cli_test)
+  target_compile_definitions(calibrate_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                             APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}"
+                             APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(calibrate_cli_test apscr)
+endif()
 apscr_test(landmark_map_test LABEL unit SOURCES localization/landmark_map_test.cpp LIBS apscr::localization)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
-apscr_test(localize_cli_test LABEL integration SOURCES localization/localize_cli_test.cpp
+apscr_test(localize_cli_test LABEL integration PLAIN_ONLY SOURCES localization/localize_cli_test.cpp
            LIBS apscr::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-target_compile_definitions(localize_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
-add_dependencies(localize_cli_test apscr)
-apscr_test(odometry_test LABEL unit TIMEOUT 180 SOURCES localization/trajectory_test.cpp
+if(TARGET localize_cli_test)
+  target_compile_definitions(localize_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
+  add_dependencies(localize_cli_test apscr)
+endif()
+apscr_test(odometry_test LABEL unit OPTIMIZED TIMEOUT 180 SOURCES localization/trajectory_test.cpp
            localization/rgbd_odometry_test.cpp localization/pose_filter_test.cpp
            localization/dense_icp_test.cpp localization/orb_matcher_test.cpp
            LIBS apscr::localization)
