@@ -19,15 +19,16 @@ target_link_libraries(apscr-io-sim PRIVATE apscr::hardware apscr::sim CLI11::CLI
                       nlohmann_json::nlohmann_json util)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
-add_executable(apscr cli/main.cpp cli/align_command.cpp cli/calibrate_command.cpp cli/localize_command.cpp
-               cli/odometry_command.cpp
-               cli/dry_run_command.cpp
-               cli/operator_command.cpp
-               cli/link_commands.cpp
-               cli/network_command.cpp
-               cli/export_command.cpp
-               cli/record_commands.cpp
-               cli/map_command.cpp)
+# Its twelve sources in two translation units (CLI11 costs about 5 s of compiling in each unit:
+# cli/localization_commands_unit.cpp says more); the sources are listed as headers, so that
+# a change to one rebuilds its unit.
+set(APSCR_CLI_SOURCES cli/main.cpp cli/align_command.cpp cli/calibrate_command.cpp
+    cli/localize_command.cpp cli/odometry_command.cpp cli/map_command.cpp
+    cli/dry_run_command.cpp cli/operator_command.cpp cli/link_commands.cpp cli/network_command.cpp
+    cli/export_command.cpp cli/record_commands.cpp)
+set_source_files_properties(${APSCR_CLI_SOURCES} PROPERTIES HEADER_FILE_ONLY ON)
+add_executable(apscr cli/localization_commands_unit.cpp cli/link_commands_unit.cpp
+               ${APSCR_CLI_SOURCES})
 # In the asan build its own sources (options, printing, each command's glue: app/cli/) are
 # compiled plain and the libraries it calls instrumented (see apscr_target): its 12 files took
 # 215 s of CPU under the sanitizers, a sixth of that build (#25: the sanitizer build's time).

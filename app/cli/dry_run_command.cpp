@@ -133,8 +133,8 @@ int waitExit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-std::atomic<bool> g_stop{false};
-void onStopSignal(int) { g_stop.store(true); }
+std::atomic<bool> g_dry_run_stop{false};
+void onStopSignal(int) { g_dry_run_stop.store(true); }
 
 /// `v` as printf's %g writes it.
 std::string formatG(double v) {
@@ -297,9 +297,9 @@ RobotOutput readRobotOutput(int robot_out, pid_t robot, pid_t op) {
       }
       if (n == 0 || errno != EINTR) break;
     }
-    if (g_stop.load()) {
+    if (g_dry_run_stop.load()) {
       kill(robot, SIGTERM);
-      g_stop.store(false);
+      g_dry_run_stop.store(false);
     }
     // The operator must outlive the run; without it the robot would wait for ever.
     int status = 0;

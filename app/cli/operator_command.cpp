@@ -13,8 +13,8 @@
 namespace apscr::cli {
 namespace {
 
-std::atomic<bool> g_stop{false};
-void onSignal(int) { g_stop.store(true); }
+std::atomic<bool> g_operator_stop{false};
+void onOperatorSignal(int) { g_operator_stop.store(true); }
 
 struct OperatorOptions {
   link::LinkConfig link;
@@ -24,8 +24,8 @@ struct OperatorOptions {
 };
 
 int runOperator(OperatorOptions options) {
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  std::signal(SIGINT, onOperatorSignal);
+  std::signal(SIGTERM, onOperatorSignal);
   if (options.link.identity.empty()) options.link.identity = link::defaultIdentity("operator");
   try {
     link::StationLink station(options.link);
@@ -37,7 +37,7 @@ int runOperator(OperatorOptions options) {
     std::string asked_key;         // the request being timed
     std::int64_t asked_at_ns = 0;  // plant time it was first seen
     const auto begin = std::chrono::steady_clock::now();
-    while (!g_stop.load()) {
+    while (!g_operator_stop.load()) {
       if (options.timeout_s > 0.0 &&
           std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count() >
               options.timeout_s) {
