@@ -8,7 +8,8 @@ option(APSCR_BUILD_TESTS "Build the tests" ON)
 # scripts/test.sh turns this off in the ci preset when its sanitizer phase follows: that phase
 # builds and runs the unit and integration tests of the Qt-free code under ASan and UBSan, so
 # they are compiled and run once, not twice (#25: a cold CI within 25 minutes). The programs
-# that phase does not run, or runs in part, stay (tests/CMakeLists.txt: PLAIN_ONLY, EVERY_BUILD).
+# that phase does not run, or the cases of one it leaves out, stay (tests/CMakeLists.txt:
+# PLAIN_ONLY, PLAIN_ONLY_CASES).
 option(APSCR_SANITIZER_STAGE_TESTS
        "Build the unit and integration tests that CI's sanitizer stage also runs" ON)
 option(APSCR_BUILD_BENCH "Build the benchmarks" ON)

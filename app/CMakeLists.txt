@@ -20,8 +20,9 @@ target_link_libraries(apscr-io-sim PRIVATE apscr::hardware apscr::sim CLI11::CLI
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 # Its twelve sources in two translation units (CLI11 costs about 5 s of compiling in each unit:
-# cli/localization_commands_unit.cpp says more); the sources are listed as headers, so that
-# a change to one rebuilds its unit.
+# cli/localization_commands_unit.cpp says more). The sources are listed as headers, for the
+# IDEs (the units' dependencies rebuild a unit when one of its sources changes); they have no
+# entry of their own in compile_commands.json, and are never compiled alone.
 set(APSCR_CLI_SOURCES cli/main.cpp cli/align_command.cpp cli/calibrate_command.cpp
     cli/localize_command.cpp cli/odometry_command.cpp cli/map_command.cpp
     cli/dry_run_command.cpp cli/operator_command.cpp cli/link_commands.cpp cli/network_command.cpp

@@ -38,9 +38,9 @@ finish_background() {  # GROUP LOG NAME
 quick=0
 [ "${1:-}" = "--quick" ] && quick=1
 echo "== build (preset ci: onboard + station, -Werror)"
-# The unit and integration tests are built here only when the sanitizer phase does not run them;
-# the programs it does not run, or runs in part, always are (tests/CMakeLists.txt: PLAIN_ONLY,
-# EVERY_BUILD).
+# The unit and integration tests run here only when the sanitizer phase does not run them: here,
+# the programs it does not run and the cases it leaves out (tests/CMakeLists.txt: PLAIN_ONLY,
+# PLAIN_ONLY_CASES).
 if [ "$quick" = 1 ]; then sanitized=ON; else sanitized=OFF; fi
 cmake --preset ci -DAPSCR_SANITIZER_STAGE_TESTS=$sanitized
 cmake --build --preset ci -j "$jobs"
@@ -74,8 +74,9 @@ if [ "$quick" = 0 ]; then
   # Left out here, each run in the ci preset:
   # - the robot at real time on its I/O board with a Kinect's frames registered and tracked (a
   #   sanitizer build of all that starves the control loop of two cores and the board's
-  #   watchdog trips); the Kinect backend's own tests run here;
-  # - not even built here (PLAIN_ONLY in tests/CMakeLists.txt):
+  #   watchdog trips); the Kinect backend's own tests run here (PLAIN_ONLY_CASES in
+  #   tests/CMakeLists.txt);
+  # - not even built here (PLAIN_ONLY):
   #   - the exhaustive interleavings (a search of the controller's states: 161 s at depth 3
   #     under the sanitizers; the behaviors' own unit tests run here) and the two 60 m
   #     localization runs (55 s each; shorter runs of the same code run here);
@@ -85,8 +86,7 @@ if [ "$quick" = 0 ]; then
   #     recording_test and fuzz_mcap, the link in Link.* and OnboardProcess.*, the
   #     localization in IrLocalization.* and Calibration.*).
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build/asan -L 'unit|integration' -E 'AKinectThroughLibfreenect' \
-      -j "$jobs" --output-on-failure --timeout 180
+    ctest --test-dir build/asan -L 'unit|integration' -j "$jobs" --output-on-failure --timeout 180
   echo "== fuzz (preset fuzz: clang, libFuzzer, address + undefined; each target for a bounded time)"
   finish_background "$fuzz_build" build/fuzz-build.log fuzz
   ctest --preset fuzz -j "$jobs" --timeout 180

@@ -15,24 +15,33 @@ apscr_test_optimization(apscr_test_support)
 target_include_directories(apscr_test_support PUBLIC common)
 target_link_libraries(apscr_test_support PUBLIC apscr::robot_link GTest::gtest)
 
-# apscr_test(<name> LABEL <label> [EVERY_BUILD | PLAIN_ONLY] SOURCES ... LIBS ...): a
-# GoogleTest program, each case its own ctest test, with the label given. Where it is built
-# (#25: each test compiled and run once in CI, scripts/test.sh):
+# apscr_test(<name> LABEL <label> [PLAIN_ONLY | PLAIN_ONLY_CASES <filter>] SOURCES ... LIBS ...):
+# a GoogleTest program, each case its own ctest test, with the label given. Where it runs (#25:
+# each test compiled and run once in CI, scripts/test.sh):
 # - by default in every build but one with APSCR_SANITIZER_STAGE_TESTS off (CI's plain stage,
 #   whose sanitizer stage runs it instrumented);
-# - EVERY_BUILD: in every build (a program the sanitizer stage runs in part);
 # - PLAIN_ONLY: in every build without sanitizers (a program none of whose cases the sanitizer
-#   stage runs: scripts/test.sh says why for each).
+#   stage runs: scripts/test.sh says why for each);
+# - PLAIN_ONLY_CASES <filter> (a --gtest_filter pattern): built in every build; the cases it
+#   matches are left out of a sanitizer build, and are the only ones of a build with
+#   APSCR_SANITIZER_STAGE_TESTS off.
 # A program left out is not defined: its own settings below are under if(TARGET ...).
 # OPTIMIZED: its sources keep the build's level with APSCR_TESTS_O0 (cmake/ApscrTarget.cmake):
 # a test whose inline code, shared with the code under test, is its time (Eigen's in the
 # filter's: 13.4 s against 2.9 s under the sanitizers at -O0).
 function(apscr_test name)
-  cmake_parse_arguments(ARG "EVERY_BUILD;PLAIN_ONLY;OPTIMIZED" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
-  if(ARG_PLAIN_ONLY AND APSCR_SANITIZE)
+  cmake_parse_arguments(ARG "PLAIN_ONLY;OPTIMIZED" "LABEL;TIMEOUT;PLAIN_ONLY_CASES" "SOURCES;LIBS"
+                        ${ARGN})
+  set(filter "")
+  if(ARG_PLAIN_ONLY_CASES)
+    if(APSCR_SANITIZE)
+      set(filter TEST_FILTER "-${ARG_PLAIN_ONLY_CASES}")
+    elseif(NOT APSCR_SANITIZER_STAGE_TESTS)
+      set(filter TEST_FILTER "${ARG_PLAIN_ONLY_CASES}")
+    endif()
+  elseif(ARG_PLAIN_ONLY AND APSCR_SANITIZE)
     return()
-  endif()
-  if(NOT APSCR_SANITIZER_STAGE_TESTS AND NOT ARG_EVERY_BUILD AND NOT ARG_PLAIN_ONLY)
+  elseif(NOT APSCR_SANITIZER_STAGE_TESTS AND NOT ARG_PLAIN_ONLY)
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES})
@@ -44,7 +53,7 @@ function(apscr_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 60)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
+  gtest_discover_tests(${name} ${filter} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
                        DISCOVERY_TIMEOUT 30)
 endfunction()
 
@@ -118,7 +127,11 @@ if(TARGET link_test)
   add_dependencies(link_test apscr)
 endif()
 apscr_test(hardware_test LABEL unit SOURCES hardware/register_map_test.cpp LIBS apscr::hardware)
-apscr_test(io_board_test LABEL integration EVERY_BUILD TIMEOUT 240 SOURCES integration/io_board_test.cpp
+# The robot at real time on its I/O board with a Kinect's frames registered and tracked: a
+# sanitizer build of all that starves the control loop of two cores and the board's watchdog
+# trips (the Kinect backend's own tests run there).
+apscr_test(io_board_test LABEL integration TIMEOUT 240 PLAIN_ONLY_CASES "*.AKinectThroughLibfreenect*"
+           SOURCES integration/io_board_test.cpp
            LIBS apscr::hardware apscr::robot_link apscr::cameras apscr::localization
            nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_include_directories(io_board_test PRIVATE cameras)
@@ -190,10 +203,10 @@ if(TARGET link_cli_test)
 endif()
 # The MCAP project's own reader checks our files: Node and tests/outside/node_modules, both
 # installed by scripts/bootstrap.sh.
-find_program(APSCR_NODE_EXE node REQUIRED)
 apscr_test(record_test LABEL integration PLAIN_ONLY TIMEOUT 180 SOURCES integration/record_test.cpp
            LIBS apscr::robot_link apscr::recording nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 if(TARGET record_test)
+  find_program(APSCR_NODE_EXE node REQUIRED)
   target_compile_definitions(record_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
                              APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
                              APSCR_NODE_EXE="${APSCR_NODE_EXE}"
