@@ -66,10 +66,6 @@ tests/packaging/package_test.sh build/packages
 if [ "$quick" = 0 ]; then
   echo "== build (preset asan: the Qt-free code, address + undefined sanitizers): its output"
   finish_background "$asan_build" build/asan-build.log asan
-  # The fuzz targets build beside the sanitizer tests the same way (those tests use about 1.7
-  # of the two cores).
-  start_background build/fuzz-build.log 'cmake --preset fuzz && cmake --build --preset fuzz -j "$1"'
-  fuzz_build=$started
   echo "== tests (preset asan: unit and integration)"
   # Left out here, each run in the ci preset:
   # - the robot at real time on its I/O board with a Kinect's frames registered and tracked (a
@@ -88,7 +84,10 @@ if [ "$quick" = 0 ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build/asan -L 'unit|integration' -j "$jobs" --output-on-failure --timeout 180
   echo "== fuzz (preset fuzz: clang, libFuzzer, address + undefined; each target for a bounded time)"
-  finish_background "$fuzz_build" build/fuzz-build.log fuzz
+  # (Built after the sanitizer tests, not beside them: beside them it cost those tests as much
+  # time as it saved, 306 s against 233 s in two cold runs at 00:29 and 00:57 on 2026-12-25.)
+  cmake --preset fuzz
+  cmake --build --preset fuzz -j "$jobs"
   ctest --preset fuzz -j "$jobs" --timeout 180
 fi
 echo "== all tests passed in $(( $(date +%s) - start )) s"
