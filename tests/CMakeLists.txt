@@ -25,13 +25,14 @@ target_link_libraries(apscr_test_support PUBLIC apscr::robot_link GTest::gtest)
 # - PLAIN_ONLY_CASES <filter> (a --gtest_filter pattern): built in every build; the cases it
 #   matches are left out of a sanitizer build, and are the only ones of a build with
 #   APSCR_SANITIZER_STAGE_TESTS off.
-# A program left out is not defined: its own settings below are under if(TARGET ...).
+# DEFINITIONS and DEPENDS: its private compile definitions and the targets it runs. A program
+# left out is not defined: its other settings below are under if(TARGET ...).
 # OPTIMIZED: its sources keep the build's level with APSCR_TESTS_O0 (cmake/ApscrTarget.cmake):
 # a test whose inline code, shared with the code under test, is its time (Eigen's in the
 # filter's: 13.4 s against 2.9 s under the sanitizers at -O0).
 function(apscr_test name)
-  cmake_parse_arguments(ARG "PLAIN_ONLY;OPTIMIZED" "LABEL;TIMEOUT;PLAIN_ONLY_CASES" "SOURCES;LIBS"
-                        ${ARGN})
+  cmake_parse_arguments(ARG "PLAIN_ONLY;OPTIMIZED" "LABEL;TIMEOUT;PLAIN_ONLY_CASES"
+                        "SOURCES;LIBS;DEFINITIONS;DEPENDS" ${ARGN})
   set(filter "")
   if(ARG_PLAIN_ONLY_CASES)
     if(APSCR_SANITIZE)
@@ -50,6 +51,12 @@ function(apscr_test name)
     apscr_test_optimization(${name})
   endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} apscr_test_support GTest::gtest GTest::gtest_main)
+  if(ARG_DEFINITIONS)
+    target_compile_definitions(${name} PRIVATE ${ARG_DEFINITIONS})
+  endif()
+  if(ARG_DEPENDS)
+    add_dependencies(${name} ${ARG_DEPENDS})
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 60)
   endif()
@@ -61,10 +68,8 @@ apscr_test(core_test LABEL unit SOURCES core/core_test.cpp core/text_test.cpp LI
 apscr_test(recording_test LABEL unit TIMEOUT 120 SOURCES recording/mcap_test.cpp
            recording/retention_test.cpp LIBS apscr::recording)
 apscr_test(behaviors_test LABEL unit SOURCES behaviors/cutting_tables_test.cpp
-           behaviors/supervisor_test.cpp behaviors/positioning_test.cpp LIBS apscr::behaviors)
-if(TARGET behaviors_test)  # (each unit program's own settings: only when it is built)
-  target_compile_definitions(behaviors_test PRIVATE APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
+           behaviors/supervisor_test.cpp behaviors/positioning_test.cpp LIBS apscr::behaviors
+           DEFINITIONS APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 apscr_test(sim_test LABEL unit TIMEOUT 300 SOURCES sim/plant_test.cpp sim/procedure_test.cpp
            sim/safety_test.cpp
            LIBS apscr::sim)
@@ -121,11 +126,9 @@ apscr_test(widgets_model_test LABEL unit SOURCES widgets/model_test.cpp widgets/
            widgets/torch_view_test.cpp widgets/plant_scene_test.cpp
            LIBS apscr::widgets_model)
 apscr_test(link_test LABEL integration SOURCES link/link_test.cpp link/frame_recording_test.cpp
-           LIBS apscr::robot_link nlohmann_json::nlohmann_json)
-if(TARGET link_test)
-  target_compile_definitions(link_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
-  add_dependencies(link_test apscr)
-endif()
+           LIBS apscr::robot_link nlohmann_json::nlohmann_json
+           DEFINITIONS APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+           DEPENDS apscr)
 apscr_test(hardware_test LABEL unit SOURCES hardware/register_map_test.cpp LIBS apscr::hardware)
 # The robot at real time on its I/O board with a Kinect's frames registered and tracked: a
 # sanitizer build of all that starves the control loop of two cores and the board's watchdog
@@ -142,17 +145,13 @@ target_compile_definitions(io_board_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FIL
                            APSCR_FAKENECT_DIR="${APSCR_FAKENECT_DIR}")
 add_dependencies(io_board_test apscr-onboard apscr-io-sim apscr)
 apscr_test(service_test LABEL integration SOURCES integration/service_test.cpp
-           LIBS apscr::robot_link)
-if(TARGET service_test)
-  target_compile_definitions(service_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
-  add_dependencies(service_test apscr-onboard)
-endif()
+           LIBS apscr::robot_link
+           DEFINITIONS APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+           DEPENDS apscr-onboard)
 apscr_test(robot_config_test LABEL integration SOURCES integration/robot_config_test.cpp
-           LIBS apscr::core)
-if(TARGET robot_config_test)
-  target_compile_definitions(robot_config_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
-  add_dependencies(robot_config_test apscr-onboard)
-endif()
+           LIBS apscr::core
+           DEFINITIONS APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+           DEPENDS apscr-onboard)
 apscr_test(command_offers_test LABEL unit SOURCES presenter/command_offers_test.cpp
            LIBS apscr::presenter)
 apscr_test(alarms_test LABEL unit SOURCES presenter/alarms_test.cpp LIBS apscr::presenter)
@@ -165,42 +164,32 @@ apscr_test(station_recording_test LABEL integration SOURCES presenter/station_re
 # The station's presenter, no display: a recording of the real onboard program reviewed on an
 # injected clock, and the live link and the review through one presenter.
 apscr_test(presenter_test LABEL integration TIMEOUT 120 SOURCES presenter/presenter_test.cpp
-           LIBS apscr::presenter)
-if(TARGET presenter_test)
-  target_compile_definitions(presenter_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
-  add_dependencies(presenter_test apscr-onboard)
-endif()
+           LIBS apscr::presenter
+           DEFINITIONS APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+           DEPENDS apscr-onboard)
 find_package(nlohmann_json 3 REQUIRED)
 apscr_test(onboard_process_test LABEL integration SOURCES integration/onboard_process_test.cpp
-           LIBS apscr::robot_link apscr::localization nlohmann_json::nlohmann_json)
-if(TARGET onboard_process_test)
-  target_compile_definitions(onboard_process_test PRIVATE APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
-                             APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                             APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(onboard_process_test apscr-onboard apscr)
-endif()
+           LIBS apscr::robot_link apscr::localization nlohmann_json::nlohmann_json
+           DEFINITIONS APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                       APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                       APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+           DEPENDS apscr-onboard apscr)
 find_package(nlohmann_json 3 REQUIRED)
 apscr_test(dry_run_test LABEL integration TIMEOUT 120 SOURCES integration/dry_run_test.cpp
-           LIBS nlohmann_json::nlohmann_json)
-if(TARGET dry_run_test)
-  target_compile_definitions(dry_run_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
-  add_dependencies(dry_run_test apscr apscr-onboard)
-endif()
+           LIBS nlohmann_json::nlohmann_json
+           DEFINITIONS APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+           DEPENDS apscr apscr-onboard)
 apscr_test(network_test LABEL integration TIMEOUT 120 SOURCES integration/network_test.cpp
-           LIBS apscr::robot_link nlohmann_json::nlohmann_json)
-if(TARGET network_test)
-  target_compile_definitions(network_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                             APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
-                             APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(network_test apscr apscr-onboard)
-endif()
+           LIBS apscr::robot_link nlohmann_json::nlohmann_json
+           DEFINITIONS APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                       APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                       APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+           DEPENDS apscr apscr-onboard)
 apscr_test(link_cli_test LABEL integration PLAIN_ONLY TIMEOUT 120 SOURCES integration/link_cli_test.cpp
-           LIBS apscr::robot_link nlohmann_json::nlohmann_json)
-if(TARGET link_cli_test)
-  target_compile_definitions(link_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                             APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>")
-  add_dependencies(link_cli_test apscr apscr-onboard)
-endif()
+           LIBS apscr::robot_link nlohmann_json::nlohmann_json
+           DEFINITIONS APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                       APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+           DEPENDS apscr apscr-onboard)
 # The MCAP project's own reader checks our files: Node and tests/outside/node_modules, both
 # installed by scripts/bootstrap.sh.
 apscr_test(record_test LABEL integration PLAIN_ONLY TIMEOUT 180 SOURCES integration/record_test.cpp
@@ -214,13 +203,11 @@ if(TARGET record_test)
   add_dependencies(record_test apscr apscr-onboard)
 endif()
 apscr_test(security_test LABEL integration TIMEOUT 120 SOURCES integration/security_test.cpp
-           LIBS apscr::robot_link nlohmann_json::nlohmann_json)
-if(TARGET security_test)
-  target_compile_definitions(security_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                             APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
-                             APSCR_MAKE_PKI="${PROJECT_SOURCE_DIR}/scripts/make_pki.sh")
-  add_dependencies(security_test apscr apscr-onboard)
-endif()
+           LIBS apscr::robot_link nlohmann_json::nlohmann_json
+           DEFINITIONS APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                       APSCR_ONBOARD_EXE="$<TARGET_FILE:apscr-onboard>"
+                       APSCR_MAKE_PKI="${PROJECT_SOURCE_DIR}/scripts/make_pki.sh"
+           DEPENDS apscr apscr-onboard)
 
 # The dependency direction, checked on the tree, and the checker checked on a broken tree.
 add_test(NAME dependency_rules
@@ -348,28 +335,21 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 apscr_test(calibration_test LABEL unit OPTIMIZED TIMEOUT 120 SOURCES localization/calibration_test.cpp
            localization/mount_alignment_test.cpp
-           LIBS apscr::localization apscr::sim ${OpenCV_LIBS})
-if(TARGET calibration_test)
-  target_compile_definitions(calibration_test PRIVATE
-                             APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}")
-endif()
+           LIBS apscr::localization apscr::sim ${OpenCV_LIBS}
+           DEFINITIONS APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}")
 apscr_test(calibrate_cli_test LABEL integration PLAIN_ONLY SOURCES localization/calibrate_cli_test.cpp
-           LIBS apscr::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-if(TARGET calibrate_cli_test)
-  target_compile_definitions(calibrate_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
-                             APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}"
-                             APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(calibrate_cli_test apscr)
-endif()
+           LIBS apscr::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+           DEFINITIONS APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+                       APSCR_OPENCV_SAMPLES_DIR="${APSCR_OPENCV_SAMPLES_DIR}"
+                       APSCR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+           DEPENDS apscr)
 apscr_test(landmark_map_test LABEL unit SOURCES localization/landmark_map_test.cpp LIBS apscr::localization)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 apscr_test(localize_cli_test LABEL integration PLAIN_ONLY SOURCES localization/localize_cli_test.cpp
-           LIBS apscr::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-if(TARGET localize_cli_test)
-  target_compile_definitions(localize_cli_test PRIVATE APSCR_CLI_EXE="$<TARGET_FILE:apscr>")
-  add_dependencies(localize_cli_test apscr)
-endif()
+           LIBS apscr::sim nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+           DEFINITIONS APSCR_CLI_EXE="$<TARGET_FILE:apscr>"
+           DEPENDS apscr)
 apscr_test(odometry_test LABEL unit OPTIMIZED TIMEOUT 180 SOURCES localization/trajectory_test.cpp
            localization/rgbd_odometry_test.cpp localization/pose_filter_test.cpp
            localization/dense_icp_test.cpp localization/orb_matcher_test.cpp
