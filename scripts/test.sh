@@ -50,8 +50,7 @@ echo "== tests (preset ci): the station's window"
 ctest --preset ci -L gui -j "$jobs" --timeout 180
 if [ "$quick" = 0 ]; then
   # The sanitizer build runs beside the other ci tests and the packages, at the lowest priority, on
-  # the CPU they leave idle: much of their time is real time waited for (a third of the two
-  # cores idle, measured), and two niced compilers slow a CPU-bound test by about 2 % (18.46 s
+  # the CPU they leave idle: two niced compilers slow a CPU-bound test by about 2 % (18.46 s
   # against 18.06 s alone).
   echo "== build (preset asan), in the background at nice 19 while the ci tests run"
   start_background build/asan-build.log 'cmake --preset asan && cmake --build --preset asan -j "$1"'
