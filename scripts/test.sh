@@ -18,23 +18,6 @@ start=$(date +%s)
 scripts/bootstrap.sh
 
 jobs=$(nproc)
-# A build in the background: at the lowest priority, in its own process group (stopped if this
-# script ends first), its output in a log shown once it is waited for.
-background_groups=()
-trap 'for g in "${background_groups[@]}"; do kill -- -"$g" 2>/dev/null || true; done' EXIT
-start_background() {  # LOG SCRIPT (the script gets the job count as $1)
-  setsid nice -n 19 bash -c "$2" _ "$jobs" > "$1" 2>&1 &
-  background_groups+=("$!")
-  started=$!
-}
-finish_background() {  # GROUP LOG NAME
-  local built=0 g left=()
-  wait "$1" || built=$?
-  for g in "${background_groups[@]}"; do [ "$g" = "$1" ] || left+=("$g"); done
-  background_groups=("${left[@]}")
-  cat "$2"
-  [ "$built" = 0 ] || { echo "the $3 build failed ($built)"; exit 1; }
-}
 quick=0
 [ "${1:-}" = "--quick" ] && quick=1
 echo "== build (preset ci: onboard + station, -Werror)"
@@ -51,10 +34,12 @@ ctest --preset ci -L gui -j "$jobs" --timeout 180
 if [ "$quick" = 0 ]; then
   # The sanitizer build runs beside the other ci tests and the packages, at the lowest priority, on
   # the CPU they leave idle: two niced compilers slow a CPU-bound test by about 2 % (18.46 s
-  # against 18.06 s alone).
+  # against 18.06 s alone). Its own process group, stopped if this script ends first.
   echo "== build (preset asan), in the background at nice 19 while the ci tests run"
-  start_background build/asan-build.log 'cmake --preset asan && cmake --build --preset asan -j "$1"'
-  asan_build=$started
+  setsid nice -n 19 bash -c 'cmake --preset asan && cmake --build --preset asan -j "$1"' _ "$jobs" \
+    > build/asan-build.log 2>&1 &
+  asan_build=$!
+  trap 'kill -- -"$asan_build" 2>/dev/null || true' EXIT
 fi
 echo "== tests (preset ci): the rest"
 ctest --preset ci -LE gui -j "$jobs" --timeout 180
@@ -64,7 +49,11 @@ tests/packaging/package_test.sh build/packages
 
 if [ "$quick" = 0 ]; then
   echo "== build (preset asan: the Qt-free code, address + undefined sanitizers): its output"
-  finish_background "$asan_build" build/asan-build.log asan
+  built=0
+  wait "$asan_build" || built=$?
+  trap - EXIT
+  cat build/asan-build.log
+  [ "$built" = 0 ] || { echo "the asan build failed ($built)"; exit 1; }
   echo "== tests (preset asan: unit and integration)"
   # Left out here, each run in the ci preset:
   # - the robot at real time on its I/O board with a Kinect's frames registered and tracked (a
