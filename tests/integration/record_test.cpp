@@ -331,6 +331,7 @@ TEST_F(RecordCli, ACircleMarkerBaysLandmarksAreDrawnInFoxglovesScene) {
        at = map_text.find("{id:", at + 1)) {
     ++markers;
   }
+  ASSERT_GT(markers, 0);  // (the count read from the map, not an empty match)
   EXPECT_EQ(foxglove.value("landmarks_drawn", 0), markers);
 }
 
